@@ -1,0 +1,83 @@
+// The dynamic potential and force field of Rehmatullah & Kelly (eqs 1-13).
+//
+// Pure Eigen and std: no I/O, no clock, no allocation in the per-tick calls.
+// Frames: everything is in the vehicle's body frame B (FLU). A point P of the
+// cloud is given as p_BP_B, its position relative to the vehicle; the
+// vehicle's velocity relative to the world as v_WB_B; an obstacle point's own
+// velocity as v_WP_B (zero for a static world).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <span>
+
+namespace pav::avoidance {
+
+/// How the field treats relative velocity.
+enum class FieldMode {
+  kDynamic,  // eq 3: r_m from the approach speed, receding points give nothing
+  kStatic,   // the paper's experiments: U = mu (1/r - 1/r_soi), distance only
+};
+
+/// Field parameters. Defaults: the paper's simulation (Section V-A).
+struct FieldParams {
+  double mu = 20.0;             // constant of proportionality
+  double a_max_mps2 = 5.0;      // maximum deceleration, eq 2
+  double r_soi_m = 5.0;         // sphere of influence radius
+  double fov_h_deg = 98.0;      // horizontal FOV about body +x (VI-Sensor)
+  double fov_v_deg = 72.56;     // vertical FOV: the VI-Sensor's 752x480 at 98 deg horizontal
+  FieldMode mode = FieldMode::kDynamic;
+  // r - r_m is clamped to at least this while approaching, so a point inside
+  // its braking distance (eq 3's infinite branch) keeps a finite force with
+  // the right direction; the converter saturates it.
+  double min_gap_m = 1e-3;
+};
+
+/// Throws std::invalid_argument naming the field and value if a parameter is out of range.
+void validate(const FieldParams& params);
+
+/// One point's potential and force (eqs 1-12, with the FOV of eq 4).
+struct PointField {
+  bool finite_input = true;  // false: the point or a velocity was NaN/inf; everything else is zero
+  bool in_fov = false;       // inside both the horizontal and the vertical FOV (eq 4, read as "and")
+  bool in_set = false;       // a member of U: in the FOV and r - r_m < r_soi (r_m from max(v_vo, 0))
+  bool beyond_braking = false;  // approaching with r <= r_m: eq 3's infinite branch (force uses min_gap_m)
+  double r_m = 0.0;          // distance to the point
+  double v_vo_mps = 0.0;     // approach speed along the line of sight, eq 1
+  double potential = 0.0;    // eq 3/4; +infinity when beyond_braking
+  Eigen::Vector3d force_B = Eigen::Vector3d::Zero();  // eqs 10-12 (finite: min_gap_m clamp)
+};
+
+/// The field of a single point P at p_BP_B, the vehicle moving at v_WB_B, the point at v_WP_B.
+PointField pointField(const FieldParams& params, const Eigen::Vector3d& p_BP_B, const Eigen::Vector3d& v_WB_B,
+                      const Eigen::Vector3d& v_WP_B = Eigen::Vector3d::Zero());
+
+/// The aggregate over a cloud (eq 13) and what the trainer records about it.
+struct CloudField {
+  Eigen::Vector3d force_sum_B = Eigen::Vector3d::Zero();    // sum over U of the point forces
+  Eigen::Vector3d force_total_B = Eigen::Vector3d::Zero();  // eq 13: the sum divided by n = |U|
+  std::size_t n_points = 0;      // points handed in
+  std::size_t n_in_set = 0;      // n = |U|
+  std::size_t n_nonfinite = 0;   // skipped: NaN or infinite coordinates or velocities
+  std::size_t n_beyond_braking = 0;  // approaching points with r <= r_m
+  double closest_m = 0.0;        // nearest finite point at any bearing; +inf for an empty cloud
+};
+
+/// Eq 13 over a cloud in a static world (all points share the vehicle's relative velocity).
+/// Float input (what sensors give), float SIMD inside where the CPU has it.
+CloudField cloudField(const FieldParams& params, std::span<const Eigen::Vector3f> p_BP_B,
+                      const Eigen::Vector3d& v_WB_B);
+
+/// Eq 13 with a velocity per point (moving obstacles). v_WP_B.size() must equal p_BP_B.size().
+CloudField cloudField(const FieldParams& params, std::span<const Eigen::Vector3f> p_BP_B,
+                      const Eigen::Vector3d& v_WB_B, std::span<const Eigen::Vector3f> v_WP_B);
+
+/// Eq 13 over point fields already evaluated (the `field` tool's path): sums the members of U, divides by n.
+CloudField aggregate(std::span<const PointField> points);
+
+/// The plain reference: pointField() in double for every point, summed. The oracle the fast path is tested
+/// against and the baseline of the benchmarks.
+CloudField cloudFieldReference(const FieldParams& params, std::span<const Eigen::Vector3f> p_BP_B,
+                               const Eigen::Vector3d& v_WB_B, std::span<const Eigen::Vector3f> v_WP_B = {});
+
+}  // namespace pav::avoidance

@@ -1,0 +1,53 @@
+#include <cstdio>
+
+#include "bench/ratio_reporter.hpp"
+
+namespace pav::bench {
+
+std::vector<Comparison>& comparisons() {
+  static std::vector<Comparison> list = {
+      {"field/simd_float", "field/scalar_double", "points", 500e6},
+      {"field/sse2_float", "field/scalar_double", "points", 0.0},
+      {"sim/headon_points", "sim/physics_only", "sim s", 500.0},
+  };
+  return list;
+}
+
+void RatioReporter::ReportRuns(const std::vector<Run>& runs) {
+  ConsoleReporter::ReportRuns(runs);
+  for (const auto& run : runs) {
+    if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
+    const auto it = run.counters.find("rate");
+    const auto items = run.counters.find("items_per_second");
+    if (it != run.counters.end()) rate_[run.benchmark_name()] = it->second;
+    else if (items != run.counters.end()) rate_[run.benchmark_name()] = items->second;
+  }
+}
+
+void RatioReporter::Finalize() {
+  ConsoleReporter::Finalize();
+  std::printf("\n%-34s %16s %16s %9s %8s\n", "candidate vs baseline (same run)", "candidate /s", "baseline /s",
+              "ratio", "target");
+  for (const auto& c : comparisons()) {
+    for (const auto& [name, rate] : rate_) {
+      if (name.rfind(c.candidate, 0) != 0) continue;
+      const std::string suffix = name.substr(c.candidate.size());
+      const auto base = rate_.find(c.baseline + suffix);
+      const double base_rate = base == rate_.end() ? 0.0 : base->second;
+      std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", name.c_str(), rate, c.unit.c_str(), base_rate,
+                  c.unit.c_str(), base_rate > 0 ? rate / base_rate : 0.0,
+                  c.target > 0 ? (rate >= c.target ? "met" : "MISSED") : "-");
+    }
+  }
+}
+
+}  // namespace pav::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  pav::bench::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,33 @@
+// A console reporter that also prints, after the run, each benchmark's
+// throughput as a ratio to its baseline measured in the same run.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pav::bench {
+
+/// One comparison: "candidate" against "baseline" (benchmark names without the /arg suffix).
+struct Comparison {
+  std::string candidate;
+  std::string baseline;
+  std::string unit;     // what items are, e.g. "points"
+  double target = 0.0;  // items/s the issue asks for at the largest size (0: none)
+};
+
+/// Registers comparisons; main() in bench_main.cpp prints them.
+std::vector<Comparison>& comparisons();
+
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override;
+  void Finalize() override;
+
+ private:
+  std::map<std::string, double> rate_;  // full name -> items per second (or the "rate" counter)
+};
+
+}  // namespace pav::bench

@@ -1,0 +1,52 @@
+#include "input/cruise_pilot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pav::input {
+
+void validate(const CruisePilotParams& p) {
+  const auto check = [](bool ok, const char* field, double value, const char* rule) {
+    if (ok) return;
+    std::ostringstream msg;
+    msg << "pilot." << field << " = " << value << ": " << rule;
+    throw std::invalid_argument(msg.str());
+  };
+  check(std::isfinite(p.speed_mps), "speed", p.speed_mps, "must be a number [m/s]");
+  check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0, "altitude", p.altitude_m, "must be a height > 0 [m]");
+  check(std::isfinite(p.lateral_y_m), "lateral_y", p.lateral_y_m, "must be a number [m]");
+  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0.0 && p.max_tilt_rad < 1.5, "max_tilt", p.max_tilt_rad,
+        "must be in (0, 1.5) [rad]");
+  for (double k : {p.k_speed_per_s, p.k_lateral_per_s2, p.k_lateral_per_s, p.k_altitude_per_s2, p.k_altitude_per_s,
+                   p.k_heading_per_s}) {
+    check(std::isfinite(k) && k >= 0.0, "gains", k, "must be >= 0");
+  }
+}
+
+vehicle::Command cruisePilot(const CruisePilotParams& p, const vehicle::VehicleModel& model,
+                             const vehicle::VehicleState& s) {
+  const Eigen::Vector3d rpy = vehicle::eulerRpy(s.q_WB);
+  const double yaw = rpy.z();
+  // Errors in the heading frame (world rotated by yaw): what the pilot sees ahead and to the side.
+  const double c = std::cos(yaw), sn = std::sin(yaw);
+  const Eigen::Vector3d v = s.v_WB_W;
+  const double v_fwd = c * v.x() + sn * v.y();
+  const double v_left = -sn * v.x() + c * v.y();
+  const double dy_W = p.lateral_y_m - s.p_WB.y();
+  const double a_fwd = p.k_speed_per_s * (p.speed_mps * c - v_fwd);
+  const double a_left = p.k_lateral_per_s2 * (c * dy_W) - p.k_lateral_per_s * v_left;
+  const double a_up = p.k_altitude_per_s2 * (p.altitude_m - s.p_WB.z()) - p.k_altitude_per_s * v.z();
+  const double g = model.gravity_mps2;
+
+  vehicle::Command cmd;
+  cmd.pitch_rad = std::clamp(std::atan2(a_fwd, g), -p.max_tilt_rad, p.max_tilt_rad);  // +pitch: nose down, forward
+  cmd.roll_rad = std::clamp(std::atan2(-a_left, g), -p.max_tilt_rad, p.max_tilt_rad);  // +roll: toward -y
+  cmd.yaw_rate_radps = p.k_heading_per_s * std::remainder(0.0 - yaw, 2.0 * M_PI);
+  const double tilt = std::max(std::cos(rpy.x()) * std::cos(rpy.y()), 0.5);
+  cmd.thrust_n = model.mass_kg * std::max(g + a_up, 0.0) / tilt;
+  return cmd;
+}
+
+}  // namespace pav::input

@@ -1,0 +1,47 @@
+// Internal to recordings: strict reading of JSON objects. Every key must be
+// known, every number finite, and every error names file, field and value.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "recordings/config_error.hpp"
+
+namespace pav::recordings::detail {
+
+/// Parses a whole file; a missing file or malformed JSON is a ConfigError.
+nlohmann::json parseFile(const std::string& path);
+
+class ObjectReader {
+ public:
+  ObjectReader(const nlohmann::json& j, std::string file, std::string path);
+
+  bool has(const char* key) const { return j_.contains(key); }
+  /// Reads key into out if present. Rules: "" (any finite), ">0", ">=0".
+  void number(const char* key, double& out, const char* rule = "");
+  void integer(const char* key, int& out, int min_value, int max_value);
+  void unsignedInteger(const char* key, std::uint64_t& out);
+  void boolean(const char* key, bool& out);
+  void string(const char* key, std::string& out);
+  void vec3(const char* key, Eigen::Vector3d& out, const char* rule = "");
+  /// The object under key (the key must be present).
+  ObjectReader child(const char* key);
+  const nlohmann::json& at(const char* key);
+  /// Throws for the first key nobody read.
+  void finish() const;
+  [[noreturn]] void fail(const std::string& key, const nlohmann::json& value, const std::string& rule) const;
+  std::string fieldName(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& file() const { return file_; }
+
+ private:
+  const nlohmann::json& j_;
+  std::string file_, path_;
+  std::set<std::string> used_;
+};
+
+/// Checks a number against a rule of ObjectReader::number; false if it fails.
+bool numberOk(double v, const std::string& rule);
+
+}  // namespace pav::recordings::detail

@@ -1,0 +1,28 @@
+// Internal to recordings: the JSON form of the parameter structs, shared by
+// scenarios, field cases and session headers so every file spells them alike.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+#include "input/cruise_pilot.hpp"
+#include "recordings/json_read.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::recordings::detail {
+
+/// Field and converter share one flat object: mu, a_max, r_soi, fov_h_deg, fov_v_deg, dynamic, min_gap,
+/// f_max, u_max, deadband, authority_fraction. Validates; a bad value names the file and key.
+void readField(ObjectReader& r, avoidance::FieldParams& field, avoidance::ConverterParams& converter);
+nlohmann::json fieldJson(const avoidance::FieldParams& field, const avoidance::ConverterParams& converter);
+
+void readVehicle(ObjectReader& r, vehicle::VehicleModel& model);
+nlohmann::json vehicleJson(const vehicle::VehicleModel& model);
+
+void readPilot(ObjectReader& r, input::CruisePilotParams& pilot);
+nlohmann::json pilotJson(const input::CruisePilotParams& pilot);
+
+nlohmann::json vec3Json(const Eigen::Vector3d& v);
+
+}  // namespace pav::recordings::detail

@@ -1,0 +1,102 @@
+#include "recordings/scenario.hpp"
+
+#include "recordings/params_json.hpp"
+
+namespace pav::recordings {
+
+using detail::ObjectReader;
+
+Scenario loadScenario(const std::string& path) {
+  const nlohmann::json j = detail::parseFile(path);
+  ObjectReader r(j, path, "");
+  Scenario s;
+  r.string("name", s.name);
+  r.string("description", s.description);
+  r.unsignedInteger("seed", s.seed);
+  r.number("duration", s.duration_s, ">0");
+  if (r.has("rates")) {
+    auto rates = r.child("rates");
+    rates.integer("physics_hz", s.physics_hz, 10, 100000);
+    rates.integer("control_hz", s.control_hz, 1, 100000);
+    rates.finish();
+    if (s.physics_hz % s.control_hz != 0) {
+      rates.fail("control_hz", s.control_hz, "must divide physics_hz (" + std::to_string(s.physics_hz) + ")");
+    }
+  }
+  if (r.has("vehicle")) {
+    auto v = r.child("vehicle");
+    detail::readVehicle(v, s.vehicle);
+    v.vec3("initial_position", s.initial_position_W);
+    v.vec3("initial_velocity", s.initial_velocity_W);
+    v.finish();
+  }
+  if (r.has("field")) {
+    auto f = r.child("field");
+    detail::readField(f, s.field, s.converter);
+    f.finish();
+  }
+  r.boolean("assist", s.assist);
+  if (r.has("obstacles")) {
+    const auto& list = r.at("obstacles");
+    if (!list.is_array()) r.fail("obstacles", list, "must be an array of boxes");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      ObjectReader o(list[i], path, "obstacles[" + std::to_string(i) + "]");
+      ObstacleSpec spec;
+      spec.id = static_cast<int>(i) + 1;
+      std::string type = "box";
+      o.string("type", type);
+      if (type != "box") o.fail("type", type, "must be \"box\"");
+      o.integer("id", spec.id, 1, 1000000);
+      o.vec3("center", spec.center_W);
+      o.vec3("size", spec.size_m, ">0");
+      o.integer("points", spec.n_points, 0, 10000000);
+      std::string sampling = "volume";
+      o.string("sampling", sampling);
+      if (sampling != "volume" && sampling != "surface") o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
+      spec.sampling = sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
+      o.finish();
+      for (const auto& other : s.obstacles) {
+        if (other.id == spec.id) o.fail("id", spec.id, "is used by another obstacle");
+      }
+      s.obstacles.push_back(spec);
+    }
+  }
+  if (r.has("pilot")) {
+    auto p = r.child("pilot");
+    detail::readPilot(p, s.pilot);
+    p.finish();
+  }
+  r.finish();
+  if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
+    r.fail("vehicle.initial_position", detail::vec3Json(s.initial_position_W), "must start above the ground");
+  }
+  return s;
+}
+
+std::string scenarioJson(const Scenario& s) {
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const auto& o : s.obstacles) {
+    obstacles.push_back({{"type", "box"},
+                         {"id", o.id},
+                         {"center", detail::vec3Json(o.center_W)},
+                         {"size", detail::vec3Json(o.size_m)},
+                         {"points", o.n_points},
+                         {"sampling", o.sampling == ObstacleSpec::Sampling::kVolume ? "volume" : "surface"}});
+  }
+  nlohmann::json vehicle = detail::vehicleJson(s.vehicle);
+  vehicle["initial_position"] = detail::vec3Json(s.initial_position_W);
+  vehicle["initial_velocity"] = detail::vec3Json(s.initial_velocity_W);
+  const nlohmann::json j = {{"name", s.name},
+                            {"description", s.description},
+                            {"seed", s.seed},
+                            {"duration", s.duration_s},
+                            {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
+                            {"vehicle", vehicle},
+                            {"field", detail::fieldJson(s.field, s.converter)},
+                            {"assist", s.assist},
+                            {"obstacles", obstacles},
+                            {"pilot", detail::pilotJson(s.pilot)}};
+  return j.dump(2);
+}
+
+}  // namespace pav::recordings

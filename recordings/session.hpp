@@ -1,0 +1,83 @@
+// The session record, format version 0 (docs/session-format.md): header,
+// frames at the control rate, events, summary. Issue 5 turns it into the
+// schema-specified version 1 with a crash-safe journal.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recordings/scenario.hpp"
+#include "vehicle/command.hpp"
+
+namespace pav::recordings {
+
+/// One control tick of everything the loop computed.
+struct Frame {
+  std::int64_t tick = 0;  // physics ticks since the start
+  double t_s = 0.0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  // roll, pitch, yaw of R_WB
+  vehicle::Command pilot, avoidance, total;
+  Eigen::Vector3d F_rep_B = Eigen::Vector3d::Zero();         // eq 13
+  Eigen::Vector3d F_capped_B = Eigen::Vector3d::Zero();      // after the F_max cap
+  std::size_t n_points = 0, n_in_soi = 0, n_nonfinite = 0;
+  std::optional<double> closest_point_m;  // nearest cloud point, any bearing; none for an empty cloud
+  std::optional<double> clearance_m;      // vehicle hull to the nearest obstacle surface; none without obstacles
+  bool in_contact = false;
+};
+
+/// Something that happened at a tick: "soi_enter", "soi_exit", "collision", "ground_contact", "cloud_nonfinite".
+struct Event {
+  std::int64_t tick = 0;
+  double t_s = 0.0;
+  std::string type;
+  std::string detail;
+};
+
+/// Where the vehicle first stopped short of the obstacle while the assist was active.
+struct StopPoint {
+  double t_s = 0.0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  double clearance_m = 0.0;      // hull to the obstacle surface
+  double closest_point_m = 0.0;  // centre to the nearest cloud point
+};
+
+struct Summary {
+  std::string status = "completed";  // completed | aborted
+  double duration_s = 0.0;
+  std::optional<double> min_clearance_m;
+  std::optional<double> min_closest_point_m;
+  std::optional<StopPoint> stop;
+  bool passed_obstacles = false;  // ended beyond every obstacle's far face in +x
+  bool climbed_over = false;      // passed them above their tops
+  double max_altitude_m = 0.0;
+  int collisions = 0;             // contact episodes with obstacles
+  int ground_contacts = 0;
+  Eigen::Vector3d final_position_W = Eigen::Vector3d::Zero();
+};
+
+struct Session {
+  std::string software_version;
+  std::string software_commit;
+  std::string created_utc;  // outside the simulation: the only wall-clock value, not part of replay
+  std::string scenario_path;
+  Scenario scenario;
+  std::string sensor = "points";
+  std::vector<Frame> frames;
+  std::vector<Event> events;
+  Summary summary;
+};
+
+/// Writes the session to path atomically: a temporary file beside it, fsync,
+/// rename. A reader never sees half a session; on failure nothing is left and
+/// std::runtime_error names the path.
+void writeSession(const Session& session, const std::string& path);
+
+/// The session as JSON text (what writeSession writes).
+std::string sessionJson(const Session& session);
+
+}  // namespace pav::recordings

@@ -1,0 +1,19 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Catch2's main is compiled once and shared by the per-folder test executables.
+add_library(pav_catch_main OBJECT main.cpp)
+target_link_libraries(pav_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per source folder, mirroring the tree; CTest sees every TEST_CASE.
+function(pav_add_tests name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE pav_catch_main ${ARG_LIBS} pav_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
+pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)

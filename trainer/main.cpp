@@ -1,0 +1,235 @@
+// pavtrainer: the command-line front end. Exit status: 0 ok, 2 bad input
+// (a message names the file, field and value), 1 anything else.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "recordings/atomic_file.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/field_case.hpp"
+#include "recordings/scenario.hpp"
+#include "recordings/session.hpp"
+#include "trainer/heatmap.hpp"
+#include "trainer/session_loop.hpp"
+#include "trainer/version.hpp"
+
+namespace {
+
+using pav::recordings::ConfigError;
+
+std::string utcNow() {
+  // The creation time is metadata about the file, outside the simulation.
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Fails before any work if an output cannot be written, so a long run never ends in a lost result.
+void checkOutputPath(const std::string& option, const std::string& path) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+    throw ConfigError(path, option, path, "its folder " + dir.string() + " does not exist");
+  }
+  if (std::filesystem::is_directory(path)) throw ConfigError(path, option, path, "is a folder, not a file");
+}
+
+std::string fmt(const std::optional<double>& v, const char* unit) {
+  if (!v) return "n/a";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << *v << " " << unit;
+  return s.str();
+}
+
+void printSummary(const pav::recordings::Session& s, const std::string& record) {
+  const auto& m = s.summary;
+  std::printf("session      %s (%s, seed %llu, %.1f s simulated, %zu frames)\n", s.scenario.name.c_str(),
+              s.summary.status.c_str(), static_cast<unsigned long long>(s.scenario.seed), m.duration_s,
+              s.frames.size());
+  std::printf("assist       %s\n", s.scenario.assist ? "on" : "off");
+  std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
+              fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());
+  if (m.stop) {
+    std::printf("stopped      at t = %.2f s, x = %.3f m: %.3f m from the obstacle surface (hull), %.3f m to the "
+                "nearest point\n",
+                m.stop->t_s, m.stop->p_WB.x(), m.stop->clearance_m, m.stop->closest_point_m);
+  } else {
+    std::printf("stopped      no: forward speed never fell below 0.05 m/s inside the SOI\n");
+  }
+  std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n", m.climbed_over ? "yes" : "no",
+              m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
+  std::printf("collisions   %d with obstacles, %d ground contacts\n", m.collisions, m.ground_contacts);
+  std::printf("final        (%.2f, %.2f, %.2f) m\n", m.final_position_W.x(), m.final_position_W.y(),
+              m.final_position_W.z());
+  if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
+}
+
+int fly(const std::string& scenario_path, const std::string& record, std::optional<double> duration,
+        bool no_assist, std::optional<std::uint64_t> seed) {
+  if (!record.empty()) checkOutputPath("--record", record);
+  auto scenario = pav::recordings::loadScenario(scenario_path);
+  if (duration) {
+    if (!(std::isfinite(*duration) && *duration > 0)) {
+      throw ConfigError("(command line)", "--duration", std::to_string(*duration), "must be > 0 seconds");
+    }
+    scenario.duration_s = *duration;
+  }
+  if (no_assist) scenario.assist = false;
+  if (seed) scenario.seed = *seed;
+  auto session = pav::trainer::runSession(scenario);
+  session.software_version = pav::trainer::kVersion;
+  session.software_commit = pav::trainer::kCommit;
+  session.created_utc = utcNow();
+  session.scenario_path = scenario_path;
+  if (!record.empty()) pav::recordings::writeSession(session, record);
+  printSummary(session, record);
+  return 0;
+}
+
+struct GridOptions {
+  std::string plane = "xy";
+  double extent_m = 0.0;  // 0: 1.2 (r_soi + r_m)
+  int cells = 301;
+  std::optional<double> approach_speed;
+  std::string csv, png;
+};
+
+// The potential of one obstacle point placed at each cell of a body-frame plane through the vehicle.
+int fieldGrid(const pav::recordings::FieldCase& c, const GridOptions& g) {
+  if (g.cells < 3 || g.cells > 4001) {
+    throw ConfigError("(command line)", "--cells", std::to_string(g.cells), "must be in [3, 4001]");
+  }
+  if (g.plane != "xy" && g.plane != "xz") throw ConfigError("(command line)", "--grid", g.plane, "must be xy or xz");
+  if (g.approach_speed && !(std::isfinite(*g.approach_speed) && *g.approach_speed >= 0)) {
+    throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed), "must be >= 0 m/s");
+  }
+  if (g.csv.empty() && g.png.empty()) throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
+  if (!g.csv.empty()) checkOutputPath("--csv", g.csv);
+  if (!g.png.empty()) checkOutputPath("--png", g.png);
+  const double speed = g.approach_speed.value_or(c.vehicle_velocity_B.norm());
+  const double r_m = speed * speed / (2.0 * c.field.a_max_mps2);
+  const double extent = g.extent_m > 0 ? g.extent_m : 1.2 * (c.field.r_soi_m + r_m);
+  const int n = g.cells;
+  std::vector<double> values(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << (g.plane == "xy" ? "x,y,potential\n" : "x,z,potential\n");
+  double vmax = 0.0;
+  std::vector<double> finite;
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < n; ++col) {
+      const double a = -extent + 2.0 * extent * col / (n - 1);
+      const double b = extent - 2.0 * extent * row / (n - 1);  // row 0 at the top
+      const Eigen::Vector3d p = g.plane == "xy" ? Eigen::Vector3d(a, b, 0) : Eigen::Vector3d(a, 0, b);
+      // --approach-speed: the vehicle heads straight at the point from every cell, so r_m is uniform (Fig. 2).
+      const Eigen::Vector3d v =
+          g.approach_speed ? Eigen::Vector3d(p.norm() > 0 ? Eigen::Vector3d(speed * p.normalized()) : Eigen::Vector3d::Zero())
+                           : c.vehicle_velocity_B;
+      const double u = pav::avoidance::pointField(c.field, p, v).potential;
+      values[static_cast<std::size_t>(row * n + col)] = u;
+      if (std::isfinite(u) && u > 0) finite.push_back(u);
+      csv << a << "," << b << "," << (std::isinf(u) ? std::string("inf") : std::to_string(u)) << "\n";
+    }
+  }
+  if (!finite.empty()) {
+    std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(finite.size() * 99 / 100),
+                     finite.end());
+    vmax = finite[finite.size() * 99 / 100];
+  }
+  if (!g.csv.empty()) pav::recordings::writeFileAtomically(g.csv, csv.str());
+  if (!g.png.empty()) pav::trainer::writeHeatmapPng(g.png, values, n, n, vmax);
+  std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
+              g.plane.c_str(), n, n, extent, r_m, vmax);
+  return 0;
+}
+
+int field(const std::string& input, const std::string& output, bool grid, const GridOptions& g) {
+  if (!output.empty()) checkOutputPath("--output", output);
+  const auto c = pav::recordings::loadFieldCase(input);
+  if (grid) return fieldGrid(c, g);
+  pav::recordings::FieldResult res;
+  for (std::size_t i = 0; i < c.points_B.size(); ++i) {
+    const Eigen::Vector3d v_WP = c.point_velocities_B.empty() ? Eigen::Vector3d::Zero() : c.point_velocities_B[i];
+    res.points.push_back(pav::avoidance::pointField(c.field, c.points_B[i], c.vehicle_velocity_B, v_WP));
+  }
+  res.cloud = pav::avoidance::aggregate(res.points);
+  res.correction = pav::avoidance::convert(c.converter, res.cloud.force_total_B);
+  const std::string text = pav::recordings::fieldResultJson(res);
+  if (output.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  } else {
+    pav::recordings::writeFileAtomically(output, text);
+    std::printf("n_in_soi %zu, force_total (%.6g, %.6g, %.6g), control [roll %.6g, pitch %.6g, thrust %.6g] -> %s\n",
+                res.cloud.n_in_set, res.cloud.force_total_B.x(), res.cloud.force_total_B.y(),
+                res.cloud.force_total_B.z(), res.correction.roll, res.correction.pitch, res.correction.thrust,
+                output.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"PAV Trainer: operator-in-the-loop flight trainer with dynamic potential field collision avoidance"};
+  app.set_version_flag("--version", std::string(pav::trainer::kVersion) + " (" + pav::trainer::kCommit + ")");
+  app.require_subcommand(1);
+
+  std::string scenario, record;
+  std::optional<double> duration;
+  std::optional<std::uint64_t> seed;
+  bool no_assist = false;
+  auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless with its scripted pilot");
+  fly_cmd->add_option("--scenario", scenario, "scenario JSON (assets/scenarios/)")->required();
+  fly_cmd->add_option("--record", record, "write the session JSON here (atomically)");
+  fly_cmd->add_option("--duration", duration, "simulated seconds (overrides the scenario)");
+  fly_cmd->add_option("--seed", seed, "seed for the world's random points (overrides the scenario)");
+  fly_cmd->add_flag("--no-assist", no_assist, "fly without the avoidance correction");
+
+  std::string input, output;
+  bool grid_flag = false;
+  GridOptions grid;
+  auto* field_cmd = app.add_subcommand("field", "evaluate the potential field on a case, or over a grid");
+  field_cmd->add_option("--input", input, "case JSON: params, vehicle_velocity, points, point_velocities")->required();
+  field_cmd->add_option("--output", output, "result JSON (default: standard output)");
+  field_cmd->add_option("--grid", grid.plane, "grid mode: the body plane xy or xz")->each([&](const std::string&) {
+    grid_flag = true;
+  });
+  field_cmd->add_option("--extent", grid.extent_m, "grid half-width [m] (default 1.2 (r_soi + r_m))");
+  field_cmd->add_option("--cells", grid.cells, "cells per side");
+  field_cmd->add_option("--approach-speed", grid.approach_speed,
+                        "vehicle heads at the point at this speed from every cell (uniform r_m, Fig. 2)");
+  field_cmd->add_option("--csv", grid.csv, "grid as CSV");
+  field_cmd->add_option("--png", grid.png, "grid as a PNG heat map");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed);
+    if (*field_cmd) return field(input, output, grid_flag, grid);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "pavtrainer: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pavtrainer: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pavtrainer: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

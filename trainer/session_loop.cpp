@@ -1,0 +1,164 @@
+#include "trainer/session_loop.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+#include "input/cruise_pilot.hpp"
+#include "trainer/world.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::trainer {
+namespace {
+
+// Forward speed under which the vehicle counts as stopped short of the obstacle.
+constexpr double kStoppedSpeed_mps = 0.05;
+
+class EventLog {
+ public:
+  explicit EventLog(recordings::Session& s) : s_(s) {}
+  void add(std::int64_t tick, double t, std::string type, std::string detail) {
+    s_.events.push_back({tick, t, std::move(type), std::move(detail)});
+  }
+
+ private:
+  recordings::Session& s_;
+};
+
+// Tracks what the summary needs while frames go by (frames may not be kept).
+class SummaryBuilder {
+ public:
+  SummaryBuilder(const std::vector<vehicle::Box>& boxes, double hull_m) : boxes_(boxes), hull_m_(hull_m) {}
+
+  void observe(const recordings::Frame& f) {
+    if (f.clearance_m) s_.min_clearance_m = std::min(s_.min_clearance_m.value_or(*f.clearance_m), *f.clearance_m);
+    if (f.closest_point_m) {
+      s_.min_closest_point_m = std::min(s_.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
+    }
+    s_.max_altitude_m = std::max(s_.max_altitude_m, f.p_WB.z());
+    if (!s_.stop && f.n_in_soi > 0 && f.v_WB_W.x() <= kStoppedSpeed_mps) {
+      s_.stop = recordings::StopPoint{f.t_s, f.p_WB, f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
+    }
+    for (const auto& b : boxes_) {
+      const Eigen::Vector3d d = (f.p_WB - b.center_W).cwiseAbs() - 0.5 * b.size_m;
+      if (d.x() < 0.0 && d.y() < 0.0) {  // over (or in) the footprint
+        over_footprint_ = true;
+        below_top_ = below_top_ || f.p_WB.z() - hull_m_ < b.center_W.z() + 0.5 * b.size_m.z();
+      }
+    }
+    s_.final_position_W = f.p_WB;
+    s_.duration_s = f.t_s;
+  }
+
+  recordings::Summary finish(int collisions, int ground_contacts) {
+    s_.collisions = collisions;
+    s_.ground_contacts = ground_contacts;
+    s_.passed_obstacles = !boxes_.empty() && std::all_of(boxes_.begin(), boxes_.end(), [&](const vehicle::Box& b) {
+      return s_.final_position_W.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull_m_;
+    });
+    s_.climbed_over = s_.passed_obstacles && over_footprint_ && !below_top_ && collisions == 0;
+    return s_;
+  }
+
+ private:
+  const std::vector<vehicle::Box>& boxes_;
+  double hull_m_;
+  recordings::Summary s_;
+  bool over_footprint_ = false, below_top_ = false;
+};
+
+}  // namespace
+
+recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions& options) {
+  recordings::Session session;
+  session.scenario = sc;
+  const World world = buildWorld(sc);
+
+  vehicle::VehicleState initial;
+  initial.p_WB = sc.initial_position_W;
+  initial.v_WB_W = sc.initial_velocity_W;
+  initial.rotor_thrust_n.fill(sc.vehicle.mass_kg * sc.vehicle.gravity_mps2 / 4.0);  // start in hover
+  const double dt = 1.0 / sc.physics_hz;
+  vehicle::Simulation sim(sc.vehicle, world.boxes, initial, dt);
+
+  const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
+  const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
+  std::vector<Eigen::Vector3f> cloud_B(world.points_W.size());
+  if (options.record_frames) session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
+
+  EventLog events(session);
+  SummaryBuilder summary(world.boxes, sc.vehicle.arm_radius_m);
+  bool in_soi = false, cloud_bad = false;
+  std::vector<int> touching;  // obstacle ids in contact last step (kGroundId for the ground)
+  int collisions = 0, ground_contacts = 0;
+  vehicle::Command total;
+
+  for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
+    const double t = static_cast<double>(tick) * dt;
+    if (tick % ticks_per_control == 0) {
+      const vehicle::VehicleState& s = sim.state();
+      const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
+      for (std::size_t i = 0; i < world.points_W.size(); ++i) {
+        cloud_B[i] = (R_BW * (world.points_W[i] - s.p_WB)).cast<float>();
+      }
+      const Eigen::Vector3d v_WB_B = R_BW * s.v_WB_W;
+      const auto cloud = avoidance::cloudField(sc.field, cloud_B, v_WB_B);
+      const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
+
+      recordings::Frame f;
+      f.tick = tick;
+      f.t_s = t;
+      f.p_WB = s.p_WB;
+      f.v_WB_W = s.v_WB_W;
+      f.rpy_rad = vehicle::eulerRpy(s.q_WB);
+      f.pilot = input::cruisePilot(sc.pilot, sc.vehicle, s);
+      if (sc.assist) f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
+      total = vehicle::sumCommands(f.pilot, f.avoidance, sc.vehicle.limits);
+      f.total = total;
+      f.F_rep_B = cloud.force_total_B;
+      f.F_capped_B = correction.force_capped_B;
+      f.n_points = cloud.n_points;
+      f.n_in_soi = cloud.n_in_set;
+      f.n_nonfinite = cloud.n_nonfinite;
+      if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+      if (auto d = distanceToBoxes(world.boxes, s.p_WB)) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
+      f.in_contact = !touching.empty();
+
+      if ((cloud.n_in_set > 0) != in_soi) {
+        in_soi = !in_soi;
+        events.add(tick, t, in_soi ? "soi_enter" : "soi_exit", std::to_string(cloud.n_in_set) + " points in the SOI");
+      }
+      if ((cloud.n_nonfinite > 0) != cloud_bad) {
+        cloud_bad = !cloud_bad;
+        events.add(tick, t, cloud_bad ? "cloud_nonfinite" : "cloud_finite",
+                   std::to_string(cloud.n_nonfinite) + " points skipped");
+      }
+      summary.observe(f);
+      if (options.record_frames) session.frames.push_back(f);
+    }
+    if (tick == n_ticks) break;
+    sim.step(total);
+
+    std::vector<int> now;
+    for (const auto& c : sim.contacts()) {
+      if (std::find(now.begin(), now.end(), c.obstacle_id) == now.end()) now.push_back(c.obstacle_id);
+    }
+    for (int id : now) {
+      if (std::find(touching.begin(), touching.end(), id) != touching.end()) continue;  // same episode
+      const bool ground = id == vehicle::Contact::kGroundId;
+      (ground ? ground_contacts : collisions)++;
+      const Eigen::Vector3d& v = sim.state().v_WB_W;
+      events.add(tick + 1, t + dt, ground ? "ground_contact" : "collision",
+                 (ground ? std::string("ground") : "obstacle " + std::to_string(id)) + " at " +
+                     std::to_string(v.norm()) + " m/s");
+    }
+    touching = std::move(now);
+  }
+  session.summary = summary.finish(collisions, ground_contacts);
+  return session;
+}
+
+}  // namespace pav::trainer

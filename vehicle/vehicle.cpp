@@ -1,0 +1,386 @@
+#include "vehicle/vehicle.hpp"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace pav::vehicle {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// sphere-plane and sphere-box produce one contact point each; a few spare
+// slots cost nothing and keep any future geom pair from being truncated.
+constexpr int kMaxContactsPerPair = 4;
+
+// Contact surface. mu 0.5 is a plastic/composite frame on concrete; the small
+// bounce with a threshold keeps resting contact from chattering. ERP 0.2 per
+// 1 ms step removes penetration in ~5 ms without visible popping; CFM 1e-5
+// adds a little compliance so the direct solver stays well conditioned.
+constexpr double kFrictionMu = 0.5;
+constexpr double kBounce = 0.1;
+constexpr double kBounceVelocityMps = 0.2;
+constexpr double kSoftErp = 0.2;
+constexpr double kSoftCfm = 1e-5;
+// Caps how fast ODE pushes a penetrating body out, so a deep hit is resolved
+// over a few steps instead of launching the vehicle.
+constexpr double kMaxCorrectingVelocityMps = 1.0;
+constexpr double kSurfaceLayerM = 0.001;
+
+// Quad-X rotor layout (body FLU): 0 front-left, 1 rear-left, 2 rear-right,
+// 3 front-right. spin = +1 means the rotor's drag torque on the body is +z.
+// Diagonal rotors spin the same way so yaw is decoupled from roll and pitch.
+constexpr std::array<double, 4> kRotorSx{+1.0, -1.0, -1.0, +1.0};
+constexpr std::array<double, 4> kRotorSy{+1.0, +1.0, -1.0, -1.0};
+constexpr std::array<double, 4> kRotorSpin{+1.0, -1.0, +1.0, -1.0};
+
+std::string describe(double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+[[noreturn]] void reject(const std::string& field, double value, const char* requirement) {
+  throw std::invalid_argument("pav::vehicle::Simulation: " + field + " must be " + requirement + ", got " +
+                              describe(value));
+}
+
+void requirePositive(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    reject(field, value, "finite and > 0");
+  }
+}
+
+void requireNonNegative(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value >= 0.0)) {
+    reject(field, value, "finite and >= 0");
+  }
+}
+
+void requireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) {
+    reject(field, value, "finite");
+  }
+}
+
+void requireFinite(const std::string& field, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) {
+    requireFinite(field + "[" + std::to_string(i) + "]", v[i]);
+  }
+}
+
+void validate(const VehicleModel& m, const std::vector<Box>& obstacles, const VehicleState& s, double dt_s) {
+  requirePositive("dt_s", dt_s);
+  requirePositive("VehicleModel.mass_kg", m.mass_kg);
+  for (int i = 0; i < 3; ++i) {
+    requirePositive("VehicleModel.inertia_kgm2[" + std::to_string(i) + "]", m.inertia_kgm2[i]);
+  }
+  requirePositive("VehicleModel.arm_radius_m", m.arm_radius_m);
+  requireNonNegative("VehicleModel.gravity_mps2", m.gravity_mps2);
+  requireNonNegative("VehicleModel.drag_linear_nspm", m.drag_linear_nspm);
+  requireNonNegative("VehicleModel.drag_quadratic_ns2pm2", m.drag_quadratic_ns2pm2);
+  requireNonNegative("VehicleModel.rotor_time_constant_s", m.rotor_time_constant_s);
+  requirePositive("VehicleModel.yaw_moment_per_thrust_m", m.yaw_moment_per_thrust_m);
+  requireNonNegative("VehicleModel.limits.max_tilt_rad", m.limits.max_tilt_rad);
+  if (m.limits.max_tilt_rad >= 0.5 * kPi) {
+    reject("VehicleModel.limits.max_tilt_rad", m.limits.max_tilt_rad, "< pi/2");
+  }
+  requireNonNegative("VehicleModel.limits.max_yaw_rate_radps", m.limits.max_yaw_rate_radps);
+  requirePositive("VehicleModel.limits.max_thrust_n", m.limits.max_thrust_n);
+  requireNonNegative("VehicleModel.gains.kp_tilt_nm_per_rad", m.gains.kp_tilt_nm_per_rad);
+  requireNonNegative("VehicleModel.gains.kd_tilt_nms_per_rad", m.gains.kd_tilt_nms_per_rad);
+  requireNonNegative("VehicleModel.gains.kp_yaw_rate_nms_per_rad", m.gains.kp_yaw_rate_nms_per_rad);
+
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Box& b = obstacles[i];
+    const std::string name = "obstacles[" + std::to_string(i) + "] (id " + std::to_string(b.id) + ")";
+    if (b.id == Contact::kGroundId) {
+      reject(name + ".id", b.id, "different from Contact::kGroundId");
+    }
+    requireFinite(name + ".center_W", b.center_W);
+    for (int k = 0; k < 3; ++k) {
+      requirePositive(name + ".size_m[" + std::to_string(k) + "]", b.size_m[k]);
+    }
+  }
+
+  requireFinite("initial.p_WB", s.p_WB);
+  requireFinite("initial.v_WB_W", s.v_WB_W);
+  requireFinite("initial.w_WB_B", s.w_WB_B);
+  const Eigen::Vector4d q = s.q_WB.coeffs();
+  for (int i = 0; i < 4; ++i) {
+    requireFinite("initial.q_WB.coeffs()[" + std::to_string(i) + "]", q[i]);
+  }
+  if (!(q.norm() > 1e-9)) {
+    reject("initial.q_WB norm", q.norm(), "> 0");
+  }
+  for (std::size_t i = 0; i < s.rotor_thrust_n.size(); ++i) {
+    requireNonNegative("initial.rotor_thrust_n[" + std::to_string(i) + "]", s.rotor_thrust_n[i]);
+  }
+}
+
+double wrapAngle(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
+
+// Library lifetime for one Simulation. ODE counts nested dInitODE2/dCloseODE
+// calls, so several Simulations may coexist (created on one thread: the
+// counter is not atomic).
+struct OdeLibrary {
+  OdeLibrary() {
+    if (dInitODE2(0) == 0) {
+      throw std::runtime_error("pav::vehicle::Simulation: dInitODE2 failed");
+    }
+    if (dAllocateODEDataForThread(dAllocateMaskAll) == 0) {
+      dCloseODE();
+      throw std::runtime_error("pav::vehicle::Simulation: dAllocateODEDataForThread failed");
+    }
+  }
+  ~OdeLibrary() { dCloseODE(); }
+  OdeLibrary(const OdeLibrary&) = delete;
+  OdeLibrary& operator=(const OdeLibrary&) = delete;
+};
+
+struct WorldDeleter {
+  void operator()(dWorldID w) const { dWorldDestroy(w); }
+};
+struct SpaceDeleter {
+  // Spaces clean up by default: destroying it destroys every geom in it.
+  void operator()(dSpaceID s) const { dSpaceDestroy(s); }
+};
+struct GeomDeleter {
+  void operator()(dGeomID g) const { dGeomDestroy(g); }
+};
+struct JointGroupDeleter {
+  void operator()(dJointGroupID g) const { dJointGroupDestroy(g); }
+};
+
+}  // namespace
+
+Eigen::Vector3d eulerRpy(const Eigen::Quaterniond& q_WB) {
+  const Eigen::Matrix3d R = q_WB.normalized().toRotationMatrix();
+  // R = Rz(yaw) Ry(pitch) Rx(roll); the bottom row is (-sp, sr cp, cr cp).
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return {roll, pitch, yaw};
+}
+
+Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+struct Simulation::Impl {
+  Impl(const VehicleModel& m, std::vector<Box> boxes, const VehicleState& initial, double dt)
+      : model(m), obstacles(std::move(boxes)), dt_s(dt) {
+    const double tau = model.rotor_time_constant_s;
+    // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
+    rotor_alpha = tau > 0.0 ? 1.0 - std::exp(-dt_s / tau) : 1.0;
+    half_arm_m = model.arm_radius_m / std::sqrt(2.0);
+
+    world.reset(dWorldCreate());
+    dWorldSetGravity(world.get(), 0.0, 0.0, -model.gravity_mps2);
+    dWorldSetContactMaxCorrectingVel(world.get(), kMaxCorrectingVelocityMps);
+    dWorldSetContactSurfaceLayer(world.get(), kSurfaceLayerM);
+
+    // The ground and the boxes never move and never touch each other, so
+    // they sit in one space of their own and only the vehicle is tested
+    // against it (dSpaceCollide2, linear in the box count). Colliding a space
+    // holding everything would also pair box with box, and a hash space
+    // rebuilds its tables on the heap every call: 5x slower here.
+    static_space.reset(dSimpleSpaceCreate(nullptr));
+    contact_group.reset(dJointGroupCreate(0));
+
+    ground_geom = dCreatePlane(static_space.get(), 0.0, 0.0, 1.0, 0.0);
+    dGeomSetData(ground_geom, nullptr);
+
+    for (Box& b : obstacles) {
+      dGeomID g = dCreateBox(static_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
+      dGeomSetPosition(g, b.center_W.x(), b.center_W.y(), b.center_W.z());
+      // obstacles is never resized after this point, so the pointer stays valid.
+      dGeomSetData(g, &b);
+    }
+
+    body = dBodyCreate(world.get());
+    dMass mass;
+    dMassSetZero(&mass);
+    dMassSetParameters(&mass, model.mass_kg, 0.0, 0.0, 0.0, model.inertia_kgm2.x(), model.inertia_kgm2.y(),
+                       model.inertia_kgm2.z(), 0.0, 0.0, 0.0);
+    dBodySetMass(body, &mass);
+
+    vehicle_geom.reset(dCreateSphere(nullptr, model.arm_radius_m));
+    dGeomSetBody(vehicle_geom.get(), body);
+
+    const Eigen::Quaterniond q = initial.q_WB.normalized();
+    dBodySetPosition(body, initial.p_WB.x(), initial.p_WB.y(), initial.p_WB.z());
+    const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
+    dBodySetQuaternion(body, q_ode);
+    dBodySetLinearVel(body, initial.v_WB_W.x(), initial.v_WB_W.y(), initial.v_WB_W.z());
+    const Eigen::Vector3d w_W = q * initial.w_WB_B;
+    dBodySetAngularVel(body, w_W.x(), w_W.y(), w_W.z());
+
+    state = initial;
+    state.q_WB = q;
+    contacts.reserve((obstacles.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
+  }
+
+  void step(const Command& raw) {
+    const Command c = clampCommand(raw, model.limits);
+    const AttitudeGains& k = model.gains;
+
+    // PD on the Euler-angle error with the body rates as the derivative (no
+    // derivative kick on setpoint steps); P on body yaw rate, which equals
+    // the Euler yaw rate near level flight.
+    const Eigen::Vector3d rpy = eulerRpy(state.q_WB);
+    const Eigen::Vector3d& w_B = state.w_WB_B;
+    const double tau_x =
+        k.kp_tilt_nm_per_rad * wrapAngle(c.roll_rad - rpy.x()) - k.kd_tilt_nms_per_rad * w_B.x();
+    const double tau_y =
+        k.kp_tilt_nm_per_rad * wrapAngle(c.pitch_rad - rpy.y()) - k.kd_tilt_nms_per_rad * w_B.y();
+    const double tau_z = k.kp_yaw_rate_nms_per_rad * (c.yaw_rate_radps - w_B.z());
+
+    // Quad-X mixer: invert [T; tau] = M * rotor thrusts, then clamp each
+    // rotor to what it can produce. Clamping can trade attitude authority
+    // for thrust near the limits; the gains leave headroom at hover.
+    const double max_rotor_n = 0.25 * model.limits.max_thrust_n;
+    const double per_roll = 0.25 * tau_x / half_arm_m;
+    const double per_pitch = 0.25 * tau_y / half_arm_m;
+    const double per_yaw = 0.25 * tau_z / model.yaw_moment_per_thrust_m;
+    double total_n = 0.0;
+    Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double wanted =
+          0.25 * c.thrust_n + kRotorSy[i] * per_roll - kRotorSx[i] * per_pitch + kRotorSpin[i] * per_yaw;
+      const double commanded = std::clamp(wanted, 0.0, max_rotor_n);
+      double& actual = state.rotor_thrust_n[i];
+      actual += rotor_alpha * (commanded - actual);
+      total_n += actual;
+      tau_B.x() += kRotorSy[i] * half_arm_m * actual;
+      tau_B.y() -= kRotorSx[i] * half_arm_m * actual;
+      tau_B.z() += kRotorSpin[i] * model.yaw_moment_per_thrust_m * actual;
+    }
+
+    dBodyAddRelForce(body, 0.0, 0.0, total_n);
+    dBodyAddRelTorque(body, tau_B.x(), tau_B.y(), tau_B.z());
+    const Eigen::Vector3d& v = state.v_WB_W;
+    const Eigen::Vector3d drag_W = -(model.drag_linear_nspm + model.drag_quadratic_ns2pm2 * v.norm()) * v;
+    dBodyAddForce(body, drag_W.x(), drag_W.y(), drag_W.z());
+
+    contacts.clear();
+    dSpaceCollide2(vehicle_geom.get(), reinterpret_cast<dGeomID>(static_space.get()), this,
+                   &Impl::nearCallback);
+    // dWorldStep (direct LCP) rather than dWorldQuickStep: exact and repeatable.
+    dWorldStep(world.get(), dt_s);
+    dJointGroupEmpty(contact_group.get());
+
+    ++tick;
+    readState();
+  }
+
+  void readState() {
+    const dReal* p = dBodyGetPosition(body);
+    const dReal* q = dBodyGetQuaternion(body);  // w, x, y, z
+    const dReal* v = dBodyGetLinearVel(body);
+    const dReal* w = dBodyGetAngularVel(body);  // world frame
+    state.p_WB = Eigen::Vector3d(p[0], p[1], p[2]);
+    state.q_WB = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    state.v_WB_W = Eigen::Vector3d(v[0], v[1], v[2]);
+    state.w_WB_B = state.q_WB.conjugate() * Eigen::Vector3d(w[0], w[1], w[2]);
+  }
+
+  static void nearCallback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Impl*>(data);
+    dGeomID other = nullptr;
+    if (a == self->vehicle_geom.get()) {
+      other = b;
+    } else if (b == self->vehicle_geom.get()) {
+      other = a;
+    } else {
+      return;  // not reachable with dSpaceCollide2(vehicle, statics)
+    }
+
+    std::array<dContact, kMaxContactsPerPair> found{};
+    const int n = dCollide(a, b, kMaxContactsPerPair, &found[0].geom, sizeof(dContact));
+    const auto* box = static_cast<const Box*>(dGeomGetData(other));
+    const int id = box != nullptr ? box->id : Contact::kGroundId;
+    for (int i = 0; i < n; ++i) {
+      dContact& ct = found[static_cast<std::size_t>(i)];
+      ct.surface.mode = dContactBounce | dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      ct.surface.mu = kFrictionMu;
+      ct.surface.bounce = kBounce;
+      ct.surface.bounce_vel = kBounceVelocityMps;
+      ct.surface.soft_erp = kSoftErp;
+      ct.surface.soft_cfm = kSoftCfm;
+      dJointID joint = dJointCreateContact(self->world.get(), self->contact_group.get(), &ct);
+      dJointAttach(joint, dGeomGetBody(a), dGeomGetBody(b));
+
+      Contact reported;
+      reported.obstacle_id = id;
+      reported.p_W = Eigen::Vector3d(ct.geom.pos[0], ct.geom.pos[1], ct.geom.pos[2]);
+      reported.depth_m = ct.geom.depth;
+      // Capacity was reserved for the worst case, so this never allocates.
+      self->contacts.push_back(reported);
+    }
+  }
+
+  VehicleModel model;
+  std::vector<Box> obstacles;
+  double dt_s;
+  double rotor_alpha = 1.0;
+  double half_arm_m = 0.0;  // rotor offset along body x and y: arm / sqrt(2)
+  std::uint64_t tick = 0;
+  VehicleState state;
+  std::vector<Contact> contacts;
+
+  // Declaration order is teardown order reversed: vehicle geom, joints,
+  // static space (and its geoms), world (and the body), then the library.
+  OdeLibrary library;
+  std::unique_ptr<dxWorld, WorldDeleter> world;
+  std::unique_ptr<dxSpace, SpaceDeleter> static_space;
+  std::unique_ptr<dxJointGroup, JointGroupDeleter> contact_group;
+  std::unique_ptr<dxGeom, GeomDeleter> vehicle_geom;
+  dBodyID body = nullptr;
+  dGeomID ground_geom = nullptr;  // owned by static_space
+};
+
+Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial,
+                       double dt_s) {
+  // Validate before touching ODE so a bad config leaves nothing to clean up.
+  validate(model, obstacles, initial, dt_s);
+  impl_ = std::make_unique<Impl>(model, std::move(obstacles), initial, dt_s);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::step(const Command& command) {
+  impl_->step(command);
+}
+
+const VehicleState& Simulation::state() const {
+  return impl_->state;
+}
+const std::vector<Contact>& Simulation::contacts() const {
+  return impl_->contacts;
+}
+double Simulation::time_s() const {
+  return static_cast<double>(impl_->tick) * impl_->dt_s;
+}
+double Simulation::dt_s() const {
+  return impl_->dt_s;
+}
+const VehicleModel& Simulation::model() const {
+  return impl_->model;
+}
+const std::vector<Box>& Simulation::obstacles() const {
+  return impl_->obstacles;
+}
+
+}  // namespace pav::vehicle

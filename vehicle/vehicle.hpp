@@ -1,0 +1,89 @@
+// The simulated quadrotor: a constant model, a mutable ODE-backed world.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "command.hpp"
+
+namespace pav::vehicle {
+
+/// Attitude (PD on roll/pitch error, P on yaw rate) gains, per axis.
+struct AttitudeGains {
+  double kp_tilt_nm_per_rad = 11.8;    // I * wn^2, wn = 12 rad/s
+  double kd_tilt_nms_per_rad = 1.77;   // 2 zeta wn I, zeta = 0.9
+  double kp_yaw_rate_nms_per_rad = 0.6;
+};
+
+/// Everything constant about the vehicle. Defaults: the paper's simulation values.
+struct VehicleModel {
+  double mass_kg = 4.0;
+  Eigen::Vector3d inertia_kgm2{0.082, 0.082, 0.149};  // diagonal, body FLU
+  double arm_radius_m = 0.165;                        // rotor arm, also the collision sphere
+  double gravity_mps2 = 9.80665;
+  double drag_linear_nspm = 0.25;        // F = -c1 v - c2 |v| v, world frame
+  double drag_quadratic_ns2pm2 = 0.08;
+  double rotor_time_constant_s = 0.02;   // first-order lag of each rotor's thrust
+  double yaw_moment_per_thrust_m = 0.016;  // rotor drag torque / thrust
+  CommandLimits limits;
+  AttitudeGains gains;
+};
+
+/// An axis-aligned box obstacle in the world (buildings, the paper's cube).
+struct Box {
+  int id = 0;
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
+};
+
+/// The mutable state of the vehicle.
+struct VehicleState {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();
+  std::array<double, 4> rotor_thrust_n{0.0, 0.0, 0.0, 0.0};
+};
+
+/// A contact of the vehicle with the ground (obstacle_id = kGroundId) or a box.
+struct Contact {
+  static constexpr int kGroundId = -1;
+  int obstacle_id = kGroundId;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double depth_m = 0.0;
+};
+
+/// Roll, pitch, yaw (Z-Y-X Euler angles of R_WB) in radians.
+Eigen::Vector3d eulerRpy(const Eigen::Quaterniond& q_WB);
+/// The quaternion of the given Z-Y-X Euler angles.
+Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw);
+
+/// One RAII owner of an ODE world holding the vehicle, the ground and boxes.
+/// Fixed step, no clock: step() advances exactly dt_s. Not copyable.
+class Simulation {
+ public:
+  Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial, double dt_s);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one physics step holding the command (already clamped by the caller or not: it is clamped here).
+  void step(const Command& command);
+
+  const VehicleState& state() const;
+  /// Contacts found in the last step (empty when none).
+  const std::vector<Contact>& contacts() const;
+  double time_s() const;
+  double dt_s() const;
+  const VehicleModel& model() const;
+  const std::vector<Box>& obstacles() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pav::vehicle
