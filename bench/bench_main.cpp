@@ -32,7 +32,8 @@ void RatioReporter::Finalize() {
     for (const auto& [name, rate] : rate_) {
       if (name.rfind(c.candidate, 0) != 0) continue;
       const std::string suffix = name.substr(c.candidate.size());
-      const auto base = rate_.find(c.baseline + suffix);
+      auto base = rate_.find(c.baseline + suffix);
+      if (base == rate_.end()) base = rate_.find(c.baseline);  // one baseline for all sizes
       const double base_rate = base == rate_.end() ? 0.0 : base->second;
       std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", name.c_str(), rate, c.unit.c_str(), base_rate,
                   c.unit.c_str(), base_rate > 0 ? rate / base_rate : 0.0,

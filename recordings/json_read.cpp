@@ -14,6 +14,8 @@ nlohmann::json parseFile(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte points at the offending character; the message says what was expected.
     throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(path, "", "", std::string("unreadable JSON: ") + e.what());  // e.g. a number overflowing a double
   }
 }
 

@@ -1,5 +1,7 @@
 #include "recordings/session.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "recordings/atomic_file.hpp"
@@ -11,36 +13,84 @@ namespace {
 using detail::vec3Json;
 using nlohmann::json;
 
-json commandJson(const vehicle::Command& c) {
-  return {{"roll", c.roll_rad}, {"pitch", c.pitch_rad}, {"yaw_rate", c.yaw_rate_radps}, {"thrust", c.thrust_n}};
-}
-
 // Absent values are null, never a number: analysis tools must not mistake them for data.
 json optionalJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-json frameJson(const Frame& f) {
-  return {{"tick", f.tick},
-          {"t", f.t_s},
-          {"position", vec3Json(f.p_WB)},
-          {"velocity", vec3Json(f.v_WB_W)},
-          {"attitude_rpy", vec3Json(f.rpy_rad)},
-          {"pilot", commandJson(f.pilot)},
-          {"avoidance", commandJson(f.avoidance)},
-          {"total", commandJson(f.total)},
-          {"f_rep", vec3Json(f.F_rep_B)},
-          {"f_capped", vec3Json(f.F_capped_B)},
-          {"n_points", f.n_points},
-          {"n_in_soi", f.n_in_soi},
-          {"n_nonfinite", f.n_nonfinite},
-          {"closest_point", optionalJson(f.closest_point_m)},
-          {"clearance", optionalJson(f.clearance_m)},
-          {"in_contact", f.in_contact}};
+// Frames are most of a session's bytes and of its write time, so they are
+// formatted directly: std::to_chars gives the shortest text that reads back
+// to the same double (what nlohmann writes too), without building a DOM.
+class FrameWriter {
+ public:
+  explicit FrameWriter(std::string& out) : out_(out) {}
+  FrameWriter& key(const char* k) {
+    out_ += first_ ? "{\"" : ",\"";
+    first_ = false;
+    out_ += k;
+    out_ += "\":";
+    return *this;
+  }
+  FrameWriter& num(double v) {
+    if (!std::isfinite(v)) {  // never a NaN or inf in the file; validity is explicit
+      out_ += "null";
+      return *this;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+    return *this;
+  }
+  FrameWriter& integer(long long v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+    return *this;
+  }
+  FrameWriter& boolean(bool v) {
+    out_ += v ? "true" : "false";
+    return *this;
+  }
+  FrameWriter& optional(const std::optional<double>& v) { return v ? num(*v) : raw("null"); }
+  FrameWriter& vec(const Eigen::Vector3d& v) {
+    out_ += '[';
+    num(v.x()).raw(",").num(v.y()).raw(",").num(v.z());
+    out_ += ']';
+    return *this;
+  }
+  FrameWriter& command(const vehicle::Command& c) {
+    raw("{\"roll\":").num(c.roll_rad).raw(",\"pitch\":").num(c.pitch_rad).raw(",\"yaw_rate\":");
+    return num(c.yaw_rate_radps).raw(",\"thrust\":").num(c.thrust_n).raw("}");
+  }
+  FrameWriter& raw(const char* text) {
+    out_ += text;
+    return *this;
+  }
+  void end() { out_ += '}'; }
+
+ private:
+  std::string& out_;
+  bool first_ = true;
+};
+
+void appendFrame(std::string& out, const Frame& f) {
+  FrameWriter w(out);
+  w.key("tick").integer(f.tick).key("t").num(f.t_s);
+  w.key("position").vec(f.p_WB).key("velocity").vec(f.v_WB_W).key("attitude_rpy").vec(f.rpy_rad);
+  w.key("pilot").command(f.pilot).key("avoidance").command(f.avoidance).key("total").command(f.total);
+  w.key("f_rep").vec(f.F_rep_B).key("f_capped").vec(f.F_capped_B);
+  w.key("n_points").integer(static_cast<long long>(f.n_points));
+  w.key("n_in_soi").integer(static_cast<long long>(f.n_in_soi));
+  w.key("n_nonfinite").integer(static_cast<long long>(f.n_nonfinite));
+  w.key("closest_point").optional(f.closest_point_m).key("clearance").optional(f.clearance_m);
+  w.key("in_contact").boolean(f.in_contact);
+  w.end();
 }
 
 json summaryJson(const Summary& s) {
   json stop = nullptr;
   if (s.stop) {
     stop = {{"t", s.stop->t_s},
+            {"speed", s.stop->speed_mps},
+            {"stopped", s.stop->stopped},
             {"position", vec3Json(s.stop->p_WB)},
             {"clearance", s.stop->clearance_m},
             {"closest_point", s.stop->closest_point_m}};
@@ -73,7 +123,11 @@ std::string sessionJson(const Session& s) {
                        {"scenario", json::parse(scenarioJson(s.scenario))}};
   // One frame and one event per line: the file stays greppable and diffable.
   std::string out = "{\n\"header\": " + header.dump(1) + ",\n\"frames\": [";
-  for (std::size_t i = 0; i < s.frames.size(); ++i) out += (i ? ",\n" : "\n") + frameJson(s.frames[i]).dump();
+  out.reserve(out.size() + 700 * s.frames.size());
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    out += i ? ",\n" : "\n";
+    appendFrame(out, s.frames[i]);
+  }
   out += "\n],\n\"events\": [";
   for (std::size_t i = 0; i < s.events.size(); ++i) {
     const auto& e = s.events[i];

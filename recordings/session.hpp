@@ -38,9 +38,11 @@ struct Event {
   std::string detail;
 };
 
-/// Where the vehicle first stopped short of the obstacle while the assist was active.
+/// The slowest point of the approach: minimum forward (+x) speed while points were in the SOI.
 struct StopPoint {
   double t_s = 0.0;
+  double speed_mps = 0.0;  // forward speed there
+  bool stopped = false;    // speed_mps <= 0.1 m/s: the vehicle came to a stop
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   double clearance_m = 0.0;      // hull to the obstacle surface
   double closest_point_m = 0.0;  // centre to the nearest cloud point

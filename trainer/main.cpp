@@ -61,11 +61,12 @@ void printSummary(const pav::recordings::Session& s, const std::string& record) 
   std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
               fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());
   if (m.stop) {
-    std::printf("stopped      at t = %.2f s, x = %.3f m: %.3f m from the obstacle surface (hull), %.3f m to the "
-                "nearest point\n",
-                m.stop->t_s, m.stop->p_WB.x(), m.stop->clearance_m, m.stop->closest_point_m);
+    std::printf("%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m from the obstacle surface (hull), "
+                "%.3f m to the nearest point\n",
+                m.stop->stopped ? "stopped     " : "slowest     ", m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps,
+                m.stop->clearance_m, m.stop->closest_point_m);
   } else {
-    std::printf("stopped      no: forward speed never fell below 0.05 m/s inside the SOI\n");
+    std::printf("stopped      no point entered the SOI\n");
   }
   std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n", m.climbed_over ? "yes" : "no",
               m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
@@ -139,7 +140,12 @@ int fieldGrid(const pav::recordings::FieldCase& c, const GridOptions& g) {
       const double u = pav::avoidance::pointField(c.field, p, v).potential;
       values[static_cast<std::size_t>(row * n + col)] = u;
       if (std::isfinite(u) && u > 0) finite.push_back(u);
-      csv << a << "," << b << "," << (std::isinf(u) ? std::string("inf") : std::to_string(u)) << "\n";
+      csv << a << "," << b << ",";
+      if (std::isinf(u)) {
+        csv << "inf\n";  // inside the braking distance: eq 3's infinite branch
+      } else {
+        csv << u << "\n";
+      }
     }
   }
   if (!finite.empty()) {

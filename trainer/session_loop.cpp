@@ -14,19 +14,8 @@
 namespace pav::trainer {
 namespace {
 
-// Forward speed under which the vehicle counts as stopped short of the obstacle.
-constexpr double kStoppedSpeed_mps = 0.05;
-
-class EventLog {
- public:
-  explicit EventLog(recordings::Session& s) : s_(s) {}
-  void add(std::int64_t tick, double t, std::string type, std::string detail) {
-    s_.events.push_back({tick, t, std::move(type), std::move(detail)});
-  }
-
- private:
-  recordings::Session& s_;
-};
+// Forward speed at or under which the vehicle counts as stopped short of the obstacle.
+constexpr double kStoppedSpeed_mps = 0.1;
 
 // Tracks what the summary needs while frames go by (frames may not be kept).
 class SummaryBuilder {
@@ -39,8 +28,9 @@ class SummaryBuilder {
       s_.min_closest_point_m = std::min(s_.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
     }
     s_.max_altitude_m = std::max(s_.max_altitude_m, f.p_WB.z());
-    if (!s_.stop && f.n_in_soi > 0 && f.v_WB_W.x() <= kStoppedSpeed_mps) {
-      s_.stop = recordings::StopPoint{f.t_s, f.p_WB, f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
+    if (f.n_in_soi > 0 && (!s_.stop || f.v_WB_W.x() < s_.stop->speed_mps)) {
+      s_.stop = recordings::StopPoint{f.t_s,          f.v_WB_W.x(), f.v_WB_W.x() <= kStoppedSpeed_mps,
+                                      f.p_WB,         f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
     }
     for (const auto& b : boxes_) {
       const Eigen::Vector3d d = (f.p_WB - b.center_W).cwiseAbs() - 0.5 * b.size_m;
@@ -89,7 +79,9 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
   std::vector<Eigen::Vector3f> cloud_B(world.points_W.size());
   if (options.record_frames) session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
 
-  EventLog events(session);
+  const auto event = [&](std::int64_t at_tick, double at_t, std::string type, std::string detail) {
+    session.events.push_back({at_tick, at_t, std::move(type), std::move(detail)});
+  };
   SummaryBuilder summary(world.boxes, sc.vehicle.arm_radius_m);
   bool in_soi = false, cloud_bad = false;
   std::vector<int> touching;  // obstacle ids in contact last step (kGroundId for the ground)
@@ -129,11 +121,11 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
 
       if ((cloud.n_in_set > 0) != in_soi) {
         in_soi = !in_soi;
-        events.add(tick, t, in_soi ? "soi_enter" : "soi_exit", std::to_string(cloud.n_in_set) + " points in the SOI");
+        event(tick, t, in_soi ? "soi_enter" : "soi_exit", std::to_string(cloud.n_in_set) + " points in the SOI");
       }
       if ((cloud.n_nonfinite > 0) != cloud_bad) {
         cloud_bad = !cloud_bad;
-        events.add(tick, t, cloud_bad ? "cloud_nonfinite" : "cloud_finite",
+        event(tick, t, cloud_bad ? "cloud_nonfinite" : "cloud_finite",
                    std::to_string(cloud.n_nonfinite) + " points skipped");
       }
       summary.observe(f);
@@ -151,7 +143,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
       const bool ground = id == vehicle::Contact::kGroundId;
       (ground ? ground_contacts : collisions)++;
       const Eigen::Vector3d& v = sim.state().v_WB_W;
-      events.add(tick + 1, t + dt, ground ? "ground_contact" : "collision",
+      event(tick + 1, t + dt, ground ? "ground_contact" : "collision",
                  (ground ? std::string("ground") : "obstacle " + std::to_string(id)) + " at " +
                      std::to_string(v.norm()) + " m/s");
     }

@@ -1,0 +1,32 @@
+# Shared by run.sh and test.sh: install what is missing (apt), configure, build.
+# Idempotent: a second call installs nothing and rebuilds only what changed.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${PAV_BUILD_DIR:-$ROOT/build}"
+
+# The Debian packages the build needs (Debian 12).
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev
+  catch2 libbenchmark-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "==> installing: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {
+  # Warnings are errors in every build these scripts make (CI included).
+  cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPAV_WERROR=ON >/dev/null
+  cmake --build "$BUILD_DIR" -j"${PAV_JOBS:-2}"
+}

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The main job: the paper's head-on simulation (Section V) flown by the
+# scripted pilot, recorded to out/paper-headon.json, summary printed.
+# Extra arguments go to `pavtrainer fly` (e.g. --no-assist, --duration 20).
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+install_missing
+configure_and_build
+mkdir -p "$ROOT/out"
+cd "$ROOT"
+exec "$BUILD_DIR/trainer/pavtrainer" fly --scenario assets/scenarios/paper-headon.json \
+  --record out/paper-headon.json "$@"

@@ -1,0 +1,87 @@
+#include "recordings/scenario.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "recordings/config_error.hpp"
+#include "recordings/field_case.hpp"
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("pav_scenario_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+}  // namespace
+
+TEST_CASE("the built-in head-on scenario loads with the paper's values", "[functional]") {
+  const auto s = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
+  CHECK(s.field.mu == 20.0);
+  CHECK(s.field.r_soi_m == 5.0);
+  CHECK(s.field.a_max_mps2 == 5.0);
+  CHECK(s.converter.f_max.isApprox(Eigen::Vector3d(10, 10, 10)));
+  CHECK(s.vehicle.mass_kg == 4.0);
+  CHECK(s.vehicle.arm_radius_m == 0.165);
+  REQUIRE(s.obstacles.size() == 1);
+  CHECK(s.obstacles[0].n_points == 500);
+}
+
+TEST_CASE("missing keys take the defaults, and the resolved scenario reads back the same", "[functional]") {
+  const auto path = writeTemp("min.json", R"({"name": "min", "obstacles": [{"center": [5, 0, 1]}]})");
+  const auto s = pav::recordings::loadScenario(path);
+  CHECK(s.field.mu == pav::avoidance::FieldParams{}.mu);
+  CHECK(s.obstacles[0].id == 1);
+  const auto again = pav::recordings::loadScenario(writeTemp("min2.json", pav::recordings::scenarioJson(s)));
+  CHECK(pav::recordings::scenarioJson(again) == pav::recordings::scenarioJson(s));
+}
+
+TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
+  using Catch::Contains;
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* field;
+    const char* value;
+  };
+  const Case cases[] = {
+      {"unknown_key", R"({"field": {"muu": 3}})", "field.muu", "3"},
+      {"negative_radius", R"({"field": {"r_soi": -2.5}})", "field.r_soi", "-2.5"},
+      {"wrong_type", R"({"field": {"dynamic": "yes"}})", "field.dynamic", "\"yes\""},
+      {"bad_vector", R"({"vehicle": {"inertia": [1, 2]}})", "vehicle.inertia", "[1,2]"},
+      {"bad_rate", R"({"rates": {"physics_hz": 1000, "control_hz": 300}})", "rates.control_hz", "300"},
+      {"bad_box", R"({"obstacles": [{"size": [1, 0, 1]}]})", "obstacles[0].size[1]", "0"},
+      {"bad_pilot", R"({"pilot": {"type": "joystick"}})", "pilot.type", "joystick"},
+      {"overflow", R"({"field": {"mu": 1e999}})", "", "1e999"},
+  };
+  for (const auto& c : cases) {
+    const auto path = writeTemp(c.name, c.text);
+    INFO(c.name);
+    REQUIRE_THROWS_AS(pav::recordings::loadScenario(path), pav::recordings::ConfigError);
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
+                        Contains(path) && Contains(c.field) && Contains(c.value));
+  }
+  SECTION("malformed JSON (a NaN is not JSON) names the byte") {
+    const auto path = writeTemp("nan.json", R"({"field": {"mu": NaN}})");
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path), Contains(path) && Contains("malformed JSON at byte"));
+  }
+  SECTION("a missing file") {
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario("/nonexistent/x.json"),
+                        Contains("/nonexistent/x.json") && Contains("cannot open"));
+  }
+}
+
+TEST_CASE("a field case reads points and velocities and rejects mismatches", "[functional]") {
+  const auto ok = writeTemp("case.json", R"({"params": {"mu": 30, "dynamic": false},
+      "vehicle_velocity": [1, 0, 0], "points": [[2, 0, 0], [3, 1, 0]]})");
+  const auto c = pav::recordings::loadFieldCase(ok);
+  CHECK(c.field.mu == 30.0);
+  CHECK(c.field.mode == pav::avoidance::FieldMode::kStatic);
+  CHECK(c.points_B.size() == 2);
+  const auto bad = writeTemp("case_bad.json", R"({"points": [[2, 0, 0]], "point_velocities": [[0,0,0],[1,1,1]]})");
+  REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad), Catch::Contains("point_velocities"));
+  const auto bad_point = writeTemp("case_bad2.json", R"({"points": [[2, 0]]})");
+  REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad_point), Catch::Contains("points[0]"));
+}

@@ -1,0 +1,48 @@
+#include "recordings/session.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "recordings/atomic_file.hpp"
+
+TEST_CASE("a session file holds header, frames, events and summary; absent values are null", "[functional]") {
+  pav::recordings::Session s;
+  s.software_version = "test";
+  s.frames.resize(3);
+  s.frames[1].tick = 5;
+  s.frames[1].t_s = 0.005;
+  s.frames[1].closest_point_m = 1.25;
+  s.frames[2].F_rep_B.x() = std::numeric_limits<double>::quiet_NaN();  // must not appear as a number
+  s.events.push_back({5, 0.005, "soi_enter", "3 points"});
+  const std::string text = pav::recordings::sessionJson(s);
+  CHECK(text.find("NaN") == std::string::npos);
+  CHECK(text.find("\"format\": \"pavtrainer-session\"") != std::string::npos);
+  CHECK(text.find("\"closest_point\":1.25") != std::string::npos);
+  CHECK(text.find("\"closest_point\":null") != std::string::npos);
+  CHECK(text.find("\"f_rep\":[null,0,0]") != std::string::npos);
+  CHECK(text.find("\"type\":\"soi_enter\"") != std::string::npos);
+  // Frames are one per line: 3 frame lines start with {"tick"
+  std::istringstream lines(text);
+  int frame_lines = 0;
+  for (std::string line; std::getline(lines, line);) frame_lines += line.rfind("{\"tick\"", 0) == 0;
+  CHECK(frame_lines == 3);
+}
+
+TEST_CASE("atomic writes leave the old file intact on failure and no temporary behind", "[functional]") {
+  const auto dir = std::filesystem::temp_directory_path() / "pav_atomic_test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "s.json").string();
+  pav::recordings::writeFileAtomically(path, "first");
+  pav::recordings::writeFileAtomically(path, "second");
+  std::ifstream in(path);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  CHECK(content == "second");
+  CHECK_THROWS_WITH(pav::recordings::writeFileAtomically((dir / "missing" / "s.json").string(), "x"),
+                    Catch::Contains("missing/s.json"));
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  CHECK(entries == 1);
+}

@@ -1,0 +1,149 @@
+// The executable as a user meets it: exit codes, messages, files.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+Result run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / "pav_cli_test";
+  fs::create_directories(dir);
+  const std::string err = (dir / "stderr.txt").string();
+  const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err).c_str());
+  std::ifstream in(err);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
+}
+
+std::string temp(const std::string& name, const std::string& text = "") {
+  const auto path = fs::temp_directory_path() / "pav_cli_test" / name;
+  fs::create_directories(path.parent_path());
+  if (!text.empty()) std::ofstream(path) << text;
+  return path.string();
+}
+
+}  // namespace
+
+TEST_CASE("bad input: a message naming file, field and value, exit 2, no output left", "[functional]") {
+  const std::string out = temp("never.json");
+  fs::remove(out);
+  struct Case {
+    std::string scenario_text, expect;
+  };
+  const Case cases[] = {
+      {R"({"field": {"r_soi": -1}})", "field.r_soi = -1"},
+      {R"({"feild": {}})", "feild"},
+      {R"({"field": {"mu": NaN}})", "malformed JSON"},
+      {R"({"field": )", "malformed JSON"},
+  };
+  for (const auto& c : cases) {
+    const auto scenario = temp("bad_scenario.json", c.scenario_text);
+    const auto r = run("fly --scenario " + scenario + " --record " + out);
+    INFO(c.scenario_text << " -> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(scenario) != std::string::npos);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  const auto missing = run("fly --scenario /nonexistent.json --record " + out);
+  CHECK(missing.status == 2);
+  CHECK(missing.err.find("/nonexistent.json") != std::string::npos);
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --record /nonexistent/dir/x.json")
+            .status == 2);
+  CHECK(run("fly").status == 2);
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration -3").status == 2);
+}
+
+TEST_CASE("fly records a session that parses and matches its summary", "[functional]") {
+  const auto out = temp("headon.json");
+  const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 12 --record " + out);
+  REQUIRE(r.status == 0);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["header"]["format"] == "pavtrainer-session");
+  CHECK(j["header"]["scenario"]["field"]["mu"] == 20.0);
+  CHECK(j["frames"].size() == 12 * 200 + 1);
+  CHECK(j["summary"]["collisions"] == 0);
+  CHECK(j["frames"].back()["t"] == Approx(12.0));
+}
+
+TEST_CASE("field: the case tool agrees with the field library", "[functional]") {
+  const auto input = temp("case.json", R"({"params": {"mu": 20, "r_soi": 5},
+      "vehicle_velocity": [2, 0, 0], "points": [[3, 0.5, 0], [1, 0, 0], [-2, 0, 0], [30, 0, 0]]})");
+  const auto out = temp("case_out.json");
+  REQUIRE(run("field --input " + input + " --output " + out).status == 0);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  pav::avoidance::FieldParams params;
+  const auto p0 = pav::avoidance::pointField(params, Eigen::Vector3d(3, 0.5, 0), Eigen::Vector3d(2, 0, 0));
+  CHECK(j["points"][0]["potential"].get<double>() == Approx(p0.potential).epsilon(1e-14));
+  CHECK(j["points"][0]["force"][0].get<double>() == Approx(p0.force_B.x()).epsilon(1e-14));
+  CHECK(j["points"][1]["potential"].is_number());  // r = 1 > r_m = 0.4
+  CHECK(j["points"][2]["potential"] == 0.0);       // behind: outside the FOV
+  CHECK(j["points"][3]["in_soi"] == false);
+  CHECK(j["n_in_soi"] == 2);
+  const auto corr = pav::avoidance::convert(pav::avoidance::ConverterParams{},
+                                            Eigen::Vector3d(j["force_total"][0], j["force_total"][1], j["force_total"][2]));
+  CHECK(j["control"][1].get<double>() == Approx(corr.pitch));
+  CHECK(j["control"][1].get<double>() < 0.0);  // an obstacle ahead pitches the nose up
+
+  const auto bad = temp("case_bad.json", R"({"params": {"mu": 20, "colour": 1}})");
+  const auto r = run("field --input " + bad);
+  CHECK(r.status == 2);
+  CHECK(r.err.find("params.colour") != std::string::npos);
+}
+
+TEST_CASE("field --grid writes the Figure 2 potential as CSV and PNG", "[functional]") {
+  const auto input = temp("fig2.json", R"({"params": {"mu": 200, "r_soi": 30, "a_max": 5, "fov_h_deg": 360,
+      "fov_v_deg": 360}})");
+  const auto csv = temp("fig2.csv"), png = temp("fig2.png");
+  // r_m = v^2 / (2 a) = 5 m with v = sqrt(50)
+  REQUIRE(run("field --input " + input + " --grid xy --cells 41 --extent 40 --approach-speed 7.0710678118654755 --csv " +
+              csv + " --png " + png)
+              .status == 0);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "x,y,potential");
+  int rows = 0, infinite = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    double x, y;
+    char comma;
+    std::istringstream s(line);
+    s >> x >> comma >> y >> comma;
+    std::string u;
+    s >> u;
+    const double r = std::hypot(x, y);
+    if (u == "inf") {
+      ++infinite;
+      REQUIRE(r <= 5.0 + 1e-9);
+    } else if (r - 5.0 >= 30.0) {
+      REQUIRE(std::stod(u) == 0.0);
+    } else if (r > 5.0) {
+      REQUIRE(std::stod(u) == Approx(200.0 * (1.0 / (r - 5.0) - 1.0 / 30.0)).epsilon(1e-5));
+    }
+  }
+  CHECK(rows == 41 * 41);
+  CHECK(infinite > 0);
+  std::ifstream png_in(png, std::ios::binary);
+  char magic[8] = {};
+  png_in.read(magic, 8);
+  CHECK(std::string(magic + 1, 3) == "PNG");
+}
