@@ -1,5 +1,6 @@
 // The executable as a user meets it: exit codes, messages, files.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -23,11 +24,13 @@ struct Result {
 Result run(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / "pav_cli_test";
   fs::create_directories(dir);
-  const std::string err = (dir / "stderr.txt").string();
+  // CTest runs test cases in parallel processes: each call gets its own stderr file.
+  static int calls = 0;
+  const std::string err = (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
   const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err).c_str());
-  std::ifstream in(err);
   std::stringstream text;
-  text << in.rdbuf();
+  text << std::ifstream(err).rdbuf();
+  fs::remove(err);
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
 }
 
