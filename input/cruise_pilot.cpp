@@ -35,7 +35,7 @@ vehicle::Command cruisePilot(const CruisePilotParams& p, const vehicle::VehicleM
   const double v_fwd = c * v.x() + sn * v.y();
   const double v_left = -sn * v.x() + c * v.y();
   const double dy_W = p.lateral_y_m - s.p_WB.y();
-  const double a_fwd = p.k_speed_per_s * (p.speed_mps * c - v_fwd);
+  const double a_fwd = p.k_speed_per_s * (p.speed_mps - v_fwd);
   const double a_left = p.k_lateral_per_s2 * (c * dy_W) - p.k_lateral_per_s * v_left;
   const double a_up = p.k_altitude_per_s2 * (p.altitude_m - s.p_WB.z()) - p.k_altitude_per_s * v.z();
   const double g = model.gravity_mps2;
@@ -47,6 +47,27 @@ vehicle::Command cruisePilot(const CruisePilotParams& p, const vehicle::VehicleM
   const double tilt = std::max(std::cos(rpy.x()) * std::cos(rpy.y()), 0.5);
   cmd.thrust_n = model.mass_kg * std::max(g + a_up, 0.0) / tilt;
   return cmd;
+}
+
+vehicle::Command holdHover(const vehicle::VehicleModel& model, const vehicle::VehicleState& state,
+                           const Eigen::Vector3d& hold_W) {
+  CruisePilotParams p;  // the default loop gains: brake to a stop, hold height and track
+  p.speed_mps = 0.0;
+  p.altitude_m = hold_W.z();
+  p.lateral_y_m = hold_W.y();
+  return cruisePilot(p, model, state);
+}
+
+PilotSample CruisePilot::sample(std::int64_t, double, const vehicle::VehicleState& state) {
+  PilotSample s;
+  s.command = cruisePilot(params_, model_, state);
+  s.raw = normalised(s.command, model_.limits);
+  return s;
+}
+
+std::array<double, 4> normalised(const vehicle::Command& c, const vehicle::CommandLimits& l) {
+  return {c.roll_rad / l.max_tilt_rad, c.pitch_rad / l.max_tilt_rad, c.yaw_rate_radps / l.max_yaw_rate_radps,
+          2.0 * c.thrust_n / l.max_thrust_n - 1.0};
 }
 
 }  // namespace pav::input

@@ -6,13 +6,14 @@
 
 #include <Eigen/Core>
 
+#include "input/pilot.hpp"
 #include "vehicle/command.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::input {
 
 struct CruisePilotParams {
-  double speed_mps = 2.0;       // along world +x
+  double speed_mps = 2.0;       // forward, along the heading it holds (0 = world +x)
   double altitude_m = 1.5;      // held with thrust
   double lateral_y_m = 0.0;     // held with roll
   double max_tilt_rad = 0.35;   // the pilot's own stick limit (20 deg)
@@ -28,5 +29,25 @@ void validate(const CruisePilotParams& params);
 /// The pilot's command for the current state (no memory: same state, same command).
 vehicle::Command cruisePilot(const CruisePilotParams& params, const vehicle::VehicleModel& model,
                              const vehicle::VehicleState& state);
+
+/// Level off, brake to a stop and hold height and track (those of hold_W): what the trainer flies while the
+/// pilot's input is lost.
+vehicle::Command holdHover(const vehicle::VehicleModel& model, const vehicle::VehicleState& state,
+                           const Eigen::Vector3d& hold_W);
+
+/// The cruise pilot as a Pilot source.
+class CruisePilot : public Pilot {
+ public:
+  CruisePilot(const CruisePilotParams& params, const vehicle::VehicleModel& model) : params_(params), model_(model) {}
+  PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
+  std::string name() const override { return "cruise"; }
+
+ private:
+  CruisePilotParams params_;
+  vehicle::VehicleModel model_;
+};
+
+/// A command normalised by the vehicle's limits: the "raw stick" of a scripted pilot, in [-1, 1].
+std::array<double, 4> normalised(const vehicle::Command& c, const vehicle::CommandLimits& limits);
 
 }  // namespace pav::input

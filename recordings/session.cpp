@@ -76,6 +76,9 @@ void appendFrame(std::string& out, const Frame& f) {
   w.key("tick").integer(f.tick).key("t").num(f.t_s);
   w.key("position").vec(f.p_WB).key("velocity").vec(f.v_WB_W).key("attitude_rpy").vec(f.rpy_rad);
   w.key("pilot").command(f.pilot).key("avoidance").command(f.avoidance).key("total").command(f.total);
+  w.key("pilot_raw").raw("[").num(f.pilot_raw[0]).raw(",").num(f.pilot_raw[1]).raw(",").num(f.pilot_raw[2]);
+  w.raw(",").num(f.pilot_raw[3]).raw("]");
+  w.key("pilot_connected").boolean(f.pilot_connected).key("sensor_valid").boolean(f.sensor_valid);
   w.key("f_rep").vec(f.F_rep_B).key("f_capped").vec(f.F_capped_B);
   w.key("n_points").integer(static_cast<long long>(f.n_points));
   w.key("n_in_soi").integer(static_cast<long long>(f.n_in_soi));
@@ -118,6 +121,7 @@ std::string sessionJson(const Session& s) {
                        {"created_utc", s.created_utc},
                        {"scenario_path", s.scenario_path},
                        {"sensor", s.sensor},
+                       {"pilot", s.pilot},
                        {"seed", s.scenario.seed},
                        {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
                        {"scenario", json::parse(scenarioJson(s.scenario))}};

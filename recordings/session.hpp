@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,6 +23,9 @@ struct Frame {
   Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  // roll, pitch, yaw of R_WB
   vehicle::Command pilot, avoidance, total;
+  std::array<double, 4> pilot_raw{0.0, 0.0, 0.0, 0.0};  // raw stick axes [roll, pitch, yaw, throttle]
+  bool pilot_connected = true;
+  bool sensor_valid = true;  // false: the cloud was stale or missing; no correction this tick
   Eigen::Vector3d F_rep_B = Eigen::Vector3d::Zero();         // eq 13
   Eigen::Vector3d F_capped_B = Eigen::Vector3d::Zero();      // after the F_max cap
   std::size_t n_points = 0, n_in_soi = 0, n_nonfinite = 0;
@@ -30,7 +34,7 @@ struct Frame {
   bool in_contact = false;
 };
 
-/// Something that happened at a tick: "soi_enter", "soi_exit", "collision", "ground_contact", "cloud_nonfinite".
+/// Something that happened at a tick (types: docs/session-format.md).
 struct Event {
   std::int64_t tick = 0;
   double t_s = 0.0;
@@ -69,6 +73,7 @@ struct Session {
   std::string scenario_path;
   Scenario scenario;
   std::string sensor = "points";
+  std::string pilot = "cruise";
   std::vector<Frame> frames;
   std::vector<Event> events;
   Summary summary;

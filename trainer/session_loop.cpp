@@ -3,11 +3,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
+#include "trainer/sensor.hpp"
 #include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -63,9 +65,18 @@ class SummaryBuilder {
 }  // namespace
 
 recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions& options) {
+  const World world = buildWorld(sc);
+  input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  PointsSensor sensor(world);
+  return runSession(sc, world, pilot, sensor, options);
+}
+
+recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,
+                               Sensor& sensor, const LoopOptions& options) {
   recordings::Session session;
   session.scenario = sc;
-  const World world = buildWorld(sc);
+  session.sensor = sensor.name();
+  session.pilot = pilot.name();
 
   vehicle::VehicleState initial;
   initial.p_WB = sc.initial_position_W;
@@ -76,14 +87,14 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
 
   const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
   const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
-  std::vector<Eigen::Vector3f> cloud_B(world.points_W.size());
   if (options.record_frames) session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
 
   const auto event = [&](std::int64_t at_tick, double at_t, std::string type, std::string detail) {
     session.events.push_back({at_tick, at_t, std::move(type), std::move(detail)});
   };
   SummaryBuilder summary(world.boxes, sc.vehicle.arm_radius_m);
-  bool in_soi = false, cloud_bad = false;
+  bool in_soi = false, cloud_bad = false, sensor_ok = true, pilot_ok = true;
+  Eigen::Vector3d hold_W = sc.initial_position_W;  // where to hover while the pilot's input is lost
   std::vector<int> touching;  // obstacle ids in contact last step (kGroundId for the ground)
   int collisions = 0, ground_contacts = 0;
   vehicle::Command total;
@@ -92,13 +103,30 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
     const double t = static_cast<double>(tick) * dt;
     if (tick % ticks_per_control == 0) {
       const vehicle::VehicleState& s = sim.state();
-      const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
-      for (std::size_t i = 0; i < world.points_W.size(); ++i) {
-        cloud_B[i] = (R_BW * (world.points_W[i] - s.p_WB)).cast<float>();
+      const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
+      const SensorReading reading = sensor.read(tick, t, s);
+      avoidance::CloudField cloud;
+      cloud.closest_m = std::numeric_limits<double>::infinity();
+      if (reading.valid) {
+        cloud = reading.velocities_B.empty() ? avoidance::cloudField(sc.field, reading.points_B, v_WB_B)
+                                             : avoidance::cloudField(sc.field, reading.points_B, v_WB_B,
+                                                                     reading.velocities_B);
       }
-      const Eigen::Vector3d v_WB_B = R_BW * s.v_WB_W;
-      const auto cloud = avoidance::cloudField(sc.field, cloud_B, v_WB_B);
       const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
+      input::PilotSample pilot_sample = pilot.sample(tick, t, s);
+      if (pilot_sample.connected != pilot_ok) {
+        pilot_ok = pilot_sample.connected;
+        hold_W = s.p_WB;
+        event(tick, t, pilot_ok ? "pilot_connect" : "pilot_disconnect",
+              pilot_ok ? "pilot input resumed" : "pilot input lost: holding a level hover");
+      }
+      // No input is not a frozen last command: the vehicle levels off and holds where it is.
+      if (!pilot_sample.connected) pilot_sample.command = input::holdHover(sc.vehicle, s, hold_W);
+      if (reading.valid != sensor_ok) {
+        sensor_ok = reading.valid;
+        event(tick, t, sensor_ok ? "sensor_fresh" : "sensor_stale",
+              "cloud age " + std::to_string(reading.age_s) + " s");
+      }
 
       recordings::Frame f;
       f.tick = tick;
@@ -106,7 +134,10 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
       f.p_WB = s.p_WB;
       f.v_WB_W = s.v_WB_W;
       f.rpy_rad = vehicle::eulerRpy(s.q_WB);
-      f.pilot = input::cruisePilot(sc.pilot, sc.vehicle, s);
+      f.pilot = pilot_sample.command;
+      f.pilot_raw = pilot_sample.raw;
+      f.pilot_connected = pilot_sample.connected;
+      f.sensor_valid = reading.valid;
       if (sc.assist) f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
       total = vehicle::sumCommands(f.pilot, f.avoidance, sc.vehicle.limits);
       f.total = total;

@@ -1,5 +1,6 @@
 #include "trainer/session_loop.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include "recordings/scenario.hpp"
@@ -75,4 +76,84 @@ TEST_CASE("the world samples its points inside the boxes, seeded", "[unit]") {
   }
   CHECK(pav::trainer::distanceToBoxes(w.boxes, Eigen::Vector3d(8.0, 0.0, 1.0)).value() == Approx(3.0));
   CHECK(pav::trainer::distanceToBoxes(w.boxes, o.center_W).value() == 0.0);
+}
+
+namespace {
+
+// The cruise pilot, with its input lost between two times.
+class FlakyPilot : public pav::input::Pilot {
+ public:
+  FlakyPilot(const pav::recordings::Scenario& sc, double lost_s, double back_s)
+      : inner_(sc.pilot, sc.vehicle), lost_s_(lost_s), back_s_(back_s) {}
+  pav::input::PilotSample sample(std::int64_t tick, double t, const pav::vehicle::VehicleState& s) override {
+    auto out = inner_.sample(tick, t, s);
+    if (t >= lost_s_ && t < back_s_) {
+      out.connected = false;
+      out.command = {0.3, 0.3, 0.0, 0.0};  // garbage a dead device might leave behind
+    }
+    return out;
+  }
+  std::string name() const override { return "flaky"; }
+
+ private:
+  pav::input::CruisePilot inner_;
+  double lost_s_, back_s_;
+};
+
+// The points sensor, stale between two times.
+class StaleSensor : public pav::trainer::Sensor {
+ public:
+  StaleSensor(const pav::trainer::World& w, double from, double to) : inner_(w), from_(from), to_(to) {}
+  pav::trainer::SensorReading read(std::int64_t tick, double t, const pav::vehicle::VehicleState& s) override {
+    auto r = inner_.read(tick, t, s);
+    if (t >= from_ && t < to_) r.valid = false;
+    return r;
+  }
+  std::string name() const override { return "stale"; }
+
+ private:
+  pav::trainer::PointsSensor inner_;
+  double from_, to_;
+};
+
+}  // namespace
+
+TEST_CASE("lost pilot input: level hover hold within one tick, events, and control resumes", "[functional]") {
+  auto sc = headon();
+  sc.duration_s = 9.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  FlakyPilot pilot(sc, 1.0, 5.0);
+  pav::trainer::PointsSensor sensor(world);
+  const auto session = pav::trainer::runSession(sc, world, pilot, sensor);
+  std::vector<std::string> types;
+  for (const auto& e : session.events) types.push_back(e.type);
+  CHECK(std::count(types.begin(), types.end(), "pilot_disconnect") == 1);
+  CHECK(std::count(types.begin(), types.end(), "pilot_connect") == 1);
+  for (const auto& f : session.frames) {
+    if (f.t_s >= 1.0 && f.t_s < 5.0) {
+      REQUIRE_FALSE(f.pilot_connected);
+      REQUIRE(std::abs(f.pilot.roll_rad) < 0.35);  // the hold's own command, never the stale 0.3/0.3 with 0 N
+      REQUIRE(f.pilot.thrust_n > 0.5 * sc.vehicle.mass_kg * sc.vehicle.gravity_mps2);
+    }
+    if (f.t_s >= 4.5 && f.t_s < 5.0) REQUIRE(f.v_WB_W.norm() < 0.1);  // holding still
+  }
+  CHECK(session.frames.back().v_WB_W.x() > 0.5);  // control resumed: cruising again
+}
+
+TEST_CASE("a stale cloud gives no correction and is recorded", "[functional]") {
+  auto sc = headon();
+  sc.duration_s = 8.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  StaleSensor sensor(world, 5.0, 6.0);
+  const auto session = pav::trainer::runSession(sc, world, pilot, sensor);
+  bool stale_event = false;
+  for (const auto& e : session.events) stale_event = stale_event || e.type == "sensor_stale";
+  CHECK(stale_event);
+  for (const auto& f : session.frames) {
+    if (f.t_s >= 5.0 && f.t_s < 6.0) {
+      REQUIRE_FALSE(f.sensor_valid);
+      REQUIRE(f.avoidance.pitch_rad == 0.0);
+    }
+  }
 }

@@ -1,0 +1,32 @@
+// The pilot interface: every pilot source (scripted, gamepad, replay) gives
+// one sample per control tick.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "vehicle/command.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::input {
+
+/// What a pilot produced at one control tick.
+struct PilotSample {
+  vehicle::Command command;  // shaped: what goes to the summing block
+  // Raw stick axes [roll, pitch, yaw, throttle] in [-1, 1] before deadzone and expo; scripted pilots
+  // report their command normalised by the vehicle limits. A replay pilot feeds these back.
+  std::array<double, 4> raw{0.0, 0.0, 0.0, 0.0};
+  bool connected = true;  // false: no input this tick (device gone); the loop holds a level hover
+};
+
+class Pilot {
+ public:
+  virtual ~Pilot() = default;
+  /// One control tick: time and the vehicle state the pilot observes. Never throws.
+  virtual PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) = 0;
+  /// What the session header says about the pilot, e.g. "cruise".
+  virtual std::string name() const = 0;
+};
+
+}  // namespace pav::input
