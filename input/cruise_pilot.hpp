@@ -40,7 +40,7 @@ class CruisePilot : public Pilot {
  public:
   CruisePilot(const CruisePilotParams& params, const vehicle::VehicleModel& model) : params_(params), model_(model) {}
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
-  std::string name() const override { return "cruise"; }
+  PilotInfo info() const override { return {"cruise", "", "", ""}; }
 
  private:
   CruisePilotParams params_;

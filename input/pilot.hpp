@@ -20,13 +20,21 @@ struct PilotSample {
   bool connected = true;  // false: no input this tick (device gone); the loop holds a level hover
 };
 
+/// What the session header records about a pilot source.
+struct PilotInfo {
+  std::string type;         // "cruise", "joystick", "script", "replay", ...
+  std::string device_name;  // input device, empty for scripted pilots
+  std::string device_guid;
+  std::string mapping;      // SDL mapping string or axis map in use
+};
+
 class Pilot {
  public:
   virtual ~Pilot() = default;
   /// One control tick: time and the vehicle state the pilot observes. Never throws.
   virtual PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) = 0;
-  /// What the session header says about the pilot, e.g. "cruise".
-  virtual std::string name() const = 0;
+  /// What the session header says about the pilot.
+  virtual PilotInfo info() const = 0;
 };
 
 }  // namespace pav::input

@@ -122,6 +122,8 @@ std::string sessionJson(const Session& s) {
                        {"scenario_path", s.scenario_path},
                        {"sensor", s.sensor},
                        {"pilot", s.pilot},
+                       {"input_device",
+                        {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
                        {"seed", s.scenario.seed},
                        {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
                        {"scenario", json::parse(scenarioJson(s.scenario))}};

@@ -73,7 +73,8 @@ struct Session {
   std::string scenario_path;
   Scenario scenario;
   std::string sensor = "points";
-  std::string pilot = "cruise";
+  std::string pilot = "cruise";  // pilot type
+  std::string input_device_name, input_device_guid, input_mapping;  // empty for scripted pilots
   std::vector<Frame> frames;
   std::vector<Event> events;
   Summary summary;

@@ -76,7 +76,11 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
   recordings::Session session;
   session.scenario = sc;
   session.sensor = sensor.name();
-  session.pilot = pilot.name();
+  const input::PilotInfo pilot_info = pilot.info();
+  session.pilot = pilot_info.type;
+  session.input_device_name = pilot_info.device_name;
+  session.input_device_guid = pilot_info.device_guid;
+  session.input_mapping = pilot_info.mapping;
 
   vehicle::VehicleState initial;
   initial.p_WB = sc.initial_position_W;
@@ -91,6 +95,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
 
   const auto event = [&](std::int64_t at_tick, double at_t, std::string type, std::string detail) {
     session.events.push_back({at_tick, at_t, std::move(type), std::move(detail)});
+    if (options.on_event) options.on_event(session.events.back());
   };
   SummaryBuilder summary(world.boxes, sc.vehicle.arm_radius_m);
   bool in_soi = false, cloud_bad = false, sensor_ok = true, pilot_ok = true;
@@ -98,6 +103,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
   std::vector<int> touching;  // obstacle ids in contact last step (kGroundId for the ground)
   int collisions = 0, ground_contacts = 0;
   vehicle::Command total;
+  bool aborted = false;
 
   for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
     const double t = static_cast<double>(tick) * dt;
@@ -160,7 +166,13 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
                    std::to_string(cloud.n_nonfinite) + " points skipped");
       }
       summary.observe(f);
+      if (options.on_frame) options.on_frame(f);
       if (options.record_frames) session.frames.push_back(f);
+      if (options.should_stop && options.should_stop()) {
+        aborted = true;
+        break;
+      }
+      if (options.pace) options.pace(t);
     }
     if (tick == n_ticks) break;
     sim.step(total);
@@ -181,6 +193,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
     touching = std::move(now);
   }
   session.summary = summary.finish(collisions, ground_contacts);
+  if (aborted) session.summary.status = "aborted";
   return session;
 }
 

@@ -1,6 +1,7 @@
 // The session loop: fixed physics step, control at its own rate, no clock.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "input/pilot.hpp"
@@ -12,6 +13,11 @@ namespace pav::trainer {
 
 struct LoopOptions {
   bool record_frames = true;  // false: only events and summary (benchmarks)
+  // Hooks of the outer loop, all optional. None of them may feed back into the simulation.
+  std::function<void(const recordings::Frame&)> on_frame;  // after each control tick (journal, live view)
+  std::function<void(const recordings::Event&)> on_event;
+  std::function<bool()> should_stop;  // polled each control tick: true ends the session as "aborted"
+  std::function<void(double t_s)> pace;  // interactive sessions wait here for wall time to reach t_s
 };
 
 /// Flies a scenario with the given pilot and sensor over the given world. Same inputs, same bytes.

@@ -93,7 +93,7 @@ class FlakyPilot : public pav::input::Pilot {
     }
     return out;
   }
-  std::string name() const override { return "flaky"; }
+  pav::input::PilotInfo info() const override { return {"flaky", "", "", ""}; }
 
  private:
   pav::input::CruisePilot inner_;
