@@ -17,7 +17,9 @@ const pav::recordings::Scenario& headon() {
 void headonPoints(benchmark::State& state) {
   const bool record = state.range(0) != 0;
   for (auto _ : state) {
-    auto session = pav::trainer::runSession(headon(), {.record_frames = record});
+    pav::trainer::LoopOptions options;
+    options.record_frames = record;
+    auto session = pav::trainer::runSession(headon(), options);
     if (record) benchmark::DoNotOptimize(pav::recordings::sessionJson(session));
     benchmark::DoNotOptimize(session.summary);
   }
