@@ -15,12 +15,10 @@ const pav::recordings::Scenario& headon() {
 }
 
 void headonPoints(benchmark::State& state) {
-  const bool record = state.range(0) != 0;
+  const bool serialise = state.range(0) != 0;
   for (auto _ : state) {
-    pav::trainer::LoopOptions options;
-    options.record_frames = record;
-    auto session = pav::trainer::runSession(headon(), options);
-    if (record) benchmark::DoNotOptimize(pav::recordings::sessionJson(session));
+    auto session = pav::trainer::runSession(headon());
+    if (serialise) benchmark::DoNotOptimize(pav::recordings::sessionJson(session));
     benchmark::DoNotOptimize(session.summary);
   }
   state.counters["rate"] = benchmark::Counter(headon().duration_s * static_cast<double>(state.iterations()),
@@ -48,6 +46,6 @@ void physicsOnly(benchmark::State& state) {
 
 }  // namespace
 
-// Arg 0: frames not kept; 1: frames kept and serialised to JSON text, as `fly --record` does.
+// Arg 0: the loop alone; 1: and the session serialised to JSON text, as `fly --record` does.
 BENCHMARK(headonPoints)->Name("sim/headon_points")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(physicsOnly)->Name("sim/physics_only")->Unit(benchmark::kMillisecond);

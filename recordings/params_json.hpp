@@ -8,6 +8,7 @@
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/json_read.hpp"
+#include "recordings/scenario.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::recordings::detail {
@@ -24,5 +25,8 @@ void readPilot(ObjectReader& r, input::CruisePilotParams& pilot);
 nlohmann::json pilotJson(const input::CruisePilotParams& pilot);
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v);
+
+/// A scenario from a JSON object (a scenario file's top level, or a session header's "scenario" under prefix).
+Scenario scenarioFromJson(const nlohmann::json& j, const std::string& file, const std::string& prefix);
 
 }  // namespace pav::recordings::detail

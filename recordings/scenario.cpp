@@ -1,14 +1,18 @@
 #include "recordings/scenario.hpp"
 
+#include "recordings/config_error.hpp"
 #include "recordings/params_json.hpp"
 
 namespace pav::recordings {
 
 using detail::ObjectReader;
 
-Scenario loadScenario(const std::string& path) {
-  const nlohmann::json j = detail::parseFile(path);
-  ObjectReader r(j, path, "");
+Scenario loadScenario(const std::string& path) { return detail::scenarioFromJson(detail::parseFile(path), path, ""); }
+
+namespace detail {
+
+Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, const std::string& prefix) {
+  ObjectReader r(j, path, prefix);
   Scenario s;
   r.string("name", s.name);
   r.string("description", s.description);
@@ -40,7 +44,7 @@ Scenario loadScenario(const std::string& path) {
     const auto& list = r.at("obstacles");
     if (!list.is_array()) r.fail("obstacles", list, "must be an array of boxes");
     for (std::size_t i = 0; i < list.size(); ++i) {
-      ObjectReader o(list[i], path, "obstacles[" + std::to_string(i) + "]");
+      ObjectReader o(list[i], path, r.fieldName("obstacles[" + std::to_string(i) + "]"));
       ObstacleSpec spec;
       spec.id = static_cast<int>(i) + 1;
       std::string type = "box";
@@ -71,6 +75,34 @@ Scenario loadScenario(const std::string& path) {
     r.fail("vehicle.initial_position", detail::vec3Json(s.initial_position_W), "must start above the ground");
   }
   return s;
+}
+
+}  // namespace detail
+
+Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>& overrides) {
+  nlohmann::json j = nlohmann::json::parse(scenarioJson(scenario));
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("--set", o, "", "must be key.path=value, e.g. field.mu=30");
+    const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
+    nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+    if (value.is_discarded()) value = text;  // a bare word is a string
+    nlohmann::json* node = &j;
+    std::size_t start = 0;
+    while (true) {
+      const auto dot = key.find('.', start);
+      const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (part.empty() || !node->is_object()) throw ConfigError("--set", key, text, "is not a scenario key");
+      if (dot == std::string::npos) {
+        (*node)[part] = value;  // an unknown key is caught by the strict parser below
+        break;
+      }
+      if (!node->contains(part)) throw ConfigError("--set", key, text, "names no section '" + part + "' of the scenario");
+      node = &(*node)[part];
+      start = dot + 1;
+    }
+  }
+  return detail::scenarioFromJson(j, "--set", "");
 }
 
 std::string scenarioJson(const Scenario& s) {

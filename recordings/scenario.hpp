@@ -47,6 +47,10 @@ struct Scenario {
 /// or non-finite values throw ConfigError naming file, field and value.
 Scenario loadScenario(const std::string& path);
 
+/// The scenario with "path.to.key=value" overrides applied (value read as JSON, else as a string), then
+/// validated like a file: an unknown key or a bad value throws ConfigError naming the override.
+Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>& overrides);
+
 /// The fully resolved scenario as JSON text (what a session header holds).
 std::string scenarioJson(const Scenario& scenario);
 

@@ -6,6 +6,7 @@
 
 #include "recordings/atomic_file.hpp"
 #include "recordings/params_json.hpp"
+#include "recordings/session_json.hpp"
 
 namespace pav::recordings {
 namespace {
@@ -32,6 +33,10 @@ class FrameWriter {
   FrameWriter& num(double v) {
     if (!std::isfinite(v)) {  // never a NaN or inf in the file; validity is explicit
       out_ += "null";
+      return *this;
+    }
+    if (v == 0.0 && std::signbit(v)) {  // "-0" would read back as the integer 0 and lose its sign
+      out_ += "-0.0";
       return *this;
     }
     char buf[32];
@@ -88,6 +93,23 @@ void appendFrame(std::string& out, const Frame& f) {
   w.end();
 }
 
+json metricsJson(const Metrics& m) {
+  return {{"min_separation", optionalJson(m.min_separation_m)},
+          {"min_ttc", optionalJson(m.min_ttc_s)},
+          {"time_below_clearance", m.time_below_clearance_s},
+          {"collisions", m.collisions},
+          {"stick_rms_roll", m.stick_rms_roll},
+          {"stick_rms_pitch", m.stick_rms_pitch},
+          {"stick_reversal_rate", m.stick_reversal_rate_hz},
+          {"assist_share", m.assist_share},
+          {"disagreement", m.disagreement},
+          {"force_sign_reversals", m.force_sign_reversals},
+          {"bounces", m.bounces},
+          {"standoff", optionalJson(m.standoff_m)},
+          {"completion_time", optionalJson(m.completion_time_s)},
+          {"airway_deviation", optionalJson(m.airway_deviation_m)}};
+}
+
 json summaryJson(const Summary& s) {
   json stop = nullptr;
   if (s.stop) {
@@ -108,25 +130,47 @@ json summaryJson(const Summary& s) {
           {"max_altitude", s.max_altitude_m},
           {"collisions", s.collisions},
           {"ground_contacts", s.ground_contacts},
-          {"final_position", vec3Json(s.final_position_W)}};
+          {"final_position", vec3Json(s.final_position_W)},
+          {"metrics", metricsJson(s.metrics)}};
 }
 
 }  // namespace
 
+namespace detail {
+
+nlohmann::json headerJson(const Session& s) {
+  return {{"format", kSessionFormat},
+          {"format_version", kSessionFormatVersion},
+          {"software_version", s.software_version},
+          {"software_commit", s.software_commit},
+          {"created_utc", s.created_utc},
+          {"participant", s.participant},
+          {"condition", s.condition},
+          {"scenario_path", s.scenario_path},
+          {"replay_of", s.replay_of},
+          {"overrides", s.overrides},
+          {"sensor", s.sensor},
+          {"pilot", s.pilot},
+          {"input_device", {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
+          {"seed", s.scenario.seed},
+          {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
+          {"scenario", json::parse(scenarioJson(s.scenario))}};
+}
+
+std::string frameLine(const Frame& f) {
+  std::string out;
+  appendFrame(out, f);
+  return out;
+}
+
+std::string eventLine(const Event& e) {
+  return json{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}}.dump();
+}
+
+}  // namespace detail
+
 std::string sessionJson(const Session& s) {
-  const json header = {{"format", "pavtrainer-session"},
-                       {"format_version", 0},
-                       {"software_version", s.software_version},
-                       {"software_commit", s.software_commit},
-                       {"created_utc", s.created_utc},
-                       {"scenario_path", s.scenario_path},
-                       {"sensor", s.sensor},
-                       {"pilot", s.pilot},
-                       {"input_device",
-                        {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
-                       {"seed", s.scenario.seed},
-                       {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
-                       {"scenario", json::parse(scenarioJson(s.scenario))}};
+  const json header = detail::headerJson(s);
   // One frame and one event per line: the file stays greppable and diffable.
   std::string out = "{\n\"header\": " + header.dump(1) + ",\n\"frames\": [";
   out.reserve(out.size() + 700 * s.frames.size());
@@ -135,12 +179,19 @@ std::string sessionJson(const Session& s) {
     appendFrame(out, s.frames[i]);
   }
   out += "\n],\n\"events\": [";
-  for (std::size_t i = 0; i < s.events.size(); ++i) {
-    const auto& e = s.events[i];
-    out += (i ? ",\n" : "\n") + json{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}}.dump();
-  }
+  for (std::size_t i = 0; i < s.events.size(); ++i) out += (i ? ",\n" : "\n") + detail::eventLine(s.events[i]);
   out += "\n],\n\"summary\": " + summaryJson(s.summary).dump(1) + "\n}\n";
   return out;
+}
+
+std::string frameDifference(const Frame& a, const Frame& b) {
+  const std::string ta = detail::frameLine(a), tb = detail::frameLine(b);
+  if (ta == tb) return {};
+  const json ja = json::parse(ta), jb = json::parse(tb);
+  for (const auto& [key, value] : ja.items()) {
+    if (jb[key].dump() != value.dump()) return key + ": recorded " + value.dump() + ", replayed " + jb[key].dump();
+  }
+  return "frame text differs";
 }
 
 void writeSession(const Session& session, const std::string& path) {

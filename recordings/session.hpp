@@ -52,6 +52,23 @@ struct StopPoint {
   double closest_point_m = 0.0;  // centre to the nearest cloud point
 };
 
+/// Human-factors metrics (docs/metrics.md). Empty: not defined for this session.
+struct Metrics {
+  std::optional<double> min_separation_m;      // min clearance, hull to obstacle surface
+  std::optional<double> min_ttc_s;             // min time to collision: clearance / closing speed
+  double time_below_clearance_s = 0.0;         // time with clearance under the threshold
+  int collisions = 0;                          // contact episodes with obstacles
+  double stick_rms_roll = 0.0, stick_rms_pitch = 0.0;  // raw axes, full scale 1
+  double stick_reversal_rate_hz = 0.0;         // roll and pitch direction changes per second
+  double assist_share = 0.0;                   // |assist| / (|pilot| + |assist|), roll and pitch
+  double disagreement = 0.0;                   // share of assisted ticks where pilot and assist oppose
+  int force_sign_reversals = 0;                // sign changes of F_rep x or y
+  int bounces = 0;                             // local minima of clearance inside the SOI
+  std::optional<double> standoff_m;            // median clearance while stopped inside the SOI
+  std::optional<double> completion_time_s;     // first time past every obstacle in +x
+  std::optional<double> airway_deviation_m;    // RMS distance from the airway centreline (no airways yet)
+};
+
 struct Summary {
   std::string status = "completed";  // completed | aborted
   double duration_s = 0.0;
@@ -64,13 +81,21 @@ struct Summary {
   int collisions = 0;             // contact episodes with obstacles
   int ground_contacts = 0;
   Eigen::Vector3d final_position_W = Eigen::Vector3d::Zero();
+  Metrics metrics;
 };
+
+inline constexpr const char* kSessionFormat = "pavtrainer-session";
+inline constexpr int kSessionFormatVersion = 1;
 
 struct Session {
   std::string software_version;
   std::string software_commit;
   std::string created_utc;  // outside the simulation: the only wall-clock value, not part of replay
+  std::string participant;  // study participant id (fly --participant)
+  std::string condition;    // condition label (fly --condition), grouping for analyze
   std::string scenario_path;
+  std::string replay_of;               // the session this one re-flew (replay --set), else empty
+  std::vector<std::string> overrides;  // the --set key=value applied to the scenario
   Scenario scenario;
   std::string sensor = "points";
   std::string pilot = "cruise";  // pilot type
@@ -87,5 +112,9 @@ void writeSession(const Session& session, const std::string& path);
 
 /// The session as JSON text (what writeSession writes).
 std::string sessionJson(const Session& session);
+
+/// The first field in which two frames differ bit for bit (as written to a file: NaN and null alike), as
+/// "key: recorded VALUE, replayed VALUE"; empty when identical.
+std::string frameDifference(const Frame& recorded, const Frame& replayed);
 
 }  // namespace pav::recordings

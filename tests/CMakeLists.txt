@@ -17,8 +17,17 @@ endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
-pav_add_tests(test_recordings SOURCES recordings/scenario_test.cpp recordings/session_test.cpp LIBS pav_recordings)
+find_package(valijson REQUIRED)
+pav_add_tests(test_recordings
+              SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
+                      recordings/metrics_test.cpp recordings/schema_test.cpp
+              LIBS pav_recordings pav_trainer nlohmann_json::nlohmann_json valijson)
 pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp
               LIBS pav_trainer nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
+# valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
+# (GCC bug 105329); only that file is exempted.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(recordings/schema_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()

@@ -1,6 +1,6 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/trainer/version.hpp @ONLY)
 
-add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp heatmap.cpp)
+add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp replay.cpp heatmap.cpp)
 target_include_directories(pav_trainer PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pav_trainer PUBLIC pav_recordings pav_avoidance pav_vehicle pav_input PRIVATE PNG::PNG pav_warnings)
 

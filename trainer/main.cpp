@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -11,13 +13,20 @@
 #include <iostream>
 #include <sstream>
 
+#include "input/cruise_pilot.hpp"
+#include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/field_case.hpp"
 #include "recordings/scenario.hpp"
+#include "recordings/metrics.hpp"
 #include "recordings/session.hpp"
+#include "recordings/session_io.hpp"
 #include "trainer/heatmap.hpp"
+#include "trainer/replay.hpp"
+#include "trainer/sensor.hpp"
 #include "trainer/session_loop.hpp"
+#include "trainer/world.hpp"
 #include "trainer/version.hpp"
 
 namespace {
@@ -76,25 +85,155 @@ void printSummary(const pav::recordings::Session& s, const std::string& record) 
   if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
 }
 
-int fly(const std::string& scenario_path, const std::string& record, std::optional<double> duration,
-        bool no_assist, std::optional<std::uint64_t> seed) {
-  if (!record.empty()) checkOutputPath("--record", record);
-  auto scenario = pav::recordings::loadScenario(scenario_path);
-  if (duration) {
-    if (!(std::isfinite(*duration) && *duration > 0)) {
-      throw ConfigError("(command line)", "--duration", std::to_string(*duration), "must be > 0 seconds");
+struct FlyOptions {
+  std::string scenario, record, participant, condition, sensor = "points";
+  std::optional<double> duration, pace;
+  std::optional<std::uint64_t> seed;
+  bool no_assist = false;
+};
+
+// SIGINT / SIGTERM end the session cleanly: the loop polls this flag.
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onSignal(int sig) { g_signal = sig; }
+
+void stamp(pav::recordings::Session& s, const FlyOptions& o, const std::string& created) {
+  s.software_version = pav::trainer::kVersion;
+  s.software_commit = pav::trainer::kCommit;
+  s.created_utc = created;
+  s.scenario_path = o.scenario;
+  s.participant = o.participant;
+  s.condition = o.condition;
+}
+
+int fly(const FlyOptions& o) {
+  if (!o.record.empty()) checkOutputPath("--record", o.record);
+  auto scenario = pav::recordings::loadScenario(o.scenario);
+  if (o.duration) {
+    if (!(std::isfinite(*o.duration) && *o.duration > 0)) {
+      throw ConfigError("(command line)", "--duration", std::to_string(*o.duration), "must be > 0 seconds");
     }
-    scenario.duration_s = *duration;
+    scenario.duration_s = *o.duration;
   }
-  if (no_assist) scenario.assist = false;
-  if (seed) scenario.seed = *seed;
-  auto session = pav::trainer::runSession(scenario);
-  session.software_version = pav::trainer::kVersion;
-  session.software_commit = pav::trainer::kCommit;
-  session.created_utc = utcNow();
-  session.scenario_path = scenario_path;
-  if (!record.empty()) pav::recordings::writeSession(session, record);
-  printSummary(session, record);
+  if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
+    throw ConfigError("(command line)", "--pace", std::to_string(*o.pace), "must be > 0 (1 = real time)");
+  }
+  if (o.no_assist) scenario.assist = false;
+  if (o.seed) scenario.seed = *o.seed;
+  const auto world = pav::trainer::buildWorld(scenario);
+  pav::input::CruisePilot pilot(scenario.pilot, scenario.vehicle);
+  const auto sensor = pav::trainer::makeSensor(o.sensor, scenario, world);
+  const std::string created = utcNow();
+
+  std::optional<pav::recordings::Journal> journal;
+  if (!o.record.empty()) {
+    auto header = pav::trainer::sessionHeader(scenario, pilot, *sensor);
+    stamp(header, o, created);
+    journal.emplace(o.record + ".journal", header);
+  }
+  pav::trainer::LoopOptions loop;
+  if (journal) {
+    loop.on_frame = [&](const pav::recordings::Frame& f) { journal->frame(f); };
+    loop.on_event = [&](const pav::recordings::Event& e) { journal->event(e); };
+  }
+  g_signal = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  loop.should_stop = [] { return g_signal != 0; };
+  const auto start = std::chrono::steady_clock::now();
+  if (o.pace) {
+    // Outside the simulation: the wall clock only decides when the next tick may run.
+    loop.pace = [&, factor = *o.pace](double t_s) {
+      std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                std::chrono::duration<double>(t_s / factor)));
+    };
+  }
+  auto session = pav::trainer::runSession(scenario, world, pilot, *sensor, loop);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  stamp(session, o, created);
+  if (!o.record.empty()) {
+    pav::recordings::writeSession(session, o.record);
+    journal->finishAndRemove();  // the complete session supersedes the journal
+  }
+  printSummary(session, o.record);
+  return g_signal ? 128 + g_signal : 0;
+}
+
+int replay(const std::string& path, const std::vector<std::string>& sets, const std::string& record) {
+  if (!record.empty()) checkOutputPath("--record", record);
+  if (!sets.empty() && record.empty()) {
+    throw ConfigError("(command line)", "--record", "", "is required with --set: the what-if flight is a new session");
+  }
+  const auto recorded = pav::recordings::readSession(path);
+  auto result = pav::trainer::replaySession(recorded, sets);
+  result.session.software_version = pav::trainer::kVersion;
+  result.session.software_commit = pav::trainer::kCommit;
+  result.session.created_utc = utcNow();
+  result.session.scenario_path = recorded.scenario_path;
+  result.session.replay_of = path;
+  if (!record.empty()) pav::recordings::writeSession(result.session, record);
+  if (!sets.empty()) {
+    std::printf("what-if: %s re-flown with", path.c_str());
+    for (const auto& s : sets) std::printf(" %s", s.c_str());
+    std::printf(" (the recorded pilot inputs, open loop)\n");
+    printSummary(result.session, record);
+    return 0;
+  }
+  if (result.first_divergence) {
+    std::printf("replay DIVERGES after %zu identical frames: first difference at %s\n", result.frames_compared,
+                result.divergence.c_str());
+    return 1;
+  }
+  std::printf("replay identical: %zu of %zu frames bit for bit\n", result.frames_compared, recorded.frames.size());
+  if (!record.empty()) std::printf("recorded     %s\n", record.c_str());
+  return 0;
+}
+
+int recover(const std::string& journal, std::string output) {
+  if (output.empty()) {
+    const std::string suffix = ".journal";
+    output = journal.size() > suffix.size() && journal.ends_with(suffix) ? journal.substr(0, journal.size() - suffix.size())
+                                                                        : journal + ".recovered.json";
+  }
+  checkOutputPath("--output", output);
+  if (std::filesystem::exists(output)) {
+    throw ConfigError(output, "--output", output, "exists already; nothing was overwritten (give another --output)");
+  }
+  const auto rec = pav::recordings::recoverJournal(journal);
+  pav::recordings::writeSession(rec.session, output);
+  std::printf("recovered    %zu frames and %zu events from %s (%zu lines) -> %s, status aborted\n",
+              rec.session.frames.size(), rec.session.events.size(), journal.c_str(), rec.lines, output.c_str());
+  if (rec.torn_last_line) std::printf("torn line    %s\n", rec.torn_detail.c_str());
+  return 0;
+}
+
+int analyze(const std::vector<std::string>& paths, const std::string& csv, const std::string& json,
+            double clearance_m) {
+  if (!csv.empty()) checkOutputPath("--csv", csv);
+  if (!json.empty()) checkOutputPath("--json", json);
+  if (!(std::isfinite(clearance_m) && clearance_m > 0)) {
+    throw ConfigError("(command line)", "--clearance", std::to_string(clearance_m), "must be > 0 m");
+  }
+  pav::recordings::MetricsOptions options;
+  options.clearance_threshold_m = clearance_m;
+  std::vector<pav::recordings::AnalyzedSession> sessions;
+  for (const auto& p : paths) {
+    const auto s = pav::recordings::readSession(p);
+    sessions.push_back({p, s.participant, s.condition, s.summary.status,
+                        pav::recordings::computeMetrics(s.scenario, s.frames, s.events, options)});
+  }
+  const auto stats = pav::recordings::byCondition(sessions);
+  std::fputs(pav::recordings::analysisTable(sessions, stats).c_str(), stdout);
+  if (!csv.empty()) pav::recordings::writeFileAtomically(csv, pav::recordings::analysisCsv(sessions, stats));
+  if (!json.empty()) pav::recordings::writeFileAtomically(json, pav::recordings::analysisJson(sessions, stats));
+  return 0;
+}
+
+int exportCsv(const std::string& path, const std::string& csv) {
+  checkOutputPath("--csv", csv);
+  const auto s = pav::recordings::readSession(path);
+  pav::recordings::writeFileAtomically(csv, pav::recordings::framesCsv(s));
+  std::printf("exported     %zu frames of %s -> %s\n", s.frames.size(), path.c_str(), csv.c_str());
   return 0;
 }
 
@@ -191,16 +330,43 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(pav::trainer::kVersion) + " (" + pav::trainer::kCommit + ")");
   app.require_subcommand(1);
 
-  std::string scenario, record;
-  std::optional<double> duration;
-  std::optional<std::uint64_t> seed;
-  bool no_assist = false;
+  FlyOptions fo;
   auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless with its scripted pilot");
-  fly_cmd->add_option("--scenario", scenario, "scenario JSON (assets/scenarios/)")->required();
-  fly_cmd->add_option("--record", record, "write the session JSON here (atomically)");
-  fly_cmd->add_option("--duration", duration, "simulated seconds (overrides the scenario)");
-  fly_cmd->add_option("--seed", seed, "seed for the world's random points (overrides the scenario)");
-  fly_cmd->add_flag("--no-assist", no_assist, "fly without the avoidance correction");
+  fly_cmd->add_option("--scenario", fo.scenario, "scenario JSON (assets/scenarios/)")->required();
+  fly_cmd->add_option("--record", fo.record, "write the session JSON here (journal beside it while flying)");
+  fly_cmd->add_option("--duration", fo.duration, "simulated seconds (overrides the scenario)");
+  fly_cmd->add_option("--seed", fo.seed, "seed for the world's random points (overrides the scenario)");
+  fly_cmd->add_option("--sensor", fo.sensor, "points");
+  fly_cmd->add_option("--participant", fo.participant, "participant id for the session header");
+  fly_cmd->add_option("--condition", fo.condition, "condition label (analyze groups by it)");
+  fly_cmd->add_option("--pace", fo.pace, "run at this multiple of real time (1 = live); default: as fast as possible");
+  fly_cmd->add_flag("--no-assist", fo.no_assist, "fly without the avoidance correction");
+
+  std::string session_path, replay_record;
+  std::vector<std::string> sets;
+  auto* replay_cmd = app.add_subcommand("replay", "re-fly a session from its header and pilot inputs; check it is identical");
+  replay_cmd->add_option("session", session_path, "session JSON")->required();
+  replay_cmd->add_option("--set", sets, "what-if: change a scenario parameter, e.g. field.mu=30 (repeatable)");
+  replay_cmd->add_option("--record", replay_record, "write the re-flown session here");
+
+  std::string journal_path, recover_out;
+  auto* recover_cmd = app.add_subcommand("recover", "rebuild a session from the journal a crash left behind");
+  recover_cmd->add_option("journal", journal_path, "OUT.json.journal")->required();
+  recover_cmd->add_option("--output", recover_out, "session to write (default: the journal's name without .journal)");
+
+  std::vector<std::string> analyze_paths;
+  std::string analyze_csv, analyze_json;
+  double clearance_m = 1.0;
+  auto* analyze_cmd = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
+  analyze_cmd->add_option("sessions", analyze_paths, "session JSON files")->required();
+  analyze_cmd->add_option("--csv", analyze_csv, "write the table as CSV");
+  analyze_cmd->add_option("--json", analyze_json, "write the table as JSON");
+  analyze_cmd->add_option("--clearance", clearance_m, "threshold of 'time below clearance' [m] (default 1)");
+
+  std::string export_path, export_csv;
+  auto* export_cmd = app.add_subcommand("export", "frames of a session as a wide CSV");
+  export_cmd->add_option("session", export_path, "session JSON")->required();
+  export_cmd->add_option("--csv", export_csv, "CSV to write")->required();
 
   std::string input, output;
   bool grid_flag = false;
@@ -225,7 +391,11 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed);
+    if (*fly_cmd) return fly(fo);
+    if (*replay_cmd) return replay(session_path, sets, replay_record);
+    if (*recover_cmd) return recover(journal_path, recover_out);
+    if (*analyze_cmd) return analyze(analyze_paths, analyze_csv, analyze_json, clearance_m);
+    if (*export_cmd) return exportCsv(export_path, export_csv);
     if (*field_cmd) return field(input, output, grid_flag, grid);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "pavtrainer: %s\n", e.what());

@@ -4,10 +4,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "recordings/scenario.hpp"
 #include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -41,5 +43,8 @@ class PointsSensor : public Sensor {
   const std::vector<Eigen::Vector3d>& points_W_;
   std::vector<Eigen::Vector3f> cloud_B_;
 };
+
+/// The sensor a session header or the command line names ("points"). Throws ConfigError for an unknown one.
+std::unique_ptr<Sensor> makeSensor(const std::string& type, const recordings::Scenario& scenario, const World& world);
 
 }  // namespace pav::trainer

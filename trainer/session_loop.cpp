@@ -9,58 +9,13 @@
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
+#include "recordings/metrics.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::trainer {
 namespace {
-
-// Forward speed at or under which the vehicle counts as stopped short of the obstacle.
-constexpr double kStoppedSpeed_mps = 0.1;
-
-// Tracks what the summary needs while frames go by (frames may not be kept).
-class SummaryBuilder {
- public:
-  SummaryBuilder(const std::vector<vehicle::Box>& boxes, double hull_m) : boxes_(boxes), hull_m_(hull_m) {}
-
-  void observe(const recordings::Frame& f) {
-    if (f.clearance_m) s_.min_clearance_m = std::min(s_.min_clearance_m.value_or(*f.clearance_m), *f.clearance_m);
-    if (f.closest_point_m) {
-      s_.min_closest_point_m = std::min(s_.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
-    }
-    s_.max_altitude_m = std::max(s_.max_altitude_m, f.p_WB.z());
-    if (f.n_in_soi > 0 && (!s_.stop || f.v_WB_W.x() < s_.stop->speed_mps)) {
-      s_.stop = recordings::StopPoint{f.t_s,          f.v_WB_W.x(), f.v_WB_W.x() <= kStoppedSpeed_mps,
-                                      f.p_WB,         f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
-    }
-    for (const auto& b : boxes_) {
-      const Eigen::Vector3d d = (f.p_WB - b.center_W).cwiseAbs() - 0.5 * b.size_m;
-      if (d.x() < 0.0 && d.y() < 0.0) {  // over (or in) the footprint
-        over_footprint_ = true;
-        below_top_ = below_top_ || f.p_WB.z() - hull_m_ < b.center_W.z() + 0.5 * b.size_m.z();
-      }
-    }
-    s_.final_position_W = f.p_WB;
-    s_.duration_s = f.t_s;
-  }
-
-  recordings::Summary finish(int collisions, int ground_contacts) {
-    s_.collisions = collisions;
-    s_.ground_contacts = ground_contacts;
-    s_.passed_obstacles = !boxes_.empty() && std::all_of(boxes_.begin(), boxes_.end(), [&](const vehicle::Box& b) {
-      return s_.final_position_W.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull_m_;
-    });
-    s_.climbed_over = s_.passed_obstacles && over_footprint_ && !below_top_ && collisions == 0;
-    return s_;
-  }
-
- private:
-  const std::vector<vehicle::Box>& boxes_;
-  double hull_m_;
-  recordings::Summary s_;
-  bool over_footprint_ = false, below_top_ = false;
-};
 
 }  // namespace
 
@@ -71,16 +26,21 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
   return runSession(sc, world, pilot, sensor, options);
 }
 
-recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,
-                               Sensor& sensor, const LoopOptions& options) {
+recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot& pilot, const Sensor& sensor) {
   recordings::Session session;
   session.scenario = sc;
   session.sensor = sensor.name();
-  const input::PilotInfo pilot_info = pilot.info();
-  session.pilot = pilot_info.type;
-  session.input_device_name = pilot_info.device_name;
-  session.input_device_guid = pilot_info.device_guid;
-  session.input_mapping = pilot_info.mapping;
+  const input::PilotInfo info = pilot.info();
+  session.pilot = info.type;
+  session.input_device_name = info.device_name;
+  session.input_device_guid = info.device_guid;
+  session.input_mapping = info.mapping;
+  return session;
+}
+
+recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,
+                               Sensor& sensor, const LoopOptions& options) {
+  recordings::Session session = sessionHeader(sc, pilot, sensor);
 
   vehicle::VehicleState initial;
   initial.p_WB = sc.initial_position_W;
@@ -91,17 +51,15 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
 
   const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
   const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
-  if (options.record_frames) session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
+  session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
 
   const auto event = [&](std::int64_t at_tick, double at_t, std::string type, std::string detail) {
     session.events.push_back({at_tick, at_t, std::move(type), std::move(detail)});
     if (options.on_event) options.on_event(session.events.back());
   };
-  SummaryBuilder summary(world.boxes, sc.vehicle.arm_radius_m);
   bool in_soi = false, cloud_bad = false, sensor_ok = true, pilot_ok = true;
   Eigen::Vector3d hold_W = sc.initial_position_W;  // where to hover while the pilot's input is lost
   std::vector<int> touching;  // obstacle ids in contact last step (kGroundId for the ground)
-  int collisions = 0, ground_contacts = 0;
   vehicle::Command total;
   bool aborted = false;
 
@@ -165,9 +123,8 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
         event(tick, t, cloud_bad ? "cloud_nonfinite" : "cloud_finite",
                    std::to_string(cloud.n_nonfinite) + " points skipped");
       }
-      summary.observe(f);
       if (options.on_frame) options.on_frame(f);
-      if (options.record_frames) session.frames.push_back(f);
+      session.frames.push_back(f);
       if (options.should_stop && options.should_stop()) {
         aborted = true;
         break;
@@ -184,7 +141,6 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
     for (int id : now) {
       if (std::find(touching.begin(), touching.end(), id) != touching.end()) continue;  // same episode
       const bool ground = id == vehicle::Contact::kGroundId;
-      (ground ? ground_contacts : collisions)++;
       const Eigen::Vector3d& v = sim.state().v_WB_W;
       event(tick + 1, t + dt, ground ? "ground_contact" : "collision",
                  (ground ? std::string("ground") : "obstacle " + std::to_string(id)) + " at " +
@@ -192,8 +148,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
     }
     touching = std::move(now);
   }
-  session.summary = summary.finish(collisions, ground_contacts);
-  if (aborted) session.summary.status = "aborted";
+  session.summary = recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
   return session;
 }
 

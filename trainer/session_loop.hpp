@@ -12,13 +12,16 @@
 namespace pav::trainer {
 
 struct LoopOptions {
-  bool record_frames = true;  // false: only events and summary (benchmarks)
   // Hooks of the outer loop, all optional. None of them may feed back into the simulation.
   std::function<void(const recordings::Frame&)> on_frame;  // after each control tick (journal, live view)
   std::function<void(const recordings::Event&)> on_event;
   std::function<bool()> should_stop;  // polled each control tick: true ends the session as "aborted"
   std::function<void(double t_s)> pace;  // interactive sessions wait here for wall time to reach t_s
 };
+
+/// A session holding only its header: the scenario and what the pilot and sensor say of themselves.
+recordings::Session sessionHeader(const recordings::Scenario& scenario, const input::Pilot& pilot,
+                                  const Sensor& sensor);
 
 /// Flies a scenario with the given pilot and sensor over the given world. Same inputs, same bytes.
 recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
