@@ -22,7 +22,7 @@ pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp
               LIBS pav_recordings pav_trainer nlohmann_json::nlohmann_json valijson)
-pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp
+pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
               LIBS pav_trainer nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)

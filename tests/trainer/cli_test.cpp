@@ -1,7 +1,9 @@
 // The executable as a user meets it: exit codes, messages, files.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -149,4 +151,138 @@ TEST_CASE("field --grid writes the Figure 2 potential as CSV and PNG", "[functio
   char magic[8] = {};
   png_in.read(magic, 8);
   CHECK(std::string(magic + 1, 3) == "PNG");
+}
+
+namespace {
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Starts pavtrainer in the background; returns its pid.
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(PAV_TRAINER_EXE)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    std::freopen("/dev/null", "w", stdout);
+    ::execv(PAV_TRAINER_EXE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::size_t lines(const std::string& path) {
+  const auto text = slurp(path);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+void waitForLines(const std::string& path, std::size_t n) {
+  for (int i = 0; i < 500 && (!fs::exists(path) || lines(path) < n); ++i) ::usleep(10000);
+}
+
+}  // namespace
+
+TEST_CASE("kill -9 mid-flight: recover writes a valid aborted session of every flushed frame", "[functional]") {
+  const auto out = temp("killed.json");
+  fs::remove(out);
+  fs::remove(out + ".journal");
+  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json", "--record", out,
+                           "--duration", "60", "--pace", "4"});
+  waitForLines(out + ".journal", 202);  // the header and 2 s of frames
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+  CHECK_FALSE(fs::exists(out));  // never a half-written session
+  const std::size_t journal_lines = lines(out + ".journal");
+  const auto r = run("recover " + out + ".journal");
+  REQUIRE(r.status == 0);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["summary"]["status"] == "aborted");
+  CHECK(j["frames"].size() + 1 >= journal_lines - 1);  // every complete line (a torn one may be dropped)
+  CHECK(j["frames"].size() >= 200);
+  // Recover never overwrites.
+  const auto again = run("recover " + out + ".journal");
+  CHECK(again.status == 2);
+  CHECK(again.err.find("exists already") != std::string::npos);
+}
+
+TEST_CASE("SIGTERM ends the session cleanly with status aborted", "[functional]") {
+  const auto out = temp("terminated.json");
+  fs::remove(out);
+  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json", "--record", out,
+                           "--duration", "60", "--pace", "4"});
+  waitForLines(out + ".journal", 50);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["summary"]["status"] == "aborted");
+  CHECK(j["frames"].size() > 40);
+  CHECK(j["frames"].back()["t"].get<double>() < 59.0);
+  CHECK_FALSE(fs::exists(out + ".journal"));  // superseded by the session
+}
+
+TEST_CASE("replay, analyze and export from the command line", "[functional]") {
+  const auto a = temp("cli_a.json"), b = temp("cli_b.json");
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition assist "
+              "--participant P1 --record " + a).status == 0);
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition none "
+              "--participant P1 --no-assist --record " + b).status == 0);
+  CHECK(run("replay " + a).status == 0);
+  const auto whatif = temp("cli_whatif.json");
+  CHECK(run("replay " + a + " --set field.mu=40 --record " + whatif).status == 0);
+  CHECK(run("replay " + a + " --set field.mu=40").status == 2);  // a what-if must be recorded
+  const auto csv = temp("cli_an.csv"), json = temp("cli_an.json");
+  REQUIRE(run("analyze " + a + " " + b + " " + whatif + " --csv " + csv + " --json " + json).status == 0);
+  const auto an = nlohmann::json::parse(slurp(json));
+  CHECK(an["sessions"].size() == 3);
+  CHECK(an["conditions"].size() == 2);
+  CHECK(an["conditions"][0]["condition"] == "assist");
+  CHECK(an["conditions"][0]["n_sessions"] == 2);
+  CHECK(an["sessions"][1]["metrics"]["collisions"].get<int>() >= 1);
+  CHECK(slurp(csv).rfind("kind,session,participant,condition", 0) == 0);
+  const auto frames = temp("cli_frames.csv");
+  REQUIRE(run("export " + a + " --csv " + frames).status == 0);
+  std::istringstream rows(slurp(frames));
+  std::string row;
+  std::getline(rows, row);
+  CHECK(row.rfind("t,tick,x,y,z", 0) == 0);
+  double last = -1;
+  int n = 0;
+  while (std::getline(rows, row)) {
+    const double t = std::stod(row.substr(0, row.find(',')));
+    REQUIRE(t > last);  // strictly increasing time
+    last = t;
+    ++n;
+  }
+  CHECK(n == 2001);
+}
+
+TEST_CASE("bad session files: exit 2, message names file and place, nothing overwritten", "[functional]") {
+  const auto truncated = temp("trunc.json", "{\"header\": {\"format\": \"pavtrainer-session\", \"format_ver");
+  const auto wrong = temp("wrong.json", R"({"header": {"format": "pavtrainer-session", "format_version": 9},
+      "frames": [], "events": [], "summary": {}})");
+  const auto csv = temp("keep.csv", "precious\n");
+  for (const auto& cmd : {"replay " + truncated, "analyze " + truncated, "export " + truncated + " --csv " + csv,
+                          "replay " + wrong}) {
+    const auto r = run(cmd);
+    INFO(cmd << " -> " << r.err);
+    CHECK(r.status == 2);
+    CHECK((r.err.find(truncated) != std::string::npos || r.err.find(wrong) != std::string::npos));
+  }
+  CHECK(run("replay " + wrong).err.find("format_version = 9") != std::string::npos);
+  CHECK(slurp(csv) == "precious\n");
+  const auto not_journal = temp("nj.journal", "{\"frame\": {}}\n");
+  const auto r = run("recover " + not_journal + " --output " + temp("nj_out.json"));
+  CHECK(r.status == 2);
+  CHECK(r.err.find("not a pavtrainer journal") != std::string::npos);
+  CHECK_FALSE(fs::exists(temp("nj_out.json")));
 }
