@@ -9,6 +9,7 @@ std::vector<Comparison>& comparisons() {
       {"field/simd_float", "field/scalar_double", "points", 500e6},
       {"field/sse2_float", "field/scalar_double", "points", 0.0},
       {"sim/headon_points", "sim/physics_only", "sim s", 500.0},
+      {"recording/frame_writer", "recording/frame_nlohmann_dom", "frames", 0.0},
   };
   return list;
 }

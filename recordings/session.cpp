@@ -184,6 +184,8 @@ std::string sessionJson(const Session& s) {
   return out;
 }
 
+std::string frameText(const Frame& f) { return detail::frameLine(f); }
+
 std::string frameDifference(const Frame& a, const Frame& b) {
   const std::string ta = detail::frameLine(a), tb = detail::frameLine(b);
   if (ta == tb) return {};

@@ -113,6 +113,9 @@ void writeSession(const Session& session, const std::string& path);
 /// The session as JSON text (what writeSession writes).
 std::string sessionJson(const Session& session);
 
+/// One frame as the session file and the journal write it: a single line of JSON, no newline.
+std::string frameText(const Frame& frame);
+
 /// The first field in which two frames differ bit for bit (as written to a file: NaN and null alike), as
 /// "key: recorded VALUE, replayed VALUE"; empty when identical.
 std::string frameDifference(const Frame& recorded, const Frame& replayed);
