@@ -86,6 +86,15 @@ void sessionFile(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(s.frames.size());
 }
 
+// Serialisation alone, to split the file's cost between formatting and the disk.
+void sessionText(benchmark::State& state) {
+  const auto& s = tenMinutes();
+  for (auto _ : state) {
+    auto text = pav::recordings::sessionJson(s);
+    benchmark::DoNotOptimize(text);
+  }
+}
+
 // The same frames through the crash-safe journal (line writes every 0.5 s of simulated time).
 void journal(benchmark::State& state) {
   const auto& s = tenMinutes();
@@ -103,4 +112,5 @@ void journal(benchmark::State& state) {
 BENCHMARK(frameWriter)->Name("recording/frame_writer");
 BENCHMARK(frameNlohmann)->Name("recording/frame_nlohmann_dom");
 BENCHMARK(sessionFile)->Name("recording/session_10min_file")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(sessionText)->Name("recording/session_10min_text")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(journal)->Name("recording/session_10min_journal")->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -173,7 +173,7 @@ std::string sessionJson(const Session& s) {
   const json header = detail::headerJson(s);
   // One frame and one event per line: the file stays greppable and diffable.
   std::string out = "{\n\"header\": " + header.dump(1) + ",\n\"frames\": [";
-  out.reserve(out.size() + 700 * s.frames.size());
+  out.reserve(out.size() + 1024 * s.frames.size());  // ~940 bytes a frame: one allocation
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     out += i ? ",\n" : "\n";
     appendFrame(out, s.frames[i]);
