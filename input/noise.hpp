@@ -1,0 +1,46 @@
+// Seeded noise for simulated pilots, with a pinned sampler: mt19937_64's
+// output is fixed by the standard, std::normal_distribution is not, so the
+// conversion is ours (as in trainer/rng.hpp, which input/ may not include).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace pav::input {
+
+class NoiseSource {
+ public:
+  explicit NoiseSource(std::uint64_t seed) : engine_(seed) {}
+  /// Uniform in [0, 1): the top 53 bits of one engine output.
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  /// Standard normal by Box-Muller, both outputs used in turn.
+  double normal() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
+    const double u2 = uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * M_PI * u2);
+    have_spare_ = true;
+    return r * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0.0;
+  bool have_spare_ = false;
+};
+
+/// Mixes a study seed and a participant index into one seed (splitmix64's finaliser), so neighbouring
+/// participants get unrelated streams.
+inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull * (index + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace pav::input

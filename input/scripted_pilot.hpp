@@ -1,0 +1,36 @@
+// A scripted pilot as a pilot script describes it (assets/pilots/*.json,
+// read by recordings/pilot_script.hpp): a task (timeline, autopilot or
+// careless pilot), optionally flown through the human-operator model by one
+// of a list of simulated participants.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "input/autopilot.hpp"
+#include "input/human_operator.hpp"
+#include "input/timeline_pilot.hpp"
+
+namespace pav::input {
+
+enum class ScriptTask { kTimeline, kAutopilot, kCareless };
+
+struct ScriptSpec {
+  std::string name;
+  ScriptTask task = ScriptTask::kAutopilot;
+  TimelineParams timeline;    // task kTimeline
+  AutopilotParams autopilot;  // task kAutopilot
+  CarelessParams careless;    // task kCareless
+  bool human = false;         // true ("type": "operator"): the task flown through the operator model
+  std::vector<OperatorParams> participants;  // human only, at least one
+};
+
+/// Builds the script's pilot. participant (human only): an id from the list or an index into it; empty
+/// picks the first. A participant's seed 0 becomes one mixed from session_seed and its index. Throws
+/// std::invalid_argument for an unknown participant or bad parameters.
+std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::VehicleModel& model,
+                                         const std::string& participant, std::uint64_t session_seed);
+
+}  // namespace pav::input
