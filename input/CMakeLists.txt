@@ -1,4 +1,7 @@
-# Pilot sources. For now the scripted cruise pilot; SDL2 and timelines come with their issue.
-add_library(pav_input cruise_pilot.cpp)
+# Pilot sources: scripted (cruise, timeline, autopilot, careless, human-operator model, replay) and SDL2
+# gamepads/joysticks. SDL's headers and library stay private to this target (only joystick.cpp includes them).
+find_package(SDL2 2.24 REQUIRED)
+add_library(pav_input cruise_pilot.cpp stick.cpp guidance.cpp timeline_pilot.cpp autopilot.cpp human_operator.cpp
+                      replay_pilot.cpp scripted_pilot.cpp joystick.cpp)
 target_include_directories(pav_input PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_input PUBLIC pav_vehicle Eigen3::Eigen PRIVATE pav_warnings)
+target_link_libraries(pav_input PUBLIC pav_vehicle Eigen3::Eigen PRIVATE SDL2::SDL2 pav_warnings)

@@ -17,8 +17,14 @@ endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
-pav_add_tests(test_recordings SOURCES recordings/scenario_test.cpp recordings/session_test.cpp LIBS pav_recordings)
-pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp
+pav_add_tests(test_recordings SOURCES recordings/scenario_test.cpp recordings/session_test.cpp
+                                      recordings/pilot_script_test.cpp LIBS pav_recordings)
+pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp trainer/pilots_test.cpp
+                                   trainer/pacer_test.cpp
               LIBS pav_trainer nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
+find_package(SDL2 2.24 REQUIRED)
+pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
+                                 input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
+              LIBS pav_input pav_trainer SDL2::SDL2)
