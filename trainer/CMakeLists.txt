@@ -1,8 +1,10 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/trainer/version.hpp @ONLY)
 
-add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp heatmap.cpp)
+add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp heatmap.cpp pilots.cpp pacer.cpp)
 target_include_directories(pav_trainer PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pav_trainer PUBLIC pav_recordings pav_avoidance pav_vehicle pav_input PRIVATE PNG::PNG pav_warnings)
 
 add_executable(pavtrainer main.cpp)
 target_link_libraries(pavtrainer PRIVATE pav_trainer CLI11::CLI11 pav_warnings)
+# The gamepad mapping database shipped with the source (skipped if absent; --mappings adds more).
+target_compile_definitions(pavtrainer PRIVATE PAV_MAPPING_DB="${PROJECT_SOURCE_DIR}/assets/input/gamecontrollerdb.txt")

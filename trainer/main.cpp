@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -16,7 +17,10 @@
 #include "recordings/field_case.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
+#include "input/joystick.hpp"
 #include "trainer/heatmap.hpp"
+#include "trainer/pacer.hpp"
+#include "trainer/pilots.hpp"
 #include "trainer/session_loop.hpp"
 #include "trainer/version.hpp"
 
@@ -76,8 +80,38 @@ void printSummary(const pav::recordings::Session& s, const std::string& record) 
   if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
 }
 
+// Who flies and how interactive sessions run (--pilot and friends).
+struct PilotArgs {
+  std::string pilot = "cruise";
+  std::string participant, stick_config;
+  std::vector<std::string> mappings;  // after the default database
+  bool realtime = false;              // pace a scripted session at wall-clock speed too
+};
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onInterrupt(int) { g_interrupted = 1; }
+
+// The mapping database shipped in assets/, then the user's files (later lines override earlier ones).
+std::vector<std::string> mappingFiles(const std::vector<std::string>& user) {
+  std::vector<std::string> files;
+  if (std::filesystem::is_regular_file(PAV_MAPPING_DB)) files.push_back(PAV_MAPPING_DB);
+  files.insert(files.end(), user.begin(), user.end());
+  return files;
+}
+
+int devices(const std::vector<std::string>& mappings) {
+  const auto list = pav::input::listDevices(mappingFiles(mappings));
+  if (list.empty()) std::printf("no joystick or gamepad connected\n");
+  for (const auto& d : list) {
+    std::printf("%d  %s  guid %s  %s  (%d axes, %d buttons, %d hats)\n", d.index, d.name.c_str(), d.guid.c_str(),
+                d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)", d.axes, d.buttons,
+                d.hats);
+  }
+  return 0;
+}
+
 int fly(const std::string& scenario_path, const std::string& record, std::optional<double> duration,
-        bool no_assist, std::optional<std::uint64_t> seed) {
+        bool no_assist, std::optional<std::uint64_t> seed, const PilotArgs& pilot_args) {
   if (!record.empty()) checkOutputPath("--record", record);
   auto scenario = pav::recordings::loadScenario(scenario_path);
   if (duration) {
@@ -88,7 +122,25 @@ int fly(const std::string& scenario_path, const std::string& record, std::option
   }
   if (no_assist) scenario.assist = false;
   if (seed) scenario.seed = *seed;
-  auto session = pav::trainer::runSession(scenario);
+  const auto choice = pav::trainer::parsePilotChoice(pilot_args.pilot);
+  const auto pilot = pav::trainer::makePilot(
+      choice, scenario, {mappingFiles(pilot_args.mappings), pilot_args.stick_config, pilot_args.participant});
+  const auto world = pav::trainer::buildWorld(scenario);
+  pav::trainer::PointsSensor sensor(world);
+  // A person at the stick flies in real time and may end the session early with Ctrl-C (recorded as aborted).
+  const bool interactive = choice.kind == pav::trainer::PilotChoice::Kind::kJoystick;
+  pav::trainer::RealTimePacer pacer;
+  pav::trainer::LoopOptions loop;
+  if (interactive || pilot_args.realtime) {
+    loop.pace = [&](double t) { pacer(t); };
+    std::signal(SIGINT, onInterrupt);
+    loop.should_stop = [] { return g_interrupted != 0; };
+  }
+  auto session = pav::trainer::runSession(scenario, world, *pilot, sensor, loop);
+  if (pacer.overruns() > 0) {
+    std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
+                 static_cast<long long>(pacer.overruns()), pacer.maxLag_s());
+  }
   session.software_version = pav::trainer::kVersion;
   session.software_commit = pav::trainer::kCommit;
   session.created_utc = utcNow();
@@ -195,12 +247,22 @@ int main(int argc, char** argv) {
   std::optional<double> duration;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
-  auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless with its scripted pilot");
+  auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad or pilot script");
   fly_cmd->add_option("--scenario", scenario, "scenario JSON (assets/scenarios/)")->required();
   fly_cmd->add_option("--record", record, "write the session JSON here (atomically)");
   fly_cmd->add_option("--duration", duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", seed, "seed for the world's random points (overrides the scenario)");
   fly_cmd->add_flag("--no-assist", no_assist, "fly without the avoidance correction");
+  PilotArgs pilot_args;
+  fly_cmd->add_option("--pilot", pilot_args.pilot, "cruise (default) | joystick[:INDEX] | script:FILE");
+  fly_cmd->add_option("--participant", pilot_args.participant, "operator scripts: participant id or index");
+  fly_cmd->add_option("--stick", pilot_args.stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
+  fly_cmd->add_option("--mappings", pilot_args.mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
+  fly_cmd->add_flag("--realtime", pilot_args.realtime, "pace a scripted pilot at wall-clock speed too");
+
+  std::vector<std::string> device_mappings;
+  auto* devices_cmd = app.add_subcommand("devices", "list the joysticks and gamepads connected");
+  devices_cmd->add_option("--mappings", device_mappings, "extra SDL mapping file(s)");
 
   std::string input, output;
   bool grid_flag = false;
@@ -225,7 +287,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed);
+    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed, pilot_args);
+    if (*devices_cmd) return devices(device_mappings);
     if (*field_cmd) return field(input, output, grid_flag, grid);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "pavtrainer: %s\n", e.what());
