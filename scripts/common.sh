@@ -9,7 +9,7 @@ BUILD_DIR="${PAV_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev
-  catch2 libbenchmark-dev
+  catch2 libbenchmark-dev libsdl2-dev
 )
 
 install_missing() {
