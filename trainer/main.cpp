@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -13,7 +12,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "input/cruise_pilot.hpp"
+#include "input/joystick.hpp"
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
@@ -23,6 +22,8 @@
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/heatmap.hpp"
+#include "trainer/pacer.hpp"
+#include "trainer/pilots.hpp"
 #include "trainer/replay.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/session_loop.hpp"
@@ -90,7 +91,31 @@ struct FlyOptions {
   std::optional<double> duration, pace;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
+  // Who flies (--pilot and friends).
+  std::string pilot = "cruise";
+  std::string stick_config;
+  std::vector<std::string> mappings;  // after the default database
+  bool realtime = false;              // pace a scripted session at wall-clock speed too
 };
+
+// The mapping database shipped in assets/, then the user's files (later lines override earlier ones).
+std::vector<std::string> mappingFiles(const std::vector<std::string>& user) {
+  std::vector<std::string> files;
+  if (std::filesystem::is_regular_file(PAV_MAPPING_DB)) files.push_back(PAV_MAPPING_DB);
+  files.insert(files.end(), user.begin(), user.end());
+  return files;
+}
+
+int devices(const std::vector<std::string>& mappings) {
+  const auto list = pav::input::listDevices(mappingFiles(mappings));
+  if (list.empty()) std::printf("no joystick or gamepad connected\n");
+  for (const auto& d : list) {
+    std::printf("%d  %s  guid %s  %s  (%d axes, %d buttons, %d hats)\n", d.index, d.name.c_str(), d.guid.c_str(),
+                d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)", d.axes, d.buttons,
+                d.hats);
+  }
+  return 0;
+}
 
 // SIGINT / SIGTERM end the session cleanly: the loop polls this flag.
 volatile std::sig_atomic_t g_signal = 0;
@@ -119,8 +144,11 @@ int fly(const FlyOptions& o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (o.seed) scenario.seed = *o.seed;
+  const auto choice = pav::trainer::parsePilotChoice(o.pilot);
+  const auto pilot_ptr =
+      pav::trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
+  pav::input::Pilot& pilot = *pilot_ptr;
   const auto world = pav::trainer::buildWorld(scenario);
-  pav::input::CruisePilot pilot(scenario.pilot, scenario.vehicle);
   const auto sensor = pav::trainer::makeSensor(o.sensor, scenario, world);
   const std::string created = utcNow();
 
@@ -139,15 +167,16 @@ int fly(const FlyOptions& o) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   loop.should_stop = [] { return g_signal != 0; };
-  const auto start = std::chrono::steady_clock::now();
-  if (o.pace) {
-    // Outside the simulation: the wall clock only decides when the next tick may run.
-    loop.pace = [&, factor = *o.pace](double t_s) {
-      std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                std::chrono::duration<double>(t_s / factor)));
-    };
-  }
+  // A person at the stick flies in real time; --pace / --realtime pace any pilot. The wall clock only decides
+  // when the next tick may run, never what it computes.
+  const bool interactive = choice.kind == pav::trainer::PilotChoice::Kind::kJoystick;
+  pav::trainer::RealTimePacer pacer(o.pace.value_or(1.0));
+  if (interactive || o.realtime || o.pace) loop.pace = [&](double t) { pacer(t); };
   auto session = pav::trainer::runSession(scenario, world, pilot, *sensor, loop);
+  if (pacer.overruns() > 0) {
+    std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
+                 static_cast<long long>(pacer.overruns()), pacer.maxLag_s());
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   stamp(session, o, created);
@@ -331,16 +360,25 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   FlyOptions fo;
-  auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless with its scripted pilot");
+  auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
   fly_cmd->add_option("--scenario", fo.scenario, "scenario JSON (assets/scenarios/)")->required();
   fly_cmd->add_option("--record", fo.record, "write the session JSON here (journal beside it while flying)");
   fly_cmd->add_option("--duration", fo.duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", fo.seed, "seed for the world's random points (overrides the scenario)");
   fly_cmd->add_option("--sensor", fo.sensor, "points");
-  fly_cmd->add_option("--participant", fo.participant, "participant id for the session header");
+  fly_cmd->add_option("--participant", fo.participant,
+                      "participant id for the session header; operator scripts: the simulated participant");
   fly_cmd->add_option("--condition", fo.condition, "condition label (analyze groups by it)");
   fly_cmd->add_option("--pace", fo.pace, "run at this multiple of real time (1 = live); default: as fast as possible");
   fly_cmd->add_flag("--no-assist", fo.no_assist, "fly without the avoidance correction");
+  fly_cmd->add_option("--pilot", fo.pilot, "cruise (default) | joystick[:INDEX] | script:FILE | replay:SESSION");
+  fly_cmd->add_option("--stick", fo.stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
+  fly_cmd->add_option("--mappings", fo.mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
+  fly_cmd->add_flag("--realtime", fo.realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+
+  std::vector<std::string> device_mappings;
+  auto* devices_cmd = app.add_subcommand("devices", "list the joysticks and gamepads connected");
+  devices_cmd->add_option("--mappings", device_mappings, "extra SDL mapping file(s)");
 
   std::string session_path, replay_record;
   std::vector<std::string> sets;
@@ -392,6 +430,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*fly_cmd) return fly(fo);
+    if (*devices_cmd) return devices(device_mappings);
     if (*replay_cmd) return replay(session_path, sets, replay_record);
     if (*recover_cmd) return recover(journal_path, recover_out);
     if (*analyze_cmd) return analyze(analyze_paths, analyze_csv, analyze_json, clearance_m);

@@ -8,18 +8,24 @@
 
 namespace pav::trainer {
 
+std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& recorded) {
+  std::vector<input::ReplaySample> samples;
+  samples.reserve(recorded.frames.size());
+  for (const auto& f : recorded.frames) samples.push_back({f.tick, f.pilot, f.pilot_raw, f.pilot_connected});
+  return std::make_unique<input::ReplayPilot>(
+      std::move(samples),
+      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid, recorded.input_mapping},
+      input::ReplaySource::kCommand);
+}
+
 ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
   const recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
-  std::vector<input::RecordedInput> inputs;
-  inputs.reserve(recorded.frames.size());
-  for (const auto& f : recorded.frames) inputs.push_back({f.tick, {f.pilot, f.pilot_raw, f.pilot_connected}});
-  input::ReplayPilot pilot(std::move(inputs),
-                           {recorded.pilot, recorded.input_device_name, recorded.input_device_guid, recorded.input_mapping});
+  const auto pilot = replayPilotFor(recorded);
   const World world = buildWorld(scenario);
   const auto sensor = makeSensor(recorded.sensor, scenario, world);
   ReplayResult out;
-  out.session = runSession(scenario, world, pilot, *sensor);
+  out.session = runSession(scenario, world, *pilot, *sensor);
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;
   out.session.overrides = overrides;

@@ -1,10 +1,12 @@
 // Re-flying a recorded session: exact replay, and what-if re-flights.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "input/replay_pilot.hpp"
 #include "recordings/session.hpp"
 
 namespace pav::trainer {
@@ -15,6 +17,9 @@ struct ReplayResult {
   std::optional<std::size_t> first_divergence;  // frame index
   std::string divergence;                       // "frame 12 (tick 60, t 0.06 s): key: recorded .., replayed .."
 };
+
+/// A pilot that feeds back the recorded shaped commands of a session, tick by tick.
+std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& recorded);
 
 /// Re-simulates from the header (scenario, seed, sensor) and the recorded pilot inputs. With overrides
 /// ("field.mu=30"), the scenario is changed first and no comparison is made. Throws ConfigError for a

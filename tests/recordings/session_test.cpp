@@ -8,7 +8,7 @@
 
 #include "recordings/atomic_file.hpp"
 
-TEST_CASE("a session file holds header, frames, events and summary; absent values are null", "[functional]") {
+TEST_CASE("a session file holds header, frames, events and summary, absent values as null", "[functional]") {
   pav::recordings::Session s;
   s.software_version = "test";
   s.frames.resize(3);

@@ -237,6 +237,12 @@ TEST_CASE("replay, analyze and export from the command line", "[functional]") {
   REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition none "
               "--participant P1 --no-assist --record " + b).status == 0);
   CHECK(run("replay " + a).status == 0);
+  const auto flown = temp("cli_flown.json");
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --pilot replay:" + a +
+              " --record " + flown).status == 0);
+  const auto ja = nlohmann::json::parse(slurp(a)), jf = nlohmann::json::parse(slurp(flown));
+  CHECK(jf["header"]["pilot"] == "replay:cruise");
+  CHECK(jf["frames"].back()["position"] == ja["frames"].back()["position"]);  // the recorded inputs, the same flight
   const auto whatif = temp("cli_whatif.json");
   CHECK(run("replay " + a + " --set field.mu=40 --record " + whatif).status == 0);
   CHECK(run("replay " + a + " --set field.mu=40").status == 2);  // a what-if must be recorded
