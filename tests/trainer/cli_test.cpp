@@ -241,7 +241,7 @@ TEST_CASE("replay, analyze and export from the command line", "[functional]") {
   REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --pilot replay:" + a +
               " --record " + flown).status == 0);
   const auto ja = nlohmann::json::parse(slurp(a)), jf = nlohmann::json::parse(slurp(flown));
-  CHECK(jf["header"]["pilot"] == "replay:cruise");
+  CHECK(jf["header"]["pilot"] == "replay");
   CHECK(jf["frames"].back()["position"] == ja["frames"].back()["position"]);  // the recorded inputs, the same flight
   const auto whatif = temp("cli_whatif.json");
   CHECK(run("replay " + a + " --set field.mu=40 --record " + whatif).status == 0);
