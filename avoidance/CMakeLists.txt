@@ -8,3 +8,12 @@ endif()
 add_library(pav_avoidance ${PAV_FIELD_SOURCES})
 target_include_directories(pav_avoidance PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_avoidance PUBLIC Eigen3::Eigen PRIVATE pav_warnings)
+
+# Perception: stereo images or a depth image -> body-frame cloud. OpenCV and PCL stay inside its .cpp files
+# (PRIVATE, imported targets, so their headers are SYSTEM and their warnings are not ours).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
+add_library(pav_perception perception.cpp perception_plot.cpp)
+target_include_directories(pav_perception PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pav_perception PUBLIC pav_avoidance Eigen3::Eigen
+                                     PRIVATE opencv_core opencv_imgproc opencv_calib3d pcl_common pcl_filters pav_warnings)

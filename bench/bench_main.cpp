@@ -9,6 +9,10 @@ std::vector<Comparison>& comparisons() {
       {"field/simd_float", "field/scalar_double", "points", 500e6},
       {"field/sse2_float", "field/scalar_double", "points", 0.0},
       {"sim/headon_points", "sim/physics_only", "sim s", 500.0},
+      // Frames per second; 66.7/s is the 15 ms a frame.
+      {"stereo_frame/total", "stereo_frame/plain_total", "frame", 1000.0 / 15.0},
+      {"stereo_frame/reproject_voxel", "stereo_frame/plain_reproject_voxel", "frame", 0.0},
+      {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
   };
   return list;
 }

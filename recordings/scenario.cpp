@@ -1,6 +1,7 @@
 #include "recordings/scenario.hpp"
 
 #include "recordings/params_json.hpp"
+#include "recordings/sensor_json.hpp"
 
 namespace pav::recordings {
 
@@ -43,9 +44,7 @@ Scenario loadScenario(const std::string& path) {
       ObjectReader o(list[i], path, "obstacles[" + std::to_string(i) + "]");
       ObstacleSpec spec;
       spec.id = static_cast<int>(i) + 1;
-      std::string type = "box";
-      o.string("type", type);
-      if (type != "box") o.fail("type", type, "must be \"box\"");
+      detail::readObstacleLook(o, spec);
       o.integer("id", spec.id, 1, 1000000);
       o.vec3("center", spec.center_W);
       o.vec3("size", spec.size_m, ">0");
@@ -66,6 +65,16 @@ Scenario loadScenario(const std::string& path) {
     detail::readPilot(p, s.pilot);
     p.finish();
   }
+  if (r.has("sensor")) {
+    auto sensor = r.child("sensor");
+    detail::readSensor(sensor, s.sensor);
+    sensor.finish();
+  }
+  if (r.has("scene")) {
+    auto scene = r.child("scene");
+    detail::readScene(scene, s.scene);
+    scene.finish();
+  }
   r.finish();
   if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
     r.fail("vehicle.initial_position", detail::vec3Json(s.initial_position_W), "must start above the ground");
@@ -73,15 +82,26 @@ Scenario loadScenario(const std::string& path) {
   return s;
 }
 
+std::string sensorTypeName(SensorSpec::Type type) {
+  switch (type) {
+    case SensorSpec::Type::kStereo: return "stereo";
+    case SensorSpec::Type::kDepth: return "depth";
+    case SensorSpec::Type::kPoints: break;
+  }
+  return "points";
+}
+
 std::string scenarioJson(const Scenario& s) {
   nlohmann::json obstacles = nlohmann::json::array();
   for (const auto& o : s.obstacles) {
-    obstacles.push_back({{"type", "box"},
-                         {"id", o.id},
-                         {"center", detail::vec3Json(o.center_W)},
-                         {"size", detail::vec3Json(o.size_m)},
-                         {"points", o.n_points},
-                         {"sampling", o.sampling == ObstacleSpec::Sampling::kVolume ? "volume" : "surface"}});
+    nlohmann::json j = {{"type", "box"},
+                        {"id", o.id},
+                        {"center", detail::vec3Json(o.center_W)},
+                        {"size", detail::vec3Json(o.size_m)},
+                        {"points", o.n_points},
+                        {"sampling", o.sampling == ObstacleSpec::Sampling::kVolume ? "volume" : "surface"}};
+    detail::addObstacleLook(o, j);
+    obstacles.push_back(j);
   }
   nlohmann::json vehicle = detail::vehicleJson(s.vehicle);
   vehicle["initial_position"] = detail::vec3Json(s.initial_position_W);
@@ -95,7 +115,9 @@ std::string scenarioJson(const Scenario& s) {
                             {"field", detail::fieldJson(s.field, s.converter)},
                             {"assist", s.assist},
                             {"obstacles", obstacles},
-                            {"pilot", detail::pilotJson(s.pilot)}};
+                            {"pilot", detail::pilotJson(s.pilot)},
+                            {"sensor", detail::sensorJson(s.sensor)},
+                            {"scene", detail::sceneJson(s.scene)}};
   return j.dump(2);
 }
 

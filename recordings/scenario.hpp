@@ -10,19 +10,60 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "avoidance/perception.hpp"
 #include "input/cruise_pilot.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::recordings {
 
-/// A box obstacle and the points the "points" sensor samples on it.
+/// A point of a moving obstacle's path: where its centre is at time t.
+struct Waypoint {
+  double t_s = 0.0;
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+};
+
+/// A box obstacle (or a person-sized figure inside a box) and the points the "points" sensor samples on it.
 struct ObstacleSpec {
   enum class Sampling { kVolume, kSurface };
+  enum class Shape { kBox, kFigure };  // figure: head, torso, arms and legs filling size (docs/vision.md)
   int id = 1;
+  Shape shape = Shape::kBox;
   Eigen::Vector3d center_W = Eigen::Vector3d(10.0, 0.0, 1.0);
   Eigen::Vector3d size_m = Eigen::Vector3d(2.0, 2.0, 2.0);
   int n_points = 500;
   Sampling sampling = Sampling::kVolume;
+  bool textured = true;  // false: a plain facade, what block matching cannot see
+  double albedo = 0.75;  // grey level of its surfaces in [0, 1]
+  // Motion: a constant velocity, or a piecewise-linear path (then velocity is ignored). Moving obstacles are
+  // rendered and sensed, not collided with (ODE holds static boxes only).
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
+  std::vector<Waypoint> waypoints;  // t strictly increasing; held before the first and after the last
+  bool loop = false;                // repeat the path with period t_last - t_first
+  bool moving() const { return !waypoints.empty() || !velocity_W.isZero(0.0); }
+};
+
+/// The sensor feeding the field (docs/vision.md).
+struct SensorSpec {
+  enum class Type { kPoints, kStereo, kDepth };
+  Type type = Type::kPoints;
+  double rate_hz = 0.0;    // captures per second; 0: one fresh capture every control tick
+  double latency_s = 0.0;  // capture to delivery
+  double max_age_s = 0.5;  // a newest cloud older than this is no data (sensor_stale)
+  avoidance::StereoRig rig;  // camera, baseline, left camera's pose in the body frame
+  double near_m = 0.05, far_m = 200.0;  // render clip planes
+  avoidance::MatcherParams matcher;
+  avoidance::CloudFilterParams filter;
+  // Depth camera noise: sigma = noise_sigma + noise_quadratic z^2 (m), and the fraction of pixels dropped.
+  double noise_sigma_m = 0.0, noise_quadratic_per_m = 0.0, dropout = 0.0;
+  bool true_velocities = false;  // per-point velocities from the object-id pass (dynamic field on movers)
+};
+
+/// How the world looks to the cameras.
+struct SceneSpec {
+  enum class Ground { kTextured, kPlain, kNone };
+  Ground ground = Ground::kTextured;
+  double sky_grey = 0.78;
+  double texture_tile_m = 8.0;  // world size of one repeat of the procedural texture
 };
 
 struct Scenario {
@@ -40,7 +81,12 @@ struct Scenario {
   bool assist = true;  // avoidance correction added to the pilot's command
   std::vector<ObstacleSpec> obstacles;
   input::CruisePilotParams pilot;
+  SensorSpec sensor;
+  SceneSpec scene;
 };
+
+/// "points", "stereo" or "depth".
+std::string sensorTypeName(SensorSpec::Type type);
 
 /// Reads and validates a scenario file. Missing keys keep the defaults above
 /// (the paper's simulation values); unknown keys, wrong types, out-of-range

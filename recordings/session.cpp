@@ -85,6 +85,8 @@ void appendFrame(std::string& out, const Frame& f) {
   w.key("n_nonfinite").integer(static_cast<long long>(f.n_nonfinite));
   w.key("closest_point").optional(f.closest_point_m).key("clearance").optional(f.clearance_m);
   w.key("in_contact").boolean(f.in_contact);
+  if (f.F_rep_C) w.key("f_rep_optical").vec(*f.F_rep_C);
+  if (f.control_C) w.key("control_optical").vec(*f.control_C);
   w.end();
 }
 

@@ -32,6 +32,9 @@ struct Frame {
   std::optional<double> closest_point_m;  // nearest cloud point, any bearing; none for an empty cloud
   std::optional<double> clearance_m;      // vehicle hull to the nearest obstacle surface; none without obstacles
   bool in_contact = false;
+  // Camera experiments (pavtrainer experiment): eq 13's force and the converter's inputs on the left camera's
+  // optical axes (x right, y down, z forward); written only when present.
+  std::optional<Eigen::Vector3d> F_rep_C, control_C;
 };
 
 /// Something that happened at a tick (types: docs/session-format.md).

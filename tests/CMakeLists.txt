@@ -18,7 +18,9 @@ endfunction()
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 pav_add_tests(test_recordings SOURCES recordings/scenario_test.cpp recordings/session_test.cpp LIBS pav_recordings)
-pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp
+pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
+pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/cli_test.cpp trainer/render_test.cpp
+              trainer/camera_sensor_test.cpp
               LIBS pav_trainer nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)

@@ -1,8 +1,11 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/trainer/version.hpp @ONLY)
 
-add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp heatmap.cpp)
+# OSMesa (software GL, no display) only inside render*.cpp.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(pav_trainer world.cpp sensor.cpp session_loop.cpp heatmap.cpp render.cpp camera_sensor.cpp experiment.cpp)
 target_include_directories(pav_trainer PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(pav_trainer PUBLIC pav_recordings pav_avoidance pav_vehicle pav_input PRIVATE PNG::PNG pav_warnings)
+target_link_libraries(pav_trainer PUBLIC pav_recordings pav_avoidance pav_perception pav_vehicle pav_input
+                                  PRIVATE PNG::PNG PkgConfig::OSMESA pav_warnings)
 
 add_executable(pavtrainer main.cpp)
 target_link_libraries(pavtrainer PRIVATE pav_trainer CLI11::CLI11 pav_warnings)

@@ -58,13 +58,19 @@ void writeHeatmapPng(const std::string& path, const std::vector<double>& values,
   // All C++ objects exist before setjmp, so libpng's longjmp on error skips no destructor.
   const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
   std::vector<png_byte> pixels(w * h * 3);
-  std::vector<png_bytep> rows(h);
   const double scale = std::log1p(std::max(vmax, 1e-12));
   for (std::size_t i = 0; i < w * h; ++i) {
     const double v = values[i];
     const Rgb c = std::isinf(v) ? Rgb{255, 255, 255} : ramp(std::log1p(std::max(v, 0.0)) / scale);
     std::copy(c.begin(), c.end(), pixels.begin() + static_cast<std::ptrdiff_t>(3 * i));
   }
+  writeRgbPng(path, pixels, width, height);
+}
+
+void writeRgbPng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height) {
+  const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  std::vector<unsigned char> pixels(rgb);  // libpng takes non-const rows
+  std::vector<png_bytep> rows(h);
   for (std::size_t y = 0; y < h; ++y) rows[y] = pixels.data() + 3 * w * y;
 
   const std::string tmp = path + ".tmp";
@@ -76,7 +82,7 @@ void writeHeatmapPng(const std::string& path, const std::vector<double>& values,
   if (ok) std::filesystem::rename(tmp, path, ec);
   if (!ok || ec) {
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": failed to write the PNG heat map");
+    throw std::runtime_error(path + ": failed to write the PNG file");
   }
 }
 

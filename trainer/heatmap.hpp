@@ -11,4 +11,7 @@ namespace pav::trainer {
 void writeHeatmapPng(const std::string& path, const std::vector<double>& values, int width, int height,
                      double vmax);
 
+/// rgb: width x height x 3 bytes, row 0 at the top. Written atomically; throws std::runtime_error naming the path.
+void writeRgbPng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height);
+
 }  // namespace pav::trainer

@@ -16,6 +16,8 @@
 #include "recordings/field_case.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
+#include "trainer/camera_sensor.hpp"
+#include "trainer/experiment.hpp"
 #include "trainer/heatmap.hpp"
 #include "trainer/session_loop.hpp"
 #include "trainer/version.hpp"
@@ -76,10 +78,20 @@ void printSummary(const pav::recordings::Session& s, const std::string& record) 
   if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
 }
 
+void applySensor(pav::recordings::Scenario& scenario, const std::string& sensor) {
+  using T = pav::recordings::SensorSpec::Type;
+  if (sensor.empty()) return;
+  if (sensor == "points") scenario.sensor.type = T::kPoints;
+  else if (sensor == "stereo") scenario.sensor.type = T::kStereo;
+  else if (sensor == "depth") scenario.sensor.type = T::kDepth;
+  else throw ConfigError("(command line)", "--sensor", sensor, "must be stereo, depth or points");
+}
+
 int fly(const std::string& scenario_path, const std::string& record, std::optional<double> duration,
-        bool no_assist, std::optional<std::uint64_t> seed) {
+        bool no_assist, std::optional<std::uint64_t> seed, const std::string& sensor) {
   if (!record.empty()) checkOutputPath("--record", record);
   auto scenario = pav::recordings::loadScenario(scenario_path);
+  applySensor(scenario, sensor);
   if (duration) {
     if (!(std::isfinite(*duration) && *duration > 0)) {
       throw ConfigError("(command line)", "--duration", std::to_string(*duration), "must be > 0 seconds");
@@ -95,6 +107,46 @@ int fly(const std::string& scenario_path, const std::string& record, std::option
   session.scenario_path = scenario_path;
   if (!record.empty()) pav::recordings::writeSession(session, record);
   printSummary(session, record);
+  return 0;
+}
+
+// The paper's Section VI: a stationary sensor, a moving figure; forces and inputs over time, in the session
+// and as a plot.
+int experiment(const std::string& scenario_path, const std::string& record, const std::string& plot,
+               std::optional<double> duration, const std::string& sensor) {
+  if (!record.empty()) checkOutputPath("--record", record);
+  if (!plot.empty()) checkOutputPath("--plot", plot);
+  auto scenario = pav::recordings::loadScenario(scenario_path);
+  applySensor(scenario, sensor);
+  if (duration) {
+    if (!(std::isfinite(*duration) && *duration > 0)) {
+      throw ConfigError("(command line)", "--duration", std::to_string(*duration), "must be > 0 seconds");
+    }
+    scenario.duration_s = *duration;
+  }
+  const auto world = pav::trainer::buildWorld(scenario);
+  const auto sensor_ptr = pav::trainer::makeSensor(scenario, world);
+  auto session = pav::trainer::runExperiment(scenario, world, *sensor_ptr, scenario.sensor.rig.R_BC());
+  session.software_version = pav::trainer::kVersion;
+  session.software_commit = pav::trainer::kCommit;
+  session.created_utc = utcNow();
+  session.scenario_path = scenario_path;
+  if (!record.empty()) pav::recordings::writeSession(session, record);
+  if (!plot.empty()) pav::trainer::writeExperimentPlot(session, plot);
+  const auto st = pav::trainer::experimentStats(session);
+  std::printf("experiment   %s (%s sensor, %.1f s, %zu frames, %zu with points in the SOI)\n", scenario.name.c_str(),
+              session.sensor.c_str(), session.summary.duration_s, st.frames, st.frames_in_soi);
+  std::printf("nearest      %s to the nearest cloud point\n", fmt(session.summary.min_closest_point_m, "m").c_str());
+  std::printf("optical axis %10s %10s %10s %10s %10s %10s %9s\n", "F min", "F max", "F mean", "u min", "u max",
+              "u mean", "dominant");
+  const char* names[3] = {"x (roll)", "y (-thrust)", "z (pitch)"};
+  for (int k = 0; k < 3; ++k) {
+    const auto& a = st.axis[k];
+    std::printf("%-12s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.0f%%\n", names[k], a.f_min, a.f_max, a.f_mean,
+                a.u_min, a.u_max, a.u_mean, 100.0 * a.dominant_share);
+  }
+  if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), session.events.size());
+  if (!plot.empty()) std::printf("plot         %s\n", plot.c_str());
   return 0;
 }
 
@@ -201,6 +253,16 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--duration", duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", seed, "seed for the world's random points (overrides the scenario)");
   fly_cmd->add_flag("--no-assist", no_assist, "fly without the avoidance correction");
+  std::string sensor;
+  fly_cmd->add_option("--sensor", sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
+
+  std::string plot;
+  auto* exp_cmd = app.add_subcommand("experiment", "the paper's stationary-sensor experiments: forces and inputs");
+  exp_cmd->add_option("--scenario", scenario, "scenario JSON (assets/scenarios/experiment-*.json)")->required();
+  exp_cmd->add_option("--record", record, "write the session JSON here (atomically)");
+  exp_cmd->add_option("--plot", plot, "forces and control inputs over time as a PNG");
+  exp_cmd->add_option("--duration", duration, "simulated seconds (overrides the scenario)");
+  exp_cmd->add_option("--sensor", sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
 
   std::string input, output;
   bool grid_flag = false;
@@ -225,7 +287,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed);
+    if (*fly_cmd) return fly(scenario, record, duration, no_assist, seed, sensor);
+    if (*exp_cmd) return experiment(scenario, record, plot, duration, sensor);
     if (*field_cmd) return field(input, output, grid_flag, grid);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "pavtrainer: %s\n", e.what());

@@ -30,16 +30,19 @@ class Sensor {
   virtual std::string name() const = 0;
 };
 
-/// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion).
+/// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion). Points on moving
+/// obstacles come with their velocities.
 class PointsSensor : public Sensor {
  public:
-  explicit PointsSensor(const World& world) : points_W_(world.points_W), cloud_B_(world.points_W.size()) {}
+  explicit PointsSensor(const World& world)
+      : world_(world), points_W_(world.points_W), cloud_B_(world.points_W.size() + world.moving_points.size()) {}
   SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   std::string name() const override { return "points"; }
 
  private:
+  const World& world_;
   const std::vector<Eigen::Vector3d>& points_W_;
-  std::vector<Eigen::Vector3f> cloud_B_;
+  std::vector<Eigen::Vector3f> cloud_B_, velocities_B_;
 };
 
 }  // namespace pav::trainer

@@ -9,6 +9,7 @@
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
+#include "trainer/camera_sensor.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
@@ -67,8 +68,8 @@ class SummaryBuilder {
 recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions& options) {
   const World world = buildWorld(sc);
   input::CruisePilot pilot(sc.pilot, sc.vehicle);
-  PointsSensor sensor(world);
-  return runSession(sc, world, pilot, sensor, options);
+  const auto sensor = makeSensor(sc, world);
+  return runSession(sc, world, pilot, *sensor, options);
 }
 
 recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,

@@ -24,7 +24,7 @@ struct LoopOptions {
 recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
                                Sensor& sensor, const LoopOptions& options = {});
 
-/// Flies a scenario headless with its scripted pilot and the "points" sensor.
+/// Flies a scenario headless with its scripted pilot and the scenario's sensor (makeSensor).
 recordings::Session runSession(const recordings::Scenario& scenario, const LoopOptions& options = {});
 
 }  // namespace pav::trainer

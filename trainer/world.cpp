@@ -1,6 +1,7 @@
 #include "trainer/world.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "trainer/rng.hpp"
 
@@ -24,12 +25,73 @@ Eigen::Vector3d samplePoint(Rng& rng, const recordings::ObstacleSpec& o) {
 
 }  // namespace
 
+std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen::Vector3d& s) {
+  if (shape == recordings::ObstacleSpec::Shape::kBox) return {{Eigen::Vector3d::Zero(), s}};
+  // A person standing in the box, facing along x: proportions of a 1.75 m adult, arms hanging at the sides.
+  const double w = s.y(), d = s.x(), h = s.z();
+  const auto part = [&](double y, double z, double pw, double pd, double ph) {
+    return Part{Eigen::Vector3d(0.0, y * w, (z - 0.5) * h), Eigen::Vector3d(pd * d, pw * w, ph * h)};
+  };
+  return {
+      part(-0.16, 0.26, 0.28, 0.6, 0.52),   // right leg
+      part(0.16, 0.26, 0.28, 0.6, 0.52),    // left leg
+      part(0.0, 0.675, 0.64, 0.8, 0.33),    // torso
+      part(-0.41, 0.64, 0.18, 0.5, 0.36),   // right arm
+      part(0.41, 0.64, 0.18, 0.5, 0.36),    // left arm
+      part(0.0, 0.92, 0.3, 0.7, 0.16),      // head and neck
+  };
+}
+
+Eigen::Vector3d centerAt(const recordings::ObstacleSpec& o, double t) {
+  if (o.waypoints.empty()) return o.center_W + o.velocity_W * t;
+  const auto& w = o.waypoints;
+  if (o.loop) {
+    const double t0 = w.front().t_s, period = w.back().t_s - t0;
+    t = t0 + std::fmod(std::fmod(t - t0, period) + period, period);
+  }
+  if (t <= w.front().t_s) return w.front().center_W;
+  if (t >= w.back().t_s) return w.back().center_W;
+  const auto next = std::upper_bound(w.begin(), w.end(), t, [](double v, const auto& p) { return v < p.t_s; });
+  const auto prev = next - 1;
+  const double a = (t - prev->t_s) / (next->t_s - prev->t_s);
+  return prev->center_W + a * (next->center_W - prev->center_W);
+}
+
+Eigen::Vector3d velocityAt(const recordings::ObstacleSpec& o, double t) {
+  if (o.waypoints.empty()) return o.velocity_W;
+  const auto& w = o.waypoints;
+  if (o.loop) {
+    const double t0 = w.front().t_s, period = w.back().t_s - t0;
+    t = t0 + std::fmod(std::fmod(t - t0, period) + period, period);
+  } else if (t < w.front().t_s || t >= w.back().t_s) {
+    return Eigen::Vector3d::Zero();
+  }
+  auto next = std::upper_bound(w.begin(), w.end(), t, [](double v, const auto& p) { return v < p.t_s; });
+  if (next == w.end()) next = w.end() - 1;
+  const auto prev = next - 1;
+  return (next->center_W - prev->center_W) / (next->t_s - prev->t_s);
+}
+
 World buildWorld(const recordings::Scenario& scenario) {
   World world;
   Rng rng(scenario.seed);
-  for (const auto& o : scenario.obstacles) {
-    world.boxes.push_back({o.id, o.center_W, o.size_m});
-    for (int i = 0; i < o.n_points; ++i) world.points_W.push_back(samplePoint(rng, o));
+  Rng look(scenario.seed ^ 0x7e47u);  // texture patches: a stream of its own, so the points stay as they were
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
+    const auto& o = scenario.obstacles[k];
+    WorldObject obj;
+    obj.spec = &o;
+    obj.parts = shapeParts(o.shape, o.size_m);
+    obj.label = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 254));
+    obj.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+    if (!o.moving()) {
+      for (const auto& p : obj.parts) world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
+    }
+    for (int i = 0; i < o.n_points; ++i) {
+      const Eigen::Vector3d p_W = samplePoint(rng, o);
+      if (o.moving()) world.moving_points.push_back({k, p_W - o.center_W});
+      else world.points_W.push_back(p_W);
+    }
+    world.objects.push_back(std::move(obj));
   }
   return world;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -11,12 +12,42 @@
 
 namespace pav::trainer {
 
-struct World {
-  std::vector<vehicle::Box> boxes;
-  std::vector<Eigen::Vector3d> points_W;  // the "points" sensor's cloud, world frame
+/// A box of an obstacle's shape, relative to the obstacle's centre.
+struct Part {
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
 };
 
-/// Builds the world; the same scenario (and seed) gives the same points.
+/// An obstacle as the cameras see it: its parts, look and motion.
+struct WorldObject {
+  const recordings::ObstacleSpec* spec = nullptr;  // into the scenario the world was built from
+  std::vector<Part> parts;
+  std::uint8_t label = 1;  // in the object-id pass (trainer/render.hpp)
+  Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
+};
+
+/// A sampled point riding on a moving obstacle.
+struct MovingPoint {
+  std::size_t object = 0;  // index into World::objects
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
+};
+
+struct World {
+  std::vector<vehicle::Box> boxes;        // static obstacles' parts, for ODE and the clearance
+  std::vector<Eigen::Vector3d> points_W;  // the "points" sensor's cloud of static obstacles, world frame
+  std::vector<WorldObject> objects;       // every obstacle, for rendering
+  std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
+};
+
+/// Centre and velocity of an obstacle at time t (its waypoints, or its constant velocity).
+Eigen::Vector3d centerAt(const recordings::ObstacleSpec& obstacle, double t_s);
+Eigen::Vector3d velocityAt(const recordings::ObstacleSpec& obstacle, double t_s);
+
+/// The boxes of a shape filling size (a box is itself; a figure is head, torso, arms and legs).
+std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen::Vector3d& size_m);
+
+/// Builds the world; the same scenario (and seed) gives the same points. The world points into the scenario,
+/// which must outlive it.
 World buildWorld(const recordings::Scenario& scenario);
 
 /// Distance from p_W to the nearest box surface (0 inside); none without boxes.

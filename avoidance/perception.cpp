@@ -1,0 +1,334 @@
+#include "avoidance/perception.hpp"
+
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace pav::avoidance {
+namespace {
+
+[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
+  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
+}
+
+// PCL's VoxelGrid indexes cubes with 32-bit integers; past that it warns and returns the input unfiltered.
+// Checked here so a leaf too small for the cloud's extent degrades to "no voxel filter" silently and visibly
+// (n_reprojected == size) rather than spamming stderr from the tick.
+bool voxelIndexFits(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float leaf) {
+  double cells = 1.0;
+  for (int k = 0; k < 3; ++k) cells *= std::floor((hi[k] - lo[k]) / leaf) + 1.0;
+  return cells < static_cast<double>(std::numeric_limits<std::int32_t>::max());
+}
+
+void velocitiesFromLabels(Cloud& c, std::span<const Eigen::Vector3f> v_by_label,
+                          const std::vector<std::uint32_t>& labels) {
+  c.velocities_B.resize(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    c.velocities_B[i] = labels[i] < v_by_label.size() ? v_by_label[labels[i]] : Eigen::Vector3f::Zero();
+  }
+}
+
+// Labels carry ground-truth velocities through the grid: PCL takes each cube's majority label. False: the
+// cloud was left as it is.
+template <class PointT>
+bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const auto& p : c.points_B) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (c.points_B.empty() || !voxelIndexFits(lo, hi, leaf)) return false;
+  auto in = std::make_shared<pcl::PointCloud<PointT>>();
+  in->resize(c.points_B.size());
+  for (std::size_t i = 0; i < c.points_B.size(); ++i) {
+    auto& p = (*in)[i];
+    p.x = c.points_B[i].x();
+    p.y = c.points_B[i].y();
+    p.z = c.points_B[i].z();
+    if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) p.label = (*labels)[i];
+  }
+  in->is_dense = true;  // non-finite points were dropped before
+  pcl::VoxelGrid<PointT> grid;
+  grid.setInputCloud(in);
+  grid.setLeafSize(leaf, leaf, leaf);
+  pcl::PointCloud<PointT> out;
+  grid.filter(out);
+  c.points_B.resize(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) c.points_B[i] = Eigen::Vector3f(out[i].x, out[i].y, out[i].z);
+  if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) {
+    labels->resize(out.size());
+    for (std::size_t i = 0; i < out.size(); ++i) (*labels)[i] = out[i].label;
+  }
+  return true;
+}
+
+// Drops non-finite points, then thins. With labels, velocities are looked up per (centroid) label.
+void voxelImpl(Cloud& c, double leaf_m, std::span<const Eigen::Vector3f> v_by_label,
+               std::vector<std::uint32_t>* labels) {
+  const bool own_v = !labels && !c.velocities_B.empty() && c.velocities_B.size() == c.points_B.size();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < c.points_B.size(); ++i) {
+    if (!c.points_B[i].allFinite()) continue;
+    c.points_B[n] = c.points_B[i];
+    if (labels) (*labels)[n] = (*labels)[i];
+    if (own_v) c.velocities_B[n] = c.velocities_B[i];
+    ++n;
+  }
+  c.points_B.resize(n);
+  if (labels) labels->resize(n);
+  if (own_v) c.velocities_B.resize(n);
+  const bool thin = leaf_m > 0.0 && n > 0;
+  const auto leaf = static_cast<float>(leaf_m);
+  if (labels) {
+    if (thin) voxelPcl<pcl::PointXYZL>(c, leaf, labels);
+    velocitiesFromLabels(c, v_by_label, *labels);
+  } else if (thin && voxelPcl<pcl::PointXYZ>(c, leaf, nullptr)) {
+    c.velocities_B.clear();  // a caller's own velocities cannot follow the centroids: the static case
+  }
+}
+
+cv::Ptr<cv::StereoMatcher> makeMatcher(const MatcherParams& m) {
+  if (m.type == MatcherType::kBlockMatching) {
+    auto bm = cv::StereoBM::create(m.num_disparities, m.block_size);
+    bm->setMinDisparity(m.min_disparity);
+    bm->setPreFilterCap(m.prefilter_cap);
+    bm->setTextureThreshold(m.texture_threshold);
+    bm->setUniquenessRatio(m.uniqueness_ratio);
+    bm->setSpeckleWindowSize(m.speckle_window_size);
+    bm->setSpeckleRange(m.speckle_range);
+    bm->setDisp12MaxDiff(m.disp12_max_diff);
+    return bm;
+  }
+  const int area = m.block_size * m.block_size;
+  return cv::StereoSGBM::create(m.min_disparity, m.num_disparities, m.block_size, m.p1 > 0 ? m.p1 : 8 * area,
+                                m.p2 > 0 ? m.p2 : 32 * area, m.disp12_max_diff, m.prefilter_cap,
+                                m.uniqueness_ratio, m.speckle_window_size, m.speckle_range, cv::StereoSGBM::MODE_SGBM);
+}
+
+}  // namespace
+
+void validate(const MatcherParams& m) {
+  if (m.num_disparities < 16 || m.num_disparities % 16 != 0 || m.num_disparities > 512) {
+    bad("matcher.num_disparities", m.num_disparities, "must be a multiple of 16 in [16, 512]");
+  }
+  if (m.min_disparity < 0 || m.min_disparity > 256) bad("matcher.min_disparity", m.min_disparity, "must be in [0, 256]");
+  const bool bm = m.type == MatcherType::kBlockMatching;
+  if (m.block_size % 2 == 0 || m.block_size < (bm ? 5 : 1) || m.block_size > (bm ? 255 : 31)) {
+    bad("matcher.block_size", m.block_size, bm ? "must be odd, in [5, 255] for bm" : "must be odd, in [1, 31] for sgbm");
+  }
+  if (m.prefilter_cap < 1 || m.prefilter_cap > 63) bad("matcher.prefilter_cap", m.prefilter_cap, "must be in [1, 63]");
+  if (m.texture_threshold < 0) bad("matcher.texture_threshold", m.texture_threshold, "must be >= 0");
+  if (m.uniqueness_ratio < 0 || m.uniqueness_ratio > 100) {
+    bad("matcher.uniqueness_ratio", m.uniqueness_ratio, "must be in [0, 100]");
+  }
+  if (m.speckle_window_size < 0) bad("matcher.speckle_window_size", m.speckle_window_size, "must be >= 0");
+  if (m.speckle_range < 0) bad("matcher.speckle_range", m.speckle_range, "must be >= 0");
+  if (m.p1 < 0) bad("matcher.p1", m.p1, "must be >= 0");
+  if (m.p2 < 0 || (m.p2 > 0 && m.p2 <= m.p1)) bad("matcher.p2", m.p2, "must be 0 or > p1");
+}
+
+void validate(const CloudFilterParams& f) {
+  if (!(std::isfinite(f.min_depth_m) && f.min_depth_m > 0.0)) bad("range[0]", f.min_depth_m, "must be > 0 m");
+  if (!(std::isfinite(f.max_depth_m) && f.max_depth_m > f.min_depth_m)) {
+    bad("range[1]", f.max_depth_m, "must be finite and above range[0]");
+  }
+  if (!(std::isfinite(f.voxel_leaf_m) && f.voxel_leaf_m >= 0.0)) bad("voxel_leaf", f.voxel_leaf_m, "must be >= 0 m");
+  if (f.pixel_stride < 1 || f.pixel_stride > 16) bad("pixel_stride", f.pixel_stride, "must be in [1, 16]");
+}
+
+struct StereoPipeline::Impl {
+  cv::Ptr<cv::StereoMatcher> matcher;
+  cv::Mat disparity;  // CV_16S, kDisparityScale per pixel
+  std::vector<float> depth_of_fixed;  // z_C by fixed-point disparity: fx b 16 / d
+  std::vector<float> x_of_u, y_of_v;  // (u - cx) / fx, (v - cy) / fy
+  std::vector<std::uint32_t> labels;  // label of each reprojected point
+  std::vector<Eigen::Vector3f> v_by_label;  // the truth of the last reproject()
+  bool labelled = false;
+  Eigen::Matrix3f R_BC;
+  Eigen::Vector3f p_BL_B;
+  cv::Mat Q;  // the plain path's reprojection matrix
+};
+
+StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matcher, const CloudFilterParams& filter)
+    : rig_(rig), matcher_(matcher), filter_(filter), impl_(std::make_unique<Impl>()) {
+  validate(matcher);
+  validate(filter);
+  if (rig.camera.width_px <= matcher.num_disparities + matcher.min_disparity + matcher.block_size) {
+    bad("camera.width", rig.camera.width_px, "leaves no columns to match (num_disparities + block_size)");
+  }
+  auto& m = *impl_;
+  m.matcher = makeMatcher(matcher);
+  const int w = rig.camera.width_px, h = rig.camera.height_px;
+  m.disparity = cv::Mat(h, w, CV_16S, cv::Scalar(-kDisparityScale));
+  const double fx = rig.camera.fx(), fb = fx * rig.baseline_m;
+  const int max_fixed = (matcher.min_disparity + matcher.num_disparities) * kDisparityScale + 1;
+  m.depth_of_fixed.assign(static_cast<std::size_t>(max_fixed) + 1, std::numeric_limits<float>::infinity());
+  for (int d = 1; d <= max_fixed; ++d) {
+    m.depth_of_fixed[static_cast<std::size_t>(d)] = static_cast<float>(fb * kDisparityScale / d);
+  }
+  m.x_of_u.resize(static_cast<std::size_t>(w));
+  m.y_of_v.resize(static_cast<std::size_t>(h));
+  for (int u = 0; u < w; ++u) m.x_of_u[static_cast<std::size_t>(u)] = static_cast<float>((u - rig.camera.cx()) / fx);
+  for (int v = 0; v < h; ++v) m.y_of_v[static_cast<std::size_t>(v)] = static_cast<float>((v - rig.camera.cy()) / fx);
+  m.R_BC = rig.R_BC().cast<float>();
+  m.p_BL_B = rig.p_BL_B.cast<float>();
+  // Q of cv::stereoRectify for this rig: W = d / b, Z = fx / W.
+  m.Q = (cv::Mat_<double>(4, 4) << 1, 0, 0, -rig.camera.cx(), 0, 1, 0, -rig.camera.cy(), 0, 0, 0, fx, 0, 0,
+         1.0 / rig.baseline_m, 0);
+}
+
+StereoPipeline::~StereoPipeline() = default;
+
+bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
+  const int w = rig_.camera.width_px, h = rig_.camera.height_px;
+  if (!left.data || !right.data || left.width != w || left.height != h || right.width != w || right.height != h) {
+    impl_->disparity.setTo(cv::Scalar(-kDisparityScale));
+    return false;
+  }
+  // OpenCV wants non-const Mats; compute() only reads its inputs.
+  const cv::Mat l(h, w, CV_8UC1, const_cast<std::uint8_t*>(left.data));
+  const cv::Mat r(h, w, CV_8UC1, const_cast<std::uint8_t*>(right.data));
+  try {
+    impl_->matcher->compute(l, r, impl_->disparity);
+  } catch (const cv::Exception&) {
+    impl_->disparity.setTo(cv::Scalar(-kDisparityScale));  // the tick degrades to no data
+    return false;
+  }
+  return true;
+}
+
+void StereoPipeline::setDisparity(std::span<const std::int16_t> d) {
+  auto& disp = impl_->disparity;
+  if (d.size() != disp.total()) return;
+  std::copy(d.begin(), d.end(), disp.ptr<std::int16_t>());
+}
+
+std::span<const std::int16_t> StereoPipeline::disparity() const {
+  return {impl_->disparity.ptr<std::int16_t>(), impl_->disparity.total()};
+}
+
+double StereoPipeline::depthOf(std::int16_t d) const {
+  if (d <= 0) return std::numeric_limits<double>::infinity();
+  return rig_.camera.fx() * rig_.baseline_m * kDisparityScale / d;
+}
+
+void StereoPipeline::reproject(const VelocityLabels* truth, Cloud& out) {
+  auto& m = *impl_;
+  out.clear();
+  m.labels.clear();
+  const int w = rig_.camera.width_px, h = rig_.camera.height_px;
+  const auto zmin = static_cast<float>(filter_.min_depth_m), zmax = static_cast<float>(filter_.max_depth_m);
+  const auto n_fixed = static_cast<int>(m.depth_of_fixed.size());
+  // p_B = R_BC (x z, y z, z) + p_BL = z (x c0 + y c1 + c2) + p_BL, with c_k the columns of R_BC.
+  const Eigen::Vector3f c0 = m.R_BC.col(0), c1 = m.R_BC.col(1), c2 = m.R_BC.col(2);
+  const int step = filter_.pixel_stride;
+  for (int v = 0; v < h; v += step) {
+    const std::int16_t* row = m.disparity.ptr<std::int16_t>(v);
+    const Eigen::Vector3f row_dir = m.y_of_v[static_cast<std::size_t>(v)] * c1 + c2;
+    for (int u = 0; u < w; u += step) {
+      const int d = row[u];
+      if (d <= 0 || d >= n_fixed) continue;  // invalid match (OpenCV marks them below min_disparity)
+      const float z = m.depth_of_fixed[static_cast<std::size_t>(d)];
+      if (z < zmin || z > zmax) continue;
+      out.points_B.push_back(z * (m.x_of_u[static_cast<std::size_t>(u)] * c0 + row_dir) + m.p_BL_B);
+      if (truth && truth->labels) m.labels.push_back(truth->labels[static_cast<std::size_t>(v * w + u)]);
+    }
+  }
+  out.n_reprojected = out.points_B.size();
+  m.labelled = truth && truth->labels;
+  m.v_by_label.clear();
+  if (m.labelled) {
+    m.v_by_label.assign(truth->v_WP_B_by_label.begin(), truth->v_WP_B_by_label.end());
+    velocitiesFromLabels(out, m.v_by_label, m.labels);
+  }
+}
+
+void StereoPipeline::voxel(Cloud& out) {
+  // The labels of reproject() travel with the points; velocities are looked up again per centroid.
+  auto& m = *impl_;
+  if (m.labelled && m.labels.size() == out.points_B.size()) {
+    voxelImpl(out, filter_.voxel_leaf_m, m.v_by_label, &m.labels);
+  } else {
+    voxelImpl(out, filter_.voxel_leaf_m, {}, nullptr);
+  }
+}
+
+void StereoPipeline::process(const GrayView& left, const GrayView& right, const VelocityLabels* truth, Cloud& out) {
+  if (!match(left, right)) {
+    out.clear();
+    return;
+  }
+  reproject(truth, out);
+  voxel(out);
+}
+
+void StereoPipeline::plainPath(Cloud& out) {
+  auto& m = *impl_;
+  cv::Mat disp_f, xyz;
+  m.disparity.convertTo(disp_f, CV_32F, 1.0 / kDisparityScale);
+  cv::reprojectImageTo3D(disp_f, xyz, m.Q, true);  // missing disparities go to z = 10000
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud_C(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud_C->reserve(xyz.total());
+  const auto zmin = static_cast<float>(filter_.min_depth_m), zmax = static_cast<float>(filter_.max_depth_m);
+  for (int v = 0; v < xyz.rows; ++v) {
+    const auto* row = xyz.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < xyz.cols; ++u) {
+      const cv::Vec3f& p = row[u];
+      if (std::isfinite(p[2]) && p[2] >= zmin && p[2] <= zmax) cloud_C->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+    }
+  }
+  out.clear();
+  out.n_reprojected = cloud_C->size();
+  pcl::PointCloud<pcl::PointXYZ> thinned;
+  if (filter_.voxel_leaf_m > 0.0 && !cloud_C->empty()) {
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(cloud_C);
+    const auto leaf = static_cast<float>(filter_.voxel_leaf_m);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.filter(thinned);
+  } else {
+    thinned = *cloud_C;
+  }
+  out.points_B.reserve(thinned.size());
+  for (const auto& p : thinned) out.points_B.push_back(m.R_BC * Eigen::Vector3f(p.x, p.y, p.z) + m.p_BL_B);
+}
+
+void depthCloud(const PinholeCamera& camera, const Eigen::Isometry3d& X_BC, const DepthView& depth,
+                const CloudFilterParams& filter, const VelocityLabels* truth, Cloud& out) {
+  out.clear();
+  const int w = camera.width_px, h = camera.height_px;
+  if (!depth.data || depth.width != w || depth.height != h) return;
+  const auto fx = static_cast<float>(camera.fx()), cx = static_cast<float>(camera.cx()),
+             cy = static_cast<float>(camera.cy());
+  const Eigen::Matrix3f R = X_BC.linear().cast<float>();
+  const Eigen::Vector3f t = X_BC.translation().cast<float>();
+  const auto zmin = static_cast<float>(filter.min_depth_m), zmax = static_cast<float>(filter.max_depth_m);
+  const bool labelled = truth && truth->labels;
+  std::vector<std::uint32_t> labels;
+  const int step = filter.pixel_stride;
+  for (int v = 0; v < h; v += step) {
+    const float y = (static_cast<float>(v) - cy) / fx;
+    for (int u = 0; u < w; u += step) {
+      const std::size_t i = static_cast<std::size_t>(v * w + u);
+      const float z = depth.data[i];
+      if (!(z >= zmin && z <= zmax)) continue;  // also drops NaN and no-return pixels
+      out.points_B.push_back(R * Eigen::Vector3f((static_cast<float>(u) - cx) / fx * z, y * z, z) + t);
+      if (labelled) labels.push_back(truth->labels[i]);
+    }
+  }
+  out.n_reprojected = out.points_B.size();
+  voxelImpl(out, filter.voxel_leaf_m, labelled ? truth->v_WP_B_by_label : std::span<const Eigen::Vector3f>{},
+            labelled ? &labels : nullptr);
+}
+
+void voxelFilter(Cloud& cloud, double leaf_m) { voxelImpl(cloud, leaf_m, {}, nullptr); }
+
+}  // namespace pav::avoidance

@@ -1,0 +1,179 @@
+// One 752x480 stereo frame stage by stage (render both eyes, match, reproject, voxel) and in total, against
+// the plain path (full-image reprojectImageTo3D into a PCL cloud, then VoxelGrid) in the same run; and the
+// head-on scenario flown with the stereo sensor at 20 Hz. Wall-clock time throughout: OSMesa and OpenCV work on
+// threads of their own, which the CPU time of this thread would not count.
+#include <benchmark/benchmark.h>
+
+#include "avoidance/perception.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/camera_sensor.hpp"
+#include "trainer/render.hpp"
+#include "trainer/session_loop.hpp"
+#include "trainer/world.hpp"
+
+namespace {
+
+// The paper's street in miniature: the head-on cube, a textured building each side, textured ground.
+struct Frame {
+  pav::recordings::Scenario sc;
+  pav::trainer::World world;
+  pav::trainer::RenderScene scene;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  Frame() {
+    // The stereo sensor of paper-headon-stereo.json, a textured ground (the heavier case).
+    sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon-stereo.json");
+    sc.scene.ground = pav::recordings::SceneSpec::Ground::kTextured;
+    pav::recordings::ObstacleSpec left, right;
+    left.id = 2;
+    left.center_W = Eigen::Vector3d(14, 9, 6);
+    left.size_m = Eigen::Vector3d(20, 6, 12);
+    right = left;
+    right.id = 3;
+    right.center_W.y() = -9;
+    sc.obstacles.push_back(left);
+    sc.obstacles.push_back(right);
+    world = pav::trainer::buildWorld(sc);
+    scene = pav::trainer::sceneAt(sc, world, 0.0);
+    X_WB.translation() = Eigen::Vector3d(7.0, 0.0, 1.0);  // 4 m short of the cube's face
+  }
+  const pav::avoidance::StereoRig& rig() const { return sc.sensor.rig; }
+};
+
+Frame& frame() {
+  static Frame f;
+  return f;
+}
+
+struct Eyes {
+  pav::trainer::Renderer renderer{frame().rig().camera};
+  pav::trainer::EyeImage left, right;
+  void render() {
+    renderer.render(frame().scene, frame().X_WB * frame().rig().X_BL(), left, false, false);
+    renderer.render(frame().scene, frame().X_WB * frame().rig().X_BR(), right, false, false);
+  }
+  pav::avoidance::GrayView l() const { return {left.grey.data(), left.width, left.height}; }
+  pav::avoidance::GrayView r() const { return {right.grey.data(), right.width, right.height}; }
+};
+
+Eyes& eyes() {
+  static Eyes e;
+  static bool once = (e.render(), true);
+  (void)once;
+  return e;
+}
+
+pav::avoidance::StereoPipeline& pipeline() {
+  static pav::avoidance::StereoPipeline p(frame().rig(), frame().sc.sensor.matcher, frame().sc.sensor.filter);
+  return p;
+}
+
+void perFrame(benchmark::State& state) {
+  state.counters["rate"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void renderEyes(benchmark::State& state) {
+  Eyes e;
+  for (auto _ : state) e.render();
+  perFrame(state);
+}
+
+void match(benchmark::State& state) {
+  auto& e = eyes();
+  for (auto _ : state) pipeline().match(e.l(), e.r());
+  perFrame(state);
+}
+
+void reproject(benchmark::State& state) {
+  auto& e = eyes();
+  pipeline().match(e.l(), e.r());
+  pav::avoidance::Cloud cloud;
+  for (auto _ : state) pipeline().reproject(nullptr, cloud);
+  state.counters["points"] = static_cast<double>(cloud.points_B.size());
+  perFrame(state);
+}
+
+void voxel(benchmark::State& state) {
+  auto& e = eyes();
+  pipeline().match(e.l(), e.r());
+  pav::avoidance::Cloud full, cloud;
+  pipeline().reproject(nullptr, full);
+  for (auto _ : state) {
+    state.PauseTiming();
+    cloud = full;
+    state.ResumeTiming();
+    pav::avoidance::voxelFilter(cloud, frame().sc.sensor.filter.voxel_leaf_m);
+  }
+  state.counters["points"] = static_cast<double>(cloud.points_B.size());
+  perFrame(state);
+}
+
+// The candidate: everything a capture does (render both eyes, match, reproject, voxel).
+void total(benchmark::State& state) {
+  Eyes e;
+  pav::avoidance::Cloud cloud;
+  for (auto _ : state) {
+    e.render();
+    pipeline().process(e.l(), e.r(), nullptr, cloud);
+  }
+  state.counters["points"] = static_cast<double>(cloud.points_B.size());
+  perFrame(state);
+}
+
+// The baseline: the same render and match, then the plain path.
+void plain(benchmark::State& state) {
+  Eyes e;
+  pav::avoidance::Cloud cloud;
+  for (auto _ : state) {
+    e.render();
+    pipeline().match(e.l(), e.r());
+    pipeline().plainPath(cloud);
+  }
+  state.counters["points"] = static_cast<double>(cloud.points_B.size());
+  perFrame(state);
+}
+
+// The plain path's reproject + voxel alone, against the fast reproject + voxel.
+void plainStages(benchmark::State& state) {
+  auto& e = eyes();
+  pipeline().match(e.l(), e.r());
+  pav::avoidance::Cloud cloud;
+  for (auto _ : state) pipeline().plainPath(cloud);
+  perFrame(state);
+}
+
+void fastStages(benchmark::State& state) {
+  auto& e = eyes();
+  pipeline().match(e.l(), e.r());
+  pav::avoidance::Cloud cloud;
+  for (auto _ : state) {
+    pipeline().reproject(nullptr, cloud);
+    pipeline().voxel(cloud);
+  }
+  perFrame(state);
+}
+
+// Head-on with the stereo sensor at 20 Hz: simulated seconds per wall second.
+void headonStereo(benchmark::State& state) {
+  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon-stereo.json");
+  sc.duration_s = 10.0;
+  for (auto _ : state) {
+    pav::trainer::LoopOptions options;
+    options.record_frames = false;
+    auto session = pav::trainer::runSession(sc, options);
+    benchmark::DoNotOptimize(session.summary);
+  }
+  state.counters["rate"] =
+      benchmark::Counter(sc.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK(renderEyes)->Name("stereo_frame/stage_render_both_eyes")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(match)->Name("stereo_frame/stage_match")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(reproject)->Name("stereo_frame/stage_reproject")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(voxel)->Name("stereo_frame/stage_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(total)->Name("stereo_frame/total")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(plain)->Name("stereo_frame/plain_total")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fastStages)->Name("stereo_frame/reproject_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(plainStages)->Name("stereo_frame/plain_reproject_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(headonStereo)->Name("sim/headon_stereo_20hz")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);

@@ -1,0 +1,101 @@
+// The renderer against geometry known in closed form.
+#include "trainer/render.hpp"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+namespace {
+
+using pav::trainer::EyeImage;
+using pav::trainer::RenderBox;
+using pav::trainer::Renderer;
+using pav::trainer::RenderScene;
+
+// A camera at the origin looking along world +x, level (optical z = world x, optical x = world -y).
+Eigen::Isometry3d lookingAlongX(const Eigen::Vector3d& p_W) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = pav::avoidance::R_BC_forward();
+  X.translation() = p_W;
+  return X;
+}
+
+RenderScene wallAt(double x, bool textured) {
+  RenderScene scene;
+  scene.ground = pav::trainer::GroundStyle::kNone;
+  RenderBox wall;
+  wall.center_W = Eigen::Vector3d(x + 0.5, 0.0, 0.0);
+  wall.size_m = Eigen::Vector3d(1.0, 40.0, 40.0);
+  wall.label = 7;
+  wall.textured = textured;
+  scene.boxes.push_back(wall);
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("render: depth of a wall 3 m ahead is 3 m at every pixel, labels name it", "[functional]") {
+  pav::avoidance::PinholeCamera cam;  // 752 x 480, 98 deg
+  Renderer r(cam);
+  EyeImage img;
+  r.render(wallAt(3.0, true), lookingAlongX(Eigen::Vector3d::Zero()), img);
+  REQUIRE(img.width == 752);
+  REQUIRE(img.depth_m.size() == 752u * 480u);
+  double worst = 0.0;
+  for (float z : img.depth_m) worst = std::max(worst, std::abs(double(z) - 3.0));
+  CHECK(worst < 1e-3);
+  CHECK(std::all_of(img.labels.begin(), img.labels.end(), [](std::uint8_t l) { return l == 7; }));
+}
+
+TEST_CASE("render: the pinhole model holds: a box edge lands on the predicted column", "[functional]") {
+  pav::avoidance::PinholeCamera cam;
+  Renderer r(cam);
+  RenderScene scene;
+  scene.ground = pav::trainer::GroundStyle::kNone;
+  RenderBox b;  // its left edge (world +y) 0.5 m right of the axis at 4 m depth: optical x = +0.5
+  b.center_W = Eigen::Vector3d(4.5, -2.5, 0.0);
+  b.size_m = Eigen::Vector3d(1.0, 4.0, 4.0);
+  b.label = 3;
+  scene.boxes.push_back(b);
+  EyeImage img;
+  r.render(scene, lookingAlongX(Eigen::Vector3d::Zero()), img);
+  const double u_edge = cam.cx() + cam.fx() * 0.5 / 4.0;
+  const int row = 240;
+  int first = -1;
+  for (int u = 0; u < img.width; ++u) {
+    if (img.labels[static_cast<std::size_t>(row * img.width + u)] == 3) {
+      first = u;
+      break;
+    }
+  }
+  CHECK(std::abs(first - u_edge) <= 1.0);
+  // Sky above the box's top (2 m at 4 m depth is row cy - fx / 2 ... beyond the image): sky only at the left.
+  CHECK(img.labels[static_cast<std::size_t>(row * img.width)] == pav::trainer::kSkyLabel);
+  CHECK(std::isinf(img.depth_m[static_cast<std::size_t>(row * img.width)]));
+}
+
+TEST_CASE("render: same scene, same pose, same bytes", "[functional]") {
+  pav::avoidance::PinholeCamera cam;
+  Renderer r(cam);
+  EyeImage a, b;
+  const auto scene = wallAt(2.0, true);
+  r.render(scene, lookingAlongX(Eigen::Vector3d(0, 0.1, 0.2)), a);
+  r.render(wallAt(5.0, false), lookingAlongX(Eigen::Vector3d::Zero()), b);  // something else in between
+  r.render(scene, lookingAlongX(Eigen::Vector3d(0, 0.1, 0.2)), b);
+  CHECK(a.grey == b.grey);
+  CHECK(a.depth_m == b.depth_m);
+  CHECK(a.labels == b.labels);
+}
+
+TEST_CASE("render: textured facades carry texture, plain ones are uniform", "[functional]") {
+  pav::avoidance::PinholeCamera cam;
+  Renderer r(cam);
+  const auto spread = [&](bool textured) {
+    EyeImage img;
+    r.render(wallAt(3.0, textured), lookingAlongX(Eigen::Vector3d::Zero()), img);
+    const auto [lo, hi] = std::minmax_element(img.grey.begin(), img.grey.end());
+    return int(*hi) - int(*lo);
+  };
+  CHECK(spread(true) > 100);
+  CHECK(spread(false) == 0);
+}

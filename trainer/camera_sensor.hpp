@@ -1,0 +1,109 @@
+// Sensors with their own clock, and the camera sensors of issue 3: a stereo
+// rig (render both eyes, block matching, voxel grid) and an ideal depth camera
+// (the depth buffer, optional noise and dropout). Timing: a capture every
+// 1/rate_hz (on the first control tick at or after it), delivered latency_s
+// later; the field uses the newest delivered cloud; older than max_age_s it is
+// no data (valid = false, the loop records sensor_stale).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "avoidance/perception.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/render.hpp"
+#include "trainer/rng.hpp"
+#include "trainer/sensor.hpp"
+#include "trainer/world.hpp"
+
+namespace pav::trainer {
+
+/// What a camera saw at time t: the world's boxes at their positions then.
+RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s);
+
+/// Velocities by render label, rotated into the body frame of the vehicle at state (ground truth).
+std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t_s, const vehicle::VehicleState& state);
+
+/// A sensor that captures at its own rate and delivers after a latency.
+class TimedSensor : public Sensor {
+ public:
+  TimedSensor(const recordings::SensorSpec& spec, int physics_hz);
+  SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) final;
+  std::int64_t captures() const { return captures_; }
+
+ protected:
+  /// One capture at this tick from this state, into out (body frame of that state).
+  virtual void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) = 0;
+
+ private:
+  struct Pending {
+    std::int64_t capture_tick = 0, deliver_tick = 0;
+    avoidance::Cloud cloud;
+  };
+  double rate_hz_;
+  std::int64_t latency_ticks_, max_age_ticks_;
+  int physics_hz_;
+  std::int64_t next_index_ = 0, captures_ = 0;
+  std::vector<Pending> pending_;  // captured, not yet delivered, in capture order
+  std::optional<Pending> current_;
+};
+
+/// The stereo rig of the paper: left/right renders -> StereoBM/SGBM -> reprojection -> crop -> voxel grid.
+class StereoSensor : public TimedSensor {
+ public:
+  /// The scenario and world must outlive the sensor.
+  StereoSensor(const recordings::Scenario& scenario, const World& world);
+  std::string name() const override { return "stereo"; }
+  const EyeImage& left() const { return left_; }
+  const EyeImage& right() const { return right_; }
+  const avoidance::Cloud& lastCapture() const { return last_; }
+
+ protected:
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+
+ private:
+  const recordings::Scenario& scenario_;
+  const World& world_;
+  Renderer renderer_;
+  avoidance::StereoPipeline pipeline_;
+  EyeImage left_, right_;
+  avoidance::Cloud last_;
+};
+
+/// An ideal depth camera at the left eye's pose, optionally noisy (seeded, pinned sampler).
+class DepthSensor : public TimedSensor {
+ public:
+  DepthSensor(const recordings::Scenario& scenario, const World& world);
+  std::string name() const override { return "depth"; }
+  const EyeImage& image() const { return image_; }
+
+ protected:
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+
+ private:
+  const recordings::Scenario& scenario_;
+  const World& world_;
+  Renderer renderer_;
+  Rng rng_;
+  EyeImage image_;
+};
+
+/// The points sensor behind a rate and a latency.
+class TimedPointsSensor : public TimedSensor {
+ public:
+  TimedPointsSensor(const recordings::Scenario& scenario, const World& world);
+  std::string name() const override { return "points"; }
+
+ protected:
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+
+ private:
+  PointsSensor points_;
+};
+
+/// The scenario's sensor: points (untimed when rate_hz is 0), stereo or depth.
+std::unique_ptr<Sensor> makeSensor(const recordings::Scenario& scenario, const World& world);
+
+}  // namespace pav::trainer

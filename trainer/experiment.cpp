@@ -1,0 +1,174 @@
+#include "trainer/experiment.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "avoidance/field.hpp"
+#include "avoidance/perception_plot.hpp"
+#include "trainer/heatmap.hpp"
+
+namespace pav::trainer {
+
+Eigen::Vector3d opticalControl(const avoidance::ConverterParams& c, const Eigen::Vector3d& F_C) {
+  constexpr int kBodyAxis[3] = {1, 2, 0};
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  if (!F_C.allFinite()) return u;
+  for (int k = 0; k < 3; ++k) {
+    const int b = kBodyAxis[k];
+    const double f = std::clamp(F_C[k], -c.f_max[b], c.f_max[b]);
+    const double v = f * c.u_max[b] / c.f_max[b];
+    u[k] = std::abs(v) < c.deadband ? 0.0 : v;
+  }
+  return u;
+}
+
+recordings::Session runExperiment(const recordings::Scenario& sc, const World& world, Sensor& sensor,
+                                  const Eigen::Matrix3d& R_BC, const LoopOptions& options) {
+  recordings::Session session;
+  session.scenario = sc;
+  session.sensor = sensor.name();
+  session.pilot = "none";
+  vehicle::VehicleState s;  // on a tripod: level, still, heading +x
+  s.p_WB = sc.initial_position_W;
+  const Eigen::Matrix3d R_CB = R_BC.transpose();
+  const double dt = 1.0 / sc.physics_hz;
+  const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
+  const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
+  bool in_soi = false, sensor_ok = true;
+  const auto event = [&](std::int64_t tick, double t, std::string type, std::string detail) {
+    session.events.push_back({tick, t, std::move(type), std::move(detail)});
+    if (options.on_event) options.on_event(session.events.back());
+  };
+  for (std::int64_t tick = 0; tick <= n_ticks; tick += ticks_per_control) {
+    const double t = static_cast<double>(tick) * dt;
+    const SensorReading reading = sensor.read(tick, t, s);
+    avoidance::CloudField cloud;
+    cloud.closest_m = std::numeric_limits<double>::infinity();
+    if (reading.valid) {
+      cloud = reading.velocities_B.empty()
+                  ? avoidance::cloudField(sc.field, reading.points_B, Eigen::Vector3d::Zero())
+                  : avoidance::cloudField(sc.field, reading.points_B, Eigen::Vector3d::Zero(), reading.velocities_B);
+    }
+    const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
+    if (reading.valid != sensor_ok) {
+      sensor_ok = reading.valid;
+      event(tick, t, sensor_ok ? "sensor_fresh" : "sensor_stale", "cloud age " + std::to_string(reading.age_s) + " s");
+    }
+    if ((cloud.n_in_set > 0) != in_soi) {
+      in_soi = !in_soi;
+      event(tick, t, in_soi ? "soi_enter" : "soi_exit", std::to_string(cloud.n_in_set) + " points in the SOI");
+    }
+    recordings::Frame f;
+    f.tick = tick;
+    f.t_s = t;
+    f.p_WB = s.p_WB;
+    f.pilot = {};
+    f.sensor_valid = reading.valid;
+    f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
+    f.total = f.avoidance;  // what would be added to the pilot's command; nothing flies
+    f.F_rep_B = cloud.force_total_B;
+    f.F_capped_B = correction.force_capped_B;
+    f.n_points = cloud.n_points;
+    f.n_in_soi = cloud.n_in_set;
+    f.n_nonfinite = cloud.n_nonfinite;
+    if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+    if (auto d = distanceToBoxes(world.boxes, s.p_WB)) f.clearance_m = *d;
+    f.F_rep_C = R_CB * cloud.force_total_B;
+    f.control_C = opticalControl(sc.converter, *f.F_rep_C);
+    if (f.closest_point_m) {
+      session.summary.min_closest_point_m =
+          std::min(session.summary.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
+    }
+    session.summary.duration_s = t;
+    if (options.on_frame) options.on_frame(f);
+    if (options.record_frames) session.frames.push_back(f);
+    if (options.should_stop && options.should_stop()) {
+      session.summary.status = "aborted";
+      break;
+    }
+    if (options.pace) options.pace(t);
+  }
+  session.summary.final_position_W = s.p_WB;
+  session.summary.max_altitude_m = s.p_WB.z();
+  return session;
+}
+
+ExperimentStats experimentStats(const recordings::Session& session) {
+  ExperimentStats st;
+  st.frames = session.frames.size();
+  for (const auto& f : session.frames) {
+    if (f.n_in_soi == 0 || !f.F_rep_C || !f.control_C) continue;
+    const Eigen::Vector3d& F = *f.F_rep_C;
+    const Eigen::Vector3d& u = *f.control_C;
+    const bool first = st.frames_in_soi++ == 0;
+    int dom = -1;
+    double best = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      AxisStats& a = st.axis[k];
+      a.f_min = first ? F[k] : std::min(a.f_min, F[k]);
+      a.f_max = first ? F[k] : std::max(a.f_max, F[k]);
+      a.u_min = first ? u[k] : std::min(a.u_min, u[k]);
+      a.u_max = first ? u[k] : std::max(a.u_max, u[k]);
+      a.f_mean += F[k];
+      a.u_mean += u[k];
+      if (std::abs(u[k]) > best) {
+        best = std::abs(u[k]);
+        dom = k;
+      } else if (std::abs(u[k]) == best && best > 0.0) {
+        dom = -1;
+      }
+    }
+    if (dom >= 0) st.axis[dom].dominant_share += 1.0;
+  }
+  if (st.frames_in_soi > 0) {
+    for (auto& a : st.axis) {
+      const auto n = static_cast<double>(st.frames_in_soi);
+      a.f_mean /= n;
+      a.u_mean /= n;
+      a.dominant_share /= n;
+    }
+  }
+  return st;
+}
+
+void writeExperimentPlot(const recordings::Session& session, const std::string& png_path) {
+  std::vector<double> t;
+  avoidance::PlotPanel force{"repulsive force, left camera optical frame (x right, y down, z forward)", {}, 0, 0, {}};
+  avoidance::PlotPanel control{"control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}};
+  avoidance::PlotPanel range{"nearest cloud point [m] (dashed: r_soi)", {}, 0.0, 0.0, {}};
+  const std::array<std::array<std::uint8_t, 3>, 3> colours{{{214, 39, 40}, {44, 160, 44}, {31, 119, 180}}};
+  const char* f_names[3] = {"F_x", "F_y", "F_z"};
+  const char* u_names[3] = {"u_x roll", "u_y -thrust", "u_z pitch"};
+  for (int k = 0; k < 3; ++k) {
+    force.series.push_back({f_names[k], {}, colours[static_cast<std::size_t>(k)]});
+    control.series.push_back({u_names[k], {}, colours[static_cast<std::size_t>(k)]});
+  }
+  range.series.push_back({"nearest", {}, {90, 90, 90}});
+  const double db = session.scenario.converter.deadband;
+  if (db > 0) control.guides = {db, -db};
+  const double r_soi = session.scenario.field.r_soi_m;
+  range.guides = {r_soi};
+  double r_top = r_soi;
+  for (const auto& f : session.frames) {
+    t.push_back(f.t_s);
+    const Eigen::Vector3d F = f.F_rep_C.value_or(Eigen::Vector3d::Constant(std::nan("")));
+    const Eigen::Vector3d u = f.control_C.value_or(Eigen::Vector3d::Constant(std::nan("")));
+    for (std::size_t k = 0; k < 3; ++k) {
+      force.series[k].y.push_back(F[static_cast<int>(k)]);
+      control.series[k].y.push_back(u[static_cast<int>(k)]);
+    }
+    const double d = f.closest_point_m.value_or(std::nan(""));
+    range.series[0].y.push_back(d);
+    if (std::isfinite(d)) r_top = std::max(r_top, d);
+  }
+  range.y_min = 0.0;
+  range.y_max = std::min(1.2 * r_top, 4.0 * r_soi);
+  const int width = 1100, panel_h = 220;
+  const std::string title = session.scenario.name + " (" + session.sensor + " sensor)";
+  const auto rgb = avoidance::renderLinePlot(title, t, {force, control, range}, width, panel_h);
+  writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
+}
+
+}  // namespace pav::trainer
