@@ -95,6 +95,23 @@ void voxelImpl(Cloud& c, double leaf_m, std::span<const Eigen::Vector3f> v_by_la
   }
 }
 
+// Block matching fattens foreground objects by up to half a block: pixels just outside a moving object get
+// its disparity, but the label pass shows the background there. A static label next to a moving object
+// within that half block takes the nearest moving label (a cross search), so its velocity follows its depth.
+std::uint32_t truthLabel(const VelocityLabels& t, int u, int v, int w, int h, int radius) {
+  const auto moving = [&](std::uint8_t l) { return l < t.v_WP_B_by_label.size() && !t.v_WP_B_by_label[l].isZero(); };
+  const auto at = [&](int uu, int vv) { return t.labels[static_cast<std::size_t>(vv * w + uu)]; };
+  const std::uint8_t own = at(u, v);
+  if (moving(own)) return own;
+  for (int k = 1; k <= radius; ++k) {
+    if (u - k >= 0 && moving(at(u - k, v))) return at(u - k, v);
+    if (u + k < w && moving(at(u + k, v))) return at(u + k, v);
+    if (v - k >= 0 && moving(at(u, v - k))) return at(u, v - k);
+    if (v + k < h && moving(at(u, v + k))) return at(u, v + k);
+  }
+  return own;
+}
+
 cv::Ptr<cv::StereoMatcher> makeMatcher(const MatcherParams& m) {
   if (m.type == MatcherType::kBlockMatching) {
     auto bm = cv::StereoBM::create(m.num_disparities, m.block_size);
@@ -239,7 +256,7 @@ void StereoPipeline::reproject(const VelocityLabels* truth, Cloud& out) {
       const float z = m.depth_of_fixed[static_cast<std::size_t>(d)];
       if (z < zmin || z > zmax) continue;
       out.points_B.push_back(z * (m.x_of_u[static_cast<std::size_t>(u)] * c0 + row_dir) + m.p_BL_B);
-      if (truth && truth->labels) m.labels.push_back(truth->labels[static_cast<std::size_t>(v * w + u)]);
+      if (truth && truth->labels) m.labels.push_back(truthLabel(*truth, u, v, w, h, matcher_.block_size / 2));
     }
   }
   out.n_reprojected = out.points_B.size();

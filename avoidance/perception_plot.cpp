@@ -31,7 +31,7 @@ double niceStep(double span, int n) {
 
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height) {
-  constexpr int kTop = 34, kLeft = 64, kRight = 150, kBottom = 36, kGap = 26;
+  constexpr int kTop = 52, kLeft = 64, kRight = 150, kBottom = 36, kGap = 30;
   const int n = static_cast<int>(panels.size());
   const int height = kTop + n * panel_height + (n - 1) * kGap + kBottom;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));

@@ -52,14 +52,14 @@ TEST_CASE("render: the pinhole model holds: a box edge lands on the predicted co
   Renderer r(cam);
   RenderScene scene;
   scene.ground = pav::trainer::GroundStyle::kNone;
-  RenderBox b;  // its left edge (world +y) 0.5 m right of the axis at 4 m depth: optical x = +0.5
-  b.center_W = Eigen::Vector3d(4.5, -2.5, 0.0);
-  b.size_m = Eigen::Vector3d(1.0, 4.0, 4.0);
+  RenderBox b;  // a thin board, its left edge (world +y) 0.5 m right of the axis at 4 m depth: optical x = +0.5
+  b.center_W = Eigen::Vector3d(4.005, -2.5, 0.0);
+  b.size_m = Eigen::Vector3d(0.01, 4.0, 4.0);
   b.label = 3;
   scene.boxes.push_back(b);
   EyeImage img;
   r.render(scene, lookingAlongX(Eigen::Vector3d::Zero()), img);
-  const double u_edge = cam.cx() + cam.fx() * 0.5 / 4.0;
+  const double u_edge = cam.cx() + cam.fx() * 0.5 / 4.01;  // the board's back edge, the one seen first
   const int row = 240;
   int first = -1;
   for (int u = 0; u < img.width; ++u) {
