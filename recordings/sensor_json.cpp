@@ -151,7 +151,7 @@ void readObstacleLook(ObjectReader& r, ObstacleSpec& o) {
   r.vec3("velocity", o.velocity_W);
   if (r.has("waypoints")) {
     const auto& list = r.at("waypoints");
-    if (!list.is_array() || list.empty()) r.fail("waypoints", list, "must be a non-empty array of {t, center}");
+    if (!list.is_array()) r.fail("waypoints", list, "must be an array of {t, center} (empty: no path)");
     for (std::size_t i = 0; i < list.size(); ++i) {
       ObjectReader w(list[i], r.file(), r.fieldName("waypoints[" + std::to_string(i) + "]"));
       Waypoint p;

@@ -38,6 +38,29 @@ TEST_CASE("missing keys take the defaults, and the resolved scenario reads back 
   CHECK(pav::recordings::scenarioJson(again) == pav::recordings::scenarioJson(s));
 }
 
+TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functional]") {
+  const auto path = writeTemp("vision.json", R"({"sensor": {"type": "stereo", "rate_hz": 20, "latency_s": 0.05,
+      "camera": {"width": 640, "baseline": 0.12}, "matcher": {"type": "sgbm", "block_size": 5}, "range": [0.3, 8],
+      "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true},
+      "scene": {"ground": "plain"},
+      "obstacles": [{"type": "figure", "texture": "plain", "waypoints": [{"t": 0, "center": [3, 0, 0.9]},
+                                                                          {"t": 2, "center": [1, 0, 0.9]}], "loop": true}]})");
+  const auto s = pav::recordings::loadScenario(path);
+  CHECK(s.sensor.type == pav::recordings::SensorSpec::Type::kStereo);
+  CHECK(s.sensor.rig.camera.width_px == 640);
+  CHECK(s.sensor.rig.baseline_m == 0.12);
+  CHECK(s.sensor.matcher.type == pav::avoidance::MatcherType::kSemiGlobal);
+  CHECK(s.sensor.filter.max_depth_m == 8.0);
+  CHECK(s.sensor.filter.pixel_stride == 2);
+  CHECK(s.scene.ground == pav::recordings::SceneSpec::Ground::kPlain);
+  REQUIRE(s.obstacles.size() == 1);
+  CHECK(s.obstacles[0].shape == pav::recordings::ObstacleSpec::Shape::kFigure);
+  CHECK_FALSE(s.obstacles[0].textured);
+  CHECK(s.obstacles[0].moving());
+  const auto again = pav::recordings::loadScenario(writeTemp("vision2.json", pav::recordings::scenarioJson(s)));
+  CHECK(pav::recordings::scenarioJson(again) == pav::recordings::scenarioJson(s));
+}
+
 TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
   using Catch::Contains;
   struct Case {
@@ -55,6 +78,15 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
       {"bad_box", R"({"obstacles": [{"size": [1, 0, 1]}]})", "obstacles[0].size[1]", "0"},
       {"bad_pilot", R"({"pilot": {"type": "joystick"}})", "pilot.type", "joystick"},
       {"overflow", R"({"field": {"mu": 1e999}})", "", "1e999"},
+      {"bad_sensor", R"({"sensor": {"type": "lidar"}})", "sensor.type", "lidar"},
+      {"bad_matcher", R"({"sensor": {"matcher": {"num_disparities": 60}}})", "matcher.num_disparities", "60"},
+      {"bad_block", R"({"sensor": {"matcher": {"block_size": 4}}})", "matcher.block_size", "4"},
+      {"bad_range", R"({"sensor": {"range": [3, 1]}})", "range[1]", "1"},
+      {"bad_camera", R"({"sensor": {"camera": {"lens": 1}}})", "sensor.camera.lens", "1"},
+      {"bad_ground", R"({"scene": {"ground": "grass"}})", "scene.ground", "grass"},
+      {"bad_shape", R"({"obstacles": [{"type": "sphere"}]})", "obstacles[0].type", "sphere"},
+      {"bad_path", R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",
+       "obstacles[0].waypoints[1].t", "1"},
   };
   for (const auto& c : cases) {
     const auto path = writeTemp(c.name, c.text);

@@ -86,6 +86,42 @@ TEST_CASE("fly records a session that parses and matches its summary", "[functio
   CHECK(j["frames"].back()["t"] == Approx(12.0));
 }
 
+TEST_CASE("experiment records optical-frame forces and a plot; --sensor picks the sensor", "[functional]") {
+  const auto out = temp("experiment.json"), png = temp("experiment.png");
+  const auto r = run("experiment --scenario " PAV_SOURCE_DIR
+                     "/assets/scenarios/experiment-forward-backward.json --duration 8 --sensor depth --record " +
+                     out + " --plot " + png);
+  REQUIRE(r.status == 0);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["header"]["sensor"] == "depth");
+  CHECK(j["header"]["scenario"]["sensor"]["type"] == "depth");
+  bool pushed_back = false;
+  for (const auto& f : j["frames"]) pushed_back = pushed_back || f["f_rep_optical"][2].get<double>() < -1.0;
+  CHECK(pushed_back);
+  std::ifstream png_in(png, std::ios::binary);
+  char magic[4] = {};
+  png_in.read(magic, 4);
+  CHECK(std::string(magic + 1, 3) == "PNG");
+  CHECK(run("experiment --scenario " PAV_SOURCE_DIR "/assets/scenarios/experiment-up-down.json --sensor sonar")
+            .status == 2);
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --sensor sonar").status == 2);
+}
+
+TEST_CASE("fly --sensor stereo flies the head-on case through the camera", "[functional]") {
+  const auto out = temp("headon_stereo.json");
+  const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon-stereo.json --duration 5 --record " +
+                     out);
+  REQUIRE(r.status == 0);
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["header"]["sensor"] == "stereo");
+  // The first cloud arrives after the 50 ms latency: stale until then, recorded.
+  CHECK(j["events"][0]["type"] == "sensor_stale");
+  CHECK(j["events"][1]["type"] == "sensor_fresh");
+  CHECK(j["events"][1]["t"].get<double>() == Approx(0.05));
+}
+
 TEST_CASE("field: the case tool agrees with the field library", "[functional]") {
   const auto input = temp("case.json", R"({"params": {"mu": 20, "r_soi": 5},
       "vehicle_velocity": [2, 0, 0], "points": [[3, 0.5, 0], [1, 0, 0], [-2, 0, 0], [30, 0, 0]]})");
