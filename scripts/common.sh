@@ -10,6 +10,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev
   catch2 libbenchmark-dev
+  libosmesa6-dev libopencv-dev libpcl-dev
 )
 
 install_missing() {
