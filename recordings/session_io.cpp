@@ -107,6 +107,8 @@ Frame frameFromJson(const json& j, const std::string& file, const std::string& w
   f.closest_point_m = optionalNumber(j, "closest_point", file, where);
   f.clearance_m = optionalNumber(j, "clearance", file, where);
   f.in_contact = boolean(j, "in_contact", file, where);
+  if (j.contains("f_rep_optical")) f.F_rep_C = vec3(j, "f_rep_optical", file, where);  // experiment sessions
+  if (j.contains("control_optical")) f.control_C = vec3(j, "control_optical", file, where);
   return f;
 }
 

@@ -21,6 +21,8 @@
 #include "recordings/metrics.hpp"
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
+#include "trainer/camera_sensor.hpp"
+#include "trainer/experiment.hpp"
 #include "trainer/heatmap.hpp"
 #include "trainer/pacer.hpp"
 #include "trainer/pilots.hpp"
@@ -86,8 +88,17 @@ void printSummary(const pav::recordings::Session& s, const std::string& record) 
   if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
 }
 
+void applySensor(pav::recordings::Scenario& scenario, const std::string& sensor) {
+  using T = pav::recordings::SensorSpec::Type;
+  if (sensor.empty()) return;
+  if (sensor == "points") scenario.sensor.type = T::kPoints;
+  else if (sensor == "stereo") scenario.sensor.type = T::kStereo;
+  else if (sensor == "depth") scenario.sensor.type = T::kDepth;
+  else throw ConfigError("(command line)", "--sensor", sensor, "must be stereo, depth or points");
+}
+
 struct FlyOptions {
-  std::string scenario, record, participant, condition, sensor = "points";
+  std::string scenario, record, participant, condition, sensor;  // sensor: empty keeps the scenario's
   std::optional<double> duration, pace;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
@@ -133,6 +144,7 @@ void stamp(pav::recordings::Session& s, const FlyOptions& o, const std::string& 
 int fly(const FlyOptions& o) {
   if (!o.record.empty()) checkOutputPath("--record", o.record);
   auto scenario = pav::recordings::loadScenario(o.scenario);
+  applySensor(scenario, o.sensor);
   if (o.duration) {
     if (!(std::isfinite(*o.duration) && *o.duration > 0)) {
       throw ConfigError("(command line)", "--duration", std::to_string(*o.duration), "must be > 0 seconds");
@@ -149,7 +161,7 @@ int fly(const FlyOptions& o) {
       pav::trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
   pav::input::Pilot& pilot = *pilot_ptr;
   const auto world = pav::trainer::buildWorld(scenario);
-  const auto sensor = pav::trainer::makeSensor(o.sensor, scenario, world);
+  const auto sensor = pav::trainer::makeSensor(scenario, world);
   const std::string created = utcNow();
 
   std::optional<pav::recordings::Journal> journal;
@@ -266,6 +278,46 @@ int exportCsv(const std::string& path, const std::string& csv) {
   return 0;
 }
 
+// The paper's Section VI: a stationary sensor, a moving figure; forces and inputs over time, in the session
+// and as a plot.
+int experiment(const std::string& scenario_path, const std::string& record, const std::string& plot,
+               std::optional<double> duration, const std::string& sensor) {
+  if (!record.empty()) checkOutputPath("--record", record);
+  if (!plot.empty()) checkOutputPath("--plot", plot);
+  auto scenario = pav::recordings::loadScenario(scenario_path);
+  applySensor(scenario, sensor);
+  if (duration) {
+    if (!(std::isfinite(*duration) && *duration > 0)) {
+      throw ConfigError("(command line)", "--duration", std::to_string(*duration), "must be > 0 seconds");
+    }
+    scenario.duration_s = *duration;
+  }
+  const auto world = pav::trainer::buildWorld(scenario);
+  const auto sensor_ptr = pav::trainer::makeSensor(scenario, world);
+  auto session = pav::trainer::runExperiment(scenario, world, *sensor_ptr, scenario.sensor.rig.R_BC());
+  session.software_version = pav::trainer::kVersion;
+  session.software_commit = pav::trainer::kCommit;
+  session.created_utc = utcNow();
+  session.scenario_path = scenario_path;
+  if (!record.empty()) pav::recordings::writeSession(session, record);
+  if (!plot.empty()) pav::trainer::writeExperimentPlot(session, plot);
+  const auto st = pav::trainer::experimentStats(session);
+  std::printf("experiment   %s (%s sensor, %.1f s, %zu frames, %zu with points in the SOI)\n", scenario.name.c_str(),
+              session.sensor.c_str(), session.summary.duration_s, st.frames, st.frames_in_soi);
+  std::printf("nearest      %s to the nearest cloud point\n", fmt(session.summary.min_closest_point_m, "m").c_str());
+  std::printf("optical axis %10s %10s %10s %10s %10s %10s %9s\n", "F min", "F max", "F mean", "u min", "u max",
+              "u mean", "dominant");
+  const char* names[3] = {"x (roll)", "y (-thrust)", "z (pitch)"};
+  for (int k = 0; k < 3; ++k) {
+    const auto& a = st.axis[k];
+    std::printf("%-12s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.0f%%\n", names[k], a.f_min, a.f_max, a.f_mean,
+                a.u_min, a.u_max, a.u_mean, 100.0 * a.dominant_share);
+  }
+  if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), session.events.size());
+  if (!plot.empty()) std::printf("plot         %s\n", plot.c_str());
+  return 0;
+}
+
 struct GridOptions {
   std::string plane = "xy";
   double extent_m = 0.0;  // 0: 1.2 (r_soi + r_m)
@@ -365,7 +417,7 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--record", fo.record, "write the session JSON here (journal beside it while flying)");
   fly_cmd->add_option("--duration", fo.duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", fo.seed, "seed for the world's random points (overrides the scenario)");
-  fly_cmd->add_option("--sensor", fo.sensor, "points");
+  fly_cmd->add_option("--sensor", fo.sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
   fly_cmd->add_option("--participant", fo.participant,
                       "participant id for the session header; operator scripts: the simulated participant");
   fly_cmd->add_option("--condition", fo.condition, "condition label (analyze groups by it)");
@@ -406,6 +458,15 @@ int main(int argc, char** argv) {
   export_cmd->add_option("session", export_path, "session JSON")->required();
   export_cmd->add_option("--csv", export_csv, "CSV to write")->required();
 
+  std::string plot, exp_scenario, exp_record, exp_sensor;
+  std::optional<double> exp_duration;
+  auto* exp_cmd = app.add_subcommand("experiment", "the paper's stationary-sensor experiments: forces and inputs");
+  exp_cmd->add_option("--scenario", exp_scenario, "scenario JSON (assets/scenarios/experiment-*.json)")->required();
+  exp_cmd->add_option("--record", exp_record, "write the session JSON here (atomically)");
+  exp_cmd->add_option("--plot", plot, "forces and control inputs over time as a PNG");
+  exp_cmd->add_option("--duration", exp_duration, "simulated seconds (overrides the scenario)");
+  exp_cmd->add_option("--sensor", exp_sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
+
   std::string input, output;
   bool grid_flag = false;
   GridOptions grid;
@@ -435,6 +496,7 @@ int main(int argc, char** argv) {
     if (*recover_cmd) return recover(journal_path, recover_out);
     if (*analyze_cmd) return analyze(analyze_paths, analyze_csv, analyze_json, clearance_m);
     if (*export_cmd) return exportCsv(export_path, export_csv);
+    if (*exp_cmd) return experiment(exp_scenario, exp_record, plot, exp_duration, exp_sensor);
     if (*field_cmd) return field(input, output, grid_flag, grid);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "pavtrainer: %s\n", e.what());

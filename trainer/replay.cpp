@@ -2,6 +2,7 @@
 
 #include "input/replay_pilot.hpp"
 #include "recordings/config_error.hpp"
+#include "trainer/camera_sensor.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/session_loop.hpp"
 #include "trainer/world.hpp"
@@ -23,7 +24,7 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
   const auto pilot = replayPilotFor(recorded);
   const World world = buildWorld(scenario);
-  const auto sensor = makeSensor(recorded.sensor, scenario, world);
+  const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
   ReplayResult out;
   out.session = runSession(scenario, world, *pilot, *sensor);
   out.session.participant = recorded.participant;

@@ -10,6 +10,7 @@
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/metrics.hpp"
+#include "trainer/camera_sensor.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
@@ -22,8 +23,8 @@ namespace {
 recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions& options) {
   const World world = buildWorld(sc);
   input::CruisePilot pilot(sc.pilot, sc.vehicle);
-  PointsSensor sensor(world);
-  return runSession(sc, world, pilot, sensor, options);
+  const auto sensor = makeSensor(sc, world);
+  return runSession(sc, world, pilot, *sensor, options);
 }
 
 recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot& pilot, const Sensor& sensor) {

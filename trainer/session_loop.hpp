@@ -27,7 +27,7 @@ recordings::Session sessionHeader(const recordings::Scenario& scenario, const in
 recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
                                Sensor& sensor, const LoopOptions& options = {});
 
-/// Flies a scenario headless with its scripted pilot and the "points" sensor.
+/// Flies a scenario headless with its scripted pilot and the scenario's sensor (makeSensor).
 recordings::Session runSession(const recordings::Scenario& scenario, const LoopOptions& options = {});
 
 }  // namespace pav::trainer
