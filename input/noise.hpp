@@ -1,6 +1,9 @@
-// Seeded noise for simulated pilots, with a pinned sampler: mt19937_64's
-// output is fixed by the standard, std::normal_distribution is not, so the
-// conversion is ours (as in trainer/rng.hpp, which input/ may not include).
+// The project's seeded random numbers, with a pinned sampler: mt19937_64's
+// output is fixed by the standard, std::uniform_real_distribution and
+// std::normal_distribution are not, so the conversions are ours and the same
+// seed gives the same world, noise and simulated pilot everywhere. Used by
+// input/ (operator remnant) and, as trainer::Rng, by trainer/ (world points,
+// textures, depth noise) and the tests.
 #pragma once
 
 #include <cmath>
@@ -14,6 +17,8 @@ class NoiseSource {
   explicit NoiseSource(std::uint64_t seed) : engine_(seed) {}
   /// Uniform in [0, 1): the top 53 bits of one engine output.
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Standard normal by Box-Muller, both outputs used in turn.
   double normal() {
     if (have_spare_) {

@@ -139,7 +139,7 @@ void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState&
   const bool truth = spec.true_velocities;
   renderer_.render(sceneAt(scenario_, world_, t_s), X_WB(state) * spec.rig.X_BL(), image_, true, truth);
   if (spec.noise_sigma_m > 0.0 || spec.noise_quadratic_per_m > 0.0 || spec.dropout > 0.0) {
-    // Gaussian by Box-Muller from the pinned uniform sampler: the same seed gives the same noise everywhere.
+    // Gaussian from the pinned sampler (Box-Muller): the same seed gives the same noise everywhere.
     for (float& z : image_.depth_m) {
       if (!std::isfinite(z)) continue;
       if (spec.dropout > 0.0 && rng_.uniform() < spec.dropout) {
@@ -147,10 +147,7 @@ void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState&
         continue;
       }
       const double sigma = spec.noise_sigma_m + spec.noise_quadratic_per_m * double(z) * double(z);
-      if (sigma > 0.0) {
-        const double u1 = 1.0 - rng_.uniform(), u2 = rng_.uniform();
-        z += static_cast<float>(sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2));
-      }
+      if (sigma > 0.0) z += static_cast<float>(sigma * rng_.normal());
     }
   }
   const avoidance::DepthView d{image_.depth_m.data(), image_.width, image_.height};

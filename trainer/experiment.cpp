@@ -45,13 +45,7 @@ recordings::Session runExperiment(const recordings::Scenario& sc, const World& w
   for (std::int64_t tick = 0; tick <= n_ticks; tick += ticks_per_control) {
     const double t = static_cast<double>(tick) * dt;
     const SensorReading reading = sensor.read(tick, t, s);
-    avoidance::CloudField cloud;
-    cloud.closest_m = std::numeric_limits<double>::infinity();
-    if (reading.valid) {
-      cloud = reading.velocities_B.empty()
-                  ? avoidance::cloudField(sc.field, reading.points_B, Eigen::Vector3d::Zero())
-                  : avoidance::cloudField(sc.field, reading.points_B, Eigen::Vector3d::Zero(), reading.velocities_B);
-    }
+    const avoidance::CloudField cloud = fieldOf(sc.field, reading, Eigen::Vector3d::Zero());  // on a tripod
     const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
     if (reading.valid != sensor_ok) {
       sensor_ok = reading.valid;
@@ -69,12 +63,7 @@ recordings::Session runExperiment(const recordings::Scenario& sc, const World& w
     f.sensor_valid = reading.valid;
     f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
     f.total = f.avoidance;  // what would be added to the pilot's command; nothing flies
-    f.F_rep_B = cloud.force_total_B;
-    f.F_capped_B = correction.force_capped_B;
-    f.n_points = cloud.n_points;
-    f.n_in_soi = cloud.n_in_set;
-    f.n_nonfinite = cloud.n_nonfinite;
-    if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+    recordCloud(f, cloud, correction);
     if (auto d = distanceToBoxes(world.boxes, s.p_WB)) f.clearance_m = *d;
     f.F_rep_C = R_CB * cloud.force_total_B;
     f.control_C = opticalControl(sc.converter, *f.F_rep_C);

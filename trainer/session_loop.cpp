@@ -27,6 +27,26 @@ recordings::Session runSession(const recordings::Scenario& sc, const LoopOptions
   return runSession(sc, world, pilot, *sensor, options);
 }
 
+avoidance::CloudField fieldOf(const avoidance::FieldParams& field, const SensorReading& reading,
+                              const Eigen::Vector3d& v_WB_B) {
+  if (!reading.valid) {
+    avoidance::CloudField none;
+    none.closest_m = std::numeric_limits<double>::infinity();
+    return none;
+  }
+  return reading.velocities_B.empty() ? avoidance::cloudField(field, reading.points_B, v_WB_B)
+                                      : avoidance::cloudField(field, reading.points_B, v_WB_B, reading.velocities_B);
+}
+
+void recordCloud(recordings::Frame& f, const avoidance::CloudField& cloud, const avoidance::Correction& correction) {
+  f.F_rep_B = cloud.force_total_B;
+  f.F_capped_B = correction.force_capped_B;
+  f.n_points = cloud.n_points;
+  f.n_in_soi = cloud.n_in_set;
+  f.n_nonfinite = cloud.n_nonfinite;
+  if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+}
+
 recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot& pilot, const Sensor& sensor) {
   recordings::Session session;
   session.scenario = sc;
@@ -70,13 +90,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       const vehicle::VehicleState& s = sim.state();
       const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
       const SensorReading reading = sensor.read(tick, t, s);
-      avoidance::CloudField cloud;
-      cloud.closest_m = std::numeric_limits<double>::infinity();
-      if (reading.valid) {
-        cloud = reading.velocities_B.empty() ? avoidance::cloudField(sc.field, reading.points_B, v_WB_B)
-                                             : avoidance::cloudField(sc.field, reading.points_B, v_WB_B,
-                                                                     reading.velocities_B);
-      }
+      const avoidance::CloudField cloud = fieldOf(sc.field, reading, v_WB_B);
       const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
       input::PilotSample pilot_sample = pilot.sample(tick, t, s);
       if (pilot_sample.connected != pilot_ok) {
@@ -106,12 +120,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       if (sc.assist) f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
       total = vehicle::sumCommands(f.pilot, f.avoidance, sc.vehicle.limits);
       f.total = total;
-      f.F_rep_B = cloud.force_total_B;
-      f.F_capped_B = correction.force_capped_B;
-      f.n_points = cloud.n_points;
-      f.n_in_soi = cloud.n_in_set;
-      f.n_nonfinite = cloud.n_nonfinite;
-      if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+      recordCloud(f, cloud, correction);
       if (auto d = distanceToBoxes(world.boxes, s.p_WB)) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
       f.in_contact = !touching.empty();
 

@@ -4,6 +4,8 @@
 #include <functional>
 #include <string>
 
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
 #include "input/pilot.hpp"
 #include "recordings/session.hpp"
 #include "trainer/sensor.hpp"
@@ -18,6 +20,13 @@ struct LoopOptions {
   std::function<bool()> should_stop;  // polled each control tick: true ends the session as "aborted"
   std::function<void(double t_s)> pace;  // interactive sessions wait here for wall time to reach t_s
 };
+
+/// Eq 13 over a sensor reading (per-point velocities when it has them); a stale reading is no data: no force.
+avoidance::CloudField fieldOf(const avoidance::FieldParams& field, const SensorReading& reading,
+                              const Eigen::Vector3d& v_WB_B);
+
+/// The frame fields every loop records about the cloud, its force and the converter's cap.
+void recordCloud(recordings::Frame& f, const avoidance::CloudField& cloud, const avoidance::Correction& correction);
 
 /// A session holding only its header: the scenario and what the pilot and sensor say of themselves.
 recordings::Session sessionHeader(const recordings::Scenario& scenario, const input::Pilot& pilot,
