@@ -1,5 +1,7 @@
 #include "input/cruise_pilot.hpp"
 
+#include "input/check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,10 +11,7 @@ namespace pav::input {
 
 void validate(const CruisePilotParams& p) {
   const auto check = [](bool ok, const char* field, double value, const char* rule) {
-    if (ok) return;
-    std::ostringstream msg;
-    msg << "pilot." << field << " = " << value << ": " << rule;
-    throw std::invalid_argument(msg.str());
+    detail::check(ok, std::string("pilot.") + field, value, rule);
   };
   check(std::isfinite(p.speed_mps), "speed", p.speed_mps, "must be a number [m/s]");
   check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0, "altitude", p.altitude_m, "must be a height > 0 [m]");

@@ -5,17 +5,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "input/check.hpp"
 #include "input/cruise_pilot.hpp"
 
 namespace pav::input {
 namespace {
 
-void check(bool ok, const std::string& field, double value, const char* rule) {
-  if (ok) return;
-  std::ostringstream m;
-  m << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(m.str());
-}
+using detail::check;
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "recordings/config_error.hpp"
@@ -40,6 +41,17 @@ class ObjectReader {
   std::string file_, path_;
   std::set<std::string> used_;
 };
+
+/// Runs a module's validate(): its std::invalid_argument ("field = value: rule") becomes a ConfigError naming
+/// the file, with prefix (e.g. "sensor.") before the field.
+template <class F>
+void validated(const std::string& file, const std::string& prefix, F&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(file, "", "", prefix + e.what());
+  }
+}
 
 /// Checks a number against a rule of ObjectReader::number; false if it fails.
 bool numberOk(double v, const std::string& rule);

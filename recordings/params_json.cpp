@@ -7,16 +7,6 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / M_PI;
 
-// Module validators throw std::invalid_argument("field.key = value: rule"); here they gain the file name.
-template <class F>
-void validated(const ObjectReader& r, F&& check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.file(), "", "", e.what());
-  }
-}
-
 }  // namespace
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
@@ -38,7 +28,7 @@ void readField(ObjectReader& r, avoidance::FieldParams& f, avoidance::ConverterP
   r.number("deadband", c.deadband, ">=0");
   r.number("authority_fraction", c.authority_fraction, ">=0");
   r.vec3("pilot_range", c.pilot_range, ">0");
-  validated(r, [&] {
+  validated(r.file(), "", [&] {
     avoidance::validate(f);
     avoidance::validate(c);
   });
@@ -112,7 +102,7 @@ void readPilot(ObjectReader& r, input::CruisePilotParams& p) {
   r.number("k_altitude_p", p.k_altitude_per_s2, ">=0");
   r.number("k_altitude_d", p.k_altitude_per_s, ">=0");
   r.number("k_heading", p.k_heading_per_s, ">=0");
-  validated(r, [&] { input::validate(p); });
+  validated(r.file(), "", [&] { input::validate(p); });
 }
 
 nlohmann::json pilotJson(const input::CruisePilotParams& p) {

@@ -8,18 +8,9 @@ namespace pav::recordings {
 namespace {
 
 using detail::ObjectReader;
+using detail::validated;
 constexpr double kRadPerDeg = M_PI / 180.0;
 constexpr const char* kChannels[4] = {"roll", "pitch", "yaw", "throttle"};
-
-// Module validators throw std::invalid_argument("field = value: rule"); here they gain the file name.
-template <class F>
-void validated(const std::string& file, const std::string& at, F&& check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(file, "", "", (at.empty() ? "" : at + ".") + e.what());
-  }
-}
 
 void readDegrees(ObjectReader& r, const char* key, double& rad, const char* rule = "") {
   double deg = rad / kRadPerDeg;

@@ -7,15 +7,6 @@
 namespace pav::recordings::detail {
 namespace {
 
-template <class F>
-void validated(const ObjectReader& r, const std::string& prefix, F&& check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(r.file(), "", "", prefix + e.what());
-  }
-}
-
 template <class E>
 E pick(ObjectReader& r, const char* key, E current, std::initializer_list<std::pair<const char*, E>> names) {
   if (!r.has(key)) return current;
@@ -68,7 +59,7 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
     m.integer("p1", p.p1, 0, 1000000);
     m.integer("p2", p.p2, 0, 1000000);
     m.finish();
-    validated(m, "sensor.", [&] { avoidance::validate(p); });
+    validated(m.file(), "sensor.", [&] { avoidance::validate(p); });
   }
   if (r.has("range")) {
     const auto& v = r.at("range");
@@ -80,7 +71,7 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
   }
   r.number("voxel_leaf", s.filter.voxel_leaf_m, ">=0");
   r.integer("pixel_stride", s.filter.pixel_stride, 1, 16);
-  validated(r, "sensor.", [&] { avoidance::validate(s.filter); });
+  validated(r.file(), "sensor.", [&] { avoidance::validate(s.filter); });
   if (r.has("depth_noise")) {
     auto n = r.child("depth_noise");
     n.number("sigma", s.noise_sigma_m, ">=0");
