@@ -5,10 +5,12 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -36,8 +38,16 @@ void velocitiesFromLabels(Cloud& c, std::span<const Eigen::Vector3f> v_by_label,
   }
 }
 
+// Clouds this small are thinned in one piece: splitting costs more than it saves.
+constexpr std::size_t kMinPointsPerSlab = 8000;
+
 // Labels carry ground-truth velocities through the grid: PCL takes each cube's majority label. False: the
 // cloud was left as it is.
+//
+// Large clouds are cut into slabs along z_B at cube boundaries, one per OpenCV thread, and each slab goes
+// through its own VoxelGrid in parallel. PCL's cubes are floor(p / leaf) in absolute coordinates, so no cube
+// straddles a cut; PCL emits cubes in ascending (z, y, x) order, so the slabs' outputs in slab order are the
+// one-piece output's order. Only a centroid's last bit may differ (its points are summed in another order).
 template <class PointT>
 bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
@@ -46,26 +56,61 @@ bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
     hi = hi.cwiseMax(p);
   }
   if (c.points_B.empty() || !voxelIndexFits(lo, hi, leaf)) return false;
-  auto in = std::make_shared<pcl::PointCloud<PointT>>();
-  in->resize(c.points_B.size());
-  for (std::size_t i = 0; i < c.points_B.size(); ++i) {
-    auto& p = (*in)[i];
-    p.x = c.points_B[i].x();
-    p.y = c.points_B[i].y();
-    p.z = c.points_B[i].z();
-    if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) p.label = (*labels)[i];
+  const std::size_t n = c.points_B.size();
+  // PCL's own cube index along z: floor(z * (1 / leaf)) in float.
+  const float inverse_leaf = 1.0f / leaf;
+  const auto cube_z = [&](const Eigen::Vector3f& p) { return static_cast<int>(std::floor(p.z() * inverse_leaf)); };
+  const int z0 = cube_z(lo), nz = cube_z(hi) - z0 + 1;
+  const int slabs = static_cast<int>(std::clamp<std::size_t>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, cv::getNumThreads())), n / kMinPointsPerSlab), 1,
+      static_cast<std::size_t>(nz)));
+  // Slab of each z cube: cuts where the running count passes k n / slabs.
+  std::vector<int> slab_of(static_cast<std::size_t>(nz), 0);
+  if (slabs > 1) {
+    std::vector<std::size_t> count(static_cast<std::size_t>(nz), 0);
+    for (const auto& p : c.points_B) ++count[static_cast<std::size_t>(cube_z(p) - z0)];
+    std::size_t seen = 0;
+    for (int k = 0; k < nz; ++k) {
+      slab_of[static_cast<std::size_t>(k)] = static_cast<int>(std::min<std::size_t>(
+          seen * static_cast<std::size_t>(slabs) / n, static_cast<std::size_t>(slabs - 1)));
+      seen += count[static_cast<std::size_t>(k)];
+    }
   }
-  in->is_dense = true;  // non-finite points were dropped before
-  pcl::VoxelGrid<PointT> grid;
-  grid.setInputCloud(in);
-  grid.setLeafSize(leaf, leaf, leaf);
-  pcl::PointCloud<PointT> out;
-  grid.filter(out);
-  c.points_B.resize(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i) c.points_B[i] = Eigen::Vector3f(out[i].x, out[i].y, out[i].z);
-  if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) {
-    labels->resize(out.size());
-    for (std::size_t i = 0; i < out.size(); ++i) (*labels)[i] = out[i].label;
+  std::vector<typename pcl::PointCloud<PointT>::Ptr> in(static_cast<std::size_t>(slabs));
+  for (auto& cloud : in) {
+    cloud = std::make_shared<pcl::PointCloud<PointT>>();
+    cloud->reserve(slabs == 1 ? n : 2 * n / static_cast<std::size_t>(slabs));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& q = c.points_B[i];
+    PointT p;
+    p.x = q.x();
+    p.y = q.y();
+    p.z = q.z();
+    if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) p.label = (*labels)[i];
+    in[static_cast<std::size_t>(slab_of[static_cast<std::size_t>(cube_z(q) - z0)])]->push_back(p);
+  }
+  std::vector<pcl::PointCloud<PointT>> out(static_cast<std::size_t>(slabs));
+  const auto thin = [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      auto& slab = in[static_cast<std::size_t>(k)];
+      if (slab->empty()) continue;
+      slab->is_dense = true;  // non-finite points were dropped before
+      pcl::VoxelGrid<PointT> grid;
+      grid.setInputCloud(slab);
+      grid.setLeafSize(leaf, leaf, leaf);
+      grid.filter(out[static_cast<std::size_t>(k)]);
+    }
+  };
+  if (slabs == 1) thin(cv::Range(0, 1));
+  else cv::parallel_for_(cv::Range(0, slabs), thin, slabs);
+  c.points_B.clear();
+  if (labels) labels->clear();
+  for (const auto& slab : out) {
+    for (const auto& p : slab) {
+      c.points_B.emplace_back(p.x, p.y, p.z);
+      if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) labels->push_back(p.label);
+    }
   }
   return true;
 }
@@ -162,7 +207,17 @@ void validate(const CloudFilterParams& f) {
 }
 
 struct StereoPipeline::Impl {
-  cv::Ptr<cv::StereoMatcher> matcher;
+  cv::Ptr<cv::StereoMatcher> matcher;  // the whole image at once (OpenCV splits it into its own stripes)
+  // Banded block matching: one matcher per horizontal band (speckle filter off), each band with context rows
+  // above and below, run on OpenCV's thread pool; the speckle filter then runs once over the whole map.
+  std::vector<cv::Ptr<cv::StereoBM>> band_matchers;
+  std::vector<cv::Mat> band_disparity;
+  cv::Mat speckle_buffer;
+  struct SpeckleBand {
+    cv::Mat map, buffer;
+  };
+  std::vector<SpeckleBand> speckle_bands;
+  cv::Mat filtered;  // the banded speckle filter's output, swapped with disparity
   cv::Mat disparity;  // CV_16S, kDisparityScale per pixel
   std::vector<float> depth_of_fixed;  // z_C by fixed-point disparity: fx b 16 / d
   std::vector<float> x_of_u, y_of_v;  // (u - cx) / fx, (v - cy) / fy
@@ -184,6 +239,7 @@ StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matche
   auto& m = *impl_;
   m.matcher = makeMatcher(matcher);
   const int w = rig.camera.width_px, h = rig.camera.height_px;
+  setMatchBands(0);
   m.disparity = cv::Mat(h, w, CV_16S, cv::Scalar(-kDisparityScale));
   const double fx = rig.camera.fx(), fb = fx * rig.baseline_m;
   const int max_fixed = (matcher.min_disparity + matcher.num_disparities) * kDisparityScale + 1;
@@ -204,19 +260,104 @@ StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matche
 
 StereoPipeline::~StereoPipeline() = default;
 
+void StereoPipeline::setMatchBands(int bands) {
+  auto& m = *impl_;
+  m.band_matchers.clear();
+  m.band_disparity.clear();
+  const int h = rig_.camera.height_px;
+  if (bands <= 0) bands = cv::getNumThreads();
+  // A band must be taller than its context, or the split costs more than it gains.
+  bands = std::clamp(bands, 1, std::max(1, h / (4 * bandContextRows())));
+  if (matcher_.type != MatcherType::kBlockMatching || bands == 1) return;  // SGBM's paths span the whole image
+  for (int k = 0; k < bands; ++k) {
+    auto bm = cv::StereoBM::create(matcher_.num_disparities, matcher_.block_size);
+    bm->setMinDisparity(matcher_.min_disparity);
+    bm->setPreFilterCap(matcher_.prefilter_cap);
+    bm->setTextureThreshold(matcher_.texture_threshold);
+    bm->setUniquenessRatio(matcher_.uniqueness_ratio);
+    bm->setSpeckleWindowSize(0);  // over the whole map afterwards: speckles cross band edges
+    bm->setDisp12MaxDiff(matcher_.disp12_max_diff);
+    m.band_matchers.push_back(bm);
+  }
+  m.band_disparity.resize(static_cast<std::size_t>(bands));
+}
+
+int StereoPipeline::matchBands() const {
+  return impl_->band_matchers.empty() ? 1 : static_cast<int>(impl_->band_matchers.size());
+}
+
+// Rows of context a band needs on each side so that its own rows come out as in a whole-image match: half a
+// block for the SAD window, one more for the sliding sums, one more for the Sobel prefilter.
+int StereoPipeline::bandContextRows() const { return matcher_.block_size / 2 + 2; }
+
+// The speckle filter in bands too. A speckle (a 4-connected component of similar disparities) of at most S
+// pixels spans at most S rows, and a larger component reaching a band's row reaches at least S + 1 pixels
+// within S rows of it: so filtering each band with S rows of context above and below, from the whole map,
+// decides every pixel of the band as the whole-image filter does. Bands read the map and write a copy.
+void StereoPipeline::filterSpecklesBanded(Impl& m, int bands, int h) const {
+  const std::int16_t invalid = static_cast<std::int16_t>((matcher_.min_disparity - 1) * kDisparityScale);
+  const int ctx = matcher_.speckle_window_size;
+  if (bands < 2 || ctx >= h / bands) {
+    cv::filterSpeckles(m.disparity, invalid, matcher_.speckle_window_size, matcher_.speckle_range, m.speckle_buffer);
+    return;
+  }
+  m.filtered.create(m.disparity.size(), m.disparity.type());
+  m.speckle_bands.resize(static_cast<std::size_t>(bands));
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
+      const int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
+      auto& band = m.speckle_bands[static_cast<std::size_t>(k)];
+      m.disparity.rowRange(in0, in1).copyTo(band.map);
+      cv::filterSpeckles(band.map, invalid, matcher_.speckle_window_size, matcher_.speckle_range, band.buffer);
+      band.map.rowRange(row0 - in0, row1 - in0).copyTo(m.filtered.rowRange(row0, row1));
+    }
+  }, bands);
+  std::swap(m.disparity, m.filtered);
+}
+
 bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
+  auto& m = *impl_;
   const int w = rig_.camera.width_px, h = rig_.camera.height_px;
   if (!left.data || !right.data || left.width != w || left.height != h || right.width != w || right.height != h) {
-    impl_->disparity.setTo(cv::Scalar(-kDisparityScale));
+    m.disparity.setTo(cv::Scalar(-kDisparityScale));
     return false;
   }
   // OpenCV wants non-const Mats; compute() only reads its inputs.
   const cv::Mat l(h, w, CV_8UC1, const_cast<std::uint8_t*>(left.data));
   const cv::Mat r(h, w, CV_8UC1, const_cast<std::uint8_t*>(right.data));
   try {
-    impl_->matcher->compute(l, r, impl_->disparity);
+    if (m.band_matchers.empty()) {
+      m.matcher->compute(l, r, m.disparity);
+      return true;
+    }
+    // OpenCV's own split of StereoBM gives 752x480 three stripes, so on two threads one does two thirds of the
+    // work. Equal bands, one per thread, each with its context; nested parallel loops in OpenCV run serially.
+    const int bands = static_cast<int>(m.band_matchers.size()), ctx = bandContextRows();
+    std::atomic<bool> failed{false};
+    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
+      for (int k = range.start; k < range.end; ++k) {
+        const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
+        int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
+        // The Sobel prefilter works on pairs of rows and fills an odd last row with a constant: a band that ends
+        // at the image's bottom must have the parity of the image.
+        if ((in1 - in0) % 2 != h % 2) {
+          if (in0 > 0) --in0;
+          else ++in1;
+        }
+        auto& band = m.band_disparity[static_cast<std::size_t>(k)];
+        try {
+          m.band_matchers[static_cast<std::size_t>(k)]->compute(l.rowRange(in0, in1), r.rowRange(in0, in1), band);
+          band.rowRange(row0 - in0, row1 - in0).copyTo(m.disparity.rowRange(row0, row1));
+        } catch (const cv::Exception&) {
+          failed = true;
+        }
+      }
+    }, bands);
+    if (failed) throw cv::Exception(cv::Error::StsError, "a band failed", "match", __FILE__, __LINE__);
+    if (matcher_.speckle_window_size > 0) filterSpecklesBanded(m, bands, h);
   } catch (const cv::Exception&) {
-    impl_->disparity.setTo(cv::Scalar(-kDisparityScale));  // the tick degrades to no data
+    m.disparity.setTo(cv::Scalar(-kDisparityScale));  // the tick degrades to no data
     return false;
   }
   return true;

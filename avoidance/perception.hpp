@@ -99,6 +99,11 @@ class StereoPipeline {
 
   /// Stage 1: disparity of the left image (fixed point, kDisparityScale per pixel; invalid <= 0).
   bool match(const GrayView& left, const GrayView& right);
+  /// Block matching in horizontal bands run in parallel, then one speckle filter over the whole map: the same
+  /// disparities as one whole-image StereoBM call (tested), with the work split evenly across threads.
+  /// 0 = one band per OpenCV thread (the default), 1 = the whole image in one call. SGBM always uses 1.
+  void setMatchBands(int bands);
+  int matchBands() const;
   /// Replaces the disparity map (tests: all-invalid maps); size width * height.
   void setDisparity(std::span<const std::int16_t> disparity);
   /// Stage 2: valid disparities inside the depth crop -> body-frame points (velocities from truth if given).
@@ -117,6 +122,9 @@ class StereoPipeline {
 
  private:
   struct Impl;
+  int bandContextRows() const;
+  void filterSpecklesBanded(Impl& m, int bands, int h) const;
+
   StereoRig rig_;
   MatcherParams matcher_;
   CloudFilterParams filter_;

@@ -4,6 +4,8 @@
 // threads of their own, which the CPU time of this thread would not count.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/camera_sensor.hpp"
@@ -107,15 +109,33 @@ void voxel(benchmark::State& state) {
   perFrame(state);
 }
 
-// The candidate: everything a capture does (render both eyes, match, reproject, voxel).
+// The candidate: everything a capture does (render both eyes, match, reproject, voxel), with each stage's
+// share of the integrated frame as counters (ms): stages timed alone run with hot caches and idle threads.
 void total(benchmark::State& state) {
   Eyes e;
   pav::avoidance::Cloud cloud;
+  using Clock = std::chrono::steady_clock;
+  double ms[4] = {0, 0, 0, 0};
+  const auto lap = [](Clock::time_point& t) {
+    const auto now = Clock::now();
+    const double d = std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+    return d;
+  };
   for (auto _ : state) {
+    auto t = Clock::now();
     e.render();
-    pipeline().process(e.l(), e.r(), nullptr, cloud);
+    ms[0] += lap(t);
+    pipeline().match(e.l(), e.r());
+    ms[1] += lap(t);
+    pipeline().reproject(nullptr, cloud);
+    ms[2] += lap(t);
+    pipeline().voxel(cloud);
+    ms[3] += lap(t);
   }
   state.counters["points"] = static_cast<double>(cloud.points_B.size());
+  const char* names[4] = {"in_render", "in_match", "in_reproject", "in_voxel"};
+  for (int k = 0; k < 4; ++k) state.counters[names[k]] = ms[k] / static_cast<double>(state.iterations());
   perFrame(state);
 }
 

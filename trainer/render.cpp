@@ -174,6 +174,11 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const double tile = options_.texture_tile_m;
+  for (const auto& box : scene.boxes) {
+    if (box.textured) glEnable(GL_TEXTURE_2D);
+    else glDisable(GL_TEXTURE_2D);
+    drawBox(box, tile);
+  }
   if (scene.ground != GroundStyle::kNone) {
     if (scene.ground == GroundStyle::kTextured) glEnable(GL_TEXTURE_2D);
     else glDisable(GL_TEXTURE_2D);
@@ -189,11 +194,6 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
       glVertex3d(x, y, 0.0);
     }
     glEnd();
-  }
-  for (const auto& box : scene.boxes) {
-    if (box.textured) glEnable(GL_TEXTURE_2D);
-    else glDisable(GL_TEXTURE_2D);
-    drawBox(box, tile);
   }
   glFinish();
 

@@ -247,3 +247,57 @@ TEST_CASE("the plain path (full-image reprojectImageTo3D) agrees with the fast p
   const auto b = pav::avoidance::cloudField(field, plain.points_B, Eigen::Vector3d::Zero());
   CHECK(a.force_total_B.x() == Approx(b.force_total_B.x()).epsilon(0.02));
 }
+
+TEST_CASE("banded block matching gives the disparities of one whole-image StereoBM call", "[functional]") {
+  // A street: textured ground, textured boxes at several depths and one plain facade, so the map has fine
+  // structure, depth edges, invalid regions and speckles crossing every band edge.
+  StereoRig rig;
+  RenderScene scene;
+  scene.ground = pav::trainer::GroundStyle::kTextured;
+  const double boxes[][4] = {{3.0, 0.6, 1.0, 1}, {5.0, -1.5, 1.5, 1}, {8.0, 2.5, 2.0, 0}, {12.0, -4.0, 4.0, 1}};
+  std::uint8_t label = 1;
+  for (const auto& b : boxes) {
+    pav::trainer::RenderBox box;
+    box.center_W = Eigen::Vector3d(b[0], b[1], b[2]);
+    box.size_m = Eigen::Vector3d(1.0, 1.2, 2.0 * b[2]);
+    box.textured = b[3] > 0;
+    box.label = label++;
+    box.texture_offset = Eigen::Vector2d(0.1 * label, 0.3 * label);
+    scene.boxes.push_back(box);
+  }
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
+  X_WB.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pav::trainer::Renderer r(rig.camera);
+  Pair pair;
+  r.render(scene, X_WB * rig.X_BL(), pair.left, false, false);
+  r.render(scene, X_WB * rig.X_BR(), pair.right, false, false);
+
+  std::size_t valid_with_speckle_filter = 0, valid_without = 0;
+  for (const bool speckles : {true, false}) {
+    MatcherParams m;
+    if (!speckles) m.speckle_window_size = 0;
+    StereoPipeline whole(rig, m, CloudFilterParams{});
+    whole.setMatchBands(1);
+    REQUIRE(whole.matchBands() == 1);
+    REQUIRE(whole.match(view(pair.left), view(pair.right)));
+    const std::vector<std::int16_t> expected(whole.disparity().begin(), whole.disparity().end());
+    std::size_t valid = 0;
+    for (const auto d : expected) valid += d > 0;
+    REQUIRE(valid > expected.size() / 4);
+    (speckles ? valid_with_speckle_filter : valid_without) = valid;
+    for (const int bands : {2, 3, 4, 7}) {
+      StereoPipeline banded(rig, m, CloudFilterParams{});
+      banded.setMatchBands(bands);
+      REQUIRE(banded.matchBands() == bands);
+      REQUIRE(banded.match(view(pair.left), view(pair.right)));
+      std::size_t differ = 0;
+      const auto got = banded.disparity();
+      for (std::size_t i = 0; i < expected.size(); ++i) differ += got[i] != expected[i];
+      INFO("speckle filter " << speckles << ", " << bands << " bands: " << differ << " pixels differ");
+      CHECK(differ == 0);
+    }
+  }
+  // The speckle filter had speckles to remove (bands 2 to 4 filter in bands, 7 bands over the whole map).
+  CHECK(valid_with_speckle_filter < valid_without);
+}
