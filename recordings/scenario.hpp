@@ -35,7 +35,7 @@ struct ObstacleSpec {
   bool textured = true;  // false: a plain facade, what block matching cannot see
   double albedo = 0.75;  // grey level of its surfaces in [0, 1]
   // Motion: a constant velocity, or a piecewise-linear path (then velocity is ignored). Moving obstacles are
-  // rendered and sensed, not collided with (ODE holds static boxes only).
+  // rendered, sensed and collided with (kinematic bodies in ODE: they push the vehicle, it cannot push them).
   Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
   std::vector<Waypoint> waypoints;  // t strictly increasing; held before the first and after the last
   bool loop = false;                // repeat the path with period t_last - t_first

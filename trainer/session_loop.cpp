@@ -68,7 +68,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
   initial.v_WB_W = sc.initial_velocity_W;
   initial.rotor_thrust_n.fill(sc.vehicle.mass_kg * sc.vehicle.gravity_mps2 / 4.0);  // start in hover
   const double dt = 1.0 / sc.physics_hz;
-  vehicle::Simulation sim(sc.vehicle, world.boxes, initial, dt);
+  vehicle::Simulation sim(sc.vehicle, world.boxes, initial, dt, movingBoxesAt(world, 0.0));
 
   const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
   const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
@@ -121,7 +121,9 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       total = vehicle::sumCommands(f.pilot, f.avoidance, sc.vehicle.limits);
       f.total = total;
       recordCloud(f, cloud, correction);
-      if (auto d = distanceToBoxes(world.boxes, s.p_WB)) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
+      auto d = distanceToBoxes(world.boxes, s.p_WB);
+      if (const auto dm = distanceToBoxes(sim.movingObstacles(), s.p_WB)) d = d ? std::min(*d, *dm) : *dm;
+      if (d) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
       f.in_contact = !touching.empty();
 
       if ((cloud.n_in_set > 0) != in_soi) {
@@ -142,6 +144,12 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       if (options.pace) options.pace(t);
     }
     if (tick == n_ticks) break;
+    // Moving obstacles where their script puts them now, moving on over the step.
+    for (std::size_t i = 0; i < world.moving_boxes.size(); ++i) {
+      const auto& m = world.moving_boxes[i];
+      const auto& spec = *world.objects[m.object].spec;
+      sim.moveObstacle(i, centerAt(spec, t) + m.box.center_W, velocityAt(spec, t));
+    }
     sim.step(total);
 
     std::vector<int> now;

@@ -83,8 +83,9 @@ World buildWorld(const recordings::Scenario& scenario) {
     obj.parts = shapeParts(o.shape, o.size_m);
     obj.label = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 254));
     obj.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
-    if (!o.moving()) {
-      for (const auto& p : obj.parts) world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
+    for (const auto& p : obj.parts) {
+      if (o.moving()) world.moving_boxes.push_back({k, {o.id, p.offset_m, p.size_m}});
+      else world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
     }
     for (int i = 0; i < o.n_points; ++i) {
       const Eigen::Vector3d p_W = samplePoint(rng, o);
@@ -94,6 +95,17 @@ World buildWorld(const recordings::Scenario& scenario) {
     world.objects.push_back(std::move(obj));
   }
   return world;
+}
+
+std::vector<vehicle::Box> movingBoxesAt(const World& world, double t) {
+  std::vector<vehicle::Box> at;
+  at.reserve(world.moving_boxes.size());
+  for (const auto& m : world.moving_boxes) {
+    vehicle::Box b = m.box;
+    b.center_W += centerAt(*world.objects[m.object].spec, t);
+    at.push_back(b);
+  }
+  return at;
 }
 
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W) {

@@ -32,8 +32,15 @@ struct MovingPoint {
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
 };
 
+/// A box of a moving obstacle, for ODE (a kinematic body) and the clearance.
+struct MovingBox {
+  std::size_t object = 0;  // index into World::objects
+  vehicle::Box box;        // centre_W = the part's offset from the obstacle's centre
+};
+
 struct World {
   std::vector<vehicle::Box> boxes;        // static obstacles' parts, for ODE and the clearance
+  std::vector<MovingBox> moving_boxes;    // moving obstacles' parts
   std::vector<Eigen::Vector3d> points_W;  // the "points" sensor's cloud of static obstacles, world frame
   std::vector<WorldObject> objects;       // every obstacle, for rendering
   std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
@@ -49,6 +56,9 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
 /// Builds the world; the same scenario (and seed) gives the same points. The world points into the scenario,
 /// which must outlive it.
 World buildWorld(const recordings::Scenario& scenario);
+
+/// The moving obstacles' parts where they are at time t (in the order of World::moving_boxes).
+std::vector<vehicle::Box> movingBoxesAt(const World& world, double t_s);
 
 /// Distance from p_W to the nearest box surface (0 inside); none without boxes.
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W);

@@ -76,7 +76,22 @@ void requireFinite(const std::string& field, const Eigen::Vector3d& v) {
   }
 }
 
-void validate(const VehicleModel& m, const std::vector<Box>& obstacles, const VehicleState& s, double dt_s) {
+void validateBoxes(const std::vector<Box>& obstacles, const std::string& list) {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Box& b = obstacles[i];
+    const std::string name = list + "[" + std::to_string(i) + "] (id " + std::to_string(b.id) + ")";
+    if (b.id == Contact::kGroundId) {
+      reject(name + ".id", b.id, "different from Contact::kGroundId");
+    }
+    requireFinite(name + ".center_W", b.center_W);
+    for (int k = 0; k < 3; ++k) {
+      requirePositive(name + ".size_m[" + std::to_string(k) + "]", b.size_m[k]);
+    }
+  }
+}
+
+void validate(const VehicleModel& m, const std::vector<Box>& obstacles, const std::vector<Box>& moving,
+              const VehicleState& s, double dt_s) {
   requirePositive("dt_s", dt_s);
   requirePositive("VehicleModel.mass_kg", m.mass_kg);
   for (int i = 0; i < 3; ++i) {
@@ -98,17 +113,8 @@ void validate(const VehicleModel& m, const std::vector<Box>& obstacles, const Ve
   requireNonNegative("VehicleModel.gains.kd_tilt_nms_per_rad", m.gains.kd_tilt_nms_per_rad);
   requireNonNegative("VehicleModel.gains.kp_yaw_rate_nms_per_rad", m.gains.kp_yaw_rate_nms_per_rad);
 
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const Box& b = obstacles[i];
-    const std::string name = "obstacles[" + std::to_string(i) + "] (id " + std::to_string(b.id) + ")";
-    if (b.id == Contact::kGroundId) {
-      reject(name + ".id", b.id, "different from Contact::kGroundId");
-    }
-    requireFinite(name + ".center_W", b.center_W);
-    for (int k = 0; k < 3; ++k) {
-      requirePositive(name + ".size_m[" + std::to_string(k) + "]", b.size_m[k]);
-    }
-  }
+  validateBoxes(obstacles, "obstacles");
+  validateBoxes(moving, "moving");
 
   requireFinite("initial.p_WB", s.p_WB);
   requireFinite("initial.v_WB_W", s.v_WB_W);
@@ -179,8 +185,9 @@ Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw) {
 }
 
 struct Simulation::Impl {
-  Impl(const VehicleModel& m, std::vector<Box> boxes, const VehicleState& initial, double dt)
-      : model(m), obstacles(std::move(boxes)), dt_s(dt) {
+  Impl(const VehicleModel& m, std::vector<Box> boxes, std::vector<Box> moving_boxes, const VehicleState& initial,
+       double dt)
+      : model(m), obstacles(std::move(boxes)), moving(std::move(moving_boxes)), dt_s(dt) {
     const double tau = model.rotor_time_constant_s;
     // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
     rotor_alpha = tau > 0.0 ? 1.0 - std::exp(-dt_s / tau) : 1.0;
@@ -209,6 +216,18 @@ struct Simulation::Impl {
       dGeomSetData(g, &b);
     }
 
+    // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each, in
+    // the same space as the static ones: the vehicle is tested against them alike.
+    for (Box& b : moving) {
+      dBodyID kb = dBodyCreate(world.get());
+      dBodySetKinematic(kb);
+      dBodySetPosition(kb, b.center_W.x(), b.center_W.y(), b.center_W.z());
+      dGeomID g = dCreateBox(static_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
+      dGeomSetBody(g, kb);
+      dGeomSetData(g, &b);  // moving is never resized either
+      moving_bodies.push_back(kb);
+    }
+
     body = dBodyCreate(world.get());
     dMass mass;
     dMassSetZero(&mass);
@@ -229,7 +248,17 @@ struct Simulation::Impl {
 
     state = initial;
     state.q_WB = q;
-    contacts.reserve((obstacles.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
+    contacts.reserve((obstacles.size() + moving.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
+  }
+
+  void moveObstacle(std::size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& v) {
+    if (i >= moving.size() || !c.allFinite() || !v.allFinite()) {
+      if (i < moving.size()) dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
+      return;
+    }
+    moving[i].center_W = c;
+    dBodySetPosition(moving_bodies[i], c.x(), c.y(), c.z());
+    dBodySetLinearVel(moving_bodies[i], v.x(), v.y(), v.z());
   }
 
   void step(const Command& raw) {
@@ -283,6 +312,10 @@ struct Simulation::Impl {
 
     ++tick;
     readState();
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      const dReal* p = dBodyGetPosition(moving_bodies[i]);
+      moving[i].center_W = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
   }
 
   void readState() {
@@ -333,6 +366,7 @@ struct Simulation::Impl {
 
   VehicleModel model;
   std::vector<Box> obstacles;
+  std::vector<Box> moving;
   double dt_s;
   double rotor_alpha = 1.0;
   double half_arm_m = 0.0;  // rotor offset along body x and y: arm / sqrt(2)
@@ -348,14 +382,23 @@ struct Simulation::Impl {
   std::unique_ptr<dxJointGroup, JointGroupDeleter> contact_group;
   std::unique_ptr<dxGeom, GeomDeleter> vehicle_geom;
   dBodyID body = nullptr;
+  std::vector<dBodyID> moving_bodies;  // kinematic, owned by world
   dGeomID ground_geom = nullptr;  // owned by static_space
 };
 
 Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial,
-                       double dt_s) {
+                       double dt_s, std::vector<Box> moving) {
   // Validate before touching ODE so a bad config leaves nothing to clean up.
-  validate(model, obstacles, initial, dt_s);
-  impl_ = std::make_unique<Impl>(model, std::move(obstacles), initial, dt_s);
+  validate(model, obstacles, moving, initial, dt_s);
+  impl_ = std::make_unique<Impl>(model, std::move(obstacles), std::move(moving), initial, dt_s);
+}
+
+void Simulation::moveObstacle(std::size_t i, const Eigen::Vector3d& center_W, const Eigen::Vector3d& velocity_W) {
+  impl_->moveObstacle(i, center_W, velocity_W);
+}
+
+const std::vector<Box>& Simulation::movingObstacles() const {
+  return impl_->moving;
 }
 
 Simulation::~Simulation() = default;

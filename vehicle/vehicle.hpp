@@ -65,13 +65,19 @@ Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw);
 /// Fixed step, no clock: step() advances exactly dt_s. Not copyable.
 class Simulation {
  public:
-  Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial, double dt_s);
+  /// obstacles never move; moving ones (walking figures, vehicles) are kinematic bodies the caller places
+  /// with moveObstacle() before each step: they push the vehicle and are not pushed back.
+  Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial, double dt_s,
+             std::vector<Box> moving = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
   /// Advances one physics step holding the command (already clamped by the caller or not: it is clamped here).
   void step(const Command& command);
+  /// Places moving obstacle i (in the order given to the constructor) for the next step: its centre now and
+  /// its velocity over the step. Non-finite values leave it where it was, at rest.
+  void moveObstacle(std::size_t i, const Eigen::Vector3d& center_W, const Eigen::Vector3d& velocity_W);
 
   const VehicleState& state() const;
   /// Contacts found in the last step (empty when none).
@@ -80,6 +86,8 @@ class Simulation {
   double dt_s() const;
   const VehicleModel& model() const;
   const std::vector<Box>& obstacles() const;
+  /// The moving obstacles where they are now.
+  const std::vector<Box>& movingObstacles() const;
 
  private:
   struct Impl;

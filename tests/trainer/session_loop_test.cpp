@@ -48,6 +48,38 @@ TEST_CASE("without the assist the careless approach hits the cube", "[functional
   CHECK_FALSE(session.summary.climbed_over);
 }
 
+TEST_CASE("a figure walking into the vehicle's path is collided with, and the clearance sees it", "[functional]") {
+  // Assist off: the careless pilot cruises at 2 m/s along +x at 1 m; a person walks towards it along -x.
+  auto sc = headon();
+  sc.assist = false;
+  sc.duration_s = 4.0;
+  pav::recordings::ObstacleSpec person;
+  person.id = 5;
+  person.shape = pav::recordings::ObstacleSpec::Shape::kFigure;
+  person.center_W = Eigen::Vector3d(9.0, 0.0, 0.875);
+  person.size_m = Eigen::Vector3d(0.3, 0.5, 1.75);
+  person.velocity_W = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  person.n_points = 0;
+  sc.obstacles = {person};
+  const auto session = pav::trainer::runSession(sc);
+  CHECK(session.summary.collisions >= 1);
+  const auto hit = std::find_if(session.events.begin(), session.events.end(),
+                                [](const auto& e) { return e.type == "collision"; });
+  REQUIRE(hit != session.events.end());
+  CHECK(hit->detail.find("obstacle 5") != std::string::npos);
+  // Closing at about 3 m/s from 9 m less the torso's half depth and the arm: the hit comes near t = 2.8 s.
+  CHECK(hit->t_s > 2.3);
+  CHECK(hit->t_s < 3.2);
+  // Clearance: the distance to the moving figure's nearest part, falling to zero at the hit.
+  REQUIRE(session.frames.front().clearance_m.has_value());
+  CHECK(*session.frames.front().clearance_m > 8.0);
+  double least = 1e9;
+  for (const auto& f : session.frames) {
+    if (f.t_s <= hit->t_s && f.clearance_m) least = std::min(least, *f.clearance_m);
+  }
+  CHECK(least < 0.05);
+}
+
 TEST_CASE("same scenario, same frames: bit-identical runs", "[functional]") {
   auto sc = headon();
   sc.duration_s = 8.0;

@@ -252,6 +252,43 @@ TEST_CASE("a vehicle flown into a box is stopped and reports the box", "[functio
   CHECK(std::abs(sim.state().v_WB_W.x()) < 0.1);
 }
 
+TEST_CASE("a moving obstacle that walks into a hovering vehicle pushes it and reports itself", "[functional]") {
+  const VehicleModel m;
+  Box walker;
+  walker.id = 9;
+  walker.size_m = {0.4, 0.6, 1.8};
+  const Eigen::Vector3d start(-2.0, 0.0, 2.0), v(1.5, 0.0, 0.0);
+  Simulation sim(m, {}, hoverState(m, {0.0, 0.0, 2.0}), kDt, {walker});
+  REQUIRE(sim.movingObstacles().size() == 1);
+  const Command hover{0.0, 0.0, 0.0, hoverThrust(m)};
+  bool hit = false;
+  double first_contact_t = -1.0;
+  for (int i = 0; i < 3000; ++i) {
+    const double t = sim.time_s();
+    sim.moveObstacle(0, start + v * t, v);
+    sim.step(hover);
+    for (const Contact& c : sim.contacts()) {
+      REQUIRE(c.obstacle_id == walker.id);
+      if (!hit) first_contact_t = sim.time_s();
+      hit = true;
+    }
+  }
+  REQUIRE(hit);
+  // First touch when the walker's front face (x = -2 + 0.2 + 1.5 t) reaches the sphere (x = -arm radius).
+  const double expected_t = (2.0 - 0.2 - m.arm_radius_m) / v.x();
+  CHECK(first_contact_t == Approx(expected_t).margin(0.01));
+  // Kinematic: the walker kept its path; the vehicle was shoved ahead of it, never through it.
+  CHECK(sim.movingObstacles()[0].center_W.x() == Approx(start.x() + v.x() * sim.time_s()).margin(1e-9));
+  const double front = sim.movingObstacles()[0].center_W.x() + 0.2;
+  CHECK(sim.state().p_WB.x() > front);
+  CHECK(sim.state().v_WB_W.x() > 1.0);
+  // Bad placement (NaN) leaves the walker where it was, at rest.
+  const Eigen::Vector3d before = sim.movingObstacles()[0].center_W;
+  sim.moveObstacle(0, Eigen::Vector3d::Constant(std::nan("")), v);
+  sim.step(hover);
+  CHECK(sim.movingObstacles()[0].center_W == before);
+}
+
 TEST_CASE("ground contacts report kGroundId and hold the vehicle up", "[functional]") {
   const VehicleModel m;
   VehicleState s;
