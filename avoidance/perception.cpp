@@ -40,12 +40,15 @@ void velocitiesFromLabels(Cloud& c, std::span<const Eigen::Vector3f> v_by_label,
 
 // Clouds this small are thinned in one piece: splitting costs more than it saves.
 constexpr std::size_t kMinPointsPerSlab = 8000;
+// Slabs per large cloud: fixed, not the thread count, so a centroid's last bit (its summation order) is the
+// same on every machine and a session replays bit for bit elsewhere.
+constexpr std::size_t kVoxelSlabs = 2;
 
 // Labels carry ground-truth velocities through the grid: PCL takes each cube's majority label. False: the
 // cloud was left as it is.
 //
-// Large clouds are cut into slabs along z_B at cube boundaries, one per OpenCV thread, and each slab goes
-// through its own VoxelGrid in parallel. PCL's cubes are floor(p / leaf) in absolute coordinates, so no cube
+// Large clouds are cut into slabs along z_B at cube boundaries, and the slabs go through VoxelGrids of their
+// own in parallel on OpenCV's threads. PCL's cubes are floor(p / leaf) in absolute coordinates, so no cube
 // straddles a cut; PCL emits cubes in ascending (z, y, x) order, so the slabs' outputs in slab order are the
 // one-piece output's order. Only a centroid's last bit may differ (its points are summed in another order).
 template <class PointT>
@@ -61,39 +64,43 @@ bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
   const float inverse_leaf = 1.0f / leaf;
   const auto cube_z = [&](const Eigen::Vector3f& p) { return static_cast<int>(std::floor(p.z() * inverse_leaf)); };
   const int z0 = cube_z(lo), nz = cube_z(hi) - z0 + 1;
-  const int slabs = static_cast<int>(std::clamp<std::size_t>(
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, cv::getNumThreads())), n / kMinPointsPerSlab), 1,
-      static_cast<std::size_t>(nz)));
-  // Slab of each z cube: cuts where the running count passes k n / slabs.
-  std::vector<int> slab_of(static_cast<std::size_t>(nz), 0);
+  const int slabs =
+      static_cast<int>(std::clamp<std::size_t>(std::min(kVoxelSlabs, n / kMinPointsPerSlab), 1, static_cast<std::size_t>(nz)));
+  // Slab of each point: cuts between z cubes where the running count passes k n / slabs.
+  std::vector<std::uint8_t> slab_of_point;
   if (slabs > 1) {
+    std::vector<int> cube(n);
     std::vector<std::size_t> count(static_cast<std::size_t>(nz), 0);
-    for (const auto& p : c.points_B) ++count[static_cast<std::size_t>(cube_z(p) - z0)];
-    std::size_t seen = 0;
-    for (int k = 0; k < nz; ++k) {
-      slab_of[static_cast<std::size_t>(k)] = static_cast<int>(std::min<std::size_t>(
-          seen * static_cast<std::size_t>(slabs) / n, static_cast<std::size_t>(slabs - 1)));
-      seen += count[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < n; ++i) {
+      cube[i] = cube_z(c.points_B[i]) - z0;
+      ++count[static_cast<std::size_t>(cube[i])];
     }
+    std::vector<std::uint8_t> slab_of(static_cast<std::size_t>(nz), 0);
+    std::size_t seen = 0;
+    for (std::size_t k = 0; k < slab_of.size(); ++k) {
+      slab_of[k] = static_cast<std::uint8_t>(std::min<std::size_t>(seen * static_cast<std::size_t>(slabs) / n,
+                                                                   static_cast<std::size_t>(slabs - 1)));
+      seen += count[k];
+    }
+    slab_of_point.resize(n);
+    for (std::size_t i = 0; i < n; ++i) slab_of_point[i] = slab_of[static_cast<std::size_t>(cube[i])];
   }
-  std::vector<typename pcl::PointCloud<PointT>::Ptr> in(static_cast<std::size_t>(slabs));
-  for (auto& cloud : in) {
-    cloud = std::make_shared<pcl::PointCloud<PointT>>();
-    cloud->reserve(slabs == 1 ? n : 2 * n / static_cast<std::size_t>(slabs));
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& q = c.points_B[i];
-    PointT p;
-    p.x = q.x();
-    p.y = q.y();
-    p.z = q.z();
-    if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) p.label = (*labels)[i];
-    in[static_cast<std::size_t>(slab_of[static_cast<std::size_t>(cube_z(q) - z0)])]->push_back(p);
-  }
+  // Each slab gathers its own points (a scan of the whole cloud each: cheap next to the grid) and thins them.
   std::vector<pcl::PointCloud<PointT>> out(static_cast<std::size_t>(slabs));
   const auto thin = [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
-      auto& slab = in[static_cast<std::size_t>(k)];
+      auto slab = std::make_shared<pcl::PointCloud<PointT>>();
+      slab->reserve(slabs == 1 ? n : 2 * n / static_cast<std::size_t>(slabs));
+      for (std::size_t i = 0; i < n; ++i) {
+        if (slabs > 1 && slab_of_point[i] != k) continue;
+        const auto& q = c.points_B[i];
+        PointT p;
+        p.x = q.x();
+        p.y = q.y();
+        p.z = q.z();
+        if constexpr (std::is_same_v<PointT, pcl::PointXYZL>) p.label = (*labels)[i];
+        slab->push_back(p);
+      }
       if (slab->empty()) continue;
       slab->is_dense = true;  // non-finite points were dropped before
       pcl::VoxelGrid<PointT> grid;
@@ -176,35 +183,6 @@ cv::Ptr<cv::StereoMatcher> makeMatcher(const MatcherParams& m) {
 }
 
 }  // namespace
-
-void validate(const MatcherParams& m) {
-  if (m.num_disparities < 16 || m.num_disparities % 16 != 0 || m.num_disparities > 512) {
-    bad("matcher.num_disparities", m.num_disparities, "must be a multiple of 16 in [16, 512]");
-  }
-  if (m.min_disparity < 0 || m.min_disparity > 256) bad("matcher.min_disparity", m.min_disparity, "must be in [0, 256]");
-  const bool bm = m.type == MatcherType::kBlockMatching;
-  if (m.block_size % 2 == 0 || m.block_size < (bm ? 5 : 1) || m.block_size > (bm ? 255 : 31)) {
-    bad("matcher.block_size", m.block_size, bm ? "must be odd, in [5, 255] for bm" : "must be odd, in [1, 31] for sgbm");
-  }
-  if (m.prefilter_cap < 1 || m.prefilter_cap > 63) bad("matcher.prefilter_cap", m.prefilter_cap, "must be in [1, 63]");
-  if (m.texture_threshold < 0) bad("matcher.texture_threshold", m.texture_threshold, "must be >= 0");
-  if (m.uniqueness_ratio < 0 || m.uniqueness_ratio > 100) {
-    bad("matcher.uniqueness_ratio", m.uniqueness_ratio, "must be in [0, 100]");
-  }
-  if (m.speckle_window_size < 0) bad("matcher.speckle_window_size", m.speckle_window_size, "must be >= 0");
-  if (m.speckle_range < 0) bad("matcher.speckle_range", m.speckle_range, "must be >= 0");
-  if (m.p1 < 0) bad("matcher.p1", m.p1, "must be >= 0");
-  if (m.p2 < 0 || (m.p2 > 0 && m.p2 <= m.p1)) bad("matcher.p2", m.p2, "must be 0 or > p1");
-}
-
-void validate(const CloudFilterParams& f) {
-  if (!(std::isfinite(f.min_depth_m) && f.min_depth_m > 0.0)) bad("range[0]", f.min_depth_m, "must be > 0 m");
-  if (!(std::isfinite(f.max_depth_m) && f.max_depth_m > f.min_depth_m)) {
-    bad("range[1]", f.max_depth_m, "must be finite and above range[0]");
-  }
-  if (!(std::isfinite(f.voxel_leaf_m) && f.voxel_leaf_m >= 0.0)) bad("voxel_leaf", f.voxel_leaf_m, "must be >= 0 m");
-  if (f.pixel_stride < 1 || f.pixel_stride > 16) bad("pixel_stride", f.pixel_stride, "must be in [1, 16]");
-}
 
 struct StereoPipeline::Impl {
   cv::Ptr<cv::StereoMatcher> matcher;  // the whole image at once (OpenCV splits it into its own stripes)

@@ -10,7 +10,8 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
-#include "avoidance/perception.hpp"
+#include "avoidance/camera.hpp"
+#include "avoidance/perception_params.hpp"
 #include "input/cruise_pilot.hpp"
 #include "vehicle/vehicle.hpp"
 

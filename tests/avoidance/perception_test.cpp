@@ -3,9 +3,11 @@
 #include "avoidance/perception.hpp"
 
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <vector>
 
 #include "avoidance/field.hpp"
@@ -193,6 +195,39 @@ TEST_CASE("voxel grid: the leaf bounds the count; centroids stay inside the clou
   CHECK(none.points_B.size() == c.points_B.size());
 }
 
+TEST_CASE("voxel grid: one centroid per occupied cube, as a brute-force grid computes them", "[unit]") {
+  // Clouds below and above the size at which the grid is cut into slabs thinned in parallel.
+  pav::test::Rng rng(11);
+  for (const int n : {5000, 60000}) {
+    Cloud c;
+    for (int i = 0; i < n; ++i) {
+      c.points_B.emplace_back(float(rng.uniform(1.0, 9.0)), float(rng.uniform(-3.0, 3.0)),
+                              float(rng.uniform(-1.0, 2.0)));
+    }
+    const float leaf = 0.1f, inverse = 1.0f / leaf;
+    std::map<std::array<int, 3>, std::pair<Eigen::Vector3d, int>> cubes;
+    for (const auto& p : c.points_B) {
+      const std::array<int, 3> key{int(std::floor(p.z() * inverse)), int(std::floor(p.y() * inverse)),
+                                   int(std::floor(p.x() * inverse))};
+      auto& [sum, count] = cubes[key];
+      if (count == 0) sum.setZero();
+      sum += p.cast<double>();
+      ++count;
+    }
+    pav::avoidance::voxelFilter(c, leaf);
+    INFO(n << " points");
+    REQUIRE(c.points_B.size() == cubes.size());
+    // Same cubes in the same order (ascending z, then y, then x), centroids to float rounding.
+    std::size_t i = 0;
+    double worst = 0.0;
+    for (const auto& [key, cube] : cubes) {
+      const Eigen::Vector3d centroid = cube.first / cube.second;
+      worst = std::max(worst, (c.points_B[i++].cast<double>() - centroid).norm());
+    }
+    CHECK(worst < 1e-5);
+  }
+}
+
 TEST_CASE("empty cloud, all-invalid disparity and NaN points: no force, no crash", "[unit]") {
   const pav::avoidance::FieldParams field;
   const Eigen::Vector3d v(1.0, 0.0, 0.0);
@@ -248,10 +283,9 @@ TEST_CASE("the plain path (full-image reprojectImageTo3D) agrees with the fast p
   CHECK(a.force_total_B.x() == Approx(b.force_total_B.x()).epsilon(0.02));
 }
 
-TEST_CASE("banded block matching gives the disparities of one whole-image StereoBM call", "[functional]") {
-  // A street: textured ground, textured boxes at several depths and one plain facade, so the map has fine
-  // structure, depth edges, invalid regions and speckles crossing every band edge.
-  StereoRig rig;
+// A street: textured ground, textured boxes at several depths and one plain facade, so the map has fine
+// structure, depth edges, invalid regions and speckles.
+RenderScene street() {
   RenderScene scene;
   scene.ground = pav::trainer::GroundStyle::kTextured;
   const double boxes[][4] = {{3.0, 0.6, 1.0, 1}, {5.0, -1.5, 1.5, 1}, {8.0, 2.5, 2.0, 0}, {12.0, -4.0, 4.0, 1}};
@@ -265,13 +299,54 @@ TEST_CASE("banded block matching gives the disparities of one whole-image Stereo
     box.texture_offset = Eigen::Vector2d(0.1 * label, 0.3 * label);
     scene.boxes.push_back(box);
   }
+  return scene;
+}
+
+Pair renderStreet(const StereoRig& rig, bool with_depth) {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
   X_WB.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pav::trainer::Renderer r(rig.camera);
   Pair pair;
-  r.render(scene, X_WB * rig.X_BL(), pair.left, false, false);
+  const RenderScene scene = street();
+  r.render(scene, X_WB * rig.X_BL(), pair.left, with_depth, false);
   r.render(scene, X_WB * rig.X_BR(), pair.right, false, false);
+  return pair;
+}
+
+TEST_CASE("stereo on a street: depth error against the rendered depth, pixel by pixel", "[functional]") {
+  // A regression guard on the whole chain (texture, render, matcher, disparity-to-depth). Measured here:
+  // median 0.42 %, p95 2.5 %, 1.6 % of the matches off by more than 5 %. With nearest-texel sampling inside
+  // the mip level (a render 20 % faster) the figures were 0.57 %, 3.2 % and 1.9 %, and on the benchmark's
+  // ground-heavy street 0.9 %, 5.3 % and 5.6 % against 0.6 %, 2.8 % and 1.3 %: so the renderer keeps bilinear.
+  StereoRig rig;
+  const Pair pair = renderStreet(rig, true);
+  StereoPipeline p(rig, MatcherParams{}, CloudFilterParams{});
+  REQUIRE(p.match(view(pair.left), view(pair.right)));
+  const auto d = p.disparity();
+  std::vector<double> errors;
+  std::size_t in_range = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double z = pair.left.depth_m[i];
+    if (!(z > 0.6 && z < 10.0)) continue;
+    ++in_range;
+    if (d[i] > 0) errors.push_back(std::abs(p.depthOf(d[i]) - z) / z);
+  }
+  std::sort(errors.begin(), errors.end());
+  const double valid = double(errors.size()) / double(in_range), median = errors[errors.size() / 2],
+               p95 = errors[errors.size() * 95 / 100];
+  const double off = double(errors.end() - std::upper_bound(errors.begin(), errors.end(), 0.05)) / double(errors.size());
+  INFO("valid " << valid << ", median " << median << ", p95 " << p95 << ", > 5 %: " << off);
+  CHECK(valid > 0.7);
+  CHECK(median < 0.007);
+  CHECK(p95 < 0.035);
+  CHECK(off < 0.03);
+}
+
+TEST_CASE("banded block matching gives the disparities of one whole-image StereoBM call", "[functional]") {
+  // The street has speckles crossing every band edge.
+  StereoRig rig;
+  const Pair pair = renderStreet(rig, false);
 
   std::size_t valid_with_speckle_filter = 0, valid_without = 0;
   for (const bool speckles : {true, false}) {
