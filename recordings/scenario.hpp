@@ -57,6 +57,8 @@ struct SensorSpec {
   // Depth camera noise: sigma = noise_sigma + noise_quadratic z^2 (m), and the fraction of pixels dropped.
   double noise_sigma_m = 0.0, noise_quadratic_per_m = 0.0, dropout = 0.0;
   bool true_velocities = false;  // per-point velocities from the object-id pass (dynamic field on movers)
+  // Stereo cameras' read noise: Gaussian, sigma in grey levels of 255, per pixel, eye and capture; 0 = ideal.
+  double image_noise_sigma = 0.0;
 };
 
 /// How the world looks to the cameras.

@@ -81,6 +81,12 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
     n.finish();
   }
   r.boolean("true_velocities", s.true_velocities);
+  if (r.has("image_noise")) {
+    auto n = r.child("image_noise");
+    n.number("sigma", s.image_noise_sigma, ">=0");
+    if (s.image_noise_sigma > 64.0) n.fail("sigma", s.image_noise_sigma, "must be at most 64 grey levels");
+    n.finish();
+  }
 }
 
 nlohmann::json sensorJson(const SensorSpec& s) {
@@ -115,7 +121,8 @@ nlohmann::json sensorJson(const SensorSpec& s) {
           {"voxel_leaf", s.filter.voxel_leaf_m},
           {"pixel_stride", s.filter.pixel_stride},
           {"depth_noise", {{"sigma", s.noise_sigma_m}, {"sigma_quadratic", s.noise_quadratic_per_m}, {"dropout", s.dropout}}},
-          {"true_velocities", s.true_velocities}};
+          {"true_velocities", s.true_velocities},
+          {"image_noise", {{"sigma", s.image_noise_sigma}}}};
 }
 
 void readScene(ObjectReader& r, SceneSpec& s) {

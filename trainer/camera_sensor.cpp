@@ -1,5 +1,6 @@
 #include "trainer/camera_sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -106,7 +107,38 @@ StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
       scenario_(sc),
       world_(world),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
-      pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter) {}
+      pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter),
+      noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu) {}
+
+namespace {
+constexpr std::size_t kNoiseTable = std::size_t{1} << 21;
+}  // namespace
+
+ImageNoise::ImageNoise(double sigma, std::uint64_t seed) : rng_(seed) {
+  if (!(sigma > 0.0)) return;
+  table_.resize(kNoiseTable);
+  for (auto& v : table_) v = static_cast<std::int8_t>(std::clamp(std::lround(sigma * rng_.normal()), -127L, 127L));
+}
+
+void ImageNoise::add(std::vector<std::uint8_t>& image, std::size_t offset) const {
+  const std::size_t mask = kNoiseTable - 1;
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    image[i] = static_cast<std::uint8_t>(std::clamp(int(image[i]) + int(table_[(offset + i) & mask]), 0, 255));
+  }
+}
+
+void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t>& right) {
+  if (!enabled()) return;
+  const std::size_t n = std::max(left.size(), right.size());
+  if (2 * n > kNoiseTable) return;  // cannot keep the eyes' windows apart (larger than 1448 x 724)
+  const auto pick = [&](std::size_t range) {
+    return std::min(range - 1, static_cast<std::size_t>(rng_.uniform() * static_cast<double>(range)));
+  };
+  const std::size_t l = pick(kNoiseTable);
+  const std::size_t r = l + n + pick(kNoiseTable - 2 * n + 1);  // [l + n, l + N - n]: disjoint, mod N
+  add(left, l);
+  add(right, r);
+}
 
 void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
   const RenderScene scene = sceneAt(scenario_, world_, t_s);
@@ -115,6 +147,7 @@ void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState
   const bool truth = scenario_.sensor.true_velocities;
   renderer_.render(scene, X * rig.X_BL(), left_, false, truth);
   renderer_.render(scene, X * rig.X_BR(), right_, false, false);
+  noise_.apply(left_.grey, right_.grey);
   const avoidance::GrayView l{left_.grey.data(), left_.width, left_.height};
   const avoidance::GrayView r{right_.grey.data(), right_.width, right_.height};
   if (truth) {

@@ -50,6 +50,23 @@ class TimedSensor : public Sensor {
   std::optional<Pending> current_;
 };
 
+/// Camera read noise: Gaussian in grey levels, added to 8-bit images with saturation. The samples come from a
+/// table of 2^21 seeded normals (drawn once); each image reads a window of it at a seeded offset, and the two
+/// eyes of one capture read windows that never overlap, so their noise cannot match as a disparity would.
+class ImageNoise {
+ public:
+  /// sigma_grey 0: off, apply() changes nothing.
+  ImageNoise(double sigma_grey, std::uint64_t seed);
+  /// Adds noise to both images of a capture (each of at most 2^20 pixels).
+  void apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t>& right);
+  bool enabled() const { return !table_.empty(); }
+
+ private:
+  void add(std::vector<std::uint8_t>& image, std::size_t offset) const;
+  std::vector<std::int8_t> table_;
+  Rng rng_;
+};
+
 /// The stereo rig of the paper: left/right renders -> StereoBM/SGBM -> reprojection -> crop -> voxel grid.
 class StereoSensor : public TimedSensor {
  public:
@@ -68,6 +85,7 @@ class StereoSensor : public TimedSensor {
   const World& world_;
   Renderer renderer_;
   avoidance::StereoPipeline pipeline_;
+  ImageNoise noise_;
   EyeImage left_, right_;
   avoidance::Cloud last_;
 };

@@ -41,7 +41,7 @@ TEST_CASE("missing keys take the defaults, and the resolved scenario reads back 
 TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functional]") {
   const auto path = writeTemp("vision.json", R"({"sensor": {"type": "stereo", "rate_hz": 20, "latency_s": 0.05,
       "camera": {"width": 640, "baseline": 0.12}, "matcher": {"type": "sgbm", "block_size": 5}, "range": [0.3, 8],
-      "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true},
+      "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true, "image_noise": {"sigma": 1.5}},
       "scene": {"ground": "plain"},
       "obstacles": [{"type": "figure", "texture": "plain", "waypoints": [{"t": 0, "center": [3, 0, 0.9]},
                                                                           {"t": 2, "center": [1, 0, 0.9]}], "loop": true}]})");
@@ -52,6 +52,7 @@ TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functi
   CHECK(s.sensor.matcher.type == pav::avoidance::MatcherType::kSemiGlobal);
   CHECK(s.sensor.filter.max_depth_m == 8.0);
   CHECK(s.sensor.filter.pixel_stride == 2);
+  CHECK(s.sensor.image_noise_sigma == 1.5);
   CHECK(s.scene.ground == pav::recordings::SceneSpec::Ground::kPlain);
   REQUIRE(s.obstacles.size() == 1);
   CHECK(s.obstacles[0].shape == pav::recordings::ObstacleSpec::Shape::kFigure);
@@ -84,6 +85,7 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
       {"bad_range", R"({"sensor": {"range": [3, 1]}})", "range[1]", "1"},
       {"bad_camera", R"({"sensor": {"camera": {"lens": 1}}})", "sensor.camera.lens", "1"},
       {"bad_ground", R"({"scene": {"ground": "grass"}})", "scene.ground", "grass"},
+      {"bad_image_noise", R"({"sensor": {"image_noise": {"sigma": 80}}})", "sensor.image_noise.sigma", "80"},
       {"bad_shape", R"({"obstacles": [{"type": "sphere"}]})", "obstacles[0].type", "sphere"},
       {"bad_path", R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",
        "obstacles[0].waypoints[1].t", "1"},

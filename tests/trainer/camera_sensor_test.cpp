@@ -158,3 +158,77 @@ TEST_CASE("experiment: a figure walking at a stationary sensor pushes along -z o
     REQUIRE(f.control_C->x() == Approx(f.avoidance.roll_rad).margin(1e-12));
   }
 }
+
+TEST_CASE("image noise: Gaussian of the given sigma, seeded, the eyes' noise unrelated at every disparity",
+          "[unit]") {
+  const int w = 752, h = 480;
+  const std::vector<std::uint8_t> grey(static_cast<std::size_t>(w * h), 128);
+  pav::trainer::ImageNoise noise(2.0, 42), same(2.0, 42);
+  std::vector<std::uint8_t> l = grey, r = grey, l2 = grey, r2 = grey;
+  noise.apply(l, r);
+  same.apply(l2, r2);
+  CHECK(l == l2);  // same seed, same bytes
+  CHECK(r == r2);
+  double sum = 0.0, sq = 0.0;
+  for (auto v : l) {
+    sum += v - 128.0;
+    sq += (v - 128.0) * (v - 128.0);
+  }
+  const double n = double(l.size()), mean = sum / n, sd = std::sqrt(sq / n - mean * mean);
+  CHECK(std::abs(mean) < 0.02);
+  CHECK(sd == Approx(2.0).epsilon(0.03));  // rounding to whole grey levels adds 1/12 to the variance
+  // Left against right shifted by every disparity the matcher could find: no correlation.
+  double worst = 0.0;
+  for (int d = 0; d < 64; ++d) {
+    double c = 0.0;
+    std::size_t k = 0;
+    for (int v = 0; v < h; v += 4) {
+      for (int u = d; u < w; ++u, ++k) {
+        c += (l[std::size_t(v * w + u)] - 128.0) * (r[std::size_t(v * w + u - d)] - 128.0);
+      }
+    }
+    worst = std::max(worst, std::abs(c / double(k)) / (sd * sd));
+  }
+  CHECK(worst < 0.02);
+  // The next capture draws other noise; sigma 0 is the ideal camera.
+  std::vector<std::uint8_t> l3 = grey, r3 = grey;
+  noise.apply(l3, r3);
+  CHECK(l3 != l);
+  pav::trainer::ImageNoise off(0.0, 42);
+  std::vector<std::uint8_t> l4 = grey, r4 = grey;
+  off.apply(l4, r4);
+  CHECK(l4 == grey);
+  CHECK(r4 == grey);
+}
+
+TEST_CASE("stereo with image noise: the figure is still seen, a plain wall still is not", "[functional]") {
+  Scenario sc = figureAhead(pav::recordings::SensorSpec::Type::kStereo);
+  sc.sensor.image_noise_sigma = 2.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::trainer::StereoSensor sensor(sc, world);
+  const auto r = sensor.read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
+  REQUIRE(r.valid);
+  std::size_t on_figure = 0;
+  for (const auto& p : r.points_B) on_figure += p.x() > 1.85f && p.x() < 2.35f && std::abs(p.y()) < 0.35f;
+  INFO(r.points_B.size() << " points, " << on_figure << " on the figure");
+  CHECK(on_figure > 50);
+  CHECK(double(on_figure) / double(r.points_B.size()) > 0.8);
+
+  // A plain wall 3 m ahead fills the view: noise alone gives block matching little to lock on to.
+  Scenario wall = sc;
+  wall.obstacles.front().shape = pav::recordings::ObstacleSpec::Shape::kBox;
+  wall.obstacles.front().velocity_W.setZero();
+  wall.obstacles.front().center_W = Eigen::Vector3d(3.6, 0.0, 1.0);
+  wall.obstacles.front().size_m = Eigen::Vector3d(1.0, 30.0, 30.0);
+  const auto textured_count = [&](bool textured) {
+    Scenario s = wall;
+    s.obstacles.front().textured = textured;
+    const auto wworld = pav::trainer::buildWorld(s);
+    pav::trainer::StereoSensor cam(s, wworld);
+    cam.read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
+    return cam.lastCapture().n_reprojected;
+  };
+  const std::size_t textured = textured_count(true), plain = textured_count(false);
+  INFO("textured " << textured << ", plain " << plain);
+  CHECK(plain * 10 < textured);
+}
