@@ -80,6 +80,24 @@ TEST_CASE("a figure walking into the vehicle's path is collided with, and the cl
   CHECK(least < 0.05);
 }
 
+TEST_CASE("a person walking at the vehicle: the dynamic field keeps clear where the static one barely does",
+          "[functional]") {
+  // Through the stereo camera with ground-truth point velocities (the object-id pass): eq 13 with the
+  // person's velocity sees the closing speed (3 m/s) where the static field sees only the vehicle's own.
+  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/pedestrian-headon-stereo.json");
+  sc.duration_s = 8.0;
+  const auto dynamic = pav::trainer::runSession(sc);
+  sc.sensor.true_velocities = false;
+  const auto stat = pav::trainer::runSession(sc);
+  REQUIRE(dynamic.summary.min_clearance_m);
+  REQUIRE(stat.summary.min_clearance_m);
+  INFO("closest: dynamic " << *dynamic.summary.min_clearance_m << " m, static " << *stat.summary.min_clearance_m
+                           << " m");
+  CHECK(dynamic.summary.collisions == 0);
+  CHECK(*dynamic.summary.min_clearance_m > 1.0);
+  CHECK(*stat.summary.min_clearance_m < *dynamic.summary.min_clearance_m - 0.8);
+}
+
 TEST_CASE("same scenario, same frames: bit-identical runs", "[functional]") {
   auto sc = headon();
   sc.duration_s = 8.0;
