@@ -40,8 +40,8 @@ void velocitiesFromLabels(Cloud& c, std::span<const Eigen::Vector3f> v_by_label,
 
 // Clouds this small are thinned in one piece: splitting costs more than it saves.
 constexpr std::size_t kMinPointsPerSlab = 8000;
-// Slabs per large cloud: fixed, not the thread count, so a centroid's last bit (its summation order) is the
-// same on every machine and a session replays bit for bit elsewhere.
+// Slabs per large cloud: fixed, not the thread count, so a centroid's summation order, and with it its last
+// bits, is the same on every machine and a session replays bit for bit elsewhere.
 constexpr std::size_t kVoxelSlabs = 2;
 
 // Labels carry ground-truth velocities through the grid: PCL takes each cube's majority label. False: the
@@ -50,7 +50,8 @@ constexpr std::size_t kVoxelSlabs = 2;
 // Large clouds are cut into slabs along z_B at cube boundaries, and the slabs go through VoxelGrids of their
 // own in parallel on OpenCV's threads. PCL's cubes are floor(p / leaf) in absolute coordinates, so no cube
 // straddles a cut; PCL emits cubes in ascending (z, y, x) order, so the slabs' outputs in slab order are the
-// one-piece output's order. Only a centroid's last bit may differ (its points are summed in another order).
+// one-piece output's order. A centroid may differ from the one-piece grid's in its last bits (its points are
+// summed in another order).
 template <class PointT>
 bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
@@ -63,9 +64,14 @@ bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
   // PCL's own cube index along z: floor(z * (1 / leaf)) in float.
   const float inverse_leaf = 1.0f / leaf;
   const auto cube_z = [&](const Eigen::Vector3f& p) { return static_cast<int>(std::floor(p.z() * inverse_leaf)); };
-  const int z0 = cube_z(lo), nz = cube_z(hi) - z0 + 1;
-  const int slabs =
-      static_cast<int>(std::clamp<std::size_t>(std::min(kVoxelSlabs, n / kMinPointsPerSlab), 1, static_cast<std::size_t>(nz)));
+  // Slabs only where the z cubes are few next to the points (the histogram below is one counter per cube)
+  // and their index fits an int; otherwise one piece, as PCL alone would do it.
+  const bool sliceable = std::abs(lo.z()) * inverse_leaf < 1e9f && std::abs(hi.z()) * inverse_leaf < 1e9f;
+  const int z0 = sliceable ? cube_z(lo) : 0, nz = sliceable ? cube_z(hi) - z0 + 1 : 1;
+  const int slabs = static_cast<std::size_t>(nz) > n
+                        ? 1
+                        : static_cast<int>(std::clamp<std::size_t>(std::min(kVoxelSlabs, n / kMinPointsPerSlab), 1,
+                                                                   static_cast<std::size_t>(nz)));
   // Slab of each point: cuts between z cubes where the running count passes k n / slabs.
   std::vector<std::uint8_t> slab_of_point;
   if (slabs > 1) {
@@ -327,14 +333,14 @@ bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
         try {
           m.band_matchers[static_cast<std::size_t>(k)]->compute(l.rowRange(in0, in1), r.rowRange(in0, in1), band);
           band.rowRange(row0 - in0, row1 - in0).copyTo(m.disparity.rowRange(row0, row1));
-        } catch (const cv::Exception&) {
+        } catch (...) {  // OpenCV's or an allocation's: the band, and so the frame, has no data
           failed = true;
         }
       }
     }, bands);
     if (failed) throw cv::Exception(cv::Error::StsError, "a band failed", "match", __FILE__, __LINE__);
     if (matcher_.speckle_window_size > 0) filterSpecklesBanded(m, bands, h);
-  } catch (const cv::Exception&) {
+  } catch (...) {
     m.disparity.setTo(cv::Scalar(-kDisparityScale));  // the tick degrades to no data
     return false;
   }
@@ -363,6 +369,8 @@ void StereoPipeline::reproject(const VelocityLabels* truth, Cloud& out) {
   const int w = rig_.camera.width_px, h = rig_.camera.height_px;
   const auto zmin = static_cast<float>(filter_.min_depth_m), zmax = static_cast<float>(filter_.max_depth_m);
   const auto n_fixed = static_cast<int>(m.depth_of_fixed.size());
+  // OpenCV marks invalid matches (min_disparity - 1) * 16: with a positive min_disparity that is positive.
+  const int min_fixed = std::max(1, matcher_.min_disparity * kDisparityScale);
   // p_B = R_BC (x z, y z, z) + p_BL = z (x c0 + y c1 + c2) + p_BL, with c_k the columns of R_BC.
   const Eigen::Vector3f c0 = m.R_BC.col(0), c1 = m.R_BC.col(1), c2 = m.R_BC.col(2);
   const int step = filter_.pixel_stride;
@@ -371,7 +379,7 @@ void StereoPipeline::reproject(const VelocityLabels* truth, Cloud& out) {
     const Eigen::Vector3f row_dir = m.y_of_v[static_cast<std::size_t>(v)] * c1 + c2;
     for (int u = 0; u < w; u += step) {
       const int d = row[u];
-      if (d <= 0 || d >= n_fixed) continue;  // invalid match (OpenCV marks them below min_disparity)
+      if (d < min_fixed || d >= n_fixed) continue;  // invalid match
       const float z = m.depth_of_fixed[static_cast<std::size_t>(d)];
       if (z < zmin || z > zmax) continue;
       out.points_B.push_back(z * (m.x_of_u[static_cast<std::size_t>(u)] * c0 + row_dir) + m.p_BL_B);

@@ -165,6 +165,10 @@ void readObstacleLook(ObjectReader& r, ObstacleSpec& o) {
   }
   r.boolean("loop", o.loop);
   if (o.loop && o.waypoints.size() < 2) r.fail("loop", true, "needs at least two waypoints");
+  // A looped path that does not end where it starts would jump: a teleport for the kinematic body in ODE.
+  if (o.loop && (o.waypoints.back().center_W - o.waypoints.front().center_W).norm() > 1e-9) {
+    r.fail("loop", true, "needs a closed path: the last waypoint's centre must be the first's");
+  }
 }
 
 void addObstacleLook(const ObstacleSpec& o, nlohmann::json& j) {

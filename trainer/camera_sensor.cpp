@@ -1,6 +1,7 @@
 #include "trainer/camera_sensor.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -108,20 +109,18 @@ StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
       world_(world),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter),
-      noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu) {}
+      noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu,
+             static_cast<std::size_t>(sc.sensor.rig.camera.width_px) *
+                 static_cast<std::size_t>(sc.sensor.rig.camera.height_px)) {}
 
-namespace {
-constexpr std::size_t kNoiseTable = std::size_t{1} << 21;
-}  // namespace
-
-ImageNoise::ImageNoise(double sigma, std::uint64_t seed) : rng_(seed) {
+ImageNoise::ImageNoise(double sigma, std::uint64_t seed, std::size_t pixels) : rng_(seed) {
   if (!(sigma > 0.0)) return;
-  table_.resize(kNoiseTable);
+  table_.resize(std::max(std::size_t{1} << 21, std::bit_ceil(4 * pixels)));
   for (auto& v : table_) v = static_cast<std::int8_t>(std::clamp(std::lround(sigma * rng_.normal()), -127L, 127L));
 }
 
 void ImageNoise::add(std::vector<std::uint8_t>& image, std::size_t offset) const {
-  const std::size_t mask = kNoiseTable - 1;
+  const std::size_t mask = table_.size() - 1;
   for (std::size_t i = 0; i < image.size(); ++i) {
     image[i] = static_cast<std::uint8_t>(std::clamp(int(image[i]) + int(table_[(offset + i) & mask]), 0, 255));
   }
@@ -129,13 +128,13 @@ void ImageNoise::add(std::vector<std::uint8_t>& image, std::size_t offset) const
 
 void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t>& right) {
   if (!enabled()) return;
-  const std::size_t n = std::max(left.size(), right.size());
-  if (2 * n > kNoiseTable) return;  // cannot keep the eyes' windows apart (larger than 1448 x 724)
+  const std::size_t n = std::max(left.size(), right.size()), N = table_.size();
+  if (4 * n > N) return;  // not the camera the table was drawn for
   const auto pick = [&](std::size_t range) {
     return std::min(range - 1, static_cast<std::size_t>(rng_.uniform() * static_cast<double>(range)));
   };
-  const std::size_t l = pick(kNoiseTable);
-  const std::size_t r = l + n + pick(kNoiseTable - 2 * n + 1);  // [l + n, l + N - n]: disjoint, mod N
+  const std::size_t l = pick(N);
+  const std::size_t r = l + n + pick(N - 2 * n + 1);  // [l + n, l + N - n]: disjoint, mod N
   add(left, l);
   add(right, r);
 }

@@ -51,13 +51,15 @@ class TimedSensor : public Sensor {
 };
 
 /// Camera read noise: Gaussian in grey levels, added to 8-bit images with saturation. The samples come from a
-/// table of 2^21 seeded normals (drawn once); each image reads a window of it at a seeded offset, and the two
-/// eyes of one capture read windows that never overlap, so their noise cannot match as a disparity would.
+/// table of seeded normals drawn once (2^21, or the power of two at least four images' pixels); each image
+/// reads a window of it at a seeded offset, and the two eyes of one capture read windows that never overlap,
+/// so their noise cannot match as a disparity would.
 class ImageNoise {
  public:
   /// sigma_grey 0: off, apply() changes nothing.
-  ImageNoise(double sigma_grey, std::uint64_t seed);
-  /// Adds noise to both images of a capture (each of at most 2^20 pixels).
+  ImageNoise(double sigma_grey, std::uint64_t seed, std::size_t pixels_per_image);
+  /// Adds noise to both images of a capture (each of at most pixels_per_image pixels; larger ones are left
+  /// as they are).
   void apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t>& right);
   bool enabled() const { return !table_.empty(); }
 

@@ -198,7 +198,8 @@ struct Simulation::Impl {
     dWorldSetContactMaxCorrectingVel(world.get(), kMaxCorrectingVelocityMps);
     dWorldSetContactSurfaceLayer(world.get(), kSurfaceLayerM);
 
-    // The ground and the boxes never move and never touch each other, so
+    // The ground and the boxes never act on each other (static ones do not
+    // move; kinematic ones are moved by their script, not by contacts), so
     // they sit in one space of their own and only the vehicle is tested
     // against it (dSpaceCollide2, linear in the box count). Colliding a space
     // holding everything would also pair box with box, and a hash space

@@ -344,23 +344,41 @@ TEST_CASE("stereo on a street: depth error against the rendered depth, pixel by 
 }
 
 TEST_CASE("banded block matching gives the disparities of one whole-image StereoBM call", "[functional]") {
-  // The street has speckles crossing every band edge.
-  StereoRig rig;
-  const Pair pair = renderStreet(rig, false);
-
-  std::size_t valid_with_speckle_filter = 0, valid_without = 0;
-  for (const bool speckles : {true, false}) {
+  // The street has speckles crossing every band edge. Configurations: the default matcher with and without
+  // the speckle filter; a small block with a small speckle window (banded speckles up to 7 bands); a large
+  // block with a left-right check and a minimum disparity; an odd image height (the other row parity).
+  struct Config {
+    int height, block, speckle, min_disparity, disp12;
+  };
+  const Config configs[] = {{480, 15, 100, 0, -1}, {480, 15, 0, 0, -1}, {480, 5, 20, 0, -1},
+                            {480, 21, 100, 4, 1}, {479, 15, 20, 0, -1}};
+  for (const auto& c : configs) {
+    StereoRig rig;
+    rig.camera.height_px = c.height;
+    const Pair pair = renderStreet(rig, false);
     MatcherParams m;
-    if (!speckles) m.speckle_window_size = 0;
+    m.block_size = c.block;
+    m.speckle_window_size = c.speckle;
+    m.min_disparity = c.min_disparity;
+    m.disp12_max_diff = c.disp12;
     StereoPipeline whole(rig, m, CloudFilterParams{});
     whole.setMatchBands(1);
     REQUIRE(whole.matchBands() == 1);
     REQUIRE(whole.match(view(pair.left), view(pair.right)));
     const std::vector<std::int16_t> expected(whole.disparity().begin(), whole.disparity().end());
     std::size_t valid = 0;
-    for (const auto d : expected) valid += d > 0;
+    for (const auto d : expected) valid += d >= c.min_disparity * pav::avoidance::kDisparityScale;
     REQUIRE(valid > expected.size() / 4);
-    (speckles ? valid_with_speckle_filter : valid_without) = valid;
+    if (c.min_disparity > 0) {
+      // OpenCV marks invalid matches (min_disparity - 1) * 16, a positive number: none of them is a point.
+      CloudFilterParams far;
+      far.max_depth_m = 1000.0;
+      StereoPipeline p(rig, m, far);
+      Cloud cloud;
+      REQUIRE(p.match(view(pair.left), view(pair.right)));
+      p.reproject(nullptr, cloud);
+      CHECK(cloud.points_B.size() == valid);
+    }
     for (const int bands : {2, 3, 4, 7}) {
       StereoPipeline banded(rig, m, CloudFilterParams{});
       banded.setMatchBands(bands);
@@ -369,10 +387,22 @@ TEST_CASE("banded block matching gives the disparities of one whole-image Stereo
       std::size_t differ = 0;
       const auto got = banded.disparity();
       for (std::size_t i = 0; i < expected.size(); ++i) differ += got[i] != expected[i];
-      INFO("speckle filter " << speckles << ", " << bands << " bands: " << differ << " pixels differ");
+      INFO("height " << c.height << ", block " << c.block << ", speckle window " << c.speckle << ", min disparity "
+                     << c.min_disparity << ", " << bands << " bands: " << differ << " pixels differ");
       CHECK(differ == 0);
     }
   }
-  // The speckle filter had speckles to remove (bands 2 to 4 filter in bands, 7 bands over the whole map).
-  CHECK(valid_with_speckle_filter < valid_without);
+  // The speckle filter had speckles to remove.
+  StereoRig rig;
+  const Pair pair = renderStreet(rig, false);
+  const auto validCount = [&](int speckle) {
+    MatcherParams m;
+    m.speckle_window_size = speckle;
+    StereoPipeline p(rig, m, CloudFilterParams{});
+    p.match(view(pair.left), view(pair.right));
+    std::size_t valid = 0;
+    for (const auto d : p.disparity()) valid += d > 0;
+    return valid;
+  };
+  CHECK(validCount(100) < validCount(0));
 }

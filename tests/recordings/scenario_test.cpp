@@ -44,7 +44,7 @@ TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functi
       "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true, "image_noise": {"sigma": 1.5}},
       "scene": {"ground": "plain"},
       "obstacles": [{"type": "figure", "texture": "plain", "waypoints": [{"t": 0, "center": [3, 0, 0.9]},
-                                                                          {"t": 2, "center": [1, 0, 0.9]}], "loop": true}]})");
+          {"t": 2, "center": [1, 0, 0.9]}, {"t": 4, "center": [3, 0, 0.9]}], "loop": true}]})");
   const auto s = pav::recordings::loadScenario(path);
   CHECK(s.sensor.type == pav::recordings::SensorSpec::Type::kStereo);
   CHECK(s.sensor.rig.camera.width_px == 640);
@@ -85,6 +85,8 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
       {"bad_range", R"({"sensor": {"range": [3, 1]}})", "range[1]", "1"},
       {"bad_camera", R"({"sensor": {"camera": {"lens": 1}}})", "sensor.camera.lens", "1"},
       {"bad_ground", R"({"scene": {"ground": "grass"}})", "scene.ground", "grass"},
+      {"open_loop", R"({"obstacles": [{"waypoints": [{"t": 0, "center": [3,0,1]}, {"t": 2, "center": [1,0,1]}], "loop": true}]})",
+       "obstacles[0].loop", "closed path"},
       {"bad_image_noise", R"({"sensor": {"image_noise": {"sigma": 80}}})", "sensor.image_noise.sigma", "80"},
       {"bad_shape", R"({"obstacles": [{"type": "sphere"}]})", "obstacles[0].type", "sphere"},
       {"bad_path", R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",

@@ -163,7 +163,8 @@ TEST_CASE("image noise: Gaussian of the given sigma, seeded, the eyes' noise unr
           "[unit]") {
   const int w = 752, h = 480;
   const std::vector<std::uint8_t> grey(static_cast<std::size_t>(w * h), 128);
-  pav::trainer::ImageNoise noise(2.0, 42), same(2.0, 42);
+  const std::size_t pixels = static_cast<std::size_t>(w * h);
+  pav::trainer::ImageNoise noise(2.0, 42, pixels), same(2.0, 42, pixels);
   std::vector<std::uint8_t> l = grey, r = grey, l2 = grey, r2 = grey;
   noise.apply(l, r);
   same.apply(l2, r2);
@@ -194,11 +195,19 @@ TEST_CASE("image noise: Gaussian of the given sigma, seeded, the eyes' noise unr
   std::vector<std::uint8_t> l3 = grey, r3 = grey;
   noise.apply(l3, r3);
   CHECK(l3 != l);
-  pav::trainer::ImageNoise off(0.0, 42);
+  pav::trainer::ImageNoise off(0.0, 42, pixels);
   std::vector<std::uint8_t> l4 = grey, r4 = grey;
   off.apply(l4, r4);
   CHECK(l4 == grey);
   CHECK(r4 == grey);
+  // A camera larger than the default table gets a table of its own size: noise on every pixel.
+  const std::vector<std::uint8_t> big(1280u * 1024u, 128);
+  pav::trainer::ImageNoise large(2.0, 7, big.size());
+  std::vector<std::uint8_t> bl = big, br = big;
+  large.apply(bl, br);
+  std::size_t touched = 0;
+  for (std::size_t i = 0; i < bl.size(); ++i) touched += bl[i] != 128;
+  CHECK(touched > big.size() / 2);  // |noise| >= 0.5 grey levels: about 80 % of the pixels at sigma 2
 }
 
 TEST_CASE("stereo with image noise: the figure is still seen, a plain wall still is not", "[functional]") {
