@@ -64,9 +64,7 @@ recordings::Session runExperiment(const recordings::Scenario& sc, const World& w
     f.avoidance = {correction.roll, correction.pitch, 0.0, correction.thrust};
     f.total = f.avoidance;  // what would be added to the pilot's command; nothing flies
     recordCloud(f, cloud, correction);
-    auto d = distanceToBoxes(world.boxes, s.p_WB);
-    if (const auto dm = distanceToBoxes(movingBoxesAt(world, t), s.p_WB)) d = d ? std::min(*d, *dm) : *dm;
-    if (d) f.clearance_m = *d;
+    if (const auto d = distanceToObstacles(world, t, s.p_WB)) f.clearance_m = *d;
     f.F_rep_C = R_CB * cloud.force_total_B;
     f.control_C = opticalControl(sc.converter, *f.F_rep_C);
     if (options.on_frame) options.on_frame(f);

@@ -121,9 +121,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       total = vehicle::sumCommands(f.pilot, f.avoidance, sc.vehicle.limits);
       f.total = total;
       recordCloud(f, cloud, correction);
-      auto d = distanceToBoxes(world.boxes, s.p_WB);
-      if (const auto dm = distanceToBoxes(sim.movingObstacles(), s.p_WB)) d = d ? std::min(*d, *dm) : *dm;
-      if (d) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
+      if (const auto d = distanceToObstacles(world, t, s.p_WB)) f.clearance_m = std::max(*d - sc.vehicle.arm_radius_m, 0.0);
       f.in_contact = !touching.empty();
 
       if ((cloud.n_in_set > 0) != in_soi) {

@@ -108,11 +108,27 @@ std::vector<vehicle::Box> movingBoxesAt(const World& world, double t) {
   return at;
 }
 
+namespace {
+
+double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
+  return ((p_W - center_W).cwiseAbs() - 0.5 * size_m).cwiseMax(0.0).norm();
+}
+
+}  // namespace
+
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W) {
   std::optional<double> best;
   for (const auto& b : boxes) {
-    const Eigen::Vector3d outside = ((p_W - b.center_W).cwiseAbs() - 0.5 * b.size_m).cwiseMax(0.0);
-    const double d = outside.norm();
+    const double d = distanceToBox(b.center_W, b.size_m, p_W);
+    best = best ? std::min(*best, d) : d;
+  }
+  return best;
+}
+
+std::optional<double> distanceToObstacles(const World& world, double t, const Eigen::Vector3d& p_W) {
+  std::optional<double> best = distanceToBoxes(world.boxes, p_W);
+  for (const auto& m : world.moving_boxes) {
+    const double d = distanceToBox(centerAt(*world.objects[m.object].spec, t) + m.box.center_W, m.box.size_m, p_W);
     best = best ? std::min(*best, d) : d;
   }
   return best;

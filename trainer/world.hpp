@@ -60,6 +60,10 @@ World buildWorld(const recordings::Scenario& scenario);
 /// The moving obstacles' parts where they are at time t (in the order of World::moving_boxes).
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t_s);
 
+/// Distance from p_W to the nearest obstacle surface at time t (0 inside), the moving obstacles where their
+/// script puts them then; none without obstacles. What the sessions record as clearance.
+std::optional<double> distanceToObstacles(const World& world, double t_s, const Eigen::Vector3d& p_W);
+
 /// Distance from p_W to the nearest box surface (0 inside); none without boxes.
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W);
 
