@@ -194,7 +194,7 @@ struct StereoPipeline::Impl {
   cv::Ptr<cv::StereoMatcher> matcher;  // the whole image at once (OpenCV splits it into its own stripes)
   // Banded block matching: one matcher per horizontal band (speckle filter off), each band with context rows
   // above and below, run on OpenCV's thread pool; the speckle filter then runs once over the whole map.
-  std::vector<cv::Ptr<cv::StereoBM>> band_matchers;
+  std::vector<cv::Ptr<cv::StereoMatcher>> band_matchers;
   std::vector<cv::Mat> band_disparity;
   cv::Mat speckle_buffer;
   struct SpeckleBand {
@@ -253,16 +253,9 @@ void StereoPipeline::setMatchBands(int bands) {
   // A band must be taller than its context, or the split costs more than it gains.
   bands = std::clamp(bands, 1, std::max(1, h / (4 * bandContextRows())));
   if (matcher_.type != MatcherType::kBlockMatching || bands == 1) return;  // SGBM's paths span the whole image
-  for (int k = 0; k < bands; ++k) {
-    auto bm = cv::StereoBM::create(matcher_.num_disparities, matcher_.block_size);
-    bm->setMinDisparity(matcher_.min_disparity);
-    bm->setPreFilterCap(matcher_.prefilter_cap);
-    bm->setTextureThreshold(matcher_.texture_threshold);
-    bm->setUniquenessRatio(matcher_.uniqueness_ratio);
-    bm->setSpeckleWindowSize(0);  // over the whole map afterwards: speckles cross band edges
-    bm->setDisp12MaxDiff(matcher_.disp12_max_diff);
-    m.band_matchers.push_back(bm);
-  }
+  MatcherParams band = matcher_;
+  band.speckle_window_size = 0;  // over the whole map afterwards: speckles cross band edges
+  for (int k = 0; k < bands; ++k) m.band_matchers.push_back(makeMatcher(band));
   m.band_disparity.resize(static_cast<std::size_t>(bands));
 }
 
@@ -338,8 +331,11 @@ bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
         }
       }
     }, bands);
-    if (failed) throw cv::Exception(cv::Error::StsError, "a band failed", "match", __FILE__, __LINE__);
-    if (matcher_.speckle_window_size > 0) filterSpecklesBanded(m, bands, h);
+    if (!failed && matcher_.speckle_window_size > 0) filterSpecklesBanded(m, bands, h);
+    if (failed) {
+      m.disparity.setTo(cv::Scalar(-kDisparityScale));
+      return false;
+    }
   } catch (...) {
     m.disparity.setTo(cv::Scalar(-kDisparityScale));  // the tick degrades to no data
     return false;
