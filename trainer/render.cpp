@@ -85,7 +85,8 @@ void drawBox(const RenderBox& b, double tile_m) {
       glColor4ub(toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)),
                  b.label);
       glBegin(GL_QUADS);
-      const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1, -1, 1, 1};
+      // Counter-clockwise seen from outside (e_ua x e_va = e_axis), so back faces are culled.
+      const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1.0 * side, -1.0 * side, 1.0 * side, 1.0 * side};
       for (int k = 0; k < 4; ++k) {
         Eigen::Vector3d p = b.center_W;
         p[axis] += side * h[axis];
@@ -141,6 +142,9 @@ Renderer::Renderer(const avoidance::PinholeCamera& camera, const RenderOptions& 
   glShadeModel(GL_FLAT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);  // boxes are closed and the ground is seen from above: no back face is ever visible
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glViewport(0, 0, camera.width_px, camera.height_px);
 }
 

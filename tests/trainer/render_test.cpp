@@ -99,3 +99,46 @@ TEST_CASE("render: textured facades carry texture, plain ones are uniform", "[fu
   CHECK(spread(true) > 100);
   CHECK(spread(false) == 0);
 }
+
+TEST_CASE("render: every face of a box is seen from outside, none from behind (back faces culled)", "[functional]") {
+  pav::avoidance::PinholeCamera cam;
+  cam.width_px = 64;
+  cam.height_px = 48;
+  Renderer r(cam);
+  RenderScene scene;
+  scene.ground = pav::trainer::GroundStyle::kNone;
+  RenderBox b;
+  b.center_W = Eigen::Vector3d(1.0, 2.0, 3.0);
+  b.size_m = Eigen::Vector3d(1.0, 2.0, 4.0);
+  b.label = 9;
+  scene.boxes.push_back(b);
+  // From 5 m outside each face, looking at the box's centre: the face is at 5 m on the optical axis.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = -1; side <= 1; side += 2) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[axis] = side;
+      const Eigen::Vector3d eye = b.center_W + n * (0.5 * b.size_m[axis] + 5.0);
+      // Optical frame: z along -n, x and y any right-handed completion.
+      const Eigen::Vector3d z = -n, helper = axis == 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d x = helper.cross(z).normalized(), y = z.cross(x);
+      Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+      X_WC.linear().col(0) = x;
+      X_WC.linear().col(1) = y;
+      X_WC.linear().col(2) = z;
+      X_WC.translation() = eye;
+      EyeImage img;
+      r.render(scene, X_WC, img);
+      const std::size_t centre = static_cast<std::size_t>((cam.height_px / 2) * cam.width_px + cam.width_px / 2);
+      INFO("face " << (side > 0 ? "+" : "-") << "xyz"[axis]);
+      CHECK(img.labels[centre] == 9);
+      CHECK(img.depth_m[centre] == Approx(5.0).margin(1e-3));
+      // From inside the box, looking at the same face from behind: culled, so the sky.
+      X_WC.translation() = b.center_W;
+      X_WC.linear().col(2) = n;
+      X_WC.linear().col(0) = helper.cross(n).normalized();
+      X_WC.linear().col(1) = n.cross(X_WC.linear().col(0));
+      r.render(scene, X_WC, img);
+      CHECK(img.labels[centre] == pav::trainer::kSkyLabel);
+    }
+  }
+}
