@@ -59,6 +59,9 @@ struct SensorSpec {
   bool true_velocities = false;  // per-point velocities from the object-id pass (dynamic field on movers)
   // Stereo cameras' read noise: Gaussian, sigma in grey levels of 255, per pixel, eye and capture; 0 = ideal.
   double image_noise_sigma = 0.0;
+  // Timed sensors: move a delivered cloud from the body frame of its capture into the body frame of now, with
+  // the vehicle's true motion in between (ideal odometry). Off: the cloud is as old as its capture (the paper).
+  bool motion_compensation = false;
 };
 
 /// How the world looks to the cameras.

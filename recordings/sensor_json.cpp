@@ -81,6 +81,7 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
     n.finish();
   }
   r.boolean("true_velocities", s.true_velocities);
+  r.boolean("motion_compensation", s.motion_compensation);
   if (r.has("image_noise")) {
     auto n = r.child("image_noise");
     n.number("sigma", s.image_noise_sigma, ">=0");
@@ -122,7 +123,8 @@ nlohmann::json sensorJson(const SensorSpec& s) {
           {"pixel_stride", s.filter.pixel_stride},
           {"depth_noise", {{"sigma", s.noise_sigma_m}, {"sigma_quadratic", s.noise_quadratic_per_m}, {"dropout", s.dropout}}},
           {"true_velocities", s.true_velocities},
-          {"image_noise", {{"sigma", s.image_noise_sigma}}}};
+          {"image_noise", {{"sigma", s.image_noise_sigma}}},
+          {"motion_compensation", s.motion_compensation}};
 }
 
 void readScene(ObjectReader& r, SceneSpec& s) {

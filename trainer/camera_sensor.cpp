@@ -62,7 +62,8 @@ TimedSensor::TimedSensor(const recordings::SensorSpec& spec, int physics_hz)
     : rate_hz_(spec.rate_hz),
       latency_ticks_(std::llround(spec.latency_s * physics_hz)),
       max_age_ticks_(std::llround(spec.max_age_s * physics_hz)),
-      physics_hz_(physics_hz) {}
+      physics_hz_(physics_hz),
+      motion_compensation_(spec.motion_compensation) {}
 
 SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) {
   const auto captureTick = [&](std::int64_t k) {
@@ -78,6 +79,7 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
     Pending slot;
     slot.capture_tick = tick;
     slot.deliver_tick = tick + latency_ticks_;
+    slot.X_WB = X_WB(state);
     capture(tick, t_s, state, slot.cloud);
     ++captures_;
     pending_.push_back(std::move(slot));
@@ -100,6 +102,19 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
   r.valid = age <= max_age_ticks_;
   r.points_B = current_->cloud.points_B;
   r.velocities_B = current_->cloud.velocities_B;
+  if (motion_compensation_ && age > 0) {
+    // p_B(now) = X_B(now)W X_WB(capture) p_B(capture); velocities (v_WP in B) rotate alike.
+    const Eigen::Isometry3d X = X_WB(state).inverse() * current_->X_WB;
+    const Eigen::Matrix3f R = X.linear().cast<float>();
+    const Eigen::Vector3f t = X.translation().cast<float>();
+    const auto& c = current_->cloud;
+    compensated_points_.resize(c.points_B.size());
+    for (std::size_t i = 0; i < c.points_B.size(); ++i) compensated_points_[i] = R * c.points_B[i] + t;
+    compensated_velocities_.resize(c.velocities_B.size());
+    for (std::size_t i = 0; i < c.velocities_B.size(); ++i) compensated_velocities_[i] = R * c.velocities_B[i];
+    r.points_B = compensated_points_;
+    r.velocities_B = compensated_velocities_;
+  }
   return r;
 }
 

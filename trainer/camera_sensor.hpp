@@ -3,9 +3,11 @@
 // (the depth buffer, optional noise and dropout). Timing: a capture every
 // 1/rate_hz (on the first control tick at or after it), delivered latency_s
 // later; the field uses the newest delivered cloud; older than max_age_s it is
-// no data (valid = false, the loop records sensor_stale).
+// no data (valid = false, the loop records sensor_stale). With motion
+// compensation the delivered cloud is moved into the body frame of the reading.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -40,11 +42,14 @@ class TimedSensor : public Sensor {
  private:
   struct Pending {
     std::int64_t capture_tick = 0, deliver_tick = 0;
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // the body frame the cloud is in
     avoidance::Cloud cloud;
   };
   double rate_hz_;
   std::int64_t latency_ticks_, max_age_ticks_;
   int physics_hz_;
+  bool motion_compensation_;
+  std::vector<Eigen::Vector3f> compensated_points_, compensated_velocities_;  // the current cloud in B of now
   std::int64_t next_index_ = 0, captures_ = 0;
   std::vector<Pending> pending_;  // captured, not yet delivered, in capture order
   std::optional<Pending> current_;

@@ -41,7 +41,8 @@ TEST_CASE("missing keys take the defaults, and the resolved scenario reads back 
 TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functional]") {
   const auto path = writeTemp("vision.json", R"({"sensor": {"type": "stereo", "rate_hz": 20, "latency_s": 0.05,
       "camera": {"width": 640, "baseline": 0.12}, "matcher": {"type": "sgbm", "block_size": 5}, "range": [0.3, 8],
-      "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true, "image_noise": {"sigma": 1.5}},
+      "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true, "image_noise": {"sigma": 1.5},
+      "motion_compensation": true},
       "scene": {"ground": "plain"},
       "obstacles": [{"type": "figure", "texture": "plain", "waypoints": [{"t": 0, "center": [3, 0, 0.9]},
           {"t": 2, "center": [1, 0, 0.9]}, {"t": 4, "center": [3, 0, 0.9]}], "loop": true}]})");
@@ -53,6 +54,7 @@ TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functi
   CHECK(s.sensor.filter.max_depth_m == 8.0);
   CHECK(s.sensor.filter.pixel_stride == 2);
   CHECK(s.sensor.image_noise_sigma == 1.5);
+  CHECK(s.sensor.motion_compensation);
   CHECK(s.scene.ground == pav::recordings::SceneSpec::Ground::kPlain);
   REQUIRE(s.obstacles.size() == 1);
   CHECK(s.obstacles[0].shape == pav::recordings::ObstacleSpec::Shape::kFigure);

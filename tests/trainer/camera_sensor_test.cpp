@@ -241,3 +241,48 @@ TEST_CASE("stereo with image noise: the figure is still seen, a plain wall still
   INFO("textured " << textured << ", plain " << plain);
   CHECK(plain * 10 < textured);
 }
+
+TEST_CASE("motion compensation: a delayed cloud moved into the body frame of now matches a fresh one",
+          "[functional]") {
+  // The vehicle flies +x at 2 m/s and yaws at 0.5 rad/s; the points sensor behind 100 ms of latency. The
+  // oracle: the untimed points sensor at the reading's state, which sees the world as it is now.
+  Scenario sc;
+  pav::recordings::ObstacleSpec box;
+  box.center_W = Eigen::Vector3d(4, 1, 1);
+  box.n_points = 200;
+  sc.obstacles.push_back(box);
+  sc.sensor.rate_hz = 20.0;
+  sc.sensor.latency_s = 0.1;
+  sc.sensor.max_age_s = 0.5;
+  const auto world = pav::trainer::buildWorld(sc);
+  const auto stateAt = [](double t) {
+    pav::vehicle::VehicleState s;
+    s.p_WB = Eigen::Vector3d(2.0 * t, 0.0, 1.0);
+    s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * t, Eigen::Vector3d::UnitZ()));
+    s.v_WB_W = Eigen::Vector3d(2.0, 0.0, 0.0);
+    return s;
+  };
+  for (const bool compensate : {false, true}) {
+    sc.sensor.motion_compensation = compensate;
+    pav::trainer::TimedPointsSensor timed(sc, world);
+    pav::trainer::PointsSensor fresh(world);
+    double worst = 0.0;
+    int compared = 0;
+    for (std::int64_t tick = 0; tick <= 400; tick += 5) {
+      const double t = double(tick) / 1000.0;
+      const auto s = stateAt(t);
+      const auto r = timed.read(tick, t, s);
+      if (!r.valid || r.age_s == 0.0) continue;
+      const auto truth = fresh.read(tick, t, s);
+      REQUIRE(r.points_B.size() == truth.points_B.size());
+      for (std::size_t i = 0; i < r.points_B.size(); ++i) {
+        worst = std::max(worst, double((r.points_B[i] - truth.points_B[i]).norm()));
+      }
+      ++compared;
+    }
+    INFO((compensate ? "compensated" : "as captured") << ": worst " << worst << " m over " << compared << " readings");
+    REQUIRE(compared > 40);
+    if (compensate) CHECK(worst < 1e-4);
+    else CHECK(worst > 0.2);  // at least the 0.2 m flown during the latency, plus the turn
+  }
+}
