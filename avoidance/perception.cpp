@@ -404,6 +404,7 @@ void StereoPipeline::voxel(Cloud& out) {
 void StereoPipeline::process(const GrayView& left, const GrayView& right, const VelocityLabels* truth, Cloud& out) {
   if (!match(left, right)) {
     out.clear();
+    out.failed = true;
     return;
   }
   reproject(truth, out);
@@ -445,7 +446,10 @@ void depthCloud(const PinholeCamera& camera, const Eigen::Isometry3d& X_BC, cons
                 const CloudFilterParams& filter, const VelocityLabels* truth, Cloud& out) {
   out.clear();
   const int w = camera.width_px, h = camera.height_px;
-  if (!depth.data || depth.width != w || depth.height != h) return;
+  if (!depth.data || depth.width != w || depth.height != h) {
+    out.failed = true;
+    return;
+  }
   const auto fx = static_cast<float>(camera.fx()), cx = static_cast<float>(camera.cx()),
              cy = static_cast<float>(camera.cy());
   const Eigen::Matrix3f R = X_BC.linear().cast<float>();

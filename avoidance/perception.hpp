@@ -41,10 +41,12 @@ struct Cloud {
   std::vector<Eigen::Vector3f> points_B;
   std::vector<Eigen::Vector3f> velocities_B;  // empty, or one per point
   std::size_t n_reprojected = 0;              // points before the voxel filter
+  bool failed = false;  // the capture gave no data (bad images, a matcher error): not "nothing in view"
   void clear() {
     points_B.clear();
     velocities_B.clear();
     n_reprojected = 0;
+    failed = false;
   }
 };
 
@@ -60,7 +62,7 @@ class StereoPipeline {
   StereoPipeline(const StereoPipeline&) = delete;
   StereoPipeline& operator=(const StereoPipeline&) = delete;
 
-  /// All stages. Images of the wrong size give an empty cloud. Never throws.
+  /// All stages. Images of the wrong size or a matcher error give an empty cloud marked failed. Never throws.
   void process(const GrayView& left, const GrayView& right, const VelocityLabels* truth, Cloud& out);
 
   /// Stage 1: disparity of the left image (fixed point, kDisparityScale per pixel; invalid <= 0).
@@ -98,7 +100,8 @@ class StereoPipeline {
 };
 
 /// An ideal depth camera: every pixel with a return inside the crop -> a body-frame point, voxel grid.
-/// X_BC: the camera's optical frame in B. Never throws.
+/// X_BC: the camera's optical frame in B. A depth image of the wrong size gives an empty cloud marked failed.
+/// Never throws.
 void depthCloud(const PinholeCamera& camera, const Eigen::Isometry3d& X_BC, const DepthView& depth,
                 const CloudFilterParams& filter, const VelocityLabels* truth, Cloud& out);
 

@@ -99,7 +99,8 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
   }
   const std::int64_t age = tick - current_->capture_tick;
   r.age_s = static_cast<double>(age) / physics_hz_;
-  r.valid = age <= max_age_ticks_;
+  r.valid = age <= max_age_ticks_ && !current_->cloud.failed;
+  r.fault = current_->cloud.failed;
   r.points_B = current_->cloud.points_B;
   r.velocities_B = current_->cloud.velocities_B;
   if (motion_compensation_ && age > 0) {

@@ -47,10 +47,7 @@ recordings::Session runExperiment(const recordings::Scenario& sc, const World& w
     const SensorReading reading = sensor.read(tick, t, s);
     const avoidance::CloudField cloud = fieldOf(sc.field, reading, Eigen::Vector3d::Zero());  // on a tripod
     const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
-    if (reading.valid != sensor_ok) {
-      sensor_ok = reading.valid;
-      event(tick, t, sensor_ok ? "sensor_fresh" : "sensor_stale", "cloud age " + std::to_string(reading.age_s) + " s");
-    }
+    if (auto change = sensorChange(sensor_ok, reading)) event(tick, t, change->type, change->detail);
     if ((cloud.n_in_set > 0) != in_soi) {
       in_soi = !in_soi;
       event(tick, t, in_soi ? "soi_enter" : "soi_exit", std::to_string(cloud.n_in_set) + " points in the SOI");

@@ -21,6 +21,7 @@ struct SensorReading {
   std::span<const Eigen::Vector3f> velocities_B;  // per point v_WP_B; empty: a static world
   bool valid = true;   // false: no usable data (stale, dropped); the loop gives no correction and records it
   double age_s = 0.0;  // time since the cloud was captured
+  bool fault = false;  // with valid false: the newest capture failed (bad images, a matcher error)
 };
 
 class Sensor {

@@ -47,6 +47,14 @@ void recordCloud(recordings::Frame& f, const avoidance::CloudField& cloud, const
   if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
 }
 
+std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& reading) {
+  if (reading.valid == usable) return std::nullopt;
+  usable = reading.valid;
+  if (usable) return SensorChange{"sensor_fresh", "cloud age " + std::to_string(reading.age_s) + " s"};
+  if (reading.fault) return SensorChange{"fault", "sensor capture failed: no data until a capture succeeds"};
+  return SensorChange{"sensor_stale", "cloud age " + std::to_string(reading.age_s) + " s"};
+}
+
 recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot& pilot, const Sensor& sensor) {
   recordings::Session session;
   session.scenario = sc;
@@ -101,11 +109,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       }
       // No input is not a frozen last command: the vehicle levels off and holds where it is.
       if (!pilot_sample.connected) pilot_sample.command = input::holdHover(sc.vehicle, s, hold_W);
-      if (reading.valid != sensor_ok) {
-        sensor_ok = reading.valid;
-        event(tick, t, sensor_ok ? "sensor_fresh" : "sensor_stale",
-              "cloud age " + std::to_string(reading.age_s) + " s");
-      }
+      if (auto change = sensorChange(sensor_ok, reading)) event(tick, t, change->type, change->detail);
 
       recordings::Frame f;
       f.tick = tick;

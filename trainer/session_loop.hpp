@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "avoidance/converter.hpp"
@@ -27,6 +28,14 @@ avoidance::CloudField fieldOf(const avoidance::FieldParams& field, const SensorR
 
 /// The frame fields every loop records about the cloud, its force and the converter's cap.
 void recordCloud(recordings::Frame& f, const avoidance::CloudField& cloud, const avoidance::Correction& correction);
+
+/// A change in whether the sensor gives usable data, as an event of the session.
+struct SensorChange {
+  std::string type, detail;
+};
+/// Tracks the sensor's state across ticks (usable starts true): `fault` when a capture failed, `sensor_stale`
+/// when the newest cloud is too old, `sensor_fresh` when data is usable again; nothing while it stays the same.
+std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& reading);
 
 /// A session holding only its header: the scenario and what the pilot and sensor say of themselves.
 recordings::Session sessionHeader(const recordings::Scenario& scenario, const input::Pilot& pilot,

@@ -406,3 +406,20 @@ TEST_CASE("banded block matching gives the disparities of one whole-image Stereo
   };
   CHECK(validCount(100) < validCount(0));
 }
+
+TEST_CASE("a capture that cannot be matched is marked failed, an empty view is not", "[unit]") {
+  StereoRig rig;
+  StereoPipeline p(rig, MatcherParams{}, CloudFilterParams{});
+  const std::vector<std::uint8_t> small(100 * 100, 128), uniform(752u * 480u, 128);
+  Cloud cloud;
+  p.process({small.data(), 100, 100}, {small.data(), 100, 100}, nullptr, cloud);
+  CHECK(cloud.failed);
+  CHECK(cloud.points_B.empty());
+  // A uniform (sky-only) pair matches fine and finds nothing: empty, but not a failure.
+  p.process({uniform.data(), 752, 480}, {uniform.data(), 752, 480}, nullptr, cloud);
+  CHECK_FALSE(cloud.failed);
+  CHECK(cloud.points_B.empty());
+  const std::vector<float> depth(100 * 100, 2.0f);
+  pav::avoidance::depthCloud(rig.camera, rig.X_BL(), {depth.data(), 100, 100}, CloudFilterParams{}, nullptr, cloud);
+  CHECK(cloud.failed);
+}

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "recordings/scenario.hpp"
+#include "trainer/camera_sensor.hpp"
 #include "trainer/world.hpp"
 
 namespace {
@@ -166,7 +167,57 @@ class StaleSensor : public pav::trainer::Sensor {
   double from_, to_;
 };
 
+// A camera at 20 Hz whose captures fail (as a matcher error would) between two times.
+class FailingCamera : public pav::trainer::TimedSensor {
+ public:
+  FailingCamera(const pav::recordings::Scenario& sc, const pav::trainer::World& w, double from, double to)
+      : TimedSensor(sc.sensor, sc.physics_hz), inner_(w), from_(from), to_(to) {}
+  std::string name() const override { return "failing"; }
+
+ protected:
+  void capture(std::int64_t tick, double t, const pav::vehicle::VehicleState& s,
+               pav::avoidance::Cloud& out) override {
+    out.clear();
+    if (t >= from_ && t < to_) {
+      out.failed = true;
+      return;
+    }
+    const auto r = inner_.read(tick, t, s);
+    out.points_B.assign(r.points_B.begin(), r.points_B.end());
+  }
+
+ private:
+  pav::trainer::PointsSensor inner_;
+  double from_, to_;
+};
+
 }  // namespace
+
+TEST_CASE("a failed capture is no data, recorded as a fault, and the next good one resumes", "[functional]") {
+  auto sc = headon();
+  sc.duration_s = 8.0;
+  sc.sensor.rate_hz = 20.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  FailingCamera sensor(sc, world, 4.0, 5.0);  // inside the SOI: the assist is working
+  const auto session = pav::trainer::runSession(sc, world, pilot, sensor);
+  const auto at = [&](const char* type) {
+    const auto e = std::find_if(session.events.begin(), session.events.end(), [&](const auto& ev) { return ev.type == type; });
+    return e == session.events.end() ? -1.0 : e->t_s;
+  };
+  CHECK(at("fault") == Approx(4.0));
+  CHECK(at("sensor_fresh") == Approx(5.0));
+  CHECK(at("sensor_stale") < 0.0);  // a failure is not staleness
+  bool corrected_before = false;
+  for (const auto& f : session.frames) {
+    if (f.t_s >= 3.5 && f.t_s < 4.0) corrected_before = corrected_before || f.avoidance.pitch_rad != 0.0;
+    if (f.t_s >= 4.0 && f.t_s < 5.0) {
+      REQUIRE_FALSE(f.sensor_valid);
+      REQUIRE(f.avoidance.pitch_rad == 0.0);
+    }
+  }
+  CHECK(corrected_before);
+}
 
 TEST_CASE("lost pilot input: level hover hold within one tick, events, and control resumes", "[functional]") {
   auto sc = headon();
