@@ -30,7 +30,7 @@ recordings::Session runExperiment(const recordings::Scenario& sc, const World& w
   recordings::Session session;
   session.scenario = sc;
   session.sensor = sensor.name();
-  session.pilot = "none";
+  session.pilot = kExperimentPilot;
   vehicle::VehicleState s;  // on a tripod: level, still, heading +x
   s.p_WB = sc.initial_position_W;
   const Eigen::Matrix3d R_CB = R_BC.transpose();

@@ -20,6 +20,9 @@ namespace pav::trainer {
 /// For the experiments (equal limits) x_C is the roll input, y_C minus the thrust input, z_C the pitch input.
 Eigen::Vector3d opticalControl(const avoidance::ConverterParams& converter, const Eigen::Vector3d& F_C);
 
+/// The pilot an experiment session names in its header: nobody flies; replay re-runs the experiment.
+inline constexpr const char* kExperimentPilot = "none";
+
 /// Runs the scenario with the vehicle held still at its initial position, level, heading +x.
 recordings::Session runExperiment(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
                                   const Eigen::Matrix3d& R_BC, const LoopOptions& options = {});

@@ -3,6 +3,7 @@
 #include "input/replay_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/camera_sensor.hpp"
+#include "trainer/experiment.hpp"
 #include "trainer/sensor.hpp"
 #include "trainer/session_loop.hpp"
 #include "trainer/world.hpp"
@@ -22,11 +23,16 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
 ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
   const recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
-  const auto pilot = replayPilotFor(recorded);
   const World world = buildWorld(scenario);
   const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
   ReplayResult out;
-  out.session = runSession(scenario, world, *pilot, *sensor);
+  if (recorded.pilot == kExperimentPilot) {
+    // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
+    out.session = runExperiment(scenario, world, *sensor, scenario.sensor.rig.R_BC());
+  } else {
+    const auto pilot = replayPilotFor(recorded);
+    out.session = runSession(scenario, world, *pilot, *sensor);
+  }
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;
   out.session.overrides = overrides;

@@ -1,10 +1,16 @@
 #include "trainer/replay.hpp"
 
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "recordings/config_error.hpp"
 #include "recordings/scenario.hpp"
+#include "recordings/session.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/camera_sensor.hpp"
+#include "trainer/experiment.hpp"
 #include "trainer/session_loop.hpp"
+#include "trainer/world.hpp"
 
 namespace {
 
@@ -50,4 +56,21 @@ TEST_CASE("what-if: the same pilot inputs with another mu", "[functional]") {
   for (std::size_t i = 0; i < s.frames.size(); i += 97) REQUIRE(r.session.frames[i].pilot.pitch_rad == s.frames[i].pilot.pitch_rad);
   REQUIRE_THROWS_AS(pav::trainer::replaySession(s, {"field.mu=-3"}), pav::recordings::ConfigError);
   REQUIRE_THROWS_WITH(pav::trainer::replaySession(s, {"feld.mu=3"}), Catch::Contains("feld"));
+}
+
+TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit from its file", "[functional]") {
+  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/experiment-left-right.json");
+  sc.duration_s = 3.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  const auto sensor = pav::trainer::makeSensor(sc, world);
+  const auto s = pav::trainer::runExperiment(sc, world, *sensor, sc.sensor.rig.R_BC());
+  const auto path = (std::filesystem::temp_directory_path() / "pav-replay-experiment.json").string();
+  pav::recordings::writeSession(s, path);
+  const auto back = pav::recordings::readSession(path);
+  const auto r = pav::trainer::replaySession(back);
+  INFO(r.divergence);
+  CHECK_FALSE(r.first_divergence.has_value());
+  CHECK(r.frames_compared == s.frames.size());
+  CHECK(r.session.pilot == std::string(pav::trainer::kExperimentPilot));
+  std::filesystem::remove(path);
 }
