@@ -109,6 +109,15 @@ void voxel(benchmark::State& state) {
   perFrame(state);
 }
 
+// Read noise (sensor.image_noise) on both eyes: what it adds to a frame when a scenario asks for it.
+void imageNoise(benchmark::State& state) {
+  auto& e = eyes();
+  pav::trainer::ImageNoise noise(2.0, 1, e.left.grey.size());
+  auto l = e.left.grey, r = e.right.grey;
+  for (auto _ : state) noise.apply(l, r);
+  perFrame(state);
+}
+
 // The candidate: everything a capture does (render both eyes, match, reproject, voxel), with each stage's
 // share of the integrated frame as counters (ms): stages timed alone run with hot caches and idle threads.
 void total(benchmark::State& state) {
@@ -190,6 +199,7 @@ BENCHMARK(renderEyes)->Name("stereo_frame/stage_render_both_eyes")->Unit(benchma
 BENCHMARK(match)->Name("stereo_frame/stage_match")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(reproject)->Name("stereo_frame/stage_reproject")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(voxel)->Name("stereo_frame/stage_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(imageNoise)->Name("stereo_frame/image_noise_both_eyes")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(total)->Name("stereo_frame/total")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(plain)->Name("stereo_frame/plain_total")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fastStages)->Name("stereo_frame/reproject_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -136,10 +136,17 @@ ImageNoise::ImageNoise(double sigma, std::uint64_t seed, std::size_t pixels) : r
 }
 
 void ImageNoise::add(std::vector<std::uint8_t>& image, std::size_t offset) const {
-  const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = 0; i < image.size(); ++i) {
-    image[i] = static_cast<std::uint8_t>(std::clamp(int(image[i]) + int(table_[(offset + i) & mask]), 0, 255));
-  }
+  // The window wraps around the table at most once: two contiguous runs, which the compiler vectorises.
+  const auto run = [](std::uint8_t* px, const std::int8_t* noise, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const int v = int(px[i]) + int(noise[i]);
+      px[i] = static_cast<std::uint8_t>(v < 0 ? 0 : v > 255 ? 255 : v);
+    }
+  };
+  offset &= table_.size() - 1;
+  const std::size_t first = std::min(image.size(), table_.size() - offset);
+  run(image.data(), table_.data() + offset, first);
+  run(image.data() + first, table_.data(), image.size() - first);
 }
 
 void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t>& right) {
