@@ -21,11 +21,16 @@ std::vector<Comparison>& comparisons() {
 void RatioReporter::ReportRuns(const std::vector<Run>& runs) {
   ConsoleReporter::ReportRuns(runs);
   for (const auto& run : runs) {
-    if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
+    if (run.error_occurred) continue;
+    const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+    if (run.run_type != Run::RT_Iteration && !median) continue;
+    const std::string name = run.run_name.str();
+    if (!median && from_median_[name]) continue;
     const auto it = run.counters.find("rate");
     const auto items = run.counters.find("items_per_second");
-    if (it != run.counters.end()) rate_[run.benchmark_name()] = it->second;
-    else if (items != run.counters.end()) rate_[run.benchmark_name()] = items->second;
+    if (it == run.counters.end() && items == run.counters.end()) continue;
+    rate_[name] = it != run.counters.end() ? it->second : items->second;
+    from_median_[name] = median;
   }
 }
 
@@ -39,10 +44,14 @@ void RatioReporter::Finalize() {
       const std::string suffix = name.substr(c.candidate.size());
       auto base = rate_.find(c.baseline + suffix);
       if (base == rate_.end()) base = rate_.find(c.baseline);  // one baseline for all sizes
-      const double base_rate = base == rate_.end() ? 0.0 : base->second;
-      std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", name.c_str(), rate, c.unit.c_str(), base_rate,
-                  c.unit.c_str(), base_rate > 0 ? rate / base_rate : 0.0,
-                  c.target > 0 ? (rate >= c.target ? "met" : "MISSED") : "-");
+      const char* target = c.target > 0 ? (rate >= c.target ? "met" : "MISSED") : "-";
+      const std::string shown = name + (from_median_[name] ? " (median)" : "");
+      if (base == rate_.end()) {  // the baseline was filtered out of this run
+        std::printf("%-34s %12.4g %-3s %16s %9s %8s\n", shown.c_str(), rate, c.unit.c_str(), "-", "-", target);
+        continue;
+      }
+      std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", shown.c_str(), rate, c.unit.c_str(), base->second,
+                  c.unit.c_str(), rate / base->second, target);
     }
   }
 }

@@ -27,7 +27,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override;
 
  private:
-  std::map<std::string, double> rate_;  // full name -> items per second (or the "rate" counter)
+  // Full name (without an aggregate's suffix) -> items per second, or the "rate" counter. With
+  // --benchmark_repetitions the median stands for the benchmark; otherwise its one run.
+  std::map<std::string, double> rate_;
+  std::map<std::string, bool> from_median_;
 };
 
 }  // namespace pav::bench
