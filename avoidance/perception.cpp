@@ -157,9 +157,9 @@ void voxelImpl(Cloud& c, double leaf_m, std::span<const Eigen::Vector3f> v_by_la
 // its disparity, but the label pass shows the background there. A static label next to a moving object
 // within that half block takes the nearest moving label (a cross search), so its velocity follows its depth.
 std::uint32_t truthLabel(const VelocityLabels& t, int u, int v, int w, int h, int radius) {
-  const auto moving = [&](std::uint8_t l) { return l < t.v_WP_B_by_label.size() && !t.v_WP_B_by_label[l].isZero(); };
+  const auto moving = [&](std::uint16_t l) { return l < t.v_WP_B_by_label.size() && !t.v_WP_B_by_label[l].isZero(); };
   const auto at = [&](int uu, int vv) { return t.labels[static_cast<std::size_t>(vv * w + uu)]; };
-  const std::uint8_t own = at(u, v);
+  const std::uint16_t own = at(u, v);
   if (moving(own)) return own;
   for (int k = 1; k <= radius; ++k) {
     if (u - k >= 0 && moving(at(u - k, v))) return at(u - k, v);

@@ -14,6 +14,8 @@ std::vector<Comparison>& comparisons() {
       {"stereo_frame/total", "stereo_frame/plain_total", "frame", 1000.0 / 15.0},
       {"stereo_frame/reproject_voxel", "stereo_frame/plain_reproject_voxel", "frame", 0.0},
       {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
+      // The 10 000-building tick within 2x of the 100-building one.
+      {"sim/city_points", "sim/street_points", "ticks", 0.0, 0.5},
   };
   return list;
 }
@@ -45,6 +47,9 @@ void RatioReporter::Finalize() {
       auto base = rate_.find(c.baseline + suffix);
       if (base == rate_.end()) base = rate_.find(c.baseline);  // one baseline for all sizes
       const char* target = c.target > 0 ? (rate >= c.target ? "met" : "MISSED") : "-";
+      if (c.target_ratio > 0) {
+        target = base == rate_.end() ? "-" : rate / base->second >= c.target_ratio ? "met" : "MISSED";
+      }
       const std::string shown = name + (from_median_[name] ? " (median)" : "");
       if (base == rate_.end()) {  // the baseline was filtered out of this run
         std::printf("%-34s %12.4g %-3s %16s %9s %8s\n", shown.c_str(), rate, c.unit.c_str(), "-", "-", target);

@@ -1,10 +1,17 @@
 // Simulated seconds per wall second for the head-on scenario, against the
-// bare vehicle (ODE and controller only) in the same run.
+// bare vehicle (ODE and controller only) in the same run; and control ticks
+// per second with the points sensor down a street of 100 buildings and
+// through a city of 10 000, the city against the street.
 #include <benchmark/benchmark.h>
 
+#include <map>
+
+#include "input/cruise_pilot.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
+#include "trainer/sensor.hpp"
 #include "trainer/session_loop.hpp"
+#include "trainer/world.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace {
@@ -44,8 +51,71 @@ void physicsOnly(benchmark::State& state) {
                                               benchmark::Counter::kIsRate);
 }
 
+// Rows of buildings 25 m apart both ways (12 m square, 10 to 38 m tall, 8 points on the surface each), the
+// vehicle cruising at 2 m/s, 5 m up, down the street between the middle two rows. The street: 2 rows of 50;
+// the city: 100 rows of 100, the same street in its middle.
+struct City {
+  pav::recordings::Scenario sc;
+  pav::trainer::World world;
+  explicit City(int rows, int per_row) {
+    sc = headon();
+    sc.name = "city";
+    sc.duration_s = 30.0;
+    sc.obstacles.clear();
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < per_row; ++c) {
+        pav::recordings::ObstacleSpec b;
+        b.id = static_cast<int>(sc.obstacles.size()) + 1;
+        b.size_m = Eigen::Vector3d(12.0, 12.0, 10.0 + (7 * r + 3 * c) % 29);
+        b.center_W = Eigen::Vector3d(25.0 * c, 25.0 * (r - rows / 2) + 12.5, 0.5 * b.size_m.z());
+        b.n_points = 8;
+        b.sampling = pav::recordings::ObstacleSpec::Sampling::kSurface;
+        sc.obstacles.push_back(b);
+      }
+    }
+    sc.initial_position_W = Eigen::Vector3d(12.5 * per_row, 0.0, 5.0);  // halfway down the street
+    sc.initial_velocity_W = Eigen::Vector3d(2.0, 0.0, 0.0);
+    sc.pilot.altitude_m = 5.0;
+    world = pav::trainer::buildWorld(sc);
+  }
+};
+
+const City& city(int rows, int per_row) {
+  static std::map<int, City> cities;
+  auto it = cities.find(rows * 100000 + per_row);
+  if (it == cities.end()) it = cities.try_emplace(rows * 100000 + per_row, rows, per_row).first;
+  return it->second;
+}
+
+// The loop over a prebuilt world (built once, as `fly` does) with the points sensor; arg: its range
+// (sensor.far_m), in metres.
+void cityPoints(benchmark::State& state, int rows, int per_row) {
+  const City& c = city(rows, per_row);
+  pav::recordings::Scenario sc = c.sc;
+  sc.sensor.far_m = static_cast<double>(state.range(0));
+  std::size_t ticks = 0, points = 0;
+  for (auto _ : state) {
+    pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+    pav::trainer::PointsSensor sensor(c.world, sc.sensor.far_m);
+    auto session = pav::trainer::runSession(sc, c.world, pilot, sensor);
+    ticks += session.frames.size();
+    points = session.frames.back().n_points;
+    benchmark::DoNotOptimize(session.summary);
+  }
+  state.counters["rate"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
+  state.counters["buildings"] = static_cast<double>(sc.obstacles.size());
+  state.counters["points_in_range"] = static_cast<double>(points);
+}
+
+void streetPoints(benchmark::State& state) { cityPoints(state, 2, 50); }
+void cityOfTenThousand(benchmark::State& state) { cityPoints(state, 100, 100); }
+
 }  // namespace
 
 // Arg 0: the loop alone; 1: and the session serialised to JSON text, as `fly --record` does.
 BENCHMARK(headonPoints)->Name("sim/headon_points")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(physicsOnly)->Name("sim/physics_only")->Unit(benchmark::kMillisecond);
+// Control ticks per second; the ratio table compares the city with the street.
+// 200 m: the default far plane (the city has 6x the street's points in range); 50 m: about as many in both.
+BENCHMARK(streetPoints)->Name("sim/street_points")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK(cityOfTenThousand)->Name("sim/city_points")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pav::recordings {
 namespace {
@@ -120,12 +121,12 @@ Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::s
     m.standoff_m = held[held.size() / 2];
   }
   if (!sc.obstacles.empty()) {
+    // Past them all is past the farthest: one pass over the obstacles, not one per frame (a city has 10 000).
     const double hull = sc.vehicle.arm_radius_m;
+    double last_x = -std::numeric_limits<double>::infinity();
+    for (const auto& b : sc.obstacles) last_x = std::max(last_x, b.center_W.x() + 0.5 * b.size_m.x() + hull);
     for (const auto& f : frames) {
-      const bool past = std::all_of(sc.obstacles.begin(), sc.obstacles.end(), [&](const ObstacleSpec& b) {
-        return f.p_WB.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull;
-      });
-      if (past) {
+      if (f.p_WB.x() > last_x) {
         m.completion_time_s = f.t_s;
         break;
       }
@@ -142,7 +143,6 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
   s.collisions = s.metrics.collisions;
   for (const auto& e : events) s.ground_contacts += e.type == "ground_contact";
   s.min_clearance_m = s.metrics.min_separation_m;
-  bool over_footprint = false, below_top = false;
   const double hull = sc.vehicle.arm_radius_m;
   for (const auto& f : frames) {
     if (f.closest_point_m) {
@@ -154,13 +154,6 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
       s.stop = StopPoint{f.t_s, f.v_WB_W.x(), f.v_WB_W.x() <= o.stopped_speed_mps, f.p_WB,
                          f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
     }
-    for (const auto& b : sc.obstacles) {
-      const Eigen::Vector3d d = (f.p_WB - b.center_W).cwiseAbs() - 0.5 * b.size_m;
-      if (d.x() < 0.0 && d.y() < 0.0) {  // over (or in) the footprint
-        over_footprint = true;
-        below_top = below_top || f.p_WB.z() - hull < b.center_W.z() + 0.5 * b.size_m.z();
-      }
-    }
   }
   if (!frames.empty()) {
     s.duration_s = frames.back().t_s;
@@ -170,7 +163,20 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
                        std::all_of(sc.obstacles.begin(), sc.obstacles.end(), [&](const ObstacleSpec& b) {
                          return s.final_position_W.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull;
                        });
-  s.climbed_over = s.passed_obstacles && over_footprint && !below_top && s.collisions == 0;
+  if (s.passed_obstacles && s.collisions == 0) {
+    // Frames against obstacles, so only when the answer can be yes.
+    bool over_footprint = false, below_top = false;
+    for (const auto& f : frames) {
+      for (const auto& b : sc.obstacles) {
+        const Eigen::Vector3d d = (f.p_WB - b.center_W).cwiseAbs() - 0.5 * b.size_m;
+        if (d.x() < 0.0 && d.y() < 0.0) {  // over (or in) the footprint
+          over_footprint = true;
+          below_top = below_top || f.p_WB.z() - hull < b.center_W.z() + 0.5 * b.size_m.z();
+        }
+      }
+    }
+    s.climbed_over = over_footprint && !below_top;
+  }
   return s;
 }
 

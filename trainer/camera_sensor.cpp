@@ -26,7 +26,9 @@ Eigen::Isometry3d X_WB(const vehicle::VehicleState& s) {
 
 }  // namespace
 
-RenderScene sceneAt(const recordings::Scenario& sc, const World& world, double t) {
+namespace {
+
+RenderScene emptyScene(const recordings::Scenario& sc) {
   RenderScene scene;
   switch (sc.scene.ground) {
     case recordings::SceneSpec::Ground::kTextured: scene.ground = GroundStyle::kTextured; break;
@@ -34,27 +36,72 @@ RenderScene sceneAt(const recordings::Scenario& sc, const World& world, double t
     case recordings::SceneSpec::Ground::kNone: scene.ground = GroundStyle::kNone; break;
   }
   scene.sky_grey = sc.scene.sky_grey;
-  for (const auto& obj : world.objects) {
-    const Eigen::Vector3d c = centerAt(*obj.spec, t);
-    for (const auto& part : obj.parts) {
-      RenderBox b;
-      b.center_W = c + part.offset_m;
-      b.size_m = part.size_m;
-      b.label = obj.label;
-      b.textured = obj.spec->textured;
-      b.albedo = obj.spec->albedo;
-      b.texture_origin_W = c;  // the texture rides on the obstacle
-      b.texture_offset = obj.texture_offset;
-      scene.boxes.push_back(b);
-    }
-  }
   return scene;
 }
 
+void addObject(RenderScene& scene, const World& world, std::size_t k, double t) {
+  const WorldObject& obj = world.objects[k];
+  const Eigen::Vector3d c = poseAt(world, k, t).p_W;
+  for (const auto& part : obj.parts) {
+    RenderBox b;
+    b.center_W = c + part.offset_m;
+    b.size_m = part.size_m;
+    b.label = obj.label;
+    b.textured = obj.look.textured;
+    b.albedo = obj.look.albedo;
+    b.texture_origin_W = c;  // the texture rides on the obstacle
+    b.texture_offset = obj.look.texture_offset;
+    scene.boxes.push_back(b);
+  }
+}
+
+}  // namespace
+
+RenderScene sceneAt(const recordings::Scenario& sc, const World& world, double t) {
+  RenderScene scene = emptyScene(sc);
+  for (std::size_t k = 0; k < world.objects.size(); ++k) addObject(scene, world, k, t);
+  return scene;
+}
+
+RenderScene sceneAt(const recordings::Scenario& sc, const World& world, double t, const Eigen::Vector3d& p_W,
+                    double radius_m) {
+  RenderScene scene = emptyScene(sc);
+  // The static objects in range and every moving one, merged in the world's order: the draw order, and so the
+  // winner of a depth tie, stays what it is without culling.
+  std::vector<std::uint32_t> near;
+  world.grid.within(p_W, radius_m, near);
+  std::size_t next_moving = 0;  // moving_boxes are grouped by object, in the world's order
+  const auto moving_before = [&](std::size_t limit) {
+    while (next_moving < world.moving_boxes.size() && world.moving_boxes[next_moving].object < limit) {
+      const std::size_t k = world.moving_boxes[next_moving].object;
+      addObject(scene, world, k, t);
+      next_moving += std::max<std::size_t>(world.objects[k].boxes.count, 1);
+    }
+  };
+  for (const std::uint32_t k : near) {
+    moving_before(k);
+    addObject(scene, world, k, t);
+  }
+  moving_before(world.objects.size());
+  return scene;
+}
+
+double viewRadius(const recordings::SensorSpec& sensor) {
+  const auto& cam = sensor.rig.camera;
+  // The frustum's corner rays (render.cpp's glFrustum) reach farthest at the far plane.
+  const double fx = cam.fx();
+  const double kx = std::max(cam.cx() + 0.5, cam.width_px - cam.cx() - 0.5) / fx;
+  const double ky = std::max(cam.cy() + 0.5, cam.height_px - cam.cy() - 0.5) / fx;
+  const double eye_m = std::max(sensor.rig.X_BL().translation().norm(), sensor.rig.X_BR().translation().norm());
+  return 1.01 * (sensor.far_m * std::sqrt(1.0 + kx * kx + ky * ky) + eye_m);  // 1 % against rounding
+}
+
 std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t, const vehicle::VehicleState& s) {
-  std::vector<Eigen::Vector3f> v(256, Eigen::Vector3f::Zero());
+  std::vector<Eigen::Vector3f> v(world.objects.size() + 1, Eigen::Vector3f::Zero());
   const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
-  for (const auto& obj : world.objects) v[obj.label] = (R_BW * velocityAt(*obj.spec, t)).cast<float>();
+  for (std::size_t k = 0; k < world.objects.size(); ++k) {
+    v[world.objects[k].label] = (R_BW * poseAt(world, k, t).v_W).cast<float>();
+  }
   return v;
 }
 
@@ -123,6 +170,7 @@ StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
     : TimedSensor(sc.sensor, sc.physics_hz),
       scenario_(sc),
       world_(world),
+      view_radius_m_(viewRadius(sc.sensor)),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter),
       noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu,
@@ -163,7 +211,7 @@ void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t
 }
 
 void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
-  const RenderScene scene = sceneAt(scenario_, world_, t_s);
+  const RenderScene scene = sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_);
   const Eigen::Isometry3d X = X_WB(state);
   const auto& rig = scenario_.sensor.rig;
   const bool truth = scenario_.sensor.true_velocities;
@@ -186,13 +234,15 @@ DepthSensor::DepthSensor(const recordings::Scenario& sc, const World& world)
     : TimedSensor(sc.sensor, sc.physics_hz),
       scenario_(sc),
       world_(world),
+      view_radius_m_(viewRadius(sc.sensor)),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       rng_(sc.seed ^ 0xde97u) {}
 
 void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
   const auto& spec = scenario_.sensor;
   const bool truth = spec.true_velocities;
-  renderer_.render(sceneAt(scenario_, world_, t_s), X_WB(state) * spec.rig.X_BL(), image_, true, truth);
+  renderer_.render(sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_), X_WB(state) * spec.rig.X_BL(),
+                   image_, true, truth);
   if (spec.noise_sigma_m > 0.0 || spec.noise_quadratic_per_m > 0.0 || spec.dropout > 0.0) {
     // Gaussian from the pinned sampler (Box-Muller): the same seed gives the same noise everywhere.
     for (float& z : image_.depth_m) {
@@ -216,7 +266,7 @@ void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState&
 }
 
 TimedPointsSensor::TimedPointsSensor(const recordings::Scenario& sc, const World& world)
-    : TimedSensor(sc.sensor, sc.physics_hz), points_(world) {}
+    : TimedSensor(sc.sensor, sc.physics_hz), points_(world, sc.sensor.far_m) {}
 
 void TimedPointsSensor::capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
                                 avoidance::Cloud& out) {
@@ -233,7 +283,7 @@ std::unique_ptr<Sensor> makeSensor(const recordings::Scenario& sc, const World& 
     case recordings::SensorSpec::Type::kPoints: break;
   }
   if (sc.sensor.rate_hz > 0.0 || sc.sensor.latency_s > 0.0) return std::make_unique<TimedPointsSensor>(sc, world);
-  return std::make_unique<PointsSensor>(world);
+  return std::make_unique<PointsSensor>(world, sc.sensor.far_m);
 }
 
 }  // namespace pav::trainer

@@ -24,8 +24,15 @@ namespace pav::trainer {
 
 /// What a camera saw at time t: the world's boxes at their positions then.
 RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s);
+/// The same without the static obstacles farther than radius_m from p_W, which a camera there cannot see when
+/// radius_m holds its frustum (viewRadius): the same image, from boxes that no longer grow with the city.
+RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s, const Eigen::Vector3d& p_W,
+                    double radius_m);
+/// A radius about the body origin that holds both cameras' frusta out to the far plane.
+double viewRadius(const recordings::SensorSpec& sensor);
 
-/// Velocities by render label, rotated into the body frame of the vehicle at state (ground truth).
+/// Velocities by render label (a label past the end moves with 0), rotated into the body frame of the vehicle
+/// at state (ground truth).
 std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t_s, const vehicle::VehicleState& state);
 
 /// A sensor that captures at its own rate and delivers after a latency.
@@ -90,6 +97,7 @@ class StereoSensor : public TimedSensor {
  private:
   const recordings::Scenario& scenario_;
   const World& world_;
+  double view_radius_m_;
   Renderer renderer_;
   avoidance::StereoPipeline pipeline_;
   ImageNoise noise_;
@@ -110,6 +118,7 @@ class DepthSensor : public TimedSensor {
  private:
   const recordings::Scenario& scenario_;
   const World& world_;
+  double view_radius_m_;
   Renderer renderer_;
   Rng rng_;
   EyeImage image_;

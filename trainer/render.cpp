@@ -75,15 +75,25 @@ double faceShade(const Eigen::Vector3d& n_W) {
 
 std::uint8_t toByte(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(255.0 * v), 0L, 255L)); }
 
-void drawBox(const RenderBox& b, double tile_m) {
+// The object-id pass draws a label as a colour: low byte in red, high byte in green (exact: no texture, no
+// lighting, no dithering, no blending).
+void labelColour(std::uint16_t label) {
+  glColor4ub(static_cast<GLubyte>(label & 0xFF), static_cast<GLubyte>(label >> 8), 0, 255);
+}
+
+// With labels, one flat colour (set by the caller) and no texture coordinates; the vertices are the same in both
+// passes, so each pixel shows the same face in both.
+void drawBox(const RenderBox& b, double tile_m, bool labels) {
   const Eigen::Vector3d h = 0.5 * b.size_m;
   for (int axis = 0; axis < 3; ++axis) {
     const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
     for (int side = -1; side <= 1; side += 2) {
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       n[axis] = side;
-      glColor4ub(toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)),
-                 b.label);
+      if (!labels) {
+        const std::uint8_t grey = toByte(b.albedo * faceShade(n));
+        glColor4ub(grey, grey, grey, 255);
+      }
       glBegin(GL_QUADS);
       // Counter-clockwise seen from outside (e_ua x e_va = e_axis), so back faces are culled.
       const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1.0 * side, -1.0 * side, 1.0 * side, 1.0 * side};
@@ -92,13 +102,28 @@ void drawBox(const RenderBox& b, double tile_m) {
         p[axis] += side * h[axis];
         p[ua] += us[k] * h[ua];
         p[va] += vs[k] * h[va];
-        const Eigen::Vector3d local = p - b.texture_origin_W;
-        glTexCoord2d(local[ua] / tile_m + b.texture_offset.x(), local[va] / tile_m + b.texture_offset.y());
+        if (!labels) {
+          const Eigen::Vector3d local = p - b.texture_origin_W;
+          glTexCoord2d(local[ua] / tile_m + b.texture_offset.x(), local[va] / tile_m + b.texture_offset.y());
+        }
         glVertex3d(p.x(), p.y(), p.z());
       }
       glEnd();
     }
   }
+}
+
+// A square of side 2 far centred under the camera, texture pinned to the world.
+void drawGround(const Eigen::Vector3d& eye_W, double far_m, double tile_m, bool labels) {
+  const double cxw = std::round(eye_W.x()), cyw = std::round(eye_W.y());
+  glBegin(GL_QUADS);
+  const double xs[4] = {-far_m, far_m, far_m, -far_m}, ys[4] = {-far_m, -far_m, far_m, far_m};
+  for (int k = 0; k < 4; ++k) {
+    const double x = cxw + xs[k], y = cyw + ys[k];
+    if (!labels) glTexCoord2d(x / tile_m + 0.37, y / tile_m + 0.61);
+    glVertex3d(x, y, 0.0);
+  }
+  glEnd();
 }
 
 }  // namespace
@@ -134,7 +159,7 @@ Renderer::Renderer(const avoidance::PinholeCamera& camera, const RenderOptions& 
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);  // grey * shade; alpha = the vertex's label
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);  // grey * shade
   uploadMipmapped(noiseTexture(options.texture_seed));
   glDisable(GL_DITHER);
   glDisable(GL_LIGHTING);
@@ -173,31 +198,21 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
   glLoadMatrixd(view.data());
 
   const double sky = scene.sky_grey;
-  glClearColor(static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), static_cast<GLclampf>(sky),
-               static_cast<GLclampf>(kSkyLabel / 255.0));
+  glClearColor(static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const double tile = options_.texture_tile_m;
   for (const auto& box : scene.boxes) {
     if (box.textured) glEnable(GL_TEXTURE_2D);
     else glDisable(GL_TEXTURE_2D);
-    drawBox(box, tile);
+    drawBox(box, tile, false);
   }
   if (scene.ground != GroundStyle::kNone) {
     if (scene.ground == GroundStyle::kTextured) glEnable(GL_TEXTURE_2D);
     else glDisable(GL_TEXTURE_2D);
     const std::uint8_t g = toByte(0.55);
-    glColor4ub(g, g, g, kGroundLabel);
-    // A square of side 2 far centred under the camera, texture pinned to the world.
-    const double cxw = std::round(X_WC.translation().x()), cyw = std::round(X_WC.translation().y());
-    glBegin(GL_QUADS);
-    const double xs[4] = {-f, f, f, -f}, ys[4] = {-f, -f, f, f};
-    for (int k = 0; k < 4; ++k) {
-      const double x = cxw + xs[k], y = cyw + ys[k];
-      glTexCoord2d(x / tile + 0.37, y / tile + 0.61);
-      glVertex3d(x, y, 0.0);
-    }
-    glEnd();
+    glColor4ub(g, g, g, 255);
+    drawGround(X_WC.translation(), f, tile, false);
   }
   glFinish();
 
@@ -205,16 +220,11 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
   out.width = w;
   out.height = h;
   out.grey.resize(W * H);
-  if (with_labels) out.labels.resize(W * H);
   // OSMesa's buffer is bottom row first; ours top row first.
   for (std::size_t y = 0; y < H; ++y) {
     const std::uint8_t* src = m.rgba.data() + 4 * W * (H - 1 - y);
     std::uint8_t* grey = out.grey.data() + W * y;
     for (std::size_t x = 0; x < W; ++x) grey[x] = src[4 * x];  // grey: R = G = B
-    if (with_labels) {
-      std::uint8_t* lab = out.labels.data() + W * y;
-      for (std::size_t x = 0; x < W; ++x) lab[x] = src[4 * x + 3];
-    }
   }
   if (with_depth) {
     glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, m.depth_window.data());
@@ -228,6 +238,30 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
         // Window depth back to eye distance: z_ndc = 2 d - 1, z = 2 f n / ((f + n) - z_ndc (f - n)).
         dst[x] = d >= 1.0 ? std::numeric_limits<float>::infinity()
                           : static_cast<float>(e / (a - (2.0 * d - 1.0) * c));
+      }
+    }
+  }
+  if (with_labels) {
+    // The object-id pass: the same boxes in the same order with the same depth test, so the nearest face wins
+    // each pixel as it did above (ties too: the first drawn), drawn in its label's colour.
+    glDisable(GL_TEXTURE_2D);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);  // kSkyLabel
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (const auto& box : scene.boxes) {
+      labelColour(box.label);
+      drawBox(box, tile, true);
+    }
+    if (scene.ground != GroundStyle::kNone) {
+      labelColour(kGroundLabel);
+      drawGround(X_WC.translation(), f, tile, true);
+    }
+    glFinish();
+    out.labels.resize(W * H);
+    for (std::size_t y = 0; y < H; ++y) {
+      const std::uint8_t* src = m.rgba.data() + 4 * W * (H - 1 - y);
+      std::uint16_t* lab = out.labels.data() + W * y;
+      for (std::size_t x = 0; x < W; ++x) {
+        lab[x] = static_cast<std::uint16_t>(src[4 * x] | (src[4 * x + 1] << 8));
       }
     }
   }

@@ -1,7 +1,8 @@
 // Offscreen rendering of the world for the camera sensors: OSMesa (software
 // GL, no display), used only in render*.cpp. One render gives, per pixel of
 // an ideal pinhole camera: grey level, metric depth along the optical axis,
-// and the label of the object seen (the ground-truth pass).
+// and the 16-bit label of the object seen (the ground-truth pass: the same
+// geometry drawn again, untextured, each box in its label's colour).
 //
 // Deterministic: no lighting model beyond a fixed per-face shade, no
 // dithering, textures generated from a seed. The same scene and pose give the
@@ -19,15 +20,15 @@
 namespace pav::trainer {
 
 /// Labels of the object-id pass. Obstacles use 1..kMaxObstacleLabel.
-inline constexpr std::uint8_t kSkyLabel = 0;
-inline constexpr std::uint8_t kGroundLabel = 255;
-inline constexpr std::uint8_t kMaxObstacleLabel = 254;
+inline constexpr std::uint16_t kSkyLabel = 0;
+inline constexpr std::uint16_t kGroundLabel = 0xFFFF;
+inline constexpr std::uint16_t kMaxObstacleLabel = 0xFFFE;
 
 /// An axis-aligned box to draw.
 struct RenderBox {
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
-  std::uint8_t label = 1;
+  std::uint16_t label = 1;
   bool textured = true;       // false: a plain facade of uniform grey (block matching fails on it)
   double albedo = 0.75;       // grey level in [0, 1] before the per-face shade
   // The texture is pinned to this point, so it moves with a moving object; offset_uv picks a different patch.
@@ -48,7 +49,7 @@ struct EyeImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> grey;
   std::vector<float> depth_m;        // along z_C; +inf where nothing was hit (sky, beyond far)
-  std::vector<std::uint8_t> labels;  // kSkyLabel, kGroundLabel or an obstacle's label
+  std::vector<std::uint16_t> labels;  // kSkyLabel, kGroundLabel or an obstacle's label
 };
 
 struct RenderOptions {
@@ -67,7 +68,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Renders the scene seen from the optical frame C at pose X_WC. Depth and labels only when asked.
+  /// Renders the scene seen from the optical frame C at pose X_WC. Depth and labels only when asked (labels
+  /// cost a second, untextured pass).
   void render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, EyeImage& out, bool with_depth = true,
               bool with_labels = true);
 

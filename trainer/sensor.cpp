@@ -2,22 +2,54 @@
 
 #include <Eigen/Geometry>
 
-#include "recordings/config_error.hpp"
-
 namespace pav::trainer {
 
 SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::VehicleState& s) {
   const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
-  for (std::size_t i = 0; i < points_W_.size(); ++i) cloud_B_[i] = (R_BW * (points_W_[i] - s.p_WB)).cast<float>();
+  cloud_B_.clear();
+  // Static points: only those of the objects the grid finds in range, then each point's own distance; objects
+  // and their points keep the world's order, so a world wholly in range gives the cloud it always gave.
+  if (!((s.p_WB - asked_at_W_).norm() <= 0.99 * margin_m_)) {  // 1 % against rounding; NaN: never asked
+    world_.grid.within(s.p_WB, range_m_ + margin_m_, near_);
+    asked_at_W_ = s.p_WB;
+  }
+  const double r2 = range_m_ * range_m_;
+  std::size_t most = world_.moving_points.size();
+  for (const std::uint32_t k : near_) most += world_.objects[k].points.count;
+  cloud_B_.resize(most);
+  std::size_t n = 0;
+  for (const std::uint32_t k : near_) {
+    const WorldObject& obj = world_.objects[k];
+    const Eigen::Vector3d* p_W = world_.points_W.data() + obj.points.first;
+    // Its points lie in its box (sampled as centre + u half, |u| <= 1, and rounding keeps order), so the box's
+    // nearest and farthest corners decide for all of them when they are on one side of the range: the same
+    // answer, in floating point too, as each point's own test.
+    const Eigen::Vector3d half = 0.5 * obj.size_m, lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
+    const Eigen::Vector3d to_lo = lo - s.p_WB, to_hi = hi - s.p_WB;
+    const double far2 = to_lo.cwiseAbs().cwiseMax(to_hi.cwiseAbs()).squaredNorm();
+    const double near2 = to_lo.cwiseMax(-to_hi).cwiseMax(0.0).squaredNorm();
+    if (near2 > r2) continue;
+    if (far2 <= r2) {
+      for (std::size_t i = 0; i < obj.points.count; ++i) cloud_B_[n++] = (R_BW * (p_W[i] - s.p_WB)).cast<float>();
+      continue;
+    }
+    for (std::size_t i = 0; i < obj.points.count; ++i) {
+      const Eigen::Vector3d d = p_W[i] - s.p_WB;
+      if (d.squaredNorm() <= r2) cloud_B_[n++] = (R_BW * d).cast<float>();
+    }
+  }
+  cloud_B_.resize(n);
   if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
   // Moving obstacles: static points stand still, the others ride on their obstacle.
-  velocities_B_.assign(cloud_B_.size(), Eigen::Vector3f::Zero());
-  const std::size_t n_static = points_W_.size();
-  for (std::size_t i = 0; i < world_.moving_points.size(); ++i) {
-    const MovingPoint& m = world_.moving_points[i];
-    const auto& spec = *world_.objects[m.object].spec;
-    cloud_B_[n_static + i] = (R_BW * (centerAt(spec, t_s) + m.offset_m - s.p_WB)).cast<float>();
-    velocities_B_[n_static + i] = (R_BW * velocityAt(spec, t_s)).cast<float>();
+  const std::size_t n_static = cloud_B_.size();
+  velocities_B_.assign(n_static, Eigen::Vector3f::Zero());
+  // An obstacle's points are one run of moving_points: one pose lookup per obstacle.
+  std::size_t posed = world_.objects.size();
+  ObjectPose pose;
+  for (const MovingPoint& m : world_.moving_points) {
+    if (m.object != posed) pose = poseAt(world_, posed = m.object, t_s);
+    cloud_B_.push_back((R_BW * (pose.p_W + m.offset_m - s.p_WB)).cast<float>());
+    velocities_B_.push_back((R_BW * pose.v_W).cast<float>());
   }
   return {cloud_B_, velocities_B_, true, 0.0};
 }

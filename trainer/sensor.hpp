@@ -3,7 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -33,18 +35,24 @@ class Sensor {
   virtual std::string name() const = 0;
 };
 
-/// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion). Points on moving
-/// obstacles come with their velocities.
+/// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion): the static ones within
+/// range_m of the vehicle (found through the world's grid, in the world's order), and every point on a moving
+/// obstacle, with its velocity.
 class PointsSensor : public Sensor {
  public:
-  explicit PointsSensor(const World& world)
-      : world_(world), points_W_(world.points_W), cloud_B_(world.points_W.size() + world.moving_points.size()) {}
+  /// range_m: the scenario's sensor.far_m (200 m unless it says otherwise).
+  explicit PointsSensor(const World& world, double range_m = recordings::SensorSpec{}.far_m)
+      : world_(world), range_m_(range_m), margin_m_(std::max(1.0, 0.05 * range_m)) {}
   SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   std::string name() const override { return "points"; }
 
  private:
   const World& world_;
-  const std::vector<Eigen::Vector3d>& points_W_;
+  double range_m_, margin_m_;
+  // The static objects within range + margin of where the vehicle was when the grid was last asked: every
+  // object in range while the vehicle stays within the margin of there (each point is then tested itself).
+  std::vector<std::uint32_t> near_;
+  Eigen::Vector3d asked_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::vector<Eigen::Vector3f> cloud_B_, velocities_B_;
 };
 

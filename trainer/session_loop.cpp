@@ -148,9 +148,9 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
     if (tick == n_ticks) break;
     // Moving obstacles where their script puts them now, moving on over the step.
     for (std::size_t i = 0; i < world.moving_boxes.size(); ++i) {
-      const auto& m = world.moving_boxes[i];
-      const auto& spec = *world.objects[m.object].spec;
-      sim.moveObstacle(i, centerAt(spec, t) + m.box.center_W, velocityAt(spec, t));
+      const MovingBox& m = world.moving_boxes[i];
+      const ObjectPose pose = poseAt(world, m.object, t);
+      sim.moveObstacle(i, pose.p_W + m.offset_m, pose.v_W);
     }
     sim.step(total);
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "recordings/config_error.hpp"
 #include "trainer/rng.hpp"
 
 namespace pav::trainer {
@@ -21,6 +23,13 @@ Eigen::Vector3d samplePoint(Rng& rng, const recordings::ObstacleSpec& o) {
     u[axis] = rng.uniform() < 0.5 ? -1.0 : 1.0;
   }
   return o.center_W + u.cwiseProduct(half);
+}
+
+// The labels are 16 bit: 0 is the sky, 0xFFFF the ground (trainer/render.hpp).
+constexpr std::size_t kMaxObjects = 0xFFFE;
+
+double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
+  return ((p_W - center_W).cwiseAbs() - 0.5 * size_m).cwiseMax(0.0).norm();
 }
 
 }  // namespace
@@ -42,79 +51,167 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
   };
 }
 
-Eigen::Vector3d centerAt(const recordings::ObstacleSpec& o, double t) {
-  if (o.waypoints.empty()) return o.center_W + o.velocity_W * t;
-  const auto& w = o.waypoints;
-  if (o.loop) {
+ObjectPose poseAt(const MotionScript& m, double t) {
+  if (m.waypoints.empty()) return {m.center_W + m.velocity_W * t, m.velocity_W};
+  const auto& w = m.waypoints;
+  if (m.loop) {
     const double t0 = w.front().t_s, period = w.back().t_s - t0;
     t = t0 + std::fmod(std::fmod(t - t0, period) + period, period);
   }
-  if (t <= w.front().t_s) return w.front().center_W;
-  if (t >= w.back().t_s) return w.back().center_W;
-  const auto next = std::upper_bound(w.begin(), w.end(), t, [](double v, const auto& p) { return v < p.t_s; });
-  const auto prev = next - 1;
-  const double a = (t - prev->t_s) / (next->t_s - prev->t_s);
-  return prev->center_W + a * (next->center_W - prev->center_W);
+  const auto after = [&](double at) {
+    return std::upper_bound(w.begin(), w.end(), at, [](double v, const auto& p) { return v < p.t_s; });
+  };
+  ObjectPose pose;
+  // Position: held at either end; velocity: zero while held (a looping path is never held).
+  if (t <= w.front().t_s) {
+    pose.p_W = w.front().center_W;
+  } else if (t >= w.back().t_s) {
+    pose.p_W = w.back().center_W;
+  } else {
+    const auto next = after(t);
+    const auto prev = next - 1;
+    const double a = (t - prev->t_s) / (next->t_s - prev->t_s);
+    pose.p_W = prev->center_W + a * (next->center_W - prev->center_W);
+  }
+  if (m.loop || (t >= w.front().t_s && t < w.back().t_s)) {
+    auto next = after(t);
+    if (next == w.end()) next = w.end() - 1;
+    const auto prev = next - 1;
+    pose.v_W = (next->center_W - prev->center_W) / (next->t_s - prev->t_s);
+  }
+  return pose;
 }
 
-Eigen::Vector3d velocityAt(const recordings::ObstacleSpec& o, double t) {
-  if (o.waypoints.empty()) return o.velocity_W;
-  const auto& w = o.waypoints;
-  if (o.loop) {
-    const double t0 = w.front().t_s, period = w.back().t_s - t0;
-    t = t0 + std::fmod(std::fmod(t - t0, period) + period, period);
-  } else if (t < w.front().t_s || t >= w.back().t_s) {
-    return Eigen::Vector3d::Zero();
+BoxGrid::BoxGrid(std::vector<Aabb> boxes, std::vector<std::uint32_t> ids)
+    : boxes_(std::move(boxes)), ids_(std::move(ids)) {
+  if (ids_.empty()) {
+    ids_.resize(boxes_.size());
+    for (std::size_t i = 0; i < ids_.size(); ++i) ids_[i] = static_cast<std::uint32_t>(i);
   }
-  auto next = std::upper_bound(w.begin(), w.end(), t, [](double v, const auto& p) { return v < p.t_s; });
-  if (next == w.end()) next = w.end() - 1;
-  const auto prev = next - 1;
-  return (next->center_W - prev->center_W) / (next->t_s - prev->t_s);
+  if (boxes_.empty()) return;
+  Eigen::Vector2d lo = boxes_.front().min_W.head<2>(), hi = boxes_.front().max_W.head<2>();
+  double extent_sum = 0.0;
+  for (const auto& b : boxes_) {
+    lo = lo.cwiseMin(b.min_W.head<2>());
+    hi = hi.cwiseMax(b.max_W.head<2>());
+    extent_sum += (b.max_W - b.min_W).head<2>().maxCoeff();
+  }
+  const double n = static_cast<double>(boxes_.size());
+  const Eigen::Vector2d span = (hi - lo).cwiseMax(1e-9);
+  // A box should overlap few cells, a cell hold few boxes.
+  cell_m_ = std::max({extent_sum / n, std::sqrt(span.x() * span.y() / n), 1e-3});
+  // Cap the cell count near four per box (a long thin world would otherwise get a cell per metre).
+  const double cap = 4.0 * n + 64.0;
+  while (std::ceil(span.x() / cell_m_) * std::ceil(span.y() / cell_m_) > cap) cell_m_ *= 1.25;
+  origin_ = lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil(span.x() / cell_m_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(span.y() / cell_m_)));
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  // Two passes (count, then fill): one array of items, cell by cell.
+  std::vector<std::uint32_t> count(cells + 1, 0);
+  const auto each_cell = [&](const Aabb& b, auto&& f) {
+    for (int y = cellY(b.min_W.y()); y <= cellY(b.max_W.y()); ++y) {
+      for (int x = cellX(b.min_W.x()); x <= cellX(b.max_W.x()); ++x) {
+        f(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x));
+      }
+    }
+  };
+  for (const auto& b : boxes_) each_cell(b, [&](std::size_t c) { ++count[c + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
+  cell_start_ = count;
+  items_.resize(cell_start_.back());
+  for (std::size_t i = 0; i < boxes_.size(); ++i) {
+    each_cell(boxes_[i], [&](std::size_t c) { items_[count[c]++] = static_cast<std::uint32_t>(i); });
+  }
+}
+
+int BoxGrid::cellX(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_m_)), 0, nx_ - 1);
+}
+
+int BoxGrid::cellY(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_m_)), 0, ny_ - 1);
+}
+
+void BoxGrid::within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  if (boxes_.empty() || !(r_m >= 0.0) || !p_W.allFinite()) return;
+  const double x_hi = origin_.x() + nx_ * cell_m_, y_hi = origin_.y() + ny_ * cell_m_;
+  if (p_W.x() + r_m < origin_.x() || p_W.x() - r_m > x_hi || p_W.y() + r_m < origin_.y() || p_W.y() - r_m > y_hi) {
+    return;
+  }
+  const double r2 = r_m * r_m;
+  for (int y = cellY(p_W.y() - r_m); y <= cellY(p_W.y() + r_m); ++y) {
+    for (int x = cellX(p_W.x() - r_m); x <= cellX(p_W.x() + r_m); ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const Aabb& b = boxes_[items_[k]];
+        if ((b.min_W - p_W).cwiseMax(p_W - b.max_W).cwiseMax(0.0).squaredNorm() <= r2) out.push_back(ids_[items_[k]]);
+      }
+    }
+  }
+  // A box over several cells was found in each.
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 World buildWorld(const recordings::Scenario& scenario) {
+  if (scenario.obstacles.size() > kMaxObjects) {
+    throw recordings::ConfigError("scenario " + scenario.name, "obstacles", std::to_string(scenario.obstacles.size()),
+                                  "at most " + std::to_string(kMaxObjects) + " obstacles (render labels are 16 bit)");
+  }
   World world;
   Rng rng(scenario.seed);
   Rng look(scenario.seed ^ 0x7e47u);  // texture patches: a stream of its own, so the points stay as they were
+  std::vector<Aabb> static_boxes;
+  std::vector<std::uint32_t> static_ids;
   for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
     const auto& o = scenario.obstacles[k];
     WorldObject obj;
-    obj.spec = &o;
+    obj.id = o.id;
     obj.parts = shapeParts(o.shape, o.size_m);
-    obj.label = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 254));
-    obj.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+    obj.size_m = o.size_m;
+    obj.look.textured = o.textured;
+    obj.look.albedo = o.albedo;
+    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+    obj.motion = {o.center_W, o.velocity_W, o.waypoints, o.loop};
+    obj.label = static_cast<std::uint16_t>(k + 1);
+    const bool moving = obj.moving();
+    obj.boxes.first = moving ? world.moving_boxes.size() : world.boxes.size();
+    obj.boxes.count = obj.parts.size();
     for (const auto& p : obj.parts) {
-      if (o.moving()) world.moving_boxes.push_back({k, {o.id, p.offset_m, p.size_m}});
+      if (moving) world.moving_boxes.push_back({k, o.id, p.offset_m, p.size_m});
       else world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
     }
+    obj.points.first = moving ? world.moving_points.size() : world.points_W.size();
+    obj.points.count = static_cast<std::size_t>(std::max(o.n_points, 0));
     for (int i = 0; i < o.n_points; ++i) {
       const Eigen::Vector3d p_W = samplePoint(rng, o);
-      if (o.moving()) world.moving_points.push_back({k, p_W - o.center_W});
+      if (moving) world.moving_points.push_back({k, p_W - o.center_W});
       else world.points_W.push_back(p_W);
+    }
+    if (!moving) {
+      // The grid's box holds the parts and the points alike (the points fill the size box).
+      Aabb b{o.center_W - 0.5 * o.size_m, o.center_W + 0.5 * o.size_m};
+      for (const auto& p : obj.parts) {
+        b.min_W = b.min_W.cwiseMin(o.center_W + p.offset_m - 0.5 * p.size_m);
+        b.max_W = b.max_W.cwiseMax(o.center_W + p.offset_m + 0.5 * p.size_m);
+      }
+      static_ids.push_back(static_cast<std::uint32_t>(k));
+      static_boxes.push_back(b);
     }
     world.objects.push_back(std::move(obj));
   }
+  world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));
   return world;
 }
 
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t) {
   std::vector<vehicle::Box> at;
   at.reserve(world.moving_boxes.size());
-  for (const auto& m : world.moving_boxes) {
-    vehicle::Box b = m.box;
-    b.center_W += centerAt(*world.objects[m.object].spec, t);
-    at.push_back(b);
-  }
+  for (const auto& m : world.moving_boxes) at.push_back({m.id, poseAt(world, m.object, t).p_W + m.offset_m, m.size_m});
   return at;
 }
-
-namespace {
-
-double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
-  return ((p_W - center_W).cwiseAbs() - 0.5 * size_m).cwiseMax(0.0).norm();
-}
-
-}  // namespace
 
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W) {
   std::optional<double> best;
@@ -126,9 +223,16 @@ std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, co
 }
 
 std::optional<double> distanceToObstacles(const World& world, double t, const Eigen::Vector3d& p_W) {
-  std::optional<double> best = distanceToBoxes(world.boxes, p_W);
+  std::optional<double> best = world.grid.nearest(p_W, [&](std::uint32_t object) {
+    const Span& parts = world.objects[object].boxes;
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = parts.first; i < parts.first + parts.count; ++i) {
+      d = std::min(d, distanceToBox(world.boxes[i].center_W, world.boxes[i].size_m, p_W));
+    }
+    return d;
+  });
   for (const auto& m : world.moving_boxes) {
-    const double d = distanceToBox(centerAt(*world.objects[m.object].spec, t) + m.box.center_W, m.box.size_m, p_W);
+    const double d = distanceToBox(poseAt(world, m.object, t).p_W + m.offset_m, m.size_m, p_W);
     best = best ? std::min(*best, d) : d;
   }
   return best;

@@ -1,9 +1,14 @@
-// The world a scenario describes: obstacle geometry for ODE and the seeded
-// points the "points" sensor reports.
+// The world a scenario describes, compiled: the world's own copy of every obstacle's geometry, look and motion
+// (nothing points back into the scenario), the seeded points the "points" sensor reports, and a grid over the
+// static obstacles, so the queries of a tick (clearance, the points in range, what a camera can see) cost little
+// more in a city of 10 000 buildings than in a street of 100.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -18,53 +23,179 @@ struct Part {
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
 };
 
-/// An obstacle as the cameras see it: its parts, look and motion.
+/// How an obstacle moves: a piecewise-linear path through its waypoints, or else a constant velocity from
+/// center_W at t = 0 (zero: it stands still).
+struct MotionScript {
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
+  std::vector<recordings::Waypoint> waypoints;  // t strictly increasing; held before the first and after the last
+  bool loop = false;                            // repeat the path with period t_last - t_first
+  bool moving() const { return !waypoints.empty() || !velocity_W.isZero(0.0); }
+};
+
+/// How an obstacle looks to the cameras.
+struct Look {
+  bool textured = true;  // false: a plain facade, what block matching cannot see
+  double albedo = 0.75;  // grey level of its surfaces in [0, 1]
+  Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();  // which patch of the procedural texture
+};
+
+/// A run of one of the world's lists: [first, first + count).
+struct Span {
+  std::size_t first = 0, count = 0;
+};
+
+/// An obstacle: its parts, look, motion and render label.
 struct WorldObject {
-  const recordings::ObstacleSpec* spec = nullptr;  // into the scenario the world was built from
+  int id = 1;  // the scenario's obstacle id (what contacts and collisions name)
   std::vector<Part> parts;
-  std::uint8_t label = 1;  // in the object-id pass (trainer/render.hpp)
-  Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();  // the box the parts fill, centred on the obstacle
+  Look look;
+  MotionScript motion;
+  std::uint16_t label = 1;  // in the object-id pass (trainer/render.hpp)
+  Span boxes;               // its parts in World::boxes (static) or World::moving_boxes (moving)
+  Span points;              // its points in World::points_W (static) or World::moving_points (moving)
+  bool moving() const { return motion.moving(); }
 };
 
 /// A sampled point riding on a moving obstacle.
 struct MovingPoint {
   std::size_t object = 0;  // index into World::objects
-  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // from the obstacle's centre
 };
 
 /// A box of a moving obstacle, for ODE (a kinematic body) and the clearance.
 struct MovingBox {
   std::size_t object = 0;  // index into World::objects
-  vehicle::Box box;        // centre_W = the part's offset from the obstacle's centre
+  int id = 1;              // the obstacle's id
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // the part's centre from the obstacle's centre
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
+};
+
+/// An axis-aligned box in the world frame.
+struct Aabb {
+  Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
+  /// Euclidean distance from p_W (0 inside).
+  double distance(const Eigen::Vector3d& p_W) const {
+    return (min_W - p_W).cwiseMax(p_W - max_W).cwiseMax(0.0).norm();
+  }
+};
+
+/// A uniform grid over the x-y footprints of boxes (each box listed in every cell its footprint overlaps).
+/// A grid rather than a BVH: the worlds are cities, boxes of similar size spread over a plane, where a grid
+/// answers both queries of a tick in a few cells, builds in one pass, and has no balance to get wrong.
+class BoxGrid {
+ public:
+  BoxGrid() = default;
+  /// Item i is boxes[i], named ids[i] in answers (ids ascending, or empty for 0, 1, ...). Cells about the
+  /// size of a box's footprint, or of the mean area per box if that is larger.
+  explicit BoxGrid(std::vector<Aabb> boxes, std::vector<std::uint32_t> ids = {});
+
+  std::size_t size() const { return boxes_.size(); }
+  int cellsX() const { return nx_; }
+  int cellsY() const { return ny_; }
+
+  /// The ids of the items whose box is within r_m of p_W (3-D distance), ascending, each once. out is reused.
+  void within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::uint32_t>& out) const;
+
+  /// The least distance(id) over all items; distance(id) must be at least the distance from p_W to the item's
+  /// box, so the search skips items and rings of cells that cannot beat the best so far. None without items.
+  template <class Distance>
+  std::optional<double> nearest(const Eigen::Vector3d& p_W, Distance&& distance) const;
+
+ private:
+  int cellX(double x) const;
+  int cellY(double y) const;
+
+  std::vector<Aabb> boxes_;
+  std::vector<std::uint32_t> ids_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();  // the footprints' lower corner
+  double cell_m_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> cell_start_;  // nx * ny + 1 offsets into items_ (row y, then x)
+  std::vector<std::uint32_t> items_;
 };
 
 struct World {
-  std::vector<vehicle::Box> boxes;        // static obstacles' parts, for ODE and the clearance
-  std::vector<MovingBox> moving_boxes;    // moving obstacles' parts
-  std::vector<Eigen::Vector3d> points_W;  // the "points" sensor's cloud of static obstacles, world frame
-  std::vector<WorldObject> objects;       // every obstacle, for rendering
+  std::vector<WorldObject> objects;        // every obstacle, in the scenario's order
+  std::vector<vehicle::Box> boxes;         // static obstacles' parts, for ODE and the clearance
+  std::vector<MovingBox> moving_boxes;     // moving obstacles' parts
+  std::vector<Eigen::Vector3d> points_W;   // the "points" sensor's cloud of static obstacles, world frame
   std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
+  BoxGrid grid;  // over the static objects' boxes (parts and points), by index into objects
 };
 
-/// Centre and velocity of an obstacle at time t (its waypoints, or its constant velocity).
-Eigen::Vector3d centerAt(const recordings::ObstacleSpec& obstacle, double t_s);
-Eigen::Vector3d velocityAt(const recordings::ObstacleSpec& obstacle, double t_s);
+/// Where an obstacle is and how fast it moves at a time.
+struct ObjectPose {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // its centre
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+};
+
+/// Where a motion script puts its obstacle at time t: on its waypoints (velocity zero while held at either end,
+/// unless it loops), or along its constant velocity.
+ObjectPose poseAt(const MotionScript& motion, double t_s);
+/// The one motion lookup of the world: object (an index into world.objects) at time t.
+inline ObjectPose poseAt(const World& world, std::size_t object, double t_s) {
+  return poseAt(world.objects[object].motion, t_s);
+}
 
 /// The boxes of a shape filling size (a box is itself; a figure is head, torso, arms and legs).
 std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen::Vector3d& size_m);
 
-/// Builds the world; the same scenario (and seed) gives the same points. The world points into the scenario,
-/// which must outlive it.
+/// Builds the world; the same scenario (and seed) gives the same points. The world keeps nothing of the
+/// scenario. Throws recordings::ConfigError past 65534 obstacles (the labels are 16 bit).
 World buildWorld(const recordings::Scenario& scenario);
 
 /// The moving obstacles' parts where they are at time t (in the order of World::moving_boxes).
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t_s);
 
 /// Distance from p_W to the nearest obstacle surface at time t (0 inside), the moving obstacles where their
-/// script puts them then; none without obstacles. What the sessions record as clearance.
+/// script puts them then; none without obstacles. What the sessions record as clearance. Exact: the static
+/// obstacles through the grid, the moving ones one by one.
 std::optional<double> distanceToObstacles(const World& world, double t_s, const Eigen::Vector3d& p_W);
 
-/// Distance from p_W to the nearest box surface (0 inside); none without boxes.
+/// Distance from p_W to the nearest box surface (0 inside); none without boxes. Every box: the oracle.
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W);
+
+template <class Distance>
+std::optional<double> BoxGrid::nearest(const Eigen::Vector3d& p_W, Distance&& distance) const {
+  if (boxes_.empty()) return std::nullopt;
+  // A lower bound is skipped only when it beats the best by more than rounding: the bound and the item's own
+  // distance are computed by different formulas, and the minimum must be the one the oracle finds.
+  const auto beats = [](double bound, double best) { return bound > best + 1e-12 * (1.0 + best); };
+  // p projected onto the grid's rectangle; a cell r rings out from q's is at least (r - 1) cells from q, and
+  // (q the projection onto a convex set) |p - y|^2 >= |p - q|^2 + |q - y|^2 for every y inside.
+  const double x_hi = origin_.x() + nx_ * cell_m_, y_hi = origin_.y() + ny_ * cell_m_;
+  const double qx = std::clamp(p_W.x(), origin_.x(), x_hi), qy = std::clamp(p_W.y(), origin_.y(), y_hi);
+  const double out2 = (p_W.x() - qx) * (p_W.x() - qx) + (p_W.y() - qy) * (p_W.y() - qy);
+  const int ix = cellX(qx), iy = cellY(qy);
+  double best = std::numeric_limits<double>::infinity();
+  const auto visit = [&](int x, int y) {
+    const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const std::uint32_t i = items_[k];
+      if (beats(boxes_[i].distance(p_W), best)) continue;
+      best = std::min(best, static_cast<double>(distance(ids_[i])));
+    }
+  };
+  const int rings = std::max(nx_, ny_);
+  for (int r = 0; r <= rings; ++r) {
+    if (r > 0) {
+      const double gap = (r - 1) * cell_m_;
+      if (beats(std::sqrt(out2 + gap * gap), best)) break;
+    }
+    const int x0 = ix - r, x1 = ix + r, y0 = iy - r, y1 = iy + r;
+    for (int y = std::max(y0, 0); y <= std::min(y1, ny_ - 1); ++y) {
+      if (y == y0 || y == y1) {
+        for (int x = std::max(x0, 0); x <= std::min(x1, nx_ - 1); ++x) visit(x, y);
+      } else {
+        if (x0 >= 0) visit(x0, y);
+        if (x1 < nx_ && x1 != x0) visit(x1, y);
+      }
+    }
+  }
+  return best;
+}
 
 }  // namespace pav::trainer

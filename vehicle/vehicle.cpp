@@ -32,6 +32,8 @@ constexpr double kSoftCfm = 1e-5;
 // over a few steps instead of launching the vehicle.
 constexpr double kMaxCorrectingVelocityMps = 1.0;
 constexpr double kSurfaceLayerM = 0.001;
+// How far around the vehicle the static geoms are fetched from the tree: at 10 m/s, a fetch every 100 steps.
+constexpr double kNearMarginM = 1.0;
 
 // Quad-X rotor layout (body FLU): 0 front-left, 1 rear-left, 2 rear-right,
 // 3 front-right. spin = +1 means the rotor's drag torque on the body is +z.
@@ -79,6 +81,10 @@ void requireFinite(const std::string& field, const Eigen::Vector3d& v) {
 void validateBoxes(const std::vector<Box>& obstacles, const std::string& list) {
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const Box& b = obstacles[i];
+    // The message is built only for a bad box: a city has 10 000 good ones.
+    if (b.id != Contact::kGroundId && b.center_W.allFinite() && b.size_m.allFinite() && (b.size_m.array() > 0.0).all()) {
+      continue;
+    }
     const std::string name = list + "[" + std::to_string(i) + "] (id " + std::to_string(b.id) + ")";
     if (b.id == Contact::kGroundId) {
       reject(name + ".id", b.id, "different from Contact::kGroundId");
@@ -153,6 +159,25 @@ struct OdeLibrary {
   OdeLibrary& operator=(const OdeLibrary&) = delete;
 };
 
+// A quadtree over the boxes' footprint (x-y; ODE's quadtree splits axes 0 and 1), deep enough for a few boxes
+// a leaf. Geoms outside it (the ground plane) live in the root block.
+dSpaceID makeStaticSpace(const std::vector<Box>& boxes) {
+  Eigen::Vector2d lo(-1.0, -1.0), hi(1.0, 1.0);
+  if (!boxes.empty()) {
+    lo = (boxes.front().center_W - 0.5 * boxes.front().size_m).head<2>();
+    hi = (boxes.front().center_W + 0.5 * boxes.front().size_m).head<2>();
+  }
+  for (const Box& b : boxes) {
+    lo = lo.cwiseMin((b.center_W - 0.5 * b.size_m).head<2>());
+    hi = hi.cwiseMax((b.center_W + 0.5 * b.size_m).head<2>());
+  }
+  const Eigen::Vector2d c = 0.5 * (lo + hi), e = 0.5 * (hi - lo) + Eigen::Vector2d::Constant(1.0);
+  int depth = 1;
+  while (depth < 8 && (std::size_t{1} << (2 * depth)) * 4 < boxes.size()) ++depth;
+  const dVector3 center{c.x(), c.y(), 0.0, 0.0}, extents{e.x(), e.y(), 1.0, 0.0};
+  return dQuadTreeSpaceCreate(nullptr, center, extents, depth);
+}
+
 struct WorldDeleter {
   void operator()(dWorldID w) const { dWorldDestroy(w); }
 };
@@ -198,36 +223,43 @@ struct Simulation::Impl {
     dWorldSetContactMaxCorrectingVel(world.get(), kMaxCorrectingVelocityMps);
     dWorldSetContactSurfaceLayer(world.get(), kSurfaceLayerM);
 
-    // The ground and the boxes never act on each other (static ones do not
-    // move; kinematic ones are moved by their script, not by contacts), so
-    // they sit in one space of their own and only the vehicle is tested
-    // against it (dSpaceCollide2, linear in the box count). Colliding a space
-    // holding everything would also pair box with box, and a hash space
-    // rebuilds its tables on the heap every call: 5x slower here.
-    static_space.reset(dSimpleSpaceCreate(nullptr));
+    // The ground and the boxes never act on each other (static ones do not move; kinematic ones are moved by
+    // their script, not by contacts), so only the vehicle is tested against them. The static boxes and the
+    // ground sit in a quadtree over the boxes' footprint (a hash space's dSpaceCollide2 walks every geom, as a
+    // simple space does). The tree is asked for the geoms near the vehicle, within kNearMarginM, and only when
+    // the vehicle leaves that neighbourhood; each step tests the vehicle's AABB against those few as the tree
+    // would (see step()). A city of 10 000 buildings then costs a step what a street does. The moving boxes,
+    // dirty every step, keep a simple space of their own.
+    static_space.reset(makeStaticSpace(obstacles));
+    moving_space.reset(dSimpleSpaceCreate(nullptr));
     contact_group.reset(dJointGroupCreate(0));
 
     ground_geom = dCreatePlane(static_space.get(), 0.0, 0.0, 1.0, 0.0);
     dGeomSetData(ground_geom, nullptr);
 
     for (Box& b : obstacles) {
-      dGeomID g = dCreateBox(static_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
+      // Placed before it joins the tree, so the tree files it in its own block at once: filed by a stale
+      // AABB it would be moved on the first collision test, a search through the root's list each (n^2).
+      dGeomID g = dCreateBox(nullptr, b.size_m.x(), b.size_m.y(), b.size_m.z());
       dGeomSetPosition(g, b.center_W.x(), b.center_W.y(), b.center_W.z());
+      dReal aabb[6];
+      dGeomGetAABB(g, aabb);
+      dSpaceAdd(static_space.get(), g);
       // obstacles is never resized after this point, so the pointer stays valid.
       dGeomSetData(g, &b);
     }
 
-    // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each, in
-    // the same space as the static ones: the vehicle is tested against them alike.
+    // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each.
     for (Box& b : moving) {
       dBodyID kb = dBodyCreate(world.get());
       dBodySetKinematic(kb);
       dBodySetPosition(kb, b.center_W.x(), b.center_W.y(), b.center_W.z());
-      dGeomID g = dCreateBox(static_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
+      dGeomID g = dCreateBox(moving_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
       dGeomSetBody(g, kb);
       dGeomSetData(g, &b);  // moving is never resized either
       moving_bodies.push_back(kb);
     }
+    proxy_geom.reset(dCreateBox(nullptr, 1.0, 1.0, 1.0));  // the neighbourhood, in no space, on no body
 
     body = dBodyCreate(world.get());
     dMass mass;
@@ -305,8 +337,11 @@ struct Simulation::Impl {
     dBodyAddForce(body, drag_W.x(), drag_W.y(), drag_W.z());
 
     contacts.clear();
-    dSpaceCollide2(vehicle_geom.get(), reinterpret_cast<dGeomID>(static_space.get()), this,
-                   &Impl::nearCallback);
+    // Contacts are made in the order one simple space holding everything gave (the order of the joints is
+    // the order of the solver's rows, so it shapes the bits of the step): the moving boxes (each dirtied to
+    // the front of that space's list), then the static boxes last added first, then the ground, added first.
+    dSpaceCollide2(vehicle_geom.get(), reinterpret_cast<dGeomID>(moving_space.get()), this, &Impl::nearCallback);
+    collideStatic();
     // dWorldStep (direct LCP) rather than dWorldQuickStep: exact and repeatable.
     dWorldStep(world.get(), dt_s);
     dJointGroupEmpty(contact_group.get());
@@ -328,6 +363,64 @@ struct Simulation::Impl {
     state.q_WB = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     state.v_WB_W = Eigen::Vector3d(v[0], v[1], v[2]);
     state.w_WB_B = state.q_WB.conjugate() * Eigen::Vector3d(w[0], w[1], w[2]);
+  }
+
+  // The vehicle against the static geoms near it, in canonical order, each pair through the test ODE's
+  // collideAABBs applies (the geoms carry no body and every category bit, so their AABBs alone decide).
+  void collideStatic() {
+    dReal v[6];
+    dGeomGetAABB(vehicle_geom.get(), v);
+    const bool finite = std::all_of(v, v + 6, [](dReal x) { return std::isfinite(x); });
+    if (!finite) {
+      // A vehicle gone to NaN or infinity: ask the tree with its own AABB, as one space would have.
+      near_valid = false;
+      gather(vehicle_geom.get());
+      for (const Near& n : near) nearCallback(this, vehicle_geom.get(), n.geom);
+      return;
+    }
+    const bool inside = v[0] >= near_box[0] && v[1] <= near_box[1] && v[2] >= near_box[2] && v[3] <= near_box[3] &&
+                        v[4] >= near_box[4] && v[5] <= near_box[5];
+    if (!near_valid || !inside) {
+      // Every geom whose AABB meets the vehicle's while that stays inside near_box meets near_box.
+      dGeomBoxSetLengths(proxy_geom.get(), v[1] - v[0] + 2.0 * kNearMarginM, v[3] - v[2] + 2.0 * kNearMarginM,
+                         v[5] - v[4] + 2.0 * kNearMarginM);
+      dGeomSetPosition(proxy_geom.get(), 0.5 * (v[0] + v[1]), 0.5 * (v[2] + v[3]), 0.5 * (v[4] + v[5]));
+      dGeomGetAABB(proxy_geom.get(), near_box);
+      gather(proxy_geom.get());
+      near_valid = true;
+    }
+    for (const Near& n : near) {
+      const dReal* g = n.aabb;
+      if (g[0] > v[1] || g[1] < v[0] || g[2] > v[3] || g[3] < v[2] || g[4] > v[5] || g[5] < v[4]) continue;
+      nearCallback(this, vehicle_geom.get(), n.geom);
+    }
+  }
+
+  // The static geoms whose AABB meets probe's, in the order one simple space holding everything gave (the order
+  // of the contact joints is the order of the solver's rows, so it shapes the bits of a step): the boxes last
+  // added first, then the ground, added before them. (The moving boxes came before all of them: each step
+  // dirties them to the front of that space's list; step() collides them first.)
+  void gather(dGeomID probe) {
+    near.clear();
+    dSpaceCollide2(probe, reinterpret_cast<dGeomID>(static_space.get()), this, &Impl::nearHit);
+    std::sort(near.begin(), near.end(), [&](const Near& a, const Near& b) { return addedAfter(a.geom, b.geom); });
+  }
+
+  static void nearHit(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Impl*>(data);
+    Near n;
+    n.geom = dGeomGetSpace(a) == self->static_space.get() ? a : b;
+    dGeomGetAABB(n.geom, n.aabb);
+    self->near.push_back(n);
+  }
+
+  // Static geoms in the order of addition, the ground (no data) first, then obstacles[0], [1], ...
+  bool addedAfter(dGeomID a, dGeomID b) const {
+    const auto rank = [&](dGeomID g) -> std::ptrdiff_t {
+      const auto* box = static_cast<const Box*>(dGeomGetData(g));
+      return box != nullptr ? box - obstacles.data() : -1;
+    };
+    return rank(a) > rank(b);
   }
 
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
@@ -374,14 +467,25 @@ struct Simulation::Impl {
   std::uint64_t tick = 0;
   VehicleState state;
   std::vector<Contact> contacts;
+  // The static geoms near the vehicle (meeting near_box, the vehicle's AABB grown by kNearMarginM when last
+  // asked), with their AABBs, in canonical order.
+  struct Near {
+    dGeomID geom = nullptr;
+    dReal aabb[6] = {0, 0, 0, 0, 0, 0};
+  };
+  std::vector<Near> near;
+  dReal near_box[6] = {0, 0, 0, 0, 0, 0};
+  bool near_valid = false;
 
   // Declaration order is teardown order reversed: vehicle geom, joints,
-  // static space (and its geoms), world (and the body), then the library.
+  // the spaces (and their geoms), world (and the bodies), then the library.
   OdeLibrary library;
   std::unique_ptr<dxWorld, WorldDeleter> world;
   std::unique_ptr<dxSpace, SpaceDeleter> static_space;
+  std::unique_ptr<dxSpace, SpaceDeleter> moving_space;
   std::unique_ptr<dxJointGroup, JointGroupDeleter> contact_group;
   std::unique_ptr<dxGeom, GeomDeleter> vehicle_geom;
+  std::unique_ptr<dxGeom, GeomDeleter> proxy_geom;
   dBodyID body = nullptr;
   std::vector<dBodyID> moving_bodies;  // kinematic, owned by world
   dGeomID ground_geom = nullptr;  // owned by static_space

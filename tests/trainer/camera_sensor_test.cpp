@@ -286,3 +286,113 @@ TEST_CASE("motion compensation: a delayed cloud moved into the body frame of now
     else CHECK(worst > 0.2);  // at least the 0.2 m flown during the latency, plus the turn
   }
 }
+
+namespace {
+
+// 300 obstacles: 299 static boxes (a wall behind the mover, the rest a block of houses out of view behind the
+// vehicle) and, at index 260, a box moving across the view. With 8-bit labels clamped at 254, the mover shared
+// its label with the boxes after it and took their velocity, zero.
+Scenario threeHundred(pav::recordings::SensorSpec::Type type) {
+  Scenario sc;
+  sc.physics_hz = 1000;
+  sc.control_hz = 100;
+  sc.scene.ground = pav::recordings::SceneSpec::Ground::kPlain;
+  sc.sensor.type = type;
+  sc.sensor.rate_hz = 20.0;
+  sc.sensor.true_velocities = true;
+  sc.sensor.filter.pixel_stride = 2;
+  sc.sensor.filter.voxel_leaf_m = 0.0;  // every pixel's own point and velocity
+  for (int i = 0; i < 300; ++i) {
+    pav::recordings::ObstacleSpec house;
+    house.id = i + 1;
+    house.n_points = 0;
+    house.size_m = Eigen::Vector3d(2, 2, 3);
+    house.center_W = Eigen::Vector3d(-20.0 - 4.0 * (i / 20), -40.0 + 4.0 * (i % 20), 1.5);
+    sc.obstacles.push_back(house);
+  }
+  pav::recordings::ObstacleSpec wall;
+  wall.id = 1000;
+  wall.n_points = 0;
+  wall.center_W = Eigen::Vector3d(8.5, 0, 3);
+  wall.size_m = Eigen::Vector3d(1, 30, 6);
+  sc.obstacles.back() = wall;  // the last object: in view, behind the mover
+  pav::recordings::ObstacleSpec mover;
+  mover.id = 261;
+  mover.n_points = 0;
+  mover.center_W = Eigen::Vector3d(4, 0, 1);
+  mover.size_m = Eigen::Vector3d(1, 1.5, 1.5);
+  mover.velocity_W = Eigen::Vector3d(0, 0.5, 0);
+  sc.obstacles[260] = mover;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("300 objects: the mover's points carry its true velocity, the wall behind it stands still", "[functional]") {
+  for (auto type : {pav::recordings::SensorSpec::Type::kDepth, pav::recordings::SensorSpec::Type::kStereo}) {
+    const Scenario sc = threeHundred(type);
+    const auto world = pav::trainer::buildWorld(sc);
+    REQUIRE(world.objects.size() == 300);
+    REQUIRE(world.objects[260].moving());
+    const auto sensor = pav::trainer::makeSensor(sc, world);
+    const auto r = sensor->read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
+    REQUIRE(r.valid);
+    REQUIRE(r.velocities_B.size() == r.points_B.size());
+    std::size_t on_mover = 0, moving = 0, on_wall = 0, wall_still = 0;
+    for (std::size_t i = 0; i < r.points_B.size(); ++i) {
+      const auto& p = r.points_B[i];
+      // The mover's front face is 3.5 m ahead, the wall's 8 m.
+      if (std::abs(p.x() - 3.5f) < 0.2f && std::abs(p.y()) < 0.6f && std::abs(p.z()) < 0.6f) {
+        ++on_mover;
+        moving += r.velocities_B[i].isApprox(Eigen::Vector3f(0, 0.5f, 0));
+      } else if (std::abs(p.x() - 8.0f) < 0.2f) {
+        ++on_wall;
+        wall_still += r.velocities_B[i].isZero(0.0f);
+      }
+    }
+    INFO(pav::recordings::sensorTypeName(type) << ": " << moving << " of " << on_mover << " on the mover moving, "
+                                               << wall_still << " of " << on_wall << " on the wall still");
+    REQUIRE(on_mover > 50);
+    REQUIRE(on_wall > 50);
+    CHECK(double(moving) / double(on_mover) > 0.95);
+    // Stereo fattens the mover by half a block onto the wall, which then takes the mover's velocity.
+    CHECK(double(wall_still) / double(on_wall) > 0.9);
+  }
+}
+
+TEST_CASE("a scene culled to the cameras' reach renders the same bits from far fewer boxes", "[functional]") {
+  // A city block by block, 40 x 40 houses at 25 m, the vehicle down a street in the middle of it.
+  Scenario sc;
+  sc.scene.ground = pav::recordings::SceneSpec::Ground::kTextured;
+  sc.sensor.far_m = 120.0;
+  for (int i = 0; i < 1600; ++i) {
+    pav::recordings::ObstacleSpec house;
+    house.id = i + 1;
+    house.n_points = 0;
+    house.size_m = Eigen::Vector3d(12, 12, 6.0 + (i * 7) % 20);
+    house.center_W = Eigen::Vector3d(25.0 * (i / 40), 12.5 + 25.0 * (i % 40 - 20), 0.5 * house.size_m.z());
+    if (i == 700) house.velocity_W = Eigen::Vector3d(1, 0, 0);  // one of them moves: never culled
+    sc.obstacles.push_back(house);
+  }
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::vehicle::VehicleState s = still(Eigen::Vector3d(480, 0, 8));
+  s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const auto full = pav::trainer::sceneAt(sc, world, 1.0);
+  const auto culled = pav::trainer::sceneAt(sc, world, 1.0, s.p_WB, pav::trainer::viewRadius(sc.sensor));
+  INFO(culled.boxes.size() << " of " << full.boxes.size() << " boxes");
+  CHECK(culled.boxes.size() < full.boxes.size() / 4);
+  pav::trainer::RenderOptions options;
+  options.far_m = sc.sensor.far_m;
+  pav::trainer::Renderer renderer(sc.sensor.rig.camera, options);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = s.q_WB.toRotationMatrix();
+  X_WB.translation() = s.p_WB;
+  for (const auto& X_BC : {sc.sensor.rig.X_BL(), sc.sensor.rig.X_BR()}) {
+    pav::trainer::EyeImage a, b;
+    renderer.render(full, X_WB * X_BC, a);
+    renderer.render(culled, X_WB * X_BC, b);
+    CHECK(a.grey == b.grey);
+    CHECK(a.labels == b.labels);
+    CHECK(std::equal(a.depth_m.begin(), a.depth_m.end(), b.depth_m.begin(), b.depth_m.end()));
+  }
+}

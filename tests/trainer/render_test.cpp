@@ -44,7 +44,7 @@ TEST_CASE("render: depth of a wall 3 m ahead is 3 m at every pixel, labels name 
   double worst = 0.0;
   for (float z : img.depth_m) worst = std::max(worst, std::abs(double(z) - 3.0));
   CHECK(worst < 1e-3);
-  CHECK(std::all_of(img.labels.begin(), img.labels.end(), [](std::uint8_t l) { return l == 7; }));
+  CHECK(std::all_of(img.labels.begin(), img.labels.end(), [](std::uint16_t l) { return l == 7; }));
 }
 
 TEST_CASE("render: the pinhole model holds: a box edge lands on the predicted column", "[functional]") {

@@ -346,6 +346,63 @@ TEST_CASE("two simulations with the same inputs are bit-identical", "[functional
   CHECK(bits(a.time_s()) == bits(b.time_s()));
 }
 
+TEST_CASE("contacts come in one order whatever the city around: seam, ground and walker at once", "[functional]") {
+  // Two boxes meeting at y = 0 on the ground, a walker coming from behind: the vehicle sinks into the seam.
+  const VehicleModel m;
+  std::vector<Box> seam(2);
+  seam[0].id = 1;
+  seam[0].center_W = {1.5, 1.0, 1.0};
+  seam[0].size_m = {1.0, 2.0, 2.0};
+  seam[1] = seam[0];
+  seam[1].id = 2;
+  seam[1].center_W.y() = -1.0;
+  Box walker;
+  walker.id = 9;
+  walker.size_m = {0.4, 0.6, 1.8};
+  // The same boxes, then a city of 3000 more that never come near: the broad phase's tree is another one.
+  std::vector<Box> city = seam;
+  for (int i = 0; i < 3000; ++i) {
+    Box b;
+    b.id = 100 + i;
+    b.center_W = {200.0 + 20.0 * (i % 60), -600.0 + 20.0 * (i / 60), 10.0};
+    b.size_m = {10.0, 10.0, 20.0};
+    city.push_back(b);
+  }
+  VehicleState s;
+  s.p_WB = {0.0, 0.0, 0.4};
+  Simulation a(m, seam, s, kDt, {walker});
+  Simulation b(m, city, s, kDt, {walker});
+  // One simple space's order, the one sessions were recorded with: the walker, later boxes first, the ground.
+  const auto rank = [&](int id) { return id == walker.id ? 3 : id == 2 ? 2 : id == 1 ? 1 : 0; };
+  bool both_boxes_at_once = false, ground = false, walked_into = false;
+  for (int i = 0; i < 6000; ++i) {
+    const double t = a.time_s();
+    // The walker comes up behind the vehicle and stops against it.
+    const bool walking = t < 4.375;
+    const Eigen::Vector3d at(-3.0 + 0.8 * std::min(t, 4.375), 0.0, 0.9), v(walking ? 0.8 : 0.0, 0.0, 0.0);
+    a.moveObstacle(0, at, v);
+    b.moveObstacle(0, at, v);
+    const Command c{0.0, 0.2, 0.0, 0.9 * hoverThrust(m)};
+    a.step(c);
+    b.step(c);
+    REQUIRE(a.contacts().size() == b.contacts().size());
+    int seen = 0;
+    for (std::size_t k = 0; k < a.contacts().size(); ++k) {
+      const int id = a.contacts()[k].obstacle_id;
+      REQUIRE(id == b.contacts()[k].obstacle_id);
+      if (k > 0) REQUIRE(rank(a.contacts()[k - 1].obstacle_id) >= rank(id));
+      seen |= 1 << rank(id);
+    }
+    both_boxes_at_once = both_boxes_at_once || (seen & 6) == 6;
+    ground = ground || (seen & 1);
+    walked_into = walked_into || (seen & 8);
+    REQUIRE(sameBits(a.state(), b.state()));
+  }
+  CHECK(both_boxes_at_once);
+  CHECK(ground);
+  CHECK(walked_into);
+}
+
 TEST_CASE("the constructor rejects invalid configuration by name", "[functional]") {
   using Catch::Matchers::Contains;
   const VehicleModel good;

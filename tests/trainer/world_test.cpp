@@ -1,0 +1,156 @@
+// The compiled world: its own copy of the scenario, one motion lookup, 16-bit labels, and the grid against
+// brute force.
+#include "trainer/world.hpp"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <memory>
+
+#include "recordings/config_error.hpp"
+#include "recordings/scenario.hpp"
+#include "support.hpp"
+
+namespace {
+
+using pav::recordings::ObstacleSpec;
+using pav::recordings::Scenario;
+
+// A random city: n boxes of random size on a square of side m, a few figures, a few moving obstacles.
+Scenario randomCity(std::uint64_t seed, int n, double side_m, int moving = 3) {
+  pav::test::Rng rng(seed);
+  Scenario sc;
+  sc.seed = seed;
+  for (int i = 0; i < n; ++i) {
+    ObstacleSpec o;
+    o.id = i + 1;
+    o.shape = i % 17 == 5 ? ObstacleSpec::Shape::kFigure : ObstacleSpec::Shape::kBox;
+    o.size_m = Eigen::Vector3d(rng.uniform(0.5, 30.0), rng.uniform(0.5, 30.0), rng.uniform(1.0, 60.0));
+    o.center_W = Eigen::Vector3d(rng.uniform(0.0, side_m), rng.uniform(0.0, side_m), 0.5 * o.size_m.z());
+    o.n_points = 3;
+    if (i < moving) o.velocity_W = Eigen::Vector3d(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), 0.0);
+    sc.obstacles.push_back(o);
+  }
+  return sc;
+}
+
+std::vector<pav::vehicle::Box> allBoxesAt(const pav::trainer::World& w, double t) {
+  std::vector<pav::vehicle::Box> all = w.boxes;
+  for (const auto& b : pav::trainer::movingBoxesAt(w, t)) all.push_back(b);
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("poseAt: constant velocity, waypoints held at both ends, a looping path", "[unit]") {
+  pav::trainer::MotionScript m;
+  m.center_W = Eigen::Vector3d(1, 2, 3);
+  m.velocity_W = Eigen::Vector3d(0.5, 0, -1);
+  auto pose = pav::trainer::poseAt(m, 2.0);
+  CHECK(pose.p_W.isApprox(Eigen::Vector3d(2, 2, 1)));
+  CHECK(pose.v_W == m.velocity_W);
+
+  m.waypoints = {{1.0, Eigen::Vector3d(0, 0, 0)}, {3.0, Eigen::Vector3d(4, 0, 0)}, {4.0, Eigen::Vector3d(4, 2, 0)}};
+  pose = pav::trainer::poseAt(m, 0.0);  // held before the first: still
+  CHECK(pose.p_W == Eigen::Vector3d(0, 0, 0));
+  CHECK(pose.v_W.isZero(0.0));
+  pose = pav::trainer::poseAt(m, 2.0);
+  CHECK(pose.p_W.isApprox(Eigen::Vector3d(2, 0, 0)));
+  CHECK(pose.v_W.isApprox(Eigen::Vector3d(2, 0, 0)));
+  pose = pav::trainer::poseAt(m, 3.5);
+  CHECK(pose.p_W.isApprox(Eigen::Vector3d(4, 1, 0)));
+  CHECK(pose.v_W.isApprox(Eigen::Vector3d(0, 2, 0)));
+  pose = pav::trainer::poseAt(m, 9.0);  // held after the last: still
+  CHECK(pose.p_W == Eigen::Vector3d(4, 2, 0));
+  CHECK(pose.v_W.isZero(0.0));
+
+  m.loop = true;  // period 3 s: t = 9 is t = 3, on the second leg
+  pose = pav::trainer::poseAt(m, 9.5);
+  CHECK(pose.p_W.isApprox(Eigen::Vector3d(4, 1, 0)));
+  CHECK(pose.v_W.isApprox(Eigen::Vector3d(0, 2, 0)));
+  pose = pav::trainer::poseAt(m, -0.5);  // before the start, the path runs backward in time too
+  CHECK(pose.p_W.isApprox(Eigen::Vector3d(3, 0, 0)));
+}
+
+TEST_CASE("the world owns its obstacles: it outlives the scenario it was built from", "[unit]") {
+  auto sc = std::make_unique<Scenario>();
+  ObstacleSpec walker;
+  walker.id = 7;
+  walker.shape = ObstacleSpec::Shape::kFigure;
+  walker.center_W = Eigen::Vector3d(5, 0, 0.875);
+  walker.size_m = Eigen::Vector3d(0.3, 0.5, 1.75);
+  walker.waypoints = {{0.0, Eigen::Vector3d(5, 0, 0.875)}, {10.0, Eigen::Vector3d(5, 10, 0.875)}};
+  walker.textured = false;
+  walker.albedo = 0.3;
+  sc->obstacles.push_back(walker);
+  const pav::trainer::World w = pav::trainer::buildWorld(*sc);
+  sc.reset();  // gone: nothing may point into it
+  REQUIRE(w.objects.size() == 1);
+  const auto& o = w.objects[0];
+  CHECK(o.id == 7);
+  CHECK(o.moving());
+  CHECK_FALSE(o.look.textured);
+  CHECK(o.look.albedo == 0.3);
+  CHECK(w.moving_boxes.size() == 6);  // head, torso, arms and legs
+  CHECK(w.moving_boxes[2].object == 0);
+  CHECK(w.moving_points.size() == 500);
+  CHECK(pav::trainer::poseAt(w, 0, 5.0).p_W.isApprox(Eigen::Vector3d(5, 5, 0.875)));
+  const auto boxes = pav::trainer::movingBoxesAt(w, 5.0);
+  CHECK(boxes[2].center_W.isApprox(Eigen::Vector3d(5, 5, 0.875) + w.moving_boxes[2].offset_m));
+  CHECK(boxes[2].id == 7);
+}
+
+TEST_CASE("labels are 16 bit: 300 obstacles get 300 labels; past 65534 the scenario is refused", "[unit]") {
+  Scenario sc = randomCity(3, 300, 500.0);
+  const auto w = pav::trainer::buildWorld(sc);
+  for (std::size_t k = 0; k < w.objects.size(); ++k) REQUIRE(static_cast<std::size_t>(w.objects[k].label) == k + 1);
+  sc.obstacles.resize(65535, sc.obstacles.front());
+  CHECK_THROWS_AS(pav::trainer::buildWorld(sc), pav::recordings::ConfigError);
+}
+
+TEST_CASE("clearance through the grid is the brute-force nearest surface, exactly, on random cities", "[unit]") {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const int n = seed % 2 ? 400 : 37;
+    const double side = seed % 3 ? 2000.0 : 80.0;
+    const auto w = pav::trainer::buildWorld(randomCity(seed, n, side));
+    INFO("seed " << seed << ", " << w.grid.cellsX() << " x " << w.grid.cellsY() << " cells");
+    pav::test::Rng rng(seed * 77);
+    for (int q = 0; q < 400; ++q) {
+      // Inside the city, on its edge and far outside it, at street level and above the roofs.
+      const double spread = q % 4 == 0 ? 5.0 * side : 1.2 * side;
+      const Eigen::Vector3d p(rng.uniform(-spread, spread) + 0.5 * side, rng.uniform(-spread, spread) + 0.5 * side,
+                              rng.uniform(0.0, q % 3 ? 20.0 : 200.0));
+      const double t = rng.uniform(0.0, 30.0);
+      const auto fast = pav::trainer::distanceToObstacles(w, t, p);
+      const auto brute = pav::trainer::distanceToBoxes(allBoxesAt(w, t), p);
+      REQUIRE(fast.has_value());
+      REQUIRE(*fast == *brute);
+    }
+  }
+  // A world without obstacles has no clearance.
+  CHECK_FALSE(pav::trainer::distanceToObstacles(pav::trainer::buildWorld(Scenario{}), 0.0, Eigen::Vector3d::Zero()));
+}
+
+TEST_CASE("the grid finds every box within a radius, and no other, each once", "[unit]") {
+  pav::test::Rng rng(11);
+  std::vector<pav::trainer::Aabb> boxes;
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d c(rng.uniform(-500.0, 500.0), rng.uniform(-100.0, 100.0), rng.uniform(0.0, 50.0));
+    const Eigen::Vector3d h(rng.uniform(0.1, 40.0), rng.uniform(0.1, 5.0), rng.uniform(0.1, 20.0));
+    boxes.push_back({c - h, c + h});
+  }
+  const pav::trainer::BoxGrid grid(boxes);
+  std::vector<std::uint32_t> found;
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector3d p(rng.uniform(-700.0, 700.0), rng.uniform(-300.0, 300.0), rng.uniform(-10.0, 60.0));
+    const double r = rng.uniform(0.0, q % 5 ? 60.0 : 900.0);
+    grid.within(p, r, found);
+    std::vector<std::uint32_t> brute;
+    for (std::uint32_t i = 0; i < boxes.size(); ++i) {
+      if ((boxes[i].min_W - p).cwiseMax(p - boxes[i].max_W).cwiseMax(0.0).squaredNorm() <= r * r) brute.push_back(i);
+    }
+    REQUIRE(found == brute);
+    CHECK(std::is_sorted(found.begin(), found.end()));
+  }
+  grid.within(Eigen::Vector3d(5000, 0, 0), 10.0, found);
+  CHECK(found.empty());
+}
