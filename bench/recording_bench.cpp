@@ -11,7 +11,7 @@
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
-#include "trainer/session_loop.hpp"
+#include "trainer/session/runner.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
-#include "trainer/session_loop.hpp"
+#include "trainer/session/runner.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace {

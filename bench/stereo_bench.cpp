@@ -8,10 +8,11 @@
 
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/camera_sensor.hpp"
-#include "trainer/render.hpp"
-#include "trainer/session_loop.hpp"
-#include "trainer/world.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/render/render.hpp"
+#include "trainer/render/scene.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
 
 namespace {
 

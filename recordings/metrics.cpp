@@ -68,7 +68,7 @@ int signReversals(std::span<const Frame> frames, int axis, double eps) {
 Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::span<const Event> events,
                        const MetricsOptions& o) {
   Metrics m;
-  for (const auto& e : events) m.collisions += e.type == "collision";
+  for (const auto& e : events) m.collisions += e.type == events::kCollision;
   if (frames.empty()) return m;
 
   double sum_r2 = 0, sum_p2 = 0, assist = 0, pilot = 0, total_t = 0;
@@ -140,7 +140,7 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
   s.status = status;
   s.metrics = computeMetrics(sc, frames, events, o);
   s.collisions = s.metrics.collisions;
-  for (const auto& e : events) s.ground_contacts += e.type == "ground_contact";
+  for (const auto& e : events) s.ground_contacts += e.type == events::kGroundContact;
   s.min_clearance_m = s.metrics.min_separation_m;
   bool over_footprint = false, below_top = false;
   const double hull = sc.vehicle.arm_radius_m;

@@ -1,6 +1,5 @@
-// The session record, format version 0 (docs/session-format.md): header,
-// frames at the control rate, events, summary. Issue 5 turns it into the
-// schema-specified version 1 with a crash-safe journal.
+// The session record, format version 1 (docs/session-format.md, assets/schema/session-v1.schema.json):
+// header, frames at the control rate, events, summary.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,7 +36,22 @@ struct Frame {
   std::optional<Eigen::Vector3d> F_rep_C, control_C;
 };
 
-/// Something that happened at a tick (types: docs/session-format.md).
+/// Event types: the runner writes them, metrics and tests read them (docs/session-format.md). One spelling.
+namespace events {
+inline constexpr const char* kSoiEnter = "soi_enter";  // the first point entered the SOI
+inline constexpr const char* kSoiExit = "soi_exit";
+inline constexpr const char* kCloudNonfinite = "cloud_nonfinite";  // points with NaN/inf were skipped
+inline constexpr const char* kCloudFinite = "cloud_finite";
+inline constexpr const char* kSensorStale = "sensor_stale";  // the newest cloud is older than max_age
+inline constexpr const char* kSensorFresh = "sensor_fresh";
+inline constexpr const char* kFault = "fault";  // a capture failed, or a stage degraded to no correction
+inline constexpr const char* kPilotDisconnect = "pilot_disconnect";  // input lost: level hover hold
+inline constexpr const char* kPilotConnect = "pilot_connect";
+inline constexpr const char* kCollision = "collision";  // a contact episode with an obstacle begins
+inline constexpr const char* kGroundContact = "ground_contact";
+}  // namespace events
+
+/// Something that happened at a tick (types: events:: above and what components add).
 struct Event {
   std::int64_t tick = 0;
   double t_s = 0.0;

@@ -15,24 +15,26 @@ function(pav_add_tests name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
-pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
+pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
+                                     avoidance/potential_grid_test.cpp LIBS pav_avoidance)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
-              LIBS pav_recordings pav_trainer nlohmann_json::nlohmann_json valijson)
-pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
-pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
-                                   trainer/pilots_test.cpp trainer/pacer_test.cpp trainer/render_test.cpp
-                                   trainer/camera_sensor_test.cpp
-              LIBS pav_trainer nlohmann_json::nlohmann_json)
+              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
+pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
+                                   trainer/session/replay_test.cpp trainer/session/pilots_test.cpp
+                                   trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
+                                   trainer/session/recorded_test.cpp trainer/cli/cli_test.cpp
+              LIBS pav_session nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
                                  input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
-              LIBS pav_input pav_trainer SDL2::SDL2)
+              LIBS pav_input pav_session SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
 # (GCC bug 105329); only that file is exempted.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

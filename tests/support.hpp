@@ -1,7 +1,7 @@
 // Helpers shared by the tests.
 #pragma once
 
-#include "trainer/rng.hpp"
+#include "trainer/world/rng.hpp"
 
 namespace pav::test {
 using Rng = pav::trainer::Rng;  // seeded, pinned sampler: tests are deterministic

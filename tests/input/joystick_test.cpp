@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "recordings/scenario.hpp"
-#include "trainer/session_loop.hpp"
-#include "trainer/world.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
 
 using namespace pav::input;
 
@@ -217,17 +217,22 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
   pav::trainer::PointsSensor sensor(world);
   JoystickPilot pilot(modeDefaults(2), pad.index(), {}, sc.vehicle);
 
-  // The pace hook stands in for the person: between ticks it moves the stick and pulls the cable.
-  pav::trainer::LoopOptions loop;
-  loop.pace = [&](double t) {
-    if (t == 0.0) pad.axis(kRightY, -0.6);  // push forward
-    if (std::abs(t - 2.0) < 1e-9) pad.detach();
-    if (std::abs(t - 4.0) < 1e-9) {
-      pad.attach();
-      pad.axis(kRightY, 0.6);  // pull back
+  // A component stands in for the person: after each frame it moves the stick and pulls the cable.
+  struct Person final : pav::trainer::SessionComponent {
+    explicit Person(VirtualPad& p) : pad(p) {}
+    void onFrame(const pav::recordings::Frame& f) override {
+      const double t = f.t_s;
+      if (t == 0.0) pad.axis(kRightY, -0.6);  // push forward
+      if (std::abs(t - 2.0) < 1e-9) pad.detach();
+      if (std::abs(t - 4.0) < 1e-9) {
+        pad.attach();
+        pad.axis(kRightY, 0.6);  // pull back
+      }
     }
-  };
-  const auto session = pav::trainer::runSession(sc, world, pilot, sensor, loop);
+    VirtualPad& pad;
+  } person(pad);
+  pav::trainer::SessionComponent* const components[] = {&person};
+  const auto session = pav::trainer::runSession(sc, world, pilot, sensor, components);
   CHECK(session.input_device_name == "PAV Virtual Pad");
   CHECK(session.input_device_guid == pad.guid());
 

@@ -5,8 +5,8 @@
 #include "input/cruise_pilot.hpp"
 #include "input/timeline_pilot.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/session_loop.hpp"
-#include "trainer/world.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
 
 using namespace pav::input;
 

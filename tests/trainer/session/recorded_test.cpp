@@ -1,0 +1,107 @@
+// The recorded session as fly, experiment and a batch cell run it: journal, stamping, refusal before writing.
+#include "trainer/session/recorded.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "input/cruise_pilot.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/session/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+pav::recordings::Scenario headon(double duration_s) {
+  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
+  sc.duration_s = duration_s;
+  return sc;
+}
+
+fs::path scratch(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / "pav_recorded_test";
+  fs::create_directories(dir);
+  fs::remove(dir / name);
+  return dir / name;
+}
+
+/// Counts the journal's lines while the session runs: the journal is written as the session flies.
+struct JournalWatcher final : pav::trainer::SessionComponent {
+  explicit JournalWatcher(fs::path p) : path(std::move(p)) {}
+  void onFrame(const pav::recordings::Frame&) override { seen_journal = seen_journal || fs::exists(path); }
+  fs::path path;
+  bool seen_journal = false;
+};
+
+}  // namespace
+
+TEST_CASE("runRecorded: the session is written, the journal existed while flying and is gone after",
+          "[functional]") {
+  const auto out = scratch("headon.json");
+  const auto sc = headon(1.0);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  JournalWatcher watcher(out.string() + ".journal");
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.record_path = out.string();
+  rq.stamp = {"paper-headon.json", "P7", "assist", {}, {}};
+  rq.components = {&watcher};
+  rq.handle_signals = false;
+  const auto result = pav::trainer::runRecorded(rq);
+  CHECK(watcher.seen_journal);
+  CHECK_FALSE(fs::exists(out.string() + ".journal"));
+  REQUIRE(fs::exists(out));
+  const auto back = pav::recordings::readSession(out.string());
+  CHECK(back.frames.size() == result.session.frames.size());
+  CHECK(back.frames.size() == 201);
+  CHECK(back.participant == "P7");
+  CHECK(back.condition == "assist");
+  CHECK(back.scenario_path == "paper-headon.json");
+  CHECK(back.software_commit == pav::trainer::kCommit);
+  CHECK(back.pilot == "cruise");
+  CHECK(back.summary.status == "completed");
+}
+
+TEST_CASE("runRecorded without a pilot runs the experiment on the tripod, optical axes recorded", "[functional]") {
+  auto sc = headon(0.5);
+  sc.sensor.rig.rpy_deg.setZero();
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.handle_signals = false;
+  const auto result = pav::trainer::runRecorded(rq);
+  const auto& s = result.session;
+  CHECK(s.pilot == pav::trainer::kExperimentPilot);
+  REQUIRE_FALSE(s.frames.empty());
+  for (const auto& f : s.frames) {
+    REQUIRE(f.F_rep_C);
+    REQUIRE(f.control_C);
+    CHECK(f.p_WB == sc.initial_position_W);  // nothing flies
+    CHECK(f.total.thrust_n == f.avoidance.thrust_n);
+  }
+}
+
+TEST_CASE("runRecorded refuses an obstacle the points sensor cannot see, before writing anything",
+          "[functional]") {
+  const auto out = scratch("blind.json");
+  auto sc = headon(1.0);
+  sc.obstacles.front().n_points = 0;
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.record_path = out.string();
+  rq.stamp.scenario_path = "blind-scenario.json";
+  rq.handle_signals = false;
+  try {
+    pav::trainer::runRecorded(rq);
+    FAIL("no error");
+  } catch (const pav::recordings::ConfigError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("blind-scenario.json") != std::string::npos);
+    CHECK(what.find("obstacles[0].points") != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out.string() + ".journal"));
+}

@@ -1,0 +1,5 @@
+# pavtrainer: the thin command line, one file per subcommand. CLI11 only here.
+add_executable(pavtrainer main.cpp fly.cpp replay.cpp field.cpp analyze.cpp experiment.cpp common.cpp)
+target_link_libraries(pavtrainer PRIVATE pav_session CLI11::CLI11 pav_warnings)
+# The gamepad mapping database shipped with the source (skipped if absent; --mappings adds more).
+target_compile_definitions(pavtrainer PRIVATE PAV_MAPPING_DB="${PROJECT_SOURCE_DIR}/assets/input/gamecontrollerdb.txt")

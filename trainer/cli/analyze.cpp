@@ -1,0 +1,71 @@
+// pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
+#include <cmath>
+#include <cstdio>
+
+#include "recordings/analysis.hpp"
+#include "recordings/atomic_file.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/metrics.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/cli/common.hpp"
+
+namespace pav::cli {
+namespace {
+
+struct AnalyzeOptions {
+  std::vector<std::string> paths;
+  std::string csv, json;
+  double clearance_m = 1.0;
+};
+
+int analyze(const AnalyzeOptions& o) {
+  if (!o.csv.empty()) checkOutputPath("--csv", o.csv);
+  if (!o.json.empty()) checkOutputPath("--json", o.json);
+  if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
+    throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m), "must be > 0 m");
+  }
+  recordings::MetricsOptions options;
+  options.clearance_threshold_m = o.clearance_m;
+  std::vector<recordings::AnalyzedSession> sessions;
+  for (const auto& p : o.paths) {
+    const auto s = recordings::readSession(p);
+    sessions.push_back({p, s.participant, s.condition, s.summary.status,
+                        recordings::computeMetrics(s.scenario, s.frames, s.events, options)});
+  }
+  const auto stats = recordings::byCondition(sessions);
+  std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
+  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisCsv(sessions, stats));
+  if (!o.json.empty()) recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats));
+  return 0;
+}
+
+int exportCsv(const std::string& path, const std::string& csv) {
+  checkOutputPath("--csv", csv);
+  const auto s = recordings::readSession(path);
+  recordings::writeFileAtomically(csv, recordings::framesCsv(s));
+  std::printf("exported     %zu frames of %s -> %s\n", s.frames.size(), path.c_str(), csv.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command addAnalyzeCommand(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  auto* c = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
+  c->add_option("sessions", o->paths, "session JSON files")->required();
+  c->add_option("--csv", o->csv, "write the table as CSV");
+  c->add_option("--json", o->json, "write the table as JSON");
+  c->add_option("--clearance", o->clearance_m, "threshold of 'time below clearance' [m] (default 1)");
+  return {c, [o] { return analyze(*o); }};
+}
+
+Command addExportCommand(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto csv = std::make_shared<std::string>();
+  auto* c = app.add_subcommand("export", "frames of a session as a wide CSV");
+  c->add_option("session", *path, "session JSON")->required();
+  c->add_option("--csv", *csv, "CSV to write")->required();
+  return {c, [path, csv] { return exportCsv(*path, *csv); }};
+}
+
+}  // namespace pav::cli

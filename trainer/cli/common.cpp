@@ -1,0 +1,87 @@
+#include "trainer/cli/common.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "recordings/config_error.hpp"
+
+namespace pav::cli {
+
+using recordings::ConfigError;
+
+void checkOutputPath(const std::string& option, const std::string& path) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+    throw ConfigError(path, option, path, "its folder " + dir.string() + " does not exist");
+  }
+  if (std::filesystem::is_directory(path)) throw ConfigError(path, option, path, "is a folder, not a file");
+}
+
+void applySensor(recordings::Scenario& scenario, const std::string& sensor) {
+  using T = recordings::SensorSpec::Type;
+  if (sensor.empty()) return;
+  T type;
+  if (sensor == "points") type = T::kPoints;
+  else if (sensor == "stereo") type = T::kStereo;
+  else if (sensor == "depth") type = T::kDepth;
+  else throw ConfigError("(command line)", "--sensor", sensor, "must be stereo, depth or points");
+  // A camera captures at its own rate; a points scenario's "every control tick" (rate 0) would render and match
+  // 200 times a second. The VI-Sensor of the paper gives stereo at 20 Hz.
+  constexpr double kCameraRateHz = 20.0;
+  if (type != T::kPoints && scenario.sensor.type == T::kPoints && scenario.sensor.rate_hz == 0.0) {
+    scenario.sensor.rate_hz = kCameraRateHz;
+  }
+  scenario.sensor.type = type;
+}
+
+void applyDuration(recordings::Scenario& scenario, const std::optional<double>& duration_s) {
+  if (!duration_s) return;
+  if (!(std::isfinite(*duration_s) && *duration_s > 0)) {
+    throw ConfigError("(command line)", "--duration", std::to_string(*duration_s), "must be > 0 seconds");
+  }
+  scenario.duration_s = *duration_s;
+}
+
+std::vector<std::string> mappingFiles(const std::vector<std::string>& user) {
+  std::vector<std::string> files;
+  if (std::filesystem::is_regular_file(PAV_MAPPING_DB)) files.push_back(PAV_MAPPING_DB);
+  files.insert(files.end(), user.begin(), user.end());
+  return files;
+}
+
+std::string fmt(const std::optional<double>& v, const char* unit) {
+  if (!v) return "n/a";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << *v << " " << unit;
+  return s.str();
+}
+
+void printSummary(const recordings::Session& s, const std::string& record) {
+  const auto& m = s.summary;
+  std::printf("session      %s (%s, seed %llu, %.1f s simulated, %zu frames)\n", s.scenario.name.c_str(),
+              s.summary.status.c_str(), static_cast<unsigned long long>(s.scenario.seed), m.duration_s,
+              s.frames.size());
+  std::printf("assist       %s\n", s.scenario.assist ? "on" : "off");
+  std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
+              fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());
+  if (m.stop) {
+    std::printf("%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m from the obstacle surface (hull), "
+                "%.3f m to the nearest point\n",
+                m.stop->stopped ? "stopped     " : "slowest     ", m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps,
+                m.stop->clearance_m, m.stop->closest_point_m);
+  } else {
+    std::printf("stopped      no point entered the SOI\n");
+  }
+  std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n", m.climbed_over ? "yes" : "no",
+              m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
+  std::printf("collisions   %d with obstacles, %d ground contacts\n", m.collisions, m.ground_contacts);
+  std::printf("final        (%.2f, %.2f, %.2f) m\n", m.final_position_W.x(), m.final_position_W.y(),
+              m.final_position_W.z());
+  if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
+}
+
+}  // namespace pav::cli

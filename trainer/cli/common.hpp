@@ -1,0 +1,50 @@
+// What the subcommands of pavtrainer share: output checks, the summary print-out, command-line choices applied
+// to a scenario. Each subcommand lives in its own file and registers itself with add*Command.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recordings/scenario.hpp"
+#include "recordings/session.hpp"
+
+namespace pav::cli {
+
+/// A subcommand: its CLI11 node and what runs when it was chosen (returns the exit status).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command addFlyCommand(CLI::App& app);
+Command addDevicesCommand(CLI::App& app);
+Command addReplayCommand(CLI::App& app);
+Command addRecoverCommand(CLI::App& app);
+Command addAnalyzeCommand(CLI::App& app);
+Command addExportCommand(CLI::App& app);
+Command addExperimentCommand(CLI::App& app);
+Command addFieldCommand(CLI::App& app);
+
+/// Fails before any work if an output cannot be written, so a long run never ends in a lost result.
+void checkOutputPath(const std::string& option, const std::string& path);
+
+/// --sensor stereo|depth|points on the scenario (empty keeps the scenario's). A camera named on a scenario whose
+/// sensor has no rate gets the camera's usual 20 Hz (the VI-Sensor), not a capture every control tick.
+void applySensor(recordings::Scenario& scenario, const std::string& sensor);
+
+/// --duration (simulated seconds, > 0) on the scenario.
+void applyDuration(recordings::Scenario& scenario, const std::optional<double>& duration_s);
+
+/// The mapping database shipped in assets/, then the user's files (later lines override earlier ones).
+std::vector<std::string> mappingFiles(const std::vector<std::string>& user);
+
+/// The session's summary as the main job prints it.
+void printSummary(const recordings::Session& session, const std::string& record);
+
+/// "1.234 m", or "n/a" when undefined.
+std::string fmt(const std::optional<double>& v, const char* unit);
+
+}  // namespace pav::cli

@@ -1,0 +1,115 @@
+// pavtrainer field: the field on a case (per point potential and force, eq 13's total, the converter's
+// control), or the potential over a body-frame plane (Figures 2 and 3).
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+#include "avoidance/potential_grid.hpp"
+#include "recordings/atomic_file.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/field_case.hpp"
+#include "trainer/cli/common.hpp"
+#include "trainer/render/heatmap.hpp"
+
+namespace pav::cli {
+namespace {
+
+using recordings::ConfigError;
+
+struct FieldOptions {
+  std::string input, output;
+  bool grid = false;
+  std::string plane = "xy";
+  double extent_m = 0.0;  // 0: 1.2 (r_soi + r_m)
+  int cells = 301;
+  std::optional<double> approach_speed;
+  std::string csv, png;
+};
+
+int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
+  if (g.cells < 3 || g.cells > 4001) {
+    throw ConfigError("(command line)", "--cells", std::to_string(g.cells), "must be in [3, 4001]");
+  }
+  if (g.plane != "xy" && g.plane != "xz") throw ConfigError("(command line)", "--grid", g.plane, "must be xy or xz");
+  if (g.approach_speed && !(std::isfinite(*g.approach_speed) && *g.approach_speed >= 0)) {
+    throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed), "must be >= 0 m/s");
+  }
+  if (g.csv.empty() && g.png.empty()) throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
+  if (!g.csv.empty()) checkOutputPath("--csv", g.csv);
+  if (!g.png.empty()) checkOutputPath("--png", g.png);
+  avoidance::GridSpec spec;
+  spec.plane = g.plane == "xy" ? avoidance::GridSpec::Plane::kXY : avoidance::GridSpec::Plane::kXZ;
+  spec.extent_m = g.extent_m;
+  spec.cells = g.cells;
+  spec.approach_speed_mps = g.approach_speed;
+  const auto grid = avoidance::potentialGrid(c.field, c.vehicle_velocity_B, spec);
+  const int n = grid.cells;
+  if (!g.csv.empty()) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << (g.plane == "xy" ? "x,y,potential\n" : "x,z,potential\n");
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) {
+        const double u = grid.potential[static_cast<std::size_t>(row * n + col)];
+        csv << grid.a(col) << "," << grid.b(row) << ",";
+        if (std::isinf(u)) {
+          csv << "inf\n";  // inside the braking distance: eq 3's infinite branch
+        } else {
+          csv << u << "\n";
+        }
+      }
+    }
+    recordings::writeFileAtomically(g.csv, csv.str());
+  }
+  if (!g.png.empty()) trainer::writeHeatmapPng(g.png, grid.potential, n, n, grid.colour_max);
+  std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
+              g.plane.c_str(), n, n, grid.extent_m, grid.r_brake_m, grid.colour_max);
+  return 0;
+}
+
+int field(const FieldOptions& o) {
+  if (!o.output.empty()) checkOutputPath("--output", o.output);
+  const auto c = recordings::loadFieldCase(o.input);
+  if (o.grid) return fieldGrid(c, o);
+  recordings::FieldResult res;
+  for (std::size_t i = 0; i < c.points_B.size(); ++i) {
+    const Eigen::Vector3d v_WP = c.point_velocities_B.empty() ? Eigen::Vector3d::Zero() : c.point_velocities_B[i];
+    res.points.push_back(avoidance::pointField(c.field, c.points_B[i], c.vehicle_velocity_B, v_WP));
+  }
+  res.cloud = avoidance::aggregate(res.points);
+  res.correction = avoidance::convert(c.converter, res.cloud.force_total_B);
+  const std::string text = recordings::fieldResultJson(res);
+  if (o.output.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  } else {
+    recordings::writeFileAtomically(o.output, text);
+    std::printf("n_in_soi %zu, force_total (%.6g, %.6g, %.6g), control [roll %.6g, pitch %.6g, thrust %.6g] -> %s\n",
+                res.cloud.n_in_set, res.cloud.force_total_B.x(), res.cloud.force_total_B.y(),
+                res.cloud.force_total_B.z(), res.correction.roll, res.correction.pitch, res.correction.thrust,
+                o.output.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addFieldCommand(CLI::App& app) {
+  auto o = std::make_shared<FieldOptions>();
+  auto* c = app.add_subcommand("field", "evaluate the potential field on a case, or over a grid");
+  c->add_option("--input", o->input, "case JSON: params, vehicle_velocity, points, point_velocities")->required();
+  c->add_option("--output", o->output, "result JSON (default: standard output)");
+  c->add_option("--grid", o->plane, "grid mode: the body plane xy or xz")->each([o](const std::string&) {
+    o->grid = true;
+  });
+  c->add_option("--extent", o->extent_m, "grid half-width [m] (default 1.2 (r_soi + r_m))");
+  c->add_option("--cells", o->cells, "cells per side");
+  c->add_option("--approach-speed", o->approach_speed,
+                "vehicle heads at the point at this speed from every cell (uniform r_m, Fig. 2)");
+  c->add_option("--csv", o->csv, "grid as CSV");
+  c->add_option("--png", o->png, "grid as a PNG heat map");
+  return {c, [o] { return field(*o); }};
+}
+
+}  // namespace pav::cli

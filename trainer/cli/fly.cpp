@@ -1,0 +1,94 @@
+// pavtrainer fly, devices: fly a scenario with a scripted pilot, a gamepad, a pilot script or a replay.
+#include <cstdio>
+#include <memory>
+
+#include "input/joystick.hpp"
+#include "recordings/config_error.hpp"
+#include "trainer/cli/common.hpp"
+#include "trainer/session/pilots.hpp"
+#include "trainer/session/recorded.hpp"
+
+namespace pav::cli {
+namespace {
+
+struct FlyOptions {
+  std::string scenario, record, participant, condition, sensor;  // sensor: empty keeps the scenario's
+  std::optional<double> duration, pace;
+  std::optional<std::uint64_t> seed;
+  bool no_assist = false;
+  std::string pilot = "cruise";
+  std::string stick_config;
+  std::vector<std::string> mappings;  // after the default database
+  bool realtime = false;              // pace a scripted session at wall-clock speed too
+};
+
+int fly(const FlyOptions& o) {
+  using recordings::ConfigError;
+  if (!o.record.empty()) checkOutputPath("--record", o.record);
+  auto scenario = recordings::loadScenario(o.scenario);
+  applySensor(scenario, o.sensor);
+  applyDuration(scenario, o.duration);
+  if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
+    throw ConfigError("(command line)", "--pace", std::to_string(*o.pace), "must be > 0 (1 = real time)");
+  }
+  if (o.no_assist) scenario.assist = false;
+  if (o.seed) scenario.seed = *o.seed;
+  const auto choice = trainer::parsePilotChoice(o.pilot);
+  const auto pilot = trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
+
+  trainer::RecordedRequest rq;
+  rq.scenario = scenario;
+  rq.pilot = pilot.get();
+  rq.record_path = o.record;
+  rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
+  // A person at the stick flies in real time; --pace / --realtime pace any pilot.
+  const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
+  if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
+  const auto result = trainer::runRecorded(rq);
+  if (result.pace_overruns > 0) {
+    std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
+                 static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
+  }
+  printSummary(result.session, o.record);
+  return result.signal ? 128 + result.signal : 0;
+}
+
+}  // namespace
+
+Command addFlyCommand(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  auto* c = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
+  c->add_option("--scenario", o->scenario, "scenario JSON (assets/scenarios/)")->required();
+  c->add_option("--record", o->record, "write the session JSON here (journal beside it while flying)");
+  c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
+  c->add_option("--seed", o->seed, "seed for the world's random points (overrides the scenario)");
+  c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
+  c->add_option("--participant", o->participant,
+                "participant id for the session header; operator scripts: the simulated participant");
+  c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
+  c->add_option("--pace", o->pace, "run at this multiple of real time (1 = live); default: as fast as possible");
+  c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
+  c->add_option("--pilot", o->pilot, "cruise (default) | joystick[:INDEX] | script:FILE | replay:SESSION");
+  c->add_option("--stick", o->stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
+  c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
+  c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  return {c, [o] { return fly(*o); }};
+}
+
+Command addDevicesCommand(CLI::App& app) {
+  auto mappings = std::make_shared<std::vector<std::string>>();
+  auto* c = app.add_subcommand("devices", "list the joysticks and gamepads connected");
+  c->add_option("--mappings", *mappings, "extra SDL mapping file(s)");
+  return {c, [mappings] {
+            const auto list = input::listDevices(mappingFiles(*mappings));
+            if (list.empty()) std::printf("no joystick or gamepad connected\n");
+            for (const auto& d : list) {
+              std::printf("%d  %s  guid %s  %s  (%d axes, %d buttons, %d hats)\n", d.index, d.name.c_str(),
+                          d.guid.c_str(), d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)",
+                          d.axes, d.buttons, d.hats);
+            }
+            return 0;
+          }};
+}
+
+}  // namespace pav::cli

@@ -1,0 +1,41 @@
+// pavtrainer: the command-line front end, one file per subcommand. Exit status: 0 ok, 2 bad input (a message
+// names the file, field and value), 1 anything else.
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "recordings/config_error.hpp"
+#include "trainer/cli/common.hpp"
+#include "trainer/session/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"PAV Trainer: operator-in-the-loop flight trainer with dynamic potential field collision avoidance"};
+  app.set_version_flag("--version", std::string(pav::trainer::kVersion) + " (" + pav::trainer::kCommit + ")");
+  app.require_subcommand(1);
+  const std::vector<pav::cli::Command> commands{
+      pav::cli::addFlyCommand(app),     pav::cli::addDevicesCommand(app),    pav::cli::addReplayCommand(app),
+      pav::cli::addRecoverCommand(app), pav::cli::addAnalyzeCommand(app),    pav::cli::addExportCommand(app),
+      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (const auto& c : commands) {
+      if (*c.app) return c.run();
+    }
+  } catch (const pav::recordings::ConfigError& e) {
+    std::fprintf(stderr, "pavtrainer: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pavtrainer: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pavtrainer: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,7 @@
+# pav_render: OSMesa (software GL) renders of the world, the scene a camera sees at time t, PNG heat maps.
+# GL and OSMesa only inside render.cpp, libpng only inside heatmap.cpp.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(pav_render render.cpp scene.cpp heatmap.cpp)
+target_include_directories(pav_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pav_render PUBLIC pav_world pav_avoidance Eigen3::Eigen
+                                 PRIVATE PNG::PNG PkgConfig::OSMESA pav_warnings)

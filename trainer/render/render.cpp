@@ -1,0 +1,236 @@
+#include "trainer/render/render.hpp"
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "trainer/world/rng.hpp"
+
+namespace pav::trainer {
+namespace {
+
+constexpr int kTextureSize = 1024;
+
+// Multi-octave value noise: fine grain for block matching up close, coarse blobs that survive mipmapping far
+// away. Wraps at the edges so the tiling is seamless.
+std::vector<std::uint8_t> noiseTexture(std::uint64_t seed) {
+  const int n = kTextureSize;
+  std::vector<double> acc(static_cast<std::size_t>(n * n), 0.0);
+  Rng rng(seed);
+  const int cells[] = {1, 4, 16, 64};
+  const double amps[] = {0.35, 0.3, 0.2, 0.15};
+  for (int o = 0; o < 4; ++o) {
+    const int c = cells[o], g = n / c;
+    std::vector<double> lattice(static_cast<std::size_t>(g * g));
+    for (auto& v : lattice) v = rng.uniform(-1.0, 1.0);
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const double fx = static_cast<double>(x) / c, fy = static_cast<double>(y) / c;
+        const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+        const double ax = fx - x0, ay = fy - y0;
+        const auto at = [&](int i, int j) { return lattice[static_cast<std::size_t>((j % g) * g + (i % g))]; };
+        const double v = (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) +
+                         ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
+        acc[static_cast<std::size_t>(y * n + x)] += amps[o] * v;
+      }
+    }
+  }
+  std::vector<std::uint8_t> tex(acc.size());
+  for (std::size_t i = 0; i < acc.size(); ++i) {
+    tex[i] = static_cast<std::uint8_t>(std::clamp(std::lround(128.0 + 110.0 * acc[i]), 0L, 255L));
+  }
+  return tex;
+}
+
+// Mip levels by 2x2 box filter, built here so the result does not depend on the driver's generator.
+void uploadMipmapped(const std::vector<std::uint8_t>& base) {
+  std::vector<std::uint8_t> level = base;
+  int size = kTextureSize;
+  for (int lvl = 0;; ++lvl) {
+    glTexImage2D(GL_TEXTURE_2D, lvl, GL_LUMINANCE8, size, size, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, level.data());
+    if (size == 1) break;
+    const int half = size / 2;
+    std::vector<std::uint8_t> next(static_cast<std::size_t>(half * half));
+    for (int y = 0; y < half; ++y) {
+      for (int x = 0; x < half; ++x) {
+        const auto px = [&](int i, int j) { return static_cast<int>(level[static_cast<std::size_t>(j * size + i)]); };
+        next[static_cast<std::size_t>(y * half + x)] = static_cast<std::uint8_t>(
+            (px(2 * x, 2 * y) + px(2 * x + 1, 2 * y) + px(2 * x, 2 * y + 1) + px(2 * x + 1, 2 * y + 1) + 2) / 4);
+      }
+    }
+    level = std::move(next);
+    size = half;
+  }
+}
+
+// A fixed per-face shade (sun from the upper front left): edges between faces stay visible on plain boxes.
+double faceShade(const Eigen::Vector3d& n_W) {
+  const Eigen::Vector3d sun = Eigen::Vector3d(-0.4, 0.5, 0.77).normalized();
+  return 0.6 + 0.4 * std::max(0.0, n_W.dot(sun));
+}
+
+std::uint8_t toByte(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(255.0 * v), 0L, 255L)); }
+
+void drawBox(const RenderBox& b, double tile_m) {
+  const Eigen::Vector3d h = 0.5 * b.size_m;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+    for (int side = -1; side <= 1; side += 2) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[axis] = side;
+      glColor4ub(toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)), toByte(b.albedo * faceShade(n)),
+                 b.label);
+      glBegin(GL_QUADS);
+      // Counter-clockwise seen from outside (e_ua x e_va = e_axis), so back faces are culled.
+      const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1.0 * side, -1.0 * side, 1.0 * side, 1.0 * side};
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Vector3d p = b.center_W;
+        p[axis] += side * h[axis];
+        p[ua] += us[k] * h[ua];
+        p[va] += vs[k] * h[va];
+        const Eigen::Vector3d local = p - b.texture_origin_W;
+        glTexCoord2d(local[ua] / tile_m + b.texture_offset.x(), local[va] / tile_m + b.texture_offset.y());
+        glVertex3d(p.x(), p.y(), p.z());
+      }
+      glEnd();
+    }
+  }
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  OSMesaContext ctx = nullptr;
+  std::vector<std::uint8_t> rgba;  // OSMesa's colour buffer, bottom row first
+  std::vector<float> depth_window;  // glReadPixels' depth, bottom row first
+  GLuint texture = 0;
+};
+
+Renderer::Renderer(const avoidance::PinholeCamera& camera, const RenderOptions& options)
+    : camera_(camera), options_(options), impl_(std::make_unique<Impl>()) {
+  if (camera.width_px < 16 || camera.height_px < 16 || camera.width_px > 8192 || camera.height_px > 8192) {
+    throw std::invalid_argument("camera size " + std::to_string(camera.width_px) + "x" +
+                                std::to_string(camera.height_px) + ": must be in [16, 8192] pixels");
+  }
+  auto& m = *impl_;
+  m.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (!m.ctx) throw std::runtime_error("OSMesa: cannot create a context");
+  const auto w = static_cast<std::size_t>(camera.width_px), h = static_cast<std::size_t>(camera.height_px);
+  m.rgba.assign(w * h * 4, 0);
+  m.depth_window.assign(w * h, 1.0f);
+  if (!OSMesaMakeCurrent(m.ctx, m.rgba.data(), GL_UNSIGNED_BYTE, camera.width_px, camera.height_px)) {
+    OSMesaDestroyContext(m.ctx);
+    throw std::runtime_error("OSMesa: cannot make the context current");
+  }
+  glGenTextures(1, &m.texture);
+  glBindTexture(GL_TEXTURE_2D, m.texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);  // grey * shade; alpha = the vertex's label
+  uploadMipmapped(noiseTexture(options.texture_seed));
+  glDisable(GL_DITHER);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_BLEND);
+  glShadeModel(GL_FLAT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);  // boxes are closed and the ground is seen from above: no back face is ever visible
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  glViewport(0, 0, camera.width_px, camera.height_px);
+}
+
+Renderer::~Renderer() {
+  if (impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+}
+
+void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, EyeImage& out, bool with_depth,
+                      bool with_labels) {
+  auto& m = *impl_;
+  const int w = camera_.width_px, h = camera_.height_px;
+  OSMesaMakeCurrent(m.ctx, m.rgba.data(), GL_UNSIGNED_BYTE, w, h);
+  const double n = options_.near_m, f = options_.far_m, fx = camera_.fx();
+
+  // Projection: the pinhole's frustum, pixel centres where OpenCV puts them (cx = (w - 1) / 2).
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  const double l = -n * (camera_.cx() + 0.5) / fx, r = n * (w - camera_.cx() - 0.5) / fx;
+  const double t = n * (camera_.cy() + 0.5) / fx, b = -n * (h - camera_.cy() - 0.5) / fx;
+  glFrustum(l, r, b, t, n, f);
+  // View: GL's eye frame E (x right, y up, z back) is C turned half a turn about x_C.
+  Eigen::Isometry3d X_WE = X_WC;
+  X_WE.linear() = X_WC.linear() * Eigen::Vector3d(1, -1, -1).asDiagonal();
+  const Eigen::Matrix4d view = X_WE.inverse().matrix();
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view.data());
+
+  const double sky = scene.sky_grey;
+  glClearColor(static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), static_cast<GLclampf>(sky),
+               static_cast<GLclampf>(kSkyLabel / 255.0));
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const double tile = options_.texture_tile_m;
+  for (const auto& box : scene.boxes) {
+    if (box.textured) glEnable(GL_TEXTURE_2D);
+    else glDisable(GL_TEXTURE_2D);
+    drawBox(box, tile);
+  }
+  if (scene.ground != GroundStyle::kNone) {
+    if (scene.ground == GroundStyle::kTextured) glEnable(GL_TEXTURE_2D);
+    else glDisable(GL_TEXTURE_2D);
+    const std::uint8_t g = toByte(0.55);
+    glColor4ub(g, g, g, kGroundLabel);
+    // A square of side 2 far centred under the camera, texture pinned to the world.
+    const double cxw = std::round(X_WC.translation().x()), cyw = std::round(X_WC.translation().y());
+    glBegin(GL_QUADS);
+    const double xs[4] = {-f, f, f, -f}, ys[4] = {-f, -f, f, f};
+    for (int k = 0; k < 4; ++k) {
+      const double x = cxw + xs[k], y = cyw + ys[k];
+      glTexCoord2d(x / tile + 0.37, y / tile + 0.61);
+      glVertex3d(x, y, 0.0);
+    }
+    glEnd();
+  }
+  glFinish();
+
+  const auto W = static_cast<std::size_t>(w), H = static_cast<std::size_t>(h);
+  out.width = w;
+  out.height = h;
+  out.grey.resize(W * H);
+  if (with_labels) out.labels.resize(W * H);
+  // OSMesa's buffer is bottom row first; ours top row first.
+  for (std::size_t y = 0; y < H; ++y) {
+    const std::uint8_t* src = m.rgba.data() + 4 * W * (H - 1 - y);
+    std::uint8_t* grey = out.grey.data() + W * y;
+    for (std::size_t x = 0; x < W; ++x) grey[x] = src[4 * x];  // grey: R = G = B
+    if (with_labels) {
+      std::uint8_t* lab = out.labels.data() + W * y;
+      for (std::size_t x = 0; x < W; ++x) lab[x] = src[4 * x + 3];
+    }
+  }
+  if (with_depth) {
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, m.depth_window.data());
+    out.depth_m.resize(W * H);
+    const double a = (f + n), c = (f - n), e = 2.0 * f * n;
+    for (std::size_t y = 0; y < H; ++y) {
+      const float* src = m.depth_window.data() + W * (H - 1 - y);
+      float* dst = out.depth_m.data() + W * y;
+      for (std::size_t x = 0; x < W; ++x) {
+        const double d = src[x];
+        // Window depth back to eye distance: z_ndc = 2 d - 1, z = 2 f n / ((f + n) - z_ndc (f - n)).
+        dst[x] = d >= 1.0 ? std::numeric_limits<float>::infinity()
+                          : static_cast<float>(e / (a - (2.0 * d - 1.0) * c));
+      }
+    }
+  }
+}
+
+}  // namespace pav::trainer

@@ -1,0 +1,65 @@
+#include "trainer/session/pilots.hpp"
+
+#include "recordings/session_io.hpp"
+#include "trainer/session/replay.hpp"
+
+#include "input/cruise_pilot.hpp"
+#include "input/joystick.hpp"
+#include "input/scripted_pilot.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/pilot_script.hpp"
+
+namespace pav::trainer {
+
+using recordings::ConfigError;
+
+PilotChoice parsePilotChoice(const std::string& text) {
+  PilotChoice c;
+  const auto colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  const std::string arg = colon == std::string::npos ? "" : text.substr(colon + 1);
+  const auto bad = [&](const std::string& rule) { return ConfigError("(command line)", "--pilot", text, rule); };
+  if (kind == "cruise" && colon == std::string::npos) return c;
+  if (kind == "joystick") {
+    c.kind = PilotChoice::Kind::kJoystick;
+    if (colon == std::string::npos) return c;
+    if (arg.empty() || arg.size() > 6 || arg.find_first_not_of("0123456789") != std::string::npos) {
+      throw bad("the device index must be a number >= 0 (pavtrainer devices lists them)");
+    }
+    c.index = std::stoi(arg);
+    return c;
+  }
+  if (kind == "script" || kind == "replay") {
+    if (arg.empty()) throw bad("needs a file: " + kind + ":FILE");
+    c.kind = kind == "script" ? PilotChoice::Kind::kScript : PilotChoice::Kind::kReplay;
+    c.file = arg;
+    return c;
+  }
+  throw bad("must be cruise, joystick[:INDEX], script:FILE or replay:SESSION");
+}
+
+std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
+                                        const PilotOptions& options) {
+  switch (choice.kind) {
+    case PilotChoice::Kind::kCruise: return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
+    case PilotChoice::Kind::kJoystick: {
+      const input::JoystickConfig config =
+          options.stick_config.empty() ? input::modeDefaults(2) : recordings::loadStickConfig(options.stick_config);
+      return std::make_unique<input::JoystickPilot>(config, choice.index, options.mapping_files, sc.vehicle);
+    }
+    case PilotChoice::Kind::kScript: {
+      const auto spec = recordings::loadPilotScript(choice.file);
+      try {
+        // --participant labels every session; in an operator script it also picks the simulated participant.
+        return input::makeScriptedPilot(spec, sc.vehicle, spec.participants.empty() ? "" : options.participant,
+                                        sc.seed);
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(choice.file, "", "", e.what());
+      }
+    }
+    case PilotChoice::Kind::kReplay: return replayPilotFor(recordings::readSession(choice.file));
+  }
+  throw ConfigError("(command line)", "--pilot", choice.file, "unknown pilot");
+}
+
+}  // namespace pav::trainer

@@ -1,0 +1,36 @@
+#include "trainer/session/plant.hpp"
+
+#include <algorithm>
+
+namespace pav::trainer {
+
+vehicle::VehicleState initialState(const recordings::Scenario& sc) {
+  vehicle::VehicleState s;
+  s.p_WB = sc.initial_position_W;
+  s.v_WB_W = sc.initial_velocity_W;
+  s.rotor_thrust_n.fill(sc.vehicle.mass_kg * sc.vehicle.gravity_mps2 / 4.0);  // start in hover
+  return s;
+}
+
+OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
+    : world_(world), sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {}
+
+void OdePlant::step(const vehicle::Command& total, double t_s) {
+  // Moving obstacles where their script puts them now, moving on over the step.
+  for (std::size_t i = 0; i < world_.moving_boxes.size(); ++i) {
+    const auto& m = world_.moving_boxes[i];
+    const auto& spec = *world_.objects[m.object].spec;
+    sim_.moveObstacle(i, centerAt(spec, t_s) + m.box.center_W, velocityAt(spec, t_s));
+  }
+  sim_.step(total);
+  contact_ids_.clear();
+  for (const auto& c : sim_.contacts()) {
+    if (std::find(contact_ids_.begin(), contact_ids_.end(), c.obstacle_id) == contact_ids_.end()) {
+      contact_ids_.push_back(c.obstacle_id);
+    }
+  }
+}
+
+TripodPlant::TripodPlant(const recordings::Scenario& sc) { state_.p_WB = sc.initial_position_W; }
+
+}  // namespace pav::trainer

@@ -1,0 +1,57 @@
+// What the runner's physics phase advances: the ODE quadrotor of `fly`, or the tripod of the paper's Section VI
+// experiments (a sensor held still, nothing flies).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "recordings/scenario.hpp"
+#include "trainer/world/world.hpp"
+#include "vehicle/command.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::trainer {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// The true state now.
+  virtual const vehicle::VehicleState& state() const = 0;
+  /// One physics step from t_s holding the command; moving obstacles where their script puts them at t_s.
+  virtual void step(const vehicle::Command& total, double t_s) = 0;
+  /// Obstacle ids in contact after the last step, each once, in the order found (Contact::kGroundId: ground).
+  virtual const std::vector<int>& contactIds() const = 0;
+};
+
+/// The scenario's initial state: its position and velocity, level, the rotors at hover thrust.
+vehicle::VehicleState initialState(const recordings::Scenario& scenario);
+
+/// The ODE vehicle among the world's static and moving obstacles.
+class OdePlant final : public Plant {
+ public:
+  /// The world must outlive the plant.
+  OdePlant(const recordings::Scenario& scenario, const World& world);
+  const vehicle::VehicleState& state() const override { return sim_.state(); }
+  void step(const vehicle::Command& total, double t_s) override;
+  const std::vector<int>& contactIds() const override { return contact_ids_; }
+
+ private:
+  const World& world_;
+  vehicle::Simulation sim_;
+  std::vector<int> contact_ids_;
+};
+
+/// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.
+class TripodPlant final : public Plant {
+ public:
+  explicit TripodPlant(const recordings::Scenario& scenario);
+  const vehicle::VehicleState& state() const override { return state_; }
+  void step(const vehicle::Command&, double) override {}
+  const std::vector<int>& contactIds() const override { return none_; }
+
+ private:
+  vehicle::VehicleState state_;
+  std::vector<int> none_;
+};
+
+}  // namespace pav::trainer

@@ -1,0 +1,141 @@
+#include "trainer/session/recorded.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <ctime>
+
+#include "recordings/config_error.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/pacer.hpp"
+#include "trainer/session/version.hpp"
+#include "trainer/world/world.hpp"
+
+namespace pav::trainer {
+namespace {
+
+// SIGINT / SIGTERM end the session cleanly: the StopOnSignal component polls this flag each control tick.
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onSignal(int sig) { g_signal = sig; }
+
+/// Installs the handlers for its lifetime and restores the defaults after.
+struct SignalScope {
+  SignalScope() {
+    g_signal = 0;
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+  }
+  ~SignalScope() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+};
+
+class StopOnSignal final : public SessionComponent {
+ public:
+  bool wantsStop() override { return g_signal != 0; }
+};
+
+/// Every frame and event into the journal as it happens: a crash loses at most the unflushed tail.
+class JournalWriter final : public SessionComponent {
+ public:
+  explicit JournalWriter(recordings::Journal& journal) : journal_(journal) {}
+  void onFrame(const recordings::Frame& f) override { journal_.frame(f); }
+  void onEvent(const recordings::Event& e) override { journal_.event(e); }
+
+ private:
+  recordings::Journal& journal_;
+};
+
+/// Waits for the wall clock after each frame. The wall clock decides when the next tick may run, never what it
+/// computes.
+class Pacing final : public SessionComponent {
+ public:
+  explicit Pacing(double speed) : pacer_(speed) {}
+  void onFrame(const recordings::Frame& f) override { pacer_(f.t_s); }
+  const RealTimePacer& pacer() const { return pacer_; }
+
+ private:
+  RealTimePacer pacer_;
+};
+
+/// The points sensor sees only the points sampled on obstacles: one with none would be flown into unseen.
+void requireVisibleObstacles(const recordings::Scenario& sc, const std::string& file) {
+  if (sc.sensor.type != recordings::SensorSpec::Type::kPoints) return;
+  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+    if (sc.obstacles[k].n_points > 0) continue;
+    throw recordings::ConfigError(file.empty() ? "(scenario)" : file, "obstacles[" + std::to_string(k) + "].points",
+                                  "0",
+                                  "the points sensor sees only sampled points, so this obstacle would be invisible: "
+                                  "give it points, or fly it with --sensor stereo or depth");
+  }
+}
+
+}  // namespace
+
+std::string utcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void stamp(recordings::Session& s, const SessionStamp& st, const std::string& created_utc) {
+  s.software_version = kVersion;
+  s.software_commit = kCommit;
+  s.created_utc = created_utc;
+  s.scenario_path = st.scenario_path;
+  s.participant = st.participant;
+  s.condition = st.condition;
+  s.replay_of = st.replay_of;
+  s.overrides = st.overrides;
+}
+
+RecordedResult runRecorded(const RecordedRequest& rq) {
+  const recordings::Scenario& sc = rq.scenario;
+  requireVisibleObstacles(sc, rq.stamp.scenario_path);
+  const World world = buildWorld(sc);
+  const auto sensor = makeSensor(sc, world);
+  const std::string created = utcNow();
+
+  std::vector<SessionComponent*> components;
+  std::optional<recordings::Journal> journal;
+  std::optional<JournalWriter> journal_writer;
+  if (!rq.record_path.empty()) {
+    auto header = sessionHeader(sc, rq.pilot, *sensor);
+    stamp(header, rq.stamp, created);
+    journal.emplace(rq.record_path + ".journal", header);
+    components.push_back(&journal_writer.emplace(*journal));
+  }
+  components.insert(components.end(), rq.components.begin(), rq.components.end());
+  std::optional<Pacing> pacing;
+  if (rq.pace) components.push_back(&pacing.emplace(*rq.pace));
+  StopOnSignal stop;
+  std::optional<SignalScope> signals;
+  if (rq.handle_signals) {
+    signals.emplace();
+    components.push_back(&stop);
+  }
+
+  RecordedResult out;
+  out.session = rq.pilot ? runSession(sc, world, *rq.pilot, *sensor, components)
+                         : runExperiment(sc, world, *sensor, components);
+  out.signal = rq.handle_signals ? static_cast<int>(g_signal) : 0;
+  signals.reset();
+  if (pacing) {
+    out.pace_overruns = pacing->pacer().overruns();
+    out.pace_max_lag_s = pacing->pacer().maxLag_s();
+  }
+  stamp(out.session, rq.stamp, created);
+  if (!rq.record_path.empty()) {
+    recordings::writeSession(out.session, rq.record_path);
+    journal->finishAndRemove();  // the complete session supersedes the journal
+  }
+  return out;
+}
+
+}  // namespace pav::trainer

@@ -1,0 +1,51 @@
+// A session as a program runs it for a person: the crash-safe journal while it flies, Ctrl-C / SIGTERM ending
+// it as "aborted", optional real-time pacing, the header stamped with version, commit, time and provenance,
+// the finished session written atomically. `fly`, `experiment`, a batch cell and tests call this one function.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "input/pilot.hpp"
+#include "recordings/session.hpp"
+#include "trainer/session/runner.hpp"
+
+namespace pav::trainer {
+
+/// Provenance written into the header of every session this program makes.
+struct SessionStamp {
+  std::string scenario_path, participant, condition;
+  std::string replay_of;               // replay --set: the session re-flown
+  std::vector<std::string> overrides;  // the --set key=value applied
+};
+
+/// Version, commit (of the binary that runs), creation time (UTC, the only wall-clock value) and provenance.
+void stamp(recordings::Session& session, const SessionStamp& stamp, const std::string& created_utc);
+
+/// The current time as ISO 8601 UTC, for the header only (never inside the simulation).
+std::string utcNow();
+
+struct RecordedRequest {
+  recordings::Scenario scenario;  // resolved: files read, overrides and command-line choices applied
+  input::Pilot* pilot = nullptr;  // nullptr: the Section VI tripod (nobody flies)
+  std::string record_path;        // empty: nothing is written; else the session, its journal beside it meanwhile
+  SessionStamp stamp;
+  std::optional<double> pace;     // wall-clock pacing at this multiple of real time; none: as fast as possible
+  bool handle_signals = true;     // SIGINT / SIGTERM end the session as aborted
+  std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
+};
+
+struct RecordedResult {
+  recordings::Session session;
+  int signal = 0;  // the signal that ended it, 0 if none
+  std::int64_t pace_overruns = 0;
+  double pace_max_lag_s = 0.0;
+};
+
+/// Flies (or, without a pilot, runs the experiment of) the request's scenario with its sensor and world, as
+/// above. Throws ConfigError for a bad request before anything is written.
+RecordedResult runRecorded(const RecordedRequest& request);
+
+}  // namespace pav::trainer

@@ -1,0 +1,58 @@
+#include "trainer/session/replay.hpp"
+
+#include "input/replay_pilot.hpp"
+#include "recordings/config_error.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/experiment.hpp"
+#include "trainer/session/sensor.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
+
+namespace pav::trainer {
+
+std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& recorded) {
+  std::vector<input::ReplaySample> samples;
+  samples.reserve(recorded.frames.size());
+  for (const auto& f : recorded.frames) samples.push_back({f.tick, f.pilot, f.pilot_raw, f.pilot_connected});
+  return std::make_unique<input::ReplayPilot>(
+      std::move(samples),
+      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid, recorded.input_mapping},
+      input::ReplaySource::kCommand);
+}
+
+ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
+  const recordings::Scenario scenario =
+      overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
+  const World world = buildWorld(scenario);
+  const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
+  ReplayResult out;
+  if (recorded.pilot == kExperimentPilot) {
+    // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
+    out.session = runExperiment(scenario, world, *sensor);
+  } else {
+    const auto pilot = replayPilotFor(recorded);
+    out.session = runSession(scenario, world, *pilot, *sensor);
+  }
+  out.session.participant = recorded.participant;
+  out.session.condition = recorded.condition;
+  out.session.overrides = overrides;
+  if (!overrides.empty()) return out;
+
+  const auto& a = recorded.frames;
+  const auto& b = out.session.frames;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i, ++out.frames_compared) {
+    const std::string diff = recordings::frameDifference(a[i], b[i]);
+    if (diff.empty()) continue;
+    out.first_divergence = i;
+    out.divergence = "frame " + std::to_string(i) + " (tick " + std::to_string(a[i].tick) + ", t " +
+                     std::to_string(a[i].t_s) + " s): " + diff;
+    return out;
+  }
+  if (a.size() != b.size()) {
+    out.first_divergence = std::min(a.size(), b.size());
+    out.divergence = "frame count: recorded " + std::to_string(a.size()) + ", replayed " + std::to_string(b.size());
+  }
+  return out;
+}
+
+}  // namespace pav::trainer

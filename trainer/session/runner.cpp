@@ -1,0 +1,239 @@
+#include "trainer/session/runner.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "input/cruise_pilot.hpp"
+#include "recordings/metrics.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/experiment.hpp"
+
+namespace pav::trainer {
+namespace {
+
+namespace ev = recordings::events;
+
+/// An edge detector for a condition that raises one event when it begins and another when it ends.
+struct Latch {
+  bool on = false;
+  /// True when the condition changed since the last update.
+  bool update(bool now) {
+    if (now == on) return false;
+    on = now;
+    return true;
+  }
+};
+
+/// The session's mutable state across ticks (the "data" half of model/data; the scenario is the model).
+struct SessionState {
+  Latch in_soi, cloud_nonfinite;
+  bool sensor_usable = true;
+  bool pilot_connected = true;
+  Eigen::Vector3d hold_W;  // where to hover while the pilot's input is lost: where it was lost
+  std::vector<int> touching;  // obstacle ids in contact after the last step (kGroundId for the ground)
+  vehicle::Command total;     // held over the physics steps until the next control tick
+};
+
+/// Events at a tick: into the session, then to every component.
+class SessionEvents final : public EventSink {
+ public:
+  SessionEvents(recordings::Session& session, std::span<SessionComponent* const> components)
+      : session_(session), components_(components) {}
+  void at(std::int64_t tick, double t_s) {
+    tick_ = tick;
+    t_s_ = t_s;
+  }
+  void emit(const std::string& type, const std::string& detail) override {
+    session_.events.push_back({tick_, t_s_, type, detail});
+    for (auto* c : components_) c->onEvent(session_.events.back());
+  }
+
+ private:
+  recordings::Session& session_;
+  std::span<SessionComponent* const> components_;
+  std::int64_t tick_ = 0;
+  double t_s_ = 0.0;
+};
+
+vehicle::Command assistCommand(const avoidance::Correction& c) {
+  vehicle::Command a;
+  a.roll_rad = c.roll;
+  a.pitch_rad = c.pitch;
+  a.yaw_rate_radps = 0.0;  // the field never turns the vehicle
+  a.thrust_n = c.thrust;
+  return a;
+}
+
+}  // namespace
+
+avoidance::CloudField fieldFromReading(const avoidance::FieldParams& field, const SensorReading& reading,
+                                       const Eigen::Vector3d& v_WB_B) {
+  if (!reading.valid) {
+    avoidance::CloudField none;
+    none.closest_m = std::numeric_limits<double>::infinity();
+    return none;
+  }
+  return reading.velocities_B.empty() ? avoidance::cloudField(field, reading.points_B, v_WB_B)
+                                      : avoidance::cloudField(field, reading.points_B, v_WB_B, reading.velocities_B);
+}
+
+void fillCloudFields(recordings::Frame& f, const avoidance::CloudField& cloud,
+                     const avoidance::Correction& correction) {
+  f.F_rep_B = cloud.force_total_B;
+  f.F_capped_B = correction.force_capped_B;
+  f.n_points = cloud.n_points;
+  f.n_in_soi = cloud.n_in_set;
+  f.n_nonfinite = cloud.n_nonfinite;
+  if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
+}
+
+std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& reading) {
+  if (reading.valid == usable) return std::nullopt;
+  usable = reading.valid;
+  if (usable) return SensorChange{ev::kSensorFresh, "cloud age " + std::to_string(reading.age_s) + " s"};
+  if (reading.fault) return SensorChange{ev::kFault, "sensor capture failed: no data until a capture succeeds"};
+  return SensorChange{ev::kSensorStale, "cloud age " + std::to_string(reading.age_s) + " s"};
+}
+
+recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot* pilot, const Sensor& sensor) {
+  recordings::Session session;
+  session.scenario = sc;
+  session.sensor = sensor.name();
+  if (!pilot) {
+    session.pilot = kExperimentPilot;
+    return session;
+  }
+  const input::PilotInfo info = pilot->info();
+  session.pilot = info.type;
+  session.input_device_name = info.device_name;
+  session.input_device_guid = info.device_guid;
+  session.input_mapping = info.mapping;
+  return session;
+}
+
+recordings::Session runSession(const SessionParts& parts) {
+  const recordings::Scenario& sc = parts.scenario;
+  const auto components = parts.components;
+  recordings::Session session = sessionHeader(sc, parts.pilot, parts.sensor);
+  Plant& plant = parts.plant;
+
+  const double dt = 1.0 / sc.physics_hz;
+  const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
+  const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
+  session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
+
+  SessionEvents events(session, components);
+  SessionState st;
+  st.hold_W = sc.initial_position_W;
+  bool aborted = false;
+
+  for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
+    const double t = static_cast<double>(tick) * dt;
+    if (tick % ticks_per_control == 0) {
+      const vehicle::VehicleState& s = plant.state();
+      const TickContext ctx{tick, t, sc, parts.world, s};
+      events.at(tick, t);
+      for (auto* c : components) c->beforeControl(ctx);
+
+      recordings::Frame f;
+      f.tick = tick;
+      f.t_s = t;
+      f.p_WB = s.p_WB;
+      f.v_WB_W = s.v_WB_W;
+      if (parts.pilot) f.rpy_rad = vehicle::eulerRpy(s.q_WB);  // a tripod is level: zeros
+
+      TickData d;
+      const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
+      d.reading = parts.sensor.read(tick, t, s);                              // 1 sense
+      d.cloud = fieldFromReading(sc.field, d.reading, v_WB_B);                 // 2 field
+      d.correction = avoidance::convert(sc.converter, d.cloud.force_total_B);  // 3 converter
+      f.sensor_valid = d.reading.valid;
+      fillCloudFields(f, d.cloud, d.correction);
+      for (auto* c : components) c->afterConverter(ctx, d, f, events);  // 4 cues
+
+      if (parts.pilot) {  // 5 pilot
+        d.pilot = parts.pilot->sample(tick, t, s);
+        if (d.pilot.connected != st.pilot_connected) {
+          st.pilot_connected = d.pilot.connected;
+          st.hold_W = s.p_WB;
+          events.emit(st.pilot_connected ? ev::kPilotConnect : ev::kPilotDisconnect,
+                      st.pilot_connected ? "pilot input resumed" : "pilot input lost: holding a level hover");
+        }
+        // No input is not a frozen last command: the vehicle levels off and holds where it is.
+        if (!d.pilot.connected) d.pilot.command = input::holdHover(sc.vehicle, s, st.hold_W);
+      }
+      if (auto change = sensorChange(st.sensor_usable, d.reading)) events.emit(change->type, change->detail);
+
+      if (sc.assist) d.assist = assistCommand(d.correction);  // 6 sum
+      d.total = parts.pilot ? vehicle::sumCommands(d.pilot.command, d.assist, sc.vehicle.limits) : d.assist;
+      st.total = d.total;
+
+      f.pilot = d.pilot.command;  // 7 record
+      f.pilot_raw = d.pilot.raw;
+      f.pilot_connected = d.pilot.connected;
+      f.avoidance = d.assist;
+      f.total = d.total;
+      if (const auto dist = distanceToObstacles(parts.world, t, s.p_WB)) {
+        f.clearance_m = std::max(*dist - sc.vehicle.arm_radius_m, 0.0);  // hull, for every plant
+      }
+      f.in_contact = !st.touching.empty();
+      if (st.in_soi.update(d.cloud.n_in_set > 0)) {
+        events.emit(st.in_soi.on ? ev::kSoiEnter : ev::kSoiExit,
+                    std::to_string(d.cloud.n_in_set) + " points in the SOI");
+      }
+      if (st.cloud_nonfinite.update(d.cloud.n_nonfinite > 0)) {
+        events.emit(st.cloud_nonfinite.on ? ev::kCloudNonfinite : ev::kCloudFinite,
+                    std::to_string(d.cloud.n_nonfinite) + " points skipped");
+      }
+      for (auto* c : components) c->afterControl(ctx, d, f, events);
+      for (auto* c : components) c->onFrame(f);
+      session.frames.push_back(std::move(f));
+      if (std::any_of(components.begin(), components.end(), [](auto* c) { return c->wantsStop(); })) {
+        aborted = true;
+        break;
+      }
+    }
+    if (tick == n_ticks) break;
+    plant.step(st.total, t);  // 8 physics
+    events.at(tick + 1, t + dt);
+    const auto& now = plant.contactIds();
+    for (int id : now) {
+      if (std::find(st.touching.begin(), st.touching.end(), id) != st.touching.end()) continue;  // same episode
+      const bool ground = id == vehicle::Contact::kGroundId;
+      const Eigen::Vector3d& v = plant.state().v_WB_W;
+      events.emit(ground ? ev::kGroundContact : ev::kCollision,
+                  (ground ? std::string("ground") : "obstacle " + std::to_string(id)) + " at " +
+                      std::to_string(v.norm()) + " m/s");
+    }
+    st.touching = now;
+  }
+  session.summary = recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
+  return session;
+}
+
+recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,
+                               Sensor& sensor, std::span<SessionComponent* const> components) {
+  OdePlant plant(sc, world);
+  return runSession({sc, world, sensor, plant, &pilot, components});
+}
+
+recordings::Session runSession(const recordings::Scenario& sc) {
+  const World world = buildWorld(sc);
+  input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  const auto sensor = makeSensor(sc, world);
+  return runSession(sc, world, pilot, *sensor);
+}
+
+recordings::Session runExperiment(const recordings::Scenario& sc, const World& world, Sensor& sensor,
+                                  std::span<SessionComponent* const> components) {
+  TripodPlant plant(sc);
+  OpticalAxes optical(sc.sensor.rig.R_BC());
+  std::vector<SessionComponent*> all{&optical};
+  all.insert(all.end(), components.begin(), components.end());
+  return runSession({sc, world, sensor, plant, nullptr, all});
+}
+
+}  // namespace pav::trainer

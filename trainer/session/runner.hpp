@@ -1,0 +1,134 @@
+// The one session runner: `fly`, `experiment`, `replay`, the benchmarks and the tests all tick through it.
+//
+// A session is a fixed physics step (1/physics_hz) and a control tick every physics_hz/control_hz steps; time is
+// the integer tick times dt, never a wall clock. One tick, in this order:
+//
+//   control phase (on control ticks)
+//     0  components: beforeControl         (e.g. pump input events)
+//     1  sense       sensor.read            the newest cloud, body frame
+//     2  field       fieldFromReading       eq 13 over the reading (stale or failed: no data, no force)
+//     3  converter   avoidance::convert     eq 14, F_max cap, dead-band, authority limit
+//     4  cues        components: afterConverter   a haptic law reads F_rep and writes its cue
+//     5  pilot       pilot.sample           lost input: a level hover hold; no pilot (a tripod): nothing
+//     6  sum         vehicle::sumCommands   pilot + assist, clamped; no pilot: total = assist (what would be
+//                                           added; nothing flies)
+//     7  record      the frame, edge events (SOI, cloud, sensor, pilot), components: afterControl may add
+//                    their own fields (Frame::extra) and events; components: onFrame; a component may stop
+//   physics phase (every physics tick)
+//     8  plant.step(total, t)               the command held over the step; contacts -> events at tick + 1
+//
+// A frame records the state at the start of the tick and the command applied during the next steps.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+#include "input/pilot.hpp"
+#include "recordings/session.hpp"
+#include "trainer/session/plant.hpp"
+#include "trainer/session/sensor.hpp"
+#include "trainer/world/world.hpp"
+
+namespace pav::trainer {
+
+/// What every stage of one control tick may read.
+struct TickContext {
+  std::int64_t tick = 0;  // physics ticks since the start
+  double t_s = 0.0;
+  const recordings::Scenario& scenario;
+  const World& world;
+  const vehicle::VehicleState& state;  // at the start of the tick (the true state)
+};
+
+/// What the control phase computed, stage by stage.
+struct TickData {
+  SensorReading reading;                 // 1 sense
+  avoidance::CloudField cloud;           // 2 field
+  avoidance::Correction correction;      // 3 converter
+  input::PilotSample pilot;              // 5 pilot (after the hover-hold substitution)
+  vehicle::Command assist, total;        // 6 sum: assist is the correction when the assist is on
+};
+
+/// Where components record events: at the current tick, in the session and the journal.
+class EventSink {
+ public:
+  virtual void emit(const std::string& type, const std::string& detail) = 0;
+
+ protected:
+  ~EventSink() = default;
+};
+
+/// A part of the session with a say in the tick: a haptic law or sink, traffic, a lesson checker, the live view,
+/// the journal, the pacer. Components run in the order given, at the stages in the header comment. None may
+/// throw inside the tick: degrade and emit an event instead.
+class SessionComponent {
+ public:
+  virtual ~SessionComponent() = default;
+  /// Stage 0, before the sensor is read.
+  virtual void beforeControl(const TickContext&) {}
+  /// Stage 4: the field and converter are done, the pilot has not sampled yet. May write frame fields.
+  virtual void afterConverter(const TickContext&, const TickData&, recordings::Frame&, EventSink&) {}
+  /// Stage 7: the frame holds everything the runner computed. May add fields (Frame::extra) and events.
+  virtual void afterControl(const TickContext&, const TickData&, recordings::Frame&, EventSink&) {}
+  /// The finished frame, after every component's afterControl (journal, live view, pacing).
+  virtual void onFrame(const recordings::Frame&) {}
+  /// Every event of the session as it happens (the runner's and the components').
+  virtual void onEvent(const recordings::Event&) {}
+  /// Polled after each control tick: true ends the session as "aborted" (Ctrl-C, window closed).
+  virtual bool wantsStop() { return false; }
+};
+
+/// Eq 13 over a sensor reading (per-point velocities when it has them); a stale reading is no data: no force.
+avoidance::CloudField fieldFromReading(const avoidance::FieldParams& field, const SensorReading& reading,
+                                       const Eigen::Vector3d& v_WB_B);
+
+/// The frame fields every session records about the cloud, its force and the converter's cap.
+void fillCloudFields(recordings::Frame& f, const avoidance::CloudField& cloud,
+                     const avoidance::Correction& correction);
+
+/// A change in whether the sensor gives usable data, as an event of the session.
+struct SensorChange {
+  std::string type, detail;
+};
+/// Tracks the sensor's state across ticks (usable starts true): `fault` when a capture failed, `sensor_stale`
+/// when the newest cloud is too old, `sensor_fresh` when data is usable again; nothing while it stays the same.
+std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& reading);
+
+/// The pilot an experiment session names in its header: nobody flies; replay re-runs the experiment.
+inline constexpr const char* kExperimentPilot = "none";
+
+/// A session holding only its header: the scenario and what the pilot (none: an experiment) and sensor say.
+recordings::Session sessionHeader(const recordings::Scenario& scenario, const input::Pilot* pilot,
+                                  const Sensor& sensor);
+
+/// What one session is flown with. The world, sensor and plant must outlive the call.
+struct SessionParts {
+  const recordings::Scenario& scenario;
+  const World& world;
+  Sensor& sensor;
+  Plant& plant;
+  input::Pilot* pilot = nullptr;  // nullptr: nobody flies (the Section VI tripod)
+  std::span<SessionComponent* const> components = {};
+};
+
+/// Runs the session tick by tick (header comment). Same inputs, same bytes.
+recordings::Session runSession(const SessionParts& parts);
+
+/// Flies the scenario on the ODE vehicle with the given pilot and sensor over the given world.
+recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
+                               Sensor& sensor, std::span<SessionComponent* const> components = {});
+
+/// Flies a scenario headless with its scripted cruise pilot and the scenario's sensor (makeSensor).
+recordings::Session runSession(const recordings::Scenario& scenario);
+
+/// The Section VI experiments: the sensor on a tripod (TripodPlant), nobody flying; the OpticalAxes component
+/// records force and control on the left camera's optical axes.
+recordings::Session runExperiment(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
+                                  std::span<SessionComponent* const> components = {});
+
+}  // namespace pav::trainer
