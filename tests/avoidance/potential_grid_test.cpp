@@ -40,6 +40,7 @@ TEST_CASE("potential grid: Figure 2's closed form at every cell, the percentile 
       const double r = std::hypot(g.a(col), g.b(row));
       const double u = g.potential[static_cast<std::size_t>(row * g.cells + col)];
       INFO("cell (" << g.a(col) << ", " << g.b(row) << ") r " << r);
+      if (r == 0.0) continue;  // the point on the vehicle: no heading, no approach speed
       if (r <= 5.0) {
         CHECK(std::isinf(u));  // inside the braking distance
       } else if (r - 5.0 >= 30.0) {
