@@ -1,6 +1,7 @@
-// Line plots of time series (the experiments' forces and controls), drawn with
-// OpenCV's imgproc inside pav_perception so no other target includes OpenCV.
-// The caller writes the pixels (trainer/ writes PNGs with libpng).
+// Line plots of time series (the experiments' and the flights' forces and
+// controls), drawn with OpenCV's imgproc inside pav_perception so no other
+// target includes OpenCV. The caller writes the pixels (trainer/ writes PNGs
+// with libpng).
 #pragma once
 
 #include <array>
@@ -14,17 +15,45 @@ struct PlotSeries {
   std::string label;
   std::vector<double> y;  // one per time sample; non-finite values break the line
   std::array<std::uint8_t, 3> rgb{0, 0, 0};
+  bool dashed = false;    // e.g. the pilot's command beside the assist's
+};
+
+/// A dashed horizontal line; a labelled one also gets a legend entry.
+struct PlotGuide {
+  double y = 0.0;
+  std::string label;  // empty: no legend entry (the second line of a +- pair)
 };
 
 struct PlotPanel {
   std::string title;
   std::vector<PlotSeries> series;
   double y_min = 0.0, y_max = 0.0;  // equal: fitted to the data (symmetric about 0)
-  std::vector<double> guides;       // dashed horizontal lines (e.g. the dead-band)
+  std::vector<PlotGuide> guides;    // dashed horizontal lines (the dead-band, F_max, r_soi)
+  std::string y_label;              // the y axis' quantity and unit, written up the left edge
 };
 
-/// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis.
+/// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis ("t [s]").
+/// Layout: each panel is a frame of panel_height + 1 rows whose top and bottom borders span the plot width;
+/// y maps linearly from [y_min, y_max] onto the rows from the bottom border to the top border.
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t_s,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height);
+
+/// The height in pixels of renderLinePlot's image for this many panels.
+int linePlotHeight(int n_panels, int panel_height);
+
+/// A colour scale beside an image plot: ramp bottom (low) to top (high), ticks at fractions of its height.
+struct ColourBar {
+  std::string label;
+  std::vector<std::array<std::uint8_t, 3>> ramp;
+  std::vector<std::pair<double, std::string>> ticks;  // (fraction in [0, 1], text)
+  std::vector<std::pair<std::array<std::uint8_t, 3>, std::string>> swatches;  // extra legend entries
+};
+
+/// An image (RGB8, w x h, row 0 at the top) drawn scale times larger inside axes spanning
+/// [x_min, x_max] x [y_min, y_max] (y up), with a title, axis labels and a colour bar.
+std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb, int w,
+                                          int h, int scale, double x_min, double x_max, double y_min, double y_max,
+                                          const std::string& x_label, const std::string& y_label,
+                                          const ColourBar& bar, int& out_width, int& out_height);
 
 }  // namespace pav::avoidance

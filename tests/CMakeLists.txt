@@ -25,8 +25,8 @@ pav_add_tests(test_recordings
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
 pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
                                    trainer/pilots_test.cpp trainer/pacer_test.cpp trainer/render_test.cpp
-                                   trainer/camera_sensor_test.cpp
-              LIBS pav_trainer nlohmann_json::nlohmann_json)
+                                   trainer/camera_sensor_test.cpp trainer/flight_plot_test.cpp
+              LIBS pav_trainer nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)

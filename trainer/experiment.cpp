@@ -116,9 +116,10 @@ ExperimentStats experimentStats(const recordings::Session& session) {
 
 void writeExperimentPlot(const recordings::Session& session, const std::string& png_path) {
   std::vector<double> t;
-  avoidance::PlotPanel force{"repulsive force, left camera optical frame (x right, y down, z forward)", {}, 0, 0, {}};
-  avoidance::PlotPanel control{"control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}};
-  avoidance::PlotPanel range{"nearest cloud point [m] (dashed: r_soi)", {}, 0.0, 0.0, {}};
+  avoidance::PlotPanel force{"repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
+                             {}, 0, 0, {}, "F [field units]"};
+  avoidance::PlotPanel control{"control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}, "u (u_max = 1)"};
+  avoidance::PlotPanel range{"nearest cloud point (camera centre)", {}, 0.0, 0.0, {}, "distance [m]"};
   const std::array<std::array<std::uint8_t, 3>, 3> colours{{{214, 39, 40}, {44, 160, 44}, {31, 119, 180}}};
   const char* f_names[3] = {"F_x", "F_y", "F_z"};
   const char* u_names[3] = {"u_x roll", "u_y -thrust", "u_z pitch"};
@@ -128,9 +129,11 @@ void writeExperimentPlot(const recordings::Session& session, const std::string& 
   }
   range.series.push_back({"nearest", {}, {90, 90, 90}});
   const double db = session.scenario.converter.deadband;
-  if (db > 0) control.guides = {db, -db};
+  if (db > 0) control.guides = {{db, "+-dead-band"}, {-db, ""}};
+  const double f_max = session.scenario.converter.f_max.maxCoeff();
+  force.guides = {{f_max, "+-F_max (cap)"}, {-f_max, ""}};
   const double r_soi = session.scenario.field.r_soi_m;
-  range.guides = {r_soi};
+  range.guides = {{r_soi, "r_soi"}};
   double r_top = r_soi;
   for (const auto& f : session.frames) {
     t.push_back(f.t_s);
@@ -144,6 +147,14 @@ void writeExperimentPlot(const recordings::Session& session, const std::string& 
     range.series[0].y.push_back(d);
     if (std::isfinite(d)) r_top = std::max(r_top, d);
   }
+  double f_top = f_max;  // F_max stays in view
+  for (const auto& series : force.series) {
+    for (double v : series.y) {
+      if (std::isfinite(v)) f_top = std::max(f_top, std::abs(v));
+    }
+  }
+  force.y_min = -1.1 * f_top;
+  force.y_max = 1.1 * f_top;
   range.y_min = 0.0;
   range.y_max = std::min(1.2 * r_top, 4.0 * r_soi);
   const int width = 1100, panel_h = 220;

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "avoidance/perception_plot.hpp"
+
 namespace pav::trainer {
 namespace {
 
@@ -51,11 +53,7 @@ bool encode(FILE* file, int width, int height, png_bytep* rows) {
   return true;
 }
 
-}  // namespace
-
-void writeHeatmapPng(const std::string& path, const std::vector<double>& values, int width, int height,
-                     double vmax) {
-  // All C++ objects exist before setjmp, so libpng's longjmp on error skips no destructor.
+std::vector<png_byte> heatmapPixels(const std::vector<double>& values, int width, int height, double vmax) {
   const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
   std::vector<png_byte> pixels(w * h * 3);
   const double scale = std::log1p(std::max(vmax, 1e-12));
@@ -64,7 +62,36 @@ void writeHeatmapPng(const std::string& path, const std::vector<double>& values,
     const Rgb c = std::isinf(v) ? Rgb{255, 255, 255} : ramp(std::log1p(std::max(v, 0.0)) / scale);
     std::copy(c.begin(), c.end(), pixels.begin() + static_cast<std::ptrdiff_t>(3 * i));
   }
-  writeRgbPng(path, pixels, width, height);
+  return pixels;
+}
+
+}  // namespace
+
+void writeHeatmapPng(const std::string& path, const std::vector<double>& values, int width, int height,
+                     double vmax) {
+  writeRgbPng(path, heatmapPixels(values, width, height, vmax), width, height);
+}
+
+void writeHeatmapFigure(const std::string& path, const std::vector<double>& values, int width, int height,
+                        double vmax, const HeatmapFigure& fig) {
+  avoidance::ColourBar bar;
+  bar.label = fig.value_label;
+  for (int k = 0; k < 256; ++k) bar.ramp.push_back(ramp(k / 255.0));
+  // The ramp is log1p(U) / log1p(vmax): ticks where that fraction is 0, 1/4, ... 1, labelled with U there.
+  const double top = std::log1p(std::max(vmax, 1e-12));
+  for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", std::expm1(f * top));
+    bar.ticks.emplace_back(f, buf);
+  }
+  bar.ticks.back().second = std::string(">= ") + bar.ticks.back().second;
+  bar.swatches = {{Rgb{255, 255, 255}, "inf (r <= r_m)"}, {ramp(0.0), "0"}};
+  const int scale = std::max(1, static_cast<int>(std::lround(600.0 / std::max(width, height))));  // about 600 px
+  int out_w = 0, out_h = 0;
+  const auto rgb = avoidance::renderImagePlot(fig.title, heatmapPixels(values, width, height, vmax), width, height,
+                                              scale, fig.x_min, fig.x_max, fig.y_min, fig.y_max, fig.x_label,
+                                              fig.y_label, bar, out_w, out_h);
+  writeRgbPng(path, rgb, out_w, out_h);
 }
 
 void writeRgbPng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height) {

@@ -11,6 +11,19 @@ namespace pav::trainer {
 void writeHeatmapPng(const std::string& path, const std::vector<double>& values, int width, int height,
                      double vmax);
 
+/// What a heat map figure says around its cells.
+struct HeatmapFigure {
+  std::string title;
+  std::string x_label, y_label;  // with units
+  std::string value_label;       // the colour bar's quantity
+  double x_min = -1.0, x_max = 1.0, y_min = -1.0, y_max = 1.0;  // the cells' span (row 0 at y_max)
+};
+
+/// The heat map of writeHeatmapPng framed as a figure: title, axes with ticks, colour bar with its log-scale
+/// ticks, swatches for 0 and infinity. Written atomically; throws std::runtime_error naming the path.
+void writeHeatmapFigure(const std::string& path, const std::vector<double>& values, int width, int height,
+                        double vmax, const HeatmapFigure& figure);
+
 /// rgb: width x height x 3 bytes, row 0 at the top. Written atomically; throws std::runtime_error naming the path.
 void writeRgbPng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height);
 

@@ -23,6 +23,7 @@
 #include "recordings/session_io.hpp"
 #include "trainer/camera_sensor.hpp"
 #include "trainer/experiment.hpp"
+#include "trainer/flight_plot.hpp"
 #include "trainer/heatmap.hpp"
 #include "trainer/pacer.hpp"
 #include "trainer/pilots.hpp"
@@ -99,6 +100,7 @@ void applySensor(pav::recordings::Scenario& scenario, const std::string& sensor)
 
 struct FlyOptions {
   std::string scenario, record, participant, condition, sensor;  // sensor: empty keeps the scenario's
+  std::string plot;  // forces, control inputs and position over time as a PNG (Figs 7-9)
   std::optional<double> duration, pace;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
@@ -143,6 +145,7 @@ void stamp(pav::recordings::Session& s, const FlyOptions& o, const std::string& 
 
 int fly(const FlyOptions& o) {
   if (!o.record.empty()) checkOutputPath("--record", o.record);
+  if (!o.plot.empty()) checkOutputPath("--plot", o.plot);
   auto scenario = pav::recordings::loadScenario(o.scenario);
   applySensor(scenario, o.sensor);
   if (o.duration) {
@@ -196,7 +199,9 @@ int fly(const FlyOptions& o) {
     pav::recordings::writeSession(session, o.record);
     journal->finishAndRemove();  // the complete session supersedes the journal
   }
+  if (!o.plot.empty()) pav::trainer::writeFlightPlot(session, o.plot);
   printSummary(session, o.record);
+  if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return g_signal ? 128 + g_signal : 0;
 }
 
@@ -374,7 +379,19 @@ int fieldGrid(const pav::recordings::FieldCase& c, const GridOptions& g) {
     vmax = finite[finite.size() * 99 / 100];
   }
   if (!g.csv.empty()) pav::recordings::writeFileAtomically(g.csv, csv.str());
-  if (!g.png.empty()) pav::trainer::writeHeatmapPng(g.png, values, n, n, vmax);
+  if (!g.png.empty()) {
+    pav::trainer::HeatmapFigure fig;
+    char title[160];
+    std::snprintf(title, sizeof title, "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg",
+                  c.field.mu, c.field.r_soi_m, r_m, c.field.fov_h_deg, c.field.fov_v_deg);
+    fig.title = title;
+    fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
+    fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
+    fig.value_label = "potential U (log colour scale)";
+    fig.x_min = fig.y_min = -extent;
+    fig.x_max = fig.y_max = extent;
+    pav::trainer::writeHeatmapFigure(g.png, values, n, n, vmax, fig);
+  }
   std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
               g.plane.c_str(), n, n, extent, r_m, vmax);
   return 0;
@@ -415,6 +432,7 @@ int main(int argc, char** argv) {
   auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
   fly_cmd->add_option("--scenario", fo.scenario, "scenario JSON (assets/scenarios/)")->required();
   fly_cmd->add_option("--record", fo.record, "write the session JSON here (journal beside it while flying)");
+  fly_cmd->add_option("--plot", fo.plot, "forces, control inputs and position over time as a PNG (Figs 7-9)");
   fly_cmd->add_option("--duration", fo.duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", fo.seed, "seed for the world's random points (overrides the scenario)");
   fly_cmd->add_option("--sensor", fo.sensor, "stereo | depth | points (overrides the scenario's sensor.type)");

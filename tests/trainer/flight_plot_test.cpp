@@ -1,0 +1,162 @@
+// writeFlightPlot against an oracle: a session of constant series, decoded with libpng, must have its traces on
+// the rows the documented y ranges put those constants on (panel frames found in the pixels, not assumed).
+#include "trainer/flight_plot.hpp"
+
+#include <png.h>
+#include <unistd.h>
+
+#include <array>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "avoidance/perception_plot.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Rgb = std::array<int, 3>;
+constexpr Rgb kInk{40, 40, 40}, kRed{214, 39, 40}, kGreen{44, 160, 44}, kBlue{31, 119, 180};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<png_byte> rgb;
+  Rgb at(int x, int y) const {
+    const auto i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+
+Image readPng(const std::string& path) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  REQUIRE(png_image_begin_read_from_file(&img, path.c_str()) != 0);
+  img.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<int>(img.width);
+  out.height = static_cast<int>(img.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(img));
+  REQUIRE(png_image_finish_read(&img, nullptr, out.rgb.data(), 0, nullptr) != 0);
+  return out;
+}
+
+int distance2(const Rgb& a, const Rgb& b) {
+  int d = 0;
+  for (int k = 0; k < 3; ++k) d += (a[k] - b[k]) * (a[k] - b[k]);
+  return d;
+}
+
+// A panel's frame: rows whose longest run of the border colour spans more than half the image.
+struct Frame {
+  int top, bottom, left, right;
+};
+std::vector<Frame> panelFrames(const Image& img) {
+  std::vector<int> rows;
+  int left = 0, right = 0;
+  for (int y = 0; y < img.height; ++y) {
+    int run = 0, best = 0, best_end = 0;
+    for (int x = 0; x < img.width; ++x) {
+      run = img.at(x, y) == kInk ? run + 1 : 0;
+      if (run > best) {
+        best = run;
+        best_end = x;
+      }
+    }
+    if (2 * best > img.width) {
+      rows.push_back(y);
+      left = best_end - best + 1;
+      right = best_end;
+    }
+  }
+  std::vector<Frame> frames;
+  for (std::size_t i = 0; i + 1 < rows.size(); i += 2) frames.push_back({rows[i], rows[i + 1], left, right});
+  return frames;
+}
+
+// Rows inside the frame where a pixel of this colour (within anti-aliasing) lies in columns [x0, x0 + 12).
+std::vector<int> rowsOf(const Image& img, const Frame& f, int x0, const Rgb& colour) {
+  std::vector<int> rows;
+  for (int y = f.top + 1; y < f.bottom; ++y) {
+    for (int x = x0; x < x0 + 12; ++x) {
+      if (distance2(img.at(x, y), colour) < 40 * 40) {
+        rows.push_back(y);
+        break;
+      }
+    }
+  }
+  return rows;
+}
+
+// The row renderLinePlot's linear map puts v on, for a frame spanning [lo, hi].
+int rowOf(const Frame& f, double v, double lo, double hi) {
+  return f.bottom - static_cast<int>(std::lround((v - lo) / (hi - lo) * (f.bottom - f.top)));
+}
+
+// Every row found is within a pixel of an expected row, and every expected row is found.
+void requireRowsAt(const std::vector<int>& found, const std::vector<int>& expected) {
+  CAPTURE(found, expected);
+  REQUIRE_FALSE(found.empty());
+  for (int y : found) {
+    bool near = false;
+    for (int e : expected) near = near || std::abs(y - e) <= 1;
+    REQUIRE(near);
+  }
+  for (int e : expected) {
+    bool hit = false;
+    for (int y : found) hit = hit || std::abs(y - e) <= 1;
+    REQUIRE(hit);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("writeFlightPlot draws constant series on the rows their values map to", "[functional]") {
+  pav::recordings::Session s;
+  s.scenario.name = "constant";
+  s.scenario.converter.f_max = {10.0, 10.0, 10.0};
+  for (int i = 0; i <= 200; ++i) {
+    pav::recordings::Frame f;
+    f.t_s = 0.05 * i;
+    f.F_rep_B = {6.0, -3.0, 2.0};
+    f.avoidance.pitch_rad = 0.05;  // 2.865 deg
+    f.pilot.roll_rad = -0.03;      // -1.719 deg
+    f.pilot.thrust_n = 39.0;
+    f.p_WB = {0.2 * f.t_s, 0.0, 1.0};
+    f.clearance_m = 3.0;
+    f.closest_point_m = 3.2;
+    s.frames.push_back(f);
+  }
+  const auto path = (fs::temp_directory_path() / ("pav_flight_plot_" + std::to_string(::getpid()) + ".png")).string();
+  pav::trainer::writeFlightPlot(s, path);
+  const Image img = readPng(path);
+  fs::remove(path);
+
+  REQUIRE(img.width == 1100);
+  REQUIRE(img.height == pav::avoidance::linePlotHeight(6, 140));
+  const auto frames = panelFrames(img);
+  REQUIRE(frames.size() == 6);
+  for (const auto& f : frames) REQUIRE(f.bottom - f.top == 140);
+  // A column a third of the way in: away from the legend, past the first samples.
+  const Frame& force = frames[0];
+  const int x0 = force.left + (force.right - force.left) / 3 + 3;
+
+  // Forces: y range +-1.1 max(F_max, max |F|) = +-11.
+  requireRowsAt(rowsOf(img, force, x0, kRed), {rowOf(force, 6.0, -11.0, 11.0)});
+  requireRowsAt(rowsOf(img, force, x0, kGreen), {rowOf(force, -3.0, -11.0, 11.0)});
+  requireRowsAt(rowsOf(img, force, x0, kBlue), {rowOf(force, 2.0, -11.0, 11.0)});
+
+  // Roll and pitch in degrees: every angle under 5 deg, so the range is +-5.5 deg. Red: the assist's roll (0)
+  // and the pilot's (-1.719 deg, dashed); blue: the assist's pitch (2.865 deg) and the pilot's (0, dashed).
+  const Frame& att = frames[1];
+  const double deg = 180.0 / 3.14159265358979323846;
+  requireRowsAt(rowsOf(img, att, x0, kRed), {rowOf(att, 0.0, -5.5, 5.5), rowOf(att, -0.03 * deg, -5.5, 5.5)});
+  requireRowsAt(rowsOf(img, att, x0, kBlue), {rowOf(att, 0.0, -5.5, 5.5), rowOf(att, 0.05 * deg, -5.5, 5.5)});
+}
+
+TEST_CASE("writeFlightPlot names the path it cannot write", "[functional]") {
+  pav::recordings::Session s;
+  s.frames.resize(3);
+  REQUIRE_THROWS_WITH(pav::trainer::writeFlightPlot(s, "/nonexistent-dir/plot.png"),
+                      Catch::Contains("/nonexistent-dir/plot.png"));
+}

@@ -1,0 +1,24 @@
+// A flight's forces, control inputs and trajectory over time as one PNG, the
+// way the paper's Figures 7-9 show the head-on run (repulsive forces, roll /
+// pitch / thrust inputs, the vehicle's position), for `pavtrainer fly --plot`.
+#pragma once
+
+#include <string>
+
+#include "recordings/session.hpp"
+
+namespace pav::trainer {
+
+/// Six panels over t [s], 1100 px wide, 140 px each (avoidance::linePlotHeight(6, 140) high):
+///  1. F_rep_B (eq 13, body FLU) x, y, z [field units], dashed +-F_max; y range +-1.1 max(F_max, min(max |F|,
+///     3 F_max)) (F_max: the largest axis of converter.f_max), larger forces drawn clipped at the border;
+///  2. roll and pitch [deg]: the assist's correction (solid) and the pilot's command (dashed); y range
+///     +-1.1 max(5 deg, max |angle|);
+///  3. thrust [N]: the assist's correction (solid), the pilot's command (dashed), dashed m g;
+///  4. distance [m]: clearance (hull to obstacle surface) and nearest cloud point (vehicle centre), dashed r_soi;
+///  5. y and z of p_WB [m] (world ENU), dashed: the top of each static obstacle;
+///  6. x of p_WB [m], dashed: the near and far faces of each static obstacle.
+/// Throws std::runtime_error naming the path if it cannot be written.
+void writeFlightPlot(const recordings::Session& session, const std::string& png_path);
+
+}  // namespace pav::trainer
