@@ -3,11 +3,13 @@
 #include "trainer/flight_plot.hpp"
 
 #include <png.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <vector>
 
@@ -159,4 +161,20 @@ TEST_CASE("writeFlightPlot names the path it cannot write", "[functional]") {
   s.frames.resize(3);
   REQUIRE_THROWS_WITH(pav::trainer::writeFlightPlot(s, "/nonexistent-dir/plot.png"),
                       Catch::Contains("/nonexistent-dir/plot.png"));
+}
+
+TEST_CASE("fly --plot writes the flight's PNG; an unwritable --plot is refused before flying", "[functional]") {
+  const auto png = (fs::temp_directory_path() / ("pav_fly_plot_" + std::to_string(::getpid()) + ".png")).string();
+  const std::string fly = std::string(PAV_TRAINER_EXE) + " fly --scenario " PAV_SOURCE_DIR
+                                                         "/assets/scenarios/paper-headon.json --duration 4 --plot ";
+  const int ok = std::system((fly + png + " >/dev/null 2>&1").c_str());
+  REQUIRE(WIFEXITED(ok));
+  REQUIRE(WEXITSTATUS(ok) == 0);
+  const Image img = readPng(png);
+  fs::remove(png);
+  CHECK(img.width == 1100);
+  CHECK(img.height == pav::avoidance::linePlotHeight(6, 140));
+  const int bad = std::system((fly + "/nonexistent-dir/plot.png >/dev/null 2>&1").c_str());
+  REQUIRE(WIFEXITED(bad));
+  CHECK(WEXITSTATUS(bad) == 2);
 }
