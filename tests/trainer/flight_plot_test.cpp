@@ -163,7 +163,7 @@ TEST_CASE("writeFlightPlot names the path it cannot write", "[functional]") {
                       Catch::Contains("/nonexistent-dir/plot.png"));
 }
 
-TEST_CASE("fly --plot writes the flight's PNG; an unwritable --plot is refused before flying", "[functional]") {
+TEST_CASE("fly --plot writes the flight's PNG, and an unwritable --plot is refused before flying", "[functional]") {
   const auto png = (fs::temp_directory_path() / ("pav_fly_plot_" + std::to_string(::getpid()) + ".png")).string();
   const std::string fly = std::string(PAV_TRAINER_EXE) + " fly --scenario " PAV_SOURCE_DIR
                                                          "/assets/scenarios/paper-headon.json --duration 4 --plot ";
