@@ -28,7 +28,8 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/replay_test.cpp trainer/session/pilots_test.cpp
                                    trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
                                    trainer/session/recorded_test.cpp trainer/cli/cli_test.cpp
-              LIBS pav_session nlohmann_json::nlohmann_json)
+                                   trainer/render/flight_plot_test.cpp
+              LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)

@@ -63,7 +63,19 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
     }
     recordings::writeFileAtomically(g.csv, csv.str());
   }
-  if (!g.png.empty()) trainer::writeHeatmapPng(g.png, grid.potential, n, n, grid.colour_max);
+  if (!g.png.empty()) {
+    trainer::HeatmapFigure fig;
+    char title[160];
+    std::snprintf(title, sizeof title, "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg",
+                  c.field.mu, c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
+    fig.title = title;
+    fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
+    fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
+    fig.value_label = "potential U (log colour scale)";
+    fig.x_min = fig.y_min = -grid.extent_m;
+    fig.x_max = fig.y_max = grid.extent_m;
+    trainer::writeHeatmapFigure(g.png, grid.potential, n, n, grid.colour_max, fig);
+  }
   std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
               g.plane.c_str(), n, n, grid.extent_m, grid.r_brake_m, grid.colour_max);
   return 0;

@@ -5,6 +5,7 @@
 #include "input/joystick.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/render/flight_plot.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 
 struct FlyOptions {
   std::string scenario, record, participant, condition, sensor;  // sensor: empty keeps the scenario's
+  std::string plot;  // forces, control inputs and position over time as a PNG (Figs 7-9)
   std::optional<double> duration, pace;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
@@ -25,6 +27,7 @@ struct FlyOptions {
 int fly(const FlyOptions& o) {
   using recordings::ConfigError;
   if (!o.record.empty()) checkOutputPath("--record", o.record);
+  if (!o.plot.empty()) checkOutputPath("--plot", o.plot);
   auto scenario = recordings::loadScenario(o.scenario);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
@@ -49,7 +52,9 @@ int fly(const FlyOptions& o) {
     std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
   }
+  if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
   printSummary(result.session, o.record);
+  if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }
 
@@ -60,6 +65,7 @@ Command addFlyCommand(CLI::App& app) {
   auto* c = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
   c->add_option("--scenario", o->scenario, "scenario JSON (assets/scenarios/)")->required();
   c->add_option("--record", o->record, "write the session JSON here (journal beside it while flying)");
+  c->add_option("--plot", o->plot, "forces, control inputs and position over time as a PNG (Figs 7-9)");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
   c->add_option("--seed", o->seed, "seed for the world's random points (overrides the scenario)");
   c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
