@@ -9,9 +9,9 @@
 #include "input/cruise_pilot.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
-#include "trainer/sensor.hpp"
-#include "trainer/session_loop.hpp"
-#include "trainer/world.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
+#include "trainer/world/world.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace {

@@ -1,0 +1,59 @@
+// The sensor interface: what the field sees. Each sensor keeps its own rate
+// and latency; the loop asks at every control tick for the newest cloud.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "recordings/scenario.hpp"
+#include "trainer/world/world.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::trainer {
+
+/// The newest cloud, body frame B (FLU), relative to the vehicle.
+struct SensorReading {
+  std::span<const Eigen::Vector3f> points_B;
+  std::span<const Eigen::Vector3f> velocities_B;  // per point v_WP_B; empty: a static world
+  bool valid = true;   // false: no usable data (stale, dropped); the loop gives no correction and records it
+  double age_s = 0.0;  // time since the cloud was captured
+  bool fault = false;  // with valid false: the newest capture failed (bad images, a matcher error)
+};
+
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  /// Called every control tick with the true state. Never throws.
+  virtual SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) = 0;
+  /// "points", "stereo", "depth": the session header's sensor.
+  virtual std::string name() const = 0;
+};
+
+/// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion): the static ones within
+/// range_m of the vehicle (found through the world's grid, in the world's order), and every point on a moving
+/// obstacle, with its velocity.
+class PointsSensor : public Sensor {
+ public:
+  /// range_m: the scenario's sensor.far_m (200 m unless it says otherwise).
+  explicit PointsSensor(const World& world, double range_m = recordings::SensorSpec{}.far_m)
+      : world_(world), range_m_(range_m), margin_m_(std::max(1.0, 0.05 * range_m)) {}
+  SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
+  std::string name() const override { return "points"; }
+
+ private:
+  const World& world_;
+  double range_m_, margin_m_;
+  // The static objects within range + margin of where the vehicle was when the grid was last asked: every
+  // object in range while the vehicle stays within the margin of there (each point is then tested itself).
+  std::vector<std::uint32_t> near_;
+  Eigen::Vector3d asked_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::vector<Eigen::Vector3f> cloud_B_, velocities_B_;
+};
+
+}  // namespace pav::trainer
