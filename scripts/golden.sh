@@ -5,8 +5,11 @@
 # then replays each recorded session with another binary and names the first differing field of any that
 # diverges (exit 1 if one does):
 #   bash scripts/golden.sh check NEW_PAVTRAINER DIR
+# or records them all again with the other binary into DIR.new and lists, field by field, every value of the
+# frames, events and summary that differs (scripts/compare_sessions.py):
+#   bash scripts/golden.sh diff NEW_PAVTRAINER DIR
 set -uo pipefail
-mode=${1:?record|check}; bin=${2:?pavtrainer binary}; dir=${3:?folder}
+mode=${1:?record|check|diff}; bin=${2:?pavtrainer binary}; dir=${3:?folder}
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 sc="$root/assets/scenarios"; pilots="$root/assets/pilots"
 case "$mode" in
@@ -27,6 +30,19 @@ record)
       echo "FAILED experiment-$e"
   done
   ls -la "$dir"
+  ;;
+diff)
+  bash "$0" record "$bin" "$dir.new" >/dev/null
+  bad=0
+  for s in "$dir"/*.json; do
+    n=$(basename "$s")
+    if python3 "$root/scripts/compare_sessions.py" "$s" "$dir.new/$n" >"$dir.new/$n.diff"; then
+      echo "same      $n"
+    else
+      echo "DIFFERS   $n"; cat "$dir.new/$n.diff"; bad=1
+    fi
+  done
+  exit $bad
   ;;
 check)
   bad=0
