@@ -1,10 +1,14 @@
 #include "recordings/analysis.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "recordings/frame_fields.hpp"
 
 namespace pav::recordings {
 namespace {
@@ -188,30 +192,180 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
   return json{{"units", units}, {"sessions", js}, {"conditions", jc}}.dump(2) + "\n";
 }
 
+namespace {
+
+// The CSV export as visitors of frame_fields.hpp. Columns: every field, in file order, except that the time
+// comes first (plotting tools take the first column as the x axis); fields written only when set have
+// columns when any frame has them; one column per extra name, in first-seen order.
+struct CsvLayout {
+  std::vector<std::string> present;      // keys of Presence::kWhenSet fields some frame has
+  std::vector<std::string> extra_names;  // union over the frames, first-seen order
+  bool has(const char* key) const { return std::find(present.begin(), present.end(), key) != present.end(); }
+};
+
+constexpr const char* kTimeKey = "t";
+
+// Calls each field's visitor with the time first: pass 0 visits only the time, pass 1 the rest.
+template <class V>
+class TimeFirst {
+ public:
+  explicit TimeFirst(V& v) : v_(v) {}
+  template <class T>
+  void operator()(const FieldInfo& i, const T& value) {
+    if ((std::string_view(i.key) == kTimeKey) == (pass == 0)) v_(i, value);
+  }
+  int pass = 0;
+
+ private:
+  V& v_;
+};
+
+template <class V>
+void visitTimeFirst(const Frame& f, V& v) {
+  TimeFirst<V> t(v);
+  visitFields(f, t);
+  t.pass = 1;
+  visitFields(f, t);
+}
+
+class CsvScan {
+ public:
+  explicit CsvScan(CsvLayout& layout) : layout_(layout) {}
+  template <class T>
+  void operator()(const FieldInfo&, const T&) {}
+  template <class T>
+  void operator()(const FieldInfo& i, const std::optional<T>& v) {
+    if (v && i.presence == Presence::kWhenSet && !layout_.has(i.key)) layout_.present.emplace_back(i.key);
+  }
+  void operator()(const FieldInfo&, const std::vector<FrameExtra>& extra) {
+    for (const auto& e : extra) {
+      auto& names = layout_.extra_names;
+      if (std::find(names.begin(), names.end(), e.name) == names.end()) names.push_back(e.name);
+    }
+  }
+
+ private:
+  CsvLayout& layout_;
+};
+
+class CsvHeader {
+ public:
+  explicit CsvHeader(const CsvLayout& layout) : layout_(layout) {}
+  void operator()(const FieldInfo& i, const std::int64_t&) { names(i, {""}); }
+  void operator()(const FieldInfo& i, const std::size_t&) { names(i, {""}); }
+  void operator()(const FieldInfo& i, const double&) { names(i, {""}); }
+  void operator()(const FieldInfo& i, const bool&) { names(i, {""}); }
+  void operator()(const FieldInfo& i, const Eigen::Vector3d&) { names(i, {"_x", "_y", "_z"}); }
+  void operator()(const FieldInfo& i, const vehicle::Command&) {
+    names(i, {"_roll", "_pitch", "_yaw_rate", "_thrust"});
+  }
+  void operator()(const FieldInfo& i, const std::array<double, 4>&) { names(i, {"_0", "_1", "_2", "_3"}); }
+  template <class T>
+  void operator()(const FieldInfo& i, const std::optional<T>&) {
+    if (i.presence == Presence::kAlways || layout_.has(i.key)) (*this)(i, T{});
+  }
+  void operator()(const FieldInfo&, const std::vector<FrameExtra>&) {
+    for (const auto& name : layout_.extra_names) {
+      // A component's name that equals a frame column is told apart rather than duplicated.
+      columns.push_back(std::find(columns.begin(), columns.end(), name) == columns.end() ? name : "extra." + name);
+    }
+  }
+  std::vector<std::string> columns;
+
+ private:
+  void names(const FieldInfo& i, std::initializer_list<const char*> suffixes) {
+    if (i.columns) {
+      std::string_view list = i.columns;
+      for (std::size_t at = 0;;) {
+        const std::size_t comma = list.find(',', at);
+        columns.emplace_back(list.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at));
+        if (comma == std::string_view::npos) break;
+        at = comma + 1;
+      }
+      return;
+    }
+    for (const char* s : suffixes) columns.push_back(std::string(i.key) + s);
+  }
+  const CsvLayout& layout_;
+};
+
+template <class T>
+constexpr std::size_t kColumns = 1;
+template <>
+constexpr std::size_t kColumns<Eigen::Vector3d> = 3;
+template <>
+constexpr std::size_t kColumns<vehicle::Command> = 4;
+template <>
+constexpr std::size_t kColumns<std::array<double, 4>> = 4;
+
+class CsvRow {
+ public:
+  CsvRow(const CsvLayout& layout, std::string& out) : layout_(layout), out_(out) {}
+  void operator()(const FieldInfo&, const std::int64_t& v) { put(std::to_string(v)); }
+  void operator()(const FieldInfo&, const std::size_t& v) { put(std::to_string(v)); }
+  void operator()(const FieldInfo&, const double& v) { put(num(v)); }
+  void operator()(const FieldInfo&, const bool& v) { put(v ? "1" : "0"); }
+  void operator()(const FieldInfo&, const Eigen::Vector3d& v) {
+    for (int k = 0; k < 3; ++k) put(num(v[k]));
+  }
+  void operator()(const FieldInfo&, const vehicle::Command& c) {
+    for (double v : {c.roll_rad, c.pitch_rad, c.yaw_rate_radps, c.thrust_n}) put(num(v));
+  }
+  void operator()(const FieldInfo&, const std::array<double, 4>& a) {
+    for (double v : a) put(num(v));
+  }
+  template <class T>
+  void operator()(const FieldInfo& i, const std::optional<T>& v) {
+    if (i.presence == Presence::kWhenSet && !layout_.has(i.key)) return;
+    if (v) {
+      (*this)(i, *v);
+      return;
+    }
+    for (std::size_t k = 0; k < kColumns<T>; ++k) put("");
+  }
+  void operator()(const FieldInfo&, const std::vector<FrameExtra>& extra) {
+    for (const auto& name : layout_.extra_names) {
+      const auto it = std::find_if(extra.begin(), extra.end(), [&](const FrameExtra& e) { return e.name == name; });
+      put(it == extra.end() ? "" : cell(it->value));
+    }
+  }
+  void endRow() { out_ += '\n'; }
+
+ private:
+  void put(const std::string& text) {
+    if (cells_++ > 0) out_ += ',';
+    out_ += text;
+  }
+  const CsvLayout& layout_;
+  std::string& out_;
+  std::size_t cells_ = 0;
+};
+
+}  // namespace
+
 std::string framesCsv(const Session& s) {
-  std::string out =
-      "t,tick,x,y,z,vx,vy,vz,roll,pitch,yaw,"
-      "pilot_roll,pilot_pitch,pilot_yaw_rate,pilot_thrust,raw_roll,raw_pitch,raw_yaw,raw_throttle,"
-      "assist_roll,assist_pitch,assist_thrust,total_roll,total_pitch,total_yaw_rate,total_thrust,"
-      "f_rep_x,f_rep_y,f_rep_z,f_capped_x,f_capped_y,f_capped_z,n_points,n_in_soi,n_nonfinite,"
-      "closest_point,clearance,in_contact,pilot_connected,sensor_valid\n";
-  out.reserve(out.size() + s.frames.size() * 400);
+  // Rows: a strictly increasing time column (PlotJuggler, pandas indexes).
+  std::vector<const Frame*> rows;
   double last_t = -std::numeric_limits<double>::infinity();
   for (const auto& f : s.frames) {
-    if (!(f.t_s > last_t)) continue;  // a strictly increasing time column (PlotJuggler, pandas indexes)
+    if (!(f.t_s > last_t)) continue;
     last_t = f.t_s;
-    auto add = [&](double v) { out.append(num(v)).append(","); };
-    add(f.t_s);
-    out.append(std::to_string(f.tick)).append(",");
-    for (const auto* v : {&f.p_WB, &f.v_WB_W, &f.rpy_rad}) add((*v)[0]), add((*v)[1]), add((*v)[2]);
-    add(f.pilot.roll_rad), add(f.pilot.pitch_rad), add(f.pilot.yaw_rate_radps), add(f.pilot.thrust_n);
-    for (double r : f.pilot_raw) add(r);
-    add(f.avoidance.roll_rad), add(f.avoidance.pitch_rad), add(f.avoidance.thrust_n);
-    add(f.total.roll_rad), add(f.total.pitch_rad), add(f.total.yaw_rate_radps), add(f.total.thrust_n);
-    for (const auto* v : {&f.F_rep_B, &f.F_capped_B}) add((*v)[0]), add((*v)[1]), add((*v)[2]);
-    for (std::size_t n : {f.n_points, f.n_in_soi, f.n_nonfinite}) out.append(std::to_string(n)).append(",");
-    out.append(cell(f.closest_point_m)).append(",").append(cell(f.clearance_m)).append(",");
-    out.append(f.in_contact ? "1," : "0,").append(f.pilot_connected ? "1," : "0,").append(f.sensor_valid ? "1\n" : "0\n");
+    rows.push_back(&f);
+  }
+  CsvLayout layout;
+  CsvScan scan(layout);
+  for (const Frame* f : rows) visitFields(*f, scan);
+
+  CsvHeader header(layout);
+  visitTimeFirst(Frame{}, header);
+  std::string out;
+  for (std::size_t k = 0; k < header.columns.size(); ++k) out.append(k ? "," : "").append(header.columns[k]);
+  out += '\n';
+  out.reserve(out.size() + rows.size() * 420);
+  for (const Frame* f : rows) {
+    CsvRow row(layout, out);
+    visitTimeFirst(*f, row);
+    row.endRow();
   }
   return out;
 }

@@ -6,11 +6,14 @@
 
 namespace pav::recordings::detail {
 
-nlohmann::json parseFile(const std::string& path) {
+namespace {
+
+template <class Json>
+Json parse(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the file");
   try {
-    return nlohmann::json::parse(in);
+    return Json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte points at the offending character; the message says what was expected.
     throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
@@ -18,6 +21,12 @@ nlohmann::json parseFile(const std::string& path) {
     throw ConfigError(path, "", "", std::string("unreadable JSON: ") + e.what());  // e.g. a number overflowing a double
   }
 }
+
+}  // namespace
+
+nlohmann::json parseFile(const std::string& path) { return parse<nlohmann::json>(path); }
+
+nlohmann::ordered_json parseFileOrdered(const std::string& path) { return parse<nlohmann::ordered_json>(path); }
 
 bool numberOk(double v, const std::string& rule) {
   if (!std::isfinite(v)) return false;

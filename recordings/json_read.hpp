@@ -14,6 +14,8 @@ namespace pav::recordings::detail {
 
 /// Parses a whole file; a missing file or malformed JSON is a ConfigError.
 nlohmann::json parseFile(const std::string& path);
+/// The same, keeping the order of object keys (a session: the order of a frame's extra fields).
+nlohmann::ordered_json parseFileOrdered(const std::string& path);
 
 class ObjectReader {
  public:

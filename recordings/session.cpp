@@ -1,10 +1,12 @@
 #include "recordings/session.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "recordings/atomic_file.hpp"
+#include "recordings/frame_fields.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/session_json.hpp"
 
@@ -20,9 +22,58 @@ json optionalJson(const std::optional<double>& v) { return v ? json(*v) : json(n
 // Frames are most of a session's bytes and of its write time, so they are
 // formatted directly: std::to_chars gives the shortest text that reads back
 // to the same double (what nlohmann writes too), without building a DOM.
+// A visitor of frame_fields.hpp: one overload per member type.
 class FrameWriter {
  public:
   explicit FrameWriter(std::string& out) : out_(out) {}
+
+  void operator()(const FieldInfo& i, std::int64_t v) { key(i.key).integer(v); }
+  void operator()(const FieldInfo& i, std::size_t v) { key(i.key).integer(static_cast<long long>(v)); }
+  void operator()(const FieldInfo& i, double v) { key(i.key).num(v); }
+  void operator()(const FieldInfo& i, bool v) { key(i.key).raw(v ? "true" : "false"); }
+  void operator()(const FieldInfo& i, const Eigen::Vector3d& v) { key(i.key).vec(v); }
+  void operator()(const FieldInfo& i, const vehicle::Command& c) {
+    key(i.key).raw("{\"roll\":").num(c.roll_rad).raw(",\"pitch\":").num(c.pitch_rad).raw(",\"yaw_rate\":");
+    num(c.yaw_rate_radps).raw(",\"thrust\":").num(c.thrust_n).raw("}");
+  }
+  void operator()(const FieldInfo& i, const std::array<double, 4>& a) {
+    key(i.key).raw("[").num(a[0]).raw(",").num(a[1]).raw(",").num(a[2]).raw(",").num(a[3]).raw("]");
+  }
+  template <class T>
+  void operator()(const FieldInfo& i, const std::optional<T>& v) {
+    if (v) {
+      (*this)(i, *v);
+    } else if (i.presence == Presence::kAlways) {
+      key(i.key).raw("null");  // absent values are null, never a number
+    }
+  }
+  void operator()(const FieldInfo& i, const std::vector<FrameExtra>& extra) {
+    if (extra.empty()) return;
+    key(i.key);
+    char sep = '{';
+    for (const auto& e : extra) {
+      out_ += sep;
+      sep = ',';
+      // Valid names need no escaping; anything else is escaped so the line stays JSON (the reader refuses it).
+      if (validExtraName(e.name)) {
+        out_ += '"';
+        out_ += e.name;
+        out_ += "\":";
+      } else {
+        out_ += json(e.name).dump() + ":";
+      }
+      if (e.value) {
+        num(*e.value);
+      } else {
+        raw("null");
+      }
+    }
+    out_ += '}';
+  }
+
+  void begin() { first_ = true; }
+  void end() { out_ += first_ ? "{}" : "}"; }
+
   FrameWriter& key(const char* k) {
     out_ += first_ ? "{\"" : ",\"";
     first_ = false;
@@ -50,26 +101,16 @@ class FrameWriter {
     out_.append(buf, r.ptr);
     return *this;
   }
-  FrameWriter& boolean(bool v) {
-    out_ += v ? "true" : "false";
-    return *this;
-  }
-  FrameWriter& optional(const std::optional<double>& v) { return v ? num(*v) : raw("null"); }
   FrameWriter& vec(const Eigen::Vector3d& v) {
     out_ += '[';
     num(v.x()).raw(",").num(v.y()).raw(",").num(v.z());
     out_ += ']';
     return *this;
   }
-  FrameWriter& command(const vehicle::Command& c) {
-    raw("{\"roll\":").num(c.roll_rad).raw(",\"pitch\":").num(c.pitch_rad).raw(",\"yaw_rate\":");
-    return num(c.yaw_rate_radps).raw(",\"thrust\":").num(c.thrust_n).raw("}");
-  }
   FrameWriter& raw(const char* text) {
     out_ += text;
     return *this;
   }
-  void end() { out_ += '}'; }
 
  private:
   std::string& out_;
@@ -78,22 +119,35 @@ class FrameWriter {
 
 void appendFrame(std::string& out, const Frame& f) {
   FrameWriter w(out);
-  w.key("tick").integer(f.tick).key("t").num(f.t_s);
-  w.key("position").vec(f.p_WB).key("velocity").vec(f.v_WB_W).key("attitude_rpy").vec(f.rpy_rad);
-  w.key("pilot").command(f.pilot).key("avoidance").command(f.avoidance).key("total").command(f.total);
-  w.key("pilot_raw").raw("[").num(f.pilot_raw[0]).raw(",").num(f.pilot_raw[1]).raw(",").num(f.pilot_raw[2]);
-  w.raw(",").num(f.pilot_raw[3]).raw("]");
-  w.key("pilot_connected").boolean(f.pilot_connected).key("sensor_valid").boolean(f.sensor_valid);
-  w.key("f_rep").vec(f.F_rep_B).key("f_capped").vec(f.F_capped_B);
-  w.key("n_points").integer(static_cast<long long>(f.n_points));
-  w.key("n_in_soi").integer(static_cast<long long>(f.n_in_soi));
-  w.key("n_nonfinite").integer(static_cast<long long>(f.n_nonfinite));
-  w.key("closest_point").optional(f.closest_point_m).key("clearance").optional(f.clearance_m);
-  w.key("in_contact").boolean(f.in_contact);
-  if (f.F_rep_C) w.key("f_rep_optical").vec(*f.F_rep_C);
-  if (f.control_C) w.key("control_optical").vec(*f.control_C);
+  visitFields(f, w);
   w.end();
 }
+
+// Each field of a frame as the file writes it, by key (an extra as "extra.NAME"); fields not written are not
+// listed.
+class FieldTexts {
+ public:
+  template <class T>
+  void operator()(const FieldInfo& i, const T& v) {
+    std::string text;
+    FrameWriter w(text);
+    w(i, v);
+    if (text.empty()) return;
+    // "{"key":VALUE" -> VALUE
+    fields.emplace_back(i.key, text.substr(std::string_view(i.key).size() + 4));
+  }
+  void operator()(const FieldInfo&, const std::vector<FrameExtra>& extra) {
+    for (const auto& e : extra) fields.emplace_back("extra." + e.name, e.value ? num(*e.value) : "null");
+  }
+  std::vector<std::pair<std::string, std::string>> fields;
+
+ private:
+  static std::string num(double v) {
+    std::string text;
+    FrameWriter(text).num(v);
+    return text;
+  }
+};
 
 json metricsJson(const Metrics& m) {
   return {{"min_separation", optionalJson(m.min_separation_m)},
@@ -189,13 +243,25 @@ std::string sessionJson(const Session& s) {
 std::string frameText(const Frame& f) { return detail::frameLine(f); }
 
 std::string frameDifference(const Frame& a, const Frame& b) {
-  const std::string ta = detail::frameLine(a), tb = detail::frameLine(b);
-  if (ta == tb) return {};
-  const json ja = json::parse(ta), jb = json::parse(tb);
-  for (const auto& [key, value] : ja.items()) {
-    if (jb[key].dump() != value.dump()) return key + ": recorded " + value.dump() + ", replayed " + jb[key].dump();
+  if (detail::frameLine(a) == detail::frameLine(b)) return {};
+  FieldTexts ta, tb;
+  visitFields(a, ta);
+  visitFields(b, tb);
+  // Only what the recorded frame has is compared: a field added later is absent there, not different.
+  for (const auto& [key, value] : ta.fields) {
+    const auto it = std::find_if(tb.fields.begin(), tb.fields.end(), [&](const auto& f) { return f.first == key; });
+    const std::string replayed = it == tb.fields.end() ? "(absent)" : it->second;
+    if (replayed != value) return key + ": recorded " + value + ", replayed " + replayed;
   }
-  return "frame text differs";
+  return {};
+}
+
+bool validExtraName(std::string_view name) {
+  if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
+  for (char c : name) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.')) return false;
+  }
+  return true;
 }
 
 void writeSession(const Session& session, const std::string& path) {

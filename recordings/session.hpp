@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "recordings/scenario.hpp"
@@ -15,7 +16,15 @@
 
 namespace pav::recordings {
 
-/// One control tick of everything the loop computed.
+/// A frame field written by a session component (haptics, traffic, lessons, a test's component), not by the
+/// loop. Names match ^[a-z][a-z0-9_.]*$ ("haptics.force_n"; validExtraName); an absent value is written as null.
+struct FrameExtra {
+  std::string name;
+  std::optional<double> value;
+};
+
+/// One control tick of everything the loop computed. Its fields are described once, with their keys, units
+/// and meanings, in recordings/frame_fields.hpp: the writer, reader, frameDifference and CSV export follow it.
 struct Frame {
   std::int64_t tick = 0;  // physics ticks since the start
   double t_s = 0.0;
@@ -29,13 +38,20 @@ struct Frame {
   Eigen::Vector3d F_rep_B = Eigen::Vector3d::Zero();         // eq 13
   Eigen::Vector3d F_capped_B = Eigen::Vector3d::Zero();      // after the F_max cap
   std::size_t n_points = 0, n_in_soi = 0, n_nonfinite = 0;
+  // Points of U approaching with r <= r_m (avoidance::CloudField::n_beyond_braking). Absent in sessions
+  // recorded before it existed.
+  std::optional<std::size_t> n_beyond_braking;
   std::optional<double> closest_point_m;  // nearest cloud point, any bearing; none for an empty cloud
   std::optional<double> clearance_m;      // vehicle hull to the nearest obstacle surface; none without obstacles
   bool in_contact = false;
   // Camera experiments (pavtrainer experiment): eq 13's force and the converter's inputs on the left camera's
   // optical axes (x right, y down, z forward); written only when present.
   std::optional<Eigen::Vector3d> F_rep_C, control_C;
+  std::vector<FrameExtra> extra;  // the components' fields, in their order; written last, only when non-empty
 };
+
+/// True when name can be a FrameExtra name: ^[a-z][a-z0-9_.]*$ (what the schema allows, safe as a CSV column).
+bool validExtraName(std::string_view name);
 
 /// Something that happened at a tick (types: docs/session-format.md).
 struct Event {
@@ -120,7 +136,9 @@ std::string sessionJson(const Session& session);
 std::string frameText(const Frame& frame);
 
 /// The first field in which two frames differ bit for bit (as written to a file: NaN and null alike), as
-/// "key: recorded VALUE, replayed VALUE"; empty when identical.
+/// "key: recorded VALUE, replayed VALUE" (an extra as "extra.NAME"); empty when identical. A field the recorded
+/// frame lacks (written only when set, like n_beyond_braking in a session older than it) is not compared, so
+/// sessions recorded before a field existed still replay.
 std::string frameDifference(const Frame& recorded, const Frame& replayed);
 
 }  // namespace pav::recordings

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "recordings/config_error.hpp"
+#include "recordings/frame_fields.hpp"
 #include "recordings/json_read.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/params_json.hpp"
@@ -18,102 +19,127 @@
 namespace pav::recordings {
 
 using nlohmann::json;
+using ojson = nlohmann::ordered_json;
 
 namespace detail {
 namespace {
 
-const json& member(const json& j, const char* key, const std::string& file, const std::string& where) {
+template <class J>
+const J& member(const J& j, const char* key, const std::string& file, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw ConfigError(file, where + "." + key, "(missing)", "is required");
   return j.at(key);
 }
 
-double number(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
+template <class J>
+double number(const J& j, const char* key, const std::string& file, const std::string& where) {
+  const J& v = member(j, key, file, where);
   if (!v.is_number()) throw ConfigError(file, where + "." + key, v.dump(), "must be a number");
-  return v.get<double>();
+  return v.template get<double>();
 }
 
 // NaN and infinity are written as null: read back as NaN so a replay compares them as written.
-double numberOrNull(const json& v, const std::string& file, const std::string& field) {
+template <class J>
+double numberOrNull(const J& v, const std::string& file, const std::string& field) {
   if (v.is_null()) return std::nan("");
   if (!v.is_number()) throw ConfigError(file, field, v.dump(), "must be a number or null");
-  return v.get<double>();
+  return v.template get<double>();
 }
 
-std::optional<double> optionalNumber(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
-  if (v.is_null()) return std::nullopt;
-  return numberOrNull(v, file, where + "." + key);
-}
-
-Eigen::Vector3d vec3(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
-  if (!v.is_array() || v.size() != 3) throw ConfigError(file, where + "." + key, v.dump(), "must be [x, y, z]");
-  Eigen::Vector3d out;
-  for (int i = 0; i < 3; ++i) out[i] = numberOrNull(v[static_cast<std::size_t>(i)], file, where + "." + key);
-  return out;
-}
-
-vehicle::Command command(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& c = member(j, key, file, where);
-  const std::string w = where + "." + key;
-  return {number(c, "roll", file, w), number(c, "pitch", file, w), number(c, "yaw_rate", file, w),
-          number(c, "thrust", file, w)};
-}
-
-bool boolean(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
+template <class J>
+bool boolean(const J& j, const char* key, const std::string& file, const std::string& where) {
+  const J& v = member(j, key, file, where);
   if (!v.is_boolean()) throw ConfigError(file, where + "." + key, v.dump(), "must be true or false");
-  return v.get<bool>();
+  return v.template get<bool>();
 }
 
-std::size_t count(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
-  if (!v.is_number_unsigned()) throw ConfigError(file, where + "." + key, v.dump(), "must be an integer >= 0");
-  return v.get<std::size_t>();
-}
-
-std::string text(const json& j, const char* key, const std::string& file, const std::string& where) {
-  const json& v = member(j, key, file, where);
+template <class J>
+std::string text(const J& j, const char* key, const std::string& file, const std::string& where) {
+  const J& v = member(j, key, file, where);
   if (!v.is_string()) throw ConfigError(file, where + "." + key, v.dump(), "must be a string");
-  return v.get<std::string>();
+  return v.template get<std::string>();
 }
+
+// A visitor of frame_fields.hpp: each field from its key, with the rules the writer's output satisfies.
+class FrameReader {
+ public:
+  FrameReader(const ojson& j, const std::string& file, const std::string& where) : j_(j), file_(file), where_(where) {}
+
+  void operator()(const FieldInfo& i, std::int64_t& v) {
+    const ojson& x = member(j_, i.key, file_, where_);
+    if (!x.is_number_integer()) fail(i, x, "must be an integer");
+    v = x.get<std::int64_t>();
+  }
+  void operator()(const FieldInfo& i, std::size_t& v) {
+    const ojson& x = member(j_, i.key, file_, where_);
+    if (!x.is_number_unsigned()) fail(i, x, "must be an integer >= 0");
+    v = x.get<std::size_t>();
+  }
+  void operator()(const FieldInfo& i, double& v) { v = number(j_, i.key, file_, where_); }
+  void operator()(const FieldInfo& i, bool& v) { v = boolean(j_, i.key, file_, where_); }
+  void operator()(const FieldInfo& i, Eigen::Vector3d& v) {
+    const ojson& x = member(j_, i.key, file_, where_);
+    if (!x.is_array() || x.size() != 3) fail(i, x, "must be [x, y, z]");
+    for (int k = 0; k < 3; ++k) v[k] = numberOrNull(x[static_cast<std::size_t>(k)], file_, field(i));
+  }
+  void operator()(const FieldInfo& i, vehicle::Command& c) {
+    const ojson& x = member(j_, i.key, file_, where_);
+    const std::string w = field(i);
+    c = {number(x, "roll", file_, w), number(x, "pitch", file_, w), number(x, "yaw_rate", file_, w),
+         number(x, "thrust", file_, w)};
+  }
+  void operator()(const FieldInfo& i, std::array<double, 4>& a) {
+    const ojson& x = member(j_, i.key, file_, where_);
+    if (!x.is_array() || x.size() != 4) fail(i, x, "must be 4 numbers");
+    for (std::size_t k = 0; k < 4; ++k) a[k] = numberOrNull(x[k], file_, field(i));
+  }
+  template <class T>
+  void operator()(const FieldInfo& i, std::optional<T>& v) {
+    v.reset();
+    if (i.presence == Presence::kWhenSet) {
+      if (!j_.contains(i.key)) return;  // an older session, or one without this kind of data
+    } else if (member(j_, i.key, file_, where_).is_null()) {
+      return;
+    }
+    T value{};
+    (*this)(i, value);
+    v = value;
+  }
+  void operator()(const FieldInfo& i, std::vector<FrameExtra>& extra) {
+    extra.clear();
+    if (!j_.contains(i.key)) return;
+    const ojson& x = j_.at(i.key);
+    if (!x.is_object()) fail(i, x, "must be an object of {name: number or null}");
+    for (const auto& [name, value] : x.items()) {
+      const std::string w = field(i) + "." + name;
+      if (!validExtraName(name)) throw ConfigError(file_, w, value.dump(), "is not a field name ([a-z][a-z0-9_.]*)");
+      std::optional<double> number;
+      if (!value.is_null()) number = numberOrNull(value, file_, w);
+      extra.push_back({name, number});
+    }
+  }
+
+ private:
+  std::string field(const FieldInfo& i) const { return where_ + "." + i.key; }
+  [[noreturn]] void fail(const FieldInfo& i, const ojson& value, const char* rule) const {
+    throw ConfigError(file_, field(i), value.dump(), rule);
+  }
+  const ojson& j_;
+  const std::string& file_;
+  const std::string& where_;
+};
 
 }  // namespace
 
-Frame frameFromJson(const json& j, const std::string& file, const std::string& where) {
+Frame frameFromJson(const ojson& j, const std::string& file, const std::string& where) {
   if (!j.is_object()) throw ConfigError(file, where, j.dump().substr(0, 80), "must be a frame object");
   Frame f;
-  const json& tick = member(j, "tick", file, where);
-  if (!tick.is_number_integer()) throw ConfigError(file, where + ".tick", tick.dump(), "must be an integer");
-  f.tick = tick.get<std::int64_t>();
-  f.t_s = number(j, "t", file, where);
-  f.p_WB = vec3(j, "position", file, where);
-  f.v_WB_W = vec3(j, "velocity", file, where);
-  f.rpy_rad = vec3(j, "attitude_rpy", file, where);
-  f.pilot = command(j, "pilot", file, where);
-  f.avoidance = command(j, "avoidance", file, where);
-  f.total = command(j, "total", file, where);
-  const json& raw = member(j, "pilot_raw", file, where);
-  if (!raw.is_array() || raw.size() != 4) throw ConfigError(file, where + ".pilot_raw", raw.dump(), "must be 4 numbers");
-  for (std::size_t i = 0; i < 4; ++i) f.pilot_raw[i] = numberOrNull(raw[i], file, where + ".pilot_raw");
-  f.pilot_connected = boolean(j, "pilot_connected", file, where);
-  f.sensor_valid = boolean(j, "sensor_valid", file, where);
-  f.F_rep_B = vec3(j, "f_rep", file, where);
-  f.F_capped_B = vec3(j, "f_capped", file, where);
-  f.n_points = count(j, "n_points", file, where);
-  f.n_in_soi = count(j, "n_in_soi", file, where);
-  f.n_nonfinite = count(j, "n_nonfinite", file, where);
-  f.closest_point_m = optionalNumber(j, "closest_point", file, where);
-  f.clearance_m = optionalNumber(j, "clearance", file, where);
-  f.in_contact = boolean(j, "in_contact", file, where);
-  if (j.contains("f_rep_optical")) f.F_rep_C = vec3(j, "f_rep_optical", file, where);  // experiment sessions
-  if (j.contains("control_optical")) f.control_C = vec3(j, "control_optical", file, where);
+  FrameReader reader(j, file, where);
+  visitFields(f, reader);
   return f;
 }
 
-Event eventFromJson(const json& j, const std::string& file, const std::string& where) {
-  const json& tick = member(j, "tick", file, where);
+Event eventFromJson(const ojson& j, const std::string& file, const std::string& where) {
+  const ojson& tick = member(j, "tick", file, where);
   if (!tick.is_number_integer()) throw ConfigError(file, where + ".tick", tick.dump(), "must be an integer");
   return {tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
@@ -152,15 +178,15 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
 }  // namespace detail
 
 Session readSession(const std::string& path) {
-  const json j = detail::parseFile(path);
+  const ojson j = detail::parseFileOrdered(path);  // ordered: a frame's extra fields keep their order
   Session s;
   if (!j.is_object()) throw ConfigError(path, "(top level)", j.dump().substr(0, 80), "is not a session object");
   for (const char* key : {"header", "frames", "events", "summary"}) {
     if (!j.contains(key)) throw ConfigError(path, key, "(missing)", "is required: not a complete session");
   }
-  detail::headerFromJson(j["header"], path, "header", s);
-  const json& frames = j["frames"];
-  const json& events = j["events"];
+  detail::headerFromJson(json(j["header"]), path, "header", s);
+  const ojson& frames = j["frames"];
+  const ojson& events = j["events"];
   if (!frames.is_array()) throw ConfigError(path, "frames", frames.dump().substr(0, 80), "must be an array");
   if (!events.is_array()) throw ConfigError(path, "events", events.dump().substr(0, 80), "must be an array");
   s.frames.reserve(frames.size());
@@ -261,9 +287,9 @@ Recovery recoverJournal(const std::string& path) {
     const bool last = in.peek() == std::char_traits<char>::eof();
     const bool complete = !in.eof();  // getline hit a newline: the line was written whole
     const std::string where = "line " + std::to_string(rec.lines);
-    json j;
+    ojson j;
     try {
-      j = json::parse(line);
+      j = ojson::parse(line);
     } catch (const json::exception& e) {
       if (last && had_header) {  // the process died mid-write: drop it and say so
         rec.torn_last_line = true;
@@ -280,7 +306,7 @@ Recovery recoverJournal(const std::string& path) {
       if (j.value("version", 0) != 1) {
         throw ConfigError(path, where + ".version", j.value("version", json()).dump(), "unknown journal version");
       }
-      detail::headerFromJson(j.value("header", json()), path, where + ".header", rec.session);
+      detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", rec.session);
       had_header = true;
     } else if (j.is_object() && j.contains("frame")) {
       rec.session.frames.push_back(detail::frameFromJson(j["frame"], path, where + ".frame"));

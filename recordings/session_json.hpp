@@ -13,8 +13,9 @@ std::string frameLine(const Frame& f);  // one line, no newline
 std::string eventLine(const Event& e);
 
 /// Parsing back; `where` names the place for errors ("frames[12]", "line 40").
-Frame frameFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
-Event eventFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
+/// Frames and events come from ordered JSON, which keeps the order of a frame's extra fields.
+Frame frameFromJson(const nlohmann::ordered_json& j, const std::string& file, const std::string& where);
+Event eventFromJson(const nlohmann::ordered_json& j, const std::string& file, const std::string& where);
 /// Header fields into s (scenario included). Checks format and version.
 void headerFromJson(const nlohmann::json& j, const std::string& file, const std::string& where, Session& s);
 

@@ -21,6 +21,7 @@ find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
+                      recordings/frame_fields_test.cpp
               LIBS pav_recordings pav_trainer nlohmann_json::nlohmann_json valijson)
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
 pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
@@ -34,7 +35,8 @@ pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.
                                  input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
               LIBS pav_input pav_trainer SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
-# (GCC bug 105329); only that file is exempted.
+# (GCC bug 105329); only the files that include it are exempted.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(recordings/schema_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()

@@ -44,6 +44,7 @@ void recordCloud(recordings::Frame& f, const avoidance::CloudField& cloud, const
   f.n_points = cloud.n_points;
   f.n_in_soi = cloud.n_in_set;
   f.n_nonfinite = cloud.n_nonfinite;
+  f.n_beyond_braking = cloud.n_beyond_braking;
   if (std::isfinite(cloud.closest_m)) f.closest_point_m = cloud.closest_m;
 }
 

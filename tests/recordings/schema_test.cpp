@@ -1,41 +1,13 @@
 // Real sessions against the published JSON Schema, with a real validator (valijson).
 #include <catch2/catch.hpp>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <valijson/adapters/nlohmann_json_adapter.hpp>
-#include <valijson/schema.hpp>
-#include <valijson/schema_parser.hpp>
-#include <valijson/validator.hpp>
 
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
+#include "schema_validator.hpp"
 #include "trainer/session_loop.hpp"
 
-namespace {
-
-struct SchemaValidator {
-  valijson::Schema schema;
-  SchemaValidator() {
-    std::ifstream in(PAV_SOURCE_DIR "/assets/schema/session-v1.schema.json");
-    const auto doc = nlohmann::json::parse(in);
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    parser.populateSchema(valijson::adapters::NlohmannJsonAdapter(doc), schema);
-  }
-  std::string errors(const nlohmann::json& j) const {
-    valijson::Validator validator;
-    valijson::ValidationResults results;
-    if (validator.validate(schema, valijson::adapters::NlohmannJsonAdapter(j), &results)) return {};
-    std::string out;
-    valijson::ValidationResults::Error e;
-    while (results.popError(e)) {
-      for (const auto& p : e.context) out.append(p);
-      out.append(": ").append(e.description).append("\n");
-    }
-    return out;
-  }
-};
-
-}  // namespace
+using pav::test::SchemaValidator;
 
 TEST_CASE("a real head-on session validates against session-v1.schema.json", "[functional]") {
   auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
