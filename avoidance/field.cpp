@@ -112,6 +112,7 @@ void finish(CloudField& acc) {
 
 void validate(const FieldParams& p) {
   require(std::isfinite(p.mu) && p.mu > 0.0, "mu", p.mu, "must be a positive number");
+  require(p.mu <= std::numeric_limits<float>::max(), "mu", p.mu, "must fit the float kernel (at most FLT_MAX)");
   require(std::isfinite(p.a_max_mps2) && p.a_max_mps2 > 0.0, "a_max", p.a_max_mps2, "must be a positive number [m/s^2]");
   require(std::isfinite(p.r_soi_m) && p.r_soi_m > 0.0, "r_soi", p.r_soi_m, "must be a positive radius [m]");
   require(std::isfinite(p.fov_h_deg) && p.fov_h_deg > 0.0 && p.fov_h_deg <= 360.0, "fov_h_deg", p.fov_h_deg,
@@ -119,7 +120,16 @@ void validate(const FieldParams& p) {
   require(std::isfinite(p.fov_v_deg) && p.fov_v_deg > 0.0 && p.fov_v_deg <= 360.0, "fov_v_deg", p.fov_v_deg,
           "must be in (0, 360] [deg]");
   require(std::isfinite(p.min_gap_m) && p.min_gap_m > 0.0, "min_gap", p.min_gap_m, "must be a positive distance [m]");
+  if (const double floor = minGapFloor_m(p.mu); !(p.min_gap_m >= floor)) {
+    std::ostringstream rule;
+    rule.precision(3);
+    rule << "must be at least " << floor << " m for mu = " << p.mu
+         << " (sqrt(mu / sqrt(FLT_MAX)): below it the float kernel's force overflows)";
+    require(false, "min_gap", p.min_gap_m, rule.str().c_str());
+  }
 }
+
+double minGapFloor_m(double mu) { return std::sqrt(mu / std::sqrt(static_cast<double>(std::numeric_limits<float>::max()))); }
 
 PointField pointField(const FieldParams& params, const Eigen::Vector3d& p_BP_B, const Eigen::Vector3d& v_WB_B,
                       const Eigen::Vector3d& v_WP_B) {

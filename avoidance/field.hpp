@@ -29,9 +29,18 @@ struct FieldParams {
   FieldMode mode = FieldMode::kDynamic;
   // r - r_m is clamped to at least this while approaching, so a point inside
   // its braking distance (eq 3's infinite branch) keeps a finite force with
-  // the right direction; the converter saturates it.
+  // the right direction; the converter saturates it. At least minGapFloor_m(mu).
   double min_gap_m = 1e-3;
 };
+
+/// The smallest min_gap validate() accepts for this mu [m]: sqrt(mu / sqrt(FLT_MAX)), about 3.3e-9 m for
+/// mu = 20. It keeps the clamped weight mu / min_gap^2 of the float kernel at most sqrt(FLT_MAX) ~ 1.8e19,
+/// so the factors that follow it (1 + v/a, v^2 / (a r) with r >= 1 um, 1/r, 256 points summed per lane)
+/// have about 19 decades left before float overflows: the force of any finite cloud stays finite (at relative
+/// speeds below about 1000 m/s, where c_p = c_n / r peaks at w v^2 / (a r^2) for r = 1 um). Below it
+/// (about 2e-19 m for mu = 20) the weight alone overflows, the force becomes inf or NaN and the converter
+/// drops the whole correction.
+double minGapFloor_m(double mu);
 
 /// Throws std::invalid_argument naming the field and value if a parameter is out of range.
 void validate(const FieldParams& params);
@@ -59,7 +68,7 @@ struct CloudField {
   std::size_t n_points = 0;      // points handed in
   std::size_t n_in_set = 0;      // n = |U|
   std::size_t n_nonfinite = 0;   // skipped: NaN or infinite coordinates or velocities
-  std::size_t n_beyond_braking = 0;  // approaching points with r <= r_m
+  std::size_t n_beyond_braking = 0;  // members of U approaching with r <= r_m (sessions record it per frame)
   double closest_m = 0.0;        // nearest finite point at any bearing; +inf for an empty cloud
 };
 

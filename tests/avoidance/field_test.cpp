@@ -246,6 +246,76 @@ TEST_CASE("parameters are validated with the field's name", "[unit]") {
   REQUIRE_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("mu"));
 }
 
+TEST_CASE("min_gap has a floor from float limits; at it a point on its braking distance keeps a finite force",
+          "[unit]") {
+  using pav::avoidance::minGapFloor_m;
+  const double mu = GENERATE(20.0, 200.0, 1e6);
+  FieldParams params;
+  params.mu = mu;
+  params.a_max_mps2 = 4.0;  // with v = 2 m/s: r_m = 0.5 m, exact in float and double
+  params.fov_h_deg = params.fov_v_deg = 360.0;
+  const double floor = minGapFloor_m(mu);
+  // The clamped weight mu / floor^2 is sqrt(FLT_MAX), independent of mu.
+  CHECK(mu / (floor * floor) == Approx(std::sqrt(double(std::numeric_limits<float>::max()))).epsilon(1e-12));
+  params.min_gap_m = floor;
+  CHECK_NOTHROW(pav::avoidance::validate(params));
+  params.min_gap_m = std::nextafter(floor, 0.0);
+  CHECK_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("min_gap") && Catch::Contains("at least"));
+  params.min_gap_m = floor;
+
+  const Vector3d v(2.0, 0.0, 0.0);
+  // 2048 points on their braking distance (r - r_m = 0 exactly): 256 clamped forces summed in every float lane.
+  std::vector<Vector3f> cloud(2048, Vector3f(0.5f, 0.0f, 0.0f));
+  const auto fast = cloudField(params, cloud, v);
+  const auto ref = cloudFieldReference(params, cloud, v);
+  INFO("mu " << mu << ", floor " << floor);
+  CHECK(fast.n_beyond_braking == 2048);
+  CHECK(ref.n_beyond_braking == 2048);
+  REQUIRE(fast.force_total_B.allFinite());
+  // Straight ahead, approaching: all of eq 11 along -n, eq 12 zero. w (1 + v/a) per point, n = |U| divides.
+  const double expected = -mu / (floor * floor) * (1.0 + 2.0 / 4.0);
+  CHECK(ref.force_total_B.x() == Approx(expected).epsilon(1e-12));
+  CHECK(fast.force_total_B.x() == Approx(expected).epsilon(1e-5));
+  CHECK(fast.force_total_B.y() == 0.0);
+  CHECK(fast.force_total_B.z() == 0.0);
+
+  SECTION("two mirrored points inside it: the lateral parts cancel instead of giving inf - inf") {
+    const Vector3d fast_v(4.0, 0.0, 0.0);  // r_m = 2 m, both points well inside
+    const std::vector<Vector3f> pair{Vector3f(0.3f, 0.3f, 0.0f), Vector3f(0.3f, -0.3f, 0.0f)};
+    const auto c = cloudField(params, pair, fast_v);
+    const auto c_ref = cloudFieldReference(params, pair, fast_v);
+    CHECK(c.n_beyond_braking == 2);
+    REQUIRE(c.force_total_B.allFinite());
+    CHECK(std::abs(c.force_total_B.y()) <= 1e-6 * c.force_total_B.norm());
+    CHECK(c.force_total_B.normalized().dot(c_ref.force_total_B.normalized()) == Approx(1.0).epsilon(1e-9));
+    // What the floor prevents: with mu = 20 and min_gap = 1e-20 (validate refuses it) the weight overflows.
+    FieldParams below = params;
+    below.mu = 20.0;
+    below.min_gap_m = 1e-20;
+    CHECK_THROWS_WITH(pav::avoidance::validate(below), Catch::Contains("min_gap = 1e-20"));
+    CHECK_FALSE(cloudField(below, pair, fast_v).force_total_B.allFinite());
+  }
+}
+
+TEST_CASE("points inside their braking distance are counted alike by the float kernel and the reference", "[unit]") {
+  FieldParams params;
+  params.fov_h_deg = params.fov_v_deg = 360.0;
+  pav::test::Rng rng(77);
+  std::vector<Vector3f> cloud(3001);
+  for (auto& p : cloud) p = randomVector(rng, -1.5, 1.5).cast<float>();
+  const Vector3d v(4.0, 1.0, -0.5);  // r_m up to 1.7 m: many points inside
+  const auto ref = cloudFieldReference(params, cloud, v);
+  const auto fast = cloudField(params, cloud, v);
+  CHECK(ref.n_beyond_braking > 100);
+  CHECK(fast.n_beyond_braking == ref.n_beyond_braking);
+  std::size_t expected = 0;  // the definition, point by point in double
+  for (const auto& p : cloud) expected += pointField(params, p.cast<double>(), v).beyond_braking ? 1 : 0;
+  CHECK(ref.n_beyond_braking == expected);
+  params.mode = FieldMode::kStatic;  // no braking distance without relative velocity
+  CHECK(cloudField(params, cloud, v).n_beyond_braking == 0);
+  CHECK(cloudFieldReference(params, cloud, v).n_beyond_braking == 0);
+}
+
 #if defined(__x86_64__)
 #include "avoidance/field_kernel.hpp"
 
@@ -253,7 +323,9 @@ TEST_CASE("the SSE2 and AVX2 kernels give identical bits", "[unit]") {
   if (!pav::avoidance::detail::cpuHasAvx2()) SUCCEED("no AVX2 on this CPU: nothing to compare");
   pav::test::Rng rng(555);
   std::vector<float> xyz(3 * 4099);
-  for (auto& f : xyz) f = static_cast<float>(rng.uniform(-5.0, 7.0));
+  // Spread out, and close in (many points inside their braking distance, the min_gap clamp acting).
+  const double near = GENERATE(0.0, 1.0);
+  for (auto& f : xyz) f = static_cast<float>(near > 0.0 ? rng.uniform(-0.15, 0.3) : rng.uniform(-5.0, 7.0));
   xyz[30] = std::numeric_limits<float>::quiet_NaN();
   const bool dynamic = GENERATE(true, false);
   const pav::avoidance::detail::KernelParams k{1.5f, -0.3f, 0.2f, 20.0f, 0.2f, 0.1f, 5.0f, 1e-3f, 1e-12f,
@@ -269,8 +341,10 @@ TEST_CASE("the SSE2 and AVX2 kernels give identical bits", "[unit]") {
     CHECK(a.sv == b.sv);
     CHECK(a.closest == b.closest);
     CHECK(a.n_set == b.n_set);
+    CHECK(a.n_beyond == b.n_beyond);
     CHECK(a.n_bad == b.n_bad);
     CHECK(a.n_set > 100);
+    if (near > 0.0 && dynamic) CHECK(a.n_beyond > 50);
   }
 }
 #endif

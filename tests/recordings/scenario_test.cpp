@@ -81,6 +81,7 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
       {"bad_box", R"({"obstacles": [{"size": [1, 0, 1]}]})", "obstacles[0].size[1]", "0"},
       {"bad_pilot", R"({"pilot": {"type": "joystick"}})", "pilot.type", "joystick"},
       {"overflow", R"({"field": {"mu": 1e999}})", "", "1e999"},
+      {"min_gap_floor", R"({"field": {"min_gap": 1e-20}})", "field.min_gap", "1e-20"},
       {"bad_sensor", R"({"sensor": {"type": "lidar"}})", "sensor.type", "lidar"},
       {"bad_matcher", R"({"sensor": {"matcher": {"num_disparities": 60}}})", "matcher.num_disparities", "60"},
       {"bad_block", R"({"sensor": {"matcher": {"block_size": 4}}})", "matcher.block_size", "4"},
