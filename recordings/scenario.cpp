@@ -1,5 +1,9 @@
 #include "recordings/scenario.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
+#include "input/cruise_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/sensor_json.hpp"
@@ -9,6 +13,150 @@ namespace pav::recordings {
 using detail::ObjectReader;
 
 Scenario loadScenario(const std::string& path) { return detail::scenarioFromJson(detail::parseFile(path), path, ""); }
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& field, const json& value, const std::string& rule) {
+  throw std::invalid_argument(field + " = " + value.dump() + ": " + rule);
+}
+
+// Rules as ObjectReader::number spells them: "" any finite, ">0", ">=0".
+void number(const std::string& field, double v, const char* rule) {
+  if (detail::numberOk(v, rule)) return;
+  const std::string r = rule;
+  bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)),
+      r == ">0" ? "must be a finite number > 0" : r == ">=0" ? "must be a finite number >= 0" : "must be a finite number");
+}
+
+void vec3(const std::string& field, const Eigen::Vector3d& v, const char* rule) {
+  for (int i = 0; i < 3; ++i) number(field + "[" + std::to_string(i) + "]", v[i], rule);
+}
+
+void integer(const std::string& field, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) bad(field, v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+void fraction(const std::string& field, double v) {
+  if (!(std::isfinite(v) && v >= 0.0 && v <= 1.0)) bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)), "must be in [0, 1]");
+}
+
+// A module's validate() says "name = value: rule"; here it gains the scenario's section.
+template <class F>
+void within(const std::string& prefix, F&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefix + e.what());
+  }
+}
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+
+void validateVehicle(const vehicle::VehicleModel& m) {
+  number("vehicle.mass", m.mass_kg, ">0");
+  vec3("vehicle.inertia", m.inertia_kgm2, ">0");
+  number("vehicle.arm_radius", m.arm_radius_m, ">0");
+  number("vehicle.gravity", m.gravity_mps2, ">=0");
+  number("vehicle.drag_linear", m.drag_linear_nspm, ">=0");
+  number("vehicle.drag_quadratic", m.drag_quadratic_ns2pm2, ">=0");
+  number("vehicle.rotor_time_constant", m.rotor_time_constant_s, ">=0");
+  number("vehicle.yaw_moment_per_thrust", m.yaw_moment_per_thrust_m, ">0");
+  number("vehicle.max_thrust", m.limits.max_thrust_n, ">0");
+  const double tilt_deg = m.limits.max_tilt_rad * kDegPerRad;
+  number("vehicle.max_tilt_deg", tilt_deg, ">0");
+  if (tilt_deg >= 90.0) bad("vehicle.max_tilt_deg", tilt_deg, "must be below 90 deg");
+  number("vehicle.max_yaw_rate", m.limits.max_yaw_rate_radps, ">0");
+  number("vehicle.kp_tilt", m.gains.kp_tilt_nm_per_rad, ">=0");
+  number("vehicle.kd_tilt", m.gains.kd_tilt_nms_per_rad, ">=0");
+  number("vehicle.kp_yaw_rate", m.gains.kp_yaw_rate_nms_per_rad, ">=0");
+}
+
+void validateObstacle(const std::string& at, const ObstacleSpec& o) {
+  integer(at + ".id", o.id, 1, 1000000);
+  vec3(at + ".center", o.center_W, "");
+  vec3(at + ".size", o.size_m, ">0");
+  integer(at + ".points", o.n_points, 0, 10000000);
+  fraction(at + ".albedo", o.albedo);
+  vec3(at + ".velocity", o.velocity_W, "");
+  for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
+    const std::string w = at + ".waypoints[" + std::to_string(i) + "]";
+    number(w + ".t", o.waypoints[i].t_s, "");
+    vec3(w + ".center", o.waypoints[i].center_W, "");
+    if (i > 0 && o.waypoints[i].t_s <= o.waypoints[i - 1].t_s) {
+      bad(w + ".t", o.waypoints[i].t_s, "must be later than the previous waypoint's");
+    }
+  }
+  if (o.loop && o.waypoints.size() < 2) bad(at + ".loop", true, "needs at least two waypoints");
+  // A looped path that does not end where it starts would jump: a teleport for the kinematic body in ODE.
+  if (o.loop && (o.waypoints.back().center_W - o.waypoints.front().center_W).norm() > 1e-9) {
+    bad(at + ".loop", true, "needs a closed path: the last waypoint's centre must be the first's");
+  }
+}
+
+void validateSensor(const SensorSpec& s) {
+  number("sensor.rate_hz", s.rate_hz, ">=0");
+  number("sensor.latency_s", s.latency_s, ">=0");
+  number("sensor.max_age_s", s.max_age_s, ">0");
+  const auto& c = s.rig.camera;
+  integer("sensor.camera.width", c.width_px, 16, 8192);
+  integer("sensor.camera.height", c.height_px, 16, 8192);
+  number("sensor.camera.fov_h_deg", c.fov_h_deg, ">0");
+  if (c.fov_h_deg >= 170.0) bad("sensor.camera.fov_h_deg", c.fov_h_deg, "must be below 170 deg (pinhole)");
+  number("sensor.camera.baseline", s.rig.baseline_m, ">0");
+  vec3("sensor.camera.position", s.rig.p_BL_B, "");
+  vec3("sensor.camera.rpy_deg", s.rig.rpy_deg, "");
+  number("sensor.camera.near", s.near_m, ">0");
+  number("sensor.camera.far", s.far_m, ">0");
+  if (s.far_m <= s.near_m) bad("sensor.camera.far", s.far_m, "must be beyond near");
+  within("sensor.", [&] { avoidance::validate(s.matcher); });
+  within("sensor.", [&] { avoidance::validate(s.filter); });
+  number("sensor.depth_noise.sigma", s.noise_sigma_m, ">=0");
+  number("sensor.depth_noise.sigma_quadratic", s.noise_quadratic_per_m, ">=0");
+  fraction("sensor.depth_noise.dropout", s.dropout);
+  number("sensor.image_noise.sigma", s.image_noise_sigma, ">=0");
+  if (s.image_noise_sigma > 64.0) bad("sensor.image_noise.sigma", s.image_noise_sigma, "must be at most 64 grey levels");
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  number("duration", s.duration_s, ">0");
+  integer("rates.physics_hz", s.physics_hz, 10, 100000);
+  integer("rates.control_hz", s.control_hz, 1, 100000);
+  if (s.physics_hz % s.control_hz != 0) {
+    bad("rates.control_hz", s.control_hz, "must divide physics_hz (" + std::to_string(s.physics_hz) + ")");
+  }
+  validateVehicle(s.vehicle);
+  vec3("vehicle.initial_position", s.initial_position_W, "");
+  vec3("vehicle.initial_velocity", s.initial_velocity_W, "");
+  if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
+    bad("vehicle.initial_position", detail::vec3Json(s.initial_position_W),
+        "must start above the ground (z above the arm radius " + json(s.vehicle.arm_radius_m).dump() + " m)");
+  }
+  avoidance::validate(s.field);  // says "field.KEY"
+  try {
+    avoidance::validate(s.converter);
+  } catch (const std::invalid_argument& e) {
+    // The converter's keys live in the field section of a scenario: "converter.f_max[0]" is "field.f_max[0]".
+    const std::string what = e.what(), own = "converter.";
+    throw std::invalid_argument("field." + (what.rfind(own, 0) == 0 ? what.substr(own.size()) : what));
+  }
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const std::string at = "obstacles[" + std::to_string(i) + "]";
+    validateObstacle(at, s.obstacles[i]);
+    for (std::size_t k = 0; k < i; ++k) {
+      if (s.obstacles[k].id == s.obstacles[i].id) {
+        bad(at + ".id", s.obstacles[i].id, "is used by another obstacle (obstacles[" + std::to_string(k) + "])");
+      }
+    }
+  }
+  input::validate(s.pilot);  // says "pilot.KEY"
+  validateSensor(s.sensor);
+  fraction("scene.sky_grey", s.scene.sky_grey);
+  number("scene.texture_tile", s.scene.texture_tile_m, ">0");
+}
 
 namespace detail {
 
@@ -24,9 +172,6 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     rates.integer("physics_hz", s.physics_hz, 10, 100000);
     rates.integer("control_hz", s.control_hz, 1, 100000);
     rates.finish();
-    if (s.physics_hz % s.control_hz != 0) {
-      rates.fail("control_hz", s.control_hz, "must divide physics_hz (" + std::to_string(s.physics_hz) + ")");
-    }
   }
   if (r.has("vehicle")) {
     auto v = r.child("vehicle");
@@ -58,9 +203,6 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
       if (sampling != "volume" && sampling != "surface") o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
       spec.sampling = sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
       o.finish();
-      for (const auto& other : s.obstacles) {
-        if (other.id == spec.id) o.fail("id", spec.id, "is used by another obstacle");
-      }
       s.obstacles.push_back(spec);
     }
   }
@@ -80,9 +222,8 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     scene.finish();
   }
   r.finish();
-  if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
-    r.fail("vehicle.initial_position", detail::vec3Json(s.initial_position_W), "must start above the ground");
-  }
+  // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and code.
+  validated(path, prefix.empty() ? "" : prefix + ".", [&] { validate(s); });
   return s;
 }
 

@@ -94,7 +94,14 @@ struct Scenario {
 /// "points", "stereo" or "depth".
 std::string sensorTypeName(SensorSpec::Type type);
 
-/// Reads and validates a scenario file. Missing keys keep the defaults above
+/// Checks every value of a scenario, for scenarios built in code as well as read: the ranges of each
+/// parameter (the modules' own validate() for field, converter, pilot, matcher and cloud filter), rates that
+/// divide, unique obstacle ids, waypoint times strictly increasing, closed looped paths, far beyond near, a
+/// start above the ground. Throws std::invalid_argument "FIELD = VALUE: RULE" with the scenario's key path
+/// (e.g. "obstacles[1].id = 3: is used by another obstacle"); the file readers turn it into a ConfigError.
+void validate(const Scenario& scenario);
+
+/// Reads and validates a scenario file (validate above). Missing keys keep the defaults above
 /// (the paper's simulation values); unknown keys, wrong types, out-of-range
 /// or non-finite values throw ConfigError naming file, field and value.
 Scenario loadScenario(const std::string& path);

@@ -39,7 +39,6 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
     c.vec3("rpy_deg", s.rig.rpy_deg);
     c.number("near", s.near_m, ">0");
     c.number("far", s.far_m, ">0");
-    if (s.far_m <= s.near_m) c.fail("far", s.far_m, "must be beyond near");
     c.finish();
   }
   if (r.has("matcher")) {
@@ -159,18 +158,10 @@ void readObstacleLook(ObjectReader& r, ObstacleSpec& o) {
       w.number("t", p.t_s);
       w.vec3("center", p.center_W);
       w.finish();
-      if (!o.waypoints.empty() && p.t_s <= o.waypoints.back().t_s) {
-        w.fail("t", p.t_s, "must be later than the previous waypoint's");
-      }
-      o.waypoints.push_back(p);
+      o.waypoints.push_back(p);  // times increasing, a looped path closed: validate(Scenario)
     }
   }
   r.boolean("loop", o.loop);
-  if (o.loop && o.waypoints.size() < 2) r.fail("loop", true, "needs at least two waypoints");
-  // A looped path that does not end where it starts would jump: a teleport for the kinematic body in ODE.
-  if (o.loop && (o.waypoints.back().center_W - o.waypoints.front().center_W).norm() > 1e-9) {
-    r.fail("loop", true, "needs a closed path: the last waypoint's centre must be the first's");
-  }
 }
 
 void addObstacleLook(const ObstacleSpec& o, nlohmann::json& j) {

@@ -1,6 +1,7 @@
 #include "recordings/scenario.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -123,4 +124,66 @@ TEST_CASE("a field case reads points and velocities and rejects mismatches", "[f
   REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad), Catch::Contains("point_velocities"));
   const auto bad_point = writeTemp("case_bad2.json", R"({"points": [[2, 0]]})");
   REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad_point), Catch::Contains("points[0]"));
+}
+
+TEST_CASE("validate(Scenario) checks a scenario built in code as the reader checks a file", "[unit]") {
+  using Catch::Contains;
+  using pav::recordings::Scenario;
+  const auto base = [] {
+    Scenario s;
+    s.obstacles.resize(2);
+    s.obstacles[0].id = 1;
+    s.obstacles[1].id = 2;
+    s.obstacles[1].waypoints = {{0.0, {5.0, 0.0, 1.0}}, {2.0, {6.0, 0.0, 1.0}}};
+    return s;
+  };
+  CHECK_NOTHROW(pav::recordings::validate(base()));
+  struct Case {
+    const char* name;
+    void (*spoil)(Scenario&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {"rates", [](Scenario& s) { s.control_hz = 300; }, "rates.control_hz = 300: must divide physics_hz (1000)"},
+      {"physics", [](Scenario& s) { s.physics_hz = 5; }, "rates.physics_hz = 5"},
+      {"ids", [](Scenario& s) { s.obstacles[1].id = 1; }, "obstacles[1].id = 1: is used by another obstacle"},
+      {"waypoints", [](Scenario& s) { s.obstacles[1].waypoints[1].t_s = 0.0; }, "obstacles[1].waypoints[1].t = 0.0"},
+      {"open loop", [](Scenario& s) { s.obstacles[1].loop = true; }, "obstacles[1].loop = true: needs a closed path"},
+      {"ground", [](Scenario& s) { s.initial_position_W.z() = 0.1; }, "vehicle.initial_position = [0.0,0.0,0.1]"},
+      {"mass", [](Scenario& s) { s.vehicle.mass_kg = std::nan(""); }, "vehicle.mass"},
+      {"tilt", [](Scenario& s) { s.vehicle.limits.max_tilt_rad = 2.0; }, "vehicle.max_tilt_deg"},
+      {"size", [](Scenario& s) { s.obstacles[0].size_m.y() = 0.0; }, "obstacles[0].size[1] = 0.0"},
+      {"min_gap", [](Scenario& s) { s.field.min_gap_m = 1e-20; }, "field.min_gap = 1e-20"},
+      {"f_max", [](Scenario& s) { s.converter.f_max.y() = -1.0; }, "field.f_max[1] = -1"},
+      {"far", [](Scenario& s) { s.sensor.far_m = 0.01; }, "sensor.camera.far = 0.01: must be beyond near"},
+      {"matcher", [](Scenario& s) { s.sensor.matcher.num_disparities = 60; }, "sensor.matcher.num_disparities = 60"},
+      {"pilot", [](Scenario& s) { s.pilot.altitude_m = -1.0; }, "pilot.altitude"},
+      {"sky", [](Scenario& s) { s.scene.sky_grey = 1.5; }, "scene.sky_grey = 1.5"},
+      {"duration", [](Scenario& s) { s.duration_s = 0.0; }, "duration = 0.0"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    Scenario s = base();
+    c.spoil(s);
+    REQUIRE_THROWS_AS(pav::recordings::validate(s), std::invalid_argument);
+    REQUIRE_THROWS_WITH(pav::recordings::validate(s), Contains(c.message));
+  }
+  SECTION("the reader calls it: the message names the file, and a session header's scenario its place") {
+    Scenario s = base();
+    s.obstacles[1].id = 1;
+    const auto path = writeTemp("dup_ids.json", pav::recordings::scenarioJson(s));
+    REQUIRE_THROWS_AS(pav::recordings::loadScenario(path), pav::recordings::ConfigError);
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
+                        Contains(path) && Contains("obstacles[1].id = 1: is used by another obstacle"));
+    REQUIRE_THROWS_WITH(pav::recordings::applyOverrides(base(), {"obstacles=[{\"id\": 4}, {\"id\": 4}]"}),
+                        Contains("--set") && Contains("obstacles[1].id = 4"));
+  }
+  SECTION("every shipped scenario passes") {
+    for (const char* name : {"paper-headon", "paper-headon-stereo", "pedestrian-headon-stereo",
+                             "experiment-forward-backward", "experiment-left-right", "experiment-up-down"}) {
+      INFO(name);
+      CHECK_NOTHROW(pav::recordings::validate(
+          pav::recordings::loadScenario(std::string(PAV_SOURCE_DIR "/assets/scenarios/") + name + ".json")));
+    }
+  }
 }
