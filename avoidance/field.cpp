@@ -111,15 +111,9 @@ void finish(CloudField& acc) {
 }  // namespace
 
 void validate(const FieldParams& p) {
-  require(std::isfinite(p.mu) && p.mu > 0.0, "mu", p.mu, "must be a positive number");
+  const RangeCheck ranges("field");
+  visitParams(p, ranges);
   require(p.mu <= std::numeric_limits<float>::max(), "mu", p.mu, "must fit the float kernel (at most FLT_MAX)");
-  require(std::isfinite(p.a_max_mps2) && p.a_max_mps2 > 0.0, "a_max", p.a_max_mps2, "must be a positive number [m/s^2]");
-  require(std::isfinite(p.r_soi_m) && p.r_soi_m > 0.0, "r_soi", p.r_soi_m, "must be a positive radius [m]");
-  require(std::isfinite(p.fov_h_deg) && p.fov_h_deg > 0.0 && p.fov_h_deg <= 360.0, "fov_h_deg", p.fov_h_deg,
-          "must be in (0, 360] [deg]");
-  require(std::isfinite(p.fov_v_deg) && p.fov_v_deg > 0.0 && p.fov_v_deg <= 360.0, "fov_v_deg", p.fov_v_deg,
-          "must be in (0, 360] [deg]");
-  require(std::isfinite(p.min_gap_m) && p.min_gap_m > 0.0, "min_gap", p.min_gap_m, "must be a positive distance [m]");
   if (const double floor = minGapFloor_m(p.mu); !(p.min_gap_m >= floor)) {
     std::ostringstream rule;
     rule.precision(3);

@@ -10,6 +10,9 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <span>
+#include <type_traits>
+
+#include "avoidance/param_info.hpp"
 
 namespace pav::avoidance {
 
@@ -32,6 +35,32 @@ struct FieldParams {
   // the right direction; the converter saturates it. At least minGapFloor_m(mu).
   double min_gap_m = 1e-3;
 };
+
+namespace detail {
+template <class P, class V>
+void visitFieldParams(P& p, V& v) {
+  static_assert(std::is_same_v<std::remove_const_t<P>, FieldParams>);
+  v(ParamInfo{"mu", "", kPositive}, p.mu);
+  v(ParamInfo{"a_max", "m/s^2", kPositive}, p.a_max_mps2);
+  v(ParamInfo{"r_soi", "m", kPositive}, p.r_soi_m);
+  v(ParamInfo{"fov_h_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_h_deg);
+  v(ParamInfo{"fov_v_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_v_deg);
+  v(ParamInfo{"min_gap", "m", kPositive, "and at least minGapFloor_m(mu)"}, p.min_gap_m);
+  v(ParamInfo{"dynamic", "", kAnyNumber, "true: kDynamic"}, p.mode);
+}
+}  // namespace detail
+
+/// FieldParams described once: v(ParamInfo, member) per member, in file order (key, unit, range). validate()
+/// checks these ranges (and the two rules between members: the min_gap floor, mu within float); the scenario
+/// reader and writer take keys and ranges from here. mode is the key "dynamic" (true: kDynamic).
+template <class V>
+void visitParams(FieldParams& p, V& v) {
+  detail::visitFieldParams(p, v);
+}
+template <class V>
+void visitParams(const FieldParams& p, V& v) {
+  detail::visitFieldParams(p, v);
+}
 
 /// The smallest min_gap validate() accepts for this mu [m]: sqrt(mu / sqrt(FLT_MAX)), about 3.3e-9 m for
 /// mu = 20. It keeps the clamped weight mu / min_gap^2 of the float kernel at most sqrt(FLT_MAX) ~ 1.8e19,

@@ -11,42 +11,73 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
-void readField(ObjectReader& r, avoidance::FieldParams& f, avoidance::ConverterParams& c) {
-  r.number("mu", f.mu, ">0");
-  r.number("a_max", f.a_max_mps2, ">0");
-  r.number("r_soi", f.r_soi_m, ">0");
-  r.number("fov_h_deg", f.fov_h_deg, ">0");
-  r.number("fov_v_deg", f.fov_v_deg, ">0");
-  r.number("min_gap", f.min_gap_m, ">0");
-  if (r.has("dynamic")) {
-    bool dynamic = true;
-    r.boolean("dynamic", dynamic);
-    f.mode = dynamic ? avoidance::FieldMode::kDynamic : avoidance::FieldMode::kStatic;
+namespace {
+
+// Visitors of a params struct's list (avoidance/param_info.hpp): read each listed key against its range,
+// write each under its key.
+class ParamReader {
+ public:
+  explicit ParamReader(ObjectReader& r) : r_(r) {}
+  void operator()(const avoidance::ParamInfo& i, double& v) {
+    if (!r_.has(i.key)) return;
+    const auto& j = r_.at(i.key);
+    if (!j.is_number() || !i.range.contains(j.get<double>())) r_.fail(i.key, j, i.range.rule());
+    v = j.get<double>();
   }
-  r.vec3("f_max", c.f_max, ">0");
-  r.vec3("u_max", c.u_max, ">0");
-  r.number("deadband", c.deadband, ">=0");
-  r.number("authority_fraction", c.authority_fraction, ">=0");
-  r.vec3("pilot_range", c.pilot_range, ">0");
+  void operator()(const avoidance::ParamInfo& i, Eigen::Vector3d& v) {
+    if (!r_.has(i.key)) return;
+    const auto& j = r_.at(i.key);
+    if (!j.is_array() || j.size() != 3) r_.fail(i.key, j, "must be an array of 3 numbers");
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!j[k].is_number() || !i.range.contains(j[k].get<double>())) {
+        throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]", j[k].dump(),
+                          i.range.rule());
+      }
+      v[static_cast<int>(k)] = j[k].get<double>();
+    }
+  }
+  void operator()(const avoidance::ParamInfo& i, avoidance::FieldMode& mode) {
+    if (!r_.has(i.key)) return;
+    bool dynamic = true;
+    r_.boolean(i.key, dynamic);
+    mode = dynamic ? avoidance::FieldMode::kDynamic : avoidance::FieldMode::kStatic;
+  }
+
+ private:
+  ObjectReader& r_;
+};
+
+class ParamWriter {
+ public:
+  explicit ParamWriter(nlohmann::json& j) : j_(j) {}
+  void operator()(const avoidance::ParamInfo& i, double v) { j_[i.key] = v; }
+  void operator()(const avoidance::ParamInfo& i, const Eigen::Vector3d& v) { j_[i.key] = vec3Json(v); }
+  void operator()(const avoidance::ParamInfo& i, avoidance::FieldMode mode) {
+    j_[i.key] = mode == avoidance::FieldMode::kDynamic;
+  }
+
+ private:
+  nlohmann::json& j_;
+};
+
+}  // namespace
+
+void readField(ObjectReader& r, avoidance::FieldParams& f, avoidance::ConverterParams& c) {
+  ParamReader reader(r);
+  avoidance::visitParams(f, reader);
+  avoidance::visitParams(c, reader);
   validated(r.file(), "", [&] {
-    avoidance::validate(f);
+    avoidance::validate(f);  // the rules between members: the min_gap floor
     avoidance::validate(c);
   });
 }
 
 nlohmann::json fieldJson(const avoidance::FieldParams& f, const avoidance::ConverterParams& c) {
-  return {{"mu", f.mu},
-          {"a_max", f.a_max_mps2},
-          {"r_soi", f.r_soi_m},
-          {"fov_h_deg", f.fov_h_deg},
-          {"fov_v_deg", f.fov_v_deg},
-          {"min_gap", f.min_gap_m},
-          {"dynamic", f.mode == avoidance::FieldMode::kDynamic},
-          {"f_max", vec3Json(c.f_max)},
-          {"u_max", vec3Json(c.u_max)},
-          {"deadband", c.deadband},
-          {"authority_fraction", c.authority_fraction},
-          {"pilot_range", vec3Json(c.pilot_range)}};
+  nlohmann::json j = nlohmann::json::object();
+  ParamWriter writer(j);
+  avoidance::visitParams(f, writer);
+  avoidance::visitParams(c, writer);
+  return j;
 }
 
 void readVehicle(ObjectReader& r, vehicle::VehicleModel& m) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "recordings/config_error.hpp"
 #include "recordings/field_case.hpp"
@@ -186,4 +187,44 @@ TEST_CASE("validate(Scenario) checks a scenario built in code as the reader chec
           pav::recordings::loadScenario(std::string(PAV_SOURCE_DIR "/assets/scenarios/") + name + ".json")));
     }
   }
+}
+
+namespace {
+
+// The listed keys of the field section, each with a value outside its range (nullopt: an enum).
+struct OutOfRange {
+  std::vector<std::pair<std::string, nlohmann::json>> keys;
+  void operator()(const pav::avoidance::ParamInfo& i, double) { keys.emplace_back(i.key, bad(i.range)); }
+  void operator()(const pav::avoidance::ParamInfo& i, const Eigen::Vector3d&) {
+    keys.emplace_back(i.key, nlohmann::json::array({1.0, bad(i.range), 1.0}));
+  }
+  void operator()(const pav::avoidance::ParamInfo& i, pav::avoidance::FieldMode) { keys.emplace_back(i.key, nullptr); }
+  static double bad(const pav::avoidance::Range& r) { return std::isinf(r.hi) ? r.lo - 1.0 : r.hi + 1.0; }
+};
+
+}  // namespace
+
+TEST_CASE("the field section's keys and ranges come from the params lists", "[functional]") {
+  OutOfRange list;
+  pav::avoidance::visitParams(pav::avoidance::FieldParams{}, list);
+  pav::avoidance::visitParams(pav::avoidance::ConverterParams{}, list);
+  // The writer writes exactly the listed keys.
+  const auto written = nlohmann::json::parse(pav::recordings::scenarioJson(pav::recordings::Scenario{}))["field"];
+  CHECK(written.size() == list.keys.size());
+  for (const auto& [key, value] : list.keys) {
+    INFO(key);
+    CHECK(written.contains(key));
+    if (value.is_null()) continue;
+    // The reader refuses a value outside the listed range, naming the key and the value.
+    const auto path = writeTemp("range_" + key + ".json", nlohmann::json{{"field", {{key, value}}}}.dump());
+    REQUIRE_THROWS_AS(pav::recordings::loadScenario(path), pav::recordings::ConfigError);
+    const std::string shown = value.is_array() ? "field." + key + "[1]" : "field." + key;
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path), Catch::Contains(path) && Catch::Contains(shown));
+  }
+  pav::recordings::Scenario s;
+  s.field.fov_h_deg = 400.0;
+  CHECK_THROWS_WITH(pav::recordings::validate(s), Catch::Contains("field.fov_h_deg = 400: must be in (0, 360]"));
+  s = {};
+  s.converter.authority_fraction = 2.0;
+  CHECK_THROWS_WITH(pav::recordings::validate(s), Catch::Contains("field.authority_fraction = 2: must be in [0, 1]"));
 }
