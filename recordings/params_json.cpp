@@ -1,6 +1,7 @@
 #include "recordings/params_json.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 namespace pav::recordings::detail {
 namespace {
@@ -15,6 +16,35 @@ namespace {
 
 // Visitors of a params struct's list (avoidance/param_info.hpp): read each listed key against its range,
 // write each under its key.
+// A member kept in radians and written in degrees (max_tilt_deg).
+template <class D>
+struct Degrees {
+  D& rad;
+};
+
+// VehicleModel described once, in file order.
+template <class M, class V>
+void visitVehicle(M& m, V& v) {
+  using avoidance::kNonNegative;
+  using avoidance::kPositive;
+  using avoidance::ParamInfo;
+  v(ParamInfo{"mass", "kg", kPositive}, m.mass_kg);
+  v(ParamInfo{"inertia", "kg m^2", kPositive}, m.inertia_kgm2);
+  v(ParamInfo{"arm_radius", "m", kPositive}, m.arm_radius_m);
+  v(ParamInfo{"gravity", "m/s^2", kNonNegative}, m.gravity_mps2);
+  v(ParamInfo{"drag_linear", "N s/m", kNonNegative}, m.drag_linear_nspm);
+  v(ParamInfo{"drag_quadratic", "N s^2/m^2", kNonNegative}, m.drag_quadratic_ns2pm2);
+  v(ParamInfo{"rotor_time_constant", "s", kNonNegative}, m.rotor_time_constant_s);
+  v(ParamInfo{"yaw_moment_per_thrust", "m", kPositive}, m.yaw_moment_per_thrust_m);
+  v(ParamInfo{"max_thrust", "N", kPositive}, m.limits.max_thrust_n);
+  v(ParamInfo{"max_tilt_deg", "deg", avoidance::Range{0.0, 90.0, true, true}},
+    Degrees<std::remove_reference_t<decltype((m.limits.max_tilt_rad))>>{m.limits.max_tilt_rad});
+  v(ParamInfo{"max_yaw_rate", "rad/s", kPositive}, m.limits.max_yaw_rate_radps);
+  v(ParamInfo{"kp_tilt", "N m/rad", kNonNegative}, m.gains.kp_tilt_nm_per_rad);
+  v(ParamInfo{"kd_tilt", "N m s/rad", kNonNegative}, m.gains.kd_tilt_nms_per_rad);
+  v(ParamInfo{"kp_yaw_rate", "N m s/rad", kNonNegative}, m.gains.kp_yaw_rate_nms_per_rad);
+}
+
 class ParamReader {
  public:
   explicit ParamReader(ObjectReader& r) : r_(r) {}
@@ -42,6 +72,12 @@ class ParamReader {
     r_.boolean(i.key, dynamic);
     mode = dynamic ? avoidance::FieldMode::kDynamic : avoidance::FieldMode::kStatic;
   }
+  void operator()(const avoidance::ParamInfo& i, Degrees<double> d) {
+    // Through degrees even when the key is absent, as the reader always did: the radians keep their bits.
+    double deg = d.rad * kDegPerRad;
+    (*this)(i, deg);
+    d.rad = deg / kDegPerRad;
+  }
 
  private:
   ObjectReader& r_;
@@ -55,9 +91,19 @@ class ParamWriter {
   void operator()(const avoidance::ParamInfo& i, avoidance::FieldMode mode) {
     j_[i.key] = mode == avoidance::FieldMode::kDynamic;
   }
+  void operator()(const avoidance::ParamInfo& i, Degrees<const double> d) { j_[i.key] = d.rad * kDegPerRad; }
 
  private:
   nlohmann::json& j_;
+};
+
+class VehicleCheck : public avoidance::RangeCheck {
+ public:
+  VehicleCheck() : RangeCheck("vehicle") {}
+  using RangeCheck::operator();
+  void operator()(const avoidance::ParamInfo& i, Degrees<const double> d) const {
+    RangeCheck::operator()(i, d.rad * kDegPerRad);
+  }
 };
 
 }  // namespace
@@ -81,40 +127,20 @@ nlohmann::json fieldJson(const avoidance::FieldParams& f, const avoidance::Conve
 }
 
 void readVehicle(ObjectReader& r, vehicle::VehicleModel& m) {
-  r.number("mass", m.mass_kg, ">0");
-  r.vec3("inertia", m.inertia_kgm2, ">0");
-  r.number("arm_radius", m.arm_radius_m, ">0");
-  r.number("gravity", m.gravity_mps2, ">=0");
-  r.number("drag_linear", m.drag_linear_nspm, ">=0");
-  r.number("drag_quadratic", m.drag_quadratic_ns2pm2, ">=0");
-  r.number("rotor_time_constant", m.rotor_time_constant_s, ">=0");
-  r.number("yaw_moment_per_thrust", m.yaw_moment_per_thrust_m, ">0");
-  r.number("max_thrust", m.limits.max_thrust_n, ">0");
-  double tilt_deg = m.limits.max_tilt_rad * kDegPerRad;
-  r.number("max_tilt_deg", tilt_deg, ">0");
-  if (tilt_deg >= 90.0) r.fail("max_tilt_deg", tilt_deg, "must be below 90 deg");
-  m.limits.max_tilt_rad = tilt_deg / kDegPerRad;
-  r.number("max_yaw_rate", m.limits.max_yaw_rate_radps, ">0");
-  r.number("kp_tilt", m.gains.kp_tilt_nm_per_rad, ">=0");
-  r.number("kd_tilt", m.gains.kd_tilt_nms_per_rad, ">=0");
-  r.number("kp_yaw_rate", m.gains.kp_yaw_rate_nms_per_rad, ">=0");
+  ParamReader reader(r);
+  visitVehicle(m, reader);
 }
 
 nlohmann::json vehicleJson(const vehicle::VehicleModel& m) {
-  return {{"mass", m.mass_kg},
-          {"inertia", vec3Json(m.inertia_kgm2)},
-          {"arm_radius", m.arm_radius_m},
-          {"gravity", m.gravity_mps2},
-          {"drag_linear", m.drag_linear_nspm},
-          {"drag_quadratic", m.drag_quadratic_ns2pm2},
-          {"rotor_time_constant", m.rotor_time_constant_s},
-          {"yaw_moment_per_thrust", m.yaw_moment_per_thrust_m},
-          {"max_thrust", m.limits.max_thrust_n},
-          {"max_tilt_deg", m.limits.max_tilt_rad * kDegPerRad},
-          {"max_yaw_rate", m.limits.max_yaw_rate_radps},
-          {"kp_tilt", m.gains.kp_tilt_nm_per_rad},
-          {"kd_tilt", m.gains.kd_tilt_nms_per_rad},
-          {"kp_yaw_rate", m.gains.kp_yaw_rate_nms_per_rad}};
+  nlohmann::json j = nlohmann::json::object();
+  ParamWriter writer(j);
+  visitVehicle(m, writer);
+  return j;
+}
+
+void validate(const vehicle::VehicleModel& m) {
+  const VehicleCheck check;
+  visitVehicle(m, check);
 }
 
 void readPilot(ObjectReader& r, input::CruisePilotParams& p) {

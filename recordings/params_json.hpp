@@ -18,8 +18,11 @@ namespace pav::recordings::detail {
 void readField(ObjectReader& r, avoidance::FieldParams& field, avoidance::ConverterParams& converter);
 nlohmann::json fieldJson(const avoidance::FieldParams& field, const avoidance::ConverterParams& converter);
 
+/// The vehicle's keys, units and ranges are one list (params_json.cpp) for reading, writing and validate:
+/// std::invalid_argument "vehicle.KEY = VALUE: RULE".
 void readVehicle(ObjectReader& r, vehicle::VehicleModel& model);
 nlohmann::json vehicleJson(const vehicle::VehicleModel& model);
+void validate(const vehicle::VehicleModel& model);
 
 void readPilot(ObjectReader& r, input::CruisePilotParams& pilot);
 nlohmann::json pilotJson(const input::CruisePilotParams& pilot);

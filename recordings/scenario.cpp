@@ -52,27 +52,6 @@ void within(const std::string& prefix, F&& check) {
   }
 }
 
-constexpr double kDegPerRad = 180.0 / M_PI;
-
-void validateVehicle(const vehicle::VehicleModel& m) {
-  number("vehicle.mass", m.mass_kg, ">0");
-  vec3("vehicle.inertia", m.inertia_kgm2, ">0");
-  number("vehicle.arm_radius", m.arm_radius_m, ">0");
-  number("vehicle.gravity", m.gravity_mps2, ">=0");
-  number("vehicle.drag_linear", m.drag_linear_nspm, ">=0");
-  number("vehicle.drag_quadratic", m.drag_quadratic_ns2pm2, ">=0");
-  number("vehicle.rotor_time_constant", m.rotor_time_constant_s, ">=0");
-  number("vehicle.yaw_moment_per_thrust", m.yaw_moment_per_thrust_m, ">0");
-  number("vehicle.max_thrust", m.limits.max_thrust_n, ">0");
-  const double tilt_deg = m.limits.max_tilt_rad * kDegPerRad;
-  number("vehicle.max_tilt_deg", tilt_deg, ">0");
-  if (tilt_deg >= 90.0) bad("vehicle.max_tilt_deg", tilt_deg, "must be below 90 deg");
-  number("vehicle.max_yaw_rate", m.limits.max_yaw_rate_radps, ">0");
-  number("vehicle.kp_tilt", m.gains.kp_tilt_nm_per_rad, ">=0");
-  number("vehicle.kd_tilt", m.gains.kd_tilt_nms_per_rad, ">=0");
-  number("vehicle.kp_yaw_rate", m.gains.kp_yaw_rate_nms_per_rad, ">=0");
-}
-
 void validateObstacle(const std::string& at, const ObstacleSpec& o) {
   integer(at + ".id", o.id, 1, 1000000);
   vec3(at + ".center", o.center_W, "");
@@ -128,7 +107,7 @@ void validate(const Scenario& s) {
   if (s.physics_hz % s.control_hz != 0) {
     bad("rates.control_hz", s.control_hz, "must divide physics_hz (" + std::to_string(s.physics_hz) + ")");
   }
-  validateVehicle(s.vehicle);
+  detail::validate(s.vehicle);
   vec3("vehicle.initial_position", s.initial_position_W, "");
   vec3("vehicle.initial_velocity", s.initial_velocity_W, "");
   if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
