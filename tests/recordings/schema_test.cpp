@@ -5,7 +5,7 @@
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
 #include "schema_validator.hpp"
-#include "trainer/session_loop.hpp"
+#include "trainer/session/runner.hpp"
 
 using pav::test::SchemaValidator;
 
