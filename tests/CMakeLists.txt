@@ -31,7 +31,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/recorded_test.cpp trainer/cli/cli_test.cpp
                                    trainer/render/flight_plot_test.cpp trainer/render/scene_test.cpp
                                    trainer/world/world_test.cpp trainer/session/sensor_test.cpp
-              LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG)
+              LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
@@ -41,6 +41,6 @@ pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
 # (GCC bug 105329); only the files that include it are exempted.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp
+  set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp trainer/session/runner_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()

@@ -31,7 +31,7 @@ TEST_CASE("a real head-on session validates against session-v1.schema.json", "[f
     bad["frames"][0]["surprise"] = 1;
     CHECK_FALSE(v.errors(bad).empty());
     bad = j;
-    bad["events"][0]["type"] = "explosion";
+    bad["events"][0]["type"] = "Explosion!";  // component types are free, but lower_snake
     CHECK_FALSE(v.errors(bad).empty());
   }
 }

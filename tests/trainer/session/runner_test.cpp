@@ -2,8 +2,16 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 
+#include "input/cruise_pilot.hpp"
+#include "recordings/analysis.hpp"
 #include "recordings/scenario.hpp"
+#include "recordings/schema_validator.hpp"
+#include "recordings/session.hpp"
+#include "recordings/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/world/world.hpp"
 
@@ -257,4 +265,70 @@ TEST_CASE("a stale cloud gives no correction and is recorded", "[functional]") {
       REQUIRE(f.avoidance.pitch_rad == 0.0);
     }
   }
+}
+
+namespace {
+
+/// A component as a lesson checker or haptic law would be: its own frame field and its own event.
+struct NearWatch final : pav::trainer::SessionComponent {
+  void afterControl(const pav::trainer::TickContext& ctx, const pav::trainer::TickData& d, pav::recordings::Frame& f,
+                    pav::trainer::EventSink& events) override {
+    // Sensed, not ground truth: what the field saw this tick (none for an empty cloud).
+    const bool seen = std::isfinite(d.cloud.closest_m);
+    f.extra.push_back({"test.closest_doubled", seen ? std::optional<double>(2.0 * d.cloud.closest_m) : std::nullopt});
+    if (seen && d.cloud.closest_m < 3.0 && !warned) {
+      warned = true;
+      warned_tick = ctx.tick;
+      events.emit("test_near", "closer than 3 m");
+    }
+  }
+  bool warned = false;
+  std::int64_t warned_tick = -1;
+};
+
+}  // namespace
+
+TEST_CASE("a component adds a frame field and an event: in the session, the CSV export and the schema",
+          "[functional]") {
+  auto sc = headon();
+  sc.duration_s = 6.0;
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  pav::trainer::PointsSensor sensor(world);
+  NearWatch watch;
+  pav::trainer::SessionComponent* const components[] = {&watch};
+  auto session = pav::trainer::runSession(sc, world, pilot, sensor, components);
+  session.created_utc = "2026-12-15T12:00:00Z";
+
+  REQUIRE(watch.warned);
+  const auto near = std::find_if(session.events.begin(), session.events.end(),
+                                 [](const auto& e) { return e.type == "test_near"; });
+  REQUIRE(near != session.events.end());
+  CHECK(near->tick == watch.warned_tick);
+  for (const auto& f : session.frames) {
+    REQUIRE(f.extra.size() == 1);
+    CHECK(f.extra[0].name == "test.closest_doubled");
+    if (f.closest_point_m) CHECK(*f.extra[0].value == 2.0 * *f.closest_point_m);
+  }
+
+  // The session file carries it and passes the schema; reading it back gives the same frames.
+  const std::string text = pav::recordings::sessionJson(session);
+  const auto j = nlohmann::json::parse(text);
+  const pav::test::SchemaValidator schema;
+  INFO(schema.errors(j));
+  CHECK(schema.errors(j).empty());
+  CHECK(j["frames"][100]["extra"]["test.closest_doubled"].is_number());
+  const auto file = std::filesystem::temp_directory_path() / "pav_component_test.json";
+  pav::recordings::writeSession(session, file.string());
+  const auto back = pav::recordings::readSession(file.string());
+  std::filesystem::remove(file);
+  REQUIRE(back.frames.size() == session.frames.size());
+  for (std::size_t i = 0; i < back.frames.size(); ++i) {
+    REQUIRE(pav::recordings::frameDifference(session.frames[i], back.frames[i]).empty());
+  }
+
+  // The CSV export has its column, with the value of each frame.
+  const std::string csv = pav::recordings::framesCsv(session);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  CHECK(header.find("test.closest_doubled") != std::string::npos);
 }
