@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "recordings/output_policy.hpp"
+
 namespace pav::recordings {
 
 void writeFileAtomically(const std::string& path, std::string_view text) {
+  requireReplaceable(path);  // rename would replace a device node or fifo by a regular file
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const auto fail = [&](const char* what) {
     const std::string reason = std::strerror(errno);

@@ -13,6 +13,7 @@
 #include "recordings/frame_fields.hpp"
 #include "recordings/json_read.hpp"
 #include "recordings/metrics.hpp"
+#include "recordings/output_policy.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/session_json.hpp"
 
@@ -222,6 +223,7 @@ void writeAll(int fd, const std::string& data, const std::string& path) {
 }  // namespace
 
 Journal::Journal(const std::string& path, const Session& session) : path_(path) {
+  requireReplaceable(path);
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create the journal: " + std::strerror(errno));
   buffer_ = json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() + "\n";

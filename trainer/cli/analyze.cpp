@@ -19,8 +19,10 @@ struct AnalyzeOptions {
 };
 
 int analyze(const AnalyzeOptions& o) {
-  if (!o.csv.empty()) checkOutputPath("--csv", o.csv);
-  if (!o.json.empty()) checkOutputPath("--json", o.json);
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
+  checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
+                      {"--json", o.json, recordings::OutputKind::kDerived}});
   if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
     throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m), "must be > 0 m");
   }
@@ -40,7 +42,7 @@ int analyze(const AnalyzeOptions& o) {
 }
 
 int exportCsv(const std::string& path, const std::string& csv) {
-  checkOutputPath("--csv", csv);
+  checkFiles({{"session", path}}, {{"--csv", csv, recordings::OutputKind::kDerived}});
   const auto s = recordings::readSession(path);
   recordings::writeFileAtomically(csv, recordings::framesCsv(s));
   std::printf("exported     %zu frames of %s -> %s\n", s.frames.size(), path.c_str(), csv.c_str());

@@ -11,12 +11,15 @@ namespace pav::cli {
 
 using recordings::ConfigError;
 
-void checkOutputPath(const std::string& option, const std::string& path) {
-  const auto dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty() && !std::filesystem::is_directory(dir)) {
-    throw ConfigError(path, option, path, "its folder " + dir.string() + " does not exist");
+void checkFiles(const std::vector<std::pair<std::string, std::string>>& inputs,
+                const std::vector<recordings::OutputFile>& outputs, bool overwrite) {
+  std::vector<std::string> paths;
+  for (const auto& [option, path] : inputs) {
+    if (path.empty()) continue;
+    recordings::checkInputFile(option, path);
+    paths.push_back(path);
   }
-  if (std::filesystem::is_directory(path)) throw ConfigError(path, option, path, "is a folder, not a file");
+  recordings::checkOutputs(paths, outputs, overwrite);
 }
 
 void applySensor(recordings::Scenario& scenario, const std::string& sensor) {

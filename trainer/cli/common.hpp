@@ -6,8 +6,10 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "recordings/output_policy.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
 
@@ -28,8 +30,10 @@ Command addExportCommand(CLI::App& app);
 Command addExperimentCommand(CLI::App& app);
 Command addFieldCommand(CLI::App& app);
 
-/// Fails before any work if an output cannot be written, so a long run never ends in a lost result.
-void checkOutputPath(const std::string& option, const std::string& path);
+/// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must not
+/// be an input, a device or an existing session (unless overwrite). A long run never ends in a lost result.
+void checkFiles(const std::vector<std::pair<std::string, std::string>>& inputs,
+                const std::vector<recordings::OutputFile>& outputs, bool overwrite = false);
 
 /// --sensor stereo|depth|points on the scenario (empty keeps the scenario's). A camera named on a scenario whose
 /// sensor has no rate gets the camera's usual 20 Hz (the VI-Sensor), not a capture every control tick.

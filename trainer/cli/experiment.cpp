@@ -12,11 +12,14 @@ namespace {
 struct ExperimentOptions {
   std::string scenario, record, plot, sensor;
   std::optional<double> duration;
+  bool overwrite = false;
 };
 
 int experiment(const ExperimentOptions& o) {
-  if (!o.record.empty()) checkOutputPath("--record", o.record);
-  if (!o.plot.empty()) checkOutputPath("--plot", o.plot);
+  checkFiles({{"--scenario", o.scenario}},
+             {{"--record", o.record, recordings::OutputKind::kSessionWithJournal},
+              {"--plot", o.plot, recordings::OutputKind::kDerived}},
+             o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
@@ -54,6 +57,7 @@ Command addExperimentCommand(CLI::App& app) {
   c->add_option("--plot", o->plot, "forces and control inputs over time as a PNG");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
   c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
+  c->add_flag("--overwrite", o->overwrite, "replace an existing --record session and discard its left journal");
   return {c, [o] { return experiment(*o); }};
 }
 

@@ -37,8 +37,9 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
     throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed), "must be >= 0 m/s");
   }
   if (g.csv.empty() && g.png.empty()) throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
-  if (!g.csv.empty()) checkOutputPath("--csv", g.csv);
-  if (!g.png.empty()) checkOutputPath("--png", g.png);
+  checkFiles({{"--input", g.input}}, {{"--csv", g.csv, recordings::OutputKind::kDerived},
+                                      {"--png", g.png, recordings::OutputKind::kDerived},
+                                      {"--output", g.output, recordings::OutputKind::kDerived}});
   avoidance::GridSpec spec;
   spec.plane = g.plane == "xy" ? avoidance::GridSpec::Plane::kXY : avoidance::GridSpec::Plane::kXZ;
   spec.extent_m = g.extent_m;
@@ -82,7 +83,7 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
 }
 
 int field(const FieldOptions& o) {
-  if (!o.output.empty()) checkOutputPath("--output", o.output);
+  checkFiles({{"--input", o.input}}, {{"--output", o.output, recordings::OutputKind::kDerived}});
   const auto c = recordings::loadFieldCase(o.input);
   if (o.grid) return fieldGrid(c, o);
   recordings::FieldResult res;

@@ -18,6 +18,7 @@ struct FlyOptions {
   std::optional<double> duration, pace;
   std::optional<std::uint64_t> seed;
   bool no_assist = false;
+  bool overwrite = false;  // replace an existing --record session (and discard its journal)
   std::string pilot = "cruise";
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
@@ -26,8 +27,14 @@ struct FlyOptions {
 
 int fly(const FlyOptions& o) {
   using recordings::ConfigError;
-  if (!o.record.empty()) checkOutputPath("--record", o.record);
-  if (!o.plot.empty()) checkOutputPath("--plot", o.plot);
+  const auto choice = trainer::parsePilotChoice(o.pilot);
+  std::vector<std::pair<std::string, std::string>> inputs = {
+      {"--scenario", o.scenario}, {"--pilot", choice.file}, {"--stick", o.stick_config}};
+  for (const auto& m : o.mappings) inputs.emplace_back("--mappings", m);
+  checkFiles(inputs,
+             {{"--record", o.record, recordings::OutputKind::kSessionWithJournal},
+              {"--plot", o.plot, recordings::OutputKind::kDerived}},
+             o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
@@ -36,7 +43,6 @@ int fly(const FlyOptions& o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (o.seed) scenario.seed = *o.seed;
-  const auto choice = trainer::parsePilotChoice(o.pilot);
   const auto pilot = trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
 
   trainer::RecordedRequest rq;
@@ -74,6 +80,7 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
   c->add_option("--pace", o->pace, "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
+  c->add_flag("--overwrite", o->overwrite, "replace an existing --record session and discard its left journal");
   c->add_option("--pilot", o->pilot, "cruise (default) | joystick[:INDEX] | script:FILE | replay:SESSION");
   c->add_option("--stick", o->stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");

@@ -17,10 +17,11 @@ using recordings::ConfigError;
 struct ReplayOptions {
   std::string session, record;
   std::vector<std::string> sets;
+  bool overwrite = false;
 };
 
 int replay(const ReplayOptions& o) {
-  if (!o.record.empty()) checkOutputPath("--record", o.record);
+  checkFiles({{"session", o.session}}, {{"--record", o.record, recordings::OutputKind::kSession}}, o.overwrite);
   if (!o.sets.empty() && o.record.empty()) {
     throw ConfigError("(command line)", "--record", "", "is required with --set: the what-if flight is a new session");
   }
@@ -47,16 +48,13 @@ int replay(const ReplayOptions& o) {
   return 0;
 }
 
-int recover(const std::string& journal, std::string output) {
+int recover(const std::string& journal, std::string output, bool overwrite) {
   if (output.empty()) {
     const std::string suffix = ".journal";
     output = journal.size() > suffix.size() && journal.ends_with(suffix) ? journal.substr(0, journal.size() - suffix.size())
                                                                         : journal + ".recovered.json";
   }
-  checkOutputPath("--output", output);
-  if (std::filesystem::exists(output)) {
-    throw ConfigError(output, "--output", output, "exists already; nothing was overwritten (give another --output)");
-  }
+  checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
   const auto rec = recordings::recoverJournal(journal);
   recordings::writeSession(rec.session, output);
   std::printf("recovered    %zu frames and %zu events from %s (%zu lines) -> %s, status aborted\n",
@@ -73,16 +71,19 @@ Command addReplayCommand(CLI::App& app) {
   c->add_option("session", o->session, "session JSON")->required();
   c->add_option("--set", o->sets, "what-if: change a scenario parameter, e.g. field.mu=30 (repeatable)");
   c->add_option("--record", o->record, "write the re-flown session here");
+  c->add_flag("--overwrite", o->overwrite, "replace an existing --record session");
   return {c, [o] { return replay(*o); }};
 }
 
 Command addRecoverCommand(CLI::App& app) {
   auto journal = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
+  auto overwrite = std::make_shared<bool>(false);
   auto* c = app.add_subcommand("recover", "rebuild a session from the journal a crash left behind");
   c->add_option("journal", *journal, "OUT.json.journal")->required();
   c->add_option("--output", *output, "session to write (default: the journal's name without .journal)");
-  return {c, [journal, output] { return recover(*journal, *output); }};
+  c->add_flag("--overwrite", *overwrite, "replace an existing --output session");
+  return {c, [journal, output, overwrite] { return recover(*journal, *output, *overwrite); }};
 }
 
 }  // namespace pav::cli
