@@ -34,10 +34,9 @@ struct Range {
 
  private:
   static std::string number(double v) {
-    std::string s = std::to_string(v);  // "360.000000" -> "360"
-    s.erase(s.find_last_not_of('0') + 1);
-    if (s.back() == '.') s.pop_back();
-    return s;
+    std::ostringstream s;  // shortest of %g: "360", "0.5", "1e-06" (a fixed format would print 1e-6 as 0)
+    s << v;
+    return s.str();
   }
 };
 

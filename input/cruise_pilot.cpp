@@ -13,8 +13,10 @@ void validate(const CruisePilotParams& p) {
   const auto check = [](bool ok, const char* field, double value, const char* rule) {
     detail::check(ok, std::string("pilot.") + field, value, rule);
   };
-  check(std::isfinite(p.speed_mps), "speed", p.speed_mps, "must be a number [m/s]");
-  check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0, "altitude", p.altitude_m, "must be a height > 0 [m]");
+  // Bounded like the vehicle's initial velocity (recordings/scenario.cpp): far beyond a drone, far below overflow.
+  check(std::isfinite(p.speed_mps) && std::abs(p.speed_mps) <= 1e3, "speed", p.speed_mps, "must be in [-1000, 1000] [m/s]");
+  check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0 && p.altitude_m <= 1e5, "altitude", p.altitude_m,
+        "must be a height in (0, 100000] [m]");
   check(std::isfinite(p.lateral_y_m), "lateral_y", p.lateral_y_m, "must be a number [m]");
   check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0.0 && p.max_tilt_rad < 1.5, "max_tilt", p.max_tilt_rad,
         "must be in (0, 1.5) [rad]");

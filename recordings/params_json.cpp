@@ -28,21 +28,30 @@ void visitVehicle(M& m, V& v) {
   using avoidance::kNonNegative;
   using avoidance::kPositive;
   using avoidance::ParamInfo;
-  v(ParamInfo{"mass", "kg", kPositive}, m.mass_kg);
-  v(ParamInfo{"inertia", "kg m^2", kPositive}, m.inertia_kgm2);
-  v(ParamInfo{"arm_radius", "m", kPositive}, m.arm_radius_m);
-  v(ParamInfo{"gravity", "m/s^2", kNonNegative}, m.gravity_mps2);
-  v(ParamInfo{"drag_linear", "N s/m", kNonNegative}, m.drag_linear_nspm);
-  v(ParamInfo{"drag_quadratic", "N s^2/m^2", kNonNegative}, m.drag_quadratic_ns2pm2);
-  v(ParamInfo{"rotor_time_constant", "s", kNonNegative}, m.rotor_time_constant_s);
-  v(ParamInfo{"yaw_moment_per_thrust", "m", kPositive}, m.yaw_moment_per_thrust_m);
-  v(ParamInfo{"max_thrust", "N", kPositive}, m.limits.max_thrust_n);
+  using avoidance::Range;
+  // Physical ranges, not just signs: ODE aborts (dxNormalize4) on a 1e-300 kg body or a 1e300 m/s^2 gravity, and a
+  // thrust that overflows to inf fails deep in the plant. The bounds hold anything from a 1 g micro drone to a
+  // 10 t lifter; the shipped vehicles sit well inside.
+  v(ParamInfo{"mass", "kg", Range{1e-3, 1e4}}, m.mass_kg);
+  v(ParamInfo{"inertia", "kg m^2", Range{1e-8, 1e4}}, m.inertia_kgm2);
+  v(ParamInfo{"arm_radius", "m", Range{1e-3, 100.0}}, m.arm_radius_m);
+  v(ParamInfo{"gravity", "m/s^2", Range{0.0, 100.0}}, m.gravity_mps2);
+  v(ParamInfo{"drag_linear", "N s/m", Range{0.0, 1e4}}, m.drag_linear_nspm);
+  v(ParamInfo{"drag_quadratic", "N s^2/m^2", Range{0.0, 1e4}}, m.drag_quadratic_ns2pm2);
+  v(ParamInfo{"rotor_time_constant", "s", Range{0.0, 10.0}}, m.rotor_time_constant_s);
+  v(ParamInfo{"yaw_moment_per_thrust", "m", Range{0.0, 10.0, true, false}}, m.yaw_moment_per_thrust_m);
+  v(ParamInfo{"max_thrust", "N", Range{0.0, 1e7, true, false}}, m.limits.max_thrust_n);
   v(ParamInfo{"max_tilt_deg", "deg", avoidance::Range{0.0, 90.0, true, true}},
     Degrees<std::remove_reference_t<decltype((m.limits.max_tilt_rad))>>{m.limits.max_tilt_rad});
-  v(ParamInfo{"max_yaw_rate", "rad/s", kPositive}, m.limits.max_yaw_rate_radps);
-  v(ParamInfo{"kp_tilt", "N m/rad", kNonNegative}, m.gains.kp_tilt_nm_per_rad);
-  v(ParamInfo{"kd_tilt", "N m s/rad", kNonNegative}, m.gains.kd_tilt_nms_per_rad);
-  v(ParamInfo{"kp_yaw_rate", "N m s/rad", kNonNegative}, m.gains.kp_yaw_rate_nms_per_rad);
+  v(ParamInfo{"max_yaw_rate", "rad/s", Range{0.0, 100.0, true, false}}, m.limits.max_yaw_rate_radps);
+  v(ParamInfo{"kp_tilt", "N m/rad", Range{0.0, 1e6}}, m.gains.kp_tilt_nm_per_rad);
+  v(ParamInfo{"kd_tilt", "N m s/rad", Range{0.0, 1e6}}, m.gains.kd_tilt_nms_per_rad);
+  v(ParamInfo{"kp_yaw_rate", "N m s/rad", Range{0.0, 1e6}}, m.gains.kp_yaw_rate_nms_per_rad);
+}
+
+// The range's rule with the unit: "must be in [0.001, 10000] [kg]".
+std::string rule(const avoidance::ParamInfo& i) {
+  return i.range.rule() + (*i.unit ? std::string(" [") + i.unit + "]" : std::string());
 }
 
 class ParamReader {
@@ -51,7 +60,7 @@ class ParamReader {
   void operator()(const avoidance::ParamInfo& i, double& v) {
     if (!r_.has(i.key)) return;
     const auto& j = r_.at(i.key);
-    if (!j.is_number() || !i.range.contains(j.get<double>())) r_.fail(i.key, j, i.range.rule());
+    if (!j.is_number() || !i.range.contains(j.get<double>())) r_.fail(i.key, j, rule(i));
     v = j.get<double>();
   }
   void operator()(const avoidance::ParamInfo& i, Eigen::Vector3d& v) {
@@ -61,7 +70,7 @@ class ParamReader {
     for (std::size_t k = 0; k < 3; ++k) {
       if (!j[k].is_number() || !i.range.contains(j[k].get<double>())) {
         throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]", j[k].dump(),
-                          i.range.rule());
+                          rule(i));
       }
       v[static_cast<int>(k)] = j[k].get<double>();
     }

@@ -1,6 +1,7 @@
 #include "recordings/scenario.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "input/cruise_pilot.hpp"
@@ -38,6 +39,23 @@ void integer(const std::string& field, long long v, long long lo, long long hi) 
   if (v < lo || v > hi) bad(field, v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
+// A physical range [lo, hi] (unit in the message): finite but extreme values crash ODE, hang the sensor's capture
+// schedule or overflow the tick arithmetic (llround), so each quantity that reaches them is bounded.
+void inRange(const std::string& field, double v, double lo, double hi, const char* unit) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  std::ostringstream rule;
+  rule << "must be in [" << lo << ", " << hi << "] " << unit;
+  bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)), rule.str());
+}
+
+void vec3InRange(const std::string& field, const Eigen::Vector3d& v, double lo, double hi, const char* unit) {
+  for (int i = 0; i < 3; ++i) inRange(field + "[" + std::to_string(i) + "]", v[i], lo, hi, unit);
+}
+
+// Positions within 1000 km, speeds within 1 km/s: far beyond any scene, far below overflow in ODE.
+constexpr double kMaxCoordinate_m = 1e6;
+constexpr double kMaxSpeed_mps = 1e3;
+
 void fraction(const std::string& field, double v) {
   if (!(std::isfinite(v) && v >= 0.0 && v <= 1.0)) bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)), "must be in [0, 1]");
 }
@@ -54,15 +72,16 @@ void within(const std::string& prefix, F&& check) {
 
 void validateObstacle(const std::string& at, const ObstacleSpec& o) {
   integer(at + ".id", o.id, 1, 1000000);
-  vec3(at + ".center", o.center_W, "");
+  vec3InRange(at + ".center", o.center_W, -kMaxCoordinate_m, kMaxCoordinate_m, "m");
   vec3(at + ".size", o.size_m, ">0");
+  vec3InRange(at + ".size", o.size_m, 0.0, kMaxCoordinate_m, "m");
   integer(at + ".points", o.n_points, 0, 10000000);
   fraction(at + ".albedo", o.albedo);
-  vec3(at + ".velocity", o.velocity_W, "");
+  vec3InRange(at + ".velocity", o.velocity_W, -kMaxSpeed_mps, kMaxSpeed_mps, "m/s");
   for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
     const std::string w = at + ".waypoints[" + std::to_string(i) + "]";
-    number(w + ".t", o.waypoints[i].t_s, "");
-    vec3(w + ".center", o.waypoints[i].center_W, "");
+    inRange(w + ".t", o.waypoints[i].t_s, -1e6, 1e6, "s");
+    vec3InRange(w + ".center", o.waypoints[i].center_W, -kMaxCoordinate_m, kMaxCoordinate_m, "m");
     if (i > 0 && o.waypoints[i].t_s <= o.waypoints[i - 1].t_s) {
       bad(w + ".t", o.waypoints[i].t_s, "must be later than the previous waypoint's");
     }
@@ -74,17 +93,24 @@ void validateObstacle(const std::string& at, const ObstacleSpec& o) {
   }
 }
 
-void validateSensor(const SensorSpec& s) {
+void validateSensor(const SensorSpec& s, int physics_hz) {
   number("sensor.rate_hz", s.rate_hz, ">=0");
-  number("sensor.latency_s", s.latency_s, ">=0");
+  // 0 = every control tick; otherwise at most one capture per physics tick (a faster rate schedules every
+  // capture at tick 0 and the capture loop never ends) and at least one per 1000 s (llround overflows below).
+  if (s.rate_hz != 0.0) {
+    inRange("sensor.rate_hz", s.rate_hz, 1e-3, static_cast<double>(physics_hz),
+            "Hz (0 = every control tick; at most rates.physics_hz)");
+  }
+  inRange("sensor.latency_s", s.latency_s, 0.0, 60.0, "s");
   number("sensor.max_age_s", s.max_age_s, ">0");
+  inRange("sensor.max_age_s", s.max_age_s, 0.0, 3600.0, "s");
   const auto& c = s.rig.camera;
   integer("sensor.camera.width", c.width_px, 16, 8192);
   integer("sensor.camera.height", c.height_px, 16, 8192);
   number("sensor.camera.fov_h_deg", c.fov_h_deg, ">0");
   if (c.fov_h_deg >= 170.0) bad("sensor.camera.fov_h_deg", c.fov_h_deg, "must be below 170 deg (pinhole)");
   number("sensor.camera.baseline", s.rig.baseline_m, ">0");
-  vec3("sensor.camera.position", s.rig.p_BL_B, "");
+  vec3InRange("sensor.camera.position", s.rig.p_BL_B, -100.0, 100.0, "m");
   vec3("sensor.camera.rpy_deg", s.rig.rpy_deg, "");
   number("sensor.camera.near", s.near_m, ">0");
   number("sensor.camera.far", s.far_m, ">0");
@@ -102,14 +128,15 @@ void validateSensor(const SensorSpec& s) {
 
 void validate(const Scenario& s) {
   number("duration", s.duration_s, ">0");
+  inRange("duration", s.duration_s, 0.0, kMaxDuration_s, "s (a day at most)");
   integer("rates.physics_hz", s.physics_hz, 10, 100000);
   integer("rates.control_hz", s.control_hz, 1, 100000);
   if (s.physics_hz % s.control_hz != 0) {
     bad("rates.control_hz", s.control_hz, "must divide physics_hz (" + std::to_string(s.physics_hz) + ")");
   }
   detail::validate(s.vehicle);
-  vec3("vehicle.initial_position", s.initial_position_W, "");
-  vec3("vehicle.initial_velocity", s.initial_velocity_W, "");
+  vec3InRange("vehicle.initial_position", s.initial_position_W, -kMaxCoordinate_m, kMaxCoordinate_m, "m");
+  vec3InRange("vehicle.initial_velocity", s.initial_velocity_W, -kMaxSpeed_mps, kMaxSpeed_mps, "m/s");
   if (s.initial_position_W.z() <= s.vehicle.arm_radius_m) {
     bad("vehicle.initial_position", detail::vec3Json(s.initial_position_W),
         "must start above the ground (z above the arm radius " + json(s.vehicle.arm_radius_m).dump() + " m)");
@@ -132,7 +159,7 @@ void validate(const Scenario& s) {
     }
   }
   input::validate(s.pilot);  // says "pilot.KEY"
-  validateSensor(s.sensor);
+  validateSensor(s.sensor, s.physics_hz);
   fraction("scene.sky_grey", s.scene.sky_grey);
   number("scene.texture_tile", s.scene.texture_tile_m, ">0");
 }

@@ -72,6 +72,10 @@ struct SceneSpec {
   double texture_tile_m = 8.0;  // world size of one repeat of the procedural texture
 };
 
+/// The longest session a scenario or --duration may ask for: a day (17 M frames at 200 Hz). Beyond it the tick
+/// counts and the frame buffer stop being sensible; a longer study is several sessions.
+inline constexpr double kMaxDuration_s = 86400.0;
+
 struct Scenario {
   std::string name = "unnamed";
   std::string description;

@@ -41,8 +41,11 @@ void applySensor(recordings::Scenario& scenario, const std::string& sensor) {
 
 void applyDuration(recordings::Scenario& scenario, const std::optional<double>& duration_s) {
   if (!duration_s) return;
-  if (!(std::isfinite(*duration_s) && *duration_s > 0)) {
-    throw ConfigError("(command line)", "--duration", std::to_string(*duration_s), "must be > 0 seconds");
+  if (!(std::isfinite(*duration_s) && *duration_s > 0 && *duration_s <= recordings::kMaxDuration_s)) {
+    std::ostringstream v;
+    v << *duration_s;
+    throw ConfigError("(command line)", "--duration", v.str(),
+                      "must be in (0, " + std::to_string(static_cast<long>(recordings::kMaxDuration_s)) + "] seconds");
   }
   scenario.duration_s = *duration_s;
 }

@@ -32,6 +32,11 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
   if (g.cells < 3 || g.cells > 4001) {
     throw ConfigError("(command line)", "--cells", std::to_string(g.cells), "must be in [3, 4001]");
   }
+  if (!(std::isfinite(g.extent_m) && g.extent_m >= 0.0 && g.extent_m <= 1e6)) {
+    std::ostringstream v;
+    v << g.extent_m;
+    throw ConfigError("(command line)", "--extent", v.str(), "must be in [0, 1e6] m (0: the default 1.2)");
+  }
   if (g.plane != "xy" && g.plane != "xz") throw ConfigError("(command line)", "--grid", g.plane, "must be xy or xz");
   if (g.approach_speed && !(std::isfinite(*g.approach_speed) && *g.approach_speed >= 0)) {
     throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed), "must be >= 0 m/s");

@@ -1,4 +1,5 @@
 // pavtrainer fly, devices: fly a scenario with a scripted pilot, a gamepad, a pilot script or a replay.
+#include <charconv>
 #include <cstdio>
 #include <memory>
 
@@ -12,11 +13,22 @@
 namespace pav::cli {
 namespace {
 
+std::uint64_t parseSeed(const std::string& text) {
+  std::uint64_t v = 0;
+  const auto* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end) {
+    throw recordings::ConfigError("(command line)", "--seed", text.substr(0, 40),
+                                  "must be an integer in [0, 18446744073709551615]");
+  }
+  return v;
+}
+
 struct FlyOptions {
   std::string scenario, record, participant, condition, sensor;  // sensor: empty keeps the scenario's
   std::string plot;  // forces, control inputs and position over time as a PNG (Figs 7-9)
   std::optional<double> duration, pace;
-  std::optional<std::uint64_t> seed;
+  std::string seed;  // text: CLI11 clamps "-1" to 2^64-1, so it is parsed strictly here
   bool no_assist = false;
   bool overwrite = false;  // replace an existing --record session (and discard its journal)
   std::string pilot = "cruise";
@@ -42,7 +54,7 @@ int fly(const FlyOptions& o) {
     throw ConfigError("(command line)", "--pace", std::to_string(*o.pace), "must be > 0 (1 = real time)");
   }
   if (o.no_assist) scenario.assist = false;
-  if (o.seed) scenario.seed = *o.seed;
+  if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
   const auto pilot = trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
 
   trainer::RecordedRequest rq;

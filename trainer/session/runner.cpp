@@ -124,7 +124,9 @@ recordings::Session runSession(const SessionParts& parts) {
   const double dt = 1.0 / sc.physics_hz;
   const std::int64_t ticks_per_control = sc.physics_hz / sc.control_hz;
   const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
-  session.frames.reserve(static_cast<std::size_t>(n_ticks / ticks_per_control + 1));
+  // Reserve at most an hour at 200 Hz up front: a day-long request must not claim gigabytes before it flies.
+  constexpr std::int64_t kMaxReserve = 720000;
+  session.frames.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n_ticks / ticks_per_control + 1, kMaxReserve)));
 
   SessionEvents events(session, components);
   SessionState st;

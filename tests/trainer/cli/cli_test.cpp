@@ -43,6 +43,14 @@ std::string temp(const std::string& name, const std::string& text = "") {
   return path.string();
 }
 
+/// A session path a test records to: a run of an earlier test leaves it behind, and sessions are kept (file policy).
+std::string fresh(const std::string& name) {
+  const auto path = temp(name);
+  fs::remove(path);
+  fs::remove(path + ".journal");
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("bad input: a message naming file, field and value, exit 2, no output left", "[functional]") {
@@ -76,7 +84,7 @@ TEST_CASE("bad input: a message naming file, field and value, exit 2, no output 
 }
 
 TEST_CASE("fly records a session that parses and matches its summary", "[functional]") {
-  const auto out = temp("headon.json");
+  const auto out = fresh("headon.json");
   const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 12 --record " + out);
   REQUIRE(r.status == 0);
   std::ifstream in(out);
@@ -89,7 +97,7 @@ TEST_CASE("fly records a session that parses and matches its summary", "[functio
 }
 
 TEST_CASE("experiment records optical-frame forces and a plot; --sensor picks the sensor", "[functional]") {
-  const auto out = temp("experiment.json"), png = temp("experiment.png");
+  const auto out = fresh("experiment.json"), png = temp("experiment.png");
   const auto r = run("experiment --scenario " PAV_SOURCE_DIR
                      "/assets/scenarios/experiment-forward-backward.json --duration 8 --sensor depth --record " +
                      out + " --plot " + png);
@@ -111,7 +119,7 @@ TEST_CASE("experiment records optical-frame forces and a plot; --sensor picks th
 }
 
 TEST_CASE("fly --sensor stereo flies the head-on case through the camera", "[functional]") {
-  const auto out = temp("headon_stereo.json");
+  const auto out = fresh("headon_stereo.json");
   const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon-stereo.json --duration 5 --record " +
                      out);
   REQUIRE(r.status == 0);
@@ -234,6 +242,11 @@ TEST_CASE("kill -9 mid-flight: recover writes a valid aborted session of every f
   REQUIRE(WIFSIGNALED(status));
   CHECK_FALSE(fs::exists(out));  // never a half-written session
   const std::size_t journal_lines = lines(out + ".journal");
+  // The operator simply flies again: refused while the journal waits for recover, the journal untouched.
+  const auto rerun = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 1 --record " + out);
+  CHECK(rerun.status == 2);
+  CHECK(rerun.err.find("pavtrainer recover " + out + ".journal") != std::string::npos);
+  CHECK(lines(out + ".journal") == journal_lines);
   const auto r = run("recover " + out + ".journal");
   REQUIRE(r.status == 0);
   std::ifstream in(out);
@@ -267,19 +280,19 @@ TEST_CASE("SIGTERM ends the session cleanly with status aborted", "[functional]"
 }
 
 TEST_CASE("replay, analyze and export from the command line", "[functional]") {
-  const auto a = temp("cli_a.json"), b = temp("cli_b.json");
+  const auto a = fresh("cli_a.json"), b = fresh("cli_b.json");
   REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition assist "
               "--participant P1 --record " + a).status == 0);
   REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition none "
               "--participant P1 --no-assist --record " + b).status == 0);
   CHECK(run("replay " + a).status == 0);
-  const auto flown = temp("cli_flown.json");
+  const auto flown = fresh("cli_flown.json");
   REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --pilot replay:" + a +
               " --record " + flown).status == 0);
   const auto ja = nlohmann::json::parse(slurp(a)), jf = nlohmann::json::parse(slurp(flown));
   CHECK(jf["header"]["pilot"] == "replay");
   CHECK(jf["frames"].back()["position"] == ja["frames"].back()["position"]);  // the recorded inputs, the same flight
-  const auto whatif = temp("cli_whatif.json");
+  const auto whatif = fresh("cli_whatif.json");
   CHECK(run("replay " + a + " --set field.mu=40 --record " + whatif).status == 0);
   CHECK(run("replay " + a + " --set field.mu=40").status == 2);  // a what-if must be recorded
   const auto csv = temp("cli_an.csv"), json = temp("cli_an.json");
