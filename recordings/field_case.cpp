@@ -19,11 +19,11 @@ std::vector<Eigen::Vector3d> readPoints(ObjectReader& r, const char* key) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const json& p = list[i];
     const std::string field = r.fieldName(key) + "[" + std::to_string(i) + "]";
-    if (!p.is_array() || p.size() != 3) throw ConfigError(r.file(), field, p.dump(), "must be [x, y, z]");
+    if (!p.is_array() || p.size() != 3) throw ConfigError(r.file(), field, detail::excerpt(p), "must be [x, y, z]");
     Eigen::Vector3d v;
     for (int k = 0; k < 3; ++k) {
       if (!p[k].is_number() || !std::isfinite(p[k].get<double>())) {
-        throw ConfigError(r.file(), field, p.dump(), "must hold 3 finite numbers");
+        throw ConfigError(r.file(), field, detail::excerpt(p), "must hold 3 finite numbers");
       }
       v[k] = p[k].get<double>();
     }

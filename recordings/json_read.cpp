@@ -1,6 +1,9 @@
 #include "recordings/json_read.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <limits>
+#include <vector>
 #include <fstream>
 #include <sstream>
 
@@ -8,25 +11,121 @@ namespace pav::recordings::detail {
 
 namespace {
 
+// nlohmann's messages quote what it last read: for a 100 MB run of spaces that is the whole file.
+std::string shortened(const std::string& text, std::size_t max_chars = 200) {
+  if (text.size() <= max_chars) return text;
+  return text.substr(0, max_chars) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+// Checks nesting and duplicate keys while parsing (nlohmann itself lets the last duplicate win and recurses
+// without bound when a value is dumped or destroyed). One set of keys per open container.
 template <class Json>
-Json parse(const std::string& path) {
+class Guard {
+ public:
+  Guard(std::string file, std::string where) : file_(std::move(file)), where_(std::move(where)) {}
+  bool operator()(int, nlohmann::json::parse_event_t event, Json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (depth_ >= kMaxJsonDepth) {
+          throw ConfigError(file_, where_, "(nesting deeper than " + std::to_string(kMaxJsonDepth) + ")",
+                            "JSON nested too deep (at most " + std::to_string(kMaxJsonDepth) + " levels)");
+        }
+        if (levels_.size() <= static_cast<std::size_t>(depth_)) {
+          levels_.emplace_back();
+          names_.emplace_back();
+        }
+        levels_[static_cast<std::size_t>(depth_)].clear();
+        names_[static_cast<std::size_t>(depth_)] = event == E::array_start ? "[]" : "";
+        ++depth_;
+        break;
+      case E::object_end:
+      case E::array_end:
+        --depth_;
+        break;
+      case E::key: {
+        auto& keys = levels_[static_cast<std::size_t>(depth_ - 1)];
+        const auto& key = parsed.template get_ref<const std::string&>();
+        if (!keys.insert(key).second) {
+          std::string field;  // the keys down to this one: "params.mu", "frames[].t"
+          for (int d = 0; d < depth_ - 1; ++d) {
+            const auto& n = names_[static_cast<std::size_t>(d)];
+            field += n == "[]" || field.empty() ? n : "." + n;
+          }
+          field += field.empty() ? key : "." + key;
+          throw ConfigError(file_, where_.empty() ? field : where_ + ": " + field, "(given twice)",
+                            "duplicate key (JSON keys must be unique; nothing is silently overridden)");
+        }
+        names_[static_cast<std::size_t>(depth_ - 1)] = key;
+        break;
+      }
+      case E::value:
+        break;
+    }
+    return true;
+  }
+
+ private:
+  std::string file_, where_;
+  int depth_ = 0;
+  std::vector<std::set<std::string>> levels_;
+  std::vector<std::string> names_;  // per open container: its key in the parent ("[]" for an array)
+};
+
+template <class Json>
+Json parse(const std::string& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw ConfigError(path, "", "", std::filesystem::is_directory(st) ? "is a folder, not a JSON file"
+                                                                      : "is not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    throw ConfigError(path, "", "", "is " + std::to_string(size) + " bytes, more than the " +
+                                        std::to_string(max_bytes) + " a file of this kind may have");
+  }
   try {
-    return Json::parse(in);
+    return Json::parse(in, Guard<Json>(path, ""));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte points at the offending character; the message says what was expected.
-    throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+    throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + shortened(e.what()));
   } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, "", "", std::string("unreadable JSON: ") + e.what());  // e.g. a number overflowing a double
+    // e.g. a number overflowing a double
+    throw ConfigError(path, "", "", std::string("unreadable JSON: ") + shortened(e.what()));
   }
 }
 
 }  // namespace
 
-nlohmann::json parseFile(const std::string& path) { return parse<nlohmann::json>(path); }
+nlohmann::json parseFile(const std::string& path) { return parse<nlohmann::json>(path, kMaxConfigBytes); }
 
-nlohmann::ordered_json parseFileOrdered(const std::string& path) { return parse<nlohmann::ordered_json>(path); }
+nlohmann::ordered_json parseFileOrdered(const std::string& path) {
+  return parse<nlohmann::ordered_json>(path, std::numeric_limits<std::uintmax_t>::max());
+}
+
+nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file, const std::string& where) {
+  return nlohmann::ordered_json::parse(text, Guard<nlohmann::ordered_json>(file, where));
+}
+
+std::string excerpt(const nlohmann::json& value) {
+  if ((value.is_array() || value.is_object()) && value.size() > 16) {
+    return std::string(value.is_array() ? "[an array of " : "{an object of ") + std::to_string(value.size()) +
+           (value.is_array() ? " values]" : " keys}");
+  }
+  return shortened(value.dump(), 80);
+}
+
+std::string excerpt(const nlohmann::ordered_json& value) {
+  if ((value.is_array() || value.is_object()) && value.size() > 16) {
+    return std::string(value.is_array() ? "[an array of " : "{an object of ") + std::to_string(value.size()) +
+           (value.is_array() ? " values]" : " keys}");
+  }
+  return shortened(value.dump(), 80);
+}
 
 bool numberOk(double v, const std::string& rule) {
   if (!std::isfinite(v)) return false;
@@ -38,12 +137,12 @@ bool numberOk(double v, const std::string& rule) {
 ObjectReader::ObjectReader(const nlohmann::json& j, std::string file, std::string path)
     : j_(j), file_(std::move(file)), path_(std::move(path)) {
   if (!j_.is_object()) {
-    throw ConfigError(file_, path_.empty() ? "(top level)" : path_, j_.dump(), "must be a JSON object");
+    throw ConfigError(file_, path_.empty() ? "(top level)" : path_, excerpt(j_), "must be a JSON object");
   }
 }
 
 void ObjectReader::fail(const std::string& key, const nlohmann::json& value, const std::string& rule) const {
-  throw ConfigError(file_, fieldName(key), value.dump(), rule);
+  throw ConfigError(file_, fieldName(key), excerpt(value), rule);
 }
 
 const nlohmann::json& ObjectReader::at(const char* key) {
@@ -102,7 +201,7 @@ void ObjectReader::vec3(const char* key, Eigen::Vector3d& out, const char* rule)
   if (!v.is_array() || v.size() != 3) fail(key, v, "must be an array of 3 numbers");
   for (int i = 0; i < 3; ++i) {
     if (!v[i].is_number() || !numberOk(v[i].get<double>(), rule)) {
-      throw ConfigError(file_, fieldName(key) + "[" + std::to_string(i) + "]", v[i].dump(), describe(rule));
+      throw ConfigError(file_, fieldName(key) + "[" + std::to_string(i) + "]", excerpt(v[i]), describe(rule));
     }
     out[i] = v[i].get<double>();
   }
@@ -112,7 +211,7 @@ ObjectReader ObjectReader::child(const char* key) { return ObjectReader(at(key),
 
 void ObjectReader::finish() const {
   for (const auto& [key, value] : j_.items()) {
-    if (!used_.count(key)) throw ConfigError(file_, fieldName(key), value.dump(), "unknown key");
+    if (!used_.count(key)) throw ConfigError(file_, fieldName(key), excerpt(value), "unknown key");
   }
 }
 

@@ -12,10 +12,24 @@
 
 namespace pav::recordings::detail {
 
-/// Parses a whole file; a missing file or malformed JSON is a ConfigError.
+/// Nesting beyond this is refused while parsing (a 10^5-deep value overflowed the stack when dumped).
+inline constexpr int kMaxJsonDepth = 64;
+/// A scenario, pilot script, field case or stick configuration beyond this size is refused before parsing.
+inline constexpr std::uintmax_t kMaxConfigBytes = 256u << 20;
+
+/// Parses a whole file; a missing file, a folder or special file, malformed JSON, nesting deeper than
+/// kMaxJsonDepth, a duplicate key or a file above kMaxConfigBytes is a ConfigError.
 nlohmann::json parseFile(const std::string& path);
-/// The same, keeping the order of object keys (a session: the order of a frame's extra fields).
+/// The same, keeping the order of object keys (a session: the order of a frame's extra fields); no size limit
+/// (a session grows with its length).
 nlohmann::ordered_json parseFileOrdered(const std::string& path);
+/// One line of a journal: syntax errors are nlohmann's exceptions (a torn last line), nesting and duplicate
+/// keys a ConfigError naming file and where.
+nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file, const std::string& where);
+
+/// A value for a message: short (at most ~80 characters; a big array or object by its size), never the whole.
+std::string excerpt(const nlohmann::json& value);
+std::string excerpt(const nlohmann::ordered_json& value);
 
 class ObjectReader {
  public:

@@ -69,7 +69,7 @@ class ParamReader {
     if (!j.is_array() || j.size() != 3) r_.fail(i.key, j, "must be an array of 3 numbers");
     for (std::size_t k = 0; k < 3; ++k) {
       if (!j[k].is_number() || !i.range.contains(j[k].get<double>())) {
-        throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]", j[k].dump(),
+        throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]", detail::excerpt(j[k]),
                           rule(i));
       }
       v[static_cast<int>(k)] = j[k].get<double>();

@@ -86,11 +86,11 @@ input::AutopilotParams readAutopilot(ObjectReader& r) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& w = list[i];
     const std::string at = r.fieldName("waypoints") + "[" + std::to_string(i) + "]";
-    if (!w.is_array() || w.size() != 3) throw ConfigError(r.file(), at, w.dump(), "must be an array of 3 numbers [m]");
+    if (!w.is_array() || w.size() != 3) throw ConfigError(r.file(), at, detail::excerpt(w), "must be an array of 3 numbers [m]");
     Eigen::Vector3d v;
     for (int j = 0; j < 3; ++j) {
       if (!w[j].is_number() || !std::isfinite(w[j].get<double>())) {
-        throw ConfigError(r.file(), at, w.dump(), "must be an array of 3 finite numbers [m]");
+        throw ConfigError(r.file(), at, detail::excerpt(w), "must be an array of 3 finite numbers [m]");
       }
       v[j] = w[j].get<double>();
     }

@@ -34,7 +34,7 @@ const J& member(const J& j, const char* key, const std::string& file, const std:
 template <class J>
 double number(const J& j, const char* key, const std::string& file, const std::string& where) {
   const J& v = member(j, key, file, where);
-  if (!v.is_number()) throw ConfigError(file, where + "." + key, v.dump(), "must be a number");
+  if (!v.is_number()) throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be a number");
   return v.template get<double>();
 }
 
@@ -42,21 +42,21 @@ double number(const J& j, const char* key, const std::string& file, const std::s
 template <class J>
 double numberOrNull(const J& v, const std::string& file, const std::string& field) {
   if (v.is_null()) return std::nan("");
-  if (!v.is_number()) throw ConfigError(file, field, v.dump(), "must be a number or null");
+  if (!v.is_number()) throw ConfigError(file, field, detail::excerpt(v), "must be a number or null");
   return v.template get<double>();
 }
 
 template <class J>
 bool boolean(const J& j, const char* key, const std::string& file, const std::string& where) {
   const J& v = member(j, key, file, where);
-  if (!v.is_boolean()) throw ConfigError(file, where + "." + key, v.dump(), "must be true or false");
+  if (!v.is_boolean()) throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be true or false");
   return v.template get<bool>();
 }
 
 template <class J>
 std::string text(const J& j, const char* key, const std::string& file, const std::string& where) {
   const J& v = member(j, key, file, where);
-  if (!v.is_string()) throw ConfigError(file, where + "." + key, v.dump(), "must be a string");
+  if (!v.is_string()) throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be a string");
   return v.template get<std::string>();
 }
 
@@ -112,7 +112,7 @@ class FrameReader {
     if (!x.is_object()) fail(i, x, "must be an object of {name: number or null}");
     for (const auto& [name, value] : x.items()) {
       const std::string w = field(i) + "." + name;
-      if (!validExtraName(name)) throw ConfigError(file_, w, value.dump(), "is not a field name ([a-z][a-z0-9_.]*)");
+      if (!validExtraName(name)) throw ConfigError(file_, w, detail::excerpt(value), "is not a field name ([a-z][a-z0-9_.]*)");
       std::optional<double> number;
       if (!value.is_null()) number = numberOrNull(value, file_, w);
       extra.push_back({name, number});
@@ -122,7 +122,7 @@ class FrameReader {
  private:
   std::string field(const FieldInfo& i) const { return where_ + "." + i.key; }
   [[noreturn]] void fail(const FieldInfo& i, const ojson& value, const char* rule) const {
-    throw ConfigError(file_, field(i), value.dump(), rule);
+    throw ConfigError(file_, field(i), detail::excerpt(value), rule);
   }
   const ojson& j_;
   const std::string& file_;
@@ -132,7 +132,7 @@ class FrameReader {
 }  // namespace
 
 Frame frameFromJson(const ojson& j, const std::string& file, const std::string& where) {
-  if (!j.is_object()) throw ConfigError(file, where, j.dump().substr(0, 80), "must be a frame object");
+  if (!j.is_object()) throw ConfigError(file, where, detail::excerpt(j), "must be a frame object");
   Frame f;
   FrameReader reader(j, file, where);
   visitFields(f, reader);
@@ -141,20 +141,20 @@ Frame frameFromJson(const ojson& j, const std::string& file, const std::string& 
 
 Event eventFromJson(const ojson& j, const std::string& file, const std::string& where) {
   const ojson& tick = member(j, "tick", file, where);
-  if (!tick.is_number_integer()) throw ConfigError(file, where + ".tick", tick.dump(), "must be an integer");
+  if (!tick.is_number_integer()) throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
   return {tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
 }
 
 void headerFromJson(const json& j, const std::string& file, const std::string& where, Session& s) {
-  if (!j.is_object()) throw ConfigError(file, where, j.dump().substr(0, 80), "must be a header object");
+  if (!j.is_object()) throw ConfigError(file, where, detail::excerpt(j), "must be a header object");
   const std::string format = j.value("format", std::string());
   if (format != kSessionFormat) {
-    throw ConfigError(file, where + ".format", json(format).dump(), "is not a pavtrainer session");
+    throw ConfigError(file, where + ".format", detail::excerpt(json(format)), "is not a pavtrainer session");
   }
   const json& version = member(j, "format_version", file, where);
   if (version != kSessionFormatVersion) {
-    throw ConfigError(file, where + ".format_version", version.dump(),
+    throw ConfigError(file, where + ".format_version", detail::excerpt(version),
                       "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
   }
   s.software_version = text(j, "software_version", file, where);
@@ -165,7 +165,7 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   s.scenario_path = text(j, "scenario_path", file, where);
   s.replay_of = text(j, "replay_of", file, where);
   const json& overrides = member(j, "overrides", file, where);
-  if (!overrides.is_array()) throw ConfigError(file, where + ".overrides", overrides.dump(), "must be an array");
+  if (!overrides.is_array()) throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
@@ -181,15 +181,15 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
 Session readSession(const std::string& path) {
   const ojson j = detail::parseFileOrdered(path);  // ordered: a frame's extra fields keep their order
   Session s;
-  if (!j.is_object()) throw ConfigError(path, "(top level)", j.dump().substr(0, 80), "is not a session object");
+  if (!j.is_object()) throw ConfigError(path, "(top level)", detail::excerpt(j), "is not a session object");
   for (const char* key : {"header", "frames", "events", "summary"}) {
     if (!j.contains(key)) throw ConfigError(path, key, "(missing)", "is required: not a complete session");
   }
   detail::headerFromJson(json(j["header"]), path, "header", s);
   const ojson& frames = j["frames"];
   const ojson& events = j["events"];
-  if (!frames.is_array()) throw ConfigError(path, "frames", frames.dump().substr(0, 80), "must be an array");
-  if (!events.is_array()) throw ConfigError(path, "events", events.dump().substr(0, 80), "must be an array");
+  if (!frames.is_array()) throw ConfigError(path, "frames", detail::excerpt(frames), "must be an array");
+  if (!events.is_array()) throw ConfigError(path, "events", detail::excerpt(events), "must be an array");
   s.frames.reserve(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     s.frames.push_back(detail::frameFromJson(frames[i], path, "frames[" + std::to_string(i) + "]"));
@@ -199,7 +199,7 @@ Session readSession(const std::string& path) {
   }
   const std::string status = j["summary"].value("status", std::string());
   if (status != "completed" && status != "aborted") {
-    throw ConfigError(path, "summary.status", json(status).dump(), "must be \"completed\" or \"aborted\"");
+    throw ConfigError(path, "summary.status", detail::excerpt(json(status)), "must be \"completed\" or \"aborted\"");
   }
   s.summary = summarize(s.scenario, s.frames, s.events, status);
   return s;
@@ -291,7 +291,7 @@ Recovery recoverJournal(const std::string& path) {
     const std::string where = "line " + std::to_string(rec.lines);
     ojson j;
     try {
-      j = ojson::parse(line);
+      j = detail::parseLineOrdered(line, path, where);
     } catch (const json::exception& e) {
       if (last && had_header) {  // the process died mid-write: drop it and say so
         rec.torn_last_line = true;

@@ -105,6 +105,9 @@ Command addDevicesCommand(CLI::App& app) {
   auto* c = app.add_subcommand("devices", "list the joysticks and gamepads connected");
   c->add_option("--mappings", *mappings, "extra SDL mapping file(s)");
   return {c, [mappings] {
+            std::vector<std::pair<std::string, std::string>> inputs;
+            for (const auto& m : *mappings) inputs.emplace_back("--mappings", m);
+            checkFiles(inputs, {});
             const auto list = input::listDevices(mappingFiles(*mappings));
             if (list.empty()) std::printf("no joystick or gamepad connected\n");
             for (const auto& d : list) {
