@@ -43,7 +43,12 @@ int replay(const ReplayOptions& o) {
                 result.divergence.c_str());
     return 1;
   }
-  std::printf("replay identical: %zu of %zu frames bit for bit\n", result.frames_compared, recorded.frames.size());
+  if (result.aborted) {
+    std::printf("replay identical: matched all %zu recorded frames bit for bit (session aborted at t = %.3f s)\n",
+                result.frames_compared, result.aborted_at_s);
+  } else {
+    std::printf("replay identical: %zu of %zu frames bit for bit\n", result.frames_compared, recorded.frames.size());
+  }
   if (!o.record.empty()) std::printf("recorded     %s\n", o.record.c_str());
   return 0;
 }

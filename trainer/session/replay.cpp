@@ -21,11 +21,19 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
 }
 
 ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
-  const recordings::Scenario scenario =
+  recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
+  ReplayResult out;
+  // An aborted session (Ctrl-C, SIGTERM, a recovered journal) holds frames up to where it stopped: re-fly to that
+  // tick, not the scenario's full duration, and compare what was recorded. The state at a tick does not depend
+  // on the duration (it only bounds the loop).
+  if (recorded.summary.status == "aborted" && !recorded.frames.empty() && recorded.frames.back().tick > 0) {
+    out.aborted = true;
+    out.aborted_at_s = recorded.frames.back().t_s;
+    scenario.duration_s = static_cast<double>(recorded.frames.back().tick) / scenario.physics_hz;
+  }
   const World world = buildWorld(scenario);
   const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
-  ReplayResult out;
   if (recorded.pilot == kExperimentPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
     out.session = runExperiment(scenario, world, *sensor);

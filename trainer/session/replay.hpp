@@ -16,6 +16,8 @@ struct ReplayResult {
   std::size_t frames_compared = 0;
   std::optional<std::size_t> first_divergence;  // frame index
   std::string divergence;                       // "frame 12 (tick 60, t 0.06 s): key: recorded .., replayed .."
+  bool aborted = false;     // the recorded session ended early (signal, crash + recover): re-flown to its end only
+  double aborted_at_s = 0;  // t of its last recorded frame
 };
 
 /// A pilot that feeds back the recorded shaped commands of a session, tick by tick.
