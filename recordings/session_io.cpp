@@ -6,7 +6,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "recordings/config_error.hpp"
@@ -178,6 +180,33 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
 
 }  // namespace detail
 
+namespace {
+
+// Frames as the runner writes them: tick >= 0 and strictly increasing, t = tick / physics_hz (to rounding).
+// A reversed or duplicated frame would make export drop rows while reporting all, and replay refuse late.
+void checkFrameOrder(const Frame* prev, const Frame& f, const Scenario& sc, const std::string& file,
+                     const std::string& where) {
+  {
+    if (f.tick < 0) throw ConfigError(file, where + ".tick", std::to_string(f.tick), "must be >= 0");
+    if (prev && f.tick <= prev->tick) {
+      throw ConfigError(file, where + ".tick", std::to_string(f.tick),
+                        "ticks must increase strictly (the frame before has tick " + std::to_string(prev->tick) +
+                            ")");
+    }
+    const double expect = static_cast<double>(f.tick) / sc.physics_hz;
+    if (!(std::abs(f.t_s - expect) <= 1e-9 * std::max(1.0, std::abs(expect)))) {
+      std::ostringstream v, rule;
+      v.precision(17);
+      v << f.t_s;
+      rule.precision(17);
+      rule << "must be tick / physics_hz = " << expect << " s";
+      throw ConfigError(file, where + ".t", v.str(), rule.str());
+    }
+  }
+}
+
+}  // namespace
+
 Session readSession(const std::string& path) {
   const ojson j = detail::parseFileOrdered(path);  // ordered: a frame's extra fields keep their order
   Session s;
@@ -193,6 +222,9 @@ Session readSession(const std::string& path) {
   s.frames.reserve(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     s.frames.push_back(detail::frameFromJson(frames[i], path, "frames[" + std::to_string(i) + "]"));
+  }
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    checkFrameOrder(i ? &s.frames[i - 1] : nullptr, s.frames[i], s.scenario, path, "frames[" + std::to_string(i) + "]");
   }
   for (std::size_t i = 0; i < events.size(); ++i) {
     s.events.push_back(detail::eventFromJson(events[i], path, "events[" + std::to_string(i) + "]"));
@@ -311,7 +343,10 @@ Recovery recoverJournal(const std::string& path) {
       detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", rec.session);
       had_header = true;
     } else if (j.is_object() && j.contains("frame")) {
-      rec.session.frames.push_back(detail::frameFromJson(j["frame"], path, where + ".frame"));
+      auto& fr = rec.session.frames;
+      fr.push_back(detail::frameFromJson(j["frame"], path, where + ".frame"));
+      checkFrameOrder(fr.size() > 1 ? &fr[fr.size() - 2] : nullptr, fr.back(), rec.session.scenario, path,
+                      where + ".frame");
     } else if (j.is_object() && j.contains("event")) {
       rec.session.events.push_back(detail::eventFromJson(j["event"], path, where + ".event"));
     } else {
@@ -319,6 +354,7 @@ Recovery recoverJournal(const std::string& path) {
     }
   }
   if (!had_header) throw ConfigError(path, "line 1", "", "empty: not a pavtrainer journal");
+
   rec.session.summary = summarize(rec.session.scenario, rec.session.frames, rec.session.events, "aborted");
   return rec;
 }
