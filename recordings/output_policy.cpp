@@ -1,5 +1,10 @@
 #include "recordings/output_policy.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
@@ -46,6 +51,17 @@ void checkOne(const std::vector<std::string>& inputs, const OutputFile& o, const
     throw ConfigError(path, o.option, path,
                       "is " + kindOf(st) + ", not a regular file: nothing is written over it");
   }
+  // Can a file be made there at all (read-only folder, /proc)? Ask now, not after an hour of flying.
+  const std::string probe =
+      (dir.empty() ? fs::path(".") : dir).string() + "/.pavtrainer-probe." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    throw ConfigError(path, o.option, path,
+                      "cannot create a file in " + (dir.empty() ? std::string(".") : dir.string()) + ": " +
+                          std::strerror(errno));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
   for (const auto& in : inputs) {
     if (!in.empty() && sameFile(in, path)) {
       throw ConfigError(path, o.option, path,
