@@ -92,7 +92,7 @@ TEST_CASE("bad pilot input: a message naming what is wrong, exit status 2", "[fu
        "--participant = zed"},
       {kFly + "--pilot joystick --mappings " + bad_map, bad_map + ": line 1"},
       {kFly + "--pilot joystick --stick " + bad_stick, bad_stick + ": deadzone = 2"},
-      {kFly + "--pilot replay:x.json", "x.json: cannot open"},
+      {kFly + "--pilot replay:x.json", "x.json: --pilot = x.json: does not exist"},  // the file policy
       {"devices --mappings " + bad_map, "unknown control 'wings'"},
   };
   for (const auto& c : cases) {
