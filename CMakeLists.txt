@@ -28,12 +28,9 @@ if(PAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# The software version and commit go into every session header.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE PAV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT PAV_GIT_COMMIT)
-  set(PAV_GIT_COMMIT "unknown")
-endif()
+# The install layout: bin/pavtrainer, its data in share/pavtrainer (trainer/assets.hpp looks there).
+include(GNUInstallDirs)
+set(PAV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/pavtrainer)
 
 add_subdirectory(avoidance)
 add_subdirectory(vehicle)
@@ -48,3 +45,4 @@ endif()
 if(PAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/packaging.cmake)

@@ -189,6 +189,7 @@ std::vector<DeviceInfo> listDevices(const std::vector<std::string>& mapping_file
 
 struct JoystickPilot::Impl {
   SdlInput sdl;
+  SdlEventPump::Subscription events;  // after sdl: unsubscribed before SDL's joystick subsystem goes
   JoystickConfig config;
   vehicle::VehicleModel model;
   SDL_GameController* pad = nullptr;
@@ -221,12 +222,13 @@ struct JoystickPilot::Impl {
     instance = -1;
   }
 
-  // Hot-plug through SDL's device events; a device with our GUID coming back is ours again.
-  void poll() {
-    SDL_Event e;
-    while (SDL_PollEvent(&e)) {
-      if (e.type == SDL_JOYDEVICEREMOVED && e.jdevice.which == instance) close();
-    }
+  // Hot-plug: the pump hands us SDL's device events; a device with our GUID coming back is ours again.
+  void onEvent(const SDL_Event& e) {
+    if (e.type == SDL_JOYDEVICEREMOVED && e.jdevice.which == instance) close();
+  }
+
+  // Reads no events (the pump did): checks the device is still there, else looks for it.
+  void refresh() {
     if (instance >= 0 && !SDL_JoystickGetAttached(stick)) close();  // removed without an event reaching us
     if (instance < 0) {
       for (int i = 0; i < SDL_NumJoysticks(); ++i) {
@@ -246,10 +248,11 @@ struct JoystickPilot::Impl {
   }
 };
 
-JoystickPilot::JoystickPilot(const JoystickConfig& config, int index, const std::vector<std::string>& mapping_files,
-                             const vehicle::VehicleModel& model)
+JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, int index,
+                             const std::vector<std::string>& mapping_files, const vehicle::VehicleModel& model)
     : impl_(std::make_unique<Impl>()) {
   validate(config);
+  impl_->events = pump.subscribe({SdlEvents::kPads}, [impl = impl_.get()](const SDL_Event& e) { impl->onEvent(e); });
   impl_->config = config;
   impl_->model = model;
   for (const auto& f : mapping_files) loadMappingFile(f);
@@ -291,7 +294,7 @@ JoystickPilot::JoystickPilot(const JoystickConfig& config, int index, const std:
 JoystickPilot::~JoystickPilot() { impl_->close(); }
 
 PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleState&) {
-  impl_->poll();
+  impl_->refresh();
   PilotSample out;
   if (impl_->instance < 0) {
     out.connected = false;  // raw stays zero: no input, not the last one

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "input/pilot.hpp"
+#include "input/sdl_events.hpp"
 #include "input/stick.hpp"
 
 namespace pav::input {
@@ -57,18 +58,22 @@ struct DeviceInfo {
 /// line and element for a malformed mapping, std::runtime_error if SDL cannot start.
 std::vector<DeviceInfo> listDevices(const std::vector<std::string>& mapping_files);
 
+/// A pad or stick read through SDL. It never takes events off SDL's queue: it subscribes to the pump's pad
+/// events (hot-plug), and whoever owns the pump calls pump.pump() before each sample() (the session loop's
+/// before_control hook), which also refreshes the axes SDL reports.
 class JoystickPilot : public Pilot {
  public:
-  /// Opens device `index` (an SDL device index, as `pavtrainer devices` lists them). Throws
-  /// std::invalid_argument for a malformed mapping file, a bad config or no such device (the message lists
-  /// what is connected).
-  JoystickPilot(const JoystickConfig& config, int index, const std::vector<std::string>& mapping_files,
-                const vehicle::VehicleModel& model);
+  /// Opens device `index` (an SDL device index, as `pavtrainer devices` lists them). `pump` must outlive the
+  /// pilot. Throws std::invalid_argument for a malformed mapping file, a bad config or no such device (the
+  /// message lists what is connected).
+  JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, int index,
+                const std::vector<std::string>& mapping_files, const vehicle::VehicleModel& model);
   ~JoystickPilot() override;
   JoystickPilot(const JoystickPilot&) = delete;
   JoystickPilot& operator=(const JoystickPilot&) = delete;
 
-  /// Polls SDL's events (hot-plug), reads the axes and shapes them. Never throws.
+  /// Checks the device is attached (reopens it by GUID if it came back), reads the axes and shapes them.
+  /// Never throws.
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   /// type "joystick"; mapping: the SDL mapping (or the raw axis map), the axis assignment and the shaping.
   PilotInfo info() const override;

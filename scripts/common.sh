@@ -1,4 +1,4 @@
-# Shared by run.sh and test.sh: install what is missing (apt), configure, build.
+# Shared by run.sh, test.sh and bench.sh: install what is missing (apt), configure, build.
 # Idempotent: a second call installs nothing and rebuilds only what changed.
 set -euo pipefail
 
@@ -26,8 +26,11 @@ install_missing() {
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# configure_and_build [TARGET...]: builds the given targets, or everything without one.
 configure_and_build() {
   # Warnings are errors in every build these scripts make (CI included).
   cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPAV_WERROR=ON >/dev/null
-  cmake --build "$BUILD_DIR" -j"${PAV_JOBS:-2}"
+  local targets=()
+  [ $# -gt 0 ] && targets=(--target "$@")
+  cmake --build "$BUILD_DIR" -j"${PAV_JOBS:-2}" "${targets[@]}"
 }

@@ -4,7 +4,7 @@
 # Extra arguments go to `pavtrainer fly` (e.g. --no-assist, --duration 20).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 install_missing
-configure_and_build
+configure_and_build pavtrainer  # only what it runs: no tests, no benchmarks
 mkdir -p "$ROOT/out"
 cd "$ROOT"
 exec "$BUILD_DIR/trainer/pavtrainer" fly --scenario assets/scenarios/paper-headon.json \

@@ -5,14 +5,22 @@ include(Catch)
 add_library(pav_catch_main OBJECT main.cpp)
 target_link_libraries(pav_catch_main PUBLIC Catch2::Catch2)
 
-# One executable per source folder, mirroring the tree; CTest sees every TEST_CASE.
+# One executable per source folder, mirroring the tree; CTest sees every TEST_CASE. Catch2 tags become CTest
+# labels (`ctest -L unit`, `ctest -L functional`): Debian's Catch2 v2 cannot label by tag, so each executable is
+# discovered once per tag (each discovery lists only its tag's cases). A case with neither tag or both would be
+# lost or run twice: "catch tags" below fails on it.
+set(PAV_TEST_EXECUTABLES "")
 function(pav_add_tests name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE pav_catch_main ${ARG_LIBS} pav_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  foreach(tag unit functional)
+    catch_discover_tests(${name} TEST_SPEC "[${tag}]" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                         PROPERTIES LABELS ${tag})
+  endforeach()
+  set(PAV_TEST_EXECUTABLES "${PAV_TEST_EXECUTABLES}|$<TARGET_FILE:${name}>" PARENT_SCOPE)  # '|': one argument
 endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
@@ -25,16 +33,29 @@ pav_add_tests(test_recordings
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
 pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
                                    trainer/pilots_test.cpp trainer/pacer_test.cpp trainer/render_test.cpp
-                                   trainer/camera_sensor_test.cpp
+                                   trainer/camera_sensor_test.cpp trainer/assets_test.cpp
               LIBS pav_trainer nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
                                  input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
+                                 input/sdl_events_test.cpp
               LIBS pav_input pav_trainer SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
 # (GCC bug 105329); only that file is exempted.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(recordings/schema_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
+
+# Every test case carries exactly one of [unit] and [functional] (else the discovery above loses or doubles it).
+add_test(NAME "catch tags: every test case is [unit] or [functional], never both"
+         COMMAND ${CMAKE_COMMAND} "-DEXECUTABLES=${PAV_TEST_EXECUTABLES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tags.cmake)
+set_tests_properties("catch tags: every test case is [unit] or [functional], never both" PROPERTIES LABELS functional)
+
+# The trainer as a user installs it: into a temporary prefix, run from a folder outside the source tree with
+# PAVTRAINER_DATA unset, built-in scenario and pilot script by name. Needs pavtrainer built (scripts/test.sh).
+add_test(NAME "install: the installed trainer flies a built-in scenario by name, away from the source tree"
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties("install: the installed trainer flies a built-in scenario by name, away from the source tree"
+                     PROPERTIES LABELS functional)

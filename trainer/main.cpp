@@ -21,6 +21,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
+#include "trainer/assets.hpp"
 #include "trainer/camera_sensor.hpp"
 #include "trainer/experiment.hpp"
 #include "trainer/heatmap.hpp"
@@ -109,10 +110,11 @@ struct FlyOptions {
   bool realtime = false;              // pace a scripted session at wall-clock speed too
 };
 
-// The mapping database shipped in assets/, then the user's files (later lines override earlier ones).
+// The mapping database shipped with the data (installed or in the source tree), then the user's files (later
+// lines override earlier ones).
 std::vector<std::string> mappingFiles(const std::vector<std::string>& user) {
   std::vector<std::string> files;
-  if (std::filesystem::is_regular_file(PAV_MAPPING_DB)) files.push_back(PAV_MAPPING_DB);
+  if (const std::string db = pav::trainer::defaultMappingDb(); !db.empty()) files.push_back(db);
   files.insert(files.end(), user.begin(), user.end());
   return files;
 }
@@ -141,8 +143,9 @@ void stamp(pav::recordings::Session& s, const FlyOptions& o, const std::string& 
   s.condition = o.condition;
 }
 
-int fly(const FlyOptions& o) {
+int fly(FlyOptions o) {
   if (!o.record.empty()) checkOutputPath("--record", o.record);
+  o.scenario = pav::trainer::resolveDataFile("--scenario", o.scenario, "scenarios");  // a path, or a built-in name
   auto scenario = pav::recordings::loadScenario(o.scenario);
   applySensor(scenario, o.sensor);
   if (o.duration) {
@@ -157,8 +160,9 @@ int fly(const FlyOptions& o) {
   if (o.no_assist) scenario.assist = false;
   if (o.seed) scenario.seed = *o.seed;
   const auto choice = pav::trainer::parsePilotChoice(o.pilot);
-  const auto pilot_ptr =
-      pav::trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
+  pav::input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
+  const auto pilot_ptr = pav::trainer::makePilot(choice, scenario,
+                                                 {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
   pav::input::Pilot& pilot = *pilot_ptr;
   const auto world = pav::trainer::buildWorld(scenario);
   const auto sensor = pav::trainer::makeSensor(scenario, world);
@@ -179,6 +183,7 @@ int fly(const FlyOptions& o) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   loop.should_stop = [] { return g_signal != 0; };
+  loop.before_control = [&] { sdl_events.pump(); };  // pads (hot-plug, axes); nothing without SDL subscribers
   // A person at the stick flies in real time; --pace / --realtime pace any pilot. The wall clock only decides
   // when the next tick may run, never what it computes.
   const bool interactive = choice.kind == pav::trainer::PilotChoice::Kind::kJoystick;
@@ -280,10 +285,11 @@ int exportCsv(const std::string& path, const std::string& csv) {
 
 // The paper's Section VI: a stationary sensor, a moving figure; forces and inputs over time, in the session
 // and as a plot.
-int experiment(const std::string& scenario_path, const std::string& record, const std::string& plot,
+int experiment(const std::string& scenario_arg, const std::string& record, const std::string& plot,
                std::optional<double> duration, const std::string& sensor) {
   if (!record.empty()) checkOutputPath("--record", record);
   if (!plot.empty()) checkOutputPath("--plot", plot);
+  const std::string scenario_path = pav::trainer::resolveDataFile("--scenario", scenario_arg, "scenarios");
   auto scenario = pav::recordings::loadScenario(scenario_path);
   applySensor(scenario, sensor);
   if (duration) {
@@ -413,7 +419,7 @@ int main(int argc, char** argv) {
 
   FlyOptions fo;
   auto* fly_cmd = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
-  fly_cmd->add_option("--scenario", fo.scenario, "scenario JSON (assets/scenarios/)")->required();
+  fly_cmd->add_option("--scenario", fo.scenario, "scenario JSON, or a built-in name (paper-headon, ...)")->required();
   fly_cmd->add_option("--record", fo.record, "write the session JSON here (journal beside it while flying)");
   fly_cmd->add_option("--duration", fo.duration, "simulated seconds (overrides the scenario)");
   fly_cmd->add_option("--seed", fo.seed, "seed for the world's random points (overrides the scenario)");
@@ -423,7 +429,7 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--condition", fo.condition, "condition label (analyze groups by it)");
   fly_cmd->add_option("--pace", fo.pace, "run at this multiple of real time (1 = live); default: as fast as possible");
   fly_cmd->add_flag("--no-assist", fo.no_assist, "fly without the avoidance correction");
-  fly_cmd->add_option("--pilot", fo.pilot, "cruise (default) | joystick[:INDEX] | script:FILE | replay:SESSION");
+  fly_cmd->add_option("--pilot", fo.pilot, "cruise (default) | joystick[:INDEX] | script:FILE|NAME | replay:SESSION");
   fly_cmd->add_option("--stick", fo.stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
   fly_cmd->add_option("--mappings", fo.mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   fly_cmd->add_flag("--realtime", fo.realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
@@ -461,7 +467,8 @@ int main(int argc, char** argv) {
   std::string plot, exp_scenario, exp_record, exp_sensor;
   std::optional<double> exp_duration;
   auto* exp_cmd = app.add_subcommand("experiment", "the paper's stationary-sensor experiments: forces and inputs");
-  exp_cmd->add_option("--scenario", exp_scenario, "scenario JSON (assets/scenarios/experiment-*.json)")->required();
+  exp_cmd->add_option("--scenario", exp_scenario, "scenario JSON, or a built-in name (experiment-up-down, ...)")
+      ->required();
   exp_cmd->add_option("--record", exp_record, "write the session JSON here (atomically)");
   exp_cmd->add_option("--plot", plot, "forces and control inputs over time as a PNG");
   exp_cmd->add_option("--duration", exp_duration, "simulated seconds (overrides the scenario)");

@@ -8,6 +8,7 @@
 #include "input/scripted_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/pilot_script.hpp"
+#include "trainer/assets.hpp"
 
 namespace pav::trainer {
 
@@ -39,22 +40,25 @@ PilotChoice parsePilotChoice(const std::string& text) {
 }
 
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
-                                        const PilotOptions& options) {
+                                        const PilotOptions& options, input::SdlEventPump& pump) {
   switch (choice.kind) {
     case PilotChoice::Kind::kCruise: return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
     case PilotChoice::Kind::kJoystick: {
       const input::JoystickConfig config =
-          options.stick_config.empty() ? input::modeDefaults(2) : recordings::loadStickConfig(options.stick_config);
-      return std::make_unique<input::JoystickPilot>(config, choice.index, options.mapping_files, sc.vehicle);
+          options.stick_config.empty()
+              ? input::modeDefaults(2)
+              : recordings::loadStickConfig(resolveDataFile("--stick", options.stick_config, "input"));
+      return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files, sc.vehicle);
     }
     case PilotChoice::Kind::kScript: {
-      const auto spec = recordings::loadPilotScript(choice.file);
+      const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
+      const auto spec = recordings::loadPilotScript(file);
       try {
         // --participant labels every session; in an operator script it also picks the simulated participant.
         return input::makeScriptedPilot(spec, sc.vehicle, spec.participants.empty() ? "" : options.participant,
                                         sc.seed);
       } catch (const std::invalid_argument& e) {
-        throw ConfigError(choice.file, "", "", e.what());
+        throw ConfigError(file, "", "", e.what());
       }
     }
     case PilotChoice::Kind::kReplay: return replayPilotFor(recordings::readSession(choice.file));

@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "input/pilot.hpp"
+#include "input/sdl_events.hpp"
 #include "recordings/scenario.hpp"
 
 namespace pav::trainer {
 
-/// What --pilot names: cruise | joystick[:INDEX] | script:FILE | replay:SESSION.
+/// What --pilot names: cruise | joystick[:INDEX] | script:FILE | replay:SESSION (FILE may be a built-in name).
 struct PilotChoice {
   enum class Kind { kCruise, kJoystick, kScript, kReplay } kind = Kind::kCruise;
   int index = 0;     // joystick
@@ -22,13 +23,15 @@ PilotChoice parsePilotChoice(const std::string& text);
 
 struct PilotOptions {
   std::vector<std::string> mapping_files;  // SDL mapping databases, loaded in order
-  std::string stick_config;                // stick configuration JSON, empty: mode-2 defaults
+  std::string stick_config;                // stick configuration JSON or built-in name, empty: mode-2 defaults
   std::string participant;                 // operator scripts: id or index
 };
 
-/// Builds the pilot for a scenario. Bad files, an unknown device or participant throw ConfigError or
+/// Builds the pilot for a scenario. A pilot that reads SDL devices subscribes to `pump` (which must outlive it;
+/// the caller pumps it before each sample). A script or stick file that is a bare name is a built-in one
+/// (trainer/assets.hpp). Bad files, an unknown name, device or participant throw ConfigError or
 /// std::invalid_argument (exit status 2).
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& scenario,
-                                        const PilotOptions& options);
+                                        const PilotOptions& options, input::SdlEventPump& pump);
 
 }  // namespace pav::trainer

@@ -100,6 +100,7 @@ recordings::Session runSession(const recordings::Scenario& sc, const World& worl
       const SensorReading reading = sensor.read(tick, t, s);
       const avoidance::CloudField cloud = fieldOf(sc.field, reading, v_WB_B);
       const auto correction = avoidance::convert(sc.converter, cloud.force_total_B);
+      if (options.before_control) options.before_control();
       input::PilotSample pilot_sample = pilot.sample(tick, t, s);
       if (pilot_sample.connected != pilot_ok) {
         pilot_ok = pilot_sample.connected;

@@ -20,6 +20,7 @@ struct LoopOptions {
   std::function<void(const recordings::Event&)> on_event;
   std::function<bool()> should_stop;  // polled each control tick: true ends the session as "aborted"
   std::function<void(double t_s)> pace;  // interactive sessions wait here for wall time to reach t_s
+  std::function<void()> before_control;  // each control tick, just before the pilot samples (fly: the SDL pump)
 };
 
 /// Eq 13 over a sensor reading (per-point velocities when it has them); a stale reading is no data: no force.

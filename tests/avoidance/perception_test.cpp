@@ -172,7 +172,7 @@ TEST_CASE("camera to body: straight ahead in the optical frame is +x body, right
   }
 }
 
-TEST_CASE("voxel grid: the leaf bounds the count; centroids stay inside the cloud's box", "[unit]") {
+TEST_CASE("voxel grid: the leaf bounds the count, centroids stay inside the cloud's box", "[unit]") {
   pav::test::Rng rng(7);
   Cloud c;
   for (int i = 0; i < 20000; ++i) {

@@ -4,11 +4,14 @@
 #include <SDL.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
+#include <vector>
 
+#include "input/sdl_events.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/session_loop.hpp"
 #include "trainer/world.hpp"
@@ -126,8 +129,9 @@ TEST_CASE("mode defaults: mode 2 right stick pitch+roll, mode 1 right stick thro
 
 TEST_CASE("a virtual gamepad: stick to shaped command through the GameController API", "[functional]") {
   Sdl sdl;
+  SdlEventPump pump;
   VirtualPad pad(SDL_JOYSTICK_TYPE_GAMECONTROLLER);
-  JoystickPilot pilot(modeDefaults(2), pad.index(), {}, kModel);
+  JoystickPilot pilot(pump, modeDefaults(2), pad.index(), {}, kModel);
   const auto info = pilot.info();
   CHECK(info.type == "joystick");
   CHECK(info.device_name == "PAV Virtual Pad");
@@ -135,6 +139,7 @@ TEST_CASE("a virtual gamepad: stick to shaped command through the GameController
   CHECK_THAT(info.mapping, Catch::Contains("rightx:a2") && Catch::Contains("roll=rightx"));
 
   const pav::vehicle::VehicleState s;
+  pump.pump();
   auto rest = pilot.sample(0, 0.0, s);
   CHECK(rest.connected);
   CHECK(rest.command.pitch_rad == 0.0);
@@ -143,6 +148,7 @@ TEST_CASE("a virtual gamepad: stick to shaped command through the GameController
   pad.axis(kRightY, -1.0);  // right stick fully forward
   pad.axis(kRightX, 0.5);   // half right
   pad.axis(kLeftY, -0.6);   // left stick up: climb
+  pump.pump();  // what the loop's before_control does
   const auto s1 = pilot.sample(5, 0.005, s);  // read in the same tick the stick moved
   CHECK(s1.raw[kPitch] == Approx(-1.0));
   CHECK(s1.raw[kRoll] == Approx(0.5).margin(1e-4));
@@ -155,35 +161,39 @@ TEST_CASE("a virtual gamepad: stick to shaped command through the GameController
 
 TEST_CASE("a device without a mapping: raw joystick fallback with the configured axis map", "[functional]") {
   Sdl sdl;
+  SdlEventPump pump;
   VirtualPad stick(SDL_JOYSTICK_TYPE_FLIGHT_STICK, "PAV Virtual Flight Stick", 4);
   auto config = modeDefaults(2);
   config.raw_axes = {0, 1, 3, 2};  // a flight stick: X roll, Y pitch, twist yaw, throttle lever on axis 2
   config.shaping.throttle = ThrottleMode::kAbsolute;
-  JoystickPilot pilot(config, stick.index(), {}, kModel);
+  JoystickPilot pilot(pump, config, stick.index(), {}, kModel);
   CHECK_THAT(pilot.info().mapping, Catch::StartsWith("raw joystick") && Catch::Contains("yaw=a3"));
   stick.axis(0, 1.0);
   stick.axis(3, -1.0);
   stick.axis(2, 1.0);  // lever pulled back (SDL +): inverted → zero thrust
+  pump.pump();
   const auto s = pilot.sample(0, 0.0, {});
   CHECK(s.command.roll_rad == Approx(kModel.limits.max_tilt_rad));
   CHECK(s.command.yaw_rate_radps == Approx(-kModel.limits.max_yaw_rate_radps));
   CHECK(s.command.thrust_n == Approx(0.0).margin(1e-9));
 
   config.raw_axes[kYaw] = 7;  // the device has 4 axes
-  CHECK_THROWS_WITH(JoystickPilot(config, stick.index(), {}, kModel), Catch::Contains("raw_axes.yaw = 7"));
+  CHECK_THROWS_WITH(JoystickPilot(pump, config, stick.index(), {}, kModel), Catch::Contains("raw_axes.yaw = 7"));
 }
 
 TEST_CASE("a user mapping file turns an unknown device into a gamepad", "[functional]") {
   Sdl sdl;
+  SdlEventPump pump;
   VirtualPad stick(SDL_JOYSTICK_TYPE_FLIGHT_STICK, "PAV Unmapped Pad", 4);
   // This pad's sticks are wired oddly: its right stick is on axes 0/1.
   const auto file = tempFile("map.txt", "# my pad\n" + stick.guid() +
                                             ",PAV Unmapped Pad,a:b0,b:b1,rightx:a0,righty:a1,leftx:a2,lefty:a3,"
                                             "platform:Linux,\n" +
                                             stick.guid() + ",Other OS,a:b0,leftx:a0,platform:Mac OS X,\n");
-  JoystickPilot pilot(modeDefaults(2), stick.index(), {file}, kModel);
+  JoystickPilot pilot(pump, modeDefaults(2), stick.index(), {file}, kModel);
   CHECK_THAT(pilot.info().mapping, Catch::Contains(stick.guid()) && Catch::Contains("rightx:a0"));
   stick.axis(0, -1.0);
+  pump.pump();
   CHECK(pilot.sample(0, 0.0, {}).command.roll_rad == Approx(-kModel.limits.max_tilt_rad));
   const auto devices = listDevices({file});
   REQUIRE(devices.size() == 1);
@@ -195,19 +205,53 @@ TEST_CASE("a user mapping file turns an unknown device into a gamepad", "[functi
 
 TEST_CASE("bad device input: unknown index, malformed mapping file", "[functional]") {
   Sdl sdl;
+  SdlEventPump pump;
   VirtualPad pad(SDL_JOYSTICK_TYPE_GAMECONTROLLER);
-  CHECK_THROWS_WITH(JoystickPilot(modeDefaults(2), 3, {}, kModel),
+  CHECK_THROWS_WITH(JoystickPilot(pump, modeDefaults(2), 3, {}, kModel),
                     Catch::Contains("joystick:3: no such device") && Catch::Contains("PAV Virtual Pad"));
   const auto file = tempFile("bad.txt", "# ok\n" + pad.guid() + ",Pad,a:b0,leftx:a0,\nnot a mapping\n");
-  CHECK_THROWS_WITH(JoystickPilot(modeDefaults(2), pad.index(), {file}, kModel),
+  CHECK_THROWS_WITH(JoystickPilot(pump, modeDefaults(2), pad.index(), {file}, kModel),
                     Catch::Contains(file + ": line 3") && Catch::Contains("not a mapping"));
   CHECK_THROWS_WITH(listDevices({"/nonexistent.txt"}), Catch::Contains("/nonexistent.txt"));
   std::filesystem::remove(file);
 }
 
-TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover, replug resumes",
+TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover, replug resumes, other "
+          "subscribers of the pump get their events meanwhile",
           "[functional]") {
   Sdl sdl;
+  SdlEventPump pump;
+  // A window and a user-defined subsystem beside the pad: SDL has one queue, the pump hands each its own.
+  const Uint32 user_type = SDL_RegisterEvents(1);
+  REQUIRE(user_type != static_cast<Uint32>(-1));
+  std::vector<double> user_seen, window_seen;
+  std::int64_t pad_events = 0;
+  auto user_sub = pump.subscribe({SdlEvents::kUser}, [&](const SDL_Event& e) {
+    CHECK(e.type == user_type);
+    user_seen.push_back(static_cast<double>(e.user.code) / 1000.0);
+  });
+  auto window_sub = pump.subscribe({SdlEvents::kWindow}, [&](const SDL_Event& e) {
+    CHECK(e.type == SDL_WINDOWEVENT);
+    window_seen.push_back(static_cast<double>(e.window.data1) / 1000.0);
+  });
+  auto pad_sub = pump.subscribe({SdlEvents::kPads}, [&](const SDL_Event& e) {
+    CHECK(e.type >= SDL_JOYAXISMOTION);
+    CHECK(e.type < SDL_FINGERDOWN);
+    ++pad_events;
+  });
+  const auto push = [&](double t) {
+    SDL_Event u;
+    SDL_zero(u);
+    u.type = user_type;
+    u.user.code = static_cast<Sint32>(std::lround(t * 1000.0));
+    REQUIRE(SDL_PushEvent(&u) == 1);
+    SDL_Event w;
+    SDL_zero(w);
+    w.type = SDL_WINDOWEVENT;
+    w.window.event = SDL_WINDOWEVENT_EXPOSED;
+    w.window.data1 = u.user.code;
+    REQUIRE(SDL_PushEvent(&w) == 1);
+  };
   VirtualPad pad(SDL_JOYSTICK_TYPE_GAMECONTROLLER);
   auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
   sc.obstacles.clear();
@@ -215,10 +259,12 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
   sc.duration_s = 6.0;
   const auto world = pav::trainer::buildWorld(sc);
   pav::trainer::PointsSensor sensor(world);
-  JoystickPilot pilot(modeDefaults(2), pad.index(), {}, sc.vehicle);
+  JoystickPilot pilot(pump, modeDefaults(2), pad.index(), {}, sc.vehicle);
 
-  // The pace hook stands in for the person: between ticks it moves the stick and pulls the cable.
+  // The pace hook stands in for the person: between ticks it moves the stick and pulls the cable, and the
+  // other subsystems' events arrive (every 0.5 s, around the unplug and the replug too).
   pav::trainer::LoopOptions loop;
+  std::vector<double> pushed;
   loop.pace = [&](double t) {
     if (t == 0.0) pad.axis(kRightY, -0.6);  // push forward
     if (std::abs(t - 2.0) < 1e-9) pad.detach();
@@ -226,7 +272,12 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
       pad.attach();
       pad.axis(kRightY, 0.6);  // pull back
     }
+    if (std::abs(t * 2.0 - std::round(t * 2.0)) < 1e-9) {
+      push(t);
+      pushed.push_back(std::round(t * 2.0) / 2.0);
+    }
   };
+  loop.before_control = [&] { pump.pump(); };
   const auto session = pav::trainer::runSession(sc, world, pilot, sensor, loop);
   CHECK(session.input_device_name == "PAV Virtual Pad");
   CHECK(session.input_device_guid == pad.guid());
@@ -261,7 +312,35 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
     }
   }
   CHECK(v_at_unplug > 1.0);  // the stick flew it forward
+  // Every event of the others arrived once, in order; the last one is still queued (pushed after the last tick).
+  pushed.pop_back();
+  CHECK(user_seen == pushed);
+  CHECK(window_seen == pushed);
+  CHECK(pad_events >= 2);  // at least the unplug and the replug
+  CHECK(pump.handler_errors() == 0);
   const auto at = [&](double t) { return session.frames[static_cast<std::size_t>(std::llround(t * 200))]; };
   CHECK(std::abs(at(3.99).v_WB_W.x()) < 0.5 * v_at_unplug);  // braking toward a hover while unplugged
   CHECK(at(6.0).v_WB_W.x() < at(4.0).v_WB_W.x() - 1.0);      // pulled back after the replug
+}
+
+TEST_CASE("the pilot never takes events off SDL's queue: the pump delivers what it left", "[functional]") {
+  Sdl sdl;
+  SdlEventPump pump;
+  VirtualPad pad(SDL_JOYSTICK_TYPE_GAMECONTROLLER);
+  JoystickPilot pilot(pump, modeDefaults(2), pad.index(), {}, kModel);
+  int user_events = 0;
+  auto sub = pump.subscribe({SdlEvents::kUser}, [&](const SDL_Event&) { ++user_events; });
+  const Uint32 user_type = SDL_RegisterEvents(1);
+  SDL_Event u;
+  SDL_zero(u);
+  u.type = user_type;
+  REQUIRE(SDL_PushEvent(&u) == 1);
+  pad.axis(kRightX, 1.0);
+  for (int tick = 0; tick < 3; ++tick) (void)pilot.sample(tick, 0.005 * tick, {});
+  SDL_Event peek;
+  CHECK(SDL_PeepEvents(&peek, 1, SDL_PEEKEVENT, user_type, user_type) == 1);  // still queued
+  pump.pump();
+  CHECK(user_events == 1);
+  CHECK(SDL_PeepEvents(&peek, 1, SDL_PEEKEVENT, SDL_FIRSTEVENT, SDL_LASTEVENT) == 0);  // the pump drained it all
+  CHECK(pilot.sample(3, 0.015, {}).raw[kRoll] == Approx(1.0));  // and refreshed the axes
 }

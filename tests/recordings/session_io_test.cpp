@@ -91,7 +91,7 @@ TEST_CASE("bad session files name the file and the place", "[functional]") {
   }
 }
 
-TEST_CASE("the journal holds every flushed frame; a torn last line is dropped and reported", "[functional]") {
+TEST_CASE("the journal holds every flushed frame, a torn last line is dropped and reported", "[functional]") {
   const auto path = (dir() / "j.json.journal").string();
   const auto s = sample(0);
   {

@@ -75,7 +75,7 @@ TEST_CASE("timed sensor: captures at its rate, delivers after its latency, goes 
   }
 }
 
-TEST_CASE("stereo sensor: a figure ahead is seen where it is; same inputs, same cloud", "[functional]") {
+TEST_CASE("stereo sensor: a figure ahead is seen where it is, same inputs give the same cloud", "[functional]") {
   const Scenario sc = figureAhead(pav::recordings::SensorSpec::Type::kStereo);
   const auto world = pav::trainer::buildWorld(sc);
   pav::trainer::StereoSensor a(sc, world), b(sc, world);

@@ -88,7 +88,7 @@ TEST_CASE("fly records a session that parses and matches its summary", "[functio
   CHECK(j["frames"].back()["t"] == Approx(12.0));
 }
 
-TEST_CASE("experiment records optical-frame forces and a plot; --sensor picks the sensor", "[functional]") {
+TEST_CASE("experiment records optical-frame forces and a plot, --sensor picks the sensor", "[functional]") {
   const auto out = temp("experiment.json"), png = temp("experiment.png");
   const auto r = run("experiment --scenario " PAV_SOURCE_DIR
                      "/assets/scenarios/experiment-forward-backward.json --duration 8 --sensor depth --record " +
