@@ -21,6 +21,10 @@ if(PAV_DPKG_SHLIBDEPS)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 else()
   # What dpkg-shlibdeps gives on Debian 12, for machines without it.
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS "@PAV_FALLBACK_DEPENDS@")
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6 (>= 2.35), libgcc-s1 (>= 3.0), libode8 (>= 2:0.16.2), \
+libopencv-calib3d406 (>= 4.6.0+dfsg), libopencv-core406 (>= 4.6.0+dfsg), libopencv-imgproc406 (>= 4.6.0+dfsg), \
+libosmesa6 (>= 10.2~), libpcl-common1.13 (>= 1.13.0+dfsg), libpcl-filters1.13 (>= 1.13.0+dfsg), \
+libpng16-16 (>= 1.6.2-1), libsdl2-2.0-0 (>= 2.0.12), libstdc++6 (>= 11)")
 endif()
+# Note: as for `make install`, cpack builds the whole project (tests and benchmarks included) first.
 include(CPack)
