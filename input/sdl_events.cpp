@@ -17,12 +17,18 @@ struct TypeRange {
 // SDL numbers its event types in blocks (SDL_events.h); a group is one or two blocks.
 std::vector<TypeRange> rangesOf(SdlEvents group) {
   switch (group) {
-    case SdlEvents::kPads: return {{SDL_JOYAXISMOTION, 0x6FF}};  // joystick 0x600.., controller 0x650..
-    case SdlEvents::kWindow: return {{SDL_DISPLAYEVENT, 0x2FF}};  // display 0x150.., window and syswm 0x200..
-    case SdlEvents::kKeyboard: return {{SDL_KEYDOWN, 0x3FF}};
-    case SdlEvents::kMouse: return {{SDL_MOUSEMOTION, 0x4FF}};
-    case SdlEvents::kApp: return {{SDL_QUIT, SDL_DISPLAYEVENT - 1}};
-    case SdlEvents::kUser: return {{SDL_USEREVENT, SDL_LASTEVENT}};
+    case SdlEvents::kPads:
+      return {{SDL_JOYAXISMOTION, 0x6FF}};  // joystick 0x600.., controller 0x650..
+    case SdlEvents::kWindow:
+      return {{SDL_DISPLAYEVENT, 0x2FF}};  // display 0x150.., window and syswm 0x200..
+    case SdlEvents::kKeyboard:
+      return {{SDL_KEYDOWN, 0x3FF}};
+    case SdlEvents::kMouse:
+      return {{SDL_MOUSEMOTION, 0x4FF}};
+    case SdlEvents::kApp:
+      return {{SDL_QUIT, SDL_DISPLAYEVENT - 1}};
+    case SdlEvents::kUser:
+      return {{SDL_USEREVENT, SDL_LASTEVENT}};
   }
   return {};
 }
@@ -36,7 +42,8 @@ struct SdlEventPump::Entry {
   bool active = true;
 
   bool wants(Uint32 type) const {
-    return std::any_of(ranges.begin(), ranges.end(), [&](const TypeRange& r) { return type >= r.first && type <= r.last; });
+    return std::any_of(ranges.begin(), ranges.end(),
+                       [&](const TypeRange& r) { return type >= r.first && type <= r.last; });
   }
 };
 
@@ -54,7 +61,9 @@ SdlEventPump::Subscription& SdlEventPump::Subscription::operator=(Subscription&&
   return *this;
 }
 
-SdlEventPump::Subscription::~Subscription() { reset(); }
+SdlEventPump::Subscription::~Subscription() {
+  reset();
+}
 
 void SdlEventPump::Subscription::reset() {
   if (pump_) pump_->unsubscribe(id_);

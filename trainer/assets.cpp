@@ -49,8 +49,9 @@ DataSearch defaultDataSearch() {
 std::optional<DataDir> findDataDir(const DataSearch& s) {
   if (s.env && !s.env->empty()) {
     if (!holdsData(*s.env)) {
-      throw ConfigError("(environment)", "PAVTRAINER_DATA", *s.env,
-                        "must be a folder holding scenarios/ (and pilots/, input/, schema/), like share/pavtrainer");
+      throw ConfigError(
+          "(environment)", "PAVTRAINER_DATA", *s.env,
+          "must be a folder holding scenarios/ (and pilots/, input/, schema/), like share/pavtrainer");
     }
     return DataDir{*s.env, "PAVTRAINER_DATA"};
   }
@@ -64,8 +65,9 @@ const DataDir& dataDir() {
   if (!found) {
     const DataSearch s = defaultDataSearch();
     throw ConfigError("(data)", "", "",
-                      "no data folder with scenarios/ found: PAVTRAINER_DATA is unset, '" + s.installed.string() +
-                          "' (installed) and '" + s.source_assets.string() + "' (source tree) hold none");
+                      "no data folder with scenarios/ found: PAVTRAINER_DATA is unset, '" +
+                          s.installed.string() + "' (installed) and '" + s.source_assets.string() +
+                          "' (source tree) hold none");
   }
   return *found;
 }
@@ -74,7 +76,8 @@ std::vector<std::string> builtinNames(const DataDir& data, const std::string& su
   std::vector<std::string> names;
   std::error_code ec;
   for (fs::directory_iterator it(data.path / subfolder, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().extension() == ".json" && it->is_regular_file(ec)) names.push_back(it->path().stem().string());
+    if (it->path().extension() == ".json" && it->is_regular_file(ec))
+      names.push_back(it->path().stem().string());
   }
   std::sort(names.begin(), names.end());
   return names;

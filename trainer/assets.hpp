@@ -33,12 +33,14 @@ std::optional<DataDir> findDataDir(const DataSearch& search);
 /// every place tried when none has data.
 const DataDir& dataDir();
 
-/// The built-in names of a data subfolder ("scenarios", "pilots"): its *.json files without the suffix, sorted.
+/// The built-in names of a data subfolder ("scenarios", "pilots"): its *.json files without the suffix,
+/// sorted.
 std::vector<std::string> builtinNames(const DataDir& data, const std::string& subfolder);
 
 /// A file argument that may be a built-in name: an existing file is returned as given; a bare name (no '/')
 /// is looked up as <data>/<subfolder>/NAME(.json); anything else is returned as given, for the loader to
-/// report. An unknown bare name throws recordings::ConfigError naming the option and listing the built-in names.
+/// report. An unknown bare name throws recordings::ConfigError naming the option and listing the built-in
+/// names.
 std::string resolveDataFile(const std::string& option, const std::string& arg, const std::string& subfolder,
                             const DataDir& data);
 std::string resolveDataFile(const std::string& option, const std::string& arg, const std::string& subfolder);

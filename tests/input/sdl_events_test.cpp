@@ -38,7 +38,8 @@ TEST_CASE("the pump hands each subscriber the events of its groups, and only tho
   std::vector<Uint32> pads, windows, both;
   auto a = pump.subscribe({SdlEvents::kPads}, [&](const SDL_Event& e) { pads.push_back(e.type); });
   auto b = pump.subscribe({SdlEvents::kWindow}, [&](const SDL_Event& e) { windows.push_back(e.type); });
-  auto c = pump.subscribe({SdlEvents::kPads, SdlEvents::kWindow}, [&](const SDL_Event& e) { both.push_back(e.type); });
+  auto c = pump.subscribe({SdlEvents::kPads, SdlEvents::kWindow},
+                          [&](const SDL_Event& e) { both.push_back(e.type); });
   for (Uint32 t : {Uint32{SDL_JOYDEVICEADDED}, Uint32{SDL_WINDOWEVENT}, Uint32{SDL_CONTROLLERAXISMOTION},
                    Uint32{SDL_KEYDOWN}, Uint32{SDL_USEREVENT}, Uint32{SDL_JOYDEVICEREMOVED}}) {
     push(t);
@@ -77,7 +78,8 @@ TEST_CASE("a subscription ends with its handle, also from inside a handler, a th
   SDL_Event left;
   CHECK(SDL_PeepEvents(&left, 1, SDL_PEEKEVENT, SDL_USEREVENT, SDL_USEREVENT) == 1);
 
-  auto thrower = pump.subscribe({SdlEvents::kUser}, [](const SDL_Event&) { throw std::runtime_error("bad handler"); });
+  auto thrower =
+      pump.subscribe({SdlEvents::kUser}, [](const SDL_Event&) { throw std::runtime_error("bad handler"); });
   int after = 0;
   auto next = pump.subscribe({SdlEvents::kUser}, [&](const SDL_Event&) { ++after; });
   CHECK_NOTHROW(pump.pump());

@@ -55,11 +55,13 @@ TEST_CASE("a scenario argument: a path as given, a bare name from the data folde
   // Anything with a folder in it is a path, existing or not: the loader names it if it is missing.
   CHECK(resolveDataFile("--scenario", "/nonexistent.json", "scenarios", data) == "/nonexistent.json");
   CHECK(resolveDataFile("--scenario", "sub/x.json", "scenarios", data) == "sub/x.json");
-  CHECK(pav::trainer::builtinNames(data, "scenarios") == std::vector<std::string>{"experiment-up-down", "paper-headon"});
-  CHECK_THROWS_AS(resolveDataFile("--scenario", "paper-tailon", "scenarios", data), pav::recordings::ConfigError);
-  CHECK_THROWS_WITH(resolveDataFile("--scenario", "paper-tailon", "scenarios", data),
-                    Catch::Contains("--scenario = paper-tailon") &&
-                        Catch::Contains("experiment-up-down, paper-headon"));
+  CHECK(pav::trainer::builtinNames(data, "scenarios") ==
+        std::vector<std::string>{"experiment-up-down", "paper-headon"});
+  CHECK_THROWS_AS(resolveDataFile("--scenario", "paper-tailon", "scenarios", data),
+                  pav::recordings::ConfigError);
+  CHECK_THROWS_WITH(
+      resolveDataFile("--scenario", "paper-tailon", "scenarios", data),
+      Catch::Contains("--scenario = paper-tailon") && Catch::Contains("experiment-up-down, paper-headon"));
   fs::remove_all(dir.parent_path());
 }
 
@@ -68,7 +70,8 @@ TEST_CASE("this build finds the source tree's data and its mapping database", "[
   REQUIRE(data.has_value());
   if (data->origin == "source tree") {  // PAVTRAINER_DATA may point elsewhere on a developer's machine
     CHECK(fs::equivalent(data->path, PAV_SOURCE_DIR "/assets"));
-    CHECK(fs::equivalent(pav::trainer::defaultMappingDb(), PAV_SOURCE_DIR "/assets/input/gamecontrollerdb.txt"));
+    CHECK(fs::equivalent(pav::trainer::defaultMappingDb(),
+                         PAV_SOURCE_DIR "/assets/input/gamecontrollerdb.txt"));
   }
   CHECK(fs::is_regular_file(resolveDataFile("--scenario", "paper-headon", "scenarios")));
 }

@@ -328,3 +328,23 @@ TEST_CASE("bad session files: exit 2, message names file and place, nothing over
   CHECK(r.err.find("not a pavtrainer journal") != std::string::npos);
   CHECK_FALSE(fs::exists(temp("nj_out.json")));
 }
+
+TEST_CASE("built-in names: a scenario, a pilot script, a stick configuration; an unknown name lists them",
+          "[functional]") {
+  CHECK(run("fly --scenario paper-headon --duration 0.5").status == 0);
+  CHECK(run("fly --scenario paper-headon.json --duration 0.5 --pilot script:careless").status == 0);
+  const auto fly = run("fly --scenario paper-tailon");
+  CHECK(fly.status == 2);
+  CHECK_THAT(fly.err,
+             Catch::Contains("--scenario = paper-tailon") && Catch::Contains("paper-headon, paper-headon-stereo"));
+  const auto exp = run("experiment --scenario experiment-sideways");
+  CHECK(exp.status == 2);
+  CHECK_THAT(exp.err, Catch::Contains("experiment-sideways") && Catch::Contains("experiment-up-down"));
+  const auto script = run("fly --scenario paper-headon --pilot script:reckless");
+  CHECK(script.status == 2);
+  CHECK_THAT(script.err, Catch::Contains("reckless") && Catch::Contains("careless"));
+  // The stick file resolves before any device is looked for.
+  const auto stick = run("fly --scenario paper-headon --pilot joystick --stick mode3");
+  CHECK(stick.status == 2);
+  CHECK_THAT(stick.err, Catch::Contains("--stick = mode3") && Catch::Contains("stick-mode2"));
+}
