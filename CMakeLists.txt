@@ -28,7 +28,7 @@ if(PAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
-# The install layout: bin/pavtrainer, its data in share/pavtrainer (trainer/assets.hpp looks there).
+# The install layout: bin/pavtrainer, its data in share/pavtrainer (trainer/session/assets.hpp looks there).
 include(GNUInstallDirs)
 set(PAV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/pavtrainer)
 

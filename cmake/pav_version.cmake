@@ -18,7 +18,7 @@ if(GIT)
 endif()
 
 set(text "// Written by cmake/pav_version.cmake at build time; do not edit.
-#include \"trainer/version.hpp\"
+#include \"trainer/session/version.hpp\"
 
 namespace pav::trainer {
 const char* const kVersion = \"${VERSION}\";

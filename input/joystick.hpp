@@ -60,7 +60,7 @@ std::vector<DeviceInfo> listDevices(const std::vector<std::string>& mapping_file
 
 /// A pad or stick read through SDL. It never takes events off SDL's queue: it subscribes to the pump's pad
 /// events (hot-plug), and whoever owns the pump calls pump.pump() before each sample() (the session loop's
-/// before_control hook), which also refreshes the axes SDL reports.
+/// trainer::PumpSdlEvents component, at stage 0 of each control tick), which also refreshes the axes SDL reports.
 class JoystickPilot : public Pilot {
  public:
   /// Opens device `index` (an SDL device index, as `pavtrainer devices` lists them). `pump` must outlive the

@@ -7,41 +7,50 @@ target_link_libraries(pav_catch_main PUBLIC Catch2::Catch2)
 
 # One executable per source folder, mirroring the tree; CTest sees every TEST_CASE. Catch2 tags become CTest
 # labels (`ctest -L unit`, `ctest -L functional`): Debian's Catch2 v2 cannot label by tag, so each executable is
-# discovered once per tag (each discovery lists only its tag's cases). A case with neither tag or both would be
-# lost or run twice: "catch tags" below fails on it.
+# discovered once per tag it has (TAGS, default both; a discovery that finds nothing warns at every build), each
+# discovery listing only its tag's cases. A case with neither tag or both, or a tag its executable does not
+# declare, would be lost or run twice: "catch tags" below fails on it.
 set(PAV_TEST_EXECUTABLES "")
 function(pav_add_tests name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;TAGS" ${ARGN})
+  if(NOT ARG_TAGS)
+    set(ARG_TAGS unit functional)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE pav_catch_main ${ARG_LIBS} pav_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  foreach(tag unit functional)
+  foreach(tag IN LISTS ARG_TAGS)
     catch_discover_tests(${name} TEST_SPEC "[${tag}]" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                          PROPERTIES LABELS ${tag})
   endforeach()
-  set(PAV_TEST_EXECUTABLES "${PAV_TEST_EXECUTABLES}|$<TARGET_FILE:${name}>" PARENT_SCOPE)  # '|': one argument
+  # '|' between executables and ',' between tags keep the list one argument of the check below.
+  list(JOIN ARG_TAGS "," tags)
+  set(PAV_TEST_EXECUTABLES "${PAV_TEST_EXECUTABLES}|$<TARGET_FILE:${name}>=${tags}" PARENT_SCOPE)
 endfunction()
 
-pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp LIBS pav_avoidance)
+pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
+                                     avoidance/potential_grid_test.cpp LIBS pav_avoidance TAGS unit)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
-              LIBS pav_recordings pav_trainer nlohmann_json::nlohmann_json valijson)
-pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_trainer)
-pav_add_tests(test_trainer SOURCES trainer/session_loop_test.cpp trainer/replay_test.cpp trainer/cli_test.cpp
-                                   trainer/pilots_test.cpp trainer/pacer_test.cpp trainer/render_test.cpp
-                                   trainer/camera_sensor_test.cpp trainer/assets_test.cpp
-              LIBS pav_trainer nlohmann_json::nlohmann_json)
+              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
+pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
+                                   trainer/session/replay_test.cpp trainer/session/pilots_test.cpp
+                                   trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
+                                   trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
+                                   trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
+              LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
                                  input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
                                  input/sdl_events_test.cpp
-              LIBS pav_input pav_trainer SDL2::SDL2)
+              LIBS pav_input pav_session SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
 # (GCC bug 105329); only that file is exempted.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -1,12 +1,16 @@
-# cmake -DEXECUTABLES="|exe1|exe2..." -P check_tags.cmake: fails if a test case has neither [unit] nor
-# [functional] (CTest would never run it) or both (it would run twice), or if its name holds a ';': Catch.cmake
-# splits such a name into two CTest tests that match no case and pass without running anything.
-string(REPLACE "|" ";" executables "${EXECUTABLES}")
+# cmake -DEXECUTABLES="|exe1=unit,functional|exe2=unit..." -P check_tags.cmake: fails if a test case of an
+# executable has neither [unit] nor [functional] (CTest would never run it), both (it would run twice), a tag its
+# executable is not discovered for (lost), or a ';' in its name: Catch.cmake splits such a name into two CTest
+# tests that match no case and pass without running anything.
+string(REPLACE "|" ";" entries "${EXECUTABLES}")
 set(bad "")
-foreach(exe IN LISTS executables)
-  if(exe STREQUAL "")
+foreach(entry IN LISTS entries)
+  if(entry STREQUAL "")
     continue()
   endif()
+  string(REGEX REPLACE "=.*" "" exe "${entry}")
+  string(REGEX REPLACE ".*=" "" tags "${entry}")
+  string(REPLACE "," ";" tags "${tags}")
   if(NOT EXISTS "${exe}")
     message(FATAL_ERROR "${exe}: not built")
   endif()
@@ -15,7 +19,12 @@ foreach(exe IN LISTS executables)
   if(split)
     string(APPEND bad "\n${exe}: a ';' in the name:\n${split}")
   endif()
-  foreach(spec "~[unit]~[functional]" "[unit][functional]")
+  # Cases outside the discovered tags, then cases in both.
+  set(outside "")
+  foreach(tag IN LISTS tags)
+    string(APPEND outside "~[${tag}]")
+  endforeach()
+  foreach(spec "${outside}" "[unit][functional]")
     execute_process(COMMAND "${exe}" "${spec}" --list-test-names-only OUTPUT_VARIABLE names ERROR_QUIET)
     string(STRIP "${names}" names)
     if(names)

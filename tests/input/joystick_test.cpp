@@ -8,13 +8,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <unistd.h>
 #include <vector>
 
 #include "input/sdl_events.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/session_loop.hpp"
-#include "trainer/world.hpp"
+#include "trainer/session/pilots.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
 
 using namespace pav::input;
 
@@ -148,7 +150,7 @@ TEST_CASE("a virtual gamepad: stick to shaped command through the GameController
   pad.axis(kRightY, -1.0);  // right stick fully forward
   pad.axis(kRightX, 0.5);   // half right
   pad.axis(kLeftY, -0.6);   // left stick up: climb
-  pump.pump();  // what the loop's before_control does
+  pump.pump();  // what the session's PumpSdlEvents component does at each control tick
   const auto s1 = pilot.sample(5, 0.005, s);  // read in the same tick the stick moved
   CHECK(s1.raw[kPitch] == Approx(-1.0));
   CHECK(s1.raw[kRoll] == Approx(0.5).margin(1e-4));
@@ -261,11 +263,14 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
   pav::trainer::PointsSensor sensor(world);
   JoystickPilot pilot(pump, modeDefaults(2), pad.index(), {}, sc.vehicle);
 
-  // The pace hook stands in for the person: between ticks it moves the stick and pulls the cable, and the
-  // other subsystems' events arrive (every 0.5 s, around the unplug and the replug too).
-  pav::trainer::LoopOptions loop;
+  // A component stands in for the person: after each frame it moves the stick and pulls the cable; the other
+  // subsystems' events arrive meanwhile (every 0.5 s, around the unplug and the replug too).
   std::vector<double> pushed;
-  loop.pace = [&](double t) {
+  struct Person final : pav::trainer::SessionComponent {
+    std::function<void(double)> act;
+    void onFrame(const pav::recordings::Frame& f) override { act(f.t_s); }
+  } person;
+  person.act = [&](double t) {
     if (t == 0.0) pad.axis(kRightY, -0.6);  // push forward
     if (std::abs(t - 2.0) < 1e-9) pad.detach();
     if (std::abs(t - 4.0) < 1e-9) {
@@ -277,8 +282,9 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
       pushed.push_back(std::round(t * 2.0) / 2.0);
     }
   };
-  loop.before_control = [&] { pump.pump(); };
-  const auto session = pav::trainer::runSession(sc, world, pilot, sensor, loop);
+  pav::trainer::PumpSdlEvents pumping(pump);  // what fly does: the pump at stage 0 of each control tick
+  pav::trainer::SessionComponent* const components[] = {&pumping, &person};
+  const auto session = pav::trainer::runSession(sc, world, pilot, sensor, components);
   CHECK(session.input_device_name == "PAV Virtual Pad");
   CHECK(session.input_device_guid == pad.guid());
 
