@@ -20,9 +20,11 @@ Eigen::Isometry3d X_WB(const vehicle::VehicleState& s) {
 }  // namespace
 
 std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t, const vehicle::VehicleState& s) {
-  std::vector<Eigen::Vector3f> v(256, Eigen::Vector3f::Zero());
+  std::vector<Eigen::Vector3f> v(world.objects.size() + 1, Eigen::Vector3f::Zero());
   const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
-  for (const auto& obj : world.objects) v[obj.label] = (R_BW * velocityAt(*obj.spec, t)).cast<float>();
+  for (std::size_t k = 0; k < world.objects.size(); ++k) {
+    v[world.objects[k].label] = (R_BW * poseAt(world, k, t).v_W).cast<float>();
+  }
   return v;
 }
 
@@ -91,6 +93,7 @@ StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
     : TimedSensor(sc.sensor, sc.physics_hz),
       scenario_(sc),
       world_(world),
+      view_radius_m_(viewRadius(sc.sensor)),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter),
       noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu,
@@ -131,7 +134,7 @@ void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t
 }
 
 void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
-  const RenderScene scene = sceneAt(scenario_, world_, t_s);
+  const RenderScene scene = sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_);
   const Eigen::Isometry3d X = X_WB(state);
   const auto& rig = scenario_.sensor.rig;
   const bool truth = scenario_.sensor.true_velocities;
@@ -154,13 +157,15 @@ DepthSensor::DepthSensor(const recordings::Scenario& sc, const World& world)
     : TimedSensor(sc.sensor, sc.physics_hz),
       scenario_(sc),
       world_(world),
+      view_radius_m_(viewRadius(sc.sensor)),
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       rng_(sc.seed ^ 0xde97u) {}
 
 void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
   const auto& spec = scenario_.sensor;
   const bool truth = spec.true_velocities;
-  renderer_.render(sceneAt(scenario_, world_, t_s), X_WB(state) * spec.rig.X_BL(), image_, true, truth);
+  renderer_.render(sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_), X_WB(state) * spec.rig.X_BL(),
+                   image_, true, truth);
   if (spec.noise_sigma_m > 0.0 || spec.noise_quadratic_per_m > 0.0 || spec.dropout > 0.0) {
     // Gaussian from the pinned sampler (Box-Muller): the same seed gives the same noise everywhere.
     for (float& z : image_.depth_m) {
@@ -184,7 +189,7 @@ void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState&
 }
 
 TimedPointsSensor::TimedPointsSensor(const recordings::Scenario& sc, const World& world)
-    : TimedSensor(sc.sensor, sc.physics_hz), points_(world) {}
+    : TimedSensor(sc.sensor, sc.physics_hz), points_(world, sc.sensor.far_m) {}
 
 void TimedPointsSensor::capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
                                 avoidance::Cloud& out) {
@@ -201,7 +206,7 @@ std::unique_ptr<Sensor> makeSensor(const recordings::Scenario& sc, const World& 
     case recordings::SensorSpec::Type::kPoints: break;
   }
   if (sc.sensor.rate_hz > 0.0 || sc.sensor.latency_s > 0.0) return std::make_unique<TimedPointsSensor>(sc, world);
-  return std::make_unique<PointsSensor>(world);
+  return std::make_unique<PointsSensor>(world, sc.sensor.far_m);
 }
 
 }  // namespace pav::trainer

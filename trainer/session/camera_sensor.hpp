@@ -22,7 +22,8 @@
 
 namespace pav::trainer {
 
-/// Velocities by render label, rotated into the body frame of the vehicle at state (ground truth).
+/// Velocities by render label (a label past the end moves with 0), rotated into the body frame of the vehicle
+/// at state (ground truth).
 std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t_s, const vehicle::VehicleState& state);
 
 /// A sensor that captures at its own rate and delivers after a latency.
@@ -87,6 +88,7 @@ class StereoSensor : public TimedSensor {
  private:
   const recordings::Scenario& scenario_;
   const World& world_;
+  double view_radius_m_;
   Renderer renderer_;
   avoidance::StereoPipeline pipeline_;
   ImageNoise noise_;
@@ -107,6 +109,7 @@ class DepthSensor : public TimedSensor {
  private:
   const recordings::Scenario& scenario_;
   const World& world_;
+  double view_radius_m_;
   Renderer renderer_;
   Rng rng_;
   EyeImage image_;

@@ -18,9 +18,9 @@ OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
 void OdePlant::step(const vehicle::Command& total, double t_s) {
   // Moving obstacles where their script puts them now, moving on over the step.
   for (std::size_t i = 0; i < world_.moving_boxes.size(); ++i) {
-    const auto& m = world_.moving_boxes[i];
-    const auto& spec = *world_.objects[m.object].spec;
-    sim_.moveObstacle(i, centerAt(spec, t_s) + m.box.center_W, velocityAt(spec, t_s));
+    const MovingBox& m = world_.moving_boxes[i];
+    const ObjectPose pose = poseAt(world_, m.object, t_s);
+    sim_.moveObstacle(i, pose.p_W + m.offset_m, pose.v_W);
   }
   sim_.step(total);
   contact_ids_.clear();
