@@ -10,6 +10,9 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <span>
+#include <type_traits>
+
+#include "avoidance/param_info.hpp"
 
 namespace pav::avoidance {
 
@@ -29,9 +32,44 @@ struct FieldParams {
   FieldMode mode = FieldMode::kDynamic;
   // r - r_m is clamped to at least this while approaching, so a point inside
   // its braking distance (eq 3's infinite branch) keeps a finite force with
-  // the right direction; the converter saturates it.
+  // the right direction; the converter saturates it. At least minGapFloor_m(mu).
   double min_gap_m = 1e-3;
 };
+
+namespace detail {
+template <class P, class V>
+void visitFieldParams(P& p, V& v) {
+  static_assert(std::is_same_v<std::remove_const_t<P>, FieldParams>);
+  v(ParamInfo{"mu", "", kPositive}, p.mu);
+  v(ParamInfo{"a_max", "m/s^2", kPositive}, p.a_max_mps2);
+  v(ParamInfo{"r_soi", "m", kPositive}, p.r_soi_m);
+  v(ParamInfo{"fov_h_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_h_deg);
+  v(ParamInfo{"fov_v_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_v_deg);
+  v(ParamInfo{"min_gap", "m", kPositive, "and at least minGapFloor_m(mu)"}, p.min_gap_m);
+  v(ParamInfo{"dynamic", "", kAnyNumber, "true: kDynamic"}, p.mode);
+}
+}  // namespace detail
+
+/// FieldParams described once: v(ParamInfo, member) per member, in file order (key, unit, range). validate()
+/// checks these ranges (and the two rules between members: the min_gap floor, mu within float); the scenario
+/// reader and writer take keys and ranges from here. mode is the key "dynamic" (true: kDynamic).
+template <class V>
+void visitParams(FieldParams& p, V& v) {
+  detail::visitFieldParams(p, v);
+}
+template <class V>
+void visitParams(const FieldParams& p, V& v) {
+  detail::visitFieldParams(p, v);
+}
+
+/// The smallest min_gap validate() accepts for this mu [m]: sqrt(mu / sqrt(FLT_MAX)), about 3.3e-9 m for
+/// mu = 20. It keeps the clamped weight mu / min_gap^2 of the float kernel at most sqrt(FLT_MAX) ~ 1.8e19,
+/// so the factors that follow it (1 + v/a, v^2 / (a r) with r >= 1 um, 1/r, 256 points summed per lane)
+/// have about 19 decades left before float overflows: the force of any finite cloud stays finite (at relative
+/// speeds below about 1000 m/s, where c_p = c_n / r peaks at w v^2 / (a r^2) for r = 1 um). Below it
+/// (about 2e-19 m for mu = 20) the weight alone overflows, the force becomes inf or NaN and the converter
+/// drops the whole correction.
+double minGapFloor_m(double mu);
 
 /// Throws std::invalid_argument naming the field and value if a parameter is out of range.
 void validate(const FieldParams& params);
@@ -59,7 +97,7 @@ struct CloudField {
   std::size_t n_points = 0;      // points handed in
   std::size_t n_in_set = 0;      // n = |U|
   std::size_t n_nonfinite = 0;   // skipped: NaN or infinite coordinates or velocities
-  std::size_t n_beyond_braking = 0;  // approaching points with r <= r_m
+  std::size_t n_beyond_braking = 0;  // members of U approaching with r <= r_m (sessions record it per frame)
   double closest_m = 0.0;        // nearest finite point at any bearing; +inf for an empty cloud
 };
 
