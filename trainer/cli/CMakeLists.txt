@@ -3,3 +3,5 @@ add_executable(pavtrainer main.cpp fly.cpp replay.cpp field.cpp analyze.cpp expe
 target_link_libraries(pavtrainer PRIVATE pav_session CLI11::CLI11 pav_warnings)
 # The gamepad mapping database shipped with the source (skipped if absent; --mappings adds more).
 target_compile_definitions(pavtrainer PRIVATE PAV_MAPPING_DB="${PROJECT_SOURCE_DIR}/assets/input/gamecontrollerdb.txt")
+# build/trainer/pavtrainer, where the README, the scripts and users' habits look for it.
+set_target_properties(pavtrainer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/trainer)
