@@ -246,7 +246,7 @@ TEST_CASE("parameters are validated with the field's name", "[unit]") {
   REQUIRE_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("mu"));
 }
 
-TEST_CASE("min_gap has a floor from float limits; at it a point on its braking distance keeps a finite force",
+TEST_CASE("min_gap has a floor from float limits, and at it a point on its braking distance keeps a finite force",
           "[unit]") {
   using pav::avoidance::minGapFloor_m;
   const double mu = GENERATE(20.0, 200.0, 1e6);
