@@ -15,7 +15,7 @@ namespace pav::avoidance {
 
 /// An ideal pinhole camera: square pixels, principal point at the image centre, no distortion.
 struct PinholeCamera {
-  int width_px = 752;       // the VI-Sensor's
+  int width_px = 752;  // the VI-Sensor's
   int height_px = 480;
   double fov_h_deg = 98.0;  // horizontal field of view; the vertical follows from the aspect ratio
 
@@ -40,7 +40,7 @@ inline Eigen::Matrix3d R_BC_forward() {
 /// A rectified stereo pair mounted on the vehicle.
 struct StereoRig {
   PinholeCamera camera;
-  double baseline_m = 0.11;  // VI-Sensor
+  double baseline_m = 0.11;                                   // VI-Sensor
   Eigen::Vector3d p_BL_B = Eigen::Vector3d(0.1, 0.055, 0.0);  // left camera centre in the body frame
   // Mount rotation as roll, pitch, yaw (Z-Y-X, degrees) of the camera's forward frame relative to B;
   // zero looks along +x_B.

@@ -8,7 +8,9 @@
 namespace pav::avoidance {
 namespace {
 
-double deadband(double u, double band) { return std::abs(u) < band ? 0.0 : u; }
+double deadband(double u, double band) {
+  return std::abs(u) < band ? 0.0 : u;
+}
 
 }  // namespace
 

@@ -19,7 +19,8 @@ struct ConverterParams {
   // Control at F_max, per force axis: x -> pitch [rad], y -> roll [rad], z -> thrust [N].
   // Defaults: 45 deg and the paper's thrust 500 mapped onto T_max = 78.45 N (docs/vehicle.md).
   Eigen::Vector3d u_max{0.7853981633974483, 0.7853981633974483, 78.45};
-  double deadband = 0.0;  // |correction| below this is zeroed, in each channel's unit (0.1 in the experiments)
+  double deadband =
+      0.0;  // |correction| below this is zeroed, in each channel's unit (0.1 in the experiments)
   // Authority limit: when > 0, each correction is capped at this fraction of the pilot's full range
   // (pilot_range). 0 = off, as in the paper.
   double authority_fraction = 0.0;

@@ -31,7 +31,9 @@ void require(bool ok, const char* field, double value, const char* rule) {
 struct FovTest {
   double cos_h, sin_h, cos_v, sin_v;
   explicit FovTest(const FieldParams& p)
-      : cos_h(halfCos(p.fov_h_deg)), sin_h(halfSin(p.fov_h_deg)), cos_v(halfCos(p.fov_v_deg)),
+      : cos_h(halfCos(p.fov_h_deg)),
+        sin_h(halfSin(p.fov_h_deg)),
+        cos_v(halfCos(p.fov_v_deg)),
         sin_v(halfSin(p.fov_v_deg)) {}
   // A full 360 deg must admit the point straight behind; sin(pi) rounds to 1e-16, not 0.
   static double halfCos(double fov_deg) { return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0); }
@@ -71,14 +73,15 @@ PointField evaluate(const FieldParams& params, const FovTest& fov, const Eigen::
   const double r_brake = v_app * v_app / (2.0 * a);  // eq 2
   const double gap = r - r_brake;
   out.in_set = out.in_fov && gap < params.r_soi_m;
-  if (!out.in_set || v_vo <= 0.0) return out;  // eq 3, first branch: receding points are in U but push nothing
+  if (!out.in_set || v_vo <= 0.0)
+    return out;  // eq 3, first branch: receding points are in U but push nothing
 
   out.beyond_braking = gap <= 0.0;
   out.potential = out.beyond_braking ? kInf : mu * (1.0 / gap - 1.0 / params.r_soi_m);
   const double g = std::max(gap, params.min_gap_m);
   const double w = mu / (g * g);
-  const Eigen::Vector3d f1 = -w * (1.0 + v_vo / a) * n;                       // eq 11
-  const Eigen::Vector3d f2 = w * v_vo / (r * a) * (v_rel_B - v_vo * n);       // eq 12
+  const Eigen::Vector3d f1 = -w * (1.0 + v_vo / a) * n;                  // eq 11
+  const Eigen::Vector3d f2 = w * v_vo / (r * a) * (v_rel_B - v_vo * n);  // eq 12
   out.force_B = f1 + f2;
   return out;
 }
@@ -103,17 +106,17 @@ CloudField allSkipped(std::size_t n_points) {
 }
 
 void finish(CloudField& acc) {
-  acc.force_total_B =
-      acc.n_in_set > 0 ? Eigen::Vector3d(acc.force_sum_B / static_cast<double>(acc.n_in_set)) : Eigen::Vector3d::Zero();
+  acc.force_total_B = acc.n_in_set > 0 ? Eigen::Vector3d(acc.force_sum_B / static_cast<double>(acc.n_in_set))
+                                       : Eigen::Vector3d::Zero();
 }
-
 
 }  // namespace
 
 void validate(const FieldParams& p) {
   const RangeCheck ranges("field");
   visitParams(p, ranges);
-  require(p.mu <= std::numeric_limits<float>::max(), "mu", p.mu, "must fit the float kernel (at most FLT_MAX)");
+  require(p.mu <= std::numeric_limits<float>::max(), "mu", p.mu,
+          "must fit the float kernel (at most FLT_MAX)");
   if (const double floor = minGapFloor_m(p.mu); !(p.min_gap_m >= floor)) {
     std::ostringstream rule;
     rule.precision(3);
@@ -123,7 +126,9 @@ void validate(const FieldParams& p) {
   }
 }
 
-double minGapFloor_m(double mu) { return std::sqrt(mu / std::sqrt(static_cast<double>(std::numeric_limits<float>::max()))); }
+double minGapFloor_m(double mu) {
+  return std::sqrt(mu / std::sqrt(static_cast<double>(std::numeric_limits<float>::max())));
+}
 
 PointField pointField(const FieldParams& params, const Eigen::Vector3d& p_BP_B, const Eigen::Vector3d& v_WB_B,
                       const Eigen::Vector3d& v_WP_B) {
@@ -162,9 +167,19 @@ CloudField cloudField(const FieldParams& params, std::span<const Eigen::Vector3f
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points must be packed xyz floats");
   const FovTest fov(params);
   const auto f = [](double d) { return static_cast<float>(d); };
-  const detail::KernelParams k{f(v_WB_B.x()), f(v_WB_B.y()), f(v_WB_B.z()), f(params.mu), f(1.0 / params.a_max_mps2),
-                               f(0.5 / params.a_max_mps2), f(params.r_soi_m), f(params.min_gap_m),
-                               f(kMinRange_m * kMinRange_m), f(fov.cos_h), f(fov.sin_h), f(fov.cos_v), f(fov.sin_v),
+  const detail::KernelParams k{f(v_WB_B.x()),
+                               f(v_WB_B.y()),
+                               f(v_WB_B.z()),
+                               f(params.mu),
+                               f(1.0 / params.a_max_mps2),
+                               f(0.5 / params.a_max_mps2),
+                               f(params.r_soi_m),
+                               f(params.min_gap_m),
+                               f(kMinRange_m * kMinRange_m),
+                               f(fov.cos_h),
+                               f(fov.sin_h),
+                               f(fov.cos_v),
+                               f(fov.sin_v),
                                params.mode == FieldMode::kDynamic};
   detail::KernelSums sums;
   sums.closest = kInf;
@@ -181,7 +196,8 @@ CloudField cloudField(const FieldParams& params, std::span<const Eigen::Vector3f
   acc.n_nonfinite = sums.n_bad;
   acc.closest_m = sums.closest;
   // The common component along v is applied once, in the same float v the kernel used.
-  acc.force_sum_B = Eigen::Vector3d(sums.sx, sums.sy, sums.sz) + sums.sv * v_WB_B.cast<float>().cast<double>();
+  acc.force_sum_B =
+      Eigen::Vector3d(sums.sx, sums.sy, sums.sz) + sums.sv * v_WB_B.cast<float>().cast<double>();
   finish(acc);
   return acc;
 #else

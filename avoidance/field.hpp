@@ -24,11 +24,11 @@ enum class FieldMode {
 
 /// Field parameters. Defaults: the paper's simulation (Section V-A).
 struct FieldParams {
-  double mu = 20.0;             // constant of proportionality
-  double a_max_mps2 = 5.0;      // maximum deceleration, eq 2
-  double r_soi_m = 5.0;         // sphere of influence radius
-  double fov_h_deg = 98.0;      // horizontal FOV about body +x (VI-Sensor)
-  double fov_v_deg = 72.56;     // vertical FOV: the VI-Sensor's 752x480 at 98 deg horizontal
+  double mu = 20.0;          // constant of proportionality
+  double a_max_mps2 = 5.0;   // maximum deceleration, eq 2
+  double r_soi_m = 5.0;      // sphere of influence radius
+  double fov_h_deg = 98.0;   // horizontal FOV about body +x (VI-Sensor)
+  double fov_v_deg = 72.56;  // vertical FOV: the VI-Sensor's 752x480 at 98 deg horizontal
   FieldMode mode = FieldMode::kDynamic;
   // r - r_m is clamped to at least this while approaching, so a point inside
   // its braking distance (eq 3's infinite branch) keeps a finite force with
@@ -76,13 +76,13 @@ void validate(const FieldParams& params);
 
 /// One point's potential and force (eqs 1-12, with the FOV of eq 4).
 struct PointField {
-  bool finite_input = true;  // false: the point or a velocity was NaN/inf; everything else is zero
-  bool in_fov = false;       // inside both the horizontal and the vertical FOV (eq 4, read as "and")
-  bool in_set = false;       // a member of U: in the FOV and r - r_m < r_soi (r_m from max(v_vo, 0))
+  bool finite_input = true;     // false: the point or a velocity was NaN/inf; everything else is zero
+  bool in_fov = false;          // inside both the horizontal and the vertical FOV (eq 4, read as "and")
+  bool in_set = false;          // a member of U: in the FOV and r - r_m < r_soi (r_m from max(v_vo, 0))
   bool beyond_braking = false;  // approaching with r <= r_m: eq 3's infinite branch (force uses min_gap_m)
-  double r_m = 0.0;          // distance to the point
-  double v_vo_mps = 0.0;     // approach speed along the line of sight, eq 1
-  double potential = 0.0;    // eq 3/4; +infinity when beyond_braking
+  double r_m = 0.0;             // distance to the point
+  double v_vo_mps = 0.0;        // approach speed along the line of sight, eq 1
+  double potential = 0.0;       // eq 3/4; +infinity when beyond_braking
   Eigen::Vector3d force_B = Eigen::Vector3d::Zero();  // eqs 10-12 (finite: min_gap_m clamp)
 };
 
@@ -94,11 +94,11 @@ PointField pointField(const FieldParams& params, const Eigen::Vector3d& p_BP_B, 
 struct CloudField {
   Eigen::Vector3d force_sum_B = Eigen::Vector3d::Zero();    // sum over U of the point forces
   Eigen::Vector3d force_total_B = Eigen::Vector3d::Zero();  // eq 13: the sum divided by n = |U|
-  std::size_t n_points = 0;      // points handed in
-  std::size_t n_in_set = 0;      // n = |U|
-  std::size_t n_nonfinite = 0;   // skipped: NaN or infinite coordinates or velocities
+  std::size_t n_points = 0;                                 // points handed in
+  std::size_t n_in_set = 0;                                 // n = |U|
+  std::size_t n_nonfinite = 0;       // skipped: NaN or infinite coordinates or velocities
   std::size_t n_beyond_braking = 0;  // members of U approaching with r <= r_m (sessions record it per frame)
-  double closest_m = 0.0;        // nearest finite point at any bearing; +inf for an empty cloud
+  double closest_m = 0.0;            // nearest finite point at any bearing; +inf for an empty cloud
 };
 
 /// Eq 13 over a cloud in a static world (all points share the vehicle's relative velocity).

@@ -12,10 +12,14 @@ struct V {
   static V set1(float f) { return {_mm256_set1_ps(f)}; }
   static V load(const float* p) { return {_mm256_loadu_ps(p)}; }
   static void store(float* p, V a) { _mm256_storeu_ps(p, a.v); }
-#define PAV_V_OP(name, op) \
-  static V name(V a, V b) { return {op(a.v, b.v)}; }
-#define PAV_V_CMP(name, pred) \
-  static V name(V a, V b) { return {_mm256_cmp_ps(a.v, b.v, pred)}; }
+#define PAV_V_OP(name, op)  \
+  static V name(V a, V b) { \
+    return {op(a.v, b.v)};  \
+  }
+#define PAV_V_CMP(name, pred)               \
+  static V name(V a, V b) {                 \
+    return {_mm256_cmp_ps(a.v, b.v, pred)}; \
+  }
   PAV_V_OP(add, _mm256_add_ps)
   PAV_V_OP(sub, _mm256_sub_ps)
   PAV_V_OP(mul, _mm256_mul_ps)
@@ -31,8 +35,12 @@ struct V {
   PAV_V_CMP(eq, _CMP_EQ_OQ)
 #undef PAV_V_OP
 #undef PAV_V_CMP
-  static V sqrt(V a) { return {_mm256_sqrt_ps(a.v)}; }
-  static V abs(V a) { return andnot(set1(-0.0f), a); }
+  static V sqrt(V a) {
+    return {_mm256_sqrt_ps(a.v)};
+  }
+  static V abs(V a) {
+    return andnot(set1(-0.0f), a);
+  }
   static __m256 pair(const float* lo, const float* hi) {
     return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(lo)), _mm_loadu_ps(hi), 1);
   }

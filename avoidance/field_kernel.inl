@@ -14,7 +14,8 @@ void runKernel(const pav::avoidance::detail::KernelParams& k, const float* xyz, 
   const V vx = V::set1(k.vx), vy = V::set1(k.vy), vz = V::set1(k.vz);
   const V mu = V::set1(k.mu), inv_a = V::set1(k.inv_a), half_inv_a = V::set1(k.half_inv_a);
   const V r_soi = V::set1(k.r_soi), gap_min = V::set1(k.gap_min), min_r2 = V::set1(k.min_r2);
-  const V cos_h = V::set1(k.cos_h), sin_h = V::set1(k.sin_h), cos_v = V::set1(k.cos_v), sin_v = V::set1(k.sin_v);
+  const V cos_h = V::set1(k.cos_h), sin_h = V::set1(k.sin_h), cos_v = V::set1(k.cos_v),
+          sin_v = V::set1(k.sin_v);
 
   auto flush = [&](V sx, V sy, V sz, V sv, V closest, V n_set, V n_beyond, V n_bad) {
     float l[6][8];

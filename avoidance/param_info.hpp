@@ -29,7 +29,8 @@ struct Range {
     if (no_lo && no_hi) return "must be a finite number";
     if (no_hi) return std::string("must be a finite number ") + (lo_open ? "> " : ">= ") + number(lo);
     if (no_lo) return std::string("must be a finite number ") + (hi_open ? "< " : "<= ") + number(hi);
-    return std::string("must be in ") + (lo_open ? "(" : "[") + number(lo) + ", " + number(hi) + (hi_open ? ")" : "]");
+    return std::string("must be in ") + (lo_open ? "(" : "[") + number(lo) + ", " + number(hi) +
+           (hi_open ? ")" : "]");
   }
 
  private:
@@ -55,8 +56,8 @@ struct ParamInfo {
 };
 
 /// A visitor that checks every listed member against its range and throws std::invalid_argument
-/// "SECTION.KEY = VALUE: RULE" (a vector's component as KEY[i]) for the first that fails. Members that are not
-/// numbers (enums) have nothing to check.
+/// "SECTION.KEY = VALUE: RULE" (a vector's component as KEY[i]) for the first that fails. Members that are
+/// not numbers (enums) have nothing to check.
 class RangeCheck {
  public:
   explicit RangeCheck(const char* section) : section_(section) {}

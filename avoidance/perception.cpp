@@ -63,15 +63,17 @@ bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
   const std::size_t n = c.points_B.size();
   // PCL's own cube index along z: floor(z * (1 / leaf)) in float.
   const float inverse_leaf = 1.0f / leaf;
-  const auto cube_z = [&](const Eigen::Vector3f& p) { return static_cast<int>(std::floor(p.z() * inverse_leaf)); };
+  const auto cube_z = [&](const Eigen::Vector3f& p) {
+    return static_cast<int>(std::floor(p.z() * inverse_leaf));
+  };
   // Slabs only where the z cubes are few next to the points (the histogram below is one counter per cube)
   // and their index fits an int; otherwise one piece, as PCL alone would do it.
   const bool sliceable = std::abs(lo.z()) * inverse_leaf < 1e9f && std::abs(hi.z()) * inverse_leaf < 1e9f;
   const int z0 = sliceable ? cube_z(lo) : 0, nz = sliceable ? cube_z(hi) - z0 + 1 : 1;
   const int slabs = static_cast<std::size_t>(nz) > n
                         ? 1
-                        : static_cast<int>(std::clamp<std::size_t>(std::min(kVoxelSlabs, n / kMinPointsPerSlab), 1,
-                                                                   static_cast<std::size_t>(nz)));
+                        : static_cast<int>(std::clamp<std::size_t>(
+                              std::min(kVoxelSlabs, n / kMinPointsPerSlab), 1, static_cast<std::size_t>(nz)));
   // Slab of each point: cuts between z cubes where the running count passes k n / slabs.
   std::vector<std::uint8_t> slab_of_point;
   if (slabs > 1) {
@@ -115,8 +117,10 @@ bool voxelPcl(Cloud& c, float leaf, std::vector<std::uint32_t>* labels) {
       grid.filter(out[static_cast<std::size_t>(k)]);
     }
   };
-  if (slabs == 1) thin(cv::Range(0, 1));
-  else cv::parallel_for_(cv::Range(0, slabs), thin, slabs);
+  if (slabs == 1)
+    thin(cv::Range(0, 1));
+  else
+    cv::parallel_for_(cv::Range(0, slabs), thin, slabs);
   c.points_B.clear();
   if (labels) labels->clear();
   for (const auto& slab : out) {
@@ -157,7 +161,9 @@ void voxelImpl(Cloud& c, double leaf_m, std::span<const Eigen::Vector3f> v_by_la
 // its disparity, but the label pass shows the background there. A static label next to a moving object
 // within that half block takes the nearest moving label (a cross search), so its velocity follows its depth.
 std::uint32_t truthLabel(const VelocityLabels& t, int u, int v, int w, int h, int radius) {
-  const auto moving = [&](std::uint16_t l) { return l < t.v_WP_B_by_label.size() && !t.v_WP_B_by_label[l].isZero(); };
+  const auto moving = [&](std::uint16_t l) {
+    return l < t.v_WP_B_by_label.size() && !t.v_WP_B_by_label[l].isZero();
+  };
   const auto at = [&](int uu, int vv) { return t.labels[static_cast<std::size_t>(vv * w + uu)]; };
   const std::uint16_t own = at(u, v);
   if (moving(own)) return own;
@@ -185,7 +191,8 @@ cv::Ptr<cv::StereoMatcher> makeMatcher(const MatcherParams& m) {
   const int area = m.block_size * m.block_size;
   return cv::StereoSGBM::create(m.min_disparity, m.num_disparities, m.block_size, m.p1 > 0 ? m.p1 : 8 * area,
                                 m.p2 > 0 ? m.p2 : 32 * area, m.disp12_max_diff, m.prefilter_cap,
-                                m.uniqueness_ratio, m.speckle_window_size, m.speckle_range, cv::StereoSGBM::MODE_SGBM);
+                                m.uniqueness_ratio, m.speckle_window_size, m.speckle_range,
+                                cv::StereoSGBM::MODE_SGBM);
 }
 
 }  // namespace
@@ -201,11 +208,11 @@ struct StereoPipeline::Impl {
     cv::Mat map, buffer;
   };
   std::vector<SpeckleBand> speckle_bands;
-  cv::Mat filtered;  // the banded speckle filter's output, swapped with disparity
-  cv::Mat disparity;  // CV_16S, kDisparityScale per pixel
-  std::vector<float> depth_of_fixed;  // z_C by fixed-point disparity: fx b 16 / d
-  std::vector<float> x_of_u, y_of_v;  // (u - cx) / fx, (v - cy) / fy
-  std::vector<std::uint32_t> labels;  // label of each reprojected point
+  cv::Mat filtered;                         // the banded speckle filter's output, swapped with disparity
+  cv::Mat disparity;                        // CV_16S, kDisparityScale per pixel
+  std::vector<float> depth_of_fixed;        // z_C by fixed-point disparity: fx b 16 / d
+  std::vector<float> x_of_u, y_of_v;        // (u - cx) / fx, (v - cy) / fy
+  std::vector<std::uint32_t> labels;        // label of each reprojected point
   std::vector<Eigen::Vector3f> v_by_label;  // the truth of the last reproject()
   bool labelled = false;
   Eigen::Matrix3f R_BC;
@@ -213,7 +220,8 @@ struct StereoPipeline::Impl {
   cv::Mat Q;  // the plain path's reprojection matrix
 };
 
-StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matcher, const CloudFilterParams& filter)
+StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matcher,
+                               const CloudFilterParams& filter)
     : rig_(rig), matcher_(matcher), filter_(filter), impl_(std::make_unique<Impl>()) {
   validate(matcher);
   validate(filter);
@@ -233,8 +241,10 @@ StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matche
   }
   m.x_of_u.resize(static_cast<std::size_t>(w));
   m.y_of_v.resize(static_cast<std::size_t>(h));
-  for (int u = 0; u < w; ++u) m.x_of_u[static_cast<std::size_t>(u)] = static_cast<float>((u - rig.camera.cx()) / fx);
-  for (int v = 0; v < h; ++v) m.y_of_v[static_cast<std::size_t>(v)] = static_cast<float>((v - rig.camera.cy()) / fx);
+  for (int u = 0; u < w; ++u)
+    m.x_of_u[static_cast<std::size_t>(u)] = static_cast<float>((u - rig.camera.cx()) / fx);
+  for (int v = 0; v < h; ++v)
+    m.y_of_v[static_cast<std::size_t>(v)] = static_cast<float>((v - rig.camera.cy()) / fx);
   m.R_BC = rig.R_BC().cast<float>();
   m.p_BL_B = rig.p_BL_B.cast<float>();
   // Q of cv::stereoRectify for this rig: W = d / b, Z = fx / W.
@@ -252,7 +262,8 @@ void StereoPipeline::setMatchBands(int bands) {
   if (bands <= 0) bands = cv::getNumThreads();
   // A band must be taller than its context, or the split costs more than it gains.
   bands = std::clamp(bands, 1, std::max(1, h / (4 * bandContextRows())));
-  if (matcher_.type != MatcherType::kBlockMatching || bands == 1) return;  // SGBM's paths span the whole image
+  if (matcher_.type != MatcherType::kBlockMatching || bands == 1)
+    return;  // SGBM's paths span the whole image
   MatcherParams band = matcher_;
   band.speckle_window_size = 0;  // over the whole map afterwards: speckles cross band edges
   for (int k = 0; k < bands; ++k) m.band_matchers.push_back(makeMatcher(band));
@@ -265,7 +276,9 @@ int StereoPipeline::matchBands() const {
 
 // Rows of context a band needs on each side so that its own rows come out as in a whole-image match: half a
 // block for the SAD window, one more for the sliding sums, one more for the Sobel prefilter.
-int StereoPipeline::bandContextRows() const { return matcher_.block_size / 2 + 2; }
+int StereoPipeline::bandContextRows() const {
+  return matcher_.block_size / 2 + 2;
+}
 
 // The speckle filter in bands too. A speckle (a 4-connected component of similar disparities) of at most S
 // pixels spans at most S rows, and a larger component reaching a band's row reaches at least S + 1 pixels
@@ -275,28 +288,34 @@ void StereoPipeline::filterSpecklesBanded(Impl& m, int bands, int h) const {
   const std::int16_t invalid = static_cast<std::int16_t>((matcher_.min_disparity - 1) * kDisparityScale);
   const int ctx = matcher_.speckle_window_size;
   if (bands < 2 || ctx >= h / bands) {
-    cv::filterSpeckles(m.disparity, invalid, matcher_.speckle_window_size, matcher_.speckle_range, m.speckle_buffer);
+    cv::filterSpeckles(m.disparity, invalid, matcher_.speckle_window_size, matcher_.speckle_range,
+                       m.speckle_buffer);
     return;
   }
   m.filtered.create(m.disparity.size(), m.disparity.type());
   m.speckle_bands.resize(static_cast<std::size_t>(bands));
-  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k) {
-      const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
-      const int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
-      auto& band = m.speckle_bands[static_cast<std::size_t>(k)];
-      m.disparity.rowRange(in0, in1).copyTo(band.map);
-      cv::filterSpeckles(band.map, invalid, matcher_.speckle_window_size, matcher_.speckle_range, band.buffer);
-      band.map.rowRange(row0 - in0, row1 - in0).copyTo(m.filtered.rowRange(row0, row1));
-    }
-  }, bands);
+  cv::parallel_for_(
+      cv::Range(0, bands),
+      [&](const cv::Range& range) {
+        for (int k = range.start; k < range.end; ++k) {
+          const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
+          const int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
+          auto& band = m.speckle_bands[static_cast<std::size_t>(k)];
+          m.disparity.rowRange(in0, in1).copyTo(band.map);
+          cv::filterSpeckles(band.map, invalid, matcher_.speckle_window_size, matcher_.speckle_range,
+                             band.buffer);
+          band.map.rowRange(row0 - in0, row1 - in0).copyTo(m.filtered.rowRange(row0, row1));
+        }
+      },
+      bands);
   std::swap(m.disparity, m.filtered);
 }
 
 bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
   auto& m = *impl_;
   const int w = rig_.camera.width_px, h = rig_.camera.height_px;
-  if (!left.data || !right.data || left.width != w || left.height != h || right.width != w || right.height != h) {
+  if (!left.data || !right.data || left.width != w || left.height != h || right.width != w ||
+      right.height != h) {
     m.disparity.setTo(cv::Scalar(-kDisparityScale));
     return false;
   }
@@ -308,29 +327,36 @@ bool StereoPipeline::match(const GrayView& left, const GrayView& right) {
       m.matcher->compute(l, r, m.disparity);
       return true;
     }
-    // OpenCV's own split of StereoBM gives 752x480 three stripes, so on two threads one does two thirds of the
-    // work. Equal bands, one per thread, each with its context; nested parallel loops in OpenCV run serially.
+    // OpenCV's own split of StereoBM gives 752x480 three stripes, so on two threads one does two thirds of
+    // the work. Equal bands, one per thread, each with its context; nested parallel loops in OpenCV run
+    // serially.
     const int bands = static_cast<int>(m.band_matchers.size()), ctx = bandContextRows();
     std::atomic<bool> failed{false};
-    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& range) {
-      for (int k = range.start; k < range.end; ++k) {
-        const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
-        int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
-        // The Sobel prefilter works on pairs of rows and fills an odd last row with a constant: a band that ends
-        // at the image's bottom must have the parity of the image.
-        if ((in1 - in0) % 2 != h % 2) {
-          if (in0 > 0) --in0;
-          else ++in1;
-        }
-        auto& band = m.band_disparity[static_cast<std::size_t>(k)];
-        try {
-          m.band_matchers[static_cast<std::size_t>(k)]->compute(l.rowRange(in0, in1), r.rowRange(in0, in1), band);
-          band.rowRange(row0 - in0, row1 - in0).copyTo(m.disparity.rowRange(row0, row1));
-        } catch (...) {  // OpenCV's or an allocation's: the band, and so the frame, has no data
-          failed = true;
-        }
-      }
-    }, bands);
+    cv::parallel_for_(
+        cv::Range(0, bands),
+        [&](const cv::Range& range) {
+          for (int k = range.start; k < range.end; ++k) {
+            const int row0 = k * h / bands, row1 = (k + 1) * h / bands;
+            int in0 = std::max(0, row0 - ctx), in1 = std::min(h, row1 + ctx);
+            // The Sobel prefilter works on pairs of rows and fills an odd last row with a constant: a band
+            // that ends at the image's bottom must have the parity of the image.
+            if ((in1 - in0) % 2 != h % 2) {
+              if (in0 > 0)
+                --in0;
+              else
+                ++in1;
+            }
+            auto& band = m.band_disparity[static_cast<std::size_t>(k)];
+            try {
+              m.band_matchers[static_cast<std::size_t>(k)]->compute(l.rowRange(in0, in1),
+                                                                    r.rowRange(in0, in1), band);
+              band.rowRange(row0 - in0, row1 - in0).copyTo(m.disparity.rowRange(row0, row1));
+            } catch (...) {  // OpenCV's or an allocation's: the band, and so the frame, has no data
+              failed = true;
+            }
+          }
+        },
+        bands);
     if (!failed && matcher_.speckle_window_size > 0) filterSpecklesBanded(m, bands, h);
     if (failed) {
       m.disparity.setTo(cv::Scalar(-kDisparityScale));
@@ -401,7 +427,8 @@ void StereoPipeline::voxel(Cloud& out) {
   }
 }
 
-void StereoPipeline::process(const GrayView& left, const GrayView& right, const VelocityLabels* truth, Cloud& out) {
+void StereoPipeline::process(const GrayView& left, const GrayView& right, const VelocityLabels* truth,
+                             Cloud& out) {
   if (!match(left, right)) {
     out.clear();
     out.failed = true;
@@ -423,7 +450,8 @@ void StereoPipeline::plainPath(Cloud& out) {
     const auto* row = xyz.ptr<cv::Vec3f>(v);
     for (int u = 0; u < xyz.cols; ++u) {
       const cv::Vec3f& p = row[u];
-      if (std::isfinite(p[2]) && p[2] >= zmin && p[2] <= zmax) cloud_C->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+      if (std::isfinite(p[2]) && p[2] >= zmin && p[2] <= zmax)
+        cloud_C->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
     }
   }
   out.clear();
@@ -473,6 +501,8 @@ void depthCloud(const PinholeCamera& camera, const Eigen::Isometry3d& X_BC, cons
             labelled ? &labels : nullptr);
 }
 
-void voxelFilter(Cloud& cloud, double leaf_m) { voxelImpl(cloud, leaf_m, {}, nullptr); }
+void voxelFilter(Cloud& cloud, double leaf_m) {
+  voxelImpl(cloud, leaf_m, {}, nullptr);
+}
 
 }  // namespace pav::avoidance

@@ -32,7 +32,7 @@ struct DepthView {
 
 /// Ground truth for point velocities: a label per pixel of the left image and each label's velocity v_WP_B.
 struct VelocityLabels {
-  const std::uint16_t* labels = nullptr;         // width * height, as the image
+  const std::uint16_t* labels = nullptr;             // width * height, as the image
   std::span<const Eigen::Vector3f> v_WP_B_by_label;  // indexed by label; labels beyond it move with 0
 };
 

@@ -13,7 +13,9 @@ constexpr int kTop = 52, kLeft = 84, kRight = 190, kBottom = 36, kGap = 30;
 const auto kFont = cv::FONT_HERSHEY_SIMPLEX;
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kGuide(120, 120, 120);
 
-cv::Scalar bgr(const std::array<std::uint8_t, 3>& c) { return {double(c[2]), double(c[1]), double(c[0])}; }
+cv::Scalar bgr(const std::array<std::uint8_t, 3>& c) {
+  return {double(c[2]), double(c[1]), double(c[0])};
+}
 
 std::string number(double v) {
   char buf[32];
@@ -80,7 +82,9 @@ std::vector<std::uint8_t> toRgb(const cv::Mat& img) {
 
 }  // namespace
 
-int linePlotHeight(int n, int panel_height) { return kTop + n * panel_height + (n - 1) * kGap + kBottom; }
+int linePlotHeight(int n, int panel_height) {
+  return kTop + n * panel_height + (n - 1) * kGap + kBottom;
+}
 
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height) {
@@ -90,7 +94,9 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
   cv::putText(img, title, {kLeft, 22}, kFont, 0.6, kInk, 1, cv::LINE_AA);
   const double t0 = t.empty() ? 0.0 : t.front(), t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
   const int plot_w = width - kLeft - kRight;
-  const auto xOf = [&](double tt) { return kLeft + static_cast<int>(std::lround((tt - t0) / (t1 - t0) * plot_w)); };
+  const auto xOf = [&](double tt) {
+    return kLeft + static_cast<int>(std::lround((tt - t0) / (t1 - t0) * plot_w));
+  };
   const double t_step = niceStep(t1 - t0, 10);
 
   for (int p = 0; p < n; ++p) {
@@ -115,7 +121,8 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
     const double v_step = niceStep(hi - lo, 6);
     for (double v = std::ceil(lo / v_step) * v_step; v <= hi + 1e-12; v += v_step) {
       const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
-      cv::line(img, {kLeft, yOf(vv)}, {kLeft + plot_w, yOf(vv)}, vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
+      cv::line(img, {kLeft, yOf(vv)}, {kLeft + plot_w, yOf(vv)},
+               vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
       cv::line(img, {kLeft - 4, yOf(vv)}, {kLeft, yOf(vv)}, kInk, 1);
       putRight(img, number(vv), kLeft - 6, yOf(vv) + 4, 0.38);
     }
@@ -139,7 +146,8 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
     const auto legend = [&](const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
       const int ly = y_top + 14 + entry++ * 18, x0 = kLeft + plot_w + 10;
       if (dashed) {
-        for (int x = x0; x < x0 + 20; x += 8) cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
+        for (int x = x0; x < x0 + 20; x += 8)
+          cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
       } else {
         cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
       }
@@ -175,10 +183,11 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
   return toRgb(img);
 }
 
-std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb, int w,
-                                          int h, int scale, double x_min, double x_max, double y_min, double y_max,
-                                          const std::string& x_label, const std::string& y_label,
-                                          const ColourBar& bar, int& out_width, int& out_height) {
+std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb,
+                                          int w, int h, int scale, double x_min, double x_max, double y_min,
+                                          double y_max, const std::string& x_label,
+                                          const std::string& y_label, const ColourBar& bar, int& out_width,
+                                          int& out_height) {
   constexpr int kImgTop = 44, kImgLeft = 78, kImgBottom = 52, kBarGap = 24, kBarW = 22, kBarRight = 190;
   const int iw = w * scale, ih = h * scale;
   out_width = kImgLeft + iw + kBarGap + kBarW + kBarRight;
@@ -195,7 +204,9 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   cv::rectangle(img, {kImgLeft - 1, kImgTop - 1}, {kImgLeft + iw, kImgTop + ih}, kInk, 1);
 
   // Axes: ticks outside the image, labels in data units.
-  const auto xOf = [&](double x) { return kImgLeft + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * iw)); };
+  const auto xOf = [&](double x) {
+    return kImgLeft + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * iw));
+  };
   const auto yOf = [&](double y) {
     return kImgTop + ih - static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * ih));
   };
@@ -214,7 +225,8 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   }
   int base = 0;
   const int xlw = cv::getTextSize(x_label, kFont, 0.45, 1, &base).width;
-  cv::putText(img, x_label, {kImgLeft + iw / 2 - xlw / 2, kImgTop + ih + 42}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  cv::putText(img, x_label, {kImgLeft + iw / 2 - xlw / 2, kImgTop + ih + 42}, kFont, 0.45, kInk, 1,
+              cv::LINE_AA);
   putVertical(img, y_label, 4, kImgTop + ih / 2, 0.45);
 
   // Colour bar: the ramp bottom to top, ticks on its right, then its label and the swatches.
@@ -222,7 +234,8 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   const int nr = static_cast<int>(bar.ramp.size());
   for (int row = 0; row < ih && nr > 0; ++row) {
     const int k = std::min(nr - 1, (ih - 1 - row) * nr / ih);
-    cv::line(img, {bx, kImgTop + row}, {bx + kBarW - 1, kImgTop + row}, bgr(bar.ramp[static_cast<std::size_t>(k)]), 1);
+    cv::line(img, {bx, kImgTop + row}, {bx + kBarW - 1, kImgTop + row},
+             bgr(bar.ramp[static_cast<std::size_t>(k)]), 1);
   }
   cv::rectangle(img, {bx - 1, kImgTop - 1}, {bx + kBarW, kImgTop + ih}, kInk, 1);
   for (const auto& [fraction, text] : bar.ticks) {

@@ -15,7 +15,7 @@ struct PlotSeries {
   std::string label;
   std::vector<double> y;  // one per time sample; non-finite values break the line
   std::array<std::uint8_t, 3> rgb{0, 0, 0};
-  bool dashed = false;    // e.g. the pilot's command beside the assist's
+  bool dashed = false;  // e.g. the pilot's command beside the assist's
 };
 
 /// A dashed horizontal line; a labelled one also gets a legend entry.
@@ -45,15 +45,16 @@ int linePlotHeight(int n_panels, int panel_height);
 struct ColourBar {
   std::string label;
   std::vector<std::array<std::uint8_t, 3>> ramp;
-  std::vector<std::pair<double, std::string>> ticks;  // (fraction in [0, 1], text)
+  std::vector<std::pair<double, std::string>> ticks;                          // (fraction in [0, 1], text)
   std::vector<std::pair<std::array<std::uint8_t, 3>, std::string>> swatches;  // extra legend entries
 };
 
 /// An image (RGB8, w x h, row 0 at the top) drawn scale times larger inside axes spanning
 /// [x_min, x_max] x [y_min, y_max] (y up), with a title, axis labels and a colour bar.
-std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb, int w,
-                                          int h, int scale, double x_min, double x_max, double y_min, double y_max,
-                                          const std::string& x_label, const std::string& y_label,
-                                          const ColourBar& bar, int& out_width, int& out_height);
+std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb,
+                                          int w, int h, int scale, double x_min, double x_max, double y_min,
+                                          double y_max, const std::string& x_label,
+                                          const std::string& y_label, const ColourBar& bar, int& out_width,
+                                          int& out_height);
 
 }  // namespace pav::avoidance

@@ -19,7 +19,8 @@ PotentialGrid potentialGrid(const FieldParams& field, const Eigen::Vector3d& v_W
   for (int row = 0; row < n; ++row) {
     for (int col = 0; col < n; ++col) {
       const double a = g.a(col), b = g.b(row);
-      const Eigen::Vector3d p = spec.plane == GridSpec::Plane::kXY ? Eigen::Vector3d(a, b, 0) : Eigen::Vector3d(a, 0, b);
+      const Eigen::Vector3d p =
+          spec.plane == GridSpec::Plane::kXY ? Eigen::Vector3d(a, b, 0) : Eigen::Vector3d(a, 0, b);
       const Eigen::Vector3d v = spec.approach_speed_mps
                                     ? Eigen::Vector3d(p.norm() > 0 ? Eigen::Vector3d(speed * p.normalized())
                                                                    : Eigen::Vector3d::Zero())

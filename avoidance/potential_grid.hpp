@@ -23,8 +23,9 @@ struct GridSpec {
 struct PotentialGrid {
   int cells = 0;
   double extent_m = 0.0;
-  double r_brake_m = 0.0;   // eq 2's braking distance at the grid's speed
-  std::vector<double> potential;  // row-major, row 0 at the top (+b), column 0 at the left (-a); inf inside r_brake
+  double r_brake_m = 0.0;  // eq 2's braking distance at the grid's speed
+  std::vector<double>
+      potential;            // row-major, row 0 at the top (+b), column 0 at the left (-a); inf inside r_brake
   double colour_max = 0.0;  // 99th percentile of the finite positive cells (0 when none)
   /// Body-frame coordinates of a cell: a along x, b along y (xy) or z (xz).
   double a(int col) const { return -extent_m + 2.0 * extent_m * col / (cells - 1); }

@@ -38,8 +38,8 @@ void RatioReporter::ReportRuns(const std::vector<Run>& runs) {
 
 void RatioReporter::Finalize() {
   ConsoleReporter::Finalize();
-  std::printf("\n%-34s %16s %16s %9s %8s\n", "candidate vs baseline (same run)", "candidate /s", "baseline /s",
-              "ratio", "target");
+  std::printf("\n%-34s %16s %16s %9s %8s\n", "candidate vs baseline (same run)", "candidate /s",
+              "baseline /s", "ratio", "target");
   for (const auto& c : comparisons()) {
     for (const auto& [name, rate] : rate_) {
       if (name.rfind(c.candidate, 0) != 0) continue;
@@ -52,11 +52,12 @@ void RatioReporter::Finalize() {
       }
       const std::string shown = name + (from_median_[name] ? " (median)" : "");
       if (base == rate_.end()) {  // the baseline was filtered out of this run
-        std::printf("%-34s %12.4g %-3s %16s %9s %8s\n", shown.c_str(), rate, c.unit.c_str(), "-", "-", target);
+        std::printf("%-34s %12.4g %-3s %16s %9s %8s\n", shown.c_str(), rate, c.unit.c_str(), "-", "-",
+                    target);
         continue;
       }
-      std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", shown.c_str(), rate, c.unit.c_str(), base->second,
-                  c.unit.c_str(), rate / base->second, target);
+      std::printf("%-34s %12.4g %-3s %12.4g %-3s %8.2fx %8s\n", shown.c_str(), rate, c.unit.c_str(),
+                  base->second, c.unit.c_str(), rate / base->second, target);
     }
   }
 }

@@ -15,7 +15,8 @@ std::vector<Eigen::Vector3f> makeCloud(std::size_t n) {
   std::mt19937_64 engine(42);
   std::vector<Eigen::Vector3f> cloud(n);
   for (auto& p : cloud) {
-    for (int k = 0; k < 3; ++k) p[k] = static_cast<float>(static_cast<double>(engine() >> 11) * 0x1.0p-53 * 12.0 - 6.0);
+    for (int k = 0; k < 3; ++k)
+      p[k] = static_cast<float>(static_cast<double>(engine() >> 11) * 0x1.0p-53 * 12.0 - 6.0);
     p.x() += 4.0f;
   }
   return cloud;
@@ -37,8 +38,8 @@ void fieldThroughput(benchmark::State& state) {
 // The SSE2 build of the kernel, which machines without AVX2 run.
 void fieldSse2(benchmark::State& state) {
   const auto cloud = makeCloud(static_cast<std::size_t>(state.range(0)));
-  const pav::avoidance::detail::KernelParams k{2.0f, 0.1f, -0.2f, 20.0f, 0.2f, 0.1f, 5.0f, 1e-3f, 1e-12f,
-                                              0.656f, 0.755f, 0.8f, 0.6f, true};
+  const pav::avoidance::detail::KernelParams k{2.0f,  0.1f,   -0.2f,  20.0f,  0.2f, 0.1f, 5.0f,
+                                               1e-3f, 1e-12f, 0.656f, 0.755f, 0.8f, 0.6f, true};
   for (auto _ : state) {
     pav::avoidance::detail::KernelSums sums;
     pav::avoidance::detail::cloudKernelSse2(k, cloud.data()->data(), cloud.size(), sums);

@@ -14,8 +14,8 @@ namespace pav::bench {
 struct Comparison {
   std::string candidate;
   std::string baseline;
-  std::string unit;     // what items are, e.g. "points"
-  double target = 0.0;  // items/s the issue asks for at the largest size (0: none)
+  std::string unit;           // what items are, e.g. "points"
+  double target = 0.0;        // items/s the issue asks for at the largest size (0: none)
   double target_ratio = 0.0;  // or the least candidate/baseline ratio it asks for (0: none)
 };
 

@@ -33,9 +33,12 @@ const pav::recordings::Session& tenMinutes() {
   return session;
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 nlohmann::json cmd(const pav::vehicle::Command& c) {
-  return {{"roll", c.roll_rad}, {"pitch", c.pitch_rad}, {"yaw_rate", c.yaw_rate_radps}, {"thrust", c.thrust_n}};
+  return {
+      {"roll", c.roll_rad}, {"pitch", c.pitch_rad}, {"yaw_rate", c.yaw_rate_radps}, {"thrust", c.thrust_n}};
 }
 
 void frameWriter(benchmark::State& state) {
@@ -56,14 +59,26 @@ void frameNlohmann(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& f = frames[i];
-    const nlohmann::json j = {{"tick", f.tick}, {"t", f.t_s}, {"position", vec(f.p_WB)}, {"velocity", vec(f.v_WB_W)},
-                              {"attitude_rpy", vec(f.rpy_rad)}, {"pilot", cmd(f.pilot)}, {"avoidance", cmd(f.avoidance)},
-                              {"total", cmd(f.total)}, {"pilot_raw", f.pilot_raw}, {"pilot_connected", f.pilot_connected},
-                              {"sensor_valid", f.sensor_valid}, {"f_rep", vec(f.F_rep_B)}, {"f_capped", vec(f.F_capped_B)},
-                              {"n_points", f.n_points}, {"n_in_soi", f.n_in_soi}, {"n_nonfinite", f.n_nonfinite},
-                              {"closest_point", f.closest_point_m ? nlohmann::json(*f.closest_point_m) : nullptr},
-                              {"clearance", f.clearance_m ? nlohmann::json(*f.clearance_m) : nullptr},
-                              {"in_contact", f.in_contact}};
+    const nlohmann::json j = {
+        {"tick", f.tick},
+        {"t", f.t_s},
+        {"position", vec(f.p_WB)},
+        {"velocity", vec(f.v_WB_W)},
+        {"attitude_rpy", vec(f.rpy_rad)},
+        {"pilot", cmd(f.pilot)},
+        {"avoidance", cmd(f.avoidance)},
+        {"total", cmd(f.total)},
+        {"pilot_raw", f.pilot_raw},
+        {"pilot_connected", f.pilot_connected},
+        {"sensor_valid", f.sensor_valid},
+        {"f_rep", vec(f.F_rep_B)},
+        {"f_capped", vec(f.F_capped_B)},
+        {"n_points", f.n_points},
+        {"n_in_soi", f.n_in_soi},
+        {"n_nonfinite", f.n_nonfinite},
+        {"closest_point", f.closest_point_m ? nlohmann::json(*f.closest_point_m) : nullptr},
+        {"clearance", f.clearance_m ? nlohmann::json(*f.clearance_m) : nullptr},
+        {"in_contact", f.in_contact}};
     auto out = j.dump();
     benchmark::DoNotOptimize(out);
     i = (i + 1) % frames.size();

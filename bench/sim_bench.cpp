@@ -107,8 +107,12 @@ void cityPoints(benchmark::State& state, int rows, int per_row) {
   state.counters["points_in_range"] = static_cast<double>(points);
 }
 
-void streetPoints(benchmark::State& state) { cityPoints(state, 2, 50); }
-void cityOfTenThousand(benchmark::State& state) { cityPoints(state, 100, 100); }
+void streetPoints(benchmark::State& state) {
+  cityPoints(state, 2, 50);
+}
+void cityOfTenThousand(benchmark::State& state) {
+  cityPoints(state, 100, 100);
+}
 
 }  // namespace
 

@@ -1,16 +1,16 @@
 // One 752x480 stereo frame stage by stage (render both eyes, match, reproject, voxel) and in total, against
 // the plain path (full-image reprojectImageTo3D into a PCL cloud, then VoxelGrid) in the same run; and the
-// head-on scenario flown with the stereo sensor at 20 Hz. Wall-clock time throughout: OSMesa and OpenCV work on
-// threads of their own, which the CPU time of this thread would not count.
+// head-on scenario flown with the stereo sensor at 20 Hz. Wall-clock time throughout: OSMesa and OpenCV work
+// on threads of their own, which the CPU time of this thread would not count.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/session/camera_sensor.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/render/scene.hpp"
+#include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
 
@@ -71,7 +71,8 @@ pav::avoidance::StereoPipeline& pipeline() {
 }
 
 void perFrame(benchmark::State& state) {
-  state.counters["rate"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rate"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void renderEyes(benchmark::State& state) {
@@ -190,19 +191,32 @@ void headonStereo(benchmark::State& state) {
     auto session = pav::trainer::runSession(sc);
     benchmark::DoNotOptimize(session.summary);
   }
-  state.counters["rate"] =
-      benchmark::Counter(sc.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rate"] = benchmark::Counter(sc.duration_s * static_cast<double>(state.iterations()),
+                                              benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-BENCHMARK(renderEyes)->Name("stereo_frame/stage_render_both_eyes")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(renderEyes)
+    ->Name("stereo_frame/stage_render_both_eyes")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(match)->Name("stereo_frame/stage_match")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(reproject)->Name("stereo_frame/stage_reproject")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(voxel)->Name("stereo_frame/stage_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(imageNoise)->Name("stereo_frame/image_noise_both_eyes")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(imageNoise)
+    ->Name("stereo_frame/image_noise_both_eyes")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(total)->Name("stereo_frame/total")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(plain)->Name("stereo_frame/plain_total")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fastStages)->Name("stereo_frame/reproject_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(plainStages)->Name("stereo_frame/plain_reproject_voxel")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(headonStereo)->Name("sim/headon_stereo_20hz")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(plainStages)
+    ->Name("stereo_frame/plain_reproject_voxel")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(headonStereo)
+    ->Name("sim/headon_stereo_20hz")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);

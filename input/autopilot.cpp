@@ -14,10 +14,12 @@ namespace {
 using detail::check;
 
 void validateLoop(const VelocityLoop& l) {
-  check(std::isfinite(l.k_velocity_per_s) && l.k_velocity_per_s > 0, "k_velocity", l.k_velocity_per_s, "must be > 0");
-  check(std::isfinite(l.k_vertical_per_s) && l.k_vertical_per_s > 0, "k_vertical", l.k_vertical_per_s, "must be > 0");
-  check(std::isfinite(l.max_tilt_rad) && l.max_tilt_rad > 0 && l.max_tilt_rad < 1.5, "max_tilt", l.max_tilt_rad,
-        "must be in (0, 1.5) rad");
+  check(std::isfinite(l.k_velocity_per_s) && l.k_velocity_per_s > 0, "k_velocity", l.k_velocity_per_s,
+        "must be > 0");
+  check(std::isfinite(l.k_vertical_per_s) && l.k_vertical_per_s > 0, "k_vertical", l.k_vertical_per_s,
+        "must be > 0");
+  check(std::isfinite(l.max_tilt_rad) && l.max_tilt_rad > 0 && l.max_tilt_rad < 1.5, "max_tilt",
+        l.max_tilt_rad, "must be in (0, 1.5) rad");
   check(std::isfinite(l.max_accel_up_mps2) && l.max_accel_up_mps2 > 0, "max_accel_up", l.max_accel_up_mps2,
         "must be > 0 m/s^2");
 }
@@ -34,10 +36,12 @@ void validate(const AutopilotParams& p) {
     throw std::invalid_argument("waypoints: an airway needs at least two points");
   }
   check(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
-  check(std::isfinite(p.acceptance_radius_m) && p.acceptance_radius_m > 0, "acceptance_radius", p.acceptance_radius_m,
-        "must be > 0 m");
-  check(std::isfinite(p.k_position_per_s) && p.k_position_per_s > 0, "k_position", p.k_position_per_s, "must be > 0");
-  check(std::isfinite(p.k_heading_per_s) && p.k_heading_per_s >= 0, "k_heading", p.k_heading_per_s, "must be >= 0");
+  check(std::isfinite(p.acceptance_radius_m) && p.acceptance_radius_m > 0, "acceptance_radius",
+        p.acceptance_radius_m, "must be > 0 m");
+  check(std::isfinite(p.k_position_per_s) && p.k_position_per_s > 0, "k_position", p.k_position_per_s,
+        "must be > 0");
+  check(std::isfinite(p.k_heading_per_s) && p.k_heading_per_s >= 0, "k_heading", p.k_heading_per_s,
+        "must be >= 0");
   validateLoop(p.loop);
 }
 
@@ -75,7 +79,8 @@ Eigen::Vector3d Autopilot::velocitySetpoint(const vehicle::VehicleState& s) {
     const Eigen::Vector3d cross = closest - s.p_WB;
     // Along-track: cruise, slowing into the end of the last segment; cross-track: back to the centreline.
     const double remaining = len - along;
-    const double v_along = leg_ == last ? std::clamp(params_.k_position_per_s * remaining, -v_max, v_max) : v_max;
+    const double v_along =
+        leg_ == last ? std::clamp(params_.k_position_per_s * remaining, -v_max, v_max) : v_max;
     Eigen::Vector3d v = v_along * tangent + params_.k_position_per_s * cross;
     if (v.norm() > v_max) v *= v_max / v.norm();
     return v;
@@ -96,8 +101,8 @@ PilotSample Autopilot::sample(std::int64_t, double, const vehicle::VehicleState&
 void validate(const CarelessParams& p) {
   check(p.target_W.allFinite(), "target", p.target_W.norm(), "must be finite");
   check(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
-  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0 && p.max_tilt_rad < 1.5, "max_tilt", p.max_tilt_rad,
-        "must be in (0, 1.5) rad");
+  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0 && p.max_tilt_rad < 1.5, "max_tilt",
+        p.max_tilt_rad, "must be in (0, 1.5) rad");
 }
 
 CarelessPilot::CarelessPilot(const CarelessParams& params, const vehicle::VehicleModel& model)
@@ -123,7 +128,8 @@ PilotSample CarelessPilot::sample(std::int64_t, double, const vehicle::VehicleSt
   Eigen::Vector3d v_ref = params_.speed_mps * direction_W_;
   v_ref.z() = std::clamp(1.0 * (params_.target_W.z() - s.p_WB.z()), -1.5, 1.5);
   PilotSample out;
-  out.command = velocityCommand(model_, s, v_ref, yawRateToward(s, v_ref, 1.0, model_.limits.max_yaw_rate_radps), loop);
+  out.command =
+      velocityCommand(model_, s, v_ref, yawRateToward(s, v_ref, 1.0, model_.limits.max_yaw_rate_radps), loop);
   out.raw = normalised(out.command, model_.limits);
   return out;
 }

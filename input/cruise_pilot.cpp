@@ -1,11 +1,11 @@
 #include "input/cruise_pilot.hpp"
 
-#include "input/check.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "input/check.hpp"
 
 namespace pav::input {
 
@@ -14,12 +14,13 @@ void validate(const CruisePilotParams& p) {
     detail::check(ok, std::string("pilot.") + field, value, rule);
   };
   check(std::isfinite(p.speed_mps), "speed", p.speed_mps, "must be a number [m/s]");
-  check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0, "altitude", p.altitude_m, "must be a height > 0 [m]");
+  check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0, "altitude", p.altitude_m,
+        "must be a height > 0 [m]");
   check(std::isfinite(p.lateral_y_m), "lateral_y", p.lateral_y_m, "must be a number [m]");
-  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0.0 && p.max_tilt_rad < 1.5, "max_tilt", p.max_tilt_rad,
-        "must be in (0, 1.5) [rad]");
-  for (double k : {p.k_speed_per_s, p.k_lateral_per_s2, p.k_lateral_per_s, p.k_altitude_per_s2, p.k_altitude_per_s,
-                   p.k_heading_per_s}) {
+  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0.0 && p.max_tilt_rad < 1.5, "max_tilt",
+        p.max_tilt_rad, "must be in (0, 1.5) [rad]");
+  for (double k : {p.k_speed_per_s, p.k_lateral_per_s2, p.k_lateral_per_s, p.k_altitude_per_s2,
+                   p.k_altitude_per_s, p.k_heading_per_s}) {
     check(std::isfinite(k) && k >= 0.0, "gains", k, "must be >= 0");
   }
 }
@@ -40,7 +41,8 @@ vehicle::Command cruisePilot(const CruisePilotParams& p, const vehicle::VehicleM
   const double g = model.gravity_mps2;
 
   vehicle::Command cmd;
-  cmd.pitch_rad = std::clamp(std::atan2(a_fwd, g), -p.max_tilt_rad, p.max_tilt_rad);  // +pitch: nose down, forward
+  cmd.pitch_rad =
+      std::clamp(std::atan2(a_fwd, g), -p.max_tilt_rad, p.max_tilt_rad);  // +pitch: nose down, forward
   cmd.roll_rad = std::clamp(std::atan2(-a_left, g), -p.max_tilt_rad, p.max_tilt_rad);  // +roll: toward -y
   cmd.yaw_rate_radps = p.k_heading_per_s * std::remainder(0.0 - yaw, 2.0 * M_PI);
   const double tilt = std::max(std::cos(rpy.x()) * std::cos(rpy.y()), 0.5);

@@ -5,7 +5,9 @@
 
 namespace pav::input {
 
-double headingOf(const vehicle::VehicleState& s) { return vehicle::eulerRpy(s.q_WB).z(); }
+double headingOf(const vehicle::VehicleState& s) {
+  return vehicle::eulerRpy(s.q_WB).z();
+}
 
 vehicle::Command accelerationCommand(const vehicle::VehicleModel& model, const vehicle::VehicleState& s,
                                      const Eigen::Vector3d& a_W, double yaw_rate_radps, double max_tilt_rad,
@@ -26,13 +28,16 @@ vehicle::Command accelerationCommand(const vehicle::VehicleModel& model, const v
 }
 
 vehicle::Command velocityCommand(const vehicle::VehicleModel& model, const vehicle::VehicleState& s,
-                                 const Eigen::Vector3d& v_ref_W, double yaw_rate_radps, const VelocityLoop& loop) {
+                                 const Eigen::Vector3d& v_ref_W, double yaw_rate_radps,
+                                 const VelocityLoop& loop) {
   const Eigen::Vector3d e = v_ref_W - s.v_WB_W;
-  Eigen::Vector3d a(loop.k_velocity_per_s * e.x(), loop.k_velocity_per_s * e.y(), loop.k_vertical_per_s * e.z());
+  Eigen::Vector3d a(loop.k_velocity_per_s * e.x(), loop.k_velocity_per_s * e.y(),
+                    loop.k_vertical_per_s * e.z());
   if (loop.drag_feedforward) {
     // A pilot who knows the vehicle leans into the drag it will meet at the speed it wants: without it a
     // P loop settles short of v_ref by drag / (m k).
-    const Eigen::Vector3d drag = model.drag_linear_nspm * v_ref_W + model.drag_quadratic_ns2pm2 * v_ref_W.norm() * v_ref_W;
+    const Eigen::Vector3d drag =
+        model.drag_linear_nspm * v_ref_W + model.drag_quadratic_ns2pm2 * v_ref_W.norm() * v_ref_W;
     a += drag / model.mass_kg;
   }
   return accelerationCommand(model, s, a, yaw_rate_radps, loop.max_tilt_rad, loop.max_accel_up_mps2);

@@ -22,8 +22,8 @@ void validate(const OperatorParams& p) {
   check(std::isfinite(p.neuromuscular_lag_s) && p.neuromuscular_lag_s >= 0 && p.neuromuscular_lag_s <= 2.0,
         at + "neuromuscular_lag", p.neuromuscular_lag_s, "must be in [0, 2] s");
   check(std::isfinite(p.gain) && p.gain >= 0 && p.gain <= 10.0, at + "gain", p.gain, "must be in [0, 10]");
-  check(std::isfinite(p.remnant_std) && p.remnant_std >= 0 && p.remnant_std <= 1.0, at + "remnant", p.remnant_std,
-        "must be in [0, 1] (stick units)");
+  check(std::isfinite(p.remnant_std) && p.remnant_std >= 0 && p.remnant_std <= 1.0, at + "remnant",
+        p.remnant_std, "must be in [0, 1] (stick units)");
   check(std::isfinite(p.remnant_lag_s) && p.remnant_lag_s > 0 && p.remnant_lag_s <= 10.0, at + "remnant_lag",
         p.remnant_lag_s, "must be in (0, 10] s");
 }
@@ -40,8 +40,8 @@ PilotInfo HumanOperatorPilot::info() const {
   i.type = "operator(" + i.type + ")";
   std::ostringstream m;
   m << "participant " << params_.id << ": delay " << params_.reaction_delay_s << " s, lag "
-    << params_.neuromuscular_lag_s << " s, gain " << params_.gain << ", remnant " << params_.remnant_std << " ("
-    << params_.remnant_lag_s << " s), seed " << params_.seed;
+    << params_.neuromuscular_lag_s << " s, gain " << params_.gain << ", remnant " << params_.remnant_std
+    << " (" << params_.remnant_lag_s << " s), seed " << params_.seed;
   i.mapping = m.str();
   return i;
 }
@@ -51,7 +51,8 @@ PilotSample HumanOperatorPilot::sample(std::int64_t tick, double t_s, const vehi
   const double hover = model_.mass_kg * model_.gravity_mps2;
   const vehicle::Command trim{0.0, 0.0, 0.0, hover};
   const auto& l = model_.limits;
-  const std::array<double, 4> scale{l.max_tilt_rad, l.max_tilt_rad, l.max_yaw_rate_radps, 0.5 * l.max_thrust_n};
+  const std::array<double, 4> scale{l.max_tilt_rad, l.max_tilt_rad, l.max_yaw_rate_radps,
+                                    0.5 * l.max_thrust_n};
   const std::array<double, 4> u{ideal.command.roll_rad / scale[0], ideal.command.pitch_rad / scale[1],
                                 ideal.command.yaw_rate_radps / scale[2],
                                 (ideal.command.thrust_n - trim.thrust_n) / scale[3]};
@@ -63,7 +64,8 @@ PilotSample HumanOperatorPilot::sample(std::int64_t tick, double t_s, const vehi
   const std::array<double, 4>& delayed = history_.front().u;
 
   const double dt = started_ ? t_s - last_t_s_ : 0.0;
-  const double a_nm = params_.neuromuscular_lag_s > 0 ? 1.0 - std::exp(-dt / params_.neuromuscular_lag_s) : 1.0;
+  const double a_nm =
+      params_.neuromuscular_lag_s > 0 ? 1.0 - std::exp(-dt / params_.neuromuscular_lag_s) : 1.0;
   const double a_r = std::exp(-dt / params_.remnant_lag_s);
   std::array<double, 4> stick{};
   for (std::size_t i = 0; i < 4; ++i) {
@@ -86,7 +88,8 @@ PilotSample HumanOperatorPilot::sample(std::int64_t tick, double t_s, const vehi
 
   PilotSample out;
   out.connected = ideal.connected;
-  out.command = {stick[0] * scale[0], stick[1] * scale[1], stick[2] * scale[2], trim.thrust_n + stick[3] * scale[3]};
+  out.command = {stick[0] * scale[0], stick[1] * scale[1], stick[2] * scale[2],
+                 trim.thrust_n + stick[3] * scale[3]};
   out.command = vehicle::clampCommand(out.command, l);
   out.raw = normalised(out.command, l);
   return out;

@@ -25,12 +25,12 @@ namespace pav::input {
 /// One simulated participant.
 struct OperatorParams {
   std::string id = "p0";
-  double reaction_delay_s = 0.25;     // τ_e: McRuer & Jex report 0.2-0.4 s for compensatory tracking
-  double neuromuscular_lag_s = 0.1;   // T_N: arm-stick lag, ~0.1 s
-  double gain = 1.0;                  // K: 1 = the task pilot's own gain
-  double remnant_std = 0.02;          // stationary standard deviation of the remnant, stick units ([-1, 1])
-  double remnant_lag_s = 0.3;         // its first-order filter (band limit ~0.5 Hz)
-  std::uint64_t seed = 1;             // the remnant's stream (scripts: 0 = derived from the session seed)
+  double reaction_delay_s = 0.25;    // τ_e: McRuer & Jex report 0.2-0.4 s for compensatory tracking
+  double neuromuscular_lag_s = 0.1;  // T_N: arm-stick lag, ~0.1 s
+  double gain = 1.0;                 // K: 1 = the task pilot's own gain
+  double remnant_std = 0.02;         // stationary standard deviation of the remnant, stick units ([-1, 1])
+  double remnant_lag_s = 0.3;        // its first-order filter (band limit ~0.5 Hz)
+  std::uint64_t seed = 1;            // the remnant's stream (scripts: 0 = derived from the session seed)
 };
 
 /// Throws std::invalid_argument naming the field and value if a parameter is out of range.
@@ -38,7 +38,8 @@ void validate(const OperatorParams& params);
 
 class HumanOperatorPilot : public Pilot {
  public:
-  HumanOperatorPilot(std::unique_ptr<Pilot> task, const OperatorParams& params, const vehicle::VehicleModel& model);
+  HumanOperatorPilot(std::unique_ptr<Pilot> task, const OperatorParams& params,
+                     const vehicle::VehicleModel& model);
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   PilotInfo info() const override;
 

@@ -63,8 +63,8 @@ void loadMappingFile(const std::string& path) {
       if (platform != SDL_GetPlatform()) continue;  // a mapping for another OS: valid, not ours
     }
     if (SDL_GameControllerAddMapping(text.c_str()) < 0) {
-      throw std::invalid_argument(path + ": line " + std::to_string(n) + ": SDL rejected the mapping: " +
-                                  SDL_GetError());
+      throw std::invalid_argument(path + ": line " + std::to_string(n) +
+                                  ": SDL rejected the mapping: " + SDL_GetError());
     }
   }
 }
@@ -80,7 +80,9 @@ std::string connectedList() {
   return o.str();
 }
 
-double axisValue(Sint16 v) { return std::clamp(static_cast<double>(v) / 32767.0, -1.0, 1.0); }
+double axisValue(Sint16 v) {
+  return std::clamp(static_cast<double>(v) / 32767.0, -1.0, 1.0);
+}
 
 }  // namespace
 
@@ -96,12 +98,14 @@ JoystickConfig modeDefaults(int mode) {
 }
 
 void validate(const JoystickConfig& c) {
-  if (c.mode != 1 && c.mode != 2) throw std::invalid_argument("mode = " + std::to_string(c.mode) + ": must be 1 or 2");
+  if (c.mode != 1 && c.mode != 2)
+    throw std::invalid_argument("mode = " + std::to_string(c.mode) + ": must be 1 or 2");
   for (int i = 0; i < 4; ++i) {
     const int a = c.controller_axes[static_cast<std::size_t>(i)];
     if (a < 0 || a > 5) {
-      throw std::invalid_argument(std::string("axes.") + kChannelNames[i] + " = " + std::to_string(a) +
-                                  ": must be a gamepad axis (leftx, lefty, rightx, righty, lefttrigger, righttrigger)");
+      throw std::invalid_argument(
+          std::string("axes.") + kChannelNames[i] + " = " + std::to_string(a) +
+          ": must be a gamepad axis (leftx, lefty, rightx, righty, lefttrigger, righttrigger)");
     }
     const int r = c.raw_axes[static_cast<std::size_t>(i)];
     if (r < 0 || r > 63) {
@@ -119,7 +123,9 @@ int gamepadAxisFromName(const std::string& name) {
   return -1;
 }
 
-std::string gamepadAxisName(int axis) { return axis >= 0 && axis < 6 ? kAxisNames[axis] : "?"; }
+std::string gamepadAxisName(int axis) {
+  return axis >= 0 && axis < 6 ? kAxisNames[axis] : "?";
+}
 
 std::string checkMappingLine(const std::string& raw_line) {
   const std::string line = trim(raw_line);
@@ -134,7 +140,8 @@ std::string checkMappingLine(const std::string& raw_line) {
   }
   if (trim(parts[1]).empty()) return "name = '': must not be empty";
   static const std::regex key_re(
-      "^[+-]?(a|b|x|y|back|guide|start|leftstick|rightstick|leftshoulder|rightshoulder|dpup|dpdown|dpleft|dpright|"
+      "^[+-]?(a|b|x|y|back|guide|start|leftstick|rightstick|leftshoulder|rightshoulder|dpup|dpdown|dpleft|"
+      "dpright|"
       "misc1|paddle[1-4]|touchpad|leftx|lefty|rightx|righty|lefttrigger|righttrigger)$");
   static const std::regex binding_re("^([+-]?a[0-9]+~?|b[0-9]+|h[0-9]+\\.[0-9]+)$");
   int bindings = 0;
@@ -240,8 +247,8 @@ struct JoystickPilot::Impl {
   std::array<double, 4> read() const {
     std::array<double, 4> raw{};
     for (std::size_t i = 0; i < 4; ++i) {
-      raw[i] = pad ? axisValue(SDL_GameControllerGetAxis(pad, static_cast<SDL_GameControllerAxis>(
-                                                                   config.controller_axes[i])))
+      raw[i] = pad ? axisValue(SDL_GameControllerGetAxis(
+                         pad, static_cast<SDL_GameControllerAxis>(config.controller_axes[i])))
                    : axisValue(SDL_JoystickGetAxis(stick, config.raw_axes[i]));
     }
     return raw;
@@ -249,10 +256,12 @@ struct JoystickPilot::Impl {
 };
 
 JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, int index,
-                             const std::vector<std::string>& mapping_files, const vehicle::VehicleModel& model)
+                             const std::vector<std::string>& mapping_files,
+                             const vehicle::VehicleModel& model)
     : impl_(std::make_unique<Impl>()) {
   validate(config);
-  impl_->events = pump.subscribe({SdlEvents::kPads}, [impl = impl_.get()](const SDL_Event& e) { impl->onEvent(e); });
+  impl_->events =
+      pump.subscribe({SdlEvents::kPads}, [impl = impl_.get()](const SDL_Event& e) { impl->onEvent(e); });
   impl_->config = config;
   impl_->model = model;
   for (const auto& f : mapping_files) loadMappingFile(f);
@@ -262,7 +271,8 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
                                 "; see pavtrainer devices)");
   }
   if (!impl_->open(index)) {
-    throw std::invalid_argument("joystick:" + std::to_string(index) + ": cannot open the device: " + SDL_GetError());
+    throw std::invalid_argument("joystick:" + std::to_string(index) +
+                                ": cannot open the device: " + SDL_GetError());
   }
   const char* name = SDL_JoystickName(impl_->stick);
   impl_->name = name ? name : "";
@@ -273,7 +283,8 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
     m << (text ? text : "") << " | axes";
     SDL_free(text);
     for (int i = 0; i < 4; ++i) {
-      m << " " << kChannelNames[i] << "=" << gamepadAxisName(config.controller_axes[static_cast<std::size_t>(i)]);
+      m << " " << kChannelNames[i] << "="
+        << gamepadAxisName(config.controller_axes[static_cast<std::size_t>(i)]);
     }
   } else {
     const int n_axes = SDL_JoystickNumAxes(impl_->stick);
@@ -282,7 +293,8 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
       const int a = config.raw_axes[static_cast<std::size_t>(i)];
       if (a >= n_axes) {
         throw std::invalid_argument(std::string("raw_axes.") + kChannelNames[i] + " = " + std::to_string(a) +
-                                    ": the device \"" + impl_->name + "\" has " + std::to_string(n_axes) + " axes");
+                                    ": the device \"" + impl_->name + "\" has " + std::to_string(n_axes) +
+                                    " axes");
       }
       m << " " << kChannelNames[i] << "=a" << a;
     }
@@ -291,7 +303,9 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
   impl_->mapping = m.str();
 }
 
-JoystickPilot::~JoystickPilot() { impl_->close(); }
+JoystickPilot::~JoystickPilot() {
+  impl_->close();
+}
 
 PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleState&) {
   impl_->refresh();
@@ -306,6 +320,8 @@ PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleSt
   return out;
 }
 
-PilotInfo JoystickPilot::info() const { return {"joystick", impl_->name, impl_->guid, impl_->mapping}; }
+PilotInfo JoystickPilot::info() const {
+  return {"joystick", impl_->name, impl_->guid, impl_->mapping};
+}
 
 }  // namespace pav::input

@@ -21,13 +21,22 @@
 namespace pav::input {
 
 /// The GameController API's axes, numbered as SDL numbers them.
-enum GamepadAxis : int { kLeftX = 0, kLeftY = 1, kRightX = 2, kRightY = 3, kLeftTrigger = 4, kRightTrigger = 5 };
+enum GamepadAxis : int {
+  kLeftX = 0,
+  kLeftY = 1,
+  kRightX = 2,
+  kRightY = 3,
+  kLeftTrigger = 4,
+  kRightTrigger = 5
+};
 
 /// Which device axis drives which channel [roll, pitch, yaw, throttle], and how it is shaped.
 struct JoystickConfig {
-  int mode = 2;  // 2: left stick throttle + yaw, right stick pitch + roll; 1: left pitch + yaw, right throttle + roll
+  int mode = 2;  // 2: left stick throttle + yaw, right stick pitch + roll; 1: left pitch + yaw, right
+                 // throttle + roll
   std::array<int, 4> controller_axes{kRightX, kRightY, kLeftX, kLeftY};  // GamepadAxis per channel
-  std::array<int, 4> raw_axes{2, 3, 0, 1};  // raw joystick axis number per channel (devices without a mapping)
+  std::array<int, 4> raw_axes{2, 3, 0,
+                              1};  // raw joystick axis number per channel (devices without a mapping)
   StickShaping shaping;
 };
 
@@ -60,7 +69,8 @@ std::vector<DeviceInfo> listDevices(const std::vector<std::string>& mapping_file
 
 /// A pad or stick read through SDL. It never takes events off SDL's queue: it subscribes to the pump's pad
 /// events (hot-plug), and whoever owns the pump calls pump.pump() before each sample() (the session loop's
-/// trainer::PumpSdlEvents component, at stage 0 of each control tick), which also refreshes the axes SDL reports.
+/// trainer::PumpSdlEvents component, at stage 0 of each control tick), which also refreshes the axes SDL
+/// reports.
 class JoystickPilot : public Pilot {
  public:
   /// Opens device `index` (an SDL device index, as `pavtrainer devices` lists them). `pump` must outlive the

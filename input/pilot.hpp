@@ -25,7 +25,7 @@ struct PilotInfo {
   std::string type;         // "cruise", "joystick", "script", "replay", ...
   std::string device_name;  // input device, empty for scripted pilots
   std::string device_guid;
-  std::string mapping;      // SDL mapping string or axis map in use
+  std::string mapping;  // SDL mapping string or axis map in use
 };
 
 class Pilot {

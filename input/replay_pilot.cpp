@@ -5,7 +5,8 @@
 namespace pav::input {
 
 ReplayPilot::ReplayPilot(std::vector<ReplaySample> samples, PilotInfo recorded, ReplaySource source,
-                         const StickShaping& shaping, const vehicle::CommandLimits& limits, double hover_thrust_n)
+                         const StickShaping& shaping, const vehicle::CommandLimits& limits,
+                         double hover_thrust_n)
     : samples_(std::move(samples)),
       recorded_(std::move(recorded)),
       source_(source),
@@ -15,8 +16,8 @@ ReplayPilot::ReplayPilot(std::vector<ReplaySample> samples, PilotInfo recorded, 
   if (samples_.empty()) throw std::invalid_argument("replay: the recording has no frames");
   for (std::size_t i = 1; i < samples_.size(); ++i) {
     if (samples_[i].tick <= samples_[i - 1].tick) {
-      throw std::invalid_argument("replay: frames[" + std::to_string(i) + "].tick = " +
-                                  std::to_string(samples_[i].tick) + ": ticks must increase");
+      throw std::invalid_argument("replay: frames[" + std::to_string(i) +
+                                  "].tick = " + std::to_string(samples_[i].tick) + ": ticks must increase");
     }
   }
   validate(shaping_);
@@ -35,14 +36,17 @@ PilotSample ReplayPilot::sample(std::int64_t tick, double, const vehicle::Vehicl
   const ReplaySample& s = samples_[cursor_];
   out.raw = s.raw;
   out.connected = s.connected;
-  out.command = source_ == ReplaySource::kCommand ? s.command : shapeCommand(s.raw, shaping_, limits_, hover_thrust_n_);
+  out.command =
+      source_ == ReplaySource::kCommand ? s.command : shapeCommand(s.raw, shaping_, limits_, hover_thrust_n_);
   return out;
 }
 
 PilotInfo ReplayPilot::info() const {
   PilotInfo i = recorded_;
-  i.mapping = std::string(source_ == ReplaySource::kCommand ? "replay of recorded commands" : "replay of raw axes: ") +
-              (source_ == ReplaySource::kRaw ? describe(shaping_) : "") + (recorded_.type.empty() ? "" : " (" + recorded_.type + ")");
+  i.mapping = std::string(source_ == ReplaySource::kCommand ? "replay of recorded commands"
+                                                            : "replay of raw axes: ") +
+              (source_ == ReplaySource::kRaw ? describe(shaping_) : "") +
+              (recorded_.type.empty() ? "" : " (" + recorded_.type + ")");
   i.type = "replay";
   return i;
 }

@@ -14,8 +14,8 @@ namespace pav::input {
 /// One recorded control tick of the pilot.
 struct ReplaySample {
   std::int64_t tick = 0;
-  vehicle::Command command;                         // the shaped command that was flown
-  std::array<double, 4> raw{0.0, 0.0, 0.0, 0.0};   // the raw axes
+  vehicle::Command command;                       // the shaped command that was flown
+  std::array<double, 4> raw{0.0, 0.0, 0.0, 0.0};  // the raw axes
   bool connected = true;
 };
 
@@ -28,7 +28,8 @@ class ReplayPilot : public Pilot {
  public:
   /// samples: increasing ticks. recorded: what the session header said about the original pilot.
   /// kRaw needs the shaping, the limits and the hover thrust to turn axes into commands.
-  ReplayPilot(std::vector<ReplaySample> samples, PilotInfo recorded, ReplaySource source = ReplaySource::kCommand,
+  ReplayPilot(std::vector<ReplaySample> samples, PilotInfo recorded,
+              ReplaySource source = ReplaySource::kCommand,
               const StickShaping& shaping = StickShaping::linear(), const vehicle::CommandLimits& limits = {},
               double hover_thrust_n = 0.0);
   /// The latest recorded sample at or before tick (the first one before the recording starts); past the last

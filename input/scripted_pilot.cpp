@@ -10,9 +10,15 @@ std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::
                                          const std::string& participant, std::uint64_t session_seed) {
   std::unique_ptr<Pilot> task;
   switch (spec.task) {
-    case ScriptTask::kTimeline: task = std::make_unique<TimelinePilot>(spec.timeline, model); break;
-    case ScriptTask::kAutopilot: task = std::make_unique<Autopilot>(spec.autopilot, model); break;
-    case ScriptTask::kCareless: task = std::make_unique<CarelessPilot>(spec.careless, model); break;
+    case ScriptTask::kTimeline:
+      task = std::make_unique<TimelinePilot>(spec.timeline, model);
+      break;
+    case ScriptTask::kAutopilot:
+      task = std::make_unique<Autopilot>(spec.autopilot, model);
+      break;
+    case ScriptTask::kCareless:
+      task = std::make_unique<CarelessPilot>(spec.careless, model);
+      break;
   }
   if (!spec.human) {
     if (!participant.empty()) {
@@ -21,15 +27,16 @@ std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::
     }
     return task;
   }
-  if (spec.participants.empty()) throw std::invalid_argument("participants = []: needs at least one participant");
+  if (spec.participants.empty())
+    throw std::invalid_argument("participants = []: needs at least one participant");
   std::size_t pick = 0;
   if (!participant.empty()) {
     pick = spec.participants.size();
     for (std::size_t i = 0; i < spec.participants.size(); ++i) {
       if (spec.participants[i].id == participant) pick = i;
     }
-    if (pick == spec.participants.size() && participant.find_first_not_of("0123456789") == std::string::npos &&
-        participant.size() < 9) {
+    if (pick == spec.participants.size() &&
+        participant.find_first_not_of("0123456789") == std::string::npos && participant.size() < 9) {
       pick = std::stoul(participant);
     }
     if (pick >= spec.participants.size()) {

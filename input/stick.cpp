@@ -16,7 +16,9 @@ constexpr const char* kChannelNames[4] = {"roll", "pitch", "yaw", "throttle"};
   throw std::invalid_argument(msg.str());
 }
 
-double finiteOr0(double v) { return std::isfinite(v) ? v : 0.0; }
+double finiteOr0(double v) {
+  return std::isfinite(v) ? v : 0.0;
+}
 
 }  // namespace
 
@@ -49,7 +51,8 @@ void validate(const StickShaping& s) {
     }
   }
   for (int i = 0; i < 4; ++i) {
-    if (seen[static_cast<std::size_t>(i)] != 1) fail("sticks", i, "each channel must be on exactly one stick");
+    if (seen[static_cast<std::size_t>(i)] != 1)
+      fail("sticks", i, "each channel must be on exactly one stick");
   }
   if (!(std::isfinite(s.max_tilt_rad) && s.max_tilt_rad >= 0.0 && s.max_tilt_rad < 1.5)) {
     fail("max_tilt", s.max_tilt_rad, "must be in [0, 1.5) rad (0: the vehicle's limit)");
@@ -73,7 +76,9 @@ std::array<double, 2> radialDeadzone(double x, double y, double dz) {
   return {std::clamp(x * scale, -1.0, 1.0), std::clamp(y * scale, -1.0, 1.0)};
 }
 
-double expo(double x, double e) { return (1.0 - e) * x + e * x * x * x; }
+double expo(double x, double e) {
+  return (1.0 - e) * x + e * x * x * x;
+}
 
 std::array<double, 4> shapeAxes(const std::array<double, 4>& raw, const StickShaping& s) {
   std::array<double, 4> v{};
@@ -101,7 +106,8 @@ std::array<double, 4> shapeAxes(const std::array<double, 4>& raw, const StickSha
 
 vehicle::Command stickCommand(const std::array<double, 4>& shaped, const StickShaping& s,
                               const vehicle::CommandLimits& limits, double hover_thrust_n) {
-  const double tilt = s.max_tilt_rad > 0.0 ? std::min(s.max_tilt_rad, limits.max_tilt_rad) : limits.max_tilt_rad;
+  const double tilt =
+      s.max_tilt_rad > 0.0 ? std::min(s.max_tilt_rad, limits.max_tilt_rad) : limits.max_tilt_rad;
   const double yaw = s.max_yaw_rate_radps > 0.0 ? std::min(s.max_yaw_rate_radps, limits.max_yaw_rate_radps)
                                                 : limits.max_yaw_rate_radps;
   vehicle::Command c;
@@ -127,8 +133,8 @@ vehicle::Command shapeCommand(const std::array<double, 4>& raw, const StickShapi
 std::string describe(const StickShaping& s) {
   std::ostringstream o;
   o << "deadzone " << s.deadzone << " (sticks " << kChannelNames[s.sticks[0][0]] << "+"
-    << kChannelNames[s.sticks[0][1]] << ", " << kChannelNames[s.sticks[1][0]] << "+" << kChannelNames[s.sticks[1][1]]
-    << "); expo";
+    << kChannelNames[s.sticks[0][1]] << ", " << kChannelNames[s.sticks[1][0]] << "+"
+    << kChannelNames[s.sticks[1][1]] << "); expo";
   for (double e : s.expo) o << " " << e;
   o << "; invert";
   bool any = false;
@@ -163,8 +169,10 @@ std::array<AxisCalibration, 4> Calibrator::result() const {
   std::array<AxisCalibration, 4> out{};
   for (std::size_t i = 0; i < 4; ++i) {
     const std::string name = kChannelNames[i];
-    if (max_[i] - rest_[i] < 0.2) fail("calibration." + name + ".max", max_[i], "the stick never moved far enough");
-    if (rest_[i] - min_[i] < 0.2) fail("calibration." + name + ".min", min_[i], "the stick never moved far enough");
+    if (max_[i] - rest_[i] < 0.2)
+      fail("calibration." + name + ".max", max_[i], "the stick never moved far enough");
+    if (rest_[i] - min_[i] < 0.2)
+      fail("calibration." + name + ".min", min_[i], "the stick never moved far enough");
     out[i] = {min_[i], rest_[i], max_[i]};
   }
   return out;

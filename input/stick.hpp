@@ -38,7 +38,7 @@ struct StickShaping {
   std::array<std::array<int, 2>, 2> sticks{{{kRoll, kPitch}, {kYaw, kThrottle}}};
   std::array<double, 4> expo{0.3, 0.3, 0.2, 0.0};  // out = (1 - e) x + e x^3, e in [0, 1]
   ThrottleMode throttle = ThrottleMode::kCentred;
-  double max_tilt_rad = 0.0;      // full roll/pitch stick; 0: the vehicle's limit
+  double max_tilt_rad = 0.0;        // full roll/pitch stick; 0: the vehicle's limit
   double max_yaw_rate_radps = 0.0;  // full yaw stick; 0: the vehicle's limit
 
   /// No calibration offset, inversion, deadzone or expo, linear throttle: the inverse of normalised().

@@ -20,11 +20,13 @@ void validate(const TimelineParams& p) {
     const auto& k = p.keyframes[i];
     const std::string at = "keyframes[" + std::to_string(i) + "]";
     if (!std::isfinite(k.t_s) || k.t_s < 0.0) fail(at + ".t", k.t_s, "must be a time >= 0 [s]");
-    if (i > 0 && !(k.t_s > p.keyframes[i - 1].t_s)) fail(at + ".t", k.t_s, "must be later than the keyframe before");
+    if (i > 0 && !(k.t_s > p.keyframes[i - 1].t_s))
+      fail(at + ".t", k.t_s, "must be later than the keyframe before");
     for (double v : k.values) {
       if (!std::isfinite(v)) fail(at, v, "values must be finite");
     }
-    if (p.kind == SetpointKind::kAttitude && k.values[3] < 0.0) fail(at + ".thrust", k.values[3], "must be >= 0 [N]");
+    if (p.kind == SetpointKind::kAttitude && k.values[3] < 0.0)
+      fail(at + ".thrust", k.values[3], "must be >= 0 [N]");
   }
 }
 
@@ -33,14 +35,19 @@ std::array<double, 4> interpolate(const TimelineParams& p, double t) {
   if (t <= ks.front().t_s) return ks.front().values;
   if (t >= ks.back().t_s) return ks.back().values;
   // The first keyframe later than t; the one before it starts the segment.
-  const auto next = std::upper_bound(ks.begin(), ks.end(), t, [](double x, const Keyframe& k) { return x < k.t_s; });
+  const auto next =
+      std::upper_bound(ks.begin(), ks.end(), t, [](double x, const Keyframe& k) { return x < k.t_s; });
   const Keyframe& b = *next;
   const Keyframe& a = *(next - 1);
   double u = (t - a.t_s) / (b.t_s - a.t_s);
   switch (p.interpolation) {
-    case Interpolation::kStep: return a.values;
-    case Interpolation::kSmooth: u = u * u * (3.0 - 2.0 * u); break;
-    case Interpolation::kLinear: break;
+    case Interpolation::kStep:
+      return a.values;
+    case Interpolation::kSmooth:
+      u = u * u * (3.0 - 2.0 * u);
+      break;
+    case Interpolation::kLinear:
+      break;
   }
   std::array<double, 4> out{};
   for (std::size_t i = 0; i < 4; ++i) out[i] = a.values[i] + u * (b.values[i] - a.values[i]);

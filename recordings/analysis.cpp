@@ -15,16 +15,22 @@ namespace {
 
 using nlohmann::json;
 
-std::optional<double> fromInt(int v) { return static_cast<double>(v); }
+std::optional<double> fromInt(int v) {
+  return static_cast<double>(v);
+}
 
 constexpr MetricDef kMetrics[] = {
     {"min_separation", "m", [](const Metrics& m) { return m.min_separation_m; }},
     {"min_ttc", "s", [](const Metrics& m) { return m.min_ttc_s; }},
-    {"time_below_clearance", "s", [](const Metrics& m) { return std::optional<double>(m.time_below_clearance_s); }},
+    {"time_below_clearance", "s",
+     [](const Metrics& m) { return std::optional<double>(m.time_below_clearance_s); }},
     {"collisions", "count", [](const Metrics& m) { return fromInt(m.collisions); }},
-    {"stick_rms_roll", "full scale", [](const Metrics& m) { return std::optional<double>(m.stick_rms_roll); }},
-    {"stick_rms_pitch", "full scale", [](const Metrics& m) { return std::optional<double>(m.stick_rms_pitch); }},
-    {"stick_reversal_rate", "1/s", [](const Metrics& m) { return std::optional<double>(m.stick_reversal_rate_hz); }},
+    {"stick_rms_roll", "full scale",
+     [](const Metrics& m) { return std::optional<double>(m.stick_rms_roll); }},
+    {"stick_rms_pitch", "full scale",
+     [](const Metrics& m) { return std::optional<double>(m.stick_rms_pitch); }},
+    {"stick_reversal_rate", "1/s",
+     [](const Metrics& m) { return std::optional<double>(m.stick_reversal_rate_hz); }},
     {"assist_share", "fraction", [](const Metrics& m) { return std::optional<double>(m.assist_share); }},
     {"disagreement", "fraction", [](const Metrics& m) { return std::optional<double>(m.disagreement); }},
     {"force_sign_reversals", "count", [](const Metrics& m) { return fromInt(m.force_sign_reversals); }},
@@ -41,7 +47,9 @@ std::string num(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string cell(const std::optional<double>& v) { return v ? num(*v) : ""; }
+std::string cell(const std::optional<double>& v) {
+  return v ? num(*v) : "";
+}
 
 // CSV quoting for free text (participant ids, paths).
 std::string quoted(const std::string& s) {
@@ -51,11 +59,15 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-json optionalJson(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+json optionalJson(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
 
 }  // namespace
 
-std::span<const MetricDef> metricDefs() { return kMetrics; }
+std::span<const MetricDef> metricDefs() {
+  return kMetrics;
+}
 
 std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> sessions) {
   std::map<std::string, std::vector<const AnalyzedSession*>> groups;
@@ -103,7 +115,8 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     out += buf;
   }
   for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, " %22s", (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 22).c_str());
+    std::snprintf(buf, sizeof buf, " %22s",
+                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 22).c_str());
     out += buf;
   }
   out += "\n";
@@ -122,8 +135,10 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     for (const auto& st : stats) {
       char ms[64] = "n/a";
       if (st.mean[k]) {
-        if (st.sd[k]) std::snprintf(ms, sizeof ms, "%.4g +- %.3g", *st.mean[k], *st.sd[k]);
-        else std::snprintf(ms, sizeof ms, "%.4g", *st.mean[k]);
+        if (st.sd[k])
+          std::snprintf(ms, sizeof ms, "%.4g +- %.3g", *st.mean[k], *st.sd[k]);
+        else
+          std::snprintf(ms, sizeof ms, "%.4g", *st.mean[k]);
       }
       std::snprintf(buf, sizeof buf, " %22s", ms);
       out += buf;
@@ -132,9 +147,10 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
   }
   out += "\n";
   for (std::size_t i = 0; i < sessions.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "#%zu %s (participant %s, condition %s, %s)\n", i + 1, sessions[i].path.c_str(),
-                  sessions[i].participant.empty() ? "-" : sessions[i].participant.c_str(),
-                  sessions[i].condition.empty() ? "-" : sessions[i].condition.c_str(), sessions[i].status.c_str());
+    std::snprintf(
+        buf, sizeof buf, "#%zu %s (participant %s, condition %s, %s)\n", i + 1, sessions[i].path.c_str(),
+        sessions[i].participant.empty() ? "-" : sessions[i].participant.c_str(),
+        sessions[i].condition.empty() ? "-" : sessions[i].condition.c_str(), sessions[i].status.c_str());
     out += buf;
   }
   for (const auto& st : stats) {
@@ -150,8 +166,8 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
   for (const auto& def : metricDefs()) out += std::string(",") + def.name;
   out += "\n";
   for (const auto& s : sessions) {
-    for (const std::string& part : {std::string("session"), quoted(s.path), quoted(s.participant), quoted(s.condition),
-                                    s.status, std::string("1")}) {
+    for (const std::string& part : {std::string("session"), quoted(s.path), quoted(s.participant),
+                                    quoted(s.condition), s.status, std::string("1")}) {
       out.append(part).append(",");
     }
     out.pop_back();
@@ -160,7 +176,11 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
   }
   for (const auto& st : stats) {
     for (const char* kind : {"mean", "sd"}) {
-      out.append(kind).append(",,,").append(quoted(st.condition)).append(",,").append(std::to_string(st.n_sessions));
+      out.append(kind)
+          .append(",,,")
+          .append(quoted(st.condition))
+          .append(",,")
+          .append(std::to_string(st.n_sessions));
       const auto& values = std::string_view(kind) == "mean" ? st.mean : st.sd;
       for (const auto& v : values) out.append(",").append(cell(v));
       out += "\n";
@@ -176,8 +196,11 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
   for (const auto& s : sessions) {
     json metrics = json::object();
     for (const auto& def : metricDefs()) metrics[def.name] = optionalJson(def.get(s.metrics));
-    js.push_back({{"path", s.path}, {"participant", s.participant}, {"condition", s.condition},
-                  {"status", s.status}, {"metrics", metrics}});
+    js.push_back({{"path", s.path},
+                  {"participant", s.participant},
+                  {"condition", s.condition},
+                  {"status", s.status},
+                  {"metrics", metrics}});
   }
   json jc = json::array();
   for (const auto& st : stats) {
@@ -187,7 +210,11 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
       sd[metricDefs()[k].name] = optionalJson(st.sd[k]);
       n[metricDefs()[k].name] = st.n_defined[k];
     }
-    jc.push_back({{"condition", st.condition}, {"n_sessions", st.n_sessions}, {"n_defined", n}, {"mean", mean}, {"sd", sd}});
+    jc.push_back({{"condition", st.condition},
+                  {"n_sessions", st.n_sessions},
+                  {"n_defined", n},
+                  {"mean", mean},
+                  {"sd", sd}});
   }
   return json{{"units", units}, {"sessions", js}, {"conditions", jc}}.dump(2) + "\n";
 }
@@ -267,7 +294,8 @@ class CsvHeader {
   void operator()(const FieldInfo&, const std::vector<FrameExtra>&) {
     for (const auto& name : layout_.extra_names) {
       // A component's name that equals a frame column is told apart rather than duplicated.
-      columns.push_back(std::find(columns.begin(), columns.end(), name) == columns.end() ? name : "extra." + name);
+      columns.push_back(std::find(columns.begin(), columns.end(), name) == columns.end() ? name
+                                                                                         : "extra." + name);
     }
   }
   std::vector<std::string> columns;
@@ -278,7 +306,8 @@ class CsvHeader {
       std::string_view list = i.columns;
       for (std::size_t at = 0;;) {
         const std::size_t comma = list.find(',', at);
-        columns.emplace_back(list.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at));
+        columns.emplace_back(
+            list.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at));
         if (comma == std::string_view::npos) break;
         at = comma + 1;
       }
@@ -325,7 +354,8 @@ class CsvRow {
   }
   void operator()(const FieldInfo&, const std::vector<FrameExtra>& extra) {
     for (const auto& name : layout_.extra_names) {
-      const auto it = std::find_if(extra.begin(), extra.end(), [&](const FrameExtra& e) { return e.name == name; });
+      const auto it =
+          std::find_if(extra.begin(), extra.end(), [&](const FrameExtra& e) { return e.name == name; });
       put(it == extra.end() ? "" : cell(it->value));
     }
   }

@@ -38,7 +38,8 @@ struct ConditionStats {
 std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> sessions);
 
 std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
-/// Rows: one per session (kind "session"), then per condition "mean" and "sd" rows; empty cells for undefined.
+/// Rows: one per session (kind "session"), then per condition "mean" and "sd" rows; empty cells for
+/// undefined.
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 

@@ -9,7 +9,8 @@ namespace pav::recordings {
 /// Bad input at a boundary. what() reads "FILE: FIELD = VALUE: RULE".
 class ConfigError : public std::runtime_error {
  public:
-  ConfigError(const std::string& file, const std::string& field, const std::string& value, const std::string& rule)
+  ConfigError(const std::string& file, const std::string& field, const std::string& value,
+              const std::string& rule)
       : std::runtime_error(file + ": " + (field.empty() ? "" : field + " = " + value + ": ") + rule) {}
 };
 

@@ -66,15 +66,16 @@ std::string fieldResultJson(const FieldResult& res) {
                       {"in_soi", p.in_set},
                       {"beyond_braking", p.beyond_braking}});
   }
-  const json out = {{"points", points},
-                    {"n_points", res.cloud.n_points},
-                    {"n_in_soi", res.cloud.n_in_set},
-                    {"n_nonfinite", res.cloud.n_nonfinite},
-                    {"n_beyond_braking", res.cloud.n_beyond_braking},
-                    {"force_sum", detail::vec3Json(res.cloud.force_sum_B)},
-                    {"force_total", detail::vec3Json(res.cloud.force_total_B)},
-                    {"force_capped", detail::vec3Json(res.correction.force_capped_B)},
-                    {"control", json::array({res.correction.roll, res.correction.pitch, res.correction.thrust})}};
+  const json out = {
+      {"points", points},
+      {"n_points", res.cloud.n_points},
+      {"n_in_soi", res.cloud.n_in_set},
+      {"n_nonfinite", res.cloud.n_nonfinite},
+      {"n_beyond_braking", res.cloud.n_beyond_braking},
+      {"force_sum", detail::vec3Json(res.cloud.force_sum_B)},
+      {"force_total", detail::vec3Json(res.cloud.force_total_B)},
+      {"force_capped", detail::vec3Json(res.correction.force_capped_B)},
+      {"control", json::array({res.correction.roll, res.correction.pitch, res.correction.thrust})}};
   return out.dump(2) + "\n";
 }
 

@@ -14,7 +14,7 @@ struct FieldCase {
   avoidance::FieldParams field;
   avoidance::ConverterParams converter;
   Eigen::Vector3d vehicle_velocity_B = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> points_B;           // relative to the vehicle, body FLU
+  std::vector<Eigen::Vector3d> points_B;            // relative to the vehicle, body FLU
   std::vector<Eigen::Vector3d> point_velocities_B;  // empty: a static world
 };
 

@@ -40,8 +40,10 @@ void visitFrame(F& f, V& v) {
   v(FieldInfo{"t", "s", "tick / physics_hz"}, f.t_s);
   v(FieldInfo{"position", "m", "p_WB, world ENU", "x,y,z"}, f.p_WB);
   v(FieldInfo{"velocity", "m/s", "v_WB_W", "vx,vy,vz"}, f.v_WB_W);
-  v(FieldInfo{"attitude_rpy", "rad", "Z-Y-X Euler angles of R_WB (+pitch nose down)", "roll,pitch,yaw"}, f.rpy_rad);
-  v(FieldInfo{"pilot", "rad, rad, rad/s, N", "the pilot's shaped command (the hover hold while input is lost)"},
+  v(FieldInfo{"attitude_rpy", "rad", "Z-Y-X Euler angles of R_WB (+pitch nose down)", "roll,pitch,yaw"},
+    f.rpy_rad);
+  v(FieldInfo{"pilot", "rad, rad, rad/s, N",
+              "the pilot's shaped command (the hover hold while input is lost)"},
     f.pilot);
   v(FieldInfo{"avoidance", "rad, rad, rad/s, N", "the converter's correction (zero with the assist off)",
               "assist_roll,assist_pitch,assist_yaw_rate,assist_thrust"},
@@ -52,7 +54,8 @@ void visitFrame(F& f, V& v) {
     f.pilot_raw);
   v(FieldInfo{"pilot_connected", "", "false: no pilot input this tick (the vehicle holds a level hover)"},
     f.pilot_connected);
-  v(FieldInfo{"sensor_valid", "", "false: the cloud was stale or missing; no correction this tick"}, f.sensor_valid);
+  v(FieldInfo{"sensor_valid", "", "false: the cloud was stale or missing; no correction this tick"},
+    f.sensor_valid);
   v(FieldInfo{"f_rep", "", "eq 13's force, body FLU"}, f.F_rep_B);
   v(FieldInfo{"f_capped", "", "eq 13's force after the F_max cap"}, f.F_capped_B);
   v(FieldInfo{"n_points", "count", "cloud size"}, f.n_points);
@@ -61,15 +64,17 @@ void visitFrame(F& f, V& v) {
   v(FieldInfo{"n_beyond_braking", "count", "points of U approaching with r <= r_m (eq 3's infinite branch)",
               nullptr, P::kWhenSet},
     f.n_beyond_braking);
-  v(FieldInfo{"closest_point", "m", "vehicle centre to the nearest cloud point at any bearing; null: empty cloud"},
+  v(FieldInfo{"closest_point", "m",
+              "vehicle centre to the nearest cloud point at any bearing; null: empty cloud"},
     f.closest_point_m);
-  v(FieldInfo{"clearance", "m", "vehicle hull to the nearest obstacle surface; null: no obstacles"}, f.clearance_m);
+  v(FieldInfo{"clearance", "m", "vehicle hull to the nearest obstacle surface; null: no obstacles"},
+    f.clearance_m);
   v(FieldInfo{"in_contact", "", "the vehicle touched something in the previous physics step"}, f.in_contact);
-  v(FieldInfo{"f_rep_optical", "", "experiment sessions: eq 13's force on the left camera's optical axes", nullptr,
-              P::kWhenSet},
+  v(FieldInfo{"f_rep_optical", "", "experiment sessions: eq 13's force on the left camera's optical axes",
+              nullptr, P::kWhenSet},
     f.F_rep_C);
-  v(FieldInfo{"control_optical", "", "experiment sessions: the converter's inputs on the optical axes", nullptr,
-              P::kWhenSet},
+  v(FieldInfo{"control_optical", "", "experiment sessions: the converter's inputs on the optical axes",
+              nullptr, P::kWhenSet},
     f.control_C);
   // Last, so the bytes of every field before it do not depend on the components a session ran.
   v(FieldInfo{"extra", "", "the session components' fields, {name: number or null}", nullptr, P::kWhenSet},

@@ -18,15 +18,20 @@ Json parse(const std::string& path) {
     // e.byte points at the offending character; the message says what was expected.
     throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(path, "", "", std::string("unreadable JSON: ") + e.what());  // e.g. a number overflowing a double
+    throw ConfigError(path, "", "",
+                      std::string("unreadable JSON: ") + e.what());  // e.g. a number overflowing a double
   }
 }
 
 }  // namespace
 
-nlohmann::json parseFile(const std::string& path) { return parse<nlohmann::json>(path); }
+nlohmann::json parseFile(const std::string& path) {
+  return parse<nlohmann::json>(path);
+}
 
-nlohmann::ordered_json parseFileOrdered(const std::string& path) { return parse<nlohmann::ordered_json>(path); }
+nlohmann::ordered_json parseFileOrdered(const std::string& path) {
+  return parse<nlohmann::ordered_json>(path);
+}
 
 bool numberOk(double v, const std::string& rule) {
   if (!std::isfinite(v)) return false;
@@ -70,7 +75,8 @@ void ObjectReader::integer(const char* key, int& out, int min_value, int max_val
   if (!has(key)) return;
   const auto& v = at(key);
   if (!v.is_number_integer() || v.get<long long>() < min_value || v.get<long long>() > max_value) {
-    fail(key, v, "must be an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
+    fail(key, v,
+         "must be an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
   }
   out = v.get<int>();
 }
@@ -108,7 +114,9 @@ void ObjectReader::vec3(const char* key, Eigen::Vector3d& out, const char* rule)
   }
 }
 
-ObjectReader ObjectReader::child(const char* key) { return ObjectReader(at(key), file_, fieldName(key)); }
+ObjectReader ObjectReader::child(const char* key) {
+  return ObjectReader(at(key), file_, fieldName(key));
+}
 
 void ObjectReader::finish() const {
   for (const auto& [key, value] : j_.items()) {

@@ -8,7 +8,8 @@ namespace pav::recordings {
 namespace {
 
 double frameDt(std::span<const Frame> frames, std::size_t i) {
-  return i + 1 < frames.size() ? frames[i + 1].t_s - frames[i].t_s : (i > 0 ? frames[i].t_s - frames[i - 1].t_s : 0.0);
+  return i + 1 < frames.size() ? frames[i + 1].t_s - frames[i].t_s
+                               : (i > 0 ? frames[i].t_s - frames[i - 1].t_s : 0.0);
 }
 
 // Direction changes of a signal that count only after the signal has moved
@@ -16,7 +17,7 @@ double frameDt(std::span<const Frame> frames, std::size_t i) {
 int reversals(std::span<const Frame> frames, int axis, double threshold) {
   if (frames.empty()) return 0;
   const auto k = static_cast<std::size_t>(axis);
-  int count = 0, direction = 0;  // +1 rising, -1 falling, 0 not yet moved
+  int count = 0, direction = 0;             // +1 rising, -1 falling, 0 not yet moved
   double extreme = frames[0].pilot_raw[k];  // the start, then the latest peak or trough
   for (const auto& f : frames) {
     const double x = f.pilot_raw[k];
@@ -43,11 +44,15 @@ int clearanceMinima(std::span<const Frame> frames, double h) {
     const double c = *f.clearance_m;
     if (!extreme) extreme = c;
     if (falling) {
-      if (c < *extreme) extreme = c;
-      else if (c > *extreme + h) ++minima, falling = false, extreme = c;
+      if (c < *extreme)
+        extreme = c;
+      else if (c > *extreme + h)
+        ++minima, falling = false, extreme = c;
     } else {
-      if (c > *extreme) extreme = c;
-      else if (c < *extreme - h) falling = true, extreme = c;
+      if (c > *extreme)
+        extreme = c;
+      else if (c < *extreme - h)
+        falling = true, extreme = c;
     }
   }
   return minima;
@@ -88,8 +93,11 @@ Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::s
     if (a > 0.0) {
       ++assisted;
       // Opposed: on a channel where both act beyond 1 % of the tilt range, with opposite signs.
-      const auto opposes = [&](double p, double q) { return std::abs(p) > 0.01 * tilt && std::abs(q) > 0.01 * tilt && p * q < 0; };
-      opposed += opposes(f.pilot.roll_rad, f.avoidance.roll_rad) || opposes(f.pilot.pitch_rad, f.avoidance.pitch_rad);
+      const auto opposes = [&](double p, double q) {
+        return std::abs(p) > 0.01 * tilt && std::abs(q) > 0.01 * tilt && p * q < 0;
+      };
+      opposed += opposes(f.pilot.roll_rad, f.avoidance.roll_rad) ||
+                 opposes(f.pilot.pitch_rad, f.avoidance.pitch_rad);
     }
     if (f.clearance_m) {
       const double c = *f.clearance_m;
@@ -110,12 +118,15 @@ Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::s
   if (total_t > 0) {
     m.stick_rms_roll = std::sqrt(sum_r2 / total_t);
     m.stick_rms_pitch = std::sqrt(sum_p2 / total_t);
-    m.stick_reversal_rate_hz = (reversals(frames, 0, o.reversal_threshold) + reversals(frames, 1, o.reversal_threshold)) / total_t;
+    m.stick_reversal_rate_hz =
+        (reversals(frames, 0, o.reversal_threshold) + reversals(frames, 1, o.reversal_threshold)) / total_t;
   }
   m.assist_share = assist + pilot > 0 ? assist / (assist + pilot) : 0.0;
   m.disagreement = assisted > 0 ? static_cast<double>(opposed) / assisted : 0.0;
-  m.bounces = std::max(clearanceMinima(frames, o.bounce_hysteresis_m) - 1, 0);  // the first approach is no bounce
-  m.force_sign_reversals = signReversals(frames, 0, o.force_epsilon) + signReversals(frames, 1, o.force_epsilon);
+  m.bounces =
+      std::max(clearanceMinima(frames, o.bounce_hysteresis_m) - 1, 0);  // the first approach is no bounce
+  m.force_sign_reversals =
+      signReversals(frames, 0, o.force_epsilon) + signReversals(frames, 1, o.force_epsilon);
   if (!held.empty()) {
     std::nth_element(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(held.size() / 2), held.end());
     m.standoff_m = held[held.size() / 2];
@@ -146,13 +157,18 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
   const double hull = sc.vehicle.arm_radius_m;
   for (const auto& f : frames) {
     if (f.closest_point_m) {
-      s.min_closest_point_m = std::min(s.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
+      s.min_closest_point_m =
+          std::min(s.min_closest_point_m.value_or(*f.closest_point_m), *f.closest_point_m);
     }
     s.max_altitude_m = std::max(s.max_altitude_m, f.p_WB.z());
     // The slowest point of the approach while points were in the SOI.
     if (f.n_in_soi > 0 && (!s.stop || f.v_WB_W.x() < s.stop->speed_mps)) {
-      s.stop = StopPoint{f.t_s, f.v_WB_W.x(), f.v_WB_W.x() <= o.stopped_speed_mps, f.p_WB,
-                         f.clearance_m.value_or(0.0), f.closest_point_m.value_or(0.0)};
+      s.stop = StopPoint{f.t_s,
+                         f.v_WB_W.x(),
+                         f.v_WB_W.x() <= o.stopped_speed_mps,
+                         f.p_WB,
+                         f.clearance_m.value_or(0.0),
+                         f.closest_point_m.value_or(0.0)};
     }
   }
   if (!frames.empty()) {

@@ -12,11 +12,11 @@
 namespace pav::recordings {
 
 struct MetricsOptions {
-  double clearance_threshold_m = 1.0;   // "time below clearance" counts frames under this
-  double reversal_threshold = 0.05;     // stick travel (full scale 1) that makes a direction change count
-  double stopped_speed_mps = 0.1;       // at or under: the vehicle is stopped
-  double force_epsilon = 1e-6;          // |F| under this is "no force" for sign reversals
-  double bounce_hysteresis_m = 0.05;    // clearance must recover this much for a minimum to count as a bounce
+  double clearance_threshold_m = 1.0;  // "time below clearance" counts frames under this
+  double reversal_threshold = 0.05;    // stick travel (full scale 1) that makes a direction change count
+  double stopped_speed_mps = 0.1;      // at or under: the vehicle is stopped
+  double force_epsilon = 1e-6;         // |F| under this is "no force" for sign reversals
+  double bounce_hysteresis_m = 0.05;   // clearance must recover this much for a minimum to count as a bounce
 };
 
 /// The metrics of one session. Values that do not exist for a session (no obstacle, never stopped) are empty.

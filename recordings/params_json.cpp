@@ -10,7 +10,9 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 
 }  // namespace
 
-nlohmann::json vec3Json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec3Json(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 namespace {
 
@@ -102,7 +104,7 @@ class VehicleCheck : public avoidance::RangeCheck {
   VehicleCheck() : RangeCheck("vehicle") {}
   using RangeCheck::operator();
   void operator()(const avoidance::ParamInfo& i, Degrees<const double> d) const {
-    RangeCheck::operator()(i, d.rad * kDegPerRad);
+    RangeCheck::operator()(i, d.rad* kDegPerRad);
   }
 };
 

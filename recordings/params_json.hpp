@@ -29,7 +29,8 @@ nlohmann::json pilotJson(const input::CruisePilotParams& pilot);
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v);
 
-/// A scenario from a JSON object (a scenario file's top level, or a session header's "scenario" under prefix).
+/// A scenario from a JSON object (a scenario file's top level, or a session header's "scenario" under
+/// prefix).
 Scenario scenarioFromJson(const nlohmann::json& j, const std::string& file, const std::string& prefix);
 
 }  // namespace pav::recordings::detail

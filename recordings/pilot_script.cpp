@@ -82,11 +82,13 @@ input::AutopilotParams readAutopilot(ObjectReader& r) {
   p.mode = oneOf(r, "path", "waypoints", {"waypoints", "airway"}) == "airway" ? input::PathMode::kAirway
                                                                               : input::PathMode::kWaypoints;
   const auto& list = r.at("waypoints");
-  if (!list.is_array() || list.empty()) r.fail("waypoints", list, "must be a non-empty array of [x, y, z] points");
+  if (!list.is_array() || list.empty())
+    r.fail("waypoints", list, "must be a non-empty array of [x, y, z] points");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& w = list[i];
     const std::string at = r.fieldName("waypoints") + "[" + std::to_string(i) + "]";
-    if (!w.is_array() || w.size() != 3) throw ConfigError(r.file(), at, w.dump(), "must be an array of 3 numbers [m]");
+    if (!w.is_array() || w.size() != 3)
+      throw ConfigError(r.file(), at, w.dump(), "must be an array of 3 numbers [m]");
     Eigen::Vector3d v;
     for (int j = 0; j < 3; ++j) {
       if (!w[j].is_number() || !std::isfinite(w[j].get<double>())) {
@@ -134,7 +136,7 @@ input::OperatorParams readParticipant(const nlohmann::json& j, const std::string
   input::OperatorParams p;
   p.id = std::to_string(i);
   p.id.insert(0, 1, 'p');  // not "p" + ...: GCC 12 warns falsely (-Wrestrict) on that inlined concatenation
-  p.seed = 0;  // derived from the session seed unless given
+  p.seed = 0;              // derived from the session seed unless given
   r.string("id", p.id);
   r.number("reaction_delay", p.reaction_delay_s, ">=0");
   r.number("neuromuscular_lag", p.neuromuscular_lag_s, ">=0");
@@ -159,18 +161,21 @@ input::ScriptSpec loadPilotScript(const std::string& path) {
   r.string("name", s.name);
   std::string description;
   r.string("description", description);
-  if (!r.has("type")) r.fail("type", "(missing)", "is required: \"timeline\", \"autopilot\", \"careless\" or \"operator\"");
+  if (!r.has("type"))
+    r.fail("type", "(missing)", "is required: \"timeline\", \"autopilot\", \"careless\" or \"operator\"");
   const std::string type = oneOf(r, "type", "", {"timeline", "autopilot", "careless", "operator"});
   if (type != "operator") {
     readTask(r, type, s);
   } else {
     s.human = true;
     auto task = r.child("task");
-    if (!task.has("type")) task.fail("type", "(missing)", "is required: \"timeline\", \"autopilot\" or \"careless\"");
+    if (!task.has("type"))
+      task.fail("type", "(missing)", "is required: \"timeline\", \"autopilot\" or \"careless\"");
     readTask(task, oneOf(task, "type", "", {"timeline", "autopilot", "careless"}), s);
     task.finish();
     const auto& list = r.at("participants");
-    if (!list.is_array() || list.empty()) r.fail("participants", list, "must be a non-empty array of participants");
+    if (!list.is_array() || list.empty())
+      r.fail("participants", list, "must be a non-empty array of participants");
     for (std::size_t i = 0; i < list.size(); ++i) {
       s.participants.push_back(readParticipant(list[i], path, i));
       for (std::size_t k = 0; k < i; ++k) {
@@ -199,7 +204,8 @@ input::JoystickConfig loadStickConfig(const std::string& path) {
       std::string name;
       a.string(kChannels[i], name);
       const int axis = input::gamepadAxisFromName(name);
-      if (axis < 0) a.fail(kChannels[i], name, "must be leftx, lefty, rightx, righty, lefttrigger or righttrigger");
+      if (axis < 0)
+        a.fail(kChannels[i], name, "must be leftx, lefty, rightx, righty, lefttrigger or righttrigger");
       c.controller_axes[i] = axis;
     }
     a.finish();
@@ -245,8 +251,9 @@ input::JoystickConfig loadStickConfig(const std::string& path) {
       ax.finish();
       const auto& cal = s.calibration[i];
       if (!(cal.min < cal.centre && cal.centre < cal.max)) {
-        ax.fail("centre", cal.centre, "must lie strictly between min (" + std::to_string(cal.min) + ") and max (" +
-                                          std::to_string(cal.max) + ")");
+        ax.fail("centre", cal.centre,
+                "must lie strictly between min (" + std::to_string(cal.min) + ") and max (" +
+                    std::to_string(cal.max) + ")");
       }
     }
     a.finish();

@@ -12,7 +12,9 @@ namespace pav::recordings {
 
 using detail::ObjectReader;
 
-Scenario loadScenario(const std::string& path) { return detail::scenarioFromJson(detail::parseFile(path), path, ""); }
+Scenario loadScenario(const std::string& path) {
+  return detail::scenarioFromJson(detail::parseFile(path), path, "");
+}
 
 namespace {
 
@@ -27,7 +29,9 @@ void number(const std::string& field, double v, const char* rule) {
   if (detail::numberOk(v, rule)) return;
   const std::string r = rule;
   bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)),
-      r == ">0" ? "must be a finite number > 0" : r == ">=0" ? "must be a finite number >= 0" : "must be a finite number");
+      r == ">0"    ? "must be a finite number > 0"
+      : r == ">=0" ? "must be a finite number >= 0"
+                   : "must be a finite number");
 }
 
 void vec3(const std::string& field, const Eigen::Vector3d& v, const char* rule) {
@@ -35,11 +39,13 @@ void vec3(const std::string& field, const Eigen::Vector3d& v, const char* rule) 
 }
 
 void integer(const std::string& field, long long v, long long lo, long long hi) {
-  if (v < lo || v > hi) bad(field, v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (v < lo || v > hi)
+    bad(field, v, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 void fraction(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v >= 0.0 && v <= 1.0)) bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)), "must be in [0, 1]");
+  if (!(std::isfinite(v) && v >= 0.0 && v <= 1.0))
+    bad(field, std::isfinite(v) ? json(v) : json(std::to_string(v)), "must be in [0, 1]");
 }
 
 // A module's validate() says "name = value: rule"; here it gains the scenario's section.
@@ -95,7 +101,8 @@ void validateSensor(const SensorSpec& s) {
   number("sensor.depth_noise.sigma_quadratic", s.noise_quadratic_per_m, ">=0");
   fraction("sensor.depth_noise.dropout", s.dropout);
   number("sensor.image_noise.sigma", s.image_noise_sigma, ">=0");
-  if (s.image_noise_sigma > 64.0) bad("sensor.image_noise.sigma", s.image_noise_sigma, "must be at most 64 grey levels");
+  if (s.image_noise_sigma > 64.0)
+    bad("sensor.image_noise.sigma", s.image_noise_sigma, "must be at most 64 grey levels");
 }
 
 }  // namespace
@@ -127,7 +134,8 @@ void validate(const Scenario& s) {
     validateObstacle(at, s.obstacles[i]);
     for (std::size_t k = 0; k < i; ++k) {
       if (s.obstacles[k].id == s.obstacles[i].id) {
-        bad(at + ".id", s.obstacles[i].id, "is used by another obstacle (obstacles[" + std::to_string(k) + "])");
+        bad(at + ".id", s.obstacles[i].id,
+            "is used by another obstacle (obstacles[" + std::to_string(k) + "])");
       }
     }
   }
@@ -179,8 +187,10 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
       o.integer("points", spec.n_points, 0, 10000000);
       std::string sampling = "volume";
       o.string("sampling", sampling);
-      if (sampling != "volume" && sampling != "surface") o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
-      spec.sampling = sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
+      if (sampling != "volume" && sampling != "surface")
+        o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
+      spec.sampling =
+          sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
       o.finish();
       s.obstacles.push_back(spec);
     }
@@ -201,7 +211,8 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     scene.finish();
   }
   r.finish();
-  // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and code.
+  // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
+  // code.
   validated(path, prefix.empty() ? "" : prefix + ".", [&] { validate(s); });
   return s;
 }
@@ -212,7 +223,8 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
   nlohmann::json j = nlohmann::json::parse(scenarioJson(scenario));
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw ConfigError("--set", o, "", "must be key.path=value, e.g. field.mu=30");
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("--set", o, "", "must be key.path=value, e.g. field.mu=30");
     const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
     nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
     if (value.is_discarded()) value = text;  // a bare word is a string
@@ -226,20 +238,23 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
         (*node)[part] = value;  // an unknown key is caught by the strict parser below
         break;
       }
-      if (!node->contains(part)) throw ConfigError("--set", key, text, "names no section '" + part + "' of the scenario");
+      if (!node->contains(part))
+        throw ConfigError("--set", key, text, "names no section '" + part + "' of the scenario");
       node = &(*node)[part];
       start = dot + 1;
     }
   }
   return detail::scenarioFromJson(j, "--set", "");
-
 }
 
 std::string sensorTypeName(SensorSpec::Type type) {
   switch (type) {
-    case SensorSpec::Type::kStereo: return "stereo";
-    case SensorSpec::Type::kDepth: return "depth";
-    case SensorSpec::Type::kPoints: break;
+    case SensorSpec::Type::kStereo:
+      return "stereo";
+    case SensorSpec::Type::kDepth:
+      return "depth";
+    case SensorSpec::Type::kPoints:
+      break;
   }
   return "points";
 }

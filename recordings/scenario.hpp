@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "avoidance/camera.hpp"
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
-#include "avoidance/camera.hpp"
 #include "avoidance/perception_params.hpp"
 #include "input/cruise_pilot.hpp"
 #include "vehicle/vehicle.hpp"
@@ -47,10 +47,10 @@ struct ObstacleSpec {
 struct SensorSpec {
   enum class Type { kPoints, kStereo, kDepth };
   Type type = Type::kPoints;
-  double rate_hz = 0.0;    // captures per second; 0: one fresh capture every control tick
-  double latency_s = 0.0;  // capture to delivery
-  double max_age_s = 0.5;  // a newest cloud older than this is no data (sensor_stale)
-  avoidance::StereoRig rig;  // camera, baseline, left camera's pose in the body frame
+  double rate_hz = 0.0;                 // captures per second; 0: one fresh capture every control tick
+  double latency_s = 0.0;               // capture to delivery
+  double max_age_s = 0.5;               // a newest cloud older than this is no data (sensor_stale)
+  avoidance::StereoRig rig;             // camera, baseline, left camera's pose in the body frame
   double near_m = 0.05, far_m = 200.0;  // render clip planes
   avoidance::MatcherParams matcher;
   avoidance::CloudFilterParams filter;
@@ -60,7 +60,8 @@ struct SensorSpec {
   // Stereo cameras' read noise: Gaussian, sigma in grey levels of 255, per pixel, eye and capture; 0 = ideal.
   double image_noise_sigma = 0.0;
   // Timed sensors: move a delivered cloud from the body frame of its capture into the body frame of now, with
-  // the vehicle's true motion in between (ideal odometry). Off: the cloud is as old as its capture (the paper).
+  // the vehicle's true motion in between (ideal odometry). Off: the cloud is as old as its capture (the
+  // paper).
   bool motion_compensation = false;
 };
 

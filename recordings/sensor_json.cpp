@@ -33,7 +33,8 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
     c.integer("width", s.rig.camera.width_px, 16, 8192);
     c.integer("height", s.rig.camera.height_px, 16, 8192);
     c.number("fov_h_deg", s.rig.camera.fov_h_deg, ">0");
-    if (s.rig.camera.fov_h_deg >= 170.0) c.fail("fov_h_deg", s.rig.camera.fov_h_deg, "must be below 170 deg (pinhole)");
+    if (s.rig.camera.fov_h_deg >= 170.0)
+      c.fail("fov_h_deg", s.rig.camera.fov_h_deg, "must be below 170 deg (pinhole)");
     c.number("baseline", s.rig.baseline_m, ">0");
     c.vec3("position", s.rig.p_BL_B);
     c.vec3("rpy_deg", s.rig.rpy_deg);
@@ -91,44 +92,47 @@ void readSensor(ObjectReader& r, SensorSpec& s) {
 
 nlohmann::json sensorJson(const SensorSpec& s) {
   const auto& m = s.matcher;
-  return {{"type", sensorTypeName(s.type)},
-          {"rate_hz", s.rate_hz},
-          {"latency_s", s.latency_s},
-          {"max_age_s", s.max_age_s},
-          {"camera",
-           {{"width", s.rig.camera.width_px},
-            {"height", s.rig.camera.height_px},
-            {"fov_h_deg", s.rig.camera.fov_h_deg},
-            {"baseline", s.rig.baseline_m},
-            {"position", vec3Json(s.rig.p_BL_B)},
-            {"rpy_deg", vec3Json(s.rig.rpy_deg)},
-            {"near", s.near_m},
-            {"far", s.far_m}}},
-          {"matcher",
-           {{"type", m.type == avoidance::MatcherType::kBlockMatching ? "bm" : "sgbm"},
-            {"num_disparities", m.num_disparities},
-            {"min_disparity", m.min_disparity},
-            {"block_size", m.block_size},
-            {"prefilter_cap", m.prefilter_cap},
-            {"texture_threshold", m.texture_threshold},
-            {"uniqueness_ratio", m.uniqueness_ratio},
-            {"speckle_window_size", m.speckle_window_size},
-            {"speckle_range", m.speckle_range},
-            {"disp12_max_diff", m.disp12_max_diff},
-            {"p1", m.p1},
-            {"p2", m.p2}}},
-          {"range", {s.filter.min_depth_m, s.filter.max_depth_m}},
-          {"voxel_leaf", s.filter.voxel_leaf_m},
-          {"pixel_stride", s.filter.pixel_stride},
-          {"depth_noise", {{"sigma", s.noise_sigma_m}, {"sigma_quadratic", s.noise_quadratic_per_m}, {"dropout", s.dropout}}},
-          {"true_velocities", s.true_velocities},
-          {"image_noise", {{"sigma", s.image_noise_sigma}}},
-          {"motion_compensation", s.motion_compensation}};
+  return {
+      {"type", sensorTypeName(s.type)},
+      {"rate_hz", s.rate_hz},
+      {"latency_s", s.latency_s},
+      {"max_age_s", s.max_age_s},
+      {"camera",
+       {{"width", s.rig.camera.width_px},
+        {"height", s.rig.camera.height_px},
+        {"fov_h_deg", s.rig.camera.fov_h_deg},
+        {"baseline", s.rig.baseline_m},
+        {"position", vec3Json(s.rig.p_BL_B)},
+        {"rpy_deg", vec3Json(s.rig.rpy_deg)},
+        {"near", s.near_m},
+        {"far", s.far_m}}},
+      {"matcher",
+       {{"type", m.type == avoidance::MatcherType::kBlockMatching ? "bm" : "sgbm"},
+        {"num_disparities", m.num_disparities},
+        {"min_disparity", m.min_disparity},
+        {"block_size", m.block_size},
+        {"prefilter_cap", m.prefilter_cap},
+        {"texture_threshold", m.texture_threshold},
+        {"uniqueness_ratio", m.uniqueness_ratio},
+        {"speckle_window_size", m.speckle_window_size},
+        {"speckle_range", m.speckle_range},
+        {"disp12_max_diff", m.disp12_max_diff},
+        {"p1", m.p1},
+        {"p2", m.p2}}},
+      {"range", {s.filter.min_depth_m, s.filter.max_depth_m}},
+      {"voxel_leaf", s.filter.voxel_leaf_m},
+      {"pixel_stride", s.filter.pixel_stride},
+      {"depth_noise",
+       {{"sigma", s.noise_sigma_m}, {"sigma_quadratic", s.noise_quadratic_per_m}, {"dropout", s.dropout}}},
+      {"true_velocities", s.true_velocities},
+      {"image_noise", {{"sigma", s.image_noise_sigma}}},
+      {"motion_compensation", s.motion_compensation}};
 }
 
 void readScene(ObjectReader& r, SceneSpec& s) {
   using G = SceneSpec::Ground;
-  s.ground = pick(r, "ground", s.ground, {{"textured", G::kTextured}, {"plain", G::kPlain}, {"none", G::kNone}});
+  s.ground =
+      pick(r, "ground", s.ground, {{"textured", G::kTextured}, {"plain", G::kPlain}, {"none", G::kNone}});
   r.number("sky_grey", s.sky_grey, ">=0");
   if (s.sky_grey > 1.0) r.fail("sky_grey", s.sky_grey, "must be in [0, 1]");
   r.number("texture_tile", s.texture_tile_m, ">0");
@@ -137,7 +141,7 @@ void readScene(ObjectReader& r, SceneSpec& s) {
 nlohmann::json sceneJson(const SceneSpec& s) {
   const char* g = s.ground == SceneSpec::Ground::kTextured ? "textured"
                   : s.ground == SceneSpec::Ground::kPlain  ? "plain"
-                                                            : "none";
+                                                           : "none";
   return {{"ground", g}, {"sky_grey", s.sky_grey}, {"texture_tile", s.texture_tile_m}};
 }
 

@@ -17,7 +17,9 @@ using detail::vec3Json;
 using nlohmann::json;
 
 // Absent values are null, never a number: analysis tools must not mistake them for data.
-json optionalJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optionalJson(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 
 // Frames are most of a session's bytes and of its write time, so they are
 // formatted directly: std::to_chars gives the shortest text that reads back
@@ -54,7 +56,8 @@ class FrameWriter {
     for (const auto& e : extra) {
       out_ += sep;
       sep = ',';
-      // Valid names need no escaping; anything else is escaped so the line stays JSON (the reader refuses it).
+      // Valid names need no escaping; anything else is escaped so the line stays JSON (the reader refuses
+      // it).
       if (validExtraName(e.name)) {
         out_ += '"';
         out_ += e.name;
@@ -207,7 +210,8 @@ nlohmann::json headerJson(const Session& s) {
           {"overrides", s.overrides},
           {"sensor", s.sensor},
           {"pilot", s.pilot},
-          {"input_device", {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
+          {"input_device",
+           {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
           {"seed", s.scenario.seed},
           {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
           {"scenario", json::parse(scenarioJson(s.scenario))}};
@@ -235,12 +239,15 @@ std::string sessionJson(const Session& s) {
     appendFrame(out, s.frames[i]);
   }
   out += "\n],\n\"events\": [";
-  for (std::size_t i = 0; i < s.events.size(); ++i) out += (i ? ",\n" : "\n") + detail::eventLine(s.events[i]);
+  for (std::size_t i = 0; i < s.events.size(); ++i)
+    out += (i ? ",\n" : "\n") + detail::eventLine(s.events[i]);
   out += "\n],\n\"summary\": " + summaryJson(s.summary).dump(1) + "\n}\n";
   return out;
 }
 
-std::string frameText(const Frame& f) { return detail::frameLine(f); }
+std::string frameText(const Frame& f) {
+  return detail::frameLine(f);
+}
 
 std::string frameDifference(const Frame& a, const Frame& b) {
   if (detail::frameLine(a) == detail::frameLine(b)) return {};
@@ -249,7 +256,8 @@ std::string frameDifference(const Frame& a, const Frame& b) {
   visitFields(b, tb);
   // Only what the recorded frame has is compared: a field added later is absent there, not different.
   for (const auto& [key, value] : ta.fields) {
-    const auto it = std::find_if(tb.fields.begin(), tb.fields.end(), [&](const auto& f) { return f.first == key; });
+    const auto it =
+        std::find_if(tb.fields.begin(), tb.fields.end(), [&](const auto& f) { return f.first == key; });
     const std::string replayed = it == tb.fields.end() ? "(absent)" : it->second;
     if (replayed != value) return key + ": recorded " + value + ", replayed " + replayed;
   }

@@ -16,14 +16,16 @@
 namespace pav::recordings {
 
 /// A frame field written by a session component (haptics, traffic, lessons, a test's component), not by the
-/// loop. Names match ^[a-z][a-z0-9_.]*$ ("haptics.force_n"; validExtraName); an absent value is written as null.
+/// loop. Names match ^[a-z][a-z0-9_.]*$ ("haptics.force_n"; validExtraName); an absent value is written as
+/// null.
 struct FrameExtra {
   std::string name;
   std::optional<double> value;
 };
 
 /// One control tick of everything the loop computed. Its fields are described once, with their keys, units
-/// and meanings, in recordings/frame_fields.hpp: the writer, reader, frameDifference and CSV export follow it.
+/// and meanings, in recordings/frame_fields.hpp: the writer, reader, frameDifference and CSV export follow
+/// it.
 struct Frame {
   std::int64_t tick = 0;  // physics ticks since the start
   double t_s = 0.0;
@@ -34,14 +36,14 @@ struct Frame {
   std::array<double, 4> pilot_raw{0.0, 0.0, 0.0, 0.0};  // raw stick axes [roll, pitch, yaw, throttle]
   bool pilot_connected = true;
   bool sensor_valid = true;  // false: the cloud was stale or missing; no correction this tick
-  Eigen::Vector3d F_rep_B = Eigen::Vector3d::Zero();         // eq 13
-  Eigen::Vector3d F_capped_B = Eigen::Vector3d::Zero();      // after the F_max cap
+  Eigen::Vector3d F_rep_B = Eigen::Vector3d::Zero();     // eq 13
+  Eigen::Vector3d F_capped_B = Eigen::Vector3d::Zero();  // after the F_max cap
   std::size_t n_points = 0, n_in_soi = 0, n_nonfinite = 0;
   // Points of U approaching with r <= r_m (avoidance::CloudField::n_beyond_braking). Absent in sessions
   // recorded before it existed.
   std::optional<std::size_t> n_beyond_braking;
   std::optional<double> closest_point_m;  // nearest cloud point, any bearing; none for an empty cloud
-  std::optional<double> clearance_m;      // vehicle hull to the nearest obstacle surface; none without obstacles
+  std::optional<double> clearance_m;  // vehicle hull to the nearest obstacle surface; none without obstacles
   bool in_contact = false;
   // Camera experiments (pavtrainer experiment): eq 13's force and the converter's inputs on the left camera's
   // optical axes (x right, y down, z forward); written only when present.
@@ -49,7 +51,8 @@ struct Frame {
   std::vector<FrameExtra> extra;  // the components' fields, in their order; written last, only when non-empty
 };
 
-/// True when name can be a FrameExtra name: ^[a-z][a-z0-9_.]*$ (what the schema allows, safe as a CSV column).
+/// True when name can be a FrameExtra name: ^[a-z][a-z0-9_.]*$ (what the schema allows, safe as a CSV
+/// column).
 bool validExtraName(std::string_view name);
 
 /// Event types: the runner writes them, metrics and tests read them (docs/session-format.md). One spelling.
@@ -87,19 +90,19 @@ struct StopPoint {
 
 /// Human-factors metrics (docs/metrics.md). Empty: not defined for this session.
 struct Metrics {
-  std::optional<double> min_separation_m;      // min clearance, hull to obstacle surface
-  std::optional<double> min_ttc_s;             // min time to collision: clearance / closing speed
-  double time_below_clearance_s = 0.0;         // time with clearance under the threshold
-  int collisions = 0;                          // contact episodes with obstacles
+  std::optional<double> min_separation_m;              // min clearance, hull to obstacle surface
+  std::optional<double> min_ttc_s;                     // min time to collision: clearance / closing speed
+  double time_below_clearance_s = 0.0;                 // time with clearance under the threshold
+  int collisions = 0;                                  // contact episodes with obstacles
   double stick_rms_roll = 0.0, stick_rms_pitch = 0.0;  // raw axes, full scale 1
-  double stick_reversal_rate_hz = 0.0;         // roll and pitch direction changes per second
-  double assist_share = 0.0;                   // |assist| / (|pilot| + |assist|), roll and pitch
-  double disagreement = 0.0;                   // share of assisted ticks where pilot and assist oppose
-  int force_sign_reversals = 0;                // sign changes of F_rep x or y
-  int bounces = 0;                             // local minima of clearance inside the SOI
-  std::optional<double> standoff_m;            // median clearance while stopped inside the SOI
-  std::optional<double> completion_time_s;     // first time past every obstacle in +x
-  std::optional<double> airway_deviation_m;    // RMS distance from the airway centreline (no airways yet)
+  double stick_reversal_rate_hz = 0.0;                 // roll and pitch direction changes per second
+  double assist_share = 0.0;                           // |assist| / (|pilot| + |assist|), roll and pitch
+  double disagreement = 0.0;                 // share of assisted ticks where pilot and assist oppose
+  int force_sign_reversals = 0;              // sign changes of F_rep x or y
+  int bounces = 0;                           // local minima of clearance inside the SOI
+  std::optional<double> standoff_m;          // median clearance while stopped inside the SOI
+  std::optional<double> completion_time_s;   // first time past every obstacle in +x
+  std::optional<double> airway_deviation_m;  // RMS distance from the airway centreline (no airways yet)
 };
 
 struct Summary {
@@ -111,7 +114,7 @@ struct Summary {
   bool passed_obstacles = false;  // ended beyond every obstacle's far face in +x
   bool climbed_over = false;      // passed them above their tops
   double max_altitude_m = 0.0;
-  int collisions = 0;             // contact episodes with obstacles
+  int collisions = 0;  // contact episodes with obstacles
   int ground_contacts = 0;
   Eigen::Vector3d final_position_W = Eigen::Vector3d::Zero();
   Metrics metrics;
@@ -131,7 +134,7 @@ struct Session {
   std::vector<std::string> overrides;  // the --set key=value applied to the scenario
   Scenario scenario;
   std::string sensor = "points";
-  std::string pilot = "cruise";  // pilot type
+  std::string pilot = "cruise";                                     // pilot type
   std::string input_device_name, input_device_guid, input_mapping;  // empty for scripted pilots
   std::vector<Frame> frames;
   std::vector<Event> events;
@@ -150,9 +153,9 @@ std::string sessionJson(const Session& session);
 std::string frameText(const Frame& frame);
 
 /// The first field in which two frames differ bit for bit (as written to a file: NaN and null alike), as
-/// "key: recorded VALUE, replayed VALUE" (an extra as "extra.NAME"); empty when identical. A field the recorded
-/// frame lacks (written only when set, like n_beyond_braking in a session older than it) is not compared, so
-/// sessions recorded before a field existed still replay.
+/// "key: recorded VALUE, replayed VALUE" (an extra as "extra.NAME"); empty when identical. A field the
+/// recorded frame lacks (written only when set, like n_beyond_braking in a session older than it) is not
+/// compared, so sessions recorded before a field existed still replay.
 std::string frameDifference(const Frame& recorded, const Frame& replayed);
 
 }  // namespace pav::recordings

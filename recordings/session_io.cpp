@@ -26,7 +26,8 @@ namespace {
 
 template <class J>
 const J& member(const J& j, const char* key, const std::string& file, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw ConfigError(file, where + "." + key, "(missing)", "is required");
+  if (!j.is_object() || !j.contains(key))
+    throw ConfigError(file, where + "." + key, "(missing)", "is required");
   return j.at(key);
 }
 
@@ -62,7 +63,8 @@ std::string text(const J& j, const char* key, const std::string& file, const std
 // A visitor of frame_fields.hpp: each field from its key, with the rules the writer's output satisfies.
 class FrameReader {
  public:
-  FrameReader(const ojson& j, const std::string& file, const std::string& where) : j_(j), file_(file), where_(where) {}
+  FrameReader(const ojson& j, const std::string& file, const std::string& where)
+      : j_(j), file_(file), where_(where) {}
 
   void operator()(const FieldInfo& i, std::int64_t& v) {
     const ojson& x = member(j_, i.key, file_, where_);
@@ -111,7 +113,8 @@ class FrameReader {
     if (!x.is_object()) fail(i, x, "must be an object of {name: number or null}");
     for (const auto& [name, value] : x.items()) {
       const std::string w = field(i) + "." + name;
-      if (!validExtraName(name)) throw ConfigError(file_, w, value.dump(), "is not a field name ([a-z][a-z0-9_.]*)");
+      if (!validExtraName(name))
+        throw ConfigError(file_, w, value.dump(), "is not a field name ([a-z][a-z0-9_.]*)");
       std::optional<double> number;
       if (!value.is_null()) number = numberOrNull(value, file_, w);
       extra.push_back({name, number});
@@ -153,8 +156,9 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   }
   const json& version = member(j, "format_version", file, where);
   if (version != kSessionFormatVersion) {
-    throw ConfigError(file, where + ".format_version", version.dump(),
-                      "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
+    throw ConfigError(
+        file, where + ".format_version", version.dump(),
+        "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
   }
   s.software_version = text(j, "software_version", file, where);
   s.software_commit = text(j, "software_commit", file, where);
@@ -164,7 +168,8 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   s.scenario_path = text(j, "scenario_path", file, where);
   s.replay_of = text(j, "replay_of", file, where);
   const json& overrides = member(j, "overrides", file, where);
-  if (!overrides.is_array()) throw ConfigError(file, where + ".overrides", overrides.dump(), "must be an array");
+  if (!overrides.is_array())
+    throw ConfigError(file, where + ".overrides", overrides.dump(), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
@@ -180,7 +185,8 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
 Session readSession(const std::string& path) {
   const ojson j = detail::parseFileOrdered(path);  // ordered: a frame's extra fields keep their order
   Session s;
-  if (!j.is_object()) throw ConfigError(path, "(top level)", j.dump().substr(0, 80), "is not a session object");
+  if (!j.is_object())
+    throw ConfigError(path, "(top level)", j.dump().substr(0, 80), "is not a session object");
   for (const char* key : {"header", "frames", "events", "summary"}) {
     if (!j.contains(key)) throw ConfigError(path, key, "(missing)", "is required: not a complete session");
   }
@@ -224,7 +230,9 @@ void writeAll(int fd, const std::string& data, const std::string& path) {
 Journal::Journal(const std::string& path, const Session& session) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create the journal: " + std::strerror(errno));
-  buffer_ = json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() + "\n";
+  buffer_ =
+      json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() +
+      "\n";
   flush(true);
 }
 
@@ -297,14 +305,16 @@ Recovery recoverJournal(const std::string& path) {
                           (complete ? "" : ", no newline") + ") is not valid JSON and was dropped";
         break;
       }
-      throw ConfigError(path, where, line.substr(0, 60), "is not a journal line (" + std::string(e.what()) + ")");
+      throw ConfigError(path, where, line.substr(0, 60),
+                        "is not a journal line (" + std::string(e.what()) + ")");
     }
     if (!had_header) {
       if (!j.is_object() || j.value("journal", std::string()) != kJournalFormat) {
         throw ConfigError(path, where, line.substr(0, 60), "is not a pavtrainer journal header");
       }
       if (j.value("version", 0) != 1) {
-        throw ConfigError(path, where + ".version", j.value("version", json()).dump(), "unknown journal version");
+        throw ConfigError(path, where + ".version", j.value("version", json()).dump(),
+                          "unknown journal version");
       }
       detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", rec.session);
       had_header = true;

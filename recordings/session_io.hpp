@@ -45,8 +45,8 @@ class Journal {
 
 /// What recoverJournal found.
 struct Recovery {
-  Session session;          // status "aborted", summary recomputed from the frames
-  std::size_t lines = 0;    // lines read, header included
+  Session session;        // status "aborted", summary recomputed from the frames
+  std::size_t lines = 0;  // lines read, header included
   bool torn_last_line = false;
   std::string torn_detail;  // why the last line was dropped
 };

@@ -7,7 +7,7 @@ BUILD_DIR="${PAV_BUILD_DIR:-$ROOT/build}"
 
 # The Debian packages the build needs (Debian 12).
 PACKAGES=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev libvalijson-dev
   catch2 libbenchmark-dev libsdl2-dev
   libosmesa6-dev libopencv-dev libpcl-dev

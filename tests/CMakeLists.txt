@@ -72,3 +72,10 @@ add_test(NAME "install: the installed trainer flies a built-in scenario by name,
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties("install: the installed trainer flies a built-in scenario by name, away from the source tree"
                      PROPERTIES LABELS functional)
+
+# .clang-format is applied: every tracked source is as clang-format writes it (scripts/common.sh installs it).
+find_program(PAV_CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME "format: every tracked C++ source is clang-formatted"
+         COMMAND sh -c "git ls-files '*.cpp' '*.hpp' '*.inl' | xargs ${PAV_CLANG_FORMAT} --dry-run --Werror"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)

@@ -82,7 +82,8 @@ void validateBoxes(const std::vector<Box>& obstacles, const std::string& list) {
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const Box& b = obstacles[i];
     // The message is built only for a bad box: a city has 10 000 good ones.
-    if (b.id != Contact::kGroundId && b.center_W.allFinite() && b.size_m.allFinite() && (b.size_m.array() > 0.0).all()) {
+    if (b.id != Contact::kGroundId && b.center_W.allFinite() && b.size_m.allFinite() &&
+        (b.size_m.array() > 0.0).all()) {
       continue;
     }
     const std::string name = list + "[" + std::to_string(i) + "] (id " + std::to_string(b.id) + ")";
@@ -210,8 +211,8 @@ Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw) {
 }
 
 struct Simulation::Impl {
-  Impl(const VehicleModel& m, std::vector<Box> boxes, std::vector<Box> moving_boxes, const VehicleState& initial,
-       double dt)
+  Impl(const VehicleModel& m, std::vector<Box> boxes, std::vector<Box> moving_boxes,
+       const VehicleState& initial, double dt)
       : model(m), obstacles(std::move(boxes)), moving(std::move(moving_boxes)), dt_s(dt) {
     const double tau = model.rotor_time_constant_s;
     // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
@@ -225,11 +226,11 @@ struct Simulation::Impl {
 
     // The ground and the boxes never act on each other (static ones do not move; kinematic ones are moved by
     // their script, not by contacts), so only the vehicle is tested against them. The static boxes and the
-    // ground sit in a quadtree over the boxes' footprint (a hash space's dSpaceCollide2 walks every geom, as a
-    // simple space does). The tree is asked for the geoms near the vehicle, within kNearMarginM, and only when
-    // the vehicle leaves that neighbourhood; each step tests the vehicle's AABB against those few as the tree
-    // would (see step()). A city of 10 000 buildings then costs a step what a street does. The moving boxes,
-    // dirty every step, keep a simple space of their own.
+    // ground sit in a quadtree over the boxes' footprint (a hash space's dSpaceCollide2 walks every geom, as
+    // a simple space does). The tree is asked for the geoms near the vehicle, within kNearMarginM, and only
+    // when the vehicle leaves that neighbourhood; each step tests the vehicle's AABB against those few as the
+    // tree would (see step()). A city of 10 000 buildings then costs a step what a street does. The moving
+    // boxes, dirty every step, keep a simple space of their own.
     static_space.reset(makeStaticSpace(obstacles));
     moving_space.reset(dSimpleSpaceCreate(nullptr));
     contact_group.reset(dJointGroupCreate(0));
@@ -340,7 +341,8 @@ struct Simulation::Impl {
     // Contacts are made in the order one simple space holding everything gave (the order of the joints is
     // the order of the solver's rows, so it shapes the bits of the step): the moving boxes (each dirtied to
     // the front of that space's list), then the static boxes last added first, then the ground, added first.
-    dSpaceCollide2(vehicle_geom.get(), reinterpret_cast<dGeomID>(moving_space.get()), this, &Impl::nearCallback);
+    dSpaceCollide2(vehicle_geom.get(), reinterpret_cast<dGeomID>(moving_space.get()), this,
+                   &Impl::nearCallback);
     collideStatic();
     // dWorldStep (direct LCP) rather than dWorldQuickStep: exact and repeatable.
     dWorldStep(world.get(), dt_s);
@@ -378,8 +380,8 @@ struct Simulation::Impl {
       for (const Near& n : near) nearCallback(this, vehicle_geom.get(), n.geom);
       return;
     }
-    const bool inside = v[0] >= near_box[0] && v[1] <= near_box[1] && v[2] >= near_box[2] && v[3] <= near_box[3] &&
-                        v[4] >= near_box[4] && v[5] <= near_box[5];
+    const bool inside = v[0] >= near_box[0] && v[1] <= near_box[1] && v[2] >= near_box[2] &&
+                        v[3] <= near_box[3] && v[4] >= near_box[4] && v[5] <= near_box[5];
     if (!near_valid || !inside) {
       // Every geom whose AABB meets the vehicle's while that stays inside near_box meets near_box.
       dGeomBoxSetLengths(proxy_geom.get(), v[1] - v[0] + 2.0 * kNearMarginM, v[3] - v[2] + 2.0 * kNearMarginM,
@@ -396,14 +398,15 @@ struct Simulation::Impl {
     }
   }
 
-  // The static geoms whose AABB meets probe's, in the order one simple space holding everything gave (the order
-  // of the contact joints is the order of the solver's rows, so it shapes the bits of a step): the boxes last
-  // added first, then the ground, added before them. (The moving boxes came before all of them: each step
-  // dirties them to the front of that space's list; step() collides them first.)
+  // The static geoms whose AABB meets probe's, in the order one simple space holding everything gave (the
+  // order of the contact joints is the order of the solver's rows, so it shapes the bits of a step): the
+  // boxes last added first, then the ground, added before them. (The moving boxes came before all of them:
+  // each step dirties them to the front of that space's list; step() collides them first.)
   void gather(dGeomID probe) {
     near.clear();
     dSpaceCollide2(probe, reinterpret_cast<dGeomID>(static_space.get()), this, &Impl::nearHit);
-    std::sort(near.begin(), near.end(), [&](const Near& a, const Near& b) { return addedAfter(a.geom, b.geom); });
+    std::sort(near.begin(), near.end(),
+              [&](const Near& a, const Near& b) { return addedAfter(a.geom, b.geom); });
   }
 
   static void nearHit(void* data, dGeomID a, dGeomID b) {
@@ -488,7 +491,7 @@ struct Simulation::Impl {
   std::unique_ptr<dxGeom, GeomDeleter> proxy_geom;
   dBodyID body = nullptr;
   std::vector<dBodyID> moving_bodies;  // kinematic, owned by world
-  dGeomID ground_geom = nullptr;  // owned by static_space
+  dGeomID ground_geom = nullptr;       // owned by static_space
 };
 
 Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial,
@@ -498,7 +501,8 @@ Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, co
   impl_ = std::make_unique<Impl>(model, std::move(obstacles), std::move(moving), initial, dt_s);
 }
 
-void Simulation::moveObstacle(std::size_t i, const Eigen::Vector3d& center_W, const Eigen::Vector3d& velocity_W) {
+void Simulation::moveObstacle(std::size_t i, const Eigen::Vector3d& center_W,
+                              const Eigen::Vector3d& velocity_W) {
   impl_->moveObstacle(i, center_W, velocity_W);
 }
 

@@ -13,8 +13,8 @@ namespace pav::vehicle {
 
 /// Attitude (PD on roll/pitch error, P on yaw rate) gains, per axis.
 struct AttitudeGains {
-  double kp_tilt_nm_per_rad = 11.8;    // I * wn^2, wn = 12 rad/s
-  double kd_tilt_nms_per_rad = 1.77;   // 2 zeta wn I, zeta = 0.9
+  double kp_tilt_nm_per_rad = 11.8;   // I * wn^2, wn = 12 rad/s
+  double kd_tilt_nms_per_rad = 1.77;  // 2 zeta wn I, zeta = 0.9
   double kp_yaw_rate_nms_per_rad = 0.6;
 };
 
@@ -24,9 +24,9 @@ struct VehicleModel {
   Eigen::Vector3d inertia_kgm2{0.082, 0.082, 0.149};  // diagonal, body FLU
   double arm_radius_m = 0.165;                        // rotor arm, also the collision sphere
   double gravity_mps2 = 9.80665;
-  double drag_linear_nspm = 0.25;        // F = -c1 v - c2 |v| v, world frame
+  double drag_linear_nspm = 0.25;  // F = -c1 v - c2 |v| v, world frame
   double drag_quadratic_ns2pm2 = 0.08;
-  double rotor_time_constant_s = 0.02;   // first-order lag of each rotor's thrust
+  double rotor_time_constant_s = 0.02;     // first-order lag of each rotor's thrust
   double yaw_moment_per_thrust_m = 0.016;  // rotor drag torque / thrust
   CommandLimits limits;
   AttitudeGains gains;
@@ -73,7 +73,8 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  /// Advances one physics step holding the command (already clamped by the caller or not: it is clamped here).
+  /// Advances one physics step holding the command (already clamped by the caller or not: it is clamped
+  /// here).
   void step(const Command& command);
   /// Places moving obstacle i (in the order given to the constructor) for the next step: its centre now and
   /// its velocity over the step. Non-finite values leave it where it was, at rest.

@@ -3,9 +3,9 @@
 #include <catch2/catch.hpp>
 #include <limits>
 
-using pav::avoidance::ConverterParams;
-using pav::avoidance::convert;
 using Eigen::Vector3d;
+using pav::avoidance::convert;
+using pav::avoidance::ConverterParams;
 
 TEST_CASE("eq 14: K = u_max / F_max, capped at F_max", "[unit]") {
   ConverterParams p;

@@ -7,13 +7,13 @@
 
 #include "support.hpp"
 
+using Eigen::Vector3d;
+using Eigen::Vector3f;
 using pav::avoidance::cloudField;
 using pav::avoidance::cloudFieldReference;
 using pav::avoidance::FieldMode;
 using pav::avoidance::FieldParams;
 using pav::avoidance::pointField;
-using Eigen::Vector3d;
-using Eigen::Vector3f;
 
 namespace {
 
@@ -44,7 +44,8 @@ TEST_CASE("force equals -(grad_p U + grad_v U) by central differences", "[unit]"
     const Vector3d v_o = trial % 2 ? Vector3d(randomVector(rng, -2.0, 2.0)) : Vector3d::Zero();
     const auto pf = pointField(params, p_o - p_v, v_v, v_o);
     // Stay clear of the branch boundaries, where U is not differentiable.
-    const double gap = pf.r_m - std::max(pf.v_vo_mps, 0.0) * std::max(pf.v_vo_mps, 0.0) / (2.0 * params.a_max_mps2);
+    const double gap =
+        pf.r_m - std::max(pf.v_vo_mps, 0.0) * std::max(pf.v_vo_mps, 0.0) / (2.0 * params.a_max_mps2);
     if (!pf.in_set || pf.potential == 0.0 || gap < 0.2 || gap > params.r_soi_m - 0.2) continue;
     if (mode == FieldMode::kDynamic && pf.v_vo_mps < 0.05) continue;
     ++checked;
@@ -53,8 +54,12 @@ TEST_CASE("force equals -(grad_p U + grad_v U) by central differences", "[unit]"
     Vector3d grad_p, grad_v;
     for (int k = 0; k < 3; ++k) {
       const Vector3d e = Vector3d::Unit(k) * h;
-      grad_p[k] = (potentialAt(params, p_v + e, v_v, p_o, v_o) - potentialAt(params, p_v - e, v_v, p_o, v_o)) / (2 * h);
-      grad_v[k] = (potentialAt(params, p_v, v_v + e, p_o, v_o) - potentialAt(params, p_v, v_v - e, p_o, v_o)) / (2 * h);
+      grad_p[k] =
+          (potentialAt(params, p_v + e, v_v, p_o, v_o) - potentialAt(params, p_v - e, v_v, p_o, v_o)) /
+          (2 * h);
+      grad_v[k] =
+          (potentialAt(params, p_v, v_v + e, p_o, v_o) - potentialAt(params, p_v, v_v - e, p_o, v_o)) /
+          (2 * h);
     }
     const Vector3d expected = -(grad_p + grad_v);
     INFO("p_BP_B " << (p_o - p_v).transpose() << " v_rel " << (v_v - v_o).transpose());
@@ -246,8 +251,9 @@ TEST_CASE("parameters are validated with the field's name", "[unit]") {
   REQUIRE_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("mu"));
 }
 
-TEST_CASE("min_gap has a floor from float limits, and at it a point on its braking distance keeps a finite force",
-          "[unit]") {
+TEST_CASE(
+    "min_gap has a floor from float limits, and at it a point on its braking distance keeps a finite force",
+    "[unit]") {
   using pav::avoidance::minGapFloor_m;
   const double mu = GENERATE(20.0, 200.0, 1e6);
   FieldParams params;
@@ -260,11 +266,13 @@ TEST_CASE("min_gap has a floor from float limits, and at it a point on its braki
   params.min_gap_m = floor;
   CHECK_NOTHROW(pav::avoidance::validate(params));
   params.min_gap_m = std::nextafter(floor, 0.0);
-  CHECK_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("min_gap") && Catch::Contains("at least"));
+  CHECK_THROWS_WITH(pav::avoidance::validate(params),
+                    Catch::Contains("min_gap") && Catch::Contains("at least"));
   params.min_gap_m = floor;
 
   const Vector3d v(2.0, 0.0, 0.0);
-  // 2048 points on their braking distance (r - r_m = 0 exactly): 256 clamped forces summed in every float lane.
+  // 2048 points on their braking distance (r - r_m = 0 exactly): 256 clamped forces summed in every float
+  // lane.
   std::vector<Vector3f> cloud(2048, Vector3f(0.5f, 0.0f, 0.0f));
   const auto fast = cloudField(params, cloud, v);
   const auto ref = cloudFieldReference(params, cloud, v);
@@ -297,7 +305,8 @@ TEST_CASE("min_gap has a floor from float limits, and at it a point on its braki
   }
 }
 
-TEST_CASE("points inside their braking distance are counted alike by the float kernel and the reference", "[unit]") {
+TEST_CASE("points inside their braking distance are counted alike by the float kernel and the reference",
+          "[unit]") {
   FieldParams params;
   params.fov_h_deg = params.fov_v_deg = 360.0;
   pav::test::Rng rng(77);
@@ -328,8 +337,8 @@ TEST_CASE("the SSE2 and AVX2 kernels give identical bits", "[unit]") {
   for (auto& f : xyz) f = static_cast<float>(near > 0.0 ? rng.uniform(-0.15, 0.3) : rng.uniform(-5.0, 7.0));
   xyz[30] = std::numeric_limits<float>::quiet_NaN();
   const bool dynamic = GENERATE(true, false);
-  const pav::avoidance::detail::KernelParams k{1.5f, -0.3f, 0.2f, 20.0f, 0.2f, 0.1f, 5.0f, 1e-3f, 1e-12f,
-                                              0.656f, 0.755f, 0.8f, 0.6f, dynamic};
+  const pav::avoidance::detail::KernelParams k{1.5f,  -0.3f,  0.2f,   20.0f,  0.2f, 0.1f, 5.0f,
+                                               1e-3f, 1e-12f, 0.656f, 0.755f, 0.8f, 0.6f, dynamic};
   pav::avoidance::detail::KernelSums a, b;
   a.closest = b.closest = std::numeric_limits<double>::infinity();
   pav::avoidance::detail::cloudKernelSse2(k, xyz.data(), 4099, a);

@@ -48,7 +48,9 @@ Pair renderPair(const RenderScene& scene, const StereoRig& rig) {
   return p;
 }
 
-pav::avoidance::GrayView view(const EyeImage& e) { return {e.grey.data(), e.width, e.height}; }
+pav::avoidance::GrayView view(const EyeImage& e) {
+  return {e.grey.data(), e.width, e.height};
+}
 
 struct Overlap {
   std::size_t pixels = 0, valid = 0, within_3pct = 0;
@@ -131,7 +133,8 @@ TEST_CASE("depth camera: a plane 3 m ahead within 1 cm", "[functional]") {
   pav::avoidance::depthCloud(rig.camera, rig.X_BL(), d, f, nullptr, cloud);
   REQUIRE(cloud.points_B.size() == pair.left.depth_m.size());
   double worst = 0.0;
-  for (const auto& q : cloud.points_B) worst = std::max(worst, std::abs(double(q.x()) - (rig.p_BL_B.x() + 3.0)));
+  for (const auto& q : cloud.points_B)
+    worst = std::max(worst, std::abs(double(q.x()) - (rig.p_BL_B.x() + 3.0)));
   CHECK(worst < 0.01);
 }
 
@@ -142,7 +145,8 @@ TEST_CASE("camera to body: straight ahead in the optical frame is +x body, right
   CHECK((R * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY()));
   CHECK((R * Eigen::Vector3d::UnitY()).isApprox(-Eigen::Vector3d::UnitZ()));
   // The right eye sits to the right (-y) of the left one by the baseline.
-  CHECK((rig.X_BR().translation() - rig.X_BL().translation()).isApprox(Eigen::Vector3d(0, -rig.baseline_m, 0)));
+  CHECK(
+      (rig.X_BR().translation() - rig.X_BL().translation()).isApprox(Eigen::Vector3d(0, -rig.baseline_m, 0)));
 
   SECTION("through the pipeline: a disparity at the centre and one right of it") {
     CloudFilterParams f;
@@ -176,7 +180,8 @@ TEST_CASE("voxel grid: the leaf bounds the count, centroids stay inside the clou
   pav::test::Rng rng(7);
   Cloud c;
   for (int i = 0; i < 20000; ++i) {
-    c.points_B.emplace_back(float(rng.uniform(2.0, 3.0)), float(rng.uniform(-0.5, 0.5)), float(rng.uniform(0, 1)));
+    c.points_B.emplace_back(float(rng.uniform(2.0, 3.0)), float(rng.uniform(-0.5, 0.5)),
+                            float(rng.uniform(0, 1)));
   }
   for (double leaf : {0.05, 0.1, 0.25, 0.5}) {
     Cloud thin = c;
@@ -288,7 +293,8 @@ TEST_CASE("the plain path (full-image reprojectImageTo3D) agrees with the fast p
 RenderScene street() {
   RenderScene scene;
   scene.ground = pav::trainer::GroundStyle::kTextured;
-  const double boxes[][4] = {{3.0, 0.6, 1.0, 1}, {5.0, -1.5, 1.5, 1}, {8.0, 2.5, 2.0, 0}, {12.0, -4.0, 4.0, 1}};
+  const double boxes[][4] = {
+      {3.0, 0.6, 1.0, 1}, {5.0, -1.5, 1.5, 1}, {8.0, 2.5, 2.0, 0}, {12.0, -4.0, 4.0, 1}};
   std::uint8_t label = 1;
   for (const auto& b : boxes) {
     pav::trainer::RenderBox box;
@@ -318,7 +324,8 @@ TEST_CASE("stereo on a street: depth error against the rendered depth, pixel by 
   // A regression guard on the whole chain (texture, render, matcher, disparity-to-depth). Measured here:
   // median 0.42 %, p95 2.5 %, 1.6 % of the matches off by more than 5 %. With nearest-texel sampling inside
   // the mip level (a render 20 % faster) the figures were 0.57 %, 3.2 % and 1.9 %, and on the benchmark's
-  // ground-heavy street 0.9 %, 5.3 % and 5.6 % against 0.6 %, 2.8 % and 1.3 %: so the renderer keeps bilinear.
+  // ground-heavy street 0.9 %, 5.3 % and 5.6 % against 0.6 %, 2.8 % and 1.3 %: so the renderer keeps
+  // bilinear.
   StereoRig rig;
   const Pair pair = renderStreet(rig, true);
   StereoPipeline p(rig, MatcherParams{}, CloudFilterParams{});
@@ -335,7 +342,8 @@ TEST_CASE("stereo on a street: depth error against the rendered depth, pixel by 
   std::sort(errors.begin(), errors.end());
   const double valid = double(errors.size()) / double(in_range), median = errors[errors.size() / 2],
                p95 = errors[errors.size() * 95 / 100];
-  const double off = double(errors.end() - std::upper_bound(errors.begin(), errors.end(), 0.05)) / double(errors.size());
+  const double off =
+      double(errors.end() - std::upper_bound(errors.begin(), errors.end(), 0.05)) / double(errors.size());
   INFO("valid " << valid << ", median " << median << ", p95 " << p95 << ", > 5 %: " << off);
   CHECK(valid > 0.7);
   CHECK(median < 0.007);
@@ -350,8 +358,11 @@ TEST_CASE("banded block matching gives the disparities of one whole-image Stereo
   struct Config {
     int height, block, speckle, min_disparity, disp12;
   };
-  const Config configs[] = {{480, 15, 100, 0, -1}, {480, 15, 0, 0, -1}, {480, 5, 20, 0, -1},
-                            {480, 21, 100, 4, 1}, {479, 15, 20, 0, -1}};
+  const Config configs[] = {{480, 15, 100, 0, -1},
+                            {480, 15, 0, 0, -1},
+                            {480, 5, 20, 0, -1},
+                            {480, 21, 100, 4, 1},
+                            {479, 15, 20, 0, -1}};
   for (const auto& c : configs) {
     StereoRig rig;
     rig.camera.height_px = c.height;
@@ -387,8 +398,9 @@ TEST_CASE("banded block matching gives the disparities of one whole-image Stereo
       std::size_t differ = 0;
       const auto got = banded.disparity();
       for (std::size_t i = 0; i < expected.size(); ++i) differ += got[i] != expected[i];
-      INFO("height " << c.height << ", block " << c.block << ", speckle window " << c.speckle << ", min disparity "
-                     << c.min_disparity << ", " << bands << " bands: " << differ << " pixels differ");
+      INFO("height " << c.height << ", block " << c.block << ", speckle window " << c.speckle
+                     << ", min disparity " << c.min_disparity << ", " << bands << " bands: " << differ
+                     << " pixels differ");
       CHECK(differ == 0);
     }
   }
@@ -420,6 +432,7 @@ TEST_CASE("a capture that cannot be matched is marked failed, an empty view is n
   CHECK_FALSE(cloud.failed);
   CHECK(cloud.points_B.empty());
   const std::vector<float> depth(100 * 100, 2.0f);
-  pav::avoidance::depthCloud(rig.camera, rig.X_BL(), {depth.data(), 100, 100}, CloudFilterParams{}, nullptr, cloud);
+  pav::avoidance::depthCloud(rig.camera, rig.X_BL(), {depth.data(), 100, 100}, CloudFilterParams{}, nullptr,
+                             cloud);
   CHECK(cloud.failed);
 }

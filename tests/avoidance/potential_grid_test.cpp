@@ -68,8 +68,10 @@ TEST_CASE("potential grid: default extent 1.2 (r_soi + r_brake), xz plane symmet
     for (int col = 0; col < g.cells; ++col) {
       const auto at = [&](int r) { return g.potential[static_cast<std::size_t>(r * g.cells + col)]; };
       const double up = at(row), down = at(g.cells - 1 - row);
-      if (std::isinf(up)) CHECK(std::isinf(down));
-      else CHECK(up == Approx(down));
+      if (std::isinf(up))
+        CHECK(std::isinf(down));
+      else
+        CHECK(up == Approx(down));
       const Eigen::Vector3d p_B(g.a(col), 0.0, g.b(row));
       CHECK(at(row) == pav::avoidance::pointField(p, p_B, v).potential);
     }

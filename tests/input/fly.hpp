@@ -16,7 +16,8 @@ struct Flown {
 };
 
 inline Flown fly(input::Pilot& pilot, double seconds, const vehicle::VehicleModel& model = {},
-                 Eigen::Vector3d p0 = Eigen::Vector3d(0, 0, 1.5), Eigen::Vector3d v0 = Eigen::Vector3d::Zero()) {
+                 Eigen::Vector3d p0 = Eigen::Vector3d(0, 0, 1.5),
+                 Eigen::Vector3d v0 = Eigen::Vector3d::Zero()) {
   vehicle::VehicleState s0;
   s0.p_WB = p0;
   s0.v_WB_W = v0;

@@ -44,7 +44,7 @@ TEST_CASE("operator step response: nothing until the reaction delay, then the ne
   const auto out = run(p, 3.0);
   // Control ticks every 5 ms: index i is t = i * 5 ms. The step is at t = 1 s (index 200).
   for (std::size_t i = 0; i <= 250; ++i) REQUIRE(out[i].command.pitch_rad == 0.0);  // up to t = 1.25 s
-  CHECK(out[251].command.pitch_rad > 0.0);                                       // then it reacts
+  CHECK(out[251].command.pitch_rad > 0.0);                                          // then it reacts
   // One lag constant after the reaction: 1 - e^-1 of the step (first order, exact for held input).
   CHECK(out[270].command.pitch_rad == Approx(0.2 * (1.0 - std::exp(-1.0))).epsilon(1e-9));
   // The reaction delay read back from the response: the last tick still at zero.
@@ -103,9 +103,12 @@ TEST_CASE("participants: picked by id or index, seeds derived from the session s
   b.seed = 0;
   spec.participants = {a, b};
   const pav::vehicle::VehicleModel model;
-  CHECK(makeScriptedPilot(spec, model, "expert", 1)->info().mapping.find("participant expert") != std::string::npos);
-  CHECK(makeScriptedPilot(spec, model, "1", 1)->info().mapping.find("participant expert") != std::string::npos);
-  CHECK(makeScriptedPilot(spec, model, "", 1)->info().mapping.find("participant novice") != std::string::npos);
+  CHECK(makeScriptedPilot(spec, model, "expert", 1)->info().mapping.find("participant expert") !=
+        std::string::npos);
+  CHECK(makeScriptedPilot(spec, model, "1", 1)->info().mapping.find("participant expert") !=
+        std::string::npos);
+  CHECK(makeScriptedPilot(spec, model, "", 1)->info().mapping.find("participant novice") !=
+        std::string::npos);
   CHECK(makeScriptedPilot(spec, model, "", 1)->info().type == "operator(careless)");
   CHECK_THROWS_WITH(makeScriptedPilot(spec, model, "nobody", 1), Catch::Contains("novice, expert"));
   CHECK_THROWS_WITH(makeScriptedPilot(spec, model, "2", 1), Catch::Contains("no such participant"));

@@ -2,6 +2,7 @@
 #include "input/joystick.hpp"
 
 #include <SDL.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <unistd.h>
 #include <vector>
 
 #include "input/sdl_events.hpp"
@@ -79,7 +79,8 @@ class VirtualPad {
 };
 
 std::string tempFile(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("pav_joystick_test_" + std::to_string(::getpid()) + name);
+  const auto path =
+      std::filesystem::temp_directory_path() / ("pav_joystick_test_" + std::to_string(::getpid()) + name);
   std::ofstream(path) << text;
   return path.string();
 }
@@ -98,10 +99,12 @@ TEST_CASE("mapping lines: good, blank and comment lines pass, bad ones say what 
   CHECK_THAT(checkMappingLine("0300,Pad,a:b0"), Catch::Contains("guid = '0300'"));
   CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad"), Catch::Contains("GUID,name"));
   CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,a:q7"), Catch::Contains("'a:q7'"));
-  CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,wings:b0"), Catch::Contains("unknown control"));
+  CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,wings:b0"),
+             Catch::Contains("unknown control"));
   CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,leftx"), Catch::Contains("key:value"));
   CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,,a:b0"), Catch::Contains("name"));
-  CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,platform:Linux"), Catch::Contains("binds no"));
+  CHECK_THAT(checkMappingLine("030000005e0400008e02000010010000,Pad,platform:Linux"),
+             Catch::Contains("binds no"));
 }
 
 TEST_CASE("the shipped mapping database is well formed", "[unit]") {
@@ -150,7 +153,7 @@ TEST_CASE("a virtual gamepad: stick to shaped command through the GameController
   pad.axis(kRightY, -1.0);  // right stick fully forward
   pad.axis(kRightX, 0.5);   // half right
   pad.axis(kLeftY, -0.6);   // left stick up: climb
-  pump.pump();  // what the session's PumpSdlEvents component does at each control tick
+  pump.pump();              // what the session's PumpSdlEvents component does at each control tick
   const auto s1 = pilot.sample(5, 0.005, s);  // read in the same tick the stick moved
   CHECK(s1.raw[kPitch] == Approx(-1.0));
   CHECK(s1.raw[kRoll] == Approx(0.5).margin(1e-4));
@@ -180,7 +183,8 @@ TEST_CASE("a device without a mapping: raw joystick fallback with the configured
   CHECK(s.command.thrust_n == Approx(0.0).margin(1e-9));
 
   config.raw_axes[kYaw] = 7;  // the device has 4 axes
-  CHECK_THROWS_WITH(JoystickPilot(pump, config, stick.index(), {}, kModel), Catch::Contains("raw_axes.yaw = 7"));
+  CHECK_THROWS_WITH(JoystickPilot(pump, config, stick.index(), {}, kModel),
+                    Catch::Contains("raw_axes.yaw = 7"));
 }
 
 TEST_CASE("a user mapping file turns an unknown device into a gamepad", "[functional]") {
@@ -188,10 +192,11 @@ TEST_CASE("a user mapping file turns an unknown device into a gamepad", "[functi
   SdlEventPump pump;
   VirtualPad stick(SDL_JOYSTICK_TYPE_FLIGHT_STICK, "PAV Unmapped Pad", 4);
   // This pad's sticks are wired oddly: its right stick is on axes 0/1.
-  const auto file = tempFile("map.txt", "# my pad\n" + stick.guid() +
-                                            ",PAV Unmapped Pad,a:b0,b:b1,rightx:a0,righty:a1,leftx:a2,lefty:a3,"
-                                            "platform:Linux,\n" +
-                                            stick.guid() + ",Other OS,a:b0,leftx:a0,platform:Mac OS X,\n");
+  const auto file =
+      tempFile("map.txt", "# my pad\n" + stick.guid() +
+                              ",PAV Unmapped Pad,a:b0,b:b1,rightx:a0,righty:a1,leftx:a2,lefty:a3,"
+                              "platform:Linux,\n" +
+                              stick.guid() + ",Other OS,a:b0,leftx:a0,platform:Mac OS X,\n");
   JoystickPilot pilot(pump, modeDefaults(2), stick.index(), {file}, kModel);
   CHECK_THAT(pilot.info().mapping, Catch::Contains(stick.guid()) && Catch::Contains("rightx:a0"));
   stick.axis(0, -1.0);
@@ -218,9 +223,10 @@ TEST_CASE("bad device input: unknown index, malformed mapping file", "[functiona
   std::filesystem::remove(file);
 }
 
-TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover, replug resumes, other "
-          "subscribers of the pump get their events meanwhile",
-          "[functional]") {
+TEST_CASE(
+    "hot-plug in a session: stick flies the vehicle, unplug holds a hover, replug resumes, other "
+    "subscribers of the pump get their events meanwhile",
+    "[functional]") {
   Sdl sdl;
   SdlEventPump pump;
   // A window and a user-defined subsystem beside the pad: SDL has one queue, the pump hands each its own.
@@ -318,7 +324,8 @@ TEST_CASE("hot-plug in a session: stick flies the vehicle, unplug holds a hover,
     }
   }
   CHECK(v_at_unplug > 1.0);  // the stick flew it forward
-  // Every event of the others arrived once, in order; the last one is still queued (pushed after the last tick).
+  // Every event of the others arrived once, in order; the last one is still queued (pushed after the last
+  // tick).
   pushed.pop_back();
   CHECK(user_seen == pushed);
   CHECK(window_seen == pushed);
@@ -347,6 +354,7 @@ TEST_CASE("the pilot never takes events off SDL's queue: the pump delivers what 
   CHECK(SDL_PeepEvents(&peek, 1, SDL_PEEKEVENT, user_type, user_type) == 1);  // still queued
   pump.pump();
   CHECK(user_events == 1);
-  CHECK(SDL_PeepEvents(&peek, 1, SDL_PEEKEVENT, SDL_FIRSTEVENT, SDL_LASTEVENT) == 0);  // the pump drained it all
+  CHECK(SDL_PeepEvents(&peek, 1, SDL_PEEKEVENT, SDL_FIRSTEVENT, SDL_LASTEVENT) ==
+        0);                                                     // the pump drained it all
   CHECK(pilot.sample(3, 0.015, {}).raw[kRoll] == Approx(1.0));  // and refreshed the axes
 }

@@ -21,7 +21,7 @@ TEST_CASE("replay: the sample at or before each tick, disconnected after the end
   CHECK(r.sample(4, 0, s).command.roll_rad == 0.1);
   CHECK_FALSE(r.sample(7, 0, s).connected);  // a recorded disconnect replays as one
   CHECK(r.sample(10, 0, s).command.thrust_n == 32);
-  CHECK_FALSE(r.sample(11, 0, s).connected);  // the recording is over
+  CHECK_FALSE(r.sample(11, 0, s).connected);         // the recording is over
   CHECK(r.sample(0, 0, s).command.roll_rad == 0.1);  // a new run starts over
   CHECK(r.info().type == "replay");
   CHECK(r.info().device_name == "Pad");
@@ -40,7 +40,8 @@ TEST_CASE("replay of raw axes through a new shaping", "[unit]") {
   StickShaping gamepad;  // default: inverted Y, deadzone, expo
   ReplayPilot shaped(rec, {}, ReplaySource::kRaw, gamepad, lim, 39.2);
   CHECK(shaped.sample(0, 0, {}).command.pitch_rad == Approx(lim.max_tilt_rad));
-  CHECK(shaped.sample(0, 0, {}).command.roll_rad == Approx(shapeCommand(rec[0].raw, gamepad, lim, 39.2).roll_rad));
+  CHECK(shaped.sample(0, 0, {}).command.roll_rad ==
+        Approx(shapeCommand(rec[0].raw, gamepad, lim, 39.2).roll_rad));
 }
 
 TEST_CASE("replaying a session's pilot commands reproduces the session bit for bit", "[functional]") {

@@ -13,13 +13,14 @@ TEST_CASE("calibration: rest to 0, stops to +-1, each side scaled on its own, cl
   CHECK(calibrate(0.1, c) == 0.0);
   CHECK(calibrate(0.9, c) == Approx(1.0));
   CHECK(calibrate(-0.8, c) == Approx(-1.0));
-  CHECK(calibrate(0.5, c) == Approx(0.5));    // 0.4 of 0.8 above the rest
-  CHECK(calibrate(-0.35, c) == Approx(-0.5));  // 0.45 of 0.9 below it
-  CHECK(calibrate(1.0, c) == 1.0);             // past the learned stop
+  CHECK(calibrate(0.5, c) == Approx(0.5));         // 0.4 of 0.8 above the rest
+  CHECK(calibrate(-0.35, c) == Approx(-0.5));      // 0.45 of 0.9 below it
+  CHECK(calibrate(1.0, c) == 1.0);                 // past the learned stop
   CHECK(calibrate(NAN, c) == Approx(-0.1 / 0.9));  // a NaN axis reads as 0 raw
 }
 
-TEST_CASE("radial deadzone: nothing inside, rescaled outside along the same direction, continuous", "[unit]") {
+TEST_CASE("radial deadzone: nothing inside, rescaled outside along the same direction, continuous",
+          "[unit]") {
   const double dz = 0.1;
   CHECK(radialDeadzone(0.07, 0.07, dz) == std::array<double, 2>{0.0, 0.0});  // |r| = 0.099
   const auto a = radialDeadzone(0.5, 0.0, dz);
@@ -74,7 +75,8 @@ TEST_CASE("default mode-2 shaping: forward is +pitch and +throttle, centred thro
   CHECK(shapeCommand({0, 0, 0, 1.0}, s, lim, hover).thrust_n == Approx(0.0).margin(1e-12));
   // Half stick on pitch: deadzone then expo, exactly.
   const double x = (0.5 - s.deadzone) / (1.0 - s.deadzone);
-  CHECK(shapeCommand({0, -0.5, 0, 0}, s, lim, hover).pitch_rad == Approx(expo(x, s.expo[kPitch]) * lim.max_tilt_rad));
+  CHECK(shapeCommand({0, -0.5, 0, 0}, s, lim, hover).pitch_rad ==
+        Approx(expo(x, s.expo[kPitch]) * lim.max_tilt_rad));
   // The centred throttle is piecewise linear around hover, whatever the thrust margin.
   pav::vehicle::CommandLimits big = lim;
   big.max_thrust_n = 3.0 * hover;
@@ -110,14 +112,15 @@ TEST_CASE("absolute throttle: a lever, no deadzone on it", "[unit]") {
   CHECK(shapeCommand({0, 0, 0, -1.0}, s, lim, 39.2).thrust_n == Approx(0.0).margin(1e-12));
   CHECK(shapeCommand({0, 0, 0, 1.0}, s, lim, 39.2).thrust_n == Approx(lim.max_thrust_n));
   CHECK(shapeAxes({0, 0, 0, 0.02}, s)[kThrottle] == Approx(0.02));  // inside the deadzone: still counts
-  CHECK(shapeAxes({0, 0, 0.02, 0.5}, s)[kYaw] == 0.0);            // the yaw axis keeps its own
+  CHECK(shapeAxes({0, 0, 0.02, 0.5}, s)[kYaw] == 0.0);              // the yaw axis keeps its own
 }
 
 TEST_CASE("calibrator: learns rest and stops, and refuses a stick that never moved is refused", "[unit]") {
   Calibrator cal;
   cal.setRest({0.05, -0.02, 0.0, 0.1});
   for (double a = 0; a < 6.3; a += 0.1) {
-    cal.observe({0.05 + 0.9 * std::cos(a), -0.02 + 0.95 * std::sin(a), 0.8 * std::cos(a), 0.1 + 0.85 * std::sin(a)});
+    cal.observe(
+        {0.05 + 0.9 * std::cos(a), -0.02 + 0.95 * std::sin(a), 0.8 * std::cos(a), 0.1 + 0.85 * std::sin(a)});
   }
   const auto c = cal.result();
   CHECK(c[kRoll].centre == 0.05);

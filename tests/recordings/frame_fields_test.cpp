@@ -100,13 +100,15 @@ TEST_CASE("the field list writes the bytes the hand-written writer wrote", "[uni
   CHECK(pav::recordings::frameText(f) == common + "}");
   f.F_rep_C = Eigen::Vector3d(0.5, 0.25, -1.0);
   f.control_C = Eigen::Vector3d(1e-7, 2.0, -3.0);
-  CHECK(pav::recordings::frameText(f) == common + R"(,"f_rep_optical":[0.5,0.25,-1],"control_optical":[1e-07,2,-3]})");
-  CHECK(pav::recordings::frameText(Frame{}) ==
-        R"({"tick":0,"t":0,"position":[0,0,0],"velocity":[0,0,0],"attitude_rpy":[0,0,0],)"
-        R"("pilot":{"roll":0,"pitch":0,"yaw_rate":0,"thrust":0},"avoidance":{"roll":0,"pitch":0,"yaw_rate":0,)"
-        R"("thrust":0},"total":{"roll":0,"pitch":0,"yaw_rate":0,"thrust":0},"pilot_raw":[0,0,0,0],)"
-        R"("pilot_connected":true,"sensor_valid":true,"f_rep":[0,0,0],"f_capped":[0,0,0],"n_points":0,)"
-        R"("n_in_soi":0,"n_nonfinite":0,"closest_point":null,"clearance":null,"in_contact":false})");
+  CHECK(pav::recordings::frameText(f) ==
+        common + R"(,"f_rep_optical":[0.5,0.25,-1],"control_optical":[1e-07,2,-3]})");
+  CHECK(
+      pav::recordings::frameText(Frame{}) ==
+      R"({"tick":0,"t":0,"position":[0,0,0],"velocity":[0,0,0],"attitude_rpy":[0,0,0],)"
+      R"("pilot":{"roll":0,"pitch":0,"yaw_rate":0,"thrust":0},"avoidance":{"roll":0,"pitch":0,"yaw_rate":0,)"
+      R"("thrust":0},"total":{"roll":0,"pitch":0,"yaw_rate":0,"thrust":0},"pilot_raw":[0,0,0,0],)"
+      R"("pilot_connected":true,"sensor_valid":true,"f_rep":[0,0,0],"f_capped":[0,0,0],"n_points":0,)"
+      R"("n_in_soi":0,"n_nonfinite":0,"closest_point":null,"clearance":null,"in_contact":false})");
 
   SECTION("new fields go where the list puts them, extra last") {
     Frame g = oddFrame();
@@ -114,7 +116,8 @@ TEST_CASE("the field list writes the bytes the hand-written writer wrote", "[uni
     g.extra = {{"haptics.force", 0.5}, {"lesson.step", std::nullopt}, {"traffic.n", kNaN}};
     const std::string text = pav::recordings::frameText(g);
     CHECK(text.find(R"("n_nonfinite":3,"n_beyond_braking":2,"closest_point":1.361)") != std::string::npos);
-    CHECK(text.ends_with(R"("in_contact":true,"extra":{"haptics.force":0.5,"lesson.step":null,"traffic.n":null}})"));
+    CHECK(text.ends_with(
+        R"("in_contact":true,"extra":{"haptics.force":0.5,"lesson.step":null,"traffic.n":null}})"));
   }
 }
 
@@ -190,7 +193,9 @@ TEST_CASE("a frame with extras round-trips, appears in the CSV and passes the sc
   while (std::getline(csv, line)) rows.push_back(csvRow(line));
   REQUIRE(rows.size() == 4);
   for (const auto& r : rows) CHECK(r.size() == header.size());
-  const auto last3 = [](const std::vector<std::string>& r) { return std::vector<std::string>(r.end() - 3, r.end()); };
+  const auto last3 = [](const std::vector<std::string>& r) {
+    return std::vector<std::string>(r.end() - 3, r.end());
+  };
   CHECK(last3(rows[0]) == std::vector<std::string>{"", "", ""});
   CHECK(last3(rows[1]) == std::vector<std::string>{"4.25", "-0", ""});
   CHECK(last3(rows[2]) == std::vector<std::string>{"", "1e-09", "1"});
@@ -221,7 +226,8 @@ TEST_CASE("the CSV keeps a strictly increasing time, optical columns when a fram
   CHECK(lines[1].find(",1,2,3,5") != std::string::npos);
 }
 
-TEST_CASE("a field added after format 1's release: absent in old sessions, not compared there", "[functional]") {
+TEST_CASE("a field added after format 1's release: absent in old sessions, not compared there",
+          "[functional]") {
   Frame recorded = oddFrame();  // as a session recorded before n_beyond_braking existed
   Frame replayed = recorded;
   replayed.n_beyond_braking = 3;
@@ -239,13 +245,15 @@ TEST_CASE("a field added after format 1's release: absent in old sessions, not c
 
   // Replay of the old frame passes; the other way round the new field is missing and named.
   CHECK(pav::recordings::frameDifference(back.frames[0], replayed).empty());
-  CHECK(pav::recordings::frameDifference(replayed, back.frames[0]) == "n_beyond_braking: recorded 3, replayed (absent)");
+  CHECK(pav::recordings::frameDifference(replayed, back.frames[0]) ==
+        "n_beyond_braking: recorded 3, replayed (absent)");
   Frame later = replayed;
   later.n_beyond_braking = 4;
   CHECK(pav::recordings::frameDifference(replayed, later) == "n_beyond_braking: recorded 3, replayed 4");
   later = replayed;
   later.extra[0].value = std::nullopt;
-  CHECK(pav::recordings::frameDifference(replayed, later) == "extra.haptics.force_n: recorded 0.25, replayed null");
+  CHECK(pav::recordings::frameDifference(replayed, later) ==
+        "extra.haptics.force_n: recorded 0.25, replayed null");
   later.extra.clear();
   CHECK(pav::recordings::frameDifference(replayed, later) ==
         "extra.haptics.force_n: recorded 0.25, replayed (absent)");
@@ -269,7 +277,8 @@ TEST_CASE("bad extra fields in a file name the file, the frame and the name", "[
       {"name", R"("haptics.force_n":1)", R"("Haptics":1)", "frames[0].extra.Haptics"},
       {"value", R"("haptics.force_n":1)", R"("haptics.force_n":"x")", "frames[0].extra.haptics.force_n"},
       {"object", R"("extra":{"haptics.force_n":1})", R"("extra":[1])", "frames[0].extra = [1]"},
-      {"count", R"("n_nonfinite":0,)", R"("n_nonfinite":0,"n_beyond_braking":-1,)", "frames[0].n_beyond_braking = -1"},
+      {"count", R"("n_nonfinite":0,)", R"("n_nonfinite":0,"n_beyond_braking":-1,)",
+       "frames[0].n_beyond_braking = -1"},
   };
   for (const auto& c : cases) {
     INFO(c.name);
@@ -280,7 +289,8 @@ TEST_CASE("bad extra fields in a file name the file, the frame and the name", "[
     const auto path = tempPath(std::string(c.name) + ".json").string();
     std::ofstream(path) << text;
     REQUIRE_THROWS_AS(pav::recordings::readSession(path), pav::recordings::ConfigError);
-    REQUIRE_THROWS_WITH(pav::recordings::readSession(path), Catch::Contains(path) && Catch::Contains(c.expect));
+    REQUIRE_THROWS_WITH(pav::recordings::readSession(path),
+                        Catch::Contains(path) && Catch::Contains(c.expect));
   }
 }
 

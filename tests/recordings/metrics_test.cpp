@@ -93,13 +93,13 @@ TEST_CASE("stand-off, completion time and collisions", "[unit]") {
     f[i].n_in_soi = i < 200 ? 10 : 0;
     f[i].clearance_m = 1.4;
     f[i].v_WB_W.x() = i < 100 ? 1.0 : 0.02;  // stopped from frame 100
-    f[i].p_WB.x() = i < 250 ? 8.0 : 11.5;     // past the cube's far face (11 m + hull) from frame 250
+    f[i].p_WB.x() = i < 250 ? 8.0 : 11.5;    // past the cube's far face (11 m + hull) from frame 250
   }
   std::vector<Event> events = {{5, 0.05, "collision", "obstacle 1"}, {9, 0.09, "soi_enter", ""}};
   const auto m = computeMetrics(cubeAt10(), f, events);
   CHECK(*m.standoff_m == Approx(1.4));
   CHECK(*m.completion_time_s == Approx(2.5));
   CHECK(m.collisions == 1);
-  CHECK_FALSE(m.airway_deviation_m.has_value());  // no airway in the scenario
+  CHECK_FALSE(m.airway_deviation_m.has_value());                                 // no airway in the scenario
   CHECK_FALSE(computeMetrics(Scenario{}, f, {}).completion_time_s.has_value());  // no obstacle, no task
 }

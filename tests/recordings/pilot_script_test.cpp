@@ -25,7 +25,8 @@ std::string temp(const std::string& text) {
 }  // namespace
 
 TEST_CASE("the shipped pilot scripts and stick configuration load", "[functional]") {
-  for (const char* name : {"headon-timeline", "square-velocity", "airway-autopilot", "careless", "operators-airway"}) {
+  for (const char* name :
+       {"headon-timeline", "square-velocity", "airway-autopilot", "careless", "operators-airway"}) {
     INFO(name);
     CHECK_NOTHROW(loadPilotScript(std::string(PAV_SOURCE_DIR "/assets/pilots/") + name + ".json"));
   }
@@ -66,18 +67,24 @@ TEST_CASE("malformed scripts: file, field and value in the message", "[unit]") {
       {R"({"type": "jetpack"})", "type = \"jetpack\""},
       {R"({"name": "x"})", "type = \"(missing)\""},
       {R"({"type": "timeline", "keyframes": [{"t": 0}]})", "keyframes[0].thrust"},
-      {R"({"type": "timeline", "keyframes": [{"t": 0, "thrust": 40}, {"t": 0, "pitch_deg": 3}]})", "keyframes[1].t = 0"},
-      {R"({"type": "timeline", "keyframes": [{"t": 0, "thrust": 40, "pich_deg": 3}]})", "keyframes[0].pich_deg"},
-      {R"({"type": "timeline", "interpolation": "cubic", "keyframes": [{"t": 0, "thrust": 1}]})", "interpolation"},
+      {R"({"type": "timeline", "keyframes": [{"t": 0, "thrust": 40}, {"t": 0, "pitch_deg": 3}]})",
+       "keyframes[1].t = 0"},
+      {R"({"type": "timeline", "keyframes": [{"t": 0, "thrust": 40, "pich_deg": 3}]})",
+       "keyframes[0].pich_deg"},
+      {R"({"type": "timeline", "interpolation": "cubic", "keyframes": [{"t": 0, "thrust": 1}]})",
+       "interpolation"},
       {R"({"type": "autopilot", "waypoints": [[0, 0]]})", "waypoints[0]"},
       {R"({"type": "autopilot", "path": "airway", "waypoints": [[0, 0, 1]]})", "two points"},
       {R"({"type": "autopilot", "waypoints": [[0, 0, 1]], "speed": -2})", "speed = -2"},
       {R"({"type": "careless"})", "target"},
-      {R"({"type": "operator", "task": {"type": "careless", "target": [1, 0, 1]}, "participants": []})", "participants"},
+      {R"({"type": "operator", "task": {"type": "careless", "target": [1, 0, 1]}, "participants": []})",
+       "participants"},
       {R"({"type": "operator", "task": {"type": "careless", "target": [1, 0, 1]},
-           "participants": [{"id": "a", "gain": -1}]})", "participants[0].gain = -1"},
+           "participants": [{"id": "a", "gain": -1}]})",
+       "participants[0].gain = -1"},
       {R"({"type": "operator", "task": {"type": "careless", "target": [1, 0, 1]},
-           "participants": [{"id": "a"}, {"id": "a"}]})", "participants[1].id"},
+           "participants": [{"id": "a"}, {"id": "a"}]})",
+       "participants[1].id"},
       {R"({"type": "operator", "task": {"type": "operator"}, "participants": [{}]})", "task.type"},
       {R"({"type": "timeline", )", "malformed JSON"},
   };
@@ -98,7 +105,8 @@ TEST_CASE("malformed scripts: file, field and value in the message", "[unit]") {
 }
 
 TEST_CASE("stick configuration: mode 1 defaults, overrides, bad values named", "[unit]") {
-  const auto p = temp(R"({"mode": 1, "expo": {"roll": 0.5}, "throttle": "absolute", "invert": {"throttle": false}})");
+  const auto p =
+      temp(R"({"mode": 1, "expo": {"roll": 0.5}, "throttle": "absolute", "invert": {"throttle": false}})");
   const auto c = loadStickConfig(p);
   CHECK(c.controller_axes == pav::input::modeDefaults(1).controller_axes);
   CHECK(c.shaping.expo[0] == 0.5);

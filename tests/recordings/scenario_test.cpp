@@ -41,7 +41,8 @@ TEST_CASE("missing keys take the defaults, and the resolved scenario reads back 
 }
 
 TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functional]") {
-  const auto path = writeTemp("vision.json", R"({"sensor": {"type": "stereo", "rate_hz": 20, "latency_s": 0.05,
+  const auto path =
+      writeTemp("vision.json", R"({"sensor": {"type": "stereo", "rate_hz": 20, "latency_s": 0.05,
       "camera": {"width": 640, "baseline": 0.12}, "matcher": {"type": "sgbm", "block_size": 5}, "range": [0.3, 8],
       "voxel_leaf": 0.05, "pixel_stride": 2, "true_velocities": true, "image_noise": {"sigma": 1.5},
       "motion_compensation": true},
@@ -62,7 +63,8 @@ TEST_CASE("the sensor, scene and moving obstacles read and round-trip", "[functi
   CHECK(s.obstacles[0].shape == pav::recordings::ObstacleSpec::Shape::kFigure);
   CHECK_FALSE(s.obstacles[0].textured);
   CHECK(s.obstacles[0].moving());
-  const auto again = pav::recordings::loadScenario(writeTemp("vision2.json", pav::recordings::scenarioJson(s)));
+  const auto again =
+      pav::recordings::loadScenario(writeTemp("vision2.json", pav::recordings::scenarioJson(s)));
   CHECK(pav::recordings::scenarioJson(again) == pav::recordings::scenarioJson(s));
 }
 
@@ -90,11 +92,13 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
       {"bad_range", R"({"sensor": {"range": [3, 1]}})", "range[1]", "1"},
       {"bad_camera", R"({"sensor": {"camera": {"lens": 1}}})", "sensor.camera.lens", "1"},
       {"bad_ground", R"({"scene": {"ground": "grass"}})", "scene.ground", "grass"},
-      {"open_loop", R"({"obstacles": [{"waypoints": [{"t": 0, "center": [3,0,1]}, {"t": 2, "center": [1,0,1]}], "loop": true}]})",
+      {"open_loop",
+       R"({"obstacles": [{"waypoints": [{"t": 0, "center": [3,0,1]}, {"t": 2, "center": [1,0,1]}], "loop": true}]})",
        "obstacles[0].loop", "closed path"},
       {"bad_image_noise", R"({"sensor": {"image_noise": {"sigma": 80}}})", "sensor.image_noise.sigma", "80"},
       {"bad_shape", R"({"obstacles": [{"type": "sphere"}]})", "obstacles[0].type", "sphere"},
-      {"bad_path", R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",
+      {"bad_path",
+       R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",
        "obstacles[0].waypoints[1].t", "1"},
   };
   for (const auto& c : cases) {
@@ -106,7 +110,8 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
   }
   SECTION("malformed JSON (a NaN is not JSON) names the byte") {
     const auto path = writeTemp("nan.json", R"({"field": {"mu": NaN}})");
-    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path), Contains(path) && Contains("malformed JSON at byte"));
+    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
+                        Contains(path) && Contains("malformed JSON at byte"));
   }
   SECTION("a missing file") {
     REQUIRE_THROWS_WITH(pav::recordings::loadScenario("/nonexistent/x.json"),
@@ -121,7 +126,8 @@ TEST_CASE("a field case reads points and velocities and rejects mismatches", "[f
   CHECK(c.field.mu == 30.0);
   CHECK(c.field.mode == pav::avoidance::FieldMode::kStatic);
   CHECK(c.points_B.size() == 2);
-  const auto bad = writeTemp("case_bad.json", R"({"points": [[2, 0, 0]], "point_velocities": [[0,0,0],[1,1,1]]})");
+  const auto bad =
+      writeTemp("case_bad.json", R"({"points": [[2, 0, 0]], "point_velocities": [[0,0,0],[1,1,1]]})");
   REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad), Catch::Contains("point_velocities"));
   const auto bad_point = writeTemp("case_bad2.json", R"({"points": [[2, 0]]})");
   REQUIRE_THROWS_WITH(pav::recordings::loadFieldCase(bad_point), Catch::Contains("points[0]"));
@@ -145,19 +151,24 @@ TEST_CASE("validate(Scenario) checks a scenario built in code as the reader chec
     const char* message;
   };
   const Case cases[] = {
-      {"rates", [](Scenario& s) { s.control_hz = 300; }, "rates.control_hz = 300: must divide physics_hz (1000)"},
+      {"rates", [](Scenario& s) { s.control_hz = 300; },
+       "rates.control_hz = 300: must divide physics_hz (1000)"},
       {"physics", [](Scenario& s) { s.physics_hz = 5; }, "rates.physics_hz = 5"},
       {"ids", [](Scenario& s) { s.obstacles[1].id = 1; }, "obstacles[1].id = 1: is used by another obstacle"},
-      {"waypoints", [](Scenario& s) { s.obstacles[1].waypoints[1].t_s = 0.0; }, "obstacles[1].waypoints[1].t = 0.0"},
-      {"open loop", [](Scenario& s) { s.obstacles[1].loop = true; }, "obstacles[1].loop = true: needs a closed path"},
-      {"ground", [](Scenario& s) { s.initial_position_W.z() = 0.1; }, "vehicle.initial_position = [0.0,0.0,0.1]"},
+      {"waypoints", [](Scenario& s) { s.obstacles[1].waypoints[1].t_s = 0.0; },
+       "obstacles[1].waypoints[1].t = 0.0"},
+      {"open loop", [](Scenario& s) { s.obstacles[1].loop = true; },
+       "obstacles[1].loop = true: needs a closed path"},
+      {"ground", [](Scenario& s) { s.initial_position_W.z() = 0.1; },
+       "vehicle.initial_position = [0.0,0.0,0.1]"},
       {"mass", [](Scenario& s) { s.vehicle.mass_kg = std::nan(""); }, "vehicle.mass"},
       {"tilt", [](Scenario& s) { s.vehicle.limits.max_tilt_rad = 2.0; }, "vehicle.max_tilt_deg"},
       {"size", [](Scenario& s) { s.obstacles[0].size_m.y() = 0.0; }, "obstacles[0].size[1] = 0.0"},
       {"min_gap", [](Scenario& s) { s.field.min_gap_m = 1e-20; }, "field.min_gap = 1e-20"},
       {"f_max", [](Scenario& s) { s.converter.f_max.y() = -1.0; }, "field.f_max[1] = -1"},
       {"far", [](Scenario& s) { s.sensor.far_m = 0.01; }, "sensor.camera.far = 0.01: must be beyond near"},
-      {"matcher", [](Scenario& s) { s.sensor.matcher.num_disparities = 60; }, "sensor.matcher.num_disparities = 60"},
+      {"matcher", [](Scenario& s) { s.sensor.matcher.num_disparities = 60; },
+       "sensor.matcher.num_disparities = 60"},
       {"pilot", [](Scenario& s) { s.pilot.altitude_m = -1.0; }, "pilot.altitude"},
       {"sky", [](Scenario& s) { s.scene.sky_grey = 1.5; }, "scene.sky_grey = 1.5"},
       {"duration", [](Scenario& s) { s.duration_s = 0.0; }, "duration = 0.0"},
@@ -198,7 +209,9 @@ struct OutOfRange {
   void operator()(const pav::avoidance::ParamInfo& i, const Eigen::Vector3d&) {
     keys.emplace_back(i.key, nlohmann::json::array({1.0, bad(i.range), 1.0}));
   }
-  void operator()(const pav::avoidance::ParamInfo& i, pav::avoidance::FieldMode) { keys.emplace_back(i.key, nullptr); }
+  void operator()(const pav::avoidance::ParamInfo& i, pav::avoidance::FieldMode) {
+    keys.emplace_back(i.key, nullptr);
+  }
   static double bad(const pav::avoidance::Range& r) { return std::isinf(r.hi) ? r.lo - 1.0 : r.hi + 1.0; }
 };
 
@@ -209,7 +222,8 @@ TEST_CASE("the field section's keys and ranges come from the params lists", "[fu
   pav::avoidance::visitParams(pav::avoidance::FieldParams{}, list);
   pav::avoidance::visitParams(pav::avoidance::ConverterParams{}, list);
   // The writer writes exactly the listed keys.
-  const auto written = nlohmann::json::parse(pav::recordings::scenarioJson(pav::recordings::Scenario{}))["field"];
+  const auto written =
+      nlohmann::json::parse(pav::recordings::scenarioJson(pav::recordings::Scenario{}))["field"];
   CHECK(written.size() == list.keys.size());
   for (const auto& [key, value] : list.keys) {
     INFO(key);
@@ -223,8 +237,10 @@ TEST_CASE("the field section's keys and ranges come from the params lists", "[fu
   }
   pav::recordings::Scenario s;
   s.field.fov_h_deg = 400.0;
-  CHECK_THROWS_WITH(pav::recordings::validate(s), Catch::Contains("field.fov_h_deg = 400: must be in (0, 360]"));
+  CHECK_THROWS_WITH(pav::recordings::validate(s),
+                    Catch::Contains("field.fov_h_deg = 400: must be in (0, 360]"));
   s = {};
   s.converter.authority_fraction = 2.0;
-  CHECK_THROWS_WITH(pav::recordings::validate(s), Catch::Contains("field.authority_fraction = 2: must be in [0, 1]"));
+  CHECK_THROWS_WITH(pav::recordings::validate(s),
+                    Catch::Contains("field.authority_fraction = 2: must be in [0, 1]"));
 }

@@ -53,7 +53,8 @@ TEST_CASE("a session reads back bit for bit", "[functional]") {
   pav::recordings::writeSession(s, path);
   const auto back = pav::recordings::readSession(path);
   REQUIRE(back.frames.size() == 50);
-  for (std::size_t i = 0; i < 50; ++i) REQUIRE(pav::recordings::frameDifference(s.frames[i], back.frames[i]).empty());
+  for (std::size_t i = 0; i < 50; ++i)
+    REQUIRE(pav::recordings::frameDifference(s.frames[i], back.frames[i]).empty());
   CHECK(std::signbit(back.frames[3].p_WB.y()));  // -0.0 keeps its sign
   CHECK(back.participant == "P07");
   CHECK(back.condition == "haptic");
@@ -78,7 +79,8 @@ TEST_CASE("bad session files name the file and the place", "[functional]") {
       {"empty", "", "malformed JSON"},
       {"version", wrong_version, "header.format_version = 7"},
       {"frame", bad_frame, "frames[0].n_in_soi = -4"},
-      {"not_session", R"({"header": {"format": "something-else"}, "frames": [], "events": [], "summary": {}})",
+      {"not_session",
+       R"({"header": {"format": "something-else"}, "frames": [], "events": [], "summary": {}})",
        "is not a pavtrainer session"},
       {"missing", R"({"header": {}})", "frames"},
   };
@@ -87,7 +89,8 @@ TEST_CASE("bad session files name the file and the place", "[functional]") {
     std::ofstream(path) << c.text;
     INFO(c.name);
     REQUIRE_THROWS_AS(pav::recordings::readSession(path), ConfigError);
-    REQUIRE_THROWS_WITH(pav::recordings::readSession(path), Catch::Contains(path) && Catch::Contains(c.expect));
+    REQUIRE_THROWS_WITH(pav::recordings::readSession(path),
+                        Catch::Contains(path) && Catch::Contains(c.expect));
   }
 }
 
@@ -100,7 +103,8 @@ TEST_CASE("the journal holds every flushed frame, a torn last line is dropped an
     journal.event({10, 0.05, "collision", "obstacle 1"});
     // No destructor flush: the process dies here (kill -9 keeps only what reached the file).
     const auto flushed = slurp(path);
-    std::ofstream(path + ".crash", std::ios::binary) << flushed << "{\"frame\":{\"tick\":12";  // torn mid-write
+    std::ofstream(path + ".crash", std::ios::binary)
+        << flushed << "{\"frame\":{\"tick\":12";  // torn mid-write
   }
   const auto crash = path + ".crash";
   const auto rec = pav::recordings::recoverJournal(crash);

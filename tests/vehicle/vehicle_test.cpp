@@ -252,7 +252,8 @@ TEST_CASE("a vehicle flown into a box is stopped and reports the box", "[functio
   CHECK(std::abs(sim.state().v_WB_W.x()) < 0.1);
 }
 
-TEST_CASE("a moving obstacle that walks into a hovering vehicle pushes it and reports itself", "[functional]") {
+TEST_CASE("a moving obstacle that walks into a hovering vehicle pushes it and reports itself",
+          "[functional]") {
   const VehicleModel m;
   Box walker;
   walker.id = 9;
@@ -346,7 +347,8 @@ TEST_CASE("two simulations with the same inputs are bit-identical", "[functional
   CHECK(bits(a.time_s()) == bits(b.time_s()));
 }
 
-TEST_CASE("contacts come in one order whatever the city around: seam, ground and walker at once", "[functional]") {
+TEST_CASE("contacts come in one order whatever the city around: seam, ground and walker at once",
+          "[functional]") {
   // Two boxes meeting at y = 0 on the ground, a walker coming from behind: the vehicle sinks into the seam.
   const VehicleModel m;
   std::vector<Box> seam(2);

@@ -22,7 +22,8 @@ int analyze(const AnalyzeOptions& o) {
   if (!o.csv.empty()) checkOutputPath("--csv", o.csv);
   if (!o.json.empty()) checkOutputPath("--json", o.json);
   if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
-    throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m), "must be > 0 m");
+    throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
+                                  "must be > 0 m");
   }
   recordings::MetricsOptions options;
   options.clearance_threshold_m = o.clearance_m;

@@ -24,12 +24,16 @@ void applySensor(recordings::Scenario& scenario, const std::string& sensor) {
   using T = recordings::SensorSpec::Type;
   if (sensor.empty()) return;
   T type;
-  if (sensor == "points") type = T::kPoints;
-  else if (sensor == "stereo") type = T::kStereo;
-  else if (sensor == "depth") type = T::kDepth;
-  else throw ConfigError("(command line)", "--sensor", sensor, "must be stereo, depth or points");
-  // A camera captures at its own rate; a points scenario's "every control tick" (rate 0) would render and match
-  // 200 times a second. The VI-Sensor of the paper gives stereo at 20 Hz.
+  if (sensor == "points")
+    type = T::kPoints;
+  else if (sensor == "stereo")
+    type = T::kStereo;
+  else if (sensor == "depth")
+    type = T::kDepth;
+  else
+    throw ConfigError("(command line)", "--sensor", sensor, "must be stereo, depth or points");
+  // A camera captures at its own rate; a points scenario's "every control tick" (rate 0) would render and
+  // match 200 times a second. The VI-Sensor of the paper gives stereo at 20 Hz.
   constexpr double kCameraRateHz = 20.0;
   if (type != T::kPoints && scenario.sensor.type == T::kPoints && scenario.sensor.rate_hz == 0.0) {
     scenario.sensor.rate_hz = kCameraRateHz;
@@ -70,15 +74,16 @@ void printSummary(const recordings::Session& s, const std::string& record) {
   std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
               fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());
   if (m.stop) {
-    std::printf("%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m from the obstacle surface (hull), "
-                "%.3f m to the nearest point\n",
-                m.stop->stopped ? "stopped     " : "slowest     ", m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps,
-                m.stop->clearance_m, m.stop->closest_point_m);
+    std::printf(
+        "%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m from the obstacle surface (hull), "
+        "%.3f m to the nearest point\n",
+        m.stop->stopped ? "stopped     " : "slowest     ", m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps,
+        m.stop->clearance_m, m.stop->closest_point_m);
   } else {
     std::printf("stopped      no point entered the SOI\n");
   }
-  std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n", m.climbed_over ? "yes" : "no",
-              m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
+  std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n",
+              m.climbed_over ? "yes" : "no", m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
   std::printf("collisions   %d with obstacles, %d ground contacts\n", m.collisions, m.ground_contacts);
   std::printf("final        (%.2f, %.2f, %.2f) m\n", m.final_position_W.x(), m.final_position_W.y(),
               m.final_position_W.z());

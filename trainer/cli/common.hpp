@@ -1,5 +1,5 @@
-// What the subcommands of pavtrainer share: output checks, the summary print-out, command-line choices applied
-// to a scenario. Each subcommand lives in its own file and registers itself with add*Command.
+// What the subcommands of pavtrainer share: output checks, the summary print-out, command-line choices
+// applied to a scenario. Each subcommand lives in its own file and registers itself with add*Command.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -31,15 +31,15 @@ Command addFieldCommand(CLI::App& app);
 /// Fails before any work if an output cannot be written, so a long run never ends in a lost result.
 void checkOutputPath(const std::string& option, const std::string& path);
 
-/// --sensor stereo|depth|points on the scenario (empty keeps the scenario's). A camera named on a scenario whose
-/// sensor has no rate gets the camera's usual 20 Hz (the VI-Sensor), not a capture every control tick.
+/// --sensor stereo|depth|points on the scenario (empty keeps the scenario's). A camera named on a scenario
+/// whose sensor has no rate gets the camera's usual 20 Hz (the VI-Sensor), not a capture every control tick.
 void applySensor(recordings::Scenario& scenario, const std::string& sensor);
 
 /// --duration (simulated seconds, > 0) on the scenario.
 void applyDuration(recordings::Scenario& scenario, const std::optional<double>& duration_s);
 
-/// The mapping database shipped with the data (installed, or the source tree's assets/), then the user's files
-/// (later lines override earlier ones).
+/// The mapping database shipped with the data (installed, or the source tree's assets/), then the user's
+/// files (later lines override earlier ones).
 std::vector<std::string> mappingFiles(const std::vector<std::string>& user);
 
 /// The session's summary as the main job prints it.

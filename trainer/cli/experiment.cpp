@@ -1,10 +1,11 @@
-// pavtrainer experiment: the paper's Section VI, a stationary sensor and a moving figure; forces and inputs over
-// time, in the session and as a plot.
+// pavtrainer experiment: the paper's Section VI, a stationary sensor and a moving figure; forces and inputs
+// over time, in the session and as a plot.
+#include "trainer/session/experiment.hpp"
+
 #include <cstdio>
 
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
-#include "trainer/session/experiment.hpp"
 #include "trainer/session/recorded.hpp"
 
 namespace pav::cli {
@@ -30,18 +31,21 @@ int experiment(ExperimentOptions o) {
   const auto& session = result.session;
   if (!o.plot.empty()) trainer::writeExperimentPlot(session, o.plot);
   const auto st = trainer::experimentStats(session);
-  std::printf("experiment   %s (%s sensor, %.1f s, %zu frames, %zu with points in the SOI)\n", scenario.name.c_str(),
-              session.sensor.c_str(), session.summary.duration_s, st.frames, st.frames_in_soi);
-  std::printf("nearest      %s to the nearest cloud point\n", fmt(session.summary.min_closest_point_m, "m").c_str());
-  std::printf("optical axis %10s %10s %10s %10s %10s %10s %9s\n", "F min", "F max", "F mean", "u min", "u max",
-              "u mean", "dominant");
+  std::printf("experiment   %s (%s sensor, %.1f s, %zu frames, %zu with points in the SOI)\n",
+              scenario.name.c_str(), session.sensor.c_str(), session.summary.duration_s, st.frames,
+              st.frames_in_soi);
+  std::printf("nearest      %s to the nearest cloud point\n",
+              fmt(session.summary.min_closest_point_m, "m").c_str());
+  std::printf("optical axis %10s %10s %10s %10s %10s %10s %9s\n", "F min", "F max", "F mean", "u min",
+              "u max", "u mean", "dominant");
   const char* names[3] = {"x (roll)", "y (-thrust)", "z (pitch)"};
   for (int k = 0; k < 3; ++k) {
     const auto& a = st.axis[k];
-    std::printf("%-12s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.0f%%\n", names[k], a.f_min, a.f_max, a.f_mean,
-                a.u_min, a.u_max, a.u_mean, 100.0 * a.dominant_share);
+    std::printf("%-12s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8.0f%%\n", names[k], a.f_min, a.f_max,
+                a.f_mean, a.u_min, a.u_max, a.u_mean, 100.0 * a.dominant_share);
   }
-  if (!o.record.empty()) std::printf("recorded     %s (%zu events)\n", o.record.c_str(), session.events.size());
+  if (!o.record.empty())
+    std::printf("recorded     %s (%zu events)\n", o.record.c_str(), session.events.size());
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }
@@ -51,7 +55,8 @@ int experiment(ExperimentOptions o) {
 Command addExperimentCommand(CLI::App& app) {
   auto o = std::make_shared<ExperimentOptions>();
   auto* c = app.add_subcommand("experiment", "the paper's stationary-sensor experiments: forces and inputs");
-  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (experiment-up-down, ...)")->required();
+  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (experiment-up-down, ...)")
+      ->required();
   c->add_option("--record", o->record, "write the session JSON here (journal beside it while running)");
   c->add_option("--plot", o->plot, "forces and control inputs over time as a PNG");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");

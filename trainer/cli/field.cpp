@@ -1,11 +1,12 @@
 // pavtrainer field: the field on a case (per point potential and force, eq 13's total, the converter's
 // control), or the potential over a body-frame plane (Figures 2 and 3).
+#include "avoidance/field.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "avoidance/converter.hpp"
-#include "avoidance/field.hpp"
 #include "avoidance/potential_grid.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
@@ -32,11 +33,14 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
   if (g.cells < 3 || g.cells > 4001) {
     throw ConfigError("(command line)", "--cells", std::to_string(g.cells), "must be in [3, 4001]");
   }
-  if (g.plane != "xy" && g.plane != "xz") throw ConfigError("(command line)", "--grid", g.plane, "must be xy or xz");
+  if (g.plane != "xy" && g.plane != "xz")
+    throw ConfigError("(command line)", "--grid", g.plane, "must be xy or xz");
   if (g.approach_speed && !(std::isfinite(*g.approach_speed) && *g.approach_speed >= 0)) {
-    throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed), "must be >= 0 m/s");
+    throw ConfigError("(command line)", "--approach-speed", std::to_string(*g.approach_speed),
+                      "must be >= 0 m/s");
   }
-  if (g.csv.empty() && g.png.empty()) throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
+  if (g.csv.empty() && g.png.empty())
+    throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
   if (!g.csv.empty()) checkOutputPath("--csv", g.csv);
   if (!g.png.empty()) checkOutputPath("--png", g.png);
   avoidance::GridSpec spec;
@@ -66,8 +70,9 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
   if (!g.png.empty()) {
     trainer::HeatmapFigure fig;
     char title[160];
-    std::snprintf(title, sizeof title, "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg",
-                  c.field.mu, c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
+    std::snprintf(title, sizeof title,
+                  "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg", c.field.mu,
+                  c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
     fig.title = title;
     fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
     fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
@@ -87,7 +92,8 @@ int field(const FieldOptions& o) {
   if (o.grid) return fieldGrid(c, o);
   recordings::FieldResult res;
   for (std::size_t i = 0; i < c.points_B.size(); ++i) {
-    const Eigen::Vector3d v_WP = c.point_velocities_B.empty() ? Eigen::Vector3d::Zero() : c.point_velocities_B[i];
+    const Eigen::Vector3d v_WP =
+        c.point_velocities_B.empty() ? Eigen::Vector3d::Zero() : c.point_velocities_B[i];
     res.points.push_back(avoidance::pointField(c.field, c.points_B[i], c.vehicle_velocity_B, v_WP));
   }
   res.cloud = avoidance::aggregate(res.points);
@@ -97,10 +103,11 @@ int field(const FieldOptions& o) {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {
     recordings::writeFileAtomically(o.output, text);
-    std::printf("n_in_soi %zu, force_total (%.6g, %.6g, %.6g), control [roll %.6g, pitch %.6g, thrust %.6g] -> %s\n",
-                res.cloud.n_in_set, res.cloud.force_total_B.x(), res.cloud.force_total_B.y(),
-                res.cloud.force_total_B.z(), res.correction.roll, res.correction.pitch, res.correction.thrust,
-                o.output.c_str());
+    std::printf(
+        "n_in_soi %zu, force_total (%.6g, %.6g, %.6g), control [roll %.6g, pitch %.6g, thrust %.6g] -> %s\n",
+        res.cloud.n_in_set, res.cloud.force_total_B.x(), res.cloud.force_total_B.y(),
+        res.cloud.force_total_B.z(), res.correction.roll, res.correction.pitch, res.correction.thrust,
+        o.output.c_str());
   }
   return 0;
 }
@@ -110,7 +117,8 @@ int field(const FieldOptions& o) {
 Command addFieldCommand(CLI::App& app) {
   auto o = std::make_shared<FieldOptions>();
   auto* c = app.add_subcommand("field", "evaluate the potential field on a case, or over a grid");
-  c->add_option("--input", o->input, "case JSON: params, vehicle_velocity, points, point_velocities")->required();
+  c->add_option("--input", o->input, "case JSON: params, vehicle_velocity, points, point_velocities")
+      ->required();
   c->add_option("--output", o->output, "result JSON (default: standard output)");
   c->add_option("--grid", o->plane, "grid mode: the body plane xy or xz")->each([o](const std::string&) {
     o->grid = true;

@@ -40,8 +40,8 @@ int fly(FlyOptions o) {
   if (o.seed) scenario.seed = *o.seed;
   const auto choice = trainer::parsePilotChoice(o.pilot);
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
-  const auto pilot =
-      trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
+  const auto pilot = trainer::makePilot(
+      choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
 
   trainer::RecordedRequest rq;
@@ -68,8 +68,10 @@ int fly(FlyOptions o) {
 
 Command addFlyCommand(CLI::App& app) {
   auto o = std::make_shared<FlyOptions>();
-  auto* c = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
-  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)")->required();
+  auto* c =
+      app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
+  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)")
+      ->required();
   c->add_option("--record", o->record, "write the session JSON here (journal beside it while flying)");
   c->add_option("--plot", o->plot, "forces, control inputs and position over time as a PNG (Figs 7-9)");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
@@ -78,10 +80,13 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--participant", o->participant,
                 "participant id for the session header; operator scripts: the simulated participant");
   c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
-  c->add_option("--pace", o->pace, "run at this multiple of real time (1 = live); default: as fast as possible");
+  c->add_option("--pace", o->pace,
+                "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
-  c->add_option("--pilot", o->pilot, "cruise (default) | joystick[:INDEX] | script:FILE|NAME | replay:SESSION");
-  c->add_option("--stick", o->stick_config, "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
+  c->add_option("--pilot", o->pilot,
+                "cruise (default) | joystick[:INDEX] | script:FILE|NAME | replay:SESSION");
+  c->add_option("--stick", o->stick_config,
+                "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
   return {c, [o] { return fly(*o); }};
@@ -96,8 +101,9 @@ Command addDevicesCommand(CLI::App& app) {
             if (list.empty()) std::printf("no joystick or gamepad connected\n");
             for (const auto& d : list) {
               std::printf("%d  %s  guid %s  %s  (%d axes, %d buttons, %d hats)\n", d.index, d.name.c_str(),
-                          d.guid.c_str(), d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)",
-                          d.axes, d.buttons, d.hats);
+                          d.guid.c_str(),
+                          d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)", d.axes,
+                          d.buttons, d.hats);
             }
             return 0;
           }};

@@ -9,12 +9,13 @@
 #include "trainer/session/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"PAV Trainer: operator-in-the-loop flight trainer with dynamic potential field collision avoidance"};
+  CLI::App app{
+      "PAV Trainer: operator-in-the-loop flight trainer with dynamic potential field collision avoidance"};
   app.set_version_flag("--version", std::string(pav::trainer::kVersion) + " (" + pav::trainer::kCommit + ")");
   app.require_subcommand(1);
   const std::vector<pav::cli::Command> commands{
-      pav::cli::addFlyCommand(app),     pav::cli::addDevicesCommand(app),    pav::cli::addReplayCommand(app),
-      pav::cli::addRecoverCommand(app), pav::cli::addAnalyzeCommand(app),    pav::cli::addExportCommand(app),
+      pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app), pav::cli::addReplayCommand(app),
+      pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
       pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
   };
   try {

@@ -66,14 +66,32 @@ void fitPadded(avoidance::PlotPanel& p, double min_span, bool from_zero) {
 void writeFlightPlot(const recordings::Session& s, const std::string& png_path) {
   const auto& sc = s.scenario;
   std::vector<double> t;
-  avoidance::PlotPanel force{"repulsive force F_rep_B (eq 13), body FLU (x forward, y left, z up)", {}, 0, 0, {},
-                             "F [field units]"};
-  avoidance::PlotPanel attitude{"roll and pitch commands (+roll: right side down, +pitch: nose down)", {}, 0, 0, {},
-                                "angle [deg]"};
+  avoidance::PlotPanel force{
+      "repulsive force F_rep_B (eq 13), body FLU (x forward, y left, z up)", {}, 0, 0, {}, "F [field units]"};
+  avoidance::PlotPanel attitude{
+      "roll and pitch commands (+roll: right side down, +pitch: nose down)", {}, 0, 0, {}, "angle [deg]"};
   avoidance::PlotPanel thrust{"collective thrust command", {}, 0, 0, {}, "thrust [N]"};
-  avoidance::PlotPanel distance{"distance: vehicle hull to the nearest obstacle surface; vehicle centre to the nearest cloud point", {}, 0, 0, {}, "distance [m]"};
-  avoidance::PlotPanel lateral{"position p_WB, world ENU: lateral y and height z (dashed: the top of each static obstacle)", {}, 0, 0, {}, "y, z [m]"};
-  avoidance::PlotPanel forward{"position p_WB, world ENU: forward x (dashed: the near and far faces of each static obstacle)", {}, 0, 0, {}, "x [m]"};
+  avoidance::PlotPanel distance{
+      "distance: vehicle hull to the nearest obstacle surface; vehicle centre to the nearest cloud point",
+      {},
+      0,
+      0,
+      {},
+      "distance [m]"};
+  avoidance::PlotPanel lateral{
+      "position p_WB, world ENU: lateral y and height z (dashed: the top of each static obstacle)",
+      {},
+      0,
+      0,
+      {},
+      "y, z [m]"};
+  avoidance::PlotPanel forward{
+      "position p_WB, world ENU: forward x (dashed: the near and far faces of each static obstacle)",
+      {},
+      0,
+      0,
+      {},
+      "x [m]"};
 
   force.series = {{"F_x", {}, kRed}, {"F_y", {}, kGreen}, {"F_z", {}, kBlue}};
   attitude.series = {{"roll, assist", {}, kRed},
@@ -101,7 +119,8 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
     forward.series[0].y.push_back(f.p_WB.x());
   }
 
-  // Forces: F_max always in view; an eq 3 "infinite" force (1e7 and more) is clipped rather than flattening the rest.
+  // Forces: F_max always in view; an eq 3 "infinite" force (1e7 and more) is clipped rather than flattening
+  // the rest.
   const double f_max = sc.converter.f_max.maxCoeff();
   const double f_span = 1.1 * std::max(f_max, std::min(maxAbs(force), 3.0 * f_max));
   force.y_min = -f_span;
@@ -135,8 +154,8 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
   const int width = 1100, panel_h = 140;
   std::string title = sc.name + " (" + s.sensor + " sensor, assist " + (sc.assist ? "on" : "off") +
                       ", seed " + std::to_string(sc.seed) + ", pilot " + s.pilot + ")";
-  const auto rgb =
-      avoidance::renderLinePlot(title, t, {force, attitude, thrust, distance, lateral, forward}, width, panel_h);
+  const auto rgb = avoidance::renderLinePlot(title, t, {force, attitude, thrust, distance, lateral, forward},
+                                             width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }
 

@@ -15,7 +15,8 @@ namespace pav::trainer {
 ///  2. roll and pitch [deg]: the assist's correction (solid) and the pilot's command (dashed); y range
 ///     +-1.1 max(5 deg, max |angle|);
 ///  3. thrust [N]: the assist's correction (solid), the pilot's command (dashed), dashed m g;
-///  4. distance [m]: clearance (hull to obstacle surface) and nearest cloud point (vehicle centre), dashed r_soi;
+///  4. distance [m]: clearance (hull to obstacle surface) and nearest cloud point (vehicle centre), dashed
+///  r_soi;
 ///  5. y and z of p_WB [m] (world ENU), dashed: the top of each static obstacle;
 ///  6. x of p_WB [m], dashed: the near and far faces of each static obstacle.
 /// Throws std::runtime_error naming the path if it cannot be written.

@@ -18,8 +18,8 @@ using Rgb = std::array<unsigned char, 3>;
 
 // A dark-to-bright ramp (after matplotlib's "inferno" stops): monotone in lightness, readable in grey.
 Rgb ramp(double s) {
-  static constexpr double kStops[6][3] = {{0, 0, 4}, {66, 10, 104}, {147, 38, 103}, {221, 81, 58}, {252, 165, 10},
-                                          {252, 255, 164}};
+  static constexpr double kStops[6][3] = {{0, 0, 4},     {66, 10, 104},  {147, 38, 103},
+                                          {221, 81, 58}, {252, 165, 10}, {252, 255, 164}};
   s = std::clamp(s, 0.0, 1.0) * 5.0;
   const int i = std::min(static_cast<int>(s), 4);
   const double f = s - i;
@@ -44,8 +44,8 @@ bool encode(FILE* file, int width, int height, png_bytep* rows) {
     return false;
   }
   png_init_io(png, file);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   png_write_image(png, rows);
   png_write_end(png, nullptr);
@@ -86,11 +86,12 @@ void writeHeatmapFigure(const std::string& path, const std::vector<double>& valu
   }
   bar.ticks.back().second = std::string(">= ") + bar.ticks.back().second;
   bar.swatches = {{Rgb{255, 255, 255}, "inf (r <= r_m)"}, {ramp(0.0), "0"}};
-  const int scale = std::max(1, static_cast<int>(std::lround(600.0 / std::max(width, height))));  // about 600 px
+  const int scale =
+      std::max(1, static_cast<int>(std::lround(600.0 / std::max(width, height))));  // about 600 px
   int out_w = 0, out_h = 0;
-  const auto rgb = avoidance::renderImagePlot(fig.title, heatmapPixels(values, width, height, vmax), width, height,
-                                              scale, fig.x_min, fig.x_max, fig.y_min, fig.y_max, fig.x_label,
-                                              fig.y_label, bar, out_w, out_h);
+  const auto rgb = avoidance::renderImagePlot(fig.title, heatmapPixels(values, width, height, vmax), width,
+                                              height, scale, fig.x_min, fig.x_max, fig.y_min, fig.y_max,
+                                              fig.x_label, fig.y_label, bar, out_w, out_h);
   writeRgbPng(path, rgb, out_w, out_h);
 }
 

@@ -14,8 +14,8 @@ void writeHeatmapPng(const std::string& path, const std::vector<double>& values,
 /// What a heat map figure says around its cells.
 struct HeatmapFigure {
   std::string title;
-  std::string x_label, y_label;  // with units
-  std::string value_label;       // the colour bar's quantity
+  std::string x_label, y_label;                                 // with units
+  std::string value_label;                                      // the colour bar's quantity
   double x_min = -1.0, x_max = 1.0, y_min = -1.0, y_max = 1.0;  // the cells' span (row 0 at y_max)
 };
 
@@ -24,7 +24,8 @@ struct HeatmapFigure {
 void writeHeatmapFigure(const std::string& path, const std::vector<double>& values, int width, int height,
                         double vmax, const HeatmapFigure& figure);
 
-/// rgb: width x height x 3 bytes, row 0 at the top. Written atomically; throws std::runtime_error naming the path.
+/// rgb: width x height x 3 bytes, row 0 at the top. Written atomically; throws std::runtime_error naming the
+/// path.
 void writeRgbPng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height);
 
 }  // namespace pav::trainer

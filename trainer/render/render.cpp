@@ -32,7 +32,9 @@ std::vector<std::uint8_t> noiseTexture(std::uint64_t seed) {
         const double fx = static_cast<double>(x) / c, fy = static_cast<double>(y) / c;
         const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
         const double ax = fx - x0, ay = fy - y0;
-        const auto at = [&](int i, int j) { return lattice[static_cast<std::size_t>((j % g) * g + (i % g))]; };
+        const auto at = [&](int i, int j) {
+          return lattice[static_cast<std::size_t>((j % g) * g + (i % g))];
+        };
         const double v = (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) +
                          ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
         acc[static_cast<std::size_t>(y * n + x)] += amps[o] * v;
@@ -51,15 +53,19 @@ void uploadMipmapped(const std::vector<std::uint8_t>& base) {
   std::vector<std::uint8_t> level = base;
   int size = kTextureSize;
   for (int lvl = 0;; ++lvl) {
-    glTexImage2D(GL_TEXTURE_2D, lvl, GL_LUMINANCE8, size, size, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, level.data());
+    glTexImage2D(GL_TEXTURE_2D, lvl, GL_LUMINANCE8, size, size, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE,
+                 level.data());
     if (size == 1) break;
     const int half = size / 2;
     std::vector<std::uint8_t> next(static_cast<std::size_t>(half * half));
     for (int y = 0; y < half; ++y) {
       for (int x = 0; x < half; ++x) {
-        const auto px = [&](int i, int j) { return static_cast<int>(level[static_cast<std::size_t>(j * size + i)]); };
+        const auto px = [&](int i, int j) {
+          return static_cast<int>(level[static_cast<std::size_t>(j * size + i)]);
+        };
         next[static_cast<std::size_t>(y * half + x)] = static_cast<std::uint8_t>(
-            (px(2 * x, 2 * y) + px(2 * x + 1, 2 * y) + px(2 * x, 2 * y + 1) + px(2 * x + 1, 2 * y + 1) + 2) / 4);
+            (px(2 * x, 2 * y) + px(2 * x + 1, 2 * y) + px(2 * x, 2 * y + 1) + px(2 * x + 1, 2 * y + 1) + 2) /
+            4);
       }
     }
     level = std::move(next);
@@ -73,7 +79,9 @@ double faceShade(const Eigen::Vector3d& n_W) {
   return 0.6 + 0.4 * std::max(0.0, n_W.dot(sun));
 }
 
-std::uint8_t toByte(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(255.0 * v), 0L, 255L)); }
+std::uint8_t toByte(double v) {
+  return static_cast<std::uint8_t>(std::clamp(std::lround(255.0 * v), 0L, 255L));
+}
 
 // The object-id pass draws a label as a colour: low byte in red, high byte in green (exact: no texture, no
 // lighting, no dithering, no blending).
@@ -81,8 +89,8 @@ void labelColour(std::uint16_t label) {
   glColor4ub(static_cast<GLubyte>(label & 0xFF), static_cast<GLubyte>(label >> 8), 0, 255);
 }
 
-// With labels, one flat colour (set by the caller) and no texture coordinates; the vertices are the same in both
-// passes, so each pixel shows the same face in both.
+// With labels, one flat colour (set by the caller) and no texture coordinates; the vertices are the same in
+// both passes, so each pixel shows the same face in both.
 void drawBox(const RenderBox& b, double tile_m, bool labels) {
   const Eigen::Vector3d h = 0.5 * b.size_m;
   for (int axis = 0; axis < 3; ++axis) {
@@ -130,7 +138,7 @@ void drawGround(const Eigen::Vector3d& eye_W, double far_m, double tile_m, bool 
 
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
-  std::vector<std::uint8_t> rgba;  // OSMesa's colour buffer, bottom row first
+  std::vector<std::uint8_t> rgba;   // OSMesa's colour buffer, bottom row first
   std::vector<float> depth_window;  // glReadPixels' depth, bottom row first
   GLuint texture = 0;
 };
@@ -203,13 +211,17 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
 
   const double tile = options_.texture_tile_m;
   for (const auto& box : scene.boxes) {
-    if (box.textured) glEnable(GL_TEXTURE_2D);
-    else glDisable(GL_TEXTURE_2D);
+    if (box.textured)
+      glEnable(GL_TEXTURE_2D);
+    else
+      glDisable(GL_TEXTURE_2D);
     drawBox(box, tile, false);
   }
   if (scene.ground != GroundStyle::kNone) {
-    if (scene.ground == GroundStyle::kTextured) glEnable(GL_TEXTURE_2D);
-    else glDisable(GL_TEXTURE_2D);
+    if (scene.ground == GroundStyle::kTextured)
+      glEnable(GL_TEXTURE_2D);
+    else
+      glDisable(GL_TEXTURE_2D);
     const std::uint8_t g = toByte(0.55);
     glColor4ub(g, g, g, 255);
     drawGround(X_WC.translation(), f, tile, false);

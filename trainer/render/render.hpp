@@ -29,8 +29,8 @@ struct RenderBox {
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
   std::uint16_t label = 1;
-  bool textured = true;       // false: a plain facade of uniform grey (block matching fails on it)
-  double albedo = 0.75;       // grey level in [0, 1] before the per-face shade
+  bool textured = true;  // false: a plain facade of uniform grey (block matching fails on it)
+  double albedo = 0.75;  // grey level in [0, 1] before the per-face shade
   // The texture is pinned to this point, so it moves with a moving object; offset_uv picks a different patch.
   Eigen::Vector3d texture_origin_W = Eigen::Vector3d::Zero();
   Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
@@ -48,7 +48,7 @@ struct RenderScene {
 struct EyeImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> grey;
-  std::vector<float> depth_m;        // along z_C; +inf where nothing was hit (sky, beyond far)
+  std::vector<float> depth_m;         // along z_C; +inf where nothing was hit (sky, beyond far)
   std::vector<std::uint16_t> labels;  // kSkyLabel, kGroundLabel or an obstacle's label
 };
 

@@ -11,9 +11,15 @@ namespace {
 RenderScene emptyScene(const recordings::Scenario& sc) {
   RenderScene scene;
   switch (sc.scene.ground) {
-    case recordings::SceneSpec::Ground::kTextured: scene.ground = GroundStyle::kTextured; break;
-    case recordings::SceneSpec::Ground::kPlain: scene.ground = GroundStyle::kPlain; break;
-    case recordings::SceneSpec::Ground::kNone: scene.ground = GroundStyle::kNone; break;
+    case recordings::SceneSpec::Ground::kTextured:
+      scene.ground = GroundStyle::kTextured;
+      break;
+    case recordings::SceneSpec::Ground::kPlain:
+      scene.ground = GroundStyle::kPlain;
+      break;
+    case recordings::SceneSpec::Ground::kNone:
+      scene.ground = GroundStyle::kNone;
+      break;
   }
   scene.sky_grey = sc.scene.sky_grey;
   return scene;
@@ -81,7 +87,8 @@ double viewRadius(const recordings::SensorSpec& sensor) {
   const double fx = cam.fx();
   const double kx = std::max(cam.cx() + 0.5, cam.width_px - cam.cx() - 0.5) / fx;
   const double ky = std::max(cam.cy() + 0.5, cam.height_px - cam.cy() - 0.5) / fx;
-  const double eye_m = std::max(sensor.rig.X_BL().translation().norm(), sensor.rig.X_BR().translation().norm());
+  const double eye_m =
+      std::max(sensor.rig.X_BL().translation().norm(), sensor.rig.X_BR().translation().norm());
   return 1.01 * (sensor.far_m * std::sqrt(1.0 + kx * kx + ky * ky) + eye_m);  // 1 % against rounding
 }
 

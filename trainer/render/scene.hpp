@@ -13,8 +13,8 @@ namespace pav::trainer {
 RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s);
 /// The same without the static obstacles farther than radius_m from p_W, which a camera there cannot see when
 /// radius_m holds its frustum (viewRadius): the same image, from boxes that no longer grow with the city.
-RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s, const Eigen::Vector3d& p_W,
-                    double radius_m);
+RenderScene sceneAt(const recordings::Scenario& scenario, const World& world, double t_s,
+                    const Eigen::Vector3d& p_W, double radius_m);
 /// A radius about the body origin that holds both cameras' frusta out to the far plane.
 double viewRadius(const recordings::SensorSpec& sensor);
 

@@ -1,11 +1,11 @@
 #include "trainer/session/camera_sensor.hpp"
 
-#include "trainer/render/scene.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
+
+#include "trainer/render/scene.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -41,7 +41,8 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
   };
   const bool due = rate_hz_ <= 0.0 || captureTick(next_index_) <= tick;
   if (due) {
-    // Captures between control ticks happen at the first control tick after their time; missed ones are skipped.
+    // Captures between control ticks happen at the first control tick after their time; missed ones are
+    // skipped.
     if (rate_hz_ > 0.0) {
       while (captureTick(next_index_) <= tick) ++next_index_;
     }
@@ -82,7 +83,8 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
     compensated_points_.resize(c.points_B.size());
     for (std::size_t i = 0; i < c.points_B.size(); ++i) compensated_points_[i] = R * c.points_B[i] + t;
     compensated_velocities_.resize(c.velocities_B.size());
-    for (std::size_t i = 0; i < c.velocities_B.size(); ++i) compensated_velocities_[i] = R * c.velocities_B[i];
+    for (std::size_t i = 0; i < c.velocities_B.size(); ++i)
+      compensated_velocities_[i] = R * c.velocities_B[i];
     r.points_B = compensated_points_;
     r.velocities_B = compensated_velocities_;
   }
@@ -103,7 +105,8 @@ StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
 ImageNoise::ImageNoise(double sigma, std::uint64_t seed, std::size_t pixels) : rng_(seed) {
   if (!(sigma > 0.0)) return;
   table_.resize(std::max(std::size_t{1} << 21, std::bit_ceil(4 * pixels)));
-  for (auto& v : table_) v = static_cast<std::int8_t>(std::clamp(std::lround(sigma * rng_.normal()), -127L, 127L));
+  for (auto& v : table_)
+    v = static_cast<std::int8_t>(std::clamp(std::lround(sigma * rng_.normal()), -127L, 127L));
 }
 
 void ImageNoise::add(std::vector<std::uint8_t>& image, std::size_t offset) const {
@@ -133,7 +136,8 @@ void ImageNoise::apply(std::vector<std::uint8_t>& left, std::vector<std::uint8_t
   add(right, r);
 }
 
-void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
+void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state,
+                           avoidance::Cloud& out) {
   const RenderScene scene = sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_);
   const Eigen::Isometry3d X = X_WB(state);
   const auto& rig = scenario_.sensor.rig;
@@ -161,7 +165,8 @@ DepthSensor::DepthSensor(const recordings::Scenario& sc, const World& world)
       renderer_(sc.sensor.rig.camera, renderOptions(sc)),
       rng_(sc.seed ^ 0xde97u) {}
 
-void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) {
+void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state,
+                          avoidance::Cloud& out) {
   const auto& spec = scenario_.sensor;
   const bool truth = spec.true_velocities;
   renderer_.render(sceneAt(scenario_, world_, t_s, state.p_WB, view_radius_m_), X_WB(state) * spec.rig.X_BL(),
@@ -201,11 +206,15 @@ void TimedPointsSensor::capture(std::int64_t tick, double t_s, const vehicle::Ve
 
 std::unique_ptr<Sensor> makeSensor(const recordings::Scenario& sc, const World& world) {
   switch (sc.sensor.type) {
-    case recordings::SensorSpec::Type::kStereo: return std::make_unique<StereoSensor>(sc, world);
-    case recordings::SensorSpec::Type::kDepth: return std::make_unique<DepthSensor>(sc, world);
-    case recordings::SensorSpec::Type::kPoints: break;
+    case recordings::SensorSpec::Type::kStereo:
+      return std::make_unique<StereoSensor>(sc, world);
+    case recordings::SensorSpec::Type::kDepth:
+      return std::make_unique<DepthSensor>(sc, world);
+    case recordings::SensorSpec::Type::kPoints:
+      break;
   }
-  if (sc.sensor.rate_hz > 0.0 || sc.sensor.latency_s > 0.0) return std::make_unique<TimedPointsSensor>(sc, world);
+  if (sc.sensor.rate_hz > 0.0 || sc.sensor.latency_s > 0.0)
+    return std::make_unique<TimedPointsSensor>(sc, world);
   return std::make_unique<PointsSensor>(world, sc.sensor.far_m);
 }
 

@@ -16,15 +16,16 @@
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/render/render.hpp"
-#include "trainer/world/rng.hpp"
 #include "trainer/session/sensor.hpp"
+#include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
 
 /// Velocities by render label (a label past the end moves with 0), rotated into the body frame of the vehicle
 /// at state (ground truth).
-std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t_s, const vehicle::VehicleState& state);
+std::vector<Eigen::Vector3f> labelVelocities_B(const World& world, double t_s,
+                                               const vehicle::VehicleState& state);
 
 /// A sensor that captures at its own rate and delivers after a latency.
 class TimedSensor : public Sensor {
@@ -35,7 +36,8 @@ class TimedSensor : public Sensor {
 
  protected:
   /// One capture at this tick from this state, into out (body frame of that state).
-  virtual void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) = 0;
+  virtual void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
+                       avoidance::Cloud& out) = 0;
 
  private:
   struct Pending {
@@ -83,7 +85,8 @@ class StereoSensor : public TimedSensor {
   const avoidance::Cloud& lastCapture() const { return last_; }
 
  protected:
-  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
+               avoidance::Cloud& out) override;
 
  private:
   const recordings::Scenario& scenario_;
@@ -104,7 +107,8 @@ class DepthSensor : public TimedSensor {
   const EyeImage& image() const { return image_; }
 
  protected:
-  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
+               avoidance::Cloud& out) override;
 
  private:
   const recordings::Scenario& scenario_;
@@ -122,7 +126,8 @@ class TimedPointsSensor : public TimedSensor {
   std::string name() const override { return "points"; }
 
  protected:
-  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state, avoidance::Cloud& out) override;
+  void capture(std::int64_t tick, double t_s, const vehicle::VehicleState& state,
+               avoidance::Cloud& out) override;
 
  private:
   PointsSensor points_;

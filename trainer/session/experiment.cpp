@@ -14,7 +14,8 @@ namespace pav::trainer {
 
 void OpticalAxes::afterControl(const TickContext&, const TickData& d, recordings::Frame& f, EventSink&) {
   f.F_rep_C = R_CB_ * d.cloud.force_total_B;
-  const Eigen::Vector3d u_B(d.correction.pitch, -d.correction.roll, d.correction.thrust);  // on the force axes
+  const Eigen::Vector3d u_B(d.correction.pitch, -d.correction.roll,
+                            d.correction.thrust);  // on the force axes
   f.control_C = R_CB_ * u_B;
 }
 
@@ -58,9 +59,15 @@ ExperimentStats experimentStats(const recordings::Session& session) {
 
 void writeExperimentPlot(const recordings::Session& session, const std::string& png_path) {
   std::vector<double> t;
-  avoidance::PlotPanel force{"repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
-                             {}, 0, 0, {}, "F [field units]"};
-  avoidance::PlotPanel control{"control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}, "u (u_max = 1)"};
+  avoidance::PlotPanel force{
+      "repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
+      {},
+      0,
+      0,
+      {},
+      "F [field units]"};
+  avoidance::PlotPanel control{
+      "control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}, "u (u_max = 1)"};
   avoidance::PlotPanel range{"nearest cloud point (camera centre)", {}, 0.0, 0.0, {}, "distance [m]"};
   const std::array<std::array<std::uint8_t, 3>, 3> colours{{{214, 39, 40}, {44, 160, 44}, {31, 119, 180}}};
   const char* f_names[3] = {"F_x", "F_y", "F_z"};

@@ -14,9 +14,10 @@
 namespace pav::trainer {
 
 /// Records eq 13's force and the converter's inputs on the left camera's optical axes (x right, y down,
-/// z forward) in every frame (Frame::F_rep_C, control_C), as the paper plots them: control_C is the converter's
-/// per-axis input (pitch on x_B, -roll on y_B, thrust on z_B, eq 14 with its cap and dead-band) rotated into C.
-/// For the experiments' forward-looking rig x_C is the roll input, y_C minus the thrust input, z_C the pitch input.
+/// z forward) in every frame (Frame::F_rep_C, control_C), as the paper plots them: control_C is the
+/// converter's per-axis input (pitch on x_B, -roll on y_B, thrust on z_B, eq 14 with its cap and dead-band)
+/// rotated into C. For the experiments' forward-looking rig x_C is the roll input, y_C minus the thrust
+/// input, z_C the pitch input.
 class OpticalAxes final : public SessionComponent {
  public:
   explicit OpticalAxes(const Eigen::Matrix3d& R_BC) : R_CB_(R_BC.transpose()) {}

@@ -7,7 +7,8 @@
 namespace pav::trainer {
 
 RealTimePacer::RealTimePacer(double speed, double max_lag_s) : speed_(speed), max_lag_s_(max_lag_s) {
-  if (!(speed_ > 0.0) || !(max_lag_s_ >= 0.0)) throw std::invalid_argument("pacer: speed must be > 0, lag >= 0");
+  if (!(speed_ > 0.0) || !(max_lag_s_ >= 0.0))
+    throw std::invalid_argument("pacer: speed must be > 0, lag >= 0");
 }
 
 void RealTimePacer::operator()(double t_s) {

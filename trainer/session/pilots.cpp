@@ -1,14 +1,13 @@
 #include "trainer/session/pilots.hpp"
 
-#include "recordings/session_io.hpp"
-#include "trainer/session/replay.hpp"
-
 #include "input/cruise_pilot.hpp"
 #include "input/joystick.hpp"
 #include "input/scripted_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/pilot_script.hpp"
+#include "recordings/session_io.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/session/replay.hpp"
 
 namespace pav::trainer {
 
@@ -19,7 +18,9 @@ PilotChoice parsePilotChoice(const std::string& text) {
   const auto colon = text.find(':');
   const std::string kind = text.substr(0, colon);
   const std::string arg = colon == std::string::npos ? "" : text.substr(colon + 1);
-  const auto bad = [&](const std::string& rule) { return ConfigError("(command line)", "--pilot", text, rule); };
+  const auto bad = [&](const std::string& rule) {
+    return ConfigError("(command line)", "--pilot", text, rule);
+  };
   if (kind == "cruise" && colon == std::string::npos) return c;
   if (kind == "joystick") {
     c.kind = PilotChoice::Kind::kJoystick;
@@ -42,26 +43,29 @@ PilotChoice parsePilotChoice(const std::string& text) {
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
                                         const PilotOptions& options, input::SdlEventPump& pump) {
   switch (choice.kind) {
-    case PilotChoice::Kind::kCruise: return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
+    case PilotChoice::Kind::kCruise:
+      return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
     case PilotChoice::Kind::kJoystick: {
       const input::JoystickConfig config =
           options.stick_config.empty()
               ? input::modeDefaults(2)
               : recordings::loadStickConfig(resolveDataFile("--stick", options.stick_config, "input"));
-      return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files, sc.vehicle);
+      return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files,
+                                                    sc.vehicle);
     }
     case PilotChoice::Kind::kScript: {
       const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
       const auto spec = recordings::loadPilotScript(file);
       try {
         // --participant labels every session; in an operator script it also picks the simulated participant.
-        return input::makeScriptedPilot(spec, sc.vehicle, spec.participants.empty() ? "" : options.participant,
-                                        sc.seed);
+        return input::makeScriptedPilot(spec, sc.vehicle,
+                                        spec.participants.empty() ? "" : options.participant, sc.seed);
       } catch (const std::invalid_argument& e) {
         throw ConfigError(file, "", "", e.what());
       }
     }
-    case PilotChoice::Kind::kReplay: return replayPilotFor(recordings::readSession(choice.file));
+    case PilotChoice::Kind::kReplay:
+      return replayPilotFor(recordings::readSession(choice.file));
   }
   throw ConfigError("(command line)", "--pilot", choice.file, "unknown pilot");
 }

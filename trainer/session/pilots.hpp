@@ -12,7 +12,8 @@
 
 namespace pav::trainer {
 
-/// What --pilot names: cruise | joystick[:INDEX] | script:FILE | replay:SESSION (FILE may be a built-in name).
+/// What --pilot names: cruise | joystick[:INDEX] | script:FILE | replay:SESSION (FILE may be a built-in
+/// name).
 struct PilotChoice {
   enum class Kind { kCruise, kJoystick, kScript, kReplay } kind = Kind::kCruise;
   int index = 0;     // joystick
@@ -24,12 +25,12 @@ PilotChoice parsePilotChoice(const std::string& text);
 
 struct PilotOptions {
   std::vector<std::string> mapping_files;  // SDL mapping databases, loaded in order
-  std::string stick_config;                // stick configuration JSON or built-in name, empty: mode-2 defaults
-  std::string participant;                 // operator scripts: id or index
+  std::string stick_config;  // stick configuration JSON or built-in name, empty: mode-2 defaults
+  std::string participant;   // operator scripts: id or index
 };
 
-/// Builds the pilot for a scenario. A pilot that reads SDL devices subscribes to `pump` (which must outlive it;
-/// the caller pumps it before each sample). A script or stick file that is a bare name is a built-in one
+/// Builds the pilot for a scenario. A pilot that reads SDL devices subscribes to `pump` (which must outlive
+/// it; the caller pumps it before each sample). A script or stick file that is a bare name is a built-in one
 /// (trainer/session/assets.hpp). Bad files, an unknown name, device or participant throw ConfigError or
 /// std::invalid_argument (exit status 2).
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& scenario,

@@ -1,5 +1,5 @@
-// What the runner's physics phase advances: the ODE quadrotor of `fly`, or the tripod of the paper's Section VI
-// experiments (a sensor held still, nothing flies).
+// What the runner's physics phase advances: the ODE quadrotor of `fly`, or the tripod of the paper's Section
+// VI experiments (a sensor held still, nothing flies).
 #pragma once
 
 #include <memory>

@@ -16,7 +16,9 @@ namespace {
 
 // SIGINT / SIGTERM end the session cleanly: the StopOnSignal component polls this flag each control tick.
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void onSignal(int sig) { g_signal = sig; }
+extern "C" void onSignal(int sig) {
+  g_signal = sig;
+}
 
 /// Installs the handlers for its lifetime and restores the defaults after.
 struct SignalScope {
@@ -49,8 +51,8 @@ class JournalWriter final : public SessionComponent {
   recordings::Journal& journal_;
 };
 
-/// Waits for the wall clock after each frame. The wall clock decides when the next tick may run, never what it
-/// computes.
+/// Waits for the wall clock after each frame. The wall clock decides when the next tick may run, never what
+/// it computes.
 class Pacing final : public SessionComponent {
  public:
   explicit Pacing(double speed) : pacer_(speed) {}
@@ -66,10 +68,10 @@ void requireVisibleObstacles(const recordings::Scenario& sc, const std::string& 
   if (sc.sensor.type != recordings::SensorSpec::Type::kPoints) return;
   for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
     if (sc.obstacles[k].n_points > 0) continue;
-    throw recordings::ConfigError(file.empty() ? "(scenario)" : file, "obstacles[" + std::to_string(k) + "].points",
-                                  "0",
-                                  "the points sensor sees only sampled points, so this obstacle would be invisible: "
-                                  "give it points, or fly it with --sensor stereo or depth");
+    throw recordings::ConfigError(
+        file.empty() ? "(scenario)" : file, "obstacles[" + std::to_string(k) + "].points", "0",
+        "the points sensor sees only sampled points, so this obstacle would be invisible: "
+        "give it points, or fly it with --sensor stereo or depth");
   }
 }
 

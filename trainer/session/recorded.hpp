@@ -1,6 +1,7 @@
 // A session as a program runs it for a person: the crash-safe journal while it flies, Ctrl-C / SIGTERM ending
 // it as "aborted", optional real-time pacing, the header stamped with version, commit, time and provenance,
-// the finished session written atomically. `fly`, `experiment`, a batch cell and tests call this one function.
+// the finished session written atomically. `fly`, `experiment`, a batch cell and tests call this one
+// function.
 #pragma once
 
 #include <cstdint>
@@ -30,10 +31,10 @@ std::string utcNow();
 struct RecordedRequest {
   recordings::Scenario scenario;  // resolved: files read, overrides and command-line choices applied
   input::Pilot* pilot = nullptr;  // nullptr: the Section VI tripod (nobody flies)
-  std::string record_path;        // empty: nothing is written; else the session, its journal beside it meanwhile
+  std::string record_path;  // empty: nothing is written; else the session, its journal beside it meanwhile
   SessionStamp stamp;
-  std::optional<double> pace;     // wall-clock pacing at this multiple of real time; none: as fast as possible
-  bool handle_signals = true;     // SIGINT / SIGTERM end the session as aborted
+  std::optional<double> pace;  // wall-clock pacing at this multiple of real time; none: as fast as possible
+  bool handle_signals = true;  // SIGINT / SIGTERM end the session as aborted
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
 };
 

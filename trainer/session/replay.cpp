@@ -4,8 +4,8 @@
 #include "recordings/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
-#include "trainer/session/sensor.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
@@ -16,7 +16,8 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
   for (const auto& f : recorded.frames) samples.push_back({f.tick, f.pilot, f.pilot_raw, f.pilot_connected});
   return std::make_unique<input::ReplayPilot>(
       std::move(samples),
-      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid, recorded.input_mapping},
+      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid,
+                       recorded.input_mapping},
       input::ReplaySource::kCommand);
 }
 
@@ -24,7 +25,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   const recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
   const World world = buildWorld(scenario);
-  const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
+  const auto sensor =
+      makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
   ReplayResult out;
   if (recorded.pilot == kExperimentPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
@@ -50,7 +52,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   }
   if (a.size() != b.size()) {
     out.first_divergence = std::min(a.size(), b.size());
-    out.divergence = "frame count: recorded " + std::to_string(a.size()) + ", replayed " + std::to_string(b.size());
+    out.divergence =
+        "frame count: recorded " + std::to_string(a.size()) + ", replayed " + std::to_string(b.size());
   }
   return out;
 }

@@ -15,7 +15,7 @@ struct ReplayResult {
   recordings::Session session;  // the re-flown session
   std::size_t frames_compared = 0;
   std::optional<std::size_t> first_divergence;  // frame index
-  std::string divergence;                       // "frame 12 (tick 60, t 0.06 s): key: recorded .., replayed .."
+  std::string divergence;  // "frame 12 (tick 60, t 0.06 s): key: recorded .., replayed .."
 };
 
 /// A pilot that feeds back the recorded shaped commands of a session, tick by tick.
@@ -24,6 +24,7 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
 /// Re-simulates from the header (scenario, seed, sensor) and the recorded pilot inputs. With overrides
 /// ("field.mu=30"), the scenario is changed first and no comparison is made. Throws ConfigError for a
 /// session that cannot be replayed (unknown sensor, bad override).
-ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides = {});
+ReplayResult replaySession(const recordings::Session& recorded,
+                           const std::vector<std::string>& overrides = {});
 
 }  // namespace pav::trainer

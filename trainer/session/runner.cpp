@@ -32,7 +32,7 @@ struct SessionState {
   Latch in_soi, cloud_nonfinite;
   bool sensor_usable = true;
   bool pilot_connected = true;
-  Eigen::Vector3d hold_W;  // where to hover while the pilot's input is lost: where it was lost
+  Eigen::Vector3d hold_W;     // where to hover while the pilot's input is lost: where it was lost
   std::vector<int> touching;  // obstacle ids in contact after the last step (kGroundId for the ground)
   vehicle::Command total;     // held over the physics steps until the next control tick
 };
@@ -76,8 +76,9 @@ avoidance::CloudField fieldFromReading(const avoidance::FieldParams& field, cons
     none.closest_m = std::numeric_limits<double>::infinity();
     return none;
   }
-  return reading.velocities_B.empty() ? avoidance::cloudField(field, reading.points_B, v_WB_B)
-                                      : avoidance::cloudField(field, reading.points_B, v_WB_B, reading.velocities_B);
+  return reading.velocities_B.empty()
+             ? avoidance::cloudField(field, reading.points_B, v_WB_B)
+             : avoidance::cloudField(field, reading.points_B, v_WB_B, reading.velocities_B);
 }
 
 void fillCloudFields(recordings::Frame& f, const avoidance::CloudField& cloud,
@@ -95,11 +96,13 @@ std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& read
   if (reading.valid == usable) return std::nullopt;
   usable = reading.valid;
   if (usable) return SensorChange{ev::kSensorFresh, "cloud age " + std::to_string(reading.age_s) + " s"};
-  if (reading.fault) return SensorChange{ev::kFault, "sensor capture failed: no data until a capture succeeds"};
+  if (reading.fault)
+    return SensorChange{ev::kFault, "sensor capture failed: no data until a capture succeeds"};
   return SensorChange{ev::kSensorStale, "cloud age " + std::to_string(reading.age_s) + " s"};
 }
 
-recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot* pilot, const Sensor& sensor) {
+recordings::Session sessionHeader(const recordings::Scenario& sc, const input::Pilot* pilot,
+                                  const Sensor& sensor) {
   recordings::Session session;
   session.scenario = sc;
   session.sensor = sensor.name();
@@ -148,7 +151,7 @@ recordings::Session runSession(const SessionParts& parts) {
 
       TickData d;
       const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
-      d.reading = parts.sensor.read(tick, t, s);                              // 1 sense
+      d.reading = parts.sensor.read(tick, t, s);                               // 1 sense
       d.cloud = fieldFromReading(sc.field, d.reading, v_WB_B);                 // 2 field
       d.correction = avoidance::convert(sc.converter, d.cloud.force_total_B);  // 3 converter
       f.sensor_valid = d.reading.valid;
@@ -202,7 +205,8 @@ recordings::Session runSession(const SessionParts& parts) {
     events.at(tick + 1, t + dt);
     const auto& now = plant.contactIds();
     for (int id : now) {
-      if (std::find(st.touching.begin(), st.touching.end(), id) != st.touching.end()) continue;  // same episode
+      if (std::find(st.touching.begin(), st.touching.end(), id) != st.touching.end())
+        continue;  // same episode
       const bool ground = id == vehicle::Contact::kGroundId;
       const Eigen::Vector3d& v = plant.state().v_WB_W;
       events.emit(ground ? ev::kGroundContact : ev::kCollision,
@@ -211,7 +215,8 @@ recordings::Session runSession(const SessionParts& parts) {
     }
     st.touching = now;
   }
-  session.summary = recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
+  session.summary =
+      recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
   return session;
 }
 

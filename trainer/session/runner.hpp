@@ -1,7 +1,7 @@
 // The one session runner: `fly`, `experiment`, `replay`, the benchmarks and the tests all tick through it.
 //
-// A session is a fixed physics step (1/physics_hz) and a control tick every physics_hz/control_hz steps; time is
-// the integer tick times dt, never a wall clock. One tick, in this order:
+// A session is a fixed physics step (1/physics_hz) and a control tick every physics_hz/control_hz steps; time
+// is the integer tick times dt, never a wall clock. One tick, in this order:
 //
 //   control phase (on control ticks)
 //     0  components: beforeControl         (e.g. pump input events)
@@ -47,11 +47,11 @@ struct TickContext {
 
 /// What the control phase computed, stage by stage.
 struct TickData {
-  SensorReading reading;                 // 1 sense
-  avoidance::CloudField cloud;           // 2 field
-  avoidance::Correction correction;      // 3 converter
-  input::PilotSample pilot;              // 5 pilot (after the hover-hold substitution)
-  vehicle::Command assist, total;        // 6 sum: assist is the correction when the assist is on
+  SensorReading reading;             // 1 sense
+  avoidance::CloudField cloud;       // 2 field
+  avoidance::Correction correction;  // 3 converter
+  input::PilotSample pilot;          // 5 pilot (after the hover-hold substitution)
+  vehicle::Command assist, total;    // 6 sum: assist is the correction when the assist is on
 };
 
 /// Where components record events: at the current tick, in the session and the journal.
@@ -63,9 +63,9 @@ class EventSink {
   ~EventSink() = default;
 };
 
-/// A part of the session with a say in the tick: a haptic law or sink, traffic, a lesson checker, the live view,
-/// the journal, the pacer. Components run in the order given, at the stages in the header comment. None may
-/// throw inside the tick: degrade and emit an event instead.
+/// A part of the session with a say in the tick: a haptic law or sink, traffic, a lesson checker, the live
+/// view, the journal, the pacer. Components run in the order given, at the stages in the header comment. None
+/// may throw inside the tick: degrade and emit an event instead.
 class SessionComponent {
  public:
   virtual ~SessionComponent() = default;
@@ -96,7 +96,8 @@ struct SensorChange {
   std::string type, detail;
 };
 /// Tracks the sensor's state across ticks (usable starts true): `fault` when a capture failed, `sensor_stale`
-/// when the newest cloud is too old, `sensor_fresh` when data is usable again; nothing while it stays the same.
+/// when the newest cloud is too old, `sensor_fresh` when data is usable again; nothing while it stays the
+/// same.
 std::optional<SensorChange> sensorChange(bool& usable, const SensorReading& reading);
 
 /// The pilot an experiment session names in its header: nobody flies; replay re-runs the experiment.

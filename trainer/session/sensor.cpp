@@ -21,16 +21,18 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
   for (const std::uint32_t k : near_) {
     const WorldObject& obj = world_.objects[k];
     const Eigen::Vector3d* p_W = world_.points_W.data() + obj.points.first;
-    // Its points lie in its box (sampled as centre + u half, |u| <= 1, and rounding keeps order), so the box's
-    // nearest and farthest corners decide for all of them when they are on one side of the range: the same
-    // answer, in floating point too, as each point's own test.
-    const Eigen::Vector3d half = 0.5 * obj.size_m, lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
+    // Its points lie in its box (sampled as centre + u half, |u| <= 1, and rounding keeps order), so the
+    // box's nearest and farthest corners decide for all of them when they are on one side of the range: the
+    // same answer, in floating point too, as each point's own test.
+    const Eigen::Vector3d half = 0.5 * obj.size_m, lo = obj.motion.center_W - half,
+                          hi = obj.motion.center_W + half;
     const Eigen::Vector3d to_lo = lo - s.p_WB, to_hi = hi - s.p_WB;
     const double far2 = to_lo.cwiseAbs().cwiseMax(to_hi.cwiseAbs()).squaredNorm();
     const double near2 = to_lo.cwiseMax(-to_hi).cwiseMax(0.0).squaredNorm();
     if (near2 > r2) continue;
     if (far2 <= r2) {
-      for (std::size_t i = 0; i < obj.points.count; ++i) cloud_B_[n++] = (R_BW * (p_W[i] - s.p_WB)).cast<float>();
+      for (std::size_t i = 0; i < obj.points.count; ++i)
+        cloud_B_[n++] = (R_BW * (p_W[i] - s.p_WB)).cast<float>();
       continue;
     }
     for (std::size_t i = 0; i < obj.points.count; ++i) {

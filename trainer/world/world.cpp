@@ -28,7 +28,8 @@ Eigen::Vector3d samplePoint(Rng& rng, const recordings::ObstacleSpec& o) {
 // The labels are 16 bit: 0 is the sky, 0xFFFF the ground (trainer/render/render.hpp).
 constexpr std::size_t kMaxObjects = 0xFFFE;
 
-double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_W) {
+double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m,
+                     const Eigen::Vector3d& p_W) {
   return ((p_W - center_W).cwiseAbs() - 0.5 * size_m).cwiseMax(0.0).norm();
 }
 
@@ -42,12 +43,12 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
     return Part{Eigen::Vector3d(0.0, y * w, (z - 0.5) * h), Eigen::Vector3d(pd * d, pw * w, ph * h)};
   };
   return {
-      part(-0.16, 0.26, 0.28, 0.6, 0.52),   // right leg
-      part(0.16, 0.26, 0.28, 0.6, 0.52),    // left leg
-      part(0.0, 0.675, 0.64, 0.8, 0.33),    // torso
-      part(-0.41, 0.64, 0.18, 0.5, 0.36),   // right arm
-      part(0.41, 0.64, 0.18, 0.5, 0.36),    // left arm
-      part(0.0, 0.92, 0.3, 0.7, 0.16),      // head and neck
+      part(-0.16, 0.26, 0.28, 0.6, 0.52),  // right leg
+      part(0.16, 0.26, 0.28, 0.6, 0.52),   // left leg
+      part(0.0, 0.675, 0.64, 0.8, 0.33),   // torso
+      part(-0.41, 0.64, 0.18, 0.5, 0.36),  // right arm
+      part(0.41, 0.64, 0.18, 0.5, 0.36),   // left arm
+      part(0.0, 0.92, 0.3, 0.7, 0.16),     // head and neck
   };
 }
 
@@ -137,16 +138,19 @@ void BoxGrid::within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::ui
   out.clear();
   if (boxes_.empty() || !(r_m >= 0.0) || !p_W.allFinite()) return;
   const double x_hi = origin_.x() + nx_ * cell_m_, y_hi = origin_.y() + ny_ * cell_m_;
-  if (p_W.x() + r_m < origin_.x() || p_W.x() - r_m > x_hi || p_W.y() + r_m < origin_.y() || p_W.y() - r_m > y_hi) {
+  if (p_W.x() + r_m < origin_.x() || p_W.x() - r_m > x_hi || p_W.y() + r_m < origin_.y() ||
+      p_W.y() - r_m > y_hi) {
     return;
   }
   const double r2 = r_m * r_m;
   for (int y = cellY(p_W.y() - r_m); y <= cellY(p_W.y() + r_m); ++y) {
     for (int x = cellX(p_W.x() - r_m); x <= cellX(p_W.x() + r_m); ++x) {
-      const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
       for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
         const Aabb& b = boxes_[items_[k]];
-        if ((b.min_W - p_W).cwiseMax(p_W - b.max_W).cwiseMax(0.0).squaredNorm() <= r2) out.push_back(ids_[items_[k]]);
+        if ((b.min_W - p_W).cwiseMax(p_W - b.max_W).cwiseMax(0.0).squaredNorm() <= r2)
+          out.push_back(ids_[items_[k]]);
       }
     }
   }
@@ -157,8 +161,9 @@ void BoxGrid::within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::ui
 
 World buildWorld(const recordings::Scenario& scenario) {
   if (scenario.obstacles.size() > kMaxObjects) {
-    throw recordings::ConfigError("scenario " + scenario.name, "obstacles", std::to_string(scenario.obstacles.size()),
-                                  "at most " + std::to_string(kMaxObjects) + " obstacles (render labels are 16 bit)");
+    throw recordings::ConfigError(
+        "scenario " + scenario.name, "obstacles", std::to_string(scenario.obstacles.size()),
+        "at most " + std::to_string(kMaxObjects) + " obstacles (render labels are 16 bit)");
   }
   World world;
   Rng rng(scenario.seed);
@@ -180,15 +185,19 @@ World buildWorld(const recordings::Scenario& scenario) {
     obj.boxes.first = moving ? world.moving_boxes.size() : world.boxes.size();
     obj.boxes.count = obj.parts.size();
     for (const auto& p : obj.parts) {
-      if (moving) world.moving_boxes.push_back({k, o.id, p.offset_m, p.size_m});
-      else world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
+      if (moving)
+        world.moving_boxes.push_back({k, o.id, p.offset_m, p.size_m});
+      else
+        world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
     }
     obj.points.first = moving ? world.moving_points.size() : world.points_W.size();
     obj.points.count = static_cast<std::size_t>(std::max(o.n_points, 0));
     for (int i = 0; i < o.n_points; ++i) {
       const Eigen::Vector3d p_W = samplePoint(rng, o);
-      if (moving) world.moving_points.push_back({k, p_W - o.center_W});
-      else world.points_W.push_back(p_W);
+      if (moving)
+        world.moving_points.push_back({k, p_W - o.center_W});
+      else
+        world.points_W.push_back(p_W);
     }
     if (!moving) {
       // The grid's box holds the parts and the points alike (the points fill the size box).
@@ -209,7 +218,8 @@ World buildWorld(const recordings::Scenario& scenario) {
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t) {
   std::vector<vehicle::Box> at;
   at.reserve(world.moving_boxes.size());
-  for (const auto& m : world.moving_boxes) at.push_back({m.id, poseAt(world, m.object, t).p_W + m.offset_m, m.size_m});
+  for (const auto& m : world.moving_boxes)
+    at.push_back({m.id, poseAt(world, m.object, t).p_W + m.offset_m, m.size_m});
   return at;
 }
 

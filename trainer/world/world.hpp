@@ -1,7 +1,7 @@
-// The world a scenario describes, compiled: the world's own copy of every obstacle's geometry, look and motion
-// (nothing points back into the scenario), the seeded points the "points" sensor reports, and a grid over the
-// static obstacles, so the queries of a tick (clearance, the points in range, what a camera can see) cost little
-// more in a city of 10 000 buildings than in a street of 100.
+// The world a scenario describes, compiled: the world's own copy of every obstacle's geometry, look and
+// motion (nothing points back into the scenario), the seeded points the "points" sensor reports, and a grid
+// over the static obstacles, so the queries of a tick (clearance, the points in range, what a camera can see)
+// cost little more in a city of 10 000 buildings than in a street of 100.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,8 +28,9 @@ struct Part {
 struct MotionScript {
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
-  std::vector<recordings::Waypoint> waypoints;  // t strictly increasing; held before the first and after the last
-  bool loop = false;                            // repeat the path with period t_last - t_first
+  std::vector<recordings::Waypoint>
+      waypoints;      // t strictly increasing; held before the first and after the last
+  bool loop = false;  // repeat the path with period t_last - t_first
   bool moving() const { return !waypoints.empty() || !velocity_W.isZero(0.0); }
 };
 
@@ -60,14 +61,14 @@ struct WorldObject {
 
 /// A sampled point riding on a moving obstacle.
 struct MovingPoint {
-  std::size_t object = 0;  // index into World::objects
+  std::size_t object = 0;                              // index into World::objects
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // from the obstacle's centre
 };
 
 /// A box of a moving obstacle, for ODE (a kinematic body) and the clearance.
 struct MovingBox {
-  std::size_t object = 0;  // index into World::objects
-  int id = 1;              // the obstacle's id
+  std::size_t object = 0;                              // index into World::objects
+  int id = 1;                                          // the obstacle's id
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // the part's centre from the obstacle's centre
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
 };
@@ -132,8 +133,8 @@ struct ObjectPose {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
 };
 
-/// Where a motion script puts its obstacle at time t: on its waypoints (velocity zero while held at either end,
-/// unless it loops), or along its constant velocity.
+/// Where a motion script puts its obstacle at time t: on its waypoints (velocity zero while held at either
+/// end, unless it loops), or along its constant velocity.
 ObjectPose poseAt(const MotionScript& motion, double t_s);
 /// The one motion lookup of the world: object (an index into world.objects) at time t.
 inline ObjectPose poseAt(const World& world, std::size_t object, double t_s) {
@@ -172,7 +173,8 @@ std::optional<double> BoxGrid::nearest(const Eigen::Vector3d& p_W, Distance&& di
   const int ix = cellX(qx), iy = cellY(qy);
   double best = std::numeric_limits<double>::infinity();
   const auto visit = [&](int x, int y) {
-    const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+    const std::size_t c =
+        static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::uint32_t i = items_[k];
       if (beats(boxes_[i].distance(p_W), best)) continue;

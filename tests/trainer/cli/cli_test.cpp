@@ -28,7 +28,8 @@ Result run(const std::string& args) {
   fs::create_directories(dir);
   // CTest runs test cases in parallel processes: each call gets its own stderr file.
   static int calls = 0;
-  const std::string err = (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
+  const std::string err =
+      (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
   const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err).c_str());
   std::stringstream text;
   text << std::ifstream(err).rdbuf();
@@ -69,15 +70,18 @@ TEST_CASE("bad input: a message naming file, field and value, exit 2, no output 
   const auto missing = run("fly --scenario /nonexistent.json --record " + out);
   CHECK(missing.status == 2);
   CHECK(missing.err.find("/nonexistent.json") != std::string::npos);
-  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --record /nonexistent/dir/x.json")
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR
+            "/assets/scenarios/paper-headon.json --record /nonexistent/dir/x.json")
             .status == 2);
   CHECK(run("fly").status == 2);
-  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration -3").status == 2);
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration -3").status ==
+        2);
 }
 
 TEST_CASE("fly records a session that parses and matches its summary", "[functional]") {
   const auto out = temp("headon.json");
-  const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 12 --record " + out);
+  const auto r = run(
+      "fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 12 --record " + out);
   REQUIRE(r.status == 0);
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
@@ -90,9 +94,10 @@ TEST_CASE("fly records a session that parses and matches its summary", "[functio
 
 TEST_CASE("experiment records optical-frame forces and a plot, --sensor picks the sensor", "[functional]") {
   const auto out = temp("experiment.json"), png = temp("experiment.png");
-  const auto r = run("experiment --scenario " PAV_SOURCE_DIR
-                     "/assets/scenarios/experiment-forward-backward.json --duration 8 --sensor depth --record " +
-                     out + " --plot " + png);
+  const auto r =
+      run("experiment --scenario " PAV_SOURCE_DIR
+          "/assets/scenarios/experiment-forward-backward.json --duration 8 --sensor depth --record " +
+          out + " --plot " + png);
   REQUIRE(r.status == 0);
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
@@ -105,14 +110,17 @@ TEST_CASE("experiment records optical-frame forces and a plot, --sensor picks th
   char magic[4] = {};
   png_in.read(magic, 4);
   CHECK(std::string(magic + 1, 3) == "PNG");
-  CHECK(run("experiment --scenario " PAV_SOURCE_DIR "/assets/scenarios/experiment-up-down.json --sensor sonar")
-            .status == 2);
-  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --sensor sonar").status == 2);
+  CHECK(
+      run("experiment --scenario " PAV_SOURCE_DIR "/assets/scenarios/experiment-up-down.json --sensor sonar")
+          .status == 2);
+  CHECK(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --sensor sonar").status ==
+        2);
 }
 
 TEST_CASE("fly --sensor stereo flies the head-on case through the camera", "[functional]") {
   const auto out = temp("headon_stereo.json");
-  const auto r = run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon-stereo.json --duration 5 --record " +
+  const auto r = run("fly --scenario " PAV_SOURCE_DIR
+                     "/assets/scenarios/paper-headon-stereo.json --duration 5 --record " +
                      out);
   REQUIRE(r.status == 0);
   std::ifstream in(out);
@@ -139,8 +147,9 @@ TEST_CASE("field: the case tool agrees with the field library", "[functional]") 
   CHECK(j["points"][2]["potential"] == 0.0);       // behind: outside the FOV
   CHECK(j["points"][3]["in_soi"] == false);
   CHECK(j["n_in_soi"] == 2);
-  const auto corr = pav::avoidance::convert(pav::avoidance::ConverterParams{},
-                                            Eigen::Vector3d(j["force_total"][0], j["force_total"][1], j["force_total"][2]));
+  const auto corr =
+      pav::avoidance::convert(pav::avoidance::ConverterParams{},
+                              Eigen::Vector3d(j["force_total"][0], j["force_total"][1], j["force_total"][2]));
   CHECK(j["control"][1].get<double>() == Approx(corr.pitch));
   CHECK(j["control"][1].get<double>() < 0.0);  // an obstacle ahead pitches the nose up
 
@@ -155,8 +164,9 @@ TEST_CASE("field --grid writes the Figure 2 potential as CSV and PNG", "[functio
       "fov_v_deg": 360}})");
   const auto csv = temp("fig2.csv"), png = temp("fig2.png");
   // r_m = v^2 / (2 a) = 5 m with v = sqrt(50)
-  REQUIRE(run("field --input " + input + " --grid xy --cells 41 --extent 40 --approach-speed 7.0710678118654755 --csv " +
-              csv + " --png " + png)
+  REQUIRE(run("field --input " + input +
+              " --grid xy --cells 41 --extent 40 --approach-speed 7.0710678118654755 --csv " + csv +
+              " --png " + png)
               .status == 0);
   std::ifstream in(csv);
   std::string line;
@@ -221,12 +231,13 @@ void waitForLines(const std::string& path, std::size_t n) {
 
 }  // namespace
 
-TEST_CASE("kill -9 mid-flight: recover writes a valid aborted session of every flushed frame", "[functional]") {
+TEST_CASE("kill -9 mid-flight: recover writes a valid aborted session of every flushed frame",
+          "[functional]") {
   const auto out = temp("killed.json");
   fs::remove(out);
   fs::remove(out + ".journal");
-  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json", "--record", out,
-                           "--duration", "60", "--pace", "4"});
+  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json",
+                           "--record", out, "--duration", "60", "--pace", "4"});
   waitForLines(out + ".journal", 202);  // the header and 2 s of frames
   ::kill(pid, SIGKILL);
   int status = 0;
@@ -250,8 +261,8 @@ TEST_CASE("kill -9 mid-flight: recover writes a valid aborted session of every f
 TEST_CASE("SIGTERM ends the session cleanly with status aborted", "[functional]") {
   const auto out = temp("terminated.json");
   fs::remove(out);
-  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json", "--record", out,
-                           "--duration", "60", "--pace", "4"});
+  const pid_t pid = spawn({"fly", "--scenario", PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json",
+                           "--record", out, "--duration", "60", "--pace", "4"});
   waitForLines(out + ".journal", 50);
   ::kill(pid, SIGTERM);
   int status = 0;
@@ -268,17 +279,26 @@ TEST_CASE("SIGTERM ends the session cleanly with status aborted", "[functional]"
 
 TEST_CASE("replay, analyze and export from the command line", "[functional]") {
   const auto a = temp("cli_a.json"), b = temp("cli_b.json");
-  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition assist "
-              "--participant P1 --record " + a).status == 0);
-  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --condition none "
-              "--participant P1 --no-assist --record " + b).status == 0);
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR
+              "/assets/scenarios/paper-headon.json --duration 10 --condition assist "
+              "--participant P1 --record " +
+              a)
+              .status == 0);
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR
+              "/assets/scenarios/paper-headon.json --duration 10 --condition none "
+              "--participant P1 --no-assist --record " +
+              b)
+              .status == 0);
   CHECK(run("replay " + a).status == 0);
   const auto flown = temp("cli_flown.json");
-  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json --duration 10 --pilot replay:" + a +
-              " --record " + flown).status == 0);
+  REQUIRE(run("fly --scenario " PAV_SOURCE_DIR
+              "/assets/scenarios/paper-headon.json --duration 10 --pilot replay:" +
+              a + " --record " + flown)
+              .status == 0);
   const auto ja = nlohmann::json::parse(slurp(a)), jf = nlohmann::json::parse(slurp(flown));
   CHECK(jf["header"]["pilot"] == "replay");
-  CHECK(jf["frames"].back()["position"] == ja["frames"].back()["position"]);  // the recorded inputs, the same flight
+  CHECK(jf["frames"].back()["position"] ==
+        ja["frames"].back()["position"]);  // the recorded inputs, the same flight
   const auto whatif = temp("cli_whatif.json");
   CHECK(run("replay " + a + " --set field.mu=40 --record " + whatif).status == 0);
   CHECK(run("replay " + a + " --set field.mu=40").status == 2);  // a what-if must be recorded
@@ -313,8 +333,8 @@ TEST_CASE("bad session files: exit 2, message names file and place, nothing over
   const auto wrong = temp("wrong.json", R"({"header": {"format": "pavtrainer-session", "format_version": 9},
       "frames": [], "events": [], "summary": {}})");
   const auto csv = temp("keep.csv", "precious\n");
-  for (const auto& cmd : {"replay " + truncated, "analyze " + truncated, "export " + truncated + " --csv " + csv,
-                          "replay " + wrong}) {
+  for (const auto& cmd : {"replay " + truncated, "analyze " + truncated,
+                          "export " + truncated + " --csv " + csv, "replay " + wrong}) {
     const auto r = run(cmd);
     INFO(cmd << " -> " << r.err);
     CHECK(r.status == 2);
@@ -335,8 +355,8 @@ TEST_CASE("built-in names: a scenario, a pilot script, a stick configuration, an
   CHECK(run("fly --scenario paper-headon.json --duration 0.5 --pilot script:careless").status == 0);
   const auto fly = run("fly --scenario paper-tailon");
   CHECK(fly.status == 2);
-  CHECK_THAT(fly.err,
-             Catch::Contains("--scenario = paper-tailon") && Catch::Contains("paper-headon, paper-headon-stereo"));
+  CHECK_THAT(fly.err, Catch::Contains("--scenario = paper-tailon") &&
+                          Catch::Contains("paper-headon, paper-headon-stereo"));
   const auto exp = run("experiment --scenario experiment-sideways");
   CHECK(exp.status == 2);
   CHECK_THAT(exp.err, Catch::Contains("experiment-sideways") && Catch::Contains("experiment-up-down"));

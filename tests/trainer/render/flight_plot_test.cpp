@@ -1,5 +1,5 @@
-// writeFlightPlot against an oracle: a session of constant series, decoded with libpng, must have its traces on
-// the rows the documented y ranges put those constants on (panel frames found in the pixels, not assumed).
+// writeFlightPlot against an oracle: a session of constant series, decoded with libpng, must have its traces
+// on the rows the documented y ranges put those constants on (panel frames found in the pixels, not assumed).
 #include "trainer/render/flight_plot.hpp"
 
 #include <png.h>
@@ -25,7 +25,8 @@ struct Image {
   int width = 0, height = 0;
   std::vector<png_byte> rgb;
   Rgb at(int x, int y) const {
-    const auto i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+    const auto i =
+        3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
     return {rgb[i], rgb[i + 1], rgb[i + 2]};
   }
 };
@@ -129,7 +130,8 @@ TEST_CASE("writeFlightPlot draws constant series on the rows their values map to
     f.closest_point_m = 3.2;
     s.frames.push_back(f);
   }
-  const auto path = (fs::temp_directory_path() / ("pav_flight_plot_" + std::to_string(::getpid()) + ".png")).string();
+  const auto path =
+      (fs::temp_directory_path() / ("pav_flight_plot_" + std::to_string(::getpid()) + ".png")).string();
   pav::trainer::writeFlightPlot(s, path);
   const Image img = readPng(path);
   fs::remove(path);
@@ -163,10 +165,13 @@ TEST_CASE("writeFlightPlot names the path it cannot write", "[functional]") {
                       Catch::Contains("/nonexistent-dir/plot.png"));
 }
 
-TEST_CASE("fly --plot writes the flight's PNG, and an unwritable --plot is refused before flying", "[functional]") {
-  const auto png = (fs::temp_directory_path() / ("pav_fly_plot_" + std::to_string(::getpid()) + ".png")).string();
-  const std::string fly = std::string(PAV_TRAINER_EXE) + " fly --scenario " PAV_SOURCE_DIR
-                                                         "/assets/scenarios/paper-headon.json --duration 4 --plot ";
+TEST_CASE("fly --plot writes the flight's PNG, and an unwritable --plot is refused before flying",
+          "[functional]") {
+  const auto png =
+      (fs::temp_directory_path() / ("pav_fly_plot_" + std::to_string(::getpid()) + ".png")).string();
+  const std::string fly = std::string(PAV_TRAINER_EXE) +
+                          " fly --scenario " PAV_SOURCE_DIR
+                          "/assets/scenarios/paper-headon.json --duration 4 --plot ";
   const int ok = std::system((fly + png + " >/dev/null 2>&1").c_str());
   REQUIRE(WIFEXITED(ok));
   REQUIRE(WEXITSTATUS(ok) == 0);

@@ -52,7 +52,8 @@ TEST_CASE("render: the pinhole model holds: a box edge lands on the predicted co
   Renderer r(cam);
   RenderScene scene;
   scene.ground = pav::trainer::GroundStyle::kNone;
-  RenderBox b;  // a thin board, its left edge (world +y) 0.5 m right of the axis at 4 m depth: optical x = +0.5
+  RenderBox
+      b;  // a thin board, its left edge (world +y) 0.5 m right of the axis at 4 m depth: optical x = +0.5
   b.center_W = Eigen::Vector3d(4.005, -2.5, 0.0);
   b.size_m = Eigen::Vector3d(0.01, 4.0, 4.0);
   b.label = 3;
@@ -100,7 +101,8 @@ TEST_CASE("render: textured facades carry texture, plain ones are uniform", "[fu
   CHECK(spread(false) == 0);
 }
 
-TEST_CASE("render: every face of a box is seen from outside, none from behind (back faces culled)", "[functional]") {
+TEST_CASE("render: every face of a box is seen from outside, none from behind (back faces culled)",
+          "[functional]") {
   pav::avoidance::PinholeCamera cam;
   cam.width_px = 64;
   cam.height_px = 48;
@@ -128,7 +130,8 @@ TEST_CASE("render: every face of a box is seen from outside, none from behind (b
       X_WC.translation() = eye;
       EyeImage img;
       r.render(scene, X_WC, img);
-      const std::size_t centre = static_cast<std::size_t>((cam.height_px / 2) * cam.width_px + cam.width_px / 2);
+      const std::size_t centre =
+          static_cast<std::size_t>((cam.height_px / 2) * cam.width_px + cam.width_px / 2);
       INFO("face " << (side > 0 ? "+" : "-") << "xyz"[axis]);
       CHECK(img.labels[centre] == 9);
       CHECK(img.depth_m[centre] == Approx(5.0).margin(1e-3));

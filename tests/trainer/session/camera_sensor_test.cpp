@@ -39,7 +39,8 @@ Scenario figureAhead(pav::recordings::SensorSpec::Type type) {
 
 }  // namespace
 
-TEST_CASE("timed sensor: captures at its rate, delivers after its latency, goes stale past max_age", "[functional]") {
+TEST_CASE("timed sensor: captures at its rate, delivers after its latency, goes stale past max_age",
+          "[functional]") {
   Scenario sc;
   pav::recordings::ObstacleSpec box;
   box.center_W = Eigen::Vector3d(3, 0, 1);
@@ -69,13 +70,15 @@ TEST_CASE("timed sensor: captures at its rate, delivers after its latency, goes 
     sc.sensor.rate_hz = 5.0;  // a capture every 200 ms, each valid for 100 ms
     pav::trainer::TimedPointsSensor slow(sc, world);
     int valid = 0, stale = 0;
-    for (std::int64_t tick = 0; tick < 1000; tick += 5) (slow.read(tick, double(tick) / 1000.0, s).valid ? valid : stale)++;
+    for (std::int64_t tick = 0; tick < 1000; tick += 5)
+      (slow.read(tick, double(tick) / 1000.0, s).valid ? valid : stale)++;
     CHECK(valid > 0);
     CHECK(stale > valid);
   }
 }
 
-TEST_CASE("stereo sensor: a figure ahead is seen where it is, same inputs give the same cloud", "[functional]") {
+TEST_CASE("stereo sensor: a figure ahead is seen where it is, same inputs give the same cloud",
+          "[functional]") {
   const Scenario sc = figureAhead(pav::recordings::SensorSpec::Type::kStereo);
   const auto world = pav::trainer::buildWorld(sc);
   pav::trainer::StereoSensor a(sc, world), b(sc, world);
@@ -139,16 +142,17 @@ TEST_CASE("depth sensor: seeded noise and dropout are repeatable and thin the cl
 }
 
 TEST_CASE("experiment: a figure walking at a stationary sensor pushes along -z optical", "[functional]") {
-  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/experiment-forward-backward.json");
-  sc.duration_s = 8.0;  // the approach
+  auto sc =
+      pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/experiment-forward-backward.json");
+  sc.duration_s = 8.0;                                         // the approach
   sc.sensor.type = pav::recordings::SensorSpec::Type::kDepth;  // fast; the stereo run is the CLI's
   const auto world = pav::trainer::buildWorld(sc);
   const auto sensor = pav::trainer::makeSensor(sc, world);
   const auto session = pav::trainer::runExperiment(sc, world, *sensor);
   const auto st = pav::trainer::experimentStats(session);
   REQUIRE(st.frames_in_soi > 0);
-  CHECK(st.axis[2].f_max < 0.0);            // F_z < 0 whenever the figure is in the SOI
-  CHECK(st.axis[2].dominant_share > 0.9);   // and it is the largest input
+  CHECK(st.axis[2].f_max < 0.0);              // F_z < 0 whenever the figure is in the SOI
+  CHECK(st.axis[2].dominant_share > 0.9);     // and it is the largest input
   CHECK(std::abs(st.axis[0].u_mean) < 0.05);  // roll ~ 0: the figure walks on the axis
   // Optical and body agree: F_C = R_CB F_B, u_z is the pitch input.
   for (const auto& f : session.frames) {
@@ -280,18 +284,21 @@ TEST_CASE("motion compensation: a delayed cloud moved into the body frame of now
       }
       ++compared;
     }
-    INFO((compensate ? "compensated" : "as captured") << ": worst " << worst << " m over " << compared << " readings");
+    INFO((compensate ? "compensated" : "as captured")
+         << ": worst " << worst << " m over " << compared << " readings");
     REQUIRE(compared > 40);
-    if (compensate) CHECK(worst < 1e-4);
-    else CHECK(worst > 0.2);  // at least the 0.2 m flown during the latency, plus the turn
+    if (compensate)
+      CHECK(worst < 1e-4);
+    else
+      CHECK(worst > 0.2);  // at least the 0.2 m flown during the latency, plus the turn
   }
 }
 
 namespace {
 
 // 300 obstacles: 299 static boxes (a wall behind the mover, the rest a block of houses out of view behind the
-// vehicle) and, at index 260, a box moving across the view. With 8-bit labels clamped at 254, the mover shared
-// its label with the boxes after it and took their velocity, zero.
+// vehicle) and, at index 260, a box moving across the view. With 8-bit labels clamped at 254, the mover
+// shared its label with the boxes after it and took their velocity, zero.
 Scenario threeHundred(pav::recordings::SensorSpec::Type type) {
   Scenario sc;
   sc.physics_hz = 1000;
@@ -328,7 +335,8 @@ Scenario threeHundred(pav::recordings::SensorSpec::Type type) {
 
 }  // namespace
 
-TEST_CASE("300 objects: the mover's points carry its true velocity, the wall behind it stands still", "[functional]") {
+TEST_CASE("300 objects: the mover's points carry its true velocity, the wall behind it stands still",
+          "[functional]") {
   for (auto type : {pav::recordings::SensorSpec::Type::kDepth, pav::recordings::SensorSpec::Type::kStereo}) {
     const Scenario sc = threeHundred(type);
     const auto world = pav::trainer::buildWorld(sc);
@@ -350,8 +358,9 @@ TEST_CASE("300 objects: the mover's points carry its true velocity, the wall beh
         wall_still += r.velocities_B[i].isZero(0.0f);
       }
     }
-    INFO(pav::recordings::sensorTypeName(type) << ": " << moving << " of " << on_mover << " on the mover moving, "
-                                               << wall_still << " of " << on_wall << " on the wall still");
+    INFO(pav::recordings::sensorTypeName(type)
+         << ": " << moving << " of " << on_mover << " on the mover moving, " << wall_still << " of "
+         << on_wall << " on the wall still");
     REQUIRE(on_mover > 50);
     REQUIRE(on_wall > 50);
     CHECK(double(moving) / double(on_mover) > 0.95);

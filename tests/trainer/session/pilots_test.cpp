@@ -26,8 +26,8 @@ Result run(const std::string& args) {
   fs::create_directories(dir);
   static int calls = 0;
   const std::string base = (dir / (std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
-  const int rc =
-      std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  const int rc = std::system(
+      (std::string(PAV_TRAINER_EXE) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   std::stringstream out, err;
   out << std::ifstream(base + ".out").rdbuf();
   err << std::ifstream(base + ".err").rdbuf();
@@ -61,9 +61,12 @@ TEST_CASE("the pilot option parses its forms and refuses others", "[unit]") {
 }
 
 TEST_CASE("fly --pilot script: records the scripted pilot and its participant", "[functional]") {
-  const auto out = (fs::temp_directory_path() / "pav_pilots_test" / (std::to_string(::getpid()) + "op.json")).string();
-  const auto r = run(kFly + "--duration 3 --pilot script:" PAV_SOURCE_DIR
-                            "/assets/pilots/operators-airway.json --participant novice --record " + out);
+  const auto out =
+      (fs::temp_directory_path() / "pav_pilots_test" / (std::to_string(::getpid()) + "op.json")).string();
+  const auto r = run(kFly +
+                     "--duration 3 --pilot script:" PAV_SOURCE_DIR
+                     "/assets/pilots/operators-airway.json --participant novice --record " +
+                     out);
   INFO(r.err);
   REQUIRE(r.status == 0);
   std::ifstream in(out);

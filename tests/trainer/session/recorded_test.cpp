@@ -64,7 +64,8 @@ TEST_CASE("runRecorded: the session is written, the journal existed while flying
   CHECK(back.summary.status == "completed");
 }
 
-TEST_CASE("runRecorded without a pilot runs the experiment on the tripod, optical axes recorded", "[functional]") {
+TEST_CASE("runRecorded without a pilot runs the experiment on the tripod, optical axes recorded",
+          "[functional]") {
   auto sc = headon(0.5);
   sc.sensor.rig.rpy_deg.setZero();
   pav::trainer::RecordedRequest rq;

@@ -53,12 +53,14 @@ TEST_CASE("what-if: the same pilot inputs with another mu", "[functional]") {
   CHECK(r.session.overrides == std::vector<std::string>{"field.mu=60"});
   // The recorded inputs are fed back open loop; a stronger field keeps the vehicle further off.
   CHECK(*r.session.summary.metrics.min_separation_m > *s.summary.metrics.min_separation_m);
-  for (std::size_t i = 0; i < s.frames.size(); i += 97) REQUIRE(r.session.frames[i].pilot.pitch_rad == s.frames[i].pilot.pitch_rad);
+  for (std::size_t i = 0; i < s.frames.size(); i += 97)
+    REQUIRE(r.session.frames[i].pilot.pitch_rad == s.frames[i].pilot.pitch_rad);
   REQUIRE_THROWS_AS(pav::trainer::replaySession(s, {"field.mu=-3"}), pav::recordings::ConfigError);
   REQUIRE_THROWS_WITH(pav::trainer::replaySession(s, {"feld.mu=3"}), Catch::Contains("feld"));
 }
 
-TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit from its file", "[functional]") {
+TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit from its file",
+          "[functional]") {
   auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/experiment-left-right.json");
   sc.duration_s = 3.0;
   const auto world = pav::trainer::buildWorld(sc);

@@ -57,7 +57,8 @@ TEST_CASE("without the assist the careless approach hits the cube", "[functional
   CHECK_FALSE(session.summary.climbed_over);
 }
 
-TEST_CASE("a figure walking into the vehicle's path is collided with, and the clearance sees it", "[functional]") {
+TEST_CASE("a figure walking into the vehicle's path is collided with, and the clearance sees it",
+          "[functional]") {
   // Assist off: the careless pilot cruises at 2 m/s along +x at 1 m; a person walks towards it along -x.
   auto sc = headon();
   sc.assist = false;
@@ -100,8 +101,8 @@ TEST_CASE("a person walking at the vehicle: the dynamic field keeps clear where 
   const auto stat = pav::trainer::runSession(sc);
   REQUIRE(dynamic.summary.min_clearance_m);
   REQUIRE(stat.summary.min_clearance_m);
-  INFO("closest: dynamic " << *dynamic.summary.min_clearance_m << " m, static " << *stat.summary.min_clearance_m
-                           << " m");
+  INFO("closest: dynamic " << *dynamic.summary.min_clearance_m << " m, static "
+                           << *stat.summary.min_clearance_m << " m");
   CHECK(dynamic.summary.collisions == 0);
   CHECK(*dynamic.summary.min_clearance_m > 1.0);
   CHECK(*stat.summary.min_clearance_m < *dynamic.summary.min_clearance_m - 0.8);
@@ -128,7 +129,8 @@ TEST_CASE("the world samples its points inside the boxes, seeded", "[unit]") {
   const auto w = pav::trainer::buildWorld(sc);
   REQUIRE(w.points_W.size() == 500);
   const auto& o = sc.obstacles[0];
-  for (const auto& p : w.points_W) REQUIRE(((p - o.center_W).cwiseAbs() - 0.5 * o.size_m).maxCoeff() <= 1e-12);
+  for (const auto& p : w.points_W)
+    REQUIRE(((p - o.center_W).cwiseAbs() - 0.5 * o.size_m).maxCoeff() <= 1e-12);
   sc.obstacles[0].sampling = pav::recordings::ObstacleSpec::Sampling::kSurface;
   for (const auto& p : pav::trainer::buildWorld(sc).points_W) {
     REQUIRE(((p - o.center_W).cwiseAbs() - 0.5 * o.size_m).cwiseAbs().minCoeff() <= 1e-12);  // on a face
@@ -163,7 +165,8 @@ class FlakyPilot : public pav::input::Pilot {
 class StaleSensor : public pav::trainer::Sensor {
  public:
   StaleSensor(const pav::trainer::World& w, double from, double to) : inner_(w), from_(from), to_(to) {}
-  pav::trainer::SensorReading read(std::int64_t tick, double t, const pav::vehicle::VehicleState& s) override {
+  pav::trainer::SensorReading read(std::int64_t tick, double t,
+                                   const pav::vehicle::VehicleState& s) override {
     auto r = inner_.read(tick, t, s);
     if (t >= from_ && t < to_) r.valid = false;
     return r;
@@ -210,7 +213,8 @@ TEST_CASE("a failed capture is no data, recorded as a fault, and the next good o
   FailingCamera sensor(sc, world, 4.0, 5.0);  // inside the SOI: the assist is working
   const auto session = pav::trainer::runSession(sc, world, pilot, sensor);
   const auto at = [&](const char* type) {
-    const auto e = std::find_if(session.events.begin(), session.events.end(), [&](const auto& ev) { return ev.type == type; });
+    const auto e = std::find_if(session.events.begin(), session.events.end(),
+                                [&](const auto& ev) { return ev.type == type; });
     return e == session.events.end() ? -1.0 : e->t_s;
   };
   CHECK(at("fault") == Approx(4.0));
@@ -271,11 +275,12 @@ namespace {
 
 /// A component as a lesson checker or haptic law would be: its own frame field and its own event.
 struct NearWatch final : pav::trainer::SessionComponent {
-  void afterControl(const pav::trainer::TickContext& ctx, const pav::trainer::TickData& d, pav::recordings::Frame& f,
-                    pav::trainer::EventSink& events) override {
+  void afterControl(const pav::trainer::TickContext& ctx, const pav::trainer::TickData& d,
+                    pav::recordings::Frame& f, pav::trainer::EventSink& events) override {
     // Sensed, not ground truth: what the field saw this tick (none for an empty cloud).
     const bool seen = std::isfinite(d.cloud.closest_m);
-    f.extra.push_back({"test.closest_doubled", seen ? std::optional<double>(2.0 * d.cloud.closest_m) : std::nullopt});
+    f.extra.push_back(
+        {"test.closest_doubled", seen ? std::optional<double>(2.0 * d.cloud.closest_m) : std::nullopt});
     if (seen && d.cloud.closest_m < 3.0 && !warned) {
       warned = true;
       warned_tick = ctx.tick;

@@ -1,4 +1,5 @@
-// The points sensor: the static points in range through the world's grid, the moving ones with their velocity.
+// The points sensor: the static points in range through the world's grid, the moving ones with their
+// velocity.
 #include "trainer/session/sensor.hpp"
 
 #include <Eigen/Geometry>
@@ -34,7 +35,8 @@ pav::recordings::Scenario row() {
 
 }  // namespace
 
-TEST_CASE("points sensor: the static points within range in the world's order, every moving point", "[unit]") {
+TEST_CASE("points sensor: the static points within range in the world's order, every moving point",
+          "[unit]") {
   const auto sc = row();
   const auto w = pav::trainer::buildWorld(sc);
   pav::vehicle::VehicleState s;

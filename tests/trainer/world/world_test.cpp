@@ -49,7 +49,8 @@ TEST_CASE("poseAt: constant velocity, waypoints held at both ends, a looping pat
   CHECK(pose.p_W.isApprox(Eigen::Vector3d(2, 2, 1)));
   CHECK(pose.v_W == m.velocity_W);
 
-  m.waypoints = {{1.0, Eigen::Vector3d(0, 0, 0)}, {3.0, Eigen::Vector3d(4, 0, 0)}, {4.0, Eigen::Vector3d(4, 2, 0)}};
+  m.waypoints = {
+      {1.0, Eigen::Vector3d(0, 0, 0)}, {3.0, Eigen::Vector3d(4, 0, 0)}, {4.0, Eigen::Vector3d(4, 2, 0)}};
   pose = pav::trainer::poseAt(m, 0.0);  // held before the first: still
   CHECK(pose.p_W == Eigen::Vector3d(0, 0, 0));
   CHECK(pose.v_W.isZero(0.0));
@@ -99,15 +100,18 @@ TEST_CASE("the world owns its obstacles: it outlives the scenario it was built f
   CHECK(boxes[2].id == 7);
 }
 
-TEST_CASE("labels are 16 bit: 300 obstacles get 300 labels, and past 65534 the scenario is refused", "[unit]") {
+TEST_CASE("labels are 16 bit: 300 obstacles get 300 labels, and past 65534 the scenario is refused",
+          "[unit]") {
   Scenario sc = randomCity(3, 300, 500.0);
   const auto w = pav::trainer::buildWorld(sc);
-  for (std::size_t k = 0; k < w.objects.size(); ++k) REQUIRE(static_cast<std::size_t>(w.objects[k].label) == k + 1);
+  for (std::size_t k = 0; k < w.objects.size(); ++k)
+    REQUIRE(static_cast<std::size_t>(w.objects[k].label) == k + 1);
   sc.obstacles.resize(65535, sc.obstacles.front());
   CHECK_THROWS_AS(pav::trainer::buildWorld(sc), pav::recordings::ConfigError);
 }
 
-TEST_CASE("clearance through the grid is the brute-force nearest surface, exactly, on random cities", "[unit]") {
+TEST_CASE("clearance through the grid is the brute-force nearest surface, exactly, on random cities",
+          "[unit]") {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const int n = seed % 2 ? 400 : 37;
     const double side = seed % 3 ? 2000.0 : 80.0;
@@ -117,7 +121,8 @@ TEST_CASE("clearance through the grid is the brute-force nearest surface, exactl
     for (int q = 0; q < 400; ++q) {
       // Inside the city, on its edge and far outside it, at street level and above the roofs.
       const double spread = q % 4 == 0 ? 5.0 * side : 1.2 * side;
-      const Eigen::Vector3d p(rng.uniform(-spread, spread) + 0.5 * side, rng.uniform(-spread, spread) + 0.5 * side,
+      const Eigen::Vector3d p(rng.uniform(-spread, spread) + 0.5 * side,
+                              rng.uniform(-spread, spread) + 0.5 * side,
                               rng.uniform(0.0, q % 3 ? 20.0 : 200.0));
       const double t = rng.uniform(0.0, 30.0);
       const auto fast = pav::trainer::distanceToObstacles(w, t, p);
@@ -127,7 +132,8 @@ TEST_CASE("clearance through the grid is the brute-force nearest surface, exactl
     }
   }
   // A world without obstacles has no clearance.
-  CHECK_FALSE(pav::trainer::distanceToObstacles(pav::trainer::buildWorld(Scenario{}), 0.0, Eigen::Vector3d::Zero()));
+  CHECK_FALSE(
+      pav::trainer::distanceToObstacles(pav::trainer::buildWorld(Scenario{}), 0.0, Eigen::Vector3d::Zero()));
 }
 
 TEST_CASE("the grid finds every box within a radius, and no other, each once", "[unit]") {
@@ -146,7 +152,8 @@ TEST_CASE("the grid finds every box within a radius, and no other, each once", "
     grid.within(p, r, found);
     std::vector<std::uint32_t> brute;
     for (std::uint32_t i = 0; i < boxes.size(); ++i) {
-      if ((boxes[i].min_W - p).cwiseMax(p - boxes[i].max_W).cwiseMax(0.0).squaredNorm() <= r * r) brute.push_back(i);
+      if ((boxes[i].min_W - p).cwiseMax(p - boxes[i].max_W).cwiseMax(0.0).squaredNorm() <= r * r)
+        brute.push_back(i);
     }
     REQUIRE(found == brute);
     CHECK(std::is_sorted(found.begin(), found.end()));
