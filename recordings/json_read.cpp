@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
-#include <vector>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 namespace pav::recordings::detail {
 
@@ -78,21 +78,24 @@ Json parse(const std::string& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    throw ConfigError(path, "", "", std::filesystem::is_directory(st) ? "is a folder, not a JSON file"
-                                                                      : "is not a regular file");
+    throw ConfigError(
+        path, "", "",
+        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the file");
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > max_bytes) {
-    throw ConfigError(path, "", "", "is " + std::to_string(size) + " bytes, more than the " +
-                                        std::to_string(max_bytes) + " a file of this kind may have");
+    throw ConfigError(path, "", "",
+                      "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+                          " a file of this kind may have");
   }
   try {
     return Json::parse(in, Guard<Json>(path, ""));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte points at the offending character; the message says what was expected.
-    throw ConfigError(path, "", "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + shortened(e.what()));
+    throw ConfigError(path, "", "",
+                      "malformed JSON at byte " + std::to_string(e.byte) + ": " + shortened(e.what()));
   } catch (const nlohmann::json::exception& e) {
     // e.g. a number overflowing a double
     throw ConfigError(path, "", "", std::string("unreadable JSON: ") + shortened(e.what()));
@@ -101,13 +104,16 @@ Json parse(const std::string& path, std::uintmax_t max_bytes) {
 
 }  // namespace
 
-nlohmann::json parseFile(const std::string& path) { return parse<nlohmann::json>(path, kMaxConfigBytes); }
+nlohmann::json parseFile(const std::string& path) {
+  return parse<nlohmann::json>(path, kMaxConfigBytes);
+}
 
 nlohmann::ordered_json parseFileOrdered(const std::string& path) {
   return parse<nlohmann::ordered_json>(path, std::numeric_limits<std::uintmax_t>::max());
 }
 
-nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file, const std::string& where) {
+nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file,
+                                        const std::string& where) {
   return nlohmann::ordered_json::parse(text, Guard<nlohmann::ordered_json>(file, where));
 }
 
@@ -169,7 +175,8 @@ void ObjectReader::integer(const char* key, int& out, int min_value, int max_val
   if (!has(key)) return;
   const auto& v = at(key);
   if (!v.is_number_integer() || v.get<long long>() < min_value || v.get<long long>() > max_value) {
-    fail(key, v, "must be an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
+    fail(key, v,
+         "must be an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
   }
   out = v.get<int>();
 }
@@ -207,7 +214,9 @@ void ObjectReader::vec3(const char* key, Eigen::Vector3d& out, const char* rule)
   }
 }
 
-ObjectReader ObjectReader::child(const char* key) { return ObjectReader(at(key), file_, fieldName(key)); }
+ObjectReader ObjectReader::child(const char* key) {
+  return ObjectReader(at(key), file_, fieldName(key));
+}
 
 void ObjectReader::finish() const {
   for (const auto& [key, value] : j_.items()) {

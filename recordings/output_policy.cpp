@@ -31,12 +31,18 @@ bool sameFile(const std::string& a, const std::string& b) {
 
 std::string kindOf(const fs::file_status& s) {
   switch (s.type()) {
-    case fs::file_type::character: return "a character device";
-    case fs::file_type::block: return "a block device";
-    case fs::file_type::fifo: return "a fifo";
-    case fs::file_type::socket: return "a socket";
-    case fs::file_type::directory: return "a folder";
-    default: return "not a regular file";
+    case fs::file_type::character:
+      return "a character device";
+    case fs::file_type::block:
+      return "a block device";
+    case fs::file_type::fifo:
+      return "a fifo";
+    case fs::file_type::socket:
+      return "a socket";
+    case fs::file_type::directory:
+      return "a folder";
+    default:
+      return "not a regular file";
   }
 }
 
@@ -64,36 +70,41 @@ void checkOne(const std::vector<std::string>& inputs, const OutputFile& o, const
   ::unlink(probe.c_str());
   for (const auto& in : inputs) {
     if (!in.empty() && sameFile(in, path)) {
-      throw ConfigError(path, o.option, path,
-                        "is also an input of this command (" + in + "): it would be replaced; give another path");
+      throw ConfigError(
+          path, o.option, path,
+          "is also an input of this command (" + in + "): it would be replaced; give another path");
     }
   }
 }
 
 }  // namespace
 
-void checkOutputs(const std::vector<std::string>& inputs, const std::vector<OutputFile>& outputs, bool overwrite) {
+void checkOutputs(const std::vector<std::string>& inputs, const std::vector<OutputFile>& outputs,
+                  bool overwrite) {
   std::vector<std::string> taken;  // outputs so far: two outputs on one path would overwrite each other
   for (const auto& o : outputs) {
     if (o.path.empty()) continue;
     checkOne(inputs, o, o.path);
     for (const auto& t : taken) {
       if (sameFile(t, o.path)) {
-        throw ConfigError(o.path, o.option, o.path, "is also another output of this command; give another path");
+        throw ConfigError(o.path, o.option, o.path,
+                          "is also another output of this command; give another path");
       }
     }
     taken.push_back(o.path);
     std::error_code ec;
     if (o.kind != OutputKind::kDerived && fs::exists(o.path, ec) && !overwrite) {
-      throw ConfigError(o.path, o.option, o.path,
-                        "exists already; nothing was overwritten (give --overwrite to replace it, or another path)");
+      throw ConfigError(
+          o.path, o.option, o.path,
+          "exists already; nothing was overwritten (give --overwrite to replace it, or another path)");
     }
     if (o.kind == OutputKind::kSessionWithJournal) {
       const std::string journal = o.path + ".journal";
       checkOne(inputs, {o.option + " (its journal)", journal, o.kind}, journal);
       if (fs::exists(journal, ec) && !overwrite) {
         throw ConfigError(o.path, o.option, o.path,
-                          journal + " exists: a session that did not finish left it; run `pavtrainer recover " +
+                          journal +
+                              " exists: a session that did not finish left it; run `pavtrainer recover " +
                               journal + "` first (or give --overwrite to discard it)");
       }
       taken.push_back(journal);
@@ -113,7 +124,8 @@ void requireReplaceable(const std::string& path) {
   const auto st = fs::symlink_status(path, ec);
   if (ec || !fs::exists(st)) return;
   if (!fs::is_regular_file(st) && !fs::is_symlink(st)) {
-    throw std::runtime_error(path + ": is " + kindOf(st) + ", not a regular file: nothing is written over it");
+    throw std::runtime_error(path + ": is " + kindOf(st) +
+                             ", not a regular file: nothing is written over it");
   }
 }
 

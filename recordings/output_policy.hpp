@@ -7,8 +7,9 @@
 
 namespace pav::recordings {
 
-/// What an output is: derived files (CSV, PNG, tables) are replaced freely; a session is a person's flight and is
-/// kept unless the user says --overwrite; a session written while flying has a journal beside it (PATH.journal).
+/// What an output is: derived files (CSV, PNG, tables) are replaced freely; a session is a person's flight
+/// and is kept unless the user says --overwrite; a session written while flying has a journal beside it
+/// (PATH.journal).
 enum class OutputKind { kDerived, kSession, kSessionWithJournal };
 
 struct OutputFile {
@@ -23,12 +24,14 @@ struct OutputFile {
 ///  - is the same file as an input of the command or as another output (std::filesystem::equivalent when both
 ///    exist, else the weakly canonical paths);
 ///  - is a session that exists, unless overwrite;
-///  - is a flown session whose PATH.journal exists (a crash left it: `pavtrainer recover PATH.journal`), unless
+///  - is a flown session whose PATH.journal exists (a crash left it: `pavtrainer recover PATH.journal`),
+///  unless
 ///    overwrite, which discards that journal.
-void checkOutputs(const std::vector<std::string>& inputs, const std::vector<OutputFile>& outputs, bool overwrite);
+void checkOutputs(const std::vector<std::string>& inputs, const std::vector<OutputFile>& outputs,
+                  bool overwrite);
 
-/// Throws ConfigError unless path names a regular file (following symlinks): a missing path, a folder, a device or
-/// a fifo is refused with its kind named, before a reader sees it.
+/// Throws ConfigError unless path names a regular file (following symlinks): a missing path, a folder, a
+/// device or a fifo is refused with its kind named, before a reader sees it.
 void checkInputFile(const std::string& option, const std::string& path);
 
 /// Throws std::runtime_error if path exists (not following a final symlink) and is not a regular file or a

@@ -10,7 +10,9 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 
 }  // namespace
 
-nlohmann::json vec3Json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec3Json(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 namespace {
 
@@ -29,9 +31,9 @@ void visitVehicle(M& m, V& v) {
   using avoidance::kPositive;
   using avoidance::ParamInfo;
   using avoidance::Range;
-  // Physical ranges, not just signs: ODE aborts (dxNormalize4) on a 1e-300 kg body or a 1e300 m/s^2 gravity, and a
-  // thrust that overflows to inf fails deep in the plant. The bounds hold anything from a 1 g micro drone to a
-  // 10 t lifter; the shipped vehicles sit well inside.
+  // Physical ranges, not just signs: ODE aborts (dxNormalize4) on a 1e-300 kg body or a 1e300 m/s^2 gravity,
+  // and a thrust that overflows to inf fails deep in the plant. The bounds hold anything from a 1 g micro
+  // drone to a 10 t lifter; the shipped vehicles sit well inside.
   v(ParamInfo{"mass", "kg", Range{1e-3, 1e4}}, m.mass_kg);
   v(ParamInfo{"inertia", "kg m^2", Range{1e-8, 1e4}}, m.inertia_kgm2);
   v(ParamInfo{"arm_radius", "m", Range{1e-3, 100.0}}, m.arm_radius_m);
@@ -69,8 +71,8 @@ class ParamReader {
     if (!j.is_array() || j.size() != 3) r_.fail(i.key, j, "must be an array of 3 numbers");
     for (std::size_t k = 0; k < 3; ++k) {
       if (!j[k].is_number() || !i.range.contains(j[k].get<double>())) {
-        throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]", detail::excerpt(j[k]),
-                          rule(i));
+        throw ConfigError(r_.file(), r_.fieldName(i.key) + "[" + std::to_string(k) + "]",
+                          detail::excerpt(j[k]), rule(i));
       }
       v[static_cast<int>(k)] = j[k].get<double>();
     }
@@ -111,7 +113,7 @@ class VehicleCheck : public avoidance::RangeCheck {
   VehicleCheck() : RangeCheck("vehicle") {}
   using RangeCheck::operator();
   void operator()(const avoidance::ParamInfo& i, Degrees<const double> d) const {
-    RangeCheck::operator()(i, d.rad * kDegPerRad);
+    RangeCheck::operator()(i, d.rad* kDegPerRad);
   }
 };
 

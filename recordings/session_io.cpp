@@ -3,10 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -29,7 +29,8 @@ namespace {
 
 template <class J>
 const J& member(const J& j, const char* key, const std::string& file, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw ConfigError(file, where + "." + key, "(missing)", "is required");
+  if (!j.is_object() || !j.contains(key))
+    throw ConfigError(file, where + "." + key, "(missing)", "is required");
   return j.at(key);
 }
 
@@ -51,7 +52,8 @@ double numberOrNull(const J& v, const std::string& file, const std::string& fiel
 template <class J>
 bool boolean(const J& j, const char* key, const std::string& file, const std::string& where) {
   const J& v = member(j, key, file, where);
-  if (!v.is_boolean()) throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be true or false");
+  if (!v.is_boolean())
+    throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be true or false");
   return v.template get<bool>();
 }
 
@@ -65,7 +67,8 @@ std::string text(const J& j, const char* key, const std::string& file, const std
 // A visitor of frame_fields.hpp: each field from its key, with the rules the writer's output satisfies.
 class FrameReader {
  public:
-  FrameReader(const ojson& j, const std::string& file, const std::string& where) : j_(j), file_(file), where_(where) {}
+  FrameReader(const ojson& j, const std::string& file, const std::string& where)
+      : j_(j), file_(file), where_(where) {}
 
   void operator()(const FieldInfo& i, std::int64_t& v) {
     const ojson& x = member(j_, i.key, file_, where_);
@@ -114,7 +117,8 @@ class FrameReader {
     if (!x.is_object()) fail(i, x, "must be an object of {name: number or null}");
     for (const auto& [name, value] : x.items()) {
       const std::string w = field(i) + "." + name;
-      if (!validExtraName(name)) throw ConfigError(file_, w, detail::excerpt(value), "is not a field name ([a-z][a-z0-9_.]*)");
+      if (!validExtraName(name))
+        throw ConfigError(file_, w, detail::excerpt(value), "is not a field name ([a-z][a-z0-9_.]*)");
       std::optional<double> number;
       if (!value.is_null()) number = numberOrNull(value, file_, w);
       extra.push_back({name, number});
@@ -143,7 +147,8 @@ Frame frameFromJson(const ojson& j, const std::string& file, const std::string& 
 
 Event eventFromJson(const ojson& j, const std::string& file, const std::string& where) {
   const ojson& tick = member(j, "tick", file, where);
-  if (!tick.is_number_integer()) throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
+  if (!tick.is_number_integer())
+    throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
   return {tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
 }
@@ -156,8 +161,9 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   }
   const json& version = member(j, "format_version", file, where);
   if (version != kSessionFormatVersion) {
-    throw ConfigError(file, where + ".format_version", detail::excerpt(version),
-                      "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
+    throw ConfigError(
+        file, where + ".format_version", detail::excerpt(version),
+        "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
   }
   s.software_version = text(j, "software_version", file, where);
   s.software_commit = text(j, "software_commit", file, where);
@@ -167,7 +173,8 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   s.scenario_path = text(j, "scenario_path", file, where);
   s.replay_of = text(j, "replay_of", file, where);
   const json& overrides = member(j, "overrides", file, where);
-  if (!overrides.is_array()) throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
+  if (!overrides.is_array())
+    throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
@@ -189,9 +196,9 @@ void checkFrameOrder(const Frame* prev, const Frame& f, const Scenario& sc, cons
   {
     if (f.tick < 0) throw ConfigError(file, where + ".tick", std::to_string(f.tick), "must be >= 0");
     if (prev && f.tick <= prev->tick) {
-      throw ConfigError(file, where + ".tick", std::to_string(f.tick),
-                        "ticks must increase strictly (the frame before has tick " + std::to_string(prev->tick) +
-                            ")");
+      throw ConfigError(
+          file, where + ".tick", std::to_string(f.tick),
+          "ticks must increase strictly (the frame before has tick " + std::to_string(prev->tick) + ")");
     }
     const double expect = static_cast<double>(f.tick) / sc.physics_hz;
     if (!(std::abs(f.t_s - expect) <= 1e-9 * std::max(1.0, std::abs(expect)))) {
@@ -224,14 +231,16 @@ Session readSession(const std::string& path) {
     s.frames.push_back(detail::frameFromJson(frames[i], path, "frames[" + std::to_string(i) + "]"));
   }
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    checkFrameOrder(i ? &s.frames[i - 1] : nullptr, s.frames[i], s.scenario, path, "frames[" + std::to_string(i) + "]");
+    checkFrameOrder(i ? &s.frames[i - 1] : nullptr, s.frames[i], s.scenario, path,
+                    "frames[" + std::to_string(i) + "]");
   }
   for (std::size_t i = 0; i < events.size(); ++i) {
     s.events.push_back(detail::eventFromJson(events[i], path, "events[" + std::to_string(i) + "]"));
   }
   const std::string status = j["summary"].value("status", std::string());
   if (status != "completed" && status != "aborted") {
-    throw ConfigError(path, "summary.status", detail::excerpt(json(status)), "must be \"completed\" or \"aborted\"");
+    throw ConfigError(path, "summary.status", detail::excerpt(json(status)),
+                      "must be \"completed\" or \"aborted\"");
   }
   s.summary = summarize(s.scenario, s.frames, s.events, status);
   return s;
@@ -258,7 +267,9 @@ Journal::Journal(const std::string& path, const Session& session) : path_(path) 
   requireReplaceable(path);
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create the journal: " + std::strerror(errno));
-  buffer_ = json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() + "\n";
+  buffer_ =
+      json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() +
+      "\n";
   flush(true);
 }
 
@@ -331,14 +342,16 @@ Recovery recoverJournal(const std::string& path) {
                           (complete ? "" : ", no newline") + ") is not valid JSON and was dropped";
         break;
       }
-      throw ConfigError(path, where, line.substr(0, 60), "is not a journal line (" + std::string(e.what()) + ")");
+      throw ConfigError(path, where, line.substr(0, 60),
+                        "is not a journal line (" + std::string(e.what()) + ")");
     }
     if (!had_header) {
       if (!j.is_object() || j.value("journal", std::string()) != kJournalFormat) {
         throw ConfigError(path, where, line.substr(0, 60), "is not a pavtrainer journal header");
       }
       if (j.value("version", 0) != 1) {
-        throw ConfigError(path, where + ".version", j.value("version", json()).dump(), "unknown journal version");
+        throw ConfigError(path, where + ".version", j.value("version", json()).dump(),
+                          "unknown journal version");
       }
       detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", rec.session);
       had_header = true;

@@ -5,18 +5,32 @@ include(Catch)
 add_library(pav_catch_main OBJECT main.cpp)
 target_link_libraries(pav_catch_main PUBLIC Catch2::Catch2)
 
-# One executable per source folder, mirroring the tree; CTest sees every TEST_CASE.
+# One executable per source folder, mirroring the tree; CTest sees every TEST_CASE. Catch2 tags become CTest
+# labels (`ctest -L unit`, `ctest -L functional`): Debian's Catch2 v2 cannot label by tag, so each executable is
+# discovered once per tag it has (TAGS, default both; a discovery that finds nothing warns at every build), each
+# discovery listing only its tag's cases. A case with neither tag or both, or a tag its executable does not
+# declare, would be lost or run twice: "catch tags" below fails on it.
+set(PAV_TEST_EXECUTABLES "")
 function(pav_add_tests name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;TAGS" ${ARGN})
+  if(NOT ARG_TAGS)
+    set(ARG_TAGS unit functional)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE pav_catch_main ${ARG_LIBS} pav_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  foreach(tag IN LISTS ARG_TAGS)
+    catch_discover_tests(${name} TEST_SPEC "[${tag}]" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                         PROPERTIES LABELS ${tag})
+  endforeach()
+  # '|' between executables and ',' between tags keep the list one argument of the check below.
+  list(JOIN ARG_TAGS "," tags)
+  set(PAV_TEST_EXECUTABLES "${PAV_TEST_EXECUTABLES}|$<TARGET_FILE:${name}>=${tags}" PARENT_SCOPE)
 endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
-                                     avoidance/potential_grid_test.cpp LIBS pav_avoidance)
+                                     avoidance/potential_grid_test.cpp LIBS pav_avoidance TAGS unit)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
@@ -28,9 +42,10 @@ pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_per
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
                                    trainer/session/replay_test.cpp trainer/session/pilots_test.cpp
                                    trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
-                                   trainer/session/recorded_test.cpp trainer/cli/cli_test.cpp
-                                   trainer/render/flight_plot_test.cpp trainer/render/scene_test.cpp
-                                   trainer/world/world_test.cpp trainer/session/sensor_test.cpp
+                                   trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
+                                   trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
+                                   trainer/render/scene_test.cpp trainer/world/world_test.cpp
+                                   trainer/session/sensor_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
@@ -41,6 +56,7 @@ add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
                                  input/human_operator_test.cpp input/replay_pilot_test.cpp input/joystick_test.cpp
+                                 input/sdl_events_test.cpp
               LIBS pav_input pav_session SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
 # (GCC bug 105329); only the files that include it are exempted.
@@ -48,3 +64,22 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp trainer/session/runner_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
+
+# Every test case carries exactly one of [unit] and [functional] (else the discovery above loses or doubles it).
+add_test(NAME "catch tags: every test case is [unit] or [functional], never both"
+         COMMAND ${CMAKE_COMMAND} "-DEXECUTABLES=${PAV_TEST_EXECUTABLES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tags.cmake)
+set_tests_properties("catch tags: every test case is [unit] or [functional], never both" PROPERTIES LABELS functional)
+
+# The trainer as a user installs it: into a temporary prefix, run from a folder outside the source tree with
+# PAVTRAINER_DATA unset, built-in scenario and pilot script by name. Needs pavtrainer built (scripts/test.sh).
+add_test(NAME "install: the installed trainer flies a built-in scenario by name, away from the source tree"
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties("install: the installed trainer flies a built-in scenario by name, away from the source tree"
+                     PROPERTIES LABELS functional)
+
+# .clang-format is applied: every tracked source is as clang-format writes it (scripts/common.sh installs it).
+find_program(PAV_CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME "format: every tracked C++ source is clang-formatted"
+         COMMAND sh -c "git ls-files '*.cpp' '*.hpp' '*.inl' | xargs ${PAV_CLANG_FORMAT} --dry-run --Werror"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)

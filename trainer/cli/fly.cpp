@@ -7,6 +7,7 @@
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
+#include "trainer/session/assets.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -30,18 +31,24 @@ struct FlyOptions {
   std::optional<double> duration, pace;
   std::string seed;  // text: CLI11 clamps "-1" to 2^64-1, so it is parsed strictly here
   bool no_assist = false;
-  bool overwrite = false;  // replace an existing --record session (and discard its journal)
+  bool overwrite = false;  // replace an existing --record session (and discard its left journal)
   std::string pilot = "cruise";
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
 };
 
-int fly(const FlyOptions& o) {
+int fly(FlyOptions o) {
   using recordings::ConfigError;
+  o.scenario = trainer::resolveDataFile("--scenario", o.scenario, "scenarios");  // a path, or a built-in name
   const auto choice = trainer::parsePilotChoice(o.pilot);
-  std::vector<std::pair<std::string, std::string>> inputs = {
-      {"--scenario", o.scenario}, {"--pilot", choice.file}, {"--stick", o.stick_config}};
+  std::vector<std::pair<std::string, std::string>> inputs = {{"--scenario", o.scenario}};
+  if (choice.kind == trainer::PilotChoice::Kind::kReplay) inputs.emplace_back("--pilot", choice.file);
+  if (choice.kind == trainer::PilotChoice::Kind::kScript) {
+    inputs.emplace_back("--pilot", trainer::resolveDataFile("--pilot script", choice.file, "pilots"));
+  }
+  if (!o.stick_config.empty())
+    inputs.emplace_back("--stick", trainer::resolveDataFile("--stick", o.stick_config, "input"));
   for (const auto& m : o.mappings) inputs.emplace_back("--mappings", m);
   checkFiles(inputs,
              {{"--record", o.record, recordings::OutputKind::kSessionWithJournal},
@@ -55,11 +62,15 @@ int fly(const FlyOptions& o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
-  const auto pilot = trainer::makePilot(choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant});
+  input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
+  const auto pilot = trainer::makePilot(
+      choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
+  trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
 
   trainer::RecordedRequest rq;
   rq.scenario = scenario;
   rq.pilot = pilot.get();
+  rq.components.push_back(&pump_sdl_events);
   rq.record_path = o.record;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
@@ -80,8 +91,10 @@ int fly(const FlyOptions& o) {
 
 Command addFlyCommand(CLI::App& app) {
   auto o = std::make_shared<FlyOptions>();
-  auto* c = app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
-  c->add_option("--scenario", o->scenario, "scenario JSON (assets/scenarios/)")->required();
+  auto* c =
+      app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
+  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)")
+      ->required();
   c->add_option("--record", o->record, "write the session JSON here (journal beside it while flying)");
   c->add_option("--plot", o->plot, "forces, control inputs and position over time as a PNG (Figs 7-9)");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
@@ -90,11 +103,15 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--participant", o->participant,
                 "participant id for the session header; operator scripts: the simulated participant");
   c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
-  c->add_option("--pace", o->pace, "run at this multiple of real time (1 = live); default: as fast as possible");
+  c->add_option("--pace", o->pace,
+                "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
-  c->add_flag("--overwrite", o->overwrite, "replace an existing --record session and discard its left journal");
-  c->add_option("--pilot", o->pilot, "cruise (default) | joystick[:INDEX] | script:FILE | replay:SESSION");
-  c->add_option("--stick", o->stick_config, "stick configuration JSON (axes, deadzone, expo, ...)");
+  c->add_flag("--overwrite", o->overwrite,
+              "replace an existing --record session and discard its left journal");
+  c->add_option("--pilot", o->pilot,
+                "cruise (default) | joystick[:INDEX] | script:FILE|NAME | replay:SESSION");
+  c->add_option("--stick", o->stick_config,
+                "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
   return {c, [o] { return fly(*o); }};
@@ -112,8 +129,9 @@ Command addDevicesCommand(CLI::App& app) {
             if (list.empty()) std::printf("no joystick or gamepad connected\n");
             for (const auto& d : list) {
               std::printf("%d  %s  guid %s  %s  (%d axes, %d buttons, %d hats)\n", d.index, d.name.c_str(),
-                          d.guid.c_str(), d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)",
-                          d.axes, d.buttons, d.hats);
+                          d.guid.c_str(),
+                          d.game_controller ? "gamepad (mapped)" : "joystick (raw axes, no mapping)", d.axes,
+                          d.buttons, d.hats);
             }
             return 0;
           }};

@@ -1,5 +1,7 @@
-// pavtrainer replay, recover: re-fly a session and check it is identical (or a what-if); rebuild a session from
-// the journal a crash left behind.
+// pavtrainer replay, recover: re-fly a session and check it is identical (or a what-if); rebuild a session
+// from the journal a crash left behind.
+#include "trainer/session/replay.hpp"
+
 #include <cstdio>
 #include <filesystem>
 
@@ -7,7 +9,6 @@
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/recorded.hpp"
-#include "trainer/session/replay.hpp"
 
 namespace pav::cli {
 namespace {
@@ -21,9 +22,11 @@ struct ReplayOptions {
 };
 
 int replay(const ReplayOptions& o) {
-  checkFiles({{"session", o.session}}, {{"--record", o.record, recordings::OutputKind::kSession}}, o.overwrite);
+  checkFiles({{"session", o.session}}, {{"--record", o.record, recordings::OutputKind::kSession}},
+             o.overwrite);
   if (!o.sets.empty() && o.record.empty()) {
-    throw ConfigError("(command line)", "--record", "", "is required with --set: the what-if flight is a new session");
+    throw ConfigError("(command line)", "--record", "",
+                      "is required with --set: the what-if flight is a new session");
   }
   const auto recorded = recordings::readSession(o.session);
   auto result = trainer::replaySession(recorded, o.sets);
@@ -39,15 +42,17 @@ int replay(const ReplayOptions& o) {
     return 0;
   }
   if (result.first_divergence) {
-    std::printf("replay DIVERGES after %zu identical frames: first difference at %s\n", result.frames_compared,
-                result.divergence.c_str());
+    std::printf("replay DIVERGES after %zu identical frames: first difference at %s\n",
+                result.frames_compared, result.divergence.c_str());
     return 1;
   }
   if (result.aborted) {
-    std::printf("replay identical: matched all %zu recorded frames bit for bit (session aborted at t = %.3f s)\n",
-                result.frames_compared, result.aborted_at_s);
+    std::printf(
+        "replay identical: matched all %zu recorded frames bit for bit (session aborted at t = %.3f s)\n",
+        result.frames_compared, result.aborted_at_s);
   } else {
-    std::printf("replay identical: %zu of %zu frames bit for bit\n", result.frames_compared, recorded.frames.size());
+    std::printf("replay identical: %zu of %zu frames bit for bit\n", result.frames_compared,
+                recorded.frames.size());
   }
   if (!o.record.empty()) std::printf("recorded     %s\n", o.record.c_str());
   return 0;
@@ -56,14 +61,16 @@ int replay(const ReplayOptions& o) {
 int recover(const std::string& journal, std::string output, bool overwrite) {
   if (output.empty()) {
     const std::string suffix = ".journal";
-    output = journal.size() > suffix.size() && journal.ends_with(suffix) ? journal.substr(0, journal.size() - suffix.size())
-                                                                        : journal + ".recovered.json";
+    output = journal.size() > suffix.size() && journal.ends_with(suffix)
+                 ? journal.substr(0, journal.size() - suffix.size())
+                 : journal + ".recovered.json";
   }
   checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
   const auto rec = recordings::recoverJournal(journal);
   recordings::writeSession(rec.session, output);
   std::printf("recovered    %zu frames and %zu events from %s (%zu lines) -> %s, status aborted\n",
-              rec.session.frames.size(), rec.session.events.size(), journal.c_str(), rec.lines, output.c_str());
+              rec.session.frames.size(), rec.session.events.size(), journal.c_str(), rec.lines,
+              output.c_str());
   if (rec.torn_last_line) std::printf("torn line    %s\n", rec.torn_detail.c_str());
   return 0;
 }
@@ -72,7 +79,8 @@ int recover(const std::string& journal, std::string output, bool overwrite) {
 
 Command addReplayCommand(CLI::App& app) {
   auto o = std::make_shared<ReplayOptions>();
-  auto* c = app.add_subcommand("replay", "re-fly a session from its header and pilot inputs; check it is identical");
+  auto* c = app.add_subcommand("replay",
+                               "re-fly a session from its header and pilot inputs; check it is identical");
   c->add_option("session", o->session, "session JSON")->required();
   c->add_option("--set", o->sets, "what-if: change a scenario parameter, e.g. field.mu=30 (repeatable)");
   c->add_option("--record", o->record, "write the re-flown session here");

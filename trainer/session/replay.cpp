@@ -4,8 +4,8 @@
 #include "recordings/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
-#include "trainer/session/sensor.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
@@ -16,7 +16,8 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
   for (const auto& f : recorded.frames) samples.push_back({f.tick, f.pilot, f.pilot_raw, f.pilot_connected});
   return std::make_unique<input::ReplayPilot>(
       std::move(samples),
-      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid, recorded.input_mapping},
+      input::PilotInfo{recorded.pilot, recorded.input_device_name, recorded.input_device_guid,
+                       recorded.input_mapping},
       input::ReplaySource::kCommand);
 }
 
@@ -24,16 +25,17 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
   ReplayResult out;
-  // An aborted session (Ctrl-C, SIGTERM, a recovered journal) holds frames up to where it stopped: re-fly to that
-  // tick, not the scenario's full duration, and compare what was recorded. The state at a tick does not depend
-  // on the duration (it only bounds the loop).
+  // An aborted session (Ctrl-C, SIGTERM, a recovered journal) holds frames up to where it stopped: re-fly to
+  // that tick, not the scenario's full duration, and compare what was recorded. The state at a tick does not
+  // depend on the duration (it only bounds the loop).
   if (recorded.summary.status == "aborted" && !recorded.frames.empty() && recorded.frames.back().tick > 0) {
     out.aborted = true;
     out.aborted_at_s = recorded.frames.back().t_s;
     scenario.duration_s = static_cast<double>(recorded.frames.back().tick) / scenario.physics_hz;
   }
   const World world = buildWorld(scenario);
-  const auto sensor = makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
+  const auto sensor =
+      makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
   if (recorded.pilot == kExperimentPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
     out.session = runExperiment(scenario, world, *sensor);
@@ -58,7 +60,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   }
   if (a.size() != b.size()) {
     out.first_divergence = std::min(a.size(), b.size());
-    out.divergence = "frame count: recorded " + std::to_string(a.size()) + ", replayed " + std::to_string(b.size());
+    out.divergence =
+        "frame count: recorded " + std::to_string(a.size()) + ", replayed " + std::to_string(b.size());
   }
   return out;
 }

@@ -1,6 +1,6 @@
-// The bad-input and fault corpus of the reliability review (design/reviews/reliability-2026-12-15.md), one row per
-// case class: every row must end with its exit status and a message naming file, field and value, and no row may
-// change an earlier session, the scenario or a crash's journal.
+// The bad-input and fault corpus of the reliability review (design/reviews/reliability-2026-12-15.md), one
+// row per case class: every row must end with its exit status and a message naming file, field and value, and
+// no row may change an earlier session, the scenario or a crash's journal.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,14 +28,16 @@ const fs::path& dir() {
   return d;
 }
 
-std::string at(const std::string& name) { return (dir() / name).string(); }
+std::string at(const std::string& name) {
+  return (dir() / name).string();
+}
 
 Result run(const std::string& args) {
   static int calls = 0;
   const std::string err = at("stderr." + std::to_string(++calls));
   // timeout: a hang (the sensor-rate case) must fail the test, not stall it.
-  const int rc = std::system(("cd " + dir().string() + " && timeout -s KILL 60 " + std::string(PAV_TRAINER_EXE) +
-                              " " + args + " >/dev/null 2>" + err)
+  const int rc = std::system(("cd " + dir().string() + " && timeout -s KILL 60 " +
+                              std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err)
                                  .c_str());
   std::stringstream text;
   text << std::ifstream(err).rdbuf();
@@ -49,9 +51,13 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-void put(const std::string& name, const std::string& text) { std::ofstream(at(name), std::ios::binary) << text; }
+void put(const std::string& name, const std::string& text) {
+  std::ofstream(at(name), std::ios::binary) << text;
+}
 
-json load(const std::string& name) { return json::parse(std::ifstream(at(name))); }
+json load(const std::string& name) {
+  return json::parse(std::ifstream(at(name)));
+}
 
 // A scenario derived from the shipped head-on one by one change.
 void scenario(const std::string& name, const std::function<void(json&)>& change,
@@ -92,11 +98,16 @@ void setUp() {
   scenario("speed_huge.json", [](json& s) { s["pilot"]["speed"] = 1e300; });
   scenario("obstacle_v_huge.json", [](json& s) { s["obstacles"][0]["velocity"] = {1e300, 0, 0}; });
   const char* stereo = PAV_SOURCE_DIR "/assets/scenarios/pedestrian-headon-stereo.json";
-  scenario("rate_huge.json", [](json& s) { s["sensor"]["rate_hz"] = 1e300; }, stereo);
-  scenario("rate_tiny.json", [](json& s) { s["sensor"]["rate_hz"] = 1e-300; }, stereo);
-  scenario("rate_fast.json", [](json& s) { s["sensor"]["rate_hz"] = 1e12; }, stereo);
-  scenario("max_age_huge.json", [](json& s) { s["sensor"]["max_age_s"] = 1e300; }, stereo);
-  scenario("latency_huge.json", [](json& s) { s["sensor"]["latency_s"] = 1e300; }, stereo);
+  scenario(
+      "rate_huge.json", [](json& s) { s["sensor"]["rate_hz"] = 1e300; }, stereo);
+  scenario(
+      "rate_tiny.json", [](json& s) { s["sensor"]["rate_hz"] = 1e-300; }, stereo);
+  scenario(
+      "rate_fast.json", [](json& s) { s["sensor"]["rate_hz"] = 1e12; }, stereo);
+  scenario(
+      "max_age_huge.json", [](json& s) { s["sensor"]["max_age_s"] = 1e300; }, stereo);
+  scenario(
+      "latency_huge.json", [](json& s) { s["sensor"]["latency_s"] = 1e300; }, stereo);
   const std::string deep(100000, '[');
   put("deep_array.json", "{\"vehicle\": " + deep + std::string(100000, ']') + "}");
   std::string nested = "{\"zz\": ";
@@ -140,37 +151,52 @@ struct Case {
 TEST_CASE("bad-input corpus: exit 2 naming file, field and value; nothing earlier lost", "[functional]") {
   setUp();
   const std::string scenario_text = slurp(at("s.json")), base_text = slurp(at("base.json")),
-                    journal_text = slurp(at("crash.json.journal")), existing_text = slurp(at("existing.json"));
+                    journal_text = slurp(at("crash.json.journal")),
+                    existing_text = slurp(at("existing.json"));
   const std::string fly = "fly --duration 1 --scenario ";
   const Case cases[] = {
       // F1, F3: the file policy
-      {"re-run over a crash's journal", fly + "s.json --record crash.json", 2, "pavtrainer recover crash.json.journal"},
-      {"experiment over a crash's journal", "experiment --duration 1 --scenario s.json --record crash.json", 2,
-       "pavtrainer recover"},
-      {"record onto the scenario", fly + "s.json --record s.json", 2, "s.json: --record = s.json: is also an input"},
+      {"re-run over a crash's journal", fly + "s.json --record crash.json", 2,
+       "pavtrainer recover crash.json.journal"},
+      {"experiment over a crash's journal", "experiment --duration 1 --scenario s.json --record crash.json",
+       2, "pavtrainer recover"},
+      {"record onto the scenario", fly + "s.json --record s.json", 2,
+       "s.json: --record = s.json: is also an input"},
       {"record onto the scenario by another name", fly + "s.json --record ./s.json", 2, "is also an input"},
-      {"export onto its session", "export base.json --csv base.json", 2, "--csv = base.json: is also an input"},
-      {"replay onto its session", "replay base.json --set field.mu=30 --record base.json", 2, "is also an input"},
-      {"existing session kept", fly + "s.json --record existing.json", 2, "exists already; nothing was overwritten (give --overwrite"},
-      {"replay --record onto an existing session", "replay base.json --set field.mu=30 --record existing.json", 2,
-       "give --overwrite"},
-      {"recover onto an existing session", "recover crash.json.journal --output existing.json", 2, "--overwrite"},
-      {"record onto a device", fly + "s.json --record /dev/null", 2, "/dev/null: --record = /dev/null: is a character device"},
+      {"export onto its session", "export base.json --csv base.json", 2,
+       "--csv = base.json: is also an input"},
+      {"replay onto its session", "replay base.json --set field.mu=30 --record base.json", 2,
+       "is also an input"},
+      {"existing session kept", fly + "s.json --record existing.json", 2,
+       "exists already; nothing was overwritten (give --overwrite"},
+      {"replay --record onto an existing session",
+       "replay base.json --set field.mu=30 --record existing.json", 2, "give --overwrite"},
+      {"recover onto an existing session", "recover crash.json.journal --output existing.json", 2,
+       "--overwrite"},
+      {"record onto a device", fly + "s.json --record /dev/null", 2,
+       "/dev/null: --record = /dev/null: is a character device"},
       {"record onto a fifo", fly + "s.json --record fifo.json", 2, "is a fifo"},
       {"plot and record on one path", fly + "s.json --record one.json --plot one.json", 2, "another output"},
       {"record into a missing folder", fly + "s.json --record nowhere/x.json", 2, "does not exist"},
       {"record into /proc", fly + "s.json --record /proc/x.json", 2, "/proc/x.json"},
       // F2, F8: extreme physical values
-      {"mass 1e-300", fly + "mass_tiny.json --record o.json", 2, "mass_tiny.json: vehicle.mass = 1e-300: must be in"},
-      {"mass 1e308", fly + "mass_huge.json --record o.json", 2, "mass_huge.json: vehicle.mass = 1e+308: must be in"},
+      {"mass 1e-300", fly + "mass_tiny.json --record o.json", 2,
+       "mass_tiny.json: vehicle.mass = 1e-300: must be in"},
+      {"mass 1e308", fly + "mass_huge.json --record o.json", 2,
+       "mass_huge.json: vehicle.mass = 1e+308: must be in"},
       {"inertia 1e-300", fly + "inertia_tiny.json --record o.json", 2, "vehicle.inertia[0] = 1e-300"},
       {"gravity 1e300", fly + "gravity_huge.json --record o.json", 2, "vehicle.gravity = 1e+300"},
-      {"initial velocity 1e300", fly + "v0_huge.json --record o.json", 2, "vehicle.initial_velocity[0] = 1e+300"},
+      {"initial velocity 1e300", fly + "v0_huge.json --record o.json", 2,
+       "vehicle.initial_velocity[0] = 1e+300"},
       {"pilot speed 1e300", fly + "speed_huge.json --record o.json", 2, "pilot.speed"},
-      {"obstacle velocity 1e300", fly + "obstacle_v_huge.json --record o.json", 2, "obstacles[0].velocity[0] = 1e+300"},
-      {"scenario duration 1e308", "fly --scenario duration_huge.json --record o.json", 2, "duration = 1e+308: must be in"},
-      {"--duration 1e12", "fly --scenario s.json --duration 1e12 --record o.json", 2, "--duration = 1e+12: must be in"},
-      {"--duration 1e300", "fly --scenario s.json --duration 1e300 --record o.json", 2, "--duration = 1e+300"},
+      {"obstacle velocity 1e300", fly + "obstacle_v_huge.json --record o.json", 2,
+       "obstacles[0].velocity[0] = 1e+300"},
+      {"scenario duration 1e308", "fly --scenario duration_huge.json --record o.json", 2,
+       "duration = 1e+308: must be in"},
+      {"--duration 1e12", "fly --scenario s.json --duration 1e12 --record o.json", 2,
+       "--duration = 1e+12: must be in"},
+      {"--duration 1e300", "fly --scenario s.json --duration 1e300 --record o.json", 2,
+       "--duration = 1e+300"},
       // F5, F6: sensor timing
       {"sensor rate 1e300", fly + "rate_huge.json --record o.json", 2, "sensor.rate_hz = 1e+300: must be in"},
       {"sensor rate 1e-300", fly + "rate_tiny.json --record o.json", 2, "sensor.rate_hz = 1e-300"},
@@ -178,19 +204,25 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value; nothing earlie
       {"sensor max age 1e300", fly + "max_age_huge.json --record o.json", 2, "sensor.max_age_s = 1e+300"},
       {"sensor latency 1e300", fly + "latency_huge.json --record o.json", 2, "sensor.latency_s = 1e+300"},
       // F4, F10, F11: JSON files
-      {"deep array in a known key", fly + "deep_array.json --record o.json", 2, "deep_array.json: JSON nested too deep"},
+      {"deep array in a known key", fly + "deep_array.json --record o.json", 2,
+       "deep_array.json: JSON nested too deep"},
       {"deep object in an unknown key", fly + "deep_object.json", 2, "nested too deep"},
       {"deep top level", fly + "deep_top.json", 2, "nested too deep"},
       {"deep field case", "field --input deep_case.json", 2, "deep_case.json: JSON nested too deep"},
-      {"deep pilot script", fly + "s.json --pilot script:deep_pilot.json", 2, "deep_pilot.json: JSON nested too deep"},
+      {"deep pilot script", fly + "s.json --pilot script:deep_pilot.json", 2,
+       "deep_pilot.json: JSON nested too deep"},
       {"deep journal line", "recover deep.journal --output deep_out.json", 2, "deep.journal: line 7"},
-      {"duplicate key mass", fly + "dup_mass.json", 2, "dup_mass.json: vehicle.mass = (given twice): duplicate key"},
+      {"duplicate key mass", fly + "dup_mass.json", 2,
+       "dup_mass.json: vehicle.mass = (given twice): duplicate key"},
       {"duplicate key duration", fly + "dup_duration.json", 2, "duration = (given twice)"},
-      {"unknown key holding a big array", fly + "big_key.json", 2, "zz = [an array of 1000000 values]: unknown key"},
+      {"unknown key holding a big array", fly + "big_key.json", 2,
+       "zz = [an array of 1000000 values]: unknown key"},
       {"scenario is a folder", fly + "folder.json", 2, "folder.json: --scenario = folder.json: is a folder"},
-      {"journal is a folder", "recover folder.journal", 2, "folder.journal: journal = folder.journal: is a folder"},
+      {"journal is a folder", "recover folder.journal", 2,
+       "folder.journal: journal = folder.journal: is a folder"},
       {"mapping file is a folder", "devices --mappings folder.json", 2, "is a folder"},
-      {"missing stick config", fly + "s.json --stick nope.json", 2, "nope.json: --stick = nope.json: does not exist"},
+      {"missing stick config", fly + "s.json --stick nope.json", 2,
+       "nope.json: --stick = nope.json: does not exist"},
       // F11: command-line values
       {"--seed -1", fly + "s.json --seed -1", 2, "--seed = -1: must be an integer"},
       {"--seed 2^64", fly + "s.json --seed 18446744073709551616", 2, "--seed = 18446744073709551616"},
@@ -200,11 +232,13 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value; nothing earlie
       // F9: frame order
       {"export of reversed frames", "export reversed.json --csv e.csv", 2, "reversed.json: frames[1].tick"},
       {"analyze of reversed frames", "analyze reversed.json", 2, "frames[1].tick"},
-      {"swapped frames", "export swapped.json --csv e.csv", 2, "swapped.json: frames[2].tick = 5: ticks must increase"},
+      {"swapped frames", "export swapped.json --csv e.csv", 2,
+       "swapped.json: frames[2].tick = 5: ticks must increase"},
       {"duplicated frame", "analyze duplicated.json", 2, "frames[2].tick"},
       {"negative tick", "replay negative_tick.json", 2, "negative_tick.json: frames[3].tick = -5"},
       {"t not tick / physics_hz", "analyze bad_t.json", 2, "bad_t.json: frames[3].t"},
-      {"recover of swapped journal lines", "recover swapj.json.journal", 2, "swapj.json.journal: line 4.frame.tick = 5"},
+      {"recover of swapped journal lines", "recover swapj.json.journal", 2,
+       "swapj.json.journal: line 4.frame.tick = 5"},
       // the documented correct behaviour
       {"a valid session still reads", "analyze base.json", 0, ""},
   };
@@ -244,8 +278,10 @@ TEST_CASE("replay of an aborted session matches its recorded frames", "[function
   put("aborted.json", s.dump());
   const auto r = run("replay aborted.json");
   CHECK(r.status == 0);
-  std::system(("cd " + dir().string() + " && " + PAV_TRAINER_EXE + " replay aborted.json > replay.txt").c_str());
-  CHECK(slurp(at("replay.txt")).find("matched all 150 recorded frames bit for bit (session aborted at t = 0.745 s)") !=
+  std::system(
+      ("cd " + dir().string() + " && " + PAV_TRAINER_EXE + " replay aborted.json > replay.txt").c_str());
+  CHECK(slurp(at("replay.txt"))
+            .find("matched all 150 recorded frames bit for bit (session aborted at t = 0.745 s)") !=
         std::string::npos);
   // A recovered journal is aborted too.
   REQUIRE(run("recover crash.json.journal").status == 0);
