@@ -25,7 +25,8 @@ nlohmann::json parseFile(const std::string& path);
 nlohmann::ordered_json parseFileOrdered(const std::string& path);
 /// One line of a journal: syntax errors are nlohmann's exceptions (a torn last line), nesting and duplicate
 /// keys a ConfigError naming file and where.
-nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file, const std::string& where);
+nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file,
+                                        const std::string& where);
 
 /// A value for a message: short (at most ~80 characters; a big array or object by its size), never the whole.
 std::string excerpt(const nlohmann::json& value);
