@@ -6,7 +6,7 @@
 
 #include "recordings/config_error.hpp"
 
-// Both come from trainer/CMakeLists.txt: the install layout relative to bin/, and this source tree.
+// Both come from trainer/session/CMakeLists.txt: the install layout relative to bin/, and this source tree.
 #ifndef PAV_INSTALL_DATA_REL
 #define PAV_INSTALL_DATA_REL "../share/pavtrainer"
 #endif

@@ -211,6 +211,7 @@ std::unique_ptr<Sensor> makeSensor(const recordings::Scenario& sc, const World& 
     case recordings::SensorSpec::Type::kDepth:
       return std::make_unique<DepthSensor>(sc, world);
     case recordings::SensorSpec::Type::kPoints:
+      requireVisibleObstacles(sc, "(scenario)");
       break;
   }
   if (sc.sensor.rate_hz > 0.0 || sc.sensor.latency_s > 0.0)

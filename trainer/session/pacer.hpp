@@ -1,4 +1,4 @@
-// Real-time pacing for interactive sessions: the loop's pace hook waits here
+// Real-time pacing for interactive sessions: the Pacing component of trainer/session/recorded.cpp waits here
 // until the wall clock reaches the simulated time. Outside the simulation:
 // nothing it measures feeds back into a tick.
 #pragma once

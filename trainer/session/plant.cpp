@@ -13,7 +13,8 @@ vehicle::VehicleState initialState(const recordings::Scenario& sc) {
 }
 
 OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
-    : world_(world), sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {}
+    : world_(world),
+      sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {}
 
 void OdePlant::step(const vehicle::Command& total, double t_s) {
   // Moving obstacles where their script puts them now, moving on over the step.
@@ -31,6 +32,8 @@ void OdePlant::step(const vehicle::Command& total, double t_s) {
   }
 }
 
-TripodPlant::TripodPlant(const recordings::Scenario& sc) { state_.p_WB = sc.initial_position_W; }
+TripodPlant::TripodPlant(const recordings::Scenario& sc) {
+  state_.p_WB = sc.initial_position_W;
+}
 
 }  // namespace pav::trainer

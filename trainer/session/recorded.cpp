@@ -1,5 +1,7 @@
 #include "trainer/session/recorded.hpp"
 
+#include <signal.h>
+
 #include <chrono>
 #include <csignal>
 #include <ctime>
@@ -20,24 +22,42 @@ extern "C" void onSignal(int sig) {
   g_signal = sig;
 }
 
-/// Installs the handlers for its lifetime and restores the defaults after.
-struct SignalScope {
+/// Installs the handlers for its lifetime and puts back whatever was installed before (a test framework's, a
+/// batch driver's).
+class SignalScope {
+ public:
   SignalScope() {
     g_signal = 0;
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    struct sigaction on {};
+    on.sa_handler = onSignal;
+    sigemptyset(&on.sa_mask);
+    sigaction(SIGINT, &on, &old_int_);
+    sigaction(SIGTERM, &on, &old_term_);
   }
   ~SignalScope() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
   }
   SignalScope(const SignalScope&) = delete;
   SignalScope& operator=(const SignalScope&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
+/// Ends the session at the first control tick after SIGINT / SIGTERM, and remembers which signal ended it
+/// (one arriving after the last tick ends nothing: the session completed).
 class StopOnSignal final : public SessionComponent {
  public:
-  bool wantsStop() override { return g_signal != 0; }
+  bool wantsStop() override {
+    if (g_signal != 0 && stopped_by_ == 0) stopped_by_ = static_cast<int>(g_signal);
+    return stopped_by_ != 0;
+  }
+  int stoppedBy() const { return stopped_by_; }
+
+ private:
+  int stopped_by_ = 0;
 };
 
 /// Every frame and event into the journal as it happens: a crash loses at most the unflushed tail.
@@ -62,18 +82,6 @@ class Pacing final : public SessionComponent {
  private:
   RealTimePacer pacer_;
 };
-
-/// The points sensor sees only the points sampled on obstacles: one with none would be flown into unseen.
-void requireVisibleObstacles(const recordings::Scenario& sc, const std::string& file) {
-  if (sc.sensor.type != recordings::SensorSpec::Type::kPoints) return;
-  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
-    if (sc.obstacles[k].n_points > 0) continue;
-    throw recordings::ConfigError(
-        file.empty() ? "(scenario)" : file, "obstacles[" + std::to_string(k) + "].points", "0",
-        "the points sensor sees only sampled points, so this obstacle would be invisible: "
-        "give it points, or fly it with --sensor stereo or depth");
-  }
-}
 
 }  // namespace
 
@@ -126,7 +134,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   RecordedResult out;
   out.session = rq.pilot ? runSession(sc, world, *rq.pilot, *sensor, components)
                          : runExperiment(sc, world, *sensor, components);
-  out.signal = rq.handle_signals ? static_cast<int>(g_signal) : 0;
+  out.signal = stop.stoppedBy();
   signals.reset();
   if (pacing) {
     out.pace_overruns = pacing->pacer().overruns();

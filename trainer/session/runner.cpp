@@ -147,7 +147,8 @@ recordings::Session runSession(const SessionParts& parts) {
       f.t_s = t;
       f.p_WB = s.p_WB;
       f.v_WB_W = s.v_WB_W;
-      if (parts.pilot) f.rpy_rad = vehicle::eulerRpy(s.q_WB);  // a tripod is level: zeros
+      if (parts.pilot)
+        f.rpy_rad = vehicle::eulerRpy(s.q_WB);  // a tripod records zeros (eulerRpy(identity) gives -0 pitch)
 
       TickData d;
       const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;

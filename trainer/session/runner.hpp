@@ -47,7 +47,7 @@ struct TickContext {
 
 /// What the control phase computed, stage by stage.
 struct TickData {
-  SensorReading reading;             // 1 sense
+  SensorReading reading;             // 1 sense (spans valid until the next read: do not keep them)
   avoidance::CloudField cloud;       // 2 field
   avoidance::Correction correction;  // 3 converter
   input::PilotSample pilot;          // 5 pilot (after the hover-hold substitution)

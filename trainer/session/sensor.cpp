@@ -1,8 +1,23 @@
 #include "trainer/session/sensor.hpp"
 
 #include <Eigen/Geometry>
+#include <string>
+
+#include "recordings/config_error.hpp"
 
 namespace pav::trainer {
+
+void requireVisibleObstacles(const recordings::Scenario& sc, const std::string& file) {
+  // Without the assist nothing acts on the cloud: an unseen obstacle misleads no one.
+  if (sc.sensor.type != recordings::SensorSpec::Type::kPoints || !sc.assist) return;
+  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+    if (sc.obstacles[k].n_points > 0) continue;
+    throw recordings::ConfigError(
+        file.empty() ? "(scenario)" : file, "obstacles[" + std::to_string(k) + "].points", "0",
+        "the points sensor sees only sampled points, so this obstacle would be invisible: "
+        "give it points, or fly it with --sensor stereo or depth");
+  }
+}
 
 SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::VehicleState& s) {
   const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();

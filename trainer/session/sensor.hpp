@@ -38,6 +38,11 @@ class Sensor {
 /// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion): the static ones within
 /// range_m of the vehicle (found through the world's grid, in the world's order), and every point on a moving
 /// obstacle, with its velocity.
+/// The points sensor sees only the points sampled on obstacles: throws ConfigError naming the file and
+/// obstacles[k].points when the scenario's sensor is "points", the assist is on and an obstacle has none (it
+/// would be flown into unseen). makeSensor calls it too.
+void requireVisibleObstacles(const recordings::Scenario& scenario, const std::string& file);
+
 class PointsSensor : public Sensor {
  public:
   /// range_m: the scenario's sensor.far_m (200 m unless it says otherwise).

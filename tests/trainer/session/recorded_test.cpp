@@ -1,7 +1,10 @@
 // The recorded session as fly, experiment and a batch cell run it: journal, stamping, refusal before writing.
 #include "trainer/session/recorded.hpp"
 
+#include <signal.h>
+
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 
 #include "input/cruise_pilot.hpp"
@@ -105,4 +108,56 @@ TEST_CASE("runRecorded refuses an obstacle the points sensor cannot see, before 
   }
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".journal"));
+}
+
+namespace {
+
+/// The person at the keyboard: Ctrl-C once, at a given tick.
+struct CtrlC final : pav::trainer::SessionComponent {
+  explicit CtrlC(std::int64_t at) : at_tick(at) {}
+  void onFrame(const pav::recordings::Frame& f) override {
+    if (f.tick >= at_tick && !sent) {
+      sent = true;
+      std::raise(SIGINT);
+    }
+  }
+  std::int64_t at_tick;
+  bool sent = false;
+};
+
+extern "C" void testHandler(int) {}
+
+}  // namespace
+
+TEST_CASE("runRecorded: Ctrl-C ends the session as aborted, written, journal gone, handlers put back",
+          "[functional]") {
+  struct sigaction mine {};
+  mine.sa_handler = testHandler;
+  sigemptyset(&mine.sa_mask);
+  struct sigaction before {};
+  sigaction(SIGINT, &mine, &before);
+
+  const auto out = scratch("ctrl-c.json");
+  const auto sc = headon(5.0);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  CtrlC person(1000);  // t = 1 s
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.record_path = out.string();
+  rq.components = {&person};
+  const auto result = pav::trainer::runRecorded(rq);
+  CHECK(result.signal == SIGINT);
+  CHECK(result.session.summary.status == "aborted");
+  REQUIRE_FALSE(result.session.frames.empty());
+  CHECK(result.session.frames.back().tick == 1000);  // the tick that saw it is the last one
+  CHECK_FALSE(fs::exists(out.string() + ".journal"));
+  const auto back = pav::recordings::readSession(out.string());
+  CHECK(back.summary.status == "aborted");
+  CHECK(back.frames.size() == result.session.frames.size());
+
+  struct sigaction now {};
+  sigaction(SIGINT, nullptr, &now);
+  CHECK(now.sa_handler == testHandler);  // what was there before, not SIG_DFL
+  sigaction(SIGINT, &before, nullptr);
 }

@@ -80,7 +80,7 @@ TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit
 TEST_CASE("committed fixtures recorded by earlier versions replay bit for bit", "[functional]") {
   // tests/fixtures/sessions/README.md says what each one shows.
   const auto file = GENERATE(as<std::string>{}, "headon-points-3.5s.json", "headon-careless-3.5s.json",
-                             "pedestrian-stereo-1.5s.json");
+                             "pedestrian-stereo-1.5s.json", "experiment-forward-backward-4s.json");
   INFO(file);
   const auto s = pav::recordings::readSession(std::string(PAV_SOURCE_DIR "/tests/fixtures/sessions/") + file);
   REQUIRE(s.frames.size() > 300);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/analysis.hpp"
@@ -334,6 +335,27 @@ TEST_CASE("a component adds a frame field and an event: in the session, the CSV 
 
   // The CSV export has its column, with the value of each frame.
   const std::string csv = pav::recordings::framesCsv(session);
-  const std::string header = csv.substr(0, csv.find('\n'));
-  CHECK(header.find("test.closest_doubled") != std::string::npos);
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream cell_stream(line);
+    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(std::move(cells));
+  }
+  const auto& header = rows.front();
+  const auto column = std::find(header.begin(), header.end(), "test.closest_doubled");
+  REQUIRE(column != header.end());
+  const auto k = static_cast<std::size_t>(column - header.begin());
+  REQUIRE(rows.size() == session.frames.size() + 1);
+  for (std::size_t i = 0; i < session.frames.size(); ++i) {
+    const auto& v = session.frames[i].extra[0].value;
+    INFO("frame " << i << " cell '" << rows[i + 1][k] << "'");
+    REQUIRE(rows[i + 1].size() == header.size());
+    if (v)
+      CHECK(std::stod(rows[i + 1][k]) == Approx(*v).epsilon(1e-12));
+    else
+      CHECK(rows[i + 1][k].empty());
+  }
 }
