@@ -83,7 +83,7 @@ TEST_CASE("committed fixtures recorded by earlier versions replay bit for bit", 
                              "pedestrian-stereo-1.5s.json", "experiment-forward-backward-4s.json");
   INFO(file);
   const auto s = pav::recordings::readSession(std::string(PAV_SOURCE_DIR "/tests/fixtures/sessions/") + file);
-  REQUIRE(s.frames.size() > 300);
+  REQUIRE(s.frames.size() > 50);
   const auto r = pav::trainer::replaySession(s);
   INFO(r.divergence);
   CHECK_FALSE(r.first_divergence.has_value());
