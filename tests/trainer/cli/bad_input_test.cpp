@@ -148,7 +148,7 @@ struct Case {
 
 }  // namespace
 
-TEST_CASE("bad-input corpus: exit 2 naming file, field and value; nothing earlier lost", "[functional]") {
+TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlier lost", "[functional]") {
   setUp();
   const std::string scenario_text = slurp(at("s.json")), base_text = slurp(at("base.json")),
                     journal_text = slurp(at("crash.json.journal")),
