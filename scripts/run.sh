@@ -7,5 +7,6 @@ install_missing
 configure_and_build pavtrainer  # only what it runs: no tests, no benchmarks
 mkdir -p "$ROOT/out"
 cd "$ROOT"
+# The main job's own output: each run replaces the last one (--overwrite), so the command stays idempotent.
 exec "$BUILD_DIR/trainer/pavtrainer" fly --scenario assets/scenarios/paper-headon.json \
-  --record out/paper-headon.json "$@"
+  --record out/paper-headon.json --overwrite "$@"
