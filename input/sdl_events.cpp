@@ -107,10 +107,11 @@ void SdlEventPump::unsubscribe(std::uint64_t id) {
 
 void SdlEventPump::pump() {
   if (entries_.empty()) return;
+  SDL_Event e;
+  if (!SDL_PollEvent(&e)) return;  // most control ticks: nothing queued, nothing copied
   // A handler may subscribe or unsubscribe: deliver to the subscribers as they were when the pump began.
   const auto snapshot = entries_;
-  SDL_Event e;
-  while (SDL_PollEvent(&e)) {
+  do {
     bool wanted = false;
     for (const auto& entry : snapshot) {
       if (!entry->active || !entry->wants(e.type)) continue;
@@ -123,7 +124,7 @@ void SdlEventPump::pump() {
       }
     }
     if (!wanted) ++dropped_;
-  }
+  } while (SDL_PollEvent(&e));
 }
 
 }  // namespace pav::input
