@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string_view>
@@ -373,30 +374,47 @@ class CsvRow {
 
 }  // namespace
 
-std::string framesCsv(const Session& s) {
-  // Rows: a strictly increasing time column (PlotJuggler, pandas indexes).
-  std::vector<const Frame*> rows;
-  double last_t = -std::numeric_limits<double>::infinity();
-  for (const auto& f : s.frames) {
-    if (!(f.t_s > last_t)) continue;
-    last_t = f.t_s;
-    rows.push_back(&f);
-  }
-  CsvLayout layout;
-  CsvScan scan(layout);
-  for (const Frame* f : rows) visitFields(*f, scan);
+struct FramesCsv::Layout : CsvLayout {};
 
-  CsvHeader header(layout);
+FramesCsv::FramesCsv()
+    : layout_(std::make_unique<Layout>()),
+      scan_t_(-std::numeric_limits<double>::infinity()),
+      row_t_(-std::numeric_limits<double>::infinity()) {}
+
+FramesCsv::~FramesCsv() = default;
+
+void FramesCsv::scan(const Frame& f) {
+  // Rows: a strictly increasing time column (PlotJuggler, pandas indexes).
+  if (!(f.t_s > scan_t_)) return;
+  scan_t_ = f.t_s;
+  CsvScan scan(*layout_);
+  visitFields(f, scan);
+}
+
+std::string FramesCsv::header() const {
+  CsvHeader header(*layout_);
   visitTimeFirst(Frame{}, header);
   std::string out;
   for (std::size_t k = 0; k < header.columns.size(); ++k) out.append(k ? "," : "").append(header.columns[k]);
   out += '\n';
-  out.reserve(out.size() + rows.size() * 420);
-  for (const Frame* f : rows) {
-    CsvRow row(layout, out);
-    visitTimeFirst(*f, row);
-    row.endRow();
-  }
+  return out;
+}
+
+bool FramesCsv::row(const Frame& f, std::string& out) {
+  if (!(f.t_s > row_t_)) return false;
+  row_t_ = f.t_s;
+  CsvRow row(*layout_, out);
+  visitTimeFirst(f, row);
+  row.endRow();
+  return true;
+}
+
+std::string framesCsv(const Session& s) {
+  FramesCsv csv;
+  for (const auto& f : s.frames) csv.scan(f);
+  std::string out = csv.header();
+  out.reserve(out.size() + s.frames.size() * 420);
+  for (const auto& f : s.frames) csv.row(f, out);
   return out;
 }
 

@@ -2,6 +2,7 @@
 // as a table, CSV and JSON; frames as wide CSV. Definitions: docs/metrics.md.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -45,5 +46,26 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
 
 /// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN).
 std::string framesCsv(const Session& session);
+
+/// framesCsv in two passes over the frames, for a session too long to hold (`export` streams the file twice):
+/// scan() every frame (the columns: optional fields some frame has, component fields), then header(), then
+/// row() for the same frames in the same order. A frame whose time does not increase is left out of both.
+class FramesCsv {
+ public:
+  FramesCsv();
+  ~FramesCsv();
+  FramesCsv(const FramesCsv&) = delete;
+  FramesCsv& operator=(const FramesCsv&) = delete;
+
+  void scan(const Frame& f);
+  std::string header() const;  // with its newline
+  /// Appends f's row (with its newline) to out; returns false, appending nothing, for a left-out frame.
+  bool row(const Frame& f, std::string& out);
+
+ private:
+  struct Layout;
+  std::unique_ptr<Layout> layout_;
+  double scan_t_, row_t_;
+};
 
 }  // namespace pav::recordings

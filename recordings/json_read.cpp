@@ -17,62 +17,6 @@ std::string shortened(const std::string& text, std::size_t max_chars = 200) {
   return text.substr(0, max_chars) + "... (" + std::to_string(text.size()) + " characters)";
 }
 
-// Checks nesting and duplicate keys while parsing (nlohmann itself lets the last duplicate win and recurses
-// without bound when a value is dumped or destroyed). One set of keys per open container.
-template <class Json>
-class Guard {
- public:
-  Guard(std::string file, std::string where) : file_(std::move(file)), where_(std::move(where)) {}
-  bool operator()(int, nlohmann::json::parse_event_t event, Json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-      case E::array_start:
-        if (depth_ >= kMaxJsonDepth) {
-          throw ConfigError(file_, where_, "(nesting deeper than " + std::to_string(kMaxJsonDepth) + ")",
-                            "JSON nested too deep (at most " + std::to_string(kMaxJsonDepth) + " levels)");
-        }
-        if (levels_.size() <= static_cast<std::size_t>(depth_)) {
-          levels_.emplace_back();
-          names_.emplace_back();
-        }
-        levels_[static_cast<std::size_t>(depth_)].clear();
-        names_[static_cast<std::size_t>(depth_)] = event == E::array_start ? "[]" : "";
-        ++depth_;
-        break;
-      case E::object_end:
-      case E::array_end:
-        --depth_;
-        break;
-      case E::key: {
-        auto& keys = levels_[static_cast<std::size_t>(depth_ - 1)];
-        const auto& key = parsed.template get_ref<const std::string&>();
-        if (!keys.insert(key).second) {
-          std::string field;  // the keys down to this one: "params.mu", "frames[].t"
-          for (int d = 0; d < depth_ - 1; ++d) {
-            const auto& n = names_[static_cast<std::size_t>(d)];
-            field += n == "[]" || field.empty() ? n : "." + n;
-          }
-          field += field.empty() ? key : "." + key;
-          throw ConfigError(file_, where_.empty() ? field : where_ + ": " + field, "(given twice)",
-                            "duplicate key (JSON keys must be unique; nothing is silently overridden)");
-        }
-        names_[static_cast<std::size_t>(depth_ - 1)] = key;
-        break;
-      }
-      case E::value:
-        break;
-    }
-    return true;
-  }
-
- private:
-  std::string file_, where_;
-  int depth_ = 0;
-  std::vector<std::set<std::string>> levels_;
-  std::vector<std::string> names_;  // per open container: its key in the parent ("[]" for an array)
-};
-
 template <class Json>
 Json parse(const std::string& path, std::uintmax_t max_bytes) {
   std::error_code ec;
@@ -91,7 +35,7 @@ Json parse(const std::string& path, std::uintmax_t max_bytes) {
                           " a file of this kind may have");
   }
   try {
-    return Json::parse(in, Guard<Json>(path, ""));
+    return Json::parse(in, ParseGuard(path, ""));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte points at the offending character; the message says what was expected.
     throw ConfigError(path, "", "",
@@ -114,7 +58,7 @@ nlohmann::ordered_json parseFileOrdered(const std::string& path) {
 
 nlohmann::ordered_json parseLineOrdered(const std::string& text, const std::string& file,
                                         const std::string& where) {
-  return nlohmann::ordered_json::parse(text, Guard<nlohmann::ordered_json>(file, where));
+  return nlohmann::ordered_json::parse(text, ParseGuard(file, where));
 }
 
 std::string excerpt(const nlohmann::json& value) {

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "recordings/config_error.hpp"
 
@@ -16,6 +17,70 @@ namespace pav::recordings::detail {
 inline constexpr int kMaxJsonDepth = 64;
 /// A scenario, pilot script, field case or stick configuration beyond this size is refused before parsing.
 inline constexpr std::uintmax_t kMaxConfigBytes = 256u << 20;
+
+/// Checks nesting and duplicate keys while parsing (nlohmann itself lets the last duplicate win and recurses
+/// without bound when a value is dumped or destroyed). One set of keys per open container. A parser callback
+/// (operator()) for DOM parses; open/close/key for a SAX reader (session_io's streaming reader), so both
+/// follow the same rules.
+class ParseGuard {
+ public:
+  ParseGuard(std::string file, std::string where) : file_(std::move(file)), where_(std::move(where)) {}
+  template <class Json>
+  bool operator()(int, nlohmann::json::parse_event_t event, Json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        open(event == E::array_start);
+        break;
+      case E::object_end:
+      case E::array_end:
+        close();
+        break;
+      case E::key:
+        key(parsed.template get_ref<const std::string&>());
+        break;
+      case E::value:
+        break;
+    }
+    return true;
+  }
+  void open(bool array) {
+    if (depth_ >= kMaxJsonDepth) {
+      throw ConfigError(file_, where_, "(nesting deeper than " + std::to_string(kMaxJsonDepth) + ")",
+                        "JSON nested too deep (at most " + std::to_string(kMaxJsonDepth) + " levels)");
+    }
+    if (levels_.size() <= static_cast<std::size_t>(depth_)) {
+      levels_.emplace_back();
+      names_.emplace_back();
+    }
+    levels_[static_cast<std::size_t>(depth_)].clear();
+    names_[static_cast<std::size_t>(depth_)] = array ? "[]" : "";
+    ++depth_;
+  }
+  void close() { --depth_; }
+  void key(const std::string& key) {
+    auto& keys = levels_[static_cast<std::size_t>(depth_ - 1)];
+    if (!keys.insert(key).second) {
+      std::string field;  // the keys down to this one: "params.mu", "frames[].t"
+      for (int d = 0; d < depth_ - 1; ++d) {
+        const auto& n = names_[static_cast<std::size_t>(d)];
+        field += n == "[]" || field.empty() ? n : "." + n;
+      }
+      field += field.empty() ? key : "." + key;
+      throw ConfigError(file_, where_.empty() ? field : where_ + ": " + field, "(given twice)",
+                        "duplicate key (JSON keys must be unique; nothing is silently overridden)");
+    }
+    names_[static_cast<std::size_t>(depth_ - 1)] = key;
+  }
+  int depth() const { return depth_; }
+
+ private:
+  std::string file_, where_;
+  int depth_ = 0;
+  std::vector<std::set<std::string>> levels_;
+  std::vector<std::string> names_;  // per open container: its key in the parent ("[]" for an array)
+};
 
 /// Parses a whole file; a missing file, a folder or special file, malformed JSON, nesting deeper than
 /// kMaxJsonDepth, a duplicate key or a file above kMaxConfigBytes is a ConfigError.

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "recordings/atomic_file.hpp"
 #include "recordings/frame_fields.hpp"
@@ -229,20 +230,77 @@ std::string eventLine(const Event& e) {
 
 }  // namespace detail
 
+namespace {
+
+// The pieces of a session file, shared by sessionJson and SessionWriter so both give the same bytes. One
+// frame and one event per line: the file stays greppable and diffable.
+std::string headText(const Session& s) {
+  return "{\n\"header\": " + detail::headerJson(s).dump(1) + ",\n\"frames\": [";
+}
+const char* separator(std::size_t index) {
+  return index ? ",\n" : "\n";
+}
+constexpr const char* kFramesToEvents = "\n],\n\"events\": [";
+std::string tailText(const Summary& summary) {
+  return "\n],\n\"summary\": " + summaryJson(summary).dump(1) + "\n}\n";
+}
+
+}  // namespace
+
 std::string sessionJson(const Session& s) {
-  const json header = detail::headerJson(s);
-  // One frame and one event per line: the file stays greppable and diffable.
-  std::string out = "{\n\"header\": " + header.dump(1) + ",\n\"frames\": [";
+  std::string out = headText(s);
   out.reserve(out.size() + 1024 * s.frames.size());  // ~940 bytes a frame: one allocation
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    out += i ? ",\n" : "\n";
+    out += separator(i);
     appendFrame(out, s.frames[i]);
   }
-  out += "\n],\n\"events\": [";
-  for (std::size_t i = 0; i < s.events.size(); ++i)
-    out += (i ? ",\n" : "\n") + detail::eventLine(s.events[i]);
-  out += "\n],\n\"summary\": " + summaryJson(s.summary).dump(1) + "\n}\n";
+  out += kFramesToEvents;
+  for (std::size_t i = 0; i < s.events.size(); ++i) out += separator(i) + detail::eventLine(s.events[i]);
+  out += tailText(s.summary);
   return out;
+}
+
+SessionWriter::SessionWriter(const std::string& path, const Session& header)
+    : file_(std::make_unique<AtomicFileWriter>(path)), buffer_(headText(header)) {}
+
+SessionWriter::~SessionWriter() = default;  // file_ removes its temporary file unless committed
+
+void SessionWriter::maybeFlush() {
+  // Written in blocks of about 1 MiB: few system calls, and memory that does not grow with the session.
+  if (buffer_.size() < (1u << 20)) return;
+  file_->write(buffer_);
+  buffer_.clear();
+}
+
+void SessionWriter::frame(const Frame& f) {
+  if (in_events_) throw std::logic_error(file_->path() + ": a frame after the events");
+  buffer_ += separator(frames_++);
+  appendFrame(buffer_, f);
+  maybeFlush();
+}
+
+void SessionWriter::frameText(std::string_view text) {
+  if (in_events_) throw std::logic_error(file_->path() + ": a frame after the events");
+  buffer_ += separator(frames_++);
+  buffer_ += text;
+  maybeFlush();
+}
+
+void SessionWriter::event(const Event& e) {
+  if (!in_events_) buffer_ += kFramesToEvents;
+  in_events_ = true;
+  buffer_ += separator(events_++);
+  buffer_ += detail::eventLine(e);
+  maybeFlush();
+}
+
+void SessionWriter::finish(const Summary& summary) {
+  if (!in_events_) buffer_ += kFramesToEvents;
+  in_events_ = true;
+  buffer_ += tailText(summary);
+  file_->write(buffer_);
+  buffer_.clear();
+  file_->commit();
 }
 
 std::string frameText(const Frame& f) {
@@ -273,7 +331,10 @@ bool validExtraName(std::string_view name) {
 }
 
 void writeSession(const Session& session, const std::string& path) {
-  writeFileAtomically(path, sessionJson(session));
+  SessionWriter out(path, session);  // in pieces: no second copy of the frames as one string
+  for (const auto& f : session.frames) out.frame(f);
+  for (const auto& e : session.events) out.event(e);
+  out.finish(session.summary);
 }
 
 }  // namespace pav::recordings

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -148,6 +149,37 @@ void writeSession(const Session& session, const std::string& path);
 
 /// The session as JSON text (what writeSession writes).
 std::string sessionJson(const Session& session);
+
+class AtomicFileWriter;
+
+/// Writes a session file piece by piece, with memory that does not grow with the session's length: the
+/// header when constructed, then every frame, then every event, then the summary by finish(), which makes the
+/// file appear atomically (a temporary file beside it, fsync, rename, like writeSession). The bytes are those
+/// of sessionJson for the same session. Destroyed before finish() (an error, a bad journal line), it leaves
+/// nothing behind. Throws std::runtime_error naming the path when the file cannot be written,
+/// std::logic_error for a frame after an event.
+class SessionWriter {
+ public:
+  /// header: the session's header fields (frames, events and summary are not read).
+  SessionWriter(const std::string& path, const Session& header);
+  ~SessionWriter();
+  SessionWriter(const SessionWriter&) = delete;
+  SessionWriter& operator=(const SessionWriter&) = delete;
+
+  void frame(const Frame& f);
+  /// A frame already in its file form (frameText, a journal's frame line), copied as it is.
+  void frameText(std::string_view text);
+  void event(const Event& e);
+  void finish(const Summary& summary);
+  std::size_t frames() const { return frames_; }
+
+ private:
+  void maybeFlush();
+  std::unique_ptr<AtomicFileWriter> file_;
+  std::string buffer_;
+  std::size_t frames_ = 0, events_ = 0;
+  bool in_events_ = false;
+};
 
 /// One frame as the session file and the journal write it: a single line of JSON, no newline.
 std::string frameText(const Frame& frame);

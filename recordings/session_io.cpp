@@ -7,7 +7,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,6 +19,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/output_policy.hpp"
 #include "recordings/params_json.hpp"
+#include "recordings/running_summary.hpp"
 #include "recordings/session_json.hpp"
 
 namespace pav::recordings {
@@ -214,36 +217,269 @@ void checkFrameOrder(const Frame* prev, const Frame& f, const Scenario& sc, cons
 
 }  // namespace
 
+namespace {
+
+// A SAX handler for nlohmann::ordered_json::sax_parse: the top level, the header and the summary as small
+// DOMs, each frame and event as its own DOM, handed over and dropped as soon as it is complete.
+class SessionSax {
+ public:
+  using number_integer_t = ojson::number_integer_t;
+  using number_unsigned_t = ojson::number_unsigned_t;
+  using number_float_t = ojson::number_float_t;
+  using string_t = ojson::string_t;
+  using binary_t = ojson::binary_t;
+
+  SessionSax(const std::string& path, SessionVisitor& v) : path_(path), visitor_(v), guard_(path, "") {}
+
+  bool null() { return value(ojson(nullptr)); }
+  bool boolean(bool v) { return value(ojson(v)); }
+  bool number_integer(number_integer_t v) { return value(ojson(v)); }
+  bool number_unsigned(number_unsigned_t v) { return value(ojson(v)); }
+  bool number_float(number_float_t v, const string_t&) { return value(ojson(v)); }
+  bool string(string_t& v) { return value(ojson(std::move(v))); }
+  bool binary(binary_t&) { return value(ojson()); }  // never in JSON text
+
+  bool start_object(std::size_t) { return open(false); }
+  bool start_array(std::size_t) { return open(true); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool key(string_t& k) {
+    guard_.key(k);
+    if (guard_.depth() == 1) {
+      top_key_ = k;
+      section_ = k == "header"    ? Section::kHeader
+                 : k == "frames"  ? Section::kFrames
+                 : k == "events"  ? Section::kEvents
+                 : k == "summary" ? Section::kSummary
+                                  : Section::kOther;  // unknown top-level keys are skipped
+      seen(section_);
+    } else if (capturing_) {
+      key_ = std::move(k);
+    }
+    return true;
+  }
+
+  bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& e) {
+    std::string what = e.what();
+    if (what.size() > 200) what = what.substr(0, 200) + "...";
+    throw ConfigError(path_, "", "", "malformed JSON at byte " + std::to_string(byte) + ": " + what);
+  }
+
+  void finish() {
+    for (const auto& [flag, key] : {std::pair{has_header_, "header"}, std::pair{has_frames_, "frames"},
+                                    std::pair{has_events_, "events"}, std::pair{has_summary_, "summary"}}) {
+      if (!flag) throw ConfigError(path_, key, "(missing)", "is required: not a complete session");
+    }
+    if (status_ != "completed" && status_ != "aborted") {
+      throw ConfigError(path_, "summary.status", detail::excerpt(json(status_)),
+                        "must be \"completed\" or \"aborted\"");
+    }
+    visitor_.status(status_);
+  }
+
+ private:
+  enum class Section { kNone, kHeader, kFrames, kEvents, kSummary, kOther };
+
+  void seen(Section s) {
+    if (s == Section::kHeader) has_header_ = true;
+    if (s == Section::kFrames) has_frames_ = true;
+    if (s == Section::kEvents) has_events_ = true;
+    if (s == Section::kSummary) has_summary_ = true;
+    if ((s == Section::kFrames || s == Section::kEvents) && !header_done_) {
+      throw ConfigError(path_, top_key_, "(before the header)",
+                        "the header must come first (as pavtrainer writes it): frames and events are read "
+                        "one at a time against it");
+    }
+  }
+
+  // Depth of the values that are captured whole: 1 for the header and summary, 2 for a frame or an event.
+  int captureDepth() const { return section_ == Section::kFrames || section_ == Section::kEvents ? 2 : 1; }
+  bool wanted() const { return section_ != Section::kOther && section_ != Section::kNone; }
+
+  bool open(bool array) {
+    const int depth = guard_.depth();  // before this container
+    guard_.open(array);
+    if (depth == 0) {
+      if (array) throw ConfigError(path_, "(top level)", "[an array]", "is not a session object");
+      return true;
+    }
+    if (depth == 1 && (section_ == Section::kFrames || section_ == Section::kEvents)) {
+      if (!array) throw ConfigError(path_, top_key_, "{an object}", "must be an array");
+      return true;
+    }
+    if (!capturing_ && depth == captureDepth() && wanted()) {
+      capturing_ = true;
+      root_ = array ? ojson::array() : ojson::object();
+      stack_.assign(1, &root_);
+      return true;
+    }
+    if (capturing_) {
+      ojson child = array ? ojson::array() : ojson::object();
+      ojson& parent = *stack_.back();
+      ojson* at;
+      if (parent.is_array()) {
+        parent.push_back(std::move(child));
+        at = &parent.back();
+      } else {
+        at = &(parent[key_] = std::move(child));
+      }
+      stack_.push_back(at);
+    }
+    return true;
+  }
+
+  bool close() {
+    guard_.close();
+    if (capturing_) {
+      stack_.pop_back();
+      if (stack_.empty()) complete();
+    }
+    return true;
+  }
+
+  bool value(ojson v) {
+    const int depth = guard_.depth();
+    if (depth == 0) throw ConfigError(path_, "(top level)", detail::excerpt(v), "is not a session object");
+    if (capturing_) {
+      ojson& parent = *stack_.back();
+      if (parent.is_array())
+        parent.push_back(std::move(v));
+      else
+        parent[key_] = std::move(v);
+      return true;
+    }
+    if (depth == 1 && (section_ == Section::kFrames || section_ == Section::kEvents))
+      throw ConfigError(path_, top_key_, detail::excerpt(v), "must be an array");
+    if (depth == captureDepth() && wanted()) {
+      root_ = std::move(v);
+      complete();
+    }
+    return true;
+  }
+
+  // A captured value is whole: hand it over.
+  void complete() {
+    capturing_ = false;
+    stack_.clear();
+    switch (section_) {
+      case Section::kHeader: {
+        Session header;
+        detail::headerFromJson(json(root_), path_, "header", header);
+        scenario_ = header.scenario;
+        header_done_ = true;
+        visitor_.header(header);
+        break;
+      }
+      case Section::kFrames: {
+        const std::string where = "frames[" + std::to_string(n_frames_++) + "]";
+        Frame f = detail::frameFromJson(root_, path_, where);
+        checkFrameOrder(prev_ ? &*prev_ : nullptr, f, scenario_, path_, where);
+        visitor_.frame(f);
+        prev_ = std::move(f);
+        break;
+      }
+      case Section::kEvents:
+        visitor_.event(detail::eventFromJson(root_, path_, "events[" + std::to_string(n_events_++) + "]"));
+        break;
+      case Section::kSummary:
+        status_ = root_.is_object() && root_.contains("status") && root_["status"].is_string()
+                      ? root_["status"].get<std::string>()
+                      : std::string();
+        break;
+      default:
+        break;
+    }
+    root_ = ojson();
+  }
+
+  const std::string& path_;
+  SessionVisitor& visitor_;
+  detail::ParseGuard guard_;
+  Section section_ = Section::kNone;
+  std::string top_key_, key_;
+  bool capturing_ = false;
+  ojson root_;
+  std::vector<ojson*> stack_;  // the open containers of the captured value
+  bool has_header_ = false, has_frames_ = false, has_events_ = false, has_summary_ = false;
+  bool header_done_ = false;
+  Scenario scenario_;
+  std::optional<Frame> prev_;
+  std::size_t n_frames_ = 0, n_events_ = 0;
+  std::string status_;
+};
+
+// Everything into one Session (readSession).
+class CollectSession final : public SessionVisitor {
+ public:
+  explicit CollectSession(Session& s) : s_(s) {}
+  void header(const Session& h) override { s_ = h; }
+  void frame(const Frame& f) override { s_.frames.push_back(f); }
+  void event(const Event& e) override { s_.events.push_back(e); }
+  void status(const std::string& status) override { status_ = status; }
+  std::string status_;
+
+ private:
+  Session& s_;
+};
+
+}  // namespace
+
+void readSession(const std::string& path, SessionVisitor& visitor) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw ConfigError(
+        path, "", "",
+        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "", "cannot open the file");
+  SessionSax sax(path, visitor);
+  try {
+    ojson::sax_parse(in, &sax);
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number overflowing a double
+    std::string what = e.what();
+    if (what.size() > 200) what = what.substr(0, 200) + "...";
+    throw ConfigError(path, "", "", "unreadable JSON: " + what);
+  }
+  sax.finish();
+}
+
 Session readSession(const std::string& path) {
-  const ojson j = detail::parseFileOrdered(path);  // ordered: a frame's extra fields keep their order
   Session s;
-  if (!j.is_object()) throw ConfigError(path, "(top level)", detail::excerpt(j), "is not a session object");
-  for (const char* key : {"header", "frames", "events", "summary"}) {
-    if (!j.contains(key)) throw ConfigError(path, key, "(missing)", "is required: not a complete session");
-  }
-  detail::headerFromJson(json(j["header"]), path, "header", s);
-  const ojson& frames = j["frames"];
-  const ojson& events = j["events"];
-  if (!frames.is_array()) throw ConfigError(path, "frames", detail::excerpt(frames), "must be an array");
-  if (!events.is_array()) throw ConfigError(path, "events", detail::excerpt(events), "must be an array");
-  s.frames.reserve(frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    s.frames.push_back(detail::frameFromJson(frames[i], path, "frames[" + std::to_string(i) + "]"));
-  }
-  for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    checkFrameOrder(i ? &s.frames[i - 1] : nullptr, s.frames[i], s.scenario, path,
-                    "frames[" + std::to_string(i) + "]");
-  }
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    s.events.push_back(detail::eventFromJson(events[i], path, "events[" + std::to_string(i) + "]"));
-  }
-  const std::string status = j["summary"].value("status", std::string());
-  if (status != "completed" && status != "aborted") {
-    throw ConfigError(path, "summary.status", detail::excerpt(json(status)),
-                      "must be \"completed\" or \"aborted\"");
-  }
-  s.summary = summarize(s.scenario, s.frames, s.events, status);
+  CollectSession collect(s);
+  readSession(path, collect);
+  s.summary = summarize(s.scenario, s.frames, s.events, collect.status_);
   return s;
+}
+
+void writeSessionFromJournal(const Session& session, const std::string& journal_path, const std::string& path,
+                             std::size_t expected_frames) {
+  std::ifstream in(journal_path, std::ios::binary);
+  if (!in) throw std::runtime_error(journal_path + ": cannot open the journal");
+  SessionWriter out(path, session);
+  constexpr std::string_view kFrame = "{\"frame\":", kEvent = "{\"event\":";
+  std::string line;
+  std::size_t n = 0;
+  for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
+    if (line_no == 1) continue;  // the header: the session's own is written
+    const std::string_view l(line);
+    if (l.starts_with(kFrame) && l.ends_with('}')) {
+      out.frameText(l.substr(kFrame.size(), l.size() - kFrame.size() - 1));
+      ++n;
+    } else if (!l.starts_with(kEvent)) {
+      throw std::runtime_error(journal_path + ": line " + std::to_string(line_no) +
+                               " is neither a frame nor an event; the journal is kept");
+    }
+  }
+  if (n != expected_frames) {
+    throw std::runtime_error(journal_path + ": holds " + std::to_string(n) + " frames, the session has " +
+                             std::to_string(expected_frames) + "; the journal is kept");
+  }
+  for (const auto& e : session.events) out.event(e);
+  out.finish(session.summary);
 }
 
 // ---- journal ----------------------------------------------------------------
@@ -321,12 +557,34 @@ void Journal::finishAndRemove() {
   ::unlink(path_.c_str());
 }
 
-Recovery recoverJournal(const std::string& path) {
+namespace {
+
+// What a journal holds, line by line (recoverJournal, recoverJournalTo).
+class JournalVisitor {
+ public:
+  virtual void header(const Session& header) = 0;
+  virtual void frame(const Frame& f) = 0;
+  virtual void event(const Event& e) = 0;
+
+ protected:
+  ~JournalVisitor() = default;
+};
+
+struct JournalRead {
+  std::size_t lines = 0;  // header included
+  bool torn_last_line = false;
+  std::string torn_detail;
+};
+
+// One line in memory at a time; frames checked in order against the header's rates.
+JournalRead readJournal(const std::string& path, JournalVisitor& visitor) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the journal");
-  Recovery rec;
+  JournalRead rec;
   std::string line;
   bool had_header = false;
+  Scenario scenario;
+  std::optional<Frame> prev;
   while (std::getline(in, line)) {
     ++rec.lines;
     const bool last = in.peek() == std::char_traits<char>::eof();
@@ -343,32 +601,99 @@ Recovery recoverJournal(const std::string& path) {
         break;
       }
       throw ConfigError(path, where, line.substr(0, 60),
-                        "is not a journal line (" + std::string(e.what()) + ")");
+                        "is not a journal line (" + std::string(e.what()).substr(0, 200) + ")");
     }
     if (!had_header) {
       if (!j.is_object() || j.value("journal", std::string()) != kJournalFormat) {
         throw ConfigError(path, where, line.substr(0, 60), "is not a pavtrainer journal header");
       }
       if (j.value("version", 0) != 1) {
-        throw ConfigError(path, where + ".version", j.value("version", json()).dump(),
+        throw ConfigError(path, where + ".version", detail::excerpt(j.value("version", ojson())),
                           "unknown journal version");
       }
-      detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", rec.session);
+      Session header;
+      detail::headerFromJson(json(j.value("header", ojson())), path, where + ".header", header);
+      scenario = header.scenario;
       had_header = true;
+      visitor.header(header);
     } else if (j.is_object() && j.contains("frame")) {
-      auto& fr = rec.session.frames;
-      fr.push_back(detail::frameFromJson(j["frame"], path, where + ".frame"));
-      checkFrameOrder(fr.size() > 1 ? &fr[fr.size() - 2] : nullptr, fr.back(), rec.session.scenario, path,
-                      where + ".frame");
+      Frame f = detail::frameFromJson(j["frame"], path, where + ".frame");
+      checkFrameOrder(prev ? &*prev : nullptr, f, scenario, path, where + ".frame");
+      visitor.frame(f);
+      prev = std::move(f);
     } else if (j.is_object() && j.contains("event")) {
-      rec.session.events.push_back(detail::eventFromJson(j["event"], path, where + ".event"));
+      visitor.event(detail::eventFromJson(j["event"], path, where + ".event"));
     } else {
       throw ConfigError(path, where, line.substr(0, 60), "is neither a frame nor an event");
     }
   }
   if (!had_header) throw ConfigError(path, "line 1", "", "empty: not a pavtrainer journal");
+  return rec;
+}
 
+class CollectJournal final : public JournalVisitor {
+ public:
+  explicit CollectJournal(Session& s) : s_(s) {}
+  void header(const Session& h) override { s_ = h; }
+  void frame(const Frame& f) override { s_.frames.push_back(f); }
+  void event(const Event& e) override { s_.events.push_back(e); }
+
+ private:
+  Session& s_;
+};
+
+// Frames straight into the session file; events (few) kept for the end of it; the summary frame by frame.
+class JournalToSession final : public JournalVisitor {
+ public:
+  JournalToSession(std::string output, Session& s) : output_(std::move(output)), s_(s) {}
+  void header(const Session& h) override {
+    s_ = h;
+    summary_.emplace(s_.scenario);
+    writer_.emplace(output_, s_);
+  }
+  void frame(const Frame& f) override {
+    summary_->frame(f);
+    writer_->frame(f);
+  }
+  void event(const Event& e) override {
+    summary_->event(e);
+    s_.events.push_back(e);
+  }
+  std::size_t finish() {
+    s_.summary = summary_->summary("aborted");
+    for (const auto& e : s_.events) writer_->event(e);
+    writer_->finish(s_.summary);
+    return summary_->frames();
+  }
+
+ private:
+  std::string output_;
+  Session& s_;
+  std::optional<RunningSummary> summary_;
+  std::optional<SessionWriter> writer_;
+};
+
+}  // namespace
+
+Recovery recoverJournal(const std::string& path) {
+  Recovery rec;
+  CollectJournal collect(rec.session);
+  const JournalRead r = readJournal(path, collect);
+  rec.lines = r.lines;
+  rec.torn_last_line = r.torn_last_line;
+  rec.torn_detail = r.torn_detail;
   rec.session.summary = summarize(rec.session.scenario, rec.session.frames, rec.session.events, "aborted");
+  return rec;
+}
+
+RecoveryWritten recoverJournalTo(const std::string& path, const std::string& output) {
+  RecoveryWritten rec;
+  JournalToSession to(output, rec.session);
+  const JournalRead r = readJournal(path, to);
+  rec.lines = r.lines;
+  rec.torn_last_line = r.torn_last_line;
+  rec.torn_detail = r.torn_detail;
+  rec.frames = to.finish();
   return rec;
 }
 

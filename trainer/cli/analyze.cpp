@@ -1,6 +1,7 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
@@ -42,11 +43,52 @@ int analyze(const AnalyzeOptions& o) {
   return 0;
 }
 
+// The frames of a session into the export, one at a time.
+class ExportPass final : public recordings::SessionVisitor {
+ public:
+  ExportPass(recordings::FramesCsv& csv, recordings::AtomicFileWriter* out) : csv_(csv), out_(out) {}
+  void header(const recordings::Session&) override {
+    if (out_) out_->write(csv_.header());
+  }
+  void frame(const recordings::Frame& f) override {
+    ++frames;
+    if (!out_) {
+      csv_.scan(f);
+      return;
+    }
+    rows += csv_.row(f, buffer_);
+    if (buffer_.size() >= (1u << 20)) flush();
+  }
+  void event(const recordings::Event&) override {}
+  void flush() {
+    out_->write(buffer_);
+    buffer_.clear();
+  }
+  std::size_t frames = 0, rows = 0;
+
+ private:
+  recordings::FramesCsv& csv_;
+  recordings::AtomicFileWriter* out_;
+  std::string buffer_;
+};
+
+// Two passes over the file, one frame in memory at a time: the columns (optional fields, component fields)
+// depend on every frame, the rows follow. The CSV appears atomically once both passes read the whole file.
 int exportCsv(const std::string& path, const std::string& csv) {
   checkFiles({{"session", path}}, {{"--csv", csv, recordings::OutputKind::kDerived}});
-  const auto s = recordings::readSession(path);
-  recordings::writeFileAtomically(csv, recordings::framesCsv(s));
-  std::printf("exported     %zu frames of %s -> %s\n", s.frames.size(), path.c_str(), csv.c_str());
+  recordings::FramesCsv columns;
+  ExportPass scan(columns, nullptr);
+  recordings::readSession(path, scan);
+  recordings::AtomicFileWriter out(csv);
+  ExportPass write(columns, &out);
+  recordings::readSession(path, write);
+  write.flush();
+  if (write.frames != scan.frames) {
+    throw std::runtime_error(path + ": changed while it was exported (" + std::to_string(scan.frames) +
+                             " frames, then " + std::to_string(write.frames) + ")");
+  }
+  out.commit();
+  std::printf("exported     %zu frames of %s -> %s\n", write.rows, path.c_str(), csv.c_str());
   return 0;
 }
 

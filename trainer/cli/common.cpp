@@ -72,11 +72,12 @@ std::string fmt(const std::optional<double>& v, const char* unit) {
   return s.str();
 }
 
-void printSummary(const recordings::Session& s, const std::string& record) {
+void printSummary(const recordings::Session& s, const std::string& record,
+                  std::optional<std::size_t> n_frames) {
   const auto& m = s.summary;
   std::printf("session      %s (%s, seed %llu, %.1f s simulated, %zu frames)\n", s.scenario.name.c_str(),
               s.summary.status.c_str(), static_cast<unsigned long long>(s.scenario.seed), m.duration_s,
-              s.frames.size());
+              n_frames.value_or(s.frames.size()));
   std::printf("assist       %s\n", s.scenario.assist ? "on" : "off");
   std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
               fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());

@@ -47,8 +47,10 @@ void applyDuration(recordings::Scenario& scenario, const std::optional<double>& 
 /// files (later lines override earlier ones).
 std::vector<std::string> mappingFiles(const std::vector<std::string>& user);
 
-/// The session's summary as the main job prints it.
-void printSummary(const recordings::Session& session, const std::string& record);
+/// The session's summary as the main job prints it. n_frames: the frames flown when the session does not
+/// hold them (a recording streams them to disk); by default session.frames.size().
+void printSummary(const recordings::Session& session, const std::string& record,
+                  std::optional<std::size_t> n_frames = std::nullopt);
 
 /// "1.234 m", or "n/a" when undefined.
 std::string fmt(const std::optional<double>& v, const char* unit);

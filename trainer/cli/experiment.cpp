@@ -29,6 +29,8 @@ int experiment(ExperimentOptions o) {
   trainer::RecordedRequest rq;
   rq.scenario = scenario;
   rq.record_path = o.record;
+  rq.overwrite = o.overwrite;
+  rq.keep_frames = true;  // the statistics and the plot read them (an experiment lasts seconds)
   rq.stamp.scenario_path = o.scenario;
   const auto result = trainer::runRecorded(rq);
   const auto& session = result.session;

@@ -72,6 +72,8 @@ int fly(FlyOptions o) {
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
   rq.record_path = o.record;
+  rq.overwrite = o.overwrite;
+  rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
   rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
@@ -82,7 +84,7 @@ int fly(FlyOptions o) {
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
   }
   if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
-  printSummary(result.session, o.record);
+  printSummary(result.session, o.record, result.frames);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }

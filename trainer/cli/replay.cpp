@@ -66,11 +66,9 @@ int recover(const std::string& journal, std::string output, bool overwrite) {
                  : journal + ".recovered.json";
   }
   checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
-  const auto rec = recordings::recoverJournal(journal);
-  recordings::writeSession(rec.session, output);
+  const auto rec = recordings::recoverJournalTo(journal, output);  // one pass, one frame in memory
   std::printf("recovered    %zu frames and %zu events from %s (%zu lines) -> %s, status aborted\n",
-              rec.session.frames.size(), rec.session.events.size(), journal.c_str(), rec.lines,
-              output.c_str());
+              rec.frames, rec.session.events.size(), journal.c_str(), rec.lines, output.c_str());
   if (rec.torn_last_line) std::printf("torn line    %s\n", rec.torn_detail.c_str());
   return 0;
 }

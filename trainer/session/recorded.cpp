@@ -1,15 +1,19 @@
 #include "trainer/session/recorded.hpp"
 
+#include <pthread.h>
 #include <signal.h>
 
 #include <chrono>
 #include <csignal>
 #include <ctime>
+#include <stdexcept>
 
 #include "recordings/config_error.hpp"
+#include "recordings/output_policy.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pacer.hpp"
+#include "trainer/session/plant.hpp"
 #include "trainer/session/version.hpp"
 #include "trainer/world/world.hpp"
 
@@ -71,6 +75,36 @@ class JournalWriter final : public SessionComponent {
   recordings::Journal& journal_;
 };
 
+/// Counts the frames flown (the session does not hold them unless asked to).
+class FrameCounter final : public SessionComponent {
+ public:
+  void onFrame(const recordings::Frame&) override { ++n_; }
+  std::size_t count() const { return n_; }
+
+ private:
+  std::size_t n_ = 0;
+};
+
+/// Holds SIGINT and SIGTERM back while the finished session is assembled: a second Ctrl-C then takes effect
+/// once the session is complete and its journal removed, instead of killing the process between the two
+/// (which would leave a temporary file, and a journal that blocks the next run).
+class HoldSignals {
+ public:
+  HoldSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~HoldSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  HoldSignals(const HoldSignals&) = delete;
+  HoldSignals& operator=(const HoldSignals&) = delete;
+
+ private:
+  sigset_t old_{};
+};
+
 /// Waits for the wall clock after each frame. The wall clock decides when the next tick may run, never what
 /// it computes.
 class Pacing final : public SessionComponent {
@@ -107,6 +141,11 @@ void stamp(recordings::Session& s, const SessionStamp& st, const std::string& cr
 
 RecordedResult runRecorded(const RecordedRequest& rq) {
   const recordings::Scenario& sc = rq.scenario;
+  if (!rq.record_path.empty()) {
+    // Before any work: an existing session or a crash's journal at the path is kept (unless overwrite).
+    recordings::checkOutputs(
+        {}, {{"record_path", rq.record_path, recordings::OutputKind::kSessionWithJournal}}, rq.overwrite);
+  }
   requireVisibleObstacles(sc, rq.stamp.scenario_path);
   const World world = buildWorld(sc);
   const auto sensor = makeSensor(sc, world);
@@ -121,6 +160,8 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     journal.emplace(rq.record_path + ".journal", header);
     components.push_back(&journal_writer.emplace(*journal));
   }
+  FrameCounter counter;
+  components.push_back(&counter);
   components.insert(components.end(), rq.components.begin(), rq.components.end());
   std::optional<Pacing> pacing;
   if (rq.pace) components.push_back(&pacing.emplace(*rq.pace));
@@ -132,9 +173,18 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   }
 
   RecordedResult out;
-  out.session = rq.pilot ? runSession(sc, world, *rq.pilot, *sensor, components)
-                         : runExperiment(sc, world, *sensor, components);
+  if (rq.pilot) {
+    OdePlant plant(sc, world);
+    SessionParts parts{sc, world, *sensor, plant, rq.pilot, components};
+    parts.keep_frames = rq.keep_frames;
+    out.session = runSession(parts);
+  } else {
+    out.session = runExperiment(sc, world, *sensor, components, rq.keep_frames);
+  }
+  out.frames = counter.count();
   out.signal = stop.stoppedBy();
+  std::optional<HoldSignals> hold;
+  if (rq.handle_signals && !rq.record_path.empty()) hold.emplace();  // before our handlers go
   signals.reset();
   if (pacing) {
     out.pace_overruns = pacing->pacer().overruns();
@@ -142,7 +192,10 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   }
   stamp(out.session, rq.stamp, created);
   if (!rq.record_path.empty()) {
-    recordings::writeSession(out.session, rq.record_path);
+    // The session file is assembled from the journal (frames) and the session (header, events, summary),
+    // in pieces: memory does not grow with the session's length, and the bytes are writeSession's.
+    journal->flush(true);
+    recordings::writeSessionFromJournal(out.session, journal->path(), rq.record_path, out.frames);
     journal->finishAndRemove();  // the complete session supersedes the journal
   }
   return out;

@@ -36,11 +36,20 @@ struct RecordedRequest {
   std::optional<double> pace;  // wall-clock pacing at this multiple of real time; none: as fast as possible
   bool handle_signals = true;  // SIGINT / SIGTERM end the session as aborted
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
+  // The result's session holds its frames (a plot, a test). Off: it holds the header, events and summary
+  // only, and memory does not grow with the session's length; the frames are on disk (the journal, then the
+  // session file assembled from it).
+  bool keep_frames = false;
+  // Replace an existing session at record_path and discard a journal left there by a crash. Without it both
+  // refuse the run (ConfigError naming the path) before anything flies: the file policy of
+  // recordings/output_policy.hpp holds for every caller, not just the command line.
+  bool overwrite = false;
 };
 
 struct RecordedResult {
   recordings::Session session;
-  int signal = 0;  // the signal that ended it, 0 if none
+  std::size_t frames = 0;  // frames flown (and recorded), whether or not session.frames holds them
+  int signal = 0;          // the signal that ended it, 0 if none
   std::int64_t pace_overruns = 0;
   double pace_max_lag_s = 0.0;
 };

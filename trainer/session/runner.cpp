@@ -8,6 +8,7 @@
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/metrics.hpp"
+#include "recordings/running_summary.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
 
@@ -129,8 +130,13 @@ recordings::Session runSession(const SessionParts& parts) {
   const auto n_ticks = static_cast<std::int64_t>(std::llround(sc.duration_s * sc.physics_hz));
   // Reserve at most an hour at 200 Hz up front: a day-long request must not claim gigabytes before it flies.
   constexpr std::int64_t kMaxReserve = 720000;
-  session.frames.reserve(
-      static_cast<std::size_t>(std::min<std::int64_t>(n_ticks / ticks_per_control + 1, kMaxReserve)));
+  std::optional<recordings::RunningSummary> running;  // without the frames held: the summary as they come
+  if (parts.keep_frames) {
+    session.frames.reserve(
+        static_cast<std::size_t>(std::min<std::int64_t>(n_ticks / ticks_per_control + 1, kMaxReserve)));
+  } else {
+    running.emplace(sc);
+  }
 
   SessionEvents events(session, components);
   SessionState st;
@@ -198,7 +204,10 @@ recordings::Session runSession(const SessionParts& parts) {
       }
       for (auto* c : components) c->afterControl(ctx, d, f, events);
       for (auto* c : components) c->onFrame(f);
-      session.frames.push_back(std::move(f));
+      if (running)
+        running->frame(f);
+      else
+        session.frames.push_back(std::move(f));
       if (std::any_of(components.begin(), components.end(), [](auto* c) { return c->wantsStop(); })) {
         aborted = true;
         break;
@@ -219,8 +228,13 @@ recordings::Session runSession(const SessionParts& parts) {
     }
     st.touching = now;
   }
-  session.summary =
-      recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
+  const char* status = aborted ? "aborted" : "completed";
+  if (running) {
+    for (const auto& e : session.events) running->event(e);
+    session.summary = running->summary(status);
+  } else {
+    session.summary = recordings::summarize(sc, session.frames, session.events, status);
+  }
   return session;
 }
 
@@ -238,12 +252,14 @@ recordings::Session runSession(const recordings::Scenario& sc) {
 }
 
 recordings::Session runExperiment(const recordings::Scenario& sc, const World& world, Sensor& sensor,
-                                  std::span<SessionComponent* const> components) {
+                                  std::span<SessionComponent* const> components, bool keep_frames) {
   TripodPlant plant(sc);
   OpticalAxes optical(sc.sensor.rig.R_BC());
   std::vector<SessionComponent*> all{&optical};
   all.insert(all.end(), components.begin(), components.end());
-  return runSession({sc, world, sensor, plant, nullptr, all});
+  SessionParts parts{sc, world, sensor, plant, nullptr, all};
+  parts.keep_frames = keep_frames;
+  return runSession(parts);
 }
 
 }  // namespace pav::trainer

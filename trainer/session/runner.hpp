@@ -115,6 +115,9 @@ struct SessionParts {
   Plant& plant;
   input::Pilot* pilot = nullptr;  // nullptr: nobody flies (the Section VI tripod)
   std::span<SessionComponent* const> components = {};
+  // false: frames go to the components (the journal) only, not into Session::frames, and the summary is
+  // computed frame by frame (recordings::RunningSummary): memory does not grow with the session's length.
+  bool keep_frames = true;
 };
 
 /// Runs the session tick by tick (header comment). Same inputs, same bytes.
@@ -130,6 +133,7 @@ recordings::Session runSession(const recordings::Scenario& scenario);
 /// The Section VI experiments: the sensor on a tripod (TripodPlant), nobody flying; the OpticalAxes component
 /// records force and control on the left camera's optical axes.
 recordings::Session runExperiment(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
-                                  std::span<SessionComponent* const> components = {});
+                                  std::span<SessionComponent* const> components = {},
+                                  bool keep_frames = true);
 
 }  // namespace pav::trainer
