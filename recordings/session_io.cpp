@@ -229,7 +229,21 @@ class SessionSax {
   using string_t = ojson::string_t;
   using binary_t = ojson::binary_t;
 
-  SessionSax(const std::string& path, SessionVisitor& v) : path_(path), visitor_(v), guard_(path, "") {}
+  // Mode: kWhole reads everything (the header must come before frames and events, else it throws
+  // HeaderLater); kHeaderOnly reads the header alone and stops there; kHeaderKnown takes the header from a
+  // kHeaderOnly pass and skips the file's.
+  enum class Mode { kWhole, kHeaderOnly, kHeaderKnown };
+  struct HeaderLater {};
+
+  SessionSax(const std::string& path, SessionVisitor& v, Mode mode = Mode::kWhole,
+             const Session* header = nullptr)
+      : path_(path), visitor_(v), guard_(path, ""), mode_(mode) {
+    if (header) {
+      scenario_ = header->scenario;
+      header_done_ = true;
+    }
+  }
+  bool done() const { return mode_ == Mode::kHeaderOnly && header_done_; }
 
   bool null() { return value(ojson(nullptr)); }
   bool boolean(bool v) { return value(ojson(v)); }
@@ -254,6 +268,9 @@ class SessionSax {
                  : k == "summary" ? Section::kSummary
                                   : Section::kOther;  // unknown top-level keys are skipped
       seen(section_);
+      if ((mode_ == Mode::kHeaderOnly && section_ != Section::kHeader) ||
+          (mode_ == Mode::kHeaderKnown && section_ == Section::kHeader))
+        section_ = Section::kOther;
     } else if (capturing_) {
       key_ = std::move(k);
     }
@@ -286,11 +303,10 @@ class SessionSax {
     if (s == Section::kFrames) has_frames_ = true;
     if (s == Section::kEvents) has_events_ = true;
     if (s == Section::kSummary) has_summary_ = true;
-    if ((s == Section::kFrames || s == Section::kEvents) && !header_done_) {
-      throw ConfigError(path_, top_key_, "(before the header)",
-                        "the header must come first (as pavtrainer writes it): frames and events are read "
-                        "one at a time against it");
-    }
+    // Frames are checked against the header's rates: a file with the header after them (keys sorted by
+    // another tool) is read again once the header is known.
+    if ((s == Section::kFrames || s == Section::kEvents) && !header_done_ && mode_ == Mode::kWhole)
+      throw HeaderLater{};
   }
 
   // Depth of the values that are captured whole: 1 for the header and summary, 2 for a frame or an event.
@@ -335,7 +351,7 @@ class SessionSax {
       stack_.pop_back();
       if (stack_.empty()) complete();
     }
-    return true;
+    return !done();  // false stops the parse
   }
 
   bool value(ojson v) {
@@ -355,7 +371,7 @@ class SessionSax {
       root_ = std::move(v);
       complete();
     }
-    return true;
+    return !done();
   }
 
   // A captured value is whole: hand it over.
@@ -396,6 +412,7 @@ class SessionSax {
   const std::string& path_;
   SessionVisitor& visitor_;
   detail::ParseGuard guard_;
+  Mode mode_;
   Section section_ = Section::kNone;
   std::string top_key_, key_;
   bool capturing_ = false;
@@ -425,17 +442,11 @@ class CollectSession final : public SessionVisitor {
 
 }  // namespace
 
-void readSession(const std::string& path, SessionVisitor& visitor) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    throw ConfigError(
-        path, "", "",
-        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
-  }
+namespace {
+
+void parsePass(const std::string& path, SessionSax& sax) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the file");
-  SessionSax sax(path, visitor);
   try {
     ojson::sax_parse(in, &sax);
   } catch (const nlohmann::json::exception& e) {
@@ -444,6 +455,40 @@ void readSession(const std::string& path, SessionVisitor& visitor) {
     if (what.size() > 200) what = what.substr(0, 200) + "...";
     throw ConfigError(path, "", "", "unreadable JSON: " + what);
   }
+}
+
+struct HeaderOnly final : SessionVisitor {
+  void header(const Session& h) override { header_ = h; }
+  void frame(const Frame&) override {}
+  void event(const Event&) override {}
+  std::optional<Session> header_;
+};
+
+}  // namespace
+
+void readSession(const std::string& path, SessionVisitor& visitor) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw ConfigError(
+        path, "", "",
+        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
+  }
+  try {
+    SessionSax sax(path, visitor);
+    parsePass(path, sax);
+    sax.finish();
+    return;
+  } catch (const SessionSax::HeaderLater&) {
+    // Nothing was handed over yet (no header, so no frame). Find the header, then read again.
+  }
+  HeaderOnly h;
+  SessionSax find(path, h, SessionSax::Mode::kHeaderOnly);
+  parsePass(path, find);
+  if (!h.header_) throw ConfigError(path, "header", "(missing)", "is required: not a complete session");
+  visitor.header(*h.header_);
+  SessionSax sax(path, visitor, SessionSax::Mode::kHeaderKnown, &*h.header_);
+  parsePass(path, sax);
   sax.finish();
 }
 

@@ -29,9 +29,10 @@ class SessionVisitor {
 };
 
 /// Reads a session file in one pass, one frame at a time (a SAX parse: memory does not grow with the
-/// session's length), with readSession's checks and json_read's bounds (nesting, duplicate keys). The header
-/// must come before the frames and events, as pavtrainer writes it. Errors are ConfigError naming the file
-/// and where; what was handed over before an error is not taken back (write outputs atomically).
+/// session's length), with readSession's checks and json_read's bounds (nesting, duplicate keys). Frames are
+/// checked against the header's rates: when the header comes after them (keys sorted by another tool), the
+/// file is read twice, first for the header. Errors are ConfigError naming the file and where; what was
+/// handed over before an error is not taken back (write outputs atomically).
 void readSession(const std::string& path, SessionVisitor& visitor);
 
 /// Writes the session file at path from the journal of the same session: its frames as the journal holds

@@ -82,7 +82,8 @@ TEST_CASE("bad session files name the file and the place", "[functional]") {
       {"not_session",
        R"({"header": {"format": "something-else"}, "frames": [], "events": [], "summary": {}})",
        "is not a pavtrainer session"},
-      {"missing", R"({"header": {}})", "frames"},
+      // A valid header and nothing after it (the streaming reader reads the header first).
+      {"missing", good.substr(0, good.find(",\n\"frames\"")) + "}", "frames"},
   };
   for (const auto& c : cases) {
     const auto path = (d / (std::string(c.name) + ".json")).string();

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/config_error.hpp"
@@ -57,7 +59,8 @@ TEST_CASE("runRecorded: the session is written, the journal existed while flying
   CHECK_FALSE(fs::exists(out.string() + ".journal"));
   REQUIRE(fs::exists(out));
   const auto back = pav::recordings::readSession(out.string());
-  CHECK(back.frames.size() == result.session.frames.size());
+  CHECK(result.session.frames.empty());  // not kept: the session streamed to disk
+  CHECK(result.frames == 201);
   CHECK(back.frames.size() == 201);
   CHECK(back.participant == "P7");
   CHECK(back.condition == "assist");
@@ -74,6 +77,7 @@ TEST_CASE("runRecorded without a pilot runs the experiment on the tripod, optica
   pav::trainer::RecordedRequest rq;
   rq.scenario = sc;
   rq.handle_signals = false;
+  rq.keep_frames = true;
   const auto result = pav::trainer::runRecorded(rq);
   const auto& s = result.session;
   CHECK(s.pilot == pav::trainer::kExperimentPilot);
@@ -149,15 +153,70 @@ TEST_CASE("runRecorded: Ctrl-C ends the session as aborted, written, journal gon
   const auto result = pav::trainer::runRecorded(rq);
   CHECK(result.signal == SIGINT);
   CHECK(result.session.summary.status == "aborted");
-  REQUIRE_FALSE(result.session.frames.empty());
-  CHECK(result.session.frames.back().tick == 1000);  // the tick that saw it is the last one
   CHECK_FALSE(fs::exists(out.string() + ".journal"));
   const auto back = pav::recordings::readSession(out.string());
   CHECK(back.summary.status == "aborted");
-  CHECK(back.frames.size() == result.session.frames.size());
+  REQUIRE(back.frames.size() == result.frames);
+  CHECK(back.frames.back().tick == 1000);  // the tick that saw it is the last one
 
   struct sigaction now {};
   sigaction(SIGINT, nullptr, &now);
   CHECK(now.sa_handler == testHandler);  // what was there before, not SIG_DFL
   sigaction(SIGINT, &before, nullptr);
+}
+
+TEST_CASE("runRecorded streams to disk the bytes an in-memory session would write", "[functional]") {
+  // Oracle: the same flight holding its frames, written by the in-memory writer (sessionJson).
+  const auto sc = headon(4.0);
+  std::string files[2];
+  for (int keep = 0; keep < 2; ++keep) {
+    const auto out = scratch(keep ? "kept.json" : "streamed.json");
+    pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+    pav::trainer::RecordedRequest rq;
+    rq.scenario = sc;
+    rq.pilot = &pilot;
+    rq.record_path = out.string();
+    rq.handle_signals = false;
+    rq.keep_frames = keep == 1;
+    auto result = pav::trainer::runRecorded(rq);
+    std::ifstream in(out, std::ios::binary);
+    files[keep].assign(std::istreambuf_iterator<char>(in), {});
+    if (keep) {
+      CHECK(files[keep] == pav::recordings::sessionJson(result.session));
+      CHECK(result.session.frames.size() == result.frames);
+    }
+  }
+  // The two runs may straddle a second: created_utc is the one wall-clock value.
+  const auto masked = [](std::string text) {
+    const auto at = text.find("\"created_utc\"");
+    return text.erase(at, text.find('\n', at) - at);
+  };
+  CHECK(masked(files[0]) == masked(files[1]));
+}
+
+TEST_CASE("runRecorded keeps an existing session and a crash's journal for every caller", "[functional]") {
+  const auto out = scratch("kept-by-policy.json");
+  const auto journal = out.string() + ".journal";
+  const auto sc = headon(0.5);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.record_path = out.string();
+  rq.handle_signals = false;
+  { std::ofstream(journal) << "a crash's journal\n"; }
+  CHECK_THROWS_WITH(pav::trainer::runRecorded(rq), Catch::Contains("pavtrainer recover"));
+  CHECK_FALSE(fs::exists(out));
+  {
+    std::ifstream in(journal);
+    std::string line;
+    std::getline(in, line);
+    CHECK(line == "a crash's journal");  // not a byte lost
+  }
+  fs::remove(journal);
+  { std::ofstream(out) << "an earlier session\n"; }
+  CHECK_THROWS_WITH(pav::trainer::runRecorded(rq), Catch::Contains("--overwrite"));
+  rq.overwrite = true;
+  pav::trainer::runRecorded(rq);
+  CHECK(pav::recordings::readSession(out.string()).frames.size() == 101);
 }
