@@ -4,3 +4,9 @@ add_executable(benchmarks bench_main.cpp field_bench.cpp sim_bench.cpp recording
 target_link_libraries(benchmarks PRIVATE pav_session pav_avoidance pav_perception benchmark::benchmark
                                          nlohmann_json::nlohmann_json pav_warnings)
 target_compile_definitions(benchmarks PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# `session_memory`: peak memory and write time of a one-hour recorded session, before (frames held) vs after
+# (streamed), each in a child process (scripts/bench.sh runs it first).
+add_executable(session_memory session_memory.cpp)
+target_link_libraries(session_memory PRIVATE pav_session pav_warnings)
+target_compile_definitions(session_memory PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
