@@ -164,6 +164,9 @@ void readPilot(ObjectReader& r, input::CruisePilotParams& p) {
   double tilt_deg = p.max_tilt_rad * kDegPerRad;
   r.number("max_tilt_deg", tilt_deg, ">0");
   p.max_tilt_rad = tilt_deg / kDegPerRad;
+  // validate() says "pilot.max_tilt = ... rad"; the file has degrees under another key: name what is written.
+  if (!(p.max_tilt_rad < 1.5))
+    r.fail("max_tilt_deg", tilt_deg, "must be in (0, 85.94) [deg] (below 1.5 rad)");
   r.number("k_speed", p.k_speed_per_s, ">=0");
   r.number("k_lateral_p", p.k_lateral_per_s2, ">=0");
   r.number("k_lateral_d", p.k_lateral_per_s, ">=0");

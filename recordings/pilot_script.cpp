@@ -18,10 +18,18 @@ void readDegrees(ObjectReader& r, const char* key, double& rad, const char* rule
   rad = deg * kRadPerDeg;
 }
 
+// input::validate says "max_tilt = ... rad"; the file has degrees under another key: name what is written.
+void readTilt(ObjectReader& r, double& rad) {
+  double deg = rad / kRadPerDeg;  // readDegrees, with the check on the degrees as written
+  r.number("max_tilt_deg", deg, ">0");
+  rad = deg * kRadPerDeg;
+  if (!(rad < 1.5)) r.fail("max_tilt_deg", deg, "must be in (0, 85.94) deg (below 1.5 rad)");
+}
+
 void readLoop(ObjectReader& r, input::VelocityLoop& l) {
   r.number("k_velocity", l.k_velocity_per_s, ">0");
   r.number("k_vertical", l.k_vertical_per_s, ">0");
-  readDegrees(r, "max_tilt_deg", l.max_tilt_rad, ">0");
+  readTilt(r, l.max_tilt_rad);
   r.number("max_accel_up", l.max_accel_up_mps2, ">0");
 }
 
@@ -113,7 +121,7 @@ input::CarelessParams readCareless(ObjectReader& r) {
   if (!r.has("target")) r.fail("target", "(missing)", "is required [m]");
   r.vec3("target", p.target_W);
   r.number("speed", p.speed_mps, ">0");
-  readDegrees(r, "max_tilt_deg", p.max_tilt_rad, ">0");
+  readTilt(r, p.max_tilt_rad);
   validated(r.file(), "", [&] { input::validate(p); });
   return p;
 }

@@ -84,6 +84,13 @@ void validateObstacle(const std::string& at, const ObstacleSpec& o) {
   integer(at + ".points", o.n_points, 0, 10000000);
   fraction(at + ".albedo", o.albedo);
   vec3InRange(at + ".velocity", o.velocity_W, -kMaxSpeed_mps, kMaxSpeed_mps, "m/s");
+  // One motion per obstacle: a constant velocity and a path together would leave which one moves it to the
+  // code (a resolved scenario writes both keys, so the test is on their values).
+  if (!o.velocity_W.isZero(0.0) && !o.waypoints.empty()) {
+    bad(at + ".velocity", detail::vec3Json(o.velocity_W),
+        "and waypoints are both given: an obstacle moves by a constant velocity or along waypoints, not both "
+        "(velocity [0, 0, 0] with waypoints)");
+  }
   for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
     const std::string w = at + ".waypoints[" + std::to_string(i) + "]";
     inRange(w + ".t", o.waypoints[i].t_s, -1e6, 1e6, "s");

@@ -322,6 +322,42 @@ std::string frameDifference(const Frame& a, const Frame& b) {
   return {};
 }
 
+std::string eventTypeProblem(std::string_view type) {
+  static constexpr std::string_view kRunner[] = {events::kSoiEnter,
+                                                 events::kSoiExit,
+                                                 events::kCloudNonfinite,
+                                                 events::kCloudFinite,
+                                                 events::kSensorStale,
+                                                 events::kSensorFresh,
+                                                 events::kFault,
+                                                 events::kPilotDisconnect,
+                                                 events::kPilotConnect,
+                                                 events::kCollision,
+                                                 events::kGroundContact,
+                                                 "assist_on",
+                                                 "assist_off",
+                                                 "gate"};
+  static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",    "ground",
+                                                      "assist", "fault", "gate",   "collision"};
+  if (std::find(std::begin(kRunner), std::end(kRunner), type) != std::end(kRunner)) return {};
+  const auto rule = [] {
+    return std::string(
+        "is not an event type: one of the runner's (soi_enter, soi_exit, collision, ground_contact, "
+        "cloud_nonfinite, cloud_finite, pilot_disconnect, pilot_connect, sensor_stale, sensor_fresh, fault) "
+        "or a component's own <component>_<what> (docs/session-format.md)");
+  };
+  const auto underscore = type.find('_');
+  if (underscore == std::string_view::npos || underscore == 0 || underscore + 1 == type.size()) return rule();
+  for (char c : type) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return rule();
+  }
+  if (type[0] < 'a' || type[0] > 'z') return rule();
+  const std::string_view word = type.substr(0, underscore);
+  if (std::find(std::begin(kRunnerWords), std::end(kRunnerWords), word) != std::end(kRunnerWords))
+    return rule();
+  return {};
+}
+
 bool validExtraName(std::string_view name) {
   if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
   for (char c : name) {

@@ -71,6 +71,13 @@ inline constexpr const char* kCollision = "collision";  // a contact episode wit
 inline constexpr const char* kGroundContact = "ground_contact";
 }  // namespace events
 
+/// Empty when type can be an event's type, else the rule it breaks (readers refuse the session, naming the
+/// event): a runner's type above (or one the schema reserves: assist_on, assist_off, gate), or a session
+/// component's own, "<component>_<what>" in lower_snake case whose first word is none of the runner's (soi,
+/// cloud, sensor, pilot, ground, assist, fault, collision, gate): "haptics_saturated" is a component's,
+/// "soi_entr" a misspelt runner type, "meteor" nobody's.
+std::string eventTypeProblem(std::string_view type);
+
 /// Something that happened at a tick (types: events:: above and what components add).
 struct Event {
   std::int64_t tick = 0;

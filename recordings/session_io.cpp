@@ -152,8 +152,11 @@ Event eventFromJson(const ojson& j, const std::string& file, const std::string& 
   const ojson& tick = member(j, "tick", file, where);
   if (!tick.is_number_integer())
     throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
-  return {tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
+  Event e{tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
+  if (const std::string problem = eventTypeProblem(e.type); !problem.empty())
+    throw ConfigError(file, where + ".type", detail::excerpt(json(e.type)), problem);
+  return e;
 }
 
 void headerFromJson(const json& j, const std::string& file, const std::string& where, Session& s) {
@@ -186,6 +189,21 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   s.input_device_guid = text(dev, "guid", file, where + ".input_device");
   s.input_mapping = text(dev, "mapping", file, where + ".input_device");
   s.scenario = scenarioFromJson(member(j, "scenario", file, where), file, where + ".scenario");
+  // The header repeats the scenario's seed and rates for people and tools; the scenario is what replays, so
+  // a header that says otherwise is refused rather than silently ignored.
+  const auto agrees = [&](const json& value, std::uint64_t expected, const std::string& field,
+                          const std::string& scenario_field) {
+    if (value.is_number_unsigned() && value.get<std::uint64_t>() == expected) return;
+    throw ConfigError(file, where + "." + field, detail::excerpt(value),
+                      "contradicts " + where + ".scenario." + scenario_field + " = " +
+                          std::to_string(expected) + " (the scenario is what flies and replays)");
+  };
+  agrees(member(j, "seed", file, where), s.scenario.seed, "seed", "seed");
+  const json& rates = member(j, "rates", file, where);
+  agrees(member(rates, "physics_hz", file, where + ".rates"),
+         static_cast<std::uint64_t>(s.scenario.physics_hz), "rates.physics_hz", "rates.physics_hz");
+  agrees(member(rates, "control_hz", file, where + ".rates"),
+         static_cast<std::uint64_t>(s.scenario.control_hz), "rates.control_hz", "rates.control_hz");
 }
 
 }  // namespace detail

@@ -27,9 +27,11 @@ def compare(old, new, where, report):
     for k in sorted(set(a) | set(b)):
         name = f"{where}.{k.split('[')[0]}" if where else k.split("[")[0]
         if k not in a:
-            report.setdefault(name, {"new": 0})["new"] = report[name].get("new", 0) + 1
+            r = report.setdefault(name, {})  # (the right side of an assignment is evaluated first)
+            r["new"] = r.get("new", 0) + 1
         elif k not in b:
-            report.setdefault(name, {"gone": 0})["gone"] = report[name].get("gone", 0) + 1
+            r = report.setdefault(name, {})
+            r["gone"] = r.get("gone", 0) + 1
         elif a[k] != b[k]:
             r = report.setdefault(name, {})
             r["differ"] = r.get("differ", 0) + 1

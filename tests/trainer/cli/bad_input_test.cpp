@@ -74,6 +74,13 @@ void session(const std::string& name, const std::function<void(json&)>& change) 
   put(name, s.dump());
 }
 
+// A session derived from the recorded one by one change anywhere in it.
+void sessionWith(const std::string& name, const std::function<void(json&)>& change) {
+  json s = load("base.json");
+  change(s);
+  put(name, s.dump());
+}
+
 void setUp() {
   fs::remove_all(dir());
   fs::create_directories(dir());
@@ -137,6 +144,29 @@ void setUp() {
   session("negative_tick.json", [](json& f) { f[3]["tick"] = -5; });
   session("bad_t.json", [](json& f) { f[3]["t"] = f[3]["t"].get<double>() + 0.001; });
   put("existing.json", slurp(at("base.json")));
+  // The leftovers of issue 10: event types, a header that contradicts its scenario, ambiguous motion, keys as
+  // written.
+  const auto event = [](const char* type) {
+    return [type](json& s) {
+      s["events"].push_back({{"tick", 0}, {"t", 0.0}, {"type", type}, {"detail", ""}});
+    };
+  };
+  sessionWith("meteor.json", event("meteor"));
+  sessionWith("misspelt_event.json", event("soi_entr"));
+  sessionWith("component_event.json", event("haptics_saturated"));
+  sessionWith("header_seed.json", [](json& s) { s["header"]["seed"] = 99; });
+  sessionWith("header_rate.json", [](json& s) { s["header"]["rates"]["physics_hz"] = 500; });
+  scenario("velocity_and_path.json", [](json& s) {
+    s["obstacles"][0]["velocity"] = {1, 0, 0};
+    s["obstacles"][0]["waypoints"] = {{{"t", 0}, {"center", {12, 0, 1}}}, {{"t", 5}, {"center", {14, 0, 1}}}};
+  });
+  scenario("pilot_tilt.json", [](json& s) { s["pilot"]["max_tilt_deg"] = 90; });
+  {
+    json p = json::parse(std::ifstream(PAV_SOURCE_DIR "/assets/pilots/careless.json"));
+    p["max_tilt_deg"] = 90;
+    put("careless_tilt.json", p.dump());
+  }
+  put("fov.json", R"({"params": {"fov_h_deg": 361}})");
 }
 
 struct Case {
@@ -240,8 +270,25 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
       {"t not tick / physics_hz", "analyze bad_t.json", 2, "bad_t.json: frames[3].t"},
       {"recover of swapped journal lines", "recover swapj.json.journal", 2,
        "swapj.json.journal: line 4.frame.tick = 5"},
+      // F9, F11: event types, the header against its scenario, one motion per obstacle, keys as written
+      {"unknown event type", "analyze meteor.json", 2,
+       "meteor.json: events[0].type = \"meteor\": is not an event type"},
+      {"misspelt runner event type", "export misspelt_event.json --csv e.csv", 2,
+       "events[0].type = \"soi_entr\""},
+      {"header seed against its scenario", "replay header_seed.json", 2,
+       "header_seed.json: header.seed = 99: contradicts header.scenario.seed = 1"},
+      {"header rate against its scenario", "analyze header_rate.json", 2,
+       "header.rates.physics_hz = 500: contradicts header.scenario.rates.physics_hz = 1000"},
+      {"obstacle with velocity and waypoints", fly + "velocity_and_path.json --record o.json", 2,
+       "velocity_and_path.json: obstacles[0].velocity = [1.0,0.0,0.0]: and waypoints are both given"},
+      {"scenario pilot tilt in degrees", fly + "pilot_tilt.json", 2,
+       "pilot_tilt.json: pilot.max_tilt_deg = 90.0: must be in (0, 85.94)"},
+      {"pilot script tilt in degrees", fly + "s.json --pilot script:careless_tilt.json", 2,
+       "careless_tilt.json: max_tilt_deg = 90.0: must be in (0, 85.94)"},
+      {"field case key as written", "field --input fov.json", 2, "fov.json: params.fov_h_deg = 361"},
       // the documented correct behaviour
       {"a valid session still reads", "analyze base.json", 0, ""},
+      {"a component's own event type reads", "analyze component_event.json", 0, ""},
   };
   for (const auto& c : cases) {
     INFO(c.what << ": pavtrainer " << c.args);
