@@ -139,11 +139,17 @@ std::string checkMappingLine(const std::string& raw_line) {
     return "guid = '" + parts[0] + "': must be 32 hexadecimal digits";
   }
   if (trim(parts[1]).empty()) return "name = '': must not be empty";
+  // A line for another platform is valid and skipped, as SDL skips it: its controls are that platform's
+  // business (and SDL versions there may know more of them).
+  for (std::size_t i = 2; i < parts.size(); ++i) {
+    if (parts[i].rfind("platform:", 0) == 0 && parts[i].substr(9) != "Linux") return "";
+  }
   static const std::regex key_re(
       "^[+-]?(a|b|x|y|back|guide|start|leftstick|rightstick|leftshoulder|rightshoulder|dpup|dpdown|dpleft|"
       "dpright|"
       "misc1|paddle[1-4]|touchpad|leftx|lefty|rightx|righty|lefttrigger|righttrigger)$");
-  static const std::regex binding_re("^([+-]?a[0-9]+~?|b[0-9]+|h[0-9]+\\.[0-9]+)$");
+  // A hat binding hN.M names one direction bit of hat N: 1 up, 2 right, 4 down, 8 left (SDL_HAT_*).
+  static const std::regex binding_re("^([+-]?a[0-9]+~?|b[0-9]+|h[0-9]+\\.(1|2|4|8))$");
   int bindings = 0;
   for (std::size_t i = 2; i < parts.size(); ++i) {
     const std::string& e = parts[i];
@@ -159,7 +165,8 @@ std::string checkMappingLine(const std::string& raw_line) {
     }
     if (!std::regex_match(key, key_re)) return "element '" + e + "': unknown control '" + key + "'";
     if (!std::regex_match(value, binding_re)) {
-      return "element '" + e + "': binding '" + value + "' must be aN, +aN, -aN, aN~, bN or hN.M";
+      return "element '" + e + "': binding '" + value +
+             "' must be aN, +aN, -aN, aN~, bN or hN.M (M: 1, 2, 4 or 8)";
     }
     ++bindings;
   }

@@ -2,6 +2,7 @@
 // names the file, field and value), 1 anything else.
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "recordings/config_error.hpp"
@@ -18,6 +19,20 @@ int main(int argc, char** argv) {
       pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
       pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
   };
+  // CLI11 reads an unknown first word as a stray argument and says only "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const auto& c : commands) {
+      known = known || c.app->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + c.app->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "pavtrainer: (command line): command = %s: unknown command (one of %s)\n",
+                   std::string(argv[1]).substr(0, 40).c_str(), names.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -167,6 +167,8 @@ void setUp() {
     put("careless_tilt.json", p.dump());
   }
   put("fov.json", R"({"params": {"fov_h_deg": 361}})");
+  put("hat16.txt", "03000000de280000ff11000001000000,Test Pad,a:b0,dpup:h0.16,platform:Linux,\n");
+  put("windows.txt", "03000000de280000ff11000001000000,Test Pad,a:b0,zzz:b1,platform:Windows,\n");
 }
 
 struct Case {
@@ -286,8 +288,11 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
       {"pilot script tilt in degrees", fly + "s.json --pilot script:careless_tilt.json", 2,
        "careless_tilt.json: max_tilt_deg = 90.0: must be in (0, 85.94)"},
       {"field case key as written", "field --input fov.json", 2, "fov.json: params.fov_h_deg = 361"},
+      {"hat mask 16", "devices --mappings hat16.txt", 2, "hat16.txt: line 1: element 'dpup:h0.16'"},
+      {"unknown command", "launch", 2, "command = launch: unknown command (one of fly"},
       // the documented correct behaviour
       {"a valid session still reads", "analyze base.json", 0, ""},
+      {"another platform's mapping line is skipped", "devices --mappings windows.txt", 0, ""},
       {"a component's own event type reads", "analyze component_event.json", 0, ""},
   };
   for (const auto& c : cases) {
