@@ -54,7 +54,8 @@ struct TickData {
   vehicle::Command assist, total;    // 6 sum: assist is the correction when the assist is on
 };
 
-/// Where components record events: at the current tick, in the session and the journal.
+/// Where components record events: at the current tick, in the session and the journal. A component's own
+/// types are "<component>_<what>" (recordings::eventTypeProblem: readers refuse other types).
 class EventSink {
  public:
   virtual void emit(const std::string& type, const std::string& detail) = 0;
