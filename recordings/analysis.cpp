@@ -32,7 +32,7 @@ constexpr MetricDef kMetrics[] = {
     {"stick_reversal_rate", "1/s",
      [](const Metrics& m) { return std::optional<double>(m.stick_reversal_rate_hz); }},
     {"assist_share", "fraction", [](const Metrics& m) { return std::optional<double>(m.assist_share); }},
-    {"disagreement", "fraction", [](const Metrics& m) { return std::optional<double>(m.disagreement); }},
+    {"disagreement", "fraction", [](const Metrics& m) { return m.disagreement; }},
     {"force_sign_reversals", "count", [](const Metrics& m) { return fromInt(m.force_sign_reversals); }},
     {"bounces", "count", [](const Metrics& m) { return fromInt(m.bounces); }},
     {"standoff", "m", [](const Metrics& m) { return m.standoff_m; }},
@@ -115,8 +115,8 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     out += buf;
   }
   for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, " %22s",
-                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 22).c_str());
+    std::snprintf(buf, sizeof buf, " %30s",
+                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 30).c_str());
     out += buf;
   }
   out += "\n";
@@ -133,14 +133,16 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
       out += buf;
     }
     for (const auto& st : stats) {
-      char ms[64] = "n/a";
-      if (st.mean[k]) {
-        if (st.sd[k])
-          std::snprintf(ms, sizeof ms, "%.4g +- %.3g", *st.mean[k], *st.sd[k]);
-        else
-          std::snprintf(ms, sizeof ms, "%.4g", *st.mean[k]);
-      }
-      std::snprintf(buf, sizeof buf, " %22s", ms);
+      // Every mean says over how many of the condition's sessions the metric was defined.
+      char ms[80];
+      if (st.mean[k] && st.sd[k])
+        std::snprintf(ms, sizeof ms, "%.4g +- %.3g (n=%zu/%zu)", *st.mean[k], *st.sd[k], st.n_defined[k],
+                      st.n_sessions);
+      else if (st.mean[k])
+        std::snprintf(ms, sizeof ms, "%.4g (n=%zu/%zu)", *st.mean[k], st.n_defined[k], st.n_sessions);
+      else
+        std::snprintf(ms, sizeof ms, "n/a (n=0/%zu)", st.n_sessions);
+      std::snprintf(buf, sizeof buf, " %30s", ms);
       out += buf;
     }
     out += "\n";
@@ -154,8 +156,10 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     out += buf;
   }
   for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, "condition %s: %zu sessions (mean +- sd, sd over n-1)\n",
-                  st.condition.empty() ? "(none)" : st.condition.c_str(), st.n_sessions);
+    std::snprintf(
+        buf, sizeof buf,
+        "condition %s: %zu sessions (mean +- sd, sd over n-1; n=k/N: defined in k of the N sessions)\n",
+        st.condition.empty() ? "(none)" : st.condition.c_str(), st.n_sessions);
     out += buf;
   }
   return out;

@@ -74,7 +74,13 @@ int signReversals(std::span<const Frame> frames, int axis, double eps) {
 Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::span<const Event> events,
                        const MetricsOptions& o) {
   Metrics m;
-  for (const auto& e : events) m.collisions += e.type == events::kCollision;
+  // Stand-off is the distance a vehicle kept: nothing after it first hit an obstacle counts.
+  std::int64_t first_collision_tick = std::numeric_limits<std::int64_t>::max();
+  for (const auto& e : events) {
+    if (e.type != events::kCollision) continue;
+    ++m.collisions;
+    first_collision_tick = std::min(first_collision_tick, e.tick);
+  }
   if (frames.empty()) return m;
 
   double sum_r2 = 0, sum_p2 = 0, assist = 0, pilot = 0, total_t = 0;
@@ -103,14 +109,15 @@ Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::s
       const double c = *f.clearance_m;
       m.min_separation_m = std::min(m.min_separation_m.value_or(c), c);
       if (c < o.clearance_threshold_m) m.time_below_clearance_s += dt;
-      if (i > 0 && frames[i - 1].clearance_m) {
+      // Against a surface the clearance is 0 by construction, not a time to collision.
+      if (i > 0 && frames[i - 1].clearance_m && c > 0.0 && !f.in_contact) {
         const double closing = (*frames[i - 1].clearance_m - c) / (f.t_s - frames[i - 1].t_s);
         if (closing > 0.0 && f.t_s > frames[i - 1].t_s) {
           const double ttc = c / closing;
           m.min_ttc_s = std::min(m.min_ttc_s.value_or(ttc), ttc);
         }
       }
-      if (f.n_in_soi > 0) {
+      if (f.n_in_soi > 0 && !f.in_contact && f.tick < first_collision_tick) {
         if (f.v_WB_W.head<2>().norm() <= o.stopped_speed_mps) held.push_back(c);  // horizontally still
       }
     }
@@ -122,7 +129,7 @@ Metrics computeMetrics(const Scenario& sc, std::span<const Frame> frames, std::s
         (reversals(frames, 0, o.reversal_threshold) + reversals(frames, 1, o.reversal_threshold)) / total_t;
   }
   m.assist_share = assist + pilot > 0 ? assist / (assist + pilot) : 0.0;
-  m.disagreement = assisted > 0 ? static_cast<double>(opposed) / assisted : 0.0;
+  if (assisted > 0) m.disagreement = static_cast<double>(opposed) / assisted;  // no assist: undefined
   m.bounces =
       std::max(clearanceMinima(frames, o.bounce_hysteresis_m) - 1, 0);  // the first approach is no bounce
   m.force_sign_reversals =
@@ -154,6 +161,24 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
   s.collisions = s.metrics.collisions;
   for (const auto& e : events) s.ground_contacts += e.type == events::kGroundContact;
   s.min_clearance_m = s.metrics.min_separation_m;
+  bool speed_unknown = false;
+  bool any_impact = false;
+  for (const auto& e : events) {
+    if (e.type != events::kCollision && e.type != events::kGroundContact) continue;
+    any_impact = true;
+    if (!e.impact) {
+      speed_unknown = true;  // recorded before impacts had a speed: assume the worst
+      continue;
+    }
+    s.max_impact_speed_mps =
+        std::max(s.max_impact_speed_mps.value_or(e.impact->speed_mps), e.impact->speed_mps);
+  }
+  if (any_impact) {
+    const bool hard =
+        speed_unknown || (s.max_impact_speed_mps && *s.max_impact_speed_mps > o.contact_max_speed_mps);
+    s.outcome = hard ? kOutcomeCrash : kOutcomeContact;
+  }
+  s.in_contact_at_end = !frames.empty() && frames.back().in_contact;
   const double hull = sc.vehicle.arm_radius_m;
   for (const auto& f : frames) {
     if (f.closest_point_m) {
@@ -165,7 +190,8 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
     if (f.n_in_soi > 0 && (!s.stop || f.v_WB_W.x() < s.stop->speed_mps)) {
       s.stop = StopPoint{f.t_s,
                          f.v_WB_W.x(),
-                         f.v_WB_W.x() <= o.stopped_speed_mps,
+                         f.v_WB_W.x() <= o.stopped_speed_mps && !f.in_contact,
+                         f.in_contact,
                          f.p_WB,
                          f.clearance_m.value_or(0.0),
                          f.closest_point_m.value_or(0.0)};

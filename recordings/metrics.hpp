@@ -17,6 +17,10 @@ struct MetricsOptions {
   double stopped_speed_mps = 0.1;      // at or under: the vehicle is stopped
   double force_epsilon = 1e-6;         // |F| under this is "no force" for sign reversals
   double bounce_hysteresis_m = 0.05;   // clearance must recover this much for a minimum to count as a bounce
+  // An impact at or under this closing speed is a touch (outcome CONTACT), above it a CRASH: a multirotor's
+  // landing gear is made for touchdowns at ArduPilot's default final descent speed, LAND_SPEED 0.5 m/s
+  // (docs/metrics.md).
+  double contact_max_speed_mps = 0.5;
 };
 
 /// The metrics of one session. Values that do not exist for a session (no obstacle, never stopped) are empty.

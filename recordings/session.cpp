@@ -161,7 +161,7 @@ json metricsJson(const Metrics& m) {
           {"stick_rms_pitch", m.stick_rms_pitch},
           {"stick_reversal_rate", m.stick_reversal_rate_hz},
           {"assist_share", m.assist_share},
-          {"disagreement", m.disagreement},
+          {"disagreement", optionalJson(m.disagreement)},
           {"force_sign_reversals", m.force_sign_reversals},
           {"bounces", m.bounces},
           {"standoff", optionalJson(m.standoff_m)},
@@ -175,11 +175,15 @@ json summaryJson(const Summary& s) {
     stop = {{"t", s.stop->t_s},
             {"speed", s.stop->speed_mps},
             {"stopped", s.stop->stopped},
+            {"in_contact", s.stop->in_contact},
             {"position", vec3Json(s.stop->p_WB)},
             {"clearance", s.stop->clearance_m},
             {"closest_point", s.stop->closest_point_m}};
   }
   return {{"status", s.status},
+          {"outcome", s.outcome},
+          {"max_impact_speed", optionalJson(s.max_impact_speed_mps)},
+          {"in_contact_at_end", s.in_contact_at_end},
           {"duration", s.duration_s},
           {"min_clearance", optionalJson(s.min_clearance_m)},
           {"min_closest_point", optionalJson(s.min_closest_point_m)},
@@ -224,7 +228,15 @@ std::string frameLine(const Frame& f) {
 }
 
 std::string eventLine(const Event& e) {
-  return json{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}}.dump();
+  json j{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}};
+  if (e.impact) {
+    const Impact& i = *e.impact;
+    j["impact"] = {{"obstacle", i.obstacle_id ? json(*i.obstacle_id) : json(nullptr)},
+                   {"speed", i.speed_mps},
+                   {"point", vec3Json(i.p_W)},
+                   {"normal", vec3Json(i.n_W)}};
+  }
+  return j.dump();
 }
 
 }  // namespace detail

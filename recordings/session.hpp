@@ -70,19 +70,31 @@ inline constexpr const char* kCollision = "collision";  // a contact episode wit
 inline constexpr const char* kGroundContact = "ground_contact";
 }  // namespace events
 
+/// How a contact episode began (collision and ground_contact events): what was hit, where, how hard.
+struct Impact {
+  std::optional<int> obstacle_id;  // the obstacle's id; none: the ground
+  // Closing speed along the contact normal over the step before contact: -(v_vehicle - v_obstacle) . n
+  // (a moving obstacle's own velocity taken out), not the speed left after the contact step.
+  double speed_mps = 0.0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   // contact point, world
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // contact normal, from the obstacle toward the vehicle
+};
+
 /// Something that happened at a tick (types: events:: above and what components add).
 struct Event {
   std::int64_t tick = 0;
   double t_s = 0.0;
   std::string type;
   std::string detail;
+  std::optional<Impact> impact = std::nullopt;  // collision and ground_contact; absent in older sessions
 };
 
 /// The slowest point of the approach: minimum forward (+x) speed while points were in the SOI.
 struct StopPoint {
   double t_s = 0.0;
-  double speed_mps = 0.0;  // forward speed there
-  bool stopped = false;    // speed_mps <= 0.1 m/s: the vehicle came to a stop
+  double speed_mps = 0.0;   // forward speed there
+  bool stopped = false;     // speed_mps <= 0.1 m/s and not in contact: the vehicle came to a stop
+  bool in_contact = false;  // the slowest point was against something: an impact, not a stop
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   double clearance_m = 0.0;      // hull to the obstacle surface
   double closest_point_m = 0.0;  // centre to the nearest cloud point
@@ -97,16 +109,28 @@ struct Metrics {
   double stick_rms_roll = 0.0, stick_rms_pitch = 0.0;  // raw axes, full scale 1
   double stick_reversal_rate_hz = 0.0;                 // roll and pitch direction changes per second
   double assist_share = 0.0;                           // |assist| / (|pilot| + |assist|), roll and pitch
-  double disagreement = 0.0;                 // share of assisted ticks where pilot and assist oppose
-  int force_sign_reversals = 0;              // sign changes of F_rep x or y
-  int bounces = 0;                           // local minima of clearance inside the SOI
-  std::optional<double> standoff_m;          // median clearance while stopped inside the SOI
+  // Share of assisted ticks where pilot and assist oppose; empty when the assist never acted (off, or no
+  // point ever in the SOI); 0 for a pilot that never opposes it.
+  std::optional<double> disagreement;
+  int force_sign_reversals = 0;      // sign changes of F_rep x or y
+  int bounces = 0;                   // local minima of clearance inside the SOI
+  std::optional<double> standoff_m;  // median clearance while stopped inside the SOI, before any collision
   std::optional<double> completion_time_s;   // first time past every obstacle in +x
   std::optional<double> airway_deviation_m;  // RMS distance from the airway centreline (no airways yet)
 };
 
+/// The outcome in one word (docs/metrics.md): no contact, contacts at touch speeds only, or an impact.
+inline constexpr const char* kOutcomeSafe = "SAFE";
+inline constexpr const char* kOutcomeContact = "CONTACT";
+inline constexpr const char* kOutcomeCrash = "CRASH";
+
 struct Summary {
-  std::string status = "completed";  // completed | aborted
+  std::string status = "completed";    // completed | aborted | crashed (fly --end-on-collision)
+  std::string outcome = kOutcomeSafe;  // SAFE | CONTACT | CRASH
+  // The fastest closing speed of the session's impacts (obstacles and ground); none without an impact or
+  // when no impact recorded its speed (older sessions).
+  std::optional<double> max_impact_speed_mps;
+  bool in_contact_at_end = false;  // the last frame is in contact: the vehicle ended against something
   double duration_s = 0.0;
   std::optional<double> min_clearance_m;
   std::optional<double> min_closest_point_m;

@@ -149,8 +149,32 @@ Event eventFromJson(const ojson& j, const std::string& file, const std::string& 
   const ojson& tick = member(j, "tick", file, where);
   if (!tick.is_number_integer())
     throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
-  return {tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
+  Event e{tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
+  if (j.contains("impact")) {  // sessions before the closing speed was recorded have none
+    const ojson& x = j["impact"];
+    const std::string w = where + ".impact";
+    if (!x.is_object()) throw ConfigError(file, w, detail::excerpt(x), "must be an object");
+    Impact i;
+    const ojson& id = member(x, "obstacle", file, w);
+    if (id.is_number_integer()) {
+      i.obstacle_id = id.get<int>();
+    } else if (!id.is_null()) {
+      throw ConfigError(file, w + ".obstacle", detail::excerpt(id),
+                        "must be an obstacle id or null (ground)");
+    }
+    i.speed_mps = number(x, "speed", file, w);
+    for (const auto& [key, out] :
+         {std::pair<const char*, Eigen::Vector3d*>{"point", &i.p_W}, {"normal", &i.n_W}}) {
+      const ojson& v = member(x, key, file, w);
+      if (!v.is_array() || v.size() != 3 ||
+          !std::all_of(v.begin(), v.end(), [](const ojson& c) { return c.is_number(); }))
+        throw ConfigError(file, w + "." + key, detail::excerpt(v), "must be [x, y, z]");
+      for (std::size_t k = 0; k < 3; ++k) (*out)[static_cast<Eigen::Index>(k)] = v[k].get<double>();
+    }
+    e.impact = i;
+  }
+  return e;
 }
 
 void headerFromJson(const json& j, const std::string& file, const std::string& where, Session& s) {
@@ -238,9 +262,9 @@ Session readSession(const std::string& path) {
     s.events.push_back(detail::eventFromJson(events[i], path, "events[" + std::to_string(i) + "]"));
   }
   const std::string status = j["summary"].value("status", std::string());
-  if (status != "completed" && status != "aborted") {
+  if (status != "completed" && status != "aborted" && status != "crashed") {
     throw ConfigError(path, "summary.status", detail::excerpt(json(status)),
-                      "must be \"completed\" or \"aborted\"");
+                      "must be \"completed\", \"aborted\" or \"crashed\"");
   }
   s.summary = summarize(s.scenario, s.frames, s.events, status);
   return s;

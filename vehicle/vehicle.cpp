@@ -456,6 +456,19 @@ struct Simulation::Impl {
       reported.obstacle_id = id;
       reported.p_W = Eigen::Vector3d(ct.geom.pos[0], ct.geom.pos[1], ct.geom.pos[2]);
       reported.depth_m = ct.geom.depth;
+      // ODE's normal points into geom a (moving a along it by depth separates the pair); ours points from
+      // the obstacle into the vehicle whichever side the vehicle was on.
+      const Eigen::Vector3d normal(ct.geom.normal[0], ct.geom.normal[1], ct.geom.normal[2]);
+      reported.n_W = a == self->vehicle_geom.get() ? normal : Eigen::Vector3d(-normal);
+      // Velocities before dWorldStep: what the bodies carried into the contact. The vehicle is a sphere, so
+      // its spin adds nothing along the normal at the contact point.
+      const dReal* v_vehicle = dBodyGetLinearVel(self->body);
+      Eigen::Vector3d v_rel(v_vehicle[0], v_vehicle[1], v_vehicle[2]);
+      if (dBodyID other_body = dGeomGetBody(other)) {
+        const dReal* v_other = dBodyGetLinearVel(other_body);
+        v_rel -= Eigen::Vector3d(v_other[0], v_other[1], v_other[2]);
+      }
+      reported.closing_speed_mps = -v_rel.dot(reported.n_W);
       // Capacity was reserved for the worst case, so this never allocates.
       self->contacts.push_back(reported);
     }

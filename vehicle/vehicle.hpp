@@ -54,6 +54,12 @@ struct Contact {
   int obstacle_id = kGroundId;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   double depth_m = 0.0;
+  Eigen::Vector3d n_W =
+      Eigen::Vector3d::UnitZ();  // unit contact normal, from the obstacle toward the vehicle
+  // Closing speed along the normal before the step's contact forces act: -(v_vehicle - v_obstacle) . n_W,
+  // both velocities at the start of the step (a moving obstacle's own velocity; 0 for static ones and the
+  // ground). Positive: approaching. The impact speed of a contact that begins in this step.
+  double closing_speed_mps = 0.0;
 };
 
 /// Roll, pitch, yaw (Z-Y-X Euler angles of R_WB) in radians.

@@ -67,7 +67,59 @@ TEST_CASE("assist share and disagreement", "[unit]") {
   CHECK(m.assist_share == Approx(5.0 / 35.0).epsilon(0.02));
   CHECK(m.disagreement == 1.0);
   for (auto& x : f) x.avoidance.pitch_rad = x.avoidance.pitch_rad != 0.0 ? 0.1 : 0.0;  // agreeing
-  CHECK(computeMetrics(cubeAt10(), f, {}).disagreement == 0.0);
+  CHECK(computeMetrics(cubeAt10(), f, {}).disagreement == 0.0);  // never opposes: defined, 0
+  for (auto& x : f) x.avoidance.pitch_rad = 0.0;                 // the assist never acts (off, or no SOI)
+  CHECK_FALSE(computeMetrics(cubeAt10(), f, {}).disagreement.has_value());
+}
+
+TEST_CASE("metrics a crash or a flight without approach leaves undefined are null, not 0", "[unit]") {
+  // Closing at 1 m/s onto a surface at t = 2 s, then held against it (clearance 0, in contact), still.
+  auto f = frames(400);
+  for (auto& x : f) {
+    x.n_in_soi = 10;
+    x.clearance_m = std::max(2.0 - x.t_s, 0.0);
+    x.in_contact = x.t_s > 2.0;
+    x.v_WB_W.x() = x.in_contact ? 0.0 : 1.0;
+  }
+  const std::vector<Event> hit = {{2000, 2.0, "collision", "obstacle 1"}};
+  auto m = computeMetrics(cubeAt10(), f, hit);
+  CHECK_FALSE(m.standoff_m.has_value());  // stopped by the wall, not a stand-off
+  REQUIRE(m.min_ttc_s);                   // the approach had times to collision; contact frames add no 0
+  CHECK(*m.min_ttc_s > 0.0);
+  CHECK(*m.min_ttc_s == Approx(0.01).margin(0.011));
+  // Holding at 3 m, never approaching: no time to collision at all.
+  for (auto& x : f) x.clearance_m = 3.0, x.in_contact = false;
+  m = computeMetrics(cubeAt10(), f, {});
+  CHECK_FALSE(m.min_ttc_s.has_value());
+  REQUIRE(m.standoff_m);
+  CHECK(*m.standoff_m == 3.0);
+}
+
+TEST_CASE("outcome: SAFE without contact, CONTACT at touch speeds, CRASH above 0.5 m/s or unknown",
+          "[unit]") {
+  auto f = frames(10);
+  using pav::recordings::Impact;
+  const auto impact = [](double v) {
+    Impact i;
+    i.obstacle_id = 1;
+    i.speed_mps = v;
+    return i;
+  };
+  CHECK(summarize(cubeAt10(), f, {}, "completed").outcome == std::string("SAFE"));
+  std::vector<Event> events = {{10, 0.01, "collision", "", impact(0.3)},
+                               {50, 0.05, "ground_contact", "", impact(0.5)}};
+  auto s = summarize(cubeAt10(), f, events, "completed");
+  CHECK(s.outcome == std::string("CONTACT"));  // 0.5 m/s itself is still a touch
+  CHECK(*s.max_impact_speed_mps == 0.5);
+  events.push_back({60, 0.06, "collision", "", impact(0.51)});
+  CHECK(summarize(cubeAt10(), f, events, "completed").outcome == std::string("CRASH"));
+  // A session recorded before impacts had a speed: assume the worst.
+  const std::vector<Event> legacy = {{10, 0.01, "collision", "obstacle 1 at 0.1 m/s"}};
+  s = summarize(cubeAt10(), f, legacy, "completed");
+  CHECK(s.outcome == std::string("CRASH"));
+  CHECK_FALSE(s.max_impact_speed_mps.has_value());
+  f.back().in_contact = true;
+  CHECK(summarize(cubeAt10(), f, {}, "completed").in_contact_at_end);
 }
 
 TEST_CASE("force sign reversals and bounces", "[unit]") {
@@ -95,8 +147,10 @@ TEST_CASE("stand-off, completion time and collisions", "[unit]") {
     f[i].v_WB_W.x() = i < 100 ? 1.0 : 0.02;  // stopped from frame 100
     f[i].p_WB.x() = i < 250 ? 8.0 : 11.5;    // past the cube's far face (11 m + hull) from frame 250
   }
-  std::vector<Event> events = {{5, 0.05, "collision", "obstacle 1"}, {9, 0.09, "soi_enter", ""}};
+  // A collision after the stop (tick 2500, frame 250) leaves the stand-off kept before it.
+  std::vector<Event> events = {{9, 0.09, "soi_enter", ""}, {2500, 2.5, "collision", "obstacle 1"}};
   const auto m = computeMetrics(cubeAt10(), f, events);
+  REQUIRE(m.standoff_m);
   CHECK(*m.standoff_m == Approx(1.4));
   CHECK(*m.completion_time_s == Approx(2.5));
   CHECK(m.collisions == 1);

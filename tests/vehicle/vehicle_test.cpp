@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -288,6 +289,65 @@ TEST_CASE("a moving obstacle that walks into a hovering vehicle pushes it and re
   sim.moveObstacle(0, Eigen::Vector3d::Constant(std::nan("")), v);
   sim.step(hover);
   CHECK(sim.movingObstacles()[0].center_W == before);
+}
+
+TEST_CASE("the closing speed of a contact is the speed before it, analytic for a vehicle coasting into a box",
+          "[functional]") {
+  // Level at hover thrust, so the only horizontal force is drag: m dv/dx = -(c1 + c2 v) (v > 0), hence after
+  // a gap d: c1 + c2 v = (c1 + c2 v0) exp(-c2 d / m). The contact begins when the sphere reaches the face.
+  VehicleModel m;
+  Box box;
+  box.id = 3;
+  box.center_W = {5.0, 0.0, 2.0};
+  box.size_m = {2.0, 2.0, 2.0};  // near face at x = 4
+  const double v0 = GENERATE(0.3, 1.8, 4.0);
+  const bool drag = GENERATE(false, true);
+  if (!drag) m.drag_linear_nspm = m.drag_quadratic_ns2pm2 = 0.0;
+  VehicleState start = hoverState(m, {0.0, 0.0, 2.0});
+  start.v_WB_W = {v0, 0.0, 0.0};
+  Simulation sim(m, {box}, start, kDt);
+  const Command hover{0.0, 0.0, 0.0, hoverThrust(m)};
+  const double gap = 4.0 - m.arm_radius_m;
+  const double c1 = m.drag_linear_nspm, c2 = m.drag_quadratic_ns2pm2;
+  const double expected = drag ? ((c1 + c2 * v0) * std::exp(-c2 * gap / m.mass_kg) - c1) / c2 : v0;
+  INFO("v0 " << v0 << " m/s, drag " << drag << ", analytic closing speed " << expected << " m/s");
+  std::optional<Contact> first;
+  for (int i = 0; i < 40000 && !first; ++i) {
+    sim.step(hover);
+    if (!sim.contacts().empty()) first = sim.contacts().front();
+  }
+  REQUIRE(first);
+  CHECK(first->obstacle_id == box.id);
+  // ODE's explicit step moves a position by v dt before it sees the contact: within a step's drag loss.
+  CHECK(first->closing_speed_mps == Approx(expected).epsilon(2e-3));
+  CHECK(first->n_W.isApprox(Eigen::Vector3d(-1.0, 0.0, 0.0), 1e-9));  // out of the near face, at the vehicle
+  CHECK(first->p_W.x() == Approx(4.0).margin(0.01));
+  // After the contact step the vehicle has been stopped: that speed is not the impact.
+  CHECK(std::abs(sim.state().v_WB_W.x()) < 0.5 * expected);
+}
+
+TEST_CASE("a moving obstacle's own velocity is taken out of the closing speed", "[functional]") {
+  // The walker approaches a hovering vehicle at 1.5 m/s; the vehicle drifts toward it at 0.5 m/s (no drag):
+  // closing speed 2 m/s, the normal pointing from the walker to the vehicle (+x).
+  VehicleModel m;
+  m.drag_linear_nspm = m.drag_quadratic_ns2pm2 = 0.0;
+  Box walker;
+  walker.id = 9;
+  walker.size_m = {0.4, 0.6, 1.8};
+  const Eigen::Vector3d p0(-3.0, 0.0, 2.0), v(1.5, 0.0, 0.0);
+  VehicleState start = hoverState(m, {0.0, 0.0, 2.0});
+  start.v_WB_W = {-0.5, 0.0, 0.0};
+  Simulation sim(m, {}, start, kDt, {walker});
+  const Command hover{0.0, 0.0, 0.0, hoverThrust(m)};
+  std::optional<Contact> first;
+  for (int i = 0; i < 3000 && !first; ++i) {
+    sim.moveObstacle(0, p0 + v * sim.time_s(), v);
+    sim.step(hover);
+    if (!sim.contacts().empty()) first = sim.contacts().front();
+  }
+  REQUIRE(first);
+  CHECK(first->closing_speed_mps == Approx(2.0).epsilon(1e-6));
+  CHECK(first->n_W.isApprox(Eigen::Vector3d(1.0, 0.0, 0.0), 1e-9));
 }
 
 TEST_CASE("ground contacts report kGroundId and hold the vehicle up", "[functional]") {

@@ -72,28 +72,83 @@ std::string fmt(const std::optional<double>& v, const char* unit) {
   return s.str();
 }
 
+namespace {
+
+// Rounded to two decimals without a sign on zero ("-0.00" reads as a measurement).
+double unsignedZero(double v) {
+  return std::abs(v) < 0.005 ? 0.0 : v;
+}
+
+// What the first impact hit, in words: "obstacle 1" or "the ground".
+std::string impactTarget(const recordings::Event& e) {
+  if (e.impact)
+    return e.impact->obstacle_id ? "obstacle " + std::to_string(*e.impact->obstacle_id) : "the ground";
+  return e.type == recordings::events::kGroundContact ? "the ground" : "an obstacle";
+}
+
+// The outcome line: one word, then one sentence a non-engineer reads (docs/metrics.md).
+std::string outcomeLine(const recordings::Session& s) {
+  const auto& m = s.summary;
+  const recordings::Event* first = nullptr;
+  for (const auto& e : s.events) {
+    if (e.type == recordings::events::kCollision || e.type == recordings::events::kGroundContact) {
+      first = &e;
+      break;
+    }
+  }
+  char buf[256];
+  if (!first) {
+    std::snprintf(buf, sizeof buf, "%s: no contact with an obstacle or the ground", m.outcome.c_str());
+    return buf;
+  }
+  const int impacts = m.collisions + m.ground_contacts;
+  std::string speed = "speed not recorded";
+  if (first->impact) {
+    std::snprintf(buf, sizeof buf, "at %.2f m/s", first->impact->speed_mps);
+    speed = buf;
+  }
+  std::snprintf(buf, sizeof buf, "%s: hit %s %s at t = %.2f s", m.outcome.c_str(),
+                impactTarget(*first).c_str(), speed.c_str(), first->t_s);
+  std::string out = buf;
+  if (impacts > 1) {
+    std::snprintf(buf, sizeof buf, " (%d impacts, fastest %s)", impacts,
+                  m.max_impact_speed_mps ? fmt(m.max_impact_speed_mps, "m/s").c_str() : "not recorded");
+    out += buf;
+  }
+  if (m.status == "crashed") out += "; the session ended there (--end-on-collision)";
+  if (m.in_contact_at_end) out += "; still in contact at the end";
+  return out;
+}
+
+}  // namespace
+
 void printSummary(const recordings::Session& s, const std::string& record) {
   const auto& m = s.summary;
+  std::printf("outcome      %s\n", outcomeLine(s).c_str());
   std::printf("session      %s (%s, seed %llu, %.1f s simulated, %zu frames)\n", s.scenario.name.c_str(),
               s.summary.status.c_str(), static_cast<unsigned long long>(s.scenario.seed), m.duration_s,
               s.frames.size());
   std::printf("assist       %s\n", s.scenario.assist ? "on" : "off");
-  std::printf("closest      %s to the obstacle surface (hull), %s to the nearest cloud point (centre)\n",
+  std::printf("closest      %s vehicle hull to obstacle surface, %s vehicle centre to nearest sensed point\n",
               fmt(m.min_clearance_m, "m").c_str(), fmt(m.min_closest_point_m, "m").c_str());
   if (m.stop) {
+    // Against a surface the slowest point is where the obstacle stopped the vehicle, not a stop.
+    const char* label =
+        m.stop->in_contact ? "impact      " : (m.stop->stopped ? "stopped     " : "slowest     ");
     std::printf(
-        "%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m from the obstacle surface (hull), "
-        "%.3f m to the nearest point\n",
-        m.stop->stopped ? "stopped     " : "slowest     ", m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps,
-        m.stop->clearance_m, m.stop->closest_point_m);
+        "%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m vehicle hull to obstacle surface, "
+        "%.3f m vehicle centre to nearest sensed point%s\n",
+        label, m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps, m.stop->clearance_m, m.stop->closest_point_m,
+        m.stop->in_contact ? " (in contact: stopped by the obstacle)" : "");
   } else {
-    std::printf("stopped      no point entered the SOI\n");
+    std::printf("stopped      no point entered the sphere of influence\n");
   }
   std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n",
               m.climbed_over ? "yes" : "no", m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
   std::printf("collisions   %d with obstacles, %d ground contacts\n", m.collisions, m.ground_contacts);
-  std::printf("final        (%.2f, %.2f, %.2f) m\n", m.final_position_W.x(), m.final_position_W.y(),
-              m.final_position_W.z());
+  std::printf("final        (%.2f, %.2f, %.2f) m (world ENU: x east, y north, z up)\n",
+              unsignedZero(m.final_position_W.x()), unsignedZero(m.final_position_W.y()),
+              unsignedZero(m.final_position_W.z()));
   if (!record.empty()) std::printf("recorded     %s (%zu events)\n", record.c_str(), s.events.size());
 }
 

@@ -36,6 +36,7 @@ struct FlyOptions {
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
+  bool end_on_collision = false;      // the first impact ends the session (status crashed)
 };
 
 int fly(FlyOptions o) {
@@ -72,6 +73,7 @@ int fly(FlyOptions o) {
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
   rq.record_path = o.record;
+  rq.end_on_collision = o.end_on_collision;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
@@ -114,6 +116,8 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  c->add_flag("--end-on-collision", o->end_on_collision,
+              "end the session at the first impact (obstacle or ground): status crashed");
   return {c, [o] { return fly(*o); }};
 }
 

@@ -25,9 +25,16 @@ void OdePlant::step(const vehicle::Command& total, double t_s) {
   }
   sim_.step(total);
   contact_ids_.clear();
+  contacts_.clear();
   for (const auto& c : sim_.contacts()) {
-    if (std::find(contact_ids_.begin(), contact_ids_.end(), c.obstacle_id) == contact_ids_.end()) {
+    const auto at = std::find(contact_ids_.begin(), contact_ids_.end(), c.obstacle_id);
+    if (at == contact_ids_.end()) {
       contact_ids_.push_back(c.obstacle_id);
+      contacts_.push_back({c.obstacle_id, c.p_W, c.n_W, c.closing_speed_mps});
+    } else if (auto& kept = contacts_[static_cast<std::size_t>(at - contact_ids_.begin())];
+               c.closing_speed_mps > kept.closing_speed_mps) {
+      // Several points on one obstacle (a box edge, the sphere between two faces): the hardest hit counts.
+      kept = {c.obstacle_id, c.p_W, c.n_W, c.closing_speed_mps};
     }
   }
 }

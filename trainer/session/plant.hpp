@@ -12,6 +12,14 @@
 
 namespace pav::trainer {
 
+/// One obstacle (or the ground) in contact after a step: where, and how fast the vehicle closed on it.
+struct PlantContact {
+  int obstacle_id = vehicle::Contact::kGroundId;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   // contact point
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // normal, obstacle toward vehicle
+  double closing_speed_mps = 0.0;                  // vehicle::Contact::closing_speed_mps, before contact
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -21,6 +29,8 @@ class Plant {
   virtual void step(const vehicle::Command& total, double t_s) = 0;
   /// Obstacle ids in contact after the last step, each once, in the order found (Contact::kGroundId: ground).
   virtual const std::vector<int>& contactIds() const = 0;
+  /// The same contacts, one per id in the same order: the point that closed fastest on that obstacle.
+  virtual const std::vector<PlantContact>& contacts() const = 0;
 };
 
 /// The scenario's initial state: its position and velocity, level, the rotors at hover thrust.
@@ -34,11 +44,13 @@ class OdePlant final : public Plant {
   const vehicle::VehicleState& state() const override { return sim_.state(); }
   void step(const vehicle::Command& total, double t_s) override;
   const std::vector<int>& contactIds() const override { return contact_ids_; }
+  const std::vector<PlantContact>& contacts() const override { return contacts_; }
 
  private:
   const World& world_;
   vehicle::Simulation sim_;
   std::vector<int> contact_ids_;
+  std::vector<PlantContact> contacts_;
 };
 
 /// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.
@@ -48,10 +60,12 @@ class TripodPlant final : public Plant {
   const vehicle::VehicleState& state() const override { return state_; }
   void step(const vehicle::Command&, double) override {}
   const std::vector<int>& contactIds() const override { return none_; }
+  const std::vector<PlantContact>& contacts() const override { return no_contacts_; }
 
  private:
   vehicle::VehicleState state_;
   std::vector<int> none_;
+  std::vector<PlantContact> no_contacts_;
 };
 
 }  // namespace pav::trainer

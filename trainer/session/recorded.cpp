@@ -132,7 +132,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   }
 
   RecordedResult out;
-  out.session = rq.pilot ? runSession(sc, world, *rq.pilot, *sensor, components)
+  out.session = rq.pilot ? runSession(sc, world, *rq.pilot, *sensor, components, rq.end_on_collision)
                          : runExperiment(sc, world, *sensor, components);
   out.signal = stop.stoppedBy();
   signals.reset();

@@ -36,6 +36,7 @@ struct RecordedRequest {
   std::optional<double> pace;  // wall-clock pacing at this multiple of real time; none: as fast as possible
   bool handle_signals = true;  // SIGINT / SIGTERM end the session as aborted
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
+  bool end_on_collision = false;  // the first impact ends the session as "crashed" (fly --end-on-collision)
 };
 
 struct RecordedResult {

@@ -41,7 +41,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
     out.session = runExperiment(scenario, world, *sensor);
   } else {
     const auto pilot = replayPilotFor(recorded);
-    out.session = runSession(scenario, world, *pilot, *sensor);
+    // A session that --end-on-collision ended ("crashed") is re-flown the same way: to its first impact.
+    out.session = runSession(scenario, world, *pilot, *sensor, {}, recorded.summary.status == "crashed");
   }
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -47,7 +48,10 @@ class SessionEvents final : public EventSink {
     t_s_ = t_s;
   }
   void emit(const std::string& type, const std::string& detail) override {
-    session_.events.push_back({tick_, t_s_, type, detail});
+    push({tick_, t_s_, type, detail});
+  }
+  void push(recordings::Event e) {
+    session_.events.push_back(std::move(e));
     for (auto* c : components_) c->onEvent(session_.events.back());
   }
 
@@ -118,6 +122,20 @@ recordings::Session sessionHeader(const recordings::Scenario& sc, const input::P
   return session;
 }
 
+recordings::Event impactEvent(std::int64_t tick, double t_s, const PlantContact& c) {
+  const bool ground = c.obstacle_id == vehicle::Contact::kGroundId;
+  recordings::Impact impact;
+  if (!ground) impact.obstacle_id = c.obstacle_id;
+  impact.speed_mps = c.closing_speed_mps;
+  impact.p_W = c.p_W;
+  impact.n_W = c.n_W;
+  char text[160];
+  std::snprintf(text, sizeof text, "%s at %.3f m/s closing speed, contact at (%.2f, %.2f, %.2f) m",
+                ground ? "ground" : ("obstacle " + std::to_string(c.obstacle_id)).c_str(),
+                c.closing_speed_mps, c.p_W.x() + 0.0, c.p_W.y() + 0.0, c.p_W.z() + 0.0);  // + 0.0: no "-0.00"
+  return {tick, t_s, ground ? ev::kGroundContact : ev::kCollision, text, impact};
+}
+
 recordings::Session runSession(const SessionParts& parts) {
   const recordings::Scenario& sc = parts.scenario;
   const auto components = parts.components;
@@ -136,6 +154,7 @@ recordings::Session runSession(const SessionParts& parts) {
   SessionState st;
   st.hold_W = sc.initial_position_W;
   bool aborted = false;
+  bool impact_seen = false, crashed = false;  // --end-on-collision
 
   for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
     const double t = static_cast<double>(tick) * dt;
@@ -203,31 +222,34 @@ recordings::Session runSession(const SessionParts& parts) {
         aborted = true;
         break;
       }
+      if (impact_seen) {
+        crashed = true;
+        break;
+      }
     }
     if (tick == n_ticks) break;
     plant.step(st.total, t);  // 8 physics
     events.at(tick + 1, t + dt);
     const auto& now = plant.contactIds();
-    for (int id : now) {
-      if (std::find(st.touching.begin(), st.touching.end(), id) != st.touching.end())
+    for (const PlantContact& c : plant.contacts()) {
+      if (std::find(st.touching.begin(), st.touching.end(), c.obstacle_id) != st.touching.end())
         continue;  // same episode
-      const bool ground = id == vehicle::Contact::kGroundId;
-      const Eigen::Vector3d& v = plant.state().v_WB_W;
-      events.emit(ground ? ev::kGroundContact : ev::kCollision,
-                  (ground ? std::string("ground") : "obstacle " + std::to_string(id)) + " at " +
-                      std::to_string(v.norm()) + " m/s");
+      events.push(impactEvent(tick + 1, t + dt, c));
+      impact_seen = impact_seen || parts.end_on_collision;
     }
     st.touching = now;
   }
-  session.summary =
-      recordings::summarize(sc, session.frames, session.events, aborted ? "aborted" : "completed");
+  if (impact_seen && !aborted) crashed = true;  // the impact came after the last control tick
+  session.summary = recordings::summarize(sc, session.frames, session.events,
+                                          aborted ? "aborted" : (crashed ? "crashed" : "completed"));
   return session;
 }
 
 recordings::Session runSession(const recordings::Scenario& sc, const World& world, input::Pilot& pilot,
-                               Sensor& sensor, std::span<SessionComponent* const> components) {
+                               Sensor& sensor, std::span<SessionComponent* const> components,
+                               bool end_on_collision) {
   OdePlant plant(sc, world);
-  return runSession({sc, world, sensor, plant, &pilot, components});
+  return runSession({sc, world, sensor, plant, &pilot, components, end_on_collision});
 }
 
 recordings::Session runSession(const recordings::Scenario& sc) {

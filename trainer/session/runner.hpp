@@ -115,6 +115,9 @@ struct SessionParts {
   Plant& plant;
   input::Pilot* pilot = nullptr;  // nullptr: nobody flies (the Section VI tripod)
   std::span<SessionComponent* const> components = {};
+  // fly --end-on-collision: the first impact (an obstacle or the ground) ends the session as "crashed" at the
+  // next control tick, whose frame shows the contact.
+  bool end_on_collision = false;
 };
 
 /// Runs the session tick by tick (header comment). Same inputs, same bytes.
@@ -122,7 +125,12 @@ recordings::Session runSession(const SessionParts& parts);
 
 /// Flies the scenario on the ODE vehicle with the given pilot and sensor over the given world.
 recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
-                               Sensor& sensor, std::span<SessionComponent* const> components = {});
+                               Sensor& sensor, std::span<SessionComponent* const> components = {},
+                               bool end_on_collision = false);
+
+/// The impact of a contact that began in the last step, as its event records it ("obstacle 1 at 1.820 m/s
+/// closing speed, contact at (10.67, 0.00, 1.00) m").
+recordings::Event impactEvent(std::int64_t tick, double t_s, const PlantContact& contact);
 
 /// Flies a scenario headless with its scripted cruise pilot and the scenario's sensor (makeSensor).
 recordings::Session runSession(const recordings::Scenario& scenario);

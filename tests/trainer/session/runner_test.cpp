@@ -58,6 +58,126 @@ TEST_CASE("without the assist the careless approach hits the cube", "[functional
   CHECK_FALSE(session.summary.climbed_over);
 }
 
+TEST_CASE("impact: the no-assist head-on hits the cube at its closing speed before contact (~1.8 m/s)",
+          "[functional]") {
+  auto sc = headon();
+  sc.assist = false;
+  sc.duration_s = 8.0;
+  const auto session = pav::trainer::runSession(sc);
+  const auto hit = std::find_if(session.events.begin(), session.events.end(),
+                                [](const auto& e) { return e.type == "collision"; });
+  REQUIRE(hit != session.events.end());
+  REQUIRE(hit->impact);
+  const auto& impact = *hit->impact;
+  CHECK(impact.obstacle_id == 1);
+  // Oracle: the recorded velocity along the face normal at the last frame before contact (5 ms earlier; drag
+  // takes ~0.1 % in that time), not the speed left after the contact step (~0.1 m/s).
+  const auto before = std::find_if(session.frames.rbegin(), session.frames.rend(),
+                                   [&](const auto& f) { return f.tick < hit->tick; });
+  REQUIRE(before != session.frames.rend());
+  const double v_normal = -before->v_WB_W.dot(impact.n_W);
+  CHECK(impact.speed_mps == Approx(v_normal).epsilon(0.01));
+  CHECK(impact.speed_mps == Approx(1.82).margin(0.05));
+  CHECK(impact.n_W.isApprox(Eigen::Vector3d(-1.0, 0.0, 0.0), 1e-6));  // the cube's near face, x = 11
+  CHECK(impact.p_W.x() == Approx(11.0).margin(0.01));
+  CHECK(hit->detail.find("obstacle 1 at 1.8") == 0);
+
+  // The outcome reads as a crash, and what a crash makes meaningless is null, not 0.
+  const auto& m = session.summary;
+  CHECK(m.outcome == "CRASH");
+  REQUIRE(m.max_impact_speed_mps);
+  CHECK(*m.max_impact_speed_mps == Approx(impact.speed_mps));
+  CHECK(m.in_contact_at_end);
+  REQUIRE(m.stop);
+  CHECK(m.stop->in_contact);
+  CHECK_FALSE(m.stop->stopped);
+  CHECK_FALSE(m.metrics.standoff_m);    // it never kept a distance
+  CHECK_FALSE(m.metrics.disagreement);  // no assist, nothing to disagree with
+  REQUIRE(m.metrics.min_ttc_s);         // it did approach: the last TTC before contact
+  CHECK(*m.metrics.min_ttc_s > 0.0);
+
+  // The event's impact goes through the file and the schema.
+  const auto j = nlohmann::json::parse(pav::recordings::sessionJson(session));
+  const pav::test::SchemaValidator schema;
+  INFO(schema.errors(j));
+  CHECK(schema.errors(j).empty());
+  const auto file = std::filesystem::temp_directory_path() / "pav_impact_test.json";
+  pav::recordings::writeSession(session, file.string());
+  const auto back = pav::recordings::readSession(file.string());
+  std::filesystem::remove(file);
+  REQUIRE(back.events.size() == session.events.size());
+  const auto& read = back.events[static_cast<std::size_t>(hit - session.events.begin())];
+  REQUIRE(read.impact);
+  CHECK(read.impact->speed_mps == impact.speed_mps);
+  CHECK(read.impact->p_W == impact.p_W);
+  CHECK(back.summary.outcome == "CRASH");
+}
+
+TEST_CASE("outcome classes on flights with known outcomes: SAFE, CONTACT, CRASH", "[functional]") {
+  SECTION("the assisted head-on stops short and climbs over: SAFE, with a stand-off") {
+    const auto m = pav::trainer::runSession(headon()).summary;
+    CHECK(m.outcome == "SAFE");
+    CHECK_FALSE(m.max_impact_speed_mps);
+    CHECK_FALSE(m.in_contact_at_end);
+    REQUIRE(m.metrics.standoff_m);
+    CHECK(*m.metrics.standoff_m > 0.5);
+    REQUIRE(m.metrics.disagreement);  // the cruise pilot holds its forward command against the braking
+  }
+  SECTION("creeping into a cube at 0.3 m/s is a touch: CONTACT") {
+    auto sc = headon();
+    sc.assist = false;
+    sc.duration_s = 8.0;
+    sc.obstacles.front().center_W = Eigen::Vector3d(2.5, 0.0, 1.0);  // near face at x = 1.5
+    sc.initial_velocity_W = Eigen::Vector3d(0.3, 0.0, 0.0);
+    sc.pilot.speed_mps = 0.3;
+    const auto session = pav::trainer::runSession(sc);
+    const auto& m = session.summary;
+    REQUIRE(m.collisions >= 1);
+    REQUIRE(m.max_impact_speed_mps);
+    CHECK(*m.max_impact_speed_mps < 0.5);
+    CHECK(*m.max_impact_speed_mps > 0.1);
+    CHECK(m.outcome == "CONTACT");
+  }
+  SECTION("the same at 1.8 m/s: CRASH") {
+    auto sc = headon();
+    sc.assist = false;
+    sc.duration_s = 8.0;
+    CHECK(pav::trainer::runSession(sc).summary.outcome == "CRASH");
+  }
+}
+
+TEST_CASE(
+    "end on collision: the session ends at the first impact, status crashed, a prefix of the full flight",
+    "[functional]") {
+  auto sc = headon();
+  sc.assist = false;
+  sc.duration_s = 10.0;
+  const auto full = pav::trainer::runSession(sc);
+  const auto world = pav::trainer::buildWorld(sc);
+  pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  pav::trainer::PointsSensor sensor(world);
+  const auto crashed = pav::trainer::runSession(sc, world, pilot, sensor, {}, true);
+  CHECK(crashed.summary.status == "crashed");
+  CHECK(crashed.summary.collisions == 1);
+  REQUIRE(!crashed.frames.empty());
+  const auto hit = std::find_if(crashed.events.begin(), crashed.events.end(),
+                                [](const auto& e) { return e.type == "collision"; });
+  REQUIRE(hit != crashed.events.end());
+  // The last frame is the first control tick after the impact, and shows the contact.
+  const auto per_control = sc.physics_hz / sc.control_hz;
+  CHECK(crashed.frames.back().tick >= hit->tick);
+  CHECK(crashed.frames.back().tick < hit->tick + per_control);
+  CHECK(crashed.frames.back().in_contact);
+  REQUIRE(full.frames.size() > crashed.frames.size());
+  for (std::size_t i = 0; i < crashed.frames.size(); ++i) {
+    REQUIRE(pav::recordings::frameDifference(full.frames[i], crashed.frames[i]).empty());
+  }
+  const auto j = nlohmann::json::parse(pav::recordings::sessionJson(crashed));
+  const pav::test::SchemaValidator schema;
+  INFO(schema.errors(j));
+  CHECK(schema.errors(j).empty());
+}
+
 TEST_CASE("a figure walking into the vehicle's path is collided with, and the clearance sees it",
           "[functional]") {
   // Assist off: the careless pilot cruises at 2 m/s along +x at 1 m; a person walks towards it along -x.
