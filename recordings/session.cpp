@@ -212,6 +212,7 @@ nlohmann::json headerJson(const Session& s) {
           {"scenario_path", s.scenario_path},
           {"replay_of", s.replay_of},
           {"overrides", s.overrides},
+          {"what_if", s.what_if},
           {"sensor", s.sensor},
           {"pilot", s.pilot},
           {"input_device",

@@ -156,6 +156,9 @@ struct Session {
   std::string scenario_path;
   std::string replay_of;               // the session this one re-flew (replay --set), else empty
   std::vector<std::string> overrides;  // the --set key=value applied to the scenario
+  // What the overrides are: "" (none), "closed_loop" (fly --set: the pilot flew the changed scenario and
+  // reacted to it) or "open_loop" (replay --set, --pilot replay: the recorded stick, deaf to the change).
+  std::string what_if;
   Scenario scenario;
   std::string sensor = "points";
   std::string pilot = "cruise";                                     // pilot type

@@ -200,6 +200,7 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   if (!overrides.is_array())
     throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
+  if (j.contains("what_if")) s.what_if = text(j, "what_if", file, where);  // sessions before it have none
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
   const json& dev = member(j, "input_device", file, where);

@@ -50,7 +50,8 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
-pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
+pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
+              LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)

@@ -37,6 +37,7 @@ struct FlyOptions {
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
   bool end_on_collision = false;      // the first impact ends the session (status crashed)
+  std::vector<std::string> sets;      // closed-loop what-ifs: key=value on the scenario before flying
 };
 
 int fly(FlyOptions o) {
@@ -56,6 +57,8 @@ int fly(FlyOptions o) {
               {"--plot", o.plot, recordings::OutputKind::kDerived}},
              o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
+  // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
+  if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
@@ -74,7 +77,10 @@ int fly(FlyOptions o) {
   rq.components.push_back(&pump_sdl_events);
   rq.record_path = o.record;
   rq.end_on_collision = o.end_on_collision;
-  rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
+  rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
+  // A scripted or live pilot flies the changed scenario and reacts to it; a replayed stick cannot.
+  if (!o.sets.empty())
+    rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
   if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
@@ -84,6 +90,13 @@ int fly(FlyOptions o) {
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
   }
   if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
+  if (!o.sets.empty()) {
+    std::printf("what-if      %s, with", rq.what_if == "closed_loop"
+                                             ? "closed loop (the pilot flew the changed scenario)"
+                                             : "open loop (the replayed stick does not react to the change)");
+    for (const auto& s : o.sets) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
   printSummary(result.session, o.record);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
@@ -116,6 +129,9 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  c->add_option(
+      "--set", o->sets,
+      "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");
   c->add_flag("--end-on-collision", o->end_on_collision,
               "end the session at the first impact (obstacle or ground): status crashed");
   return {c, [o] { return fly(*o); }};

@@ -33,11 +33,32 @@ int replay(const ReplayOptions& o) {
   trainer::stamp(result.session,
                  {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets},
                  trainer::utcNow());
+  if (!o.sets.empty()) result.session.what_if = "open_loop";  // the recorded stick, deaf to the change
   if (!o.record.empty()) recordings::writeSession(result.session, o.record);
   if (!o.sets.empty()) {
-    std::printf("what-if: %s re-flown with", o.session.c_str());
+    std::printf("what-if      OPEN LOOP: %s re-flown with", o.session.c_str());
     for (const auto& s : o.sets) std::printf(" %s", s.c_str());
-    std::printf(" (the recorded pilot inputs, open loop)\n");
+    std::printf(
+        "\n             the recorded stick, tick by tick: the pilot does not react to the change (a "
+        "closed-loop "
+        "what-if: fly --set)\n");
+    const auto drift = trainer::maxDrift(recorded, result.session);
+    if (drift.frames > 0) {
+      std::printf("drift        at most %.3f m from the original flight (t = %.2f s)\n", drift.distance_m,
+                  drift.t_s);
+    }
+    if (drift.distance_m > trainer::kOpenLoopDriftWarn_m) {
+      std::fprintf(
+          stderr,
+          "pavtrainer: warning: the open-loop what-if drifted %.2f m from the original flight (more "
+          "than %.1f m, at t = %.2f s): past that the recorded stick answers a situation the vehicle "
+          "is not in; fly --set flies the change closed loop\n",
+          drift.distance_m, trainer::kOpenLoopDriftWarn_m, drift.t_s);
+      std::printf(
+          "warning      drifted more than %.1f m from the original: the result mostly measures the "
+          "replayed stick, not the change (fly --set for closed loop)\n",
+          trainer::kOpenLoopDriftWarn_m);
+    }
     printSummary(result.session, o.record);
     return 0;
   }
@@ -82,7 +103,9 @@ Command addReplayCommand(CLI::App& app) {
   auto* c = app.add_subcommand("replay",
                                "re-fly a session from its header and pilot inputs; check it is identical");
   c->add_option("session", o->session, "session JSON")->required();
-  c->add_option("--set", o->sets, "what-if: change a scenario parameter, e.g. field.mu=30 (repeatable)");
+  c->add_option("--set", o->sets,
+                "open-loop what-if: the recorded stick against a changed parameter, e.g. field.mu=30 "
+                "(repeatable; closed loop: fly --set)");
   c->add_option("--record", o->record, "write the re-flown session here");
   c->add_flag("--overwrite", o->overwrite, "replace an existing --record session");
   return {c, [o] { return replay(*o); }};

@@ -118,6 +118,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   if (!rq.record_path.empty()) {
     auto header = sessionHeader(sc, rq.pilot, *sensor);
     stamp(header, rq.stamp, created);
+    header.what_if = rq.what_if;
     journal.emplace(rq.record_path + ".journal", header);
     components.push_back(&journal_writer.emplace(*journal));
   }
@@ -141,6 +142,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     out.pace_max_lag_s = pacing->pacer().maxLag_s();
   }
   stamp(out.session, rq.stamp, created);
+  out.session.what_if = rq.what_if;
   if (!rq.record_path.empty()) {
     recordings::writeSession(out.session, rq.record_path);
     journal->finishAndRemove();  // the complete session supersedes the journal

@@ -37,6 +37,7 @@ struct RecordedRequest {
   bool handle_signals = true;  // SIGINT / SIGTERM end the session as aborted
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
   bool end_on_collision = false;  // the first impact ends the session as "crashed" (fly --end-on-collision)
+  std::string what_if;            // with stamp.overrides: "closed_loop" | "open_loop" (Session::what_if)
 };
 
 struct RecordedResult {

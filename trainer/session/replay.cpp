@@ -21,6 +21,25 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
       input::ReplaySource::kCommand);
 }
 
+Drift maxDrift(const recordings::Session& recorded, const recordings::Session& reflown) {
+  Drift d;
+  const auto& a = recorded.frames;
+  const auto& b = reflown.frames;
+  // Both record every control tick from 0: walk them side by side by tick (a what-if may end earlier).
+  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i].tick < b[j].tick) {
+      ++i;
+    } else if (b[j].tick < a[i].tick) {
+      ++j;
+    } else {
+      const double dist = (a[i].p_WB - b[j].p_WB).norm();
+      if (dist > d.distance_m) d.distance_m = dist, d.t_s = a[i].t_s;
+      ++d.frames, ++i, ++j;
+    }
+  }
+  return d;
+}
+
 ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
   recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);

@@ -21,6 +21,19 @@ struct ReplayResult {
   double aborted_at_s = 0;  // t of its last recorded frame
 };
 
+/// An open-loop what-if that leaves the original flight by more than this is warned about: about three
+/// vehicle diameters (arm radius 0.165 m), where the recorded stick starts to answer a situation the vehicle
+/// is no longer in (docs/session-format.md).
+inline constexpr double kOpenLoopDriftWarn_m = 1.0;
+
+/// How far a re-flight got from the recorded flight: the largest distance between positions at the same tick.
+struct Drift {
+  double distance_m = 0.0;
+  double t_s = 0.0;        // where it was largest
+  std::size_t frames = 0;  // frames compared (the ticks both have)
+};
+Drift maxDrift(const recordings::Session& recorded, const recordings::Session& reflown);
+
 /// A pilot that feeds back the recorded shaped commands of a session, tick by tick.
 std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& recorded);
 

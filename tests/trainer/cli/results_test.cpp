@@ -1,0 +1,138 @@
+// What the results commands tell a user (issue 15): closed- and open-loop what-ifs, crashed sessions,
+// provenance in the header, analyze's tidy output. Runs the executable only, so it builds in seconds.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+fs::path dir() {
+  const fs::path d = fs::temp_directory_path() / ("pav_results_test." + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::stringstream text;
+  text << std::ifstream(p).rdbuf();
+  return text.str();
+}
+
+Result run(const std::string& args) {
+  static int calls = 0;
+  const std::string tag = std::to_string(++calls);
+  const fs::path out = dir() / ("stdout." + tag), err = dir() / ("stderr." + tag);
+  const int rc = std::system(
+      (std::string(PAV_TRAINER_EXE) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
+  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+std::string path(const std::string& name) {
+  const fs::path p = dir() / name;
+  fs::remove(p);
+  return p.string();
+}
+
+const std::string kHeadon = PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json";
+
+// Everything after the header: frames, events and summary, byte for byte as written.
+std::string body(const std::string& session_file) {
+  const std::string text = slurp(session_file);
+  const auto at = text.find("\n\"frames\": [");
+  REQUIRE(at != std::string::npos);
+  return text.substr(at);
+}
+
+nlohmann::json header(const std::string& session_file) {
+  return nlohmann::json::parse(slurp(session_file))["header"];
+}
+
+}  // namespace
+
+TEST_CASE("fly --set is a closed-loop what-if: the same bytes as flying the edited scenario file",
+          "[functional]") {
+  const std::string pilot = GENERATE(std::string("cruise"), std::string("script:careless"));
+  INFO("--pilot " << pilot);
+  nlohmann::json edited = nlohmann::json::parse(slurp(kHeadon));
+  edited["field"]["mu"] = 40.0;
+  edited["field"]["r_soi"] = 6.0;
+  const std::string edited_file = path("headon-mu40.json");
+  std::ofstream(edited_file) << edited.dump(1);
+
+  const std::string by_file = path("by-file.json"), by_set = path("by-set.json");
+  const std::string common = " --duration 9 --pilot " + pilot + " --record ";
+  REQUIRE(run("fly --scenario " + edited_file + common + by_file).status == 0);
+  const Result set =
+      run("fly --scenario " + kHeadon + " --set field.mu=40 --set field.r_soi=6" + common + by_set);
+  REQUIRE(set.status == 0);
+  CHECK(set.out.find("what-if      closed loop") == 0);
+  CHECK(body(by_set) == body(by_file));
+  const auto h_set = header(by_set), h_file = header(by_file);
+  CHECK(h_set["scenario"] == h_file["scenario"]);
+  CHECK(h_set["what_if"] == "closed_loop");
+  CHECK(h_set["overrides"] == nlohmann::json::array({"field.mu=40", "field.r_soi=6"}));
+  CHECK(h_file["what_if"] == "");
+  // A closed loop differs from the open loop: the pilot reacted to the change.
+  const std::string base = path("base.json"), open = path("open.json");
+  REQUIRE(run("fly --scenario " + kHeadon + common + base).status == 0);
+  const Result replay = run("replay " + base + " --set field.mu=40 --set field.r_soi=6 --record " + open);
+  REQUIRE(replay.status == 0);
+  CHECK(header(open)["what_if"] == "open_loop");
+  CHECK(body(open) != body(by_set));
+
+  CHECK(run("fly --scenario " + kHeadon + " --set field.muu=40 --duration 1").status == 2);
+}
+
+TEST_CASE("replay --set says it is open loop, and warns when the flight drifts more than 1 m",
+          "[functional]") {
+  const std::string base = path("base12.json"), far = path("mu40.json"), same = path("same.json");
+  REQUIRE(run("fly --scenario " + kHeadon + " --duration 12 --record " + base).status == 0);
+  const Result drifted = run("replay " + base + " --set field.mu=40 --record " + far);
+  REQUIRE(drifted.status == 0);
+  CHECK(drifted.out.find("what-if      OPEN LOOP") == 0);
+  CHECK(drifted.out.find("the recorded stick") != std::string::npos);
+  CHECK(drifted.err.find("warning: the open-loop what-if drifted") != std::string::npos);
+  CHECK(header(far)["what_if"] == "open_loop");
+  CHECK(header(far)["replay_of"] == base);
+  // A change that changes nothing drifts 0 m: no warning.
+  const Result still = run("replay " + base + " --set field.deadband=0 --record " + same);
+  REQUIRE(still.status == 0);
+  CHECK(still.out.find("drift        at most 0.000 m") != std::string::npos);
+  CHECK(still.err.empty());
+  CHECK(body(same) == body(base));
+}
+
+TEST_CASE("fly --end-on-collision: status crashed, outcome CRASH first, and it replays bit for bit",
+          "[functional]") {
+  const std::string crashed = path("crashed.json");
+  const Result r = run("fly --scenario " + kHeadon + " --no-assist --end-on-collision --record " + crashed);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("outcome      CRASH: hit obstacle 1 at 1.8") == 0);
+  CHECK(r.out.find("(crashed,") != std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(crashed));
+  CHECK(j["summary"]["status"] == "crashed");
+  CHECK(j["summary"]["outcome"] == "CRASH");
+  CHECK(j["summary"]["metrics"]["standoff"].is_null());
+  CHECK(j["summary"]["metrics"]["disagreement"].is_null());
+  CHECK(j["frames"].back()["in_contact"] == true);
+  const Result again = run("replay " + crashed);
+  CHECK(again.status == 0);
+  CHECK(again.out.find("replay identical") == 0);
+}
