@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 
 namespace pav::input {
 
@@ -46,6 +47,14 @@ inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t index) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
+}
+
+/// A participant's own seed: mixSeed of the seed source and the FNV-1a hash of the participant's id, so the
+/// same person keeps the same stream whatever the order of the script's list (docs/input.md).
+inline std::uint64_t participantSeed(std::uint64_t seed, const std::string& id) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
+  for (unsigned char c : id) h = (h ^ c) * 0x100000001b3ull;
+  return mixSeed(seed, h);
 }
 
 }  // namespace pav::input

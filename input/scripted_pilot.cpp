@@ -6,26 +6,11 @@
 
 namespace pav::input {
 
-std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::VehicleModel& model,
-                                         const std::string& participant, std::uint64_t session_seed) {
-  std::unique_ptr<Pilot> task;
-  switch (spec.task) {
-    case ScriptTask::kTimeline:
-      task = std::make_unique<TimelinePilot>(spec.timeline, model);
-      break;
-    case ScriptTask::kAutopilot:
-      task = std::make_unique<Autopilot>(spec.autopilot, model);
-      break;
-    case ScriptTask::kCareless:
-      task = std::make_unique<CarelessPilot>(spec.careless, model);
-      break;
-  }
+OperatorParams resolveParticipant(const ScriptSpec& spec, const std::string& participant,
+                                  std::uint64_t seed_source) {
   if (!spec.human) {
-    if (!participant.empty()) {
-      throw std::invalid_argument("--participant = " + participant + ": the script \"" + spec.name +
-                                  "\" has no participants (it is not an operator script)");
-    }
-    return task;
+    throw std::invalid_argument("--participant = " + participant + ": the script \"" + spec.name +
+                                "\" has no participants (it is not an operator script)");
   }
   if (spec.participants.empty())
     throw std::invalid_argument("participants = []: needs at least one participant");
@@ -47,7 +32,32 @@ std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::
     }
   }
   OperatorParams p = spec.participants[pick];
-  if (p.seed == 0) p.seed = mixSeed(session_seed, pick);
+  if (p.seed == 0) p.seed = participantSeed(seed_source, p.id);  // by id: the list's order does not matter
+  return p;
+}
+
+std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::VehicleModel& model,
+                                         const std::string& participant, std::uint64_t session_seed) {
+  std::unique_ptr<Pilot> task;
+  switch (spec.task) {
+    case ScriptTask::kTimeline:
+      task = std::make_unique<TimelinePilot>(spec.timeline, model);
+      break;
+    case ScriptTask::kAutopilot:
+      task = std::make_unique<Autopilot>(spec.autopilot, model);
+      break;
+    case ScriptTask::kCareless:
+      task = std::make_unique<CarelessPilot>(spec.careless, model);
+      break;
+  }
+  if (!spec.human) {
+    if (!participant.empty()) {
+      throw std::invalid_argument("--participant = " + participant + ": the script \"" + spec.name +
+                                  "\" has no participants (it is not an operator script)");
+    }
+    return task;
+  }
+  const OperatorParams p = resolveParticipant(spec, participant, session_seed);
   return std::make_unique<HumanOperatorPilot>(std::move(task), p, model);
 }
 

@@ -27,8 +27,14 @@ struct ScriptSpec {
   std::vector<OperatorParams> participants;  // human only, at least one
 };
 
+/// The participant an operator script is flown with: participant is an id from the list or an index into
+/// it (empty: the first); a seed 0 becomes participantSeed(seed_source, id). Throws std::invalid_argument
+/// for an unknown participant, or for a participant given to a script without participants.
+OperatorParams resolveParticipant(const ScriptSpec& spec, const std::string& participant,
+                                  std::uint64_t seed_source);
+
 /// Builds the script's pilot. participant (human only): an id from the list or an index into it; empty
-/// picks the first. A participant's seed 0 becomes one mixed from session_seed and its index. Throws
+/// picks the first. A participant's seed 0 becomes participantSeed(session_seed, its id). Throws
 /// std::invalid_argument for an unknown participant or bad parameters.
 std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::VehicleModel& model,
                                          const std::string& participant, std::uint64_t session_seed);

@@ -152,6 +152,17 @@ class FieldTexts {
   }
 };
 
+json participantJson(const std::optional<input::OperatorParams>& p) {
+  if (!p) return nullptr;
+  return {{"id", p->id},
+          {"reaction_delay", p->reaction_delay_s},
+          {"neuromuscular_lag", p->neuromuscular_lag_s},
+          {"gain", p->gain},
+          {"remnant", p->remnant_std},
+          {"remnant_lag", p->remnant_lag_s},
+          {"seed", p->seed}};
+}
+
 json metricsJson(const Metrics& m) {
   return {{"min_separation", optionalJson(m.min_separation_m)},
           {"min_ttc", optionalJson(m.min_ttc_s)},
@@ -218,6 +229,17 @@ nlohmann::json headerJson(const Session& s) {
           {"input_device",
            {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
           {"seed", s.scenario.seed},
+          // The world's points come from the scenario's seed (as they always have); each simulated
+          // participant has its own (input::participantSeed), so a repeat with new noise can keep the world.
+          {"seeds",
+           {{"world", s.scenario.seed},
+            {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
+          {"assist", s.scenario.assist},
+          {"haptics", s.haptics},
+          {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
+                                                       : json{{"path", s.pilot_script_path},
+                                                              {"content", json::parse(s.pilot_script_json)}}},
+          {"participant_model", participantJson(s.participant_model)},
           {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
           {"scenario", json::parse(scenarioJson(s.scenario))}};
 }

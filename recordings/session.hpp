@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "input/human_operator.hpp"
 #include "recordings/scenario.hpp"
 #include "vehicle/command.hpp"
 
@@ -163,6 +164,11 @@ struct Session {
   std::string sensor = "points";
   std::string pilot = "cruise";                                     // pilot type
   std::string input_device_name, input_device_guid, input_mapping;  // empty for scripted pilots
+  // Provenance of the pilot (docs/session-format.md): the script file flown (after built-in name resolution)
+  // and its JSON as read; the simulated participant (operator scripts) with its resolved parameters and seed.
+  std::string pilot_script_path, pilot_script_json;  // empty: no script
+  std::optional<input::OperatorParams> participant_model;
+  std::string haptics = "none";  // the haptic cue law flown ("none": no haptic component)
   std::vector<Frame> frames;
   std::vector<Event> events;
   Summary summary;

@@ -201,6 +201,30 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
   if (j.contains("what_if")) s.what_if = text(j, "what_if", file, where);  // sessions before it have none
+  // Provenance added with issue 15: absent in older sessions; replay does not need it (the scenario and the
+  // recorded stick are the whole input), so it is carried, not checked beyond its types.
+  if (j.contains("haptics")) s.haptics = text(j, "haptics", file, where);
+  if (j.contains("pilot_script") && j["pilot_script"].is_object()) {
+    const json& ps = j["pilot_script"];
+    s.pilot_script_path = text(ps, "path", file, where + ".pilot_script");
+    s.pilot_script_json = member(ps, "content", file, where + ".pilot_script").dump();
+  }
+  if (j.contains("participant_model") && j["participant_model"].is_object()) {
+    const json& pm = j["participant_model"];
+    const std::string w = where + ".participant_model";
+    input::OperatorParams p;
+    p.id = text(pm, "id", file, w);
+    p.reaction_delay_s = number(pm, "reaction_delay", file, w);
+    p.neuromuscular_lag_s = number(pm, "neuromuscular_lag", file, w);
+    p.gain = number(pm, "gain", file, w);
+    p.remnant_std = number(pm, "remnant", file, w);
+    p.remnant_lag_s = number(pm, "remnant_lag", file, w);
+    const json& seed = member(pm, "seed", file, w);
+    if (!seed.is_number_unsigned())
+      throw ConfigError(file, w + ".seed", detail::excerpt(seed), "must be an integer >= 0");
+    p.seed = seed.get<std::uint64_t>();
+    s.participant_model = p;
+  }
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
   const json& dev = member(j, "input_device", file, where);

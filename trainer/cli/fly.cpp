@@ -14,12 +14,12 @@
 namespace pav::cli {
 namespace {
 
-std::uint64_t parseSeed(const std::string& text) {
+std::uint64_t parseSeed(const std::string& text, const char* option = "--seed") {
   std::uint64_t v = 0;
   const auto* end = text.data() + text.size();
   const auto [p, ec] = std::from_chars(text.data(), end, v);
   if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end) {
-    throw recordings::ConfigError("(command line)", "--seed", text.substr(0, 40),
+    throw recordings::ConfigError("(command line)", option, text.substr(0, 40),
                                   "must be an integer in [0, 18446744073709551615]");
   }
   return v;
@@ -38,6 +38,7 @@ struct FlyOptions {
   bool realtime = false;              // pace a scripted session at wall-clock speed too
   bool end_on_collision = false;      // the first impact ends the session (status crashed)
   std::vector<std::string> sets;      // closed-loop what-ifs: key=value on the scenario before flying
+  std::string participant_seed;       // the simulated participants' seed source; default: the scenario's seed
 };
 
 int fly(FlyOptions o) {
@@ -66,9 +67,13 @@ int fly(FlyOptions o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
+  // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
+  trainer::checkCondition(o.condition, scenario.assist, "none");
+  const std::uint64_t participant_seed =
+      o.participant_seed.empty() ? scenario.seed : parseSeed(o.participant_seed, "--participant-seed");
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
-  const auto pilot = trainer::makePilot(
-      choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
+  const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant};
+  const auto pilot = trainer::makePilot(choice, scenario, pilot_options, sdl_events, participant_seed);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
 
   trainer::RecordedRequest rq;
@@ -78,6 +83,12 @@ int fly(FlyOptions o) {
   rq.record_path = o.record;
   rq.end_on_collision = o.end_on_collision;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
+  recordings::Session provenance;
+  trainer::recordPilotProvenance(choice, pilot_options, participant_seed, provenance);
+  if (provenance.participant_model) rq.stamp.participant = provenance.participant_model->id;
+  rq.pilot_script_path = provenance.pilot_script_path;
+  rq.pilot_script_json = provenance.pilot_script_json;
+  rq.participant_model = provenance.participant_model;
   // A scripted or live pilot flies the changed scenario and reacts to it; a replayed stick cannot.
   if (!o.sets.empty())
     rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
@@ -117,7 +128,12 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
   c->add_option("--participant", o->participant,
                 "participant id for the session header; operator scripts: the simulated participant");
-  c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
+  c->add_option(
+      "--condition", o->condition,
+      "condition label (analyze groups by it); one naming the assist or haptics must agree with them");
+  c->add_option(
+      "--participant-seed", o->participant_seed,
+      "seed the simulated participants' noise comes from (default: --seed); the world keeps --seed");
   c->add_option("--pace", o->pace,
                 "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");

@@ -1,9 +1,12 @@
 #include "trainer/session/pilots.hpp"
 
+#include <cctype>
+
 #include "input/cruise_pilot.hpp"
 #include "input/joystick.hpp"
 #include "input/scripted_pilot.hpp"
 #include "recordings/config_error.hpp"
+#include "recordings/json_read.hpp"
 #include "recordings/pilot_script.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/session/assets.hpp"
@@ -42,6 +45,64 @@ PilotChoice parsePilotChoice(const std::string& text) {
 
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
                                         const PilotOptions& options, input::SdlEventPump& pump) {
+  return makePilot(choice, sc, options, pump, sc.seed);
+}
+
+void recordPilotProvenance(const PilotChoice& choice, const PilotOptions& options, std::uint64_t seed_source,
+                           recordings::Session& header) {
+  if (choice.kind != PilotChoice::Kind::kScript) return;
+  const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
+  header.pilot_script_path = file;
+  header.pilot_script_json = recordings::detail::parseFile(file).dump();  // already validated by makePilot
+  const auto spec = recordings::loadPilotScript(file);
+  if (spec.human && !spec.participants.empty()) {
+    header.participant_model = input::resolveParticipant(spec, options.participant, seed_source);
+    header.participant = header.participant_model->id;  // "--participant 2" is the participant's id
+  }
+}
+
+namespace {
+
+// Lower case, letters and digits only: "No-Assist", "no_assist" and "no assist" read alike.
+std::string squeezed(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return out;
+}
+
+// What a label says about a feature: +1 on, -1 off, 0 nothing. Off words first ("noassist" holds "assist").
+int says(const std::string& label, const std::string& word) {
+  const std::string l = squeezed(label);
+  for (const std::string& off : {"no" + word, "non" + word, "un" + word, "without" + word, word + "off",
+                                 word + "soff", word + "edoff", word + "disabled", word + "sdisabled"}) {
+    if (l.find(off) != std::string::npos) return -1;
+  }
+  return l.find(word) != std::string::npos ? 1 : 0;
+}
+
+}  // namespace
+
+void checkCondition(const std::string& condition, bool assist, const std::string& haptics) {
+  const auto fail = [&](const std::string& rule) {
+    throw ConfigError("(command line)", "--condition", condition, rule);
+  };
+  if (const int a = says(condition, "assist"); a != 0 && (a > 0) != assist) {
+    fail(assist ? "says the assist is off, but it is on (give --no-assist, or another label)"
+                : "says the assist is on, but it is off (--no-assist or the scenario's assist: false)");
+  }
+  const bool haptics_on = haptics != "none";
+  if (const int h = says(condition, "haptic"); h != 0 && (h > 0) != haptics_on) {
+    fail(haptics_on ? "says haptics are off, but the haptic cue \"" + haptics + "\" is on"
+                    : "says haptics are on, but no haptic cue is flown");
+  }
+}
+
+std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
+                                        const PilotOptions& options, input::SdlEventPump& pump,
+                                        std::uint64_t participant_seed_source) {
   switch (choice.kind) {
     case PilotChoice::Kind::kCruise:
       return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
@@ -58,8 +119,8 @@ std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordi
       const auto spec = recordings::loadPilotScript(file);
       try {
         // --participant labels every session; in an operator script it also picks the simulated participant.
-        return input::makeScriptedPilot(spec, sc.vehicle,
-                                        spec.participants.empty() ? "" : options.participant, sc.seed);
+        return input::makeScriptedPilot(
+            spec, sc.vehicle, spec.participants.empty() ? "" : options.participant, participant_seed_source);
       } catch (const std::invalid_argument& e) {
         throw ConfigError(file, "", "", e.what());
       }

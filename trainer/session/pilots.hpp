@@ -36,6 +36,22 @@ struct PilotOptions {
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& scenario,
                                         const PilotOptions& options, input::SdlEventPump& pump);
 
+/// The same with the seed the simulated participants' seeds are derived from (fly --participant-seed; the
+/// 4-argument form uses the scenario's seed).
+std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& scenario,
+                                        const PilotOptions& options, input::SdlEventPump& pump,
+                                        std::uint64_t participant_seed_source);
+
+/// What the header records about a pilot script (docs/session-format.md): the resolved file, its JSON as read
+/// and, for an operator script, the participant flown (canonical id, parameters, resolved seed).
+void recordPilotProvenance(const PilotChoice& choice, const PilotOptions& options,
+                           std::uint64_t participant_seed_source, recordings::Session& header);
+
+/// --condition against what was flown: a label that names the assist or haptics ("assist", "no-assist",
+/// "assist_off", "unassisted", "haptics", "nohaptics", ...) must agree with them. Throws ConfigError
+/// naming --condition, the label and what was flown; labels naming neither ("A", "day1") pass.
+void checkCondition(const std::string& condition, bool assist, const std::string& haptics);
+
 /// The session's one SDL event pump, pumped at stage 0 of each control tick (before the pilot samples), so an
 /// SDL pilot sees its hot-plug events and fresh axes, and a window or a haptic device beside it gets its own.
 class PumpSdlEvents final : public SessionComponent {

@@ -83,6 +83,13 @@ class Pacing final : public SessionComponent {
   RealTimePacer pacer_;
 };
 
+void provenance(recordings::Session& s, const RecordedRequest& rq) {
+  s.what_if = rq.what_if;
+  s.pilot_script_path = rq.pilot_script_path;
+  s.pilot_script_json = rq.pilot_script_json;
+  s.participant_model = rq.participant_model;
+}
+
 }  // namespace
 
 std::string utcNow() {
@@ -118,7 +125,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   if (!rq.record_path.empty()) {
     auto header = sessionHeader(sc, rq.pilot, *sensor);
     stamp(header, rq.stamp, created);
-    header.what_if = rq.what_if;
+    provenance(header, rq);
     journal.emplace(rq.record_path + ".journal", header);
     components.push_back(&journal_writer.emplace(*journal));
   }
@@ -142,7 +149,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     out.pace_max_lag_s = pacing->pacer().maxLag_s();
   }
   stamp(out.session, rq.stamp, created);
-  out.session.what_if = rq.what_if;
+  provenance(out.session, rq);
   if (!rq.record_path.empty()) {
     recordings::writeSession(out.session, rq.record_path);
     journal->finishAndRemove();  // the complete session supersedes the journal

@@ -38,6 +38,9 @@ struct RecordedRequest {
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
   bool end_on_collision = false;  // the first impact ends the session as "crashed" (fly --end-on-collision)
   std::string what_if;            // with stamp.overrides: "closed_loop" | "open_loop" (Session::what_if)
+  // Written into the header as given (trainer::recordPilotProvenance fills them for a pilot script).
+  std::string pilot_script_path, pilot_script_json;
+  std::optional<input::OperatorParams> participant_model;
 };
 
 struct RecordedResult {

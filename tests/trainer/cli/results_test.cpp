@@ -136,3 +136,79 @@ TEST_CASE("fly --end-on-collision: status crashed, outcome CRASH first, and it r
   CHECK(again.status == 0);
   CHECK(again.out.find("replay identical") == 0);
 }
+
+TEST_CASE("the header's provenance: the pilot script, the participant's id and parameters, separate seeds",
+          "[functional]") {
+  const std::string script_file = PAV_SOURCE_DIR "/assets/pilots/operators-airway.json";
+  const nlohmann::json script = nlohmann::json::parse(slurp(script_file));
+  const std::string a = path("novice.json");
+  const std::string fly = "fly --scenario " + kHeadon + " --duration 2 --pilot script:operators-airway ";
+  REQUIRE(run(fly + "--participant 2 --condition assist --record " + a).status == 0);
+  const auto h = header(a);
+  CHECK(h["participant"] == "novice");  // index 2 of the script is stored as the participant's id
+  CHECK(h["pilot_script"]["content"] == script);
+  CHECK(h["pilot_script"]["path"].get<std::string>().ends_with("operators-airway.json"));
+  const auto& model = h["participant_model"];
+  CHECK(model["id"] == "novice");
+  CHECK(model["reaction_delay"] == script["participants"][2]["reaction_delay"]);
+  CHECK(model["gain"] == script["participants"][2]["gain"]);
+  CHECK(model["remnant"] == script["participants"][2]["remnant"]);
+  CHECK(h["seeds"]["world"] == h["seed"]);
+  CHECK(h["seeds"]["world"] == h["scenario"]["seed"]);
+  CHECK(h["seeds"]["participant"] == model["seed"]);
+  CHECK(h["seeds"]["participant"] != h["seed"]);
+  // The pilot that flew used that seed (its description in the header says so).
+  CHECK(h["input_device"]["mapping"].get<std::string>().find(
+            "seed " + std::to_string(model["seed"].get<std::uint64_t>())) != std::string::npos);
+  CHECK(h["assist"] == true);
+  CHECK(h["haptics"] == "none");
+
+  SECTION("--participant-seed changes the participant's noise, not the world") {
+    const std::string b = path("novice-seed7.json");
+    REQUIRE(run(fly + "--participant novice --participant-seed 7 --record " + b).status == 0);
+    const auto hb = header(b);
+    CHECK(hb["seeds"]["world"] == h["seeds"]["world"]);
+    CHECK(hb["seeds"]["participant"] != h["seeds"]["participant"]);
+    CHECK(hb["scenario"] == h["scenario"]);  // the same world: scenario, seed and all
+  }
+  SECTION("the participant's seed follows the id, not the place in the list") {
+    nlohmann::json reordered = script;
+    std::swap(reordered["participants"][0], reordered["participants"][2]);
+    const std::string file = path("reordered.json");
+    std::ofstream(file) << reordered.dump(1);
+    const std::string b = path("novice-reordered.json");
+    REQUIRE(run("fly --scenario " + kHeadon + " --duration 2 --pilot script:" + file +
+                " --participant novice --record " + b)
+                .status == 0);
+    CHECK(header(b)["seeds"]["participant"] == h["seeds"]["participant"]);
+  }
+  SECTION("a cruise pilot has no script and no participant model") {
+    const std::string b = path("cruise.json");
+    REQUIRE(run("fly --scenario " + kHeadon + " --duration 1 --no-assist --record " + b).status == 0);
+    const auto hb = header(b);
+    CHECK(hb["pilot_script"].is_null());
+    CHECK(hb["participant_model"].is_null());
+    CHECK(hb["seeds"]["participant"].is_null());
+    CHECK(hb["assist"] == false);
+  }
+}
+
+TEST_CASE("--condition is checked against the assist: a mismatch is exit 2 and nothing is written",
+          "[functional]") {
+  const std::string out = path("mismatch.json");
+  const std::string fly = "fly --scenario " + kHeadon + " --duration 1 --record " + out;
+  for (const std::string label : {"assist", "Assisted", "assist-on"}) {
+    const Result r = run(fly + " --no-assist --condition " + label);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--condition = " + label) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  for (const std::string label : {"noassist", "no-assist", "assist_off", "unassisted", "haptics"}) {
+    const Result r = run(fly + " --condition " + label);
+    CHECK(r.status == 2);
+    CHECK_FALSE(fs::exists(out));
+  }
+  CHECK(run(fly + " --no-assist --condition no_assist").status == 0);
+  fs::remove(out);
+  CHECK(run(fly + " --condition B").status == 0);  // a label naming neither is not checked
+}
