@@ -8,8 +8,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recordings/metrics.hpp"
@@ -42,6 +45,7 @@ class RunningSummary {
     double t_s = 0, raw_roll = 0, raw_pitch = 0, assist = 0, pilot = 0;
     std::optional<double> clearance_m;
     Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+    bool in_contact = false;
   };
   static void weigh(Sums& sums, const Pending& f, double dt, const MetricsOptions& o);
 
@@ -58,7 +62,9 @@ class RunningSummary {
   Sums sums_;
   int assisted_ = 0, opposed_ = 0;
   std::optional<double> min_separation_, min_ttc_, min_closest_;
-  std::vector<double> held_;  // clearance while stopped in the SOI (the stand-off's median)
+  // (tick, clearance) while stopped in the SOI and not in contact: the stand-off's median, over the ticks
+  // before the first collision (known from the events, which may come after the frames).
+  std::vector<std::pair<std::int64_t, double>> held_;
   Axis roll_, pitch_;
   // clearanceMinima
   int minima_ = 0;
@@ -70,6 +76,9 @@ class RunningSummary {
   std::optional<StopPoint> stop_;
   bool over_footprint_ = false, below_top_ = false;  // climbed_over's two facts over all frames
   int collisions_ = 0, ground_contacts_ = 0;
+  std::int64_t first_collision_tick_ = std::numeric_limits<std::int64_t>::max();
+  bool any_impact_ = false, impact_speed_unknown_ = false;
+  std::optional<double> max_impact_speed_;
 };
 
 }  // namespace pav::recordings

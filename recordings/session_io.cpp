@@ -154,6 +154,29 @@ Event eventFromJson(const ojson& j, const std::string& file, const std::string& 
     throw ConfigError(file, where + ".tick", detail::excerpt(tick), "must be an integer");
   Event e{tick.get<std::int64_t>(), number(j, "t", file, where), text(j, "type", file, where),
           text(j, "detail", file, where)};
+  if (j.contains("impact")) {  // sessions before the closing speed was recorded have none
+    const ojson& x = j["impact"];
+    const std::string w = where + ".impact";
+    if (!x.is_object()) throw ConfigError(file, w, detail::excerpt(x), "must be an object");
+    Impact i;
+    const ojson& id = member(x, "obstacle", file, w);
+    if (id.is_number_integer()) {
+      i.obstacle_id = id.get<int>();
+    } else if (!id.is_null()) {
+      throw ConfigError(file, w + ".obstacle", detail::excerpt(id),
+                        "must be an obstacle id or null (ground)");
+    }
+    i.speed_mps = number(x, "speed", file, w);
+    for (const auto& [key, out] :
+         {std::pair<const char*, Eigen::Vector3d*>{"point", &i.p_W}, {"normal", &i.n_W}}) {
+      const ojson& v = member(x, key, file, w);
+      if (!v.is_array() || v.size() != 3 ||
+          !std::all_of(v.begin(), v.end(), [](const ojson& c) { return c.is_number(); }))
+        throw ConfigError(file, w + "." + key, detail::excerpt(v), "must be [x, y, z]");
+      for (std::size_t k = 0; k < 3; ++k) (*out)[static_cast<Eigen::Index>(k)] = v[k].get<double>();
+    }
+    e.impact = i;
+  }
   if (const std::string problem = eventTypeProblem(e.type); !problem.empty())
     throw ConfigError(file, where + ".type", detail::excerpt(json(e.type)), problem);
   return e;
@@ -182,6 +205,31 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   if (!overrides.is_array())
     throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
+  if (j.contains("what_if")) s.what_if = text(j, "what_if", file, where);  // sessions before it have none
+  // Provenance added with issue 15: absent in older sessions; replay does not need it (the scenario and the
+  // recorded stick are the whole input), so it is carried, not checked beyond its types.
+  if (j.contains("haptics")) s.haptics = text(j, "haptics", file, where);
+  if (j.contains("pilot_script") && j["pilot_script"].is_object()) {
+    const json& ps = j["pilot_script"];
+    s.pilot_script_path = text(ps, "path", file, where + ".pilot_script");
+    s.pilot_script_json = member(ps, "content", file, where + ".pilot_script").dump();
+  }
+  if (j.contains("participant_model") && j["participant_model"].is_object()) {
+    const json& pm = j["participant_model"];
+    const std::string w = where + ".participant_model";
+    input::OperatorParams p;
+    p.id = text(pm, "id", file, w);
+    p.reaction_delay_s = number(pm, "reaction_delay", file, w);
+    p.neuromuscular_lag_s = number(pm, "neuromuscular_lag", file, w);
+    p.gain = number(pm, "gain", file, w);
+    p.remnant_std = number(pm, "remnant", file, w);
+    p.remnant_lag_s = number(pm, "remnant_lag", file, w);
+    const json& seed = member(pm, "seed", file, w);
+    if (!seed.is_number_unsigned())
+      throw ConfigError(file, w + ".seed", detail::excerpt(seed), "must be an integer >= 0");
+    p.seed = seed.get<std::uint64_t>();
+    s.participant_model = p;
+  }
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
   const json& dev = member(j, "input_device", file, where);
@@ -306,9 +354,9 @@ class SessionSax {
                                     std::pair{has_events_, "events"}, std::pair{has_summary_, "summary"}}) {
       if (!flag) throw ConfigError(path_, key, "(missing)", "is required: not a complete session");
     }
-    if (status_ != "completed" && status_ != "aborted") {
+    if (status_ != "completed" && status_ != "aborted" && status_ != "crashed") {
       throw ConfigError(path_, "summary.status", detail::excerpt(json(status_)),
-                        "must be \"completed\" or \"aborted\"");
+                        "must be \"completed\", \"aborted\" or \"crashed\"");
     }
     visitor_.status(status_);
   }

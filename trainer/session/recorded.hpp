@@ -44,6 +44,11 @@ struct RecordedRequest {
   // refuse the run (ConfigError naming the path) before anything flies: the file policy of
   // recordings/output_policy.hpp holds for every caller, not just the command line.
   bool overwrite = false;
+  bool end_on_collision = false;  // the first impact ends the session as "crashed" (fly --end-on-collision)
+  std::string what_if;            // with stamp.overrides: "closed_loop" | "open_loop" (Session::what_if)
+  // Written into the header as given (trainer::recordPilotProvenance fills them for a pilot script).
+  std::string pilot_script_path, pilot_script_json;
+  std::optional<input::OperatorParams> participant_model;
 };
 
 struct RecordedResult {
