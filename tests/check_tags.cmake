@@ -1,7 +1,8 @@
 # cmake -DEXECUTABLES="|exe1=unit,functional|exe2=unit..." -P check_tags.cmake: fails if a test case of an
 # executable has neither [unit] nor [functional] (CTest would never run it), both (it would run twice), a tag its
 # executable is not discovered for (lost), or a ';' in its name: Catch.cmake splits such a name into two CTest
-# tests that match no case and pass without running anything.
+# tests that match no case and pass without running anything, or a name that starts with '-': the test
+# executable reads it as an option and the CTest test fails without running its case.
 string(REPLACE "|" ";" entries "${EXECUTABLES}")
 set(bad "")
 foreach(entry IN LISTS entries)
@@ -18,6 +19,10 @@ foreach(entry IN LISTS entries)
   string(REGEX MATCHALL "[^\n]*;[^\n]*" split "${names}")
   if(split)
     string(APPEND bad "\n${exe}: a ';' in the name:\n${split}")
+  endif()
+  string(REGEX MATCHALL "(^|\n)-[^\n]*" dashed "${names}")
+  if(dashed)
+    string(APPEND bad "\n${exe}: a name that starts with '-':${dashed}")
   endif()
   # Cases outside the discovered tags, then cases in both.
   set(outside "")

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "input/autopilot.hpp"
@@ -157,7 +158,9 @@ TEST_CASE("a session flown without holding its frames has the summary of one tha
   }
 }
 
-TEST_CASE("the streaming writer writes the bytes of sessionJson, and the committed fixtures' own", "[unit]") {
+TEST_CASE(
+    "the streaming writer writes the bytes of sessionJson, and the committed fixtures' frames and events",
+    "[unit]") {
   for (const char* name : kFixtures) {
     INFO(name);
     const auto s = pav::recordings::readSession(fixture(name).string());
@@ -166,7 +169,12 @@ TEST_CASE("the streaming writer writes the bytes of sessionJson, and the committ
     pav::recordings::writeSession(s, out.string());
     const std::string bytes = slurp(out);
     CHECK(bytes == pav::recordings::sessionJson(s));
-    CHECK(bytes == slurp(fixture(name)));  // read and written again: not a byte changed
+    // Read and written again: every frame and event as recorded, value for value (the header and summary
+    // carry the fields added since the fixture was recorded, so their bytes differ).
+    const auto now = nlohmann::ordered_json::parse(bytes);
+    const auto recorded = nlohmann::ordered_json::parse(slurp(fixture(name)));
+    CHECK(now["frames"].dump() == recorded["frames"].dump());
+    CHECK(now["events"].dump() == recorded["events"].dump());
   }
 }
 
