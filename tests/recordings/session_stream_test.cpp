@@ -17,6 +17,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
+#include "support.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
@@ -116,6 +117,33 @@ TEST_CASE("the frame-by-frame summary equals summarize over all frames", "[unit]
     s.frames.clear();
     CHECK(summaryText(running(s, "completed")) ==
           summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
+  }
+  SECTION("a street of 300 boxes: climbed_over looks only at the boxes near x, with the same answer") {
+    pav::test::Rng rng(7);
+    Session s;
+    for (int k = 0; k < 300; ++k) {
+      pav::recordings::ObstacleSpec b;
+      b.id = k + 1;
+      b.center_W = {rng.uniform(0.0, 200.0), rng.uniform(-20.0, 20.0), 1.0};
+      b.size_m = {rng.uniform(0.5, 8.0), rng.uniform(0.5, 8.0), rng.uniform(0.5, 3.0)};
+      s.scenario.obstacles.push_back(b);
+    }
+    for (int i = 0; i < 4000; ++i) {
+      Frame f;
+      f.tick = i * 5;
+      f.t_s = i * 0.005;
+      f.p_WB = {0.06 * i, 15.0 * std::sin(0.002 * i), 4.0 + 3.0 * std::sin(0.01 * i)};
+      s.frames.push_back(f);
+    }
+    int climbed = 0;
+    for (double swing : {0.0, 3.0, 5.0}) {  // over every top; dipping below some; through the boxes
+      for (auto& f : s.frames) f.p_WB.z() = 5.0 + swing * std::sin(0.001 * static_cast<double>(f.tick));
+      const auto reference = pav::recordings::summarize(s.scenario, s.frames, s.events, "completed");
+      CHECK(reference.passed_obstacles);
+      climbed += reference.climbed_over;
+      CHECK(summaryText(running(s, "completed")) == summaryText(reference));
+    }
+    CHECK(climbed == 1);  // the first only: both answers are tested
   }
   SECTION("the committed fixtures") {
     for (const char* name : kFixtures) {
