@@ -33,6 +33,14 @@ void RunningSummary::weigh(Sums& s, const Pending& f, double dt, const MetricsOp
 void RunningSummary::event(const Event& e) {
   collisions_ += e.type == events::kCollision;
   ground_contacts_ += e.type == events::kGroundContact;
+  if (e.type == events::kCollision) first_collision_tick_ = std::min(first_collision_tick_, e.tick);
+  if (e.type != events::kCollision && e.type != events::kGroundContact) return;
+  any_impact_ = true;
+  if (!e.impact) {
+    impact_speed_unknown_ = true;  // recorded before impacts had a speed: summarize assumes the worst
+    return;
+  }
+  max_impact_speed_ = std::max(max_impact_speed_.value_or(e.impact->speed_mps), e.impact->speed_mps);
 }
 
 void RunningSummary::frame(const Frame& f) {
@@ -54,15 +62,15 @@ void RunningSummary::frame(const Frame& f) {
   if (f.clearance_m) {
     const double c = *f.clearance_m;
     min_separation_ = std::min(min_separation_.value_or(c), c);
-    if (last_ && last_->clearance_m) {
+    if (last_ && last_->clearance_m && c > 0.0 && !f.in_contact) {
       const double closing = (*last_->clearance_m - c) / (f.t_s - last_->t_s);
       if (closing > 0.0 && f.t_s > last_->t_s) {
         const double ttc = c / closing;
         min_ttc_ = std::min(min_ttc_.value_or(ttc), ttc);
       }
     }
-    if (f.n_in_soi > 0) {
-      if (f.v_WB_W.head<2>().norm() <= o.stopped_speed_mps) held_.push_back(c);
+    if (f.n_in_soi > 0 && !f.in_contact) {
+      if (f.v_WB_W.head<2>().norm() <= o.stopped_speed_mps) held_.emplace_back(f.tick, c);
     }
   }
   // reversals of roll and pitch
@@ -114,7 +122,8 @@ void RunningSummary::frame(const Frame& f) {
   if (f.n_in_soi > 0 && (!stop_ || f.v_WB_W.x() < stop_->speed_mps)) {
     stop_ = StopPoint{f.t_s,
                       f.v_WB_W.x(),
-                      f.v_WB_W.x() <= o.stopped_speed_mps,
+                      f.v_WB_W.x() <= o.stopped_speed_mps && !f.in_contact,
+                      f.in_contact,
                       f.p_WB,
                       f.clearance_m.value_or(0.0),
                       f.closest_point_m.value_or(0.0)};
@@ -147,6 +156,7 @@ void RunningSummary::frame(const Frame& f) {
   p.pilot = std::abs(f.pilot.roll_rad) + std::abs(f.pilot.pitch_rad);
   p.clearance_m = f.clearance_m;
   p.p_WB = f.p_WB;
+  p.in_contact = f.in_contact;
   last_ = p;
   ++n_;
 }
@@ -169,11 +179,13 @@ Summary RunningSummary::summary(const std::string& status) const {
       m.stick_reversal_rate_hz = (roll_.count + pitch_.count) / sums.total_t;
     }
     m.assist_share = sums.assist + sums.pilot > 0 ? sums.assist / (sums.assist + sums.pilot) : 0.0;
-    m.disagreement = assisted_ > 0 ? static_cast<double>(opposed_) / assisted_ : 0.0;
+    if (assisted_ > 0) m.disagreement = static_cast<double>(opposed_) / assisted_;  // no assist: undefined
     m.bounces = std::max(minima_ - 1, 0);
     m.force_sign_reversals = sign_count_[0] + sign_count_[1];
-    if (!held_.empty()) {
-      std::vector<double> held = held_;
+    std::vector<double> held;
+    for (const auto& [tick, c] : held_)
+      if (tick < first_collision_tick_) held.push_back(c);
+    if (!held.empty()) {
       std::nth_element(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(held.size() / 2), held.end());
       m.standoff_m = held[held.size() / 2];
     }
@@ -182,6 +194,12 @@ Summary RunningSummary::summary(const std::string& status) const {
   s.collisions = m.collisions;
   s.ground_contacts = ground_contacts_;
   s.min_clearance_m = m.min_separation_m;
+  s.max_impact_speed_mps = max_impact_speed_;
+  if (any_impact_) {
+    const bool hard = impact_speed_unknown_ || (max_impact_speed_ && *max_impact_speed_ > o.contact_max_speed_mps);
+    s.outcome = hard ? kOutcomeCrash : kOutcomeContact;
+  }
+  s.in_contact_at_end = n_ > 0 && last_->in_contact;
   s.min_closest_point_m = min_closest_;
   s.max_altitude_m = max_altitude_;
   s.stop = stop_;

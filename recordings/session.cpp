@@ -153,6 +153,17 @@ class FieldTexts {
   }
 };
 
+json participantJson(const std::optional<input::OperatorParams>& p) {
+  if (!p) return nullptr;
+  return {{"id", p->id},
+          {"reaction_delay", p->reaction_delay_s},
+          {"neuromuscular_lag", p->neuromuscular_lag_s},
+          {"gain", p->gain},
+          {"remnant", p->remnant_std},
+          {"remnant_lag", p->remnant_lag_s},
+          {"seed", p->seed}};
+}
+
 json metricsJson(const Metrics& m) {
   return {{"min_separation", optionalJson(m.min_separation_m)},
           {"min_ttc", optionalJson(m.min_ttc_s)},
@@ -162,7 +173,7 @@ json metricsJson(const Metrics& m) {
           {"stick_rms_pitch", m.stick_rms_pitch},
           {"stick_reversal_rate", m.stick_reversal_rate_hz},
           {"assist_share", m.assist_share},
-          {"disagreement", m.disagreement},
+          {"disagreement", optionalJson(m.disagreement)},
           {"force_sign_reversals", m.force_sign_reversals},
           {"bounces", m.bounces},
           {"standoff", optionalJson(m.standoff_m)},
@@ -176,11 +187,15 @@ json summaryJson(const Summary& s) {
     stop = {{"t", s.stop->t_s},
             {"speed", s.stop->speed_mps},
             {"stopped", s.stop->stopped},
+            {"in_contact", s.stop->in_contact},
             {"position", vec3Json(s.stop->p_WB)},
             {"clearance", s.stop->clearance_m},
             {"closest_point", s.stop->closest_point_m}};
   }
   return {{"status", s.status},
+          {"outcome", s.outcome},
+          {"max_impact_speed", optionalJson(s.max_impact_speed_mps)},
+          {"in_contact_at_end", s.in_contact_at_end},
           {"duration", s.duration_s},
           {"min_clearance", optionalJson(s.min_clearance_m)},
           {"min_closest_point", optionalJson(s.min_closest_point_m)},
@@ -209,11 +224,23 @@ nlohmann::json headerJson(const Session& s) {
           {"scenario_path", s.scenario_path},
           {"replay_of", s.replay_of},
           {"overrides", s.overrides},
+          {"what_if", s.what_if},
           {"sensor", s.sensor},
           {"pilot", s.pilot},
           {"input_device",
            {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
           {"seed", s.scenario.seed},
+          // The world's points come from the scenario's seed (as they always have); each simulated
+          // participant has its own (input::participantSeed), so a repeat with new noise can keep the world.
+          {"seeds",
+           {{"world", s.scenario.seed},
+            {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
+          {"assist", s.scenario.assist},
+          {"haptics", s.haptics},
+          {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
+                                                       : json{{"path", s.pilot_script_path},
+                                                              {"content", json::parse(s.pilot_script_json)}}},
+          {"participant_model", participantJson(s.participant_model)},
           {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
           {"scenario", json::parse(scenarioJson(s.scenario))}};
 }
@@ -225,7 +252,15 @@ std::string frameLine(const Frame& f) {
 }
 
 std::string eventLine(const Event& e) {
-  return json{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}}.dump();
+  json j{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}};
+  if (e.impact) {
+    const Impact& i = *e.impact;
+    j["impact"] = {{"obstacle", i.obstacle_id ? json(*i.obstacle_id) : json(nullptr)},
+                   {"speed", i.speed_mps},
+                   {"point", vec3Json(i.p_W)},
+                   {"normal", vec3Json(i.n_W)}};
+  }
+  return j.dump();
 }
 
 }  // namespace detail

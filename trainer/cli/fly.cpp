@@ -14,12 +14,12 @@
 namespace pav::cli {
 namespace {
 
-std::uint64_t parseSeed(const std::string& text) {
+std::uint64_t parseSeed(const std::string& text, const char* option = "--seed") {
   std::uint64_t v = 0;
   const auto* end = text.data() + text.size();
   const auto [p, ec] = std::from_chars(text.data(), end, v);
   if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end) {
-    throw recordings::ConfigError("(command line)", "--seed", text.substr(0, 40),
+    throw recordings::ConfigError("(command line)", option, text.substr(0, 40),
                                   "must be an integer in [0, 18446744073709551615]");
   }
   return v;
@@ -36,6 +36,9 @@ struct FlyOptions {
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
+  bool end_on_collision = false;      // the first impact ends the session (status crashed)
+  std::vector<std::string> sets;      // closed-loop what-ifs: key=value on the scenario before flying
+  std::string participant_seed;       // the simulated participants' seed source; default: the scenario's seed
 };
 
 int fly(FlyOptions o) {
@@ -55,6 +58,8 @@ int fly(FlyOptions o) {
               {"--plot", o.plot, recordings::OutputKind::kDerived}},
              o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
+  // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
+  if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
@@ -62,9 +67,13 @@ int fly(FlyOptions o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
+  // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
+  trainer::checkCondition(o.condition, scenario.assist, "none");
+  const std::uint64_t participant_seed =
+      o.participant_seed.empty() ? scenario.seed : parseSeed(o.participant_seed, "--participant-seed");
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
-  const auto pilot = trainer::makePilot(
-      choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
+  const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant};
+  const auto pilot = trainer::makePilot(choice, scenario, pilot_options, sdl_events, participant_seed);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
 
   trainer::RecordedRequest rq;
@@ -74,7 +83,17 @@ int fly(FlyOptions o) {
   rq.record_path = o.record;
   rq.overwrite = o.overwrite;
   rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
-  rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
+  rq.end_on_collision = o.end_on_collision;
+  rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
+  recordings::Session provenance;
+  trainer::recordPilotProvenance(choice, pilot_options, participant_seed, provenance);
+  if (provenance.participant_model) rq.stamp.participant = provenance.participant_model->id;
+  rq.pilot_script_path = provenance.pilot_script_path;
+  rq.pilot_script_json = provenance.pilot_script_json;
+  rq.participant_model = provenance.participant_model;
+  // A scripted or live pilot flies the changed scenario and reacts to it; a replayed stick cannot.
+  if (!o.sets.empty())
+    rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
   if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
@@ -84,6 +103,13 @@ int fly(FlyOptions o) {
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
   }
   if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
+  if (!o.sets.empty()) {
+    std::printf("what-if      %s, with", rq.what_if == "closed_loop"
+                                             ? "closed loop (the pilot flew the changed scenario)"
+                                             : "open loop (the replayed stick does not react to the change)");
+    for (const auto& s : o.sets) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
   printSummary(result.session, o.record, result.frames);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
@@ -104,7 +130,12 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
   c->add_option("--participant", o->participant,
                 "participant id for the session header; operator scripts: the simulated participant");
-  c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
+  c->add_option(
+      "--condition", o->condition,
+      "condition label (analyze groups by it); one naming the assist or haptics must agree with them");
+  c->add_option(
+      "--participant-seed", o->participant_seed,
+      "seed the simulated participants' noise comes from (default: --seed); the world keeps --seed");
   c->add_option("--pace", o->pace,
                 "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
@@ -116,6 +147,11 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  c->add_option(
+      "--set", o->sets,
+      "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");
+  c->add_flag("--end-on-collision", o->end_on_collision,
+              "end the session at the first impact (obstacle or ground): status crashed");
   return {c, [o] { return fly(*o); }};
 }
 

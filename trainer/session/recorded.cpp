@@ -117,6 +117,13 @@ class Pacing final : public SessionComponent {
   RealTimePacer pacer_;
 };
 
+void provenance(recordings::Session& s, const RecordedRequest& rq) {
+  s.what_if = rq.what_if;
+  s.pilot_script_path = rq.pilot_script_path;
+  s.pilot_script_json = rq.pilot_script_json;
+  s.participant_model = rq.participant_model;
+}
+
 }  // namespace
 
 std::string utcNow() {
@@ -157,6 +164,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   if (!rq.record_path.empty()) {
     auto header = sessionHeader(sc, rq.pilot, *sensor);
     stamp(header, rq.stamp, created);
+    provenance(header, rq);
     journal.emplace(rq.record_path + ".journal", header);
     components.push_back(&journal_writer.emplace(*journal));
   }
@@ -177,6 +185,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     OdePlant plant(sc, world);
     SessionParts parts{sc, world, *sensor, plant, rq.pilot, components};
     parts.keep_frames = rq.keep_frames;
+    parts.end_on_collision = rq.end_on_collision;
     out.session = runSession(parts);
   } else {
     out.session = runExperiment(sc, world, *sensor, components, rq.keep_frames);
@@ -191,6 +200,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     out.pace_max_lag_s = pacing->pacer().maxLag_s();
   }
   stamp(out.session, rq.stamp, created);
+  provenance(out.session, rq);
   if (!rq.record_path.empty()) {
     // The session file is assembled from the journal (frames) and the session (header, events, summary),
     // in pieces: memory does not grow with the session's length, and the bytes are writeSession's.
