@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "input/autopilot.hpp"
@@ -18,6 +17,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
+#include "support.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
@@ -118,6 +118,33 @@ TEST_CASE("the frame-by-frame summary equals summarize over all frames", "[unit]
     CHECK(summaryText(running(s, "completed")) ==
           summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
   }
+  SECTION("a street of 300 boxes: climbed_over looks only at the boxes near x, with the same answer") {
+    pav::test::Rng rng(7);
+    Session s;
+    for (int k = 0; k < 300; ++k) {
+      pav::recordings::ObstacleSpec b;
+      b.id = k + 1;
+      b.center_W = {rng.uniform(0.0, 200.0), rng.uniform(-20.0, 20.0), 1.0};
+      b.size_m = {rng.uniform(0.5, 8.0), rng.uniform(0.5, 8.0), rng.uniform(0.5, 3.0)};
+      s.scenario.obstacles.push_back(b);
+    }
+    for (int i = 0; i < 4000; ++i) {
+      Frame f;
+      f.tick = i * 5;
+      f.t_s = i * 0.005;
+      f.p_WB = {0.06 * i, 15.0 * std::sin(0.002 * i), 4.0 + 3.0 * std::sin(0.01 * i)};
+      s.frames.push_back(f);
+    }
+    int climbed = 0;
+    for (double swing : {0.0, 3.0, 5.0}) {  // over every top; dipping below some; through the boxes
+      for (auto& f : s.frames) f.p_WB.z() = 5.0 + swing * std::sin(0.001 * static_cast<double>(f.tick));
+      const auto reference = pav::recordings::summarize(s.scenario, s.frames, s.events, "completed");
+      CHECK(reference.passed_obstacles);
+      climbed += reference.climbed_over;
+      CHECK(summaryText(running(s, "completed")) == summaryText(reference));
+    }
+    CHECK(climbed == 1);  // the first only: both answers are tested
+  }
   SECTION("the committed fixtures") {
     for (const char* name : kFixtures) {
       INFO(name);
@@ -158,9 +185,8 @@ TEST_CASE("a session flown without holding its frames has the summary of one tha
   }
 }
 
-TEST_CASE(
-    "the streaming writer writes the bytes of sessionJson, and the committed fixtures' frames and events",
-    "[unit]") {
+TEST_CASE("the streaming writer writes the bytes of sessionJson, and the fixtures' frames and events",
+          "[unit]") {
   for (const char* name : kFixtures) {
     INFO(name);
     const auto s = pav::recordings::readSession(fixture(name).string());
@@ -169,12 +195,13 @@ TEST_CASE(
     pav::recordings::writeSession(s, out.string());
     const std::string bytes = slurp(out);
     CHECK(bytes == pav::recordings::sessionJson(s));
-    // Read and written again: every frame and event as recorded, value for value (the header and summary
-    // carry the fields added since the fixture was recorded, so their bytes differ).
-    const auto now = nlohmann::ordered_json::parse(bytes);
-    const auto recorded = nlohmann::ordered_json::parse(slurp(fixture(name)));
-    CHECK(now["frames"].dump() == recorded["frames"].dump());
-    CHECK(now["events"].dump() == recorded["events"].dump());
+    // Read and written again, frames and events keep every byte (the header and summary may have gained keys
+    // since the fixture was recorded).
+    const auto body = [](const std::string& text) {
+      const auto from = text.find("\"frames\": [");
+      return text.substr(from, text.find("\"summary\"") - from);
+    };
+    CHECK(body(bytes) == body(slurp(fixture(name))));
   }
 }
 
