@@ -191,7 +191,8 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   constexpr int kImgTop = 44, kImgLeft = 78, kImgBottom = 52, kBarGap = 24, kBarW = 22, kBarRight = 190;
   const int iw = w * scale, ih = h * scale;
   out_width = kImgLeft + iw + kBarGap + kBarW + kBarRight;
-  out_height = kImgTop + ih + kImgBottom;
+  // Room under the image for every swatch of the legend (16 px each below the axis labels).
+  out_height = kImgTop + ih + std::max(kImgBottom, 30 + 16 * static_cast<int>(bar.swatches.size()));
   cv::Mat img(out_height, out_width, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(img, title, {kImgLeft, 24}, kFont, 0.55, kInk, 1, cv::LINE_AA);
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string_view>
 
 #include "recordings/frame_fields.hpp"
@@ -193,6 +194,36 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
   return out;
 }
 
+std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions) {
+  return analysisCsv(sessions, {});
+}
+
+std::string analysisLongCsv(std::span<const AnalyzedSession> sessions) {
+  std::string out = "session,participant,condition,assist,metric,value,unit\n";
+  for (const auto& s : sessions) {
+    const std::string lead = quoted(s.path) + "," + quoted(s.participant) + "," + quoted(s.condition) + "," +
+                             (s.assist ? "1" : "0");
+    for (const auto& def : metricDefs()) {
+      out.append(lead).append(",").append(def.name).append(",").append(cell(def.get(s.metrics)));
+      out.append(",").append(quoted(def.unit)).append("\n");
+    }
+  }
+  return out;
+}
+
+std::string analysisSummaryCsv(std::span<const ConditionStats> stats) {
+  std::string out = "condition,metric,unit,n_defined,n_sessions,mean,sd\n";
+  for (const auto& st : stats) {
+    for (std::size_t k = 0; k < metricDefs().size(); ++k) {
+      out.append(quoted(st.condition)).append(",").append(metricDefs()[k].name).append(",");
+      out.append(quoted(metricDefs()[k].unit)).append(",").append(std::to_string(st.n_defined[k]));
+      out.append(",").append(std::to_string(st.n_sessions)).append(",").append(cell(st.mean[k]));
+      out.append(",").append(cell(st.sd[k])).append("\n");
+    }
+  }
+  return out;
+}
+
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
   json units = json::object();
   for (const auto& def : metricDefs()) units[def.name] = def.unit;
@@ -300,12 +331,19 @@ class CsvHeader {
       // A component's name that equals a frame column is told apart rather than duplicated.
       columns.push_back(std::find(columns.begin(), columns.end(), name) == columns.end() ? name
                                                                                          : "extra." + name);
+      units.emplace_back("", "a session component's field (docs/runner.md)");
     }
   }
   std::vector<std::string> columns;
+  std::vector<std::pair<std::string, std::string>> units;  // (unit, meaning) of each column
 
  private:
   void names(const FieldInfo& i, std::initializer_list<const char*> suffixes) {
+    const std::size_t before = columns.size();
+    namesOnly(i, suffixes);
+    for (std::size_t k = before; k < columns.size(); ++k) units.emplace_back(i.unit, i.meaning);
+  }
+  void namesOnly(const FieldInfo& i, std::initializer_list<const char*> suffixes) {
     if (i.columns) {
       std::string_view list = i.columns;
       for (std::size_t at = 0;;) {
@@ -333,10 +371,21 @@ constexpr std::size_t kColumns<std::array<double, 4>> = 4;
 
 class CsvRow {
  public:
-  CsvRow(const CsvLayout& layout, std::string& out) : layout_(layout), out_(out) {}
-  void operator()(const FieldInfo&, const std::int64_t& v) { put(std::to_string(v)); }
+  CsvRow(const CsvLayout& layout, std::string& out, double physics_hz = 0.0)
+      : layout_(layout), out_(out), physics_hz_(physics_hz) {}
+  void operator()(const FieldInfo&, const std::int64_t& v) {
+    tick_ = v;
+    put(std::to_string(v));
+  }
   void operator()(const FieldInfo&, const std::size_t& v) { put(std::to_string(v)); }
-  void operator()(const FieldInfo&, const double& v) { put(num(v)); }
+  void operator()(const FieldInfo& i, const double& v) {
+    // t is tick / physics_hz as the docs define it, not the recorded product tick * dt (0.17500000000000002).
+    if (std::string_view(i.key) == kTimeKey && physics_hz_ > 0 && tick_) {
+      put(num(static_cast<double>(*tick_) / physics_hz_));
+      return;
+    }
+    put(num(v));
+  }
   void operator()(const FieldInfo&, const bool& v) { put(v ? "1" : "0"); }
   void operator()(const FieldInfo&, const Eigen::Vector3d& v) {
     for (int k = 0; k < 3; ++k) put(num(v[k]));
@@ -364,6 +413,8 @@ class CsvRow {
     }
   }
   void endRow() { out_ += '\n'; }
+  // The time column comes first, before the tick is visited: take the tick from the frame up front.
+  void setTick(const Frame& f) { tick_ = f.tick; }
 
  private:
   void put(const std::string& text) {
@@ -372,6 +423,8 @@ class CsvRow {
   }
   const CsvLayout& layout_;
   std::string& out_;
+  double physics_hz_;
+  std::optional<std::int64_t> tick_;
   std::size_t cells_ = 0;
 };
 
@@ -397,9 +450,24 @@ std::string framesCsv(const Session& s) {
   out += '\n';
   out.reserve(out.size() + rows.size() * 420);
   for (const Frame* f : rows) {
-    CsvRow row(layout, out);
+    CsvRow row(layout, out, s.scenario.physics_hz);
+    row.setTick(*f);
     visitTimeFirst(*f, row);
     row.endRow();
+  }
+  return out;
+}
+
+std::string framesUnitsCsv(const Session& s) {
+  CsvLayout layout;
+  CsvScan scan(layout);
+  for (const auto& f : s.frames) visitFields(f, scan);
+  CsvHeader header(layout);
+  visitTimeFirst(Frame{}, header);
+  std::string out = "column,unit,meaning\n";
+  for (std::size_t k = 0; k < header.columns.size(); ++k) {
+    out.append(quoted(header.columns[k])).append(",").append(quoted(header.units[k].first)).append(",");
+    out.append(quoted(header.units[k].second)).append("\n");
   }
   return out;
 }

@@ -24,6 +24,7 @@ std::span<const MetricDef> metricDefs();
 struct AnalyzedSession {
   std::string path, participant, condition, status;
   Metrics metrics;
+  bool assist = true;  // header: the assist correction was on
 };
 
 /// Mean and sample standard deviation (n - 1) per metric over the sessions of one condition; sessions where
@@ -41,9 +42,19 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
 /// Rows: one per session (kind "session"), then per condition "mean" and "sd" rows; empty cells for
 /// undefined.
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
+/// One row per session only (kind "session"): the wide table a model fits without filtering.
+std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions);
+/// Tidy: session,participant,condition,assist,metric,value,unit, one row per session and metric (value empty
+/// where undefined), sessions in the order given, metrics in metricDefs() order.
+std::string analysisLongCsv(std::span<const AnalyzedSession> sessions);
+/// The per-condition summaries on their own: condition,metric,unit,n_defined,n_sessions,mean,sd.
+std::string analysisSummaryCsv(std::span<const ConditionStats> stats);
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 
-/// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN).
+/// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN). The t
+/// column is tick / physics_hz, computed from the tick (no accumulated float noise in joins on t).
 std::string framesCsv(const Session& session);
+/// framesCsv's units sidecar: column,unit,meaning, one row per column of framesCsv in its order.
+std::string framesUnitsCsv(const Session& session);
 
 }  // namespace pav::recordings

@@ -14,15 +14,18 @@ namespace {
 
 struct AnalyzeOptions {
   std::vector<std::string> paths;
-  std::string csv, json;
+  std::string csv, json, long_csv, summary_csv;
   double clearance_m = 1.0;
+  bool skip_invalid = false;  // warn about a file that is not a readable session and go on
 };
 
 int analyze(const AnalyzeOptions& o) {
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
   checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
-                      {"--json", o.json, recordings::OutputKind::kDerived}});
+                      {"--json", o.json, recordings::OutputKind::kDerived},
+                      {"--long", o.long_csv, recordings::OutputKind::kDerived},
+                      {"--summary-csv", o.summary_csv, recordings::OutputKind::kDerived}});
   if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
     throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
                                   "must be > 0 m");
@@ -30,23 +33,44 @@ int analyze(const AnalyzeOptions& o) {
   recordings::MetricsOptions options;
   options.clearance_threshold_m = o.clearance_m;
   std::vector<recordings::AnalyzedSession> sessions;
+  std::size_t skipped = 0;
   for (const auto& p : o.paths) {
-    const auto s = recordings::readSession(p);
-    sessions.push_back({p, s.participant, s.condition, s.summary.status,
-                        recordings::computeMetrics(s.scenario, s.frames, s.events, options)});
+    try {
+      const auto s = recordings::readSession(p);
+      recordings::AnalyzedSession a{p, s.participant, s.condition, s.summary.status,
+                                    recordings::computeMetrics(s.scenario, s.frames, s.events, options)};
+      a.assist = s.scenario.assist;
+      sessions.push_back(std::move(a));
+    } catch (const recordings::ConfigError& e) {
+      if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
+      ++skipped;
+      std::fprintf(stderr, "pavtrainer: warning: skipped %s: %s\n", p.c_str(), e.what());
+    }
+  }
+  if (sessions.empty()) {
+    throw recordings::ConfigError("(command line)", "sessions", std::to_string(o.paths.size()) + " files",
+                                  "none is a readable session (all skipped)");
   }
   const auto stats = recordings::byCondition(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
-  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisCsv(sessions, stats));
+  if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
+  // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
+  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));
   if (!o.json.empty()) recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats));
+  if (!o.long_csv.empty()) recordings::writeFileAtomically(o.long_csv, recordings::analysisLongCsv(sessions));
+  if (!o.summary_csv.empty())
+    recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
   return 0;
 }
 
-int exportCsv(const std::string& path, const std::string& csv) {
-  checkFiles({{"session", path}}, {{"--csv", csv, recordings::OutputKind::kDerived}});
+int exportCsv(const std::string& path, const std::string& csv, const std::string& units) {
+  checkFiles({{"session", path}}, {{"--csv", csv, recordings::OutputKind::kDerived},
+                                   {"--units", units, recordings::OutputKind::kDerived}});
   const auto s = recordings::readSession(path);
   recordings::writeFileAtomically(csv, recordings::framesCsv(s));
+  if (!units.empty()) recordings::writeFileAtomically(units, recordings::framesUnitsCsv(s));
   std::printf("exported     %zu frames of %s -> %s\n", s.frames.size(), path.c_str(), csv.c_str());
+  if (!units.empty()) std::printf("units        %s\n", units.c_str());
   return 0;
 }
 
@@ -56,7 +80,12 @@ Command addAnalyzeCommand(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto* c = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
   c->add_option("sessions", o->paths, "session JSON files")->required();
-  c->add_option("--csv", o->csv, "write the table as CSV");
+  c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
+  c->add_option("--long", o->long_csv, "tidy CSV: session,participant,condition,assist,metric,value,unit");
+  c->add_option("--summary-csv", o->summary_csv,
+                "per condition and metric: n_defined, n_sessions, mean, sd (CSV)");
+  c->add_flag("--skip-invalid", o->skip_invalid,
+              "warn about files that are not readable sessions and go on (default: the first is an error)");
   c->add_option("--json", o->json, "write the table as JSON");
   c->add_option("--clearance", o->clearance_m, "threshold of 'time below clearance' [m] (default 1)");
   return {c, [o] { return analyze(*o); }};
@@ -65,10 +94,12 @@ Command addAnalyzeCommand(CLI::App& app) {
 Command addExportCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto csv = std::make_shared<std::string>();
+  auto units = std::make_shared<std::string>();
   auto* c = app.add_subcommand("export", "frames of a session as a wide CSV");
   c->add_option("session", *path, "session JSON")->required();
   c->add_option("--csv", *csv, "CSV to write")->required();
-  return {c, [path, csv] { return exportCsv(*path, *csv); }};
+  c->add_option("--units", *units, "also write the units sidecar: column,unit,meaning (CSV)");
+  return {c, [path, csv, units] { return exportCsv(*path, *csv, *units); }};
 }
 
 }  // namespace pav::cli

@@ -50,6 +50,14 @@ int experiment(ExperimentOptions o) {
   if (!o.record.empty())
     std::printf("recorded     %s (%zu events)\n", o.record.c_str(), session.events.size());
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
+  if (st.frames_in_soi == 0) {
+    // A flat-zero result is no finding: say so (a points sensor over figures without sampled points, a
+    // figure that never comes within r_soi).
+    std::fprintf(stderr,
+                 "pavtrainer: warning: no point ever entered the SOI (r_soi %g m): forces and inputs are 0 "
+                 "throughout; check the sensor (%s) sees the figure\n",
+                 scenario.field.r_soi_m, session.sensor.c_str());
+  }
   return result.signal ? 128 + result.signal : 0;
 }
 

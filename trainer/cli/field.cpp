@@ -2,6 +2,7 @@
 // control), or the potential over a body-frame plane (Figures 2 and 3).
 #include "avoidance/field.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -26,6 +27,7 @@ struct FieldOptions {
   double extent_m = 0.0;  // 0: 1.2 (r_soi + r_m)
   int cells = 301;
   std::optional<double> approach_speed;
+  bool linear = false;  // the grid PNG's colour scale: linear instead of log
   std::string csv, png;
 };
 
@@ -82,10 +84,33 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
     fig.title = title;
     fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
     fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
-    fig.value_label = "potential U (log colour scale)";
+    fig.log_scale = !g.linear;
+    fig.value_label = g.linear ? "potential U (linear colour scale)" : "potential U (log colour scale)";
     fig.x_min = fig.y_min = -grid.extent_m;
     fig.x_max = fig.y_max = grid.extent_m;
+    char label[96];
+    std::snprintf(label, sizeof label, "r_m = %.3g m (dashed)", grid.r_brake_m);
+    if (grid.r_brake_m > 0) fig.circles.push_back({grid.r_brake_m, {255, 255, 255}, label});
+    std::snprintf(label, sizeof label, "r_soi = %g m (dashed)", c.field.r_soi_m);
+    fig.circles.push_back({c.field.r_soi_m, {120, 230, 120}, label});
+    // The vehicle at the origin; its velocity (the approach speed along +x, else the case's) as 2 s of
+    // travel.
+    const Eigen::Vector3d v =
+        g.approach_speed ? Eigen::Vector3d(*g.approach_speed, 0.0, 0.0) : c.vehicle_velocity_B;
+    const double v_plane = g.plane == "xy" ? v.y() : v.z();
+    std::snprintf(label, sizeof label, "vehicle, velocity %.3g m/s (arrow: 2 s)", std::hypot(v.x(), v_plane));
+    fig.velocity_label = label;
+    fig.velocity_m = {2.0 * v.x(), 2.0 * v_plane};
     trainer::writeHeatmapFigure(g.png, grid.potential, n, n, grid.colour_max, fig);
+  }
+  // An all-zero grid is a blank figure: say why rather than exit as if it showed something.
+  const bool any =
+      std::any_of(grid.potential.begin(), grid.potential.end(), [](double u) { return u != 0.0; });
+  if (!any) {
+    std::fprintf(
+        stderr,
+        "pavtrainer: warning: the potential is 0 in every cell (no point in the SOI and FOV approaches: "
+        "a dynamic field at zero velocity? give --approach-speed)\n");
   }
   std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
               g.plane.c_str(), n, n, grid.extent_m, grid.r_brake_m, grid.colour_max);
@@ -131,6 +156,7 @@ Command addFieldCommand(CLI::App& app) {
   });
   c->add_option("--extent", o->extent_m, "grid half-width [m] (default 1.2 (r_soi + r_m))");
   c->add_option("--cells", o->cells, "cells per side");
+  c->add_flag("--linear", o->linear, "grid PNG: a linear colour scale (default: log)");
   c->add_option("--approach-speed", o->approach_speed,
                 "vehicle heads at the point at this speed from every cell (uniform r_m, Fig. 2)");
   c->add_option("--csv", o->csv, "grid as CSV");

@@ -159,4 +159,168 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }
 
+namespace {
+
+// Time along a blue-to-yellow ramp (viridis stops): monotone in lightness, distinct from the grey obstacles.
+Rgb timeColour(double f) {
+  static constexpr double kStops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  f = std::clamp(f, 0.0, 1.0) * 4.0;
+  const int i = std::min(static_cast<int>(f), 3);
+  const double u = f - i;
+  Rgb out;
+  for (int k = 0; k < 3; ++k) {
+    out[static_cast<std::size_t>(k)] =
+        static_cast<std::uint8_t>(std::lround(kStops[i][k] + u * (kStops[i + 1][k] - kStops[i][k])));
+  }
+  return out;
+}
+
+}  // namespace
+
+void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_path, bool side) {
+  const auto& sc = s.scenario;
+  const int axis = side ? 2 : 1;  // the plot's vertical axis: z (side) or y (top)
+  Range rx, ry;
+  for (const auto& f : s.frames) rx.add(f.p_WB.x()), ry.add(f.p_WB[axis]);
+  for (const auto& b : sc.obstacles) {
+    rx.add(b.center_W.x() - 0.5 * b.size_m.x()), rx.add(b.center_W.x() + 0.5 * b.size_m.x());
+    ry.add(b.center_W[axis] - 0.5 * b.size_m[axis]), ry.add(b.center_W[axis] + 0.5 * b.size_m[axis]);
+  }
+  if (side) ry.add(0.0);  // the ground in view
+  if (!(rx.hi >= rx.lo)) rx = {0.0, 1.0};
+  if (!(ry.hi >= ry.lo)) ry = {0.0, 1.0};
+  // Equal scales on both axes (a metre is a metre), padded by 5 % and at least 2 m tall.
+  const double pad = 0.05 * std::max(rx.hi - rx.lo, 1.0);
+  rx.lo -= pad, rx.hi += pad;
+  const double y_span = std::max({ry.hi - ry.lo + 2.0 * pad, 2.0, 0.25 * (rx.hi - rx.lo)});
+  const double y_mid = 0.5 * (ry.lo + ry.hi);
+  ry = {y_mid - 0.5 * y_span, y_mid + 0.5 * y_span};
+  const int w = 800;
+  const int h = std::clamp(static_cast<int>(std::lround(w * (ry.hi - ry.lo) / (rx.hi - rx.lo))), 120, 800);
+  const double sx = w / (rx.hi - rx.lo), sy = h / (ry.hi - ry.lo);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 250);
+  const auto put = [&](int x, int y, const Rgb& c) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    std::copy(c.begin(), c.end(), rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * w + x));
+  };
+  const auto px = [&](double x) { return static_cast<int>(std::lround((x - rx.lo) * sx)); };
+  const auto py = [&](double y) { return static_cast<int>(std::lround((ry.hi - y) * sy)); };
+  const Rgb obstacle{170, 170, 170}, ground{120, 90, 60};
+  for (const auto& b : sc.obstacles) {
+    for (int y = py(b.center_W[axis] + 0.5 * b.size_m[axis]);
+         y <= py(b.center_W[axis] - 0.5 * b.size_m[axis]); ++y)
+      for (int x = px(b.center_W.x() - 0.5 * b.size_m.x()); x <= px(b.center_W.x() + 0.5 * b.size_m.x()); ++x)
+        put(x, y, obstacle);
+  }
+  if (side) {
+    for (int y = py(0.0); y < h; ++y)
+      for (int x = 0; x < w; ++x) put(x, y, ground);
+  }
+  const double t_end = s.frames.empty() ? 1.0 : std::max(s.frames.back().t_s, 1e-9);
+  for (std::size_t i = 1; i < s.frames.size(); ++i) {
+    const auto& a = s.frames[i - 1].p_WB;
+    const auto& b = s.frames[i].p_WB;
+    const Rgb c = timeColour(s.frames[i].t_s / t_end);
+    const int steps =
+        std::max(1, static_cast<int>(std::hypot((b.x() - a.x()) * sx, (b[axis] - a[axis]) * sy)));
+    for (int k = 0; k <= steps; ++k) {
+      const double f = static_cast<double>(k) / steps;
+      const int x = px(a.x() + f * (b.x() - a.x())), y = py(a[axis] + f * (b[axis] - a[axis]));
+      put(x, y, c), put(x, y + 1, c), put(x + 1, y, c);
+    }
+  }
+  const Rgb start{44, 160, 44}, hit{214, 39, 40};
+  const auto mark = [&](const Eigen::Vector3d& p, const Rgb& c, bool cross) {
+    for (int d = -5; d <= 5; ++d) {
+      if (cross) {
+        put(px(p.x()) + d, py(p[axis]) + d, c), put(px(p.x()) + d, py(p[axis]) - d, c);
+        put(px(p.x()) + d + 1, py(p[axis]) + d, c), put(px(p.x()) + d + 1, py(p[axis]) - d, c);
+      } else {
+        for (int e = -5; e <= 5; ++e) put(px(p.x()) + d, py(p[axis]) + e, c);
+      }
+    }
+  };
+  if (!s.frames.empty()) mark(s.frames.front().p_WB, start, false);
+  int impacts = 0;
+  for (const auto& e : s.events) {
+    if (!e.impact) continue;
+    mark(e.impact->p_W, hit, true);
+    ++impacts;
+  }
+  avoidance::ColourBar bar;
+  bar.label = "t [s]";
+  for (int k = 0; k < 256; ++k) bar.ramp.push_back(timeColour(k / 255.0));
+  for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) bar.ticks.emplace_back(f, fmt("%.3g", f * t_end));
+  bar.swatches = {{obstacle, "obstacle (moving: at t = 0)"}, {start, "start"}};
+  if (impacts > 0) bar.swatches.emplace_back(hit, "impact (" + std::to_string(impacts) + ")");
+  if (side) bar.swatches.emplace_back(ground, "ground z = 0");
+  const std::string title = sc.name + ": trajectory from " + (side ? "the side (x-z)" : "above (x-y)") +
+                            ", " + s.summary.outcome + ", assist " + (sc.assist ? "on" : "off");
+  int out_w = 0, out_h = 0;
+  const auto img =
+      avoidance::renderImagePlot(title, rgb, w, h, 1, rx.lo, rx.hi, ry.lo, ry.hi, "x [m] (world ENU, east)",
+                                 side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
+  writeRgbPng(png_path, img, out_w, out_h);
+}
+
+void writeCommandsPlot(const recordings::Session& s, const std::string& png_path) {
+  std::vector<double> t;
+  avoidance::PlotPanel roll{"roll command", {}, 0, 0, {}, "roll [deg]"};
+  avoidance::PlotPanel pitch{"pitch command (+ nose down)", {}, 0, 0, {}, "pitch [deg]"};
+  avoidance::PlotPanel thrust{"thrust command", {}, 0, 0, {}, "thrust [N]"};
+  for (auto* p : {&roll, &pitch, &thrust}) {
+    p->series = {{"pilot", {}, kBlue, true}, {"assist", {}, kRed}, {"total (flown)", {}, kGrey}};
+  }
+  for (const auto& f : s.frames) {
+    t.push_back(f.t_s);
+    const vehicle::Command* c[3] = {&f.pilot, &f.avoidance, &f.total};
+    for (std::size_t k = 0; k < 3; ++k) {
+      roll.series[k].y.push_back(c[k]->roll_rad * kRadToDeg);
+      pitch.series[k].y.push_back(c[k]->pitch_rad * kRadToDeg);
+      thrust.series[k].y.push_back(c[k]->thrust_n);
+    }
+  }
+  const double hover_n = s.scenario.vehicle.mass_kg * kGravity;
+  thrust.guides = {{hover_n, fmt("hover m g = %.1f N", hover_n)}};
+  fitPadded(roll, 5.0, true);
+  fitPadded(pitch, 5.0, true);
+  fitPadded(thrust, 5.0, true);
+  // Events: one row per type, a short bar at each (a line needs two samples: the frame and the next).
+  avoidance::PlotPanel events{"events (one row per type)", {}, 0.0, 1.0, {}, "event type"};
+  std::vector<std::string> types;
+  for (const auto& e : s.events) {
+    if (std::find(types.begin(), types.end(), e.type) == types.end()) types.push_back(e.type);
+  }
+  const Rgb palette[] = {kRed, kGreen, kBlue, kPurple, kOrange, kGrey};
+  for (std::size_t k = 0; k < types.size(); ++k) {
+    avoidance::PlotSeries row{types[k], std::vector<double>(t.size(), std::nan("")), palette[k % 6]};
+    const double level = static_cast<double>(k + 1);
+    for (const auto& e : s.events) {
+      if (e.type != types[k]) continue;
+      const auto at = std::lower_bound(t.begin(), t.end(), e.t_s) - t.begin();
+      for (auto i = std::max<std::ptrdiff_t>(at - 2, 0);
+           i < std::min<std::ptrdiff_t>(at + 3, static_cast<std::ptrdiff_t>(t.size())); ++i)
+        row.y[static_cast<std::size_t>(i)] = level;
+    }
+    events.series.push_back(std::move(row));
+  }
+  events.y_max = static_cast<double>(types.size()) + 1.0;
+  const int width = 1100, panel_h = 160;
+  const std::string title = s.scenario.name + ": pilot, assist and total commands (" + s.summary.outcome +
+                            ", " + std::to_string(s.events.size()) + " events)";
+  const auto rgb = avoidance::renderLinePlot(title, t, {roll, pitch, thrust, events}, width, panel_h);
+  writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
+}
+
+std::vector<std::string> writeSessionFigures(const recordings::Session& s, const std::string& dir) {
+  const std::string top = dir + "/trajectory-top.png", side = dir + "/trajectory-side.png",
+                    flight = dir + "/flight.png", commands = dir + "/commands.png";
+  writeTrajectoryFigure(s, top, false);
+  writeTrajectoryFigure(s, side, true);
+  writeFlightPlot(s, flight);
+  writeCommandsPlot(s, commands);
+  return {top, side, flight, commands};
+}
+
 }  // namespace pav::trainer

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "recordings/session.hpp"
 
@@ -21,5 +22,18 @@ namespace pav::trainer {
 ///  6. x of p_WB [m], dashed: the near and far faces of each static obstacle.
 /// Throws std::runtime_error naming the path if it cannot be written.
 void writeFlightPlot(const recordings::Session& session, const std::string& png_path);
+
+/// The trajectory seen from above (x-y, side = false) or the side (x-z), axes in metres (world ENU), the path
+/// coloured by time (colour bar t [s]), obstacle footprints (static ones at their place, moving ones at the
+/// start) in grey, the start and each impact marked. About 900 px wide.
+void writeTrajectoryFigure(const recordings::Session& session, const std::string& png_path, bool side);
+
+/// Roll, pitch [deg] and thrust [N] over t: the pilot's command (dashed), the assist's correction and the
+/// total the vehicle flew; below, the session's events, one row per type.
+void writeCommandsPlot(const recordings::Session& session, const std::string& png_path);
+
+/// Every figure of a session into a folder: trajectory-top.png, trajectory-side.png, flight.png (forces,
+/// inputs, distances, position: writeFlightPlot), commands.png. Returns the files written.
+std::vector<std::string> writeSessionFigures(const recordings::Session& session, const std::string& dir);
 
 }  // namespace pav::trainer

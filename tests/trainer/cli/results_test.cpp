@@ -3,13 +3,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -211,4 +214,115 @@ TEST_CASE("--condition is checked against the assist: a mismatch is exit 2 and n
   CHECK(run(fly + " --no-assist --condition no_assist").status == 0);
   fs::remove(out);
   CHECK(run(fly + " --condition B").status == 0);  // a label naming neither is not checked
+}
+
+namespace {
+
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream cell_stream(line);
+    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in their own file",
+          "[functional]") {
+  const std::string a = path("an-assist.json"), b = path("an-noassist.json");
+  const std::string fly = "fly --scenario " + kHeadon + " --duration 8 --participant P1 --record ";
+  REQUIRE(run(fly + a + " --condition assist").status == 0);
+  REQUIRE(run(fly + b + " --condition noassist --no-assist").status == 0);
+  const std::string stray = PAV_SOURCE_DIR "/assets/pilots/operators-airway.json";  // not a session
+  const std::string wide = path("an.csv"), tidy = path("an-long.csv"), summary = path("an-summary.csv");
+  const std::string outputs = " --csv " + wide + " --long " + tidy + " --summary-csv " + summary;
+
+  // Without --skip-invalid the stray file is an error naming it, and nothing is written.
+  const Result strict = run("analyze " + a + " " + stray + " " + b + outputs);
+  CHECK(strict.status == 2);
+  CHECK(strict.err.find("operators-airway.json") != std::string::npos);
+  CHECK_FALSE(fs::exists(tidy));
+  CHECK_FALSE(fs::exists(wide));
+
+  const Result r = run("analyze " + a + " " + stray + " " + b + outputs + " --skip-invalid");
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("warning: skipped " + stray) != std::string::npos);
+  CHECK(r.out.find("skipped 1 of 3 files") != std::string::npos);
+  CHECK(r.out.find("(n=1/1)") != std::string::npos);
+
+  // The long CSV: one row per session and metric, in order, units with them.
+  const auto rows = csvRows(slurp(tidy));
+  REQUIRE(!rows.empty());
+  CHECK(rows[0] ==
+        std::vector<std::string>{"session", "participant", "condition", "assist", "metric", "value", "unit"});
+  const std::size_t n_metrics = 14;
+  REQUIRE(rows.size() == 1 + 2 * n_metrics);
+  const auto find = [&](const std::string& session, const std::string& metric) {
+    for (const auto& row : rows) {
+      if (row.size() == 7 && row[0] == session && row[4] == metric) return row;
+    }
+    FAIL("no row for " << session << " " << metric);
+    return std::vector<std::string>{};
+  };
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    REQUIRE(rows[i].size() == 7);
+    CHECK(rows[i][0] == (i <= n_metrics ? a : b));
+    CHECK(rows[i][1] == "P1");
+  }
+  CHECK(find(a, "collisions")[5] == "0");
+  CHECK(find(b, "collisions")[5] == "1");
+  CHECK(find(b, "collisions")[3] == "0");  // assist off
+  CHECK(find(a, "collisions")[2] == "assist");
+  CHECK(find(b, "standoff")[5].empty());  // a crash has no stand-off: empty, not 0
+  CHECK(find(a, "min_separation")[6] == "m");
+  CHECK(std::stod(find(a, "min_separation")[5]) > 0.5);
+
+  // The wide CSV is session rows only; the summaries are in theirs, with n of N.
+  const auto wide_rows = csvRows(slurp(wide));
+  CHECK(wide_rows.size() == 3);
+  for (std::size_t i = 1; i < wide_rows.size(); ++i) CHECK(wide_rows[i][0] == "session");
+  const auto sums = csvRows(slurp(summary));
+  CHECK(sums[0] ==
+        std::vector<std::string>{"condition", "metric", "unit", "n_defined", "n_sessions", "mean", "sd"});
+  CHECK(sums.size() == 1 + 2 * n_metrics);
+  bool standoff_noassist = false;
+  for (const auto& row : sums) {
+    if (row[0] == "noassist" && row[1] == "standoff") {
+      standoff_noassist = true;
+      CHECK(row[3] == "0");
+      CHECK(row[4] == "1");
+      CHECK(row[5].empty());
+    }
+  }
+  CHECK(standoff_noassist);
+}
+
+TEST_CASE("export: every frame field (optical columns of an experiment), a units sidecar, t from the tick",
+          "[functional]") {
+  const std::string fixture = PAV_SOURCE_DIR "/tests/fixtures/sessions/experiment-forward-backward-4s.json";
+  const std::string csv = path("exp.csv"), units = path("exp-units.csv");
+  REQUIRE(run("export " + fixture + " --csv " + csv + " --units " + units).status == 0);
+  const auto rows = csvRows(slurp(csv));
+  const auto& header = rows.front();
+  for (const char* column :
+       {"t", "tick", "f_rep_optical_x", "f_rep_optical_z", "control_optical_y", "clearance"})
+    CHECK(std::find(header.begin(), header.end(), column) != header.end());
+  const auto u = csvRows(slurp(units));
+  REQUIRE(u.size() == header.size() + 1);
+  for (std::size_t k = 0; k < header.size(); ++k) CHECK(u[k + 1][0] == header[k]);
+  CHECK(u[1][1] == "s");  // t
+  const auto tick_col =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), "tick") - header.begin());
+  const auto session = nlohmann::json::parse(slurp(fixture));
+  const double hz = session["header"]["rates"]["physics_hz"].get<double>();
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double t = static_cast<double>(std::stoll(rows[i][tick_col])) / hz;
+    REQUIRE(std::stod(rows[i][0]) == t);  // exactly tick / physics_hz, shortest text
+  }
 }

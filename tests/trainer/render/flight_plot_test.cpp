@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -14,6 +15,9 @@
 #include <vector>
 
 #include "avoidance/perception_plot.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/render/heatmap.hpp"
+#include "trainer/session/runner.hpp"
 
 namespace {
 
@@ -182,4 +186,118 @@ TEST_CASE("fly --plot writes the flight's PNG, and an unwritable --plot is refus
   const int bad = std::system((fly + "/nonexistent-dir/plot.png >/dev/null 2>&1").c_str());
   REQUIRE(WIFEXITED(bad));
   CHECK(WEXITSTATUS(bad) == 2);
+}
+
+namespace {
+
+// Distinct colours in a rectangle (a blank region has one or two).
+std::size_t coloursIn(const Image& img, int x0, int y0, int x1, int y1) {
+  std::vector<Rgb> seen;
+  for (int y = std::max(y0, 0); y < std::min(y1, img.height); ++y) {
+    for (int x = std::max(x0, 0); x < std::min(x1, img.width); ++x) {
+      const Rgb c = img.at(x, y);
+      if (std::find(seen.begin(), seen.end(), c) == seen.end()) seen.push_back(c);
+    }
+  }
+  return seen.size();
+}
+
+// Pixels of about this colour in a rectangle.
+int countNear(const Image& img, int x0, int y0, int x1, int y1, const Rgb& colour) {
+  int n = 0;
+  for (int y = std::max(y0, 0); y < std::min(y1, img.height); ++y) {
+    for (int x = std::max(x0, 0); x < std::min(x1, img.width); ++x)
+      n += distance2(img.at(x, y), colour) < 30 * 30;
+  }
+  return n;
+}
+
+// renderImagePlot's layout (avoidance/perception_plot.cpp): the image at (78, 44), a 24 px gap, a 22 px
+// colour bar, 190 px for its ticks and label.
+constexpr int kImgLeft = 78, kImgTop = 44, kBarX0 = 24, kBarW = 22;
+
+}  // namespace
+
+TEST_CASE(
+    "the field's heat map figure: axes, colour bar, circles, the vehicle and infinite cells in their colour",
+    "[functional]") {
+  // 101 x 101 cells over +-10 m: infinite within 2 m of the centre, else 100 / r (finite, positive).
+  const int n = 101;
+  std::vector<double> u(static_cast<std::size_t>(n * n));
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < n; ++col) {
+      const double x = -10.0 + 20.0 * col / (n - 1), y = 10.0 - 20.0 * row / (n - 1), r = std::hypot(x, y);
+      u[static_cast<std::size_t>(row * n + col)] = r <= 2.0 ? INFINITY : 100.0 / r;
+    }
+  }
+  pav::trainer::HeatmapFigure fig;
+  fig.title = "test field";
+  fig.x_label = "x [m]";
+  fig.y_label = "y [m]";
+  fig.value_label = "U";
+  fig.x_min = fig.y_min = -10.0;
+  fig.x_max = fig.y_max = 10.0;
+  fig.circles = {{8.0, {120, 230, 120}, "r_soi = 8 m"}};
+  fig.velocity_label = "vehicle";
+  fig.velocity_m = {4.0, 0.0};
+  const fs::path file =
+      fs::temp_directory_path() / ("pav_heatmap_figure." + std::to_string(::getpid()) + ".png");
+  pav::trainer::writeHeatmapFigure(file.string(), u, n, n, 50.0, fig);
+  const Image img = readPng(file.string());
+  fs::remove(file);
+  const int scale = static_cast<int>(std::lround(600.0 / n));  // about 600 px
+  const int side = n * scale;
+  CHECK(img.width == kImgLeft + side + kBarX0 + kBarW + 190);
+  CHECK(img.height >= kImgTop + side + 52);
+  // Colour bar: a ramp of many colours; its tick labels (ink) to its right.
+  const int bar_x = kImgLeft + side + kBarX0;
+  CHECK(coloursIn(img, bar_x + 2, kImgTop, bar_x + kBarW - 2, kImgTop + side) > 100);
+  CHECK(countNear(img, bar_x + kBarW + 6, kImgTop, bar_x + kBarW + 70, kImgTop + side, kInk) > 50);
+  // Axes: tick labels under the image and left of it.
+  CHECK(countNear(img, kImgLeft, kImgTop + side + 4, kImgLeft + side, kImgTop + side + 24, kInk) > 50);
+  CHECK(countNear(img, 20, kImgTop, kImgLeft - 4, kImgTop + side, kInk) > 50);
+  // Infinite cells in their own colour, 1.5 m off the centre (the vehicle's disc and arrow are at the centre
+  // and along +x).
+  const int cx = kImgLeft + side / 2, cy = kImgTop + side / 2, m = side / 20;  // pixels per metre
+  const Rgb inf{pav::trainer::kInfiniteRgb[0], pav::trainer::kInfiniteRgb[1], pav::trainer::kInfiniteRgb[2]};
+  CHECK(distance2(img.at(cx, cy - 3 * m / 2), inf) == 0);
+  CHECK(distance2(img.at(cx, cy), Rgb{255, 255, 255}) == 0);  // the vehicle
+  CHECK(countNear(img, cx + 3 * m, cy - 2, cx + 4 * m, cy + 3, Rgb{255, 255, 255}) >
+        5);  // its velocity arrow
+  // The r_soi circle: green pixels at 8 m from the centre (on a dash: some of the 4 compass points).
+  int on_circle = 0;
+  for (const auto& [dx, dy] : {std::pair{8, 0}, {-8, 0}, {0, 8}, {0, -8}})
+    on_circle += countNear(img, cx + dx * m - 3, cy + dy * m - 3, cx + dx * m + 4, cy + dy * m + 4,
+                           Rgb{120, 230, 120}) > 0;
+  CHECK(on_circle >= 2);
+}
+
+TEST_CASE(
+    "plot: a session's figures, trajectory with axes in metres and a time colour bar, commands and events",
+    "[functional]") {
+  auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
+  sc.assist = false;
+  sc.duration_s = 8.0;
+  const auto session = pav::trainer::runSession(sc);
+  const fs::path dir = fs::temp_directory_path() / ("pav_plot_test." + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto files = pav::trainer::writeSessionFigures(session, dir.string());
+  REQUIRE(files.size() == 4);
+  for (const auto& f : files) CHECK(fs::file_size(f) > 5000);
+  const Image top = readPng((dir / "trajectory-top.png").string());
+  CHECK(top.width == kImgLeft + 800 + kBarX0 + kBarW + 190);
+  const int bar_x = kImgLeft + 800 + kBarX0;
+  const int h = top.height - kImgTop - 52;
+  CHECK(coloursIn(top, bar_x + 2, kImgTop, bar_x + kBarW - 2, kImgTop + std::max(h - 60, 20)) > 50);
+  CHECK(countNear(top, kImgLeft, kImgTop + 10, kImgLeft + 800, top.height, kInk) > 50);  // x ticks and label
+  CHECK(countNear(top, kImgLeft, kImgTop, kImgLeft + 800, top.height - 40, Rgb{214, 39, 40}) >
+        5);  // the impact
+  CHECK(countNear(top, kImgLeft, kImgTop, kImgLeft + 800, top.height - 40, Rgb{170, 170, 170}) >
+        100);  // the cube
+  const Image commands = readPng((dir / "commands.png").string());
+  CHECK(commands.width == 1100);
+  CHECK(commands.height == pav::avoidance::linePlotHeight(4, 160));
+  // The events row: the collision (red, the first type after soi_enter's) is drawn.
+  CHECK(countNear(commands, 0, commands.height * 3 / 4, commands.width, commands.height, kGreen) > 3);
+  fs::remove_all(dir);
 }
