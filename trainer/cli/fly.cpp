@@ -81,6 +81,8 @@ int fly(FlyOptions o) {
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
   rq.record_path = o.record;
+  rq.overwrite = o.overwrite;
+  rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
   rq.end_on_collision = o.end_on_collision;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
   recordings::Session provenance;
@@ -108,7 +110,7 @@ int fly(FlyOptions o) {
     for (const auto& s : o.sets) std::printf(" %s", s.c_str());
     std::printf("\n");
   }
-  printSummary(result.session, o.record);
+  printSummary(result.session, o.record, result.frames);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }

@@ -54,7 +54,8 @@ struct TickData {
   vehicle::Command assist, total;    // 6 sum: assist is the correction when the assist is on
 };
 
-/// Where components record events: at the current tick, in the session and the journal.
+/// Where components record events: at the current tick, in the session and the journal. A component's own
+/// types are "<component>_<what>" (recordings::eventTypeProblem: readers refuse other types).
 class EventSink {
  public:
   virtual void emit(const std::string& type, const std::string& detail) = 0;
@@ -115,6 +116,9 @@ struct SessionParts {
   Plant& plant;
   input::Pilot* pilot = nullptr;  // nullptr: nobody flies (the Section VI tripod)
   std::span<SessionComponent* const> components = {};
+  // false: frames go to the components (the journal) only, not into Session::frames, and the summary is
+  // computed frame by frame (recordings::RunningSummary): memory does not grow with the session's length.
+  bool keep_frames = true;
   // fly --end-on-collision: the first impact (an obstacle or the ground) ends the session as "crashed" at the
   // next control tick, whose frame shows the contact.
   bool end_on_collision = false;
@@ -138,6 +142,7 @@ recordings::Session runSession(const recordings::Scenario& scenario);
 /// The Section VI experiments: the sensor on a tripod (TripodPlant), nobody flying; the OpticalAxes component
 /// records force and control on the left camera's optical axes.
 recordings::Session runExperiment(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
-                                  std::span<SessionComponent* const> components = {});
+                                  std::span<SessionComponent* const> components = {},
+                                  bool keep_frames = true);
 
 }  // namespace pav::trainer
