@@ -60,11 +60,11 @@ pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.
                                  input/sdl_events_test.cpp
               LIBS pav_input pav_session SDL2::SDL2)
 # valijson's json_pointer.hpp inlines std::string::replace, which trips GCC 12's false -Wrestrict
-# (GCC bug 105329); only the files that include it are exempted (session_stream_test.cpp: the same false
-# positive from std::string concatenation).
+# (GCC bug 105329); only the files that include it are exempted (session_stream_test.cpp, flight_plot_test.cpp:
+# the same false positive from std::string concatenation).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp trainer/session/runner_test.cpp
-                              recordings/session_stream_test.cpp
+                              recordings/session_stream_test.cpp trainer/render/flight_plot_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 

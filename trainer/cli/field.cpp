@@ -98,7 +98,7 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
     const Eigen::Vector3d v =
         g.approach_speed ? Eigen::Vector3d(*g.approach_speed, 0.0, 0.0) : c.vehicle_velocity_B;
     const double v_plane = g.plane == "xy" ? v.y() : v.z();
-    std::snprintf(label, sizeof label, "vehicle, velocity %.3g m/s (arrow: 2 s)", std::hypot(v.x(), v_plane));
+    std::snprintf(label, sizeof label, "vehicle, v %.3g m/s (2 s)", std::hypot(v.x(), v_plane));
     fig.velocity_label = label;
     fig.velocity_m = {2.0 * v.x(), 2.0 * v_plane};
     trainer::writeHeatmapFigure(g.png, grid.potential, n, n, grid.colour_max, fig);

@@ -298,9 +298,11 @@ void writeCommandsPlot(const recordings::Session& s, const std::string& png_path
     const double level = static_cast<double>(k + 1);
     for (const auto& e : s.events) {
       if (e.type != types[k]) continue;
+      // About 1 % of the session wide, so a single event is seen at any length.
+      const auto half = std::max<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(t.size() / 200));
       const auto at = std::lower_bound(t.begin(), t.end(), e.t_s) - t.begin();
-      for (auto i = std::max<std::ptrdiff_t>(at - 2, 0);
-           i < std::min<std::ptrdiff_t>(at + 3, static_cast<std::ptrdiff_t>(t.size())); ++i)
+      for (auto i = std::max<std::ptrdiff_t>(at - half, 0);
+           i < std::min<std::ptrdiff_t>(at + half + 1, static_cast<std::ptrdiff_t>(t.size())); ++i)
         row.y[static_cast<std::size_t>(i)] = level;
     }
     events.series.push_back(std::move(row));
