@@ -196,7 +196,8 @@ Summary RunningSummary::summary(const std::string& status) const {
   s.min_clearance_m = m.min_separation_m;
   s.max_impact_speed_mps = max_impact_speed_;
   if (any_impact_) {
-    const bool hard = impact_speed_unknown_ || (max_impact_speed_ && *max_impact_speed_ > o.contact_max_speed_mps);
+    const bool hard =
+        impact_speed_unknown_ || (max_impact_speed_ && *max_impact_speed_ > o.contact_max_speed_mps);
     s.outcome = hard ? kOutcomeCrash : kOutcomeContact;
   }
   s.in_contact_at_end = n_ > 0 && last_->in_contact;
