@@ -25,6 +25,7 @@ std::span<const MetricDef> metricDefs();
 struct AnalyzedSession {
   std::string path, participant, condition, status;
   Metrics metrics;
+  bool assist = true;  // header: the assist correction was on
 };
 
 /// Mean and sample standard deviation (n - 1) per metric over the sessions of one condition; sessions where
@@ -42,10 +43,20 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
 /// Rows: one per session (kind "session"), then per condition "mean" and "sd" rows; empty cells for
 /// undefined.
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
+/// One row per session only (kind "session"): the wide table a model fits without filtering.
+std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions);
+/// Tidy: session,participant,condition,assist,metric,value,unit, one row per session and metric (value empty
+/// where undefined), sessions in the order given, metrics in metricDefs() order.
+std::string analysisLongCsv(std::span<const AnalyzedSession> sessions);
+/// The per-condition summaries on their own: condition,metric,unit,n_defined,n_sessions,mean,sd.
+std::string analysisSummaryCsv(std::span<const ConditionStats> stats);
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 
-/// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN).
+/// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN). The t
+/// column is tick / physics_hz, computed from the tick (no accumulated float noise in joins on t).
 std::string framesCsv(const Session& session);
+/// framesCsv's units sidecar: column,unit,meaning, one row per column of framesCsv in its order.
+std::string framesUnitsCsv(const Session& session);
 
 /// framesCsv in two passes over the frames, for a session too long to hold (`export` streams the file twice):
 /// scan() every frame (the columns: optional fields some frame has, component fields), then header(), then
@@ -61,11 +72,16 @@ class FramesCsv {
   std::string header() const;  // with its newline
   /// Appends f's row (with its newline) to out; returns false, appending nothing, for a left-out frame.
   bool row(const Frame& f, std::string& out);
+  /// The t column from the tick: tick / physics_hz (0: the recorded t). framesCsv sets the session's.
+  void setPhysicsHz(double hz) { physics_hz_ = hz; }
+  /// The units sidecar of header()'s columns: column,unit,meaning (with its newline), after the scan.
+  std::string units() const;
 
  private:
   struct Layout;
   std::unique_ptr<Layout> layout_;
   double scan_t_, row_t_;
+  double physics_hz_ = 0.0;
 };
 
 }  // namespace pav::recordings
