@@ -35,6 +35,7 @@ set(PAV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/pavtrainer)
 add_subdirectory(avoidance)
 add_subdirectory(vehicle)
 add_subdirectory(input)
+add_subdirectory(haptics)
 add_subdirectory(recordings)
 add_subdirectory(trainer)
 

@@ -26,6 +26,8 @@ void validate(const OperatorParams& p) {
         p.remnant_std, "must be in [0, 1] (stick units)");
   check(std::isfinite(p.remnant_lag_s) && p.remnant_lag_s > 0 && p.remnant_lag_s <= 10.0, at + "remnant_lag",
         p.remnant_lag_s, "must be in (0, 10] s");
+  check(std::isfinite(p.haptic_yield) && p.haptic_yield >= 0 && p.haptic_yield <= 10.0, at + "haptic_yield",
+        p.haptic_yield, "must be in [0, 10] (stick deflection per unit cue)");
 }
 
 HumanOperatorPilot::HumanOperatorPilot(std::unique_ptr<Pilot> task, const OperatorParams& params,
@@ -42,6 +44,7 @@ PilotInfo HumanOperatorPilot::info() const {
   m << "participant " << params_.id << ": delay " << params_.reaction_delay_s << " s, lag "
     << params_.neuromuscular_lag_s << " s, gain " << params_.gain << ", remnant " << params_.remnant_std
     << " (" << params_.remnant_lag_s << " s), seed " << params_.seed;
+  if (params_.haptic_yield != OperatorParams{}.haptic_yield) m << ", haptic yield " << params_.haptic_yield;
   i.mapping = m.str();
   return i;
 }
@@ -69,7 +72,9 @@ PilotSample HumanOperatorPilot::sample(std::int64_t tick, double t_s, const vehi
   const double a_r = std::exp(-dt / params_.remnant_lag_s);
   std::array<double, 4> stick{};
   for (std::size_t i = 0; i < 4; ++i) {
-    const double target = params_.gain * delayed[i];
+    // A non-finite cue is no cue (the haptics component never sends one; a hand must not go NaN).
+    const double felt = std::isfinite(felt_[i]) ? felt_[i] : 0.0;
+    const double target = params_.gain * delayed[i] + params_.haptic_yield * felt;
     if (!started_) {
       lagged_[i] = target;  // the hand starts where the task's first wish is, at rest
       remnant_[i] = params_.remnant_std * noise_.normal();

@@ -35,6 +35,10 @@ class Pilot {
   virtual PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) = 0;
   /// What the session header says about the pilot.
   virtual PilotInfo info() const = 0;
+  /// A haptic cue's force on the stick, per channel [roll, pitch, yaw, throttle] in full-scale units, felt
+  /// from this control tick on (the haptics component calls it before sample()). A pilot without a hand
+  /// (scripts, replays; a real person feels the device instead) ignores it.
+  virtual void feel(const std::array<double, 4>& stick_force) { (void)stick_force; }
 };
 
 }  // namespace pav::input

@@ -6,6 +6,7 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "haptics/law.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/json_read.hpp"
 #include "recordings/scenario.hpp"
@@ -28,6 +29,11 @@ void readPilot(ObjectReader& r, input::CruisePilotParams& pilot);
 nlohmann::json pilotJson(const input::CruisePilotParams& pilot);
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v);
+
+/// The scenario's haptics section (recordings/haptics_json.cpp): law, vibration_source and the numbers of
+/// haptics::visitParams, checked against their ranges; a bad value names the file and key.
+void readHaptics(ObjectReader& r, haptics::HapticsParams& params);
+nlohmann::json hapticsJson(const haptics::HapticsParams& params);
 
 /// A scenario from a JSON object (a scenario file's top level, or a session header's "scenario" under
 /// prefix).

@@ -143,6 +143,7 @@ input::OperatorParams readParticipant(const nlohmann::json& j, const std::string
   r.number("gain", p.gain, ">=0");
   r.number("remnant", p.remnant_std, ">=0");
   r.number("remnant_lag", p.remnant_lag_s, ">0");
+  r.number("haptic_yield", p.haptic_yield, ">=0");
   if (r.has("seed")) {
     r.unsignedInteger("seed", p.seed);
     if (p.seed == 0) r.fail("seed", 0, "must be >= 1 (leave it out to derive it from the session seed)");

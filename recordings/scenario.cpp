@@ -170,6 +170,7 @@ void validate(const Scenario& s) {
   validateSensor(s.sensor, s.physics_hz);
   fraction("scene.sky_grey", s.scene.sky_grey);
   number("scene.texture_tile", s.scene.texture_tile_m, ">0");
+  haptics::validate(s.haptics);  // says "haptics.KEY"
 }
 
 namespace detail {
@@ -236,6 +237,11 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     auto scene = r.child("scene");
     detail::readScene(scene, s.scene);
     scene.finish();
+  }
+  if (r.has("haptics")) {
+    auto h = r.child("haptics");
+    detail::readHaptics(h, s.haptics);
+    h.finish();
   }
   r.finish();
   // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
@@ -312,7 +318,8 @@ std::string scenarioJson(const Scenario& s) {
                             {"obstacles", obstacles},
                             {"pilot", detail::pilotJson(s.pilot)},
                             {"sensor", detail::sensorJson(s.sensor)},
-                            {"scene", detail::sceneJson(s.scene)}};
+                            {"scene", detail::sceneJson(s.scene)},
+                            {"haptics", detail::hapticsJson(s.haptics)}};
   return j.dump(2);
 }
 

@@ -12,6 +12,7 @@
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
 #include "avoidance/perception_params.hpp"
+#include "haptics/law.hpp"
 #include "input/cruise_pilot.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -94,6 +95,7 @@ struct Scenario {
   input::CruisePilotParams pilot;
   SensorSpec sensor;
   SceneSpec scene;
+  haptics::HapticsParams haptics;  // the haptic cue law and its shaping (haptics/README.md); default off
 };
 
 /// "points", "stereo" or "depth".

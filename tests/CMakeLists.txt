@@ -31,6 +31,7 @@ endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
                                      avoidance/potential_grid_test.cpp LIBS pav_avoidance TAGS unit)
+pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp LIBS pav_haptics TAGS unit)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
@@ -45,7 +46,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
                                    trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
                                    trainer/render/scene_test.cpp trainer/world/world_test.cpp
-                                   trainer/session/sensor_test.cpp
+                                   trainer/session/sensor_test.cpp trainer/session/haptics_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
@@ -63,6 +64,16 @@ pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp trainer/session/runner_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
+
+# The Python receiver of haptics/README.md against the trainer's stream (when python3 is there).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "haptics: the README's Python receiver decodes every packet the trainer sends"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/haptics/readme_receiver_test.py
+                   $<TARGET_FILE:pavtrainer> ${PROJECT_SOURCE_DIR}/haptics/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_receiver)
+  set_tests_properties("haptics: the README's Python receiver decodes every packet the trainer sends"
+                       PROPERTIES LABELS functional)
 endif()
 
 # Every test case carries exactly one of [unit] and [functional] (else the discovery above loses or doubles it).

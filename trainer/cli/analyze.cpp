@@ -8,6 +8,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/session/haptics.hpp"
 
 namespace pav::cli {
 namespace {
@@ -30,13 +31,16 @@ int analyze(const AnalyzeOptions& o) {
   recordings::MetricsOptions options;
   options.clearance_threshold_m = o.clearance_m;
   std::vector<recordings::AnalyzedSession> sessions;
+  std::vector<std::pair<std::string, recordings::Session>> with_cues;  // haptic cue statistics
   for (const auto& p : o.paths) {
-    const auto s = recordings::readSession(p);
+    auto s = recordings::readSession(p);
     sessions.push_back({p, s.participant, s.condition, s.summary.status,
                         recordings::computeMetrics(s.scenario, s.frames, s.events, options)});
+    if (s.scenario.haptics.law != haptics::Law::kOff) with_cues.emplace_back(p, std::move(s));
   }
   const auto stats = recordings::byCondition(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
+  std::fputs(trainer::cueStatsTable(with_cues).c_str(), stdout);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisCsv(sessions, stats));
   if (!o.json.empty()) recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats));
   return 0;

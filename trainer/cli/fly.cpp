@@ -3,11 +3,13 @@
 #include <cstdio>
 #include <memory>
 
+#include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/session/haptics.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -36,6 +38,9 @@ struct FlyOptions {
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
+  std::vector<std::string> sets;      // --set key.path=value on the scenario (haptics.gain=2, field.mu=30)
+  std::string haptics;                // --haptics LAW: overrides the scenario's haptics.law
+  std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
 };
 
 int fly(FlyOptions o) {
@@ -55,6 +60,15 @@ int fly(FlyOptions o) {
               {"--plot", o.plot, recordings::OutputKind::kDerived}},
              o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
+  if (!o.haptics.empty()) {
+    haptics::Law law;
+    if (!haptics::lawFromName(o.haptics, law))
+      throw ConfigError("(command line)", "--haptics", o.haptics,
+                        "must be force, stiffness, vibration or off");
+    scenario.haptics.law = law;
+  }
+  // Only with --set: the round trip through JSON is the replay --set path, and a plain run keeps its bits.
+  if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
@@ -66,17 +80,34 @@ int fly(FlyOptions o) {
   const auto pilot = trainer::makePilot(
       choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
+  // Sinks open before anything is recorded: an unresolvable host or a bad port is exit 2 with nothing
+  // written.
+  std::optional<haptics::UdpCueSink> udp;
+  if (!o.haptics_udp.empty()) {
+    if (scenario.haptics.law == haptics::Law::kOff) {
+      throw ConfigError(
+          "(command line)", "--haptics-udp", o.haptics_udp,
+          "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
+    }
+    udp.emplace(haptics::parseEndpoint(o.haptics_udp, "--haptics-udp"), scenario.haptics);
+  }
+  std::vector<haptics::CueSink*> sinks;
+  if (udp) sinks.push_back(&*udp);
+  std::optional<trainer::HapticsCue> cue;
 
   trainer::RecordedRequest rq;
   rq.scenario = scenario;
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
+  if (scenario.haptics.law != haptics::Law::kOff)
+    rq.components.push_back(&cue.emplace(scenario.haptics, scenario.control_hz, pilot.get(), sinks));
   rq.record_path = o.record;
-  rq.stamp = {o.scenario, o.participant, o.condition, {}, {}};
+  rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
   if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
+  if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
     std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
@@ -114,6 +145,11 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  c->add_option("--set", o->sets, "change a scenario parameter, e.g. haptics.gain=2 (repeatable)");
+  c->add_option("--haptics", o->haptics,
+                "haptic cue law: force | stiffness | vibration | off (haptics/README.md)");
+  c->add_option("--haptics-udp", o->haptics_udp,
+                "stream the cue as UDP packets to HOST:PORT (or PORT: 127.0.0.1) every control tick");
   return {c, [o] { return fly(*o); }};
 }
 

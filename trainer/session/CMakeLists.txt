@@ -15,11 +15,11 @@ add_custom_target(pav_version_stamp
                   BYPRODUCTS ${PAV_VERSION_CPP} VERBATIM)
 
 add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp experiment.cpp replay.cpp pilots.cpp
-                        pacer.cpp recorded.cpp assets.cpp ${PAV_VERSION_CPP})
+                        pacer.cpp recorded.cpp assets.cpp haptics.cpp ${PAV_VERSION_CPP})
 add_dependencies(pav_session pav_version_stamp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_session PUBLIC pav_render pav_world pav_recordings pav_avoidance pav_perception pav_vehicle
-                                         pav_input PRIVATE pav_warnings)
+                                         pav_input pav_haptics PRIVATE pav_warnings)
 # The install layout relative to bin/, and this source tree, for the data lookup only.
 file(RELATIVE_PATH PAV_INSTALL_DATA_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${PAV_INSTALL_DATADIR}")
 set_source_files_properties(assets.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -4,6 +4,7 @@
 #include "recordings/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
+#include "trainer/session/haptics.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
@@ -36,12 +37,17 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   const World world = buildWorld(scenario);
   const auto sensor =
       makeSensor(scenario, world);  // the header's scenario names the sensor and its parameters
+  // The haptic cue is part of the tick: the same law recomputes the recorded cues (no sinks in a replay).
+  std::optional<HapticsCue> haptics;
+  std::vector<SessionComponent*> components;
+  if (scenario.haptics.law != haptics::Law::kOff)
+    components.push_back(&haptics.emplace(scenario.haptics, scenario.control_hz));
   if (recorded.pilot == kExperimentPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
-    out.session = runExperiment(scenario, world, *sensor);
+    out.session = runExperiment(scenario, world, *sensor, components);
   } else {
     const auto pilot = replayPilotFor(recorded);
-    out.session = runSession(scenario, world, *pilot, *sensor);
+    out.session = runSession(scenario, world, *pilot, *sensor, components);
   }
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;

@@ -1,6 +1,9 @@
 // The bad-input and fault corpus of the reliability review (design/reviews/reliability-2026-12-15.md), one
 // row per case class: every row must end with its exit status and a message naming file, field and value, and
 // no row may change an earlier session, the scenario or a crash's journal.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -137,7 +140,25 @@ void setUp() {
   session("negative_tick.json", [](json& f) { f[3]["tick"] = -5; });
   session("bad_t.json", [](json& f) { f[3]["t"] = f[3]["t"].get<double>() + 0.001; });
   put("existing.json", slurp(at("base.json")));
+  scenario("haptics_gain.json", [](json& s) { s["haptics"] = {{"law", "force"}, {"gain", -2}}; });
+  scenario("haptics_law.json", [](json& s) { s["haptics"] = {{"law", "rumble"}}; });
 }
+
+// A UDP port held for the "port taken" row (released when the test ends).
+struct HeldPort {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  int port = 0;
+  HeldPort() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+    socklen_t n = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+    port = ntohs(a.sin_port);
+  }
+  ~HeldPort() { ::close(fd); }
+};
 
 struct Case {
   const char* what;
@@ -154,7 +175,34 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
                     journal_text = slurp(at("crash.json.journal")),
                     existing_text = slurp(at("existing.json"));
   const std::string fly = "fly --duration 1 --scenario ";
+  const HeldPort held;
+  const std::string taken = std::to_string(held.port);
   const Case cases[] = {
+      // haptics (issue 11): law, gain, ports and hosts
+      {"unknown haptic law", fly + "s.json --haptics forse --record o.json", 2, "--haptics = forse"},
+      {"unknown haptic law in the scenario", fly + "haptics_law.json --record o.json", 2,
+       "haptics_law.json: haptics.law = \"rumble\": must be force, stiffness, vibration or off"},
+      {"negative haptic gain", fly + "s.json --haptics force --set haptics.gain=-1 --record o.json", 2,
+       "haptics.gain = -1: must be in [0, 100]"},
+      {"NaN haptic gain", fly + "s.json --haptics force --set haptics.gain=nan --record o.json", 2,
+       "haptics.gain = \"nan\""},
+      {"negative haptic gain in the scenario", fly + "haptics_gain.json --record o.json", 2,
+       "haptics_gain.json: haptics.gain = -2"},
+      {"haptic UDP port out of range",
+       fly + "s.json --haptics force --haptics-udp 127.0.0.1:70000 --record o.json", 2,
+       "--haptics-udp = 127.0.0.1:70000: the port must be an integer in [1, 65535]"},
+      {"haptic UDP host unresolvable",
+       fly + "s.json --haptics force --haptics-udp no-such-host.invalid:9000 --record o.json", 2,
+       "the host \"no-such-host.invalid\" does not resolve"},
+      {"haptic UDP without a law", fly + "s.json --haptics-udp 127.0.0.1:9000 --record o.json", 2,
+       "--haptics-udp = 127.0.0.1:9000: needs a haptic law"},
+      {"listen port out of range", "haptics listen --port 0", 2,
+       "--port = 0: must be an integer in [1, 65535]"},
+      {"listen port not a number", "haptics listen --port 12ab", 2, "--port = 12ab"},
+      {"listen port taken", "haptics listen --port " + taken, 2,
+       "--port = " + taken + ": the port is already taken"},
+      {"listen bind host unresolvable", "haptics listen --port 1 --bind no-such-host.invalid", 2,
+       "--bind = no-such-host.invalid: the host"},
       // F1, F3: the file policy
       {"re-run over a crash's journal", fly + "s.json --record crash.json", 2,
        "pavtrainer recover crash.json.journal"},

@@ -1,0 +1,71 @@
+// The haptic cue as a part of the tick (stage 4, afterConverter): the scenario's law (haptics/law.hpp) reads
+// the tick's F_rep, the potential and time to collision of the cloud and the pilot's stick, records the cue
+// in the frame (Frame::extra "haptics.*", docs/session-format.md), lets a simulated pilot feel it
+// (input::Pilot::feel) and hands it to the sinks (rumble, force-feedback stick, UDP stream). Replay adds the
+// same component, so the recorded cues are reproduced bit for bit.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "haptics/law.hpp"
+#include "haptics/sink.hpp"
+#include "haptics/stats.hpp"
+#include "input/pilot.hpp"
+#include "trainer/session/runner.hpp"
+
+namespace pav::trainer {
+
+/// The frame's extra fields of a haptic cue, in the order written.
+namespace haptic_fields {
+inline constexpr const char* kLaw = "haptics.law";  // 1 force, 2 stiffness, 3 vibration
+inline constexpr const char* kCueRoll = "haptics.cue_roll";
+inline constexpr const char* kCuePitch = "haptics.cue_pitch";
+inline constexpr const char* kCueThrottle = "haptics.cue_throttle";
+inline constexpr const char* kStiffnessRoll = "haptics.stiffness_roll";
+inline constexpr const char* kStiffnessPitch = "haptics.stiffness_pitch";
+inline constexpr const char* kStiffnessThrottle = "haptics.stiffness_throttle";
+inline constexpr const char* kVibration = "haptics.vibration";
+inline constexpr const char* kIntensity = "haptics.intensity";
+inline constexpr const char* kSaturated = "haptics.saturated";  // 0 or 1
+inline constexpr const char* kPotential = "haptics.potential";  // null: a point within its braking distance
+inline constexpr const char* kTtc = "haptics.ttc";              // s; null: nothing approaching
+}  // namespace haptic_fields
+
+class HapticsCue final : public SessionComponent {
+ public:
+  /// params.law must not be off. feels: the pilot that feels the cue (may be null); sinks outlive this.
+  HapticsCue(const haptics::HapticsParams& params, int control_hz, input::Pilot* feels = nullptr,
+             std::vector<haptics::CueSink*> sinks = {});
+  void afterConverter(const TickContext& ctx, const TickData& d, recordings::Frame& f,
+                      EventSink& events) override;
+  void afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
+                    EventSink& events) override;
+  void onEvent(const recordings::Event& e) override;
+  /// Tells every sink the session ended (once): call after the session, completed or aborted.
+  void end(bool aborted);
+  const haptics::Cue& last() const { return last_; }
+
+ private:
+  haptics::HapticLaw law_;
+  double dt_s_;
+  input::Pilot* feels_;
+  std::vector<haptics::CueSink*> sinks_;
+  std::array<double, 4> stick_{0.0, 0.0, 0.0, 0.0};  // the pilot's raw axes of the last tick
+  haptics::Cue last_;
+  double t_s_ = 0.0;
+  bool saturated_ = false, ended_ = false;
+};
+
+/// The recorded cue of a frame, if it has one (analyze, tests).
+std::optional<haptics::Cue> recordedCue(const recordings::Frame& f);
+
+/// The cue statistics of a session flown with a haptic law (haptics/stats.hpp); none without recorded cues.
+std::optional<haptics::CueStats> cueStats(const recordings::Session& session);
+
+/// analyze's lines about the cues of the sessions that have them ("" when none has).
+std::string cueStatsTable(const std::vector<std::pair<std::string, recordings::Session>>& sessions);
+
+}  // namespace pav::trainer
