@@ -1,0 +1,156 @@
+// The haptic cue in the tick: recorded per frame, zero outside the SOI, replayed bit for bit, and streamed
+// over loopback UDP packet for packet as recorded.
+#include "trainer/session/haptics.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <thread>
+
+#include "haptics/packet.hpp"
+#include "haptics/receiver.hpp"
+#include "haptics/udp.hpp"
+#include "haptics/udp_sink.hpp"
+#include "input/cruise_pilot.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/recorded.hpp"
+#include "trainer/session/replay.hpp"
+#include "trainer/world/world.hpp"
+
+namespace {
+
+using namespace pav;
+
+recordings::Scenario headon(haptics::Law law, double duration_s) {
+  auto sc = recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
+  sc.duration_s = duration_s;
+  sc.haptics.law = law;
+  return sc;
+}
+
+recordings::Session fly(const recordings::Scenario& sc, std::vector<haptics::CueSink*> sinks = {},
+                        std::optional<double> pace = std::nullopt) {
+  input::CruisePilot pilot(sc.pilot, sc.vehicle);
+  trainer::HapticsCue cue(sc.haptics, sc.control_hz, &pilot, std::move(sinks));
+  trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.handle_signals = false;
+  rq.pace = pace;
+  rq.components.push_back(&cue);
+  auto result = trainer::runRecorded(rq);
+  cue.end(false);
+  return std::move(result.session);
+}
+
+// A free loopback port for this process (tests may run in parallel).
+int freePort() {
+  for (int p = 40000 + static_cast<int>(::getpid() % 20000);; ++p) {
+    try {
+      haptics::UdpReceiver probe("127.0.0.1", p, "--port");
+      return p;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("haptics: every law's cue is recorded, zero outside the SOI, and replays bit for bit",
+          "[functional]") {
+  for (const auto law : {haptics::Law::kForce, haptics::Law::kStiffness, haptics::Law::kVibration}) {
+    INFO(haptics::lawName(law));
+    auto sc = headon(law, 9.0);
+    // The assist brakes well before the time to collision falls below 3 s; without it the alert must fire.
+    if (law == haptics::Law::kVibration) sc.assist = false;
+    const auto s = fly(sc);
+    double t_enter = -1.0;
+    for (const auto& e : s.events)
+      if (e.type == recordings::events::kSoiEnter && t_enter < 0) t_enter = e.t_s;
+    REQUIRE(t_enter > 0.0);
+    double max_intensity = 0.0;
+    for (const auto& f : s.frames) {
+      const auto cue = trainer::recordedCue(f);
+      REQUIRE(cue);
+      REQUIRE(cue->law == law);
+      if (f.t_s < t_enter) REQUIRE(cue->intensity == 0.0);  // nothing in the SOI: nothing felt
+      max_intensity = std::max(max_intensity, cue->intensity);
+    }
+    CHECK(max_intensity > (law == haptics::Law::kVibration ? 0.9 : 0.1));  // the approach is felt
+    const auto r = trainer::replaySession(s);
+    CHECK(r.divergence == "");
+    CHECK(r.frames_compared == s.frames.size());
+  }
+}
+
+TEST_CASE("haptics: force cue pushes the stick back while the cube is ahead", "[functional]") {
+  const auto s = fly(headon(haptics::Law::kForce, 9.0));
+  double min_pitch = 0.0;
+  for (const auto& f : s.frames) min_pitch = std::min(min_pitch, trainer::recordedCue(f)->axes[1]);
+  CHECK(min_pitch < -0.1);  // F_rep toward -x: the stick is pushed back (nose up, slow down)
+}
+
+TEST_CASE("haptics: a tampered cue is a replay divergence naming the field", "[functional]") {
+  auto s = fly(headon(haptics::Law::kForce, 6.0));
+  for (auto& e : s.frames[900].extra)
+    if (e.name == trainer::haptic_fields::kCuePitch) *e.value += 1e-9;
+  const auto r = trainer::replaySession(s);
+  REQUIRE(r.first_divergence);
+  CHECK(*r.first_divergence == 900);
+  CHECK_THAT(r.divergence, Catch::Contains("extra.haptics.cue_pitch"));
+}
+
+TEST_CASE("haptics UDP: a loopback receiver decodes every packet of the approach as recorded",
+          "[functional]") {
+  const int port = freePort();
+  haptics::UdpReceiver rx("127.0.0.1", port, "--port");
+  std::vector<std::vector<std::uint8_t>> got;
+  std::atomic<bool> done = false;
+  std::thread reader([&] {
+    std::vector<std::uint8_t> buf(2048);
+    while (!done) {
+      if (const auto n = rx.receive(buf, 0.05)) {
+        got.emplace_back(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(std::min(*n, buf.size())));
+        if (got.back().size() == haptics::kPacketSize && (got.back()[6] & haptics::kFlagSessionEnd))
+          done = true;
+      }
+    }
+  });
+  const auto sc = headon(haptics::Law::kForce, 7.0);
+  haptics::UdpCueSink sink({"127.0.0.1", port}, sc.haptics);
+  // Paced at 10x real time (2 kHz packets): the reader keeps up; a burst of 1400 at once would overrun the
+  // socket buffer, which is the listener's loss statistic, not this test's subject.
+  const auto s = fly(sc, {&sink}, 10.0);
+  sink.end(s.frames.back().t_s, false);
+  for (int i = 0; i < 100 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  done = true;
+  reader.join();
+
+  REQUIRE(got.size() == s.frames.size() + 1);  // every tick, and the session-end packet
+  haptics::Receiver receiver;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    INFO("packet " << i);
+    const auto p = haptics::decode(got[i]);
+    REQUIRE(p);                 // checksum valid
+    REQUIRE(p->sequence == i);  // contiguous
+    REQUIRE(receiver.offer(got[i], static_cast<double>(i) * 0.005, 0) ==
+            haptics::Receiver::Verdict::kAccepted);
+    if (i == s.frames.size()) {
+      CHECK((p->flags & haptics::kFlagSessionEnd) != 0);
+      CHECK(p->force_n == std::array<float, 3>{0.0f, 0.0f, 0.0f});
+      continue;
+    }
+    const auto& f = s.frames[i];
+    const auto expect =
+        haptics::packetFor(*trainer::recordedCue(f), sc.haptics, f.t_s, static_cast<std::uint32_t>(i));
+    REQUIRE(p->sim_time_s == f.t_s);
+    REQUIRE(p->force_n == expect.force_n);  // the recorded cue, bit for bit through float
+    REQUIRE(p->torque_nm == expect.torque_nm);
+    REQUIRE(p->flags == expect.flags);
+    REQUIRE(std::isfinite(p->force_n[0]));
+  }
+  CHECK(receiver.stats().lost == 0);
+  CHECK(receiver.stats().session_end);
+}
