@@ -31,7 +31,9 @@ endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
                                      avoidance/potential_grid_test.cpp LIBS pav_avoidance TAGS unit)
-pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp LIBS pav_haptics TAGS unit)
+find_package(SDL2 2.24 REQUIRED)
+pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
+              LIBS pav_haptics pav_session SDL2::SDL2)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings

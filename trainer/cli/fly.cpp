@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
 #include "recordings/config_error.hpp"
@@ -41,6 +42,8 @@ struct FlyOptions {
   std::vector<std::string> sets;      // --set key.path=value on the scenario (haptics.gain=2, field.mu=30)
   std::string haptics;                // --haptics LAW: overrides the scenario's haptics.law
   std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
+  std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
+  std::optional<int> haptics_ff;      // --haptics-ff INDEX: an SDL_Haptic force-feedback stick
 };
 
 int fly(FlyOptions o) {
@@ -91,8 +94,20 @@ int fly(FlyOptions o) {
     }
     udp.emplace(haptics::parseEndpoint(o.haptics_udp, "--haptics-udp"), scenario.haptics);
   }
+  const bool any_device = !o.haptics_udp.empty() || o.haptics_rumble || o.haptics_ff;
+  if (any_device && scenario.haptics.law == haptics::Law::kOff) {
+    throw ConfigError(
+        "(command line)", o.haptics_rumble ? "--haptics-rumble" : "--haptics-ff", "",
+        "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
+  }
+  std::optional<haptics::RumbleSink> rumble;
+  if (o.haptics_rumble) rumble.emplace(sdl_events, *o.haptics_rumble);
+  std::optional<haptics::ForceFeedbackSink> ff;
+  if (o.haptics_ff) ff.emplace(sdl_events, *o.haptics_ff);
   std::vector<haptics::CueSink*> sinks;
   if (udp) sinks.push_back(&*udp);
+  if (rumble) sinks.push_back(&*rumble);
+  if (ff) sinks.push_back(&*ff);
   std::optional<trainer::HapticsCue> cue;
 
   trainer::RecordedRequest rq;
@@ -105,7 +120,8 @@ int fly(FlyOptions o) {
   rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
-  if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
+  // A device in a hand (rumble, force feedback) plays in real time too.
+  if (interactive || o.realtime || o.pace || rumble || ff) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
   if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
@@ -150,6 +166,10 @@ Command addFlyCommand(CLI::App& app) {
                 "haptic cue law: force | stiffness | vibration | off (haptics/README.md)");
   c->add_option("--haptics-udp", o->haptics_udp,
                 "stream the cue as UDP packets to HOST:PORT (or PORT: 127.0.0.1) every control tick");
+  c->add_option("--haptics-rumble", o->haptics_rumble,
+                "play the cue on this gamepad's rumble motors (devices lists them)");
+  c->add_option("--haptics-ff", o->haptics_ff,
+                "play the cue on this SDL force-feedback stick (haptic device index)");
   return {c, [o] { return fly(*o); }};
 }
 
