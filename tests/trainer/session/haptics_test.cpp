@@ -8,12 +8,17 @@
 #include <catch2/catch.hpp>
 #include <thread>
 
+#include "avoidance/perception_plot.hpp"
 #include "haptics/packet.hpp"
 #include "haptics/receiver.hpp"
 #include "haptics/udp.hpp"
 #include "haptics/udp_sink.hpp"
+#include "input/autopilot.hpp"
 #include "input/cruise_pilot.hpp"
+#include "input/human_operator.hpp"
+#include "recordings/pilot_script.hpp"
 #include "recordings/scenario.hpp"
+#include "trainer/render/heatmap.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/recorded.hpp"
 #include "trainer/session/replay.hpp"
@@ -153,4 +158,81 @@ TEST_CASE("haptics UDP: a loopback receiver decodes every packet of the approach
   }
   CHECK(receiver.stats().lost == 0);
   CHECK(receiver.stats().session_end);
+}
+
+namespace {
+
+// The careless pilot of assets/pilots/careless.json flown by the human-operator model (participant defaults:
+// 0.25 s delay, 0.1 s lag, remnant 0.02, haptic yield 0.5), on the head-on, with and without the force cue.
+recordings::Session carelessFlight(haptics::Law law, bool assist) {
+  auto sc = headon(law, 12.0);
+  sc.assist = assist;
+  const auto spec = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json");
+  input::OperatorParams op;
+  op.seed = 7;
+  input::HumanOperatorPilot pilot(std::make_unique<input::CarelessPilot>(spec.careless, sc.vehicle), op,
+                                  sc.vehicle);
+  std::optional<trainer::HapticsCue> cue;
+  std::vector<trainer::SessionComponent*> parts;
+  if (law != haptics::Law::kOff) parts.push_back(&cue.emplace(sc.haptics, sc.control_hz, &pilot));
+  const trainer::World world = trainer::buildWorld(sc);
+  const auto sensor = trainer::makeSensor(sc, world);
+  return trainer::runSession(sc, world, pilot, *sensor, parts);
+}
+
+}  // namespace
+
+TEST_CASE("study: the careless operator who feels the force cue keeps more clearance than without it",
+          "[functional]") {
+  // With the assist on (how the trainer flies): the hand yielding to the cue adds to the assist's braking.
+  const auto off = carelessFlight(haptics::Law::kOff, true);
+  const auto force = carelessFlight(haptics::Law::kForce, true);
+  const double c_off = off.summary.min_clearance_m.value(), c_force = force.summary.min_clearance_m.value();
+  WARN("assist on: min clearance off " << c_off << " m, force " << c_force << " m");
+  CHECK(c_force > c_off + 0.1);
+  CHECK(force.summary.collisions <= off.summary.collisions);
+  // Without the assist the cue alone (gain 1, yield 0.5) does not save this pilot: recorded, not asserted.
+  const auto bare_off = carelessFlight(haptics::Law::kOff, false);
+  const auto bare_force = carelessFlight(haptics::Law::kForce, false);
+  WARN("assist off: collisions off " << bare_off.summary.collisions << ", force "
+                                     << bare_force.summary.collisions);
+
+  // The figure of docs/haptics-study.md: written beside the test binary, copied to docs/img by hand.
+  std::vector<double> t, clear_off, clear_force, vx_off, vx_force, cue_pitch, stick_off, stick_force;
+  for (std::size_t i = 0; i < off.frames.size() && i < force.frames.size(); ++i) {
+    const auto& a = off.frames[i];
+    const auto& b = force.frames[i];
+    t.push_back(a.t_s);
+    clear_off.push_back(a.clearance_m.value_or(std::nan("")));
+    clear_force.push_back(b.clearance_m.value_or(std::nan("")));
+    vx_off.push_back(a.v_WB_W.x());
+    vx_force.push_back(b.v_WB_W.x());
+    cue_pitch.push_back(trainer::recordedCue(b)->axes[1]);
+    stick_off.push_back(a.pilot_raw[1]);
+    stick_force.push_back(b.pilot_raw[1]);
+  }
+  const std::array<std::uint8_t, 3> grey{110, 110, 110}, blue{20, 90, 200}, red{200, 40, 40};
+  std::vector<avoidance::PlotPanel> panels(3);
+  panels[0] = {"clearance (hull to the cube's surface)",
+               {{"off", clear_off, grey, true}, {"force cue", clear_force, blue, false}},
+               0.0,
+               3.0,
+               {},
+               "clearance [m]"};
+  panels[1] = {
+      "forward speed", {{"off", vx_off, grey, true}, {"force cue", vx_force, blue, false}}, -0.5, 3.5, {},
+      "v_x [m/s]"};
+  panels[2] = {"pitch: the cue on the stick and the operator's stick",
+               {{"stick, off", stick_off, grey, true},
+                {"stick, force cue", stick_force, blue, false},
+                {"force cue (pitch)", cue_pitch, red, false}},
+               -1.0,
+               1.0,
+               {},
+               "pitch [full scale]"};
+  const int width = 1000, panel_h = 180;
+  const auto rgb = avoidance::renderLinePlot(
+      "careless operator on the head-on, assist on: haptic force cue vs off (gain 1, yield 0.5)", t, panels,
+      width, panel_h);
+  trainer::writeRgbPng("haptics-careless.png", rgb, width, avoidance::linePlotHeight(3, panel_h));
 }
