@@ -16,6 +16,9 @@ std::vector<Comparison>& comparisons() {
       {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
       // The 10 000-building tick within 2x of the 100-building one.
       {"sim/city_points", "sim/street_points", "ticks", 0.0, 0.5},
+      // Issue 11: the haptic cue's stage (potential and ttc pass, law, packet) against the field on the same
+      // tick.
+      {"haptics/cue_tick", "haptics/field_tick", "ticks", 0.0},
   };
   return list;
 }

@@ -11,6 +11,7 @@ constexpr double kPi = 3.14159265358979323846;
 // A shaped channel this close to a zero target is zero: the low-pass never reaches it exactly, and a cue
 // that is "almost off" must be off (a rumble motor at 1 of 65535, "active" for ever). Below one 16-bit step.
 constexpr double kSnapToZero = 1e-5;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 double clampSym(double v, double cap, bool& clipped) {
   if (v > cap) {
@@ -159,23 +160,39 @@ FieldSummary summarizeField(const avoidance::FieldParams& field, std::span<const
   FieldSummary out;
   if (!v_WB_B.allFinite()) return out;
   const bool moving = velocities_B.size() == points_B.size() && !velocities_B.empty();
-  const double reach_static = field.r_soi_m + v_WB_B.squaredNorm() / (2.0 * field.a_max_mps2);
+  const bool dynamic = field.mode == avoidance::FieldMode::kDynamic;
+  const double a = field.a_max_mps2;
+  const double reach_static = field.r_soi_m + v_WB_B.squaredNorm() / (2.0 * a);
+  // The potential of a member of U falls strictly with its key (eq 3: the gap r - r_m; the static field: r),
+  // so the largest is the smallest key's. A point is evaluated by the field's own pointField (FOV, U) only
+  // when its key or its time to collision beats the best so far: a few dozen calls per cloud, not one per
+  // point. The key is computed with pointField's own operations, so the choice matches it bit for bit.
+  double best_key = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points_B.size(); ++i) {
     const Eigen::Vector3f& pf = points_B[i];
     const Eigen::Vector3d v_WP =
         moving ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d v_rel = v_WB_B - v_WP;
     // No point beyond this reach can be in U (eq 3: r - v_vo^2 / 2a < r_soi, v_vo <= |v_rel|).
-    const double reach =
-        moving ? field.r_soi_m + v_rel.squaredNorm() / (2.0 * field.a_max_mps2) : reach_static;
+    const double reach = moving ? field.r_soi_m + v_rel.squaredNorm() / (2.0 * a) : reach_static;
     const double r2 = static_cast<double>(pf.squaredNorm());
     if (!(r2 < reach * reach)) continue;  // also skips NaN
     const Eigen::Vector3d p = pf.cast<double>();
+    const double r = p.norm();
+    if (!(r > 0.0)) continue;
+    const double v_vo = v_rel.dot(p / r);
+    const double v_app = std::max(v_vo, 0.0);
+    // Receding points of the dynamic field are in U but have no potential; the static field ignores speed.
+    const double key = dynamic ? (v_vo > 0.0 ? r - v_app * v_app / (2.0 * a) : kInfinity) : r;
+    const double ttc = v_vo > 0.0 ? r / v_vo : kInfinity;
+    if (!(key < best_key) && !(ttc < out.ttc_s)) continue;
     const avoidance::PointField f = avoidance::pointField(field, p, v_WB_B, v_WP);
     if (!f.finite_input || !f.in_set) continue;
-    out.potential = std::max(out.potential, f.potential);
-    const double v_vo = v_rel.dot(p) / f.r_m;
-    if (v_vo > 0.0) out.ttc_s = std::min(out.ttc_s, f.r_m / v_vo);
+    if (key < best_key) {
+      best_key = key;
+      out.potential = std::max(out.potential, f.potential);
+    }
+    out.ttc_s = std::min(out.ttc_s, ttc);
   }
   return out;
 }

@@ -216,6 +216,34 @@ TEST_CASE("field summary: the potential and time to collision of the nearest app
   double u = 0.0;
   for (const auto& p : pts) u = std::max(u, pav::avoidance::pointField(f, p.cast<double>(), v).potential);
   CHECK(s.potential == u);
+  // A seeded cloud of many points, static and dynamic field, against brute force over every point.
+  std::vector<Eigen::Vector3f> cloud;
+  std::uint64_t x = 88172645463325252ull;
+  const auto next = [&] {  // xorshift64: a pinned sequence
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    return static_cast<float>(static_cast<double>(x >> 11) * 0x1.0p-53);
+  };
+  for (int i = 0; i < 3000; ++i)
+    cloud.emplace_back(8.0f * next() - 2.0f, 6.0f * next() - 3.0f, 4.0f * next() - 2.0f);
+  for (const auto mode : {pav::avoidance::FieldMode::kDynamic, pav::avoidance::FieldMode::kStatic}) {
+    f.mode = mode;
+    for (const Eigen::Vector3d& vel : {Eigen::Vector3d(2.0, 0.3, 0.0), Eigen::Vector3d(4.0, -1.0, 0.5)}) {
+      double u_max = 0.0, ttc_min = std::numeric_limits<double>::infinity();
+      for (const auto& p : cloud) {
+        const auto pf = pav::avoidance::pointField(f, p.cast<double>(), vel);
+        if (!pf.in_set) continue;
+        u_max = std::max(u_max, pf.potential);
+        const double v_vo = vel.dot(p.cast<double>() / pf.r_m);
+        if (v_vo > 0) ttc_min = std::min(ttc_min, pf.r_m / v_vo);
+      }
+      const auto fast = pav::haptics::summarizeField(f, cloud, {}, vel);
+      CHECK(fast.potential == u_max);
+      CHECK(fast.ttc_s == Approx(ttc_min).epsilon(1e-12));
+    }
+  }
+  f.mode = pav::avoidance::FieldMode::kDynamic;
   const auto none = pav::haptics::summarizeField(f, pts, {}, Eigen::Vector3d::Zero());
   CHECK(none.ttc_s == std::numeric_limits<double>::infinity());
 }
