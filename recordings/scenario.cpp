@@ -84,6 +84,13 @@ void validateObstacle(const std::string& at, const ObstacleSpec& o) {
   integer(at + ".points", o.n_points, 0, 10000000);
   fraction(at + ".albedo", o.albedo);
   vec3InRange(at + ".velocity", o.velocity_W, -kMaxSpeed_mps, kMaxSpeed_mps, "m/s");
+  // One motion per obstacle: a constant velocity and a path together would leave which one moves it to the
+  // code (a resolved scenario writes both keys, so the test is on their values).
+  if (!o.velocity_W.isZero(0.0) && !o.waypoints.empty()) {
+    bad(at + ".velocity", detail::vec3Json(o.velocity_W),
+        "and waypoints are both given: an obstacle moves by a constant velocity or along waypoints, not both "
+        "(velocity [0, 0, 0] with waypoints)");
+  }
   for (std::size_t i = 0; i < o.waypoints.size(); ++i) {
     const std::string w = at + ".waypoints[" + std::to_string(i) + "]";
     inRange(w + ".t", o.waypoints[i].t_s, -1e6, 1e6, "s");
@@ -254,6 +261,7 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
 
 Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>& overrides) {
   nlohmann::json j = nlohmann::json::parse(scenarioJson(scenario));
+  if (!j.contains("haptics")) j["haptics"] = detail::hapticsJson(scenario.haptics);  // --set haptics.law=...
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -307,19 +315,21 @@ std::string scenarioJson(const Scenario& s) {
   nlohmann::json vehicle = detail::vehicleJson(s.vehicle);
   vehicle["initial_position"] = detail::vec3Json(s.initial_position_W);
   vehicle["initial_velocity"] = detail::vec3Json(s.initial_velocity_W);
-  const nlohmann::json j = {{"name", s.name},
-                            {"description", s.description},
-                            {"seed", s.seed},
-                            {"duration", s.duration_s},
-                            {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
-                            {"vehicle", vehicle},
-                            {"field", detail::fieldJson(s.field, s.converter)},
-                            {"assist", s.assist},
-                            {"obstacles", obstacles},
-                            {"pilot", detail::pilotJson(s.pilot)},
-                            {"sensor", detail::sensorJson(s.sensor)},
-                            {"scene", detail::sceneJson(s.scene)},
-                            {"haptics", detail::hapticsJson(s.haptics)}};
+  nlohmann::json j = {{"name", s.name},
+                      {"description", s.description},
+                      {"seed", s.seed},
+                      {"duration", s.duration_s},
+                      {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
+                      {"vehicle", vehicle},
+                      {"field", detail::fieldJson(s.field, s.converter)},
+                      {"assist", s.assist},
+                      {"obstacles", obstacles},
+                      {"pilot", detail::pilotJson(s.pilot)},
+                      {"sensor", detail::sensorJson(s.sensor)},
+                      {"scene", detail::sceneJson(s.scene)}};
+  // Only when it is not the default (off): sessions and scenarios from before haptics keep their bytes.
+  if (const auto h = detail::hapticsJson(s.haptics); h != detail::hapticsJson(haptics::HapticsParams{}))
+    j["haptics"] = h;
   return j.dump(2);
 }
 

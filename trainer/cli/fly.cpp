@@ -17,12 +17,12 @@
 namespace pav::cli {
 namespace {
 
-std::uint64_t parseSeed(const std::string& text) {
+std::uint64_t parseSeed(const std::string& text, const char* option = "--seed") {
   std::uint64_t v = 0;
   const auto* end = text.data() + text.size();
   const auto [p, ec] = std::from_chars(text.data(), end, v);
   if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end) {
-    throw recordings::ConfigError("(command line)", "--seed", text.substr(0, 40),
+    throw recordings::ConfigError("(command line)", option, text.substr(0, 40),
                                   "must be an integer in [0, 18446744073709551615]");
   }
   return v;
@@ -39,7 +39,9 @@ struct FlyOptions {
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
-  std::vector<std::string> sets;      // --set key.path=value on the scenario (haptics.gain=2, field.mu=30)
+  bool end_on_collision = false;      // the first impact ends the session (status crashed)
+  std::vector<std::string> sets;      // closed-loop what-ifs: key=value on the scenario before flying
+  std::string participant_seed;       // the simulated participants' seed source; default: the scenario's seed
   std::string haptics;                // --haptics LAW: overrides the scenario's haptics.law
   std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
   std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
@@ -63,6 +65,8 @@ int fly(FlyOptions o) {
               {"--plot", o.plot, recordings::OutputKind::kDerived}},
              o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
+  // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
+  if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
   if (!o.haptics.empty()) {
     haptics::Law law;
     if (!haptics::lawFromName(o.haptics, law))
@@ -70,8 +74,6 @@ int fly(FlyOptions o) {
                         "must be force, stiffness, vibration or off");
     scenario.haptics.law = law;
   }
-  // Only with --set: the round trip through JSON is the replay --set path, and a plain run keeps its bits.
-  if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
@@ -79,27 +81,30 @@ int fly(FlyOptions o) {
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
+  // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
+  const bool haptics_on = scenario.haptics.law != haptics::Law::kOff;
+  trainer::checkCondition(o.condition, scenario.assist,
+                          haptics_on ? haptics::lawName(scenario.haptics.law) : "none");
+  const std::uint64_t participant_seed =
+      o.participant_seed.empty() ? scenario.seed : parseSeed(o.participant_seed, "--participant-seed");
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
-  const auto pilot = trainer::makePilot(
-      choice, scenario, {mappingFiles(o.mappings), o.stick_config, o.participant}, sdl_events);
+  const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant};
+  const auto pilot = trainer::makePilot(choice, scenario, pilot_options, sdl_events, participant_seed);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
   // Sinks open before anything is recorded: an unresolvable host or a bad port is exit 2 with nothing
   // written.
-  std::optional<haptics::UdpCueSink> udp;
-  if (!o.haptics_udp.empty()) {
-    if (scenario.haptics.law == haptics::Law::kOff) {
-      throw ConfigError(
-          "(command line)", "--haptics-udp", o.haptics_udp,
-          "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
-    }
-    udp.emplace(haptics::parseEndpoint(o.haptics_udp, "--haptics-udp"), scenario.haptics);
-  }
-  const bool any_device = !o.haptics_udp.empty() || o.haptics_rumble || o.haptics_ff;
-  if (any_device && scenario.haptics.law == haptics::Law::kOff) {
+  if ((!o.haptics_udp.empty() || o.haptics_rumble || o.haptics_ff) && !haptics_on) {
     throw ConfigError(
-        "(command line)", o.haptics_rumble ? "--haptics-rumble" : "--haptics-ff", "",
+        "(command line)",
+        !o.haptics_udp.empty() ? "--haptics-udp"
+        : o.haptics_rumble     ? "--haptics-rumble"
+                               : "--haptics-ff",
+        o.haptics_udp,
         "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
   }
+  std::optional<haptics::UdpCueSink> udp;
+  if (!o.haptics_udp.empty())
+    udp.emplace(haptics::parseEndpoint(o.haptics_udp, "--haptics-udp"), scenario.haptics);
   std::optional<haptics::RumbleSink> rumble;
   if (o.haptics_rumble) rumble.emplace(sdl_events, *o.haptics_rumble);
   std::optional<haptics::ForceFeedbackSink> ff;
@@ -114,10 +119,22 @@ int fly(FlyOptions o) {
   rq.scenario = scenario;
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
-  if (scenario.haptics.law != haptics::Law::kOff)
+  if (haptics_on)
     rq.components.push_back(&cue.emplace(scenario.haptics, scenario.control_hz, pilot.get(), sinks));
   rq.record_path = o.record;
+  rq.overwrite = o.overwrite;
+  rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
+  rq.end_on_collision = o.end_on_collision;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
+  recordings::Session provenance;
+  trainer::recordPilotProvenance(choice, pilot_options, participant_seed, provenance);
+  if (provenance.participant_model) rq.stamp.participant = provenance.participant_model->id;
+  rq.pilot_script_path = provenance.pilot_script_path;
+  rq.pilot_script_json = provenance.pilot_script_json;
+  rq.participant_model = provenance.participant_model;
+  // A scripted or live pilot flies the changed scenario and reacts to it; a replayed stick cannot.
+  if (!o.sets.empty())
+    rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
   // A device in a hand (rumble, force feedback) plays in real time too.
@@ -129,7 +146,14 @@ int fly(FlyOptions o) {
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
   }
   if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
-  printSummary(result.session, o.record);
+  if (!o.sets.empty()) {
+    std::printf("what-if      %s, with", rq.what_if == "closed_loop"
+                                             ? "closed loop (the pilot flew the changed scenario)"
+                                             : "open loop (the replayed stick does not react to the change)");
+    for (const auto& s : o.sets) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
+  printSummary(result.session, o.record, result.frames);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }
@@ -149,7 +173,12 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
   c->add_option("--participant", o->participant,
                 "participant id for the session header; operator scripts: the simulated participant");
-  c->add_option("--condition", o->condition, "condition label (analyze groups by it)");
+  c->add_option(
+      "--condition", o->condition,
+      "condition label (analyze groups by it); one naming the assist or haptics must agree with them");
+  c->add_option(
+      "--participant-seed", o->participant_seed,
+      "seed the simulated participants' noise comes from (default: --seed); the world keeps --seed");
   c->add_option("--pace", o->pace,
                 "run at this multiple of real time (1 = live); default: as fast as possible");
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
@@ -161,7 +190,6 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
-  c->add_option("--set", o->sets, "change a scenario parameter, e.g. haptics.gain=2 (repeatable)");
   c->add_option("--haptics", o->haptics,
                 "haptic cue law: force | stiffness | vibration | off (haptics/README.md)");
   c->add_option("--haptics-udp", o->haptics_udp,
@@ -170,6 +198,11 @@ Command addFlyCommand(CLI::App& app) {
                 "play the cue on this gamepad's rumble motors (devices lists them)");
   c->add_option("--haptics-ff", o->haptics_ff,
                 "play the cue on this SDL force-feedback stick (haptic device index)");
+  c->add_option(
+      "--set", o->sets,
+      "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");
+  c->add_flag("--end-on-collision", o->end_on_collision,
+              "end the session at the first impact (obstacle or ground): status crashed");
   return {c, [o] { return fly(*o); }};
 }
 

@@ -54,7 +54,8 @@ struct TickData {
   vehicle::Command assist, total;    // 6 sum: assist is the correction when the assist is on
 };
 
-/// Where components record events: at the current tick, in the session and the journal.
+/// Where components record events: at the current tick, in the session and the journal. A component's own
+/// types are "<component>_<what>" (recordings::eventTypeProblem: readers refuse other types).
 class EventSink {
  public:
   virtual void emit(const std::string& type, const std::string& detail) = 0;
@@ -115,6 +116,12 @@ struct SessionParts {
   Plant& plant;
   input::Pilot* pilot = nullptr;  // nullptr: nobody flies (the Section VI tripod)
   std::span<SessionComponent* const> components = {};
+  // false: frames go to the components (the journal) only, not into Session::frames, and the summary is
+  // computed frame by frame (recordings::RunningSummary): memory does not grow with the session's length.
+  bool keep_frames = true;
+  // fly --end-on-collision: the first impact (an obstacle or the ground) ends the session as "crashed" at the
+  // next control tick, whose frame shows the contact.
+  bool end_on_collision = false;
 };
 
 /// Runs the session tick by tick (header comment). Same inputs, same bytes.
@@ -122,7 +129,12 @@ recordings::Session runSession(const SessionParts& parts);
 
 /// Flies the scenario on the ODE vehicle with the given pilot and sensor over the given world.
 recordings::Session runSession(const recordings::Scenario& scenario, const World& world, input::Pilot& pilot,
-                               Sensor& sensor, std::span<SessionComponent* const> components = {});
+                               Sensor& sensor, std::span<SessionComponent* const> components = {},
+                               bool end_on_collision = false);
+
+/// The impact of a contact that began in the last step, as its event records it ("obstacle 1 at 1.820 m/s
+/// closing speed, contact at (10.67, 0.00, 1.00) m").
+recordings::Event impactEvent(std::int64_t tick, double t_s, const PlantContact& contact);
 
 /// Flies a scenario headless with its scripted cruise pilot and the scenario's sensor (makeSensor).
 recordings::Session runSession(const recordings::Scenario& scenario);
@@ -130,6 +142,7 @@ recordings::Session runSession(const recordings::Scenario& scenario);
 /// The Section VI experiments: the sensor on a tripod (TripodPlant), nobody flying; the OpticalAxes component
 /// records force and control on the left camera's optical axes.
 recordings::Session runExperiment(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
-                                  std::span<SessionComponent* const> components = {});
+                                  std::span<SessionComponent* const> components = {},
+                                  bool keep_frames = true);
 
 }  // namespace pav::trainer

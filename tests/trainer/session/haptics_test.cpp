@@ -44,6 +44,7 @@ recordings::Session fly(const recordings::Scenario& sc, std::vector<haptics::Cue
   rq.pilot = &pilot;
   rq.handle_signals = false;
   rq.pace = pace;
+  rq.keep_frames = true;
   rq.components.push_back(&cue);
   auto result = trainer::runRecorded(rq);
   cue.end(false);
