@@ -177,6 +177,7 @@ void validate(const Scenario& s) {
   validateSensor(s.sensor, s.physics_hz);
   fraction("scene.sky_grey", s.scene.sky_grey);
   number("scene.texture_tile", s.scene.texture_tile_m, ">0");
+  haptics::validate(s.haptics);  // says "haptics.KEY"
 }
 
 namespace detail {
@@ -244,6 +245,11 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     detail::readScene(scene, s.scene);
     scene.finish();
   }
+  if (r.has("haptics")) {
+    auto h = r.child("haptics");
+    detail::readHaptics(h, s.haptics);
+    h.finish();
+  }
   r.finish();
   // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
   // code.
@@ -255,6 +261,7 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
 
 Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>& overrides) {
   nlohmann::json j = nlohmann::json::parse(scenarioJson(scenario));
+  if (!j.contains("haptics")) j["haptics"] = detail::hapticsJson(scenario.haptics);  // --set haptics.law=...
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -308,18 +315,21 @@ std::string scenarioJson(const Scenario& s) {
   nlohmann::json vehicle = detail::vehicleJson(s.vehicle);
   vehicle["initial_position"] = detail::vec3Json(s.initial_position_W);
   vehicle["initial_velocity"] = detail::vec3Json(s.initial_velocity_W);
-  const nlohmann::json j = {{"name", s.name},
-                            {"description", s.description},
-                            {"seed", s.seed},
-                            {"duration", s.duration_s},
-                            {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
-                            {"vehicle", vehicle},
-                            {"field", detail::fieldJson(s.field, s.converter)},
-                            {"assist", s.assist},
-                            {"obstacles", obstacles},
-                            {"pilot", detail::pilotJson(s.pilot)},
-                            {"sensor", detail::sensorJson(s.sensor)},
-                            {"scene", detail::sceneJson(s.scene)}};
+  nlohmann::json j = {{"name", s.name},
+                      {"description", s.description},
+                      {"seed", s.seed},
+                      {"duration", s.duration_s},
+                      {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
+                      {"vehicle", vehicle},
+                      {"field", detail::fieldJson(s.field, s.converter)},
+                      {"assist", s.assist},
+                      {"obstacles", obstacles},
+                      {"pilot", detail::pilotJson(s.pilot)},
+                      {"sensor", detail::sensorJson(s.sensor)},
+                      {"scene", detail::sceneJson(s.scene)}};
+  // Only when it is not the default (off): sessions and scenarios from before haptics keep their bytes.
+  if (const auto h = detail::hapticsJson(s.haptics); h != detail::hapticsJson(haptics::HapticsParams{}))
+    j["haptics"] = h;
   return j.dump(2);
 }
 

@@ -9,6 +9,7 @@
 #include "recordings/metrics.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/session/haptics.hpp"
 
 namespace pav::cli {
 namespace {
@@ -35,6 +36,7 @@ int analyze(const AnalyzeOptions& o) {
   options.clearance_threshold_m = o.clearance_m;
   std::vector<recordings::AnalyzedSession> sessions;
   std::size_t skipped = 0;
+  std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
   for (const auto& p : o.paths) {
     try {
       const auto s = recordings::readSession(p);
@@ -42,6 +44,9 @@ int analyze(const AnalyzeOptions& o) {
                                     recordings::computeMetrics(s.scenario, s.frames, s.events, options)};
       a.assist = s.scenario.assist;
       sessions.push_back(std::move(a));
+      if (s.scenario.haptics.law != haptics::Law::kOff) {
+        if (auto st = trainer::cueStats(s)) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
+      }
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
       ++skipped;
@@ -54,6 +59,7 @@ int analyze(const AnalyzeOptions& o) {
   }
   const auto stats = recordings::byCondition(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
+  std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
   if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
   // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));

@@ -3,11 +3,14 @@
 #include <cstdio>
 #include <memory>
 
+#include "haptics/sdl_sinks.hpp"
+#include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/session/haptics.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -39,6 +42,10 @@ struct FlyOptions {
   bool end_on_collision = false;      // the first impact ends the session (status crashed)
   std::vector<std::string> sets;      // closed-loop what-ifs: key=value on the scenario before flying
   std::string participant_seed;       // the simulated participants' seed source; default: the scenario's seed
+  std::string haptics;                // --haptics LAW: overrides the scenario's haptics.law
+  std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
+  std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
+  std::optional<int> haptics_ff;      // --haptics-ff INDEX: an SDL_Haptic force-feedback stick
 };
 
 int fly(FlyOptions o) {
@@ -60,6 +67,13 @@ int fly(FlyOptions o) {
   auto scenario = recordings::loadScenario(o.scenario);
   // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
   if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
+  if (!o.haptics.empty()) {
+    haptics::Law law;
+    if (!haptics::lawFromName(o.haptics, law))
+      throw ConfigError("(command line)", "--haptics", o.haptics,
+                        "must be force, stiffness, vibration or off");
+    scenario.haptics.law = law;
+  }
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
@@ -68,18 +82,45 @@ int fly(FlyOptions o) {
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
   // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
-  trainer::checkCondition(o.condition, scenario.assist, "none");
+  const bool haptics_on = scenario.haptics.law != haptics::Law::kOff;
+  trainer::checkCondition(o.condition, scenario.assist,
+                          haptics_on ? haptics::lawName(scenario.haptics.law) : "none");
   const std::uint64_t participant_seed =
       o.participant_seed.empty() ? scenario.seed : parseSeed(o.participant_seed, "--participant-seed");
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
   const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant};
   const auto pilot = trainer::makePilot(choice, scenario, pilot_options, sdl_events, participant_seed);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
+  // Sinks open before anything is recorded: an unresolvable host or a bad port is exit 2 with nothing
+  // written.
+  if ((!o.haptics_udp.empty() || o.haptics_rumble || o.haptics_ff) && !haptics_on) {
+    throw ConfigError(
+        "(command line)",
+        !o.haptics_udp.empty() ? "--haptics-udp"
+        : o.haptics_rumble     ? "--haptics-rumble"
+                               : "--haptics-ff",
+        o.haptics_udp,
+        "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
+  }
+  std::optional<haptics::UdpCueSink> udp;
+  if (!o.haptics_udp.empty())
+    udp.emplace(haptics::parseEndpoint(o.haptics_udp, "--haptics-udp"), scenario.haptics);
+  std::optional<haptics::RumbleSink> rumble;
+  if (o.haptics_rumble) rumble.emplace(sdl_events, *o.haptics_rumble);
+  std::optional<haptics::ForceFeedbackSink> ff;
+  if (o.haptics_ff) ff.emplace(sdl_events, *o.haptics_ff);
+  std::vector<haptics::CueSink*> sinks;
+  if (udp) sinks.push_back(&*udp);
+  if (rumble) sinks.push_back(&*rumble);
+  if (ff) sinks.push_back(&*ff);
+  std::optional<trainer::HapticsCue> cue;
 
   trainer::RecordedRequest rq;
   rq.scenario = scenario;
   rq.pilot = pilot.get();
   rq.components.push_back(&pump_sdl_events);
+  if (haptics_on)
+    rq.components.push_back(&cue.emplace(scenario.haptics, scenario.control_hz, pilot.get(), sinks));
   rq.record_path = o.record;
   rq.overwrite = o.overwrite;
   rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
@@ -96,8 +137,10 @@ int fly(FlyOptions o) {
     rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
   const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
-  if (interactive || o.realtime || o.pace) rq.pace = o.pace.value_or(1.0);
+  // A device in a hand (rumble, force feedback) plays in real time too.
+  if (interactive || o.realtime || o.pace || rumble || ff) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
+  if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
     std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
                  static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
@@ -147,6 +190,14 @@ Command addFlyCommand(CLI::App& app) {
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
   c->add_flag("--realtime", o->realtime, "pace a scripted pilot at wall-clock speed too (= --pace 1)");
+  c->add_option("--haptics", o->haptics,
+                "haptic cue law: force | stiffness | vibration | off (haptics/README.md)");
+  c->add_option("--haptics-udp", o->haptics_udp,
+                "stream the cue as UDP packets to HOST:PORT (or PORT: 127.0.0.1) every control tick");
+  c->add_option("--haptics-rumble", o->haptics_rumble,
+                "play the cue on this gamepad's rumble motors (devices lists them)");
+  c->add_option("--haptics-ff", o->haptics_ff,
+                "play the cue on this SDL force-feedback stick (haptic device index)");
   c->add_option(
       "--set", o->sets,
       "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");

@@ -111,6 +111,7 @@ recordings::Session sessionHeader(const recordings::Scenario& sc, const input::P
   recordings::Session session;
   session.scenario = sc;
   session.sensor = sensor.name();
+  session.haptics = sc.haptics.law == haptics::Law::kOff ? "none" : haptics::lawName(sc.haptics.law);
   if (!pilot) {
     session.pilot = kExperimentPilot;
     return session;
