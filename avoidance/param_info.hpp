@@ -45,6 +45,11 @@ inline constexpr Range kAnyNumber{};
 inline constexpr Range kPositive{0.0, std::numeric_limits<double>::infinity(), true, false};
 inline constexpr Range kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
 
+/// An on/off member of a params struct (read and written as true or false; ranges do not apply).
+struct Switch {
+  bool on = true;
+};
+
 /// What a visitor of a params struct learns about a member besides its value. A vector's range holds for
 /// each component.
 struct ParamInfo {
@@ -68,6 +73,7 @@ class RangeCheck {
       if (!i.range.contains(v[k])) fail(std::string(i.key) + "[" + std::to_string(k) + "]", v[k], i);
     }
   }
+  void operator()(const ParamInfo&, const Switch&) const {}
   template <class Enum>
   void operator()(const ParamInfo&, const Enum&) const {
     static_assert(std::is_enum_v<Enum>, "a listed member is a number, a vector or an enum");

@@ -83,6 +83,7 @@ class ParamReader {
     r_.boolean(i.key, dynamic);
     mode = dynamic ? avoidance::FieldMode::kDynamic : avoidance::FieldMode::kStatic;
   }
+  void operator()(const avoidance::ParamInfo& i, avoidance::Switch& s) { r_.boolean(i.key, s.on); }
   void operator()(const avoidance::ParamInfo& i, Degrees<double> d) {
     // Through degrees even when the key is absent, as the reader always did: the radians keep their bits.
     double deg = d.rad * kDegPerRad;
@@ -103,6 +104,7 @@ class ParamWriter {
     j_[i.key] = mode == avoidance::FieldMode::kDynamic;
   }
   void operator()(const avoidance::ParamInfo& i, Degrees<const double> d) { j_[i.key] = d.rad * kDegPerRad; }
+  void operator()(const avoidance::ParamInfo& i, const avoidance::Switch& s) { j_[i.key] = s.on; }
 
  private:
   nlohmann::json& j_;
@@ -134,6 +136,18 @@ nlohmann::json fieldJson(const avoidance::FieldParams& f, const avoidance::Conve
   ParamWriter writer(j);
   avoidance::visitParams(f, writer);
   avoidance::visitParams(c, writer);
+  return j;
+}
+
+void readImproved(ObjectReader& r, avoidance::ImprovedParams& p) {
+  ParamReader reader(r);
+  avoidance::visitParams(p, reader);
+}
+
+nlohmann::json improvedJson(const avoidance::ImprovedParams& p) {
+  nlohmann::json j = nlohmann::json::object();
+  ParamWriter writer(j);
+  avoidance::visitParams(p, writer);
   return j;
 }
 

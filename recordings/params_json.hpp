@@ -6,6 +6,7 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "avoidance/improved.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/json_read.hpp"
 #include "recordings/scenario.hpp"
@@ -17,6 +18,11 @@ namespace pav::recordings::detail {
 /// f_max, u_max, deadband, authority_fraction. Validates; a bad value names the file and key.
 void readField(ObjectReader& r, avoidance::FieldParams& field, avoidance::ConverterParams& converter);
 nlohmann::json fieldJson(const avoidance::FieldParams& field, const avoidance::ConverterParams& converter);
+
+/// The improved assist's parameters (the scenario's "assist" object besides "on" and "mode"); ranges checked
+/// by validate(Scenario).
+void readImproved(ObjectReader& r, avoidance::ImprovedParams& params);
+nlohmann::json improvedJson(const avoidance::ImprovedParams& params);
 
 /// The vehicle's keys, units and ranges are one list (params_json.cpp) for reading, writing and validate:
 /// std::invalid_argument "vehicle.KEY = VALUE: RULE".

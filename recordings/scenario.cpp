@@ -156,6 +156,7 @@ void validate(const Scenario& s) {
     const std::string what = e.what(), own = "converter.";
     throw std::invalid_argument("field." + (what.rfind(own, 0) == 0 ? what.substr(own.size()) : what));
   }
+  avoidance::validate(s.improved, s.vehicle.arm_radius_m);  // says "assist.KEY"
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const std::string at = "obstacles[" + std::to_string(i) + "]";
     validateObstacle(at, s.obstacles[i]);
@@ -199,7 +200,18 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     detail::readField(f, s.field, s.converter);
     f.finish();
   }
-  r.boolean("assist", s.assist);
+  if (r.has("assist") && r.at("assist").is_object()) {
+    auto a = r.child("assist");
+    a.boolean("on", s.assist);
+    std::string mode = "paper";
+    a.string("mode", mode);
+    if (mode != "paper" && mode != "improved") a.fail("mode", mode, "must be \"paper\" or \"improved\"");
+    s.assist_mode = mode == "paper" ? avoidance::AssistMode::kPaper : avoidance::AssistMode::kImproved;
+    detail::readImproved(a, s.improved);
+    a.finish();
+  } else {
+    r.boolean("assist", s.assist);
+  }
   if (r.has("obstacles")) {
     const auto& list = r.at("obstacles");
     if (!list.is_array()) r.fail("obstacles", list, "must be an array of boxes");
@@ -255,6 +267,10 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
     const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
     nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
     if (value.is_discarded()) value = text;  // a bare word is a string
+    // "assist": true is the short form of {"on": true}: assist.mode=improved opens it.
+    if (key.rfind("assist.", 0) == 0 && j.contains("assist") && j["assist"].is_boolean()) {
+      j["assist"] = nlohmann::json{{"on", j["assist"].get<bool>()}};
+    }
     nlohmann::json* node = &j;
     std::size_t start = 0;
     while (true) {
@@ -286,6 +302,19 @@ std::string sensorTypeName(SensorSpec::Type type) {
   return "points";
 }
 
+namespace {
+
+// The paper's mode keeps the short form every session before the improved mode wrote.
+nlohmann::json assistJson(const Scenario& s) {
+  if (s.assist_mode == avoidance::AssistMode::kPaper) return s.assist;
+  nlohmann::json j = detail::improvedJson(s.improved);
+  j["on"] = s.assist;
+  j["mode"] = "improved";
+  return j;
+}
+
+}  // namespace
+
 std::string scenarioJson(const Scenario& s) {
   nlohmann::json obstacles = nlohmann::json::array();
   for (const auto& o : s.obstacles) {
@@ -308,7 +337,7 @@ std::string scenarioJson(const Scenario& s) {
                             {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
                             {"vehicle", vehicle},
                             {"field", detail::fieldJson(s.field, s.converter)},
-                            {"assist", s.assist},
+                            {"assist", assistJson(s)},
                             {"obstacles", obstacles},
                             {"pilot", detail::pilotJson(s.pilot)},
                             {"sensor", detail::sensorJson(s.sensor)},

@@ -11,6 +11,7 @@
 #include "avoidance/camera.hpp"
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "avoidance/improved.hpp"
 #include "avoidance/perception_params.hpp"
 #include "input/cruise_pilot.hpp"
 #include "vehicle/vehicle.hpp"
@@ -90,6 +91,10 @@ struct Scenario {
   avoidance::FieldParams field;
   avoidance::ConverterParams converter;
   bool assist = true;  // avoidance correction added to the pilot's command
+  // "assist": true | false, or {"on": ..., "mode": "paper" | "improved", the improved mode's keys}: the
+  // paper's field exactly (the default), or the improved assist (avoidance/improved.hpp, docs/field.md).
+  avoidance::AssistMode assist_mode = avoidance::AssistMode::kPaper;
+  avoidance::ImprovedParams improved;
   std::vector<ObstacleSpec> obstacles;
   input::CruisePilotParams pilot;
   SensorSpec sensor;

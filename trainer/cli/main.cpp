@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   const std::vector<pav::cli::Command> commands{
       pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app), pav::cli::addReplayCommand(app),
       pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
-      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
+      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),   pav::cli::addSafetyCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "input/cruise_pilot.hpp"
@@ -136,6 +137,12 @@ recordings::Session runSession(const SessionParts& parts) {
   SessionState st;
   st.hold_W = sc.initial_position_W;
   bool aborted = false;
+  // assist.mode = improved: the improved assist's state (its memory) lives for the session.
+  std::optional<avoidance::ImprovedAssist> improved;
+  if (sc.assist_mode == avoidance::AssistMode::kImproved) {
+    improved.emplace(sc.field, sc.converter, sc.improved, sc.vehicle.arm_radius_m,
+                     sc.vehicle.mass_kg * sc.vehicle.gravity_mps2);
+  }
 
   for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
     const double t = static_cast<double>(tick) * dt;
@@ -155,8 +162,10 @@ recordings::Session runSession(const SessionParts& parts) {
 
       TickData d;
       const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
-      d.reading = parts.sensor.read(tick, t, s);                               // 1 sense
-      d.cloud = fieldFromReading(sc.field, d.reading, v_WB_B);                 // 2 field
+      d.reading = parts.sensor.read(tick, t, s);  // 1 sense
+      d.cloud = improved ? improved->update(d.reading.points_B, d.reading.velocities_B, d.reading.valid,
+                                            s.p_WB, s.q_WB, s.v_WB_W, t)
+                         : fieldFromReading(sc.field, d.reading, v_WB_B);      // 2 field
       d.correction = avoidance::convert(sc.converter, d.cloud.force_total_B);  // 3 converter
       f.sensor_valid = d.reading.valid;
       fillCloudFields(f, d.cloud, d.correction);
@@ -175,7 +184,12 @@ recordings::Session runSession(const SessionParts& parts) {
       }
       if (auto change = sensorChange(st.sensor_usable, d.reading)) events.emit(change->type, change->detail);
 
-      if (sc.assist) d.assist = assistCommand(d.correction);  // 6 sum
+      if (sc.assist) {  // 6 sum
+        d.assist = assistCommand(
+            improved && parts.pilot ? improved->authority(d.correction, d.pilot.command.roll_rad,
+                                                          d.pilot.command.pitch_rad, d.pilot.command.thrust_n)
+                                    : d.correction);
+      }
       d.total = parts.pilot ? vehicle::sumCommands(d.pilot.command, d.assist, sc.vehicle.limits) : d.assist;
       st.total = d.total;
 
@@ -195,6 +209,10 @@ recordings::Session runSession(const SessionParts& parts) {
       if (st.cloud_nonfinite.update(d.cloud.n_nonfinite > 0)) {
         events.emit(st.cloud_nonfinite.on ? ev::kCloudNonfinite : ev::kCloudFinite,
                     std::to_string(d.cloud.n_nonfinite) + " points skipped");
+      }
+      if (improved) {  // what the improved assist adds to the frame (docs/field.md)
+        f.extra.push_back({"assist.n_memory", static_cast<double>(improved->last().n_memory)});
+        f.extra.push_back({"assist.authority", improved->last().authority});
       }
       for (auto* c : components) c->afterControl(ctx, d, f, events);
       for (auto* c : components) c->onFrame(f);

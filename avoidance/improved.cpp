@@ -1,0 +1,244 @@
+#include "avoidance/improved.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace pav::avoidance {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kGravity = 9.80665;  // the linearisation of eq 14's tilt into an acceleration
+// Cells of the map: 21 bits per axis around the origin (+-2^20 cells: 105 km at 0.1 m).
+constexpr std::int64_t kCellOffset = std::int64_t{1} << 20;
+constexpr std::uint64_t kCellMask = (std::uint64_t{1} << 21) - 1;
+
+double halfCos(double fov_deg) {
+  return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0);
+}
+double halfSin(double fov_deg) {
+  return fov_deg >= 360.0 ? 0.0 : std::sin(fov_deg * kPi / 360.0);
+}
+
+}  // namespace
+
+void validate(const ImprovedParams& p, double hull_m) {
+  const RangeCheck ranges("assist");
+  visitParams(p, ranges);
+  if (!(p.standoff_m > hull_m)) {
+    std::ostringstream msg;
+    msg << "assist.standoff_m = " << p.standoff_m << ": must be beyond the vehicle's arm radius (" << hull_m
+        << " m): the spring saturates at the hull";
+    throw std::invalid_argument(msg.str());
+  }
+  if (p.memory_capacity == 0 || p.memory_capacity > (std::size_t{1} << 24)) {
+    throw std::invalid_argument("assist.memory_capacity = " + std::to_string(p.memory_capacity) +
+                                ": must be in [1, 16777216]");
+  }
+}
+
+ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& converter,
+                               const ImprovedParams& params, double hull_m, double hover_thrust_n)
+    : field_(field),
+      field_all_(field),
+      converter_(converter),
+      params_(params),
+      hull_m_(hull_m),
+      hover_thrust_n_(hover_thrust_n),
+      cos_h_(halfCos(field.fov_h_deg)),
+      sin_h_(halfSin(field.fov_h_deg)),
+      cos_v_(halfCos(field.fov_v_deg)),
+      sin_v_(halfSin(field.fov_v_deg)) {
+  validate(field_);
+  validate(params_, hull_m_);
+  field_all_.fov_h_deg = field_all_.fov_v_deg = 360.0;
+  // The spring saturates the smallest horizontal F_max at the hull. Linearised, a force F tilts the vehicle
+  // by K F (eq 14) and accelerates it by g K F: the loop is m x'' = -k x - c x' with omega^2 = g K k, and
+  // the damper for the damping ratio zeta is c = 2 zeta omega / (g K).
+  const double f_max = std::min(converter_.f_max.x(), converter_.f_max.y());
+  const double gain = kGravity * converter_.u_max.x() / converter_.f_max.x();  // m/s^2 per force unit
+  spring_ = f_max / (params_.standoff_m - hull_m_);
+  damper_ = 2.0 * params_.damping_ratio * std::sqrt(gain * spring_) / gain;
+  memory_.reserve(params_.memory_capacity);
+  std::size_t slots = 1;
+  while (slots < 2 * params_.memory_capacity) slots <<= 1;
+  index_.assign(slots, -1);
+  mask_ = slots - 1;
+  tick_.nearest_m = kInf;
+}
+
+bool ImprovedAssist::inFov(const Eigen::Vector3d& p) const {
+  // Eq 4 as the sensor's frustum, as field.cpp tests it.
+  return cos_h_ * std::abs(p.y()) <= sin_h_ * p.x() && cos_v_ * std::abs(p.z()) <= sin_v_ * p.x();
+}
+
+std::uint64_t ImprovedAssist::keyOf(const Eigen::Vector3d& p_W) const {
+  std::uint64_t key = 0;
+  for (int k = 0; k < 3; ++k) {
+    const auto c = static_cast<std::int64_t>(std::floor(p_W[k] / params_.memory_cell_m)) + kCellOffset;
+    key = (key << 21) | (static_cast<std::uint64_t>(c) & kCellMask);
+  }
+  return key;
+}
+
+std::size_t ImprovedAssist::slotOf(std::uint64_t key) const {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+}
+
+void ImprovedAssist::remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s) {
+  const std::uint64_t key = keyOf(p_W);
+  std::size_t slot = slotOf(key);
+  while (index_[slot] >= 0) {
+    Cell& c = memory_[static_cast<std::size_t>(index_[slot])];
+    if (c.key == key) {
+      c.p_W = p_W, c.v_W = v_W, c.t_seen = t_s, c.seen_now = true;
+      return;
+    }
+    slot = (slot + 1) & mask_;
+  }
+  if (memory_.size() >= params_.memory_capacity) {
+    ++tick_.n_dropped;
+    return;
+  }
+  index_[slot] = static_cast<std::int32_t>(memory_.size());
+  memory_.push_back({p_W, v_W, t_s, key, true});
+}
+
+void ImprovedAssist::reindex() {
+  std::fill(index_.begin(), index_.end(), -1);
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    std::size_t slot = slotOf(memory_[i].key);
+    while (index_[slot] >= 0) slot = (slot + 1) & mask_;
+    index_[slot] = static_cast<std::int32_t>(i);
+  }
+}
+
+CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
+                                  std::span<const Eigen::Vector3f> velocities_B, bool valid,
+                                  const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
+                                  const Eigen::Vector3d& v_WB_W, double t_s) {
+  tick_ = ImprovedTick{};
+  tick_.nearest_m = kInf;
+  CloudField out;
+  out.closest_m = kInf;
+  out.n_points = valid ? points_B.size() : 0;
+  const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_BW = R_WB.transpose();
+  const Eigen::Vector3d v_WB_B = R_BW * v_WB_W;
+  if (!v_WB_B.allFinite() || !p_WB.allFinite()) {
+    out.n_nonfinite = out.n_points;
+    return out;  // no velocity, no judgement (as cloudField)
+  }
+  // The FOV's frame: the body (a strapped-down camera) or the level heading frame (a gimballed one).
+  Eigen::Matrix3d R_FB = Eigen::Matrix3d::Identity();
+  if (params_.level_fov.on) {
+    const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
+    R_FB = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
+  }
+  for (auto& c : memory_) c.seen_now = false;
+
+  const bool per_point_v = velocities_B.size() == points_B.size() && !velocities_B.empty();
+  Eigen::Vector3d dyn_sum = Eigen::Vector3d::Zero(), spring_sum = Eigen::Vector3d::Zero();
+  std::size_t n_spring = 0;
+  const double d_s = params_.standoff_m;
+  const auto use = [&](const Eigen::Vector3d& p_B, const Eigen::Vector3d& v_WP_B) {
+    const PointField pf = pointField(field_all_, p_B, v_WB_B, v_WP_B);
+    if (!pf.finite_input) {
+      ++out.n_nonfinite;
+      return;
+    }
+    if (pf.r_m < tick_.nearest_m) {
+      tick_.nearest_m = pf.r_m;
+      tick_.nearest_dir_B = p_B / pf.r_m;
+      tick_.approach_mps = pf.v_vo_mps;
+    }
+    if (pf.in_set) {
+      ++out.n_in_set;
+      out.n_beyond_braking += pf.beyond_braking ? 1 : 0;
+      if (pf.v_vo_mps > 0.0) ++tick_.n_approaching;
+      dyn_sum += pf.force_B;
+    }
+    if (params_.standoff.on && pf.r_m < d_s) {
+      // Push only: a receding point's damping may cancel the spring, never pull the vehicle in.
+      const double v = params_.damping.on ? pf.v_vo_mps : 0.0;
+      const double push = std::max(0.0, spring_ * (d_s - pf.r_m) + damper_ * v);
+      spring_sum -= push * (p_B / pf.r_m);
+      ++n_spring;
+    }
+  };
+
+  if (valid) {
+    for (std::size_t i = 0; i < points_B.size(); ++i) {
+      const Eigen::Vector3d p_B = points_B[i].cast<double>();
+      if (!p_B.allFinite()) {
+        ++out.n_nonfinite;
+        continue;
+      }
+      out.closest_m = std::min(out.closest_m, p_B.norm());
+      if (!inFov(R_FB * p_B)) continue;  // not seen: the camera does not look there
+      const Eigen::Vector3d v_WP_B =
+          per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
+      use(p_B, v_WP_B);
+      if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + R_WB * p_B, R_WB * v_WP_B, t_s);
+    }
+  }
+  if (params_.memory.on) {
+    // What was seen and is out of view now enters the field where the vehicle's motion has put it; what is
+    // in view and was not seen is gone (free space, or a mover that left); old or far points are forgotten.
+    const double keep_m = field_.r_soi_m + 2.0 * field_.r_soi_m;  // beyond the SOI at the braking limit
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < memory_.size(); ++i) {
+      Cell c = memory_[i];
+      if (!c.seen_now) {
+        const double age = t_s - c.t_seen;
+        const Eigen::Vector3d p_B = R_BW * (c.p_W + age * c.v_W - p_WB);
+        if (age > params_.memory_s || p_B.norm() > keep_m || (valid && inFov(R_FB * p_B))) continue;
+        use(p_B, R_BW * c.v_W);
+        ++tick_.n_memory;
+      }
+      memory_[kept++] = c;
+    }
+    if (kept != memory_.size()) {
+      memory_.resize(kept);
+      reindex();
+    }
+  }
+  out.n_points += tick_.n_memory;
+  const std::size_t n = params_.no_dilution.on ? tick_.n_approaching : out.n_in_set;
+  out.force_sum_B = dyn_sum;
+  const Eigen::Vector3d dyn =
+      n > 0 ? Eigen::Vector3d(dyn_sum / static_cast<double>(n)) : Eigen::Vector3d::Zero();
+  tick_.standoff_force_B =
+      n_spring > 0 ? Eigen::Vector3d(spring_sum / static_cast<double>(n_spring)) : Eigen::Vector3d::Zero();
+  out.force_total_B = dyn + tick_.standoff_force_B;
+  if (params_.authority.on && std::isfinite(tick_.nearest_m)) {
+    // Full authority at the stand-off, none beyond it plus the braking distance of the approach (at least
+    // the spring's length, so a hover near a face is not a cliff edge).
+    const double v = std::max(tick_.approach_mps, 0.0);
+    const double band = std::max(d_s - hull_m_, v * v / (2.0 * field_.a_max_mps2));
+    tick_.authority = std::clamp((d_s + band - tick_.nearest_m) / band, 0.0, 1.0);
+  }
+  return out;
+}
+
+Correction ImprovedAssist::authority(const Correction& assist, double pilot_roll, double pilot_pitch,
+                                     double pilot_thrust_n) const {
+  if (!params_.authority.on || !(tick_.authority > 0.0)) return assist;
+  // The pilot's command in eq 14's force units: pitch = K_x F_x, roll = -K_y F_y, thrust - hover = K_z F_z.
+  const Eigen::Vector3d K = converter_.u_max.cwiseQuotient(converter_.f_max);
+  const Eigen::Vector3d F_p(pilot_pitch / K.x(), -pilot_roll / K.y(),
+                            (pilot_thrust_n - hover_thrust_n_) / K.z());
+  const double push = F_p.dot(tick_.nearest_dir_B);
+  if (!(push > 0.0)) return assist;  // moving away or along: the pilot's
+  const Eigen::Vector3d dF = -tick_.authority * push * tick_.nearest_dir_B;
+  Correction out = assist;
+  out.pitch += K.x() * dF.x();
+  out.roll -= K.y() * dF.y();
+  out.thrust += K.z() * dF.z();
+  return out;
+}
+
+}  // namespace pav::avoidance

@@ -1,0 +1,157 @@
+// The improved assist: the paper's field (field.hpp, unchanged) with the changes the safety suite
+// (`pavtrainer safety`, docs/safety.md) found necessary, each switchable on its own (docs/field.md, "The
+// improved mode"):
+//   memory     points that leave the FOV are kept in a local map moved by the vehicle's own motion (world
+//              frame, ideal odometry), with a timeout, as PX4's obstacle bins and ArduPilot's proximity
+//              database
+//   level_fov  eq 4's frustum in the level (heading) frame, as a gimbal-stabilised camera sees: braking
+//   nose-up
+//              does not tilt the view away from low obstacles
+//   no_dilution eq 13's n counts only the approaching members of U (v_vo > 0): points that push nothing do
+//   not
+//              weaken the force of those that do
+//   standoff   a spring toward a minimum stand-off for slow or tangential motion near a surface (the paper's
+//              field is zero there): F = -k (d_s - r) n per point inside d_s, k saturating F_max at the hull
+//   damping    a damper on v_vo inside the stand-off, critically damped for the linearised vehicle
+//   authority  near a surface the assist wins: the part of the pilot's command that pushes toward the nearest
+//              point is removed, fully at the stand-off, fading to none at the stand-off plus the braking
+//              distance; far from surfaces the paper's plain sum
+// Pure Eigen and std, no I/O, no clock. State: the memory (preallocated; the tick does not allocate).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include "avoidance/converter.hpp"
+#include "avoidance/field.hpp"
+#include "avoidance/param_info.hpp"
+
+namespace pav::avoidance {
+
+/// Which assist the session flies: the paper's field exactly (the default), or the improved one.
+enum class AssistMode { kPaper, kImproved };
+
+struct ImprovedParams {
+  Switch memory;
+  // How long a point out of view is kept [s]. Ideal odometry moves the map exactly; a real one drifts about
+  // 1 % of the distance flown, 0.3 m after 10 s at the 3 m/s of a typical encounter: about the stand-off
+  // margin (standoff - hull), so older points are not trusted. Moving points are carried at their last
+  // velocity.
+  double memory_s = 10.0;
+  // Cell of the map [m]: repeated sightings of one surface patch merge; well under the spacing of the
+  // points the sensors deliver (0.25 m in a 2 m cube of 500 points, the 0.05 m voxel of the cameras at 0.1
+  // m).
+  double memory_cell_m = 0.1;
+  std::size_t memory_capacity = 16384;  // cells kept; beyond it new sightings are not stored (counted)
+  Switch level_fov;
+  Switch no_dilution;
+  Switch standoff;
+  // Centre-to-point distance under which the spring acts [m]: the hull (0.165 m) plus the distance a pilot's
+  // full push (g tan 45 deg) carries the vehicle from rest during the attitude loop's response (about 0.3 s:
+  // 0.44 m) plus the braking at a_max from the speed reached then (0.4 m at 2 m/s): 1.0 m.
+  double standoff_m = 1.0;
+  Switch damping;
+  double damping_ratio = 1.0;  // of the linearised spring-vehicle loop: 1 = critical, no overshoot
+  Switch authority;
+};
+
+namespace detail {
+template <class P, class V>
+void visitImprovedParams(P& p, V& v) {
+  static_assert(std::is_same_v<std::remove_const_t<P>, ImprovedParams>);
+  v(ParamInfo{"memory", "", kAnyNumber, "true or false"}, p.memory);
+  v(ParamInfo{"memory_s", "s", Range{0.0, 600.0, true, false}}, p.memory_s);
+  v(ParamInfo{"memory_cell", "m", Range{1e-3, 10.0}}, p.memory_cell_m);
+  v(ParamInfo{"level_fov", "", kAnyNumber, "true or false"}, p.level_fov);
+  v(ParamInfo{"no_dilution", "", kAnyNumber, "true or false"}, p.no_dilution);
+  v(ParamInfo{"standoff", "", kAnyNumber, "true or false"}, p.standoff);
+  v(ParamInfo{"standoff_m", "m", Range{0.0, 100.0, true, false}, "and beyond vehicle.arm_radius"},
+    p.standoff_m);
+  v(ParamInfo{"damping", "", kAnyNumber, "true or false"}, p.damping);
+  v(ParamInfo{"damping_ratio", "", Range{0.0, 10.0, true, false}}, p.damping_ratio);
+  v(ParamInfo{"authority", "", kAnyNumber, "true or false"}, p.authority);
+}
+}  // namespace detail
+
+/// ImprovedParams described once (keys, units, ranges), as FieldParams: for validate() and the scenario's
+/// "assist" section. The switches are listed as Switch (read and written as true/false).
+template <class V>
+void visitParams(ImprovedParams& p, V& v) {
+  detail::visitImprovedParams(p, v);
+}
+template <class V>
+void visitParams(const ImprovedParams& p, V& v) {
+  detail::visitImprovedParams(p, v);
+}
+
+/// Throws std::invalid_argument "assist.KEY = VALUE: RULE" for a value out of range. hull_m: the vehicle's
+/// arm radius (the stand-off must lie beyond it).
+void validate(const ImprovedParams& params, double hull_m);
+
+/// What the improved assist computed in a tick besides eq 13's CloudField.
+struct ImprovedTick {
+  std::size_t n_memory = 0;       // remembered points out of view that entered the field this tick
+  std::size_t n_approaching = 0;  // members of U with v_vo > 0 (n with no_dilution)
+  std::size_t n_dropped = 0;      // sightings the full memory could not store
+  double nearest_m = 0.0;         // nearest point the field used (fresh in view or remembered); +inf: none
+  Eigen::Vector3d nearest_dir_B = Eigen::Vector3d::Zero();  // unit, toward it
+  double approach_mps = 0.0;                                // v_vo toward the nearest point
+  Eigen::Vector3d standoff_force_B = Eigen::Vector3d::Zero();
+  double authority = 0.0;  // alpha in [0, 1]: how much of the pilot's push toward the surface is removed
+};
+
+/// The improved assist of one session: the field over the cloud and the memory, and the authority rule.
+class ImprovedAssist {
+ public:
+  /// hull_m: the vehicle's arm radius; hover_thrust_n: m g (the pilot's vertical push is thrust above it).
+  ImprovedAssist(const FieldParams& field, const ConverterParams& converter, const ImprovedParams& params,
+                 double hull_m, double hover_thrust_n);
+
+  /// Eq 13 with the changes switched on. points_B / velocities_B (empty: static) as the sensor delivers them
+  /// (valid false: no fresh data; the memory still serves); the vehicle's true pose and velocity (ideal
+  /// odometry) and the time. Never throws.
+  CloudField update(std::span<const Eigen::Vector3f> points_B, std::span<const Eigen::Vector3f> velocities_B,
+                    bool valid, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
+                    const Eigen::Vector3d& v_WB_W, double t_s);
+
+  /// The authority rule on the converter's correction, given the pilot's command of this tick: returns the
+  /// correction plus minus alpha times the pilot's push toward the nearest point (in eq 14's units), so the
+  /// pilot plus the result pushes no further in. Unchanged when the switch is off or nothing is near.
+  Correction authority(const Correction& assist, double pilot_roll, double pilot_pitch,
+                       double pilot_thrust_n) const;
+
+  const ImprovedTick& last() const { return tick_; }
+  std::size_t memorySize() const { return memory_.size(); }
+
+ private:
+  struct Cell {
+    Eigen::Vector3d p_W;
+    Eigen::Vector3d v_W;
+    double t_seen;
+    std::uint64_t key;
+    bool seen_now;
+  };
+  bool inFov(const Eigen::Vector3d& p) const;
+  void remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s);
+  void reindex();
+  std::uint64_t keyOf(const Eigen::Vector3d& p_W) const;
+  std::size_t slotOf(std::uint64_t key) const;
+
+  FieldParams field_, field_all_;  // field_all_: no FOV (the FOV is applied before)
+  ConverterParams converter_;
+  ImprovedParams params_;
+  double hull_m_, hover_thrust_n_;
+  double cos_h_, sin_h_, cos_v_, sin_v_;
+  double spring_, damper_;  // force units per m, per m/s
+  std::vector<Cell> memory_;
+  std::vector<std::int32_t> index_;  // open addressing: slot -> memory_ index, -1 empty
+  std::size_t mask_ = 0;
+  ImprovedTick tick_;
+};
+
+}  // namespace pav::avoidance

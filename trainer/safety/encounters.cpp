@@ -1,0 +1,239 @@
+#include "trainer/safety/encounters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "input/noise.hpp"
+
+namespace pav::safety {
+namespace {
+
+using recordings::ObstacleSpec;
+constexpr double kPi = 3.14159265358979323846;
+// Points per square metre of surface on surface-sampled obstacles: the paper's cube has 500 points for its
+// 24 m^2, about 21 per m^2.
+constexpr double kPointsPerM2 = 21.0;
+
+int surfacePoints(const Eigen::Vector3d& size) {
+  const double area = 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
+  return std::clamp(static_cast<int>(std::lround(kPointsPerM2 * area)), 100, 6000);
+}
+
+ObstacleSpec box(int id, const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
+  ObstacleSpec o;
+  o.id = id;
+  o.center_W = center;
+  o.size_m = size;
+  o.sampling = ObstacleSpec::Sampling::kSurface;
+  o.n_points = surfacePoints(size);
+  return o;
+}
+
+// The paper's cube: 500 points in its volume.
+ObstacleSpec paperCube(int id, const Eigen::Vector3d& center, double side) {
+  ObstacleSpec o;
+  o.id = id;
+  o.center_W = center;
+  o.size_m = Eigen::Vector3d::Constant(side);
+  o.sampling = ObstacleSpec::Sampling::kVolume;
+  o.n_points = 500;
+  return o;
+}
+
+}  // namespace
+
+const char* familyName(Family f) {
+  switch (f) {
+    case Family::kHeadOn:
+      return "head-on";
+    case Family::kOblique:
+      return "oblique";
+    case Family::kOffset:
+      return "offset";
+    case Family::kOvertake:
+      return "overtake";
+    case Family::kCrossing:
+      return "crossing";
+    case Family::kLow:
+      return "low";
+    case Family::kHigh:
+      return "high";
+    case Family::kDescent:
+      return "descent";
+    case Family::kWall:
+      break;
+  }
+  return "wall";
+}
+
+double brakingLimit_mps(const avoidance::FieldParams& field) {
+  return std::sqrt(2.0 * field.a_max_mps2 * field.r_soi_m);
+}
+
+Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& base) {
+  input::NoiseSource rng(input::mixSeed(seed, index));
+  Encounter e;
+  e.index = index;
+  e.family = static_cast<Family>(index % kFamilyCount);
+  recordings::Scenario& sc = e.scenario;
+  sc.name = std::string("safety-") + familyName(e.family) + "-" + std::to_string(index);
+  sc.description = "pavtrainer safety encounter (docs/safety.md)";
+  sc.seed = input::mixSeed(seed ^ 0x5afe7ull, index);  // the obstacles' sampled points
+  sc.sensor.type = recordings::SensorSpec::Type::kPoints;
+  sc.assist = true;
+  const double v_lim = brakingLimit_mps(sc.field);
+  const double v = rng.uniform(1.0, v_lim);
+  e.speed_mps = v;
+  Eigen::Vector3d start(0.0, 0.0, 1.0), target(30.0, 0.0, 1.0);
+  // The first obstacle's near face stands beyond where its points enter the SOI at this speed (r_soi plus
+  // the braking distance) plus 2 m: every approach starts outside the field's reach.
+  const double reach = sc.field.r_soi_m + v * v / (2.0 * sc.field.a_max_mps2) + 2.0;
+  double extra_s = 0.0;  // time the task needs beyond the straight path (waiting behind a slower vehicle)
+  switch (e.family) {
+    case Family::kHeadOn: {
+      const double s = rng.uniform(1.5, 2.5);
+      const double x = reach + 0.5 * s + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(paperCube(1, {x, 0.0, 0.5 * s}, s));
+      start = {0.0, 0.0, rng.uniform(0.3, 0.8) * s};
+      target = {x + rng.uniform(10.0, 18.0), rng.uniform(-0.3, 0.3) * s, rng.uniform(0.3, 0.8) * s};
+      break;
+    }
+    case Family::kOblique: {
+      const double w = rng.uniform(4.0, 8.0), h = rng.uniform(3.0, 5.0),
+                   phi = rng.uniform(20.0, 60.0) * kPi / 180;
+      const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
+      const double x = reach + 0.5 + rng.uniform(0.0, 2.0);
+      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * h}, {1.0, w, h}));
+      const Eigen::Vector3d aim(x - 0.5, rng.uniform(-0.25, 0.25) * w, rng.uniform(0.3, 0.7) * h);
+      const Eigen::Vector3d dir(std::cos(phi), side * std::sin(phi), 0.0);
+      start = aim - (x - 0.5) / std::cos(phi) * dir;
+      target = aim + rng.uniform(8.0, 14.0) * dir;
+      break;
+    }
+    case Family::kOffset: {
+      const double s = rng.uniform(1.5, 2.5);
+      const double x = reach + 0.5 * s + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * s}, Eigen::Vector3d::Constant(s)));
+      // From half a side minus 0.3 m (the hull hits the corner) to half a side plus 0.4 m (it just misses).
+      const double y = (rng.uniform() < 0.5 ? -1.0 : 1.0) * (0.5 * s + rng.uniform(-0.3, 0.4));
+      const double z = rng.uniform(0.3, 0.8) * s;
+      start = {0.0, y, z};
+      target = {x + rng.uniform(10.0, 18.0), y, z};
+      break;
+    }
+    case Family::kOvertake: {
+      // A PAV-sized box ahead on the same line, flying the same way slower.
+      const double u = rng.uniform(0.5, std::max(0.6, std::min(2.0, v - 0.5)));
+      const double z = rng.uniform(1.0, 3.0);
+      const double x0 = reach + 0.6 + rng.uniform(0.0, 3.0);
+      ObstacleSpec o = box(1, {x0, 0.0, z}, {1.2, 1.2, 0.6});
+      o.velocity_W = {u, 0.0, 0.0};
+      sc.obstacles.push_back(o);
+      start = {0.0, 0.0, z};
+      target = {x0 + rng.uniform(12.0, 18.0), 0.0, z};
+      // Behind it the task waits for the slower vehicle to pass the target.
+      extra_s = std::max(0.0, (target.x() + 1.0 - x0) / u - target.x() / v);
+      break;
+    }
+    case Family::kCrossing: {
+      const bool pedestrian = rng.uniform() < 0.5;
+      const double x = reach + rng.uniform(0.0, 3.0);
+      const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
+      const double u = pedestrian ? rng.uniform(1.0, 1.5) : rng.uniform(1.0, 3.0);
+      const double z = pedestrian ? rng.uniform(0.8, 1.5) : rng.uniform(1.0, 3.0);
+      const double t_meet = x / v + rng.uniform(-0.5, 0.5);  // it reaches the path when the vehicle does
+      ObstacleSpec o =
+          pedestrian ? box(1, {x, 0.0, 0.875}, {0.5, 0.5, 1.75}) : box(1, {x, 0.0, z}, {1.2, 1.2, 0.6});
+      if (pedestrian) {
+        o.shape = ObstacleSpec::Shape::kFigure;
+        o.n_points = 300;
+      }
+      o.center_W.y() = -side * u * t_meet;
+      o.velocity_W = {0.0, side * u, 0.0};
+      sc.obstacles.push_back(o);
+      start = {0.0, 0.0, z};
+      target = {x + rng.uniform(10.0, 16.0), 0.0, z};
+      break;
+    }
+    case Family::kLow: {
+      // A bench, car or hedge; the vehicle 0.35-0.6 m above the ground.
+      const Eigen::Vector3d size(rng.uniform(1.5, 4.0), rng.uniform(2.0, 4.0), rng.uniform(0.4, 1.0));
+      const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(box(1, {x, rng.uniform(-0.5, 0.5), 0.5 * size.z()}, size));
+      const double z = rng.uniform(0.35, 0.6);
+      start = {0.0, 0.0, z};
+      target = {x + 0.5 * size.x() + rng.uniform(6.0, 12.0), 0.0, z};
+      break;
+    }
+    case Family::kHigh: {
+      // A building whose roof edge is at the vehicle's height, 2 m below to 1.5 m above.
+      const double z = rng.uniform(8.0, 20.0);
+      const double h = z + rng.uniform(-2.0, 1.5);
+      const Eigen::Vector3d size(rng.uniform(6.0, 10.0), rng.uniform(6.0, 10.0), h);
+      const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(box(1, {x, rng.uniform(-1.0, 1.0), 0.5 * h}, size));
+      start = {0.0, 0.0, z};
+      target = {x + 0.5 * size.x() + rng.uniform(6.0, 12.0), 0.0, z};
+      break;
+    }
+    case Family::kDescent: {
+      // A long block at the target's height: the field lifts the vehicle over its front face, then the pilot
+      // steers back down to the target's height, onto a roof the camera no longer sees.
+      const Eigen::Vector3d size(rng.uniform(3.0, 8.0), rng.uniform(2.0, 4.0), rng.uniform(1.5, 3.0));
+      const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * size.z()}, size));
+      const double z = rng.uniform(0.4, 0.8) * size.z();
+      start = {0.0, rng.uniform(-0.3, 0.3), z};
+      target = {x + 0.5 * size.x() + rng.uniform(4.0, 10.0), 0.0, z};
+      break;
+    }
+    case Family::kWall: {
+      // A wall along the path; the target beyond its end, on its line: the path converges on the face at a
+      // few degrees and meets it near the far end.
+      const double length = rng.uniform(15.0, 25.0), h = rng.uniform(3.0, 5.0), face = rng.uniform(0.8, 2.0);
+      const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
+      const double x0 = 3.0;
+      sc.obstacles.push_back(box(1, {x0 + 0.5 * length, side * (face + 0.25), 0.5 * h}, {length, 0.5, h}));
+      const double z = rng.uniform(0.3, 0.7) * h;
+      start = {0.0, 0.0, z};
+      target = {x0 + length + rng.uniform(3.0, 6.0), side * (face + rng.uniform(0.1, 0.5)), z};
+      break;
+    }
+  }
+  sc.initial_position_W = start;
+  Eigen::Vector3d dir = target - start;
+  dir.z() = 0.0;
+  dir.normalize();
+  sc.initial_velocity_W = v * dir;  // at cruise from the start: the encounter begins at once
+  e.pilot = base;
+  e.pilot.target_W = target;
+  e.pilot.speed_mps = v;
+  e.nominal_s = (target - start).norm() / v;
+  // Twice the straight path, the wait, and 10 s to get around whatever is in the way.
+  sc.duration_s = std::ceil(2.0 * e.nominal_s + extra_s + 10.0);
+  return e;
+}
+
+std::vector<Encounter> makeEncounters(std::uint64_t seed, std::size_t first, std::size_t count,
+                                      const input::CarelessParams& base) {
+  std::vector<Encounter> out;
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) out.push_back(makeEncounter(seed, first + i, base));
+  return out;
+}
+
+double Task::reachedAt(const std::vector<Eigen::Vector3d>& p_W, const std::vector<double>& t_s) const {
+  Eigen::Vector3d along = target_W - start_W;
+  along.z() = 0.0;
+  along.normalize();
+  for (std::size_t i = 0; i < p_W.size(); ++i) {
+    const Eigen::Vector3d d = p_W[i] - target_W;
+    const Eigen::Vector3d plan(d.x(), d.y(), 0.0);
+    if (plan.dot(along) >= 0.0 && (plan - plan.dot(along) * along).norm() <= 2.0 && std::abs(d.z()) <= 2.0)
+      return t_s[i];
+  }
+  return -1.0;
+}
+
+}  // namespace pav::safety

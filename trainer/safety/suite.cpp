@@ -1,0 +1,321 @@
+#include "trainer/safety/suite.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "recordings/metrics.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
+
+namespace pav::safety {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Sign changes of one axis of the capped force, counting only values beyond +-eps (a force too small to tilt
+// the vehicle by more than about 2 deg is no oscillation of the assist).
+int reversals(const std::vector<recordings::Frame>& frames, int axis, double eps) {
+  int count = 0, last = 0;
+  for (const auto& f : frames) {
+    const double v = f.F_capped_B[axis];
+    const int sign = v > eps ? 1 : (v < -eps ? -1 : 0);
+    if (sign != 0 && last != 0 && sign != last) ++count;
+    if (sign != 0) last = sign;
+  }
+  return count;
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::string num(double v, int precision = 17) {
+  if (std::isnan(v)) return "nan";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+
+std::string jsonNum(double v) {
+  return std::isfinite(v) ? num(v) : "null";
+}
+
+// For the table: fixed decimals, "-" for undefined.
+std::string fixed(double v, int decimals) {
+  if (std::isnan(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<Condition> conditions(const std::string& mode, bool ablation) {
+  if (mode != "paper" && mode != "improved" && mode != "both")
+    throw std::invalid_argument("--mode = " + mode + ": must be paper, improved or both");
+  std::vector<Condition> out;
+  Condition off;
+  off.name = "off";
+  off.assist = false;
+  out.push_back(off);
+  if (mode != "improved") out.push_back({"paper", true, avoidance::AssistMode::kPaper, {}});
+  if (mode != "paper") out.push_back({"improved", true, avoidance::AssistMode::kImproved, {}});
+  if (ablation) {
+    // Each change alone, on the paper's field.
+    using P = avoidance::ImprovedParams;
+    const std::vector<std::pair<const char*, avoidance::Switch P::*>> changes = {
+        {"memory", &P::memory},     {"level_fov", &P::level_fov}, {"no_dilution", &P::no_dilution},
+        {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority}};
+    for (const auto& [name, member] : changes) {
+      std::string label = "only:";
+      label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)
+      Condition c{label, true, avoidance::AssistMode::kImproved, {}};
+      for (const auto& [other, m] : changes) (c.improved.*m).on = m == member;
+      // Damping acts on the stand-off spring: alone it is the spring with the damper.
+      if (member == &P::damping) c.improved.standoff.on = true;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
+                                 const std::vector<std::string>& overrides) {
+  recordings::Scenario sc = e.scenario;
+  sc.assist = c.assist;
+  sc.assist_mode = c.mode;
+  sc.improved = c.improved;
+  if (!overrides.empty()) sc = recordings::applyOverrides(sc, overrides);
+  recordings::validate(sc);
+  return sc;
+}
+
+recordings::Session fly(const Encounter& e, const recordings::Scenario& sc) {
+  const trainer::World world = trainer::buildWorld(sc);
+  const auto sensor = trainer::makeSensor(sc, world);
+  input::CarelessPilot pilot(e.pilot, sc.vehicle);
+  return trainer::runSession(sc, world, pilot, *sensor);
+}
+
+RunResult measure(const Encounter& e, std::size_t condition, const recordings::Session& s) {
+  RunResult r;
+  r.index = e.index;
+  r.condition = condition;
+  r.family = static_cast<int>(e.family);
+  r.collisions = s.summary.collisions;
+  r.ground_contacts = s.summary.ground_contacts;
+  r.min_clearance_m = s.summary.min_clearance_m.value_or(kNaN);
+  r.standoff_m = s.summary.metrics.standoff_m.value_or(kNaN);
+  const double eps = 0.05 * std::min(s.scenario.converter.f_max.x(), s.scenario.converter.f_max.y());
+  r.reversals = reversals(s.frames, 0, eps) + reversals(s.frames, 1, eps);
+  r.reversals_any = s.summary.metrics.force_sign_reversals;
+  r.bounces = s.summary.metrics.bounces;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<double> t;
+  p.reserve(s.frames.size());
+  t.reserve(s.frames.size());
+  for (const auto& f : s.frames) p.push_back(f.p_WB), t.push_back(f.t_s);
+  const Task task{e.scenario.initial_position_W, e.pilot.target_W};
+  const double at = task.reachedAt(p, t);
+  r.reached = at >= 0.0;
+  r.reach_s = r.reached ? at : kNaN;
+  r.nominal_s = e.nominal_s;
+  r.speed_mps = e.speed_mps;
+  return r;
+}
+
+std::string resultLine(const RunResult& r) {
+  std::ostringstream o;
+  o << r.index << ' ' << r.condition << ' ' << r.family << ' ' << r.collisions << ' ' << r.ground_contacts
+    << ' ' << num(r.min_clearance_m) << ' ' << num(r.standoff_m) << ' ' << r.reversals << ' '
+    << r.reversals_any << ' ' << r.bounces << ' ' << (r.reached ? 1 : 0) << ' ' << num(r.reach_s) << ' '
+    << num(r.nominal_s) << ' ' << num(r.speed_mps);
+  return o.str();
+}
+
+RunResult parseResultLine(const std::string& line) {
+  std::istringstream in(line);
+  RunResult r;
+  std::string cl, so, rs, nom, sp;
+  int reached = 0;
+  in >> r.index >> r.condition >> r.family >> r.collisions >> r.ground_contacts >> cl >> so >> r.reversals >>
+      r.reversals_any >> r.bounces >> reached >> rs >> nom >> sp;
+  if (!in) throw std::runtime_error("safety worker: unreadable result line: " + line.substr(0, 80));
+  const auto d = [](const std::string& x) { return x == "nan" ? kNaN : std::strtod(x.c_str(), nullptr); };
+  r.min_clearance_m = d(cl);
+  r.standoff_m = d(so);
+  r.reached = reached != 0;
+  r.reach_s = d(rs);
+  r.nominal_s = d(nom);
+  r.speed_mps = d(sp);
+  return r;
+}
+
+std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
+                                const input::CarelessParams& careless, const std::vector<Condition>& conds,
+                                const std::vector<std::string>& overrides) {
+  std::vector<RunResult> out;
+  out.reserve(count * conds.size());
+  for (std::size_t i = first; i < first + count; ++i) {
+    const Encounter e = makeEncounter(seed, i, careless);
+    for (std::size_t c = 0; c < conds.size(); ++c)
+      out.push_back(measure(e, c, fly(e, scenarioFor(e, conds[c], overrides))));
+  }
+  return out;
+}
+
+Interval wilson(std::size_t k, std::size_t n) {
+  if (n == 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+  const double denom = 1.0 + z * z / nn;
+  const double centre = (p + z * z / (2.0 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::vector<Condition>& conds) {
+  std::vector<Stats> out;
+  for (int fam = 0; fam <= kFamilyCount; ++fam) {  // kFamilyCount: all
+    for (std::size_t c = 0; c < conds.size(); ++c) {
+      Stats s;
+      s.family = fam == kFamilyCount ? "all" : familyName(static_cast<Family>(fam));
+      s.condition = conds[c].name;
+      std::vector<double> clear, stand, ratio;
+      double contacts = 0, ground = 0, rev = 0, rev_any = 0, bounces = 0, reached = 0;
+      s.clearance_min_m = kNaN;
+      for (const auto& r : results) {
+        if (r.condition != c || (fam != kFamilyCount && r.family != fam)) continue;
+        ++s.n;
+        s.collided += r.collisions > 0;
+        contacts += r.collisions;
+        ground += r.ground_contacts;
+        clear.push_back(r.min_clearance_m);
+        if (!std::isnan(r.min_clearance_m))
+          s.clearance_min_m = std::isnan(s.clearance_min_m) ? r.min_clearance_m
+                                                            : std::min(s.clearance_min_m, r.min_clearance_m);
+        stand.push_back(r.standoff_m);
+        rev += r.reversals;
+        rev_any += r.reversals_any;
+        bounces += r.bounces;
+        reached += r.reached;
+        if (r.reached) ratio.push_back(r.reach_s / r.nominal_s);
+      }
+      const double n = std::max<double>(1.0, static_cast<double>(s.n));
+      s.collision_rate = static_cast<double>(s.collided) / n;
+      s.collision_ci = wilson(s.collided, s.n);
+      s.contacts_mean = contacts / n;
+      s.ground_mean = ground / n;
+      s.clearance_median_m = median(clear);
+      s.standoff_median_m = median(stand);
+      s.reversals_mean = rev / n;
+      s.reversals_any_mean = rev_any / n;
+      s.bounces_mean = bounces / n;
+      s.reached_rate = reached / n;
+      s.time_ratio_median = median(ratio);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::uint64_t seed) {
+  std::ostringstream o;
+  o << "safety suite: " << count << " encounters, seed " << seed
+    << " (careless pilot, points sensor; docs/safety.md)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %-18s %5s %9s %-15s %8s %7s %7s %7s %6s %6s %7s %6s\n", "family",
+                "assist", "n", "collided", "95% CI", "contacts", "clr_med", "clr_min", "standoff", "revers",
+                "bounce", "reached", "t/nom");
+  o << line;
+  std::string last;
+  for (const auto& s : stats) {
+    if (!last.empty() && s.family != last) o << '\n';
+    last = s.family;
+    std::ostringstream ci_text;
+    ci_text << '[' << fixed(100.0 * s.collision_ci.lo, 1) << ", " << fixed(100.0 * s.collision_ci.hi, 1)
+            << "]%";
+    const std::string ci = ci_text.str();
+    std::snprintf(
+        line, sizeof line, "%-9s %-18s %5zu %8.1f%% %-15s %8.2f %7s %7s %7s %6.2f %6.2f %6.1f%% %6s\n",
+        s.family.c_str(), s.condition.c_str(), s.n, 100.0 * s.collision_rate, ci.c_str(), s.contacts_mean,
+        fixed(s.clearance_median_m, 2).c_str(), fixed(s.clearance_min_m, 2).c_str(),
+        fixed(s.standoff_median_m, 2).c_str(), s.reversals_mean, s.bounces_mean, 100.0 * s.reached_rate,
+        fixed(s.time_ratio_median, 2).c_str());
+    o << line;
+  }
+  o << "collided: encounters with an obstacle contact (95 % Wilson interval); contacts: episodes per "
+       "encounter;\n"
+       "clr: closest approach, hull to surface [m] (median, min); standoff: median clearance while stopped "
+       "[m];\n"
+       "revers: force sign reversals per encounter (x or y, beyond 5 % of F_max); bounce: clearance minima "
+       "after\n"
+       "the first; reached: the pilot's target; t/nom: time to it over the straight path's (median).\n";
+  return o.str();
+}
+
+std::string csvText(const std::vector<Stats>& stats) {
+  std::ostringstream o;
+  o << "family,condition,n,collided,collision_rate,collision_ci_lo,collision_ci_hi,contacts_mean,ground_mean,"
+       "clearance_median_m,clearance_min_m,standoff_median_m,reversals_mean,reversals_any_mean,bounces_mean,"
+       "reached_rate,time_ratio_median\n";
+  for (const auto& s : stats) {
+    o << s.family << ',' << s.condition << ',' << s.n << ',' << s.collided << ',' << num(s.collision_rate)
+      << ',' << num(s.collision_ci.lo) << ',' << num(s.collision_ci.hi) << ',' << num(s.contacts_mean) << ','
+      << num(s.ground_mean) << ',' << num(s.clearance_median_m) << ',' << num(s.clearance_min_m) << ','
+      << num(s.standoff_median_m) << ',' << num(s.reversals_mean) << ',' << num(s.reversals_any_mean) << ','
+      << num(s.bounces_mean) << ',' << num(s.reached_rate) << ',' << num(s.time_ratio_median) << '\n';
+  }
+  return o.str();
+}
+
+std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResult>& results,
+                     const std::vector<Condition>& conds, std::size_t count, std::uint64_t seed) {
+  std::ostringstream o;
+  o << "{\n  \"format\": \"pavtrainer-safety\",\n  \"version\": 1,\n  \"count\": " << count
+    << ",\n  \"seed\": " << seed << ",\n  \"conditions\": [";
+  for (std::size_t c = 0; c < conds.size(); ++c) o << (c ? ", " : "") << '"' << conds[c].name << '"';
+  o << "],\n  \"stats\": [\n";
+  for (std::size_t i = 0; i < stats.size(); ++i) {
+    const auto& s = stats[i];
+    o << "    {\"family\": \"" << s.family << "\", \"condition\": \"" << s.condition << "\", \"n\": " << s.n
+      << ", \"collided\": " << s.collided << ", \"collision_rate\": " << jsonNum(s.collision_rate)
+      << ", \"collision_ci\": [" << jsonNum(s.collision_ci.lo) << ", " << jsonNum(s.collision_ci.hi)
+      << "], \"contacts_mean\": " << jsonNum(s.contacts_mean)
+      << ", \"ground_mean\": " << jsonNum(s.ground_mean)
+      << ", \"clearance_median_m\": " << jsonNum(s.clearance_median_m)
+      << ", \"clearance_min_m\": " << jsonNum(s.clearance_min_m)
+      << ", \"standoff_median_m\": " << jsonNum(s.standoff_median_m)
+      << ", \"reversals_mean\": " << jsonNum(s.reversals_mean)
+      << ", \"reversals_any_mean\": " << jsonNum(s.reversals_any_mean)
+      << ", \"bounces_mean\": " << jsonNum(s.bounces_mean)
+      << ", \"reached_rate\": " << jsonNum(s.reached_rate)
+      << ", \"time_ratio_median\": " << jsonNum(s.time_ratio_median) << "}"
+      << (i + 1 < stats.size() ? "," : "") << "\n";
+  }
+  o << "  ],\n  \"runs\": [\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    o << "    {\"index\": " << r.index << ", \"family\": \"" << familyName(static_cast<Family>(r.family))
+      << "\", \"condition\": \"" << conds[r.condition].name << "\", \"collisions\": " << r.collisions
+      << ", \"ground_contacts\": " << r.ground_contacts
+      << ", \"min_clearance_m\": " << jsonNum(r.min_clearance_m)
+      << ", \"standoff_m\": " << jsonNum(r.standoff_m) << ", \"reversals\": " << r.reversals
+      << ", \"reversals_any\": " << r.reversals_any << ", \"bounces\": " << r.bounces
+      << ", \"reached\": " << (r.reached ? "true" : "false") << ", \"reach_s\": " << jsonNum(r.reach_s)
+      << ", \"nominal_s\": " << jsonNum(r.nominal_s) << ", \"speed_mps\": " << jsonNum(r.speed_mps) << "}"
+      << (i + 1 < results.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  return o.str();
+}
+
+}  // namespace pav::safety

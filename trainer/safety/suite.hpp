@@ -1,0 +1,104 @@
+// The safety suite (`pavtrainer safety`, docs/safety.md): every encounter flown through the one runner under
+// each condition (assist off, the paper's field, the improved assist, optionally each improved change alone),
+// measured, and summarised per family and overall. Results are plain numbers that survive a text round trip
+// bit for bit, so --jobs workers and the parent give the same bytes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "recordings/session.hpp"
+#include "trainer/safety/encounters.hpp"
+
+namespace pav::safety {
+
+/// How an encounter is flown.
+struct Condition {
+  std::string name;  // "off", "paper", "improved", "improved:memory", ...
+  bool assist = true;
+  avoidance::AssistMode mode = avoidance::AssistMode::kPaper;
+  avoidance::ImprovedParams improved;
+};
+
+/// --mode paper | improved | both: "off" and the mode(s) named. ablation: also the improved mode with one
+/// change at a time (each alone on the paper's field). Throws std::invalid_argument for another mode.
+std::vector<Condition> conditions(const std::string& mode, bool ablation);
+
+/// The scenario of an encounter under a condition, with the --set overrides applied (ConfigError for a bad
+/// one).
+recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
+                                 const std::vector<std::string>& overrides);
+
+/// Flies the scenario (scenarioFor) with the careless pilot and the points sensor through runSession.
+recordings::Session fly(const Encounter& e, const recordings::Scenario& scenario);
+
+/// What the suite keeps of one flight.
+struct RunResult {
+  std::size_t index = 0;      // encounter
+  std::size_t condition = 0;  // index into the suite's conditions
+  int family = 0;
+  int collisions = 0;            // contact episodes with obstacles
+  int ground_contacts = 0;       // with the ground
+  double min_clearance_m = 0.0;  // hull to the nearest obstacle surface over the flight (NaN: none)
+  double standoff_m = 0.0;       // median clearance while stopped in the SOI (NaN: never stopped)
+  int reversals = 0;             // sign reversals of the capped force, x or y, beyond 5 % of F_max
+  int reversals_any = 0;         // the same at any size (metrics' force_sign_reversals, |F| > 1e-6)
+  int bounces = 0;               // local minima of clearance in the SOI beyond the first (metrics)
+  bool reached = false;          // the careless pilot's target (Task)
+  double reach_s = 0.0;          // when (NaN: not reached)
+  double nominal_s = 0.0;        // the straight path at speed
+  double speed_mps = 0.0;
+};
+
+/// The flight's numbers.
+RunResult measure(const Encounter& e, std::size_t condition, const recordings::Session& session);
+
+/// One result as a line of text (no newline) and back, every double as %.17g: exact.
+std::string resultLine(const RunResult& r);
+RunResult parseResultLine(const std::string& line);
+
+/// Runs encounters [first, first + count) under every condition, in index then condition order.
+std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
+                                const input::CarelessParams& careless, const std::vector<Condition>& conds,
+                                const std::vector<std::string>& overrides);
+
+/// A 95 % Wilson score interval for k successes in n trials.
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+};
+Interval wilson(std::size_t k, std::size_t n);
+
+/// Per family (and "all") and condition.
+struct Stats {
+  std::string family;
+  std::string condition;
+  std::size_t n = 0;
+  std::size_t collided = 0;  // encounters with at least one obstacle contact
+  double collision_rate = 0.0;
+  Interval collision_ci;
+  double contacts_mean = 0.0;       // obstacle contact episodes per encounter
+  double ground_mean = 0.0;         // ground contacts per encounter
+  double clearance_median_m = 0.0;  // of the closest approaches
+  double clearance_min_m = 0.0;     // the closest of all
+  double standoff_median_m = 0.0;   // of the encounters that stopped (NaN: none did)
+  double reversals_mean = 0.0;      // beyond 5 % of F_max
+  double reversals_any_mean = 0.0;
+  double bounces_mean = 0.0;
+  double reached_rate = 0.0;
+  double time_ratio_median = 0.0;  // reach time over the straight path's, of those that reached (NaN: none)
+};
+
+/// Results sorted by (index, condition) summarised: the families in order, then "all", each for every
+/// condition.
+std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::vector<Condition>& conds);
+
+/// The table `pavtrainer safety` prints.
+std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::uint64_t seed);
+/// Every Stats row as CSV (header line first), and the whole report as JSON (stats and per-run results).
+std::string csvText(const std::vector<Stats>& stats);
+std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResult>& results,
+                     const std::vector<Condition>& conds, std::size_t count, std::uint64_t seed);
+
+}  // namespace pav::safety
