@@ -128,6 +128,7 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
   const Eigen::Matrix3d R_BW = R_WB.transpose();
   const Eigen::Vector3d v_WB_B = R_BW * v_WB_W;
+  up_B_ = R_BW.col(2);
   if (!v_WB_B.allFinite() || !p_WB.allFinite()) {
     out.n_nonfinite = out.n_points;
     return out;  // no velocity, no judgement (as cloudField)
@@ -238,6 +239,17 @@ Correction ImprovedAssist::authority(const Correction& assist, double pilot_roll
   out.pitch += K.x() * dF.x();
   out.roll -= K.y() * dF.y();
   out.thrust += K.z() * dF.z();
+  if (params_.deflect.on) {
+    // Up along the surface: world up without its part along the nearest point's direction.
+    const Eigen::Vector3d& n = tick_.nearest_dir_B;
+    const Eigen::Vector3d up_t = up_B_ - up_B_.dot(n) * n;
+    if (up_t.norm() > 0.1) {  // not under or over a flat surface (then there is no way up along it)
+      // The removed push as an acceleration: its horizontal force units tilt K_x per unit, a tilt theta
+      // accelerates g tan(theta) ~ g theta, i.e. hover_thrust * theta as thrust.
+      const double accel_share = K.x() * tick_.authority * push;  // rad of tilt ~ g-fractions
+      out.thrust += hover_thrust_n_ * accel_share * up_t.normalized().dot(up_B_) / up_B_.norm();
+    }
+  }
   return out;
 }
 

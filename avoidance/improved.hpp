@@ -58,6 +58,11 @@ struct ImprovedParams {
   Switch damping;
   double damping_ratio = 1.0;  // of the linearised spring-vehicle loop: 1 = critical, no overshoot
   Switch authority;
+  // The push the authority rule removes is turned upward, along the surface (the component of world up square
+  // to the nearest point's direction), as thrust of the same acceleration: the way over an obstacle the
+  // paper's field finds (SS V, the climb over the cube), and no local minimum in front of a face where a
+  // sideways choice would flip with every point's noise. Needs authority.
+  Switch deflect;
 };
 
 namespace detail {
@@ -75,6 +80,7 @@ void visitImprovedParams(P& p, V& v) {
   v(ParamInfo{"damping", "", kAnyNumber, "true or false"}, p.damping);
   v(ParamInfo{"damping_ratio", "", Range{0.0, 10.0, true, false}}, p.damping_ratio);
   v(ParamInfo{"authority", "", kAnyNumber, "true or false"}, p.authority);
+  v(ParamInfo{"deflect", "", kAnyNumber, "true or false"}, p.deflect);
 }
 }  // namespace detail
 
@@ -120,8 +126,9 @@ class ImprovedAssist {
                     const Eigen::Vector3d& v_WB_W, double t_s);
 
   /// The authority rule on the converter's correction, given the pilot's command of this tick: returns the
-  /// correction plus minus alpha times the pilot's push toward the nearest point (in eq 14's units), so the
-  /// pilot plus the result pushes no further in. Unchanged when the switch is off or nothing is near.
+  /// correction minus alpha times the pilot's push toward the nearest point (in eq 14's units), so the
+  /// pilot plus the result pushes no further in; with deflect, that push's acceleration is given back along
+  /// the surface, upward. Unchanged when the switch is off or nothing is near.
   Correction authority(const Correction& assist, double pilot_roll, double pilot_pitch,
                        double pilot_thrust_n) const;
 
@@ -146,6 +153,7 @@ class ImprovedAssist {
   ConverterParams converter_;
   ImprovedParams params_;
   double hull_m_, hover_thrust_n_;
+  Eigen::Vector3d up_B_ = Eigen::Vector3d::UnitZ();  // world up in the body frame, this tick
   double cos_h_, sin_h_, cos_v_, sin_v_;
   double spring_, damper_;  // force units per m, per m/s
   std::vector<Cell> memory_;

@@ -49,6 +49,14 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
+# The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
+pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
+              LIBS pav_safety)
+target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_safety pavtrainer)
+if(CMAKE_COMPILER_IS_GNUCXX)  # command lines built with std::string +: GCC 12's false -Wrestrict (bug 105329)
+  set_source_files_properties(trainer/safety/safety_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -35,6 +36,7 @@ struct SafetyOptions {
   std::string mode = "both";
   bool ablation = false;
   std::string csv, json;
+  std::string record;  // a folder: every flight's session
   std::vector<std::string> overrides;
   std::string worker;  // FIRST:COUNT: a --jobs worker, result lines on stdout
 };
@@ -57,6 +59,7 @@ std::vector<std::string> workerArgs(const SafetyOptions& o, std::size_t first, s
                                 "--mode",     o.mode,
                                 "--worker",   std::to_string(first) + ":" + std::to_string(count)};
   if (o.ablation) a.push_back("--ablation");
+  if (!o.record.empty()) a.insert(a.end(), {"--record", o.record});
   for (const auto& s : o.overrides) a.insert(a.end(), {"--set", s});
   return a;
 }
@@ -152,15 +155,17 @@ int safety(SafetyOptions o) {
       throw ConfigError("(command line)", "--worker", o.worker, "must be FIRST:COUNT");
     const auto first = parseU64("--worker", o.worker.substr(0, colon));
     const auto count = parseU64("--worker", o.worker.substr(colon + 1));
-    for (const auto& r : safety::runRange(seed, first, count, spec.careless, conds, o.overrides))
+    for (const auto& r : safety::runRange(seed, first, count, spec.careless, conds, o.overrides, o.record))
       std::printf("%s\n", safety::resultLine(r).c_str());
     return 0;
   }
+  if (!o.record.empty() && !std::filesystem::is_directory(o.record))
+    throw ConfigError("(command line)", "--record", o.record, "must be an existing folder");
   checkFiles({}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
                   {"--json", o.json, recordings::OutputKind::kDerived}});
   std::vector<safety::RunResult> results;
   if (o.jobs == 1) {
-    results = safety::runRange(seed, 0, o.count, spec.careless, conds, o.overrides);
+    results = safety::runRange(seed, 0, o.count, spec.careless, conds, o.overrides, o.record);
   } else {
     for (const auto& line : runWorkers(o)) results.push_back(safety::parseResultLine(line));
     std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
@@ -191,6 +196,7 @@ Command addSafetyCommand(CLI::App& app) {
   c->add_flag("--ablation", o->ablation, "also the improved mode with each change alone");
   c->add_option("--csv", o->csv, "per family and condition, as CSV");
   c->add_option("--json", o->json, "the statistics and every flight's numbers, as JSON");
+  c->add_option("--record", o->record, "an existing folder: every flight's session, NAME-CONDITION.json");
   c->add_option("--set", o->overrides, "scenario override for every encounter (assist.standoff_m=0.8, ...)");
   c->add_option("--worker", o->worker, "internal: run encounters FIRST:COUNT, print result lines")->group("");
   return {c, [o] { return safety(*o); }};

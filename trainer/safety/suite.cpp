@@ -74,7 +74,8 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation) {
     using P = avoidance::ImprovedParams;
     const std::vector<std::pair<const char*, avoidance::Switch P::*>> changes = {
         {"memory", &P::memory},     {"level_fov", &P::level_fov}, {"no_dilution", &P::no_dilution},
-        {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority}};
+        {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority},
+        {"deflect", &P::deflect}};
     for (const auto& [name, member] : changes) {
       std::string label = "only:";
       label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)
@@ -82,6 +83,8 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation) {
       for (const auto& [other, m] : changes) (c.improved.*m).on = m == member;
       // Damping acts on the stand-off spring: alone it is the spring with the damper.
       if (member == &P::damping) c.improved.standoff.on = true;
+      // Deflection turns what the authority rule removes: alone it is both.
+      if (member == &P::deflect) c.improved.authority.on = true;
       out.push_back(c);
     }
   }
@@ -162,13 +165,20 @@ RunResult parseResultLine(const std::string& line) {
 
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
-                                const std::vector<std::string>& overrides) {
+                                const std::vector<std::string>& overrides, const std::string& record_dir) {
   std::vector<RunResult> out;
   out.reserve(count * conds.size());
   for (std::size_t i = first; i < first + count; ++i) {
     const Encounter e = makeEncounter(seed, i, careless);
-    for (std::size_t c = 0; c < conds.size(); ++c)
-      out.push_back(measure(e, c, fly(e, scenarioFor(e, conds[c], overrides))));
+    for (std::size_t c = 0; c < conds.size(); ++c) {
+      const auto session = fly(e, scenarioFor(e, conds[c], overrides));
+      out.push_back(measure(e, c, session));
+      if (!record_dir.empty()) {
+        std::string name = conds[c].name;
+        std::replace(name.begin(), name.end(), ':', '-');
+        recordings::writeSession(session, record_dir + "/" + e.scenario.name + "-" + name + ".json");
+      }
+    }
   }
   return out;
 }

@@ -59,10 +59,12 @@ RunResult measure(const Encounter& e, std::size_t condition, const recordings::S
 std::string resultLine(const RunResult& r);
 RunResult parseResultLine(const std::string& line);
 
-/// Runs encounters [first, first + count) under every condition, in index then condition order.
+/// Runs encounters [first, first + count) under every condition, in index then condition order. record_dir
+/// not empty: every flight's session is also written there as NAME-CONDITION.json (replayable).
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
-                                const std::vector<std::string>& overrides);
+                                const std::vector<std::string>& overrides,
+                                const std::string& record_dir = "");
 
 /// A 95 % Wilson score interval for k successes in n trials.
 struct Interval {

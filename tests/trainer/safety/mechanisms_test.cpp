@@ -1,0 +1,208 @@
+// The two ways the paper's field lets a careless pilot hit (issue 16), as regression tests: the paper's mode
+// reproduces the contact for the stated reason, the improved mode keeps clearance.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "avoidance/field.hpp"
+#include "input/cruise_pilot.hpp"
+#include "input/guidance.hpp"
+#include "recordings/pilot_script.hpp"
+#include "trainer/safety/suite.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace {
+
+using namespace pav;
+
+constexpr double kDeg = M_PI / 180.0;
+
+safety::Encounter handMade(const Eigen::Vector3d& start, const Eigen::Vector3d& target, double speed,
+                           const recordings::ObstacleSpec& obstacle, double duration_s) {
+  safety::Encounter e;
+  e.scenario.name = "mechanism";
+  e.scenario.sensor.type = recordings::SensorSpec::Type::kPoints;
+  e.scenario.obstacles = {obstacle};
+  e.scenario.initial_position_W = start;
+  Eigen::Vector3d dir = target - start;
+  dir.z() = 0.0;
+  e.scenario.initial_velocity_W = speed * dir.normalized();
+  e.scenario.duration_s = duration_s;
+  e.pilot = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless;
+  e.pilot.target_W = target;
+  e.pilot.speed_mps = speed;
+  e.speed_mps = speed;
+  e.nominal_s = (target - start).norm() / speed;
+  return e;
+}
+
+recordings::ObstacleSpec block(const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
+  recordings::ObstacleSpec o;
+  o.center_W = center;
+  o.size_m = size;
+  o.sampling = recordings::ObstacleSpec::Sampling::kSurface;
+  o.n_points =
+      static_cast<int>(21.0 * 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z()));
+  return o;
+}
+
+const recordings::Frame* frameAt(const recordings::Session& s, std::int64_t tick) {
+  const recordings::Frame* best = nullptr;
+  for (const auto& f : s.frames)
+    if (f.tick <= tick) best = &f;
+  return best;
+}
+
+std::int64_t firstCollision(const recordings::Session& s) {
+  for (const auto& e : s.events)
+    if (e.type == recordings::events::kCollision) return e.tick;
+  return -1;
+}
+
+// The frustum of eq 4 (98 x 72.56 deg about +x_B) by bearings, computed here with atan2: the oracle.
+bool inFrustum(const Eigen::Vector3d& p_B) {
+  return p_B.x() > 0 && std::abs(std::atan2(p_B.y(), p_B.x())) <= 49.0 * kDeg &&
+         std::abs(std::atan2(p_B.z(), p_B.x())) <= 36.28 * kDeg;
+}
+
+safety::Condition paper() {
+  return safety::conditions("paper", false)[1];
+}
+safety::Condition improved() {
+  return safety::conditions("improved", false)[1];
+}
+
+// A pilot who flies over a block at 3 m, stops just short of its far edge and steers back down to 1 m: the
+// block was in view on the way in and is straight below now, out of the camera's vertical FOV.
+class DescendingPilot final : public input::Pilot {
+ public:
+  DescendingPilot(double x_stop, const vehicle::VehicleModel& m) : x_stop_(x_stop), model_(m) {}
+  input::PilotSample sample(std::int64_t, double, const vehicle::VehicleState& s) override {
+    descending_ = descending_ || s.p_WB.x() >= x_stop_;
+    const Eigen::Vector3d v_ref = descending_ ? Eigen::Vector3d(0.8 * (x_stop_ - s.p_WB.x()), 0.0, -0.8)
+                                              : Eigen::Vector3d(2.0, 0.0, 1.0 * (3.0 - s.p_WB.z()));
+    input::VelocityLoop loop;
+    input::PilotSample out;
+    out.command = input::velocityCommand(model_, s, v_ref, 0.0, loop);
+    out.raw = input::normalised(out.command, model_.limits);
+    return out;
+  }
+  input::PilotInfo info() const override { return {"test-descending", "", "", ""}; }
+
+ private:
+  double x_stop_;
+  vehicle::VehicleModel model_;
+  bool descending_ = false;
+};
+
+recordings::Session flyDescent(const safety::Condition& c, const recordings::Scenario& base) {
+  recordings::Scenario sc = base;
+  sc.assist = c.assist;
+  sc.assist_mode = c.mode;
+  sc.improved = c.improved;
+  const auto world = trainer::buildWorld(sc);
+  const auto sensor = trainer::makeSensor(sc, world);
+  DescendingPilot pilot(13.2, sc.vehicle);
+  return trainer::runSession(sc, world, pilot, *sensor);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "mechanism (a): descending onto a block that left the FOV after passing over it; the improved mode "
+    "keeps clearance",
+    "[functional]") {
+  const double top = 2.0;
+  recordings::Scenario sc;
+  sc.name = "mechanism-a";
+  sc.duration_s = 14.0;
+  sc.initial_position_W = {0, 0, 3.0};
+  sc.initial_velocity_W = {2.0, 0, 0};
+  sc.obstacles = {block({12, 0, 0.5 * top}, {4, 3, top})};  // x in [10, 14]
+  const auto p = flyDescent(paper(), sc);
+  const std::int64_t hit = firstCollision(p);
+  REQUIRE(hit >= 0);
+  const auto* f = frameAt(p, hit);
+  REQUIRE(f);
+  // It landed on the roof: over the footprint, at the roof's height.
+  CHECK(f->p_WB.x() > 10.0);
+  CHECK(f->p_WB.x() < 14.0);
+  CHECK(f->p_WB.z() > top);
+  CHECK(f->p_WB.z() < top + 0.5);
+  // The roof was in view on the way in, and in the last second before the contact no point of it within
+  // 1.5 m was inside the camera's view (the frustum of eq 4, by bearings).
+  const auto world = trainer::buildWorld(p.scenario);
+  int near_points = 0, seen = 0, seen_early = 0;
+  for (const auto& g : p.frames) {
+    const Eigen::Quaterniond q = vehicle::fromEulerRpy(g.rpy_rad.x(), g.rpy_rad.y(), g.rpy_rad.z());
+    for (const auto& pw : world.points_W) {
+      const Eigen::Vector3d p_B = q.conjugate() * (pw - g.p_WB);
+      if (g.t_s < 2.0) seen_early += inFrustum(p_B) && p_B.norm() < 8.0;
+      if (g.tick < hit - 1000 || g.tick > hit || p_B.norm() > 1.5) continue;
+      ++near_points;
+      seen += inFrustum(p_B);
+    }
+  }
+  CHECK(seen_early > 100);
+  CHECK(near_points > 50);
+  CHECK(seen == 0);
+
+  const auto i = flyDescent(improved(), sc);
+  CHECK(i.summary.collisions == 0);
+  CHECK(*i.summary.min_clearance_m > 0.2);
+  // The memory is what carried the roof: remembered points entered the field over it.
+  double most_remembered = 0;
+  for (const auto& g : i.frames)
+    for (const auto& x : g.extra)
+      if (x.name == "assist.n_memory" && x.value) most_remembered = std::max(most_remembered, *x.value);
+  CHECK(most_remembered > 20);
+  // Memory alone (on the paper's field) is enough for this one.
+  const auto all = safety::conditions("paper", true);
+  const auto m = std::find_if(all.begin(), all.end(), [](const auto& c) { return c.name == "only:memory"; });
+  REQUIRE(m != all.end());
+  CHECK(flyDescent(*m, sc).summary.collisions == 0);
+}
+
+TEST_CASE(
+    "mechanism (b): slow sideways creep into a face under eq 13's dilution; the improved mode keeps "
+    "clearance",
+    "[functional]") {
+  // A wide wall met at 55 deg from its normal, 3 m/s: the field stops the approach along the normal, the
+  // pilot keeps pushing, the vehicle slides along the face.
+  const double phi = 55.0 * kDeg;
+  const Eigen::Vector3d aim(11.5, 0, 1.5), dir(std::cos(phi), std::sin(phi), 0);
+  const auto e =
+      handMade(aim - 11.5 / std::cos(phi) * dir, aim + 12.0 * dir, 3.0, block({12, 0, 2}, {1, 8, 4}), 30.0);
+  const auto p = safety::fly(e, safety::scenarioFor(e, paper(), {}));
+  const auto world = trainer::buildWorld(p.scenario);
+  // A soft contact: slow, not into the face (its normal is -x), and most of U pushing nothing (v_vo <= 0):
+  // eq 13 divides the few points that push by all of them.
+  int soft_diluted = 0;
+  for (const auto& ev : p.events) {
+    if (ev.type != recordings::events::kCollision) continue;
+    const auto* f = frameAt(p, ev.tick);
+    REQUIRE(f);
+    const Eigen::Quaterniond q = vehicle::fromEulerRpy(f->rpy_rad.x(), f->rpy_rad.y(), f->rpy_rad.z());
+    const Eigen::Vector3d v_B = q.conjugate() * f->v_WB_W;
+    int in_set = 0, pushing = 0;
+    for (const auto& pw : world.points_W) {
+      const auto pf = avoidance::pointField(p.scenario.field, q.conjugate() * (pw - f->p_WB), v_B);
+      in_set += pf.in_set;
+      pushing += pf.in_set && pf.v_vo_mps > 0.0;
+    }
+    const bool soft = f->v_WB_W.norm() < 0.5 && f->v_WB_W.x() < 0.3;
+    UNSCOPED_INFO("contact at t " << ev.t_s << ": speed " << f->v_WB_W.norm() << ", U " << in_set
+                                  << ", pushing " << pushing);
+    soft_diluted += soft && in_set > 20 && pushing < in_set / 2;
+  }
+  CHECK(soft_diluted >= 1);
+  CHECK(p.summary.collisions >= 2);  // and again: many soft contacts
+
+  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+  CHECK(i.summary.collisions == 0);
+  CHECK(*i.summary.min_clearance_m > 0.2);
+}
