@@ -215,6 +215,15 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   tick_.standoff_force_B =
       n_spring > 0 ? Eigen::Vector3d(spring_sum / static_cast<double>(n_spring)) : Eigen::Vector3d::Zero();
   out.force_total_B = dyn + tick_.standoff_force_B;
+  if (params_.slew.on) {
+    const Eigen::Vector3d capped = out.force_total_B.cwiseMax(-converter_.f_max).cwiseMin(converter_.f_max);
+    const double dt = started_ ? std::max(t_s - t_last_, 0.0) : 0.0;
+    const Eigen::Vector3d step = converter_.f_max * (dt / params_.slew_s);
+    slewed_ += (capped - slewed_).cwiseMax(-step).cwiseMin(step);
+    out.force_total_B = slewed_;
+  }
+  t_last_ = t_s;
+  started_ = true;
   if (params_.authority.on && std::isfinite(tick_.nearest_m)) {
     // Full authority at the stand-off, none beyond it plus the braking distance of the approach (at least
     // the spring's length, so a hover near a face is not a cliff edge).

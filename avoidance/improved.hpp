@@ -63,6 +63,11 @@ struct ImprovedParams {
   // paper's field finds (SS V, the climb over the cube), and no local minimum in front of a face where a
   // sideways choice would flip with every point's noise. Needs authority.
   Switch deflect;
+  Switch slew;
+  // The force's rate limit: from 0 to F_max in no less than this [s], per axis (after the F_max cap). The
+  // tilt loop needs 0.27 s to reach 90 % of a step (docs/vehicle.md): a force that turns faster only shakes
+  // the vehicle (ping-pong) without moving it anywhere else.
+  double slew_s = 0.27;
 };
 
 namespace detail {
@@ -81,6 +86,8 @@ void visitImprovedParams(P& p, V& v) {
   v(ParamInfo{"damping_ratio", "", Range{0.0, 10.0, true, false}}, p.damping_ratio);
   v(ParamInfo{"authority", "", kAnyNumber, "true or false"}, p.authority);
   v(ParamInfo{"deflect", "", kAnyNumber, "true or false"}, p.deflect);
+  v(ParamInfo{"slew", "", kAnyNumber, "true or false"}, p.slew);
+  v(ParamInfo{"slew_s", "s", Range{0.0, 10.0, true, false}}, p.slew_s);
 }
 }  // namespace detail
 
@@ -155,7 +162,10 @@ class ImprovedAssist {
   double hull_m_, hover_thrust_n_;
   Eigen::Vector3d up_B_ = Eigen::Vector3d::UnitZ();  // world up in the body frame, this tick
   double cos_h_, sin_h_, cos_v_, sin_v_;
-  double spring_, damper_;  // force units per m, per m/s
+  double spring_, damper_;                            // force units per m, per m/s
+  Eigen::Vector3d slewed_ = Eigen::Vector3d::Zero();  // the rate-limited force of the last tick
+  double t_last_ = 0.0;
+  bool started_ = false;
   std::vector<Cell> memory_;
   std::vector<std::int32_t> index_;  // open addressing: slot -> memory_ index, -1 empty
   std::size_t mask_ = 0;
