@@ -16,6 +16,10 @@ std::vector<Comparison>& comparisons() {
       {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
       // The 10 000-building tick within 2x of the 100-building one.
       {"sim/city_points", "sim/street_points", "ticks", 0.0, 0.5},
+      // The safety suite: the improved assist's encounters against the paper's (/1 vs /0), and one control
+      // tick of the improved assist (sensor read included) against the paper's field on the same cloud.
+      {"safety/encounters/1", "safety/encounters/0", "enc", 0.0},
+      {"assist/tick_improved", "assist/tick_paper", "ticks", 0.0},
   };
   return list;
 }

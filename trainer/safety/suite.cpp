@@ -73,9 +73,10 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation) {
     // Each change alone, on the paper's field.
     using P = avoidance::ImprovedParams;
     const std::vector<std::pair<const char*, avoidance::Switch P::*>> changes = {
-        {"memory", &P::memory},     {"level_fov", &P::level_fov}, {"no_dilution", &P::no_dilution},
-        {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority},
-        {"deflect", &P::deflect}};
+        {"memory", &P::memory},           {"level_fov", &P::level_fov},
+        {"no_dilution", &P::no_dilution}, {"standoff", &P::standoff},
+        {"damping", &P::damping},         {"authority", &P::authority},
+        {"deflect", &P::deflect},         {"slew", &P::slew}};
     for (const auto& [name, member] : changes) {
       std::string label = "only:";
       label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)
