@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string_view>
@@ -32,7 +33,7 @@ constexpr MetricDef kMetrics[] = {
     {"stick_reversal_rate", "1/s",
      [](const Metrics& m) { return std::optional<double>(m.stick_reversal_rate_hz); }},
     {"assist_share", "fraction", [](const Metrics& m) { return std::optional<double>(m.assist_share); }},
-    {"disagreement", "fraction", [](const Metrics& m) { return std::optional<double>(m.disagreement); }},
+    {"disagreement", "fraction", [](const Metrics& m) { return m.disagreement; }},
     {"force_sign_reversals", "count", [](const Metrics& m) { return fromInt(m.force_sign_reversals); }},
     {"bounces", "count", [](const Metrics& m) { return fromInt(m.bounces); }},
     {"standoff", "m", [](const Metrics& m) { return m.standoff_m; }},
@@ -115,8 +116,8 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     out += buf;
   }
   for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, " %22s",
-                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 22).c_str());
+    std::snprintf(buf, sizeof buf, " %30s",
+                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 30).c_str());
     out += buf;
   }
   out += "\n";
@@ -133,14 +134,16 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
       out += buf;
     }
     for (const auto& st : stats) {
-      char ms[64] = "n/a";
-      if (st.mean[k]) {
-        if (st.sd[k])
-          std::snprintf(ms, sizeof ms, "%.4g +- %.3g", *st.mean[k], *st.sd[k]);
-        else
-          std::snprintf(ms, sizeof ms, "%.4g", *st.mean[k]);
-      }
-      std::snprintf(buf, sizeof buf, " %22s", ms);
+      // Every mean says over how many of the condition's sessions the metric was defined.
+      char ms[80];
+      if (st.mean[k] && st.sd[k])
+        std::snprintf(ms, sizeof ms, "%.4g +- %.3g (n=%zu/%zu)", *st.mean[k], *st.sd[k], st.n_defined[k],
+                      st.n_sessions);
+      else if (st.mean[k])
+        std::snprintf(ms, sizeof ms, "%.4g (n=%zu/%zu)", *st.mean[k], st.n_defined[k], st.n_sessions);
+      else
+        std::snprintf(ms, sizeof ms, "n/a (n=0/%zu)", st.n_sessions);
+      std::snprintf(buf, sizeof buf, " %30s", ms);
       out += buf;
     }
     out += "\n";
@@ -154,8 +157,10 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
     out += buf;
   }
   for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, "condition %s: %zu sessions (mean +- sd, sd over n-1)\n",
-                  st.condition.empty() ? "(none)" : st.condition.c_str(), st.n_sessions);
+    std::snprintf(
+        buf, sizeof buf,
+        "condition %s: %zu sessions (mean +- sd, sd over n-1; n=k/N: defined in k of the N sessions)\n",
+        st.condition.empty() ? "(none)" : st.condition.c_str(), st.n_sessions);
     out += buf;
   }
   return out;
@@ -373,30 +378,47 @@ class CsvRow {
 
 }  // namespace
 
-std::string framesCsv(const Session& s) {
-  // Rows: a strictly increasing time column (PlotJuggler, pandas indexes).
-  std::vector<const Frame*> rows;
-  double last_t = -std::numeric_limits<double>::infinity();
-  for (const auto& f : s.frames) {
-    if (!(f.t_s > last_t)) continue;
-    last_t = f.t_s;
-    rows.push_back(&f);
-  }
-  CsvLayout layout;
-  CsvScan scan(layout);
-  for (const Frame* f : rows) visitFields(*f, scan);
+struct FramesCsv::Layout : CsvLayout {};
 
-  CsvHeader header(layout);
+FramesCsv::FramesCsv()
+    : layout_(std::make_unique<Layout>()),
+      scan_t_(-std::numeric_limits<double>::infinity()),
+      row_t_(-std::numeric_limits<double>::infinity()) {}
+
+FramesCsv::~FramesCsv() = default;
+
+void FramesCsv::scan(const Frame& f) {
+  // Rows: a strictly increasing time column (PlotJuggler, pandas indexes).
+  if (!(f.t_s > scan_t_)) return;
+  scan_t_ = f.t_s;
+  CsvScan scan(*layout_);
+  visitFields(f, scan);
+}
+
+std::string FramesCsv::header() const {
+  CsvHeader header(*layout_);
   visitTimeFirst(Frame{}, header);
   std::string out;
   for (std::size_t k = 0; k < header.columns.size(); ++k) out.append(k ? "," : "").append(header.columns[k]);
   out += '\n';
-  out.reserve(out.size() + rows.size() * 420);
-  for (const Frame* f : rows) {
-    CsvRow row(layout, out);
-    visitTimeFirst(*f, row);
-    row.endRow();
-  }
+  return out;
+}
+
+bool FramesCsv::row(const Frame& f, std::string& out) {
+  if (!(f.t_s > row_t_)) return false;
+  row_t_ = f.t_s;
+  CsvRow row(*layout_, out);
+  visitTimeFirst(f, row);
+  row.endRow();
+  return true;
+}
+
+std::string framesCsv(const Session& s) {
+  FramesCsv csv;
+  for (const auto& f : s.frames) csv.scan(f);
+  std::string out = csv.header();
+  out.reserve(out.size() + s.frames.size() * 420);
+  for (const auto& f : s.frames) csv.row(f, out);
   return out;
 }
 

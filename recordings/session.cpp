@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "recordings/atomic_file.hpp"
 #include "recordings/frame_fields.hpp"
@@ -152,6 +153,17 @@ class FieldTexts {
   }
 };
 
+json participantJson(const std::optional<input::OperatorParams>& p) {
+  if (!p) return nullptr;
+  return {{"id", p->id},
+          {"reaction_delay", p->reaction_delay_s},
+          {"neuromuscular_lag", p->neuromuscular_lag_s},
+          {"gain", p->gain},
+          {"remnant", p->remnant_std},
+          {"remnant_lag", p->remnant_lag_s},
+          {"seed", p->seed}};
+}
+
 json metricsJson(const Metrics& m) {
   return {{"min_separation", optionalJson(m.min_separation_m)},
           {"min_ttc", optionalJson(m.min_ttc_s)},
@@ -161,7 +173,7 @@ json metricsJson(const Metrics& m) {
           {"stick_rms_pitch", m.stick_rms_pitch},
           {"stick_reversal_rate", m.stick_reversal_rate_hz},
           {"assist_share", m.assist_share},
-          {"disagreement", m.disagreement},
+          {"disagreement", optionalJson(m.disagreement)},
           {"force_sign_reversals", m.force_sign_reversals},
           {"bounces", m.bounces},
           {"standoff", optionalJson(m.standoff_m)},
@@ -175,11 +187,15 @@ json summaryJson(const Summary& s) {
     stop = {{"t", s.stop->t_s},
             {"speed", s.stop->speed_mps},
             {"stopped", s.stop->stopped},
+            {"in_contact", s.stop->in_contact},
             {"position", vec3Json(s.stop->p_WB)},
             {"clearance", s.stop->clearance_m},
             {"closest_point", s.stop->closest_point_m}};
   }
   return {{"status", s.status},
+          {"outcome", s.outcome},
+          {"max_impact_speed", optionalJson(s.max_impact_speed_mps)},
+          {"in_contact_at_end", s.in_contact_at_end},
           {"duration", s.duration_s},
           {"min_clearance", optionalJson(s.min_clearance_m)},
           {"min_closest_point", optionalJson(s.min_closest_point_m)},
@@ -208,11 +224,23 @@ nlohmann::json headerJson(const Session& s) {
           {"scenario_path", s.scenario_path},
           {"replay_of", s.replay_of},
           {"overrides", s.overrides},
+          {"what_if", s.what_if},
           {"sensor", s.sensor},
           {"pilot", s.pilot},
           {"input_device",
            {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
           {"seed", s.scenario.seed},
+          // The world's points come from the scenario's seed (as they always have); each simulated
+          // participant has its own (input::participantSeed), so a repeat with new noise can keep the world.
+          {"seeds",
+           {{"world", s.scenario.seed},
+            {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
+          {"assist", s.scenario.assist},
+          {"haptics", s.haptics},
+          {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
+                                                       : json{{"path", s.pilot_script_path},
+                                                              {"content", json::parse(s.pilot_script_json)}}},
+          {"participant_model", participantJson(s.participant_model)},
           {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
           {"scenario", json::parse(scenarioJson(s.scenario))}};
 }
@@ -224,25 +252,90 @@ std::string frameLine(const Frame& f) {
 }
 
 std::string eventLine(const Event& e) {
-  return json{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}}.dump();
+  json j{{"tick", e.tick}, {"t", e.t_s}, {"type", e.type}, {"detail", e.detail}};
+  if (e.impact) {
+    const Impact& i = *e.impact;
+    j["impact"] = {{"obstacle", i.obstacle_id ? json(*i.obstacle_id) : json(nullptr)},
+                   {"speed", i.speed_mps},
+                   {"point", vec3Json(i.p_W)},
+                   {"normal", vec3Json(i.n_W)}};
+  }
+  return j.dump();
 }
 
 }  // namespace detail
 
+namespace {
+
+// The pieces of a session file, shared by sessionJson and SessionWriter so both give the same bytes. One
+// frame and one event per line: the file stays greppable and diffable.
+std::string headText(const Session& s) {
+  return "{\n\"header\": " + detail::headerJson(s).dump(1) + ",\n\"frames\": [";
+}
+const char* separator(std::size_t index) {
+  return index ? ",\n" : "\n";
+}
+constexpr const char* kFramesToEvents = "\n],\n\"events\": [";
+std::string tailText(const Summary& summary) {
+  return "\n],\n\"summary\": " + summaryJson(summary).dump(1) + "\n}\n";
+}
+
+}  // namespace
+
 std::string sessionJson(const Session& s) {
-  const json header = detail::headerJson(s);
-  // One frame and one event per line: the file stays greppable and diffable.
-  std::string out = "{\n\"header\": " + header.dump(1) + ",\n\"frames\": [";
+  std::string out = headText(s);
   out.reserve(out.size() + 1024 * s.frames.size());  // ~940 bytes a frame: one allocation
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    out += i ? ",\n" : "\n";
+    out += separator(i);
     appendFrame(out, s.frames[i]);
   }
-  out += "\n],\n\"events\": [";
-  for (std::size_t i = 0; i < s.events.size(); ++i)
-    out += (i ? ",\n" : "\n") + detail::eventLine(s.events[i]);
-  out += "\n],\n\"summary\": " + summaryJson(s.summary).dump(1) + "\n}\n";
+  out += kFramesToEvents;
+  for (std::size_t i = 0; i < s.events.size(); ++i) out += separator(i) + detail::eventLine(s.events[i]);
+  out += tailText(s.summary);
   return out;
+}
+
+SessionWriter::SessionWriter(const std::string& path, const Session& header)
+    : file_(std::make_unique<AtomicFileWriter>(path)), buffer_(headText(header)) {}
+
+SessionWriter::~SessionWriter() = default;  // file_ removes its temporary file unless committed
+
+void SessionWriter::maybeFlush() {
+  // Written in blocks of about 1 MiB: few system calls, and memory that does not grow with the session.
+  if (buffer_.size() < (1u << 20)) return;
+  file_->write(buffer_);
+  buffer_.clear();
+}
+
+void SessionWriter::frame(const Frame& f) {
+  if (in_events_) throw std::logic_error(file_->path() + ": a frame after the events");
+  buffer_ += separator(frames_++);
+  appendFrame(buffer_, f);
+  maybeFlush();
+}
+
+void SessionWriter::frameText(std::string_view text) {
+  if (in_events_) throw std::logic_error(file_->path() + ": a frame after the events");
+  buffer_ += separator(frames_++);
+  buffer_ += text;
+  maybeFlush();
+}
+
+void SessionWriter::event(const Event& e) {
+  if (!in_events_) buffer_ += kFramesToEvents;
+  in_events_ = true;
+  buffer_ += separator(events_++);
+  buffer_ += detail::eventLine(e);
+  maybeFlush();
+}
+
+void SessionWriter::finish(const Summary& summary) {
+  if (!in_events_) buffer_ += kFramesToEvents;
+  in_events_ = true;
+  buffer_ += tailText(summary);
+  file_->write(buffer_);
+  buffer_.clear();
+  file_->commit();
 }
 
 std::string frameText(const Frame& f) {
@@ -264,6 +357,42 @@ std::string frameDifference(const Frame& a, const Frame& b) {
   return {};
 }
 
+std::string eventTypeProblem(std::string_view type) {
+  static constexpr std::string_view kRunner[] = {events::kSoiEnter,
+                                                 events::kSoiExit,
+                                                 events::kCloudNonfinite,
+                                                 events::kCloudFinite,
+                                                 events::kSensorStale,
+                                                 events::kSensorFresh,
+                                                 events::kFault,
+                                                 events::kPilotDisconnect,
+                                                 events::kPilotConnect,
+                                                 events::kCollision,
+                                                 events::kGroundContact,
+                                                 "assist_on",
+                                                 "assist_off",
+                                                 "gate"};
+  static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",    "ground",
+                                                      "assist", "fault", "gate",   "collision"};
+  if (std::find(std::begin(kRunner), std::end(kRunner), type) != std::end(kRunner)) return {};
+  const auto rule = [] {
+    return std::string(
+        "is not an event type: one of the runner's (soi_enter, soi_exit, collision, ground_contact, "
+        "cloud_nonfinite, cloud_finite, pilot_disconnect, pilot_connect, sensor_stale, sensor_fresh, fault) "
+        "or a component's own <component>_<what> (docs/session-format.md)");
+  };
+  const auto underscore = type.find('_');
+  if (underscore == std::string_view::npos || underscore == 0 || underscore + 1 == type.size()) return rule();
+  for (char c : type) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return rule();
+  }
+  if (type[0] < 'a' || type[0] > 'z') return rule();
+  const std::string_view word = type.substr(0, underscore);
+  if (std::find(std::begin(kRunnerWords), std::end(kRunnerWords), word) != std::end(kRunnerWords))
+    return rule();
+  return {};
+}
+
 bool validExtraName(std::string_view name) {
   if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
   for (char c : name) {
@@ -273,7 +402,10 @@ bool validExtraName(std::string_view name) {
 }
 
 void writeSession(const Session& session, const std::string& path) {
-  writeFileAtomically(path, sessionJson(session));
+  SessionWriter out(path, session);  // in pieces: no second copy of the frames as one string
+  for (const auto& f : session.frames) out.frame(f);
+  for (const auto& e : session.events) out.event(e);
+  out.finish(session.summary);
 }
 
 }  // namespace pav::recordings

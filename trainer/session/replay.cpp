@@ -21,6 +21,25 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
       input::ReplaySource::kCommand);
 }
 
+Drift maxDrift(const recordings::Session& recorded, const recordings::Session& reflown) {
+  Drift d;
+  const auto& a = recorded.frames;
+  const auto& b = reflown.frames;
+  // Both record every control tick from 0: walk them side by side by tick (a what-if may end earlier).
+  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i].tick < b[j].tick) {
+      ++i;
+    } else if (b[j].tick < a[i].tick) {
+      ++j;
+    } else {
+      const double dist = (a[i].p_WB - b[j].p_WB).norm();
+      if (dist > d.distance_m) d.distance_m = dist, d.t_s = a[i].t_s;
+      ++d.frames, ++i, ++j;
+    }
+  }
+  return d;
+}
+
 ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
   recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
@@ -41,7 +60,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
     out.session = runExperiment(scenario, world, *sensor);
   } else {
     const auto pilot = replayPilotFor(recorded);
-    out.session = runSession(scenario, world, *pilot, *sensor);
+    // A session that --end-on-collision ended ("crashed") is re-flown the same way: to its first impact.
+    out.session = runSession(scenario, world, *pilot, *sensor, {}, recorded.summary.status == "crashed");
   }
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;
