@@ -19,6 +19,10 @@ std::vector<Comparison>& comparisons() {
       // Issue 11: the haptic cue's stage (potential and ttc pass, law, packet) against the field on the same
       // tick.
       {"haptics/cue_tick", "haptics/field_tick", "ticks", 0.0},
+      // The safety suite: the improved assist's encounters against the paper's (/1 vs /0), and one control
+      // tick of the improved assist (sensor read included) against the paper's field on the same cloud.
+      {"safety/encounters/1", "safety/encounters/0", "enc", 0.0},
+      {"assist/tick_improved", "assist/tick_paper", "ticks", 0.0},
   };
   return list;
 }
