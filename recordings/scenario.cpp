@@ -8,6 +8,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/sensor_json.hpp"
+#include "recordings/urban_json.hpp"
 
 namespace pav::recordings {
 
@@ -170,6 +171,7 @@ void validate(const Scenario& s) {
   validateSensor(s.sensor, s.physics_hz);
   fraction("scene.sky_grey", s.scene.sky_grey);
   number("scene.texture_tile", s.scene.texture_tile_m, ">0");
+  detail::validateUrban(s);
 }
 
 namespace detail {
@@ -237,6 +239,27 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     detail::readScene(scene, s.scene);
     scene.finish();
   }
+  // The urban sections (issue 12): recordings/urban_json.cpp.
+  if (r.has("city")) {
+    auto c = r.child("city");
+    detail::readCity(c, s.city);
+    c.finish();
+  }
+  if (r.has("wind")) {
+    auto w = r.child("wind");
+    detail::readWind(w, s.wind);
+    w.finish();
+  }
+  if (r.has("airspace")) {
+    auto a = r.child("airspace");
+    detail::readAirspace(a, s.airspace);
+    a.finish();
+  }
+  if (r.has("traffic")) {
+    auto t = r.child("traffic");
+    detail::readTraffic(t, s.traffic);
+    t.finish();
+  }
   r.finish();
   // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
   // code.
@@ -301,18 +324,23 @@ std::string scenarioJson(const Scenario& s) {
   nlohmann::json vehicle = detail::vehicleJson(s.vehicle);
   vehicle["initial_position"] = detail::vec3Json(s.initial_position_W);
   vehicle["initial_velocity"] = detail::vec3Json(s.initial_velocity_W);
-  const nlohmann::json j = {{"name", s.name},
-                            {"description", s.description},
-                            {"seed", s.seed},
-                            {"duration", s.duration_s},
-                            {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
-                            {"vehicle", vehicle},
-                            {"field", detail::fieldJson(s.field, s.converter)},
-                            {"assist", s.assist},
-                            {"obstacles", obstacles},
-                            {"pilot", detail::pilotJson(s.pilot)},
-                            {"sensor", detail::sensorJson(s.sensor)},
-                            {"scene", detail::sceneJson(s.scene)}};
+  nlohmann::json j = {{"name", s.name},
+                      {"description", s.description},
+                      {"seed", s.seed},
+                      {"duration", s.duration_s},
+                      {"rates", {{"physics_hz", s.physics_hz}, {"control_hz", s.control_hz}}},
+                      {"vehicle", vehicle},
+                      {"field", detail::fieldJson(s.field, s.converter)},
+                      {"assist", s.assist},
+                      {"obstacles", obstacles},
+                      {"pilot", detail::pilotJson(s.pilot)},
+                      {"sensor", detail::sensorJson(s.sensor)},
+                      {"scene", detail::sceneJson(s.scene)}};
+  // Only when present, so the headers of sessions without them stay what they were.
+  if (!s.city.empty()) j["city"] = detail::cityJson(s.city);
+  if (s.wind.enabled()) j["wind"] = detail::windJson(s.wind);
+  if (!s.airspace.empty()) j["airspace"] = detail::airspaceJson(s.airspace);
+  if (!s.traffic.empty()) j["traffic"] = detail::trafficJson(s.traffic);
   return j.dump(2);
 }
 

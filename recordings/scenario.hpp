@@ -13,6 +13,7 @@
 #include "avoidance/field.hpp"
 #include "avoidance/perception_params.hpp"
 #include "input/cruise_pilot.hpp"
+#include "recordings/urban.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::recordings {
@@ -94,6 +95,10 @@ struct Scenario {
   input::CruisePilotParams pilot;
   SensorSpec sensor;
   SceneSpec scene;
+  CitySpec city;          // buildings (issue 12); each key below is written only when not empty
+  WindSpec wind;          // mean wind and gusts on the vehicle
+  AirspaceSpec airspace;  // airways, layers, gates, geofences, separation minima
+  TrafficSpec traffic;    // other PAVs
 };
 
 /// "points", "stereo" or "depth".

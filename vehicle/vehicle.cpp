@@ -285,6 +285,8 @@ struct Simulation::Impl {
     contacts.reserve((obstacles.size() + moving.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
   }
 
+  Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();
+
   void moveObstacle(std::size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& v) {
     if (i >= moving.size() || !c.allFinite() || !v.allFinite()) {
       if (i < moving.size()) dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
@@ -333,7 +335,8 @@ struct Simulation::Impl {
 
     dBodyAddRelForce(body, 0.0, 0.0, total_n);
     dBodyAddRelTorque(body, tau_B.x(), tau_B.y(), tau_B.z());
-    const Eigen::Vector3d& v = state.v_WB_W;
+    // Drag from the velocity relative to the air (no wind: the ground velocity, bit for bit).
+    const Eigen::Vector3d v = state.v_WB_W - wind_W;
     const Eigen::Vector3d drag_W = -(model.drag_linear_nspm + model.drag_quadratic_ns2pm2 * v.norm()) * v;
     dBodyAddForce(body, drag_W.x(), drag_W.y(), drag_W.z());
 
@@ -499,6 +502,14 @@ Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, co
   // Validate before touching ODE so a bad config leaves nothing to clean up.
   validate(model, obstacles, moving, initial, dt_s);
   impl_ = std::make_unique<Impl>(model, std::move(obstacles), std::move(moving), initial, dt_s);
+}
+
+void Simulation::setWind(const Eigen::Vector3d& wind_W) {
+  if (wind_W.allFinite()) impl_->wind_W = wind_W;
+}
+
+const Eigen::Vector3d& Simulation::wind() const {
+  return impl_->wind_W;
 }
 
 void Simulation::moveObstacle(std::size_t i, const Eigen::Vector3d& center_W,

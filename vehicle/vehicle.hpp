@@ -80,6 +80,11 @@ class Simulation {
   /// its velocity over the step. Non-finite values leave it where it was, at rest.
   void moveObstacle(std::size_t i, const Eigen::Vector3d& center_W, const Eigen::Vector3d& velocity_W);
 
+  /// The air's velocity at the vehicle for the next steps (world frame): drag acts on the velocity relative
+  /// to it. Non-finite values keep the last wind.
+  void setWind(const Eigen::Vector3d& wind_W);
+  const Eigen::Vector3d& wind() const;
+
   const VehicleState& state() const;
   /// Contacts found in the last step (empty when none).
   const std::vector<Contact>& contacts() const;

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app), pav::cli::addReplayCommand(app),
       pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
       pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
+      pav::cli::addViewCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -48,6 +48,26 @@ std::vector<std::uint8_t> noiseTexture(std::uint64_t seed) {
   return tex;
 }
 
+// A facade: the noise (stereo needs texture at every scale) with a grid of darker windows, kFacadeColumns by
+// kFacadeFloors per repeat, so a building reads as one and the window edges give block matching strong
+// vertical and horizontal gradients. Wraps like the noise.
+constexpr int kFacadeColumns = 4, kFacadeFloors = 4;
+
+std::vector<std::uint8_t> facadeTexture(std::uint64_t seed) {
+  std::vector<std::uint8_t> tex = noiseTexture(seed ^ 0xfacadeu);
+  const int n = kTextureSize, cw = n / kFacadeColumns, fh = n / kFacadeFloors;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      // A window: the middle 55 % of a column's width, from 25 % to 85 % of a floor's height.
+      const int ix = x % cw, iy = y % fh;
+      const bool window = ix > cw * 0.225 && ix < cw * 0.775 && iy > fh * 0.25 && iy < fh * 0.85;
+      auto& t = tex[static_cast<std::size_t>(y * n + x)];
+      t = window ? static_cast<std::uint8_t>(40 + t / 4) : static_cast<std::uint8_t>(std::min(255, 60 + t));
+    }
+  }
+  return tex;
+}
+
 // Mip levels by 2x2 box filter, built here so the result does not depend on the driver's generator.
 void uploadMipmapped(const std::vector<std::uint8_t>& base) {
   std::vector<std::uint8_t> level = base;
@@ -91,10 +111,15 @@ void labelColour(std::uint16_t label) {
 
 // With labels, one flat colour (set by the caller) and no texture coordinates; the vertices are the same in
 // both passes, so each pixel shows the same face in both.
-void drawBox(const RenderBox& b, double tile_m, bool labels) {
+// textures: the noise and the facade (a facade box's walls get the facade, pinned to the world's height so
+// floors start at the ground); none in the label pass.
+void drawBox(const RenderBox& b, double tile_m, bool labels, const GLuint* textures = nullptr,
+             double facade_tile_m = 12.0) {
   const Eigen::Vector3d h = 0.5 * b.size_m;
   for (int axis = 0; axis < 3; ++axis) {
     const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+    const bool wall = !labels && b.facade && b.textured && textures && axis < 2;
+    if (!labels && textures && b.textured) glBindTexture(GL_TEXTURE_2D, textures[wall ? 1 : 0]);
     for (int side = -1; side <= 1; side += 2) {
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       n[axis] = side;
@@ -110,7 +135,11 @@ void drawBox(const RenderBox& b, double tile_m, bool labels) {
         p[axis] += side * h[axis];
         p[ua] += us[k] * h[ua];
         p[va] += vs[k] * h[va];
-        if (!labels) {
+        if (wall) {
+          const int across = axis == 0 ? 1 : 0;
+          glTexCoord2d((p[across] - b.texture_origin_W[across]) / facade_tile_m + b.texture_offset.x(),
+                       p.z() / facade_tile_m);
+        } else if (!labels) {
           const Eigen::Vector3d local = p - b.texture_origin_W;
           glTexCoord2d(local[ua] / tile_m + b.texture_offset.x(), local[va] / tile_m + b.texture_offset.y());
         }
@@ -141,6 +170,7 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> rgba;   // OSMesa's colour buffer, bottom row first
   std::vector<float> depth_window;  // glReadPixels' depth, bottom row first
   GLuint texture = 0;
+  GLuint facade = 0;  // made on the first scene with a facade box
 };
 
 Renderer::Renderer(const avoidance::PinholeCamera& camera, const RenderOptions& options)
@@ -210,13 +240,26 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const double tile = options_.texture_tile_m;
+  const bool facades =
+      std::any_of(scene.boxes.begin(), scene.boxes.end(), [](const auto& x) { return x.facade; });
+  if (facades && m.facade == 0) {
+    glGenTextures(1, &m.facade);
+    glBindTexture(GL_TEXTURE_2D, m.facade);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    uploadMipmapped(facadeTexture(options_.texture_seed));
+  }
+  const GLuint textures[2] = {m.texture, m.facade};
   for (const auto& box : scene.boxes) {
     if (box.textured)
       glEnable(GL_TEXTURE_2D);
     else
       glDisable(GL_TEXTURE_2D);
-    drawBox(box, tile, false);
+    drawBox(box, tile, false, facades ? textures : nullptr);
   }
+  if (facades) glBindTexture(GL_TEXTURE_2D, m.texture);
   if (scene.ground != GroundStyle::kNone) {
     if (scene.ground == GroundStyle::kTextured)
       glEnable(GL_TEXTURE_2D);

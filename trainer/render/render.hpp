@@ -34,6 +34,7 @@ struct RenderBox {
   // The texture is pinned to this point, so it moves with a moving object; offset_uv picks a different patch.
   Eigen::Vector3d texture_origin_W = Eigen::Vector3d::Zero();
   Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
+  bool facade = false;  // a building: walls carry windows over the noise (textured only)
 };
 
 enum class GroundStyle { kTextured, kPlain, kNone };

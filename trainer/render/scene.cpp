@@ -37,6 +37,7 @@ void addObject(RenderScene& scene, const World& world, std::size_t k, double t) 
     b.albedo = obj.look.albedo;
     b.texture_origin_W = c;  // the texture rides on the obstacle
     b.texture_offset = obj.look.texture_offset;
+    b.facade = obj.face_spacing_m > 0.0;  // the city's buildings
     scene.boxes.push_back(b);
   }
 }

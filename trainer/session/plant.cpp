@@ -14,7 +14,9 @@ vehicle::VehicleState initialState(const recordings::Scenario& sc) {
 
 OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
     : world_(world),
-      sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {}
+      sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {
+  if (sc.wind.enabled()) wind_.emplace(sc.wind, sc.seed, 1.0 / sc.physics_hz);
+}
 
 void OdePlant::step(const vehicle::Command& total, double t_s) {
   // Moving obstacles where their script puts them now, moving on over the step.
@@ -23,6 +25,7 @@ void OdePlant::step(const vehicle::Command& total, double t_s) {
     const ObjectPose pose = poseAt(world_, m.object, t_s);
     sim_.moveObstacle(i, pose.p_W + m.offset_m, pose.v_W);
   }
+  if (wind_) sim_.setWind(wind_->step());
   sim_.step(total);
   contact_ids_.clear();
   for (const auto& c : sim_.contacts()) {

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "recordings/scenario.hpp"
+#include "trainer/world/wind.hpp"
 #include "trainer/world/world.hpp"
 #include "vehicle/command.hpp"
 #include "vehicle/vehicle.hpp"
@@ -26,7 +28,7 @@ class Plant {
 /// The scenario's initial state: its position and velocity, level, the rotors at hover thrust.
 vehicle::VehicleState initialState(const recordings::Scenario& scenario);
 
-/// The ODE vehicle among the world's static and moving obstacles.
+/// The ODE vehicle among the world's static and moving obstacles, in the scenario's wind.
 class OdePlant final : public Plant {
  public:
   /// The world must outlive the plant.
@@ -39,6 +41,7 @@ class OdePlant final : public Plant {
   const World& world_;
   vehicle::Simulation sim_;
   std::vector<int> contact_ids_;
+  std::optional<WindModel> wind_;  // none: still air (the paper's scenarios)
 };
 
 /// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "recordings/config_error.hpp"
+#include "trainer/world/city.hpp"
 
 namespace pav::trainer {
 
@@ -25,7 +26,8 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
   // Static points: only those of the objects the grid finds in range, then each point's own distance; objects
   // and their points keep the world's order, so a world wholly in range gives the cloud it always gave.
   if (!((s.p_WB - asked_at_W_).norm() <= 0.99 * margin_m_)) {  // 1 % against rounding; NaN: never asked
-    world_.grid.within(s.p_WB, range_m_ + margin_m_, near_);
+    const double faces = world_.n_buildings > 0 ? world_.face_range_m : 0.0;
+    world_.grid.within(s.p_WB, std::max(range_m_, faces) + margin_m_, near_);
     asked_at_W_ = s.p_WB;
   }
   const double r2 = range_m_ * range_m_;
@@ -56,6 +58,19 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     }
   }
   cloud_B_.resize(n);
+  // Buildings: the lattice on their faces within the city's point range (after the sampled obstacles: the
+  // buildings follow them in the world's order).
+  if (world_.n_buildings > 0) {
+    faces_W_.clear();
+    for (const std::uint32_t k : near_) {
+      const WorldObject& obj = world_.objects[k];
+      if (obj.face_spacing_m <= 0.0) continue;
+      const Eigen::Vector3d half = 0.5 * obj.size_m;
+      const Eigen::Vector3d lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
+      appendFacePoints(lo, hi, obj.face_spacing_m, lo.z() > 0.0, s.p_WB, world_.face_range_m, faces_W_);
+    }
+    for (const auto& p_W : faces_W_) cloud_B_.push_back((R_BW * (p_W - s.p_WB)).cast<float>());
+  }
   if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
   // Moving obstacles: static points stand still, the others ride on their obstacle.
   const std::size_t n_static = cloud_B_.size();

@@ -36,7 +36,8 @@ class Sensor {
 };
 
 /// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion): the static ones within
-/// range_m of the vehicle (found through the world's grid, in the world's order), and every point on a moving
+/// range_m of the vehicle (found through the world's grid, in the world's order), the lattice on the
+/// buildings' faces that face the vehicle within the city's point range, and every point on a moving
 /// obstacle, with its velocity.
 /// The points sensor sees only the points sampled on obstacles: throws ConfigError naming the file and
 /// obstacles[k].points when the scenario's sensor is "points", the assist is on and an obstacle has none (it
@@ -59,6 +60,7 @@ class PointsSensor : public Sensor {
   std::vector<std::uint32_t> near_;
   Eigen::Vector3d asked_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::vector<Eigen::Vector3f> cloud_B_, velocities_B_;
+  std::vector<Eigen::Vector3d> faces_W_;  // building face points of this read, world frame
 };
 
 }  // namespace pav::trainer

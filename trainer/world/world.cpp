@@ -5,6 +5,7 @@
 #include <string>
 
 #include "recordings/config_error.hpp"
+#include "trainer/world/city.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
@@ -160,10 +161,12 @@ void BoxGrid::within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::ui
 }
 
 World buildWorld(const recordings::Scenario& scenario) {
-  if (scenario.obstacles.size() > kMaxObjects) {
+  const std::vector<recordings::BuildingSpec> buildings = cityBuildings(scenario.city);
+  if (scenario.obstacles.size() + buildings.size() > kMaxObjects) {
     throw recordings::ConfigError(
-        "scenario " + scenario.name, "obstacles", std::to_string(scenario.obstacles.size()),
-        "at most " + std::to_string(kMaxObjects) + " obstacles (render labels are 16 bit)");
+        "scenario " + scenario.name, "obstacles",
+        std::to_string(scenario.obstacles.size() + buildings.size()),
+        "at most " + std::to_string(kMaxObjects) + " obstacles and buildings (render labels are 16 bit)");
   }
   World world;
   Rng rng(scenario.seed);
@@ -209,6 +212,30 @@ World buildWorld(const recordings::Scenario& scenario) {
       static_ids.push_back(static_cast<std::uint32_t>(k));
       static_boxes.push_back(b);
     }
+    world.objects.push_back(std::move(obj));
+  }
+  // The city: static boxes after the obstacles, so the obstacles keep their points, looks and labels.
+  world.n_buildings = buildings.size();
+  world.face_range_m = scenario.city.point_range_m;
+  for (const auto& b : buildings) {
+    const std::size_t k = world.objects.size();
+    WorldObject obj;
+    obj.id = b.id;
+    const Eigen::Vector3d size(b.size_m.x(), b.size_m.y(), b.top_m - b.base_m);
+    const Eigen::Vector3d center(b.center_W.x(), b.center_W.y(), 0.5 * (b.base_m + b.top_m));
+    obj.parts = {{Eigen::Vector3d::Zero(), size}};
+    obj.size_m = size;
+    obj.look.textured = scenario.city.textured;
+    obj.look.albedo = scenario.city.albedo;
+    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+    obj.motion.center_W = center;
+    obj.label = static_cast<std::uint16_t>(k + 1);
+    obj.boxes = {world.boxes.size(), 1};
+    obj.points = {world.points_W.size(), 0};
+    obj.face_spacing_m = scenario.city.point_spacing_m;
+    world.boxes.push_back({b.id, center, size});
+    static_ids.push_back(static_cast<std::uint32_t>(k));
+    static_boxes.push_back({center - 0.5 * size, center + 0.5 * size});
     world.objects.push_back(std::move(obj));
   }
   world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));

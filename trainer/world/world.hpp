@@ -53,9 +53,10 @@ struct WorldObject {
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();  // the box the parts fill, centred on the obstacle
   Look look;
   MotionScript motion;
-  std::uint16_t label = 1;  // in the object-id pass (trainer/render/render.hpp)
-  Span boxes;               // its parts in World::boxes (static) or World::moving_boxes (moving)
-  Span points;              // its points in World::points_W (static) or World::moving_points (moving)
+  std::uint16_t label = 1;      // in the object-id pass (trainer/render/render.hpp)
+  Span boxes;                   // its parts in World::boxes (static) or World::moving_boxes (moving)
+  Span points;                  // its points in World::points_W (static) or World::moving_points (moving)
+  double face_spacing_m = 0.0;  // > 0: a building; the points sensor samples its faces near the vehicle
   bool moving() const { return motion.moving(); }
 };
 
@@ -124,7 +125,9 @@ struct World {
   std::vector<MovingBox> moving_boxes;     // moving obstacles' parts
   std::vector<Eigen::Vector3d> points_W;   // the "points" sensor's cloud of static obstacles, world frame
   std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
-  BoxGrid grid;  // over the static objects' boxes (parts and points), by index into objects
+  BoxGrid grid;                 // over the static objects' boxes (parts and points), by index into objects
+  std::size_t n_buildings = 0;  // the city's buildings: the objects after the scenario's obstacles
+  double face_range_m = 0.0;    // the points sensor samples building faces within this range (city.points)
 };
 
 /// Where an obstacle is and how fast it moves at a time.
@@ -145,7 +148,9 @@ inline ObjectPose poseAt(const World& world, std::size_t object, double t_s) {
 std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen::Vector3d& size_m);
 
 /// Builds the world; the same scenario (and seed) gives the same points. The world keeps nothing of the
-/// scenario. Throws recordings::ConfigError past 65534 obstacles (the labels are 16 bit).
+/// scenario. The city's buildings follow the obstacles (static boxes, textured, no sampled points: the
+/// points sensor samples their faces). Throws recordings::ConfigError past 65534 objects (the labels are 16
+/// bit).
 World buildWorld(const recordings::Scenario& scenario);
 
 /// The moving obstacles' parts where they are at time t (in the order of World::moving_boxes).
