@@ -45,7 +45,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
                                    trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
                                    trainer/render/scene_test.cpp trainer/world/world_test.cpp
-                                   trainer/session/sensor_test.cpp trainer/world/city_test.cpp
+                                   trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)
