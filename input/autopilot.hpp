@@ -27,6 +27,9 @@ struct AutopilotParams {
   double k_heading_per_s = 1.0;              // turns the nose toward the direction of flight
   bool face_track = true;                    // false: keep the initial heading
   VelocityLoop loop;
+  // "waypoints": "route" in a script: the scenario's airspace route (or its gates) is flown; the pilot
+  // factory fills waypoints_W from the scenario (trainer/session/pilots.cpp).
+  bool route_from_scenario = false;
 };
 
 /// Throws std::invalid_argument naming the field and value if a parameter is out of range.

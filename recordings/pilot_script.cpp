@@ -82,9 +82,14 @@ input::AutopilotParams readAutopilot(ObjectReader& r) {
   p.mode = oneOf(r, "path", "waypoints", {"waypoints", "airway"}) == "airway" ? input::PathMode::kAirway
                                                                               : input::PathMode::kWaypoints;
   const auto& list = r.at("waypoints");
-  if (!list.is_array() || list.empty())
-    r.fail("waypoints", list, "must be a non-empty array of [x, y, z] points");
-  for (std::size_t i = 0; i < list.size(); ++i) {
+  if (list.is_string() && list.get<std::string>() == "route") {
+    // The scenario's route, filled in when the pilot meets its scenario; two placeholders pass validate().
+    p.route_from_scenario = true;
+    p.waypoints_W = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
+  } else if (!list.is_array() || list.empty()) {
+    r.fail("waypoints", list, "must be a non-empty array of [x, y, z] points, or \"route\" (the scenario's)");
+  }
+  for (std::size_t i = 0; !p.route_from_scenario && i < list.size(); ++i) {
     const auto& w = list[i];
     const std::string at = r.fieldName("waypoints") + "[" + std::to_string(i) + "]";
     if (!w.is_array() || w.size() != 3)

@@ -68,6 +68,18 @@ inline constexpr const char* kPilotDisconnect = "pilot_disconnect";  // input lo
 inline constexpr const char* kPilotConnect = "pilot_connect";
 inline constexpr const char* kCollision = "collision";  // a contact episode with an obstacle begins
 inline constexpr const char* kGroundContact = "ground_contact";
+// The airspace (issue 12; trainer/session/airspace_monitor.hpp, recordings/airspace.hpp):
+inline constexpr const char* kGate = "gate";                 // a gate passed (through its rectangle)
+inline constexpr const char* kGateMissed = "gate_missed";    // its plane crossed outside it, or skipped
+inline constexpr const char* kAirwayEnter = "airway_enter";  // into an airway's corridor (its layer)
+inline constexpr const char* kAirwayExit = "airway_exit";
+inline constexpr const char* kGeofence = "geofence";  // into an active geofence
+inline constexpr const char* kGeofenceExit = "geofence_exit";
+inline constexpr const char* kWrongWay = "wrong_way";  // a one-way airway flown against its direction
+inline constexpr const char* kSpeeding = "speeding";   // above the airway's speed limit
+inline constexpr const char* kLosStart = "los_start";  // a loss of separation with a traffic PAV begins
+inline constexpr const char* kLosEnd = "los_end";
+inline constexpr const char* kConflict = "conflict";  // a loss predicted within the look-ahead
 }  // namespace events
 
 /// Something that happened at a tick (types: events:: above and what components add).

@@ -117,7 +117,10 @@ struct AirspaceSpec {
   std::vector<GateSpec> gates;
   std::vector<GeofenceSpec> geofences;
   SeparationSpec separation;
-  bool empty() const { return airways.empty() && gates.empty() && geofences.empty() && layers.empty(); }
+  std::vector<Eigen::Vector3d> route_W;  // the task's ideal route (gates lie on it); empty: start + gates
+  bool empty() const {
+    return airways.empty() && gates.empty() && geofences.empty() && layers.empty() && route_W.empty();
+  }
 };
 
 /// A waypoint of a traffic PAV's route: where, and the ground speed on the leg that ends here.

@@ -274,6 +274,12 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     g.active_until_s = active.y();
     a.geofences.push_back(g);
   });
+  if (r.has("route")) {
+    const json& list = r.at("route");
+    if (!list.is_array()) r.fail("route", list, "must be an array of [x, y, z] points");
+    for (std::size_t i = 0; i < list.size(); ++i)
+      a.route_W.push_back(numbers<3>(r, list[i], r.fieldName("route[" + std::to_string(i) + "]")));
+  }
   if (r.has("separation")) {
     auto s = r.child("separation");
     s.number("horizontal", a.separation.horizontal_m, ">0");
@@ -312,7 +318,10 @@ json airspaceJson(const AirspaceSpec& a) {
                       {"ceiling", g.ceiling_m},
                       {"active", {g.active_from_s, g.active_until_s}}});
   }
+  json route = json::array();
+  for (const auto& p : a.route_W) route.push_back(vec3Json(p));
   return {{"airways", airways},
+          {"route", route},
           {"layers", layers},
           {"gates", gates},
           {"geofences", fences},
@@ -518,6 +527,11 @@ void validateUrban(const Scenario& s) {
       bad(f + ".active", json::array({g.active_from_s, g.active_until_s}),
           "must be [from, until] with until > from");
   }
+  if (a.route_W.size() == 1) bad("airspace.route", 1, "needs at least two points (or none)");
+  for (std::size_t k = 0; k < a.route_W.size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      inRange("airspace.route[" + std::to_string(k) + "][" + std::to_string(d) + "]", a.route_W[k][d],
+              -kMaxCoordinate_m, kMaxCoordinate_m, "m");
   positive("airspace.separation.horizontal", a.separation.horizontal_m, 1e4, "m");
   positive("airspace.separation.vertical", a.separation.vertical_m, 1e4, "m");
   inRange("airspace.separation.lookahead", a.separation.lookahead_s, 0.0, 3600.0, "s");

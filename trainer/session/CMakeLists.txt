@@ -15,7 +15,7 @@ add_custom_target(pav_version_stamp
                   BYPRODUCTS ${PAV_VERSION_CPP} VERBATIM)
 
 add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp experiment.cpp replay.cpp pilots.cpp
-                        pacer.cpp recorded.cpp assets.cpp ${PAV_VERSION_CPP})
+                        pacer.cpp recorded.cpp assets.cpp airspace_monitor.cpp ${PAV_VERSION_CPP})
 add_dependencies(pav_session pav_version_stamp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_session PUBLIC pav_render pav_world pav_recordings pav_avoidance pav_perception pav_vehicle

@@ -3,6 +3,7 @@
 #include "input/cruise_pilot.hpp"
 #include "input/joystick.hpp"
 #include "input/scripted_pilot.hpp"
+#include "recordings/airspace.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/pilot_script.hpp"
 #include "recordings/session_io.hpp"
@@ -40,6 +41,26 @@ PilotChoice parsePilotChoice(const std::string& text) {
   throw bad("must be cruise, joystick[:INDEX], script:FILE or replay:SESSION");
 }
 
+std::vector<Eigen::Vector3d> scenarioRoute(const recordings::Scenario& sc, const std::string& file) {
+  const auto& a = sc.airspace;
+  std::vector<Eigen::Vector3d> route;
+  if (!a.route_W.empty()) {
+    route = a.route_W;
+  } else {
+    const auto gates = recordings::gatesInOrder(a);
+    if (gates.empty()) {
+      throw ConfigError(file, "waypoints", "\"route\"",
+                        "scenario " + sc.name + " has no airspace.route and no gates to fly through");
+    }
+    // From the start through every gate's centre, and on 20 m past the last along its heading.
+    route.push_back(sc.initial_position_W);
+    for (const auto& g : gates) route.push_back(g.center_W);
+    const double h = gates.back().heading_deg * M_PI / 180.0;
+    route.push_back(gates.back().center_W + 20.0 * Eigen::Vector3d(std::sin(h), std::cos(h), 0.0));
+  }
+  return route;
+}
+
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
                                         const PilotOptions& options, input::SdlEventPump& pump) {
   switch (choice.kind) {
@@ -55,7 +76,8 @@ std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordi
     }
     case PilotChoice::Kind::kScript: {
       const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
-      const auto spec = recordings::loadPilotScript(file);
+      auto spec = recordings::loadPilotScript(file);
+      if (spec.autopilot.route_from_scenario) spec.autopilot.waypoints_W = scenarioRoute(sc, file);
       try {
         // --participant labels every session; in an operator script it also picks the simulated participant.
         return input::makeScriptedPilot(spec, sc.vehicle,

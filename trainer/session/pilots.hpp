@@ -29,6 +29,10 @@ struct PilotOptions {
   std::string participant;   // operator scripts: id or index
 };
 
+/// The route a "waypoints": "route" autopilot flies on a scenario: its airspace.route, else from the start
+/// through its gates in order and 20 m on past the last. Throws ConfigError naming file when it has neither.
+std::vector<Eigen::Vector3d> scenarioRoute(const recordings::Scenario& scenario, const std::string& file);
+
 /// Builds the pilot for a scenario. A pilot that reads SDL devices subscribes to `pump` (which must outlive
 /// it; the caller pumps it before each sample). A script or stick file that is a bare name is a built-in one
 /// (trainer/session/assets.hpp). Bad files, an unknown name, device or participant throw ConfigError or

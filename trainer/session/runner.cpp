@@ -8,6 +8,7 @@
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/metrics.hpp"
+#include "trainer/session/airspace_monitor.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
 
@@ -120,7 +121,15 @@ recordings::Session sessionHeader(const recordings::Scenario& sc, const input::P
 
 recordings::Session runSession(const SessionParts& parts) {
   const recordings::Scenario& sc = parts.scenario;
-  const auto components = parts.components;
+  // The airspace checks belong to the scenario, so every session of it (fly, replay, tests) records them.
+  std::optional<AirspaceMonitor> airspace;
+  std::vector<SessionComponent*> with_airspace;
+  if (hasAirspace(sc)) {
+    with_airspace.push_back(&airspace.emplace(sc, parts.world));
+    with_airspace.insert(with_airspace.end(), parts.components.begin(), parts.components.end());
+  }
+  const std::span<SessionComponent* const> components =
+      airspace ? std::span<SessionComponent* const>(with_airspace) : parts.components;
   recordings::Session session = sessionHeader(sc, parts.pilot, parts.sensor);
   Plant& plant = parts.plant;
 

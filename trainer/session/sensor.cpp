@@ -78,8 +78,18 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
   // An obstacle's points are one run of moving_points: one pose lookup per obstacle.
   std::size_t posed = world_.objects.size();
   ObjectPose pose;
+  const auto parked = [&](std::size_t k) {  // a traffic PAV before its spawn or after its route
+    const MotionScript& ms = world_.objects[k].motion;
+    return k >= world_.traffic.first && k < world_.traffic.first + world_.traffic.count &&
+           (t_s < ms.active_from_s || t_s >= ms.active_until_s);
+  };
+  bool skip = false;
   for (const MovingPoint& m : world_.moving_points) {
-    if (m.object != posed) pose = poseAt(world_, posed = m.object, t_s);
+    if (m.object != posed) {
+      pose = poseAt(world_, posed = m.object, t_s);
+      skip = parked(m.object);
+    }
+    if (skip) continue;
     cloud_B_.push_back((R_BW * (pose.p_W + m.offset_m - s.p_WB)).cast<float>());
     velocities_B_.push_back((R_BW * pose.v_W).cast<float>());
   }

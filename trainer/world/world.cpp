@@ -7,6 +7,7 @@
 #include "recordings/config_error.hpp"
 #include "trainer/world/city.hpp"
 #include "trainer/world/rng.hpp"
+#include "trainer/world/traffic.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -54,6 +55,7 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
 }
 
 ObjectPose poseAt(const MotionScript& m, double t) {
+  if (t < m.active_from_s || t >= m.active_until_s) return {m.parked_W, Eigen::Vector3d::Zero()};
   if (m.waypoints.empty()) return {m.center_W + m.velocity_W * t, m.velocity_W};
   const auto& w = m.waypoints;
   if (m.loop) {
@@ -236,6 +238,37 @@ World buildWorld(const recordings::Scenario& scenario) {
     world.boxes.push_back({b.id, center, size});
     static_ids.push_back(static_cast<std::uint32_t>(k));
     static_boxes.push_back({center - 0.5 * size, center + 0.5 * size});
+    world.objects.push_back(std::move(obj));
+  }
+  // Traffic: moving boxes after the city, their points from a stream of their own.
+  const std::vector<recordings::TrafficPavSpec> pavs = trafficPavs(scenario);
+  if (world.objects.size() + pavs.size() > kMaxObjects) {
+    throw recordings::ConfigError("scenario " + scenario.name, "traffic", std::to_string(pavs.size()),
+                                  "at most " + std::to_string(kMaxObjects) +
+                                      " obstacles, buildings and PAVs (render labels are 16 bit)");
+  }
+  world.traffic.first = world.objects.size();
+  world.traffic.count = pavs.size();
+  Rng traffic_points(input::mixSeed(scenario.seed, 0x7aff1cu));
+  for (std::size_t i = 0; i < pavs.size(); ++i) {
+    const auto& p = pavs[i];
+    const std::size_t k = world.objects.size();
+    WorldObject obj;
+    obj.id = p.id;
+    obj.parts = {{Eigen::Vector3d::Zero(), p.size_m}};
+    obj.size_m = p.size_m;
+    obj.look.albedo = 0.35;  // dark hulls against the sky and the facades
+    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+    obj.motion = trafficMotion(p, i);
+    obj.label = static_cast<std::uint16_t>(k + 1);
+    obj.boxes = {world.moving_boxes.size(), 1};
+    world.moving_boxes.push_back({k, p.id, Eigen::Vector3d::Zero(), p.size_m});
+    obj.points = {world.moving_points.size(), static_cast<std::size_t>(p.points)};
+    recordings::ObstacleSpec shape;
+    shape.center_W = Eigen::Vector3d::Zero();
+    shape.size_m = p.size_m;
+    shape.sampling = recordings::ObstacleSpec::Sampling::kSurface;
+    for (int n = 0; n < p.points; ++n) world.moving_points.push_back({k, samplePoint(traffic_points, shape)});
     world.objects.push_back(std::move(obj));
   }
   world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));

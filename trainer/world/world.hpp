@@ -31,6 +31,11 @@ struct MotionScript {
   std::vector<recordings::Waypoint>
       waypoints;      // t strictly increasing; held before the first and after the last
   bool loop = false;  // repeat the path with period t_last - t_first
+  // Traffic: present only in [active_from, active_until); outside it parked at parked_W, still (far below the
+  // ground, out of every sensor's range).
+  double active_from_s = -std::numeric_limits<double>::infinity();
+  double active_until_s = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d parked_W = Eigen::Vector3d::Zero();
   bool moving() const { return !waypoints.empty() || !velocity_W.isZero(0.0); }
 };
 
@@ -127,6 +132,7 @@ struct World {
   std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
   BoxGrid grid;                 // over the static objects' boxes (parts and points), by index into objects
   std::size_t n_buildings = 0;  // the city's buildings: the objects after the scenario's obstacles
+  Span traffic;                 // the traffic PAVs: objects [first, first + count), after the buildings
   double face_range_m = 0.0;    // the points sensor samples building faces within this range (city.points)
 };
 

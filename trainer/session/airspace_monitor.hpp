@@ -1,0 +1,42 @@
+// The airspace checks of a session: a component that, at every control tick, finds the vehicle against the
+// scenario's airways (with their heading layers), gates, geofences and traffic, records per-frame fields and
+// emits the airspace events (recordings::events: gate, gate_missed, airway_enter, airway_exit, geofence,
+// geofence_exit, wrong_way, speeding, los_start, los_end, conflict). The runner adds it to every session
+// whose scenario has an airspace or traffic, so fly, replay, tests and benchmarks all record the same.
+#pragma once
+
+#include <vector>
+
+#include "recordings/airspace.hpp"
+#include "trainer/session/runner.hpp"
+
+namespace pav::trainer {
+
+/// Whether a scenario gets the monitor (an airspace or traffic).
+bool hasAirspace(const recordings::Scenario& scenario);
+
+class AirspaceMonitor final : public SessionComponent {
+ public:
+  /// The scenario and world must outlive the monitor.
+  AirspaceMonitor(const recordings::Scenario& scenario, const World& world);
+  void afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
+                    EventSink& events) override;
+
+ private:
+  void checkAirways(const TickContext& ctx, recordings::Frame& f, EventSink& events);
+  void checkGates(const TickContext& ctx, EventSink& events);
+  void checkGeofences(const TickContext& ctx, recordings::Frame& f, EventSink& events);
+  void checkTraffic(const TickContext& ctx, recordings::Frame& f, EventSink& events);
+
+  const recordings::Scenario& scenario_;
+  const World& world_;
+  std::vector<recordings::GateSpec> gates_;
+  enum class GateState { kPending, kMissed, kPassed };
+  std::vector<GateState> gate_state_;
+  Eigen::Vector3d last_p_W_ = Eigen::Vector3d::Zero();
+  bool first_ = true, in_airway_ = false, wrong_way_ = false, speeding_ = false;
+  std::vector<bool> in_fence_;
+  std::vector<bool> in_los_, in_conflict_;  // per traffic PAV
+};
+
+}  // namespace pav::trainer
