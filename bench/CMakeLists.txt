@@ -1,5 +1,6 @@
 # `benchmarks`: the figures the issues name, each against a baseline measured in the same run.
-add_executable(benchmarks bench_main.cpp field_bench.cpp sim_bench.cpp recording_bench.cpp stereo_bench.cpp)
+add_executable(benchmarks bench_main.cpp field_bench.cpp sim_bench.cpp recording_bench.cpp stereo_bench.cpp
+                          airways_bench.cpp)
 # nlohmann-json only for the recording benchmark's baseline (the plain DOM path).
 target_link_libraries(benchmarks PRIVATE pav_session pav_avoidance pav_perception benchmark::benchmark
                                          nlohmann_json::nlohmann_json pav_warnings)

@@ -16,6 +16,14 @@ std::vector<Comparison>& comparisons() {
       {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
       // The 10 000-building tick within 2x of the 100-building one.
       {"sim/city_points", "sim/street_points", "ticks", 0.0, 0.5},
+      // Issue 12: downtown-airways with traffic (targets 200x with points, 2x with stereo); the tick's growth
+      // with the city and with traffic, against the smallest.
+      {"airways/downtown/0", "sim/physics_only", "sim s", 200.0},
+      {"airways/downtown/1", "sim/physics_only", "sim s", 2.0},
+      {"airways/buildings/1024", "airways/buildings/100", "ticks", 0.0},
+      {"airways/buildings/10000", "airways/buildings/100", "ticks", 0.0, 0.5},
+      {"airways/traffic/10", "airways/traffic/0", "ticks", 0.0},
+      {"airways/traffic/100", "airways/traffic/0", "ticks", 0.0},
   };
   return list;
 }

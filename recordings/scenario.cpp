@@ -181,6 +181,7 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
   Scenario s;
   r.string("name", s.name);
   r.string("description", s.description);
+  r.string("trains", s.trains);
   r.unsignedInteger("seed", s.seed);
   r.number("duration", s.duration_s, ">0");
   if (r.has("rates")) {
@@ -337,6 +338,7 @@ std::string scenarioJson(const Scenario& s) {
                       {"sensor", detail::sensorJson(s.sensor)},
                       {"scene", detail::sceneJson(s.scene)}};
   // Only when present, so the headers of sessions without them stay what they were.
+  if (!s.trains.empty()) j["trains"] = s.trains;
   if (!s.city.empty()) j["city"] = detail::cityJson(s.city);
   if (s.wind.enabled()) j["wind"] = detail::windJson(s.wind);
   if (!s.airspace.empty()) j["airspace"] = detail::airspaceJson(s.airspace);

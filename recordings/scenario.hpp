@@ -81,6 +81,7 @@ inline constexpr double kMaxDuration_s = 86400.0;
 struct Scenario {
   std::string name = "unnamed";
   std::string description;
+  std::string trains;  // what it trains, one line (`pavtrainer scenarios`); written only when set
   std::uint64_t seed = 1;
   double duration_s = 30.0;
   int physics_hz = 1000;  // ODE step

@@ -36,7 +36,7 @@ find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
-                      recordings/frame_fields_test.cpp recordings/urban_test.cpp
+                      recordings/frame_fields_test.cpp recordings/urban_test.cpp recordings/airspace_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
@@ -46,6 +46,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
                                    trainer/render/scene_test.cpp trainer/world/world_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
+                                   trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)

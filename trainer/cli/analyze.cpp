@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "recordings/airspace.hpp"
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
@@ -17,6 +18,37 @@ struct AnalyzeOptions {
   std::string csv, json;
   double clearance_m = 1.0;
 };
+
+// The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
+void printAirspace(const std::vector<std::string>& paths) {
+  const auto opt = [](const std::optional<double>& v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v ? *v : std::nan(""));
+    return v ? std::string(b) : std::string("-");
+  };
+  bool header = false;
+  for (const auto& p : paths) {
+    const auto s = recordings::readSession(p);
+    const auto m = recordings::computeAirspaceMetrics(s.scenario, s.frames, s.events);
+    if (!m.has_airspace) continue;
+    if (!header) {
+      std::printf(
+          "\nairspace: gates passed/in order/missed of all; airway deviation RMS/max (m), time outside (s), "
+          "exits; geofence violations, time (s), depth (m); route efficiency, time/ideal (s); LoS count, "
+          "time (s), min separation (m), max intrusion; conflicts\n");
+      header = true;
+    }
+    std::printf(
+        "%s: gates %d/%d/%d of %d; airway %s/%s m, %.1f s, %d exits; geofence %d, %.1f s, %.2f m; route %s, "
+        "%s/%s s; LoS %d, %.1f s, %s m, %s; conflicts %d\n",
+        p.c_str(), m.gates_passed, m.gates_in_order, m.gates_missed, m.gates,
+        opt(m.airway_deviation_rms_m).c_str(), opt(m.airway_deviation_max_m).c_str(), m.time_outside_airway_s,
+        m.airway_exits, m.geofence_violations, m.geofence_time_s, m.geofence_max_depth_m,
+        opt(m.route_efficiency).c_str(), opt(m.route_time_s).c_str(), opt(m.route_ideal_time_s).c_str(),
+        m.los_count, m.los_time_s, opt(m.min_traffic_separation_m).c_str(), opt(m.max_intrusion).c_str(),
+        m.conflicts);
+  }
+}
 
 int analyze(const AnalyzeOptions& o) {
   std::vector<std::pair<std::string, std::string>> inputs;
@@ -37,6 +69,7 @@ int analyze(const AnalyzeOptions& o) {
   }
   const auto stats = recordings::byCondition(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
+  printAirspace(o.paths);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisCsv(sessions, stats));
   if (!o.json.empty()) recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats));
   return 0;

@@ -29,7 +29,8 @@ Command addAnalyzeCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
 Command addExperimentCommand(CLI::App& app);
 Command addFieldCommand(CLI::App& app);
-Command addViewCommand(CLI::App& app);  // issue 12: a look at a city
+Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
+Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   const std::vector<pav::cli::Command> commands{
       pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app), pav::cli::addReplayCommand(app),
       pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
-      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
-      pav::cli::addViewCommand(app),
+      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),   pav::cli::addViewCommand(app),
+      pav::cli::addScenariosCommand(app),
   };
   try {
     app.parse(argc, argv);

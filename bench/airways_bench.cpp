@@ -1,0 +1,107 @@
+// Issue 12: downtown-airways with traffic, simulated seconds per wall second with the points sensor and the
+// stereo camera; and how a control tick's cost grows with the city (100, 1 000, 10 000 buildings) and with
+// traffic (0, 10, 100 PAVs), each against the smallest in the same run.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+
+#include "input/sdl_events.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/pilots.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/world/world.hpp"
+
+namespace {
+
+const pav::recordings::Scenario& downtown() {
+  static const auto s =
+      pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/downtown-airways.json");
+  return s;
+}
+
+pav::recordings::Session fly(const pav::recordings::Scenario& sc, const pav::trainer::World& world) {
+  static pav::input::SdlEventPump pump;
+  pav::trainer::PilotChoice choice;
+  choice.kind = pav::trainer::PilotChoice::Kind::kScript;
+  choice.file = PAV_SOURCE_DIR "/assets/pilots/route-autopilot.json";
+  auto pilot = pav::trainer::makePilot(choice, sc, {}, pump);
+  const auto sensor = pav::trainer::makeSensor(sc, world);
+  return pav::trainer::runSession(sc, world, *pilot, *sensor);
+}
+
+// The whole built-in (130 s simulated, 7 PAVs) with its points sensor; arg 1: the stereo camera at 20 Hz
+// over the first 10 s.
+void downtownAirways(benchmark::State& state) {
+  auto sc = downtown();
+  if (state.range(0) == 1) {
+    sc.sensor.type = pav::recordings::SensorSpec::Type::kStereo;
+    sc.sensor.rate_hz = 20.0;
+    sc.duration_s = 10.0;
+  }
+  const auto world = pav::trainer::buildWorld(sc);
+  for (auto _ : state) benchmark::DoNotOptimize(fly(sc, world).summary);
+  state.counters["rate"] = benchmark::Counter(sc.duration_s * static_cast<double>(state.iterations()),
+                                              benchmark::Counter::kIsRate);
+}
+
+// A square grid of n buildings (downtown's blocks and heights), the vehicle on the route down its middle
+// street; 20 s simulated, control ticks per second.
+pav::recordings::Scenario cityOf(int n) {
+  auto sc = downtown();
+  const int side = static_cast<int>(std::lround(std::sqrt(n)));
+  auto& g = sc.city.grid;
+  g.blocks_x = g.blocks_y = side;
+  g.vacancy = 0.0;
+  const double pitch = g.block_m.x() + g.street_m;
+  // The street y = 0 in the middle (between rows side/2 - 1 and side/2), x from the west edge.
+  g.origin_W = Eigen::Vector2d(-0.5 * side * pitch, -0.5 * side * pitch + 0.5 * g.street_m);
+  sc.airspace = {};
+  sc.traffic = {};
+  sc.wind = {};
+  sc.initial_position_W = Eigen::Vector3d(g.origin_W.x() - 10.0, 0.0, 29.0);
+  sc.airspace.route_W = {sc.initial_position_W, sc.initial_position_W + Eigen::Vector3d(500.0, 0.0, 0.0)};
+  sc.duration_s = 20.0;
+  return sc;
+}
+
+void buildings(benchmark::State& state) {
+  const auto sc = cityOf(static_cast<int>(state.range(0)));
+  const auto world = pav::trainer::buildWorld(sc);
+  std::size_t ticks = 0;
+  for (auto _ : state) ticks += fly(sc, world).frames.size();
+  state.counters["rate"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
+  state.counters["buildings"] = static_cast<double>(world.n_buildings);
+}
+
+// downtown-airways with n PAVs in its two flows (half each way), spawning 2 s apart, over its first 30 s.
+void traffic(benchmark::State& state) {
+  auto sc = downtown();
+  const int n = static_cast<int>(state.range(0));
+  sc.duration_s = 30.0;
+  sc.traffic.flows[0].count = n / 2;
+  sc.traffic.flows[1].count = n - n / 2;
+  for (auto& f : sc.traffic.flows) {
+    f.interval_s = 2.0;
+    f.jitter_s = 0.5;
+    f.first_t_s = -60.0;  // already spread along the airways when the session starts
+  }
+  if (n == 0) sc.traffic = {};
+  const auto world = pav::trainer::buildWorld(sc);
+  std::size_t ticks = 0;
+  for (auto _ : state) ticks += fly(sc, world).frames.size();
+  state.counters["rate"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
+  state.counters["pavs"] = static_cast<double>(world.traffic.count);
+}
+
+}  // namespace
+
+BENCHMARK(downtownAirways)->Name("airways/downtown")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(buildings)
+    ->Name("airways/buildings")
+    ->Arg(100)
+    ->Arg(1024)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(traffic)->Name("airways/traffic")->Arg(0)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);

@@ -1,0 +1,64 @@
+// CI flies every built-in scenario: the list of `pavtrainer scenarios`, each flown with the pilot it names.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string capture(const std::string& args, int& rc) {
+  const std::string out = (std::filesystem::temp_directory_path() / "pav_scenarios_test.txt").string();
+  rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("every built-in scenario listed by `pavtrainer scenarios` flies with its scripted pilot",
+          "[functional]") {
+  int rc = 0;
+  const std::string listing = capture("scenarios", rc);
+  REQUIRE(rc == 0);
+  std::istringstream lines(listing);
+  std::string line;
+  std::getline(lines, line);  // the header
+  std::vector<std::string> names;
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    std::string name, duration, unit, pilot;
+    f >> name >> duration >> unit >> pilot;
+    if (name.empty()) continue;
+    names.push_back(name);
+    INFO(line);
+    const auto record = (std::filesystem::temp_directory_path() / ("pav_ci_" + name + ".json")).string();
+    // Camera scenarios are flown for 5 s (the stereo matcher is the slow part); points scenarios in full.
+    const bool camera = name.find("stereo") != std::string::npos;
+    std::string args = (pilot == "(experiment)" ? "experiment" : "fly") + std::string(" --scenario ") + name +
+                       " --record " + record + " --overwrite";
+    if (pilot == "route-autopilot") args += " --pilot script:route-autopilot";
+    if (camera || pilot == "(experiment)") args += " --duration 5";
+    const std::string out = capture(args, rc);
+    INFO(out);
+    REQUIRE(rc == 0);
+    std::ifstream in(record);
+    const auto s = nlohmann::json::parse(in);
+    REQUIRE(s["summary"]["status"] == "completed");
+    if (pilot == "route-autopilot") {
+      // Through every gate, nothing hit.
+      std::size_t gates = 0;
+      for (const auto& e : s["events"]) gates += e["type"] == "gate" ? 1 : 0;
+      REQUIRE(gates == s["header"]["scenario"]["airspace"]["gates"].size());
+      REQUIRE(s["summary"]["collisions"] == 0);
+    }
+  }
+  for (const char* required : {"downtown-airways", "narrow-gap", "gusty-street", "paper-headon"})
+    REQUIRE(std::find(names.begin(), names.end(), required) != names.end());
+}
