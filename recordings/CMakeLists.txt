@@ -1,12 +1,7 @@
 # Formats: scenarios, field cases, sessions. The only target that includes nlohmann-json.
 add_library(pav_recordings json_read.cpp params_json.cpp scenario.cpp sensor_json.cpp field_case.cpp session.cpp
-<<<<<<< HEAD
-                           session_io.cpp atomic_file.cpp output_policy.cpp metrics.cpp analysis.cpp pilot_script.cpp
-                           urban_json.cpp airspace.cpp)
-=======
                            session_io.cpp atomic_file.cpp output_policy.cpp metrics.cpp running_summary.cpp analysis.cpp
-                           pilot_script.cpp)
->>>>>>> main
+                           pilot_script.cpp urban_json.cpp airspace.cpp)
 target_include_directories(pav_recordings PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_recordings PUBLIC pav_avoidance pav_vehicle pav_input Eigen3::Eigen
                                      PRIVATE nlohmann_json::nlohmann_json pav_warnings)

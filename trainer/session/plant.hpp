@@ -52,11 +52,8 @@ class OdePlant final : public Plant {
   const World& world_;
   vehicle::Simulation sim_;
   std::vector<int> contact_ids_;
-<<<<<<< HEAD
   std::optional<WindModel> wind_;  // none: still air (the paper's scenarios)
-=======
   std::vector<PlantContact> contacts_;
->>>>>>> main
 };
 
 /// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.
