@@ -8,6 +8,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/sensor_json.hpp"
+#include "recordings/urban_json.hpp"
 
 namespace pav::recordings {
 
@@ -179,6 +180,7 @@ void validate(const Scenario& s) {
   fraction("scene.sky_grey", s.scene.sky_grey);
   number("scene.texture_tile", s.scene.texture_tile_m, ">0");
   haptics::validate(s.haptics);  // says "haptics.KEY"
+  detail::validateUrban(s);
 }
 
 namespace detail {
@@ -188,6 +190,7 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
   Scenario s;
   r.string("name", s.name);
   r.string("description", s.description);
+  r.string("trains", s.trains);
   r.unsignedInteger("seed", s.seed);
   r.number("duration", s.duration_s, ">0");
   if (r.has("rates")) {
@@ -261,6 +264,27 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     auto h = r.child("haptics");
     detail::readHaptics(h, s.haptics);
     h.finish();
+  }
+  // The urban sections (issue 12): recordings/urban_json.cpp.
+  if (r.has("city")) {
+    auto c = r.child("city");
+    detail::readCity(c, s.city);
+    c.finish();
+  }
+  if (r.has("wind")) {
+    auto w = r.child("wind");
+    detail::readWind(w, s.wind);
+    w.finish();
+  }
+  if (r.has("airspace")) {
+    auto a = r.child("airspace");
+    detail::readAirspace(a, s.airspace);
+    a.finish();
+  }
+  if (r.has("traffic")) {
+    auto t = r.child("traffic");
+    detail::readTraffic(t, s.traffic);
+    t.finish();
   }
   r.finish();
   // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
@@ -359,6 +383,12 @@ std::string scenarioJson(const Scenario& s) {
   // Only when it is not the default (off): sessions and scenarios from before haptics keep their bytes.
   if (const auto h = detail::hapticsJson(s.haptics); h != detail::hapticsJson(haptics::HapticsParams{}))
     j["haptics"] = h;
+  // Only when present, so the headers of sessions without them stay what they were.
+  if (!s.trains.empty()) j["trains"] = s.trains;
+  if (!s.city.empty()) j["city"] = detail::cityJson(s.city);
+  if (s.wind.enabled()) j["wind"] = detail::windJson(s.wind);
+  if (!s.airspace.empty()) j["airspace"] = detail::airspaceJson(s.airspace);
+  if (!s.traffic.empty()) j["traffic"] = detail::trafficJson(s.traffic);
   return j.dump(2);
 }
 

@@ -15,6 +15,7 @@
 #include "avoidance/perception_params.hpp"
 #include "haptics/law.hpp"
 #include "input/cruise_pilot.hpp"
+#include "recordings/urban.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::recordings {
@@ -82,6 +83,7 @@ inline constexpr double kMaxDuration_s = 86400.0;
 struct Scenario {
   std::string name = "unnamed";
   std::string description;
+  std::string trains;  // what it trains, one line (`pavtrainer scenarios`); written only when set
   std::uint64_t seed = 1;
   double duration_s = 30.0;
   int physics_hz = 1000;  // ODE step
@@ -101,6 +103,10 @@ struct Scenario {
   SensorSpec sensor;
   SceneSpec scene;
   haptics::HapticsParams haptics;  // the haptic cue law and its shaping (haptics/README.md); default off
+  CitySpec city;          // buildings (issue 12); each key below is written only when not empty
+  WindSpec wind;          // mean wind and gusts on the vehicle
+  AirspaceSpec airspace;  // airways, layers, gates, geofences, separation minima
+  TrafficSpec traffic;    // other PAVs
 };
 
 /// "points", "stereo" or "depth".

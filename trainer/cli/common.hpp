@@ -32,6 +32,8 @@ Command addFieldCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
+Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
+Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost
