@@ -193,7 +193,7 @@ TEST_CASE("the header's provenance: the pilot script, the participant's id and p
   }
 }
 
-TEST_CASE("--condition is checked against the assist: a mismatch is exit 2 and nothing is written",
+TEST_CASE("fly --condition is checked against the assist: a mismatch is exit 2 and nothing is written",
           "[functional]") {
   const std::string out = path("mismatch.json");
   const std::string fly = "fly --scenario " + kHeadon + " --duration 1 --record " + out;
