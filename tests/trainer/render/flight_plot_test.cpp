@@ -212,6 +212,18 @@ int countNear(const Image& img, int x0, int y0, int x1, int y1, const Rgb& colou
   return n;
 }
 
+// Dark pixels (text and ticks, anti-aliased: darker than mid grey) in a rectangle.
+int countDark(const Image& img, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = std::max(y0, 0); y < std::min(y1, img.height); ++y) {
+    for (int x = std::max(x0, 0); x < std::min(x1, img.width); ++x) {
+      const Rgb c = img.at(x, y);
+      n += c[0] + c[1] + c[2] < 3 * 128;
+    }
+  }
+  return n;
+}
+
 // renderImagePlot's layout (avoidance/perception_plot.cpp): the image at (78, 44), a 24 px gap, a 22 px
 // colour bar, 190 px for its ticks and label.
 constexpr int kImgLeft = 78, kImgTop = 44, kBarX0 = 24, kBarW = 22;
@@ -252,10 +264,10 @@ TEST_CASE(
   // Colour bar: a ramp of many colours; its tick labels (ink) to its right.
   const int bar_x = kImgLeft + side + kBarX0;
   CHECK(coloursIn(img, bar_x + 2, kImgTop, bar_x + kBarW - 2, kImgTop + side) > 100);
-  CHECK(countNear(img, bar_x + kBarW + 6, kImgTop, bar_x + kBarW + 70, kImgTop + side, kInk) > 50);
+  CHECK(countDark(img, bar_x + kBarW + 6, kImgTop, bar_x + kBarW + 70, kImgTop + side) > 50);
   // Axes: tick labels under the image and left of it.
-  CHECK(countNear(img, kImgLeft, kImgTop + side + 4, kImgLeft + side, kImgTop + side + 24, kInk) > 50);
-  CHECK(countNear(img, 20, kImgTop, kImgLeft - 4, kImgTop + side, kInk) > 50);
+  CHECK(countDark(img, kImgLeft, kImgTop + side + 4, kImgLeft + side, kImgTop + side + 24) > 50);
+  CHECK(countDark(img, 20, kImgTop, kImgLeft - 4, kImgTop + side) > 50);
   // Infinite cells in their own colour, 1.5 m off the centre (the vehicle's disc and arrow are at the centre
   // and along +x).
   const int cx = kImgLeft + side / 2, cy = kImgTop + side / 2, m = side / 20;  // pixels per metre
@@ -289,7 +301,8 @@ TEST_CASE(
   const int bar_x = kImgLeft + 800 + kBarX0;
   const int h = top.height - kImgTop - 52;
   CHECK(coloursIn(top, bar_x + 2, kImgTop, bar_x + kBarW - 2, kImgTop + std::max(h - 60, 20)) > 50);
-  CHECK(countNear(top, kImgLeft, kImgTop + 10, kImgLeft + 800, top.height, kInk) > 50);  // x ticks and label
+  CHECK(countDark(top, kImgLeft - 20, top.height - 60, kImgLeft + 800, top.height) >
+        50);  // x ticks and label
   CHECK(countNear(top, kImgLeft, kImgTop, kImgLeft + 800, top.height - 40, Rgb{214, 39, 40}) >
         5);  // the impact
   CHECK(countNear(top, kImgLeft, kImgTop, kImgLeft + 800, top.height - 40, Rgb{170, 170, 170}) >
