@@ -61,7 +61,7 @@ TEST_CASE("packet: the layout of the spec, little-endian, and back", "[unit]") {
   CHECK(p->vibration == 0.5f);
 }
 
-TEST_CASE("packet: a non-finite value is never sent; it clears the valid flag", "[unit]") {
+TEST_CASE("packet: a non-finite value is never sent: it clears the valid flag", "[unit]") {
   Packet p = sample(1, 0.0);
   p.force_n[1] = std::nanf("");
   p.stiffness_npm = INFINITY;

@@ -168,7 +168,8 @@ TEST_CASE("rumble: SDL drops repeated values, re-sends every 2 s, and stops the 
   CHECK(pad.calls[2].high == 0);
 }
 
-TEST_CASE("rumble: unplugging sends (0, 0) and stops driving; the same pad back resumes", "[functional]") {
+TEST_CASE("rumble: unplugging sends (0, 0) and stops driving, and the same pad back resumes",
+          "[functional]") {
   SdlScope sdl;
   VirtualPad pad;
   pad.attach();
@@ -203,8 +204,9 @@ TEST_CASE("rumble: no such device is refused naming the option", "[functional]")
                     Catch::Contains("--haptics-ff = 3: no such haptic device"));
 }
 
-TEST_CASE("force feedback: SDL directions are where the force comes from; springs resist the obstacle's side",
-          "[unit]") {
+TEST_CASE(
+    "force feedback: SDL directions are where the force comes from, and springs resist the obstacle's side",
+    "[unit]") {
   haptics::Cue c;
   c.law = haptics::Law::kForce;
   c.axes = {0.6, -0.8, 0.0};  // push right and back

@@ -353,6 +353,7 @@ TEST_CASE("export in two passes writes framesCsv's bytes", "[unit]") {
     INFO(name);
     const auto s = pav::recordings::readSession(fixture(name).string());
     pav::recordings::FramesCsv csv;
+    csv.setPhysicsHz(s.scenario.physics_hz);  // t from the tick, as export does
     for (const auto& f : s.frames) csv.scan(f);
     std::string out = csv.header();
     for (const auto& f : s.frames) csv.row(f, out);

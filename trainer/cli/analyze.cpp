@@ -1,13 +1,18 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "recordings/airspace.hpp"
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/metrics.hpp"
+#include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/haptics.hpp"
@@ -22,18 +27,66 @@ struct AnalyzeOptions {
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
 };
 
+// One session read in one pass, one frame at a time (a SAX read, recordings/session_io.hpp): its metrics
+// frame by frame (RunningSummary: the formulas of computeMetrics, held equal by tests/recordings), the haptic
+// cue samples of a session flown with a law, and the frames themselves only where the airspace metrics need
+// them (a scenario with an airspace or traffic). Memory does not grow with a session's length otherwise.
+class AnalyzePass final : public recordings::SessionVisitor {
+ public:
+  explicit AnalyzePass(const recordings::MetricsOptions& o) : options_(o) {}
+  void header(const recordings::Session& h) override {
+    header_ = h;
+    running_.emplace(header_.scenario, options_);
+    keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
+    cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
+  }
+  void frame(const recordings::Frame& f) override {
+    running_->frame(f);
+    if (keep_frames_) frames_.push_back(f);
+    if (cues_on_) {
+      if (const auto c = trainer::recordedCue(f)) cues_.push_back({c->axes, c->intensity, c->saturated});
+    }
+  }
+  void event(const recordings::Event& e) override {
+    running_->event(e);
+    if (keep_frames_) events_.push_back(e);
+  }
+  void status(const std::string& st) override { status_ = st; }
+
+  const recordings::Session& session() const { return header_; }
+  recordings::Metrics metrics() const { return running_->summary(status_).metrics; }
+  const std::string& status() const { return status_; }
+  std::optional<haptics::CueStats> cueStats() const {
+    if (cues_.empty()) return std::nullopt;
+    return haptics::cueStatistics(cues_, 1.0 / header_.scenario.control_hz);
+  }
+  std::optional<recordings::AirspaceMetrics> airspace() const {
+    if (!keep_frames_) return std::nullopt;
+    auto m = recordings::computeAirspaceMetrics(header_.scenario, frames_, events_);
+    if (!m.has_airspace) return std::nullopt;
+    return m;
+  }
+
+ private:
+  recordings::MetricsOptions options_;
+  recordings::Session header_;
+  std::optional<recordings::RunningSummary> running_;
+  bool keep_frames_ = false, cues_on_ = false;
+  std::vector<recordings::Frame> frames_;
+  std::vector<recordings::Event> events_;
+  std::vector<haptics::CueSample> cues_;
+  std::string status_ = "completed";
+};
+
 // The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
-void printAirspace(const std::vector<std::string>& paths) {
+void printAirspace(const std::vector<std::pair<std::string, recordings::AirspaceMetrics>>& rows) {
   const auto opt = [](const std::optional<double>& v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", v ? *v : std::nan(""));
     return v ? std::string(b) : std::string("-");
   };
   bool header = false;
-  for (const auto& p : paths) {
-    const auto s = recordings::readSession(p);
-    const auto m = recordings::computeAirspaceMetrics(s.scenario, s.frames, s.events);
-    if (!m.has_airspace) continue;
+  for (const auto& [p, m] : rows) {
     if (!header) {
       std::printf(
           "\nairspace: gates passed/in order/missed of all; airway deviation RMS/max (m), time outside (s), "
@@ -69,16 +122,17 @@ int analyze(const AnalyzeOptions& o) {
   std::vector<recordings::AnalyzedSession> sessions;
   std::size_t skipped = 0;
   std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
+  std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
   for (const auto& p : o.paths) {
     try {
-      const auto s = recordings::readSession(p);
-      recordings::AnalyzedSession a{p, s.participant, s.condition, s.summary.status,
-                                    recordings::computeMetrics(s.scenario, s.frames, s.events, options)};
+      AnalyzePass pass(options);
+      recordings::readSession(p, pass);
+      const recordings::Session& s = pass.session();
+      recordings::AnalyzedSession a{p, s.participant, s.condition, pass.status(), pass.metrics()};
       a.assist = s.scenario.assist;
       sessions.push_back(std::move(a));
-      if (s.scenario.haptics.law != haptics::Law::kOff) {
-        if (auto st = trainer::cueStats(s)) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
-      }
+      if (auto st = pass.cueStats()) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
+      if (auto m = pass.airspace()) airspace.emplace_back(p, *m);
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
       ++skipped;
@@ -92,7 +146,7 @@ int analyze(const AnalyzeOptions& o) {
   const auto stats = recordings::byCondition(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
   std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
-  printAirspace(o.paths);
+  printAirspace(airspace);
   if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
   // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));

@@ -112,11 +112,10 @@ std::string cueStatsTable(const std::vector<SessionCueStats>& sessions) {
     }
     std::snprintf(line, sizeof line,
                   "%-31s %-10s %.3f/%.3f/%.3f   %.3f/%.3f/%.3f   %.3f/%.3f         %8.2f  %11.2f  %d/%d/%d\n",
-                  path.substr(path.size() > 31 ? path.size() - 31 : 0).c_str(),
-                  row.law.c_str(), st->mean_abs[0], st->mean_abs[1], st->mean_abs[2],
-                  st->max_abs[0], st->max_abs[1], st->max_abs[2], st->mean_intensity, st->max_intensity,
-                  st->time_active_s, st->time_saturated_s, st->sign_reversals[0], st->sign_reversals[1],
-                  st->sign_reversals[2]);
+                  path.substr(path.size() > 31 ? path.size() - 31 : 0).c_str(), row.law.c_str(),
+                  st->mean_abs[0], st->mean_abs[1], st->mean_abs[2], st->max_abs[0], st->max_abs[1],
+                  st->max_abs[2], st->mean_intensity, st->max_intensity, st->time_active_s,
+                  st->time_saturated_s, st->sign_reversals[0], st->sign_reversals[1], st->sign_reversals[2]);
     out += line;
   }
   return out;

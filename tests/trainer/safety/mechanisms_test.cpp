@@ -113,7 +113,7 @@ recordings::Session flyDescent(const safety::Condition& c, const recordings::Sce
 }  // namespace
 
 TEST_CASE(
-    "mechanism (a): descending onto a block that left the FOV after passing over it; the improved mode "
+    "mechanism (a): descending onto a block that left the FOV after passing over it: the improved mode "
     "keeps clearance",
     "[functional]") {
   const double top = 2.0;
@@ -168,7 +168,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "mechanism (b): slow sideways creep into a face under eq 13's dilution; the improved mode keeps "
+    "mechanism (b): slow sideways creep into a face under eq 13's dilution: the improved mode keeps "
     "clearance",
     "[functional]") {
   // A wide wall met at 55 deg from its normal, 3 m/s: the field stops the approach along the normal, the
