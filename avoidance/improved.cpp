@@ -160,7 +160,9 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
       ++out.n_in_set;
       out.n_beyond_braking += pf.beyond_braking ? 1 : 0;
       if (pf.v_vo_mps > 0.0) ++tick_.n_approaching;
-      dyn_sum += pf.force_B;
+      // With no dilution the average is over the approaching points, so only theirs is summed (a static
+      // field's receding points push too, and would be divided by a count that leaves them out).
+      if (!params_.no_dilution.on || pf.v_vo_mps > 0.0) dyn_sum += pf.force_B;
     }
     if (params_.standoff.on && pf.r_m < d_s) {
       // Push only: a receding point's damping may cancel the spring, never pull the vehicle in.

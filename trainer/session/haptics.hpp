@@ -44,8 +44,10 @@ class HapticsCue final : public SessionComponent {
   void afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
                     EventSink& events) override;
   void onEvent(const recordings::Event& e) override;
-  /// Tells every sink the session ended (once): call after the session, completed or aborted.
+  /// Tells every sink the session ended (once): the runner calls it as the tick loop ends (onSessionEnd),
+  /// before the session file is written; calling it again does nothing.
   void end(bool aborted);
+  void onSessionEnd(bool aborted) override { end(aborted); }
   const haptics::Cue& last() const { return last_; }
 
  private:

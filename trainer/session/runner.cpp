@@ -277,6 +277,7 @@ recordings::Session runSession(const SessionParts& parts) {
     st.touching = now;
   }
   if (impact_seen && !aborted) crashed = true;  // the impact came after the last control tick
+  for (auto* c : components) c->onSessionEnd(aborted);
   const char* status = aborted ? "aborted" : (crashed ? "crashed" : "completed");
   if (running) {
     for (const auto& e : session.events) running->event(e);

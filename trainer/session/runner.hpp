@@ -82,6 +82,9 @@ class SessionComponent {
   virtual void onEvent(const recordings::Event&) {}
   /// Polled after each control tick: true ends the session as "aborted" (Ctrl-C, window closed).
   virtual bool wantsStop() { return false; }
+  /// The tick loop is over (completed, crashed or aborted), before the session is summarised and written:
+  /// release what a person feels or sees (motors to zero, a haptic end packet) now, not after a long write.
+  virtual void onSessionEnd(bool /*aborted*/) {}
 };
 
 /// Eq 13 over a sensor reading (per-point velocities when it has them); a stale reading is no data: no force.
