@@ -84,4 +84,9 @@ class FramesCsv {
   double physics_hz_ = 0.0;
 };
 
+/// The 0.975 quantile of Student's t with df degrees of freedom (df >= 1): the half-width of a 95 % interval
+/// of a mean is studentT975(n - 1) sd / sqrt(n). Exact to 3 decimals for df <= 30 (a table), Cornish-Fisher
+/// beyond (error < 1e-4).
+double studentT975(std::size_t df);
+
 }  // namespace pav::recordings

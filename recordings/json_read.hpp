@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "recordings/config_error.hpp"
+#include "recordings/json_flat.hpp"
 
 namespace pav::recordings::detail {
 
@@ -137,5 +138,8 @@ void validated(const std::string& file, const std::string& prefix, F&& check) {
 
 /// Checks a number against a rule of ObjectReader::number; false if it fails.
 bool numberOk(double v, const std::string& rule);
+
+/// The leaves of a parsed value (json_flat.hpp's flattenJson).
+std::vector<FlatLeaf> flattenJsonValue(const nlohmann::ordered_json& value);
 
 }  // namespace pav::recordings::detail

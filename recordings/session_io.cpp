@@ -468,6 +468,7 @@ class SessionSax {
         status_ = root_.is_object() && root_.contains("status") && root_["status"].is_string()
                       ? root_["status"].get<std::string>()
                       : std::string();
+        visitor_.summaryLeaves(detail::flattenJsonValue(root_));
         break;
       default:
         break;

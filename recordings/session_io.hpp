@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cstddef>
 #include <string>
+#include <vector>
 
+#include "recordings/json_flat.hpp"
 #include "recordings/session.hpp"
 
 namespace pav::recordings {
@@ -26,6 +28,10 @@ class SessionVisitor {
   virtual void event(const Event& e) = 0;
   /// The summary's status ("completed", "aborted"); the rest of the summary is recomputed by readers.
   virtual void status(const std::string&) {}
+  /// The summary as the file holds it, every leaf (json_flat.hpp: "lesson.passed", "metrics.bounces"): what a
+  /// reader shows without recomputing it, such as a lesson's result. After the summary is read (the frames
+  /// and events may follow it in a file with keys in another order).
+  virtual void summaryLeaves(const std::vector<FlatLeaf>&) {}
 };
 
 /// Reads a session file in one pass, one frame at a time (a SAX parse: memory does not grow with the

@@ -110,3 +110,19 @@ add_test(NAME "format: every tracked C++ source is clang-formatted"
          COMMAND sh -c "git ls-files '*.cpp' '*.hpp' '*.inl' | xargs ${PAV_CLANG_FORMAT} --dry-run --Werror"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)
+
+# pavtrainer report (issue 14): decimation, charts, pages, bad input; then the pages in headless Chromium
+# (Debian's chromium, chromium-driver, python3-selenium from scripts/common.sh). The browser test is always
+# registered: without chromium it fails, it is never skipped.
+pav_add_tests(test_report SOURCES trainer/report/report_test.cpp LIBS pav_report)
+target_compile_definitions(test_report PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_report pavtrainer)
+find_program(PAV_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, with python3-selenium
+if(NOT PAV_SYSTEM_PYTHON3)
+  set(PAV_SYSTEM_PYTHON3 python3)
+endif()
+add_test(NAME "report: the pages load in headless Chromium with no console error and every chart's series"
+         COMMAND ${PAV_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trainer/report/report_browser_test.py
+                 $<TARGET_FILE:pavtrainer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+set_tests_properties("report: the pages load in headless Chromium with no console error and every chart's series"
+                     PROPERTIES LABELS functional TIMEOUT 900)

@@ -34,6 +34,7 @@ Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
 Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
+Command addReportCommand(CLI::App& app);     // issue 14: the HTML report
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost

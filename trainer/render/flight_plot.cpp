@@ -63,9 +63,7 @@ void fitPadded(avoidance::PlotPanel& p, double min_span, bool from_zero) {
 
 }  // namespace
 
-void writeFlightPlot(const recordings::Session& s, const std::string& png_path) {
-  const auto& sc = s.scenario;
-  std::vector<double> t;
+std::vector<avoidance::PlotPanel> flightPanels(const recordings::Scenario&) {
   avoidance::PlotPanel force{
       "repulsive force F_rep_B (eq 13), body FLU (x forward, y left, z up)", {}, 0, 0, {}, "F [field units]"};
   avoidance::PlotPanel attitude{
@@ -102,23 +100,37 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
   distance.series = {{"clearance (hull)", {}, kGrey}, {"nearest point (centre)", {}, kPurple}};
   lateral.series = {{"y", {}, kGreen}, {"z", {}, kBlue}};
   forward.series = {{"x", {}, kRed}};
+  return {force, attitude, thrust, distance, lateral, forward};
+}
 
-  for (const auto& f : s.frames) {
-    t.push_back(f.t_s);
-    for (int k = 0; k < 3; ++k) force.series[static_cast<std::size_t>(k)].y.push_back(f.F_rep_B[k]);
-    attitude.series[0].y.push_back(f.avoidance.roll_rad * kRadToDeg);
-    attitude.series[1].y.push_back(f.avoidance.pitch_rad * kRadToDeg);
-    attitude.series[2].y.push_back(f.pilot.roll_rad * kRadToDeg);
-    attitude.series[3].y.push_back(f.pilot.pitch_rad * kRadToDeg);
-    thrust.series[0].y.push_back(f.avoidance.thrust_n);
-    thrust.series[1].y.push_back(f.pilot.thrust_n);
-    distance.series[0].y.push_back(f.clearance_m.value_or(std::nan("")));
-    distance.series[1].y.push_back(f.closest_point_m.value_or(std::nan("")));
-    lateral.series[0].y.push_back(f.p_WB.y());
-    lateral.series[1].y.push_back(f.p_WB.z());
-    forward.series[0].y.push_back(f.p_WB.x());
-  }
+void appendFlightFrame(std::vector<avoidance::PlotPanel>& p, const recordings::Frame& f) {
+  auto& force = p[0];
+  auto& attitude = p[1];
+  auto& thrust = p[2];
+  auto& distance = p[3];
+  auto& lateral = p[4];
+  auto& forward = p[5];
+  for (int k = 0; k < 3; ++k) force.series[static_cast<std::size_t>(k)].y.push_back(f.F_rep_B[k]);
+  attitude.series[0].y.push_back(f.avoidance.roll_rad * kRadToDeg);
+  attitude.series[1].y.push_back(f.avoidance.pitch_rad * kRadToDeg);
+  attitude.series[2].y.push_back(f.pilot.roll_rad * kRadToDeg);
+  attitude.series[3].y.push_back(f.pilot.pitch_rad * kRadToDeg);
+  thrust.series[0].y.push_back(f.avoidance.thrust_n);
+  thrust.series[1].y.push_back(f.pilot.thrust_n);
+  distance.series[0].y.push_back(f.clearance_m.value_or(std::nan("")));
+  distance.series[1].y.push_back(f.closest_point_m.value_or(std::nan("")));
+  lateral.series[0].y.push_back(f.p_WB.y());
+  lateral.series[1].y.push_back(f.p_WB.z());
+  forward.series[0].y.push_back(f.p_WB.x());
+}
 
+void fitFlightPanels(std::vector<avoidance::PlotPanel>& p, const recordings::Scenario& sc) {
+  auto& force = p[0];
+  auto& attitude = p[1];
+  auto& thrust = p[2];
+  auto& distance = p[3];
+  auto& lateral = p[4];
+  auto& forward = p[5];
   // Forces: F_max always in view; an eq 3 "infinite" force (1e7 and more) is clipped rather than flattening
   // the rest.
   const double f_max = sc.converter.f_max.maxCoeff();
@@ -139,6 +151,8 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
   fitPadded(distance, 1.0, true);
 
   // The static boxes' extents, for where the vehicle is relative to them (a moving obstacle has none fixed).
+  lateral.guides.clear();
+  forward.guides.clear();
   for (const auto& ob : sc.obstacles) {
     if (ob.moving()) continue;
     const double top = ob.center_W.z() + 0.5 * ob.size_m.z();
@@ -150,12 +164,24 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
   }
   fitPadded(lateral, 1.0, false);
   fitPadded(forward, 1.0, true);
+}
 
+std::string flightTitle(const recordings::Session& s) {
+  const auto& sc = s.scenario;
+  return sc.name + " (" + s.sensor + " sensor, assist " + (sc.assist ? "on" : "off") + ", seed " +
+         std::to_string(sc.seed) + ", pilot " + s.pilot + ")";
+}
+
+void writeFlightPlot(const recordings::Session& s, const std::string& png_path) {
+  std::vector<double> t;
+  auto panels = flightPanels(s.scenario);
+  for (const auto& f : s.frames) {
+    t.push_back(f.t_s);
+    appendFlightFrame(panels, f);
+  }
+  fitFlightPanels(panels, s.scenario);
   const int width = 1100, panel_h = 140;
-  std::string title = sc.name + " (" + s.sensor + " sensor, assist " + (sc.assist ? "on" : "off") +
-                      ", seed " + std::to_string(sc.seed) + ", pilot " + s.pilot + ")";
-  const auto rgb = avoidance::renderLinePlot(title, t, {force, attitude, thrust, distance, lateral, forward},
-                                             width, panel_h);
+  const auto rgb = avoidance::renderLinePlot(flightTitle(s), t, panels, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }
 
@@ -264,28 +290,41 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
   writeRgbPng(png_path, img, out_w, out_h);
 }
 
-void writeCommandsPlot(const recordings::Session& s, const std::string& png_path) {
-  std::vector<double> t;
+std::vector<avoidance::PlotPanel> commandPanels() {
   avoidance::PlotPanel roll{"roll command", {}, 0, 0, {}, "roll [deg]"};
   avoidance::PlotPanel pitch{"pitch command (+ nose down)", {}, 0, 0, {}, "pitch [deg]"};
   avoidance::PlotPanel thrust{"thrust command", {}, 0, 0, {}, "thrust [N]"};
   for (auto* p : {&roll, &pitch, &thrust}) {
     p->series = {{"pilot", {}, kBlue, true}, {"assist", {}, kRed}, {"total (flown)", {}, kGrey}};
   }
+  return {roll, pitch, thrust};
+}
+
+void appendCommandFrame(std::vector<avoidance::PlotPanel>& p, const recordings::Frame& f) {
+  const vehicle::Command* c[3] = {&f.pilot, &f.avoidance, &f.total};
+  for (std::size_t k = 0; k < 3; ++k) {
+    p[0].series[k].y.push_back(c[k]->roll_rad * kRadToDeg);
+    p[1].series[k].y.push_back(c[k]->pitch_rad * kRadToDeg);
+    p[2].series[k].y.push_back(c[k]->thrust_n);
+  }
+}
+
+void fitCommandPanels(std::vector<avoidance::PlotPanel>& p, const recordings::Scenario& sc) {
+  const double hover_n = sc.vehicle.mass_kg * kGravity;
+  p[2].guides = {{hover_n, fmt("hover m g = %.1f N", hover_n)}};
+  fitPadded(p[0], 5.0, true);
+  fitPadded(p[1], 5.0, true);
+  fitPadded(p[2], 5.0, true);
+}
+
+void writeCommandsPlot(const recordings::Session& s, const std::string& png_path) {
+  std::vector<double> t;
+  auto cmd = commandPanels();
   for (const auto& f : s.frames) {
     t.push_back(f.t_s);
-    const vehicle::Command* c[3] = {&f.pilot, &f.avoidance, &f.total};
-    for (std::size_t k = 0; k < 3; ++k) {
-      roll.series[k].y.push_back(c[k]->roll_rad * kRadToDeg);
-      pitch.series[k].y.push_back(c[k]->pitch_rad * kRadToDeg);
-      thrust.series[k].y.push_back(c[k]->thrust_n);
-    }
+    appendCommandFrame(cmd, f);
   }
-  const double hover_n = s.scenario.vehicle.mass_kg * kGravity;
-  thrust.guides = {{hover_n, fmt("hover m g = %.1f N", hover_n)}};
-  fitPadded(roll, 5.0, true);
-  fitPadded(pitch, 5.0, true);
-  fitPadded(thrust, 5.0, true);
+  fitCommandPanels(cmd, s.scenario);
   // Events: one row per type, a short bar at each (a line needs two samples: the frame and the next).
   avoidance::PlotPanel events{"events (one row per type)", {}, 0.0, 1.0, {}, "event type"};
   std::vector<std::string> types;
@@ -311,7 +350,8 @@ void writeCommandsPlot(const recordings::Session& s, const std::string& png_path
   const int width = 1100, panel_h = 160;
   const std::string title = s.scenario.name + ": pilot, assist and total commands (" + s.summary.outcome +
                             ", " + std::to_string(s.events.size()) + " events)";
-  const auto rgb = avoidance::renderLinePlot(title, t, {roll, pitch, thrust, events}, width, panel_h);
+  cmd.push_back(std::move(events));
+  const auto rgb = avoidance::renderLinePlot(title, t, cmd, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "avoidance/perception_plot.hpp"
 #include "recordings/session.hpp"
 
 namespace pav::trainer {
@@ -31,6 +32,20 @@ void writeTrajectoryFigure(const recordings::Session& session, const std::string
 /// Roll, pitch [deg] and thrust [N] over t: the pilot's command (dashed), the assist's correction and the
 /// total the vehicle flew; below, the session's events, one row per type.
 void writeCommandsPlot(const recordings::Session& session, const std::string& png_path);
+
+/// The series writeFlightPlot draws, for any renderer (`pavtrainer report` draws them as SVG): the six panels
+/// above with their titles, series (label, colour, dashed), y labels; filled frame by frame with
+/// appendFlightFrame (one value per series and frame), then fitFlightPanels sets the y ranges and guides.
+std::vector<avoidance::PlotPanel> flightPanels(const recordings::Scenario& scenario);
+void appendFlightFrame(std::vector<avoidance::PlotPanel>& panels, const recordings::Frame& frame);
+void fitFlightPanels(std::vector<avoidance::PlotPanel>& panels, const recordings::Scenario& scenario);
+/// writeFlightPlot's title: scenario, sensor, assist, seed, pilot.
+std::string flightTitle(const recordings::Session& session);
+
+/// The same for writeCommandsPlot's roll, pitch and thrust panels (pilot dashed, assist, total).
+std::vector<avoidance::PlotPanel> commandPanels();
+void appendCommandFrame(std::vector<avoidance::PlotPanel>& panels, const recordings::Frame& frame);
+void fitCommandPanels(std::vector<avoidance::PlotPanel>& panels, const recordings::Scenario& scenario);
 
 /// Every figure of a session into a folder: trajectory-top.png, trajectory-side.png, flight.png (forces,
 /// inputs, distances, position: writeFlightPlot), commands.png. Returns the files written.

@@ -1,0 +1,6 @@
+# pav_report: `pavtrainer report`, a self-contained HTML page (inline SVG) of a session or a folder of sessions.
+# It reuses the flight plot's series (pav_render), the city and traffic (pav_world), the recorded haptic cue
+# (pav_session) and the analyze machinery (pav_recordings).
+add_library(pav_report report.cpp svg.cpp)
+target_include_directories(pav_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pav_report PUBLIC pav_session pav_render pav_world pav_recordings PRIVATE pav_warnings)

@@ -1,0 +1,369 @@
+#include "trainer/report/svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pav::report {
+namespace {
+
+constexpr int kLegendRow = 17;
+
+std::string px(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+// An estimate of a label's width at the 12 px sans-serif the page uses (no font metrics offline).
+double textWidth(std::string_view s) {
+  return 6.6 * static_cast<double>(s.size());
+}
+
+// Legend entries flowed in rows under the title; returns the rows' height and appends the SVG.
+}  // namespace
+
+int layoutLegend(const std::vector<LegendEntry>& entries, int width, std::string* out, int y_top) {
+  double x = kLeft;
+  int row = 0;
+  std::string svg = "<g class=\"legend\" font-size=\"12\">";
+  for (const auto& e : entries) {
+    const double w = 30 + textWidth(e.label) + 14;
+    if (x + w > width - kRight && x > kLeft) {
+      x = kLeft;
+      ++row;
+    }
+    const double y = y_top + row * kLegendRow + 9;
+    const std::string c = hex(e.rgb);
+    switch (e.kind) {
+      case LegendEntry::kMarker:
+        svg += "<circle cx=\"" + px(x + 12) + "\" cy=\"" + px(y) + "\" r=\"4\" fill=\"" + c + "\"/>";
+        break;
+      case LegendEntry::kBox:
+        svg += "<rect x=\"" + px(x + 4) + "\" y=\"" + px(y - 5) + "\" width=\"16\" height=\"10\" fill=\"" +
+               c + "\" fill-opacity=\"0.5\" stroke=\"" + c + "\"/>";
+        break;
+      default: {
+        const char* dash = e.kind == LegendEntry::kDashed   ? " stroke-dasharray=\"6 3\""
+                           : e.kind == LegendEntry::kDotted ? " stroke-dasharray=\"2 3\""
+                                                            : "";
+        svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(y) + "\" x2=\"" + px(x + 24) + "\" y2=\"" + px(y) +
+               "\" stroke=\"" + c + "\" stroke-width=\"2\"" + dash + "/>";
+      }
+    }
+    svg += "<text x=\"" + px(x + 30) + "\" y=\"" + px(y + 4) + "\">" + esc(e.label) + "</text>";
+    x += w;
+  }
+  svg += "</g>";
+  if (out) *out += svg;
+  return entries.empty() ? 0 : (row + 1) * kLegendRow + 4;
+}
+
+std::string axes(const Frame& f, const std::string& x_label, const std::string& y_label, bool x_ticks,
+                 bool y_ticks) {
+  std::string s = "<g class=\"axes\" font-size=\"11\" fill=\"#333\">";
+  s += "<rect x=\"" + px(f.x0) + "\" y=\"" + px(f.y0) + "\" width=\"" + px(f.x1 - f.x0) + "\" height=\"" +
+       px(f.y1 - f.y0) + "\" fill=\"none\" stroke=\"#888\"/>";
+  for (double v : y_ticks ? niceTicks(f.lo_y, f.hi_y, 5) : std::vector<double>{}) {
+    const double y = f.sy(v);
+    s += "<line x1=\"" + px(f.x0) + "\" x2=\"" + px(f.x1) + "\" y1=\"" + px(y) + "\" y2=\"" + px(y) +
+         "\" stroke=\"#e4e4e4\"/><text x=\"" + px(f.x0 - 5) + "\" y=\"" + px(y + 4) +
+         "\" text-anchor=\"end\">" + num(v) + "</text>";
+  }
+  if (x_ticks) {
+    for (double v : niceTicks(f.lo_x, f.hi_x, 8)) {
+      const double x = f.sx(v);
+      s += "<line x1=\"" + px(x) + "\" x2=\"" + px(x) + "\" y1=\"" + px(f.y0) + "\" y2=\"" + px(f.y1) +
+           "\" stroke=\"#eeeeee\"/><text x=\"" + px(x) + "\" y=\"" + px(f.y1 + 15) +
+           "\" text-anchor=\"middle\">" + num(v) + "</text>";
+    }
+  }
+  s += "<text class=\"x-label\" x=\"" + px(0.5 * (f.x0 + f.x1)) + "\" y=\"" + px(f.y1 + 34) +
+       "\" text-anchor=\"middle\" font-size=\"12\">" + esc(x_label) + "</text>";
+  const double ym = 0.5 * (f.y0 + f.y1);
+  s += "<text class=\"y-label\" transform=\"translate(16 " + px(ym) +
+       ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" + esc(y_label) + "</text>";
+  return s + "</g>";
+}
+
+std::string open(const std::string& id, const std::string& title, int width, int height) {
+  return "<svg class=\"chart\" data-chart=\"" + esc(id) + "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
+         std::to_string(width) + "\" height=\"" + std::to_string(height) + "\" viewBox=\"0 0 " +
+         std::to_string(width) + " " + std::to_string(height) +
+         "\" font-family=\"sans-serif\"><text class=\"title\" x=\"" + px(kLeft) +
+         "\" y=\"18\" font-size=\"14\" font-weight=\"bold\">" + esc(title) + "</text>";
+}
+
+namespace {
+
+void extent(double& lo, double& hi, double v) {
+  if (!std::isfinite(v)) return;
+  lo = std::min(lo, v);
+  hi = std::max(hi, v);
+}
+
+void settle(double& lo, double& hi, double pad_fraction) {
+  if (!(hi >= lo)) lo = 0.0, hi = 1.0;
+  if (hi - lo < 1e-12) {
+    const double d = std::max(std::abs(lo) * 0.1, 0.5);
+    lo -= d, hi += d;
+    return;
+  }
+  const double p = pad_fraction * (hi - lo);
+  lo -= p, hi += p;
+}
+
+}  // namespace
+
+std::string esc(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string hex(const Rgb& c) {
+  char b[8];
+  std::snprintf(b, sizeof b, "#%02x%02x%02x", c[0], c[1], c[2]);
+  return b;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  if (std::abs(v) < 1e-12) v = 0.0;  // no "-0" or "1e-17" on an axis
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+std::vector<double> niceTicks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || target < 1) return out;
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) out.push_back(v);
+  return out;
+}
+
+Rgb paletteColour(std::size_t i) {
+  static constexpr Rgb kTab10[] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},   {255, 127, 14},
+                                   {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127},
+                                   {188, 189, 34},  {23, 190, 207}};
+  return kTab10[i % 10];
+}
+
+Rgb viridis(double f) {
+  static constexpr double kStops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  f = std::clamp(std::isfinite(f) ? f : 0.0, 0.0, 1.0) * 4.0;
+  const int i = std::min(static_cast<int>(f), 3);
+  const double u = f - i;
+  Rgb out;
+  for (int k = 0; k < 3; ++k) {
+    out[static_cast<std::size_t>(k)] =
+        static_cast<std::uint8_t>(std::lround(kStops[i][k] + u * (kStops[i + 1][k] - kStops[i][k])));
+  }
+  return out;
+}
+
+std::string lineChartSvg(const LineChart& c, int width, int height) {
+  std::vector<LegendEntry> legend;
+  for (const auto& s : c.series)
+    legend.push_back({s.label, s.rgb, s.dashed ? LegendEntry::kDashed : LegendEntry::kLine});
+  for (const auto& g : c.guides)
+    if (!g.label.empty()) legend.push_back({g.label, Rgb{110, 110, 110}, LegendEntry::kDashed});
+  if (!c.markers.empty() && !c.marker_legend.empty())
+    legend.push_back({c.marker_legend, Rgb{150, 150, 150}, LegendEntry::kDotted});
+  const int legend_h = layoutLegend(legend, width, nullptr, kTitle);
+
+  double lo_x = c.x_min, hi_x = c.x_max, lo_y = c.y_min, hi_y = c.y_max;
+  if (!(hi_x > lo_x)) {
+    lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x;
+    for (const auto& s : c.series)
+      for (double v : s.x) extent(lo_x, hi_x, v);
+    settle(lo_x, hi_x, 0.0);
+  }
+  if (!(hi_y > lo_y)) {
+    lo_y = std::numeric_limits<double>::infinity(), hi_y = -lo_y;
+    for (const auto& s : c.series)
+      for (double v : s.y) extent(lo_y, hi_y, v);
+    for (const auto& g : c.guides) extent(lo_y, hi_y, g.y);
+    settle(lo_y, hi_y, 0.06);
+  }
+  const Frame f{kLeft,
+                static_cast<double>(width - kRight),
+                static_cast<double>(kTitle + legend_h),
+                static_cast<double>(height - kBottom),
+                lo_x,
+                hi_x,
+                lo_y,
+                hi_y};
+  const std::string clip = "clip-" + c.id;
+  std::string s = open(c.id, c.title, width, height);
+  layoutLegend(legend, width, &s, kTitle);
+  s += "<defs><clipPath id=\"" + esc(clip) + "\"><rect x=\"" + px(f.x0) + "\" y=\"" + px(f.y0) +
+       "\" width=\"" + px(f.x1 - f.x0) + "\" height=\"" + px(f.y1 - f.y0) + "\"/></clipPath></defs>";
+  s += axes(f, c.x_label, c.y_label, true);
+  s += "<g clip-path=\"url(#" + esc(clip) + ")\">";
+  for (const auto& m : c.markers) {
+    const double x = f.sx(m.x);
+    s += "<line class=\"marker\" x1=\"" + px(x) + "\" x2=\"" + px(x) + "\" y1=\"" + px(f.y0) + "\" y2=\"" +
+         px(f.y1) + "\" stroke=\"#999\" stroke-dasharray=\"2 3\"><title>" + esc(m.label) + "</title></line>";
+  }
+  for (const auto& g : c.guides) {
+    const double y = f.sy(g.y);
+    s += "<line x1=\"" + px(f.x0) + "\" x2=\"" + px(f.x1) + "\" y1=\"" + px(y) + "\" y2=\"" + px(y) +
+         "\" stroke=\"#6e6e6e\" stroke-dasharray=\"6 3\"/>";
+  }
+  for (const auto& ser : c.series) {
+    std::string d;
+    bool pen = false;
+    // Far outside values (eq 3's "infinite" force) are pinned just beyond the frame: the clip hides them
+    // without coordinates of 1e9 px.
+    const double y_far_lo = f.y0 - 50, y_far_hi = f.y1 + 50;
+    for (std::size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i) {
+      if (!std::isfinite(ser.y[i]) || !std::isfinite(ser.x[i])) {
+        pen = false;
+        continue;
+      }
+      const double y = std::clamp(f.sy(ser.y[i]), y_far_lo, y_far_hi);
+      d += (pen ? "L" : "M") + px(f.sx(ser.x[i])) + " " + px(y);
+      pen = true;
+    }
+    s += "<path data-series=\"" + esc(ser.label) + "\" d=\"" + d + "\" fill=\"none\" stroke=\"" +
+         hex(ser.rgb) + "\" stroke-width=\"1.5\"" + (ser.dashed ? " stroke-dasharray=\"6 3\"" : "") +
+         " stroke-linejoin=\"round\"/>";
+  }
+  s += "</g></svg>";
+  return s;
+}
+
+std::string errorBarChartSvg(const ErrorBarChart& c, int width, int height) {
+  std::vector<LegendEntry> legend;
+  for (const auto& s : c.series) legend.push_back({s.label, s.rgb, LegendEntry::kMarker});
+  const int legend_h = layoutLegend(legend, width, nullptr, kTitle);
+  double lo = c.from_zero ? 0.0 : std::numeric_limits<double>::infinity(), hi = c.from_zero ? 0.0 : -lo;
+  for (const auto& s : c.series) {
+    for (const auto& p : s.points) extent(lo, hi, p.lo), extent(lo, hi, p.hi), extent(lo, hi, p.value);
+  }
+  settle(lo, hi, 0.08);
+  if (c.from_zero && lo < 0 && hi > 0 && lo > -0.08 * hi * 1.01) lo = 0.0;  // no band below 0 for counts
+  const std::size_t n_cat = std::max<std::size_t>(c.categories.size(), 1);
+  const Frame f{kLeft,
+                static_cast<double>(width - kRight),
+                static_cast<double>(kTitle + legend_h),
+                static_cast<double>(height - kBottom - 10),
+                -0.5,
+                static_cast<double>(n_cat) - 0.5,
+                lo,
+                hi};
+  std::string s = open(c.id, c.title, width, height);
+  layoutLegend(legend, width, &s, kTitle);
+  s += axes(f, c.x_label, c.y_label, false);
+  // Category labels under the axis (shortened: the tooltip holds the whole name).
+  const double slot = (f.x1 - f.x0) / static_cast<double>(n_cat);
+  const std::size_t max_chars = std::max<std::size_t>(4, static_cast<std::size_t>(slot / 6.6));
+  for (std::size_t k = 0; k < c.categories.size(); ++k) {
+    std::string shown = c.categories[k].empty() ? "(none)" : c.categories[k];
+    if (shown.size() > max_chars) shown = shown.substr(0, max_chars - 1) + "\u2026";
+    s += "<text x=\"" + px(f.sx(static_cast<double>(k))) + "\" y=\"" + px(f.y1 + 15) +
+         "\" text-anchor=\"middle\" font-size=\"11\"><title>" + esc(c.categories[k]) + "</title>" +
+         esc(shown) + "</text>";
+  }
+  const double n_ser = static_cast<double>(std::max<std::size_t>(c.series.size(), 1));
+  for (std::size_t j = 0; j < c.series.size(); ++j) {
+    const auto& ser = c.series[j];
+    const std::string col = hex(ser.rgb);
+    s += "<g data-series=\"" + esc(ser.label) + "\" fill=\"" + col + "\" stroke=\"" + col + "\">";
+    for (const auto& p : ser.points) {
+      const auto it = std::find(c.categories.begin(), c.categories.end(), p.category);
+      if (it == c.categories.end() || !std::isfinite(p.value)) continue;
+      const double k = static_cast<double>(it - c.categories.begin());
+      const double x = f.sx(k + (static_cast<double>(j) + 0.5 - 0.5 * n_ser) * 0.5 / n_ser);
+      const double ylo = f.sy(p.lo), yhi = f.sy(p.hi), y = f.sy(p.value);
+      s += "<g class=\"point\" data-category=\"" + esc(p.category) + "\"><title>" + esc(p.category) + ": " +
+           num(p.value) + " [" + num(p.lo) + ", " + num(p.hi) + "] " + esc(p.note) + "</title>";
+      if (p.hi > p.lo) {
+        s += "<line x1=\"" + px(x) + "\" x2=\"" + px(x) + "\" y1=\"" + px(ylo) + "\" y2=\"" + px(yhi) +
+             "\" stroke-width=\"1.5\"/>";
+        for (double yy : {ylo, yhi})
+          s += "<line x1=\"" + px(x - 5) + "\" x2=\"" + px(x + 5) + "\" y1=\"" + px(yy) + "\" y2=\"" +
+               px(yy) + "\" stroke-width=\"1.5\"/>";
+      }
+      s += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"4\"/>";
+      if (!p.note.empty())
+        s += "<text x=\"" + px(x + 7) + "\" y=\"" + px(y - 6) + "\" font-size=\"10\" stroke=\"none\">" +
+             esc(p.note) + "</text>";
+      s += "</g>";
+    }
+    s += "</g>";
+  }
+  return s + "</svg>";
+}
+
+std::string timelineSvg(const std::string& id, const std::string& title, const std::vector<TimelineRow>& rows,
+                        double t_min, double t_max, int width) {
+  std::vector<LegendEntry> legend;
+  for (const auto& r : rows)
+    legend.push_back({r.type + " (" + std::to_string(r.events.size()) + ")", r.rgb, LegendEntry::kMarker});
+  const int legend_h = layoutLegend(legend, width, nullptr, kTitle);
+  const int row_h = 18;
+  const int plot_h = std::max<int>(1, static_cast<int>(rows.size())) * row_h + 8;
+  const int height = kTitle + legend_h + plot_h + kBottom;
+  if (!(t_max > t_min)) t_max = t_min + 1.0;
+  const Frame f{kLeft,
+                static_cast<double>(width - kRight),
+                static_cast<double>(kTitle + legend_h),
+                static_cast<double>(kTitle + legend_h + plot_h),
+                t_min,
+                t_max,
+                0.0,
+                1.0};
+  std::string s = open(id, title, width, height);
+  layoutLegend(legend, width, &s, kTitle);
+  // The axes without y ticks: the rows are named by the legend and at their left.
+  s += axes(f, "t [s]", "event", true, false);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
+    const double y = f.y0 + 4 + (static_cast<double>(k) + 0.5) * row_h;
+    const std::string col = hex(r.rgb);
+    s += "<line x1=\"" + px(f.x0) + "\" x2=\"" + px(f.x1) + "\" y1=\"" + px(y) + "\" y2=\"" + px(y) +
+         "\" stroke=\"#f0f0f0\"/>";
+    s += "<g data-series=\"" + esc(r.type) + "\" fill=\"" + col + "\">";
+    for (const auto& e : r.events) {
+      s += "<rect x=\"" + px(f.sx(e.t_s) - 2) + "\" y=\"" + px(y - 6) +
+           "\" width=\"4\" height=\"12\"><title>t = " + num(e.t_s) + " s: " + esc(r.type) +
+           (e.detail.empty() ? "" : " " + esc(e.detail)) + "</title></rect>";
+    }
+    s += "</g>";
+  }
+  return s + "</svg>";
+}
+
+}  // namespace pav::report
