@@ -117,6 +117,9 @@ set_tests_properties("format: every tracked C++ source is clang-formatted" PROPE
 pav_add_tests(test_report SOURCES trainer/report/report_test.cpp LIBS pav_report)
 target_compile_definitions(test_report PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_report pavtrainer)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
+  set_source_files_properties(trainer/report/report_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
 find_program(PAV_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, with python3-selenium
 if(NOT PAV_SYSTEM_PYTHON3)
   set(PAV_SYSTEM_PYTHON3 python3)

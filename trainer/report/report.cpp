@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include "haptics/stats.hpp"
 #include "recordings/airspace.hpp"
@@ -24,6 +26,7 @@
 #include "recordings/session_io.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/report/svg.hpp"
+#include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/version.hpp"
 #include "trainer/world/city.hpp"
@@ -90,6 +93,7 @@ std::string pageHead(const std::string& title) {
          "table{border-collapse:collapse;font-size:13px;margin:6px 0}"
          "td,th{border:1px solid #ddd;padding:2px 7px;text-align:left;vertical-align:top}"
          "th{background:#f3f3f3}td.n{text-align:right;font-variant-numeric:tabular-nums}"
+         "table.safety td{white-space:nowrap}"
          "svg.chart{display:block;margin:8px 0;background:#fff}"
          ".grid{display:flex;flex-wrap:wrap;gap:0 16px}.note{color:#555;font-size:13px}"
          ".SAFE{color:#1a7f1a;font-weight:bold}.CONTACT{color:#b26b00;font-weight:bold}"
@@ -118,8 +122,13 @@ std::string tableHtml(const Table& t) {
   for (const auto& r : t.rows) {
     s += "<tr>";
     for (std::size_t i = 0; i < r.size(); ++i) {
-      const bool numeric = !r[i].empty() && (std::isdigit(static_cast<unsigned char>(r[i][0])) ||
-                                             (r[i][0] == '-' && r[i].size() > 1));
+      // Right-aligned: a cell that is one number (with its unit at most), not a sentence that starts with
+      // one.
+      char* end = nullptr;
+      std::strtod(r[i].c_str(), &end);
+      const bool numeric =
+          !r[i].empty() && end != r[i].c_str() &&
+          (*end == '\0' || (*end == ' ' && std::string_view(end + 1).find(' ') == std::string_view::npos));
       s += numeric && i > 0 ? "<td class=\"n\">" + r[i] + "</td>" : "<td>" + r[i] + "</td>";
     }
     s += "</tr>";
@@ -348,12 +357,12 @@ std::string mapSvg(const SessionPass& s, bool side) {
   const auto buildings = trainer::cityBuildings(sc.city);
   const auto traffic = trainer::trafficPavs(sc);
   std::size_t n_impacts = 0;
-  for (const auto& e : s.events) n_impacts += e.impact ? 1 : 0;
+  for (const auto& e : s.events_) n_impacts += e.impact ? 1 : 0;
   if (n_impacts)
     legend.push_back({"impact (" + std::to_string(n_impacts) + ")", Rgb{214, 39, 40}, LegendEntry::kMarker});
   if (!buildings.empty())
-    legend.push_back({side ? "building (near the path's y)" : "building (darker: taller)", Rgb{120, 120, 120},
-                      LegendEntry::kBox});
+    legend.push_back({side ? "building (within 15 m of the path)" : "building (darker: taller)",
+                      Rgb{120, 120, 120}, LegendEntry::kBox});
   if (!sc.obstacles.empty())
     legend.push_back({"obstacle (moving: at t = 0)", Rgb{150, 110, 60}, LegendEntry::kBox});
   if (!sc.airspace.airways.empty())
@@ -448,20 +457,24 @@ std::string mapSvg(const SessionPass& s, bool side) {
     o += "</g>";
   }
   if (!buildings.empty()) {
-    // Only what is in view; from the side, only buildings within 15 m of the path's y range (the rest of the
-    // city would hide it).
-    double path_lo = 1e300, path_hi = -1e300;
-    for (const auto& p : s.path_)
-      path_lo = std::min(path_lo, p.p_W.y()), path_hi = std::max(path_hi, p.p_W.y());
+    // Only what is in view; from the side, only buildings within 15 m (horizontally) of some point of the
+    // path: the rest of the city would hide it.
+    const auto nearPath = [&](const recordings::BuildingSpec& bl) {
+      for (const auto& p : s.path_) {
+        const double dx = std::max(std::abs(p.p_W.x() - bl.center_W.x()) - 0.5 * bl.size_m.x(), 0.0);
+        const double dy = std::max(std::abs(p.p_W.y() - bl.center_W.y()) - 0.5 * bl.size_m.y(), 0.0);
+        if (dx * dx + dy * dy <= 15.0 * 15.0) return true;
+      }
+      return false;
+    };
     double top_max = 1.0;
     for (const auto& bl : buildings) top_max = std::max(top_max, bl.top_m);
     o += "<g data-series=\"buildings\" stroke=\"#666\" stroke-width=\"0.5\">";
-    std::size_t drawn = 0;
     for (const auto& bl : buildings) {
       const double ax = bl.center_W.x() - 0.5 * bl.size_m.x(), bx = bl.center_W.x() + 0.5 * bl.size_m.x();
       const double ay = bl.center_W.y() - 0.5 * bl.size_m.y(), by = bl.center_W.y() + 0.5 * bl.size_m.y();
       if (side) {
-        if (by < path_lo - 15 || ay > path_hi + 15 || !b.intersects(ax, bx, bl.base_m, bl.top_m)) continue;
+        if (!b.intersects(ax, bx, bl.base_m, bl.top_m) || !nearPath(bl)) continue;
         o += rect(ax, bx, bl.base_m, bl.top_m, "fill=\"#888\" fill-opacity=\"0.35\"");
       } else {
         if (!b.intersects(ax, bx, ay, by)) continue;
@@ -470,10 +483,8 @@ std::string mapSvg(const SessionPass& s, bool side) {
         std::snprintf(fill, sizeof fill, "#%02x%02x%02x", grey, grey, grey);
         o += rect(ax, bx, ay, by, std::string("fill=\"") + fill + "\"");
       }
-      ++drawn;
     }
     o += "</g>";
-    (void)drawn;
   }
   if (!sc.obstacles.empty()) {
     o += "<g data-series=\"obstacles\" fill=\"#966e3c\" fill-opacity=\"0.55\" stroke=\"#5a4020\">";
@@ -540,7 +551,7 @@ std::string mapSvg(const SessionPass& s, bool side) {
   }
   if (n_impacts) {
     o += "<g data-series=\"impacts\" stroke=\"#d62728\" stroke-width=\"2.5\">";
-    for (const auto& e : s.events) {
+    for (const auto& e : s.events_) {
       if (!e.impact) continue;
       const double x = f.sx(e.impact->p_W.x()), y = f.sy(vert(e.impact->p_W));
       o += "<path d=\"M" + num(x - 5) + " " + num(y - 5) + "L" + num(x + 5) + " " + num(y + 5) + "M" +
@@ -704,19 +715,58 @@ std::string sessionReportHtml(const std::string& path, const ReportOptions& opti
 
   if (!s.haptic_names_.empty()) {
     html += "<h2 id=\"haptics\">Haptic cue (" + esc(s.h_.haptics) + " law)</h2>\n";
-    LineChart c;
-    c.id = "haptics";
-    c.title = "the haptic cue on the stick (frame fields haptics.*)";
-    c.x_label = "t [s]";
-    c.y_label = "cue [full scale]";
-    c.x_min = t0, c.x_max = t1;
-    for (std::size_t k = 0; k < s.haptic_names_.size(); ++k) {
-      c.series.push_back(
-          {s.haptic_names_[k].substr(8), s.haptic_[k].t(), s.haptic_[k].y(), paletteColour(k), false});
+    // The fields by what they measure (one chart each, so every axis has one unit); a group whose values
+    // are all zero (a law's unused outputs: stiffness under the force law) is named, not drawn.
+    struct Group {
+      const char* id;
+      const char* prefix;  // of the name after "haptics."; "" for anything the others do not take
+      const char* title;
+      const char* y_label;
+    };
+    static constexpr Group kGroups[] = {
+        {"haptics-cue", "cue_", "the cue on the stick per axis (haptics.cue_*)", "cue [full scale]"},
+        {"haptics-stiffness", "stiffness_", "the extra spring stiffness per axis (haptics.stiffness_*)",
+         "stiffness [full scale]"},
+        {"haptics-intensity", "", "intensity, vibration, saturation (haptics.*)", "[0, 1]"},
+        {"haptics-ttc", "ttc", "time to collision the cue saw (haptics.ttc)", "ttc [s]"},
+        {"haptics-potential", "potential", "the field's potential the cue saw (haptics.potential)",
+         "potential [field units]"}};
+    const auto groupOf = [&](const std::string& field) {
+      for (std::size_t g = 0; g < std::size(kGroups); ++g)
+        if (*kGroups[g].prefix && field.rfind(kGroups[g].prefix, 0) == 0) return g;
+      return std::size_t{2};
+    };
+    std::vector<std::string> all_zero;
+    for (std::size_t g = 0; g < std::size(kGroups); ++g) {
+      LineChart c;
+      c.id = kGroups[g].id;
+      c.title = kGroups[g].title;
+      c.x_label = "t [s]";
+      c.y_label = kGroups[g].y_label;
+      c.x_min = t0, c.x_max = t1;
+      bool nonzero = false;
+      for (std::size_t k = 0; k < s.haptic_names_.size(); ++k) {
+        const std::string field = s.haptic_names_[k].substr(8);
+        if (groupOf(field) != g) continue;
+        const auto& y = s.haptic_[k].y();
+        nonzero =
+            nonzero || std::any_of(y.begin(), y.end(), [](double v) { return std::isfinite(v) && v != 0; });
+        c.series.push_back({field, s.haptic_[k].t(), y, paletteColour(c.series.size()), false});
+      }
+      if (c.series.empty()) continue;
+      if (!nonzero) {
+        for (const auto& ser : c.series) all_zero.push_back(ser.label);
+        continue;
+      }
+      c.markers = markers;
+      c.marker_legend = markers.empty() ? "" : marker_legend;
+      html += lineChartSvg(c, kWidth, 240) + "\n";
     }
-    c.markers = markers;
-    c.marker_legend = markers.empty() ? "" : marker_legend;
-    html += lineChartSvg(c, kWidth, 260) + "\n";
+    if (!all_zero.empty()) {
+      std::string names;
+      for (const auto& n : all_zero) names += (names.empty() ? "" : ", ") + n;
+      html += "<p class=\"note\">Zero (or null) throughout, not drawn: " + esc(names) + ".</p>\n";
+    }
     if (!s.cues_.empty()) {
       const auto st = haptics::cueStatistics(s.cues_, 1.0 / sc.control_hz);
       Table t{{"cue statistic", "roll", "pitch", "throttle"}, {}, ""};
@@ -914,6 +964,65 @@ std::string safetySection(const fs::path& file, const std::string& rel,
   return html + tableHtml(t);
 }
 
+// A batch's safety suite (docs/studies.md): DIR/study.json of kind "safety" and DIR/safety/cell-NNNNNN.txt,
+// each line 2 a suite result line. Summarised by the suite's own code, as `pavtrainer safety` does, then read
+// like a
+// --json output. Empty when dir is no such folder.
+std::vector<recordings::FlatLeaf> studySafety(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path study = dir / "study.json";
+  if (!fs::is_regular_file(study, ec) || !fs::is_directory(dir / "safety", ec)) return {};
+  std::string kind, mode = "both", count = "0", seed = "0";
+  bool ablation = false, is_study = false;
+  for (const auto& l : recordings::flattenJsonFile(study.string())) {
+    if (l.path == "format") is_study = l.value == "pavtrainer-study";
+    if (l.path == "kind") kind = l.value;
+    if (l.path == "experiment.mode") mode = l.value;
+    if (l.path == "experiment.ablation") ablation = l.value == "true";
+    if (l.path == "experiment.count") count = l.value;
+    if (l.path == "experiment.seed") seed = l.value;
+  }
+  if (!is_study || kind != "safety") return {};
+  std::vector<safety::Condition> conds;
+  try {
+    conds = safety::conditions(mode, ablation);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(study.string(), "experiment.mode", mode, e.what());
+  }
+  std::vector<fs::path> cells;
+  for (const auto& e : fs::directory_iterator(dir / "safety", ec))
+    if (e.path().extension() == ".txt") cells.push_back(e.path());
+  std::sort(cells.begin(), cells.end());
+  std::vector<safety::RunResult> results;
+  for (const auto& c : cells) {
+    std::ifstream in(c);
+    std::string hash, line;
+    std::getline(in, hash);
+    std::getline(in, line);
+    try {
+      results.push_back(safety::parseResultLine(line));
+    } catch (const std::exception& e) {
+      throw ConfigError(c.string(), "line 2", line.substr(0, 60), e.what());
+    }
+    if (results.back().condition >= conds.size())
+      throw ConfigError(c.string(), "condition", std::to_string(results.back().condition),
+                        "is not a condition of mode " + mode);
+  }
+  if (results.empty()) return {};
+  std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.index, a.condition) < std::tie(b.index, b.condition);
+  });
+  const auto stats = safety::summarise(results, conds);
+  std::uint64_t n = 0, sd = 0;
+  try {
+    n = std::stoull(count), sd = std::stoull(seed);
+  } catch (const std::exception&) {
+    throw ConfigError(study.string(), "experiment.count, seed", count + ", " + seed, "must be whole numbers");
+  }
+  return recordings::flattenJson(safety::jsonText(stats, results, conds, static_cast<std::size_t>(n), sd),
+                                 study.string());
+}
+
 }  // namespace
 
 std::string folderReportHtml(const std::string& dir, const std::string& skip, const ReportOptions&) {
@@ -956,6 +1065,8 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
       ignored.push_back(rel);
     }
   }
+  if (auto leaves = studySafety(dir); !leaves.empty())
+    safety.emplace_back(fs::path(dir) / "safety", std::move(leaves));
   if (sessions.empty() && safety.empty()) {
     throw ConfigError(
         dir, "", "(" + std::to_string(files.size()) + " files)",

@@ -108,8 +108,20 @@ def session_expectations(session_path):
     exp = {"flight-force": 3, "flight-attitude": 4, "flight-thrust": 2, "flight-distance": 2,
            "flight-lateral": 2, "flight-forward": 1, "commands-roll": 3, "commands-pitch": 3,
            "commands-thrust": 3, "map-top": top, "map-side": top + 1}  # the side view adds the ground
-    if haptic:
-        exp["haptics"] = len(haptic)
+    # The report's haptic charts: cue_*, stiffness_*, ttc, potential, the rest together; a group that is zero
+    # or null in every frame is not drawn.
+    groups = {}
+    for k in haptic:
+        f = k[len("haptics."):]
+        g = ("haptics-cue" if f.startswith("cue_") else "haptics-stiffness" if f.startswith("stiffness_")
+             else "haptics-ttc" if f == "ttc" else "haptics-potential" if f == "potential"
+             else "haptics-intensity")
+        nonzero = any((fr.get("extra") or {}).get(k) not in (None, 0, 0.0) for fr in frames)
+        n, nz = groups.get(g, (0, False))
+        groups[g] = (n + 1, nz or nonzero)
+    for g, (n, nz) in groups.items():
+        if nz:
+            exp[g] = n
     if types:
         exp["events"] = len(types)
     return exp
@@ -159,13 +171,16 @@ def main():
         safety = json.load(open(os.path.join(batch, "safety.json")))
         metric_charts = {k: v for k, v in got.items() if k.startswith("metric-")}
         check(len(metric_charts) >= 10 and all(v == 1 for v in metric_charts.values()),
-              "batch: one series (mean +- 95 % CI) per metric chart: %s" % metric_charts)
+              "batch: one series (mean +- 95 %% CI) per metric chart: %s" % metric_charts)
         points = d.execute_script(
             "return document.querySelectorAll('svg[data-chart=\"metric-min_separation\"] .point').length")
         check(points == 2, "batch: min_separation has a point per condition (%d == 2)" % points)
+        # A point with an interval (its sessions differ) has a bar and two caps; one without (n < 2, or equal
+        # values) has none. The assist's two seeds stop at different distances, so one bar at least.
         bars = d.execute_script(
-            "return document.querySelectorAll('svg[data-chart=\"metric-min_separation\"] .point line').length")
-        check(bars == 2 * 3, "batch: each point has an error bar with two caps (%d lines == 6)" % bars)
+            "return Array.from(document.querySelectorAll('svg.chart[data-chart^=\"metric-\"] .point'),"
+            " p => p.querySelectorAll('line').length)")
+        check(set(bars) <= {0, 3} and 3 in bars, "batch: error bars are a bar and two caps (lines per point: %s)" % bars)
         check(got.get("safety-collision-rate-0") == len(safety["conditions"]),
               "batch: the safety chart has a series per condition (%s == %d)"
               % (got.get("safety-collision-rate-0"), len(safety["conditions"])))
