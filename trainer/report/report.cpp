@@ -127,7 +127,7 @@ std::string tableHtml(const Table& t) {
       char* end = nullptr;
       std::strtod(r[i].c_str(), &end);
       const bool numeric =
-          !r[i].empty() && end != r[i].c_str() &&
+          !t.head.empty() && !r[i].empty() && end != r[i].c_str() &&
           (*end == '\0' || (*end == ' ' && std::string_view(end + 1).find(' ') == std::string_view::npos));
       s += numeric && i > 0 ? "<td class=\"n\">" + r[i] + "</td>" : "<td>" + r[i] + "</td>";
     }
@@ -377,13 +377,16 @@ std::string mapSvg(const SessionPass& s, bool side) {
   const double bar_w = 60;  // the colour bar at the right
   const double plot_w = kWidth - kLeft - kRight - bar_w;
   double plot_h = plot_w * (b.hi_y - b.lo_y) / (b.hi_x - b.lo_x);
-  if (plot_h < 200) {
-    const double grow = (200 / plot_w * (b.hi_x - b.lo_x) - (b.hi_y - b.lo_y)) / 2;
-    if (side)
-      b.hi_y += 2 * grow;
-    else
-      b.lo_y -= grow, b.hi_y += grow;
+  double exaggeration = 1.0;
+  if (plot_h < 200 && side) {
+    // A long flat flight seen from the side: heights stretched to 200 px (said in the title) rather than a
+    // strip of a few pixels or a sky of empty metres.
+    exaggeration = 200 / plot_h;
     plot_h = 200;
+  } else if (plot_h < 160) {
+    const double grow = (160 / plot_w * (b.hi_x - b.lo_x) - (b.hi_y - b.lo_y)) / 2;
+    b.lo_y -= grow, b.hi_y += grow;
+    plot_h = 160;
   } else if (plot_h > 620) {
     const double grow = (620 / plot_w * (b.hi_y - b.lo_y) - (b.hi_x - b.lo_x)) / 2;
     b.lo_x -= grow, b.hi_x += grow;
@@ -399,8 +402,10 @@ std::string mapSvg(const SessionPass& s, bool side) {
                 b.lo_y,
                 b.hi_y};
   const std::string id = side ? "map-side" : "map-top";
-  const std::string title = sc.name + ": trajectory from " + (side ? "the side (x-z)" : "above (x-y)") +
-                            ", " + s.summary_.outcome + ", assist " + (sc.assist ? "on" : "off");
+  const std::string title =
+      sc.name + ": trajectory from " + (side ? "the side (x-z)" : "above (x-y)") + ", " + s.summary_.outcome +
+      ", assist " + (sc.assist ? "on" : "off") +
+      (exaggeration > 1.05 ? ", heights stretched " + num(std::round(exaggeration * 10) / 10) + "x" : "");
   std::string o = open(id, title, kWidth, height);
   layoutLegend(legend, kWidth, &o, kTitle);
   o += "<defs><clipPath id=\"clip-" + id + "\"><rect x=\"" + num(f.x0) + "\" y=\"" + num(f.y0) +
