@@ -203,3 +203,23 @@ TEST_CASE("report: bad input is exit 2 with nothing written", "[functional]") {
   CHECK(runExe("report " + batch.string() + " --out " + (d / "out5").string(), &err) == 0);
   CHECK(fs::is_regular_file(d / "out5" / "index.html"));
 }
+
+TEST_CASE("a summary's lesson object is shown field by field; without one there is no lesson section",
+          "[functional]") {
+  std::stringstream text;
+  text << std::ifstream(fixture("headon-points-3.5s.json")).rdbuf();
+  std::string s = text.str();
+  const auto at = s.find("\"summary\": {");
+  REQUIRE(at != std::string::npos);
+  s.insert(
+      at + 12,
+      R"("lesson": {"name": "stop-short", "passed": false, "criteria": [{"metric": "min_separation", "value": 0.8}]},)");
+  const auto d = scratch("lesson");
+  std::ofstream(d / "s.json") << s;
+  const auto html = pav::report::sessionReportHtml((d / "s.json").string());
+  CHECK(html.find("id=\"lesson\"") != std::string::npos);
+  CHECK(html.find("criteria[0].metric") != std::string::npos);
+  CHECK(html.find("stop-short") != std::string::npos);
+  CHECK(pav::report::sessionReportHtml(fixture("headon-points-3.5s.json")).find("id=\"lesson\"") ==
+        std::string::npos);
+}
