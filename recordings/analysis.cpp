@@ -257,6 +257,210 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
 
 namespace {
 
+// The regularised incomplete beta function I_x(a, b) by its continued fraction (Lentz), as in Numerical
+// Recipes.
+double betaContinuedFraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300, kEps = 1e-15;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::fabs(d) < kTiny) d = kTiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 300; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < kEps) break;
+  }
+  return h;
+}
+
+double incompleteBeta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1.0) / (a + b + 2.0)) return front * betaContinuedFraction(a, b, x) / a;
+  return 1.0 - front * betaContinuedFraction(b, a, 1.0 - x) / b;
+}
+
+// P(T <= t) for Student's t with df degrees of freedom.
+double studentTCdf(double t, double df) {
+  const double tail = 0.5 * incompleteBeta(0.5 * df, 0.5, df / (df + t * t));
+  return t >= 0.0 ? 1.0 - tail : tail;
+}
+
+std::string num4(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.4g", *v);
+  return b;
+}
+
+}  // namespace
+
+double studentTQuantile(double p, double df) {
+  // Bisection on the CDF: monotone, and 200 halvings of [-1e4, 1e4] leave far less than a double's spacing.
+  double lo = -1e4, hi = 1e4;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (studentTCdf(mid, df) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> sessions) {
+  std::vector<std::string> conditions, participants;
+  const auto place = [](std::vector<std::string>& list, const std::string& v) {
+    const auto it = std::find(list.begin(), list.end(), v);
+    if (it != list.end()) return static_cast<std::size_t>(it - list.begin());
+    list.push_back(v);
+    return list.size() - 1;
+  };
+  for (const auto& s : sessions) {
+    place(conditions, s.condition);
+    place(participants, s.participant);
+  }
+  std::vector<PairedComparison> out;
+  if (conditions.size() < 2) return out;
+  const auto defs = metricDefs();
+  // sum and count per (metric, participant, condition)
+  const std::size_t P = participants.size(), C = conditions.size();
+  std::vector<double> sum(defs.size() * P * C, 0.0);
+  std::vector<std::size_t> cnt(sum.size(), 0);
+  for (const auto& s : sessions) {
+    const std::size_t p = place(participants, s.participant), c = place(conditions, s.condition);
+    for (std::size_t k = 0; k < defs.size(); ++k) {
+      if (const auto v = defs[k].get(s.metrics); v && std::isfinite(*v)) {
+        sum[(k * P + p) * C + c] += *v;
+        ++cnt[(k * P + p) * C + c];
+      }
+    }
+  }
+  for (std::size_t k = 0; k < defs.size(); ++k) {
+    for (std::size_t a = 0; a < C; ++a) {
+      for (std::size_t b = a + 1; b < C; ++b) {
+        PairedComparison r;
+        r.metric = defs[k].name;
+        r.unit = defs[k].unit;
+        r.condition_a = conditions[a];
+        r.condition_b = conditions[b];
+        std::vector<double> d;
+        double sa = 0.0, sb = 0.0;
+        for (std::size_t p = 0; p < P; ++p) {
+          const std::size_t ia = (k * P + p) * C + a, ib = (k * P + p) * C + b;
+          if (cnt[ia] == 0 || cnt[ib] == 0) continue;
+          const double ma = sum[ia] / static_cast<double>(cnt[ia]),
+                       mb = sum[ib] / static_cast<double>(cnt[ib]);
+          sa += ma;
+          sb += mb;
+          d.push_back(mb - ma);
+        }
+        r.n = d.size();
+        if (!d.empty()) {
+          const double n = static_cast<double>(d.size());
+          r.mean_a = sa / n;
+          r.mean_b = sb / n;
+          double m = 0.0;
+          for (const double v : d) m += v;
+          m /= n;
+          r.mean_diff = m;
+          if (d.size() >= 2) {
+            double ss = 0.0;
+            for (const double v : d) ss += (v - m) * (v - m);
+            const double sd = std::sqrt(ss / (n - 1.0)), se = sd / std::sqrt(n);
+            const double tc = studentTQuantile(0.975, n - 1.0);
+            r.sd_diff = sd;
+            r.se_diff = se;
+            r.t_crit = tc;
+            r.ci_low = m - tc * se;
+            r.ci_high = m + tc * se;
+            if (se > 0.0) r.t = m / se;
+          }
+        }
+        out.push_back(std::move(r));
+      }
+    }
+  }
+  return out;
+}
+
+std::string pairedTable(std::span<const PairedComparison> paired) {
+  std::string out;
+  char buf[512];
+  bool any = false;
+  for (const auto& r : paired) {
+    if (r.n < 2 || !r.mean_diff) continue;
+    if (!any) {
+      out +=
+          "\nwithin-subject: per participant, condition B minus condition A (each the mean over its "
+          "sessions);\n"
+          "mean difference, 95 % confidence interval (t, n-1 df), n participants\n";
+      any = true;
+    }
+    std::snprintf(buf, sizeof buf, "%-24s %-14s %-16s - %-16s %11s  [%s, %s]  n %zu\n", r.metric.c_str(),
+                  std::string("[").append(r.unit).append("]").c_str(), r.condition_b.c_str(),
+                  r.condition_a.c_str(), num4(r.mean_diff).c_str(), num4(r.ci_low).c_str(),
+                  num4(r.ci_high).c_str(), r.n);
+    out += buf;
+  }
+  return out;
+}
+
+std::string pairedCsv(std::span<const PairedComparison> paired) {
+  std::string out =
+      "metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_low,ci_high,"
+      "t\n";
+  for (const auto& r : paired) {
+    out.append(quoted(r.metric)).append(",").append(quoted(r.unit)).append(",");
+    out.append(quoted(r.condition_a)).append(",").append(quoted(r.condition_b)).append(",");
+    out.append(std::to_string(r.n));
+    for (const auto& v :
+         {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low, r.ci_high, r.t})
+      out.append(",").append(cell(v));
+    out.append("\n");
+  }
+  return out;
+}
+
+std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats,
+                         std::span<const PairedComparison> paired) {
+  json j = json::parse(analysisJson(sessions, stats));
+  json jp = json::array();
+  for (const auto& r : paired) {
+    jp.push_back({{"metric", r.metric},
+                  {"unit", r.unit},
+                  {"condition_a", r.condition_a},
+                  {"condition_b", r.condition_b},
+                  {"n", r.n},
+                  {"mean_a", optionalJson(r.mean_a)},
+                  {"mean_b", optionalJson(r.mean_b)},
+                  {"mean_diff", optionalJson(r.mean_diff)},
+                  {"sd_diff", optionalJson(r.sd_diff)},
+                  {"se_diff", optionalJson(r.se_diff)},
+                  {"t_crit", optionalJson(r.t_crit)},
+                  {"ci_low", optionalJson(r.ci_low)},
+                  {"ci_high", optionalJson(r.ci_high)},
+                  {"t", optionalJson(r.t)}});
+  }
+  j["paired"] = jp;
+  return j.dump(2) + "\n";
+}
+
+namespace {
+
 // The CSV export as visitors of frame_fields.hpp. Columns: every field, in file order, except that the time
 // comes first (plotting tools take the first column as the x axis); fields written only when set have
 // columns when any frame has them; one column per extra name, in first-seen order.

@@ -52,6 +52,29 @@ std::string analysisLongCsv(std::span<const AnalyzedSession> sessions);
 std::string analysisSummaryCsv(std::span<const ConditionStats> stats);
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 
+/// A within-subject comparison of one metric between two conditions (docs/studies.md): per participant, the
+/// mean over their sessions of each condition (scenarios and seeds pooled); d = mean_b - mean_a over the
+/// participants who have both defined; its mean, sample sd, standard error and a t-based 95 % confidence
+/// interval (Student's t, n - 1 degrees of freedom). Undefined (nullopt) where n is too small (sd: n < 2).
+struct PairedComparison {
+  std::string metric, unit, condition_a, condition_b;
+  std::size_t n = 0;  // participants with both
+  std::optional<double> mean_a, mean_b, mean_diff, sd_diff, se_diff, t_crit, ci_low, ci_high, t;
+};
+
+/// Every pair of conditions (a before b in order of first appearance) for every metric, metrics in
+/// metricDefs() order. Empty with fewer than two conditions.
+std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> sessions);
+/// The quantile of Student's t distribution with df degrees of freedom at probability p in (0, 1).
+double studentTQuantile(double p, double df);
+/// The comparisons as a table (metrics with at least 2 participants), as tidy CSV
+/// (metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_low,ci_high,t;
+/// empty cells where undefined) and as a JSON array of the same keys.
+std::string pairedTable(std::span<const PairedComparison> paired);
+std::string pairedCsv(std::span<const PairedComparison> paired);
+std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats,
+                         std::span<const PairedComparison> paired);
+
 /// Frames as one wide CSV (time strictly increasing; empty cells where a value is absent or NaN). The t
 /// column is tick / physics_hz, computed from the tick (no accumulated float noise in joins on t).
 std::string framesCsv(const Session& session);

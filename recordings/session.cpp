@@ -214,35 +214,44 @@ json summaryJson(const Summary& s) {
 namespace detail {
 
 nlohmann::json headerJson(const Session& s) {
-  return {{"format", kSessionFormat},
-          {"format_version", kSessionFormatVersion},
-          {"software_version", s.software_version},
-          {"software_commit", s.software_commit},
-          {"created_utc", s.created_utc},
-          {"participant", s.participant},
-          {"condition", s.condition},
-          {"scenario_path", s.scenario_path},
-          {"replay_of", s.replay_of},
-          {"overrides", s.overrides},
-          {"what_if", s.what_if},
-          {"sensor", s.sensor},
-          {"pilot", s.pilot},
-          {"input_device",
-           {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
-          {"seed", s.scenario.seed},
-          // The world's points come from the scenario's seed (as they always have); each simulated
-          // participant has its own (input::participantSeed), so a repeat with new noise can keep the world.
-          {"seeds",
-           {{"world", s.scenario.seed},
-            {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
-          {"assist", s.scenario.assist},
-          {"haptics", s.haptics},
-          {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
-                                                       : json{{"path", s.pilot_script_path},
-                                                              {"content", json::parse(s.pilot_script_json)}}},
-          {"participant_model", participantJson(s.participant_model)},
-          {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
-          {"scenario", json::parse(scenarioJson(s.scenario))}};
+  json h = {
+      {"format", kSessionFormat},
+      {"format_version", kSessionFormatVersion},
+      {"software_version", s.software_version},
+      {"software_commit", s.software_commit},
+      {"created_utc", s.created_utc},
+      {"participant", s.participant},
+      {"condition", s.condition},
+      {"scenario_path", s.scenario_path},
+      {"replay_of", s.replay_of},
+      {"overrides", s.overrides},
+      {"what_if", s.what_if},
+      {"sensor", s.sensor},
+      {"pilot", s.pilot},
+      {"input_device",
+       {{"name", s.input_device_name}, {"guid", s.input_device_guid}, {"mapping", s.input_mapping}}},
+      {"seed", s.scenario.seed},
+      // The world's points come from the scenario's seed (as they always have); each simulated
+      // participant has its own (input::participantSeed), so a repeat with new noise can keep the world.
+      {"seeds",
+       {{"world", s.scenario.seed},
+        {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
+      {"assist", s.scenario.assist},
+      {"haptics", s.haptics},
+      {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
+                                                   : json{{"path", s.pilot_script_path},
+                                                          {"content", json::parse(s.pilot_script_json)}}},
+      {"participant_model", participantJson(s.participant_model)},
+      {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
+      {"scenario", json::parse(scenarioJson(s.scenario))}};
+  // Only a batch cell's session has it: every other session keeps its bytes.
+  if (s.study) {
+    h["study"] = {{"experiment", s.study->experiment},
+                  {"experiment_hash", s.study->experiment_hash},
+                  {"cell", s.study->cell},
+                  {"config_hash", s.study->config_hash}};
+  }
+  return h;
 }
 
 std::string frameLine(const Frame& f) {

@@ -168,6 +168,14 @@ struct Summary {
 inline constexpr const char* kSessionFormat = "pavtrainer-session";
 inline constexpr int kSessionFormatVersion = 1;
 
+/// A batch cell's provenance (pavtrainer batch, docs/studies.md): the experiment, its hash, the cell's index
+/// and the hash of the resolved cell (what a resumed study compares to skip it). Only batch sessions have
+/// one.
+struct StudyStamp {
+  std::string experiment, experiment_hash, config_hash;
+  std::uint64_t cell = 0;
+};
+
 struct Session {
   std::string software_version;
   std::string software_commit;
@@ -188,7 +196,8 @@ struct Session {
   // and its JSON as read; the simulated participant (operator scripts) with its resolved parameters and seed.
   std::string pilot_script_path, pilot_script_json;  // empty: no script
   std::optional<input::OperatorParams> participant_model;
-  std::string haptics = "none";  // the haptic cue law flown ("none": no haptic component)
+  std::string haptics = "none";     // the haptic cue law flown ("none": no haptic component)
+  std::optional<StudyStamp> study;  // header.study: a batch cell's (absent in every other session)
   std::vector<Frame> frames;
   std::vector<Event> events;
   Summary summary;

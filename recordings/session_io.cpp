@@ -230,6 +230,19 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     p.seed = seed.get<std::uint64_t>();
     s.participant_model = p;
   }
+  if (j.contains("study") && j["study"].is_object()) {  // a batch cell's (docs/studies.md)
+    const json& st = j["study"];
+    const std::string w = where + ".study";
+    StudyStamp study;
+    study.experiment = text(st, "experiment", file, w);
+    study.experiment_hash = text(st, "experiment_hash", file, w);
+    study.config_hash = text(st, "config_hash", file, w);
+    const json& cell = member(st, "cell", file, w);
+    if (!cell.is_number_unsigned())
+      throw ConfigError(file, w + ".cell", detail::excerpt(cell), "must be an integer >= 0");
+    study.cell = cell.get<std::uint64_t>();
+    s.study = study;
+  }
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
   const json& dev = member(j, "input_device", file, where);

@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev libvalijson-dev
   catch2 libbenchmark-dev libsdl2-dev
   libosmesa6-dev libopencv-dev libpcl-dev
+  libsqlite3-dev sqlite3 parallel slurm-wlm munge
 )
 
 install_missing() {

@@ -4,4 +4,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 install_missing
 configure_and_build
 cd "$BUILD_DIR"
+# The batch contract on real schedulers: a one-node Slurm cluster and GNU parallel (docs/studies.md). Before
+# ctest, so that ctest's summary stays the closing lines.
+bash "$ROOT/scripts/scheduler_test.sh" "$BUILD_DIR/trainer/pavtrainer"
 ctest --output-on-failure -j"${PAV_JOBS:-2}"

@@ -1,6 +1,9 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -11,10 +14,12 @@
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
+#include "recordings/experiment.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
 
 namespace pav::cli {
@@ -22,7 +27,7 @@ namespace {
 
 struct AnalyzeOptions {
   std::vector<std::string> paths;
-  std::string csv, json, long_csv, summary_csv;
+  std::string csv, json, long_csv, summary_csv, paired_csv;
   double clearance_m = 1.0;
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
 };
@@ -106,13 +111,83 @@ void printAirspace(const std::vector<std::pair<std::string, recordings::Airspace
   }
 }
 
-int analyze(const AnalyzeOptions& o) {
+// A safety results folder (pavtrainer batch --suite safety): the suite's table from its cells' results, the
+// same text `pavtrainer safety` prints for the same count, seed and mode.
+int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const recordings::StudyFolder& f) {
+  checkFiles({}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
+                  {"--json", o.json, recordings::OutputKind::kDerived}});
+  const auto conds = safety::conditions(f.mode, f.ablation);
+  std::vector<safety::RunResult> results;
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < f.cells; ++i) {
+    char rel[64];
+    std::snprintf(rel, sizeof rel, "safety/cell-%06zu.txt", i);
+    std::ifstream in(std::filesystem::path(dir) / rel);
+    std::string hash, line;
+    if (!in || !std::getline(in, hash) || !std::getline(in, line)) {
+      ++missing;
+      continue;
+    }
+    try {
+      results.push_back(safety::parseResultLine(line));
+    } catch (const std::exception& e) {
+      throw recordings::ConfigError((std::filesystem::path(dir) / rel).string(), "line 2", line.substr(0, 60),
+                                    std::string("is not a safety result: ") + e.what());
+    }
+  }
+  if (missing > 0) {
+    throw recordings::ConfigError(
+        dir, "safety/", std::to_string(missing) + " of " + std::to_string(f.cells) + " cells",
+        "have no result yet: run them (pavtrainer batch --suite safety ... --jobs N) first");
+  }
+  std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
+    return a.index != b.index ? a.index < b.index : a.condition < b.condition;
+  });
+  const auto stats = safety::summarise(results, conds);
+  std::fputs(safety::tableText(stats, f.count, f.seed).c_str(), stdout);
+  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, safety::csvText(stats));
+  if (!o.json.empty())
+    recordings::writeFileAtomically(o.json, safety::jsonText(stats, results, conds, f.count, f.seed));
+  return 0;
+}
+
+int analyze(AnalyzeOptions o) {
+  // A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
+  std::vector<std::string> paths;
+  for (const auto& p : o.paths) {
+    if (!recordings::isStudyFolder(p)) {
+      paths.push_back(p);
+      continue;
+    }
+    const auto f = recordings::readStudyFolder(p);
+    if (f.kind == "safety") {
+      if (o.paths.size() != 1)
+        throw recordings::ConfigError("(command line)", "sessions", p,
+                                      "a safety results folder is analysed alone");
+      return analyzeSafetyFolder(o, p, f);
+    }
+    std::size_t missing = 0;
+    for (std::size_t i = 0; i < f.cells; ++i) {
+      char rel[64];
+      std::snprintf(rel, sizeof rel, "sessions/cell-%06zu.json", i);
+      const auto path = (std::filesystem::path(p) / rel).string();
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(path, ec))
+        paths.push_back(path);
+      else
+        ++missing;
+    }
+    std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
+                f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
+  }
+  o.paths = paths;
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
   checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
                       {"--json", o.json, recordings::OutputKind::kDerived},
                       {"--long", o.long_csv, recordings::OutputKind::kDerived},
-                      {"--summary-csv", o.summary_csv, recordings::OutputKind::kDerived}});
+                      {"--summary-csv", o.summary_csv, recordings::OutputKind::kDerived},
+                      {"--paired-csv", o.paired_csv, recordings::OutputKind::kDerived}});
   if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
     throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
                                   "must be > 0 m");
@@ -144,16 +219,20 @@ int analyze(const AnalyzeOptions& o) {
                                   "none is a readable session (all skipped)");
   }
   const auto stats = recordings::byCondition(sessions);
+  const auto paired = recordings::withinSubject(sessions);
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
+  std::fputs(recordings::pairedTable(paired).c_str(), stdout);
   std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
   printAirspace(airspace);
   if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
   // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));
-  if (!o.json.empty()) recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats));
+  if (!o.json.empty())
+    recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats, paired));
   if (!o.long_csv.empty()) recordings::writeFileAtomically(o.long_csv, recordings::analysisLongCsv(sessions));
   if (!o.summary_csv.empty())
     recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
+  if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(paired));
   return 0;
 }
 
@@ -215,7 +294,11 @@ int exportCsv(const std::string& path, const std::string& csv, const std::string
 Command addAnalyzeCommand(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto* c = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
-  c->add_option("sessions", o->paths, "session JSON files")->required();
+  c->add_option("sessions", o->paths, "session JSON files, or results folders of pavtrainer batch")
+      ->required();
+  c->add_option(
+      "--paired-csv", o->paired_csv,
+      "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % CI");
   c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
   c->add_option("--long", o->long_csv, "tidy CSV: session,participant,condition,assist,metric,value,unit");
   c->add_option("--summary-csv", o->summary_csv,

@@ -34,6 +34,11 @@ Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
 Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
+Command addBatchCommand(CLI::App& app);      // issue 14: studies (docs/studies.md)
+
+/// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
+/// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.
+int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary = nullptr);
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost

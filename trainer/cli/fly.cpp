@@ -46,9 +46,32 @@ struct FlyOptions {
   std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
   std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
   std::optional<int> haptics_ff;      // --haptics-ff INDEX: an SDL_Haptic force-feedback stick
+  std::string study;  // --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH: a batch cell's header stamp
 };
 
-int fly(FlyOptions o) {
+// --study as the header's study stamp (docs/studies.md).
+recordings::StudyStamp parseStudy(const std::string& text) {
+  recordings::StudyStamp st;
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t c; (c = text.find(':', start)) != std::string::npos; start = c + 1)
+    parts.push_back(text.substr(start, c - start));
+  parts.push_back(text.substr(start));
+  const auto hex16 = [](const std::string& h) {
+    return h.size() == 16 && h.find_first_not_of("0123456789abcdef") == std::string::npos;
+  };
+  if (parts.size() != 4 || parts[0].empty() || !hex16(parts[1]) || !hex16(parts[3])) {
+    throw recordings::ConfigError("(command line)", "--study", text,
+                                  "must be NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH (16 hex digits each hash)");
+  }
+  st.experiment = parts[0];
+  st.experiment_hash = parts[1];
+  st.cell = parseSeed(parts[2], "--study");
+  st.config_hash = parts[3];
+  return st;
+}
+
+int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   using recordings::ConfigError;
   o.scenario = trainer::resolveDataFile("--scenario", o.scenario, "scenarios");  // a path, or a built-in name
   const auto choice = trainer::parsePilotChoice(o.pilot);
@@ -125,7 +148,8 @@ int fly(FlyOptions o) {
   rq.overwrite = o.overwrite;
   rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
   rq.end_on_collision = o.end_on_collision;
-  rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets};
+  rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets, std::nullopt};
+  if (!o.study.empty()) rq.stamp.study = parseStudy(o.study);
   recordings::Session provenance;
   trainer::recordPilotProvenance(choice, pilot_options, participant_seed, provenance);
   if (provenance.participant_model) rq.stamp.participant = provenance.participant_model->id;
@@ -140,6 +164,7 @@ int fly(FlyOptions o) {
   // A device in a hand (rumble, force feedback) plays in real time too.
   if (interactive || o.realtime || o.pace || rumble || ff) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
+  if (summary_out) *summary_out = result.session.summary;
   if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
     std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
@@ -160,8 +185,9 @@ int fly(FlyOptions o) {
 
 }  // namespace
 
-Command addFlyCommand(CLI::App& app) {
-  auto o = std::make_shared<FlyOptions>();
+namespace {
+
+CLI::App* addFlyOptions(CLI::App& app, const std::shared_ptr<FlyOptions>& o) {
   auto* c =
       app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
   c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)")
@@ -203,7 +229,33 @@ Command addFlyCommand(CLI::App& app) {
       "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");
   c->add_flag("--end-on-collision", o->end_on_collision,
               "end the session at the first impact (obstacle or ground): status crashed");
+  c->add_option(
+      "--study", o->study,
+      "a batch cell's header stamp NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH (pavtrainer batch writes it)");
+  return c;
+}
+
+}  // namespace
+
+Command addFlyCommand(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  auto* c = addFlyOptions(app, o);
   return {c, [o] { return fly(*o); }};
+}
+
+int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary) {
+  // The same parser and the same function as `pavtrainer fly ARGS...`: a batch cell is that command.
+  CLI::App app{"pavtrainer"};
+  auto o = std::make_shared<FlyOptions>();
+  addFlyOptions(app, o);
+  app.require_subcommand(1);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw recordings::ConfigError("(batch cell)", "fly", e.what(), "is not a valid fly command line");
+  }
+  return fly(*o, summary);
 }
 
 Command addDevicesCommand(CLI::App& app) {

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app), pav::cli::addExportCommand(app),
       pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),   pav::cli::addPlotCommand(app),
       pav::cli::addHapticsCommand(app),    pav::cli::addSafetyCommand(app),  pav::cli::addViewCommand(app),
-      pav::cli::addScenariosCommand(app),
+      pav::cli::addScenariosCommand(app),  pav::cli::addBatchCommand(app),
   };
   // CLI11 reads an unknown first word as a stray argument and says only "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

@@ -30,9 +30,10 @@ int replay(const ReplayOptions& o) {
   }
   const auto recorded = recordings::readSession(o.session);
   auto result = trainer::replaySession(recorded, o.sets);
-  trainer::stamp(result.session,
-                 {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets},
-                 trainer::utcNow());
+  trainer::stamp(
+      result.session,
+      {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets, std::nullopt},
+      trainer::utcNow());
   if (!o.sets.empty()) result.session.what_if = "open_loop";  // the recorded stick, deaf to the change
   if (!o.record.empty()) recordings::writeSession(result.session, o.record);
   if (!o.sets.empty()) {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <stdexcept>
 
@@ -127,7 +128,12 @@ void provenance(recordings::Session& s, const RecordedRequest& rq) {
 }  // namespace
 
 std::string utcNow() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+    char* end = nullptr;
+    const long long v = std::strtoll(epoch, &end, 10);
+    if (*end == '\0' && v >= 0) now = static_cast<std::time_t>(v);
+  }
   std::tm tm{};
   gmtime_r(&now, &tm);
   char buf[32];
@@ -144,6 +150,7 @@ void stamp(recordings::Session& s, const SessionStamp& st, const std::string& cr
   s.condition = st.condition;
   s.replay_of = st.replay_of;
   s.overrides = st.overrides;
+  s.study = st.study;
 }
 
 RecordedResult runRecorded(const RecordedRequest& rq) {

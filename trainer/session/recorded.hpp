@@ -18,14 +18,17 @@ namespace pav::trainer {
 /// Provenance written into the header of every session this program makes.
 struct SessionStamp {
   std::string scenario_path, participant, condition;
-  std::string replay_of;               // replay --set: the session re-flown
-  std::vector<std::string> overrides;  // the --set key=value applied
+  std::string replay_of;                        // replay --set: the session re-flown
+  std::vector<std::string> overrides;           // the --set key=value applied
+  std::optional<recordings::StudyStamp> study;  // a batch cell's (docs/studies.md)
 };
 
 /// Version, commit (of the binary that runs), creation time (UTC, the only wall-clock value) and provenance.
 void stamp(recordings::Session& session, const SessionStamp& stamp, const std::string& created_utc);
 
-/// The current time as ISO 8601 UTC, for the header only (never inside the simulation).
+/// The current time as ISO 8601 UTC, for the header only (never inside the simulation). SOURCE_DATE_EPOCH
+/// (the reproducible-builds convention: seconds since 1970) set to an integer fixes it, so two runs of the
+/// same configuration give the same bytes (the batch tests compare a scheduler's sessions with --jobs 2's).
 std::string utcNow();
 
 struct RecordedRequest {

@@ -51,7 +51,7 @@ TEST_CASE("runRecorded: the session is written, the journal existed while flying
   rq.scenario = sc;
   rq.pilot = &pilot;
   rq.record_path = out.string();
-  rq.stamp = {"paper-headon.json", "P7", "assist", {}, {}};
+  rq.stamp = {"paper-headon.json", "P7", "assist", {}, {}, std::nullopt};
   rq.components = {&watcher};
   rq.handle_signals = false;
   const auto result = pav::trainer::runRecorded(rq);

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Batch benchmarks (issue 14, docs/studies.md), whole processes on this machine, each against its baseline in
+# the same run:
+#   1. the safety suite as batch cells: sessions (flights) per hour per core, --jobs 1;
+#   2. the same cells with --jobs 1 and --jobs 2: the speed-up (target >= 1.8x; needs 2 idle cores);
+#   3. one `batch --index` cell against `fly` of the same command line (the cell's --print-command), each
+#      REPS times, alternating: the cell's overhead (target <= 5 %).
+#   bash bench/batch_bench.sh [build/trainer/pavtrainer] [COUNT] [REPS]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+EXE="$(cd "$ROOT" && realpath "${1:-build/trainer/pavtrainer}")"
+COUNT="${2:-24}"
+REPS="${3:-5}"
+WORK="$(mktemp -d /tmp/pav-batch-bench.XXXXXX)"
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+now() { date +%s.%N; }
+secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", b - a }'; }
+
+conds=3  # --mode both: off, paper, improved
+t0=$(now); "$EXE" batch --suite safety --count "$COUNT" --out s1 --jobs 1 >/dev/null; t1=$(now)
+"$EXE" batch --suite safety --count "$COUNT" --out s2 --jobs 2 >/dev/null; t2=$(now)
+w1=$(secs "$t0" "$t1"); w2=$(secs "$t1" "$t2")
+n=$((COUNT * conds))
+awk -v n="$n" -v w="$w1" 'BEGIN { printf "safety suite, --jobs 1: %d flights in %.2f s = %.0f sessions per hour per core\n", n, w, n / w * 3600 }'
+awk -v a="$w1" -v b="$w2" 'BEGIN { printf "safety suite, --jobs 2: %.2f s; speed-up 1 -> 2 processes %.2fx (target >= 1.8x)\n", b, a / b }'
+cmp -s <("$EXE" analyze s1) <("$EXE" analyze s2) && echo "           (--jobs 1 and --jobs 2 tables identical)"
+
+# One cell of the tiny study vs the same fly command line, alternating so that drift hits both alike.
+STUDY="$ROOT/assets/studies/assist-haptics.json"
+"$EXE" batch "$STUDY" --out cell --index 1 --print-command > cmd.txt
+args="$(sed 's/^.* pavtrainer //' cmd.txt)"
+tb=0; tf=0
+for r in $(seq 1 "$REPS"); do
+  rm -rf cell fly && mkdir -p fly/sessions
+  a=$(now); "$EXE" batch "$STUDY" --out cell --index 1 >/dev/null; b=$(now)
+  cp -r cell/pilots fly/
+  c=$(now); (cd fly && eval "\"$EXE\" $args" >/dev/null); d=$(now)
+  tb=$(awk -v s="$tb" -v x="$(secs "$a" "$b")" 'BEGIN { print s + x }')
+  tf=$(awk -v s="$tf" -v x="$(secs "$c" "$d")" 'BEGIN { print s + x }')
+done
+awk -v b="$tb" -v f="$tf" -v r="$REPS" 'BEGIN { printf "one --index cell %.3f s vs fly %.3f s (mean of %d): overhead %+.1f %% (target <= 5 %%)\n", b / r, f / r, r, (b / f - 1) * 100 }'

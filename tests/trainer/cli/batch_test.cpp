@@ -1,0 +1,222 @@
+// pavtrainer batch and analyze DIR (issue 14, docs/studies.md), through the real executable: a cell is the
+// bytes of its fly command line; --jobs 2 gives the bytes of the cells run one by one; a study resumes;
+// another experiment's folder and bad input are refused (exit 2, nothing overwritten); the safety suite as
+// cells gives `pavtrainer safety`'s table.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "trainer/study/index.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Run {
+  int status;
+  std::string out, err;
+};
+
+const fs::path& dir() {
+  static const fs::path d = [] {
+    auto p = fs::temp_directory_path() / ("pav_batch_test." + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string at(const std::string& name) {
+  return (dir() / name).string();
+}
+
+std::string slurp(const std::string& path) {
+  std::stringstream s;
+  s << std::ifstream(path, std::ios::binary).rdbuf();
+  return s.str();
+}
+
+// Runs the executable in dir() with a fixed SOURCE_DATE_EPOCH (the header's created_utc), so bytes compare.
+Run run(const std::string& args, const std::string& env = "") {
+  static int calls = 0;
+  const std::string out = at("out." + std::to_string(++calls)), err = at("err." + std::to_string(calls));
+  const int rc =
+      std::system(("cd " + dir().string() + " && env SOURCE_DATE_EPOCH=1765000000 " + env +
+                   " timeout -s KILL 300 " + PAV_TRAINER_EXE + " " + args + " >" + out + " 2>" + err)
+                      .c_str());
+  Run r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+const std::string kTiny = PAV_SOURCE_DIR "/assets/studies/tiny.json";
+
+// Every regular file under d, relative path -> bytes (the index excepted: it holds wall-clock timings).
+std::map<std::string, std::string> files(const std::string& d, const std::string& under) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(d) / under))
+    if (e.is_regular_file()) m[fs::relative(e.path(), d).string()] = slurp(e.path().string());
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' one by one, a rerun skips",
+          "[functional]") {
+  // Catch runs this body once per section: each pass starts from fresh folders.
+  for (const char* d : {"one", "two", "k", "fly"}) fs::remove_all(at(d));
+  const auto count = run("batch " + kTiny + " --print-count");
+  REQUIRE(count.status == 0);
+  REQUIRE(count.out == "4\n");
+  // One by one, as an array's tasks would (the index from SLURM_ARRAY_TASK_ID for one of them).
+  for (int i = 0; i < 4; ++i) {
+    const auto r = i == 2 ? run("batch " + kTiny + " --out one", "SLURM_ARRAY_TASK_ID=2")
+                          : run("batch " + kTiny + " --out one --index " + std::to_string(i));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+  }
+  const auto k =
+      run("batch tiny --out k", "JOB_COMPLETION_INDEX=3");  // a built-in name, the Kubernetes index
+  REQUIRE(k.status == 0);
+  CHECK(slurp(at("k/sessions/cell-000003.json")) == slurp(at("one/sessions/cell-000003.json")));
+  const auto all = run("batch " + kTiny + " --out two --jobs 2");
+  INFO(all.err);
+  REQUIRE(all.status == 0);
+  CHECK_THAT(all.out, Catch::Contains("4 run, 0 skipped, 0 failed"));
+  const auto a = files(at("one"), "sessions"), b = files(at("two"), "sessions");
+  REQUIRE(a.size() == 4);
+  CHECK(a == b);
+  CHECK(files(at("one"), "pilots") == files(at("two"), "pilots"));
+  CHECK(slurp(at("one/study.json")).find("\"experiment_hash\"") != std::string::npos);
+
+  SECTION("the cell's session is what `pavtrainer fly` writes for its command line") {
+    const auto cmd = run("batch " + kTiny + " --out one --index 1 --print-command");
+    REQUIRE(cmd.status == 0);
+    const auto p = cmd.out.find(" pavtrainer ");
+    REQUIRE(p != std::string::npos);
+    fs::create_directories(at("fly/sessions"));
+    fs::copy(at("one/pilots"), at("fly/pilots"));
+    const std::string args = cmd.out.substr(p + 12, cmd.out.size() - p - 13);
+    const int rc = std::system(("cd " + at("fly") + " && SOURCE_DATE_EPOCH=1765000000 " + PAV_TRAINER_EXE +
+                                " " + args + " >/dev/null")
+                                   .c_str());
+    REQUIRE(rc == 0);
+    CHECK(slurp(at("fly/sessions/cell-000001.json")) == a.at("sessions/cell-000001.json"));
+    CHECK_THAT(a.at("sessions/cell-000001.json"), Catch::Contains("\"config_hash\""));
+  }
+  SECTION("the index: one row per cell, done, with the metrics") {
+    pav::study::StudyIndex index(at("two/study.sqlite"), {});
+    const auto rows = index.cells();
+    REQUIRE(rows.size() == 4);
+    for (const auto& r : rows) {
+      CHECK(r.status == "done");
+      CHECK(r.config_hash.size() == 16);
+      CHECK(r.wall_s > 0.0);
+    }
+    CHECK(rows[0].participant == "P01");
+    CHECK(rows[2].participant == "P02");
+  }
+  SECTION("a rerun skips every cell and changes nothing; a lost cell is flown again, the same bytes") {
+    const auto again = run("batch " + kTiny + " --out two --jobs 2");
+    REQUIRE(again.status == 0);
+    CHECK_THAT(again.out, Catch::Contains("0 run, 4 skipped"));
+    CHECK(files(at("two"), "sessions") == a);
+    // Preempted: the session is gone and its journal is left; the study resumes with only that cell.
+    fs::rename(at("two/sessions/cell-000002.json"), at("two/sessions/cell-000002.json.journal"));
+    const auto resume = run("batch " + kTiny + " --out two --jobs 2");
+    INFO(resume.err);
+    REQUIRE(resume.status == 0);
+    CHECK_THAT(resume.out, Catch::Contains("1 run, 3 skipped"));
+    CHECK(files(at("two"), "sessions") == a);
+  }
+  SECTION("analyze DIR: the per-condition table, the within-subject comparison, tidy CSVs") {
+    const auto r = run("analyze two --paired-csv paired.csv --long long.csv --json an.json");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("4 of 4 cells flown") && Catch::Contains("assist-off") &&
+                          Catch::Contains("assist-on") && Catch::Contains("within-subject"));
+    const auto paired = slurp(at("paired.csv"));
+    CHECK(paired.rfind("metric,unit,condition_a,condition_b,n,", 0) == 0);
+    CHECK_THAT(paired, Catch::Contains(",assist-off,assist-on,2,"));
+    CHECK(slurp(at("long.csv")).rfind("session,participant,condition,assist,metric,value,unit\n", 0) == 0);
+    CHECK_THAT(slurp(at("an.json")), Catch::Contains("\"paired\""));
+  }
+}
+
+TEST_CASE("batch refuses bad input with exit 2, naming it, and overwrites nothing", "[functional]") {
+  REQUIRE(run("batch " + kTiny + " --out keep --index 0").status == 0);
+  const auto before = files(at("keep"), "");
+  const auto check = [&](const Run& r, const std::string& needle) {
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(needle));
+    auto now = files(at("keep"), "");
+    now.erase("study.sqlite-wal");
+    now.erase("study.sqlite-shm");
+    auto then = before;
+    then.erase("study.sqlite-wal");
+    then.erase("study.sqlite-shm");
+    CHECK(now.size() == then.size());
+    for (const auto& [k, v] : then)
+      if (k.rfind("study.sqlite", 0) != 0) CHECK(now[k] == v);
+  };
+  check(run("batch " + kTiny + " --out keep --index 4"), "out of range");
+  check(run("batch " + kTiny + " --out keep", "SLURM_ARRAY_TASK_ID=99"), "SLURM_ARRAY_TASK_ID");
+  check(run("batch " + kTiny + " --out keep --index -1"), "--index");
+  check(run("batch " + kTiny + " --out keep --jobs 0"), "--jobs");
+  check(run("batch " + kTiny + " --out keep"), "--index");
+  // Another experiment (the same one, a second longer): its folder is refused.
+  std::string other = slurp(kTiny);
+  other.replace(other.find("\"duration\": 3"), 13, "\"duration\": 4");
+  std::ofstream(at("other.json")) << other;
+  check(run("batch other.json --out keep --index 0"), "another experiment");
+  check(run("batch other.json --out keep --jobs 2"), "another experiment");
+  std::ofstream(at("broken.json"))
+      << "{\"format\": \"pavtrainer-experiment\", \"format_version\": 1, \"name\": \"x y\"}";
+  check(run("batch broken.json --out keep --index 0"), "broken.json");
+  check(run("batch missing.json --out keep --index 0"), "missing.json");
+  // A folder with files that is not a results folder.
+  fs::create_directories(at("notes"));
+  std::ofstream(at("notes/todo.txt")) << "mine\n";
+  const auto r = run("batch " + kTiny + " --out notes --index 0");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("no study.json"));
+  CHECK(slurp(at("notes/todo.txt")) == "mine\n");
+  CHECK(!fs::exists(at("notes/sessions")));
+}
+
+TEST_CASE("batch --suite safety: the cells' table is pavtrainer safety's for the same count and seed",
+          "[functional]") {
+  const auto direct = run("safety --count 4 --seed 9 --mode paper");
+  REQUIRE(direct.status == 0);
+  const auto b = run("batch --suite safety --count 4 --seed 9 --mode paper --out suite --jobs 2");
+  INFO(b.err);
+  REQUIRE(b.status == 0);
+  CHECK_THAT(b.out, Catch::Contains("8 run"));
+  const auto t = run("analyze suite");
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  CHECK(t.out == direct.out);
+  // One more cell by index is skipped (done), and a safety folder of another seed is refused.
+  CHECK_THAT(run("batch --suite safety --count 4 --seed 9 --mode paper --out suite --index 3").out,
+             Catch::Contains("skipped"));
+  const auto other = run("batch --suite safety --count 4 --seed 10 --mode paper --out suite --index 0");
+  CHECK(other.status == 2);
+  CHECK_THAT(other.err, Catch::Contains("another experiment"));
+}
+
+TEST_CASE("batch --slurm writes an sbatch array script of every cell", "[functional]") {
+  const auto r = run("batch " + kTiny + " --out sl --slurm");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto text = slurp(at("sl/batch.sbatch"));
+  CHECK_THAT(
+      text, Catch::Contains("#SBATCH --array=0-3") && Catch::Contains(" batch ") && Catch::Contains("--out"));
+  CHECK(fs::exists(at("sl/study.json")));
+}

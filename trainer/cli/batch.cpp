@@ -1,0 +1,588 @@
+// pavtrainer batch: a study's cells (docs/studies.md). --index I runs exactly one cell (the contract of Slurm
+// job arrays, Kubernetes indexed Jobs and GNU parallel; SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX stand in
+// for
+// --index); --jobs N runs every cell here, N processes at a time (posix_spawn of /proc/self/exe --index I);
+// --print-count, --slurm. A cell is `pavtrainer fly` (runFlyCommandLine: the same parser and function) run in
+// the results folder; its session's header carries the cell's configuration hash, so a cell already flown is
+// skipped and a study resumes after a crash or a preemption.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "recordings/analysis.hpp"
+#include "recordings/atomic_file.hpp"
+#include "recordings/config_error.hpp"
+#include "recordings/experiment.hpp"
+#include "recordings/pilot_script.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/cli/common.hpp"
+#include "trainer/safety/suite.hpp"
+#include "trainer/session/assets.hpp"
+#include "trainer/session/recorded.hpp"
+#include "trainer/study/index.hpp"
+#include "trainer/study/study.hpp"
+
+extern char** environ;
+
+namespace pav::cli {
+namespace fs = std::filesystem;
+using recordings::ConfigError;
+
+namespace {
+
+struct BatchOptions {
+  std::string experiment, out, index, slurm;
+  bool slurm_given = false;
+  std::optional<std::size_t> jobs;
+  bool print_count = false, print_command = false;
+  std::string suite;  // "safety"
+  std::size_t count = 1000;
+  std::string seed = "1", mode = "both";
+  bool ablation = false;
+  std::vector<std::string> sets;
+};
+
+std::string wallUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+std::string hostName() {
+  char b[256] = {};
+  gethostname(b, sizeof b - 1);
+  return b;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint64_t parseIndex(const std::string& option, const std::string& text) {
+  std::uint64_t v = 0;
+  const auto* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end)
+    throw ConfigError("(command line)", option, text.substr(0, 40), "must be an integer >= 0");
+  return v;
+}
+
+}  // namespace
+
+// What the study is: an experiment file or the safety suite; its cells' count and identity.
+struct BatchStudy {
+  std::string kind, name, hash, canonical, source;
+  std::optional<study::Study> experiment;
+  std::optional<study::SafetyStudy> safety;
+  std::vector<safety::Condition> conds;
+  input::CarelessParams careless;
+  std::size_t cells = 0;
+};
+
+namespace {
+
+BatchStudy loadBatchStudy(const BatchOptions& o) {
+  BatchStudy b;
+  if (!o.suite.empty()) {
+    if (o.suite != "safety") throw ConfigError("(command line)", "--suite", o.suite, "must be safety");
+    if (!o.experiment.empty())
+      throw ConfigError("(command line)", "EXPERIMENT", o.experiment,
+                        "is not taken with --suite (one or the other)");
+    if (o.count < 1 || o.count > 1000000)
+      throw ConfigError("(command line)", "--count", std::to_string(o.count), "must be in [1, 1000000]");
+    study::SafetyStudy s;
+    s.count = o.count;
+    s.seed = parseIndex("--seed", o.seed);
+    s.mode = o.mode;
+    s.ablation = o.ablation;
+    s.overrides = o.sets;
+    try {
+      b.conds = safety::conditions(o.mode, o.ablation);
+    } catch (const std::invalid_argument&) {
+      throw ConfigError("(command line)", "--mode", o.mode, "must be paper, improved or both");
+    }
+    b.careless = recordings::loadPilotScript(trainer::resolveDataFile("--pilot script", "careless", "pilots"))
+                     .careless;
+    (void)safety::scenarioFor(safety::makeEncounter(s.seed, 0, b.careless), b.conds.front(), s.overrides);
+    b.kind = "safety";
+    b.name = "safety";
+    b.canonical = s.canonical();
+    b.hash = s.hash();
+    b.source = "--suite safety";
+    b.cells = s.count * b.conds.size();
+    b.safety = s;
+    return b;
+  }
+  if (o.experiment.empty())
+    throw ConfigError("(command line)", "EXPERIMENT", "(missing)",
+                      "is required: an experiment file, or --suite safety");
+  if (!o.sets.empty() || o.ablation)
+    throw ConfigError("(command line)", o.ablation ? "--ablation" : "--set", o.ablation ? "" : o.sets.front(),
+                      "is for --suite safety (an experiment says its overrides in its conditions' \"set\")");
+  const std::string path = trainer::resolveDataFile("EXPERIMENT", o.experiment, "studies");
+  checkFiles({{"EXPERIMENT", path}}, {});
+  const std::string schema = (trainer::dataDir().path / "schema" / "experiment-v1.schema.json").string();
+  b.experiment = study::loadStudy(fs::absolute(path).string(), schema);
+  b.kind = "experiment";
+  b.name = b.experiment->experiment.name;
+  b.canonical = b.experiment->experiment.canonical;
+  b.hash = b.experiment->experiment.hash;
+  b.source = fs::absolute(path).lexically_normal().string();
+  b.cells = b.experiment->cellCount();
+  return b;
+}
+
+std::string studyJson(const BatchStudy& b) {
+  // The canonical experiment is JSON already; the rest is plain text without quotes or backslashes.
+  return "{\n \"cells\": " + std::to_string(b.cells) + ",\n \"created_utc\": \"" + wallUtc() +
+         "\",\n \"experiment\": " + b.canonical + ",\n \"experiment_hash\": \"" + b.hash +
+         "\",\n \"experiment_path\": \"" + b.source +
+         "\",\n \"format\": \"pavtrainer-study\",\n \"format_version\": 1,\n \"kind\": \"" + b.kind +
+         "\",\n \"name\": \"" + b.name + "\"\n}\n";
+}
+
+// Makes DIR a results folder of this study, or checks that it is one: another study's folder, or a folder
+// that is not a results folder, is refused before anything is written.
+void prepareFolder(const BatchStudy& b, const std::string& dir) {
+  std::error_code ec;
+  const fs::path d(dir);
+  const fs::path marker = d / "study.json";
+  if (fs::exists(d, ec) && !fs::is_directory(d, ec))
+    throw ConfigError("(command line)", "--out", dir, "is not a folder");
+  if (fs::exists(marker, ec)) {
+    const auto seen = recordings::readStudyFolder(dir);
+    const std::string& hash = seen.experiment_hash;
+    const std::string& name = seen.name;
+    if (hash != b.hash) {
+      throw ConfigError(marker.string(), "experiment_hash", hash,
+                        "this results folder holds another experiment (\"" + name + "\"; given: \"" + b.name +
+                            "\", hash " + b.hash + "): nothing was run or overwritten; use another --out");
+    }
+    return;
+  }
+  // What cells starting at the same moment may have made already (the array's tasks race to make the folder).
+  const auto ours = [](const std::string& n) {
+    return n.rfind(".study.json.", 0) == 0 || n.rfind("study.sqlite", 0) == 0 || n == "sessions" ||
+           n == "pilots" || n == "safety" || n == "logs";
+  };
+  bool foreign = false;
+  if (fs::is_directory(d, ec))
+    for (const auto& e : fs::directory_iterator(d, ec)) foreign = foreign || !ours(e.path().filename().string());
+  if (foreign) {
+    throw ConfigError("(command line)", "--out", dir,
+                      "is a folder with files but no study.json: not a results folder; nothing was written");
+  }
+  fs::create_directories(d);
+  // Created once, by whichever cell comes first: link() of a complete temporary file fails if another did.
+  const std::string tmp = (d / (".study.json." + std::to_string(getpid()))).string();
+  recordings::writeFileAtomically(tmp, studyJson(b));
+  const int rc = link(tmp.c_str(), marker.c_str());
+  const int err = errno;
+  fs::remove(tmp, ec);
+  if (rc != 0 && err != EEXIST) throw std::runtime_error(marker.string() + ": " + std::strerror(err));
+  if (rc != 0) prepareFolder(b, dir);  // another cell made it first: check it is ours
+}
+
+std::map<std::string, std::string> indexMeta(const BatchStudy& b) {
+  return {
+      {"format", "pavtrainer-study"}, {"format_version", "1"},           {"kind", b.kind}, {"name", b.name},
+      {"experiment_hash", b.hash},    {"cells", std::to_string(b.cells)}};
+}
+
+// The header of a session, without reading its frames.
+struct HeaderSeen {};
+struct HeaderReader final : recordings::SessionVisitor {
+  void header(const recordings::Session& h) override {
+    session = h;
+    throw HeaderSeen{};
+  }
+  void frame(const recordings::Frame&) override {}
+  void event(const recordings::Event&) override {}
+  recordings::Session session;
+};
+
+enum class Existing { kNone, kSame };
+
+// Whether the cell's result exists for this configuration; another configuration's is refused (exit 2).
+Existing existingResult(const std::string& dir, const std::string& rel, const std::string& config_hash,
+                        bool safety) {
+  const std::string path = (fs::path(dir) / rel).string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Existing::kNone;
+  std::string seen;
+  if (safety) {
+    const std::string text = readText(path);
+    seen = text.substr(0, text.find('\n'));
+  } else {
+    HeaderReader r;
+    try {
+      recordings::readSession(path, r);
+    } catch (const HeaderSeen&) {
+    }
+    seen = r.session.study ? r.session.study->config_hash : std::string("(none)");
+  }
+  if (seen == config_hash) return Existing::kSame;
+  throw ConfigError(
+      path, safety ? "line 1 (config hash)" : "header.study.config_hash", seen,
+      "was made with another configuration of this cell (" + config_hash +
+          " now: a scenario or pilot file changed?); nothing was overwritten (move it away to re-run)");
+}
+
+struct CellPlan {
+  std::size_t index = 0;
+  std::string rel, config_hash;  // the result's path in DIR, and the hash
+};
+
+CellPlan planCell(const BatchStudy& b, std::size_t i) {
+  if (b.experiment) {
+    const auto c = b.experiment->cell(i);
+    return {i, c.session, c.config_hash};
+  }
+  return {i, study::cellFile("safety", i, ".txt"),
+          recordings::fnv1a64Hex(b.canonical + ":" + std::to_string(i))};
+}
+
+int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i, bool print_command) {
+  const auto& st = *b.experiment;
+  const auto c = st.cell(i);
+  const auto args = study::flyCommandLine(st, c);
+  if (print_command) {
+    std::printf("cd %s &&", dir.c_str());
+    std::printf(" pavtrainer");
+    for (const auto& a : args) std::printf(" '%s'", a.c_str());
+    std::printf("\n");
+    return 0;
+  }
+  fs::create_directories(fs::path(dir) / "sessions");
+  fs::create_directories(fs::path(dir) / "pilots");
+  if (existingResult(dir, c.session, c.config_hash, false) == Existing::kSame) {
+    std::printf("cell %zu of %zu: skipped, %s exists for this configuration (%s)\n", i, b.cells,
+                c.session.c_str(), c.config_hash.c_str());
+    return 0;
+  }
+  // A cell that was preempted or killed left its journal: the cell is deterministic, so it flies again.
+  const fs::path journal = fs::path(dir) / (c.session + ".journal");
+  std::error_code ec;
+  if (fs::exists(journal, ec)) {
+    std::fprintf(stderr, "pavtrainer: %s: an interrupted run's journal; the cell is flown again\n",
+                 journal.string().c_str());
+    fs::remove(journal, ec);
+  }
+  const fs::path pilot = fs::path(dir) / c.pilot_file;
+  if (!fs::exists(pilot, ec) || readText(pilot.string()) != c.pilot_script)
+    recordings::writeFileAtomically(pilot.string(), c.pilot_script);
+  study::StudyIndex index((fs::path(dir) / "study.sqlite").string(), indexMeta(b));
+  study::CellRow row;
+  row.cell = static_cast<std::int64_t>(i);
+  row.config_hash = c.config_hash;
+  row.participant = c.participant_id;
+  row.condition = c.condition_name;
+  row.position = static_cast<std::int64_t>(c.position);
+  row.scenario = c.scenario_name;
+  row.seed = c.seed;
+  row.session = c.session;
+  row.started_utc = wallUtc();
+  row.host = hostName();
+  row.pid = getpid();
+  index.started(row);
+  const auto t0 = std::chrono::steady_clock::now();
+  recordings::Summary summary;
+  int rc = 1;
+  const fs::path here = fs::current_path();
+  try {
+    fs::current_path(dir);  // the cell's paths are relative to the results folder (the same bytes anywhere)
+    rc = runFlyCommandLine(args, &summary);
+    fs::current_path(here);
+  } catch (const std::exception& e) {
+    fs::current_path(here, ec);
+    row.status = "failed";
+    row.error = e.what();
+    row.finished_utc = wallUtc();
+    row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    index.finished(row, {}, std::nullopt);
+    throw;
+  }
+  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.finished_utc = wallUtc();
+  row.status = rc == 0 ? "done" : "failed";
+  row.outcome = summary.status;
+  std::vector<study::MetricRow> metrics;
+  for (const auto& def : recordings::metricDefs())
+    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  index.finished(row, metrics, std::nullopt);
+  std::printf("cell %zu of %zu: %s, %s, %s, seed %llu: %s in %.2f s -> %s\n", i, b.cells,
+              c.participant_id.c_str(), c.condition_name.c_str(), c.scenario_name.c_str(),
+              static_cast<unsigned long long>(c.seed), row.status.c_str(), row.wall_s,
+              (fs::path(dir) / c.session).string().c_str());
+  return rc;
+}
+
+int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
+  const auto& s = *b.safety;
+  const auto plan = planCell(b, i);
+  fs::create_directories(fs::path(dir) / "safety");
+  if (existingResult(dir, plan.rel, plan.config_hash, true) == Existing::kSame) {
+    std::printf("cell %zu of %zu: skipped, %s exists\n", i, b.cells, plan.rel.c_str());
+    return 0;
+  }
+  const std::size_t encounter = i / b.conds.size(), k = i % b.conds.size();
+  study::StudyIndex index((fs::path(dir) / "study.sqlite").string(), indexMeta(b));
+  study::CellRow row;
+  row.cell = static_cast<std::int64_t>(i);
+  row.config_hash = plan.config_hash;
+  row.condition = b.conds[k].name;
+  row.position = static_cast<std::int64_t>(k);
+  row.scenario = "encounter " + std::to_string(encounter);
+  row.seed = s.seed;
+  row.session = plan.rel;
+  row.started_utc = wallUtc();
+  row.host = hostName();
+  row.pid = getpid();
+  index.started(row);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto results = safety::runRange(s.seed, encounter, 1, b.careless, {b.conds[k]}, s.overrides);
+  if (results.size() != 1) throw std::runtime_error("safety cell " + std::to_string(i) + ": no result");
+  auto r = results.front();
+  r.condition = k;
+  const std::string line = safety::resultLine(r);
+  recordings::writeFileAtomically((fs::path(dir) / plan.rel).string(), plan.config_hash + "\n" + line + "\n");
+  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.finished_utc = wallUtc();
+  row.status = "done";
+  row.outcome = r.collisions > 0 ? "collided" : "clear";
+  study::SafetyRow q;
+  q.cell = row.cell;
+  q.encounter = static_cast<std::int64_t>(encounter);
+  q.family = safety::familyName(static_cast<safety::Family>(r.family));
+  q.condition = b.conds[k].name;
+  q.collisions = r.collisions;
+  q.ground_contacts = r.ground_contacts;
+  q.min_clearance_m = r.min_clearance_m;
+  q.standoff_m = r.standoff_m;
+  q.reversals = r.reversals;
+  q.reversals_any = r.reversals_any;
+  q.bounces = r.bounces;
+  q.reached = r.reached;
+  q.reach_s = r.reach_s;
+  q.nominal_s = r.nominal_s;
+  q.speed_mps = r.speed_mps;
+  q.line = line;
+  index.finished(row, {}, q);
+  std::printf("cell %zu of %zu: encounter %zu (%s), %s: %s in %.2f s\n", i, b.cells, encounter,
+              q.family.c_str(), q.condition.c_str(), row.outcome.c_str(), row.wall_s);
+  return 0;
+}
+
+std::vector<std::string> childArgs(const BatchOptions& o, const std::string& exp_path, std::size_t i) {
+  std::vector<std::string> a = {"pavtrainer", "batch"};
+  if (o.suite.empty()) a.push_back(exp_path);
+  a.insert(a.end(), {"--out", o.out, "--index", std::to_string(i)});
+  if (!o.suite.empty()) {
+    a.insert(a.end(),
+             {"--suite", o.suite, "--count", std::to_string(o.count), "--seed", o.seed, "--mode", o.mode});
+    if (o.ablation) a.push_back("--ablation");
+    for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
+  }
+  return a;
+}
+
+// Every cell not yet done, `jobs` processes at a time, in index order.
+int runAll(const BatchOptions& o, const BatchStudy& b) {
+  std::vector<std::size_t> todo;
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < b.cells; ++i) {
+    const auto plan = planCell(b, i);
+    if (existingResult(o.out, plan.rel, plan.config_hash, b.kind == "safety") == Existing::kSame)
+      ++skipped;
+    else
+      todo.push_back(i);
+  }
+  std::printf("study        %s (%s): %zu cells, %zu done before, %zu to run in %zu processes\n",
+              b.name.c_str(), b.hash.c_str(), b.cells, skipped, todo.size(),
+              std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
+  std::fflush(stdout);
+  const std::string exp_path = b.source;
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0, failed = 0, done = 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && running.size() < *o.jobs) {
+      const auto args = childArgs(o, exp_path, todo[next]);
+      std::vector<char*> argv;
+      for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+      argv.push_back(nullptr);
+      pid_t pid = -1;
+      const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ);
+      if (rc != 0) {
+        posix_spawn_file_actions_destroy(&fa);
+        throw std::runtime_error(std::string("posix_spawn: ") + std::strerror(rc));
+      }
+      running[pid] = todo[next++];
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    ok ? ++done : ++failed;
+    if (!ok)
+      std::printf("cell %zu: FAILED (exit %d; its message is above)\n", it->second,
+                  WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
+    running.erase(it);
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  std::printf("done         %zu run, %zu skipped, %zu failed -> %s (pavtrainer analyze %s)\n", done, skipped,
+              failed, o.out.c_str(), o.out.c_str());
+  return failed > 0 ? 1 : 0;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
+  const std::string file = o.slurm.empty() ? (fs::path(o.out) / "batch.sbatch").string() : o.slurm;
+  checkFiles({}, {{"--slurm", file, recordings::OutputKind::kDerived}});
+  const std::string exe = fs::canonical("/proc/self/exe").string();
+  std::string cmd = shellQuote(exe) + " batch";
+  if (o.suite.empty()) cmd += " " + shellQuote(b.source);
+  cmd += " --out " + shellQuote(fs::absolute(o.out).string());
+  if (!o.suite.empty()) {
+    cmd += " --suite safety --count " + std::to_string(o.count) + " --seed " + o.seed + " --mode " + o.mode;
+    if (o.ablation) cmd += " --ablation";
+    for (const auto& s : o.sets) cmd += " --set " + shellQuote(s);
+  }
+  const std::string logs = fs::absolute(fs::path(o.out) / "logs").string();
+  fs::create_directories(logs);
+  std::string text =
+      "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
+      " cells, one array task each (docs/studies.md). Submit: sbatch " + file + "\n#SBATCH --job-name=pav-" +
+      b.name + "\n#SBATCH --array=0-" + std::to_string(b.cells - 1) +
+      "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + logs +
+      "/cell-%a.out\n#SBATCH --error=" + logs +
+      "/cell-%a.err\n# The cell's index comes from SLURM_ARRAY_TASK_ID. A cell already flown is "
+      "skipped: resubmitting resumes.\nexec " +
+      cmd + "\n";
+  recordings::writeFileAtomically(file, text);
+  chmod(file.c_str(), 0755);
+  std::printf("sbatch       %s (%zu array tasks): sbatch %s\n", file.c_str(), b.cells, file.c_str());
+  return 0;
+}
+
+int batch(const BatchOptions& o) {
+  const BatchStudy b = loadBatchStudy(o);
+  if (o.print_count) {
+    std::printf("%zu\n", b.cells);
+    return 0;
+  }
+  if (o.out.empty())
+    throw ConfigError("(command line)", "--out", "(missing)", "is required: the results folder");
+  if (o.slurm_given && (o.jobs || !o.index.empty()))
+    throw ConfigError("(command line)", "--slurm", o.slurm,
+                      "writes the array script only: not with --jobs or --index");
+  if (o.jobs && (*o.jobs < 1 || *o.jobs > 256))
+    throw ConfigError("(command line)", "--jobs", std::to_string(*o.jobs), "must be in [1, 256]");
+  if (!o.index.empty() && o.jobs)
+    throw ConfigError("(command line)", "--jobs", std::to_string(*o.jobs),
+                      "is not taken with --index (one cell)");
+  std::string index = o.index;
+  const char* source = "--index";
+  if (index.empty() && !o.jobs && !o.slurm_given) {
+    if (const char* v = std::getenv("SLURM_ARRAY_TASK_ID"); v && *v) {
+      index = v;
+      source = "SLURM_ARRAY_TASK_ID";
+    } else if (const char* w = std::getenv("JOB_COMPLETION_INDEX"); w && *w) {
+      index = w;
+      source = "JOB_COMPLETION_INDEX";
+    } else {
+      throw ConfigError(
+          "(command line)", "--index", "(missing)",
+          "give --index I (or SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX), --jobs N, --slurm or "
+          "--print-count");
+    }
+  }
+  std::optional<std::size_t> cell;
+  if (!index.empty()) {
+    const auto i = parseIndex(source, index);
+    if (i >= b.cells)
+      throw ConfigError("(command line)", source, index,
+                        "is out of range: the study has " + std::to_string(b.cells) + " cells, 0.." +
+                            std::to_string(b.cells - 1));
+    cell = i;
+  }
+  if (o.print_command) {
+    if (!cell || !b.experiment)
+      throw ConfigError("(command line)", "--print-command", "", "needs --index and an experiment file");
+    return runExperimentCell(b, o.out, *cell, true);
+  }
+  prepareFolder(b, o.out);
+  if (o.slurm_given) return writeSlurm(o, b);
+  if (cell) return b.experiment ? runExperimentCell(b, o.out, *cell, false) : runSafetyCell(b, o.out, *cell);
+  return runAll(o, b);
+}
+
+}  // namespace
+
+Command addBatchCommand(CLI::App& app) {
+  auto o = std::make_shared<BatchOptions>();
+  auto* c =
+      app.add_subcommand("batch", "a study's cells: one (--index), all here (--jobs), or an sbatch array");
+  c->add_option("experiment", o->experiment,
+                "experiment file (docs/studies.md), or a built-in name (assets/studies)");
+  c->add_option("--out", o->out, "the results folder (made if absent; another experiment's is refused)");
+  c->add_option("--index", o->index,
+                "run exactly this cell (default: SLURM_ARRAY_TASK_ID, else JOB_COMPLETION_INDEX)");
+  c->add_option("--jobs", o->jobs, "run every cell here, N processes at a time");
+  c->add_flag("--print-count", o->print_count, "print the number of cells and exit");
+  c->add_flag("--print-command", o->print_command,
+              "with --index: print the cell's fly command line and exit");
+  c->add_option("--slurm", o->slurm, "write an sbatch array script (default DIR/batch.sbatch)")
+      ->expected(0, 1)
+      ->each([o](const std::string&) { o->slurm_given = true; });
+  c->add_option("--suite", o->suite, "safety: the safety suite's encounters x conditions as cells");
+  c->add_option("--count", o->count, "--suite safety: encounters (default 1000)");
+  c->add_option("--seed", o->seed, "--suite safety: the suite's seed (default 1)");
+  c->add_option("--mode", o->mode, "--suite safety: paper | improved | both (default)");
+  c->add_flag("--ablation", o->ablation, "--suite safety: also each improved change alone");
+  c->add_option("--set", o->sets, "--suite safety: a scenario override for every encounter");
+  return {c, [o, c] {
+            BatchOptions opts = *o;
+            opts.slurm_given = opts.slurm_given || c->count("--slurm") > 0;
+            return batch(opts);
+          }};
+}
+
+}  // namespace pav::cli

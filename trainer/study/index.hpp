@@ -1,0 +1,63 @@
+// The study index (docs/studies.md): DIR/study.sqlite, one row per cell, tidy metrics, the safety suite's
+// results. Concurrent cells write it under SQLite's own locking: WAL, a 60 s busy timeout, each cell's rows
+// in one BEGIN IMMEDIATE transaction. SQLite only in index.cpp.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pav::study {
+
+struct CellRow {
+  std::int64_t cell = 0;
+  std::string config_hash, status, participant, condition, scenario, session, outcome;
+  std::int64_t position = 0;
+  std::uint64_t seed = 0;
+  std::string started_utc, finished_utc, host, error;
+  double wall_s = 0.0;
+  std::int64_t pid = 0;
+};
+
+struct MetricRow {
+  std::string metric, unit;
+  std::optional<double> value;
+};
+
+/// A safety cell's row (the suite's RunResult, and its exact line).
+struct SafetyRow {
+  std::int64_t cell = 0, encounter = 0;
+  std::string family, condition;
+  int collisions = 0, ground_contacts = 0, reversals = 0, reversals_any = 0, bounces = 0;
+  double min_clearance_m = 0, standoff_m = 0, reach_s = 0, nominal_s = 0, speed_mps = 0;
+  bool reached = false;
+  std::string line;
+};
+
+class StudyIndex {
+ public:
+  /// Opens (creates) the database and its tables; meta goes into the study table (INSERT OR IGNORE).
+  StudyIndex(const std::string& path, const std::map<std::string, std::string>& meta);
+  ~StudyIndex();
+  StudyIndex(const StudyIndex&) = delete;
+  StudyIndex& operator=(const StudyIndex&) = delete;
+
+  /// The cell starts: its row (status "running", runs + 1), replacing an earlier row's values.
+  void started(const CellRow& row);
+  /// The cell ended: its row updated, its metrics (and safety row) replaced, in one transaction.
+  void finished(const CellRow& row, const std::vector<MetricRow>& metrics,
+                const std::optional<SafetyRow>& safety);
+  /// Every row of the cells table, by cell.
+  std::vector<CellRow> cells();
+  /// Every safety row's line, by cell.
+  std::vector<std::string> safetyLines();
+
+ private:
+  void exec(const char* sql);
+  void* db_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace pav::study

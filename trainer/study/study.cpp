@@ -1,0 +1,212 @@
+#include "trainer/study/study.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "recordings/config_error.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/session/assets.hpp"
+#include "trainer/session/pilots.hpp"
+
+namespace pav::study {
+namespace fs = std::filesystem;
+using recordings::ConfigError;
+
+namespace {
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A built-in name (no '/', no .json) from the data folder; else a path relative to the experiment's folder.
+std::string resolve(const std::string& file, const std::string& field, const std::string& arg,
+                    const std::string& subfolder) {
+  const bool name = arg.find('/') == std::string::npos && !(arg.size() > 5 && arg.ends_with(".json"));
+  std::string path;
+  if (name) {
+    try {
+      path = trainer::resolveDataFile(field, arg, subfolder);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field, arg, std::string("is not a built-in name (") + e.what() + ")");
+    }
+  } else {
+    const fs::path p(arg);
+    path = p.is_absolute() ? p.string() : (fs::absolute(file).parent_path() / p).lexically_normal().string();
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw ConfigError(file, field, arg, "no such file (" + path + ")");
+  return fs::absolute(path).lexically_normal().string();
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::string& design) {
+  std::vector<std::vector<std::size_t>> rows;
+  if (design == "fixed" || n == 1) {
+    rows.emplace_back();
+    for (std::size_t j = 0; j < n; ++j) rows.back().push_back(j);
+    return rows;
+  }
+  if (design == "latin") {
+    for (std::size_t i = 0; i < n; ++i) {
+      rows.emplace_back();
+      for (std::size_t j = 0; j < n; ++j) rows.back().push_back((i + j) % n);
+    }
+    return rows;
+  }
+  // Williams (1949): the first row 0, 1, n-1, 2, n-2, ...; row i adds i (mod n). For an even n every
+  // condition follows every other exactly once; for an odd n the mirrored rows complete the balance.
+  std::vector<std::size_t> first;
+  for (std::size_t j = 0; j < n; ++j) first.push_back(j == 0 ? 0 : j % 2 == 1 ? (j + 1) / 2 : n - j / 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    rows.emplace_back();
+    for (const auto f : first) rows.back().push_back((f + i) % n);
+  }
+  if (n % 2 == 1) {
+    for (std::size_t i = 0; i < n; ++i) rows.emplace_back(rows[i].rbegin(), rows[i].rend());
+  }
+  return rows;
+}
+
+std::string cellFile(const char* folder, std::size_t index, const char* suffix) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%s/cell-%06zu%s", folder, index, suffix);
+  return b;
+}
+
+Study loadStudy(const std::string& experiment_path, const std::string& schema_path) {
+  Study s;
+  s.experiment = recordings::loadExperiment(experiment_path, schema_path);
+  const auto& x = s.experiment;
+  const std::string& file = experiment_path;
+  for (std::size_t i = 0; i < x.scenarios.size(); ++i)
+    s.scenario_paths.push_back(
+        resolve(file, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "scenarios"));
+  for (std::size_t i = 0; i < x.participants.size(); ++i) {
+    const auto& p = x.participants[i];
+    const std::string field = "participants[" + std::to_string(i) + "]";
+    const std::string script = resolve(file, field + ".script", p.script, "pilots");
+    s.pilot_scripts.push_back(
+        recordings::participantScript(script, p.model, p.id, p.params, file + ": " + field));
+  }
+  // Every condition's label and overrides against every scenario, before any cell flies.
+  for (std::size_t k = 0; k < x.conditions.size(); ++k) {
+    const auto& c = x.conditions[k];
+    const std::string field = "conditions[" + std::to_string(k) + "]";
+    try {
+      trainer::checkCondition(c.name, c.assist, c.haptics == "off" ? "none" : c.haptics);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field + ".name", c.name,
+                        std::string("disagrees with the condition (") + e.what() + ")");
+    }
+    std::vector<std::string> sets = x.set;
+    sets.insert(sets.end(), c.set.begin(), c.set.end());
+    for (std::size_t j = 0; j < s.scenario_paths.size(); ++j) {
+      const auto scenario = recordings::loadScenario(s.scenario_paths[j]);
+      try {
+        (void)recordings::applyOverrides(scenario, sets);
+      } catch (const ConfigError& e) {
+        throw ConfigError(file, field + ".set", x.scenarios[j],
+                          std::string("cannot be applied: ") + e.what());
+      }
+    }
+  }
+  s.orders = conditionOrders(x.conditions.size(), x.order);
+  return s;
+}
+
+std::size_t Study::cellCount() const {
+  const auto& x = experiment;
+  return x.participants.size() * x.conditions.size() * x.scenarios.size() * x.seeds.size();
+}
+
+Cell Study::cell(std::size_t index) const {
+  const auto& x = experiment;
+  Cell c;
+  c.index = index;
+  std::size_t rest = index;
+  c.seed_index = rest % x.seeds.size();
+  rest /= x.seeds.size();
+  c.scenario = rest % x.scenarios.size();
+  rest /= x.scenarios.size();
+  c.position = rest % x.conditions.size();
+  c.participant = rest / x.conditions.size();
+  c.condition = orders[c.participant % orders.size()][c.position];
+  c.seed = x.seeds[c.seed_index];
+  const auto& p = x.participants[c.participant];
+  const auto& k = x.conditions[c.condition];
+  c.participant_seed = p.seed + c.seed;  // wraps mod 2^64: defined for unsigned
+  c.participant_id = p.id;
+  c.condition_name = k.name;
+  c.scenario_name = x.scenarios[c.scenario];
+  c.scenario_path = scenario_paths[c.scenario];
+  c.pilot_file = "pilots/" + p.id + ".json";
+  c.pilot_script = pilot_scripts[c.participant];
+  c.session = cellFile("sessions", index, ".json");
+  auto& a = c.fly_args;
+  a = {"fly",
+       "--scenario",
+       c.scenario_path,
+       "--pilot",
+       "script:" + c.pilot_file,
+       "--participant",
+       p.id,
+       "--participant-seed",
+       std::to_string(c.participant_seed),
+       "--condition",
+       k.name,
+       "--seed",
+       std::to_string(c.seed)};
+  if (x.duration_s) a.insert(a.end(), {"--duration", num(*x.duration_s)});
+  if (!x.sensor.empty()) a.insert(a.end(), {"--sensor", x.sensor});
+  if (!k.assist) a.push_back("--no-assist");
+  if (k.haptics != "off") a.insert(a.end(), {"--haptics", k.haptics});
+  for (const auto& v : x.set) a.insert(a.end(), {"--set", v});
+  for (const auto& v : k.set) a.insert(a.end(), {"--set", v});
+  std::string h;
+  for (const auto& v : a) h.append(v).push_back('\0');
+  h.append(readBytes(c.scenario_path)).push_back('\0');
+  h.append(c.pilot_script);
+  c.config_hash = recordings::fnv1a64Hex(h);
+  return c;
+}
+
+std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell) {
+  auto a = cell.fly_args;
+  a.insert(a.end(), {"--record", cell.session, "--study",
+                     study.experiment.name + ":" + study.experiment.hash + ":" + std::to_string(cell.index) +
+                         ":" + cell.config_hash});
+  return a;
+}
+
+std::string SafetyStudy::canonical() const {
+  std::string set = "[";
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    set += (i ? "," : "") + std::string("\"");
+    for (const char ch : overrides[i]) {
+      if (ch == '"' || ch == '\\') set.push_back('\\');
+      set.push_back(ch);
+    }
+    set += "\"";
+  }
+  set += "]";
+  return "{\"ablation\":" + std::string(ablation ? "true" : "false") + ",\"count\":" + std::to_string(count) +
+         ",\"mode\":\"" + mode + "\",\"seed\":" + std::to_string(seed) + ",\"set\":" + set + "}";
+}
+
+std::string SafetyStudy::hash() const {
+  return recordings::fnv1a64Hex(canonical());
+}
+
+}  // namespace pav::study

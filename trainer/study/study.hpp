@@ -1,0 +1,64 @@
+// A study (pavtrainer batch, docs/studies.md): an experiment file expanded into cells, each one `pavtrainer
+// fly` command line run inside the results folder; or the safety suite's encounters x conditions as cells.
+// Cell i depends only on the experiment and i, so any scheduler may run any cell anywhere, in any order.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "recordings/experiment.hpp"
+
+namespace pav::study {
+
+/// The conditions' order of every participant: row p % rows of the design. "williams": a Williams square
+/// (each condition follows each other equally often; n odd: the n rows and their mirror images, 2n rows);
+/// "latin": the cyclic Latin square (n rows); "fixed": the listed order (1 row). Rows hold condition indices.
+std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::string& design);
+
+struct Cell {
+  std::size_t index = 0;
+  std::size_t participant = 0, position = 0, condition = 0, scenario = 0, seed_index = 0;
+  std::uint64_t seed = 0;              // the world seed (fly --seed)
+  std::uint64_t participant_seed = 0;  // fly --participant-seed: the participant's seed + the world seed
+  std::string participant_id, condition_name, scenario_name, scenario_path;
+  std::string pilot_file;             // relative to the results folder: pilots/ID.json
+  std::string pilot_script;           // its content
+  std::string session;                // relative to the results folder: sessions/cell-NNNNNN.json
+  std::vector<std::string> fly_args;  // "fly" ... without --record and --study (what the hash covers)
+  std::string config_hash;  // FNV-1a-64 of fly_args, the scenario file's and the pilot script's bytes
+};
+
+/// An experiment with its file names resolved (scenarios and scripts: built-in names, or paths relative to
+/// the experiment's folder, made absolute), every cell's scenario checked to load with its overrides.
+/// Throws recordings::ConfigError naming the experiment file and field.
+struct Study {
+  recordings::Experiment experiment;
+  std::vector<std::string> scenario_paths;  // absolute
+  std::vector<std::string> pilot_scripts;   // per participant: the generated script's text
+  std::vector<std::vector<std::size_t>> orders;
+  std::size_t cellCount() const;
+  Cell cell(std::size_t index) const;
+};
+Study loadStudy(const std::string& experiment_path, const std::string& schema_path);
+
+/// The whole fly command line of a cell, run with the results folder as the working directory: fly_args,
+/// then --record SESSION --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH.
+std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell);
+
+/// sessions/cell-000012.json, safety/cell-000012.txt
+std::string cellFile(const char* folder, std::size_t index, const char* suffix);
+
+/// The safety suite as a study: cell i is encounter i / conditions, condition i % conditions.
+struct SafetyStudy {
+  std::size_t count = 1000;
+  std::uint64_t seed = 1;
+  std::string mode = "both";
+  bool ablation = false;
+  std::vector<std::string> overrides;
+  std::string canonical() const;  // {"ablation":..,"count":..,"mode":..,"seed":..,"set":[..]}
+  std::string hash() const;
+};
+
+}  // namespace pav::study
