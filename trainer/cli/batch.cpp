@@ -1,12 +1,12 @@
 // pavtrainer batch: a study's cells (docs/studies.md). --index I runs exactly one cell (the contract of Slurm
 // job arrays, Kubernetes indexed Jobs and GNU parallel; SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX stand in
 // for
-// --index); --jobs N runs every cell here, N processes at a time (posix_spawn of /proc/self/exe --index I);
+// --index); --jobs N runs every cell here, N processes at a time (forked copies, each running one cell as
+// --index);
 // --print-count, --slurm. A cell is `pavtrainer fly` (runFlyCommandLine: the same parser and function) run in
 // the results folder; its session's header carries the cell's configuration hash, so a cell already flown is
 // skipped and a study resumes after a crash or a preemption.
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,8 +40,6 @@
 #include "trainer/session/recorded.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/study.hpp"
-
-extern char** environ;
 
 namespace pav::cli {
 namespace fs = std::filesystem;
@@ -192,7 +190,8 @@ void prepareFolder(const BatchStudy& b, const std::string& dir) {
   };
   bool foreign = false;
   if (fs::is_directory(d, ec))
-    for (const auto& e : fs::directory_iterator(d, ec)) foreign = foreign || !ours(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(d, ec))
+      foreign = foreign || !ours(e.path().filename().string());
   if (foreign) {
     throw ConfigError("(command line)", "--out", dir,
                       "is a folder with files but no study.json: not a results folder; nothing was written");
@@ -398,19 +397,6 @@ int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
   return 0;
 }
 
-std::vector<std::string> childArgs(const BatchOptions& o, const std::string& exp_path, std::size_t i) {
-  std::vector<std::string> a = {"pavtrainer", "batch"};
-  if (o.suite.empty()) a.push_back(exp_path);
-  a.insert(a.end(), {"--out", o.out, "--index", std::to_string(i)});
-  if (!o.suite.empty()) {
-    a.insert(a.end(),
-             {"--suite", o.suite, "--count", std::to_string(o.count), "--seed", o.seed, "--mode", o.mode});
-    if (o.ablation) a.push_back("--ablation");
-    for (const auto& s : o.sets) a.insert(a.end(), {"--set", s});
-  }
-  return a;
-}
-
 // Every cell not yet done, `jobs` processes at a time, in index order.
 int runAll(const BatchOptions& o, const BatchStudy& b) {
   std::vector<std::size_t> todo;
@@ -426,23 +412,36 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
               b.name.c_str(), b.hash.c_str(), b.cells, skipped, todo.size(),
               std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
-  const std::string exp_path = b.source;
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0, done = 0;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  // The index made (or opened) once before the cells start, and closed again: no SQLite handle crosses a
+  // fork.
+  if (!todo.empty()) study::StudyIndex((fs::path(o.out) / "study.sqlite").string(), indexMeta(b));
+  std::fflush(stdout);
+  std::fflush(stderr);
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < *o.jobs) {
-      const auto args = childArgs(o, exp_path, todo[next]);
-      std::vector<char*> argv;
-      for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-      argv.push_back(nullptr);
-      pid_t pid = -1;
-      const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ);
-      if (rc != 0) {
-        posix_spawn_file_actions_destroy(&fa);
-        throw std::runtime_error(std::string("posix_spawn: ") + std::strerror(rc));
+      // A forked copy of this process (single-threaded here: nothing has started a thread) runs the cell as
+      // `batch --index I` would, without loading the program again (about 0.1 s a cell on this machine).
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+      if (pid == 0) {
+        const int devnull = open("/dev/null", O_WRONLY);
+        if (devnull >= 0) dup2(devnull, STDOUT_FILENO);
+        int rc = 1;
+        try {
+          rc = b.experiment ? runExperimentCell(b, o.out, todo[next], false)
+                            : runSafetyCell(b, o.out, todo[next]);
+        } catch (const ConfigError& e) {
+          std::fprintf(stderr, "pavtrainer: %s\n", e.what());
+          rc = 2;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "pavtrainer: error: %s\n", e.what());
+          rc = 1;
+        }
+        std::fflush(stdout);
+        std::fflush(stderr);
+        _exit(rc);
       }
       running[pid] = todo[next++];
     }
@@ -461,7 +460,6 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
                   WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
     running.erase(it);
   }
-  posix_spawn_file_actions_destroy(&fa);
   std::printf("done         %zu run, %zu skipped, %zu failed -> %s (pavtrainer analyze %s)\n", done, skipped,
               failed, o.out.c_str(), o.out.c_str());
   return failed > 0 ? 1 : 0;

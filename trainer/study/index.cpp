@@ -87,7 +87,15 @@ StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std:
   }
   db_ = db;
   sqlite3_busy_timeout(db, 60000);
-  exec("PRAGMA journal_mode=WAL");
+  // Switching to WAL takes an exclusive lock and is not retried by the busy handler: cells starting at the
+  // same moment (an array's tasks, --jobs) retry it here for up to a minute.
+  for (int attempt = 0;; ++attempt) {
+    const int rc = sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) break;
+    if ((rc != SQLITE_BUSY && rc != SQLITE_LOCKED) || attempt >= 1200)
+      exec("PRAGMA journal_mode=WAL");  // throws
+    sqlite3_sleep(50);
+  }
   exec("PRAGMA synchronous=NORMAL");
   exec("BEGIN IMMEDIATE");
   try {
