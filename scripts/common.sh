@@ -12,6 +12,7 @@ PACKAGES=(
   catch2 libbenchmark-dev libsdl2-dev
   libosmesa6-dev libopencv-dev libpcl-dev
   libsqlite3-dev sqlite3 parallel slurm-wlm munge
+  chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
 )
 
 install_missing() {

@@ -39,6 +39,7 @@ Command addBatchCommand(CLI::App& app);      // issue 14: studies (docs/studies.
 /// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
 /// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.
 int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary = nullptr);
+Command addReportCommand(CLI::App& app);  // issue 14: the HTML report
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost
