@@ -150,10 +150,22 @@ CloudField cloudFieldReference(const FieldParams& params, std::span<const Eigen:
   CloudField acc;
   acc.closest_m = kInf;
   acc.n_points = p_BP_B.size();
+  // A point farther than r_soi plus the braking distance of the whole relative speed is outside U whatever
+  // its bearing (|v_vo| <= |v_rel|), so it only counts for the closest range: evaluate() would find the same
+  // r and no more. The bound is padded well past rounding; NaN and infinity fail it and take the full path.
+  const bool dynamic = params.mode == FieldMode::kDynamic;
+  const double inv_2a = 0.5 / params.a_max_mps2;
   for (std::size_t i = 0; i < p_BP_B.size(); ++i) {
     const Eigen::Vector3d v_rel =
         v_WP_B.empty() ? v_WB_B : Eigen::Vector3d(v_WB_B - v_WP_B[i].cast<double>());
-    accumulate(acc, evaluate(params, fov, p_BP_B[i].cast<double>(), v_rel));
+    const Eigen::Vector3d p = p_BP_B[i].cast<double>();
+    const double r = p.norm();
+    const double reach = dynamic ? params.r_soi_m + 1.001 * v_rel.squaredNorm() * inv_2a : params.r_soi_m;
+    if (std::isfinite(r) && r >= (1.0 + 1e-9) * reach + 1e-9) {  // false for a NaN reach
+      acc.closest_m = std::min(acc.closest_m, r);
+      continue;
+    }
+    accumulate(acc, evaluate(params, fov, p, v_rel));
   }
   finish(acc);
   return acc;

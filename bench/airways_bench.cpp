@@ -1,6 +1,7 @@
 // Issue 12: downtown-airways with traffic, simulated seconds per wall second with the points sensor and the
-// stereo camera; and how a control tick's cost grows with the city (100, 1 000, 10 000 buildings) and with
-// traffic (0, 10, 100 PAVs), each against the smallest in the same run.
+// stereo camera; and how a control tick's cost grows with the city (100, 1 000, 10 000 buildings), with
+// traffic on downtown's airways (0, 10, 100 PAVs: more of them in range) and with traffic over an area that
+// grows with it (10, 100, 1 000 PAVs at one density), each against the smallest in the same run.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"
 
 namespace {
@@ -95,6 +97,33 @@ void traffic(benchmark::State& state) {
   state.counters["pavs"] = static_cast<double>(world.traffic.count);
 }
 
+// n PAVs over an area that grows with n (the same density: about 10 per 300 m square), each flying east or
+// west at 8 m/s at 40 m, all in the air from the start; the vehicle on the route across the middle at 29 m
+// for 20 s. The traffic the sensor and the checks see stays about the same, so the tick should too.
+void trafficArea(benchmark::State& state) {
+  auto sc = cityOf(100);
+  sc.city = {};
+  const int n = static_cast<int>(state.range(0));
+  const double side = 300.0 * std::sqrt(n / 10.0);
+  pav::trainer::Rng rng(7);
+  for (int i = 0; i < n; ++i) {
+    pav::recordings::TrafficPavSpec p;
+    p.id = 50000 + i;
+    const double x = rng.uniform(-0.5 * side, 0.5 * side), y = rng.uniform(-0.5 * side, 0.5 * side);
+    const double dir = rng.uniform() < 0.5 ? -1.0 : 1.0;
+    p.route = {{Eigen::Vector3d(x, y, 40.0), 8.0}, {Eigen::Vector3d(x + dir * 400.0, y, 40.0), 8.0}};
+    sc.traffic.pavs.push_back(p);
+  }
+  sc.initial_position_W = Eigen::Vector3d(-60.0, 0.0, 29.0);
+  sc.airspace.route_W = {sc.initial_position_W, sc.initial_position_W + Eigen::Vector3d(500.0, 0.0, 0.0)};
+  pav::recordings::validate(sc);
+  const auto world = pav::trainer::buildWorld(sc);
+  std::size_t ticks = 0;
+  for (auto _ : state) ticks += fly(sc, world).frames.size();
+  state.counters["rate"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
+  state.counters["pavs"] = static_cast<double>(world.traffic.count);
+}
+
 }  // namespace
 
 BENCHMARK(downtownAirways)->Name("airways/downtown")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
@@ -105,3 +134,9 @@ BENCHMARK(buildings)
     ->Arg(10000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(traffic)->Name("airways/traffic")->Arg(0)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(trafficArea)
+    ->Name("airways/traffic_area")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);

@@ -31,6 +31,9 @@ std::vector<Comparison>& comparisons() {
       {"airways/buildings/10000", "airways/buildings/100", "ticks", 0.0, 0.5},
       {"airways/traffic/10", "airways/traffic/0", "ticks", 0.0},
       {"airways/traffic/100", "airways/traffic/0", "ticks", 0.0},
+      // The same density of traffic over a growing area: the tick should not follow the PAVs' count.
+      {"airways/traffic_area/100", "airways/traffic_area/10", "ticks", 0.0},
+      {"airways/traffic_area/1000", "airways/traffic_area/10", "ticks", 0.0, 0.5},
   };
   return list;
 }
@@ -59,6 +62,7 @@ void RatioReporter::Finalize() {
     for (const auto& [name, rate] : rate_) {
       if (name.rfind(c.candidate, 0) != 0) continue;
       const std::string suffix = name.substr(c.candidate.size());
+      if (!suffix.empty() && suffix.front() != '/') continue;  // "traffic/10" is not "traffic/100"
       auto base = rate_.find(c.baseline + suffix);
       if (base == rate_.end()) base = rate_.find(c.baseline);  // one baseline for all sizes
       const char* target = c.target > 0 ? (rate >= c.target ? "met" : "MISSED") : "-";

@@ -259,7 +259,9 @@ struct Simulation::Impl {
       dGeomSetBody(g, kb);
       dGeomSetData(g, &b);  // moving is never resized either
       moving_bodies.push_back(kb);
+      moving_geoms.push_back(g);
     }
+    parked.assign(moving.size(), 0);
     proxy_geom.reset(dCreateBox(nullptr, 1.0, 1.0, 1.0));  // the neighbourhood, in no space, on no body
 
     body = dBodyCreate(world.get());
@@ -288,6 +290,11 @@ struct Simulation::Impl {
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();
 
   void moveObstacle(std::size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& v) {
+    if (i < moving.size() && parked[i]) {
+      parked[i] = 0;
+      dBodyEnable(moving_bodies[i]);
+      dSpaceAdd(moving_space.get(), moving_geoms[i]);
+    }
     if (i >= moving.size() || !c.allFinite() || !v.allFinite()) {
       if (i < moving.size()) dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
       return;
@@ -295,6 +302,22 @@ struct Simulation::Impl {
     moving[i].center_W = c;
     dBodySetPosition(moving_bodies[i], c.x(), c.y(), c.z());
     dBodySetLinearVel(moving_bodies[i], v.x(), v.y(), v.z());
+  }
+
+  void parkObstacle(std::size_t i) {
+    if (i >= moving.size() || parked[i]) return;
+    parked[i] = 1;
+    dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
+    dBodyDisable(moving_bodies[i]);
+    // Out of the space too: its collide2 walks every geom it holds.
+    dSpaceRemove(moving_space.get(), moving_geoms[i]);
+  }
+
+  ~Impl() {
+    // A parked box is in no space: back into its space, which destroys it with the rest.
+    for (std::size_t i = 0; i < parked.size(); ++i) {
+      if (parked[i]) dSpaceAdd(moving_space.get(), moving_geoms[i]);
+    }
   }
 
   void step(const Command& raw) {
@@ -354,6 +377,7 @@ struct Simulation::Impl {
     ++tick;
     readState();
     for (std::size_t i = 0; i < moving.size(); ++i) {
+      if (parked[i]) continue;
       const dReal* p = dBodyGetPosition(moving_bodies[i]);
       moving[i].center_W = Eigen::Vector3d(p[0], p[1], p[2]);
     }
@@ -507,6 +531,8 @@ struct Simulation::Impl {
   std::unique_ptr<dxGeom, GeomDeleter> proxy_geom;
   dBodyID body = nullptr;
   std::vector<dBodyID> moving_bodies;  // kinematic, owned by world
+  std::vector<dGeomID> moving_geoms;   // owned by moving_space (parked ones taken out; ~Impl puts them back)
+  std::vector<char> parked;            // per moving box: body disabled, box out of the space until moved
   dGeomID ground_geom = nullptr;       // owned by static_space
 };
 
@@ -528,6 +554,10 @@ const Eigen::Vector3d& Simulation::wind() const {
 void Simulation::moveObstacle(std::size_t i, const Eigen::Vector3d& center_W,
                               const Eigen::Vector3d& velocity_W) {
   impl_->moveObstacle(i, center_W, velocity_W);
+}
+
+void Simulation::parkObstacle(std::size_t i) {
+  impl_->parkObstacle(i);
 }
 
 const std::vector<Box>& Simulation::movingObstacles() const {

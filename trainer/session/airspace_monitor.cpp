@@ -1,5 +1,6 @@
 #include "trainer/session/airspace_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -125,19 +126,37 @@ void AirspaceMonitor::checkTraffic(const TickContext& ctx, recordings::Frame& f,
   const auto& sep = scenario_.airspace.separation;
   const Eigen::Vector3d& p = ctx.state.p_WB;
   const Eigen::Vector3d& v = ctx.state.v_WB_W;
-  double nearest = std::numeric_limits<double>::infinity(), worst = 0.0;
-  for (std::size_t i = 0; i < world_.traffic.count; ++i) {
-    const std::size_t k = world_.traffic.first + i;
+  const TrafficIndex& index = world_.traffic_index;
+  const auto active = [&](std::size_t k) {
+    const MotionScript& m = world_.objects[k].motion;
+    return ctx.t_s >= m.active_from_s && ctx.t_s < m.active_until_s;
+  };
+  // The nearest active PAV, centre to centre.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nearest = index.nearest(
+      ctx.t_s, p,
+      [&](std::uint32_t k) { return active(k) ? (poseAt(world_, k, ctx.t_s).p_W - p).norm() : inf; }, inf);
+  // A loss is within the protected cylinder's corner, sqrt(S_h^2 + S_v^2); a conflict at most look-ahead
+  // times the closing speed farther: only the PAVs the index puts that near (and those in a loss or conflict
+  // at the last tick, to end it) are looked at, in the world's order.
+  const double reach =
+      std::hypot(sep.horizontal_m, sep.vertical_m) + sep.lookahead_s * (index.maxSpeed() + v.norm()) + 1.0;
+  index.within(ctx.t_s, p, reach, near_);
+  for (const std::uint32_t k : flagged_) near_.push_back(k);
+  std::sort(near_.begin(), near_.end());
+  near_.erase(std::unique(near_.begin(), near_.end()), near_.end());
+  flagged_.clear();
+  double worst = 0.0;
+  for (const std::uint32_t k : near_) {
+    const std::size_t i = k - world_.traffic.first;
     const WorldObject& obj = world_.objects[k];
-    const bool active = ctx.t_s >= obj.motion.active_from_s && ctx.t_s < obj.motion.active_until_s;
     bool los = false, conflict = false;
     double dist = 0.0;
-    if (active) {
+    if (active(k)) {
       const ObjectPose pose = poseAt(world_, k, ctx.t_s);
       const Eigen::Vector3d d = pose.p_W - p;
       const double dh = d.head<2>().norm(), dv = std::abs(d.z());
       dist = d.norm();
-      nearest = std::min(nearest, dist);
       // Metropolis' intrusion: how far into the protected cylinder, the lesser of the two axes' shares.
       const double intrusion = std::min(1.0 - dh / sep.horizontal_m, 1.0 - dv / sep.vertical_m);
       los = intrusion > 0.0;
@@ -159,6 +178,7 @@ void AirspaceMonitor::checkTraffic(const TickContext& ctx, recordings::Frame& f,
     if (conflict && !in_conflict_[i])
       events.emit(ev::kConflict, "PAV " + std::to_string(obj.id) + ": predicted loss of separation");
     in_conflict_[i] = conflict;
+    if (los || conflict) flagged_.push_back(k);
   }
   f.extra.push_back(
       {"traffic.separation", std::isfinite(nearest) ? std::optional<double>(nearest) : std::nullopt});

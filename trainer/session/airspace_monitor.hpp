@@ -5,6 +5,7 @@
 // whose scenario has an airspace or traffic, so fly, replay, tests and benchmarks all record the same.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "recordings/airspace.hpp"
@@ -37,6 +38,8 @@ class AirspaceMonitor final : public SessionComponent {
   bool first_ = true, in_airway_ = false, wrong_way_ = false, speeding_ = false;
   std::vector<bool> in_fence_;
   std::vector<bool> in_los_, in_conflict_;  // per traffic PAV
+  std::vector<std::uint32_t> near_;         // the PAVs looked at this tick (objects, ascending)
+  std::vector<std::uint32_t> flagged_;      // those in a loss or a conflict after the last tick
 };
 
 }  // namespace pav::trainer

@@ -1,6 +1,7 @@
 #include "trainer/session/plant.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pav::trainer {
 
@@ -12,18 +13,60 @@ vehicle::VehicleState initialState(const recordings::Scenario& sc) {
   return s;
 }
 
+namespace {
+// How far the vehicle may move before the PAVs near it are asked for again.
+constexpr double kNearMarginM = 5.0;
+}  // namespace
+
 OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
     : world_(world),
       sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {
   if (sc.wind.enabled()) wind_.emplace(sc.wind, sc.seed, 1.0 / sc.physics_hz);
+  // The vehicle's sphere touches a box only if their AABBs meet, within sqrt(3) radii of its centre.
+  reach_m_ = std::sqrt(3.0) * sc.vehicle.arm_radius_m + 0.1;
+  // Every body starts in the simulation; the first step parks the PAVs far from the vehicle.
+  for (std::size_t b = 0; b < world.moving_boxes.size(); ++b) {
+    if (world.isTraffic(world.moving_boxes[b].object)) awake_.push_back(b);
+  }
 }
 
 void OdePlant::step(const vehicle::Command& total, double t_s) {
-  // Moving obstacles where their script puts them now, moving on over the step.
-  for (std::size_t i = 0; i < world_.moving_boxes.size(); ++i) {
-    const MovingBox& m = world_.moving_boxes[i];
+  // Moving obstacles where their script puts them now, moving on over the step: the scenario's own
+  // obstacles always, a traffic PAV only while the index puts it within reach (the others are parked: not
+  // stepped, not collided; none of them could have touched the vehicle, so the step is the same bit for bit).
+  std::size_t i = 0;
+  const auto move = [&](std::size_t box) {
+    const MovingBox& m = world_.moving_boxes[box];
     const ObjectPose pose = poseAt(world_, m.object, t_s);
-    sim_.moveObstacle(i, pose.p_W + m.offset_m, pose.v_W);
+    sim_.moveObstacle(box, pose.p_W + m.offset_m, pose.v_W);
+  };
+  for (; i < world_.moving_boxes.size() && !world_.isTraffic(world_.moving_boxes[i].object); ++i) move(i);
+  if (i < world_.moving_boxes.size()) {
+    const Eigen::Vector3d& p = sim_.state().p_WB;
+    next_.clear();
+    if (!p.allFinite()) {  // a lost vehicle: every PAV, as before the index
+      for (std::size_t b = i; b < world_.moving_boxes.size(); ++b) next_.push_back(b);
+    } else {
+      const std::int64_t bucket = world_.traffic_index.bucket(t_s);
+      if (bucket != near_bucket_ || !((p - near_at_W_).norm() <= kNearMarginM)) {
+        world_.traffic_index.within(t_s, p, reach_m_ + kNearMarginM, near_);
+        near_bucket_ = bucket;
+        near_at_W_ = p;
+      }
+      for (const std::uint32_t k : near_) {
+        const Span& boxes = world_.objects[k].boxes;
+        for (std::size_t b = boxes.first; b < boxes.first + boxes.count; ++b) next_.push_back(b);
+      }
+    }
+    // Park the PAVs that left, then move those near in ascending order (the order of the moving space's
+    // list, and so of the contacts, is the order they are moved in).
+    std::size_t n = 0;
+    for (const std::size_t b : awake_) {
+      while (n < next_.size() && next_[n] < b) ++n;
+      if (n == next_.size() || next_[n] != b) sim_.parkObstacle(b);
+    }
+    for (const std::size_t b : next_) move(b);
+    awake_.swap(next_);
   }
   if (wind_) sim_.setWind(wind_->step());
   sim_.step(total);

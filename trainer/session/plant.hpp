@@ -2,6 +2,8 @@
 // VI experiments (a sensor held still, nothing flies).
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -54,6 +56,12 @@ class OdePlant final : public Plant {
   std::vector<int> contact_ids_;
   std::optional<WindModel> wind_;  // none: still air (the paper's scenarios)
   std::vector<PlantContact> contacts_;
+  // Traffic: only the PAVs the world's index puts near the vehicle are in the simulation; the rest parked.
+  double reach_m_ = 0.0;             // a PAV farther than this from the vehicle's centre cannot touch it
+  std::vector<std::uint32_t> near_;  // the PAVs within reach + margin of near_at_ in near_bucket_
+  Eigen::Vector3d near_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::int64_t near_bucket_ = -2;
+  std::vector<std::size_t> awake_, next_;  // traffic moving boxes in the simulation (ascending)
 };
 
 /// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.

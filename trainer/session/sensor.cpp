@@ -20,6 +20,13 @@ void requireVisibleObstacles(const recordings::Scenario& sc, const std::string& 
   }
 }
 
+PointsSensor::PointsSensor(const World& world, double range_m)
+    : world_(world), range_m_(range_m), margin_m_(std::max(1.0, 0.05 * range_m)) {
+  for (std::size_t k = 0; k < world.nObstacles(); ++k) {
+    if (world.objects[k].moving() && world.objects[k].points.count > 0) moving_obstacles_.push_back(k);
+  }
+}
+
 SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::VehicleState& s) {
   const Eigen::Matrix3d R_BW = s.q_WB.toRotationMatrix().transpose();
   cloud_B_.clear();
@@ -72,26 +79,30 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     for (const auto& p_W : faces_W_) cloud_B_.push_back((R_BW * (p_W - s.p_WB)).cast<float>());
   }
   if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
-  // Moving obstacles: static points stand still, the others ride on their obstacle.
+  // Moving obstacles: static points stand still, the others ride on their obstacle. The scenario's own moving
+  // obstacles are looked at every tick, the traffic PAVs only when the index puts them within range; of each,
+  // the points within range (like the static ones), in the world's order.
   const std::size_t n_static = cloud_B_.size();
   velocities_B_.assign(n_static, Eigen::Vector3f::Zero());
-  // An obstacle's points are one run of moving_points: one pose lookup per obstacle.
-  std::size_t posed = world_.objects.size();
-  ObjectPose pose;
-  const auto parked = [&](std::size_t k) {  // a traffic PAV before its spawn or after its route
-    const MotionScript& ms = world_.objects[k].motion;
-    return k >= world_.traffic.first && k < world_.traffic.first + world_.traffic.count &&
-           (t_s < ms.active_from_s || t_s >= ms.active_until_s);
-  };
-  bool skip = false;
-  for (const MovingPoint& m : world_.moving_points) {
-    if (m.object != posed) {
-      pose = poseAt(world_, posed = m.object, t_s);
-      skip = parked(m.object);
+  movers_.assign(moving_obstacles_.begin(), moving_obstacles_.end());
+  if (!world_.traffic_index.empty()) {
+    world_.traffic_index.within(t_s, s.p_WB, range_m_ + 1.0, traffic_);
+    movers_.insert(movers_.end(), traffic_.begin(), traffic_.end());
+  }
+  for (const std::size_t k : movers_) {
+    const WorldObject& obj = world_.objects[k];
+    const MotionScript& ms = obj.motion;
+    // A traffic PAV before its spawn or after its route is parked out of the world.
+    if (world_.isTraffic(k) && (t_s < ms.active_from_s || t_s >= ms.active_until_s)) continue;
+    const ObjectPose pose = poseAt(world_, k, t_s);
+    const Eigen::Vector3f v_B = (R_BW * pose.v_W).cast<float>();
+    const MovingPoint* m = world_.moving_points.data() + obj.points.first;
+    for (std::size_t i = 0; i < obj.points.count; ++i) {
+      const Eigen::Vector3d d = pose.p_W + m[i].offset_m - s.p_WB;
+      if (!(d.squaredNorm() <= r2)) continue;
+      cloud_B_.push_back((R_BW * d).cast<float>());
+      velocities_B_.push_back(v_B);
     }
-    if (skip) continue;
-    cloud_B_.push_back((R_BW * (pose.p_W + m.offset_m - s.p_WB)).cast<float>());
-    velocities_B_.push_back((R_BW * pose.v_W).cast<float>());
   }
   return {cloud_B_, velocities_B_, true, 0.0};
 }

@@ -37,8 +37,8 @@ class Sensor {
 
 /// The scenario's sampled obstacle points, exact and fresh every tick (no occlusion): the static ones within
 /// range_m of the vehicle (found through the world's grid, in the world's order), the lattice on the
-/// buildings' faces that face the vehicle within the city's point range, and every point on a moving
-/// obstacle, with its velocity.
+/// buildings' faces that face the vehicle within the city's point range, and the points on moving obstacles
+/// within range_m, with their velocity (the traffic PAVs found through the world's traffic index).
 /// The points sensor sees only the points sampled on obstacles: throws ConfigError naming the file and
 /// obstacles[k].points when the scenario's sensor is "points", the assist is on and an obstacle has none (it
 /// would be flown into unseen). makeSensor calls it too.
@@ -47,8 +47,7 @@ void requireVisibleObstacles(const recordings::Scenario& scenario, const std::st
 class PointsSensor : public Sensor {
  public:
   /// range_m: the scenario's sensor.far_m (200 m unless it says otherwise).
-  explicit PointsSensor(const World& world, double range_m = recordings::SensorSpec{}.far_m)
-      : world_(world), range_m_(range_m), margin_m_(std::max(1.0, 0.05 * range_m)) {}
+  explicit PointsSensor(const World& world, double range_m = recordings::SensorSpec{}.far_m);
   SensorReading read(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   std::string name() const override { return "points"; }
 
@@ -60,7 +59,10 @@ class PointsSensor : public Sensor {
   std::vector<std::uint32_t> near_;
   Eigen::Vector3d asked_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::vector<Eigen::Vector3f> cloud_B_, velocities_B_;
-  std::vector<Eigen::Vector3d> faces_W_;  // building face points of this read, world frame
+  std::vector<Eigen::Vector3d> faces_W_;       // building face points of this read, world frame
+  std::vector<std::size_t> moving_obstacles_;  // the scenario's moving obstacles with points (not traffic)
+  std::vector<std::uint32_t> traffic_;         // the PAVs the index puts within range this read
+  std::vector<std::size_t> movers_;            // the moving objects looked at this read, ascending
 };
 
 }  // namespace pav::trainer

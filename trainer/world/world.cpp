@@ -272,6 +272,7 @@ World buildWorld(const recordings::Scenario& scenario) {
     world.objects.push_back(std::move(obj));
   }
   world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));
+  world.traffic_index = TrafficIndex(world.objects, world.traffic);
   return world;
 }
 
@@ -301,9 +302,33 @@ std::optional<double> distanceToObstacles(const World& world, double t, const Ei
     }
     return d;
   });
-  for (const auto& m : world.moving_boxes) {
-    const double d = distanceToBox(poseAt(world, m.object, t).p_W + m.offset_m, m.size_m, p_W);
+  const auto movingDistance = [&](std::size_t object) {
+    const WorldObject& obj = world.objects[object];
+    const Eigen::Vector3d c = poseAt(world, object, t).p_W;
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = obj.boxes.first; i < obj.boxes.first + obj.boxes.count; ++i) {
+      const MovingBox& m = world.moving_boxes[i];
+      d = std::min(d, distanceToBox(c + m.offset_m, m.size_m, p_W));
+    }
+    return d;
+  };
+  // The other moving obstacles one by one; the traffic PAVs through their index (one that is not flying is
+  // parked out of the world: no obstacle).
+  for (std::size_t k = 0; k < world.nObstacles(); ++k) {
+    if (!world.objects[k].moving()) continue;
+    const double d = movingDistance(k);
     best = best ? std::min(*best, d) : d;
+  }
+  if (!world.traffic_index.empty()) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double d = world.traffic_index.nearest(
+        t, p_W,
+        [&](std::uint32_t object) {
+          const MotionScript& m = world.objects[object].motion;
+          return t >= m.active_from_s && t < m.active_until_s ? movingDistance(object) : inf;
+        },
+        best.value_or(inf));
+    if (std::isfinite(d)) best = best ? std::min(*best, d) : d;
   }
   return best;
 }

@@ -108,8 +108,10 @@ class BoxGrid {
 
   /// The least distance(id) over all items; distance(id) must be at least the distance from p_W to the item's
   /// box, so the search skips items and rings of cells that cannot beat the best so far. None without items.
+  /// upto: only items that could beat it are asked (the answer is then at most upto, or none).
   template <class Distance>
-  std::optional<double> nearest(const Eigen::Vector3d& p_W, Distance&& distance) const;
+  std::optional<double> nearest(const Eigen::Vector3d& p_W, Distance&& distance,
+                                double bound = std::numeric_limits<double>::infinity()) const;
 
  private:
   int cellX(double x) const;
@@ -124,6 +126,41 @@ class BoxGrid {
   std::vector<std::uint32_t> items_;
 };
 
+/// Where the traffic PAVs can be, by time. The span from the first spawn to the last arrival is cut into
+/// buckets of bucket_s; each bucket is a BoxGrid over the boxes the PAVs active in it sweep during it (the
+/// box of their parts along their path). A query at t answers from t's bucket, a superset of the PAVs whose
+/// parts come within r of p at any time in it, so what a tick costs follows the PAVs near the vehicle, not
+/// all of them. Built once with the world; nothing in it depends on the vehicle.
+class TrafficIndex {
+ public:
+  TrafficIndex() = default;
+  /// objects[traffic.first, traffic.first + traffic.count): the PAVs (waypoint paths, finite active spans).
+  TrafficIndex(const std::vector<WorldObject>& objects, Span traffic, double bucket_s = 1.0);
+
+  bool empty() const { return buckets_.empty(); }
+  /// The fastest leg of any PAV (m/s).
+  double maxSpeed() const { return max_speed_; }
+  /// t's bucket, or -1 when no PAV is active then.
+  std::int64_t bucket(double t_s) const;
+  /// The PAVs (indices into World::objects) active during t's bucket whose swept box is within r_m of p_W,
+  /// ascending, each once. out is reused.
+  void within(double t_s, const Eigen::Vector3d& p_W, double r_m, std::vector<std::uint32_t>& out) const;
+  /// The least distance(object) over the PAVs of t's bucket that could beat bound (distance(object) at least
+  /// the distance from p_W to the object's parts); bound when none does.
+  template <class Distance>
+  double nearest(double t_s, const Eigen::Vector3d& p_W, Distance&& distance, double bound) const {
+    const std::int64_t b = bucket(t_s);
+    if (b < 0) return bound;
+    const auto best = buckets_[static_cast<std::size_t>(b)].nearest(p_W, distance, bound);
+    return best ? std::min(*best, bound) : bound;
+  }
+
+ private:
+  double t0_s_ = 0.0, bucket_s_ = 1.0;
+  std::vector<BoxGrid> buckets_;
+  double max_speed_ = 0.0;
+};
+
 struct World {
   std::vector<WorldObject> objects;        // every obstacle, in the scenario's order
   std::vector<vehicle::Box> boxes;         // static obstacles' parts, for ODE and the clearance
@@ -134,6 +171,11 @@ struct World {
   std::size_t n_buildings = 0;  // the city's buildings: the objects after the scenario's obstacles
   Span traffic;                 // the traffic PAVs: objects [first, first + count), after the buildings
   double face_range_m = 0.0;    // the points sensor samples building faces within this range (city.points)
+  TrafficIndex traffic_index;   // where the traffic PAVs can be, by time
+  /// The scenario's own obstacles: objects [0, nObstacles()), before the buildings.
+  std::size_t nObstacles() const { return objects.size() - n_buildings - traffic.count; }
+  /// Whether object k is a traffic PAV.
+  bool isTraffic(std::size_t k) const { return k >= traffic.first && k < traffic.first + traffic.count; }
 };
 
 /// Where an obstacle is and how fast it moves at a time.
@@ -171,7 +213,7 @@ std::optional<double> distanceToObstacles(const World& world, double t_s, const 
 std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, const Eigen::Vector3d& p_W);
 
 template <class Distance>
-std::optional<double> BoxGrid::nearest(const Eigen::Vector3d& p_W, Distance&& distance) const {
+std::optional<double> BoxGrid::nearest(const Eigen::Vector3d& p_W, Distance&& distance, double upto) const {
   if (boxes_.empty()) return std::nullopt;
   // A lower bound is skipped only when it beats the best by more than rounding: the bound and the item's own
   // distance are computed by different formulas, and the minimum must be the one the oracle finds.
@@ -182,7 +224,7 @@ std::optional<double> BoxGrid::nearest(const Eigen::Vector3d& p_W, Distance&& di
   const double qx = std::clamp(p_W.x(), origin_.x(), x_hi), qy = std::clamp(p_W.y(), origin_.y(), y_hi);
   const double out2 = (p_W.x() - qx) * (p_W.x() - qx) + (p_W.y() - qy) * (p_W.y() - qy);
   const int ix = cellX(qx), iy = cellY(qy);
-  double best = std::numeric_limits<double>::infinity();
+  double best = upto;
   const auto visit = [&](int x, int y) {
     const std::size_t c =
         static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);

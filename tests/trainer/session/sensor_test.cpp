@@ -35,8 +35,7 @@ pav::recordings::Scenario row() {
 
 }  // namespace
 
-TEST_CASE("points sensor: the static points within range in the world's order, every moving point",
-          "[unit]") {
+TEST_CASE("points sensor: the static and the moving points within range, in the world's order", "[unit]") {
   const auto sc = row();
   const auto w = pav::trainer::buildWorld(sc);
   pav::vehicle::VehicleState s;
@@ -47,15 +46,19 @@ TEST_CASE("points sensor: the static points within range in the world's order, e
   for (const double range : {1e4, 150.0, 40.0, 1.0}) {
     pav::trainer::PointsSensor sensor(w, range);
     const auto r = sensor.read(0, t, s);
-    // The oracle: every static point, in order, kept when within range; then the walker's, riding on it.
+    // The oracle: every static point, in order, kept when within range; then the walker's, riding on it (298
+    // m away: seen only in the longest range).
     std::vector<Eigen::Vector3f> expect;
     for (const auto& p : w.points_W) {
       if ((p - s.p_WB).norm() <= range) expect.push_back((R_BW * (p - s.p_WB)).cast<float>());
     }
     const std::size_t n_static = expect.size();
     for (const auto& m : w.moving_points) {
-      expect.push_back((R_BW * (Eigen::Vector3d(600 - t, 0, 1) + m.offset_m - s.p_WB)).cast<float>());
+      const Eigen::Vector3d d = Eigen::Vector3d(600 - t, 0, 1) + m.offset_m - s.p_WB;
+      if (d.norm() <= range) expect.push_back((R_BW * d).cast<float>());
     }
+    if (range == 1e4) CHECK(expect.size() == n_static + w.moving_points.size());
+    if (range == 150.0) CHECK(expect.size() == n_static);
     INFO("range " << range);
     REQUIRE(r.points_B.size() == expect.size());
     for (std::size_t i = 0; i < expect.size(); ++i) REQUIRE(r.points_B[i].isApprox(expect[i], 1e-6f));

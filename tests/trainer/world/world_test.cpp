@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 #include <memory>
+#include <vector>
 
 #include "recordings/config_error.hpp"
 #include "recordings/scenario.hpp"
@@ -160,4 +163,55 @@ TEST_CASE("the grid finds every box within a radius, and no other, each once", "
   }
   grid.within(Eigen::Vector3d(5000, 0, 0), 10.0, found);
   CHECK(found.empty());
+}
+
+TEST_CASE("the traffic index: every PAV within a radius at a time is found, and clearance counts flying ones",
+          "[unit]") {
+  Scenario sc;
+  sc.obstacles.clear();
+  pav::test::Rng rng(31);
+  for (int i = 0; i < 60; ++i) {
+    pav::recordings::TrafficPavSpec p;
+    p.id = 50000 + i;
+    p.spawn_t_s = rng.uniform(-5.0, 20.0);
+    Eigen::Vector3d at(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0), rng.uniform(10.0, 60.0));
+    p.route.push_back({at, 5.0});
+    for (int k = 0; k < 3; ++k) {  // legs that turn, at different speeds
+      at += Eigen::Vector3d(rng.uniform(-80.0, 80.0), rng.uniform(-80.0, 80.0), rng.uniform(-5.0, 5.0));
+      p.route.push_back({at, rng.uniform(2.0, 15.0)});
+    }
+    sc.traffic.pavs.push_back(p);
+  }
+  pav::recordings::validate(sc);
+  const auto w = pav::trainer::buildWorld(sc);
+  REQUIRE(w.traffic.count == 60);
+  REQUIRE(!w.traffic_index.empty());
+  std::vector<std::uint32_t> found;
+  std::size_t checked = 0;
+  for (int q = 0; q < 400; ++q) {
+    const double t = rng.uniform(-10.0, 80.0), r = rng.uniform(1.0, 120.0);
+    const Eigen::Vector3d p(rng.uniform(-350.0, 350.0), rng.uniform(-350.0, 350.0), rng.uniform(0.0, 70.0));
+    w.traffic_index.within(t, p, r, found);
+    REQUIRE(std::is_sorted(found.begin(), found.end()));
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = w.traffic.first; k < w.traffic.first + w.traffic.count; ++k) {
+      const auto& m = w.objects[k].motion;
+      if (t < m.active_from_s || t >= m.active_until_s) continue;  // parked: not in the world
+      const auto pose = pav::trainer::poseAt(w, k, t);
+      const double d = ((pose.p_W - p).cwiseAbs() - 0.5 * w.objects[k].size_m).cwiseMax(0.0).norm();
+      nearest = std::min(nearest, d);
+      if (d > r) continue;
+      ++checked;
+      REQUIRE(std::binary_search(found.begin(), found.end(), static_cast<std::uint32_t>(k)));
+    }
+    // Clearance: the nearest flying PAV's surface, or none when none flies.
+    const auto clearance = pav::trainer::distanceToObstacles(w, t, p);
+    if (std::isfinite(nearest)) {
+      REQUIRE(clearance.has_value());
+      REQUIRE(*clearance == nearest);
+    } else {
+      REQUIRE(!clearance.has_value());
+    }
+  }
+  CHECK(checked > 20);  // the queries did meet PAVs
 }
