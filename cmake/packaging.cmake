@@ -1,7 +1,7 @@
 # `cmake --install` puts pavtrainer in bin/ and its data in share/pavtrainer/ (found there relative to the
 # executable, trainer/session/assets.hpp); `cpack -G DEB` in the build folder packages the same tree for /usr.
 install(TARGETS pavtrainer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY assets/scenarios assets/pilots assets/input assets/schema DESTINATION ${PAV_INSTALL_DATADIR})
+install(DIRECTORY assets/scenarios assets/pilots assets/lessons assets/input assets/schema DESTINATION ${PAV_INSTALL_DATADIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "recordings/debrief.hpp"
+
 namespace pav::recordings {
 namespace {
 
@@ -201,6 +203,9 @@ Summary summarize(const Scenario& sc, std::span<const Frame> frames, std::span<c
     s.duration_s = frames.back().t_s;
     s.final_position_W = frames.back().p_WB;
   }
+  DebriefAccumulator debrief;
+  for (const auto& f : frames) debrief.frame(f);
+  s.debrief = debrief.finish(s);
   s.passed_obstacles = !sc.obstacles.empty() && s.metrics.completion_time_s.has_value() &&
                        std::all_of(sc.obstacles.begin(), sc.obstacles.end(), [&](const ObstacleSpec& b) {
                          return s.final_position_W.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull;

@@ -148,6 +148,8 @@ void RunningSummary::frame(const Frame& f) {
     }
   }
 
+  debrief_.frame(f);
+
   Pending p;
   p.t_s = f.t_s;
   p.raw_roll = f.pilot_raw[0];
@@ -215,6 +217,7 @@ Summary RunningSummary::summary(const std::string& status) const {
         return s.final_position_W.x() > b.center_W.x() + 0.5 * b.size_m.x() + hull;
       });
   if (s.passed_obstacles && s.collisions == 0) s.climbed_over = over_footprint_ && !below_top_;
+  s.debrief = debrief_.finish(s);
   return s;
 }
 

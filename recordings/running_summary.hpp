@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "recordings/debrief.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/session.hpp"
 
@@ -79,6 +80,7 @@ class RunningSummary {
   std::int64_t first_collision_tick_ = std::numeric_limits<std::int64_t>::max();
   bool any_impact_ = false, impact_speed_unknown_ = false;
   std::optional<double> max_impact_speed_;
+  DebriefAccumulator debrief_;  // the same accumulator summarize uses
 };
 
 }  // namespace pav::recordings

@@ -181,6 +181,39 @@ json metricsJson(const Metrics& m) {
           {"airway_deviation", optionalJson(m.airway_deviation_m)}};
 }
 
+json debriefJson(const Debrief& d) {
+  return {{"max_speed", d.max_speed_mps},
+          {"max_altitude", d.max_altitude_m},
+          {"distance", d.distance_m},
+          {"flight_time", d.flight_time_s},
+          {"time_in_field", d.time_in_field_s},
+          {"assist_authority_share", d.assist_authority_share},
+          {"closest_approach", optionalJson(d.closest_approach_m)},
+          {"closest_traffic", optionalJson(d.closest_traffic_m)}};
+}
+
+json lessonResultJson(const std::optional<LessonResult>& r) {
+  if (!r) return nullptr;
+  json criteria = json::array(), penalties = json::array();
+  for (const auto& c : r->criteria)
+    criteria.push_back({{"name", c.name},
+                        {"passed", c.passed},
+                        {"points", c.points},
+                        {"max_points", c.max_points},
+                        {"detail", c.detail}});
+  for (const auto& [what, points] : r->penalties) penalties.push_back({{"what", what}, {"points", points}});
+  return {{"name", r->name},
+          {"passed", r->passed},
+          {"score", r->score},
+          {"max_score", r->max_score},
+          {"gates_passed", r->gates_passed},
+          {"gates_total", r->gates_total},
+          {"completion_time", optionalJson(r->completion_time_s)},
+          {"criteria", criteria},
+          {"penalties", penalties},
+          {"reasons", r->reasons}};
+}
+
 json summaryJson(const Summary& s) {
   json stop = nullptr;
   if (s.stop) {
@@ -206,7 +239,9 @@ json summaryJson(const Summary& s) {
           {"collisions", s.collisions},
           {"ground_contacts", s.ground_contacts},
           {"final_position", vec3Json(s.final_position_W)},
-          {"metrics", metricsJson(s.metrics)}};
+          {"metrics", metricsJson(s.metrics)},
+          {"debrief", debriefJson(s.debrief)},
+          {"lesson", lessonResultJson(s.lesson)}};
 }
 
 }  // namespace
@@ -241,6 +276,9 @@ nlohmann::json headerJson(const Session& s) {
                                                        : json{{"path", s.pilot_script_path},
                                                               {"content", json::parse(s.pilot_script_json)}}},
           {"participant_model", participantJson(s.participant_model)},
+          {"lesson", s.lesson_json.empty()
+                         ? json(nullptr)
+                         : json{{"path", s.lesson_path}, {"content", json::parse(s.lesson_json)}}},
           {"rates", {{"physics_hz", s.scenario.physics_hz}, {"control_hz", s.scenario.control_hz}}},
           {"scenario", json::parse(scenarioJson(s.scenario))}};
 }

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "input/human_operator.hpp"
@@ -145,6 +146,44 @@ inline constexpr const char* kOutcomeSafe = "SAFE";
 inline constexpr const char* kOutcomeContact = "CONTACT";
 inline constexpr const char* kOutcomeCrash = "CRASH";
 
+/// The post-flight statistics every session's summary holds, after Betaflight's post-flight stats
+/// (docs/lessons.md#the-debrief). Computed frame by frame (recordings/debrief.hpp) by both summarize and
+/// RunningSummary.
+struct Debrief {
+  double max_speed_mps = 0.0;    // max |v| (world)
+  double max_altitude_m = 0.0;   // max z
+  double distance_m = 0.0;       // path length: sum of |p(i) - p(i-1)| over the frames
+  double flight_time_s = 0.0;    // the last frame's t
+  double time_in_field_s = 0.0;  // time with a point in the SOI (n_in_soi > 0), each frame held to the next
+  // Assist authority share: integral of |assist| over integral of (|pilot| + |assist|), |x| = |roll| +
+  // |pitch|
+  // (= metrics.assist_share); 0 when nobody commanded a tilt.
+  double assist_authority_share = 0.0;
+  std::optional<double>
+      closest_approach_m;                   // min clearance, hull to obstacle surface; none without obstacles
+  std::optional<double> closest_traffic_m;  // min distance to a traffic PAV (frames' traffic.separation)
+};
+
+/// One criterion of a lesson, as scored (docs/lessons.md).
+struct LessonCriterion {
+  std::string name;  // gates, time_limit, corridor, clearance, separation, assist
+  bool passed = false;
+  double points = 0.0, max_points = 0.0;
+  std::string detail;  // what was measured, or why it failed
+};
+
+/// A lesson's result: its criteria, penalties, score and the reasons it failed (empty when passed).
+struct LessonResult {
+  std::string name;
+  bool passed = false;
+  double score = 0.0, max_score = 0.0;  // score = max(0, points earned - penalties)
+  int gates_passed = 0, gates_total = 0;
+  std::optional<double> completion_time_s;  // the last gate passed (all of them), or none
+  std::vector<LessonCriterion> criteria;
+  std::vector<std::pair<std::string, double>> penalties;  // what, points taken
+  std::vector<std::string> reasons;
+};
+
 struct Summary {
   std::string status = "completed";    // completed | aborted | crashed (fly --end-on-collision)
   std::string outcome = kOutcomeSafe;  // SAFE | CONTACT | CRASH
@@ -163,6 +202,8 @@ struct Summary {
   int ground_contacts = 0;
   Eigen::Vector3d final_position_W = Eigen::Vector3d::Zero();
   Metrics metrics;
+  Debrief debrief;
+  std::optional<LessonResult> lesson;  // a lesson was flown (header lesson): its result
 };
 
 inline constexpr const char* kSessionFormat = "pavtrainer-session";
@@ -189,6 +230,8 @@ struct Session {
   std::string pilot_script_path, pilot_script_json;  // empty: no script
   std::optional<input::OperatorParams> participant_model;
   std::string haptics = "none";  // the haptic cue law flown ("none": no haptic component)
+  // The lesson flown (fly --lesson): its file and its JSON as read; empty: no lesson (docs/lessons.md).
+  std::string lesson_path, lesson_json;
   std::vector<Frame> frames;
   std::vector<Event> events;
   Summary summary;

@@ -16,6 +16,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/frame_fields.hpp"
 #include "recordings/json_read.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/output_policy.hpp"
 #include "recordings/params_json.hpp"
@@ -213,6 +214,14 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     const json& ps = j["pilot_script"];
     s.pilot_script_path = text(ps, "path", file, where + ".pilot_script");
     s.pilot_script_json = member(ps, "content", file, where + ".pilot_script").dump();
+  }
+  if (j.contains("lesson") && j["lesson"].is_object()) {  // fly --lesson (docs/lessons.md)
+    const json& l = j["lesson"];
+    s.lesson_path = text(l, "path", file, where + ".lesson");
+    const json& content = member(l, "content", file, where + ".lesson");
+    if (!content.is_object())
+      throw ConfigError(file, where + ".lesson.content", detail::excerpt(content), "must be a lesson object");
+    s.lesson_json = content.dump();
   }
   if (j.contains("participant_model") && j["participant_model"].is_object()) {
     const json& pm = j["participant_model"];
@@ -563,6 +572,7 @@ Session readSession(const std::string& path) {
   CollectSession collect(s);
   readSession(path, collect);
   s.summary = summarize(s.scenario, s.frames, s.events, collect.status_);
+  s.summary.lesson = evaluateLesson(s);
   return s;
 }
 
@@ -760,18 +770,22 @@ class JournalToSession final : public JournalVisitor {
   void header(const Session& h) override {
     s_ = h;
     summary_.emplace(s_.scenario);
+    if (!s_.lesson_json.empty()) lesson_.emplace(lessonFromJson(s_.lesson_json, s_.lesson_path), s_.scenario);
     writer_.emplace(output_, s_);
   }
   void frame(const Frame& f) override {
     summary_->frame(f);
+    if (lesson_) lesson_->frame(f);
     writer_->frame(f);
   }
   void event(const Event& e) override {
     summary_->event(e);
+    if (lesson_) lesson_->event(e);
     s_.events.push_back(e);
   }
   std::size_t finish() {
     s_.summary = summary_->summary("aborted");
+    if (lesson_) s_.summary.lesson = lesson_->result("aborted");
     for (const auto& e : s_.events) writer_->event(e);
     writer_->finish(s_.summary);
     return summary_->frames();
@@ -781,6 +795,7 @@ class JournalToSession final : public JournalVisitor {
   std::string output_;
   Session& s_;
   std::optional<RunningSummary> summary_;
+  std::optional<LessonEvaluator> lesson_;
   std::optional<SessionWriter> writer_;
 };
 
@@ -794,6 +809,7 @@ Recovery recoverJournal(const std::string& path) {
   rec.torn_last_line = r.torn_last_line;
   rec.torn_detail = r.torn_detail;
   rec.session.summary = summarize(rec.session.scenario, rec.session.frames, rec.session.events, "aborted");
+  rec.session.summary.lesson = evaluateLesson(rec.session);
   return rec;
 }
 

@@ -110,3 +110,13 @@ add_test(NAME "format: every tracked C++ source is clang-formatted"
          COMMAND sh -c "git ls-files '*.cpp' '*.hpp' '*.inl' | xargs ${PAV_CLANG_FORMAT} --dry-run --Werror"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)
+# Lessons, the course, progress, the debrief and the progress bar (issue 13).
+pav_add_tests(test_lessons SOURCES recordings/lesson_test.cpp trainer/session/lesson_test.cpp
+                                   trainer/cli/lessons_test.cpp
+              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+target_compile_definitions(test_lessons PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_lessons pavtrainer)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: GCC 12's false -Wrestrict (105329)
+  set_source_files_properties(recordings/lesson_test.cpp trainer/session/lesson_test.cpp trainer/cli/lessons_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()

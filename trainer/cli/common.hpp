@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "recordings/lesson.hpp"
 #include "recordings/output_policy.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session.hpp"
@@ -34,6 +35,18 @@ Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
 Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
+Command addLessonsCommand(CLI::App& app);    // issue 13: the course
+Command addProgressCommand(CLI::App& app);   // issue 13: a trainee's progress
+
+/// fly --lesson NAME|FILE: the lesson, its scenario and the pilot that passes it (lessons.cpp).
+struct LessonPlan {
+  recordings::LessonSpec spec;
+  std::string scenario, pilot;
+};
+LessonPlan planLesson(const std::string& arg);
+
+/// The debrief after a fly session: post-flight statistics and the lesson's result (docs/lessons.md).
+void printDebrief(const recordings::Session& session);
 
 /// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
 /// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost

@@ -11,6 +11,7 @@
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/haptics.hpp"
+#include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -35,7 +36,8 @@ struct FlyOptions {
   std::string seed;  // text: CLI11 clamps "-1" to 2^64-1, so it is parsed strictly here
   bool no_assist = false;
   bool overwrite = false;  // replace an existing --record session (and discard its left journal)
-  std::string pilot = "cruise";
+  std::string pilot;       // empty: cruise, or the lesson's pilot
+  std::string lesson;      // --lesson NAME|FILE (docs/lessons.md)
   std::string stick_config;
   std::vector<std::string> mappings;  // after the default database
   bool realtime = false;              // pace a scripted session at wall-clock speed too
@@ -50,6 +52,18 @@ struct FlyOptions {
 
 int fly(FlyOptions o) {
   using recordings::ConfigError;
+  std::optional<LessonPlan> lesson;
+  if (!o.lesson.empty()) {
+    if (!o.scenario.empty())
+      throw ConfigError("(command line)", "--scenario", o.scenario,
+                        "is the lesson's own: give --lesson alone");
+    lesson = planLesson(o.lesson);
+    o.scenario = lesson->scenario;
+    if (o.pilot.empty()) o.pilot = lesson->pilot;
+  }
+  if (o.scenario.empty())
+    throw ConfigError("(command line)", "--scenario", "(missing)", "or --lesson is required");
+  if (o.pilot.empty()) o.pilot = "cruise";
   o.scenario = trainer::resolveDataFile("--scenario", o.scenario, "scenarios");  // a path, or a built-in name
   const auto choice = trainer::parsePilotChoice(o.pilot);
   std::vector<std::pair<std::string, std::string>> inputs = {{"--scenario", o.scenario}};
@@ -67,6 +81,7 @@ int fly(FlyOptions o) {
   auto scenario = recordings::loadScenario(o.scenario);
   // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
   if (!o.sets.empty()) scenario = recordings::applyOverrides(scenario, o.sets);
+  if (lesson) trainer::applyLesson(lesson->spec, scenario);  // its duration and forced assist
   if (!o.haptics.empty()) {
     haptics::Law law;
     if (!haptics::lawFromName(o.haptics, law))
@@ -121,6 +136,12 @@ int fly(FlyOptions o) {
   rq.components.push_back(&pump_sdl_events);
   if (haptics_on)
     rq.components.push_back(&cue.emplace(scenario.haptics, scenario.control_hz, pilot.get(), sinks));
+  std::optional<trainer::LessonCheck> lesson_check;
+  if (lesson) rq.components.push_back(&lesson_check.emplace(lesson->spec, scenario));
+  rq.lesson = lesson_check ? &*lesson_check : nullptr;
+  // A headless run shows its progress on a terminal (nothing on a pipe or a file).
+  trainer::ProgressBar progress_bar(2, scenario.duration_s);
+  if (choice.kind != trainer::PilotChoice::Kind::kJoystick) rq.components.push_back(&progress_bar);
   rq.record_path = o.record;
   rq.overwrite = o.overwrite;
   rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
@@ -154,6 +175,7 @@ int fly(FlyOptions o) {
     std::printf("\n");
   }
   printSummary(result.session, o.record, result.frames);
+  printDebrief(result.session);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
   return result.signal ? 128 + result.signal : 0;
 }
@@ -164,8 +186,9 @@ Command addFlyCommand(CLI::App& app) {
   auto o = std::make_shared<FlyOptions>();
   auto* c =
       app.add_subcommand("fly", "fly a scenario headless: scripted pilot, gamepad, pilot script or replay");
-  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)")
-      ->required();
+  c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (paper-headon, ...)");
+  c->add_option("--lesson", o->lesson,
+                "fly a lesson (a file or a built-in name: pavtrainer lessons): its scenario, task and score");
   c->add_option("--record", o->record, "write the session JSON here (journal beside it while flying)");
   c->add_option("--plot", o->plot, "forces, control inputs and position over time as a PNG (Figs 7-9)");
   c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");

@@ -16,7 +16,7 @@ add_custom_target(pav_version_stamp
 
 add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp experiment.cpp replay.cpp pilots.cpp
                         pacer.cpp recorded.cpp assets.cpp haptics.cpp
-                        airspace_monitor.cpp ${PAV_VERSION_CPP})
+                        airspace_monitor.cpp lesson.cpp ${PAV_VERSION_CPP})
 add_dependencies(pav_session pav_version_stamp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_session PUBLIC pav_render pav_world pav_recordings pav_avoidance pav_perception pav_vehicle

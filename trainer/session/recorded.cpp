@@ -122,6 +122,10 @@ void provenance(recordings::Session& s, const RecordedRequest& rq) {
   s.pilot_script_path = rq.pilot_script_path;
   s.pilot_script_json = rq.pilot_script_json;
   s.participant_model = rq.participant_model;
+  if (rq.lesson) {
+    s.lesson_path = rq.lesson->spec().file;
+    s.lesson_json = rq.lesson->spec().json;
+  }
 }
 
 }  // namespace
@@ -201,6 +205,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   }
   stamp(out.session, rq.stamp, created);
   provenance(out.session, rq);
+  if (rq.lesson) out.session.summary.lesson = rq.lesson->result(out.session.summary.status);
   if (!rq.record_path.empty()) {
     // The session file is assembled from the journal (frames) and the session (header, events, summary),
     // in pieces: memory does not grow with the session's length, and the bytes are writeSession's.

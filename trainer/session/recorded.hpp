@@ -11,6 +11,7 @@
 
 #include "input/pilot.hpp"
 #include "recordings/session.hpp"
+#include "trainer/session/lesson.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {
@@ -49,6 +50,9 @@ struct RecordedRequest {
   // Written into the header as given (trainer::recordPilotProvenance fills them for a pilot script).
   std::string pilot_script_path, pilot_script_json;
   std::optional<input::OperatorParams> participant_model;
+  // The lesson flown (fly --lesson): one of components too; its file and JSON go into the header, its result
+  // into the summary.
+  const LessonCheck* lesson = nullptr;
 };
 
 struct RecordedResult {

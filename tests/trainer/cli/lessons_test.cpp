@@ -1,0 +1,163 @@
+// CI flies every lesson of the course with the pilot each names, and each passes; `progress` over the
+// sessions; real flights that fail (assist off where it must be on, a time limit too short); bad lessons.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string capture(const std::string& args, int& rc) {
+  const std::string out = (fs::temp_directory_path() / "pav_lessons_test.txt").string();
+  const int status = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
+  rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+fs::path freshDir(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("every lesson of the course flies and passes with its pilot and progress lists them", "[functional]") {
+  int rc = 0;
+  const std::string listing = capture("lessons", rc);
+  REQUIRE(rc == 0);
+  std::istringstream lines(listing);
+  std::string line;
+  std::getline(lines, line);  // the header
+  std::vector<std::string> names;
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    std::string order, name;
+    f >> order >> name;
+    if (!name.empty()) names.push_back(name);
+  }
+  REQUIRE(names == std::vector<std::string>{"hover-and-hold", "first-gates", "corridor",
+                                            "obstacle-with-assist", "downtown-traffic-no-assist"});
+  const fs::path dir = freshDir("pav_lessons_course");
+  for (const auto& name : names) {
+    const fs::path record = dir / (name + ".json");
+    const std::string out =
+        capture("fly --lesson " + name + " --record " + record.string() + " --participant trainee-1", rc);
+    INFO(out);
+    REQUIRE(rc == 0);
+    REQUIRE(out.find("lesson       " + name + ": PASSED") != std::string::npos);
+    REQUIRE(out.find("debrief      max speed") != std::string::npos);
+    const auto s = readJson(record);
+    REQUIRE(s["header"]["lesson"]["content"]["name"] == name);
+    REQUIRE(s["summary"]["lesson"]["passed"] == true);
+    REQUIRE(s["summary"]["lesson"]["score"].get<double>() >=
+            0.9 * s["summary"]["lesson"]["max_score"].get<double>());
+    if (name == "downtown-traffic-no-assist") REQUIRE(s["header"]["assist"] == false);
+    if (name == "obstacle-with-assist") REQUIRE(s["summary"]["debrief"]["time_in_field"] > 1.0);
+    // stderr is not a terminal here: no progress bar in the output.
+    REQUIRE(out.find(" real time  ETA ") == std::string::npos);
+  }
+  // A lesson session replays bit for bit.
+  for (const char* name : {"first-gates", "hover-and-hold"}) {
+    const std::string out = capture("replay " + (dir / (std::string(name) + ".json")).string(), rc);
+    INFO(out);
+    REQUIRE(rc == 0);
+    REQUIRE(out.find("replay identical") != std::string::npos);
+  }
+  const std::string progress = capture("progress " + dir.string() + " --json " + (dir / "p.out").string() +
+                                           " --csv " + (dir / "p.csv").string(),
+                                       rc);
+  INFO(progress);
+  REQUIRE(rc == 0);
+  REQUIRE(progress.find("participant trainee-1") != std::string::npos);
+  for (const auto& name : names) REQUIRE(progress.find(name) != std::string::npos);
+  const auto pj = readJson(dir / "p.out");
+  REQUIRE(pj["lessons"].size() == names.size());
+  for (const auto& l : pj["lessons"]) REQUIRE(l["passed"] == true);
+  REQUIRE(pj["lessons"][0]["lesson"] == "hover-and-hold");  // the course order
+  fs::remove_all(dir);
+}
+
+TEST_CASE("real flights that fail a lesson say why", "[functional]") {
+  int rc = 0;
+  const fs::path dir = freshDir("pav_lessons_fail");
+  // The obstacle lesson needs the assist: without it the cruise pilot hits the cube.
+  std::string out = capture(
+      "fly --lesson obstacle-with-assist --no-assist --record " + (dir / "no-assist.json").string(), rc);
+  INFO(out);
+  REQUIRE(rc == 0);
+  REQUIRE(out.find("lesson       obstacle-with-assist: FAILED") != std::string::npos);
+  REQUIRE(out.find("flown with the assist off") != std::string::npos);
+  REQUIRE(out.find("  clearance   FAIL") != std::string::npos);
+  // A copy of first-gates with a 5 s limit: the same flight is too slow.
+  std::ifstream in(PAV_SOURCE_DIR "/assets/lessons/first-gates.json");
+  auto lesson = nlohmann::json::parse(in);
+  lesson["time_limit"] = 5.0;
+  lesson["scenario"] = PAV_SOURCE_DIR "/assets/scenarios/lesson-first-gates.json";
+  std::ofstream(dir / "quick.json") << lesson.dump();
+  out = capture(
+      "fly --lesson " + (dir / "quick.json").string() + " --record " + (dir / "quick-s.json").string(), rc);
+  INFO(out);
+  REQUIRE(rc == 0);
+  REQUIRE(out.find("lesson       first-gates: FAILED") != std::string::npos);
+  REQUIRE(out.find("  time_limit  FAIL") != std::string::npos);
+  REQUIRE(out.find("  gates       ok") != std::string::npos);
+  // progress: two lessons, neither passed; the lesson file copied in the folder is no session and is skipped.
+  out = capture("progress " + dir.string(), rc);
+  INFO(out);
+  REQUIRE(rc == 0);
+  REQUIRE(out.find("skipped") != std::string::npos);
+  REQUIRE(out.find("latest fail") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bad lessons and lesson options are refused with exit 2, nothing written", "[functional]") {
+  int rc = 0;
+  const fs::path dir = freshDir("pav_lessons_bad");
+  std::string out = capture("fly --lesson no-such-lesson", rc);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find("--lesson = no-such-lesson: is neither a file nor a built-in name") != std::string::npos);
+  REQUIRE(out.find("first-gates") != std::string::npos);  // the list of built-in lessons
+  out = capture("fly --lesson first-gates --scenario paper-headon", rc);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find("--scenario = paper-headon: is the lesson's own") != std::string::npos);
+  std::ifstream in(PAV_SOURCE_DIR "/assets/lessons/corridor.json");
+  auto lesson = nlohmann::json::parse(in);
+  lesson["time_limit"] = -1;
+  const std::string bad = (dir / "bad.json").string();
+  std::ofstream(bad) << lesson.dump();
+  out = capture("fly --lesson " + bad + " --record " + (dir / "s.json").string(), rc);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find(bad + ": time_limit = -1: must be a finite number > 0") != std::string::npos);
+  // A corridor criterion on a scenario without an airway.
+  lesson["time_limit"] = 10;
+  lesson["scenario"] = "paper-headon";
+  std::ofstream(bad) << lesson.dump();
+  out = capture("fly --lesson " + bad + " --record " + (dir / "s.json").string(), rc);
+  INFO(out);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find(bad + ": criteria.corridor") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(dir / "s.json"));
+  REQUIRE_FALSE(fs::exists(dir / "s.json.journal"));
+  out = capture("progress " + bad, rc);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find("is not a folder of sessions") != std::string::npos);
+  fs::remove_all(dir);
+}
