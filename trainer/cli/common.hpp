@@ -35,8 +35,14 @@ Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
 Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
-Command addLessonsCommand(CLI::App& app);    // issue 13: the course
-Command addProgressCommand(CLI::App& app);   // issue 13: a trainee's progress
+Command addBatchCommand(CLI::App& app);      // issue 14: studies (docs/studies.md)
+
+/// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
+/// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.
+int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary = nullptr);
+Command addReportCommand(CLI::App& app);    // issue 14: the HTML report
+Command addLessonsCommand(CLI::App& app);   // issue 13: the course
+Command addProgressCommand(CLI::App& app);  // issue 13: a trainee's progress
 
 /// fly --lesson NAME|FILE: the lesson, its scenario and the pilot that passes it (lessons.cpp).
 struct LessonPlan {
