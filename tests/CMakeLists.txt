@@ -137,3 +137,13 @@ add_test(NAME "report: the pages load in headless Chromium with no console error
                  $<TARGET_FILE:pavtrainer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
 set_tests_properties("report: the pages load in headless Chromium with no console error and every chart's series"
                      PROPERTIES LABELS functional TIMEOUT 900)
+# Lessons, the course, progress, the debrief and the progress bar (issue 13).
+pav_add_tests(test_lessons SOURCES recordings/lesson_test.cpp trainer/session/lesson_test.cpp
+                                   trainer/cli/lessons_test.cpp
+              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+target_compile_definitions(test_lessons PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_lessons pavtrainer)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: GCC 12's false -Wrestrict (105329)
+  set_source_files_properties(recordings/lesson_test.cpp trainer/session/lesson_test.cpp trainer/cli/lessons_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
