@@ -361,19 +361,20 @@ std::string eventTypeProblem(std::string_view type) {
   static constexpr std::string_view kRunner[] = {
       events::kSoiEnter, events::kSoiExit, events::kCloudNonfinite, events::kCloudFinite,
       events::kSensorStale, events::kSensorFresh, events::kFault, events::kPilotDisconnect,
-      events::kPilotConnect, events::kCollision, events::kGroundContact, "assist_on", "assist_off",
-      events::kGate,
+      events::kPilotConnect, events::kCollision, events::kGroundContact, events::kAssistOn,
+      events::kAssistOff, events::kVehicleReset, events::kPilotEnd, events::kGate,
       // the airspace monitor's (issue 12, docs/airspace.md)
       events::kGateMissed, events::kAirwayEnter, events::kAirwayExit, events::kGeofence,
       events::kGeofenceExit, events::kWrongWay, events::kSpeeding, events::kLosStart, events::kLosEnd,
       events::kConflict};
-  static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",    "ground",
-                                                      "assist", "fault", "gate",   "collision"};
+  static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",     "ground",
+                                                      "assist", "fault", "gate",   "collision", "vehicle"};
   if (std::find(std::begin(kRunner), std::end(kRunner), type) != std::end(kRunner)) return {};
   const auto rule = [] {
     return std::string(
         "is not an event type: one of the runner's (soi_enter, soi_exit, collision, ground_contact, "
-        "cloud_nonfinite, cloud_finite, pilot_disconnect, pilot_connect, sensor_stale, sensor_fresh, fault; "
+        "cloud_nonfinite, cloud_finite, pilot_disconnect, pilot_connect, sensor_stale, sensor_fresh, fault, "
+        "assist_on, assist_off, vehicle_reset, pilot_end; "
         "the "
         "airspace's gate, gate_missed, airway_enter, airway_exit, geofence, geofence_exit, wrong_way, "
         "speeding, "

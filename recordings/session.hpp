@@ -70,6 +70,10 @@ inline constexpr const char* kPilotDisconnect = "pilot_disconnect";  // input lo
 inline constexpr const char* kPilotConnect = "pilot_connect";
 inline constexpr const char* kCollision = "collision";  // a contact episode with an obstacle begins
 inline constexpr const char* kGroundContact = "ground_contact";
+inline constexpr const char* kAssistOn = "assist_on";  // the pilot turned the assist on (live view, replay)
+inline constexpr const char* kAssistOff = "assist_off";
+inline constexpr const char* kVehicleReset = "vehicle_reset";  // the pilot put the vehicle back at the start
+inline constexpr const char* kPilotEnd = "pilot_end";  // the pilot ended the session (window closed, quit)
 // The airspace (issue 12; trainer/session/airspace_monitor.hpp, recordings/airspace.hpp):
 inline constexpr const char* kGate = "gate";                 // a gate passed (through its rectangle)
 inline constexpr const char* kGateMissed = "gate_missed";    // its plane crossed outside it, or skipped

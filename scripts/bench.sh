@@ -2,7 +2,9 @@
 # The benchmarks the issues name, each against its baseline in the same run.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 install_missing
-configure_and_build benchmarks session_memory
+configure_and_build benchmarks session_memory view_bench
 # Peak memory and write time of a one-hour session, before vs after streaming (about 30 s).
 "$BUILD_DIR/bench/session_memory"
+# The live view's frame time and the debrief video's speed (issue 13), on a virtual display.
+xvfb-run -a -s "-screen 0 1280x1024x24" "$BUILD_DIR/bench/view_bench"
 exec "$BUILD_DIR/bench/benchmarks" --benchmark_min_time=0.5 "$@"

@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libode-dev nlohmann-json3-dev libcli11-dev libpng-dev libvalijson-dev
   catch2 libbenchmark-dev libsdl2-dev
   libosmesa6-dev libopencv-dev libpcl-dev
+  libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
 )
 
 install_missing() {

@@ -110,3 +110,8 @@ add_test(NAME "format: every tracked C++ source is clang-formatted"
          COMMAND sh -c "git ls-files '*.cpp' '*.hpp' '*.inl' | xargs ${PAV_CLANG_FORMAT} --dry-run --Werror"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)
+# The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
+# DISPLAY (tests/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
+pav_add_tests(test_view SOURCES view/view_test.cpp view/keyboard_test.cpp LIBS pav_view pav_session SDL2::SDL2)
+target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_view pavtrainer)

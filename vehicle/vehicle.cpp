@@ -540,6 +540,23 @@ void Simulation::step(const Command& command) {
   impl_->step(command);
 }
 
+void Simulation::reset(const VehicleState& initial) {
+  auto& m = *impl_;
+  const Eigen::Quaterniond q = initial.q_WB.normalized();
+  dBodySetPosition(m.body, initial.p_WB.x(), initial.p_WB.y(), initial.p_WB.z());
+  const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(m.body, q_ode);
+  dBodySetLinearVel(m.body, initial.v_WB_W.x(), initial.v_WB_W.y(), initial.v_WB_W.z());
+  const Eigen::Vector3d w_W = q * initial.w_WB_B;
+  dBodySetAngularVel(m.body, w_W.x(), w_W.y(), w_W.z());
+  dBodySetForce(m.body, 0.0, 0.0, 0.0);
+  dBodySetTorque(m.body, 0.0, 0.0, 0.0);
+  m.state = initial;
+  m.state.q_WB = q;
+  m.contacts.clear();
+  m.near_valid = false;
+}
+
 const VehicleState& Simulation::state() const {
   return impl_->state;
 }

@@ -92,6 +92,9 @@ class Simulation {
   const Eigen::Vector3d& wind() const;
 
   const VehicleState& state() const;
+  /// Puts the vehicle in `state` (position, attitude, velocities, rotor thrusts); contacts cleared. Obstacles
+  /// and wind stay as they are.
+  void reset(const VehicleState& state);
   /// Contacts found in the last step (empty when none).
   const std::vector<Contact>& contacts() const;
   double time_s() const;

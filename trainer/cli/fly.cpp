@@ -1,7 +1,10 @@
 // pavtrainer fly, devices: fly a scenario with a scripted pilot, a gamepad, a pilot script or a replay.
+#include <unistd.h>
+
 #include <charconv>
 #include <cstdio>
 #include <memory>
+#include <tuple>
 
 #include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
@@ -13,6 +16,8 @@
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/view/live_view.hpp"
+#include "trainer/view/video.hpp"
 
 namespace pav::cli {
 namespace {
@@ -46,7 +51,21 @@ struct FlyOptions {
   std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
   std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
   std::optional<int> haptics_ff;      // --haptics-ff INDEX: an SDL_Haptic force-feedback stick
+  bool view = false;                  // --view: the live window
+  std::string view_size = "960x540";
+  std::string screenshot_at;  // T:FILE.png
+  std::string video;          // --video FILE.mp4
+  double video_fps = 30.0;
+  std::string video_size = "1280x720";
+  std::string video_view = "chase";
 };
+
+trainer::ViewMode parseViewMode(const std::string& text, const char* option) {
+  if (text == "chase") return trainer::ViewMode::kChase;
+  if (text == "first-person" || text == "fpv") return trainer::ViewMode::kFirstPerson;
+  if (text == "top-down" || text == "top") return trainer::ViewMode::kTopDown;
+  throw recordings::ConfigError("(command line)", option, text, "must be chase, first-person or top-down");
+}
 
 int fly(FlyOptions o) {
   using recordings::ConfigError;
@@ -60,9 +79,41 @@ int fly(FlyOptions o) {
   if (!o.stick_config.empty())
     inputs.emplace_back("--stick", trainer::resolveDataFile("--stick", o.stick_config, "input"));
   for (const auto& m : o.mappings) inputs.emplace_back("--mappings", m);
+  // The live view and the video: checked before anything is read or flown (no display: exit 2).
+  if (choice.kind == trainer::PilotChoice::Kind::kKeyboard && !o.view) {
+    throw ConfigError("(command line)", "--pilot", o.pilot,
+                      "keyboard needs --view (its keys come from the window)");
+  }
+  if (!o.screenshot_at.empty() && !o.view)
+    throw ConfigError("(command line)", "--screenshot-at", o.screenshot_at, "needs --view");
+  std::optional<std::pair<double, std::string>> screenshot;
+  if (!o.screenshot_at.empty()) screenshot = trainer::parseScreenshotAt(o.screenshot_at);
+  std::optional<std::pair<int, int>> view_size;
+  if (o.view) {
+    view_size = trainer::parseVideoSize(o.view_size);
+    if (!trainer::displayAvailable()) {
+      throw ConfigError(
+          "(command line)", "--view", "",
+          "needs a display to open its window on: DISPLAY is not set (run it on the desktop, or "
+          "under xvfb-run; headless runs need no --view)");
+    }
+  }
+  std::optional<trainer::VideoOptions> video;
+  if (!o.video.empty()) {
+    trainer::VideoOptions v;
+    v.path = o.video;
+    v.fps = o.video_fps;
+    std::tie(v.width, v.height) = trainer::parseVideoSize(o.video_size);
+    v.mode = parseViewMode(o.video_view, "--video-view");
+    v.progress = ::isatty(2) != 0;
+    trainer::checkVideoOptions(v);
+    video = v;
+  }
   checkFiles(inputs,
              {{"--record", o.record, recordings::OutputKind::kSessionWithJournal},
-              {"--plot", o.plot, recordings::OutputKind::kDerived}},
+              {"--plot", o.plot, recordings::OutputKind::kDerived},
+              {"--screenshot-at", screenshot ? screenshot->second : "", recordings::OutputKind::kDerived},
+              {"--video", o.video, recordings::OutputKind::kDerived}},
              o.overwrite);
   auto scenario = recordings::loadScenario(o.scenario);
   // The file, then --set, then the dedicated options (--sensor, --duration, --no-assist, --seed) on top.
@@ -135,11 +186,32 @@ int fly(FlyOptions o) {
   // A scripted or live pilot flies the changed scenario and reacts to it; a replayed stick cannot.
   if (!o.sets.empty())
     rq.what_if = choice.kind == trainer::PilotChoice::Kind::kReplay ? "open_loop" : "closed_loop";
+  // The window and the video draw the compiled world: made once runRecorded has built it.
+  std::optional<trainer::LiveView> live;
+  std::optional<trainer::VideoRecorder> recorder;
+  trainer::HapticsCue* cue_ptr = cue ? &*cue : nullptr;
+  rq.world_components = [&](const recordings::Scenario& sc, const trainer::World& world) {
+    std::vector<trainer::SessionComponent*> out;
+    if (o.view) {
+      trainer::LiveViewOptions lo;
+      std::tie(lo.width, lo.height) = *view_size;
+      if (screenshot) {
+        lo.screenshot_t_s = screenshot->first;
+        lo.screenshot_path = screenshot->second;
+      }
+      if (cue_ptr) lo.set_haptics = [cue_ptr](bool on) { cue_ptr->setMuted(!on); };
+      out.push_back(&live.emplace(sc, world, sdl_events, lo));
+    }
+    if (video) out.push_back(&recorder.emplace(sc, world, *video));
+    return out;
+  };
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
-  const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick;
+  const bool interactive = choice.kind == trainer::PilotChoice::Kind::kJoystick ||
+                           choice.kind == trainer::PilotChoice::Kind::kKeyboard || o.view;
   // A device in a hand (rumble, force feedback) plays in real time too.
   if (interactive || o.realtime || o.pace || rumble || ff) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
+  if (recorder) recorder->finish();
   if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
     std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
@@ -155,6 +227,10 @@ int fly(FlyOptions o) {
   }
   printSummary(result.session, o.record, result.frames);
   if (!o.plot.empty()) std::printf("plot         %s\n", o.plot.c_str());
+  if (recorder) {
+    std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
+                static_cast<long long>(recorder->frames()), video->fps, video->width, video->height);
+  }
   return result.signal ? 128 + result.signal : 0;
 }
 
@@ -184,8 +260,9 @@ Command addFlyCommand(CLI::App& app) {
   c->add_flag("--no-assist", o->no_assist, "fly without the avoidance correction");
   c->add_flag("--overwrite", o->overwrite,
               "replace an existing --record session and discard its left journal");
-  c->add_option("--pilot", o->pilot,
-                "cruise (default) | joystick[:INDEX] | script:FILE|NAME | replay:SESSION");
+  c->add_option(
+      "--pilot", o->pilot,
+      "cruise (default) | joystick[:INDEX] | keyboard (with --view) | script:FILE|NAME | replay:SESSION");
   c->add_option("--stick", o->stick_config,
                 "stick configuration JSON or built-in name (axes, deadzone, expo, ...)");
   c->add_option("--mappings", o->mappings, "extra SDL mapping file(s), GUID,name,mapping lines");
@@ -201,6 +278,18 @@ Command addFlyCommand(CLI::App& app) {
   c->add_option(
       "--set", o->sets,
       "closed-loop what-if: change a scenario parameter before flying, e.g. field.mu=40 (repeatable)");
+  c->add_flag("--view", o->view,
+              "fly in a live window: chase, first-person and top-down views with a HUD (needs a display; "
+              "docs/view.md)");
+  c->add_option("--view-size", o->view_size, "the window's size, WIDTHxHEIGHT (even; default 960x540)");
+  c->add_option("--screenshot-at", o->screenshot_at,
+                "with --view: write the window's frame at simulated time T "
+                "as a PNG (T:FILE.png)");
+  c->add_option("--video", o->video, "render the flight as an H.264 MP4 (headless, the view and HUD)");
+  c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
+  c->add_option("--video-size", o->video_size,
+                "the video's size, WIDTHxHEIGHT, both even (default 1280x720)");
+  c->add_option("--video-view", o->video_view, "chase (default) | first-person | top-down");
   c->add_flag("--end-on-collision", o->end_on_collision,
               "end the session at the first impact (obstacle or ground): status crashed");
   return {c, [o] { return fly(*o); }};

@@ -2,13 +2,17 @@
 // from the journal a crash left behind.
 #include "trainer/session/replay.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/view/video.hpp"
 
 namespace pav::cli {
 namespace {
@@ -19,17 +23,44 @@ struct ReplayOptions {
   std::string session, record;
   std::vector<std::string> sets;
   bool overwrite = false;
+  std::string video;  // --video FILE.mp4: the re-flight rendered headless
+  double video_fps = 30.0;
+  std::string video_size = "1280x720";
 };
 
 int replay(const ReplayOptions& o) {
-  checkFiles({{"session", o.session}}, {{"--record", o.record, recordings::OutputKind::kSession}},
+  std::optional<trainer::VideoOptions> video;
+  if (!o.video.empty()) {
+    trainer::VideoOptions v;
+    v.path = o.video;
+    v.fps = o.video_fps;
+    std::tie(v.width, v.height) = trainer::parseVideoSize(o.video_size);
+    v.progress = ::isatty(2) != 0;
+    trainer::checkVideoOptions(v);
+    video = v;
+  }
+  checkFiles({{"session", o.session}},
+             {{"--record", o.record, recordings::OutputKind::kSession},
+              {"--video", o.video, recordings::OutputKind::kDerived}},
              o.overwrite);
   if (!o.sets.empty() && o.record.empty()) {
     throw ConfigError("(command line)", "--record", "",
                       "is required with --set: the what-if flight is a new session");
   }
   const auto recorded = recordings::readSession(o.session);
-  auto result = trainer::replaySession(recorded, o.sets);
+  std::optional<trainer::VideoRecorder> recorder;
+  trainer::WorldComponents extra;
+  if (video) {
+    extra = [&](const recordings::Scenario& sc, const trainer::World& world) {
+      return std::vector<trainer::SessionComponent*>{&recorder.emplace(sc, world, *video)};
+    };
+  }
+  auto result = trainer::replaySession(recorded, o.sets, extra);
+  if (recorder) {
+    recorder->finish();
+    std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
+                static_cast<long long>(recorder->frames()), video->fps, video->width, video->height);
+  }
   trainer::stamp(result.session,
                  {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets},
                  trainer::utcNow());
@@ -106,6 +137,11 @@ Command addReplayCommand(CLI::App& app) {
                 "(repeatable; closed loop: fly --set)");
   c->add_option("--record", o->record, "write the re-flown session here");
   c->add_flag("--overwrite", o->overwrite, "replace an existing --record session");
+  c->add_option("--video", o->video,
+                "render the re-flight as an H.264 MP4 (the live view and HUD, headless)");
+  c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
+  c->add_option("--video-size", o->video_size,
+                "the video's size, WIDTHxHEIGHT, both even (default 1280x720)");
   return {c, [o] { return replay(*o); }};
 }
 

@@ -114,7 +114,7 @@ void labelColour(std::uint16_t label) {
 // textures: the noise and the facade (a facade box's walls get the facade, pinned to the world's height so
 // floors start at the ground); none in the label pass.
 void drawBox(const RenderBox& b, double tile_m, bool labels, const GLuint* textures = nullptr,
-             double facade_tile_m = 12.0) {
+             double facade_tile_m = 12.0, bool colour = false) {
   const Eigen::Vector3d h = 0.5 * b.size_m;
   for (int axis = 0; axis < 3; ++axis) {
     const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
@@ -123,7 +123,11 @@ void drawBox(const RenderBox& b, double tile_m, bool labels, const GLuint* textu
     for (int side = -1; side <= 1; side += 2) {
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       n[axis] = side;
-      if (!labels) {
+      if (!labels && colour) {
+        const double shade = faceShade(n);
+        glColor4ub(toByte(b.rgb[0] / 255.0 * shade), toByte(b.rgb[1] / 255.0 * shade),
+                   toByte(b.rgb[2] / 255.0 * shade), 255);
+      } else if (!labels) {
         const std::uint8_t grey = toByte(b.albedo * faceShade(n));
         glColor4ub(grey, grey, grey, 255);
       }
@@ -215,8 +219,7 @@ Renderer::~Renderer() {
   if (impl_->ctx) OSMesaDestroyContext(impl_->ctx);
 }
 
-void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, EyeImage& out, bool with_depth,
-                      bool with_labels) {
+void Renderer::drawScene(const RenderScene& scene, const Eigen::Isometry3d& X_WC, bool colour) {
   auto& m = *impl_;
   const int w = camera_.width_px, h = camera_.height_px;
   OSMesaMakeCurrent(m.ctx, m.rgba.data(), GL_UNSIGNED_BYTE, w, h);
@@ -235,8 +238,12 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view.data());
 
-  const double sky = scene.sky_grey;
-  glClearColor(static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), 1.0f);
+  if (colour) {
+    glClearColor(scene.sky_rgb[0] / 255.0f, scene.sky_rgb[1] / 255.0f, scene.sky_rgb[2] / 255.0f, 1.0f);
+  } else {
+    const double sky = scene.sky_grey;
+    glClearColor(static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), static_cast<GLclampf>(sky), 1.0f);
+  }
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const double tile = options_.texture_tile_m;
@@ -257,7 +264,7 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
       glEnable(GL_TEXTURE_2D);
     else
       glDisable(GL_TEXTURE_2D);
-    drawBox(box, tile, false, facades ? textures : nullptr);
+    drawBox(box, tile, false, facades ? textures : nullptr, 12.0, colour);
   }
   if (facades) glBindTexture(GL_TEXTURE_2D, m.texture);
   if (scene.ground != GroundStyle::kNone) {
@@ -265,10 +272,54 @@ void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, E
       glEnable(GL_TEXTURE_2D);
     else
       glDisable(GL_TEXTURE_2D);
-    const std::uint8_t g = toByte(0.55);
-    glColor4ub(g, g, g, 255);
+    if (colour) {
+      glColor4ub(scene.ground_rgb[0], scene.ground_rgb[1], scene.ground_rgb[2], 255);
+    } else {
+      const std::uint8_t g = toByte(0.55);
+      glColor4ub(g, g, g, 255);
+    }
     drawGround(X_WC.translation(), f, tile, false);
   }
+}
+
+void Renderer::renderColour(const RenderScene& scene, const Eigen::Isometry3d& X_WC,
+                            std::vector<std::uint8_t>& rgb, const std::function<void()>& overlay) {
+  drawScene(scene, X_WC, true);
+  glDisable(GL_TEXTURE_2D);
+  if (overlay) {
+    glPushAttrib(GL_ALL_ATTRIB_BITS);
+    glMatrixMode(GL_PROJECTION);
+    glPushMatrix();
+    glMatrixMode(GL_MODELVIEW);
+    glPushMatrix();
+    overlay();
+    glMatrixMode(GL_PROJECTION);
+    glPopMatrix();
+    glMatrixMode(GL_MODELVIEW);
+    glPopMatrix();
+    glPopAttrib();
+  }
+  glFinish();
+  const auto W = static_cast<std::size_t>(camera_.width_px), H = static_cast<std::size_t>(camera_.height_px);
+  rgb.resize(W * H * 3);
+  for (std::size_t y = 0; y < H; ++y) {
+    const std::uint8_t* src = impl_->rgba.data() + 4 * W * (H - 1 - y);
+    std::uint8_t* dst = rgb.data() + 3 * W * y;
+    for (std::size_t x = 0; x < W; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+}
+
+void Renderer::render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, EyeImage& out, bool with_depth,
+                      bool with_labels) {
+  auto& m = *impl_;
+  const int w = camera_.width_px, h = camera_.height_px;
+  const double n = options_.near_m, f = options_.far_m;
+  const double tile = options_.texture_tile_m;
+  drawScene(scene, X_WC, false);
   glFinish();
 
   const auto W = static_cast<std::size_t>(w), H = static_cast<std::size_t>(h);

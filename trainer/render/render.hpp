@@ -11,7 +11,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -35,6 +37,7 @@ struct RenderBox {
   Eigen::Vector3d texture_origin_W = Eigen::Vector3d::Zero();
   Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
   bool facade = false;  // a building: walls carry windows over the noise (textured only)
+  std::array<std::uint8_t, 3> rgb{190, 190, 190};  // renderColour only (a person's view): its colour
 };
 
 enum class GroundStyle { kTextured, kPlain, kNone };
@@ -43,6 +46,9 @@ struct RenderScene {
   std::vector<RenderBox> boxes;
   GroundStyle ground = GroundStyle::kTextured;
   double sky_grey = 0.78;  // uniform: no texture, so no stereo matches in the sky
+  // renderColour only: the sky and the ground's colours.
+  std::array<std::uint8_t, 3> sky_rgb{150, 190, 230};
+  std::array<std::uint8_t, 3> ground_rgb{150, 165, 140};
 };
 
 /// What one render produced (top row first, width * height each).
@@ -74,10 +80,18 @@ class Renderer {
   void render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, EyeImage& out, bool with_depth = true,
               bool with_labels = true);
 
+  /// A person's view (the live window, the debrief video): the same scene drawn in colour, each face its
+  /// box's rgb times the face shade (and the texture over it), then `overlay` with the context current and
+  /// the camera's projection and view loaded (the caller's own GL calls: markers in the world, then a HUD),
+  /// read back as RGB, top row first (width * height * 3). The camera sensors never call it.
+  void renderColour(const RenderScene& scene, const Eigen::Isometry3d& X_WC, std::vector<std::uint8_t>& rgb,
+                    const std::function<void()>& overlay = {});
+
   const avoidance::PinholeCamera& camera() const { return camera_; }
 
  private:
   struct Impl;
+  void drawScene(const RenderScene& scene, const Eigen::Isometry3d& X_WC, bool colour);
   avoidance::PinholeCamera camera_;
   RenderOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -49,7 +49,13 @@ void HapticsCue::afterConverter(const TickContext& ctx, const TickData& d, recor
                     " the saturation");
   }
   if (feels_) feels_->feel({cue.axes[0], cue.axes[1], 0.0, cue.axes[2]});
-  for (auto* s : sinks_) s->send(cue, ctx.t_s);
+  if (muted_) {
+    haptics::Cue quiet;  // the devices go still; the recorded cue is unchanged
+    quiet.law = cue.law;
+    for (auto* s : sinks_) s->send(quiet, ctx.t_s);
+  } else {
+    for (auto* s : sinks_) s->send(cue, ctx.t_s);
+  }
 }
 
 void HapticsCue::afterControl(const TickContext&, const TickData& d, recordings::Frame&, EventSink&) {

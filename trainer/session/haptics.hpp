@@ -49,6 +49,9 @@ class HapticsCue final : public SessionComponent {
   void end(bool aborted);
   void onSessionEnd(bool aborted) override { end(aborted); }
   const haptics::Cue& last() const { return last_; }
+  /// The live view's haptics toggle: muted, the sinks get a still cue; the frames record the law's cue as
+  /// ever (so a replay is unchanged).
+  void setMuted(bool muted) { muted_ = muted; }
 
  private:
   haptics::HapticLaw law_;
@@ -58,7 +61,7 @@ class HapticsCue final : public SessionComponent {
   std::array<double, 4> stick_{0.0, 0.0, 0.0, 0.0};  // the pilot's raw axes of the last tick
   haptics::Cue last_;
   double t_s_ = 0.0;
-  bool saturated_ = false, ended_ = false;
+  bool saturated_ = false, ended_ = false, muted_ = false;
 };
 
 /// The recorded cue of a frame, if it has one (analyze, tests).

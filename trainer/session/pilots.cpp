@@ -4,6 +4,7 @@
 
 #include "input/cruise_pilot.hpp"
 #include "input/joystick.hpp"
+#include "input/keyboard_pilot.hpp"
 #include "input/scripted_pilot.hpp"
 #include "recordings/airspace.hpp"
 #include "recordings/config_error.hpp"
@@ -26,6 +27,10 @@ PilotChoice parsePilotChoice(const std::string& text) {
     return ConfigError("(command line)", "--pilot", text, rule);
   };
   if (kind == "cruise" && colon == std::string::npos) return c;
+  if (kind == "keyboard" && colon == std::string::npos) {
+    c.kind = PilotChoice::Kind::kKeyboard;
+    return c;
+  }
   if (kind == "joystick") {
     c.kind = PilotChoice::Kind::kJoystick;
     if (colon == std::string::npos) return c;
@@ -41,7 +46,7 @@ PilotChoice parsePilotChoice(const std::string& text) {
     c.file = arg;
     return c;
   }
-  throw bad("must be cruise, joystick[:INDEX], script:FILE or replay:SESSION");
+  throw bad("must be cruise, joystick[:INDEX], keyboard, script:FILE or replay:SESSION");
 }
 
 std::vector<Eigen::Vector3d> scenarioRoute(const recordings::Scenario& sc, const std::string& file) {
@@ -135,6 +140,8 @@ std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordi
       return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files,
                                                     sc.vehicle);
     }
+    case PilotChoice::Kind::kKeyboard:
+      return std::make_unique<input::KeyboardPilot>(pump, input::KeyboardConfig{}, sc.vehicle);
     case PilotChoice::Kind::kScript: {
       const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
       auto spec = recordings::loadPilotScript(file);

@@ -12,10 +12,10 @@
 
 namespace pav::trainer {
 
-/// What --pilot names: cruise | joystick[:INDEX] | script:FILE | replay:SESSION (FILE may be a built-in
-/// name).
+/// What --pilot names: cruise | joystick[:INDEX] | keyboard | script:FILE | replay:SESSION (FILE may be a
+/// built-in name). keyboard needs the live view's window (fly --view): its keys come from it.
 struct PilotChoice {
-  enum class Kind { kCruise, kJoystick, kScript, kReplay } kind = Kind::kCruise;
+  enum class Kind { kCruise, kJoystick, kScript, kReplay, kKeyboard } kind = Kind::kCruise;
   int index = 0;     // joystick
   std::string file;  // script or replay
 };

@@ -18,6 +18,12 @@ OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
   if (sc.wind.enabled()) wind_.emplace(sc.wind, sc.seed, 1.0 / sc.physics_hz);
 }
 
+void OdePlant::reset(const vehicle::VehicleState& state) {
+  sim_.reset(state);
+  contact_ids_.clear();
+  contacts_.clear();
+}
+
 void OdePlant::step(const vehicle::Command& total, double t_s) {
   // Moving obstacles where their script puts them now, moving on over the step.
   for (std::size_t i = 0; i < world_.moving_boxes.size(); ++i) {

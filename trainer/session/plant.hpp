@@ -33,6 +33,8 @@ class Plant {
   virtual const std::vector<int>& contactIds() const = 0;
   /// The same contacts, one per id in the same order: the point that closed fastest on that obstacle.
   virtual const std::vector<PlantContact>& contacts() const = 0;
+  /// Puts the vehicle back in `state` (the live view's reset; a tripod ignores it).
+  virtual void reset(const vehicle::VehicleState& state) { (void)state; }
 };
 
 /// The scenario's initial state: its position and velocity, level, the rotors at hover thrust.
@@ -47,6 +49,7 @@ class OdePlant final : public Plant {
   void step(const vehicle::Command& total, double t_s) override;
   const std::vector<int>& contactIds() const override { return contact_ids_; }
   const std::vector<PlantContact>& contacts() const override { return contacts_; }
+  void reset(const vehicle::VehicleState& state) override;
 
  private:
   const World& world_;

@@ -156,6 +156,9 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   requireVisibleObstacles(sc, rq.stamp.scenario_path);
   const World world = buildWorld(sc);
   const auto sensor = makeSensor(sc, world);
+  // Before the journal: a component that cannot start (no display) refuses the run with nothing written.
+  std::vector<SessionComponent*> world_components;
+  if (rq.world_components) world_components = rq.world_components(sc, world);
   const std::string created = utcNow();
 
   std::vector<SessionComponent*> components;
@@ -171,6 +174,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
   FrameCounter counter;
   components.push_back(&counter);
   components.insert(components.end(), rq.components.begin(), rq.components.end());
+  components.insert(components.end(), world_components.begin(), world_components.end());
   std::optional<Pacing> pacing;
   if (rq.pace) components.push_back(&pacing.emplace(*rq.pace));
   StopOnSignal stop;

@@ -36,6 +36,7 @@ struct RecordedRequest {
   std::optional<double> pace;  // wall-clock pacing at this multiple of real time; none: as fast as possible
   bool handle_signals = true;  // SIGINT / SIGTERM end the session as aborted
   std::vector<SessionComponent*> components;  // after the journal and before the pacer (haptics, view, ...)
+  WorldComponents world_components;           // after those: the live view, the video (they draw the world)
   // The result's session holds its frames (a plot, a test). Off: it holds the header, events and summary
   // only, and memory does not grow with the session's length; the frames are on disk (the journal, then the
   // session file assembled from it).

@@ -10,6 +10,42 @@
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
+namespace {
+
+/// Re-applies what the pilot did during the recorded session: assist toggles, resets and the end, at the
+/// ticks their events name.
+class RecordedControls final : public SessionComponent {
+ public:
+  explicit RecordedControls(const std::vector<recordings::Event>& events) {
+    namespace ev = recordings::events;
+    for (const auto& e : events) {
+      if (e.type == ev::kAssistOn || e.type == ev::kAssistOff || e.type == ev::kVehicleReset ||
+          e.type == ev::kPilotEnd)
+        events_.push_back(e);
+    }
+  }
+  void beforeControl(const TickContext& ctx) override { tick_ = ctx.tick; }
+  void requestControls(const TickContext& ctx, TickRequests& rq) override {
+    namespace ev = recordings::events;
+    for (const auto& e : events_) {
+      if (e.tick != ctx.tick) continue;
+      if (e.type == ev::kAssistOn) rq.assist = true;
+      if (e.type == ev::kAssistOff) rq.assist = false;
+      if (e.type == ev::kVehicleReset) rq.reset = true;
+    }
+  }
+  StopRequest stopRequest() override {
+    for (const auto& e : events_)
+      if (e.tick == tick_ && e.type == recordings::events::kPilotEnd) return StopRequest::kComplete;
+    return StopRequest::kNone;
+  }
+
+ private:
+  std::vector<recordings::Event> events_;
+  std::int64_t tick_ = -1;
+};
+
+}  // namespace
 
 std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& recorded) {
   std::vector<input::ReplaySample> samples;
@@ -41,7 +77,8 @@ Drift maxDrift(const recordings::Session& recorded, const recordings::Session& r
   return d;
 }
 
-ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides) {
+ReplayResult replaySession(const recordings::Session& recorded, const std::vector<std::string>& overrides,
+                           const WorldComponents& extra) {
   recordings::Scenario scenario =
       overrides.empty() ? recorded.scenario : recordings::applyOverrides(recorded.scenario, overrides);
   ReplayResult out;
@@ -61,6 +98,12 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   std::vector<SessionComponent*> components;
   if (scenario.haptics.law != haptics::Law::kOff)
     components.push_back(&haptics.emplace(scenario.haptics, scenario.control_hz));
+  RecordedControls controls(recorded.events);
+  components.push_back(&controls);
+  if (extra) {
+    const auto more = extra(scenario, world);
+    components.insert(components.end(), more.begin(), more.end());
+  }
   if (recorded.pilot == kExperimentPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
     out.session = runExperiment(scenario, world, *sensor, components);

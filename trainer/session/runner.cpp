@@ -36,6 +36,7 @@ struct SessionState {
   Latch in_soi, cloud_nonfinite;
   bool sensor_usable = true;
   bool pilot_connected = true;
+  bool assist = true;         // the scenario's, then as toggled (TickRequests)
   Eigen::Vector3d hold_W;     // where to hover while the pilot's input is lost: where it was lost
   std::vector<int> touching;  // obstacle ids in contact after the last step (kGroundId for the ground)
   vehicle::Command total;     // held over the physics steps until the next control tick
@@ -170,7 +171,8 @@ recordings::Session runSession(const SessionParts& parts) {
   SessionEvents events(session, components);
   SessionState st;
   st.hold_W = sc.initial_position_W;
-  bool aborted = false;
+  st.assist = sc.assist;
+  bool aborted = false, ended_by_pilot = false;
   // assist.mode = improved: the improved assist's state (its memory) lives for the session.
   std::optional<avoidance::ImprovedAssist> improved;
   if (sc.assist_mode == avoidance::AssistMode::kImproved) {
@@ -186,6 +188,22 @@ recordings::Session runSession(const SessionParts& parts) {
       const TickContext ctx{tick, t, sc, parts.world, s};
       events.at(tick, t);
       for (auto* c : components) c->beforeControl(ctx);
+      TickRequests rq;
+      for (auto* c : components) c->requestControls(ctx, rq);
+      if (rq.reset && parts.pilot) {
+        plant.reset(initialState(sc));
+        st.touching.clear();
+        st.hold_W = sc.initial_position_W;
+        char text[96];
+        std::snprintf(text, sizeof text, "back to the start at (%.2f, %.2f, %.2f) m", s.p_WB.x() + 0.0,
+                      s.p_WB.y() + 0.0, s.p_WB.z() + 0.0);
+        events.emit(ev::kVehicleReset, text);
+      }
+      if (rq.assist && *rq.assist != st.assist) {
+        st.assist = *rq.assist;
+        events.emit(st.assist ? ev::kAssistOn : ev::kAssistOff,
+                    st.assist ? "the pilot turned the assist on" : "the pilot turned the assist off");
+      }
 
       recordings::Frame f;
       f.tick = tick;
@@ -219,7 +237,7 @@ recordings::Session runSession(const SessionParts& parts) {
       }
       if (auto change = sensorChange(st.sensor_usable, d.reading)) events.emit(change->type, change->detail);
 
-      if (sc.assist) {  // 6 sum
+      if (st.assist) {  // 6 sum
         d.assist = assistCommand(
             improved && parts.pilot ? improved->authority(d.correction, d.pilot.command.roll_rad,
                                                           d.pilot.command.pitch_rad, d.pilot.command.thrust_n)
@@ -255,8 +273,18 @@ recordings::Session runSession(const SessionParts& parts) {
         running->frame(f);
       else
         session.frames.push_back(std::move(f));
-      if (std::any_of(components.begin(), components.end(), [](auto* c) { return c->wantsStop(); })) {
+      StopRequest stop = StopRequest::kNone;
+      for (auto* c : components) {
+        const StopRequest r = c->stopRequest();
+        if (r == StopRequest::kAbort || (r == StopRequest::kComplete && stop == StopRequest::kNone)) stop = r;
+      }
+      if (stop == StopRequest::kAbort) {
         aborted = true;
+        break;
+      }
+      if (stop == StopRequest::kComplete) {
+        ended_by_pilot = true;
+        events.emit(ev::kPilotEnd, "the pilot ended the session");
         break;
       }
       if (impact_seen) {
@@ -276,7 +304,8 @@ recordings::Session runSession(const SessionParts& parts) {
     }
     st.touching = now;
   }
-  if (impact_seen && !aborted) crashed = true;  // the impact came after the last control tick
+  if (impact_seen && !aborted && !ended_by_pilot)
+    crashed = true;  // the impact came after the last control tick
   for (auto* c : components) c->onSessionEnd(aborted);
   const char* status = aborted ? "aborted" : (crashed ? "crashed" : "completed");
   if (running) {

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -64,6 +65,21 @@ class EventSink {
   ~EventSink() = default;
 };
 
+/// What components ask of the runner at a control tick (stage 0, after beforeControl): the live view's keys,
+/// replay's recorded toggles. The runner applies them before the sensor is read and records each as an event
+/// (`assist_on` / `assist_off`, `vehicle_reset`), so a replay re-applies them from the events.
+struct TickRequests {
+  std::optional<bool> assist;  // turn the assist on or off from this tick on
+  bool reset = false;          // put the vehicle back at the scenario's initial state
+};
+
+/// How a component asks to end the session (polled after each control tick).
+enum class StopRequest {
+  kNone,
+  kAbort,     // "aborted": Ctrl-C, SIGTERM
+  kComplete,  // "completed" by the pilot (the window closed, quit): recorded as a `pilot_end` event
+};
+
 /// A part of the session with a say in the tick: a haptic law or sink, traffic, a lesson checker, the live
 /// view, the journal, the pacer. Components run in the order given, at the stages in the header comment. None
 /// may throw inside the tick: degrade and emit an event instead.
@@ -80,12 +96,21 @@ class SessionComponent {
   virtual void onFrame(const recordings::Frame&) {}
   /// Every event of the session as it happens (the runner's and the components').
   virtual void onEvent(const recordings::Event&) {}
-  /// Polled after each control tick: true ends the session as "aborted" (Ctrl-C, window closed).
+  /// Stage 0, after every component's beforeControl: ask for an assist toggle or a reset at this tick.
+  virtual void requestControls(const TickContext&, TickRequests&) {}
+  /// Polled after each control tick: true ends the session as "aborted" (Ctrl-C).
   virtual bool wantsStop() { return false; }
+  /// Polled after each control tick, with a reason: aborted (wantsStop) or completed by the pilot.
+  virtual StopRequest stopRequest() { return wantsStop() ? StopRequest::kAbort : StopRequest::kNone; }
   /// The tick loop is over (completed, crashed or aborted), before the session is summarised and written:
   /// release what a person feels or sees (motors to zero, a haptic end packet) now, not after a long write.
   virtual void onSessionEnd(bool /*aborted*/) {}
 };
+
+/// Components that need the session's compiled world (the live view, the video): called once the world is
+/// built, before anything flies or is written; the caller owns what it returns (a throw refuses the run).
+using WorldComponents =
+    std::function<std::vector<SessionComponent*>(const recordings::Scenario&, const World&)>;
 
 /// Eq 13 over a sensor reading (per-point velocities when it has them); a stale reading is no data: no force.
 avoidance::CloudField fieldFromReading(const avoidance::FieldParams& field, const SensorReading& reading,

@@ -1,0 +1,49 @@
+// A pilot at the keyboard (fly --pilot keyboard, with the live view's window focused): mode-2-like keys that
+// move four virtual sticks at a rate and let them spring back to centre, read from the window's key events
+// through the session's one SDL event pump. Recorded like a pad: the raw stick values and the shaped command
+// in every frame (docs/input.md). SDL's types stay in keyboard_pilot.cpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "input/pilot.hpp"
+#include "input/sdl_events.hpp"
+#include "input/stick.hpp"
+
+namespace pav::input {
+
+/// Which keys move which stick: left stick W/S (throttle up/down) and A/D (yaw left/right), right stick the
+/// arrows (up/down: pitch forward/back, left/right: roll). Rates in full deflections per second.
+struct KeyboardConfig {
+  double rate_per_s = 2.5;    // a held key moves its stick this fast toward the stop
+  double centre_per_s = 4.0;  // a released stick springs back to centre this fast
+  StickShaping shaping = keyboardShaping();
+  static StickShaping keyboardShaping();  // no inversion or deadzone (keys have no noise), mild expo
+};
+
+/// The stick values the keys give: pure, so the keys' dynamics are tested without SDL. held[c] is -1, 0 or
+/// +1 per channel (both keys of a channel held: 0).
+std::array<double, 4> keyboardSticks(const std::array<double, 4>& sticks, const std::array<int, 4>& held,
+                                     double dt_s, const KeyboardConfig& config);
+
+class KeyboardPilot final : public Pilot {
+ public:
+  /// Subscribes to the pump's keyboard events (and the window's focus: keys held when it is lost are
+  /// released). `pump` must outlive the pilot.
+  KeyboardPilot(SdlEventPump& pump, const KeyboardConfig& config, const vehicle::VehicleModel& model);
+  ~KeyboardPilot() override;
+  KeyboardPilot(const KeyboardPilot&) = delete;
+  KeyboardPilot& operator=(const KeyboardPilot&) = delete;
+
+  PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
+  /// type "keyboard"; device "keyboard"; mapping: the keys, rates and shaping.
+  PilotInfo info() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pav::input

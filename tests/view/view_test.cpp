@@ -1,0 +1,417 @@
+// The live view and the debrief video (issue 13). This executable runs under xvfb-run (tests/CMakeLists.txt):
+// the window tests open a real SDL window on the virtual display; the picture tests draw headless (OSMesa).
+#include <SDL.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "input/joystick.hpp"
+#include "input/keyboard_pilot.hpp"
+#include "input/sdl_events.hpp"
+#include "recordings/scenario.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/session/assets.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/pilots.hpp"
+#include "trainer/session/plant.hpp"
+#include "trainer/session/replay.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
+#include "trainer/view/hud.hpp"
+#include "trainer/view/live_view.hpp"
+#include "trainer/view/view_renderer.hpp"
+#include "trainer/world/world.hpp"
+
+using namespace pav;
+using namespace pav::trainer;
+namespace fs = std::filesystem;
+
+namespace {
+
+pid_t g_xvfb = -1;
+void stopXvfb() {
+  if (g_xvfb > 0) {
+    ::kill(g_xvfb, SIGTERM);
+    ::waitpid(g_xvfb, nullptr, 0);
+  }
+}
+
+// A virtual X display for this process (and the pavtrainer it starts) unless it already has one. Xvfb picks a
+// free display number itself and reports it (-displayfd), so parallel test processes never collide (xvfb-run
+// -a guesses a free number from lock files, and two starting together can pick the same one).
+void ensureDisplay() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  if (const char* d = std::getenv("DISPLAY"); d && *d) return;
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    const std::string fd = std::to_string(fds[1]);
+    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
+             static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  g_xvfb = pid;
+  std::atexit(stopXvfb);
+  std::string number;
+  char c;
+  while (::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+  ::close(fds[0]);
+  INFO("Xvfb (Debian package xvfb) did not report a display");
+  REQUIRE_FALSE(number.empty());
+  ::setenv("DISPLAY", (":" + number).c_str(), 1);
+}
+
+recordings::Scenario downtown(double duration_s) {
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "downtown-airways", "scenarios"));
+  sc.duration_s = duration_s;
+  return sc;
+}
+
+HudState stateAtStart(const recordings::Scenario& sc) {
+  HudState st;
+  st.frame.p_WB = sc.initial_position_W;
+  st.frame.v_WB_W = sc.initial_velocity_W;
+  st.frame.rpy_rad = Eigen::Vector3d::Zero();
+  st.frame.total.thrust_n = sc.vehicle.mass_kg * sc.vehicle.gravity_mps2;
+  st.frame.pilot = st.frame.total;
+  return st;
+}
+
+std::size_t differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int w, int x0,
+                      int y0, int x1, int y1) {
+  std::size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+      if (a[i] != b[i] || a[i + 1] != b[i + 1] || a[i + 2] != b[i + 2]) ++n;
+    }
+  return n;
+}
+
+// Runs a session with the pump, the view and a test hook that acts at chosen ticks (pushes SDL events).
+struct Flight {
+  recordings::Session session;
+};
+
+class AtTick final : public SessionComponent {
+ public:
+  explicit AtTick(std::function<void(std::int64_t)> f) : f_(std::move(f)) {}
+  void beforeControl(const TickContext& ctx) override { f_(ctx.tick); }
+
+ private:
+  std::function<void(std::int64_t)> f_;
+};
+
+void pushKey(SDL_Keycode k, bool down) {
+  SDL_Event e;
+  SDL_zero(e);
+  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
+  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
+  e.key.keysym.sym = k;
+  REQUIRE(SDL_PushEvent(&e) == 1);
+}
+
+recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
+                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr) {
+  ensureDisplay();
+  const World world = buildWorld(sc);
+  auto sensor = makeSensor(sc, world);
+  OdePlant plant(sc, world);
+  LiveViewOptions lo;
+  lo.width = 320;
+  lo.height = 180;
+  LiveView view(sc, world, pump, lo);
+  if (view_out) *view_out = &view;
+  AtTick hook(std::move(at));
+  PumpSdlEvents pumping(pump);
+  std::vector<SessionComponent*> comps{&hook, &pumping, &view};
+  SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
+  auto s = runSession(parts);
+  REQUIRE(view.framesDrawn() > 0);
+  if (view_out) *view_out = nullptr;
+  return s;
+}
+
+struct Cli {
+  int status;
+  std::string err;
+};
+Cli run(const std::string& args, const std::string& env = "") {
+  const fs::path dir = fs::temp_directory_path() / "pav_view_test";
+  fs::create_directories(dir);
+  static int calls = 0;
+  const std::string err =
+      (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
+  const int rc = std::system(
+      (env + " timeout -s KILL 120 " + std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err)
+          .c_str());
+  std::stringstream text;
+  text << std::ifstream(err).rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
+}
+std::string temp(const std::string& name) {
+  const auto p = fs::temp_directory_path() / "pav_view_test" / (std::to_string(::getpid()) + "_" + name);
+  fs::create_directories(p.parent_path());
+  fs::remove(p);
+  return p.string();
+}
+std::string probe(const std::string& file, const std::string& entries) {
+  const std::string out = temp("probe.txt");
+  std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries " + entries +
+               " -of default=noprint_wrappers=1 " + file + " > " + out)
+                  .c_str());
+  std::stringstream text;
+  text << std::ifstream(out).rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST_CASE("the view draws the vehicle where the camera projects it, and the HUD over the scene",
+          "[functional]") {
+  const auto sc = downtown(1.0);
+  const World world = buildWorld(sc);
+  const int W = 480, H = 270;
+  ViewRenderer r(sc, world, W, H);
+  HudState st = stateAtStart(sc);
+  std::vector<std::uint8_t> with, without, no_hud;
+  r.setHud(false);
+  r.render(st, with);
+  st.draw_vehicle = false;
+  r.render(st, without);
+  REQUIRE(with.size() == static_cast<std::size_t>(W * H * 3));
+  // The vehicle: the pixels that change when it is drawn lie around its projected centre, and it is there.
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Eigen::Isometry3d X_WC = r.cameraPose(ViewMode::kChase, st.frame.p_WB, q);
+  const auto c = r.project(X_WC, st.frame.p_WB);
+  REQUIRE(c);
+  const double dist = (X_WC.translation() - st.frame.p_WB).norm();
+  const double fx = 0.5 * W / std::tan(M_PI / 4);
+  const int reach = static_cast<int>(std::ceil(1.5 * sc.vehicle.arm_radius_m * fx / dist)) + 2;
+  const int cx = static_cast<int>(std::lround(c->x())), cy = static_cast<int>(std::lround(c->y()));
+  const std::size_t near = differing(with, without, W, cx - reach, cy - reach, cx + reach, cy + reach);
+  const std::size_t all = differing(with, without, W, 0, 0, W, H);
+  INFO("centre " << cx << "," << cy << " reach " << reach << " near " << near << " all " << all);
+  CHECK(near > 20);
+  CHECK(near == all);
+  CHECK(differing(with, without, W, cx - 1, cy - 1, cx + 2, cy + 2) > 0);  // the centre itself is the vehicle
+  // Not blank: sky at the top centre (chase: level, looking slightly down the street), many colours.
+  const std::uint8_t* top = with.data() + 3 * (2 * W + W / 2);
+  CHECK(top[2] > top[0]);  // blue sky
+  // The HUD: the speed box (left, middle) and the pilot/assisted panels (bottom left) change the picture.
+  st.draw_vehicle = true;
+  r.setHud(true);
+  r.render(st, no_hud);
+  const double u = H / 540.0;
+  CHECK(differing(with, no_hud, W, static_cast<int>(12 * u), H / 2 - static_cast<int>(20 * u),
+                  static_cast<int>(130 * u), H / 2 + static_cast<int>(20 * u)) > 50);
+  CHECK(differing(with, no_hud, W, 0, H - static_cast<int>(90 * u), static_cast<int>(200 * u), H) > 50);
+  CHECK(r.hasText());
+}
+
+TEST_CASE("the window opens, the keyboard flies the vehicle, closing it completes the session",
+          "[functional]") {
+  const auto sc = downtown(1.0);
+  input::SdlEventPump pump;
+  std::int64_t closed_at = -1;
+  recordings::Session still, pushed;
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    still = fly(sc, pilot, pump, [](std::int64_t) {});
+  }
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    LiveView* view = nullptr;
+    pushed = fly(
+        sc, pilot, pump,
+        [&](std::int64_t tick) {
+          if (tick == 0) pushKey(SDLK_UP, true);  // pitch forward
+          if (tick == 600) {                      // the window's close box
+            SDL_Event e;
+            SDL_zero(e);
+            e.type = SDL_WINDOWEVENT;
+            e.window.event = SDL_WINDOWEVENT_CLOSE;
+            e.window.windowID = view->windowId();
+            REQUIRE(SDL_PushEvent(&e) == 1);
+            closed_at = tick;
+          }
+        },
+        &view);
+  }
+  REQUIRE(still.summary.status == "completed");
+  CHECK(still.frames.back().t_s == Approx(1.0));
+  // Closing the window: completed by the pilot, recorded, at the tick the close came in.
+  CHECK(pushed.summary.status == "completed");
+  CHECK(pushed.frames.back().tick == closed_at);
+  REQUIRE_FALSE(pushed.events.empty());
+  CHECK(pushed.events.back().type == recordings::events::kPilotEnd);
+  // The up arrow pitched the vehicle forward: faster along +x than with no key.
+  const auto at = std::find_if(still.frames.begin(), still.frames.end(),
+                               [&](const auto& f) { return f.tick == closed_at; });
+  REQUIRE(at != still.frames.end());
+  const auto& a = *at;
+  const auto& b = pushed.frames.back();
+  CHECK(b.pilot_raw[1] > 0.5);
+  CHECK(b.pilot.pitch_rad > 0.0);
+  CHECK(b.v_WB_W.x() > a.v_WB_W.x() + 0.05);
+  // The recorded session replays bit for bit, to the pilot's end.
+  const auto re = replaySession(pushed);
+  CHECK_FALSE(re.first_divergence);
+  CHECK(re.session.summary.status == "completed");
+}
+
+TEST_CASE("the assist toggle and the reset are applied, recorded and replayed bit for bit", "[functional]") {
+  // The head-on case: the field acts from t = 3.1 s, so the toggle has something to take away.
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  sc.duration_s = 9.0;
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  input::SdlEventPump pump;
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.1)) pushKey(SDLK_g, true);  // assist off
+    if (k == tick(0.2)) pushKey(SDLK_g, false);
+    if (k == tick(1.0)) pushKey(SDLK_r, true);  // back to the start
+    if (k == tick(1.1)) pushKey(SDLK_r, false);
+    if (k == tick(6.5)) pushKey(SDLK_g, true);  // assist on
+  });
+  std::int64_t off_tick = -1, reset_tick = -1, on_tick = -1;
+  for (const auto& e : s.events) {
+    if (e.type == "assist_off") off_tick = e.tick;
+    if (e.type == "vehicle_reset") reset_tick = e.tick;
+    if (e.type == "assist_on") on_tick = e.tick;
+  }
+  CHECK(off_tick == tick(0.1));
+  CHECK(reset_tick == tick(1.0));
+  CHECK(on_tick == tick(6.5));
+  int off_in_soi = 0, on_acting = 0;
+  for (const auto& f : s.frames) {
+    // The reset put the vehicle back at the start: the frame of that tick is where it began.
+    if (f.tick == reset_tick) CHECK((f.p_WB - sc.initial_position_W).norm() < 1e-9);
+    const bool acting =
+        f.avoidance.pitch_rad != 0.0 || f.avoidance.thrust_n != 0.0 || f.avoidance.roll_rad != 0.0;
+    if (f.tick >= off_tick && f.tick < on_tick && f.n_in_soi > 0) {
+      ++off_in_soi;
+      CHECK_FALSE(acting);  // points in the SOI, the assist off: it adds nothing
+    }
+    if (f.tick >= on_tick && acting) ++on_acting;
+  }
+  CHECK(off_in_soi > 0);
+  CHECK(on_acting > 0);
+  const auto re = replaySession(s);
+  INFO(re.divergence);
+  CHECK_FALSE(re.first_divergence);
+  CHECK(re.frames_compared == s.frames.size());
+}
+
+TEST_CASE("a pad's stick moves the vehicle with the window open", "[functional]") {
+  const auto sc = downtown(1.0);
+  input::SdlEventPump pump;
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  REQUIRE(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK) == 0);
+  SDL_VirtualJoystickDesc d;
+  SDL_zero(d);
+  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+  d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+  d.naxes = 6;
+  d.nbuttons = 11;
+  d.vendor_id = 0x1209;
+  d.product_id = 0x0001;
+  d.name = "PAV Virtual Pad";
+  const int index = SDL_JoystickAttachVirtualEx(&d);
+  REQUIRE(index >= 0);
+  SDL_Joystick* js = SDL_JoystickOpen(index);
+  REQUIRE(js);
+  recordings::Session centred, pushed;
+  {
+    input::JoystickPilot pilot(pump, input::modeDefaults(2), index, {}, sc.vehicle);
+    centred = fly(sc, pilot, pump, [](std::int64_t) {});
+  }
+  {
+    input::JoystickPilot pilot(pump, input::modeDefaults(2), index, {}, sc.vehicle);
+    pushed = fly(sc, pilot, pump, [&](std::int64_t tick) {
+      // The right stick fully forward (SDL: negative y), then a roll to the right.
+      if (tick == 0) SDL_JoystickSetVirtualAxis(js, input::kRightY, -32767);
+    });
+  }
+  SDL_JoystickSetVirtualAxis(js, input::kRightY, 0);
+  SDL_JoystickClose(js);
+  SDL_JoystickDetachVirtual(index);
+  SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK);
+  CHECK(pushed.frames.back().pilot.pitch_rad > 0.1);
+  CHECK(pushed.frames.back().p_WB.x() > centred.frames.back().p_WB.x() + 0.1);
+  CHECK(pushed.pilot == "joystick");
+}
+
+TEST_CASE("fly --view: a screenshot at a simulated time, and without a display exit 2", "[functional]") {
+  ensureDisplay();
+  const std::string png = temp("shot.png"), rec = temp("view.json");
+  const auto r =
+      run("fly --scenario downtown-airways --pilot keyboard --view --view-size 320x180 --duration 0.6 "
+          "--screenshot-at 0.3:" +
+          png + " --record " + rec);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(png));
+  CHECK(fs::file_size(png) > 1000);
+  const auto s = recordings::readSession(rec);
+  CHECK(s.pilot == "keyboard");
+  CHECK(s.summary.status == "completed");
+  const std::string rec2 = temp("nodisplay.json");
+  const auto n =
+      run("fly --scenario downtown-airways --pilot keyboard --view --duration 0.5 --record " + rec2,
+          "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER");
+  CHECK(n.status == 2);
+  CHECK_THAT(n.err, Catch::Contains("--view") && Catch::Contains("display"));
+  CHECK_FALSE(fs::exists(rec2));
+  CHECK_FALSE(fs::exists(rec2 + ".journal"));
+  // The keyboard needs the window; the headless run is unchanged.
+  CHECK(run("fly --scenario paper-headon --pilot keyboard --duration 0.5").status == 2);
+}
+
+TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration asked for", "[functional]") {
+  const std::string mp4 = temp("fly.mp4"), rec = temp("fly.json"), mp4b = temp("replay.mp4");
+  const auto r = run("fly --scenario paper-headon --duration 2 --video " + mp4 +
+                     " --video-fps 10 --video-size 320x240 --record " + rec);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string p = probe(mp4, "stream=codec_name,pix_fmt,width,height,nb_read_frames:format=duration");
+  INFO(p);
+  CHECK_THAT(p, Catch::Contains("codec_name=h264"));
+  CHECK_THAT(p, Catch::Contains("pix_fmt=yuv420p"));
+  CHECK_THAT(p, Catch::Contains("width=320"));
+  CHECK_THAT(p, Catch::Contains("height=240"));
+  CHECK_THAT(p, Catch::Contains("nb_read_frames=20"));
+  CHECK_THAT(p, Catch::Contains("duration=2.0"));
+  const auto rr = run("replay " + rec + " --video " + mp4b + " --video-fps 5 --video-size 160x120");
+  INFO(rr.err);
+  REQUIRE(rr.status == 0);
+  const std::string q = probe(mp4b, "stream=codec_name,nb_read_frames:format=duration");
+  CHECK_THAT(q, Catch::Contains("codec_name=h264"));
+  CHECK_THAT(q, Catch::Contains("nb_read_frames=10"));
+  // Bad sizes and rates: exit 2, nothing written.
+  for (const char* bad : {"--video-size 321x240", "--video-size 0x0", "--video-size big", "--video-fps 0",
+                          "--video-fps 1000"}) {
+    const std::string out = temp("bad.mp4");
+    const auto b = run(std::string("fly --scenario paper-headon --duration 0.5 --video ") + out + " " + bad);
+    INFO(bad << ": " << b.err);
+    CHECK(b.status == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+}

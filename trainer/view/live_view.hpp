@@ -1,0 +1,65 @@
+// The live view (fly --view): an SDL window showing the session as it flies, drawn by ViewRenderer, with the
+// HUD; its keys and pad buttons pause, reset, toggle the assist and the haptics, cycle the views and quit.
+// Its events come through the session's one SDL event pump. No SDL in this header.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "input/sdl_events.hpp"
+#include "recordings/scenario.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/view/hud.hpp"
+#include "trainer/world/world.hpp"
+
+namespace pav::trainer {
+
+struct LiveViewOptions {
+  int width = 960, height = 540;
+  double max_fps = 60.0;                 // wall-clock cap on redraws (the simulation does not wait for it)
+  std::optional<double> screenshot_t_s;  // --screenshot-at T:FILE: the window's frame at simulated time T
+  std::string screenshot_path;
+  std::function<void(bool)> set_haptics;  // the pilot toggled the haptics (the devices mute); may be empty
+};
+
+/// True when a display is there to open a window on (DISPLAY or WAYLAND_DISPLAY, or SDL_VIDEODRIVER set).
+bool displayAvailable();
+
+/// "--screenshot-at T:FILE" -> (T, FILE); throws recordings::ConfigError naming the option and value.
+std::pair<double, std::string> parseScreenshotAt(const std::string& text);
+
+class LiveView final : public SessionComponent {
+ public:
+  /// Opens the window (throws recordings::ConfigError when there is no display, std::runtime_error when SDL
+  /// cannot open one). The scenario, world and pump must outlive the view.
+  LiveView(const recordings::Scenario& scenario, const World& world, input::SdlEventPump& pump,
+           const LiveViewOptions& options);
+  ~LiveView() override;
+
+  void beforeControl(const TickContext& ctx) override;  // pause: waits here, drawing, until resumed
+  void requestControls(const TickContext& ctx, TickRequests& rq) override;
+  void afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
+                    EventSink& events) override;
+  void onEvent(const recordings::Event& e) override;
+  StopRequest stopRequest() override;
+  void onSessionEnd(bool aborted) override;
+
+  /// The lesson's slot on the HUD.
+  void setTask(const HudTask& task);
+  /// The last frame drawn (width * height * 3, top row first), what a screenshot writes.
+  const std::vector<std::uint8_t>& lastFrame() const;
+  int width() const;
+  int height() const;
+  std::int64_t framesDrawn() const;
+  std::uint32_t windowId() const;  // SDL's id of the window (what its window events carry)
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pav::trainer

@@ -1,0 +1,706 @@
+#include "trainer/view/view_renderer.hpp"
+
+#include <GL/gl.h>
+#include <SDL.h>
+#include <SDL_ttf.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "trainer/render/render.hpp"
+#include "trainer/render/scene.hpp"
+#include "vehicle/command.hpp"
+#include "vehicle/vehicle.hpp"
+
+namespace pav::trainer {
+namespace {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+constexpr Rgb kHudGreen{80, 255, 120};
+constexpr Rgb kHudWhite{240, 240, 240};
+constexpr Rgb kHudRed{255, 70, 60};
+constexpr Rgb kHudAmber{255, 190, 40};
+constexpr Rgb kHudCyan{90, 220, 255};
+constexpr double kViewFovDeg = 90.0;
+constexpr double kViewFar_m = 400.0;
+
+// Text is queued while the GL part of the HUD is drawn and set over the read-back image afterwards.
+struct Text {
+  int x = 0, y = 0;
+  std::string s;
+  Rgb rgb = kHudWhite;
+  bool big = false;
+  int align = -1;  // -1 left, 0 centre, +1 right
+};
+
+const char* kFontPaths[] = {
+    "/usr/share/fonts/truetype/dejavu/DejaVuSansMono-Bold.ttf",
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
+    "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf",
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+};
+
+void colour(const Rgb& c, double a = 1.0) {
+  glColor4ub(c[0], c[1], c[2], static_cast<GLubyte>(std::clamp(a, 0.0, 1.0) * 255));
+}
+
+Rgb buildingColour(std::size_t k) {
+  static constexpr Rgb palette[] = {{205, 195, 175}, {185, 190, 200}, {210, 180, 150},
+                                    {170, 180, 170}, {215, 210, 200}, {160, 170, 190}};
+  return palette[(k * 2654435761u >> 7) % std::size(palette)];
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+struct ViewRenderer::Impl {
+  const recordings::Scenario& sc;
+  const World& world;
+  avoidance::PinholeCamera camera;
+  Renderer renderer;
+  bool hud = true;
+  std::vector<Text> texts;
+  TTF_Font* font = nullptr;
+  TTF_Font* font_big = nullptr;
+  bool ttf_started = false;
+  // Rendered strings (the HUD's strings change a few a frame); cleared when it grows large.
+  std::unordered_map<std::string, SDL_Surface*> cache;
+
+  Impl(const recordings::Scenario& s, const World& w, const avoidance::PinholeCamera& cam, RenderOptions o)
+      : sc(s), world(w), camera(cam), renderer(cam, o) {}
+
+  ~Impl() {
+    for (auto& [k, v] : cache) SDL_FreeSurface(v);
+    if (font) TTF_CloseFont(font);
+    if (font_big) TTF_CloseFont(font_big);
+    if (ttf_started) TTF_Quit();
+  }
+
+  void startText() {
+    if (TTF_Init() != 0) return;
+    ttf_started = true;
+    const int small = std::max(10, camera.height_px / 36), big = std::max(14, camera.height_px / 22);
+    for (const char* p : kFontPaths) {
+      font = TTF_OpenFont(p, small);
+      if (!font) continue;
+      font_big = TTF_OpenFont(p, big);
+      break;
+    }
+  }
+
+  SDL_Surface* rendered(const Text& t) {
+    TTF_Font* f = t.big && font_big ? font_big : font;
+    if (!f || t.s.empty()) return nullptr;
+    std::string key = t.s;
+    key += t.big ? '\1' : '\0';
+    key.append(reinterpret_cast<const char*>(t.rgb.data()), 3);
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
+    SDL_Surface* raw = TTF_RenderUTF8_Blended(f, t.s.c_str(), SDL_Color{t.rgb[0], t.rgb[1], t.rgb[2], 255});
+    if (!raw) return nullptr;
+    SDL_Surface* s = SDL_ConvertSurfaceFormat(raw, SDL_PIXELFORMAT_RGBA32, 0);
+    SDL_FreeSurface(raw);
+    if (!s) return nullptr;
+    if (cache.size() > 600) {
+      for (auto& [k, v] : cache) SDL_FreeSurface(v);
+      cache.clear();
+    }
+    cache.emplace(std::move(key), s);
+    return s;
+  }
+
+  // Each string over the image, with a dark outline so it reads on sky and facades alike.
+  void compositeText(std::vector<std::uint8_t>& rgb) {
+    const int W = camera.width_px, H = camera.height_px;
+    for (const Text& t : texts) {
+      SDL_Surface* s = rendered(t);
+      if (!s) continue;
+      int x0 = t.x - (t.align == 0 ? s->w / 2 : t.align > 0 ? s->w : 0);
+      int y0 = t.y - s->h / 2;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (int y = 0; y < s->h; ++y) {
+          const auto* row = static_cast<const std::uint8_t*>(s->pixels) + y * s->pitch;
+          for (int x = 0; x < s->w; ++x) {
+            const int a = row[4 * x + 3];
+            if (a == 0) continue;
+            const auto blend = [&](int px, int py, int r, int g, int b, int alpha) {
+              if (px < 0 || py < 0 || px >= W || py >= H) return;
+              std::uint8_t* d = rgb.data() + 3 * (static_cast<std::size_t>(py) * W + px);
+              d[0] = static_cast<std::uint8_t>((d[0] * (255 - alpha) + r * alpha) / 255);
+              d[1] = static_cast<std::uint8_t>((d[1] * (255 - alpha) + g * alpha) / 255);
+              d[2] = static_cast<std::uint8_t>((d[2] * (255 - alpha) + b * alpha) / 255);
+            };
+            if (pass == 0) {
+              blend(x0 + x + 1, y0 + y + 1, 0, 0, 0, a * 3 / 4);
+            } else {
+              blend(x0 + x, y0 + y, row[4 * x], row[4 * x + 1], row[4 * x + 2], a);
+            }
+          }
+        }
+      }
+    }
+  }
+
+  void text(int x, int y, std::string s, const Rgb& c = kHudWhite, bool big = false, int align = -1) {
+    texts.push_back({x, y, std::move(s), c, big, align});
+  }
+
+  // ---- the scene
+  // -------------------------------------------------------------------------------------------
+
+  RenderScene scene(double t, const Eigen::Vector3d& eye_W) const {
+    RenderScene s = sceneAt(sc, world, t, eye_W, kViewFar_m);
+    // sceneAt keeps the world's order; the box's label names its object (labels are object index + 1, see
+    // World::objects): colour by what it is.
+    for (auto& b : s.boxes) {
+      const std::size_t k = b.label >= 1 ? static_cast<std::size_t>(b.label - 1) : 0;
+      const bool traffic = k >= world.traffic.first && k < world.traffic.first + world.traffic.count;
+      if (traffic) {
+        b.rgb = {255, 140, 30};
+        b.textured = false;
+      } else if (b.facade) {
+        b.rgb = buildingColour(k);
+      } else {
+        b.rgb = {220, 80, 70};  // the scenario's obstacles
+      }
+    }
+    s.sky_rgb = {135, 185, 235};
+    s.ground_rgb = {185, 190, 170};
+    return s;
+  }
+
+  // ---- in the world: the airspace and the vehicle
+  // ----------------------------------------------------------
+
+  void drawAirspace(const HudState& st) const {
+    const auto& a = sc.airspace;
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glLineWidth(2.0f);
+    for (const auto& w : a.airways) {
+      for (std::size_t i = 0; i + 1 < w.polyline_W.size(); ++i) {
+        const Eigen::Vector2d p0 = w.polyline_W[i], p1 = w.polyline_W[i + 1];
+        const Eigen::Vector2d d = (p1 - p0).normalized();
+        const Eigen::Vector2d n(-d.y(), d.x());
+        colour(kHudCyan, 0.55);
+        glBegin(GL_LINES);
+        for (double side : {-1.0, 1.0}) {
+          for (double z : {w.floor_m, w.ceiling_m}) {
+            const Eigen::Vector2d q0 = p0 + side * w.half_width_m * n, q1 = p1 + side * w.half_width_m * n;
+            glVertex3d(q0.x(), q0.y(), z);
+            glVertex3d(q1.x(), q1.y(), z);
+          }
+        }
+        glEnd();
+        // The corridor's floor as a faint band.
+        colour(kHudCyan, 0.12);
+        glBegin(GL_QUADS);
+        const Eigen::Vector2d a0 = p0 - w.half_width_m * n, a1 = p1 - w.half_width_m * n;
+        const Eigen::Vector2d b0 = p0 + w.half_width_m * n, b1 = p1 + w.half_width_m * n;
+        glVertex3d(a0.x(), a0.y(), w.floor_m);
+        glVertex3d(a1.x(), a1.y(), w.floor_m);
+        glVertex3d(b1.x(), b1.y(), w.floor_m);
+        glVertex3d(b0.x(), b0.y(), w.floor_m);
+        glEnd();
+      }
+    }
+    for (const auto& g : a.gates) {
+      const double h = g.heading_deg * M_PI / 180.0;
+      const Eigen::Vector3d across(std::cos(h), -std::sin(h), 0.0);  // normal (sin h, cos h) turned right
+      const Eigen::Vector3d c = g.center_W;
+      const double hw = 0.5 * g.size_m.x(), hh = 0.5 * g.size_m.y();
+      const bool next = g.order == st.next_gate, passed = g.order < st.next_gate;
+      glLineWidth(next ? 5.0f : 2.5f);
+      colour(next ? kHudGreen : passed ? Rgb{150, 150, 150} : kHudAmber, next ? 1.0 : 0.8);
+      glBegin(GL_LINE_LOOP);
+      for (const auto& [u, v] : std::array<std::array<double, 2>, 4>{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}}) {
+        const Eigen::Vector3d p = c + u * hw * across + Eigen::Vector3d(0, 0, v * hh);
+        glVertex3d(p.x(), p.y(), p.z());
+      }
+      glEnd();
+    }
+    glLineWidth(2.0f);
+    for (const auto& f : a.geofences) {
+      const double t = st.frame.t_s;
+      if (t < f.active_from_s || t >= f.active_until_s) continue;
+      const double top = std::min(f.ceiling_m, 150.0);
+      colour(kHudRed, 0.8);
+      glBegin(GL_LINES);
+      for (std::size_t i = 0; i < f.polygon_W.size(); ++i) {
+        const auto& p = f.polygon_W[i];
+        const auto& q = f.polygon_W[(i + 1) % f.polygon_W.size()];
+        glVertex3d(p.x(), p.y(), f.floor_m);
+        glVertex3d(p.x(), p.y(), top);
+        for (double z : {f.floor_m + 0.05, top}) {
+          glVertex3d(p.x(), p.y(), z);
+          glVertex3d(q.x(), q.y(), z);
+        }
+      }
+      glEnd();
+    }
+    glDisable(GL_BLEND);
+    glLineWidth(1.0f);
+  }
+
+  static void box(const Eigen::Vector3d& c, const Eigen::Vector3d& h, const Rgb& rgb) {
+    const double shade[3] = {0.8, 0.7, 1.0};
+    glBegin(GL_QUADS);
+    for (int axis = 0; axis < 3; ++axis) {
+      const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+      for (int side = -1; side <= 1; side += 2) {
+        glColor4ub(static_cast<GLubyte>(rgb[0] * shade[axis]), static_cast<GLubyte>(rgb[1] * shade[axis]),
+                   static_cast<GLubyte>(rgb[2] * shade[axis]), 255);
+        const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1.0 * side, -1.0 * side, 1.0 * side, 1.0 * side};
+        for (int k = 0; k < 4; ++k) {
+          Eigen::Vector3d p = c;
+          p[axis] += side * h[axis];
+          p[ua] += us[k] * h[ua];
+          p[va] += vs[k] * h[va];
+          glVertex3d(p.x(), p.y(), p.z());
+        }
+      }
+    }
+    glEnd();
+  }
+
+  // A quad-X: body, two arms, four rotors, the front arms red (FLU body frame).
+  void drawVehicle(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = q_WB.normalized().toRotationMatrix();
+    X.translation() = p_WB;
+    glMatrixMode(GL_MODELVIEW);
+    glPushMatrix();
+    glMultMatrixd(X.matrix().data());
+    glDisable(GL_CULL_FACE);
+    const double r = sc.vehicle.arm_radius_m;
+    box({0, 0, 0}, {0.28 * r, 0.22 * r, 0.12 * r}, {40, 40, 48});
+    for (int i = 0; i < 4; ++i) {
+      const double a = M_PI / 4 + i * M_PI / 2;
+      const Eigen::Vector3d tip(std::cos(a) * r, std::sin(a) * r, 0.0);
+      const bool front = tip.x() > 0;
+      box(0.5 * tip, {std::abs(0.5 * tip.x()) + 0.04 * r, std::abs(0.5 * tip.y()) + 0.04 * r, 0.04 * r},
+          front ? Rgb{220, 40, 40} : Rgb{60, 60, 70});
+      // The rotor: a flat disc.
+      glColor4ub(front ? 255 : 200, front ? 120 : 200, front ? 120 : 210, 255);
+      glBegin(GL_TRIANGLE_FAN);
+      glVertex3d(tip.x(), tip.y(), 0.08 * r);
+      for (int k = 0; k <= 16; ++k) {
+        const double b = 2 * M_PI * k / 16;
+        glVertex3d(tip.x() + 0.45 * r * std::cos(b), tip.y() + 0.45 * r * std::sin(b), 0.08 * r);
+      }
+      glEnd();
+    }
+    glPopMatrix();
+  }
+
+  // ---- the HUD, in pixels (x right, y down)
+  // ----------------------------------------------------------------
+
+  void rect(double x0, double y0, double x1, double y1, const Rgb& c, double a) const {
+    colour(c, a);
+    glBegin(GL_QUADS);
+    glVertex2d(x0, y0);
+    glVertex2d(x1, y0);
+    glVertex2d(x1, y1);
+    glVertex2d(x0, y1);
+    glEnd();
+  }
+  void frameRect(double x0, double y0, double x1, double y1, const Rgb& c, double a) const {
+    colour(c, a);
+    glBegin(GL_LINE_LOOP);
+    glVertex2d(x0, y0);
+    glVertex2d(x1, y0);
+    glVertex2d(x1, y1);
+    glVertex2d(x0, y1);
+    glEnd();
+  }
+  void line(double x0, double y0, double x1, double y1) const {
+    glBegin(GL_LINES);
+    glVertex2d(x0, y0);
+    glVertex2d(x1, y1);
+    glEnd();
+  }
+  void dot(double x, double y, double r, const Rgb& c) const {
+    colour(c);
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex2d(x, y);
+    for (int k = 0; k <= 12; ++k)
+      glVertex2d(x + r * std::cos(2 * M_PI * k / 12), y + r * std::sin(2 * M_PI * k / 12));
+    glEnd();
+  }
+
+  void drawHud(const HudState& st) {
+    const auto& f = st.frame;
+    const double W = camera.width_px, H = camera.height_px, u = H / 540.0;  // u: one HUD unit
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, W, H, 0, -1, 1);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glLineWidth(static_cast<GLfloat>(std::max(1.0, 1.5 * u)));
+
+    const Eigen::Vector3d rpy = f.rpy_rad;
+    const double speed = f.v_WB_W.norm(), alt = f.p_WB.z();
+    double hdg = 90.0 - rpy.z() * 180.0 / M_PI;  // compass: 0 north (+y), 90 east (+x)
+    hdg = std::fmod(std::fmod(hdg, 360.0) + 360.0, 360.0);
+    const double cx = W / 2, cy = H / 2;
+
+    // Artificial horizon: the horizon line and a pitch ladder, rolled with the vehicle (FlightGear style).
+    {
+      const double px_per_rad = camera.fx();  // the horizon where the view would put it (chase: about)
+      const double roll = rpy.x(), pitch = rpy.y();
+      colour(kHudGreen, 0.9);
+      glPushMatrix();
+      glTranslated(cx, cy, 0);
+      glRotated(roll * 180.0 / M_PI, 0, 0, 1);
+      const double off = -pitch * px_per_rad * 0.5;  // +pitch is nose down: the horizon rises
+      line(-160 * u, off, -40 * u, off);
+      line(40 * u, off, 160 * u, off);
+      for (int deg = -30; deg <= 30; deg += 10) {
+        if (deg == 0) continue;
+        const double y = off - deg * M_PI / 180.0 * px_per_rad * 0.5;
+        if (std::abs(y) > 0.35 * H) continue;
+        line(-60 * u, y, -25 * u, y);
+        line(25 * u, y, 60 * u, y);
+      }
+      glPopMatrix();
+      // The aircraft symbol, fixed.
+      colour(kHudAmber);
+      line(cx - 30 * u, cy, cx - 10 * u, cy);
+      line(cx + 10 * u, cy, cx + 30 * u, cy);
+      line(cx - 10 * u, cy, cx, cy + 8 * u);
+      line(cx, cy + 8 * u, cx + 10 * u, cy);
+    }
+
+    // Heading tape, top centre.
+    {
+      const double y = 22 * u, half = 180 * u, px_per_deg = half / 45.0;
+      rect(cx - half, y - 14 * u, cx + half, y + 18 * u, {0, 0, 0}, 0.35);
+      colour(kHudGreen);
+      for (int d = -50; d <= 50; ++d) {
+        const double deg = std::floor(hdg) + d;
+        const double x = cx + (deg - hdg) * px_per_deg;
+        if (x < cx - half || x > cx + half) continue;
+        const int id = (static_cast<int>(deg) % 360 + 360) % 360;
+        if (id % 10 == 0) {
+          line(x, y + 8 * u, x, y + 18 * u);
+          if (id % 30 == 0) {
+            static const char* names[] = {"N", "030", "060", "E", "120", "150",
+                                          "S", "210", "240", "W", "300", "330"};
+            text(static_cast<int>(x), static_cast<int>(y), names[id / 30], kHudGreen, false, 0);
+          }
+        } else if (id % 5 == 0) {
+          line(x, y + 13 * u, x, y + 18 * u);
+        }
+      }
+      colour(kHudAmber);
+      line(cx, y + 18 * u, cx, y + 26 * u);
+      text(static_cast<int>(cx), static_cast<int>(y + 38 * u), fmt("HDG %03.0f", std::round(hdg)), kHudAmber,
+           false, 0);
+    }
+
+    // Speed (left) and altitude (right) boxes, Betaflight-like.
+    {
+      rect(12 * u, cy - 20 * u, 130 * u, cy + 20 * u, {0, 0, 0}, 0.45);
+      frameRect(12 * u, cy - 20 * u, 130 * u, cy + 20 * u, kHudGreen, 0.9);
+      text(static_cast<int>(20 * u), static_cast<int>(cy), fmt("%5.1f m/s", speed), kHudGreen, true);
+      rect(W - 130 * u, cy - 20 * u, W - 12 * u, cy + 20 * u, {0, 0, 0}, 0.45);
+      frameRect(W - 130 * u, cy - 20 * u, W - 12 * u, cy + 20 * u, kHudGreen, 0.9);
+      text(static_cast<int>(W - 20 * u), static_cast<int>(cy), fmt("%5.1f m", alt), kHudGreen, true, 1);
+      text(static_cast<int>(20 * u), static_cast<int>(cy - 32 * u), "SPD", kHudGreen);
+      text(static_cast<int>(W - 20 * u), static_cast<int>(cy - 32 * u), "ALT", kHudGreen, false, 1);
+      text(static_cast<int>(W - 20 * u), static_cast<int>(cy + 34 * u), fmt("VS %+.1f", f.v_WB_W.z()),
+           kHudGreen, false, 1);
+      if (f.clearance_m) {
+        text(static_cast<int>(20 * u), static_cast<int>(cy + 34 * u), fmt("CLR %.1f m", *f.clearance_m),
+             *f.clearance_m < 2.0 ? kHudRed : kHudGreen);
+      }
+    }
+
+    // Pilot stick vs assisted command, side by side (bottom left): a box each with the roll/pitch dot and a
+    // thrust bar; the assist's share is the difference.
+    {
+      const auto& lim = sc.vehicle.limits;
+      const double s = 70 * u, gap = 16 * u, x0 = 14 * u, y1 = H - 14 * u, y0 = y1 - s;
+      const auto panel = [&](double x, const vehicle::Command& c, const char* label, const Rgb& rgb) {
+        rect(x, y0, x + s, y1, {0, 0, 0}, 0.45);
+        frameRect(x, y0, x + s, y1, rgb, 0.9);
+        colour(rgb, 0.4);
+        line(x + s / 2, y0, x + s / 2, y1);
+        line(x, y0 + s / 2, x + s, y0 + s / 2);
+        const double rx = std::clamp(c.roll_rad / lim.max_tilt_rad, -1.0, 1.0);
+        const double py = std::clamp(c.pitch_rad / lim.max_tilt_rad, -1.0, 1.0);
+        dot(x + s / 2 + rx * s / 2, y0 + s / 2 - py * s / 2, 4 * u, rgb);
+        const double th = std::clamp(c.thrust_n / lim.max_thrust_n, 0.0, 1.0);
+        rect(x + s + 4 * u, y1 - th * s, x + s + 12 * u, y1, rgb, 0.9);
+        frameRect(x + s + 4 * u, y0, x + s + 12 * u, y1, rgb, 0.6);
+        text(static_cast<int>(x), static_cast<int>(y0 - 10 * u), label, rgb);
+      };
+      panel(x0, f.pilot, "PILOT", kHudWhite);
+      panel(x0 + s + 12 * u + gap, f.total, st.assist_on ? "ASSISTED" : "ASSIST OFF",
+            st.assist_on ? kHudCyan : Rgb{150, 150, 150});
+    }
+
+    // The assist force: an arrow from the aircraft symbol, body x up the screen, body y to the left, its
+    // length |F| / F_max; hidden while the converter's output is zero (below its dead-band, or no force).
+    {
+      const auto& a = f.avoidance;
+      const bool acting = a.roll_rad != 0.0 || a.pitch_rad != 0.0 || a.thrust_n != 0.0;
+      const Eigen::Vector3d F = f.F_capped_B;
+      const double fmax = sc.converter.f_max.maxCoeff();
+      if (acting && st.assist_on && F.norm() > 0 && fmax > 0) {
+        const double len = std::min(1.0, F.norm() / fmax) * 120 * u;
+        Eigen::Vector2d d(-F.y(), -F.x());  // screen: x right = -y_B, y down = -x_B
+        if (d.norm() < 1e-9) d = Eigen::Vector2d(0, F.z() > 0 ? -1 : 1);  // straight up/down: vertical
+        d.normalize();
+        const Eigen::Vector2d tip = Eigen::Vector2d(cx, cy) + len * d, nrm(-d.y(), d.x());
+        colour(kHudRed);
+        glLineWidth(static_cast<GLfloat>(4 * u));
+        line(cx, cy, tip.x(), tip.y());
+        glBegin(GL_TRIANGLES);
+        const Eigen::Vector2d b = tip - 14 * u * d;
+        glVertex2d(tip.x() + 6 * u * d.x(), tip.y() + 6 * u * d.y());
+        glVertex2d(b.x() + 9 * u * nrm.x(), b.y() + 9 * u * nrm.y());
+        glVertex2d(b.x() - 9 * u * nrm.x(), b.y() - 9 * u * nrm.y());
+        glEnd();
+        glLineWidth(static_cast<GLfloat>(std::max(1.0, 1.5 * u)));
+        text(static_cast<int>(tip.x() + 12 * u), static_cast<int>(tip.y()), fmt("F %.1f N", F.norm()),
+             kHudRed);
+      }
+    }
+
+    // The radar (bottom right): the SOI and the points in it, traffic, the next gate; body x up.
+    {
+      const double R = 80 * u, rx = W - R - 16 * u, ry = H - R - 16 * u;
+      const double range_m = std::max(3.0 * sc.field.r_soi_m, 60.0);
+      dot(rx, ry, R, {0, 0, 0});
+      colour(kHudGreen, 0.8);
+      glBegin(GL_LINE_LOOP);
+      for (int k = 0; k < 48; ++k)
+        glVertex2d(rx + R * std::cos(2 * M_PI * k / 48), ry + R * std::sin(2 * M_PI * k / 48));
+      glEnd();
+      const double soi = R * sc.field.r_soi_m / range_m;
+      colour(kHudCyan, 0.9);
+      glBegin(GL_LINE_LOOP);
+      for (int k = 0; k < 36; ++k)
+        glVertex2d(rx + soi * std::cos(2 * M_PI * k / 36), ry + soi * std::sin(2 * M_PI * k / 36));
+      glEnd();
+      const double yaw = rpy.z();
+      const auto toRadar = [&](const Eigen::Vector3d& d_W) {  // world offset -> heading-up radar pixels
+        const double fwd = std::cos(yaw) * d_W.x() + std::sin(yaw) * d_W.y();
+        const double left = -std::sin(yaw) * d_W.x() + std::cos(yaw) * d_W.y();
+        return Eigen::Vector2d(rx - left / range_m * R, ry - fwd / range_m * R);
+      };
+      glPointSize(static_cast<GLfloat>(std::max(2.0, 2.5 * u)));
+      colour(kHudRed);
+      glBegin(GL_POINTS);
+      const Eigen::Matrix3d R_WB = f.rpy_rad.allFinite()
+                                       ? (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                                          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                                             .toRotationMatrix()
+                                       : Eigen::Matrix3d::Identity();
+      for (const auto& p : st.soi_B) {
+        const Eigen::Vector2d q = toRadar(R_WB * p);
+        glVertex2d(q.x(), q.y());
+      }
+      glEnd();
+      int traffic_near = 0;
+      for (std::size_t k = world.traffic.first; k < world.traffic.first + world.traffic.count; ++k) {
+        const Eigen::Vector3d d = poseAt(world, k, f.t_s).p_W - f.p_WB;
+        if (d.head<2>().norm() > range_m) continue;
+        ++traffic_near;
+        const Eigen::Vector2d q = toRadar(d);
+        colour({255, 140, 30});
+        glBegin(GL_TRIANGLES);
+        glVertex2d(q.x(), q.y() - 6 * u);
+        glVertex2d(q.x() - 5 * u, q.y() + 4 * u);
+        glVertex2d(q.x() + 5 * u, q.y() + 4 * u);
+        glEnd();
+      }
+      for (const auto& g : sc.airspace.gates) {
+        if (g.order != st.next_gate) continue;
+        const Eigen::Vector3d d = g.center_W - f.p_WB;
+        Eigen::Vector2d q = toRadar(d);
+        const Eigen::Vector2d c(rx, ry);
+        if ((q - c).norm() > R) q = c + (q - c).normalized() * R;
+        dot(q.x(), q.y(), 5 * u, kHudGreen);
+        text(static_cast<int>(rx - R), static_cast<int>(ry - R - 26 * u),
+             "GATE " + std::to_string(g.order) + "/" + std::to_string(sc.airspace.gates.size()) +
+                 fmt("  %.0f m", d.norm()),
+             kHudGreen);
+      }
+      // the vehicle at the centre
+      colour(kHudWhite);
+      glBegin(GL_TRIANGLES);
+      glVertex2d(rx, ry - 7 * u);
+      glVertex2d(rx - 5 * u, ry + 5 * u);
+      glVertex2d(rx + 5 * u, ry + 5 * u);
+      glEnd();
+      text(static_cast<int>(rx - R), static_cast<int>(ry - R - 10 * u),
+           "SOI " + std::to_string(f.n_in_soi) + " pts" +
+               (traffic_near ? "  TFC " + std::to_string(traffic_near) : ""),
+           kHudCyan);
+    }
+
+    // Top-left: time, view, assist and haptics; top-right: the lesson's task and timer.
+    {
+      const int x = static_cast<int>(14 * u);
+      text(x, static_cast<int>(16 * u), fmt("T %.1f s", f.t_s), kHudWhite);
+      text(x, static_cast<int>(34 * u), std::string("VIEW ") + viewName(st.mode), kHudWhite);
+      text(x, static_cast<int>(52 * u), st.assist_on ? "ASSIST ON" : "ASSIST OFF",
+           st.assist_on ? kHudCyan : kHudAmber);
+      if (st.haptics_available)
+        text(x, static_cast<int>(70 * u), st.haptics_on ? "HAPTICS ON" : "HAPTICS OFF", kHudWhite);
+      if (st.task.text)
+        text(static_cast<int>(W - 14 * u), static_cast<int>(16 * u), *st.task.text, kHudWhite, false, 1);
+      if (st.task.time_s) {
+        const double t = std::max(0.0, *st.task.time_s);
+        char b[32];
+        std::snprintf(b, sizeof b, "%d:%04.1f", static_cast<int>(t / 60), std::fmod(t, 60.0));
+        text(static_cast<int>(W - 14 * u), static_cast<int>(34 * u), b, kHudWhite, false, 1);
+      }
+    }
+
+    // Warnings, stacked under the heading tape.
+    {
+      std::vector<std::pair<std::string, Rgb>> w;
+      if (st.paused) w.push_back({"PAUSED", kHudWhite});
+      if (f.t_s < st.collision_until_s || f.in_contact) w.push_back({"COLLISION", kHudRed});
+      if (st.in_geofence) w.push_back({"GEOFENCE", kHudRed});
+      if (st.in_los) w.push_back({"LOSS OF SEPARATION", kHudRed});
+      if (st.sensor_stale || !f.sensor_valid) w.push_back({"SENSOR STALE", kHudAmber});
+      if (st.pad_unplugged) w.push_back({"PAD UNPLUGGED - HOLDING HOVER", kHudAmber});
+      if (!st.notice.empty() && f.t_s < st.notice_until_s) w.push_back({st.notice, kHudWhite});
+      double y = 80 * u;
+      for (const auto& [s, c] : w) {
+        text(static_cast<int>(cx), static_cast<int>(y), s, c, true, 0);
+        y += 28 * u;
+      }
+    }
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+  }
+};
+
+ViewRenderer::ViewRenderer(const recordings::Scenario& sc, const World& world, int width, int height,
+                           bool hud) {
+  if (width < 64 || height < 64 || width > 4096 || height > 4096) {
+    throw std::invalid_argument("view size " + std::to_string(width) + "x" + std::to_string(height) +
+                                ": must be in [64, 4096] pixels each");
+  }
+  avoidance::PinholeCamera cam;
+  cam.width_px = width;
+  cam.height_px = height;
+  cam.fov_h_deg = kViewFovDeg;
+  RenderOptions o = renderOptions(sc);
+  o.near_m = 0.05;
+  o.far_m = kViewFar_m;
+  impl_ = std::make_unique<Impl>(sc, world, cam, o);
+  impl_->hud = hud;
+  impl_->startText();
+}
+
+ViewRenderer::~ViewRenderer() = default;
+
+int ViewRenderer::width() const {
+  return impl_->camera.width_px;
+}
+int ViewRenderer::height() const {
+  return impl_->camera.height_px;
+}
+void ViewRenderer::setHud(bool on) {
+  impl_->hud = on;
+}
+bool ViewRenderer::hasText() const {
+  return impl_->font != nullptr;
+}
+
+namespace {
+// The optical frame looking from eye toward target (x right, y down, z forward); up is world +z.
+Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY().cross(z);
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = y;
+  X.linear().col(2) = z;
+  X.translation() = eye;
+  return X;
+}
+}  // namespace
+
+Eigen::Isometry3d ViewRenderer::cameraPose(ViewMode mode, const Eigen::Vector3d& p,
+                                           const Eigen::Quaterniond& q) const {
+  const Eigen::Vector3d rpy = vehicle::eulerRpy(q);
+  const Eigen::Vector3d h(std::cos(rpy.z()), std::sin(rpy.z()), 0.0);
+  const double r = impl_->sc.vehicle.arm_radius_m;
+  switch (mode) {
+    case ViewMode::kChase: {
+      // AirSim's "fly with me": behind and above, heading-locked, level.
+      const double back = std::max(2.5, 14.0 * r), up = std::max(0.9, 5.0 * r);
+      return lookAt(p - back * h + Eigen::Vector3d(0, 0, up), p + 6.0 * h);
+    }
+    case ViewMode::kFirstPerson: {
+      Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+      X_WB.linear() = q.normalized().toRotationMatrix();
+      X_WB.translation() = p;
+      return X_WB * impl_->sc.sensor.rig.X_BL();
+    }
+    case ViewMode::kTopDown: {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      const Eigen::Vector3d y = -h, z(0, 0, -1);
+      X.linear().col(0) = y.cross(z);
+      X.linear().col(1) = y;
+      X.linear().col(2) = z;
+      X.translation() = p + Eigen::Vector3d(0, 0, 40.0);
+      return X;
+    }
+  }
+  return Eigen::Isometry3d::Identity();
+}
+
+std::optional<Eigen::Vector2d> ViewRenderer::project(const Eigen::Isometry3d& X_WC,
+                                                     const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d c = X_WC.inverse() * p_W;
+  if (c.z() <= 1e-6) return std::nullopt;
+  const auto& cam = impl_->camera;
+  return Eigen::Vector2d(cam.cx() + cam.fx() * c.x() / c.z(), cam.cy() + cam.fx() * c.y() / c.z());
+}
+
+void ViewRenderer::render(const HudState& st, std::vector<std::uint8_t>& rgb) {
+  auto& m = *impl_;
+  const auto& f = st.frame;
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(f.rpy_rad.z(), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(f.rpy_rad.y(), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(f.rpy_rad.x(), Eigen::Vector3d::UnitX());
+  const Eigen::Isometry3d X_WC = cameraPose(st.mode, f.p_WB, q);
+  const RenderScene scene = m.scene(f.t_s, X_WC.translation());
+  m.texts.clear();
+  m.renderer.renderColour(scene, X_WC, rgb, [&] {
+    m.drawAirspace(st);
+    if (st.mode != ViewMode::kFirstPerson && st.draw_vehicle) m.drawVehicle(f.p_WB, q);
+    if (m.hud) m.drawHud(st);
+  });
+  if (m.hud) m.compositeText(rgb);
+}
+
+}  // namespace pav::trainer
