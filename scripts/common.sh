@@ -13,6 +13,7 @@ PACKAGES=(
   libosmesa6-dev libopencv-dev libpcl-dev
   libsqlite3-dev sqlite3 parallel slurm-wlm munge
   chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
+  libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
 )
 
 install_missing() {

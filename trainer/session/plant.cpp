@@ -30,6 +30,12 @@ OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
   }
 }
 
+void OdePlant::reset(const vehicle::VehicleState& state) {
+  sim_.reset(state);
+  contact_ids_.clear();
+  contacts_.clear();
+}
+
 void OdePlant::step(const vehicle::Command& total, double t_s) {
   // Moving obstacles where their script puts them now, moving on over the step: the scenario's own
   // obstacles always, a traffic PAV only while the index puts it within reach (the others are parked: not
