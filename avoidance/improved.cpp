@@ -61,6 +61,8 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
   const double f_max = std::min(converter_.f_max.x(), converter_.f_max.y());
   const double gain = kGravity * converter_.u_max.x() / converter_.f_max.x();  // m/s^2 per force unit
   spring_ = f_max / (params_.standoff_m - hull_m_);
+  ramp_mps_ =
+      params_.ramp.on && field_.mode == FieldMode::kDynamic ? field_.a_max_mps2 * params_.ramp_s : 0.0;
   damper_ = 2.0 * params_.damping_ratio * std::sqrt(gain * spring_) / gain;
   memory_.reserve(params_.memory_capacity);
   std::size_t slots = 1;
@@ -71,7 +73,8 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
 }
 
 bool ImprovedAssist::inFov(const Eigen::Vector3d& p) const {
-  // Eq 4 as the sensor's frustum, as field.cpp tests it.
+  // Eq 4 as the sensor's frustum, as field.cpp tests it; omni: every direction (the SOI bounds the range).
+  if (params_.omni.on) return true;
   return cos_h_ * std::abs(p.y()) <= sin_h_ * p.x() && cos_v_ * std::abs(p.z()) <= sin_v_ * p.x();
 }
 
@@ -88,13 +91,27 @@ std::size_t ImprovedAssist::slotOf(std::uint64_t key) const {
   return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
 }
 
-void ImprovedAssist::remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s) {
+void ImprovedAssist::remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s,
+                              std::size_t i) {
   const std::uint64_t key = keyOf(p_W);
+  // The sensor's point i usually falls in the cell it fell in last tick (a static surface, the same
+  // sample): that cell, if it still holds this key (keys are unique in the map), is the one the hash finds.
+  if (i < last_cell_.size()) {
+    const std::int32_t k = last_cell_[i];
+    if (k >= 0 && static_cast<std::size_t>(k) < memory_.size()) {
+      Cell& c = memory_[static_cast<std::size_t>(k)];
+      if (c.key == key) {
+        c.p_W = p_W, c.v_W = v_W, c.t_seen = t_s, c.seen_tick = tick_count_;
+        return;
+      }
+    }
+  }
   std::size_t slot = slotOf(key);
   while (index_[slot] >= 0) {
     Cell& c = memory_[static_cast<std::size_t>(index_[slot])];
     if (c.key == key) {
-      c.p_W = p_W, c.v_W = v_W, c.t_seen = t_s, c.seen_now = true;
+      c.p_W = p_W, c.v_W = v_W, c.t_seen = t_s, c.seen_tick = tick_count_;
+      if (i < last_cell_.size()) last_cell_[i] = index_[slot];
       return;
     }
     slot = (slot + 1) & mask_;
@@ -104,7 +121,8 @@ void ImprovedAssist::remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d&
     return;
   }
   index_[slot] = static_cast<std::int32_t>(memory_.size());
-  memory_.push_back({p_W, v_W, t_s, key, true});
+  if (i < last_cell_.size()) last_cell_[i] = index_[slot];
+  memory_.push_back({p_W, v_W, t_s, key, tick_count_});
 }
 
 void ImprovedAssist::reindex() {
@@ -139,13 +157,33 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
     const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
     R_FB = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
   }
-  for (auto& c : memory_) c.seen_now = false;
+  ++tick_count_;  // a cell seen this tick carries it (no sweep to clear a flag)
+  if (params_.memory.on && valid && last_cell_.size() < points_B.size())
+    last_cell_.resize(points_B.size(), -1);  // grows with the cloud only (then the tick allocates no more)
 
   const bool per_point_v = velocities_B.size() == points_B.size() && !velocities_B.empty();
   Eigen::Vector3d dyn_sum = Eigen::Vector3d::Zero(), spring_sum = Eigen::Vector3d::Zero();
   std::size_t n_spring = 0;
   const double d_s = params_.standoff_m;
+  // A point certainly outside U (beyond the SOI even at the braking distance of its whole relative speed)
+  // and beyond the stand-off needs only its range and, if it is the nearest, its v_vo: both as
+  // pointField computes them, so the result is the same without evaluating eqs 1-12.
+  const bool dynamic = field_.mode == FieldMode::kDynamic;
+  const double half_inv_a = 0.5 / field_.a_max_mps2,
+               soi_margin = field_.r_soi_m + 1e-9 * (1.0 + field_.r_soi_m);
   const auto use = [&](const Eigen::Vector3d& p_B, const Eigen::Vector3d& v_WP_B) {
+    const Eigen::Vector3d v_rel = v_WB_B - v_WP_B;
+    const double r = p_B.norm();
+    if (r > d_s && r > 1e-3 && v_rel.allFinite() &&
+        r - (dynamic ? v_rel.squaredNorm() * half_inv_a : 0.0) > soi_margin) {
+      if (r < tick_.nearest_m) {
+        const Eigen::Vector3d n = p_B / r;
+        tick_.nearest_m = r;
+        tick_.nearest_dir_B = n;
+        tick_.approach_mps = dynamic ? v_rel.dot(n) : 0.0;
+      }
+      return;
+    }
     const PointField pf = pointField(field_all_, p_B, v_WB_B, v_WP_B);
     if (!pf.finite_input) {
       ++out.n_nonfinite;
@@ -162,7 +200,12 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
       if (pf.v_vo_mps > 0.0) ++tick_.n_approaching;
       // With no dilution the average is over the approaching points, so only theirs is summed (a static
       // field's receding points push too, and would be divided by a count that leaves them out).
-      if (!params_.no_dilution.on || pf.v_vo_mps > 0.0) dyn_sum += pf.force_B;
+      if (!params_.no_dilution.on || pf.v_vo_mps > 0.0) {
+        // The ramp: eq 11 steps from 0 to mu / gap^2 as v_vo crosses 0; scaled by v_vo / v_ramp below v_ramp.
+        const double s =
+            ramp_mps_ > 0.0 && pf.v_vo_mps < ramp_mps_ ? std::max(pf.v_vo_mps, 0.0) / ramp_mps_ : 1.0;
+        dyn_sum += s * pf.force_B;
+      }
     }
     if (params_.standoff.on && pf.r_m < d_s) {
       // Push only: a receding point's damping may cancel the spring, never pull the vehicle in.
@@ -185,7 +228,7 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
       const Eigen::Vector3d v_WP_B =
           per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
       use(p_B, v_WP_B);
-      if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + R_WB * p_B, R_WB * v_WP_B, t_s);
+      if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + R_WB * p_B, R_WB * v_WP_B, t_s, i);
     }
   }
   if (params_.memory.on) {
@@ -194,15 +237,16 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
     const double keep_m = field_.r_soi_m + 2.0 * field_.r_soi_m;  // beyond the SOI at the braking limit
     std::size_t kept = 0;
     for (std::size_t i = 0; i < memory_.size(); ++i) {
-      Cell c = memory_[i];
-      if (!c.seen_now) {
+      const Cell& c = memory_[i];
+      if (c.seen_tick != tick_count_) {
         const double age = t_s - c.t_seen;
         const Eigen::Vector3d p_B = R_BW * (c.p_W + age * c.v_W - p_WB);
         if (age > params_.memory_s || p_B.norm() > keep_m || (valid && inFov(R_FB * p_B))) continue;
         use(p_B, R_BW * c.v_W);
         ++tick_.n_memory;
       }
-      memory_[kept++] = c;
+      if (kept != i) memory_[kept] = c;
+      ++kept;
     }
     if (kept != memory_.size()) {
       memory_.resize(kept);

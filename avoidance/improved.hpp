@@ -16,6 +16,13 @@
 //   authority  near a surface the assist wins: the part of the pilot's command that pushes toward the nearest
 //              point is removed, fully at the stand-off, fading to none at the stand-off plus the braking
 //              distance; far from surfaces the paper's plain sum
+//   omni       the field sees every point within the SOI in every direction (a 360 deg proximity sensor), not
+//              only the camera's frustum: a mover on a collision course from outside the FOV (a constant
+//              bearing beyond its half-angle) is never in the frustum until it is too late
+//   ramp       eq 11's step at v_vo = 0 becomes a ramp: a point's force grows linearly with its approach
+//   speed
+//              up to a_max * ramp_s, then is the paper's; with no_dilution the step is no longer scaled down
+//              by the approaching share and makes a relay in front of a face, its sign following the drift
 // Pure Eigen and std, no I/O, no clock. State: the memory (preallocated; the tick does not allocate).
 #pragma once
 
@@ -68,6 +75,12 @@ struct ImprovedParams {
   // tilt loop needs 0.27 s to reach 90 % of a step (docs/vehicle.md): a force that turns faster only shakes
   // the vehicle (ping-pong) without moving it anywhere else.
   double slew_s = 0.27;
+  Switch omni;
+  Switch ramp;
+  // The approach speed at which a point's force reaches the paper's: the speed a_max sheds in this time [s].
+  // The tilt loop needs 0.27 s to respond (docs/vehicle.md): a force that switches fully within a smaller
+  // change of speed than the vehicle can make in that time is a relay (it flips before the vehicle answers).
+  double ramp_s = 0.27;
 };
 
 namespace detail {
@@ -88,6 +101,9 @@ void visitImprovedParams(P& p, V& v) {
   v(ParamInfo{"deflect", "", kAnyNumber, "true or false"}, p.deflect);
   v(ParamInfo{"slew", "", kAnyNumber, "true or false"}, p.slew);
   v(ParamInfo{"slew_s", "s", Range{0.0, 10.0, true, false}}, p.slew_s);
+  v(ParamInfo{"omni", "", kAnyNumber, "true or false"}, p.omni);
+  v(ParamInfo{"ramp", "", kAnyNumber, "true or false"}, p.ramp);
+  v(ParamInfo{"ramp_s", "s", Range{0.0, 10.0, true, false}}, p.ramp_s);
 }
 }  // namespace detail
 
@@ -148,10 +164,10 @@ class ImprovedAssist {
     Eigen::Vector3d v_W;
     double t_seen;
     std::uint64_t key;
-    bool seen_now;
+    std::uint64_t seen_tick;  // the tick it was last seen (tick_count_)
   };
   bool inFov(const Eigen::Vector3d& p) const;
-  void remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s);
+  void remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s, std::size_t i);
   void reindex();
   std::uint64_t keyOf(const Eigen::Vector3d& p_W) const;
   std::size_t slotOf(std::uint64_t key) const;
@@ -163,11 +179,14 @@ class ImprovedAssist {
   Eigen::Vector3d up_B_ = Eigen::Vector3d::UnitZ();  // world up in the body frame, this tick
   double cos_h_, sin_h_, cos_v_, sin_v_;
   double spring_, damper_;                            // force units per m, per m/s
+  double ramp_mps_ = 0.0;                             // the ramp's full speed (0: off)
   Eigen::Vector3d slewed_ = Eigen::Vector3d::Zero();  // the rate-limited force of the last tick
   double t_last_ = 0.0;
   bool started_ = false;
   std::vector<Cell> memory_;
-  std::vector<std::int32_t> index_;  // open addressing: slot -> memory_ index, -1 empty
+  std::vector<std::int32_t> index_;      // open addressing: slot -> memory_ index, -1 empty
+  std::vector<std::int32_t> last_cell_;  // sensor point i -> the memory_ index it was stored in (a hint)
+  std::uint64_t tick_count_ = 0;
   std::size_t mask_ = 0;
   ImprovedTick tick_;
 };

@@ -18,7 +18,8 @@ using namespace pav;
 // Two encounters of each family: the suite's mix.
 const std::vector<safety::Encounter>& sample() {
   static const auto list = safety::makeEncounters(
-      1, 0, 18, recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless);
+      1, 0, 2 * safety::kFamilyCount,
+      recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless);
   return list;
 }
 

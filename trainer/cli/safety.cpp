@@ -34,6 +34,8 @@ struct SafetyOptions {
   std::string seed = "1";
   std::size_t jobs = 1;
   std::string mode = "both";
+  std::string pilot = "careless";                 // careless | participants | both
+  std::string participants = "operators-airway";  // an operator script: its participants fly "op:" conditions
   bool ablation = false;
   std::string csv, json;
   std::string record;  // a folder: every flight's session
@@ -53,11 +55,13 @@ std::uint64_t parseU64(const std::string& option, const std::string& text) {
 }
 
 std::vector<std::string> workerArgs(const SafetyOptions& o, std::size_t first, std::size_t count) {
-  std::vector<std::string> a = {"pavtrainer", "safety",
-                                "--count",    std::to_string(o.count),
-                                "--seed",     o.seed,
-                                "--mode",     o.mode,
-                                "--worker",   std::to_string(first) + ":" + std::to_string(count)};
+  std::vector<std::string> a = {"pavtrainer",     "safety",
+                                "--count",        std::to_string(o.count),
+                                "--seed",         o.seed,
+                                "--mode",         o.mode,
+                                "--pilot",        o.pilot,
+                                "--participants", o.participants,
+                                "--worker",       std::to_string(first) + ":" + std::to_string(count)};
   if (o.ablation) a.push_back("--ablation");
   if (!o.record.empty()) a.insert(a.end(), {"--record", o.record});
   for (const auto& s : o.overrides) a.insert(a.end(), {"--set", s});
@@ -140,12 +144,21 @@ int safety(SafetyOptions o) {
   const std::uint64_t seed = parseU64("--seed", o.seed);
   std::vector<safety::Condition> conds;
   try {
-    conds = safety::conditions(o.mode, o.ablation);
+    conds = safety::conditions(o.mode, o.ablation, o.pilot);
   } catch (const std::invalid_argument&) {
+    if (o.pilot != "careless" && o.pilot != "participants" && o.pilot != "both")
+      throw ConfigError("(command line)", "--pilot", o.pilot, "must be careless, participants or both");
     throw ConfigError("(command line)", "--mode", o.mode, "must be paper, improved or both");
   }
   const std::string pilot_file = trainer::resolveDataFile("--pilot script", "careless", "pilots");
   const auto spec = recordings::loadPilotScript(pilot_file);
+  std::vector<input::OperatorParams> participants;
+  if (o.pilot != "careless") {
+    const std::string file = trainer::resolveDataFile("--participants", o.participants, "pilots");
+    participants = recordings::loadPilotScript(file).participants;
+    if (participants.empty())
+      throw ConfigError(file, "participants", "(none)", "--pilot participants needs an operator script");
+  }
   // Bad --set values fail here, before any flight (and before any file is written).
   (void)safety::scenarioFor(safety::makeEncounter(seed, 0, spec.careless), conds.front(), o.overrides);
 
@@ -155,7 +168,8 @@ int safety(SafetyOptions o) {
       throw ConfigError("(command line)", "--worker", o.worker, "must be FIRST:COUNT");
     const auto first = parseU64("--worker", o.worker.substr(0, colon));
     const auto count = parseU64("--worker", o.worker.substr(colon + 1));
-    for (const auto& r : safety::runRange(seed, first, count, spec.careless, conds, o.overrides, o.record))
+    for (const auto& r :
+         safety::runRange(seed, first, count, spec.careless, conds, o.overrides, o.record, participants))
       std::printf("%s\n", safety::resultLine(r).c_str());
     return 0;
   }
@@ -165,7 +179,7 @@ int safety(SafetyOptions o) {
                   {"--json", o.json, recordings::OutputKind::kDerived}});
   std::vector<safety::RunResult> results;
   if (o.jobs == 1) {
-    results = safety::runRange(seed, 0, o.count, spec.careless, conds, o.overrides, o.record);
+    results = safety::runRange(seed, 0, o.count, spec.careless, conds, o.overrides, o.record, participants);
   } else {
     for (const auto& line : runWorkers(o)) results.push_back(safety::parseResultLine(line));
     std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) {
@@ -193,6 +207,10 @@ Command addSafetyCommand(CLI::App& app) {
   c->add_option("--seed", o->seed, "suite seed (default 1)");
   c->add_option("--jobs", o->jobs, "worker processes (the result does not depend on it)");
   c->add_option("--mode", o->mode, "paper | improved | both (default): the assist(s) flown beside 'off'");
+  c->add_option("--pilot", o->pilot,
+                "careless (default) | participants | both: who flies (participants: the operator model)");
+  c->add_option("--participants", o->participants,
+                "operator script whose participants fly (default operators-airway)");
   c->add_flag("--ablation", o->ablation, "also the improved mode with each change alone");
   c->add_option("--csv", o->csv, "per family and condition, as CSV");
   c->add_option("--json", o->json, "the statistics and every flight's numbers, as JSON");

@@ -62,9 +62,17 @@ const char* familyName(Family f) {
     case Family::kDescent:
       return "descent";
     case Family::kWall:
+      return "wall";
+    case Family::kCorridor:
+      return "corridor";
+    case Family::kUTrap:
+      return "u-trap";
+    case Family::kNarrowGap:
+      return "narrow-gap";
+    case Family::kGusts:
       break;
   }
-  return "wall";
+  return "gusts";
 }
 
 double brakingLimit_mps(const avoidance::FieldParams& field) {
@@ -198,6 +206,74 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       const double z = rng.uniform(0.3, 0.7) * h;
       start = {0.0, 0.0, z};
       target = {x0 + length + rng.uniform(3.0, 6.0), side * (face + rng.uniform(0.1, 0.5)), z};
+      break;
+    }
+    case Family::kCorridor: {
+      // A street canyon: two walls 0.5 m thick, 15-25 m long, 4-8 m high, 2.5-5 m apart (face to face); the
+      // vehicle enters along the axis up to 0.3 half-widths off it, the target beyond the far end on the
+      // other side, 0.5-1.2 half-widths off the axis: the path converges on one wall inside the canyon.
+      const double length = rng.uniform(15.0, 25.0), h = rng.uniform(4.0, 8.0),
+                   half = 0.5 * rng.uniform(2.5, 5.0);
+      const double x0 = reach + rng.uniform(0.0, 3.0);
+      for (int k = 0; k < 2; ++k) {
+        const double y = (k == 0 ? -1.0 : 1.0) * (half + 0.25);
+        sc.obstacles.push_back(box(1 + k, {x0 + 0.5 * length, y, 0.5 * h}, {length, 0.5, h}));
+      }
+      const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
+      const double z = rng.uniform(0.2, 0.5) * h;
+      start = {0.0, -side * rng.uniform(0.0, 0.3) * half, z};
+      target = {x0 + length + rng.uniform(2.0, 6.0), side * rng.uniform(0.5, 1.2) * half, z};
+      break;
+    }
+    case Family::kUTrap: {
+      // A courtyard open toward the vehicle: a back wall and two side walls (0.5 m thick, 3-5 m high), 3-6 m
+      // wide inside and 2-4 m deep; the target 6-12 m behind the back wall, up to a quarter of the width off
+      // the axis, at the start's height (0.3-0.6 of the walls'). The careless pilot flies straight in.
+      const double w = rng.uniform(3.0, 6.0), depth = rng.uniform(2.0, 4.0), h = rng.uniform(3.0, 5.0);
+      const double x0 = reach + rng.uniform(0.0, 3.0);  // the opening
+      const double back = x0 + depth;                   // the back wall's inner face
+      sc.obstacles.push_back(box(1, {back + 0.25, 0.0, 0.5 * h}, {0.5, w + 1.0, h}));
+      for (int k = 0; k < 2; ++k) {
+        const double y = (k == 0 ? -1.0 : 1.0) * (0.5 * w + 0.25);
+        sc.obstacles.push_back(box(2 + k, {x0 + 0.5 * depth, y, 0.5 * h}, {depth, 0.5, h}));
+      }
+      const double z = rng.uniform(0.3, 0.6) * h;
+      const double y = rng.uniform(-0.25, 0.25) * w;
+      start = {0.0, y, z};
+      target = {back + 0.5 + rng.uniform(6.0, 12.0), y, z};
+      break;
+    }
+    case Family::kNarrowGap: {
+      // Two buildings (4-8 m wide along the path's normal, 2-5 m deep, 4-10 m high) with a gap of 1.2-3 m
+      // between them (the hull is 0.33 m across); the vehicle aims within 0.2 m of the gap's centre.
+      const double gap = rng.uniform(1.2, 3.0), depth = rng.uniform(2.0, 5.0);
+      const double x = reach + 0.5 * depth + rng.uniform(0.0, 3.0);
+      for (int k = 0; k < 2; ++k) {
+        const double wk = rng.uniform(4.0, 8.0), hk = rng.uniform(4.0, 10.0);
+        const double y = (k == 0 ? -1.0 : 1.0) * (0.5 * gap + 0.5 * wk);
+        sc.obstacles.push_back(box(1 + k, {x, y, 0.5 * hk}, {depth, wk, hk}));
+      }
+      const double y = rng.uniform(-0.2, 0.2), z = rng.uniform(1.0, 3.0);
+      start = {0.0, y, z};
+      target = {x + 0.5 * depth + rng.uniform(6.0, 12.0), y, z};
+      break;
+    }
+    case Family::kGusts: {
+      // A block (2-4 m wide and high, 1-3 m deep) met head on, up to a third of its width off centre, in a
+      // mean wind of 0-4 m/s from any horizontal direction with Dryden gusts, w20 5-15 m/s (MIL-F-8785C light
+      // 7.7, moderate 15: sigma_w 0.5-1.5 m/s at 10 m).
+      const Eigen::Vector3d size(rng.uniform(1.0, 3.0), rng.uniform(2.0, 4.0), rng.uniform(2.0, 4.0));
+      const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
+      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * size.z()}, size));
+      const double y = rng.uniform(-1.0, 1.0) * size.y() / 3.0, z = rng.uniform(0.3, 0.7) * size.z();
+      start = {0.0, y, z};
+      target = {x + 0.5 * size.x() + rng.uniform(8.0, 14.0), y, z};
+      const double psi = rng.uniform(0.0, 2.0 * kPi), wind = rng.uniform(0.0, 4.0);
+      sc.wind.mean_W = {wind * std::cos(psi), wind * std::sin(psi), 0.0};
+      sc.wind.gusts = true;
+      sc.wind.w20_mps = rng.uniform(5.0, 15.0);
+      sc.wind.altitude_m = 10.0;
+      // The gusts' stream: the wind spec's seed (0) mixed with the scenario's, which is the encounter's.
       break;
     }
   }

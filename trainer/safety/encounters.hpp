@@ -25,10 +25,16 @@ enum class Family {
   kHigh,      // at roof height, at a tall building's edge
   kDescent,   // a long block: over its front face, then down toward the target's height onto its roof
   kWall,      // along a long wall, converging on it at a shallow angle (slow sideways creep)
+  // The urban airways' cases (issue 12's city: street canyons, courtyards, gaps between buildings, wind).
+  kCorridor,   // between two long walls (a street canyon), the path converging on one of them
+  kUTrap,      // into a U of three walls opening toward the vehicle, the target behind its back wall
+  kNarrowGap,  // through the gap between two buildings, 1.2-3 m wide
+  kGusts,      // at a block in a mean wind with Dryden gusts (MIL-F-8785C, light to moderate)
 };
-inline constexpr int kFamilyCount = 9;
+inline constexpr int kFamilyCount = 13;
 
-/// "head-on", "oblique", "offset", "overtake", "crossing", "low", "high", "descent", "wall".
+/// "head-on", "oblique", "offset", "overtake", "crossing", "low", "high", "descent", "wall", "corridor",
+/// "u-trap", "narrow-gap", "gusts".
 const char* familyName(Family family);
 
 struct Encounter {
@@ -44,7 +50,7 @@ struct Encounter {
 /// the paper's field. Encounters fly at speeds in [1 m/s, this).
 double brakingLimit_mps(const avoidance::FieldParams& field);
 
-/// Encounter `index` of the suite seeded `seed`: family index mod 9 (equal shares), geometry and speed from
+/// Encounter `index` of the suite seeded `seed`: family index mod 13 (equal shares), geometry and speed from
 /// an engine seeded by (seed, index) alone. `careless`: the pilot script's parameters (its max tilt); target
 /// and speed are the encounter's. Deterministic.
 Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& careless);

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "input/noise.hpp"
 #include "recordings/metrics.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
@@ -59,9 +61,11 @@ std::string fixed(double v, int decimals) {
 
 }  // namespace
 
-std::vector<Condition> conditions(const std::string& mode, bool ablation) {
+std::vector<Condition> conditions(const std::string& mode, bool ablation, const std::string& pilot) {
   if (mode != "paper" && mode != "improved" && mode != "both")
     throw std::invalid_argument("--mode = " + mode + ": must be paper, improved or both");
+  if (pilot != "careless" && pilot != "participants" && pilot != "both")
+    throw std::invalid_argument("--pilot = " + pilot + ": must be careless, participants or both");
   std::vector<Condition> out;
   Condition off;
   off.name = "off";
@@ -73,10 +77,10 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation) {
     // Each change alone, on the paper's field.
     using P = avoidance::ImprovedParams;
     const std::vector<std::pair<const char*, avoidance::Switch P::*>> changes = {
-        {"memory", &P::memory},           {"level_fov", &P::level_fov},
-        {"no_dilution", &P::no_dilution}, {"standoff", &P::standoff},
-        {"damping", &P::damping},         {"authority", &P::authority},
-        {"deflect", &P::deflect},         {"slew", &P::slew}};
+        {"memory", &P::memory},     {"level_fov", &P::level_fov}, {"no_dilution", &P::no_dilution},
+        {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority},
+        {"deflect", &P::deflect},   {"slew", &P::slew},           {"omni", &P::omni},
+        {"ramp", &P::ramp}};
     for (const auto& [name, member] : changes) {
       std::string label = "only:";
       label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)
@@ -89,7 +93,23 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation) {
       out.push_back(c);
     }
   }
+  if (pilot == "careless") return out;
+  std::vector<Condition> ops = out;
+  for (auto& c : ops) {
+    c.name.insert(0, "op:");
+    c.participants = true;
+  }
+  if (pilot == "participants") return ops;
+  out.insert(out.end(), ops.begin(), ops.end());
   return out;
+}
+
+input::OperatorParams participantFor(const Encounter& e,
+                                     const std::vector<input::OperatorParams>& participants) {
+  const std::size_t k = e.index % participants.size();
+  input::OperatorParams p = participants[k];
+  p.seed = input::mixSeed(e.scenario.seed ^ 0x09e7a7025ull, k);
+  return p;
 }
 
 recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
@@ -103,11 +123,20 @@ recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
   return sc;
 }
 
-recordings::Session fly(const Encounter& e, const recordings::Scenario& sc) {
+recordings::Session fly(const Encounter& e, const recordings::Scenario& sc,
+                        const input::OperatorParams* participant) {
   const trainer::World world = trainer::buildWorld(sc);
   const auto sensor = trainer::makeSensor(sc, world);
-  input::CarelessPilot pilot(e.pilot, sc.vehicle);
-  return trainer::runSession(sc, world, pilot, *sensor);
+  if (participant == nullptr) {
+    input::CarelessPilot pilot(e.pilot, sc.vehicle);
+    return trainer::runSession(sc, world, pilot, *sensor);
+  }
+  input::HumanOperatorPilot pilot(std::make_unique<input::CarelessPilot>(e.pilot, sc.vehicle), *participant,
+                                  sc.vehicle);
+  auto session = trainer::runSession(sc, world, pilot, *sensor);
+  session.participant = participant->id;
+  session.participant_model = *participant;
+  return session;
 }
 
 RunResult measure(const Encounter& e, std::size_t condition, const recordings::Session& s) {
@@ -166,13 +195,18 @@ RunResult parseResultLine(const std::string& line) {
 
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
-                                const std::vector<std::string>& overrides, const std::string& record_dir) {
+                                const std::vector<std::string>& overrides, const std::string& record_dir,
+                                const std::vector<input::OperatorParams>& participants) {
   std::vector<RunResult> out;
   out.reserve(count * conds.size());
   for (std::size_t i = first; i < first + count; ++i) {
     const Encounter e = makeEncounter(seed, i, careless);
     for (std::size_t c = 0; c < conds.size(); ++c) {
-      const auto session = fly(e, scenarioFor(e, conds[c], overrides));
+      if (conds[c].participants && participants.empty())
+        throw std::invalid_argument("safety: a participants' condition without participants");
+      const input::OperatorParams op =
+          conds[c].participants ? participantFor(e, participants) : input::OperatorParams{};
+      const auto session = fly(e, scenarioFor(e, conds[c], overrides), conds[c].participants ? &op : nullptr);
       out.push_back(measure(e, c, session));
       if (!record_dir.empty()) {
         std::string name = conds[c].name;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "input/human_operator.hpp"
 #include "recordings/session.hpp"
 #include "trainer/safety/encounters.hpp"
 
@@ -20,19 +21,34 @@ struct Condition {
   bool assist = true;
   avoidance::AssistMode mode = avoidance::AssistMode::kPaper;
   avoidance::ImprovedParams improved;
+  // Flown by a simulated participant (the operator model, input/human_operator.hpp, around the careless
+  // pilot) instead of the careless pilot alone: participant (encounter index mod their number), each seeded
+  // from the encounter. Named "op:" + the condition.
+  bool participants = false;
 };
 
 /// --mode paper | improved | both: "off" and the mode(s) named. ablation: also the improved mode with one
-/// change at a time (each alone on the paper's field). Throws std::invalid_argument for another mode.
-std::vector<Condition> conditions(const std::string& mode, bool ablation);
+/// change at a time (each alone on the paper's field). pilot: careless (the default), participants (every
+/// condition flown by the simulated participants, named "op:..."), both (the careless conditions, then the
+/// participants'). Throws std::invalid_argument for another mode or pilot.
+std::vector<Condition> conditions(const std::string& mode, bool ablation,
+                                  const std::string& pilot = "careless");
+
+/// The simulated participant who flies encounter `index` of a suite: participants[index mod size], its
+/// remnant seeded from (the encounter's scenario seed, the participant's index). participants not empty.
+input::OperatorParams participantFor(const Encounter& e,
+                                     const std::vector<input::OperatorParams>& participants);
 
 /// The scenario of an encounter under a condition, with the --set overrides applied (ConfigError for a bad
 /// one).
 recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
                                  const std::vector<std::string>& overrides);
 
-/// Flies the scenario (scenarioFor) with the careless pilot and the points sensor through runSession.
-recordings::Session fly(const Encounter& e, const recordings::Scenario& scenario);
+/// Flies the scenario (scenarioFor) with the careless pilot and the points sensor through runSession;
+/// participant not null: through that simulated participant (the operator model around the careless pilot,
+/// recorded in the session's participant fields).
+recordings::Session fly(const Encounter& e, const recordings::Scenario& scenario,
+                        const input::OperatorParams* participant = nullptr);
 
 /// What the suite keeps of one flight.
 struct RunResult {
@@ -63,8 +79,8 @@ RunResult parseResultLine(const std::string& line);
 /// not empty: every flight's session is also written there as NAME-CONDITION.json (replayable).
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
-                                const std::vector<std::string>& overrides,
-                                const std::string& record_dir = "");
+                                const std::vector<std::string>& overrides, const std::string& record_dir = "",
+                                const std::vector<input::OperatorParams>& participants = {});
 
 /// A 95 % Wilson score interval for k successes in n trials.
 struct Interval {

@@ -99,6 +99,12 @@ class DescendingPilot final : public input::Pilot {
   bool descending_ = false;
 };
 
+safety::Condition improvedWithout(avoidance::Switch avoidance::ImprovedParams::*change) {
+  safety::Condition c = improved();
+  (c.improved.*change).on = false;
+  return c;
+}
+
 recordings::Session flyDescent(const safety::Condition& c, const recordings::Scenario& base) {
   recordings::Scenario sc = base;
   sc.assist = c.assist;
@@ -154,9 +160,13 @@ TEST_CASE(
   const auto i = flyDescent(improved(), sc);
   CHECK(i.summary.collisions == 0);
   CHECK(*i.summary.min_clearance_m > 0.2);
-  // The memory is what carried the roof: remembered points entered the field over it.
+  // With the camera's frustum alone (no 360 deg SOI) the memory is what carries the roof: remembered points
+  // entered the field over it.
+  const auto camera = flyDescent(improvedWithout(&avoidance::ImprovedParams::omni), sc);
+  CHECK(camera.summary.collisions == 0);
+  CHECK(*camera.summary.min_clearance_m > 0.2);
   double most_remembered = 0;
-  for (const auto& g : i.frames)
+  for (const auto& g : camera.frames)
     for (const auto& x : g.extra)
       if (x.name == "assist.n_memory" && x.value) most_remembered = std::max(most_remembered, *x.value);
   CHECK(most_remembered > 20);
@@ -205,4 +215,75 @@ TEST_CASE(
   const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
   CHECK(i.summary.collisions == 0);
   CHECK(*i.summary.min_clearance_m > 0.2);
+}
+
+TEST_CASE(
+    "mechanism (c): a mover on a constant bearing outside the FOV is never seen: the improved mode's 360 deg "
+    "SOI keeps clearance",
+    "[functional]") {
+  // Crossing #463 of the last session's suite (seed 1): a PAV-sized box crossing square to the path at
+  // 2.74 m/s toward a vehicle at 1.31 m/s, timed to meet it: its bearing from the heading, about
+  // atan(2.74 / 1.31) = 64 deg, stays beyond the frustum's 49 deg half-angle (a collision course) until it
+  // is about a metre away.
+  const double v = 1.3067717590628392, u = 2.740080456959636, z = 1.3512887312516118;
+  recordings::ObstacleSpec mover = block({7.66426403811899, 17.036084924526467, z}, {1.2, 1.2, 0.6});
+  mover.n_points = 121;
+  mover.velocity_W = {0.0, -u, 0.0};
+  auto e = handMade({0, 0, z}, {22, 0, z}, v, mover, 12.0);
+  e.scenario.seed = 917250906092521541ull;  // #463's: the same sampled points
+  const auto p = safety::fly(e, safety::scenarioFor(e, paper(), {}));
+  const std::int64_t hit = firstCollision(p);
+  REQUIRE(hit >= 0);
+  // Until 0.3 s before the contact not one of its points was in the frustum (by bearings, world truth).
+  const auto world = trainer::buildWorld(p.scenario);
+  int near_points = 0, seen = 0;
+  for (const auto& g : p.frames) {
+    if (g.tick > hit - 300) break;
+    const Eigen::Quaterniond q = vehicle::fromEulerRpy(g.rpy_rad.x(), g.rpy_rad.y(), g.rpy_rad.z());
+    for (const auto& mp : world.moving_points) {
+      const Eigen::Vector3d pw = trainer::poseAt(world, mp.object, g.t_s).p_W + mp.offset_m;
+      const Eigen::Vector3d p_B = q.conjugate() * (pw - g.p_WB);
+      if (p_B.norm() > 5.0) continue;  // the SOI
+      ++near_points;
+      seen += inFrustum(p_B);
+    }
+  }
+  CHECK(near_points > 1000);
+  CHECK(seen == 0);
+  // The improved mode without its 360 deg SOI hits it too (memory cannot keep what was never seen); with it,
+  // clearance.
+  CHECK(safety::fly(e, safety::scenarioFor(e, improvedWithout(&avoidance::ImprovedParams::omni), {}))
+            .summary.collisions >= 1);
+  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+  CHECK(i.summary.collisions == 0);
+  CHECK(*i.summary.min_clearance_m > 0.2);
+}
+
+TEST_CASE(
+    "mechanism (d): eq 11's step at v_vo = 0 undiluted is a relay in front of a face: the improved mode's "
+    "ramp stops the ping-pong",
+    "[functional]") {
+  // A slow approach (1.1 m/s) at a block's face, the careless pilot pushing on: the assist holds the vehicle
+  // in front of it, where its drift is a few cm/s and flips the set of approaching points with its sign.
+  const auto e = handMade({0, 0.08, 0.8}, {20, 0, 0.8}, 1.1, block({11.7, 0, 0.85}, {3.6, 3.3, 1.7}), 30.0);
+  const auto relay =
+      safety::fly(e, safety::scenarioFor(e, improvedWithout(&avoidance::ImprovedParams::ramp), {}));
+  const auto r = safety::measure(e, 0, relay);
+  CHECK(r.reversals > 20);
+  // They happen while hovering: at most 0.15 m/s at every reversal of the lateral force (|F_y| > 0.5).
+  int last = 0, reversals_slow = 0, reversals_all = 0;
+  for (const auto& f : relay.frames) {
+    const double fy = f.F_capped_B.y();
+    const int sign = fy > 0.5 ? 1 : (fy < -0.5 ? -1 : 0);
+    if (sign != 0 && last != 0 && sign != last) {
+      ++reversals_all;
+      reversals_slow += f.v_WB_W.norm() < 0.15;
+    }
+    if (sign != 0) last = sign;
+  }
+  CHECK(reversals_all > 20);
+  CHECK(reversals_slow == reversals_all);
+  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+  CHECK(safety::measure(e, 0, i).reversals <= 2);
+  CHECK(i.summary.collisions == 0);
 }

@@ -59,7 +59,7 @@ TEST_CASE(
   const double v_lim = std::sqrt(2.0 * 5.0 * 5.0);  // the paper's a_max 5, r_soi 5
   CHECK(safety::brakingLimit_mps(recordings::Scenario{}.field) == Approx(v_lim));
   int families[safety::kFamilyCount] = {};
-  for (std::size_t i = 0; i < 450; ++i) {
+  for (std::size_t i = 0; i < 520; ++i) {
     const auto e = safety::makeEncounter(1, i, c);
     REQUIRE_NOTHROW(recordings::validate(e.scenario));
     ++families[static_cast<int>(e.family)];
@@ -77,7 +77,7 @@ TEST_CASE(
       REQUIRE(toBox(o, e.scenario.initial_position_W) - r_m >= 5.0);
     }
   }
-  for (int n : families) CHECK(n == 50);
+  for (int n : families) CHECK(n == 40);
 }
 
 TEST_CASE("safety statistics: Wilson intervals as published", "[unit]") {
