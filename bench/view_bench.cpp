@@ -151,8 +151,8 @@ int main(int argc, char** argv) {
   std::printf(
       "video     %lld frames 1280x720 at 30 fps (%.0f s of flight) in %.1f s wall: %.1f output frames/s, "
       "%.2fx real time (render %.1f s of it)\n",
-      static_cast<long long>(rec.frames()), flight_s, wall, static_cast<double>(rec.frames()) / wall, flight_s / wall,
-      rec.renderSeconds());
+      static_cast<long long>(rec.frames()), flight_s, wall, static_cast<double>(rec.frames()) / wall,
+      flight_s / wall, rec.renderSeconds());
   std::filesystem::remove(out);
   return 0;
 }

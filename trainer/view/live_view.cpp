@@ -180,8 +180,8 @@ LiveView::LiveView(const recordings::Scenario& sc, const World& world, input::Sd
   m.sub = pump.subscribe({input::SdlEvents::kWindow, input::SdlEvents::kKeyboard, input::SdlEvents::kPads,
                           input::SdlEvents::kApp},
                          [self](const SDL_Event& e) { self->onEvent(e); });
-  // The window shows frames drawn offscreen by OSMesa: its surface must be the X11 framebuffer (XShm), never a
-  // GL renderer's texture, so libGL never runs beside OSMesa in this process (they share Mesa's dispatch).
+  // The window shows frames drawn offscreen by OSMesa: its surface must be the X11 framebuffer (XShm), never
+  // a GL renderer's texture, so libGL never runs beside OSMesa in this process (they share Mesa's dispatch).
   SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
   SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");
   if (SDL_InitSubSystem(SDL_INIT_VIDEO) != 0) {

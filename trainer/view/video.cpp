@@ -155,7 +155,8 @@ struct VideoRecorder::Impl {
 
   void progress(double t_s) {
     if (!o.progress) return;
-    const double frac = total > 0 ? std::min(1.0, static_cast<double>(next) / static_cast<double>(total)) : 1.0;
+    const double frac =
+        total > 0 ? std::min(1.0, static_cast<double>(next) / static_cast<double>(total)) : 1.0;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     constexpr int kBar = 30;
     const int fill = static_cast<int>(frac * kBar);

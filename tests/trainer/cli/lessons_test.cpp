@@ -39,7 +39,8 @@ fs::path freshDir(const char* name) {
 
 }  // namespace
 
-TEST_CASE("every lesson of the course flies and passes with its pilot and progress lists them", "[functional]") {
+TEST_CASE("every lesson of the course flies and passes with its pilot and progress lists them",
+          "[functional]") {
   int rc = 0;
   const std::string listing = capture("lessons", rc);
   REQUIRE(rc == 0);

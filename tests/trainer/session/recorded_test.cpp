@@ -28,6 +28,7 @@ fs::path scratch(const char* name) {
   const fs::path dir = fs::temp_directory_path() / "pav_recorded_test";
   fs::create_directories(dir);
   fs::remove(dir / name);
+  fs::remove(dir / (std::string(name) + ".journal"));  // a crashed earlier run's journal would block the run
   return dir / name;
 }
 
