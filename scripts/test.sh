@@ -6,5 +6,10 @@ configure_and_build
 cd "$BUILD_DIR"
 # The batch contract on real schedulers: a one-node Slurm cluster and GNU parallel (docs/studies.md). Before
 # ctest, so that ctest's summary stays the closing lines.
-bash "$ROOT/scripts/scheduler_test.sh" "$BUILD_DIR/trainer/pavtrainer"
+scheduler=0
+bash "$ROOT/scripts/scheduler_test.sh" "$BUILD_DIR/trainer/pavtrainer" || scheduler=$?
 ctest --output-on-failure -j"${PAV_JOBS:-2}"
+if [ "$scheduler" -ne 0 ]; then
+  echo "scripts/scheduler_test.sh failed (exit $scheduler)" >&2
+  exit "$scheduler"
+fi

@@ -1,7 +1,9 @@
 // The live view and the debrief video (issue 13). This executable runs under xvfb-run (tests/CMakeLists.txt):
 // the window tests open a real SDL window on the virtual display; the picture tests draw headless (OSMesa).
 #include <SDL.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,6 +61,13 @@ void ensureDisplay() {
   REQUIRE(pid >= 0);
   if (pid == 0) {
     ::close(fds[0]);
+    // Dies with the test process and holds none of ctest's pipes: a crashed test cannot leave an Xvfb that
+    // keeps ctest waiting for its output.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (const int null_fd = ::open("/dev/null", O_WRONLY); null_fd >= 0) {
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+    }
     const std::string fd = std::to_string(fds[1]);
     ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
              static_cast<char*>(nullptr));

@@ -1,6 +1,7 @@
 // pavtrainer fly, devices: fly a scenario with a scripted pilot, a gamepad, a pilot script or a replay.
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <memory>
@@ -53,6 +54,8 @@ struct FlyOptions {
   std::string haptics_udp;            // --haptics-udp HOST:PORT: the cue as a UDP stream
   std::optional<int> haptics_rumble;  // --haptics-rumble INDEX: a gamepad's rumble motors
   std::optional<int> haptics_ff;      // --haptics-ff INDEX: an SDL_Haptic force-feedback stick
+  bool batch_cell =
+      false;          // runFlyCommandLine: no progress bar; a signal kills the cell (its journal is re-flown)
   std::string study;  // --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH: a batch cell's header stamp
   bool view = false;  // --view: the live window
   std::string view_size = "960x540";
@@ -85,6 +88,19 @@ recordings::StudyStamp parseStudy(const std::string& text) {
   return st;
 }
 
+// The lesson's live state as the HUD's task line: the task, gates k/n and a lost criterion; the clock counts
+// down to the time limit (up when there is none).
+trainer::HudTask hudTask(const recordings::LessonLive& l) {
+  std::string line = l.task;
+  if (l.gates_total > 0)
+    line += "  gates " + std::to_string(l.gates_passed) + "/" + std::to_string(l.gates_total);
+  if (l.verdict != "flying") line += "  " + l.verdict;
+  trainer::HudTask t;
+  t.text = line;
+  t.time_s = l.time_limit_s > 0 ? std::max(0.0, l.time_limit_s - l.elapsed_s) : l.elapsed_s;
+  return t;
+}
+
 trainer::ViewMode parseViewMode(const std::string& text, const char* option) {
   if (text == "chase") return trainer::ViewMode::kChase;
   if (text == "first-person" || text == "fpv") return trainer::ViewMode::kFirstPerson;
@@ -99,6 +115,9 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
     if (!o.scenario.empty())
       throw ConfigError("(command line)", "--scenario", o.scenario,
                         "is the lesson's own: give --lesson alone");
+    if (o.duration)
+      throw ConfigError("(command line)", "--duration", std::to_string(*o.duration),
+                        "is the lesson's own (its time limit): give --lesson without --duration");
     lesson = planLesson(o.lesson);
     o.scenario = lesson->scenario;
     if (o.pilot.empty()) o.pilot = lesson->pilot;
@@ -215,7 +234,11 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   rq.lesson = lesson_check ? &*lesson_check : nullptr;
   // A headless run shows its progress on a terminal (nothing on a pipe or a file).
   trainer::ProgressBar progress_bar(2, scenario.duration_s);
-  if (choice.kind != trainer::PilotChoice::Kind::kJoystick) rq.components.push_back(&progress_bar);
+  if (choice.kind != trainer::PilotChoice::Kind::kJoystick && !o.batch_cell)
+    rq.components.push_back(&progress_bar);
+  // A batch cell stopped by a signal (preemption, scancel) must not leave a complete "aborted" session that a
+  // resumed study would take as done: without handlers it dies, and its journal makes the cell fly again.
+  rq.handle_signals = !o.batch_cell;
   rq.record_path = o.record;
   rq.overwrite = o.overwrite;
   rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
@@ -245,9 +268,13 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
         lo.screenshot_path = screenshot->second;
       }
       if (cue_ptr) lo.set_haptics = [cue_ptr](bool on) { cue_ptr->setMuted(!on); };
+      if (lesson_check) lo.task = [&lesson_check] { return hudTask(lesson_check->live()); };
       out.push_back(&live.emplace(sc, world, sdl_events, lo));
     }
-    if (video) out.push_back(&recorder.emplace(sc, world, *video));
+    if (video) {
+      if (lesson_check) video->task = [&lesson_check] { return hudTask(lesson_check->live()); };
+      out.push_back(&recorder.emplace(sc, world, *video));
+    }
     return out;
   };
   // A person at the stick flies in real time; --pace / --realtime pace any pilot.
@@ -367,6 +394,7 @@ int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary*
   } catch (const CLI::ParseError& e) {
     throw recordings::ConfigError("(batch cell)", "fly", e.what(), "is not a valid fly command line");
   }
+  o->batch_cell = true;
   return fly(*o, summary);
 }
 

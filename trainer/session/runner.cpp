@@ -273,6 +273,10 @@ recordings::Session runSession(const SessionParts& parts) {
         running->frame(f);
       else
         session.frames.push_back(std::move(f));
+      if (impact_seen) {  // before a stop request: a crash and a quit at the same tick is a crash
+        crashed = true;
+        break;
+      }
       StopRequest stop = StopRequest::kNone;
       for (auto* c : components) {
         const StopRequest r = c->stopRequest();
@@ -285,10 +289,6 @@ recordings::Session runSession(const SessionParts& parts) {
       if (stop == StopRequest::kComplete) {
         ended_by_pilot = true;
         events.emit(ev::kPilotEnd, "the pilot ended the session");
-        break;
-      }
-      if (impact_seen) {
-        crashed = true;
         break;
       }
     }

@@ -230,6 +230,7 @@ void LiveView::afterControl(const TickContext& ctx, const TickData& d, recording
                             EventSink& events) {
   auto& m = *impl_;
   m.tracker.control(d, f);
+  if (m.options.task) m.tracker.state().task = m.options.task();
   if (m.want_haptics_toggle) {
     m.want_haptics_toggle = false;
     auto& st = m.tracker.state();

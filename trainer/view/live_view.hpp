@@ -24,6 +24,7 @@ struct LiveViewOptions {
   std::optional<double> screenshot_t_s;  // --screenshot-at T:FILE: the window's frame at simulated time T
   std::string screenshot_path;
   std::function<void(bool)> set_haptics;  // the pilot toggled the haptics (the devices mute); may be empty
+  std::function<HudTask()> task;  // a lesson's task line and clock, read every control tick; may be empty
 };
 
 /// True when a display is there to open a window on (DISPLAY or WAYLAND_DISPLAY, or SDL_VIDEODRIVER set).

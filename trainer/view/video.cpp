@@ -180,6 +180,7 @@ void VideoRecorder::afterControl(const TickContext& ctx, const TickData& d, reco
                                  EventSink&) {
   auto& m = *impl_;
   m.tracker.control(d, f);
+  if (m.o.task) m.tracker.state().task = m.o.task();
   bool any = false;
   while (m.next < m.total && static_cast<double>(m.next) / m.o.fps <= ctx.t_s + 1e-9 && !m.failed) {
     const auto t0 = std::chrono::steady_clock::now();

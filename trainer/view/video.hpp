@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,7 +21,8 @@ struct VideoOptions {
   double fps = 30.0;
   int width = 1280, height = 720;
   ViewMode mode = ViewMode::kChase;
-  bool progress = false;  // a progress bar on stderr (the caller checks it is a terminal)
+  bool progress = false;          // a progress bar on stderr (the caller checks it is a terminal)
+  std::function<HudTask()> task;  // a lesson's task line and clock, read every control tick; may be empty
 };
 
 /// "WxH" -> (W, H), both even and in [64, 4096]; throws recordings::ConfigError naming --video-size.
