@@ -558,7 +558,7 @@ struct ViewRenderer::Impl {
            kHudCyan);
     }
 
-    // Top-left: time, view, assist and haptics; top-right: the lesson's task and timer.
+    // Top-left: time, view, assist and haptics; right, under the heading tape: the lesson's task and timer.
     {
       const int x = static_cast<int>(14 * u);
       text(x, static_cast<int>(16 * u), fmt("T %.1f s", f.t_s), kHudWhite);
@@ -567,13 +567,14 @@ struct ViewRenderer::Impl {
            st.assist_on ? kHudCyan : kHudAmber);
       if (st.haptics_available)
         text(x, static_cast<int>(70 * u), st.haptics_on ? "HAPTICS ON" : "HAPTICS OFF", kHudWhite);
+      // Below the heading tape and its HDG label: a long task line must not run over the tape.
       if (st.task.text)
-        text(static_cast<int>(W - 14 * u), static_cast<int>(16 * u), *st.task.text, kHudWhite, false, 1);
+        text(static_cast<int>(W - 14 * u), static_cast<int>(86 * u), *st.task.text, kHudWhite, false, 1);
       if (st.task.time_s) {
         const double t = std::max(0.0, *st.task.time_s);
         char b[32];
         std::snprintf(b, sizeof b, "%d:%04.1f", static_cast<int>(t / 60), std::fmod(t, 60.0));
-        text(static_cast<int>(W - 14 * u), static_cast<int>(34 * u), b, kHudWhite, false, 1);
+        text(static_cast<int>(W - 14 * u), static_cast<int>(104 * u), b, kHudWhite, false, 1);
       }
     }
 

@@ -1,6 +1,7 @@
 // CI flies every lesson of the course with the pilot each names, and each passes; `progress` over the
 // sessions; real flights that fail (assist off where it must be on, a time limit too short); bad lessons.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -16,7 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string capture(const std::string& args, int& rc) {
-  const std::string out = (fs::temp_directory_path() / "pav_lessons_test.txt").string();
+  // One file per process: ctest -j runs this executable's cases side by side.
+  const std::string out =
+      (fs::temp_directory_path() / ("pav_lessons_test." + std::to_string(::getpid()) + ".txt")).string();
   const int status = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
   rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(out);
