@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string_view>
+
+#include "recordings/polygon.hpp"
 
 namespace pav::recordings {
 namespace {
@@ -26,13 +30,6 @@ void band(std::span<const AltitudeLayer> layers, double heading, double floor, d
 double excess(double z, double lo, double hi) {
   if (hi < lo) return std::numeric_limits<double>::infinity();  // a layer outside the airway: no room
   return std::max({0.0, lo - z, z - hi});
-}
-
-// Distance from p to the segment [a, b] and the segment's parameter of the foot.
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + s * ab)).norm();
 }
 
 }  // namespace
@@ -116,20 +113,83 @@ GateCrossing gateCrossing(const GateSpec& g, const Eigen::Vector3d& from, const 
 double geofenceDepth(const GeofenceSpec& f, const Eigen::Vector3d& p, double t) {
   if (t < f.active_from_s || t >= f.active_until_s) return 0.0;
   if (p.z() < f.floor_m || p.z() > f.ceiling_m) return 0.0;
-  // Crossing number, then the distance to the nearest edge.
-  bool inside = false;
-  double edge = std::numeric_limits<double>::infinity();
-  const auto& poly = f.polygon_W;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-    edge = std::min(edge, segmentDistance(p.head<2>(), a, b));
+  // The polygon routines the prism buildings use (recordings/polygon.hpp).
+  if (!insidePolygon(f.polygon_W, p.head<2>())) return 0.0;
+  return std::min({distanceToBoundary(f.polygon_W, p.head<2>()), p.z() - f.floor_m, f.ceiling_m - p.z()});
+}
+
+int padAt(const AirspaceSpec& a, const Eigen::Vector3d& p, double* height_m) {
+  for (std::size_t i = 0; i < a.vertiports.size(); ++i) {
+    const VertiportSpec& v = a.vertiports[i];
+    const double h = p.z() - v.center_W.z();
+    if (h > a.landing.approach_height_m || h < -a.landing.rest_height_m) continue;
+    // The pad's axes: along its heading (compass: 0 = +y) and across.
+    const double psi = v.heading_deg * M_PI / 180.0;
+    const Eigen::Vector2d along(std::sin(psi), std::cos(psi)), across(along.y(), -along.x());
+    const Eigen::Vector2d d = p.head<2>() - v.center_W.head<2>();
+    if (std::abs(d.dot(along)) > 0.5 * v.size_m.x() || std::abs(d.dot(across)) > 0.5 * v.size_m.y()) continue;
+    if (height_m) *height_m = h;
+    return static_cast<int>(i);
   }
-  if (!inside) return 0.0;
-  return std::min({edge, p.z() - f.floor_m, f.ceiling_m - p.z()});
+  return -1;
+}
+
+PadTracker::PadTracker(const AirspaceSpec& a, double dt) : airspace_(&a), dt_s_(dt) {}
+
+std::optional<PadEvent> PadTracker::update(const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  const AirspaceSpec& a = *airspace_;
+  const LandingSpec& l = a.landing;
+  double h = 0.0;
+  const int over = padAt(a, p, &h);
+  const int on = over >= 0 && h <= l.rest_height_m ? over : -1;
+  const bool first = first_;
+  first_ = false;
+  if (over != approach_) {
+    approach_ = over;
+    descent_mps_ = 0.0;
+  }
+  if (over >= 0) descent_mps_ = std::max(descent_mps_, -v.z());
+  const auto name = [&](int k) { return a.vertiports[static_cast<std::size_t>(k)].name; };
+  char buf[200];
+  if (resting_ >= 0 && on != resting_) {  // left the pad it rested on
+    PadEvent e;
+    e.type = events::kTakeoff;
+    e.pad = resting_;
+    std::snprintf(buf, sizeof buf, " at %.2f m above it", h);
+    e.detail = "from " + name(resting_) + (over == resting_ ? std::string(buf) : std::string(""));
+    resting_ = -1;
+    still_pad_ = -1;
+    still_s_ = 0.0;
+    return e;
+  }
+  if (resting_ >= 0) return std::nullopt;
+  if (on >= 0 && v.norm() <= l.rest_speed_mps) {
+    if (still_pad_ != on) {
+      still_pad_ = on;
+      still_s_ = 0.0;
+    } else {
+      still_s_ += dt_s_;
+    }
+  } else {
+    still_pad_ = -1;
+    still_s_ = 0.0;
+  }
+  if (first && still_pad_ >= 0) {  // starts at rest on a pad
+    resting_ = still_pad_;
+    return std::nullopt;
+  }
+  if (still_pad_ < 0 || still_s_ + 1e-9 < l.rest_time_s) return std::nullopt;
+  resting_ = still_pad_;
+  const VertiportSpec& pad = a.vertiports[static_cast<std::size_t>(resting_)];
+  PadEvent e;
+  e.pad = resting_;
+  e.touchdown_mps = descent_mps_;
+  e.offset_m = (p.head<2>() - pad.center_W.head<2>()).norm();
+  e.type = descent_mps_ <= l.max_touchdown_mps ? events::kLanded : events::kHardLanding;
+  std::snprintf(buf, sizeof buf, " at %.2f m from its centre, touchdown %.2f m/s (limit %.2f m/s)",
+                e.offset_m, e.touchdown_mps, l.max_touchdown_mps);
+  e.detail = "on " + pad.name + buf;
+  return e;
 }
 
 std::vector<GateSpec> gatesInOrder(const AirspaceSpec& a) {
@@ -143,6 +203,10 @@ AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame
   AirspaceMetrics m;
   const AirspaceSpec& a = sc.airspace;
   m.has_airspace = !a.empty() || !sc.traffic.empty();
+  m.has_airways = !a.airways.empty();
+  m.has_geofences = !a.geofences.empty();
+  m.has_traffic = !sc.traffic.empty();
+  m.gates = static_cast<int>(a.gates.size());
   if (!m.has_airspace || frames.empty()) return m;
   const double dt = frames.size() > 1 ? frames[1].t_s - frames[0].t_s : 1.0 / sc.control_hz;
   for (const auto& e : events) {
@@ -237,6 +301,29 @@ AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame
       m.route_flown_m = flown;
       m.route_efficiency = flown > 0.0 ? ideal / flown : std::optional<double>();
       m.route_time_s = frames[last_gate_frame].t_s - frames.front().t_s;
+    }
+  }
+  // Vertiports: the tracker's rules over the frames.
+  if (!a.vertiports.empty()) {
+    m.has_vertiports = true;
+    int destination = -1;
+    for (std::size_t i = 0; i < a.vertiports.size(); ++i)
+      if (a.vertiports[i].name == a.destination) destination = static_cast<int>(i);
+    if (destination >= 0) m.landed_on_destination = 0.0;
+    PadTracker pads(a, 1.0 / sc.control_hz);  // the monitor's step
+    for (const auto& f : frames) {
+      const auto e = pads.update(f.p_WB, f.v_WB_W);
+      if (!e) continue;
+      if (e->type == std::string_view(events::kTakeoff)) {
+        if (++m.takeoffs == 1) m.takeoff_time_s = f.t_s;
+        continue;
+      }
+      const bool soft = e->type == std::string_view(events::kLanded);
+      ++(soft ? m.landings : m.hard_landings);
+      if (e->pad != destination) continue;
+      if (soft) m.landed_on_destination = 1.0;
+      m.touchdown_speed_mps = e->touchdown_mps;
+      m.landing_offset_m = e->offset_m;
     }
   }
   // Traffic: the monitor's per-frame separation fields.

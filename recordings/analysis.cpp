@@ -42,6 +42,50 @@ constexpr MetricDef kMetrics[] = {
     {"airway_deviation", "m", [](const Metrics& m) { return m.airway_deviation_m; }},
 };
 
+std::optional<double> fromIntIf(bool defined, int v) {
+  return defined ? std::optional<double>(v) : std::nullopt;
+}
+std::optional<double> fromDoubleIf(bool defined, double v) {
+  return defined ? std::optional<double>(v) : std::nullopt;
+}
+
+using AM = AirspaceMetrics;
+constexpr AirspaceMetricDef kAirspaceMetrics[] = {
+    {"airway_deviation_rms", "m", [](const AM& m) { return m.airway_deviation_rms_m; }},
+    {"airway_deviation_max", "m", [](const AM& m) { return m.airway_deviation_max_m; }},
+    {"airway_time_outside", "s",
+     [](const AM& m) { return fromDoubleIf(m.has_airways, m.time_outside_airway_s); }},
+    {"airway_exits", "count", [](const AM& m) { return fromIntIf(m.has_airways, m.airway_exits); }},
+    {"gates", "count", [](const AM& m) { return fromIntIf(m.gates > 0, m.gates); }},
+    {"gates_passed", "count", [](const AM& m) { return fromIntIf(m.gates > 0, m.gates_passed); }},
+    {"gates_missed", "count", [](const AM& m) { return fromIntIf(m.gates > 0, m.gates_missed); }},
+    {"gates_in_order", "count", [](const AM& m) { return fromIntIf(m.gates > 0, m.gates_in_order); }},
+    {"geofence_violations", "count",
+     [](const AM& m) { return fromIntIf(m.has_geofences, m.geofence_violations); }},
+    {"geofence_time", "s", [](const AM& m) { return fromDoubleIf(m.has_geofences, m.geofence_time_s); }},
+    {"geofence_max_depth", "m",
+     [](const AM& m) { return fromDoubleIf(m.has_geofences, m.geofence_max_depth_m); }},
+    {"los_count", "count", [](const AM& m) { return fromIntIf(m.has_traffic, m.los_count); }},
+    {"los_time", "s", [](const AM& m) { return fromDoubleIf(m.has_traffic, m.los_time_s); }},
+    {"traffic_min_separation", "m", [](const AM& m) { return m.min_traffic_separation_m; }},
+    {"los_max_intrusion", "fraction",
+     [](const AM& m) {
+       return m.has_traffic ? std::optional<double>(m.max_intrusion.value_or(0.0)) : std::nullopt;
+     }},
+    {"conflicts", "count", [](const AM& m) { return fromIntIf(m.has_traffic, m.conflicts); }},
+    {"route_flown", "m", [](const AM& m) { return m.route_flown_m; }},
+    {"route_ideal", "m", [](const AM& m) { return m.route_ideal_m; }},
+    {"route_efficiency", "fraction", [](const AM& m) { return m.route_efficiency; }},
+    {"route_time", "s", [](const AM& m) { return m.route_time_s; }},
+    {"route_ideal_time", "s", [](const AM& m) { return m.route_ideal_time_s; }},
+    {"landed_on_destination", "0/1", [](const AM& m) { return m.landed_on_destination; }},
+    {"touchdown_speed", "m/s", [](const AM& m) { return m.touchdown_speed_mps; }},
+    {"landing_offset", "m", [](const AM& m) { return m.landing_offset_m; }},
+    {"takeoff_time", "s", [](const AM& m) { return m.takeoff_time_s; }},
+    {"landings", "count", [](const AM& m) { return fromIntIf(m.has_vertiports, m.landings); }},
+    {"hard_landings", "count", [](const AM& m) { return fromIntIf(m.has_vertiports, m.hard_landings); }},
+};
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -71,6 +115,28 @@ std::span<const MetricDef> metricDefs() {
   return kMetrics;
 }
 
+std::span<const AirspaceMetricDef> airspaceMetricDefs() {
+  return kAirspaceMetrics;
+}
+
+std::size_t analysisColumnCount() {
+  return std::size(kMetrics) + std::size(kAirspaceMetrics);
+}
+
+const char* analysisColumnName(std::size_t k) {
+  return k < std::size(kMetrics) ? kMetrics[k].name : kAirspaceMetrics[k - std::size(kMetrics)].name;
+}
+
+const char* analysisColumnUnit(std::size_t k) {
+  return k < std::size(kMetrics) ? kMetrics[k].unit : kAirspaceMetrics[k - std::size(kMetrics)].unit;
+}
+
+std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& s) {
+  if (k < std::size(kMetrics)) return kMetrics[k].get(s.metrics);
+  if (!s.airspace) return std::nullopt;
+  return kAirspaceMetrics[k - std::size(kMetrics)].get(*s.airspace);
+}
+
 std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> sessions) {
   std::map<std::string, std::vector<const AnalyzedSession*>> groups;
   for (const auto& s : sessions) groups[s.condition].push_back(&s);
@@ -79,10 +145,10 @@ std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> session
     ConditionStats st;
     st.condition = condition;
     st.n_sessions = members.size();
-    for (const auto& def : metricDefs()) {
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
       std::vector<double> values;
       for (const auto* s : members) {
-        if (auto v = def.get(s->metrics); v && std::isfinite(*v)) values.push_back(*v);
+        if (auto v = analysisColumnValue(k, *s); v && std::isfinite(*v)) values.push_back(*v);
       }
       st.n_defined.push_back(values.size());
       if (values.empty()) {
@@ -169,7 +235,7 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
 
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
   std::string out = "kind,session,participant,condition,status,n";
-  for (const auto& def : metricDefs()) out += std::string(",") + def.name;
+  for (std::size_t k = 0; k < analysisColumnCount(); ++k) out += std::string(",") + analysisColumnName(k);
   out += "\n";
   for (const auto& s : sessions) {
     for (const std::string& part : {std::string("session"), quoted(s.path), quoted(s.participant),
@@ -177,7 +243,8 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
       out.append(part).append(",");
     }
     out.pop_back();
-    for (const auto& def : metricDefs()) out.append(",").append(cell(def.get(s.metrics)));
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k)
+      out.append(",").append(cell(analysisColumnValue(k, s)));
     out += "\n";
   }
   for (const auto& st : stats) {
@@ -204,9 +271,12 @@ std::string analysisLongCsv(std::span<const AnalyzedSession> sessions) {
   for (const auto& s : sessions) {
     const std::string lead = quoted(s.path) + "," + quoted(s.participant) + "," + quoted(s.condition) + "," +
                              (s.assist ? "1" : "0");
-    for (const auto& def : metricDefs()) {
-      out.append(lead).append(",").append(def.name).append(",").append(cell(def.get(s.metrics)));
-      out.append(",").append(quoted(def.unit)).append("\n");
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
+      out.append(lead).append(",").append(analysisColumnName(k)).append(",");
+      out.append(cell(analysisColumnValue(k, s)))
+          .append(",")
+          .append(quoted(analysisColumnUnit(k)))
+          .append("\n");
     }
   }
   return out;
@@ -215,9 +285,9 @@ std::string analysisLongCsv(std::span<const AnalyzedSession> sessions) {
 std::string analysisSummaryCsv(std::span<const ConditionStats> stats) {
   std::string out = "condition,metric,unit,n_defined,n_sessions,mean,sd\n";
   for (const auto& st : stats) {
-    for (std::size_t k = 0; k < metricDefs().size(); ++k) {
-      out.append(quoted(st.condition)).append(",").append(metricDefs()[k].name).append(",");
-      out.append(quoted(metricDefs()[k].unit)).append(",").append(std::to_string(st.n_defined[k]));
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
+      out.append(quoted(st.condition)).append(",").append(analysisColumnName(k)).append(",");
+      out.append(quoted(analysisColumnUnit(k))).append(",").append(std::to_string(st.n_defined[k]));
       out.append(",").append(std::to_string(st.n_sessions)).append(",").append(cell(st.mean[k]));
       out.append(",").append(cell(st.sd[k])).append("\n");
     }
@@ -227,11 +297,13 @@ std::string analysisSummaryCsv(std::span<const ConditionStats> stats) {
 
 std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
   json units = json::object();
-  for (const auto& def : metricDefs()) units[def.name] = def.unit;
+  for (std::size_t k = 0; k < analysisColumnCount(); ++k)
+    units[analysisColumnName(k)] = analysisColumnUnit(k);
   json js = json::array();
   for (const auto& s : sessions) {
     json metrics = json::object();
-    for (const auto& def : metricDefs()) metrics[def.name] = optionalJson(def.get(s.metrics));
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k)
+      metrics[analysisColumnName(k)] = optionalJson(analysisColumnValue(k, s));
     js.push_back({{"path", s.path},
                   {"participant", s.participant},
                   {"condition", s.condition},
@@ -241,10 +313,10 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
   json jc = json::array();
   for (const auto& st : stats) {
     json mean = json::object(), sd = json::object(), n = json::object();
-    for (std::size_t k = 0; k < metricDefs().size(); ++k) {
-      mean[metricDefs()[k].name] = optionalJson(st.mean[k]);
-      sd[metricDefs()[k].name] = optionalJson(st.sd[k]);
-      n[metricDefs()[k].name] = st.n_defined[k];
+    for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
+      mean[analysisColumnName(k)] = optionalJson(st.mean[k]);
+      sd[analysisColumnName(k)] = optionalJson(st.sd[k]);
+      n[analysisColumnName(k)] = st.n_defined[k];
     }
     jc.push_back({{"condition", st.condition},
                   {"n_sessions", st.n_sessions},

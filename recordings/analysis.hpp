@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "recordings/airspace.hpp"
 #include "recordings/session.hpp"
 
 namespace pav::recordings {
@@ -22,14 +23,33 @@ struct MetricDef {
 /// Every metric, in column order.
 std::span<const MetricDef> metricDefs();
 
+/// An airspace metric (docs/metrics.md, "Airspace columns"): undefined for a session without an airspace,
+/// and for one whose scenario lacks the part it measures (no gates: no gate counts; no traffic: no LoS).
+struct AirspaceMetricDef {
+  const char* name;
+  const char* unit;
+  std::optional<double> (*get)(const AirspaceMetrics&);
+};
+
+/// Every airspace metric, in column order: the CSV, long CSV, JSON and summary columns after metricDefs().
+std::span<const AirspaceMetricDef> airspaceMetricDefs();
+
 struct AnalyzedSession {
   std::string path, participant, condition, status;
   Metrics metrics;
-  bool assist = true;  // header: the assist correction was on
+  bool assist = true;                                      // header: the assist correction was on
+  std::optional<AirspaceMetrics> airspace = std::nullopt;  // a session with an airspace or traffic
 };
 
-/// Mean and sample standard deviation (n - 1) per metric over the sessions of one condition; sessions where
-/// a metric is undefined are left out of that metric (n_defined says how many remain).
+/// The columns of analyze's files: metricDefs() then airspaceMetricDefs(); a value is empty where undefined.
+std::size_t analysisColumnCount();
+const char* analysisColumnName(std::size_t k);
+const char* analysisColumnUnit(std::size_t k);
+std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& s);
+
+/// Mean and sample standard deviation (n - 1) per column (analysisColumnName) over the sessions of one
+/// condition; sessions where a metric is undefined are left out of that metric (n_defined says how many
+/// remain).
 struct ConditionStats {
   std::string condition;
   std::size_t n_sessions = 0;

@@ -412,7 +412,7 @@ std::string eventTypeProblem(std::string_view type) {
       // the airspace monitor's (issue 12, docs/airspace.md)
       events::kGateMissed, events::kAirwayEnter, events::kAirwayExit, events::kGeofence,
       events::kGeofenceExit, events::kWrongWay, events::kSpeeding, events::kLosStart, events::kLosEnd,
-      events::kConflict};
+      events::kConflict, events::kTakeoff, events::kLanded, events::kHardLanding};
   static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",     "ground",
                                                       "assist", "fault", "gate",   "collision", "vehicle"};
   if (std::find(std::begin(kRunner), std::end(kRunner), type) != std::end(kRunner)) return {};
@@ -424,7 +424,7 @@ std::string eventTypeProblem(std::string_view type) {
         "the "
         "airspace's gate, gate_missed, airway_enter, airway_exit, geofence, geofence_exit, wrong_way, "
         "speeding, "
-        "los_start, los_end, conflict) "
+        "los_start, los_end, conflict, takeoff, landed, hard_landing) "
         "or a component's own <component>_<what> (docs/session-format.md)");
   };
   const auto underscore = type.find('_');

@@ -87,6 +87,10 @@ inline constexpr const char* kSpeeding = "speeding";   // above the airway's spe
 inline constexpr const char* kLosStart = "los_start";  // a loss of separation with a traffic PAV begins
 inline constexpr const char* kLosEnd = "los_end";
 inline constexpr const char* kConflict = "conflict";  // a loss predicted within the look-ahead
+// Vertiports (docs/airspace.md, "Vertiports"):
+inline constexpr const char* kTakeoff = "takeoff";           // the vehicle left the pad it rested on
+inline constexpr const char* kLanded = "landed";             // came to rest on a pad, touchdown within limits
+inline constexpr const char* kHardLanding = "hard_landing";  // came to rest on a pad after a hard touchdown
 }  // namespace events
 
 /// Empty when type can be an event's type, else the rule it breaks (readers refuse the session, naming the

@@ -10,12 +10,16 @@
 
 namespace pav::recordings {
 
-/// A building: a prism over an axis-aligned rectangular footprint, from base to top (m above the ground).
+/// A building: a prism from base to top (m above the ground) over an axis-aligned rectangle (center, size),
+/// or over a footprint polygon (a simple polygon, x-y, either winding; center and size are then its bounding
+/// rectangle).
 struct BuildingSpec {
   int id = 1000;  // what contacts and collisions name; unique among obstacles and buildings
   Eigen::Vector2d center_W = Eigen::Vector2d::Zero();
   Eigen::Vector2d size_m = Eigen::Vector2d(20.0, 20.0);
   double base_m = 0.0, top_m = 30.0;
+  std::vector<Eigen::Vector2d> footprint_W;  // empty: the rectangle
+  bool prism() const { return !footprint_W.empty(); }
 };
 
 /// How the procedural grid draws building heights.
@@ -111,6 +115,25 @@ struct SeparationSpec {
   double lookahead_s = 10.0;  // conflicts: a loss predicted within this time on straight lines
 };
 
+/// A take-off and landing pad (a vertiport's): a rectangle of size (along heading, across) centred at
+/// center, whose z is the pad's surface (0 on the ground; a roof's top on a building). A mark on a surface,
+/// not an obstacle: a raised pad stands on a building of the city.
+struct VertiportSpec {
+  std::string name = "pad";
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector2d size_m = Eigen::Vector2d(10.0, 10.0);
+  double heading_deg = 0.0;  // compass: the pad's long side (size[0]) points this way
+};
+
+/// When the vehicle is on a pad, at rest, and how hard it may touch down (docs/airspace.md, "Vertiports").
+struct LandingSpec {
+  double rest_height_m = 0.5;      // the vehicle's centre at most this far above the pad's surface: on it
+  double rest_speed_mps = 0.3;     // slower than this (3-D) ...
+  double rest_time_s = 1.0;        // ... on the pad for this long: at rest (landed)
+  double approach_height_m = 3.0;  // the touchdown speed: the fastest descent below this over the pad
+  double max_touchdown_mps = 1.0;  // faster than this: a hard landing, not a landing
+};
+
 struct AirspaceSpec {
   std::vector<AirwaySpec> airways;
   std::vector<AltitudeLayer> layers;  // empty: the airways' floor and ceiling alone
@@ -118,8 +141,12 @@ struct AirspaceSpec {
   std::vector<GeofenceSpec> geofences;
   SeparationSpec separation;
   std::vector<Eigen::Vector3d> route_W;  // the task's ideal route (gates lie on it); empty: start + gates
+  std::vector<VertiportSpec> vertiports;
+  std::string origin, destination;  // the vertiports the route starts from and ends at ("": none)
+  LandingSpec landing;
   bool empty() const {
-    return airways.empty() && gates.empty() && geofences.empty() && layers.empty() && route_W.empty();
+    return airways.empty() && gates.empty() && geofences.empty() && layers.empty() && route_W.empty() &&
+           vertiports.empty();
   }
 };
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "recordings/params_json.hpp"
+#include "recordings/polygon.hpp"
 
 namespace pav::recordings::detail {
 namespace {
@@ -93,17 +94,6 @@ std::string at(const char* list, std::size_t i) {
   return std::string(list) + "[" + std::to_string(i) + "]";
 }
 
-// Twice the signed area of a polygon: zero for a degenerate one.
-double area2(const std::vector<Eigen::Vector2d>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto& u = p[i];
-    const auto& v = p[(i + 1) % p.size()];
-    a += u.x() * v.y() - v.x() * u.y();
-  }
-  return a;
-}
-
 }  // namespace
 
 void readCity(ObjectReader& r, CitySpec& c) {
@@ -124,10 +114,22 @@ void readCity(ObjectReader& r, CitySpec& c) {
     BuildingSpec b;
     b.id = 1000 + static_cast<int>(i);
     o.integer("id", b.id, 1, kMaxId);
-    if (!o.has("center") || !o.has("size"))
-      o.fail("center", json(nullptr), "a building needs center and size");
-    fixed<2>(o, "center", b.center_W);
-    fixed<2>(o, "size", b.size_m);
+    if (o.has("footprint")) {
+      if (o.has("center") || o.has("size"))
+        o.fail("footprint", o.at("footprint"), "a building has a footprint or center and size, not both");
+      b.footprint_W = points2(o, "footprint");
+      const std::string problem = polygonProblem(b.footprint_W);
+      if (!problem.empty()) o.fail("footprint", o.at("footprint"), problem);
+      Eigen::Vector2d lo = b.footprint_W.front(), hi = lo;
+      for (const auto& q : b.footprint_W) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+      b.center_W = 0.5 * (lo + hi);
+      b.size_m = hi - lo;
+    } else {
+      if (!o.has("center") || !o.has("size"))
+        o.fail("center", json(nullptr), "a building needs center and size, or a footprint");
+      fixed<2>(o, "center", b.center_W);
+      fixed<2>(o, "size", b.size_m);
+    }
     o.number("base", b.base_m, ">=0");
     o.number("top", b.top_m, ">0");
     c.buildings.push_back(b);
@@ -174,6 +176,11 @@ void readCity(ObjectReader& r, CitySpec& c) {
 json cityJson(const CitySpec& c) {
   json buildings = json::array();
   for (const auto& b : c.buildings) {
+    if (b.prism()) {
+      buildings.push_back(
+          {{"id", b.id}, {"footprint", pointsJson(b.footprint_W)}, {"base", b.base_m}, {"top", b.top_m}});
+      continue;
+    }
     buildings.push_back({{"id", b.id},
                          {"center", vec2Json(b.center_W)},
                          {"size", vec2Json(b.size_m)},
@@ -280,6 +287,27 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     for (std::size_t i = 0; i < list.size(); ++i)
       a.route_W.push_back(numbers<3>(r, list[i], r.fieldName("route[" + std::to_string(i) + "]")));
   }
+  eachObject(r, "vertiports", [&](ObjectReader& o, std::size_t i) {
+    VertiportSpec v;
+    v.name = "pad" + std::to_string(i + 1);
+    o.string("name", v.name);
+    if (!o.has("center")) o.fail("center", json(nullptr), "a vertiport needs a center");
+    o.vec3("center", v.center_W);
+    fixed<2>(o, "size", v.size_m);
+    o.number("heading", v.heading_deg);
+    a.vertiports.push_back(v);
+  });
+  r.string("origin", a.origin);
+  r.string("destination", a.destination);
+  if (r.has("landing")) {
+    auto l = r.child("landing");
+    l.number("rest_height", a.landing.rest_height_m, ">0");
+    l.number("rest_speed", a.landing.rest_speed_mps, ">0");
+    l.number("rest_time", a.landing.rest_time_s, ">=0");
+    l.number("approach_height", a.landing.approach_height_m, ">0");
+    l.number("max_touchdown_speed", a.landing.max_touchdown_mps, ">0");
+    l.finish();
+  }
   if (r.has("separation")) {
     auto s = r.child("separation");
     s.number("horizontal", a.separation.horizontal_m, ">0");
@@ -320,15 +348,34 @@ json airspaceJson(const AirspaceSpec& a) {
   }
   json route = json::array();
   for (const auto& p : a.route_W) route.push_back(vec3Json(p));
-  return {{"airways", airways},
-          {"route", route},
-          {"layers", layers},
-          {"gates", gates},
-          {"geofences", fences},
-          {"separation",
-           {{"horizontal", a.separation.horizontal_m},
-            {"vertical", a.separation.vertical_m},
-            {"lookahead", a.separation.lookahead_s}}}};
+  json j = {{"airways", airways},
+            {"route", route},
+            {"layers", layers},
+            {"gates", gates},
+            {"geofences", fences},
+            {"separation",
+             {{"horizontal", a.separation.horizontal_m},
+              {"vertical", a.separation.vertical_m},
+              {"lookahead", a.separation.lookahead_s}}}};
+  // Only when there are pads: the headers of scenarios without them keep their bytes.
+  if (!a.vertiports.empty()) {
+    json pads = json::array();
+    for (const auto& v : a.vertiports) {
+      pads.push_back({{"name", v.name},
+                      {"center", vec3Json(v.center_W)},
+                      {"size", vec2Json(v.size_m)},
+                      {"heading", v.heading_deg}});
+    }
+    j["vertiports"] = pads;
+    j["origin"] = a.origin;
+    j["destination"] = a.destination;
+    j["landing"] = {{"rest_height", a.landing.rest_height_m},
+                    {"rest_speed", a.landing.rest_speed_mps},
+                    {"rest_time", a.landing.rest_time_s},
+                    {"approach_height", a.landing.approach_height_m},
+                    {"max_touchdown_speed", a.landing.max_touchdown_mps}};
+  }
+  return j;
 }
 
 void readTraffic(ObjectReader& r, TrafficSpec& t) {
@@ -417,6 +464,16 @@ void validateUrban(const Scenario& s) {
   for (std::size_t i = 0; i < c.buildings.size(); ++i) {
     const BuildingSpec& b = c.buildings[i];
     const std::string f = at("city.buildings", i);
+    if (b.prism()) {
+      for (std::size_t k = 0; k < b.footprint_W.size(); ++k)
+        for (int d = 0; d < 2; ++d)
+          inRange(f + ".footprint[" + std::to_string(k) + "][" + std::to_string(d) + "]", b.footprint_W[k][d],
+                  -kMaxCoordinate_m, kMaxCoordinate_m, "m");
+      if (const std::string problem = polygonProblem(b.footprint_W); !problem.empty())
+        bad(f + ".footprint", pointsJson(b.footprint_W), problem);
+      if (b.footprint_W.size() > 256)
+        bad(f + ".footprint", static_cast<int>(b.footprint_W.size()), "at most 256 vertices");
+    }
     inRange(f + ".center[0]", b.center_W.x(), -kMaxCoordinate_m, kMaxCoordinate_m, "m");
     inRange(f + ".center[1]", b.center_W.y(), -kMaxCoordinate_m, kMaxCoordinate_m, "m");
     positive(f + ".size[0]", b.size_m.x(), 1e4, "m");
@@ -518,7 +575,8 @@ void validateUrban(const Scenario& s) {
       for (int d = 0; d < 2; ++d)
         inRange(f + ".polygon[" + std::to_string(k) + "][" + std::to_string(d) + "]", g.polygon_W[k][d],
                 -kMaxCoordinate_m, kMaxCoordinate_m, "m");
-    if (std::abs(area2(g.polygon_W)) < 1e-9) bad(f + ".polygon", pointsJson(g.polygon_W), "has no area");
+    if (std::abs(signedArea2(g.polygon_W)) < 1e-9)
+      bad(f + ".polygon", pointsJson(g.polygon_W), "has no area");
     inRange(f + ".floor", g.floor_m, 0.0, kMaxAltitude_m, "m");
     positive(f + ".ceiling", g.ceiling_m, kMaxAltitude_m, "m");
     if (g.ceiling_m <= g.floor_m)
@@ -532,6 +590,34 @@ void validateUrban(const Scenario& s) {
     for (int d = 0; d < 3; ++d)
       inRange("airspace.route[" + std::to_string(k) + "][" + std::to_string(d) + "]", a.route_W[k][d],
               -kMaxCoordinate_m, kMaxCoordinate_m, "m");
+  std::set<std::string> pads;
+  for (std::size_t i = 0; i < a.vertiports.size(); ++i) {
+    const VertiportSpec& v = a.vertiports[i];
+    const std::string f = at("airspace.vertiports", i);
+    if (v.name.empty() || !pads.insert(v.name).second)
+      bad(f + ".name", v.name, "must be a unique, non-empty name");
+    for (int d = 0; d < 2; ++d)
+      inRange(f + ".center[" + std::to_string(d) + "]", v.center_W[d], -kMaxCoordinate_m, kMaxCoordinate_m,
+              "m");
+    inRange(f + ".center[2]", v.center_W.z(), 0.0, kMaxAltitude_m, "m (the pad's surface)");
+    positive(f + ".size[0]", v.size_m.x(), 1e3, "m");
+    positive(f + ".size[1]", v.size_m.y(), 1e3, "m");
+    inRange(f + ".heading", v.heading_deg, -360.0, 360.0, "deg");
+  }
+  for (const auto& [key, name] :
+       {std::pair<const char*, const std::string&>{"airspace.origin", a.origin},
+        std::pair<const char*, const std::string&>{"airspace.destination", a.destination}}) {
+    if (!name.empty() && !pads.count(name)) bad(key, name, "names no vertiport of airspace.vertiports");
+  }
+  const LandingSpec& l = a.landing;
+  positive("airspace.landing.rest_height", l.rest_height_m, 100.0, "m");
+  positive("airspace.landing.rest_speed", l.rest_speed_mps, 100.0, "m/s");
+  inRange("airspace.landing.rest_time", l.rest_time_s, 0.0, 3600.0, "s");
+  positive("airspace.landing.approach_height", l.approach_height_m, 1000.0, "m");
+  if (l.approach_height_m < l.rest_height_m)
+    bad("airspace.landing.approach_height", l.approach_height_m,
+        "must be at least rest_height (" + json(l.rest_height_m).dump() + " m)");
+  positive("airspace.landing.max_touchdown_speed", l.max_touchdown_mps, 100.0, "m/s");
   positive("airspace.separation.horizontal", a.separation.horizontal_m, 1e4, "m");
   positive("airspace.separation.vertical", a.separation.vertical_m, 1e4, "m");
   inRange("airspace.separation.lookahead", a.separation.lookahead_s, 0.0, 3600.0, "s");

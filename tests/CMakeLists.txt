@@ -152,3 +152,15 @@ endif()
 pav_add_tests(test_view SOURCES view/view_test.cpp view/keyboard_test.cpp LIBS pav_view pav_session SDL2::SDL2)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)
+
+# Issue 12 part B: vertiports, the airspace columns of analyze, the per-frame wind, footprint buildings.
+pav_add_tests(test_airways SOURCES trainer/cli/airspace_columns_test.cpp trainer/session/wind_frames_test.cpp
+                                   trainer/session/vertiport_flight_test.cpp trainer/world/prism_test.cpp
+              LIBS pav_session nlohmann_json::nlohmann_json)
+target_compile_definitions(test_airways PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_airways pavtrainer)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
+  set_source_files_properties(trainer/session/vertiport_flight_test.cpp trainer/cli/airspace_columns_test.cpp
+                              trainer/world/prism_test.cpp trainer/session/wind_frames_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()

@@ -212,8 +212,21 @@ Eigen::Quaterniond fromEulerRpy(double roll, double pitch, double yaw) {
 
 struct Simulation::Impl {
   Impl(const VehicleModel& m, std::vector<Box> boxes, std::vector<Box> moving_boxes,
-       const VehicleState& initial, double dt)
+       const VehicleState& initial, double dt, std::vector<Mesh> mesh_list)
       : model(m), obstacles(std::move(boxes)), moving(std::move(moving_boxes)), dt_s(dt) {
+    // A mesh joins the obstacles as its bounding box (its id, the tree's extent, the order of contacts); its
+    // geom is a trimesh.
+    n_boxes = obstacles.size();
+    for (const Mesh& mesh : mesh_list) {
+      Eigen::Vector3d lo = mesh.vertices_W.front(), hi = lo;
+      for (const auto& v : mesh.vertices_W) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      obstacles.push_back({mesh.id, 0.5 * (lo + hi), hi - lo});
+      MeshData d;
+      for (const auto& v : mesh.vertices_W) d.vertices.insert(d.vertices.end(), {v.x(), v.y(), v.z()});
+      for (const auto& t : mesh.triangles)
+        for (const int k : t) d.indices.push_back(static_cast<dTriIndex>(k));
+      mesh_data.push_back(std::move(d));
+    }
     const double tau = model.rotor_time_constant_s;
     // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
     rotor_alpha = tau > 0.0 ? 1.0 - std::exp(-dt_s / tau) : 1.0;
@@ -238,11 +251,22 @@ struct Simulation::Impl {
     ground_geom = dCreatePlane(static_space.get(), 0.0, 0.0, 1.0, 0.0);
     dGeomSetData(ground_geom, nullptr);
 
-    for (Box& b : obstacles) {
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      Box& b = obstacles[i];
       // Placed before it joins the tree, so the tree files it in its own block at once: filed by a stale
       // AABB it would be moved on the first collision test, a search through the root's list each (n^2).
-      dGeomID g = dCreateBox(nullptr, b.size_m.x(), b.size_m.y(), b.size_m.z());
-      dGeomSetPosition(g, b.center_W.x(), b.center_W.y(), b.center_W.z());
+      dGeomID g = nullptr;
+      if (i < n_boxes) {
+        g = dCreateBox(nullptr, b.size_m.x(), b.size_m.y(), b.size_m.z());
+        dGeomSetPosition(g, b.center_W.x(), b.center_W.y(), b.center_W.z());
+      } else {
+        MeshData& d = mesh_data[i - n_boxes];
+        d.data = dGeomTriMeshDataCreate();
+        dGeomTriMeshDataBuildDouble(d.data, d.vertices.data(), 3 * sizeof(double),
+                                    static_cast<int>(d.vertices.size() / 3), d.indices.data(),
+                                    static_cast<int>(d.indices.size()), 3 * sizeof(dTriIndex));
+        g = dCreateTriMesh(nullptr, d.data, nullptr, nullptr, nullptr);
+      }
       dReal aabb[6];
       dGeomGetAABB(g, aabb);
       dSpaceAdd(static_space.get(), g);
@@ -502,8 +526,27 @@ struct Simulation::Impl {
   }
 
   VehicleModel model;
-  std::vector<Box> obstacles;
+  std::vector<Box> obstacles;  // the boxes, then the meshes' bounding boxes
   std::vector<Box> moving;
+  std::size_t n_boxes = 0;
+  // A mesh's vertices and triangles (ODE keeps pointers to them) and its trimesh data, freed after the spaces
+  // (declared before them: destroyed after).
+  struct MeshData {
+    std::vector<double> vertices;
+    std::vector<dTriIndex> indices;
+    dTriMeshDataID data = nullptr;
+    MeshData() = default;
+    MeshData(MeshData&& o) noexcept
+        : vertices(std::move(o.vertices)),
+          indices(std::move(o.indices)),
+          data(std::exchange(o.data, nullptr)) {}
+    MeshData& operator=(MeshData&&) = delete;
+    MeshData(const MeshData&) = delete;
+    ~MeshData() {
+      if (data) dGeomTriMeshDataDestroy(data);
+    }
+  };
+  std::vector<MeshData> mesh_data;
   double dt_s;
   double rotor_alpha = 1.0;
   double half_arm_m = 0.0;  // rotor offset along body x and y: arm / sqrt(2)
@@ -537,10 +580,23 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial,
-                       double dt_s, std::vector<Box> moving) {
+                       double dt_s, std::vector<Box> moving, std::vector<Mesh> meshes) {
   // Validate before touching ODE so a bad config leaves nothing to clean up.
   validate(model, obstacles, moving, initial, dt_s);
-  impl_ = std::make_unique<Impl>(model, std::move(obstacles), std::move(moving), initial, dt_s);
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const Mesh& m = meshes[i];
+    const std::string f = "meshes[" + std::to_string(i) + "]";
+    if (m.vertices_W.size() < 4 || m.triangles.size() < 4)
+      reject(f, static_cast<double>(m.triangles.size()), "a closed mesh");
+    for (const auto& v : m.vertices_W)
+      if (!v.allFinite()) reject(f + ".vertices", 0.0, "finite");
+    for (const auto& t : m.triangles)
+      for (const int k : t)
+        if (k < 0 || static_cast<std::size_t>(k) >= m.vertices_W.size())
+          reject(f + ".triangles", k, "vertex indices");
+  }
+  impl_ = std::make_unique<Impl>(model, std::move(obstacles), std::move(moving), initial, dt_s,
+                                 std::move(meshes));
 }
 
 void Simulation::setWind(const Eigen::Vector3d& wind_W) {

@@ -39,6 +39,14 @@ struct Box {
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
 };
 
+/// A static obstacle as a closed triangle mesh, world frame (a building over a footprint polygon: ODE
+/// collides the vehicle's sphere with it as a trimesh, concave corners included).
+struct Mesh {
+  int id = 0;
+  std::vector<Eigen::Vector3d> vertices_W;
+  std::vector<std::array<int, 3>> triangles;  // counter-clockwise seen from outside
+};
+
 /// The mutable state of the vehicle.
 struct VehicleState {
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
@@ -73,8 +81,9 @@ class Simulation {
  public:
   /// obstacles never move; moving ones (walking figures, vehicles) are kinematic bodies the caller places
   /// with moveObstacle() before each step: they push the vehicle and are not pushed back.
+  /// meshes: static obstacles that are no boxes (after the boxes in every order: contacts, the tree).
   Simulation(const VehicleModel& model, std::vector<Box> obstacles, const VehicleState& initial, double dt_s,
-             std::vector<Box> moving = {});
+             std::vector<Box> moving = {}, std::vector<Mesh> meshes = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

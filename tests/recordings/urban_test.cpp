@@ -114,6 +114,30 @@ TEST_CASE("bad urban sections fail with file, field and value", "[functional]") 
       {"flow_airway", R"({"traffic": {"flows": [{"airway": "Z9"}]}})", "traffic.flows[0].airway", "Z9"},
       {"route_speed", R"({"traffic": {"pavs": [{"route": [[0, 0, 5, 3], [9, 0, 5, 0]]}]}})",
        "traffic.pavs[0].route[1][3]", "0"},
+      {"footprint_bowtie",
+       R"({"city": {"buildings": [{"footprint": [[0, 0], [10, 10], [10, 0], [0, 6]]}]}})",
+       "city.buildings[0].footprint", "cross"},
+      {"footprint_short", R"({"city": {"buildings": [{"footprint": [[0, 0], [10, 10]]}]}})",
+       "city.buildings[0].footprint", "three vertices"},
+      {"footprint_flat", R"({"city": {"buildings": [{"footprint": [[0, 0], [5, 5], [10, 10]]}]}})",
+       "city.buildings[0].footprint", "no area"},
+      {"footprint_and_size",
+       R"({"city": {"buildings": [{"footprint": [[0, 0], [5, 0], [0, 5]], "size": [5, 5]}]}})",
+       "city.buildings[0].footprint", "not both"},
+      {"footprint_point", R"({"city": {"buildings": [{"footprint": [[0, 0], [5, 0], [0, "y"]]}]}})",
+       "city.buildings[0].footprint[2][1]", "\"y\""},
+      {"pad_origin", R"({"airspace": {"vertiports": [{"name": "A", "center": [0, 0, 0]}], "origin": "B"}})",
+       "airspace.origin", "B"},
+      {"pad_size", R"({"airspace": {"vertiports": [{"center": [0, 0, 0], "size": [0, 4]}]}})",
+       "airspace.vertiports[0].size[0]", "0"},
+      {"pad_below", R"({"airspace": {"vertiports": [{"center": [0, 0, -2]}]}})",
+       "airspace.vertiports[0].center[2]", "-2"},
+      {"pad_name",
+       R"({"airspace": {"vertiports": [{"name": "A", "center": [0, 0, 0]}, {"name": "A", "center": [9, 0, 0]}]}})",
+       "airspace.vertiports[1].name", "A"},
+      {"landing_speed",
+       R"({"airspace": {"vertiports": [{"center": [0, 0, 0]}], "landing": {"rest_speed": 0}}})",
+       "airspace.landing.rest_speed", "0"},
   };
   for (const auto& c : cases) {
     const auto path = writeTemp(c.name, c.text);
@@ -122,4 +146,41 @@ TEST_CASE("bad urban sections fail with file, field and value", "[functional]") 
     REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
                         Contains(path) && Contains(c.field) && Contains(c.value));
   }
+}
+
+TEST_CASE("footprint buildings and vertiports read, round-trip through the header, and are absent otherwise",
+          "[functional]") {
+  const auto path = writeTemp("pads", R"({
+  "city": {"buildings": [{"id": 7, "footprint": [[0, 0], [0, 20], [8, 20], [8, 8], [20, 8], [20, 0]],
+                          "top": 15}]},
+  "airspace": {"vertiports": [{"name": "A", "center": [30, 0, 0]}, {"center": [4, 4, 15], "size": [6, 5],
+                                                                     "heading": 45}],
+               "origin": "A", "destination": "pad2", "landing": {"max_touchdown_speed": 0.6}}
+})");
+  const auto sc = pav::recordings::loadScenario(path);
+  REQUIRE(sc.city.buildings.size() == 1);
+  const auto& b = sc.city.buildings[0];
+  REQUIRE(b.prism());
+  REQUIRE(b.footprint_W.size() == 6);
+  REQUIRE(b.center_W == Eigen::Vector2d(10, 10));  // its bounds
+  REQUIRE(b.size_m == Eigen::Vector2d(20, 20));
+  REQUIRE(sc.airspace.vertiports.size() == 2);
+  REQUIRE(sc.airspace.vertiports[1].name == "pad2");
+  REQUIRE(sc.airspace.vertiports[1].heading_deg == 45.0);
+  REQUIRE(sc.airspace.landing.max_touchdown_mps == 0.6);
+  const auto again = writeTemp("pads-again", pav::recordings::scenarioJson(sc));
+  REQUIRE(pav::recordings::scenarioJson(pav::recordings::loadScenario(again)) ==
+          pav::recordings::scenarioJson(sc));
+  // Boxes write no footprint; an airspace without pads writes no vertiports keys (old headers' bytes).
+  auto boxes = sc;
+  boxes.city.buildings[0].footprint_W.clear();
+  boxes.airspace.vertiports.clear();
+  boxes.airspace.origin.clear();
+  boxes.airspace.destination.clear();
+  boxes.airspace.gates.push_back({});
+  const auto j = nlohmann::json::parse(pav::recordings::scenarioJson(boxes));
+  REQUIRE_FALSE(j["city"]["buildings"][0].contains("footprint"));
+  REQUIRE(j["city"]["buildings"][0].contains("size"));
+  REQUIRE_FALSE(j["airspace"].contains("vertiports"));
+  REQUIRE_FALSE(j["airspace"].contains("landing"));
 }

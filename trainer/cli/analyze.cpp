@@ -203,11 +203,17 @@ int analyze(AnalyzeOptions o) {
       AnalyzePass pass(options);
       recordings::readSession(p, pass);
       const recordings::Session& s = pass.session();
-      recordings::AnalyzedSession a{p, s.participant, s.condition, pass.status(), pass.metrics()};
+      recordings::AnalyzedSession a;
+      a.path = p;
+      a.participant = s.participant;
+      a.condition = s.condition;
+      a.status = pass.status();
+      a.metrics = pass.metrics();
       a.assist = s.scenario.assist;
+      a.airspace = pass.airspace();
+      if (a.airspace) airspace.emplace_back(p, *a.airspace);
       sessions.push_back(std::move(a));
       if (auto st = pass.cueStats()) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
-      if (auto m = pass.airspace()) airspace.emplace_back(p, *m);
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
       ++skipped;

@@ -4,10 +4,12 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "recordings/polygon.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
@@ -113,8 +115,69 @@ void labelColour(std::uint16_t label) {
 // both passes, so each pixel shows the same face in both.
 // textures: the noise and the facade (a facade box's walls get the facade, pinned to the world's height so
 // floors start at the ground); none in the label pass.
+void faceColour(const RenderBox& b, const Eigen::Vector3d& n, bool labels, bool colour) {
+  if (!labels && colour) {
+    const double shade = faceShade(n);
+    glColor4ub(toByte(b.rgb[0] / 255.0 * shade), toByte(b.rgb[1] / 255.0 * shade),
+               toByte(b.rgb[2] / 255.0 * shade), 255);
+  } else if (!labels) {
+    const std::uint8_t grey = toByte(b.albedo * faceShade(n));
+    glColor4ub(grey, grey, grey, 255);
+  }
+}
+
+// A building over a footprint polygon: a quad per wall (the facade texture along the wall, pinned to the
+// world's height), the roof and floor as the footprint's triangles (the noise texture, in x-y).
+void drawPrism(const RenderBox& b, double tile_m, bool labels, const GLuint* textures, double facade_tile_m,
+               bool colour) {
+  const auto& f = *b.footprint;
+  const double z0 = b.center_W.z() - 0.5 * b.size_m.z(), z1 = b.center_W.z() + 0.5 * b.size_m.z();
+  const bool wall = !labels && b.textured && textures;
+  if (wall) glBindTexture(GL_TEXTURE_2D, textures[1]);
+  double along = 0.0;  // the facade runs on around the building
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector2d a = f[i], c = f[(i + 1) % f.size()];
+    const Eigen::Vector2d e = c - a;
+    const double len = e.norm();
+    faceColour(b, Eigen::Vector3d(e.y(), -e.x(), 0.0) / std::max(len, 1e-12), labels, colour);
+    glBegin(GL_QUADS);  // counter-clockwise seen from outside (the right of a counter-clockwise edge)
+    const std::array<std::array<double, 3>, 4> corners{
+        {{a.x(), a.y(), z0}, {c.x(), c.y(), z0}, {c.x(), c.y(), z1}, {a.x(), a.y(), z1}}};
+    const double us[4] = {along, along + len, along + len, along};
+    for (int k = 0; k < 4; ++k) {
+      if (wall) glTexCoord2d(us[k] / facade_tile_m + b.texture_offset.x(), corners[k][2] / facade_tile_m);
+      glVertex3d(corners[k][0], corners[k][1], corners[k][2]);
+    }
+    glEnd();
+    along += len;
+  }
+  if (!labels && textures && b.textured) glBindTexture(GL_TEXTURE_2D, textures[0]);
+  const auto triangles = recordings::triangulate(f);
+  for (int side = 0; side < 2; ++side) {
+    const double z = side == 0 ? z1 : z0;
+    faceColour(b, Eigen::Vector3d(0.0, 0.0, side == 0 ? 1.0 : -1.0), labels, colour);
+    glBegin(GL_TRIANGLES);
+    for (const auto& t : triangles) {
+      const int order[2][3] = {{t[0], t[1], t[2]}, {t[0], t[2], t[1]}};  // up: as given; down: reversed
+      for (const int k : order[side]) {
+        const Eigen::Vector2d q = f[static_cast<std::size_t>(k)];
+        if (!labels) {
+          glTexCoord2d((q.x() - b.texture_origin_W.x()) / tile_m + b.texture_offset.x(),
+                       (q.y() - b.texture_origin_W.y()) / tile_m + b.texture_offset.y());
+        }
+        glVertex3d(q.x(), q.y(), z);
+      }
+    }
+    glEnd();
+  }
+}
+
 void drawBox(const RenderBox& b, double tile_m, bool labels, const GLuint* textures = nullptr,
              double facade_tile_m = 12.0, bool colour = false) {
+  if (b.footprint) {
+    drawPrism(b, tile_m, labels, textures, facade_tile_m, colour);
+    return;
+  }
   const Eigen::Vector3d h = 0.5 * b.size_m;
   for (int axis = 0; axis < 3; ++axis) {
     const int ua = (axis + 1) % 3, va = (axis + 2) % 3;

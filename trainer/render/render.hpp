@@ -38,6 +38,9 @@ struct RenderBox {
   Eigen::Vector2d texture_offset = Eigen::Vector2d::Zero();
   bool facade = false;  // a building: walls carry windows over the noise (textured only)
   std::array<std::uint8_t, 3> rgb{190, 190, 190};  // renderColour only (a person's view): its colour
+  // A building over a footprint polygon (counter-clockwise): drawn as that prism (walls, roof, floor), its
+  // bounds center and size. Null: the box.
+  const std::vector<Eigen::Vector2d>* footprint = nullptr;
 };
 
 enum class GroundStyle { kTextured, kPlain, kNone };

@@ -28,6 +28,20 @@ RenderScene emptyScene(const recordings::Scenario& sc) {
 void addObject(RenderScene& scene, const World& world, std::size_t k, double t) {
   const WorldObject& obj = world.objects[k];
   const Eigen::Vector3d c = poseAt(world, k, t).p_W;
+  if (obj.prism >= 0) {  // a building over a footprint (static): drawn as its prism
+    RenderBox b;
+    b.center_W = c;
+    b.size_m = obj.size_m;
+    b.label = obj.label;
+    b.textured = obj.look.textured;
+    b.albedo = obj.look.albedo;
+    b.texture_origin_W = c;
+    b.texture_offset = obj.look.texture_offset;
+    b.facade = true;
+    b.footprint = &world.prisms[static_cast<std::size_t>(obj.prism)].footprint_W;
+    scene.boxes.push_back(b);
+    return;
+  }
   for (const auto& part : obj.parts) {
     RenderBox b;
     b.center_W = c + part.offset_m;

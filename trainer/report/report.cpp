@@ -343,6 +343,7 @@ std::string mapSvg(const SessionPass& s, bool side) {
   }
   for (const auto& g : sc.airspace.gates) b.add(g.center_W.x(), g.center_W[v]);
   for (const auto& r : sc.airspace.route_W) b.add(r.x(), r[v]);
+  for (const auto& p : sc.airspace.vertiports) b.add(p.center_W.x(), p.center_W[v]);
   if (side) b.add(b.valid() ? b.lo_x : 0.0, 0.0);  // the ground in view
   if (!b.valid()) b = {0.0, 1.0, 0.0, 1.0};
   // Padded; equal scales: the plot's height follows the vertical span, within [200, 620] px, and the shorter
@@ -372,6 +373,8 @@ std::string mapSvg(const SessionPass& s, bool side) {
     legend.push_back({"gate (number: order)", Rgb{230, 120, 0}, LegendEntry::kLine});
   if (!sc.airspace.geofences.empty()) legend.push_back({"geofence", Rgb{200, 0, 0}, LegendEntry::kDashed});
   if (!traffic.empty()) legend.push_back({"traffic PAV route", Rgb{160, 60, 160}, LegendEntry::kDotted});
+  if (!sc.airspace.vertiports.empty())
+    legend.push_back({"vertiport (H: origin / destination)", Rgb{40, 40, 46}, LegendEntry::kBox});
   if (side) legend.push_back({"ground z = 0", Rgb{140, 110, 80}, LegendEntry::kBox});
   const int legend_h = layoutLegend(legend, kWidth, nullptr, kTitle);
   const double bar_w = 60;  // the colour bar at the right
@@ -486,6 +489,12 @@ std::string mapSvg(const SessionPass& s, bool side) {
         const int grey = static_cast<int>(std::lround(215 - 120 * std::clamp(bl.top_m / top_max, 0.0, 1.0)));
         char fill[16];
         std::snprintf(fill, sizeof fill, "#%02x%02x%02x", grey, grey, grey);
+        if (bl.prism()) {  // over a footprint polygon: its outline
+          std::string pts;
+          for (const auto& q : bl.footprint_W) pts += P(q.x(), q.y()) + " ";
+          o += "<polygon points=\"" + pts + "\" fill=\"" + fill + "\"/>";
+          continue;
+        }
         o += rect(ax, bx, ay, by, std::string("fill=\"") + fill + "\"");
       }
     }
@@ -532,6 +541,34 @@ std::string mapSvg(const SessionPass& s, bool side) {
       }
       o += "<text x=\"" + num(f.sx(g.center_W.x()) + 5) + "\" y=\"" + num(f.sy(g.center_W[v]) - 6) +
            "\" stroke=\"none\">" + std::to_string(g.order) + "</text>";
+    }
+    o += "</g>";
+  }
+  if (!sc.airspace.vertiports.empty()) {
+    o += "<g data-series=\"vertiports\" font-size=\"11\">";
+    for (const auto& p : sc.airspace.vertiports) {
+      const double h = p.heading_deg * kPi / 180.0;
+      const Eigen::Vector2d along(std::sin(h), std::cos(h)), across(along.y(), -along.x());
+      const Eigen::Vector2d c = p.center_W.head<2>();
+      const double hl = 0.5 * p.size_m.x(), hw = 0.5 * p.size_m.y();
+      const std::string mark = p.name == sc.airspace.origin        ? " (origin)"
+                               : p.name == sc.airspace.destination ? " (destination)"
+                                                                   : "";
+      if (side) {
+        const double ext = std::abs(along.x()) * hl + std::abs(across.x()) * hw;
+        o += rect(c.x() - ext, c.x() + ext, p.center_W.z() - 0.3, p.center_W.z(),
+                  "fill=\"#28282e\" stroke=\"#ffffff\"");
+      } else {
+        std::string pts;
+        for (const auto& [u, w] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
+          const Eigen::Vector2d q = c + u * hl * along + w * hw * across;
+          pts += num(f.sx(q.x())) + "," + num(f.sy(q.y())) + " ";
+        }
+        o += "<polygon points=\"" + pts + "\" fill=\"#28282e\" stroke=\"#ffffff\" stroke-width=\"1.5\"/>";
+      }
+      o += "<text x=\"" + num(f.sx(c.x()) - 4) + "\" y=\"" + num(f.sy(side ? p.center_W.z() : c.y()) + 4) +
+           "\" fill=\"" + std::string(p.name == sc.airspace.destination ? "#e67800" : "#ffffff") +
+           "\" font-weight=\"bold\">H<title>vertiport " + esc(p.name + mark) + "</title></text>";
     }
     o += "</g>";
   }

@@ -31,7 +31,8 @@ AirspaceMonitor::AirspaceMonitor(const recordings::Scenario& sc, const World& wo
       gate_state_(gates_.size(), GateState::kPending),
       in_fence_(sc.airspace.geofences.size(), false),
       in_los_(world.traffic.count, false),
-      in_conflict_(world.traffic.count, false) {}
+      in_conflict_(world.traffic.count, false),
+      pads_(sc.airspace, 1.0 / sc.control_hz) {}
 
 void AirspaceMonitor::afterControl(const TickContext& ctx, const TickData&, recordings::Frame& f,
                                    EventSink& events) {
@@ -40,6 +41,7 @@ void AirspaceMonitor::afterControl(const TickContext& ctx, const TickData&, reco
   if (!first_) checkGates(ctx, events);
   checkGeofences(ctx, f, events);
   checkTraffic(ctx, f, events);
+  checkPads(ctx, events);
   last_p_W_ = ctx.state.p_WB;
   first_ = false;
 }
@@ -183,6 +185,11 @@ void AirspaceMonitor::checkTraffic(const TickContext& ctx, recordings::Frame& f,
   f.extra.push_back(
       {"traffic.separation", std::isfinite(nearest) ? std::optional<double>(nearest) : std::nullopt});
   f.extra.push_back({"traffic.intrusion", worst});
+}
+
+void AirspaceMonitor::checkPads(const TickContext& ctx, EventSink& events) {
+  if (scenario_.airspace.vertiports.empty()) return;
+  if (const auto e = pads_.update(ctx.state.p_WB, ctx.state.v_WB_W)) events.emit(e->type, e->detail);
 }
 
 }  // namespace pav::trainer

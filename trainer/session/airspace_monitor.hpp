@@ -1,7 +1,8 @@
 // The airspace checks of a session: a component that, at every control tick, finds the vehicle against the
 // scenario's airways (with their heading layers), gates, geofences and traffic, records per-frame fields and
 // emits the airspace events (recordings::events: gate, gate_missed, airway_enter, airway_exit, geofence,
-// geofence_exit, wrong_way, speeding, los_start, los_end, conflict). The runner adds it to every session
+// geofence_exit, wrong_way, speeding, los_start, los_end, conflict, takeoff, landed,
+// hard_landing). The runner adds it to every session
 // whose scenario has an airspace or traffic, so fly, replay, tests and benchmarks all record the same.
 #pragma once
 
@@ -28,6 +29,7 @@ class AirspaceMonitor final : public SessionComponent {
   void checkGates(const TickContext& ctx, EventSink& events);
   void checkGeofences(const TickContext& ctx, recordings::Frame& f, EventSink& events);
   void checkTraffic(const TickContext& ctx, recordings::Frame& f, EventSink& events);
+  void checkPads(const TickContext& ctx, EventSink& events);
 
   const recordings::Scenario& scenario_;
   const World& world_;
@@ -40,6 +42,7 @@ class AirspaceMonitor final : public SessionComponent {
   std::vector<bool> in_los_, in_conflict_;  // per traffic PAV
   std::vector<std::uint32_t> near_;         // the PAVs looked at this tick (objects, ascending)
   std::vector<std::uint32_t> flagged_;      // those in a loss or a conflict after the last tick
+  recordings::PadTracker pads_;             // takeoffs and landings on the vertiports
 };
 
 }  // namespace pav::trainer

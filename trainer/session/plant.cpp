@@ -20,7 +20,8 @@ constexpr double kNearMarginM = 5.0;
 
 OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
     : world_(world),
-      sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0)) {
+      sim_(sc.vehicle, world.boxes, initialState(sc), 1.0 / sc.physics_hz, movingBoxesAt(world, 0.0),
+           world.meshes) {
   if (sc.wind.enabled()) wind_.emplace(sc.wind, sc.seed, 1.0 / sc.physics_hz);
   // The vehicle's sphere touches a box only if their AABBs meet, within sqrt(3) radii of its centre.
   reach_m_ = std::sqrt(3.0) * sc.vehicle.arm_radius_m + 0.1;

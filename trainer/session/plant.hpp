@@ -37,6 +37,8 @@ class Plant {
   virtual const std::vector<PlantContact>& contacts() const = 0;
   /// Puts the vehicle back in `state` (the live view's reset; a tripod ignores it).
   virtual void reset(const vehicle::VehicleState& state) { (void)state; }
+  /// The wind (mean + gust, world frame, m/s) the next step will apply; none in a scenario without wind.
+  virtual std::optional<Eigen::Vector3d> windNow() const { return std::nullopt; }
 };
 
 /// The scenario's initial state: its position and velocity, level, the rotors at hover thrust.
@@ -52,6 +54,9 @@ class OdePlant final : public Plant {
   const std::vector<int>& contactIds() const override { return contact_ids_; }
   const std::vector<PlantContact>& contacts() const override { return contacts_; }
   void reset(const vehicle::VehicleState& state) override;
+  std::optional<Eigen::Vector3d> windNow() const override {
+    return wind_ ? std::optional<Eigen::Vector3d>(wind_->now()) : std::nullopt;
+  }
 
  private:
   const World& world_;

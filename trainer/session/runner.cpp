@@ -267,6 +267,11 @@ recordings::Session runSession(const SessionParts& parts) {
         f.extra.push_back({"assist.n_memory", static_cast<double>(improved->last().n_memory)});
         f.extra.push_back({"assist.authority", improved->last().authority});
       }
+      if (const auto w = plant.windNow()) {  // a scenario with wind: what acts on the body over the next step
+        f.extra.push_back({"wind.x", w->x()});
+        f.extra.push_back({"wind.y", w->y()});
+        f.extra.push_back({"wind.z", w->z()});
+      }
       for (auto* c : components) c->afterControl(ctx, d, f, events);
       for (auto* c : components) c->onFrame(f);
       if (running)

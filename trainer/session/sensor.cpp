@@ -72,6 +72,11 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     for (const std::uint32_t k : near_) {
       const WorldObject& obj = world_.objects[k];
       if (obj.face_spacing_m <= 0.0) continue;
+      if (obj.prism >= 0) {  // over a footprint polygon: its walls, roof (and floor when raised)
+        const Prism& pr = world_.prisms[static_cast<std::size_t>(obj.prism)];
+        appendPrismPoints(pr, obj.face_spacing_m, pr.base_m > 0.0, s.p_WB, world_.face_range_m, faces_W_);
+        continue;
+      }
       const Eigen::Vector3d half = 0.5 * obj.size_m;
       const Eigen::Vector3d lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
       appendFacePoints(lo, hi, obj.face_spacing_m, lo.z() > 0.0, s.p_WB, world_.face_range_m, faces_W_);

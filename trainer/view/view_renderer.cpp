@@ -249,6 +249,34 @@ struct ViewRenderer::Impl {
       }
       glEnd();
     }
+    // Vertiports: a dark pad a few cm above its surface, a white border and an H along its heading; the
+    // destination's H amber.
+    for (const auto& v : a.vertiports) {
+      const double psi = v.heading_deg * M_PI / 180.0;
+      const Eigen::Vector3d along(std::sin(psi), std::cos(psi), 0.0), across(along.y(), -along.x(), 0.0);
+      const Eigen::Vector3d c = v.center_W + Eigen::Vector3d(0, 0, 0.03);
+      const double hl = 0.5 * v.size_m.x(), hw = 0.5 * v.size_m.y();
+      const auto at = [&](double u, double w) {
+        const Eigen::Vector3d p = c + u * hl * along + w * hw * across;
+        glVertex3d(p.x(), p.y(), p.z());
+      };
+      colour(Rgb{60, 60, 66}, 0.9);
+      glBegin(GL_QUADS);
+      at(-1, -1), at(1, -1), at(1, 1), at(-1, 1);
+      glEnd();
+      glLineWidth(3.0f);
+      colour(Rgb{240, 240, 240}, 1.0);
+      glBegin(GL_LINE_LOOP);
+      at(-0.9, -0.9), at(0.9, -0.9), at(0.9, 0.9), at(-0.9, 0.9);
+      glEnd();
+      glLineWidth(5.0f);
+      colour(v.name == a.destination ? kHudAmber : Rgb{240, 240, 240}, 1.0);
+      glBegin(GL_LINES);
+      at(-0.5, -0.35), at(0.5, -0.35);  // the H's two bars along the heading, its rung across
+      at(-0.5, 0.35), at(0.5, 0.35);
+      at(0.0, -0.35), at(0.0, 0.35);
+      glEnd();
+    }
     glDisable(GL_BLEND);
     glLineWidth(1.0f);
   }

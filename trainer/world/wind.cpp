@@ -41,11 +41,11 @@ WindModel::WindModel(const recordings::WindSpec& w, std::uint64_t seed, double d
 }
 
 Eigen::Vector3d WindModel::step() {
-  const Eigen::Vector3d now = mean_W_ + R_W_uvw_ * gust_;
+  const Eigen::Vector3d w = now();
   if (gusts_) {
     for (int i = 0; i < 3; ++i) gust_[i] = a_[i] * gust_[i] + b_[i] * rng_.normal();
   }
-  return now;
+  return w;
 }
 
 }  // namespace pav::trainer

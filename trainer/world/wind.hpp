@@ -33,6 +33,8 @@ class WindModel {
   WindModel(const recordings::WindSpec& wind, std::uint64_t scenario_seed, double dt_s);
   /// The wind (world frame) over the step from now; then advances the gusts by dt.
   Eigen::Vector3d step();
+  /// The wind (world frame) over the step from now, without advancing: what step() returns next.
+  Eigen::Vector3d now() const { return mean_W_ + R_W_uvw_ * gust_; }
   /// The gust in (u, v, w) now.
   const Eigen::Vector3d& gust_uvw() const { return gust_; }
   const GustParams& params() const { return params_; }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "recordings/config_error.hpp"
+#include "recordings/polygon.hpp"
 #include "trainer/world/city.hpp"
 #include "trainer/world/rng.hpp"
 #include "trainer/world/traffic.hpp"
@@ -225,17 +226,23 @@ World buildWorld(const recordings::Scenario& scenario) {
     obj.id = b.id;
     const Eigen::Vector3d size(b.size_m.x(), b.size_m.y(), b.top_m - b.base_m);
     const Eigen::Vector3d center(b.center_W.x(), b.center_W.y(), 0.5 * (b.base_m + b.top_m));
-    obj.parts = {{Eigen::Vector3d::Zero(), size}};
+    if (b.prism()) {  // over a footprint: a prism and its mesh, no box (center and size: its bounds)
+      obj.prism = static_cast<int>(world.prisms.size());
+      world.prisms.push_back({recordings::counterClockwise(b.footprint_W), b.base_m, b.top_m});
+      world.meshes.push_back(prismMesh(b.id, world.prisms.back()));
+    } else {
+      obj.parts = {{Eigen::Vector3d::Zero(), size}};
+    }
     obj.size_m = size;
     obj.look.textured = scenario.city.textured;
     obj.look.albedo = scenario.city.albedo;
     obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
     obj.motion.center_W = center;
     obj.label = static_cast<std::uint16_t>(k + 1);
-    obj.boxes = {world.boxes.size(), 1};
+    obj.boxes = {world.boxes.size(), b.prism() ? 0u : 1u};
     obj.points = {world.points_W.size(), 0};
     obj.face_spacing_m = scenario.city.point_spacing_m;
-    world.boxes.push_back({b.id, center, size});
+    if (!b.prism()) world.boxes.push_back({b.id, center, size});
     static_ids.push_back(static_cast<std::uint32_t>(k));
     static_boxes.push_back({center - 0.5 * size, center + 0.5 * size});
     world.objects.push_back(std::move(obj));
@@ -295,6 +302,10 @@ std::optional<double> distanceToBoxes(const std::vector<vehicle::Box>& boxes, co
 
 std::optional<double> distanceToObstacles(const World& world, double t, const Eigen::Vector3d& p_W) {
   std::optional<double> best = world.grid.nearest(p_W, [&](std::uint32_t object) {
+    if (const int k = world.objects[object].prism; k >= 0) {
+      const Prism& pr = world.prisms[static_cast<std::size_t>(k)];
+      return recordings::distanceToPrism(pr.footprint_W, pr.base_m, pr.top_m, p_W);
+    }
     const Span& parts = world.objects[object].boxes;
     double d = std::numeric_limits<double>::infinity();
     for (std::size_t i = parts.first; i < parts.first + parts.count; ++i) {
@@ -331,6 +342,78 @@ std::optional<double> distanceToObstacles(const World& world, double t, const Ei
     if (std::isfinite(d)) best = best ? std::min(*best, d) : d;
   }
   return best;
+}
+
+vehicle::Mesh prismMesh(int id, const Prism& pr) {
+  vehicle::Mesh m;
+  m.id = id;
+  const auto& f = pr.footprint_W;
+  const int n = static_cast<int>(f.size());
+  for (const auto& q : f) m.vertices_W.emplace_back(q.x(), q.y(), pr.base_m);  // 0 .. n-1: the floor
+  for (const auto& q : f) m.vertices_W.emplace_back(q.x(), q.y(), pr.top_m);   // n .. 2n-1: the roof
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;  // counter-clockwise footprint: outward is to the right of i -> j
+    m.triangles.push_back({i, j, n + j});
+    m.triangles.push_back({i, n + j, n + i});
+  }
+  for (const auto& t : recordings::triangulate(f)) {
+    m.triangles.push_back({n + t[0], n + t[1], n + t[2]});  // the roof, seen from above
+    m.triangles.push_back({t[0], t[2], t[1]});              // the floor, seen from below
+  }
+  return m;
+}
+
+void appendPrismPoints(const Prism& pr, double spacing, bool with_bottom, const Eigen::Vector3d& p,
+                       double range, std::vector<Eigen::Vector3d>& out) {
+  const double r2 = range * range;
+  const auto& f = pr.footprint_W;
+  const double height = pr.top_m - pr.base_m;
+  const int nv = std::max(1, static_cast<int>(std::ceil(height / spacing)));
+  const double sv = height / nv;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector2d a = f[i], b = f[(i + 1) % f.size()];
+    const Eigen::Vector2d e = b - a;
+    const double len = e.norm();
+    if (!(len > 0.0)) continue;
+    const Eigen::Vector2d u = e / len, out_n(u.y(), -u.x());  // outward: right of a counter-clockwise edge
+    const double d = out_n.dot(p.head<2>() - a);
+    if (!(d > 0.0) || d * d > r2) continue;  // its outside faces the vehicle, within range
+    const int nu = std::max(1, static_cast<int>(std::ceil(len / spacing)));
+    const double su = len / nu;
+    for (int j = 0; j < nv; ++j) {
+      const double z = pr.base_m + (j + 0.5) * sv;
+      for (int k = 0; k < nu; ++k) {
+        const Eigen::Vector2d q = a + ((k + 0.5) * su) * u;
+        const Eigen::Vector3d w(q.x(), q.y(), z);
+        if ((w - p).squaredNorm() <= r2) out.push_back(w);
+      }
+    }
+  }
+  // Roof and floor: the centres of a world-fixed grid of cells inside the footprint.
+  for (int side = 0; side < 2; ++side) {
+    const double z = side == 0 ? pr.top_m : pr.base_m;
+    if (side == 1 && !with_bottom) continue;
+    const double d = side == 0 ? p.z() - z : z - p.z();
+    if (!(d > 0.0) || d * d > r2) continue;
+    const double rr = std::sqrt(r2 - d * d);
+    // The cells within rr of p's foot, and within the footprint's bounds.
+    Eigen::Vector2d fl = f.front(), fh = fl;
+    for (const auto& q : f) fl = fl.cwiseMin(q), fh = fh.cwiseMax(q);
+    const auto lo = [&](int a) {
+      return static_cast<long long>(std::floor((std::max(p[a] - rr, fl[a]) / spacing)));
+    };
+    const auto hi = [&](int a) {
+      return static_cast<long long>(std::ceil((std::min(p[a] + rr, fh[a]) / spacing)));
+    };
+    for (long long gy = lo(1); gy <= hi(1); ++gy) {
+      for (long long gx = lo(0); gx <= hi(0); ++gx) {
+        const Eigen::Vector2d q((static_cast<double>(gx) + 0.5) * spacing,
+                                (static_cast<double>(gy) + 0.5) * spacing);
+        const Eigen::Vector3d w(q.x(), q.y(), z);
+        if ((w - p).squaredNorm() <= r2 && recordings::insidePolygon(f, q)) out.push_back(w);
+      }
+    }
+  }
 }
 
 }  // namespace pav::trainer

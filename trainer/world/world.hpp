@@ -62,8 +62,24 @@ struct WorldObject {
   Span boxes;                   // its parts in World::boxes (static) or World::moving_boxes (moving)
   Span points;                  // its points in World::points_W (static) or World::moving_points (moving)
   double face_spacing_m = 0.0;  // > 0: a building; the points sensor samples its faces near the vehicle
+  int prism = -1;  // >= 0: a building over a footprint polygon, World::prisms[prism] (no boxes, no parts)
   bool moving() const { return motion.moving(); }
 };
+
+/// A building over a footprint polygon: its outline (counter-clockwise), base and top.
+struct Prism {
+  std::vector<Eigen::Vector2d> footprint_W;
+  double base_m = 0.0, top_m = 1.0;
+};
+
+/// The closed triangle mesh of a prism (walls two triangles an edge, roof and floor ear-clipped), for ODE.
+vehicle::Mesh prismMesh(int id, const Prism& prism);
+
+/// Appends to out the lattice points of a prism's walls and roof (and its floor when with_bottom) that face
+/// p_W and lie within range_m of it: each wall divided along its edge and its height, the roof and floor on
+/// a world-fixed grid of spacing_m clipped to the footprint (appendFacePoints' rules for a box's faces).
+void appendPrismPoints(const Prism& prism, double spacing_m, bool with_bottom, const Eigen::Vector3d& p_W,
+                       double range_m, std::vector<Eigen::Vector3d>& out);
 
 /// A sampled point riding on a moving obstacle.
 struct MovingPoint {
@@ -164,6 +180,8 @@ class TrafficIndex {
 struct World {
   std::vector<WorldObject> objects;        // every obstacle, in the scenario's order
   std::vector<vehicle::Box> boxes;         // static obstacles' parts, for ODE and the clearance
+  std::vector<Prism> prisms;               // buildings over footprint polygons (WorldObject::prism)
+  std::vector<vehicle::Mesh> meshes;       // their meshes for ODE, in the same order
   std::vector<MovingBox> moving_boxes;     // moving obstacles' parts
   std::vector<Eigen::Vector3d> points_W;   // the "points" sensor's cloud of static obstacles, world frame
   std::vector<MovingPoint> moving_points;  // the "points" sensor's points on moving obstacles
