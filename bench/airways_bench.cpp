@@ -27,7 +27,7 @@ pav::recordings::Session fly(const pav::recordings::Scenario& sc, const pav::tra
   static pav::input::SdlEventPump pump;
   pav::trainer::PilotChoice choice;
   choice.kind = pav::trainer::PilotChoice::Kind::kScript;
-  choice.file = PAV_SOURCE_DIR "/assets/pilots/route-autopilot.json";
+  choice.file = PAV_SOURCE_DIR "/assets/pilots/airway-autopilot.json";
   auto pilot = pav::trainer::makePilot(choice, sc, {}, pump);
   const auto sensor = pav::trainer::makeSensor(sc, world);
   return pav::trainer::runSession(sc, world, *pilot, *sensor);

@@ -35,7 +35,7 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-// Collects the HUD state of every control frame of a flight (the route autopilot on downtown-airways).
+// Collects the HUD state of every control frame of a flight (the airway autopilot on downtown-airways).
 class Collect final : public SessionComponent {
  public:
   explicit Collect(const recordings::Scenario& sc) : tracker_(sc) {}
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   input::SdlEventPump pump;
   PilotChoice choice;
   choice.kind = PilotChoice::Kind::kScript;
-  choice.file = "route-autopilot";
+  choice.file = "airway-autopilot";
   auto pilot = makePilot(choice, sc, {}, pump);
   auto sensor = makeSensor(sc, world);
   OdePlant plant(sc, world);
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   SessionParts parts{sc, world, *sensor, plant, pilot.get(), comps};
   parts.keep_frames = false;
   runSession(parts);
-  std::printf("downtown-airways, route autopilot, %.0f s: %zu view frames\n", flight_s,
+  std::printf("downtown-airways, airway autopilot, %.0f s: %zu view frames\n", flight_s,
               collect.states.size());
 
   // The window: the live view's own present path (an RGB frame converted into the window's surface).

@@ -123,20 +123,34 @@ struct AirspaceSpec {
   }
 };
 
-/// A waypoint of a traffic PAV's route: where, and the ground speed on the leg that ends here.
+/// How a traffic PAV turns at an inner waypoint of its route (recordings/traffic_path.hpp): sharp (the legs
+/// meet at the point, the velocity jumps: the older scenarios' motion), fly-by (an arc tangent to both legs,
+/// anticipated: it cuts the corner and never reaches the point) or fly-over (over the point, then an arc past
+/// it, an intercept and an arc back onto the next leg).
+enum class Turn { kSharp, kFlyBy, kFlyOver };
+
+/// A waypoint of a traffic PAV's route: where, the speed on the leg that ends here, and the turn made here.
 struct RoutePoint {
+  RoutePoint() = default;
+  RoutePoint(const Eigen::Vector3d& p, double speed, Turn t = Turn::kSharp)
+      : p_W(p), speed_mps(speed), turn(t) {}
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   double speed_mps = 5.0;
+  Turn turn = Turn::kSharp;  // ignored at the first and last point
 };
 
-/// Another PAV: spawns at spawn_t at its first waypoint, flies its legs at their speeds (straight legs,
-/// fly-by turns are left to the legs' geometry), vanishes after the last. A moving obstacle while it flies.
+/// Another PAV: spawns at spawn_t at its first waypoint, flies its legs at their speeds joined by each
+/// waypoint's turn, vanishes after the last. A moving obstacle while it flies.
 struct TrafficPavSpec {
   int id = 50000;
   double spawn_t_s = 0.0;
   std::vector<RoutePoint> route;  // at least two points
   Eigen::Vector3d size_m = Eigen::Vector3d(1.2, 1.2, 0.5);
   int points = 80;  // sampled on its surface for the points sensor
+  // The turn radius (fly-by, fly-over): the larger of v^2 / (g tan(max_bank)) and v / max_turn_rate, at the
+  // faster of the two legs' speeds.
+  double max_bank_deg = 30.0;
+  double max_turn_rate_deg_s = 45.0;
 };
 
 /// Traffic along an airway, drawn from the seed: count PAVs entering at one end every interval (+- jitter),
@@ -148,6 +162,7 @@ struct TrafficFlowSpec {
   double first_t_s = 0.0, interval_s = 20.0, jitter_s = 0.0;
   double speed_mps = 8.0, speed_jitter_mps = 0.0;
   int first_id = 60000;
+  Turn turn = Turn::kSharp;  // at the airway's inner vertices (with the PAVs' default bank and turn rate)
 };
 
 struct TrafficSpec {

@@ -1,11 +1,13 @@
 #include "recordings/urban_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "recordings/params_json.hpp"
+#include "recordings/traffic_path.hpp"
 
 namespace pav::recordings::detail {
 namespace {
@@ -331,6 +333,29 @@ json airspaceJson(const AirspaceSpec& a) {
             {"lookahead", a.separation.lookahead_s}}}};
 }
 
+namespace {
+
+const char* turnText(Turn t) {
+  return t == Turn::kFlyBy ? "fly-by" : t == Turn::kFlyOver ? "fly-over" : "sharp";
+}
+
+void readTurn(ObjectReader& r, const char* key, Turn& out) {
+  if (!r.has(key)) return;
+  std::string v;
+  r.string(key, v);
+  if (v == "sharp") {
+    out = Turn::kSharp;
+  } else if (v == "fly-by") {
+    out = Turn::kFlyBy;
+  } else if (v == "fly-over") {
+    out = Turn::kFlyOver;
+  } else {
+    r.fail(key, json(v), "must be \"sharp\", \"fly-by\" or \"fly-over\"");
+  }
+}
+
+}  // namespace
+
 void readTraffic(ObjectReader& r, TrafficSpec& t) {
   r.unsignedInteger("seed", t.seed);
   eachObject(r, "pavs", [&](ObjectReader& o, std::size_t i) {
@@ -338,11 +363,31 @@ void readTraffic(ObjectReader& r, TrafficSpec& t) {
     p.id = 50000 + static_cast<int>(i);
     o.integer("id", p.id, 1, kMaxId);
     o.number("spawn", p.spawn_t_s);
+    // The PAV's default turn first: a point given as [x, y, z, speed] takes it.
+    Turn turn = Turn::kSharp;
+    readTurn(o, "turn", turn);
+    o.number("max_bank", p.max_bank_deg);
+    o.number("max_turn_rate", p.max_turn_rate_deg_s);
     const json& route = o.at("route");
-    if (!route.is_array()) o.fail("route", route, "must be an array of [x, y, z, speed]");
+    if (!route.is_array())
+      o.fail("route", route, "must be an array of [x, y, z, speed] or {\"at\", \"speed\", \"turn\"}");
     for (std::size_t k = 0; k < route.size(); ++k) {
-      const Eigen::Vector4d v = numbers<4>(o, route[k], o.fieldName("route[" + std::to_string(k) + "]"));
-      p.route.push_back({v.head<3>(), v[3]});
+      const std::string field = o.fieldName("route[" + std::to_string(k) + "]");
+      if (route[k].is_object()) {
+        ObjectReader q(route[k], o.file(), field);
+        RoutePoint rp;
+        rp.turn = turn;
+        if (!q.has("at") || !q.has("speed"))
+          q.fail("at", json(nullptr), "a route point object needs at [x, y, z] and speed");
+        rp.p_W = numbers<3>(q, q.at("at"), q.fieldName("at"));
+        q.number("speed", rp.speed_mps);
+        readTurn(q, "turn", rp.turn);
+        q.finish();
+        p.route.push_back(rp);
+        continue;
+      }
+      const Eigen::Vector4d v = numbers<4>(o, route[k], field);
+      p.route.push_back({v.head<3>(), v[3], turn});
     }
     o.vec3("size", p.size_m, ">0");
     o.integer("points", p.points, 0, 100000);
@@ -361,6 +406,7 @@ void readTraffic(ObjectReader& r, TrafficSpec& t) {
     o.number("speed", f.speed_mps, ">0");
     o.number("speed_jitter", f.speed_jitter_mps, ">=0");
     o.integer("first_id", f.first_id, 1, kMaxId);
+    readTurn(o, "turn", f.turn);
     t.flows.push_back(f);
   });
 }
@@ -368,13 +414,26 @@ void readTraffic(ObjectReader& r, TrafficSpec& t) {
 json trafficJson(const TrafficSpec& t) {
   json pavs = json::array(), flows = json::array();
   for (const auto& p : t.pavs) {
+    // A sharp point as [x, y, z, speed] (the older sessions' bytes), a turning one as an object; the turn
+    // radius's limits only for a route that turns.
     json route = json::array();
-    for (const auto& q : p.route) route.push_back({q.p_W.x(), q.p_W.y(), q.p_W.z(), q.speed_mps});
-    pavs.push_back({{"id", p.id},
-                    {"spawn", p.spawn_t_s},
-                    {"route", route},
-                    {"size", vec3Json(p.size_m)},
-                    {"points", p.points}});
+    for (const auto& q : p.route) {
+      if (q.turn == Turn::kSharp) {
+        route.push_back({q.p_W.x(), q.p_W.y(), q.p_W.z(), q.speed_mps});
+      } else {
+        route.push_back({{"at", vec3Json(q.p_W)}, {"speed", q.speed_mps}, {"turn", turnText(q.turn)}});
+      }
+    }
+    json entry = {{"id", p.id},
+                  {"spawn", p.spawn_t_s},
+                  {"route", route},
+                  {"size", vec3Json(p.size_m)},
+                  {"points", p.points}};
+    if (hasTurns(p)) {
+      entry["max_bank"] = p.max_bank_deg;
+      entry["max_turn_rate"] = p.max_turn_rate_deg_s;
+    }
+    pavs.push_back(entry);
   }
   for (const auto& f : t.flows) {
     flows.push_back({{"airway", f.airway},
@@ -386,6 +445,7 @@ json trafficJson(const TrafficSpec& t) {
                      {"speed", f.speed_mps},
                      {"speed_jitter", f.speed_jitter_mps},
                      {"first_id", f.first_id}});
+    if (f.turn != Turn::kSharp) flows.back()["turn"] = turnText(f.turn);
   }
   return {{"seed", t.seed}, {"pavs", pavs}, {"flows", flows}};
 }
@@ -554,6 +614,9 @@ void validateUrban(const Scenario& s) {
         bad(q, p.route[k].p_W.x(), "repeats the previous point");
     }
     for (int d = 0; d < 3; ++d) positive(f + ".size[" + std::to_string(d) + "]", p.size_m[d], 100.0, "m");
+    inRange(f + ".max_bank", p.max_bank_deg, 1.0, 80.0, "deg");
+    inRange(f + ".max_turn_rate", p.max_turn_rate_deg_s, 0.1, 360.0, "deg/s");
+    if (hasTurns(p)) trafficPath(p, f);  // the turns fit their legs
     ++movers;
   }
   for (std::size_t i = 0; i < t.flows.size(); ++i) {
@@ -574,6 +637,19 @@ void validateUrban(const Scenario& s) {
     if (fl.first_id + fl.count - 1 > kMaxId)
       bad(f + ".first_id", fl.first_id, "leaves no room for the flow's ids");
     for (int k = 0; k < fl.count; ++k) claim(f + ".first_id", fl.first_id + k);
+    if (fl.turn != Turn::kSharp && fl.count > 0) {
+      // The turns at the fastest PAV's speed (the largest radius) fit the airway's legs: then every PAV's do.
+      TrafficPavSpec probe;
+      for (const auto& v : way->polyline_W)
+        probe.route.push_back(
+            {Eigen::Vector3d(v.x(), v.y(), 0.0), fl.speed_mps + fl.speed_jitter_mps, fl.turn});
+      if (fl.reverse) std::reverse(probe.route.begin(), probe.route.end());
+      try {
+        trafficPath(probe, f);
+      } catch (const std::invalid_argument& e) {
+        bad(f + ".turn", turnText(fl.turn), std::string("on airway ") + fl.airway + ": " + e.what());
+      }
+    }
     movers += static_cast<std::size_t>(fl.count);
   }
   if (movers > 10000) bad("traffic", static_cast<int>(movers), "at most 10000 traffic PAVs");

@@ -24,7 +24,7 @@ int list() {
     const bool experiment = name.rfind("experiment-", 0) == 0;
     std::printf("%-28s %7.0f s  %-16s %s\n", name.c_str(), sc.duration_s,
                 experiment ? "(experiment)"
-                : route    ? "route-autopilot"
+                : route    ? "airway-autopilot"
                            : "cruise",
                 trains(sc).c_str());
   }

@@ -20,6 +20,15 @@ namespace {
 namespace fs = std::filesystem;
 using recordings::ConfigError;
 
+// Old built-in names kept for compatibility, resolved to the file that now holds them: (subfolder, alias,
+// name). `route-autopilot` was the airway autopilot's name before it took the issue's `airway-autopilot`.
+struct Alias {
+  const char* subfolder;
+  const char* alias;
+  const char* name;
+};
+constexpr Alias kAliases[] = {{"pilots", "route-autopilot", "airway-autopilot"}};
+
 bool holdsData(const fs::path& dir) {
   std::error_code ec;
   return !dir.empty() && fs::is_directory(dir / "scenarios", ec);
@@ -88,7 +97,10 @@ std::string resolveDataFile(const std::string& option, const std::string& arg, c
   std::error_code ec;
   // A path wins over a name, so an existing file of the same name in the working folder is still read.
   if (arg.empty() || fs::is_regular_file(arg, ec) || arg.find('/') != std::string::npos) return arg;
-  const std::string name = arg.ends_with(".json") ? arg.substr(0, arg.size() - 5) : arg;
+  std::string name = arg.ends_with(".json") ? arg.substr(0, arg.size() - 5) : arg;
+  for (const Alias& a : kAliases) {
+    if (subfolder == a.subfolder && name == a.alias) name = a.name;
+  }
   const fs::path file = data.path / subfolder / (name + ".json");
   if (fs::is_regular_file(file, ec)) return file.string();
   std::string list;

@@ -38,7 +38,8 @@ const DataDir& dataDir();
 std::vector<std::string> builtinNames(const DataDir& data, const std::string& subfolder);
 
 /// A file argument that may be a built-in name: an existing file is returned as given; a bare name (no '/')
-/// is looked up as <data>/<subfolder>/NAME(.json); anything else is returned as given, for the loader to
+/// is looked up as <data>/<subfolder>/NAME(.json) (an old name kept as an alias, the pilot `route-autopilot`,
+/// as the file now holding it: `airway-autopilot`); anything else is returned as given, for the loader to
 /// report. An unknown bare name throws recordings::ConfigError naming the option and listing the built-in
 /// names.
 std::string resolveDataFile(const std::string& option, const std::string& arg, const std::string& subfolder,

@@ -1,8 +1,10 @@
 #include "trainer/world/traffic.hpp"
 
 #include <algorithm>
+#include <memory>
 
 #include "recordings/airspace.hpp"
+#include "recordings/traffic_path.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
@@ -40,7 +42,7 @@ std::vector<recordings::TrafficPavSpec> trafficPavs(const recordings::Scenario& 
       p.spawn_t_s = flow.first_t_s + i * flow.interval_s + rng.uniform(-flow.jitter_s, flow.jitter_s);
       const double speed = flow.speed_mps + rng.uniform(-flow.speed_jitter_mps, flow.speed_jitter_mps);
       for (std::size_t k = 0; k < line.size(); ++k)
-        p.route.push_back({Eigen::Vector3d(line[k].x(), line[k].y(), z[k]), speed});
+        p.route.push_back({Eigen::Vector3d(line[k].x(), line[k].y(), z[k]), speed, flow.turn});
       out.push_back(p);
     }
   }
@@ -49,6 +51,17 @@ std::vector<recordings::TrafficPavSpec> trafficPavs(const recordings::Scenario& 
 
 MotionScript trafficMotion(const recordings::TrafficPavSpec& p, std::size_t index) {
   MotionScript m;
+  m.parked_W = Eigen::Vector3d(0.0, 0.0, -1e4 - 10.0 * static_cast<double>(index));
+  if (recordings::hasTurns(p)) {
+    // Validated by the reader: the turns fit their legs.
+    auto path = std::make_shared<recordings::TrafficPath>(
+        recordings::trafficPath(p, "traffic.pav " + std::to_string(p.id)));
+    m.center_W = p.route.front().p_W;
+    m.active_from_s = path->t_begin_s;
+    m.active_until_s = path->t_end_s;
+    m.path = std::move(path);
+    return m;
+  }
   double t = p.spawn_t_s;
   m.waypoints.push_back({t, p.route.front().p_W});
   for (std::size_t k = 1; k < p.route.size(); ++k) {

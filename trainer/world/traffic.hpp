@@ -15,8 +15,9 @@ namespace pav::trainer {
 /// uniformly from the scenario's and the traffic's seeds (pinned sampler).
 std::vector<recordings::TrafficPavSpec> trafficPavs(const recordings::Scenario& scenario);
 
-/// The motion of a PAV: waypoints at the times its legs' speeds give from spawn, active from spawn to the end
-/// of its route, parked (index-th slot far below the ground) outside that.
+/// The motion of a PAV: waypoints at the times its legs' speeds give from spawn (a route of sharp corners),
+/// or its path of legs and fly-by / fly-over turns (recordings/traffic_path.hpp); active from spawn to the
+/// end of its route, parked (index-th slot far below the ground) outside that.
 MotionScript trafficMotion(const recordings::TrafficPavSpec& pav, std::size_t index);
 
 }  // namespace pav::trainer

@@ -29,6 +29,7 @@ TrafficIndex::TrafficIndex(const std::vector<WorldObject>& objects, Span traffic
     const MotionScript& m = objects[k].motion;
     from = std::min(from, m.active_from_s);
     until = std::max(until, m.active_until_s);
+    if (m.path) max_speed_ = std::max(max_speed_, m.path->max_speed_mps);
     const auto& w = m.waypoints;
     for (std::size_t i = 1; i < w.size(); ++i) {
       max_speed_ =
@@ -44,7 +45,7 @@ TrafficIndex::TrafficIndex(const std::vector<WorldObject>& objects, Span traffic
   for (std::size_t k = traffic.first; k < traffic.first + traffic.count; ++k) {
     const WorldObject& obj = objects[k];
     const MotionScript& m = obj.motion;
-    if (m.waypoints.empty() || !(m.active_until_s > m.active_from_s)) continue;
+    if ((m.waypoints.empty() && !m.path) || !(m.active_until_s > m.active_from_s)) continue;
     // The parts' box about the centre.
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const Part& p : obj.parts) {
@@ -57,15 +58,21 @@ TrafficIndex::TrafficIndex(const std::vector<WorldObject>& objects, Span traffic
       const double s = t0_s_ + static_cast<double>(b) * bucket_s_, e = s + bucket_s_;
       if (s >= m.active_until_s) break;
       const double a = std::max(s, m.active_from_s), z = std::min(e, m.active_until_s);
-      // The centre's box over [a, z]: its ends and every waypoint between (straight legs between them).
-      Eigen::Vector3d c_lo = pathAt(m.waypoints, a), c_hi = c_lo;
-      const Eigen::Vector3d end = pathAt(m.waypoints, z);
-      c_lo = c_lo.cwiseMin(end);
-      c_hi = c_hi.cwiseMax(end);
-      for (const auto& w : m.waypoints) {
-        if (w.t_s <= a || w.t_s >= z) continue;
-        c_lo = c_lo.cwiseMin(w.center_W);
-        c_hi = c_hi.cwiseMax(w.center_W);
+      // The centre's box over [a, z]: its ends and every waypoint between (straight legs between them); a
+      // path with turns: its pieces' exact boxes (arcs' extremes included).
+      Eigen::Vector3d c_lo, c_hi;
+      if (m.path) {
+        recordings::pathBox(*m.path, a, z, c_lo, c_hi);
+      } else {
+        c_lo = c_hi = pathAt(m.waypoints, a);
+        const Eigen::Vector3d end = pathAt(m.waypoints, z);
+        c_lo = c_lo.cwiseMin(end);
+        c_hi = c_hi.cwiseMax(end);
+        for (const auto& w : m.waypoints) {
+          if (w.t_s <= a || w.t_s >= z) continue;
+          c_lo = c_lo.cwiseMin(w.center_W);
+          c_hi = c_hi.cwiseMax(w.center_W);
+        }
       }
       // A millimetre more than rounding: the interpolated centre may fall an ulp outside its leg's box.
       const Eigen::Vector3d pad = Eigen::Vector3d::Constant(1e-3);

@@ -56,6 +56,10 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
 
 ObjectPose poseAt(const MotionScript& m, double t) {
   if (t < m.active_from_s || t >= m.active_until_s) return {m.parked_W, Eigen::Vector3d::Zero()};
+  if (m.path) {
+    const recordings::PathSample s = recordings::pathAt(*m.path, t);
+    return {s.p_W, s.v_W};
+  }
   if (m.waypoints.empty()) return {m.center_W + m.velocity_W * t, m.velocity_W};
   const auto& w = m.waypoints;
   if (m.loop) {
@@ -184,7 +188,10 @@ World buildWorld(const recordings::Scenario& scenario) {
     obj.look.textured = o.textured;
     obj.look.albedo = o.albedo;
     obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
-    obj.motion = {o.center_W, o.velocity_W, o.waypoints, o.loop};
+    obj.motion.center_W = o.center_W;
+    obj.motion.velocity_W = o.velocity_W;
+    obj.motion.waypoints = o.waypoints;
+    obj.motion.loop = o.loop;
     obj.label = static_cast<std::uint16_t>(k + 1);
     const bool moving = obj.moving();
     obj.boxes.first = moving ? world.moving_boxes.size() : world.boxes.size();

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "recordings/scenario.hpp"
+#include "recordings/traffic_path.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::trainer {
@@ -23,8 +25,8 @@ struct Part {
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
 };
 
-/// How an obstacle moves: a piecewise-linear path through its waypoints, or else a constant velocity from
-/// center_W at t = 0 (zero: it stands still).
+/// How an obstacle moves: a traffic PAV's path of legs and turns, else a piecewise-linear path through its
+/// waypoints, else a constant velocity from center_W at t = 0 (zero: it stands still).
 struct MotionScript {
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
@@ -36,7 +38,9 @@ struct MotionScript {
   double active_from_s = -std::numeric_limits<double>::infinity();
   double active_until_s = std::numeric_limits<double>::infinity();
   Eigen::Vector3d parked_W = Eigen::Vector3d::Zero();
-  bool moving() const { return !waypoints.empty() || !velocity_W.isZero(0.0); }
+  // A traffic PAV whose route turns (fly-by, fly-over): its path, an analytic function of time; null else.
+  std::shared_ptr<const recordings::TrafficPath> path;
+  bool moving() const { return path || !waypoints.empty() || !velocity_W.isZero(0.0); }
 };
 
 /// How an obstacle looks to the cameras.

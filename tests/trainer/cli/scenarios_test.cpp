@@ -43,7 +43,7 @@ TEST_CASE("every built-in scenario listed by `pavtrainer scenarios` flies with i
     const bool camera = name.find("stereo") != std::string::npos;
     std::string args = (pilot == "(experiment)" ? "experiment" : "fly") + std::string(" --scenario ") + name +
                        " --record " + record + " --overwrite";
-    if (pilot == "route-autopilot") args += " --pilot script:route-autopilot";
+    if (pilot == "airway-autopilot") args += " --pilot script:airway-autopilot";
     if (camera || pilot == "(experiment)") args += " --duration 5";
     const std::string out = capture(args, rc);
     INFO(out);
@@ -51,14 +51,23 @@ TEST_CASE("every built-in scenario listed by `pavtrainer scenarios` flies with i
     std::ifstream in(record);
     const auto s = nlohmann::json::parse(in);
     REQUIRE(s["summary"]["status"] == "completed");
-    if (pilot == "route-autopilot") {
-      // Through every gate, nothing hit.
+    if (pilot == "airway-autopilot") {
+      // Through every gate in order (none missed), nothing hit, with the assist on.
       std::size_t gates = 0;
-      for (const auto& e : s["events"]) gates += e["type"] == "gate" ? 1 : 0;
+      for (const auto& e : s["events"]) {
+        INFO(e.dump());
+        REQUIRE(e["type"] != "gate_missed");
+        if (e["type"] != "gate") continue;
+        ++gates;
+        REQUIRE(e["detail"].get<std::string>().find("gate " + std::to_string(gates) + " passed in order") ==
+                0);
+      }
       REQUIRE(gates == s["header"]["scenario"]["airspace"]["gates"].size());
       REQUIRE(s["summary"]["collisions"] == 0);
+      REQUIRE(s["header"]["scenario"]["assist"] != false);
     }
   }
-  for (const char* required : {"downtown-airways", "narrow-gap", "gusty-street", "paper-headon"})
+  for (const char* required : {"downtown-airways", "narrow-gap", "gusty-street", "traffic-merge",
+                               "crossing-traffic", "u-trap", "paper-headon"})
     REQUIRE(std::find(names.begin(), names.end(), required) != names.end());
 }

@@ -1,4 +1,4 @@
-// The airspace monitor in real sessions: the route autopilot flies downtown-airways through its gates with no
+// The airspace monitor in real sessions: the airway autopilot flies downtown-airways through its gates with no
 // collision, and a traffic PAV passing a hovering sensor gives the loss of separation the geometry says.
 #include "trainer/session/airspace_monitor.hpp"
 
@@ -27,7 +27,7 @@ std::size_t count(const pav::recordings::Session& s, const char* type) {
 
 }  // namespace
 
-TEST_CASE("the route autopilot flies downtown-airways through its gates with 0 collisions, assist on",
+TEST_CASE("the airway autopilot flies downtown-airways through its gates with 0 collisions, assist on",
           "[functional]") {
   const auto sc = pav::recordings::loadScenario(
       pav::trainer::resolveDataFile("--scenario", "downtown-airways", "scenarios"));
@@ -37,7 +37,7 @@ TEST_CASE("the route autopilot flies downtown-airways through its gates with 0 c
   pav::input::SdlEventPump pump;
   pav::trainer::PilotChoice choice;
   choice.kind = pav::trainer::PilotChoice::Kind::kScript;
-  choice.file = "route-autopilot";
+  choice.file = "airway-autopilot";
   auto pilot = pav::trainer::makePilot(choice, sc, {}, pump);
   const auto sensor = pav::trainer::makeSensor(sc, world);
   const auto session = pav::trainer::runSession(sc, world, *pilot, *sensor);

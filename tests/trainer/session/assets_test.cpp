@@ -75,3 +75,15 @@ TEST_CASE("this build finds the source tree's data and its mapping database", "[
   }
   CHECK(fs::is_regular_file(resolveDataFile("--scenario", "paper-headon", "scenarios")));
 }
+
+TEST_CASE("the old pilot name route-autopilot resolves to the airway autopilot's file", "[functional]") {
+  const auto airway = resolveDataFile("--pilot script", "airway-autopilot", "pilots");
+  REQUIRE(fs::is_regular_file(airway));
+  CHECK(fs::path(airway).filename() == "airway-autopilot.json");
+  CHECK(resolveDataFile("--pilot script", "route-autopilot", "pilots") == airway);
+  CHECK(resolveDataFile("--pilot script", "route-autopilot.json", "pilots") == airway);
+  // An alias, not a copy: no file of the old name ships, and the alias holds only for pilots.
+  CHECK_FALSE(fs::exists(fs::path(PAV_SOURCE_DIR "/assets/pilots/route-autopilot.json")));
+  CHECK_THROWS_AS(resolveDataFile("--scenario", "route-autopilot", "scenarios"),
+                  pav::recordings::ConfigError);
+}

@@ -145,7 +145,7 @@ TEST_CASE("a lesson flown through runRecorded: live state, header, summary, read
   auto sc = recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/lesson-first-gates.json");
   trainer::applyLesson(spec, sc);
   const auto choice =
-      trainer::parsePilotChoice("script:" PAV_SOURCE_DIR "/assets/pilots/route-autopilot.json");
+      trainer::parsePilotChoice("script:" PAV_SOURCE_DIR "/assets/pilots/airway-autopilot.json");
   input::SdlEventPump sdl;
   const auto pilot = trainer::makePilot(choice, sc, {}, sdl, sc.seed);
   trainer::LessonCheck check(spec, sc);

@@ -215,3 +215,57 @@ TEST_CASE("the traffic index: every PAV within a radius at a time is found, and 
   }
   CHECK(checked > 20);  // the queries did meet PAVs
 }
+
+TEST_CASE(
+    "traffic with fly-by and fly-over turns: the index bounds it, the field's velocity is the derivative",
+    "[unit]") {
+  Scenario sc;
+  sc.obstacles.clear();
+  pav::test::Rng rng(47);
+  for (int i = 0; i < 40; ++i) {
+    pav::recordings::TrafficPavSpec p;
+    p.id = 50000 + i;
+    p.spawn_t_s = rng.uniform(-5.0, 20.0);
+    Eigen::Vector3d at(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0), rng.uniform(10.0, 60.0));
+    p.route.push_back({at, 5.0});
+    double heading = rng.uniform(0.0, 2.0 * M_PI);
+    for (int k = 0; k < 4; ++k) {  // legs of 150-250 m turning up to 120 deg either way, climbing a little
+      heading += rng.uniform(-2.1, 2.1);
+      const double len = rng.uniform(150.0, 250.0);
+      at += Eigen::Vector3d(len * std::cos(heading), len * std::sin(heading), rng.uniform(-5.0, 5.0));
+      const auto turn =
+          rng.uniform(0.0, 1.0) < 0.5 ? pav::recordings::Turn::kFlyBy : pav::recordings::Turn::kFlyOver;
+      p.route.back().turn = p.route.size() > 1 ? turn : pav::recordings::Turn::kSharp;
+      p.route.push_back({at, rng.uniform(2.0, 12.0)});
+    }
+    sc.traffic.pavs.push_back(p);
+  }
+  pav::recordings::validate(sc);
+  const auto w = pav::trainer::buildWorld(sc);
+  REQUIRE(w.traffic.count == 40);
+  std::vector<std::uint32_t> found;
+  std::size_t checked = 0;
+  for (int q = 0; q < 400; ++q) {
+    const double t = rng.uniform(-10.0, 150.0), r = rng.uniform(1.0, 120.0);
+    const Eigen::Vector3d p(rng.uniform(-500.0, 500.0), rng.uniform(-500.0, 500.0), rng.uniform(0.0, 70.0));
+    w.traffic_index.within(t, p, r, found);
+    for (std::size_t k = w.traffic.first; k < w.traffic.first + w.traffic.count; ++k) {
+      const auto& m = w.objects[k].motion;
+      REQUIRE(m.path);
+      if (t < m.active_from_s || t >= m.active_until_s) continue;
+      const auto pose = pav::trainer::poseAt(w, k, t);
+      // The true velocity is the derivative of the position (central differences).
+      const double h = 1e-5;
+      if (t - h >= m.active_from_s && t + h < m.active_until_s) {
+        const Eigen::Vector3d fd =
+            (pav::trainer::poseAt(w, k, t + h).p_W - pav::trainer::poseAt(w, k, t - h).p_W) / (2 * h);
+        REQUIRE((fd - pose.v_W).norm() < 1e-4);
+      }
+      const double d = ((pose.p_W - p).cwiseAbs() - 0.5 * w.objects[k].size_m).cwiseMax(0.0).norm();
+      if (d > r) continue;
+      ++checked;
+      REQUIRE(std::binary_search(found.begin(), found.end(), static_cast<std::uint32_t>(k)));
+    }
+  }
+  CHECK(checked > 20);
+}
