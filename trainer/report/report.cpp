@@ -24,6 +24,7 @@
 #include "recordings/output_policy.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
+#include "recordings/traffic_path.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/report/svg.hpp"
 #include "trainer/safety/suite.hpp"
@@ -504,7 +505,16 @@ std::string mapSvg(const SessionPass& s, bool side) {
          "stroke-opacity=\"0.7\">";
     for (const auto& t : traffic) {
       std::string pts;
-      for (const auto& r : t.route) pts += P(r.p_W.x(), r.p_W[v]) + " ";
+      if (recordings::hasTurns(t)) {  // the path it flies, its fly-by and fly-over arcs, every half second
+        const auto path = recordings::trafficPath(t, "traffic");
+        for (double at = path.t_begin_s;; at = std::min(at + 0.5, path.t_end_s)) {
+          const Eigen::Vector3d p = recordings::pathAt(path, at).p_W;
+          pts += P(p.x(), p[v]) + " ";
+          if (at >= path.t_end_s) break;
+        }
+      } else {
+        for (const auto& r : t.route) pts += P(r.p_W.x(), r.p_W[v]) + " ";
+      }
       o += "<polyline points=\"" + pts + "\"><title>traffic PAV " + std::to_string(t.id) +
            "</title></polyline>";
     }
