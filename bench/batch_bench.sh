@@ -36,7 +36,7 @@ STUDY="$ROOT/assets/studies/assist-haptics.json"
 "$EXE" batch "$STUDY" --out cell --index 1 --print-command > cmd.txt
 "$EXE" batch "$STUDY" --out cell --index 0 >/dev/null  # the folder and its index exist
 args="$(sed 's/^.* pavtrainer //' cmd.txt)"
-tb=0; tf=0
+tb=0; tf=0; lb=""; lf=""
 for r in $(seq 1 "$REPS"); do
   rm -rf cell/sessions fly && mkdir -p fly/sessions  # the results folder and its index stay, as in a study
   a=$(now); "$EXE" batch "$STUDY" --out cell --index 1 >/dev/null; b=$(now)
@@ -44,5 +44,9 @@ for r in $(seq 1 "$REPS"); do
   c=$(now); (cd fly && eval "\"$EXE\" $args" >/dev/null); d=$(now)
   tb=$(awk -v s="$tb" -v x="$(secs "$a" "$b")" 'BEGIN { print s + x }')
   tf=$(awk -v s="$tf" -v x="$(secs "$c" "$d")" 'BEGIN { print s + x }')
+  lb="$lb $(secs "$a" "$b")"; lf="$lf $(secs "$c" "$d")"
 done
+median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+mb=$(echo "$lb" | median); mf=$(echo "$lf" | median)
 awk -v b="$tb" -v f="$tf" -v r="$REPS" 'BEGIN { printf "one --index cell %.3f s vs fly %.3f s (mean of %d): overhead %+.1f %% (target <= 5 %%)\n", b / r, f / r, r, (b / f - 1) * 100 }'
+awk -v b="$mb" -v f="$mf" -v r="$REPS" 'BEGIN { printf "one --index cell %.3f s vs fly %.3f s (median of %d): overhead %+.1f %%\n", b, f, r, (b / f - 1) * 100 }'

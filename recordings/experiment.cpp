@@ -110,13 +110,18 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
           "a haptic cue needs the assist's field: set \"assist\": true, or \"haptics\": \"off\"");
     x.conditions.push_back(std::move(k));
   }
-  x.scenarios = doc["scenarios"].get<std::vector<std::string>>();
-  for (std::size_t i = 0; i < x.scenarios.size(); ++i) {
-    for (std::size_t k = 0; k < i; ++k) {
-      if (x.scenarios[k] == x.scenarios[i])
-        throw ConfigError(path, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "is listed twice");
+  const auto names_list = [&](const char* key, std::vector<std::string>& out) {
+    if (doc.contains(key)) out = doc[key].get<std::vector<std::string>>();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      for (std::size_t k = 0; k < i; ++k) {
+        if (out[k] == out[i])
+          throw ConfigError(path, std::string(key) + "[" + std::to_string(i) + "]", out[i],
+                            "is listed twice");
+      }
     }
-  }
+  };
+  names_list("scenarios", x.scenarios);
+  names_list("lessons", x.lessons);
   std::set<std::string> ids;
   for (std::size_t i = 0; i < doc["participants"].size(); ++i) {
     const json& p = doc["participants"][i];

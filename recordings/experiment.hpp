@@ -1,4 +1,5 @@
-// Experiment files (pavtrainer batch, docs/studies.md): conditions x scenarios x participants x seeds, read,
+// Experiment files (pavtrainer batch, docs/studies.md): conditions x scenarios or lessons x participants x
+// seeds, read,
 // validated against assets/schema/experiment-v1.schema.json (valijson) and checked for what a schema cannot
 // say. The file format only: resolving names, expanding cells and flying them is trainer/study's.
 #pragma once
@@ -37,6 +38,8 @@ struct Experiment {
   std::string order = "williams";  // williams | latin | fixed
   std::vector<ExperimentCondition> conditions;
   std::vector<std::string> scenarios;  // as written: built-in names or paths (relative to the file's folder)
+  std::vector<std::string> lessons;    // the same for lessons (fly --lesson); scenarios then lessons are the
+                                       // experiment's tasks, at least one of either
   std::vector<ExperimentParticipant> participants;
   std::vector<std::uint64_t> seeds = {1};
 };

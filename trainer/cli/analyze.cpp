@@ -15,12 +15,15 @@
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/experiment.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
+#include "trainer/study/index.hpp"
+#include "trainer/study/lessons.hpp"
 
 namespace pav::cli {
 namespace {
@@ -44,9 +47,13 @@ class AnalyzePass final : public recordings::SessionVisitor {
     running_.emplace(header_.scenario, options_);
     keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
     cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
+    // A lesson session (fly --lesson): its result recomputed from its frames and events, as progress does.
+    if (!h.lesson_json.empty())
+      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
   }
   void frame(const recordings::Frame& f) override {
     running_->frame(f);
+    if (lesson_) lesson_->frame(f);
     if (keep_frames_) frames_.push_back(f);
     if (cues_on_) {
       if (const auto c = trainer::recordedCue(f)) cues_.push_back({c->axes, c->intensity, c->saturated});
@@ -54,9 +61,14 @@ class AnalyzePass final : public recordings::SessionVisitor {
   }
   void event(const recordings::Event& e) override {
     running_->event(e);
+    if (lesson_) lesson_->event(e);
     if (keep_frames_) events_.push_back(e);
   }
   void status(const std::string& st) override { status_ = st; }
+  std::optional<recordings::LessonResult> lesson() const {
+    if (!lesson_) return std::nullopt;
+    return lesson_->result(status_);
+  }
 
   const recordings::Session& session() const { return header_; }
   recordings::Metrics metrics() const { return running_->summary(status_).metrics; }
@@ -76,6 +88,7 @@ class AnalyzePass final : public recordings::SessionVisitor {
   recordings::MetricsOptions options_;
   recordings::Session header_;
   std::optional<recordings::RunningSummary> running_;
+  std::optional<recordings::LessonEvaluator> lesson_;
   bool keep_frames_ = false, cues_on_ = false;
   std::vector<recordings::Frame> frames_;
   std::vector<recordings::Event> events_;
@@ -108,6 +121,42 @@ void printAirspace(const std::vector<std::pair<std::string, recordings::Airspace
         opt(m.route_efficiency).c_str(), opt(m.route_time_s).c_str(), opt(m.route_ideal_time_s).c_str(),
         m.los_count, m.los_time_s, opt(m.min_traffic_separation_m).c_str(), opt(m.max_intrusion).c_str(),
         m.conflicts);
+  }
+}
+
+// What the study index (DIR/study.sqlite) says of the cells that are not done: failed ones with their error,
+// running ones (or killed while running), and cells with no row (never started).
+void printIndexStatus(const std::string& dir, std::size_t cells) {
+  const auto db = std::filesystem::path(dir) / "study.sqlite";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(db, ec)) {
+    std::printf("index        none (%s): the cells' statuses are unknown\n", db.string().c_str());
+    return;
+  }
+  std::vector<study::CellRow> rows;
+  try {
+    rows = study::StudyIndex::readCells(db.string());
+  } catch (const std::exception& e) {
+    std::printf("index        unreadable: %s\n", e.what());
+    return;
+  }
+  std::size_t done = 0, failed = 0, running = 0;
+  for (const auto& r : rows) {
+    if (r.status == "done") ++done;
+    if (r.status == "failed") ++failed;
+    if (r.status == "running") ++running;
+  }
+  const std::size_t never = cells > rows.size() ? cells - rows.size() : 0;
+  std::printf("index        %zu done, %zu failed, %zu running or interrupted, %zu never started\n", done,
+              failed, running, never);
+  std::size_t listed = 0;
+  for (const auto& r : rows) {
+    if (r.status == "done" || listed >= 20) continue;
+    ++listed;
+    std::printf("  cell %lld %s: %s, %s, %s%s%s\n", static_cast<long long>(r.cell), r.status.c_str(),
+                r.participant.c_str(), r.condition.c_str(),
+                (r.lesson.empty() ? r.scenario : r.lesson).c_str(), r.error.empty() ? "" : ": ",
+                r.error.substr(0, 160).c_str());
   }
 }
 
@@ -179,6 +228,7 @@ int analyze(AnalyzeOptions o) {
     }
     std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
                 f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
+    printIndexStatus(p, f.cells);
   }
   o.paths = paths;
   std::vector<std::pair<std::string, std::string>> inputs;
@@ -198,6 +248,8 @@ int analyze(AnalyzeOptions o) {
   std::size_t skipped = 0;
   std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
   std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
+  std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
+  std::vector<bool> lesson_assist;
   for (const auto& p : o.paths) {
     try {
       AnalyzePass pass(options);
@@ -208,6 +260,10 @@ int analyze(AnalyzeOptions o) {
       sessions.push_back(std::move(a));
       if (auto st = pass.cueStats()) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
       if (auto m = pass.airspace()) airspace.emplace_back(p, *m);
+      if (auto r = pass.lesson()) {
+        lessons.push_back({p, s.participant, s.condition, r->name, r->passed, r->score, r->max_score});
+        lesson_assist.push_back(s.scenario.assist);
+      }
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
       ++skipped;
@@ -224,12 +280,22 @@ int analyze(AnalyzeOptions o) {
   std::fputs(recordings::pairedTable(paired).c_str(), stdout);
   std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
   printAirspace(airspace);
+  const auto lesson_stats = study::lessonStats(lessons);
+  std::fputs(study::lessonTable(lesson_stats).c_str(), stdout);
   if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
   // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));
-  if (!o.json.empty())
-    recordings::writeFileAtomically(o.json, recordings::analysisJson(sessions, stats, paired));
-  if (!o.long_csv.empty()) recordings::writeFileAtomically(o.long_csv, recordings::analysisLongCsv(sessions));
+  if (!o.json.empty()) {
+    std::string json = recordings::analysisJson(sessions, stats, paired);
+    if (!lesson_stats.empty()) {  // one more key: per condition and lesson, the pass rate and points
+      const auto end = json.rfind('}');
+      json.insert(end, ",\"lessons\":" + study::lessonStatsJson(lesson_stats));
+    }
+    recordings::writeFileAtomically(o.json, json);
+  }
+  if (!o.long_csv.empty())
+    recordings::writeFileAtomically(
+        o.long_csv, recordings::analysisLongCsv(sessions) + study::lessonLongRows(lessons, lesson_assist));
   if (!o.summary_csv.empty())
     recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
   if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(paired));

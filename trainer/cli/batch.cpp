@@ -303,6 +303,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   row.condition = c.condition_name;
   row.position = static_cast<std::int64_t>(c.position);
   row.scenario = c.scenario_name;
+  row.lesson = c.lesson;
   row.seed = c.seed;
   row.session = c.session;
   row.started_utc = wallUtc();
@@ -333,10 +334,25 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   std::vector<study::MetricRow> metrics;
   for (const auto& def : recordings::metricDefs())
     metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  std::string lesson_text;
+  if (!c.lesson.empty() && summary.lesson) {
+    // The lesson's verdict and points, in the row and as two more metrics (docs/studies.md#lessons).
+    const auto& r = *summary.lesson;
+    row.lesson_passed = r.passed;
+    row.lesson_score = r.score;
+    row.lesson_max_score = r.max_score;
+    metrics.push_back({"lesson_passed", "1", r.passed ? 1.0 : 0.0});
+    metrics.push_back({"lesson_score", "points", r.score});
+    char b2[256];
+    std::snprintf(b2, sizeof b2, " (lesson %s, %s, %.1f of %.0f points)", c.lesson.c_str(),
+                  r.passed ? "passed" : "failed", r.score, r.max_score);
+    lesson_text = b2;
+  }
   index.finished(row, metrics, std::nullopt);
-  std::printf("cell %zu of %zu: %s, %s, %s, seed %llu: %s in %.2f s -> %s\n", i, b.cells,
-              c.participant_id.c_str(), c.condition_name.c_str(), c.scenario_name.c_str(),
-              static_cast<unsigned long long>(c.seed), row.status.c_str(), row.wall_s,
+  std::printf("cell %zu of %zu: %s, %s, %s, seed %llu: %s%s in %.2f s -> %s\n", i, b.cells,
+              c.participant_id.c_str(), c.condition_name.c_str(),
+              (c.lesson.empty() ? c.scenario_name : c.lesson).c_str(),
+              static_cast<unsigned long long>(c.seed), row.status.c_str(), lesson_text.c_str(), row.wall_s,
               (fs::path(dir) / c.session).string().c_str());
   return rc;
 }

@@ -3,7 +3,7 @@
 # (pav_session) and the analyze machinery (pav_recordings).
 add_library(pav_report report.cpp svg.cpp)
 target_include_directories(pav_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_report PUBLIC pav_session pav_safety pav_render pav_world pav_recordings PRIVATE pav_warnings)
+target_link_libraries(pav_report PUBLIC pav_session pav_safety pav_study pav_render pav_world pav_recordings PRIVATE pav_warnings)
 # Long chains of std::string + trip GCC 12's false -Wrestrict (bug 105329), as elsewhere in the tree.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(report.cpp svg.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")

@@ -20,7 +20,9 @@
 #include "recordings/analysis.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
+#include "recordings/experiment.hpp"
 #include "recordings/json_flat.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/output_policy.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
@@ -29,6 +31,8 @@
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/version.hpp"
+#include "trainer/study/index.hpp"
+#include "trainer/study/lessons.hpp"
 #include "trainer/world/city.hpp"
 #include "trainer/world/traffic.hpp"
 
@@ -98,6 +102,7 @@ std::string pageHead(const std::string& title) {
          ".grid{display:flex;flex-wrap:wrap;gap:0 16px}.note{color:#555;font-size:13px}"
          ".SAFE{color:#1a7f1a;font-weight:bold}.CONTACT{color:#b26b00;font-weight:bold}"
          ".CRASH{color:#c01818;font-weight:bold}"
+         ".incomplete{color:#c01818;font-weight:bold}.complete{color:#1a7f1a;font-weight:bold}"
          "</style></head><body>\n";
 }
 
@@ -855,19 +860,23 @@ class MetricsPass final : public recordings::SessionVisitor {
   void header(const recordings::Session& h) override {
     h_ = h;
     running_.emplace(h_.scenario);
+    // A lesson session: its result from its frames and events (as analyze and progress compute it).
+    if (!h.lesson_json.empty())
+      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
   }
-  void frame(const recordings::Frame& f) override { running_->frame(f); }
-  void event(const recordings::Event& e) override { running_->event(e); }
+  void frame(const recordings::Frame& f) override {
+    running_->frame(f);
+    if (lesson_) lesson_->frame(f);
+  }
+  void event(const recordings::Event& e) override {
+    running_->event(e);
+    if (lesson_) lesson_->event(e);
+  }
   void status(const std::string& s) override { status_ = s; }
   recordings::Session h_;
   std::optional<recordings::RunningSummary> running_;
+  std::optional<recordings::LessonEvaluator> lesson_;
   std::string status_ = "completed";
-};
-
-struct FolderSession {
-  recordings::AnalyzedSession a;
-  std::string scenario, outcome;
-  recordings::Summary summary;
 };
 
 // The 95 % interval of a mean: mean +- t(0.975, n - 1) sd / sqrt(n).
@@ -880,6 +889,132 @@ ErrorPoint meanPoint(const std::string& condition, std::optional<double> mean, s
     p.lo = p.value - h, p.hi = p.value + h;
   }
   return p;
+}
+
+struct FolderSession {
+  recordings::AnalyzedSession a;
+  std::string scenario, outcome;
+  recordings::Summary summary;
+  std::optional<recordings::LessonResult> lesson;
+};
+
+// A batch's results folder (DIR/study.json): every cell's status, from its result file and the study index
+// DIR/study.sqlite (docs/studies.md), so a study with failed, interrupted or never-run cells does not look
+// complete. Empty when dir is no results folder.
+std::string studyStatusSection(const fs::path& dir) {
+  if (!recordings::isStudyFolder(dir.string())) return "";
+  const auto f = recordings::readStudyFolder(dir.string());
+  const bool safety = f.kind == "safety";
+  std::map<std::int64_t, study::CellRow> rows;
+  std::string index_note;
+  std::error_code ec;
+  const fs::path db = dir / "study.sqlite";
+  if (fs::is_regular_file(db, ec)) {
+    try {
+      for (auto& r : study::StudyIndex::readCells(db.string())) rows[r.cell] = std::move(r);
+    } catch (const std::exception& e) {
+      index_note =
+          std::string("the study index cannot be read (") + e.what() + "): statuses from the files only";
+    }
+  } else {
+    index_note = "no study index (study.sqlite): statuses from the result files only";
+  }
+  std::size_t with_result = 0, failed = 0, running = 0, never = 0;
+  Table t{{"cell", "status", "participant", "condition", "task", "result file", "error"}, {}, "cells"};
+  for (std::size_t i = 0; i < f.cells; ++i) {
+    char rel[64];
+    std::snprintf(rel, sizeof rel, safety ? "safety/cell-%06zu.txt" : "sessions/cell-%06zu.json", i);
+    const bool has = fs::is_regular_file(dir / rel, ec);
+    const auto it = rows.find(static_cast<std::int64_t>(i));
+    std::string status = it == rows.end() ? (has ? "done" : "never started") : it->second.status;
+    if (status == "done" && !has) status = "done, result missing";
+    if (has && status == "done") {
+      ++with_result;
+      continue;
+    }
+    if (has) ++with_result;
+    if (status == "failed") ++failed;
+    if (status == "running") ++running;
+    if (status == "never started") ++never;
+    if (t.rows.size() >= 200) continue;
+    const study::CellRow empty;
+    const auto& r = it == rows.end() ? empty : it->second;
+    t.rows.push_back({std::to_string(i), "<span class=\"incomplete\">" + esc(status) + "</span>",
+                      esc(r.participant), esc(r.condition), esc(r.lesson.empty() ? r.scenario : r.lesson),
+                      has ? esc(rel) : "(none)", esc(r.error.substr(0, 200))});
+  }
+  const std::size_t missing = f.cells - with_result;
+  std::string html = "<h2 id=\"study\">Study " + esc(f.name) + "</h2>\n<p>" + esc(f.kind) + ", " +
+                     std::to_string(f.cells) + " cells, experiment hash " + esc(f.experiment_hash) + ": ";
+  if (t.rows.empty()) {
+    html +=
+        "<span class=\"complete\" id=\"study-status\" data-missing=\"0\">complete</span>: every cell has "
+        "its result" +
+        std::string(index_note.empty() ? " and is done in the index" : "") + ".</p>\n";
+  } else {
+    html += "<span class=\"incomplete\" id=\"study-status\" data-missing=\"" + std::to_string(missing) +
+            "\">INCOMPLETE</span>: " + std::to_string(with_result) + " of " + std::to_string(f.cells) +
+            " cells have a result; " + std::to_string(failed) + " failed, " + std::to_string(running) +
+            " running or interrupted, " + std::to_string(never) +
+            " never started. The charts below are over the results there are.</p>\n";
+    html += tableHtml(t);
+    if (t.rows.size() >= 200) html += "<p class=\"note\">(the first 200 cells not done)</p>\n";
+  }
+  if (!index_note.empty()) html += "<p class=\"note\">" + esc(index_note) + "</p>\n";
+  return html;
+}
+
+// Lesson sessions (fly --lesson, or an experiment's lessons): per condition, each lesson's pass rate (95 %
+// Wilson interval) and points (mean, 95 % t interval), one series per lesson, and the table.
+std::string lessonSection(const std::vector<FolderSession>& sessions) {
+  std::vector<study::LessonOutcome> outcomes;
+  for (const auto& s : sessions)
+    if (s.lesson)
+      outcomes.push_back({s.a.path, s.a.participant, s.a.condition, s.lesson->name, s.lesson->passed,
+                          s.lesson->score, s.lesson->max_score});
+  if (outcomes.empty()) return "";
+  const auto stats = study::lessonStats(outcomes);
+  std::vector<std::string> conditions, lessons;
+  for (const auto& st : stats) {
+    if (std::find(conditions.begin(), conditions.end(), st.condition) == conditions.end())
+      conditions.push_back(st.condition);
+    if (std::find(lessons.begin(), lessons.end(), st.lesson) == lessons.end()) lessons.push_back(st.lesson);
+  }
+  ErrorBarChart rate{"lesson-pass-rate",
+                     "lesson pass rate per condition (95 % Wilson interval)",
+                     "condition",
+                     "passed [fraction of sessions]",
+                     conditions,
+                     {},
+                     true};
+  ErrorBarChart points{"lesson-points",
+                       "lesson points per condition (mean, 95 % CI)",
+                       "condition",
+                       "points",
+                       conditions,
+                       {},
+                       true};
+  for (std::size_t j = 0; j < lessons.size(); ++j) {
+    ErrorSeries r{lessons[j], paletteColour(j), {}}, p{lessons[j], paletteColour(j), {}};
+    for (const auto& st : stats) {
+      if (st.lesson != lessons[j]) continue;
+      r.points.push_back({st.condition, st.pass_rate, st.pass_lo, st.pass_hi,
+                          std::to_string(st.passed) + "/" + std::to_string(st.n)});
+      p.points.push_back(meanPoint(st.condition, st.score_mean, st.score_sd, st.n));
+    }
+    rate.series.push_back(std::move(r));
+    points.series.push_back(std::move(p));
+  }
+  std::string html = "<h2 id=\"lessons\">Lessons</h2>\n<div class=\"grid\">" +
+                     errorBarChartSvg(rate, 492, 270) + errorBarChartSvg(points, 492, 270) + "</div>\n";
+  Table t{{"condition", "lesson", "n", "passed", "pass rate", "95 % CI", "points (mean)", "sd", "of"},
+          {},
+          "lessons"};
+  for (const auto& st : stats)
+    t.rows.push_back({esc(st.condition), esc(st.lesson), std::to_string(st.n), std::to_string(st.passed),
+                      num(st.pass_rate), "[" + num(st.pass_lo) + ", " + num(st.pass_hi) + "]",
+                      num(st.score_mean), st.score_sd ? num(*st.score_sd) : "", num(st.max_score)});
+  return html + tableHtml(t);
 }
 
 std::string safetySection(const fs::path& file, const std::string& rel,
@@ -1063,6 +1198,7 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
       fsn.a.assist = pass.h_.scenario.assist;
       fsn.scenario = pass.h_.scenario.name;
       fsn.outcome = fsn.summary.outcome;
+      if (pass.lesson_) fsn.lesson = pass.lesson_->result(pass.status_);
       sessions.push_back(std::move(fsn));
     } else if (head.find("\"pavtrainer-safety\"") != std::string::npos) {
       safety.emplace_back(p, recordings::flattenJsonFile(p.string()));
@@ -1081,6 +1217,7 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
   html += "<h1>" + esc(dir) + "</h1>\n<p class=\"note\">" + std::to_string(sessions.size()) + " sessions, " +
           std::to_string(safety.size()) + " safety suite outputs, " + std::to_string(ignored.size()) +
           " other files.</p>\n";
+  html += studyStatusSection(dir);
   if (!sessions.empty()) {
     std::vector<recordings::AnalyzedSession> analyzed;
     for (const auto& s : sessions) analyzed.push_back(s.a);
@@ -1128,6 +1265,7 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
       ct.rows.push_back(row);
     }
     html += tableHtml(ct);
+    html += lessonSection(sessions);
     html += "<h2 id=\"sessions\">Sessions</h2>\n";
     Table st{{"file", "scenario", "participant", "condition", "assist", "status", "outcome", "collisions",
               "min separation [m]", "completion time [s]"},

@@ -12,7 +12,8 @@ CREATE TABLE IF NOT EXISTS study (key TEXT PRIMARY KEY, value TEXT);
 CREATE TABLE IF NOT EXISTS cells (
   cell INTEGER PRIMARY KEY, config_hash TEXT NOT NULL, status TEXT NOT NULL,
   participant TEXT, condition TEXT, position INTEGER, scenario TEXT, seed INTEGER, session TEXT, outcome TEXT,
-  started_utc TEXT, finished_utc TEXT, wall_s REAL, host TEXT, pid INTEGER, runs INTEGER, error TEXT);
+  started_utc TEXT, finished_utc TEXT, wall_s REAL, host TEXT, pid INTEGER, runs INTEGER, error TEXT,
+  lesson TEXT, lesson_passed INTEGER, lesson_score REAL, lesson_max_score REAL);
 CREATE TABLE IF NOT EXISTS metrics (
   cell INTEGER NOT NULL, metric TEXT NOT NULL, value REAL, unit TEXT, PRIMARY KEY (cell, metric));
 CREATE TABLE IF NOT EXISTS safety (
@@ -42,6 +43,13 @@ class Statement {
     sqlite3_bind_int64(st_, i, v);
     return *this;
   }
+  Statement& flag(int i, std::optional<bool> v) {
+    if (v)
+      sqlite3_bind_int64(st_, i, *v ? 1 : 0);
+    else
+      sqlite3_bind_null(st_, i);
+    return *this;
+  }
   Statement& real(int i, std::optional<double> v) {
     // NaN is stored as NULL (SQLite has no NaN): "undefined", as in the CSVs.
     if (v && *v == *v)
@@ -64,6 +72,8 @@ class Statement {
   }
   std::int64_t columnInt(int i) { return sqlite3_column_int64(st_, i); }
   double columnReal(int i) { return sqlite3_column_double(st_, i); }
+  sqlite3_stmt* raw() { return st_; }
+  bool null(int i) { return sqlite3_column_type(st_, i) == SQLITE_NULL; }
 
  private:
   [[noreturn]] void fail(const char* what) {
@@ -100,6 +110,18 @@ StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std:
   exec("BEGIN IMMEDIATE");
   try {
     exec(kSchema);
+    // An index made before lesson cells existed gets their columns (nothing else changes).
+    {
+      Statement info(db, "SELECT count(*) FROM pragma_table_info('cells') WHERE name = 'lesson'", path_);
+      const bool has = info.step() && info.columnInt(0) > 0;
+      while (info.step()) {
+      }
+      if (!has)
+        exec(
+            "ALTER TABLE cells ADD COLUMN lesson TEXT; ALTER TABLE cells ADD COLUMN lesson_passed INTEGER; "
+            "ALTER TABLE cells ADD COLUMN lesson_score REAL; ALTER TABLE cells ADD COLUMN lesson_max_score "
+            "REAL;");
+    }
     Statement st(db, "INSERT OR IGNORE INTO study (key, value) VALUES (?1, ?2)", path_);
     for (const auto& [k, v] : meta) {
       st.text(1, k).text(2, v);
@@ -131,13 +153,17 @@ void StudyIndex::started(const CellRow& r) {
     Statement st(
         handle(db_),
         "INSERT INTO cells (cell, config_hash, status, participant, condition, position, scenario, seed, "
-        "session, outcome, started_utc, finished_utc, wall_s, host, pid, runs, error) VALUES "
-        "(?1, ?2, 'running', ?3, ?4, ?5, ?6, ?7, ?8, NULL, ?9, NULL, NULL, ?10, ?11, 1, NULL) "
+        "session, outcome, started_utc, finished_utc, wall_s, host, pid, runs, error, lesson, lesson_passed, "
+        "lesson_score, lesson_max_score) VALUES "
+        "(?1, ?2, 'running', ?3, ?4, ?5, ?6, ?7, ?8, NULL, ?9, NULL, NULL, ?10, ?11, 1, NULL, ?12, NULL, "
+        "NULL, "
+        "NULL) "
         "ON CONFLICT (cell) DO UPDATE SET config_hash = excluded.config_hash, status = 'running', "
         "participant = excluded.participant, condition = excluded.condition, position = excluded.position, "
         "scenario = excluded.scenario, seed = excluded.seed, session = excluded.session, outcome = NULL, "
         "started_utc = excluded.started_utc, finished_utc = NULL, wall_s = NULL, host = excluded.host, "
-        "pid = excluded.pid, runs = cells.runs + 1, error = NULL",
+        "pid = excluded.pid, runs = cells.runs + 1, error = NULL, lesson = excluded.lesson, "
+        "lesson_passed = NULL, lesson_score = NULL, lesson_max_score = NULL",
         path_);
     st.integer(1, r.cell).text(2, r.config_hash).text(3, r.participant).text(4, r.condition);
     st.integer(5, r.position)
@@ -145,6 +171,10 @@ void StudyIndex::started(const CellRow& r) {
         .integer(7, static_cast<std::int64_t>(r.seed))
         .text(8, r.session);
     st.text(9, r.started_utc).text(10, r.host).integer(11, r.pid);
+    if (r.lesson.empty())
+      sqlite3_bind_null(st.raw(), 12);
+    else
+      st.text(12, r.lesson);
     st.step();
     exec("COMMIT");
   } catch (...) {
@@ -158,11 +188,11 @@ void StudyIndex::finished(const CellRow& r, const std::vector<MetricRow>& metric
   exec("BEGIN IMMEDIATE");
   try {
     Statement st(handle(db_),
-                 "UPDATE cells SET status = ?2, outcome = ?3, finished_utc = ?4, wall_s = ?5, error = ?6 "
-                 "WHERE cell = ?1",
+                 "UPDATE cells SET status = ?2, outcome = ?3, finished_utc = ?4, wall_s = ?5, error = ?6, "
+                 "lesson_passed = ?7, lesson_score = ?8, lesson_max_score = ?9 WHERE cell = ?1",
                  path_);
     st.integer(1, r.cell).text(2, r.status).text(3, r.outcome).text(4, r.finished_utc).real(5, r.wall_s);
-    st.text(6, r.error);
+    st.text(6, r.error).flag(7, r.lesson_passed).real(8, r.lesson_score).real(9, r.lesson_max_score);
     st.step();
     Statement del(handle(db_), "DELETE FROM metrics WHERE cell = ?1", path_);
     del.integer(1, r.cell);
@@ -204,11 +234,14 @@ void StudyIndex::finished(const CellRow& r, const std::vector<MetricRow>& metric
   }
 }
 
-std::vector<CellRow> StudyIndex::cells() {
-  Statement st(handle(db_),
+namespace {
+
+std::vector<CellRow> selectCells(sqlite3* db, const std::string& path) {
+  Statement st(db,
                "SELECT cell, config_hash, status, participant, condition, position, scenario, seed, session, "
-               "outcome, started_utc, finished_utc, wall_s, host, pid, error FROM cells ORDER BY cell",
-               path_);
+               "outcome, started_utc, finished_utc, wall_s, host, pid, error, lesson, lesson_passed, "
+               "lesson_score, lesson_max_score FROM cells ORDER BY cell",
+               path);
   std::vector<CellRow> out;
   while (st.step()) {
     CellRow r;
@@ -228,9 +261,37 @@ std::vector<CellRow> StudyIndex::cells() {
     r.host = st.column(13);
     r.pid = st.columnInt(14);
     r.error = st.column(15);
+    r.lesson = st.column(16);
+    if (!st.null(17)) r.lesson_passed = st.columnInt(17) != 0;
+    if (!st.null(18)) r.lesson_score = st.columnReal(18);
+    if (!st.null(19)) r.lesson_max_score = st.columnReal(19);
     out.push_back(std::move(r));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<CellRow> StudyIndex::cells() {
+  return selectCells(handle(db_), path_);
+}
+
+std::vector<CellRow> StudyIndex::readCells(const std::string& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw std::runtime_error(path + ": cannot open the study index: " + msg);
+  }
+  sqlite3_busy_timeout(db, 10000);
+  try {
+    auto rows = selectCells(db, path);
+    sqlite3_close(db);
+    return rows;
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
 }
 
 std::vector<std::string> StudyIndex::safetyLines() {

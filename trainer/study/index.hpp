@@ -19,6 +19,11 @@ struct CellRow {
   std::string started_utc, finished_utc, host, error;
   double wall_s = 0.0;
   std::int64_t pid = 0;
+  // A lesson cell (docs/studies.md#lessons): the lesson's name as the experiment lists it, and its result
+  // (none while running, after a failure, or for a scenario cell).
+  std::string lesson;
+  std::optional<bool> lesson_passed;
+  std::optional<double> lesson_score, lesson_max_score;
 };
 
 struct MetricRow {
@@ -53,6 +58,9 @@ class StudyIndex {
   std::vector<CellRow> cells();
   /// Every safety row's line, by cell.
   std::vector<std::string> safetyLines();
+  /// The cells table of an existing index, opened read-only (a report or analyze reads it while cells may
+  /// still be writing). Throws std::runtime_error when path is no readable index.
+  static std::vector<CellRow> readCells(const std::string& path);
 
  private:
   void exec(const char* sql);

@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "recordings/config_error.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 
 namespace pav::study {
@@ -93,6 +95,31 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
   for (std::size_t i = 0; i < x.scenarios.size(); ++i)
     s.scenario_paths.push_back(
         resolve(file, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "scenarios"));
+  // Lessons: the file, read and validated (its own errors name it), and its scenario resolved as fly
+  // --lesson resolves it (a built-in name, or a path relative to the lesson's folder).
+  std::vector<recordings::LessonSpec> lessons;
+  for (std::size_t i = 0; i < x.lessons.size(); ++i) {
+    const std::string field = "lessons[" + std::to_string(i) + "]";
+    s.lesson_paths.push_back(resolve(file, field, x.lessons[i], "lessons"));
+    try {
+      lessons.push_back(recordings::loadLesson(s.lesson_paths.back()));
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field, x.lessons[i], std::string("is not a valid lesson: ") + e.what());
+    }
+    const auto& spec = lessons.back();
+    std::string ref = spec.scenario;
+    if (ref.find('/') != std::string::npos && !fs::path(ref).is_absolute())
+      ref = (fs::path(spec.file).parent_path() / ref).lexically_normal().string();
+    std::string scenario_path;
+    try {
+      scenario_path = trainer::resolveDataFile("scenario", ref, "scenarios");
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field, x.lessons[i],
+                        std::string("names a scenario that is not found: ") + e.what());
+    }
+    s.lesson_scenarios.push_back(spec.scenario);
+    s.lesson_scenario_paths.push_back(fs::absolute(scenario_path).lexically_normal().string());
+  }
   for (std::size_t i = 0; i < x.participants.size(); ++i) {
     const auto& p = x.participants[i];
     const std::string field = "participants[" + std::to_string(i) + "]";
@@ -121,6 +148,31 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
                           std::string("cannot be applied: ") + e.what());
       }
     }
+    // A lesson that forces the assist on or off cannot be flown in a condition that says otherwise (fly
+    // would fly a condition other than its label, or fail the lesson's own criterion).
+    for (std::size_t j = 0; j < lessons.size(); ++j) {
+      const auto& spec = lessons[j];
+      const std::string lf = "lessons[" + std::to_string(j) + "]";
+      if (spec.assist == recordings::LessonAssist::kOn && !c.assist)
+        throw ConfigError(file, field + ".assist", "false",
+                          "condition " + c.name + " flies without the assist, but " + lf + " (" +
+                              x.lessons[j] + ") forces it on: remove the lesson or the condition");
+      if (spec.assist == recordings::LessonAssist::kOff && c.assist)
+        throw ConfigError(file, field + ".assist", "true",
+                          "condition " + c.name + " flies with the assist, but " + lf + " (" + x.lessons[j] +
+                              ") forces it off: remove the lesson or the condition");
+      auto scenario = recordings::loadScenario(s.lesson_scenario_paths[j]);
+      try {
+        scenario = recordings::applyOverrides(scenario, sets);
+      } catch (const ConfigError& e) {
+        throw ConfigError(file, field + ".set", x.lessons[j], std::string("cannot be applied: ") + e.what());
+      }
+      try {
+        trainer::applyLesson(spec, scenario);
+      } catch (const ConfigError& e) {
+        throw ConfigError(file, lf, x.lessons[j], std::string("cannot be flown: ") + e.what());
+      }
+    }
   }
   s.orders = conditionOrders(x.conditions.size(), x.order);
   return s;
@@ -128,7 +180,7 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
 
 std::size_t Study::cellCount() const {
   const auto& x = experiment;
-  return x.participants.size() * x.conditions.size() * x.scenarios.size() * x.seeds.size();
+  return x.participants.size() * x.conditions.size() * tasks() * x.seeds.size();
 }
 
 Cell Study::cell(std::size_t index) const {
@@ -138,8 +190,8 @@ Cell Study::cell(std::size_t index) const {
   std::size_t rest = index;
   c.seed_index = rest % x.seeds.size();
   rest /= x.seeds.size();
-  c.scenario = rest % x.scenarios.size();
-  rest /= x.scenarios.size();
+  c.scenario = rest % tasks();
+  rest /= tasks();
   c.position = rest % x.conditions.size();
   c.participant = rest / x.conditions.size();
   c.condition = orders[c.participant % orders.size()][c.position];
@@ -149,15 +201,24 @@ Cell Study::cell(std::size_t index) const {
   c.participant_seed = p.seed + c.seed;  // wraps mod 2^64: defined for unsigned
   c.participant_id = p.id;
   c.condition_name = k.name;
-  c.scenario_name = x.scenarios[c.scenario];
-  c.scenario_path = scenario_paths[c.scenario];
+  const bool lesson = c.scenario >= x.scenarios.size();
+  if (lesson) {
+    const std::size_t l = c.scenario - x.scenarios.size();
+    c.lesson = x.lessons[l];
+    c.lesson_path = lesson_paths[l];
+    c.scenario_name = lesson_scenarios[l];
+    c.scenario_path = lesson_scenario_paths[l];
+  } else {
+    c.scenario_name = x.scenarios[c.scenario];
+    c.scenario_path = scenario_paths[c.scenario];
+  }
   c.pilot_file = "pilots/" + p.id + ".json";
   c.pilot_script = pilot_scripts[c.participant];
   c.session = cellFile("sessions", index, ".json");
   auto& a = c.fly_args;
   a = {"fly",
-       "--scenario",
-       c.scenario_path,
+       lesson ? "--lesson" : "--scenario",
+       lesson ? c.lesson_path : c.scenario_path,
        "--pilot",
        "script:" + c.pilot_file,
        "--participant",
@@ -168,7 +229,8 @@ Cell Study::cell(std::size_t index) const {
        k.name,
        "--seed",
        std::to_string(c.seed)};
-  if (x.duration_s) a.insert(a.end(), {"--duration", num(*x.duration_s)});
+  // A lesson's duration is its own (fly --lesson refuses --duration).
+  if (x.duration_s && !lesson) a.insert(a.end(), {"--duration", num(*x.duration_s)});
   if (!x.sensor.empty()) a.insert(a.end(), {"--sensor", x.sensor});
   if (!k.assist) a.push_back("--no-assist");
   if (k.haptics != "off") a.insert(a.end(), {"--haptics", k.haptics});
@@ -178,6 +240,7 @@ Cell Study::cell(std::size_t index) const {
   for (const auto& v : a) h.append(v).push_back('\0');
   h.append(readBytes(c.scenario_path)).push_back('\0');
   h.append(c.pilot_script);
+  if (lesson) h.append(std::string(1, '\0')).append(readBytes(c.lesson_path));
   c.config_hash = recordings::fnv1a64Hex(h);
   return c;
 }

@@ -19,15 +19,20 @@ std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::
 
 struct Cell {
   std::size_t index = 0;
+  // scenario: the task, an index into the experiment's scenarios then its lessons (tasks())
   std::size_t participant = 0, position = 0, condition = 0, scenario = 0, seed_index = 0;
   std::uint64_t seed = 0;              // the world seed (fly --seed)
   std::uint64_t participant_seed = 0;  // fly --participant-seed: the participant's seed + the world seed
   std::string participant_id, condition_name, scenario_name, scenario_path;
+  // A lesson cell: the lesson as the experiment lists it and its file (absolute); scenario_name and
+  // scenario_path are then the lesson's scenario. Empty for a scenario cell.
+  std::string lesson, lesson_path;
   std::string pilot_file;             // relative to the results folder: pilots/ID.json
   std::string pilot_script;           // its content
   std::string session;                // relative to the results folder: sessions/cell-NNNNNN.json
   std::vector<std::string> fly_args;  // "fly" ... without --record and --study (what the hash covers)
-  std::string config_hash;  // FNV-1a-64 of fly_args, the scenario file's and the pilot script's bytes
+  // FNV-1a-64 of fly_args, the scenario file's and the pilot script's bytes (and the lesson file's)
+  std::string config_hash;
 };
 
 /// An experiment with its file names resolved (scenarios and scripts: built-in names, or paths relative to
@@ -35,9 +40,13 @@ struct Cell {
 /// Throws recordings::ConfigError naming the experiment file and field.
 struct Study {
   recordings::Experiment experiment;
-  std::vector<std::string> scenario_paths;  // absolute
-  std::vector<std::string> pilot_scripts;   // per participant: the generated script's text
+  std::vector<std::string> scenario_paths;                           // absolute
+  std::vector<std::string> lesson_paths;                             // absolute, per lesson
+  std::vector<std::string> lesson_scenarios, lesson_scenario_paths;  // per lesson: its scenario, as it says
+                                                                     // and resolved
+  std::vector<std::string> pilot_scripts;  // per participant: the generated script's text
   std::vector<std::vector<std::size_t>> orders;
+  std::size_t tasks() const { return scenario_paths.size() + lesson_paths.size(); }
   std::size_t cellCount() const;
   Cell cell(std::size_t index) const;
 };

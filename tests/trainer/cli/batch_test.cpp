@@ -220,3 +220,79 @@ TEST_CASE("batch --slurm writes an sbatch array script of every cell", "[functio
       text, Catch::Contains("#SBATCH --array=0-3") && Catch::Contains(" batch ") && Catch::Contains("--out"));
   CHECK(fs::exists(at("sl/study.json")));
 }
+
+TEST_CASE(
+    "batch with lessons: a lesson cell is `fly --lesson NAME`'s bytes, its result in the index and analyze",
+    "[functional]") {
+  for (const char* d : {"les", "les-fly"}) fs::remove_all(at(d));
+  std::ofstream(at("lessons.json")) << R"({"format": "pavtrainer-experiment", "format_version": 1,
+    "name": "lessons-t", "duration": 3, "order": "fixed",
+    "conditions": [{"name": "assist-off", "assist": false}, {"name": "assist-on"}],
+    "scenarios": ["paper-headon"], "lessons": ["first-gates"],
+    "participants": [{"id": "P01", "script": "operators-airway", "model": "typical", "seed": 7}]})";
+  REQUIRE(run("batch lessons.json --print-count").out == "4\n");
+  const auto all = run("batch lessons.json --out les --jobs 2");
+  INFO(all.err);
+  REQUIRE(all.status == 0);
+  // Cell 1: P01, assist-off, the lesson (cells: condition, then task; one seed).
+  const auto cmd = run("batch lessons.json --out les --index 1 --print-command");
+  REQUIRE(cmd.status == 0);
+  auto p = cmd.out.find(" pavtrainer ");
+  REQUIRE(p != std::string::npos);
+  std::string args = cmd.out.substr(p + 12, cmd.out.size() - p - 13);
+  // The lesson by its built-in name, as a trainee would fly it.
+  const auto l = args.find("'--lesson' '");
+  REQUIRE(l != std::string::npos);
+  const auto e = args.find('\'', l + 12);
+  args.replace(l, e + 1 - l, "'--lesson' 'first-gates'");
+  CHECK_THAT(args, !Catch::Contains("--duration") && !Catch::Contains("--scenario"));
+  fs::create_directories(at("les-fly/sessions"));
+  fs::copy(at("les/pilots"), at("les-fly/pilots"));
+  const int rc = std::system(("cd " + at("les-fly") + " && SOURCE_DATE_EPOCH=1765000000 " + PAV_TRAINER_EXE +
+                              " " + args + " >/dev/null")
+                                 .c_str());
+  REQUIRE(rc == 0);
+  const auto cell = slurp(at("les/sessions/cell-000001.json"));
+  CHECK(slurp(at("les-fly/sessions/cell-000001.json")) == cell);
+  CHECK_THAT(cell, Catch::Contains("\"lesson\"") && Catch::Contains("first-gates"));
+  // The index: the lesson cells carry the lesson and its verdict; the scenario cells none.
+  const auto rows = pav::study::StudyIndex::readCells(at("les/study.sqlite"));
+  REQUIRE(rows.size() == 4);
+  for (const auto& r : rows) {
+    CHECK(r.status == "done");
+    if (r.cell % 2 == 0) {
+      CHECK(r.lesson.empty());
+      CHECK(!r.lesson_passed);
+      CHECK(!r.lesson_score);
+    } else {
+      CHECK(r.lesson == "first-gates");
+      CHECK(r.scenario == "lesson-first-gates");
+      REQUIRE(r.lesson_passed);
+      REQUIRE(r.lesson_score);
+      CHECK(r.lesson_max_score.value_or(0) > 0);
+      CHECK(*r.lesson_score >= 0);
+      CHECK(*r.lesson_score <= *r.lesson_max_score);
+    }
+  }
+  // The verdict is the session's own (its summary, written by fly).
+  const bool passed = cell.find("\"passed\": true") != std::string::npos;
+  CHECK(*rows[1].lesson_passed == passed);
+  // analyze: per condition and lesson, the pass rate and the points; tidy rows in --long.
+  const auto an = run("analyze les --long les-long.csv --json les.json");
+  INFO(an.err);
+  REQUIRE(an.status == 0);
+  CHECK_THAT(an.out,
+             Catch::Contains("lessons") && Catch::Contains("first-gates") && Catch::Contains("pass rate"));
+  const auto longcsv = slurp(at("les-long.csv"));
+  CHECK_THAT(longcsv, Catch::Contains(",lesson_passed,") && Catch::Contains(",lesson_score,"));
+  CHECK_THAT(slurp(at("les.json")), Catch::Contains("\"lessons\"") && Catch::Contains("\"pass_rate\""));
+  // A lesson the data folder does not have: exit 2, naming the file, the field and the value.
+  std::string bad = slurp(at("lessons.json"));
+  bad.replace(bad.find("\"first-gates\""), 13, "\"no-such-one\"");
+  std::ofstream(at("badlesson.json")) << bad;
+  const auto r = run("batch badlesson.json --out les-bad --index 0");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("badlesson.json") && Catch::Contains("lessons[0]") &&
+                        Catch::Contains("no-such-one"));
+  CHECK(!fs::exists(at("les-bad")));
+}

@@ -186,6 +186,76 @@ def main():
               % (got.get("safety-collision-rate-0"), len(safety["conditions"])))
         rows = d.execute_script("return document.querySelectorAll('table.safety tr').length")
         check(rows == len(safety["stats"]) + 1, "batch: the safety table has a row per stats entry (%d)" % rows)
+
+        # A real batch folder (pavtrainer batch): 2 conditions x (a scenario and a lesson) x 2 participants.
+        exp = os.path.join(work, "exp.json")
+        conditions = ["assist-off", "assist-on"]
+        lessons = ["first-gates"]
+        with open(exp, "w") as f:
+            json.dump({"format": "pavtrainer-experiment", "format_version": 1, "name": "report-t",
+                       "duration": 4, "order": "fixed",
+                       "conditions": [{"name": "assist-off", "assist": False}, {"name": "assist-on"}],
+                       "scenarios": ["paper-headon"], "lessons": lessons,
+                       "participants": [{"id": "P01", "script": "operators-airway", "model": "typical"},
+                                        {"id": "P02", "script": "operators-airway", "model": "novice"}]}, f)
+        study = os.path.join(work, "study")
+        run(exe, "batch", exp, "--out", study, "--jobs", "2")
+        cells = int(run(exe, "batch", exp, "--print-count").strip())
+        run(exe, "report", study, "--out", os.path.join(work, "r-study"))
+        got = load(d, os.path.join(work, "r-study", "index.html"),
+                   shots and os.path.join(shots, "report-study.png"))
+        status = d.execute_script("const s = document.getElementById('study-status');"
+                                  "return s ? [s.textContent, s.dataset.missing] : null")
+        check(status == ["complete", "0"], "study: a finished batch reads complete (%s)" % status)
+        metric_charts = {k: v for k, v in got.items() if k.startswith("metric-")}
+        check(len(metric_charts) >= 10 and all(v == 1 for v in metric_charts.values()),
+              "study: one series per metric chart: %s" % metric_charts)
+        points = d.execute_script(
+            "return document.querySelectorAll('svg[data-chart=\"metric-min_separation\"] .point').length")
+        check(points == len(conditions), "study: a point per condition (%d == %d)" % (points, len(conditions)))
+        for chart in ("lesson-pass-rate", "lesson-points"):
+            check(got.get(chart) == len(lessons), "study: %s has a series per lesson (%s == %d)"
+                  % (chart, got.get(chart), len(lessons)))
+        lrows = d.execute_script("return document.querySelectorAll('table.lessons tr').length")
+        check(lrows == len(conditions) * len(lessons) + 1,
+              "study: the lessons table has a row per condition and lesson (%d)" % lrows)
+        # A failed cell (its session lost, the index says failed) and one never started (no row, no file):
+        # the page must not look complete.
+        import sqlite3
+        os.remove(os.path.join(study, "sessions", "cell-000003.json"))
+        os.remove(os.path.join(study, "sessions", "cell-000005.json"))
+        db = sqlite3.connect(os.path.join(study, "study.sqlite"))
+        db.execute("UPDATE cells SET status = 'failed', error = 'test: made to fail' WHERE cell = 3")
+        db.execute("DELETE FROM cells WHERE cell = 5")
+        db.commit()
+        db.close()
+        run(exe, "report", study, "--out", os.path.join(work, "r-study2"))
+        got = load(d, os.path.join(work, "r-study2", "index.html"))
+        status = d.execute_script("const s = document.getElementById('study-status');"
+                                  "return s ? [s.textContent, s.dataset.missing] : null")
+        check(status == ["INCOMPLETE", "2"], "study: a failed and a missing cell read INCOMPLETE, 2 missing (%s)"
+              % status)
+        listed = d.execute_script(
+            "return Array.from(document.querySelectorAll('table.cells tr'), r => r.cells[1].textContent)")
+        check(listed[1:] == ["failed", "never started"], "study: the cells not done are listed (%s)" % listed)
+        page = open(os.path.join(work, "r-study2", "index.html")).read()
+        check("%d sessions" % (cells - 2) in page, "study: the page counts the sessions there are (%d)" % (cells - 2))
+
+        # The safety suite as a batch (pavtrainer batch --suite safety): its chart and table.
+        suite = os.path.join(work, "suite")
+        run(exe, "batch", "--suite", "safety", "--count", "3", "--mode", "both", "--out", suite, "--jobs", "2")
+        direct = os.path.join(work, "suite-direct.json")
+        run(exe, "safety", "--count", "3", "--mode", "both", "--json", direct)
+        ref = json.load(open(direct))
+        run(exe, "report", suite, "--out", os.path.join(work, "r-suite"))
+        got = load(d, os.path.join(work, "r-suite", "index.html"))
+        check(got.get("safety-collision-rate-0") == len(ref["conditions"]),
+              "suite batch: a series per condition (%s == %d)" % (got.get("safety-collision-rate-0"),
+                                                                 len(ref["conditions"])))
+        rows = d.execute_script("return document.querySelectorAll('table.safety tr').length")
+        check(rows == len(ref["stats"]) + 1, "suite batch: the safety table has a row per stats entry (%d)" % rows)
+        status = d.execute_script("const s = document.getElementById('study-status'); return s && s.textContent")
+        check(status == "complete", "suite batch: complete (%s)" % status)
     finally:
         d.quit()
     if FAILURES:

@@ -209,3 +209,77 @@ TEST_CASE("within-subject: per-participant means, paired differences, a t interv
   CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) ==
         pav::recordings::metricDefs().size() + 1);
 }
+
+TEST_CASE("lessons as tasks: scenarios then lessons, a lesson cell is fly --lesson without --duration",
+          "[unit]") {
+  std::string b = kBase;
+  b.replace(b.find("\"scenarios\": [\"paper-headon\"],"), 30,
+            "\"scenarios\": [\"paper-headon\"], \"lessons\": [\"first-gates\", \"hover-and-hold\"],");
+  const auto s = pav::study::loadStudy(write("lessons.json", b + ", \"duration\": 3}"), kSchema);
+  REQUIRE(s.tasks() == 3);
+  REQUIRE(s.cellCount() == 2 * 3 * 3 * 2);
+  std::size_t lesson_cells = 0;
+  for (std::size_t i = 0; i < s.cellCount(); ++i) {
+    const auto c = s.cell(i);
+    const auto& a = c.fly_args;
+    const bool has_duration = std::find(a.begin(), a.end(), "--duration") != a.end();
+    // The task index runs fastest after the seed: 0 the scenario, 1 and 2 the lessons.
+    const std::size_t task = (i / 2) % 3;
+    CHECK(c.scenario == task);
+    if (task == 0) {
+      CHECK(c.lesson.empty());
+      CHECK(a[1] == "--scenario");
+      CHECK(has_duration);
+      continue;
+    }
+    ++lesson_cells;
+    CHECK(c.lesson == (task == 1 ? "first-gates" : "hover-and-hold"));
+    CHECK(a[1] == "--lesson");
+    CHECK(a[2] == c.lesson_path);
+    CHECK(fs::path(c.lesson_path).filename() == c.lesson + ".json");
+    CHECK(c.scenario_name == (task == 1 ? "lesson-first-gates" : "lesson-hover"));
+    CHECK(!has_duration);  // the lesson's own time
+  }
+  CHECK(lesson_cells == 2 * 3 * 2 * 2);
+  // Lessons alone (no scenarios) are an experiment too.
+  std::string only = kBase;
+  only.replace(only.find("\"scenarios\": [\"paper-headon\"],"), 30, "\"lessons\": [\"corridor\"],");
+  CHECK(pav::study::loadStudy(write("only.json", only + "}"), kSchema).cellCount() == 2 * 3 * 1 * 2);
+}
+
+TEST_CASE("a bad lesson in an experiment names the file, the field and the value", "[unit]") {
+  const auto err = [](const std::string& name, const std::string& text) {
+    try {
+      (void)pav::study::loadStudy(write(name, text), kSchema);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string b = kBase;
+  const auto with = [&](const std::string& lessons) {
+    std::string t = b;
+    t.replace(t.find("\"scenarios\": [\"paper-headon\"],"), 30, "\"lessons\": " + lessons + ",");
+    return t + "}";
+  };
+  auto m = err("unknown.json", with("[\"no-such-lesson\"]"));
+  CHECK_THAT(m, Catch::Contains("unknown.json") && Catch::Contains("lessons[0]") &&
+                    Catch::Contains("no-such-lesson") && Catch::Contains("built-in"));
+  m = err("twice.json", with("[\"corridor\", \"corridor\"]"));
+  CHECK_THAT(m, Catch::Contains("lessons[1]") && Catch::Contains("listed twice"));
+  m = err("path.json", with("[\"lessons/missing.json\"]"));
+  CHECK_THAT(m, Catch::Contains("lessons[0]") && Catch::Contains("no such file"));
+  // downtown-traffic-no-assist forces the assist off: conditions b and c fly with it.
+  m = err("forced.json", with("[\"downtown-traffic-no-assist\"]"));
+  CHECK_THAT(m, Catch::Contains("forced.json") && Catch::Contains("conditions[1].assist") &&
+                    Catch::Contains("forces it off"));
+  // Neither scenarios nor lessons.
+  std::string none = kBase;
+  none.replace(none.find("\"scenarios\": [\"paper-headon\"],"), 30, "");
+  m = err("none.json", none + "}");
+  CHECK_THAT(m, Catch::Contains("none.json") && Catch::Contains("scenarios"));
+  // A lesson file that is not a lesson.
+  const auto notlesson = write("notlesson.json", "{\"format\": \"pavtrainer-lesson\", \"name\": 3}");
+  m = err("notlesson-exp.json", with("[\"" + notlesson + "\"]"));
+  CHECK_THAT(m, Catch::Contains("lessons[0]") && Catch::Contains("notlesson.json"));
+}
