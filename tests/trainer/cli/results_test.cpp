@@ -261,7 +261,7 @@ TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in th
   REQUIRE(!rows.empty());
   CHECK(rows[0] ==
         std::vector<std::string>{"session", "participant", "condition", "assist", "metric", "value", "unit"});
-  const std::size_t n_metrics = 14;
+  const std::size_t n_metrics = 14 + 27;  // the metrics, then the airspace columns (empty here)
   REQUIRE(rows.size() == 1 + 2 * n_metrics);
   const auto find = [&](const std::string& session, const std::string& metric) {
     for (const auto& row : rows) {
