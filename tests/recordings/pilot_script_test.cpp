@@ -25,8 +25,8 @@ std::string temp(const std::string& text) {
 }  // namespace
 
 TEST_CASE("the shipped pilot scripts and stick configuration load", "[functional]") {
-  for (const char* name :
-       {"headon-timeline", "square-velocity", "headon-airway", "airway-autopilot", "careless", "operators-airway"}) {
+  for (const char* name : {"headon-timeline", "square-velocity", "headon-airway", "airway-autopilot",
+                           "careless", "operators-airway"}) {
     INFO(name);
     CHECK_NOTHROW(loadPilotScript(std::string(PAV_SOURCE_DIR "/assets/pilots/") + name + ".json"));
   }

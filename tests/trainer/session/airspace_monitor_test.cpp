@@ -1,5 +1,5 @@
-// The airspace monitor in real sessions: the airway autopilot flies downtown-airways through its gates with no
-// collision, and a traffic PAV passing a hovering sensor gives the loss of separation the geometry says.
+// The airspace monitor in real sessions: the airway autopilot flies downtown-airways through its gates with
+// no collision, and a traffic PAV passing a hovering sensor gives the loss of separation the geometry says.
 #include "trainer/session/airspace_monitor.hpp"
 
 #include <algorithm>
