@@ -16,6 +16,16 @@ constexpr double kGravity = 9.80665;  // the linearisation of eq 14's tilt into 
 constexpr std::int64_t kCellOffset = std::int64_t{1} << 20;
 constexpr std::uint64_t kCellMask = (std::uint64_t{1} << 21) - 1;
 
+// std::floor, exactly, without the libm call the baseline x86-64 target makes of it (it was the memory's
+// largest cost): truncation toward zero, one less for a negative non-integer. |x| < 2^63 (the cast's range;
+// beyond 2^52 every double is an integer and truncation is exact); the key keeps 21 bits of it anyway.
+std::int64_t floorToInt(double x) {
+  constexpr double kLimit = 9.2e18;
+  x = std::clamp(x, -kLimit, kLimit);
+  const auto t = static_cast<std::int64_t>(x);
+  return static_cast<double>(t) > x ? t - 1 : t;
+}
+
 double halfCos(double fov_deg) {
   return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0);
 }
@@ -66,7 +76,9 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
   damper_ = 2.0 * params_.damping_ratio * std::sqrt(gain * spring_) / gain;
   memory_.reserve(params_.memory_capacity);
   std::size_t slots = 1;
-  while (slots < 2 * params_.memory_capacity) slots <<= 1;
+  int bits = 0;
+  while (slots < 2 * params_.memory_capacity) slots <<= 1, ++bits;
+  shift_ = 64 - std::max(bits, 1);
   index_.assign(slots, -1);
   mask_ = slots - 1;
   tick_.nearest_m = kInf;
@@ -81,14 +93,18 @@ bool ImprovedAssist::inFov(const Eigen::Vector3d& p) const {
 std::uint64_t ImprovedAssist::keyOf(const Eigen::Vector3d& p_W) const {
   std::uint64_t key = 0;
   for (int k = 0; k < 3; ++k) {
-    const auto c = static_cast<std::int64_t>(std::floor(p_W[k] / params_.memory_cell_m)) + kCellOffset;
+    const auto c = floorToInt(p_W[k] / params_.memory_cell_m) + kCellOffset;
     key = (key << 21) | (static_cast<std::uint64_t>(c) & kCellMask);
   }
   return key;
 }
 
 std::size_t ImprovedAssist::slotOf(std::uint64_t key) const {
-  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+  // Fibonacci hashing: the product's top bits, which depend on every bit of the key. (Bits 20-34, as
+  // before, depended only on z and the low bits of y: the cells of a wall along x all shared one slot, and
+  // the probe chains made the memory most of the improved tick.) The slot decides only where a cell is
+  // found, never which cells the map holds or their order: the field is the same.
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask_;
 }
 
 void ImprovedAssist::remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s,
@@ -171,9 +187,9 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   const bool dynamic = field_.mode == FieldMode::kDynamic;
   const double half_inv_a = 0.5 / field_.a_max_mps2,
                soi_margin = field_.r_soi_m + 1e-9 * (1.0 + field_.r_soi_m);
-  const auto use = [&](const Eigen::Vector3d& p_B, const Eigen::Vector3d& v_WP_B) {
+  // r: p_B.norm(), which the caller has computed already.
+  const auto use = [&](const Eigen::Vector3d& p_B, double r, const Eigen::Vector3d& v_WP_B) {
     const Eigen::Vector3d v_rel = v_WB_B - v_WP_B;
-    const double r = p_B.norm();
     if (r > d_s && r > 1e-3 && v_rel.allFinite() &&
         r - (dynamic ? v_rel.squaredNorm() * half_inv_a : 0.0) > soi_margin) {
       if (r < tick_.nearest_m) {
@@ -223,11 +239,12 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
         ++out.n_nonfinite;
         continue;
       }
-      out.closest_m = std::min(out.closest_m, p_B.norm());
+      const double r = p_B.norm();
+      out.closest_m = std::min(out.closest_m, r);
       if (!inFov(R_FB * p_B)) continue;  // not seen: the camera does not look there
       const Eigen::Vector3d v_WP_B =
           per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
-      use(p_B, v_WP_B);
+      use(p_B, r, v_WP_B);
       if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + R_WB * p_B, R_WB * v_WP_B, t_s, i);
     }
   }
@@ -239,10 +256,14 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
     for (std::size_t i = 0; i < memory_.size(); ++i) {
       const Cell& c = memory_[i];
       if (c.seen_tick != tick_count_) {
+        // With omni every direction is in view: a cell not seen this tick is gone (the test below would
+        // drop it after moving it into the body frame; the same, without the arithmetic).
+        if (valid && params_.omni.on) continue;
         const double age = t_s - c.t_seen;
         const Eigen::Vector3d p_B = R_BW * (c.p_W + age * c.v_W - p_WB);
-        if (age > params_.memory_s || p_B.norm() > keep_m || (valid && inFov(R_FB * p_B))) continue;
-        use(p_B, R_BW * c.v_W);
+        const double r = p_B.norm();
+        if (age > params_.memory_s || r > keep_m || (valid && inFov(R_FB * p_B))) continue;
+        use(p_B, r, R_BW * c.v_W);
         ++tick_.n_memory;
       }
       if (kept != i) memory_[kept] = c;

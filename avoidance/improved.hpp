@@ -188,6 +188,7 @@ class ImprovedAssist {
   std::vector<std::int32_t> last_cell_;  // sensor point i -> the memory_ index it was stored in (a hint)
   std::uint64_t tick_count_ = 0;
   std::size_t mask_ = 0;
+  int shift_ = 63;  // 64 - log2(slots)
   ImprovedTick tick_;
 };
 

@@ -23,6 +23,7 @@ std::vector<Comparison>& comparisons() {
       // tick of the improved assist (sensor read included) against the paper's field on the same cloud.
       {"safety/encounters/1", "safety/encounters/0", "enc", 0.0},
       {"assist/tick_improved", "assist/tick_paper", "ticks", 0.0},
+      {"assist/courtyard_improved", "assist/courtyard_paper", "ticks", 0.0},
       // Issue 12: downtown-airways with traffic (targets 200x with points, 2x with stereo); the tick's growth
       // with the city and with traffic, against the smallest.
       {"airways/downtown/0", "sim/physics_only", "sim s", 200.0},

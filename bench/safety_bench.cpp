@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "avoidance/improved.hpp"
 #include "recordings/pilot_script.hpp"
@@ -51,8 +52,41 @@ struct Approach {
   }
 };
 
+// The same in a courtyard (the suite's u-trap encounter 10 of seed 1: three walls, thousands of points, most
+// of them along the walls' length): the vehicle 1.5 m short of its back wall at 1 m/s, 1 cm a tick. Walls
+// along the flight are what the memory's map stores most cells of.
+struct Courtyard {
+  safety::Encounter e;
+  recordings::Scenario sc;
+  trainer::World world;
+  Eigen::Vector3d p0, dir;
+  Courtyard()
+      : e(sample()[10]),
+        sc(safety::scenarioFor(e, safety::conditions("improved", false)[1], {})),
+        world(trainer::buildWorld(sc)) {
+    // The back wall is the obstacle the straight path meets last: fly toward the target from the start.
+    const Eigen::Vector3d start = sc.initial_position_W;
+    dir = (e.pilot.target_W - start).normalized();
+    double best = 0.0;
+    for (double s = 0.0; s < (e.pilot.target_W - start).norm(); s += 0.05) {
+      const auto d = trainer::distanceToObstacles(world, 0.0, start + s * dir);
+      if (d && *d < 1.5) break;
+      best = s;
+    }
+    p0 = start + best * dir;
+  }
+  vehicle::VehicleState at(long tick) const {
+    vehicle::VehicleState s;
+    s.p_WB = p0 - 0.01 * static_cast<double>(tick % 100) * dir;
+    s.v_WB_W = 1.0 * dir;
+    s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(dir.y(), dir.x()), Eigen::Vector3d::UnitZ()));
+    return s;
+  }
+};
+
+template <class Where>
 void tickPaper(benchmark::State& state) {
-  const Approach a;
+  const Where a;
   trainer::PointsSensor sensor(a.world);
   long tick = 0;
   for (auto _ : state) {
@@ -64,8 +98,9 @@ void tickPaper(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+template <class Where>
 void tickImproved(benchmark::State& state) {
-  const Approach a;
+  const Where a;
   trainer::PointsSensor sensor(a.world);
   avoidance::ImprovedAssist assist(a.sc.field, a.sc.converter, {}, a.sc.vehicle.arm_radius_m,
                                    a.sc.vehicle.mass_kg * a.sc.vehicle.gravity_mps2);
@@ -84,5 +119,7 @@ void tickImproved(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(encounters)->Name("safety/encounters")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(tickPaper)->Name("assist/tick_paper");
-BENCHMARK(tickImproved)->Name("assist/tick_improved");
+BENCHMARK(tickPaper<Approach>)->Name("assist/tick_paper");
+BENCHMARK(tickImproved<Approach>)->Name("assist/tick_improved");
+BENCHMARK(tickPaper<Courtyard>)->Name("assist/courtyard_paper");
+BENCHMARK(tickImproved<Courtyard>)->Name("assist/courtyard_improved");
