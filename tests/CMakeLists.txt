@@ -30,7 +30,7 @@ function(pav_add_tests name)
 endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
-                                     avoidance/potential_grid_test.cpp LIBS pav_avoidance TAGS unit)
+                                     avoidance/potential_grid_test.cpp avoidance/improved_test.cpp LIBS pav_avoidance TAGS unit)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
               LIBS pav_haptics pav_session SDL2::SDL2)
