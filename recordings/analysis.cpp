@@ -10,6 +10,7 @@
 #include <optional>
 #include <string_view>
 
+#include "recordings/csv.hpp"
 #include "recordings/frame_fields.hpp"
 
 namespace pav::recordings {
@@ -98,12 +99,6 @@ std::string cell(const std::optional<double>& v) {
 }
 
 // CSV quoting for free text (participant ids, paths).
-std::string quoted(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 json optionalJson(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? json(*v) : json(nullptr);
@@ -238,8 +233,8 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
   for (std::size_t k = 0; k < analysisColumnCount(); ++k) out += std::string(",") + analysisColumnName(k);
   out += "\n";
   for (const auto& s : sessions) {
-    for (const std::string& part : {std::string("session"), quoted(s.path), quoted(s.participant),
-                                    quoted(s.condition), s.status, std::string("1")}) {
+    for (const std::string& part : {std::string("session"), csvField(s.path), csvField(s.participant),
+                                    csvField(s.condition), s.status, std::string("1")}) {
       out.append(part).append(",");
     }
     out.pop_back();
@@ -251,7 +246,7 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
     for (const char* kind : {"mean", "sd"}) {
       out.append(kind)
           .append(",,,")
-          .append(quoted(st.condition))
+          .append(csvField(st.condition))
           .append(",,")
           .append(std::to_string(st.n_sessions));
       const auto& values = std::string_view(kind) == "mean" ? st.mean : st.sd;
@@ -269,13 +264,13 @@ std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions) {
 std::string analysisLongCsv(std::span<const AnalyzedSession> sessions) {
   std::string out = "session,participant,condition,assist,metric,value,unit\n";
   for (const auto& s : sessions) {
-    const std::string lead = quoted(s.path) + "," + quoted(s.participant) + "," + quoted(s.condition) + "," +
-                             (s.assist ? "1" : "0");
+    const std::string lead = csvField(s.path) + "," + csvField(s.participant) + "," + csvField(s.condition) +
+                             "," + (s.assist ? "1" : "0");
     for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
       out.append(lead).append(",").append(analysisColumnName(k)).append(",");
       out.append(cell(analysisColumnValue(k, s)))
           .append(",")
-          .append(quoted(analysisColumnUnit(k)))
+          .append(csvField(analysisColumnUnit(k)))
           .append("\n");
     }
   }
@@ -286,8 +281,8 @@ std::string analysisSummaryCsv(std::span<const ConditionStats> stats) {
   std::string out = "condition,metric,unit,n_defined,n_sessions,mean,sd\n";
   for (const auto& st : stats) {
     for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
-      out.append(quoted(st.condition)).append(",").append(analysisColumnName(k)).append(",");
-      out.append(quoted(analysisColumnUnit(k))).append(",").append(std::to_string(st.n_defined[k]));
+      out.append(csvField(st.condition)).append(",").append(analysisColumnName(k)).append(",");
+      out.append(csvField(analysisColumnUnit(k))).append(",").append(std::to_string(st.n_defined[k]));
       out.append(",").append(std::to_string(st.n_sessions)).append(",").append(cell(st.mean[k]));
       out.append(",").append(cell(st.sd[k])).append("\n");
     }
@@ -496,8 +491,8 @@ std::string pairedCsv(std::span<const PairedComparison> paired) {
       "metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_low,ci_high,"
       "t\n";
   for (const auto& r : paired) {
-    out.append(quoted(r.metric)).append(",").append(quoted(r.unit)).append(",");
-    out.append(quoted(r.condition_a)).append(",").append(quoted(r.condition_b)).append(",");
+    out.append(csvField(r.metric)).append(",").append(csvField(r.unit)).append(",");
+    out.append(csvField(r.condition_a)).append(",").append(csvField(r.condition_b)).append(",");
     out.append(std::to_string(r.n));
     for (const auto& v :
          {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low, r.ci_high, r.t})
@@ -748,10 +743,9 @@ std::string FramesCsv::units() const {
   visitTimeFirst(Frame{}, header);
   std::string out = "column,unit,meaning\n";
   for (std::size_t k = 0; k < header.columns.size(); ++k) {
-    // Qualified: a non-const std::string argument would make ADL prefer std::quoted.
-    out.append(recordings::quoted(header.columns[k])).append(",");
-    out.append(recordings::quoted(header.units[k].first)).append(",");
-    out.append(recordings::quoted(header.units[k].second)).append("\n");
+    out.append(recordings::csvField(header.columns[k])).append(",");
+    out.append(recordings::csvField(header.units[k].first)).append(",");
+    out.append(recordings::csvField(header.units[k].second)).append("\n");
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "recordings/config_error.hpp"
+#include "recordings/csv.hpp"
 #include "recordings/lesson.hpp"
 #include "recordings/session_io.hpp"
 
@@ -40,13 +41,6 @@ class LessonPass final : public SessionVisitor {
   std::optional<LessonEvaluator> eval_;
   std::string status_;
 };
-
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 }  // namespace
 

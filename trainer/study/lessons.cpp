@@ -4,20 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "recordings/csv.hpp"
 #include "trainer/safety/suite.hpp"
 
 namespace pav::study {
 namespace {
-
-std::string quoted(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"') q.push_back('"');
-    q.push_back(c);
-  }
-  return q + "\"";
-}
 
 std::string number(double v) {
   char b[32];
@@ -98,7 +89,8 @@ std::string lessonLongRows(std::span<const LessonOutcome> outcomes, const std::v
   std::string out;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& o = outcomes[i];
-    const std::string lead = quoted(o.path) + "," + quoted(o.participant) + "," + quoted(o.condition) + "," +
+    const std::string lead = recordings::csvField(o.path) + "," + recordings::csvField(o.participant) + "," +
+                             recordings::csvField(o.condition) + "," +
                              (i < assist.size() && assist[i] ? "1" : "0");
     out += lead + ",lesson_passed," + (o.passed ? "1" : "0") + ",1\n";
     out += lead + ",lesson_score," + number(o.score) + ",points\n";
