@@ -25,11 +25,13 @@ std::string temp(const std::string& text) {
 }  // namespace
 
 TEST_CASE("the shipped pilot scripts and stick configuration load", "[functional]") {
-  for (const char* name : {"headon-timeline", "square-velocity", "headon-airway", "airway-autopilot",
-                           "careless", "operators-airway"}) {
-    INFO(name);
-    CHECK_NOTHROW(loadPilotScript(std::string(PAV_SOURCE_DIR "/assets/pilots/") + name + ".json"));
+  std::size_t scripts = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(PAV_SOURCE_DIR "/assets/pilots")) {
+    INFO(entry.path());
+    CHECK_NOTHROW(loadPilotScript(entry.path().string()));
+    ++scripts;
   }
+  CHECK(scripts >= 8);
   const auto ops = loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/operators-airway.json");
   CHECK(ops.human);
   CHECK(ops.task == pav::input::ScriptTask::kAutopilot);

@@ -11,8 +11,9 @@
 
 namespace {
 
-std::string capture(const std::string& args, int& rc) {
-  const std::string out = (std::filesystem::temp_directory_path() / "pav_scenarios_test.txt").string();
+std::string capture(const std::string& args, int& rc, const std::string& tag = "") {
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("pav_scenarios_test" + tag + ".txt")).string();
   rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
   std::ifstream in(out);
   std::stringstream ss;
@@ -70,4 +71,47 @@ TEST_CASE("every built-in scenario listed by `pavtrainer scenarios` flies with i
   for (const char* required : {"downtown-airways", "narrow-gap", "gusty-street", "traffic-merge",
                                "crossing-traffic", "u-trap", "paper-headon"})
     REQUIRE(std::find(names.begin(), names.end(), required) != names.end());
+}
+
+TEST_CASE("the simulated participants fly every built-in route through its gates", "[functional]") {
+  // operators-route: the airway autopilot's task through the operator model (delay, lag, remnant). They are
+  // not held to 0 collisions (a novice's remnant in narrow-gap gets past the paper's field:
+  // docs/airspace.md); they must follow the route: the session completes and its gates are flown, the first
+  // one at least.
+  int rc = 0;
+  const std::string listing = capture("scenarios", rc, "_op");
+  REQUIRE(rc == 0);
+  std::istringstream lines(listing);
+  std::string line;
+  std::getline(lines, line);
+  std::size_t flown = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    std::string name, duration, unit, pilot;
+    f >> name >> duration >> unit >> pilot;
+    if (pilot != "airway-autopilot") continue;
+    for (const char* participant : {"expert", "typical", "novice"}) {
+      INFO(name << " flown by " << participant);
+      const auto record =
+          (std::filesystem::temp_directory_path() / ("pav_op_" + name + "_" + participant + ".json"))
+              .string();
+      const std::string out =
+          capture("fly --scenario " + name + " --pilot script:operators-route --participant " + participant +
+                      " --record " + record + " --overwrite",
+                  rc, "_op");
+      INFO(out);
+      REQUIRE(rc == 0);
+      std::ifstream in(record);
+      const auto s = nlohmann::json::parse(in);
+      REQUIRE(s["summary"]["status"] == "completed");
+      REQUIRE(s["header"]["participant"] == participant);
+      bool first_gate = false;
+      for (const auto& e : s["events"])
+        if (e["type"] == "gate" && e["detail"].get<std::string>().rfind("gate 1 passed", 0) == 0)
+          first_gate = true;
+      REQUIRE(first_gate);
+      ++flown;
+    }
+  }
+  REQUIRE(flown >= 3 * 7);
 }
