@@ -286,7 +286,17 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
     const Eigen::Vector3d capped = out.force_total_B.cwiseMax(-converter_.f_max).cwiseMin(converter_.f_max);
     const double dt = started_ ? std::max(t_s - t_last_, 0.0) : 0.0;
     const Eigen::Vector3d step = converter_.f_max * (dt / params_.slew_s);
-    slewed_ += (capped - slewed_).cwiseMax(-step).cwiseMin(step);
+    for (int k = 0; k < 3; ++k) {
+      // Only growth is limited: a release (toward zero, to zero on a change of sign) is taken at once, for
+      // a push held after its cause has gone carries the vehicle into what lies beyond (docs/field.md, (e)).
+      double& s = slewed_[k];
+      const double c = capped[k];
+      if (s * c < 0.0) s = 0.0;
+      if (std::abs(c) <= std::abs(s))
+        s = c;
+      else
+        s += std::clamp(c - s, -step[k], step[k]);
+    }
     out.force_total_B = slewed_;
   }
   t_last_ = t_s;

@@ -59,3 +59,47 @@ TEST_CASE("with omni a cell not seen is dropped, and the memory serves when the 
   CHECK(a.last().n_memory == 1);
   CHECK(a.last().nearest_m == Approx(std::sqrt(2.05 * 2.05 + 2 * 0.05 * 0.05)).epsilon(1e-6));
 }
+
+TEST_CASE("the slew limits the force's growth, never its release", "[unit]") {
+  // Mechanism (e) of docs/field.md: a push held after its cause has gone carries the vehicle across a narrow
+  // gap into the other wall. Only the slew and the 360 deg SOI on (a point behind is then seen): the field is
+  // the paper's (double precision), and the oracle is the same assist without the slew.
+  ImprovedParams only_slew;
+  for (Switch* s : {&only_slew.memory, &only_slew.level_fov, &only_slew.no_dilution, &only_slew.standoff,
+                    &only_slew.damping, &only_slew.authority, &only_slew.deflect, &only_slew.ramp})
+    s->on = false;
+  ImprovedParams none = only_slew;
+  none.slew.on = false;
+  const ConverterParams conv;
+  ImprovedAssist slewed(FieldParams{}, conv, only_slew, 0.165, 2.0 * 9.81);
+  ImprovedAssist raw(FieldParams{}, conv, none, 0.165, 2.0 * 9.81);
+  const Eigen::Vector3d v_W(3.0, 0.0, 0.0);  // approaching a point 1.5 m ahead at 3 m/s
+  const std::vector<Eigen::Vector3f> ahead = {{1.5f, 0.0f, 0.0f}};
+  const auto fx = [&](ImprovedAssist& a, const std::vector<Eigen::Vector3f>& pts, double t,
+                      const Eigen::Vector3d& v) {
+    return a.update(pts, {}, true, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), v, t)
+        .force_total_B.x();
+  };
+  const double dt = 0.01, target = std::max(fx(raw, ahead, 0.0, v_W), -conv.f_max.x());
+  REQUIRE(target <= -0.99 * conv.f_max.x());  // the field saturates: a full step to follow
+  double prev = fx(slewed, ahead, 0.0, v_W);
+  CHECK(prev == 0.0);  // the first tick has no time to grow in
+  int ticks = 0;
+  for (; ticks < 200 && prev > target; ++ticks) {
+    const double f = fx(slewed, ahead, dt * (ticks + 1), v_W);
+    CHECK(prev - f <= conv.f_max.x() * dt / only_slew.slew_s + 1e-9);  // growth at F_max per slew_s at most
+    prev = f;
+  }
+  CHECK(ticks * dt >= only_slew.slew_s * 0.99 * (-target / conv.f_max.x()) - dt);
+  // The cause goes: the force is released in the same tick, not decayed over slew_s.
+  const double t_gone = dt * (ticks + 1);
+  CHECK(fx(slewed, {}, t_gone, v_W) == 0.0);
+  CHECK(fx(raw, {}, t_gone, v_W) == 0.0);
+  // A force of the other sign starts from zero and grows at the rate: the vehicle now backs onto a point
+  // behind it, the push from ahead is released and the new one grows from zero by one step.
+  const double step = conv.f_max.x() * dt / only_slew.slew_s;
+  CHECK(fx(slewed, ahead, t_gone + dt, v_W) == Approx(-step));
+  const std::vector<Eigen::Vector3f> behind = {{-1.5f, 0.0f, 0.0f}};
+  REQUIRE(fx(raw, behind, t_gone + 2.0 * dt, -v_W) >= 0.99 * conv.f_max.x());
+  CHECK(fx(slewed, behind, t_gone + 2.0 * dt, -v_W) == Approx(step));
+}

@@ -11,22 +11,34 @@ namespace {
 
 using recordings::ObstacleSpec;
 constexpr double kPi = 3.14159265358979323846;
-// Points per square metre of surface on surface-sampled obstacles: the paper's cube has 500 points for its
-// 24 m^2, about 21 per m^2.
-constexpr double kPointsPerM2 = 21.0;
+// The points' spacing on the faces of the static obstacles: a world-fixed lattice of the paper cube's density
+// (500 points for its 24 m^2, about 21 per m^2: 0.218 m), of the faces that face the vehicle within its
+// range (trainer/world/city.hpp, the city's points sensor). A lattice, not random points: the nearest point
+// to any spot of a face is then at most half a cell's diagonal (0.154 m), less than the hull (0.165 m), so
+// the hull cannot touch a face between points; random points at that density leave a hull-sized hole in one
+// disc in six, and a fixed count on a large building (the former cap of 6000) holes wider than the hull.
+constexpr double kFaceSpacing_m = 0.218;
 
-int surfacePoints(const Eigen::Vector3d& size) {
-  const double area = 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
-  return std::clamp(static_cast<int>(std::lround(kPointsPerM2 * area)), 100, 6000);
+// A static box standing on the ground: one of the scenario's buildings, its faces sampled on the lattice.
+void building(recordings::Scenario& sc, int id, const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
+  recordings::BuildingSpec b;
+  b.id = id;
+  b.center_W = center.head<2>();
+  b.size_m = size.head<2>();
+  b.base_m = center.z() - 0.5 * size.z();
+  b.top_m = center.z() + 0.5 * size.z();
+  sc.city.buildings.push_back(b);
 }
 
+// A moving box: the scenario's obstacle, its surface sampled at the same density (at least 100 points).
 ObstacleSpec box(int id, const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
   ObstacleSpec o;
   o.id = id;
   o.center_W = center;
   o.size_m = size;
   o.sampling = ObstacleSpec::Sampling::kSurface;
-  o.n_points = surfacePoints(size);
+  const double area = 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
+  o.n_points = std::max(100, static_cast<int>(std::lround(area / (kFaceSpacing_m * kFaceSpacing_m))));
   return o;
 }
 
@@ -112,7 +124,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
                    phi = rng.uniform(20.0, 60.0) * kPi / 180;
       const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
       const double x = reach + 0.5 + rng.uniform(0.0, 2.0);
-      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * h}, {1.0, w, h}));
+      building(sc, 1, {x, 0.0, 0.5 * h}, {1.0, w, h});
       const Eigen::Vector3d aim(x - 0.5, rng.uniform(-0.25, 0.25) * w, rng.uniform(0.3, 0.7) * h);
       const Eigen::Vector3d dir(std::cos(phi), side * std::sin(phi), 0.0);
       start = aim - (x - 0.5) / std::cos(phi) * dir;
@@ -122,7 +134,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
     case Family::kOffset: {
       const double s = rng.uniform(1.5, 2.5);
       const double x = reach + 0.5 * s + rng.uniform(0.0, 3.0);
-      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * s}, Eigen::Vector3d::Constant(s)));
+      building(sc, 1, {x, 0.0, 0.5 * s}, Eigen::Vector3d::Constant(s));
       // From half a side minus 0.3 m (the hull hits the corner) to half a side plus 0.4 m (it just misses).
       const double y = (rng.uniform() < 0.5 ? -1.0 : 1.0) * (0.5 * s + rng.uniform(-0.3, 0.4));
       const double z = rng.uniform(0.3, 0.8) * s;
@@ -168,7 +180,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       // A bench, car or hedge; the vehicle 0.35-0.6 m above the ground.
       const Eigen::Vector3d size(rng.uniform(1.5, 4.0), rng.uniform(2.0, 4.0), rng.uniform(0.4, 1.0));
       const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
-      sc.obstacles.push_back(box(1, {x, rng.uniform(-0.5, 0.5), 0.5 * size.z()}, size));
+      building(sc, 1, {x, rng.uniform(-0.5, 0.5), 0.5 * size.z()}, size);
       const double z = rng.uniform(0.35, 0.6);
       start = {0.0, 0.0, z};
       target = {x + 0.5 * size.x() + rng.uniform(6.0, 12.0), 0.0, z};
@@ -180,7 +192,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       const double h = z + rng.uniform(-2.0, 1.5);
       const Eigen::Vector3d size(rng.uniform(6.0, 10.0), rng.uniform(6.0, 10.0), h);
       const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
-      sc.obstacles.push_back(box(1, {x, rng.uniform(-1.0, 1.0), 0.5 * h}, size));
+      building(sc, 1, {x, rng.uniform(-1.0, 1.0), 0.5 * h}, size);
       start = {0.0, 0.0, z};
       target = {x + 0.5 * size.x() + rng.uniform(6.0, 12.0), 0.0, z};
       break;
@@ -190,7 +202,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       // steers back down to the target's height, onto a roof the camera no longer sees.
       const Eigen::Vector3d size(rng.uniform(3.0, 8.0), rng.uniform(2.0, 4.0), rng.uniform(1.5, 3.0));
       const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
-      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * size.z()}, size));
+      building(sc, 1, {x, 0.0, 0.5 * size.z()}, size);
       const double z = rng.uniform(0.4, 0.8) * size.z();
       start = {0.0, rng.uniform(-0.3, 0.3), z};
       target = {x + 0.5 * size.x() + rng.uniform(4.0, 10.0), 0.0, z};
@@ -202,7 +214,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       const double length = rng.uniform(15.0, 25.0), h = rng.uniform(3.0, 5.0), face = rng.uniform(0.8, 2.0);
       const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
       const double x0 = 3.0;
-      sc.obstacles.push_back(box(1, {x0 + 0.5 * length, side * (face + 0.25), 0.5 * h}, {length, 0.5, h}));
+      building(sc, 1, {x0 + 0.5 * length, side * (face + 0.25), 0.5 * h}, {length, 0.5, h});
       const double z = rng.uniform(0.3, 0.7) * h;
       start = {0.0, 0.0, z};
       target = {x0 + length + rng.uniform(3.0, 6.0), side * (face + rng.uniform(0.1, 0.5)), z};
@@ -217,7 +229,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       const double x0 = reach + rng.uniform(0.0, 3.0);
       for (int k = 0; k < 2; ++k) {
         const double y = (k == 0 ? -1.0 : 1.0) * (half + 0.25);
-        sc.obstacles.push_back(box(1 + k, {x0 + 0.5 * length, y, 0.5 * h}, {length, 0.5, h}));
+        building(sc, 1 + k, {x0 + 0.5 * length, y, 0.5 * h}, {length, 0.5, h});
       }
       const double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
       const double z = rng.uniform(0.2, 0.5) * h;
@@ -232,10 +244,10 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       const double w = rng.uniform(3.0, 6.0), depth = rng.uniform(2.0, 4.0), h = rng.uniform(3.0, 5.0);
       const double x0 = reach + rng.uniform(0.0, 3.0);  // the opening
       const double back = x0 + depth;                   // the back wall's inner face
-      sc.obstacles.push_back(box(1, {back + 0.25, 0.0, 0.5 * h}, {0.5, w + 1.0, h}));
+      building(sc, 1, {back + 0.25, 0.0, 0.5 * h}, {0.5, w + 1.0, h});
       for (int k = 0; k < 2; ++k) {
         const double y = (k == 0 ? -1.0 : 1.0) * (0.5 * w + 0.25);
-        sc.obstacles.push_back(box(2 + k, {x0 + 0.5 * depth, y, 0.5 * h}, {depth, 0.5, h}));
+        building(sc, 2 + k, {x0 + 0.5 * depth, y, 0.5 * h}, {depth, 0.5, h});
       }
       const double z = rng.uniform(0.3, 0.6) * h;
       const double y = rng.uniform(-0.25, 0.25) * w;
@@ -251,7 +263,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       for (int k = 0; k < 2; ++k) {
         const double wk = rng.uniform(4.0, 8.0), hk = rng.uniform(4.0, 10.0);
         const double y = (k == 0 ? -1.0 : 1.0) * (0.5 * gap + 0.5 * wk);
-        sc.obstacles.push_back(box(1 + k, {x, y, 0.5 * hk}, {depth, wk, hk}));
+        building(sc, 1 + k, {x, y, 0.5 * hk}, {depth, wk, hk});
       }
       const double y = rng.uniform(-0.2, 0.2), z = rng.uniform(1.0, 3.0);
       start = {0.0, y, z};
@@ -264,7 +276,7 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       // 7.7, moderate 15: sigma_w 0.5-1.5 m/s at 10 m).
       const Eigen::Vector3d size(rng.uniform(1.0, 3.0), rng.uniform(2.0, 4.0), rng.uniform(2.0, 4.0));
       const double x = reach + 0.5 * size.x() + rng.uniform(0.0, 3.0);
-      sc.obstacles.push_back(box(1, {x, 0.0, 0.5 * size.z()}, size));
+      building(sc, 1, {x, 0.0, 0.5 * size.z()}, size);
       const double y = rng.uniform(-1.0, 1.0) * size.y() / 3.0, z = rng.uniform(0.3, 0.7) * size.z();
       start = {0.0, y, z};
       target = {x + 0.5 * size.x() + rng.uniform(8.0, 14.0), y, z};
@@ -277,6 +289,9 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       break;
     }
   }
+  // The static obstacles' lattice, within the field's reach at the braking limit plus the start's 2 m.
+  sc.city.point_spacing_m = kFaceSpacing_m;
+  sc.city.point_range_m = sc.field.r_soi_m + v_lim * v_lim / (2.0 * sc.field.a_max_mps2) + 2.0;
   sc.initial_position_W = start;
   Eigen::Vector3d dir = target - start;
   dir.z() = 0.0;

@@ -287,3 +287,24 @@ TEST_CASE(
   CHECK(safety::measure(e, 0, i).reversals <= 2);
   CHECK(i.summary.collisions == 0);
 }
+
+TEST_CASE(
+    "mechanisms (e) and (f): the improved mode's contacts of the suite's first 1000-encounter runs keep "
+    "clearance",
+    "[functional]") {
+  // (e) narrow-gap #908 and #440 of seed 1, 6.0 and 6.6 m/s into a gap: a slew that held the push toward one
+  // wall after its cause had gone carried the vehicle into the other (now the force is released at once,
+  // tests/avoidance/improved_test.cpp). (f) high #539 of seed 1 and #409 of seed 2: a large building sampled
+  // with a fixed count of random points had holes wider than the hull (now a lattice of the faces near the
+  // vehicle, safety_test.cpp). Each touched an obstacle in those runs.
+  const auto c = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless;
+  for (const auto& [seed, index] :
+       {std::pair<std::uint64_t, std::size_t>{1, 908}, {1, 440}, {1, 539}, {2, 409}}) {
+    const auto e = safety::makeEncounter(seed, index, c);
+    const auto s = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+    INFO(e.scenario.name << " of seed " << seed);
+    CHECK(s.summary.collisions == 0);
+    CHECK(*s.summary.min_clearance_m > 0.2);
+    CHECK(safety::measure(e, 1, s).reached);
+  }
+}

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -11,7 +12,10 @@
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/safety/suite.hpp"
+#include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/replay.hpp"
+#include "trainer/world/world.hpp"
+#include "vehicle/vehicle.hpp"
 
 namespace {
 
@@ -26,6 +30,13 @@ std::string slurp(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+recordings::ObstacleSpec asBox(const recordings::BuildingSpec& b) {
+  recordings::ObstacleSpec o;
+  o.center_W = {b.center_W.x(), b.center_W.y(), 0.5 * (b.base_m + b.top_m)};
+  o.size_m = {b.size_m.x(), b.size_m.y(), b.top_m - b.base_m};
+  return o;
 }
 
 // Distance from a point to an axis-aligned box's surface (0 inside).
@@ -72,12 +83,60 @@ TEST_CASE(
     // family flies beside its wall from the start, so only its far end is ahead: it is exempt.
     if (e.family == safety::Family::kWall) continue;
     const double r_m = e.speed_mps * e.speed_mps / (2.0 * 5.0);
-    for (const auto& o : e.scenario.obstacles) {
-      INFO(e.scenario.name);
-      REQUIRE(toBox(o, e.scenario.initial_position_W) - r_m >= 5.0);
-    }
+    INFO(e.scenario.name);
+    REQUIRE(e.scenario.obstacles.size() + e.scenario.city.buildings.size() >= 1);
+    for (const auto& o : e.scenario.obstacles) REQUIRE(toBox(o, e.scenario.initial_position_W) - r_m >= 5.0);
+    for (const auto& b : e.scenario.city.buildings)
+      REQUIRE(toBox(asBox(b), e.scenario.initial_position_W) - r_m >= 5.0);
   }
   for (int n : families) CHECK(n == 40);
+}
+
+TEST_CASE(
+    "safety generator: the static obstacles' faces are sampled densely enough that the hull cannot touch a "
+    "face between points",
+    "[functional]") {
+  // The suite once sampled a fixed count of random points per obstacle (at most 6000): on a large building a
+  // hole wider than the hull, and a contact the field could not see (high #539 of seed 1). The oracle: spots
+  // drawn on every face within the SOI of a hull-touching position, each with the sensor's points near it.
+  const auto c = careless();
+  const double hull = recordings::Scenario{}.vehicle.arm_radius_m;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (std::size_t i = 0; i < 2 * safety::kFamilyCount; ++i) {
+    const auto e = safety::makeEncounter(5, i, c);
+    const auto world = trainer::buildWorld(e.scenario);
+    for (const auto& b : e.scenario.city.buildings) {
+      const recordings::ObstacleSpec o = asBox(b);
+      for (int k = 0; k < 40; ++k) {
+        // A spot on a random face facing out, and the vehicle's centre a hull's length off it.
+        const int axis = static_cast<int>(u(rng) * 3.0) % 3;
+        const double sign = axis == 2 || u(rng) < 0.5 ? 1.0 : -1.0;  // no bottom face on the ground
+        Eigen::Vector3d spot = o.center_W;
+        for (int a = 0; a < 3; ++a) spot[a] += (u(rng) - 0.5) * o.size_m[a];
+        spot[axis] = o.center_W[axis] + sign * 0.5 * o.size_m[axis];
+        Eigen::Vector3d centre = spot;
+        centre[axis] += sign * hull;
+        // Another building may stand against this face (a courtyard's corners): skip spots inside one.
+        bool covered = false;
+        for (const auto& other : e.scenario.city.buildings)
+          covered = covered || (&other != &b && toBox(asBox(other), centre) < 1e-9);
+        if (covered || centre.z() < hull) continue;
+        vehicle::VehicleState state;
+        state.p_WB = centre;  // level: the body frame is the world's, moved to the centre
+        const auto sensor = trainer::makeSensor(e.scenario, world);
+        const auto reading = sensor->read(0, 0.0, state);
+        double nearest = 1e9;
+        for (const auto& p : reading.points_B) nearest = std::min(nearest, p.cast<double>().norm());
+        INFO(e.scenario.name << " building " << b.id << " spot " << spot.transpose());
+        // Half a lattice cell's diagonal beside the hull's length: the hull cannot reach the face unseen.
+        REQUIRE(nearest <= std::hypot(hull, 0.5 * std::sqrt(2.0) * e.scenario.city.point_spacing_m) + 1e-6);
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked > 500);
 }
 
 TEST_CASE("safety statistics: Wilson intervals as published", "[unit]") {
