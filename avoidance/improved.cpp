@@ -75,6 +75,7 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
       params_.ramp.on && field_.mode == FieldMode::kDynamic ? field_.a_max_mps2 * params_.ramp_s : 0.0;
   damper_ = 2.0 * params_.damping_ratio * std::sqrt(gain * spring_) / gain;
   memory_.reserve(params_.memory_capacity);
+  springs_.reserve(4096);  // a face at the stand-off: some hundreds of points at the suite's density
   std::size_t slots = 1;
   int bits = 0;
   while (slots < 2 * params_.memory_capacity) slots <<= 1, ++bits;
@@ -180,6 +181,7 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   const bool per_point_v = velocities_B.size() == points_B.size() && !velocities_B.empty();
   Eigen::Vector3d dyn_sum = Eigen::Vector3d::Zero(), spring_sum = Eigen::Vector3d::Zero();
   std::size_t n_spring = 0;
+  springs_.clear();
   const double d_s = params_.standoff_m;
   // A point certainly outside U (beyond the SOI even at the braking distance of its whole relative speed)
   // and beyond the stand-off needs only its range and, if it is the nearest, its v_vo: both as
@@ -229,6 +231,7 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
       const double push = std::max(0.0, spring_ * (d_s - pf.r_m) + damper_ * v);
       spring_sum -= push * (p_B / pf.r_m);
       ++n_spring;
+      if (push > 0.0) springs_.push_back({p_B / pf.r_m, push});
     }
   };
 
@@ -281,6 +284,17 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
       n > 0 ? Eigen::Vector3d(dyn_sum / static_cast<double>(n)) : Eigen::Vector3d::Zero();
   tick_.standoff_force_B =
       n_spring > 0 ? Eigen::Vector3d(spring_sum / static_cast<double>(n_spring)) : Eigen::Vector3d::Zero();
+  // The surface's direction for the authority rule: the pushes of the points within the stand-off that lie
+  // within 60 deg of the nearest point's direction, summed (each weighted by its push). On a face that is
+  // its normal whatever the points' scatter; the nearest point's direction alone leans toward wherever that
+  // one point happens to lie (inside a volume-sampled cube), and a push square to it creeps into the face.
+  // The cone keeps one surface: between two walls (a narrow gap) their pushes would cancel and the
+  // resultant's direction would follow the noise.
+  Eigen::Vector3d surface = Eigen::Vector3d::Zero();
+  for (const Spring& sp : springs_)
+    if (sp.dir_B.dot(tick_.nearest_dir_B) >= 0.5) surface += sp.push * sp.dir_B;
+  const double surface_norm = surface.norm();
+  tick_.surface_dir_B = surface_norm > 1e-12 ? Eigen::Vector3d(surface / surface_norm) : tick_.nearest_dir_B;
   out.force_total_B = dyn + tick_.standoff_force_B;
   if (params_.slew.on) {
     const Eigen::Vector3d capped = out.force_total_B.cwiseMax(-converter_.f_max).cwiseMin(converter_.f_max);
@@ -318,16 +332,16 @@ Correction ImprovedAssist::authority(const Correction& assist, double pilot_roll
   const Eigen::Vector3d K = converter_.u_max.cwiseQuotient(converter_.f_max);
   const Eigen::Vector3d F_p(pilot_pitch / K.x(), -pilot_roll / K.y(),
                             (pilot_thrust_n - hover_thrust_n_) / K.z());
-  const double push = F_p.dot(tick_.nearest_dir_B);
+  const Eigen::Vector3d& n = tick_.surface_dir_B;
+  const double push = F_p.dot(n);
   if (!(push > 0.0)) return assist;  // moving away or along: the pilot's
-  const Eigen::Vector3d dF = -tick_.authority * push * tick_.nearest_dir_B;
+  const Eigen::Vector3d dF = -tick_.authority * push * n;
   Correction out = assist;
   out.pitch += K.x() * dF.x();
   out.roll -= K.y() * dF.y();
   out.thrust += K.z() * dF.z();
   if (params_.deflect.on) {
-    // Up along the surface: world up without its part along the nearest point's direction.
-    const Eigen::Vector3d& n = tick_.nearest_dir_B;
+    // Up along the surface: world up without its part along the surface's direction.
     const Eigen::Vector3d up_t = up_B_ - up_B_.dot(n) * n;
     if (up_t.norm() > 0.1) {  // not under or over a flat surface (then there is no way up along it)
       // The removed push as an acceleration: its horizontal force units tilt K_x per unit, a tilt theta

@@ -129,6 +129,9 @@ struct ImprovedTick {
   std::size_t n_dropped = 0;      // sightings the full memory could not store
   double nearest_m = 0.0;         // nearest point the field used (fresh in view or remembered); +inf: none
   Eigen::Vector3d nearest_dir_B = Eigen::Vector3d::Zero();  // unit, toward it
+  // Unit, toward the surface within the stand-off: the spring's resultant reversed (nearest_dir_B when no
+  // point pushes); the authority rule's direction.
+  Eigen::Vector3d surface_dir_B = Eigen::Vector3d::Zero();
   double approach_mps = 0.0;                                // v_vo toward the nearest point
   Eigen::Vector3d standoff_force_B = Eigen::Vector3d::Zero();
   double authority = 0.0;  // alpha in [0, 1]: how much of the pilot's push toward the surface is removed
@@ -183,6 +186,12 @@ class ImprovedAssist {
   Eigen::Vector3d slewed_ = Eigen::Vector3d::Zero();  // the rate-limited force of the last tick
   double t_last_ = 0.0;
   bool started_ = false;
+  struct Spring {
+    Eigen::Vector3d dir_B;  // unit, toward the point
+    double push;            // its spring and damper push, > 0
+  };
+  std::vector<Spring> springs_;  // this tick's points within the stand-off (grows only: the tick does not
+                                 // allocate once it has seen its largest set)
   std::vector<Cell> memory_;
   std::vector<std::int32_t> index_;      // open addressing: slot -> memory_ index, -1 empty
   std::vector<std::int32_t> last_cell_;  // sensor point i -> the memory_ index it was stored in (a hint)
