@@ -315,6 +315,12 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   }
   t_last_ = t_s;
   started_ = true;
+  if (params_.ground.on) {
+    // The ground as the surface of the authority band: the height of the centre, the descent's speed.
+    const double h = p_WB.z(), v = std::max(-v_WB_W.z(), 0.0);
+    const double band = std::max(d_s - hull_m_, v * v / (2.0 * field_.a_max_mps2));
+    tick_.ground = std::clamp((d_s + band - h) / band, 0.0, 1.0);
+  }
   if (params_.authority.on && std::isfinite(tick_.nearest_m)) {
     // Full authority at the stand-off, none beyond it plus the braking distance of the approach (at least
     // the spring's length, so a hover near a face is not a cliff edge).
@@ -327,7 +333,15 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
 
 Correction ImprovedAssist::authority(const Correction& assist, double pilot_roll, double pilot_pitch,
                                      double pilot_thrust_n) const {
-  if (!params_.authority.on || !(tick_.authority > 0.0)) return assist;
+  Correction out = assist;
+  if (params_.authority.on && tick_.authority > 0.0)
+    out = authorityRule(assist, pilot_roll, pilot_pitch, pilot_thrust_n);
+  if (out.thrust < 0.0) out.thrust *= 1.0 - tick_.ground;  // 0 with the switch off
+  return out;
+}
+
+Correction ImprovedAssist::authorityRule(const Correction& assist, double pilot_roll, double pilot_pitch,
+                                         double pilot_thrust_n) const {
   // The pilot's command in eq 14's force units: pitch = K_x F_x, roll = -K_y F_y, thrust - hover = K_z F_z.
   const Eigen::Vector3d K = converter_.u_max.cwiseQuotient(converter_.f_max);
   const Eigen::Vector3d F_p(pilot_pitch / K.x(), -pilot_roll / K.y(),

@@ -81,6 +81,13 @@ struct ImprovedParams {
   // The tilt loop needs 0.27 s to respond (docs/vehicle.md): a force that switches fully within a smaller
   // change of speed than the vehicle can make in that time is a relay (it flips before the vehicle answers).
   double ramp_s = 0.27;
+  // The ground the field does not see (no sensor samples it): a downward range sensor gives the height
+  // above it, and near it the assist's own correction never cuts thrust — fully at the stand-off, fading to
+  // none beyond it plus the braking distance of the descent (the authority rule's band, with the ground as
+  // the surface). A wall's points above a low vehicle outnumber those below it (the ground cuts them off),
+  // so the field's resultant pushes down, into a surface it does not know. The pilot's own command is
+  // untouched: landing stays the pilot's.
+  Switch ground;
 };
 
 namespace detail {
@@ -104,6 +111,7 @@ void visitImprovedParams(P& p, V& v) {
   v(ParamInfo{"omni", "", kAnyNumber, "true or false"}, p.omni);
   v(ParamInfo{"ramp", "", kAnyNumber, "true or false"}, p.ramp);
   v(ParamInfo{"ramp_s", "s", Range{0.0, 10.0, true, false}}, p.ramp_s);
+  v(ParamInfo{"ground", "", kAnyNumber, "true or false"}, p.ground);
 }
 }  // namespace detail
 
@@ -132,9 +140,10 @@ struct ImprovedTick {
   // Unit, toward the surface within the stand-off: the spring's resultant reversed (nearest_dir_B when no
   // point pushes); the authority rule's direction.
   Eigen::Vector3d surface_dir_B = Eigen::Vector3d::Zero();
-  double approach_mps = 0.0;                                // v_vo toward the nearest point
+  double approach_mps = 0.0;  // v_vo toward the nearest point
   Eigen::Vector3d standoff_force_B = Eigen::Vector3d::Zero();
   double authority = 0.0;  // alpha in [0, 1]: how much of the pilot's push toward the surface is removed
+  double ground = 0.0;     // in [0, 1]: how much of the assist's thrust cut is removed near the ground
 };
 
 /// The improved assist of one session: the field over the cloud and the memory, and the authority rule.
@@ -152,9 +161,10 @@ class ImprovedAssist {
                     const Eigen::Vector3d& v_WB_W, double t_s);
 
   /// The authority rule on the converter's correction, given the pilot's command of this tick: returns the
-  /// correction minus alpha times the pilot's push toward the nearest point (in eq 14's units), so the
-  /// pilot plus the result pushes no further in; with deflect, that push's acceleration is given back along
-  /// the surface, upward. Unchanged when the switch is off or nothing is near.
+  /// correction minus alpha times the pilot's push toward the surface (in eq 14's units), so the pilot plus
+  /// the result pushes no further in; with deflect, that push's acceleration is given back along the
+  /// surface, upward. Then the ground rule: near the ground a thrust cut of the result is removed. Unchanged
+  /// when both switches are off or nothing is near.
   Correction authority(const Correction& assist, double pilot_roll, double pilot_pitch,
                        double pilot_thrust_n) const;
 
@@ -169,6 +179,8 @@ class ImprovedAssist {
     std::uint64_t key;
     std::uint64_t seen_tick;  // the tick it was last seen (tick_count_)
   };
+  Correction authorityRule(const Correction& assist, double pilot_roll, double pilot_pitch,
+                           double pilot_thrust_n) const;
   bool inFov(const Eigen::Vector3d& p) const;
   void remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s, std::size_t i);
   void reindex();

@@ -103,3 +103,21 @@ TEST_CASE("the slew limits the force's growth, never its release", "[unit]") {
   REQUIRE(fx(raw, behind, t_gone + 2.0 * dt, -v_W) >= 0.99 * conv.f_max.x());
   CHECK(fx(slewed, behind, t_gone + 2.0 * dt, -v_W) == Approx(step));
 }
+
+TEST_CASE("the ground rule removes the assist's thrust cut near the ground, never the pilot's descent",
+          "[unit]") {
+  ImprovedAssist a = makeAssist();
+  const Correction cut{0.0, 0.0, -12.0};  // roll, pitch, thrust: the field cutting thrust
+  const auto at = [&](double h, double v_down) {
+    a.update({}, {}, true, Eigen::Vector3d(0.0, 0.0, h), Eigen::Quaterniond::Identity(),
+             Eigen::Vector3d(0.0, 0.0, -v_down), 1.0);
+    return a.authority(cut, 0.0, 0.0, 2.0 * 9.81).thrust;
+  };
+  // Band: the stand-off (1 m) to the stand-off plus max(stand-off - hull, descent's braking distance).
+  CHECK(at(0.5, 0.0) == 0.0);                                // within the stand-off: no cut at all
+  CHECK(at(1.0 + 0.5 * 0.835, 0.0) == Approx(-6.0));         // half way through the band
+  CHECK(at(1.9, 0.0) == -12.0);                              // beyond it: the field's
+  CHECK(at(1.9, 4.0) == Approx(-12.0 * (1.9 - 1.0) / 1.6));  // descending at 4 m/s: 1.6 m of braking
+  // A thrust increase is never touched (the rule only removes what would push toward the ground).
+  CHECK(a.authority(Correction{0.0, 0.0, 5.0}, 0.0, 0.0, 0.0).thrust == 5.0);
+}

@@ -80,7 +80,7 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation, const 
         {"memory", &P::memory},     {"level_fov", &P::level_fov}, {"no_dilution", &P::no_dilution},
         {"standoff", &P::standoff}, {"damping", &P::damping},     {"authority", &P::authority},
         {"deflect", &P::deflect},   {"slew", &P::slew},           {"omni", &P::omni},
-        {"ramp", &P::ramp}};
+        {"ramp", &P::ramp},         {"ground", &P::ground}};
     for (const auto& [name, member] : changes) {
       std::string label = "only:";
       label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)

@@ -266,6 +266,7 @@ recordings::Session runSession(const SessionParts& parts) {
       if (improved) {  // what the improved assist adds to the frame (docs/field.md)
         f.extra.push_back({"assist.n_memory", static_cast<double>(improved->last().n_memory)});
         f.extra.push_back({"assist.authority", improved->last().authority});
+        if (sc.improved.ground.on) f.extra.push_back({"assist.ground", improved->last().ground});
       }
       if (const auto w = plant.windNow()) {  // a scenario with wind: what acts on the body over the next step
         f.extra.push_back({"wind.x", w->x()});

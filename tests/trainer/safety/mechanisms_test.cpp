@@ -308,3 +308,31 @@ TEST_CASE(
     CHECK(safety::measure(e, 1, s).reached);
   }
 }
+
+TEST_CASE(
+    "mechanism (g): near the ground a wall's points above outnumber those below and the field cuts thrust "
+    "into a ground it does not see: the ground rule keeps the vehicle off it",
+    "[functional]") {
+  // Corridor #191 and wall #359, #528 of seed 1: fast along a wall, low (the ground cuts off the wall's
+  // points below the vehicle, those above remain), each touched the ground with every other change on.
+  const auto c = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless;
+  for (const std::size_t index : {191u, 359u, 528u}) {
+    const auto e = safety::makeEncounter(1, index, c);
+    INFO(e.scenario.name);
+    const auto without =
+        safety::fly(e, safety::scenarioFor(e, improvedWithout(&avoidance::ImprovedParams::ground), {}));
+    REQUIRE(without.summary.ground_contacts >= 1);
+    // In the half second before the first touch the assist was cutting thrust (its correction < 0).
+    std::int64_t touch = -1;
+    for (const auto& ev : without.events)
+      if (ev.type == recordings::events::kGroundContact && touch < 0) touch = ev.tick;
+    REQUIRE(touch >= 0);
+    double cut = 0.0;
+    for (const auto& f : without.frames)
+      if (f.tick < touch && f.tick >= touch - 100) cut = std::min(cut, f.avoidance.thrust_n);
+    CHECK(cut < -5.0);  // newtons: an eighth of the hover thrust
+    const auto with = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+    CHECK(with.summary.ground_contacts == 0);
+    CHECK(with.summary.collisions == 0);
+  }
+}
