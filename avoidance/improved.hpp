@@ -23,6 +23,8 @@
 //   speed
 //              up to a_max * ramp_s, then is the paper's; with no_dilution the step is no longer scaled down
 //              by the approaching share and makes a relay in front of a face, its sign following the drift
+//   slew       the force's growth is rate-limited (F_max per slew_s per axis); a release is taken at once
+//   ground     a downward range sensor: near the ground the assist's own correction never cuts thrust
 // Pure Eigen and std, no I/O, no clock. State: the memory (preallocated; the tick does not allocate).
 #pragma once
 
@@ -137,8 +139,8 @@ struct ImprovedTick {
   std::size_t n_dropped = 0;      // sightings the full memory could not store
   double nearest_m = 0.0;         // nearest point the field used (fresh in view or remembered); +inf: none
   Eigen::Vector3d nearest_dir_B = Eigen::Vector3d::Zero();  // unit, toward it
-  // Unit, toward the surface within the stand-off: the spring's resultant reversed (nearest_dir_B when no
-  // point pushes); the authority rule's direction.
+  // Unit, toward the surface within the stand-off: the resultant of the stand-off pushes of the points
+  // within 60 deg of nearest_dir_B (nearest_dir_B when none pushes); the authority rule's direction.
   Eigen::Vector3d surface_dir_B = Eigen::Vector3d::Zero();
   double approach_mps = 0.0;  // v_vo toward the nearest point
   Eigen::Vector3d standoff_force_B = Eigen::Vector3d::Zero();
