@@ -186,14 +186,7 @@ void drawBox(const RenderBox& b, double tile_m, bool labels, const GLuint* textu
     for (int side = -1; side <= 1; side += 2) {
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       n[axis] = side;
-      if (!labels && colour) {
-        const double shade = faceShade(n);
-        glColor4ub(toByte(b.rgb[0] / 255.0 * shade), toByte(b.rgb[1] / 255.0 * shade),
-                   toByte(b.rgb[2] / 255.0 * shade), 255);
-      } else if (!labels) {
-        const std::uint8_t grey = toByte(b.albedo * faceShade(n));
-        glColor4ub(grey, grey, grey, 255);
-      }
+      faceColour(b, n, labels, colour);
       glBegin(GL_QUADS);
       // Counter-clockwise seen from outside (e_ua x e_va = e_axis), so back faces are culled.
       const double us[4] = {-1, 1, 1, -1}, vs[4] = {-1.0 * side, -1.0 * side, 1.0 * side, 1.0 * side};
