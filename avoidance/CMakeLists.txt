@@ -1,6 +1,6 @@
 # The field: pure Eigen, no I/O. On x86 the cloud kernel is built twice, for
 # SSE2 (every x86-64) and AVX2 (chosen at run time); both give the same bits.
-set(PAV_FIELD_SOURCES field.cpp converter.cpp improved.cpp potential_grid.cpp perception_params.cpp)
+set(PAV_FIELD_SOURCES field.cpp converter.cpp improved.cpp filter.cpp qp3.cpp potential_grid.cpp perception_params.cpp)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i.86")
   list(APPEND PAV_FIELD_SOURCES field_sse2.cpp field_avx2.cpp)
   set_source_files_properties(field_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")

@@ -31,13 +31,11 @@ void require(bool ok, const char* field, double value, const char* rule) {
 struct FovTest {
   double cos_h, sin_h, cos_v, sin_v;
   explicit FovTest(const FieldParams& p)
-      : cos_h(halfCos(p.fov_h_deg)),
-        sin_h(halfSin(p.fov_h_deg)),
-        cos_v(halfCos(p.fov_v_deg)),
-        sin_v(halfSin(p.fov_v_deg)) {}
+      : cos_h(fovHalfCos(p.fov_h_deg)),
+        sin_h(fovHalfSin(p.fov_h_deg)),
+        cos_v(fovHalfCos(p.fov_v_deg)),
+        sin_v(fovHalfSin(p.fov_v_deg)) {}
   // A full 360 deg must admit the point straight behind; sin(pi) rounds to 1e-16, not 0.
-  static double halfCos(double fov_deg) { return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0); }
-  static double halfSin(double fov_deg) { return fov_deg >= 360.0 ? 0.0 : std::sin(fov_deg * kPi / 360.0); }
   bool contains(const Eigen::Vector3d& p) const {
     return cos_h * std::abs(p.y()) <= sin_h * p.x() && cos_v * std::abs(p.z()) <= sin_v * p.x();
   }
@@ -111,6 +109,13 @@ void finish(CloudField& acc) {
 }
 
 }  // namespace
+
+double fovHalfCos(double fov_deg) {
+  return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0);
+}
+double fovHalfSin(double fov_deg) {
+  return fov_deg >= 360.0 ? 0.0 : std::sin(fov_deg * kPi / 360.0);
+}
 
 void validate(const FieldParams& p) {
   const RangeCheck ranges("field");

@@ -36,6 +36,11 @@ struct FieldParams {
   double min_gap_m = 1e-3;
 };
 
+/// cos and sin of half a field of view [deg] (>= 360: every direction, cos -1 and sin 0): eq 4's frustum test
+/// is cos_h |y| <= sin_h x and cos_v |z| <= sin_v x.
+double fovHalfCos(double fov_deg);
+double fovHalfSin(double fov_deg);
+
 namespace detail {
 template <class P, class V>
 void visitFieldParams(P& p, V& v) {

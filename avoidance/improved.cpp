@@ -26,13 +26,6 @@ std::int64_t floorToInt(double x) {
   return static_cast<double>(t) > x ? t - 1 : t;
 }
 
-double halfCos(double fov_deg) {
-  return fov_deg >= 360.0 ? -1.0 : std::cos(fov_deg * kPi / 360.0);
-}
-double halfSin(double fov_deg) {
-  return fov_deg >= 360.0 ? 0.0 : std::sin(fov_deg * kPi / 360.0);
-}
-
 }  // namespace
 
 void validate(const ImprovedParams& p, double hull_m) {
@@ -58,10 +51,10 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
       params_(params),
       hull_m_(hull_m),
       hover_thrust_n_(hover_thrust_n),
-      cos_h_(halfCos(field.fov_h_deg)),
-      sin_h_(halfSin(field.fov_h_deg)),
-      cos_v_(halfCos(field.fov_v_deg)),
-      sin_v_(halfSin(field.fov_v_deg)) {
+      cos_h_(fovHalfCos(field.fov_h_deg)),
+      sin_h_(fovHalfSin(field.fov_h_deg)),
+      cos_v_(fovHalfCos(field.fov_v_deg)),
+      sin_v_(fovHalfSin(field.fov_v_deg)) {
   validate(field_);
   validate(params_, hull_m_);
   field_all_.fov_h_deg = field_all_.fov_v_deg = 360.0;

@@ -42,8 +42,9 @@
 
 namespace pav::avoidance {
 
-/// Which assist the session flies: the paper's field exactly (the default), or the improved one.
-enum class AssistMode { kPaper, kImproved };
+/// Which assist the session flies: the paper's field exactly (the default), the improved one, or the safety
+/// filter (filter.hpp).
+enum class AssistMode { kPaper, kImproved, kFilter };
 
 struct ImprovedParams {
   Switch memory;

@@ -24,6 +24,11 @@ std::vector<Comparison>& comparisons() {
       {"safety/encounters/1", "safety/encounters/0", "enc", 0.0},
       {"assist/tick_improved", "assist/tick_paper", "ticks", 0.0},
       {"assist/courtyard_improved", "assist/courtyard_paper", "ticks", 0.0},
+      // Issue 23: the safety filter's encounters and tick (sensor read, constraints, QP) against the paper's
+      // (target: within 3x of its cost, a ratio >= 0.33).
+      {"safety/encounters/2", "safety/encounters/0", "enc", 0.0},
+      {"assist/tick_filter", "assist/tick_paper", "ticks", 0.0, 0.33},
+      {"assist/courtyard_filter", "assist/courtyard_paper", "ticks", 0.0, 0.33},
       // Issue 12: downtown-airways with traffic (targets 200x with points, 2x with stereo); the tick's growth
       // with the city and with traffic, against the smallest.
       {"airways/downtown/0", "sim/physics_only", "sim s", 200.0},

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "avoidance/filter.hpp"
 #include "avoidance/improved.hpp"
 #include "recordings/pilot_script.hpp"
 #include "trainer/safety/suite.hpp"
@@ -25,7 +26,8 @@ const std::vector<safety::Encounter>& sample() {
 }
 
 void encounters(benchmark::State& state) {
-  const auto cond = safety::conditions(state.range(0) ? "improved" : "paper", false)[1];
+  const char* mode = state.range(0) == 0 ? "paper" : state.range(0) == 1 ? "improved" : "filter";
+  const auto cond = safety::conditions(mode, false)[1];
   std::size_t flown = 0;
   for (auto _ : state) {
     for (const auto& e : sample()) {
@@ -116,9 +118,36 @@ void tickImproved(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The safety filter's tick: the sensor's read, the constraints, and the pilot's command (a full push ahead,
+// as the careless pilot flies) through the QP.
+template <class Where>
+void tickFilter(benchmark::State& state) {
+  const Where a;
+  trainer::PointsSensor sensor(a.world);
+  const auto& v = a.sc.vehicle;
+  avoidance::SafetyFilter filter(
+      a.sc.filter, {v.arm_radius_m, v.mass_kg, v.gravity_mps2, v.limits.max_tilt_rad, v.limits.max_thrust_n},
+      a.sc.field, a.sc.converter, false);
+  const double hover = v.mass_kg * v.gravity_mps2;
+  long tick = 0;
+  std::size_t changed = 0;
+  for (auto _ : state) {
+    const auto s = a.at(tick);
+    const auto r = sensor.read(tick, 0.005 * static_cast<double>(tick), s);
+    filter.update(r.points_B, r.velocities_B, r.valid, s.p_WB, s.q_WB, s.v_WB_W);
+    benchmark::DoNotOptimize(filter.filter(0.0, 0.5, hover / std::cos(0.5)).pitch);
+    changed += filter.last().changed;
+    ++tick;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["changed"] = static_cast<double>(changed) / static_cast<double>(std::max<long>(tick, 1));
+}
+
 }  // namespace
 
-BENCHMARK(encounters)->Name("safety/encounters")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(encounters)->Name("safety/encounters")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(tickFilter<Approach>)->Name("assist/tick_filter");
+BENCHMARK(tickFilter<Courtyard>)->Name("assist/courtyard_filter");
 BENCHMARK(tickPaper<Approach>)->Name("assist/tick_paper");
 BENCHMARK(tickImproved<Approach>)->Name("assist/tick_improved");
 BENCHMARK(tickPaper<Courtyard>)->Name("assist/courtyard_paper");

@@ -35,6 +35,8 @@ const char* lawName(Law law) {
       return "stiffness";
     case Law::kVibration:
       return "vibration";
+    case Law::kFilter:
+      return "filter";
     case Law::kOff:
       break;
   }
@@ -42,7 +44,7 @@ const char* lawName(Law law) {
 }
 
 bool lawFromName(const std::string& name, Law& out) {
-  for (const Law l : {Law::kOff, Law::kForce, Law::kStiffness, Law::kVibration}) {
+  for (const Law l : {Law::kOff, Law::kForce, Law::kStiffness, Law::kVibration, Law::kFilter}) {
     if (name == lawName(l)) {
       out = l;
       return true;
@@ -95,6 +97,10 @@ std::array<double, 3> HapticLaw::targets(const CueInput& in, bool& saturated) co
     case Law::kForce:
       for (int i = 0; i < 3; ++i) x[i] = p.gain * push[i] / p.force_full_scale;
       break;
+    case Law::kFilter:
+      for (std::size_t i = 0; i < 3; ++i)
+        x[i] = std::isfinite(in.correction[i]) ? p.gain * in.correction[i] : 0.0;
+      break;
     case Law::kStiffness: {
       const double n = push.norm();
       if (n > 0.0) {
@@ -132,6 +138,7 @@ Cue HapticLaw::step(const CueInput& in, double dt_s) {
   }
   switch (params_.law) {
     case Law::kForce:
+    case Law::kFilter:
       cue.axes = y_;
       cue.intensity = std::min(std::sqrt(y_[0] * y_[0] + y_[1] * y_[1] + y_[2] * y_[2]), 1.0);
       break;

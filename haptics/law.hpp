@@ -26,11 +26,13 @@
 
 namespace pav::haptics {
 
-enum class Law { kOff = 0, kForce = 1, kStiffness = 2, kVibration = 3 };
+// kFilter: the cue is the assist's correction to the pilot's command (the gap between the safe command and
+// the pilot's, Zhang, Yang & Khurshid; the safety filter's, assist.mode = filter), as full-scale stick.
+enum class Law { kOff = 0, kForce = 1, kStiffness = 2, kVibration = 3, kFilter = 4 };
 /// What drives the vibration law's intensity.
 enum class VibrationSource { kTimeToCollision, kPotential };
 
-/// "off", "force", "stiffness", "vibration".
+/// "off", "force", "stiffness", "vibration", "filter".
 const char* lawName(Law law);
 /// The law named; false for an unknown name (out untouched).
 bool lawFromName(const std::string& name, Law& out);
@@ -99,6 +101,9 @@ struct CueInput {
   double potential = 0.0;  // the largest point potential over U; +inf: a point within its braking distance
   double ttc_s = std::numeric_limits<double>::infinity();  // the smallest r / v_vo over approaching points
   std::array<double, 4> stick{0.0, 0.0, 0.0, 0.0};  // the pilot's raw axes [roll, pitch, yaw, throttle]
+  // The assist's correction of the last control tick [roll, pitch, throttle], each over the pilot's full
+  // range (the filter law's input: + where the assist moved the command to +roll, +pitch, +thrust).
+  std::array<double, 3> correction{0.0, 0.0, 0.0};
   bool valid = true;  // false: no usable sensor data this tick; the targets are zero (the cue fades out)
 };
 

@@ -139,16 +139,36 @@ nlohmann::json fieldJson(const avoidance::FieldParams& f, const avoidance::Conve
   return j;
 }
 
-void readImproved(ObjectReader& r, avoidance::ImprovedParams& p) {
+namespace {
+// A params struct listed with avoidance::visitParams, read from or written to its section.
+template <class P>
+void readListed(ObjectReader& r, P& p) {
   ParamReader reader(r);
   avoidance::visitParams(p, reader);
 }
-
-nlohmann::json improvedJson(const avoidance::ImprovedParams& p) {
+template <class P>
+nlohmann::json listedJson(const P& p) {
   nlohmann::json j = nlohmann::json::object();
   ParamWriter writer(j);
   avoidance::visitParams(p, writer);
   return j;
+}
+}  // namespace
+
+void readImproved(ObjectReader& r, avoidance::ImprovedParams& p) {
+  readListed(r, p);
+}
+
+nlohmann::json improvedJson(const avoidance::ImprovedParams& p) {
+  return listedJson(p);
+}
+
+void readFilter(ObjectReader& r, avoidance::FilterParams& p) {
+  readListed(r, p);
+}
+
+nlohmann::json filterJson(const avoidance::FilterParams& p) {
+  return listedJson(p);
 }
 
 void readVehicle(ObjectReader& r, vehicle::VehicleModel& m) {

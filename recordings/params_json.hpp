@@ -6,6 +6,7 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "avoidance/filter.hpp"
 #include "avoidance/improved.hpp"
 #include "haptics/law.hpp"
 #include "input/cruise_pilot.hpp"
@@ -24,6 +25,9 @@ nlohmann::json fieldJson(const avoidance::FieldParams& field, const avoidance::C
 /// by validate(Scenario).
 void readImproved(ObjectReader& r, avoidance::ImprovedParams& params);
 nlohmann::json improvedJson(const avoidance::ImprovedParams& params);
+/// The safety filter's parameters (the "assist" object with mode "filter").
+void readFilter(ObjectReader& r, avoidance::FilterParams& params);
+nlohmann::json filterJson(const avoidance::FilterParams& params);
 
 /// The vehicle's keys, units and ranges are one list (params_json.cpp) for reading, writing and validate:
 /// std::invalid_argument "vehicle.KEY = VALUE: RULE".

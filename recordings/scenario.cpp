@@ -1,5 +1,6 @@
 #include "recordings/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -165,6 +166,7 @@ void validate(const Scenario& s) {
     throw std::invalid_argument("field." + (what.rfind(own, 0) == 0 ? what.substr(own.size()) : what));
   }
   avoidance::validate(s.improved, s.vehicle.arm_radius_m);  // says "assist.KEY"
+  avoidance::validate(s.filter);                            // says "assist.KEY"
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const std::string at = "obstacles[" + std::to_string(i) + "]";
     validateObstacle(at, s.obstacles[i]);
@@ -216,9 +218,15 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
     a.boolean("on", s.assist);
     std::string mode = "paper";
     a.string("mode", mode);
-    if (mode != "paper" && mode != "improved") a.fail("mode", mode, "must be \"paper\" or \"improved\"");
-    s.assist_mode = mode == "paper" ? avoidance::AssistMode::kPaper : avoidance::AssistMode::kImproved;
-    detail::readImproved(a, s.improved);
+    if (mode != "paper" && mode != "improved" && mode != "filter")
+      a.fail("mode", mode, "must be \"paper\", \"improved\" or \"filter\"");
+    s.assist_mode = mode == "paper"      ? avoidance::AssistMode::kPaper
+                    : mode == "improved" ? avoidance::AssistMode::kImproved
+                                         : avoidance::AssistMode::kFilter;
+    if (s.assist_mode == avoidance::AssistMode::kFilter)
+      detail::readFilter(a, s.filter);
+    else
+      detail::readImproved(a, s.improved);
     a.finish();
   } else {
     r.boolean("assist", s.assist);
@@ -309,6 +317,12 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
     if (key.rfind("assist.", 0) == 0 && j.contains("assist") && j["assist"].is_boolean()) {
       j["assist"] = nlohmann::json{{"on", j["assist"].get<bool>()}};
     }
+    // A new mode starts from its own defaults: the keys of another mode are not its keys.
+    if (key == "assist.mode" && j.contains("assist") && j["assist"].is_object() &&
+        nlohmann::json(j["assist"].value("mode", "paper")) != value) {
+      nlohmann::json fresh{{"on", j["assist"].value("on", true)}};
+      j["assist"] = fresh;
+    }
     nlohmann::json* node = &j;
     std::size_t start = 0;
     while (true) {
@@ -328,6 +342,21 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
   return detail::scenarioFromJson(j, "--set", "");
 }
 
+double filterMargin_m(const Scenario& s) {
+  const double lattice = s.city.empty() ? 0.0 : s.city.point_spacing_m / std::sqrt(2.0);
+  return std::max(s.filter.margin_m, lattice);
+}
+
+std::string filterSpacingWarning(const Scenario& s) {
+  if (s.assist_mode != avoidance::AssistMode::kFilter || filterMargin_m(s) <= s.filter.margin_m) return "";
+  std::ostringstream o;
+  o << "city.points.spacing = " << s.city.point_spacing_m
+    << ": coarser than assist.margin = " << s.filter.margin_m
+    << " m covers (spacing <= margin x sqrt 2 = " << avoidance::maxSpacingFor(s.filter)
+    << " m); the filter keeps " << filterMargin_m(s) << " m from the samples instead (docs/field.md)";
+  return o.str();
+}
+
 std::string sensorTypeName(SensorSpec::Type type) {
   switch (type) {
     case SensorSpec::Type::kStereo:
@@ -345,9 +374,10 @@ namespace {
 // The paper's mode keeps the short form every session before the improved mode wrote.
 nlohmann::json assistJson(const Scenario& s) {
   if (s.assist_mode == avoidance::AssistMode::kPaper) return s.assist;
-  nlohmann::json j = detail::improvedJson(s.improved);
+  const bool filter = s.assist_mode == avoidance::AssistMode::kFilter;
+  nlohmann::json j = filter ? detail::filterJson(s.filter) : detail::improvedJson(s.improved);
   j["on"] = s.assist;
-  j["mode"] = "improved";
+  j["mode"] = filter ? "filter" : "improved";
   return j;
 }
 

@@ -11,6 +11,7 @@
 #include "avoidance/camera.hpp"
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "avoidance/filter.hpp"
 #include "avoidance/improved.hpp"
 #include "avoidance/perception_params.hpp"
 #include "haptics/law.hpp"
@@ -94,10 +95,12 @@ struct Scenario {
   avoidance::FieldParams field;
   avoidance::ConverterParams converter;
   bool assist = true;  // avoidance correction added to the pilot's command
-  // "assist": true | false, or {"on": ..., "mode": "paper" | "improved", the improved mode's keys}: the
-  // paper's field exactly (the default), or the improved assist (avoidance/improved.hpp, docs/field.md).
+  // "assist": true | false, or {"on": ..., "mode": "paper" | "improved" | "filter", that mode's keys}: the
+  // paper's field exactly (the default), the improved assist (avoidance/improved.hpp) or the safety filter
+  // (avoidance/filter.hpp); docs/field.md.
   avoidance::AssistMode assist_mode = avoidance::AssistMode::kPaper;
   avoidance::ImprovedParams improved;
+  avoidance::FilterParams filter;  // assist.mode = filter: the safety filter (avoidance/filter.hpp)
   std::vector<ObstacleSpec> obstacles;
   input::CruisePilotParams pilot;
   SensorSpec sensor;
@@ -108,6 +111,14 @@ struct Scenario {
   AirspaceSpec airspace;           // airways, layers, gates, geofences, separation minima
   TrafficSpec traffic;             // other PAVs
 };
+
+/// The safety filter's margin for this scenario [m]: assist.margin, or the coverage radius of the city's
+/// lattice (city.points.spacing / sqrt 2: every spot of a face lies within it of a sample) where that is
+/// larger, so that no spot between samples can reach the hull while every sample stays beyond the margin.
+double filterMargin_m(const Scenario& scenario);
+/// For assist.mode = filter: a warning naming city.points.spacing when the lattice is coarser than
+/// assist.margin covers (the filter then keeps the larger margin); empty otherwise.
+std::string filterSpacingWarning(const Scenario& scenario);
 
 /// "points", "stereo" or "depth".
 std::string sensorTypeName(SensorSpec::Type type);

@@ -73,6 +73,11 @@ inline constexpr const char* kCollision = "collision";  // a contact episode wit
 inline constexpr const char* kGroundContact = "ground_contact";
 inline constexpr const char* kAssistOn = "assist_on";  // the pilot turned the assist on (live view, replay)
 inline constexpr const char* kAssistOff = "assist_off";
+// The safety filter (assist.mode = filter, docs/field.md): outside the assumptions of its guarantee.
+inline constexpr const char* kFilterBreach = "filter_breach";  // a point inside its braking barrier (h < 0)
+inline constexpr const char* kFilterClear = "filter_clear";    // every barrier met again
+inline constexpr const char* kFilterInfeasible = "filter_infeasible";  // no command met every bound
+inline constexpr const char* kFilterFeasible = "filter_feasible";
 inline constexpr const char* kVehicleReset = "vehicle_reset";  // the pilot put the vehicle back at the start
 inline constexpr const char* kPilotEnd = "pilot_end";  // the pilot ended the session (window closed, quit)
 // The airspace (issue 12; trainer/session/airspace_monitor.hpp, recordings/airspace.hpp):

@@ -52,8 +52,10 @@ struct CitySpec {
   bool textured = true;  // facades carry the procedural texture (what block matching needs)
   double albedo = 0.6;
   // The points sensor samples each face on a lattice of this spacing, within range of the vehicle (points
-  // beyond the field's sphere of influence give no force, so range >= field.r_soi is required).
-  double point_spacing_m = 1.0;
+  // beyond the field's sphere of influence give no force, so range >= field.r_soi is required). The default
+  // meets the safety filter's assumption: a lattice of spacing s leaves every spot of a face within s / sqrt
+  // 2 of a sample, and the filter's default margin (0.3 m) covers s <= 0.42 m (docs/field.md).
+  double point_spacing_m = 0.4;
   double point_range_m = 15.0;
   bool empty() const { return buildings.empty() && !grid.enabled(); }
 };

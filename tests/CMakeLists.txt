@@ -30,7 +30,9 @@ function(pav_add_tests name)
 endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
-                                     avoidance/potential_grid_test.cpp avoidance/improved_test.cpp LIBS pav_avoidance TAGS unit)
+                                     avoidance/potential_grid_test.cpp avoidance/improved_test.cpp
+                                     avoidance/qp3_test.cpp avoidance/filter_test.cpp
+              LIBS pav_avoidance TAGS unit)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
               LIBS pav_haptics pav_session SDL2::SDL2)
@@ -57,6 +59,7 @@ target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:p
 add_dependencies(test_trainer pavtrainer)
 # The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
 pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
+                                  trainer/safety/filter_property_test.cpp
               LIBS pav_safety)
 target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_safety pavtrainer)

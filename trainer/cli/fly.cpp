@@ -179,7 +179,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
     haptics::Law law;
     if (!haptics::lawFromName(o.haptics, law))
       throw ConfigError("(command line)", "--haptics", o.haptics,
-                        "must be force, stiffness, vibration or off");
+                        "must be force, stiffness, vibration, filter or off");
     scenario.haptics.law = law;
   }
   applySensor(scenario, o.sensor);
@@ -189,6 +189,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
+  if (const std::string w = recordings::filterSpacingWarning(scenario); !w.empty())
+    std::fprintf(stderr, "pavtrainer: warning: %s: %s\n", o.scenario.c_str(), w.c_str());
   // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
   const bool haptics_on = scenario.haptics.law != haptics::Law::kOff;
   trainer::checkCondition(o.condition, scenario.assist,
@@ -208,7 +210,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
         : o.haptics_rumble     ? "--haptics-rumble"
                                : "--haptics-ff",
         o.haptics_udp,
-        "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
+        "needs a haptic law (--haptics force|stiffness|vibration|filter, or the scenario's haptics.law)");
   }
   std::optional<haptics::UdpCueSink> udp;
   if (!o.haptics_udp.empty())

@@ -33,7 +33,7 @@ struct SafetyOptions {
   std::size_t count = 1000;
   std::string seed = "1";
   std::size_t jobs = 1;
-  std::string mode = "both";
+  std::string mode = "all";
   std::string pilot = "careless";                 // careless | participants | both
   std::string participants = "operators-airway";  // an operator script: its participants fly "op:" conditions
   bool ablation = false;
@@ -148,7 +148,7 @@ int safety(SafetyOptions o) {
   } catch (const std::invalid_argument&) {
     if (o.pilot != "careless" && o.pilot != "participants" && o.pilot != "both")
       throw ConfigError("(command line)", "--pilot", o.pilot, "must be careless, participants or both");
-    throw ConfigError("(command line)", "--mode", o.mode, "must be paper, improved or both");
+    throw ConfigError("(command line)", "--mode", o.mode, "must be paper, improved, filter, both or all");
   }
   const std::string pilot_file = trainer::resolveDataFile("--pilot script", "careless", "pilots");
   const auto spec = recordings::loadPilotScript(pilot_file);
@@ -206,7 +206,9 @@ Command addSafetyCommand(CLI::App& app) {
   c->add_option("--count", o->count, "encounters (default 1000)");
   c->add_option("--seed", o->seed, "suite seed (default 1)");
   c->add_option("--jobs", o->jobs, "worker processes (the result does not depend on it)");
-  c->add_option("--mode", o->mode, "paper | improved | both (default): the assist(s) flown beside 'off'");
+  c->add_option("--mode", o->mode,
+                "paper | improved | filter | both (paper, improved) | all (default: the three): the "
+                "assist(s) flown beside 'off'");
   c->add_option("--pilot", o->pilot,
                 "careless (default) | participants | both: who flies (participants: the operator model)");
   c->add_option("--participants", o->participants,

@@ -53,6 +53,82 @@ ObstacleSpec paperCube(int id, const Eigen::Vector3d& center, double side) {
   return o;
 }
 
+using Footprint = std::vector<Eigen::Vector2d>;
+
+Eigen::Vector2d rotated(const Eigen::Vector2d& v, double psi) {
+  return {std::cos(psi) * v.x() - std::sin(psi) * v.y(), std::sin(psi) * v.x() + std::cos(psi) * v.y()};
+}
+
+// A rectangle of length x width, its length along the heading psi.
+Footprint rectangle(const Eigen::Vector2d& center, double length, double width, double psi) {
+  Footprint f;
+  for (const auto& [a, b] : {std::pair{1.0, 1.0}, {-1.0, 1.0}, {-1.0, -1.0}, {1.0, -1.0}})
+    f.push_back(center + rotated({0.5 * a * length, 0.5 * b * width}, psi));
+  return f;
+}
+
+// A random polygon about center: n vertices at sorted random angles, at radius R (convex: on a circle) or
+// at radii in [0.35 R, R] (star-shaped, concave in general). Both are simple: the angles increase.
+Footprint randomPolygon(input::NoiseSource& rng, const Eigen::Vector2d& center, double R, bool convex) {
+  const int n = 5 + static_cast<int>(rng.uniform() * 6.0);  // 5-10
+  std::vector<double> angle(static_cast<std::size_t>(n));
+  const double phase = rng.uniform(0.0, 2.0 * kPi);
+  for (int k = 0; k < n; ++k)  // jittered within its own sector: sorted, never closer than a tenth of one
+    angle[static_cast<std::size_t>(k)] = phase + 2.0 * kPi * (k + rng.uniform(0.05, 0.95)) / n;
+  Footprint f;
+  for (const double a : angle) {
+    const double r = convex ? R : rng.uniform(0.35, 1.0) * R;
+    f.push_back(center + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  return f;
+}
+
+// A chevron (L at 90 deg, V below it): two arms of length L and thickness w from an apex, opening by
+// `opening` about the heading psi (the arms run from the apex toward psi +- opening / 2; the inner corner
+// looks along psi).
+Footprint chevron(const Eigen::Vector2d& apex, double L, double w, double opening, double psi) {
+  const double h = 0.5 * opening;
+  const Eigen::Vector2d d1 = rotated({std::cos(h), std::sin(h)}, psi),
+                        d2 = rotated({std::cos(h), -std::sin(h)}, psi);
+  // The outer faces meet at apex; the inner faces, w inside them, at w / sin(h) along the bisector, and run
+  // L - w / tan(h) to the arms' square ends.
+  const Eigen::Vector2d inner = apex + (w / std::sin(h)) * rotated({1.0, 0.0}, psi);
+  const double li = L - w / std::tan(h);
+  return {apex, apex + L * d2, inner + li * d2, inner, inner + li * d1, apex + L * d1};
+}
+
+// A static prism over a footprint, from base to top.
+void prism(recordings::Scenario& sc, int id, const Footprint& f, double base, double top) {
+  recordings::BuildingSpec b;
+  b.id = id;
+  b.footprint_W = f;
+  Eigen::Vector2d lo = f.front(), hi = lo;
+  for (const auto& q : f) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  b.center_W = 0.5 * (lo + hi);
+  b.size_m = hi - lo;
+  b.base_m = base;
+  b.top_m = top;
+  sc.city.buildings.push_back(b);
+}
+
+// Turns a random-geometry encounter, built along +x from the origin, to the heading psi about the start.
+void turn(recordings::Scenario& sc, Eigen::Vector3d& start, Eigen::Vector3d& target, double psi) {
+  const Eigen::Vector2d o = start.head<2>();
+  const auto at = [&](const Eigen::Vector2d& q) -> Eigen::Vector2d { return o + rotated(q - o, psi); };
+  for (auto& b : sc.city.buildings) {
+    for (auto& q : b.footprint_W) q = at(q);
+    Eigen::Vector2d lo = b.footprint_W.front(), hi = lo;
+    for (const auto& q : b.footprint_W) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    b.center_W = 0.5 * (lo + hi);
+    b.size_m = hi - lo;
+  }
+  for (auto& ob : sc.obstacles) {
+    ob.center_W.head<2>() = at(ob.center_W.head<2>());
+    ob.velocity_W.head<2>() = rotated(ob.velocity_W.head<2>(), psi);
+  }
+  target.head<2>() = at(target.head<2>());
+}
+
 }  // namespace
 
 const char* familyName(Family f) {
@@ -82,9 +158,25 @@ const char* familyName(Family f) {
     case Family::kNarrowGap:
       return "narrow-gap";
     case Family::kGusts:
+      return "gusts";
+    case Family::kPolygon:
+      return "polygon";
+    case Family::kInnerCorner:
+      return "inner-corner";
+    case Family::kSlantedWall:
+      return "slanted-wall";
+    case Family::kSlantedGap:
+      return "slanted-gap";
+    case Family::kPoles:
+      return "poles";
+    case Family::kSlab:
+      return "slab";
+    case Family::kBlocks:
+      return "blocks";
+    case Family::kMovers:
       break;
   }
-  return "gusts";
+  return "movers";
 }
 
 double brakingLimit_mps(const avoidance::FieldParams& field) {
@@ -92,10 +184,15 @@ double brakingLimit_mps(const avoidance::FieldParams& field) {
 }
 
 Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& base) {
+  return makeEncounter(seed, index, base, static_cast<Family>(index % kFamilyCount));
+}
+
+Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& base,
+                        Family family) {
   input::NoiseSource rng(input::mixSeed(seed, index));
   Encounter e;
   e.index = index;
-  e.family = static_cast<Family>(index % kFamilyCount);
+  e.family = family;
   recordings::Scenario& sc = e.scenario;
   sc.name = std::string("safety-") + familyName(e.family) + "-" + std::to_string(index);
   sc.description = "pavtrainer safety encounter (docs/safety.md)";
@@ -288,9 +385,156 @@ Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::Care
       // The gusts' stream: the wind spec's seed (0) mixed with the scenario's, which is the encounter's.
       break;
     }
+    case Family::kPolygon: {
+      const double R = rng.uniform(1.5, 4.0), h = rng.uniform(3.0, 8.0);
+      const bool convex = rng.uniform() < 0.5;
+      const double y = rng.uniform(-0.5, 0.5) * R;
+      const Eigen::Vector2d c(reach + R + rng.uniform(0.0, 3.0), 0.0);
+      prism(sc, 1, randomPolygon(rng, c, R, convex), 0.0, h);
+      const double z = rng.uniform(0.5, std::min(3.0, 0.7 * h));
+      start = {0.0, y, z};
+      target = {c.x() + R + rng.uniform(8.0, 14.0), y, z};
+      break;
+    }
+    case Family::kInnerCorner: {
+      // The pocket's inner corner looks back at the vehicle (psi = pi, up to 30 deg off): L (90 deg) or a V
+      // of 40-150 deg; arms 3-8 m, walls 0.3-0.6 m thick, 3-6 m high; the vehicle aims at the inner apex.
+      const double L = rng.uniform(3.0, 8.0), w = rng.uniform(0.3, 0.6), h = rng.uniform(3.0, 6.0);
+      const double opening = (rng.uniform() < 0.4 ? 90.0 : rng.uniform(40.0, 150.0)) * kPi / 180.0;
+      const double psi = kPi + rng.uniform(-30.0, 30.0) * kPi / 180.0;
+      const double depth = L * std::cos(0.5 * opening);  // how far the arms reach toward the vehicle
+      const Eigen::Vector2d apex(reach + depth + rng.uniform(0.0, 3.0), 0.0);
+      const Footprint f = chevron(apex, L, w, opening, psi);
+      prism(sc, 1, f, 0.0, h);
+      const double z = rng.uniform(0.3, 0.7) * h, y = f[3].y() + rng.uniform(-0.3, 0.3);
+      start = {0.0, y, z};
+      target = {apex.x() + rng.uniform(6.0, 12.0), y, z};
+      break;
+    }
+    case Family::kSlantedWall: {
+      const double L = rng.uniform(6.0, 15.0), w = rng.uniform(0.3, 1.0), h = rng.uniform(3.0, 6.0);
+      const double phi = rng.uniform(20.0, 70.0) * kPi / 180.0 * (rng.uniform() < 0.5 ? -1.0 : 1.0);
+      const Eigen::Vector2d c(reach + 0.5 * L * std::abs(std::sin(phi)) + rng.uniform(0.0, 3.0),
+                              rng.uniform(-2.0, 2.0) * std::abs(std::sin(phi)));
+      prism(sc, 1, rectangle(c, L, w, phi), 0.0, h);
+      const double z = rng.uniform(0.3, 0.7) * h;
+      start = {0.0, 0.0, z};
+      target = {c.x() + 0.5 * L + rng.uniform(4.0, 10.0), 0.0, z};
+      break;
+    }
+    case Family::kSlantedGap: {
+      // Two walls along a line at 20-90 deg to the path, each turned a further +-15 deg, with a gap of
+      // 0.8-2 m between their ends on the path.
+      const double gap = rng.uniform(0.8, 2.0),
+                   line = rng.uniform(20.0, 90.0) * kPi / 180.0 * (rng.uniform() < 0.5 ? -1.0 : 1.0);
+      const Eigen::Vector2d c(reach + 4.0 + rng.uniform(0.0, 3.0), 0.0);
+      const Eigen::Vector2d along(std::cos(line), std::sin(line));
+      double far = 0.0;
+      for (int k = 0; k < 2; ++k) {
+        const double sgn = k == 0 ? 1.0 : -1.0;
+        const double L = rng.uniform(4.0, 10.0), w = rng.uniform(0.3, 1.0), h = rng.uniform(3.0, 8.0);
+        const double tilt = rng.uniform(-15.0, 15.0) * kPi / 180.0;
+        const Eigen::Vector2d dir = rotated(sgn * along, tilt);
+        // The end nearest the gap at c + sgn (gap / 2) along; the wall runs away from it along dir.
+        const Eigen::Vector2d end = c + sgn * (0.5 * gap) * along;
+        prism(sc, 1 + k, rectangle(end + (0.5 * L + 0.5 * w) * dir, L + w, w, std::atan2(dir.y(), dir.x())),
+              0.0, h);
+        far = std::max(far, (end + L * dir).x());
+      }
+      const double y = rng.uniform(-0.2, 0.2), z = rng.uniform(1.0, 2.5);
+      start = {0.0, y, z};
+      target = {std::max(far, c.x()) + rng.uniform(5.0, 10.0), y, z};
+      break;
+    }
+    case Family::kPoles: {
+      const int n = 1 + static_cast<int>(rng.uniform() * 4.0);  // 1-4
+      const double x0 = reach;
+      for (int k = 0; k < n; ++k) {
+        const double size = rng.uniform(0.1, 0.4), h = rng.uniform(3.0, 10.0);
+        const Eigen::Vector2d c(x0 + rng.uniform(0.0, 10.0), rng.uniform(-1.5, 1.5));
+        const Footprint f = rng.uniform() < 0.5 ? rectangle(c, size, size, rng.uniform(0.0, kPi))
+                                                : randomPolygon(rng, c, 0.5 * size, true);
+        prism(sc, 1 + k, f, 0.0, h);
+      }
+      // The first pole on the path: the vehicle aims at it.
+      const double y = sc.city.buildings.front().center_W.y() + rng.uniform(-0.1, 0.1),
+                   z = rng.uniform(0.8, 2.5);
+      start = {0.0, y, z};
+      target = {x0 + 10.0 + rng.uniform(6.0, 12.0), y, z};
+      break;
+    }
+    case Family::kSlab: {
+      // A slab 2-6 m deep and 6-12 m wide, 0.3-1 m thick, its underside 1-3 m up, turned up to 40 deg; the
+      // vehicle from 0.6 m below its underside to 0.6 m above its top.
+      const double depth = rng.uniform(2.0, 6.0), width = rng.uniform(6.0, 12.0), t = rng.uniform(0.3, 1.0);
+      const double under = rng.uniform(1.0, 3.0), turn_deg = rng.uniform(-40.0, 40.0);
+      const Eigen::Vector2d c(reach + 0.5 * depth + 1.0 + rng.uniform(0.0, 3.0), rng.uniform(-1.0, 1.0));
+      prism(sc, 1, rectangle(c, depth, width, turn_deg * kPi / 180.0), under, under + t);
+      const double z = rng.uniform(under - 0.6, under + t + 0.6);
+      start = {0.0, 0.0, z};
+      target = {c.x() + 0.5 * depth + rng.uniform(6.0, 12.0), 0.0, z};
+      break;
+    }
+    case Family::kBlocks: {
+      // 3-8 blocks in a 15 x 12 m area: rotated boxes 1-5 m a side or random polygons, 2-10 m high.
+      const int n = 3 + static_cast<int>(rng.uniform() * 6.0);
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector2d c(reach + 1.0 + rng.uniform(0.0, 15.0), rng.uniform(-6.0, 6.0));
+        const double h = rng.uniform(2.0, 10.0);
+        const Footprint f =
+            rng.uniform() < 0.5
+                ? rectangle(c, rng.uniform(1.0, 5.0), rng.uniform(1.0, 5.0), rng.uniform(0.0, kPi))
+                : randomPolygon(rng, c, rng.uniform(0.7, 2.5), rng.uniform() < 0.5);
+        prism(sc, 1 + k, f, 0.0, h);
+      }
+      const double y = rng.uniform(-1.0, 1.0), z = rng.uniform(0.8, 3.0);
+      start = {0.0, y, z};
+      target = {reach + 16.0 + rng.uniform(4.0, 8.0), y, z};
+      break;
+    }
+    case Family::kMovers: {
+      // 1-3 movers (a PAV-sized box or a pedestrian) at a random heading and 0.5-2.5 m/s, each passing
+      // within 1 m of the vehicle's path when the vehicle gets there (+-1 s).
+      const int n = 1 + static_cast<int>(rng.uniform() * 3.0);
+      const double z = rng.uniform(1.0, 2.5);
+      for (int k = 0; k < n; ++k) {
+        const bool pedestrian = rng.uniform() < 0.4;
+        const double u = rng.uniform(0.5, 2.5), heading = rng.uniform(0.0, 2.0 * kPi);
+        const double xm = reach + rng.uniform(0.0, 8.0), t_meet = xm / v + rng.uniform(-1.0, 1.0);
+        const Eigen::Vector3d vel(u * std::cos(heading), u * std::sin(heading), 0.0);
+        const Eigen::Vector3d meet(xm, rng.uniform(-1.0, 1.0), pedestrian ? 0.875 : z);
+        ObstacleSpec o = pedestrian ? box(1 + k, meet, {0.5, 0.5, 1.75}) : box(1 + k, meet, {1.2, 1.2, 0.6});
+        if (pedestrian) {
+          o.shape = ObstacleSpec::Shape::kFigure;
+          o.n_points = 300;
+        }
+        o.center_W = meet - t_meet * vel;
+        o.center_W.z() = meet.z();
+        // Outside the field's reach at the start, like every other obstacle (pushed out from the start along
+        // the line to it, keeping its heading and speed).
+        const Eigen::Vector3d off(o.center_W.x(), o.center_W.y(), 0.0);
+        const double out = reach + 0.5 * std::sqrt(o.size_m.x() * o.size_m.x() + o.size_m.y() * o.size_m.y());
+        if (off.norm() < out)
+          o.center_W.head<2>() =
+              (off.norm() > 1e-6 ? Eigen::Vector3d(off / off.norm()) : Eigen::Vector3d::UnitX()).head<2>() *
+              out;
+        o.velocity_W = vel;
+        sc.obstacles.push_back(o);
+      }
+      start = {0.0, 0.0, z};
+      target = {reach + 8.0 + rng.uniform(8.0, 14.0), 0.0, z};
+      break;
+    }
   }
-  // The static obstacles' lattice, within the field's reach at the braking limit plus the start's 2 m.
-  sc.city.point_spacing_m = kFaceSpacing_m;
+  if (static_cast<int>(e.family) >= kFirstRandom) {
+    // The whole encounter at a random heading: nothing is aligned with the world's axes.
+    turn(sc, start, target, rng.uniform(0.0, 2.0 * kPi));
+  }
+  // The static obstacles' lattice, within the field's reach at the braking limit plus the start's 2 m: the
+  // paper cube's density for the tuned families, the city's default for the random ones (what a scenario
+  // that does not set it flies).
+  sc.city.point_spacing_m =
+      static_cast<int>(e.family) >= kFirstRandom ? recordings::CitySpec{}.point_spacing_m : kFaceSpacing_m;
   sc.city.point_range_m = sc.field.r_soi_m + v_lim * v_lim / (2.0 * sc.field.a_max_mps2) + 2.0;
   sc.initial_position_W = start;
   Eigen::Vector3d dir = target - start;

@@ -30,11 +30,25 @@ enum class Family {
   kUTrap,      // into a U of three walls opening toward the vehicle, the target behind its back wall
   kNarrowGap,  // through the gap between two buildings, 1.2-3 m wide
   kGusts,      // at a block in a mean wind with Dryden gusts (MIL-F-8785C, light to moderate)
+  // Random geometry (issue 23): prisms over random footprints at random orientations, the whole encounter
+  // turned to a random heading, the faces on the city's default lattice (docs/safety.md, "Random geometry").
+  kPolygon,      // a random simple polygon, convex or star-shaped concave
+  kInnerCorner,  // an L or V pocket whose inner corner faces the approach
+  kSlantedWall,  // a wall met at 20-70 deg
+  kSlantedGap,   // the gap, 0.8-2 m, between two slanted walls
+  kPoles,        // thin poles near the path
+  kSlab,         // a raised slab (an overhang) across the path near its edge's height
+  kBlocks,       // a procedural cluster of rotated blocks and polygons
+  kMovers,       // boxes and pedestrians at random headings and speeds, timed to meet the vehicle
 };
-inline constexpr int kFamilyCount = 13;
+inline constexpr int kFamilyCount = 21;
+/// The first of the random-geometry families: [kFirstRandom, kFamilyCount) are the families no assist was
+/// tuned on before issue 23.
+inline constexpr int kFirstRandom = 13;
 
 /// "head-on", "oblique", "offset", "overtake", "crossing", "low", "high", "descent", "wall", "corridor",
-/// "u-trap", "narrow-gap", "gusts".
+/// "u-trap", "narrow-gap", "gusts", "polygon", "inner-corner", "slanted-wall", "slanted-gap", "poles",
+/// "slab", "blocks", "movers".
 const char* familyName(Family family);
 
 struct Encounter {
@@ -50,10 +64,16 @@ struct Encounter {
 /// the paper's field. Encounters fly at speeds in [1 m/s, this).
 double brakingLimit_mps(const avoidance::FieldParams& field);
 
-/// Encounter `index` of the suite seeded `seed`: family index mod 13 (equal shares), geometry and speed from
-/// an engine seeded by (seed, index) alone. `careless`: the pilot script's parameters (its max tilt); target
-/// and speed are the encounter's. Deterministic.
+/// Encounter `index` of the suite seeded `seed`: family index mod kFamilyCount (equal shares), geometry and
+/// speed from an engine seeded by (seed, index) alone. `careless`: the pilot script's parameters (its max
+/// tilt); target and speed are the encounter's. Deterministic.
 Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& careless);
+
+/// The same with the family given instead of index mod kFamilyCount: every other draw is the same. With
+/// Family(index % 13) it is the encounter of the suite's former 13-family numbering (issue 16's regression
+/// cases name encounters by that numbering).
+Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& careless,
+                        Family family);
 
 /// Encounters [first, first + count) of the suite.
 std::vector<Encounter> makeEncounters(std::uint64_t seed, std::size_t first, std::size_t count,

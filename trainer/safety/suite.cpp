@@ -40,6 +40,19 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// A window of window_s, ending before `until`, over which the distance to the target fell by less than
+// progress_m (the vehicle held in a pocket, or at a wall, or circling).
+bool stuckFor(const std::vector<Eigen::Vector3d>& p, const std::vector<double>& t,
+              const Eigen::Vector3d& target, double until, double window_s, double progress_m) {
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < p.size() && t[i] <= until; ++i) {
+    while (j < i && t[i] - t[j] > window_s) ++j;
+    if (t[i] - t[j] < window_s - 1e-9 || t[i] > until) continue;
+    if ((p[j] - target).norm() - (p[i] - target).norm() < progress_m) return true;
+  }
+  return false;
+}
+
 std::string num(double v, int precision = 17) {
   if (std::isnan(v)) return "nan";
   char buf[40];
@@ -62,8 +75,8 @@ std::string fixed(double v, int decimals) {
 }  // namespace
 
 std::vector<Condition> conditions(const std::string& mode, bool ablation, const std::string& pilot) {
-  if (mode != "paper" && mode != "improved" && mode != "both")
-    throw std::invalid_argument("--mode = " + mode + ": must be paper, improved or both");
+  if (mode != "paper" && mode != "improved" && mode != "filter" && mode != "both" && mode != "all")
+    throw std::invalid_argument("--mode = " + mode + ": must be paper, improved, filter, both or all");
   if (pilot != "careless" && pilot != "participants" && pilot != "both")
     throw std::invalid_argument("--pilot = " + pilot + ": must be careless, participants or both");
   std::vector<Condition> out;
@@ -71,8 +84,14 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation, const 
   off.name = "off";
   off.assist = false;
   out.push_back(off);
-  if (mode != "improved") out.push_back({"paper", true, avoidance::AssistMode::kPaper, {}});
-  if (mode != "paper") out.push_back({"improved", true, avoidance::AssistMode::kImproved, {}});
+  if (mode == "paper" || mode == "both" || mode == "all")
+    out.push_back({"paper", true, avoidance::AssistMode::kPaper, {}, {}});
+  if (mode == "improved" || mode == "both" || mode == "all")
+    out.push_back({"improved", true, avoidance::AssistMode::kImproved, {}, {}});
+  if (mode == "filter" || mode == "all") {
+    Condition f{"filter", true, avoidance::AssistMode::kFilter, {}, {}};
+    out.push_back(f);
+  }
   if (ablation) {
     // Each change alone, on the paper's field.
     using P = avoidance::ImprovedParams;
@@ -84,7 +103,7 @@ std::vector<Condition> conditions(const std::string& mode, bool ablation, const 
     for (const auto& [name, member] : changes) {
       std::string label = "only:";
       label.append(name);  // appended, not +: GCC 12's false -Wrestrict (bug 105329)
-      Condition c{label, true, avoidance::AssistMode::kImproved, {}};
+      Condition c{label, true, avoidance::AssistMode::kImproved, {}, {}};
       for (const auto& [other, m] : changes) (c.improved.*m).on = m == member;
       // Damping acts on the stand-off spring: alone it is the spring with the damper.
       if (member == &P::damping) c.improved.standoff.on = true;
@@ -118,6 +137,7 @@ recordings::Scenario scenarioFor(const Encounter& e, const Condition& c,
   sc.assist = c.assist;
   sc.assist_mode = c.mode;
   sc.improved = c.improved;
+  sc.filter = c.filter;
   if (!overrides.empty()) sc = recordings::applyOverrides(sc, overrides);
   recordings::validate(sc);
   return sc;
@@ -152,6 +172,20 @@ RunResult measure(const Encounter& e, std::size_t condition, const recordings::S
   r.reversals = reversals(s.frames, 0, eps) + reversals(s.frames, 1, eps);
   r.reversals_any = s.summary.metrics.force_sign_reversals;
   r.bounces = s.summary.metrics.bounces;
+  const Eigen::Vector3d& range = s.scenario.converter.pilot_range;  // pitch, roll, thrust
+  std::size_t changed = 0;
+  double change = 0.0;
+  for (const auto& f : s.frames) {
+    const double d = std::sqrt(std::pow(f.avoidance.roll_rad / range.y(), 2) +
+                               std::pow(f.avoidance.pitch_rad / range.x(), 2) +
+                               std::pow(f.avoidance.thrust_n / range.z(), 2));
+    change += d;
+    changed += d > 0.0;
+  }
+  const double n_frames = std::max<double>(1.0, static_cast<double>(s.frames.size()));
+  r.change_mean = change / n_frames;
+  r.changed_share = static_cast<double>(changed) / n_frames;
+  for (const auto& ev : s.events) r.breaches += ev.type == recordings::events::kFilterBreach;
   std::vector<Eigen::Vector3d> p;
   std::vector<double> t;
   p.reserve(s.frames.size());
@@ -161,6 +195,8 @@ RunResult measure(const Encounter& e, std::size_t condition, const recordings::S
   const double at = task.reachedAt(p, t);
   r.reached = at >= 0.0;
   r.reach_s = r.reached ? at : kNaN;
+  r.stuck =
+      stuckFor(p, t, e.pilot.target_W, r.reached ? at : std::numeric_limits<double>::infinity(), 5.0, 0.5);
   r.nominal_s = e.nominal_s;
   r.speed_mps = e.speed_mps;
   return r;
@@ -171,17 +207,18 @@ std::string resultLine(const RunResult& r) {
   o << r.index << ' ' << r.condition << ' ' << r.family << ' ' << r.collisions << ' ' << r.ground_contacts
     << ' ' << num(r.min_clearance_m) << ' ' << num(r.standoff_m) << ' ' << r.reversals << ' '
     << r.reversals_any << ' ' << r.bounces << ' ' << (r.reached ? 1 : 0) << ' ' << num(r.reach_s) << ' '
-    << num(r.nominal_s) << ' ' << num(r.speed_mps);
+    << num(r.nominal_s) << ' ' << num(r.speed_mps) << ' ' << num(r.change_mean) << ' ' << num(r.changed_share)
+    << ' ' << (r.stuck ? 1 : 0) << ' ' << r.breaches;
   return o.str();
 }
 
 RunResult parseResultLine(const std::string& line) {
   std::istringstream in(line);
   RunResult r;
-  std::string cl, so, rs, nom, sp;
-  int reached = 0;
+  std::string cl, so, rs, nom, sp, cm, cs;
+  int reached = 0, stuck = 0;
   in >> r.index >> r.condition >> r.family >> r.collisions >> r.ground_contacts >> cl >> so >> r.reversals >>
-      r.reversals_any >> r.bounces >> reached >> rs >> nom >> sp;
+      r.reversals_any >> r.bounces >> reached >> rs >> nom >> sp >> cm >> cs >> stuck >> r.breaches;
   if (!in) throw std::runtime_error("safety worker: unreadable result line: " + line.substr(0, 80));
   const auto d = [](const std::string& x) { return x == "nan" ? kNaN : std::strtod(x.c_str(), nullptr); };
   r.min_clearance_m = d(cl);
@@ -190,6 +227,9 @@ RunResult parseResultLine(const std::string& line) {
   r.reach_s = d(rs);
   r.nominal_s = d(nom);
   r.speed_mps = d(sp);
+  r.change_mean = d(cm);
+  r.changed_share = d(cs);
+  r.stuck = stuck != 0;
   return r;
 }
 
@@ -235,7 +275,8 @@ std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::v
       s.family = fam == kFamilyCount ? "all" : familyName(static_cast<Family>(fam));
       s.condition = conds[c].name;
       std::vector<double> clear, stand, ratio;
-      double contacts = 0, ground = 0, rev = 0, rev_any = 0, bounces = 0, reached = 0;
+      double contacts = 0, ground = 0, rev = 0, rev_any = 0, bounces = 0, reached = 0, change = 0, share = 0,
+             stuck = 0, breaches = 0;
       s.clearance_min_m = kNaN;
       for (const auto& r : results) {
         if (r.condition != c || (fam != kFamilyCount && r.family != fam)) continue;
@@ -251,6 +292,10 @@ std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::v
         rev += r.reversals;
         rev_any += r.reversals_any;
         bounces += r.bounces;
+        change += r.change_mean;
+        share += r.changed_share;
+        stuck += r.stuck;
+        breaches += r.breaches;
         reached += r.reached;
         if (r.reached) ratio.push_back(r.reach_s / r.nominal_s);
       }
@@ -264,6 +309,10 @@ std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::v
       s.reversals_mean = rev / n;
       s.reversals_any_mean = rev_any / n;
       s.bounces_mean = bounces / n;
+      s.change_mean = change / n;
+      s.changed_share = share / n;
+      s.stuck_rate = stuck / n;
+      s.breaches_mean = breaches / n;
       s.reached_rate = reached / n;
       s.time_ratio_median = median(ratio);
       out.push_back(s);
@@ -277,9 +326,9 @@ std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::u
   o << "safety suite: " << count << " encounters, seed " << seed
     << " (careless pilot, points sensor; docs/safety.md)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-9s %-18s %5s %9s %-15s %8s %7s %7s %7s %6s %6s %7s %6s\n", "family",
-                "assist", "n", "collided", "95% CI", "contacts", "clr_med", "clr_min", "standoff", "revers",
-                "bounce", "reached", "t/nom");
+  std::snprintf(line, sizeof line, "%-12s %-18s %5s %9s %-15s %8s %7s %7s %7s %6s %6s %6s %6s %6s %7s %6s\n",
+                "family", "assist", "n", "collided", "95% CI", "contacts", "clr_med", "clr_min", "standoff",
+                "revers", "bounce", "|dcmd|", "chg%", "stuck", "reached", "t/nom");
   o << line;
   std::string last;
   for (const auto& s : stats) {
@@ -290,10 +339,12 @@ std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::u
             << "]%";
     const std::string ci = ci_text.str();
     std::snprintf(
-        line, sizeof line, "%-9s %-18s %5zu %8.1f%% %-15s %8.2f %7s %7s %7s %6.2f %6.2f %6.1f%% %6s\n",
+        line, sizeof line,
+        "%-12s %-18s %5zu %8.1f%% %-15s %8.2f %7s %7s %7s %6.2f %6.2f %6.3f %5.1f%% %5.1f%% %6.1f%% %6s\n",
         s.family.c_str(), s.condition.c_str(), s.n, 100.0 * s.collision_rate, ci.c_str(), s.contacts_mean,
         fixed(s.clearance_median_m, 2).c_str(), fixed(s.clearance_min_m, 2).c_str(),
-        fixed(s.standoff_median_m, 2).c_str(), s.reversals_mean, s.bounces_mean, 100.0 * s.reached_rate,
+        fixed(s.standoff_median_m, 2).c_str(), s.reversals_mean, s.bounces_mean, s.change_mean,
+        100.0 * s.changed_share, 100.0 * s.stuck_rate, 100.0 * s.reached_rate,
         fixed(s.time_ratio_median, 2).c_str());
     o << line;
   }
@@ -303,7 +354,9 @@ std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::u
        "[m];\n"
        "revers: force sign reversals per encounter (x or y, beyond 5 % of F_max); bounce: clearance minima "
        "after\n"
-       "the first; reached: the pilot's target; t/nom: time to it over the straight path's (median).\n";
+       "the first; |dcmd|: mean change of the pilot's command (roll, pitch, thrust over their full range);\n"
+       "chg%: share of ticks changed; stuck: a 5 s window with < 0.5 m progress before the target;\n"
+       "reached: the pilot's target; t/nom: time to it over the straight path's (median).\n";
   return o.str();
 }
 
@@ -311,13 +364,15 @@ std::string csvText(const std::vector<Stats>& stats) {
   std::ostringstream o;
   o << "family,condition,n,collided,collision_rate,collision_ci_lo,collision_ci_hi,contacts_mean,ground_mean,"
        "clearance_median_m,clearance_min_m,standoff_median_m,reversals_mean,reversals_any_mean,bounces_mean,"
-       "reached_rate,time_ratio_median\n";
+       "change_mean,changed_share,stuck_rate,breaches_mean,reached_rate,time_ratio_median\n";
   for (const auto& s : stats) {
     o << s.family << ',' << s.condition << ',' << s.n << ',' << s.collided << ',' << num(s.collision_rate)
       << ',' << num(s.collision_ci.lo) << ',' << num(s.collision_ci.hi) << ',' << num(s.contacts_mean) << ','
       << num(s.ground_mean) << ',' << num(s.clearance_median_m) << ',' << num(s.clearance_min_m) << ','
       << num(s.standoff_median_m) << ',' << num(s.reversals_mean) << ',' << num(s.reversals_any_mean) << ','
-      << num(s.bounces_mean) << ',' << num(s.reached_rate) << ',' << num(s.time_ratio_median) << '\n';
+      << num(s.bounces_mean) << ',' << num(s.change_mean) << ',' << num(s.changed_share) << ','
+      << num(s.stuck_rate) << ',' << num(s.breaches_mean) << ',' << num(s.reached_rate) << ','
+      << num(s.time_ratio_median) << '\n';
   }
   return o.str();
 }
@@ -341,7 +396,9 @@ std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResul
       << ", \"standoff_median_m\": " << jsonNum(s.standoff_median_m)
       << ", \"reversals_mean\": " << jsonNum(s.reversals_mean)
       << ", \"reversals_any_mean\": " << jsonNum(s.reversals_any_mean)
-      << ", \"bounces_mean\": " << jsonNum(s.bounces_mean)
+      << ", \"bounces_mean\": " << jsonNum(s.bounces_mean) << ", \"change_mean\": " << jsonNum(s.change_mean)
+      << ", \"changed_share\": " << jsonNum(s.changed_share) << ", \"stuck_rate\": " << jsonNum(s.stuck_rate)
+      << ", \"breaches_mean\": " << jsonNum(s.breaches_mean)
       << ", \"reached_rate\": " << jsonNum(s.reached_rate)
       << ", \"time_ratio_median\": " << jsonNum(s.time_ratio_median) << "}"
       << (i + 1 < stats.size() ? "," : "") << "\n";
@@ -355,6 +412,9 @@ std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResul
       << ", \"min_clearance_m\": " << jsonNum(r.min_clearance_m)
       << ", \"standoff_m\": " << jsonNum(r.standoff_m) << ", \"reversals\": " << r.reversals
       << ", \"reversals_any\": " << r.reversals_any << ", \"bounces\": " << r.bounces
+      << ", \"change_mean\": " << jsonNum(r.change_mean)
+      << ", \"changed_share\": " << jsonNum(r.changed_share)
+      << ", \"stuck\": " << (r.stuck ? "true" : "false") << ", \"breaches\": " << r.breaches
       << ", \"reached\": " << (r.reached ? "true" : "false") << ", \"reach_s\": " << jsonNum(r.reach_s)
       << ", \"nominal_s\": " << jsonNum(r.nominal_s) << ", \"speed_mps\": " << jsonNum(r.speed_mps) << "}"
       << (i + 1 < results.size() ? "," : "") << "\n";

@@ -21,16 +21,18 @@ struct Condition {
   bool assist = true;
   avoidance::AssistMode mode = avoidance::AssistMode::kPaper;
   avoidance::ImprovedParams improved;
+  avoidance::FilterParams filter;  // mode kFilter
   // Flown by a simulated participant (the operator model, input/human_operator.hpp, around the careless
   // pilot) instead of the careless pilot alone: participant (encounter index mod their number), each seeded
   // from the encounter. Named "op:" + the condition.
   bool participants = false;
 };
 
-/// --mode paper | improved | both: "off" and the mode(s) named. ablation: also the improved mode with one
-/// change at a time (each alone on the paper's field). pilot: careless (the default), participants (every
-/// condition flown by the simulated participants, named "op:..."), both (the careless conditions, then the
-/// participants'). Throws std::invalid_argument for another mode or pilot.
+/// --mode paper | improved | filter | both (paper and improved) | all (the three): "off" and the mode(s)
+/// named. ablation: also the improved mode with one change at a time (each alone on the paper's field).
+/// pilot: careless (the default), participants (every condition flown by the simulated participants, named
+/// "op:..."), both (the careless conditions, then the participants'). Throws std::invalid_argument for
+/// another mode or pilot.
 std::vector<Condition> conditions(const std::string& mode, bool ablation,
                                   const std::string& pilot = "careless");
 
@@ -62,9 +64,16 @@ struct RunResult {
   int reversals = 0;             // sign reversals of the capped force, x or y, beyond 5 % of F_max
   int reversals_any = 0;         // the same at any size (metrics' force_sign_reversals, |F| > 1e-6)
   int bounces = 0;               // local minima of clearance in the SOI beyond the first (metrics)
-  bool reached = false;          // the careless pilot's target (Task)
-  double reach_s = 0.0;          // when (NaN: not reached)
-  double nominal_s = 0.0;        // the straight path at speed
+  // Minimal intervention: the assist's change to the pilot's command, each channel over the pilot's full
+  // range (roll, pitch, thrust), as a Euclidean norm: its mean over the flight, and the share of control
+  // ticks in which it is not zero.
+  double change_mean = 0.0;
+  double changed_share = 0.0;
+  bool stuck = false;  // a window of 5 s, before the target, in which the vehicle got less than 0.5 m closer
+  int breaches = 0;    // filter_breach events (outside the filter's assumptions)
+  bool reached = false;    // the careless pilot's target (Task)
+  double reach_s = 0.0;    // when (NaN: not reached)
+  double nominal_s = 0.0;  // the straight path at speed
   double speed_mps = 0.0;
 };
 
@@ -104,6 +113,10 @@ struct Stats {
   double reversals_mean = 0.0;      // beyond 5 % of F_max
   double reversals_any_mean = 0.0;
   double bounces_mean = 0.0;
+  double change_mean = 0.0;    // of the runs' mean |command change|
+  double changed_share = 0.0;  // of the runs' share of ticks changed
+  double stuck_rate = 0.0;
+  double breaches_mean = 0.0;
   double reached_rate = 0.0;
   double time_ratio_median = 0.0;  // reach time over the straight path's, of those that reached (NaN: none)
 };

@@ -18,6 +18,7 @@ void HapticsCue::afterConverter(const TickContext& ctx, const TickData& d, recor
   in.valid = d.reading.valid;
   in.F_rep_B = d.cloud.force_total_B;
   in.stick = stick_;
+  in.correction = correction_;
   if (d.reading.valid &&
       d.cloud.n_in_set > 0) {  // outside the SOI nothing can be in U: no pass over the cloud
     const Eigen::Vector3d v_WB_B = ctx.state.q_WB.conjugate() * ctx.state.v_WB_W;
@@ -58,8 +59,12 @@ void HapticsCue::afterConverter(const TickContext& ctx, const TickData& d, recor
   }
 }
 
-void HapticsCue::afterControl(const TickContext&, const TickData& d, recordings::Frame&, EventSink&) {
+void HapticsCue::afterControl(const TickContext& ctx, const TickData& d, recordings::Frame&, EventSink&) {
   stick_ = d.pilot.raw;  // the stiffness law's deflection at the next tick (this tick's pilot came after it)
+  // The filter law's correction at the next tick, likewise: over the pilot's full range per channel.
+  const Eigen::Vector3d& range = ctx.scenario.converter.pilot_range;  // pitch, roll, thrust
+  correction_ = {d.assist.roll_rad / range.y(), d.assist.pitch_rad / range.x(),
+                 d.assist.thrust_n / range.z()};
 }
 
 void HapticsCue::onEvent(const recordings::Event&) {}

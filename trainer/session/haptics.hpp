@@ -59,6 +59,7 @@ class HapticsCue final : public SessionComponent {
   input::Pilot* feels_;
   std::vector<haptics::CueSink*> sinks_;
   std::array<double, 4> stick_{0.0, 0.0, 0.0, 0.0};  // the pilot's raw axes of the last tick
+  std::array<double, 3> correction_{0.0, 0.0, 0.0};  // the assist's correction of the last tick (full scale)
   haptics::Cue last_;
   double t_s_ = 0.0;
   bool saturated_ = false, ended_ = false, muted_ = false;

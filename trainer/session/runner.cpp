@@ -33,13 +33,14 @@ struct Latch {
 
 /// The session's mutable state across ticks (the "data" half of model/data; the scenario is the model).
 struct SessionState {
-  Latch in_soi, cloud_nonfinite;
+  Latch in_soi, cloud_nonfinite, filter_breach, filter_infeasible;
   bool sensor_usable = true;
   bool pilot_connected = true;
   bool assist = true;         // the scenario's, then as toggled (TickRequests)
   Eigen::Vector3d hold_W;     // where to hover while the pilot's input is lost: where it was lost
   std::vector<int> touching;  // obstacle ids in contact after the last step (kGroundId for the ground)
   vehicle::Command total;     // held over the physics steps until the next control tick
+  Eigen::Vector3d filter_force_B = Eigen::Vector3d::Zero();  // the filter's last correction (eq 14 units)
 };
 
 /// Events at a tick: into the session, then to every component.
@@ -73,6 +74,18 @@ vehicle::Command assistCommand(const avoidance::Correction& c) {
   a.yaw_rate_radps = 0.0;  // the field never turns the vehicle
   a.thrust_n = c.thrust;
   return a;
+}
+
+// What the frame and the cues read of a filter tick, in the field's terms: the points used, those that bind
+// (the "set" of the filter), the nearest, and the last tick's correction as the force.
+avoidance::CloudField filterCloud(const avoidance::FilterTick& ft, const Eigen::Vector3d& last_force_B) {
+  avoidance::CloudField c;
+  c.n_points = ft.n_points;
+  c.n_nonfinite = ft.n_nonfinite;
+  c.n_in_set = ft.n_sensed;
+  c.closest_m = ft.nearest_m;
+  c.force_total_B = last_force_B;
+  return c;
 }
 
 }  // namespace
@@ -179,6 +192,17 @@ recordings::Session runSession(const SessionParts& parts) {
     improved.emplace(sc.field, sc.converter, sc.improved, sc.vehicle.arm_radius_m,
                      sc.vehicle.mass_kg * sc.vehicle.gravity_mps2);
   }
+  // assist.mode = filter: the safety filter; a camera sensor sees only its frustum.
+  std::optional<avoidance::SafetyFilter> filter;
+  if (sc.assist_mode == avoidance::AssistMode::kFilter) {
+    const avoidance::FilterVehicle fv{sc.vehicle.arm_radius_m, sc.vehicle.mass_kg, sc.vehicle.gravity_mps2,
+                                      sc.vehicle.limits.max_tilt_rad, sc.vehicle.limits.max_thrust_n};
+    avoidance::FilterParams fp = sc.filter;
+    // At least the lattice's coverage radius, and the sampled obstacles' measured one (docs/field.md, A1).
+    fp.margin_m = std::max(recordings::filterMargin_m(sc), sampledCoverage_m(parts.world));
+    filter.emplace(fp, fv, sc.field, sc.converter, sc.sensor.type != recordings::SensorSpec::Type::kPoints,
+                   1.0 / sc.control_hz);
+  }
   bool impact_seen = false, crashed = false;  // --end-on-collision
 
   for (std::int64_t tick = 0; tick <= n_ticks; ++tick) {
@@ -216,10 +240,15 @@ recordings::Session runSession(const SessionParts& parts) {
       TickData d;
       const Eigen::Vector3d v_WB_B = s.q_WB.conjugate() * s.v_WB_W;
       d.reading = parts.sensor.read(tick, t, s);  // 1 sense
-      d.cloud = improved ? improved->update(d.reading.points_B, d.reading.velocities_B, d.reading.valid,
-                                            s.p_WB, s.q_WB, s.v_WB_W, t)
-                         : fieldFromReading(sc.field, d.reading, v_WB_B);      // 2 field
-      d.correction = avoidance::convert(sc.converter, d.cloud.force_total_B);  // 3 converter
+      if (filter) {  // 2 the filter's constraints (its correction needs the pilot's command: step 6)
+        filter->update(d.reading.points_B, d.reading.velocities_B, d.reading.valid, s.p_WB, s.q_WB, s.v_WB_W);
+        d.cloud = filterCloud(filter->last(), st.filter_force_B);
+      } else {
+        d.cloud = improved ? improved->update(d.reading.points_B, d.reading.velocities_B, d.reading.valid,
+                                              s.p_WB, s.q_WB, s.v_WB_W, t)
+                           : fieldFromReading(sc.field, d.reading, v_WB_B);      // 2 field
+        d.correction = avoidance::convert(sc.converter, d.cloud.force_total_B);  // 3 converter
+      }
       f.sensor_valid = d.reading.valid;
       fillCloudFields(f, d.cloud, d.correction);
       for (auto* c : components) c->afterConverter(ctx, d, f, events);  // 4 cues
@@ -237,7 +266,17 @@ recordings::Session runSession(const SessionParts& parts) {
       }
       if (auto change = sensorChange(st.sensor_usable, d.reading)) events.emit(change->type, change->detail);
 
-      if (st.assist) {  // 6 sum
+      if (filter && parts.pilot) {  // 6 the filter on the pilot's command (zero where it is safe)
+        const avoidance::Correction c =
+            st.assist ? filter->filter(d.pilot.command.roll_rad, d.pilot.command.pitch_rad,
+                                       d.pilot.command.thrust_n)
+                      : avoidance::Correction{};
+        st.filter_force_B = c.force_capped_B;
+        d.correction = c;
+        f.F_rep_B = c.force_capped_B;  // the filter's correction as eq 14's force: what the cues render
+        f.F_capped_B = c.force_capped_B;
+        if (st.assist) d.assist = assistCommand(c);
+      } else if (st.assist) {  // 6 sum
         d.assist = assistCommand(
             improved && parts.pilot ? improved->authority(d.correction, d.pilot.command.roll_rad,
                                                           d.pilot.command.pitch_rad, d.pilot.command.thrust_n)
@@ -267,6 +306,32 @@ recordings::Session runSession(const SessionParts& parts) {
         f.extra.push_back({"assist.n_memory", static_cast<double>(improved->last().n_memory)});
         f.extra.push_back({"assist.authority", improved->last().authority});
         if (sc.improved.ground.on) f.extra.push_back({"assist.ground", improved->last().ground});
+      }
+      if (filter) {  // what the filter adds to the frame, and its assumptions' breaches (docs/field.md)
+        const avoidance::FilterTick& ft = filter->last();
+        f.extra.push_back({"filter.active", static_cast<double>(ft.n_active)});
+        f.extra.push_back({"filter.changed", ft.changed ? 1.0 : 0.0});
+        f.extra.push_back({"filter.barrier",
+                           std::isfinite(ft.barrier_m) ? std::optional<double>(ft.barrier_m) : std::nullopt});
+        if (st.filter_breach.update(ft.barrier_m < -1e-3)) {
+          char text[200];
+          if (st.filter_breach.on) {
+            std::snprintf(
+                text, sizeof text,
+                "a %s point %.2f m from the centre, closing at %.2f m/s, is %.2f m inside the braking "
+                "barrier: outside the guarantee's assumptions",
+                ft.barrier_moving ? "moving" : "static", ft.barrier_range_m, ft.barrier_closing_mps,
+                -ft.barrier_m);
+          } else {
+            std::snprintf(text, sizeof text, "every barrier met again");
+          }
+          events.emit(st.filter_breach.on ? ev::kFilterBreach : ev::kFilterClear, text);
+        }
+        if (st.filter_infeasible.update(!ft.feasible)) {
+          events.emit(st.filter_infeasible.on ? ev::kFilterInfeasible : ev::kFilterFeasible,
+                      st.filter_infeasible.on ? "no command meets every bound: braking against the motion"
+                                              : "the bounds can be met again");
+        }
       }
       if (const auto w = plant.windNow()) {  // a scenario with wind: what acts on the body over the next step
         f.extra.push_back({"wind.x", w->x()});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "recordings/config_error.hpp"
@@ -396,31 +397,104 @@ void appendPrismPoints(const Prism& pr, double spacing, bool with_bottom, const 
       }
     }
   }
-  // Roof and floor: the centres of a world-fixed grid of cells inside the footprint.
+  // Roof and floor: a world-fixed grid of cells of half the spacing; a cell's sample is its centre when that
+  // lies inside the footprint, else the footprint's boundary point nearest the centre when the cell can
+  // reach the footprint (the centre within half the cell's diagonal of the boundary). Every spot q of the
+  // roof is then within spacing / sqrt 2 of a sample, as on the walls: q's cell has its centre c within
+  // h = spacing / (2 sqrt 2) of q; inside, c is the sample; outside, the boundary lies between c and q, so
+  // the nearest boundary point b is within h of c and |q - b| <= 2 h (docs/field.md, the filter's lattice).
+  const double cell = 0.5 * spacing, reach = cell / std::sqrt(2.0);
+  const auto nearestOnBoundary = [&](const Eigen::Vector2d& c, double& d2) {
+    Eigen::Vector2d best = f.front();
+    d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const Eigen::Vector2d a = f[i], e = f[(i + 1) % f.size()] - a;
+      const double ee = e.squaredNorm();
+      const double t = ee > 0.0 ? std::clamp((c - a).dot(e) / ee, 0.0, 1.0) : 0.0;
+      const Eigen::Vector2d q = a + t * e;
+      const double dd = (q - c).squaredNorm();
+      if (dd < d2) d2 = dd, best = q;
+    }
+    return best;
+  };
   for (int side = 0; side < 2; ++side) {
     const double z = side == 0 ? pr.top_m : pr.base_m;
     if (side == 1 && !with_bottom) continue;
     const double d = side == 0 ? p.z() - z : z - p.z();
     if (!(d > 0.0) || d * d > r2) continue;
     const double rr = std::sqrt(r2 - d * d);
-    // The cells within rr of p's foot, and within the footprint's bounds.
+    // The cells within rr of p's foot, and within the footprint's bounds (plus a cell).
     Eigen::Vector2d fl = f.front(), fh = fl;
     for (const auto& q : f) fl = fl.cwiseMin(q), fh = fh.cwiseMax(q);
     const auto lo = [&](int a) {
-      return static_cast<long long>(std::floor((std::max(p[a] - rr, fl[a]) / spacing)));
+      return static_cast<long long>(std::floor((std::max(p[a] - rr, fl[a] - cell) / cell)));
     };
     const auto hi = [&](int a) {
-      return static_cast<long long>(std::ceil((std::min(p[a] + rr, fh[a]) / spacing)));
+      return static_cast<long long>(std::ceil((std::min(p[a] + rr, fh[a] + cell) / cell)));
     };
     for (long long gy = lo(1); gy <= hi(1); ++gy) {
       for (long long gx = lo(0); gx <= hi(0); ++gx) {
-        const Eigen::Vector2d q((static_cast<double>(gx) + 0.5) * spacing,
-                                (static_cast<double>(gy) + 0.5) * spacing);
+        const Eigen::Vector2d c((static_cast<double>(gx) + 0.5) * cell,
+                                (static_cast<double>(gy) + 0.5) * cell);
+        Eigen::Vector2d q = c;
+        if (!recordings::insidePolygon(f, c)) {
+          double d2 = 0.0;
+          q = nearestOnBoundary(c, d2);
+          if (d2 > reach * reach) continue;
+        }
         const Eigen::Vector3d w(q.x(), q.y(), z);
-        if ((w - p).squaredNorm() <= r2 && recordings::insidePolygon(f, q)) out.push_back(w);
+        if ((w - p).squaredNorm() <= r2) out.push_back(w);
       }
     }
   }
+}
+
+double sampledCoverage_m(const World& world) {
+  double worst = 0.0;
+  for (const WorldObject& obj : world.objects) {
+    if (obj.points.count == 0 || obj.parts.empty()) continue;
+    const bool moving = obj.moving();
+    std::vector<Eigen::Vector3d> pts;  // in the object's frame (offsets from its centre)
+    pts.reserve(obj.points.count);
+    for (std::size_t i = obj.points.first; i < obj.points.first + obj.points.count; ++i)
+      pts.push_back(moving ? world.moving_points[i].offset_m
+                           : Eigen::Vector3d(world.points_W[i] - obj.motion.center_W));
+    double area = 0.0;
+    for (const Part& p : obj.parts)
+      area += 2.0 * (p.size_m.x() * p.size_m.y() + p.size_m.y() * p.size_m.z() + p.size_m.x() * p.size_m.z());
+    // A 5 cm grid of spots, coarser where the brute force would pass 5e7 distances.
+    const double step = std::max(0.05, std::sqrt(area * static_cast<double>(pts.size()) / 5e7));
+    const auto inside = [&](const Eigen::Vector3d& q, const Part* self) {
+      for (const Part& p : obj.parts) {
+        if (&p == self) continue;
+        if (((q - p.offset_m).cwiseAbs() - 0.5 * p.size_m).maxCoeff() < -1e-9) return true;
+      }
+      return false;
+    };
+    for (const Part& p : obj.parts) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+        const int nu = std::max(1, static_cast<int>(std::ceil(p.size_m[ua] / step)));
+        const int nv = std::max(1, static_cast<int>(std::ceil(p.size_m[va] / step)));
+        for (int side = 0; side < 2; ++side) {
+          for (int i = 0; i <= nu; ++i) {
+            for (int j = 0; j <= nv; ++j) {
+              Eigen::Vector3d q = p.offset_m;
+              q[axis] += (side == 0 ? -0.5 : 0.5) * p.size_m[axis];
+              q[ua] += (static_cast<double>(i) / nu - 0.5) * p.size_m[ua];
+              q[va] += (static_cast<double>(j) / nv - 0.5) * p.size_m[va];
+              if (inside(q, &p)) continue;  // not exposed: another part of the obstacle covers it
+              double best = std::numeric_limits<double>::infinity();
+              for (const auto& s : pts) best = std::min(best, (s - q).squaredNorm());
+              const double cell = std::hypot(p.size_m[ua] / nu, p.size_m[va] / nv);
+              worst = std::max(worst, std::sqrt(best) + 0.5 * cell);
+            }
+          }
+        }
+      }
+    }
+  }
+  return worst;
 }
 
 }  // namespace pav::trainer

@@ -80,8 +80,10 @@ struct Prism {
 vehicle::Mesh prismMesh(int id, const Prism& prism);
 
 /// Appends to out the lattice points of a prism's walls and roof (and its floor when with_bottom) that face
-/// p_W and lie within range_m of it: each wall divided along its edge and its height, the roof and floor on
-/// a world-fixed grid of spacing_m clipped to the footprint (appendFacePoints' rules for a box's faces).
+/// p_W and lie within range_m of it: each wall divided along its edge and its height into cells of at most
+/// spacing_m (their centres), the roof and floor on a world-fixed grid of spacing_m / 2 clipped to the
+/// footprint (a cell outside it sampled at the nearest boundary point). Every spot of the prism's surface is
+/// within spacing_m / sqrt 2 of a sample, as on a box's faces (appendFacePoints).
 void appendPrismPoints(const Prism& prism, double spacing_m, bool with_bottom, const Eigen::Vector3d& p_W,
                        double range_m, std::vector<Eigen::Vector3d>& out);
 
@@ -222,6 +224,12 @@ std::vector<Part> shapeParts(recordings::ObstacleSpec::Shape shape, const Eigen:
 /// points sensor samples their faces). Throws recordings::ConfigError past 65534 objects (the labels are 16
 /// bit).
 World buildWorld(const recordings::Scenario& scenario);
+
+/// The coverage radius of the sampled obstacles' points [m]: the largest distance from a spot of a sampled
+/// obstacle's exposed surface (its parts' faces, on a grid, plus the grid's half-diagonal) to the nearest of
+/// its own points; 0 without sampled obstacles. Random samples (the paper's cube, obstacles[].points) have
+/// holes no lattice bound gives: the safety filter keeps at least this from them (docs/field.md, A1).
+double sampledCoverage_m(const World& world);
 
 /// The moving obstacles' parts where they are at time t (in the order of World::moving_boxes).
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t_s);

@@ -213,7 +213,7 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
       // haptics (issue 11): law, gain, ports and hosts
       {"unknown haptic law", fly + "s.json --haptics forse --record o.json", 2, "--haptics = forse"},
       {"unknown haptic law in the scenario", fly + "haptics_law.json --record o.json", 2,
-       "haptics_law.json: haptics.law = \"rumble\": must be force, stiffness, vibration or off"},
+       "haptics_law.json: haptics.law = \"rumble\": must be force, stiffness, vibration, filter or off"},
       {"negative haptic gain", fly + "s.json --haptics force --set haptics.gain=-1 --record o.json", 2,
        "haptics.gain = -1: must be in [0, 100]"},
       {"NaN haptic gain", fly + "s.json --haptics force --set haptics.gain=nan --record o.json", 2,

@@ -300,7 +300,8 @@ TEST_CASE(
   const auto c = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless;
   for (const auto& [seed, index] :
        {std::pair<std::uint64_t, std::size_t>{1, 908}, {1, 440}, {1, 539}, {2, 409}}) {
-    const auto e = safety::makeEncounter(seed, index, c);
+    const auto e =
+        safety::makeEncounter(seed, index, c, safety::Family(index % 13));  // the 13-family numbering
     const auto s = safety::fly(e, safety::scenarioFor(e, improved(), {}));
     INFO(e.scenario.name << " of seed " << seed);
     CHECK(s.summary.collisions == 0);
@@ -317,7 +318,7 @@ TEST_CASE(
   // points below the vehicle, those above remain), each touched the ground with every other change on.
   const auto c = recordings::loadPilotScript(PAV_SOURCE_DIR "/assets/pilots/careless.json").careless;
   for (const std::size_t index : {191u, 359u, 528u}) {
-    const auto e = safety::makeEncounter(1, index, c);
+    const auto e = safety::makeEncounter(1, index, c, safety::Family(index % 13));  // the 13-family numbering
     INFO(e.scenario.name);
     const auto without =
         safety::fly(e, safety::scenarioFor(e, improvedWithout(&avoidance::ImprovedParams::ground), {}));

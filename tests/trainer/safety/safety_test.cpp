@@ -9,6 +9,7 @@
 #include <string>
 
 #include "recordings/pilot_script.hpp"
+#include "recordings/polygon.hpp"
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/safety/suite.hpp"
@@ -70,7 +71,7 @@ TEST_CASE(
   const double v_lim = std::sqrt(2.0 * 5.0 * 5.0);  // the paper's a_max 5, r_soi 5
   CHECK(safety::brakingLimit_mps(recordings::Scenario{}.field) == Approx(v_lim));
   int families[safety::kFamilyCount] = {};
-  for (std::size_t i = 0; i < 520; ++i) {
+  for (std::size_t i = 0; i < 40 * safety::kFamilyCount; ++i) {
     const auto e = safety::makeEncounter(1, i, c);
     REQUIRE_NOTHROW(recordings::validate(e.scenario));
     ++families[static_cast<int>(e.family)];
@@ -86,8 +87,12 @@ TEST_CASE(
     INFO(e.scenario.name);
     REQUIRE(e.scenario.obstacles.size() + e.scenario.city.buildings.size() >= 1);
     for (const auto& o : e.scenario.obstacles) REQUIRE(toBox(o, e.scenario.initial_position_W) - r_m >= 5.0);
-    for (const auto& b : e.scenario.city.buildings)
-      REQUIRE(toBox(asBox(b), e.scenario.initial_position_W) - r_m >= 5.0);
+    for (const auto& b : e.scenario.city.buildings) {
+      const double d = b.prism() ? recordings::distanceToPrism(b.footprint_W, b.base_m, b.top_m,
+                                                               e.scenario.initial_position_W)
+                                 : toBox(asBox(b), e.scenario.initial_position_W);
+      REQUIRE(d - r_m >= 5.0);
+    }
   }
   for (int n : families) CHECK(n == 40);
 }
@@ -108,6 +113,7 @@ TEST_CASE(
     const auto e = safety::makeEncounter(5, i, c);
     const auto world = trainer::buildWorld(e.scenario);
     for (const auto& b : e.scenario.city.buildings) {
+      if (b.prism()) continue;  // the prisms' lattice: tests/trainer/world/prism_test.cpp (brute force)
       const recordings::ObstacleSpec o = asBox(b);
       for (int k = 0; k < 40; ++k) {
         // A spot on a random face facing out, and the vehicle's centre a hull's length off it.
@@ -183,9 +189,10 @@ TEST_CASE("safety results survive their text line bit for bit", "[unit]") {
   CHECK(back.reached);
 }
 
-TEST_CASE("safety flights replay bit for bit from their session file, paper and improved", "[functional]") {
+TEST_CASE("safety flights replay bit for bit from their session file, paper, improved and filter",
+          "[functional]") {
   const auto c = careless();
-  const auto conds = safety::conditions("both", false);
+  const auto conds = safety::conditions("all", false);
   const auto dir = std::filesystem::temp_directory_path() / "pav_safety_replay";
   std::filesystem::create_directories(dir);
   // One encounter of each family, shortened: the part with the obstacle is where the assists differ.
@@ -231,7 +238,9 @@ TEST_CASE("pavtrainer safety refuses bad options with exit 2, nothing written", 
   const std::string csv = (dir / "out.csv").string();
   for (const std::string args :
        {"--count 0", "--jobs 0", "--mode fast", "--seed -1", "--set assist.standoff_m=0.1",
-        "--set assist.memory_s=-1", "--set assist.mode=sideways"}) {
+        "--set assist.mode=filter --set assist.brake=20",
+        "--set assist.mode=filter --set assist.standoff_m=1", "--set assist.memory_s=-1",
+        "--set assist.mode=sideways"}) {
     const std::string cmd =
         std::string(PAV_TRAINER_EXE) + " safety --count 2 " + args + " --csv " + csv + " > /dev/null 2>&1";
     INFO(args);

@@ -139,13 +139,67 @@ TEST_CASE("footprints: the points sensor samples the L's walls and roof, on its 
   }
   CHECK(wall_x);
   CHECK(wall_y);
-  // Above the roof of the L's arm: roof points inside the footprint only.
+  // Above the roof of the L's arm: roof points on the footprint only (inside it, or on its boundary where a
+  // cell reaches past it).
   pts.clear();
   pav::trainer::appendPrismPoints(pr, 1.0, false, Eigen::Vector3d(6, 14, 17), 5.0, pts);
   REQUIRE(!pts.empty());
   for (const auto& q : pts) {
-    if (q.z() == 15.0) CHECK(pav::recordings::insidePolygon(pr.footprint_W, q.head<2>()));
+    if (q.z() == 15.0) CHECK(pav::recordings::distanceToPrism(pr.footprint_W, pr.base_m, pr.top_m, q) < 1e-9);
   }
+}
+
+TEST_CASE("footprints: every spot of a random prism's walls and roof is within spacing / sqrt 2 of a sample",
+          "[unit]") {
+  // The safety filter's assumption A1 (docs/field.md): brute force over random spots of random star-shaped
+  // and convex prisms at random spacings, each spot against the samples a vehicle a hull's length off it
+  // receives.
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int spots = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 3 + static_cast<int>(u(rng) * 8.0);
+    const double R = 1.0 + 6.0 * u(rng), spacing = 0.2 + 0.8 * u(rng), phase = 6.283 * u(rng);
+    const bool convex = u(rng) < 0.5;
+    pav::trainer::Prism pr;
+    for (int k = 0; k < n; ++k) {
+      const double a = phase + 6.283185307179586 * (k + 0.05 + 0.9 * u(rng)) / n;
+      const double r = convex ? R : R * (0.35 + 0.65 * u(rng));
+      pr.footprint_W.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    pr.footprint_W = pav::recordings::counterClockwise(pr.footprint_W);
+    pr.base_m = u(rng) < 0.3 ? 1.0 + 2.0 * u(rng) : 0.0;
+    pr.top_m = pr.base_m + 0.5 + 8.0 * u(rng);
+    const auto& f = pr.footprint_W;
+    for (int k = 0; k < 40; ++k) {
+      Eigen::Vector3d spot, normal;
+      if (u(rng) < 0.5) {  // a wall
+        const std::size_t i = static_cast<std::size_t>(u(rng) * static_cast<double>(f.size())) % f.size();
+        const Eigen::Vector2d a = f[i], b = f[(i + 1) % f.size()], e = (b - a).normalized();
+        const Eigen::Vector2d q = a + u(rng) * (b - a);
+        spot = {q.x(), q.y(), pr.base_m + u(rng) * (pr.top_m - pr.base_m)};
+        normal = {e.y(), -e.x(), 0.0};
+      } else {  // the roof
+        Eigen::Vector2d q;
+        do {
+          q = {R * (2.0 * u(rng) - 1.0), R * (2.0 * u(rng) - 1.0)};
+        } while (!pav::recordings::insidePolygon(f, q));
+        spot = {q.x(), q.y(), pr.top_m};
+        normal = Eigen::Vector3d::UnitZ();
+      }
+      const Eigen::Vector3d at = spot + 0.165 * normal;
+      // Another part of a concave footprint may stand in front of this wall: skip a blocked view.
+      if (pav::recordings::distanceToPrism(f, pr.base_m, pr.top_m, at) < 0.165 - 1e-6) continue;
+      std::vector<Eigen::Vector3d> pts;
+      pav::trainer::appendPrismPoints(pr, spacing, pr.base_m > 0.0, at, 4.0, pts);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& p : pts) nearest = std::min(nearest, (p - spot).norm());
+      INFO("trial " << trial << " spot " << spot.transpose() << " spacing " << spacing);
+      CHECK(nearest <= spacing / std::sqrt(2.0) + 1e-9);
+      ++spots;
+    }
+  }
+  CHECK(spots > 1500);
 }
 
 TEST_CASE("footprints: flown into the L's concave corner, the vehicle collides at its walls (ODE trimesh)",
