@@ -38,6 +38,7 @@ enum Offset : std::size_t {
   kFlags = 6,
   kSequence = 8,
   kLaw = 12,
+  kReservedByte = 13,
   kLength = 14,
   kSimTime = 16,
   kSendTime = 24,
@@ -76,7 +77,7 @@ std::array<std::uint8_t, kPacketSize> encode(const Packet& p) {
   put(&out[kVersion], kPacketVersion, 2);
   put(&out[kSequence], p.sequence, 4);
   out[kLaw] = static_cast<std::uint8_t>(p.law);
-  out[kLaw + 1] = 0;
+  out[kReservedByte] = 0;
   put(&out[kLength], kPacketSize, 2);
   put(&out[kSimTime], std::bit_cast<std::uint64_t>(t), 8);
   put(&out[kSendTime], p.send_time_ns, 8);
@@ -102,6 +103,8 @@ const char* decodeErrorName(DecodeError e) {
       return "checksum";
     case DecodeError::kNonFinite:
       return "non-finite value";
+    case DecodeError::kReserved:
+      return "reserved bits set";
     case DecodeError::kNone:
       break;
   }
@@ -121,6 +124,9 @@ std::optional<Packet> decode(std::span<const std::uint8_t> b, DecodeError* error
   if (get(&b[kCrc], 4) != crc32(b.first(kCrc))) return fail(DecodeError::kChecksum);
   Packet p;
   p.flags = static_cast<std::uint16_t>(get(&b[kFlags], 2));
+  // Bits and bytes version 1 reserves are 0: a packet that sets them is from a sender this receiver does not
+  // understand (or forged), not one to drive a device with.
+  if ((p.flags & ~kKnownFlags) != 0 || b[kReservedByte] != 0) return fail(DecodeError::kReserved);
   p.sequence = static_cast<std::uint32_t>(get(&b[kSequence], 4));
   p.law = static_cast<Law>(b[kLaw] <= 3 ? b[kLaw] : 0);
   p.sim_time_s = std::bit_cast<double>(get(&b[kSimTime], 8));

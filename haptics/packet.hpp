@@ -25,6 +25,8 @@ enum PacketFlag : std::uint16_t {
   kFlagActive = 1u << 2,      // the cue is non-zero
   kFlagSessionEnd = 1u << 3,  // the session ended (completed or aborted): output zero, the stream stops
 };
+/// The flags version 1 defines; a packet with any other bit set (or a non-zero reserved byte) is refused.
+inline constexpr std::uint16_t kKnownFlags = kFlagValid | kFlagSaturated | kFlagActive | kFlagSessionEnd;
 
 /// One packet's content.
 struct Packet {
@@ -48,7 +50,7 @@ std::uint32_t crc32(std::span<const std::uint8_t> bytes);
 std::array<std::uint8_t, kPacketSize> encode(const Packet& packet);
 
 /// Why decode() refused a datagram.
-enum class DecodeError { kNone, kSize, kMagic, kVersion, kChecksum, kNonFinite };
+enum class DecodeError { kNone, kSize, kMagic, kVersion, kChecksum, kNonFinite, kReserved };
 const char* decodeErrorName(DecodeError error);
 
 /// The packet in bytes, or the reason it is not one of ours.

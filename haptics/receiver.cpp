@@ -1,6 +1,7 @@
 #include "haptics/receiver.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace pav::haptics {
@@ -20,27 +21,53 @@ Receiver::Verdict Receiver::offer(std::span<const std::uint8_t> bytes, double ar
     ++stats_.malformed;
     return Verdict::kMalformed;
   }
-  // Sequence 0 after others starts a new stream (the trainer started a new session): forget the old one.
-  const bool restart = last_ && p->sequence == 0 && last_->sequence != 0;
-  if (last_ && !restart && p->sequence <= last_->sequence) {
-    ++stats_.out_of_order;
-    return Verdict::kOutOfOrder;
-  }
+  // The clock check first: a stale or impossible packet neither advances nor resynchronises the sequence.
+  std::optional<double> age;
   if (arrival_realtime_ns != 0 && p->send_time_ns != 0) {
-    const double age =
-        (static_cast<double>(arrival_realtime_ns) - static_cast<double>(p->send_time_ns)) * 1e-9;
-    if (age > options_.max_age_s) {
+    age = (static_cast<double>(arrival_realtime_ns) - static_cast<double>(p->send_time_ns)) * 1e-9;
+    if (*age > options_.max_age_s) {
       ++stats_.stale;
       return Verdict::kStale;
     }
-    latencies_.push_back(age);
+    if (*age < -options_.max_age_s) {
+      ++stats_.future;
+      return Verdict::kFuture;
+    }
+  }
+  // Sequence 0 after others starts a new stream (the trainer started a new session): forget the old one.
+  bool restart = last_ && p->sequence == 0 && last_->sequence != 0;
+  std::uint32_t ahead = 0;  // mod 2^32: a sequence that wrapped is still ahead
+  if (last_ && !restart) {
+    ahead = p->sequence - last_->sequence;
+    if (ahead == 0 || ahead > options_.sequence_window) {
+      // Late, duplicated, or a jump. One datagram far ahead (a forged 2^32 - 1) must not blind the receiver
+      // to the genuine stream; a stream that really jumped (a long outage, a sender restarted mid-count) is
+      // followed by its next packet, which confirms it.
+      const std::uint32_t behind = last_->sequence - p->sequence;
+      const bool far = behind >= options_.sequence_window;
+      const bool confirms = far && pending_ && p->sequence - *pending_ >= 1 &&
+                            p->sequence - *pending_ <= options_.sequence_window;
+      if (!confirms) {
+        if (far) pending_ = p->sequence;
+        ++stats_.out_of_order;
+        return Verdict::kOutOfOrder;
+      }
+      ++stats_.resyncs;
+      restart = true;
+    }
+  }
+  if (age) {
+    latencies_.push_back(*age);
     if (latencies_.size() > 200) latencies_.pop_front();
   }
+  pending_.reset();
   if (last_ && !restart) {
-    stats_.lost += p->sequence - last_->sequence - 1;
-    const double gap = static_cast<double>(p->sequence - last_->sequence);
-    const double dt = (p->sim_time_s - last_->sim_time_s) / gap;
-    if (dt > 0.0) period_s_ = dt;
+    stats_.lost += ahead - 1;
+    const double dt = (arrival_s - last_arrival_s_) / static_cast<double>(ahead);
+    if (std::isfinite(dt) && dt >= 0.0) {
+      intervals_.push_back(dt);
+      if (intervals_.size() > 32) intervals_.pop_front();
+    }
   }
   if (restart) stats_.session_end = false;
   if (p->flags & kFlagSessionEnd) stats_.session_end = true;
@@ -57,7 +84,7 @@ ReceiverOutput Receiver::output(double now_s) const {
   if (!last_) return out;
   out.packet = *last_;
   // Until a second packet gives the period, one silent period is what a 200 Hz stream would have.
-  const double period = period_s_.value_or(0.005);
+  const double period = period_s().value_or(0.005);
   out.missed = std::max(0.0, (now_s - last_arrival_s_) / period - 1.0);
   const bool usable = (last_->flags & kFlagValid) && !(last_->flags & kFlagSessionEnd);
   out.fade = usable ? std::clamp(1.0 - out.missed / options_.fade_periods, 0.0, 1.0) : 0.0;
@@ -68,6 +95,13 @@ ReceiverOutput Receiver::output(double now_s) const {
   out.packet.damping_nspm *= f;
   out.packet.vibration *= f;
   return out;
+}
+
+std::optional<double> Receiver::period_s() const {
+  if (intervals_.empty()) return std::nullopt;
+  std::vector<double> v(intervals_.begin(), intervals_.end());
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return std::clamp(v[v.size() / 2], kMinPeriodS, kMaxPeriodS);
 }
 
 double Receiver::rate_hz() const {

@@ -6,6 +6,15 @@
 
 namespace pav::recordings {
 
+/// Removes the temporary files PATH.tmp.PID that processes no longer running left beside path (killed while
+/// writing it: kill -9 cannot be caught). Every AtomicFileWriter does this when it starts.
+void removeStaleTemporaries(const std::string& path);
+
+/// From now on SIGINT, SIGTERM and SIGHUP remove the temporary file of every AtomicFileWriter alive, then end
+/// the process as the signal would (status 128 + signal): for commands that install no handler of their own
+/// (recover, whose assembly of a long journal takes seconds).
+void removeTemporariesOnSignals();
+
 /// Writes text to path via a temporary file in the same folder, fsync and
 /// rename. Throws std::runtime_error naming the path; leaves no temporary.
 void writeFileAtomically(const std::string& path, std::string_view text);
@@ -28,6 +37,7 @@ class AtomicFileWriter {
   [[noreturn]] void fail(const char* what);
   std::string path_, tmp_;
   int fd_ = -1;
+  int slot_ = -1;  // in the table the signal handler of removeTemporariesOnSignals reads
   bool committed_ = false;
 };
 

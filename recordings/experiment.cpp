@@ -193,6 +193,30 @@ std::string participantScript(const std::string& script_path, const std::string&
   return doc.dump(1) + "\n";
 }
 
+std::string studyFileJson(const StudyFileContent& c) {
+  json j;
+  j["cells"] = c.cells;
+  j["created_utc"] = c.created_utc;
+  try {
+    j["experiment"] = json::parse(c.experiment_canonical);
+  } catch (const json::parse_error&) {  // a --set value that is not UTF-8
+    throw ConfigError("(command line)", "--set", "(one of them)",
+                      "is not UTF-8: it cannot be written into the results folder's study.json");
+  }
+  j["experiment_hash"] = c.experiment_hash;
+  j["experiment_path"] = c.experiment_path;
+  j["format"] = "pavtrainer-study";
+  j["format_version"] = 1;
+  j["kind"] = c.kind;
+  j["name"] = c.name;
+  try {
+    return j.dump(1) + "\n";
+  } catch (const json::type_error&) {
+    throw ConfigError("(command line)", "EXPERIMENT", c.experiment_path,
+                      "is not UTF-8: it cannot be written into the results folder's study.json (rename it)");
+  }
+}
+
 bool isStudyFolder(const std::string& dir) {
   std::error_code ec;
   return std::filesystem::is_directory(dir, ec) &&
@@ -213,6 +237,7 @@ StudyFolder readStudyFolder(const std::string& dir) {
     f.name = j.at("name").get<std::string>();
     f.experiment_hash = j.at("experiment_hash").get<std::string>();
     f.cells = j.at("cells").get<std::size_t>();
+    f.experiment_path = j.value("experiment_path", std::string());
     if (f.kind == "safety") {
       const json& x = j.at("experiment");
       f.count = x.at("count").get<std::size_t>();

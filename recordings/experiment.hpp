@@ -64,6 +64,7 @@ std::string participantScript(const std::string& script_path, const std::string&
 /// folder has none or it is not a study file.
 struct StudyFolder {
   std::string kind, name, experiment_hash;
+  std::string experiment_path;  // where the experiment file was (informative; "--suite safety")
   std::size_t cells = 0;
   // kind "safety": the suite's parameters
   std::size_t count = 0;
@@ -73,6 +74,17 @@ struct StudyFolder {
   std::vector<std::string> set;
 };
 StudyFolder readStudyFolder(const std::string& dir);
+/// What pavtrainer batch writes into a results folder's study.json.
+struct StudyFileContent {
+  std::string kind, name, experiment_hash, experiment_path, created_utc;
+  std::string experiment_canonical;  // JSON text: the experiment re-serialised (Experiment::canonical)
+  std::size_t cells = 0;
+};
+/// study.json's text: written by the JSON library, so any path (quotes, backslashes, tabs, newlines) reads
+/// back as it was. Throws ConfigError naming experiment_path when a string is not UTF-8 (JSON cannot hold
+/// it: nothing is written).
+std::string studyFileJson(const StudyFileContent& content);
+
 /// Whether dir holds a study.json (a results folder).
 bool isStudyFolder(const std::string& dir);
 

@@ -9,11 +9,14 @@
 #include "recordings/airspace.hpp"
 #include "recordings/debrief.hpp"
 #include "recordings/json_read.hpp"
+#include "recordings/scenario.hpp"
 
 namespace pav::recordings {
 namespace {
 
 using nlohmann::json;
+
+constexpr double kMaxPoints = 1e6;
 
 std::string fmt(const char* pattern, double a, double b = 0.0, double c = 0.0) {
   char buf[200];
@@ -58,8 +61,14 @@ LessonSpec fromJson(const json& j, const std::string& file) {
   if (!s.pilot.empty() && s.pilot != "cruise" && s.pilot.rfind("script:", 0) != 0)
     r.fail("pilot", j.at("pilot"), "must be cruise or script:FILE|NAME (the scripted pilot that passes it)");
   optionalPositive(r, "duration", s.duration_s, ">0");
+  // The bounds of fly --duration and a scenario's duration: a lesson must not fly (and journal) for weeks.
+  const std::string day = fmt("%g", kMaxDuration_s);
+  if (s.duration_s && !(*s.duration_s > 0.0 && *s.duration_s <= kMaxDuration_s))
+    r.fail("duration", j.at("duration"), "must be in (0, " + day + "] s (a day at most)");
   r.at("time_limit");
   r.number("time_limit", s.time_limit_s, ">0");
+  if (!(s.time_limit_s > 0.0 && s.time_limit_s <= kMaxDuration_s))
+    r.fail("time_limit", j.at("time_limit"), "must be in (0, " + day + "] s (a day at most)");
   if (s.duration_s && *s.duration_s < s.time_limit_s)
     r.fail("duration", j.at("duration"),
            "must be >= time_limit = " + fmt("%g", s.time_limit_s) + " (the flight must last the limit)");
@@ -96,6 +105,17 @@ LessonSpec fromJson(const json& j, const std::string& file) {
     k.number("per_los", s.score.per_los, ">=0");
     k.number("per_collision", s.score.per_collision, ">=0");
     k.number("per_geofence", s.score.per_geofence, ">=0");
+    // Points are counted in thousands at most: 1e308 a gate would sum to infinity (a score of inf of inf).
+    const auto bounded = [&](const char* key, double v) {
+      if (!(v <= kMaxPoints)) k.fail(key, j.at("score").at(key), "must be in [0, 1000000] points");
+    };
+    for (const auto& [key, v] : {std::pair<const char*, double>{"gate", s.score.gate},
+                                 {"criterion", s.score.criterion},
+                                 {"per_s_outside", s.score.per_s_outside},
+                                 {"per_los", s.score.per_los},
+                                 {"per_collision", s.score.per_collision},
+                                 {"per_geofence", s.score.per_geofence}})
+      if (j.at("score").contains(key)) bounded(key, v);
     k.finish();
   }
   r.finish();

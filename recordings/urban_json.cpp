@@ -637,6 +637,9 @@ void validateUrban(const Scenario& s) {
                 -kMaxCoordinate_m, kMaxCoordinate_m, "m");
     if (std::abs(signedArea2(g.polygon_W)) < 1e-9)
       bad(f + ".polygon", pointsJson(g.polygon_W), "has no area");
+    // A bow tie or a pentagram has no one inside: the monitor and the report would each decide their own.
+    if (const std::string problem = polygonProblem(g.polygon_W); !problem.empty())
+      bad(f + ".polygon", pointsJson(g.polygon_W), "must be a simple polygon: " + problem);
     inRange(f + ".floor", g.floor_m, 0.0, kMaxAltitude_m, "m");
     positive(f + ".ceiling", g.ceiling_m, kMaxAltitude_m, "m");
     if (g.ceiling_m <= g.floor_m)

@@ -33,7 +33,10 @@ pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converte
                                      avoidance/potential_grid_test.cpp avoidance/improved_test.cpp LIBS pav_avoidance TAGS unit)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
+                                   haptics/receiver_test.cpp
               LIBS pav_haptics pav_session SDL2::SDL2)
+target_compile_definitions(test_haptics PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_haptics pavtrainer)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
@@ -73,8 +76,12 @@ target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pav
 add_dependencies(test_study pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
+                               trainer/cli/reliability_test.cpp
               LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
+  set_source_files_properties(trainer/cli/reliability_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp

@@ -7,15 +7,18 @@
 // the results folder; its session's header carries the cell's configuration hash, so a cell already flown is
 // skipped and a study resumes after a crash or a preemption.
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -46,6 +49,9 @@ namespace fs = std::filesystem;
 using recordings::ConfigError;
 
 namespace {
+
+// Slurm's default MaxArraySize is 1001: a larger array is written with a warning (clusters raise it).
+constexpr std::size_t kMaxArrayCells = 1001;
 
 struct BatchOptions {
   std::string experiment, out, index, slurm;
@@ -156,12 +162,15 @@ BatchStudy loadBatchStudy(const BatchOptions& o) {
 }
 
 std::string studyJson(const BatchStudy& b) {
-  // The canonical experiment is JSON already; the rest is plain text without quotes or backslashes.
-  return "{\n \"cells\": " + std::to_string(b.cells) + ",\n \"created_utc\": \"" + wallUtc() +
-         "\",\n \"experiment\": " + b.canonical + ",\n \"experiment_hash\": \"" + b.hash +
-         "\",\n \"experiment_path\": \"" + b.source +
-         "\",\n \"format\": \"pavtrainer-study\",\n \"format_version\": 1,\n \"kind\": \"" + b.kind +
-         "\",\n \"name\": \"" + b.name + "\"\n}\n";
+  recordings::StudyFileContent c;
+  c.kind = b.kind;
+  c.name = b.name;
+  c.experiment_hash = b.hash;
+  c.experiment_path = b.source;
+  c.created_utc = wallUtc();
+  c.experiment_canonical = b.canonical;
+  c.cells = b.cells;
+  return recordings::studyFileJson(c);
 }
 
 // Makes DIR a results folder of this study, or checks that it is one: another study's folder, or a folder
@@ -188,6 +197,7 @@ void prepareFolder(const BatchStudy& b, const std::string& dir) {
     return n.rfind(".study.json.", 0) == 0 || n.rfind("study.sqlite", 0) == 0 || n == "sessions" ||
            n == "pilots" || n == "safety" || n == "logs";
   };
+  const std::string text = studyJson(b);  // before anything is made: a path JSON cannot hold is refused
   bool foreign = false;
   if (fs::is_directory(d, ec))
     for (const auto& e : fs::directory_iterator(d, ec))
@@ -199,7 +209,7 @@ void prepareFolder(const BatchStudy& b, const std::string& dir) {
   fs::create_directories(d);
   // Created once, by whichever cell comes first: link() of a complete temporary file fails if another did.
   const std::string tmp = (d / (".study.json." + std::to_string(getpid()))).string();
-  recordings::writeFileAtomically(tmp, studyJson(b));
+  recordings::writeFileAtomically(tmp, text);
   const int rc = link(tmp.c_str(), marker.c_str());
   const int err = errno;
   fs::remove(tmp, ec);
@@ -225,31 +235,74 @@ struct HeaderReader final : recordings::SessionVisitor {
   recordings::Session session;
 };
 
-enum class Existing { kNone, kSame };
+// Reads a whole session for its checks (readSession's: every frame, the summary), keeping nothing.
+struct SessionCheck final : recordings::SessionVisitor {
+  void header(const recordings::Session&) override {}
+  void frame(const recordings::Frame&) override {}
+  void event(const recordings::Event&) override {}
+};
 
-// Whether the cell's result exists for this configuration; another configuration's is refused (exit 2).
+enum class Existing { kNone, kSame, kDamaged };
+
+// Whether the cell's result exists for this configuration; another configuration's is refused (exit 2). A
+// result of this configuration that does not read as a complete one (a torn copy, a disk error) is kDamaged,
+// why in *damage: the cell is flown again, never taken as done.
 Existing existingResult(const std::string& dir, const std::string& rel, const std::string& config_hash,
-                        bool safety) {
+                        bool safety, std::string* damage = nullptr) {
   const std::string path = (fs::path(dir) / rel).string();
   std::error_code ec;
-  if (!fs::exists(path, ec)) return Existing::kNone;
+  if (!fs::exists(path, ec) && !fs::is_symlink(path, ec)) return Existing::kNone;
   std::string seen;
+  const auto damaged = [&](const std::string& why) {
+    if (damage) *damage = why;
+    return Existing::kDamaged;
+  };
   if (safety) {
     const std::string text = readText(path);
     seen = text.substr(0, text.find('\n'));
+    if (seen == config_hash) {
+      // The hash line, one result line, a newline: what writeFileAtomically wrote.
+      const auto second = text.find('\n', seen.size() + 1);
+      if (second == std::string::npos || second + 1 != text.size() || second == seen.size() + 1)
+        return damaged("not a complete result (a hash line and a result line)");
+      return Existing::kSame;
+    }
   } else {
     HeaderReader r;
     try {
       recordings::readSession(path, r);
     } catch (const HeaderSeen&) {
+    } catch (const ConfigError& e) {
+      return damaged(e.what());
     }
     seen = r.session.study ? r.session.study->config_hash : std::string("(none)");
+    if (seen == config_hash) {
+      SessionCheck check;
+      try {
+        recordings::readSession(path, check);
+      } catch (const ConfigError& e) {
+        return damaged(e.what());
+      }
+      return Existing::kSame;
+    }
   }
-  if (seen == config_hash) return Existing::kSame;
   throw ConfigError(
       path, safety ? "line 1 (config hash)" : "header.study.config_hash", seen,
       "was made with another configuration of this cell (" + config_hash +
           " now: a scenario or pilot file changed?); nothing was overwritten (move it away to re-run)");
+}
+
+// A damaged result is kept for whoever wants to look at it (REL.damaged, .damaged.1, ...): the cell is
+// deterministic and flies again into REL.
+void setDamagedAside(const std::string& dir, const std::string& rel, const std::string& why) {
+  const fs::path from = fs::path(dir) / rel;
+  fs::path to = from.string() + ".damaged";
+  std::error_code ec;
+  for (int k = 1; fs::exists(to, ec) || fs::is_symlink(to, ec); ++k)
+    to = from.string() + ".damaged." + std::to_string(k);
+  fs::rename(from, to);
+  std::fprintf(stderr, "pavtrainer: %s: %s; kept as %s, the cell is flown again\n", from.string().c_str(),
+               why.c_str(), to.filename().string().c_str());
 }
 
 struct CellPlan {
@@ -266,24 +319,47 @@ CellPlan planCell(const BatchStudy& b, std::size_t i) {
           recordings::fnv1a64Hex(b.canonical + ":" + std::to_string(i))};
 }
 
+// The study index of DIR; one that cannot be opened (not a database, damaged, another layout, a read-only
+// folder) is exit 2 with what to do, before the cell writes anything.
+std::unique_ptr<study::StudyIndex> openIndex(const BatchStudy& b, const std::string& dir) {
+  const std::string path = (fs::path(dir) / "study.sqlite").string();
+  try {
+    return std::make_unique<study::StudyIndex>(path, indexMeta(b));
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "(the study index)", "(unusable)",
+                      std::string(e.what()) +
+                          ": nothing was run. The sessions in sessions/ are the results (pavtrainer analyze "
+                          "DIR reads them); move the index away (mv study.sqlite study.sqlite.bad) and run "
+                          "again to start a new one, or make the folder writable");
+  }
+}
+
 int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i, bool print_command) {
   const auto& st = *b.experiment;
   const auto c = st.cell(i);
   const auto args = study::flyCommandLine(st, c);
   if (print_command) {
-    std::printf("cd %s &&", dir.c_str());
-    std::printf(" pavtrainer");
-    for (const auto& a : args) std::printf(" '%s'", a.c_str());
-    std::printf("\n");
+    // Each word quoted for a POSIX shell: pasted or eval'ed, the line runs this command and nothing else.
+    std::string line = "cd " + study::shellQuote(dir) + " && pavtrainer";
+    for (const auto& a : args) {
+      if (a.find('\0') != std::string::npos)
+        throw ConfigError("(command line)", "--print-command", a.substr(0, a.find('\0')),
+                          "an argument holds a NUL byte, which no shell can pass");
+      line += " " + study::shellQuote(a);
+    }
+    std::printf("%s\n", line.c_str());
     return 0;
   }
   fs::create_directories(fs::path(dir) / "sessions");
   fs::create_directories(fs::path(dir) / "pilots");
-  if (existingResult(dir, c.session, c.config_hash, false) == Existing::kSame) {
+  std::string damage;
+  const auto existing = existingResult(dir, c.session, c.config_hash, false, &damage);
+  if (existing == Existing::kSame) {
     std::printf("cell %zu of %zu: skipped, %s exists for this configuration (%s)\n", i, b.cells,
                 c.session.c_str(), c.config_hash.c_str());
     return 0;
   }
+  if (existing == Existing::kDamaged) setDamagedAside(dir, c.session, damage);
   // A cell that was preempted or killed left its journal: the cell is deterministic, so it flies again.
   const fs::path journal = fs::path(dir) / (c.session + ".journal");
   std::error_code ec;
@@ -292,10 +368,10 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
                  journal.string().c_str());
     fs::remove(journal, ec);
   }
+  auto index = openIndex(b, dir);  // before anything of the cell is written
   const fs::path pilot = fs::path(dir) / c.pilot_file;
   if (!fs::exists(pilot, ec) || readText(pilot.string()) != c.pilot_script)
     recordings::writeFileAtomically(pilot.string(), c.pilot_script);
-  study::StudyIndex index((fs::path(dir) / "study.sqlite").string(), indexMeta(b));
   study::CellRow row;
   row.cell = static_cast<std::int64_t>(i);
   row.config_hash = c.config_hash;
@@ -309,7 +385,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   row.started_utc = wallUtc();
   row.host = hostName();
   row.pid = getpid();
-  index.started(row);
+  index->started(row);
   const auto t0 = std::chrono::steady_clock::now();
   recordings::Summary summary;
   int rc = 1;
@@ -324,7 +400,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
     row.error = e.what();
     row.finished_utc = wallUtc();
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    index.finished(row, {}, std::nullopt);
+    index->finished(row, {}, std::nullopt);
     throw;
   }
   row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -348,7 +424,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
                   r.passed ? "passed" : "failed", r.score, r.max_score);
     lesson_text = b2;
   }
-  index.finished(row, metrics, std::nullopt);
+  index->finished(row, metrics, std::nullopt);
   std::printf("cell %zu of %zu: %s, %s, %s, seed %llu: %s%s in %.2f s -> %s\n", i, b.cells,
               c.participant_id.c_str(), c.condition_name.c_str(),
               (c.lesson.empty() ? c.scenario_name : c.lesson).c_str(),
@@ -361,12 +437,15 @@ int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
   const auto& s = *b.safety;
   const auto plan = planCell(b, i);
   fs::create_directories(fs::path(dir) / "safety");
-  if (existingResult(dir, plan.rel, plan.config_hash, true) == Existing::kSame) {
+  std::string damage;
+  const auto existing = existingResult(dir, plan.rel, plan.config_hash, true, &damage);
+  if (existing == Existing::kSame) {
     std::printf("cell %zu of %zu: skipped, %s exists\n", i, b.cells, plan.rel.c_str());
     return 0;
   }
+  if (existing == Existing::kDamaged) setDamagedAside(dir, plan.rel, damage);
   const std::size_t encounter = i / b.conds.size(), k = i % b.conds.size();
-  study::StudyIndex index((fs::path(dir) / "study.sqlite").string(), indexMeta(b));
+  auto index = openIndex(b, dir);
   study::CellRow row;
   row.cell = static_cast<std::int64_t>(i);
   row.config_hash = plan.config_hash;
@@ -378,7 +457,7 @@ int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
   row.started_utc = wallUtc();
   row.host = hostName();
   row.pid = getpid();
-  index.started(row);
+  index->started(row);
   const auto t0 = std::chrono::steady_clock::now();
   auto results = safety::runRange(s.seed, encounter, 1, b.careless, {b.conds[k]}, s.overrides);
   if (results.size() != 1) throw std::runtime_error("safety cell " + std::to_string(i) + ": no result");
@@ -407,10 +486,45 @@ int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
   q.nominal_s = r.nominal_s;
   q.speed_mps = r.speed_mps;
   q.line = line;
-  index.finished(row, {}, q);
+  index->finished(row, {}, q);
   std::printf("cell %zu of %zu: encounter %zu (%s), %s: %s in %.2f s\n", i, b.cells, encounter,
               q.family.c_str(), q.condition.c_str(), row.outcome.c_str(), row.wall_s);
   return 0;
+}
+
+// The signals that stop a --jobs parent, caught for as long as it lives.
+volatile std::sig_atomic_t g_stop_signal = 0;  // the only global: a signal handler's flag
+
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction on {};
+    on.sa_handler = [](int sig) { g_stop_signal = sig; };
+    sigemptyset(&on.sa_mask);
+    for (std::size_t k = 0; k < kSignals.size(); ++k) sigaction(kSignals[k], &on, &old_[k]);
+  }
+  ~StopSignals() {
+    for (std::size_t k = 0; k < kSignals.size(); ++k) sigaction(kSignals[k], &old_[k], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  int signal() const { return g_stop_signal; }
+  // In a forked cell: the default actions again (the cell dies of the signal, its journal left).
+  static void restoreDefaults() {
+    for (const int sig : kSignals) std::signal(sig, SIG_DFL);
+  }
+
+ private:
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> old_{};
+};
+
+// What a stopped cell leaves: its journal and the temporary file of its session (REL.tmp.PID).
+void removeLeftovers(const std::string& dir, const std::string& rel, pid_t pid) {
+  std::error_code ec;
+  const fs::path p = fs::path(dir) / rel;
+  fs::remove(p.string() + ".journal", ec);
+  fs::remove(p.string() + ".tmp." + std::to_string(pid), ec);
 }
 
 // Every cell not yet done, `jobs` processes at a time, in index order.
@@ -429,19 +543,31 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
               std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
   std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, failed = 0, done = 0;
+  std::size_t next = 0, failed = 0, done = 0, stopped = 0;
   // The index made (or opened) once before the cells start, and closed again: no SQLite handle crosses a
   // fork.
-  if (!todo.empty()) study::StudyIndex((fs::path(o.out) / "study.sqlite").string(), indexMeta(b));
+  if (!todo.empty()) (void)openIndex(b, o.out);
   std::fflush(stdout);
   std::fflush(stderr);
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && running.size() < *o.jobs) {
+  // SIGINT / SIGTERM / SIGHUP to this parent: no new cell starts, the running ones are stopped (SIGTERM:
+  // they die as a preempted cell does) and reaped, their journals and temporary files removed (the cells
+  // fly again on a resume); then the parent ends with the signal's status. A cell also dies with its parent
+  // (PR_SET_PDEATHSIG): a parent killed by SIGKILL leaves no orphan flying on and racing the resume.
+  StopSignals stop;
+  const pid_t parent = getpid();
+  while ((next < todo.size() && !stop.signal()) || !running.empty()) {
+    if (stop.signal()) {
+      for (const auto& [pid, cell] : running) kill(pid, SIGTERM);
+    }
+    while (!stop.signal() && next < todo.size() && running.size() < *o.jobs) {
       // A forked copy of this process (single-threaded here: nothing has started a thread) runs the cell as
       // `batch --index I` would, without loading the program again (about 0.1 s a cell on this machine).
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
       if (pid == 0) {
+        StopSignals::restoreDefaults();
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(128 + SIGTERM);  // the parent died before prctl
         const int devnull = open("/dev/null", O_WRONLY);
         if (devnull >= 0) dup2(devnull, STDOUT_FILENO);
         int rc = 1;
@@ -462,13 +588,24 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
       running[pid] = todo[next++];
     }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    // Polled, so a signal between the check above and the wait is seen within 20 ms.
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid == 0) {
+      usleep(20000);
+      continue;
+    }
     if (pid < 0) {
       if (errno == EINTR) continue;
       break;
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
+    if (stop.signal() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      removeLeftovers(o.out, planCell(b, it->second).rel, pid);
+      ++stopped;
+      running.erase(it);
+      continue;
+    }
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     ok ? ++done : ++failed;
     if (!ok)
@@ -476,43 +613,95 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
                   WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
     running.erase(it);
   }
+  if (const int sig = stop.signal()) {
+    std::printf(
+        "stopped      by signal %d: %zu run, %zu skipped, %zu failed, %zu stopped and %zu not started "
+        "(they fly on a resume: the same command again)\n",
+        sig, done, skipped, failed, stopped, todo.size() - next);
+    std::fflush(stdout);
+    return 128 + sig;
+  }
   std::printf("done         %zu run, %zu skipped, %zu failed -> %s (pavtrainer analyze %s)\n", done, skipped,
               failed, o.out.c_str(), o.out.c_str());
   return failed > 0 ? 1 : 0;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+// The experiment file and the results folder's own study.json: what --slurm FILE must not replace.
+std::vector<std::pair<std::string, std::string>> batchInputs(const BatchOptions& o, const BatchStudy& b) {
+  std::vector<std::pair<std::string, std::string>> in;
+  if (b.experiment) in.emplace_back("EXPERIMENT", b.source);
+  std::error_code ec;
+  const auto marker = fs::path(o.out) / "study.json";
+  if (fs::exists(marker, ec)) in.emplace_back("--out", marker.string());
+  return in;
+}
+
+// A path for the script's comment and #SBATCH lines; refused (exit 2, nothing written) when it cannot be
+// written there safely.
+std::string sbatchPath(const std::string& option, const std::string& value, const std::string& path) {
+  const auto q = study::sbatchQuote(path);
+  if (!q)
+    throw ConfigError("(command line)", option, value,
+                      "holds a control character (a newline, a tab, ...), a double quote or a backslash: it "
+                      "cannot be written into an #SBATCH line safely; use another path");
+  return *q;
+}
+
+std::string slurmFile(const BatchOptions& o) {
+  return o.slurm.empty() ? (fs::path(o.out) / "batch.sbatch").string() : o.slurm;
+}
+
+// Before the results folder is made: a script that cannot be written safely, or would replace an input, is
+// refused with nothing written.
+void checkSlurm(const BatchOptions& o, const BatchStudy& b) {
+  const std::string file = slurmFile(o);
+  sbatchPath("--out", o.out, fs::absolute(fs::path(o.out) / "logs").string());
+  sbatchPath("--slurm", file, file);  // the comment line names it: no newline may end that line early
+  std::error_code ec;
+  const auto parent = fs::absolute(file).parent_path();
+  // DIR/batch.sbatch: DIR is made by prepareFolder; the policy's checks on its folder wait until then.
+  if (!o.slurm.empty() || fs::is_directory(parent, ec))
+    checkFiles(batchInputs(o, b), {{"--slurm", file, recordings::OutputKind::kDerived}});
 }
 
 int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
-  const std::string file = o.slurm.empty() ? (fs::path(o.out) / "batch.sbatch").string() : o.slurm;
-  checkFiles({}, {{"--slurm", file, recordings::OutputKind::kDerived}});
-  const std::string exe = fs::canonical("/proc/self/exe").string();
-  std::string cmd = shellQuote(exe) + " batch";
-  if (o.suite.empty()) cmd += " " + shellQuote(b.source);
-  cmd += " --out " + shellQuote(fs::absolute(o.out).string());
-  if (!o.suite.empty()) {
-    cmd += " --suite safety --count " + std::to_string(o.count) + " --seed " + o.seed + " --mode " + o.mode;
-    if (o.ablation) cmd += " --ablation";
-    for (const auto& s : o.sets) cmd += " --set " + shellQuote(s);
-  }
+  const std::string file = slurmFile(o);
   const std::string logs = fs::absolute(fs::path(o.out) / "logs").string();
+  const std::string out_q = sbatchPath("--out", o.out, logs);
+  checkFiles(batchInputs(o, b), {{"--slurm", file, recordings::OutputKind::kDerived}});
+  if (b.cells > kMaxArrayCells)
+    std::fprintf(stderr,
+                 "pavtrainer: warning: %zu array tasks: Slurm refuses arrays above its MaxArraySize (1001 by "
+                 "default); ask the cluster's limit, or split the study\n",
+                 b.cells);
+  const std::string exe = fs::canonical("/proc/self/exe").string();
+  std::string cmd = study::shellQuote(exe) + " batch";
+  if (o.suite.empty()) cmd += " " + study::shellQuote(b.source);
+  cmd += " --out " + study::shellQuote(fs::absolute(o.out).string());
+  if (!o.suite.empty()) {
+    cmd += " --suite safety --count " + std::to_string(o.count) + " --seed " + study::shellQuote(o.seed) +
+           " --mode " + study::shellQuote(o.mode);
+    if (o.ablation) cmd += " --ablation";
+    for (const auto& s : o.sets) cmd += " --set " + study::shellQuote(s);
+  }
   fs::create_directories(logs);
+  // The log paths in double quotes with % doubled (sbatchQuote), the %a pattern appended after them.
+  const auto pattern = [&](const char* suffix) {
+    return out_q.substr(0, out_q.size() - 1) + "/cell-%a." + suffix + "\"";
+  };
   std::string text =
       "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
-      " cells, one array task each (docs/studies.md). Submit: sbatch " + file + "\n#SBATCH --job-name=pav-" +
-      b.name + "\n#SBATCH --array=0-" + std::to_string(b.cells - 1) +
-      "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + logs +
-      "/cell-%a.out\n#SBATCH --error=" + logs +
-      "/cell-%a.err\n# The cell's index comes from SLURM_ARRAY_TASK_ID. A cell already flown is "
+      " cells, one array task each (docs/studies.md). Submit: sbatch " + study::shellQuote(file) +
+      "\n#SBATCH --job-name=pav-" + b.name + "\n#SBATCH --array=0-" + std::to_string(b.cells - 1) +
+      "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + pattern("out") +
+      "\n#SBATCH --error=" + pattern("err") +
+      "\n# The cell's index comes from SLURM_ARRAY_TASK_ID. A cell already flown is "
       "skipped: resubmitting resumes.\nexec " +
       cmd + "\n";
   recordings::writeFileAtomically(file, text);
   chmod(file.c_str(), 0755);
-  std::printf("sbatch       %s (%zu array tasks): sbatch %s\n", file.c_str(), b.cells, file.c_str());
+  std::printf("sbatch       %s (%zu array tasks): sbatch %s\n", file.c_str(), b.cells,
+              study::shellQuote(file).c_str());
   return 0;
 }
 
@@ -562,6 +751,7 @@ int batch(const BatchOptions& o) {
       throw ConfigError("(command line)", "--print-command", "", "needs --index and an experiment file");
     return runExperimentCell(b, o.out, *cell, true);
   }
+  if (o.slurm_given) checkSlurm(o, b);
   prepareFolder(b, o.out);
   if (o.slurm_given) return writeSlurm(o, b);
   if (cell) return b.experiment ? runExperimentCell(b, o.out, *cell, false) : runSafetyCell(b, o.out, *cell);

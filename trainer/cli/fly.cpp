@@ -146,7 +146,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   if (!o.screenshot_at.empty()) screenshot = trainer::parseScreenshotAt(o.screenshot_at);
   std::optional<std::pair<int, int>> view_size;
   if (o.view) {
-    view_size = trainer::parseVideoSize(o.view_size);
+    view_size = trainer::parseVideoSize(o.view_size, "--view-size");
     if (!trainer::displayAvailable()) {
       throw ConfigError(
           "(command line)", "--view", "",
@@ -184,6 +184,11 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   }
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
+  if (video) trainer::checkVideoFlight(*video, scenario.duration_s);
+  if (screenshot && screenshot->first > scenario.duration_s)
+    throw ConfigError("(command line)", "--screenshot-at", o.screenshot_at,
+                      "T is past the end of the flight (" + std::to_string(scenario.duration_s) +
+                          " s): it would never be taken");
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
     throw ConfigError("(command line)", "--pace", std::to_string(*o.pace), "must be > 0 (1 = real time)");
   }

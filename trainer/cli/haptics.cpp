@@ -46,36 +46,40 @@ void report(const haptics::Receiver& r, double t_s, bool json, const char* ended
     std::printf(
         "{\"t_s\": %.3f, \"rate_hz\": %.2f, \"loss\": %.6f, \"latency_s\": %s, \"datagrams\": %lld, "
         "\"accepted\": %lld, \"lost\": %lld, \"bad_checksum\": %lld, \"malformed\": %lld, \"stale\": %lld, "
-        "\"out_of_order\": %lld, \"sequence\": %u, \"sim_time_s\": %.6f, \"fade\": %.4f, \"force_n\": [%.6g, "
+        "\"future\": %lld, \"out_of_order\": %lld, \"resyncs\": %lld, \"sequence\": %u, \"sim_time_s\": "
+        "%.9g, \"fade\": %.4f, \"force_n\": [%.6g, "
         "%.6g, %.6g], \"torque_nm\": [%.6g, %.6g, %.6g], \"stiffness_npm\": %.6g, \"damping_nspm\": %.6g, "
         "\"vibration\": %.6g, \"flags\": %u, \"session_end\": %s%s%s%s}\n",
         t_s, r.rate_hz(), r.loss(), lat ? std::to_string(*lat).c_str() : "null",
         static_cast<long long>(st.datagrams), static_cast<long long>(st.accepted),
         static_cast<long long>(st.lost), static_cast<long long>(st.bad_checksum),
         static_cast<long long>(st.malformed), static_cast<long long>(st.stale),
-        static_cast<long long>(st.out_of_order), p.sequence, p.sim_time_s, out.fade, p.force_n[0],
-        p.force_n[1], p.force_n[2], p.torque_nm[0], p.torque_nm[1], p.torque_nm[2], p.stiffness_npm,
-        p.damping_nspm, p.vibration, p.flags, st.session_end ? "true" : "false",
-        ended ? ", \"ended_by\": \"" : "", ended ? ended : "", ended ? "\"" : "");
+        static_cast<long long>(st.future), static_cast<long long>(st.out_of_order),
+        static_cast<long long>(st.resyncs), p.sequence, p.sim_time_s, out.fade, p.force_n[0], p.force_n[1],
+        p.force_n[2], p.torque_nm[0], p.torque_nm[1], p.torque_nm[2], p.stiffness_npm, p.damping_nspm,
+        p.vibration, p.flags, st.session_end ? "true" : "false", ended ? ", \"ended_by\": \"" : "",
+        ended ? ended : "", ended ? "\"" : "");
   } else {
     std::printf(
         "t %7.2f s  rate %7.1f Hz  loss %6.2f %%  latency %s  rejected: checksum %lld, malformed %lld, stale "
-        "%lld, out-of-order %lld | seq %u  sim %.3f s  force [%.3f %.3f %.3f] N  torque [%.3f %.3f %.3f] N m "
+        "%lld, future %lld, out-of-order %lld | seq %u  sim %.6g s  force [%.3f %.3f %.3f] N  torque [%.3f "
+        "%.3f %.3f] N m "
         " "
         "stiffness %.1f N/m  damping %.2f N s/m  vibration %.3f  fade %.2f  %s\n",
         t_s, r.rate_hz(), 100.0 * r.loss(), lat ? (std::to_string(*lat * 1e3) + " ms").c_str() : "n/a",
         static_cast<long long>(st.bad_checksum), static_cast<long long>(st.malformed),
-        static_cast<long long>(st.stale), static_cast<long long>(st.out_of_order), p.sequence, p.sim_time_s,
-        p.force_n[0], p.force_n[1], p.force_n[2], p.torque_nm[0], p.torque_nm[1], p.torque_nm[2],
-        p.stiffness_npm, p.damping_nspm, p.vibration, out.fade, flagNames(p.flags).c_str());
+        static_cast<long long>(st.stale), static_cast<long long>(st.future),
+        static_cast<long long>(st.out_of_order), p.sequence, p.sim_time_s, p.force_n[0], p.force_n[1],
+        p.force_n[2], p.torque_nm[0], p.torque_nm[1], p.torque_nm[2], p.stiffness_npm, p.damping_nspm,
+        p.vibration, out.fade, flagNames(p.flags).c_str());
     if (ended) {
       std::printf(
           "ended by %s: %lld datagrams, %lld accepted, %lld lost, %lld bad checksum, %lld malformed, "
-          "%lld stale, %lld out of order\n",
+          "%lld stale, %lld from the future, %lld out of order\n",
           ended, static_cast<long long>(st.datagrams), static_cast<long long>(st.accepted),
           static_cast<long long>(st.lost), static_cast<long long>(st.bad_checksum),
           static_cast<long long>(st.malformed), static_cast<long long>(st.stale),
-          static_cast<long long>(st.out_of_order));
+          static_cast<long long>(st.future), static_cast<long long>(st.out_of_order));
     }
   }
   std::fflush(stdout);

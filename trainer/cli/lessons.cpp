@@ -68,8 +68,14 @@ struct ProgressOptions {
 };
 
 int progress(const ProgressOptions& o) {
-  checkFiles({}, {{"--json", o.json, recordings::OutputKind::kDerived},
-                  {"--csv", o.csv, recordings::OutputKind::kDerived}});
+  // The inputs: every *.json of DIR (what collectProgress reads), so no output replaces a trainee's session.
+  std::vector<std::pair<std::string, std::string>> inputs;
+  std::error_code ec;
+  for (fs::directory_iterator it(o.dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".json" && it->is_regular_file(ec))
+      inputs.emplace_back("DIR", it->path().string());
+  checkFiles(inputs, {{"--json", o.json, recordings::OutputKind::kDerived},
+                      {"--csv", o.csv, recordings::OutputKind::kDerived}});
   const auto report = recordings::collectProgress(o.dir);
   for (const auto& s : report.skipped) std::fprintf(stderr, "pavtrainer: skipped %s\n", s.c_str());
   std::string participant = "\x01";
@@ -104,6 +110,18 @@ LessonPlan planLesson(const std::string& arg) {
   LessonPlan p;
   p.spec = recordings::loadLesson(trainer::resolveDataFile("--lesson", arg, "lessons"));
   p.scenario = nearLesson(p.spec, p.spec.scenario);
+  // Resolved here, so a scenario the lesson names that is not found is the lesson file's error (its
+  // "scenario" key), not a --scenario the user never gave.
+  try {
+    p.scenario = trainer::resolveDataFile("scenario", p.scenario, "scenarios");
+  } catch (const recordings::ConfigError& e) {
+    throw recordings::ConfigError(p.spec.file, "scenario", p.spec.scenario,
+                                  std::string("names no scenario that is found (") + e.what() + ")");
+  }
+  std::error_code ec;
+  if (!fs::exists(p.scenario, ec))
+    throw recordings::ConfigError(p.spec.file, "scenario", p.spec.scenario,
+                                  "names no scenario that is found (no such file: " + p.scenario + ")");
   if (p.spec.pilot.rfind("script:", 0) == 0)
     p.pilot = "script:" + nearLesson(p.spec, p.spec.pilot.substr(7));
   else

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <tuple>
 
+#include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
@@ -48,6 +49,7 @@ int replay(const ReplayOptions& o) {
                       "is required with --set: the what-if flight is a new session");
   }
   const auto recorded = recordings::readSession(o.session);
+  if (video) trainer::checkVideoFlight(*video, recorded.scenario.duration_s);
   std::optional<trainer::VideoRecorder> recorder;
   trainer::WorldComponents extra;
   if (video) {
@@ -119,6 +121,8 @@ int recover(const std::string& journal, std::string output, bool overwrite) {
                  : journal + ".recovered.json";
   }
   checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
+  // Interrupted (SIGINT, SIGTERM, SIGHUP), the half-written OUTPUT.tmp.PID goes; the journal stays.
+  recordings::removeTemporariesOnSignals();
   const auto rec = recordings::recoverJournalTo(journal, output);  // one pass, one frame in memory
   std::printf("recovered    %zu frames and %zu events from %s (%zu lines) -> %s, status aborted\n",
               rec.frames, rec.session.events.size(), journal.c_str(), rec.lines, output.c_str());

@@ -38,7 +38,8 @@ struct SafetyOptions {
   std::string participants = "operators-airway";  // an operator script: its participants fly "op:" conditions
   bool ablation = false;
   std::string csv, json;
-  std::string record;  // a folder: every flight's session
+  std::string record;      // a folder: every flight's session
+  bool overwrite = false;  // --record: replace the sessions an earlier run left there
   std::vector<std::string> overrides;
   std::string worker;  // FIRST:COUNT: a --jobs worker, result lines on stdout
 };
@@ -175,6 +176,29 @@ int safety(SafetyOptions o) {
   }
   if (!o.record.empty() && !std::filesystem::is_directory(o.record))
     throw ConfigError("(command line)", "--record", o.record, "must be an existing folder");
+  if (!o.record.empty() && !o.overwrite) {
+    // The sessions runRange will write (DIR/ENCOUNTER-CONDITION.json): an earlier run's are people's data
+    // like any session, kept unless --overwrite, as fly --record keeps one.
+    std::size_t existing = 0;
+    std::string first;
+    std::error_code ec;
+    for (std::size_t i = 0; i < o.count; ++i) {
+      const auto e = safety::makeEncounter(seed, i, spec.careless);
+      for (const auto& c : conds) {
+        std::string name = c.name;
+        std::replace(name.begin(), name.end(), ':', '-');
+        const std::string path = o.record + "/" + e.scenario.name + "-" + name + ".json";
+        if (std::filesystem::exists(path, ec) || std::filesystem::is_symlink(path, ec)) {
+          if (existing++ == 0) first = path;
+        }
+      }
+    }
+    if (existing > 0)
+      throw ConfigError(first, "--record", o.record,
+                        "holds " + std::to_string(existing) +
+                            " session(s) this suite would write (an earlier run's): nothing was flown; "
+                            "--overwrite replaces them, or record into another folder");
+  }
   checkFiles({}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
                   {"--json", o.json, recordings::OutputKind::kDerived}});
   std::vector<safety::RunResult> results;
@@ -215,6 +239,8 @@ Command addSafetyCommand(CLI::App& app) {
   c->add_option("--csv", o->csv, "per family and condition, as CSV");
   c->add_option("--json", o->json, "the statistics and every flight's numbers, as JSON");
   c->add_option("--record", o->record, "an existing folder: every flight's session, NAME-CONDITION.json");
+  c->add_flag("--overwrite", o->overwrite,
+              "--record: replace the sessions an earlier run left in the folder");
   c->add_option("--set", o->overrides, "scenario override for every encounter (assist.standoff_m=0.8, ...)");
   c->add_option("--worker", o->worker, "internal: run encounters FIRST:COUNT, print result lines")->group("");
   return {c, [o] { return safety(*o); }};

@@ -1218,11 +1218,14 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
   const fs::path skip_path = skip.empty() ? fs::path() : fs::weakly_canonical(skip, ec);
   for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_directory() && !skip_path.empty() && fs::weakly_canonical(it->path(), ec) == skip_path) {
+    // A link loop (a.json -> b.json -> a.json) or a dangling link is neither: skipped, never an error.
+    std::error_code entry;
+    if (it->is_directory(entry) && !skip_path.empty() &&
+        fs::weakly_canonical(it->path(), entry) == skip_path) {
       it.disable_recursion_pending();
       continue;
     }
-    if (it->is_regular_file()) files.push_back(it->path());
+    if (it->is_regular_file(entry)) files.push_back(it->path());
   }
   if (ec) throw ConfigError(dir, "", "", "cannot be listed: " + ec.message());
   std::sort(files.begin(), files.end());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 namespace pav::report {
 namespace {
@@ -116,31 +117,105 @@ void settle(double& lo, double& hi, double pad_fraction) {
 
 }  // namespace
 
+namespace {
+
+void appendUtf8(std::string& out, char32_t c) {
+  if (c < 0x80) {
+    out += static_cast<char>(c);
+  } else if (c < 0x800) {
+    out += static_cast<char>(0xc0 | (c >> 6));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  } else if (c < 0x10000) {
+    out += static_cast<char>(0xe0 | (c >> 12));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  } else {
+    out += static_cast<char>(0xf0 | (c >> 18));
+    out += static_cast<char>(0x80 | ((c >> 12) & 0x3f));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+    out += static_cast<char>(0x80 | (c & 0x3f));
+  }
+}
+
+// The code point at text[i] and its length; 0xFFFD and 1 for a byte that does not start valid UTF-8 (an
+// overlong form, a surrogate, a truncated sequence).
+std::pair<char32_t, std::size_t> decodeUtf8(std::string_view t, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return {c, 1};
+  const std::size_t n = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 ? 2 : 0;
+  if (n == 0 || c > 0xf4 || i + n > t.size()) return {0xfffd, 1};
+  char32_t v = c & (0x3f >> (n - 1));
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xc0) != 0x80) return {0xfffd, 1};
+    v = (v << 6) | (b(i + k) & 0x3f);
+  }
+  const char32_t min = n == 2 ? 0x80 : n == 3 ? 0x800 : 0x10000;
+  if (v < min || v > 0x10ffff || (v >= 0xd800 && v <= 0xdfff)) return {0xfffd, 1};
+  return {v, n};
+}
+
+}  // namespace
+
 std::string esc(std::string_view text) {
   std::string out;
   out.reserve(text.size());
-  for (char c : text) {
+  std::string open;  // the bidi embeddings ('E') and isolates ('I') the text opened and has not closed
+  bool bidi = false;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto [c, n] = decodeUtf8(text, i);
+    i += n;
     switch (c) {
       case '&':
         out += "&amp;";
-        break;
+        continue;
       case '<':
         out += "&lt;";
-        break;
+        continue;
       case '>':
         out += "&gt;";
-        break;
+        continue;
       case '"':
         out += "&quot;";
-        break;
+        continue;
       case '\'':
         out += "&#39;";
-        break;
+        continue;
+      case '\t':
+      case '\n':
+        out += static_cast<char>(c);
+        continue;
       default:
-        out += c;
+        break;
+    }
+    if (c < 0x20) {
+      appendUtf8(out, 0x2400 + c);  // NUL as U+2400, BEL as U+2407, ...: visible, never a control
+    } else if (c == 0x7f) {
+      appendUtf8(out, 0x2421);
+    } else if (c >= 0x80 && c <= 0x9f) {
+      appendUtf8(out, 0xfffd);
+    } else {
+      if ((c >= 0x202a && c <= 0x202e) || (c >= 0x2066 && c <= 0x2069)) {
+        bidi = true;
+        if (c == 0x202c) {  // PDF closes the innermost embedding, never past an isolate
+          if (!open.empty() && open.back() == 'E') open.pop_back();
+        } else if (c == 0x2069) {  // PDI closes the innermost isolate and what it holds
+          const auto k = open.rfind('I');
+          if (k != std::string::npos) open.erase(k);
+        } else {
+          open += c >= 0x2066 ? 'I' : 'E';
+        }
+      }
+      appendUtf8(out, c);
     }
   }
-  return out;
+  if (!bidi) return out;
+  for (auto k = open.rbegin(); k != open.rend(); ++k) appendUtf8(out, *k == 'E' ? 0x202c : 0x2069);
+  std::string isolated;
+  appendUtf8(isolated, 0x2068);  // FSI
+  isolated += out;
+  appendUtf8(isolated, 0x2069);  // PDI
+  return isolated;
 }
 
 std::string hex(const Rgb& c) {

@@ -14,7 +14,10 @@ namespace pav::report {
 
 using Rgb = std::array<std::uint8_t, 3>;
 
-/// Text safe inside HTML/SVG text and attribute values (& < > " ').
+/// Text safe inside HTML/SVG text and attribute values: & < > " ' as references; NUL and the other C0
+/// controls but tab and newline, DEL and C1 controls as their visible Control Pictures (U+2400...) or U+FFFD;
+/// bytes that are not UTF-8 as U+FFFD; a text holding bidi embeddings, overrides or isolates (U+202A-E,
+/// U+2066-9) closed and wrapped in an isolate (FSI ... PDI), so it cannot turn the page's text around it.
 std::string esc(std::string_view text);
 /// "#rrggbb".
 std::string hex(const Rgb& c);

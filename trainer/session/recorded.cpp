@@ -3,8 +3,10 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <stdexcept>
@@ -135,8 +137,18 @@ std::string utcNow() {
   std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
     char* end = nullptr;
+    errno = 0;
     const long long v = std::strtoll(epoch, &end, 10);
-    if (*end == '\0' && v >= 0) now = static_cast<std::time_t>(v);
+    // Up to 9999-12-31T23:59:59Z: a larger value has no four-digit year (it printed -1126091476-01-00...).
+    constexpr long long kLastSecond = 253402300799LL;
+    if (*end == '\0' && errno == 0 && v >= 0 && v <= kLastSecond) {
+      now = static_cast<std::time_t>(v);
+    } else {
+      std::fprintf(stderr,
+                   "pavtrainer: warning: SOURCE_DATE_EPOCH = %.40s: not a number of seconds in [0, %lld] "
+                   "(1970 to 9999): ignored, the clock stamps the session\n",
+                   epoch, kLastSecond);
+    }
   }
   std::tm tm{};
   gmtime_r(&now, &tm);

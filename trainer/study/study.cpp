@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
+#include "input/human_operator.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
@@ -81,6 +83,31 @@ std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::
   return rows;
 }
 
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q.push_back(c);
+    }
+  }
+  return q + "'";
+}
+
+std::optional<std::string> sbatchQuote(const std::string& s) {
+  std::string q = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    // sbatch would end the line at a newline, end the quotes at a quote; a backslash turns its filename
+    // patterns (%a) off: none of them can be written into the line as they are.
+    if (u < 0x20 || u == 0x7f || c == '"' || c == '\\') return std::nullopt;
+    q.push_back(c);
+    if (c == '%') q.push_back('%');
+  }
+  return q + "\"";
+}
+
 std::string cellFile(const char* folder, std::size_t index, const char* suffix) {
   char b[64];
   std::snprintf(b, sizeof b, "%s/cell-%06zu%s", folder, index, suffix);
@@ -92,6 +119,13 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
   s.experiment = recordings::loadExperiment(experiment_path, schema_path);
   const auto& x = s.experiment;
   const std::string& file = experiment_path;
+  // Bounded before anything is planned: 10^9 cells would plan for hours (and the index hold a row each).
+  const double cells = static_cast<double>(x.participants.size()) * static_cast<double>(x.conditions.size()) *
+                       static_cast<double>(x.scenarios.size() + x.lessons.size()) *
+                       static_cast<double>(x.seeds.size());
+  if (cells > static_cast<double>(kMaxCells))
+    throw ConfigError(file, "participants x conditions x (scenarios + lessons) x seeds", num(cells),
+                      "must be at most " + std::to_string(kMaxCells) + " cells: split the study");
   for (std::size_t i = 0; i < x.scenarios.size(); ++i)
     s.scenario_paths.push_back(
         resolve(file, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "scenarios"));
@@ -123,6 +157,26 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
   for (std::size_t i = 0; i < x.participants.size(); ++i) {
     const auto& p = x.participants[i];
     const std::string field = "participants[" + std::to_string(i) + "]";
+    // The model's own ranges (input::validate), checked here and named in this file: else every cell would
+    // fail at flight time naming the pilot script generated from it.
+    for (const auto& [key, value] : p.params) {
+      input::OperatorParams q;
+      q.id = p.id;
+      if (key == "reaction_delay") q.reaction_delay_s = value;
+      if (key == "neuromuscular_lag") q.neuromuscular_lag_s = value;
+      if (key == "gain") q.gain = value;
+      if (key == "remnant") q.remnant_std = value;
+      if (key == "remnant_lag") q.remnant_lag_s = value;
+      if (key == "haptic_yield") q.haptic_yield = value;
+      try {
+        input::validate(q);
+      } catch (const std::invalid_argument& e) {
+        const std::string m = e.what();
+        const auto rule = m.find(": ", m.find(" = "));
+        throw ConfigError(file, field + ".params." + key, num(value),
+                          rule == std::string::npos ? m : m.substr(rule + 2));
+      }
+    }
     const std::string script = resolve(file, field + ".script", p.script, "pilots");
     s.pilot_scripts.push_back(
         recordings::participantScript(script, p.model, p.id, p.params, file + ": " + field));
@@ -258,6 +312,12 @@ std::string SafetyStudy::canonical() const {
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     set += (i ? "," : "") + std::string("\"");
     for (const char ch : overrides[i]) {
+      if (static_cast<unsigned char>(ch) < 0x20) {  // JSON: control characters as \u00XX
+        char u[8];
+        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(ch));
+        set += u;
+        continue;
+      }
       if (ch == '"' || ch == '\\') set.push_back('\\');
       set.push_back(ch);
     }

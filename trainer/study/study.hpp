@@ -5,12 +5,16 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "recordings/experiment.hpp"
 
 namespace pav::study {
+
+/// The most cells one experiment may have (loadStudy refuses more, exit 2).
+inline constexpr std::size_t kMaxCells = 1000000;
 
 /// The conditions' order of every participant: row p % rows of the design. "williams": a Williams square
 /// (each condition follows each other equally often; n odd: the n rows and their mirror images, 2n rows);
@@ -55,6 +59,15 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
 /// The whole fly command line of a cell, run with the results folder as the working directory: fly_args,
 /// then --record SESSION --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH.
 std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell);
+
+/// One word for a POSIX shell (bash, sh, dash): s in single quotes, each ' written as '\'' — any bytes but
+/// NUL come back as they were, nothing inside is expanded.
+std::string shellQuote(const std::string& s);
+
+/// A path for an #SBATCH line, as sbatch reads them: in double quotes (spaces, ' and # stay in the value), %
+/// doubled (its filename patterns); std::nullopt when s holds a control character (a newline would end the
+/// line: what follows would be a line of the script), a double quote or a backslash.
+std::optional<std::string> sbatchQuote(const std::string& s);
 
 /// sessions/cell-000012.json, safety/cell-000012.txt
 std::string cellFile(const char* folder, std::size_t index, const char* suffix);

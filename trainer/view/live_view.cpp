@@ -190,6 +190,18 @@ LiveView::LiveView(const recordings::Scenario& sc, const World& world, input::Sd
         std::string("cannot open a window: no usable display (SDL: ") + SDL_GetError() + ")");
   }
   m.video_started = true;
+  // SDL falls back to a windowless driver (offscreen, dummy, evdev) when the display cannot be opened (a
+  // stale DISPLAY): the trainee would fly with no window and no keys. Only a driver with windows will do.
+  const char* driver = SDL_GetCurrentVideoDriver();
+  const std::string name = driver ? driver : "";
+  if (name != "x11" && name != "wayland" && name != "kmsdrm") {
+    const char* display = std::getenv("DISPLAY");
+    throw recordings::ConfigError(
+        "(command line)", "--view", "",
+        "cannot open a window: no usable display (DISPLAY=" + std::string(display ? display : "") +
+            ", SDL's video driver: " + (name.empty() ? "none" : name) +
+            ", which has no windows; run it on the desktop, or under xvfb-run)");
+  }
   const std::string title = "PAV Trainer - " + sc.name;
   m.window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, options.width,
                               options.height, SDL_WINDOW_SHOWN);

@@ -1,5 +1,7 @@
 #include "trainer/view/video.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,9 +38,9 @@ bool onPath(const std::string& exe) {
 
 }  // namespace
 
-std::pair<int, int> parseVideoSize(const std::string& text) {
+std::pair<int, int> parseVideoSize(const std::string& text, const std::string& option) {
   const auto bad = [&](const std::string& rule) {
-    return recordings::ConfigError("(command line)", "--video-size", text, rule);
+    return recordings::ConfigError("(command line)", option, text, rule);
   };
   const auto x = text.find('x');
   if (x == std::string::npos || x == 0 || x + 1 == text.size() || text.size() > 11)
@@ -69,6 +71,23 @@ void checkVideoOptions(const VideoOptions& o) {
                       "needs ffmpeg on the PATH (Debian package ffmpeg)");
 }
 
+void checkVideoFlight(const VideoOptions& o, double duration_s) {
+  using recordings::ConfigError;
+  char fps[32];
+  std::snprintf(fps, sizeof fps, "%g", o.fps);
+  if (std::llround(duration_s * o.fps) < 1)
+    throw ConfigError("(command line)", "--video-fps", fps,
+                      "gives no frame in a flight of " + std::to_string(duration_s) +
+                          " s: at least 1 / duration frames per second");
+  std::error_code ec;
+  const std::string partial = o.path + ".partial";
+  if (std::filesystem::exists(partial, ec) || std::filesystem::is_symlink(partial, ec))
+    throw ConfigError("(command line)", "--video", o.path,
+                      partial +
+                          " exists (a video being written there, or one a crash left): nothing was "
+                          "flown; move it away");
+}
+
 struct VideoRecorder::Impl {
   VideoOptions o;
   std::unique_ptr<ViewRenderer> renderer;
@@ -90,6 +109,14 @@ struct VideoRecorder::Impl {
     tracker.state().mode = o.mode;
     total = static_cast<std::int64_t>(std::llround(sc.duration_s * o.fps));
     tmp = o.path + ".partial";
+    // Made here, exclusively: another run's (or a crash's) partial video is never overwritten.
+    const int own = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (own < 0)
+      throw recordings::ConfigError("(command line)", "--video", o.path,
+                                    tmp +
+                                        " exists (a video being written there, or one a crash left): move it "
+                                        "away");
+    ::close(own);
     int pipefd[2];
     if (::pipe(pipefd) != 0) throw std::runtime_error("--video: cannot make a pipe to ffmpeg");
     const std::string size = std::to_string(o.width) + "x" + std::to_string(o.height);
@@ -106,6 +133,9 @@ struct VideoRecorder::Impl {
     child = ::fork();
     if (child < 0) throw std::runtime_error("--video: cannot start ffmpeg");
     if (child == 0) {
+      // Its own process group: Ctrl-C at the terminal (SIGINT to the foreground group) reaches the trainer,
+      // which ends the session and closes the pipe; ffmpeg then finishes the frames rendered so far.
+      ::setpgid(0, 0);
       ::dup2(pipefd[0], 0);
       ::close(pipefd[0]);
       ::close(pipefd[1]);
@@ -129,11 +159,27 @@ struct VideoRecorder::Impl {
     sigaction(SIGPIPE, &old_pipe, nullptr);
   }
 
+  // An ffmpeg that reads nothing, or does not end, for this long is stalled: it is killed, the video fails.
+  static constexpr int kStallMs = 60000;
+  bool stalled = false;
+
   int closeAndWait() {
     if (fd >= 0) ::close(fd);
     fd = -1;
     int status = 0;
-    if (child > 0) ::waitpid(child, &status, 0);
+    if (child > 0) {
+      // ffmpeg writes the file's index (+faststart) after its input ends: seconds for a long video.
+      pid_t done = 0;
+      for (int waited = 0; (done = ::waitpid(child, &status, WNOHANG)) == 0; waited += 20) {
+        if (waited >= kStallMs) {
+          stalled = true;
+          ::kill(child, SIGKILL);
+          ::waitpid(child, &status, 0);
+          break;
+        }
+        ::usleep(20000);
+      }
+    }
     child = -1;
     return status;
   }
@@ -142,6 +188,14 @@ struct VideoRecorder::Impl {
     const std::uint8_t* p = buf.data();
     std::size_t left = buf.size();
     while (left > 0 && !failed) {
+      pollfd pfd{fd, POLLOUT, 0};
+      const int ready = ::poll(&pfd, 1, kStallMs);
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready == 0) {
+        stalled = failed = true;
+        if (child > 0) ::kill(child, SIGKILL);
+        break;
+      }
       const ssize_t n = ::write(fd, p, left);
       if (n < 0) {
         if (errno == EINTR) continue;
@@ -207,6 +261,9 @@ void VideoRecorder::finish() {
     std::error_code ec;
     std::filesystem::remove(m.tmp, ec);
     m.finished = true;
+    if (m.stalled)
+      throw std::runtime_error("--video " + m.o.path + ": ffmpeg stalled (nothing read or no end for " +
+                               std::to_string(Impl::kStallMs / 1000) + " s): killed, nothing written");
     throw std::runtime_error("--video " + m.o.path + ": ffmpeg failed (exit status " +
                              std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
                              "), nothing written");

@@ -25,11 +25,15 @@ struct VideoOptions {
   std::function<HudTask()> task;  // a lesson's task line and clock, read every control tick; may be empty
 };
 
-/// "WxH" -> (W, H), both even and in [64, 4096]; throws recordings::ConfigError naming --video-size.
-std::pair<int, int> parseVideoSize(const std::string& text);
+/// "WxH" -> (W, H), both even and in [64, 4096]; throws recordings::ConfigError naming option.
+std::pair<int, int> parseVideoSize(const std::string& text, const std::string& option = "--video-size");
 /// Checks the options before anything flies: fps in (0, 240], an even size, a path ending in .mp4, ffmpeg on
 /// the PATH. Throws recordings::ConfigError naming the option.
 void checkVideoOptions(const VideoOptions& options);
+/// With the flight's duration known: at least one frame (round(duration x fps) >= 1), and no FILE.partial
+/// beside the video (another video being written there, or one a crash left: never overwritten). Throws
+/// recordings::ConfigError (exit 2) before anything flies.
+void checkVideoFlight(const VideoOptions& options, double duration_s);
 
 class VideoRecorder final : public SessionComponent {
  public:

@@ -223,3 +223,54 @@ TEST_CASE("a summary's lesson object is shown field by field; without one there 
   CHECK(pav::report::sessionReportHtml(fixture("headon-points-3.5s.json")).find("id=\"lesson\"") ==
         std::string::npos);
 }
+
+TEST_CASE("esc: control characters made visible, bad UTF-8 replaced, bidi controls closed and isolated",
+          "[unit]") {
+  using pav::report::esc;
+  CHECK(esc("a<b>&\"'") == "a&lt;b&gt;&amp;&quot;&#39;");
+  CHECK(esc(std::string("n\0ul", 4)) == "n\u2400ul");
+  CHECK(esc("bel\x07 esc\x1b del\x7f") == "bel\u2407 esc\u241b del\u2421");
+  CHECK(esc("tab\tline\n") == "tab\tline\n");
+  CHECK(esc("caf\xe9!") == "caf\ufffd!");                    // Latin-1, not UTF-8
+  CHECK(esc("\xc2\x85") == "\ufffd");                        // C1 NEL
+  CHECK(esc("\xe2\x82") == "\ufffd\ufffd");                  // truncated
+  CHECK(esc("\xc0\xaf") == "\ufffd\ufffd");                  // overlong '/'
+  CHECK(esc("caf\xc3\xa9 \xd7\xa9") == "caf\u00e9 \u05e9");  // valid UTF-8 is kept
+  // U+202E (RLO) opened and never closed: closed (PDF), the whole text isolated (FSI ... PDI).
+  CHECK(esc("abc\u202edef") == "\u2068abc\u202edef\u202c\u2069");
+  CHECK(esc("\u2067x\u202ay") == "\u2068\u2067x\u202ay\u202c\u2069\u2069");
+  CHECK(esc("\u202bq\u202c") == "\u2068\u202bq\u202c\u2069");
+}
+
+TEST_CASE("report: NUL, control characters and a right-to-left override in a session stay out of the page",
+          "[functional]") {
+  std::stringstream s;
+  s << std::ifstream(fixture("headon-points-3.5s.json")).rdbuf();
+  std::string text = s.str();
+  const auto at = text.find("\"participant\": \"\"");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 17, R"("participant": "P\u0000\u0007\u001b[31m\u202eevil")");
+  const auto d = text.find("\"description\": \"");
+  REQUIRE(d != std::string::npos);
+  text.insert(d + 16, R"(x\u0001\u202ey )");
+  const fs::path dir = scratch("controls");
+  std::ofstream(dir / "s.json", std::ios::binary) << text;
+  const auto html = pav::report::sessionReportHtml((dir / "s.json").string());
+  for (const char c : html) {
+    const auto u = static_cast<unsigned char>(c);
+    INFO(static_cast<int>(u));
+    REQUIRE((u >= 0x20 || c == '\n' || c == '\t'));
+    REQUIRE(u != 0x7f);
+  }
+  // Every right-to-left override sits inside an isolate that also closes it.
+  const std::string rlo = "\u202e", fsi = "\u2068", pdf = "\u202c", pdi = "\u2069";
+  REQUIRE(count(html, rlo) >= 1);
+  for (auto p = html.find(rlo); p != std::string::npos; p = html.find(rlo, p + 1)) {
+    const auto open = html.rfind(fsi, p), close = html.find(pdi, p), closes = html.find(pdf, p);
+    REQUIRE(open != std::string::npos);
+    REQUIRE(close != std::string::npos);
+    CHECK(closes < close);
+    CHECK(html.substr(open, p - open).find(pdi) == std::string::npos);
+  }
+  CHECK(html.find("\u2400") != std::string::npos);  // the NUL is shown, not dropped silently
+}
