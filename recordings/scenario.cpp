@@ -6,6 +6,7 @@
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/config_error.hpp"
+#include "recordings/json_read.hpp"
 #include "recordings/params_json.hpp"
 #include "recordings/sensor_json.hpp"
 #include "recordings/urban_json.hpp"
@@ -303,7 +304,8 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
     if (eq == std::string::npos || eq == 0)
       throw ConfigError("--set", o, "", "must be key.path=value, e.g. field.mu=30");
     const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
-    nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+    // The files' rules for the value too: a duplicate key ({"mu":1,"mu":2}) or deep nesting is refused.
+    nlohmann::json value = nlohmann::json::parse(text, detail::ParseGuard("--set", key), false);
     if (value.is_discarded()) value = text;  // a bare word is a string
     // "assist": true is the short form of {"on": true}: assist.mode=improved opens it.
     if (key.rfind("assist.", 0) == 0 && j.contains("assist") && j["assist"].is_boolean()) {

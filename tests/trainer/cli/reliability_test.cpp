@@ -540,3 +540,12 @@ TEST_CASE("--video: Ctrl-C to the process group keeps the frames rendered so far
   std::error_code ec;
   CHECK(fs::file_size(at("ctrlc.mp4"), ec) > 1000);
 }
+
+TEST_CASE("fly --set: a value with a duplicate key is refused as every JSON file refuses it",
+          "[functional]") {
+  const auto r =
+      run("fly --scenario paper-headon --duration 0.5 --set 'field={\"mu\":1,\"mu\":2}' --record dup.json");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--set") && Catch::Contains("mu") && Catch::Contains("duplicate key"));
+  CHECK(!fs::exists(at("dup.json")));
+}
