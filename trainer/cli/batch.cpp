@@ -28,6 +28,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -319,12 +320,46 @@ CellPlan planCell(const BatchStudy& b, std::size_t i) {
           recordings::fnv1a64Hex(b.canonical + ":" + std::to_string(i))};
 }
 
+// A cell's row, as the cell describes it (what started() records).
+study::CellRow cellRow(const study::Cell& c) {
+  study::CellRow row;
+  row.cell = static_cast<std::int64_t>(c.index);
+  row.config_hash = c.config_hash;
+  row.participant = c.participant_id;
+  row.condition = c.condition_name;
+  row.position = static_cast<std::int64_t>(c.position);
+  row.scenario = c.scenario_name;
+  row.lesson = c.lesson;
+  row.seed = c.seed;
+  row.session = c.session;
+  return row;
+}
+
+// The index's metrics of a cell's session; a lesson cell's verdict and points also in the row and as two more
+// metrics (docs/studies.md#lessons).
+std::vector<study::MetricRow> cellMetrics(const study::Cell& c, const recordings::Summary& summary,
+                                          study::CellRow& row) {
+  std::vector<study::MetricRow> metrics;
+  for (const auto& def : recordings::metricDefs())
+    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  if (!c.lesson.empty() && summary.lesson) {
+    const auto& r = *summary.lesson;
+    row.lesson_passed = r.passed;
+    row.lesson_score = r.score;
+    row.lesson_max_score = r.max_score;
+    metrics.push_back({"lesson_passed", "1", r.passed ? 1.0 : 0.0});
+    metrics.push_back({"lesson_score", "points", r.score});
+  }
+  return metrics;
+}
+
 // The study index of DIR; one that cannot be opened (not a database, damaged, another layout, a read-only
 // folder) is exit 2 with what to do, before the cell writes anything.
-std::unique_ptr<study::StudyIndex> openIndex(const BatchStudy& b, const std::string& dir) {
+std::unique_ptr<study::StudyIndex> openIndex(const BatchStudy& b, const std::string& dir,
+                                             bool verify = false) {
   const std::string path = (fs::path(dir) / "study.sqlite").string();
   try {
-    return std::make_unique<study::StudyIndex>(path, indexMeta(b));
+    return std::make_unique<study::StudyIndex>(path, indexMeta(b), verify);
   } catch (const std::runtime_error& e) {
     throw ConfigError(path, "(the study index)", "(unusable)",
                       std::string(e.what()) +
@@ -332,6 +367,33 @@ std::unique_ptr<study::StudyIndex> openIndex(const BatchStudy& b, const std::str
                           "DIR reads them); move the index away (mv study.sqlite study.sqlite.bad) and run "
                           "again to start a new one, or make the folder writable");
   }
+}
+
+// Rows for cells whose sessions exist but the index does not list (it was deleted, or moved away as
+// damaged): the sessions are the results, so the index is rebuilt from them. Experiments only (a safety
+// cell's row comes from its flight).
+std::size_t reindexSessions(const BatchStudy& b, const std::string& dir,
+                            const std::vector<std::size_t>& cells, study::StudyIndex& index) {
+  if (!b.experiment || cells.empty()) return 0;
+  std::set<std::int64_t> listed;
+  for (const auto& r : index.cells())
+    if (r.status == "done") listed.insert(r.cell);
+  std::size_t added = 0;
+  for (const auto i : cells) {
+    if (listed.count(static_cast<std::int64_t>(i))) continue;
+    const auto c = b.experiment->cell(i);
+    const auto session = recordings::readSession((fs::path(dir) / c.session).string());
+    auto row = cellRow(c);
+    row.started_utc = row.finished_utc = session.created_utc;
+    row.host = "(re-indexed from the session)";
+    index.started(row);
+    row.status = "done";
+    row.outcome = session.summary.status;
+    const auto metrics = cellMetrics(c, session.summary, row);
+    index.finished(row, metrics, std::nullopt);
+    ++added;
+  }
+  return added;
 }
 
 int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i, bool print_command) {
@@ -357,6 +419,9 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   if (existing == Existing::kSame) {
     std::printf("cell %zu of %zu: skipped, %s exists for this configuration (%s)\n", i, b.cells,
                 c.session.c_str(), c.config_hash.c_str());
+    if (reindexSessions(b, dir, {i}, *openIndex(b, dir)) > 0)
+      std::printf("cell %zu of %zu: its row re-indexed from the session (the index did not list it)\n", i,
+                  b.cells);
     return 0;
   }
   if (existing == Existing::kDamaged) setDamagedAside(dir, c.session, damage);
@@ -372,16 +437,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   const fs::path pilot = fs::path(dir) / c.pilot_file;
   if (!fs::exists(pilot, ec) || readText(pilot.string()) != c.pilot_script)
     recordings::writeFileAtomically(pilot.string(), c.pilot_script);
-  study::CellRow row;
-  row.cell = static_cast<std::int64_t>(i);
-  row.config_hash = c.config_hash;
-  row.participant = c.participant_id;
-  row.condition = c.condition_name;
-  row.position = static_cast<std::int64_t>(c.position);
-  row.scenario = c.scenario_name;
-  row.lesson = c.lesson;
-  row.seed = c.seed;
-  row.session = c.session;
+  study::CellRow row = cellRow(c);
   row.started_utc = wallUtc();
   row.host = hostName();
   row.pid = getpid();
@@ -407,18 +463,10 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   row.finished_utc = wallUtc();
   row.status = rc == 0 ? "done" : "failed";
   row.outcome = summary.status;
-  std::vector<study::MetricRow> metrics;
-  for (const auto& def : recordings::metricDefs())
-    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  const auto metrics = cellMetrics(c, summary, row);
   std::string lesson_text;
   if (!c.lesson.empty() && summary.lesson) {
-    // The lesson's verdict and points, in the row and as two more metrics (docs/studies.md#lessons).
     const auto& r = *summary.lesson;
-    row.lesson_passed = r.passed;
-    row.lesson_score = r.score;
-    row.lesson_max_score = r.max_score;
-    metrics.push_back({"lesson_passed", "1", r.passed ? 1.0 : 0.0});
-    metrics.push_back({"lesson_score", "points", r.score});
     char b2[256];
     std::snprintf(b2, sizeof b2, " (lesson %s, %s, %.1f of %.0f points)", c.lesson.c_str(),
                   r.passed ? "passed" : "failed", r.score, r.max_score);
@@ -529,24 +577,29 @@ void removeLeftovers(const std::string& dir, const std::string& rel, pid_t pid) 
 
 // Every cell not yet done, `jobs` processes at a time, in index order.
 int runAll(const BatchOptions& o, const BatchStudy& b) {
-  std::vector<std::size_t> todo;
-  std::size_t skipped = 0;
+  std::vector<std::size_t> todo, done_before;
   for (std::size_t i = 0; i < b.cells; ++i) {
     const auto plan = planCell(b, i);
     if (existingResult(o.out, plan.rel, plan.config_hash, b.kind == "safety") == Existing::kSame)
-      ++skipped;
+      done_before.push_back(i);
     else
       todo.push_back(i);
   }
+  const std::size_t skipped = done_before.size();
   std::printf("study        %s (%s): %zu cells, %zu done before, %zu to run in %zu processes\n",
               b.name.c_str(), b.hash.c_str(), b.cells, skipped, todo.size(),
               std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0, done = 0, stopped = 0;
-  // The index made (or opened) once before the cells start, and closed again: no SQLite handle crosses a
-  // fork.
-  if (!todo.empty()) (void)openIndex(b, o.out);
+  // The index made (or opened and checked: its integrity, its layout) once before the cells start, and
+  // closed again: no SQLite handle crosses a fork. Cells done before that it does not list (a deleted index)
+  // get their rows from their sessions.
+  {
+    const auto index = openIndex(b, o.out, true);
+    if (const auto n = reindexSessions(b, o.out, done_before, *index))
+      std::printf("index        %zu cells done before re-indexed from their sessions\n", n);
+  }
   std::fflush(stdout);
   std::fflush(stderr);
   // SIGINT / SIGTERM / SIGHUP to this parent: no new cell starts, the running ones are stopped (SIGTERM:

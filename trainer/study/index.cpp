@@ -86,7 +86,7 @@ class Statement {
 
 }  // namespace
 
-StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std::string>& meta)
+StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std::string>& meta, bool verify)
     : path_(path) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
@@ -97,6 +97,17 @@ StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std:
   }
   db_ = db;
   sqlite3_busy_timeout(db, 60000);
+  if (verify) {
+    Statement check(db, "PRAGMA quick_check", path_);
+    const std::string verdict = check.step() ? check.column(0) : std::string("no answer");
+    while (check.step()) {
+    }
+    if (verdict != "ok") {
+      sqlite3_close(db);
+      db_ = nullptr;
+      throw std::runtime_error(path + ": the study index is damaged (SQLite's quick_check: " + verdict + ")");
+    }
+  }
   // Switching to WAL takes an exclusive lock and is not retried by the busy handler: cells starting at the
   // same moment (an array's tasks, --jobs) retry it here for up to a minute.
   for (int attempt = 0;; ++attempt) {
@@ -110,6 +121,18 @@ StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std:
   exec("BEGIN IMMEDIATE");
   try {
     exec(kSchema);
+    // A cells table another program made (same name, another layout) is not this index.
+    {
+      Statement cols(db,
+                     "SELECT count(*) FROM pragma_table_info('cells') WHERE name IN ('cell', 'config_hash', "
+                     "'status', 'session', 'runs', 'error', 'started_utc', 'finished_utc')",
+                     path_);
+      const bool ours = cols.step() && cols.columnInt(0) == 8;
+      while (cols.step()) {
+      }
+      if (!ours)
+        throw std::runtime_error(path_ + ": is not a study index (its cells table has another layout)");
+    }
     // An index made before lesson cells existed gets their columns (nothing else changes).
     {
       Statement info(db, "SELECT count(*) FROM pragma_table_info('cells') WHERE name = 'lesson'", path_);
@@ -130,6 +153,8 @@ StudyIndex::StudyIndex(const std::string& path, const std::map<std::string, std:
     exec("COMMIT");
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_close(db);  // the destructor of an object never made does not run
+    db_ = nullptr;
     throw;
   }
 }

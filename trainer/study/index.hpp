@@ -43,8 +43,10 @@ struct SafetyRow {
 
 class StudyIndex {
  public:
-  /// Opens (creates) the database and its tables; meta goes into the study table (INSERT OR IGNORE).
-  StudyIndex(const std::string& path, const std::map<std::string, std::string>& meta);
+  /// Opens (creates) the database and its tables; meta goes into the study table (INSERT OR IGNORE). Throws
+  /// std::runtime_error for a file that is not a study index: not a database, a cells table of another
+  /// layout; with verify also one that fails SQLite's quick_check (damaged pages; it reads the whole file).
+  StudyIndex(const std::string& path, const std::map<std::string, std::string>& meta, bool verify = false);
   ~StudyIndex();
   StudyIndex(const StudyIndex&) = delete;
   StudyIndex& operator=(const StudyIndex&) = delete;

@@ -171,9 +171,10 @@ World buildWorld(const recordings::Scenario& scenario) {
   const std::vector<recordings::BuildingSpec> buildings = cityBuildings(scenario.city);
   if (scenario.obstacles.size() + buildings.size() > kMaxObjects) {
     throw recordings::ConfigError(
-        "scenario " + scenario.name, "obstacles",
-        std::to_string(scenario.obstacles.size() + buildings.size()),
-        "at most " + std::to_string(kMaxObjects) + " obstacles and buildings (render labels are 16 bit)");
+        "scenario " + scenario.name, "obstacles + city.buildings + city.grid",
+        std::to_string(scenario.obstacles.size()) + " + " + std::to_string(buildings.size()),
+        "at most " + std::to_string(kMaxObjects) +
+            " obstacles and buildings together (render labels are 16 bit)");
   }
   World world;
   Rng rng(scenario.seed);

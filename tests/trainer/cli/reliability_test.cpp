@@ -549,3 +549,47 @@ TEST_CASE("fly --set: a value with a duplicate key is refused as every JSON file
   CHECK_THAT(r.err, Catch::Contains("--set") && Catch::Contains("mu") && Catch::Contains("duplicate key"));
   CHECK(!fs::exists(at("dup.json")));
 }
+
+TEST_CASE(
+    "batch: an unusable study index is exit 2 with what to do; a deleted one is rebuilt from the sessions",
+    "[functional]") {
+  const std::string tiny = PAV_SOURCE_DIR "/assets/studies/tiny.json";
+  fs::remove_all(at("ix"));
+  REQUIRE(run("batch " + tiny + " --out ix --jobs 2").status == 0);
+  // Deleted: the resume skips every cell and writes their rows again, from their sessions.
+  for (const char* f : {"study.sqlite", "study.sqlite-wal", "study.sqlite-shm"}) fs::remove(at("ix/") + f);
+  auto r = run("batch " + tiny + " --out ix --jobs 2");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("4 cells done before re-indexed"));
+  const auto count = [&](const std::string& db, const std::string& sql) {
+    const std::string out = at("count.txt");
+    std::system(("python3 -c " +
+                 sq("import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2])"
+                    ".fetchone()[0])") +
+                 " " + sq(db) + " " + sq(sql) + " >" + out + " 2>&1")
+                    .c_str());
+    return slurp(out);
+  };
+  CHECK(count(at("ix/study.sqlite"), "SELECT count(*) FROM cells WHERE status = 'done'") == "4\n");
+  CHECK(count(at("ix/study.sqlite"), "SELECT count(DISTINCT cell) FROM metrics") == "4\n");
+  // Not a database, and a foreign layout: every cell refuses before it writes anything, saying what to do.
+  put(at("ix/study.sqlite"), std::string(4096, 'x'));
+  for (const char* args : {" --index 1", " --jobs 2"}) {
+    r = run("batch " + tiny + " --out ix" + args);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("study.sqlite") && Catch::Contains("move the index away"));
+  }
+  fs::remove(at("ix/study.sqlite"));
+  std::system(("python3 -c " +
+               sq("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
+                  "c.execute('CREATE TABLE cells (x)'); c.commit()") +
+               " " + sq(at("ix/study.sqlite")))
+                  .c_str());
+  fs::remove(at("ix/sessions/cell-000002.json"));
+  r = run("batch " + tiny + " --out ix --index 2");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("another layout"));
+  CHECK(!fs::exists(at("ix/sessions/cell-000002.json")));
+  CHECK(!fs::exists(at("ix/sessions/cell-000002.json.journal")));
+}
