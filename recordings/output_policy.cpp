@@ -1,6 +1,7 @@
 #include "recordings/output_policy.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -101,6 +102,12 @@ void checkOutputs(const std::vector<std::string>& inputs, const std::vector<Outp
     if (o.kind == OutputKind::kSessionWithJournal) {
       const std::string journal = o.path + ".journal";
       checkOne(inputs, {o.option + " (its journal)", journal, o.kind}, journal);
+      if (journalInUse(journal)) {
+        throw ConfigError(o.path, o.option, o.path,
+                          journal +
+                              " is being written by a running process (a flight recording there now): "
+                              "nothing was touched; record elsewhere, or wait for it to end");
+      }
       if (fs::exists(journal, ec) && !overwrite) {
         throw ConfigError(o.path, o.option, o.path,
                           journal +
@@ -110,6 +117,14 @@ void checkOutputs(const std::vector<std::string>& inputs, const std::vector<Outp
       taken.push_back(journal);
     }
   }
+}
+
+bool journalInUse(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return false;
+  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return locked;
 }
 
 void checkInputFile(const std::string& option, const std::string& path) {

@@ -34,6 +34,11 @@ void checkOutputs(const std::vector<std::string>& inputs, const std::vector<Outp
 /// device or a fifo is refused with its kind named, before a reader sees it.
 void checkInputFile(const std::string& option, const std::string& path);
 
+/// Whether a running process writes the journal at path: every Journal holds an exclusive lock (flock) on its
+/// file while it lives. Such a journal is another process's live flight: not to be removed, recovered or
+/// overwritten.
+bool journalInUse(const std::string& path);
+
 /// Throws std::runtime_error if path exists (not following a final symlink) and is not a regular file or a
 /// symlink: the last guard of the writers, which replace their target by rename.
 void requireReplaceable(const std::string& path);

@@ -1,6 +1,7 @@
 #include "recordings/session_io.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -636,8 +637,19 @@ void writeAll(int fd, const std::string& data, const std::string& path) {
 
 Journal::Journal(const std::string& path, const Session& session) : path_(path) {
   requireReplaceable(path);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // Locked for as long as this journal lives (journalInUse): truncated only once the lock is ours, so a
+  // second process flying the same session (a requeued array task) never empties a live journal.
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create the journal: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 || ::ftruncate(fd_, 0) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(
+        path + (err == EWOULDBLOCK ? std::string(": is being written by another running process: "
+                                                 "not touched")
+                                   : ": cannot create the journal: " + std::string(std::strerror(err))));
+  }
   buffer_ =
       json{{"journal", kJournalFormat}, {"version", 1}, {"header", detail::headerJson(session)}}.dump() +
       "\n";

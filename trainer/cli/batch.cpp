@@ -428,6 +428,12 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   // A cell that was preempted or killed left its journal: the cell is deterministic, so it flies again.
   const fs::path journal = fs::path(dir) / (c.session + ".journal");
   std::error_code ec;
+  if (recordings::journalInUse(journal.string())) {
+    // A requeued task while the first still runs, or two schedulers on one folder: the other flies it.
+    std::printf("cell %zu of %zu: skipped, another process is flying it now (%s is in use)\n", i, b.cells,
+                journal.string().c_str());
+    return 0;
+  }
   if (fs::exists(journal, ec)) {
     std::fprintf(stderr, "pavtrainer: %s: an interrupted run's journal; the cell is flown again\n",
                  journal.string().c_str());

@@ -121,6 +121,10 @@ int recover(const std::string& journal, std::string output, bool overwrite) {
                  : journal + ".recovered.json";
   }
   checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
+  if (recordings::journalInUse(journal))
+    throw ConfigError(journal, "journal", journal,
+                      "is being written by a running process (its flight goes on): nothing recovered; "
+                      "recover it once that process has ended");
   // Interrupted (SIGINT, SIGTERM, SIGHUP), the half-written OUTPUT.tmp.PID goes; the journal stays.
   recordings::removeTemporariesOnSignals();
   const auto rec = recordings::recoverJournalTo(journal, output);  // one pass, one frame in memory

@@ -593,3 +593,43 @@ TEST_CASE(
   CHECK(!fs::exists(at("ix/sessions/cell-000002.json")));
   CHECK(!fs::exists(at("ix/sessions/cell-000002.json.journal")));
 }
+
+TEST_CASE("a live journal is never removed, recovered or overwritten by another process", "[functional]") {
+  json x = tinyExperiment();
+  x["name"] = "live-t";
+  x["duration"] = 600;
+  put(at("live.json"), x.dump());
+  fs::remove_all(at("live"));
+  REQUIRE(run("batch live.json --out live --index 0").status == 0);  // the folder and its index
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::chdir(dir().c_str());
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "live.json", "--out", "live", "--index", "3",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string journal = at("live/sessions/cell-000003.json.journal");
+  for (int i = 0; i < 500 && !fs::exists(journal); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(fs::exists(journal));
+  // The same cell again (a requeued array task): left to the process flying it.
+  auto r = run("batch live.json --out live --index 3");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("another process is flying it now"));
+  r = run("recover live/sessions/cell-000003.json.journal");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("being written by a running process"));
+  r = run("fly --scenario paper-headon --duration 1 --record live/sessions/cell-000003.json --overwrite");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("being written by a running process"));
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(!fs::exists(journal));
+  CHECK(run("analyze live/sessions/cell-000003.json").status == 0);
+}
