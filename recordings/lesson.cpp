@@ -131,13 +131,17 @@ LessonSpec loadLesson(const std::string& path) {
 }
 
 LessonSpec lessonFromJson(const std::string& text, const std::string& file) {
+  // The copy in a session is what is wrong, not the lesson file it was once read from (which may be fine).
+  const std::string where = "the session's header.lesson.content (a copy of " + file + ")";
   json j;
   try {
-    j = json::parse(text, detail::ParseGuard(file, "lesson"));
+    j = json::parse(text, detail::ParseGuard(where, "lesson"));
   } catch (const json::parse_error& e) {
-    throw ConfigError(file, "lesson", "", std::string("malformed JSON: ") + e.what());
+    throw ConfigError(where, "lesson", "", std::string("malformed JSON: ") + e.what());
   }
-  return fromJson(j, file);
+  LessonSpec spec = fromJson(j, where);
+  spec.file = file;
+  return spec;
 }
 
 LessonEvaluator::LessonEvaluator(const LessonSpec& spec, const Scenario& sc)

@@ -46,7 +46,8 @@ struct LessonSpec {
 
 /// Reads and validates a lesson file. Bad input throws ConfigError naming the file, the field and the value.
 LessonSpec loadLesson(const std::string& path);
-/// The same from JSON text (a session header's lesson content); file names it in errors.
+/// The same from JSON text (a session header's lesson content, read from file): errors name the session's
+/// copy ("the session's header.lesson.content (a copy of FILE)"), not the file, which may well be fine.
 LessonSpec lessonFromJson(const std::string& text, const std::string& file);
 
 /// What the HUD shows while a lesson is flown: a small plain struct, copied out each tick.

@@ -633,3 +633,21 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   CHECK(!fs::exists(journal));
   CHECK(run("analyze live/sessions/cell-000003.json").status == 0);
 }
+
+TEST_CASE("a session whose embedded lesson is invalid: the message names the session's copy",
+          "[functional]") {
+  REQUIRE(run("fly --lesson first-gates --record emb.json --overwrite").status == 0);
+  json s = json::parse(slurp(at("emb.json")));
+  auto& content = s["header"]["lesson"]["content"];
+  if (content.is_string()) {
+    json l = json::parse(content.get<std::string>());
+    l["name"] = "BAD NAME";
+    content = l.dump();
+  } else {
+    content["name"] = "BAD NAME";
+  }
+  put(at("emb-bad.json"), s.dump());
+  const auto r = run("analyze emb-bad.json");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("header.lesson.content") && Catch::Contains("BAD NAME"));
+}
