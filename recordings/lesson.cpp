@@ -131,15 +131,18 @@ LessonSpec loadLesson(const std::string& path) {
 }
 
 LessonSpec lessonFromJson(const std::string& text, const std::string& file) {
-  // The copy in a session is what is wrong, not the lesson file it was once read from (which may be fine).
-  const std::string where = "the session's header.lesson.content (a copy of " + file + ")";
   json j;
   try {
-    j = json::parse(text, detail::ParseGuard(where, "lesson"));
+    j = json::parse(text, detail::ParseGuard(file, "lesson"));
   } catch (const json::parse_error& e) {
-    throw ConfigError(where, "lesson", "", std::string("malformed JSON: ") + e.what());
+    throw ConfigError(file, "lesson", "", std::string("malformed JSON: ") + e.what());
   }
-  LessonSpec spec = fromJson(j, where);
+  return fromJson(j, file);
+}
+
+LessonSpec lessonFromSession(const std::string& text, const std::string& file) {
+  // The copy in a session is what is wrong, not the lesson file it was once read from (which may be fine).
+  LessonSpec spec = lessonFromJson(text, "the session's header.lesson.content (a copy of " + file + ")");
   spec.file = file;
   return spec;
 }
@@ -340,7 +343,7 @@ LessonResult LessonEvaluator::result(const std::string& status) const {
 
 std::optional<LessonResult> evaluateLesson(const Session& s) {
   if (s.lesson_json.empty()) return std::nullopt;
-  LessonEvaluator e(lessonFromJson(s.lesson_json, s.lesson_path), s.scenario);
+  LessonEvaluator e(lessonFromSession(s.lesson_json, s.lesson_path), s.scenario);
   for (const auto& ev : s.events) e.event(ev);
   for (const auto& f : s.frames) e.frame(f);
   return e.result(s.summary.status);

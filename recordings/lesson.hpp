@@ -46,9 +46,11 @@ struct LessonSpec {
 
 /// Reads and validates a lesson file. Bad input throws ConfigError naming the file, the field and the value.
 LessonSpec loadLesson(const std::string& path);
-/// The same from JSON text (a session header's lesson content, read from file): errors name the session's
-/// copy ("the session's header.lesson.content (a copy of FILE)"), not the file, which may well be fine.
+/// The same from JSON text; file names it in errors.
 LessonSpec lessonFromJson(const std::string& text, const std::string& file);
+/// A session header's lesson content (read from file when it was flown): errors name the session's copy
+/// ("the session's header.lesson.content (a copy of FILE)"), not the file, which may well be fine.
+LessonSpec lessonFromSession(const std::string& text, const std::string& file);
 
 /// What the HUD shows while a lesson is flown: a small plain struct, copied out each tick.
 struct LessonLive {

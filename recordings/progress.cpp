@@ -25,7 +25,7 @@ class LessonPass final : public SessionVisitor {
   void header(const Session& h) override {
     header_ = h;
     if (!h.lesson_json.empty()) {
-      spec_ = lessonFromJson(h.lesson_json, h.lesson_path);
+      spec_ = lessonFromSession(h.lesson_json, h.lesson_path);
       eval_.emplace(*spec_, header_.scenario);
     }
   }

@@ -796,7 +796,8 @@ class JournalToSession final : public JournalVisitor {
   void header(const Session& h) override {
     s_ = h;
     summary_.emplace(s_.scenario);
-    if (!s_.lesson_json.empty()) lesson_.emplace(lessonFromJson(s_.lesson_json, s_.lesson_path), s_.scenario);
+    if (!s_.lesson_json.empty())
+      lesson_.emplace(lessonFromSession(s_.lesson_json, s_.lesson_path), s_.scenario);
     writer_.emplace(output_, s_);
   }
   void frame(const Frame& f) override {

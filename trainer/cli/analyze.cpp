@@ -49,7 +49,7 @@ class AnalyzePass final : public recordings::SessionVisitor {
     cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
     // A lesson session (fly --lesson): its result recomputed from its frames and events, as progress does.
     if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
+      lesson_.emplace(recordings::lessonFromSession(h.lesson_json, h.lesson_path), h.scenario);
   }
   void frame(const recordings::Frame& f) override {
     running_->frame(f);

@@ -909,7 +909,7 @@ class MetricsPass final : public recordings::SessionVisitor {
     running_.emplace(h_.scenario);
     // A lesson session: its result from its frames and events (as analyze and progress compute it).
     if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
+      lesson_.emplace(recordings::lessonFromSession(h.lesson_json, h.lesson_path), h.scenario);
   }
   void frame(const recordings::Frame& f) override {
     running_->frame(f);
