@@ -1,6 +1,10 @@
 #include "recordings/session.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -45,4 +49,41 @@ TEST_CASE("atomic writes leave the old file intact on failure and no temporary b
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
   CHECK(entries == 1);
+}
+
+TEST_CASE("atomic writes: a dead process's temporary is removed; a signal removes the live one",
+          "[functional]") {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / ("pav_atomic_signal." + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto path = (dir / "s.json").string();
+  // A process killed while writing s.json (kill -9 cannot be caught) left s.json.tmp.PID: the next write of
+  // s.json removes it; a live process's temporary (this one's pid) is kept.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const auto stale = path + ".tmp." + std::to_string(dead), other = (dir / "t.json.tmp.1").string();
+  std::ofstream(stale) << "half";
+  std::ofstream(other) << "another file's";
+  pav::recordings::writeFileAtomically(path, "whole");
+  CHECK(!fs::exists(stale));
+  CHECK(fs::exists(other));
+  // SIGTERM while a writer is open (recover's long assembly): its temporary goes, the process dies of it.
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    pav::recordings::removeTemporariesOnSignals();
+    pav::recordings::AtomicFileWriter w((dir / "big.json").string());
+    w.write("part of it");
+    std::raise(SIGTERM);
+    ::_exit(0);  // not reached
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  CHECK(WIFSIGNALED(status));
+  CHECK(WTERMSIG(status) == SIGTERM);
+  CHECK(!fs::exists((dir / "big.json").string() + ".tmp." + std::to_string(child)));
+  CHECK(!fs::exists(dir / "big.json"));
+  fs::remove_all(dir);
 }

@@ -207,10 +207,15 @@ void prepareFolder(const BatchStudy& b, const std::string& dir) {
     throw ConfigError("(command line)", "--out", dir,
                       "is a folder with files but no study.json: not a results folder; nothing was written");
   }
-  fs::create_directories(d);
   // Created once, by whichever cell comes first: link() of a complete temporary file fails if another did.
   const std::string tmp = (d / (".study.json." + std::to_string(getpid()))).string();
-  recordings::writeFileAtomically(tmp, text);
+  try {
+    fs::create_directories(d);
+    recordings::writeFileAtomically(tmp, text);
+  } catch (const std::exception& e) {  // a read-only or full file system: bad input, as fly --record says
+    throw ConfigError("(command line)", "--out", dir,
+                      std::string("cannot be made a results folder: ") + e.what() + "; nothing was run");
+  }
   const int rc = link(tmp.c_str(), marker.c_str());
   const int err = errno;
   fs::remove(tmp, ec);

@@ -651,3 +651,11 @@ TEST_CASE("a session whose embedded lesson is invalid: the message names the ses
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("header.lesson.content") && Catch::Contains("BAD NAME"));
 }
+
+TEST_CASE("batch: a results folder that cannot be made is exit 2 before anything runs", "[functional]") {
+  // /proc takes no new folder, root or not: as a read-only file system does.
+  const auto r =
+      run("batch " PAV_SOURCE_DIR "/assets/studies/tiny.json --out /proc/pav-study-test --index 0");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--out = /proc/pav-study-test") && Catch::Contains("nothing was run"));
+}
