@@ -463,6 +463,20 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
     fs::current_path(here);
   } catch (const std::exception& e) {
     fs::current_path(here, ec);
+    // Started at the same moment as another process flying this cell, which made the journal first: the
+    // cell is that process's (its row is its own to finish).
+    if (recordings::journalInUse(journal.string())) {
+      std::printf("cell %zu of %zu: skipped, another process is flying it now (%s is in use)\n", i, b.cells,
+                  journal.string().c_str());
+      return 0;
+    }
+    // ... or one that finished it in the meantime: its session is the cell's result.
+    std::string why;
+    if (existingResult(dir, c.session, c.config_hash, false, &why) == Existing::kSame) {
+      std::printf("cell %zu of %zu: skipped, another process flew it meanwhile (%s)\n", i, b.cells,
+                  c.session.c_str());
+      return 0;
+    }
     row.status = "failed";
     row.error = e.what();
     row.finished_utc = wallUtc();

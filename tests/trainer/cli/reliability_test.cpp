@@ -659,3 +659,40 @@ TEST_CASE("batch: a results folder that cannot be made is exit 2 before anything
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--out = /proc/pav-study-test") && Catch::Contains("nothing was run"));
 }
+
+TEST_CASE("batch --index: one cell started by four processes at once is flown once, every process exit 0",
+          "[functional]") {
+  json x = tinyExperiment();
+  x["name"] = "same-t";
+  x["duration"] = 300;
+  put(at("same.json"), x.dump());
+  fs::remove_all(at("same"));
+  REQUIRE(run("batch same.json --out same --index 0").status == 0);  // the folder and its index
+  std::vector<pid_t> pids;
+  for (int k = 0; k < 4; ++k) {
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      ::chdir(dir().c_str());
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "same.json", "--out", "same", "--index", "3",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    pids.push_back(pid);
+  }
+  for (const pid_t pid : pids) {
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+  }
+  CHECK(fs::exists(at("same/sessions/cell-000003.json")));
+  CHECK(filesWith(at("same"), ".journal").empty());
+  CHECK(filesWith(at("same"), ".tmp.").empty());
+  CHECK(run("analyze same/sessions/cell-000003.json").status == 0);
+  const auto r = run("batch same.json --out same --index 3");
+  CHECK_THAT(r.out, Catch::Contains("skipped"));
+}
