@@ -1,6 +1,7 @@
 #include "recordings/progress.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -47,7 +48,10 @@ class LessonPass final : public SessionVisitor {
 ProgressReport progressOf(std::vector<LessonAttempt> attempts) {
   ProgressReport r;
   std::stable_sort(attempts.begin(), attempts.end(), [](const LessonAttempt& a, const LessonAttempt& b) {
-    return std::tie(a.participant, a.created_utc, a.file) < std::tie(b.participant, b.created_utc, b.file);
+    // created_utc has whole seconds (and SOURCE_DATE_EPOCH may fix it): within one, the file written first
+    // is the earlier attempt; the name only when both agree to the nanosecond.
+    return std::tie(a.participant, a.created_utc, a.written_ns, a.file) <
+           std::tie(b.participant, b.created_utc, b.written_ns, b.file);
   });
   std::map<std::pair<std::string, std::string>, LessonProgress> by;
   for (const auto& a : attempts) {
@@ -98,6 +102,10 @@ ProgressReport collectProgress(const std::string& dir) {
     a.file = f.string();
     a.participant = pass.header_.participant;
     a.created_utc = pass.header_.created_utc;
+    std::error_code mtime;
+    a.written_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(fs::last_write_time(f, mtime).time_since_epoch())
+            .count();
     a.lesson = pass.spec_->name;
     a.order = pass.spec_->order;
     a.status = pass.status_;

@@ -4,6 +4,7 @@
 // order. docs/lessons.md#progress.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,8 @@ namespace pav::recordings {
 
 struct LessonAttempt {
   std::string file, participant, created_utc, lesson;
-  int order = 0;  // the lesson's place in its course
+  std::int64_t written_ns = 0;  // the file's modification time: orders attempts within one created_utc second
+  int order = 0;                // the lesson's place in its course
   std::string status;
   LessonResult result;
 };

@@ -696,3 +696,25 @@ TEST_CASE("batch --index: one cell started by four processes at once is flown on
   const auto r = run("batch same.json --out same --index 3");
   CHECK_THAT(r.out, Catch::Contains("skipped"));
 }
+
+TEST_CASE("progress: attempts in one created_utc second are ordered by when their files were written",
+          "[functional]") {
+  fs::remove_all(at("ties"));
+  fs::create_directories(at("ties"));
+  // Both under one SOURCE_DATE_EPOCH (run() fixes it): a FAIL flown first (the gates cannot be passed within
+  // a second), named to sort last; then a PASS.
+  json lesson = json::parse(std::ifstream(PAV_SOURCE_DIR "/assets/lessons/first-gates.json"));
+  lesson["time_limit"] = 1.0;
+  put(at("first-gates-fail.json"), lesson.dump());
+  REQUIRE(run("fly --lesson first-gates-fail.json --record ties/zz-first-try.json").status == 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  REQUIRE(run("fly --lesson first-gates --record ties/aa-second-try.json").status == 0);
+  REQUIRE(run("progress ties --json ties.json").status == 0);
+  const json p = json::parse(slurp(at("ties.json")));
+  REQUIRE(p["lessons"].size() == 1);
+  const auto& l = p["lessons"][0];
+  REQUIRE(l["attempts"] == 2);
+  CHECK(l["first_pass_attempt"] == 2);
+  CHECK(l["latest"]["passed"] == true);
+  CHECK(l["latest"]["file"].get<std::string>().find("aa-second-try.json") != std::string::npos);
+}
