@@ -206,7 +206,7 @@ TEST_CASE("haptics listen: a forged sequence, a future send time and reserved bi
   reserved.flags = kFlagValid | 0x0100;
   send(encode(reserved));
   for (int i = 0; i < 45; ++i) send(next());
-  Packet end = genuine(seq, seq * 0.005);
+  Packet end = genuine(seq, 1e308);  // a sim_time the report prints in 9 significant digits, not 309
   end.flags = kFlagValid | kFlagSessionEnd;
   end.send_time_ns = realtimeNow();
   send(encode(end));
@@ -222,7 +222,9 @@ TEST_CASE("haptics listen: a forged sequence, a future send time and reserved bi
   const auto last = all.substr(all.rfind('{'));
   CHECK_THAT(last, Catch::Contains("\"ended_by\": \"session end\"") && Catch::Contains("\"accepted\": 51,") &&
                        Catch::Contains("\"out_of_order\": 1,") && Catch::Contains("\"future\": 1,") &&
-                       Catch::Contains("\"malformed\": 1,") && Catch::Contains("\"lost\": 0,"));
+                       Catch::Contains("\"malformed\": 1,") && Catch::Contains("\"lost\": 0,") &&
+                       Catch::Contains("\"sim_time_s\": 1e+308,"));
+  CHECK(last.size() < 1000);
   fs::remove_all(dir);
 }
 #endif
