@@ -600,6 +600,19 @@ void removeLeftovers(const std::string& dir, const std::string& rel, pid_t pid) 
   fs::remove(p.string() + ".tmp." + std::to_string(pid), ec);
 }
 
+// DIR/study.sqlite (with its -wal and -shm) renamed to study.sqlite.damaged (.damaged.1, ...); the name.
+std::string setIndexAside(const std::string& dir) {
+  const fs::path db = fs::path(dir) / "study.sqlite";
+  std::error_code ec;
+  std::string suffix = ".damaged";
+  for (int k = 1; fs::exists(db.string() + suffix, ec) || fs::is_symlink(db.string() + suffix, ec); ++k)
+    suffix = ".damaged." + std::to_string(k);
+  fs::rename(db, db.string() + suffix);
+  for (const char* part : {"-wal", "-shm"})
+    if (fs::exists(db.string() + part, ec)) fs::rename(db.string() + part, db.string() + suffix + part, ec);
+  return db.filename().string() + suffix;
+}
+
 // Every cell not yet done, `jobs` processes at a time, in index order.
 int runAll(const BatchOptions& o, const BatchStudy& b) {
   std::vector<std::size_t> todo, done_before;
@@ -621,7 +634,20 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
   // closed again: no SQLite handle crosses a fork. Cells done before that it does not list (a deleted index)
   // get their rows from their sessions.
   {
-    const auto index = openIndex(b, o.out, true);
+    std::unique_ptr<study::StudyIndex> index;
+    try {
+      index = openIndex(b, o.out, true);
+    } catch (const ConfigError& e) {
+      // --jobs runs the whole study here: an index that cannot be used is set aside, never deleted, and made
+      // again from the sessions (a safety folder's rows come from its flights: refused as --index is).
+      if (!b.experiment) throw;
+      const std::string kept = setIndexAside(o.out);
+      std::fprintf(stderr,
+                   "pavtrainer: %s\npavtrainer: the study index is kept as %s; a new one is made from "
+                   "the sessions\n",
+                   e.what(), kept.c_str());
+      index = openIndex(b, o.out, true);
+    }
     if (const auto n = reindexSessions(b, o.out, done_before, *index))
       std::printf("index        %zu cells done before re-indexed from their sessions\n", n);
   }

@@ -575,11 +575,15 @@ TEST_CASE(
   CHECK(count(at("ix/study.sqlite"), "SELECT count(DISTINCT cell) FROM metrics") == "4\n");
   // Not a database, and a foreign layout: every cell refuses before it writes anything, saying what to do.
   put(at("ix/study.sqlite"), std::string(4096, 'x'));
-  for (const char* args : {" --index 1", " --jobs 2"}) {
-    r = run("batch " + tiny + " --out ix" + args);
-    CHECK(r.status == 2);
-    CHECK_THAT(r.err, Catch::Contains("study.sqlite") && Catch::Contains("move the index away"));
-  }
+  r = run("batch " + tiny + " --out ix --index 1");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("study.sqlite") && Catch::Contains("move the index away"));
+  // --jobs (the whole study here) sets it aside and makes a new one from the sessions.
+  r = run("batch " + tiny + " --out ix --jobs 2");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.err, Catch::Contains("kept as study.sqlite.damaged"));
+  CHECK(slurp(at("ix/study.sqlite.damaged")) == std::string(4096, 'x'));
+  CHECK(count(at("ix/study.sqlite"), "SELECT count(*) FROM cells WHERE status = 'done'") == "4\n");
   fs::remove(at("ix/study.sqlite"));
   std::system(("python3 -c " +
                sq("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
