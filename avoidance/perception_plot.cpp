@@ -138,6 +138,18 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
         cv::line(img, {x, yOf(g.y)}, {std::min(x + 4, kLeft + plot_w), yOf(g.y)}, kGuide, 1);
       }
     }
+    // Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
+    int mark_row = 0;
+    for (const auto& m : panel.marks) {
+      if (m.t_s < t0 || m.t_s > t1) continue;
+      const int x = xOf(m.t_s);
+      for (int y = y_top; y < y_bot; y += 5)
+        cv::line(img, {x, y}, {x, std::min(y + 2, y_bot)}, bgr(m.rgb), 1);
+      if (!m.label.empty()) {
+        cv::putText(img, m.label, {x + 3, y_top + 12 + 12 * (mark_row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
+                    cv::LINE_AA);
+      }
+    }
     cv::rectangle(img, {kLeft, y_top}, {kLeft + plot_w, y_bot}, kInk, 1);
     cv::putText(img, panel.title, {kLeft + 4, y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
     putVertical(img, panel.y_label, 2, (y_top + y_bot) / 2, 0.4);

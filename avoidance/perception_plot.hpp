@@ -24,12 +24,20 @@ struct PlotGuide {
   std::string label;  // empty: no legend entry (the second line of a +- pair)
 };
 
+/// A vertical line at time t across a panel (an event, an impact); a labelled one has its label at the top.
+struct PlotMark {
+  double t_s = 0.0;
+  std::string label;
+  std::array<std::uint8_t, 3> rgb{120, 120, 120};
+};
+
 struct PlotPanel {
   std::string title;
   std::vector<PlotSeries> series;
   double y_min = 0.0, y_max = 0.0;  // equal: fitted to the data (symmetric about 0)
   std::vector<PlotGuide> guides;    // dashed horizontal lines (the dead-band, F_max, r_soi)
   std::string y_label;              // the y axis' quantity and unit, written up the left edge
+  std::vector<PlotMark> marks{};    // vertical lines (events, impacts), drawn under the series
 };
 
 /// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis ("t [s]").

@@ -14,7 +14,12 @@ PACKAGES=(
   libsqlite3-dev sqlite3 parallel slurm-wlm munge
   chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
   libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
+  libzstd-dev liblz4-dev  # MCAP chunks (recordings/mcap/)
+  nodejs  # the MCAP export's independent reader (tests/recordings/mcap_reader/, @mcap/core from npm)
 )
+# npm: Debian's package, unless the nodejs installed already brings its own (NodeSource's does; Debian's npm
+# would conflict with it).
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 install_missing() {
   local missing=()

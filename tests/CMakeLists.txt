@@ -164,3 +164,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false
                               trainer/world/prism_test.cpp trainer/session/wind_frames_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
+
+# Issue 27: the MCAP writer's records (unit), and the export read back by the MCAP TypeScript library under
+# Node (tests/recordings/mcap_reader: its packages installed by scripts/test.sh with `npm ci`, never at build
+# time). Without node or the packages the test fails, naming what is missing; it is never skipped.
+pav_add_tests(test_mcap SOURCES recordings/mcap/writer_test.cpp LIBS pav_mcap pav_haptics PkgConfig::ZSTD TAGS unit)
+find_program(PAV_NODE node)
+if(NOT PAV_NODE)
+  set(PAV_NODE node)
+endif()
+add_test(NAME "mcap: the MCAP TypeScript library reads pavtrainer export --mcap back (summary, indexes, schemas, counts, values, truncation)"
+         COMMAND ${PAV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/recordings/mcap_reader/read_mcap.mjs
+                 $<TARGET_FILE:pavtrainer> ${CMAKE_CURRENT_BINARY_DIR}/mcap_reader)
+set_tests_properties("mcap: the MCAP TypeScript library reads pavtrainer export --mcap back (summary, indexes, schemas, counts, values, truncation)"
+                     PROPERTIES LABELS functional TIMEOUT 600)

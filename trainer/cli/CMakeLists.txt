@@ -1,7 +1,7 @@
 # pavtrainer: the thin command line, one file per subcommand. CLI11 only here.
 add_executable(pavtrainer main.cpp fly.cpp replay.cpp field.cpp analyze.cpp experiment.cpp common.cpp plot.cpp haptics.cpp safety.cpp
                           view.cpp scenarios.cpp batch.cpp report.cpp lessons.cpp)
-target_link_libraries(pavtrainer PRIVATE pav_session pav_safety pav_study pav_report pav_view CLI11::CLI11 pav_warnings)
+target_link_libraries(pavtrainer PRIVATE pav_session pav_safety pav_study pav_report pav_export pav_view CLI11::CLI11 pav_warnings)
 # build/trainer/pavtrainer, where the README, the scripts and users' habits look for it.
 set_target_properties(pavtrainer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/trainer)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)

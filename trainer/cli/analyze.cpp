@@ -20,6 +20,7 @@
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/export/mcap_export.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/study/index.hpp"
@@ -340,9 +341,11 @@ class ExportPass final : public recordings::SessionVisitor {
 
 // Two passes over the file, one frame in memory at a time: the columns (optional fields, component fields)
 // depend on every frame, the rows follow. The CSV appears atomically once both passes read the whole file.
+struct ExportOptions {
+  std::string path, csv, units, mcap, compression = "zstd";
+};
+
 int exportCsv(const std::string& path, const std::string& csv, const std::string& units) {
-  checkFiles({{"session", path}}, {{"--csv", csv, recordings::OutputKind::kDerived},
-                                   {"--units", units, recordings::OutputKind::kDerived}});
   recordings::FramesCsv columns;
   ExportPass scan(columns, nullptr);
   recordings::readSession(path, scan);
@@ -358,6 +361,34 @@ int exportCsv(const std::string& path, const std::string& csv, const std::string
   if (!units.empty()) recordings::writeFileAtomically(units, columns.units());
   std::printf("exported     %zu frames of %s -> %s\n", write.rows, path.c_str(), csv.c_str());
   if (!units.empty()) std::printf("units        %s\n", units.c_str());
+  return 0;
+}
+
+int exportSession(const ExportOptions& o) {
+  if (o.csv.empty() && o.mcap.empty()) {
+    throw recordings::ConfigError("(command line)", "export", o.path, "needs --csv FILE or --mcap FILE");
+  }
+  if (!o.units.empty() && o.csv.empty()) {
+    throw recordings::ConfigError("(command line)", "--units", o.units, "goes with --csv");
+  }
+  trainer::McapOptions mcap_options;
+  try {
+    mcap_options.compression = mcap::compressionFromName(o.compression);
+  } catch (const std::invalid_argument& e) {
+    throw recordings::ConfigError("(command line)", "--mcap-compression", o.compression, e.what());
+  }
+  checkFiles({{"session", o.path}}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
+                                     {"--units", o.units, recordings::OutputKind::kDerived},
+                                     {"--mcap", o.mcap, recordings::OutputKind::kDerived}});
+  if (!o.csv.empty()) exportCsv(o.path, o.csv, o.units);
+  if (!o.mcap.empty()) {
+    const auto r = trainer::exportMcap(o.path, o.mcap, mcap_options);
+    std::printf(
+        "exported     %zu frames and %zu events of %s -> %s (MCAP, %s: %llu messages in %u chunks, %.1f "
+        "MB)\n",
+        r.frames, r.events, o.path.c_str(), o.mcap.c_str(), o.compression.c_str(),
+        static_cast<unsigned long long>(r.messages), r.chunks, static_cast<double>(r.bytes) / 1e6);
+  }
   return 0;
 }
 
@@ -383,14 +414,16 @@ Command addAnalyzeCommand(CLI::App& app) {
 }
 
 Command addExportCommand(CLI::App& app) {
-  auto path = std::make_shared<std::string>();
-  auto csv = std::make_shared<std::string>();
-  auto units = std::make_shared<std::string>();
-  auto* c = app.add_subcommand("export", "frames of a session as a wide CSV");
-  c->add_option("session", *path, "session JSON")->required();
-  c->add_option("--csv", *csv, "CSV to write")->required();
-  c->add_option("--units", *units, "also write the units sidecar: column,unit,meaning (CSV)");
-  return {c, [path, csv, units] { return exportCsv(*path, *csv, *units); }};
+  auto o = std::make_shared<ExportOptions>();
+  auto* c =
+      app.add_subcommand("export", "a session as a wide CSV or as MCAP (Foxglove, Lichtblick, PlotJuggler)");
+  c->add_option("session", o->path, "session JSON")->required();
+  c->add_option("--csv", o->csv, "CSV to write");
+  c->add_option("--units", o->units, "also write the units sidecar: column,unit,meaning (CSV)");
+  c->add_option("--mcap", o->mcap, "MCAP to write (docs/mcap.md)");
+  c->add_option("--mcap-compression", o->compression,
+                "the MCAP's chunk compression: zstd (default), lz4 or none");
+  return {c, [o] { return exportSession(*o); }};
 }
 
 }  // namespace pav::cli

@@ -11,6 +11,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/export/mcap_export.hpp"
 #include "trainer/session/recorded.hpp"
 #include "trainer/view/video.hpp"
 
@@ -26,6 +27,7 @@ struct ReplayOptions {
   std::string video;  // --video FILE.mp4: the re-flight rendered headless
   double video_fps = 30.0;
   std::string video_size = "1280x720";
+  std::string mcap, mcap_compression = "zstd";  // --mcap F.mcap: the re-flight with its clouds (docs/mcap.md)
 };
 
 int replay(const ReplayOptions& o) {
@@ -41,21 +43,49 @@ int replay(const ReplayOptions& o) {
   }
   checkFiles({{"session", o.session}},
              {{"--record", o.record, recordings::OutputKind::kSession},
-              {"--video", o.video, recordings::OutputKind::kDerived}},
+              {"--video", o.video, recordings::OutputKind::kDerived},
+              {"--mcap", o.mcap, recordings::OutputKind::kDerived}},
              o.overwrite);
+  trainer::McapOptions mcap_options;
+  try {
+    mcap_options.compression = mcap::compressionFromName(o.mcap_compression);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("(command line)", "--mcap-compression", o.mcap_compression, e.what());
+  }
   if (!o.sets.empty() && o.record.empty()) {
     throw ConfigError("(command line)", "--record", "",
                       "is required with --set: the what-if flight is a new session");
   }
   const auto recorded = recordings::readSession(o.session);
   std::optional<trainer::VideoRecorder> recorder;
+  std::optional<trainer::McapRecorder> mcap;
   trainer::WorldComponents extra;
-  if (video) {
+  if (video || !o.mcap.empty()) {
     extra = [&](const recordings::Scenario& sc, const trainer::World& world) {
-      return std::vector<trainer::SessionComponent*>{&recorder.emplace(sc, world, *video)};
+      std::vector<trainer::SessionComponent*> components;
+      if (video) components.push_back(&recorder.emplace(sc, world, *video));
+      if (!o.mcap.empty()) {
+        recordings::Session header = recorded;  // the header's fields; the scenario as re-flown
+        header.frames.clear();
+        header.events.clear();
+        header.scenario = sc;
+        header.replay_of = o.session;
+        if (!o.sets.empty()) {
+          header.overrides.insert(header.overrides.end(), o.sets.begin(), o.sets.end());
+          header.what_if = "open_loop";
+        }
+        components.push_back(&mcap.emplace(o.mcap, header, mcap_options));
+      }
+      return components;
     };
   }
   auto result = trainer::replaySession(recorded, o.sets, extra);
+  if (mcap) {
+    mcap->finish();
+    std::printf("mcap         %s (%llu clouds, %.1f MB, %s)\n", o.mcap.c_str(),
+                static_cast<unsigned long long>(mcap->clouds()), static_cast<double>(mcap->bytes()) / 1e6,
+                o.mcap_compression.c_str());
+  }
   if (recorder) {
     recorder->finish();
     std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
@@ -143,6 +173,11 @@ Command addReplayCommand(CLI::App& app) {
   c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
   c->add_option("--video-size", o->video_size,
                 "the video's size, WIDTHxHEIGHT, both even (default 1280x720)");
+  c->add_option(
+      "--mcap", o->mcap,
+      "also write the re-flight as MCAP, with the sensed point cloud at each sensor update (docs/mcap.md)");
+  c->add_option("--mcap-compression", o->mcap_compression,
+                "the MCAP's chunk compression: zstd (default), lz4 or none");
   return {c, [o] { return replay(*o); }};
 }
 

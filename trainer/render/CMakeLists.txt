@@ -2,7 +2,7 @@
 # the flight plot (forces and inputs over time, Figs 7-9).
 # GL and OSMesa only inside render.cpp, libpng only inside heatmap.cpp.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-add_library(pav_render render.cpp scene.cpp heatmap.cpp flight_plot.cpp camera_view.cpp)
+add_library(pav_render render.cpp scene.cpp heatmap.cpp flight_plot.cpp overlay_plot.cpp camera_view.cpp)
 target_include_directories(pav_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_render PUBLIC pav_world pav_avoidance pav_perception Eigen3::Eigen
                                  PRIVATE PNG::PNG PkgConfig::OSMESA pav_warnings)

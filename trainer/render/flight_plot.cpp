@@ -166,10 +166,33 @@ void fitFlightPanels(std::vector<avoidance::PlotPanel>& p, const recordings::Sce
   fitPadded(forward, 1.0, true);
 }
 
+std::string assistText(const recordings::Scenario& sc) {
+  if (!sc.assist) return "assist off";
+  return sc.assist_mode == avoidance::AssistMode::kImproved ? "assist on (improved)" : "assist on (paper)";
+}
+
+std::string whatIfText(const recordings::Session& s) {
+  if (s.overrides.empty()) return "";
+  std::string out = s.what_if == "open_loop" ? "open-loop what-if " : "what-if ";
+  for (std::size_t k = 0; k < s.overrides.size(); ++k) out += (k ? ", " : "") + s.overrides[k];
+  return out;
+}
+
 std::string flightTitle(const recordings::Session& s) {
   const auto& sc = s.scenario;
-  return sc.name + " (" + s.sensor + " sensor, assist " + (sc.assist ? "on" : "off") + ", seed " +
-         std::to_string(sc.seed) + ", pilot " + s.pilot + ")";
+  const std::string what_if = whatIfText(s);
+  return sc.name + " (" + s.sensor + " sensor, " + assistText(sc) + ", seed " + std::to_string(sc.seed) +
+         ", pilot " + s.pilot + ")" + (what_if.empty() ? "" : "; " + what_if);
+}
+
+std::vector<avoidance::PlotMark> impactMarks(const recordings::Session& s, bool labelled) {
+  std::vector<avoidance::PlotMark> marks;
+  for (const auto& e : s.events) {
+    if (!e.impact) continue;
+    const std::string what = e.type == recordings::events::kGroundContact ? "ground" : "impact";
+    marks.push_back({e.t_s, labelled ? what + fmt(" %.2f m/s", e.impact->speed_mps) : "", kRed});
+  }
+  return marks;
 }
 
 void writeFlightPlot(const recordings::Session& s, const std::string& png_path) {
@@ -180,6 +203,8 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
     appendFlightFrame(panels, f);
   }
   fitFlightPanels(panels, s.scenario);
+  // Impacts: a red line across every panel, labelled with the closing speed in the top one.
+  for (std::size_t k = 0; k < panels.size(); ++k) panels[k].marks = impactMarks(s, k == 0);
   const int width = 1100, panel_h = 140;
   const auto rgb = avoidance::renderLinePlot(flightTitle(s), t, panels, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
@@ -278,11 +303,14 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
   bar.label = "t [s]";
   for (int k = 0; k < 256; ++k) bar.ramp.push_back(timeColour(k / 255.0));
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) bar.ticks.emplace_back(f, fmt("%.3g", f * t_end));
-  bar.swatches = {{obstacle, "obstacle (moving: at t = 0)"}, {start, "start"}};
+  const bool any_moving =
+      std::any_of(sc.obstacles.begin(), sc.obstacles.end(), [](const auto& b) { return b.moving(); });
+  bar.swatches = {{obstacle, any_moving ? "obstacle (moving ones: at t = 0)" : "obstacle"}, {start, "start"}};
   if (impacts > 0) bar.swatches.emplace_back(hit, "impact (" + std::to_string(impacts) + ")");
   if (side) bar.swatches.emplace_back(ground, "ground z = 0");
   const std::string title = sc.name + ": trajectory from " + (side ? "the side (x-z)" : "above (x-y)") +
-                            ", " + s.summary.outcome + ", assist " + (sc.assist ? "on" : "off");
+                            ", " + s.summary.outcome + ", " + assistText(sc) +
+                            (s.overrides.empty() ? "" : "; " + whatIfText(s));
   int out_w = 0, out_h = 0;
   const auto img =
       avoidance::renderImagePlot(title, rgb, w, h, 1, rx.lo, rx.hi, ry.lo, ry.hi, "x [m] (world ENU, east)",
@@ -325,32 +353,22 @@ void writeCommandsPlot(const recordings::Session& s, const std::string& png_path
     appendCommandFrame(cmd, f);
   }
   fitCommandPanels(cmd, s.scenario);
-  // Events: one row per type, a short bar at each (a line needs two samples: the frame and the next).
-  avoidance::PlotPanel events{"events (one row per type)", {}, 0.0, 1.0, {}, "event type"};
+  // Events: labelled vertical lines across the three panels (impacts red), the labels in the top one.
+  const Rgb palette[] = {kGreen, kBlue, kPurple, kOrange, kGrey};
   std::vector<std::string> types;
   for (const auto& e : s.events) {
     if (std::find(types.begin(), types.end(), e.type) == types.end()) types.push_back(e.type);
   }
-  const Rgb palette[] = {kRed, kGreen, kBlue, kPurple, kOrange, kGrey};
-  for (std::size_t k = 0; k < types.size(); ++k) {
-    avoidance::PlotSeries row{types[k], std::vector<double>(t.size(), std::nan("")), palette[k % 6]};
-    const double level = static_cast<double>(k + 1);
-    for (const auto& e : s.events) {
-      if (e.type != types[k]) continue;
-      // About 1 % of the session wide, so a single event is seen at any length.
-      const auto half = std::max<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(t.size() / 200));
-      const auto at = std::lower_bound(t.begin(), t.end(), e.t_s) - t.begin();
-      for (auto i = std::max<std::ptrdiff_t>(at - half, 0);
-           i < std::min<std::ptrdiff_t>(at + half + 1, static_cast<std::ptrdiff_t>(t.size())); ++i)
-        row.y[static_cast<std::size_t>(i)] = level;
-    }
-    events.series.push_back(std::move(row));
+  for (const auto& e : s.events) {
+    const auto k = static_cast<std::size_t>(std::find(types.begin(), types.end(), e.type) - types.begin());
+    const Rgb c = e.impact ? kRed : palette[k % 5];
+    for (std::size_t p = 0; p < cmd.size(); ++p) cmd[p].marks.push_back({e.t_s, p == 0 ? e.type : "", c});
   }
-  events.y_max = static_cast<double>(types.size()) + 1.0;
   const int width = 1100, panel_h = 160;
+  const std::string what_if = whatIfText(s);
   const std::string title = s.scenario.name + ": pilot, assist and total commands (" + s.summary.outcome +
-                            ", " + std::to_string(s.events.size()) + " events)";
-  cmd.push_back(std::move(events));
+                            ", " + assistText(s.scenario) + ", " + std::to_string(s.events.size()) +
+                            " events)" + (what_if.empty() ? "" : "; " + what_if);
   const auto rgb = avoidance::renderLinePlot(title, t, cmd, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }

@@ -30,7 +30,7 @@ void writeFlightPlot(const recordings::Session& session, const std::string& png_
 void writeTrajectoryFigure(const recordings::Session& session, const std::string& png_path, bool side);
 
 /// Roll, pitch [deg] and thrust [N] over t: the pilot's command (dashed), the assist's correction and the
-/// total the vehicle flew; below, the session's events, one row per type.
+/// total the vehicle flew; the session's events as labelled vertical lines across the panels (impacts red).
 void writeCommandsPlot(const recordings::Session& session, const std::string& png_path);
 
 /// The series writeFlightPlot draws, for any renderer (`pavtrainer report` draws them as SVG): the six panels
@@ -39,8 +39,15 @@ void writeCommandsPlot(const recordings::Session& session, const std::string& pn
 std::vector<avoidance::PlotPanel> flightPanels(const recordings::Scenario& scenario);
 void appendFlightFrame(std::vector<avoidance::PlotPanel>& panels, const recordings::Frame& frame);
 void fitFlightPanels(std::vector<avoidance::PlotPanel>& panels, const recordings::Scenario& scenario);
-/// writeFlightPlot's title: scenario, sensor, assist, seed, pilot.
+/// writeFlightPlot's title: scenario, sensor, assist and its mode, seed, pilot, and the what-if (the --set
+/// overrides, open or closed loop) when there is one.
 std::string flightTitle(const recordings::Session& session);
+/// "assist off", "assist on (paper)", "assist on (improved)".
+std::string assistText(const recordings::Scenario& scenario);
+/// "what-if field.mu=10, ..." ("open-loop what-if ..." for replay --set); empty without overrides.
+std::string whatIfText(const recordings::Session& session);
+/// A red vertical line at each impact (collision and ground contact), labelled with its speed when labelled.
+std::vector<avoidance::PlotMark> impactMarks(const recordings::Session& session, bool labelled);
 
 /// The same for writeCommandsPlot's roll, pitch and thrust panels (pilot dashed, assist, total).
 std::vector<avoidance::PlotPanel> commandPanels();

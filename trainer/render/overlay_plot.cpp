@@ -1,0 +1,287 @@
+#include "trainer/render/overlay_plot.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "avoidance/perception_plot.hpp"
+#include "recordings/json_flat.hpp"
+#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/heatmap.hpp"
+
+namespace pav::trainer {
+namespace {
+
+using Rgb = std::array<std::uint8_t, 3>;
+// Tableau's ten, distinct for up to ten sessions (then they repeat).
+constexpr Rgb kPalette[] = {{31, 119, 180}, {214, 39, 40},   {44, 160, 44},   {255, 127, 14}, {148, 103, 189},
+                            {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+Rgb colourOf(std::size_t k) {
+  return kPalette[k % 10];
+}
+
+// The attributes a session's label may name, key -> value.
+std::map<std::string, std::string> attributes(const recordings::Session& s) {
+  std::map<std::string, std::string> a;
+  for (const auto& leaf : recordings::flattenJson(recordings::scenarioJson(s.scenario), "scenario")) {
+    if (leaf.path == "description" || leaf.path == "trains") continue;
+    a[leaf.path] = leaf.value;
+  }
+  // "assist": true, or {"on": true, "mode": "improved", ...}: one key for the mode either way.
+  a["assist.mode"] = s.scenario.assist_mode == avoidance::AssistMode::kImproved ? "improved" : "paper";
+  a["assist"] = s.scenario.assist ? "on" : "off";
+  a.erase("assist.on");
+  a["pilot"] = s.pilot;
+  a["haptics"] = s.haptics;
+  a["participant"] = s.participant;
+  return a;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t k = 0; k < parts.size(); ++k) out += (k ? sep : "") + parts[k];
+  return out;
+}
+
+// The keys whose values differ between the sessions (a key missing from one counts as different).
+std::vector<std::string> differingKeys(const std::vector<std::map<std::string, std::string>>& attrs) {
+  std::set<std::string> keys;
+  for (const auto& a : attrs)
+    for (const auto& [k, v] : a) keys.insert(k);
+  std::vector<std::string> out;
+  for (const auto& k : keys) {
+    std::set<std::string> values;
+    for (const auto& a : attrs) values.insert(a.count(k) ? a.at(k) : "(none)");
+    if (values.size() > 1) out.push_back(k);
+  }
+  // The scenario's name and seed first, then the rest in key order.
+  for (const char* first : {"seed", "name"}) {
+    const auto it = std::find(out.begin(), out.end(), first);
+    if (it != out.end()) std::rotate(out.begin(), it, it + 1);
+  }
+  return out;
+}
+
+// Values of a session's frames at the master time axis: the frame at or before each t, none past its end.
+std::vector<std::size_t> sampleIndex(const recordings::Session& s, const std::vector<double>& t) {
+  std::vector<std::size_t> idx(t.size(), std::numeric_limits<std::size_t>::max());
+  if (s.frames.size() < 2) return idx;
+  const double dt = s.frames[1].t_s - s.frames[0].t_s;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    while (j + 1 < s.frames.size() && s.frames[j + 1].t_s <= t[i] + 1e-12) ++j;
+    if (t[i] + 1e-12 >= s.frames[j].t_s && t[i] <= s.frames.back().t_s + 0.5 * dt) idx[i] = j;
+  }
+  return idx;
+}
+
+std::string overlayTitle(const std::vector<recordings::Session>& sessions,
+                         const std::vector<std::string>& keys, const std::string& what) {
+  std::set<std::string> names, assists;
+  for (const auto& s : sessions) {
+    names.insert(s.scenario.name);
+    assists.insert(assistText(s.scenario));
+  }
+  std::vector<std::string> differ = keys;
+  if (differ.size() > 4) differ.resize(4), differ.push_back("...");
+  return join({names.begin(), names.end()}, ", ") + ": " + what + ", " + std::to_string(sessions.size()) +
+         " sessions" + (assists.size() == 1 ? ", " + *assists.begin() : "") +
+         (differ.empty() ? "" : "; what-if " + join(differ, ", "));
+}
+
+struct Box2 {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+};
+
+void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
+                            const std::vector<std::string>& labels, const std::vector<std::string>& keys,
+                            const std::string& path, bool side) {
+  const int axis = side ? 2 : 1;
+  const auto& sc = sessions.front().scenario;
+  Box2 rx, ry;
+  for (const auto& s : sessions)
+    for (const auto& f : s.frames) rx.add(f.p_WB.x()), ry.add(f.p_WB[axis]);
+  for (const auto& b : sc.obstacles) {
+    if (b.moving()) continue;
+    rx.add(b.center_W.x() - 0.5 * b.size_m.x()), rx.add(b.center_W.x() + 0.5 * b.size_m.x());
+    ry.add(b.center_W[axis] - 0.5 * b.size_m[axis]), ry.add(b.center_W[axis] + 0.5 * b.size_m[axis]);
+  }
+  if (side) ry.add(0.0);
+  if (!(rx.hi >= rx.lo)) rx = {0.0, 1.0};
+  if (!(ry.hi >= ry.lo)) ry = {0.0, 1.0};
+  const double pad = 0.05 * std::max(rx.hi - rx.lo, 1.0);
+  rx.lo -= pad, rx.hi += pad;
+  const double y_span = std::max({ry.hi - ry.lo + 2.0 * pad, 2.0, 0.25 * (rx.hi - rx.lo)});
+  const double y_mid = 0.5 * (ry.lo + ry.hi);
+  ry = {y_mid - 0.5 * y_span, y_mid + 0.5 * y_span};
+  const int w = 800;
+  const int h = std::clamp(static_cast<int>(std::lround(w * (ry.hi - ry.lo) / (rx.hi - rx.lo))), 120, 800);
+  const double sx = w / (rx.hi - rx.lo), sy = h / (ry.hi - ry.lo);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 250);
+  const auto put = [&](int x, int y, const Rgb& c) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    std::copy(c.begin(), c.end(), rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * w + x));
+  };
+  const auto px = [&](double x) { return static_cast<int>(std::lround((x - rx.lo) * sx)); };
+  const auto py = [&](double y) { return static_cast<int>(std::lround((ry.hi - y) * sy)); };
+  const Rgb obstacle{190, 190, 190}, ground{150, 120, 90};
+  for (const auto& b : sc.obstacles) {
+    if (b.moving()) continue;
+    for (int y = py(b.center_W[axis] + 0.5 * b.size_m[axis]);
+         y <= py(b.center_W[axis] - 0.5 * b.size_m[axis]); ++y)
+      for (int x = px(b.center_W.x() - 0.5 * b.size_m.x()); x <= px(b.center_W.x() + 0.5 * b.size_m.x()); ++x)
+        put(x, y, obstacle);
+  }
+  if (side)
+    for (int y = py(0.0); y < h; ++y)
+      for (int x = 0; x < w; ++x) put(x, y, ground);
+  for (std::size_t k = 0; k < sessions.size(); ++k) {
+    const auto& fr = sessions[k].frames;
+    const Rgb c = colourOf(k);
+    for (std::size_t i = 1; i < fr.size(); ++i) {
+      const auto &a = fr[i - 1].p_WB, &b = fr[i].p_WB;
+      const int steps =
+          std::max(1, static_cast<int>(std::hypot((b.x() - a.x()) * sx, (b[axis] - a[axis]) * sy)));
+      for (int s = 0; s <= steps; ++s) {
+        const double f = static_cast<double>(s) / steps;
+        const int x = px(a.x() + f * (b.x() - a.x())), y = py(a[axis] + f * (b[axis] - a[axis]));
+        put(x, y, c), put(x, y + 1, c), put(x + 1, y, c);
+      }
+    }
+    for (const auto& e : sessions[k].events) {
+      if (!e.impact) continue;
+      const int x0 = px(e.impact->p_W.x()), y0 = py(e.impact->p_W[axis]);
+      for (int d = -6; d <= 6; ++d)
+        put(x0 + d, y0 + d, c), put(x0 + d, y0 - d, c), put(x0 + d + 1, y0 + d, c);
+    }
+  }
+  if (!sessions.front().frames.empty()) {
+    const auto& p = sessions.front().frames.front().p_WB;
+    for (int d = -4; d <= 4; ++d)
+      for (int e = -4; e <= 4; ++e) put(px(p.x()) + d, py(p[axis]) + e, {0, 0, 0});
+  }
+  // The legend: a band of each session's colour with its label, as a discrete colour bar.
+  avoidance::ColourBar bar;
+  bar.label = "";
+  const std::size_t n = sessions.size();
+  for (std::size_t k = n; k-- > 0;)
+    for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
+  std::reverse(bar.ramp.begin(), bar.ramp.end());
+  for (std::size_t k = 0; k < n; ++k)
+    bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
+  bar.swatches = {{obstacle, "static obstacle (first session's)"}, {{0, 0, 0}, "start"}};
+  bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact (its session's colour)");
+  if (side) bar.swatches.emplace_back(ground, "ground z = 0");
+  int out_w = 0, out_h = 0;
+  const auto img = avoidance::renderImagePlot(
+      overlayTitle(sessions, keys,
+                   side ? "trajectories from the side (x-z)" : "trajectories from above (x-y)"),
+      rgb, w, h, 1, rx.lo, rx.hi, ry.lo, ry.hi, "x [m] (world ENU, east)",
+      side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
+  writeRgbPng(path, img, out_w, out_h);
+}
+
+}  // namespace
+
+std::vector<std::string> sessionLabels(const std::vector<recordings::Session>& sessions) {
+  std::vector<std::map<std::string, std::string>> attrs;
+  for (const auto& s : sessions) attrs.push_back(attributes(s));
+  const auto keys = differingKeys(attrs);
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < sessions.size(); ++k) {
+    std::vector<std::string> parts;
+    for (const auto& key : keys) {
+      if (parts.size() == 4) {
+        parts.push_back("+" + std::to_string(keys.size() - 4) + " more");
+        break;
+      }
+      parts.push_back(key + "=" + (attrs[k].count(key) ? attrs[k].at(key) : "(none)"));
+    }
+    labels.push_back(parts.empty() ? "session " + std::to_string(k + 1) : join(parts, ", "));
+  }
+  return labels;
+}
+
+std::vector<std::string> writeOverlayFigures(const std::vector<recordings::Session>& sessions,
+                                             const std::vector<std::string>& labels, const std::string& dir) {
+  std::vector<std::map<std::string, std::string>> attrs;
+  for (const auto& s : sessions) attrs.push_back(attributes(s));
+  const auto keys = differingKeys(attrs);
+
+  // The master time axis: the longest session's frames.
+  std::size_t longest = 0;
+  for (std::size_t k = 0; k < sessions.size(); ++k)
+    if (!sessions[k].frames.empty() && (sessions[longest].frames.empty() ||
+                                        sessions[k].frames.back().t_s > sessions[longest].frames.back().t_s))
+      longest = k;
+  std::vector<double> t;
+  for (const auto& f : sessions[longest].frames) t.push_back(f.t_s);
+
+  using Getter = double (*)(const recordings::Frame&);
+  struct Quantity {
+    const char* title;
+    const char* y_label;
+    Getter get;
+  };
+  const Quantity quantities[] = {
+      {"repulsive force F_rep_B x (eq 13, body forward)", "F_x [field units]",
+       [](const recordings::Frame& f) { return f.F_rep_B.x(); }},
+      {"pitch flown (total command; + nose down)", "pitch [deg]",
+       [](const recordings::Frame& f) { return f.total.pitch_rad * kRadToDeg; }},
+      {"thrust flown (total command)", "thrust [N]",
+       [](const recordings::Frame& f) { return f.total.thrust_n; }},
+      {"clearance: vehicle hull to the nearest obstacle surface", "clearance [m]",
+       [](const recordings::Frame& f) { return f.clearance_m.value_or(std::nan("")); }},
+      {"position x (world ENU, east)", "x [m]", [](const recordings::Frame& f) { return f.p_WB.x(); }},
+      {"position z (up)", "z [m]", [](const recordings::Frame& f) { return f.p_WB.z(); }},
+  };
+  std::vector<avoidance::PlotPanel> panels;
+  for (const auto& q : quantities) {
+    avoidance::PlotPanel p{q.title, {}, 0.0, 0.0, {}, q.y_label};
+    for (std::size_t k = 0; k < sessions.size(); ++k) {
+      const auto idx = sampleIndex(sessions[k], t);
+      avoidance::PlotSeries series{labels[k], std::vector<double>(t.size(), std::nan("")), colourOf(k)};
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (idx[i] != std::numeric_limits<std::size_t>::max())
+          series.y[i] = q.get(sessions[k].frames[idx[i]]);
+      p.series.push_back(std::move(series));
+      for (auto m : impactMarks(sessions[k], panels.empty())) {
+        m.rgb = colourOf(k);
+        p.marks.push_back(m);
+      }
+    }
+    // Fitted with a margin; forces clipped at 3 F_max so an eq 3 "infinite" force does not flatten the rest.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& s : p.series)
+      for (const double v : s.y)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (panels.empty()) {
+      const double cap = 3.0 * sessions.front().scenario.converter.f_max.maxCoeff();
+      lo = std::max(lo, -cap), hi = std::min(hi, cap);
+    }
+    if (!(hi >= lo)) lo = 0.0, hi = 1.0;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * std::max(hi - lo, 1.0);
+    p.y_min = mid - 1.1 * half;
+    p.y_max = mid + 1.1 * half;
+    panels.push_back(std::move(p));
+  }
+  const std::string flight = dir + "/overlay-flight.png", top = dir + "/overlay-trajectory-top.png",
+                    side = dir + "/overlay-trajectory-side.png";
+  const int width = 1300, panel_h = 150;
+  const auto rgb =
+      avoidance::renderLinePlot(overlayTitle(sessions, keys, "flights overlaid"), t, panels, width, panel_h);
+  writeRgbPng(flight, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
+  writeOverlayTrajectory(sessions, labels, keys, top, false);
+  writeOverlayTrajectory(sessions, labels, keys, side, true);
+  return {flight, top, side};
+}
+
+}  // namespace pav::trainer
