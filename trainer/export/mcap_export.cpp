@@ -206,7 +206,8 @@ void objectShape(const World& world, std::size_t k, const Eigen::Vector3d& p_W, 
     e.triangles.push_back(std::move(t));
     return;
   }
-  for (const auto& part : o.parts) e.cubes.push_back({{p_W + part.offset_m, {}}, part.size_m, color});
+  for (const auto& part : o.parts)
+    e.cubes.push_back({{p_W + part.offset_m, Eigen::Quaterniond::Identity()}, part.size_m, color});
 }
 
 std::string number(double v) {

@@ -6,3 +6,6 @@ add_library(pav_render render.cpp scene.cpp heatmap.cpp flight_plot.cpp overlay_
 target_include_directories(pav_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_render PUBLIC pav_world pav_avoidance pav_perception Eigen3::Eigen
                                  PRIVATE PNG::PNG PkgConfig::OSMESA pav_warnings)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
+  set_source_files_properties(overlay_plot.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()

@@ -229,6 +229,39 @@ Rgb timeColour(double f) {
 
 }  // namespace
 
+TrajectoryCanvas::TrajectoryCanvas(double x_min, double x_max, double y_min, double y_max)
+    : x_lo(x_min), x_hi(x_max), y_lo(y_min), y_hi(y_max) {
+  if (!(x_hi >= x_lo)) x_lo = 0.0, x_hi = 1.0;
+  if (!(y_hi >= y_lo)) y_lo = 0.0, y_hi = 1.0;
+  // Equal scales on both axes (a metre is a metre), padded by 5 % and at least 2 m tall.
+  const double pad = 0.05 * std::max(x_hi - x_lo, 1.0);
+  x_lo -= pad, x_hi += pad;
+  const double y_span = std::max({y_hi - y_lo + 2.0 * pad, 2.0, 0.25 * (x_hi - x_lo)});
+  const double y_mid = 0.5 * (y_lo + y_hi);
+  y_lo = y_mid - 0.5 * y_span, y_hi = y_mid + 0.5 * y_span;
+  h = std::clamp(static_cast<int>(std::lround(w * (y_hi - y_lo) / (x_hi - x_lo))), 120, 800);
+  sx = w / (x_hi - x_lo), sy = h / (y_hi - y_lo);
+  rgb.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 250);
+}
+
+int TrajectoryCanvas::px(double x) const {
+  return static_cast<int>(std::lround((x - x_lo) * sx));
+}
+int TrajectoryCanvas::py(double y) const {
+  return static_cast<int>(std::lround((y_hi - y) * sy));
+}
+
+void TrajectoryCanvas::put(int x, int y, const std::array<std::uint8_t, 3>& c) {
+  if (x < 0 || y < 0 || x >= w || y >= h) return;
+  std::copy(c.begin(), c.end(), rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * w + x));
+}
+
+void TrajectoryCanvas::fill(double x0, double x1, double y0, double y1,
+                            const std::array<std::uint8_t, 3>& c) {
+  for (int y = py(std::max(y0, y1)); y <= py(std::min(y0, y1)); ++y)
+    for (int x = px(std::min(x0, x1)); x <= px(std::max(x0, x1)); ++x) put(x, y, c);
+}
+
 void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_path, bool side) {
   const auto& sc = s.scenario;
   const int axis = side ? 2 : 1;  // the plot's vertical axis: z (side) or y (top)
@@ -239,30 +272,16 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
     ry.add(b.center_W[axis] - 0.5 * b.size_m[axis]), ry.add(b.center_W[axis] + 0.5 * b.size_m[axis]);
   }
   if (side) ry.add(0.0);  // the ground in view
-  if (!(rx.hi >= rx.lo)) rx = {0.0, 1.0};
-  if (!(ry.hi >= ry.lo)) ry = {0.0, 1.0};
-  // Equal scales on both axes (a metre is a metre), padded by 5 % and at least 2 m tall.
-  const double pad = 0.05 * std::max(rx.hi - rx.lo, 1.0);
-  rx.lo -= pad, rx.hi += pad;
-  const double y_span = std::max({ry.hi - ry.lo + 2.0 * pad, 2.0, 0.25 * (rx.hi - rx.lo)});
-  const double y_mid = 0.5 * (ry.lo + ry.hi);
-  ry = {y_mid - 0.5 * y_span, y_mid + 0.5 * y_span};
-  const int w = 800;
-  const int h = std::clamp(static_cast<int>(std::lround(w * (ry.hi - ry.lo) / (rx.hi - rx.lo))), 120, 800);
-  const double sx = w / (rx.hi - rx.lo), sy = h / (ry.hi - ry.lo);
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 250);
-  const auto put = [&](int x, int y, const Rgb& c) {
-    if (x < 0 || y < 0 || x >= w || y >= h) return;
-    std::copy(c.begin(), c.end(), rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * w + x));
-  };
-  const auto px = [&](double x) { return static_cast<int>(std::lround((x - rx.lo) * sx)); };
-  const auto py = [&](double y) { return static_cast<int>(std::lround((ry.hi - y) * sy)); };
+  TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
+  const auto put = [&](int x, int y, const Rgb& c) { canvas.put(x, y, c); };
+  const auto px = [&](double x) { return canvas.px(x); };
+  const auto py = [&](double y) { return canvas.py(y); };
+  const double sx = canvas.sx, sy = canvas.sy;
+  const int w = canvas.w, h = canvas.h;
   const Rgb obstacle{170, 170, 170}, ground{120, 90, 60};
   for (const auto& b : sc.obstacles) {
-    for (int y = py(b.center_W[axis] + 0.5 * b.size_m[axis]);
-         y <= py(b.center_W[axis] - 0.5 * b.size_m[axis]); ++y)
-      for (int x = px(b.center_W.x() - 0.5 * b.size_m.x()); x <= px(b.center_W.x() + 0.5 * b.size_m.x()); ++x)
-        put(x, y, obstacle);
+    canvas.fill(b.center_W.x() - 0.5 * b.size_m.x(), b.center_W.x() + 0.5 * b.size_m.x(),
+                b.center_W[axis] - 0.5 * b.size_m[axis], b.center_W[axis] + 0.5 * b.size_m[axis], obstacle);
   }
   if (side) {
     for (int y = py(0.0); y < h; ++y)
@@ -312,9 +331,9 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
                             ", " + s.summary.outcome + ", " + assistText(sc) +
                             (s.overrides.empty() ? "" : "; " + whatIfText(s));
   int out_w = 0, out_h = 0;
-  const auto img =
-      avoidance::renderImagePlot(title, rgb, w, h, 1, rx.lo, rx.hi, ry.lo, ry.hi, "x [m] (world ENU, east)",
-                                 side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
+  const auto img = avoidance::renderImagePlot(title, canvas.rgb, w, h, 1, canvas.x_lo, canvas.x_hi,
+                                              canvas.y_lo, canvas.y_hi, "x [m] (world ENU, east)",
+                                              side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
   writeRgbPng(png_path, img, out_w, out_h);
 }
 

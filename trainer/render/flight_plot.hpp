@@ -3,6 +3,8 @@
 // pitch / thrust inputs, the vehicle's position), for `pavtrainer fly --plot`.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,23 @@ void writeFlightPlot(const recordings::Session& session, const std::string& png_
 /// coloured by time (colour bar t [s]), obstacle footprints (static ones at their place, moving ones at the
 /// start) in grey, the start and each impact marked. About 900 px wide.
 void writeTrajectoryFigure(const recordings::Session& session, const std::string& png_path, bool side);
+
+/// The drawing area of a trajectory figure (writeTrajectoryFigure, the overlay's): x across, y (from above)
+/// or z (from the side) up, in metres with equal scales, fitted to the extents given (padded by 5 % of the x
+/// span, at least 2 m tall and a quarter as tall as wide), 800 px wide, an RGB8 image on a light background.
+struct TrajectoryCanvas {
+  /// Extents with lo > hi (nothing in them) become [0, 1].
+  TrajectoryCanvas(double x_min, double x_max, double y_min, double y_max);
+  int px(double x) const;
+  int py(double y) const;
+  /// One pixel, nothing outside the image.
+  void put(int x, int y, const std::array<std::uint8_t, 3>& c);
+  /// A filled box between two corners (metres).
+  void fill(double x0, double x1, double y0, double y1, const std::array<std::uint8_t, 3>& c);
+  double x_lo = 0.0, x_hi = 1.0, y_lo = 0.0, y_hi = 1.0, sx = 1.0, sy = 1.0;
+  int w = 800, h = 120;
+  std::vector<std::uint8_t> rgb;
+};
 
 /// Roll, pitch [deg] and thrust [N] over t: the pilot's command (dashed), the assist's correction and the
 /// total the vehicle flew; the session's events as labelled vertical lines across the panels (impacts red).

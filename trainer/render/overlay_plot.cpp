@@ -115,30 +115,17 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
     ry.add(b.center_W[axis] - 0.5 * b.size_m[axis]), ry.add(b.center_W[axis] + 0.5 * b.size_m[axis]);
   }
   if (side) ry.add(0.0);
-  if (!(rx.hi >= rx.lo)) rx = {0.0, 1.0};
-  if (!(ry.hi >= ry.lo)) ry = {0.0, 1.0};
-  const double pad = 0.05 * std::max(rx.hi - rx.lo, 1.0);
-  rx.lo -= pad, rx.hi += pad;
-  const double y_span = std::max({ry.hi - ry.lo + 2.0 * pad, 2.0, 0.25 * (rx.hi - rx.lo)});
-  const double y_mid = 0.5 * (ry.lo + ry.hi);
-  ry = {y_mid - 0.5 * y_span, y_mid + 0.5 * y_span};
-  const int w = 800;
-  const int h = std::clamp(static_cast<int>(std::lround(w * (ry.hi - ry.lo) / (rx.hi - rx.lo))), 120, 800);
-  const double sx = w / (rx.hi - rx.lo), sy = h / (ry.hi - ry.lo);
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 250);
-  const auto put = [&](int x, int y, const Rgb& c) {
-    if (x < 0 || y < 0 || x >= w || y >= h) return;
-    std::copy(c.begin(), c.end(), rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * w + x));
-  };
-  const auto px = [&](double x) { return static_cast<int>(std::lround((x - rx.lo) * sx)); };
-  const auto py = [&](double y) { return static_cast<int>(std::lround((ry.hi - y) * sy)); };
+  TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
+  const auto put = [&](int x, int y, const Rgb& c) { canvas.put(x, y, c); };
+  const auto px = [&](double x) { return canvas.px(x); };
+  const auto py = [&](double y) { return canvas.py(y); };
+  const double sx = canvas.sx, sy = canvas.sy;
+  const int w = canvas.w, h = canvas.h;
   const Rgb obstacle{190, 190, 190}, ground{150, 120, 90};
   for (const auto& b : sc.obstacles) {
     if (b.moving()) continue;
-    for (int y = py(b.center_W[axis] + 0.5 * b.size_m[axis]);
-         y <= py(b.center_W[axis] - 0.5 * b.size_m[axis]); ++y)
-      for (int x = px(b.center_W.x() - 0.5 * b.size_m.x()); x <= px(b.center_W.x() + 0.5 * b.size_m.x()); ++x)
-        put(x, y, obstacle);
+    canvas.fill(b.center_W.x() - 0.5 * b.size_m.x(), b.center_W.x() + 0.5 * b.size_m.x(),
+                b.center_W[axis] - 0.5 * b.size_m[axis], b.center_W[axis] + 0.5 * b.size_m[axis], obstacle);
   }
   if (side)
     for (int y = py(0.0); y < h; ++y)
@@ -168,23 +155,23 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
     for (int d = -4; d <= 4; ++d)
       for (int e = -4; e <= 4; ++e) put(px(p.x()) + d, py(p[axis]) + e, {0, 0, 0});
   }
-  // The legend: a band of each session's colour with its label, as a discrete colour bar.
+  // The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs
+  // bottom to top: the last session first, so the first is at the top beside its label).
   avoidance::ColourBar bar;
   bar.label = "";
   const std::size_t n = sessions.size();
   for (std::size_t k = n; k-- > 0;)
     for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
-  std::reverse(bar.ramp.begin(), bar.ramp.end());
   for (std::size_t k = 0; k < n; ++k)
     bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
-  bar.swatches = {{obstacle, "static obstacle (first session's)"}, {{0, 0, 0}, "start"}};
-  bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact (its session's colour)");
+  bar.swatches = {{obstacle, "static obstacle"}, {{0, 0, 0}, "start"}};
+  bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact");
   if (side) bar.swatches.emplace_back(ground, "ground z = 0");
   int out_w = 0, out_h = 0;
   const auto img = avoidance::renderImagePlot(
       overlayTitle(sessions, keys,
                    side ? "trajectories from the side (x-z)" : "trajectories from above (x-y)"),
-      rgb, w, h, 1, rx.lo, rx.hi, ry.lo, ry.hi, "x [m] (world ENU, east)",
+      canvas.rgb, w, h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi, "x [m] (world ENU, east)",
       side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
   writeRgbPng(path, img, out_w, out_h);
 }

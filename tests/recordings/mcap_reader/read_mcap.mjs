@@ -64,7 +64,7 @@ run(["fly", "--scenario", "paper-headon", "--no-assist", "--duration", "7", "--h
 const recorded = JSON.parse(fs.readFileSync(session, "utf8"));
 const frames = recorded.frames;
 const events = recorded.events;
-const hz = recorded.header.scenario.physics_hz;
+const hz = recorded.header.rates.physics_hz;
 const ns = (tick) => (BigInt(tick) * 1000000000n) / BigInt(hz);
 check(events.some((e) => e.type === "collision"), "the session has a collision event");
 
