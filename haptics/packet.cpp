@@ -128,7 +128,7 @@ std::optional<Packet> decode(std::span<const std::uint8_t> b, DecodeError* error
   // understand (or forged), not one to drive a device with.
   if ((p.flags & ~kKnownFlags) != 0 || b[kReservedByte] != 0) return fail(DecodeError::kReserved);
   p.sequence = static_cast<std::uint32_t>(get(&b[kSequence], 4));
-  p.law = static_cast<Law>(b[kLaw] <= 3 ? b[kLaw] : 0);
+  p.law = static_cast<Law>(b[kLaw] <= static_cast<std::uint8_t>(Law::kFilter) ? b[kLaw] : 0);
   p.sim_time_s = std::bit_cast<double>(get(&b[kSimTime], 8));
   p.send_time_ns = get(&b[kSendTime], 8);
   const auto f32 = [&](std::size_t at) {

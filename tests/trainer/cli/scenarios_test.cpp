@@ -115,3 +115,43 @@ TEST_CASE("the simulated participants fly every built-in route through its gates
   }
   REQUIRE(flown >= 3 * 7);
 }
+
+TEST_CASE("the simulated participants fly every built-in route through the safety filter without a contact",
+          "[functional]") {
+  // Issue 23: assist.mode = filter on every route, expert, typical and novice: no contact with an obstacle or
+  // the ground, the session completed. (Gates are not required here: in narrow-gap the filter's margin, 0.35
+  // m from the 0.5 m lattice, leaves the typical and novice participants' remnant too little room to thread
+  // the gate's gap, and they hold short of it: docs/field.md.)
+  int rc = 0;
+  const std::string listing = capture("scenarios", rc, "_opf");
+  REQUIRE(rc == 0);
+  std::istringstream lines(listing);
+  std::string line;
+  std::getline(lines, line);
+  std::size_t flown = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    std::string name, duration, unit, pilot;
+    f >> name >> duration >> unit >> pilot;
+    if (pilot != "airway-autopilot") continue;
+    for (const char* participant : {"expert", "typical", "novice"}) {
+      INFO(name << " flown by " << participant << " through the filter");
+      const auto record =
+          (std::filesystem::temp_directory_path() / ("pav_opf_" + name + "_" + participant + ".json"))
+              .string();
+      const std::string out =
+          capture("fly --scenario " + name + " --pilot script:operators-route --participant " + participant +
+                      " --set assist.mode=filter --record " + record + " --overwrite",
+                  rc, "_opf");
+      INFO(out);
+      REQUIRE(rc == 0);
+      std::ifstream in(record);
+      const auto s = nlohmann::json::parse(in);
+      CHECK(s["summary"]["status"] == "completed");
+      CHECK(s["summary"]["collisions"] == 0);
+      CHECK(s["summary"]["ground_contacts"] == 0);
+      ++flown;
+    }
+  }
+  REQUIRE(flown >= 3 * 7);
+}
