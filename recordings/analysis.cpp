@@ -8,6 +8,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
+#include <stdexcept>
 #include <string_view>
 
 #include "recordings/csv.hpp"
@@ -87,6 +89,22 @@ constexpr AirspaceMetricDef kAirspaceMetrics[] = {
     {"hard_landings", "count", [](const AM& m) { return fromIntIf(m.has_vertiports, m.hard_landings); }},
 };
 
+using CS = haptics::CueStats;
+constexpr CueMetricDef kCueMetrics[] = {
+    {"cue_mean_abs_roll", "full scale", [](const CS& c) { return std::optional<double>(c.mean_abs[0]); }},
+    {"cue_mean_abs_pitch", "full scale", [](const CS& c) { return std::optional<double>(c.mean_abs[1]); }},
+    {"cue_mean_abs_throttle", "full scale", [](const CS& c) { return std::optional<double>(c.mean_abs[2]); }},
+    {"cue_max_abs_roll", "full scale", [](const CS& c) { return std::optional<double>(c.max_abs[0]); }},
+    {"cue_max_abs_pitch", "full scale", [](const CS& c) { return std::optional<double>(c.max_abs[1]); }},
+    {"cue_max_abs_throttle", "full scale", [](const CS& c) { return std::optional<double>(c.max_abs[2]); }},
+    {"cue_intensity_mean", "full scale", [](const CS& c) { return std::optional<double>(c.mean_intensity); }},
+    {"cue_intensity_max", "full scale", [](const CS& c) { return std::optional<double>(c.max_intensity); }},
+    {"cue_time_active", "s", [](const CS& c) { return std::optional<double>(c.time_active_s); }},
+    {"cue_time_saturated", "s", [](const CS& c) { return std::optional<double>(c.time_saturated_s); }},
+    {"cue_sign_reversals", "count",
+     [](const CS& c) { return std::optional<double>(c.sign_reversals_total); }},
+};
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -114,29 +132,68 @@ std::span<const AirspaceMetricDef> airspaceMetricDefs() {
   return kAirspaceMetrics;
 }
 
+std::span<const CueMetricDef> cueMetricDefs() {
+  return kCueMetrics;
+}
+
+void setFactors(AnalyzedSession& a, const Session& h) {
+  a.participant = h.participant;
+  a.condition = h.condition;
+  a.assist = h.scenario.assist;
+  a.assist_mode = assistModeName(h.scenario);
+  a.haptics = h.haptics;
+  a.task = h.scenario.name;
+  if (!h.lesson_path.empty()) {
+    const auto j = json::parse(h.lesson_json, nullptr, false);
+    a.task = j.is_object() && j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>()
+                                                                          : h.lesson_path;
+  }
+  a.seed = h.scenario.seed;
+  a.position = h.study ? h.study->position : std::nullopt;
+}
+
+namespace {
+constexpr std::size_t kA = std::size(kMetrics), kB = kA + std::size(kAirspaceMetrics),
+                      kC = kB + std::size(kCueMetrics);
+}  // namespace
+
 std::size_t analysisColumnCount() {
-  return std::size(kMetrics) + std::size(kAirspaceMetrics);
+  return kC;
 }
 
 const char* analysisColumnName(std::size_t k) {
-  return k < std::size(kMetrics) ? kMetrics[k].name : kAirspaceMetrics[k - std::size(kMetrics)].name;
+  return k < kA ? kMetrics[k].name : k < kB ? kAirspaceMetrics[k - kA].name : kCueMetrics[k - kB].name;
 }
 
 const char* analysisColumnUnit(std::size_t k) {
-  return k < std::size(kMetrics) ? kMetrics[k].unit : kAirspaceMetrics[k - std::size(kMetrics)].unit;
+  return k < kA ? kMetrics[k].unit : k < kB ? kAirspaceMetrics[k - kA].unit : kCueMetrics[k - kB].unit;
 }
 
 std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& s) {
-  if (k < std::size(kMetrics)) return kMetrics[k].get(s.metrics);
-  if (!s.airspace) return std::nullopt;
-  return kAirspaceMetrics[k - std::size(kMetrics)].get(*s.airspace);
+  if (k < kA) return kMetrics[k].get(s.metrics);
+  if (k < kB) return s.airspace ? kAirspaceMetrics[k - kA].get(*s.airspace) : std::nullopt;
+  return s.cues ? kCueMetrics[k - kB].get(*s.cues) : std::nullopt;
 }
 
-std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> sessions) {
+std::vector<std::string> conditionOrder(std::span<const AnalyzedSession> sessions,
+                                        std::span<const std::string> order) {
+  std::vector<std::string> out;
+  const auto has = [&](const std::string& c) { return std::find(out.begin(), out.end(), c) != out.end(); };
+  for (const auto& c : order)
+    if (!has(c) && std::any_of(sessions.begin(), sessions.end(), [&](const auto& s) { return s.condition == c; }))
+      out.push_back(c);
+  for (const auto& s : sessions)
+    if (!has(s.condition)) out.push_back(s.condition);
+  return out;
+}
+
+std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> sessions,
+                                        std::span<const std::string> order) {
   std::map<std::string, std::vector<const AnalyzedSession*>> groups;
   for (const auto& s : sessions) groups[s.condition].push_back(&s);
   std::vector<ConditionStats> out;
-  for (const auto& [condition, members] : groups) {
+  for (const auto& condition : conditionOrder(sessions, order)) {
+    const auto& members = groups[condition];
     ConditionStats st;
     st.condition = condition;
     st.n_sessions = members.size();
@@ -171,70 +228,74 @@ std::vector<ConditionStats> byCondition(std::span<const AnalyzedSession> session
 std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-24s %-14s", "metric [unit]", "");
+  // A column per condition, labelled C1, C2, ... (named in the legend below): the table's width is set by
+  // the conditions, and a long condition name does not widen (or get cut from) every column.
+  std::snprintf(buf, sizeof buf, "%-24s %-12s", "metric", "[unit]");
   out += buf;
-  for (std::size_t i = 0; i < sessions.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "          #%2zu", i + 1);
-    out += buf;
-  }
-  for (const auto& st : stats) {
-    std::snprintf(buf, sizeof buf, " %30s",
-                  (st.condition.empty() ? "(no condition)" : st.condition).substr(0, 30).c_str());
+  for (std::size_t c = 0; c < stats.size(); ++c) {
+    std::snprintf(buf, sizeof buf, " %24s", ("C" + std::to_string(c + 1)).c_str());
     out += buf;
   }
   out += "\n";
-  for (std::size_t k = 0; k < metricDefs().size(); ++k) {
-    const auto& def = metricDefs()[k];
+  for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
+    if (std::none_of(stats.begin(), stats.end(), [&](const auto& st) { return st.n_defined[k] > 0; }))
+      continue;  // defined in no session (no airspace, no cue law): not a row
     char unit[40];
-    std::snprintf(unit, sizeof unit, "[%s]", def.unit);
-    std::snprintf(buf, sizeof buf, "%-24s %-14s", def.name, unit);
+    std::snprintf(unit, sizeof unit, "[%s]", analysisColumnUnit(k));
+    std::snprintf(buf, sizeof buf, "%-24s %-12s", analysisColumnName(k), unit);
     out += buf;
-    for (const auto& s : sessions) {
-      char value[32] = "n/a";
-      if (const auto v = def.get(s.metrics)) std::snprintf(value, sizeof value, "%.4g", *v);
-      std::snprintf(buf, sizeof buf, " %12s", value);
-      out += buf;
-    }
     for (const auto& st : stats) {
       // Every mean says over how many of the condition's sessions the metric was defined.
       char ms[80];
       if (st.mean[k] && st.sd[k])
-        std::snprintf(ms, sizeof ms, "%.4g +- %.3g (n=%zu/%zu)", *st.mean[k], *st.sd[k], st.n_defined[k],
+        std::snprintf(ms, sizeof ms, "%.4g +- %.3g (%zu/%zu)", *st.mean[k], *st.sd[k], st.n_defined[k],
                       st.n_sessions);
       else if (st.mean[k])
-        std::snprintf(ms, sizeof ms, "%.4g (n=%zu/%zu)", *st.mean[k], st.n_defined[k], st.n_sessions);
+        std::snprintf(ms, sizeof ms, "%.4g (%zu/%zu)", *st.mean[k], st.n_defined[k], st.n_sessions);
       else
-        std::snprintf(ms, sizeof ms, "n/a (n=0/%zu)", st.n_sessions);
-      std::snprintf(buf, sizeof buf, " %30s", ms);
+        std::snprintf(ms, sizeof ms, "n/a (0/%zu)", st.n_sessions);
+      std::snprintf(buf, sizeof buf, " %24s", ms);
       out += buf;
     }
     out += "\n";
   }
-  out += "\n";
-  for (std::size_t i = 0; i < sessions.size(); ++i) {
-    std::snprintf(
-        buf, sizeof buf, "#%zu %s (participant %s, condition %s, %s)\n", i + 1, sessions[i].path.c_str(),
-        sessions[i].participant.empty() ? "-" : sessions[i].participant.c_str(),
-        sessions[i].condition.empty() ? "-" : sessions[i].condition.c_str(), sessions[i].status.c_str());
+  out += "(mean +- sd over the condition's sessions, sd over n-1; k/N: defined in k of its N sessions)\n";
+  for (std::size_t c = 0; c < stats.size(); ++c) {
+    std::snprintf(buf, sizeof buf, "C%zu = %s: %zu sessions\n", c + 1,
+                  stats[c].condition.empty() ? "(no condition)" : stats[c].condition.c_str(),
+                  stats[c].n_sessions);
     out += buf;
   }
-  for (const auto& st : stats) {
-    std::snprintf(
-        buf, sizeof buf,
-        "condition %s: %zu sessions (mean +- sd, sd over n-1; n=k/N: defined in k of the N sessions)\n",
-        st.condition.empty() ? "(none)" : st.condition.c_str(), st.n_sessions);
-    out += buf;
+  // The sessions one line each only for a handful: a study's folder lists its cells in study.sqlite.
+  if (sessions.size() <= 12) {
+    for (std::size_t i = 0; i < sessions.size(); ++i) {
+      const auto& a = sessions[i];
+      out += "#" + std::to_string(i + 1) + " " + a.path + " (participant " +
+             (a.participant.empty() ? "-" : a.participant) + ", condition " +
+             (a.condition.empty() ? "-" : a.condition) + ", " + a.status + ")\n";
+    }
   }
   return out;
 }
 
+namespace {
+std::string factorCells(const AnalyzedSession& s) {
+  return std::string(s.assist ? "1" : "0") + "," + csvField(s.assist_mode) + "," + csvField(s.haptics) + "," +
+         csvField(s.task) + "," + std::to_string(s.seed) + "," + (s.position ? std::to_string(*s.position) : "");
+}
+}  // namespace
+
+std::string analysisLongLead(const AnalyzedSession& s) {
+  return csvField(s.path) + "," + csvField(s.participant) + "," + csvField(s.condition) + "," + factorCells(s);
+}
+
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
-  std::string out = "kind,session,participant,condition,status,n";
+  std::string out = "kind,session,participant,condition,status,n,assist,assist_mode,haptics,task,seed,position";
   for (std::size_t k = 0; k < analysisColumnCount(); ++k) out += std::string(",") + analysisColumnName(k);
   out += "\n";
   for (const auto& s : sessions) {
     for (const std::string& part : {std::string("session"), csvField(s.path), csvField(s.participant),
-                                    csvField(s.condition), s.status, std::string("1")}) {
+                                    csvField(s.condition), s.status, std::string("1"), factorCells(s)}) {
       out.append(part).append(",");
     }
     out.pop_back();
@@ -248,7 +309,8 @@ std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<con
           .append(",,,")
           .append(csvField(st.condition))
           .append(",,")
-          .append(std::to_string(st.n_sessions));
+          .append(std::to_string(st.n_sessions))
+          .append(",,,,,,");
       const auto& values = std::string_view(kind) == "mean" ? st.mean : st.sd;
       for (const auto& v : values) out.append(",").append(cell(v));
       out += "\n";
@@ -262,10 +324,10 @@ std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions) {
 }
 
 std::string analysisLongCsv(std::span<const AnalyzedSession> sessions) {
-  std::string out = "session,participant,condition,assist,metric,value,unit\n";
+  std::string out =
+      "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n";
   for (const auto& s : sessions) {
-    const std::string lead = csvField(s.path) + "," + csvField(s.participant) + "," + csvField(s.condition) +
-                             "," + (s.assist ? "1" : "0");
+    const std::string lead = analysisLongLead(s);
     for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
       out.append(lead).append(",").append(analysisColumnName(k)).append(",");
       out.append(cell(analysisColumnValue(k, s)))
@@ -303,6 +365,12 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
                   {"participant", s.participant},
                   {"condition", s.condition},
                   {"status", s.status},
+                  {"assist", s.assist},
+                  {"assist_mode", s.assist_mode},
+                  {"haptics", s.haptics},
+                  {"task", s.task},
+                  {"seed", s.seed},
+                  {"position", s.position ? json(*s.position) : json(nullptr)},
                   {"metrics", metrics}});
   }
   json jc = json::array();
@@ -363,10 +431,46 @@ double incompleteBeta(double a, double b, double x) {
   return 1.0 - front * betaContinuedFraction(b, a, 1.0 - x) / b;
 }
 
-// P(T <= t) for Student's t with df degrees of freedom.
-double studentTCdf(double t, double df) {
-  const double tail = 0.5 * incompleteBeta(0.5 * df, 0.5, df / (df + t * t));
-  return t >= 0.0 ? 1.0 - tail : tail;
+// The regularised lower incomplete gamma function P(a, x): its series below a + 1, its continued fraction
+// (Lentz) above, as in Numerical Recipes.
+double incompleteGammaP(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  const double lead = std::exp(-x + a * std::log(x) - std::lgamma(a));
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000; ++n) {
+      term *= x / (a + n);
+      sum += term;
+      if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
+    }
+    return sum * lead;
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < 1e-16) break;
+  }
+  return 1.0 - lead * h;
+}
+
+// The quantile of the gamma distribution (shape a, scale 1) at p, by bisection on P(a, x).
+double gammaQuantile(double p, double a) {
+  double lo = 0.0, hi = std::max(10.0, 10.0 * a);
+  while (incompleteGammaP(a, hi) < p) hi *= 2.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (incompleteGammaP(a, mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 std::string num4(const std::optional<double>& v) {
@@ -378,6 +482,50 @@ std::string num4(const std::optional<double>& v) {
 
 }  // namespace
 
+double studentTCdf(double t, double df) {
+  const double tail = 0.5 * incompleteBeta(0.5 * df, 0.5, df / (df + t * t));
+  return t >= 0.0 ? 1.0 - tail : tail;
+}
+
+std::pair<double, double> poissonMeanCi95(double total, std::size_t n) {
+  if (n == 0) return {0.0, 0.0};
+  const double lo = total > 0.0 ? gammaQuantile(0.025, total) : 0.0;
+  const double hi = gammaQuantile(0.975, total + 1.0);
+  return {lo / static_cast<double>(n), hi / static_cast<double>(n)};
+}
+
+std::vector<std::optional<double>> holmAdjust(const std::vector<std::optional<double>>& p) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p[i] && std::isfinite(*p[i])) idx.push_back(i);
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return *p[a] < *p[b]; });
+  std::vector<std::optional<double>> out(p.size());
+  double running = 0.0;
+  const double m = static_cast<double>(idx.size());
+  for (std::size_t r = 0; r < idx.size(); ++r) {
+    running = std::max(running, std::min(1.0, (m - static_cast<double>(r)) * *p[idx[r]]));
+    out[idx[r]] = running;
+  }
+  return out;
+}
+
+std::pair<std::string, std::string> parseContrast(const std::string& text,
+                                                  std::span<const std::string> conditions) {
+  std::vector<std::pair<std::string, std::string>> found;
+  const auto known = [&](const std::string& c) {
+    return std::find(conditions.begin(), conditions.end(), c) != conditions.end();
+  };
+  for (std::size_t i = text.find('-'); i != std::string::npos; i = text.find('-', i + 1)) {
+    const std::string b = text.substr(0, i), a = text.substr(i + 1);
+    if (known(a) && known(b) && a != b) found.emplace_back(b, a);
+  }
+  if (found.size() == 1) return found.front();
+  std::string list;
+  for (const auto& c : conditions) list += (list.empty() ? "" : ", ") + c;
+  throw std::invalid_argument(found.empty() ? "\"" + text + "\" is not B-A for two conditions of " + list
+                                            : "\"" + text + "\" splits into B-A more than one way");
+}
+
 double studentTQuantile(double p, double df) {
   // Bisection on the CDF: monotone, and 200 halvings of [-1e4, 1e4] leave far less than a double's spacing.
   double lo = -1e4, hi = 1e4;
@@ -388,78 +536,110 @@ double studentTQuantile(double p, double df) {
   return 0.5 * (lo + hi);
 }
 
-std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> sessions) {
-  std::vector<std::string> conditions, participants;
-  const auto place = [](std::vector<std::string>& list, const std::string& v) {
-    const auto it = std::find(list.begin(), list.end(), v);
-    if (it != list.end()) return static_cast<std::size_t>(it - list.begin());
-    list.push_back(v);
-    return list.size() - 1;
-  };
-  for (const auto& s : sessions) {
-    place(conditions, s.condition);
-    place(participants, s.participant);
-  }
+std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> sessions,
+                                            std::span<const std::string> order, const ContrastSpec& spec) {
+  const std::vector<std::string> conditions = conditionOrder(sessions, order);
+  std::vector<std::string> participants;
+  for (const auto& s : sessions)
+    if (std::find(participants.begin(), participants.end(), s.participant) == participants.end())
+      participants.push_back(s.participant);
   std::vector<PairedComparison> out;
   if (conditions.size() < 2) return out;
-  const auto defs = metricDefs();
-  // sum and count per (metric, participant, condition)
-  const std::size_t P = participants.size(), C = conditions.size();
-  std::vector<double> sum(defs.size() * P * C, 0.0);
+  const auto where = [](const std::vector<std::string>& list, const std::string& v) {
+    return static_cast<std::size_t>(std::find(list.begin(), list.end(), v) - list.begin());
+  };
+  // The pairs (a, b): d = b - a.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  if (!spec.named.empty()) {
+    for (const auto& [b, a] : spec.named) {
+      if (where(conditions, a) == conditions.size() || where(conditions, b) == conditions.size())
+        throw std::invalid_argument("contrast " + b + "-" + a + ": no session has condition " +
+                                    (where(conditions, a) == conditions.size() ? a : b));
+      pairs.emplace_back(where(conditions, a), where(conditions, b));
+    }
+  } else if (spec.mode == "all") {
+    for (std::size_t a = 0; a < conditions.size(); ++a)
+      for (std::size_t b = a + 1; b < conditions.size(); ++b) pairs.emplace_back(a, b);
+  } else if (spec.mode == "reference") {
+    const std::size_t ref = spec.reference.empty() ? 0 : where(conditions, spec.reference);
+    if (ref == conditions.size())
+      throw std::invalid_argument("reference " + spec.reference + ": no session has this condition");
+    for (std::size_t b = 0; b < conditions.size(); ++b)
+      if (b != ref) pairs.emplace_back(ref, b);
+  } else {
+    throw std::invalid_argument("contrasts \"" + spec.mode + "\": must be reference or all");
+  }
+  // sum and count per (column, participant, condition)
+  const std::size_t K = analysisColumnCount(), P = participants.size(), C = conditions.size();
+  std::vector<double> sum(K * P * C, 0.0);
   std::vector<std::size_t> cnt(sum.size(), 0);
   for (const auto& s : sessions) {
-    const std::size_t p = place(participants, s.participant), c = place(conditions, s.condition);
-    for (std::size_t k = 0; k < defs.size(); ++k) {
-      if (const auto v = defs[k].get(s.metrics); v && std::isfinite(*v)) {
+    const std::size_t p = where(participants, s.participant), c = where(conditions, s.condition);
+    for (std::size_t k = 0; k < K; ++k) {
+      if (const auto v = analysisColumnValue(k, s); v && std::isfinite(*v)) {
         sum[(k * P + p) * C + c] += *v;
         ++cnt[(k * P + p) * C + c];
       }
     }
   }
-  for (std::size_t k = 0; k < defs.size(); ++k) {
-    for (std::size_t a = 0; a < C; ++a) {
-      for (std::size_t b = a + 1; b < C; ++b) {
-        PairedComparison r;
-        r.metric = defs[k].name;
-        r.unit = defs[k].unit;
-        r.condition_a = conditions[a];
-        r.condition_b = conditions[b];
-        std::vector<double> d;
-        double sa = 0.0, sb = 0.0;
-        for (std::size_t p = 0; p < P; ++p) {
-          const std::size_t ia = (k * P + p) * C + a, ib = (k * P + p) * C + b;
-          if (cnt[ia] == 0 || cnt[ib] == 0) continue;
-          const double ma = sum[ia] / static_cast<double>(cnt[ia]),
-                       mb = sum[ib] / static_cast<double>(cnt[ib]);
-          sa += ma;
-          sb += mb;
-          d.push_back(mb - ma);
-        }
-        r.n = d.size();
-        if (!d.empty()) {
-          const double n = static_cast<double>(d.size());
-          r.mean_a = sa / n;
-          r.mean_b = sb / n;
-          double m = 0.0;
-          for (const double v : d) m += v;
-          m /= n;
-          r.mean_diff = m;
-          if (d.size() >= 2) {
-            double ss = 0.0;
-            for (const double v : d) ss += (v - m) * (v - m);
-            const double sd = std::sqrt(ss / (n - 1.0)), se = sd / std::sqrt(n);
-            const double tc = studentTQuantile(0.975, n - 1.0);
-            r.sd_diff = sd;
-            r.se_diff = se;
-            r.t_crit = tc;
-            r.ci_low = m - tc * se;
-            r.ci_high = m + tc * se;
-            if (se > 0.0) r.t = m / se;
+  for (std::size_t k = 0; k < K; ++k) {
+    const std::size_t first = out.size();
+    for (const auto& [a, b] : pairs) {
+      PairedComparison r;
+      r.metric = analysisColumnName(k);
+      r.unit = analysisColumnUnit(k);
+      r.condition_a = conditions[a];
+      r.condition_b = conditions[b];
+      std::vector<double> d;
+      double sa = 0.0, sb = 0.0;
+      for (std::size_t p = 0; p < P; ++p) {
+        const std::size_t ia = (k * P + p) * C + a, ib = (k * P + p) * C + b;
+        if (cnt[ia] == 0 || cnt[ib] == 0) continue;
+        const double ma = sum[ia] / static_cast<double>(cnt[ia]), mb = sum[ib] / static_cast<double>(cnt[ib]);
+        sa += ma;
+        sb += mb;
+        d.push_back(mb - ma);
+      }
+      r.n = d.size();
+      if (!d.empty()) {
+        const double n = static_cast<double>(d.size());
+        r.mean_a = sa / n;
+        r.mean_b = sb / n;
+        double m = 0.0;
+        for (const double v : d) m += v;
+        m /= n;
+        r.mean_diff = m;
+        if (d.size() >= 2) {
+          double ss = 0.0;
+          for (const double v : d) ss += (v - m) * (v - m);
+          const double sd = std::sqrt(ss / (n - 1.0)), se = sd / std::sqrt(n);
+          const double tc = studentTQuantile(0.975, n - 1.0);
+          r.sd_diff = sd;
+          r.se_diff = se;
+          r.t_crit = tc;
+          r.ci_low = m - tc * se;
+          r.ci_high = m + tc * se;
+          r.df = n - 1.0;
+          // No spread: every participant differs by the same amount (often 0: a floor effect); t, p and d_z
+          // are undefined rather than infinite.
+          if (se > 1e-12 * std::max(1.0, std::fabs(m))) {
+            r.t = m / se;
+            r.p = std::min(1.0, 2.0 * (1.0 - studentTCdf(std::fabs(*r.t), n - 1.0)));
+            r.d_z = m / sd;
           }
         }
-        out.push_back(std::move(r));
       }
+      out.push_back(std::move(r));
     }
+    if (std::all_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                    [](const auto& r) { return r.n == 0; })) {
+      out.resize(first);  // a column no participant has in both conditions (no airspace, no cue law)
+      continue;
+    }
+    std::vector<std::optional<double>> ps;
+    for (std::size_t i = first; i < out.size(); ++i) ps.push_back(out[i].p);
+    const auto adj = holmAdjust(ps);
+    for (std::size_t i = first; i < out.size(); ++i) out[i].p_holm = adj[i - first];
   }
   return out;
 }
@@ -468,19 +648,30 @@ std::string pairedTable(std::span<const PairedComparison> paired) {
   std::string out;
   char buf[512];
   bool any = false;
+  std::string last_contrast_metric;
   for (const auto& r : paired) {
     if (r.n < 2 || !r.mean_diff) continue;
     if (!any) {
       out +=
-          "\nwithin-subject: per participant, condition B minus condition A (each the mean over its "
-          "sessions);\n"
-          "mean difference, 95 % confidence interval (t, n-1 df), n participants\n";
+          "\nwithin-subject: per participant B - A (each the mean over the participant's sessions of the "
+          "condition);\nmean difference, its 95 % CI (t, n-1 df), Cohen's d_z (mean / sd of the differences), "
+          "p (paired t, two-sided), p Holm-adjusted over the contrasts of the metric, n participants\n";
+      std::snprintf(buf, sizeof buf, "%-24s %-12s %-34s %11s  %-23s %7s %8s %8s %3s\n", "metric", "[unit]",
+                    "B - A", "diff", "95 % CI", "d_z", "p", "p_holm", "n");
+      out += buf;
       any = true;
     }
-    std::snprintf(buf, sizeof buf, "%-24s %-14s %-16s - %-16s %11s  [%s, %s]  n %zu\n", r.metric.c_str(),
-                  std::string("[").append(r.unit).append("]").c_str(), r.condition_b.c_str(),
-                  r.condition_a.c_str(), num4(r.mean_diff).c_str(), num4(r.ci_low).c_str(),
-                  num4(r.ci_high).c_str(), r.n);
+    const auto p = [](const std::optional<double>& v) {
+      if (!v) return std::string("-");
+      char b[32];
+      std::snprintf(b, sizeof b, *v < 0.001 ? "%.1e" : "%.4f", *v);
+      return std::string(b);
+    };
+    std::snprintf(buf, sizeof buf, "%-24s %-12s %-34s %11s  [%9s, %9s] %7s %8s %8s %3zu\n",
+                  r.metric.c_str(), std::string("[").append(r.unit).append("]").c_str(),
+                  (r.condition_b + " - " + r.condition_a).c_str(), num4(r.mean_diff).c_str(),
+                  num4(r.ci_low).c_str(), num4(r.ci_high).c_str(), r.d_z ? num4(r.d_z).c_str() : "-",
+                  p(r.p).c_str(), p(r.p_holm).c_str(), r.n);
     out += buf;
   }
   return out;
@@ -489,13 +680,13 @@ std::string pairedTable(std::span<const PairedComparison> paired) {
 std::string pairedCsv(std::span<const PairedComparison> paired) {
   std::string out =
       "metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_low,ci_high,"
-      "t\n";
+      "t,df,p,d_z,p_holm\n";
   for (const auto& r : paired) {
     out.append(csvField(r.metric)).append(",").append(csvField(r.unit)).append(",");
     out.append(csvField(r.condition_a)).append(",").append(csvField(r.condition_b)).append(",");
     out.append(std::to_string(r.n));
-    for (const auto& v :
-         {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low, r.ci_high, r.t})
+    for (const auto& v : {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low, r.ci_high,
+                          r.t, r.df, r.p, r.d_z, r.p_holm})
       out.append(",").append(cell(v));
     out.append("\n");
   }
@@ -520,10 +711,95 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
                   {"t_crit", optionalJson(r.t_crit)},
                   {"ci_low", optionalJson(r.ci_low)},
                   {"ci_high", optionalJson(r.ci_high)},
-                  {"t", optionalJson(r.t)}});
+                  {"t", optionalJson(r.t)},
+                  {"df", optionalJson(r.df)},
+                  {"p", optionalJson(r.p)},
+                  {"d_z", optionalJson(r.d_z)},
+                  {"p_holm", optionalJson(r.p_holm)}});
   }
   j["paired"] = jp;
   return j.dump(2) + "\n";
+}
+
+std::vector<SensitivityWarning> sensitivityCheck(std::span<const AnalyzedSession> sessions) {
+  std::vector<SensitivityWarning> out;
+  // Equal to rounding: the same flight computed twice in another order of sums differs in the 9th digit.
+  const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(a)); };
+  const auto conditions = conditionOrder(sessions);
+  for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
+    std::vector<std::pair<const AnalyzedSession*, double>> v;
+    for (const auto& s : sessions)
+      if (const auto x = analysisColumnValue(k, s); x && std::isfinite(*x)) v.emplace_back(&s, *x);
+    if (v.size() < 2) continue;
+    const std::string name = analysisColumnName(k);
+    if (std::all_of(v.begin(), v.end(), [&](const auto& e) { return same(e.second, v.front().second); })) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%.4g in all %zu sessions where it is defined", v.front().second, v.size());
+      out.push_back({name, "constant", b});
+      continue;
+    }
+    // Blocks of one participant, task and seed: does the condition change the value in any?
+    std::map<std::string, std::vector<std::pair<std::string, double>>> blocks, by_condition;
+    for (const auto& [s, x] : v) {
+      blocks[s->participant + '\x1f' + s->task + '\x1f' + std::to_string(s->seed)].emplace_back(s->condition, x);
+      by_condition[s->condition + '\x1f' + s->task + '\x1f' + std::to_string(s->seed)].emplace_back(
+          s->participant, x);
+    }
+    const auto flat = [&](const std::vector<std::pair<std::string, double>>& b, bool& compared) {
+      bool distinct_keys = false;
+      for (const auto& e : b) distinct_keys = distinct_keys || e.first != b.front().first;
+      compared = compared || distinct_keys;
+      return std::all_of(b.begin(), b.end(), [&](const auto& e) { return same(e.second, b.front().second); });
+    };
+    std::map<std::string, bool> participant_flat;  // flat in every block of theirs that compares conditions
+    for (const auto& [key, b] : blocks) {
+      bool c = false;
+      const bool f = flat(b, c);
+      if (!c) continue;
+      const std::string participant = key.substr(0, key.find('\x1f'));
+      const auto it = participant_flat.try_emplace(participant, true).first;
+      it->second = it->second && f;
+    }
+    std::size_t n_flat = 0;
+    for (const auto& [p, f] : participant_flat) n_flat += f ? 1 : 0;
+    if (conditions.size() >= 2 && !participant_flat.empty() && n_flat == participant_flat.size()) {
+      out.push_back({name, "no condition effect",
+                     "the same in every condition for each of the " + std::to_string(n_flat) +
+                         " participants, per task and seed: the conditions cannot differ"});
+      continue;
+    }
+    if (conditions.size() >= 2 && 2 * n_flat >= participant_flat.size() && n_flat > 0) {
+      out.push_back({name, "no condition effect for most participants",
+                     "the same in every condition for " + std::to_string(n_flat) + " of " +
+                         std::to_string(participant_flat.size()) + " participants, per task and seed"});
+      continue;
+    }
+    bool pc = false, all_flat = true;
+    for (const auto& [key, b] : by_condition) {
+      bool c = false;
+      const bool f = flat(b, c);
+      if (c) {
+        pc = true;
+        all_flat = all_flat && f;
+      }
+    }
+    if (pc && all_flat) {
+      out.push_back({name, "no participant effect",
+                     "the same for every participant within each condition, per task and seed"});
+    }
+  }
+  return out;
+}
+
+std::string sensitivityText(std::span<const SensitivityWarning> warnings) {
+  std::string out;
+  for (const auto& w : warnings)
+    out += "warning: sensitivity: " + w.metric + ": " + w.kind + " (" + w.detail + ")\n";
+  if (!out.empty())
+    out +=
+        "warning: sensitivity: these metrics cannot show a difference between the conditions here (a floor or "
+        "ceiling effect): a harder scenario, more conflicts or other participants (docs/studies.md)\n";
+  return out;
 }
 
 namespace {

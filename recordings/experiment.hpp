@@ -71,6 +71,8 @@ struct StudyFolder {
   std::string mode;
   bool ablation = false;
   std::vector<std::string> set;
+  // kind "experiment": the conditions' names in the experiment's order (its `conditions[]`)
+  std::vector<std::string> conditions;
 };
 StudyFolder readStudyFolder(const std::string& dir);
 /// Whether dir holds a study.json (a results folder).

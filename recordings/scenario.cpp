@@ -353,6 +353,12 @@ nlohmann::json assistJson(const Scenario& s) {
 
 }  // namespace
 
+std::string assistModeName(const Scenario& s) {
+  // From the JSON the scenario writes, so a mode added there is named here without a second table.
+  const nlohmann::json j = assistJson(s);
+  return j.is_object() ? j.value("mode", std::string("paper")) : std::string("paper");
+}
+
 std::string scenarioJson(const Scenario& s) {
   nlohmann::json obstacles = nlohmann::json::array();
   for (const auto& o : s.obstacles) {

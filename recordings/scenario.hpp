@@ -130,5 +130,8 @@ Scenario applyOverrides(const Scenario& scenario, const std::vector<std::string>
 
 /// The fully resolved scenario as JSON text (what a session header holds).
 std::string scenarioJson(const Scenario& scenario);
+/// The assist's mode as the scenario file names it ("paper", "improved", ...: `assist.mode`, "paper" for the
+/// short form), whether or not the assist is on: the factor analyze and the session header record.
+std::string assistModeName(const Scenario& scenario);
 
 }  // namespace pav::recordings

@@ -161,6 +161,7 @@ json participantJson(const std::optional<input::OperatorParams>& p) {
           {"gain", p->gain},
           {"remnant", p->remnant_std},
           {"remnant_lag", p->remnant_lag_s},
+          {"haptic_yield", p->haptic_yield},
           {"seed", p->seed}};
 }
 
@@ -272,6 +273,7 @@ nlohmann::json headerJson(const Session& s) {
        {{"world", s.scenario.seed},
         {"participant", s.participant_model ? json(s.participant_model->seed) : json(nullptr)}}},
       {"assist", s.scenario.assist},
+      {"assist_mode", assistModeName(s.scenario)},
       {"haptics", s.haptics},
       {"pilot_script", s.pilot_script_json.empty() ? json(nullptr)
                                                    : json{{"path", s.pilot_script_path},
@@ -285,6 +287,7 @@ nlohmann::json headerJson(const Session& s) {
                   {"experiment_hash", s.study->experiment_hash},
                   {"cell", s.study->cell},
                   {"config_hash", s.study->config_hash}};
+    if (s.study->position) h["study"]["position"] = *s.study->position;
   }
   if (!s.lesson_json.empty())  // fly --lesson: absent in every other session
     h["lesson"] = {{"path", s.lesson_path}, {"content", json::parse(s.lesson_json)}};

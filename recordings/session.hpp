@@ -223,6 +223,9 @@ inline constexpr int kSessionFormatVersion = 1;
 struct StudyStamp {
   std::string experiment, experiment_hash, config_hash;
   std::uint64_t cell = 0;
+  // The condition's place in the participant's counterbalanced order (0-based); absent in sessions of cells
+  // made before it was recorded.
+  std::optional<std::uint64_t> position;
 };
 
 struct Session {

@@ -233,6 +233,7 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     p.gain = number(pm, "gain", file, w);
     p.remnant_std = number(pm, "remnant", file, w);
     p.remnant_lag_s = number(pm, "remnant_lag", file, w);
+    if (pm.contains("haptic_yield")) p.haptic_yield = number(pm, "haptic_yield", file, w);  // since issue 26
     const json& seed = member(pm, "seed", file, w);
     if (!seed.is_number_unsigned())
       throw ConfigError(file, w + ".seed", detail::excerpt(seed), "must be an integer >= 0");
@@ -250,6 +251,12 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     if (!cell.is_number_unsigned())
       throw ConfigError(file, w + ".cell", detail::excerpt(cell), "must be an integer >= 0");
     study.cell = cell.get<std::uint64_t>();
+    if (st.contains("position")) {  // since issue 26: the condition's place in the participant's order
+      const json& pos = st["position"];
+      if (!pos.is_number_unsigned())
+        throw ConfigError(file, w + ".position", detail::excerpt(pos), "must be an integer >= 0");
+      study.position = pos.get<std::uint64_t>();
+    }
     s.study = study;
   }
   s.sensor = text(j, "sensor", file, where);

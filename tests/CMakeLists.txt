@@ -40,7 +40,7 @@ pav_add_tests(test_recordings
               SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
-                      recordings/airspace_test.cpp recordings/traffic_path_test.cpp
+                      recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp

@@ -22,6 +22,7 @@
 #include "trainer/cli/common.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
+#include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
 
@@ -33,67 +34,8 @@ struct AnalyzeOptions {
   std::string csv, json, long_csv, summary_csv, paired_csv;
   double clearance_m = 1.0;
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
-};
-
-// One session read in one pass, one frame at a time (a SAX read, recordings/session_io.hpp): its metrics
-// frame by frame (RunningSummary: the formulas of computeMetrics, held equal by tests/recordings), the haptic
-// cue samples of a session flown with a law, and the frames themselves only where the airspace metrics need
-// them (a scenario with an airspace or traffic). Memory does not grow with a session's length otherwise.
-class AnalyzePass final : public recordings::SessionVisitor {
- public:
-  explicit AnalyzePass(const recordings::MetricsOptions& o) : options_(o) {}
-  void header(const recordings::Session& h) override {
-    header_ = h;
-    running_.emplace(header_.scenario, options_);
-    keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
-    cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
-    // A lesson session (fly --lesson): its result recomputed from its frames and events, as progress does.
-    if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
-  }
-  void frame(const recordings::Frame& f) override {
-    running_->frame(f);
-    if (lesson_) lesson_->frame(f);
-    if (keep_frames_) frames_.push_back(f);
-    if (cues_on_) {
-      if (const auto c = trainer::recordedCue(f)) cues_.push_back({c->axes, c->intensity, c->saturated});
-    }
-  }
-  void event(const recordings::Event& e) override {
-    running_->event(e);
-    if (lesson_) lesson_->event(e);
-    if (keep_frames_) events_.push_back(e);
-  }
-  void status(const std::string& st) override { status_ = st; }
-  std::optional<recordings::LessonResult> lesson() const {
-    if (!lesson_) return std::nullopt;
-    return lesson_->result(status_);
-  }
-
-  const recordings::Session& session() const { return header_; }
-  recordings::Metrics metrics() const { return running_->summary(status_).metrics; }
-  const std::string& status() const { return status_; }
-  std::optional<haptics::CueStats> cueStats() const {
-    if (cues_.empty()) return std::nullopt;
-    return haptics::cueStatistics(cues_, 1.0 / header_.scenario.control_hz);
-  }
-  std::optional<recordings::AirspaceMetrics> airspace() const {
-    if (!keep_frames_) return std::nullopt;
-    auto m = recordings::computeAirspaceMetrics(header_.scenario, frames_, events_);
-    if (!m.has_airspace) return std::nullopt;
-    return m;
-  }
-
- private:
-  recordings::MetricsOptions options_;
-  recordings::Session header_;
-  std::optional<recordings::RunningSummary> running_;
-  std::optional<recordings::LessonEvaluator> lesson_;
-  bool keep_frames_ = false, cues_on_ = false;
-  std::vector<recordings::Frame> frames_;
-  std::vector<recordings::Event> events_;
-  std::vector<haptics::CueSample> cues_;
-  std::string status_ = "completed";
+  std::string contrasts = "reference", reference;  // docs/studies.md: which pairs the paired analysis compares
+  std::vector<std::string> contrast;               // named contrasts B-A
 };
 
 // The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
@@ -202,7 +144,7 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
 
 int analyze(AnalyzeOptions o) {
   // A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
-  std::vector<std::string> paths;
+  std::vector<std::string> paths, order;  // order: the experiment's conditions[] (a results folder's)
   for (const auto& p : o.paths) {
     if (!recordings::isStudyFolder(p)) {
       paths.push_back(p);
@@ -215,6 +157,8 @@ int analyze(AnalyzeOptions o) {
                                       "a safety results folder is analysed alone");
       return analyzeSafetyFolder(o, p, f);
     }
+    for (const auto& c : f.conditions)
+      if (std::find(order.begin(), order.end(), c) == order.end()) order.push_back(c);
     std::size_t missing = 0;
     for (std::size_t i = 0; i < f.cells; ++i) {
       char rel[64];
@@ -249,27 +193,19 @@ int analyze(AnalyzeOptions o) {
   std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
   std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
   std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
-  std::vector<bool> lesson_assist;
+  std::vector<std::string> lesson_leads;      // their --long rows' leading columns
   for (const auto& p : o.paths) {
     try {
-      AnalyzePass pass(options);
-      recordings::readSession(p, pass);
-      const recordings::Session& s = pass.session();
-      recordings::AnalyzedSession a;
-      a.path = p;
-      a.participant = s.participant;
-      a.condition = s.condition;
-      a.status = pass.status();
-      a.metrics = pass.metrics();
-      a.assist = s.scenario.assist;
-      a.airspace = pass.airspace();
+      auto r = study::analyzeSessionFile(p, options);
+      const auto& a = r.a;
       if (a.airspace) airspace.emplace_back(p, *a.airspace);
-      sessions.push_back(std::move(a));
-      if (auto st = pass.cueStats()) cues.push_back({p, haptics::lawName(s.scenario.haptics.law), *st});
-      if (auto r = pass.lesson()) {
-        lessons.push_back({p, s.participant, s.condition, r->name, r->passed, r->score, r->max_score});
-        lesson_assist.push_back(s.scenario.assist);
+      if (a.cues) cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
+      if (r.lesson) {
+        lessons.push_back({p, a.participant, a.condition, r.lesson->name, r.lesson->passed, r.lesson->score,
+                           r.lesson->max_score});
+        lesson_leads.push_back(recordings::analysisLongLead(a));
       }
+      sessions.push_back(std::move(r.a));
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
       ++skipped;
@@ -280,10 +216,22 @@ int analyze(AnalyzeOptions o) {
     throw recordings::ConfigError("(command line)", "sessions", std::to_string(o.paths.size()) + " files",
                                   "none is a readable session (all skipped)");
   }
-  const auto stats = recordings::byCondition(sessions);
-  const auto paired = recordings::withinSubject(sessions);
+  const auto stats = recordings::byCondition(sessions, order);
+  recordings::ContrastSpec spec;
+  spec.mode = o.contrasts;
+  spec.reference = o.reference;
+  std::vector<recordings::PairedComparison> paired;
+  try {
+    const auto conditions = recordings::conditionOrder(sessions, order);
+    for (const auto& c : o.contrast) spec.named.push_back(recordings::parseContrast(c, conditions));
+    paired = recordings::withinSubject(sessions, order, spec);
+  } catch (const std::invalid_argument& e) {
+    throw recordings::ConfigError("(command line)", o.contrast.empty() ? "--contrasts" : "--contrast",
+                                  o.contrast.empty() ? o.contrasts : o.contrast.front(), e.what());
+  }
   std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
   std::fputs(recordings::pairedTable(paired).c_str(), stdout);
+  std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(sessions)).c_str(), stdout);
   std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
   printAirspace(airspace);
   const auto lesson_stats = study::lessonStats(lessons);
@@ -301,7 +249,7 @@ int analyze(AnalyzeOptions o) {
   }
   if (!o.long_csv.empty())
     recordings::writeFileAtomically(
-        o.long_csv, recordings::analysisLongCsv(sessions) + study::lessonLongRows(lessons, lesson_assist));
+        o.long_csv, recordings::analysisLongCsv(sessions) + study::lessonLongRows(lessons, lesson_leads));
   if (!o.summary_csv.empty())
     recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
   if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(paired));
@@ -372,13 +320,19 @@ Command addAnalyzeCommand(CLI::App& app) {
       "--paired-csv", o->paired_csv,
       "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % CI");
   c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
-  c->add_option("--long", o->long_csv, "tidy CSV: session,participant,condition,assist,metric,value,unit");
+  c->add_option("--long", o->long_csv, "tidy CSV: session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit");
   c->add_option("--summary-csv", o->summary_csv,
                 "per condition and metric: n_defined, n_sessions, mean, sd (CSV)");
   c->add_flag("--skip-invalid", o->skip_invalid,
               "warn about files that are not readable sessions and go on (default: the first is an error)");
   c->add_option("--json", o->json, "write the table as JSON");
   c->add_option("--clearance", o->clearance_m, "threshold of 'time below clearance' [m] (default 1)");
+  c->add_option("--contrasts", o->contrasts,
+                "paired comparisons: reference (each condition against --reference; default) or all (every "
+                "pair)");
+  c->add_option("--reference", o->reference,
+                "the reference condition of --contrasts reference (default: the experiment's first)");
+  c->add_option("--contrast", o->contrast, "a named contrast B-A (repeatable; replaces --contrasts)");
   return {c, [o] { return analyze(*o); }};
 }
 

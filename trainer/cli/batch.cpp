@@ -38,6 +38,7 @@
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/study.hpp"
 
@@ -46,6 +47,13 @@ namespace fs = std::filesystem;
 using recordings::ConfigError;
 
 namespace {
+
+// --slurm's resources and layout (docs/studies.md, "On a cluster").
+struct SlurmOptions {
+  std::string time, mem, partition, account, data;
+  std::size_t cells_per_task = 1, max_array_size = 1001;
+  std::optional<std::size_t> throttle;  // --array ...%N: at most N tasks at once
+};
 
 struct BatchOptions {
   std::string experiment, out, index, slurm;
@@ -57,6 +65,8 @@ struct BatchOptions {
   std::string seed = "1", mode = "both";
   bool ablation = false;
   std::vector<std::string> sets;
+  std::optional<std::size_t> pilot_run;  // --pilot-run N: N participants x every condition, first task and seed
+  SlurmOptions slurm_opts;
 };
 
 std::string wallUtc() {
@@ -266,6 +276,26 @@ CellPlan planCell(const BatchStudy& b, std::size_t i) {
           recordings::fnv1a64Hex(b.canonical + ":" + std::to_string(i))};
 }
 
+// The index's metrics of a flown cell: every column analyze gives (the metrics, the airspace metrics, the
+// haptic cue statistics: docs/metrics.md), recomputed from the session as written; a cell that failed has
+// only the summary's metrics.
+std::vector<study::MetricRow> indexMetrics(const std::string& dir, const std::string& session,
+                                           const recordings::Summary& summary, int rc) {
+  std::vector<study::MetricRow> metrics;
+  std::error_code ec;
+  const fs::path path = fs::path(dir) / session;
+  if (rc == 0 && fs::is_regular_file(path, ec)) {
+    const auto r = study::analyzeSessionFile(path.string());
+    for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k)
+      metrics.push_back({recordings::analysisColumnName(k), recordings::analysisColumnUnit(k),
+                         recordings::analysisColumnValue(k, r.a)});
+    return metrics;
+  }
+  for (const auto& def : recordings::metricDefs())
+    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  return metrics;
+}
+
 int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i, bool print_command) {
   const auto& st = *b.experiment;
   const auto c = st.cell(i);
@@ -331,9 +361,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   row.finished_utc = wallUtc();
   row.status = rc == 0 ? "done" : "failed";
   row.outcome = summary.status;
-  std::vector<study::MetricRow> metrics;
-  for (const auto& def : recordings::metricDefs())
-    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  auto metrics = indexMetrics(dir, c.session, summary, rc);
   std::string lesson_text;
   if (!c.lesson.empty() && summary.lesson) {
     // The lesson's verdict and points, in the row and as two more metrics (docs/studies.md#lessons).
@@ -413,19 +441,23 @@ int runSafetyCell(const BatchStudy& b, const std::string& dir, std::size_t i) {
   return 0;
 }
 
-// Every cell not yet done, `jobs` processes at a time, in index order.
-int runAll(const BatchOptions& o, const BatchStudy& b) {
+// Every cell not yet done (of `only` when given), `jobs` processes at a time, in index order.
+int runAll(const BatchOptions& o, const BatchStudy& b, const std::vector<std::size_t>* only = nullptr) {
   std::vector<std::size_t> todo;
   std::size_t skipped = 0;
-  for (std::size_t i = 0; i < b.cells; ++i) {
+  std::vector<std::size_t> all;
+  if (!only)
+    for (std::size_t i = 0; i < b.cells; ++i) all.push_back(i);
+  for (const std::size_t i : only ? *only : all) {
     const auto plan = planCell(b, i);
     if (existingResult(o.out, plan.rel, plan.config_hash, b.kind == "safety") == Existing::kSame)
       ++skipped;
     else
       todo.push_back(i);
   }
-  std::printf("study        %s (%s): %zu cells, %zu done before, %zu to run in %zu processes\n",
-              b.name.c_str(), b.hash.c_str(), b.cells, skipped, todo.size(),
+  std::printf("study        %s (%s): %zu cells%s, %zu done before, %zu to run in %zu processes\n",
+              b.name.c_str(), b.hash.c_str(), only ? only->size() : b.cells, only ? " (pilot run)" : "",
+              skipped, todo.size(),
               std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
   std::map<pid_t, std::size_t> running;
@@ -481,38 +513,126 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
   return failed > 0 ? 1 : 0;
 }
 
+// --pilot-run N: the cells of the first N participants in every condition, on the first task and seed (real
+// cells of the study: a later full run skips them), then the metrics that cannot differ between the
+// conditions (recordings::sensitivityCheck) named as warnings before the study is run.
+int pilotRun(const BatchOptions& o, const BatchStudy& b) {
+  if (!b.experiment)
+    throw ConfigError("(command line)", "--pilot-run", "", "is for an experiment file, not --suite safety");
+  const std::size_t n = *o.pilot_run;
+  if (n < 1) throw ConfigError("(command line)", "--pilot-run", std::to_string(n), "must be >= 1 participants");
+  std::vector<std::size_t> cells;
+  for (std::size_t i = 0; i < b.cells; ++i) {
+    const auto c = b.experiment->cell(i);
+    if (c.participant < n && c.scenario == 0 && c.seed_index == 0) cells.push_back(i);
+  }
+  BatchOptions run = o;
+  if (!run.jobs) run.jobs = 1;
+  const int rc = runAll(run, b, &cells);
+  std::vector<recordings::AnalyzedSession> sessions;
+  for (const std::size_t i : cells) {
+    const fs::path path = fs::path(o.out) / b.experiment->cell(i).session;
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) sessions.push_back(study::analyzeSessionFile(path.string()).a);
+  }
+  const auto warnings = recordings::sensitivityCheck(sessions);
+  std::printf("pilot run    %zu sessions (%zu participants x %zu conditions, task %s, seed %llu)\n",
+              sessions.size(), std::min(n, b.experiment->experiment.participants.size()),
+              b.experiment->experiment.conditions.size(), b.experiment->cell(0).scenario_name.c_str(),
+              static_cast<unsigned long long>(b.experiment->cell(0).seed));
+  if (warnings.empty())
+    std::printf("sensitivity  every metric defined here varies between conditions or participants\n");
+  std::fputs(recordings::sensitivityText(warnings).c_str(), stderr);
+  return rc;
+}
+
 std::string shellQuote(const std::string& s) {
   std::string q = "'";
   for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
+// A value of an #SBATCH line: sbatch reads those lines itself (no shell), so a value is refused unless it is
+// made of the characters Slurm's own time, memory, partition and account syntaxes use.
+std::string slurmValue(const char* option, const std::string& v) {
+  if (v.empty() || v.size() > 128 ||
+      v.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.:,+-@") !=
+          std::string::npos)
+    throw ConfigError("(command line)", option, v.substr(0, 60),
+                      "must be a Slurm value of letters, digits and _ . : , + - @ (e.g. --time 0:30:00, "
+                      "--mem 2G)");
+  return v;
+}
+
+// The #SBATCH lines and the task's loop over its cells: task t runs cells t*K .. t*K+K-1 (K cells per task),
+// each as `batch --index I` (a cell already done is skipped, so a resubmitted array resumes).
+std::string slurmScript(const SlurmOptions& so, const BatchStudy& b, const std::string& file,
+                        const std::string& cmd, const std::string& logs, const std::string& exe,
+                        const std::string& data, std::size_t per_task, std::size_t tasks) {
+  std::string t = "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
+                  " cells, " + std::to_string(per_task) + " per array task, " + std::to_string(tasks) +
+                  " tasks (docs/studies.md). Submit: sbatch " + shellQuote(file) + "\n";
+  t += "#SBATCH --job-name=pav-" + slurmValue("name", b.name) + "\n";
+  t += "#SBATCH --array=0-" + std::to_string(tasks - 1) +
+       (so.throttle ? "%" + std::to_string(*so.throttle) : std::string()) + "\n";
+  t += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  if (!so.time.empty()) t += "#SBATCH --time=" + slurmValue("--time", so.time) + "\n";
+  if (!so.mem.empty()) t += "#SBATCH --mem=" + slurmValue("--mem", so.mem) + "\n";
+  if (!so.partition.empty()) t += "#SBATCH --partition=" + slurmValue("--partition", so.partition) + "\n";
+  if (!so.account.empty()) t += "#SBATCH --account=" + slurmValue("--account", so.account) + "\n";
+  // %A (the array's job id) keeps a resubmission's logs beside the first one's instead of over them.
+  t += "#SBATCH --output=" + logs + "/task-%A_%a.out\n#SBATCH --error=" + logs + "/task-%A_%a.err\n";
+  t += "# The data (scenarios, pilots, schemas) from " + data +
+       ", the binary from its installed path: nothing is read from a build tree.\n";
+  t += "export PAVTRAINER_DATA=" + shellQuote(data) + "\n";
+  t += "PAVTRAINER=" + shellQuote(exe) + "\n";
+  t += "first=$(( SLURM_ARRAY_TASK_ID * " + std::to_string(per_task) + " ))\n";
+  t += "last=$(( first + " + std::to_string(per_task - 1) + " ))\n";
+  t += "if (( last > " + std::to_string(b.cells - 1) + " )); then last=" + std::to_string(b.cells - 1) + "; fi\n";
+  t += "rc=0\nfor (( i = first; i <= last; i++ )); do\n  \"$PAVTRAINER\" " + cmd +
+       " --index \"$i\" || rc=$?\ndone\nexit $rc\n";
+  return t;
+}
+
 int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
   const std::string file = o.slurm.empty() ? (fs::path(o.out) / "batch.sbatch").string() : o.slurm;
   checkFiles({}, {{"--slurm", file, recordings::OutputKind::kDerived}});
+  const auto& so = o.slurm_opts;
+  if (so.cells_per_task < 1)
+    throw ConfigError("(command line)", "--cells-per-task", std::to_string(so.cells_per_task), "must be >= 1");
+  if (so.max_array_size < 1)
+    throw ConfigError("(command line)", "--max-array-size", std::to_string(so.max_array_size), "must be >= 1");
+  if (so.throttle && *so.throttle < 1)
+    throw ConfigError("(command line)", "--array-throttle", std::to_string(*so.throttle), "must be >= 1");
+  // Array indices run 0..MaxArraySize-1: more cells per task when the study would need more tasks.
+  std::size_t per_task = so.cells_per_task;
+  if ((b.cells + per_task - 1) / per_task > so.max_array_size) {
+    per_task = (b.cells + so.max_array_size - 1) / so.max_array_size;
+    std::printf("cells/task   %zu (raised from %zu: %zu cells in at most %zu array tasks, --max-array-size)\n",
+                per_task, so.cells_per_task, b.cells, so.max_array_size);
+  }
+  const std::size_t tasks = (b.cells + per_task - 1) / per_task;
   const std::string exe = fs::canonical("/proc/self/exe").string();
-  std::string cmd = shellQuote(exe) + " batch";
+  const std::string data = so.data.empty() ? fs::absolute(trainer::dataDir().path).lexically_normal().string()
+                                           : fs::absolute(so.data).lexically_normal().string();
+  std::string cmd = "batch";
   if (o.suite.empty()) cmd += " " + shellQuote(b.source);
   cmd += " --out " + shellQuote(fs::absolute(o.out).string());
   if (!o.suite.empty()) {
-    cmd += " --suite safety --count " + std::to_string(o.count) + " --seed " + o.seed + " --mode " + o.mode;
+    cmd += " --suite safety --count " + std::to_string(o.count) + " --seed " + shellQuote(o.seed) +
+           " --mode " + shellQuote(o.mode);
     if (o.ablation) cmd += " --ablation";
     for (const auto& s : o.sets) cmd += " --set " + shellQuote(s);
   }
   const std::string logs = fs::absolute(fs::path(o.out) / "logs").string();
+  if (logs.find_first_of(" \t\n\"'\\%") != std::string::npos)
+    throw ConfigError("(command line)", "--out", o.out,
+                      "holds a space, quote, backslash or %: an #SBATCH --output path cannot (use another --out)");
   fs::create_directories(logs);
-  std::string text =
-      "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
-      " cells, one array task each (docs/studies.md). Submit: sbatch " + file + "\n#SBATCH --job-name=pav-" +
-      b.name + "\n#SBATCH --array=0-" + std::to_string(b.cells - 1) +
-      "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + logs +
-      "/cell-%a.out\n#SBATCH --error=" + logs +
-      "/cell-%a.err\n# The cell's index comes from SLURM_ARRAY_TASK_ID. A cell already flown is "
-      "skipped: resubmitting resumes.\nexec " +
-      cmd + "\n";
-  recordings::writeFileAtomically(file, text);
+  recordings::writeFileAtomically(file, slurmScript(so, b, file, cmd, logs, exe, data, per_task, tasks));
   chmod(file.c_str(), 0755);
-  std::printf("sbatch       %s (%zu array tasks): sbatch %s\n", file.c_str(), b.cells, file.c_str());
+  std::printf("sbatch       %s (%zu array tasks of %zu cells): sbatch %s\n", file.c_str(), tasks, per_task,
+              file.c_str());
   return 0;
 }
 
@@ -534,7 +654,7 @@ int batch(const BatchOptions& o) {
                       "is not taken with --index (one cell)");
   std::string index = o.index;
   const char* source = "--index";
-  if (index.empty() && !o.jobs && !o.slurm_given) {
+  if (index.empty() && !o.jobs && !o.slurm_given && !o.pilot_run) {
     if (const char* v = std::getenv("SLURM_ARRAY_TASK_ID"); v && *v) {
       index = v;
       source = "SLURM_ARRAY_TASK_ID";
@@ -564,6 +684,10 @@ int batch(const BatchOptions& o) {
   }
   prepareFolder(b, o.out);
   if (o.slurm_given) return writeSlurm(o, b);
+  if (o.pilot_run) {
+    if (cell) throw ConfigError("(command line)", "--pilot-run", "", "is not taken with --index");
+    return pilotRun(o, b);
+  }
   if (cell) return b.experiment ? runExperimentCell(b, o.out, *cell, false) : runSafetyCell(b, o.out, *cell);
   return runAll(o, b);
 }
@@ -586,15 +710,32 @@ Command addBatchCommand(CLI::App& app) {
   c->add_option("--slurm", o->slurm, "write an sbatch array script (default DIR/batch.sbatch)")
       ->expected(0, 1)
       ->each([o](const std::string&) { o->slurm_given = true; });
+  c->add_option("--time", o->slurm_opts.time, "--slurm: #SBATCH --time (e.g. 0:30:00)");
+  c->add_option("--mem", o->slurm_opts.mem, "--slurm: #SBATCH --mem (e.g. 2G)");
+  c->add_option("--partition", o->slurm_opts.partition, "--slurm: #SBATCH --partition");
+  c->add_option("--account", o->slurm_opts.account, "--slurm: #SBATCH --account");
+  c->add_option("--cells-per-task", o->slurm_opts.cells_per_task, "--slurm: cells run by each array task (1)");
+  c->add_option("--max-array-size", o->slurm_opts.max_array_size,
+                "--slurm: the cluster's MaxArraySize (1001): more cells per task when needed to fit");
+  c->add_option("--array-throttle", o->slurm_opts.throttle, "--slurm: at most N array tasks at once (%N)");
+  c->add_option("--data", o->slurm_opts.data,
+                "--slurm: the data folder the tasks read (PAVTRAINER_DATA; default: this binary's)");
   c->add_option("--suite", o->suite, "safety: the safety suite's encounters x conditions as cells");
   c->add_option("--count", o->count, "--suite safety: encounters (default 1000)");
   c->add_option("--seed", o->seed, "--suite safety: the suite's seed (default 1)");
   c->add_option("--mode", o->mode, "--suite safety: paper | improved | both (default)");
   c->add_flag("--ablation", o->ablation, "--suite safety: also each improved change alone");
   c->add_option("--set", o->sets, "--suite safety: a scenario override for every encounter");
-  return {c, [o, c] {
+  auto pilot = std::make_shared<std::string>();
+  c->add_option("--pilot-run", *pilot,
+                "run the cells of the first N participants (default 2; every condition, first task and seed), "
+                "then warn about metrics that do not vary")
+      ->expected(0, 1);
+  return {c, [o, c, pilot] {
             BatchOptions opts = *o;
             opts.slurm_given = opts.slurm_given || c->count("--slurm") > 0;
+            if (c->count("--pilot-run") > 0)
+              opts.pilot_run = pilot->empty() ? std::size_t{2} : parseIndex("--pilot-run", *pilot);
             return batch(opts);
           }};
 }

@@ -77,14 +77,16 @@ recordings::StudyStamp parseStudy(const std::string& text) {
   const auto hex16 = [](const std::string& h) {
     return h.size() == 16 && h.find_first_not_of("0123456789abcdef") == std::string::npos;
   };
-  if (parts.size() != 4 || parts[0].empty() || !hex16(parts[1]) || !hex16(parts[3])) {
-    throw recordings::ConfigError("(command line)", "--study", text,
-                                  "must be NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH (16 hex digits each hash)");
+  if ((parts.size() != 4 && parts.size() != 5) || parts[0].empty() || !hex16(parts[1]) || !hex16(parts[3])) {
+    throw recordings::ConfigError(
+        "(command line)", "--study", text,
+        "must be NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH[:POSITION] (16 hex digits each hash)");
   }
   st.experiment = parts[0];
   st.experiment_hash = parts[1];
   st.cell = parseSeed(parts[2], "--study");
   st.config_hash = parts[3];
+  if (parts.size() == 5) st.position = parseSeed(parts[4], "--study");  // the condition's place in the order
   return st;
 }
 

@@ -32,6 +32,7 @@
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/version.hpp"
+#include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
 #include "trainer/world/city.hpp"
@@ -104,6 +105,7 @@ std::string pageHead(const std::string& title) {
          ".SAFE{color:#1a7f1a;font-weight:bold}.CONTACT{color:#b26b00;font-weight:bold}"
          ".CRASH{color:#c01818;font-weight:bold}"
          ".incomplete{color:#c01818;font-weight:bold}.complete{color:#1a7f1a;font-weight:bold}"
+         ".warning{border-left:4px solid #b26b00;padding:2px 10px;background:#fff8ec}"
          "</style></head><body>\n";
 }
 
@@ -902,30 +904,6 @@ std::string peek(const fs::path& p) {
   return buf;
 }
 
-class MetricsPass final : public recordings::SessionVisitor {
- public:
-  void header(const recordings::Session& h) override {
-    h_ = h;
-    running_.emplace(h_.scenario);
-    // A lesson session: its result from its frames and events (as analyze and progress compute it).
-    if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
-  }
-  void frame(const recordings::Frame& f) override {
-    running_->frame(f);
-    if (lesson_) lesson_->frame(f);
-  }
-  void event(const recordings::Event& e) override {
-    running_->event(e);
-    if (lesson_) lesson_->event(e);
-  }
-  void status(const std::string& s) override { status_ = s; }
-  recordings::Session h_;
-  std::optional<recordings::RunningSummary> running_;
-  std::optional<recordings::LessonEvaluator> lesson_;
-  std::string status_ = "completed";
-};
-
 // The 95 % interval of a mean: mean +- t(0.975, n - 1) sd / sqrt(n).
 ErrorPoint meanPoint(const std::string& condition, std::optional<double> mean, std::optional<double> sd,
                      std::size_t n) {
@@ -944,6 +922,75 @@ struct FolderSession {
   recordings::Summary summary;
   std::optional<recordings::LessonResult> lesson;
 };
+
+// The within-subject comparison (docs/report.md): per metric, each condition against the experiment's first
+// (recordings::withinSubject: per participant the mean of each condition, the paired differences' mean with
+// its t interval, d_z, Holm-adjusted p), one chart per metric with a point per contrast; then the table, and
+// the sensitivity warnings (metrics that cannot differ here).
+std::string pairedSection(const std::vector<recordings::AnalyzedSession>& analyzed,
+                          const std::vector<std::string>& order) {
+  const auto paired = recordings::withinSubject(analyzed, order);
+  const auto warnings = recordings::sensitivityCheck(analyzed);
+  std::string html;
+  std::vector<std::string> metrics;
+  for (const auto& r : paired)
+    if (r.n >= 2 && r.ci_low && std::find(metrics.begin(), metrics.end(), r.metric) == metrics.end())
+      metrics.push_back(r.metric);
+  if (metrics.empty() && warnings.empty()) return "";
+  html += "<h2 id=\"paired\">Within-subject comparison: paired differences</h2>\n";
+  if (!paired.empty()) {
+    html += "<p class=\"note\">Each point: the mean over the participants of (their mean in B) &minus; (their "
+            "mean in A), A = <b>" +
+            esc(paired.front().condition_a) +
+            "</b>; the bar: its 95 % t interval (n &minus; 1 df, n participants with both). 0 inside the bar: "
+            "no difference shown. d<sub>z</sub> = mean / sd of the differences; p: paired t, two-sided, "
+            "Holm-adjusted over the contrasts of each metric.</p>\n";
+  }
+  const auto pnum = [](const std::optional<double>& v) {
+    if (!v) return std::string("&ndash;");
+    char b[32];
+    std::snprintf(b, sizeof b, *v < 0.001 ? "%.1e" : "%.4f", *v);
+    return std::string(b);
+  };
+  html += "<div class=\"grid\">";
+  for (const auto& m : metrics) {
+    ErrorBarChart c;
+    c.id = "paired-" + m;
+    c.title = m + ": B \u2212 A";
+    c.x_label = "contrast B \u2212 A";
+    ErrorSeries ser{"mean paired difference \u00b1 95 % CI", paletteColour(1), {}};
+    for (const auto& r : paired) {
+      if (r.metric != m || !r.mean_diff) continue;
+      c.y_label = "difference [" + r.unit + "]";
+      const std::string label = r.condition_b + " \u2212 " + r.condition_a;
+      c.categories.push_back(label);
+      ErrorPoint p{label, *r.mean_diff, r.ci_low.value_or(*r.mean_diff), r.ci_high.value_or(*r.mean_diff),
+                   "n = " + std::to_string(r.n)};
+      ser.points.push_back(p);
+    }
+    c.series.push_back(std::move(ser));
+    html += errorBarChartSvg(c, 492, 270);
+  }
+  html += "</div>\n";
+  Table t{{"metric", "unit", "B", "A", "n", "mean B \u2212 A", "95 % CI", "d_z", "p", "p (Holm)"},
+          {},
+          ""};
+  for (const auto& r : paired) {
+    if (r.n < 2 || !r.mean_diff) continue;
+    t.rows.push_back({esc(r.metric), esc(r.unit), esc(r.condition_b), esc(r.condition_a), std::to_string(r.n),
+                      num(*r.mean_diff),
+                      r.ci_low ? "[" + num(*r.ci_low) + ", " + num(*r.ci_high) + "]" : "&ndash;",
+                      r.d_z ? num(*r.d_z) : "&ndash;", pnum(r.p), pnum(r.p_holm)});
+  }
+  if (!t.rows.empty()) html += tableHtml(t);
+  if (!warnings.empty()) {
+    html += "<div id=\"sensitivity\" class=\"warning\"><p><b>Sensitivity:</b> these metrics cannot show a "
+            "difference between the conditions here (a floor or ceiling effect):</p><ul>";
+    for (const auto& w : warnings) html += "<li>" + esc(w.metric) + ": " + esc(w.kind) + " (" + esc(w.detail) + ")</li>";
+    html += "</ul></div>\n";
+  }
+  return html;
+}
 
 // A batch's results folder (DIR/study.json): every cell's status, from its result file and the study index
 // DIR/study.sqlite (docs/studies.md), so a study with failed, interrupted or never-run cells does not look
@@ -1237,15 +1284,14 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
     }
     const std::string head = peek(p);
     if (head.find("\"pavtrainer-session\"") != std::string::npos) {
-      MetricsPass pass;
-      recordings::readSession(p.string(), pass);
+      auto r = study::analyzeSessionFile(p.string());
       FolderSession fsn;
-      fsn.summary = pass.running_->summary(pass.status_);
-      fsn.a = {rel, pass.h_.participant, pass.h_.condition, pass.status_, fsn.summary.metrics};
-      fsn.a.assist = pass.h_.scenario.assist;
-      fsn.scenario = pass.h_.scenario.name;
+      fsn.summary = std::move(r.summary);
+      fsn.a = std::move(r.a);
+      fsn.a.path = rel;
+      fsn.scenario = r.header.scenario.name;
       fsn.outcome = fsn.summary.outcome;
-      if (pass.lesson_) fsn.lesson = pass.lesson_->result(pass.status_);
+      fsn.lesson = std::move(r.lesson);
       sessions.push_back(std::move(fsn));
     } else if (head.find("\"pavtrainer-safety\"") != std::string::npos) {
       safety.emplace_back(p, recordings::flattenJsonFile(p.string()));
@@ -1268,28 +1314,49 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
   if (!sessions.empty()) {
     std::vector<recordings::AnalyzedSession> analyzed;
     for (const auto& s : sessions) analyzed.push_back(s.a);
-    const auto stats = recordings::byCondition(analyzed);
+    // The experiment's order of its conditions (a results folder's study.json), not the alphabet's.
+    std::vector<std::string> order;
+    if (recordings::isStudyFolder(dir)) {
+      try {
+        order = recordings::readStudyFolder(dir).conditions;
+      } catch (const ConfigError&) {
+      }  // the study status section says what is wrong with it
+    }
+    html += pairedSection(analyzed, order);
+    const auto stats = recordings::byCondition(analyzed, order);
     std::vector<std::string> conditions;
     for (const auto& st : stats) conditions.push_back(st.condition);
     html += "<h2 id=\"conditions\">Per condition: mean and 95 % confidence interval</h2>\n";
     html +=
         "<p class=\"note\">Each point: the mean over the condition's sessions where the metric is defined "
-        "(n); "
-        "the bar: mean &plusmn; t<sub>0.975, n&minus;1</sub> sd / &radic;n (none for n &lt; 2). The metrics "
-        "of "
-        "docs/metrics.md, recomputed from each session's frames as analyze does.</p>\n<div class=\"grid\">";
-    const auto defs = recordings::metricDefs();
-    for (std::size_t m = 0; m < defs.size(); ++m) {
+        "(n); the bar: mean &plusmn; t<sub>0.975, n&minus;1</sub> sd / &radic;n (none for n &lt; 2), except "
+        "for counts (unit <code>count</code>), whose bar is the exact Poisson (Garwood) interval of the mean "
+        "count, never below zero. Pooled over participants: the paired comparison above is the test of the "
+        "conditions. The columns of docs/metrics.md (metrics, airspace, haptic cues), recomputed from each "
+        "session's frames as analyze does.</p>\n<div class=\"grid\">";
+    const std::size_t K = recordings::analysisColumnCount();
+    const auto interval = [&](const recordings::ConditionStats& st, std::size_t m) {
+      auto p = meanPoint(st.condition, st.mean[m], st.sd[m], st.n_defined[m]);
+      if (std::string_view(recordings::analysisColumnUnit(m)) == "count" && st.mean[m] && st.n_defined[m] > 0) {
+        const auto [lo, hi] = recordings::poissonMeanCi95(
+            std::round(*st.mean[m] * static_cast<double>(st.n_defined[m])), st.n_defined[m]);
+        p.lo = lo, p.hi = hi;
+      }
+      return p;
+    };
+    for (std::size_t m = 0; m < K; ++m) {
+      const std::string name = recordings::analysisColumnName(m), unit = recordings::analysisColumnUnit(m);
       ErrorBarChart c;
-      c.id = std::string("metric-") + defs[m].name;
-      c.title = defs[m].name;
+      c.id = "metric-" + name;
+      c.title = name;
       c.x_label = "condition";
-      c.y_label = std::string(defs[m].name) + " [" + defs[m].unit + "]";
+      c.y_label = name + " [" + unit + "]";
       c.categories = conditions;
-      ErrorSeries ser{"mean \u00b1 95 % CI", paletteColour(0), {}};
+      ErrorSeries ser{unit == "count" ? "mean, 95 % Poisson interval" : "mean \u00b1 95 % CI", paletteColour(0),
+                      {}};
       for (const auto& st : stats) {
         if (!st.mean[m]) continue;
-        ser.points.push_back(meanPoint(st.condition, st.mean[m], st.sd[m], st.n_defined[m]));
+        ser.points.push_back(interval(st, m));
       }
       if (ser.points.empty()) continue;  // defined for no session (no airways, never stopped)
       c.series.push_back(std::move(ser));
@@ -1300,10 +1367,13 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
     for (const auto& st : stats)
       ct.head.push_back((st.condition.empty() ? std::string("(none)") : st.condition) + " (" +
                         std::to_string(st.n_sessions) + ")");
-    for (std::size_t m = 0; m < defs.size(); ++m) {
-      std::vector<std::string> row = {esc(defs[m].name), esc(defs[m].unit)};
+    for (std::size_t m = 0; m < K; ++m) {
+      if (std::none_of(stats.begin(), stats.end(), [&](const auto& st) { return st.mean[m].has_value(); }))
+        continue;
+      std::vector<std::string> row = {esc(recordings::analysisColumnName(m)),
+                                      esc(recordings::analysisColumnUnit(m))};
       for (const auto& st : stats) {
-        const auto p = meanPoint(st.condition, st.mean[m], st.sd[m], st.n_defined[m]);
+        const auto p = interval(st, m);
         row.push_back(!st.mean[m]
                           ? "n/a"
                           : num(p.value) + (p.hi > p.lo ? " [" + num(p.lo) + ", " + num(p.hi) + "]" : "") +

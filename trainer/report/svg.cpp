@@ -264,6 +264,30 @@ std::string lineChartSvg(const LineChart& c, int width, int height) {
   return s;
 }
 
+std::vector<std::string> wrapLabel(const std::string& text, std::size_t max_chars) {
+  std::vector<std::string> pieces;  // each ends at a break: after '-', '_' or ' '
+  std::string cur;
+  for (const char ch : text) {
+    cur.push_back(ch);
+    if (ch == '-' || ch == '_' || ch == ' ') pieces.push_back(std::move(cur)), cur.clear();
+  }
+  if (!cur.empty()) pieces.push_back(cur);
+  std::vector<std::string> lines;
+  std::string line;
+  for (auto piece : pieces) {
+    while (piece.size() > max_chars) {  // a word longer than the slot: in pieces of the slot's width
+      if (!line.empty()) lines.push_back(std::move(line)), line.clear();
+      lines.push_back(piece.substr(0, max_chars));
+      piece.erase(0, max_chars);
+    }
+    if (!line.empty() && line.size() + piece.size() > max_chars) lines.push_back(std::move(line)), line.clear();
+    line += piece;
+  }
+  if (!line.empty()) lines.push_back(line);
+  if (lines.empty()) lines.push_back("");
+  return lines;
+}
+
 std::string errorBarChartSvg(const ErrorBarChart& c, int width, int height) {
   std::vector<LegendEntry> legend;
   for (const auto& s : c.series) legend.push_back({s.label, s.rgb, LegendEntry::kMarker});
@@ -275,26 +299,37 @@ std::string errorBarChartSvg(const ErrorBarChart& c, int width, int height) {
   settle(lo, hi, 0.08);
   if (c.from_zero && lo < 0 && hi > 0 && lo > -0.08 * hi * 1.01) lo = 0.0;  // no band below 0 for counts
   const std::size_t n_cat = std::max<std::size_t>(c.categories.size(), 1);
+  // Category labels under the axis, whole: wrapped after '-', '_' or ' ' (a word longer than the slot is
+  // cut into pieces, never shortened), the frame raised by the extra lines.
+  const double slot = (width - kLeft - kRight) / static_cast<double>(n_cat);
+  const std::size_t max_chars = std::max<std::size_t>(4, static_cast<std::size_t>(slot / 6.6));
+  std::vector<std::vector<std::string>> labels;
+  std::size_t lines = 1;
+  for (const auto& name : c.categories) {
+    labels.push_back(wrapLabel(name.empty() ? "(none)" : name, max_chars));
+    lines = std::max(lines, labels.back().size());
+  }
+  const double extra = 11.0 * static_cast<double>(lines - 1);
   const Frame f{kLeft,
                 static_cast<double>(width - kRight),
                 static_cast<double>(kTitle + legend_h),
-                static_cast<double>(height - kBottom - 10),
+                static_cast<double>(height - kBottom - 10) - extra,
                 -0.5,
                 static_cast<double>(n_cat) - 0.5,
                 lo,
                 hi};
   std::string s = open(c.id, c.title, width, height);
   layoutLegend(legend, width, &s, kTitle);
-  s += axes(f, c.x_label, c.y_label, false);
-  // Category labels under the axis (shortened: the tooltip holds the whole name).
-  const double slot = (f.x1 - f.x0) / static_cast<double>(n_cat);
-  const std::size_t max_chars = std::max<std::size_t>(4, static_cast<std::size_t>(slot / 6.6));
+  s += axes(f, "", c.y_label, false);
+  s += "<text class=\"x-label\" x=\"" + px(0.5 * (f.x0 + f.x1)) + "\" y=\"" + px(f.y1 + 34 + extra) +
+       "\" text-anchor=\"middle\" font-size=\"12\" fill=\"#333\">" + esc(c.x_label) + "</text>";
   for (std::size_t k = 0; k < c.categories.size(); ++k) {
-    std::string shown = c.categories[k].empty() ? "(none)" : c.categories[k];
-    if (shown.size() > max_chars) shown = shown.substr(0, max_chars - 1) + "\u2026";
     s += "<text x=\"" + px(f.sx(static_cast<double>(k))) + "\" y=\"" + px(f.y1 + 15) +
-         "\" text-anchor=\"middle\" font-size=\"11\"><title>" + esc(c.categories[k]) + "</title>" +
-         esc(shown) + "</text>";
+         "\" text-anchor=\"middle\" font-size=\"11\"><title>" + esc(c.categories[k]) + "</title>";
+    for (std::size_t i = 0; i < labels[k].size(); ++i)
+      s += "<tspan x=\"" + px(f.sx(static_cast<double>(k))) + "\" dy=\"" + (i ? "11" : "0") + "\">" +
+           esc(labels[k][i]) + "</tspan>";
+    s += "</text>";
   }
   const double n_ser = static_cast<double>(std::max<std::size_t>(c.series.size(), 1));
   for (std::size_t j = 0; j < c.series.size(); ++j) {

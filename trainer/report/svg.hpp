@@ -71,6 +71,10 @@ struct ErrorSeries {
 };
 
 /// Categories along x, one marker with its error bar per series and category (series side by side).
+/// A category label in lines of at most max_chars, broken after '-', '_' or ' ' (a longer word in pieces):
+/// every character kept, in order.
+std::vector<std::string> wrapLabel(const std::string& text, std::size_t max_chars);
+
 struct ErrorBarChart {
   std::string id, title, x_label, y_label;
   std::vector<std::string> categories;

@@ -85,13 +85,11 @@ std::string lessonTable(std::span<const LessonStats> stats) {
   return out;
 }
 
-std::string lessonLongRows(std::span<const LessonOutcome> outcomes, const std::vector<bool>& assist) {
+std::string lessonLongRows(std::span<const LessonOutcome> outcomes, const std::vector<std::string>& leads) {
   std::string out;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+  for (std::size_t i = 0; i < outcomes.size() && i < leads.size(); ++i) {
     const auto& o = outcomes[i];
-    const std::string lead = recordings::csvField(o.path) + "," + recordings::csvField(o.participant) + "," +
-                             recordings::csvField(o.condition) + "," +
-                             (i < assist.size() && assist[i] ? "1" : "0");
+    const std::string& lead = leads[i];
     out += lead + ",lesson_passed," + (o.passed ? "1" : "0") + ",1\n";
     out += lead + ",lesson_score," + number(o.score) + ",points\n";
   }

@@ -30,9 +30,9 @@ struct LessonStats {
 std::vector<LessonStats> lessonStats(std::span<const LessonOutcome> outcomes);
 /// The table analyze prints ("lessons" heading); empty without outcomes.
 std::string lessonTable(std::span<const LessonStats> stats);
-/// Rows of analyze's --long CSV (session,participant,condition,assist,metric,value,unit): lesson_passed (0/1)
-/// and lesson_score (points) per lesson session; assist as analyze has it per path.
-std::string lessonLongRows(std::span<const LessonOutcome> outcomes, const std::vector<bool>& assist);
+/// Rows of analyze's --long CSV: lesson_passed (0/1) and lesson_score (points) per lesson session, each after
+/// its session's leading columns (recordings::analysisLongLead, leads[i] for outcomes[i]).
+std::string lessonLongRows(std::span<const LessonOutcome> outcomes, const std::vector<std::string>& leads);
 /// A JSON array: per condition and lesson {condition, lesson, n, passed, pass_rate, pass_ci, score_mean,
 /// score_sd, max_score}.
 std::string lessonStatsJson(std::span<const LessonStats> stats);

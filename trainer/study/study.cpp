@@ -249,7 +249,7 @@ std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell) {
   auto a = cell.fly_args;
   a.insert(a.end(), {"--record", cell.session, "--study",
                      study.experiment.name + ":" + study.experiment.hash + ":" + std::to_string(cell.index) +
-                         ":" + cell.config_hash});
+                         ":" + cell.config_hash + ":" + std::to_string(cell.position)});
   return a;
 }
 

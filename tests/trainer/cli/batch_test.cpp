@@ -144,7 +144,12 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
     const auto paired = slurp(at("paired.csv"));
     CHECK(paired.rfind("metric,unit,condition_a,condition_b,n,", 0) == 0);
     CHECK_THAT(paired, Catch::Contains(",assist-off,assist-on,2,"));
-    CHECK(slurp(at("long.csv")).rfind("session,participant,condition,assist,metric,value,unit\n", 0) == 0);
+    const auto longcsv = slurp(at("long.csv"));
+    CHECK(longcsv.rfind(
+              "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n",
+              0) == 0);
+    // Cell 1 is P01's second condition (Williams row 0: off, on): its order position is 1.
+    CHECK_THAT(longcsv, Catch::Contains("sessions/cell-000001.json,P01,assist-on,1,paper,none,paper-headon,1,1,"));
     CHECK_THAT(slurp(at("an.json")), Catch::Contains("\"paired\""));
   }
 }
@@ -295,4 +300,76 @@ TEST_CASE(
   CHECK_THAT(r.err, Catch::Contains("badlesson.json") && Catch::Contains("lessons[0]") &&
                         Catch::Contains("no-such-one"));
   CHECK(!fs::exists(at("les-bad")));
+}
+
+TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, logs %A_%a, the data folder",
+          "[functional]") {
+  for (const char* d : {"sl2", "sl3", "sl4"}) fs::remove_all(at(d));
+  const auto r = run("batch " + kTiny +
+                     " --out sl2 --slurm --time 0:30:00 --mem 2G --partition short --account lab-1 "
+                     "--cells-per-task 3 --array-throttle 2");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto text = slurp(at("sl2/batch.sbatch"));
+  CHECK_THAT(text, Catch::Contains("#SBATCH --array=0-1%2\n") && Catch::Contains("#SBATCH --time=0:30:00\n") &&
+                       Catch::Contains("#SBATCH --mem=2G\n") && Catch::Contains("#SBATCH --partition=short\n") &&
+                       Catch::Contains("#SBATCH --account=lab-1\n") && Catch::Contains("/task-%A_%a.out\n") &&
+                       Catch::Contains("/task-%A_%a.err\n") && Catch::Contains("export PAVTRAINER_DATA='") &&
+                       Catch::Contains("first=$(( SLURM_ARRAY_TASK_ID * 3 ))"));
+  // Task 1 as Slurm runs it: the cells 3 .. 5 of a 4-cell study, i.e. cell 3 alone.
+  const int rc = std::system(("cd " + dir().string() +
+                              " && SOURCE_DATE_EPOCH=1765000000 SLURM_ARRAY_TASK_ID=1 bash sl2/batch.sbatch "
+                              ">/dev/null 2>&1")
+                                 .c_str());
+  CHECK(rc == 0);
+  CHECK(fs::exists(at("sl2/sessions/cell-000003.json")));
+  CHECK(!fs::exists(at("sl2/sessions/cell-000000.json")));
+  // The 1000-encounter safety suite (3000 cells): 3 cells a task, 1000 tasks, under MaxArraySize 1001.
+  const auto s = run("batch --suite safety --count 1000 --out sl3 --slurm");
+  INFO(s.err);
+  REQUIRE(s.status == 0);
+  CHECK_THAT(slurp(at("sl3/batch.sbatch")),
+             Catch::Contains("#SBATCH --array=0-999\n") && Catch::Contains("SLURM_ARRAY_TASK_ID * 3 ))"));
+  // A value sbatch would misread, or a shell would run, is refused: exit 2, nothing written.
+  const auto bad = run("batch " + kTiny + " --out sl4 --slurm --time '1:00;touch x' ");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--time"));
+  CHECK(!fs::exists(at("sl4/batch.sbatch")));
+}
+
+TEST_CASE("batch --pilot-run: a few cells, then the metrics that do not vary named as warnings",
+          "[functional]") {
+  fs::remove_all(at("pilot"));
+  const auto r = run("batch " + kTiny + " --out pilot --pilot-run 2");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("pilot run    4 sessions"));
+  // 3 s of paper-headon never reach the cube: no collision in any condition, a floor effect.
+  CHECK_THAT(r.err, Catch::Contains("warning: sensitivity: collisions: constant"));
+  // The pilot's cells are the study's: the full run skips them.
+  const auto all = run("batch " + kTiny + " --out pilot --jobs 2");
+  CHECK_THAT(all.out, Catch::Contains("0 run, 4 skipped"));
+  // analyze says the same; the index holds every column analyze has (the cue statistics too, NULL here).
+  const auto an = run("analyze pilot --csv wide.csv --contrasts all");
+  REQUIRE(an.status == 0);
+  CHECK_THAT(an.out, Catch::Contains("warning: sensitivity: collisions") && Catch::Contains("C1 = assist-off") &&
+                         Catch::Contains("p_holm") && Catch::Contains("assist-on - assist-off"));
+  CHECK(slurp(at("wide.csv")).find(",assist,assist_mode,haptics,task,seed,position,") != std::string::npos);
+  const int rc = std::system(("sqlite3 " + at("pilot/study.sqlite") +
+                              " \"SELECT COUNT(*) FROM metrics WHERE metric IN ('cue_sign_reversals', "
+                              "'gates_passed', 'min_separation')\" > " + at("pilot.count"))
+                                 .c_str());
+  REQUIRE(rc == 0);
+  CHECK(slurp(at("pilot.count")) == "12\n");
+  // The report leads with the paired comparison and the same warnings.
+  const auto rep = run("report pilot --out pilot-report");
+  REQUIRE(rep.status == 0);
+  const auto page = slurp(at("pilot-report/index.html"));
+  CHECK_THAT(page, Catch::Contains("id=\"paired\"") && Catch::Contains("data-chart=\"paired-min_separation\"") &&
+                       Catch::Contains("id=\"sensitivity\""));
+  CHECK(page.find("id=\"paired\"") < page.find("id=\"conditions\""));
+  // A named contrast that names no two conditions: exit 2, naming it.
+  const auto bad = run("analyze pilot --contrast assist-on-nothing");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--contrast") && Catch::Contains("assist-on-nothing"));
 }

@@ -164,7 +164,9 @@ TEST_CASE("the header's provenance: the pilot script, the participant's id and p
   CHECK(h["input_device"]["mapping"].get<std::string>().find(
             "seed " + std::to_string(model["seed"].get<std::uint64_t>())) != std::string::npos);
   CHECK(h["assist"] == true);
+  CHECK(h["assist_mode"] == "paper");
   CHECK(h["haptics"] == "none");
+  CHECK(model["haptic_yield"] == 0.5);  // the operator model's default (input/human_operator.hpp)
 
   SECTION("--participant-seed changes the participant's noise, not the world") {
     const std::string b = path("novice-seed7.json");
@@ -254,34 +256,37 @@ TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in th
   REQUIRE(r.status == 0);
   CHECK(r.err.find("warning: skipped " + stray) != std::string::npos);
   CHECK(r.out.find("skipped 1 of 3 files") != std::string::npos);
-  CHECK(r.out.find("(n=1/1)") != std::string::npos);
+  CHECK(r.out.find("(1/1)") != std::string::npos);
 
   // The long CSV: one row per session and metric, in order, units with them.
   const auto rows = csvRows(slurp(tidy));
   REQUIRE(!rows.empty());
-  CHECK(rows[0] ==
-        std::vector<std::string>{"session", "participant", "condition", "assist", "metric", "value", "unit"});
-  const std::size_t n_metrics = 14 + 27;  // the metrics, then the airspace columns (empty here)
+  CHECK(rows[0] == std::vector<std::string>{"session", "participant", "condition", "assist", "assist_mode",
+                                            "haptics", "task", "seed", "position", "metric", "value", "unit"});
+  // the metrics, then the airspace columns and the haptic cue statistics (empty here)
+  const std::size_t n_metrics = 14 + 27 + 11;
   REQUIRE(rows.size() == 1 + 2 * n_metrics);
   const auto find = [&](const std::string& session, const std::string& metric) {
     for (const auto& row : rows) {
-      if (row.size() == 7 && row[0] == session && row[4] == metric) return row;
+      if (row.size() == 12 && row[0] == session && row[9] == metric) return row;
     }
     FAIL("no row for " << session << " " << metric);
     return std::vector<std::string>{};
   };
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    REQUIRE(rows[i].size() == 7);
+    REQUIRE(rows[i].size() == 12);
     CHECK(rows[i][0] == (i <= n_metrics ? a : b));
     CHECK(rows[i][1] == "P1");
   }
-  CHECK(find(a, "collisions")[5] == "0");
-  CHECK(std::stoi(find(b, "collisions")[5]) >= 1);  // it hits the cube (and again after bouncing off)
-  CHECK(find(b, "collisions")[3] == "0");           // assist off
+  CHECK(find(a, "collisions")[10] == "0");
+  CHECK(std::stoi(find(b, "collisions")[10]) >= 1);  // it hits the cube (and again after bouncing off)
+  CHECK(find(b, "collisions")[3] == "0");            // assist off
   CHECK(find(a, "collisions")[2] == "assist");
-  CHECK(find(b, "standoff")[5].empty());  // a crash has no stand-off: empty, not 0
-  CHECK(find(a, "min_separation")[6] == "m");
-  CHECK(std::stod(find(a, "min_separation")[5]) > 0.5);
+  CHECK(find(a, "collisions")[4] == "paper");  // the assist's mode, as the scenario names it
+  CHECK(find(a, "collisions")[5] == "none");   // no haptic law
+  CHECK(find(b, "standoff")[10].empty());      // a crash has no stand-off: empty, not 0
+  CHECK(find(a, "min_separation")[11] == "m");
+  CHECK(std::stod(find(a, "min_separation")[10]) > 0.5);
 
   // The wide CSV is session rows only; the summaries are in theirs, with n of N.
   const auto wide_rows = csvRows(slurp(wide));

@@ -133,6 +133,29 @@ TEST_CASE("an error bar chart draws a point and a bar per condition", "[unit]") 
   CHECK(count(svg, "<line x1") >= 3);  // A's bar and its two caps (B has no interval)
 }
 
+TEST_CASE("an error bar chart's category labels are whole: wrapped, never cut", "[unit]") {
+  for (const std::string label : {"improved-force", "paper_force_gain-0.8", "averyveryverylongname", "a b"}) {
+    const auto lines = pav::report::wrapLabel(label, 6);
+    std::string joined;
+    for (const auto& l : lines) {
+      CHECK(l.size() <= 6);
+      joined += l;
+    }
+    CHECK(joined == label);  // every character, in order
+  }
+  CHECK(pav::report::wrapLabel("improved-force", 9) == std::vector<std::string>{"improved-", "force"});
+  pav::report::ErrorBarChart c;
+  c.id = "m";
+  c.title = "t";
+  c.x_label = "condition";
+  c.y_label = "y";
+  c.categories = {"assist-off", "paper", "paper-force", "improved", "improved-force"};
+  c.series = {{"mean", {0, 0, 0}, {{"improved-force", 1, 0.5, 1.5, "n = 3"}}}};
+  const auto svg = pav::report::errorBarChartSvg(c, 300, 260);
+  CHECK(svg.find("\u2026") == std::string::npos);  // no ellipsis
+  CHECK(svg.find(">force</tspan>") != std::string::npos);
+}
+
 TEST_CASE("flattenJson lists every leaf with its path", "[unit]") {
   const auto l = pav::recordings::flattenJson(
       R"({"lesson": {"passed": true, "criteria": [{"name": "x"}], "e": {}}})", "test");

@@ -204,10 +204,10 @@ TEST_CASE("within-subject: per-participant means, paired differences, a t interv
   // The CSV has the documented header and one row per metric (one pair of conditions).
   const auto csv = pav::recordings::pairedCsv(paired);
   CHECK(csv.rfind("metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_"
-                  "low,ci_high,t\n",
+                  "low,ci_high,t,df,p,d_z,p_holm\n",
                   0) == 0);
-  CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) ==
-        pav::recordings::metricDefs().size() + 1);
+  // One row per column some participant has in both conditions (one pair of conditions).
+  CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) == paired.size() + 1);
 }
 
 TEST_CASE("lessons as tasks: scenarios then lessons, a lesson cell is fly --lesson without --duration",

@@ -1,0 +1,79 @@
+#include "trainer/study/analyzed.hpp"
+
+#include <vector>
+
+#include "recordings/airspace.hpp"
+#include "recordings/running_summary.hpp"
+#include "recordings/session_io.hpp"
+#include "trainer/session/haptics.hpp"
+
+namespace pav::study {
+namespace {
+
+// A SAX read (recordings/session_io.hpp): the metrics frame by frame (RunningSummary: the formulas of
+// computeMetrics, held equal by tests/recordings), the haptic cue samples of a session flown with a law, and
+// the frames themselves only where the airspace metrics need them.
+class AnalyzePass final : public recordings::SessionVisitor {
+ public:
+  explicit AnalyzePass(const recordings::MetricsOptions& o) : options_(o) {}
+  void header(const recordings::Session& h) override {
+    header_ = h;
+    running_.emplace(header_.scenario, options_);
+    keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
+    cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
+    if (!h.lesson_json.empty())
+      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
+  }
+  void frame(const recordings::Frame& f) override {
+    running_->frame(f);
+    if (lesson_) lesson_->frame(f);
+    if (keep_frames_) frames_.push_back(f);
+    if (cues_on_) {
+      if (const auto c = trainer::recordedCue(f)) cues_.push_back({c->axes, c->intensity, c->saturated});
+    }
+  }
+  void event(const recordings::Event& e) override {
+    running_->event(e);
+    if (lesson_) lesson_->event(e);
+    if (keep_frames_) events_.push_back(e);
+  }
+  void status(const std::string& st) override { status_ = st; }
+
+  AnalyzedFile result(const std::string& path) const {
+    AnalyzedFile r;
+    r.header = header_;
+    r.summary = running_->summary(status_);
+    r.a.path = path;
+    recordings::setFactors(r.a, header_);
+    r.a.status = status_;
+    r.a.metrics = r.summary.metrics;
+    if (keep_frames_) {
+      auto m = recordings::computeAirspaceMetrics(header_.scenario, frames_, events_);
+      if (m.has_airspace) r.a.airspace = m;
+    }
+    if (!cues_.empty()) r.a.cues = haptics::cueStatistics(cues_, 1.0 / header_.scenario.control_hz);
+    if (lesson_) r.lesson = lesson_->result(status_);
+    return r;
+  }
+
+ private:
+  recordings::MetricsOptions options_;
+  recordings::Session header_;
+  std::optional<recordings::RunningSummary> running_;
+  std::optional<recordings::LessonEvaluator> lesson_;
+  bool keep_frames_ = false, cues_on_ = false;
+  std::vector<recordings::Frame> frames_;
+  std::vector<recordings::Event> events_;
+  std::vector<haptics::CueSample> cues_;
+  std::string status_ = "completed";
+};
+
+}  // namespace
+
+AnalyzedFile analyzeSessionFile(const std::string& path, const recordings::MetricsOptions& options) {
+  AnalyzePass pass(options);
+  recordings::readSession(path, pass);
+  return pass.result(path);
+}
+
+}  // namespace pav::study
