@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -170,9 +171,37 @@ const char* analysisColumnUnit(std::size_t k) {
 }
 
 std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& s) {
+  if (k >= kC) return std::nullopt;
+  if (!s.columns.empty()) return k < s.columns.size() ? s.columns[k] : std::nullopt;
   if (k < kA) return kMetrics[k].get(s.metrics);
   if (k < kB) return s.airspace ? kAirspaceMetrics[k - kA].get(*s.airspace) : std::nullopt;
   return s.cues ? kCueMetrics[k - kB].get(*s.cues) : std::nullopt;
+}
+
+std::size_t analysisColumnIndex(const std::string& name) {
+  for (std::size_t k = 0; k < kC; ++k)
+    if (name == analysisColumnName(k)) return k;
+  return kC;
+}
+
+std::optional<RecordedOutcome> readRecordedOutcome(const std::string& path) {
+  // The summary is the file's last member, a few KB (sessionJson's tail); 256 KB hold it with room.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return std::nullopt;
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - (256 << 10));
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const auto at = tail.rfind("\n\"summary\": ");
+  if (at == std::string::npos) return std::nullopt;
+  const auto end = tail.rfind('}');  // the file's closing brace
+  if (end == std::string::npos || end <= at) return std::nullopt;
+  const json j = json::parse(tail.substr(at + 12, end - at - 12), nullptr, false);
+  if (!j.is_object() || !j.contains("status") || !j["status"].is_string() || !j.contains("outcome") ||
+      !j["outcome"].is_string())
+    return std::nullopt;
+  return RecordedOutcome{j["status"].get<std::string>(), j["outcome"].get<std::string>()};
 }
 
 std::vector<std::string> conditionOrder(std::span<const AnalyzedSession> sessions,
@@ -180,7 +209,8 @@ std::vector<std::string> conditionOrder(std::span<const AnalyzedSession> session
   std::vector<std::string> out;
   const auto has = [&](const std::string& c) { return std::find(out.begin(), out.end(), c) != out.end(); };
   for (const auto& c : order)
-    if (!has(c) && std::any_of(sessions.begin(), sessions.end(), [&](const auto& s) { return s.condition == c; }))
+    if (!has(c) &&
+        std::any_of(sessions.begin(), sessions.end(), [&](const auto& s) { return s.condition == c; }))
       out.push_back(c);
   for (const auto& s : sessions)
     if (!has(s.condition)) out.push_back(s.condition);
@@ -281,16 +311,19 @@ std::string analysisTable(std::span<const AnalyzedSession> sessions, std::span<c
 namespace {
 std::string factorCells(const AnalyzedSession& s) {
   return std::string(s.assist ? "1" : "0") + "," + csvField(s.assist_mode) + "," + csvField(s.haptics) + "," +
-         csvField(s.task) + "," + std::to_string(s.seed) + "," + (s.position ? std::to_string(*s.position) : "");
+         csvField(s.task) + "," + std::to_string(s.seed) + "," +
+         (s.position ? std::to_string(*s.position) : "");
 }
 }  // namespace
 
 std::string analysisLongLead(const AnalyzedSession& s) {
-  return csvField(s.path) + "," + csvField(s.participant) + "," + csvField(s.condition) + "," + factorCells(s);
+  return csvField(s.path) + "," + csvField(s.participant) + "," + csvField(s.condition) + "," +
+         factorCells(s);
 }
 
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats) {
-  std::string out = "kind,session,participant,condition,status,n,assist,assist_mode,haptics,task,seed,position";
+  std::string out =
+      "kind,session,participant,condition,status,n,assist,assist_mode,haptics,task,seed,position";
   for (std::size_t k = 0; k < analysisColumnCount(); ++k) out += std::string(",") + analysisColumnName(k);
   out += "\n";
   for (const auto& s : sessions) {
@@ -654,7 +687,8 @@ std::string pairedTable(std::span<const PairedComparison> paired) {
     if (!any) {
       out +=
           "\nwithin-subject: per participant B - A (each the mean over the participant's sessions of the "
-          "condition);\nmean difference, its 95 % CI (t, n-1 df), Cohen's d_z (mean / sd of the differences), "
+          "condition);\nmean difference, its 95 % CI (t, n-1 df), Cohen's d_z (mean / sd of the "
+          "differences), "
           "p (paired t, two-sided), p Holm-adjusted over the contrasts of the metric, n participants\n";
       std::snprintf(buf, sizeof buf, "%-24s %-12s %-34s %11s  %-23s %7s %8s %8s %3s\n", "metric", "[unit]",
                     "B - A", "diff", "95 % CI", "d_z", "p", "p_holm", "n");
@@ -667,8 +701,8 @@ std::string pairedTable(std::span<const PairedComparison> paired) {
       std::snprintf(b, sizeof b, *v < 0.001 ? "%.1e" : "%.4f", *v);
       return std::string(b);
     };
-    std::snprintf(buf, sizeof buf, "%-24s %-12s %-34s %11s  [%9s, %9s] %7s %8s %8s %3zu\n",
-                  r.metric.c_str(), std::string("[").append(r.unit).append("]").c_str(),
+    std::snprintf(buf, sizeof buf, "%-24s %-12s %-34s %11s  [%9s, %9s] %7s %8s %8s %3zu\n", r.metric.c_str(),
+                  std::string("[").append(r.unit).append("]").c_str(),
                   (r.condition_b + " - " + r.condition_a).c_str(), num4(r.mean_diff).c_str(),
                   num4(r.ci_low).c_str(), num4(r.ci_high).c_str(), r.d_z ? num4(r.d_z).c_str() : "-",
                   p(r.p).c_str(), p(r.p_holm).c_str(), r.n);
@@ -685,8 +719,8 @@ std::string pairedCsv(std::span<const PairedComparison> paired) {
     out.append(csvField(r.metric)).append(",").append(csvField(r.unit)).append(",");
     out.append(csvField(r.condition_a)).append(",").append(csvField(r.condition_b)).append(",");
     out.append(std::to_string(r.n));
-    for (const auto& v : {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low, r.ci_high,
-                          r.t, r.df, r.p, r.d_z, r.p_holm})
+    for (const auto& v : {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low,
+                          r.ci_high, r.t, r.df, r.p, r.d_z, r.p_holm})
       out.append(",").append(cell(v));
     out.append("\n");
   }
@@ -741,7 +775,8 @@ std::vector<SensitivityWarning> sensitivityCheck(std::span<const AnalyzedSession
     // Blocks of one participant, task and seed: does the condition change the value in any?
     std::map<std::string, std::vector<std::pair<std::string, double>>> blocks, by_condition;
     for (const auto& [s, x] : v) {
-      blocks[s->participant + '\x1f' + s->task + '\x1f' + std::to_string(s->seed)].emplace_back(s->condition, x);
+      blocks[s->participant + '\x1f' + s->task + '\x1f' + std::to_string(s->seed)].emplace_back(s->condition,
+                                                                                                x);
       by_condition[s->condition + '\x1f' + s->task + '\x1f' + std::to_string(s->seed)].emplace_back(
           s->participant, x);
     }
@@ -797,7 +832,8 @@ std::string sensitivityText(std::span<const SensitivityWarning> warnings) {
     out += "warning: sensitivity: " + w.metric + ": " + w.kind + " (" + w.detail + ")\n";
   if (!out.empty())
     out +=
-        "warning: sensitivity: these metrics cannot show a difference between the conditions here (a floor or "
+        "warning: sensitivity: these metrics cannot show a difference between the conditions here (a floor "
+        "or "
         "ceiling effect): a harder scenario, more conflicts or other participants (docs/studies.md)\n";
   return out;
 }

@@ -51,12 +51,16 @@ struct AnalyzedSession {
   bool assist = true;                                      // header: the assist correction was on
   std::optional<AirspaceMetrics> airspace = std::nullopt;  // a session with an airspace or traffic
   // The design's factors (docs/metrics.md, "Factors"): kept beside every row of every output.
-  std::string assist_mode = "paper";           // header assist_mode: the scenario's assist.mode
-  std::string haptics = "none";                // header haptics: the cue law flown ("none": no component)
-  std::string task;                            // the scenario's name, or the lesson's (a lesson session)
-  std::uint64_t seed = 0;                      // the world seed
-  std::optional<std::uint64_t> position;       // a batch cell's place in the participant's order (0-based)
-  std::optional<haptics::CueStats> cues;       // a session flown with a cue law
+  std::string assist_mode = "paper";      // header assist_mode: the scenario's assist.mode
+  std::string haptics = "none";           // header haptics: the cue law flown ("none": no component)
+  std::string task;                       // the scenario's name, or the lesson's (a lesson session)
+  std::uint64_t seed = 0;                 // the world seed
+  std::optional<std::uint64_t> position;  // a batch cell's place in the participant's order (0-based)
+  std::optional<haptics::CueStats> cues;  // a session flown with a cue law
+  // When not empty: every column's value (analysisColumnValue order) as the study index holds it, standing
+  // for metrics, airspace and cues (a report of a results folder reads no frames:
+  // trainer/study/analyzed.hpp).
+  std::vector<std::optional<double>> columns;
 };
 
 /// An AnalyzedSession's factors from its header (everything but the metrics, airspace and cues).
@@ -68,6 +72,15 @@ std::size_t analysisColumnCount();
 const char* analysisColumnName(std::size_t k);
 const char* analysisColumnUnit(std::size_t k);
 std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& s);
+/// The column's index by its name; analysisColumnCount() when there is none.
+std::size_t analysisColumnIndex(const std::string& name);
+
+/// The status and outcome of a session's recorded summary, read from the end of the file (no frame is
+/// parsed); nullopt when the file does not end with a summary (a journal, a truncated file).
+struct RecordedOutcome {
+  std::string status, outcome;
+};
+std::optional<RecordedOutcome> readRecordedOutcome(const std::string& path);
 
 /// Mean and sample standard deviation (n - 1) per column (analysisColumnName) over the sessions of one
 /// condition; sessions where a metric is undefined are left out of that metric (n_defined says how many
@@ -99,8 +112,8 @@ std::string analysisLongLead(const AnalyzedSession& s);
 std::string analysisCsv(std::span<const AnalyzedSession> sessions, std::span<const ConditionStats> stats);
 /// One row per session only (kind "session"): the wide table a model fits without filtering.
 std::string analysisSessionsCsv(std::span<const AnalyzedSession> sessions);
-/// Tidy: session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit, one row
-/// per session and metric (value empty where undefined), sessions in the order given, columns in order.
+/// Tidy: session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit, one
+/// row per session and metric (value empty where undefined), sessions in the order given, columns in order.
 std::string analysisLongCsv(std::span<const AnalyzedSession> sessions);
 /// The per-condition summaries on their own: condition,metric,unit,n_defined,n_sessions,mean,sd.
 std::string analysisSummaryCsv(std::span<const ConditionStats> stats);

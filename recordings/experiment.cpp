@@ -221,7 +221,8 @@ StudyFolder readStudyFolder(const std::string& dir) {
       f.ablation = x.at("ablation").get<bool>();
       f.set = x.at("set").get<std::vector<std::string>>();
     } else if (j.contains("experiment") && j["experiment"].contains("conditions")) {
-      for (const auto& c : j["experiment"]["conditions"]) f.conditions.push_back(c.at("name").get<std::string>());
+      for (const auto& c : j["experiment"]["conditions"])
+        f.conditions.push_back(c.at("name").get<std::string>());
     }
   } catch (const json::exception& e) {
     throw ConfigError(path, "", "", std::string("is not a complete study file: ") + e.what());

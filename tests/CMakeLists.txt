@@ -42,6 +42,9 @@ pav_add_tests(test_recordings
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
+  set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
                                    trainer/session/replay_test.cpp trainer/session/pilots_test.cpp

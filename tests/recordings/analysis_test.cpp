@@ -2,11 +2,11 @@
 // published outputs of R: t.test(paired = TRUE) on Student's sleep data, p.adjust(method = "holm"),
 // poisson.test's exact interval; the contrasts, the condition order, the factor columns and the sensitivity
 // check on hand-built sessions with known answers.
+#include "recordings/analysis.hpp"
+
 #include <catch2/catch.hpp>
 #include <string>
 #include <vector>
-
-#include "recordings/analysis.hpp"
 
 using namespace pav::recordings;
 
@@ -73,8 +73,8 @@ TEST_CASE("paired comparison: R's t.test(extra ~ group, data = sleep, paired = T
 }
 
 TEST_CASE("Student's t: the CDF and quantile against R's pt and qt", "[unit]") {
-  CHECK(studentTCdf(2.262157, 9) == Approx(0.975).margin(1e-6));   // qt(0.975, 9) = 2.262157
-  CHECK(studentTCdf(-1.0, 1) == Approx(0.25).margin(1e-12));       // Cauchy
+  CHECK(studentTCdf(2.262157, 9) == Approx(0.975).margin(1e-6));  // qt(0.975, 9) = 2.262157
+  CHECK(studentTCdf(-1.0, 1) == Approx(0.25).margin(1e-12));      // Cauchy
   CHECK(studentTQuantile(0.975, 4) == Approx(2.776445).margin(1e-6));
 }
 
@@ -154,15 +154,17 @@ TEST_CASE("the factors are columns of --long and --csv", "[unit]") {
   const std::vector<AnalyzedSession> s = {a};
   const std::string longcsv = analysisLongCsv(s);
   CHECK(longcsv.rfind(
-            "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n", 0) ==
-        0);
-  CHECK_THAT(longcsv, Catch::Contains("P01-improved-force.json,P01,improved-force,1,improved,force,street,12,3,"
-                                      "min_separation,1.5,m\n") &&
-                          Catch::Contains(",cue_mean_abs_pitch,0.2,full scale\n") &&
-                          Catch::Contains(",cue_sign_reversals,4,count\n"));
+            "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n",
+            0) == 0);
+  CHECK_THAT(longcsv,
+             Catch::Contains("P01-improved-force.json,P01,improved-force,1,improved,force,street,12,3,"
+                             "min_separation,1.5,m\n") &&
+                 Catch::Contains(",cue_mean_abs_pitch,0.2,full scale\n") &&
+                 Catch::Contains(",cue_sign_reversals,4,count\n"));
   const std::string csv = analysisSessionsCsv(s);
-  CHECK(csv.rfind("kind,session,participant,condition,status,n,assist,assist_mode,haptics,task,seed,position,", 0) ==
-        0);
+  CHECK(
+      csv.rfind("kind,session,participant,condition,status,n,assist,assist_mode,haptics,task,seed,position,",
+                0) == 0);
   CHECK_THAT(csv, Catch::Contains(",cue_mean_abs_roll,"));
 }
 
@@ -189,6 +191,7 @@ TEST_CASE("the sensitivity check names metrics the conditions cannot change", "[
   s[1].metrics.min_separation_m = 9.0;
   const auto w2 = sensitivityCheck(s);
   bool most = false;
-  for (const auto& x : w2) most = most || (x.metric == "min_separation" && x.kind == "no condition effect for most participants");
+  for (const auto& x : w2)
+    most = most || (x.metric == "min_separation" && x.kind == "no condition effect for most participants");
   CHECK(most);
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -34,8 +35,9 @@ struct AnalyzeOptions {
   std::string csv, json, long_csv, summary_csv, paired_csv;
   double clearance_m = 1.0;
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
-  std::string contrasts = "reference", reference;  // docs/studies.md: which pairs the paired analysis compares
-  std::vector<std::string> contrast;               // named contrasts B-A
+  std::string contrasts = "reference",
+              reference;              // docs/studies.md: which pairs the paired analysis compares
+  std::vector<std::string> contrast;  // named contrasts B-A
 };
 
 // The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
@@ -145,6 +147,7 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
 int analyze(AnalyzeOptions o) {
   // A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
   std::vector<std::string> paths, order;  // order: the experiment's conditions[] (a results folder's)
+  std::map<std::string, std::pair<study::CellRow, std::map<std::string, std::optional<double>>>> indexed;
   for (const auto& p : o.paths) {
     if (!recordings::isStudyFolder(p)) {
       paths.push_back(p);
@@ -159,16 +162,34 @@ int analyze(AnalyzeOptions o) {
     }
     for (const auto& c : f.conditions)
       if (std::find(order.begin(), order.end(), c) == order.end()) order.push_back(c);
+    // The index's rows and columns: a cell it holds whole is not read frame by frame
+    // (study::analyzedFromIndex).
+    std::map<std::string, study::CellRow> rows;
+    std::map<std::int64_t, std::map<std::string, std::optional<double>>> columns;
+    try {
+      const auto db = (std::filesystem::path(p) / "study.sqlite").string();
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(db, ec)) {
+        for (auto& r : study::StudyIndex::readCells(db)) rows[r.session] = r;
+        columns = study::StudyIndex::readMetrics(db);
+      }
+    } catch (const std::exception&) {
+      rows.clear();  // printIndexStatus says what is wrong with it
+    }
     std::size_t missing = 0;
     for (std::size_t i = 0; i < f.cells; ++i) {
       char rel[64];
       std::snprintf(rel, sizeof rel, "sessions/cell-%06zu.json", i);
       const auto path = (std::filesystem::path(p) / rel).string();
       std::error_code ec;
-      if (std::filesystem::is_regular_file(path, ec))
+      if (std::filesystem::is_regular_file(path, ec)) {
         paths.push_back(path);
-      else
+        if (const auto r = rows.find(rel); r != rows.end())
+          if (const auto c = columns.find(r->second.cell); c != columns.end())
+            indexed.emplace(path, std::make_pair(r->second, c->second));
+      } else {
         ++missing;
+      }
     }
     std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
                 f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
@@ -194,9 +215,17 @@ int analyze(AnalyzeOptions o) {
   std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
   std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
   std::vector<std::string> lesson_leads;      // their --long rows' leading columns
+  std::size_t n_indexed = 0;                  // sessions whose columns came from the study index
   for (const auto& p : o.paths) {
     try {
-      auto r = study::analyzeSessionFile(p, options);
+      // The index's columns were computed with the default --clearance: only then can it stand for the
+      // frames.
+      std::optional<study::AnalyzedFile> from_index;
+      if (const auto it = indexed.find(p);
+          it != indexed.end() && o.clearance_m == recordings::MetricsOptions{}.clearance_threshold_m)
+        from_index = study::analyzedFromIndex(p, it->second.first, it->second.second);
+      n_indexed += from_index ? 1 : 0;
+      auto r = from_index ? std::move(*from_index) : study::analyzeSessionFile(p, options);
       const auto& a = r.a;
       if (a.airspace) airspace.emplace_back(p, *a.airspace);
       if (a.cues) cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
@@ -234,6 +263,12 @@ int analyze(AnalyzeOptions o) {
   std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(sessions)).c_str(), stdout);
   std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
   printAirspace(airspace);
+  if (n_indexed > 0)
+    std::printf(
+        "\n%zu sessions from the study index (no frame read): their airspace and cue columns are in the "
+        "table "
+        "above, --csv and --long; per-session lines only for the %zu read from their frames\n",
+        n_indexed, sessions.size() - n_indexed);
   const auto lesson_stats = study::lessonStats(lessons);
   std::fputs(study::lessonTable(lesson_stats).c_str(), stdout);
   if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
@@ -320,7 +355,10 @@ Command addAnalyzeCommand(CLI::App& app) {
       "--paired-csv", o->paired_csv,
       "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % CI");
   c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
-  c->add_option("--long", o->long_csv, "tidy CSV: session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit");
+  c->add_option(
+      "--long", o->long_csv,
+      "tidy CSV: "
+      "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit");
   c->add_option("--summary-csv", o->summary_csv,
                 "per condition and metric: n_defined, n_sessions, mean, sd (CSV)");
   c->add_flag("--skip-invalid", o->skip_invalid,

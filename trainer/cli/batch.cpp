@@ -65,7 +65,8 @@ struct BatchOptions {
   std::string seed = "1", mode = "both";
   bool ablation = false;
   std::vector<std::string> sets;
-  std::optional<std::size_t> pilot_run;  // --pilot-run N: N participants x every condition, first task and seed
+  std::optional<std::size_t>
+      pilot_run;  // --pilot-run N: N participants x every condition, first task and seed
   SlurmOptions slurm_opts;
 };
 
@@ -457,8 +458,7 @@ int runAll(const BatchOptions& o, const BatchStudy& b, const std::vector<std::si
   }
   std::printf("study        %s (%s): %zu cells%s, %zu done before, %zu to run in %zu processes\n",
               b.name.c_str(), b.hash.c_str(), only ? only->size() : b.cells, only ? " (pilot run)" : "",
-              skipped, todo.size(),
-              std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
+              skipped, todo.size(), std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0, done = 0;
@@ -520,7 +520,8 @@ int pilotRun(const BatchOptions& o, const BatchStudy& b) {
   if (!b.experiment)
     throw ConfigError("(command line)", "--pilot-run", "", "is for an experiment file, not --suite safety");
   const std::size_t n = *o.pilot_run;
-  if (n < 1) throw ConfigError("(command line)", "--pilot-run", std::to_string(n), "must be >= 1 participants");
+  if (n < 1)
+    throw ConfigError("(command line)", "--pilot-run", std::to_string(n), "must be >= 1 participants");
   std::vector<std::size_t> cells;
   for (std::size_t i = 0; i < b.cells; ++i) {
     const auto c = b.experiment->cell(i);
@@ -569,9 +570,10 @@ std::string slurmValue(const char* option, const std::string& v) {
 std::string slurmScript(const SlurmOptions& so, const BatchStudy& b, const std::string& file,
                         const std::string& cmd, const std::string& logs, const std::string& exe,
                         const std::string& data, std::size_t per_task, std::size_t tasks) {
-  std::string t = "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
-                  " cells, " + std::to_string(per_task) + " per array task, " + std::to_string(tasks) +
-                  " tasks (docs/studies.md). Submit: sbatch " + shellQuote(file) + "\n";
+  std::string t = "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " +
+                  std::to_string(b.cells) + " cells, " + std::to_string(per_task) + " per array task, " +
+                  std::to_string(tasks) + " tasks (docs/studies.md). Submit: sbatch " + shellQuote(file) +
+                  "\n";
   t += "#SBATCH --job-name=pav-" + slurmValue("name", b.name) + "\n";
   t += "#SBATCH --array=0-" + std::to_string(tasks - 1) +
        (so.throttle ? "%" + std::to_string(*so.throttle) : std::string()) + "\n";
@@ -588,7 +590,8 @@ std::string slurmScript(const SlurmOptions& so, const BatchStudy& b, const std::
   t += "PAVTRAINER=" + shellQuote(exe) + "\n";
   t += "first=$(( SLURM_ARRAY_TASK_ID * " + std::to_string(per_task) + " ))\n";
   t += "last=$(( first + " + std::to_string(per_task - 1) + " ))\n";
-  t += "if (( last > " + std::to_string(b.cells - 1) + " )); then last=" + std::to_string(b.cells - 1) + "; fi\n";
+  t += "if (( last > " + std::to_string(b.cells - 1) + " )); then last=" + std::to_string(b.cells - 1) +
+       "; fi\n";
   t += "rc=0\nfor (( i = first; i <= last; i++ )); do\n  \"$PAVTRAINER\" " + cmd +
        " --index \"$i\" || rc=$?\ndone\nexit $rc\n";
   return t;
@@ -599,17 +602,20 @@ int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
   checkFiles({}, {{"--slurm", file, recordings::OutputKind::kDerived}});
   const auto& so = o.slurm_opts;
   if (so.cells_per_task < 1)
-    throw ConfigError("(command line)", "--cells-per-task", std::to_string(so.cells_per_task), "must be >= 1");
+    throw ConfigError("(command line)", "--cells-per-task", std::to_string(so.cells_per_task),
+                      "must be >= 1");
   if (so.max_array_size < 1)
-    throw ConfigError("(command line)", "--max-array-size", std::to_string(so.max_array_size), "must be >= 1");
+    throw ConfigError("(command line)", "--max-array-size", std::to_string(so.max_array_size),
+                      "must be >= 1");
   if (so.throttle && *so.throttle < 1)
     throw ConfigError("(command line)", "--array-throttle", std::to_string(*so.throttle), "must be >= 1");
   // Array indices run 0..MaxArraySize-1: more cells per task when the study would need more tasks.
   std::size_t per_task = so.cells_per_task;
   if ((b.cells + per_task - 1) / per_task > so.max_array_size) {
     per_task = (b.cells + so.max_array_size - 1) / so.max_array_size;
-    std::printf("cells/task   %zu (raised from %zu: %zu cells in at most %zu array tasks, --max-array-size)\n",
-                per_task, so.cells_per_task, b.cells, so.max_array_size);
+    std::printf(
+        "cells/task   %zu (raised from %zu: %zu cells in at most %zu array tasks, --max-array-size)\n",
+        per_task, so.cells_per_task, b.cells, so.max_array_size);
   }
   const std::size_t tasks = (b.cells + per_task - 1) / per_task;
   const std::string exe = fs::canonical("/proc/self/exe").string();
@@ -626,8 +632,9 @@ int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
   }
   const std::string logs = fs::absolute(fs::path(o.out) / "logs").string();
   if (logs.find_first_of(" \t\n\"'\\%") != std::string::npos)
-    throw ConfigError("(command line)", "--out", o.out,
-                      "holds a space, quote, backslash or %: an #SBATCH --output path cannot (use another --out)");
+    throw ConfigError(
+        "(command line)", "--out", o.out,
+        "holds a space, quote, backslash or %: an #SBATCH --output path cannot (use another --out)");
   fs::create_directories(logs);
   recordings::writeFileAtomically(file, slurmScript(so, b, file, cmd, logs, exe, data, per_task, tasks));
   chmod(file.c_str(), 0755);
@@ -714,7 +721,8 @@ Command addBatchCommand(CLI::App& app) {
   c->add_option("--mem", o->slurm_opts.mem, "--slurm: #SBATCH --mem (e.g. 2G)");
   c->add_option("--partition", o->slurm_opts.partition, "--slurm: #SBATCH --partition");
   c->add_option("--account", o->slurm_opts.account, "--slurm: #SBATCH --account");
-  c->add_option("--cells-per-task", o->slurm_opts.cells_per_task, "--slurm: cells run by each array task (1)");
+  c->add_option("--cells-per-task", o->slurm_opts.cells_per_task,
+                "--slurm: cells run by each array task (1)");
   c->add_option("--max-array-size", o->slurm_opts.max_array_size,
                 "--slurm: the cluster's MaxArraySize (1001): more cells per task when needed to fit");
   c->add_option("--array-throttle", o->slurm_opts.throttle, "--slurm: at most N array tasks at once (%N)");
@@ -727,9 +735,10 @@ Command addBatchCommand(CLI::App& app) {
   c->add_flag("--ablation", o->ablation, "--suite safety: also each improved change alone");
   c->add_option("--set", o->sets, "--suite safety: a scenario override for every encounter");
   auto pilot = std::make_shared<std::string>();
-  c->add_option("--pilot-run", *pilot,
-                "run the cells of the first N participants (default 2; every condition, first task and seed), "
-                "then warn about metrics that do not vary")
+  c->add_option(
+       "--pilot-run", *pilot,
+       "run the cells of the first N participants (default 2; every condition, first task and seed), "
+       "then warn about metrics that do not vary")
       ->expected(0, 1);
   return {c, [o, c, pilot] {
             BatchOptions opts = *o;

@@ -923,6 +923,10 @@ struct FolderSession {
   std::optional<recordings::LessonResult> lesson;
 };
 
+std::optional<double> column(const recordings::AnalyzedSession& a, const std::string& name) {
+  return recordings::analysisColumnValue(recordings::analysisColumnIndex(name), a);
+}
+
 // The within-subject comparison (docs/report.md): per metric, each condition against the experiment's first
 // (recordings::withinSubject: per participant the mean of each condition, the paired differences' mean with
 // its t interval, d_z, Holm-adjusted p), one chart per metric with a point per contrast; then the table, and
@@ -932,19 +936,25 @@ std::string pairedSection(const std::vector<recordings::AnalyzedSession>& analyz
   const auto paired = recordings::withinSubject(analyzed, order);
   const auto warnings = recordings::sensitivityCheck(analyzed);
   std::string html;
+  // A chart per metric that varies (a constant one is named in the warnings below instead).
+  std::set<std::string> constant;
+  for (const auto& w : warnings)
+    if (w.kind == "constant") constant.insert(w.metric);
   std::vector<std::string> metrics;
   for (const auto& r : paired)
-    if (r.n >= 2 && r.ci_low && std::find(metrics.begin(), metrics.end(), r.metric) == metrics.end())
+    if (r.n >= 2 && r.ci_low && !constant.count(r.metric) &&
+        std::find(metrics.begin(), metrics.end(), r.metric) == metrics.end())
       metrics.push_back(r.metric);
   if (metrics.empty() && warnings.empty()) return "";
   html += "<h2 id=\"paired\">Within-subject comparison: paired differences</h2>\n";
   if (!paired.empty()) {
-    html += "<p class=\"note\">Each point: the mean over the participants of (their mean in B) &minus; (their "
-            "mean in A), A = <b>" +
-            esc(paired.front().condition_a) +
-            "</b>; the bar: its 95 % t interval (n &minus; 1 df, n participants with both). 0 inside the bar: "
-            "no difference shown. d<sub>z</sub> = mean / sd of the differences; p: paired t, two-sided, "
-            "Holm-adjusted over the contrasts of each metric.</p>\n";
+    html +=
+        "<p class=\"note\">Each point: the mean over the participants of (their mean in B) &minus; (their "
+        "mean in A), A = <b>" +
+        esc(paired.front().condition_a) +
+        "</b>; the bar: its 95 % t interval (n &minus; 1 df, n participants with both). 0 inside the bar: "
+        "no difference shown. d<sub>z</sub> = mean / sd of the differences; p: paired t, two-sided, "
+        "Holm-adjusted over the contrasts of each metric.</p>\n";
   }
   const auto pnum = [](const std::optional<double>& v) {
     if (!v) return std::string("&ndash;");
@@ -972,9 +982,7 @@ std::string pairedSection(const std::vector<recordings::AnalyzedSession>& analyz
     html += errorBarChartSvg(c, 492, 270);
   }
   html += "</div>\n";
-  Table t{{"metric", "unit", "B", "A", "n", "mean B \u2212 A", "95 % CI", "d_z", "p", "p (Holm)"},
-          {},
-          ""};
+  Table t{{"metric", "unit", "B", "A", "n", "mean B \u2212 A", "95 % CI", "d_z", "p", "p (Holm)"}, {}, ""};
   for (const auto& r : paired) {
     if (r.n < 2 || !r.mean_diff) continue;
     t.rows.push_back({esc(r.metric), esc(r.unit), esc(r.condition_b), esc(r.condition_a), std::to_string(r.n),
@@ -984,9 +992,11 @@ std::string pairedSection(const std::vector<recordings::AnalyzedSession>& analyz
   }
   if (!t.rows.empty()) html += tableHtml(t);
   if (!warnings.empty()) {
-    html += "<div id=\"sensitivity\" class=\"warning\"><p><b>Sensitivity:</b> these metrics cannot show a "
-            "difference between the conditions here (a floor or ceiling effect):</p><ul>";
-    for (const auto& w : warnings) html += "<li>" + esc(w.metric) + ": " + esc(w.kind) + " (" + esc(w.detail) + ")</li>";
+    html +=
+        "<div id=\"sensitivity\" class=\"warning\"><p><b>Sensitivity:</b> these metrics cannot show a "
+        "difference between the conditions here (a floor or ceiling effect):</p><ul>";
+    for (const auto& w : warnings)
+      html += "<li>" + esc(w.metric) + ": " + esc(w.kind) + " (" + esc(w.detail) + ")</li>";
     html += "</ul></div>\n";
   }
   return html;
@@ -1276,6 +1286,20 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
   std::vector<FolderSession> sessions;
   std::vector<std::pair<fs::path, std::vector<recordings::FlatLeaf>>> safety;
   std::vector<std::string> ignored;
+  // A results folder's cells from its index where it holds them whole (study::analyzedFromIndex): the
+  // frames of a 30 MB session are parsed only when the index cannot stand for them.
+  std::map<std::string, study::CellRow> index_rows;
+  std::map<std::int64_t, std::map<std::string, std::optional<double>>> index_columns;
+  if (const fs::path db = fs::path(dir) / "study.sqlite";
+      recordings::isStudyFolder(dir) && fs::is_regular_file(db, ec)) {
+    try {
+      for (auto& r : study::StudyIndex::readCells(db.string())) index_rows[r.session] = r;
+      index_columns = study::StudyIndex::readMetrics(db.string());
+    } catch (const std::exception&) {
+      index_rows.clear();  // unreadable: every session from its frames (the status section says why)
+    }
+  }
+  std::size_t from_index = 0;
   for (const auto& p : files) {
     const std::string rel = fs::relative(p, dir, ec).string();
     if (p.extension() != ".json") {
@@ -1284,7 +1308,12 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
     }
     const std::string head = peek(p);
     if (head.find("\"pavtrainer-session\"") != std::string::npos) {
-      auto r = study::analyzeSessionFile(p.string());
+      std::optional<study::AnalyzedFile> indexed;
+      if (const auto row = index_rows.find(rel); row != index_rows.end())
+        if (const auto c = index_columns.find(row->second.cell); c != index_columns.end())
+          indexed = study::analyzedFromIndex(p.string(), row->second, c->second);
+      from_index += indexed ? 1 : 0;
+      auto r = indexed ? std::move(*indexed) : study::analyzeSessionFile(p.string());
       FolderSession fsn;
       fsn.summary = std::move(r.summary);
       fsn.a = std::move(r.a);
@@ -1307,7 +1336,8 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
         "holds no session (\"pavtrainer-session\") and no safety suite output (\"pavtrainer-safety\")");
   }
   std::string html = pageHead("PAV Trainer: " + dir);
-  html += "<h1>" + esc(dir) + "</h1>\n<p class=\"note\">" + std::to_string(sessions.size()) + " sessions, " +
+  html += "<h1>" + esc(dir) + "</h1>\n<p class=\"note\">" + std::to_string(sessions.size()) + " sessions (" +
+          std::to_string(from_index) + " of them from the study index, the rest from their frames), " +
           std::to_string(safety.size()) + " safety suite outputs, " + std::to_string(ignored.size()) +
           " other files.</p>\n";
   html += studyStatusSection(dir);
@@ -1337,7 +1367,8 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
     const std::size_t K = recordings::analysisColumnCount();
     const auto interval = [&](const recordings::ConditionStats& st, std::size_t m) {
       auto p = meanPoint(st.condition, st.mean[m], st.sd[m], st.n_defined[m]);
-      if (std::string_view(recordings::analysisColumnUnit(m)) == "count" && st.mean[m] && st.n_defined[m] > 0) {
+      if (std::string_view(recordings::analysisColumnUnit(m)) == "count" && st.mean[m] &&
+          st.n_defined[m] > 0) {
         const auto [lo, hi] = recordings::poissonMeanCi95(
             std::round(*st.mean[m] * static_cast<double>(st.n_defined[m])), st.n_defined[m]);
         p.lo = lo, p.hi = hi;
@@ -1352,8 +1383,8 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
       c.x_label = "condition";
       c.y_label = name + " [" + unit + "]";
       c.categories = conditions;
-      ErrorSeries ser{unit == "count" ? "mean, 95 % Poisson interval" : "mean \u00b1 95 % CI", paletteColour(0),
-                      {}};
+      ErrorSeries ser{
+          unit == "count" ? "mean, 95 % Poisson interval" : "mean \u00b1 95 % CI", paletteColour(0), {}};
       for (const auto& st : stats) {
         if (!st.mean[m]) continue;
         ser.points.push_back(interval(st, m));
@@ -1392,8 +1423,8 @@ std::string folderReportHtml(const std::string& dir, const std::string& skip, co
       st.rows.push_back({esc(s.a.path), esc(s.scenario), esc(s.a.participant), esc(s.a.condition),
                          s.a.assist ? "on" : "off", esc(s.a.status),
                          "<span class=\"" + esc(s.outcome) + "\">" + esc(s.outcome) + "</span>",
-                         std::to_string(s.a.metrics.collisions), opt(s.a.metrics.min_separation_m),
-                         opt(s.a.metrics.completion_time_s)});
+                         opt(column(s.a, "collisions")), opt(column(s.a, "min_separation")),
+                         opt(column(s.a, "completion_time"))});
     }
     html += tableHtml(st);
   }

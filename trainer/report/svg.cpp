@@ -280,7 +280,8 @@ std::vector<std::string> wrapLabel(const std::string& text, std::size_t max_char
       lines.push_back(piece.substr(0, max_chars));
       piece.erase(0, max_chars);
     }
-    if (!line.empty() && line.size() + piece.size() > max_chars) lines.push_back(std::move(line)), line.clear();
+    if (!line.empty() && line.size() + piece.size() > max_chars)
+      lines.push_back(std::move(line)), line.clear();
     line += piece;
   }
   if (!line.empty()) lines.push_back(line);

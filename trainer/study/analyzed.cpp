@@ -68,7 +68,51 @@ class AnalyzePass final : public recordings::SessionVisitor {
   std::string status_ = "completed";
 };
 
+// The header alone: the read stops after it (the frames are never parsed).
+struct HeaderSeen {};
+struct HeaderOnly final : recordings::SessionVisitor {
+  void header(const recordings::Session& h) override {
+    session = h;
+    seen = true;
+    throw HeaderSeen{};
+  }
+  void frame(const recordings::Frame&) override {}
+  void event(const recordings::Event&) override {}
+  recordings::Session session;
+  bool seen = false;
+};
+
 }  // namespace
+
+std::optional<AnalyzedFile> analyzedFromIndex(const std::string& path, const CellRow& row,
+                                              const std::map<std::string, std::optional<double>>& columns) {
+  if (row.status != "done") return std::nullopt;
+  std::vector<std::optional<double>> values;
+  for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k) {
+    const auto it = columns.find(recordings::analysisColumnName(k));
+    if (it == columns.end()) return std::nullopt;
+    values.push_back(it->second);
+  }
+  HeaderOnly h;
+  try {
+    recordings::readSession(path, h);
+  } catch (const HeaderSeen&) {
+  }
+  if (!h.seen || !h.session.study || h.session.study->config_hash != row.config_hash ||
+      !h.session.lesson_json.empty())
+    return std::nullopt;
+  const auto recorded = recordings::readRecordedOutcome(path);
+  if (!recorded) return std::nullopt;
+  AnalyzedFile r;
+  r.header = std::move(h.session);
+  r.a.path = path;
+  recordings::setFactors(r.a, r.header);
+  r.a.status = recorded->status;
+  r.a.columns = std::move(values);
+  r.summary.status = recorded->status;
+  r.summary.outcome = recorded->outcome;
+  return r;
+}
 
 AnalyzedFile analyzeSessionFile(const std::string& path, const recordings::MetricsOptions& options) {
   AnalyzePass pass(options);

@@ -276,7 +276,12 @@ std::vector<CellRow> StudyIndex::cells() {
   return selectCells(handle(db_), path_);
 }
 
-std::vector<CellRow> StudyIndex::readCells(const std::string& path) {
+namespace {
+
+// Runs read(db) on the index at path opened read-only (a report or analyze reads it while cells may still be
+// writing), closing it whatever happens.
+template <class F>
+auto readOnly(const std::string& path, F read) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
@@ -285,13 +290,31 @@ std::vector<CellRow> StudyIndex::readCells(const std::string& path) {
   }
   sqlite3_busy_timeout(db, 10000);
   try {
-    auto rows = selectCells(db, path);
+    auto out = read(db);
     sqlite3_close(db);
-    return rows;
+    return out;
   } catch (...) {
     sqlite3_close(db);
     throw;
   }
+}
+
+}  // namespace
+
+std::vector<CellRow> StudyIndex::readCells(const std::string& path) {
+  return readOnly(path, [&](sqlite3* db) { return selectCells(db, path); });
+}
+
+std::map<std::int64_t, std::map<std::string, std::optional<double>>> StudyIndex::readMetrics(
+    const std::string& path) {
+  return readOnly(path, [&](sqlite3* db) {
+    std::map<std::int64_t, std::map<std::string, std::optional<double>>> out;
+    Statement st(db, "SELECT cell, metric, value FROM metrics", path);
+    while (st.step())
+      out[st.columnInt(0)][st.column(1)] =
+          st.null(2) ? std::nullopt : std::optional<double>(st.columnReal(2));
+    return out;
+  });
 }
 
 std::vector<std::string> StudyIndex::safetyLines() {

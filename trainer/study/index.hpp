@@ -61,6 +61,9 @@ class StudyIndex {
   /// The cells table of an existing index, opened read-only (a report or analyze reads it while cells may
   /// still be writing). Throws std::runtime_error when path is no readable index.
   static std::vector<CellRow> readCells(const std::string& path);
+  /// The metrics table of an existing index, opened read-only: cell -> metric -> value (NULL: undefined).
+  static std::map<std::int64_t, std::map<std::string, std::optional<double>>> readMetrics(
+      const std::string& path);
 
  private:
   void exec(const char* sql);

@@ -145,11 +145,13 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
     CHECK(paired.rfind("metric,unit,condition_a,condition_b,n,", 0) == 0);
     CHECK_THAT(paired, Catch::Contains(",assist-off,assist-on,2,"));
     const auto longcsv = slurp(at("long.csv"));
-    CHECK(longcsv.rfind(
-              "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n",
-              0) == 0);
+    CHECK(
+        longcsv.rfind(
+            "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit\n",
+            0) == 0);
     // Cell 1 is P01's second condition (Williams row 0: off, on): its order position is 1.
-    CHECK_THAT(longcsv, Catch::Contains("sessions/cell-000001.json,P01,assist-on,1,paper,none,paper-headon,1,1,"));
+    CHECK_THAT(longcsv,
+               Catch::Contains("sessions/cell-000001.json,P01,assist-on,1,paper,none,paper-headon,1,1,"));
     CHECK_THAT(slurp(at("an.json")), Catch::Contains("\"paired\""));
   }
 }
@@ -311,8 +313,9 @@ TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, 
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto text = slurp(at("sl2/batch.sbatch"));
-  CHECK_THAT(text, Catch::Contains("#SBATCH --array=0-1%2\n") && Catch::Contains("#SBATCH --time=0:30:00\n") &&
-                       Catch::Contains("#SBATCH --mem=2G\n") && Catch::Contains("#SBATCH --partition=short\n") &&
+  CHECK_THAT(text, Catch::Contains("#SBATCH --array=0-1%2\n") &&
+                       Catch::Contains("#SBATCH --time=0:30:00\n") && Catch::Contains("#SBATCH --mem=2G\n") &&
+                       Catch::Contains("#SBATCH --partition=short\n") &&
                        Catch::Contains("#SBATCH --account=lab-1\n") && Catch::Contains("/task-%A_%a.out\n") &&
                        Catch::Contains("/task-%A_%a.err\n") && Catch::Contains("export PAVTRAINER_DATA='") &&
                        Catch::Contains("first=$(( SLURM_ARRAY_TASK_ID * 3 ))"));
@@ -352,12 +355,14 @@ TEST_CASE("batch --pilot-run: a few cells, then the metrics that do not vary nam
   // analyze says the same; the index holds every column analyze has (the cue statistics too, NULL here).
   const auto an = run("analyze pilot --csv wide.csv --contrasts all");
   REQUIRE(an.status == 0);
-  CHECK_THAT(an.out, Catch::Contains("warning: sensitivity: collisions") && Catch::Contains("C1 = assist-off") &&
-                         Catch::Contains("p_holm") && Catch::Contains("assist-on - assist-off"));
+  CHECK_THAT(an.out, Catch::Contains("warning: sensitivity: collisions") &&
+                         Catch::Contains("C1 = assist-off") && Catch::Contains("p_holm") &&
+                         Catch::Contains("assist-on - assist-off"));
   CHECK(slurp(at("wide.csv")).find(",assist,assist_mode,haptics,task,seed,position,") != std::string::npos);
   const int rc = std::system(("sqlite3 " + at("pilot/study.sqlite") +
                               " \"SELECT COUNT(*) FROM metrics WHERE metric IN ('cue_sign_reversals', "
-                              "'gates_passed', 'min_separation')\" > " + at("pilot.count"))
+                              "'gates_passed', 'min_separation')\" > " +
+                              at("pilot.count"))
                                  .c_str());
   REQUIRE(rc == 0);
   CHECK(slurp(at("pilot.count")) == "12\n");
@@ -365,9 +370,32 @@ TEST_CASE("batch --pilot-run: a few cells, then the metrics that do not vary nam
   const auto rep = run("report pilot --out pilot-report");
   REQUIRE(rep.status == 0);
   const auto page = slurp(at("pilot-report/index.html"));
-  CHECK_THAT(page, Catch::Contains("id=\"paired\"") && Catch::Contains("data-chart=\"paired-min_separation\"") &&
+  CHECK_THAT(page, Catch::Contains("id=\"paired\"") &&
+                       Catch::Contains("data-chart=\"paired-min_separation\"") &&
                        Catch::Contains("id=\"sensitivity\""));
   CHECK(page.find("id=\"paired\"") < page.find("id=\"conditions\""));
+  // The cells came from the index (no frame parsed); the numbers are those of the frames: the same folder
+  // without its index gives the same comparison and per-condition sections, byte for byte.
+  CHECK_THAT(page, Catch::Contains("4 sessions (4 of them from the study index"));
+  fs::remove_all(at("pilot-noindex"));
+  fs::copy(at("pilot"), at("pilot-noindex"), fs::copy_options::recursive);
+  for (const char* f : {"study.sqlite", "study.sqlite-wal", "study.sqlite-shm"})
+    fs::remove(at("pilot-noindex/") + f);
+  REQUIRE(run("report pilot-noindex --out pilot-report2").status == 0);
+  const auto page2 = slurp(at("pilot-report2/index.html"));
+  CHECK_THAT(page2, Catch::Contains("4 sessions (0 of them from the study index"));
+  const auto section = [](const std::string& p) {
+    const auto a = p.find("id=\"paired\""), b = p.find("id=\"sessions\"");
+    return a == std::string::npos || b == std::string::npos ? std::string() : p.substr(a, b - a);
+  };
+  CHECK(!section(page).empty());
+  CHECK(section(page) == section(page2));
+  // analyze too: the index's columns are the frames' (the wide CSV the same but for the folder's name).
+  REQUIRE(run("analyze pilot-noindex --csv wide2.csv").status == 0);
+  std::string wide2 = slurp(at("wide2.csv"));
+  for (std::size_t k; (k = wide2.find("pilot-noindex/")) != std::string::npos;)
+    wide2.replace(k, 14, "pilot/");
+  CHECK(wide2 == slurp(at("wide.csv")));
   // A named contrast that names no two conditions: exit 2, naming it.
   const auto bad = run("analyze pilot --contrast assist-on-nothing");
   CHECK(bad.status == 2);

@@ -262,7 +262,8 @@ TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in th
   const auto rows = csvRows(slurp(tidy));
   REQUIRE(!rows.empty());
   CHECK(rows[0] == std::vector<std::string>{"session", "participant", "condition", "assist", "assist_mode",
-                                            "haptics", "task", "seed", "position", "metric", "value", "unit"});
+                                            "haptics", "task", "seed", "position", "metric", "value",
+                                            "unit"});
   // the metrics, then the airspace columns and the haptic cue statistics (empty here)
   const std::size_t n_metrics = 14 + 27 + 11;
   REQUIRE(rows.size() == 1 + 2 * n_metrics);

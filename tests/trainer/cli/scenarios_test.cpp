@@ -69,7 +69,7 @@ TEST_CASE("every built-in scenario listed by `pavtrainer scenarios` flies with i
     }
   }
   for (const char* required : {"downtown-airways", "narrow-gap", "gusty-street", "traffic-merge",
-                               "crossing-traffic", "u-trap", "paper-headon"})
+                               "study-dense-traffic", "crossing-traffic", "u-trap", "paper-headon"})
     REQUIRE(std::find(names.begin(), names.end(), required) != names.end());
 }
 
