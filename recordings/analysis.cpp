@@ -764,8 +764,9 @@ std::vector<SensitivityWarning> sensitivityCheck(std::span<const AnalyzedSession
     std::vector<std::pair<const AnalyzedSession*, double>> v;
     for (const auto& s : sessions)
       if (const auto x = analysisColumnValue(k, s); x && std::isfinite(*x)) v.emplace_back(&s, *x);
-    if (v.size() < 2) continue;
     const std::string name = analysisColumnName(k);
+    // Columns that describe the task, not the flight (the route's gates and ideal length): constant by design.
+    if (v.size() < 2 || name == "gates" || name == "route_ideal" || name == "route_ideal_time") continue;
     if (std::all_of(v.begin(), v.end(), [&](const auto& e) { return same(e.second, v.front().second); })) {
       char b[160];
       std::snprintf(b, sizeof b, "%.4g in all %zu sessions where it is defined", v.front().second, v.size());

@@ -249,10 +249,10 @@ TEST_CASE("analyze --csv, --json, --long carry the airspace and vertiport metric
   }
   CHECK(j["units"]["touchdown_speed"] == "m/s");
 
-  // The long CSV: one row per session and metric with the value and unit.
+  // The long CSV: one row per session and metric with the value and unit (after the nine factor columns).
   std::map<std::pair<std::string, std::string>, std::string> values;
   for (const auto& r : csvRows(slurp(tidy))) {
-    if (r.size() == 7) values[{r[0], r[4]}] = r[5];
+    if (r.size() == 12) values[{r[0], r[9]}] = r[10];
   }
   for (const auto& [name, value] : expected) {
     INFO(name);
