@@ -765,7 +765,8 @@ std::vector<SensitivityWarning> sensitivityCheck(std::span<const AnalyzedSession
     for (const auto& s : sessions)
       if (const auto x = analysisColumnValue(k, s); x && std::isfinite(*x)) v.emplace_back(&s, *x);
     const std::string name = analysisColumnName(k);
-    // Columns that describe the task, not the flight (the route's gates and ideal length): constant by design.
+    // Columns that describe the task, not the flight (the route's gates and ideal length): constant by
+    // design.
     if (v.size() < 2 || name == "gates" || name == "route_ideal" || name == "route_ideal_time") continue;
     if (std::all_of(v.begin(), v.end(), [&](const auto& e) { return same(e.second, v.front().second); })) {
       char b[160];

@@ -584,8 +584,9 @@ std::string slurmScript(const SlurmOptions& so, const BatchStudy& b, const std::
   if (!so.account.empty()) t += "#SBATCH --account=" + slurmValue("--account", so.account) + "\n";
   // %A (the array's job id) keeps a resubmission's logs beside the first one's instead of over them.
   t += "#SBATCH --output=" + logs + "/task-%A_%a.out\n#SBATCH --error=" + logs + "/task-%A_%a.err\n";
-  t += "# The data (scenarios, pilots, schemas) from " + data +
-       ", the binary from its installed path: nothing is read from a build tree.\n";
+  t += "# The data folder (scenarios, pilots, schemas) and the binary by absolute paths: both must be on a "
+       "file "
+       "system the compute nodes see.\n";
   t += "export PAVTRAINER_DATA=" + shellQuote(data) + "\n";
   t += "PAVTRAINER=" + shellQuote(exe) + "\n";
   t += "first=$(( SLURM_ARRAY_TASK_ID * " + std::to_string(per_task) + " ))\n";
@@ -621,6 +622,12 @@ int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
   const std::string exe = fs::canonical("/proc/self/exe").string();
   const std::string data = so.data.empty() ? fs::absolute(trainer::dataDir().path).lexically_normal().string()
                                            : fs::absolute(so.data).lexically_normal().string();
+  if (so.data.empty() && trainer::dataDir().origin == "source tree")
+    std::fprintf(
+        stderr,
+        "pavtrainer: warning: --slurm: the data is this build's source tree (%s): install the trainer "
+        "(cmake --install) where the nodes see it, or give --data DIR\n",
+        data.c_str());
   std::string cmd = "batch";
   if (o.suite.empty()) cmd += " " + shellQuote(b.source);
   cmd += " --out " + shellQuote(fs::absolute(o.out).string());
