@@ -30,10 +30,15 @@ function(pav_add_tests name)
 endfunction()
 
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
-                                     avoidance/potential_grid_test.cpp avoidance/improved_test.cpp LIBS pav_avoidance TAGS unit)
+                                     avoidance/potential_grid_test.cpp avoidance/improved_test.cpp
+                                     avoidance/qp3_test.cpp avoidance/filter_test.cpp
+              LIBS pav_avoidance TAGS unit)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
+                                   haptics/receiver_test.cpp
               LIBS pav_haptics pav_session SDL2::SDL2)
+target_compile_definitions(test_haptics PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+add_dependencies(test_haptics pavtrainer)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
@@ -60,6 +65,7 @@ target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:p
 add_dependencies(test_trainer pavtrainer)
 # The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
 pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
+                                  trainer/safety/filter_property_test.cpp
               LIBS pav_safety)
 target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_safety pavtrainer)
@@ -76,8 +82,12 @@ target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pav
 add_dependencies(test_study pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
+                               trainer/cli/reliability_test.cpp
               LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
+  set_source_files_properties(trainer/cli/reliability_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.cpp input/autopilot_test.cpp
@@ -167,3 +177,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false
                               trainer/world/prism_test.cpp trainer/session/wind_frames_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
+
+# Issue 27: the MCAP writer's records (unit), and the export read back by the MCAP TypeScript library under
+# Node (tests/recordings/mcap_reader: its packages installed by scripts/test.sh with `npm ci`, never at build
+# time). Without node or the packages the test fails, naming what is missing; it is never skipped.
+pav_add_tests(test_mcap SOURCES recordings/mcap/writer_test.cpp LIBS pav_mcap pav_haptics PkgConfig::ZSTD TAGS unit)
+find_program(PAV_NODE node)
+if(NOT PAV_NODE)
+  set(PAV_NODE node)
+endif()
+add_test(NAME "mcap: the MCAP TypeScript library reads pavtrainer export --mcap back (summary, indexes, schemas, counts, values, truncation)"
+         COMMAND ${PAV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/recordings/mcap_reader/read_mcap.mjs
+                 $<TARGET_FILE:pavtrainer> ${CMAKE_CURRENT_BINARY_DIR}/mcap_reader)
+set_tests_properties("mcap: the MCAP TypeScript library reads pavtrainer export --mcap back (summary, indexes, schemas, counts, values, truncation)"
+                     PROPERTIES LABELS functional TIMEOUT 600)

@@ -148,7 +148,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   if (!o.screenshot_at.empty()) screenshot = trainer::parseScreenshotAt(o.screenshot_at);
   std::optional<std::pair<int, int>> view_size;
   if (o.view) {
-    view_size = trainer::parseVideoSize(o.view_size);
+    view_size = trainer::parseVideoSize(o.view_size, "--view-size");
     if (!trainer::displayAvailable()) {
       throw ConfigError(
           "(command line)", "--view", "",
@@ -181,16 +181,23 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
     haptics::Law law;
     if (!haptics::lawFromName(o.haptics, law))
       throw ConfigError("(command line)", "--haptics", o.haptics,
-                        "must be force, stiffness, vibration or off");
+                        "must be force, stiffness, vibration, filter or off");
     scenario.haptics.law = law;
   }
   applySensor(scenario, o.sensor);
   applyDuration(scenario, o.duration);
+  if (video) trainer::checkVideoFlight(*video, scenario.duration_s);
+  if (screenshot && screenshot->first > scenario.duration_s)
+    throw ConfigError("(command line)", "--screenshot-at", o.screenshot_at,
+                      "T is past the end of the flight (" + std::to_string(scenario.duration_s) +
+                          " s): it would never be taken");
   if (o.pace && !(std::isfinite(*o.pace) && *o.pace > 0)) {
     throw ConfigError("(command line)", "--pace", std::to_string(*o.pace), "must be > 0 (1 = real time)");
   }
   if (o.no_assist) scenario.assist = false;
   if (!o.seed.empty()) scenario.seed = parseSeed(o.seed);
+  if (const std::string w = recordings::filterSpacingWarning(scenario); !w.empty())
+    std::fprintf(stderr, "pavtrainer: warning: %s: %s\n", o.scenario.c_str(), w.c_str());
   // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law).
   const bool haptics_on = scenario.haptics.law != haptics::Law::kOff;
   trainer::checkCondition(o.condition, scenario.assist,
@@ -210,7 +217,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
         : o.haptics_rumble     ? "--haptics-rumble"
                                : "--haptics-ff",
         o.haptics_udp,
-        "needs a haptic law (--haptics force|stiffness|vibration, or the scenario's haptics.law)");
+        "needs a haptic law (--haptics force|stiffness|vibration|filter, or the scenario's haptics.law)");
   }
   std::optional<haptics::UdpCueSink> udp;
   if (!o.haptics_udp.empty())

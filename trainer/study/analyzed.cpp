@@ -22,7 +22,7 @@ class AnalyzePass final : public recordings::SessionVisitor {
     keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
     cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
     if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromJson(h.lesson_json, h.lesson_path), h.scenario);
+      lesson_.emplace(recordings::lessonFromSession(h.lesson_json, h.lesson_path), h.scenario);
   }
   void frame(const recordings::Frame& f) override {
     running_->frame(f);

@@ -313,12 +313,12 @@ TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, 
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto text = slurp(at("sl2/batch.sbatch"));
-  CHECK_THAT(text, Catch::Contains("#SBATCH --array=0-1%2\n") &&
-                       Catch::Contains("#SBATCH --time=0:30:00\n") && Catch::Contains("#SBATCH --mem=2G\n") &&
-                       Catch::Contains("#SBATCH --partition=short\n") &&
-                       Catch::Contains("#SBATCH --account=lab-1\n") && Catch::Contains("/task-%A_%a.out\n") &&
-                       Catch::Contains("/task-%A_%a.err\n") && Catch::Contains("export PAVTRAINER_DATA='") &&
-                       Catch::Contains("first=$(( SLURM_ARRAY_TASK_ID * 3 ))"));
+  CHECK_THAT(text,
+             Catch::Contains("#SBATCH --array=0-1%2\n") && Catch::Contains("#SBATCH --time=0:30:00\n") &&
+                 Catch::Contains("#SBATCH --mem=2G\n") && Catch::Contains("#SBATCH --partition=short\n") &&
+                 Catch::Contains("#SBATCH --account=lab-1\n") && Catch::Contains("/task-%A_%a.out\"\n") &&
+                 Catch::Contains("/task-%A_%a.err\"\n") && Catch::Contains("export PAVTRAINER_DATA='") &&
+                 Catch::Contains("first=$(( SLURM_ARRAY_TASK_ID * 3 ))"));
   // Task 1 as Slurm runs it: the cells 3 .. 5 of a 4-cell study, i.e. cell 3 alone.
   const int rc = std::system(("cd " + dir().string() +
                               " && SOURCE_DATE_EPOCH=1765000000 SLURM_ARRAY_TASK_ID=1 bash sl2/batch.sbatch "
@@ -338,6 +338,16 @@ TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, 
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--time"));
   CHECK(!fs::exists(at("sl4/batch.sbatch")));
+  CHECK(!fs::exists(at("sl4")));  // refused before the results folder is made
+  // A folder with a space and a %: the resources as given, the log paths quoted with % doubled (issue 28).
+  fs::remove_all(at("sl 5%"));
+  const auto odd = run("batch " + kTiny + " --out 'sl 5%' --slurm --time 1:00:00 --cells-per-task 2");
+  INFO(odd.err);
+  REQUIRE(odd.status == 0);
+  const std::string logs = fs::absolute(at("sl 5%%")).string() + "/logs";
+  CHECK_THAT(slurp(at("sl 5%/batch.sbatch")),
+             Catch::Contains("#SBATCH --time=1:00:00\n") && Catch::Contains("#SBATCH --array=0-1\n") &&
+                 Catch::Contains("#SBATCH --output=\"" + logs + "/task-%A_%a.out\"\n"));
 }
 
 TEST_CASE("batch --pilot-run: a few cells, then the metrics that do not vary named as warnings",
