@@ -72,6 +72,8 @@ struct StudyFolder {
   std::string mode;
   bool ablation = false;
   std::vector<std::string> set;
+  // kind "experiment": the conditions' names in the experiment's order (its `conditions[]`)
+  std::vector<std::string> conditions;
 };
 StudyFolder readStudyFolder(const std::string& dir);
 /// What pavtrainer batch writes into a results folder's study.json.

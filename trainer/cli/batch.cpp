@@ -42,6 +42,7 @@
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/study.hpp"
 
@@ -51,8 +52,12 @@ using recordings::ConfigError;
 
 namespace {
 
-// Slurm's default MaxArraySize is 1001: a larger array is written with a warning (clusters raise it).
-constexpr std::size_t kMaxArrayCells = 1001;
+// --slurm's resources and layout (docs/studies.md, "On a cluster").
+struct SlurmOptions {
+  std::string time, mem, partition, account, data;
+  std::size_t cells_per_task = 1, max_array_size = 1001;
+  std::optional<std::size_t> throttle;  // --array ...%N: at most N tasks at once
+};
 
 struct BatchOptions {
   std::string experiment, out, index, slurm;
@@ -64,6 +69,9 @@ struct BatchOptions {
   std::string seed = "1", mode = "both";
   bool ablation = false;
   std::vector<std::string> sets;
+  std::optional<std::size_t>
+      pilot_run;  // --pilot-run N: N participants x every condition, first task and seed
+  SlurmOptions slurm_opts;
 };
 
 std::string wallUtc() {
@@ -325,6 +333,26 @@ CellPlan planCell(const BatchStudy& b, std::size_t i) {
           recordings::fnv1a64Hex(b.canonical + ":" + std::to_string(i))};
 }
 
+// The index's metrics of a flown cell: every column analyze gives (the metrics, the airspace metrics, the
+// haptic cue statistics: docs/metrics.md), recomputed from the session as written; a cell that failed has
+// only the summary's metrics.
+std::vector<study::MetricRow> indexMetrics(const std::string& dir, const std::string& session,
+                                           const recordings::Summary& summary, int rc) {
+  std::vector<study::MetricRow> metrics;
+  std::error_code ec;
+  const fs::path path = fs::path(dir) / session;
+  if (rc == 0 && fs::is_regular_file(path, ec)) {
+    const auto r = study::analyzeSessionFile(path.string());
+    for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k)
+      metrics.push_back({recordings::analysisColumnName(k), recordings::analysisColumnUnit(k),
+                         recordings::analysisColumnValue(k, r.a)});
+    return metrics;
+  }
+  for (const auto& def : recordings::metricDefs())
+    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+  return metrics;
+}
+
 // A cell's row, as the cell describes it (what started() records).
 study::CellRow cellRow(const study::Cell& c) {
   study::CellRow row;
@@ -340,13 +368,11 @@ study::CellRow cellRow(const study::Cell& c) {
   return row;
 }
 
-// The index's metrics of a cell's session; a lesson cell's verdict and points also in the row and as two more
-// metrics (docs/studies.md#lessons).
-std::vector<study::MetricRow> cellMetrics(const study::Cell& c, const recordings::Summary& summary,
-                                          study::CellRow& row) {
-  std::vector<study::MetricRow> metrics;
-  for (const auto& def : recordings::metricDefs())
-    metrics.push_back({def.name, def.unit, def.get(summary.metrics)});
+// The index's metrics of a cell's session (indexMetrics); a lesson cell's verdict and points also in the row
+// and as two more metrics (docs/studies.md#lessons).
+std::vector<study::MetricRow> cellMetrics(const std::string& dir, const study::Cell& c,
+                                          const recordings::Summary& summary, int rc, study::CellRow& row) {
+  auto metrics = indexMetrics(dir, c.session, summary, rc);
   if (!c.lesson.empty() && summary.lesson) {
     const auto& r = *summary.lesson;
     row.lesson_passed = r.passed;
@@ -394,7 +420,7 @@ std::size_t reindexSessions(const BatchStudy& b, const std::string& dir,
     index.started(row);
     row.status = "done";
     row.outcome = session.summary.status;
-    const auto metrics = cellMetrics(c, session.summary, row);
+    const auto metrics = cellMetrics(dir, c, session.summary, 0, row);
     index.finished(row, metrics, std::nullopt);
     ++added;
   }
@@ -488,7 +514,7 @@ int runExperimentCell(const BatchStudy& b, const std::string& dir, std::size_t i
   row.finished_utc = wallUtc();
   row.status = rc == 0 ? "done" : "failed";
   row.outcome = summary.status;
-  const auto metrics = cellMetrics(c, summary, row);
+  const auto metrics = cellMetrics(dir, c, summary, rc, row);
   std::string lesson_text;
   if (!c.lesson.empty() && summary.lesson) {
     const auto& r = *summary.lesson;
@@ -613,10 +639,13 @@ std::string setIndexAside(const std::string& dir) {
   return db.filename().string() + suffix;
 }
 
-// Every cell not yet done, `jobs` processes at a time, in index order.
-int runAll(const BatchOptions& o, const BatchStudy& b) {
+// Every cell not yet done (of `only` when given), `jobs` processes at a time, in index order.
+int runAll(const BatchOptions& o, const BatchStudy& b, const std::vector<std::size_t>* only = nullptr) {
   std::vector<std::size_t> todo, done_before;
-  for (std::size_t i = 0; i < b.cells; ++i) {
+  std::vector<std::size_t> all;
+  if (!only)
+    for (std::size_t i = 0; i < b.cells; ++i) all.push_back(i);
+  for (const std::size_t i : only ? *only : all) {
     const auto plan = planCell(b, i);
     if (existingResult(o.out, plan.rel, plan.config_hash, b.kind == "safety") == Existing::kSame)
       done_before.push_back(i);
@@ -624,9 +653,9 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
       todo.push_back(i);
   }
   const std::size_t skipped = done_before.size();
-  std::printf("study        %s (%s): %zu cells, %zu done before, %zu to run in %zu processes\n",
-              b.name.c_str(), b.hash.c_str(), b.cells, skipped, todo.size(),
-              std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
+  std::printf("study        %s (%s): %zu cells%s, %zu done before, %zu to run in %zu processes\n",
+              b.name.c_str(), b.hash.c_str(), only ? only->size() : b.cells, only ? " (pilot run)" : "",
+              skipped, todo.size(), std::min(*o.jobs, std::max<std::size_t>(todo.size(), 1)));
   std::fflush(stdout);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0, done = 0, stopped = 0;
@@ -730,6 +759,41 @@ int runAll(const BatchOptions& o, const BatchStudy& b) {
   return failed > 0 ? 1 : 0;
 }
 
+// --pilot-run N: the cells of the first N participants in every condition, on the first task and seed (real
+// cells of the study: a later full run skips them), then the metrics that cannot differ between the
+// conditions (recordings::sensitivityCheck) named as warnings before the study is run.
+int pilotRun(const BatchOptions& o, const BatchStudy& b) {
+  if (!b.experiment)
+    throw ConfigError("(command line)", "--pilot-run", "", "is for an experiment file, not --suite safety");
+  const std::size_t n = *o.pilot_run;
+  if (n < 1)
+    throw ConfigError("(command line)", "--pilot-run", std::to_string(n), "must be >= 1 participants");
+  std::vector<std::size_t> cells;
+  for (std::size_t i = 0; i < b.cells; ++i) {
+    const auto c = b.experiment->cell(i);
+    if (c.participant < n && c.scenario == 0 && c.seed_index == 0) cells.push_back(i);
+  }
+  BatchOptions run = o;
+  if (!run.jobs) run.jobs = 1;
+  const int rc = runAll(run, b, &cells);
+  if (rc >= 128) return rc;  // stopped by a signal: no verdict on a part of the pilot run
+  std::vector<recordings::AnalyzedSession> sessions;
+  for (const std::size_t i : cells) {
+    const fs::path path = fs::path(o.out) / b.experiment->cell(i).session;
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) sessions.push_back(study::analyzeSessionFile(path.string()).a);
+  }
+  const auto warnings = recordings::sensitivityCheck(sessions);
+  std::printf("pilot run    %zu sessions (%zu participants x %zu conditions, task %s, seed %llu)\n",
+              sessions.size(), std::min(n, b.experiment->experiment.participants.size()),
+              b.experiment->experiment.conditions.size(), b.experiment->cell(0).scenario_name.c_str(),
+              static_cast<unsigned long long>(b.experiment->cell(0).seed));
+  if (warnings.empty())
+    std::printf("sensitivity  every metric defined here varies between conditions or participants\n");
+  std::fputs(recordings::sensitivityText(warnings).c_str(), stderr);
+  return rc;
+}
+
 // The experiment file and the results folder's own study.json: what --slurm FILE must not replace.
 std::vector<std::pair<std::string, std::string>> batchInputs(const BatchOptions& o, const BatchStudy& b) {
   std::vector<std::pair<std::string, std::string>> in;
@@ -751,6 +815,34 @@ std::string sbatchPath(const std::string& option, const std::string& value, cons
   return *q;
 }
 
+// A value of an #SBATCH line: sbatch reads those lines itself (no shell), so a value is refused unless it is
+// made of the characters Slurm's own time, memory, partition and account syntaxes use.
+std::string slurmValue(const char* option, const std::string& v) {
+  if (v.empty() || v.size() > 128 ||
+      v.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.:,+-@") !=
+          std::string::npos)
+    throw ConfigError("(command line)", option, v.substr(0, 60),
+                      "must be a Slurm value of letters, digits and _ . : , + - @ (e.g. --time 0:30:00, "
+                      "--mem 2G)");
+  return v;
+}
+
+// --slurm's resources and layout: a value sbatch would misread is refused (exit 2) before anything is made.
+void checkSlurmOptions(const SlurmOptions& so) {
+  if (so.cells_per_task < 1)
+    throw ConfigError("(command line)", "--cells-per-task", std::to_string(so.cells_per_task),
+                      "must be >= 1");
+  if (so.max_array_size < 1)
+    throw ConfigError("(command line)", "--max-array-size", std::to_string(so.max_array_size),
+                      "must be >= 1");
+  if (so.throttle && *so.throttle < 1)
+    throw ConfigError("(command line)", "--array-throttle", std::to_string(*so.throttle), "must be >= 1");
+  if (!so.time.empty()) slurmValue("--time", so.time);
+  if (!so.mem.empty()) slurmValue("--mem", so.mem);
+  if (!so.partition.empty()) slurmValue("--partition", so.partition);
+  if (!so.account.empty()) slurmValue("--account", so.account);
+}
+
 std::string slurmFile(const BatchOptions& o) {
   return o.slurm.empty() ? (fs::path(o.out) / "batch.sbatch").string() : o.slurm;
 }
@@ -758,6 +850,7 @@ std::string slurmFile(const BatchOptions& o) {
 // Before the results folder is made: a script that cannot be written safely, or would replace an input, is
 // refused with nothing written.
 void checkSlurm(const BatchOptions& o, const BatchStudy& b) {
+  checkSlurmOptions(o.slurm_opts);
   const std::string file = slurmFile(o);
   sbatchPath("--out", o.out, fs::absolute(fs::path(o.out) / "logs").string());
   sbatchPath("--slurm", file, file);  // the comment line names it: no newline may end that line early
@@ -768,18 +861,69 @@ void checkSlurm(const BatchOptions& o, const BatchStudy& b) {
     checkFiles(batchInputs(o, b), {{"--slurm", file, recordings::OutputKind::kDerived}});
 }
 
+// The #SBATCH lines and the task's loop over its cells: task t runs cells t*K .. t*K+K-1 (K cells per task),
+// each as `batch --index I` (a cell already done is skipped, so a resubmitted array resumes). logs_q is the
+// logs folder as sbatchQuote writes it (in double quotes, % doubled); everything bash reads is shellQuote'd.
+std::string slurmScript(const SlurmOptions& so, const BatchStudy& b, const std::string& file,
+                        const std::string& cmd, const std::string& logs_q, const std::string& exe,
+                        const std::string& data, std::size_t per_task, std::size_t tasks) {
+  std::string t = "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " +
+                  std::to_string(b.cells) + " cells, " + std::to_string(per_task) + " per array task, " +
+                  std::to_string(tasks) + " tasks (docs/studies.md). Submit: sbatch " +
+                  study::shellQuote(file) + "\n";
+  t += "#SBATCH --job-name=pav-" + slurmValue("name", b.name) + "\n";
+  t += "#SBATCH --array=0-" + std::to_string(tasks - 1) +
+       (so.throttle ? "%" + std::to_string(*so.throttle) : std::string()) + "\n";
+  t += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  if (!so.time.empty()) t += "#SBATCH --time=" + slurmValue("--time", so.time) + "\n";
+  if (!so.mem.empty()) t += "#SBATCH --mem=" + slurmValue("--mem", so.mem) + "\n";
+  if (!so.partition.empty()) t += "#SBATCH --partition=" + slurmValue("--partition", so.partition) + "\n";
+  if (!so.account.empty()) t += "#SBATCH --account=" + slurmValue("--account", so.account) + "\n";
+  // The log paths in double quotes with % doubled, the %A_%a pattern appended after them: %A (the array's
+  // job id) keeps a resubmission's logs beside the first one's instead of over them.
+  const auto pattern = [&](const char* suffix) {
+    return logs_q.substr(0, logs_q.size() - 1) + "/task-%A_%a." + suffix + "\"";
+  };
+  t += "#SBATCH --output=" + pattern("out") + "\n#SBATCH --error=" + pattern("err") + "\n";
+  t += "# The data folder (scenarios, pilots, schemas) and the binary by absolute paths: both must be on a "
+       "file system the compute nodes see.\n";
+  t += "export PAVTRAINER_DATA=" + study::shellQuote(data) + "\n";
+  t += "PAVTRAINER=" + study::shellQuote(exe) + "\n";
+  t += "first=$(( SLURM_ARRAY_TASK_ID * " + std::to_string(per_task) + " ))\n";
+  t += "last=$(( first + " + std::to_string(per_task - 1) + " ))\n";
+  t += "if (( last > " + std::to_string(b.cells - 1) + " )); then last=" + std::to_string(b.cells - 1) +
+       "; fi\n";
+  t += "rc=0\nfor (( i = first; i <= last; i++ )); do\n  \"$PAVTRAINER\" " + cmd +
+       " --index \"$i\" || rc=$?\ndone\nexit $rc\n";
+  return t;
+}
+
 int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
+  const auto& so = o.slurm_opts;
+  checkSlurmOptions(so);
   const std::string file = slurmFile(o);
   const std::string logs = fs::absolute(fs::path(o.out) / "logs").string();
-  const std::string out_q = sbatchPath("--out", o.out, logs);
+  const std::string logs_q = sbatchPath("--out", o.out, logs);
   checkFiles(batchInputs(o, b), {{"--slurm", file, recordings::OutputKind::kDerived}});
-  if (b.cells > kMaxArrayCells)
-    std::fprintf(stderr,
-                 "pavtrainer: warning: %zu array tasks: Slurm refuses arrays above its MaxArraySize (1001 by "
-                 "default); ask the cluster's limit, or split the study\n",
-                 b.cells);
+  // Array indices run 0..MaxArraySize-1: more cells per task when the study would need more tasks.
+  std::size_t per_task = so.cells_per_task;
+  if ((b.cells + per_task - 1) / per_task > so.max_array_size) {
+    per_task = (b.cells + so.max_array_size - 1) / so.max_array_size;
+    std::printf(
+        "cells/task   %zu (raised from %zu: %zu cells in at most %zu array tasks, --max-array-size)\n",
+        per_task, so.cells_per_task, b.cells, so.max_array_size);
+  }
+  const std::size_t tasks = (b.cells + per_task - 1) / per_task;
   const std::string exe = fs::canonical("/proc/self/exe").string();
-  std::string cmd = study::shellQuote(exe) + " batch";
+  const std::string data = so.data.empty() ? fs::absolute(trainer::dataDir().path).lexically_normal().string()
+                                           : fs::absolute(so.data).lexically_normal().string();
+  if (so.data.empty() && trainer::dataDir().origin == "source tree")
+    std::fprintf(
+        stderr,
+        "pavtrainer: warning: --slurm: the data is this build's source tree (%s): install the trainer "
+        "(cmake --install) where the nodes see it, or give --data DIR\n",
+        data.c_str());
+  std::string cmd = "batch";
   if (o.suite.empty()) cmd += " " + study::shellQuote(b.source);
   cmd += " --out " + study::shellQuote(fs::absolute(o.out).string());
   if (!o.suite.empty()) {
@@ -789,22 +933,9 @@ int writeSlurm(const BatchOptions& o, const BatchStudy& b) {
     for (const auto& s : o.sets) cmd += " --set " + study::shellQuote(s);
   }
   fs::create_directories(logs);
-  // The log paths in double quotes with % doubled (sbatchQuote), the %a pattern appended after them.
-  const auto pattern = [&](const char* suffix) {
-    return out_q.substr(0, out_q.size() - 1) + "/cell-%a." + suffix + "\"";
-  };
-  std::string text =
-      "#!/bin/bash\n# pavtrainer batch: " + b.name + " (" + b.hash + "), " + std::to_string(b.cells) +
-      " cells, one array task each (docs/studies.md). Submit: sbatch " + study::shellQuote(file) +
-      "\n#SBATCH --job-name=pav-" + b.name + "\n#SBATCH --array=0-" + std::to_string(b.cells - 1) +
-      "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + pattern("out") +
-      "\n#SBATCH --error=" + pattern("err") +
-      "\n# The cell's index comes from SLURM_ARRAY_TASK_ID. A cell already flown is "
-      "skipped: resubmitting resumes.\nexec " +
-      cmd + "\n";
-  recordings::writeFileAtomically(file, text);
+  recordings::writeFileAtomically(file, slurmScript(so, b, file, cmd, logs_q, exe, data, per_task, tasks));
   chmod(file.c_str(), 0755);
-  std::printf("sbatch       %s (%zu array tasks): sbatch %s\n", file.c_str(), b.cells,
+  std::printf("sbatch       %s (%zu array tasks of %zu cells): sbatch %s\n", file.c_str(), tasks, per_task,
               study::shellQuote(file).c_str());
   return 0;
 }
@@ -827,7 +958,7 @@ int batch(const BatchOptions& o) {
                       "is not taken with --index (one cell)");
   std::string index = o.index;
   const char* source = "--index";
-  if (index.empty() && !o.jobs && !o.slurm_given) {
+  if (index.empty() && !o.jobs && !o.slurm_given && !o.pilot_run) {
     if (const char* v = std::getenv("SLURM_ARRAY_TASK_ID"); v && *v) {
       index = v;
       source = "SLURM_ARRAY_TASK_ID";
@@ -858,6 +989,10 @@ int batch(const BatchOptions& o) {
   if (o.slurm_given) checkSlurm(o, b);
   prepareFolder(b, o.out);
   if (o.slurm_given) return writeSlurm(o, b);
+  if (o.pilot_run) {
+    if (cell) throw ConfigError("(command line)", "--pilot-run", "", "is not taken with --index");
+    return pilotRun(o, b);
+  }
   if (cell) return b.experiment ? runExperimentCell(b, o.out, *cell, false) : runSafetyCell(b, o.out, *cell);
   return runAll(o, b);
 }
@@ -880,15 +1015,34 @@ Command addBatchCommand(CLI::App& app) {
   c->add_option("--slurm", o->slurm, "write an sbatch array script (default DIR/batch.sbatch)")
       ->expected(0, 1)
       ->each([o](const std::string&) { o->slurm_given = true; });
+  c->add_option("--time", o->slurm_opts.time, "--slurm: #SBATCH --time (e.g. 0:30:00)");
+  c->add_option("--mem", o->slurm_opts.mem, "--slurm: #SBATCH --mem (e.g. 2G)");
+  c->add_option("--partition", o->slurm_opts.partition, "--slurm: #SBATCH --partition");
+  c->add_option("--account", o->slurm_opts.account, "--slurm: #SBATCH --account");
+  c->add_option("--cells-per-task", o->slurm_opts.cells_per_task,
+                "--slurm: cells run by each array task (1)");
+  c->add_option("--max-array-size", o->slurm_opts.max_array_size,
+                "--slurm: the cluster's MaxArraySize (1001): more cells per task when needed to fit");
+  c->add_option("--array-throttle", o->slurm_opts.throttle, "--slurm: at most N array tasks at once (%N)");
+  c->add_option("--data", o->slurm_opts.data,
+                "--slurm: the data folder the tasks read (PAVTRAINER_DATA; default: this binary's)");
   c->add_option("--suite", o->suite, "safety: the safety suite's encounters x conditions as cells");
   c->add_option("--count", o->count, "--suite safety: encounters (default 1000)");
   c->add_option("--seed", o->seed, "--suite safety: the suite's seed (default 1)");
   c->add_option("--mode", o->mode, "--suite safety: paper | improved | both (default)");
   c->add_flag("--ablation", o->ablation, "--suite safety: also each improved change alone");
   c->add_option("--set", o->sets, "--suite safety: a scenario override for every encounter");
-  return {c, [o, c] {
+  auto pilot = std::make_shared<std::string>();
+  c->add_option(
+       "--pilot-run", *pilot,
+       "run the cells of the first N participants (default 2; every condition, first task and seed), "
+       "then warn about metrics that do not vary")
+      ->expected(0, 1);
+  return {c, [o, c, pilot] {
             BatchOptions opts = *o;
             opts.slurm_given = opts.slurm_given || c->count("--slurm") > 0;
+            if (c->count("--pilot-run") > 0)
+              opts.pilot_run = pilot->empty() ? std::size_t{2} : parseIndex("--pilot-run", *pilot);
             return batch(opts);
           }};
 }

@@ -221,8 +221,8 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   const std::string logs = fs::absolute(at(odd)).string() + "/logs";
   std::string doubled;
   for (const char c : logs) doubled += c == '%' ? std::string("%%") : std::string(1, c);
-  CHECK_THAT(script, Catch::Contains("#SBATCH --output=\"" + doubled + "/cell-%a.out\"\n") &&
-                         Catch::Contains("#SBATCH --error=\"" + doubled + "/cell-%a.err\"\n"));
+  CHECK_THAT(script, Catch::Contains("#SBATCH --output=\"" + doubled + "/task-%A_%a.out\"\n") &&
+                         Catch::Contains("#SBATCH --error=\"" + doubled + "/task-%A_%a.err\"\n"));
   const int rc = std::system(("cd " + sq(dir().string()) + " && SLURM_ARRAY_TASK_ID=0 bash " +
                               sq(at(odd) + "/batch.sbatch") + " >/dev/null 2>&1")
                                  .c_str());
