@@ -39,6 +39,8 @@ struct KeyboardPilot::Impl {
   // Held state per key: [roll-, roll+, pitch-, pitch+, yaw-, yaw+, thr-, thr+].
   std::array<bool, 8> down{};
   std::array<double, 4> sticks{0, 0, 0, 0};
+  FlightMode mode = FlightMode::kAltitude, start_mode = FlightMode::kAltitude;
+  FlightModeState mode_state;
   double last_t = 0.0;
   bool started = false;
 
@@ -68,6 +70,10 @@ struct KeyboardPilot::Impl {
     if (e.type == SDL_KEYDOWN || e.type == SDL_KEYUP) {
       const int i = keyIndex(e.key.keysym.sym);
       if (i >= 0) down[static_cast<std::size_t>(i)] = e.type == SDL_KEYDOWN;
+      if (e.type == SDL_KEYDOWN && e.key.repeat == 0 && e.key.keysym.sym == SDLK_m) {
+        mode = nextFlightMode(mode);
+        mode_state = {};
+      }
     } else if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_FOCUS_LOST) {
       down.fill(false);  // a key released outside the window never sends its key-up
     }
@@ -83,6 +89,7 @@ KeyboardPilot::KeyboardPilot(SdlEventPump& pump, const KeyboardConfig& config,
   }
   impl_->config = config;
   impl_->model = model;
+  impl_->mode = impl_->start_mode = config.mode;
   Impl* m = impl_.get();
   impl_->sub =
       pump.subscribe({SdlEvents::kKeyboard, SdlEvents::kWindow}, [m](const SDL_Event& e) { m->onEvent(e); });
@@ -90,7 +97,7 @@ KeyboardPilot::KeyboardPilot(SdlEventPump& pump, const KeyboardConfig& config,
 
 KeyboardPilot::~KeyboardPilot() = default;
 
-PilotSample KeyboardPilot::sample(std::int64_t, double t_s, const vehicle::VehicleState&) {
+PilotSample KeyboardPilot::sample(std::int64_t, double t_s, const vehicle::VehicleState& state) {
   auto& m = *impl_;
   const double dt = m.started ? std::max(0.0, t_s - m.last_t) : 0.0;
   m.started = true;
@@ -105,17 +112,24 @@ PilotSample KeyboardPilot::sample(std::int64_t, double t_s, const vehicle::Vehic
   PilotSample out;
   out.raw = m.sticks;
   const double hover = m.model.mass_kg * m.model.gravity_mps2;
-  out.command = shapeCommand(out.raw, m.config.shaping, m.model.limits, hover);
+  const auto shaped = shapeAxes(out.raw, m.config.shaping);
+  const auto manual = stickCommand(shaped, m.config.shaping, m.model.limits, hover);
+  out.command = flightModeCommand(m.mode, shaped, manual, state, m.config.mode_params, m.model, m.mode_state);
   return out;
 }
 
 PilotInfo KeyboardPilot::info() const {
-  char text[256];
+  char text[512];
   std::snprintf(text, sizeof text,
-                "keys: W/S throttle, A/D yaw, arrows pitch and roll; rate %.2f/s, centring %.2f/s; %s",
-                impl_->config.rate_per_s, impl_->config.centre_per_s,
-                describe(impl_->config.shaping).c_str());
+                "keys: W/S throttle, A/D yaw, arrows pitch and roll, M flight mode; rate %.2f/s, centring "
+                "%.2f/s; %s; flight mode %s",
+                impl_->config.rate_per_s, impl_->config.centre_per_s, describe(impl_->config.shaping).c_str(),
+                flightModeName(impl_->start_mode));
   return {"keyboard", "keyboard", "", text};
+}
+
+FlightMode KeyboardPilot::mode() const {
+  return impl_->mode;
 }
 
 }  // namespace pav::input

@@ -1,13 +1,15 @@
 // A pilot at the keyboard (fly --pilot keyboard, with the live view's window focused): mode-2-like keys that
 // move four virtual sticks at a rate and let them spring back to centre, read from the window's key events
-// through the session's one SDL event pump. Recorded like a pad: the raw stick values and the shaped command
-// in every frame (docs/input.md). SDL's types stay in keyboard_pilot.cpp.
+// through the session's one SDL event pump, flown through an assisted flight mode (input/flight_mode.hpp:
+// altitude hold by default; M cycles manual / altitude / position). Recorded like a pad: the raw stick
+// values and the command flown in every frame (docs/input.md). SDL's types stay in keyboard_pilot.cpp.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <memory>
 
+#include "input/flight_mode.hpp"
 #include "input/pilot.hpp"
 #include "input/sdl_events.hpp"
 #include "input/stick.hpp"
@@ -20,6 +22,10 @@ struct KeyboardConfig {
   double rate_per_s = 2.5;    // a held key moves its stick this fast toward the stop
   double centre_per_s = 4.0;  // a released stick springs back to centre this fast
   StickShaping shaping = keyboardShaping();
+  // The throttle keys command a climb rate and a centred throttle holds the altitude: a tap or the assist's
+  // lift leaves no lasting climb. kManual flies the raw sticks (fly --keyboard-mode manual).
+  FlightMode mode = FlightMode::kAltitude;
+  FlightModeParams mode_params;
   static StickShaping keyboardShaping();  // no inversion or deadzone (keys have no noise), mild expo
 };
 
@@ -38,8 +44,10 @@ class KeyboardPilot final : public Pilot {
   KeyboardPilot& operator=(const KeyboardPilot&) = delete;
 
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
-  /// type "keyboard"; device "keyboard"; mapping: the keys, rates and shaping.
+  /// type "keyboard"; device "keyboard"; mapping: the keys, rates, shaping and the flight mode it started in.
   PilotInfo info() const override;
+  /// The flight mode now (the M key cycles it while flying).
+  FlightMode mode() const;
 
  private:
   struct Impl;

@@ -49,10 +49,11 @@ ProgressReport progressOf(std::vector<LessonAttempt> attempts) {
   std::stable_sort(attempts.begin(), attempts.end(), [](const LessonAttempt& a, const LessonAttempt& b) {
     return std::tie(a.participant, a.created_utc, a.file) < std::tie(b.participant, b.created_utc, b.file);
   });
-  std::map<std::pair<std::string, std::string>, LessonProgress> by;
+  std::map<std::tuple<std::string, std::string, std::string>, LessonProgress> by;
   for (const auto& a : attempts) {
-    auto& p = by[{a.participant, a.lesson}];
+    auto& p = by[{a.participant, a.pilot, a.lesson}];
     p.participant = a.participant;
+    p.pilot = a.pilot;
     p.lesson = a.lesson;
     p.order = a.order;
     ++p.attempts;
@@ -66,7 +67,10 @@ ProgressReport progressOf(std::vector<LessonAttempt> attempts) {
   }
   for (auto& [key, p] : by) r.lessons.push_back(p);
   std::stable_sort(r.lessons.begin(), r.lessons.end(), [](const LessonProgress& a, const LessonProgress& b) {
-    return std::tie(a.participant, a.order, a.lesson) < std::tie(b.participant, b.order, b.lesson);
+    // The trainee's own rows first, then each scripted pilot's.
+    const bool at = a.pilot == "trainee", bt = b.pilot == "trainee";
+    return std::make_tuple(a.participant, !at, a.pilot, a.order, a.lesson) <
+           std::make_tuple(b.participant, !bt, b.pilot, b.order, b.lesson);
   });
   r.attempts = std::move(attempts);
   return r;
@@ -98,6 +102,8 @@ ProgressReport collectProgress(const std::string& dir) {
     a.file = f.string();
     a.participant = pass.header_.participant;
     a.created_utc = pass.header_.created_utc;
+    const std::string& pilot = pass.header_.pilot;
+    a.pilot = pilot == "keyboard" || pilot == "joystick" ? "trainee" : pilot;
     a.lesson = pass.spec_->name;
     a.order = pass.spec_->order;
     a.status = pass.status_;
@@ -115,6 +121,7 @@ std::string progressJson(const ProgressReport& r) {
   json lessons = json::array(), attempts = json::array();
   for (const auto& p : r.lessons)
     lessons.push_back({{"participant", p.participant},
+                       {"pilot", p.pilot},
                        {"lesson", p.lesson},
                        {"order", p.order},
                        {"attempts", p.attempts},
@@ -132,6 +139,7 @@ std::string progressJson(const ProgressReport& r) {
   for (const auto& a : r.attempts)
     attempts.push_back({{"file", a.file},
                         {"participant", a.participant},
+                        {"pilot", a.pilot},
                         {"created_utc", a.created_utc},
                         {"lesson", a.lesson},
                         {"status", a.status},
@@ -151,7 +159,7 @@ std::string progressCsv(const ProgressReport& r) {
   std::ostringstream out;
   out << "participant,lesson,order,attempts,passes,passed,first_pass_attempt,best_score,max_score,latest_"
          "file,"
-         "latest_utc,latest_passed,latest_score,latest_reasons\n";
+         "latest_utc,latest_passed,latest_score,latest_reasons,pilot\n";
   for (const auto& p : r.lessons) {
     std::string reasons;
     for (const auto& x : p.latest.result.reasons) reasons += (reasons.empty() ? "" : "; ") + x;
@@ -160,7 +168,7 @@ std::string progressCsv(const ProgressReport& r) {
         << (p.first_pass ? std::to_string(p.first_pass) : "") << ',' << p.best_score << ',' << p.max_score
         << ',' << csvField(p.latest.file) << ',' << p.latest.created_utc << ','
         << (p.latest.result.passed ? "yes" : "no") << ',' << p.latest.result.score << ',' << csvField(reasons)
-        << '\n';
+        << ',' << csvField(p.pilot) << '\n';
   }
   return out.str();
 }

@@ -13,6 +13,9 @@ namespace pav::recordings {
 
 struct LessonAttempt {
   std::string file, participant, created_utc, lesson;
+  // Who flew it: "trainee" for a person at a keyboard or a pad, else the session's pilot ("script", "cruise",
+  // "replay"): a scripted demo under a trainee's id is not the trainee's pass.
+  std::string pilot = "trainee";
   int order = 0;  // the lesson's place in its course
   std::string status;
   LessonResult result;
@@ -20,7 +23,7 @@ struct LessonAttempt {
 
 /// One participant's record on one lesson.
 struct LessonProgress {
-  std::string participant, lesson;
+  std::string participant, lesson, pilot;  // one row per participant, pilot and lesson
   int order = 0;
   int attempts = 0, passes = 0;
   int first_pass = 0;  // the attempt (1-based) that first passed; 0: none yet

@@ -21,6 +21,7 @@
 #include "input/sdl_events.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session_io.hpp"
+#include "trainer/render/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
@@ -372,7 +373,7 @@ TEST_CASE("fly --view: a screenshot at a simulated time, and without a display e
   const std::string png = temp("shot.png"), rec = temp("view.json");
   const auto r =
       run("fly --scenario downtown-airways --pilot keyboard --view --view-size 320x180 --duration 0.6 "
-          "--screenshot-at 0.3:" +
+          "--results-wait 0 --screenshot-at 0.3:" +
           png + " --record " + rec);
   INFO(r.err);
   CHECK(r.status == 0);
@@ -405,14 +406,15 @@ TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration a
   CHECK_THAT(p, Catch::Contains("pix_fmt=yuv420p"));
   CHECK_THAT(p, Catch::Contains("width=320"));
   CHECK_THAT(p, Catch::Contains("height=240"));
-  CHECK_THAT(p, Catch::Contains("nb_read_frames=20"));
-  CHECK_THAT(p, Catch::Contains("duration=2.0"));
+  // 2 s of flight, then the results screen for 4 s.
+  CHECK_THAT(p, Catch::Contains("nb_read_frames=60"));
+  CHECK_THAT(p, Catch::Contains("duration=6.0"));
   const auto rr = run("replay " + rec + " --video " + mp4b + " --video-fps 5 --video-size 160x120");
   INFO(rr.err);
   REQUIRE(rr.status == 0);
   const std::string q = probe(mp4b, "stream=codec_name,nb_read_frames:format=duration");
   CHECK_THAT(q, Catch::Contains("codec_name=h264"));
-  CHECK_THAT(q, Catch::Contains("nb_read_frames=10"));
+  CHECK_THAT(q, Catch::Contains("nb_read_frames=30"));
   // Bad sizes and rates: exit 2, nothing written.
   for (const char* bad : {"--video-size 321x240", "--video-size 0x0", "--video-size big", "--video-fps 0",
                           "--video-fps 1000"}) {
@@ -422,5 +424,138 @@ TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration a
     CHECK(b.status == 2);
     CHECK_FALSE(fs::exists(out));
     CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+}
+
+TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves no lasting climb",
+          "[functional]") {
+  // The review's complaint: a 0.12 s W tap left a lasting climb. Altitude mode (the keyboard's default) takes
+  // it back; the manual mode (--flight-mode manual) is the raw stick, and climbs on.
+  auto sc = downtown(8.0);
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  const auto tap = [&](std::int64_t k) {
+    if (k == tick(1.0)) pushKey(SDLK_w, true);
+    if (k == tick(1.12)) pushKey(SDLK_w, false);
+  };
+  input::SdlEventPump pump;
+  recordings::Session held, raw;
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    held = fly(sc, pilot, pump, tap);
+    CHECK(pilot.mode() == input::FlightMode::kAltitude);
+  }
+  {
+    input::KeyboardConfig manual;
+    manual.mode = input::FlightMode::kManual;
+    input::KeyboardPilot pilot(pump, manual, sc.vehicle);
+    raw = fly(sc, pilot, pump, tap);
+  }
+  const double z0 = sc.initial_position_W.z();
+  double held_max = 0;
+  for (const auto& f : held.frames) held_max = std::max(held_max, f.p_WB.z());
+  INFO("held: end " << held.frames.back().p_WB.z() << " max " << held_max << "; raw end "
+                    << raw.frames.back().p_WB.z());
+  // The tap reached the stick (both recorded it) ...
+  const auto at_tap = static_cast<std::size_t>(std::llround(1.1 * sc.control_hz));
+  CHECK(held.frames[at_tap].pilot_raw[3] > 0.2);
+  CHECK(raw.frames[at_tap].pilot_raw[3] > 0.2);
+  // ... the raw stick climbs on, the altitude mode holds within a few centimetres.
+  CHECK(raw.frames.back().p_WB.z() > z0 + 0.6);
+  CHECK(raw.frames.back().v_WB_W.z() > 0.05);  // and still climbing
+  CHECK(std::abs(held.frames.back().p_WB.z() - z0) < 0.3);
+  CHECK(std::abs(held.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(held_max < z0 + 0.3);
+  // Recorded and replayed bit for bit like any keyboard flight (the command flown is in every frame).
+  const auto re = replaySession(held);
+  CHECK_FALSE(re.first_divergence);
+  // The M key cycles the flight mode in flight.
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  sc.duration_s = 0.2;
+  fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.05)) pushKey(SDLK_m, true);
+    if (k == tick(0.06)) pushKey(SDLK_m, false);
+  });
+  CHECK(pilot.mode() == input::FlightMode::kPosition);
+}
+
+TEST_CASE("the results screen stays until a key: P watches the replay, R retries, Q quits", "[functional]") {
+  ensureDisplay();
+  auto sc = downtown(0.5);
+  const World world = buildWorld(sc);
+  auto sensor = makeSensor(sc, world);
+  OdePlant plant(sc, world);
+  input::SdlEventPump pump;
+  LiveViewOptions lo;
+  lo.width = 320;
+  lo.height = 180;
+  LiveView view(sc, world, pump, lo);
+  PumpSdlEvents pumping(pump);
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  std::vector<SessionComponent*> comps{&pumping, &view};
+  SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
+  parts.keep_frames = true;
+  const auto s = runSession(parts);
+  auto results = resultsScreen(s);
+  CHECK(results.verdict.rfind("SAFE", 0) == 0);
+  pushKey(SDLK_p, true);
+  CHECK(view.showResults(results) == ResultsChoice::kReplay);
+  pushKey(SDLK_ESCAPE, true);  // the replay: back to the results at once
+  view.playBack(s, world);
+  pushKey(SDLK_r, true);
+  CHECK(view.showResults(results) == ResultsChoice::kRetry);
+  pushKey(SDLK_q, true);
+  CHECK(view.showResults(results) == ResultsChoice::kQuit);
+}
+
+TEST_CASE("the HUD and the results screen at three window sizes (pictures for a person to look at)",
+          "[functional]") {
+  // A lesson-like state: a long task, a failing status, a collision warning, the assist pushing back and up,
+  // points in the SOI; and a failed lesson's results. Written to the temp folder (docs/view.md).
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  const World world = buildWorld(sc);
+  for (const auto& [W, H] : std::vector<std::pair<int, int>>{{640, 480}, {960, 540}, {1920, 1080}}) {
+    ViewRenderer r(sc, world, W, H);
+    HudState st = stateAtStart(sc);
+    st.frame.t_s = 8.5;
+    st.frame.p_WB = Eigen::Vector3d(9.4, 0.0, 1.6);
+    st.frame.F_capped_B = Eigen::Vector3d(-2.5, 0.0, 1.2);
+    st.frame.avoidance.pitch_rad = -0.1;
+    st.frame.avoidance.thrust_n = 2.0;
+    st.frame.n_in_soi = 472;
+    for (int k = 0; k < 200; ++k)
+      st.soi_B.emplace_back(1.6 + 0.01 * (k % 20), -1.0 + 0.01 * k, -0.5 + 0.005 * k);
+    st.collision_until_s = 9.0;
+    st.flight_mode = "altitude";
+    st.task.text =
+        "Fly toward the cube with the assist on, keep 0.5 m from it, and fly on through the gate behind it "
+        "within 28 s.";
+    st.task.time_s = 19.5;
+    st.task.time_label = "TIME LEFT";
+    st.task.status = "passed 0 of 1 gates  failing: clearance 0.00 m under 0.50 m";
+    st.task.failing = true;
+    std::vector<std::uint8_t> rgb;
+    r.render(st, rgb);
+    const std::string hud = temp("hud-" + std::to_string(W) + "x" + std::to_string(H) + ".png");
+    writeRgbPng(hud, rgb, W, H);
+    ResultsScreen res;
+    res.title = "Lesson obstacle-with-assist";
+    res.verdict = "FAILED  39.5/140 points";
+    res.good = false;
+    res.lines = {{"ok    gates  10/10  1 of 1 in order", ResultsScreen::Tone::kGood},
+                 {"FAIL  time_limit  0/20  last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"FAIL  clearance  0/20  min 0.00 m (limit 0.50 m) at t = 5.88 s, 2 contact(s)",
+                  ResultsScreen::Tone::kBad},
+                 {"ok    assist  9.5/10  on throughout", ResultsScreen::Tone::kGood},
+                 {"penalty  -50  1 collision", ResultsScreen::Tone::kBad},
+                 {"why failed: clearance: min 0.00 m under 0.50 m at t = 5.88 s", ResultsScreen::Tone::kBad},
+                 {"why failed: time limit: last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"Debrief", ResultsScreen::Tone::kHeading},
+                 {"flight time 30.0 s, distance 40.3 m, max speed 2.0 m/s, max altitude 3.9 m",
+                  ResultsScreen::Tone::kPlain}};
+    res.keys = "[R] retry   [P] watch the replay   [Q] quit";
+    std::vector<std::uint8_t> shown;
+    r.renderResults(rgb, res, shown);
+    writeRgbPng(temp("results-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), shown, W, H);
+    CHECK(r.hasText());
   }
 }

@@ -140,12 +140,28 @@ void printSummary(const recordings::Session& s, const std::string& record,
         "%s at t = %.2f s, x = %.3f m, forward speed %.3f m/s: %.3f m vehicle hull to obstacle surface, "
         "%.3f m vehicle centre to nearest sensed point%s\n",
         label, m.stop->t_s, m.stop->p_WB.x(), m.stop->speed_mps, m.stop->clearance_m, m.stop->closest_point_m,
-        m.stop->in_contact ? " (in contact: stopped by the obstacle)" : "");
+        !m.stop->in_contact ? ""
+        // What it was against: the ground when it is on it (or never touched an obstacle), else the obstacle.
+        : (m.collisions == 0 || m.stop->p_WB.z() < s.scenario.vehicle.arm_radius_m + 0.15)
+            ? " (in contact: on the ground)"
+            : " (in contact: stopped by the obstacle)");
   } else {
     std::printf("stopped      no point entered the sphere of influence\n");
   }
-  std::printf("climbed over %s (max altitude %.2f m), passed the obstacle: %s\n",
-              m.climbed_over ? "yes" : "no", m.max_altitude_m, m.passed_obstacles ? "yes" : "no");
+  // The head-on words only where there is an obstacle to climb over or pass (a city's buildings, gates and
+  // an empty hover box have none), and never "climbed over: no" beside "passed: yes".
+  if (!s.scenario.obstacles.empty()) {
+    if (m.passed_obstacles && m.climbed_over) {
+      std::printf("climbed over yes (max altitude %.2f m), passed the obstacle: yes\n", m.max_altitude_m);
+    } else if (m.passed_obstacles) {
+      std::printf("passed       the obstacle, around it rather than over it (max altitude %.2f m)\n",
+                  m.max_altitude_m);
+    } else {
+      std::printf(
+          "passed       not the obstacle: the flight ended short of its far side (max altitude %.2f m)\n",
+          m.max_altitude_m);
+    }
+  }
   std::printf("collisions   %d with obstacles, %d ground contacts\n", m.collisions, m.ground_contacts);
   std::printf("final        (%.2f, %.2f, %.2f) m (world ENU: x east, y north, z up)\n",
               unsignedZero(m.final_position_W.x()), unsignedZero(m.final_position_W.y()),

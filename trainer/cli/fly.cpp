@@ -10,6 +10,7 @@
 #include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
+#include "input/keyboard_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
@@ -64,7 +65,14 @@ struct FlyOptions {
   double video_fps = 30.0;
   std::string video_size = "1280x720";
   std::string video_view = "chase";
+  std::string flight_mode;             // --flight-mode: the keyboard's assisted mode (default altitude)
+  std::optional<double> results_wait;  // --results-wait S: the results screen's wait (default: for a key)
+  std::string results_screenshot;      // --results-screenshot FILE.png
+  int attempt = 1;                     // the results screen's retry: the attempt's number
 };
+
+/// Exit status of a flight whose lesson was failed (docs/lessons.md): the session is recorded as usual.
+constexpr int kExitLessonFailed = 3;
 
 // --study as the header's study stamp (docs/studies.md).
 recordings::StudyStamp parseStudy(const std::string& text) {
@@ -91,14 +99,23 @@ recordings::StudyStamp parseStudy(const std::string& text) {
 // The lesson's live state as the HUD's task line: the task, gates k/n and a lost criterion; the clock counts
 // down to the time limit (up when there is none).
 trainer::HudTask hudTask(const recordings::LessonLive& l) {
-  std::string line = l.task;
-  if (l.gates_total > 0)
-    line += "  gates " + std::to_string(l.gates_passed) + "/" + std::to_string(l.gates_total);
-  if (l.verdict != "flying") line += "  " + l.verdict;
   trainer::HudTask t;
-  t.text = line;
+  t.text = l.task;
+  if (l.gates_total > 0)
+    t.status = "passed " + std::to_string(l.gates_passed) + " of " + std::to_string(l.gates_total) + " gates";
+  if (l.verdict != "flying") t.status += (t.status.empty() ? "" : "  ") + l.verdict;
+  t.failing = l.verdict.rfind("failing", 0) == 0;
+  t.time_label = l.time_limit_s > 0 ? "TIME LEFT" : "ELAPSED";
   t.time_s = l.time_limit_s > 0 ? std::max(0.0, l.time_limit_s - l.elapsed_s) : l.elapsed_s;
   return t;
+}
+
+// The record path of retry k: OUT.json -> OUT-retry2.json (every attempt is kept).
+std::string retryPath(const std::string& record, int attempt) {
+  if (record.empty() || attempt <= 1) return record;
+  const auto dot = record.rfind(".json");
+  const std::string tail = "-retry" + std::to_string(attempt);
+  return dot == std::string::npos ? record + tail : record.substr(0, dot) + tail + record.substr(dot);
 }
 
 trainer::ViewMode parseViewMode(const std::string& text, const char* option) {
@@ -108,7 +125,8 @@ trainer::ViewMode parseViewMode(const std::string& text, const char* option) {
   throw recordings::ConfigError("(command line)", option, text, "must be chase, first-person or top-down");
 }
 
-int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
+int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
+        trainer::ResultsChoice* choice_out = nullptr) {
   using recordings::ConfigError;
   std::optional<LessonPlan> lesson;
   if (!o.lesson.empty()) {
@@ -140,6 +158,11 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
     throw ConfigError("(command line)", "--pilot", o.pilot,
                       "keyboard needs --view (its keys come from the window)");
   }
+  if (!o.flight_mode.empty() && choice.kind != trainer::PilotChoice::Kind::kKeyboard)
+    throw ConfigError("(command line)", "--flight-mode", o.flight_mode, "needs --pilot keyboard");
+  if ((o.results_wait || !o.results_screenshot.empty()) && !o.view)
+    throw ConfigError("(command line)", o.results_wait ? "--results-wait" : "--results-screenshot",
+                      o.results_screenshot, "needs --view");
   if (!o.screenshot_at.empty() && !o.view)
     throw ConfigError("(command line)", "--screenshot-at", o.screenshot_at, "needs --view");
   std::optional<std::pair<double, std::string>> screenshot;
@@ -196,7 +219,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   const std::uint64_t participant_seed =
       o.participant_seed.empty() ? scenario.seed : parseSeed(o.participant_seed, "--participant-seed");
   input::SdlEventPump sdl_events;  // before the pilot: it outlives its subscribers
-  const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant};
+  const trainer::PilotOptions pilot_options{mappingFiles(o.mappings), o.stick_config, o.participant,
+                                            o.flight_mode};
   const auto pilot = trainer::makePilot(choice, scenario, pilot_options, sdl_events, participant_seed);
   trainer::PumpSdlEvents pump_sdl_events(sdl_events);  // nothing to do without SDL subscribers
   // Sinks open before anything is recorded: an unresolvable host or a bad port is exit 2 with nothing
@@ -241,7 +265,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   rq.handle_signals = !o.batch_cell;
   rq.record_path = o.record;
   rq.overwrite = o.overwrite;
-  rq.keep_frames = !o.plot.empty();  // only the plot needs them in memory; the session streams to disk
+  // Only the plot and the window's replay need them in memory; the session streams to disk.
+  rq.keep_frames = !o.plot.empty() || o.view;
   rq.end_on_collision = o.end_on_collision;
   rq.stamp = {o.scenario, o.participant, o.condition, {}, o.sets, std::nullopt};
   if (!o.study.empty()) rq.stamp.study = parseStudy(o.study);
@@ -269,6 +294,10 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
       }
       if (cue_ptr) lo.set_haptics = [cue_ptr](bool on) { cue_ptr->setMuted(!on); };
       if (lesson_check) lo.task = [&lesson_check] { return hudTask(lesson_check->live()); };
+      if (const auto* kb = dynamic_cast<const input::KeyboardPilot*>(pilot.get()))
+        lo.flight_mode = [kb] { return std::string(input::flightModeName(kb->mode())); };
+      lo.results_wait_s = o.results_wait;
+      lo.results_screenshot_path = o.results_screenshot;
       out.push_back(&live.emplace(sc, world, sdl_events, lo));
     }
     if (video) {
@@ -283,7 +312,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
   // A device in a hand (rumble, force feedback) plays in real time too.
   if (interactive || o.realtime || o.pace || rumble || ff) rq.pace = o.pace.value_or(1.0);
   const auto result = trainer::runRecorded(rq);
-  if (recorder) recorder->finish();
+  const trainer::ResultsScreen results = trainer::resultsScreen(result.session);
+  if (recorder) recorder->finish(&results);
   if (summary_out) *summary_out = result.session.summary;
   if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
   if (result.pace_overruns > 0) {
@@ -305,7 +335,37 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr) {
     std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
                 static_cast<long long>(recorder->frames()), video->fps, video->width, video->height);
   }
-  return result.signal ? 128 + result.signal : 0;
+  if (result.signal) return 128 + result.signal;
+  if (live) {
+    // The window stays on the results until the trainee leaves it: retry, watch the replay, or quit.
+    auto screen = results;
+    screen.keys = "[R] retry   [P] watch the replay   [Q] quit";
+    auto next = live->showResults(screen);
+    std::optional<trainer::World> replay_world;  // the flight's world ended with it: built again to replay
+    while (next == trainer::ResultsChoice::kReplay) {
+      if (!replay_world) replay_world.emplace(trainer::buildWorld(result.session.scenario));
+      live->playBack(result.session, *replay_world);
+      next = live->showResults(screen);
+    }
+    if (choice_out) *choice_out = next;
+  }
+  // A failed lesson is a failure of the command (a script or a course runner sees it), except inside a batch,
+  // where the cell flew and its result is data.
+  const auto& l = result.session.summary.lesson;
+  return l && !l->passed && !o.batch_cell ? kExitLessonFailed : 0;
+}
+
+// fly, again while the trainee asks for a retry on the results screen (each attempt its own record).
+int flyAttempts(FlyOptions o) {
+  const std::string record = o.record;
+  for (int attempt = 1;; ++attempt) {
+    o.attempt = attempt;
+    o.record = retryPath(record, attempt);
+    auto choice = trainer::ResultsChoice::kQuit;
+    const int rc = fly(o, nullptr, &choice);
+    if (choice != trainer::ResultsChoice::kRetry) return rc;
+    std::printf("retry        attempt %d\n", attempt + 1);
+  }
 }
 
 }  // namespace
@@ -361,6 +421,14 @@ CLI::App* addFlyOptions(CLI::App& app, const std::shared_ptr<FlyOptions>& o) {
   c->add_option("--screenshot-at", o->screenshot_at,
                 "with --view: write the window's frame at simulated time T "
                 "as a PNG (T:FILE.png)");
+  c->add_option(
+      "--flight-mode", o->flight_mode,
+      "--pilot keyboard: altitude (default: W/S command a climb rate, centred holds the altitude) | "
+      "position (also: the arrows command a speed, released brake to a hover) | manual (raw "
+      "sticks); M cycles them in flight");
+  c->add_option("--results-wait", o->results_wait,
+                "with --view: the results screen closes after S seconds (default: it waits for a key)");
+  c->add_option("--results-screenshot", o->results_screenshot, "with --view: the results screen as a PNG");
   c->add_option("--video", o->video, "render the flight as an H.264 MP4 (headless, the view and HUD)");
   c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
   c->add_option("--video-size", o->video_size,
@@ -379,7 +447,7 @@ CLI::App* addFlyOptions(CLI::App& app, const std::shared_ptr<FlyOptions>& o) {
 Command addFlyCommand(CLI::App& app) {
   auto o = std::make_shared<FlyOptions>();
   auto* c = addFlyOptions(app, o);
-  return {c, [o] { return fly(*o); }};
+  return {c, [o] { return flyAttempts(*o); }};
 }
 
 int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary) {

@@ -10,6 +10,7 @@
 #include "recordings/progress.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/view/hud.hpp"
 
 namespace pav::cli {
 namespace {
@@ -78,18 +79,26 @@ int progress(const ProgressOptions& o) {
       participant = p.participant;
       std::printf("%sparticipant %s\n", &p == &report.lessons.front() ? "" : "\n",
                   participant.empty() ? "(none)" : participant.c_str());
-      std::printf("  %-3s %-28s %8s  %-6s %-12s %s\n", "#", "lesson", "attempts", "passed", "best", "latest");
+      std::printf("  %-3s %-28s %-8s %8s  %-6s %-13s %s\n", "#", "lesson", "pilot", "attempts", "passed",
+                  "best", "latest");
     }
-    char best[32], latest[64];
-    std::snprintf(best, sizeof best, "%.0f/%.0f", p.best_score, p.max_score);
-    std::snprintf(latest, sizeof latest, "%s %.0f (%s)", p.latest.result.passed ? "PASS" : "FAIL",
-                  p.latest.result.score, p.latest.created_utc.c_str());
+    // Scores as recorded (139.5/140, not 139/140).
+    const std::string best = trainer::pointsText(p.best_score) + "/" + trainer::pointsText(p.max_score);
+    const std::string latest = std::string(p.latest.result.passed ? "PASS " : "FAIL ") +
+                               trainer::pointsText(p.latest.result.score) + " (" + p.latest.created_utc + ")";
     const std::string passed = p.first_pass ? "yes #" + std::to_string(p.first_pass) : "no";
-    std::printf("  %-3d %-28s %8d  %-6s %-12s %s\n", p.order, p.lesson.c_str(), p.attempts, passed.c_str(),
-                best, latest);
-    if (!p.latest.result.passed && !p.latest.result.reasons.empty())
-      std::printf("      %-28s latest fail: %s\n", "", p.latest.result.reasons.front().c_str());
+    std::printf("  %-3d %-28s %-8s %8d  %-6s %-13s %s\n", p.order, p.lesson.c_str(), p.pilot.c_str(),
+                p.attempts, passed.c_str(), best.c_str(), latest.c_str());
+    if (!p.latest.result.passed) {
+      for (const auto& why : p.latest.result.reasons)
+        std::printf("      %-28s latest fail: %s\n", "", why.c_str());
+    }
   }
+  if (std::any_of(report.lessons.begin(), report.lessons.end(),
+                  [](const auto& p) { return p.pilot != "trainee"; }))
+    std::printf(
+        "(pilot: trainee = flown at a keyboard or pad; others are scripted demos, not the trainee's "
+        "passes)\n");
   if (report.lessons.empty()) std::printf("no lesson sessions in %s\n", o.dir.c_str());
   if (report.without_lesson > 0)
     std::printf("(%d session(s) without a lesson not counted)\n", report.without_lesson);
@@ -121,11 +130,12 @@ void printDebrief(const recordings::Session& s) {
   std::printf("\n");
   if (!s.summary.lesson) return;
   const auto& r = *s.summary.lesson;
-  std::printf("lesson       %s: %s, score %.1f of %.0f\n", r.name.c_str(), r.passed ? "PASSED" : "FAILED",
-              r.score, r.max_score);
+  std::printf("lesson       %s: %s, score %s of %s\n", r.name.c_str(), r.passed ? "PASSED" : "FAILED",
+              trainer::pointsText(r.score).c_str(), trainer::pointsText(r.max_score).c_str());
   for (const auto& c : r.criteria)
-    std::printf("  %-11s %-4s %3.0f/%-3.0f %s\n", c.name.c_str(), c.passed ? "ok" : "FAIL", c.points,
-                c.max_points, c.detail.c_str());
+    std::printf("  %-11s %-4s %4s/%-3s %s\n", c.name.c_str(), c.passed ? "ok" : "FAIL",
+                trainer::pointsText(c.points).c_str(), trainer::pointsText(c.max_points).c_str(),
+                c.detail.c_str());
   for (const auto& [what, points] : r.penalties)
     std::printf("  %-11s -%.1f %s\n", "penalty", points, what.c_str());
   for (const auto& why : r.reasons) std::printf("  %-11s %s\n", "fail", why.c_str());

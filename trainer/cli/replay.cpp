@@ -57,7 +57,9 @@ int replay(const ReplayOptions& o) {
   }
   auto result = trainer::replaySession(recorded, o.sets, extra);
   if (recorder) {
-    recorder->finish();
+    // The video ends on the results of the flight (a what-if's own: its lesson is not re-scored).
+    const auto results = trainer::resultsScreen(o.sets.empty() ? recorded : result.session);
+    recorder->finish(&results);
     std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
                 static_cast<long long>(recorder->frames()), video->fps, video->width, video->height);
   }

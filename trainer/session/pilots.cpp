@@ -140,8 +140,14 @@ std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordi
       return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files,
                                                     sc.vehicle);
     }
-    case PilotChoice::Kind::kKeyboard:
-      return std::make_unique<input::KeyboardPilot>(pump, input::KeyboardConfig{}, sc.vehicle);
+    case PilotChoice::Kind::kKeyboard: {
+      input::KeyboardConfig config;
+      if (!options.flight_mode.empty() && !input::flightModeFromName(options.flight_mode, config.mode)) {
+        throw ConfigError("(command line)", "--flight-mode", options.flight_mode,
+                          "must be altitude (the keyboard's default), position or manual");
+      }
+      return std::make_unique<input::KeyboardPilot>(pump, config, sc.vehicle);
+    }
     case PilotChoice::Kind::kScript: {
       const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
       auto spec = recordings::loadPilotScript(file);

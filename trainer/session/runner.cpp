@@ -31,9 +31,31 @@ struct Latch {
   }
 };
 
+/// A latch that turns on at once and off only after `hold` updates in a row without the condition: the SOI's
+/// events with hysteresis (docs/runner.md), so a point flickering at its edge is one soi_enter, not a
+/// chatter of enter/exit pairs milliseconds apart.
+struct HoldLatch {
+  bool on = false;
+  std::int64_t hold = 0, off_for = 0;
+  bool update(bool now) {
+    if (now) {
+      off_for = 0;
+      if (on) return false;
+      on = true;
+      return true;
+    }
+    if (!on || ++off_for < hold) return false;
+    on = false;
+    off_for = 0;
+    return true;
+  }
+};
+constexpr double kSoiExitHold_s = 0.25;  // the SOI empty this long before soi_exit
+
 /// The session's mutable state across ticks (the "data" half of model/data; the scenario is the model).
 struct SessionState {
-  Latch in_soi, cloud_nonfinite;
+  HoldLatch in_soi;
+  Latch cloud_nonfinite;
   bool sensor_usable = true;
   bool pilot_connected = true;
   bool assist = true;         // the scenario's, then as toggled (TickRequests)
@@ -170,6 +192,7 @@ recordings::Session runSession(const SessionParts& parts) {
 
   SessionEvents events(session, components);
   SessionState st;
+  st.in_soi.hold = std::max<std::int64_t>(1, std::llround(kSoiExitHold_s * sc.control_hz));
   st.hold_W = sc.initial_position_W;
   st.assist = sc.assist;
   bool aborted = false, ended_by_pilot = false;

@@ -1,5 +1,9 @@
 #include "trainer/view/hud.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 namespace pav::trainer {
 
 ViewMode nextView(ViewMode mode) {
@@ -55,12 +59,86 @@ void HudTracker::event(const recordings::Event& e) {
   if (t == ev::kLosEnd) state_.in_los = false;
   if (t == ev::kSensorStale || t == ev::kFault) state_.sensor_stale = true;
   if (t == ev::kSensorFresh) state_.sensor_stale = false;
-  if (t == ev::kGate || t == ev::kGateMissed) ++state_.next_gate;
+  if (t == ev::kGate || t == ev::kGateMissed) {
+    // The detail names the gate ("gate 2 passed in order"): the next one is past it. A gate missed and then
+    // flown through again is one gate, not two.
+    int order = 0;
+    if (std::sscanf(e.detail.c_str(), "gate %d", &order) == 1 && order > 0) {
+      state_.next_gate = std::max<std::int64_t>(state_.next_gate, order + 1);
+    } else {
+      ++state_.next_gate;
+    }
+  }
   if (t == ev::kAssistOn) state_.assist_on = true;
   if (t == ev::kAssistOff) state_.assist_on = false;
   if (t == ev::kVehicleReset) {
     state_.collision_until_s = -1.0;
   }
+}
+
+std::string pointsText(double points) {
+  char b[32];
+  // One decimal when the points have one (lessons score in halves and tenths), none for whole points.
+  if (std::abs(points - std::round(points)) < 0.05) {
+    std::snprintf(b, sizeof b, "%.0f", points);
+  } else {
+    std::snprintf(b, sizeof b, "%.1f", points);
+  }
+  return b;
+}
+
+ResultsScreen resultsScreen(const recordings::Session& s) {
+  using Tone = ResultsScreen::Tone;
+  const auto& m = s.summary;
+  ResultsScreen r;
+  char b[256];
+  const int impacts = m.collisions + m.ground_contacts;
+  std::string outcome = m.outcome;
+  if (impacts == 0) {
+    outcome += ": no contact";
+  } else {
+    std::snprintf(b, sizeof b, ": %d obstacle contact%s, %d ground contact%s", m.collisions,
+                  m.collisions == 1 ? "" : "s", m.ground_contacts, m.ground_contacts == 1 ? "" : "s");
+    outcome += b;
+  }
+  if (m.lesson) {
+    const auto& l = *m.lesson;
+    r.title = "Lesson " + l.name;
+    r.verdict = std::string(l.passed ? "PASSED" : "FAILED") + "  " + pointsText(l.score) + "/" +
+                pointsText(l.max_score) + " points";
+    r.good = l.passed;
+    for (const auto& c : l.criteria) {
+      r.lines.push_back({(c.passed ? "ok    " : "FAIL  ") + c.name + "  " + pointsText(c.points) + "/" +
+                             pointsText(c.max_points) + "  " + c.detail,
+                         c.passed ? Tone::kGood : Tone::kBad});
+    }
+    for (const auto& [what, points] : l.penalties)
+      r.lines.push_back({"penalty  -" + pointsText(points) + "  " + what, Tone::kBad});
+    for (const auto& why : l.reasons) r.lines.push_back({"why failed: " + why, Tone::kBad});
+    r.lines.push_back({"outcome  " + outcome, impacts ? Tone::kBad : Tone::kPlain});
+  } else {
+    r.title = s.scenario.name;
+    r.verdict = outcome;
+    r.good = impacts == 0;
+  }
+  const auto& d = m.debrief;
+  r.lines.push_back({"Debrief", Tone::kHeading});
+  std::snprintf(b, sizeof b, "flight time %.1f s, distance %.1f m, max speed %.1f m/s, max altitude %.1f m",
+                d.flight_time_s, d.distance_m, d.max_speed_mps, d.max_altitude_m);
+  r.lines.push_back({b, Tone::kPlain});
+  std::snprintf(b, sizeof b, "in the assist's field %.1f s, assist authority %.1f %%", d.time_in_field_s,
+                100.0 * d.assist_authority_share);
+  std::string field = b;
+  if (d.closest_approach_m) {
+    std::snprintf(b, sizeof b, ", closest approach %.2f m", *d.closest_approach_m);
+    field += b;
+  }
+  if (d.closest_traffic_m) {
+    std::snprintf(b, sizeof b, ", nearest traffic %.1f m", *d.closest_traffic_m);
+    field += b;
+  }
+  r.lines.push_back({field, Tone::kPlain});
+  return r;
 }
 
 }  // namespace pav::trainer

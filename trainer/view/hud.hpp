@@ -18,11 +18,35 @@ enum class ViewMode { kChase, kFirstPerson, kTopDown };
 ViewMode nextView(ViewMode mode);
 const char* viewName(ViewMode mode);
 
-/// A lesson's slot on the HUD: the task line and its timer, both optional (a plain struct the lessons fill).
+/// A lesson's slot on the HUD: the task (wrapped to the window), its status and its labelled clock, all
+/// optional (a plain struct the lessons fill).
 struct HudTask {
   std::optional<std::string> text;  // "Fly through the gates in order"
-  std::optional<double> time_s;     // the lesson's clock (counting up or down), shown as m:ss
+  std::optional<double> time_s;     // the lesson's clock (counting up or down), shown as m:ss.s
+  std::string time_label = "TIME";  // what the clock is: "TIME LEFT", "ELAPSED"
+  std::string status;               // "passed 0 of 1 gates", "failing: time limit passed" ("" none)
+  bool failing = false;             // the status is a criterion lost (drawn in the warning colour)
 };
+
+/// The results screen at the end of a windowed flight and of the debrief video: the verdict, each lesson
+/// criterion with its points and reason, the penalties and fail reasons, the debrief's figures, the keys.
+struct ResultsScreen {
+  enum class Tone { kPlain, kGood, kBad, kHeading };
+  struct Line {
+    std::string text;
+    Tone tone = Tone::kPlain;
+  };
+  std::string title;    // "Lesson obstacle-with-assist" or the scenario's name
+  std::string verdict;  // "PASSED 139.5/140", "FAILED 20/140", "SAFE", "CRASH"
+  bool good = true;     // the verdict's colour
+  std::vector<Line> lines;
+  std::string keys;  // "R retry   P watch the replay   Q quit" (the video: none)
+};
+
+/// The results of a finished session, from its summary (lesson result, outcome, debrief).
+ResultsScreen resultsScreen(const recordings::Session& session);
+/// A score as recorded: "139.5" (never rounded to a whole point), "140".
+std::string pointsText(double points);
 
 /// Everything one HUD frame shows.
 struct HudState {
@@ -38,7 +62,9 @@ struct HudState {
   bool in_geofence = false, in_los = false, sensor_stale = false, pad_unplugged = false;
   ViewMode mode = ViewMode::kChase;
   HudTask task;
-  std::string notice;  // a short line ("assist off", "view: top-down"), shown until notice_until_s
+  std::string flight_mode;   // the keyboard's assisted flight mode ("altitude"), empty: not shown
+  double radar_range_m = 0;  // the radar's radius in metres; 0: twice the SOI
+  std::string notice;        // a short line ("assist off", "view: top-down"), shown until notice_until_s
   double notice_until_s = -1.0;
 };
 

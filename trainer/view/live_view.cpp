@@ -2,6 +2,7 @@
 
 #include <SDL.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +54,14 @@ struct LiveView::Impl {
   std::int64_t frames = 0;
   // What the keys and buttons asked for, applied at the next control tick.
   bool want_reset = false, want_assist_toggle = false, want_haptics_toggle = false, quit = false;
+  bool closed = false;  // the window's close box (or SDL_QUIT): nobody is there to read a results screen
+  std::vector<std::uint8_t> last_flight;  // the flight's last frame, under the results screen
   bool paused = false;
+  // The results screen and the playback read their keys here (the flight's keys are not live then).
+  enum class Phase { kFlying, kResults, kPlayback } phase = Phase::kFlying;
+  std::optional<ResultsChoice> choice;
+  bool play_paused = false, play_back = false;
+  double play_seek_s = 0.0, play_speed = 1.0;
 
   Impl(const recordings::Scenario& s, const World& w, input::SdlEventPump& p, const LiveViewOptions& o)
       : sc(s), pump(p), options(o), tracker(s) {
@@ -95,6 +103,63 @@ struct LiveView::Impl {
       case SDLK_q:
         quit = true;
         break;
+      case SDLK_EQUALS:
+      case SDLK_PLUS:
+      case SDLK_KP_PLUS:
+      case SDLK_RIGHTBRACKET:
+        zoom(0.5);
+        break;
+      case SDLK_MINUS:
+      case SDLK_KP_MINUS:
+      case SDLK_LEFTBRACKET:
+        zoom(2.0);
+        break;
+      default:
+        break;
+    }
+  }
+
+  // The radar's range: halved (zoom in) or doubled, within [r_soi / 2, 16 r_soi].
+  void zoom(double factor) {
+    auto& st = tracker.state();
+    const double soi = sc.field.r_soi_m > 0 ? sc.field.r_soi_m : 5.0;
+    const double now = st.radar_range_m > 0 ? st.radar_range_m : 2.0 * soi;
+    st.radar_range_m = std::clamp(now * factor, 0.5 * soi, 16.0 * soi);
+    notice(std::string("radar ") + std::to_string(static_cast<int>(std::lround(st.radar_range_m))) + " m");
+  }
+
+  void onResultsKey(SDL_Keycode k) {
+    if (k == SDLK_r || k == SDLK_RETURN) choice = ResultsChoice::kRetry;
+    if (k == SDLK_p || k == SDLK_SPACE) choice = ResultsChoice::kReplay;
+    if (k == SDLK_q || k == SDLK_ESCAPE) choice = ResultsChoice::kQuit;
+  }
+
+  void onPlaybackKey(SDL_Keycode k) {
+    switch (k) {
+      case SDLK_SPACE:
+      case SDLK_p:
+        play_paused = !play_paused;
+        break;
+      case SDLK_LEFT:
+        play_seek_s -= 5.0;
+        break;
+      case SDLK_RIGHT:
+        play_seek_s += 5.0;
+        break;
+      case SDLK_LEFTBRACKET:
+        play_speed = std::max(0.125, play_speed / 2);
+        break;
+      case SDLK_RIGHTBRACKET:
+        play_speed = std::min(8.0, play_speed * 2);
+        break;
+      case SDLK_ESCAPE:
+      case SDLK_q:
+        play_back = true;
+        break;
+      case SDLK_v:
+      case SDLK_TAB:
+        tracker.state().mode = nextView(tracker.state().mode);
+        break;
       default:
         break;
     }
@@ -131,14 +196,27 @@ struct LiveView::Impl {
   void onEvent(const SDL_Event& e) {
     switch (e.type) {
       case SDL_QUIT:
-        quit = true;
+        quit = closed = true;
+        choice = ResultsChoice::kQuit;
+        play_back = true;
         break;
       case SDL_WINDOWEVENT:
-        if (e.window.event == SDL_WINDOWEVENT_CLOSE) quit = true;
+        if (e.window.event == SDL_WINDOWEVENT_CLOSE) {
+          quit = closed = true;
+          choice = ResultsChoice::kQuit;
+          play_back = true;
+        }
         if (e.window.event == SDL_WINDOWEVENT_EXPOSED && drawn_once) present();
         break;
       case SDL_KEYDOWN:
-        if (e.key.repeat == 0) onKey(e.key.keysym.sym);
+        if (e.key.repeat != 0) break;
+        if (phase == Phase::kResults) {
+          onResultsKey(e.key.keysym.sym);
+        } else if (phase == Phase::kPlayback) {
+          onPlaybackKey(e.key.keysym.sym);
+        } else {
+          onKey(e.key.keysym.sym);
+        }
         break;
       case SDL_CONTROLLERBUTTONDOWN:
         onButton(e.cbutton.button);
@@ -231,6 +309,7 @@ void LiveView::afterControl(const TickContext& ctx, const TickData& d, recording
   auto& m = *impl_;
   m.tracker.control(d, f);
   if (m.options.task) m.tracker.state().task = m.options.task();
+  if (m.options.flight_mode) m.tracker.state().flight_mode = m.options.flight_mode();
   if (m.want_haptics_toggle) {
     m.want_haptics_toggle = false;
     auto& st = m.tracker.state();
@@ -271,6 +350,92 @@ StopRequest LiveView::stopRequest() {
 }
 
 void LiveView::onSessionEnd(bool) {}
+
+ResultsChoice LiveView::showResults(const ResultsScreen& results) {
+  auto& m = *impl_;
+  m.phase = Impl::Phase::kResults;
+  m.choice.reset();
+  if (m.closed) return ResultsChoice::kQuit;  // the window was closed: nobody is there to read it
+  const auto start = std::chrono::steady_clock::now();
+  // Over the flight's last frame: the session's world is gone once it has ended, so no scene is drawn.
+  if (m.last_flight.empty()) m.last_flight = m.rgb;
+  const auto draw = [&] {
+    m.renderer->renderResults(m.last_flight, results, m.rgb);
+    m.present();
+    m.last_draw = std::chrono::steady_clock::now();
+  };
+  draw();
+  if (!m.options.results_screenshot_path.empty()) {
+    writeRgbPng(m.options.results_screenshot_path, m.rgb, m.renderer->width(), m.renderer->height());
+    std::fprintf(stderr, "pavtrainer: results screenshot %s\n", m.options.results_screenshot_path.c_str());
+  }
+  while (!m.choice) {
+    SDL_Delay(15);
+    m.pump.pump();
+    const auto now = std::chrono::steady_clock::now();
+    if (m.options.results_wait_s &&
+        std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
+      break;
+    if (now - m.last_draw > std::chrono::milliseconds(250)) draw();
+  }
+  m.phase = Impl::Phase::kFlying;
+  return m.choice.value_or(ResultsChoice::kQuit);
+}
+
+void LiveView::playBack(const recordings::Session& s, const World& world) {
+  auto& m = *impl_;
+  if (s.frames.empty() || m.closed) return;
+  if (m.last_flight.empty()) m.last_flight = m.rgb;
+  // A renderer of its own over the world given (the flight's renderer drew a world that is gone); the
+  // flight's is let go first: one OSMesa context at a time.
+  m.renderer.reset();
+  m.renderer = std::make_unique<ViewRenderer>(s.scenario, world, m.options.width, m.options.height);
+  m.phase = Impl::Phase::kPlayback;
+  m.play_paused = false;
+  m.play_back = false;
+  m.play_seek_s = 0.0;
+  m.play_speed = 1.0;
+  HudTracker tracker(s.scenario);
+  tracker.state().mode = m.tracker.state().mode;
+  std::size_t next_event = 0;
+  double t = s.frames.front().t_s;
+  const double end = s.frames.back().t_s;
+  auto last = std::chrono::steady_clock::now();
+  std::size_t i = 0;
+  while (!m.play_back && !m.closed) {
+    m.pump.pump();
+    const auto now = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(now - last).count();
+    last = now;
+    if (!m.play_paused) t += wall * m.play_speed;
+    if (m.play_seek_s != 0.0) {
+      t = std::clamp(t + m.play_seek_s, s.frames.front().t_s, end);
+      m.play_seek_s = 0.0;
+      // Seeking back: the events are followed again from the start (the HUD's counters are rebuilt).
+      tracker = HudTracker(s.scenario);
+      tracker.state().mode = m.tracker.state().mode;
+      next_event = 0;
+      i = 0;
+    }
+    tracker.state().mode = m.tracker.state().mode;
+    while (i + 1 < s.frames.size() && s.frames[i + 1].t_s <= t) ++i;
+    while (next_event < s.events.size() && s.events[next_event].t_s <= s.frames[i].t_s)
+      tracker.event(s.events[next_event++]);
+    auto& st = tracker.state();
+    st.frame = s.frames[i];
+    st.paused = m.play_paused;
+    char b[128];
+    std::snprintf(b, sizeof b, "REPLAY x%g  %s  [Space] pause  [<-][->] 5 s  [ ] speed  [Esc] back",
+                  m.play_speed, m.play_paused ? "paused" : "");
+    st.notice = b;
+    st.notice_until_s = st.frame.t_s + 1.0;
+    m.renderer->render(st, m.rgb);
+    m.present();
+    if (t >= end && !m.play_paused) break;
+    SDL_Delay(static_cast<Uint32>(std::max(1.0, 1000.0 / m.options.max_fps - 1.0)));
+  }
+  m.phase = Impl::Phase::kFlying;
+}
 
 void LiveView::setTask(const HudTask& task) {
   impl_->tracker.state().task = task;

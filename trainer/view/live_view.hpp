@@ -25,7 +25,15 @@ struct LiveViewOptions {
   std::string screenshot_path;
   std::function<void(bool)> set_haptics;  // the pilot toggled the haptics (the devices mute); may be empty
   std::function<HudTask()> task;  // a lesson's task line and clock, read every control tick; may be empty
+  std::function<std::string()>
+      flight_mode;  // the pilot's assisted flight mode, read every tick; may be empty
+  // The results screen: how long it waits for a key (none: until the trainee leaves), and a PNG of it.
+  std::optional<double> results_wait_s;
+  std::string results_screenshot_path;
 };
+
+/// What the trainee chose on the results screen.
+enum class ResultsChoice { kQuit, kRetry, kReplay };
 
 /// True when a display is there to open a window on (DISPLAY or WAYLAND_DISPLAY, or SDL_VIDEODRIVER set).
 bool displayAvailable();
@@ -48,6 +56,15 @@ class LiveView final : public SessionComponent {
   void onEvent(const recordings::Event& e) override;
   StopRequest stopRequest() override;
   void onSessionEnd(bool aborted) override;
+
+  /// After the session: the results screen over the last frame, until a key: R retry, P watch the replay,
+  /// Q / Esc / the close box quit (or the options' wait runs out: quit).
+  ResultsChoice showResults(const ResultsScreen& results);
+  /// Plays a recorded session's frames in the window in real time with its HUD (no re-simulation), drawn
+  /// over `world` (the session's scenario built again: the flight's own is gone after the session; it must
+  /// outlive the view): Space pauses, Left/Right seek 5 s, [ and ] halve and double the speed, Esc / Q / the
+  /// end go back.
+  void playBack(const recordings::Session& session, const World& world);
 
   /// The lesson's slot on the HUD.
   void setTask(const HudTask& task);

@@ -77,7 +77,7 @@ struct VideoRecorder::Impl {
   pid_t child = -1;
   int fd = -1;
   bool failed = false, finished = false;
-  std::int64_t next = 0, total = 0;
+  std::int64_t next = 0, total = 0, extra = 0;  // extra: the results screen's frames
   double duration_s;
   std::vector<std::uint8_t> rgb;
   double render_s = 0.0;
@@ -197,9 +197,19 @@ void VideoRecorder::onEvent(const recordings::Event& e) {
   impl_->tracker.event(e);
 }
 
-void VideoRecorder::finish() {
+void VideoRecorder::finish(const ResultsScreen* results) {
   auto& m = *impl_;
   if (m.finished) return;
+  if (results && m.next > 0) {
+    // The last frame written, under the results (the session's world is gone by now: no scene is drawn).
+    const std::vector<std::uint8_t> last = m.rgb;
+    m.renderer->renderResults(last, *results, m.rgb);
+    const auto n = static_cast<std::int64_t>(std::llround(kResultsSeconds * m.o.fps));
+    for (std::int64_t k = 0; k < n && !m.failed; ++k) {
+      m.write(m.rgb);
+      ++m.extra;
+    }
+  }
   m.progress(static_cast<double>(m.next) / m.o.fps);
   if (m.o.progress) std::fprintf(stderr, "\n");
   const int status = m.closeAndWait();
@@ -216,7 +226,7 @@ void VideoRecorder::finish() {
 }
 
 std::int64_t VideoRecorder::frames() const {
-  return impl_->next;
+  return impl_->next + impl_->extra;
 }
 double VideoRecorder::renderSeconds() const {
   return impl_->render_s;

@@ -42,8 +42,10 @@ class VideoRecorder final : public SessionComponent {
                     EventSink& events) override;
   void onEvent(const recordings::Event& e) override;
   /// Closes the pipe, waits for ffmpeg and renames the file into place; throws std::runtime_error naming the
-  /// file if ffmpeg failed. Call once after the session.
-  void finish();
+  /// file if ffmpeg failed. Call once after the session. With results, the video ends on the results screen
+  /// for kResultsSeconds more (over its last frame).
+  void finish(const ResultsScreen* results = nullptr);
+  static constexpr double kResultsSeconds = 4.0;
   std::int64_t frames() const;
   double renderSeconds() const;  // wall time spent rendering and piping
 

@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -27,6 +29,7 @@ constexpr Rgb kHudWhite{240, 240, 240};
 constexpr Rgb kHudRed{255, 70, 60};
 constexpr Rgb kHudAmber{255, 190, 40};
 constexpr Rgb kHudCyan{90, 220, 255};
+constexpr Rgb kForce{255, 235, 0};  // the assist force: yellow with a black outline, reads on red obstacles
 constexpr double kViewFovDeg = 90.0;
 constexpr double kViewFar_m = 400.0;
 
@@ -153,6 +156,44 @@ struct ViewRenderer::Impl {
 
   void text(int x, int y, std::string s, const Rgb& c = kHudWhite, bool big = false, int align = -1) {
     texts.push_back({x, y, std::move(s), c, big, align});
+  }
+
+  // The width a string sets at (an estimate without a font).
+  int textWidth(const std::string& s, bool big) const {
+    TTF_Font* f = big && font_big ? font_big : font;
+    int w = 0, h = 0;
+    if (f && TTF_SizeUTF8(f, s.c_str(), &w, &h) == 0) return w;
+    return static_cast<int>(s.size()) * (big ? 14 : 9) * camera.height_px / 540;
+  }
+  int lineHeight(bool big) const {
+    TTF_Font* f = big && font_big ? font_big : font;
+    return f ? TTF_FontLineSkip(f) : (big ? 26 : 16) * camera.height_px / 540;
+  }
+  // Words onto lines no wider than max_px (a word wider than that on a line of its own, cut at the edge).
+  std::vector<std::string> wrap(const std::string& s, double max_px, bool big) const {
+    std::vector<std::string> out;
+    std::string line, word;
+    const auto flush_word = [&] {
+      if (word.empty()) return;
+      const std::string joined = line.empty() ? word : line + " " + word;
+      if (line.empty() || textWidth(joined, big) <= max_px) {
+        line = joined;
+      } else {
+        out.push_back(line);
+        line = word;
+      }
+      word.clear();
+    };
+    for (char ch : s) {
+      if (ch == ' ') {
+        flush_word();
+      } else {
+        word += ch;
+      }
+    }
+    flush_word();
+    if (!line.empty()) out.push_back(line);
+    return out;
   }
 
   // ---- the scene
@@ -368,18 +409,132 @@ struct ViewRenderer::Impl {
     glEnd();
   }
 
-  void drawHud(const HudState& st) {
+  // Where this frame's camera draws the horizon (image y), and the assist force arrow's tip (none: hidden).
+  double horizon_y = 0.0;
+  std::optional<Eigen::Vector2d> force_tip;
+
+  // The arrow shows while the converter's output is non-zero (above its dead-band) and the assist is on.
+  bool forceShown(const HudState& st) const {
+    const auto& a = st.frame.avoidance;
+    const bool acting = a.roll_rad != 0.0 || a.pitch_rad != 0.0 || a.thrust_n != 0.0;
+    return acting && st.assist_on && st.frame.F_capped_B.norm() > 0 && sc.converter.f_max.maxCoeff() > 0;
+  }
+
+  // The assist force as a 3-D arrow at the vehicle (in first person 1.5 m ahead of the eye), in the world
+  // with its lift: 3 m at F_max, drawn over everything, yellow on a black outline. Returns its tip.
+  std::optional<Eigen::Vector3d> drawForce(const HudState& st, const Eigen::Quaterniond& q_WB) const {
+    if (!forceShown(st)) return std::nullopt;
     const auto& f = st.frame;
-    const double W = camera.width_px, H = camera.height_px, u = H / 540.0;  // u: one HUD unit
+    const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
+    const Eigen::Vector3d F_W = R_WB * f.F_capped_B;
+    const double fmax = sc.converter.f_max.maxCoeff();
+    const double len = std::max(0.4, 3.0 * std::min(1.0, F_W.norm() / fmax));
+    const Eigen::Vector3d d = F_W.normalized();
+    Eigen::Vector3d o = f.p_WB;
+    if (st.mode == ViewMode::kFirstPerson)
+      o += 1.5 * (R_WB * Eigen::Vector3d::UnitX()) - 0.3 * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d tip = o + len * d;
+    Eigen::Vector3d side = d.cross(Eigen::Vector3d::UnitZ());
+    if (side.norm() < 1e-6) side = d.cross(Eigen::Vector3d::UnitX());
+    side.normalize();
+    const Eigen::Vector3d up = side.cross(d).normalized();
+    const double head = std::min(0.35 * len, 0.5);
+    glDisable(GL_DEPTH_TEST);
+    for (int pass = 0; pass < 2; ++pass) {
+      glLineWidth(pass == 0 ? 7.0f : 3.5f);
+      colour(pass == 0 ? Rgb{0, 0, 0} : kForce);
+      glBegin(GL_LINES);
+      glVertex3d(o.x(), o.y(), o.z());
+      glVertex3d(tip.x(), tip.y(), tip.z());
+      for (const Eigen::Vector3d& n : {side, Eigen::Vector3d(-side), up, Eigen::Vector3d(-up)}) {
+        const Eigen::Vector3d b = tip - head * d + 0.5 * head * n;
+        glVertex3d(tip.x(), tip.y(), tip.z());
+        glVertex3d(b.x(), b.y(), b.z());
+      }
+      glEnd();
+    }
+    glLineWidth(1.0f);
+    glEnable(GL_DEPTH_TEST);
+    return tip;
+  }
+
+  // Pixel coordinates (x right, y down) over the scene, blended, no depth: the HUD and the results screen.
+  void beginOverlay() const {
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
-    glOrtho(0, W, H, 0, -1, 1);
+    glOrtho(0, camera.width_px, camera.height_px, 0, -1, 1);
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  }
+
+  // CPU drawing on a read-back frame (the results screen needs no scene, so no world: it is drawn after the
+  // session, when the world it flew in is gone).
+  void cpuRect(std::vector<std::uint8_t>& rgb, double x0, double y0, double x1, double y1, const Rgb& c,
+               double a) const {
+    const int W = camera.width_px, H = camera.height_px;
+    const int ax = std::clamp(static_cast<int>(x0), 0, W), bx = std::clamp(static_cast<int>(x1), 0, W);
+    const int ay = std::clamp(static_cast<int>(y0), 0, H), by = std::clamp(static_cast<int>(y1), 0, H);
+    const int alpha = static_cast<int>(std::clamp(a, 0.0, 1.0) * 255);
+    for (int y = ay; y < by; ++y)
+      for (int x = ax; x < bx; ++x) {
+        std::uint8_t* d = rgb.data() + 3 * (static_cast<std::size_t>(y) * W + x);
+        for (int k = 0; k < 3; ++k)
+          d[k] = static_cast<std::uint8_t>((d[k] * (255 - alpha) + c[k] * alpha) / 255);
+      }
+  }
+
+  // The results screen: the frozen last frame dimmed under a panel with the verdict, the lines wrapped to the
+  // panel, and the keys at its foot.
+  void composeResults(const ResultsScreen& r, std::vector<std::uint8_t>& rgb) {
+    const double W = camera.width_px, H = camera.height_px, u = H / 540.0;
+    texts.clear();
+    cpuRect(rgb, 0, 0, W, H, {0, 0, 0}, 0.35);
+    const double m = std::max(8.0, 0.05 * W), x0 = m, x1 = W - m, y0 = std::max(8.0, 0.05 * H), y1 = H - y0;
+    cpuRect(rgb, x0, y0, x1, y1, {10, 14, 20}, 0.85);
+    const double b = std::max(1.0, std::round(2.0 * u));
+    const Rgb edge = r.good ? kHudGreen : kHudRed;
+    cpuRect(rgb, x0, y0, x1, y0 + b, edge, 0.9);
+    cpuRect(rgb, x0, y1 - b, x1, y1, edge, 0.9);
+    cpuRect(rgb, x0, y0, x0 + b, y1, edge, 0.9);
+    cpuRect(rgb, x1 - b, y0, x1, y1, edge, 0.9);
+    const double lh = lineHeight(false), bh = lineHeight(true), pad = 14 * u;
+    double y = y0 + pad + 0.5 * lh;
+    text(static_cast<int>(x0 + pad), static_cast<int>(y), r.title, kHudWhite);
+    y += 0.5 * lh + 0.6 * bh;
+    for (const auto& l : wrap(r.verdict, x1 - x0 - 2 * pad, true)) {
+      text(static_cast<int>(x0 + pad), static_cast<int>(y), l, r.good ? kHudGreen : kHudRed, true);
+      y += bh;
+    }
+    y += 0.3 * lh;
+    const double foot = r.keys.empty() ? y1 - pad : y1 - pad - 1.2 * lh;
+    for (const auto& l : r.lines) {
+      const Rgb c = l.tone == ResultsScreen::Tone::kGood      ? kHudGreen
+                    : l.tone == ResultsScreen::Tone::kBad     ? Rgb{255, 120, 110}
+                    : l.tone == ResultsScreen::Tone::kHeading ? kHudCyan
+                                                              : kHudWhite;
+      if (l.tone == ResultsScreen::Tone::kHeading) y += 0.4 * lh;
+      bool first = true;  // continuation lines indented
+      for (const auto& w : wrap(l.text, x1 - x0 - 2 * pad - 20 * u, false)) {
+        if (y > foot) break;  // no room left: the terminal has every line
+        text(static_cast<int>(x0 + pad + (first ? 0 : 20 * u)), static_cast<int>(y), w, c);
+        y += lh;
+        first = false;
+      }
+    }
+    if (!r.keys.empty())
+      text(static_cast<int>(0.5 * (x0 + x1)), static_cast<int>(y1 - pad - 0.3 * lh), r.keys, kHudAmber, false,
+           0);
+    compositeText(rgb);
+  }
+
+  void drawHud(const HudState& st) {
+    const auto& f = st.frame;
+    const double W = camera.width_px, H = camera.height_px, u = H / 540.0;  // u: one HUD unit
+    beginOverlay();
     glLineWidth(static_cast<GLfloat>(std::max(1.0, 1.5 * u)));
 
     const Eigen::Vector3d rpy = f.rpy_rad;
@@ -387,33 +542,6 @@ struct ViewRenderer::Impl {
     double hdg = 90.0 - rpy.z() * 180.0 / M_PI;  // compass: 0 north (+y), 90 east (+x)
     hdg = std::fmod(std::fmod(hdg, 360.0) + 360.0, 360.0);
     const double cx = W / 2, cy = H / 2;
-
-    // Artificial horizon: the horizon line and a pitch ladder, rolled with the vehicle (FlightGear style).
-    {
-      const double px_per_rad = camera.fx();  // the horizon where the view would put it (chase: about)
-      const double roll = rpy.x(), pitch = rpy.y();
-      colour(kHudGreen, 0.9);
-      glPushMatrix();
-      glTranslated(cx, cy, 0);
-      glRotated(roll * 180.0 / M_PI, 0, 0, 1);
-      const double off = -pitch * px_per_rad * 0.5;  // +pitch is nose down: the horizon rises
-      line(-160 * u, off, -40 * u, off);
-      line(40 * u, off, 160 * u, off);
-      for (int deg = -30; deg <= 30; deg += 10) {
-        if (deg == 0) continue;
-        const double y = off - deg * M_PI / 180.0 * px_per_rad * 0.5;
-        if (std::abs(y) > 0.35 * H) continue;
-        line(-60 * u, y, -25 * u, y);
-        line(25 * u, y, 60 * u, y);
-      }
-      glPopMatrix();
-      // The aircraft symbol, fixed.
-      colour(kHudAmber);
-      line(cx - 30 * u, cy, cx - 10 * u, cy);
-      line(cx + 10 * u, cy, cx + 30 * u, cy);
-      line(cx - 10 * u, cy, cx, cy + 8 * u);
-      line(cx, cy + 8 * u, cx + 10 * u, cy);
-    }
 
     // Heading tape, top centre.
     {
@@ -484,45 +612,34 @@ struct ViewRenderer::Impl {
             st.assist_on ? kHudCyan : Rgb{150, 150, 150});
     }
 
-    // The assist force: an arrow from the aircraft symbol, body x up the screen, body y to the left, its
-    // length |F| / F_max; hidden while the converter's output is zero (below its dead-band, or no force).
-    {
-      const auto& a = f.avoidance;
-      const bool acting = a.roll_rad != 0.0 || a.pitch_rad != 0.0 || a.thrust_n != 0.0;
+    // The assist force: the 3-D arrow at the vehicle is drawn in the scene (drawForce); here its label at
+    // the arrow's tip and a fixed readout with the lift, under the clearance.
+    if (force_tip) {
       const Eigen::Vector3d F = f.F_capped_B;
-      const double fmax = sc.converter.f_max.maxCoeff();
-      if (acting && st.assist_on && F.norm() > 0 && fmax > 0) {
-        const double len = std::min(1.0, F.norm() / fmax) * 120 * u;
-        Eigen::Vector2d d(-F.y(), -F.x());  // screen: x right = -y_B, y down = -x_B
-        if (d.norm() < 1e-9) d = Eigen::Vector2d(0, F.z() > 0 ? -1 : 1);  // straight up/down: vertical
-        d.normalize();
-        const Eigen::Vector2d tip = Eigen::Vector2d(cx, cy) + len * d, nrm(-d.y(), d.x());
-        colour(kHudRed);
-        glLineWidth(static_cast<GLfloat>(4 * u));
-        line(cx, cy, tip.x(), tip.y());
-        glBegin(GL_TRIANGLES);
-        const Eigen::Vector2d b = tip - 14 * u * d;
-        glVertex2d(tip.x() + 6 * u * d.x(), tip.y() + 6 * u * d.y());
-        glVertex2d(b.x() + 9 * u * nrm.x(), b.y() + 9 * u * nrm.y());
-        glVertex2d(b.x() - 9 * u * nrm.x(), b.y() - 9 * u * nrm.y());
-        glEnd();
-        glLineWidth(static_cast<GLfloat>(std::max(1.0, 1.5 * u)));
-        text(static_cast<int>(tip.x() + 12 * u), static_cast<int>(tip.y()), fmt("F %.1f N", F.norm()),
-             kHudRed);
-      }
+      text(static_cast<int>(force_tip->x() + 10 * u), static_cast<int>(force_tip->y()),
+           fmt("F %.1f N", F.norm()), kForce);
+    }
+    if (forceShown(st)) {
+      const Eigen::Vector3d F = f.F_capped_B;
+      char b[96];
+      std::snprintf(b, sizeof b, "ASSIST F %.1f N  %s %.1f  %s %.1f", F.norm(), F.x() >= 0 ? "fwd" : "back",
+                    std::abs(F.x()), F.z() >= 0 ? "lift" : "down", std::abs(F.z()));
+      text(static_cast<int>(14 * u), static_cast<int>(cy + 56 * u), b, kForce);
     }
 
-    // The radar (bottom right): the SOI and the points in it, traffic, the next gate; body x up.
+    // The radar (bottom right), heading up: its range twice the SOI by default (the SOI ring at half the
+    // radius; the zoom keys change it), the points the field counts (inside the SOI), the nearest one
+    // ringed, traffic and the next gate (on the rim when out of range).
     {
       const double R = 80 * u, rx = W - R - 16 * u, ry = H - R - 16 * u;
-      const double range_m = std::max(3.0 * sc.field.r_soi_m, 60.0);
+      const double range_m = st.radar_range_m > 0 ? st.radar_range_m : 2.0 * sc.field.r_soi_m;
       dot(rx, ry, R, {0, 0, 0});
       colour(kHudGreen, 0.8);
       glBegin(GL_LINE_LOOP);
       for (int k = 0; k < 48; ++k)
         glVertex2d(rx + R * std::cos(2 * M_PI * k / 48), ry + R * std::sin(2 * M_PI * k / 48));
       glEnd();
-      const double soi = R * sc.field.r_soi_m / range_m;
+      const double soi = std::min(R, R * sc.field.r_soi_m / range_m);
       colour(kHudCyan, 0.9);
       glBegin(GL_LINE_LOOP);
       for (int k = 0; k < 36; ++k)
@@ -534,7 +651,7 @@ struct ViewRenderer::Impl {
         const double left = -std::sin(yaw) * d_W.x() + std::cos(yaw) * d_W.y();
         return Eigen::Vector2d(rx - left / range_m * R, ry - fwd / range_m * R);
       };
-      glPointSize(static_cast<GLfloat>(std::max(2.0, 2.5 * u)));
+      glPointSize(static_cast<GLfloat>(std::max(2.0, 3.0 * u)));
       colour(kHudRed);
       glBegin(GL_POINTS);
       const Eigen::Matrix3d R_WB = f.rpy_rad.allFinite()
@@ -543,11 +660,22 @@ struct ViewRenderer::Impl {
                                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                                              .toRotationMatrix()
                                        : Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d* nearest = nullptr;
       for (const auto& p : st.soi_B) {
+        if (!nearest || p.squaredNorm() < nearest->squaredNorm()) nearest = &p;
         const Eigen::Vector2d q = toRadar(R_WB * p);
-        glVertex2d(q.x(), q.y());
+        if ((q - Eigen::Vector2d(rx, ry)).norm() <= R) glVertex2d(q.x(), q.y());
       }
       glEnd();
+      if (nearest) {
+        const Eigen::Vector2d q = toRadar(R_WB * *nearest);
+        colour(kHudAmber);
+        glBegin(GL_LINE_LOOP);
+        for (int k = 0; k < 16; ++k)
+          glVertex2d(q.x() + 5 * u * std::cos(2 * M_PI * k / 16),
+                     q.y() + 5 * u * std::sin(2 * M_PI * k / 16));
+        glEnd();
+      }
       int traffic_near = 0;
       for (std::size_t k = world.traffic.first; k < world.traffic.first + world.traffic.count; ++k) {
         const Eigen::Vector3d d = poseAt(world, k, f.t_s).p_W - f.p_WB;
@@ -561,6 +689,7 @@ struct ViewRenderer::Impl {
         glVertex2d(q.x() + 5 * u, q.y() + 4 * u);
         glEnd();
       }
+      std::string gate_line;
       for (const auto& g : sc.airspace.gates) {
         if (g.order != st.next_gate) continue;
         const Eigen::Vector3d d = g.center_W - f.p_WB;
@@ -568,11 +697,11 @@ struct ViewRenderer::Impl {
         const Eigen::Vector2d c(rx, ry);
         if ((q - c).norm() > R) q = c + (q - c).normalized() * R;
         dot(q.x(), q.y(), 5 * u, kHudGreen);
-        text(static_cast<int>(rx - R), static_cast<int>(ry - R - 26 * u),
-             "GATE " + std::to_string(g.order) + "/" + std::to_string(sc.airspace.gates.size()) +
-                 fmt("  %.0f m", d.norm()),
-             kHudGreen);
+        gate_line = "NEXT GATE " + std::to_string(g.order) + " of " +
+                    std::to_string(sc.airspace.gates.size()) + fmt("  %.0f m", d.norm());
       }
+      if (!gate_line.empty())
+        text(static_cast<int>(W - 14 * u), static_cast<int>(ry - R - 44 * u), gate_line, kHudGreen, false, 1);
       // the vehicle at the centre
       colour(kHudWhite);
       glBegin(GL_TRIANGLES);
@@ -580,47 +709,145 @@ struct ViewRenderer::Impl {
       glVertex2d(rx - 5 * u, ry + 5 * u);
       glVertex2d(rx + 5 * u, ry + 5 * u);
       glEnd();
-      text(static_cast<int>(rx - R), static_cast<int>(ry - R - 10 * u),
+      text(static_cast<int>(W - 14 * u), static_cast<int>(ry - R - 26 * u),
            "SOI " + std::to_string(f.n_in_soi) + " pts" +
                (traffic_near ? "  TFC " + std::to_string(traffic_near) : ""),
-           kHudCyan);
+           kHudCyan, false, 1);
+      text(static_cast<int>(W - 14 * u), static_cast<int>(ry - R - 8 * u),
+           fmt("radar %.0f m  [-] [+]", range_m), kHudWhite, false, 1);
     }
 
-    // Top-left: time, view, assist and haptics; right, under the heading tape: the lesson's task and timer.
+    // Top-left: time, view, assist, flight mode and haptics.
+    double y_left = 16 * u;
     {
       const int x = static_cast<int>(14 * u);
-      text(x, static_cast<int>(16 * u), fmt("T %.1f s", f.t_s), kHudWhite);
-      text(x, static_cast<int>(34 * u), std::string("VIEW ") + viewName(st.mode), kHudWhite);
-      text(x, static_cast<int>(52 * u), st.assist_on ? "ASSIST ON" : "ASSIST OFF",
+      const double step = 18 * u;
+      text(x, static_cast<int>(y_left), fmt("T %.1f s", f.t_s), kHudWhite);
+      text(x, static_cast<int>(y_left += step), std::string("VIEW ") + viewName(st.mode), kHudWhite);
+      text(x, static_cast<int>(y_left += step), st.assist_on ? "ASSIST ON" : "ASSIST OFF",
            st.assist_on ? kHudCyan : kHudAmber);
+      if (!st.flight_mode.empty()) {
+        std::string mode = st.flight_mode;
+        for (auto& ch : mode) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+        text(x, static_cast<int>(y_left += step), "MODE " + mode + " [M]", kHudWhite);
+      }
       if (st.haptics_available)
-        text(x, static_cast<int>(70 * u), st.haptics_on ? "HAPTICS ON" : "HAPTICS OFF", kHudWhite);
-      // Below the heading tape and its HDG label: a long task line must not run over the tape.
-      if (st.task.text)
-        text(static_cast<int>(W - 14 * u), static_cast<int>(86 * u), *st.task.text, kHudWhite, false, 1);
+        text(x, static_cast<int>(y_left += step), st.haptics_on ? "HAPTICS ON" : "HAPTICS OFF", kHudWhite);
+    }
+
+    // The task band: under the heading tape and the left column, the window's width less its margins, the
+    // task wrapped onto at most three lines, then the labelled clock and the status. Warnings stack under it,
+    // so nothing is drawn over the task.
+    double y = std::max(y_left + 26 * u, 80 * u);
+    {
+      const double x0 = 14 * u, x1 = W - 14 * u, lh = lineHeight(false);
+      std::vector<std::string> lines;
+      if (st.task.text) {
+        lines = wrap(*st.task.text, x1 - x0 - 12 * u, false);
+        if (lines.size() > 3) {
+          lines.resize(3);
+          lines.back() += " ...";
+        }
+      }
+      std::string clock;
       if (st.task.time_s) {
         const double t = std::max(0.0, *st.task.time_s);
-        char b[32];
-        std::snprintf(b, sizeof b, "%d:%04.1f", static_cast<int>(t / 60), std::fmod(t, 60.0));
-        text(static_cast<int>(W - 14 * u), static_cast<int>(104 * u), b, kHudWhite, false, 1);
+        char b[64];
+        std::snprintf(b, sizeof b, "%s %d:%04.1f", st.task.time_label.c_str(), static_cast<int>(t / 60),
+                      std::fmod(t, 60.0));
+        clock = b;
+      }
+      // The status beside the clock when it fits there, else on its own lines under it (at most two).
+      const double after = x0 + 6 * u + (clock.empty() ? 0 : textWidth(clock, false) + 24 * u);
+      std::vector<std::string> status;
+      bool beside = true;
+      if (!st.task.status.empty()) {
+        status = wrap(st.task.status, x1 - after - 6 * u, false);
+        if (status.size() > 1 && !clock.empty()) {
+          beside = false;
+          status = wrap(st.task.status, x1 - x0 - 12 * u, false);
+        }
+        if (status.size() > 2) status.resize(2);
+      }
+      const bool clock_row = !clock.empty() || (!status.empty() && beside);
+      const std::size_t n = lines.size() + (clock_row ? 1 : 0) +
+                            (beside ? (status.empty() ? 0 : status.size() - 1) : status.size());
+      if (n > 0) {
+        const double top = y - 0.6 * lh, bottom = top + static_cast<double>(n) * lh + 0.3 * lh;
+        rect(x0, top, x1, bottom, {0, 0, 0}, 0.35);
+        for (const auto& l : lines) {
+          text(static_cast<int>(x0 + 6 * u), static_cast<int>(y), l, kHudWhite);
+          y += lh;
+        }
+        const Rgb sc_rgb = st.task.failing ? kHudAmber : kHudGreen;
+        if (clock_row) {
+          text(static_cast<int>(x0 + 6 * u), static_cast<int>(y), clock, kHudWhite);
+          if (beside && !status.empty())
+            text(static_cast<int>(after), static_cast<int>(y), status.front(), sc_rgb);
+          y += lh;
+        }
+        for (std::size_t k = beside ? 1 : 0; k < status.size(); ++k) {
+          text(static_cast<int>(beside ? after : x0 + 6 * u), static_cast<int>(y), status[k], sc_rgb);
+          y += lh;
+        }
+        y = bottom + 0.9 * lineHeight(true);
       }
     }
 
-    // Warnings, stacked under the heading tape.
+    // Warnings, stacked in their own place under the task band.
     {
       std::vector<std::pair<std::string, Rgb>> w;
       if (st.paused) w.push_back({"PAUSED", kHudWhite});
-      if (f.t_s < st.collision_until_s || f.in_contact) w.push_back({"COLLISION", kHudRed});
+      if (f.t_s < st.collision_until_s) {
+        w.push_back({"COLLISION", kHudRed});
+      } else if (f.in_contact) {
+        w.push_back({"IN CONTACT", kHudAmber});  // resting on the ground or against a wall
+      }
       if (st.in_geofence) w.push_back({"GEOFENCE", kHudRed});
       if (st.in_los) w.push_back({"LOSS OF SEPARATION", kHudRed});
       if (st.sensor_stale || !f.sensor_valid) w.push_back({"SENSOR STALE", kHudAmber});
       if (st.pad_unplugged) w.push_back({"PAD UNPLUGGED - HOLDING HOVER", kHudAmber});
       if (!st.notice.empty() && f.t_s < st.notice_until_s) w.push_back({st.notice, kHudWhite});
-      double y = 80 * u;
       for (const auto& [s, c] : w) {
         text(static_cast<int>(cx), static_cast<int>(y), s, c, true, 0);
-        y += 28 * u;
+        y += lineHeight(true);
       }
+    }
+    // The horizon and its ladder last, clipped to below the task band and the warnings: the ladder never
+    // runs through the text above it.
+    {
+      const int clear_top = static_cast<int>(std::min(y, 0.5 * H));
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(0, 0, static_cast<GLsizei>(W), static_cast<GLsizei>(H) - clear_top);
+      // Artificial horizon: the horizon line and a pitch ladder, rolled with the vehicle (FlightGear style),
+      // centred where the camera draws the horizon (the chase camera looks down a little: above the centre).
+      {
+        const double hy = std::clamp(horizon_y, 0.25 * H, 0.75 * H);
+        const double px_per_rad = camera.fx();  // the horizon where the view would put it (chase: about)
+        const double roll = rpy.x(), pitch = rpy.y();
+        colour(kHudGreen, 0.9);
+        glPushMatrix();
+        glTranslated(cx, hy, 0);
+        glRotated(roll * 180.0 / M_PI, 0, 0, 1);
+        const double off = -pitch * px_per_rad * 0.5;  // +pitch is nose down: the horizon rises
+        line(-160 * u, off, -40 * u, off);
+        line(40 * u, off, 160 * u, off);
+        for (int deg = -30; deg <= 30; deg += 10) {
+          if (deg == 0) continue;
+          const double ly = off - deg * M_PI / 180.0 * px_per_rad * 0.5;
+          if (std::abs(ly) > 0.35 * H) continue;
+          line(-60 * u, ly, -25 * u, ly);
+          line(25 * u, ly, 60 * u, ly);
+        }
+        glPopMatrix();
+        // The aircraft symbol, fixed.
+        colour(kHudAmber);
+        line(cx - 30 * u, hy, cx - 10 * u, hy);
+        line(cx + 10 * u, hy, cx + 30 * u, hy);
+        line(cx - 10 * u, hy, cx, hy + 8 * u);
+        line(cx, hy + 8 * u, cx + 10 * u, hy);
+      }
+      glDisable(GL_SCISSOR_TEST);
     }
     glDisable(GL_BLEND);
     glEnable(GL_DEPTH_TEST);
@@ -715,6 +942,13 @@ std::optional<Eigen::Vector2d> ViewRenderer::project(const Eigen::Isometry3d& X_
   return Eigen::Vector2d(cam.cx() + cam.fx() * c.x() / c.z(), cam.cy() + cam.fx() * c.y() / c.z());
 }
 
+void ViewRenderer::renderResults(const std::vector<std::uint8_t>& frame, const ResultsScreen& results,
+                                 std::vector<std::uint8_t>& rgb) {
+  rgb = frame;
+  rgb.resize(static_cast<std::size_t>(width()) * height() * 3, 0);
+  impl_->composeResults(results, rgb);
+}
+
 void ViewRenderer::render(const HudState& st, std::vector<std::uint8_t>& rgb) {
   auto& m = *impl_;
   const auto& f = st.frame;
@@ -724,10 +958,18 @@ void ViewRenderer::render(const HudState& st, std::vector<std::uint8_t>& rgb) {
   const Eigen::Isometry3d X_WC = cameraPose(st.mode, f.p_WB, q);
   const RenderScene scene = m.scene(f.t_s, X_WC.translation());
   m.texts.clear();
+  // The horizon: a level point far along the heading, at the eye's height.
+  const Eigen::Vector3d ahead(std::cos(f.rpy_rad.z()), std::sin(f.rpy_rad.z()), 0.0);
+  const auto hz = project(X_WC, X_WC.translation() + 1e4 * ahead);
+  m.horizon_y = hz && st.mode != ViewMode::kTopDown ? hz->y() : 0.5 * m.camera.height_px;
+  m.force_tip.reset();
   m.renderer.renderColour(scene, X_WC, rgb, [&] {
     m.drawAirspace(st);
     if (st.mode != ViewMode::kFirstPerson && st.draw_vehicle) m.drawVehicle(f.p_WB, q);
-    if (m.hud) m.drawHud(st);
+    if (m.hud) {
+      if (const auto tip = m.drawForce(st, q)) m.force_tip = project(X_WC, *tip);
+      m.drawHud(st);
+    }
   });
   if (m.hud) m.compositeText(rgb);
 }

@@ -30,6 +30,10 @@ class ViewRenderer {
 
   /// One frame of the state's view into rgb (width * height * 3, top row first).
   void render(const HudState& state, std::vector<std::uint8_t>& rgb);
+  /// The results screen over a frame this renderer drew (the last of the flight), dimmed. Draws no scene, so
+  /// it is safe after the session, once the world the renderer was made with is gone.
+  void renderResults(const std::vector<std::uint8_t>& frame, const ResultsScreen& results,
+                     std::vector<std::uint8_t>& rgb);
   /// The camera pose (optical frame: x right, y down, z forward) a mode uses for the vehicle at this state.
   Eigen::Isometry3d cameraPose(ViewMode mode, const Eigen::Vector3d& p_WB,
                                const Eigen::Quaterniond& q_WB) const;

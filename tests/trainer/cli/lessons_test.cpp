@@ -106,7 +106,7 @@ TEST_CASE("real flights that fail a lesson say why", "[functional]") {
   std::string out = capture(
       "fly --lesson obstacle-with-assist --no-assist --record " + (dir / "no-assist.json").string(), rc);
   INFO(out);
-  REQUIRE(rc == 0);
+  REQUIRE(rc == 3);  // a failed lesson exits 3 (docs/lessons.md)
   REQUIRE(out.find("lesson       obstacle-with-assist: FAILED") != std::string::npos);
   REQUIRE(out.find("flown with the assist off") != std::string::npos);
   REQUIRE(out.find("  clearance   FAIL") != std::string::npos);
@@ -119,7 +119,7 @@ TEST_CASE("real flights that fail a lesson say why", "[functional]") {
   out = capture(
       "fly --lesson " + (dir / "quick.json").string() + " --record " + (dir / "quick-s.json").string(), rc);
   INFO(out);
-  REQUIRE(rc == 0);
+  REQUIRE(rc == 3);
   REQUIRE(out.find("lesson       first-gates: FAILED") != std::string::npos);
   REQUIRE(out.find("  time_limit  FAIL") != std::string::npos);
   REQUIRE(out.find("  gates       ok") != std::string::npos);
