@@ -30,7 +30,7 @@ struct FlightModeParams {
   double altitude_gain_per_s = 1.2;      // climb rate per m of altitude error while holding
   double capture_climb_mps = 0.25;       // the hold's altitude is taken once |vz| has fallen under this
   double max_vertical_accel_mps2 = 4.0;  // the hold's authority, up and down
-  double max_speed_mps = 3.0;            // position mode: full roll/pitch stick
+  double max_speed_mps = 4.0;            // position mode: full roll/pitch stick
   double speed_gain_rad_per_mps = 0.12;  // position mode: tilt per m/s of velocity error
   double max_tilt_rad = 0.35;            // position mode: the tilt it commands at most (20 deg)
 };

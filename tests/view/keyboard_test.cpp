@@ -113,7 +113,7 @@ TEST_CASE("altitude mode: a held throttle key climbs at the commanded rate, and 
 }
 
 TEST_CASE("position mode: a released pitch key brakes to a stop, altitude held meanwhile", "[functional]") {
-  // Up arrow held 1 s to 4 s: forward at up to 3 m/s, then released: the vehicle stops and stays.
+  // Up arrow held 1 s to 4 s: forward at up to 4 m/s, then released: the vehicle stops and stays.
   Tapper pos(input::FlightMode::kPosition, [](double t) {
     return std::array<int, 4>{0, t >= 1.0 && t < 4.0 ? 1 : 0, 0, 0};
   });
@@ -124,7 +124,7 @@ TEST_CASE("position mode: a released pitch key brakes to a stop, altitude held m
   const auto a = test::fly(alt, 12.0);
   const auto at = [&](double t) { return static_cast<std::size_t>(std::lround(t * 200)); };
   CHECK(p.state[at(4.0)].v_WB_W.x() > 2.0);
-  CHECK(p.state[at(4.0)].v_WB_W.x() < 3.3);
+  CHECK(p.state[at(4.0)].v_WB_W.x() < 4.3);
   CHECK(std::abs(p.state.back().v_WB_W.x()) < 0.05);
   CHECK(std::abs(p.state.back().p_WB.z() - 1.5) < 0.3);
   // In altitude mode the released stick is level attitude: the vehicle coasts on (drag slows it only).

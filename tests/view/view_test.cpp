@@ -11,19 +11,23 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "input/joystick.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/sdl_events.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/render/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/replay.hpp"
@@ -137,7 +141,8 @@ void pushKey(SDL_Keycode k, bool down) {
 }
 
 recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
-                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr) {
+                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
+                        std::vector<SessionComponent*> extra = {}) {
   ensureDisplay();
   const World world = buildWorld(sc);
   auto sensor = makeSensor(sc, world);
@@ -150,6 +155,7 @@ recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, inp
   AtTick hook(std::move(at));
   PumpSdlEvents pumping(pump);
   std::vector<SessionComponent*> comps{&hook, &pumping, &view};
+  comps.insert(comps.end(), extra.begin(), extra.end());
   SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
   auto s = runSession(parts);
   REQUIRE(view.framesDrawn() > 0);
@@ -557,5 +563,103 @@ TEST_CASE("the HUD and the results screen at three window sizes (pictures for a 
     r.renderResults(rgb, res, shown);
     writeRgbPng(temp("results-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), shown, W, H);
     CHECK(r.hasText());
+  }
+}
+
+namespace {
+
+// What the trainee sees, a reaction time late: the HUD's frame and the lesson's line as they were 0.3 s ago.
+class DelayedHud final : public SessionComponent {
+ public:
+  DelayedHud(const LessonCheck& check, double delay_s) : check_(check), delay_s_(delay_s) {}
+  void onFrame(const recordings::Frame& f) override {
+    seen_.push_back({f, check_.live()});
+    while (seen_.size() > 1 && seen_.front().first.t_s < f.t_s - delay_s_) seen_.pop_front();
+  }
+  const recordings::Frame* frame() const { return seen_.empty() ? nullptr : &seen_.front().first; }
+  const recordings::LessonLive* live() const { return seen_.empty() ? nullptr : &seen_.front().second; }
+
+ private:
+  const LessonCheck& check_;
+  double delay_s_;
+  std::deque<std::pair<recordings::Frame, recordings::LessonLive>> seen_;
+};
+
+// A scripted trainee at the keyboard: real key presses (SDL key events to the window), decided only from what
+// the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in lesson in position mode.
+recordings::LessonResult tapperFlies(const std::string& lesson) {
+  const auto spec = recordings::loadLesson(resolveDataFile("--lesson", lesson, "lessons"));
+  auto sc = recordings::loadScenario(
+      resolveDataFile("--scenario", spec.scenario, "scenarios"));  // the built-ins name their scenario
+  applyLesson(spec, sc);
+  LessonCheck check(spec, sc);
+  DelayedHud hud(check, 0.3);
+  input::SdlEventPump pump;
+  input::KeyboardConfig kb;
+  kb.mode = input::FlightMode::kPosition;
+  input::KeyboardPilot pilot(pump, kb, sc.vehicle);
+  const double target_z = sc.initial_position_W.z();
+  std::map<SDL_Keycode, bool> down;
+  const auto hold = [&](SDL_Keycode k, bool on) {
+    if (down[k] == on) return;
+    down[k] = on;
+    pushKey(k, on);
+  };
+  const auto s = fly(sc, pilot, pump,
+                     [&](std::int64_t) {
+                       const auto* f = hud.frame();
+                       const auto* l = hud.live();
+                       if (!f || !l) return;
+                       // Gates to fly: forward (Up) until the HUD says they are all passed; then let go
+                       // (position mode brakes).
+                       const bool flying_gates =
+                           l->gates_total > 0 && l->gates_passed < l->gates_total && f->t_s > 0.3;
+                       hold(SDLK_UP, flying_gates);
+                       // Steering: toward the next gate's dot on the radar (heading east, up the radar),
+                       // sideways when it is more than a few degrees off the nose (position mode: the arrows
+                       // are speeds).
+                       double side = 0.0;
+                       if (!sc.airspace.airways.empty()) {
+                         // Along the corridor drawn in the scene: its centre 1.5 m ahead, left or right of
+                         // the nose.
+                         const auto& line = sc.airspace.airways.front().polyline_W;
+                         const double x = f->p_WB.x() + 1.5;
+                         for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+                           if (x < line[i].x() || x > line[i + 1].x()) continue;
+                           const double a = (x - line[i].x()) / (line[i + 1].x() - line[i].x());
+                           const double dy = line[i].y() + a * (line[i + 1].y() - line[i].y()) - f->p_WB.y();
+                           if (std::abs(dy) > 0.5) side = dy;
+                         }
+                       } else {
+                         for (const auto& g : sc.airspace.gates) {
+                           if (g.order != l->gates_passed + 1) continue;
+                           const Eigen::Vector3d d = g.center_W - f->p_WB;
+                           if (d.x() > 1.0 && std::abs(d.y()) > 0.15 * d.x() + 0.3) side = d.y();
+                         }
+                       }
+                       hold(SDLK_LEFT, flying_gates && side > 0);
+                       hold(SDLK_RIGHT, flying_gates && side < 0);
+                       // Height: the ALT box against the start's, with a dead band a person would keep.
+                       hold(SDLK_w, f->p_WB.z() < target_z - 0.4);
+                       hold(SDLK_s, f->p_WB.z() > target_z + 0.4);
+                     },
+                     nullptr, {&check, &hud});
+  return check.result(s.summary.status);
+}
+
+}  // namespace
+
+TEST_CASE("a scripted keyboard tapper passes hover-and-hold and first-gates in position mode",
+          "[functional]") {
+  // Issue 25's goal, for the first lessons with a straight line: key presses with a human reaction delay,
+  // decided from the HUD, through real key events to the window.
+  // corridor is not yet among them: its start (5.0 m) is the edge of the eastbound layer (docs/view.md), and
+  // the HUD does not show the layer's band, so the tapper cannot know to stay under it.
+  for (const char* lesson : {"hover-and-hold", "first-gates"}) {
+    const auto r = tapperFlies(lesson);
+    std::string why;
+    for (const auto& c : r.criteria) why += c.name + ": " + c.detail + "; ";
+    INFO(lesson << ": " << why);
+    CHECK(r.passed);
   }
 }

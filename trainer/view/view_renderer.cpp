@@ -440,8 +440,9 @@ struct ViewRenderer::Impl {
     const Eigen::Vector3d up = side.cross(d).normalized();
     const double head = std::min(0.35 * len, 0.5);
     glDisable(GL_DEPTH_TEST);
+    const double u = camera.height_px / 540.0;
     for (int pass = 0; pass < 2; ++pass) {
-      glLineWidth(pass == 0 ? 7.0f : 3.5f);
+      glLineWidth(static_cast<GLfloat>((pass == 0 ? 7.0 : 3.5) * std::max(1.0, u)));
       colour(pass == 0 ? Rgb{0, 0, 0} : kForce);
       glBegin(GL_LINES);
       glVertex3d(o.x(), o.y(), o.z());
@@ -494,7 +495,7 @@ struct ViewRenderer::Impl {
     texts.clear();
     cpuRect(rgb, 0, 0, W, H, {0, 0, 0}, 0.35);
     const double m = std::max(8.0, 0.05 * W), x0 = m, x1 = W - m, y0 = std::max(8.0, 0.05 * H), y1 = H - y0;
-    cpuRect(rgb, x0, y0, x1, y1, {10, 14, 20}, 0.85);
+    cpuRect(rgb, x0, y0, x1, y1, {10, 14, 20}, 0.92);
     const double b = std::max(1.0, std::round(2.0 * u));
     const Rgb edge = r.good ? kHudGreen : kHudRed;
     cpuRect(rgb, x0, y0, x1, y0 + b, edge, 0.9);
@@ -580,8 +581,9 @@ struct ViewRenderer::Impl {
       text(static_cast<int>(W - 20 * u), static_cast<int>(cy), fmt("%5.1f m", alt), kHudGreen, true, 1);
       text(static_cast<int>(20 * u), static_cast<int>(cy - 32 * u), "SPD", kHudGreen);
       text(static_cast<int>(W - 20 * u), static_cast<int>(cy - 32 * u), "ALT", kHudGreen, false, 1);
-      text(static_cast<int>(W - 20 * u), static_cast<int>(cy + 34 * u), fmt("VS %+.1f", f.v_WB_W.z()),
-           kHudGreen, false, 1);
+      const double vs = std::abs(f.v_WB_W.z()) < 0.05 ? 0.0 : f.v_WB_W.z();  // no "-0.0"
+      text(static_cast<int>(W - 20 * u), static_cast<int>(cy + 34 * u), fmt("VS %+.1f", vs), kHudGreen, false,
+           1);
       if (f.clearance_m) {
         text(static_cast<int>(20 * u), static_cast<int>(cy + 34 * u), fmt("CLR %.1f m", *f.clearance_m),
              *f.clearance_m < 2.0 ? kHudRed : kHudGreen);
