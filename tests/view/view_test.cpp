@@ -561,6 +561,21 @@ TEST_CASE("the HUD and the results screen at three window sizes (pictures for a 
     res.keys = "[R] retry   [P] watch the replay   [Q] quit";
     std::vector<std::uint8_t> shown;
     r.renderResults(rgb, res, shown);
+    // The instructor's playback: the same state with the event timeline at the foot.
+    HudTimeline tl;
+    tl.t0_s = 0;
+    tl.t1_s = 30;
+    tl.now_s = 8.5;
+    tl.marks = {{3.1, HudTimeline::Kind::kSoi},
+                {5.9, HudTimeline::Kind::kImpact},
+                {12.0, HudTimeline::Kind::kAssist},
+                {22.5, HudTimeline::Kind::kGate}};
+    tl.label = "REPLAY x1  [Space] pause  [<-][->] 5 s  [B][N] events  [ ] speed  [Esc] back";
+    st.timeline = tl;
+    std::vector<std::uint8_t> played;
+    r.render(st, played);
+    CHECK(differing(played, rgb, W, 0, H - H / 8, W, H) > 100);  // the bar and its marks
+    writeRgbPng(temp("playback-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), played, W, H);
     writeRgbPng(temp("results-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), shown, W, H);
     CHECK(r.hasText());
   }
@@ -662,4 +677,18 @@ TEST_CASE("a scripted keyboard tapper passes hover-and-hold and first-gates in p
     INFO(lesson << ": " << why);
     CHECK(r.passed);
   }
+}
+
+TEST_CASE("replay --view plays a recording in the window, then its results; bad combinations exit 2",
+          "[functional]") {
+  ensureDisplay();
+  const std::string rec = temp("toplay.json"), png = temp("replay-results.png");
+  REQUIRE(run("fly --scenario paper-headon --duration 1.5 --record " + rec).status == 0);
+  const auto r =
+      run("replay " + rec + " --view --view-size 320x180 --results-wait 0 --results-screenshot " + png);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(png));
+  CHECK(run("replay " + rec + " --view --set field.mu=30 --record " + temp("x.json")).status == 2);
+  CHECK(run("replay " + rec + " --view", "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER").status == 2);
 }

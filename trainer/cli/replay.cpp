@@ -12,6 +12,7 @@
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/view/live_view.hpp"
 #include "trainer/view/video.hpp"
 
 namespace pav::cli {
@@ -26,9 +27,47 @@ struct ReplayOptions {
   std::string video;  // --video FILE.mp4: the re-flight rendered headless
   double video_fps = 30.0;
   std::string video_size = "1280x720";
+  bool view = false;  // --view: the instructor's debrief in a window (the recorded frames played back)
+  std::string view_size = "960x540";
+  std::optional<double> results_wait;
+  std::string results_screenshot;
 };
 
+// replay --view: the recorded frames in the live view's window, in real time, with the HUD, the pilot's
+// stick beside the assisted command and the event timeline (pause, seek, speed, jump to events), then the
+// results screen (P plays it again). Nothing is re-simulated and nothing written.
+int replayInWindow(const ReplayOptions& o) {
+  if (!o.sets.empty() || !o.record.empty() || !o.video.empty())
+    throw ConfigError("(command line)", "--view", o.session,
+                      "plays the recording as it is: give it without --set, --record or --video");
+  const auto size = trainer::parseVideoSize(o.view_size);
+  if (!trainer::displayAvailable())
+    throw ConfigError("(command line)", "--view", "",
+                      "needs a display to open its window on: DISPLAY is not set (run it on the desktop, or "
+                      "under xvfb-run)");
+  checkFiles({{"session", o.session}}, {});
+  const auto s = recordings::readSession(o.session);
+  const auto world = trainer::buildWorld(s.scenario);
+  input::SdlEventPump pump;
+  trainer::LiveViewOptions lo;
+  std::tie(lo.width, lo.height) = size;
+  lo.results_wait_s = o.results_wait;
+  lo.results_screenshot_path = o.results_screenshot;
+  trainer::LiveView view(s.scenario, world, pump, lo);
+  auto screen = trainer::resultsScreen(s);
+  screen.keys = "[P] play it again   [Q] quit";
+  auto choice = trainer::ResultsChoice::kReplay;
+  while (choice != trainer::ResultsChoice::kQuit) {
+    view.playBack(s, world);
+    choice = view.showResults(screen);
+  }
+  std::printf("replayed     %s in the window (%zu frames, %zu events)\n", o.session.c_str(), s.frames.size(),
+              s.events.size());
+  return 0;
+}
+
 int replay(const ReplayOptions& o) {
+  if (o.view) return replayInWindow(o);
   std::optional<trainer::VideoOptions> video;
   if (!o.video.empty()) {
     trainer::VideoOptions v;
@@ -145,6 +184,13 @@ Command addReplayCommand(CLI::App& app) {
   c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
   c->add_option("--video-size", o->video_size,
                 "the video's size, WIDTHxHEIGHT, both even (default 1280x720)");
+  c->add_flag("--view", o->view,
+              "the instructor's debrief: play the recording in a window (pause, seek, speed, the event "
+              "timeline), then its results (docs/view.md)");
+  c->add_option("--view-size", o->view_size, "the window's size, WIDTHxHEIGHT (default 960x540)");
+  c->add_option("--results-wait", o->results_wait,
+                "with --view: the results screen closes after S seconds (default: it waits for a key)");
+  c->add_option("--results-screenshot", o->results_screenshot, "with --view: the results screen as a PNG");
   return {c, [o] { return replay(*o); }};
 }
 

@@ -76,6 +76,28 @@ void HudTracker::event(const recordings::Event& e) {
   }
 }
 
+HudTimeline timelineOf(const recordings::Session& s) {
+  namespace ev = recordings::events;
+  using Kind = HudTimeline::Kind;
+  HudTimeline tl;
+  if (!s.frames.empty()) {
+    tl.t0_s = s.frames.front().t_s;
+    tl.t1_s = s.frames.back().t_s;
+  }
+  for (const auto& e : s.events) {
+    const std::string& t = e.type;
+    Kind k = Kind::kOther;
+    if (t == ev::kAssistOn || t == ev::kAssistOff) k = Kind::kAssist;
+    if (t == ev::kCollision || t == ev::kGroundContact) k = Kind::kImpact;
+    if (t == ev::kGate) k = Kind::kGate;
+    if (t == ev::kGateMissed) k = Kind::kGateMissed;
+    if (t == ev::kVehicleReset) k = Kind::kReset;
+    if (t == ev::kSoiEnter) k = Kind::kSoi;
+    if (k != Kind::kOther) tl.marks.push_back({e.t_s, k});
+  }
+  return tl;
+}
+
 std::string pointsText(double points) {
   char b[32];
   // One decimal when the points have one (lessons score in halves and tenths), none for whole points.

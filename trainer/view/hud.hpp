@@ -48,6 +48,21 @@ ResultsScreen resultsScreen(const recordings::Session& session);
 /// A score as recorded: "139.5" (never rounded to a whole point), "140".
 std::string pointsText(double points);
 
+/// The instructor's timeline under a played-back session: its span, where the playback is, and the events
+/// that matter to a debrief (assist toggles, impacts, gates, resets, the SOI), each a coloured mark.
+struct HudTimeline {
+  enum class Kind { kAssist, kImpact, kGate, kGateMissed, kReset, kSoi, kOther };
+  struct Mark {
+    double t_s = 0.0;
+    Kind kind = Kind::kOther;
+  };
+  double t0_s = 0.0, t1_s = 0.0, now_s = 0.0;
+  std::vector<Mark> marks;
+  std::string label;  // "REPLAY x1  [Space] pause ..."
+};
+/// The timeline of a session's events (the kinds above; others are left out).
+HudTimeline timelineOf(const recordings::Session& session);
+
 /// Everything one HUD frame shows.
 struct HudState {
   recordings::Frame frame;  // the newest frame
@@ -62,9 +77,10 @@ struct HudState {
   bool in_geofence = false, in_los = false, sensor_stale = false, pad_unplugged = false;
   ViewMode mode = ViewMode::kChase;
   HudTask task;
-  std::string flight_mode;   // the keyboard's assisted flight mode ("altitude"), empty: not shown
-  double radar_range_m = 0;  // the radar's radius in metres; 0: twice the SOI
-  std::string notice;        // a short line ("assist off", "view: top-down"), shown until notice_until_s
+  std::string flight_mode;              // the keyboard's assisted flight mode ("altitude"), empty: not shown
+  double radar_range_m = 0;             // the radar's radius in metres; 0: twice the SOI
+  std::optional<HudTimeline> timeline;  // a played-back session's (the instructor's debrief)
+  std::string notice;  // a short line ("assist off", "view: top-down"), shown until notice_until_s
   double notice_until_s = -1.0;
 };
 

@@ -62,6 +62,7 @@ struct LiveView::Impl {
   std::optional<ResultsChoice> choice;
   bool play_paused = false, play_back = false;
   double play_seek_s = 0.0, play_speed = 1.0;
+  int play_jump = 0;  // N / B: to the next / previous event on the timeline
 
   Impl(const recordings::Scenario& s, const World& w, input::SdlEventPump& p, const LiveViewOptions& o)
       : sc(s), pump(p), options(o), tracker(s) {
@@ -159,6 +160,17 @@ struct LiveView::Impl {
       case SDLK_v:
       case SDLK_TAB:
         tracker.state().mode = nextView(tracker.state().mode);
+        break;
+      case SDLK_n:
+      case SDLK_PERIOD:
+        play_jump = +1;
+        break;
+      case SDLK_b:
+      case SDLK_COMMA:
+        play_jump = -1;
+        break;
+      case SDLK_HOME:
+        play_seek_s = -1e9;
         break;
       default:
         break;
@@ -395,8 +407,10 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
   m.play_back = false;
   m.play_seek_s = 0.0;
   m.play_speed = 1.0;
+  m.play_jump = 0;
   HudTracker tracker(s.scenario);
   tracker.state().mode = m.tracker.state().mode;
+  HudTimeline timeline = timelineOf(s);
   std::size_t next_event = 0;
   double t = s.frames.front().t_s;
   const double end = s.frames.back().t_s;
@@ -408,6 +422,17 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
     const double wall = std::chrono::duration<double>(now - last).count();
     last = now;
     if (!m.play_paused) t += wall * m.play_speed;
+    if (m.play_jump != 0) {
+      // To the next (previous) mark more than 0.3 s away, so repeated presses walk the timeline.
+      double to = m.play_jump > 0 ? end : s.frames.front().t_s;
+      for (const auto& mk : timeline.marks) {
+        if (m.play_jump > 0 && mk.t_s > t + 0.3) to = std::min(to, mk.t_s);
+        if (m.play_jump < 0 && mk.t_s < t - 0.3) to = std::max(to, mk.t_s);
+      }
+      m.play_seek_s = to - t - 0.5;  // half a second before it, to see it come
+      m.play_jump = 0;
+      m.play_paused = true;
+    }
     if (m.play_seek_s != 0.0) {
       t = std::clamp(t + m.play_seek_s, s.frames.front().t_s, end);
       m.play_seek_s = 0.0;
@@ -424,11 +449,13 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
     auto& st = tracker.state();
     st.frame = s.frames[i];
     st.paused = m.play_paused;
-    char b[128];
-    std::snprintf(b, sizeof b, "REPLAY x%g  %s  [Space] pause  [<-][->] 5 s  [ ] speed  [Esc] back",
-                  m.play_speed, m.play_paused ? "paused" : "");
-    st.notice = b;
-    st.notice_until_s = st.frame.t_s + 1.0;
+    char b[160];
+    std::snprintf(b, sizeof b,
+                  "REPLAY x%g%s  [Space] pause  [<-][->] 5s  [B][N] events  [ ] speed  [Esc] back",
+                  m.play_speed, m.play_paused ? " paused" : "");
+    timeline.now_s = st.frame.t_s;
+    timeline.label = b;
+    st.timeline = timeline;
     m.renderer->render(st, m.rgb);
     m.present();
     if (t >= end && !m.play_paused) break;

@@ -815,6 +815,45 @@ struct ViewRenderer::Impl {
         y += lineHeight(true);
       }
     }
+    // The instructor's timeline (a played-back session): a bar along the foot between the stick panels and
+    // the radar, the events as coloured ticks, the playback's place as a white cursor, the keys above it.
+    if (st.timeline && st.timeline->t1_s > st.timeline->t0_s) {
+      const auto& tl = *st.timeline;
+      const double x0 = 14 * u + 2 * (70 * u + 12 * u) + 30 * u, x1 = W - 2 * 80 * u - 40 * u;
+      const double yb = H - 30 * u;
+      if (x1 - x0 > 60 * u) {
+        rect(x0, yb - 8 * u, x1, yb + 8 * u, {0, 0, 0}, 0.55);
+        frameRect(x0, yb - 8 * u, x1, yb + 8 * u, kHudWhite, 0.7);
+        const auto at = [&](double t) { return x0 + (x1 - x0) * (t - tl.t0_s) / (tl.t1_s - tl.t0_s); };
+        glLineWidth(static_cast<GLfloat>(std::max(1.0, 2.0 * u)));
+        for (const auto& mk : tl.marks) {
+          using K = HudTimeline::Kind;
+          const Rgb c = mk.kind == K::kImpact       ? kHudRed
+                        : mk.kind == K::kGate       ? kHudGreen
+                        : mk.kind == K::kGateMissed ? kHudAmber
+                        : mk.kind == K::kAssist     ? kHudCyan
+                        : mk.kind == K::kReset      ? kHudWhite
+                                                    : Rgb{150, 150, 255};
+          colour(c);
+          const double x = at(mk.t_s);
+          line(x, yb - 8 * u, x, yb + 8 * u);
+        }
+        colour(kHudWhite);
+        glLineWidth(static_cast<GLfloat>(std::max(1.0, 3.0 * u)));
+        const double xn = at(std::clamp(tl.now_s, tl.t0_s, tl.t1_s));
+        line(xn, yb - 13 * u, xn, yb + 13 * u);
+        glLineWidth(static_cast<GLfloat>(std::max(1.0, 1.5 * u)));
+        // The keys above the bar, wrapped upward (the last line nearest it).
+        const auto lines = wrap(tl.label, x1 - x0, false);
+        double yl =
+            yb - 24 * u - (lines.empty() ? 0.0 : static_cast<double>(lines.size() - 1) * lineHeight(false));
+        for (const auto& l : lines) {
+          text(static_cast<int>(0.5 * (x0 + x1)), static_cast<int>(yl), l, kHudWhite, false, 0);
+          yl += lineHeight(false);
+        }
+      }
+    }
+
     // The horizon and its ladder last, clipped to below the task band and the warnings: the ladder never
     // runs through the text above it.
     {
