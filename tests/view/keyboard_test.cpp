@@ -217,3 +217,29 @@ TEST_CASE("the results screen: the verdict with points as recorded, every criter
   plain.scenario.name = "paper-headon";
   CHECK(trainer::resultsScreen(plain).verdict == "SAFE: no contact");
 }
+
+TEST_CASE("stuck: a safe session that stalled where its approach slowed, for 10 s or more", "[unit]") {
+  recordings::Summary m;
+  m.duration_s = 40;
+  CHECK_FALSE(trainer::stuckFor(m));  // no approach
+  recordings::StopPoint stop;
+  stop.t_s = 25.82;
+  stop.p_WB = Eigen::Vector3d(10.85, 0, 4.9);
+  m.stop = stop;
+  m.final_position_W = Eigen::Vector3d(10.83, 0.0, 4.87);  // the u-trap: still there at the end
+  REQUIRE(trainer::stuckFor(m));
+  CHECK(*trainer::stuckFor(m) == Approx(14.18));
+  m.final_position_W = Eigen::Vector3d(38.6, 0, 1.3);  // the head-on: flew on over the cube
+  CHECK_FALSE(trainer::stuckFor(m));
+  m.final_position_W = stop.p_WB;
+  m.duration_s = 30;  // stalled only 4 s before the end
+  CHECK_FALSE(trainer::stuckFor(m));
+  m.duration_s = 40;
+  m.outcome = recordings::kOutcomeContact;  // contacts are said as contacts
+  CHECK_FALSE(trainer::stuckFor(m));
+  recordings::Session s;
+  s.summary = m;
+  s.summary.outcome = recordings::kOutcomeSafe;
+  CHECK(trainer::resultsScreen(s).verdict.rfind("STUCK", 0) == 0);
+  CHECK_FALSE(trainer::resultsScreen(s).good);
+}

@@ -7,6 +7,7 @@
 
 #include "recordings/config_error.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/view/hud.hpp"
 
 namespace pav::cli {
 
@@ -98,6 +99,14 @@ std::string outcomeLine(const recordings::Session& s) {
   }
   char buf[256];
   if (!first) {
+    // Trapped is not safe flying: a session that stalled where its approach slowed says so (docs/metrics.md).
+    if (const auto stuck = trainer::stuckFor(m)) {
+      std::snprintf(buf, sizeof buf,
+                    "STUCK: no contact, but no progress for the last %.1f s (it stalled at t = %.2f s, x = "
+                    "%.2f m, and ended within %.1f m of there)",
+                    *stuck, m.stop->t_s, m.stop->p_WB.x(), trainer::kStuckRadius_m);
+      return buf;
+    }
     std::snprintf(buf, sizeof buf, "%s: no contact with an obstacle or the ground", m.outcome.c_str());
     return buf;
   }

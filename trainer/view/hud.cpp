@@ -109,6 +109,14 @@ std::string pointsText(double points) {
   return b;
 }
 
+std::optional<double> stuckFor(const recordings::Summary& m) {
+  if (m.outcome != recordings::kOutcomeSafe || !m.stop || m.stop->in_contact) return std::nullopt;
+  const double stalled = m.duration_s - m.stop->t_s;
+  const double moved = (m.final_position_W - m.stop->p_WB).head<2>().norm();
+  if (stalled < kStuckFor_s || moved > kStuckRadius_m) return std::nullopt;
+  return stalled;
+}
+
 ResultsScreen resultsScreen(const recordings::Session& s) {
   using Tone = ResultsScreen::Tone;
   const auto& m = s.summary;
@@ -116,7 +124,10 @@ ResultsScreen resultsScreen(const recordings::Session& s) {
   char b[256];
   const int impacts = m.collisions + m.ground_contacts;
   std::string outcome = m.outcome;
-  if (impacts == 0) {
+  if (const auto stuck = stuckFor(m)) {
+    std::snprintf(b, sizeof b, "STUCK: no contact, but no progress for the last %.1f s", *stuck);
+    outcome = b;
+  } else if (impacts == 0) {
     outcome += ": no contact";
   } else {
     std::snprintf(b, sizeof b, ": %d obstacle contact%s, %d ground contact%s", m.collisions,
@@ -141,7 +152,7 @@ ResultsScreen resultsScreen(const recordings::Session& s) {
   } else {
     r.title = s.scenario.name;
     r.verdict = outcome;
-    r.good = impacts == 0;
+    r.good = impacts == 0 && !stuckFor(m);
   }
   const auto& d = m.debrief;
   r.lines.push_back({"Debrief", Tone::kHeading});

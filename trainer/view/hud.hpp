@@ -43,6 +43,12 @@ struct ResultsScreen {
   std::string keys;  // "R retry   P watch the replay   Q quit" (the video: none)
 };
 
+/// A SAFE session that made no progress at its end (trapped, as in the u-trap): how long it had stalled. The
+/// slowest point of the approach (the summary's stop) is within kStuckRadius_m of where the session ended,
+/// horizontally, at least kStuckFor_s before the end. None otherwise (contacts, no approach, progress).
+inline constexpr double kStuckFor_s = 10.0, kStuckRadius_m = 1.5;
+std::optional<double> stuckFor(const recordings::Summary& summary);
+
 /// The results of a finished session, from its summary (lesson result, outcome, debrief).
 ResultsScreen resultsScreen(const recordings::Session& session);
 /// A score as recorded: "139.5" (never rounded to a whole point), "140".
