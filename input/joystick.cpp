@@ -210,6 +210,7 @@ struct JoystickPilot::Impl {
   SDL_Joystick* stick = nullptr;  // the raw joystick (fallback), or the pad's own
   SDL_JoystickID instance = -1;   // -1: unplugged
   std::string name, guid, mapping;
+  FlightModeState mode_state;
 
   bool open(int index) {
     close();
@@ -314,7 +315,7 @@ JoystickPilot::~JoystickPilot() {
   impl_->close();
 }
 
-PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleState&) {
+PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleState& state) {
   impl_->refresh();
   PilotSample out;
   if (impl_->instance < 0) {
@@ -322,8 +323,12 @@ PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleSt
     return out;
   }
   out.raw = impl_->read();
-  out.command = shapeCommand(out.raw, impl_->config.shaping, impl_->model.limits,
-                             impl_->model.mass_kg * impl_->model.gravity_mps2);
+  const auto& c = impl_->config;
+  const auto shaped = shapeAxes(out.raw, c.shaping);
+  const auto manual =
+      stickCommand(shaped, c.shaping, impl_->model.limits, impl_->model.mass_kg * impl_->model.gravity_mps2);
+  out.command =
+      flightModeCommand(c.flight_mode, shaped, manual, state, c.mode_params, impl_->model, impl_->mode_state);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "input/flight_mode.hpp"
 #include "input/pilot.hpp"
 #include "input/sdl_events.hpp"
 #include "input/stick.hpp"
@@ -38,6 +39,9 @@ struct JoystickConfig {
   std::array<int, 4> raw_axes{2, 3, 0,
                               1};  // raw joystick axis number per channel (devices without a mapping)
   StickShaping shaping;
+  // The assisted flight mode (input/flight_mode.hpp): a pad flies manual unless asked (fly --flight-mode).
+  FlightMode flight_mode = FlightMode::kManual;
+  FlightModeParams mode_params;
 };
 
 /// The axis assignment and stick pairs of mode 1 or 2; throws std::invalid_argument for another mode.

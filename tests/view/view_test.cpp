@@ -366,6 +366,25 @@ TEST_CASE("a pad's stick moves the vehicle with the window open", "[functional]"
     });
   }
   SDL_JoystickSetVirtualAxis(js, input::kRightY, 0);
+  // The pad in altitude mode (fly --flight-mode altitude): the throttle stick up for 0.5 s, then centred:
+  // the climb stops and holds; in manual the centred stick is hover thrust and the climb goes on.
+  const auto throttleBlip = [&](input::FlightMode mode) {
+    auto config = input::modeDefaults(2);
+    config.flight_mode = mode;
+    input::JoystickPilot pilot(pump, config, index, {}, sc.vehicle);
+    auto sc3 = sc;
+    sc3.duration_s = 4.0;
+    return fly(sc3, pilot, pump, [&](std::int64_t tick) {
+      if (tick == 0) SDL_JoystickSetVirtualAxis(js, input::kLeftY, -32767);
+      if (tick == 500) SDL_JoystickSetVirtualAxis(js, input::kLeftY, 0);
+    });
+  };
+  const auto alt = throttleBlip(input::FlightMode::kAltitude);
+  const auto man = throttleBlip(input::FlightMode::kManual);
+  INFO("altitude mode vz " << alt.frames.back().v_WB_W.z() << ", manual vz " << man.frames.back().v_WB_W.z());
+  CHECK(std::abs(alt.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(man.frames.back().v_WB_W.z() > 0.5);
+  CHECK(man.frames.back().p_WB.z() > alt.frames.back().p_WB.z() + 1.0);
   SDL_JoystickClose(js);
   SDL_JoystickDetachVirtual(index);
   SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK);

@@ -65,7 +65,7 @@ struct FlyOptions {
   double video_fps = 30.0;
   std::string video_size = "1280x720";
   std::string video_view = "chase";
-  std::string flight_mode;             // --flight-mode: the keyboard's assisted mode (default altitude)
+  std::string flight_mode;             // --flight-mode: the keyboard's or a pad's assisted mode
   std::optional<double> results_wait;  // --results-wait S: the results screen's wait (default: for a key)
   std::string results_screenshot;      // --results-screenshot FILE.png
   int attempt = 1;                     // the results screen's retry: the attempt's number
@@ -158,8 +158,9 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
     throw ConfigError("(command line)", "--pilot", o.pilot,
                       "keyboard needs --view (its keys come from the window)");
   }
-  if (!o.flight_mode.empty() && choice.kind != trainer::PilotChoice::Kind::kKeyboard)
-    throw ConfigError("(command line)", "--flight-mode", o.flight_mode, "needs --pilot keyboard");
+  if (!o.flight_mode.empty() && choice.kind != trainer::PilotChoice::Kind::kKeyboard &&
+      choice.kind != trainer::PilotChoice::Kind::kJoystick)
+    throw ConfigError("(command line)", "--flight-mode", o.flight_mode, "needs --pilot keyboard or joystick");
   if ((o.results_wait || !o.results_screenshot.empty()) && !o.view)
     throw ConfigError("(command line)", o.results_wait ? "--results-wait" : "--results-screenshot",
                       o.results_screenshot, "needs --view");
@@ -296,6 +297,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
       if (lesson_check) lo.task = [&lesson_check] { return hudTask(lesson_check->live()); };
       if (const auto* kb = dynamic_cast<const input::KeyboardPilot*>(pilot.get()))
         lo.flight_mode = [kb] { return std::string(input::flightModeName(kb->mode())); };
+      if (choice.kind == trainer::PilotChoice::Kind::kJoystick && !o.flight_mode.empty())
+        lo.flight_mode = [m = o.flight_mode] { return m; };
       lo.results_wait_s = o.results_wait;
       lo.results_screenshot_path = o.results_screenshot;
       out.push_back(&live.emplace(sc, world, sdl_events, lo));
@@ -423,9 +426,9 @@ CLI::App* addFlyOptions(CLI::App& app, const std::shared_ptr<FlyOptions>& o) {
                 "as a PNG (T:FILE.png)");
   c->add_option(
       "--flight-mode", o->flight_mode,
-      "--pilot keyboard: altitude (default: W/S command a climb rate, centred holds the altitude) | "
-      "position (also: the arrows command a speed, released brake to a hover) | manual (raw "
-      "sticks); M cycles them in flight");
+      "--pilot keyboard|joystick: altitude (the keyboard's default: the throttle commands a climb rate, "
+      "centred holds the altitude) | position (also: roll/pitch command a speed, released brake to a "
+      "hover) | manual (raw sticks, a pad's default); the keyboard's M cycles them");
   c->add_option("--results-wait", o->results_wait,
                 "with --view: the results screen closes after S seconds (default: it waits for a key)");
   c->add_option("--results-screenshot", o->results_screenshot, "with --view: the results screen as a PNG");

@@ -133,10 +133,15 @@ std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordi
     case PilotChoice::Kind::kCruise:
       return std::make_unique<input::CruisePilot>(sc.pilot, sc.vehicle);
     case PilotChoice::Kind::kJoystick: {
-      const input::JoystickConfig config =
+      input::JoystickConfig config =
           options.stick_config.empty()
               ? input::modeDefaults(2)
               : recordings::loadStickConfig(resolveDataFile("--stick", options.stick_config, "input"));
+      if (!options.flight_mode.empty() &&
+          !input::flightModeFromName(options.flight_mode, config.flight_mode)) {
+        throw ConfigError("(command line)", "--flight-mode", options.flight_mode,
+                          "must be manual (a pad's default), altitude or position");
+      }
       return std::make_unique<input::JoystickPilot>(pump, config, choice.index, options.mapping_files,
                                                     sc.vehicle);
     }

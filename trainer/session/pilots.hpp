@@ -27,7 +27,9 @@ struct PilotOptions {
   std::vector<std::string> mapping_files;  // SDL mapping databases, loaded in order
   std::string stick_config;  // stick configuration JSON or built-in name, empty: mode-2 defaults
   std::string participant;   // operator scripts: id or index
-  std::string flight_mode;  // keyboard: manual | altitude | position (input/flight_mode.hpp); empty: altitude
+  // keyboard, joystick: manual | altitude | position (input/flight_mode.hpp); empty: the keyboard altitude,
+  // a pad manual.
+  std::string flight_mode;
 };
 
 /// The route a "waypoints": "route" autopilot flies on a scenario: its airspace.route, else from the start
