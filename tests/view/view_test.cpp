@@ -21,6 +21,7 @@
 #include "input/joystick.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/sdl_events.hpp"
+#include "recordings/airspace.hpp"
 #include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session_io.hpp"
@@ -671,11 +672,17 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
                            if (d.x() > 1.0 && std::abs(d.y()) > 0.15 * d.x() + 0.3) side = d.y();
                          }
                        }
-                       hold(SDLK_LEFT, flying_gates && side > 0);
-                       hold(SDLK_RIGHT, flying_gates && side < 0);
-                       // Height: the ALT box against the start's, with a dead band a person would keep.
-                       hold(SDLK_w, f->p_WB.z() < target_z - 0.4);
-                       hold(SDLK_s, f->p_WB.z() > target_z + 0.4);
+                       hold(SDLK_LEFT, side > 0);  // kept to the corridor after the last gate too
+                       hold(SDLK_RIGHT, side < 0);
+                       // Height: the ALT box against the start's, or the middle of the corridor's band the
+                       // HUD shows (CORRIDOR 3.0-5.0 m), with a dead band a person would keep.
+                       double want_z = target_z;
+                       if (!sc.airspace.airways.empty()) {
+                         const auto fix = recordings::airspaceFix(sc.airspace, f->p_WB, f->v_WB_W);
+                         if (fix.airway >= 0) want_z = 0.5 * (fix.fix.floor_m + fix.fix.ceiling_m);
+                       }
+                       hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
+                       hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
                      },
                      nullptr, {&check, &hud});
   return check.result(s.summary.status);
@@ -683,13 +690,10 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
 
 }  // namespace
 
-TEST_CASE("a scripted keyboard tapper passes hover-and-hold and first-gates in position mode",
-          "[functional]") {
+TEST_CASE("a scripted keyboard tapper passes the first three lessons in position mode", "[functional]") {
   // Issue 25's goal, for the first lessons with a straight line: key presses with a human reaction delay,
   // decided from the HUD, through real key events to the window.
-  // corridor is not yet among them: its start (5.0 m) is the edge of the eastbound layer (docs/view.md), and
-  // the HUD does not show the layer's band, so the tapper cannot know to stay under it.
-  for (const char* lesson : {"hover-and-hold", "first-gates"}) {
+  for (const char* lesson : {"hover-and-hold", "first-gates", "corridor"}) {
     const auto r = tapperFlies(lesson);
     std::string why;
     for (const auto& c : r.criteria) why += c.name + ": " + c.detail + "; ";

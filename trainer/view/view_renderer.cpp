@@ -14,6 +14,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "recordings/airspace.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/render/scene.hpp"
 #include "vehicle/command.hpp"
@@ -627,6 +628,19 @@ struct ViewRenderer::Impl {
       std::snprintf(b, sizeof b, "ASSIST F %.1f N  %s %.1f  %s %.1f", F.norm(), F.x() >= 0 ? "fwd" : "back",
                     std::abs(F.x()), F.z() >= 0 ? "lift" : "down", std::abs(F.z()));
       text(static_cast<int>(14 * u), static_cast<int>(cy + 56 * u), b, kForce);
+    }
+
+    // The corridor's band where the vehicle is (the layer of the direction flown: two-way airways stack the
+    // directions): what a pilot must stay in, and whether it is, under the force readout.
+    if (!sc.airspace.airways.empty() && f.p_WB.allFinite() && f.v_WB_W.allFinite()) {
+      const auto fix = recordings::airspaceFix(sc.airspace, f.p_WB, f.v_WB_W);
+      if (fix.airway >= 0) {
+        char b[96];
+        std::snprintf(b, sizeof b, "CORRIDOR %.1f-%.1f m%s", fix.fix.floor_m, fix.fix.ceiling_m,
+                      fix.fix.deviation_m > 0 ? fmt("  OUT %.1f m", fix.fix.deviation_m).c_str() : "");
+        text(static_cast<int>(14 * u), static_cast<int>(cy + 78 * u), b,
+             fix.fix.deviation_m > 0 ? kHudAmber : kHudCyan);
+      }
     }
 
     // The radar (bottom right), heading up: its range twice the SOI by default (the SOI ring at half the
