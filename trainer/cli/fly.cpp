@@ -319,9 +319,17 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   if (recorder) recorder->finish(&results);
   if (summary_out) *summary_out = result.session.summary;
   if (cue) cue->end(result.session.summary.status == "aborted");  // every device to zero, the end packet
-  if (result.pace_overruns > 0) {
-    std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
-                 static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
+  // A pause of the window stops the clock the pacer follows: its restart is one "overrun" that is no lag.
+  const std::int64_t pauses = live ? live->pauses() : 0;
+  if (result.pace_overruns > pauses) {
+    if (pauses > 0) {  // the worst lag may be a pause's: not said
+      std::fprintf(stderr,
+                   "pavtrainer: fell behind real time %lld times (the window's %lld pauses not counted)\n",
+                   static_cast<long long>(result.pace_overruns - pauses), static_cast<long long>(pauses));
+    } else {
+      std::fprintf(stderr, "pavtrainer: fell behind real time %lld times (worst %.3f s)\n",
+                   static_cast<long long>(result.pace_overruns), result.pace_max_lag_s);
+    }
   }
   if (!o.plot.empty()) trainer::writeFlightPlot(result.session, o.plot);
   if (!o.sets.empty()) {

@@ -56,6 +56,7 @@ struct LiveView::Impl {
   bool want_reset = false, want_assist_toggle = false, want_haptics_toggle = false, quit = false;
   bool closed = false;  // the window's close box (or SDL_QUIT): nobody is there to read a results screen
   std::vector<std::uint8_t> last_flight;  // the flight's last frame, under the results screen
+  std::int64_t pauses = 0;                // pauses of the flight, resumed
   bool paused = false;
   // The results screen and the playback read their keys here (the flight's keys are not live then).
   enum class Phase { kFlying, kResults, kPlayback } phase = Phase::kFlying;
@@ -231,7 +232,41 @@ struct LiveView::Impl {
         }
         break;
       case SDL_CONTROLLERBUTTONDOWN:
-        onButton(e.cbutton.button);
+        if (phase == Phase::kResults) {
+          // A pad on the results screen: A retry, Y watch the replay, B / Guide quit.
+          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_A) choice = ResultsChoice::kRetry;
+          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_Y) choice = ResultsChoice::kReplay;
+          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_B || e.cbutton.button == SDL_CONTROLLER_BUTTON_GUIDE)
+            choice = ResultsChoice::kQuit;
+        } else if (phase == Phase::kPlayback) {
+          // In the playback: Start pause, the d-pad's left/right seek, its up/down jump between events, B
+          // back.
+          switch (e.cbutton.button) {
+            case SDL_CONTROLLER_BUTTON_START:
+              onPlaybackKey(SDLK_SPACE);
+              break;
+            case SDL_CONTROLLER_BUTTON_DPAD_LEFT:
+              onPlaybackKey(SDLK_LEFT);
+              break;
+            case SDL_CONTROLLER_BUTTON_DPAD_RIGHT:
+              onPlaybackKey(SDLK_RIGHT);
+              break;
+            case SDL_CONTROLLER_BUTTON_DPAD_UP:
+              onPlaybackKey(SDLK_n);
+              break;
+            case SDL_CONTROLLER_BUTTON_DPAD_DOWN:
+              onPlaybackKey(SDLK_b);
+              break;
+            case SDL_CONTROLLER_BUTTON_B:
+            case SDL_CONTROLLER_BUTTON_GUIDE:
+              onPlaybackKey(SDLK_ESCAPE);
+              break;
+            default:
+              break;
+          }
+        } else {
+          onButton(e.cbutton.button);
+        }
         break;
       default:
         break;
@@ -302,6 +337,7 @@ void LiveView::beforeControl(const TickContext&) {
     if (now - m.last_draw > std::chrono::milliseconds(100)) m.draw();
   }
   m.tracker.state().paused = false;
+  ++m.pauses;
 }
 
 void LiveView::requestControls(const TickContext&, TickRequests& rq) {
@@ -475,6 +511,9 @@ int LiveView::width() const {
 }
 int LiveView::height() const {
   return impl_->renderer->height();
+}
+std::int64_t LiveView::pauses() const {
+  return impl_->pauses;
 }
 std::int64_t LiveView::framesDrawn() const {
   return impl_->frames;

@@ -73,6 +73,8 @@ class LiveView final : public SessionComponent {
   int width() const;
   int height() const;
   std::int64_t framesDrawn() const;
+  /// How many times the flight was paused (and resumed): each restarts the real-time clock.
+  std::int64_t pauses() const;
   std::uint32_t windowId() const;  // SDL's id of the window (what its window events carry)
 
  private:
