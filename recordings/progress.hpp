@@ -4,6 +4,7 @@
 // order. docs/lessons.md#progress.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,8 @@ struct LessonAttempt {
   // Who flew it: "trainee" for a person at a keyboard or a pad, else the session's pilot ("script", "cruise",
   // "replay"): a scripted demo under a trainee's id is not the trainee's pass.
   std::string pilot = "trainee";
-  int order = 0;  // the lesson's place in its course
+  std::int64_t written_ns = 0;  // the file's modification time: orders attempts within one created_utc second
+  int order = 0;                // the lesson's place in its course
   std::string status;
   LessonResult result;
 };
