@@ -11,18 +11,24 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "input/joystick.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/sdl_events.hpp"
+#include "recordings/airspace.hpp"
+#include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session_io.hpp"
+#include "trainer/render/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/replay.hpp"
@@ -136,7 +142,8 @@ void pushKey(SDL_Keycode k, bool down) {
 }
 
 recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
-                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr) {
+                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
+                        std::vector<SessionComponent*> extra = {}) {
   ensureDisplay();
   const World world = buildWorld(sc);
   auto sensor = makeSensor(sc, world);
@@ -149,6 +156,7 @@ recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, inp
   AtTick hook(std::move(at));
   PumpSdlEvents pumping(pump);
   std::vector<SessionComponent*> comps{&hook, &pumping, &view};
+  comps.insert(comps.end(), extra.begin(), extra.end());
   SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
   auto s = runSession(parts);
   REQUIRE(view.framesDrawn() > 0);
@@ -359,6 +367,25 @@ TEST_CASE("a pad's stick moves the vehicle with the window open", "[functional]"
     });
   }
   SDL_JoystickSetVirtualAxis(js, input::kRightY, 0);
+  // The pad in altitude mode (fly --flight-mode altitude): the throttle stick up for 0.5 s, then centred:
+  // the climb stops and holds; in manual the centred stick is hover thrust and the climb goes on.
+  const auto throttleBlip = [&](input::FlightMode mode) {
+    auto config = input::modeDefaults(2);
+    config.flight_mode = mode;
+    input::JoystickPilot pilot(pump, config, index, {}, sc.vehicle);
+    auto sc3 = sc;
+    sc3.duration_s = 4.0;
+    return fly(sc3, pilot, pump, [&](std::int64_t tick) {
+      if (tick == 0) SDL_JoystickSetVirtualAxis(js, input::kLeftY, -32767);
+      if (tick == 500) SDL_JoystickSetVirtualAxis(js, input::kLeftY, 0);
+    });
+  };
+  const auto alt = throttleBlip(input::FlightMode::kAltitude);
+  const auto man = throttleBlip(input::FlightMode::kManual);
+  INFO("altitude mode vz " << alt.frames.back().v_WB_W.z() << ", manual vz " << man.frames.back().v_WB_W.z());
+  CHECK(std::abs(alt.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(man.frames.back().v_WB_W.z() > 0.5);
+  CHECK(man.frames.back().p_WB.z() > alt.frames.back().p_WB.z() + 1.0);
   SDL_JoystickClose(js);
   SDL_JoystickDetachVirtual(index);
   SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK);
@@ -372,7 +399,7 @@ TEST_CASE("fly --view: a screenshot at a simulated time, and without a display e
   const std::string png = temp("shot.png"), rec = temp("view.json");
   const auto r =
       run("fly --scenario downtown-airways --pilot keyboard --view --view-size 320x180 --duration 0.6 "
-          "--screenshot-at 0.3:" +
+          "--results-wait 0 --screenshot-at 0.3:" +
           png + " --record " + rec);
   INFO(r.err);
   CHECK(r.status == 0);
@@ -405,14 +432,15 @@ TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration a
   CHECK_THAT(p, Catch::Contains("pix_fmt=yuv420p"));
   CHECK_THAT(p, Catch::Contains("width=320"));
   CHECK_THAT(p, Catch::Contains("height=240"));
-  CHECK_THAT(p, Catch::Contains("nb_read_frames=20"));
-  CHECK_THAT(p, Catch::Contains("duration=2.0"));
+  // 2 s of flight, then the results screen for 4 s.
+  CHECK_THAT(p, Catch::Contains("nb_read_frames=60"));
+  CHECK_THAT(p, Catch::Contains("duration=6.0"));
   const auto rr = run("replay " + rec + " --video " + mp4b + " --video-fps 5 --video-size 160x120");
   INFO(rr.err);
   REQUIRE(rr.status == 0);
   const std::string q = probe(mp4b, "stream=codec_name,nb_read_frames:format=duration");
   CHECK_THAT(q, Catch::Contains("codec_name=h264"));
-  CHECK_THAT(q, Catch::Contains("nb_read_frames=10"));
+  CHECK_THAT(q, Catch::Contains("nb_read_frames=30"));
   // Bad sizes and rates: exit 2, nothing written.
   for (const char* bad : {"--video-size 321x240", "--video-size 0x0", "--video-size big", "--video-fps 0",
                           "--video-fps 1000"}) {
@@ -423,4 +451,267 @@ TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration a
     CHECK_FALSE(fs::exists(out));
     CHECK_FALSE(fs::exists(out + ".partial"));
   }
+}
+
+TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves no lasting climb",
+          "[functional]") {
+  // The review's complaint: a 0.12 s W tap left a lasting climb. Altitude mode (the keyboard's default) takes
+  // it back; the manual mode (--flight-mode manual) is the raw stick, and climbs on.
+  auto sc = downtown(8.0);
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  const auto tap = [&](std::int64_t k) {
+    if (k == tick(1.0)) pushKey(SDLK_w, true);
+    if (k == tick(1.12)) pushKey(SDLK_w, false);
+  };
+  input::SdlEventPump pump;
+  recordings::Session held, raw;
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    held = fly(sc, pilot, pump, tap);
+    CHECK(pilot.mode() == input::FlightMode::kAltitude);
+  }
+  {
+    input::KeyboardConfig manual;
+    manual.mode = input::FlightMode::kManual;
+    input::KeyboardPilot pilot(pump, manual, sc.vehicle);
+    raw = fly(sc, pilot, pump, tap);
+  }
+  const double z0 = sc.initial_position_W.z();
+  double held_max = 0;
+  for (const auto& f : held.frames) held_max = std::max(held_max, f.p_WB.z());
+  INFO("held: end " << held.frames.back().p_WB.z() << " max " << held_max << "; raw end "
+                    << raw.frames.back().p_WB.z());
+  // The tap reached the stick (both recorded it) ...
+  const auto at_tap = static_cast<std::size_t>(std::llround(1.1 * sc.control_hz));
+  CHECK(held.frames[at_tap].pilot_raw[3] > 0.2);
+  CHECK(raw.frames[at_tap].pilot_raw[3] > 0.2);
+  // ... the raw stick climbs on, the altitude mode holds within a few centimetres.
+  CHECK(raw.frames.back().p_WB.z() > z0 + 0.6);
+  CHECK(raw.frames.back().v_WB_W.z() > 0.05);  // and still climbing
+  CHECK(std::abs(held.frames.back().p_WB.z() - z0) < 0.3);
+  CHECK(std::abs(held.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(held_max < z0 + 0.3);
+  // Recorded and replayed bit for bit like any keyboard flight (the command flown is in every frame).
+  const auto re = replaySession(held);
+  CHECK_FALSE(re.first_divergence);
+  // The M key cycles the flight mode in flight.
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  sc.duration_s = 0.2;
+  fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.05)) pushKey(SDLK_m, true);
+    if (k == tick(0.06)) pushKey(SDLK_m, false);
+  });
+  CHECK(pilot.mode() == input::FlightMode::kPosition);
+}
+
+TEST_CASE("the results screen stays until a key: P watches the replay, R retries, Q quits", "[functional]") {
+  ensureDisplay();
+  auto sc = downtown(0.5);
+  const World world = buildWorld(sc);
+  auto sensor = makeSensor(sc, world);
+  OdePlant plant(sc, world);
+  input::SdlEventPump pump;
+  LiveViewOptions lo;
+  lo.width = 320;
+  lo.height = 180;
+  LiveView view(sc, world, pump, lo);
+  PumpSdlEvents pumping(pump);
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  std::vector<SessionComponent*> comps{&pumping, &view};
+  SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
+  parts.keep_frames = true;
+  const auto s = runSession(parts);
+  auto results = resultsScreen(s);
+  CHECK(results.verdict.rfind("SAFE", 0) == 0);
+  pushKey(SDLK_p, true);
+  CHECK(view.showResults(results) == ResultsChoice::kReplay);
+  pushKey(SDLK_ESCAPE, true);  // the replay: back to the results at once
+  view.playBack(s, world);
+  pushKey(SDLK_r, true);
+  CHECK(view.showResults(results) == ResultsChoice::kRetry);
+  pushKey(SDLK_q, true);
+  CHECK(view.showResults(results) == ResultsChoice::kQuit);
+}
+
+TEST_CASE("the HUD and the results screen at three window sizes (pictures for a person to look at)",
+          "[functional]") {
+  // A lesson-like state: a long task, a failing status, a collision warning, the assist pushing back and up,
+  // points in the SOI; and a failed lesson's results. Written to the temp folder (docs/view.md).
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  const World world = buildWorld(sc);
+  for (const auto& [W, H] : std::vector<std::pair<int, int>>{{640, 480}, {960, 540}, {1920, 1080}}) {
+    ViewRenderer r(sc, world, W, H);
+    HudState st = stateAtStart(sc);
+    st.frame.t_s = 8.5;
+    st.frame.p_WB = Eigen::Vector3d(9.4, 0.0, 1.6);
+    st.frame.F_capped_B = Eigen::Vector3d(-2.5, 0.0, 1.2);
+    st.frame.avoidance.pitch_rad = -0.1;
+    st.frame.avoidance.thrust_n = 2.0;
+    st.frame.n_in_soi = 472;
+    for (int k = 0; k < 200; ++k)
+      st.soi_B.emplace_back(1.6 + 0.01 * (k % 20), -1.0 + 0.01 * k, -0.5 + 0.005 * k);
+    st.collision_until_s = 9.0;
+    st.flight_mode = "altitude";
+    st.task.text =
+        "Fly toward the cube with the assist on, keep 0.5 m from it, and fly on through the gate behind it "
+        "within 28 s.";
+    st.task.time_s = 19.5;
+    st.task.time_label = "TIME LEFT";
+    st.task.status = "passed 0 of 1 gates  failing: clearance 0.00 m under 0.50 m";
+    st.task.failing = true;
+    std::vector<std::uint8_t> rgb;
+    r.render(st, rgb);
+    const std::string hud = temp("hud-" + std::to_string(W) + "x" + std::to_string(H) + ".png");
+    writeRgbPng(hud, rgb, W, H);
+    ResultsScreen res;
+    res.title = "Lesson obstacle-with-assist";
+    res.verdict = "FAILED  39.5/140 points";
+    res.good = false;
+    res.lines = {{"ok    gates  10/10  1 of 1 in order", ResultsScreen::Tone::kGood},
+                 {"FAIL  time_limit  0/20  last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"FAIL  clearance  0/20  min 0.00 m (limit 0.50 m) at t = 5.88 s, 2 contact(s)",
+                  ResultsScreen::Tone::kBad},
+                 {"ok    assist  9.5/10  on throughout", ResultsScreen::Tone::kGood},
+                 {"penalty  -50  1 collision", ResultsScreen::Tone::kBad},
+                 {"why failed: clearance: min 0.00 m under 0.50 m at t = 5.88 s", ResultsScreen::Tone::kBad},
+                 {"why failed: time limit: last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"Debrief", ResultsScreen::Tone::kHeading},
+                 {"flight time 30.0 s, distance 40.3 m, max speed 2.0 m/s, max altitude 3.9 m",
+                  ResultsScreen::Tone::kPlain}};
+    res.keys = "[R] retry   [P] watch the replay   [Q] quit";
+    std::vector<std::uint8_t> shown;
+    r.renderResults(rgb, res, shown);
+    // The instructor's playback: the same state with the event timeline at the foot.
+    HudTimeline tl;
+    tl.t0_s = 0;
+    tl.t1_s = 30;
+    tl.now_s = 8.5;
+    tl.marks = {{3.1, HudTimeline::Kind::kSoi},
+                {5.9, HudTimeline::Kind::kImpact},
+                {12.0, HudTimeline::Kind::kAssist},
+                {22.5, HudTimeline::Kind::kGate}};
+    tl.label = "REPLAY x1  [Space] pause  [<-][->] 5 s  [B][N] events  [ ] speed  [Esc] back";
+    st.timeline = tl;
+    std::vector<std::uint8_t> played;
+    r.render(st, played);
+    CHECK(differing(played, rgb, W, 0, H - H / 8, W, H) > 100);  // the bar and its marks
+    writeRgbPng(temp("playback-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), played, W, H);
+    writeRgbPng(temp("results-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), shown, W, H);
+    CHECK(r.hasText());
+  }
+}
+
+namespace {
+
+// What the trainee sees, a reaction time late: the HUD's frame and the lesson's line as they were 0.3 s ago.
+class DelayedHud final : public SessionComponent {
+ public:
+  DelayedHud(const LessonCheck& check, double delay_s) : check_(check), delay_s_(delay_s) {}
+  void onFrame(const recordings::Frame& f) override {
+    seen_.push_back({f, check_.live()});
+    while (seen_.size() > 1 && seen_.front().first.t_s < f.t_s - delay_s_) seen_.pop_front();
+  }
+  const recordings::Frame* frame() const { return seen_.empty() ? nullptr : &seen_.front().first; }
+  const recordings::LessonLive* live() const { return seen_.empty() ? nullptr : &seen_.front().second; }
+
+ private:
+  const LessonCheck& check_;
+  double delay_s_;
+  std::deque<std::pair<recordings::Frame, recordings::LessonLive>> seen_;
+};
+
+// A scripted trainee at the keyboard: real key presses (SDL key events to the window), decided only from what
+// the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in lesson in position mode.
+recordings::LessonResult tapperFlies(const std::string& lesson) {
+  const auto spec = recordings::loadLesson(resolveDataFile("--lesson", lesson, "lessons"));
+  auto sc = recordings::loadScenario(
+      resolveDataFile("--scenario", spec.scenario, "scenarios"));  // the built-ins name their scenario
+  applyLesson(spec, sc);
+  LessonCheck check(spec, sc);
+  DelayedHud hud(check, 0.3);
+  input::SdlEventPump pump;
+  input::KeyboardConfig kb;
+  kb.mode = input::FlightMode::kPosition;
+  input::KeyboardPilot pilot(pump, kb, sc.vehicle);
+  const double target_z = sc.initial_position_W.z();
+  std::map<SDL_Keycode, bool> down;
+  const auto hold = [&](SDL_Keycode k, bool on) {
+    if (down[k] == on) return;
+    down[k] = on;
+    pushKey(k, on);
+  };
+  const auto s = fly(sc, pilot, pump,
+                     [&](std::int64_t) {
+                       const auto* f = hud.frame();
+                       const auto* l = hud.live();
+                       if (!f || !l) return;
+                       // Gates to fly: forward (Up) until the HUD says they are all passed; then let go
+                       // (position mode brakes).
+                       const bool flying_gates =
+                           l->gates_total > 0 && l->gates_passed < l->gates_total && f->t_s > 0.3;
+                       hold(SDLK_UP, flying_gates);
+                       // Steering: toward the next gate's dot on the radar (heading east, up the radar),
+                       // sideways when it is more than a few degrees off the nose (position mode: the arrows
+                       // are speeds).
+                       double side = 0.0;
+                       if (!sc.airspace.airways.empty()) {
+                         // Along the corridor drawn in the scene: its centre 1.5 m ahead, left or right of
+                         // the nose.
+                         const auto& line = sc.airspace.airways.front().polyline_W;
+                         const double x = f->p_WB.x() + 1.5;
+                         for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+                           if (x < line[i].x() || x > line[i + 1].x()) continue;
+                           const double a = (x - line[i].x()) / (line[i + 1].x() - line[i].x());
+                           const double dy = line[i].y() + a * (line[i + 1].y() - line[i].y()) - f->p_WB.y();
+                           if (std::abs(dy) > 0.5) side = dy;
+                         }
+                       } else {
+                         for (const auto& g : sc.airspace.gates) {
+                           if (g.order != l->gates_passed + 1) continue;
+                           const Eigen::Vector3d d = g.center_W - f->p_WB;
+                           if (d.x() > 1.0 && std::abs(d.y()) > 0.15 * d.x() + 0.3) side = d.y();
+                         }
+                       }
+                       hold(SDLK_LEFT, side > 0);  // kept to the corridor after the last gate too
+                       hold(SDLK_RIGHT, side < 0);
+                       // Height: the ALT box against the start's, or the middle of the corridor's band the
+                       // HUD shows (CORRIDOR 3.0-5.0 m), with a dead band a person would keep.
+                       double want_z = target_z;
+                       if (!sc.airspace.airways.empty()) {
+                         const auto fix = recordings::airspaceFix(sc.airspace, f->p_WB, f->v_WB_W);
+                         if (fix.airway >= 0) want_z = 0.5 * (fix.fix.floor_m + fix.fix.ceiling_m);
+                       }
+                       hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
+                       hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
+                     },
+                     nullptr, {&check, &hud});
+  return check.result(s.summary.status);
+}
+
+}  // namespace
+
+TEST_CASE("a scripted keyboard tapper passes the first three lessons in position mode", "[functional]") {
+  // Issue 25's goal, for the first lessons with a straight line: key presses with a human reaction delay,
+  // decided from the HUD, through real key events to the window.
+  for (const char* lesson : {"hover-and-hold", "first-gates", "corridor"}) {
+    const auto r = tapperFlies(lesson);
+    std::string why;
+    for (const auto& c : r.criteria) why += c.name + ": " + c.detail + "; ";
+    INFO(lesson << ": " << why);
+    CHECK(r.passed);
+  }
+}
+
+TEST_CASE("replay --view plays a recording in the window, then its results; bad combinations exit 2",
+          "[functional]") {
+  ensureDisplay();
+  const std::string rec = temp("toplay.json"), png = temp("replay-results.png");
+  REQUIRE(run("fly --scenario paper-headon --duration 1.5 --record " + rec).status == 0);
+  const auto r =
+      run("replay " + rec + " --view --view-size 320x180 --results-wait 0 --results-screenshot " + png);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(png));
+  CHECK(run("replay " + rec + " --view --set field.mu=30 --record " + temp("x.json")).status == 2);
+  CHECK(run("replay " + rec + " --view", "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER").status == 2);
 }
