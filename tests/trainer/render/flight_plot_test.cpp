@@ -309,7 +309,7 @@ TEST_CASE(
         100);  // the cube
   const Image commands = readPng((dir / "commands.png").string());
   CHECK(commands.width == 1100);
-  CHECK(commands.height == pav::avoidance::linePlotHeight(4, 160));
+  CHECK(commands.height == pav::avoidance::linePlotHeight(3, 160));  // events as lines across the panels
   // The events row: the collision (red, the first type after soi_enter's) is drawn.
   CHECK(countNear(commands, 0, commands.height * 3 / 4, commands.width, commands.height, kGreen) > 3);
   fs::remove_all(dir);
