@@ -32,7 +32,8 @@ struct HapticsWriter {
 void readHaptics(ObjectReader& r, haptics::HapticsParams& p) {
   std::string law = haptics::lawName(p.law);
   r.string("law", law);
-  if (!haptics::lawFromName(law, p.law)) r.fail("law", law, "must be force, stiffness, vibration, filter or off");
+  if (!haptics::lawFromName(law, p.law))
+    r.fail("law", law, "must be force, stiffness, vibration, filter or off");
   std::string source = haptics::vibrationSourceName(p.vibration_source);
   r.string("vibration_source", source);
   if (!haptics::vibrationSourceFromName(source, p.vibration_source))

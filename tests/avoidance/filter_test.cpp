@@ -98,7 +98,7 @@ TEST_CASE("filter: command and acceleration are inverse maps at any heading", "[
   CHECK(f.acceleration(0.0, 0.0, kHover).norm() < 1e-12);
 }
 
-TEST_CASE("filter: a safe command passes bit for bit; nothing sensed, nothing changed", "[unit]") {
+TEST_CASE("filter: a safe command passes bit for bit, nothing sensed, nothing changed", "[unit]") {
   auto f = makeFilter();
   f.update({}, {}, true, {0, 0, 10}, Eigen::Quaterniond::Identity(), {3, 0, 0});
   const Correction c = f.filter(0.1, 0.4, 50.0);
@@ -170,7 +170,7 @@ TEST_CASE("filter: in a pocket the pilot can always back or climb out", "[unit]"
   CHECK_FALSE(f.last().changed);
 }
 
-TEST_CASE("filter: the ground is a surface; the pilot can still descend slowly onto it", "[unit]") {
+TEST_CASE("filter: the ground is a surface, the pilot can still descend slowly onto it", "[unit]") {
   FilterParams p;
   auto f = makeFilter(p);
   // 0.5 m up, sinking at 1.5 m/s, the pilot cutting thrust: the filter adds it back.

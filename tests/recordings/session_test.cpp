@@ -51,7 +51,7 @@ TEST_CASE("atomic writes leave the old file intact on failure and no temporary b
   CHECK(entries == 1);
 }
 
-TEST_CASE("atomic writes: a dead process's temporary is removed; a signal removes the live one",
+TEST_CASE("atomic writes: a dead process's temporary is removed, a signal removes the live one",
           "[functional]") {
   namespace fs = std::filesystem;
   const auto dir = fs::temp_directory_path() / ("pav_atomic_signal." + std::to_string(::getpid()));

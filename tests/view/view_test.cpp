@@ -702,7 +702,7 @@ TEST_CASE("a scripted keyboard tapper passes the first three lessons in position
   }
 }
 
-TEST_CASE("replay --view plays a recording in the window, then its results; bad combinations exit 2",
+TEST_CASE("replay --view plays a recording in the window, then its results, bad combinations exit 2",
           "[functional]") {
   ensureDisplay();
   const std::string rec = temp("toplay.json"), png = temp("replay-results.png");

@@ -216,7 +216,7 @@ TEST_CASE("mcap writer: magic, records, chunks, indexes, summary and CRCs as the
   }
 }
 
-TEST_CASE("mcap writer: the same calls give the same bytes; misuse is refused", "[unit]") {
+TEST_CASE("mcap writer: the same calls give the same bytes, misuse is refused", "[unit]") {
   CHECK(writeSample(pav::mcap::Compression::kLz4, 256) == writeSample(pav::mcap::Compression::kLz4, 256));
   std::string sink;
   pav::mcap::Writer w([&](std::string_view s) { sink += s; }, {});

@@ -162,7 +162,7 @@ TEST_CASE("vertiports: a takeoff from the pad it rests on, a landing at rest wit
   }
 }
 
-TEST_CASE("analyze --csv, --json, --long carry the airspace and vertiport metrics; none without an airspace",
+TEST_CASE("analyze --csv, --json, --long carry the airspace and vertiport metrics, none without an airspace",
           "[functional]") {
   const Scenario sc = corridor();
   pav::recordings::Session s;

@@ -232,7 +232,7 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   CHECK(!anyNamed(dir().string(), {"INJ1", "INJ2", "INJECTED"}));
 }
 
-TEST_CASE("batch: study.json is JSON whatever the experiment's path holds; a path JSON cannot hold is exit 2",
+TEST_CASE("batch: study.json is JSON whatever the experiment's path holds, a path JSON cannot hold is exit 2",
           "[functional]") {
   for (const std::string folder : {"we\"ird", "back\\slash", "tab\there", "new\nline", "caf\xc3\xa9"}) {
     INFO(folder);
@@ -505,7 +505,7 @@ TEST_CASE("a lesson naming a scenario that is not found: the lesson file and its
   }
 }
 
-TEST_CASE("--video: Ctrl-C to the process group keeps the frames rendered so far, exit 130", "[functional]") {
+TEST_CASE("video: Ctrl-C to the process group keeps the frames rendered so far, exit 130", "[functional]") {
   fs::remove(at("ctrlc.mp4"));
   fs::remove(at("ctrlc.json"));
   const pid_t pid = ::fork();
@@ -551,7 +551,7 @@ TEST_CASE("fly --set: a value with a duplicate key is refused as every JSON file
 }
 
 TEST_CASE(
-    "batch: an unusable study index is exit 2 with what to do; a deleted one is rebuilt from the sessions",
+    "batch: an unusable study index is exit 2 with what to do, a deleted one is rebuilt from the sessions",
     "[functional]") {
   const std::string tiny = PAV_SOURCE_DIR "/assets/studies/tiny.json";
   fs::remove_all(at("ix"));
@@ -710,7 +710,8 @@ TEST_CASE("progress: attempts in one created_utc second are ordered by when thei
   json lesson = json::parse(std::ifstream(PAV_SOURCE_DIR "/assets/lessons/first-gates.json"));
   lesson["time_limit"] = 1.0;
   put(at("first-gates-fail.json"), lesson.dump());
-  REQUIRE(run("fly --lesson first-gates-fail.json --record ties/zz-first-try.json").status == 0);
+  REQUIRE(run("fly --lesson first-gates-fail.json --record ties/zz-first-try.json").status ==
+          3);  // failed: 3
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   REQUIRE(run("fly --lesson first-gates --record ties/aa-second-try.json").status == 0);
   REQUIRE(run("progress ties --json ties.json").status == 0);

@@ -71,7 +71,7 @@ TEST_CASE("min/max decimation keeps a one-frame spike and at most two values a b
   CHECK(*std::min_element(d.y().begin(), d.y().end()) == Approx(-1.0).margin(1e-3));
 }
 
-TEST_CASE("min/max decimation with a bucket of one frame keeps every value; NaN buckets break the line",
+TEST_CASE("min/max decimation with a bucket of one frame keeps every value, NaN buckets break the line",
           "[unit]") {
   MinMaxDecimator one(1);
   for (int i = 0; i < 5; ++i) one.add(i, i * i);
@@ -227,7 +227,7 @@ TEST_CASE("report: bad input is exit 2 with nothing written", "[functional]") {
   CHECK(fs::is_regular_file(d / "out5" / "index.html"));
 }
 
-TEST_CASE("a summary's lesson object is shown field by field; without one there is no lesson section",
+TEST_CASE("a summary's lesson object is shown field by field, without one there is no lesson section",
           "[functional]") {
   std::stringstream text;
   text << std::ifstream(fixture("headon-points-3.5s.json")).rdbuf();

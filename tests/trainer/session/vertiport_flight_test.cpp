@@ -15,7 +15,7 @@
 
 namespace ev = pav::recordings::events;
 
-TEST_CASE("vertiports: the autopilot takes off from pad A and lands on pad B; events and metrics agree",
+TEST_CASE("vertiports: the autopilot takes off from pad A and lands on pad B, events and metrics agree",
           "[functional]") {
   pav::recordings::Scenario sc;
   sc.obstacles.clear();

@@ -53,7 +53,7 @@ TEST_CASE("wind frames: the recorded wind is the wind model's at that tick, and 
   CHECK(r.frames_compared == s.frames.size());
 }
 
-TEST_CASE("wind frames: a mean wind alone is recorded as it is; no wind, no fields", "[functional]") {
+TEST_CASE("wind frames: a mean wind alone is recorded as it is, no wind, no fields", "[functional]") {
   auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
   sc.duration_s = 1.0;
   const auto still = pav::trainer::runSession(sc);
