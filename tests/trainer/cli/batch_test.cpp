@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "trainer/study/index.hpp"
@@ -258,7 +259,11 @@ TEST_CASE(
   const int rc = std::system(("cd " + at("les-fly") + " && SOURCE_DATE_EPOCH=1765000000 " + PAV_TRAINER_EXE +
                               " " + args + " >/dev/null")
                                  .c_str());
-  REQUIRE(rc == 0);
+  // A trainee's fly --lesson exits 3 when the lesson is failed (docs/lessons.md); the cell itself exits 0.
+  const bool failed =
+      !nlohmann::json::parse(slurp(at("les/sessions/cell-000001.json")))["summary"]["lesson"]["passed"]
+           .get<bool>();
+  REQUIRE(WEXITSTATUS(rc) == (failed ? 3 : 0));
   const auto cell = slurp(at("les/sessions/cell-000001.json"));
   CHECK(slurp(at("les-fly/sessions/cell-000001.json")) == cell);
   CHECK_THAT(cell, Catch::Contains("\"lesson\"") && Catch::Contains("first-gates"));
