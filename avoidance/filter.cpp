@@ -101,7 +101,8 @@ void SafetyFilter::update(std::span<const Eigen::Vector3f> points_B,
     tick_.n_nonfinite = points_B.size();
     yaw_ = 0.0;
     v_W_.setZero();
-    return;  // no state, no judgement: filter() passes the pilot through and says so (feasible = false)
+    return;  // no state, no judgement: no constraints, filter() passes the pilot through; every point is
+             // counted as non-finite (the runner's cloud_nonfinite event)
   }
   const double keep = vehicle_.hull_m + params_.margin_m;
   keep_m_ = keep;
