@@ -32,6 +32,7 @@ endif()
 include(GNUInstallDirs)
 set(PAV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/pavtrainer)
 
+add_subdirectory(core)
 add_subdirectory(avoidance)
 add_subdirectory(vehicle)
 add_subdirectory(input)

@@ -7,7 +7,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i.86")
 endif()
 add_library(pav_avoidance ${PAV_FIELD_SOURCES})
 target_include_directories(pav_avoidance PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_avoidance PUBLIC Eigen3::Eigen PRIVATE pav_warnings)
+target_link_libraries(pav_avoidance PUBLIC pav_core Eigen3::Eigen PRIVATE pav_warnings)
 
 # Perception: stereo images or a depth image -> body-frame cloud. OpenCV and PCL stay inside its .cpp files
 # (PRIVATE, imported targets, so their headers are SYSTEM and their warnings are not ours).

@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/units.hpp"
+
 namespace pav::avoidance {
 
 /// An ideal pinhole camera: square pixels, principal point at the image centre, no distortion.
@@ -20,12 +22,12 @@ struct PinholeCamera {
   double fov_h_deg = 98.0;  // horizontal field of view; the vertical follows from the aspect ratio
 
   /// Focal length in pixels: half the width over tan(fov_h / 2).
-  double fx() const { return 0.5 * width_px / std::tan(0.5 * fov_h_deg * M_PI / 180.0); }
+  double fx() const { return 0.5 * width_px / std::tan(core::degToRad(0.5 * fov_h_deg)); }
   /// Principal point in OpenCV pixel coordinates (pixel i's centre at i): the image centre.
   double cx() const { return 0.5 * (width_px - 1); }
   double cy() const { return 0.5 * (height_px - 1); }
   /// Vertical field of view of the same focal length.
-  double fovVDeg() const { return 2.0 * std::atan(0.5 * height_px / fx()) * 180.0 / M_PI; }
+  double fovVDeg() const { return core::radToDeg(2.0 * std::atan(0.5 * height_px / fx())); }
 };
 
 /// Rotation from the optical frame C to a forward-looking body frame: z_C -> +x_B, x_C -> -y_B, y_C -> -z_B.
@@ -48,7 +50,7 @@ struct StereoRig {
 
   /// Rotation from the left (and right) optical frame to the body frame.
   Eigen::Matrix3d R_BC() const {
-    const double k = M_PI / 180.0;
+    const double k = core::kRadPerDeg;
     const Eigen::Matrix3d R_mount = (Eigen::AngleAxisd(rpy_deg.z() * k, Eigen::Vector3d::UnitZ()) *
                                      Eigen::AngleAxisd(rpy_deg.y() * k, Eigen::Vector3d::UnitY()) *
                                      Eigen::AngleAxisd(rpy_deg.x() * k, Eigen::Vector3d::UnitX()))

@@ -8,7 +8,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <type_traits>
 
 #include "avoidance/param_info.hpp"
 
@@ -27,27 +26,15 @@ struct ConverterParams {
   Eigen::Vector3d pilot_range{0.7853981633974483, 0.7853981633974483, 78.45};  // same axes as u_max
 };
 
-namespace detail {
-template <class P, class V>
-void visitConverterParams(P& p, V& v) {
-  static_assert(std::is_same_v<std::remove_const_t<P>, ConverterParams>);
+/// ConverterParams described once, as FieldParams (field.hpp): keys, units and ranges in file order, for
+/// validate() and the scenario reader and writer (the keys share the scenario's field section).
+template <ParamsOf<ConverterParams> P, class V>
+void visitParams(P&& p, V& v) {
   v(ParamInfo{"f_max", "N", kPositive}, p.f_max);
   v(ParamInfo{"u_max", "rad, rad, N", kPositive}, p.u_max);
   v(ParamInfo{"deadband", "each channel's unit", kNonNegative}, p.deadband);
   v(ParamInfo{"authority_fraction", "", Range{0.0, 1.0}, "0 = off"}, p.authority_fraction);
   v(ParamInfo{"pilot_range", "rad, rad, N", kPositive}, p.pilot_range);
-}
-}  // namespace detail
-
-/// ConverterParams described once, as FieldParams (field.hpp): keys, units and ranges in file order, for
-/// validate() and the scenario reader and writer (the keys share the scenario's field section).
-template <class V>
-void visitParams(ConverterParams& p, V& v) {
-  detail::visitConverterParams(p, v);
-}
-template <class V>
-void visitParams(const ConverterParams& p, V& v) {
-  detail::visitConverterParams(p, v);
 }
 
 /// Throws std::invalid_argument naming the field and value if a parameter is out of range.

@@ -5,43 +5,20 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <stdexcept>
 
 #include "avoidance/field_kernel.hpp"
+#include "core/check.hpp"
+#include "core/units.hpp"
 
 namespace pav::avoidance {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Points closer than this to the vehicle's origin have no usable direction: skipped like NaN.
 constexpr double kMinRange_m = 1e-6;
 
-void require(bool ok, const char* field, double value, const char* rule) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "field." << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(msg.str());
-}
-
-// The FOV half-angle test of eq 4 as the sensor's frustum: the bearing of
-// (x, |y|) from +x in the x-y plane is at most alpha, and the same for (x, |z|)
-// in the x-z plane. cos(a)|y| <= sin(a) x holds exactly when that angle is at
-// most a, for any a in [0, pi]: no atan2 per point.
-struct FovTest {
-  double cos_h, sin_h, cos_v, sin_v;
-  explicit FovTest(const FieldParams& p)
-      : cos_h(fovHalfCos(p.fov_h_deg)),
-        sin_h(fovHalfSin(p.fov_h_deg)),
-        cos_v(fovHalfCos(p.fov_v_deg)),
-        sin_v(fovHalfSin(p.fov_v_deg)) {}
-  // A full 360 deg must admit the point straight behind; sin(pi) rounds to 1e-16, not 0.
-  bool contains(const Eigen::Vector3d& p) const {
-    return cos_h * std::abs(p.y()) <= sin_h * p.x() && cos_v * std::abs(p.z()) <= sin_v * p.x();
-  }
-};
-
-PointField evaluate(const FieldParams& params, const FovTest& fov, const Eigen::Vector3d& p_BP_B,
+PointField evaluate(const FieldParams& params, const Frustum& fov, const Eigen::Vector3d& p_BP_B,
                     const Eigen::Vector3d& v_rel_B) {
   PointField out;
   out.r_m = p_BP_B.norm();
@@ -120,14 +97,14 @@ double fovHalfSin(double fov_deg) {
 void validate(const FieldParams& p) {
   const RangeCheck ranges("field");
   visitParams(p, ranges);
-  require(p.mu <= std::numeric_limits<float>::max(), "mu", p.mu,
-          "must fit the float kernel (at most FLT_MAX)");
+  core::checkField(p.mu <= std::numeric_limits<float>::max(), "field.mu", p.mu,
+                   "must fit the float kernel (at most FLT_MAX)");
   if (const double floor = minGapFloor_m(p.mu); !(p.min_gap_m >= floor)) {
     std::ostringstream rule;
     rule.precision(3);
     rule << "must be at least " << floor << " m for mu = " << p.mu
          << " (sqrt(mu / sqrt(FLT_MAX)): below it the float kernel's force overflows)";
-    require(false, "min_gap", p.min_gap_m, rule.str().c_str());
+    core::rejectField("field.min_gap", p.min_gap_m, rule.str());
   }
 }
 
@@ -137,7 +114,7 @@ double minGapFloor_m(double mu) {
 
 PointField pointField(const FieldParams& params, const Eigen::Vector3d& p_BP_B, const Eigen::Vector3d& v_WB_B,
                       const Eigen::Vector3d& v_WP_B) {
-  return evaluate(params, FovTest(params), p_BP_B, v_WB_B - v_WP_B);
+  return evaluate(params, Frustum(params), p_BP_B, v_WB_B - v_WP_B);
 }
 
 CloudField aggregate(std::span<const PointField> points) {
@@ -151,7 +128,7 @@ CloudField aggregate(std::span<const PointField> points) {
 
 CloudField cloudFieldReference(const FieldParams& params, std::span<const Eigen::Vector3f> p_BP_B,
                                const Eigen::Vector3d& v_WB_B, std::span<const Eigen::Vector3f> v_WP_B) {
-  const FovTest fov(params);
+  const Frustum fov(params);
   CloudField acc;
   acc.closest_m = kInf;
   acc.n_points = p_BP_B.size();
@@ -182,7 +159,7 @@ CloudField cloudField(const FieldParams& params, std::span<const Eigen::Vector3f
   if (!v_WB_B.allFinite()) return allSkipped(p_BP_B.size());
 #if defined(__x86_64__) || defined(__i386__)
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points must be packed xyz floats");
-  const FovTest fov(params);
+  const Frustum fov(params);
   const auto f = [](double d) { return static_cast<float>(d); };
   const detail::KernelParams k{f(v_WB_B.x()),
                                f(v_WB_B.y()),

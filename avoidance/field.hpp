@@ -8,9 +8,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <span>
-#include <type_traits>
 
 #include "avoidance/param_info.hpp"
 
@@ -41,10 +41,28 @@ struct FieldParams {
 double fovHalfCos(double fov_deg);
 double fovHalfSin(double fov_deg);
 
-namespace detail {
-template <class P, class V>
-void visitFieldParams(P& p, V& v) {
-  static_assert(std::is_same_v<std::remove_const_t<P>, FieldParams>);
+/// Eq 4's frustum about body +x: the bearing of (x, |y|) from +x in the x-y plane is at most half the
+/// horizontal FOV, and the same for (x, |z|) in the x-z plane. cos(a)|y| <= sin(a) x holds exactly when that
+/// angle is at most a, for any a in [0, pi]: no atan2 per point. The field, the improved assist and the
+/// safety filter test one.
+struct Frustum {
+  double cos_h, sin_h, cos_v, sin_v;
+  explicit Frustum(const FieldParams& p)
+      : cos_h(fovHalfCos(p.fov_h_deg)),
+        sin_h(fovHalfSin(p.fov_h_deg)),
+        cos_v(fovHalfCos(p.fov_v_deg)),
+        sin_v(fovHalfSin(p.fov_v_deg)) {}
+  // A full 360 deg must admit the point straight behind; sin(pi) rounds to 1e-16, not 0 (fovHalfSin gives 0).
+  bool contains(const Eigen::Vector3d& p) const {
+    return cos_h * std::abs(p.y()) <= sin_h * p.x() && cos_v * std::abs(p.z()) <= sin_v * p.x();
+  }
+};
+
+/// FieldParams described once: v(ParamInfo, member) per member, in file order (key, unit, range). validate()
+/// checks these ranges (and the two rules between members: the min_gap floor, mu within float); the scenario
+/// reader and writer take keys and ranges from here. mode is the key "dynamic" (true: kDynamic).
+template <ParamsOf<FieldParams> P, class V>
+void visitParams(P&& p, V& v) {
   v(ParamInfo{"mu", "", kPositive}, p.mu);
   v(ParamInfo{"a_max", "m/s^2", kPositive}, p.a_max_mps2);
   v(ParamInfo{"r_soi", "m", kPositive}, p.r_soi_m);
@@ -52,19 +70,6 @@ void visitFieldParams(P& p, V& v) {
   v(ParamInfo{"fov_v_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_v_deg);
   v(ParamInfo{"min_gap", "m", kPositive, "and at least minGapFloor_m(mu)"}, p.min_gap_m);
   v(ParamInfo{"dynamic", "", kAnyNumber, "true: kDynamic"}, p.mode);
-}
-}  // namespace detail
-
-/// FieldParams described once: v(ParamInfo, member) per member, in file order (key, unit, range). validate()
-/// checks these ranges (and the two rules between members: the min_gap floor, mu within float); the scenario
-/// reader and writer take keys and ranges from here. mode is the key "dynamic" (true: kDynamic).
-template <class V>
-void visitParams(FieldParams& p, V& v) {
-  detail::visitFieldParams(p, v);
-}
-template <class V>
-void visitParams(const FieldParams& p, V& v) {
-  detail::visitFieldParams(p, v);
 }
 
 /// The smallest min_gap validate() accepts for this mu [m]: sqrt(mu / sqrt(FLT_MAX)), about 3.3e-9 m for

@@ -10,7 +10,6 @@
 namespace pav::avoidance {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTol = 1e-9;  // a bound met within this [m/s^2] is met
 
@@ -27,14 +26,7 @@ double maxSpacingFor(const FilterParams& p) {
 
 SafetyFilter::SafetyFilter(const FilterParams& params, const FilterVehicle& vehicle, const FieldParams& field,
                            const ConverterParams& converter, bool fov_limited, double tick_s)
-    : params_(params),
-      vehicle_(vehicle),
-      converter_(converter),
-      fov_limited_(fov_limited),
-      cos_h_(fovHalfCos(field.fov_h_deg)),
-      sin_h_(fovHalfSin(field.fov_h_deg)),
-      cos_v_(fovHalfCos(field.fov_v_deg)),
-      sin_v_(fovHalfSin(field.fov_v_deg)) {
+    : params_(params), vehicle_(vehicle), converter_(converter), fov_limited_(fov_limited), frustum_(field) {
   validate(params_);
   tick_s_ = std::isfinite(tick_s) && tick_s > 0.0 ? tick_s : 0.005;
   // |a| <= |thrust| / m + g for any command; twice that leaves room for the deflected reference.
@@ -46,9 +38,7 @@ SafetyFilter::SafetyFilter(const FilterParams& params, const FilterVehicle& vehi
         for (int z = -1; z <= 1; ++z) {
           if (x == 0 && y == 0 && z == 0) continue;
           const Eigen::Vector3d u = Eigen::Vector3d(x, y, z).normalized();
-          const bool seen =
-              cos_h_ * std::abs(u.y()) <= sin_h_ * u.x() && cos_v_ * std::abs(u.z()) <= sin_v_ * u.x();
-          if (!seen) unseen_B_.push_back(u);
+          if (!frustum_.contains(u)) unseen_B_.push_back(u);
         }
   }
   normals_.reserve(1024);
@@ -104,53 +94,14 @@ void SafetyFilter::update(std::span<const Eigen::Vector3f> points_B,
     return;  // no state, no judgement: no constraints, filter() passes the pilot through; every point is
              // counted as non-finite (the runner's cloud_nonfinite event)
   }
-  const double keep = vehicle_.hull_m + params_.margin_m;
-  keep_m_ = keep;
-  // The backup: braking along the relative velocity after the lag, a straight path of length D(|v|). Its
-  // closest approach to a point, less the centre's keep distance, is the point's barrier value h (< 0: the
-  // backup would bring the hull inside the margin: a breach of the assumptions).
-  const auto backupGap = [&](const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel) {
-    const double speed = v_rel.norm();
-    if (!(speed > 1e-9)) return r_W.norm() - keep;
-    const Eigen::Vector3d dir = v_rel / speed;
-    const double length = speed * params_.lag_s + speed * speed / (2.0 * params_.brake_mps2);
-    const double t = std::clamp(r_W.dot(dir), 0.0, length);
-    return (r_W - t * dir).norm() - keep;
-  };
-  const auto point = [&](const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving) {
-    const double rho = r_W.norm();
-    if (!(rho > 1e-9)) return;
-    tick_.nearest_m = std::min(tick_.nearest_m, rho);
-    const Eigen::Vector3d n = r_W / rho, v_rel = v_WB_W - v_P_W;
-    const double v_n = v_rel.dot(n);
-    const double relief = (v_rel - v_n * n).squaredNorm() / rho;
-    const std::size_t before = normals_.size();
-    addConstraint(n, rho - keep, v_n, moving, rho, relief, backupGap(r_W, v_rel));
-    if (normals_.size() != before) sensed_r_W_.push_back(r_W);
-  };
-  const auto sensed = [&] { tick_.n_sensed = normals_.size(); };
+  keep_m_ = vehicle_.hull_m + params_.margin_m;
   if (valid) {
-    kept_.clear();
-    const bool per_point_v = !velocities_B.empty() && velocities_B.size() == points_B.size();
-    for (std::size_t i = 0; i < points_B.size(); ++i) {
-      const Eigen::Vector3d p_B = points_B[i].cast<double>();
-      const Eigen::Vector3d v_B =
-          per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
-      if (!p_B.allFinite() || !v_B.allFinite()) {
-        ++tick_.n_nonfinite;
-        continue;
-      }
-      ++tick_.n_points;
-      const std::size_t before = normals_.size();
-      const Eigen::Vector3d r_W = R_WB * p_B, v_W = R_WB * v_B;
-      point(r_W, v_W, per_point_v && !v_B.isZero(0.0));
-      if (normals_.size() != before) kept_.push_back({p_WB + r_W, v_W});
-    }
+    addSensed(points_B, velocities_B, p_WB, R_WB);
   } else {
     // No fresh data: the last candidates where they were (the vehicle's motion moves them in its frame).
-    for (const Kept& k : kept_) point(k.p_W - p_WB, k.v_W, !k.v_W.isZero(0.0));
+    for (const Kept& k : kept_) addPoint(k.p_W - p_WB, k.v_W, !k.v_W.isZero(0.0));
   }
-  sensed();
+  tick_.n_sensed = normals_.size();
   if (params_.ground.on) {
     const double gap = p_WB.z() - vehicle_.hull_m - params_.ground_margin_m;
     const double down = std::max(-v_WB_W.z(), 0.0);
@@ -160,10 +111,55 @@ void SafetyFilter::update(std::span<const Eigen::Vector3f> points_B,
   for (const Eigen::Vector3d& u_B : unseen_B_) {
     const Eigen::Vector3d n = R_WB * u_B;
     // Unseen space is a policy (slow where nothing is seen), not a surface: it never counts as a breach.
-    addConstraint(n, params_.unseen_m - keep, v_WB_W.dot(n), false, params_.unseen_m, 0.0,
+    addConstraint(n, params_.unseen_m - keep_m_, v_WB_W.dot(n), false, params_.unseen_m, 0.0,
                   std::numeric_limits<double>::infinity());
   }
   tick_.n_candidates = normals_.size();
+}
+
+double SafetyFilter::backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel) const {
+  // The backup: braking along the relative velocity after the lag, a straight path of length D(|v|). Its
+  // closest approach to a point, less the centre's keep distance, is the point's barrier value h (< 0: the
+  // backup would bring the hull inside the margin: a breach of the assumptions).
+  const double speed = v_rel.norm();
+  if (!(speed > 1e-9)) return r_W.norm() - keep_m_;
+  const Eigen::Vector3d dir = v_rel / speed;
+  const double length = speed * params_.lag_s + speed * speed / (2.0 * params_.brake_mps2);
+  const double t = std::clamp(r_W.dot(dir), 0.0, length);
+  return (r_W - t * dir).norm() - keep_m_;
+}
+
+void SafetyFilter::addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving) {
+  const double rho = r_W.norm();
+  if (!(rho > 1e-9)) return;
+  tick_.nearest_m = std::min(tick_.nearest_m, rho);
+  const Eigen::Vector3d n = r_W / rho, v_rel = v_W_ - v_P_W;
+  const double v_n = v_rel.dot(n);
+  const double relief = (v_rel - v_n * n).squaredNorm() / rho;
+  const std::size_t before = normals_.size();
+  addConstraint(n, rho - keep_m_, v_n, moving, rho, relief, backupGap(r_W, v_rel));
+  if (normals_.size() != before) sensed_r_W_.push_back(r_W);
+}
+
+void SafetyFilter::addSensed(std::span<const Eigen::Vector3f> points_B,
+                             std::span<const Eigen::Vector3f> velocities_B, const Eigen::Vector3d& p_WB,
+                             const Eigen::Matrix3d& R_WB) {
+  kept_.clear();
+  const bool per_point_v = !velocities_B.empty() && velocities_B.size() == points_B.size();
+  for (std::size_t i = 0; i < points_B.size(); ++i) {
+    const Eigen::Vector3d p_B = points_B[i].cast<double>();
+    const Eigen::Vector3d v_B =
+        per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
+    if (!p_B.allFinite() || !v_B.allFinite()) {
+      ++tick_.n_nonfinite;
+      continue;
+    }
+    ++tick_.n_points;
+    const std::size_t before = normals_.size();
+    const Eigen::Vector3d r_W = R_WB * p_B, v_W = R_WB * v_B;
+    addPoint(r_W, v_W, per_point_v && !v_B.isZero(0.0));
+    if (normals_.size() != before) kept_.push_back({p_WB + r_W, v_W});
+  }
 }
 
 Eigen::Vector3d SafetyFilter::acceleration(double roll, double pitch, double thrust_n) const {
@@ -209,6 +205,70 @@ Eigen::Vector3d SafetyFilter::solve(const Eigen::Vector3d& a_ref, bool& feasible
   return r.a;
 }
 
+bool SafetyFilter::meetsEveryBound(const Eigen::Vector3d& a_W) const {
+  bool safe = true;
+  for (std::size_t i = 0; i < normals_.size() && safe; ++i) safe = normals_[i].dot(a_W) <= bounds_[i] + kTol;
+  return safe;
+}
+
+void SafetyFilter::deflect(const Eigen::Vector3d& a0, Eigen::Vector3d& a, int& n_active) {
+  // The horizontal push removed, given back upward, and the whole filtered again, where a surface blocks
+  // the line the pilot pushes along (the pilot's horizontal acceleration, or the velocity without one).
+  const double removed = (a0 - a).head<2>().norm();
+  Eigen::Vector3d ahead(a0.x(), a0.y(), 0.0);
+  if (ahead.norm() < 0.1) ahead = Eigen::Vector3d(v_W_.x(), v_W_.y(), 0.0);
+  const double speed = v_W_.norm();
+  const double look = keep_m_ + 1.0 + speed * params_.lag_s + speed * speed / (2.0 * params_.brake_mps2);
+  bool blocked = false;
+  if (ahead.norm() > 1e-6) {
+    ahead.normalize();
+    for (const Eigen::Vector3d& r : sensed_r_W_) {
+      const double along = r.dot(ahead);
+      if (along > 0.0 && along < look && (r - along * ahead).squaredNorm() < keep_m_ * keep_m_) {
+        blocked = true;
+        break;
+      }
+    }
+  }
+  blocked_for_s_ = blocked ? params_.block_hold_s : std::max(0.0, blocked_for_s_ - tick_s_);
+  blocked = blocked || blocked_for_s_ > 0.0;
+  tick_.blocked = blocked;
+  if (!(removed > 1e-9 && blocked)) return;
+  // While the pilot pushes into a surface, a descent asked at the same time is held (the way over is up);
+  // the climb is the push removed.
+  Eigen::Vector3d ref = a0;
+  ref.z() = std::max(ref.z(), 0.0) + removed;
+  bool f2 = true;
+  int n2 = 0;
+  const Eigen::Vector3d a2 = solve(ref, f2, n2);
+  if (f2) a = a2, n_active = n2;
+}
+
+bool SafetyFilter::fitLimits(const Eigen::Vector3d& a0, Eigen::Vector3d& a) const {
+  // The limits cut the safe acceleration: give up the pilot's push square to the bounds first (the
+  // reference's horizontal part scaled down until the solution is within the limits).
+  double lo = 0.0, hi = 1.0;
+  Eigen::Vector3d a_ok = a;
+  bool found = false;
+  for (int k = 0; k < 12; ++k) {
+    const double beta = 0.5 * (lo + hi);
+    Eigen::Vector3d ref = a0;
+    ref.head<2>() *= beta;
+    bool fb = true, lb = false;
+    int nb = 0;
+    const Eigen::Vector3d ab = solve(ref, fb, nb);
+    double r2 = 0, p2 = 0, t2 = 0;
+    command(ab, r2, p2, t2, lb);
+    if (fb && !lb) {
+      lo = beta, a_ok = ab, found = true;
+    } else {
+      hi = beta;
+    }
+  }
+  if (found) a = a_ok;
+  return found;
+}
+
 Correction SafetyFilter::filter(double pilot_roll, double pilot_pitch, double pilot_thrust_n) {
   Correction out;
   const double tilt = vehicle_.max_tilt_rad;
@@ -221,46 +281,12 @@ Correction SafetyFilter::filter(double pilot_roll, double pilot_pitch, double pi
     tick_.feasible = false;
     return out;
   }
-  bool safe = true;
-  for (std::size_t i = 0; i < normals_.size() && safe; ++i) safe = normals_[i].dot(a0) <= bounds_[i] + kTol;
-  if (safe) return out;  // the pilot's command, untouched
+  if (meetsEveryBound(a0)) return out;  // the pilot's command, untouched
 
   bool feasible = true;
   int n_active = 0;
   Eigen::Vector3d a = solve(a0, feasible, n_active);
-  if (feasible && params_.deflect.on) {
-    // The horizontal push removed, given back upward, and the whole filtered again, where a surface blocks
-    // the line the pilot pushes along (the pilot's horizontal acceleration, or the velocity without one).
-    const double removed = (a0 - a).head<2>().norm();
-    Eigen::Vector3d ahead(a0.x(), a0.y(), 0.0);
-    if (ahead.norm() < 0.1) ahead = Eigen::Vector3d(v_W_.x(), v_W_.y(), 0.0);
-    const double speed = v_W_.norm();
-    const double look = keep_m_ + 1.0 + speed * params_.lag_s + speed * speed / (2.0 * params_.brake_mps2);
-    bool blocked = false;
-    if (ahead.norm() > 1e-6) {
-      ahead.normalize();
-      for (const Eigen::Vector3d& r : sensed_r_W_) {
-        const double along = r.dot(ahead);
-        if (along > 0.0 && along < look && (r - along * ahead).squaredNorm() < keep_m_ * keep_m_) {
-          blocked = true;
-          break;
-        }
-      }
-    }
-    blocked_for_s_ = blocked ? params_.block_hold_s : std::max(0.0, blocked_for_s_ - tick_s_);
-    blocked = blocked || blocked_for_s_ > 0.0;
-    tick_.blocked = blocked;
-    if (removed > 1e-9 && blocked) {
-      // While the pilot pushes into a surface, a descent asked at the same time is held (the way over is
-      // up); the climb is the push removed.
-      Eigen::Vector3d ref = a0;
-      ref.z() = std::max(ref.z(), 0.0) + removed;
-      bool f2 = true;
-      int n2 = 0;
-      const Eigen::Vector3d a2 = solve(ref, f2, n2);
-      if (f2) a = a2, n_active = n2;
-    }
-  }
+  if (feasible && params_.deflect.on) deflect(a0, a, n_active);
   if (!feasible) {
     // No acceleration meets every bound (the vehicle is inside the margin on opposite sides, or closing
     // faster than a_b can stop): brake against the motion and hold height, the best left to do.
@@ -272,32 +298,7 @@ Correction SafetyFilter::filter(double pilot_roll, double pilot_pitch, double pi
   double roll = 0.0, pitch = 0.0, thrust = 0.0;
   bool limited = false;
   command(a, roll, pitch, thrust, limited);
-  if (limited && feasible) {
-    // The limits cut the safe acceleration: give up the pilot's push square to the bounds first (the
-    // reference's horizontal part scaled down until the solution is within the limits).
-    double lo = 0.0, hi = 1.0;
-    Eigen::Vector3d a_ok = a;
-    bool found = false;
-    for (int k = 0; k < 12; ++k) {
-      const double beta = 0.5 * (lo + hi);
-      Eigen::Vector3d ref = a0;
-      ref.head<2>() *= beta;
-      bool fb = true, lb = false;
-      int nb = 0;
-      const Eigen::Vector3d ab = solve(ref, fb, nb);
-      double r2 = 0, p2 = 0, t2 = 0;
-      command(ab, r2, p2, t2, lb);
-      if (fb && !lb) {
-        lo = beta, a_ok = ab, found = true;
-      } else {
-        hi = beta;
-      }
-    }
-    if (found) {
-      a = a_ok;
-      command(a, roll, pitch, thrust, limited);
-    }
-  }
+  if (limited && feasible && fitLimits(a0, a)) command(a, roll, pitch, thrust, limited);
   tick_.limited = limited;
   tick_.changed = true;
   tick_.a_safe_W = a;

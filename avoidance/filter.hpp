@@ -17,7 +17,6 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #include "avoidance/converter.hpp"
@@ -58,10 +57,10 @@ struct FilterParams {
   double block_hold_s = 0.5;
 };
 
-namespace detail {
-template <class P, class V>
-void visitFilterParams(P& p, V& v) {
-  static_assert(std::is_same_v<std::remove_const_t<P>, FilterParams>);
+/// FilterParams described once (keys, units, ranges), as FieldParams: the scenario's "assist" section with
+/// mode "filter".
+template <ParamsOf<FilterParams> P, class V>
+void visitParams(P&& p, V& v) {
   v(ParamInfo{"margin", "m", Range{0.0, 10.0, true, false}}, p.margin_m);
   v(ParamInfo{"brake", "m/s^2", Range{0.1, 9.0}}, p.brake_mps2);
   v(ParamInfo{"horizon", "s", Range{1e-3, 2.0}}, p.horizon_s);
@@ -72,18 +71,6 @@ void visitFilterParams(P& p, V& v) {
   v(ParamInfo{"deflect", "", kAnyNumber, "true or false"}, p.deflect);
   v(ParamInfo{"unseen", "m", Range{0.0, 1000.0, true, false}}, p.unseen_m);
   v(ParamInfo{"block_hold", "s", Range{0.0, 60.0}}, p.block_hold_s);
-}
-}  // namespace detail
-
-/// FilterParams described once (keys, units, ranges), as FieldParams: the scenario's "assist" section with
-/// mode "filter".
-template <class V>
-void visitParams(FilterParams& p, V& v) {
-  detail::visitFilterParams(p, v);
-}
-template <class V>
-void visitParams(const FilterParams& p, V& v) {
-  detail::visitFilterParams(p, v);
 }
 
 /// Throws std::invalid_argument "assist.KEY = VALUE: RULE" for a value out of range.
@@ -157,12 +144,22 @@ class SafetyFilter {
                      double range_m, double relief_mps2, double backup_gap_m);
   double boundFor(double gap_m, double closing_mps) const;
   Eigen::Vector3d solve(const Eigen::Vector3d& a_ref, bool& feasible, int& n_active) const;
+  // The steps of update(): one point's barrier value and constraint, the fresh cloud's points.
+  double backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel) const;
+  void addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving);
+  void addSensed(std::span<const Eigen::Vector3f> points_B, std::span<const Eigen::Vector3f> velocities_B,
+                 const Eigen::Vector3d& p_WB, const Eigen::Matrix3d& R_WB);
+  // The steps of filter(): the pilot's acceleration against every bound, the climb where a surface blocks
+  // the push, the pilot's push given up within the limits (false: no scale fits).
+  bool meetsEveryBound(const Eigen::Vector3d& a_W) const;
+  void deflect(const Eigen::Vector3d& a0, Eigen::Vector3d& a, int& n_active);
+  bool fitLimits(const Eigen::Vector3d& a0, Eigen::Vector3d& a) const;
 
   FilterParams params_;
   FilterVehicle vehicle_;
   ConverterParams converter_;
   bool fov_limited_;
-  double cos_h_, sin_h_, cos_v_, sin_v_;
+  Frustum frustum_;
   double a_cap_;  // no achievable command accelerates more than this: a bound at or above it never binds
   double yaw_ = 0.0;
   Eigen::Vector3d v_W_ = Eigen::Vector3d::Zero();

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
-#include <stdexcept>
+#include <string>
+
+#include "core/check.hpp"
 
 namespace pav::avoidance {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGravity = 9.80665;  // the linearisation of eq 14's tilt into an acceleration
 // Cells of the map: 21 bits per axis around the origin (+-2^20 cells: 105 km at 0.1 m).
@@ -32,15 +32,13 @@ void validate(const ImprovedParams& p, double hull_m) {
   const RangeCheck ranges("assist");
   visitParams(p, ranges);
   if (!(p.standoff_m > hull_m)) {
-    std::ostringstream msg;
-    msg << "assist.standoff_m = " << p.standoff_m << ": must be beyond the vehicle's arm radius (" << hull_m
-        << " m): the spring saturates at the hull";
-    throw std::invalid_argument(msg.str());
+    core::rejectField("assist.standoff_m", p.standoff_m,
+                      "must be beyond the vehicle's arm radius (" + core::shown(hull_m) +
+                          " m): the spring saturates at the hull");
   }
-  if (p.memory_capacity == 0 || p.memory_capacity > (std::size_t{1} << 24)) {
-    throw std::invalid_argument("assist.memory_capacity = " + std::to_string(p.memory_capacity) +
-                                ": must be in [1, 16777216]");
-  }
+  if (p.memory_capacity == 0 || p.memory_capacity > (std::size_t{1} << 24))
+    core::rejectField("assist.memory_capacity", std::to_string(p.memory_capacity),
+                      "must be in [1, 16777216]");
 }
 
 ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& converter,
@@ -51,10 +49,7 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
       params_(params),
       hull_m_(hull_m),
       hover_thrust_n_(hover_thrust_n),
-      cos_h_(fovHalfCos(field.fov_h_deg)),
-      sin_h_(fovHalfSin(field.fov_h_deg)),
-      cos_v_(fovHalfCos(field.fov_v_deg)),
-      sin_v_(fovHalfSin(field.fov_v_deg)) {
+      frustum_(field) {
   validate(field_);
   validate(params_, hull_m_);
   field_all_.fov_h_deg = field_all_.fov_v_deg = 360.0;
@@ -81,7 +76,7 @@ ImprovedAssist::ImprovedAssist(const FieldParams& field, const ConverterParams& 
 bool ImprovedAssist::inFov(const Eigen::Vector3d& p) const {
   // Eq 4 as the sensor's frustum, as field.cpp tests it; omni: every direction (the SOI bounds the range).
   if (params_.omni.on) return true;
-  return cos_h_ * std::abs(p.y()) <= sin_h_ * p.x() && cos_v_ * std::abs(p.z()) <= sin_v_ * p.x();
+  return frustum_.contains(p);
 }
 
 std::uint64_t ImprovedAssist::keyOf(const Eigen::Vector3d& p_W) const {
@@ -144,6 +139,22 @@ void ImprovedAssist::reindex() {
   }
 }
 
+// What every point of a tick is judged with: body to world and back, the vehicle's velocity in B, the FOV's
+// frame (the body for a strapped-down camera, the level heading frame for a gimballed one), and the bounds of
+// the shortcut for points certainly outside U (use()).
+struct ImprovedAssist::Scan {
+  Eigen::Matrix3d R_WB, R_BW, R_FB;
+  Eigen::Vector3d v_WB_B;
+  double d_s, half_inv_a, soi_margin;
+  bool dynamic;
+};
+
+// What the points of a tick add up to: eq 13's sum, the stand-off springs' sum and how many pushed.
+struct ImprovedAssist::Sums {
+  Eigen::Vector3d dyn = Eigen::Vector3d::Zero(), spring = Eigen::Vector3d::Zero();
+  std::size_t n_spring = 0;
+};
+
 CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
                                   std::span<const Eigen::Vector3f> velocities_B, bool valid,
                                   const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
@@ -153,130 +164,147 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   CloudField out;
   out.closest_m = kInf;
   out.n_points = valid ? points_B.size() : 0;
-  const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
-  const Eigen::Matrix3d R_BW = R_WB.transpose();
-  const Eigen::Vector3d v_WB_B = R_BW * v_WB_W;
-  up_B_ = R_BW.col(2);
-  if (!v_WB_B.allFinite() || !p_WB.allFinite()) {
+  Scan fr;
+  fr.R_WB = q_WB.normalized().toRotationMatrix();
+  fr.R_BW = fr.R_WB.transpose();
+  fr.v_WB_B = fr.R_BW * v_WB_W;
+  up_B_ = fr.R_BW.col(2);
+  if (!fr.v_WB_B.allFinite() || !p_WB.allFinite()) {
     out.n_nonfinite = out.n_points;
     return out;  // no velocity, no judgement (as cloudField)
   }
-  // The FOV's frame: the body (a strapped-down camera) or the level heading frame (a gimballed one).
-  Eigen::Matrix3d R_FB = Eigen::Matrix3d::Identity();
+  fr.R_FB = Eigen::Matrix3d::Identity();
   if (params_.level_fov.on) {
-    const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
-    R_FB = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
+    const double yaw = std::atan2(fr.R_WB(1, 0), fr.R_WB(0, 0));
+    fr.R_FB = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * fr.R_WB;
   }
+  fr.d_s = params_.standoff_m;
+  fr.dynamic = field_.mode == FieldMode::kDynamic;
+  fr.half_inv_a = 0.5 / field_.a_max_mps2;
+  fr.soi_margin = field_.r_soi_m + 1e-9 * (1.0 + field_.r_soi_m);
   ++tick_count_;  // a cell seen this tick carries it (no sweep to clear a flag)
   if (params_.memory.on && valid && last_cell_.size() < points_B.size())
     last_cell_.resize(points_B.size(), -1);  // grows with the cloud only (then the tick allocates no more)
-
-  const bool per_point_v = velocities_B.size() == points_B.size() && !velocities_B.empty();
-  Eigen::Vector3d dyn_sum = Eigen::Vector3d::Zero(), spring_sum = Eigen::Vector3d::Zero();
-  std::size_t n_spring = 0;
+  Sums sums;
   springs_.clear();
-  const double d_s = params_.standoff_m;
-  // A point certainly outside U (beyond the SOI even at the braking distance of its whole relative speed)
-  // and beyond the stand-off needs only its range and, if it is the nearest, its v_vo: both as
-  // pointField computes them, so the result is the same without evaluating eqs 1-12.
-  const bool dynamic = field_.mode == FieldMode::kDynamic;
-  const double half_inv_a = 0.5 / field_.a_max_mps2,
-               soi_margin = field_.r_soi_m + 1e-9 * (1.0 + field_.r_soi_m);
-  // r: p_B.norm(), which the caller has computed already.
-  const auto use = [&](const Eigen::Vector3d& p_B, double r, const Eigen::Vector3d& v_WP_B) {
-    const Eigen::Vector3d v_rel = v_WB_B - v_WP_B;
-    if (r > d_s && r > 1e-3 && v_rel.allFinite() &&
-        r - (dynamic ? v_rel.squaredNorm() * half_inv_a : 0.0) > soi_margin) {
-      if (r < tick_.nearest_m) {
-        const Eigen::Vector3d n = p_B / r;
-        tick_.nearest_m = r;
-        tick_.nearest_dir_B = n;
-        tick_.approach_mps = dynamic ? v_rel.dot(n) : 0.0;
-      }
-      return;
-    }
-    const PointField pf = pointField(field_all_, p_B, v_WB_B, v_WP_B);
-    if (!pf.finite_input) {
-      ++out.n_nonfinite;
-      return;
-    }
-    if (pf.r_m < tick_.nearest_m) {
-      tick_.nearest_m = pf.r_m;
-      tick_.nearest_dir_B = p_B / pf.r_m;
-      tick_.approach_mps = pf.v_vo_mps;
-    }
-    if (pf.in_set) {
-      ++out.n_in_set;
-      out.n_beyond_braking += pf.beyond_braking ? 1 : 0;
-      if (pf.v_vo_mps > 0.0) ++tick_.n_approaching;
-      // With no dilution the average is over the approaching points, so only theirs is summed (a static
-      // field's receding points push too, and would be divided by a count that leaves them out).
-      if (!params_.no_dilution.on || pf.v_vo_mps > 0.0) {
-        // The ramp: eq 11 steps from 0 to mu / gap^2 as v_vo crosses 0; scaled by v_vo / v_ramp below v_ramp.
-        const double s =
-            ramp_mps_ > 0.0 && pf.v_vo_mps < ramp_mps_ ? std::max(pf.v_vo_mps, 0.0) / ramp_mps_ : 1.0;
-        dyn_sum += s * pf.force_B;
-      }
-    }
-    if (params_.standoff.on && pf.r_m < d_s) {
-      // Push only: a receding point's damping may cancel the spring, never pull the vehicle in.
-      const double v = params_.damping.on ? pf.v_vo_mps : 0.0;
-      const double push = std::max(0.0, spring_ * (d_s - pf.r_m) + damper_ * v);
-      spring_sum -= push * (p_B / pf.r_m);
-      ++n_spring;
-      if (push > 0.0) springs_.push_back({p_B / pf.r_m, push});
-    }
-  };
-
-  if (valid) {
-    for (std::size_t i = 0; i < points_B.size(); ++i) {
-      const Eigen::Vector3d p_B = points_B[i].cast<double>();
-      if (!p_B.allFinite()) {
-        ++out.n_nonfinite;
-        continue;
-      }
-      const double r = p_B.norm();
-      out.closest_m = std::min(out.closest_m, r);
-      if (!inFov(R_FB * p_B)) continue;  // not seen: the camera does not look there
-      const Eigen::Vector3d v_WP_B =
-          per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
-      use(p_B, r, v_WP_B);
-      if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + R_WB * p_B, R_WB * v_WP_B, t_s, i);
-    }
-  }
-  if (params_.memory.on) {
-    // What was seen and is out of view now enters the field where the vehicle's motion has put it; what is
-    // in view and was not seen is gone (free space, or a mover that left); old or far points are forgotten.
-    const double keep_m = field_.r_soi_m + 2.0 * field_.r_soi_m;  // beyond the SOI at the braking limit
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < memory_.size(); ++i) {
-      const Cell& c = memory_[i];
-      if (c.seen_tick != tick_count_) {
-        // With omni every direction is in view: a cell not seen this tick is gone (the test below would
-        // drop it after moving it into the body frame; the same, without the arithmetic).
-        if (valid && params_.omni.on) continue;
-        const double age = t_s - c.t_seen;
-        const Eigen::Vector3d p_B = R_BW * (c.p_W + age * c.v_W - p_WB);
-        const double r = p_B.norm();
-        if (age > params_.memory_s || r > keep_m || (valid && inFov(R_FB * p_B))) continue;
-        use(p_B, r, R_BW * c.v_W);
-        ++tick_.n_memory;
-      }
-      if (kept != i) memory_[kept] = c;
-      ++kept;
-    }
-    if (kept != memory_.size()) {
-      memory_.resize(kept);
-      reindex();
-    }
-  }
+  if (valid) senseCloud(points_B, velocities_B, p_WB, t_s, fr, sums, out);
+  if (params_.memory.on) recallMemory(valid, p_WB, t_s, fr, sums, out);
   out.n_points += tick_.n_memory;
+  resultant(sums, out);
+  if (params_.slew.on) out.force_total_B = slewed(out.force_total_B, t_s);
+  t_last_ = t_s;
+  started_ = true;
+  authorityBands(p_WB, v_WB_W);
+  return out;
+}
+
+void ImprovedAssist::use(const Eigen::Vector3d& p_B, double r, const Eigen::Vector3d& v_WP_B, const Scan& fr,
+                         Sums& sums, CloudField& out) {
+  // A point certainly outside U (beyond the SOI even at the braking distance of its whole relative speed)
+  // and beyond the stand-off needs only its range and, if it is the nearest, its v_vo: both as pointField
+  // computes them, so the result is the same without evaluating eqs 1-12. r: p_B.norm(), which the caller
+  // has computed already.
+  const double d_s = fr.d_s;
+  const Eigen::Vector3d v_rel = fr.v_WB_B - v_WP_B;
+  if (r > d_s && r > 1e-3 && v_rel.allFinite() &&
+      r - (fr.dynamic ? v_rel.squaredNorm() * fr.half_inv_a : 0.0) > fr.soi_margin) {
+    if (r < tick_.nearest_m) {
+      const Eigen::Vector3d n = p_B / r;
+      tick_.nearest_m = r;
+      tick_.nearest_dir_B = n;
+      tick_.approach_mps = fr.dynamic ? v_rel.dot(n) : 0.0;
+    }
+    return;
+  }
+  const PointField pf = pointField(field_all_, p_B, fr.v_WB_B, v_WP_B);
+  if (!pf.finite_input) {
+    ++out.n_nonfinite;
+    return;
+  }
+  if (pf.r_m < tick_.nearest_m) {
+    tick_.nearest_m = pf.r_m;
+    tick_.nearest_dir_B = p_B / pf.r_m;
+    tick_.approach_mps = pf.v_vo_mps;
+  }
+  if (pf.in_set) {
+    ++out.n_in_set;
+    out.n_beyond_braking += pf.beyond_braking ? 1 : 0;
+    if (pf.v_vo_mps > 0.0) ++tick_.n_approaching;
+    // With no dilution the average is over the approaching points, so only theirs is summed (a static
+    // field's receding points push too, and would be divided by a count that leaves them out).
+    if (!params_.no_dilution.on || pf.v_vo_mps > 0.0) {
+      // The ramp: eq 11 steps from 0 to mu / gap^2 as v_vo crosses 0; scaled by v_vo / v_ramp below v_ramp.
+      const double s =
+          ramp_mps_ > 0.0 && pf.v_vo_mps < ramp_mps_ ? std::max(pf.v_vo_mps, 0.0) / ramp_mps_ : 1.0;
+      sums.dyn += s * pf.force_B;
+    }
+  }
+  if (params_.standoff.on && pf.r_m < d_s) {
+    // Push only: a receding point's damping may cancel the spring, never pull the vehicle in.
+    const double v = params_.damping.on ? pf.v_vo_mps : 0.0;
+    const double push = std::max(0.0, spring_ * (d_s - pf.r_m) + damper_ * v);
+    sums.spring -= push * (p_B / pf.r_m);
+    ++sums.n_spring;
+    if (push > 0.0) springs_.push_back({p_B / pf.r_m, push});
+  }
+}
+
+void ImprovedAssist::senseCloud(std::span<const Eigen::Vector3f> points_B,
+                                std::span<const Eigen::Vector3f> velocities_B, const Eigen::Vector3d& p_WB,
+                                double t_s, const Scan& fr, Sums& sums, CloudField& out) {
+  const bool per_point_v = velocities_B.size() == points_B.size() && !velocities_B.empty();
+  for (std::size_t i = 0; i < points_B.size(); ++i) {
+    const Eigen::Vector3d p_B = points_B[i].cast<double>();
+    if (!p_B.allFinite()) {
+      ++out.n_nonfinite;
+      continue;
+    }
+    const double r = p_B.norm();
+    out.closest_m = std::min(out.closest_m, r);
+    if (!inFov(fr.R_FB * p_B)) continue;  // not seen: the camera does not look there
+    const Eigen::Vector3d v_WP_B =
+        per_point_v ? Eigen::Vector3d(velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
+    use(p_B, r, v_WP_B, fr, sums, out);
+    if (params_.memory.on && v_WP_B.allFinite()) remember(p_WB + fr.R_WB * p_B, fr.R_WB * v_WP_B, t_s, i);
+  }
+}
+
+void ImprovedAssist::recallMemory(bool valid, const Eigen::Vector3d& p_WB, double t_s, const Scan& fr,
+                                  Sums& sums, CloudField& out) {
+  // What was seen and is out of view now enters the field where the vehicle's motion has put it; what is
+  // in view and was not seen is gone (free space, or a mover that left); old or far points are forgotten.
+  const double keep_m = field_.r_soi_m + 2.0 * field_.r_soi_m;  // beyond the SOI at the braking limit
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    const Cell& c = memory_[i];
+    if (c.seen_tick != tick_count_) {
+      // With omni every direction is in view: a cell not seen this tick is gone (the test below would
+      // drop it after moving it into the body frame; the same, without the arithmetic).
+      if (valid && params_.omni.on) continue;
+      const double age = t_s - c.t_seen;
+      const Eigen::Vector3d p_B = fr.R_BW * (c.p_W + age * c.v_W - p_WB);
+      const double r = p_B.norm();
+      if (age > params_.memory_s || r > keep_m || (valid && inFov(fr.R_FB * p_B))) continue;
+      use(p_B, r, fr.R_BW * c.v_W, fr, sums, out);
+      ++tick_.n_memory;
+    }
+    if (kept != i) memory_[kept] = c;
+    ++kept;
+  }
+  if (kept != memory_.size()) {
+    memory_.resize(kept);
+    reindex();
+  }
+}
+
+void ImprovedAssist::resultant(const Sums& sums, CloudField& out) {
   const std::size_t n = params_.no_dilution.on ? tick_.n_approaching : out.n_in_set;
-  out.force_sum_B = dyn_sum;
+  out.force_sum_B = sums.dyn;
   const Eigen::Vector3d dyn =
-      n > 0 ? Eigen::Vector3d(dyn_sum / static_cast<double>(n)) : Eigen::Vector3d::Zero();
-  tick_.standoff_force_B =
-      n_spring > 0 ? Eigen::Vector3d(spring_sum / static_cast<double>(n_spring)) : Eigen::Vector3d::Zero();
+      n > 0 ? Eigen::Vector3d(sums.dyn / static_cast<double>(n)) : Eigen::Vector3d::Zero();
+  tick_.standoff_force_B = sums.n_spring > 0
+                               ? Eigen::Vector3d(sums.spring / static_cast<double>(sums.n_spring))
+                               : Eigen::Vector3d::Zero();
   // The surface's direction for the authority rule: the pushes of the points within the stand-off that lie
   // within 60 deg of the nearest point's direction, summed (each weighted by its push). On a face that is
   // its normal whatever the points' scatter; the nearest point's direction alone leans toward wherever that
@@ -289,25 +317,28 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
   const double surface_norm = surface.norm();
   tick_.surface_dir_B = surface_norm > 1e-12 ? Eigen::Vector3d(surface / surface_norm) : tick_.nearest_dir_B;
   out.force_total_B = dyn + tick_.standoff_force_B;
-  if (params_.slew.on) {
-    const Eigen::Vector3d capped = out.force_total_B.cwiseMax(-converter_.f_max).cwiseMin(converter_.f_max);
-    const double dt = started_ ? std::max(t_s - t_last_, 0.0) : 0.0;
-    const Eigen::Vector3d step = converter_.f_max * (dt / params_.slew_s);
-    for (int k = 0; k < 3; ++k) {
-      // Only growth is limited: a release (toward zero, to zero on a change of sign) is taken at once, for
-      // a push held after its cause has gone carries the vehicle into what lies beyond (docs/field.md, (e)).
-      double& s = slewed_[k];
-      const double c = capped[k];
-      if (s * c < 0.0) s = 0.0;
-      if (std::abs(c) <= std::abs(s))
-        s = c;
-      else
-        s += std::clamp(c - s, -step[k], step[k]);
-    }
-    out.force_total_B = slewed_;
+}
+
+Eigen::Vector3d ImprovedAssist::slewed(const Eigen::Vector3d& force_B, double t_s) {
+  const Eigen::Vector3d capped = force_B.cwiseMax(-converter_.f_max).cwiseMin(converter_.f_max);
+  const double dt = started_ ? std::max(t_s - t_last_, 0.0) : 0.0;
+  const Eigen::Vector3d step = converter_.f_max * (dt / params_.slew_s);
+  for (int k = 0; k < 3; ++k) {
+    // Only growth is limited: a release (toward zero, to zero on a change of sign) is taken at once, for
+    // a push held after its cause has gone carries the vehicle into what lies beyond (docs/field.md, (e)).
+    double& s = slewed_[k];
+    const double c = capped[k];
+    if (s * c < 0.0) s = 0.0;
+    if (std::abs(c) <= std::abs(s))
+      s = c;
+    else
+      s += std::clamp(c - s, -step[k], step[k]);
   }
-  t_last_ = t_s;
-  started_ = true;
+  return slewed_;
+}
+
+void ImprovedAssist::authorityBands(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB_W) {
+  const double d_s = params_.standoff_m;
   if (params_.ground.on) {
     // The ground as the surface of the authority band: the height of the centre, the descent's speed.
     const double h = p_WB.z(), v = std::max(-v_WB_W.z(), 0.0);
@@ -321,7 +352,6 @@ CloudField ImprovedAssist::update(std::span<const Eigen::Vector3f> points_B,
     const double band = std::max(d_s - hull_m_, v * v / (2.0 * field_.a_max_mps2));
     tick_.authority = std::clamp((d_s + band - tick_.nearest_m) / band, 0.0, 1.0);
   }
-  return out;
 }
 
 Correction ImprovedAssist::authority(const Correction& assist, double pilot_roll, double pilot_pitch,

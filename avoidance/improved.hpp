@@ -33,7 +33,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #include "avoidance/converter.hpp"
@@ -93,10 +92,10 @@ struct ImprovedParams {
   Switch ground;
 };
 
-namespace detail {
-template <class P, class V>
-void visitImprovedParams(P& p, V& v) {
-  static_assert(std::is_same_v<std::remove_const_t<P>, ImprovedParams>);
+/// ImprovedParams described once (keys, units, ranges), as FieldParams: for validate() and the scenario's
+/// "assist" section. The switches are listed as Switch (read and written as true/false).
+template <ParamsOf<ImprovedParams> P, class V>
+void visitParams(P&& p, V& v) {
   v(ParamInfo{"memory", "", kAnyNumber, "true or false"}, p.memory);
   v(ParamInfo{"memory_s", "s", Range{0.0, 600.0, true, false}}, p.memory_s);
   v(ParamInfo{"memory_cell", "m", Range{1e-3, 10.0}}, p.memory_cell_m);
@@ -115,18 +114,6 @@ void visitImprovedParams(P& p, V& v) {
   v(ParamInfo{"ramp", "", kAnyNumber, "true or false"}, p.ramp);
   v(ParamInfo{"ramp_s", "s", Range{0.0, 10.0, true, false}}, p.ramp_s);
   v(ParamInfo{"ground", "", kAnyNumber, "true or false"}, p.ground);
-}
-}  // namespace detail
-
-/// ImprovedParams described once (keys, units, ranges), as FieldParams: for validate() and the scenario's
-/// "assist" section. The switches are listed as Switch (read and written as true/false).
-template <class V>
-void visitParams(ImprovedParams& p, V& v) {
-  detail::visitImprovedParams(p, v);
-}
-template <class V>
-void visitParams(const ImprovedParams& p, V& v) {
-  detail::visitImprovedParams(p, v);
 }
 
 /// Throws std::invalid_argument "assist.KEY = VALUE: RULE" for a value out of range. hull_m: the vehicle's
@@ -182,8 +169,21 @@ class ImprovedAssist {
     std::uint64_t key;
     std::uint64_t seen_tick;  // the tick it was last seen (tick_count_)
   };
+  struct Scan;
+  struct Sums;
   Correction authorityRule(const Correction& assist, double pilot_roll, double pilot_pitch,
                            double pilot_thrust_n) const;
+  // The steps of update(): one point into the sums, the sensed cloud, the remembered points, the average and
+  // the stand-off, the slew limit, the authority and ground bands.
+  void use(const Eigen::Vector3d& p_B, double r, const Eigen::Vector3d& v_WP_B, const Scan& fr, Sums& sums,
+           CloudField& out);
+  void senseCloud(std::span<const Eigen::Vector3f> points_B, std::span<const Eigen::Vector3f> velocities_B,
+                  const Eigen::Vector3d& p_WB, double t_s, const Scan& fr, Sums& sums, CloudField& out);
+  void recallMemory(bool valid, const Eigen::Vector3d& p_WB, double t_s, const Scan& fr, Sums& sums,
+                    CloudField& out);
+  void resultant(const Sums& sums, CloudField& out);
+  Eigen::Vector3d slewed(const Eigen::Vector3d& force_B, double t_s);
+  void authorityBands(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB_W);
   bool inFov(const Eigen::Vector3d& p) const;
   void remember(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double t_s, std::size_t i);
   void reindex();
@@ -195,7 +195,7 @@ class ImprovedAssist {
   ImprovedParams params_;
   double hull_m_, hover_thrust_n_;
   Eigen::Vector3d up_B_ = Eigen::Vector3d::UnitZ();  // world up in the body frame, this tick
-  double cos_h_, sin_h_, cos_v_, sin_v_;
+  Frustum frustum_;
   double spring_, damper_;                            // force units per m, per m/s
   double ramp_mps_ = 0.0;                             // the ramp's full speed (0: off)
   Eigen::Vector3d slewed_ = Eigen::Vector3d::Zero();  // the rate-limited force of the last tick

@@ -14,12 +14,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/check.hpp"
+
 namespace pav::avoidance {
 namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
-}
 
 // PCL's VoxelGrid indexes cubes with 32-bit integers; past that it warns and returns the input unfiltered.
 // Checked here so a leaf too small for the cloud's extent degrades to "no voxel filter" silently and visibly
@@ -226,7 +224,8 @@ StereoPipeline::StereoPipeline(const StereoRig& rig, const MatcherParams& matche
   validate(matcher);
   validate(filter);
   if (rig.camera.width_px <= matcher.num_disparities + matcher.min_disparity + matcher.block_size) {
-    bad("camera.width", rig.camera.width_px, "leaves no columns to match (num_disparities + block_size)");
+    core::rejectField("camera.width", std::to_string(static_cast<double>(rig.camera.width_px)),
+                      "leaves no columns to match (num_disparities + block_size)");
   }
   auto& m = *impl_;
   m.matcher = makeMatcher(matcher);

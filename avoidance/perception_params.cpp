@@ -1,14 +1,16 @@
 #include "avoidance/perception_params.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
+
+#include "core/check.hpp"
 
 namespace pav::avoidance {
 namespace {
 
+// The value as std::to_string prints a double ("16.000000"), as these messages always have.
 [[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
+  core::rejectField(field, std::to_string(value), rule);
 }
 
 }  // namespace

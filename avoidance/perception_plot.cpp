@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 namespace pav::avoidance {
 namespace {
@@ -86,6 +87,112 @@ int linePlotHeight(int n, int panel_height) {
   return kTop + n * panel_height + (n - 1) * kGap + kBottom;
 }
 
+namespace {
+
+// Where one panel of a line plot sits and what it spans: time along x, [lo, hi] along y.
+struct PanelArea {
+  int y_top, y_bot, plot_w, panel_height;
+  double t0, t1, lo, hi;
+  int xOf(double tt) const { return kLeft + static_cast<int>(std::lround((tt - t0) / (t1 - t0) * plot_w)); }
+  int yOf(double v) const {
+    return y_bot - static_cast<int>(std::lround((std::clamp(v, lo, hi) - lo) / (hi - lo) * panel_height));
+  }
+};
+
+// The panel's y range: as given, or fitted symmetric about zero so signs read at a glance.
+std::pair<double, double> panelRange(const PlotPanel& panel) {
+  if (panel.y_max > panel.y_min) return {panel.y_min, panel.y_max};
+  double m = 0.0;
+  for (const auto& s : panel.series) {
+    for (double v : s.y) {
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+    }
+  }
+  m = m > 0.0 ? 1.1 * m : 1.0;
+  return {-m, m};
+}
+
+// Grid, ticks and labels (the time labels under the last panel only), and the dashed guides.
+void drawGrid(cv::Mat& img, const PanelArea& a, const PlotPanel& panel, double t_step, bool last) {
+  const double v_step = niceStep(a.hi - a.lo, 6);
+  for (double v = std::ceil(a.lo / v_step) * v_step; v <= a.hi + 1e-12; v += v_step) {
+    const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
+    cv::line(img, {kLeft, a.yOf(vv)}, {kLeft + a.plot_w, a.yOf(vv)},
+             vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
+    cv::line(img, {kLeft - 4, a.yOf(vv)}, {kLeft, a.yOf(vv)}, kInk, 1);
+    putRight(img, number(vv), kLeft - 6, a.yOf(vv) + 4, 0.38);
+  }
+  for (double tt = std::ceil(a.t0 / t_step) * t_step; tt <= a.t1 + 1e-12; tt += t_step) {
+    cv::line(img, {a.xOf(tt), a.y_top}, {a.xOf(tt), a.y_bot}, kGrid, 1);
+    if (last) {
+      cv::line(img, {a.xOf(tt), a.y_bot}, {a.xOf(tt), a.y_bot + 4}, kInk, 1);
+      cv::putText(img, number(tt), {a.xOf(tt) - 8, a.y_bot + 18}, kFont, 0.38, kInk, 1, cv::LINE_AA);
+    }
+  }
+  for (const auto& g : panel.guides) {
+    for (int x = kLeft; x < kLeft + a.plot_w; x += 8) {
+      cv::line(img, {x, a.yOf(g.y)}, {std::min(x + 4, kLeft + a.plot_w), a.yOf(g.y)}, kGuide, 1);
+    }
+  }
+}
+
+// Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
+void drawMarks(cv::Mat& img, const PanelArea& a, const PlotPanel& panel) {
+  int mark_row = 0;
+  for (const auto& m : panel.marks) {
+    if (m.t_s < a.t0 || m.t_s > a.t1) continue;
+    const int x = a.xOf(m.t_s);
+    for (int y = a.y_top; y < a.y_bot; y += 5)
+      cv::line(img, {x, y}, {x, std::min(y + 2, a.y_bot)}, bgr(m.rgb), 1);
+    if (!m.label.empty()) {
+      cv::putText(img, m.label, {x + 3, a.y_top + 12 + 12 * (mark_row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
+                  cv::LINE_AA);
+    }
+  }
+}
+
+// Each series as polylines broken at non-finite values, then the legend (series, then labelled guides).
+void drawSeries(cv::Mat& img, const PanelArea& a, const PlotPanel& panel, const std::vector<double>& t) {
+  int entry = 0;
+  const auto legend = [&](const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
+    const int ly = a.y_top + 14 + entry++ * 18, x0 = kLeft + a.plot_w + 10;
+    if (dashed) {
+      for (int x = x0; x < x0 + 20; x += 8)
+        cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
+    } else {
+      cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
+    }
+    cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+  };
+  for (const auto& series : panel.series) {
+    std::vector<cv::Point> run;
+    const auto flush = [&] {
+      if (run.size() > 1) {
+        if (series.dashed) {
+          dashedPolyline(img, run, bgr(series.rgb));
+        } else {
+          cv::polylines(img, run, false, bgr(series.rgb), 1, cv::LINE_AA);
+        }
+      }
+      run.clear();
+    };
+    for (std::size_t i = 0; i < std::min(series.y.size(), t.size()); ++i) {
+      if (!std::isfinite(series.y[i])) {
+        flush();
+        continue;
+      }
+      run.emplace_back(a.xOf(t[i]), a.yOf(series.y[i]));
+    }
+    flush();
+    legend(series.label, bgr(series.rgb), series.dashed, 2);
+  }
+  for (const auto& g : panel.guides) {
+    if (!g.label.empty()) legend(g.label, kGuide, true, 1);
+  }
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height) {
   const int n = static_cast<int>(panels.size());
@@ -94,102 +201,18 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
   cv::putText(img, title, {kLeft, 22}, kFont, 0.6, kInk, 1, cv::LINE_AA);
   const double t0 = t.empty() ? 0.0 : t.front(), t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
   const int plot_w = width - kLeft - kRight;
-  const auto xOf = [&](double tt) {
-    return kLeft + static_cast<int>(std::lround((tt - t0) / (t1 - t0) * plot_w));
-  };
   const double t_step = niceStep(t1 - t0, 10);
-
   for (int p = 0; p < n; ++p) {
     const PlotPanel& panel = panels[static_cast<std::size_t>(p)];
-    const int y_top = kTop + p * (panel_height + kGap), y_bot = y_top + panel_height;
-    double lo = panel.y_min, hi = panel.y_max;
-    if (!(hi > lo)) {  // fit, symmetric about zero so signs read at a glance
-      double m = 0.0;
-      for (const auto& s : panel.series) {
-        for (double v : s.y) {
-          if (std::isfinite(v)) m = std::max(m, std::abs(v));
-        }
-      }
-      m = m > 0.0 ? 1.1 * m : 1.0;
-      lo = -m;
-      hi = m;
-    }
-    const auto yOf = [&](double v) {
-      return y_bot - static_cast<int>(std::lround((std::clamp(v, lo, hi) - lo) / (hi - lo) * panel_height));
-    };
-    // Grid, ticks and labels.
-    const double v_step = niceStep(hi - lo, 6);
-    for (double v = std::ceil(lo / v_step) * v_step; v <= hi + 1e-12; v += v_step) {
-      const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
-      cv::line(img, {kLeft, yOf(vv)}, {kLeft + plot_w, yOf(vv)},
-               vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
-      cv::line(img, {kLeft - 4, yOf(vv)}, {kLeft, yOf(vv)}, kInk, 1);
-      putRight(img, number(vv), kLeft - 6, yOf(vv) + 4, 0.38);
-    }
-    for (double tt = std::ceil(t0 / t_step) * t_step; tt <= t1 + 1e-12; tt += t_step) {
-      cv::line(img, {xOf(tt), y_top}, {xOf(tt), y_bot}, kGrid, 1);
-      if (p == n - 1) {
-        cv::line(img, {xOf(tt), y_bot}, {xOf(tt), y_bot + 4}, kInk, 1);
-        cv::putText(img, number(tt), {xOf(tt) - 8, y_bot + 18}, kFont, 0.38, kInk, 1, cv::LINE_AA);
-      }
-    }
-    for (const auto& g : panel.guides) {
-      for (int x = kLeft; x < kLeft + plot_w; x += 8) {
-        cv::line(img, {x, yOf(g.y)}, {std::min(x + 4, kLeft + plot_w), yOf(g.y)}, kGuide, 1);
-      }
-    }
-    // Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
-    int mark_row = 0;
-    for (const auto& m : panel.marks) {
-      if (m.t_s < t0 || m.t_s > t1) continue;
-      const int x = xOf(m.t_s);
-      for (int y = y_top; y < y_bot; y += 5)
-        cv::line(img, {x, y}, {x, std::min(y + 2, y_bot)}, bgr(m.rgb), 1);
-      if (!m.label.empty()) {
-        cv::putText(img, m.label, {x + 3, y_top + 12 + 12 * (mark_row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
-                    cv::LINE_AA);
-      }
-    }
-    cv::rectangle(img, {kLeft, y_top}, {kLeft + plot_w, y_bot}, kInk, 1);
-    cv::putText(img, panel.title, {kLeft + 4, y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
-    putVertical(img, panel.y_label, 2, (y_top + y_bot) / 2, 0.4);
-    // Series and legend.
-    int entry = 0;
-    const auto legend = [&](const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
-      const int ly = y_top + 14 + entry++ * 18, x0 = kLeft + plot_w + 10;
-      if (dashed) {
-        for (int x = x0; x < x0 + 20; x += 8)
-          cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
-      } else {
-        cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
-      }
-      cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
-    };
-    for (const auto& series : panel.series) {
-      std::vector<cv::Point> run;
-      const auto flush = [&] {
-        if (run.size() > 1) {
-          if (series.dashed) {
-            dashedPolyline(img, run, bgr(series.rgb));
-          } else {
-            cv::polylines(img, run, false, bgr(series.rgb), 1, cv::LINE_AA);
-          }
-        }
-        run.clear();
-      };
-      for (std::size_t i = 0; i < std::min(series.y.size(), t.size()); ++i) {
-        if (!std::isfinite(series.y[i])) {
-          flush();
-          continue;
-        }
-        run.emplace_back(xOf(t[i]), yOf(series.y[i]));
-      }
-      flush();
-      legend(series.label, bgr(series.rgb), series.dashed, 2);
-    }
-    for (const auto& g : panel.guides) {
-      if (!g.label.empty()) legend(g.label, kGuide, true, 1);
-    }
+    const int y_top = kTop + p * (panel_height + kGap);
+    const auto [lo, hi] = panelRange(panel);
+    const PanelArea a{y_top, y_top + panel_height, plot_w, panel_height, t0, t1, lo, hi};
+    drawGrid(img, a, panel, t_step, p == n - 1);
+    drawMarks(img, a, panel);
+    cv::rectangle(img, {kLeft, a.y_top}, {kLeft + plot_w, a.y_bot}, kInk, 1);
+    cv::putText(img, panel.title, {kLeft + 4, a.y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+    putVertical(img, panel.y_label, 2, (a.y_top + a.y_bot) / 2, 0.4);
+    drawSeries(img, a, panel, t);
   }
   cv::putText(img, "t [s]", {kLeft + plot_w + 26, height - kBottom + 18}, kFont, 0.45, kInk, 1, cv::LINE_AA);
   return toRgb(img);

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <map>
 
+#include "core/random.hpp"
 #include "input/sdl_events.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"
-#include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"
 
 namespace {
@@ -105,7 +105,7 @@ void trafficArea(benchmark::State& state) {
   sc.city = {};
   const int n = static_cast<int>(state.range(0));
   const double side = 300.0 * std::sqrt(n / 10.0);
-  pav::trainer::Rng rng(7);
+  pav::core::Rng rng(7);
   for (int i = 0; i < n; ++i) {
     pav::recordings::TrafficPavSpec p;
     p.id = 50000 + i;

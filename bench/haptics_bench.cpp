@@ -12,11 +12,11 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "core/random.hpp"
 #include "haptics/law.hpp"
 #include "haptics/packet.hpp"
 #include "haptics/receiver.hpp"
 #include "haptics/udp.hpp"
-#include "trainer/world/rng.hpp"
 
 namespace {
 
@@ -28,7 +28,7 @@ struct Tick {
   Eigen::Vector3d v_WB_B{1.0, 0.0, 0.0};
   avoidance::FieldParams field;
   explicit Tick(std::size_t n) {
-    trainer::Rng rng(1);
+    core::Rng rng(1);
     points_B.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       points_B.emplace_back(static_cast<float>(2.0 + 2.0 * rng.uniform()),

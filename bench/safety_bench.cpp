@@ -9,6 +9,7 @@
 #include "avoidance/improved.hpp"
 #include "recordings/pilot_script.hpp"
 #include "trainer/safety/suite.hpp"
+#include "trainer/session/assist.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"

@@ -4,4 +4,4 @@ find_package(SDL2 2.24 REQUIRED)
 add_library(pav_haptics law.cpp packet.cpp udp.cpp receiver.cpp stats.cpp udp_sink.cpp sdl_rumble.cpp sdl_ff.cpp)
 target_include_directories(pav_haptics PUBLIC ${PROJECT_SOURCE_DIR})
 # pav_input for the one SDL event pump (its header has no SDL); SDL itself private to the two SDL sinks' .cpp.
-target_link_libraries(pav_haptics PUBLIC pav_avoidance pav_input Eigen3::Eigen PRIVATE SDL2::SDL2 pav_warnings)
+target_link_libraries(pav_haptics PUBLIC pav_core pav_avoidance pav_input Eigen3::Eigen PRIVATE SDL2::SDL2 pav_warnings)

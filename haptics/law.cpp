@@ -4,10 +4,22 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/check.hpp"
+#include "core/names.hpp"
+#include "core/units.hpp"
+
 namespace pav::haptics {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
+constexpr core::EnumName<Law> kLawNames[] = {{Law::kOff, "off"},
+                                             {Law::kForce, "force"},
+                                             {Law::kStiffness, "stiffness"},
+                                             {Law::kVibration, "vibration"},
+                                             {Law::kFilter, "filter"}};
+// A value outside the enum is "ttc", the first.
+constexpr core::EnumName<VibrationSource> kVibrationSourceNames[] = {
+    {VibrationSource::kTimeToCollision, "ttc"}, {VibrationSource::kPotential, "potential"}};
 // A shaped channel this close to a zero target is zero: the low-pass never reaches it exactly, and a cue
 // that is "almost off" must be off (a rumble motor at 1 of 65535, "active" for ever). Below one 16-bit step.
 constexpr double kSnapToZero = 1e-5;
@@ -28,53 +40,27 @@ double clampSym(double v, double cap, bool& clipped) {
 }  // namespace
 
 const char* lawName(Law law) {
-  switch (law) {
-    case Law::kForce:
-      return "force";
-    case Law::kStiffness:
-      return "stiffness";
-    case Law::kVibration:
-      return "vibration";
-    case Law::kFilter:
-      return "filter";
-    case Law::kOff:
-      break;
-  }
-  return "off";
+  return core::nameOf(kLawNames, law);
 }
 
 bool lawFromName(const std::string& name, Law& out) {
-  for (const Law l : {Law::kOff, Law::kForce, Law::kStiffness, Law::kVibration, Law::kFilter}) {
-    if (name == lawName(l)) {
-      out = l;
-      return true;
-    }
-  }
-  return false;
+  return core::valueOf(kLawNames, name, out);
 }
 
 const char* vibrationSourceName(VibrationSource s) {
-  return s == VibrationSource::kPotential ? "potential" : "ttc";
+  return core::nameOf(kVibrationSourceNames, s);
 }
 
 bool vibrationSourceFromName(const std::string& name, VibrationSource& out) {
-  if (name == "ttc") {
-    out = VibrationSource::kTimeToCollision;
-    return true;
-  }
-  if (name == "potential") {
-    out = VibrationSource::kPotential;
-    return true;
-  }
-  return false;
+  return core::valueOf(kVibrationSourceNames, name, out);
 }
 
 void validate(const HapticsParams& p) {
-  const avoidance::RangeCheck check("haptics");
+  const core::RangeCheck check("haptics");
   visitParams(p, check);
   if (!(p.ttc_full_s < p.ttc_alert_s)) {
-    throw std::invalid_argument("haptics.ttc_full = " + std::to_string(p.ttc_full_s) +
-                                ": must be below ttc_alert (" + std::to_string(p.ttc_alert_s) + " s)");
+    core::rejectField("haptics.ttc_full", std::to_string(p.ttc_full_s),
+                      "must be below ttc_alert (" + std::to_string(p.ttc_alert_s) + " s)");
   }
 }
 

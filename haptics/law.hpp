@@ -19,10 +19,9 @@
 #include <limits>
 #include <span>
 #include <string>
-#include <type_traits>
 
 #include "avoidance/field.hpp"
-#include "avoidance/param_info.hpp"
+#include "core/param_info.hpp"
 
 namespace pav::haptics {
 
@@ -58,13 +57,12 @@ struct HapticsParams {
   double device_damping_nspm = 2.0;     // N s/m, sent as is while a law is active
 };
 
-namespace detail {
-template <class P, class V>
-void visitHapticsParams(P& p, V& v) {
-  static_assert(std::is_same_v<std::remove_const_t<P>, HapticsParams>);
-  using avoidance::kPositive;
-  using avoidance::ParamInfo;
-  using avoidance::Range;
+/// The numeric parameters described once (key, unit, range), in file order; law and vibration_source are
+/// strings and not listed. recordings/haptics_json.cpp reads and writes from this list.
+template <core::ParamsOf<HapticsParams> P, class V>
+void visitParams(P&& p, V& v) {
+  using core::ParamInfo;
+  using core::Range;
   v(ParamInfo{"gain", "", Range{0.0, 100.0}}, p.gain);
   v(ParamInfo{"saturation", "full scale", Range{0.0, 1.0, true, false}}, p.saturation);
   v(ParamInfo{"slew_rate", "full scale/s", Range{0.0, 1e4, true, false}}, p.slew_rate_per_s);
@@ -77,18 +75,6 @@ void visitHapticsParams(P& p, V& v) {
   v(ParamInfo{"device_torque", "N m", Range{0.0, 1e4}}, p.device_torque_nm);
   v(ParamInfo{"device_stiffness", "N/m", Range{0.0, 1e6}}, p.device_stiffness_npm);
   v(ParamInfo{"device_damping", "N s/m", Range{0.0, 1e4}}, p.device_damping_nspm);
-}
-}  // namespace detail
-
-/// The numeric parameters described once (key, unit, range), in file order; law and vibration_source are
-/// strings and not listed. recordings/haptics_json.cpp reads and writes from this list.
-template <class V>
-void visitParams(HapticsParams& p, V& v) {
-  detail::visitHapticsParams(p, v);
-}
-template <class V>
-void visitParams(const HapticsParams& p, V& v) {
-  detail::visitHapticsParams(p, v);
 }
 
 /// Throws std::invalid_argument "haptics.KEY = VALUE: RULE" for a parameter out of range (and ttc_full not

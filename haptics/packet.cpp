@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/names.hpp"
+
 namespace pav::haptics {
 namespace {
 
@@ -92,23 +94,14 @@ std::array<std::uint8_t, kPacketSize> encode(const Packet& p) {
 }
 
 const char* decodeErrorName(DecodeError e) {
-  switch (e) {
-    case DecodeError::kSize:
-      return "size";
-    case DecodeError::kMagic:
-      return "magic";
-    case DecodeError::kVersion:
-      return "version";
-    case DecodeError::kChecksum:
-      return "checksum";
-    case DecodeError::kNonFinite:
-      return "non-finite value";
-    case DecodeError::kReserved:
-      return "reserved bits set";
-    case DecodeError::kNone:
-      break;
-  }
-  return "none";
+  constexpr core::EnumName<DecodeError> kNames[] = {{DecodeError::kNone, "none"},
+                                                    {DecodeError::kSize, "size"},
+                                                    {DecodeError::kMagic, "magic"},
+                                                    {DecodeError::kVersion, "version"},
+                                                    {DecodeError::kChecksum, "checksum"},
+                                                    {DecodeError::kNonFinite, "non-finite value"},
+                                                    {DecodeError::kReserved, "reserved bits set"}};
+  return core::nameOf(kNames, e);
 }
 
 std::optional<Packet> decode(std::span<const std::uint8_t> b, DecodeError* error) {

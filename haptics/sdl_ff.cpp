@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/check.hpp"
 #include "haptics/sdl_sinks.hpp"
 
 namespace pav::haptics {
@@ -118,8 +119,7 @@ struct ForceFeedbackSink::Impl {
 ForceFeedbackSink::ForceFeedbackSink(input::SdlEventPump& pump, int index, int duration_ms)
     : impl_(std::make_unique<Impl>()) {
   if (duration_ms < 100 || duration_ms > 250)
-    throw std::invalid_argument("--haptics-ff duration = " + std::to_string(duration_ms) +
-                                ": must be in [100, 250] ms");
+    core::rejectField("--haptics-ff duration", std::to_string(duration_ms), "must be in [100, 250] ms");
   impl_->duration_ms = static_cast<Uint32>(duration_ms);
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   if (SDL_InitSubSystem(SDL_INIT_HAPTIC | SDL_INIT_JOYSTICK) != 0)
@@ -128,13 +128,13 @@ ForceFeedbackSink::ForceFeedbackSink(input::SdlEventPump& pump, int index, int d
   // Hot-plug reaches haptic sticks as joystick events; a removed device fails its next update, said once.
   impl_->events = pump.subscribe({input::SdlEvents::kPads}, [](const SDL_Event&) {});
   if (index < 0 || index >= SDL_NumHaptics()) {
-    throw std::invalid_argument("--haptics-ff = " + std::to_string(index) + ": no such haptic device (" +
-                                std::to_string(SDL_NumHaptics()) + " found)");
+    core::rejectField("--haptics-ff", std::to_string(index),
+                      "no such haptic device (" + std::to_string(SDL_NumHaptics()) + " found)");
   }
   impl_->dev = SDL_HapticOpen(index);
   if (!impl_->dev)
-    throw std::invalid_argument("--haptics-ff = " + std::to_string(index) +
-                                ": cannot open it: " + SDL_GetError());
+    core::rejectField("--haptics-ff", std::to_string(index),
+                      std::string("cannot open it: ") + SDL_GetError());
   const char* n = SDL_HapticName(index);
   impl_->name = n ? n : "";
   impl_->caps = SDL_HapticQuery(impl_->dev);
@@ -152,9 +152,9 @@ ForceFeedbackSink::ForceFeedbackSink(input::SdlEventPump& pump, int index, int d
     impl_->spring_id = SDL_HapticNewEffect(impl_->dev, &e);
   }
   if (impl_->constant_id < 0 && impl_->spring_id < 0) {
-    throw std::invalid_argument("--haptics-ff = " + std::to_string(index) + ": \"" + impl_->name +
-                                "\" has neither a constant effect nor a spring (" +
-                                capabilities(impl_->caps) + "); a rumble pad takes --haptics-rumble");
+    core::rejectField("--haptics-ff", std::to_string(index),
+                      "\"" + impl_->name + "\" has neither a constant effect nor a spring (" +
+                          capabilities(impl_->caps) + "); a rumble pad takes --haptics-rumble");
   }
   // Said once, then the device plays what it has.
   if (impl_->constant_id < 0)

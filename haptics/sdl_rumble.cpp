@@ -4,7 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/check.hpp"
 #include "haptics/sdl_sinks.hpp"
+#include "input/sdl_device.hpp"
 
 namespace pav::haptics {
 namespace {
@@ -26,14 +28,11 @@ std::pair<std::uint16_t, std::uint16_t> rumbleLevels(const Cue& cue) {
   return {level(i), level(cue.law == Law::kVibration ? i : i * i)};
 }
 
-struct RumbleSink::Impl {
+struct RumbleSink::Impl : input::SdlDevice {
   static constexpr Uint32 kSubsystems = SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK | SDL_INIT_EVENTS;
   bool sdl = false;
   input::SdlEventPump::Subscription events;
   RumbleOptions options;
-  SDL_GameController* pad = nullptr;
-  SDL_Joystick* stick = nullptr;
-  SDL_JoystickID instance = -1;
   std::string name, guid;
   bool told_unsupported = false, ended = false;
   std::vector<std::pair<std::uint16_t, std::uint16_t>>* log = nullptr;
@@ -42,29 +41,6 @@ struct RumbleSink::Impl {
     close();
     events.reset();
     if (sdl) SDL_QuitSubSystem(kSubsystems);
-  }
-
-  bool open(int index) {
-    close();
-    if (SDL_IsGameController(index)) {
-      pad = SDL_GameControllerOpen(index);
-      stick = pad ? SDL_GameControllerGetJoystick(pad) : nullptr;
-    } else {
-      stick = SDL_JoystickOpen(index);
-    }
-    if (!stick) return false;
-    instance = SDL_JoystickInstanceID(stick);
-    return true;
-  }
-
-  void close() {
-    if (pad)
-      SDL_GameControllerClose(pad);
-    else if (stick)
-      SDL_JoystickClose(stick);
-    pad = nullptr;
-    stick = nullptr;
-    instance = -1;
   }
 
   int rumble(std::uint16_t low, std::uint16_t high, Uint32 ms) {
@@ -91,8 +67,8 @@ RumbleSink::RumbleSink(input::SdlEventPump& pump, int index, const RumbleOptions
   impl_->log = &requests_;
   impl_->options = options;
   if (options.duration_ms < 100 || options.duration_ms > 250) {
-    throw std::invalid_argument("--haptics-rumble duration = " + std::to_string(options.duration_ms) +
-                                ": must be in [100, 250] ms");
+    core::rejectField("--haptics-rumble duration", std::to_string(options.duration_ms),
+                      "must be in [100, 250] ms");
   }
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
@@ -103,12 +79,13 @@ RumbleSink::RumbleSink(input::SdlEventPump& pump, int index, const RumbleOptions
                                  [impl = impl_.get()](const SDL_Event& e) { impl->onEvent(e); });
   SDL_PumpEvents();
   if (index < 0 || index >= SDL_NumJoysticks()) {
-    throw std::invalid_argument("--haptics-rumble = " + std::to_string(index) + ": no such device (" +
-                                std::to_string(SDL_NumJoysticks()) + " connected; see pavtrainer devices)");
+    core::rejectField(
+        "--haptics-rumble", std::to_string(index),
+        "no such device (" + std::to_string(SDL_NumJoysticks()) + " connected; see pavtrainer devices)");
   }
   if (!impl_->open(index)) {
-    throw std::invalid_argument("--haptics-rumble = " + std::to_string(index) +
-                                ": cannot open the device: " + SDL_GetError());
+    core::rejectField("--haptics-rumble", std::to_string(index),
+                      std::string("cannot open the device: ") + SDL_GetError());
   }
   const char* n = SDL_JoystickName(impl_->stick);
   impl_->name = n ? n : "";

@@ -14,11 +14,14 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "core/check.hpp"
+
 namespace pav::haptics {
 namespace {
 
+// The option's text clipped: a pasted wall of text must not become the message.
 [[noreturn]] void bad(const std::string& option, const std::string& value, const std::string& rule) {
-  throw std::invalid_argument(option + " = " + value.substr(0, 80) + ": " + rule);
+  core::rejectField(option, value.substr(0, 80), rule);
 }
 
 struct AddrInfo {

@@ -5,43 +5,41 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/check.hpp"
+#include "core/check.hpp"
 #include "input/cruise_pilot.hpp"
 
 namespace pav::input {
 namespace {
 
-using detail::check;
-
 void validateLoop(const VelocityLoop& l) {
-  check(std::isfinite(l.k_velocity_per_s) && l.k_velocity_per_s > 0, "k_velocity", l.k_velocity_per_s,
-        "must be > 0");
-  check(std::isfinite(l.k_vertical_per_s) && l.k_vertical_per_s > 0, "k_vertical", l.k_vertical_per_s,
-        "must be > 0");
-  check(std::isfinite(l.max_tilt_rad) && l.max_tilt_rad > 0 && l.max_tilt_rad < 1.5, "max_tilt",
-        l.max_tilt_rad, "must be in (0, 1.5) rad");
-  check(std::isfinite(l.max_accel_up_mps2) && l.max_accel_up_mps2 > 0, "max_accel_up", l.max_accel_up_mps2,
-        "must be > 0 m/s^2");
+  core::checkField(std::isfinite(l.k_velocity_per_s) && l.k_velocity_per_s > 0, "k_velocity",
+                   l.k_velocity_per_s, "must be > 0");
+  core::checkField(std::isfinite(l.k_vertical_per_s) && l.k_vertical_per_s > 0, "k_vertical",
+                   l.k_vertical_per_s, "must be > 0");
+  core::checkField(std::isfinite(l.max_tilt_rad) && l.max_tilt_rad > 0 && l.max_tilt_rad < 1.5, "max_tilt",
+                   l.max_tilt_rad, "must be in (0, 1.5) rad");
+  core::checkField(std::isfinite(l.max_accel_up_mps2) && l.max_accel_up_mps2 > 0, "max_accel_up",
+                   l.max_accel_up_mps2, "must be > 0 m/s^2");
 }
 
 }  // namespace
 
 void validate(const AutopilotParams& p) {
-  if (p.waypoints_W.empty()) throw std::invalid_argument("waypoints = []: needs at least one waypoint");
+  if (p.waypoints_W.empty()) core::rejectField("waypoints", "[]", "needs at least one waypoint");
   for (std::size_t i = 0; i < p.waypoints_W.size(); ++i) {
-    check(p.waypoints_W[i].allFinite(), "waypoints[" + std::to_string(i) + "]", p.waypoints_W[i].norm(),
-          "must be finite");
+    core::checkField(p.waypoints_W[i].allFinite(), "waypoints[" + std::to_string(i) + "]",
+                     p.waypoints_W[i].norm(), "must be finite");
   }
   if (p.mode == PathMode::kAirway && p.waypoints_W.size() < 2) {
     throw std::invalid_argument("waypoints: an airway needs at least two points");
   }
-  check(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
-  check(std::isfinite(p.acceptance_radius_m) && p.acceptance_radius_m > 0, "acceptance_radius",
-        p.acceptance_radius_m, "must be > 0 m");
-  check(std::isfinite(p.k_position_per_s) && p.k_position_per_s > 0, "k_position", p.k_position_per_s,
-        "must be > 0");
-  check(std::isfinite(p.k_heading_per_s) && p.k_heading_per_s >= 0, "k_heading", p.k_heading_per_s,
-        "must be >= 0");
+  core::checkField(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
+  core::checkField(std::isfinite(p.acceptance_radius_m) && p.acceptance_radius_m > 0, "acceptance_radius",
+                   p.acceptance_radius_m, "must be > 0 m");
+  core::checkField(std::isfinite(p.k_position_per_s) && p.k_position_per_s > 0, "k_position",
+                   p.k_position_per_s, "must be > 0");
+  core::checkField(std::isfinite(p.k_heading_per_s) && p.k_heading_per_s >= 0, "k_heading", p.k_heading_per_s,
+                   "must be >= 0");
   validateLoop(p.loop);
 }
 
@@ -99,10 +97,10 @@ PilotSample Autopilot::sample(std::int64_t, double, const vehicle::VehicleState&
 }
 
 void validate(const CarelessParams& p) {
-  check(p.target_W.allFinite(), "target", p.target_W.norm(), "must be finite");
-  check(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
-  check(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0 && p.max_tilt_rad < 1.5, "max_tilt",
-        p.max_tilt_rad, "must be in (0, 1.5) rad");
+  core::checkField(p.target_W.allFinite(), "target", p.target_W.norm(), "must be finite");
+  core::checkField(std::isfinite(p.speed_mps) && p.speed_mps > 0, "speed", p.speed_mps, "must be > 0 m/s");
+  core::checkField(std::isfinite(p.max_tilt_rad) && p.max_tilt_rad > 0 && p.max_tilt_rad < 1.5, "max_tilt",
+                   p.max_tilt_rad, "must be in (0, 1.5) rad");
 }
 
 CarelessPilot::CarelessPilot(const CarelessParams& params, const vehicle::VehicleModel& model)

@@ -5,13 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/check.hpp"
+#include "core/check.hpp"
+#include "core/units.hpp"
 
 namespace pav::input {
 
 void validate(const CruisePilotParams& p) {
   const auto check = [](bool ok, const char* field, double value, const char* rule) {
-    detail::check(ok, std::string("pilot.") + field, value, rule);
+    core::checkField(ok, std::string("pilot.") + field, value, rule);
   };
   // Bounded like the vehicle's initial velocity (recordings/scenario.cpp): far beyond a drone, far below
   // overflow.
@@ -47,7 +48,7 @@ vehicle::Command cruisePilot(const CruisePilotParams& p, const vehicle::VehicleM
   cmd.pitch_rad =
       std::clamp(std::atan2(a_fwd, g), -p.max_tilt_rad, p.max_tilt_rad);  // +pitch: nose down, forward
   cmd.roll_rad = std::clamp(std::atan2(-a_left, g), -p.max_tilt_rad, p.max_tilt_rad);  // +roll: toward -y
-  cmd.yaw_rate_radps = p.k_heading_per_s * std::remainder(0.0 - yaw, 2.0 * M_PI);
+  cmd.yaw_rate_radps = p.k_heading_per_s * std::remainder(0.0 - yaw, 2.0 * core::kPi);
   const double tilt = std::max(std::cos(rpy.x()) * std::cos(rpy.y()), 0.5);
   cmd.thrust_n = model.mass_kg * std::max(g + a_up, 0.0) / tilt;
   return cmd;

@@ -3,31 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/names.hpp"
+
 namespace pav::input {
 
+namespace {
+
+// The names, then the other spellings the config accepts (nameOf gives the first listed for a mode).
+constexpr core::EnumName<FlightMode> kFlightModeNames[] = {
+    {FlightMode::kManual, "manual"}, {FlightMode::kAltitude, "altitude"}, {FlightMode::kPosition, "position"},
+    {FlightMode::kManual, "raw"},    {FlightMode::kManual, "acro"},       {FlightMode::kAltitude, "alt"},
+    {FlightMode::kPosition, "pos"}};
+
+}  // namespace
+
 const char* flightModeName(FlightMode mode) {
-  switch (mode) {
-    case FlightMode::kManual:
-      return "manual";
-    case FlightMode::kAltitude:
-      return "altitude";
-    case FlightMode::kPosition:
-      return "position";
-  }
-  return "manual";
+  return core::nameOf(kFlightModeNames, mode);
 }
 
 bool flightModeFromName(const std::string& name, FlightMode& mode) {
-  if (name == "manual" || name == "raw" || name == "acro") {
-    mode = FlightMode::kManual;
-  } else if (name == "altitude" || name == "alt") {
-    mode = FlightMode::kAltitude;
-  } else if (name == "position" || name == "pos") {
-    mode = FlightMode::kPosition;
-  } else {
-    return false;
-  }
-  return true;
+  return core::valueOf(kFlightModeNames, name, mode);
 }
 
 FlightMode nextFlightMode(FlightMode mode) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/units.hpp"
+
 namespace pav::input {
 
 double headingOf(const vehicle::VehicleState& s) {
@@ -45,7 +47,7 @@ vehicle::Command velocityCommand(const vehicle::VehicleModel& model, const vehic
 
 double yawRateToward(const vehicle::VehicleState& s, const Eigen::Vector3d& v_W, double k, double max_rate) {
   if (std::hypot(v_W.x(), v_W.y()) < 0.3) return 0.0;  // no meaningful direction: hold the heading
-  const double err = std::remainder(std::atan2(v_W.y(), v_W.x()) - headingOf(s), 2.0 * M_PI);
+  const double err = std::remainder(std::atan2(v_W.y(), v_W.x()) - headingOf(s), 2.0 * core::kPi);
   return std::clamp(k * err, -max_rate, max_rate);
 }
 

@@ -5,29 +5,27 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/check.hpp"
+#include "core/check.hpp"
 #include "input/cruise_pilot.hpp"
 
 namespace pav::input {
-namespace {
-
-using detail::check;
-
-}  // namespace
+namespace {}  // namespace
 
 void validate(const OperatorParams& p) {
   const std::string at = "participant " + p.id + ": ";
-  check(std::isfinite(p.reaction_delay_s) && p.reaction_delay_s >= 0 && p.reaction_delay_s <= 2.0,
-        at + "reaction_delay", p.reaction_delay_s, "must be in [0, 2] s");
-  check(std::isfinite(p.neuromuscular_lag_s) && p.neuromuscular_lag_s >= 0 && p.neuromuscular_lag_s <= 2.0,
-        at + "neuromuscular_lag", p.neuromuscular_lag_s, "must be in [0, 2] s");
-  check(std::isfinite(p.gain) && p.gain >= 0 && p.gain <= 10.0, at + "gain", p.gain, "must be in [0, 10]");
-  check(std::isfinite(p.remnant_std) && p.remnant_std >= 0 && p.remnant_std <= 1.0, at + "remnant",
-        p.remnant_std, "must be in [0, 1] (stick units)");
-  check(std::isfinite(p.remnant_lag_s) && p.remnant_lag_s > 0 && p.remnant_lag_s <= 10.0, at + "remnant_lag",
-        p.remnant_lag_s, "must be in (0, 10] s");
-  check(std::isfinite(p.haptic_yield) && p.haptic_yield >= 0 && p.haptic_yield <= 10.0, at + "haptic_yield",
-        p.haptic_yield, "must be in [0, 10] (stick deflection per unit cue)");
+  core::checkField(std::isfinite(p.reaction_delay_s) && p.reaction_delay_s >= 0 && p.reaction_delay_s <= 2.0,
+                   at + "reaction_delay", p.reaction_delay_s, "must be in [0, 2] s");
+  core::checkField(
+      std::isfinite(p.neuromuscular_lag_s) && p.neuromuscular_lag_s >= 0 && p.neuromuscular_lag_s <= 2.0,
+      at + "neuromuscular_lag", p.neuromuscular_lag_s, "must be in [0, 2] s");
+  core::checkField(std::isfinite(p.gain) && p.gain >= 0 && p.gain <= 10.0, at + "gain", p.gain,
+                   "must be in [0, 10]");
+  core::checkField(std::isfinite(p.remnant_std) && p.remnant_std >= 0 && p.remnant_std <= 1.0, at + "remnant",
+                   p.remnant_std, "must be in [0, 1] (stick units)");
+  core::checkField(std::isfinite(p.remnant_lag_s) && p.remnant_lag_s > 0 && p.remnant_lag_s <= 10.0,
+                   at + "remnant_lag", p.remnant_lag_s, "must be in (0, 10] s");
+  core::checkField(std::isfinite(p.haptic_yield) && p.haptic_yield >= 0 && p.haptic_yield <= 10.0,
+                   at + "haptic_yield", p.haptic_yield, "must be in [0, 10] (stick deflection per unit cue)");
 }
 
 HumanOperatorPilot::HumanOperatorPilot(std::unique_ptr<Pilot> task, const OperatorParams& params,

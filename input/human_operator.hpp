@@ -18,7 +18,7 @@
 #include <memory>
 #include <string>
 
-#include "input/noise.hpp"
+#include "core/random.hpp"
 #include "input/pilot.hpp"
 
 namespace pav::input {
@@ -58,7 +58,7 @@ class HumanOperatorPilot : public Pilot {
   std::unique_ptr<Pilot> task_;
   OperatorParams params_;
   vehicle::VehicleModel model_;
-  NoiseSource noise_;
+  core::Rng noise_;
   std::deque<Past> history_;  // the task's stick deviations, oldest first, back to t - τ
   std::array<double, 4> lagged_{}, held_{}, remnant_{}, felt_{};
   double last_t_s_ = 0.0;

@@ -9,6 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
+#include "input/sdl_device.hpp"
+
 namespace pav::input {
 namespace {
 
@@ -90,7 +93,7 @@ JoystickConfig modeDefaults(int mode) {
   JoystickConfig c;
   c.mode = mode;
   if (mode == 2) return c;
-  if (mode != 1) throw std::invalid_argument("mode = " + std::to_string(mode) + ": must be 1 or 2");
+  if (mode != 1) core::rejectField("mode", std::to_string(mode), "must be 1 or 2");
   c.controller_axes = {kRightX, kLeftY, kLeftX, kRightY};
   c.raw_axes = {2, 1, 0, 3};
   c.shaping.sticks = {{{kRoll, kThrottle}, {kYaw, kPitch}}};
@@ -98,19 +101,17 @@ JoystickConfig modeDefaults(int mode) {
 }
 
 void validate(const JoystickConfig& c) {
-  if (c.mode != 1 && c.mode != 2)
-    throw std::invalid_argument("mode = " + std::to_string(c.mode) + ": must be 1 or 2");
+  if (c.mode != 1 && c.mode != 2) core::rejectField("mode", std::to_string(c.mode), "must be 1 or 2");
   for (int i = 0; i < 4; ++i) {
     const int a = c.controller_axes[static_cast<std::size_t>(i)];
     if (a < 0 || a > 5) {
-      throw std::invalid_argument(
-          std::string("axes.") + kChannelNames[i] + " = " + std::to_string(a) +
-          ": must be a gamepad axis (leftx, lefty, rightx, righty, lefttrigger, righttrigger)");
+      core::rejectField(std::string("axes.") + kChannelNames[i], std::to_string(a),
+                        "must be a gamepad axis (leftx, lefty, rightx, righty, lefttrigger, righttrigger)");
     }
     const int r = c.raw_axes[static_cast<std::size_t>(i)];
     if (r < 0 || r > 63) {
-      throw std::invalid_argument(std::string("raw_axes.") + kChannelNames[i] + " = " + std::to_string(r) +
-                                  ": must be an axis number in [0, 63]");
+      core::rejectField(std::string("raw_axes.") + kChannelNames[i], std::to_string(r),
+                        "must be an axis number in [0, 63]");
     }
   }
   validate(c.shaping);
@@ -201,41 +202,13 @@ std::vector<DeviceInfo> listDevices(const std::vector<std::string>& mapping_file
   return out;
 }
 
-struct JoystickPilot::Impl {
+struct JoystickPilot::Impl : SdlDevice {
   SdlInput sdl;
   SdlEventPump::Subscription events;  // after sdl: unsubscribed before SDL's joystick subsystem goes
   JoystickConfig config;
   vehicle::VehicleModel model;
-  SDL_GameController* pad = nullptr;
-  SDL_Joystick* stick = nullptr;  // the raw joystick (fallback), or the pad's own
-  SDL_JoystickID instance = -1;   // -1: unplugged
   std::string name, guid, mapping;
   FlightModeState mode_state;
-
-  bool open(int index) {
-    close();
-    if (SDL_IsGameController(index)) {
-      pad = SDL_GameControllerOpen(index);
-      if (!pad) return false;
-      stick = SDL_GameControllerGetJoystick(pad);
-    } else {
-      stick = SDL_JoystickOpen(index);
-      if (!stick) return false;
-    }
-    instance = SDL_JoystickInstanceID(stick);
-    return true;
-  }
-
-  void close() {
-    if (pad) {
-      SDL_GameControllerClose(pad);
-    } else if (stick) {
-      SDL_JoystickClose(stick);
-    }
-    pad = nullptr;
-    stick = nullptr;
-    instance = -1;
-  }
 
   // Hot-plug: the pump hands us SDL's device events; a device with our GUID coming back is ours again.
   void onEvent(const SDL_Event& e) {
@@ -300,9 +273,8 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
     for (int i = 0; i < 4; ++i) {
       const int a = config.raw_axes[static_cast<std::size_t>(i)];
       if (a >= n_axes) {
-        throw std::invalid_argument(std::string("raw_axes.") + kChannelNames[i] + " = " + std::to_string(a) +
-                                    ": the device \"" + impl_->name + "\" has " + std::to_string(n_axes) +
-                                    " axes");
+        core::rejectField(std::string("raw_axes.") + kChannelNames[i], std::to_string(a),
+                          "the device \"" + impl_->name + "\" has " + std::to_string(n_axes) + " axes");
       }
       m << " " << kChannelNames[i] << "=a" << a;
     }

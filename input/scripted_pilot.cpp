@@ -2,18 +2,24 @@
 
 #include <stdexcept>
 
-#include "input/noise.hpp"
+#include "core/check.hpp"
+#include "core/random.hpp"
 
 namespace pav::input {
+
+std::uint64_t participantSeed(std::uint64_t seed, const std::string& id) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
+  for (unsigned char c : id) h = (h ^ c) * 0x100000001b3ull;
+  return core::mixSeed(seed, h);
+}
 
 OperatorParams resolveParticipant(const ScriptSpec& spec, const std::string& participant,
                                   std::uint64_t seed_source) {
   if (!spec.human) {
-    throw std::invalid_argument("--participant = " + participant + ": the script \"" + spec.name +
-                                "\" has no participants (it is not an operator script)");
+    core::rejectField("--participant", participant,
+                      "the script \"" + spec.name + "\" has no participants (it is not an operator script)");
   }
-  if (spec.participants.empty())
-    throw std::invalid_argument("participants = []: needs at least one participant");
+  if (spec.participants.empty()) core::rejectField("participants", "[]", "needs at least one participant");
   std::size_t pick = 0;
   if (!participant.empty()) {
     pick = spec.participants.size();
@@ -27,8 +33,9 @@ OperatorParams resolveParticipant(const ScriptSpec& spec, const std::string& par
     if (pick >= spec.participants.size()) {
       std::string ids;
       for (const auto& p : spec.participants) ids += (ids.empty() ? "" : ", ") + p.id;
-      throw std::invalid_argument("--participant = " + participant + ": no such participant (ids: " + ids +
-                                  "; or an index below " + std::to_string(spec.participants.size()) + ")");
+      core::rejectField("--participant", participant,
+                        "no such participant (ids: " + ids + "; or an index below " +
+                            std::to_string(spec.participants.size()) + ")");
     }
   }
   OperatorParams p = spec.participants[pick];
@@ -52,8 +59,9 @@ std::unique_ptr<Pilot> makeScriptedPilot(const ScriptSpec& spec, const vehicle::
   }
   if (!spec.human) {
     if (!participant.empty()) {
-      throw std::invalid_argument("--participant = " + participant + ": the script \"" + spec.name +
-                                  "\" has no participants (it is not an operator script)");
+      core::rejectField(
+          "--participant", participant,
+          "the script \"" + spec.name + "\" has no participants (it is not an operator script)");
     }
     return task;
   }

@@ -27,6 +27,10 @@ struct ScriptSpec {
   std::vector<OperatorParams> participants;  // human only, at least one
 };
 
+/// A participant's own seed: core::mixSeed of the seed source and the FNV-1a hash of the participant's id, so
+/// the same person keeps the same stream whatever the order of the script's list (docs/input.md).
+std::uint64_t participantSeed(std::uint64_t seed, const std::string& id);
+
 /// The participant an operator script is flown with: participant is an id from the list or an index into
 /// it (empty: the first); a seed 0 becomes participantSeed(seed_source, id). Throws std::invalid_argument
 /// for an unknown participant, or for a participant given to a script without participants.

@@ -5,16 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
+
 namespace pav::input {
 namespace {
 
-constexpr const char* kChannelNames[4] = {"roll", "pitch", "yaw", "throttle"};
+using core::rejectField;
 
-[[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
-  std::ostringstream msg;
-  msg << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(msg.str());
-}
+constexpr const char* kChannelNames[4] = {"roll", "pitch", "yaw", "throttle"};
 
 double finiteOr0(double v) {
   return std::isfinite(v) ? v : 0.0;
@@ -37,28 +35,29 @@ void validate(const StickShaping& s) {
     const auto& c = s.calibration[static_cast<std::size_t>(i)];
     if (!(std::isfinite(c.min) && std::isfinite(c.centre) && std::isfinite(c.max) && c.min < c.centre &&
           c.centre < c.max)) {
-      fail("calibration." + name + ".centre", c.centre, "must lie strictly between min and max (all finite)");
+      rejectField("calibration." + name + ".centre", c.centre,
+                  "must lie strictly between min and max (all finite)");
     }
     const double e = s.expo[static_cast<std::size_t>(i)];
-    if (!(e >= 0.0 && e <= 1.0)) fail("expo." + name, e, "must be in [0, 1]");
+    if (!(e >= 0.0 && e <= 1.0)) rejectField("expo." + name, e, "must be in [0, 1]");
   }
-  if (!(s.deadzone >= 0.0 && s.deadzone <= 0.5)) fail("deadzone", s.deadzone, "must be in [0, 0.5]");
+  if (!(s.deadzone >= 0.0 && s.deadzone <= 0.5)) rejectField("deadzone", s.deadzone, "must be in [0, 0.5]");
   std::array<int, 4> seen{};
   for (const auto& pair : s.sticks) {
     for (int ch : pair) {
-      if (ch < 0 || ch > 3) fail("sticks", ch, "must name channels 0..3");
+      if (ch < 0 || ch > 3) rejectField("sticks", ch, "must name channels 0..3");
       ++seen[static_cast<std::size_t>(ch)];
     }
   }
   for (int i = 0; i < 4; ++i) {
     if (seen[static_cast<std::size_t>(i)] != 1)
-      fail("sticks", i, "each channel must be on exactly one stick");
+      rejectField("sticks", i, "each channel must be on exactly one stick");
   }
   if (!(std::isfinite(s.max_tilt_rad) && s.max_tilt_rad >= 0.0 && s.max_tilt_rad < 1.5)) {
-    fail("max_tilt", s.max_tilt_rad, "must be in [0, 1.5) rad (0: the vehicle's limit)");
+    rejectField("max_tilt", s.max_tilt_rad, "must be in [0, 1.5) rad (0: the vehicle's limit)");
   }
   if (!(std::isfinite(s.max_yaw_rate_radps) && s.max_yaw_rate_radps >= 0.0)) {
-    fail("max_yaw_rate", s.max_yaw_rate_radps, "must be >= 0 rad/s (0: the vehicle's limit)");
+    rejectField("max_yaw_rate", s.max_yaw_rate_radps, "must be >= 0 rad/s (0: the vehicle's limit)");
   }
 }
 
@@ -170,9 +169,9 @@ std::array<AxisCalibration, 4> Calibrator::result() const {
   for (std::size_t i = 0; i < 4; ++i) {
     const std::string name = kChannelNames[i];
     if (max_[i] - rest_[i] < 0.2)
-      fail("calibration." + name + ".max", max_[i], "the stick never moved far enough");
+      rejectField("calibration." + name + ".max", max_[i], "the stick never moved far enough");
     if (rest_[i] - min_[i] < 0.2)
-      fail("calibration." + name + ".min", min_[i], "the stick never moved far enough");
+      rejectField("calibration." + name + ".min", min_[i], "the stick never moved far enough");
     out[i] = {min_[i], rest_[i], max_[i]};
   }
   return out;

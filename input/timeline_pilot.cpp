@@ -5,28 +5,25 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
 #include "input/cruise_pilot.hpp"
 
 namespace pav::input {
 
 void validate(const TimelineParams& p) {
-  const auto fail = [](const std::string& field, double v, const char* rule) {
-    std::ostringstream m;
-    m << field << " = " << v << ": " << rule;
-    throw std::invalid_argument(m.str());
-  };
-  if (p.keyframes.empty()) throw std::invalid_argument("keyframes = []: needs at least one keyframe");
+  using core::rejectField;
+  if (p.keyframes.empty()) rejectField("keyframes", "[]", "needs at least one keyframe");
   for (std::size_t i = 0; i < p.keyframes.size(); ++i) {
     const auto& k = p.keyframes[i];
     const std::string at = "keyframes[" + std::to_string(i) + "]";
-    if (!std::isfinite(k.t_s) || k.t_s < 0.0) fail(at + ".t", k.t_s, "must be a time >= 0 [s]");
+    if (!std::isfinite(k.t_s) || k.t_s < 0.0) rejectField(at + ".t", k.t_s, "must be a time >= 0 [s]");
     if (i > 0 && !(k.t_s > p.keyframes[i - 1].t_s))
-      fail(at + ".t", k.t_s, "must be later than the keyframe before");
+      rejectField(at + ".t", k.t_s, "must be later than the keyframe before");
     for (double v : k.values) {
-      if (!std::isfinite(v)) fail(at, v, "values must be finite");
+      if (!std::isfinite(v)) rejectField(at, v, "values must be finite");
     }
     if (p.kind == SetpointKind::kAttitude && k.values[3] < 0.0)
-      fail(at + ".thrust", k.values[3], "must be >= 0 [N]");
+      rejectField(at + ".thrust", k.values[3], "must be >= 0 [N]");
   }
 }
 

@@ -29,6 +29,9 @@ function(pav_add_tests name)
   set(PAV_TEST_EXECUTABLES "${PAV_TEST_EXECUTABLES}|$<TARGET_FILE:${name}>=${tags}" PARENT_SCOPE)
 endfunction()
 
+pav_add_tests(test_core SOURCES core/check_test.cpp core/names_test.cpp core/units_test.cpp core/random_test.cpp
+                                core/param_info_test.cpp
+              LIBS pav_core TAGS unit)
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
                                      avoidance/potential_grid_test.cpp avoidance/improved_test.cpp
                                      avoidance/qp3_test.cpp avoidance/filter_test.cpp
@@ -60,6 +63,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/sensor_test.cpp trainer/session/haptics_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
                                    trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
+                                   trainer/session/scenario_components_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)

@@ -9,6 +9,8 @@
 // +roll. thrust_n is the collective thrust along body +z in newtons.
 #pragma once
 
+#include "core/units.hpp"
+
 namespace pav::vehicle {
 
 /// A setpoint for the attitude/thrust controller.
@@ -22,7 +24,7 @@ struct Command {
 /// What the controller accepts; the sum of pilot and avoidance is clamped to it.
 struct CommandLimits {
   double max_tilt_rad = 0.7853981633974483;  // 45 deg, the paper's max roll/pitch
-  double max_yaw_rate_radps = 3.141592653589793;
+  double max_yaw_rate_radps = core::kPi;
   double max_thrust_n = 78.45;  // 2 m g for the paper's 4 kg vehicle, see docs/vehicle.md
 };
 

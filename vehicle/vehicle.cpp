@@ -10,10 +10,13 @@
 #include <string>
 #include <utility>
 
+#include "core/check.hpp"
+#include "core/units.hpp"
+
 namespace pav::vehicle {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
+using core::kPi;
 
 // sphere-plane and sphere-box produce one contact point each; a few spare
 // slots cost nothing and keep any future geom pair from being truncated.
@@ -49,9 +52,11 @@ std::string describe(double value) {
   return os.str();
 }
 
+// The simulation's own checks of what it is given (a scenario's file ranges were checked before, naming the
+// file): "pav::vehicle::Simulation: FIELD = VALUE: must be RULE", the value with every digit.
 [[noreturn]] void reject(const std::string& field, double value, const char* requirement) {
-  throw std::invalid_argument("pav::vehicle::Simulation: " + field + " must be " + requirement + ", got " +
-                              describe(value));
+  core::rejectField("pav::vehicle::Simulation: " + field, describe(value),
+                    std::string("must be ") + requirement);
 }
 
 void requirePositive(const std::string& field, double value) {
@@ -214,9 +219,22 @@ struct Simulation::Impl {
   Impl(const VehicleModel& m, std::vector<Box> boxes, std::vector<Box> moving_boxes,
        const VehicleState& initial, double dt, std::vector<Mesh> mesh_list)
       : model(m), obstacles(std::move(boxes)), moving(std::move(moving_boxes)), dt_s(dt) {
-    // A mesh joins the obstacles as its bounding box (its id, the tree's extent, the order of contacts); its
-    // geom is a trimesh.
     n_boxes = obstacles.size();
+    addMeshes(mesh_list);
+    const double tau = model.rotor_time_constant_s;
+    // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
+    rotor_alpha = tau > 0.0 ? 1.0 - std::exp(-dt_s / tau) : 1.0;
+    half_arm_m = model.arm_radius_m / std::sqrt(2.0);
+    createWorld();
+    addStaticGeoms();
+    addMovingBodies();
+    createVehicle(initial);
+    contacts.reserve((obstacles.size() + moving.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
+  }
+
+  // A mesh joins the obstacles as its bounding box (its id, the tree's extent, the order of contacts); its
+  // geom is a trimesh.
+  void addMeshes(const std::vector<Mesh>& mesh_list) {
     for (const Mesh& mesh : mesh_list) {
       Eigen::Vector3d lo = mesh.vertices_W.front(), hi = lo;
       for (const auto& v : mesh.vertices_W) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
@@ -227,11 +245,9 @@ struct Simulation::Impl {
         for (const int k : t) d.indices.push_back(static_cast<dTriIndex>(k));
       mesh_data.push_back(std::move(d));
     }
-    const double tau = model.rotor_time_constant_s;
-    // Exact discretisation of dT/dt = (T_cmd - T) / tau over a zero-order-hold step.
-    rotor_alpha = tau > 0.0 ? 1.0 - std::exp(-dt_s / tau) : 1.0;
-    half_arm_m = model.arm_radius_m / std::sqrt(2.0);
+  }
 
+  void createWorld() {
     world.reset(dWorldCreate());
     dWorldSetGravity(world.get(), 0.0, 0.0, -model.gravity_mps2);
     dWorldSetContactMaxCorrectingVel(world.get(), kMaxCorrectingVelocityMps);
@@ -250,7 +266,9 @@ struct Simulation::Impl {
 
     ground_geom = dCreatePlane(static_space.get(), 0.0, 0.0, 1.0, 0.0);
     dGeomSetData(ground_geom, nullptr);
+  }
 
+  void addStaticGeoms() {
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       Box& b = obstacles[i];
       // Placed before it joins the tree, so the tree files it in its own block at once: filed by a stale
@@ -273,8 +291,10 @@ struct Simulation::Impl {
       // obstacles is never resized after this point, so the pointer stays valid.
       dGeomSetData(g, &b);
     }
+  }
 
-    // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each.
+  // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each.
+  void addMovingBodies() {
     for (Box& b : moving) {
       dBodyID kb = dBodyCreate(world.get());
       dBodySetKinematic(kb);
@@ -287,7 +307,9 @@ struct Simulation::Impl {
     }
     parked.assign(moving.size(), 0);
     proxy_geom.reset(dCreateBox(nullptr, 1.0, 1.0, 1.0));  // the neighbourhood, in no space, on no body
+  }
 
+  void createVehicle(const VehicleState& initial) {
     body = dBodyCreate(world.get());
     dMass mass;
     dMassSetZero(&mass);
@@ -297,7 +319,11 @@ struct Simulation::Impl {
 
     vehicle_geom.reset(dCreateSphere(nullptr, model.arm_radius_m));
     dGeomSetBody(vehicle_geom.get(), body);
+    placeVehicle(initial);
+  }
 
+  // The vehicle's body at the state, which becomes the state (the quaternion normalised).
+  void placeVehicle(const VehicleState& initial) {
     const Eigen::Quaterniond q = initial.q_WB.normalized();
     dBodySetPosition(body, initial.p_WB.x(), initial.p_WB.y(), initial.p_WB.z());
     const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
@@ -305,10 +331,8 @@ struct Simulation::Impl {
     dBodySetLinearVel(body, initial.v_WB_W.x(), initial.v_WB_W.y(), initial.v_WB_W.z());
     const Eigen::Vector3d w_W = q * initial.w_WB_B;
     dBodySetAngularVel(body, w_W.x(), w_W.y(), w_W.z());
-
     state = initial;
     state.q_WB = q;
-    contacts.reserve((obstacles.size() + moving.size() + 1) * static_cast<std::size_t>(kMaxContactsPerPair));
   }
 
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();
@@ -628,17 +652,9 @@ void Simulation::step(const Command& command) {
 
 void Simulation::reset(const VehicleState& initial) {
   auto& m = *impl_;
-  const Eigen::Quaterniond q = initial.q_WB.normalized();
-  dBodySetPosition(m.body, initial.p_WB.x(), initial.p_WB.y(), initial.p_WB.z());
-  const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
-  dBodySetQuaternion(m.body, q_ode);
-  dBodySetLinearVel(m.body, initial.v_WB_W.x(), initial.v_WB_W.y(), initial.v_WB_W.z());
-  const Eigen::Vector3d w_W = q * initial.w_WB_B;
-  dBodySetAngularVel(m.body, w_W.x(), w_W.y(), w_W.z());
+  m.placeVehicle(initial);
   dBodySetForce(m.body, 0.0, 0.0, 0.0);
   dBodySetTorque(m.body, 0.0, 0.0, 0.0);
-  m.state = initial;
-  m.state.q_WB = q;
   m.contacts.clear();
   m.near_valid = false;
 }

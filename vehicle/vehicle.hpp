@@ -5,9 +5,11 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "command.hpp"
+#include "core/param_info.hpp"
 
 namespace pav::vehicle {
 
@@ -31,6 +33,32 @@ struct VehicleModel {
   CommandLimits limits;
   AttitudeGains gains;
 };
+
+/// VehicleModel described once (core/param_info.hpp), in the scenario file's order: keys, units and physical
+/// ranges for the scenario's "vehicle" section (the reader and writer, and its checks). Not sign checks only:
+/// ODE aborts (dxNormalize4) on a 1e-300 kg body or a 1e300 m/s^2 gravity, and a thrust that overflows to inf
+/// fails deep in the plant. The bounds hold anything from a 1 g micro drone to a 10 t lifter; the shipped
+/// vehicles sit well inside. max_tilt is listed in degrees (core::Degrees: the visitor converts).
+template <core::ParamsOf<VehicleModel> M, class V>
+void visitParams(M&& m, V& v) {
+  using core::ParamInfo;
+  using core::Range;
+  v(ParamInfo{"mass", "kg", Range{1e-3, 1e4}}, m.mass_kg);
+  v(ParamInfo{"inertia", "kg m^2", Range{1e-8, 1e4}}, m.inertia_kgm2);
+  v(ParamInfo{"arm_radius", "m", Range{1e-3, 100.0}}, m.arm_radius_m);
+  v(ParamInfo{"gravity", "m/s^2", Range{0.0, 100.0}}, m.gravity_mps2);
+  v(ParamInfo{"drag_linear", "N s/m", Range{0.0, 1e4}}, m.drag_linear_nspm);
+  v(ParamInfo{"drag_quadratic", "N s^2/m^2", Range{0.0, 1e4}}, m.drag_quadratic_ns2pm2);
+  v(ParamInfo{"rotor_time_constant", "s", Range{0.0, 10.0}}, m.rotor_time_constant_s);
+  v(ParamInfo{"yaw_moment_per_thrust", "m", Range{0.0, 10.0, true, false}}, m.yaw_moment_per_thrust_m);
+  v(ParamInfo{"max_thrust", "N", Range{0.0, 1e7, true, false}}, m.limits.max_thrust_n);
+  v(ParamInfo{"max_tilt_deg", "deg", Range{0.0, 90.0, true, true}},
+    core::Degrees<std::remove_reference_t<decltype((m.limits.max_tilt_rad))>>{m.limits.max_tilt_rad});
+  v(ParamInfo{"max_yaw_rate", "rad/s", Range{0.0, 100.0, true, false}}, m.limits.max_yaw_rate_radps);
+  v(ParamInfo{"kp_tilt", "N m/rad", Range{0.0, 1e6}}, m.gains.kp_tilt_nm_per_rad);
+  v(ParamInfo{"kd_tilt", "N m s/rad", Range{0.0, 1e6}}, m.gains.kd_tilt_nms_per_rad);
+  v(ParamInfo{"kp_yaw_rate", "N m s/rad", Range{0.0, 1e6}}, m.gains.kp_yaw_rate_nms_per_rad);
+}
 
 /// An axis-aligned box obstacle in the world (buildings, the paper's cube).
 struct Box {

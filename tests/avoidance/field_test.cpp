@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "support.hpp"
+#include "core/random.hpp"
 
 using Eigen::Vector3d;
 using Eigen::Vector3f;
@@ -17,7 +17,7 @@ using pav::avoidance::pointField;
 
 namespace {
 
-Vector3d randomVector(pav::test::Rng& rng, double lo, double hi) {
+Vector3d randomVector(pav::core::Rng& rng, double lo, double hi) {
   return {rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(lo, hi)};
 }
 
@@ -35,7 +35,7 @@ TEST_CASE("force equals -(grad_p U + grad_v U) by central differences", "[unit]"
   params.fov_h_deg = params.fov_v_deg = 360.0;  // FOV edges are tested separately
   const FieldMode mode = GENERATE(FieldMode::kDynamic, FieldMode::kStatic);
   params.mode = mode;
-  pav::test::Rng rng(20260101);
+  pav::core::Rng rng(20260101);
   int checked = 0;
   for (int trial = 0; trial < 4000 && checked < 500; ++trial) {
     const Vector3d p_v = randomVector(rng, -3.0, 3.0);
@@ -149,7 +149,7 @@ TEST_CASE("FOV masks points outside the frustum (eq 4 as 'and')", "[unit]") {
 
 TEST_CASE("a left-right symmetric cloud gives no lateral force", "[unit]") {
   FieldParams params;
-  pav::test::Rng rng(7);
+  pav::core::Rng rng(7);
   std::vector<Vector3f> cloud;
   for (int i = 0; i < 301; ++i) {
     const Vector3f p(static_cast<float>(rng.uniform(1.0, 4.0)), static_cast<float>(rng.uniform(0.0, 2.0)),
@@ -172,7 +172,7 @@ TEST_CASE("the SIMD cloud path matches the double reference", "[unit]") {
   const std::size_t n = GENERATE(0u, 1u, 3u, 4u, 5u, 1023u, 1024u, 1025u, 5000u);
   FieldParams params;
   params.mode = mode;
-  pav::test::Rng rng(1234 + n);
+  pav::core::Rng rng(1234 + n);
   std::vector<Vector3f> cloud(n);
   for (auto& p : cloud) p = randomVector(rng, -6.0, 6.0).cast<float>();
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -231,7 +231,7 @@ TEST_CASE("bad data in the cloud degrades to no force", "[unit]") {
 
 TEST_CASE("per-point velocities: a static world equals the shared-velocity path", "[unit]") {
   FieldParams params;
-  pav::test::Rng rng(99);
+  pav::core::Rng rng(99);
   std::vector<Vector3f> cloud(200);
   for (auto& p : cloud) p = randomVector(rng, 0.5, 4.0).cast<float>();
   std::vector<Vector3f> still(cloud.size(), Vector3f::Zero());
@@ -309,7 +309,7 @@ TEST_CASE("points inside their braking distance are counted alike by the float k
           "[unit]") {
   FieldParams params;
   params.fov_h_deg = params.fov_v_deg = 360.0;
-  pav::test::Rng rng(77);
+  pav::core::Rng rng(77);
   std::vector<Vector3f> cloud(3001);
   for (auto& p : cloud) p = randomVector(rng, -1.5, 1.5).cast<float>();
   const Vector3d v(4.0, 1.0, -0.5);  // r_m up to 1.7 m: many points inside
@@ -330,7 +330,7 @@ TEST_CASE("points inside their braking distance are counted alike by the float k
 
 TEST_CASE("the SSE2 and AVX2 kernels give identical bits", "[unit]") {
   if (!pav::avoidance::detail::cpuHasAvx2()) SUCCEED("no AVX2 on this CPU: nothing to compare");
-  pav::test::Rng rng(555);
+  pav::core::Rng rng(555);
   std::vector<float> xyz(3 * 4099);
   // Spread out, and close in (many points inside their braking distance, the min_gap clamp acting).
   const double near = GENERATE(0.0, 1.0);

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "input/noise.hpp"
+#include "core/random.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ TEST_CASE("filter: the barrier's bound is the largest closing acceleration that 
   // >= 0 (u <= 0), with u = v_n + s T_h, solved for the largest s by bisection.
   const FilterParams p;
   auto f = makeFilter(p);
-  pav::input::NoiseSource rng(7);
+  pav::core::Rng rng(7);
   int checked = 0;
   for (int k = 0; k < 2000; ++k) {
     const double gap = rng.uniform(-0.5, 6.0), v_n = rng.uniform(-4.0, 8.0);
@@ -72,7 +72,7 @@ TEST_CASE("filter: the barrier's bound is the largest closing acceleration that 
 }
 
 TEST_CASE("filter: command and acceleration are inverse maps at any heading", "[unit]") {
-  pav::input::NoiseSource rng(3);
+  pav::core::Rng rng(3);
   auto f = makeFilter();
   for (int k = 0; k < 500; ++k) {
     const double yaw = rng.uniform(-3.1, 3.1);

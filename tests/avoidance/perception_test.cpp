@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "avoidance/field.hpp"
-#include "support.hpp"
+#include "core/random.hpp"
 #include "trainer/render/render.hpp"
 
 namespace {
@@ -177,7 +177,7 @@ TEST_CASE("camera to body: straight ahead in the optical frame is +x body, right
 }
 
 TEST_CASE("voxel grid: the leaf bounds the count, centroids stay inside the cloud's box", "[unit]") {
-  pav::test::Rng rng(7);
+  pav::core::Rng rng(7);
   Cloud c;
   for (int i = 0; i < 20000; ++i) {
     c.points_B.emplace_back(float(rng.uniform(2.0, 3.0)), float(rng.uniform(-0.5, 0.5)),
@@ -202,7 +202,7 @@ TEST_CASE("voxel grid: the leaf bounds the count, centroids stay inside the clou
 
 TEST_CASE("voxel grid: one centroid per occupied cube, as a brute-force grid computes them", "[unit]") {
   // Clouds below and above the size at which the grid is cut into slabs thinned in parallel.
-  pav::test::Rng rng(11);
+  pav::core::Rng rng(11);
   for (const int n : {5000, 60000}) {
     Cloud c;
     for (int i = 0; i < n; ++i) {

@@ -6,14 +6,14 @@
 #include <cmath>
 #include <vector>
 
-#include "input/noise.hpp"
+#include "core/random.hpp"
 
 namespace {
 
 using pav::avoidance::solveQp3;
 using pav::avoidance::solveQp3BruteForce;
 
-Eigen::Vector3d unit(pav::input::NoiseSource& rng) {
+Eigen::Vector3d unit(pav::core::Rng& rng) {
   Eigen::Vector3d v;
   do {
     v = {rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
@@ -48,7 +48,7 @@ TEST_CASE("qp3: a corner, by hand: both faces active, the free axis kept", "[uni
 }
 
 TEST_CASE("qp3: random programmes agree with enumeration of every active set", "[unit]") {
-  pav::input::NoiseSource rng(2301);
+  pav::core::Rng rng(2301);
   int infeasible = 0, active3 = 0, degenerate = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const int m = 1 + static_cast<int>(rng.uniform() * 9.0);

@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/random.hpp"
 #include "input/cruise_pilot.hpp"
-#include "support.hpp"
 
 using namespace pav::input;
 
@@ -92,7 +92,7 @@ TEST_CASE("default mode-2 shaping: forward is +pitch and +throttle, centred thro
 
 TEST_CASE("the linear shaping inverts normalised(): scripted raw axes replay to the same command", "[unit]") {
   const pav::vehicle::CommandLimits lim;
-  pav::test::Rng rng(5);
+  pav::core::Rng rng(5);
   for (int i = 0; i < 200; ++i) {
     const pav::vehicle::Command c{rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7), rng.uniform(-3, 3),
                                   rng.uniform(0, lim.max_thrust_n)};

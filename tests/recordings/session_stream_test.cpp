@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/random.hpp"
 #include "input/autopilot.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/analysis.hpp"
@@ -17,7 +18,6 @@
 #include "recordings/metrics.hpp"
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
-#include "support.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
@@ -119,7 +119,7 @@ TEST_CASE("the frame-by-frame summary equals summarize over all frames", "[unit]
           summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
   }
   SECTION("a street of 300 boxes: climbed_over looks only at the boxes near x, with the same answer") {
-    pav::test::Rng rng(7);
+    pav::core::Rng rng(7);
     Session s;
     for (int k = 0; k < 300; ++k) {
       pav::recordings::ObstacleSpec b;

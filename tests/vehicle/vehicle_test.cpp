@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 using pav::vehicle::Box;
@@ -499,4 +500,34 @@ TEST_CASE("the constructor rejects invalid configuration by name", "[functional]
   Simulation second(good, {}, s, kDt);
   CHECK(first.model().mass_kg == good.mass_kg);
   CHECK(second.obstacles().empty());
+}
+
+namespace {
+
+// The keys visitParams lists, and max_tilt as it is described (in degrees).
+struct VehicleKeys {
+  std::vector<std::string> keys;
+  double tilt_deg = 0.0;
+  template <class T>
+  void operator()(const pav::core::ParamInfo& i, const T&) {
+    keys.emplace_back(i.key);
+  }
+  void operator()(const pav::core::ParamInfo& i, pav::core::Degrees<const double> d) {
+    keys.emplace_back(i.key);
+    tilt_deg = d.rad * 180.0 / M_PI;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("visitParams(VehicleModel) lists the scenario file's keys in order, max_tilt in degrees",
+          "[unit]") {
+  const VehicleModel m;
+  VehicleKeys v;
+  pav::vehicle::visitParams(m, v);
+  CHECK(v.keys == std::vector<std::string>{"mass", "inertia", "arm_radius", "gravity", "drag_linear",
+                                           "drag_quadratic", "rotor_time_constant", "yaw_moment_per_thrust",
+                                           "max_thrust", "max_tilt_deg", "max_yaw_rate", "kp_tilt", "kd_tilt",
+                                           "kp_yaw_rate"});
+  CHECK(v.tilt_deg == Approx(45.0));
 }

@@ -1,11 +1,10 @@
 // pavtrainer experiment: the paper's Section VI, a stationary sensor and a moving figure; forces and inputs
 // over time, in the session and as a plot.
-#include "trainer/session/experiment.hpp"
-
 #include <cstdio>
 
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/session/recorded.hpp"
 
 namespace pav::cli {
@@ -34,8 +33,8 @@ int experiment(ExperimentOptions o) {
   rq.stamp.scenario_path = o.scenario;
   const auto result = trainer::runRecorded(rq);
   const auto& session = result.session;
-  if (!o.plot.empty()) trainer::writeExperimentPlot(session, o.plot);
-  const auto st = trainer::experimentStats(session);
+  if (!o.plot.empty()) trainer::writeOpticalAxesPlot(session, o.plot);
+  const auto st = trainer::opticalAxesStats(session);
   std::printf("experiment   %s (%s sensor, %.1f s, %zu frames, %zu with points in the SOI)\n",
               scenario.name.c_str(), session.sensor.c_str(), session.summary.duration_s, st.frames,
               st.frames_in_soi);

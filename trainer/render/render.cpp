@@ -9,8 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/random.hpp"
 #include "recordings/polygon.hpp"
-#include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -22,7 +22,7 @@ constexpr int kTextureSize = 1024;
 std::vector<std::uint8_t> noiseTexture(std::uint64_t seed) {
   const int n = kTextureSize;
   std::vector<double> acc(static_cast<std::size_t>(n * n), 0.0);
-  Rng rng(seed);
+  core::Rng rng(seed);
   const int cells[] = {1, 4, 16, 64};
   const double amps[] = {0.35, 0.3, 0.2, 0.15};
   for (int o = 0; o < 4; ++o) {

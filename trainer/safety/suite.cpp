@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/noise.hpp"
+#include "core/random.hpp"
 #include "recordings/metrics.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
@@ -127,7 +127,7 @@ input::OperatorParams participantFor(const Encounter& e,
                                      const std::vector<input::OperatorParams>& participants) {
   const std::size_t k = e.index % participants.size();
   input::OperatorParams p = participants[k];
-  p.seed = input::mixSeed(e.scenario.seed ^ 0x09e7a7025ull, k);
+  p.seed = core::mixSeed(e.scenario.seed ^ 0x09e7a7025ull, k);
   return p;
 }
 

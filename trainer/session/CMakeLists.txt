@@ -1,4 +1,5 @@
-# pav_session: sensors, plants, the one session runner and its components, experiments, replay, pilots,
+# pav_session: sensors, plants, the one session runner and its components (the scenario's: assist, wind,
+# airspace), the optical-axes run (Section VI), replay, pilots,
 # pacing, the recorded session (journal, signals, stamping) as a library call, and where the data is
 # (assets.hpp: $PAVTRAINER_DATA, the install's share/pavtrainer, this source tree's assets/).
 
@@ -14,8 +15,8 @@ add_custom_target(pav_version_stamp
                           -P ${PROJECT_SOURCE_DIR}/cmake/pav_version.cmake
                   BYPRODUCTS ${PAV_VERSION_CPP} VERBATIM)
 
-add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp experiment.cpp replay.cpp pilots.cpp
-                        pacer.cpp recorded.cpp assets.cpp haptics.cpp
+add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp scenario_components.cpp assist.cpp
+                        optical_axes.cpp replay.cpp pilots.cpp pacer.cpp recorded.cpp assets.cpp haptics.cpp
                         airspace_monitor.cpp lesson.cpp ${PAV_VERSION_CPP})
 add_dependencies(pav_session pav_version_stamp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})

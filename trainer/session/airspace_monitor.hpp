@@ -2,15 +2,16 @@
 // scenario's airways (with their heading layers), gates, geofences and traffic, records per-frame fields and
 // emits the airspace events (recordings::events: gate, gate_missed, airway_enter, airway_exit, geofence,
 // geofence_exit, wrong_way, speeding, los_start, los_end, conflict, takeoff, landed,
-// hard_landing). The runner adds it to every session
-// whose scenario has an airspace or traffic, so fly, replay, tests and benchmarks all record the same.
+// hard_landing). scenarioComponents() adds it to every
+// session whose scenario has an airspace or traffic, so fly, replay, tests and benchmarks all record the
+// same.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "recordings/airspace.hpp"
-#include "trainer/session/runner.hpp"
+#include "trainer/session/component.hpp"
 
 namespace pav::trainer {
 

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "trainer/render/scene.hpp"
 
@@ -16,6 +17,23 @@ Eigen::Isometry3d X_WB(const vehicle::VehicleState& s) {
   X.translation() = s.p_WB;
   return X;
 }
+
+// The velocities of an image's labels (ground truth) when the scenario asks for them (true_velocities): what
+// the pipelines take as their labels, or none.
+class LabelVelocities {
+ public:
+  LabelVelocities(bool truth, const std::vector<std::uint16_t>& image_labels, const World& world, double t_s,
+                  const vehicle::VehicleState& state) {
+    if (!truth) return;
+    v_ = labelVelocities_B(world, t_s, state);
+    labels_ = avoidance::VelocityLabels{image_labels.data(), v_};
+  }
+  const avoidance::VelocityLabels* get() const { return labels_ ? &*labels_ : nullptr; }
+
+ private:
+  std::vector<Eigen::Vector3f> v_;
+  std::optional<avoidance::VelocityLabels> labels_;
+};
 
 }  // namespace
 
@@ -91,12 +109,15 @@ SensorReading TimedSensor::read(std::int64_t tick, double t_s, const vehicle::Ve
   return r;
 }
 
-StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
+RenderingSensor::RenderingSensor(const recordings::Scenario& sc, const World& world)
     : TimedSensor(sc.sensor, sc.physics_hz),
       scenario_(sc),
       world_(world),
       view_radius_m_(viewRadius(sc.sensor)),
-      renderer_(sc.sensor.rig.camera, renderOptions(sc)),
+      renderer_(sc.sensor.rig.camera, renderOptions(sc)) {}
+
+StereoSensor::StereoSensor(const recordings::Scenario& sc, const World& world)
+    : RenderingSensor(sc, world),
       pipeline_(sc.sensor.rig, sc.sensor.matcher, sc.sensor.filter),
       noise_(sc.sensor.image_noise_sigma, sc.seed ^ 0x1a9eu,
              static_cast<std::size_t>(sc.sensor.rig.camera.width_px) *
@@ -147,23 +168,13 @@ void StereoSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState
   noise_.apply(left_.grey, right_.grey);
   const avoidance::GrayView l{left_.grey.data(), left_.width, left_.height};
   const avoidance::GrayView r{right_.grey.data(), right_.width, right_.height};
-  if (truth) {
-    const auto v = labelVelocities_B(world_, t_s, state);
-    const avoidance::VelocityLabels labels{left_.labels.data(), v};
-    pipeline_.process(l, r, &labels, out);
-  } else {
-    pipeline_.process(l, r, nullptr, out);
-  }
+  const LabelVelocities labels(truth, left_.labels, world_, t_s, state);
+  pipeline_.process(l, r, labels.get(), out);
   last_ = out;
 }
 
 DepthSensor::DepthSensor(const recordings::Scenario& sc, const World& world)
-    : TimedSensor(sc.sensor, sc.physics_hz),
-      scenario_(sc),
-      world_(world),
-      view_radius_m_(viewRadius(sc.sensor)),
-      renderer_(sc.sensor.rig.camera, renderOptions(sc)),
-      rng_(sc.seed ^ 0xde97u) {}
+    : RenderingSensor(sc, world), rng_(sc.seed ^ 0xde97u) {}
 
 void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState& state,
                           avoidance::Cloud& out) {
@@ -184,13 +195,8 @@ void DepthSensor::capture(std::int64_t, double t_s, const vehicle::VehicleState&
     }
   }
   const avoidance::DepthView d{image_.depth_m.data(), image_.width, image_.height};
-  if (truth) {
-    const auto v = labelVelocities_B(world_, t_s, state);
-    const avoidance::VelocityLabels labels{image_.labels.data(), v};
-    avoidance::depthCloud(spec.rig.camera, spec.rig.X_BL(), d, spec.filter, &labels, out);
-  } else {
-    avoidance::depthCloud(spec.rig.camera, spec.rig.X_BL(), d, spec.filter, nullptr, out);
-  }
+  const LabelVelocities labels(truth, image_.labels, world_, t_s, state);
+  avoidance::depthCloud(spec.rig.camera, spec.rig.X_BL(), d, spec.filter, labels.get(), out);
 }
 
 TimedPointsSensor::TimedPointsSensor(const recordings::Scenario& sc, const World& world)

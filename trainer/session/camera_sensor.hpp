@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "avoidance/perception.hpp"
+#include "core/random.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/session/sensor.hpp"
-#include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
@@ -71,13 +71,24 @@ class ImageNoise {
  private:
   void add(std::vector<std::uint8_t>& image, std::size_t offset) const;
   std::vector<std::int8_t> table_;
-  Rng rng_;
+  core::Rng rng_;
+};
+
+/// A timed sensor that renders the world from the rig's left eye (the stereo rig adds the right one): what
+/// the stereo and depth sensors share. The scenario and world must outlive it.
+class RenderingSensor : public TimedSensor {
+ protected:
+  RenderingSensor(const recordings::Scenario& scenario, const World& world);
+
+  const recordings::Scenario& scenario_;
+  const World& world_;
+  double view_radius_m_;
+  Renderer renderer_;
 };
 
 /// The stereo rig of the paper: left/right renders -> StereoBM/SGBM -> reprojection -> crop -> voxel grid.
-class StereoSensor : public TimedSensor {
+class StereoSensor : public RenderingSensor {
  public:
-  /// The scenario and world must outlive the sensor.
   StereoSensor(const recordings::Scenario& scenario, const World& world);
   std::string name() const override { return "stereo"; }
   const EyeImage& left() const { return left_; }
@@ -89,10 +100,6 @@ class StereoSensor : public TimedSensor {
                avoidance::Cloud& out) override;
 
  private:
-  const recordings::Scenario& scenario_;
-  const World& world_;
-  double view_radius_m_;
-  Renderer renderer_;
   avoidance::StereoPipeline pipeline_;
   ImageNoise noise_;
   EyeImage left_, right_;
@@ -100,7 +107,7 @@ class StereoSensor : public TimedSensor {
 };
 
 /// An ideal depth camera at the left eye's pose, optionally noisy (seeded, pinned sampler).
-class DepthSensor : public TimedSensor {
+class DepthSensor : public RenderingSensor {
  public:
   DepthSensor(const recordings::Scenario& scenario, const World& world);
   std::string name() const override { return "depth"; }
@@ -111,11 +118,7 @@ class DepthSensor : public TimedSensor {
                avoidance::Cloud& out) override;
 
  private:
-  const recordings::Scenario& scenario_;
-  const World& world_;
-  double view_radius_m_;
-  Renderer renderer_;
-  Rng rng_;
+  core::Rng rng_;
   EyeImage image_;
 };
 

@@ -15,6 +15,7 @@
 #include "recordings/output_policy.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/session/pacer.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/version.hpp"
@@ -215,7 +216,7 @@ RecordedResult runRecorded(const RecordedRequest& rq) {
     parts.end_on_collision = rq.end_on_collision;
     out.session = runSession(parts);
   } else {
-    out.session = runExperiment(sc, world, *sensor, components, rq.keep_frames);
+    out.session = runOpticalAxes(sc, world, *sensor, components, rq.keep_frames);
   }
   out.frames = counter.count();
   out.signal = stop.stoppedBy();

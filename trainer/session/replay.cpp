@@ -3,8 +3,8 @@
 #include "input/replay_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
-#include "trainer/session/experiment.hpp"
 #include "trainer/session/haptics.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
@@ -104,9 +104,9 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
     const auto more = extra(scenario, world);
     components.insert(components.end(), more.begin(), more.end());
   }
-  if (recorded.pilot == kExperimentPilot) {
+  if (recorded.pilot == kNoPilot) {
     // A Section VI experiment: the sensor on its tripod, nobody flying; re-run it as `experiment` did.
-    out.session = runExperiment(scenario, world, *sensor, components);
+    out.session = runOpticalAxes(scenario, world, *sensor, components);
   } else {
     const auto pilot = replayPilotFor(recorded);
     // A session that --end-on-collision ended ("crashed") is re-flown the same way: to its first impact.

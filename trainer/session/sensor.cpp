@@ -37,6 +37,16 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     world_.grid.within(s.p_WB, std::max(range_m_, faces) + margin_m_, near_);
     asked_at_W_ = s.p_WB;
   }
+  addStaticPoints(R_BW, s.p_WB);
+  // Buildings: the lattice on their faces within the city's point range (after the sampled obstacles: the
+  // buildings follow them in the world's order).
+  if (world_.n_buildings > 0) addFacePoints(R_BW, s.p_WB);
+  if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
+  addMovingPoints(R_BW, s.p_WB, t_s);
+  return {cloud_B_, velocities_B_, true, 0.0};
+}
+
+void PointsSensor::addStaticPoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB) {
   const double r2 = range_m_ * range_m_;
   std::size_t most = world_.moving_points.size();
   for (const std::uint32_t k : near_) most += world_.objects[k].points.count;
@@ -50,48 +60,50 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     // same answer, in floating point too, as each point's own test.
     const Eigen::Vector3d half = 0.5 * obj.size_m, lo = obj.motion.center_W - half,
                           hi = obj.motion.center_W + half;
-    const Eigen::Vector3d to_lo = lo - s.p_WB, to_hi = hi - s.p_WB;
+    const Eigen::Vector3d to_lo = lo - p_WB, to_hi = hi - p_WB;
     const double far2 = to_lo.cwiseAbs().cwiseMax(to_hi.cwiseAbs()).squaredNorm();
     const double near2 = to_lo.cwiseMax(-to_hi).cwiseMax(0.0).squaredNorm();
     if (near2 > r2) continue;
     if (far2 <= r2) {
       for (std::size_t i = 0; i < obj.points.count; ++i)
-        cloud_B_[n++] = (R_BW * (p_W[i] - s.p_WB)).cast<float>();
+        cloud_B_[n++] = (R_BW * (p_W[i] - p_WB)).cast<float>();
       continue;
     }
     for (std::size_t i = 0; i < obj.points.count; ++i) {
-      const Eigen::Vector3d d = p_W[i] - s.p_WB;
+      const Eigen::Vector3d d = p_W[i] - p_WB;
       if (d.squaredNorm() <= r2) cloud_B_[n++] = (R_BW * d).cast<float>();
     }
   }
   cloud_B_.resize(n);
-  // Buildings: the lattice on their faces within the city's point range (after the sampled obstacles: the
-  // buildings follow them in the world's order).
-  if (world_.n_buildings > 0) {
-    faces_W_.clear();
-    for (const std::uint32_t k : near_) {
-      const WorldObject& obj = world_.objects[k];
-      if (obj.face_spacing_m <= 0.0) continue;
-      if (obj.prism >= 0) {  // over a footprint polygon: its walls, roof (and floor when raised)
-        const Prism& pr = world_.prisms[static_cast<std::size_t>(obj.prism)];
-        appendPrismPoints(pr, obj.face_spacing_m, pr.base_m > 0.0, s.p_WB, world_.face_range_m, faces_W_);
-        continue;
-      }
-      const Eigen::Vector3d half = 0.5 * obj.size_m;
-      const Eigen::Vector3d lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
-      appendFacePoints(lo, hi, obj.face_spacing_m, lo.z() > 0.0, s.p_WB, world_.face_range_m, faces_W_);
+}
+
+void PointsSensor::addFacePoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB) {
+  faces_W_.clear();
+  for (const std::uint32_t k : near_) {
+    const WorldObject& obj = world_.objects[k];
+    if (obj.face_spacing_m <= 0.0) continue;
+    if (obj.prism >= 0) {  // over a footprint polygon: its walls, roof (and floor when raised)
+      const Prism& pr = world_.prisms[static_cast<std::size_t>(obj.prism)];
+      appendPrismPoints(pr, obj.face_spacing_m, pr.base_m > 0.0, p_WB, world_.face_range_m, faces_W_);
+      continue;
     }
-    for (const auto& p_W : faces_W_) cloud_B_.push_back((R_BW * (p_W - s.p_WB)).cast<float>());
+    const Eigen::Vector3d half = 0.5 * obj.size_m;
+    const Eigen::Vector3d lo = obj.motion.center_W - half, hi = obj.motion.center_W + half;
+    appendFacePoints(lo, hi, obj.face_spacing_m, lo.z() > 0.0, p_WB, world_.face_range_m, faces_W_);
   }
-  if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
+  for (const auto& p_W : faces_W_) cloud_B_.push_back((R_BW * (p_W - p_WB)).cast<float>());
+}
+
+void PointsSensor::addMovingPoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB, double t_s) {
   // Moving obstacles: static points stand still, the others ride on their obstacle. The scenario's own moving
   // obstacles are looked at every tick, the traffic PAVs only when the index puts them within range; of each,
   // the points within range (like the static ones), in the world's order.
+  const double r2 = range_m_ * range_m_;
   const std::size_t n_static = cloud_B_.size();
   velocities_B_.assign(n_static, Eigen::Vector3f::Zero());
   movers_.assign(moving_obstacles_.begin(), moving_obstacles_.end());
   if (!world_.traffic_index.empty()) {
-    world_.traffic_index.within(t_s, s.p_WB, range_m_ + 1.0, traffic_);
+    world_.traffic_index.within(t_s, p_WB, range_m_ + 1.0, traffic_);
     movers_.insert(movers_.end(), traffic_.begin(), traffic_.end());
   }
   for (const std::size_t k : movers_) {
@@ -103,13 +115,12 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
     const Eigen::Vector3f v_B = (R_BW * pose.v_W).cast<float>();
     const MovingPoint* m = world_.moving_points.data() + obj.points.first;
     for (std::size_t i = 0; i < obj.points.count; ++i) {
-      const Eigen::Vector3d d = pose.p_W + m[i].offset_m - s.p_WB;
+      const Eigen::Vector3d d = pose.p_W + m[i].offset_m - p_WB;
       if (!(d.squaredNorm() <= r2)) continue;
       cloud_B_.push_back((R_BW * d).cast<float>());
       velocities_B_.push_back(v_B);
     }
   }
-  return {cloud_B_, velocities_B_, true, 0.0};
 }
 
 }  // namespace pav::trainer

@@ -52,6 +52,12 @@ class PointsSensor : public Sensor {
   std::string name() const override { return "points"; }
 
  private:
+  // The steps of read(), in the cloud's order: the sampled static points in range, the buildings' face
+  // lattice, the moving points with their velocities.
+  void addStaticPoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB);
+  void addFacePoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB);
+  void addMovingPoints(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& p_WB, double t_s);
+
   const World& world_;
   double range_m_, margin_m_;
   // The static objects within range + margin of where the vehicle was when the grid was last asked: every

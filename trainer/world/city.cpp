@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "trainer/world/rng.hpp"
+#include "core/random.hpp"
 
 namespace pav::trainer {
 
 double drawHeight(const recordings::HeightDistribution& h, double u1, double u2) {
   if (h.kind == recordings::HeightDistribution::Kind::kUniform) return h.min_m + (h.max_m - h.min_m) * u1;
   // Box-Muller from the two uniforms (1 - u1 in (0, 1]: the log is finite).
-  const double z = std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * M_PI * u2);
+  const double z = std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * core::kPi * u2);
   return std::clamp(h.median_m * std::exp(h.sigma * z), h.min_m, h.max_m);
 }
 
@@ -19,7 +19,7 @@ std::vector<recordings::BuildingSpec> cityBuildings(const recordings::CitySpec& 
   const auto& g = city.grid;
   if (!g.enabled()) return out;
   out.reserve(out.size() + static_cast<std::size_t>(g.blocks_x) * static_cast<std::size_t>(g.blocks_y));
-  Rng rng(g.seed);
+  core::Rng rng(g.seed);
   const Eigen::Vector2d pitch = g.block_m + Eigen::Vector2d::Constant(g.street_m);
   int k = 0;
   for (int j = 0; j < g.blocks_y; ++j) {

@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/random.hpp"
 #include "recordings/airspace.hpp"
 #include "recordings/traffic_path.hpp"
-#include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
 
 std::vector<recordings::TrafficPavSpec> trafficPavs(const recordings::Scenario& sc) {
   std::vector<recordings::TrafficPavSpec> out = sc.traffic.pavs;
-  Rng rng(input::mixSeed(sc.seed, sc.traffic.seed));
+  core::Rng rng(core::mixSeed(sc.seed, sc.traffic.seed));
   for (const auto& flow : sc.traffic.flows) {
     const recordings::AirwaySpec* way = nullptr;
     for (const auto& w : sc.airspace.airways) {

@@ -26,7 +26,7 @@ WindModel::WindModel(const recordings::WindSpec& w, std::uint64_t seed, double d
     : mean_W_(w.mean_W),
       params_(gustParams(w)),
       gusts_(w.gusts),
-      rng_(input::mixSeed(seed ^ 0x3d1au, w.seed)) {
+      rng_(core::mixSeed(seed ^ 0x3d1au, w.seed)) {
   // u along the mean wind's horizontal direction (east without one), v to its left, w up.
   Eigen::Vector2d along = w.mean_W.head<2>();
   along = along.norm() > 1e-9 ? along.normalized() : Eigen::Vector2d(1.0, 0.0);

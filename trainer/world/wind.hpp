@@ -10,8 +10,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/random.hpp"
 #include "recordings/urban.hpp"
-#include "trainer/world/rng.hpp"
 
 namespace pav::trainer {
 
@@ -46,7 +46,7 @@ class WindModel {
   Eigen::Vector3d a_, b_;  // g <- a g + b n
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
   bool gusts_ = false;
-  Rng rng_;
+  core::Rng rng_;
 };
 
 }  // namespace pav::trainer

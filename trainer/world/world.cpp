@@ -5,16 +5,16 @@
 #include <limits>
 #include <string>
 
+#include "core/random.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/polygon.hpp"
 #include "trainer/world/city.hpp"
-#include "trainer/world/rng.hpp"
 #include "trainer/world/traffic.hpp"
 
 namespace pav::trainer {
 namespace {
 
-Eigen::Vector3d samplePoint(Rng& rng, const recordings::ObstacleSpec& o) {
+Eigen::Vector3d samplePoint(core::Rng& rng, const recordings::ObstacleSpec& o) {
   const Eigen::Vector3d half = 0.5 * o.size_m;
   Eigen::Vector3d u(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
   if (o.sampling == recordings::ObstacleSpec::Sampling::kSurface) {
@@ -168,6 +168,117 @@ void BoxGrid::within(const Eigen::Vector3d& p_W, double r_m, std::vector<std::ui
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
+namespace {
+
+// The world as it is built: objects in label order (the scenario's obstacles, the city's buildings, the
+// traffic PAVs), the static boxes the grid will index, and the stream of texture offsets.
+struct WorldBuilder {
+  World world;
+  core::Rng look;  // texture patches: a stream of its own, so the points stay as they were
+  std::vector<Aabb> static_boxes;
+  std::vector<std::uint32_t> static_ids;
+
+  explicit WorldBuilder(std::uint64_t seed) : look(seed ^ 0x7e47u) {}
+  void addObstacle(std::size_t k, const recordings::ObstacleSpec& o, core::Rng& rng);
+  void addBuilding(const recordings::BuildingSpec& b, const recordings::CitySpec& city);
+  void addTrafficPav(std::size_t i, const recordings::TrafficPavSpec& p, core::Rng& points);
+};
+
+void WorldBuilder::addObstacle(std::size_t k, const recordings::ObstacleSpec& o, core::Rng& rng) {
+  WorldObject obj;
+  obj.id = o.id;
+  obj.parts = shapeParts(o.shape, o.size_m);
+  obj.size_m = o.size_m;
+  obj.look.textured = o.textured;
+  obj.look.albedo = o.albedo;
+  obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+  obj.motion.center_W = o.center_W;
+  obj.motion.velocity_W = o.velocity_W;
+  obj.motion.waypoints = o.waypoints;
+  obj.motion.loop = o.loop;
+  obj.label = static_cast<std::uint16_t>(k + 1);
+  const bool moving = obj.moving();
+  obj.boxes.first = moving ? world.moving_boxes.size() : world.boxes.size();
+  obj.boxes.count = obj.parts.size();
+  for (const auto& p : obj.parts) {
+    if (moving)
+      world.moving_boxes.push_back({k, o.id, p.offset_m, p.size_m});
+    else
+      world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
+  }
+  obj.points.first = moving ? world.moving_points.size() : world.points_W.size();
+  obj.points.count = static_cast<std::size_t>(std::max(o.n_points, 0));
+  for (int i = 0; i < o.n_points; ++i) {
+    const Eigen::Vector3d p_W = samplePoint(rng, o);
+    if (moving)
+      world.moving_points.push_back({k, p_W - o.center_W});
+    else
+      world.points_W.push_back(p_W);
+  }
+  if (!moving) {
+    // The grid's box holds the parts and the points alike (the points fill the size box).
+    Aabb b{o.center_W - 0.5 * o.size_m, o.center_W + 0.5 * o.size_m};
+    for (const auto& p : obj.parts) {
+      b.min_W = b.min_W.cwiseMin(o.center_W + p.offset_m - 0.5 * p.size_m);
+      b.max_W = b.max_W.cwiseMax(o.center_W + p.offset_m + 0.5 * p.size_m);
+    }
+    static_ids.push_back(static_cast<std::uint32_t>(k));
+    static_boxes.push_back(b);
+  }
+  world.objects.push_back(std::move(obj));
+}
+
+void WorldBuilder::addBuilding(const recordings::BuildingSpec& b, const recordings::CitySpec& city) {
+  const std::size_t k = world.objects.size();
+  WorldObject obj;
+  obj.id = b.id;
+  const Eigen::Vector3d size(b.size_m.x(), b.size_m.y(), b.top_m - b.base_m);
+  const Eigen::Vector3d center(b.center_W.x(), b.center_W.y(), 0.5 * (b.base_m + b.top_m));
+  if (b.prism()) {  // over a footprint: a prism and its mesh, no box (center and size: its bounds)
+    obj.prism = static_cast<int>(world.prisms.size());
+    world.prisms.push_back({recordings::counterClockwise(b.footprint_W), b.base_m, b.top_m});
+    world.meshes.push_back(prismMesh(b.id, world.prisms.back()));
+  } else {
+    obj.parts = {{Eigen::Vector3d::Zero(), size}};
+  }
+  obj.size_m = size;
+  obj.look.textured = city.textured;
+  obj.look.albedo = city.albedo;
+  obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+  obj.motion.center_W = center;
+  obj.label = static_cast<std::uint16_t>(k + 1);
+  obj.boxes = {world.boxes.size(), b.prism() ? 0u : 1u};
+  obj.points = {world.points_W.size(), 0};
+  obj.face_spacing_m = city.point_spacing_m;
+  if (!b.prism()) world.boxes.push_back({b.id, center, size});
+  static_ids.push_back(static_cast<std::uint32_t>(k));
+  static_boxes.push_back({center - 0.5 * size, center + 0.5 * size});
+  world.objects.push_back(std::move(obj));
+}
+
+void WorldBuilder::addTrafficPav(std::size_t i, const recordings::TrafficPavSpec& p, core::Rng& points) {
+  const std::size_t k = world.objects.size();
+  WorldObject obj;
+  obj.id = p.id;
+  obj.parts = {{Eigen::Vector3d::Zero(), p.size_m}};
+  obj.size_m = p.size_m;
+  obj.look.albedo = 0.35;  // dark hulls against the sky and the facades
+  obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
+  obj.motion = trafficMotion(p, i);
+  obj.label = static_cast<std::uint16_t>(k + 1);
+  obj.boxes = {world.moving_boxes.size(), 1};
+  world.moving_boxes.push_back({k, p.id, Eigen::Vector3d::Zero(), p.size_m});
+  obj.points = {world.moving_points.size(), static_cast<std::size_t>(p.points)};
+  recordings::ObstacleSpec shape;
+  shape.center_W = Eigen::Vector3d::Zero();
+  shape.size_m = p.size_m;
+  shape.sampling = recordings::ObstacleSpec::Sampling::kSurface;
+  for (int n = 0; n < p.points; ++n) world.moving_points.push_back({k, samplePoint(points, shape)});
+  world.objects.push_back(std::move(obj));
+}
+
+}  // namespace
+
 World buildWorld(const recordings::Scenario& scenario) {
   const std::vector<recordings::BuildingSpec> buildings = cityBuildings(scenario.city);
   if (scenario.obstacles.size() + buildings.size() > kMaxObjects) {
@@ -177,119 +288,27 @@ World buildWorld(const recordings::Scenario& scenario) {
         "at most " + std::to_string(kMaxObjects) +
             " obstacles and buildings together (render labels are 16 bit)");
   }
-  World world;
-  Rng rng(scenario.seed);
-  Rng look(scenario.seed ^ 0x7e47u);  // texture patches: a stream of its own, so the points stay as they were
-  std::vector<Aabb> static_boxes;
-  std::vector<std::uint32_t> static_ids;
-  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
-    const auto& o = scenario.obstacles[k];
-    WorldObject obj;
-    obj.id = o.id;
-    obj.parts = shapeParts(o.shape, o.size_m);
-    obj.size_m = o.size_m;
-    obj.look.textured = o.textured;
-    obj.look.albedo = o.albedo;
-    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
-    obj.motion.center_W = o.center_W;
-    obj.motion.velocity_W = o.velocity_W;
-    obj.motion.waypoints = o.waypoints;
-    obj.motion.loop = o.loop;
-    obj.label = static_cast<std::uint16_t>(k + 1);
-    const bool moving = obj.moving();
-    obj.boxes.first = moving ? world.moving_boxes.size() : world.boxes.size();
-    obj.boxes.count = obj.parts.size();
-    for (const auto& p : obj.parts) {
-      if (moving)
-        world.moving_boxes.push_back({k, o.id, p.offset_m, p.size_m});
-      else
-        world.boxes.push_back({o.id, o.center_W + p.offset_m, p.size_m});
-    }
-    obj.points.first = moving ? world.moving_points.size() : world.points_W.size();
-    obj.points.count = static_cast<std::size_t>(std::max(o.n_points, 0));
-    for (int i = 0; i < o.n_points; ++i) {
-      const Eigen::Vector3d p_W = samplePoint(rng, o);
-      if (moving)
-        world.moving_points.push_back({k, p_W - o.center_W});
-      else
-        world.points_W.push_back(p_W);
-    }
-    if (!moving) {
-      // The grid's box holds the parts and the points alike (the points fill the size box).
-      Aabb b{o.center_W - 0.5 * o.size_m, o.center_W + 0.5 * o.size_m};
-      for (const auto& p : obj.parts) {
-        b.min_W = b.min_W.cwiseMin(o.center_W + p.offset_m - 0.5 * p.size_m);
-        b.max_W = b.max_W.cwiseMax(o.center_W + p.offset_m + 0.5 * p.size_m);
-      }
-      static_ids.push_back(static_cast<std::uint32_t>(k));
-      static_boxes.push_back(b);
-    }
-    world.objects.push_back(std::move(obj));
-  }
+  WorldBuilder w(scenario.seed);
+  core::Rng rng(scenario.seed);
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) w.addObstacle(k, scenario.obstacles[k], rng);
   // The city: static boxes after the obstacles, so the obstacles keep their points, looks and labels.
-  world.n_buildings = buildings.size();
-  world.face_range_m = scenario.city.point_range_m;
-  for (const auto& b : buildings) {
-    const std::size_t k = world.objects.size();
-    WorldObject obj;
-    obj.id = b.id;
-    const Eigen::Vector3d size(b.size_m.x(), b.size_m.y(), b.top_m - b.base_m);
-    const Eigen::Vector3d center(b.center_W.x(), b.center_W.y(), 0.5 * (b.base_m + b.top_m));
-    if (b.prism()) {  // over a footprint: a prism and its mesh, no box (center and size: its bounds)
-      obj.prism = static_cast<int>(world.prisms.size());
-      world.prisms.push_back({recordings::counterClockwise(b.footprint_W), b.base_m, b.top_m});
-      world.meshes.push_back(prismMesh(b.id, world.prisms.back()));
-    } else {
-      obj.parts = {{Eigen::Vector3d::Zero(), size}};
-    }
-    obj.size_m = size;
-    obj.look.textured = scenario.city.textured;
-    obj.look.albedo = scenario.city.albedo;
-    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
-    obj.motion.center_W = center;
-    obj.label = static_cast<std::uint16_t>(k + 1);
-    obj.boxes = {world.boxes.size(), b.prism() ? 0u : 1u};
-    obj.points = {world.points_W.size(), 0};
-    obj.face_spacing_m = scenario.city.point_spacing_m;
-    if (!b.prism()) world.boxes.push_back({b.id, center, size});
-    static_ids.push_back(static_cast<std::uint32_t>(k));
-    static_boxes.push_back({center - 0.5 * size, center + 0.5 * size});
-    world.objects.push_back(std::move(obj));
-  }
+  w.world.n_buildings = buildings.size();
+  w.world.face_range_m = scenario.city.point_range_m;
+  for (const auto& b : buildings) w.addBuilding(b, scenario.city);
   // Traffic: moving boxes after the city, their points from a stream of their own.
   const std::vector<recordings::TrafficPavSpec> pavs = trafficPavs(scenario);
-  if (world.objects.size() + pavs.size() > kMaxObjects) {
+  if (w.world.objects.size() + pavs.size() > kMaxObjects) {
     throw recordings::ConfigError("scenario " + scenario.name, "traffic", std::to_string(pavs.size()),
                                   "at most " + std::to_string(kMaxObjects) +
                                       " obstacles, buildings and PAVs (render labels are 16 bit)");
   }
-  world.traffic.first = world.objects.size();
-  world.traffic.count = pavs.size();
-  Rng traffic_points(input::mixSeed(scenario.seed, 0x7aff1cu));
-  for (std::size_t i = 0; i < pavs.size(); ++i) {
-    const auto& p = pavs[i];
-    const std::size_t k = world.objects.size();
-    WorldObject obj;
-    obj.id = p.id;
-    obj.parts = {{Eigen::Vector3d::Zero(), p.size_m}};
-    obj.size_m = p.size_m;
-    obj.look.albedo = 0.35;  // dark hulls against the sky and the facades
-    obj.look.texture_offset = Eigen::Vector2d(look.uniform(), look.uniform());
-    obj.motion = trafficMotion(p, i);
-    obj.label = static_cast<std::uint16_t>(k + 1);
-    obj.boxes = {world.moving_boxes.size(), 1};
-    world.moving_boxes.push_back({k, p.id, Eigen::Vector3d::Zero(), p.size_m});
-    obj.points = {world.moving_points.size(), static_cast<std::size_t>(p.points)};
-    recordings::ObstacleSpec shape;
-    shape.center_W = Eigen::Vector3d::Zero();
-    shape.size_m = p.size_m;
-    shape.sampling = recordings::ObstacleSpec::Sampling::kSurface;
-    for (int n = 0; n < p.points; ++n) world.moving_points.push_back({k, samplePoint(traffic_points, shape)});
-    world.objects.push_back(std::move(obj));
-  }
-  world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));
-  world.traffic_index = TrafficIndex(world.objects, world.traffic);
-  return world;
+  w.world.traffic.first = w.world.objects.size();
+  w.world.traffic.count = pavs.size();
+  core::Rng traffic_points(core::mixSeed(scenario.seed, 0x7aff1cu));
+  for (std::size_t i = 0; i < pavs.size(); ++i) w.addTrafficPav(i, pavs[i], traffic_points);
+  w.world.grid = BoxGrid(std::move(w.static_boxes), std::move(w.static_ids));
+  w.world.traffic_index = TrafficIndex(w.world.objects, w.world.traffic);
+  return std::move(w.world);
 }
 
 std::vector<vehicle::Box> movingBoxesAt(const World& world, double t) {

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "input/noise.hpp"
+#include "core/random.hpp"
 #include "input/pilot.hpp"
 #include "recordings/pilot_script.hpp"
 #include "trainer/safety/suite.hpp"
@@ -63,7 +63,7 @@ class AdversarialPilot final : public input::Pilot {
  private:
   const trainer::World& world_;
   vehicle::VehicleModel model_;
-  input::NoiseSource rng_;
+  core::Rng rng_;
 };
 
 bool staticFamily(safety::Family f) {
@@ -100,7 +100,7 @@ TEST_CASE("filter property: an adversarial pilot never reaches a static surface 
         dd && *dd < sc.vehicle.arm_radius_m + 1.0)
       continue;  // the start itself too near (a cluster's block beside the path)
     const auto sensor = trainer::makeSensor(sc, world);
-    AdversarialPilot pilot(world, sc.vehicle, input::mixSeed(77, i));
+    AdversarialPilot pilot(world, sc.vehicle, core::mixSeed(77, i));
     const auto session = trainer::runSession(sc, world, pilot, *sensor);
     ++flown;
     INFO(sc.name << " (world " << i << ")");

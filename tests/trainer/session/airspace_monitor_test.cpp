@@ -13,7 +13,9 @@
 #include "recordings/airspace.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/session/pilots.hpp"
+#include "trainer/session/runner.hpp"
 #include "trainer/world/traffic.hpp"
 
 namespace {
@@ -83,7 +85,7 @@ TEST_CASE("traffic: a PAV passing a still sensor, its loss of separation as the 
   REQUIRE(pav::trainer::poseAt(obj.motion, 6.0).v_W.isApprox(Eigen::Vector3d(10.0, 0.0, 0.0)));
   REQUIRE(pav::trainer::poseAt(obj.motion, 11.5).p_W.z() < -1000.0);
   pav::trainer::PointsSensor sensor(world, sc.sensor.far_m);
-  const auto session = pav::trainer::runExperiment(sc, world, sensor);
+  const auto session = pav::trainer::runOpticalAxes(sc, world, sensor);
   REQUIRE(count(session, ev::kLosStart) == 1);
   REQUIRE(count(session, ev::kLosEnd) == 1);
   const auto m = pav::recordings::computeAirspaceMetrics(sc, session.frames, session.events);
@@ -95,7 +97,7 @@ TEST_CASE("traffic: a PAV passing a still sensor, its loss of separation as the 
   // Intrusion at the closest point: min(1 - 10/15, 1 - 2/5) = 1/3.
   REQUIRE(*m.max_intrusion == Approx(1.0 / 3.0).margin(1e-3));
   // The same seed and scenario: the same flight of the traffic, byte for byte.
-  const auto again = pav::trainer::runExperiment(sc, world, sensor);
+  const auto again = pav::trainer::runOpticalAxes(sc, world, sensor);
   REQUIRE(again.events.size() == session.events.size());
 }
 

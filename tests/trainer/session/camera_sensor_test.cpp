@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "recordings/scenario.hpp"
-#include "trainer/session/experiment.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/world/world.hpp"
 
 namespace {
@@ -148,8 +148,8 @@ TEST_CASE("experiment: a figure walking at a stationary sensor pushes along -z o
   sc.sensor.type = pav::recordings::SensorSpec::Type::kDepth;  // fast; the stereo run is the CLI's
   const auto world = pav::trainer::buildWorld(sc);
   const auto sensor = pav::trainer::makeSensor(sc, world);
-  const auto session = pav::trainer::runExperiment(sc, world, *sensor);
-  const auto st = pav::trainer::experimentStats(session);
+  const auto session = pav::trainer::runOpticalAxes(sc, world, *sensor);
+  const auto st = pav::trainer::opticalAxesStats(session);
   REQUIRE(st.frames_in_soi > 0);
   CHECK(st.axis[2].f_max < 0.0);              // F_z < 0 whenever the figure is in the SOI
   CHECK(st.axis[2].dominant_share > 0.9);     // and it is the largest input

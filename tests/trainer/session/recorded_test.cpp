@@ -81,7 +81,7 @@ TEST_CASE("runRecorded without a pilot runs the experiment on the tripod, optica
   rq.keep_frames = true;
   const auto result = pav::trainer::runRecorded(rq);
   const auto& s = result.session;
-  CHECK(s.pilot == pav::trainer::kExperimentPilot);
+  CHECK(s.pilot == pav::trainer::kNoPilot);
   REQUIRE_FALSE(s.frames.empty());
   for (const auto& f : s.frames) {
     REQUIRE(f.F_rep_C);

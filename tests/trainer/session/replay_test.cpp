@@ -8,7 +8,7 @@
 #include "recordings/session.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
-#include "trainer/session/experiment.hpp"
+#include "trainer/session/optical_axes.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
 
@@ -65,7 +65,7 @@ TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit
   sc.duration_s = 3.0;
   const auto world = pav::trainer::buildWorld(sc);
   const auto sensor = pav::trainer::makeSensor(sc, world);
-  const auto s = pav::trainer::runExperiment(sc, world, *sensor);
+  const auto s = pav::trainer::runOpticalAxes(sc, world, *sensor);
   const auto path = (std::filesystem::temp_directory_path() / "pav-replay-experiment.json").string();
   pav::recordings::writeSession(s, path);
   const auto back = pav::recordings::readSession(path);
@@ -73,7 +73,7 @@ TEST_CASE("an experiment session (Section VI, nobody flying) replays bit for bit
   INFO(r.divergence);
   CHECK_FALSE(r.first_divergence.has_value());
   CHECK(r.frames_compared == s.frames.size());
-  CHECK(r.session.pilot == std::string(pav::trainer::kExperimentPilot));
+  CHECK(r.session.pilot == std::string(pav::trainer::kNoPilot));
   std::filesystem::remove(path);
 }
 

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/random.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/plant.hpp"
@@ -132,7 +133,7 @@ TEST_CASE("city: buildings are static objects of the world, in its grid, after t
   REQUIRE(world.objects.size() == sc.obstacles.size() + buildings.size());
   REQUIRE(world.grid.size() == world.objects.size());
   // The clearance through the grid matches every box, at points in streets and above roofs.
-  pav::trainer::Rng rng(11);
+  pav::core::Rng rng(11);
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d p(rng.uniform(-150.0, 400.0), rng.uniform(-100.0, 350.0), rng.uniform(0.5, 170.0));
     const auto fast = pav::trainer::distanceToObstacles(world, 0.0, p);

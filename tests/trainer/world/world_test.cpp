@@ -9,9 +9,9 @@
 #include <memory>
 #include <vector>
 
+#include "core/random.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/scenario.hpp"
-#include "support.hpp"
 
 namespace {
 
@@ -20,7 +20,7 @@ using pav::recordings::Scenario;
 
 // A random city: n boxes of random size on a square of side m, a few figures, a few moving obstacles.
 Scenario randomCity(std::uint64_t seed, int n, double side_m, int moving = 3) {
-  pav::test::Rng rng(seed);
+  pav::core::Rng rng(seed);
   Scenario sc;
   sc.seed = seed;
   for (int i = 0; i < n; ++i) {
@@ -120,7 +120,7 @@ TEST_CASE("clearance through the grid is the brute-force nearest surface, exactl
     const double side = seed % 3 ? 2000.0 : 80.0;
     const auto w = pav::trainer::buildWorld(randomCity(seed, n, side));
     INFO("seed " << seed << ", " << w.grid.cellsX() << " x " << w.grid.cellsY() << " cells");
-    pav::test::Rng rng(seed * 77);
+    pav::core::Rng rng(seed * 77);
     for (int q = 0; q < 400; ++q) {
       // Inside the city, on its edge and far outside it, at street level and above the roofs.
       const double spread = q % 4 == 0 ? 5.0 * side : 1.2 * side;
@@ -140,7 +140,7 @@ TEST_CASE("clearance through the grid is the brute-force nearest surface, exactl
 }
 
 TEST_CASE("the grid finds every box within a radius, and no other, each once", "[unit]") {
-  pav::test::Rng rng(11);
+  pav::core::Rng rng(11);
   std::vector<pav::trainer::Aabb> boxes;
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3d c(rng.uniform(-500.0, 500.0), rng.uniform(-100.0, 100.0), rng.uniform(0.0, 50.0));
@@ -169,7 +169,7 @@ TEST_CASE("the traffic index: every PAV within a radius at a time is found, and 
           "[unit]") {
   Scenario sc;
   sc.obstacles.clear();
-  pav::test::Rng rng(31);
+  pav::core::Rng rng(31);
   for (int i = 0; i < 60; ++i) {
     pav::recordings::TrafficPavSpec p;
     p.id = 50000 + i;
@@ -221,7 +221,7 @@ TEST_CASE(
     "[unit]") {
   Scenario sc;
   sc.obstacles.clear();
-  pav::test::Rng rng(47);
+  pav::core::Rng rng(47);
   for (int i = 0; i < 40; ++i) {
     pav::recordings::TrafficPavSpec p;
     p.id = 50000 + i;

@@ -1,8 +1,7 @@
-// The paper's Section VI experiments: a stationary sensor (on a tripod, no
-// vehicle dynamics) watches obstacles move; the runner (runExperiment) runs the
-// field and the converter on every control tick and this component records
-// their output on the left camera's optical axes, as the paper plots them
-// (Figs 11-13); statistics and the plot of such a session.
+// The paper's Section VI experiments (`pavtrainer experiment`): a stationary sensor (on a tripod, no vehicle
+// dynamics) watches obstacles move; the one runner runs the field and the converter on every control tick
+// and the OpticalAxes component records their output on the left camera's optical axes, as the paper plots
+// them (Figs 11-13); statistics and the plot of such a session.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,19 +26,25 @@ class OpticalAxes final : public SessionComponent {
   Eigen::Matrix3d R_CB_;
 };
 
+/// The Section VI run: the sensor on a tripod (TripodPlant), nobody flying (the header's pilot kNoPilot);
+/// OpticalAxes first, then the given components.
+recordings::Session runOpticalAxes(const recordings::Scenario& scenario, const World& world, Sensor& sensor,
+                                   std::span<SessionComponent* const> components = {},
+                                   bool keep_frames = true);
+
 /// Per optical axis over the frames with points in the SOI: what docs/vision.md compares with the paper.
 struct AxisStats {
   double f_min = 0.0, f_max = 0.0, f_mean = 0.0;  // force
   double u_min = 0.0, u_max = 0.0, u_mean = 0.0;  // control input
   double dominant_share = 0.0;  // fraction of frames where this axis has the largest |u| (ties: none)
 };
-struct ExperimentStats {
+struct OpticalAxesStats {
   std::size_t frames = 0, frames_in_soi = 0;
   AxisStats axis[3];
 };
-ExperimentStats experimentStats(const recordings::Session& session);
+OpticalAxesStats opticalAxesStats(const recordings::Session& session);
 
 /// Forces, control inputs and nearest point over time as a PNG (three panels). Throws naming the path.
-void writeExperimentPlot(const recordings::Session& session, const std::string& png_path);
+void writeOpticalAxesPlot(const recordings::Session& session, const std::string& png_path);
 
 }  // namespace pav::trainer

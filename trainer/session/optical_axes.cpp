@@ -1,4 +1,4 @@
-#include "trainer/session/experiment.hpp"
+#include "trainer/session/optical_axes.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -19,8 +19,19 @@ void OpticalAxes::afterControl(const TickContext&, const TickData& d, recordings
   f.control_C = R_CB_ * u_B;
 }
 
-ExperimentStats experimentStats(const recordings::Session& session) {
-  ExperimentStats st;
+recordings::Session runOpticalAxes(const recordings::Scenario& sc, const World& world, Sensor& sensor,
+                                   std::span<SessionComponent* const> components, bool keep_frames) {
+  TripodPlant plant(sc);
+  OpticalAxes optical(sc.sensor.rig.R_BC());
+  std::vector<SessionComponent*> all{&optical};
+  all.insert(all.end(), components.begin(), components.end());
+  SessionParts parts{sc, world, sensor, plant, nullptr, all};
+  parts.keep_frames = keep_frames;
+  return runSession(parts);
+}
+
+OpticalAxesStats opticalAxesStats(const recordings::Session& session) {
+  OpticalAxesStats st;
   st.frames = session.frames.size();
   for (const auto& f : session.frames) {
     if (f.n_in_soi == 0 || !f.F_rep_C || !f.control_C) continue;
@@ -57,7 +68,7 @@ ExperimentStats experimentStats(const recordings::Session& session) {
   return st;
 }
 
-void writeExperimentPlot(const recordings::Session& session, const std::string& png_path) {
+void writeOpticalAxesPlot(const recordings::Session& session, const std::string& png_path) {
   std::vector<double> t;
   avoidance::PlotPanel force{
       "repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
