@@ -245,6 +245,8 @@ StudyFolder readStudyFolder(const std::string& dir) {
       f.mode = x.at("mode").get<std::string>();
       f.ablation = x.at("ablation").get<bool>();
       f.set = x.at("set").get<std::vector<std::string>>();
+      f.pilot = x.value("pilot", std::string("careless"));
+      f.participants = x.value("participants", std::string());
     } else if (j.contains("experiment") && j["experiment"].contains("conditions")) {
       for (const auto& c : j["experiment"]["conditions"])
         f.conditions.push_back(c.at("name").get<std::string>());

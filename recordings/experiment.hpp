@@ -72,6 +72,7 @@ struct StudyFolder {
   std::string mode;
   bool ablation = false;
   std::vector<std::string> set;
+  std::string pilot = "careless", participants;  // who flies (safety::conditions' pilot) and their script
   // kind "experiment": the conditions' names in the experiment's order (its `conditions[]`)
   std::vector<std::string> conditions;
 };

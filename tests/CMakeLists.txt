@@ -72,11 +72,14 @@ add_dependencies(test_safety pavtrainer)
 if(CMAKE_COMPILER_IS_GNUCXX)  # command lines built with std::string +: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(trainer/safety/safety_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
-# Studies (issue 14): experiment files, cells, the batch command, analyze DIR, the safety suite as cells.
-pav_add_tests(test_study SOURCES trainer/study/study_test.cpp trainer/cli/batch_test.cpp
+# Studies: experiment files, cells, the batch orchestration in process (the pool, the sbatch script), the batch
+# command, analyze DIR, the safety suite as cells.
+pav_add_tests(test_study SOURCES trainer/study/study_test.cpp trainer/study/batch_test.cpp trainer/study/pool_test.cpp
+                                 trainer/study/slurm_test.cpp trainer/cli/batch_test.cpp
               LIBS pav_study nlohmann_json::nlohmann_json)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
-  set_source_files_properties(trainer/cli/batch_test.cpp trainer/study/study_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(trainer/cli/batch_test.cpp trainer/study/study_test.cpp trainer/study/batch_test.cpp
+                              trainer/study/slurm_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_study pavtrainer)

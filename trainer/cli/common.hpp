@@ -33,16 +33,16 @@ Command addFieldCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
-Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
-Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
-Command addBatchCommand(CLI::App& app);      // issue 14: studies (docs/studies.md)
+Command addViewCommand(CLI::App& app);       // a look at a city
+Command addScenariosCommand(CLI::App& app);  // the built-ins
+Command addBatchCommand(CLI::App& app);      // studies (docs/studies.md)
 
 /// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
 /// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.
 int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary = nullptr);
-Command addReportCommand(CLI::App& app);    // issue 14: the HTML report
-Command addLessonsCommand(CLI::App& app);   // issue 13: the course
-Command addProgressCommand(CLI::App& app);  // issue 13: a trainee's progress
+Command addReportCommand(CLI::App& app);    // the HTML report
+Command addLessonsCommand(CLI::App& app);   // the course
+Command addProgressCommand(CLI::App& app);  // a trainee's progress
 
 /// fly --lesson NAME|FILE: the lesson, its scenario and the pilot that passes it (lessons.cpp).
 struct LessonPlan {

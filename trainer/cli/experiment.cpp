@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "trainer/cli/common.hpp"
+#include "trainer/cli/options.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/recorded.hpp"
 
@@ -70,10 +71,9 @@ Command addExperimentCommand(CLI::App& app) {
   auto* c = app.add_subcommand("experiment", "the paper's stationary-sensor experiments: forces and inputs");
   c->add_option("--scenario", o->scenario, "scenario JSON, or a built-in name (experiment-up-down, ...)")
       ->required();
-  c->add_option("--record", o->record, "write the session JSON here (journal beside it while running)");
+  addRecordOption(*c, o->record, "write the session JSON here (journal beside it while running)");
   c->add_option("--plot", o->plot, "forces and control inputs over time as a PNG");
-  c->add_option("--duration", o->duration, "simulated seconds (overrides the scenario)");
-  c->add_option("--sensor", o->sensor, "stereo | depth | points (overrides the scenario's sensor.type)");
+  addScenarioChoices(*c, o->duration, o->sensor);
   c->add_flag("--overwrite", o->overwrite,
               "replace an existing --record session and discard its left journal");
   return {c, [o] { return experiment(*o); }};

@@ -13,6 +13,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/field_case.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/cli/options.hpp"
 #include "trainer/render/heatmap.hpp"
 
 namespace pav::cli {
@@ -31,7 +32,7 @@ struct FieldOptions {
   std::string csv, png;
 };
 
-int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
+avoidance::GridSpec gridSpec(const FieldOptions& g) {
   if (g.cells < 3 || g.cells > 4001) {
     throw ConfigError("(command line)", "--cells", std::to_string(g.cells), "must be in [3, 4001]");
   }
@@ -48,61 +49,70 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
   }
   if (g.csv.empty() && g.png.empty())
     throw ConfigError("(command line)", "--csv/--png", "", "give at least one output");
-  checkFiles({{"--input", g.input}}, {{"--csv", g.csv, recordings::OutputKind::kDerived},
-                                      {"--png", g.png, recordings::OutputKind::kDerived},
-                                      {"--output", g.output, recordings::OutputKind::kDerived}});
   avoidance::GridSpec spec;
   spec.plane = g.plane == "xy" ? avoidance::GridSpec::Plane::kXY : avoidance::GridSpec::Plane::kXZ;
   spec.extent_m = g.extent_m;
   spec.cells = g.cells;
   spec.approach_speed_mps = g.approach_speed;
-  const auto grid = avoidance::potentialGrid(c.field, c.vehicle_velocity_B, spec);
+  return spec;
+}
+
+void writeGridCsv(const avoidance::PotentialGrid& grid, const FieldOptions& g) {
   const int n = grid.cells;
-  if (!g.csv.empty()) {
-    std::ostringstream csv;
-    csv.precision(17);
-    csv << (g.plane == "xy" ? "x,y,potential\n" : "x,z,potential\n");
-    for (int row = 0; row < n; ++row) {
-      for (int col = 0; col < n; ++col) {
-        const double u = grid.potential[static_cast<std::size_t>(row * n + col)];
-        csv << grid.a(col) << "," << grid.b(row) << ",";
-        if (std::isinf(u)) {
-          csv << "inf\n";  // inside the braking distance: eq 3's infinite branch
-        } else {
-          csv << u << "\n";
-        }
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << (g.plane == "xy" ? "x,y,potential\n" : "x,z,potential\n");
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < n; ++col) {
+      const double u = grid.potential[static_cast<std::size_t>(row * n + col)];
+      csv << grid.a(col) << "," << grid.b(row) << ",";
+      if (std::isinf(u)) {
+        csv << "inf\n";  // inside the braking distance: eq 3's infinite branch
+      } else {
+        csv << u << "\n";
       }
     }
-    recordings::writeFileAtomically(g.csv, csv.str());
   }
-  if (!g.png.empty()) {
-    trainer::HeatmapFigure fig;
-    char title[160];
-    std::snprintf(title, sizeof title,
-                  "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg", c.field.mu,
-                  c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
-    fig.title = title;
-    fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
-    fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
-    fig.log_scale = !g.linear;
-    fig.value_label = g.linear ? "potential U (linear colour scale)" : "potential U (log colour scale)";
-    fig.x_min = fig.y_min = -grid.extent_m;
-    fig.x_max = fig.y_max = grid.extent_m;
-    char label[96];
-    std::snprintf(label, sizeof label, "r_m = %.3g m (dashed)", grid.r_brake_m);
-    if (grid.r_brake_m > 0) fig.circles.push_back({grid.r_brake_m, {255, 255, 255}, label});
-    std::snprintf(label, sizeof label, "r_soi = %g m (dashed)", c.field.r_soi_m);
-    fig.circles.push_back({c.field.r_soi_m, {120, 230, 120}, label});
-    // The vehicle at the origin; its velocity (the approach speed along +x, else the case's) as 2 s of
-    // travel.
-    const Eigen::Vector3d v =
-        g.approach_speed ? Eigen::Vector3d(*g.approach_speed, 0.0, 0.0) : c.vehicle_velocity_B;
-    const double v_plane = g.plane == "xy" ? v.y() : v.z();
-    std::snprintf(label, sizeof label, "vehicle, v %.3g m/s (2 s)", std::hypot(v.x(), v_plane));
-    fig.velocity_label = label;
-    fig.velocity_m = {2.0 * v.x(), 2.0 * v_plane};
-    trainer::writeHeatmapFigure(g.png, grid.potential, n, n, grid.colour_max, fig);
-  }
+  recordings::writeFileAtomically(g.csv, csv.str());
+}
+
+void writeGridPng(const recordings::FieldCase& c, const avoidance::PotentialGrid& grid,
+                  const FieldOptions& g) {
+  trainer::HeatmapFigure fig;
+  char title[160];
+  std::snprintf(title, sizeof title,
+                "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg", c.field.mu,
+                c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
+  fig.title = title;
+  fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
+  fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
+  fig.log_scale = !g.linear;
+  fig.value_label = g.linear ? "potential U (linear colour scale)" : "potential U (log colour scale)";
+  fig.x_min = fig.y_min = -grid.extent_m;
+  fig.x_max = fig.y_max = grid.extent_m;
+  char label[96];
+  std::snprintf(label, sizeof label, "r_m = %.3g m (dashed)", grid.r_brake_m);
+  if (grid.r_brake_m > 0) fig.circles.push_back({grid.r_brake_m, {255, 255, 255}, label});
+  std::snprintf(label, sizeof label, "r_soi = %g m (dashed)", c.field.r_soi_m);
+  fig.circles.push_back({c.field.r_soi_m, {120, 230, 120}, label});
+  // The vehicle at the origin; its velocity (the approach speed along +x, else the case's) as 2 s of travel.
+  const Eigen::Vector3d v =
+      g.approach_speed ? Eigen::Vector3d(*g.approach_speed, 0.0, 0.0) : c.vehicle_velocity_B;
+  const double v_plane = g.plane == "xy" ? v.y() : v.z();
+  std::snprintf(label, sizeof label, "vehicle, v %.3g m/s (2 s)", std::hypot(v.x(), v_plane));
+  fig.velocity_label = label;
+  fig.velocity_m = {2.0 * v.x(), 2.0 * v_plane};
+  trainer::writeHeatmapFigure(g.png, grid.potential, grid.cells, grid.cells, grid.colour_max, fig);
+}
+
+int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
+  const auto spec = gridSpec(g);
+  checkFiles({{"--input", g.input}}, {{"--csv", g.csv, recordings::OutputKind::kDerived},
+                                      {"--png", g.png, recordings::OutputKind::kDerived},
+                                      {"--out", g.output, recordings::OutputKind::kDerived}});
+  const auto grid = avoidance::potentialGrid(c.field, c.vehicle_velocity_B, spec);
+  if (!g.csv.empty()) writeGridCsv(grid, g);
+  if (!g.png.empty()) writeGridPng(c, grid, g);
   // An all-zero grid is a blank figure: say why rather than exit as if it showed something.
   const bool any =
       std::any_of(grid.potential.begin(), grid.potential.end(), [](double u) { return u != 0.0; });
@@ -113,12 +123,12 @@ int fieldGrid(const recordings::FieldCase& c, const FieldOptions& g) {
         "a dynamic field at zero velocity? give --approach-speed)\n");
   }
   std::printf("grid %s, %d x %d cells over +-%.2f m, r_m %.3f m, colour scale to %.4g (99th percentile)\n",
-              g.plane.c_str(), n, n, grid.extent_m, grid.r_brake_m, grid.colour_max);
+              g.plane.c_str(), grid.cells, grid.cells, grid.extent_m, grid.r_brake_m, grid.colour_max);
   return 0;
 }
 
 int field(const FieldOptions& o) {
-  checkFiles({{"--input", o.input}}, {{"--output", o.output, recordings::OutputKind::kDerived}});
+  checkFiles({{"--input", o.input}}, {{"--out", o.output, recordings::OutputKind::kDerived}});
   const auto c = recordings::loadFieldCase(o.input);
   if (o.grid) return fieldGrid(c, o);
   recordings::FieldResult res;
@@ -150,7 +160,7 @@ Command addFieldCommand(CLI::App& app) {
   auto* c = app.add_subcommand("field", "evaluate the potential field on a case, or over a grid");
   c->add_option("--input", o->input, "case JSON: params, vehicle_velocity, points, point_velocities")
       ->required();
-  c->add_option("--output", o->output, "result JSON (default: standard output)");
+  addOutOption(*c, o->output, "result JSON (default: standard output)", "--output");
   c->add_option("--grid", o->plane, "grid mode: the body plane xy or xz")->each([o](const std::string&) {
     o->grid = true;
   });

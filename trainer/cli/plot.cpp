@@ -7,6 +7,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/cli/options.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/render/overlay_plot.hpp"
 
@@ -64,8 +65,7 @@ Command addPlotCommand(CLI::App& app) {
       "plot", "every figure of a session (trajectory, forces, commands, events); of several, the overlay");
   c->add_option("sessions", *sessions, "session JSON files (two or more: overlaid on shared axes)")
       ->required();
-  c->add_option("--out", *out, "folder to write the PNGs into (made if missing; the PNGs replaced)")
-      ->required();
+  addOutOption(*c, *out, "folder to write the PNGs into (made if missing; the PNGs replaced)")->required();
   return {c, [sessions, out] { return plot(*sessions, *out); }};
 }
 

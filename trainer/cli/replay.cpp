@@ -2,8 +2,6 @@
 // from the journal a crash left behind.
 #include "trainer/session/replay.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -12,6 +10,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
+#include "trainer/cli/options.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/session/recorded.hpp"
 #include "trainer/view/live_view.hpp"
@@ -26,13 +25,8 @@ struct ReplayOptions {
   std::string session, record;
   std::vector<std::string> sets;
   bool overwrite = false;
-  std::string video;  // --video FILE.mp4: the re-flight rendered headless
-  double video_fps = 30.0;
-  std::string video_size = "1280x720";
-  bool view = false;  // --view: the instructor's debrief in a window (the recorded frames played back)
-  std::string view_size = "960x540";
-  std::optional<double> results_wait;
-  std::string results_screenshot;
+  VideoArgs video;    // --video FILE.mp4: the re-flight rendered headless
+  WindowArgs window;  // --view: the instructor's debrief in a window (the recorded frames played back)
   std::string mcap, mcap_compression = "zstd";  // --mcap F.mcap: the re-flight with its clouds (docs/mcap.md)
 };
 
@@ -40,22 +34,18 @@ struct ReplayOptions {
 // stick beside the assisted command and the event timeline (pause, seek, speed, jump to events), then the
 // results screen (P plays it again). Nothing is re-simulated and nothing written.
 int replayInWindow(const ReplayOptions& o) {
-  if (!o.sets.empty() || !o.record.empty() || !o.video.empty() || !o.mcap.empty())
+  if (!o.sets.empty() || !o.record.empty() || !o.video.path.empty() || !o.mcap.empty())
     throw ConfigError("(command line)", "--view", o.session,
                       "plays the recording as it is: give it without --set, --record, --video or --mcap");
-  const auto size = trainer::parseVideoSize(o.view_size);
-  if (!trainer::displayAvailable())
-    throw ConfigError("(command line)", "--view", "",
-                      "needs a display to open its window on: DISPLAY is not set (run it on the desktop, or "
-                      "under xvfb-run)");
+  const auto size = checkWindow(o.window);
   checkFiles({{"session", o.session}}, {});
   const auto s = recordings::readSession(o.session);
   const auto world = trainer::buildWorld(s.scenario);
   input::SdlEventPump pump;
   trainer::LiveViewOptions lo;
   std::tie(lo.width, lo.height) = size;
-  lo.results_wait_s = o.results_wait;
-  lo.results_screenshot_path = o.results_screenshot;
+  lo.results_wait_s = o.window.results_wait_s;
+  lo.results_screenshot_path = o.window.results_screenshot;
   trainer::LiveView view(s.scenario, world, pump, lo);
   auto screen = trainer::resultsScreen(s);
   screen.keys = "[P] play it again   [Q] quit";
@@ -69,21 +59,11 @@ int replayInWindow(const ReplayOptions& o) {
   return 0;
 }
 
-int replay(const ReplayOptions& o) {
-  if (o.view) return replayInWindow(o);
-  std::optional<trainer::VideoOptions> video;
-  if (!o.video.empty()) {
-    trainer::VideoOptions v;
-    v.path = o.video;
-    v.fps = o.video_fps;
-    std::tie(v.width, v.height) = trainer::parseVideoSize(o.video_size);
-    v.progress = ::isatty(2) != 0;
-    trainer::checkVideoOptions(v);
-    video = v;
-  }
+// The outputs and their options, checked before the session is read.
+trainer::McapOptions checkReplay(const ReplayOptions& o) {
   checkFiles({{"session", o.session}},
              {{"--record", o.record, recordings::OutputKind::kSession},
-              {"--video", o.video, recordings::OutputKind::kDerived},
+              {"--video", o.video.path, recordings::OutputKind::kDerived},
               {"--mcap", o.mcap, recordings::OutputKind::kDerived}},
              o.overwrite);
   trainer::McapOptions mcap_options;
@@ -96,77 +76,89 @@ int replay(const ReplayOptions& o) {
     throw ConfigError("(command line)", "--record", "",
                       "is required with --set: the what-if flight is a new session");
   }
-  const auto recorded = recordings::readSession(o.session);
-  if (video) trainer::checkVideoFlight(*video, recorded.scenario.duration_s);
+  return mcap_options;
+}
+
+// What the re-flight records besides the session: the video, the MCAP (the recorded header's fields, the
+// scenario as re-flown).
+struct ReplayOutputs {
+  std::optional<trainer::VideoOptions> video;
+  trainer::McapOptions mcap_options;
   std::optional<trainer::VideoRecorder> recorder;
   std::optional<trainer::McapRecorder> mcap;
-  trainer::WorldComponents extra;
-  if (video || !o.mcap.empty()) {
-    extra = [&](const recordings::Scenario& sc, const trainer::World& world) {
-      std::vector<trainer::SessionComponent*> components;
-      if (video) components.push_back(&recorder.emplace(sc, world, *video));
-      if (!o.mcap.empty()) {
-        recordings::Session header = recorded;  // the header's fields; the scenario as re-flown
-        header.frames.clear();
-        header.events.clear();
-        header.scenario = sc;
-        header.replay_of = o.session;
-        if (!o.sets.empty()) {
-          header.overrides.insert(header.overrides.end(), o.sets.begin(), o.sets.end());
-          header.what_if = "open_loop";
-        }
-        components.push_back(&mcap.emplace(o.mcap, header, mcap_options));
+};
+
+trainer::WorldComponents outputComponents(const ReplayOptions& o, const recordings::Session& recorded,
+                                          ReplayOutputs& out) {
+  if (!out.video && o.mcap.empty()) return {};
+  return [&o, &recorded, &out](const recordings::Scenario& sc, const trainer::World& world) {
+    std::vector<trainer::SessionComponent*> components;
+    if (out.video) components.push_back(&out.recorder.emplace(sc, world, *out.video));
+    if (!o.mcap.empty()) {
+      recordings::Session header = recorded;
+      header.frames.clear();
+      header.events.clear();
+      header.scenario = sc;
+      header.replay_of = o.session;
+      if (!o.sets.empty()) {
+        header.overrides.insert(header.overrides.end(), o.sets.begin(), o.sets.end());
+        header.what_if = "open_loop";
       }
-      return components;
-    };
-  }
-  auto result = trainer::replaySession(recorded, o.sets, extra);
-  if (mcap) {
-    mcap->finish();
+      components.push_back(&out.mcap.emplace(o.mcap, header, out.mcap_options));
+    }
+    return components;
+  };
+}
+
+void finishOutputs(const ReplayOptions& o, const recordings::Session& recorded,
+                   const trainer::ReplayResult& result, ReplayOutputs& out) {
+  if (out.mcap) {
+    out.mcap->finish();
     std::printf("mcap         %s (%llu clouds, %.1f MB, %s)\n", o.mcap.c_str(),
-                static_cast<unsigned long long>(mcap->clouds()), static_cast<double>(mcap->bytes()) / 1e6,
-                o.mcap_compression.c_str());
+                static_cast<unsigned long long>(out.mcap->clouds()),
+                static_cast<double>(out.mcap->bytes()) / 1e6, o.mcap_compression.c_str());
   }
-  if (recorder) {
+  if (out.recorder) {
     // The video ends on the results of the flight (a what-if's own: its lesson is not re-scored).
     const auto results = trainer::resultsScreen(o.sets.empty() ? recorded : result.session);
-    recorder->finish(&results);
-    std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", video->path.c_str(),
-                static_cast<long long>(recorder->frames()), video->fps, video->width, video->height);
+    out.recorder->finish(&results);
+    std::printf("video        %s (%lld frames at %g fps, %dx%d)\n", out.video->path.c_str(),
+                static_cast<long long>(out.recorder->frames()), out.video->fps, out.video->width,
+                out.video->height);
   }
-  trainer::stamp(
-      result.session,
-      {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets, std::nullopt},
-      trainer::utcNow());
-  if (!o.sets.empty()) result.session.what_if = "open_loop";  // the recorded stick, deaf to the change
-  if (!o.record.empty()) recordings::writeSession(result.session, o.record);
-  if (!o.sets.empty()) {
-    std::printf("what-if      OPEN LOOP: %s re-flown with", o.session.c_str());
-    for (const auto& s : o.sets) std::printf(" %s", s.c_str());
+}
+
+// An open-loop what-if: the recorded stick against the changed scenario, and how far it drifted.
+void reportWhatIf(const ReplayOptions& o, const recordings::Session& recorded,
+                  const trainer::ReplayResult& result) {
+  std::printf("what-if      OPEN LOOP: %s re-flown with", o.session.c_str());
+  for (const auto& s : o.sets) std::printf(" %s", s.c_str());
+  std::printf(
+      "\n             the recorded stick, tick by tick: the pilot does not react to the change (a "
+      "closed-loop "
+      "what-if: fly --set)\n");
+  const auto drift = trainer::maxDrift(recorded, result.session);
+  if (drift.frames > 0) {
+    std::printf("drift        at most %.3f m from the original flight (t = %.2f s)\n", drift.distance_m,
+                drift.t_s);
+  }
+  if (drift.distance_m > trainer::kOpenLoopDriftWarn_m) {
+    std::fprintf(stderr,
+                 "pavtrainer: warning: the open-loop what-if drifted %.2f m from the original flight (more "
+                 "than %.1f m, at t = %.2f s): past that the recorded stick answers a situation the vehicle "
+                 "is not in; fly --set flies the change closed loop\n",
+                 drift.distance_m, trainer::kOpenLoopDriftWarn_m, drift.t_s);
     std::printf(
-        "\n             the recorded stick, tick by tick: the pilot does not react to the change (a "
-        "closed-loop "
-        "what-if: fly --set)\n");
-    const auto drift = trainer::maxDrift(recorded, result.session);
-    if (drift.frames > 0) {
-      std::printf("drift        at most %.3f m from the original flight (t = %.2f s)\n", drift.distance_m,
-                  drift.t_s);
-    }
-    if (drift.distance_m > trainer::kOpenLoopDriftWarn_m) {
-      std::fprintf(
-          stderr,
-          "pavtrainer: warning: the open-loop what-if drifted %.2f m from the original flight (more "
-          "than %.1f m, at t = %.2f s): past that the recorded stick answers a situation the vehicle "
-          "is not in; fly --set flies the change closed loop\n",
-          drift.distance_m, trainer::kOpenLoopDriftWarn_m, drift.t_s);
-      std::printf(
-          "warning      drifted more than %.1f m from the original: the result mostly measures the "
-          "replayed stick, not the change (fly --set for closed loop)\n",
-          trainer::kOpenLoopDriftWarn_m);
-    }
-    printSummary(result.session, o.record);
-    return 0;
+        "warning      drifted more than %.1f m from the original: the result mostly measures the "
+        "replayed stick, not the change (fly --set for closed loop)\n",
+        trainer::kOpenLoopDriftWarn_m);
   }
+  printSummary(result.session, o.record);
+}
+
+// The identity check: every recorded frame re-flown bit for bit, or the first difference (exit 1).
+int reportIdentity(const ReplayOptions& o, const recordings::Session& recorded,
+                   const trainer::ReplayResult& result) {
   if (result.first_divergence) {
     std::printf("replay DIVERGES after %zu identical frames: first difference at %s\n",
                 result.frames_compared, result.divergence.c_str());
@@ -184,6 +176,28 @@ int replay(const ReplayOptions& o) {
   return 0;
 }
 
+int replay(const ReplayOptions& o) {
+  if (o.window.view) return replayInWindow(o);
+  ReplayOutputs out;
+  out.video = videoOptions(o.video);
+  out.mcap_options = checkReplay(o);
+  const auto recorded = recordings::readSession(o.session);
+  if (out.video) trainer::checkVideoFlight(*out.video, recorded.scenario.duration_s);
+  auto result = trainer::replaySession(recorded, o.sets, outputComponents(o, recorded, out));
+  finishOutputs(o, recorded, result, out);
+  trainer::stamp(
+      result.session,
+      {recorded.scenario_path, recorded.participant, recorded.condition, o.session, o.sets, std::nullopt},
+      trainer::utcNow());
+  if (!o.sets.empty()) result.session.what_if = "open_loop";  // the recorded stick, deaf to the change
+  if (!o.record.empty()) recordings::writeSession(result.session, o.record);
+  if (!o.sets.empty()) {
+    reportWhatIf(o, recorded, result);
+    return 0;
+  }
+  return reportIdentity(o, recorded, result);
+}
+
 int recover(const std::string& journal, std::string output, bool overwrite) {
   if (output.empty()) {
     const std::string suffix = ".journal";
@@ -191,7 +205,7 @@ int recover(const std::string& journal, std::string output, bool overwrite) {
                  ? journal.substr(0, journal.size() - suffix.size())
                  : journal + ".recovered.json";
   }
-  checkFiles({{"journal", journal}}, {{"--output", output, recordings::OutputKind::kSession}}, overwrite);
+  checkFiles({{"journal", journal}}, {{"--out", output, recordings::OutputKind::kSession}}, overwrite);
   if (recordings::journalInUse(journal))
     throw ConfigError(journal, "journal", journal,
                       "is being written by a running process (its flight goes on): nothing recovered; "
@@ -212,23 +226,13 @@ Command addReplayCommand(CLI::App& app) {
   auto* c = app.add_subcommand("replay",
                                "re-fly a session from its header and pilot inputs; check it is identical");
   c->add_option("session", o->session, "session JSON")->required();
-  c->add_option("--set", o->sets,
-                "open-loop what-if: the recorded stick against a changed parameter, e.g. field.mu=30 "
-                "(repeatable; closed loop: fly --set)");
-  c->add_option("--record", o->record, "write the re-flown session here");
+  addSetOption(*c, o->sets, SetScope::kReplay);
+  addRecordOption(*c, o->record, "write the re-flown session here");
   c->add_flag("--overwrite", o->overwrite, "replace an existing --record session");
-  c->add_option("--video", o->video,
-                "render the re-flight as an H.264 MP4 (the live view and HUD, headless)");
-  c->add_option("--video-fps", o->video_fps, "the video's frames per simulated second (default 30)");
-  c->add_option("--video-size", o->video_size,
-                "the video's size, WIDTHxHEIGHT, both even (default 1280x720)");
-  c->add_flag("--view", o->view,
-              "the instructor's debrief: play the recording in a window (pause, seek, speed, the event "
-              "timeline), then its results (docs/view.md)");
-  c->add_option("--view-size", o->view_size, "the window's size, WIDTHxHEIGHT (default 960x540)");
-  c->add_option("--results-wait", o->results_wait,
-                "with --view: the results screen closes after S seconds (default: it waits for a key)");
-  c->add_option("--results-screenshot", o->results_screenshot, "with --view: the results screen as a PNG");
+  addVideoOptions(*c, o->video, "the re-flight");
+  addWindowOptions(*c, o->window,
+                   "the instructor's debrief: play the recording in a window (pause, seek, speed, the event "
+                   "timeline), then its results (docs/view.md)");
   c->add_option(
       "--mcap", o->mcap,
       "also write the re-flight as MCAP, with the sensed point cloud at each sensor update (docs/mcap.md)");
@@ -243,8 +247,8 @@ Command addRecoverCommand(CLI::App& app) {
   auto overwrite = std::make_shared<bool>(false);
   auto* c = app.add_subcommand("recover", "rebuild a session from the journal a crash left behind");
   c->add_option("journal", *journal, "OUT.json.journal")->required();
-  c->add_option("--output", *output, "session to write (default: the journal's name without .journal)");
-  c->add_flag("--overwrite", *overwrite, "replace an existing --output session");
+  addOutOption(*c, *output, "session to write (default: the journal's name without .journal)", "--output");
+  c->add_flag("--overwrite", *overwrite, "replace an existing --out session");
   return {c, [journal, output, overwrite] { return recover(*journal, *output, *overwrite); }};
 }
 

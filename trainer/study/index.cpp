@@ -3,6 +3,8 @@
 #include <sqlite3.h>
 
 #include <stdexcept>
+#include <type_traits>
+#include <variant>
 
 namespace pav::study {
 namespace {
@@ -58,6 +60,13 @@ class Statement {
       sqlite3_bind_null(st_, i);
     return *this;
   }
+  // Binds ?1, ?2, ... to the values in order, each as its type asks.
+  template <class... T>
+  Statement& values(const T&... v) {
+    int i = 0;
+    (bind(++i, v), ...);
+    return *this;
+  }
   bool step() {
     const int rc = sqlite3_step(st_);
     if (rc == SQLITE_ROW) return true;
@@ -65,6 +74,19 @@ class Statement {
     sqlite3_reset(st_);
     sqlite3_clear_bindings(st_);
     return false;
+  }
+  template <class T>
+  void bind(int i, const T& v) {
+    if constexpr (std::is_same_v<T, std::string>)
+      text(i, v);
+    else if constexpr (std::is_same_v<T, bool>)
+      integer(i, v ? 1 : 0);
+    else if constexpr (std::is_same_v<T, std::optional<bool>>)
+      flag(i, v);
+    else if constexpr (std::is_integral_v<T>)
+      integer(i, static_cast<std::int64_t>(v));
+    else
+      real(i, v);  // double, std::optional<double>
   }
   std::string column(int i) {
     const auto* t = sqlite3_column_text(st_, i);
@@ -190,12 +212,8 @@ void StudyIndex::started(const CellRow& r) {
         "pid = excluded.pid, runs = cells.runs + 1, error = NULL, lesson = excluded.lesson, "
         "lesson_passed = NULL, lesson_score = NULL, lesson_max_score = NULL",
         path_);
-    st.integer(1, r.cell).text(2, r.config_hash).text(3, r.participant).text(4, r.condition);
-    st.integer(5, r.position)
-        .text(6, r.scenario)
-        .integer(7, static_cast<std::int64_t>(r.seed))
-        .text(8, r.session);
-    st.text(9, r.started_utc).text(10, r.host).integer(11, r.pid);
+    st.values(r.cell, r.config_hash, r.participant, r.condition, r.position, r.scenario, r.seed, r.session,
+              r.started_utc, r.host, r.pid);
     if (r.lesson.empty())
       sqlite3_bind_null(st.raw(), 12);
     else
@@ -216,8 +234,8 @@ void StudyIndex::finished(const CellRow& r, const std::vector<MetricRow>& metric
                  "UPDATE cells SET status = ?2, outcome = ?3, finished_utc = ?4, wall_s = ?5, error = ?6, "
                  "lesson_passed = ?7, lesson_score = ?8, lesson_max_score = ?9 WHERE cell = ?1",
                  path_);
-    st.integer(1, r.cell).text(2, r.status).text(3, r.outcome).text(4, r.finished_utc).real(5, r.wall_s);
-    st.text(6, r.error).flag(7, r.lesson_passed).real(8, r.lesson_score).real(9, r.lesson_max_score);
+    st.values(r.cell, r.status, r.outcome, r.finished_utc, r.wall_s, r.error, r.lesson_passed, r.lesson_score,
+              r.lesson_max_score);
     st.step();
     Statement del(handle(db_), "DELETE FROM metrics WHERE cell = ?1", path_);
     del.integer(1, r.cell);
@@ -225,31 +243,21 @@ void StudyIndex::finished(const CellRow& r, const std::vector<MetricRow>& metric
     Statement m(handle(db_), "INSERT INTO metrics (cell, metric, value, unit) VALUES (?1, ?2, ?3, ?4)",
                 path_);
     for (const auto& row : metrics) {
-      m.integer(1, r.cell).text(2, row.metric).real(3, row.value).text(4, row.unit);
+      m.values(r.cell, row.metric, row.value, row.unit);
       m.step();
     }
     if (safety) {
       const auto& s = *safety;
+      const auto& x = s.result;
       Statement q(
           handle(db_),
           "INSERT OR REPLACE INTO safety (cell, encounter, family, condition, collisions, ground_contacts, "
           "min_clearance_m, standoff_m, reversals, reversals_any, bounces, reached, reach_s, nominal_s, "
           "speed_mps, line) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
           path_);
-      q.integer(1, s.cell)
-          .integer(2, s.encounter)
-          .text(3, s.family)
-          .text(4, s.condition)
-          .integer(5, s.collisions);
-      q.integer(6, s.ground_contacts)
-          .real(7, s.min_clearance_m)
-          .real(8, s.standoff_m)
-          .integer(9, s.reversals);
-      q.integer(10, s.reversals_any)
-          .integer(11, s.bounces)
-          .integer(12, s.reached ? 1 : 0)
-          .real(13, s.reach_s);
-      q.real(14, s.nominal_s).real(15, s.speed_mps).text(16, s.line);
+      q.values(s.cell, s.encounter, s.family, s.condition, x.collisions, x.ground_contacts, x.min_clearance_m,
+               x.standoff_m, x.reversals, x.reversals_any, x.bounces, x.reached, x.reach_s, x.nominal_s,
+               x.speed_mps, s.line);
       q.step();
     }
     exec("COMMIT");
@@ -261,35 +269,69 @@ void StudyIndex::finished(const CellRow& r, const std::vector<MetricRow>& metric
 
 namespace {
 
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+// The cells table's columns as CellRow holds them: what a read selects, in this order.
+using CellField =
+    std::variant<std::string CellRow::*, std::int64_t CellRow::*, std::uint64_t CellRow::*, double CellRow::*,
+                 std::optional<bool> CellRow::*, std::optional<double> CellRow::*>;
+struct CellColumn {
+  const char* name;
+  CellField field;
+};
+const CellColumn kCellColumns[] = {
+    {"cell", &CellRow::cell},
+    {"config_hash", &CellRow::config_hash},
+    {"status", &CellRow::status},
+    {"participant", &CellRow::participant},
+    {"condition", &CellRow::condition},
+    {"position", &CellRow::position},
+    {"scenario", &CellRow::scenario},
+    {"seed", &CellRow::seed},
+    {"session", &CellRow::session},
+    {"outcome", &CellRow::outcome},
+    {"started_utc", &CellRow::started_utc},
+    {"finished_utc", &CellRow::finished_utc},
+    {"wall_s", &CellRow::wall_s},
+    {"host", &CellRow::host},
+    {"pid", &CellRow::pid},
+    {"error", &CellRow::error},
+    {"lesson", &CellRow::lesson},
+    {"lesson_passed", &CellRow::lesson_passed},
+    {"lesson_score", &CellRow::lesson_score},
+    {"lesson_max_score", &CellRow::lesson_max_score},
+};
+
+// Column i of the statement's row into the row's field (NULL: "", 0, or none).
+void readColumn(Statement& st, int i, const CellField& field, CellRow& r) {
+  std::visit(
+      Overloaded{[&](std::string CellRow::*m) { r.*m = st.column(i); },
+                 [&](std::int64_t CellRow::*m) { r.*m = st.columnInt(i); },
+                 [&](std::uint64_t CellRow::*m) { r.*m = static_cast<std::uint64_t>(st.columnInt(i)); },
+                 [&](double CellRow::*m) { r.*m = st.columnReal(i); },
+                 [&](std::optional<bool> CellRow::*m) {
+                   if (!st.null(i)) r.*m = st.columnInt(i) != 0;
+                 },
+                 [&](std::optional<double> CellRow::*m) {
+                   if (!st.null(i)) r.*m = st.columnReal(i);
+                 }},
+      field);
+}
+
 std::vector<CellRow> selectCells(sqlite3* db, const std::string& path) {
-  Statement st(db,
-               "SELECT cell, config_hash, status, participant, condition, position, scenario, seed, session, "
-               "outcome, started_utc, finished_utc, wall_s, host, pid, error, lesson, lesson_passed, "
-               "lesson_score, lesson_max_score FROM cells ORDER BY cell",
-               path);
+  std::string sql = "SELECT ";
+  for (const auto& c : kCellColumns) sql += std::string(&c == kCellColumns ? "" : ", ") + c.name;
+  Statement st(db, (sql + " FROM cells ORDER BY cell").c_str(), path);
   std::vector<CellRow> out;
   while (st.step()) {
     CellRow r;
-    r.cell = st.columnInt(0);
-    r.config_hash = st.column(1);
-    r.status = st.column(2);
-    r.participant = st.column(3);
-    r.condition = st.column(4);
-    r.position = st.columnInt(5);
-    r.scenario = st.column(6);
-    r.seed = static_cast<std::uint64_t>(st.columnInt(7));
-    r.session = st.column(8);
-    r.outcome = st.column(9);
-    r.started_utc = st.column(10);
-    r.finished_utc = st.column(11);
-    r.wall_s = st.columnReal(12);
-    r.host = st.column(13);
-    r.pid = st.columnInt(14);
-    r.error = st.column(15);
-    r.lesson = st.column(16);
-    if (!st.null(17)) r.lesson_passed = st.columnInt(17) != 0;
-    if (!st.null(18)) r.lesson_score = st.columnReal(18);
-    if (!st.null(19)) r.lesson_max_score = st.columnReal(19);
+    int i = 0;
+    for (const auto& c : kCellColumns) readColumn(st, i++, c.field, r);
     out.push_back(std::move(r));
   }
   return out;

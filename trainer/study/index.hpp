@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "trainer/safety/suite.hpp"
+
 namespace pav::study {
 
 struct CellRow {
@@ -31,13 +33,11 @@ struct MetricRow {
   std::optional<double> value;
 };
 
-/// A safety cell's row (the suite's RunResult, and its exact line).
+/// A safety cell's row: the suite's result of the flight, and its exact line.
 struct SafetyRow {
   std::int64_t cell = 0, encounter = 0;
   std::string family, condition;
-  int collisions = 0, ground_contacts = 0, reversals = 0, reversals_any = 0, bounces = 0;
-  double min_clearance_m = 0, standoff_m = 0, reach_s = 0, nominal_s = 0, speed_mps = 0;
-  bool reached = false;
+  safety::RunResult result;
   std::string line;
 };
 

@@ -1,5 +1,6 @@
 #include "trainer/study/study.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,13 +20,6 @@ namespace fs = std::filesystem;
 using recordings::ConfigError;
 
 namespace {
-
-std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A built-in name (no '/', no .json) from the data folder; else a path relative to the experiment's folder.
 std::string resolve(const std::string& file, const std::string& field, const std::string& arg,
@@ -83,6 +77,23 @@ std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::
   return rows;
 }
 
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint64_t parseUnsigned(const std::string& option, const std::string& text) {
+  std::uint64_t v = 0;
+  const auto* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || p != end)
+    throw ConfigError("(command line)", option, text.substr(0, 40),
+                      "must be an integer in [0, 18446744073709551615]");
+  return v;
+}
+
 std::string shellQuote(const std::string& s) {
   std::string q = "'";
   for (const char c : s) {
@@ -108,29 +119,31 @@ std::optional<std::string> sbatchQuote(const std::string& s) {
   return q + "\"";
 }
 
-std::string cellFile(const char* folder, std::size_t index, const char* suffix) {
+std::string cellPath(StudyKind kind, std::size_t index) {
   char b[64];
-  std::snprintf(b, sizeof b, "%s/cell-%06zu%s", folder, index, suffix);
+  if (kind == StudyKind::kSafety)
+    std::snprintf(b, sizeof b, "safety/cell-%06zu.txt", index);
+  else
+    std::snprintf(b, sizeof b, "sessions/cell-%06zu.json", index);
   return b;
 }
 
-Study loadStudy(const std::string& experiment_path, const std::string& schema_path) {
-  Study s;
-  s.experiment = recordings::loadExperiment(experiment_path, schema_path);
-  const auto& x = s.experiment;
-  const std::string& file = experiment_path;
-  // Bounded before anything is planned: 10^9 cells would plan for hours (and the index hold a row each).
+namespace {
+
+// Bounded before anything is planned: 10^9 cells would plan for hours (and the index hold a row each).
+void checkCellCount(const std::string& file, const recordings::Experiment& x) {
   const double cells = static_cast<double>(x.participants.size()) * static_cast<double>(x.conditions.size()) *
                        static_cast<double>(x.scenarios.size() + x.lessons.size()) *
                        static_cast<double>(x.seeds.size());
   if (cells > static_cast<double>(kMaxCells))
     throw ConfigError(file, "participants x conditions x (scenarios + lessons) x seeds", num(cells),
                       "must be at most " + std::to_string(kMaxCells) + " cells: split the study");
-  for (std::size_t i = 0; i < x.scenarios.size(); ++i)
-    s.scenario_paths.push_back(
-        resolve(file, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "scenarios"));
-  // Lessons: the file, read and validated (its own errors name it), and its scenario resolved as fly
-  // --lesson resolves it (a built-in name, or a path relative to the lesson's folder).
+}
+
+// Lessons: the file, read and validated (its own errors name it), and its scenario resolved as fly --lesson
+// resolves it (a built-in name, or a path relative to the lesson's folder). Returns the lessons read.
+std::vector<recordings::LessonSpec> resolveLessons(const std::string& file, Study& s) {
+  const auto& x = s.experiment;
   std::vector<recordings::LessonSpec> lessons;
   for (std::size_t i = 0; i < x.lessons.size(); ++i) {
     const std::string field = "lessons[" + std::to_string(i) + "]";
@@ -154,34 +167,85 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
     s.lesson_scenarios.push_back(spec.scenario);
     s.lesson_scenario_paths.push_back(fs::absolute(scenario_path).lexically_normal().string());
   }
-  for (std::size_t i = 0; i < x.participants.size(); ++i) {
-    const auto& p = x.participants[i];
-    const std::string field = "participants[" + std::to_string(i) + "]";
-    // The model's own ranges (input::validate), checked here and named in this file: else every cell would
-    // fail at flight time naming the pilot script generated from it.
-    for (const auto& [key, value] : p.params) {
-      input::OperatorParams q;
-      q.id = p.id;
-      if (key == "reaction_delay") q.reaction_delay_s = value;
-      if (key == "neuromuscular_lag") q.neuromuscular_lag_s = value;
-      if (key == "gain") q.gain = value;
-      if (key == "remnant") q.remnant_std = value;
-      if (key == "remnant_lag") q.remnant_lag_s = value;
-      if (key == "haptic_yield") q.haptic_yield = value;
-      try {
-        input::validate(q);
-      } catch (const std::invalid_argument& e) {
-        const std::string m = e.what();
-        const auto rule = m.find(": ", m.find(" = "));
-        throw ConfigError(file, field + ".params." + key, num(value),
-                          rule == std::string::npos ? m : m.substr(rule + 2));
-      }
+  return lessons;
+}
+
+// The model's own ranges (input::validate), checked here and named in this file: else every cell would fail
+// at flight time naming the pilot script generated from it.
+void checkParticipantParams(const std::string& file, const std::string& field,
+                            const recordings::ExperimentParticipant& p) {
+  for (const auto& [key, value] : p.params) {
+    input::OperatorParams q;
+    q.id = p.id;
+    if (key == "reaction_delay") q.reaction_delay_s = value;
+    if (key == "neuromuscular_lag") q.neuromuscular_lag_s = value;
+    if (key == "gain") q.gain = value;
+    if (key == "remnant") q.remnant_std = value;
+    if (key == "remnant_lag") q.remnant_lag_s = value;
+    if (key == "haptic_yield") q.haptic_yield = value;
+    try {
+      input::validate(q);
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      const auto rule = m.find(": ", m.find(" = "));
+      throw ConfigError(file, field + ".params." + key, num(value),
+                        rule == std::string::npos ? m : m.substr(rule + 2));
     }
-    const std::string script = resolve(file, field + ".script", p.script, "pilots");
-    s.pilot_scripts.push_back(
-        recordings::participantScript(script, p.model, p.id, p.params, file + ": " + field));
   }
-  // Every condition's label and overrides against every scenario, before any cell flies.
+}
+
+// The condition's overrides against every scenario.
+void checkOverridesOnScenarios(const std::string& file, const Study& s, const std::string& field,
+                               const std::vector<std::string>& sets) {
+  for (std::size_t j = 0; j < s.scenario_paths.size(); ++j) {
+    const auto scenario = recordings::loadScenario(s.scenario_paths[j]);
+    try {
+      (void)recordings::applyOverrides(scenario, sets);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field + ".set", s.experiment.scenarios[j],
+                        std::string("cannot be applied: ") + e.what());
+    }
+  }
+}
+
+// A lesson that forces the assist on or off cannot be flown in a condition that says otherwise (fly would fly
+// a condition other than its label, or fail the lesson's own criterion); the overrides must apply to its
+// scenario and the lesson to the result.
+void checkConditionOnLessons(const std::string& file, const Study& s, std::size_t k,
+                             const std::vector<recordings::LessonSpec>& lessons,
+                             const std::vector<std::string>& sets) {
+  const auto& x = s.experiment;
+  const auto& c = x.conditions[k];
+  const std::string field = "conditions[" + std::to_string(k) + "]";
+  for (std::size_t j = 0; j < lessons.size(); ++j) {
+    const auto& spec = lessons[j];
+    const std::string lf = "lessons[" + std::to_string(j) + "]";
+    if (spec.assist == recordings::LessonAssist::kOn && !c.assist)
+      throw ConfigError(file, field + ".assist", "false",
+                        "condition " + c.name + " flies without the assist, but " + lf + " (" + x.lessons[j] +
+                            ") forces it on: remove the lesson or the condition");
+    if (spec.assist == recordings::LessonAssist::kOff && c.assist)
+      throw ConfigError(file, field + ".assist", "true",
+                        "condition " + c.name + " flies with the assist, but " + lf + " (" + x.lessons[j] +
+                            ") forces it off: remove the lesson or the condition");
+    auto scenario = recordings::loadScenario(s.lesson_scenario_paths[j]);
+    try {
+      scenario = recordings::applyOverrides(scenario, sets);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, field + ".set", x.lessons[j], std::string("cannot be applied: ") + e.what());
+    }
+    try {
+      trainer::applyLesson(spec, scenario);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file, lf, x.lessons[j], std::string("cannot be flown: ") + e.what());
+    }
+  }
+}
+
+// Every condition's label and overrides against every scenario and lesson, before any cell flies.
+void checkConditions(const std::string& file, const Study& s,
+                     const std::vector<recordings::LessonSpec>& lessons) {
+  const auto& x = s.experiment;
   for (std::size_t k = 0; k < x.conditions.size(); ++k) {
     const auto& c = x.conditions[k];
     const std::string field = "conditions[" + std::to_string(k) + "]";
@@ -193,41 +257,32 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
     }
     std::vector<std::string> sets = x.set;
     sets.insert(sets.end(), c.set.begin(), c.set.end());
-    for (std::size_t j = 0; j < s.scenario_paths.size(); ++j) {
-      const auto scenario = recordings::loadScenario(s.scenario_paths[j]);
-      try {
-        (void)recordings::applyOverrides(scenario, sets);
-      } catch (const ConfigError& e) {
-        throw ConfigError(file, field + ".set", x.scenarios[j],
-                          std::string("cannot be applied: ") + e.what());
-      }
-    }
-    // A lesson that forces the assist on or off cannot be flown in a condition that says otherwise (fly
-    // would fly a condition other than its label, or fail the lesson's own criterion).
-    for (std::size_t j = 0; j < lessons.size(); ++j) {
-      const auto& spec = lessons[j];
-      const std::string lf = "lessons[" + std::to_string(j) + "]";
-      if (spec.assist == recordings::LessonAssist::kOn && !c.assist)
-        throw ConfigError(file, field + ".assist", "false",
-                          "condition " + c.name + " flies without the assist, but " + lf + " (" +
-                              x.lessons[j] + ") forces it on: remove the lesson or the condition");
-      if (spec.assist == recordings::LessonAssist::kOff && c.assist)
-        throw ConfigError(file, field + ".assist", "true",
-                          "condition " + c.name + " flies with the assist, but " + lf + " (" + x.lessons[j] +
-                              ") forces it off: remove the lesson or the condition");
-      auto scenario = recordings::loadScenario(s.lesson_scenario_paths[j]);
-      try {
-        scenario = recordings::applyOverrides(scenario, sets);
-      } catch (const ConfigError& e) {
-        throw ConfigError(file, field + ".set", x.lessons[j], std::string("cannot be applied: ") + e.what());
-      }
-      try {
-        trainer::applyLesson(spec, scenario);
-      } catch (const ConfigError& e) {
-        throw ConfigError(file, lf, x.lessons[j], std::string("cannot be flown: ") + e.what());
-      }
-    }
+    checkOverridesOnScenarios(file, s, field, sets);
+    checkConditionOnLessons(file, s, k, lessons, sets);
   }
+}
+
+}  // namespace
+
+Study loadStudy(const std::string& experiment_path, const std::string& schema_path) {
+  Study s;
+  s.experiment = recordings::loadExperiment(experiment_path, schema_path);
+  const auto& x = s.experiment;
+  const std::string& file = experiment_path;
+  checkCellCount(file, x);
+  for (std::size_t i = 0; i < x.scenarios.size(); ++i)
+    s.scenario_paths.push_back(
+        resolve(file, "scenarios[" + std::to_string(i) + "]", x.scenarios[i], "scenarios"));
+  const auto lessons = resolveLessons(file, s);
+  for (std::size_t i = 0; i < x.participants.size(); ++i) {
+    const auto& p = x.participants[i];
+    const std::string field = "participants[" + std::to_string(i) + "]";
+    checkParticipantParams(file, field, p);
+    const std::string script = resolve(file, field + ".script", p.script, "pilots");
+    s.pilot_scripts.push_back(
+        recordings::participantScript(script, p.model, p.id, p.params, file + ": " + field));
+  }
+  checkConditions(file, s, lessons);
   s.orders = conditionOrders(x.conditions.size(), x.order);
   return s;
 }
@@ -268,7 +323,7 @@ Cell Study::cell(std::size_t index) const {
   }
   c.pilot_file = "pilots/" + p.id + ".json";
   c.pilot_script = pilot_scripts[c.participant];
-  c.session = cellFile("sessions", index, ".json");
+  c.session = cellPath(StudyKind::kExperiment, index);
   auto& a = c.fly_args;
   a = {"fly",
        lesson ? "--lesson" : "--scenario",
@@ -292,9 +347,9 @@ Cell Study::cell(std::size_t index) const {
   for (const auto& v : k.set) a.insert(a.end(), {"--set", v});
   std::string h;
   for (const auto& v : a) h.append(v).push_back('\0');
-  h.append(readBytes(c.scenario_path)).push_back('\0');
+  h.append(fileBytes(c.scenario_path)).push_back('\0');
   h.append(c.pilot_script);
-  if (lesson) h.append(std::string(1, '\0')).append(readBytes(c.lesson_path));
+  if (lesson) h.append(std::string(1, '\0')).append(fileBytes(c.lesson_path));
   c.config_hash = recordings::fnv1a64Hex(h);
   return c;
 }
@@ -307,25 +362,35 @@ std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell) {
   return a;
 }
 
+namespace {
+
+// A JSON string: control characters as \u00XX, quote and backslash escaped.
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (static_cast<unsigned char>(ch) < 0x20) {
+      char u[8];
+      std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(ch));
+      out += u;
+      continue;
+    }
+    if (ch == '"' || ch == '\\') out.push_back('\\');
+    out.push_back(ch);
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
 std::string SafetyStudy::canonical() const {
   std::string set = "[";
-  for (std::size_t i = 0; i < overrides.size(); ++i) {
-    set += (i ? "," : "") + std::string("\"");
-    for (const char ch : overrides[i]) {
-      if (static_cast<unsigned char>(ch) < 0x20) {  // JSON: control characters as \u00XX
-        char u[8];
-        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(ch));
-        set += u;
-        continue;
-      }
-      if (ch == '"' || ch == '\\') set.push_back('\\');
-      set.push_back(ch);
-    }
-    set += "\"";
-  }
+  for (std::size_t i = 0; i < overrides.size(); ++i) set += (i ? "," : "") + jsonString(overrides[i]);
   set += "]";
+  std::string who;
+  if (pilot != "careless")
+    who = ",\"participants\":" + jsonString(participants) + ",\"pilot\":" + jsonString(pilot);
   return "{\"ablation\":" + std::string(ablation ? "true" : "false") + ",\"count\":" + std::to_string(count) +
-         ",\"mode\":\"" + mode + "\",\"seed\":" + std::to_string(seed) + ",\"set\":" + set + "}";
+         ",\"mode\":\"" + mode + "\"" + who + ",\"seed\":" + std::to_string(seed) + ",\"set\":" + set + "}";
 }
 
 std::string SafetyStudy::hash() const {

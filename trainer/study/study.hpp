@@ -60,6 +60,13 @@ Study loadStudy(const std::string& experiment_path, const std::string& schema_pa
 /// then --record SESSION --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH.
 std::vector<std::string> flyCommandLine(const Study& study, const Cell& cell);
 
+/// A file's bytes (empty when it cannot be read).
+std::string fileBytes(const std::string& path);
+
+/// A command-line integer in [0, 2^64-1], read strictly (CLI11 would take "-1" as 2^64-1 and "1e3" as 1000):
+/// recordings::ConfigError naming the option (or the variable it came from) otherwise.
+std::uint64_t parseUnsigned(const std::string& option, const std::string& text);
+
 /// One word for a POSIX shell (bash, sh, dash): s in single quotes, each ' written as '\'' — any bytes but
 /// NUL come back as they were, nothing inside is expanded.
 std::string shellQuote(const std::string& s);
@@ -69,8 +76,13 @@ std::string shellQuote(const std::string& s);
 /// line: what follows would be a line of the script), a double quote or a backslash.
 std::optional<std::string> sbatchQuote(const std::string& s);
 
-/// sessions/cell-000012.json, safety/cell-000012.txt
-std::string cellFile(const char* folder, std::size_t index, const char* suffix);
+/// What a results folder's cells hold: an experiment's sessions, or the safety suite's result lines.
+enum class StudyKind { kExperiment, kSafety };
+
+/// A cell's result, relative to the results folder: sessions/cell-000012.json (an experiment cell's
+/// session), safety/cell-000012.txt (a safety cell's config hash and result line). The one place the layout
+/// is written: batch, analyze DIR and report DIR find the cells through it.
+std::string cellPath(StudyKind kind, std::size_t index);
 
 /// The safety suite as a study: cell i is encounter i / conditions, condition i % conditions.
 struct SafetyStudy {
@@ -79,7 +91,12 @@ struct SafetyStudy {
   std::string mode = "both";
   bool ablation = false;
   std::vector<std::string> overrides;
-  std::string canonical() const;  // {"ablation":..,"count":..,"mode":..,"seed":..,"set":[..]}
+  // Who flies (safety::conditions): careless, participants or both; participants: the operator script whose
+  // simulated participants fly the "op:" conditions.
+  std::string pilot = "careless", participants;
+  // {"ablation":..,"count":..,"mode":..,["participants":..,"pilot":..,]"seed":..,"set":[..]}: the pilot and
+  // its script only when not careless (a careless suite's hash is the one it always had).
+  std::string canonical() const;
   std::string hash() const;
 };
 

@@ -87,7 +87,7 @@ TEST_CASE("an experiment's cells: participants x conditions in their order x sce
     CHECK(c.index == i);
     hashes.insert(c.config_hash);
     if (c.seed_index == 0) order[c.participant_id].push_back(c.condition_name);
-    CHECK(c.session == pav::study::cellFile("sessions", i, ".json"));
+    CHECK(c.session == pav::study::cellPath(pav::study::StudyKind::kExperiment, i));
   }
   CHECK(hashes.size() == s.cellCount());  // every cell its own configuration
   // 3 conditions, Williams: P1 row 0 = a, b, c; P2 row 1 = b, c, a.
@@ -282,4 +282,21 @@ TEST_CASE("a bad lesson in an experiment names the file, the field and the value
   const auto notlesson = write("notlesson.json", "{\"format\": \"pavtrainer-lesson\", \"name\": 3}");
   m = err("notlesson-exp.json", with("[\"" + notlesson + "\"]"));
   CHECK_THAT(m, Catch::Contains("lessons[0]") && Catch::Contains("notlesson.json"));
+}
+
+TEST_CASE("cellPath: a cell's result in the results folder, six digits, the one layout", "[unit]") {
+  using pav::study::cellPath;
+  using pav::study::StudyKind;
+  CHECK(cellPath(StudyKind::kExperiment, 0) == "sessions/cell-000000.json");
+  CHECK(cellPath(StudyKind::kExperiment, 12) == "sessions/cell-000012.json");
+  CHECK(cellPath(StudyKind::kSafety, 999999) == "safety/cell-999999.txt");
+  CHECK(cellPath(StudyKind::kSafety, 1000000) == "safety/cell-1000000.txt");
+}
+
+TEST_CASE("parseUnsigned: an integer in [0, 2^64-1] or the option named", "[unit]") {
+  using pav::study::parseUnsigned;
+  CHECK(parseUnsigned("--seed", "0") == 0);
+  CHECK(parseUnsigned("--seed", "18446744073709551615") == 18446744073709551615ull);
+  for (const char* bad : {"", "-1", "+1", "1e3", "18446744073709551616", "7 "})
+    CHECK_THROWS_WITH(parseUnsigned("--seed", bad), Catch::Contains("--seed"));
 }
