@@ -191,3 +191,8 @@ add_test(NAME "mcap: the MCAP TypeScript library reads pavtrainer export --mcap 
                  $<TARGET_FILE:pavtrainer> ${CMAKE_CURRENT_BINARY_DIR}/mcap_reader)
 set_tests_properties("mcap: the MCAP TypeScript library reads pavtrainer export --mcap back (summary, indexes, schemas, counts, values, truncation)"
                      PROPERTIES LABELS functional TIMEOUT 600)
+add_test(NAME "mcap: the Lichtblick layout in docs/lichtblick shows only topics and series a replay --mcap file has"
+         COMMAND ${PAV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/recordings/mcap_reader/layout.mjs $<TARGET_FILE:pavtrainer>
+                 ${PROJECT_SOURCE_DIR}/docs/lichtblick/pavtrainer-layout.json ${CMAKE_CURRENT_BINARY_DIR}/mcap_layout)
+set_tests_properties("mcap: the Lichtblick layout in docs/lichtblick shows only topics and series a replay --mcap file has"
+                     PROPERTIES LABELS functional TIMEOUT 300)
