@@ -19,6 +19,7 @@
 #include "recordings/airspace.hpp"
 #include "recordings/metrics.hpp"
 #include "recordings/session.hpp"
+#include "trainer/cli/run_cli.hpp"
 
 namespace {
 
@@ -32,15 +33,10 @@ fs::path dir() {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::stringstream text;
-  text << std::ifstream(p).rdbuf();
-  return text.str();
-}
+using pav::test::slurp;
 
 int run(const std::string& args) {
-  const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return pav::test::runCli(dir(), args).status;
 }
 
 // The corridor of tests/recordings/airspace_test.cpp (an east-west airway, two gates, a geofence north of

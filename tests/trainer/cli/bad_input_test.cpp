@@ -16,15 +16,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int status;
-  std::string err;
-};
+using Result = pav::test::CliRun;
+using pav::test::slurp;
 
 const fs::path& dir() {
   static const fs::path d = fs::temp_directory_path() / ("pav_bad_input." + std::to_string(::getpid()));
@@ -35,23 +35,9 @@ std::string at(const std::string& name) {
   return (dir() / name).string();
 }
 
+// timeout: a hang (the sensor-rate case) must fail the test, not stall it.
 Result run(const std::string& args) {
-  static int calls = 0;
-  const std::string err = at("stderr." + std::to_string(++calls));
-  // timeout: a hang (the sensor-rate case) must fail the test, not stall it.
-  const int rc = std::system(("cd " + dir().string() + " && timeout -s KILL 60 " +
-                              std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err)
-                                 .c_str());
-  std::stringstream text;
-  text << std::ifstream(err).rdbuf();
-  fs::remove(err);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
-}
-
-std::string slurp(const std::string& path) {
-  std::stringstream s;
-  s << std::ifstream(path, std::ios::binary).rdbuf();
-  return s.str();
+  return pav::test::runCli(dir(), args, "", 60);
 }
 
 void put(const std::string& name, const std::string& text) {

@@ -12,15 +12,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "trainer/cli/run_cli.hpp"
 #include "trainer/study/index.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct Run {
-  int status;
-  std::string out, err;
-};
+using Run = pav::test::CliRun;
+using pav::test::slurp;
 
 const fs::path& dir() {
   static const fs::path d = [] {
@@ -36,24 +35,9 @@ std::string at(const std::string& name) {
   return (dir() / name).string();
 }
 
-std::string slurp(const std::string& path) {
-  std::stringstream s;
-  s << std::ifstream(path, std::ios::binary).rdbuf();
-  return s.str();
-}
-
 // Runs the executable in dir() with a fixed SOURCE_DATE_EPOCH (the header's created_utc), so bytes compare.
 Run run(const std::string& args, const std::string& env = "") {
-  static int calls = 0;
-  const std::string out = at("out." + std::to_string(++calls)), err = at("err." + std::to_string(calls));
-  const int rc =
-      std::system(("cd " + dir().string() + " && env SOURCE_DATE_EPOCH=1765000000 " + env +
-                   " timeout -s KILL 300 " + PAV_TRAINER_EXE + " " + args + " >" + out + " 2>" + err)
-                      .c_str());
-  Run r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return pav::test::runCli(dir(), args, env);
 }
 
 const std::string kTiny = PAV_SOURCE_DIR "/assets/studies/tiny.json";

@@ -13,28 +13,18 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
+#include "trainer/cli/run_cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string err;
-};
+using Result = pav::test::CliRun;
 
 Result run(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / "pav_cli_test";
   fs::create_directories(dir);
-  // CTest runs test cases in parallel processes: each call gets its own stderr file.
-  static int calls = 0;
-  const std::string err =
-      (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
-  const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err).c_str());
-  std::stringstream text;
-  text << std::ifstream(err).rdbuf();
-  fs::remove(err);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
+  return pav::test::runCli(dir, args);
 }
 
 std::string temp(const std::string& name, const std::string& text = "") {
@@ -161,6 +151,13 @@ TEST_CASE("field: the case tool agrees with the field library", "[functional]") 
                               Eigen::Vector3d(j["force_total"][0], j["force_total"][1], j["force_total"][2]));
   CHECK(j["control"][1].get<double>() == Approx(corr.pitch));
   CHECK(j["control"][1].get<double>() < 0.0);  // an obstacle ahead pitches the nose up
+
+  // --out is the main output's name (README, "pavtrainer"); --output its older name: the same bytes.
+  const auto out2 = temp("case_out2.json");
+  REQUIRE(run("field --input " + input + " --out " + out2).status == 0);
+  std::ifstream in2(out2), in1(out);
+  CHECK(std::string(std::istreambuf_iterator<char>(in2), {}) ==
+        std::string(std::istreambuf_iterator<char>(in1), {}));
 
   const auto bad = temp("case_bad.json", R"({"params": {"mu": 20, "colour": 1}})");
   const auto r = run("field --input " + bad);

@@ -12,20 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
+// The output and the messages, as a terminal shows them.
 std::string capture(const std::string& args, int& rc) {
-  // One file per process: ctest -j runs this executable's cases side by side.
-  const std::string out =
-      (fs::temp_directory_path() / ("pav_lessons_test." + std::to_string(::getpid()) + ".txt")).string();
-  const int status = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
-  rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const auto r = pav::test::runCli(fs::current_path(), args, "", 3600);
+  rc = r.status;
+  return r.out + r.err;
 }
 
 nlohmann::json readJson(const fs::path& p) {

@@ -21,15 +21,16 @@
 #include <sstream>
 #include <thread>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = pav::test::CliRun;
+using pav::test::shellWord;
+using pav::test::slurp;
 
 const fs::path& dir() {
   static const fs::path d = [] {
@@ -45,35 +46,13 @@ std::string at(const std::string& name) {
   return (dir() / name).string();
 }
 
-std::string slurp(const std::string& path) {
-  std::stringstream s;
-  s << std::ifstream(path, std::ios::binary).rdbuf();
-  return s.str();
-}
-
 void put(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// A word for sh: what the test itself passes to std::system (not the code under test).
-std::string sq(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 // Runs the executable with args (already quoted for sh) in dir().
 Result run(const std::string& args, const std::string& env = "") {
-  static int calls = 0;
-  const std::string out = at("out." + std::to_string(++calls)), err = at("err." + std::to_string(calls));
-  const int rc =
-      std::system(("cd " + sq(dir().string()) + " && env SOURCE_DATE_EPOCH=1765000000 env " + env +
-                   " timeout -s KILL 120 " + PAV_TRAINER_EXE + " " + args + " >" + out + " 2>" + err)
-                      .c_str());
-  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return pav::test::runCli(dir(), args, env, 120);
 }
 
 json tinyExperiment() {
@@ -170,13 +149,13 @@ TEST_CASE("batch --print-command: the printed line run by bash executes only the
     json x = tinyExperiment();
     x["conditions"][1]["set"] = json::array({"description=" + value});
     put(at("inj.json"), x.dump());
-    const auto r = run("batch inj.json --out " + sq(out) + " --index 1 --print-command");
+    const auto r = run("batch inj.json --out " + shellWord(out) + " --index 1 --print-command");
     REQUIRE(r.status == 0);
     REQUIRE(r.out.size() > 1);
     fs::remove(argv_file);
     put(at("line.sh"), r.out);
-    const int rc = std::system(("cd " + sq(dir().string()) + " && PATH=" + sq(bin) +
-                                ":$PATH ARGV_OUT=" + sq(argv_file) + " bash line.sh")
+    const int rc = std::system(("cd " + shellWord(dir().string()) + " && PATH=" + shellWord(bin) +
+                                ":$PATH ARGV_OUT=" + shellWord(argv_file) + " bash line.sh")
                                    .c_str());
     REQUIRE(rc == 0);
     const auto argv = splitNul(slurp(argv_file));
@@ -199,11 +178,11 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   const std::string before = slurp(exp);
   // A newline cannot be written into an #SBATCH line: exit 2 naming the option, nothing made.
   const std::string nl = "o\ntouch INJECTED\n#";
-  auto r = run("batch sl.json --out " + sq(nl) + " --slurm");
+  auto r = run("batch sl.json --out " + shellWord(nl) + " --slurm");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--out") && Catch::Contains("#SBATCH"));
   CHECK(!fs::exists(at(nl)));
-  r = run("batch sl.json --out slout --slurm " + sq("a\nb.sbatch"));
+  r = run("batch sl.json --out slout --slurm " + shellWord("a\nb.sbatch"));
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--slurm"));
   // The script onto the experiment it runs: refused, the file as it was.
@@ -214,7 +193,7 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   // Spaces, a quote, $(...), backquotes and % in the folder: the #SBATCH lines quoted, % doubled; bash runs
   // the script as one command (cell 0 flies) and nothing else.
   const std::string odd = "it's out $(touch INJ1) `touch INJ2` 100%";
-  r = run("batch sl.json --out " + sq(odd) + " --slurm");
+  r = run("batch sl.json --out " + shellWord(odd) + " --slurm");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string script = slurp(at(odd) + "/batch.sbatch");
@@ -223,8 +202,8 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   for (const char c : logs) doubled += c == '%' ? std::string("%%") : std::string(1, c);
   CHECK_THAT(script, Catch::Contains("#SBATCH --output=\"" + doubled + "/task-%A_%a.out\"\n") &&
                          Catch::Contains("#SBATCH --error=\"" + doubled + "/task-%A_%a.err\"\n"));
-  const int rc = std::system(("cd " + sq(dir().string()) + " && SLURM_ARRAY_TASK_ID=0 bash " +
-                              sq(at(odd) + "/batch.sbatch") + " >/dev/null 2>&1")
+  const int rc = std::system(("cd " + shellWord(dir().string()) + " && SLURM_ARRAY_TASK_ID=0 bash " +
+                              shellWord(at(odd) + "/batch.sbatch") + " >/dev/null 2>&1")
                                  .c_str());
   CHECK(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 0);
@@ -242,7 +221,7 @@ TEST_CASE("batch: study.json is JSON whatever the experiment's path holds, a pat
     const std::string out = "sj-" + std::to_string(std::hash<std::string>()(folder));
     fs::remove_all(at(out));
     for (const char* i : {"0", "1"}) {
-      const auto r = run("batch " + sq(exp) + " --out " + out + " --index " + i);
+      const auto r = run("batch " + shellWord(exp) + " --out " + out + " --index " + i);
       INFO(r.err);
       REQUIRE(r.status == 0);
     }
@@ -254,7 +233,7 @@ TEST_CASE("batch: study.json is JSON whatever the experiment's path holds, a pat
   const std::string latin = at("caf\xe9");
   fs::create_directories(latin);
   put(latin + "/exp.json", tinyExperiment().dump());
-  const auto r = run("batch " + sq(latin + "/exp.json") + " --out sj-latin --index 0");
+  const auto r = run("batch " + shellWord(latin + "/exp.json") + " --out sj-latin --index 0");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("EXPERIMENT") && Catch::Contains("UTF-8"));
   CHECK(!fs::exists(at("sj-latin")));
@@ -565,9 +544,9 @@ TEST_CASE(
   const auto count = [&](const std::string& db, const std::string& sql) {
     const std::string out = at("count.txt");
     std::system(("python3 -c " +
-                 sq("import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2])"
-                    ".fetchone()[0])") +
-                 " " + sq(db) + " " + sq(sql) + " >" + out + " 2>&1")
+                 shellWord("import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2])"
+                           ".fetchone()[0])") +
+                 " " + shellWord(db) + " " + shellWord(sql) + " >" + out + " 2>&1")
                     .c_str());
     return slurp(out);
   };
@@ -586,9 +565,9 @@ TEST_CASE(
   CHECK(count(at("ix/study.sqlite"), "SELECT count(*) FROM cells WHERE status = 'done'") == "4\n");
   fs::remove(at("ix/study.sqlite"));
   std::system(("python3 -c " +
-               sq("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
-                  "c.execute('CREATE TABLE cells (x)'); c.commit()") +
-               " " + sq(at("ix/study.sqlite")))
+               shellWord("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
+                         "c.execute('CREATE TABLE cells (x)'); c.commit()") +
+               " " + shellWord(at("ix/study.sqlite")))
                   .c_str());
   fs::remove(at("ix/sessions/cell-000002.json"));
   r = run("batch " + tiny + " --out ix --index 2");

@@ -14,14 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = pav::test::CliRun;
+using pav::test::slurp;
 
 fs::path dir() {
   const fs::path d = fs::temp_directory_path() / ("pav_results_test." + std::to_string(::getpid()));
@@ -29,22 +29,8 @@ fs::path dir() {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::stringstream text;
-  text << std::ifstream(p).rdbuf();
-  return text.str();
-}
-
 Result run(const std::string& args) {
-  static int calls = 0;
-  const std::string tag = std::to_string(++calls);
-  const fs::path out = dir() / ("stdout." + tag), err = dir() / ("stderr." + tag);
-  const int rc = std::system(
-      (std::string(PAV_TRAINER_EXE) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
-  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return pav::test::runCli(dir(), args);
 }
 
 std::string path(const std::string& name) {

@@ -9,16 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
-std::string capture(const std::string& args, int& rc, const std::string& tag = "") {
-  const std::string out =
-      (std::filesystem::temp_directory_path() / ("pav_scenarios_test" + tag + ".txt")).string();
-  rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// The output and the messages, as a terminal shows them.
+std::string capture(const std::string& args, int& rc) {
+  const auto r = pav::test::runCli(std::filesystem::current_path(), args, "", 3600);
+  rc = r.status;
+  return r.out + r.err;
 }
 
 }  // namespace
@@ -79,7 +78,7 @@ TEST_CASE("the simulated participants fly every built-in route through its gates
   // docs/airspace.md); they must follow the route: the session completes and its gates are flown, the first
   // one at least.
   int rc = 0;
-  const std::string listing = capture("scenarios", rc, "_op");
+  const std::string listing = capture("scenarios", rc);
   REQUIRE(rc == 0);
   std::istringstream lines(listing);
   std::string line;
@@ -98,7 +97,7 @@ TEST_CASE("the simulated participants fly every built-in route through its gates
       const std::string out =
           capture("fly --scenario " + name + " --pilot script:operators-route --participant " + participant +
                       " --record " + record + " --overwrite",
-                  rc, "_op");
+                  rc);
       INFO(out);
       REQUIRE(rc == 0);
       std::ifstream in(record);
@@ -123,7 +122,7 @@ TEST_CASE("the simulated participants fly every built-in route through the safet
   // m from the 0.5 m lattice, leaves the typical and novice participants' remnant too little room to thread
   // the gate's gap, and they hold short of it: docs/field.md.)
   int rc = 0;
-  const std::string listing = capture("scenarios", rc, "_opf");
+  const std::string listing = capture("scenarios", rc);
   REQUIRE(rc == 0);
   std::istringstream lines(listing);
   std::string line;
@@ -142,7 +141,7 @@ TEST_CASE("the simulated participants fly every built-in route through the safet
       const std::string out =
           capture("fly --scenario " + name + " --pilot script:operators-route --participant " + participant +
                       " --set assist.mode=filter --record " + record + " --overwrite",
-                  rc, "_opf");
+                  rc);
       INFO(out);
       REQUIRE(rc == 0);
       std::ifstream in(record);

@@ -64,8 +64,9 @@ TEST_CASE("pool: each task once in its own process, its output back, never more 
   CHECK(pids.size() == 6);
 }
 
-TEST_CASE("pool: a task's status, a ConfigError as exit 2, another exception as exit 1; output thrown away",
-          "[functional]") {
+TEST_CASE(
+    "pool: a task's status, a ConfigError as exit 2, another exception as exit 1, its output thrown away",
+    "[functional]") {
   std::map<std::size_t, TaskEnd> ends;
   const auto pool = runPool(
       4, PoolOptions{3, false},

@@ -46,7 +46,7 @@ TEST_CASE("slurm: the script's resources, array, logs and the task's loop over i
                        "rc=$?\ndone\nexit $rc\n"));
 }
 
-TEST_CASE("slurm: cells per task raised to fit MaxArraySize; a folder with a space and a % quoted",
+TEST_CASE("slurm: cells per task raised to fit MaxArraySize, a folder with a space and a % quoted",
           "[unit]") {
   SlurmOptions so;
   CHECK(pav::study::cellsPerTask(so, 1001) == 1);

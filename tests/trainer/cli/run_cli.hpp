@@ -1,0 +1,54 @@
+// What the command-line tests share: the real executable (PAV_TRAINER_EXE) run in a folder, its standard
+// output and error captured apart, SOURCE_DATE_EPOCH fixed (the header's created_utc: the same bytes from
+// every run), killed after a time limit (a hang fails the test instead of stalling it); a file's bytes.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace pav::test {
+
+struct CliRun {
+  int status = -1;  // the exit status (timeout's 137 when it was killed)
+  std::string out, err;
+};
+
+inline std::string slurp(const std::filesystem::path& path) {
+  std::stringstream s;
+  s << std::ifstream(path, std::ios::binary).rdbuf();
+  return s.str();
+}
+
+/// A word for sh: what a test passes to std::system (not the code under test), in single quotes.
+inline std::string shellWord(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// `pavtrainer ARGS` (words for sh) with folder as the working directory; env: env(1)'s words for the run
+/// (-u VAR, VAR=VALUE), after SOURCE_DATE_EPOCH. The output goes through files in folder, one pair per call
+/// (ctest runs a file's cases in processes side by side).
+inline CliRun runCli(const std::filesystem::path& folder, const std::string& args,
+                     const std::string& env = "", int timeout_s = 300) {
+  static int calls = 0;
+  const std::string tag = std::to_string(::getpid()) + "." + std::to_string(++calls);
+  const auto out = folder / ("stdout." + tag), err = folder / ("stderr." + tag);
+  const int rc =
+      std::system(("cd " + shellWord(folder.string()) + " && env SOURCE_DATE_EPOCH=1765000000 env " + env +
+                   " timeout -s KILL " + std::to_string(timeout_s) + " " + PAV_TRAINER_EXE + " " + args +
+                   " >" + shellWord(out.string()) + " 2>" + shellWord(err.string()))
+                      .c_str());
+  CliRun r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+}  // namespace pav::test
