@@ -28,9 +28,7 @@ using pav::recordings::Frame;
 using pav::recordings::Scenario;
 
 fs::path dir() {
-  const fs::path d = fs::temp_directory_path() / ("pav_airspace_columns_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return pav::test::processFolder("pav_airspace_columns_test");
 }
 
 using pav::test::slurp;

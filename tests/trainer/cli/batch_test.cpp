@@ -22,12 +22,7 @@ using Run = pav::test::CliRun;
 using pav::test::slurp;
 
 const fs::path& dir() {
-  static const fs::path d = [] {
-    auto p = fs::temp_directory_path() / ("pav_batch_test." + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = pav::test::processFolder("pav_batch_test");
   return d;
 }
 

@@ -41,19 +41,10 @@ fs::path freshDir(const char* name) {
 
 TEST_CASE("every lesson of the course flies and passes with its pilot and progress lists them",
           "[functional]") {
-  int rc = 0;
-  const std::string listing = capture("lessons", rc);
-  REQUIRE(rc == 0);
-  std::istringstream lines(listing);
-  std::string line;
-  std::getline(lines, line);  // the header
   std::vector<std::string> names;
-  while (std::getline(lines, line)) {
-    std::istringstream f(line);
-    std::string order, name;
-    f >> order >> name;
-    if (!name.empty()) names.push_back(name);
-  }
+  for (const auto& row : pav::test::listingRows(fs::current_path(), "lessons"))
+    if (row.size() >= 2) names.push_back(row[1]);
+  int rc = 0;
   REQUIRE(names == std::vector<std::string>{"hover-and-hold", "first-gates", "corridor",
                                             "obstacle-with-assist", "downtown-traffic-no-assist"});
   const fs::path dir = freshDir("pav_lessons_course");

@@ -33,12 +33,7 @@ using pav::test::shellWord;
 using pav::test::slurp;
 
 const fs::path& dir() {
-  static const fs::path d = [] {
-    const auto p = fs::temp_directory_path() / ("pav_reliability." + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = pav::test::processFolder("pav_reliability");
   return d;
 }
 
@@ -53,6 +48,26 @@ void put(const std::string& path, const std::string& text) {
 // Runs the executable with args (already quoted for sh) in dir().
 Result run(const std::string& args, const std::string& env = "") {
   return pav::test::runCli(dir(), args, env, 120);
+}
+
+// Starts `pavtrainer ARGS...` in dir() in the background (own_group: as a shell runs a job, in a process
+// group of its own), its output thrown away; returns its pid.
+pid_t startInBackground(const std::vector<std::string>& args, bool own_group = false) {
+  std::vector<char*> argv{const_cast<char*>(PAV_TRAINER_EXE)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (own_group) ::setpgid(0, 0);
+    ::chdir(dir().c_str());
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(PAV_TRAINER_EXE, argv.data());
+    ::_exit(127);
+  }
+  if (own_group && pid > 0) ::setpgid(pid, pid);
+  return pid;
 }
 
 json tinyExperiment() {
@@ -267,17 +282,8 @@ TEST_CASE("batch --jobs: SIGTERM or SIGKILL to the parent leaves no orphan cell,
     INFO("signal " << sig);
     const std::string out = "sig-out-" + std::to_string(sig);
     fs::remove_all(at(out));
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      ::chdir(dir().c_str());
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "sig.json", "--out", out.c_str(), "--jobs", "2",
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = startInBackground({"batch", "sig.json", "--out", out, "--jobs", "2"});
+    REQUIRE(pid > 0);
     // Both cells flying (their journals exist), then the signal.
     for (int i = 0; i < 300 && filesWith(at(out), ".journal").size() < 2; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -487,20 +493,10 @@ TEST_CASE("a lesson naming a scenario that is not found: the lesson file and its
 TEST_CASE("video: Ctrl-C to the process group keeps the frames rendered so far, exit 130", "[functional]") {
   fs::remove(at("ctrlc.mp4"));
   fs::remove(at("ctrlc.json"));
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setpgid(0, 0);  // a job of its own, as a shell runs it: Ctrl-C signals the whole group
-    ::chdir(dir().c_str());
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "fly", "--scenario", "paper-headon", "--duration", "30",
-            "--video", "ctrlc.mp4", "--video-size", "320x240", "--record", "ctrlc.json",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
+  const pid_t pid = startInBackground({"fly", "--scenario", "paper-headon", "--duration", "30", "--video",
+                                       "ctrlc.mp4", "--video-size", "320x240", "--record", "ctrlc.json"},
+                                      true);
+  REQUIRE(pid > 0);
   // Some frames in: the partial video has grown.
   for (int i = 0; i < 500; ++i) {
     std::error_code ec;
@@ -584,17 +580,8 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   put(at("live.json"), x.dump());
   fs::remove_all(at("live"));
   REQUIRE(run("batch live.json --out live --index 0").status == 0);  // the folder and its index
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::chdir(dir().c_str());
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "live.json", "--out", "live", "--index", "3",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = startInBackground({"batch", "live.json", "--out", "live", "--index", "3"});
+  REQUIRE(pid > 0);
   const std::string journal = at("live/sessions/cell-000003.json.journal");
   for (int i = 0; i < 500 && !fs::exists(journal); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -653,17 +640,8 @@ TEST_CASE("batch --index: one cell started by four processes at once is flown on
   REQUIRE(run("batch same.json --out same --index 0").status == 0);  // the folder and its index
   std::vector<pid_t> pids;
   for (int k = 0; k < 4; ++k) {
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      ::chdir(dir().c_str());
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "same.json", "--out", "same", "--index", "3",
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = startInBackground({"batch", "same.json", "--out", "same", "--index", "3"});
+    REQUIRE(pid > 0);
     pids.push_back(pid);
   }
   for (const pid_t pid : pids) {

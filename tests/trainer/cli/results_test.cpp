@@ -24,9 +24,7 @@ using Result = pav::test::CliRun;
 using pav::test::slurp;
 
 fs::path dir() {
-  const fs::path d = fs::temp_directory_path() / ("pav_results_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return pav::test::processFolder("pav_results_test");
 }
 
 Result run(const std::string& args) {

@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pav::test {
 
@@ -23,6 +26,18 @@ inline std::string slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << std::ifstream(path, std::ios::binary).rdbuf();
   return s.str();
+}
+
+/// PREFIX.PID in the temporary folder, emptied and made the first time this process asks for it (ctest runs a
+/// file's cases in processes side by side: each has its own).
+inline std::filesystem::path processFolder(const std::string& prefix) {
+  static std::set<std::string> made;
+  const auto p = std::filesystem::temp_directory_path() / (prefix + "." + std::to_string(::getpid()));
+  if (made.insert(prefix).second) {
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+  }
+  return p;
 }
 
 /// A word for sh: what a test passes to std::system (not the code under test), in single quotes.
@@ -49,6 +64,26 @@ inline CliRun runCli(const std::filesystem::path& folder, const std::string& arg
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// The rows of a listing (`pavtrainer scenarios`, `pavtrainer lessons`): each line after the header, split at
+/// white space, blank lines left out. Throws when the command fails.
+inline std::vector<std::vector<std::string>> listingRows(const std::filesystem::path& folder,
+                                                         const std::string& args) {
+  const auto r = runCli(folder, args);
+  if (r.status != 0)
+    throw std::runtime_error("pavtrainer " + args + ": exit " + std::to_string(r.status) + ": " + r.err);
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);  // the header
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> row;
+    for (std::string w; words >> w;) row.push_back(w);
+    if (!row.empty()) rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace pav::test
