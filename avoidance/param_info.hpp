@@ -1,7 +1,7 @@
 // A parameter described once (in the style of Drake's Serialize): its file key, unit and admissible range.
 // A params struct lists its members with visitParams(); validate() checks the ranges from that list, and the
-// file readers and writers (recordings/params_json.cpp) take keys and ranges from it too, so a parameter
-// added to the list is read, written and checked alike.
+// file readers and writers (recordings/json/detail/params_json.cpp) take keys and ranges from it too, so a
+// parameter added to the list is read, written and checked alike.
 #pragma once
 
 #include <Eigen/Core>

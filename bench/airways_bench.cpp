@@ -8,7 +8,8 @@
 #include <map>
 
 #include "input/sdl_events.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"

@@ -7,7 +7,8 @@
 
 #include "avoidance/filter.hpp"
 #include "avoidance/improved.hpp"
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"

@@ -18,10 +18,12 @@
 #include <vector>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/journal.hpp"
+#include "recordings/session/session.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/recorded.hpp"
 #include "trainer/session/runner.hpp"

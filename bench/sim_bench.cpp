@@ -7,8 +7,9 @@
 #include <map>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"

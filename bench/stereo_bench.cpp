@@ -7,7 +7,8 @@
 #include <chrono>
 
 #include "avoidance/perception.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/render/scene.hpp"
 #include "trainer/session/camera_sensor.hpp"

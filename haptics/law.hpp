@@ -81,7 +81,7 @@ void visitHapticsParams(P& p, V& v) {
 }  // namespace detail
 
 /// The numeric parameters described once (key, unit, range), in file order; law and vibration_source are
-/// strings and not listed. recordings/haptics_json.cpp reads and writes from this list.
+/// strings and not listed. recordings/json/detail/haptics_json.cpp reads and writes from this list.
 template <class V>
 void visitParams(HapticsParams& p, V& v) {
   detail::visitHapticsParams(p, v);

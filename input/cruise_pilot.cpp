@@ -13,8 +13,8 @@ void validate(const CruisePilotParams& p) {
   const auto check = [](bool ok, const char* field, double value, const char* rule) {
     detail::check(ok, std::string("pilot.") + field, value, rule);
   };
-  // Bounded like the vehicle's initial velocity (recordings/scenario.cpp): far beyond a drone, far below
-  // overflow.
+  // Bounded like the vehicle's initial velocity (recordings/json/scenario_file.cpp): far beyond a drone, far
+  // below overflow.
   check(std::isfinite(p.speed_mps) && std::abs(p.speed_mps) <= 1e3, "speed", p.speed_mps,
         "must be in [-1000, 1000] [m/s]");
   check(std::isfinite(p.altitude_m) && p.altitude_m > 0.0 && p.altitude_m <= 1e5, "altitude", p.altitude_m,

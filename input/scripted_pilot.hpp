@@ -1,5 +1,5 @@
 // A scripted pilot as a pilot script describes it (assets/pilots/*.json,
-// read by recordings/pilot_script.hpp): a task (timeline, autopilot or
+// read by recordings/json/pilot_script.hpp): a task (timeline, autopilot or
 // careless pilot), optionally flown through the human-operator model by one
 // of a list of simulated participants.
 #pragma once

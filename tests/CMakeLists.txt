@@ -33,6 +33,8 @@ pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converte
                                      avoidance/potential_grid_test.cpp avoidance/improved_test.cpp
                                      avoidance/qp3_test.cpp avoidance/filter_test.cpp
               LIBS pav_avoidance TAGS unit)
+# The layering of the tree (docs/architecture.md): each folder's forbidden includes, read from the sources.
+pav_add_tests(test_structure SOURCES structure/include_rules_test.cpp TAGS unit)
 find_package(SDL2 2.24 REQUIRED)
 pav_add_tests(test_haptics SOURCES haptics/law_test.cpp haptics/packet_test.cpp haptics/sdl_sinks_test.cpp
                                    haptics/receiver_test.cpp
@@ -46,7 +48,7 @@ pav_add_tests(test_recordings
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
-              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+              LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
@@ -153,7 +155,7 @@ set_tests_properties("report: the pages load in headless Chromium with no consol
 # Lessons, the course, progress, the debrief and the progress bar (issue 13).
 pav_add_tests(test_lessons SOURCES recordings/lesson_test.cpp trainer/session/lesson_test.cpp
                                    trainer/cli/lessons_test.cpp
-              LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
+              LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 target_compile_definitions(test_lessons PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_lessons pavtrainer)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: GCC 12's false -Wrestrict (105329)

@@ -10,7 +10,8 @@
 #include <thread>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/pilots.hpp"

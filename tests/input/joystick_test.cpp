@@ -13,7 +13,8 @@
 #include <vector>
 
 #include "input/sdl_events.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"

@@ -4,7 +4,8 @@
 
 #include "input/cruise_pilot.hpp"
 #include "input/timeline_pilot.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
 

@@ -1,8 +1,8 @@
-// The statistics of analyze's within-subject comparison (recordings/analysis.hpp, docs/studies.md) against
-// published outputs of R: t.test(paired = TRUE) on Student's sleep data, p.adjust(method = "holm"),
+// The statistics of analyze's within-subject comparison (recordings/analysis/analysis.hpp, docs/studies.md)
+// against published outputs of R: t.test(paired = TRUE) on Student's sleep data, p.adjust(method = "holm"),
 // poisson.test's exact interval; the contrasts, the condition order, the factor columns and the sensitivity
 // check on hand-built sessions with known answers.
-#include "recordings/analysis.hpp"
+#include "recordings/analysis/analysis.hpp"
 
 #include <catch2/catch.hpp>
 #include <string>

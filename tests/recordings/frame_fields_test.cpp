@@ -1,6 +1,6 @@
-// The frame's one field list (recordings/frame_fields.hpp) against its consumers: the bytes the writer wrote
-// before the list existed, the schema, the reader, frameDifference and the CSV export.
-#include "recordings/frame_fields.hpp"
+// The frame's one field list (recordings/session/frame_fields.hpp) against its consumers: the bytes the
+// writer wrote before the list existed, the schema, the reader, frameDifference and the CSV export.
+#include "recordings/session/frame_fields.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -10,10 +10,10 @@
 #include <set>
 #include <sstream>
 
-#include "recordings/analysis.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "schema_validator.hpp"
 
 namespace fs = std::filesystem;
@@ -87,8 +87,8 @@ std::vector<std::string> csvRow(const std::string& line) {
 }  // namespace
 
 TEST_CASE("the field list writes the bytes the hand-written writer wrote", "[unit]") {
-  // Written by recordings/session.cpp at fb7ab89, before the field list: sessions recorded since must keep
-  // every byte of every field that existed then.
+  // Written by recordings/session/session.cpp at fb7ab89, before the field list: sessions recorded since must
+  // keep every byte of every field that existed then.
   Frame f = oddFrame();
   const std::string common =
       R"({"tick":12345,"t":12.345,"position":[0.3333333333333333,-0.0,1e-300],"velocity":[null,null,-2.5],)"

@@ -1,16 +1,16 @@
 // Lessons: the file format's validation, and the scoring of flights with known outcomes — a pass and each
 // kind of fail — on hand-built traces (the frames and events an airspace monitor records, written out
 // here so each outcome is known by construction); progress over a folder of sessions.
-#include "recordings/lesson.hpp"
+#include "recordings/analysis/lesson.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "recordings/config_error.hpp"
-#include "recordings/progress.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/progress.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 

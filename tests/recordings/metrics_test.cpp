@@ -1,5 +1,5 @@
 // Each metric on a hand-built trace whose answer is known.
-#include "recordings/metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
 
 #include <unistd.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 using pav::recordings::ConfigError;
 using pav::recordings::loadPilotScript;

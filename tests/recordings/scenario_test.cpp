@@ -1,4 +1,4 @@
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -6,8 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "recordings/config_error.hpp"
-#include "recordings/field_case.hpp"
+#include "recordings/json/field_case.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 

@@ -2,8 +2,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "schema_validator.hpp"
 #include "trainer/session/runner.hpp"
 

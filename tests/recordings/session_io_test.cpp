@@ -1,12 +1,14 @@
-#include "recordings/session_io.hpp"
+#include "recordings/session/session_io.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
-#include "recordings/config_error.hpp"
-#include "recordings/metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/journal.hpp"
 
 namespace fs = std::filesystem;
 using pav::recordings::ConfigError;

@@ -1,4 +1,4 @@
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include "recordings/atomic_file.hpp"
+#include "recordings/session/atomic_file.hpp"
 
 TEST_CASE("a session file holds header, frames, events and summary, absent values as null", "[functional]") {
   pav::recordings::Session s;

@@ -1,7 +1,7 @@
-// Traffic routes with fly-by and fly-over turns (recordings/traffic_path.hpp): the arc's geometry, the
-// waypoint passed or not, position and velocity continuous, the velocity the derivative of the position, the
-// boxes bounding the positions, and the turns that cannot be flown refused naming the field.
-#include "recordings/traffic_path.hpp"
+// Traffic routes with fly-by and fly-over turns (recordings/scenario/traffic_path.hpp): the arc's geometry,
+// the waypoint passed or not, position and velocity continuous, the velocity the derivative of the position,
+// the boxes bounding the positions, and the turns that cannot be flown refused naming the field.
+#include "recordings/scenario/traffic_path.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,8 +9,9 @@
 #include <fstream>
 #include <random>
 
-#include "recordings/config_error.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
 
 namespace {
 

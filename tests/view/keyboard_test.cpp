@@ -8,7 +8,7 @@
 #include "input/flight_mode.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/stick.hpp"
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/view/live_view.hpp"
 #include "trainer/view/video.hpp"

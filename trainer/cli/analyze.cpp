@@ -11,15 +11,15 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/analysis.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/running_summary.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/running_summary.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/safety/suite.hpp"
@@ -41,7 +41,8 @@ struct AnalyzeOptions {
   std::vector<std::string> contrast;  // named contrasts B-A
 };
 
-// The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
+// The airspace metrics (issue 12, recordings/analysis/airspace_metrics.hpp) of the sessions that have an
+// airspace or traffic.
 void printAirspace(const std::vector<std::pair<std::string, recordings::AirspaceMetrics>>& rows) {
   const auto opt = [](const std::optional<double>& v) {
     char b[32];

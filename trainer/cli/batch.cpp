@@ -32,12 +32,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "recordings/analysis.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/pilot_script.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/assets.hpp"

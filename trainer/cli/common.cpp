@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/view/hud.hpp"
 

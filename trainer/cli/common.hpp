@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/lesson.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/output_policy.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::cli {
 
@@ -54,9 +54,9 @@ LessonPlan planLesson(const std::string& arg);
 /// The debrief after a fly session: post-flight statistics and the lesson's result (docs/lessons.md).
 void printDebrief(const recordings::Session& session);
 
-/// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
-/// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost
-/// result.
+/// The file policy (recordings/session/output_policy.hpp) before any work: inputs must be regular files;
+/// outputs must not be an input, a device or an existing session (unless overwrite). A long run never ends in
+/// a lost result.
 void checkFiles(const std::vector<std::pair<std::string, std::string>>& inputs,
                 const std::vector<recordings::OutputFile>& outputs, bool overwrite = false);
 

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/recorded.hpp"

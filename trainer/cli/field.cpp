@@ -9,9 +9,9 @@
 
 #include "avoidance/converter.hpp"
 #include "avoidance/potential_grid.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/field_case.hpp"
+#include "recordings/json/field_case.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/heatmap.hpp"
 

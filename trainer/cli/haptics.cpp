@@ -7,7 +7,7 @@
 
 #include "haptics/receiver.hpp"
 #include "haptics/udp.hpp"
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
 
 namespace pav::cli {

@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/progress.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/progress.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/view/hud.hpp"

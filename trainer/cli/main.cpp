@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/version.hpp"
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "recordings/config_error.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/render/overlay_plot.hpp"

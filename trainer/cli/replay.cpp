@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <tuple>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/session/recorded.hpp"

@@ -15,9 +15,9 @@
 #include <memory>
 #include <stdexcept>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/assets.hpp"

@@ -2,6 +2,7 @@
 // CI flies it with (its route through the gates when it has one, else its own scripted pilot).
 #include <cstdio>
 
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
 

@@ -2,7 +2,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "recordings/config_error.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/render/camera_view.hpp"
 #include "trainer/session/assets.hpp"

@@ -8,10 +8,11 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/frame_fields.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "recordings/mcap/json_text.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/frame_fields.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/export/foxglove.hpp"
 #include "trainer/session/version.hpp"
 #include "trainer/world/world.hpp"

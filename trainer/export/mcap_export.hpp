@@ -4,11 +4,11 @@
 // /scene/moving (moving obstacles and traffic, each frame, when there are any), /assist/force (a
 // foxglove.ArrowPrimitive in base_link: the capped eq 13 force), /command/pilot, /command/assist,
 // /command/total (pavtrainer.Command), /frame (pavtrainer.Frame: every field of the session's frame,
-// recordings/frame_fields.hpp), /haptics/cue (pavtrainer.HapticCue, when a haptic law was flown), /events
-// (pavtrainer.Event) and /log (foxglove.Log, one per event), /cloud (foxglove.PointCloud, the sensed cloud in
-// base_link: replay --mcap only). The scenario is the attachment scenario.json; the header's fields the
-// metadata record "session". Times are simulated: log_time = tick * 1e9 / physics_hz ns, so the same session
-// gives the same bytes.
+// recordings/session/frame_fields.hpp), /haptics/cue (pavtrainer.HapticCue, when a haptic law was flown),
+// /events (pavtrainer.Event) and /log (foxglove.Log, one per event), /cloud (foxglove.PointCloud, the sensed
+// cloud in base_link: replay --mcap only). The scenario is the attachment scenario.json; the header's fields
+// the metadata record "session". Times are simulated: log_time = tick * 1e9 / physics_hz ns, so the same
+// session gives the same bytes.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "recordings/mcap/writer.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::recordings {

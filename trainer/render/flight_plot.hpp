@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "avoidance/perception_plot.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::trainer {
 

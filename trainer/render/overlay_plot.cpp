@@ -8,7 +8,8 @@
 #include <set>
 
 #include "avoidance/perception_plot.hpp"
-#include "recordings/json_flat.hpp"
+#include "recordings/json/json_flat.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/render/heatmap.hpp"
 

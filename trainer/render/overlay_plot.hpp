@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::trainer {
 

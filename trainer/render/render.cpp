@@ -9,7 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "recordings/polygon.hpp"
+#include "recordings/scenario/polygon.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/world/world.hpp"
 

@@ -16,17 +16,17 @@
 #include <tuple>
 
 #include "haptics/stats.hpp"
-#include "recordings/airspace.hpp"
-#include "recordings/analysis.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/json_flat.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/running_summary.hpp"
-#include "recordings/session_io.hpp"
-#include "recordings/traffic_path.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/running_summary.hpp"
+#include "recordings/json/json_flat.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/traffic_path.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/output_policy.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/report/svg.hpp"
 #include "trainer/safety/suite.hpp"
@@ -183,8 +183,8 @@ class SessionPass final : public recordings::SessionVisitor {
     for (const auto& p : scratch_cmd_)
       cmd_.push_back({p, std::vector(p.series.size(), MinMaxDecimator(per_bucket_))});
     running_.emplace(h_.scenario);
-    // The airspace metrics need every frame (recordings/airspace.hpp); kept, as analyze keeps them, only
-    // for scenarios with an airspace or traffic.
+    // The airspace metrics need every frame (recordings/analysis/airspace_metrics.hpp); kept, as analyze
+    // keeps them, only for scenarios with an airspace or traffic.
     keep_frames_ = !sc.airspace.empty() || !sc.traffic.empty();
     cues_on_ = sc.haptics.law != haptics::Law::kOff;
   }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "input/autopilot.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 
 namespace pav::safety {
 

@@ -9,7 +9,8 @@
 #include <stdexcept>
 
 #include "input/noise.hpp"
-#include "recordings/metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"

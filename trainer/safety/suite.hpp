@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "input/human_operator.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/safety/encounters.hpp"
 
 namespace pav::safety {

@@ -19,7 +19,7 @@ add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp experi
                         airspace_monitor.cpp lesson.cpp ${PAV_VERSION_CPP})
 add_dependencies(pav_session pav_version_stamp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_session PUBLIC pav_render pav_world pav_recordings pav_avoidance pav_perception pav_vehicle
+target_link_libraries(pav_session PUBLIC pav_render pav_world pav_analysis pav_formats pav_record pav_avoidance pav_perception pav_vehicle
                                          pav_input pav_haptics PRIVATE pav_warnings)
 # The install layout relative to bin/, and this source tree, for the data lookup only.
 file(RELATIVE_PATH PAV_INSTALL_DATA_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${PAV_INSTALL_DATADIR}")

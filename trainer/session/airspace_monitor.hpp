@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

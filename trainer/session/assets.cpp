@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <system_error>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 // Both come from trainer/session/CMakeLists.txt: the install layout relative to bin/, and this source tree.
 #ifndef PAV_INSTALL_DATA_REL

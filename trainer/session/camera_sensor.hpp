@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "avoidance/perception.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/rng.hpp"

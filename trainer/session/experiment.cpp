@@ -7,7 +7,7 @@
 
 #include "avoidance/field.hpp"
 #include "avoidance/perception_plot.hpp"
-#include "recordings/metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
 #include "trainer/render/heatmap.hpp"
 
 namespace pav::trainer {

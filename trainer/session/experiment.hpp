@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

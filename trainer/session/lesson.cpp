@@ -7,7 +7,7 @@
 #include <cmath>
 #include <utility>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace pav::trainer {
 

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "recordings/lesson.hpp"
+#include "recordings/analysis/lesson.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

@@ -6,11 +6,10 @@
 #include "input/joystick.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/scripted_pilot.hpp"
-#include "recordings/airspace.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/json_read.hpp"
-#include "recordings/pilot_script.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/scenario/airspace_geometry.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/replay.hpp"
 
@@ -79,7 +78,7 @@ void recordPilotProvenance(const PilotChoice& choice, const PilotOptions& option
   if (choice.kind != PilotChoice::Kind::kScript) return;
   const std::string file = resolveDataFile("--pilot script", choice.file, "pilots");
   header.pilot_script_path = file;
-  header.pilot_script_json = recordings::detail::parseFile(file).dump();  // already validated by makePilot
+  header.pilot_script_json = recordings::pilotScriptText(file);  // already validated by makePilot
   const auto spec = recordings::loadPilotScript(file);
   if (spec.human && !spec.participants.empty()) {
     header.participant_model = input::resolveParticipant(spec, options.participant, seed_source);

@@ -7,7 +7,7 @@
 
 #include "input/pilot.hpp"
 #include "input/sdl_events.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/world/wind.hpp"
 #include "trainer/world/world.hpp"
 #include "vehicle/command.hpp"

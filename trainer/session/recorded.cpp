@@ -11,9 +11,10 @@
 #include <ctime>
 #include <stdexcept>
 
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/journal.hpp"
+#include "recordings/session/output_policy.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pacer.hpp"
 #include "trainer/session/plant.hpp"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "input/pilot.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/lesson.hpp"
 #include "trainer/session/runner.hpp"
 
@@ -47,7 +47,7 @@ struct RecordedRequest {
   bool keep_frames = false;
   // Replace an existing session at record_path and discard a journal left there by a crash. Without it both
   // refuse the run (ConfigError naming the path) before anything flies: the file policy of
-  // recordings/output_policy.hpp holds for every caller, not just the command line.
+  // recordings/session/output_policy.hpp holds for every caller, not just the command line.
   bool overwrite = false;
   bool end_on_collision = false;  // the first impact ends the session as "crashed" (fly --end-on-collision)
   std::string what_if;            // with stamp.overrides: "closed_loop" | "open_loop" (Session::what_if)

@@ -1,7 +1,8 @@
 #include "trainer/session/replay.hpp"
 
 #include "input/replay_pilot.hpp"
-#include "recordings/config_error.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
 #include "trainer/session/haptics.hpp"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "input/replay_pilot.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

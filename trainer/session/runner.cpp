@@ -9,8 +9,8 @@
 #include <string>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/running_summary.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/running_summary.hpp"
 #include "trainer/session/airspace_monitor.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"

@@ -30,7 +30,7 @@
 #include "avoidance/converter.hpp"
 #include "avoidance/field.hpp"
 #include "input/pilot.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/world/city.hpp"
 
 namespace pav::trainer {

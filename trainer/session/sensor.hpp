@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/world/world.hpp"
 #include "vehicle/vehicle.hpp"
 

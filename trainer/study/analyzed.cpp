@@ -2,15 +2,15 @@
 
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/running_summary.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/running_summary.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/session/haptics.hpp"
 
 namespace pav::study {
 namespace {
 
-// A SAX read (recordings/session_io.hpp): the metrics frame by frame (RunningSummary: the formulas of
+// A SAX read (recordings/session/session_io.hpp): the metrics frame by frame (RunningSummary: the formulas of
 // computeMetrics, held equal by tests/recordings), the haptic cue samples of a session flown with a law, and
 // the frames themselves only where the airspace metrics need them.
 class AnalyzePass final : public recordings::SessionVisitor {

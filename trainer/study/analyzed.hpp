@@ -6,10 +6,10 @@
 #include <optional>
 #include <string>
 
-#include "recordings/analysis.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/study/index.hpp"
 
 namespace pav::study {

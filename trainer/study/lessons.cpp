@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "recordings/csv.hpp"
+#include "recordings/session/csv.hpp"
 #include "trainer/safety/suite.hpp"
 
 namespace pav::study {

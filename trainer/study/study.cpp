@@ -7,9 +7,10 @@
 #include <stdexcept>
 
 #include "input/human_operator.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/experiment.hpp"
+#include "recordings/json/study_file.hpp"
 
 namespace pav::study {
 

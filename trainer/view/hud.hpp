@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace pav::trainer {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "input/sdl_events.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/world/world.hpp"

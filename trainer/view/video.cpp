@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/view/view_renderer.hpp"
 
 namespace pav::trainer {

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/world/world.hpp"

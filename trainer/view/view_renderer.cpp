@@ -14,7 +14,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "recordings/airspace.hpp"
+#include "recordings/scenario/airspace_geometry.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/render/scene.hpp"
 #include "vehicle/command.hpp"

@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/world/world.hpp"
 

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "recordings/urban.hpp"
+#include "recordings/scenario/urban.hpp"
 
 namespace pav::trainer {
 

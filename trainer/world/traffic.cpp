@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <memory>
 
-#include "recordings/airspace.hpp"
-#include "recordings/traffic_path.hpp"
+#include "recordings/scenario/airspace_geometry.hpp"
+#include "recordings/scenario/traffic_path.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {

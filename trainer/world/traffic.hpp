@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {
@@ -16,8 +16,8 @@ namespace pav::trainer {
 std::vector<recordings::TrafficPavSpec> trafficPavs(const recordings::Scenario& scenario);
 
 /// The motion of a PAV: waypoints at the times its legs' speeds give from spawn (a route of sharp corners),
-/// or its path of legs and fly-by / fly-over turns (recordings/traffic_path.hpp); active from spawn to the
-/// end of its route, parked (index-th slot far below the ground) outside that.
+/// or its path of legs and fly-by / fly-over turns (recordings/scenario/traffic_path.hpp); active from spawn
+/// to the end of its route, parked (index-th slot far below the ground) outside that.
 MotionScript trafficMotion(const recordings::TrafficPavSpec& pav, std::size_t index);
 
 }  // namespace pav::trainer

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "recordings/urban.hpp"
+#include "recordings/scenario/urban.hpp"
 #include "trainer/world/rng.hpp"
 
 namespace pav::trainer {

@@ -5,8 +5,8 @@
 #include <limits>
 #include <string>
 
-#include "recordings/config_error.hpp"
-#include "recordings/polygon.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/polygon.hpp"
 #include "trainer/world/city.hpp"
 #include "trainer/world/rng.hpp"
 #include "trainer/world/traffic.hpp"

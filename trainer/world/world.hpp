@@ -13,8 +13,8 @@
 #include <optional>
 #include <vector>
 
-#include "recordings/scenario.hpp"
-#include "recordings/traffic_path.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/scenario/traffic_path.hpp"
 #include "vehicle/vehicle.hpp"
 
 namespace pav::trainer {

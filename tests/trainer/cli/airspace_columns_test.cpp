@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/session/session.hpp"
 
 namespace {
 

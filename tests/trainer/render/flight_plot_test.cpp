@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "avoidance/perception_plot.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/heatmap.hpp"
 #include "trainer/session/runner.hpp"
 

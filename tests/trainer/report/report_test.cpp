@@ -14,9 +14,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "recordings/analysis.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/json_flat.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/json/json_flat.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/report/svg.hpp"
 
 namespace {

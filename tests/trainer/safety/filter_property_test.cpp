@@ -13,7 +13,7 @@
 
 #include "input/noise.hpp"
 #include "input/pilot.hpp"
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"

@@ -8,7 +8,7 @@
 #include "avoidance/field.hpp"
 #include "input/cruise_pilot.hpp"
 #include "input/guidance.hpp"
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"

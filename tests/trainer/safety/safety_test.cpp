@@ -8,10 +8,11 @@
 #include <sstream>
 #include <string>
 
-#include "recordings/pilot_script.hpp"
-#include "recordings/polygon.hpp"
-#include "recordings/session.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/polygon.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/replay.hpp"

@@ -10,7 +10,8 @@
 #include <string>
 
 #include "input/sdl_events.hpp"
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 

@@ -18,10 +18,11 @@
 #include <regex>
 #include <string>
 
-#include "recordings/metrics.hpp"
-#include "recordings/running_summary.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/running_summary.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "recordings/schema_validator.hpp"
-#include "recordings/session_io.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 

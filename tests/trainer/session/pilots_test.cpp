@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 

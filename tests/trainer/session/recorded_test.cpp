@@ -10,8 +10,9 @@
 #include <iterator>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/session/version.hpp"
 
 namespace fs = std::filesystem;

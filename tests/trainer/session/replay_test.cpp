@@ -3,10 +3,11 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "recordings/config_error.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
 #include "trainer/session/runner.hpp"

@@ -8,11 +8,12 @@
 #include <sstream>
 
 #include "input/cruise_pilot.hpp"
-#include "recordings/analysis.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "recordings/schema_validator.hpp"
-#include "recordings/session.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/world/world.hpp"
 

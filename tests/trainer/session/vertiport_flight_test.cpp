@@ -6,9 +6,9 @@
 #include <string>
 
 #include "input/autopilot.hpp"
-#include "recordings/airspace.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"

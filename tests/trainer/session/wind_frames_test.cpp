@@ -4,8 +4,9 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/session/replay.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/wind.hpp"

@@ -12,9 +12,9 @@
 #include <map>
 #include <set>
 
-#include "recordings/analysis.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 namespace fs = std::filesystem;

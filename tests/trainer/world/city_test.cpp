@@ -6,7 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/sensor.hpp"

@@ -11,10 +11,11 @@
 #include <string>
 
 #include "input/autopilot.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/polygon.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/polygon.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/render/render.hpp"
 #include "trainer/render/scene.hpp"
 #include "trainer/session/camera_sensor.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/world/world.hpp"
 

@@ -9,8 +9,9 @@
 #include <memory>
 #include <vector>
 
-#include "recordings/config_error.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "support.hpp"
 
 namespace {

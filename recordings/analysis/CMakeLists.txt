@@ -1,0 +1,8 @@
+# pav_analysis: what a session means: metrics, the running summary, the debrief, analyze's rows and
+# aggregates, lessons and their scoring, progress, the airspace metrics, a session read back with its summary
+# recomputed. Never includes trainer/.
+add_library(pav_analysis metrics.cpp running_summary.cpp debrief.cpp analysis.cpp progress.cpp lesson.cpp
+                         airspace_metrics.cpp session_read.cpp)
+target_include_directories(pav_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pav_analysis PUBLIC pav_record pav_formats pav_scenario pav_haptics_law Eigen3::Eigen
+                                   PRIVATE nlohmann_json::nlohmann_json pav_warnings)

@@ -1,0 +1,184 @@
+#include "recordings/analysis/progress.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/csv.hpp"
+#include "recordings/session/session_io.hpp"
+
+namespace pav::recordings {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One pass over a session: its header, and the lesson evaluated frame by frame (no frame is kept).
+class LessonPass final : public SessionVisitor {
+ public:
+  void header(const Session& h) override {
+    header_ = h;
+    if (!h.lesson_json.empty()) {
+      spec_ = lessonFromSession(h.lesson_json, h.lesson_path);
+      eval_.emplace(*spec_, header_.scenario);
+    }
+  }
+  void frame(const Frame& f) override {
+    if (eval_) eval_->frame(f);
+  }
+  void event(const Event& e) override {
+    if (eval_) eval_->event(e);
+  }
+  void status(const std::string& s) override { status_ = s; }
+  Session header_;
+  std::optional<LessonSpec> spec_;
+  std::optional<LessonEvaluator> eval_;
+  std::string status_;
+};
+
+}  // namespace
+
+ProgressReport progressOf(std::vector<LessonAttempt> attempts) {
+  ProgressReport r;
+  std::stable_sort(attempts.begin(), attempts.end(), [](const LessonAttempt& a, const LessonAttempt& b) {
+    // created_utc has whole seconds (and SOURCE_DATE_EPOCH may fix it): within one, the file written first
+    // is the earlier attempt; the name only when both agree to the nanosecond.
+    return std::tie(a.participant, a.created_utc, a.written_ns, a.file) <
+           std::tie(b.participant, b.created_utc, b.written_ns, b.file);
+  });
+  std::map<std::tuple<std::string, std::string, std::string>, LessonProgress> by;
+  for (const auto& a : attempts) {
+    auto& p = by[{a.participant, a.pilot, a.lesson}];
+    p.participant = a.participant;
+    p.pilot = a.pilot;
+    p.lesson = a.lesson;
+    p.order = a.order;
+    ++p.attempts;
+    if (a.result.passed) {
+      ++p.passes;
+      if (p.first_pass == 0) p.first_pass = p.attempts;
+    }
+    if (p.attempts == 1 || a.result.score > p.best_score) p.best_score = a.result.score;
+    p.max_score = a.result.max_score;
+    p.latest = a;
+  }
+  for (auto& [key, p] : by) r.lessons.push_back(p);
+  std::stable_sort(r.lessons.begin(), r.lessons.end(), [](const LessonProgress& a, const LessonProgress& b) {
+    // The trainee's own rows first, then each scripted pilot's.
+    const bool at = a.pilot == "trainee", bt = b.pilot == "trainee";
+    return std::make_tuple(a.participant, !at, a.pilot, a.order, a.lesson) <
+           std::make_tuple(b.participant, !bt, b.pilot, b.order, b.lesson);
+  });
+  r.attempts = std::move(attempts);
+  return r;
+}
+
+ProgressReport collectProgress(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw ConfigError(dir, "", "", "is not a folder of sessions");
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".json" && it->is_regular_file(ec)) files.push_back(it->path());
+  std::sort(files.begin(), files.end());
+  std::vector<LessonAttempt> attempts;
+  std::vector<std::string> skipped;
+  int without = 0;
+  for (const auto& f : files) {
+    LessonPass pass;
+    try {
+      readSession(f.string(), pass);
+    } catch (const ConfigError& e) {
+      skipped.push_back(e.what());
+      continue;
+    }
+    if (!pass.eval_) {
+      ++without;
+      continue;
+    }
+    LessonAttempt a;
+    a.file = f.string();
+    a.participant = pass.header_.participant;
+    a.created_utc = pass.header_.created_utc;
+    const std::string& pilot = pass.header_.pilot;
+    a.pilot = pilot == "keyboard" || pilot == "joystick" ? "trainee" : pilot;
+    std::error_code mtime;
+    a.written_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(fs::last_write_time(f, mtime).time_since_epoch())
+            .count();
+    a.lesson = pass.spec_->name;
+    a.order = pass.spec_->order;
+    a.status = pass.status_;
+    a.result = pass.eval_->result(pass.status_);
+    attempts.push_back(std::move(a));
+  }
+  auto r = progressOf(std::move(attempts));
+  r.skipped = std::move(skipped);
+  r.without_lesson = without;
+  return r;
+}
+
+std::string progressJson(const ProgressReport& r) {
+  using nlohmann::json;
+  json lessons = json::array(), attempts = json::array();
+  for (const auto& p : r.lessons)
+    lessons.push_back({{"participant", p.participant},
+                       {"pilot", p.pilot},
+                       {"lesson", p.lesson},
+                       {"order", p.order},
+                       {"attempts", p.attempts},
+                       {"passes", p.passes},
+                       {"passed", p.passes > 0},
+                       {"first_pass_attempt", p.first_pass ? json(p.first_pass) : json(nullptr)},
+                       {"best_score", p.best_score},
+                       {"max_score", p.max_score},
+                       {"latest",
+                        {{"file", p.latest.file},
+                         {"created_utc", p.latest.created_utc},
+                         {"passed", p.latest.result.passed},
+                         {"score", p.latest.result.score},
+                         {"reasons", p.latest.result.reasons}}}});
+  for (const auto& a : r.attempts)
+    attempts.push_back({{"file", a.file},
+                        {"participant", a.participant},
+                        {"pilot", a.pilot},
+                        {"created_utc", a.created_utc},
+                        {"lesson", a.lesson},
+                        {"status", a.status},
+                        {"passed", a.result.passed},
+                        {"score", a.result.score},
+                        {"max_score", a.result.max_score},
+                        {"reasons", a.result.reasons}});
+  return json{{"lessons", lessons},
+              {"attempts", attempts},
+              {"skipped", r.skipped},
+              {"sessions_without_lesson", r.without_lesson}}
+             .dump(1) +
+         "\n";
+}
+
+std::string progressCsv(const ProgressReport& r) {
+  std::ostringstream out;
+  out << "participant,lesson,order,attempts,passes,passed,first_pass_attempt,best_score,max_score,latest_"
+         "file,"
+         "latest_utc,latest_passed,latest_score,latest_reasons,pilot\n";
+  for (const auto& p : r.lessons) {
+    std::string reasons;
+    for (const auto& x : p.latest.result.reasons) reasons += (reasons.empty() ? "" : "; ") + x;
+    out << csvField(p.participant) << ',' << csvField(p.lesson) << ',' << p.order << ',' << p.attempts << ','
+        << p.passes << ',' << (p.passes > 0 ? "yes" : "no") << ','
+        << (p.first_pass ? std::to_string(p.first_pass) : "") << ',' << p.best_score << ',' << p.max_score
+        << ',' << csvField(p.latest.file) << ',' << p.latest.created_utc << ','
+        << (p.latest.result.passed ? "yes" : "no") << ',' << p.latest.result.score << ',' << csvField(reasons)
+        << ',' << csvField(p.pilot) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace pav::recordings
