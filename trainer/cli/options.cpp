@@ -4,7 +4,7 @@
 
 #include <tuple>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/view/live_view.hpp"
 
 namespace pav::cli {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "recordings/analysis.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/output_policy.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/study/analyzed.hpp"
 #include "trainer/study/cells.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/study/safety_run.hpp"
 #include "trainer/study/slurm.hpp"
 #include "trainer/study/study.hpp"

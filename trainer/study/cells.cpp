@@ -8,12 +8,12 @@
 #include <set>
 #include <stdexcept>
 
-#include "recordings/analysis.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/output_policy.hpp"
 #include "trainer/study/analyzed.hpp"
 #include "trainer/study/results_folder.hpp"
 

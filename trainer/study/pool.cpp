@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace pav::study {
 namespace {

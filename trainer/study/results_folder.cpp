@@ -11,10 +11,10 @@
 #include <map>
 #include <stdexcept>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/session_io.hpp"
 
 namespace pav::study {
 namespace fs = std::filesystem;

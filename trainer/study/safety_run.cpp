@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/pilot_script.hpp"
+#include "recordings/json/pilot_script.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/output_policy.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/study/pool.hpp"
 #include "trainer/study/study.hpp"

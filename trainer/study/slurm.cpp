@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/output_policy.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/study/study.hpp"
 

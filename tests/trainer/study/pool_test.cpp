@@ -14,7 +14,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 namespace fs = std::filesystem;

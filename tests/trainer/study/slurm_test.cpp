@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace {
 using pav::study::SlurmJob;
