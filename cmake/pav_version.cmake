@@ -18,7 +18,7 @@ if(GIT)
 endif()
 
 set(text "// Written by cmake/pav_version.cmake at build time; do not edit.
-#include \"trainer/session/version.hpp\"
+#include \"trainer/version/version.hpp\"
 
 namespace pav::trainer {
 const char* const kVersion = \"${VERSION}\";

@@ -43,7 +43,6 @@ constexpr MetricDef kMetrics[] = {
     {"bounces", "count", [](const Metrics& m) { return fromInt(m.bounces); }},
     {"standoff", "m", [](const Metrics& m) { return m.standoff_m; }},
     {"completion_time", "s", [](const Metrics& m) { return m.completion_time_s; }},
-    {"airway_deviation", "m", [](const Metrics& m) { return m.airway_deviation_m; }},
 };
 
 std::optional<double> fromIntIf(bool defined, int v) {
@@ -569,6 +568,121 @@ double studentTQuantile(double p, double df) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+
+std::size_t indexIn(const std::vector<std::string>& list, const std::string& v) {
+  return static_cast<std::size_t>(std::find(list.begin(), list.end(), v) - list.begin());
+}
+
+// The pairs (a, b) of condition indices spec compares: d = b - a.
+std::vector<std::pair<std::size_t, std::size_t>> contrastPairs(const ContrastSpec& spec,
+                                                               const std::vector<std::string>& conditions) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  const std::size_t none = conditions.size();
+  if (!spec.named.empty()) {
+    for (const auto& [b, a] : spec.named) {
+      if (indexIn(conditions, a) == none || indexIn(conditions, b) == none)
+        throw std::invalid_argument("contrast " + b + "-" + a + ": no session has condition " +
+                                    (indexIn(conditions, a) == none ? a : b));
+      pairs.emplace_back(indexIn(conditions, a), indexIn(conditions, b));
+    }
+  } else if (spec.mode == "all") {
+    for (std::size_t a = 0; a < conditions.size(); ++a)
+      for (std::size_t b = a + 1; b < conditions.size(); ++b) pairs.emplace_back(a, b);
+  } else if (spec.mode == "reference") {
+    const std::size_t ref = spec.reference.empty() ? 0 : indexIn(conditions, spec.reference);
+    if (ref == none)
+      throw std::invalid_argument("reference " + spec.reference + ": no session has this condition");
+    for (std::size_t b = 0; b < conditions.size(); ++b)
+      if (b != ref) pairs.emplace_back(ref, b);
+  } else {
+    throw std::invalid_argument("contrasts \"" + spec.mode + "\": must be reference or all");
+  }
+  return pairs;
+}
+
+// Sum and count of each column's defined values per participant and condition.
+struct CellMeans {
+  std::size_t P, C;
+  std::vector<double> sum;
+  std::vector<std::size_t> cnt;
+  std::size_t at(std::size_t k, std::size_t p, std::size_t c) const { return (k * P + p) * C + c; }
+};
+
+CellMeans cellMeans(std::span<const AnalyzedSession> sessions, const std::vector<std::string>& participants,
+                    const std::vector<std::string>& conditions) {
+  const std::size_t K = analysisColumnCount();
+  CellMeans m{participants.size(), conditions.size(), {}, {}};
+  m.sum.assign(K * m.P * m.C, 0.0);
+  m.cnt.assign(m.sum.size(), 0);
+  for (const auto& s : sessions) {
+    const std::size_t p = indexIn(participants, s.participant), c = indexIn(conditions, s.condition);
+    for (std::size_t k = 0; k < K; ++k) {
+      if (const auto v = analysisColumnValue(k, s); v && std::isfinite(*v)) {
+        m.sum[m.at(k, p, c)] += *v;
+        ++m.cnt[m.at(k, p, c)];
+      }
+    }
+  }
+  return m;
+}
+
+// The paired t statistics of the differences d (mean set; the rest with n >= 2).
+void pairedStatistics(PairedComparison& r, const std::vector<double>& d) {
+  const double n = static_cast<double>(d.size());
+  double m = 0.0;
+  for (const double v : d) m += v;
+  m /= n;
+  r.mean_diff = m;
+  if (d.size() < 2) return;
+  double ss = 0.0;
+  for (const double v : d) ss += (v - m) * (v - m);
+  const double sd = std::sqrt(ss / (n - 1.0)), se = sd / std::sqrt(n);
+  const double tc = studentTQuantile(0.975, n - 1.0);
+  r.sd_diff = sd;
+  r.se_diff = se;
+  r.t_crit = tc;
+  r.ci_low = m - tc * se;
+  r.ci_high = m + tc * se;
+  r.df = n - 1.0;
+  // No spread: every participant differs by the same amount (often 0: a floor effect); t, p and d_z are
+  // undefined rather than infinite.
+  if (se > 1e-12 * std::max(1.0, std::fabs(m))) {
+    r.t = m / se;
+    r.p = std::min(1.0, 2.0 * (1.0 - studentTCdf(std::fabs(*r.t), n - 1.0)));
+    r.d_z = m / sd;
+  }
+}
+
+// Column k, condition a against b: per participant with both, the difference of their means.
+PairedComparison comparison(const CellMeans& cells, std::size_t k, std::size_t a, std::size_t b,
+                            const std::vector<std::string>& conditions) {
+  PairedComparison r;
+  r.metric = analysisColumnName(k);
+  r.unit = analysisColumnUnit(k);
+  r.condition_a = conditions[a];
+  r.condition_b = conditions[b];
+  std::vector<double> d;
+  double sa = 0.0, sb = 0.0;
+  for (std::size_t p = 0; p < cells.P; ++p) {
+    const std::size_t ia = cells.at(k, p, a), ib = cells.at(k, p, b);
+    if (cells.cnt[ia] == 0 || cells.cnt[ib] == 0) continue;
+    const double ma = cells.sum[ia] / static_cast<double>(cells.cnt[ia]),
+                 mb = cells.sum[ib] / static_cast<double>(cells.cnt[ib]);
+    sa += ma;
+    sb += mb;
+    d.push_back(mb - ma);
+  }
+  r.n = d.size();
+  if (d.empty()) return r;
+  r.mean_a = sa / static_cast<double>(d.size());
+  r.mean_b = sb / static_cast<double>(d.size());
+  pairedStatistics(r, d);
+  return r;
+}
+
+}  // namespace
+
 std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> sessions,
                                             std::span<const std::string> order, const ContrastSpec& spec) {
   const std::vector<std::string> conditions = conditionOrder(sessions, order);
@@ -578,92 +692,11 @@ std::vector<PairedComparison> withinSubject(std::span<const AnalyzedSession> ses
       participants.push_back(s.participant);
   std::vector<PairedComparison> out;
   if (conditions.size() < 2) return out;
-  const auto where = [](const std::vector<std::string>& list, const std::string& v) {
-    return static_cast<std::size_t>(std::find(list.begin(), list.end(), v) - list.begin());
-  };
-  // The pairs (a, b): d = b - a.
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  if (!spec.named.empty()) {
-    for (const auto& [b, a] : spec.named) {
-      if (where(conditions, a) == conditions.size() || where(conditions, b) == conditions.size())
-        throw std::invalid_argument("contrast " + b + "-" + a + ": no session has condition " +
-                                    (where(conditions, a) == conditions.size() ? a : b));
-      pairs.emplace_back(where(conditions, a), where(conditions, b));
-    }
-  } else if (spec.mode == "all") {
-    for (std::size_t a = 0; a < conditions.size(); ++a)
-      for (std::size_t b = a + 1; b < conditions.size(); ++b) pairs.emplace_back(a, b);
-  } else if (spec.mode == "reference") {
-    const std::size_t ref = spec.reference.empty() ? 0 : where(conditions, spec.reference);
-    if (ref == conditions.size())
-      throw std::invalid_argument("reference " + spec.reference + ": no session has this condition");
-    for (std::size_t b = 0; b < conditions.size(); ++b)
-      if (b != ref) pairs.emplace_back(ref, b);
-  } else {
-    throw std::invalid_argument("contrasts \"" + spec.mode + "\": must be reference or all");
-  }
-  // sum and count per (column, participant, condition)
-  const std::size_t K = analysisColumnCount(), P = participants.size(), C = conditions.size();
-  std::vector<double> sum(K * P * C, 0.0);
-  std::vector<std::size_t> cnt(sum.size(), 0);
-  for (const auto& s : sessions) {
-    const std::size_t p = where(participants, s.participant), c = where(conditions, s.condition);
-    for (std::size_t k = 0; k < K; ++k) {
-      if (const auto v = analysisColumnValue(k, s); v && std::isfinite(*v)) {
-        sum[(k * P + p) * C + c] += *v;
-        ++cnt[(k * P + p) * C + c];
-      }
-    }
-  }
-  for (std::size_t k = 0; k < K; ++k) {
+  const auto pairs = contrastPairs(spec, conditions);
+  const CellMeans cells = cellMeans(sessions, participants, conditions);
+  for (std::size_t k = 0; k < analysisColumnCount(); ++k) {
     const std::size_t first = out.size();
-    for (const auto& [a, b] : pairs) {
-      PairedComparison r;
-      r.metric = analysisColumnName(k);
-      r.unit = analysisColumnUnit(k);
-      r.condition_a = conditions[a];
-      r.condition_b = conditions[b];
-      std::vector<double> d;
-      double sa = 0.0, sb = 0.0;
-      for (std::size_t p = 0; p < P; ++p) {
-        const std::size_t ia = (k * P + p) * C + a, ib = (k * P + p) * C + b;
-        if (cnt[ia] == 0 || cnt[ib] == 0) continue;
-        const double ma = sum[ia] / static_cast<double>(cnt[ia]), mb = sum[ib] / static_cast<double>(cnt[ib]);
-        sa += ma;
-        sb += mb;
-        d.push_back(mb - ma);
-      }
-      r.n = d.size();
-      if (!d.empty()) {
-        const double n = static_cast<double>(d.size());
-        r.mean_a = sa / n;
-        r.mean_b = sb / n;
-        double m = 0.0;
-        for (const double v : d) m += v;
-        m /= n;
-        r.mean_diff = m;
-        if (d.size() >= 2) {
-          double ss = 0.0;
-          for (const double v : d) ss += (v - m) * (v - m);
-          const double sd = std::sqrt(ss / (n - 1.0)), se = sd / std::sqrt(n);
-          const double tc = studentTQuantile(0.975, n - 1.0);
-          r.sd_diff = sd;
-          r.se_diff = se;
-          r.t_crit = tc;
-          r.ci_low = m - tc * se;
-          r.ci_high = m + tc * se;
-          r.df = n - 1.0;
-          // No spread: every participant differs by the same amount (often 0: a floor effect); t, p and d_z
-          // are undefined rather than infinite.
-          if (se > 1e-12 * std::max(1.0, std::fabs(m))) {
-            r.t = m / se;
-            r.p = std::min(1.0, 2.0 * (1.0 - studentTCdf(std::fabs(*r.t), n - 1.0)));
-            r.d_z = m / sd;
-          }
-        }
-      }
-      out.push_back(std::move(r));
-    }
+    for (const auto& [a, b] : pairs) out.push_back(comparison(cells, k, a, b, conditions));
     if (std::all_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
                     [](const auto& r) { return r.n == 0; })) {
       out.resize(first);  // a column no participant has in both conditions (no airspace, no cue law)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "recordings/session/extra_fields.hpp"
+
 namespace pav::recordings {
 
 std::optional<double> frameExtra(const Frame& f, const char* name) {
@@ -20,7 +22,7 @@ void DebriefAccumulator::frame(const Frame& f) {
     if (f.p_WB.allFinite() && last_p_.allFinite()) distance_ += (f.p_WB - last_p_).norm();
   }
   if (f.v_WB_W.allFinite()) max_speed_ = std::max(max_speed_, f.v_WB_W.norm());
-  if (const auto sep = frameExtra(f, "traffic.separation"); sep && std::isfinite(*sep))
+  if (const auto sep = frameExtra(f, airspace_fields::kTrafficSeparation); sep && std::isfinite(*sep))
     closest_traffic_ = std::min(closest_traffic_.value_or(*sep), *sep);
   any_ = true;
   last_in_field_ = f.n_in_soi > 0;

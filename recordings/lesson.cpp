@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <regex>
 #include <sstream>
+#include <utility>
 
 #include "recordings/airspace.hpp"
 #include "recordings/debrief.hpp"
 #include "recordings/json_read.hpp"
 #include "recordings/scenario.hpp"
+#include "recordings/session/extra_fields.hpp"
 
 namespace pav::recordings {
 namespace {
@@ -36,9 +38,8 @@ void optionalPositive(detail::ObjectReader& r, const char* key, std::optional<do
   out = v;
 }
 
-LessonSpec fromJson(const json& j, const std::string& file) {
-  detail::ObjectReader r(j, file, "");
-  LessonSpec s;
+// What the lesson is: its name, task, place in the course, scenario and the pilot that passes it.
+void readIdentity(detail::ObjectReader& r, const json& j, LessonSpec& s) {
   std::string format;
   r.string("format", format);
   if (format != kLessonFormat)
@@ -60,6 +61,10 @@ LessonSpec fromJson(const json& j, const std::string& file) {
   r.string("pilot", s.pilot);
   if (!s.pilot.empty() && s.pilot != "cruise" && s.pilot.rfind("script:", 0) != 0)
     r.fail("pilot", j.at("pilot"), "must be cruise or script:FILE|NAME (the scripted pilot that passes it)");
+}
+
+// How long it flies and the time limit.
+void readTiming(detail::ObjectReader& r, const json& j, LessonSpec& s) {
   optionalPositive(r, "duration", s.duration_s, ">0");
   // The bounds of fly --duration and a scenario's duration: a lesson must not fly (and journal) for weeks.
   const std::string day = fmt("%g", kMaxDuration_s);
@@ -72,6 +77,9 @@ LessonSpec fromJson(const json& j, const std::string& file) {
   if (s.duration_s && *s.duration_s < s.time_limit_s)
     r.fail("duration", j.at("duration"),
            "must be >= time_limit = " + fmt("%g", s.time_limit_s) + " (the flight must last the limit)");
+}
+
+void readAssist(detail::ObjectReader& r, const json& j, LessonSpec& s) {
   std::string assist = "any";
   r.string("assist", assist);
   if (assist == "on")
@@ -80,43 +88,55 @@ LessonSpec fromJson(const json& j, const std::string& file) {
     s.assist = LessonAssist::kOff;
   else if (assist != "any")
     r.fail("assist", j.at("assist"), "must be \"any\", \"on\" or \"off\"");
+}
+
+void readCriteria(detail::ObjectReader& c, LessonSpec& s) {
+  c.boolean("gates", s.gates);
+  c.boolean("gates_in_order", s.gates_in_order);
+  if (c.has("corridor")) {
+    auto k = c.child("corridor");
+    k.at("max_deviation");
+    optionalPositive(k, "max_deviation", s.corridor_max_deviation_m, ">=0");
+    double outside = 0.0;
+    k.number("max_time_outside", outside, ">=0");
+    s.corridor_max_time_outside_s = outside;
+    k.finish();
+  }
+  optionalPositive(c, "min_clearance", s.min_clearance_m, ">=0");
+  c.boolean("separation", s.separation);
+  c.finish();
+}
+
+constexpr std::pair<const char*, double LessonScore::*> kScoreKeys[] = {
+    {"gate", &LessonScore::gate},
+    {"criterion", &LessonScore::criterion},
+    {"per_s_outside", &LessonScore::per_s_outside},
+    {"per_los", &LessonScore::per_los},
+    {"per_collision", &LessonScore::per_collision},
+    {"per_geofence", &LessonScore::per_geofence}};
+
+void readScore(detail::ObjectReader& k, const json& score, LessonScore& s) {
+  for (const auto& [key, member] : kScoreKeys) k.number(key, s.*member, ">=0");
+  // Points are counted in thousands at most: 1e308 a gate would sum to infinity (a score of inf of inf).
+  for (const auto& [key, member] : kScoreKeys)
+    if (score.contains(key) && !(s.*member <= kMaxPoints))
+      k.fail(key, score.at(key), "must be in [0, 1000000] points");
+  k.finish();
+}
+
+LessonSpec fromJson(const json& j, const std::string& file) {
+  detail::ObjectReader r(j, file, "");
+  LessonSpec s;
+  readIdentity(r, j, s);
+  readTiming(r, j, s);
+  readAssist(r, j, s);
   if (r.has("criteria")) {
     auto c = r.child("criteria");
-    c.boolean("gates", s.gates);
-    c.boolean("gates_in_order", s.gates_in_order);
-    if (c.has("corridor")) {
-      auto k = c.child("corridor");
-      k.at("max_deviation");
-      optionalPositive(k, "max_deviation", s.corridor_max_deviation_m, ">=0");
-      double outside = 0.0;
-      k.number("max_time_outside", outside, ">=0");
-      s.corridor_max_time_outside_s = outside;
-      k.finish();
-    }
-    optionalPositive(c, "min_clearance", s.min_clearance_m, ">=0");
-    c.boolean("separation", s.separation);
-    c.finish();
+    readCriteria(c, s);
   }
   if (r.has("score")) {
     auto k = r.child("score");
-    k.number("gate", s.score.gate, ">=0");
-    k.number("criterion", s.score.criterion, ">=0");
-    k.number("per_s_outside", s.score.per_s_outside, ">=0");
-    k.number("per_los", s.score.per_los, ">=0");
-    k.number("per_collision", s.score.per_collision, ">=0");
-    k.number("per_geofence", s.score.per_geofence, ">=0");
-    // Points are counted in thousands at most: 1e308 a gate would sum to infinity (a score of inf of inf).
-    const auto bounded = [&](const char* key, double v) {
-      if (!(v <= kMaxPoints)) k.fail(key, j.at("score").at(key), "must be in [0, 1000000] points");
-    };
-    for (const auto& [key, v] : {std::pair<const char*, double>{"gate", s.score.gate},
-                                 {"criterion", s.score.criterion},
-                                 {"per_s_outside", s.score.per_s_outside},
-                                 {"per_los", s.score.per_los},
-                                 {"per_collision", s.score.per_collision},
-                                 {"per_geofence", s.score.per_geofence}})
-      if (j.at("score").contains(key)) bounded(key, v);
-    k.finish();
+    readScore(k, j.at("score"), s.score);
   }
   r.finish();
   s.file = file;
@@ -160,7 +180,7 @@ void LessonEvaluator::frame(const Frame& f) {
   t_ = f.t_s;
   any_frame_ = true;
   if (spec_.corridor_max_deviation_m && has_airways_) {
-    if (const auto dev = frameExtra(f, "airway.deviation")) {
+    if (const auto dev = frameExtra(f, airspace_fields::kAirwayDeviation)) {
       if (*dev == 0.0) entered_ = true;
       if (entered_ && *dev > 0.0) {
         outside_s_ += dt_;  // each frame stands for one control period
@@ -228,76 +248,87 @@ LessonLive LessonEvaluator::live() const {
   return l;
 }
 
-LessonResult LessonEvaluator::result(const std::string& status) const {
-  LessonResult r;
-  r.name = spec_.name;
-  r.gates_total = static_cast<int>(gate_orders_.size());
-  const auto add = [&](const std::string& name, bool ok, double points, double max_points,
-                       const std::string& detail) {
-    r.criteria.push_back({name, ok, ok ? points : 0.0, max_points, detail});
-    r.max_score += max_points;
-    std::string label = name;
-    std::replace(label.begin(), label.end(), '_', ' ');
-    if (!ok) r.reasons.push_back(label + ": " + detail);
-  };
-  // Gates: each passed in order scores; all of them, in order, with none missed, passes.
+namespace {
+
+// A criterion scored: its points when met, its reason when not.
+void addCriterion(LessonResult& r, const std::string& name, bool ok, double points, double max_points,
+                  const std::string& detail) {
+  r.criteria.push_back({name, ok, ok ? points : 0.0, max_points, detail});
+  r.max_score += max_points;
+  std::string label = name;
+  std::replace(label.begin(), label.end(), '_', ' ');
+  if (!ok) r.reasons.push_back(label + ": " + detail);
+}
+
+}  // namespace
+
+// Gates: each passed in order scores; all of them, in order, with none missed, passes.
+void LessonEvaluator::gatesCriterion(LessonResult& r) const {
   std::vector<int> first_pass;
   for (int o : passed_)
     if (std::find(first_pass.begin(), first_pass.end(), o) == first_pass.end()) first_pass.push_back(o);
   r.gates_passed = static_cast<int>(first_pass.size());
-  const bool all_gates = r.gates_total > 0 && r.gates_passed == r.gates_total;
-  if (all_gates) r.completion_time_s = last_gate_t_;
-  if (spec_.gates && r.gates_total > 0) {
-    int in_order = 0;
-    for (std::size_t i = 0; i < first_pass.size() && i < gate_orders_.size(); ++i) {
-      if (first_pass[i] != gate_orders_[i]) break;
-      ++in_order;
-    }
-    std::vector<std::string> faults;
-    for (int o : gate_orders_)
-      if (std::find(first_pass.begin(), first_pass.end(), o) == first_pass.end())
-        faults.push_back("gate " + std::to_string(o) + " not passed");
-    for (const auto& g : gate_faults_) {
-      if (!spec_.gates_in_order && g.find("out of order") != std::string::npos) continue;
-      faults.push_back(g);
-    }
-    std::string detail = std::to_string(r.gates_passed) + " of " + std::to_string(r.gates_total) +
-                         " passed, " + std::to_string(in_order) + " in order";
-    for (const auto& f : faults) detail += "; " + f;
-    const double points = spec_.score.gate * (spec_.gates_in_order ? in_order : r.gates_passed);
-    r.criteria.push_back({"gates", faults.empty(), points, spec_.score.gate * r.gates_total, detail});
-    r.max_score += spec_.score.gate * r.gates_total;
-    if (!faults.empty()) r.reasons.push_back("gates: " + detail);
+  if (r.gates_total > 0 && r.gates_passed == r.gates_total) r.completion_time_s = last_gate_t_;
+  if (!spec_.gates || r.gates_total == 0) return;
+  int in_order = 0;
+  for (std::size_t i = 0; i < first_pass.size() && i < gate_orders_.size(); ++i) {
+    if (first_pass[i] != gate_orders_[i]) break;
+    ++in_order;
   }
+  std::vector<std::string> faults;
+  for (int o : gate_orders_)
+    if (std::find(first_pass.begin(), first_pass.end(), o) == first_pass.end())
+      faults.push_back("gate " + std::to_string(o) + " not passed");
+  for (const auto& g : gate_faults_) {
+    if (!spec_.gates_in_order && g.find("out of order") != std::string::npos) continue;
+    faults.push_back(g);
+  }
+  std::string detail = std::to_string(r.gates_passed) + " of " + std::to_string(r.gates_total) + " passed, " +
+                       std::to_string(in_order) + " in order";
+  for (const auto& f : faults) detail += "; " + f;
+  const double points = spec_.score.gate * (spec_.gates_in_order ? in_order : r.gates_passed);
+  r.criteria.push_back({"gates", faults.empty(), points, spec_.score.gate * r.gates_total, detail});
+  r.max_score += spec_.score.gate * r.gates_total;
+  if (!faults.empty()) r.reasons.push_back("gates: " + detail);
+}
+
+// Time: the last gate by the limit; without gates, the flight held for the limit.
+void LessonEvaluator::timeCriterion(LessonResult& r, const std::string& status) const {
   const double pts = spec_.score.criterion;
-  // Time: the last gate by the limit; without gates, the flight held for the limit.
   if (r.gates_total > 0 && spec_.gates) {
+    const bool all_gates = r.gates_passed == r.gates_total;
     const bool ok = all_gates && *last_gate_t_ <= spec_.time_limit_s;
-    add("time_limit", ok, pts, pts,
-        all_gates ? fmt("last gate at %.2f s, limit %.0f s", *last_gate_t_, spec_.time_limit_s)
-                  : fmt("not every gate passed (limit %.0f s)", spec_.time_limit_s));
+    addCriterion(r, "time_limit", ok, pts, pts,
+                 all_gates ? fmt("last gate at %.2f s, limit %.0f s", *last_gate_t_, spec_.time_limit_s)
+                           : fmt("not every gate passed (limit %.0f s)", spec_.time_limit_s));
+    return;
+  }
+  const bool ok = any_frame_ && t_ >= spec_.time_limit_s - 1.5 * dt_;  // the last frame may be a period short
+  addCriterion(
+      r, "time_limit", ok, pts, pts,
+      ok ? fmt("held %.1f s of %.0f s", t_, spec_.time_limit_s)
+         : fmt("ended at %.2f s, before the %.0f s to hold", t_, spec_.time_limit_s) + " (" + status + ")");
+}
+
+void LessonEvaluator::corridorCriterion(LessonResult& r) const {
+  if (!spec_.corridor_max_deviation_m) return;
+  const double pts = spec_.score.criterion;
+  const double max_dev = *spec_.corridor_max_deviation_m, max_out = *spec_.corridor_max_time_outside_s;
+  if (!has_airways_) {
+    addCriterion(r, "corridor", false, 0.0, pts, "the scenario has no airway to stay in");
+  } else if (!entered_) {
+    addCriterion(r, "corridor", false, 0.0, pts, "never inside the corridor");
   } else {
-    const bool ok =
-        any_frame_ && t_ >= spec_.time_limit_s - 1.5 * dt_;  // the last frame may be a period short
-    add("time_limit", ok, pts, pts,
-        ok ? fmt("held %.1f s of %.0f s", t_, spec_.time_limit_s)
-           : fmt("ended at %.2f s, before the %.0f s to hold", t_, spec_.time_limit_s) + " (" + status + ")");
+    const bool ok = max_dev_ <= max_dev && outside_s_ <= max_out;
+    std::string d = fmt("max %.2f m outside (limit %.2f m), %.2f s outside", max_dev_, max_dev, outside_s_) +
+                    fmt(" (limit %.2f s)", max_out);
+    if (!ok && max_dev_t_ && max_dev_ > max_dev) d += ", worst" + at(*max_dev_t_);
+    addCriterion(r, "corridor", ok, pts, pts, d);
   }
-  if (spec_.corridor_max_deviation_m) {
-    const double max_dev = *spec_.corridor_max_deviation_m, max_out = *spec_.corridor_max_time_outside_s;
-    if (!has_airways_) {
-      add("corridor", false, 0.0, pts, "the scenario has no airway to stay in");
-    } else if (!entered_) {
-      add("corridor", false, 0.0, pts, "never inside the corridor");
-    } else {
-      const bool ok = max_dev_ <= max_dev && outside_s_ <= max_out;
-      std::string d =
-          fmt("max %.2f m outside (limit %.2f m), %.2f s outside", max_dev_, max_dev, outside_s_) +
-          fmt(" (limit %.2f s)", max_out);
-      if (!ok && max_dev_t_ && max_dev_ > max_dev) d += ", worst" + at(*max_dev_t_);
-      add("corridor", ok, pts, pts, d);
-    }
-  }
+}
+
+void LessonEvaluator::otherCriteria(LessonResult& r) const {
+  const double pts = spec_.score.criterion;
   if (spec_.min_clearance_m) {
     const double limit = *spec_.min_clearance_m;
     const bool ok = (!min_clearance_ || *min_clearance_ >= limit) && collisions_ == 0;
@@ -305,12 +336,12 @@ LessonResult LessonEvaluator::result(const std::string& status) const {
                         ? fmt("min %.2f m (limit %.2f m)", *min_clearance_, limit) + at(min_clearance_t_)
                         : std::string("no obstacle");
     if (collisions_ > 0) d += ", " + std::to_string(collisions_) + " contact(s)";
-    add("clearance", ok, pts, pts, d);
+    addCriterion(r, "clearance", ok, pts, pts, d);
   }
   if (spec_.separation && has_traffic_) {
-    add("separation", los_ == 0, pts, pts,
-        los_ == 0 ? std::string("no loss of separation")
-                  : std::to_string(los_) + " loss(es) of separation, the first: " + first_los_);
+    addCriterion(r, "separation", los_ == 0, pts, pts,
+                 los_ == 0 ? std::string("no loss of separation")
+                           : std::to_string(los_) + " loss(es) of separation, the first: " + first_los_);
   }
   if (spec_.assist != LessonAssist::kAny) {
     const bool want_on = spec_.assist == LessonAssist::kOn;
@@ -320,9 +351,11 @@ LessonResult LessonEvaluator::result(const std::string& status) const {
     if (!want_on && assist_acted_) faults.push_back("the assist corrected the command" + at(assist_acted_t_));
     std::string d = want_on ? "required on" : "required off";
     for (const auto& f : faults) d += "; " + f;
-    add("assist", faults.empty(), pts, pts, d);
+    addCriterion(r, "assist", faults.empty(), pts, pts, d);
   }
-  // Penalties.
+}
+
+double LessonEvaluator::penalties(LessonResult& r) const {
   double penalty = 0.0;
   const auto take = [&](const std::string& what, double points) {
     if (points <= 0.0) return;
@@ -334,6 +367,18 @@ LessonResult LessonEvaluator::result(const std::string& status) const {
   take(std::to_string(los_) + " loss(es) of separation", spec_.score.per_los * los_);
   take(std::to_string(collisions_) + " contact(s)", spec_.score.per_collision * collisions_);
   take(std::to_string(geofences_) + " geofence entr(ies)", spec_.score.per_geofence * geofences_);
+  return penalty;
+}
+
+LessonResult LessonEvaluator::result(const std::string& status) const {
+  LessonResult r;
+  r.name = spec_.name;
+  r.gates_total = static_cast<int>(gate_orders_.size());
+  gatesCriterion(r);
+  timeCriterion(r, status);
+  corridorCriterion(r);
+  otherCriteria(r);
+  const double penalty = penalties(r);
   double earned = 0.0;
   for (const auto& c : r.criteria) earned += c.points;
   r.score = std::max(0.0, earned - penalty);

@@ -73,6 +73,13 @@ class LessonEvaluator {
   LessonResult result(const std::string& status) const;
 
  private:
+  // The criteria of result(), each scored into r; and the penalties, their points taken.
+  void gatesCriterion(LessonResult& r) const;
+  void timeCriterion(LessonResult& r, const std::string& status) const;
+  void corridorCriterion(LessonResult& r) const;
+  void otherCriteria(LessonResult& r) const;  // clearance, separation, assist
+  double penalties(LessonResult& r) const;
+
   LessonSpec spec_;
   bool scenario_assist_ = true, has_traffic_ = false, has_airways_ = false;
   std::vector<int> gate_orders_;  // in flying order

@@ -1,6 +1,7 @@
-// Human-factors metrics and the session summary, computed from frames and
-// events alone (so a recovered journal gets the same summary as a live run).
-// Definitions: docs/metrics.md. Pure: no I/O.
+// Human-factors metrics and the session summary, computed from frames and events alone (so a recovered
+// journal gets the same summary as a live run): over a span of frames, by folding them into the
+// frame-by-frame RunningSummary (running_summary.hpp), where the formulas are. Definitions: docs/metrics.md.
+// Pure: no I/O.
 #pragma once
 
 #include <optional>

@@ -10,38 +10,34 @@
 #include <tuple>
 #include <utility>
 
+#include "recordings/analysis/session_analysis.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/csv.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/session_io.hpp"
 
 namespace pav::recordings {
 namespace {
 
 namespace fs = std::filesystem;
 
-// One pass over a session: its header, and the lesson evaluated frame by frame (no frame is kept).
-class LessonPass final : public SessionVisitor {
- public:
-  void header(const Session& h) override {
-    header_ = h;
-    if (!h.lesson_json.empty()) {
-      spec_ = lessonFromSession(h.lesson_json, h.lesson_path);
-      eval_.emplace(*spec_, header_.scenario);
-    }
-  }
-  void frame(const Frame& f) override {
-    if (eval_) eval_->frame(f);
-  }
-  void event(const Event& e) override {
-    if (eval_) eval_->event(e);
-  }
-  void status(const std::string& s) override { status_ = s; }
-  Session header_;
-  std::optional<LessonSpec> spec_;
-  std::optional<LessonEvaluator> eval_;
-  std::string status_;
-};
+// The session's lesson attempt, from its one analysis pass (the lesson evaluated frame by frame, no frame
+// kept).
+LessonAttempt attemptOf(const fs::path& f, const AnalyzedFile& r) {
+  LessonAttempt a;
+  a.file = f.string();
+  a.participant = r.header.participant;
+  a.created_utc = r.header.created_utc;
+  const std::string& pilot = r.header.pilot;
+  a.pilot = pilot == "keyboard" || pilot == "joystick" ? "trainee" : pilot;
+  std::error_code mtime;
+  a.written_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(fs::last_write_time(f, mtime).time_since_epoch())
+          .count();
+  a.lesson = r.lesson_spec->name;
+  a.order = r.lesson_spec->order;
+  a.status = r.a.status;
+  a.result = *r.lesson;
+  return a;
+}
 
 }  // namespace
 
@@ -90,33 +86,21 @@ ProgressReport collectProgress(const std::string& dir) {
   std::vector<LessonAttempt> attempts;
   std::vector<std::string> skipped;
   int without = 0;
+  SessionAnalysisOptions lesson_only;
+  lesson_only.summary = lesson_only.airspace = lesson_only.cues = false;
   for (const auto& f : files) {
-    LessonPass pass;
+    AnalyzedFile r;
     try {
-      readSession(f.string(), pass);
+      r = analyzeSessionFile(f.string(), lesson_only);
     } catch (const ConfigError& e) {
       skipped.push_back(e.what());
       continue;
     }
-    if (!pass.eval_) {
+    if (!r.lesson) {
       ++without;
       continue;
     }
-    LessonAttempt a;
-    a.file = f.string();
-    a.participant = pass.header_.participant;
-    a.created_utc = pass.header_.created_utc;
-    const std::string& pilot = pass.header_.pilot;
-    a.pilot = pilot == "keyboard" || pilot == "joystick" ? "trainee" : pilot;
-    std::error_code mtime;
-    a.written_ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(fs::last_write_time(f, mtime).time_since_epoch())
-            .count();
-    a.lesson = pass.spec_->name;
-    a.order = pass.spec_->order;
-    a.status = pass.status_;
-    a.result = pass.eval_->result(pass.status_);
-    attempts.push_back(std::move(a));
+    attempts.push_back(attemptOf(f, r));
   }
   auto r = progressOf(std::move(attempts));
   r.skipped = std::move(skipped);

@@ -1,10 +1,7 @@
 // The session summary computed frame by frame, with memory that does not grow with the session's length:
-// what a recording of any length, `recover` and a streaming reader use instead of holding every frame.
-//
-// It gives the bits recordings::summarize gives for the same frames and events (the same formulas, in the
-// same order of operations; docs/metrics.md); tests/recordings/running_summary_test.cpp holds the two equal
-// on hand-built traces and recorded sessions. summarize over a span stays the reference (metrics.cpp), this
-// follows it: a change to a metric there must be made here too, or that test fails.
+// what a recording of any length, `recover`, a streaming reader and summarize over a span (metrics.hpp) all
+// use, so the formulas of docs/metrics.md exist once. tests/recordings/running_summary_test.cpp holds them
+// against a reference written over the whole span of frames.
 #pragma once
 
 #include <cstddef>
@@ -33,15 +30,30 @@ class RunningSummary {
   std::size_t frames() const { return n_; }
 
  private:
-  struct Axis {  // a reversal counter of one stick axis (metrics.cpp: reversals)
-    int count = 0, direction = 0;
-    double extreme = 0.0;
+  // Direction changes of a stick axis that count only after it moved more than the threshold since the last
+  // extreme (tremor and noise are no reversal).
+  struct Reversals {
+    int count = 0, direction = 0;  // +1 rising, -1 falling, 0 not yet moved
+    double extreme = 0.0;          // the start, then the latest peak or trough
+    void step(double x, double threshold);
   };
-  struct Sums {  // what the frames weighted by their dt add up to (metrics.cpp: computeMetrics)
+  // Local minima of clearance inside the SOI, each confirmed by a recovery of at least h (hysteresis).
+  struct Minima {
+    int count = 0;
+    bool falling = true;
+    std::optional<double> extreme;  // the running minimum while falling, maximum while rising
+    void step(double c, double h);
+  };
+  // Sign changes of one force axis between values beyond eps.
+  struct SignChanges {
+    int count = 0, last = 0;
+    void step(double v, double eps);
+  };
+  struct Sums {  // what the frames weighted by their dt add up to
     double sum_r2 = 0, sum_p2 = 0, assist = 0, pilot = 0, total_t = 0, below_clearance_s = 0;
   };
-  // What of the newest frame is still to be weighed by its dt (known when the next frame arrives, or at the
-  // end), and what the next frame compares with.
+  // What of the newest frame is still to be weighed by its dt (each frame holds until the next; the last
+  // one for the dt before it), and what the next frame compares with.
   struct Pending {
     double t_s = 0, raw_roll = 0, raw_pitch = 0, assist = 0, pilot = 0;
     std::optional<double> clearance_m;
@@ -49,6 +61,17 @@ class RunningSummary {
     bool in_contact = false;
   };
   static void weigh(Sums& sums, const Pending& f, double dt, const MetricsOptions& o);
+
+  // The steps of frame(), each over the new frame and what came before it.
+  void assistAgreement(const Frame& f, double assist);
+  void clearanceFacts(const Frame& f);
+  void signalReversals(const Frame& f);
+  void taskFacts(const Frame& f);
+  void footprintFacts(const Frame& f);
+  // The steps of summary().
+  Metrics metrics() const;
+  void impacts(Summary& s) const;
+  void obstaclesPassed(Summary& s) const;
 
   const Scenario& scenario_;
   MetricsOptions options_;
@@ -66,12 +89,9 @@ class RunningSummary {
   // (tick, clearance) while stopped in the SOI and not in contact: the stand-off's median, over the ticks
   // before the first collision (known from the events, which may come after the frames).
   std::vector<std::pair<std::int64_t, double>> held_;
-  Axis roll_, pitch_;
-  // clearanceMinima
-  int minima_ = 0;
-  bool falling_ = true;
-  std::optional<double> extreme_c_;
-  int sign_count_[2] = {0, 0}, sign_last_[2] = {0, 0};  // signReversals of F_rep x, y
+  Reversals roll_, pitch_;
+  Minima minima_;
+  SignChanges force_x_, force_y_;
   std::optional<double> completion_t_;
   double max_altitude_ = 0.0;
   std::optional<StopPoint> stop_;
@@ -80,7 +100,7 @@ class RunningSummary {
   std::int64_t first_collision_tick_ = std::numeric_limits<std::int64_t>::max();
   bool any_impact_ = false, impact_speed_unknown_ = false;
   std::optional<double> max_impact_speed_;
-  DebriefAccumulator debrief_;  // the same accumulator summarize uses
+  DebriefAccumulator debrief_;
 };
 
 }  // namespace pav::recordings

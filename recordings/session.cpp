@@ -178,8 +178,7 @@ json metricsJson(const Metrics& m) {
           {"force_sign_reversals", m.force_sign_reversals},
           {"bounces", m.bounces},
           {"standoff", optionalJson(m.standoff_m)},
-          {"completion_time", optionalJson(m.completion_time_s)},
-          {"airway_deviation", optionalJson(m.airway_deviation_m)}};
+          {"completion_time", optionalJson(m.completion_time_s)}};
 }
 
 json debriefJson(const Debrief& d) {

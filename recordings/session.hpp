@@ -150,8 +150,7 @@ struct Metrics {
   int force_sign_reversals = 0;      // sign changes of F_rep x or y
   int bounces = 0;                   // local minima of clearance inside the SOI
   std::optional<double> standoff_m;  // median clearance while stopped inside the SOI, before any collision
-  std::optional<double> completion_time_s;   // first time past every obstacle in +x
-  std::optional<double> airway_deviation_m;  // RMS distance from the airway centreline (no airways yet)
+  std::optional<double> completion_time_s;  // first time past every obstacle in +x
 };
 
 /// The outcome in one word (docs/metrics.md): no contact, contacts at touch speeds only, or an impact.

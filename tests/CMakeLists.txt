@@ -46,6 +46,7 @@ pav_add_tests(test_recordings
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
+                      recordings/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
@@ -57,7 +58,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
                                    trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
                                    trainer/render/scene_test.cpp trainer/world/world_test.cpp
-                                   trainer/session/sensor_test.cpp trainer/session/haptics_test.cpp
+                                   trainer/session/sensor_test.cpp trainer/session/haptic_cue_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
                                    trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)

@@ -10,9 +10,10 @@
 #include <thread>
 
 #include "input/cruise_pilot.hpp"
+#include "recordings/analysis/recorded_cue.hpp"
 #include "recordings/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
@@ -132,7 +133,7 @@ TEST_CASE("rumble: a virtual pad feels the approach rise, nothing outside the SO
       INFO("call " << i << " at tick " << c.tick);
       REQUIRE(c.tick >= 0);
       const auto& f = s.frames[static_cast<std::size_t>(c.tick / 5)];
-      const auto want = haptics::rumbleLevels(*trainer::recordedCue(f));
+      const auto want = haptics::rumbleLevels(*recordings::recordedCue(f));
       REQUIRE(c.low == want.first);
       REQUIRE(c.high == want.second);
       if (f.t_s < t_enter) REQUIRE(c.low == 0);  // outside the SOI the motors stay off

@@ -154,6 +154,5 @@ TEST_CASE("stand-off, completion time and collisions", "[unit]") {
   CHECK(*m.standoff_m == Approx(1.4));
   CHECK(*m.completion_time_s == Approx(2.5));
   CHECK(m.collisions == 1);
-  CHECK_FALSE(m.airway_deviation_m.has_value());                                 // no airway in the scenario
   CHECK_FALSE(computeMetrics(Scenario{}, f, {}).completion_time_s.has_value());  // no obstacle, no task
 }

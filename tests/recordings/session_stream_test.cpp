@@ -1,6 +1,7 @@
-// Sessions of any length: the streaming writer, the frame-by-frame summary, the SAX reader, journal to
-// session, recover and export in one pass. Oracles: the in-memory writer (sessionJson), the reference
-// summary (summarize over all frames), the committed fixtures' bytes and frames.
+// Sessions of any length: the streaming writer, the summary of a session that holds no frames, the SAX
+// reader, journal to session, recover and export in one pass. Oracles: the in-memory writer (sessionJson),
+// the summary over all frames, the committed fixtures' bytes and frames (the frame-by-frame summary against
+// its reference: running_summary_test.cpp).
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -62,13 +63,6 @@ std::string summaryText(const pav::recordings::Summary& summary) {
   return all.substr(all.find("\"summary\""));
 }
 
-pav::recordings::Summary running(const Session& s, const std::string& status) {
-  pav::recordings::RunningSummary r(s.scenario);
-  for (const auto& f : s.frames) r.frame(f);
-  for (const auto& e : s.events) r.event(e);
-  return r.summary(status);
-}
-
 pav::recordings::Scenario headon(double duration_s) {
   auto sc = pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
   sc.duration_s = duration_s;
@@ -76,83 +70,6 @@ pav::recordings::Scenario headon(double duration_s) {
 }
 
 }  // namespace
-
-TEST_CASE("the frame-by-frame summary equals summarize over all frames", "[unit]") {
-  SECTION("hand-built traces: stop and bounces, reversals, sign changes, NaN, one frame, none") {
-    Session s;
-    s.scenario.obstacles.push_back({});  // a 2 m cube at (10, 0, 1)
-    s.scenario.obstacles.push_back({});
-    s.scenario.obstacles.back().center_W = {30, 0, 2};
-    for (int i = 0; i < 3000; ++i) {
-      Frame f;
-      f.tick = i * 5;
-      f.t_s = i * 0.005;
-      const double t = f.t_s;
-      f.p_WB = {2.5 * t, 0.3 * std::sin(t), 1.0 + 0.4 * t};
-      f.v_WB_W = {std::cos(3 * t), 0.01, 0.0};
-      f.pilot_raw = {0.5 * std::sin(7 * t), 0.3 * std::cos(5 * t), 0, 0.5};
-      f.pilot.roll_rad = 0.1 * std::sin(7 * t);
-      f.pilot.pitch_rad = 0.05;
-      f.avoidance.roll_rad = i % 7 == 0 ? -0.02 : 0.0;
-      f.avoidance.pitch_rad = i > 400 ? -0.01 * std::sin(t) : 0.0;
-      f.F_rep_B = {std::sin(11 * t), std::cos(13 * t), 0};
-      f.n_in_soi = i > 300 && i < 2500 ? 12 : 0;
-      if (i % 11) f.clearance_m = 2.0 + std::sin(4 * t);
-      if (i % 3) f.closest_point_m = 1.5 + std::cos(t);
-      if (i == 1234) f.pilot_raw[0] = std::numeric_limits<double>::quiet_NaN();
-      s.frames.push_back(f);
-    }
-    s.events.push_back({100, 0.5, pav::recordings::events::kCollision, "obstacle 0"});
-    s.events.push_back({200, 1.0, pav::recordings::events::kGroundContact, "ground"});
-    for (const char* status : {"completed", "aborted"}) {
-      CHECK(summaryText(running(s, status)) ==
-            summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, status)));
-    }
-    s.events.clear();  // no collision: climbed_over is asked
-    CHECK(summaryText(running(s, "completed")) ==
-          summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
-    s.frames.resize(1);
-    CHECK(summaryText(running(s, "completed")) ==
-          summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
-    s.frames.clear();
-    CHECK(summaryText(running(s, "completed")) ==
-          summaryText(pav::recordings::summarize(s.scenario, s.frames, s.events, "completed")));
-  }
-  SECTION("a street of 300 boxes: climbed_over looks only at the boxes near x, with the same answer") {
-    pav::test::Rng rng(7);
-    Session s;
-    for (int k = 0; k < 300; ++k) {
-      pav::recordings::ObstacleSpec b;
-      b.id = k + 1;
-      b.center_W = {rng.uniform(0.0, 200.0), rng.uniform(-20.0, 20.0), 1.0};
-      b.size_m = {rng.uniform(0.5, 8.0), rng.uniform(0.5, 8.0), rng.uniform(0.5, 3.0)};
-      s.scenario.obstacles.push_back(b);
-    }
-    for (int i = 0; i < 4000; ++i) {
-      Frame f;
-      f.tick = i * 5;
-      f.t_s = i * 0.005;
-      f.p_WB = {0.06 * i, 15.0 * std::sin(0.002 * i), 4.0 + 3.0 * std::sin(0.01 * i)};
-      s.frames.push_back(f);
-    }
-    int climbed = 0;
-    for (double swing : {0.0, 3.0, 5.0}) {  // over every top; dipping below some; through the boxes
-      for (auto& f : s.frames) f.p_WB.z() = 5.0 + swing * std::sin(0.001 * static_cast<double>(f.tick));
-      const auto reference = pav::recordings::summarize(s.scenario, s.frames, s.events, "completed");
-      CHECK(reference.passed_obstacles);
-      climbed += reference.climbed_over;
-      CHECK(summaryText(running(s, "completed")) == summaryText(reference));
-    }
-    CHECK(climbed == 1);  // the first only: both answers are tested
-  }
-  SECTION("the committed fixtures") {
-    for (const char* name : kFixtures) {
-      INFO(name);
-      const auto s = pav::recordings::readSession(fixture(name).string());
-      CHECK(summaryText(running(s, s.summary.status)) == summaryText(s.summary));
-    }
-  }
-}
 
 TEST_CASE("a session flown without holding its frames has the summary of one that holds them",
           "[functional]") {

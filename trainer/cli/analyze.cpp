@@ -13,6 +13,8 @@
 
 #include "recordings/airspace.hpp"
 #include "recordings/analysis.hpp"
+#include "recordings/analysis/session_analysis.hpp"
+#include "recordings/analysis/tables.hpp"
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/experiment.hpp"
@@ -23,10 +25,10 @@
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/safety/suite.hpp"
-#include "trainer/session/haptics.hpp"
 #include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
+#include "trainer/study/study.hpp"
 
 namespace pav::cli {
 namespace {
@@ -40,34 +42,6 @@ struct AnalyzeOptions {
               reference;              // docs/studies.md: which pairs the paired analysis compares
   std::vector<std::string> contrast;  // named contrasts B-A
 };
-
-// The airspace metrics (issue 12, recordings/airspace.hpp) of the sessions that have an airspace or traffic.
-void printAirspace(const std::vector<std::pair<std::string, recordings::AirspaceMetrics>>& rows) {
-  const auto opt = [](const std::optional<double>& v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v ? *v : std::nan(""));
-    return v ? std::string(b) : std::string("-");
-  };
-  bool header = false;
-  for (const auto& [p, m] : rows) {
-    if (!header) {
-      std::printf(
-          "\nairspace: gates passed/in order/missed of all; airway deviation RMS/max (m), time outside (s), "
-          "exits; geofence violations, time (s), depth (m); route efficiency, time/ideal (s); LoS count, "
-          "time (s), min separation (m), max intrusion; conflicts\n");
-      header = true;
-    }
-    std::printf(
-        "%s: gates %d/%d/%d of %d; airway %s/%s m, %.1f s, %d exits; geofence %d, %.1f s, %.2f m; route %s, "
-        "%s/%s s; LoS %d, %.1f s, %s m, %s; conflicts %d\n",
-        p.c_str(), m.gates_passed, m.gates_in_order, m.gates_missed, m.gates,
-        opt(m.airway_deviation_rms_m).c_str(), opt(m.airway_deviation_max_m).c_str(), m.time_outside_airway_s,
-        m.airway_exits, m.geofence_violations, m.geofence_time_s, m.geofence_max_depth_m,
-        opt(m.route_efficiency).c_str(), opt(m.route_time_s).c_str(), opt(m.route_ideal_time_s).c_str(),
-        m.los_count, m.los_time_s, opt(m.min_traffic_separation_m).c_str(), opt(m.max_intrusion).c_str(),
-        m.conflicts);
-  }
-}
 
 // What the study index (DIR/study.sqlite) says of the cells that are not done: failed ones with their error,
 // running ones (or killed while running), and cells with no row (never started).
@@ -114,8 +88,7 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
   std::vector<safety::RunResult> results;
   std::size_t missing = 0;
   for (std::size_t i = 0; i < f.cells; ++i) {
-    char rel[64];
-    std::snprintf(rel, sizeof rel, "safety/cell-%06zu.txt", i);
+    const std::string rel = study::cellFile("safety", i, ".txt");
     std::ifstream in(std::filesystem::path(dir) / rel);
     std::string hash, line;
     if (!in || !std::getline(in, hash) || !std::getline(in, line)) {
@@ -145,58 +118,39 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
   return 0;
 }
 
-int analyze(AnalyzeOptions o) {
-  // A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
-  std::vector<std::string> paths, order;  // order: the experiment's conditions[] (a results folder's)
+// The sessions analyze reads: the files given, and the cells of the results folders given, in cell order.
+struct Inputs {
+  std::vector<std::string> paths;
+  std::vector<std::string> order;  // the experiments' conditions[] (a results folder's)
+  // The cells the study index holds whole (study::analyzedFromIndex): not read frame by frame.
   std::map<std::string, std::pair<study::CellRow, std::map<std::string, std::optional<double>>>> indexed;
-  for (const auto& p : o.paths) {
-    if (!recordings::isStudyFolder(p)) {
-      paths.push_back(p);
+};
+
+// A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
+void addStudyFolder(const std::string& p, const recordings::StudyFolder& f, Inputs& in) {
+  for (const auto& c : f.conditions)
+    if (std::find(in.order.begin(), in.order.end(), c) == in.order.end()) in.order.push_back(c);
+  const auto index = study::IndexedCells::read(p);
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < f.cells; ++i) {
+    const std::string rel = study::cellFile("sessions", i, ".json");
+    const auto path = (std::filesystem::path(p) / rel).string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      ++missing;
       continue;
     }
-    const auto f = recordings::readStudyFolder(p);
-    if (f.kind == "safety") {
-      if (o.paths.size() != 1)
-        throw recordings::ConfigError("(command line)", "sessions", p,
-                                      "a safety results folder is analysed alone");
-      return analyzeSafetyFolder(o, p, f);
-    }
-    for (const auto& c : f.conditions)
-      if (std::find(order.begin(), order.end(), c) == order.end()) order.push_back(c);
-    // The index's rows and columns: a cell it holds whole is not read frame by frame
-    // (study::analyzedFromIndex).
-    std::map<std::string, study::CellRow> rows;
-    std::map<std::int64_t, std::map<std::string, std::optional<double>>> columns;
-    try {
-      const auto db = (std::filesystem::path(p) / "study.sqlite").string();
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(db, ec)) {
-        for (auto& r : study::StudyIndex::readCells(db)) rows[r.session] = r;
-        columns = study::StudyIndex::readMetrics(db);
-      }
-    } catch (const std::exception&) {
-      rows.clear();  // printIndexStatus says what is wrong with it
-    }
-    std::size_t missing = 0;
-    for (std::size_t i = 0; i < f.cells; ++i) {
-      char rel[64];
-      std::snprintf(rel, sizeof rel, "sessions/cell-%06zu.json", i);
-      const auto path = (std::filesystem::path(p) / rel).string();
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(path, ec)) {
-        paths.push_back(path);
-        if (const auto r = rows.find(rel); r != rows.end())
-          if (const auto c = columns.find(r->second.cell); c != columns.end())
-            indexed.emplace(path, std::make_pair(r->second, c->second));
-      } else {
-        ++missing;
-      }
-    }
-    std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
-                f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
-    printIndexStatus(p, f.cells);
+    in.paths.push_back(path);
+    if (const auto r = index.rows.find(rel); r != index.rows.end())
+      if (const auto c = index.columns.find(r->second.cell); c != index.columns.end())
+        in.indexed.emplace(path, std::make_pair(r->second, c->second));
   }
-  o.paths = paths;
+  std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
+              f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
+  printIndexStatus(p, f.cells);
+}
+
+void checkAnalyzeFiles(const AnalyzeOptions& o) {
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
   checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
@@ -208,87 +162,148 @@ int analyze(AnalyzeOptions o) {
     throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
                                   "must be > 0 m");
   }
-  recordings::MetricsOptions options;
-  options.clearance_threshold_m = o.clearance_m;
+}
+
+// What the sessions gave, kept instead of the sessions (analyze holds no frames).
+struct Collected {
   std::vector<recordings::AnalyzedSession> sessions;
   std::size_t skipped = 0;
-  std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
+  std::vector<recordings::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
   std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
   std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
   std::vector<std::string> lesson_leads;      // their --long rows' leading columns
   std::size_t n_indexed = 0;                  // sessions whose columns came from the study index
-  for (const auto& p : o.paths) {
+};
+
+// One session, from the study index when it holds it (its columns were computed with the default
+// --clearance: only then can it stand for the frames), else from its frames.
+recordings::AnalyzedFile analyzeOne(const AnalyzeOptions& o, const Inputs& in, const std::string& p,
+                                    bool& from_index) {
+  std::optional<recordings::AnalyzedFile> indexed;
+  if (const auto it = in.indexed.find(p);
+      it != in.indexed.end() && o.clearance_m == recordings::MetricsOptions{}.clearance_threshold_m)
+    indexed = study::analyzedFromIndex(p, it->second.first, it->second.second);
+  from_index = indexed.has_value();
+  if (indexed) return std::move(*indexed);
+  recordings::MetricsOptions options;
+  options.clearance_threshold_m = o.clearance_m;
+  return study::analyzeSessionFile(p, options);
+}
+
+void keep(recordings::AnalyzedFile r, const std::string& p, Collected& c) {
+  const auto& a = r.a;
+  if (a.airspace) c.airspace.emplace_back(p, *a.airspace);
+  if (a.cues) c.cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
+  if (r.lesson) {
+    c.lessons.push_back({p, a.participant, a.condition, r.lesson->name, r.lesson->passed, r.lesson->score,
+                         r.lesson->max_score});
+    c.lesson_leads.push_back(recordings::analysisLongLead(a));
+  }
+  c.sessions.push_back(std::move(r.a));
+}
+
+Collected collect(const AnalyzeOptions& o, const Inputs& in) {
+  Collected c;
+  for (const auto& p : in.paths) {
     try {
-      // The index's columns were computed with the default --clearance: only then can it stand for the
-      // frames.
-      std::optional<study::AnalyzedFile> from_index;
-      if (const auto it = indexed.find(p);
-          it != indexed.end() && o.clearance_m == recordings::MetricsOptions{}.clearance_threshold_m)
-        from_index = study::analyzedFromIndex(p, it->second.first, it->second.second);
-      n_indexed += from_index ? 1 : 0;
-      auto r = from_index ? std::move(*from_index) : study::analyzeSessionFile(p, options);
-      const auto& a = r.a;
-      if (a.airspace) airspace.emplace_back(p, *a.airspace);
-      if (a.cues) cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
-      if (r.lesson) {
-        lessons.push_back({p, a.participant, a.condition, r.lesson->name, r.lesson->passed, r.lesson->score,
-                           r.lesson->max_score});
-        lesson_leads.push_back(recordings::analysisLongLead(a));
-      }
-      sessions.push_back(std::move(r.a));
+      bool from_index = false;
+      auto r = analyzeOne(o, in, p, from_index);
+      c.n_indexed += from_index ? 1 : 0;
+      keep(std::move(r), p, c);
     } catch (const recordings::ConfigError& e) {
       if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
-      ++skipped;
+      ++c.skipped;
       std::fprintf(stderr, "pavtrainer: warning: skipped %s: %s\n", p.c_str(), e.what());
     }
   }
-  if (sessions.empty()) {
-    throw recordings::ConfigError("(command line)", "sessions", std::to_string(o.paths.size()) + " files",
+  if (c.sessions.empty()) {
+    throw recordings::ConfigError("(command line)", "sessions", std::to_string(in.paths.size()) + " files",
                                   "none is a readable session (all skipped)");
   }
-  const auto stats = recordings::byCondition(sessions, order);
+  return c;
+}
+
+std::vector<recordings::PairedComparison> pairedOf(const AnalyzeOptions& o, const Collected& c,
+                                                   const std::vector<std::string>& order) {
   recordings::ContrastSpec spec;
   spec.mode = o.contrasts;
   spec.reference = o.reference;
-  std::vector<recordings::PairedComparison> paired;
   try {
-    const auto conditions = recordings::conditionOrder(sessions, order);
-    for (const auto& c : o.contrast) spec.named.push_back(recordings::parseContrast(c, conditions));
-    paired = recordings::withinSubject(sessions, order, spec);
+    const auto conditions = recordings::conditionOrder(c.sessions, order);
+    for (const auto& x : o.contrast) spec.named.push_back(recordings::parseContrast(x, conditions));
+    return recordings::withinSubject(c.sessions, order, spec);
   } catch (const std::invalid_argument& e) {
     throw recordings::ConfigError("(command line)", o.contrast.empty() ? "--contrasts" : "--contrast",
                                   o.contrast.empty() ? o.contrasts : o.contrast.front(), e.what());
   }
-  std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
-  std::fputs(recordings::pairedTable(paired).c_str(), stdout);
-  std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(sessions)).c_str(), stdout);
-  std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
-  printAirspace(airspace);
-  if (n_indexed > 0)
+}
+
+struct Results {
+  std::vector<recordings::ConditionStats> stats;
+  std::vector<recordings::PairedComparison> paired;
+  std::vector<study::LessonStats> lessons;
+};
+
+void printResults(const Collected& c, const Results& r, std::size_t inputs) {
+  std::fputs(recordings::analysisTable(c.sessions, r.stats).c_str(), stdout);
+  std::fputs(recordings::pairedTable(r.paired).c_str(), stdout);
+  std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(c.sessions)).c_str(), stdout);
+  std::fputs(recordings::cueStatsTable(c.cues).c_str(), stdout);
+  std::fputs(recordings::airspaceTable(c.airspace).c_str(), stdout);
+  if (c.n_indexed > 0)
     std::printf(
         "\n%zu sessions from the study index (no frame read): their airspace and cue columns are in the "
         "table "
         "above, --csv and --long; per-session lines only for the %zu read from their frames\n",
-        n_indexed, sessions.size() - n_indexed);
-  const auto lesson_stats = study::lessonStats(lessons);
-  std::fputs(study::lessonTable(lesson_stats).c_str(), stdout);
-  if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
+        c.n_indexed, c.sessions.size() - c.n_indexed);
+  std::fputs(study::lessonTable(r.lessons).c_str(), stdout);
+  if (c.skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", c.skipped, inputs);
+}
+
+void writeResults(const AnalyzeOptions& o, const Collected& c, const Results& r) {
   // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
-  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));
+  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(c.sessions));
   if (!o.json.empty()) {
-    std::string json = recordings::analysisJson(sessions, stats, paired);
-    if (!lesson_stats.empty()) {  // one more key: per condition and lesson, the pass rate and points
+    std::string json = recordings::analysisJson(c.sessions, r.stats, r.paired);
+    if (!r.lessons.empty()) {  // one more key: per condition and lesson, the pass rate and points
       const auto end = json.rfind('}');
-      json.insert(end, ",\"lessons\":" + study::lessonStatsJson(lesson_stats));
+      json.insert(end, ",\"lessons\":" + study::lessonStatsJson(r.lessons));
     }
     recordings::writeFileAtomically(o.json, json);
   }
   if (!o.long_csv.empty())
-    recordings::writeFileAtomically(
-        o.long_csv, recordings::analysisLongCsv(sessions) + study::lessonLongRows(lessons, lesson_leads));
+    recordings::writeFileAtomically(o.long_csv, recordings::analysisLongCsv(c.sessions) +
+                                                    study::lessonLongRows(c.lessons, c.lesson_leads));
   if (!o.summary_csv.empty())
-    recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
-  if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(paired));
+    recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(r.stats));
+  if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(r.paired));
+}
+
+int analyze(AnalyzeOptions o) {
+  Inputs in;
+  for (const auto& p : o.paths) {
+    if (!recordings::isStudyFolder(p)) {
+      in.paths.push_back(p);
+      continue;
+    }
+    const auto f = recordings::readStudyFolder(p);
+    if (f.kind == "safety") {
+      if (o.paths.size() != 1)
+        throw recordings::ConfigError("(command line)", "sessions", p,
+                                      "a safety results folder is analysed alone");
+      return analyzeSafetyFolder(o, p, f);
+    }
+    addStudyFolder(p, f, in);
+  }
+  o.paths = in.paths;
+  checkAnalyzeFiles(o);
+  const Collected c = collect(o, in);
+  Results r;
+  r.stats = recordings::byCondition(c.sessions, in.order);
+  r.paired = pairedOf(o, c, in.order);
+  r.lessons = study::lessonStats(c.lessons);
+  printResults(c, r, o.paths.size());
+  writeResults(o, c, r);
   return 0;
 }
 

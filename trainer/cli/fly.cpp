@@ -15,7 +15,7 @@
 #include "trainer/cli/common.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"

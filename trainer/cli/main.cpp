@@ -7,7 +7,7 @@
 
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{

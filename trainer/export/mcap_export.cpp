@@ -13,7 +13,7 @@
 #include "recordings/mcap/json_text.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/export/foxglove.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {

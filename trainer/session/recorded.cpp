@@ -17,7 +17,7 @@
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pacer.hpp"
 #include "trainer/session/plant.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {

@@ -4,7 +4,7 @@
 #include "recordings/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/experiment.hpp"
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"

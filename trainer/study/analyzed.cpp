@@ -1,72 +1,13 @@
 #include "trainer/study/analyzed.hpp"
 
+#include <filesystem>
+#include <utility>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
-#include "trainer/session/haptics.hpp"
 
 namespace pav::study {
 namespace {
-
-// A SAX read (recordings/session_io.hpp): the metrics frame by frame (RunningSummary: the formulas of
-// computeMetrics, held equal by tests/recordings), the haptic cue samples of a session flown with a law, and
-// the frames themselves only where the airspace metrics need them.
-class AnalyzePass final : public recordings::SessionVisitor {
- public:
-  explicit AnalyzePass(const recordings::MetricsOptions& o) : options_(o) {}
-  void header(const recordings::Session& h) override {
-    header_ = h;
-    running_.emplace(header_.scenario, options_);
-    keep_frames_ = !h.scenario.airspace.empty() || !h.scenario.traffic.empty();
-    cues_on_ = h.scenario.haptics.law != haptics::Law::kOff;
-    if (!h.lesson_json.empty())
-      lesson_.emplace(recordings::lessonFromSession(h.lesson_json, h.lesson_path), h.scenario);
-  }
-  void frame(const recordings::Frame& f) override {
-    running_->frame(f);
-    if (lesson_) lesson_->frame(f);
-    if (keep_frames_) frames_.push_back(f);
-    if (cues_on_) {
-      if (const auto c = trainer::recordedCue(f)) cues_.push_back({c->axes, c->intensity, c->saturated});
-    }
-  }
-  void event(const recordings::Event& e) override {
-    running_->event(e);
-    if (lesson_) lesson_->event(e);
-    if (keep_frames_) events_.push_back(e);
-  }
-  void status(const std::string& st) override { status_ = st; }
-
-  AnalyzedFile result(const std::string& path) const {
-    AnalyzedFile r;
-    r.header = header_;
-    r.summary = running_->summary(status_);
-    r.a.path = path;
-    recordings::setFactors(r.a, header_);
-    r.a.status = status_;
-    r.a.metrics = r.summary.metrics;
-    if (keep_frames_) {
-      auto m = recordings::computeAirspaceMetrics(header_.scenario, frames_, events_);
-      if (m.has_airspace) r.a.airspace = m;
-    }
-    if (!cues_.empty()) r.a.cues = haptics::cueStatistics(cues_, 1.0 / header_.scenario.control_hz);
-    if (lesson_) r.lesson = lesson_->result(status_);
-    return r;
-  }
-
- private:
-  recordings::MetricsOptions options_;
-  recordings::Session header_;
-  std::optional<recordings::RunningSummary> running_;
-  std::optional<recordings::LessonEvaluator> lesson_;
-  bool keep_frames_ = false, cues_on_ = false;
-  std::vector<recordings::Frame> frames_;
-  std::vector<recordings::Event> events_;
-  std::vector<haptics::CueSample> cues_;
-  std::string status_ = "completed";
-};
 
 // The header alone: the read stops after it (the frames are never parsed).
 struct HeaderSeen {};
@@ -114,10 +55,26 @@ std::optional<AnalyzedFile> analyzedFromIndex(const std::string& path, const Cel
   return r;
 }
 
-AnalyzedFile analyzeSessionFile(const std::string& path, const recordings::MetricsOptions& options) {
-  AnalyzePass pass(options);
-  recordings::readSession(path, pass);
-  return pass.result(path);
+IndexedCells IndexedCells::read(const std::string& dir) {
+  IndexedCells cells;
+  const auto db = (std::filesystem::path(dir) / "study.sqlite").string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(db, ec)) return cells;
+  try {
+    for (auto& r : StudyIndex::readCells(db)) cells.rows[r.session] = r;
+    cells.columns = StudyIndex::readMetrics(db);
+  } catch (const std::exception&) {
+    cells.rows.clear();  // unreadable: every session from its frames
+  }
+  return cells;
+}
+
+std::optional<AnalyzedFile> IndexedCells::analyzed(const std::string& path, const std::string& rel) const {
+  const auto row = rows.find(rel);
+  if (row == rows.end()) return std::nullopt;
+  const auto c = columns.find(row->second.cell);
+  if (c == columns.end()) return std::nullopt;
+  return analyzedFromIndex(path, row->second, c->second);
 }
 
 }  // namespace pav::study

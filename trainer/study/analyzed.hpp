@@ -1,30 +1,25 @@
-// One session file read once for analysis: its metrics, airspace metrics, haptic cue statistics, factors and
-// lesson result, as analyze, report and the study index all give them (docs/metrics.md).
+// A results folder's session for analysis: from the study index when it holds the cell whole, else from its
+// frames (recordings/analysis/session_analysis.hpp, the one pass analyze, report and progress use).
 #pragma once
 
 #include <map>
 #include <optional>
 #include <string>
 
-#include "recordings/analysis.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/session_analysis.hpp"
 #include "trainer/study/index.hpp"
 
 namespace pav::study {
 
-struct AnalyzedFile {
-  recordings::AnalyzedSession a;                   // a.path is the path as given
-  recordings::Summary summary;                     // recomputed from the frames and events
-  recordings::Session header;                      // the header (no frames, no events)
-  std::optional<recordings::LessonResult> lesson;  // a lesson session's result, recomputed
-};
+using AnalyzedFile = recordings::AnalyzedFile;
 
-/// Reads the session at path in one pass, one frame at a time (memory grows with its length only for a
-/// scenario with an airspace or traffic, whose metrics need every frame). Throws recordings::ConfigError
-/// naming the file for one that is not a readable session.
-AnalyzedFile analyzeSessionFile(const std::string& path, const recordings::MetricsOptions& options = {});
+/// The session at path read once, with these metrics options (recordings::analyzeSessionFile).
+inline AnalyzedFile analyzeSessionFile(const std::string& path,
+                                       const recordings::MetricsOptions& options = {}) {
+  recordings::SessionAnalysisOptions o;
+  o.metrics = options;
+  return recordings::analyzeSessionFile(path, o);
+}
 
 /// A results folder's session from the study index instead of its frames, when the index can stand for it:
 /// its row is done with the config_hash of the session's header, and the index holds every column (what
@@ -33,5 +28,16 @@ AnalyzedFile analyzeSessionFile(const std::string& path, const recordings::Metri
 /// too: its result is recomputed from its frames), for the caller to read the frames.
 std::optional<AnalyzedFile> analyzedFromIndex(const std::string& path, const CellRow& row,
                                               const std::map<std::string, std::optional<double>>& columns);
+
+/// A results folder's study index (DIR/study.sqlite) as the analysis reads it: what can stand for a cell's
+/// frames.
+struct IndexedCells {
+  std::map<std::string, CellRow> rows;  // by session: its path relative to the folder
+  std::map<std::int64_t, std::map<std::string, std::optional<double>>> columns;  // by cell
+  /// Reads dir's index; empty when there is none or it cannot be read (the status lines say why).
+  static IndexedCells read(const std::string& dir);
+  /// The session at path (rel: relative to the folder) from the index, when it can stand for the frames.
+  std::optional<AnalyzedFile> analyzed(const std::string& path, const std::string& rel) const;
+};
 
 }  // namespace pav::study

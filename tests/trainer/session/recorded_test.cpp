@@ -12,7 +12,7 @@
 #include "input/cruise_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,12 +1,15 @@
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "recordings/session/extra_fields.hpp"
 
 namespace pav::trainer {
 
-namespace hf = haptic_fields;
+namespace hf = recordings::haptic_fields;
 
 HapticsCue::HapticsCue(const haptics::HapticsParams& params, int control_hz, input::Pilot* feels,
                        std::vector<haptics::CueSink*> sinks)
@@ -73,63 +76,6 @@ void HapticsCue::end(bool aborted) {
   if (ended_) return;
   ended_ = true;
   for (auto* s : sinks_) s->end(t_s_, aborted);
-}
-
-std::optional<haptics::Cue> recordedCue(const recordings::Frame& f) {
-  const auto get = [&](const char* name) -> std::optional<double> {
-    for (const auto& e : f.extra) {
-      if (e.name == name) return e.value;
-    }
-    return std::nullopt;
-  };
-  const auto law = get(hf::kLaw);
-  if (!law) return std::nullopt;
-  haptics::Cue c;
-  c.law = static_cast<haptics::Law>(static_cast<int>(*law));
-  c.axes = {get(hf::kCueRoll).value_or(0.0), get(hf::kCuePitch).value_or(0.0),
-            get(hf::kCueThrottle).value_or(0.0)};
-  c.stiffness = {get(hf::kStiffnessRoll).value_or(0.0), get(hf::kStiffnessPitch).value_or(0.0),
-                 get(hf::kStiffnessThrottle).value_or(0.0)};
-  c.vibration = get(hf::kVibration).value_or(0.0);
-  c.intensity = get(hf::kIntensity).value_or(0.0);
-  c.saturated = get(hf::kSaturated).value_or(0.0) != 0.0;
-  c.active = c.intensity > 0.0;
-  return c;
-}
-
-std::optional<haptics::CueStats> cueStats(const recordings::Session& s) {
-  std::vector<haptics::CueSample> samples;
-  samples.reserve(s.frames.size());
-  for (const auto& f : s.frames) {
-    const auto c = recordedCue(f);
-    if (!c) continue;
-    samples.push_back({c->axes, c->intensity, c->saturated});
-  }
-  if (samples.empty()) return std::nullopt;
-  return haptics::cueStatistics(samples, 1.0 / s.scenario.control_hz);
-}
-
-std::string cueStatsTable(const std::vector<SessionCueStats>& sessions) {
-  std::string out;
-  char line[512];
-  for (const auto& row : sessions) {
-    const std::string& path = row.path;
-    const haptics::CueStats* st = &row.stats;
-    if (out.empty()) {
-      out =
-          "\nhaptic cues (full scale; axes roll / pitch / throttle)\n"
-          "session                         law        mean|cue|           max|cue|            intensity "
-          "mean/max  active s  saturated s  sign reversals r/p/t\n";
-    }
-    std::snprintf(line, sizeof line,
-                  "%-31s %-10s %.3f/%.3f/%.3f   %.3f/%.3f/%.3f   %.3f/%.3f         %8.2f  %11.2f  %d/%d/%d\n",
-                  path.substr(path.size() > 31 ? path.size() - 31 : 0).c_str(), row.law.c_str(),
-                  st->mean_abs[0], st->mean_abs[1], st->mean_abs[2], st->max_abs[0], st->max_abs[1],
-                  st->max_abs[2], st->mean_intensity, st->max_intensity, st->time_active_s,
-                  st->time_saturated_s, st->sign_reversals[0], st->sign_reversals[1], st->sign_reversals[2]);
-    out += line;
-  }
-  return out;
 }
 
 }  // namespace pav::trainer

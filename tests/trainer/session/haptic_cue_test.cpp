@@ -1,6 +1,6 @@
 // The haptic cue in the tick: recorded per frame, zero outside the SOI, replayed bit for bit, and streamed
 // over loopback UDP packet for packet as recorded.
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 
 #include <unistd.h>
 
@@ -16,8 +16,10 @@
 #include "input/autopilot.hpp"
 #include "input/cruise_pilot.hpp"
 #include "input/human_operator.hpp"
+#include "recordings/analysis/recorded_cue.hpp"
 #include "recordings/pilot_script.hpp"
 #include "recordings/scenario.hpp"
+#include "recordings/session/extra_fields.hpp"
 #include "trainer/render/heatmap.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/recorded.hpp"
@@ -78,7 +80,7 @@ TEST_CASE("haptics: every law's cue is recorded, zero outside the SOI, and repla
     REQUIRE(t_enter > 0.0);
     double max_intensity = 0.0;
     for (const auto& f : s.frames) {
-      const auto cue = trainer::recordedCue(f);
+      const auto cue = recordings::recordedCue(f);
       REQUIRE(cue);
       REQUIRE(cue->law == law);
       if (f.t_s < t_enter) REQUIRE(cue->intensity == 0.0);  // nothing in the SOI: nothing felt
@@ -94,14 +96,14 @@ TEST_CASE("haptics: every law's cue is recorded, zero outside the SOI, and repla
 TEST_CASE("haptics: force cue pushes the stick back while the cube is ahead", "[functional]") {
   const auto s = fly(headon(haptics::Law::kForce, 9.0));
   double min_pitch = 0.0;
-  for (const auto& f : s.frames) min_pitch = std::min(min_pitch, trainer::recordedCue(f)->axes[1]);
+  for (const auto& f : s.frames) min_pitch = std::min(min_pitch, recordings::recordedCue(f)->axes[1]);
   CHECK(min_pitch < -0.1);  // F_rep toward -x: the stick is pushed back (nose up, slow down)
 }
 
 TEST_CASE("haptics: a tampered cue is a replay divergence naming the field", "[functional]") {
   auto s = fly(headon(haptics::Law::kForce, 6.0));
   for (auto& e : s.frames[900].extra)
-    if (e.name == trainer::haptic_fields::kCuePitch) *e.value += 1e-9;
+    if (e.name == recordings::haptic_fields::kCuePitch) *e.value += 1e-9;
   const auto r = trainer::replaySession(s);
   REQUIRE(r.first_divergence);
   CHECK(*r.first_divergence == 900);
@@ -150,7 +152,7 @@ TEST_CASE("haptics UDP: a loopback receiver decodes every packet of the approach
     }
     const auto& f = s.frames[i];
     const auto expect =
-        haptics::packetFor(*trainer::recordedCue(f), sc.haptics, f.t_s, static_cast<std::uint32_t>(i));
+        haptics::packetFor(*recordings::recordedCue(f), sc.haptics, f.t_s, static_cast<std::uint32_t>(i));
     REQUIRE(p->sim_time_s == f.t_s);
     REQUIRE(p->force_n == expect.force_n);  // the recorded cue, bit for bit through float
     REQUIRE(p->torque_nm == expect.torque_nm);
@@ -208,7 +210,7 @@ TEST_CASE("study: the careless operator who feels the force cue keeps more clear
     clear_force.push_back(b.clearance_m.value_or(std::nan("")));
     vx_off.push_back(a.v_WB_W.x());
     vx_force.push_back(b.v_WB_W.x());
-    cue_pitch.push_back(trainer::recordedCue(b)->axes[1]);
+    cue_pitch.push_back(recordings::recordedCue(b)->axes[1]);
     stick_off.push_back(a.pilot_raw[1]);
     stick_force.push_back(b.pilot_raw[1]);
   }
