@@ -744,17 +744,29 @@ std::string pairedTable(std::span<const PairedComparison> paired) {
   return out;
 }
 
+namespace {
+
+// The statistics of a comparison, in the order of pairedCsv's columns (and the keys of the JSON).
+using PC = PairedComparison;
+constexpr const char* kPairedNames[] = {"mean_a", "mean_b", "mean_diff", "sd_diff", "se_diff",
+                                        "t_crit", "ci_low", "ci_high",   "t",       "df",
+                                        "p",      "d_z",    "p_holm"};
+constexpr std::optional<double> PC::*kPairedValues[] = {
+    &PC::mean_a,  &PC::mean_b, &PC::mean_diff, &PC::sd_diff, &PC::se_diff, &PC::t_crit, &PC::ci_low,
+    &PC::ci_high, &PC::t,      &PC::df,        &PC::p,       &PC::d_z,     &PC::p_holm};
+static_assert(std::size(kPairedNames) == std::size(kPairedValues));
+
+}  // namespace
+
 std::string pairedCsv(std::span<const PairedComparison> paired) {
-  std::string out =
-      "metric,unit,condition_a,condition_b,n,mean_a,mean_b,mean_diff,sd_diff,se_diff,t_crit,ci_low,ci_high,"
-      "t,df,p,d_z,p_holm\n";
+  std::string out = "metric,unit,condition_a,condition_b,n";
+  for (const char* name : kPairedNames) out.append(",").append(name);
+  out.append("\n");
   for (const auto& r : paired) {
     out.append(csvField(r.metric)).append(",").append(csvField(r.unit)).append(",");
     out.append(csvField(r.condition_a)).append(",").append(csvField(r.condition_b)).append(",");
     out.append(std::to_string(r.n));
-    for (const auto& v : {r.mean_a, r.mean_b, r.mean_diff, r.sd_diff, r.se_diff, r.t_crit, r.ci_low,
-                          r.ci_high, r.t, r.df, r.p, r.d_z, r.p_holm})
-      out.append(",").append(cell(v));
+    for (const auto value : kPairedValues) out.append(",").append(cell(r.*value));
     out.append("\n");
   }
   return out;
@@ -765,24 +777,14 @@ std::string analysisJson(std::span<const AnalyzedSession> sessions, std::span<co
   json j = json::parse(analysisJson(sessions, stats));
   json jp = json::array();
   for (const auto& r : paired) {
-    jp.push_back({{"metric", r.metric},
-                  {"unit", r.unit},
-                  {"condition_a", r.condition_a},
-                  {"condition_b", r.condition_b},
-                  {"n", r.n},
-                  {"mean_a", optionalJson(r.mean_a)},
-                  {"mean_b", optionalJson(r.mean_b)},
-                  {"mean_diff", optionalJson(r.mean_diff)},
-                  {"sd_diff", optionalJson(r.sd_diff)},
-                  {"se_diff", optionalJson(r.se_diff)},
-                  {"t_crit", optionalJson(r.t_crit)},
-                  {"ci_low", optionalJson(r.ci_low)},
-                  {"ci_high", optionalJson(r.ci_high)},
-                  {"t", optionalJson(r.t)},
-                  {"df", optionalJson(r.df)},
-                  {"p", optionalJson(r.p)},
-                  {"d_z", optionalJson(r.d_z)},
-                  {"p_holm", optionalJson(r.p_holm)}});
+    json row = {{"metric", r.metric},
+                {"unit", r.unit},
+                {"condition_a", r.condition_a},
+                {"condition_b", r.condition_b},
+                {"n", r.n}};
+    for (std::size_t k = 0; k < std::size(kPairedValues); ++k)
+      row[kPairedNames[k]] = optionalJson(r.*kPairedValues[k]);
+    jp.push_back(row);
   }
   j["paired"] = jp;
   return j.dump(2) + "\n";

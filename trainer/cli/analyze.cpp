@@ -18,9 +18,7 @@
 #include "recordings/atomic_file.hpp"
 #include "recordings/config_error.hpp"
 #include "recordings/experiment.hpp"
-#include "recordings/lesson.hpp"
 #include "recordings/metrics.hpp"
-#include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
@@ -33,6 +31,23 @@
 namespace pav::cli {
 namespace {
 
+// A file a command writes: its option declared once, for the command line and for the output checks.
+struct OutputOption {
+  const char* flag;
+  std::string* path;
+  const char* help;
+};
+
+void addOutputs(CLI::App* c, const std::vector<OutputOption>& outputs) {
+  for (const auto& x : outputs) c->add_option(x.flag, *x.path, x.help);
+}
+
+std::vector<recordings::OutputFile> derivedOutputs(const std::vector<OutputOption>& outputs) {
+  std::vector<recordings::OutputFile> files;
+  for (const auto& x : outputs) files.push_back({x.flag, *x.path, recordings::OutputKind::kDerived});
+  return files;
+}
+
 struct AnalyzeOptions {
   std::vector<std::string> paths;
   std::string csv, json, long_csv, summary_csv, paired_csv;
@@ -41,6 +56,18 @@ struct AnalyzeOptions {
   std::string contrasts = "reference",
               reference;              // docs/studies.md: which pairs the paired analysis compares
   std::vector<std::string> contrast;  // named contrasts B-A
+  std::vector<OutputOption> outputs() {
+    return {
+        {"--csv", &csv, "write one row per session as CSV (wide: a column per metric)"},
+        {"--json", &json, "write the table as JSON"},
+        {"--long", &long_csv,
+         "tidy CSV: "
+         "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit"},
+        {"--summary-csv", &summary_csv, "per condition and metric: n_defined, n_sessions, mean, sd (CSV)"},
+        {"--paired-csv", &paired_csv,
+         "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % "
+         "CI"}};
+  }
 };
 
 // What the study index (DIR/study.sqlite) says of the cells that are not done: failed ones with their error,
@@ -150,14 +177,10 @@ void addStudyFolder(const std::string& p, const recordings::StudyFolder& f, Inpu
   printIndexStatus(p, f.cells);
 }
 
-void checkAnalyzeFiles(const AnalyzeOptions& o) {
+void checkAnalyzeFiles(AnalyzeOptions& o) {
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
-  checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
-                      {"--json", o.json, recordings::OutputKind::kDerived},
-                      {"--long", o.long_csv, recordings::OutputKind::kDerived},
-                      {"--summary-csv", o.summary_csv, recordings::OutputKind::kDerived},
-                      {"--paired-csv", o.paired_csv, recordings::OutputKind::kDerived}});
+  checkFiles(inputs, derivedOutputs(o.outputs()));
   if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
     throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
                                   "must be > 0 m");
@@ -341,6 +364,11 @@ class ExportPass final : public recordings::SessionVisitor {
 // depend on every frame, the rows follow. The CSV appears atomically once both passes read the whole file.
 struct ExportOptions {
   std::string path, csv, units, mcap, compression = "zstd";
+  std::vector<OutputOption> outputs() {
+    return {{"--csv", &csv, "CSV to write"},
+            {"--units", &units, "also write the units sidecar: column,unit,meaning (CSV)"},
+            {"--mcap", &mcap, "MCAP to write (docs/mcap.md)"}};
+  }
 };
 
 int exportCsv(const std::string& path, const std::string& csv, const std::string& units) {
@@ -362,7 +390,7 @@ int exportCsv(const std::string& path, const std::string& csv, const std::string
   return 0;
 }
 
-int exportSession(const ExportOptions& o) {
+int exportSession(ExportOptions& o) {
   if (o.csv.empty() && o.mcap.empty()) {
     throw recordings::ConfigError("(command line)", "export", o.path, "needs --csv FILE or --mcap FILE");
   }
@@ -375,9 +403,7 @@ int exportSession(const ExportOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw recordings::ConfigError("(command line)", "--mcap-compression", o.compression, e.what());
   }
-  checkFiles({{"session", o.path}}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
-                                     {"--units", o.units, recordings::OutputKind::kDerived},
-                                     {"--mcap", o.mcap, recordings::OutputKind::kDerived}});
+  checkFiles({{"session", o.path}}, derivedOutputs(o.outputs()));
   if (!o.csv.empty()) exportCsv(o.path, o.csv, o.units);
   if (!o.mcap.empty()) {
     const auto r = trainer::exportMcap(o.path, o.mcap, mcap_options);
@@ -397,19 +423,9 @@ Command addAnalyzeCommand(CLI::App& app) {
   auto* c = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
   c->add_option("sessions", o->paths, "session JSON files, or results folders of pavtrainer batch")
       ->required();
-  c->add_option(
-      "--paired-csv", o->paired_csv,
-      "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % CI");
-  c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
-  c->add_option(
-      "--long", o->long_csv,
-      "tidy CSV: "
-      "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit");
-  c->add_option("--summary-csv", o->summary_csv,
-                "per condition and metric: n_defined, n_sessions, mean, sd (CSV)");
+  addOutputs(c, o->outputs());
   c->add_flag("--skip-invalid", o->skip_invalid,
               "warn about files that are not readable sessions and go on (default: the first is an error)");
-  c->add_option("--json", o->json, "write the table as JSON");
   c->add_option("--clearance", o->clearance_m, "threshold of 'time below clearance' [m] (default 1)");
   c->add_option("--contrasts", o->contrasts,
                 "paired comparisons: reference (each condition against --reference; default) or all (every "
@@ -425,9 +441,7 @@ Command addExportCommand(CLI::App& app) {
   auto* c =
       app.add_subcommand("export", "a session as a wide CSV or as MCAP (Foxglove, Lichtblick, PlotJuggler)");
   c->add_option("session", o->path, "session JSON")->required();
-  c->add_option("--csv", o->csv, "CSV to write");
-  c->add_option("--units", o->units, "also write the units sidecar: column,unit,meaning (CSV)");
-  c->add_option("--mcap", o->mcap, "MCAP to write (docs/mcap.md)");
+  addOutputs(c, o->outputs());
   c->add_option("--mcap-compression", o->compression,
                 "the MCAP's chunk compression: zstd (default), lz4 or none");
   return {c, [o] { return exportSession(*o); }};

@@ -265,7 +265,7 @@ TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in th
                                             "haptics", "task", "seed", "position", "metric", "value",
                                             "unit"});
   // the metrics, then the airspace columns and the haptic cue statistics (empty here)
-  const std::size_t n_metrics = 14 + 27 + 11;
+  const std::size_t n_metrics = 13 + 27 + 11;
   REQUIRE(rows.size() == 1 + 2 * n_metrics);
   const auto find = [&](const std::string& session, const std::string& metric) {
     for (const auto& row : rows) {
