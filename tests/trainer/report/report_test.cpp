@@ -41,6 +41,19 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
+std::string fixtureText(const std::string& name) {
+  std::stringstream s;
+  s << std::ifstream(fixture(name), std::ios::binary).rdbuf();
+  return s.str();
+}
+
+// text as the session file s.json of a scratch folder.
+std::string scratchSession(const std::string& folder, const std::string& text) {
+  const fs::path p = scratch(folder) / "s.json";
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
 int runExe(const std::string& args, std::string* err = nullptr) {
   const fs::path e = scratch("stderr") / "err.txt";
   const int rc =
@@ -229,17 +242,13 @@ TEST_CASE("report: bad input is exit 2 with nothing written", "[functional]") {
 
 TEST_CASE("a summary's lesson object is shown field by field, without one there is no lesson section",
           "[functional]") {
-  std::stringstream text;
-  text << std::ifstream(fixture("headon-points-3.5s.json")).rdbuf();
-  std::string s = text.str();
+  std::string s = fixtureText("headon-points-3.5s.json");
   const auto at = s.find("\"summary\": {");
   REQUIRE(at != std::string::npos);
   s.insert(
       at + 12,
       R"("lesson": {"name": "stop-short", "passed": false, "criteria": [{"metric": "min_separation", "value": 0.8}]},)");
-  const auto d = scratch("lesson");
-  std::ofstream(d / "s.json") << s;
-  const auto html = pav::report::sessionReportHtml((d / "s.json").string());
+  const auto html = pav::report::sessionReportHtml(scratchSession("lesson", s));
   CHECK(html.find("id=\"lesson\"") != std::string::npos);
   CHECK(html.find("criteria[0].metric") != std::string::npos);
   CHECK(html.find("stop-short") != std::string::npos);
@@ -267,18 +276,14 @@ TEST_CASE("esc: control characters made visible, bad UTF-8 replaced, bidi contro
 
 TEST_CASE("report: NUL, control characters and a right-to-left override in a session stay out of the page",
           "[functional]") {
-  std::stringstream s;
-  s << std::ifstream(fixture("headon-points-3.5s.json")).rdbuf();
-  std::string text = s.str();
+  std::string text = fixtureText("headon-points-3.5s.json");
   const auto at = text.find("\"participant\": \"\"");
   REQUIRE(at != std::string::npos);
   text.replace(at, 17, R"("participant": "P\u0000\u0007\u001b[31m\u202eevil")");
   const auto d = text.find("\"description\": \"");
   REQUIRE(d != std::string::npos);
   text.insert(d + 16, R"(x\u0001\u202ey )");
-  const fs::path dir = scratch("controls");
-  std::ofstream(dir / "s.json", std::ios::binary) << text;
-  const auto html = pav::report::sessionReportHtml((dir / "s.json").string());
+  const auto html = pav::report::sessionReportHtml(scratchSession("controls", text));
   for (const char c : html) {
     const auto u = static_cast<unsigned char>(c);
     INFO(static_cast<int>(u));
