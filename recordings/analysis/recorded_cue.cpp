@@ -1,6 +1,6 @@
 #include "recordings/analysis/recorded_cue.hpp"
 
-#include "recordings/debrief.hpp"
+#include "recordings/analysis/debrief.hpp"
 #include "recordings/session/extra_fields.hpp"
 
 namespace pav::recordings {

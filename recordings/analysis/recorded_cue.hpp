@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "haptics/law.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::recordings {
 

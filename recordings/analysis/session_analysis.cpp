@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
 #include "recordings/analysis/recorded_cue.hpp"
 
 namespace pav::recordings {

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "haptics/stats.hpp"
-#include "recordings/analysis.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/running_summary.hpp"
-#include "recordings/session.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/running_summary.hpp"
+#include "recordings/session/session.hpp"
+#include "recordings/session/session_io.hpp"
 
 namespace pav::recordings {
 

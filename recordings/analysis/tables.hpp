@@ -1,5 +1,5 @@
-// analyze's per-session lines (beside the per-condition table of recordings/analysis.hpp): the haptic cue
-// statistics and the airspace metrics of the sessions that have them.
+// analyze's per-session lines (beside the per-condition table of recordings/analysis/analysis.hpp): the
+// haptic cue statistics and the airspace metrics of the sessions that have them.
 #pragma once
 
 #include <string>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "haptics/stats.hpp"
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
 
 namespace pav::recordings {
 

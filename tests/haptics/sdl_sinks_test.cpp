@@ -11,7 +11,8 @@
 
 #include "input/cruise_pilot.hpp"
 #include "recordings/analysis/recorded_cue.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/pilots.hpp"

@@ -11,15 +11,15 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/analysis.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/metrics.hpp"
 #include "recordings/analysis/session_analysis.hpp"
 #include "recordings/analysis/tables.hpp"
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/safety/suite.hpp"

@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/analysis.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/experiment.hpp"
-#include "recordings/json_flat.hpp"
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/json/json_flat.hpp"
+#include "recordings/json/study_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/safety_section.hpp"
 #include "trainer/report/svg.hpp"

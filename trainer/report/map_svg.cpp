@@ -6,7 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include "recordings/traffic_path.hpp"
+#include "recordings/scenario/traffic_path.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/svg.hpp"
 #include "trainer/world/city.hpp"

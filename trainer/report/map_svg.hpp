@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::report {
 

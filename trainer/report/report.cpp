@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "recordings/atomic_file.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/output_policy.hpp"
 
 namespace pav::report {
 

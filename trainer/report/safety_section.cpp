@@ -8,7 +8,7 @@
 #include <tuple>
 #include <utility>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/svg.hpp"
 #include "trainer/safety/suite.hpp"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/json_flat.hpp"
+#include "recordings/json/json_flat.hpp"
 
 namespace pav::report {
 

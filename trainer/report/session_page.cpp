@@ -8,12 +8,12 @@
 #include <set>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/analysis.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/analysis.hpp"
 #include "recordings/analysis/session_analysis.hpp"
-#include "recordings/json_flat.hpp"
+#include "recordings/json/json_flat.hpp"
 #include "recordings/session/extra_fields.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/render/flight_plot.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/map_svg.hpp"

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/session_io.hpp"
+#include "recordings/session/session_io.hpp"
 
 namespace pav::study {
 namespace {

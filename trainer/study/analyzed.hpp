@@ -6,7 +6,11 @@
 #include <optional>
 #include <string>
 
+#include "recordings/analysis/analysis.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/metrics.hpp"
 #include "recordings/analysis/session_analysis.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/study/index.hpp"
 
 namespace pav::study {

@@ -12,13 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/metrics.hpp"
 #include "recordings/analysis/recorded_cue.hpp"
-#include "recordings/lesson.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "recordings/session/extra_fields.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/session/session_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace pav;
