@@ -63,13 +63,16 @@ record)
   ls "$dir" | wc -l
   ;;
 diff)
+  # The binary's own commit (a header field, a line of the report) is the one thing two builds must differ in.
+  norm() { sed -E 's/("software_commit": ")[0-9a-f]{12}(-dirty)?"/\1C"/; s/(pavtrainer [0-9.]+ \()[0-9a-f]{12}(-dirty)?\)/\1C)/g' "$1"; }
+  rm -rf "$dir.new"
   bash "$0" record "$bin" "$dir.new" >/dev/null
   bad=0
   while IFS= read -r s; do
     n=${s#"$dir"/}
     if [ ! -f "$dir.new/$n" ]; then
       echo "GONE      $n"; bad=1
-    elif cmp -s "$s" "$dir.new/$n"; then
+    elif cmp -s <(norm "$s") <(norm "$dir.new/$n"); then
       echo "same      $n (bytes)"
     elif python3 "$root/scripts/compare_sessions.py" "$s" "$dir.new/$n" >"$dir.new/$n.diff"; then
       echo "same      $n (values; the bytes differ)"; bad=1
@@ -80,8 +83,8 @@ diff)
   for t in "$dir"/out/*; do
     n=out/$(basename "$t")
     # (the folder's own name, DIR or DIR.new, is printed in some: compared as DIR)
-    if cmp -s "$t" <(sed "s|$dir.new|$dir|g" "$dir.new/$n"); then echo "same      $n"; else
-      echo "DIFFERS   $n"; diff "$t" <(sed "s|$dir.new|$dir|g" "$dir.new/$n") | head -20; bad=1
+    if cmp -s <(norm "$t") <(norm "$dir.new/$n" | sed "s|$dir.new|$dir|g"); then echo "same      $n"; else
+      echo "DIFFERS   $n"; diff <(norm "$t") <(norm "$dir.new/$n" | sed "s|$dir.new|$dir|g") | head -20; bad=1
     fi
   done
   exit $bad
