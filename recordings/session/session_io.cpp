@@ -176,7 +176,18 @@ Event eventFromJson(const ojson& j, const std::string& file, const std::string& 
   return e;
 }
 
-void headerFromJson(const json& j, const std::string& file, const std::string& where, Session& s) {
+namespace {
+
+// A non-negative integer member (seeds, cells, positions).
+std::uint64_t unsignedNumber(const json& j, const char* key, const std::string& file,
+                             const std::string& where) {
+  const json& v = member(j, key, file, where);
+  if (!v.is_number_unsigned())
+    throw ConfigError(file, where + "." + key, detail::excerpt(v), "must be an integer >= 0");
+  return v.get<std::uint64_t>();
+}
+
+void checkFormat(const json& j, const std::string& file, const std::string& where) {
   if (!j.is_object()) throw ConfigError(file, where, detail::excerpt(j), "must be a header object");
   const std::string format = j.value("format", std::string());
   if (format != kSessionFormat) {
@@ -188,6 +199,10 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
         file, where + ".format_version", detail::excerpt(version),
         "unknown version (this build reads version " + std::to_string(kSessionFormatVersion) + ")");
   }
+}
+
+// Who flew what, when, from which files: carried for people and tools, checked only for its types.
+void readProvenance(const json& j, const std::string& file, const std::string& where, Session& s) {
   s.software_version = text(j, "software_version", file, where);
   s.software_commit = text(j, "software_commit", file, where);
   s.created_utc = text(j, "created_utc", file, where);
@@ -200,8 +215,9 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
     throw ConfigError(file, where + ".overrides", detail::excerpt(overrides), "must be an array");
   for (const auto& o : overrides) s.overrides.push_back(o.is_string() ? o.get<std::string>() : o.dump());
   if (j.contains("what_if")) s.what_if = text(j, "what_if", file, where);  // sessions before it have none
-  // Provenance added with issue 15: absent in older sessions; replay does not need it (the scenario and the
-  // recorded stick are the whole input), so it is carried, not checked beyond its types.
+  // The haptics law, the pilot script and the lesson: absent in older sessions; replay does not need them
+  // (the scenario and the recorded stick are the whole input), so they are carried, not checked beyond their
+  // types.
   if (j.contains("haptics")) s.haptics = text(j, "haptics", file, where);
   if (j.contains("pilot_script") && j["pilot_script"].is_object()) {
     const json& ps = j["pilot_script"];
@@ -216,42 +232,62 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
       throw ConfigError(file, where + ".lesson.content", detail::excerpt(content), "must be a lesson object");
     s.lesson_json = content.dump();
   }
-  if (j.contains("participant_model") && j["participant_model"].is_object()) {
-    const json& pm = j["participant_model"];
-    const std::string w = where + ".participant_model";
-    input::OperatorParams p;
-    p.id = text(pm, "id", file, w);
-    p.reaction_delay_s = number(pm, "reaction_delay", file, w);
-    p.neuromuscular_lag_s = number(pm, "neuromuscular_lag", file, w);
-    p.gain = number(pm, "gain", file, w);
-    p.remnant_std = number(pm, "remnant", file, w);
-    p.remnant_lag_s = number(pm, "remnant_lag", file, w);
-    if (pm.contains("haptic_yield")) p.haptic_yield = number(pm, "haptic_yield", file, w);  // since issue 26
-    const json& seed = member(pm, "seed", file, w);
-    if (!seed.is_number_unsigned())
-      throw ConfigError(file, w + ".seed", detail::excerpt(seed), "must be an integer >= 0");
-    p.seed = seed.get<std::uint64_t>();
-    s.participant_model = p;
-  }
-  if (j.contains("study") && j["study"].is_object()) {  // a batch cell's (docs/studies.md)
-    const json& st = j["study"];
-    const std::string w = where + ".study";
-    StudyStamp study;
-    study.experiment = text(st, "experiment", file, w);
-    study.experiment_hash = text(st, "experiment_hash", file, w);
-    study.config_hash = text(st, "config_hash", file, w);
-    const json& cell = member(st, "cell", file, w);
-    if (!cell.is_number_unsigned())
-      throw ConfigError(file, w + ".cell", detail::excerpt(cell), "must be an integer >= 0");
-    study.cell = cell.get<std::uint64_t>();
-    if (st.contains("position")) {  // since issue 26: the condition's place in the participant's order
-      const json& pos = st["position"];
-      if (!pos.is_number_unsigned())
-        throw ConfigError(file, w + ".position", detail::excerpt(pos), "must be an integer >= 0");
-      study.position = pos.get<std::uint64_t>();
-    }
-    s.study = study;
-  }
+}
+
+input::OperatorParams participantModelFromJson(const json& pm, const std::string& file,
+                                               const std::string& w) {
+  input::OperatorParams p;
+  p.id = text(pm, "id", file, w);
+  p.reaction_delay_s = number(pm, "reaction_delay", file, w);
+  p.neuromuscular_lag_s = number(pm, "neuromuscular_lag", file, w);
+  p.gain = number(pm, "gain", file, w);
+  p.remnant_std = number(pm, "remnant", file, w);
+  p.remnant_lag_s = number(pm, "remnant_lag", file, w);
+  if (pm.contains("haptic_yield")) p.haptic_yield = number(pm, "haptic_yield", file, w);  // newer sessions
+  p.seed = unsignedNumber(pm, "seed", file, w);
+  return p;
+}
+
+// A batch cell's stamp (docs/studies.md).
+StudyStamp studyStampFromJson(const json& st, const std::string& file, const std::string& w) {
+  StudyStamp study;
+  study.experiment = text(st, "experiment", file, w);
+  study.experiment_hash = text(st, "experiment_hash", file, w);
+  study.config_hash = text(st, "config_hash", file, w);
+  study.cell = unsignedNumber(st, "cell", file, w);
+  // The condition's place in the participant's order; older cells have none.
+  if (st.contains("position")) study.position = unsignedNumber(st, "position", file, w);
+  return study;
+}
+
+// The header repeats the scenario's seed and rates for people and tools; the scenario is what replays, so
+// a header that says otherwise is refused rather than silently ignored.
+void checkAgreesWithScenario(const json& j, const std::string& file, const std::string& where,
+                             const Scenario& sc) {
+  const auto agrees = [&](const json& value, std::uint64_t expected, const std::string& field) {
+    if (value.is_number_unsigned() && value.get<std::uint64_t>() == expected) return;
+    throw ConfigError(file, where + "." + field, detail::excerpt(value),
+                      "contradicts " + where + ".scenario." + field + " = " + std::to_string(expected) +
+                          " (the scenario is what flies and replays)");
+  };
+  agrees(member(j, "seed", file, where), sc.seed, "seed");
+  const json& rates = member(j, "rates", file, where);
+  agrees(member(rates, "physics_hz", file, where + ".rates"), static_cast<std::uint64_t>(sc.physics_hz),
+         "rates.physics_hz");
+  agrees(member(rates, "control_hz", file, where + ".rates"), static_cast<std::uint64_t>(sc.control_hz),
+         "rates.control_hz");
+}
+
+}  // namespace
+
+void headerFromJson(const json& j, const std::string& file, const std::string& where, Session& s) {
+  checkFormat(j, file, where);
+  readProvenance(j, file, where, s);
+  if (j.contains("participant_model") && j["participant_model"].is_object())
+    s.participant_model =
+        participantModelFromJson(j["participant_model"], file, where + ".participant_model");
+  if (j.contains("study") && j["study"].is_object())
+    s.study = studyStampFromJson(j["study"], file, where + ".study");
   s.sensor = text(j, "sensor", file, where);
   s.pilot = text(j, "pilot", file, where);
   const json& dev = member(j, "input_device", file, where);
@@ -259,21 +295,7 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   s.input_device_guid = text(dev, "guid", file, where + ".input_device");
   s.input_mapping = text(dev, "mapping", file, where + ".input_device");
   s.scenario = scenarioFromJson(member(j, "scenario", file, where), file, where + ".scenario");
-  // The header repeats the scenario's seed and rates for people and tools; the scenario is what replays, so
-  // a header that says otherwise is refused rather than silently ignored.
-  const auto agrees = [&](const json& value, std::uint64_t expected, const std::string& field,
-                          const std::string& scenario_field) {
-    if (value.is_number_unsigned() && value.get<std::uint64_t>() == expected) return;
-    throw ConfigError(file, where + "." + field, detail::excerpt(value),
-                      "contradicts " + where + ".scenario." + scenario_field + " = " +
-                          std::to_string(expected) + " (the scenario is what flies and replays)");
-  };
-  agrees(member(j, "seed", file, where), s.scenario.seed, "seed", "seed");
-  const json& rates = member(j, "rates", file, where);
-  agrees(member(rates, "physics_hz", file, where + ".rates"),
-         static_cast<std::uint64_t>(s.scenario.physics_hz), "rates.physics_hz", "rates.physics_hz");
-  agrees(member(rates, "control_hz", file, where + ".rates"),
-         static_cast<std::uint64_t>(s.scenario.control_hz), "rates.control_hz", "rates.control_hz");
+  checkAgreesWithScenario(j, file, where, s.scenario);
 }
 
 }  // namespace detail

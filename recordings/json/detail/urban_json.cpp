@@ -497,22 +497,32 @@ json trafficJson(const TrafficSpec& t) {
   return {{"seed", t.seed}, {"pavs", pavs}, {"flows", flows}};
 }
 
-void validateUrban(const Scenario& s) {
-  // Ids are shared by obstacles, buildings and traffic: contacts name them.
-  std::set<int> ids;
-  for (const auto& o : s.obstacles) ids.insert(o.id);
-  const auto claim = [&](const std::string& field, int id) {
-    if (!ids.insert(id).second) bad(field, id, "is used by another obstacle, building or traffic PAV");
-  };
-  const CitySpec& c = s.city;
+namespace {
+
+// Ids are shared by obstacles, buildings and traffic: contacts name them.
+class IdClaims {
+ public:
+  explicit IdClaims(const std::vector<ObstacleSpec>& obstacles) {
+    for (const auto& o : obstacles) ids_.insert(o.id);
+  }
+  void claim(const std::string& field, int id) {
+    if (!ids_.insert(id).second) bad(field, id, "is used by another obstacle, building or traffic PAV");
+  }
+  const std::set<int>& ids() const { return ids_; }
+
+ private:
+  std::set<int> ids_;
+};
+
+void validateCityPoints(const CitySpec& c, const avoidance::FieldParams& field) {
   if (!c.empty()) {
     inRange("city.albedo", c.albedo, 0.0, 1.0, "");
     positive("city.points.spacing", c.point_spacing_m, 1000.0, "m");
     positive("city.points.range", c.point_range_m, 10000.0, "m");
     // A face beyond the range is invisible to the points sensor: inside the SOI it must be seen.
-    if (c.point_range_m < s.field.r_soi_m) {
+    if (c.point_range_m < field.r_soi_m) {
       bad("city.points.range", c.point_range_m,
-          "must be at least field.r_soi (" + json(s.field.r_soi_m).dump() +
+          "must be at least field.r_soi (" + json(field.r_soi_m).dump() +
               " m): faces inside the sphere of "
               "influence would be unseen");
     }
@@ -521,6 +531,9 @@ void validateUrban(const Scenario& s) {
       bad("city.points.spacing", c.point_spacing_m, "must be at least city.points.range / 2000");
     }
   }
+}
+
+void validateBuildings(const CitySpec& c, IdClaims& ids) {
   for (std::size_t i = 0; i < c.buildings.size(); ++i) {
     const BuildingSpec& b = c.buildings[i];
     const std::string f = at("city.buildings", i);
@@ -541,8 +554,11 @@ void validateUrban(const Scenario& s) {
     inRange(f + ".base", b.base_m, 0.0, kMaxAltitude_m, "m");
     positive(f + ".top", b.top_m, kMaxAltitude_m, "m");
     if (b.top_m <= b.base_m) bad(f + ".top", b.top_m, "must be above base (" + json(b.base_m).dump() + " m)");
-    claim(f + ".id", b.id);
+    ids.claim(f + ".id", b.id);
   }
+}
+
+void validateGrid(const CitySpec& c) {
   if (c.grid.enabled()) {
     const CityGridSpec& g = c.grid;
     inRange("city.grid.origin[0]", g.origin_W.x(), -kMaxCoordinate_m, kMaxCoordinate_m, "m");
@@ -564,8 +580,9 @@ void validateUrban(const Scenario& s) {
     if (g.first_id + n - 1 > kMaxId)
       bad("city.grid.first_id", g.first_id, "leaves no room for the grid's ids");
   }
+}
 
-  const WindSpec& w = s.wind;
+void validateWind(const WindSpec& w) {
   for (int i = 0; i < 3; ++i)
     inRange("wind.mean[" + std::to_string(i) + "]", w.mean_W[i], -100.0, 100.0, "m/s");
   if (w.gusts) {
@@ -578,8 +595,9 @@ void validateUrban(const Scenario& s) {
         inRange("wind.gusts.length[" + std::to_string(i) + "]", w.length_m[i], 0.1, 1e5, "m");
     }
   }
+}
 
-  const AirspaceSpec& a = s.airspace;
+void validateAirways(const AirspaceSpec& a) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < a.airways.size(); ++i) {
     const AirwaySpec& w2 = a.airways[i];
@@ -603,6 +621,9 @@ void validateUrban(const Scenario& s) {
       bad(f + ".ceiling", w2.ceiling_m, "must be above floor (" + json(w2.floor_m).dump() + " m)");
     inRange(f + ".speed_limit", w2.speed_limit_mps, 0.0, 1000.0, "m/s (0: none)");
   }
+}
+
+void validateLayers(const AirspaceSpec& a) {
   for (std::size_t i = 0; i < a.layers.size(); ++i) {
     const AltitudeLayer& l = a.layers[i];
     const std::string f = at("airspace.layers", i);
@@ -614,6 +635,9 @@ void validateUrban(const Scenario& s) {
     if (l.ceiling_m <= l.floor_m)
       bad(f + ".ceiling", l.ceiling_m, "must be above floor (" + json(l.floor_m).dump() + " m)");
   }
+}
+
+void validateGates(const AirspaceSpec& a) {
   std::set<int> orders;
   for (std::size_t i = 0; i < a.gates.size(); ++i) {
     const GateSpec& g = a.gates[i];
@@ -626,6 +650,9 @@ void validateUrban(const Scenario& s) {
     inRange(f + ".heading", g.heading_deg, -360.0, 360.0, "deg");
     if (!orders.insert(g.order).second) bad(f + ".order", g.order, "is used by another gate");
   }
+}
+
+void validateGeofences(const AirspaceSpec& a) {
   for (std::size_t i = 0; i < a.geofences.size(); ++i) {
     const GeofenceSpec& g = a.geofences[i];
     const std::string f = at("airspace.geofences", i);
@@ -648,11 +675,17 @@ void validateUrban(const Scenario& s) {
       bad(f + ".active", json::array({g.active_from_s, g.active_until_s}),
           "must be [from, until] with until > from");
   }
+}
+
+void validateRoute(const AirspaceSpec& a) {
   if (a.route_W.size() == 1) bad("airspace.route", 1, "needs at least two points (or none)");
   for (std::size_t k = 0; k < a.route_W.size(); ++k)
     for (int d = 0; d < 3; ++d)
       inRange("airspace.route[" + std::to_string(k) + "][" + std::to_string(d) + "]", a.route_W[k][d],
               -kMaxCoordinate_m, kMaxCoordinate_m, "m");
+}
+
+void validateVertiports(const AirspaceSpec& a) {
   std::set<std::string> pads;
   for (std::size_t i = 0; i < a.vertiports.size(); ++i) {
     const VertiportSpec& v = a.vertiports[i];
@@ -672,6 +705,9 @@ void validateUrban(const Scenario& s) {
         std::pair<const char*, const std::string&>{"airspace.destination", a.destination}}) {
     if (!name.empty() && !pads.count(name)) bad(key, name, "names no vertiport of airspace.vertiports");
   }
+}
+
+void validateLanding(const AirspaceSpec& a) {
   const LandingSpec& l = a.landing;
   positive("airspace.landing.rest_height", l.rest_height_m, 100.0, "m");
   positive("airspace.landing.rest_speed", l.rest_speed_mps, 100.0, "m/s");
@@ -684,13 +720,13 @@ void validateUrban(const Scenario& s) {
   positive("airspace.separation.horizontal", a.separation.horizontal_m, 1e4, "m");
   positive("airspace.separation.vertical", a.separation.vertical_m, 1e4, "m");
   inRange("airspace.separation.lookahead", a.separation.lookahead_s, 0.0, 3600.0, "s");
+}
 
-  const TrafficSpec& t = s.traffic;
-  std::size_t movers = 0;
+void validateTrafficPavs(const TrafficSpec& t, IdClaims& ids) {
   for (std::size_t i = 0; i < t.pavs.size(); ++i) {
     const TrafficPavSpec& p = t.pavs[i];
     const std::string f = at("traffic.pavs", i);
-    claim(f + ".id", p.id);
+    ids.claim(f + ".id", p.id);
     inRange(f + ".spawn", p.spawn_t_s, -1e6, 1e6, "s");
     if (p.route.size() < 2) bad(f + ".route", static_cast<int>(p.route.size()), "needs at least two points");
     for (std::size_t k = 0; k < p.route.size(); ++k) {
@@ -706,8 +742,10 @@ void validateUrban(const Scenario& s) {
     inRange(f + ".max_bank", p.max_bank_deg, 1.0, 80.0, "deg");
     inRange(f + ".max_turn_rate", p.max_turn_rate_deg_s, 0.1, 360.0, "deg/s");
     if (hasTurns(p)) trafficPath(p, f);  // the turns fit their legs
-    ++movers;
   }
+}
+
+void validateFlows(const TrafficSpec& t, const AirspaceSpec& a, IdClaims& ids) {
   for (std::size_t i = 0; i < t.flows.size(); ++i) {
     const TrafficFlowSpec& fl = t.flows[i];
     const std::string f = at("traffic.flows", i);
@@ -725,7 +763,7 @@ void validateUrban(const Scenario& s) {
             "m/s (at most half the speed)");
     if (fl.first_id + fl.count - 1 > kMaxId)
       bad(f + ".first_id", fl.first_id, "leaves no room for the flow's ids");
-    for (int k = 0; k < fl.count; ++k) claim(f + ".first_id", fl.first_id + k);
+    for (int k = 0; k < fl.count; ++k) ids.claim(f + ".first_id", fl.first_id + k);
     if (fl.turn != Turn::kSharp && fl.count > 0) {
       // The turns at the fastest PAV's speed (the largest radius) fit the airway's legs: then every PAV's do.
       TrafficPavSpec probe;
@@ -739,19 +777,50 @@ void validateUrban(const Scenario& s) {
         bad(f + ".turn", turnText(fl.turn), std::string("on airway ") + fl.airway + ": " + e.what());
       }
     }
-    movers += static_cast<std::size_t>(fl.count);
   }
+}
+
+void validateGridIds(const CitySpec& c, const IdClaims& ids) {
+  if (!c.grid.enabled()) return;
+  // Ranges, not each id: a 10 000-block grid claims first_id .. first_id + n - 1.
+  const long long first = c.grid.first_id, n = static_cast<long long>(c.grid.blocks_x) * c.grid.blocks_y;
+  for (const int id : ids.ids()) {
+    if (id >= first && id < first + n)
+      bad("city.grid.first_id", c.grid.first_id,
+          "the grid's ids [" + std::to_string(first) + ", " + std::to_string(first + n - 1) +
+              "] include id " + std::to_string(id) + " of another obstacle, building or traffic PAV");
+  }
+}
+
+// The traffic PAVs a scenario flies: its own and every flow's.
+std::size_t trafficCount(const TrafficSpec& t) {
+  std::size_t n = t.pavs.size();
+  for (const auto& fl : t.flows) n += static_cast<std::size_t>(fl.count);
+  return n;
+}
+
+}  // namespace
+
+// The checks in the order their errors are reported (the first broken rule is the message).
+void validateUrban(const Scenario& s) {
+  IdClaims ids(s.obstacles);
+  validateCityPoints(s.city, s.field);
+  validateBuildings(s.city, ids);
+  validateGrid(s.city);
+  validateWind(s.wind);
+  const AirspaceSpec& a = s.airspace;
+  validateAirways(a);
+  validateLayers(a);
+  validateGates(a);
+  validateGeofences(a);
+  validateRoute(a);
+  validateVertiports(a);
+  validateLanding(a);
+  validateTrafficPavs(s.traffic, ids);
+  validateFlows(s.traffic, a, ids);
+  const std::size_t movers = trafficCount(s.traffic);
   if (movers > 10000) bad("traffic", static_cast<int>(movers), "at most 10000 traffic PAVs");
-  if (c.grid.enabled()) {
-    // Ranges, not each id: a 10 000-block grid claims first_id .. first_id + n - 1.
-    const long long first = c.grid.first_id, n = static_cast<long long>(c.grid.blocks_x) * c.grid.blocks_y;
-    for (const int id : ids) {
-      if (id >= first && id < first + n)
-        bad("city.grid.first_id", c.grid.first_id,
-            "the grid's ids [" + std::to_string(first) + ", " + std::to_string(first + n - 1) +
-                "] include id " + std::to_string(id) + " of another obstacle, building or traffic PAV");
-    }
-  }
+  validateGridIds(s.city, ids);
 }
 
 }  // namespace pav::recordings::detail
