@@ -13,7 +13,7 @@ target_link_libraries(pav_avoidance PUBLIC Eigen3::Eigen PRIVATE pav_warnings)
 # (PRIVATE, imported targets, so their headers are SYSTEM and their warnings are not ours).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
-add_library(pav_perception perception.cpp perception_plot.cpp)
+add_library(pav_perception perception.cpp)
 target_include_directories(pav_perception PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_perception PUBLIC pav_avoidance Eigen3::Eigen
                                      PRIVATE opencv_core opencv_imgproc opencv_calib3d pcl_common pcl_filters pav_warnings)

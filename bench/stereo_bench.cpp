@@ -8,8 +8,8 @@
 
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/render.hpp"
+#include "trainer/render/gl/scene.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"

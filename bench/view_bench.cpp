@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/render.hpp"
+#include "trainer/render/gl/scene.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/plant.hpp"

@@ -161,8 +161,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: 
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 # The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
-# DISPLAY (tests/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
-pav_add_tests(test_view SOURCES view/view_test.cpp view/keyboard_test.cpp LIBS pav_view pav_session SDL2::SDL2)
+# DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
+pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard_test.cpp
+              LIBS pav_view pav_session SDL2::SDL2)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)
 

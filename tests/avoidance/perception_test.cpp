@@ -12,7 +12,7 @@
 
 #include "avoidance/field.hpp"
 #include "support.hpp"
-#include "trainer/render/render.hpp"
+#include "trainer/render/gl/render.hpp"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include "recordings/config_error.hpp"
 #include "recordings/field_case.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 
 namespace pav::cli {
 namespace {

@@ -13,7 +13,7 @@
 #include "input/keyboard_pilot.hpp"
 #include "recordings/config_error.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/haptics.hpp"
 #include "trainer/session/lesson.hpp"

@@ -7,8 +7,8 @@
 #include "recordings/config_error.hpp"
 #include "recordings/session_io.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/flight_plot.hpp"
-#include "trainer/render/overlay_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
+#include "trainer/render/charts/overlay_plot.hpp"
 
 namespace pav::cli {
 namespace {

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "avoidance/perception_plot.hpp"
-#include "trainer/render/heatmap.hpp"
-#include "trainer/render/render.hpp"
-#include "trainer/render/scene.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/render/charts/line_plot.hpp"
+#include "trainer/render/gl/render.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 namespace pav::trainer {
 
@@ -30,7 +30,7 @@ void writeCameraView(const recordings::Scenario& sc, const World& world, const E
   const double ax1 = std::atan2(w - rig.camera.cx() - 0.5, fx) * 180.0 / M_PI;
   const double ay0 = std::atan2(-(h - rig.camera.cy() - 0.5), fx) * 180.0 / M_PI;
   const double ay1 = std::atan2(rig.camera.cy() + 0.5, fx) * 180.0 / M_PI;
-  avoidance::ColourBar bar;
+  ColourBar bar;
   bar.label = "grey level";
   for (int k = 0; k < 256; ++k) {
     const auto g = static_cast<std::uint8_t>(k);
@@ -38,9 +38,9 @@ void writeCameraView(const recordings::Scenario& sc, const World& world, const E
   }
   bar.ticks = {{0.0, "0"}, {0.5, "128"}, {1.0, "255"}};
   int out_w = 0, out_h = 0;
-  const auto fig = avoidance::renderImagePlot(title, rgb, w, h, 1, ax0, ax1, ay0, ay1,
-                                              "horizontal angle from the optical axis (deg, right +)",
-                                              "vertical angle (deg, up +)", bar, out_w, out_h);
+  const auto fig = renderImagePlot(title, rgb, w, h, 1, ax0, ax1, ay0, ay1,
+                                   "horizontal angle from the optical axis (deg, right +)",
+                                   "vertical angle (deg, up +)", bar, out_w, out_h);
   writeRgbPng(png_path, fig, out_w, out_h);
 }
 

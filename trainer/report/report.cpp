@@ -27,7 +27,7 @@
 #include "recordings/running_summary.hpp"
 #include "recordings/session_io.hpp"
 #include "recordings/traffic_path.hpp"
-#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
 #include "trainer/report/svg.hpp"
 #include "trainer/safety/suite.hpp"
 #include "trainer/session/haptics.hpp"
@@ -162,7 +162,7 @@ struct PathSample {
 };
 
 struct DecimatedPanel {
-  avoidance::PlotPanel panel;  // labels, colours, guides and ranges; y values: the decimated ones (for fit)
+  trainer::PlotPanel panel;  // labels, colours, guides and ranges; y values: the decimated ones (for fit)
   std::vector<MinMaxDecimator> series;
 };
 
@@ -234,7 +234,7 @@ class SessionPass final : public recordings::SessionVisitor {
         }
       }
     }
-    std::vector<avoidance::PlotPanel> panels;
+    std::vector<trainer::PlotPanel> panels;
     for (auto& d : flight_) panels.push_back(d.panel);
     trainer::fitFlightPanels(panels, h_.scenario);
     for (std::size_t i = 0; i < panels.size(); ++i) flight_[i].panel = panels[i];
@@ -249,7 +249,7 @@ class SessionPass final : public recordings::SessionVisitor {
   const ReportOptions& o_;
   recordings::Session h_;
   std::size_t expected_ = 0, per_bucket_ = 1, stride_ = 1, n_ = 0;
-  std::vector<avoidance::PlotPanel> scratch_flight_, scratch_cmd_;
+  std::vector<trainer::PlotPanel> scratch_flight_, scratch_cmd_;
   std::vector<DecimatedPanel> flight_, cmd_;
   std::vector<std::string> haptic_names_;
   std::vector<MinMaxDecimator> haptic_;
@@ -266,9 +266,9 @@ class SessionPass final : public recordings::SessionVisitor {
   recordings::Summary summary_;
 
  private:
-  using Append = void (*)(std::vector<avoidance::PlotPanel>&, const recordings::Frame&);
+  using Append = void (*)(std::vector<trainer::PlotPanel>&, const recordings::Frame&);
   // The frame through flight_plot's own series selection, one value per series, then into the decimators.
-  static void feed(std::vector<avoidance::PlotPanel>& scratch, std::vector<DecimatedPanel>& out,
+  static void feed(std::vector<trainer::PlotPanel>& scratch, std::vector<DecimatedPanel>& out,
                    const recordings::Frame& f, Append append) {
     append(scratch, f);
     for (std::size_t p = 0; p < scratch.size(); ++p) {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 namespace pav::trainer {
 namespace {

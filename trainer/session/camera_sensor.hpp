@@ -15,7 +15,7 @@
 
 #include "avoidance/perception.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
+#include "trainer/render/gl/render.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"

@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "avoidance/field.hpp"
-#include "avoidance/perception_plot.hpp"
 #include "recordings/metrics.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 
 namespace pav::trainer {
 
@@ -59,16 +59,14 @@ ExperimentStats experimentStats(const recordings::Session& session) {
 
 void writeExperimentPlot(const recordings::Session& session, const std::string& png_path) {
   std::vector<double> t;
-  avoidance::PlotPanel force{
-      "repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
-      {},
-      0,
-      0,
-      {},
-      "F [field units]"};
-  avoidance::PlotPanel control{
-      "control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}, "u (u_max = 1)"};
-  avoidance::PlotPanel range{"nearest cloud point (camera centre)", {}, 0.0, 0.0, {}, "distance [m]"};
+  PlotPanel force{"repulsive force F_rep_C (eq 13), left camera optical frame (x right, y down, z forward)",
+                  {},
+                  0,
+                  0,
+                  {},
+                  "F [field units]"};
+  PlotPanel control{"control input (|u| < dead-band zeroed)", {}, -1.05, 1.05, {}, "u (u_max = 1)"};
+  PlotPanel range{"nearest cloud point (camera centre)", {}, 0.0, 0.0, {}, "distance [m]"};
   const std::array<std::array<std::uint8_t, 3>, 3> colours{{{214, 39, 40}, {44, 160, 44}, {31, 119, 180}}};
   const char* f_names[3] = {"F_x", "F_y", "F_z"};
   const char* u_names[3] = {"u_x roll", "u_y -thrust", "u_z pitch"};
@@ -108,7 +106,7 @@ void writeExperimentPlot(const recordings::Session& session, const std::string& 
   range.y_max = std::min(1.2 * r_top, 4.0 * r_soi);
   const int width = 1100, panel_h = 220;
   const std::string title = session.scenario.name + " (" + session.sensor + " sensor)";
-  const auto rgb = avoidance::renderLinePlot(title, t, {force, control, range}, width, panel_h);
+  const auto rgb = renderLinePlot(title, t, {force, control, range}, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
 }
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "recordings/config_error.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 #include "trainer/view/view_renderer.hpp"
 
 namespace pav::trainer {

@@ -29,7 +29,7 @@ Eigen::Vector3d samplePoint(Rng& rng, const recordings::ObstacleSpec& o) {
   return o.center_W + u.cwiseProduct(half);
 }
 
-// The labels are 16 bit: 0 is the sky, 0xFFFF the ground (trainer/render/render.hpp).
+// The labels are 16 bit: 0 is the sky, 0xFFFF the ground (trainer/render/gl/render.hpp).
 constexpr std::size_t kMaxObjects = 0xFFFE;
 
 double distanceToBox(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size_m,

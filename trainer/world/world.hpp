@@ -62,7 +62,7 @@ struct WorldObject {
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();  // the box the parts fill, centred on the obstacle
   Look look;
   MotionScript motion;
-  std::uint16_t label = 1;      // in the object-id pass (trainer/render/render.hpp)
+  std::uint16_t label = 1;      // in the object-id pass (trainer/render/gl/render.hpp)
   Span boxes;                   // its parts in World::boxes (static) or World::moving_boxes (moving)
   Span points;                  // its points in World::points_W (static) or World::moving_points (moving)
   double face_spacing_m = 0.0;  // > 0: a building; the points sensor samples its faces near the vehicle

@@ -1,6 +1,6 @@
 // writeFlightPlot against an oracle: a session of constant series, decoded with libpng, must have its traces
 // on the rows the documented y ranges put those constants on (panel frames found in the pixels, not assumed).
-#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
 
 #include <png.h>
 #include <sys/wait.h>
@@ -14,9 +14,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "avoidance/perception_plot.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 #include "trainer/session/runner.hpp"
 
 namespace {
@@ -141,7 +141,7 @@ TEST_CASE("writeFlightPlot draws constant series on the rows their values map to
   fs::remove(path);
 
   REQUIRE(img.width == 1100);
-  REQUIRE(img.height == pav::avoidance::linePlotHeight(6, 140));
+  REQUIRE(img.height == pav::trainer::linePlotHeight(6, 140));
   const auto frames = panelFrames(img);
   REQUIRE(frames.size() == 6);
   for (const auto& f : frames) REQUIRE(f.bottom - f.top == 140);
@@ -182,7 +182,7 @@ TEST_CASE("fly --plot writes the flight's PNG, and an unwritable --plot is refus
   const Image img = readPng(png);
   fs::remove(png);
   CHECK(img.width == 1100);
-  CHECK(img.height == pav::avoidance::linePlotHeight(6, 140));
+  CHECK(img.height == pav::trainer::linePlotHeight(6, 140));
   const int bad = std::system((fly + "/nonexistent-dir/plot.png >/dev/null 2>&1").c_str());
   REQUIRE(WIFEXITED(bad));
   CHECK(WEXITSTATUS(bad) == 2);
@@ -309,7 +309,7 @@ TEST_CASE(
         100);  // the cube
   const Image commands = readPng((dir / "commands.png").string());
   CHECK(commands.width == 1100);
-  CHECK(commands.height == pav::avoidance::linePlotHeight(3, 160));  // events as lines across the panels
+  CHECK(commands.height == pav::trainer::linePlotHeight(3, 160));  // events as lines across the panels
   // The events row: the collision (red, the first type after soi_enter's) is drawn.
   CHECK(countNear(commands, 0, commands.height * 3 / 4, commands.width, commands.height, kGreen) > 3);
   fs::remove_all(dir);

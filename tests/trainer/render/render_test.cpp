@@ -1,5 +1,5 @@
 // The renderer against geometry known in closed form.
-#include "trainer/render/render.hpp"
+#include "trainer/render/gl/render.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

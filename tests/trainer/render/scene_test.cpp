@@ -1,5 +1,5 @@
 // The world -> render adapter: the scene a camera sees, and the same scene culled to the cameras' reach.
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

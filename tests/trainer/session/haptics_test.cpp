@@ -8,7 +8,6 @@
 #include <catch2/catch.hpp>
 #include <thread>
 
-#include "avoidance/perception_plot.hpp"
 #include "haptics/packet.hpp"
 #include "haptics/receiver.hpp"
 #include "haptics/udp.hpp"
@@ -18,7 +17,8 @@
 #include "input/human_operator.hpp"
 #include "recordings/pilot_script.hpp"
 #include "recordings/scenario.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/recorded.hpp"
 #include "trainer/session/replay.hpp"
@@ -213,7 +213,7 @@ TEST_CASE("study: the careless operator who feels the force cue keeps more clear
     stick_force.push_back(b.pilot_raw[1]);
   }
   const std::array<std::uint8_t, 3> grey{110, 110, 110}, blue{20, 90, 200}, red{200, 40, 40};
-  std::vector<avoidance::PlotPanel> panels(3);
+  std::vector<trainer::PlotPanel> panels(3);
   panels[0] = {"clearance (hull to the cube's surface)",
                {{"off", clear_off, grey, true}, {"force cue", clear_force, blue, false}},
                0.0,
@@ -232,8 +232,8 @@ TEST_CASE("study: the careless operator who feels the force cue keeps more clear
                {},
                "pitch [full scale]"};
   const int width = 1000, panel_h = 180;
-  const auto rgb = avoidance::renderLinePlot(
+  const auto rgb = trainer::renderLinePlot(
       "careless operator on the head-on, assist on: haptic force cue vs off (gain 1, yield 0.5)", t, panels,
       width, panel_h);
-  trainer::writeRgbPng("haptics-careless.png", rgb, width, avoidance::linePlotHeight(3, panel_h));
+  trainer::writeRgbPng("haptics-careless.png", rgb, width, trainer::linePlotHeight(3, panel_h));
 }

@@ -1,4 +1,4 @@
-#include "avoidance/perception_plot.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace pav::avoidance {
+namespace pav::trainer {
 namespace {
 
 constexpr int kTop = 52, kLeft = 84, kRight = 190, kBottom = 36, kGap = 30;
@@ -80,7 +80,171 @@ std::vector<std::uint8_t> toRgb(const cv::Mat& img) {
   return rgb;
 }
 
+// Where time falls across the plot: shared by every panel.
+struct TimeAxis {
+  double t0 = 0.0, t1 = 1.0, step = 1.0;
+  int plot_w = 1;
+  int x(double t) const { return kLeft + static_cast<int>(std::lround((t - t0) / (t1 - t0) * plot_w)); }
+};
+
+// One panel's rows and value range: y maps [lo, hi] onto the rows from y_bot up to y_top.
+struct PanelFrame {
+  int y_top = 0, y_bot = 0;
+  double lo = 0.0, hi = 1.0;
+  int y(double v) const {
+    return y_bot - static_cast<int>(std::lround((std::clamp(v, lo, hi) - lo) / (hi - lo) * (y_bot - y_top)));
+  }
+};
+
+PanelFrame panelFrame(const PlotPanel& panel, int index, int panel_height) {
+  PanelFrame f;
+  f.y_top = kTop + index * (panel_height + kGap);
+  f.y_bot = f.y_top + panel_height;
+  f.lo = panel.y_min;
+  f.hi = panel.y_max;
+  if (!(f.hi > f.lo)) {  // fit, symmetric about zero so signs read at a glance
+    const double m = maxAbs(panel);
+    f.hi = m > 0.0 ? 1.1 * m : 1.0;
+    f.lo = -f.hi;
+  }
+  return f;
+}
+
+// Value grid lines with their ticks and labels, time grid lines; the time ticks and labels under the last
+// panel only.
+void drawGrid(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, bool last) {
+  const int right = kLeft + ta.plot_w;
+  const double v_step = niceStep(f.hi - f.lo, 6);
+  for (double v = std::ceil(f.lo / v_step) * v_step; v <= f.hi + 1e-12; v += v_step) {
+    const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
+    cv::line(img, {kLeft, f.y(vv)}, {right, f.y(vv)}, vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
+    cv::line(img, {kLeft - 4, f.y(vv)}, {kLeft, f.y(vv)}, kInk, 1);
+    putRight(img, number(vv), kLeft - 6, f.y(vv) + 4, 0.38);
+  }
+  for (double tt = std::ceil(ta.t0 / ta.step) * ta.step; tt <= ta.t1 + 1e-12; tt += ta.step) {
+    cv::line(img, {ta.x(tt), f.y_top}, {ta.x(tt), f.y_bot}, kGrid, 1);
+    if (last) {
+      cv::line(img, {ta.x(tt), f.y_bot}, {ta.x(tt), f.y_bot + 4}, kInk, 1);
+      cv::putText(img, number(tt), {ta.x(tt) - 8, f.y_bot + 18}, kFont, 0.38, kInk, 1, cv::LINE_AA);
+    }
+  }
+}
+
+void drawGuides(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std::vector<PlotGuide>& guides) {
+  const int right = kLeft + ta.plot_w;
+  for (const auto& g : guides) {
+    for (int x = kLeft; x < right; x += 8)
+      cv::line(img, {x, f.y(g.y)}, {std::min(x + 4, right), f.y(g.y)}, kGuide, 1);
+  }
+}
+
+// Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
+void drawMarks(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std::vector<PlotMark>& marks) {
+  int row = 0;
+  for (const auto& m : marks) {
+    if (m.t_s < ta.t0 || m.t_s > ta.t1) continue;
+    const int x = ta.x(m.t_s);
+    for (int y = f.y_top; y < f.y_bot; y += 5)
+      cv::line(img, {x, y}, {x, std::min(y + 2, f.y_bot)}, bgr(m.rgb), 1);
+    if (!m.label.empty()) {
+      cv::putText(img, m.label, {x + 3, f.y_top + 12 + 12 * (row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
+                  cv::LINE_AA);
+    }
+  }
+}
+
+// A series as polylines, broken where a value is not finite.
+void drawSeries(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const PlotSeries& series,
+                const std::vector<double>& t) {
+  std::vector<cv::Point> run;
+  const auto flush = [&] {
+    if (run.size() > 1) {
+      if (series.dashed) {
+        dashedPolyline(img, run, bgr(series.rgb));
+      } else {
+        cv::polylines(img, run, false, bgr(series.rgb), 1, cv::LINE_AA);
+      }
+    }
+    run.clear();
+  };
+  for (std::size_t i = 0; i < std::min(series.y.size(), t.size()); ++i) {
+    if (!std::isfinite(series.y[i])) {
+      flush();
+      continue;
+    }
+    run.emplace_back(ta.x(t[i]), f.y(series.y[i]));
+  }
+  flush();
+}
+
+// A panel's legend right of its plot, an entry a line: a swatch of the line (dashed or solid) and the label.
+struct Legend {
+  cv::Mat& img;
+  int x0, y_top;
+  int entries = 0;
+  void add(const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
+    const int ly = y_top + 14 + entries++ * 18;
+    if (dashed) {
+      for (int x = x0; x < x0 + 20; x += 8)
+        cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
+    } else {
+      cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
+    }
+    cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+  }
+};
+
+void drawPanel(cv::Mat& img, const TimeAxis& ta, const PlotPanel& panel, const PanelFrame& f,
+               const std::vector<double>& t, bool last) {
+  drawGrid(img, ta, f, last);
+  drawGuides(img, ta, f, panel.guides);
+  drawMarks(img, ta, f, panel.marks);
+  cv::rectangle(img, {kLeft, f.y_top}, {kLeft + ta.plot_w, f.y_bot}, kInk, 1);
+  cv::putText(img, panel.title, {kLeft + 4, f.y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  putVertical(img, panel.y_label, 2, (f.y_top + f.y_bot) / 2, 0.4);
+  Legend legend{img, kLeft + ta.plot_w + 10, f.y_top};
+  for (const auto& series : panel.series) {
+    drawSeries(img, ta, f, series, t);
+    legend.add(series.label, bgr(series.rgb), series.dashed, 2);
+  }
+  for (const auto& g : panel.guides) {
+    if (!g.label.empty()) legend.add(g.label, kGuide, true, 1);
+  }
+}
+
 }  // namespace
+
+void ValueRange::add(double v) {
+  if (!std::isfinite(v)) return;
+  lo = std::min(lo, v);
+  hi = std::max(hi, v);
+}
+
+ValueRange valuesOf(const PlotPanel& p) {
+  ValueRange r;
+  for (const auto& s : p.series) {
+    for (double v : s.y) r.add(v);
+  }
+  for (const auto& g : p.guides) r.add(g.y);
+  return r;
+}
+
+double maxAbs(const PlotPanel& p) {
+  double m = 0.0;
+  for (const auto& s : p.series) {
+    for (double v : s.y) {
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+    }
+  }
+  return m;
+}
+
+void setPaddedRange(PlotPanel& p, ValueRange r, double min_span) {
+  if (!(r.hi >= r.lo)) r = {0.0, 1.0};
+  const double mid = 0.5 * (r.lo + r.hi), half = 0.5 * std::max(r.hi - r.lo, min_span);
+  p.y_min = mid - 1.1 * half;
+  p.y_max = mid + 1.1 * half;
+}
 
 int linePlotHeight(int n, int panel_height) {
   return kTop + n * panel_height + (n - 1) * kGap + kBottom;
@@ -92,106 +256,17 @@ std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::ve
   const int height = linePlotHeight(n, panel_height);
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(img, title, {kLeft, 22}, kFont, 0.6, kInk, 1, cv::LINE_AA);
-  const double t0 = t.empty() ? 0.0 : t.front(), t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
-  const int plot_w = width - kLeft - kRight;
-  const auto xOf = [&](double tt) {
-    return kLeft + static_cast<int>(std::lround((tt - t0) / (t1 - t0) * plot_w));
-  };
-  const double t_step = niceStep(t1 - t0, 10);
-
+  TimeAxis ta;
+  ta.t0 = t.empty() ? 0.0 : t.front();
+  ta.t1 = t.empty() ? 1.0 : std::max(t.back(), ta.t0 + 1e-9);
+  ta.plot_w = width - kLeft - kRight;
+  ta.step = niceStep(ta.t1 - ta.t0, 10);
   for (int p = 0; p < n; ++p) {
     const PlotPanel& panel = panels[static_cast<std::size_t>(p)];
-    const int y_top = kTop + p * (panel_height + kGap), y_bot = y_top + panel_height;
-    double lo = panel.y_min, hi = panel.y_max;
-    if (!(hi > lo)) {  // fit, symmetric about zero so signs read at a glance
-      double m = 0.0;
-      for (const auto& s : panel.series) {
-        for (double v : s.y) {
-          if (std::isfinite(v)) m = std::max(m, std::abs(v));
-        }
-      }
-      m = m > 0.0 ? 1.1 * m : 1.0;
-      lo = -m;
-      hi = m;
-    }
-    const auto yOf = [&](double v) {
-      return y_bot - static_cast<int>(std::lround((std::clamp(v, lo, hi) - lo) / (hi - lo) * panel_height));
-    };
-    // Grid, ticks and labels.
-    const double v_step = niceStep(hi - lo, 6);
-    for (double v = std::ceil(lo / v_step) * v_step; v <= hi + 1e-12; v += v_step) {
-      const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
-      cv::line(img, {kLeft, yOf(vv)}, {kLeft + plot_w, yOf(vv)},
-               vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
-      cv::line(img, {kLeft - 4, yOf(vv)}, {kLeft, yOf(vv)}, kInk, 1);
-      putRight(img, number(vv), kLeft - 6, yOf(vv) + 4, 0.38);
-    }
-    for (double tt = std::ceil(t0 / t_step) * t_step; tt <= t1 + 1e-12; tt += t_step) {
-      cv::line(img, {xOf(tt), y_top}, {xOf(tt), y_bot}, kGrid, 1);
-      if (p == n - 1) {
-        cv::line(img, {xOf(tt), y_bot}, {xOf(tt), y_bot + 4}, kInk, 1);
-        cv::putText(img, number(tt), {xOf(tt) - 8, y_bot + 18}, kFont, 0.38, kInk, 1, cv::LINE_AA);
-      }
-    }
-    for (const auto& g : panel.guides) {
-      for (int x = kLeft; x < kLeft + plot_w; x += 8) {
-        cv::line(img, {x, yOf(g.y)}, {std::min(x + 4, kLeft + plot_w), yOf(g.y)}, kGuide, 1);
-      }
-    }
-    // Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
-    int mark_row = 0;
-    for (const auto& m : panel.marks) {
-      if (m.t_s < t0 || m.t_s > t1) continue;
-      const int x = xOf(m.t_s);
-      for (int y = y_top; y < y_bot; y += 5)
-        cv::line(img, {x, y}, {x, std::min(y + 2, y_bot)}, bgr(m.rgb), 1);
-      if (!m.label.empty()) {
-        cv::putText(img, m.label, {x + 3, y_top + 12 + 12 * (mark_row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
-                    cv::LINE_AA);
-      }
-    }
-    cv::rectangle(img, {kLeft, y_top}, {kLeft + plot_w, y_bot}, kInk, 1);
-    cv::putText(img, panel.title, {kLeft + 4, y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
-    putVertical(img, panel.y_label, 2, (y_top + y_bot) / 2, 0.4);
-    // Series and legend.
-    int entry = 0;
-    const auto legend = [&](const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
-      const int ly = y_top + 14 + entry++ * 18, x0 = kLeft + plot_w + 10;
-      if (dashed) {
-        for (int x = x0; x < x0 + 20; x += 8)
-          cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
-      } else {
-        cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
-      }
-      cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
-    };
-    for (const auto& series : panel.series) {
-      std::vector<cv::Point> run;
-      const auto flush = [&] {
-        if (run.size() > 1) {
-          if (series.dashed) {
-            dashedPolyline(img, run, bgr(series.rgb));
-          } else {
-            cv::polylines(img, run, false, bgr(series.rgb), 1, cv::LINE_AA);
-          }
-        }
-        run.clear();
-      };
-      for (std::size_t i = 0; i < std::min(series.y.size(), t.size()); ++i) {
-        if (!std::isfinite(series.y[i])) {
-          flush();
-          continue;
-        }
-        run.emplace_back(xOf(t[i]), yOf(series.y[i]));
-      }
-      flush();
-      legend(series.label, bgr(series.rgb), series.dashed, 2);
-    }
-    for (const auto& g : panel.guides) {
-      if (!g.label.empty()) legend(g.label, kGuide, true, 1);
-    }
+    drawPanel(img, ta, panel, panelFrame(panel, p, panel_height), t, p == n - 1);
   }
-  cv::putText(img, "t [s]", {kLeft + plot_w + 26, height - kBottom + 18}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  cv::putText(img, "t [s]", {kLeft + ta.plot_w + 26, height - kBottom + 18}, kFont, 0.45, kInk, 1,
+              cv::LINE_AA);
   return toRgb(img);
 }
 
@@ -267,4 +342,4 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   return toRgb(img);
 }
 
-}  // namespace pav::avoidance
+}  // namespace pav::trainer

@@ -3,17 +3,15 @@
 // pitch / thrust inputs, the vehicle's position), for `pavtrainer fly --plot`.
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <string>
 #include <vector>
 
-#include "avoidance/perception_plot.hpp"
 #include "recordings/session.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 
 namespace pav::trainer {
 
-/// Six panels over t [s], 1100 px wide, 140 px each (avoidance::linePlotHeight(6, 140) high):
+/// Six panels over t [s], 1100 px wide, 140 px each (linePlotHeight(6, 140) high):
 ///  1. F_rep_B (eq 13, body FLU) x, y, z [field units], dashed +-F_max; y range +-1.1 max(F_max, min(max |F|,
 ///     3 F_max)) (F_max: the largest axis of converter.f_max), larger forces drawn clipped at the border;
 ///  2. roll and pitch [deg]: the assist's correction (solid) and the pilot's command (dashed); y range
@@ -31,23 +29,6 @@ void writeFlightPlot(const recordings::Session& session, const std::string& png_
 /// start) in grey, the start and each impact marked. About 900 px wide.
 void writeTrajectoryFigure(const recordings::Session& session, const std::string& png_path, bool side);
 
-/// The drawing area of a trajectory figure (writeTrajectoryFigure, the overlay's): x across, y (from above)
-/// or z (from the side) up, in metres with equal scales, fitted to the extents given (padded by 5 % of the x
-/// span, at least 2 m tall and a quarter as tall as wide), 800 px wide, an RGB8 image on a light background.
-struct TrajectoryCanvas {
-  /// Extents with lo > hi (nothing in them) become [0, 1].
-  TrajectoryCanvas(double x_min, double x_max, double y_min, double y_max);
-  int px(double x) const;
-  int py(double y) const;
-  /// One pixel, nothing outside the image.
-  void put(int x, int y, const std::array<std::uint8_t, 3>& c);
-  /// A filled box between two corners (metres).
-  void fill(double x0, double x1, double y0, double y1, const std::array<std::uint8_t, 3>& c);
-  double x_lo = 0.0, x_hi = 1.0, y_lo = 0.0, y_hi = 1.0, sx = 1.0, sy = 1.0;
-  int w = 800, h = 120;
-  std::vector<std::uint8_t> rgb;
-};
-
 /// Roll, pitch [deg] and thrust [N] over t: the pilot's command (dashed), the assist's correction and the
 /// total the vehicle flew; the session's events as labelled vertical lines across the panels (impacts red).
 void writeCommandsPlot(const recordings::Session& session, const std::string& png_path);
@@ -55,9 +36,9 @@ void writeCommandsPlot(const recordings::Session& session, const std::string& pn
 /// The series writeFlightPlot draws, for any renderer (`pavtrainer report` draws them as SVG): the six panels
 /// above with their titles, series (label, colour, dashed), y labels; filled frame by frame with
 /// appendFlightFrame (one value per series and frame), then fitFlightPanels sets the y ranges and guides.
-std::vector<avoidance::PlotPanel> flightPanels(const recordings::Scenario& scenario);
-void appendFlightFrame(std::vector<avoidance::PlotPanel>& panels, const recordings::Frame& frame);
-void fitFlightPanels(std::vector<avoidance::PlotPanel>& panels, const recordings::Scenario& scenario);
+std::vector<PlotPanel> flightPanels(const recordings::Scenario& scenario);
+void appendFlightFrame(std::vector<PlotPanel>& panels, const recordings::Frame& frame);
+void fitFlightPanels(std::vector<PlotPanel>& panels, const recordings::Scenario& scenario);
 /// writeFlightPlot's title: scenario, sensor, assist and its mode, seed, pilot, and the what-if (the --set
 /// overrides, open or closed loop) when there is one.
 std::string flightTitle(const recordings::Session& session);
@@ -66,12 +47,12 @@ std::string assistText(const recordings::Scenario& scenario);
 /// "what-if field.mu=10, ..." ("open-loop what-if ..." for replay --set); empty without overrides.
 std::string whatIfText(const recordings::Session& session);
 /// A red vertical line at each impact (collision and ground contact), labelled with its speed when labelled.
-std::vector<avoidance::PlotMark> impactMarks(const recordings::Session& session, bool labelled);
+std::vector<PlotMark> impactMarks(const recordings::Session& session, bool labelled);
 
 /// The same for writeCommandsPlot's roll, pitch and thrust panels (pilot dashed, assist, total).
-std::vector<avoidance::PlotPanel> commandPanels();
-void appendCommandFrame(std::vector<avoidance::PlotPanel>& panels, const recordings::Frame& frame);
-void fitCommandPanels(std::vector<avoidance::PlotPanel>& panels, const recordings::Scenario& scenario);
+std::vector<PlotPanel> commandPanels();
+void appendCommandFrame(std::vector<PlotPanel>& panels, const recordings::Frame& frame);
+void fitCommandPanels(std::vector<PlotPanel>& panels, const recordings::Scenario& scenario);
 
 /// Every figure of a session into a folder: trajectory-top.png, trajectory-side.png, flight.png (forces,
 /// inputs, distances, position: writeFlightPlot), commands.png. Returns the files written.

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <functional>
 
-#include "../input/fly.hpp"
 #include "input/flight_mode.hpp"
+#include "input/fly.hpp"
 #include "input/keyboard_pilot.hpp"
 #include "input/stick.hpp"
 #include "recordings/config_error.hpp"

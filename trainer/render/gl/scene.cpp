@@ -1,4 +1,4 @@
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -25,7 +25,7 @@
 #include "recordings/lesson.hpp"
 #include "recordings/scenario.hpp"
 #include "recordings/session_io.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/lesson.hpp"

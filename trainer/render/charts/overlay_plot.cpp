@@ -1,4 +1,4 @@
-#include "trainer/render/overlay_plot.hpp"
+#include "trainer/render/charts/overlay_plot.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,10 +7,11 @@
 #include <map>
 #include <set>
 
-#include "avoidance/perception_plot.hpp"
 #include "recordings/json_flat.hpp"
-#include "trainer/render/flight_plot.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/render/charts/line_plot.hpp"
+#include "trainer/render/charts/trajectory_canvas.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -94,72 +95,39 @@ std::string overlayTitle(const std::vector<recordings::Session>& sessions,
          (differ.empty() ? "" : "; what-if " + join(differ, ", "));
 }
 
-struct Box2 {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-  void add(double v) {
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+// Every session's path in its colour, an impact as its colour's cross, over the first session's static
+// obstacles and the ground (from the side); the first session's start as a black square.
+void drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordings::Session>& sessions,
+                             int axis, bool side, const Rgb& obstacle, const Rgb& ground) {
+  for (const auto& b : sessions.front().scenario.obstacles) {
+    if (!b.moving()) canvas.fillObstacle(b, axis, obstacle);
   }
-};
-
-void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
-                            const std::vector<std::string>& labels, const std::vector<std::string>& keys,
-                            const std::string& path, bool side) {
-  const int axis = side ? 2 : 1;
-  const auto& sc = sessions.front().scenario;
-  Box2 rx, ry;
-  for (const auto& s : sessions)
-    for (const auto& f : s.frames) rx.add(f.p_WB.x()), ry.add(f.p_WB[axis]);
-  for (const auto& b : sc.obstacles) {
-    if (b.moving()) continue;
-    rx.add(b.center_W.x() - 0.5 * b.size_m.x()), rx.add(b.center_W.x() + 0.5 * b.size_m.x());
-    ry.add(b.center_W[axis] - 0.5 * b.size_m[axis]), ry.add(b.center_W[axis] + 0.5 * b.size_m[axis]);
-  }
-  if (side) ry.add(0.0);
-  TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
-  const auto put = [&](int x, int y, const Rgb& c) { canvas.put(x, y, c); };
-  const auto px = [&](double x) { return canvas.px(x); };
-  const auto py = [&](double y) { return canvas.py(y); };
-  const double sx = canvas.sx, sy = canvas.sy;
-  const int w = canvas.w, h = canvas.h;
-  const Rgb obstacle{190, 190, 190}, ground{150, 120, 90};
-  for (const auto& b : sc.obstacles) {
-    if (b.moving()) continue;
-    canvas.fill(b.center_W.x() - 0.5 * b.size_m.x(), b.center_W.x() + 0.5 * b.size_m.x(),
-                b.center_W[axis] - 0.5 * b.size_m[axis], b.center_W[axis] + 0.5 * b.size_m[axis], obstacle);
-  }
-  if (side)
-    for (int y = py(0.0); y < h; ++y)
-      for (int x = 0; x < w; ++x) put(x, y, ground);
+  if (side) canvas.fillGround(ground);
   for (std::size_t k = 0; k < sessions.size(); ++k) {
     const auto& fr = sessions[k].frames;
     const Rgb c = colourOf(k);
-    for (std::size_t i = 1; i < fr.size(); ++i) {
-      const auto &a = fr[i - 1].p_WB, &b = fr[i].p_WB;
-      const int steps =
-          std::max(1, static_cast<int>(std::hypot((b.x() - a.x()) * sx, (b[axis] - a[axis]) * sy)));
-      for (int s = 0; s <= steps; ++s) {
-        const double f = static_cast<double>(s) / steps;
-        const int x = px(a.x() + f * (b.x() - a.x())), y = py(a[axis] + f * (b[axis] - a[axis]));
-        put(x, y, c), put(x, y + 1, c), put(x + 1, y, c);
-      }
-    }
+    for (std::size_t i = 1; i < fr.size(); ++i) canvas.segment(fr[i - 1].p_WB, fr[i].p_WB, axis, c);
     for (const auto& e : sessions[k].events) {
       if (!e.impact) continue;
-      const int x0 = px(e.impact->p_W.x()), y0 = py(e.impact->p_W[axis]);
+      const int x0 = canvas.px(e.impact->p_W.x()), y0 = canvas.py(e.impact->p_W[axis]);
       for (int d = -6; d <= 6; ++d)
-        put(x0 + d, y0 + d, c), put(x0 + d, y0 - d, c), put(x0 + d + 1, y0 + d, c);
+        canvas.put(x0 + d, y0 + d, c), canvas.put(x0 + d, y0 - d, c), canvas.put(x0 + d + 1, y0 + d, c);
     }
   }
   if (!sessions.front().frames.empty()) {
     const auto& p = sessions.front().frames.front().p_WB;
     for (int d = -4; d <= 4; ++d)
-      for (int e = -4; e <= 4; ++e) put(px(p.x()) + d, py(p[axis]) + e, {0, 0, 0});
+      for (int e = -4; e <= 4; ++e) canvas.put(canvas.px(p.x()) + d, canvas.py(p[axis]) + e, {0, 0, 0});
   }
-  // The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs
-  // bottom to top: the last session first, so the first is at the top beside its label).
-  avoidance::ColourBar bar;
+}
+
+// The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs bottom
+// to top: the last session first, so the first is at the top beside its label), then the swatches.
+ColourBar overlayBar(const std::vector<std::string>& labels, bool side, const Rgb& obstacle,
+                     const Rgb& ground) {
+  ColourBar bar;
   bar.label = "";
-  const std::size_t n = sessions.size();
+  const std::size_t n = labels.size();
   for (std::size_t k = n; k-- > 0;)
     for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
   for (std::size_t k = 0; k < n; ++k)
@@ -167,12 +135,30 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
   bar.swatches = {{obstacle, "static obstacle"}, {{0, 0, 0}, "start"}};
   bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact");
   if (side) bar.swatches.emplace_back(ground, "ground z = 0");
+  return bar;
+}
+
+void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
+                            const std::vector<std::string>& labels, const std::vector<std::string>& keys,
+                            const std::string& path, bool side) {
+  const int axis = side ? 2 : 1;
+  ValueRange rx, ry;
+  for (const auto& s : sessions)
+    for (const auto& f : s.frames) rx.add(f.p_WB.x()), ry.add(f.p_WB[axis]);
+  for (const auto& b : sessions.front().scenario.obstacles) {
+    if (!b.moving()) addExtent(b, axis, rx, ry);
+  }
+  if (side) ry.add(0.0);
+  TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
+  const Rgb obstacle{190, 190, 190}, ground{150, 120, 90};
+  drawOverlayTrajectories(canvas, sessions, axis, side, obstacle, ground);
   int out_w = 0, out_h = 0;
-  const auto img = avoidance::renderImagePlot(
+  const auto img = renderImagePlot(
       overlayTitle(sessions, keys,
                    side ? "trajectories from the side (x-z)" : "trajectories from above (x-y)"),
-      canvas.rgb, w, h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi, "x [m] (world ENU, east)",
-      side ? "z [m] (up)" : "y [m] (north)", bar, out_w, out_h);
+      canvas.rgb, canvas.w, canvas.h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi,
+      "x [m] (world ENU, east)", side ? "z [m] (up)" : "y [m] (north)",
+      overlayBar(labels, side, obstacle, ground), out_w, out_h);
   writeRgbPng(path, img, out_w, out_h);
 }
 
@@ -197,13 +183,10 @@ std::vector<std::string> sessionLabels(const std::vector<recordings::Session>& s
   return labels;
 }
 
-std::vector<std::string> writeOverlayFigures(const std::vector<recordings::Session>& sessions,
-                                             const std::vector<std::string>& labels, const std::string& dir) {
-  std::vector<std::map<std::string, std::string>> attrs;
-  for (const auto& s : sessions) attrs.push_back(attributes(s));
-  const auto keys = differingKeys(attrs);
+namespace {
 
-  // The master time axis: the longest session's frames.
+// The master time axis: the longest session's frames.
+std::vector<double> masterTime(const std::vector<recordings::Session>& sessions) {
   std::size_t longest = 0;
   for (std::size_t k = 0; k < sessions.size(); ++k)
     if (!sessions[k].frames.empty() && (sessions[longest].frames.empty() ||
@@ -211,60 +194,70 @@ std::vector<std::string> writeOverlayFigures(const std::vector<recordings::Sessi
       longest = k;
   std::vector<double> t;
   for (const auto& f : sessions[longest].frames) t.push_back(f.t_s);
+  return t;
+}
 
-  using Getter = double (*)(const recordings::Frame&);
-  struct Quantity {
-    const char* title;
-    const char* y_label;
-    Getter get;
-  };
-  const Quantity quantities[] = {
-      {"repulsive force F_rep_B x (eq 13, body forward)", "F_x [field units]",
-       [](const recordings::Frame& f) { return f.F_rep_B.x(); }},
-      {"pitch flown (total command; + nose down)", "pitch [deg]",
-       [](const recordings::Frame& f) { return f.total.pitch_rad * kRadToDeg; }},
-      {"thrust flown (total command)", "thrust [N]",
-       [](const recordings::Frame& f) { return f.total.thrust_n; }},
-      {"clearance: vehicle hull to the nearest obstacle surface", "clearance [m]",
-       [](const recordings::Frame& f) { return f.clearance_m.value_or(std::nan("")); }},
-      {"position x (world ENU, east)", "x [m]", [](const recordings::Frame& f) { return f.p_WB.x(); }},
-      {"position z (up)", "z [m]", [](const recordings::Frame& f) { return f.p_WB.z(); }},
-  };
-  std::vector<avoidance::PlotPanel> panels;
-  for (const auto& q : quantities) {
-    avoidance::PlotPanel p{q.title, {}, 0.0, 0.0, {}, q.y_label};
-    for (std::size_t k = 0; k < sessions.size(); ++k) {
-      const auto idx = sampleIndex(sessions[k], t);
-      avoidance::PlotSeries series{labels[k], std::vector<double>(t.size(), std::nan("")), colourOf(k)};
-      for (std::size_t i = 0; i < t.size(); ++i)
-        if (idx[i] != std::numeric_limits<std::size_t>::max())
-          series.y[i] = q.get(sessions[k].frames[idx[i]]);
-      p.series.push_back(std::move(series));
-      for (auto m : impactMarks(sessions[k], panels.empty())) {
-        m.rgb = colourOf(k);
-        p.marks.push_back(m);
-      }
+// A quantity of the flight overlay: its panel title, y label and value per frame.
+struct Quantity {
+  const char* title;
+  const char* y_label;
+  double (*get)(const recordings::Frame&);
+};
+
+const Quantity kQuantities[] = {
+    {"repulsive force F_rep_B x (eq 13, body forward)", "F_x [field units]",
+     [](const recordings::Frame& f) { return f.F_rep_B.x(); }},
+    {"pitch flown (total command; + nose down)", "pitch [deg]",
+     [](const recordings::Frame& f) { return f.total.pitch_rad * kRadToDeg; }},
+    {"thrust flown (total command)", "thrust [N]",
+     [](const recordings::Frame& f) { return f.total.thrust_n; }},
+    {"clearance: vehicle hull to the nearest obstacle surface", "clearance [m]",
+     [](const recordings::Frame& f) { return f.clearance_m.value_or(std::nan("")); }},
+    {"position x (world ENU, east)", "x [m]", [](const recordings::Frame& f) { return f.p_WB.x(); }},
+    {"position z (up)", "z [m]", [](const recordings::Frame& f) { return f.p_WB.z(); }},
+};
+
+// One quantity over the master time axis, a series and the impact marks per session in its colour (labelled
+// on the first panel), fitted with a margin; the force (first) clipped at 3 F_max so an eq 3 "infinite" force
+// does not flatten the rest.
+PlotPanel overlayPanel(const Quantity& q, const std::vector<recordings::Session>& sessions,
+                       const std::vector<std::string>& labels, const std::vector<double>& t, bool first) {
+  PlotPanel p{q.title, {}, 0.0, 0.0, {}, q.y_label};
+  for (std::size_t k = 0; k < sessions.size(); ++k) {
+    const auto idx = sampleIndex(sessions[k], t);
+    PlotSeries series{labels[k], std::vector<double>(t.size(), std::nan("")), colourOf(k)};
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (idx[i] != std::numeric_limits<std::size_t>::max()) series.y[i] = q.get(sessions[k].frames[idx[i]]);
+    p.series.push_back(std::move(series));
+    for (auto m : impactMarks(sessions[k], first)) {
+      m.rgb = colourOf(k);
+      p.marks.push_back(m);
     }
-    // Fitted with a margin; forces clipped at 3 F_max so an eq 3 "infinite" force does not flatten the rest.
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& s : p.series)
-      for (const double v : s.y)
-        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (panels.empty()) {
-      const double cap = 3.0 * sessions.front().scenario.converter.f_max.maxCoeff();
-      lo = std::max(lo, -cap), hi = std::min(hi, cap);
-    }
-    if (!(hi >= lo)) lo = 0.0, hi = 1.0;
-    const double mid = 0.5 * (lo + hi), half = 0.5 * std::max(hi - lo, 1.0);
-    p.y_min = mid - 1.1 * half;
-    p.y_max = mid + 1.1 * half;
-    panels.push_back(std::move(p));
   }
+  ValueRange r = valuesOf(p);
+  if (first) {
+    const double cap = 3.0 * sessions.front().scenario.converter.f_max.maxCoeff();
+    r.lo = std::max(r.lo, -cap), r.hi = std::min(r.hi, cap);
+  }
+  setPaddedRange(p, r, 1.0);
+  return p;
+}
+
+}  // namespace
+
+std::vector<std::string> writeOverlayFigures(const std::vector<recordings::Session>& sessions,
+                                             const std::vector<std::string>& labels, const std::string& dir) {
+  std::vector<std::map<std::string, std::string>> attrs;
+  for (const auto& s : sessions) attrs.push_back(attributes(s));
+  const auto keys = differingKeys(attrs);
+  const std::vector<double> t = masterTime(sessions);
+  std::vector<PlotPanel> panels;
+  for (const auto& q : kQuantities) panels.push_back(overlayPanel(q, sessions, labels, t, panels.empty()));
   const std::string flight = dir + "/overlay-flight.png", top = dir + "/overlay-trajectory-top.png",
                     side = dir + "/overlay-trajectory-side.png";
   const int width = 1300, panel_h = 150;
   const auto rgb =
-      avoidance::renderLinePlot(overlayTitle(sessions, keys, "flights overlaid"), t, panels, width, panel_h);
+      renderLinePlot(overlayTitle(sessions, keys, "flights overlaid"), t, panels, width, panel_h);
   writeRgbPng(flight, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
   writeOverlayTrajectory(sessions, labels, keys, top, false);
   writeOverlayTrajectory(sessions, labels, keys, side, true);

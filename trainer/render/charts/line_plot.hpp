@@ -1,15 +1,15 @@
-// Line plots of time series (the experiments' and the flights' forces and
-// controls), drawn with OpenCV's imgproc inside pav_perception so no other
-// target includes OpenCV. The caller writes the pixels (trainer/ writes PNGs
-// with libpng).
+// Line plots of time series (the experiments' and the flights' forces and controls) and image plots (heat
+// maps, trajectories, camera views) framed as figures. Drawn with OpenCV's imgproc, only inside
+// line_plot.cpp; the caller writes the pixels (writeRgbPng, heatmap.hpp).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
-namespace pav::avoidance {
+namespace pav::trainer {
 
 struct PlotSeries {
   std::string label;
@@ -40,6 +40,20 @@ struct PlotPanel {
   std::vector<PlotMark> marks{};    // vertical lines (events, impacts), drawn under the series
 };
 
+/// The smallest interval holding every finite value added; lo > hi while it holds none.
+struct ValueRange {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void add(double v);
+};
+
+/// Every finite value of the panel's series and guides.
+ValueRange valuesOf(const PlotPanel& panel);
+/// The largest finite |value| of the panel's series (0 when it has none).
+double maxAbs(const PlotPanel& panel);
+/// The panel's y range: r padded by a tenth of its span on both sides (the span at least min_span; [0, 1]
+/// when r is empty), so no line hides under the frame.
+void setPaddedRange(PlotPanel& panel, ValueRange r, double min_span);
+
 /// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis ("t [s]").
 /// Layout: each panel is a frame of panel_height + 1 rows whose top and bottom borders span the plot width;
 /// y maps linearly from [y_min, y_max] onto the rows from the bottom border to the top border.
@@ -65,4 +79,4 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
                                           const std::string& y_label, const ColourBar& bar, int& out_width,
                                           int& out_height);
 
-}  // namespace pav::avoidance
+}  // namespace pav::trainer

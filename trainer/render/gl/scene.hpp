@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 
 #include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
+#include "trainer/render/gl/render.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {

@@ -1,4 +1,4 @@
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 
 #include <png.h>
 
@@ -9,27 +9,13 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "avoidance/perception_plot.hpp"
+#include "trainer/render/charts/colour_map.hpp"
+#include "trainer/render/charts/line_plot.hpp"
 
 namespace pav::trainer {
 namespace {
 
 using Rgb = std::array<unsigned char, 3>;
-
-// A dark-to-bright ramp (after matplotlib's "inferno" stops): monotone in lightness, readable in grey.
-Rgb ramp(double s) {
-  static constexpr double kStops[6][3] = {{0, 0, 4},     {66, 10, 104},  {147, 38, 103},
-                                          {221, 81, 58}, {252, 165, 10}, {252, 255, 164}};
-  s = std::clamp(s, 0.0, 1.0) * 5.0;
-  const int i = std::min(static_cast<int>(s), 4);
-  const double f = s - i;
-  Rgb out;
-  for (int k = 0; k < 3; ++k) {
-    out[static_cast<std::size_t>(k)] =
-        static_cast<unsigned char>(std::lround(kStops[i][k] + f * (kStops[i + 1][k] - kStops[i][k])));
-  }
-  return out;
-}
 
 // libpng reports errors by longjmp back here; nothing in this frame is modified after setjmp.
 bool encode(FILE* file, int width, int height, png_bytep* rows) {
@@ -65,7 +51,7 @@ std::vector<png_byte> heatmapPixels(const std::vector<double>& values, int width
   std::vector<png_byte> pixels(w * h * 3);
   for (std::size_t i = 0; i < w * h; ++i) {
     const double v = values[i];
-    const Rgb c = std::isinf(v) ? kInfiniteRgb : ramp(rampFraction(v, vmax, log_scale));
+    const Rgb c = std::isinf(v) ? kInfiniteRgb : inferno(rampFraction(v, vmax, log_scale));
     std::copy(c.begin(), c.end(), pixels.begin() + static_cast<std::ptrdiff_t>(3 * i));
   }
   return pixels;
@@ -143,9 +129,9 @@ void writeHeatmapPng(const std::string& path, const std::vector<double>& values,
 
 void writeHeatmapFigure(const std::string& path, const std::vector<double>& values, int width, int height,
                         double vmax, const HeatmapFigure& fig) {
-  avoidance::ColourBar bar;
+  ColourBar bar;
   bar.label = fig.value_label;
-  for (int k = 0; k < 256; ++k) bar.ramp.push_back(ramp(k / 255.0));
+  for (int k = 0; k < 256; ++k) bar.ramp.push_back(inferno(k / 255.0));
   // Ticks where the ramp fraction is 0, 1/4, ... 1, labelled with U there (log: log1p(U) / log1p(vmax)).
   const double top = std::max(vmax, 1e-12);
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
@@ -154,7 +140,7 @@ void writeHeatmapFigure(const std::string& path, const std::vector<double>& valu
     bar.ticks.emplace_back(f, buf);
   }
   bar.ticks.back().second = std::string(">= ") + bar.ticks.back().second;
-  bar.swatches = {{kInfiniteRgb, "inf (r <= r_m)"}, {ramp(0.0), "0"}};
+  bar.swatches = {{kInfiniteRgb, "inf (r <= r_m)"}, {inferno(0.0), "0"}};
   for (const auto& c : fig.circles) bar.swatches.emplace_back(c.rgb, c.label);
   if (!fig.velocity_label.empty()) bar.swatches.emplace_back(Rgb{255, 255, 255}, fig.velocity_label);
   const int scale =
@@ -162,9 +148,8 @@ void writeHeatmapFigure(const std::string& path, const std::vector<double>& valu
   int out_w = 0, out_h = 0;
   const auto cells =
       overlaid(heatmapPixels(values, width, height, vmax, fig.log_scale), width, height, scale, fig);
-  const auto rgb =
-      avoidance::renderImagePlot(fig.title, cells, width * scale, height * scale, 1, fig.x_min, fig.x_max,
-                                 fig.y_min, fig.y_max, fig.x_label, fig.y_label, bar, out_w, out_h);
+  const auto rgb = renderImagePlot(fig.title, cells, width * scale, height * scale, 1, fig.x_min, fig.x_max,
+                                   fig.y_min, fig.y_max, fig.x_label, fig.y_label, bar, out_w, out_h);
   writeRgbPng(path, rgb, out_w, out_h);
 }
 

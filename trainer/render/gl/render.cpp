@@ -1,4 +1,4 @@
-#include "trainer/render/render.hpp"
+#include "trainer/render/gl/render.hpp"
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
