@@ -20,36 +20,37 @@ void JsonText::beforeValue() {
   }
 }
 
-JsonText& JsonText::beginObject() {
+JsonText& JsonText::open(char bracket, bool object) {
   beforeValue();
-  out_ += '{';
-  in_object_.push_back(true);
+  out_ += bracket;
+  in_object_.push_back(object);
   first_.push_back(true);
   return *this;
+}
+
+JsonText& JsonText::close(char bracket) {
+  out_ += bracket;
+  in_object_.pop_back();
+  first_.pop_back();
+  return *this;
+}
+
+JsonText& JsonText::beginObject() {
+  return open('{', true);
 }
 
 JsonText& JsonText::endObject() {
   if (in_object_.empty() || !in_object_.back() || after_key_) throw std::logic_error("JsonText: endObject");
-  out_ += '}';
-  in_object_.pop_back();
-  first_.pop_back();
-  return *this;
+  return close('}');
 }
 
 JsonText& JsonText::beginArray() {
-  beforeValue();
-  out_ += '[';
-  in_object_.push_back(false);
-  first_.push_back(true);
-  return *this;
+  return open('[', false);
 }
 
 JsonText& JsonText::endArray() {
   if (in_object_.empty() || in_object_.back()) throw std::logic_error("JsonText: endArray");
-  out_ += ']';
-  in_object_.pop_back();
-  first_.pop_back();
-  return *this;
+  return close(']');
 }
 
 JsonText& JsonText::key(std::string_view k) {
@@ -63,48 +64,39 @@ JsonText& JsonText::key(std::string_view k) {
   return *this;
 }
 
-JsonText& JsonText::number(double v) {
+JsonText& JsonText::value(std::string_view text) {
   beforeValue();
-  if (!std::isfinite(v)) {
-    out_ += "null";
-    return *this;
-  }
+  out_ += text;
+  return *this;
+}
+
+JsonText& JsonText::number(double v) {
+  if (!std::isfinite(v)) return null();
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out_.append(buf, r.ptr);
-  return *this;
+  return value(std::string_view(buf, static_cast<std::size_t>(r.ptr - buf)));
 }
 
 JsonText& JsonText::integer(std::int64_t v) {
-  beforeValue();
   char buf[24];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out_.append(buf, r.ptr);
-  return *this;
+  return value(std::string_view(buf, static_cast<std::size_t>(r.ptr - buf)));
 }
 
 JsonText& JsonText::boolean(bool v) {
-  beforeValue();
-  out_ += v ? "true" : "false";
-  return *this;
+  return value(v ? "true" : "false");
 }
 
 JsonText& JsonText::string(std::string_view s) {
-  beforeValue();
-  out_ += jsonQuote(s);
-  return *this;
+  return value(jsonQuote(s));
 }
 
 JsonText& JsonText::null() {
-  beforeValue();
-  out_ += "null";
-  return *this;
+  return value("null");
 }
 
 JsonText& JsonText::raw(std::string_view json) {
-  beforeValue();
-  out_ += json;
-  return *this;
+  return value(json);
 }
 
 std::string JsonText::take() {

@@ -34,6 +34,9 @@ class JsonText {
 
  private:
   void beforeValue();
+  JsonText& open(char bracket, bool object);  // a container after its separator
+  JsonText& close(char bracket);              // the innermost container, checked by the caller
+  JsonText& value(std::string_view text);     // a value's text after its separator
   std::string out_;
   std::vector<bool> in_object_, first_;  // one entry per open container
   bool after_key_ = false;

@@ -6,6 +6,7 @@
 #include <array>
 #include <stdexcept>
 #include <tuple>
+#include <vector>
 
 namespace pav::mcap {
 namespace {
@@ -59,6 +60,49 @@ void appendRecord(std::string& out, Op op, std::string_view content) {
   out += content;
 }
 
+// The summary section as it is built: records grouped by opcode, each group's place (opcode, file offset,
+// length) kept for its Summary Offset record.
+class Summary {
+ public:
+  explicit Summary(std::uint64_t start) : start_(start) {}
+  /// The records of one opcode, nothing when there are none.
+  void group(Op op, const std::vector<std::string>& contents) {
+    if (contents.empty()) return;
+    const std::uint64_t begin = end();
+    for (const auto& c : contents) appendRecord(bytes_, op, c);
+    groups_.emplace_back(op, begin, end() - begin);
+  }
+  /// A Summary Offset record per group after the groups; returns the file offset they start at.
+  std::uint64_t appendOffsets() {
+    const std::uint64_t offsets_start = end();
+    for (const auto& [op, begin, length] : groups_) {
+      std::string c;
+      put::u8(c, static_cast<std::uint8_t>(op));
+      put::u64(c, begin);
+      put::u64(c, length);
+      appendRecord(bytes_, Op::kSummaryOffset, c);
+    }
+    return offsets_start;
+  }
+  std::uint64_t start() const { return start_; }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::uint64_t end() const { return start_ + bytes_.size(); }
+  std::uint64_t start_;
+  std::string bytes_;
+  std::vector<std::tuple<Op, std::uint64_t, std::uint64_t>> groups_;
+};
+
+// The record contents of each index entry, in order.
+template <typename Index, typename Content>
+std::vector<std::string> contentsOf(const std::vector<Index>& indexes, Content content) {
+  std::vector<std::string> out;
+  out.reserve(indexes.size());
+  for (const auto& i : indexes) out.push_back(content(i));
+  return out;
+}
+
 }  // namespace
 
 namespace put {
@@ -97,15 +141,8 @@ Compression compressionFromName(std::string_view name) {
 }
 
 std::string_view compressionField(Compression c) {
-  switch (c) {
-    case Compression::kZstd:
-      return "zstd";
-    case Compression::kLz4:
-      return "lz4";
-    case Compression::kNone:
-      break;
-  }
-  return "";
+  static constexpr std::string_view kFields[] = {"", "zstd", "lz4"};  // in Compression's order
+  return kFields[static_cast<std::size_t>(c)];
 }
 
 std::uint32_t crc32(std::string_view bytes, std::uint32_t crc) {
@@ -266,74 +303,48 @@ void Writer::addMetadata(std::string_view name, const std::map<std::string, std:
   metadata_indexes_.push_back(std::move(index));
 }
 
-void Writer::close() {
-  requireOpen("close");
-  flushChunk();
-  std::string data_end;
-  put::u32(data_end, data_crc_);  // every byte before the Data End record, the leading magic included
-  in_data_section_ = false;
-  emitRecord(Op::kDataEnd, data_end);
+std::string Writer::indexContent(const ChunkIndex& ci, Compression compression) {
+  std::string c;
+  put::u64(c, ci.start_time);
+  put::u64(c, ci.end_time);
+  put::u64(c, ci.offset);
+  put::u64(c, ci.length);
+  put::u32(c, static_cast<std::uint32_t>(ci.index_offsets.size() * 10));
+  for (const auto& [channel, offset] : ci.index_offsets) {
+    put::u16(c, channel);
+    put::u64(c, offset);
+  }
+  put::u64(c, ci.index_length);
+  put::string(c, compressionField(compression));
+  put::u64(c, ci.compressed_size);
+  put::u64(c, ci.uncompressed_size);
+  return c;
+}
 
-  // The summary, grouped by opcode, each group's place kept for its Summary Offset record.
-  const std::uint64_t summary_start = position_;
-  std::string summary;
-  std::vector<std::tuple<Op, std::uint64_t, std::uint64_t>> groups;
-  const auto group = [&](Op op, const std::vector<std::string>& contents) {
-    if (contents.empty()) return;
-    const std::uint64_t start = summary_start + summary.size();
-    for (const auto& c : contents) appendRecord(summary, op, c);
-    groups.emplace_back(op, start, summary_start + summary.size() - start);
-  };
-  group(Op::kSchema, schema_records_);
-  group(Op::kChannel, channel_records_);
-  std::vector<std::string> contents;
-  for (const auto& ci : chunk_indexes_) {
-    std::string c;
-    put::u64(c, ci.start_time);
-    put::u64(c, ci.end_time);
-    put::u64(c, ci.offset);
-    put::u64(c, ci.length);
-    put::u32(c, static_cast<std::uint32_t>(ci.index_offsets.size() * 10));
-    for (const auto& [channel, offset] : ci.index_offsets) {
-      put::u16(c, channel);
-      put::u64(c, offset);
-    }
-    put::u64(c, ci.index_length);
-    put::string(c, compressionField(options_.compression));
-    put::u64(c, ci.compressed_size);
-    put::u64(c, ci.uncompressed_size);
-    contents.push_back(std::move(c));
-  }
-  group(Op::kChunkIndex, contents);
-  contents.clear();
-  for (const auto& ai : attachment_indexes_) {
-    std::string c;
-    put::u64(c, ai.offset);
-    put::u64(c, ai.length);
-    put::u64(c, ai.log_time);
-    put::u64(c, ai.create_time);
-    put::u64(c, ai.data_size);
-    put::string(c, ai.name);
-    put::string(c, ai.media_type);
-    contents.push_back(std::move(c));
-  }
-  group(Op::kAttachmentIndex, contents);
-  contents.clear();
-  for (const auto& mi : metadata_indexes_) {
-    std::string c;
-    put::u64(c, mi.offset);
-    put::u64(c, mi.length);
-    put::string(c, mi.name);
-    contents.push_back(std::move(c));
-  }
-  group(Op::kMetadataIndex, contents);
+std::string Writer::indexContent(const AttachmentIndex& ai) {
+  std::string c;
+  for (const std::uint64_t v : {ai.offset, ai.length, ai.log_time, ai.create_time, ai.data_size})
+    put::u64(c, v);
+  put::string(c, ai.name);
+  put::string(c, ai.media_type);
+  return c;
+}
+
+std::string Writer::indexContent(const MetadataIndex& mi) {
+  std::string c;
+  put::u64(c, mi.offset);
+  put::u64(c, mi.length);
+  put::string(c, mi.name);
+  return c;
+}
+
+std::string Writer::statisticsContent() const {
   std::string stats;
   put::u64(stats, message_count_);
   put::u16(stats, static_cast<std::uint16_t>(schema_records_.size()));
-  put::u32(stats, static_cast<std::uint32_t>(channel_records_.size()));
-  put::u32(stats, static_cast<std::uint32_t>(attachment_indexes_.size()));
-  put::u32(stats, static_cast<std::uint32_t>(metadata_indexes_.size()));
-  put::u32(stats, static_cast<std::uint32_t>(chunk_indexes_.size()));
+  for (const std::size_t n :
+       {channel_records_.size(), attachment_indexes_.size(), metadata_indexes_.size(), chunk_indexes_.size()})
+    put::u32(stats, static_cast<std::uint32_t>(n));
   put::u64(stats, message_count_ ? first_time_ : 0);
   put::u64(stats, message_count_ ? last_time_ : 0);
   std::string counts;
@@ -344,22 +355,35 @@ void Writer::close() {
   }
   put::u32(stats, static_cast<std::uint32_t>(counts.size()));
   stats += counts;
-  group(Op::kStatistics, {stats});
+  return stats;
+}
 
-  const std::uint64_t offsets_start = summary_start + summary.size();
-  for (const auto& [op, start, length] : groups) {
-    std::string c;
-    put::u8(c, static_cast<std::uint8_t>(op));
-    put::u64(c, start);
-    put::u64(c, length);
-    appendRecord(summary, Op::kSummaryOffset, c);
-  }
+void Writer::close() {
+  requireOpen("close");
+  flushChunk();
+  std::string data_end;
+  put::u32(data_end, data_crc_);  // every byte before the Data End record, the leading magic included
+  in_data_section_ = false;
+  emitRecord(Op::kDataEnd, data_end);
+
+  Summary summary(position_);
+  summary.group(Op::kSchema, schema_records_);
+  summary.group(Op::kChannel, channel_records_);
+  summary.group(Op::kChunkIndex, contentsOf(chunk_indexes_, [&](const ChunkIndex& ci) {
+                  return indexContent(ci, options_.compression);
+                }));
+  summary.group(Op::kAttachmentIndex,
+                contentsOf(attachment_indexes_, [](const AttachmentIndex& ai) { return indexContent(ai); }));
+  summary.group(Op::kMetadataIndex,
+                contentsOf(metadata_indexes_, [](const MetadataIndex& mi) { return indexContent(mi); }));
+  summary.group(Op::kStatistics, {statisticsContent()});
+  const std::uint64_t offsets_start = summary.appendOffsets();
   // The summary CRC runs from the summary's first byte through the footer's summary_offset_start.
   std::string footer = recordHeader(Op::kFooter, 8 + 8 + 4);
-  put::u64(footer, summary_start);
+  put::u64(footer, summary.start());
   put::u64(footer, offsets_start);
-  put::u32(footer, crc32(footer, crc32(summary)));
-  emit(summary);
+  put::u32(footer, crc32(footer, crc32(summary.bytes())));
+  emit(summary.bytes());
   emit(footer);
   emit(kMagic);
   closed_ = true;

@@ -102,6 +102,12 @@ class Writer {
     std::string name;
   };
 
+  // The summary's record contents: an index entry each, the statistics.
+  static std::string indexContent(const ChunkIndex& ci, Compression compression);
+  static std::string indexContent(const AttachmentIndex& ai);
+  static std::string indexContent(const MetadataIndex& mi);
+  std::string statisticsContent() const;
+
   void emit(std::string_view bytes);  // to the sink, counted, and into the data section's CRC before Data End
   void emitRecord(Op op, std::string_view content);
   void flushChunk();
