@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 
 #include "recordings/config_error.hpp"
@@ -39,6 +40,114 @@ std::pair<double, std::string> parseScreenshotAt(const std::string& text) {
   return {v, file};
 }
 
+namespace {
+
+// The window's phases: each reads its own keys and buttons.
+enum class Phase { kFlying, kResults, kPlayback };
+
+// What a key or a pad button asks for. Flying: pause, reset, assist, haptics, view, quit, the radar's zoom;
+// the results screen: retry, replay, quit; the playback: pause, seek, speed, view, jump between events, to
+// the start, quit (back to the results).
+enum class Action {
+  kPause,
+  kReset,
+  kAssist,
+  kHaptics,
+  kView,
+  kQuit,
+  kZoomIn,
+  kZoomOut,
+  kRetry,
+  kReplay,
+  kBack5s,
+  kAhead5s,
+  kSlower,
+  kFaster,
+  kNextEvent,
+  kPreviousEvent,
+  kStart
+};
+
+enum class Device { kKey, kPad };
+
+struct Binding {
+  Phase phase;
+  Device device;
+  int code;  // an SDL_Keycode or an SDL_GameControllerButton
+  Action action;
+};
+
+using A = Action;
+constexpr Phase kF = Phase::kFlying, kR = Phase::kResults, kP = Phase::kPlayback;
+constexpr Device kKey = Device::kKey, kPad = Device::kPad;
+// Every key and button of the window (docs/view.md).
+constexpr Binding kBindings[] = {
+    {kF, kKey, SDLK_p, A::kPause},
+    {kF, kKey, SDLK_SPACE, A::kPause},
+    {kF, kKey, SDLK_r, A::kReset},
+    {kF, kKey, SDLK_BACKSPACE, A::kReset},
+    {kF, kKey, SDLK_g, A::kAssist},
+    {kF, kKey, SDLK_h, A::kHaptics},
+    {kF, kKey, SDLK_v, A::kView},
+    {kF, kKey, SDLK_TAB, A::kView},
+    {kF, kKey, SDLK_ESCAPE, A::kQuit},
+    {kF, kKey, SDLK_q, A::kQuit},
+    {kF, kKey, SDLK_EQUALS, A::kZoomIn},
+    {kF, kKey, SDLK_PLUS, A::kZoomIn},
+    {kF, kKey, SDLK_KP_PLUS, A::kZoomIn},
+    {kF, kKey, SDLK_RIGHTBRACKET, A::kZoomIn},
+    {kF, kKey, SDLK_MINUS, A::kZoomOut},
+    {kF, kKey, SDLK_KP_MINUS, A::kZoomOut},
+    {kF, kKey, SDLK_LEFTBRACKET, A::kZoomOut},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_START, A::kPause},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_BACK, A::kReset},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_Y, A::kAssist},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_X, A::kHaptics},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_LEFTSHOULDER, A::kView},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, A::kView},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
+    {kR, kKey, SDLK_r, A::kRetry},
+    {kR, kKey, SDLK_RETURN, A::kRetry},
+    {kR, kKey, SDLK_p, A::kReplay},
+    {kR, kKey, SDLK_SPACE, A::kReplay},
+    {kR, kKey, SDLK_q, A::kQuit},
+    {kR, kKey, SDLK_ESCAPE, A::kQuit},
+    {kR, kPad, SDL_CONTROLLER_BUTTON_A, A::kRetry},
+    {kR, kPad, SDL_CONTROLLER_BUTTON_Y, A::kReplay},
+    {kR, kPad, SDL_CONTROLLER_BUTTON_B, A::kQuit},
+    {kR, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
+    {kP, kKey, SDLK_SPACE, A::kPause},
+    {kP, kKey, SDLK_p, A::kPause},
+    {kP, kKey, SDLK_LEFT, A::kBack5s},
+    {kP, kKey, SDLK_RIGHT, A::kAhead5s},
+    {kP, kKey, SDLK_LEFTBRACKET, A::kSlower},
+    {kP, kKey, SDLK_RIGHTBRACKET, A::kFaster},
+    {kP, kKey, SDLK_ESCAPE, A::kQuit},
+    {kP, kKey, SDLK_q, A::kQuit},
+    {kP, kKey, SDLK_v, A::kView},
+    {kP, kKey, SDLK_TAB, A::kView},
+    {kP, kKey, SDLK_n, A::kNextEvent},
+    {kP, kKey, SDLK_PERIOD, A::kNextEvent},
+    {kP, kKey, SDLK_b, A::kPreviousEvent},
+    {kP, kKey, SDLK_COMMA, A::kPreviousEvent},
+    {kP, kKey, SDLK_HOME, A::kStart},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_START, A::kPause},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_DPAD_LEFT, A::kBack5s},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_DPAD_RIGHT, A::kAhead5s},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_DPAD_UP, A::kNextEvent},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_DPAD_DOWN, A::kPreviousEvent},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_B, A::kQuit},
+    {kP, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
+};
+
+std::optional<Action> actionOf(Phase phase, Device device, int code) {
+  for (const auto& b : kBindings)
+    if (b.phase == phase && b.device == device && b.code == code) return b.action;
+  return std::nullopt;
+}
+
+}  // namespace
+
 struct LiveView::Impl {
   const recordings::Scenario& sc;
   input::SdlEventPump& pump;
@@ -59,7 +168,7 @@ struct LiveView::Impl {
   std::int64_t pauses = 0;                // pauses of the flight, resumed
   bool paused = false;
   // The results screen and the playback read their keys here (the flight's keys are not live then).
-  enum class Phase { kFlying, kResults, kPlayback } phase = Phase::kFlying;
+  Phase phase = Phase::kFlying;
   std::optional<ResultsChoice> choice;
   bool play_paused = false, play_back = false;
   double play_seek_s = 0.0, play_speed = 1.0;
@@ -80,40 +189,31 @@ struct LiveView::Impl {
     tracker.state().notice_until_s = tracker.state().frame.t_s + 2.0;
   }
 
-  void onKey(SDL_Keycode k) {
-    switch (k) {
-      case SDLK_p:
-      case SDLK_SPACE:
+  void applyFlying(Action a) {
+    switch (a) {
+      case A::kPause:
         paused = !paused;
         break;
-      case SDLK_r:
-      case SDLK_BACKSPACE:
+      case A::kReset:
         want_reset = true;
         break;
-      case SDLK_g:
+      case A::kAssist:
         want_assist_toggle = true;
         break;
-      case SDLK_h:
+      case A::kHaptics:
         want_haptics_toggle = true;
         break;
-      case SDLK_v:
-      case SDLK_TAB:
+      case A::kView:
         tracker.state().mode = nextView(tracker.state().mode);
         notice(std::string("view: ") + viewName(tracker.state().mode));
         break;
-      case SDLK_ESCAPE:
-      case SDLK_q:
+      case A::kQuit:
         quit = true;
         break;
-      case SDLK_EQUALS:
-      case SDLK_PLUS:
-      case SDLK_KP_PLUS:
-      case SDLK_RIGHTBRACKET:
+      case A::kZoomIn:
         zoom(0.5);
         break;
-      case SDLK_MINUS:
-      case SDLK_KP_MINUS:
-      case SDLK_LEFTBRACKET:
+      case A::kZoomOut:
         zoom(2.0);
         break;
       default:
@@ -130,47 +230,42 @@ struct LiveView::Impl {
     notice(std::string("radar ") + std::to_string(static_cast<int>(std::lround(st.radar_range_m))) + " m");
   }
 
-  void onResultsKey(SDL_Keycode k) {
-    if (k == SDLK_r || k == SDLK_RETURN) choice = ResultsChoice::kRetry;
-    if (k == SDLK_p || k == SDLK_SPACE) choice = ResultsChoice::kReplay;
-    if (k == SDLK_q || k == SDLK_ESCAPE) choice = ResultsChoice::kQuit;
+  void applyResults(Action a) {
+    if (a == A::kRetry) choice = ResultsChoice::kRetry;
+    if (a == A::kReplay) choice = ResultsChoice::kReplay;
+    if (a == A::kQuit) choice = ResultsChoice::kQuit;
   }
 
-  void onPlaybackKey(SDL_Keycode k) {
-    switch (k) {
-      case SDLK_SPACE:
-      case SDLK_p:
+  void applyPlayback(Action a) {
+    switch (a) {
+      case A::kPause:
         play_paused = !play_paused;
         break;
-      case SDLK_LEFT:
+      case A::kBack5s:
         play_seek_s -= 5.0;
         break;
-      case SDLK_RIGHT:
+      case A::kAhead5s:
         play_seek_s += 5.0;
         break;
-      case SDLK_LEFTBRACKET:
+      case A::kSlower:
         play_speed = std::max(0.125, play_speed / 2);
         break;
-      case SDLK_RIGHTBRACKET:
+      case A::kFaster:
         play_speed = std::min(8.0, play_speed * 2);
         break;
-      case SDLK_ESCAPE:
-      case SDLK_q:
+      case A::kQuit:
         play_back = true;
         break;
-      case SDLK_v:
-      case SDLK_TAB:
+      case A::kView:
         tracker.state().mode = nextView(tracker.state().mode);
         break;
-      case SDLK_n:
-      case SDLK_PERIOD:
+      case A::kNextEvent:
         play_jump = +1;
         break;
-      case SDLK_b:
-      case SDLK_COMMA:
+      case A::kPreviousEvent:
         play_jump = -1;
         break;
-      case SDLK_HOME:
+      case A::kStart:
         play_seek_s = -1e9;
         break;
       default:
@@ -178,95 +273,40 @@ struct LiveView::Impl {
     }
   }
 
-  // Pad buttons (a mapped gamepad): Start pause, Back reset, Y assist, X haptics, shoulders view, Guide quit.
-  void onButton(int b) {
-    switch (b) {
-      case SDL_CONTROLLER_BUTTON_START:
-        paused = !paused;
-        break;
-      case SDL_CONTROLLER_BUTTON_BACK:
-        want_reset = true;
-        break;
-      case SDL_CONTROLLER_BUTTON_Y:
-        want_assist_toggle = true;
-        break;
-      case SDL_CONTROLLER_BUTTON_X:
-        want_haptics_toggle = true;
-        break;
-      case SDL_CONTROLLER_BUTTON_LEFTSHOULDER:
-      case SDL_CONTROLLER_BUTTON_RIGHTSHOULDER:
-        tracker.state().mode = nextView(tracker.state().mode);
-        notice(std::string("view: ") + viewName(tracker.state().mode));
-        break;
-      case SDL_CONTROLLER_BUTTON_GUIDE:
-        quit = true;
-        break;
-      default:
-        break;
+  // A key or a pad button, read by the phase it comes in.
+  void onInput(Device device, int code) {
+    const auto a = actionOf(phase, device, code);
+    if (!a) return;
+    if (phase == Phase::kResults) {
+      applyResults(*a);
+    } else if (phase == Phase::kPlayback) {
+      applyPlayback(*a);
+    } else {
+      applyFlying(*a);
     }
+  }
+
+  // The window closed (its close box, or SDL_QUIT): nobody is there to read a results screen.
+  void onClosed() {
+    quit = closed = true;
+    choice = ResultsChoice::kQuit;
+    play_back = true;
   }
 
   void onEvent(const SDL_Event& e) {
     switch (e.type) {
       case SDL_QUIT:
-        quit = closed = true;
-        choice = ResultsChoice::kQuit;
-        play_back = true;
+        onClosed();
         break;
       case SDL_WINDOWEVENT:
-        if (e.window.event == SDL_WINDOWEVENT_CLOSE) {
-          quit = closed = true;
-          choice = ResultsChoice::kQuit;
-          play_back = true;
-        }
+        if (e.window.event == SDL_WINDOWEVENT_CLOSE) onClosed();
         if (e.window.event == SDL_WINDOWEVENT_EXPOSED && drawn_once) present();
         break;
       case SDL_KEYDOWN:
-        if (e.key.repeat != 0) break;
-        if (phase == Phase::kResults) {
-          onResultsKey(e.key.keysym.sym);
-        } else if (phase == Phase::kPlayback) {
-          onPlaybackKey(e.key.keysym.sym);
-        } else {
-          onKey(e.key.keysym.sym);
-        }
+        if (e.key.repeat == 0) onInput(Device::kKey, e.key.keysym.sym);
         break;
       case SDL_CONTROLLERBUTTONDOWN:
-        if (phase == Phase::kResults) {
-          // A pad on the results screen: A retry, Y watch the replay, B / Guide quit.
-          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_A) choice = ResultsChoice::kRetry;
-          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_Y) choice = ResultsChoice::kReplay;
-          if (e.cbutton.button == SDL_CONTROLLER_BUTTON_B || e.cbutton.button == SDL_CONTROLLER_BUTTON_GUIDE)
-            choice = ResultsChoice::kQuit;
-        } else if (phase == Phase::kPlayback) {
-          // In the playback: Start pause, the d-pad's left/right seek, its up/down jump between events, B
-          // back.
-          switch (e.cbutton.button) {
-            case SDL_CONTROLLER_BUTTON_START:
-              onPlaybackKey(SDLK_SPACE);
-              break;
-            case SDL_CONTROLLER_BUTTON_DPAD_LEFT:
-              onPlaybackKey(SDLK_LEFT);
-              break;
-            case SDL_CONTROLLER_BUTTON_DPAD_RIGHT:
-              onPlaybackKey(SDLK_RIGHT);
-              break;
-            case SDL_CONTROLLER_BUTTON_DPAD_UP:
-              onPlaybackKey(SDLK_n);
-              break;
-            case SDL_CONTROLLER_BUTTON_DPAD_DOWN:
-              onPlaybackKey(SDLK_b);
-              break;
-            case SDL_CONTROLLER_BUTTON_B:
-            case SDL_CONTROLLER_BUTTON_GUIDE:
-              onPlaybackKey(SDLK_ESCAPE);
-              break;
-            default:
-              break;
-          }
-        } else {
-          onButton(e.cbutton.button);
-        }
+        onInput(Device::kPad, e.cbutton.button);
         break;
       default:
         break;
@@ -413,7 +453,7 @@ void LiveView::onSessionEnd(bool) {}
 
 ResultsChoice LiveView::showResults(const ResultsScreen& results) {
   auto& m = *impl_;
-  m.phase = Impl::Phase::kResults;
+  m.phase = Phase::kResults;
   m.choice.reset();
   if (m.closed) return ResultsChoice::kQuit;  // the window was closed: nobody is there to read it
   const auto start = std::chrono::steady_clock::now();
@@ -438,7 +478,7 @@ ResultsChoice LiveView::showResults(const ResultsScreen& results) {
       break;
     if (now - m.last_draw > std::chrono::milliseconds(250)) draw();
   }
-  m.phase = Impl::Phase::kFlying;
+  m.phase = Phase::kFlying;
   return m.choice.value_or(ResultsChoice::kQuit);
 }
 
@@ -450,7 +490,7 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
   // flight's is let go first: one OSMesa context at a time.
   m.renderer.reset();
   m.renderer = std::make_unique<ViewRenderer>(s.scenario, world, m.options.width, m.options.height);
-  m.phase = Impl::Phase::kPlayback;
+  m.phase = Phase::kPlayback;
   m.play_paused = false;
   m.play_back = false;
   m.play_seek_s = 0.0;
@@ -509,7 +549,7 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
     if (t >= end && !m.play_paused) break;
     SDL_Delay(static_cast<Uint32>(std::max(1.0, 1000.0 / m.options.max_fps - 1.0)));
   }
-  m.phase = Impl::Phase::kFlying;
+  m.phase = Phase::kFlying;
 }
 
 void LiveView::setTask(const HudTask& task) {
