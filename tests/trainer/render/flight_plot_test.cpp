@@ -224,7 +224,7 @@ int countDark(const Image& img, int x0, int y0, int x1, int y1) {
   return n;
 }
 
-// renderImagePlot's layout (avoidance/perception_plot.cpp): the image at (78, 44), a 24 px gap, a 22 px
+// renderImagePlot's layout (trainer/render/charts/line_plot.cpp): the image at (78, 44), a 24 px gap, a 22 px
 // colour bar, 190 px for its ticks and label.
 constexpr int kImgLeft = 78, kImgTop = 44, kBarX0 = 24, kBarW = 22;
 
