@@ -175,13 +175,7 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
   Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
   if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY().cross(z);
   x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = y;
-  X.linear().col(2) = z;
-  X.translation() = eye;
-  return X;
+  return opticalFrame(x, z.cross(x), z, eye);
 }
 }  // namespace
 
@@ -203,13 +197,8 @@ Eigen::Isometry3d ViewRenderer::cameraPose(ViewMode mode, const Eigen::Vector3d&
       return X_WB * impl_->sc.sensor.rig.X_BL();
     }
     case ViewMode::kTopDown: {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       const Eigen::Vector3d y = -h, z(0, 0, -1);
-      X.linear().col(0) = y.cross(z);
-      X.linear().col(1) = y;
-      X.linear().col(2) = z;
-      X.translation() = p + Eigen::Vector3d(0, 0, 40.0);
-      return X;
+      return opticalFrame(y.cross(z), y, z, p + Eigen::Vector3d(0, 0, 40.0));
     }
   }
   return Eigen::Isometry3d::Identity();

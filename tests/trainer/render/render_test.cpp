@@ -8,6 +8,7 @@
 namespace {
 
 using pav::trainer::EyeImage;
+using pav::trainer::opticalFrame;
 using pav::trainer::RenderBox;
 using pav::trainer::Renderer;
 using pav::trainer::RenderScene;
@@ -123,24 +124,16 @@ TEST_CASE("render: every face of a box is seen from outside, none from behind (b
       // Optical frame: z along -n, x and y any right-handed completion.
       const Eigen::Vector3d z = -n, helper = axis == 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d x = helper.cross(z).normalized(), y = z.cross(x);
-      Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-      X_WC.linear().col(0) = x;
-      X_WC.linear().col(1) = y;
-      X_WC.linear().col(2) = z;
-      X_WC.translation() = eye;
       EyeImage img;
-      r.render(scene, X_WC, img);
+      r.render(scene, opticalFrame(x, y, z, eye), img);
       const std::size_t centre =
           static_cast<std::size_t>((cam.height_px / 2) * cam.width_px + cam.width_px / 2);
       INFO("face " << (side > 0 ? "+" : "-") << "xyz"[axis]);
       CHECK(img.labels[centre] == 9);
       CHECK(img.depth_m[centre] == Approx(5.0).margin(1e-3));
       // From inside the box, looking at the same face from behind: culled, so the sky.
-      X_WC.translation() = b.center_W;
-      X_WC.linear().col(2) = n;
-      X_WC.linear().col(0) = helper.cross(n).normalized();
-      X_WC.linear().col(1) = n.cross(X_WC.linear().col(0));
-      r.render(scene, X_WC, img);
+      const Eigen::Vector3d x_in = helper.cross(n).normalized();
+      r.render(scene, opticalFrame(x_in, n.cross(x_in), n, b.center_W), img);
       CHECK(img.labels[centre] == pav::trainer::kSkyLabel);
     }
   }

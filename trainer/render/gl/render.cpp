@@ -225,6 +225,16 @@ void drawGround(const Eigen::Vector3d& eye_W, double far_m, double tile_m, bool 
 
 }  // namespace
 
+Eigen::Isometry3d opticalFrame(const Eigen::Vector3d& x_W, const Eigen::Vector3d& y_W,
+                               const Eigen::Vector3d& z_W, const Eigen::Vector3d& origin_W) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x_W;
+  X.linear().col(1) = y_W;
+  X.linear().col(2) = z_W;
+  X.translation() = origin_W;
+  return X;
+}
+
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> rgba;   // OSMesa's colour buffer, bottom row first

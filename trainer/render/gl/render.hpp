@@ -69,6 +69,11 @@ struct RenderOptions {
   std::uint64_t texture_seed = 1;
 };
 
+/// The pose X_WC of an optical frame C (x right, y down, z forward: what Renderer renders from) whose axes
+/// are x_W, y_W, z_W in the world (orthonormal, right-handed), its origin at origin_W.
+Eigen::Isometry3d opticalFrame(const Eigen::Vector3d& x_W, const Eigen::Vector3d& y_W,
+                               const Eigen::Vector3d& z_W, const Eigen::Vector3d& origin_W);
+
 /// An OSMesa context of one camera's size. Not thread-safe; contexts are made current per call.
 class Renderer {
  public:
