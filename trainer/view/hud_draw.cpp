@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/airspace.hpp"
+#include "recordings/scenario/airspace_geometry.hpp"
 #include "trainer/render/gl/overlay.hpp"
 #include "trainer/view/scene_marks.hpp"
 #include "vehicle/command.hpp"

@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "avoidance/camera.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/view/hud_text.hpp"
 #include "trainer/world/world.hpp"

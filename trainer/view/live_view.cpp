@@ -10,7 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/view/view_renderer.hpp"
 

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/view/hud.hpp"
 
 namespace pav::trainer {

@@ -14,7 +14,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/render/charts/line_plot.hpp"
 #include "trainer/session/runner.hpp"

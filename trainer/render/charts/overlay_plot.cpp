@@ -7,7 +7,8 @@
 #include <map>
 #include <set>
 
-#include "recordings/json_flat.hpp"
+#include "recordings/json/json_flat.hpp"
+#include "recordings/json/scenario_file.hpp"
 #include "trainer/render/charts/flight_plot.hpp"
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/render/charts/line_plot.hpp"

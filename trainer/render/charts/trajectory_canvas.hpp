@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/render/charts/line_plot.hpp"
 
 namespace pav::trainer {
