@@ -13,7 +13,7 @@
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 
 namespace pav::cli {
 namespace {

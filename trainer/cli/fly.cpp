@@ -14,7 +14,7 @@
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/lesson.hpp"

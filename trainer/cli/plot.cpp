@@ -7,8 +7,8 @@
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/render/flight_plot.hpp"
-#include "trainer/render/overlay_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
+#include "trainer/render/charts/overlay_plot.hpp"
 
 namespace pav::cli {
 namespace {

@@ -26,7 +26,7 @@
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/scenario.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/lesson.hpp"
