@@ -15,6 +15,7 @@ PACKAGES=(
   chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
   libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
   libzstd-dev liblz4-dev  # MCAP chunks (recordings/mcap/)
+  r-base-core r-cran-lme4  # analyze --model: the mixed-effects model (recordings/analysis/mixed_model.hpp)
   nodejs  # the MCAP export's independent reader (tests/recordings/mcap_reader/, @mcap/core from npm)
 )
 # npm: Debian's package, unless the nodejs installed already brings its own (NodeSource's does; Debian's npm
