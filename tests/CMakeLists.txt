@@ -66,7 +66,7 @@ target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:p
 add_dependencies(test_trainer pavtrainer)
 # The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
 pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
-                                  trainer/safety/filter_property_test.cpp
+                                  trainer/safety/filter_property_test.cpp trainer/safety/suite_test.cpp
               LIBS pav_safety)
 target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_safety pavtrainer)

@@ -321,6 +321,56 @@ std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::v
   return out;
 }
 
+std::vector<PairedCollisions> pairedCollisions(const std::vector<RunResult>& results,
+                                               const std::vector<Condition>& conds) {
+  // collided[condition][encounter index]: -1 not flown, else 0/1.
+  std::size_t encounters = 0;
+  for (const auto& r : results) encounters = std::max(encounters, r.index + 1);
+  std::vector<std::vector<int>> collided(conds.size(), std::vector<int>(encounters, -1));
+  std::vector<int> family(encounters, -1);
+  for (const auto& r : results) {
+    collided[r.condition][r.index] = r.collisions > 0 ? 1 : 0;
+    family[r.index] = r.family;
+  }
+  std::vector<PairedCollisions> out;
+  for (int fam = 0; fam <= kFamilyCount; ++fam) {  // kFamilyCount: all
+    for (std::size_t a = 0; a < conds.size(); ++a) {
+      for (std::size_t b = a + 1; b < conds.size(); ++b) {
+        PairedCollisions pc;
+        pc.family = fam == kFamilyCount ? "all" : familyName(static_cast<Family>(fam));
+        pc.a = conds[a].name;
+        pc.b = conds[b].name;
+        for (std::size_t i = 0; i < encounters; ++i) {
+          if ((fam != kFamilyCount && family[i] != fam) || collided[a][i] < 0 || collided[b][i] < 0) continue;
+          const bool ca = collided[a][i] == 1, cb = collided[b][i] == 1;
+          ++(ca && cb ? pc.counts.both : ca ? pc.counts.only_a : cb ? pc.counts.only_b : pc.counts.neither);
+        }
+        pc.p = recordings::mcnemarExactP(pc.counts.only_a, pc.counts.only_b);
+        out.push_back(pc);
+      }
+    }
+  }
+  return out;
+}
+
+std::string pairedTableText(const std::vector<PairedCollisions>& paired) {
+  std::ostringstream o;
+  o << "\npaired over the same encounters (all families): McNemar's exact test of equal collision rates\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-18s %-18s %6s %6s %6s %8s %10s\n", "A", "B", "both", "A only", "B only",
+                "neither", "p (exact)");
+  o << line;
+  for (const auto& pc : paired) {
+    if (pc.family != "all") continue;
+    std::snprintf(line, sizeof line, "%-18s %-18s %6zu %6zu %6zu %8zu %10.3g\n", pc.a.c_str(), pc.b.c_str(),
+                  pc.counts.both, pc.counts.only_a, pc.counts.only_b, pc.counts.neither, pc.p);
+    o << line;
+  }
+  o << "A only / B only: encounters that collided under one condition and not the other (the test uses only "
+       "these);\nper family in --json (\"paired\").\n";
+  return o.str();
+}
+
 std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::uint64_t seed) {
   std::ostringstream o;
   o << "safety suite: " << count << " encounters, seed " << seed
@@ -402,6 +452,15 @@ std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResul
       << ", \"reached_rate\": " << jsonNum(s.reached_rate)
       << ", \"time_ratio_median\": " << jsonNum(s.time_ratio_median) << "}"
       << (i + 1 < stats.size() ? "," : "") << "\n";
+  }
+  o << "  ],\n  \"paired\": [\n";
+  const auto paired = pairedCollisions(results, conds);
+  for (std::size_t i = 0; i < paired.size(); ++i) {
+    const auto& pc = paired[i];
+    o << "    {\"family\": \"" << pc.family << "\", \"a\": \"" << pc.a << "\", \"b\": \"" << pc.b
+      << "\", \"both\": " << pc.counts.both << ", \"only_a\": " << pc.counts.only_a
+      << ", \"only_b\": " << pc.counts.only_b << ", \"neither\": " << pc.counts.neither
+      << ", \"mcnemar_p\": " << jsonNum(pc.p) << "}" << (i + 1 < paired.size() ? "," : "") << "\n";
   }
   o << "  ],\n  \"runs\": [\n";
   for (std::size_t i = 0; i < results.size(); ++i) {

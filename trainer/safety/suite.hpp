@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "input/human_operator.hpp"
+#include "recordings/analysis/mcnemar.hpp"
 #include "recordings/session.hpp"
 #include "trainer/safety/encounters.hpp"
 
@@ -125,9 +126,27 @@ struct Stats {
 /// condition.
 std::vector<Stats> summarise(const std::vector<RunResult>& results, const std::vector<Condition>& conds);
 
+/// Two conditions' outcomes on the same encounters (one family, or "all"): how many collided under both,
+/// under one only, under neither, and McNemar's exact p for "they collide equally often".
+struct PairedCollisions {
+  std::string family;
+  std::string a, b;  // condition names, a before b in the suite's order
+  recordings::PairedBinary counts;
+  double p = 1.0;
+};
+
+/// Every pair of conditions (a before b in conds' order), per family in order and then "all". Encounters
+/// flown under only one of the two do not count.
+std::vector<PairedCollisions> pairedCollisions(const std::vector<RunResult>& results,
+                                               const std::vector<Condition>& conds);
+
+/// The paired table `pavtrainer safety` prints after the per-condition one: the "all" rows.
+std::string pairedTableText(const std::vector<PairedCollisions>& paired);
+
 /// The table `pavtrainer safety` prints.
 std::string tableText(const std::vector<Stats>& stats, std::size_t count, std::uint64_t seed);
-/// Every Stats row as CSV (header line first), and the whole report as JSON (stats and per-run results).
+/// Every Stats row as CSV (header line first), and the whole report as JSON (stats, the paired collision
+/// outcomes of every pair of conditions, and per-run results).
 std::string csvText(const std::vector<Stats>& stats);
 std::string jsonText(const std::vector<Stats>& stats, const std::vector<RunResult>& results,
                      const std::vector<Condition>& conds, std::size_t count, std::uint64_t seed);
