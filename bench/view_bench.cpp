@@ -1,5 +1,6 @@
-// view_bench (issue 13): the live view's frame time with its HUD on downtown-airways, against the same scene
-// without the HUD and against the stereo camera's OSMesa render (baselines in the same run); and the debrief
+// view_bench: the live view's frame time on downtown-airways at 1280x720 and 1920x1080, with its HUD and on
+// the results screen, against the same scene without the HUD (the baseline, in the same run: ratios), and the
+// stereo camera's OSMesa render; and the debrief
 // video's rendering speed, in output frames per wall second and against real time. Run under xvfb-run (the
 // window frame blits to a real SDL window on the display): scripts/bench.sh does.
 #include <SDL.h>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recordings/scenario.hpp"
@@ -72,8 +74,9 @@ int main(int argc, char** argv) {
   std::printf("downtown-airways, airway autopilot, %.0f s: %zu view frames\n", flight_s,
               collect.states.size());
 
-  // The window: the live view's own present path (an RGB frame converted into the window's surface).
-  const int W = 960, H = 540;
+  // The window: the live view's own present path (an RGB frame converted into the window's surface), at the
+  // sizes a trainee's window has: the HUD over the scene, the results screen the flight ends on, and the
+  // scene alone (the baseline), each over the same states, median and max.
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");  // as the live view: the X11 framebuffer, no libGL
   SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");
@@ -81,30 +84,59 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "view_bench: no display (%s): run under xvfb-run\n", SDL_GetError());
     return 2;
   }
-  SDL_Window* window = SDL_CreateWindow("view_bench", 0, 0, W, H, SDL_WINDOW_SHOWN);
-  ViewRenderer view(sc, world, W, H);
-  std::vector<std::uint8_t> rgb;
-  const auto present = [&] {
-    SDL_Surface* ws = SDL_GetWindowSurface(window);
-    SDL_ConvertPixels(W, H, SDL_PIXELFORMAT_RGB24, rgb.data(), W * 3, ws->format->format, ws->pixels,
-                      ws->pitch);
-    SDL_UpdateWindowSurface(window);
-    SDL_PumpEvents();
-  };
-  const auto frameTimes = [&](bool hud) {
-    view.setHud(hud);
-    std::vector<double> ms;
-    for (const auto& st : collect.states) {
-      const auto t0 = Clock::now();
-      view.render(st, rgb);
-      present();
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    }
-    return ms;
-  };
-  frameTimes(true);  // warm-up: textures, glyph cache
-  const auto with_hud = frameTimes(true), without_hud = frameTimes(false);
-  // The stereo camera's render (one eye, grey, depth and labels), the sensor's own OSMesa path.
+  ResultsScreen results;
+  results.title = "Lesson obstacle-with-assist";
+  results.verdict = "PASSED 139.5/140";
+  results.lines = {{"gates in order: 1/1  40/40 points", ResultsScreen::Tone::kGood},
+                   {"clearance >= 0.5 m: 0.62 m  50/50 points", ResultsScreen::Tone::kGood},
+                   {"assist on: yes  49.5/50 points", ResultsScreen::Tone::kGood},
+                   {"debrief", ResultsScreen::Tone::kHeading},
+                   {"distance 61.2 m, max speed 4.1 m/s, assist active 22 % of the time", {}}};
+  results.keys = "R retry   P watch the replay   Q quit";
+  for (const auto [W, H] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
+    SDL_Window* window = SDL_CreateWindow("view_bench", 0, 0, W, H, SDL_WINDOW_SHOWN);
+    ViewRenderer view(sc, world, W, H);
+    std::vector<std::uint8_t> rgb, last, shown;
+    const auto present = [&](const std::vector<std::uint8_t>& img) {
+      SDL_Surface* ws = SDL_GetWindowSurface(window);
+      SDL_ConvertPixels(W, H, SDL_PIXELFORMAT_RGB24, img.data(), W * 3, ws->format->format, ws->pixels,
+                        ws->pitch);
+      SDL_UpdateWindowSurface(window);
+      SDL_PumpEvents();
+    };
+    const auto frameTimes = [&](bool hud, bool results_screen) {
+      view.setHud(hud);
+      std::vector<double> ms;
+      for (const auto& st : collect.states) {
+        const auto t0 = Clock::now();
+        if (results_screen) {
+          view.renderResults(last, results, shown);
+          present(shown);
+        } else {
+          view.render(st, rgb);
+          present(rgb);
+        }
+        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      }
+      return ms;
+    };
+    frameTimes(true, false);  // warm-up: textures, glyph cache
+    last = rgb;
+    const auto with_hud = frameTimes(true, false), scene = frameTimes(false, false);
+    const auto on_results = frameTimes(true, true);
+    SDL_DestroyWindow(window);
+    const double a = median(with_hud), b = median(scene), r = median(on_results);
+    const auto max = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+    std::printf(
+        "live view %dx%d: with HUD median %.2f ms (max %.2f), results screen %.2f ms (max %.2f), scene alone "
+        "%.2f ms (max %.2f)\n",
+        W, H, a, max(with_hud), r, max(on_results), b, max(scene));
+    std::printf(
+        "ratio     %dx%d: with HUD / scene alone %.2f, results screen / scene alone %.2f (HUD %s 16 ms)\n", W,
+        H, a / b, r / b, a <= 16.0 ? "within" : "OVER");
+  }
+  // The stereo camera's render (one eye, grey, depth and labels), the sensor's own OSMesa path: the HUD's
+  // scene against what a sensor update costs.
   Renderer camera(sc.sensor.rig.camera, renderOptions(sc));
   EyeImage eye;
   std::vector<double> cam_ms;
@@ -117,15 +149,8 @@ int main(int argc, char** argv) {
     camera.render(scene, X_WC, eye);
     cam_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
-  SDL_DestroyWindow(window);
   SDL_Quit();
-  const double a = median(with_hud), b = median(without_hud), c = median(cam_ms);
-  std::printf(
-      "live view %dx%d, median frame time: with HUD %.2f ms (target <= 16 ms: %s), scene alone %.2f ms, "
-      "stereo camera render %.2f ms\n",
-      W, H, a, a <= 16.0 ? "met" : "MISSED", b, c);
-  std::printf("ratio     with HUD / scene alone %.2f, with HUD / camera render %.2f; max with HUD %.2f ms\n",
-              a / b, a / c, *std::max_element(with_hud.begin(), with_hud.end()));
+  std::printf("stereo camera render (752x480 eye) median %.2f ms\n", median(cam_ms));
 
   // The video: a whole flight through VideoRecorder (render + ffmpeg's H.264), wall clock.
   const std::string out = (std::filesystem::temp_directory_path() / "view_bench.mp4").string();
