@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
                    {"debrief", ResultsScreen::Tone::kHeading},
                    {"distance 61.2 m, max speed 4.1 m/s, assist active 22 % of the time", {}}};
   results.keys = "R retry   P watch the replay   Q quit";
-  for (const auto [W, H] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
+  for (const auto& [W, H] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
     SDL_Window* window = SDL_CreateWindow("view_bench", 0, 0, W, H, SDL_WINDOW_SHOWN);
     ViewRenderer view(sc, world, W, H);
     std::vector<std::uint8_t> rgb, last, shown;

@@ -49,7 +49,8 @@ pav_add_tests(test_recordings
                       recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
-  set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
