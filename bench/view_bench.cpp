@@ -131,9 +131,8 @@ int main(int argc, char** argv) {
         "live view %dx%d: with HUD median %.2f ms (max %.2f), results screen %.2f ms (max %.2f), scene alone "
         "%.2f ms (max %.2f)\n",
         W, H, a, max(with_hud), r, max(on_results), b, max(scene));
-    std::printf(
-        "ratio     %dx%d: with HUD / scene alone %.2f, results screen / scene alone %.2f (HUD %s 16 ms)\n", W,
-        H, a / b, r / b, a <= 16.0 ? "within" : "OVER");
+    std::printf("ratio     %dx%d: with HUD / scene alone %.2f, results screen / scene alone %.2f\n", W, H,
+                a / b, r / b);
   }
   // The stereo camera's render (one eye, grey, depth and labels), the sensor's own OSMesa path: the HUD's
   // scene against what a sensor update costs.
