@@ -47,6 +47,7 @@ pav_add_tests(test_recordings
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
                       recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
+                      recordings/config_error_test.cpp
               LIBS pav_recordings pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
