@@ -46,8 +46,10 @@ template <class P, class V>
 void visitFieldParams(P& p, V& v) {
   static_assert(std::is_same_v<std::remove_const_t<P>, FieldParams>);
   v(ParamInfo{"mu", "", kPositive}, p.mu);
-  v(ParamInfo{"a_max", "m/s^2", kPositive}, p.a_max_mps2);
-  v(ParamInfo{"r_soi", "m", kPositive}, p.r_soi_m);
+  // Physical ranges: a deceleration a PAV brakes with (0.01 g to 10 g; below, eq 2's braking distance of a
+  // 10 m/s approach passes 500 m), and a sphere of influence a sensor can fill.
+  v(ParamInfo{"a_max", "m/s^2", Range{0.1, 100.0}, "a braking deceleration, 0.01 g to 10 g"}, p.a_max_mps2);
+  v(ParamInfo{"r_soi", "m", Range{0.0, 500.0, true, false}, "a sensing range"}, p.r_soi_m);
   v(ParamInfo{"fov_h_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_h_deg);
   v(ParamInfo{"fov_v_deg", "deg", Range{0.0, 360.0, true, false}}, p.fov_v_deg);
   v(ParamInfo{"min_gap", "m", kPositive, "and at least minGapFloor_m(mu)"}, p.min_gap_m);

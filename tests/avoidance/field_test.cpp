@@ -251,6 +251,26 @@ TEST_CASE("parameters are validated with the field's name", "[unit]") {
   REQUIRE_THROWS_WITH(pav::avoidance::validate(params), Catch::Contains("mu"));
 }
 
+TEST_CASE("field parameters have physical ranges: a braking deceleration, a sensing range", "[unit]") {
+  FieldParams params;
+  for (const double a : {1e-300, 0.09, 101.0, 1e300}) {
+    params.a_max_mps2 = a;
+    INFO("a_max " << a);
+    CHECK_THROWS_WITH(pav::avoidance::validate(params),
+                      Catch::Contains("field.a_max") && Catch::Contains("must be in [0.1, 100]"));
+  }
+  for (const double a : {0.1, 5.0, 100.0}) {
+    params.a_max_mps2 = a;
+    CHECK_NOTHROW(pav::avoidance::validate(params));
+  }
+  params = FieldParams{};
+  params.r_soi_m = 1e6;
+  CHECK_THROWS_WITH(pav::avoidance::validate(params),
+                    Catch::Contains("field.r_soi") && Catch::Contains("500"));
+  params.r_soi_m = 500.0;
+  CHECK_NOTHROW(pav::avoidance::validate(params));
+}
+
 TEST_CASE(
     "min_gap has a floor from float limits, and at it a point on its braking distance keeps a finite force",
     "[unit]") {
