@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace pav::recordings {
 

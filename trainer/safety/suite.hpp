@@ -11,7 +11,7 @@
 
 #include "input/human_operator.hpp"
 #include "recordings/analysis/mcnemar.hpp"
-#include "recordings/session.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/safety/encounters.hpp"
 
 namespace pav::safety {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 
 namespace fs = std::filesystem;
 using namespace pav::recordings;
