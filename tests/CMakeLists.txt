@@ -50,9 +50,12 @@ pav_add_tests(test_recordings
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
                       recordings/analysis/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
                       recordings/analysis/tables_test.cpp
+                      recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
+                      recordings/scenario/config_error_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
-  set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
@@ -69,7 +72,7 @@ target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:p
 add_dependencies(test_trainer pavtrainer)
 # The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
 pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
-                                  trainer/safety/filter_property_test.cpp
+                                  trainer/safety/filter_property_test.cpp trainer/safety/suite_test.cpp
               LIBS pav_safety)
 target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_safety pavtrainer)

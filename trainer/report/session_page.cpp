@@ -14,7 +14,7 @@
 #include "recordings/json/json_flat.hpp"
 #include "recordings/session/extra_fields.hpp"
 #include "recordings/session/session_io.hpp"
-#include "trainer/render/flight_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/map_svg.hpp"
 #include "trainer/report/svg.hpp"
