@@ -89,11 +89,12 @@ target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pav
 add_dependencies(test_study pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
-                               trainer/cli/reliability_test.cpp
-              LIBS nlohmann_json::nlohmann_json)
+                               trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
+              LIBS nlohmann_json::nlohmann_json pav_analysis)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
-  set_source_files_properties(trainer/cli/reliability_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)

@@ -1,5 +1,11 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +20,7 @@
 #include "recordings/analysis/airspace_metrics.hpp"
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/analysis/metrics.hpp"
+#include "recordings/analysis/mixed_model.hpp"
 #include "recordings/analysis/session_analysis.hpp"
 #include "recordings/analysis/tables.hpp"
 #include "recordings/json/study_file.hpp"
@@ -27,6 +34,8 @@
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
 #include "trainer/study/study.hpp"
+
+extern char** environ;
 
 namespace pav::cli {
 namespace {
@@ -51,6 +60,7 @@ std::vector<recordings::OutputFile> derivedOutputs(const std::vector<OutputOptio
 struct AnalyzeOptions {
   std::vector<std::string> paths;
   std::string csv, json, long_csv, summary_csv, paired_csv;
+  bool model = false;  // --model: the mixed-effects model (recordings/analysis/mixed_model.hpp)
   double clearance_m = 1.0;
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
   std::string contrasts = "reference",
@@ -139,6 +149,7 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
   });
   const auto stats = safety::summarise(results, conds);
   std::fputs(safety::tableText(stats, f.count, f.seed).c_str(), stdout);
+  std::fputs(safety::pairedTableText(safety::pairedCollisions(results, conds)).c_str(), stdout);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, safety::csvText(stats));
   if (!o.json.empty())
     recordings::writeFileAtomically(o.json, safety::jsonText(stats, results, conds, f.count, f.seed));
@@ -302,9 +313,74 @@ void writeResults(const AnalyzeOptions& o, const Collected& c, const Results& r)
   if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(r.paired));
 }
 
+// Rscript from the PATH on the script, its output (stdout and stderr) into log; its exit status, or -1 where
+// there is no Rscript to run. No shell: the paths are arguments.
+int runRscript(const std::string& script, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv{const_cast<char*>("Rscript"), const_cast<char*>(script.c_str()), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "Rscript", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// --model: the long CSV and the R script beside it (FOLDER/model/ of the one results folder given, else
+// ./model/), run by Rscript where it is installed; the fixed effects printed (docs/studies.md).
+void fitModel(const Collected& c, const std::vector<std::string>& order, const std::string& folder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(folder.empty() ? "." : folder) / "model";
+  fs::create_directories(dir);
+  recordings::MixedModelSpec spec;
+  spec.long_csv = (dir / "long.csv").string();
+  spec.result_csv = (dir / "model.csv").string();
+  spec.conditions = order;
+  if (spec.conditions.empty())
+    for (const auto& s : c.sessions)
+      if (std::find(spec.conditions.begin(), spec.conditions.end(), s.condition) == spec.conditions.end())
+        spec.conditions.push_back(s.condition);
+  for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k)
+    spec.metrics.push_back(recordings::analysisColumnName(k));
+  recordings::writeFileAtomically(spec.long_csv, recordings::analysisLongCsv(c.sessions));
+  const std::string script = (dir / "model.R").string();
+  recordings::writeFileAtomically(script, recordings::mixedModelScript(spec));
+  std::filesystem::remove(spec.result_csv);
+  const int rc = runRscript(script, (dir / "model.txt").string());
+  if (rc == -1) {
+    std::printf("\nmixed model: Rscript not found; the script is %s (run: Rscript %s, with R's lme4)\n",
+                script.c_str(), script.c_str());
+    return;
+  }
+  if (rc != 0)
+    throw recordings::ConfigError(script, "Rscript", "exit " + std::to_string(rc),
+                                  "the model did not run: see " + (dir / "model.txt").string());
+  std::printf(
+      "\nmixed model (lme4, ML): value ~ condition [+ position] + (1 [+ condition] | participant); "
+      "%s\n%-26s %-28s %11s %23s %9s %s\n",
+      spec.result_csv.c_str(), "metric", "term", "estimate", "95 % Wald CI", "LRT p", "random");
+  for (const auto& r : recordings::readMixedModelCsv(spec.result_csv)) {
+    if (r.term.empty()) {
+      std::printf("%-26s %s\n", r.metric.c_str(), r.note.c_str());
+      continue;
+    }
+    if (r.term == "(Intercept)") continue;
+    std::printf("%-26s %-28s %11.4g [%10.4g, %10.4g] %9.3g %s\n", r.metric.c_str(), r.term.c_str(),
+                r.estimate.value_or(NAN), r.ci_low.value_or(NAN), r.ci_high.value_or(NAN),
+                r.lrt_p.value_or(NAN), r.random.c_str());
+  }
+}
+
 int analyze(AnalyzeOptions o) {
   Inputs in;
+  std::string study_folder;  // --model's home: the results folder, where exactly one is given
   for (const auto& p : o.paths) {
+    if (recordings::isStudyFolder(p)) study_folder = o.paths.size() == 1 ? p : "";
     if (!recordings::isStudyFolder(p)) {
       in.paths.push_back(p);
       continue;
@@ -327,6 +403,7 @@ int analyze(AnalyzeOptions o) {
   r.lessons = study::lessonStats(c.lessons);
   printResults(c, r, o.paths.size());
   writeResults(o, c, r);
+  if (o.model) fitModel(c, in.order, study_folder);
   return 0;
 }
 
@@ -433,6 +510,10 @@ Command addAnalyzeCommand(CLI::App& app) {
   c->add_option("--reference", o->reference,
                 "the reference condition of --contrasts reference (default: the experiment's first)");
   c->add_option("--contrast", o->contrast, "a named contrast B-A (repeatable; replaces --contrasts)");
+  c->add_flag(
+      "--model", o->model,
+      "a mixed-effects model per metric, fitted by R's lme4: writes DIR/model/ (long.csv, model.R) and "
+      "runs Rscript when installed (docs/studies.md)");
   return {c, [o] { return analyze(*o); }};
 }
 

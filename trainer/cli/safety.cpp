@@ -215,6 +215,7 @@ int safety(SafetyOptions o) {
   }
   const auto stats = safety::summarise(results, conds);
   std::fputs(safety::tableText(stats, o.count, seed).c_str(), stdout);
+  std::fputs(safety::pairedTableText(safety::pairedCollisions(results, conds)).c_str(), stdout);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, safety::csvText(stats));
   if (!o.json.empty())
     recordings::writeFileAtomically(o.json, safety::jsonText(stats, results, conds, o.count, seed));

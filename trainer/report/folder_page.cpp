@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <regex>
 #include <set>
 #include <string_view>
 #include <utility>
@@ -29,6 +30,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using recordings::ConfigError;
+
+// Whether a file's head declares this format: the key "format" with the name as its value (a file that only
+// mentions the name elsewhere, a note quoting it, is another file).
+bool declaresFormat(const std::string& head, const char* name) {
+  const std::regex key(std::string("\"format\"\\s*:\\s*\"") + name + "\"");
+  return std::regex_search(head, key);
+}
 
 std::string peek(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -435,11 +443,11 @@ FolderContent readFolder(const std::string& dir, const std::string& skip) {
   for (const auto& p : files) {
     const std::string rel = fs::relative(p, dir, ec).string();
     const std::string head = p.extension() == ".json" ? peek(p) : "";
-    if (head.find("\"pavtrainer-session\"") != std::string::npos) {
+    if (declaresFormat(head, "pavtrainer-session")) {
       bool from_index = false;
       c.sessions.push_back(folderSession(p, rel, index, from_index));
       c.from_index += from_index ? 1 : 0;
-    } else if (head.find("\"pavtrainer-safety\"") != std::string::npos) {
+    } else if (declaresFormat(head, "pavtrainer-safety")) {
       c.safety.emplace_back(p, recordings::flattenJsonFile(p.string()));
     } else {
       c.ignored.push_back(rel);

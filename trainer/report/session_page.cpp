@@ -23,7 +23,7 @@ namespace pav::report {
 namespace {
 
 struct DecimatedPanel {
-  avoidance::PlotPanel panel;  // labels, colours, guides and ranges; y values: the decimated ones (for fit)
+  trainer::PlotPanel panel;  // labels, colours, guides and ranges; y values: the decimated ones (for fit)
   std::vector<MinMaxDecimator> series;
 };
 
@@ -90,7 +90,7 @@ class SessionPass final : public recordings::SessionVisitor {
   const ReportOptions& o_;
   recordings::Session h_;
   std::size_t expected_ = 0, per_bucket_ = 1, stride_ = 1, n_ = 0;
-  std::vector<avoidance::PlotPanel> scratch_flight_, scratch_cmd_;
+  std::vector<trainer::PlotPanel> scratch_flight_, scratch_cmd_;
   std::vector<DecimatedPanel> flight_, cmd_;
   std::vector<std::string> haptic_names_;
   std::vector<MinMaxDecimator> haptic_;
@@ -124,9 +124,9 @@ class SessionPass final : public recordings::SessionVisitor {
                                                                         e.value.value_or(std::nan("")));
     }
   }
-  using Append = void (*)(std::vector<avoidance::PlotPanel>&, const recordings::Frame&);
+  using Append = void (*)(std::vector<trainer::PlotPanel>&, const recordings::Frame&);
   // The frame through flight_plot's own series selection, one value per series, then into the decimators.
-  static void feed(std::vector<avoidance::PlotPanel>& scratch, std::vector<DecimatedPanel>& out,
+  static void feed(std::vector<trainer::PlotPanel>& scratch, std::vector<DecimatedPanel>& out,
                    const recordings::Frame& f, Append append) {
     append(scratch, f);
     for (std::size_t p = 0; p < scratch.size(); ++p) {
@@ -137,9 +137,9 @@ class SessionPass final : public recordings::SessionVisitor {
       }
     }
   }
-  using Fit = void (*)(std::vector<avoidance::PlotPanel>&, const recordings::Scenario&);
+  using Fit = void (*)(std::vector<trainer::PlotPanel>&, const recordings::Scenario&);
   void fit(std::vector<DecimatedPanel>& set, Fit fit_panels) const {
-    std::vector<avoidance::PlotPanel> panels;
+    std::vector<trainer::PlotPanel> panels;
     for (auto& d : set) panels.push_back(d.panel);
     fit_panels(panels, h_.scenario);
     for (std::size_t i = 0; i < panels.size(); ++i) set[i].panel = panels[i];

@@ -238,6 +238,13 @@ TEST_CASE("report: bad input is exit 2 with nothing written", "[functional]") {
   fs::remove(batch / "b.json");
   CHECK(runExe("report " + batch.string() + " --out " + (d / "out5").string(), &err) == 0);
   CHECK(fs::is_regular_file(d / "out5" / "index.html"));
+  // A JSON that only mentions the format's name (not as its "format") is another file, not a bad session.
+  std::ofstream(batch / "notes.json") << R"({"note": "these are \"pavtrainer-session\" files", "n": 1})";
+  CHECK(runExe("report " + batch.string() + " --out " + (d / "out6").string(), &err) == 0);
+  std::stringstream page;
+  page << std::ifstream(d / "out6" / "index.html").rdbuf();
+  CHECK(page.str().find("1 sessions") != std::string::npos);
+  CHECK(page.str().find("1 other files") != std::string::npos);
 }
 
 TEST_CASE("a summary's lesson object is shown field by field, without one there is no lesson section",
