@@ -102,6 +102,10 @@ fit_metric <- function(m, x) {
     a <- anova(m0, m1)
     lrt <- c(a$Chisq[2], a$Df[2], a[["Pr(>Chisq)"]][2])
   }
+  # Residual degrees of freedom left after the fixed effects and one variance per participant: none or one and
+  # the model reproduces the data, with intervals that say nothing (a pilot-sized design).
+  if (nrow(x) - length(lme4::fixef(m1)) - nlevels(x$participant) <= 1)
+    note <- paste(c(note[note != ""], "saturated: too few sessions for this model; the intervals are not meaningful"), collapse = "; ")
   cat("\n==== ", m, " (", random, ")\n", sep = "")
   print(summary(m1))
   co <- summary(m1)$coefficients

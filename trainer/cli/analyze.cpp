@@ -370,9 +370,12 @@ void fitModel(const Collected& c, const std::vector<std::string>& order, const s
       continue;
     }
     if (r.term == "(Intercept)") continue;
-    std::printf("%-26s %-28s %11.4g [%10.4g, %10.4g] %9.3g %s\n", r.metric.c_str(), r.term.c_str(),
-                r.estimate.value_or(NAN), r.ci_low.value_or(NAN), r.ci_high.value_or(NAN),
-                r.lrt_p.value_or(NAN), r.random.c_str());
+    const bool condition = r.term.rfind("condition", 0) == 0;  // the LRT and the note: the condition's
+    char p[32] = "";
+    if (condition && r.lrt_p) std::snprintf(p, sizeof p, "%.3g", *r.lrt_p);
+    std::printf("%-26s %-28s %11.4g [%10.4g, %10.4g] %9s %s%s%s\n", r.metric.c_str(), r.term.c_str(),
+                r.estimate.value_or(NAN), r.ci_low.value_or(NAN), r.ci_high.value_or(NAN), p,
+                r.random.c_str(), condition && !r.note.empty() ? " - " : "", condition ? r.note.c_str() : "");
   }
 }
 
