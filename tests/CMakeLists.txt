@@ -48,9 +48,14 @@ pav_add_tests(test_recordings
                       recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
                       recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
                       recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
+                      recordings/analysis/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
+                      recordings/analysis/tables_test.cpp
+                      recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
+                      recordings/scenario/config_error_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
-  set_source_files_properties(recordings/analysis_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
 pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
@@ -59,7 +64,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/sessio
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
                                    trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
                                    trainer/render/scene_test.cpp trainer/world/world_test.cpp
-                                   trainer/session/sensor_test.cpp trainer/session/haptics_test.cpp
+                                   trainer/session/sensor_test.cpp trainer/session/haptic_cue_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
                                    trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
@@ -67,7 +72,7 @@ target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:p
 add_dependencies(test_trainer pavtrainer)
 # The safety suite: its generator, statistics, replay of its flights, the --jobs merge, the two mechanisms.
 pav_add_tests(test_safety SOURCES trainer/safety/safety_test.cpp trainer/safety/mechanisms_test.cpp
-                                  trainer/safety/filter_property_test.cpp
+                                  trainer/safety/filter_property_test.cpp trainer/safety/suite_test.cpp
               LIBS pav_safety)
 target_compile_definitions(test_safety PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_safety pavtrainer)
@@ -87,11 +92,12 @@ target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pav
 add_dependencies(test_study pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
-                               trainer/cli/reliability_test.cpp
-              LIBS nlohmann_json::nlohmann_json)
+                               trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
+              LIBS nlohmann_json::nlohmann_json pav_analysis)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
-  set_source_files_properties(trainer/cli/reliability_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)
@@ -166,8 +172,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: 
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 # The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
-# DISPLAY (tests/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
-pav_add_tests(test_view SOURCES view/view_test.cpp view/keyboard_test.cpp LIBS pav_view pav_session SDL2::SDL2)
+# DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
+pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard_test.cpp
+              LIBS pav_view pav_session SDL2::SDL2)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)
 

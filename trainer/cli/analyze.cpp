@@ -1,5 +1,11 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,9 +19,10 @@
 
 #include "recordings/analysis/airspace_metrics.hpp"
 #include "recordings/analysis/analysis.hpp"
-#include "recordings/analysis/lesson.hpp"
 #include "recordings/analysis/metrics.hpp"
-#include "recordings/analysis/running_summary.hpp"
+#include "recordings/analysis/mixed_model.hpp"
+#include "recordings/analysis/session_analysis.hpp"
+#include "recordings/analysis/tables.hpp"
 #include "recordings/json/study_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/atomic_file.hpp"
@@ -23,52 +30,55 @@
 #include "trainer/cli/common.hpp"
 #include "trainer/export/mcap_export.hpp"
 #include "trainer/safety/suite.hpp"
-#include "trainer/session/haptics.hpp"
 #include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
+#include "trainer/study/study.hpp"
+
+extern char** environ;
 
 namespace pav::cli {
 namespace {
 
+// A file a command writes: its option declared once, for the command line and for the output checks.
+struct OutputOption {
+  const char* flag;
+  std::string* path;
+  const char* help;
+};
+
+void addOutputs(CLI::App* c, const std::vector<OutputOption>& outputs) {
+  for (const auto& x : outputs) c->add_option(x.flag, *x.path, x.help);
+}
+
+std::vector<recordings::OutputFile> derivedOutputs(const std::vector<OutputOption>& outputs) {
+  std::vector<recordings::OutputFile> files;
+  for (const auto& x : outputs) files.push_back({x.flag, *x.path, recordings::OutputKind::kDerived});
+  return files;
+}
+
 struct AnalyzeOptions {
   std::vector<std::string> paths;
   std::string csv, json, long_csv, summary_csv, paired_csv;
+  bool model = false;  // --model: the mixed-effects model (recordings/analysis/mixed_model.hpp)
   double clearance_m = 1.0;
   bool skip_invalid = false;  // warn about a file that is not a readable session and go on
   std::string contrasts = "reference",
               reference;              // docs/studies.md: which pairs the paired analysis compares
   std::vector<std::string> contrast;  // named contrasts B-A
-};
-
-// The airspace metrics (issue 12, recordings/analysis/airspace_metrics.hpp) of the sessions that have an
-// airspace or traffic.
-void printAirspace(const std::vector<std::pair<std::string, recordings::AirspaceMetrics>>& rows) {
-  const auto opt = [](const std::optional<double>& v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v ? *v : std::nan(""));
-    return v ? std::string(b) : std::string("-");
-  };
-  bool header = false;
-  for (const auto& [p, m] : rows) {
-    if (!header) {
-      std::printf(
-          "\nairspace: gates passed/in order/missed of all; airway deviation RMS/max (m), time outside (s), "
-          "exits; geofence violations, time (s), depth (m); route efficiency, time/ideal (s); LoS count, "
-          "time (s), min separation (m), max intrusion; conflicts\n");
-      header = true;
-    }
-    std::printf(
-        "%s: gates %d/%d/%d of %d; airway %s/%s m, %.1f s, %d exits; geofence %d, %.1f s, %.2f m; route %s, "
-        "%s/%s s; LoS %d, %.1f s, %s m, %s; conflicts %d\n",
-        p.c_str(), m.gates_passed, m.gates_in_order, m.gates_missed, m.gates,
-        opt(m.airway_deviation_rms_m).c_str(), opt(m.airway_deviation_max_m).c_str(), m.time_outside_airway_s,
-        m.airway_exits, m.geofence_violations, m.geofence_time_s, m.geofence_max_depth_m,
-        opt(m.route_efficiency).c_str(), opt(m.route_time_s).c_str(), opt(m.route_ideal_time_s).c_str(),
-        m.los_count, m.los_time_s, opt(m.min_traffic_separation_m).c_str(), opt(m.max_intrusion).c_str(),
-        m.conflicts);
+  std::vector<OutputOption> outputs() {
+    return {
+        {"--csv", &csv, "write one row per session as CSV (wide: a column per metric)"},
+        {"--json", &json, "write the table as JSON"},
+        {"--long", &long_csv,
+         "tidy CSV: "
+         "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit"},
+        {"--summary-csv", &summary_csv, "per condition and metric: n_defined, n_sessions, mean, sd (CSV)"},
+        {"--paired-csv", &paired_csv,
+         "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % "
+         "CI"}};
   }
-}
+};
 
 // What the study index (DIR/study.sqlite) says of the cells that are not done: failed ones with their error,
 // running ones (or killed while running), and cells with no row (never started).
@@ -111,12 +121,11 @@ void printIndexStatus(const std::string& dir, std::size_t cells) {
 int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const recordings::StudyFolder& f) {
   checkFiles({}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
                   {"--json", o.json, recordings::OutputKind::kDerived}});
-  const auto conds = safety::conditions(f.mode, f.ablation);
+  const auto conds = safety::conditions(f.mode, f.ablation, f.pilot);
   std::vector<safety::RunResult> results;
   std::size_t missing = 0;
   for (std::size_t i = 0; i < f.cells; ++i) {
-    char rel[64];
-    std::snprintf(rel, sizeof rel, "safety/cell-%06zu.txt", i);
+    const std::string rel = study::cellPath(study::StudyKind::kSafety, i);
     std::ifstream in(std::filesystem::path(dir) / rel);
     std::string hash, line;
     if (!in || !std::getline(in, hash) || !std::getline(in, line)) {
@@ -140,19 +149,243 @@ int analyzeSafetyFolder(const AnalyzeOptions& o, const std::string& dir, const r
   });
   const auto stats = safety::summarise(results, conds);
   std::fputs(safety::tableText(stats, f.count, f.seed).c_str(), stdout);
+  std::fputs(safety::pairedTableText(safety::pairedCollisions(results, conds)).c_str(), stdout);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, safety::csvText(stats));
   if (!o.json.empty())
     recordings::writeFileAtomically(o.json, safety::jsonText(stats, results, conds, f.count, f.seed));
   return 0;
 }
 
-int analyze(AnalyzeOptions o) {
-  // A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
-  std::vector<std::string> paths, order;  // order: the experiment's conditions[] (a results folder's)
+// The sessions analyze reads: the files given, and the cells of the results folders given, in cell order.
+struct Inputs {
+  std::vector<std::string> paths;
+  std::vector<std::string> order;  // the experiments' conditions[] (a results folder's)
+  // The cells the study index holds whole (study::analyzedFromIndex): not read frame by frame.
   std::map<std::string, std::pair<study::CellRow, std::map<std::string, std::optional<double>>>> indexed;
+};
+
+// A results folder of pavtrainer batch stands for its cells' sessions, in cell order (docs/studies.md).
+void addStudyFolder(const std::string& p, const recordings::StudyFolder& f, Inputs& in) {
+  for (const auto& c : f.conditions)
+    if (std::find(in.order.begin(), in.order.end(), c) == in.order.end()) in.order.push_back(c);
+  const auto index = study::IndexedCells::read(p);
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < f.cells; ++i) {
+    const std::string rel = study::cellPath(study::StudyKind::kExperiment, i);
+    const auto path = (std::filesystem::path(p) / rel).string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      ++missing;
+      continue;
+    }
+    in.paths.push_back(path);
+    if (const auto r = index.rows.find(rel); r != index.rows.end())
+      if (const auto c = index.columns.find(r->second.cell); c != index.columns.end())
+        in.indexed.emplace(path, std::make_pair(r->second, c->second));
+  }
+  std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
+              f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
+  printIndexStatus(p, f.cells);
+}
+
+void checkAnalyzeFiles(AnalyzeOptions& o) {
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
+  checkFiles(inputs, derivedOutputs(o.outputs()));
+  if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
+    throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
+                                  "must be > 0 m");
+  }
+}
+
+// What the sessions gave, kept instead of the sessions (analyze holds no frames).
+struct Collected {
+  std::vector<recordings::AnalyzedSession> sessions;
+  std::size_t skipped = 0;
+  std::vector<recordings::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
+  std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
+  std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
+  std::vector<std::string> lesson_leads;      // their --long rows' leading columns
+  std::size_t n_indexed = 0;                  // sessions whose columns came from the study index
+};
+
+// One session, from the study index when it holds it (its columns were computed with the default
+// --clearance: only then can it stand for the frames), else from its frames.
+recordings::AnalyzedFile analyzeOne(const AnalyzeOptions& o, const Inputs& in, const std::string& p,
+                                    bool& from_index) {
+  std::optional<recordings::AnalyzedFile> indexed;
+  if (const auto it = in.indexed.find(p);
+      it != in.indexed.end() && o.clearance_m == recordings::MetricsOptions{}.clearance_threshold_m)
+    indexed = study::analyzedFromIndex(p, it->second.first, it->second.second);
+  from_index = indexed.has_value();
+  if (indexed) return std::move(*indexed);
+  recordings::MetricsOptions options;
+  options.clearance_threshold_m = o.clearance_m;
+  return study::analyzeSessionFile(p, options);
+}
+
+void keep(recordings::AnalyzedFile r, const std::string& p, Collected& c) {
+  const auto& a = r.a;
+  if (a.airspace) c.airspace.emplace_back(p, *a.airspace);
+  if (a.cues) c.cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
+  if (r.lesson) {
+    c.lessons.push_back({p, a.participant, a.condition, r.lesson->name, r.lesson->passed, r.lesson->score,
+                         r.lesson->max_score});
+    c.lesson_leads.push_back(recordings::analysisLongLead(a));
+  }
+  c.sessions.push_back(std::move(r.a));
+}
+
+Collected collect(const AnalyzeOptions& o, const Inputs& in) {
+  Collected c;
+  for (const auto& p : in.paths) {
+    try {
+      bool from_index = false;
+      auto r = analyzeOne(o, in, p, from_index);
+      c.n_indexed += from_index ? 1 : 0;
+      keep(std::move(r), p, c);
+    } catch (const recordings::ConfigError& e) {
+      if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
+      ++c.skipped;
+      std::fprintf(stderr, "pavtrainer: warning: skipped %s: %s\n", p.c_str(), e.what());
+    }
+  }
+  if (c.sessions.empty()) {
+    throw recordings::ConfigError("(command line)", "sessions", std::to_string(in.paths.size()) + " files",
+                                  "none is a readable session (all skipped)");
+  }
+  return c;
+}
+
+std::vector<recordings::PairedComparison> pairedOf(const AnalyzeOptions& o, const Collected& c,
+                                                   const std::vector<std::string>& order) {
+  recordings::ContrastSpec spec;
+  spec.mode = o.contrasts;
+  spec.reference = o.reference;
+  try {
+    const auto conditions = recordings::conditionOrder(c.sessions, order);
+    for (const auto& x : o.contrast) spec.named.push_back(recordings::parseContrast(x, conditions));
+    return recordings::withinSubject(c.sessions, order, spec);
+  } catch (const std::invalid_argument& e) {
+    throw recordings::ConfigError("(command line)", o.contrast.empty() ? "--contrasts" : "--contrast",
+                                  o.contrast.empty() ? o.contrasts : o.contrast.front(), e.what());
+  }
+}
+
+struct Results {
+  std::vector<recordings::ConditionStats> stats;
+  std::vector<recordings::PairedComparison> paired;
+  std::vector<study::LessonStats> lessons;
+};
+
+void printResults(const Collected& c, const Results& r, std::size_t inputs) {
+  std::fputs(recordings::analysisTable(c.sessions, r.stats).c_str(), stdout);
+  std::fputs(recordings::pairedTable(r.paired).c_str(), stdout);
+  std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(c.sessions)).c_str(), stdout);
+  std::fputs(recordings::cueStatsTable(c.cues).c_str(), stdout);
+  std::fputs(recordings::airspaceTable(c.airspace).c_str(), stdout);
+  if (c.n_indexed > 0)
+    std::printf(
+        "\n%zu sessions from the study index (no frame read): their airspace and cue columns are in the "
+        "table "
+        "above, --csv and --long; per-session lines only for the %zu read from their frames\n",
+        c.n_indexed, c.sessions.size() - c.n_indexed);
+  std::fputs(study::lessonTable(r.lessons).c_str(), stdout);
+  if (c.skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", c.skipped, inputs);
+}
+
+void writeResults(const AnalyzeOptions& o, const Collected& c, const Results& r) {
+  // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
+  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(c.sessions));
+  if (!o.json.empty()) {
+    std::string json = recordings::analysisJson(c.sessions, r.stats, r.paired);
+    if (!r.lessons.empty()) {  // one more key: per condition and lesson, the pass rate and points
+      const auto end = json.rfind('}');
+      json.insert(end, ",\"lessons\":" + study::lessonStatsJson(r.lessons));
+    }
+    recordings::writeFileAtomically(o.json, json);
+  }
+  if (!o.long_csv.empty())
+    recordings::writeFileAtomically(o.long_csv, recordings::analysisLongCsv(c.sessions) +
+                                                    study::lessonLongRows(c.lessons, c.lesson_leads));
+  if (!o.summary_csv.empty())
+    recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(r.stats));
+  if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(r.paired));
+}
+
+// Rscript from the PATH on the script, its output (stdout and stderr) into log; its exit status, or -1 where
+// there is no Rscript to run. No shell: the paths are arguments.
+int runRscript(const std::string& script, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv{const_cast<char*>("Rscript"), const_cast<char*>(script.c_str()), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "Rscript", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// --model: the long CSV and the R script beside it (FOLDER/model/ of the one results folder given, else
+// ./model/), run by Rscript where it is installed; the fixed effects printed (docs/studies.md).
+void fitModel(const Collected& c, const std::vector<std::string>& order, const std::string& folder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(folder.empty() ? "." : folder) / "model";
+  fs::create_directories(dir);
+  recordings::MixedModelSpec spec;
+  spec.long_csv = (dir / "long.csv").string();
+  spec.result_csv = (dir / "model.csv").string();
+  spec.conditions = order;
+  if (spec.conditions.empty())
+    for (const auto& s : c.sessions)
+      if (std::find(spec.conditions.begin(), spec.conditions.end(), s.condition) == spec.conditions.end())
+        spec.conditions.push_back(s.condition);
+  for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k)
+    spec.metrics.push_back(recordings::analysisColumnName(k));
+  recordings::writeFileAtomically(spec.long_csv, recordings::analysisLongCsv(c.sessions));
+  const std::string script = (dir / "model.R").string();
+  recordings::writeFileAtomically(script, recordings::mixedModelScript(spec));
+  std::filesystem::remove(spec.result_csv);
+  const int rc = runRscript(script, (dir / "model.txt").string());
+  if (rc == -1) {
+    std::printf("\nmixed model: Rscript not found; the script is %s (run: Rscript %s, with R's lme4)\n",
+                script.c_str(), script.c_str());
+    return;
+  }
+  if (rc != 0)
+    throw recordings::ConfigError(script, "Rscript", "exit " + std::to_string(rc),
+                                  "the model did not run: see " + (dir / "model.txt").string());
+  std::printf(
+      "\nmixed model (lme4, ML): value ~ condition [+ position] + (1 [+ condition] | participant); "
+      "%s\n%-26s %-28s %11s %23s %9s %s\n",
+      spec.result_csv.c_str(), "metric", "term", "estimate", "95 % Wald CI", "LRT p", "random");
+  for (const auto& r : recordings::readMixedModelCsv(spec.result_csv)) {
+    if (r.term.empty()) {
+      std::printf("%-26s %s\n", r.metric.c_str(), r.note.c_str());
+      continue;
+    }
+    if (r.term == "(Intercept)") continue;
+    const bool condition = r.term.rfind("condition", 0) == 0;  // the LRT and the note: the condition's
+    char p[32] = "";
+    if (condition && r.lrt_p) std::snprintf(p, sizeof p, "%.3g", *r.lrt_p);
+    std::printf("%-26s %-28s %11.4g [%10.4g, %10.4g] %9s %s%s%s\n", r.metric.c_str(), r.term.c_str(),
+                r.estimate.value_or(NAN), r.ci_low.value_or(NAN), r.ci_high.value_or(NAN), p,
+                r.random.c_str(), condition && !r.note.empty() ? " - " : "", condition ? r.note.c_str() : "");
+  }
+}
+
+int analyze(AnalyzeOptions o) {
+  Inputs in;
+  std::string study_folder;  // --model's home: the results folder, where exactly one is given
   for (const auto& p : o.paths) {
+    if (recordings::isStudyFolder(p)) study_folder = o.paths.size() == 1 ? p : "";
     if (!recordings::isStudyFolder(p)) {
-      paths.push_back(p);
+      in.paths.push_back(p);
       continue;
     }
     const auto f = recordings::readStudyFolder(p);
@@ -162,134 +395,18 @@ int analyze(AnalyzeOptions o) {
                                       "a safety results folder is analysed alone");
       return analyzeSafetyFolder(o, p, f);
     }
-    for (const auto& c : f.conditions)
-      if (std::find(order.begin(), order.end(), c) == order.end()) order.push_back(c);
-    // The index's rows and columns: a cell it holds whole is not read frame by frame
-    // (study::analyzedFromIndex).
-    std::map<std::string, study::CellRow> rows;
-    std::map<std::int64_t, std::map<std::string, std::optional<double>>> columns;
-    try {
-      const auto db = (std::filesystem::path(p) / "study.sqlite").string();
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(db, ec)) {
-        for (auto& r : study::StudyIndex::readCells(db)) rows[r.session] = r;
-        columns = study::StudyIndex::readMetrics(db);
-      }
-    } catch (const std::exception&) {
-      rows.clear();  // printIndexStatus says what is wrong with it
-    }
-    std::size_t missing = 0;
-    for (std::size_t i = 0; i < f.cells; ++i) {
-      char rel[64];
-      std::snprintf(rel, sizeof rel, "sessions/cell-%06zu.json", i);
-      const auto path = (std::filesystem::path(p) / rel).string();
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(path, ec)) {
-        paths.push_back(path);
-        if (const auto r = rows.find(rel); r != rows.end())
-          if (const auto c = columns.find(r->second.cell); c != columns.end())
-            indexed.emplace(path, std::make_pair(r->second, c->second));
-      } else {
-        ++missing;
-      }
-    }
-    std::printf("study        %s (%s): %zu of %zu cells flown%s\n", f.name.c_str(), p.c_str(),
-                f.cells - missing, f.cells, missing ? " (the rest are left out)" : "");
-    printIndexStatus(p, f.cells);
+    addStudyFolder(p, f, in);
   }
-  o.paths = paths;
-  std::vector<std::pair<std::string, std::string>> inputs;
-  for (const auto& p : o.paths) inputs.emplace_back("sessions", p);
-  checkFiles(inputs, {{"--csv", o.csv, recordings::OutputKind::kDerived},
-                      {"--json", o.json, recordings::OutputKind::kDerived},
-                      {"--long", o.long_csv, recordings::OutputKind::kDerived},
-                      {"--summary-csv", o.summary_csv, recordings::OutputKind::kDerived},
-                      {"--paired-csv", o.paired_csv, recordings::OutputKind::kDerived}});
-  if (!(std::isfinite(o.clearance_m) && o.clearance_m > 0)) {
-    throw recordings::ConfigError("(command line)", "--clearance", std::to_string(o.clearance_m),
-                                  "must be > 0 m");
-  }
-  recordings::MetricsOptions options;
-  options.clearance_threshold_m = o.clearance_m;
-  std::vector<recordings::AnalyzedSession> sessions;
-  std::size_t skipped = 0;
-  std::vector<trainer::SessionCueStats> cues;  // haptic cue statistics of the sessions flown with a law
-  std::vector<std::pair<std::string, recordings::AirspaceMetrics>> airspace;
-  std::vector<study::LessonOutcome> lessons;  // the lesson sessions' results (docs/studies.md#lessons)
-  std::vector<std::string> lesson_leads;      // their --long rows' leading columns
-  std::size_t n_indexed = 0;                  // sessions whose columns came from the study index
-  for (const auto& p : o.paths) {
-    try {
-      // The index's columns were computed with the default --clearance: only then can it stand for the
-      // frames.
-      std::optional<study::AnalyzedFile> from_index;
-      if (const auto it = indexed.find(p);
-          it != indexed.end() && o.clearance_m == recordings::MetricsOptions{}.clearance_threshold_m)
-        from_index = study::analyzedFromIndex(p, it->second.first, it->second.second);
-      n_indexed += from_index ? 1 : 0;
-      auto r = from_index ? std::move(*from_index) : study::analyzeSessionFile(p, options);
-      const auto& a = r.a;
-      if (a.airspace) airspace.emplace_back(p, *a.airspace);
-      if (a.cues) cues.push_back({p, haptics::lawName(r.header.scenario.haptics.law), *a.cues});
-      if (r.lesson) {
-        lessons.push_back({p, a.participant, a.condition, r.lesson->name, r.lesson->passed, r.lesson->score,
-                           r.lesson->max_score});
-        lesson_leads.push_back(recordings::analysisLongLead(a));
-      }
-      sessions.push_back(std::move(r.a));
-    } catch (const recordings::ConfigError& e) {
-      if (!o.skip_invalid) throw;  // names the file: exit 2, nothing written
-      ++skipped;
-      std::fprintf(stderr, "pavtrainer: warning: skipped %s: %s\n", p.c_str(), e.what());
-    }
-  }
-  if (sessions.empty()) {
-    throw recordings::ConfigError("(command line)", "sessions", std::to_string(o.paths.size()) + " files",
-                                  "none is a readable session (all skipped)");
-  }
-  const auto stats = recordings::byCondition(sessions, order);
-  recordings::ContrastSpec spec;
-  spec.mode = o.contrasts;
-  spec.reference = o.reference;
-  std::vector<recordings::PairedComparison> paired;
-  try {
-    const auto conditions = recordings::conditionOrder(sessions, order);
-    for (const auto& c : o.contrast) spec.named.push_back(recordings::parseContrast(c, conditions));
-    paired = recordings::withinSubject(sessions, order, spec);
-  } catch (const std::invalid_argument& e) {
-    throw recordings::ConfigError("(command line)", o.contrast.empty() ? "--contrasts" : "--contrast",
-                                  o.contrast.empty() ? o.contrasts : o.contrast.front(), e.what());
-  }
-  std::fputs(recordings::analysisTable(sessions, stats).c_str(), stdout);
-  std::fputs(recordings::pairedTable(paired).c_str(), stdout);
-  std::fputs(recordings::sensitivityText(recordings::sensitivityCheck(sessions)).c_str(), stdout);
-  std::fputs(trainer::cueStatsTable(cues).c_str(), stdout);
-  printAirspace(airspace);
-  if (n_indexed > 0)
-    std::printf(
-        "\n%zu sessions from the study index (no frame read): their airspace and cue columns are in the "
-        "table "
-        "above, --csv and --long; per-session lines only for the %zu read from their frames\n",
-        n_indexed, sessions.size() - n_indexed);
-  const auto lesson_stats = study::lessonStats(lessons);
-  std::fputs(study::lessonTable(lesson_stats).c_str(), stdout);
-  if (skipped > 0) std::printf("skipped %zu of %zu files (--skip-invalid)\n", skipped, o.paths.size());
-  // The wide CSV holds session rows only; the per-condition mean and sd are in --summary-csv.
-  if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, recordings::analysisSessionsCsv(sessions));
-  if (!o.json.empty()) {
-    std::string json = recordings::analysisJson(sessions, stats, paired);
-    if (!lesson_stats.empty()) {  // one more key: per condition and lesson, the pass rate and points
-      const auto end = json.rfind('}');
-      json.insert(end, ",\"lessons\":" + study::lessonStatsJson(lesson_stats));
-    }
-    recordings::writeFileAtomically(o.json, json);
-  }
-  if (!o.long_csv.empty())
-    recordings::writeFileAtomically(
-        o.long_csv, recordings::analysisLongCsv(sessions) + study::lessonLongRows(lessons, lesson_leads));
-  if (!o.summary_csv.empty())
-    recordings::writeFileAtomically(o.summary_csv, recordings::analysisSummaryCsv(stats));
-  if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(paired));
+  o.paths = in.paths;
+  checkAnalyzeFiles(o);
+  const Collected c = collect(o, in);
+  Results r;
+  r.stats = recordings::byCondition(c.sessions, in.order);
+  r.paired = pairedOf(o, c, in.order);
+  r.lessons = study::lessonStats(c.lessons);
+  printResults(c, r, o.paths.size());
+  writeResults(o, c, r);
+  if (o.model) fitModel(c, in.order, study_folder);
   return 0;
 }
 
@@ -327,6 +444,11 @@ class ExportPass final : public recordings::SessionVisitor {
 // depend on every frame, the rows follow. The CSV appears atomically once both passes read the whole file.
 struct ExportOptions {
   std::string path, csv, units, mcap, compression = "zstd";
+  std::vector<OutputOption> outputs() {
+    return {{"--csv", &csv, "CSV to write"},
+            {"--units", &units, "also write the units sidecar: column,unit,meaning (CSV)"},
+            {"--mcap", &mcap, "MCAP to write (docs/mcap.md)"}};
+  }
 };
 
 int exportCsv(const std::string& path, const std::string& csv, const std::string& units) {
@@ -348,7 +470,7 @@ int exportCsv(const std::string& path, const std::string& csv, const std::string
   return 0;
 }
 
-int exportSession(const ExportOptions& o) {
+int exportSession(ExportOptions& o) {
   if (o.csv.empty() && o.mcap.empty()) {
     throw recordings::ConfigError("(command line)", "export", o.path, "needs --csv FILE or --mcap FILE");
   }
@@ -361,9 +483,7 @@ int exportSession(const ExportOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw recordings::ConfigError("(command line)", "--mcap-compression", o.compression, e.what());
   }
-  checkFiles({{"session", o.path}}, {{"--csv", o.csv, recordings::OutputKind::kDerived},
-                                     {"--units", o.units, recordings::OutputKind::kDerived},
-                                     {"--mcap", o.mcap, recordings::OutputKind::kDerived}});
+  checkFiles({{"session", o.path}}, derivedOutputs(o.outputs()));
   if (!o.csv.empty()) exportCsv(o.path, o.csv, o.units);
   if (!o.mcap.empty()) {
     const auto r = trainer::exportMcap(o.path, o.mcap, mcap_options);
@@ -383,19 +503,9 @@ Command addAnalyzeCommand(CLI::App& app) {
   auto* c = app.add_subcommand("analyze", "human-factors metrics per session and per condition");
   c->add_option("sessions", o->paths, "session JSON files, or results folders of pavtrainer batch")
       ->required();
-  c->add_option(
-      "--paired-csv", o->paired_csv,
-      "within-subject comparisons: per metric and pair of conditions, the paired difference and its 95 % CI");
-  c->add_option("--csv", o->csv, "write one row per session as CSV (wide: a column per metric)");
-  c->add_option(
-      "--long", o->long_csv,
-      "tidy CSV: "
-      "session,participant,condition,assist,assist_mode,haptics,task,seed,position,metric,value,unit");
-  c->add_option("--summary-csv", o->summary_csv,
-                "per condition and metric: n_defined, n_sessions, mean, sd (CSV)");
+  addOutputs(c, o->outputs());
   c->add_flag("--skip-invalid", o->skip_invalid,
               "warn about files that are not readable sessions and go on (default: the first is an error)");
-  c->add_option("--json", o->json, "write the table as JSON");
   c->add_option("--clearance", o->clearance_m, "threshold of 'time below clearance' [m] (default 1)");
   c->add_option("--contrasts", o->contrasts,
                 "paired comparisons: reference (each condition against --reference; default) or all (every "
@@ -403,6 +513,10 @@ Command addAnalyzeCommand(CLI::App& app) {
   c->add_option("--reference", o->reference,
                 "the reference condition of --contrasts reference (default: the experiment's first)");
   c->add_option("--contrast", o->contrast, "a named contrast B-A (repeatable; replaces --contrasts)");
+  c->add_flag(
+      "--model", o->model,
+      "a mixed-effects model per metric, fitted by R's lme4: writes DIR/model/ (long.csv, model.R) and "
+      "runs Rscript when installed (docs/studies.md)");
   return {c, [o] { return analyze(*o); }};
 }
 
@@ -411,9 +525,7 @@ Command addExportCommand(CLI::App& app) {
   auto* c =
       app.add_subcommand("export", "a session as a wide CSV or as MCAP (Foxglove, Lichtblick, PlotJuggler)");
   c->add_option("session", o->path, "session JSON")->required();
-  c->add_option("--csv", o->csv, "CSV to write");
-  c->add_option("--units", o->units, "also write the units sidecar: column,unit,meaning (CSV)");
-  c->add_option("--mcap", o->mcap, "MCAP to write (docs/mcap.md)");
+  addOutputs(c, o->outputs());
   c->add_option("--mcap-compression", o->compression,
                 "the MCAP's chunk compression: zstd (default), lz4 or none");
   return {c, [o] { return exportSession(*o); }};

@@ -14,7 +14,7 @@
 #include "recordings/session/atomic_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/cli/options.hpp"
-#include "trainer/render/heatmap.hpp"
+#include "trainer/render/charts/heatmap.hpp"
 
 namespace pav::cli {
 namespace {

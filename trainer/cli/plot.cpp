@@ -8,8 +8,8 @@
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/cli/options.hpp"
-#include "trainer/render/flight_plot.hpp"
-#include "trainer/render/overlay_plot.hpp"
+#include "trainer/render/charts/flight_plot.hpp"
+#include "trainer/render/charts/overlay_plot.hpp"
 
 namespace pav::cli {
 namespace {

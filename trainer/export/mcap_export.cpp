@@ -14,7 +14,7 @@
 #include "recordings/session/frame_fields.hpp"
 #include "recordings/session/session_io.hpp"
 #include "trainer/export/foxglove.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {

@@ -144,6 +144,7 @@ int runSafety(const SafetyRunOptions& o) {
   }
   const auto stats = safety::summarise(results, s.conds);
   std::fputs(safety::tableText(stats, o.suite.count, s.seed).c_str(), stdout);
+  std::fputs(safety::pairedTableText(safety::pairedCollisions(results, s.conds)).c_str(), stdout);
   if (!o.csv.empty()) recordings::writeFileAtomically(o.csv, safety::csvText(stats));
   if (!o.json.empty())
     recordings::writeFileAtomically(o.json, safety::jsonText(stats, results, s.conds, o.suite.count, s.seed));

@@ -198,6 +198,25 @@ TEST_CASE("batch --suite safety: the cells' table is pavtrainer safety's for the
   CHECK_THAT(other.err, Catch::Contains("another experiment"));
 }
 
+TEST_CASE(
+    "batch --suite safety --pilot both: the simulated participants' cells, analyze as pavtrainer safety",
+    "[functional]") {
+  const std::string suite = " --count 2 --seed 9 --mode paper --pilot both --participants operators-airway";
+  const auto direct = run("safety" + suite);
+  REQUIRE(direct.status == 0);
+  CHECK_THAT(direct.out, Catch::Contains("op:paper"));
+  const auto b = run("batch --suite safety" + suite + " --out psuite --jobs 2");
+  INFO(b.err);
+  REQUIRE(b.status == 0);
+  CHECK_THAT(b.out, Catch::Contains("8 run"));  // 2 encounters x off, paper, op:off, op:paper
+  const auto t = run("analyze psuite");
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  CHECK(t.out == direct.out);
+  // The careless suite of the same count and seed is another study.
+  CHECK(run("batch --suite safety --count 2 --seed 9 --mode paper --out psuite --index 0").status == 2);
+}
+
 TEST_CASE("batch --slurm writes an sbatch array script of every cell", "[functional]") {
   const auto r = run("batch " + kTiny + " --out sl --slurm");
   INFO(r.err);

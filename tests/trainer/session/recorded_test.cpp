@@ -13,7 +13,7 @@
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 
 namespace fs = std::filesystem;
 

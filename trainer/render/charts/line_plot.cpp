@@ -1,0 +1,345 @@
+#include "trainer/render/charts/line_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace pav::trainer {
+namespace {
+
+constexpr int kTop = 52, kLeft = 84, kRight = 190, kBottom = 36, kGap = 30;
+const auto kFont = cv::FONT_HERSHEY_SIMPLEX;
+const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kGuide(120, 120, 120);
+
+cv::Scalar bgr(const std::array<std::uint8_t, 3>& c) {
+  return {double(c[2]), double(c[1]), double(c[0])};
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A "nice" tick step (1, 2 or 5 times a power of ten) giving about n ticks over span.
+double niceStep(double span, int n) {
+  const double raw = span / std::max(n, 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10.0 * p;
+}
+
+// Text whose right end is at x (tick labels hug their axis).
+void putRight(cv::Mat& img, const std::string& text, int x, int y, double scale) {
+  int base = 0;
+  const cv::Size sz = cv::getTextSize(text, kFont, scale, 1, &base);
+  cv::putText(img, text, {x - sz.width, y}, kFont, scale, kInk, 1, cv::LINE_AA);
+}
+
+// Text written bottom to top, centred on y, its top edge at x (a y-axis label). OpenCV has no rotated text:
+// draw it on a patch and turn the patch.
+void putVertical(cv::Mat& img, const std::string& text, int x, int y_centre, double scale) {
+  if (text.empty()) return;
+  int base = 0;
+  const cv::Size sz = cv::getTextSize(text, kFont, scale, 1, &base);
+  cv::Mat patch(sz.height + base + 4, sz.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(patch, text, {2, sz.height + 2}, kFont, scale, kInk, 1, cv::LINE_AA);
+  cv::Mat turned;
+  cv::rotate(patch, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y0 = std::clamp(y_centre - turned.rows / 2, 0, std::max(0, img.rows - turned.rows));
+  const cv::Rect dst(x, y0, std::min(turned.cols, img.cols - x), std::min(turned.rows, img.rows - y0));
+  turned(cv::Rect(0, 0, dst.width, dst.height)).copyTo(img(dst));
+}
+
+// A polyline drawn as dashes of about 6 px with 4 px gaps, measured along the line.
+void dashedPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& colour) {
+  double s = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const cv::Point2d a(pts[i - 1]), b(pts[i]);
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(len / 2.0)));
+    for (int k = 0; k < pieces; ++k) {
+      const cv::Point2d p = a + (b - a) * (double(k) / pieces), q = a + (b - a) * (double(k + 1) / pieces);
+      if (std::fmod(s, 10.0) < 6.0) {
+        cv::line(img, cv::Point(cvRound(p.x), cvRound(p.y)), cv::Point(cvRound(q.x), cvRound(q.y)), colour, 1,
+                 cv::LINE_AA);
+      }
+      s += len / pieces;
+    }
+  }
+}
+
+std::vector<std::uint8_t> toRgb(const cv::Mat& img) {
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows) * 3);
+  cv::Mat out(img.rows, img.cols, CV_8UC3, rgb.data());
+  cv::cvtColor(img, out, cv::COLOR_BGR2RGB);
+  return rgb;
+}
+
+// Where time falls across the plot: shared by every panel.
+struct TimeAxis {
+  double t0 = 0.0, t1 = 1.0, step = 1.0;
+  int plot_w = 1;
+  int x(double t) const { return kLeft + static_cast<int>(std::lround((t - t0) / (t1 - t0) * plot_w)); }
+};
+
+// One panel's rows and value range: y maps [lo, hi] onto the rows from y_bot up to y_top.
+struct PanelFrame {
+  int y_top = 0, y_bot = 0;
+  double lo = 0.0, hi = 1.0;
+  int y(double v) const {
+    return y_bot - static_cast<int>(std::lround((std::clamp(v, lo, hi) - lo) / (hi - lo) * (y_bot - y_top)));
+  }
+};
+
+PanelFrame panelFrame(const PlotPanel& panel, int index, int panel_height) {
+  PanelFrame f;
+  f.y_top = kTop + index * (panel_height + kGap);
+  f.y_bot = f.y_top + panel_height;
+  f.lo = panel.y_min;
+  f.hi = panel.y_max;
+  if (!(f.hi > f.lo)) {  // fit, symmetric about zero so signs read at a glance
+    const double m = maxAbs(panel);
+    f.hi = m > 0.0 ? 1.1 * m : 1.0;
+    f.lo = -f.hi;
+  }
+  return f;
+}
+
+// Value grid lines with their ticks and labels, time grid lines; the time ticks and labels under the last
+// panel only.
+void drawGrid(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, bool last) {
+  const int right = kLeft + ta.plot_w;
+  const double v_step = niceStep(f.hi - f.lo, 6);
+  for (double v = std::ceil(f.lo / v_step) * v_step; v <= f.hi + 1e-12; v += v_step) {
+    const double vv = std::abs(v) < 1e-9 * v_step ? 0.0 : v;
+    cv::line(img, {kLeft, f.y(vv)}, {right, f.y(vv)}, vv == 0.0 ? cv::Scalar(150, 150, 150) : kGrid, 1);
+    cv::line(img, {kLeft - 4, f.y(vv)}, {kLeft, f.y(vv)}, kInk, 1);
+    putRight(img, number(vv), kLeft - 6, f.y(vv) + 4, 0.38);
+  }
+  for (double tt = std::ceil(ta.t0 / ta.step) * ta.step; tt <= ta.t1 + 1e-12; tt += ta.step) {
+    cv::line(img, {ta.x(tt), f.y_top}, {ta.x(tt), f.y_bot}, kGrid, 1);
+    if (last) {
+      cv::line(img, {ta.x(tt), f.y_bot}, {ta.x(tt), f.y_bot + 4}, kInk, 1);
+      cv::putText(img, number(tt), {ta.x(tt) - 8, f.y_bot + 18}, kFont, 0.38, kInk, 1, cv::LINE_AA);
+    }
+  }
+}
+
+void drawGuides(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std::vector<PlotGuide>& guides) {
+  const int right = kLeft + ta.plot_w;
+  for (const auto& g : guides) {
+    for (int x = kLeft; x < right; x += 8)
+      cv::line(img, {x, f.y(g.y)}, {std::min(x + 4, right), f.y(g.y)}, kGuide, 1);
+  }
+}
+
+// Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
+void drawMarks(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std::vector<PlotMark>& marks) {
+  int row = 0;
+  for (const auto& m : marks) {
+    if (m.t_s < ta.t0 || m.t_s > ta.t1) continue;
+    const int x = ta.x(m.t_s);
+    for (int y = f.y_top; y < f.y_bot; y += 5)
+      cv::line(img, {x, y}, {x, std::min(y + 2, f.y_bot)}, bgr(m.rgb), 1);
+    if (!m.label.empty()) {
+      cv::putText(img, m.label, {x + 3, f.y_top + 12 + 12 * (row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
+                  cv::LINE_AA);
+    }
+  }
+}
+
+// A series as polylines, broken where a value is not finite.
+void drawSeries(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const PlotSeries& series,
+                const std::vector<double>& t) {
+  std::vector<cv::Point> run;
+  const auto flush = [&] {
+    if (run.size() > 1) {
+      if (series.dashed) {
+        dashedPolyline(img, run, bgr(series.rgb));
+      } else {
+        cv::polylines(img, run, false, bgr(series.rgb), 1, cv::LINE_AA);
+      }
+    }
+    run.clear();
+  };
+  for (std::size_t i = 0; i < std::min(series.y.size(), t.size()); ++i) {
+    if (!std::isfinite(series.y[i])) {
+      flush();
+      continue;
+    }
+    run.emplace_back(ta.x(t[i]), f.y(series.y[i]));
+  }
+  flush();
+}
+
+// A panel's legend right of its plot, an entry a line: a swatch of the line (dashed or solid) and the label.
+struct Legend {
+  cv::Mat& img;
+  int x0, y_top;
+  int entries = 0;
+  void add(const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
+    const int ly = y_top + 14 + entries++ * 18;
+    if (dashed) {
+      for (int x = x0; x < x0 + 20; x += 8)
+        cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
+    } else {
+      cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
+    }
+    cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+  }
+};
+
+void drawPanel(cv::Mat& img, const TimeAxis& ta, const PlotPanel& panel, const PanelFrame& f,
+               const std::vector<double>& t, bool last) {
+  drawGrid(img, ta, f, last);
+  drawGuides(img, ta, f, panel.guides);
+  drawMarks(img, ta, f, panel.marks);
+  cv::rectangle(img, {kLeft, f.y_top}, {kLeft + ta.plot_w, f.y_bot}, kInk, 1);
+  cv::putText(img, panel.title, {kLeft + 4, f.y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  putVertical(img, panel.y_label, 2, (f.y_top + f.y_bot) / 2, 0.4);
+  Legend legend{img, kLeft + ta.plot_w + 10, f.y_top};
+  for (const auto& series : panel.series) {
+    drawSeries(img, ta, f, series, t);
+    legend.add(series.label, bgr(series.rgb), series.dashed, 2);
+  }
+  for (const auto& g : panel.guides) {
+    if (!g.label.empty()) legend.add(g.label, kGuide, true, 1);
+  }
+}
+
+}  // namespace
+
+void ValueRange::add(double v) {
+  if (!std::isfinite(v)) return;
+  lo = std::min(lo, v);
+  hi = std::max(hi, v);
+}
+
+ValueRange valuesOf(const PlotPanel& p) {
+  ValueRange r;
+  for (const auto& s : p.series) {
+    for (double v : s.y) r.add(v);
+  }
+  for (const auto& g : p.guides) r.add(g.y);
+  return r;
+}
+
+double maxAbs(const PlotPanel& p) {
+  double m = 0.0;
+  for (const auto& s : p.series) {
+    for (double v : s.y) {
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+    }
+  }
+  return m;
+}
+
+void setPaddedRange(PlotPanel& p, ValueRange r, double min_span) {
+  if (!(r.hi >= r.lo)) r = {0.0, 1.0};
+  const double mid = 0.5 * (r.lo + r.hi), half = 0.5 * std::max(r.hi - r.lo, min_span);
+  p.y_min = mid - 1.1 * half;
+  p.y_max = mid + 1.1 * half;
+}
+
+int linePlotHeight(int n, int panel_height) {
+  return kTop + n * panel_height + (n - 1) * kGap + kBottom;
+}
+
+std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
+                                         const std::vector<PlotPanel>& panels, int width, int panel_height) {
+  const int n = static_cast<int>(panels.size());
+  const int height = linePlotHeight(n, panel_height);
+  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {kLeft, 22}, kFont, 0.6, kInk, 1, cv::LINE_AA);
+  TimeAxis ta;
+  ta.t0 = t.empty() ? 0.0 : t.front();
+  ta.t1 = t.empty() ? 1.0 : std::max(t.back(), ta.t0 + 1e-9);
+  ta.plot_w = width - kLeft - kRight;
+  ta.step = niceStep(ta.t1 - ta.t0, 10);
+  for (int p = 0; p < n; ++p) {
+    const PlotPanel& panel = panels[static_cast<std::size_t>(p)];
+    drawPanel(img, ta, panel, panelFrame(panel, p, panel_height), t, p == n - 1);
+  }
+  cv::putText(img, "t [s]", {kLeft + ta.plot_w + 26, height - kBottom + 18}, kFont, 0.45, kInk, 1,
+              cv::LINE_AA);
+  return toRgb(img);
+}
+
+std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb,
+                                          int w, int h, int scale, double x_min, double x_max, double y_min,
+                                          double y_max, const std::string& x_label,
+                                          const std::string& y_label, const ColourBar& bar, int& out_width,
+                                          int& out_height) {
+  constexpr int kImgTop = 44, kImgLeft = 78, kImgBottom = 52, kBarGap = 24, kBarW = 22, kBarRight = 190;
+  const int iw = w * scale, ih = h * scale;
+  out_width = kImgLeft + iw + kBarGap + kBarW + kBarRight;
+  // Room under the image for every swatch of the legend (16 px each below the axis labels).
+  out_height = kImgTop + ih + std::max(kImgBottom, 30 + 16 * static_cast<int>(bar.swatches.size()));
+  cv::Mat img(out_height, out_width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {kImgLeft, 24}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+
+  // The data, nearest-neighbour enlarged so each cell stays a crisp square.
+  cv::Mat src(h, w, CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
+  cv::Mat src_bgr, big;
+  cv::cvtColor(src, src_bgr, cv::COLOR_RGB2BGR);
+  cv::resize(src_bgr, big, {iw, ih}, 0, 0, cv::INTER_NEAREST);
+  big.copyTo(img(cv::Rect(kImgLeft, kImgTop, iw, ih)));
+  cv::rectangle(img, {kImgLeft - 1, kImgTop - 1}, {kImgLeft + iw, kImgTop + ih}, kInk, 1);
+
+  // Axes: ticks outside the image, labels in data units.
+  const auto xOf = [&](double x) {
+    return kImgLeft + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * iw));
+  };
+  const auto yOf = [&](double y) {
+    return kImgTop + ih - static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * ih));
+  };
+  const double xs = niceStep(x_max - x_min, 8), ys = niceStep(y_max - y_min, 8);
+  for (double x = std::ceil(x_min / xs) * xs; x <= x_max + 1e-9 * xs; x += xs) {
+    const double xx = std::abs(x) < 1e-9 * xs ? 0.0 : x;
+    cv::line(img, {xOf(xx), kImgTop + ih}, {xOf(xx), kImgTop + ih + 5}, kInk, 1);
+    int base = 0;
+    const int tw = cv::getTextSize(number(xx), kFont, 0.4, 1, &base).width;
+    cv::putText(img, number(xx), {xOf(xx) - tw / 2, kImgTop + ih + 20}, kFont, 0.4, kInk, 1, cv::LINE_AA);
+  }
+  for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9 * ys; y += ys) {
+    const double yy = std::abs(y) < 1e-9 * ys ? 0.0 : y;
+    cv::line(img, {kImgLeft - 6, yOf(yy)}, {kImgLeft - 1, yOf(yy)}, kInk, 1);
+    putRight(img, number(yy), kImgLeft - 8, yOf(yy) + 4, 0.4);
+  }
+  int base = 0;
+  const int xlw = cv::getTextSize(x_label, kFont, 0.45, 1, &base).width;
+  cv::putText(img, x_label, {kImgLeft + iw / 2 - xlw / 2, kImgTop + ih + 42}, kFont, 0.45, kInk, 1,
+              cv::LINE_AA);
+  putVertical(img, y_label, 4, kImgTop + ih / 2, 0.45);
+
+  // Colour bar: the ramp bottom to top, ticks on its right, then its label and the swatches.
+  const int bx = kImgLeft + iw + kBarGap;
+  const int nr = static_cast<int>(bar.ramp.size());
+  for (int row = 0; row < ih && nr > 0; ++row) {
+    const int k = std::min(nr - 1, (ih - 1 - row) * nr / ih);
+    cv::line(img, {bx, kImgTop + row}, {bx + kBarW - 1, kImgTop + row},
+             bgr(bar.ramp[static_cast<std::size_t>(k)]), 1);
+  }
+  cv::rectangle(img, {bx - 1, kImgTop - 1}, {bx + kBarW, kImgTop + ih}, kInk, 1);
+  for (const auto& [fraction, text] : bar.ticks) {
+    const int y = kImgTop + ih - static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * ih));
+    cv::line(img, {bx + kBarW, y}, {bx + kBarW + 5, y}, kInk, 1);
+    cv::putText(img, text, {bx + kBarW + 8, y + 4}, kFont, 0.4, kInk, 1, cv::LINE_AA);
+  }
+  putVertical(img, bar.label, bx + kBarW + 80, kImgTop + ih / 2, 0.45);
+  int sy = kImgTop + ih + 22;
+  for (const auto& [colour, text] : bar.swatches) {
+    cv::rectangle(img, {bx, sy - 10}, {bx + 12, sy}, bgr(colour), cv::FILLED);
+    cv::rectangle(img, {bx, sy - 10}, {bx + 12, sy}, kInk, 1);
+    cv::putText(img, text, {bx + 18, sy}, kFont, 0.4, kInk, 1, cv::LINE_AA);
+    sy += 16;
+  }
+  return toRgb(img);
+}
+
+}  // namespace pav::trainer
