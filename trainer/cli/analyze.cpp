@@ -1,8 +1,4 @@
 // pavtrainer analyze, export: human-factors metrics per session and per condition; frames as a wide CSV.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -33,6 +29,7 @@
 #include "trainer/study/analyzed.hpp"
 #include "trainer/study/index.hpp"
 #include "trainer/study/lessons.hpp"
+#include "trainer/study/pool.hpp"
 #include "trainer/study/study.hpp"
 
 extern char** environ;
@@ -313,24 +310,6 @@ void writeResults(const AnalyzeOptions& o, const Collected& c, const Results& r)
   if (!o.paired_csv.empty()) recordings::writeFileAtomically(o.paired_csv, recordings::pairedCsv(r.paired));
 }
 
-// Rscript from the PATH on the script, its output (stdout and stderr) into log; its exit status, or -1 where
-// there is no Rscript to run. No shell: the paths are arguments.
-int runRscript(const std::string& script, const std::string& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> argv{const_cast<char*>("Rscript"), const_cast<char*>(script.c_str()), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "Rscript", &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 // --model: the long CSV and the R script beside it (FOLDER/model/ of the one results folder given, else
 // ./model/), run by Rscript where it is installed; the fixed effects printed (docs/studies.md).
 void fitModel(const Collected& c, const std::vector<std::string>& order, const std::string& folder) {
@@ -351,7 +330,7 @@ void fitModel(const Collected& c, const std::vector<std::string>& order, const s
   const std::string script = (dir / "model.R").string();
   recordings::writeFileAtomically(script, recordings::mixedModelScript(spec));
   std::filesystem::remove(spec.result_csv);
-  const int rc = runRscript(script, (dir / "model.txt").string());
+  const int rc = study::runProgram({"Rscript", script}, (dir / "model.txt").string());
   if (rc == -1) {
     std::printf("\nmixed model: Rscript not found; the script is %s (run: Rscript %s, with R's lme4)\n",
                 script.c_str(), script.c_str());

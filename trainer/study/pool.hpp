@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace pav::study {
 
@@ -42,5 +43,10 @@ struct PoolResult {
 /// the parent: ended(...) as each task is reaped. The stop signals are caught for as long as this runs.
 PoolResult runPool(std::size_t count, const PoolOptions& options, const std::function<int(std::size_t)>& run,
                    const std::function<void(const TaskEnd&)>& ended);
+
+/// One program run to its end (no shell: argv[0] found on the PATH, the rest its arguments), its standard
+/// output and error into the file log. Its exit status, 128 + the signal that killed it, or -1 where the
+/// program cannot be started (not installed).
+int runProgram(const std::vector<std::string>& argv, const std::string& log);
 
 }  // namespace pav::study
