@@ -1,5 +1,6 @@
 // The avoidance's params structs describe their members in core's vocabulary (core/param_info.hpp); these are
-// its names inside pav::avoidance, which the scenario reader and writer (recordings/params_json.cpp) use too.
+// its names inside pav::avoidance, which the scenario reader and writer
+// (recordings/json/detail/params_json.cpp) use too.
 #pragma once
 
 #include "core/param_info.hpp"

@@ -9,7 +9,8 @@
 
 #include "core/random.hpp"
 #include "input/sdl_events.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"

@@ -7,9 +7,10 @@
 #include <chrono>
 
 #include "avoidance/perception.hpp"
-#include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
-#include "trainer/render/scene.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "trainer/render/gl/render.hpp"
+#include "trainer/render/gl/scene.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"

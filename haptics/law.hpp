@@ -58,7 +58,7 @@ struct HapticsParams {
 };
 
 /// The numeric parameters described once (key, unit, range), in file order; law and vibration_source are
-/// strings and not listed. recordings/haptics_json.cpp reads and writes from this list.
+/// strings and not listed. recordings/json/detail/haptics_json.cpp reads and writes from this list.
 template <core::ParamsOf<HapticsParams> P, class V>
 void visitParams(P&& p, V& v) {
   using core::ParamInfo;

@@ -41,8 +41,9 @@ TEST_CASE("Range::rule spells the interval as the messages do", "[unit]") {
   CHECK(pav::core::Range{1e-6, 1.0}.rule() == "must be in [1e-06, 1]");
 }
 
-TEST_CASE("one visitParams body serves the const and the mutable struct; RangeCheck names section and key",
-          "[unit]") {
+TEST_CASE(
+    "one visitParams body serves the const and the mutable struct, and RangeCheck names section and key",
+    "[unit]") {
   Params p;
   Keys mutable_keys, const_keys;
   visitParams(p, mutable_keys);

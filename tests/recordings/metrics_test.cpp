@@ -1,5 +1,5 @@
 // Each metric on a hand-built trace whose answer is known.
-#include "recordings/metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -154,6 +154,5 @@ TEST_CASE("stand-off, completion time and collisions", "[unit]") {
   CHECK(*m.standoff_m == Approx(1.4));
   CHECK(*m.completion_time_s == Approx(2.5));
   CHECK(m.collisions == 1);
-  CHECK_FALSE(m.airway_deviation_m.has_value());                                 // no airway in the scenario
   CHECK_FALSE(computeMetrics(Scenario{}, f, {}).completion_time_s.has_value());  // no obstacle, no task
 }

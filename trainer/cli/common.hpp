@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "recordings/lesson.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/scenario.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "recordings/session/output_policy.hpp"
+#include "recordings/session/session.hpp"
 
 namespace pav::cli {
 
@@ -33,16 +33,16 @@ Command addFieldCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addHapticsCommand(CLI::App& app);
 Command addSafetyCommand(CLI::App& app);
-Command addViewCommand(CLI::App& app);       // issue 12: a look at a city
-Command addScenariosCommand(CLI::App& app);  // issue 12: the built-ins
-Command addBatchCommand(CLI::App& app);      // issue 14: studies (docs/studies.md)
+Command addViewCommand(CLI::App& app);       // a look at a city
+Command addScenariosCommand(CLI::App& app);  // the built-ins
+Command addBatchCommand(CLI::App& app);      // studies (docs/studies.md)
 
 /// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
 /// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.
 int runFlyCommandLine(const std::vector<std::string>& args, recordings::Summary* summary = nullptr);
-Command addReportCommand(CLI::App& app);    // issue 14: the HTML report
-Command addLessonsCommand(CLI::App& app);   // issue 13: the course
-Command addProgressCommand(CLI::App& app);  // issue 13: a trainee's progress
+Command addReportCommand(CLI::App& app);    // the HTML report
+Command addLessonsCommand(CLI::App& app);   // the course
+Command addProgressCommand(CLI::App& app);  // a trainee's progress
 
 /// fly --lesson NAME|FILE: the lesson, its scenario and the pilot that passes it (lessons.cpp).
 struct LessonPlan {
@@ -54,9 +54,9 @@ LessonPlan planLesson(const std::string& arg);
 /// The debrief after a fly session: post-flight statistics and the lesson's result (docs/lessons.md).
 void printDebrief(const recordings::Session& session);
 
-/// The file policy (recordings/output_policy.hpp) before any work: inputs must be regular files; outputs must
-/// not be an input, a device or an existing session (unless overwrite). A long run never ends in a lost
-/// result.
+/// The file policy (recordings/session/output_policy.hpp) before any work: inputs must be regular files;
+/// outputs must not be an input, a device or an existing session (unless overwrite). A long run never ends in
+/// a lost result.
 void checkFiles(const std::vector<std::pair<std::string, std::string>>& inputs,
                 const std::vector<recordings::OutputFile>& outputs, bool overwrite = false);
 

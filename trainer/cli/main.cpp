@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "recordings/config_error.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "recordings/airspace.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
 #include "trainer/session/component.hpp"
 
 namespace pav::trainer {

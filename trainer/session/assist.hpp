@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "avoidance/field.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/component.hpp"
 #include "trainer/world/world.hpp"
 

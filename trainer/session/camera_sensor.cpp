@@ -6,7 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 namespace pav::trainer {
 namespace {

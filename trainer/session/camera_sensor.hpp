@@ -15,8 +15,8 @@
 
 #include "avoidance/perception.hpp"
 #include "core/random.hpp"
-#include "recordings/scenario.hpp"
-#include "trainer/render/render.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "trainer/render/gl/render.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
 

@@ -11,14 +11,15 @@
 #include <ctime>
 #include <stdexcept>
 
-#include "recordings/config_error.hpp"
-#include "recordings/output_policy.hpp"
-#include "recordings/session_io.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/journal.hpp"
+#include "recordings/session/output_policy.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/optical_axes.hpp"
 #include "trainer/session/pacer.hpp"
 #include "trainer/session/plant.hpp"
-#include "trainer/session/version.hpp"
+#include "trainer/version/version.hpp"
 #include "trainer/world/world.hpp"
 
 namespace pav::trainer {

@@ -1,9 +1,10 @@
 #include "trainer/session/replay.hpp"
 
 #include "input/replay_pilot.hpp"
-#include "recordings/config_error.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
-#include "trainer/session/haptics.hpp"
+#include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/optical_axes.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/session/sensor.hpp"

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/session/component.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/world/world.hpp"

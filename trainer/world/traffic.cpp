@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "core/random.hpp"
-#include "recordings/airspace.hpp"
-#include "recordings/traffic_path.hpp"
+#include "recordings/scenario/airspace_geometry.hpp"
+#include "recordings/scenario/traffic_path.hpp"
 
 namespace pav::trainer {
 

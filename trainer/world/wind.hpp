@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "core/random.hpp"
-#include "recordings/urban.hpp"
+#include "recordings/scenario/urban.hpp"
 
 namespace pav::trainer {
 

@@ -16,9 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "recordings/airspace.hpp"
-#include "recordings/metrics.hpp"
-#include "recordings/session.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/metrics.hpp"
+#include "recordings/session/session.hpp"
+#include "trainer/cli/run_cli.hpp"
 
 namespace {
 
@@ -27,20 +28,13 @@ using pav::recordings::Frame;
 using pav::recordings::Scenario;
 
 fs::path dir() {
-  const fs::path d = fs::temp_directory_path() / ("pav_airspace_columns_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return pav::test::processFolder("pav_airspace_columns_test");
 }
 
-std::string slurp(const fs::path& p) {
-  std::stringstream text;
-  text << std::ifstream(p).rdbuf();
-  return text.str();
-}
+using pav::test::slurp;
 
 int run(const std::string& args) {
-  const int rc = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return pav::test::runCli(dir(), args).status;
 }
 
 // The corridor of tests/recordings/airspace_test.cpp (an east-west airway, two gates, a geofence north of

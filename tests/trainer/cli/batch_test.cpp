@@ -12,23 +12,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "trainer/cli/run_cli.hpp"
 #include "trainer/study/index.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct Run {
-  int status;
-  std::string out, err;
-};
+using Run = pav::test::CliRun;
+using pav::test::slurp;
 
 const fs::path& dir() {
-  static const fs::path d = [] {
-    auto p = fs::temp_directory_path() / ("pav_batch_test." + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = pav::test::processFolder("pav_batch_test");
   return d;
 }
 
@@ -36,24 +30,9 @@ std::string at(const std::string& name) {
   return (dir() / name).string();
 }
 
-std::string slurp(const std::string& path) {
-  std::stringstream s;
-  s << std::ifstream(path, std::ios::binary).rdbuf();
-  return s.str();
-}
-
 // Runs the executable in dir() with a fixed SOURCE_DATE_EPOCH (the header's created_utc), so bytes compare.
 Run run(const std::string& args, const std::string& env = "") {
-  static int calls = 0;
-  const std::string out = at("out." + std::to_string(++calls)), err = at("err." + std::to_string(calls));
-  const int rc =
-      std::system(("cd " + dir().string() + " && env SOURCE_DATE_EPOCH=1765000000 " + env +
-                   " timeout -s KILL 300 " + PAV_TRAINER_EXE + " " + args + " >" + out + " 2>" + err)
-                      .c_str());
-  Run r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return pav::test::runCli(dir(), args, env);
 }
 
 const std::string kTiny = PAV_SOURCE_DIR "/assets/studies/tiny.json";
@@ -217,6 +196,25 @@ TEST_CASE("batch --suite safety: the cells' table is pavtrainer safety's for the
   const auto other = run("batch --suite safety --count 4 --seed 10 --mode paper --out suite --index 0");
   CHECK(other.status == 2);
   CHECK_THAT(other.err, Catch::Contains("another experiment"));
+}
+
+TEST_CASE(
+    "batch --suite safety --pilot both: the simulated participants' cells, analyze as pavtrainer safety",
+    "[functional]") {
+  const std::string suite = " --count 2 --seed 9 --mode paper --pilot both --participants operators-airway";
+  const auto direct = run("safety" + suite);
+  REQUIRE(direct.status == 0);
+  CHECK_THAT(direct.out, Catch::Contains("op:paper"));
+  const auto b = run("batch --suite safety" + suite + " --out psuite --jobs 2");
+  INFO(b.err);
+  REQUIRE(b.status == 0);
+  CHECK_THAT(b.out, Catch::Contains("8 run"));  // 2 encounters x off, paper, op:off, op:paper
+  const auto t = run("analyze psuite");
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  CHECK(t.out == direct.out);
+  // The careless suite of the same count and seed is another study.
+  CHECK(run("batch --suite safety --count 2 --seed 9 --mode paper --out psuite --index 0").status == 2);
 }
 
 TEST_CASE("batch --slurm writes an sbatch array script of every cell", "[functional]") {

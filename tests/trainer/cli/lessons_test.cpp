@@ -12,20 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
+// The output and the messages, as a terminal shows them.
 std::string capture(const std::string& args, int& rc) {
-  // One file per process: ctest -j runs this executable's cases side by side.
-  const std::string out =
-      (fs::temp_directory_path() / ("pav_lessons_test." + std::to_string(::getpid()) + ".txt")).string();
-  const int status = std::system((std::string(PAV_TRAINER_EXE) + " " + args + " >" + out + " 2>&1").c_str());
-  rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const auto r = pav::test::runCli(fs::current_path(), args, "", 3600);
+  rc = r.status;
+  return r.out + r.err;
 }
 
 nlohmann::json readJson(const fs::path& p) {
@@ -44,19 +41,10 @@ fs::path freshDir(const char* name) {
 
 TEST_CASE("every lesson of the course flies and passes with its pilot and progress lists them",
           "[functional]") {
-  int rc = 0;
-  const std::string listing = capture("lessons", rc);
-  REQUIRE(rc == 0);
-  std::istringstream lines(listing);
-  std::string line;
-  std::getline(lines, line);  // the header
   std::vector<std::string> names;
-  while (std::getline(lines, line)) {
-    std::istringstream f(line);
-    std::string order, name;
-    f >> order >> name;
-    if (!name.empty()) names.push_back(name);
-  }
+  for (const auto& row : pav::test::listingRows(fs::current_path(), "lessons"))
+    if (row.size() >= 2) names.push_back(row[1]);
+  int rc = 0;
   REQUIRE(names == std::vector<std::string>{"hover-and-hold", "first-gates", "corridor",
                                             "obstacle-with-assist", "downtown-traffic-no-assist"});
   const fs::path dir = freshDir("pav_lessons_course");

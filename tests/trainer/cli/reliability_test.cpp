@@ -21,23 +21,19 @@
 #include <sstream>
 #include <thread>
 
+#include "trainer/cli/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = pav::test::CliRun;
+using pav::test::shellWord;
+using pav::test::slurp;
 
 const fs::path& dir() {
-  static const fs::path d = [] {
-    const auto p = fs::temp_directory_path() / ("pav_reliability." + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = pav::test::processFolder("pav_reliability");
   return d;
 }
 
@@ -45,35 +41,33 @@ std::string at(const std::string& name) {
   return (dir() / name).string();
 }
 
-std::string slurp(const std::string& path) {
-  std::stringstream s;
-  s << std::ifstream(path, std::ios::binary).rdbuf();
-  return s.str();
-}
-
 void put(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// A word for sh: what the test itself passes to std::system (not the code under test).
-std::string sq(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 // Runs the executable with args (already quoted for sh) in dir().
 Result run(const std::string& args, const std::string& env = "") {
-  static int calls = 0;
-  const std::string out = at("out." + std::to_string(++calls)), err = at("err." + std::to_string(calls));
-  const int rc =
-      std::system(("cd " + sq(dir().string()) + " && env SOURCE_DATE_EPOCH=1765000000 env " + env +
-                   " timeout -s KILL 120 " + PAV_TRAINER_EXE + " " + args + " >" + out + " 2>" + err)
-                      .c_str());
-  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return pav::test::runCli(dir(), args, env, 120);
+}
+
+// Starts `pavtrainer ARGS...` in dir() in the background (own_group: as a shell runs a job, in a process
+// group of its own), its output thrown away; returns its pid.
+pid_t startInBackground(const std::vector<std::string>& args, bool own_group = false) {
+  std::vector<char*> argv{const_cast<char*>(PAV_TRAINER_EXE)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (own_group) ::setpgid(0, 0);
+    ::chdir(dir().c_str());
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(PAV_TRAINER_EXE, argv.data());
+    ::_exit(127);
+  }
+  if (own_group && pid > 0) ::setpgid(pid, pid);
+  return pid;
 }
 
 json tinyExperiment() {
@@ -170,13 +164,13 @@ TEST_CASE("batch --print-command: the printed line run by bash executes only the
     json x = tinyExperiment();
     x["conditions"][1]["set"] = json::array({"description=" + value});
     put(at("inj.json"), x.dump());
-    const auto r = run("batch inj.json --out " + sq(out) + " --index 1 --print-command");
+    const auto r = run("batch inj.json --out " + shellWord(out) + " --index 1 --print-command");
     REQUIRE(r.status == 0);
     REQUIRE(r.out.size() > 1);
     fs::remove(argv_file);
     put(at("line.sh"), r.out);
-    const int rc = std::system(("cd " + sq(dir().string()) + " && PATH=" + sq(bin) +
-                                ":$PATH ARGV_OUT=" + sq(argv_file) + " bash line.sh")
+    const int rc = std::system(("cd " + shellWord(dir().string()) + " && PATH=" + shellWord(bin) +
+                                ":$PATH ARGV_OUT=" + shellWord(argv_file) + " bash line.sh")
                                    .c_str());
     REQUIRE(rc == 0);
     const auto argv = splitNul(slurp(argv_file));
@@ -199,11 +193,11 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   const std::string before = slurp(exp);
   // A newline cannot be written into an #SBATCH line: exit 2 naming the option, nothing made.
   const std::string nl = "o\ntouch INJECTED\n#";
-  auto r = run("batch sl.json --out " + sq(nl) + " --slurm");
+  auto r = run("batch sl.json --out " + shellWord(nl) + " --slurm");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--out") && Catch::Contains("#SBATCH"));
   CHECK(!fs::exists(at(nl)));
-  r = run("batch sl.json --out slout --slurm " + sq("a\nb.sbatch"));
+  r = run("batch sl.json --out slout --slurm " + shellWord("a\nb.sbatch"));
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--slurm"));
   // The script onto the experiment it runs: refused, the file as it was.
@@ -214,7 +208,7 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   // Spaces, a quote, $(...), backquotes and % in the folder: the #SBATCH lines quoted, % doubled; bash runs
   // the script as one command (cell 0 flies) and nothing else.
   const std::string odd = "it's out $(touch INJ1) `touch INJ2` 100%";
-  r = run("batch sl.json --out " + sq(odd) + " --slurm");
+  r = run("batch sl.json --out " + shellWord(odd) + " --slurm");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string script = slurp(at(odd) + "/batch.sbatch");
@@ -223,8 +217,8 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
   for (const char c : logs) doubled += c == '%' ? std::string("%%") : std::string(1, c);
   CHECK_THAT(script, Catch::Contains("#SBATCH --output=\"" + doubled + "/task-%A_%a.out\"\n") &&
                          Catch::Contains("#SBATCH --error=\"" + doubled + "/task-%A_%a.err\"\n"));
-  const int rc = std::system(("cd " + sq(dir().string()) + " && SLURM_ARRAY_TASK_ID=0 bash " +
-                              sq(at(odd) + "/batch.sbatch") + " >/dev/null 2>&1")
+  const int rc = std::system(("cd " + shellWord(dir().string()) + " && SLURM_ARRAY_TASK_ID=0 bash " +
+                              shellWord(at(odd) + "/batch.sbatch") + " >/dev/null 2>&1")
                                  .c_str());
   CHECK(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 0);
@@ -242,7 +236,7 @@ TEST_CASE("batch: study.json is JSON whatever the experiment's path holds, a pat
     const std::string out = "sj-" + std::to_string(std::hash<std::string>()(folder));
     fs::remove_all(at(out));
     for (const char* i : {"0", "1"}) {
-      const auto r = run("batch " + sq(exp) + " --out " + out + " --index " + i);
+      const auto r = run("batch " + shellWord(exp) + " --out " + out + " --index " + i);
       INFO(r.err);
       REQUIRE(r.status == 0);
     }
@@ -254,7 +248,7 @@ TEST_CASE("batch: study.json is JSON whatever the experiment's path holds, a pat
   const std::string latin = at("caf\xe9");
   fs::create_directories(latin);
   put(latin + "/exp.json", tinyExperiment().dump());
-  const auto r = run("batch " + sq(latin + "/exp.json") + " --out sj-latin --index 0");
+  const auto r = run("batch " + shellWord(latin + "/exp.json") + " --out sj-latin --index 0");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("EXPERIMENT") && Catch::Contains("UTF-8"));
   CHECK(!fs::exists(at("sj-latin")));
@@ -288,17 +282,8 @@ TEST_CASE("batch --jobs: SIGTERM or SIGKILL to the parent leaves no orphan cell,
     INFO("signal " << sig);
     const std::string out = "sig-out-" + std::to_string(sig);
     fs::remove_all(at(out));
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      ::chdir(dir().c_str());
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "sig.json", "--out", out.c_str(), "--jobs", "2",
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = startInBackground({"batch", "sig.json", "--out", out, "--jobs", "2"});
+    REQUIRE(pid > 0);
     // Both cells flying (their journals exist), then the signal.
     for (int i = 0; i < 300 && filesWith(at(out), ".journal").size() < 2; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -508,20 +493,10 @@ TEST_CASE("a lesson naming a scenario that is not found: the lesson file and its
 TEST_CASE("video: Ctrl-C to the process group keeps the frames rendered so far, exit 130", "[functional]") {
   fs::remove(at("ctrlc.mp4"));
   fs::remove(at("ctrlc.json"));
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setpgid(0, 0);  // a job of its own, as a shell runs it: Ctrl-C signals the whole group
-    ::chdir(dir().c_str());
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "fly", "--scenario", "paper-headon", "--duration", "30",
-            "--video", "ctrlc.mp4", "--video-size", "320x240", "--record", "ctrlc.json",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
+  const pid_t pid = startInBackground({"fly", "--scenario", "paper-headon", "--duration", "30", "--video",
+                                       "ctrlc.mp4", "--video-size", "320x240", "--record", "ctrlc.json"},
+                                      true);
+  REQUIRE(pid > 0);
   // Some frames in: the partial video has grown.
   for (int i = 0; i < 500; ++i) {
     std::error_code ec;
@@ -565,9 +540,9 @@ TEST_CASE(
   const auto count = [&](const std::string& db, const std::string& sql) {
     const std::string out = at("count.txt");
     std::system(("python3 -c " +
-                 sq("import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2])"
-                    ".fetchone()[0])") +
-                 " " + sq(db) + " " + sq(sql) + " >" + out + " 2>&1")
+                 shellWord("import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2])"
+                           ".fetchone()[0])") +
+                 " " + shellWord(db) + " " + shellWord(sql) + " >" + out + " 2>&1")
                     .c_str());
     return slurp(out);
   };
@@ -586,9 +561,9 @@ TEST_CASE(
   CHECK(count(at("ix/study.sqlite"), "SELECT count(*) FROM cells WHERE status = 'done'") == "4\n");
   fs::remove(at("ix/study.sqlite"));
   std::system(("python3 -c " +
-               sq("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
-                  "c.execute('CREATE TABLE cells (x)'); c.commit()") +
-               " " + sq(at("ix/study.sqlite")))
+               shellWord("import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
+                         "c.execute('CREATE TABLE cells (x)'); c.commit()") +
+               " " + shellWord(at("ix/study.sqlite")))
                   .c_str());
   fs::remove(at("ix/sessions/cell-000002.json"));
   r = run("batch " + tiny + " --out ix --index 2");
@@ -605,17 +580,8 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   put(at("live.json"), x.dump());
   fs::remove_all(at("live"));
   REQUIRE(run("batch live.json --out live --index 0").status == 0);  // the folder and its index
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::chdir(dir().c_str());
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "live.json", "--out", "live", "--index", "3",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = startInBackground({"batch", "live.json", "--out", "live", "--index", "3"});
+  REQUIRE(pid > 0);
   const std::string journal = at("live/sessions/cell-000003.json.journal");
   for (int i = 0; i < 500 && !fs::exists(journal); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -674,17 +640,8 @@ TEST_CASE("batch --index: one cell started by four processes at once is flown on
   REQUIRE(run("batch same.json --out same --index 0").status == 0);  // the folder and its index
   std::vector<pid_t> pids;
   for (int k = 0; k < 4; ++k) {
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      ::chdir(dir().c_str());
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(PAV_TRAINER_EXE, PAV_TRAINER_EXE, "batch", "same.json", "--out", "same", "--index", "3",
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = startInBackground({"batch", "same.json", "--out", "same", "--index", "3"});
+    REQUIRE(pid > 0);
     pids.push_back(pid);
   }
   for (const pid_t pid : pids) {

@@ -1,11 +1,11 @@
 // The world -> render adapter: the scene a camera sees, and the same scene culled to the cameras' reach.
-#include "trainer/render/scene.hpp"
+#include "trainer/render/gl/scene.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "recordings/scenario.hpp"
+#include "recordings/scenario/scenario.hpp"
 #include "trainer/world/world.hpp"
 
 using pav::recordings::Scenario;

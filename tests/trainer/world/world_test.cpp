@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "core/random.hpp"
-#include "recordings/config_error.hpp"
-#include "recordings/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
 
 namespace {
 

@@ -1,0 +1,718 @@
+// The live view and the debrief video (issue 13). This executable runs under xvfb-run (tests/CMakeLists.txt):
+// the window tests open a real SDL window on the virtual display; the picture tests draw headless (OSMesa).
+#include <SDL.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "input/joystick.hpp"
+#include "input/keyboard_pilot.hpp"
+#include "input/sdl_events.hpp"
+#include "recordings/analysis/airspace_metrics.hpp"
+#include "recordings/analysis/lesson.hpp"
+#include "recordings/analysis/session_read.hpp"
+#include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/scenario.hpp"
+#include "trainer/render/charts/heatmap.hpp"
+#include "trainer/session/assets.hpp"
+#include "trainer/session/camera_sensor.hpp"
+#include "trainer/session/lesson.hpp"
+#include "trainer/session/pilots.hpp"
+#include "trainer/session/plant.hpp"
+#include "trainer/session/replay.hpp"
+#include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
+#include "trainer/view/hud.hpp"
+#include "trainer/view/live_view.hpp"
+#include "trainer/view/view_renderer.hpp"
+#include "trainer/world/world.hpp"
+
+using namespace pav;
+using namespace pav::trainer;
+namespace fs = std::filesystem;
+
+namespace {
+
+pid_t g_xvfb = -1;
+void stopXvfb() {
+  if (g_xvfb > 0) {
+    ::kill(g_xvfb, SIGTERM);
+    ::waitpid(g_xvfb, nullptr, 0);
+  }
+}
+
+// A virtual X display for this process (and the pavtrainer it starts) unless it already has one. Xvfb picks a
+// free display number itself and reports it (-displayfd), so parallel test processes never collide (xvfb-run
+// -a guesses a free number from lock files, and two starting together can pick the same one).
+void ensureDisplay() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  if (const char* d = std::getenv("DISPLAY"); d && *d) return;
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    // Dies with the test process and holds none of ctest's pipes: a crashed test cannot leave an Xvfb that
+    // keeps ctest waiting for its output.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (const int null_fd = ::open("/dev/null", O_WRONLY); null_fd >= 0) {
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+    }
+    const std::string fd = std::to_string(fds[1]);
+    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
+             static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  g_xvfb = pid;
+  std::atexit(stopXvfb);
+  std::string number;
+  char c;
+  while (::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+  ::close(fds[0]);
+  INFO("Xvfb (Debian package xvfb) did not report a display");
+  REQUIRE_FALSE(number.empty());
+  ::setenv("DISPLAY", (":" + number).c_str(), 1);
+}
+
+recordings::Scenario downtown(double duration_s) {
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "downtown-airways", "scenarios"));
+  sc.duration_s = duration_s;
+  return sc;
+}
+
+HudState stateAtStart(const recordings::Scenario& sc) {
+  HudState st;
+  st.frame.p_WB = sc.initial_position_W;
+  st.frame.v_WB_W = sc.initial_velocity_W;
+  st.frame.rpy_rad = Eigen::Vector3d::Zero();
+  st.frame.total.thrust_n = sc.vehicle.mass_kg * sc.vehicle.gravity_mps2;
+  st.frame.pilot = st.frame.total;
+  return st;
+}
+
+std::size_t differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int w, int x0,
+                      int y0, int x1, int y1) {
+  std::size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+      if (a[i] != b[i] || a[i + 1] != b[i + 1] || a[i + 2] != b[i + 2]) ++n;
+    }
+  return n;
+}
+
+// Runs a session with the pump, the view and a test hook that acts at chosen ticks (pushes SDL events).
+struct Flight {
+  recordings::Session session;
+};
+
+class AtTick final : public SessionComponent {
+ public:
+  explicit AtTick(std::function<void(std::int64_t)> f) : f_(std::move(f)) {}
+  void beforeControl(const TickContext& ctx) override { f_(ctx.tick); }
+
+ private:
+  std::function<void(std::int64_t)> f_;
+};
+
+void pushKey(SDL_Keycode k, bool down) {
+  SDL_Event e;
+  SDL_zero(e);
+  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
+  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
+  e.key.keysym.sym = k;
+  REQUIRE(SDL_PushEvent(&e) == 1);
+}
+
+recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
+                        std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
+                        std::vector<SessionComponent*> extra = {}) {
+  ensureDisplay();
+  const World world = buildWorld(sc);
+  auto sensor = makeSensor(sc, world);
+  OdePlant plant(sc, world);
+  LiveViewOptions lo;
+  lo.width = 320;
+  lo.height = 180;
+  LiveView view(sc, world, pump, lo);
+  if (view_out) *view_out = &view;
+  AtTick hook(std::move(at));
+  PumpSdlEvents pumping(pump);
+  std::vector<SessionComponent*> comps{&hook, &pumping, &view};
+  comps.insert(comps.end(), extra.begin(), extra.end());
+  SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
+  auto s = runSession(parts);
+  REQUIRE(view.framesDrawn() > 0);
+  if (view_out) *view_out = nullptr;
+  return s;
+}
+
+struct Cli {
+  int status;
+  std::string err;
+};
+Cli run(const std::string& args, const std::string& env = "") {
+  const fs::path dir = fs::temp_directory_path() / "pav_view_test";
+  fs::create_directories(dir);
+  static int calls = 0;
+  const std::string err =
+      (dir / ("stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls))).string();
+  const int rc = std::system(
+      (env + " timeout -s KILL 120 " + std::string(PAV_TRAINER_EXE) + " " + args + " >/dev/null 2>" + err)
+          .c_str());
+  std::stringstream text;
+  text << std::ifstream(err).rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text.str()};
+}
+std::string temp(const std::string& name) {
+  const auto p = fs::temp_directory_path() / "pav_view_test" / (std::to_string(::getpid()) + "_" + name);
+  fs::create_directories(p.parent_path());
+  fs::remove(p);
+  return p.string();
+}
+std::string probe(const std::string& file, const std::string& entries) {
+  const std::string out = temp("probe.txt");
+  std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries " + entries +
+               " -of default=noprint_wrappers=1 " + file + " > " + out)
+                  .c_str());
+  std::stringstream text;
+  text << std::ifstream(out).rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST_CASE("the view draws the vehicle where the camera projects it, and the HUD over the scene",
+          "[functional]") {
+  const auto sc = downtown(1.0);
+  const World world = buildWorld(sc);
+  const int W = 480, H = 270;
+  ViewRenderer r(sc, world, W, H);
+  HudState st = stateAtStart(sc);
+  std::vector<std::uint8_t> with, without, no_hud;
+  r.setHud(false);
+  r.render(st, with);
+  st.draw_vehicle = false;
+  r.render(st, without);
+  REQUIRE(with.size() == static_cast<std::size_t>(W * H * 3));
+  // The vehicle: the pixels that change when it is drawn lie around its projected centre, and it is there.
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Eigen::Isometry3d X_WC = r.cameraPose(ViewMode::kChase, st.frame.p_WB, q);
+  const auto c = r.project(X_WC, st.frame.p_WB);
+  REQUIRE(c);
+  const double dist = (X_WC.translation() - st.frame.p_WB).norm();
+  const double fx = 0.5 * W / std::tan(M_PI / 4);
+  const int reach = static_cast<int>(std::ceil(1.5 * sc.vehicle.arm_radius_m * fx / dist)) + 2;
+  const int cx = static_cast<int>(std::lround(c->x())), cy = static_cast<int>(std::lround(c->y()));
+  const std::size_t near = differing(with, without, W, cx - reach, cy - reach, cx + reach, cy + reach);
+  const std::size_t all = differing(with, without, W, 0, 0, W, H);
+  INFO("centre " << cx << "," << cy << " reach " << reach << " near " << near << " all " << all);
+  CHECK(near > 20);
+  CHECK(near == all);
+  CHECK(differing(with, without, W, cx - 1, cy - 1, cx + 2, cy + 2) > 0);  // the centre itself is the vehicle
+  // Not blank: sky at the top centre (chase: level, looking slightly down the street), many colours.
+  const std::uint8_t* top = with.data() + 3 * (2 * W + W / 2);
+  CHECK(top[2] > top[0]);  // blue sky
+  // The HUD: the speed box (left, middle) and the pilot/assisted panels (bottom left) change the picture.
+  st.draw_vehicle = true;
+  r.setHud(true);
+  r.render(st, no_hud);
+  const double u = H / 540.0;
+  CHECK(differing(with, no_hud, W, static_cast<int>(12 * u), H / 2 - static_cast<int>(20 * u),
+                  static_cast<int>(130 * u), H / 2 + static_cast<int>(20 * u)) > 50);
+  CHECK(differing(with, no_hud, W, 0, H - static_cast<int>(90 * u), static_cast<int>(200 * u), H) > 50);
+  CHECK(r.hasText());
+}
+
+TEST_CASE("the window opens, the keyboard flies the vehicle, closing it completes the session",
+          "[functional]") {
+  const auto sc = downtown(1.0);
+  input::SdlEventPump pump;
+  std::int64_t closed_at = -1;
+  recordings::Session still, pushed;
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    still = fly(sc, pilot, pump, [](std::int64_t) {});
+  }
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    LiveView* view = nullptr;
+    pushed = fly(
+        sc, pilot, pump,
+        [&](std::int64_t tick) {
+          if (tick == 0) pushKey(SDLK_UP, true);  // pitch forward
+          if (tick == 600) {                      // the window's close box
+            SDL_Event e;
+            SDL_zero(e);
+            e.type = SDL_WINDOWEVENT;
+            e.window.event = SDL_WINDOWEVENT_CLOSE;
+            e.window.windowID = view->windowId();
+            REQUIRE(SDL_PushEvent(&e) == 1);
+            closed_at = tick;
+          }
+        },
+        &view);
+  }
+  REQUIRE(still.summary.status == "completed");
+  CHECK(still.frames.back().t_s == Approx(1.0));
+  // Closing the window: completed by the pilot, recorded, at the tick the close came in.
+  CHECK(pushed.summary.status == "completed");
+  CHECK(pushed.frames.back().tick == closed_at);
+  REQUIRE_FALSE(pushed.events.empty());
+  CHECK(pushed.events.back().type == recordings::events::kPilotEnd);
+  // The up arrow pitched the vehicle forward: faster along +x than with no key.
+  const auto at = std::find_if(still.frames.begin(), still.frames.end(),
+                               [&](const auto& f) { return f.tick == closed_at; });
+  REQUIRE(at != still.frames.end());
+  const auto& a = *at;
+  const auto& b = pushed.frames.back();
+  CHECK(b.pilot_raw[1] > 0.5);
+  CHECK(b.pilot.pitch_rad > 0.0);
+  CHECK(b.v_WB_W.x() > a.v_WB_W.x() + 0.05);
+  // The recorded session replays bit for bit, to the pilot's end.
+  const auto re = replaySession(pushed);
+  CHECK_FALSE(re.first_divergence);
+  CHECK(re.session.summary.status == "completed");
+}
+
+TEST_CASE("the assist toggle and the reset are applied, recorded and replayed bit for bit", "[functional]") {
+  // The head-on case: the field acts from t = 3.1 s, so the toggle has something to take away.
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  sc.duration_s = 9.0;
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  input::SdlEventPump pump;
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.1)) pushKey(SDLK_g, true);  // assist off
+    if (k == tick(0.2)) pushKey(SDLK_g, false);
+    if (k == tick(1.0)) pushKey(SDLK_r, true);  // back to the start
+    if (k == tick(1.1)) pushKey(SDLK_r, false);
+    if (k == tick(6.5)) pushKey(SDLK_g, true);  // assist on
+  });
+  std::int64_t off_tick = -1, reset_tick = -1, on_tick = -1;
+  for (const auto& e : s.events) {
+    if (e.type == "assist_off") off_tick = e.tick;
+    if (e.type == "vehicle_reset") reset_tick = e.tick;
+    if (e.type == "assist_on") on_tick = e.tick;
+  }
+  CHECK(off_tick == tick(0.1));
+  CHECK(reset_tick == tick(1.0));
+  CHECK(on_tick == tick(6.5));
+  int off_in_soi = 0, on_acting = 0;
+  for (const auto& f : s.frames) {
+    // The reset put the vehicle back at the start: the frame of that tick is where it began.
+    if (f.tick == reset_tick) CHECK((f.p_WB - sc.initial_position_W).norm() < 1e-9);
+    const bool acting =
+        f.avoidance.pitch_rad != 0.0 || f.avoidance.thrust_n != 0.0 || f.avoidance.roll_rad != 0.0;
+    if (f.tick >= off_tick && f.tick < on_tick && f.n_in_soi > 0) {
+      ++off_in_soi;
+      CHECK_FALSE(acting);  // points in the SOI, the assist off: it adds nothing
+    }
+    if (f.tick >= on_tick && acting) ++on_acting;
+  }
+  CHECK(off_in_soi > 0);
+  CHECK(on_acting > 0);
+  const auto re = replaySession(s);
+  INFO(re.divergence);
+  CHECK_FALSE(re.first_divergence);
+  CHECK(re.frames_compared == s.frames.size());
+}
+
+TEST_CASE("a pad's stick moves the vehicle with the window open", "[functional]") {
+  const auto sc = downtown(1.0);
+  input::SdlEventPump pump;
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  REQUIRE(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK) == 0);
+  SDL_VirtualJoystickDesc d;
+  SDL_zero(d);
+  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+  d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+  d.naxes = 6;
+  d.nbuttons = 11;
+  d.vendor_id = 0x1209;
+  d.product_id = 0x0001;
+  d.name = "PAV Virtual Pad";
+  const int index = SDL_JoystickAttachVirtualEx(&d);
+  REQUIRE(index >= 0);
+  SDL_Joystick* js = SDL_JoystickOpen(index);
+  REQUIRE(js);
+  recordings::Session centred, pushed;
+  {
+    input::JoystickPilot pilot(pump, input::modeDefaults(2), index, {}, sc.vehicle);
+    centred = fly(sc, pilot, pump, [](std::int64_t) {});
+  }
+  {
+    input::JoystickPilot pilot(pump, input::modeDefaults(2), index, {}, sc.vehicle);
+    pushed = fly(sc, pilot, pump, [&](std::int64_t tick) {
+      // The right stick fully forward (SDL: negative y), then a roll to the right.
+      if (tick == 0) SDL_JoystickSetVirtualAxis(js, input::kRightY, -32767);
+    });
+  }
+  SDL_JoystickSetVirtualAxis(js, input::kRightY, 0);
+  // The pad in altitude mode (fly --flight-mode altitude): the throttle stick up for 0.5 s, then centred:
+  // the climb stops and holds; in manual the centred stick is hover thrust and the climb goes on.
+  const auto throttleBlip = [&](input::FlightMode mode) {
+    auto config = input::modeDefaults(2);
+    config.flight_mode = mode;
+    input::JoystickPilot pilot(pump, config, index, {}, sc.vehicle);
+    auto sc3 = sc;
+    sc3.duration_s = 4.0;
+    return fly(sc3, pilot, pump, [&](std::int64_t tick) {
+      if (tick == 0) SDL_JoystickSetVirtualAxis(js, input::kLeftY, -32767);
+      if (tick == 500) SDL_JoystickSetVirtualAxis(js, input::kLeftY, 0);
+    });
+  };
+  const auto alt = throttleBlip(input::FlightMode::kAltitude);
+  const auto man = throttleBlip(input::FlightMode::kManual);
+  INFO("altitude mode vz " << alt.frames.back().v_WB_W.z() << ", manual vz " << man.frames.back().v_WB_W.z());
+  CHECK(std::abs(alt.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(man.frames.back().v_WB_W.z() > 0.5);
+  CHECK(man.frames.back().p_WB.z() > alt.frames.back().p_WB.z() + 1.0);
+  SDL_JoystickClose(js);
+  SDL_JoystickDetachVirtual(index);
+  SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER | SDL_INIT_JOYSTICK);
+  CHECK(pushed.frames.back().pilot.pitch_rad > 0.1);
+  CHECK(pushed.frames.back().p_WB.x() > centred.frames.back().p_WB.x() + 0.1);
+  CHECK(pushed.pilot == "joystick");
+}
+
+TEST_CASE("fly --view: a screenshot at a simulated time, and without a display exit 2", "[functional]") {
+  ensureDisplay();
+  const std::string png = temp("shot.png"), rec = temp("view.json");
+  const auto r =
+      run("fly --scenario downtown-airways --pilot keyboard --view --view-size 320x180 --duration 0.6 "
+          "--results-wait 0 --screenshot-at 0.3:" +
+          png + " --record " + rec);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(png));
+  CHECK(fs::file_size(png) > 1000);
+  const auto s = recordings::readSession(rec);
+  CHECK(s.pilot == "keyboard");
+  CHECK(s.summary.status == "completed");
+  const std::string rec2 = temp("nodisplay.json");
+  const auto n =
+      run("fly --scenario downtown-airways --pilot keyboard --view --duration 0.5 --record " + rec2,
+          "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER");
+  CHECK(n.status == 2);
+  CHECK_THAT(n.err, Catch::Contains("--view") && Catch::Contains("display"));
+  CHECK_FALSE(fs::exists(rec2));
+  CHECK_FALSE(fs::exists(rec2 + ".journal"));
+  // The keyboard needs the window; the headless run is unchanged.
+  CHECK(run("fly --scenario paper-headon --pilot keyboard --duration 0.5").status == 2);
+}
+
+TEST_CASE("fly and replay --video: H.264 yuv420p, the frame count and duration asked for", "[functional]") {
+  const std::string mp4 = temp("fly.mp4"), rec = temp("fly.json"), mp4b = temp("replay.mp4");
+  const auto r = run("fly --scenario paper-headon --duration 2 --video " + mp4 +
+                     " --video-fps 10 --video-size 320x240 --record " + rec);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string p = probe(mp4, "stream=codec_name,pix_fmt,width,height,nb_read_frames:format=duration");
+  INFO(p);
+  CHECK_THAT(p, Catch::Contains("codec_name=h264"));
+  CHECK_THAT(p, Catch::Contains("pix_fmt=yuv420p"));
+  CHECK_THAT(p, Catch::Contains("width=320"));
+  CHECK_THAT(p, Catch::Contains("height=240"));
+  // 2 s of flight, then the results screen for 4 s.
+  CHECK_THAT(p, Catch::Contains("nb_read_frames=60"));
+  CHECK_THAT(p, Catch::Contains("duration=6.0"));
+  const auto rr = run("replay " + rec + " --video " + mp4b + " --video-fps 5 --video-size 160x120");
+  INFO(rr.err);
+  REQUIRE(rr.status == 0);
+  const std::string q = probe(mp4b, "stream=codec_name,nb_read_frames:format=duration");
+  CHECK_THAT(q, Catch::Contains("codec_name=h264"));
+  CHECK_THAT(q, Catch::Contains("nb_read_frames=30"));
+  // Bad sizes and rates: exit 2, nothing written.
+  for (const char* bad : {"--video-size 321x240", "--video-size 0x0", "--video-size big", "--video-fps 0",
+                          "--video-fps 1000"}) {
+    const std::string out = temp("bad.mp4");
+    const auto b = run(std::string("fly --scenario paper-headon --duration 0.5 --video ") + out + " " + bad);
+    INFO(bad << ": " << b.err);
+    CHECK(b.status == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(out + ".partial"));
+  }
+}
+
+TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves no lasting climb",
+          "[functional]") {
+  // The review's complaint: a 0.12 s W tap left a lasting climb. Altitude mode (the keyboard's default) takes
+  // it back; the manual mode (--flight-mode manual) is the raw stick, and climbs on.
+  auto sc = downtown(8.0);
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  const auto tap = [&](std::int64_t k) {
+    if (k == tick(1.0)) pushKey(SDLK_w, true);
+    if (k == tick(1.12)) pushKey(SDLK_w, false);
+  };
+  input::SdlEventPump pump;
+  recordings::Session held, raw;
+  {
+    input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+    held = fly(sc, pilot, pump, tap);
+    CHECK(pilot.mode() == input::FlightMode::kAltitude);
+  }
+  {
+    input::KeyboardConfig manual;
+    manual.mode = input::FlightMode::kManual;
+    input::KeyboardPilot pilot(pump, manual, sc.vehicle);
+    raw = fly(sc, pilot, pump, tap);
+  }
+  const double z0 = sc.initial_position_W.z();
+  double held_max = 0;
+  for (const auto& f : held.frames) held_max = std::max(held_max, f.p_WB.z());
+  INFO("held: end " << held.frames.back().p_WB.z() << " max " << held_max << "; raw end "
+                    << raw.frames.back().p_WB.z());
+  // The tap reached the stick (both recorded it) ...
+  const auto at_tap = static_cast<std::size_t>(std::llround(1.1 * sc.control_hz));
+  CHECK(held.frames[at_tap].pilot_raw[3] > 0.2);
+  CHECK(raw.frames[at_tap].pilot_raw[3] > 0.2);
+  // ... the raw stick climbs on, the altitude mode holds within a few centimetres.
+  CHECK(raw.frames.back().p_WB.z() > z0 + 0.6);
+  CHECK(raw.frames.back().v_WB_W.z() > 0.05);  // and still climbing
+  CHECK(std::abs(held.frames.back().p_WB.z() - z0) < 0.3);
+  CHECK(std::abs(held.frames.back().v_WB_W.z()) < 0.05);
+  CHECK(held_max < z0 + 0.3);
+  // Recorded and replayed bit for bit like any keyboard flight (the command flown is in every frame).
+  const auto re = replaySession(held);
+  CHECK_FALSE(re.first_divergence);
+  // The M key cycles the flight mode in flight.
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  sc.duration_s = 0.2;
+  fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.05)) pushKey(SDLK_m, true);
+    if (k == tick(0.06)) pushKey(SDLK_m, false);
+  });
+  CHECK(pilot.mode() == input::FlightMode::kPosition);
+}
+
+TEST_CASE("the results screen stays until a key: P watches the replay, R retries, Q quits", "[functional]") {
+  ensureDisplay();
+  auto sc = downtown(0.5);
+  const World world = buildWorld(sc);
+  auto sensor = makeSensor(sc, world);
+  OdePlant plant(sc, world);
+  input::SdlEventPump pump;
+  LiveViewOptions lo;
+  lo.width = 320;
+  lo.height = 180;
+  LiveView view(sc, world, pump, lo);
+  PumpSdlEvents pumping(pump);
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  std::vector<SessionComponent*> comps{&pumping, &view};
+  SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
+  parts.keep_frames = true;
+  const auto s = runSession(parts);
+  auto results = resultsScreen(s);
+  CHECK(results.verdict.rfind("SAFE", 0) == 0);
+  pushKey(SDLK_p, true);
+  CHECK(view.showResults(results) == ResultsChoice::kReplay);
+  pushKey(SDLK_ESCAPE, true);  // the replay: back to the results at once
+  view.playBack(s, world);
+  pushKey(SDLK_r, true);
+  CHECK(view.showResults(results) == ResultsChoice::kRetry);
+  pushKey(SDLK_q, true);
+  CHECK(view.showResults(results) == ResultsChoice::kQuit);
+}
+
+TEST_CASE("the HUD and the results screen at three window sizes (pictures for a person to look at)",
+          "[functional]") {
+  // A lesson-like state: a long task, a failing status, a collision warning, the assist pushing back and up,
+  // points in the SOI; and a failed lesson's results. Written to the temp folder (docs/view.md).
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  const World world = buildWorld(sc);
+  for (const auto& [W, H] : std::vector<std::pair<int, int>>{{640, 480}, {960, 540}, {1920, 1080}}) {
+    ViewRenderer r(sc, world, W, H);
+    HudState st = stateAtStart(sc);
+    st.frame.t_s = 8.5;
+    st.frame.p_WB = Eigen::Vector3d(9.4, 0.0, 1.6);
+    st.frame.F_capped_B = Eigen::Vector3d(-2.5, 0.0, 1.2);
+    st.frame.avoidance.pitch_rad = -0.1;
+    st.frame.avoidance.thrust_n = 2.0;
+    st.frame.n_in_soi = 472;
+    for (int k = 0; k < 200; ++k)
+      st.soi_B.emplace_back(1.6 + 0.01 * (k % 20), -1.0 + 0.01 * k, -0.5 + 0.005 * k);
+    st.collision_until_s = 9.0;
+    st.flight_mode = "altitude";
+    st.task.text =
+        "Fly toward the cube with the assist on, keep 0.5 m from it, and fly on through the gate behind it "
+        "within 28 s.";
+    st.task.time_s = 19.5;
+    st.task.time_label = "TIME LEFT";
+    st.task.status = "passed 0 of 1 gates  failing: clearance 0.00 m under 0.50 m";
+    st.task.failing = true;
+    std::vector<std::uint8_t> rgb;
+    r.render(st, rgb);
+    const std::string hud = temp("hud-" + std::to_string(W) + "x" + std::to_string(H) + ".png");
+    writeRgbPng(hud, rgb, W, H);
+    ResultsScreen res;
+    res.title = "Lesson obstacle-with-assist";
+    res.verdict = "FAILED  39.5/140 points";
+    res.good = false;
+    res.lines = {{"ok    gates  10/10  1 of 1 in order", ResultsScreen::Tone::kGood},
+                 {"FAIL  time_limit  0/20  last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"FAIL  clearance  0/20  min 0.00 m (limit 0.50 m) at t = 5.88 s, 2 contact(s)",
+                  ResultsScreen::Tone::kBad},
+                 {"ok    assist  9.5/10  on throughout", ResultsScreen::Tone::kGood},
+                 {"penalty  -50  1 collision", ResultsScreen::Tone::kBad},
+                 {"why failed: clearance: min 0.00 m under 0.50 m at t = 5.88 s", ResultsScreen::Tone::kBad},
+                 {"why failed: time limit: last gate at 29.10 s, limit 28 s", ResultsScreen::Tone::kBad},
+                 {"Debrief", ResultsScreen::Tone::kHeading},
+                 {"flight time 30.0 s, distance 40.3 m, max speed 2.0 m/s, max altitude 3.9 m",
+                  ResultsScreen::Tone::kPlain}};
+    res.keys = "[R] retry   [P] watch the replay   [Q] quit";
+    std::vector<std::uint8_t> shown;
+    r.renderResults(rgb, res, shown);
+    // The instructor's playback: the same state with the event timeline at the foot.
+    HudTimeline tl;
+    tl.t0_s = 0;
+    tl.t1_s = 30;
+    tl.now_s = 8.5;
+    tl.marks = {{3.1, HudTimeline::Kind::kSoi},
+                {5.9, HudTimeline::Kind::kImpact},
+                {12.0, HudTimeline::Kind::kAssist},
+                {22.5, HudTimeline::Kind::kGate}};
+    tl.label = "REPLAY x1  [Space] pause  [<-][->] 5 s  [B][N] events  [ ] speed  [Esc] back";
+    st.timeline = tl;
+    std::vector<std::uint8_t> played;
+    r.render(st, played);
+    CHECK(differing(played, rgb, W, 0, H - H / 8, W, H) > 100);  // the bar and its marks
+    writeRgbPng(temp("playback-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), played, W, H);
+    writeRgbPng(temp("results-" + std::to_string(W) + "x" + std::to_string(H) + ".png"), shown, W, H);
+    CHECK(r.hasText());
+  }
+}
+
+namespace {
+
+// What the trainee sees, a reaction time late: the HUD's frame and the lesson's line as they were 0.3 s ago.
+class DelayedHud final : public SessionComponent {
+ public:
+  DelayedHud(const LessonCheck& check, double delay_s) : check_(check), delay_s_(delay_s) {}
+  void onFrame(const recordings::Frame& f) override {
+    seen_.push_back({f, check_.live()});
+    while (seen_.size() > 1 && seen_.front().first.t_s < f.t_s - delay_s_) seen_.pop_front();
+  }
+  const recordings::Frame* frame() const { return seen_.empty() ? nullptr : &seen_.front().first; }
+  const recordings::LessonLive* live() const { return seen_.empty() ? nullptr : &seen_.front().second; }
+
+ private:
+  const LessonCheck& check_;
+  double delay_s_;
+  std::deque<std::pair<recordings::Frame, recordings::LessonLive>> seen_;
+};
+
+// A scripted trainee at the keyboard: real key presses (SDL key events to the window), decided only from what
+// the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in lesson in position mode.
+recordings::LessonResult tapperFlies(const std::string& lesson) {
+  const auto spec = recordings::loadLesson(resolveDataFile("--lesson", lesson, "lessons"));
+  auto sc = recordings::loadScenario(
+      resolveDataFile("--scenario", spec.scenario, "scenarios"));  // the built-ins name their scenario
+  applyLesson(spec, sc);
+  LessonCheck check(spec, sc);
+  DelayedHud hud(check, 0.3);
+  input::SdlEventPump pump;
+  input::KeyboardConfig kb;
+  kb.mode = input::FlightMode::kPosition;
+  input::KeyboardPilot pilot(pump, kb, sc.vehicle);
+  const double target_z = sc.initial_position_W.z();
+  std::map<SDL_Keycode, bool> down;
+  const auto hold = [&](SDL_Keycode k, bool on) {
+    if (down[k] == on) return;
+    down[k] = on;
+    pushKey(k, on);
+  };
+  const auto s = fly(sc, pilot, pump,
+                     [&](std::int64_t) {
+                       const auto* f = hud.frame();
+                       const auto* l = hud.live();
+                       if (!f || !l) return;
+                       // Gates to fly: forward (Up) until the HUD says they are all passed; then let go
+                       // (position mode brakes).
+                       const bool flying_gates =
+                           l->gates_total > 0 && l->gates_passed < l->gates_total && f->t_s > 0.3;
+                       hold(SDLK_UP, flying_gates);
+                       // Steering: toward the next gate's dot on the radar (heading east, up the radar),
+                       // sideways when it is more than a few degrees off the nose (position mode: the arrows
+                       // are speeds).
+                       double side = 0.0;
+                       if (!sc.airspace.airways.empty()) {
+                         // Along the corridor drawn in the scene: its centre 1.5 m ahead, left or right of
+                         // the nose.
+                         const auto& line = sc.airspace.airways.front().polyline_W;
+                         const double x = f->p_WB.x() + 1.5;
+                         for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+                           if (x < line[i].x() || x > line[i + 1].x()) continue;
+                           const double a = (x - line[i].x()) / (line[i + 1].x() - line[i].x());
+                           const double dy = line[i].y() + a * (line[i + 1].y() - line[i].y()) - f->p_WB.y();
+                           if (std::abs(dy) > 0.5) side = dy;
+                         }
+                       } else {
+                         for (const auto& g : sc.airspace.gates) {
+                           if (g.order != l->gates_passed + 1) continue;
+                           const Eigen::Vector3d d = g.center_W - f->p_WB;
+                           if (d.x() > 1.0 && std::abs(d.y()) > 0.15 * d.x() + 0.3) side = d.y();
+                         }
+                       }
+                       hold(SDLK_LEFT, side > 0);  // kept to the corridor after the last gate too
+                       hold(SDLK_RIGHT, side < 0);
+                       // Height: the ALT box against the start's, or the middle of the corridor's band the
+                       // HUD shows (CORRIDOR 3.0-5.0 m), with a dead band a person would keep.
+                       double want_z = target_z;
+                       if (!sc.airspace.airways.empty()) {
+                         const auto fix = recordings::airspaceFix(sc.airspace, f->p_WB, f->v_WB_W);
+                         if (fix.airway >= 0) want_z = 0.5 * (fix.fix.floor_m + fix.fix.ceiling_m);
+                       }
+                       hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
+                       hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
+                     },
+                     nullptr, {&check, &hud});
+  return check.result(s.summary.status);
+}
+
+}  // namespace
+
+TEST_CASE("a scripted keyboard tapper passes the first three lessons in position mode", "[functional]") {
+  // Issue 25's goal, for the first lessons with a straight line: key presses with a human reaction delay,
+  // decided from the HUD, through real key events to the window.
+  for (const char* lesson : {"hover-and-hold", "first-gates", "corridor"}) {
+    const auto r = tapperFlies(lesson);
+    std::string why;
+    for (const auto& c : r.criteria) why += c.name + ": " + c.detail + "; ";
+    INFO(lesson << ": " << why);
+    CHECK(r.passed);
+  }
+}
+
+TEST_CASE("replay --view plays a recording in the window, then its results, bad combinations exit 2",
+          "[functional]") {
+  ensureDisplay();
+  const std::string rec = temp("toplay.json"), png = temp("replay-results.png");
+  REQUIRE(run("fly --scenario paper-headon --duration 1.5 --record " + rec).status == 0);
+  const auto r =
+      run("replay " + rec + " --view --view-size 320x180 --results-wait 0 --results-screenshot " + png);
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(png));
+  CHECK(run("replay " + rec + " --view --set field.mu=30 --record " + temp("x.json")).status == 2);
+  CHECK(run("replay " + rec + " --view", "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER").status == 2);
+}
