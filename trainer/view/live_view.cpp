@@ -189,10 +189,28 @@ struct LiveView::Impl {
     tracker.state().notice_until_s = tracker.state().frame.t_s + 2.0;
   }
 
-  void applyFlying(Action a) {
+  // What an action does in the phase it came in (kBindings gives each phase its own actions): the flight's
+  // wait for the next control tick, the results screen's are the choice, the playback's move its clock.
+  void apply(Phase phase, Action a) {
+    const bool playback = phase == Phase::kPlayback;
     switch (a) {
-      case A::kPause:
-        paused = !paused;
+      case A::kPause: {
+        bool& on = playback ? play_paused : paused;
+        on = !on;
+        break;
+      }
+      case A::kView:
+        tracker.state().mode = nextView(tracker.state().mode);
+        if (!playback) notice(std::string("view: ") + viewName(tracker.state().mode));
+        break;
+      case A::kQuit:
+        if (phase == Phase::kResults) {
+          choice = ResultsChoice::kQuit;
+        } else if (playback) {
+          play_back = true;
+        } else {
+          quit = true;
+        }
         break;
       case A::kReset:
         want_reset = true;
@@ -203,20 +221,28 @@ struct LiveView::Impl {
       case A::kHaptics:
         want_haptics_toggle = true;
         break;
-      case A::kView:
-        tracker.state().mode = nextView(tracker.state().mode);
-        notice(std::string("view: ") + viewName(tracker.state().mode));
-        break;
-      case A::kQuit:
-        quit = true;
-        break;
       case A::kZoomIn:
-        zoom(0.5);
-        break;
       case A::kZoomOut:
-        zoom(2.0);
+        zoom(a == A::kZoomIn ? 0.5 : 2.0);
         break;
-      default:
+      case A::kRetry:
+      case A::kReplay:
+        choice = a == A::kRetry ? ResultsChoice::kRetry : ResultsChoice::kReplay;
+        break;
+      case A::kBack5s:
+      case A::kAhead5s:
+        play_seek_s += a == A::kBack5s ? -5.0 : 5.0;
+        break;
+      case A::kSlower:
+      case A::kFaster:
+        play_speed = std::clamp(a == A::kSlower ? play_speed / 2 : play_speed * 2, 0.125, 8.0);
+        break;
+      case A::kNextEvent:
+      case A::kPreviousEvent:
+        play_jump = a == A::kNextEvent ? +1 : -1;
+        break;
+      case A::kStart:
+        play_seek_s = -1e9;
         break;
     }
   }
@@ -230,60 +256,9 @@ struct LiveView::Impl {
     notice(std::string("radar ") + std::to_string(static_cast<int>(std::lround(st.radar_range_m))) + " m");
   }
 
-  void applyResults(Action a) {
-    if (a == A::kRetry) choice = ResultsChoice::kRetry;
-    if (a == A::kReplay) choice = ResultsChoice::kReplay;
-    if (a == A::kQuit) choice = ResultsChoice::kQuit;
-  }
-
-  void applyPlayback(Action a) {
-    switch (a) {
-      case A::kPause:
-        play_paused = !play_paused;
-        break;
-      case A::kBack5s:
-        play_seek_s -= 5.0;
-        break;
-      case A::kAhead5s:
-        play_seek_s += 5.0;
-        break;
-      case A::kSlower:
-        play_speed = std::max(0.125, play_speed / 2);
-        break;
-      case A::kFaster:
-        play_speed = std::min(8.0, play_speed * 2);
-        break;
-      case A::kQuit:
-        play_back = true;
-        break;
-      case A::kView:
-        tracker.state().mode = nextView(tracker.state().mode);
-        break;
-      case A::kNextEvent:
-        play_jump = +1;
-        break;
-      case A::kPreviousEvent:
-        play_jump = -1;
-        break;
-      case A::kStart:
-        play_seek_s = -1e9;
-        break;
-      default:
-        break;
-    }
-  }
-
   // A key or a pad button, read by the phase it comes in.
   void onInput(Device device, int code) {
-    const auto a = actionOf(phase, device, code);
-    if (!a) return;
-    if (phase == Phase::kResults) {
-      applyResults(*a);
-    } else if (phase == Phase::kPlayback) {
-      applyPlayback(*a);
-    } else {
-      applyFlying(*a);
-    }
+    if (const auto a = actionOf(phase, device, code)) apply(phase, *a);
   }
 
   // The window closed (its close box, or SDL_QUIT): nobody is there to read a results screen.

@@ -8,7 +8,6 @@
 namespace {
 
 using pav::trainer::EyeImage;
-using pav::trainer::opticalFrame;
 using pav::trainer::RenderBox;
 using pav::trainer::Renderer;
 using pav::trainer::RenderScene;
@@ -125,7 +124,7 @@ TEST_CASE("render: every face of a box is seen from outside, none from behind (b
       const Eigen::Vector3d z = -n, helper = axis == 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d x = helper.cross(z).normalized(), y = z.cross(x);
       EyeImage img;
-      r.render(scene, opticalFrame(x, y, z, eye), img);
+      r.render(scene, pav::trainer::opticalFrame(x, y, z, eye), img);
       const std::size_t centre =
           static_cast<std::size_t>((cam.height_px / 2) * cam.width_px + cam.width_px / 2);
       INFO("face " << (side > 0 ? "+" : "-") << "xyz"[axis]);
@@ -133,7 +132,7 @@ TEST_CASE("render: every face of a box is seen from outside, none from behind (b
       CHECK(img.depth_m[centre] == Approx(5.0).margin(1e-3));
       // From inside the box, looking at the same face from behind: culled, so the sky.
       const Eigen::Vector3d x_in = helper.cross(n).normalized();
-      r.render(scene, opticalFrame(x_in, n.cross(x_in), n, b.center_W), img);
+      r.render(scene, pav::trainer::opticalFrame(x_in, n.cross(x_in), n, b.center_W), img);
       CHECK(img.labels[centre] == pav::trainer::kSkyLabel);
     }
   }
