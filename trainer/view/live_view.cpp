@@ -189,9 +189,9 @@ struct LiveView::Impl {
     tracker.state().notice_until_s = tracker.state().frame.t_s + 2.0;
   }
 
-  // What an action does in the phase it came in (kBindings gives each phase its own actions): the flight's
+  // What an action does in the current phase (kBindings gives each phase its own actions): the flight's
   // wait for the next control tick, the results screen's are the choice, the playback's move its clock.
-  void apply(Phase phase, Action a) {
+  void apply(Action a) {
     const bool playback = phase == Phase::kPlayback;
     switch (a) {
       case A::kPause: {
@@ -258,7 +258,7 @@ struct LiveView::Impl {
 
   // A key or a pad button, read by the phase it comes in.
   void onInput(Device device, int code) {
-    if (const auto a = actionOf(phase, device, code)) apply(phase, *a);
+    if (const auto a = actionOf(phase, device, code)) apply(*a);
   }
 
   // The window closed (its close box, or SDL_QUIT): nobody is there to read a results screen.
