@@ -24,7 +24,7 @@ std::vector<Include> scanIncludes() {
   const fs::path root(PAV_SOURCE_DIR);
   const std::regex include_line(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
   std::vector<Include> out;
-  for (const char* folder : {"avoidance", "vehicle", "input", "haptics", "recordings", "trainer"}) {
+  for (const char* folder : {"core", "avoidance", "vehicle", "input", "haptics", "recordings", "trainer"}) {
     for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
       const auto ext = entry.path().extension();
       if (!entry.is_regular_file() || (ext != ".cpp" && ext != ".hpp")) continue;
@@ -54,6 +54,8 @@ struct Rule {
 };
 
 constexpr Rule kRules[] = {
+    {"core/", "avoidance/ vehicle/ input/ haptics/ recordings/ trainer/", "", "",
+     "core/ is the vocabulary under every folder: it includes none of them"},
     {"avoidance/ vehicle/ input/ haptics/", "recordings/ trainer/", "", "",
      "the modules know no file format and no application"},
     {"recordings/", "trainer/", "", "", "recordings/ never includes trainer/"},
@@ -68,6 +70,14 @@ constexpr Rule kRules[] = {
     {"recordings/mcap/", "recordings/", "recordings/mcap/", "", "the MCAP writer stands alone"},
     {"trainer/world/", "recordings/", "recordings/scenario/", "",
      "the world is built from the scenario alone, never from the session format"},
+    {"trainer/render/", "trainer/session/ trainer/view/", "", "",
+     "drawing knows the world and the figures' data, not the session or the view that call it"},
+    {"trainer/view/", "GL/ GLES EGL/", "", "",
+     "the view composes trainer/render/gl/'s drawing: no GL of its own"},
+    {"trainer/session/runner.",
+     "trainer/session/assist.hpp trainer/session/airspace_monitor.hpp trainer/session/haptic_cue.hpp "
+     "trainer/session/optical_axes.hpp",
+     "", "", "the runner knows no component: the scenario's come from scenario_components.hpp"},
     {"avoidance/ vehicle/ input/ haptics/ recordings/ trainer/world/ trainer/render/ trainer/session/ "
      "trainer/safety/ trainer/study/ trainer/report/ trainer/export/ trainer/view/",
      "trainer/cli/", "", "", "the command line is the top: no library includes it"},
@@ -119,8 +129,9 @@ std::string violation(const Include& inc) {
 TEST_CASE("include rules: every folder includes only what docs/architecture.md allows it", "[unit]") {
   const auto includes = scanIncludes();
   // The scan sees the tree (a wrong root would pass every rule vacuously).
-  for (const char* folder : {"recordings/scenario/", "recordings/json/", "recordings/session/",
-                             "recordings/analysis/", "trainer/world/", "avoidance/"}) {
+  for (const char* folder :
+       {"core/", "trainer/render/", "trainer/view/", "recordings/scenario/", "recordings/json/",
+        "recordings/session/", "recordings/analysis/", "trainer/world/", "avoidance/"}) {
     INFO(folder);
     CHECK(std::any_of(includes.begin(), includes.end(),
                       [&](const Include& i) { return startsWith(i.file, folder); }));
@@ -135,19 +146,44 @@ TEST_CASE("include rules: every folder includes only what docs/architecture.md a
 }
 
 TEST_CASE("include rules: a forbidden include is reported", "[unit]") {
-  CHECK(violation({"trainer/world/world.cpp", 1, "recordings/session/session.hpp"}) != "");
-  CHECK(violation({"trainer/world/world.cpp", 1, "recordings/scenario/scenario.hpp"}) == "");
-  CHECK(violation({"recordings/scenario/scenario.hpp", 1, "nlohmann/json.hpp"}) != "");
-  CHECK(violation({"recordings/session/session.hpp", 1, "nlohmann/json.hpp"}) != "");
-  CHECK(violation({"recordings/session/session.cpp", 1, "nlohmann/json.hpp"}) == "");
-  CHECK(violation({"trainer/session/pilots.cpp", 1, "recordings/json/detail/json_read.hpp"}) != "");
-  CHECK(violation({"recordings/session/session_io.cpp", 1, "recordings/analysis/metrics.hpp"}) != "");
-  CHECK(violation({"recordings/analysis/metrics.cpp", 1, "trainer/session/runner.hpp"}) != "");
-  CHECK(violation({"haptics/law.cpp", 1, "recordings/scenario/scenario.hpp"}) != "");
-  CHECK(violation({"input/joystick.cpp", 1, "trainer/cli/common.hpp"}) != "");
-  CHECK(violation({"recordings/scenario/polygon.cpp", 1, "fstream"}) != "");
-  CHECK(violation({"recordings/mcap/writer.cpp", 1, "recordings/session/session.hpp"}) != "");
-  CHECK(violation({"trainer/study/batch.cpp", 1, "trainer/cli/common.hpp"}) != "");
-  CHECK(violation({"trainer/cli/batch.cpp", 1, "sys/wait.h"}) != "");
-  CHECK(violation({"trainer/study/pool.cpp", 1, "sys/wait.h"}) == "");
+  // A file, an include, and whether a rule forbids it (both answers of each rule are asked).
+  struct Case {
+    const char* file;
+    const char* path;
+    bool forbidden;
+  };
+  constexpr Case kCases[] = {
+      {"trainer/world/world.cpp", "recordings/session/session.hpp", true},
+      {"trainer/world/world.cpp", "recordings/scenario/scenario.hpp", false},
+      {"recordings/scenario/scenario.hpp", "nlohmann/json.hpp", true},
+      {"recordings/session/session.hpp", "nlohmann/json.hpp", true},
+      {"recordings/session/session.cpp", "nlohmann/json.hpp", false},
+      {"trainer/session/pilots.cpp", "recordings/json/detail/json_read.hpp", true},
+      {"recordings/session/session_io.cpp", "recordings/analysis/metrics.hpp", true},
+      {"recordings/analysis/metrics.cpp", "trainer/session/runner.hpp", true},
+      {"haptics/law.cpp", "recordings/scenario/scenario.hpp", true},
+      {"input/joystick.cpp", "trainer/cli/common.hpp", true},
+      {"recordings/scenario/polygon.cpp", "fstream", true},
+      {"recordings/mcap/writer.cpp", "recordings/session/session.hpp", true},
+      {"trainer/study/batch.cpp", "trainer/cli/common.hpp", true},
+      {"trainer/cli/batch.cpp", "sys/wait.h", true},
+      {"trainer/study/pool.cpp", "sys/wait.h", false},
+      {"core/check.hpp", "avoidance/field.hpp", true},
+      {"core/random.hpp", "core/units.hpp", false},
+      {"avoidance/filter.cpp", "core/check.hpp", false},
+      {"trainer/render/gl/render.cpp", "trainer/session/sensor.hpp", true},
+      {"trainer/render/charts/line_plot.cpp", "trainer/view/hud.hpp", true},
+      {"trainer/render/gl/scene.cpp", "trainer/world/world.hpp", false},
+      {"trainer/view/hud_draw.cpp", "GL/gl.h", true},
+      {"trainer/view/view_renderer.cpp", "GL/osmesa.h", true},
+      {"trainer/view/hud_draw.cpp", "trainer/render/gl/overlay.hpp", false},
+      {"trainer/session/runner.cpp", "trainer/session/assist.hpp", true},
+      {"trainer/session/runner.hpp", "trainer/session/haptic_cue.hpp", true},
+      {"trainer/session/runner.cpp", "trainer/session/scenario_components.hpp", false},
+      {"trainer/session/scenario_components.cpp", "trainer/session/assist.hpp", false},
+  };
+  for (const Case& c : kCases) {
+    INFO(c.file << " includes " << c.path);
+    CHECK(violation({c.file, 1, c.path}).empty() != c.forbidden);
+  }
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "core/units.hpp"
 #include "recordings/scenario/traffic_path.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/svg.hpp"
@@ -14,8 +15,6 @@
 
 namespace pav::report {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Box2 {
   double lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
@@ -260,7 +259,7 @@ std::string gateLayer(const MapView& m) {
   std::string o =
       "<g data-series=\"gates\" stroke=\"#e67800\" stroke-width=\"3\" fill=\"#e67800\" font-size=\"11\">";
   for (const auto& g : gates) {
-    const double h = g.heading_deg * kPi / 180.0;
+    const double h = core::degToRad(g.heading_deg);
     const Eigen::Vector2d across(std::cos(h), -std::sin(h));  // perpendicular to the heading (sin h, cos h)
     const Eigen::Vector2d a = g.center_W.head<2>() - 0.5 * g.size_m.x() * across,
                           c = g.center_W.head<2>() + 0.5 * g.size_m.x() * across;
@@ -280,7 +279,7 @@ std::string gateLayer(const MapView& m) {
 std::string vertiport(const MapView& m, const recordings::VertiportSpec& p) {
   const auto& a = m.in.scenario.airspace;
   const Frame& f = m.f;
-  const double h = p.heading_deg * kPi / 180.0;
+  const double h = core::degToRad(p.heading_deg);
   const Eigen::Vector2d along(std::sin(h), std::cos(h)), across(along.y(), -along.x());
   const Eigen::Vector2d c = p.center_W.head<2>();
   const double hl = 0.5 * p.size_m.x(), hw = 0.5 * p.size_m.y();

@@ -253,20 +253,6 @@ Rgb paletteColour(std::size_t i) {
   return kTab10[i % 10];
 }
 
-Rgb viridis(double f) {
-  static constexpr double kStops[5][3] = {
-      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-  f = std::clamp(std::isfinite(f) ? f : 0.0, 0.0, 1.0) * 4.0;
-  const int i = std::min(static_cast<int>(f), 3);
-  const double u = f - i;
-  Rgb out;
-  for (int k = 0; k < 3; ++k) {
-    out[static_cast<std::size_t>(k)] =
-        static_cast<std::uint8_t>(std::lround(kStops[i][k] + u * (kStops[i + 1][k] - kStops[i][k])));
-  }
-  return out;
-}
-
 std::string lineChartSvg(const LineChart& c, int width, int height) {
   std::vector<LegendEntry> legend;
   for (const auto& s : c.series)

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "trainer/render/charts/colour_map.hpp"
+
 namespace pav::report {
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -129,7 +131,7 @@ inline constexpr int kLeft = 70, kRight = 16, kTitle = 26, kBottom = 44;
 
 /// A qualitative palette for series and rows (tab10).
 Rgb paletteColour(std::size_t i);
-/// Time along viridis, f in [0, 1].
-Rgb viridis(double f);
+/// Time along viridis, f in [0, 1]: the figures' one colour map (trainer/render/charts/colour_map.hpp).
+using trainer::viridis;
 
 }  // namespace pav::report
