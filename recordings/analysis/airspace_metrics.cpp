@@ -66,44 +66,41 @@ std::optional<PadEvent> PadTracker::update(const Eigen::Vector3d& p, const Eigen
   return e;
 }
 
-AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame> frames,
-                                       std::span<const Event> events) {
-  AirspaceMetrics m;
-  const AirspaceSpec& a = sc.airspace;
-  m.has_airspace = !a.empty() || !sc.traffic.empty();
-  m.has_airways = !a.airways.empty();
-  m.has_geofences = !a.geofences.empty();
-  m.has_traffic = !sc.traffic.empty();
-  m.gates = static_cast<int>(a.gates.size());
-  if (!m.has_airspace || frames.empty()) return m;
-  const double dt = frames.size() > 1 ? frames[1].t_s - frames[0].t_s : 1.0 / sc.control_hz;
+namespace {
+
+// The episodes the monitor logged as events.
+void countEpisodes(std::span<const Event> events, AirspaceMetrics& m) {
   for (const auto& e : events) {
     if (e.type == events::kAirwayExit) ++m.airway_exits;
     if (e.type == events::kWrongWay) ++m.wrong_way_episodes;
     if (e.type == events::kSpeeding) ++m.speeding_episodes;
     if (e.type == events::kConflict) ++m.conflicts;
   }
-  // Airways: from the first frame inside one.
-  if (!a.airways.empty()) {
-    bool entered = false;
-    double ss = 0.0, worst = 0.0;
-    std::size_t n = 0;
-    for (const auto& f : frames) {
-      const double d = airspaceFix(a, f.p_WB, f.v_WB_W).fix.deviation_m;
-      if (!entered && d == 0.0) entered = true;
-      if (!entered) continue;
-      ss += d * d;
-      worst = std::max(worst, d);
-      ++n;
-      if (d > 0.0) m.time_outside_airway_s += dt;
-    }
-    if (n > 0) {
-      m.airway_deviation_rms_m = std::sqrt(ss / static_cast<double>(n));
-      m.airway_deviation_max_m = worst;
-    }
+}
+
+// Airways: from the first frame inside one.
+void addAirways(const AirspaceSpec& a, std::span<const Frame> frames, double dt, AirspaceMetrics& m) {
+  bool entered = false;
+  double ss = 0.0, worst = 0.0;
+  std::size_t n = 0;
+  for (const auto& f : frames) {
+    const double d = airspaceFix(a, f.p_WB, f.v_WB_W).fix.deviation_m;
+    if (!entered && d == 0.0) entered = true;
+    if (!entered) continue;
+    ss += d * d;
+    worst = std::max(worst, d);
+    ++n;
+    if (d > 0.0) m.time_outside_airway_s += dt;
   }
-  // Gates: each passed once, the first time through; in order if every earlier gate was passed before.
-  const auto gates = gatesInOrder(a);
+  if (n > 0) {
+    m.airway_deviation_rms_m = std::sqrt(ss / static_cast<double>(n));
+    m.airway_deviation_max_m = worst;
+  }
+}
+
+// Gates: each passed once, the first time through; in order if every earlier gate was passed before.
+// Returns the frame at which the last gate was passed (0: none).
+std::size_t addGates(const std::vector<GateSpec>& gates, std::span<const Frame> frames, AirspaceMetrics& m) {
   m.gates = static_cast<int>(gates.size());
   std::vector<bool> passed(gates.size(), false);
   std::size_t last_gate_frame = 0;
@@ -121,7 +118,11 @@ AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame
     }
   }
   m.gates_missed = m.gates - m.gates_passed;
-  // Geofences: episodes inside any active one.
+  return last_gate_frame;
+}
+
+// Geofences: episodes inside any active one.
+void addGeofences(const AirspaceSpec& a, std::span<const Frame> frames, double dt, AirspaceMetrics& m) {
   bool in_fence = false;
   for (const auto& f : frames) {
     double depth = 0.0;
@@ -132,69 +133,81 @@ AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame
     if (now) m.geofence_time_s += dt;
     m.geofence_max_depth_m = std::max(m.geofence_max_depth_m, depth);
   }
-  // Route: flown from the start to the last gate passed, against straight legs through the gates in order.
-  if (!gates.empty()) {
-    double ideal = 0.0;
-    if (!a.route_W.empty()) {
-      // The route's length up to the point nearest the last gate (the gates lie on it).
-      double best = std::numeric_limits<double>::infinity(), along = 0.0;
-      for (std::size_t k = 1; k < a.route_W.size(); ++k) {
-        const Eigen::Vector3d p0 = a.route_W[k - 1], seg = a.route_W[k] - p0;
-        const double s = std::clamp((gates.back().center_W - p0).dot(seg) / seg.squaredNorm(), 0.0, 1.0);
-        const double d = (p0 + s * seg - gates.back().center_W).norm();
-        if (d < best) {
-          best = d;
-          ideal = along + s * seg.norm();
-        }
-        along += seg.norm();
+}
+
+// The ideal route's length to the last gate: along the scenario's route up to its point nearest the last
+// gate (the gates lie on it), else straight legs from the start through the gates in order.
+double idealRouteLength(const AirspaceSpec& a, const std::vector<GateSpec>& gates,
+                        const Eigen::Vector3d& start) {
+  double ideal = 0.0;
+  if (!a.route_W.empty()) {
+    double best = std::numeric_limits<double>::infinity(), along = 0.0;
+    for (std::size_t k = 1; k < a.route_W.size(); ++k) {
+      const Eigen::Vector3d p0 = a.route_W[k - 1], seg = a.route_W[k] - p0;
+      const double s = std::clamp((gates.back().center_W - p0).dot(seg) / seg.squaredNorm(), 0.0, 1.0);
+      const double d = (p0 + s * seg - gates.back().center_W).norm();
+      if (d < best) {
+        best = d;
+        ideal = along + s * seg.norm();
       }
-    } else {
-      Eigen::Vector3d at = frames.front().p_WB;
-      for (const auto& g : gates) {
-        ideal += (g.center_W - at).norm();
-        at = g.center_W;
-      }
+      along += seg.norm();
     }
-    m.route_ideal_m = ideal;
-    double limit = 0.0;
-    for (const auto& w : a.airways) {
-      if (w.speed_limit_mps > 0.0)
-        limit = limit > 0.0 ? std::min(limit, w.speed_limit_mps) : w.speed_limit_mps;
-    }
-    if (limit > 0.0) m.route_ideal_time_s = ideal / limit;
-    if (m.gates_passed == m.gates) {
-      double flown = 0.0;
-      for (std::size_t k = 1; k <= last_gate_frame; ++k)
-        flown += (frames[k].p_WB - frames[k - 1].p_WB).norm();
-      m.route_flown_m = flown;
-      m.route_efficiency = flown > 0.0 ? ideal / flown : std::optional<double>();
-      m.route_time_s = frames[last_gate_frame].t_s - frames.front().t_s;
+  } else {
+    Eigen::Vector3d at = start;
+    for (const auto& g : gates) {
+      ideal += (g.center_W - at).norm();
+      at = g.center_W;
     }
   }
-  // Vertiports: the tracker's rules over the frames.
-  if (!a.vertiports.empty()) {
-    m.has_vertiports = true;
-    int destination = -1;
-    for (std::size_t i = 0; i < a.vertiports.size(); ++i)
-      if (a.vertiports[i].name == a.destination) destination = static_cast<int>(i);
-    if (destination >= 0) m.landed_on_destination = 0.0;
-    PadTracker pads(a, 1.0 / sc.control_hz);  // the monitor's step
-    for (const auto& f : frames) {
-      const auto e = pads.update(f.p_WB, f.v_WB_W);
-      if (!e) continue;
-      if (e->type == std::string_view(events::kTakeoff)) {
-        if (++m.takeoffs == 1) m.takeoff_time_s = f.t_s;
-        continue;
-      }
-      const bool soft = e->type == std::string_view(events::kLanded);
-      ++(soft ? m.landings : m.hard_landings);
-      if (e->pad != destination) continue;
-      if (soft) m.landed_on_destination = 1.0;
-      m.touchdown_speed_mps = e->touchdown_mps;
-      m.landing_offset_m = e->offset_m;
-    }
+  return ideal;
+}
+
+// Route: flown from the start to the last gate passed, against the ideal route through the gates in order.
+void addRoute(const AirspaceSpec& a, const std::vector<GateSpec>& gates, std::span<const Frame> frames,
+              std::size_t last_gate_frame, AirspaceMetrics& m) {
+  const double ideal = idealRouteLength(a, gates, frames.front().p_WB);
+  m.route_ideal_m = ideal;
+  double limit = 0.0;
+  for (const auto& w : a.airways) {
+    if (w.speed_limit_mps > 0.0) limit = limit > 0.0 ? std::min(limit, w.speed_limit_mps) : w.speed_limit_mps;
   }
-  // Traffic: the monitor's per-frame separation fields.
+  if (limit > 0.0) m.route_ideal_time_s = ideal / limit;
+  if (m.gates_passed == m.gates) {
+    double flown = 0.0;
+    for (std::size_t k = 1; k <= last_gate_frame; ++k) flown += (frames[k].p_WB - frames[k - 1].p_WB).norm();
+    m.route_flown_m = flown;
+    m.route_efficiency = flown > 0.0 ? ideal / flown : std::optional<double>();
+    m.route_time_s = frames[last_gate_frame].t_s - frames.front().t_s;
+  }
+}
+
+// Vertiports: the tracker's rules over the frames.
+void addVertiports(const Scenario& sc, std::span<const Frame> frames, AirspaceMetrics& m) {
+  const AirspaceSpec& a = sc.airspace;
+  m.has_vertiports = true;
+  int destination = -1;
+  for (std::size_t i = 0; i < a.vertiports.size(); ++i)
+    if (a.vertiports[i].name == a.destination) destination = static_cast<int>(i);
+  if (destination >= 0) m.landed_on_destination = 0.0;
+  PadTracker pads(a, 1.0 / sc.control_hz);  // the monitor's step
+  for (const auto& f : frames) {
+    const auto e = pads.update(f.p_WB, f.v_WB_W);
+    if (!e) continue;
+    if (e->type == std::string_view(events::kTakeoff)) {
+      if (++m.takeoffs == 1) m.takeoff_time_s = f.t_s;
+      continue;
+    }
+    const bool soft = e->type == std::string_view(events::kLanded);
+    ++(soft ? m.landings : m.hard_landings);
+    if (e->pad != destination) continue;
+    if (soft) m.landed_on_destination = 1.0;
+    m.touchdown_speed_mps = e->touchdown_mps;
+    m.landing_offset_m = e->offset_m;
+  }
+}
+
+// Traffic: the monitor's per-frame separation fields.
+void addTraffic(std::span<const Frame> frames, double dt, AirspaceMetrics& m) {
   bool in_los = false;
   for (const auto& f : frames) {
     std::optional<double> sep, intrusion;
@@ -214,6 +227,29 @@ AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame
       m.max_intrusion = m.max_intrusion ? std::max(*m.max_intrusion, *intrusion) : *intrusion;
     }
   }
+}
+
+}  // namespace
+
+AirspaceMetrics computeAirspaceMetrics(const Scenario& sc, std::span<const Frame> frames,
+                                       std::span<const Event> events) {
+  AirspaceMetrics m;
+  const AirspaceSpec& a = sc.airspace;
+  m.has_airspace = !a.empty() || !sc.traffic.empty();
+  m.has_airways = !a.airways.empty();
+  m.has_geofences = !a.geofences.empty();
+  m.has_traffic = !sc.traffic.empty();
+  m.gates = static_cast<int>(a.gates.size());
+  if (!m.has_airspace || frames.empty()) return m;
+  const double dt = frames.size() > 1 ? frames[1].t_s - frames[0].t_s : 1.0 / sc.control_hz;
+  countEpisodes(events, m);
+  if (!a.airways.empty()) addAirways(a, frames, dt, m);
+  const auto gates = gatesInOrder(a);
+  const std::size_t last_gate_frame = addGates(gates, frames, m);
+  addGeofences(a, frames, dt, m);
+  if (!gates.empty()) addRoute(a, gates, frames, last_gate_frame, m);
+  if (!a.vertiports.empty()) addVertiports(sc, frames, m);
+  addTraffic(frames, dt, m);
   return m;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
 #include "input/cruise_pilot.hpp"
 #include "recordings/json/detail/json_read.hpp"
 #include "recordings/json/detail/params_json.hpp"
@@ -24,8 +25,9 @@ namespace {
 
 using nlohmann::json;
 
+// The one thrower (core/check.hpp), the value as its JSON text.
 [[noreturn]] void bad(const std::string& field, const json& value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + value.dump() + ": " + rule);
+  core::rejectField(field, value.dump(), rule);
 }
 
 // Rules as ObjectReader::number spells them: "" any finite, ">0", ">=0".
@@ -188,34 +190,24 @@ void validate(const Scenario& s) {
 
 namespace detail {
 
-Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, const std::string& prefix) {
-  ObjectReader r(j, path, prefix);
-  Scenario s;
-  r.string("name", s.name);
-  r.string("description", s.description);
-  r.string("trains", s.trains);
-  r.unsignedInteger("seed", s.seed);
-  r.number("duration", s.duration_s, ">0");
-  if (r.has("rates")) {
-    auto rates = r.child("rates");
-    rates.integer("physics_hz", s.physics_hz, 10, 100000);
-    rates.integer("control_hz", s.control_hz, 1, 100000);
-    rates.finish();
+namespace {
+
+// The object under key, read by read(reader) and finished (unknown keys refused), when the key is there.
+template <class Read>
+void section(ObjectReader& r, const char* key, Read&& read) {
+  if (!r.has(key)) return;
+  auto child = r.child(key);
+  read(child);
+  child.finish();
+}
+
+// "assist": true or false, or {"on", "mode", and the mode's parameters}.
+void readAssist(ObjectReader& r, Scenario& s) {
+  if (!(r.has("assist") && r.at("assist").is_object())) {
+    r.boolean("assist", s.assist);
+    return;
   }
-  if (r.has("vehicle")) {
-    auto v = r.child("vehicle");
-    detail::readVehicle(v, s.vehicle);
-    v.vec3("initial_position", s.initial_position_W);
-    v.vec3("initial_velocity", s.initial_velocity_W);
-    v.finish();
-  }
-  if (r.has("field")) {
-    auto f = r.child("field");
-    detail::readField(f, s.field, s.converter);
-    f.finish();
-  }
-  if (r.has("assist") && r.at("assist").is_object()) {
-    auto a = r.child("assist");
+  section(r, "assist", [&](ObjectReader& a) {
     a.boolean("on", s.assist);
     std::string mode = "paper";
     a.string("mode", mode);
@@ -228,73 +220,64 @@ Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, cons
       detail::readFilter(a, s.filter);
     else
       detail::readImproved(a, s.improved);
-    a.finish();
-  } else {
-    r.boolean("assist", s.assist);
+  });
+}
+
+// "obstacles": an array of boxes, ids 1, 2, ... unless given.
+void readObstacles(ObjectReader& r, const std::string& path, Scenario& s) {
+  if (!r.has("obstacles")) return;
+  const auto& list = r.at("obstacles");
+  if (!list.is_array()) r.fail("obstacles", list, "must be an array of boxes");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    ObjectReader o(list[i], path, r.fieldName("obstacles[" + std::to_string(i) + "]"));
+    ObstacleSpec spec;
+    spec.id = static_cast<int>(i) + 1;
+    detail::readObstacleLook(o, spec);
+    o.integer("id", spec.id, 1, 1000000);
+    o.vec3("center", spec.center_W);
+    o.vec3("size", spec.size_m, ">0");
+    o.integer("points", spec.n_points, 0, 10000000);
+    std::string sampling = "volume";
+    o.string("sampling", sampling);
+    if (sampling != "volume" && sampling != "surface")
+      o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
+    spec.sampling = sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
+    o.finish();
+    s.obstacles.push_back(spec);
   }
-  if (r.has("obstacles")) {
-    const auto& list = r.at("obstacles");
-    if (!list.is_array()) r.fail("obstacles", list, "must be an array of boxes");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      ObjectReader o(list[i], path, r.fieldName("obstacles[" + std::to_string(i) + "]"));
-      ObstacleSpec spec;
-      spec.id = static_cast<int>(i) + 1;
-      detail::readObstacleLook(o, spec);
-      o.integer("id", spec.id, 1, 1000000);
-      o.vec3("center", spec.center_W);
-      o.vec3("size", spec.size_m, ">0");
-      o.integer("points", spec.n_points, 0, 10000000);
-      std::string sampling = "volume";
-      o.string("sampling", sampling);
-      if (sampling != "volume" && sampling != "surface")
-        o.fail("sampling", sampling, "must be \"volume\" or \"surface\"");
-      spec.sampling =
-          sampling == "volume" ? ObstacleSpec::Sampling::kVolume : ObstacleSpec::Sampling::kSurface;
-      o.finish();
-      s.obstacles.push_back(spec);
-    }
-  }
-  if (r.has("pilot")) {
-    auto p = r.child("pilot");
-    detail::readPilot(p, s.pilot);
-    p.finish();
-  }
-  if (r.has("sensor")) {
-    auto sensor = r.child("sensor");
-    detail::readSensor(sensor, s.sensor);
-    sensor.finish();
-  }
-  if (r.has("scene")) {
-    auto scene = r.child("scene");
-    detail::readScene(scene, s.scene);
-    scene.finish();
-  }
-  if (r.has("haptics")) {
-    auto h = r.child("haptics");
-    detail::readHaptics(h, s.haptics);
-    h.finish();
-  }
-  // The urban sections (issue 12): recordings/json/detail/urban_json.cpp.
-  if (r.has("city")) {
-    auto c = r.child("city");
-    detail::readCity(c, s.city);
-    c.finish();
-  }
-  if (r.has("wind")) {
-    auto w = r.child("wind");
-    detail::readWind(w, s.wind);
-    w.finish();
-  }
-  if (r.has("airspace")) {
-    auto a = r.child("airspace");
-    detail::readAirspace(a, s.airspace);
-    a.finish();
-  }
-  if (r.has("traffic")) {
-    auto t = r.child("traffic");
-    detail::readTraffic(t, s.traffic);
-    t.finish();
-  }
+}
+
+}  // namespace
+
+Scenario scenarioFromJson(const nlohmann::json& j, const std::string& path, const std::string& prefix) {
+  ObjectReader r(j, path, prefix);
+  Scenario s;
+  r.string("name", s.name);
+  r.string("description", s.description);
+  r.string("trains", s.trains);
+  r.unsignedInteger("seed", s.seed);
+  r.number("duration", s.duration_s, ">0");
+  section(r, "rates", [&](ObjectReader& rates) {
+    rates.integer("physics_hz", s.physics_hz, 10, 100000);
+    rates.integer("control_hz", s.control_hz, 1, 100000);
+  });
+  section(r, "vehicle", [&](ObjectReader& v) {
+    detail::readVehicle(v, s.vehicle);
+    v.vec3("initial_position", s.initial_position_W);
+    v.vec3("initial_velocity", s.initial_velocity_W);
+  });
+  section(r, "field", [&](ObjectReader& f) { detail::readField(f, s.field, s.converter); });
+  readAssist(r, s);
+  readObstacles(r, path, s);
+  section(r, "pilot", [&](ObjectReader& p) { detail::readPilot(p, s.pilot); });
+  section(r, "sensor", [&](ObjectReader& sensor) { detail::readSensor(sensor, s.sensor); });
+  section(r, "scene", [&](ObjectReader& scene) { detail::readScene(scene, s.scene); });
+  section(r, "haptics", [&](ObjectReader& h) { detail::readHaptics(h, s.haptics); });
+  // The urban sections: recordings/json/detail/urban_json.cpp.
+  section(r, "city", [&](ObjectReader& c) { detail::readCity(c, s.city); });
+  section(r, "wind", [&](ObjectReader& w) { detail::readWind(w, s.wind); });
+  section(r, "airspace", [&](ObjectReader& a) { detail::readAirspace(a, s.airspace); });
+  section(r, "traffic", [&](ObjectReader& t) { detail::readTraffic(t, s.traffic); });
   r.finish();
   // What is more than one key's range (rates that divide, unique ids, ...) is checked once, for files and
   // code.

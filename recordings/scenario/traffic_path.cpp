@@ -6,20 +6,20 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
+#include "core/units.hpp"
+
 namespace pav::recordings {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using core::kPi;
+using core::rejectField;
+constexpr double kDeg = core::kRadPerDeg;
 // A fly-over's intercept: back toward the next leg at this angle (45 deg, less when the turn is small).
 constexpr double kInterceptRad = 45.0 * kDeg;
 // Below this turn angle a turn is none (the legs are in line); a fly-by of at least kMaxFlyBy is refused.
 constexpr double kMinTurnRad = 1e-9;
 constexpr double kMaxFlyByRad = 179.0 * kDeg;
-
-[[noreturn]] void refuse(const std::string& field, const std::string& value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + value + ": " + rule);
-}
 
 Eigen::Vector2d left(const Eigen::Vector2d& d) {
   return {-d.y(), d.x()};
@@ -146,146 +146,206 @@ bool hasTurns(const TrafficPavSpec& p) {
   return false;
 }
 
-TrafficPath trafficPath(const TrafficPavSpec& p, const std::string& field, double g) {
+namespace {
+
+// Legs k = 1 .. n-1 from route[k-1] to route[k]: plan direction, plan length, slope (index 0 unused).
+struct Legs {
+  std::vector<Eigen::Vector2d> dir;
+  std::vector<double> plan, slope;
+};
+
+Legs legsOf(const TrafficPavSpec& p) {
   const std::size_t n = p.route.size();
-  // Legs k = 1 .. n-1 from route[k-1] to route[k]: plan direction, plan length, slope, 3-D speed.
-  std::vector<Eigen::Vector2d> dir(n, Eigen::Vector2d::Zero());
-  std::vector<double> plan(n, 0.0), slope(n, 0.0);
+  Legs l{std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()), std::vector<double>(n, 0.0),
+         std::vector<double>(n, 0.0)};
   for (std::size_t k = 1; k < n; ++k) {
     const Eigen::Vector3d d = p.route[k].p_W - p.route[k - 1].p_W;
-    plan[k] = d.head<2>().norm();
-    if (plan[k] > 0) {
-      dir[k] = d.head<2>() / plan[k];
-      slope[k] = d.z() / plan[k];
+    l.plan[k] = d.head<2>().norm();
+    if (l.plan[k] > 0) {
+      l.dir[k] = d.head<2>() / l.plan[k];
+      l.slope[k] = d.z() / l.plan[k];
     }
   }
-  const auto planSpeed = [&](double v, double m) { return v / std::sqrt(1.0 + m * m); };
+  return l;
+}
+
+// The plan speed of a 3-D speed v on slope m.
+double planSpeed(double v, double m) {
+  return v / std::sqrt(1.0 + m * m);
+}
+
+// A turn at inner point k: what the speeds, radius and sense of the turn are.
+struct TurnGeometry {
+  std::size_t k = 0;
+  double theta = 0.0, sign = 1.0, v_in = 0.0, v_out = 0.0, r = 0.0;
+  Eigen::Vector2d P = Eigen::Vector2d::Zero();
+};
+
+// Fly-by: one arc tangent to both legs, leaving and joining them d = r tan(theta / 2) from the point.
+void planFlyBy(const TrafficPavSpec& p, const Legs& l, const TurnGeometry& g, const std::string& f,
+               TurnPlan& t) {
+  const std::size_t k = g.k;
+  const RoutePoint& w = p.route[k];
+  if (g.theta >= kMaxFlyByRad)
+    rejectField(
+        f, turnName(w.turn),
+        "turns " + number(g.theta / kDeg) + " deg: a fly-by cannot reverse (at most 179 deg; fly-over can)");
+  const double d = g.r * std::tan(0.5 * g.theta);
+  t.leave = g.P - d * l.dir[k];
+  t.join = g.P + d * l.dir[k + 1];
+  t.leave_back = t.join_ahead = d;
+  PathPiece q = arcPiece(t.leave, l.dir[k], g.sign, g.theta, g.r);
+  q.z0 = w.p_W.z() - d * l.slope[k];
+  q.z1 = w.p_W.z() + d * l.slope[k + 1];
+  q.m0 = l.slope[k];
+  q.m1 = l.slope[k + 1];
+  q.v0 = planSpeed(g.v_in, l.slope[k]);
+  q.v1 = planSpeed(g.v_out, l.slope[k + 1]);
+  t.pieces.push_back(q);
+}
+
+// Fly-over: over the point on the incoming heading, an arc of theta + phi (past the next leg's heading by
+// the intercept phi), a straight intercept, an arc of phi back onto the leg. phi <= acos(cos^2(theta/2))
+// keeps the intercept's length >= 0 (at the bound the two arcs meet: an S-turn).
+void planFlyOver(const TrafficPavSpec& p, const Legs& l, const TurnGeometry& g, TurnPlan& t) {
+  const std::size_t k = g.k;
+  const RoutePoint& w = p.route[k];
+  const double sign = g.sign, r = g.r, v_in = g.v_in, v_out = g.v_out;
+  const double half = std::cos(0.5 * g.theta);
+  const double phi = std::min(kInterceptRad, std::acos(std::clamp(half * half, -1.0, 1.0)));
+  PathPiece a1 = arcPiece(g.P, l.dir[k], sign, g.theta + phi, r);
+  const Eigen::Vector2d e1 = arcEnd(a1);
+  const Eigen::Vector2d h = rotated(l.dir[k + 1], sign * phi);
+  PathPiece a2 = arcPiece(e1, h, -sign, phi, r);  // placed at e1 to measure its cross-track change
+  const Eigen::Vector2d n_leg = left(l.dir[k + 1]);
+  const double ct1 = n_leg.dot(e1 - g.P), dct2 = n_leg.dot(arcEnd(a2) - e1), rate = n_leg.dot(h);
+  const double L = std::abs(rate) > 1e-12 ? std::max(0.0, -(ct1 + dct2) / rate) : 0.0;
+  const Eigen::Vector2d e2 = e1 + L * h;
+  a2 = arcPiece(e2, h, -sign, phi, r);
+  t.join = arcEnd(a2);
+  t.join_ahead = l.dir[k + 1].dot(t.join - g.P);
+  const double total = a1.length + L + a2.length;
+  const double z_w = w.p_W.z(), z_join = z_w + t.join_ahead * l.slope[k + 1];
+  const double mean = (z_join - z_w) / total;
+  a1.z0 = z_w;
+  a1.z1 = z_w + mean * a1.length;
+  a1.m0 = l.slope[k];
+  a1.m1 = mean;
+  a1.v0 = planSpeed(v_in, l.slope[k]);
+  a1.v1 = planSpeed(v_out, mean);
+  t.pieces.push_back(a1);
+  PathPiece s;
+  s.a_W = Eigen::Vector3d(e1.x(), e1.y(), a1.z1);
+  s.b_W = Eigen::Vector3d(e2.x(), e2.y(), a1.z1 + mean * L);
+  s.length = (s.b_W - s.a_W).norm();
+  s.v0 = s.v1 = v_out;
+  t.pieces.push_back(s);
+  a2.z0 = a1.z1 + mean * L;
+  a2.z1 = z_join;
+  a2.m0 = mean;
+  a2.m1 = l.slope[k + 1];
+  a2.v0 = planSpeed(v_out, mean);
+  a2.v1 = planSpeed(v_out, l.slope[k + 1]);
+  t.pieces.push_back(a2);
+}
+
+// The turn at inner point k in plan (none for a sharp turn or legs in line).
+TurnPlan planTurn(const TrafficPavSpec& p, const Legs& l, std::size_t k, const std::string& field, double g) {
+  const RoutePoint& w = p.route[k];
+  TurnPlan t;
+  t.leave = t.join = w.p_W.head<2>();
+  if (w.turn == Turn::kSharp) return t;
+  const std::string f = field + ".route[" + std::to_string(k) + "].turn";
+  if (l.plan[k] <= 0 || l.plan[k + 1] <= 0)
+    rejectField(f, turnName(w.turn),
+                "a turn needs legs with a horizontal run on both sides (one is vertical)");
+  const double c = std::clamp(l.dir[k].dot(l.dir[k + 1]), -1.0, 1.0);
+  TurnGeometry geo;
+  geo.k = k;
+  geo.theta = std::acos(c);
+  if (geo.theta < kMinTurnRad) return t;  // in line: nothing to turn
+  geo.sign = cross(l.dir[k], l.dir[k + 1]) >= 0 ? 1.0 : -1.0;
+  geo.v_in = p.route[k].speed_mps;
+  geo.v_out = p.route[k + 1].speed_mps;
+  geo.r = turnRadius(std::max(geo.v_in, geo.v_out), p.max_bank_deg, p.max_turn_rate_deg_s, g);
+  geo.P = w.p_W.head<2>();
+  if (w.turn == Turn::kFlyBy)
+    planFlyBy(p, l, geo, f, t);
+  else
+    planFlyOver(p, l, geo, t);
+  return t;
+}
+
+// The steepest slope along a piece: at its ends, at the altitude's extrema and where d2z/du2 = 0.
+double steepestSlope(const PathPiece& q) {
+  double steep = std::max(std::abs(q.m0), std::abs(q.m1));
+  for (const double u : hermiteExtrema(q)) steep = std::max(steep, std::abs(hermiteSlope(q, u)));
+  // the slope's own extremes lie at u in {0, 1} or where d2z/du2 = 0 (one point of a cubic)
+  const double A = 6 * q.z0 + 3 * q.length * q.m0 - 6 * q.z1 + 3 * q.length * q.m1;
+  const double B = -6 * q.z0 - 4 * q.length * q.m0 + 6 * q.z1 - 2 * q.length * q.m1;
+  if (std::abs(A) > 1e-15) {
+    const double u = std::clamp(-B / (2 * A), 0.0, 1.0);
+    steep = std::max(steep, std::abs(hermiteSlope(q, u)));
+  }
+  return steep;
+}
+
+// A piece timed from the path's end and appended, the path's top speed raised to it.
+void appendPiece(TrafficPath& path, double& t, PathPiece q) {
+  if (!(q.length > 1e-9)) return;  // nothing to fly (an intercept of a turn of almost nothing)
+  q.t0_s = t;
+  q.duration_s = 2.0 * q.length / (q.v0 + q.v1);
+  t += q.duration_s;
+  if (q.arc) {
+    const double steep = steepestSlope(q);
+    path.max_speed_mps = std::max(path.max_speed_mps, std::max(q.v0, q.v1) * std::sqrt(1.0 + steep * steep));
+  } else {
+    path.max_speed_mps = std::max(path.max_speed_mps, std::max(q.v0, q.v1));
+  }
+  path.pieces.push_back(q);
+}
+
+// The straight part of leg k between the turns at its ends, refused when they leave it no room.
+PathPiece straightLeg(const TrafficPavSpec& p, const Legs& l, const std::vector<TurnPlan>& turns,
+                      std::size_t k, const std::string& field) {
+  const std::size_t n = p.route.size();
+  const RoutePoint& a = p.route[k - 1];
+  const RoutePoint& b = p.route[k];
+  const double back = k + 1 < n ? turns[k].leave_back : 0.0;
+  const double ahead = k >= 2 ? turns[k - 1].join_ahead : 0.0;
+  if (ahead + back > l.plan[k] + 1e-9) {
+    const std::size_t at = back > 0 ? k : k - 1;
+    rejectField(field + ".route[" + std::to_string(at) + "].turn", turnName(p.route[at].turn),
+                "leg " + std::to_string(k - 1) + "-" + std::to_string(k) + " (" + number(l.plan[k]) +
+                    " m in plan) is too short for the turns at its ends (" + number(ahead) + " m + " +
+                    number(back) + " m at their radius, from speed, max_bank and max_turn_rate)");
+  }
+  PathPiece s;
+  const Eigen::Vector2d from = k >= 2 ? turns[k - 1].join : a.p_W.head<2>();
+  const Eigen::Vector2d to = k + 1 < n ? turns[k].leave : b.p_W.head<2>();
+  const double z_from = a.p_W.z() + ahead * l.slope[k], z_to = b.p_W.z() - back * l.slope[k];
+  s.a_W = l.plan[k] > 0 ? Eigen::Vector3d(from.x(), from.y(), z_from) : a.p_W;
+  s.b_W = l.plan[k] > 0 ? Eigen::Vector3d(to.x(), to.y(), z_to) : b.p_W;
+  s.length = (s.b_W - s.a_W).norm();
+  s.v0 = s.v1 = b.speed_mps;
+  return s;
+}
+
+}  // namespace
+
+TrafficPath trafficPath(const TrafficPavSpec& p, const std::string& field, double g) {
+  const std::size_t n = p.route.size();
+  const Legs legs = legsOf(p);
   std::vector<TurnPlan> turns(n);
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    const RoutePoint& w = p.route[k];
-    TurnPlan& t = turns[k];
-    t.leave = t.join = w.p_W.head<2>();
-    if (w.turn == Turn::kSharp) continue;
-    const std::string f = field + ".route[" + std::to_string(k) + "].turn";
-    if (plan[k] <= 0 || plan[k + 1] <= 0)
-      refuse(f, turnName(w.turn), "a turn needs legs with a horizontal run on both sides (one is vertical)");
-    const double c = std::clamp(dir[k].dot(dir[k + 1]), -1.0, 1.0);
-    const double theta = std::acos(c);
-    if (theta < kMinTurnRad) continue;  // in line: nothing to turn
-    const double sign = cross(dir[k], dir[k + 1]) >= 0 ? 1.0 : -1.0;
-    const double v_in = p.route[k].speed_mps, v_out = p.route[k + 1].speed_mps;
-    const double r = turnRadius(std::max(v_in, v_out), p.max_bank_deg, p.max_turn_rate_deg_s, g);
-    const Eigen::Vector2d P = w.p_W.head<2>();
-    if (w.turn == Turn::kFlyBy) {
-      if (theta >= kMaxFlyByRad)
-        refuse(f, turnName(w.turn),
-               "turns " + number(theta / kDeg) +
-                   " deg: a fly-by cannot reverse (at most 179 deg; fly-over can)");
-      const double d = r * std::tan(0.5 * theta);
-      t.leave = P - d * dir[k];
-      t.join = P + d * dir[k + 1];
-      t.leave_back = t.join_ahead = d;
-      PathPiece q = arcPiece(t.leave, dir[k], sign, theta, r);
-      q.z0 = w.p_W.z() - d * slope[k];
-      q.z1 = w.p_W.z() + d * slope[k + 1];
-      q.m0 = slope[k];
-      q.m1 = slope[k + 1];
-      q.v0 = planSpeed(v_in, slope[k]);
-      q.v1 = planSpeed(v_out, slope[k + 1]);
-      t.pieces.push_back(q);
-      continue;
-    }
-    // Fly-over: over the point on the incoming heading, an arc of theta + phi (past the next leg's heading by
-    // the intercept phi), a straight intercept, an arc of phi back onto the leg. phi <= acos(cos^2(theta/2))
-    // keeps the intercept's length >= 0 (at the bound the two arcs meet: an S-turn).
-    const double half = std::cos(0.5 * theta);
-    const double phi = std::min(kInterceptRad, std::acos(std::clamp(half * half, -1.0, 1.0)));
-    PathPiece a1 = arcPiece(P, dir[k], sign, theta + phi, r);
-    const Eigen::Vector2d e1 = arcEnd(a1);
-    const Eigen::Vector2d h = rotated(dir[k + 1], sign * phi);
-    PathPiece a2 = arcPiece(e1, h, -sign, phi, r);  // placed at e1 to measure its cross-track change
-    const Eigen::Vector2d n_leg = left(dir[k + 1]);
-    const double ct1 = n_leg.dot(e1 - P), dct2 = n_leg.dot(arcEnd(a2) - e1), rate = n_leg.dot(h);
-    const double L = std::abs(rate) > 1e-12 ? std::max(0.0, -(ct1 + dct2) / rate) : 0.0;
-    const Eigen::Vector2d e2 = e1 + L * h;
-    a2 = arcPiece(e2, h, -sign, phi, r);
-    t.join = arcEnd(a2);
-    t.join_ahead = dir[k + 1].dot(t.join - P);
-    const double total = a1.length + L + a2.length;
-    const double z_w = w.p_W.z(), z_join = z_w + t.join_ahead * slope[k + 1];
-    const double mean = (z_join - z_w) / total;
-    a1.z0 = z_w;
-    a1.z1 = z_w + mean * a1.length;
-    a1.m0 = slope[k];
-    a1.m1 = mean;
-    a1.v0 = planSpeed(v_in, slope[k]);
-    a1.v1 = planSpeed(v_out, mean);
-    t.pieces.push_back(a1);
-    {
-      PathPiece s;
-      s.a_W = Eigen::Vector3d(e1.x(), e1.y(), a1.z1);
-      s.b_W = Eigen::Vector3d(e2.x(), e2.y(), a1.z1 + mean * L);
-      s.length = (s.b_W - s.a_W).norm();
-      s.v0 = s.v1 = v_out;
-      t.pieces.push_back(s);
-    }
-    a2.z0 = a1.z1 + mean * L;
-    a2.z1 = z_join;
-    a2.m0 = mean;
-    a2.m1 = slope[k + 1];
-    a2.v0 = planSpeed(v_out, mean);
-    a2.v1 = planSpeed(v_out, slope[k + 1]);
-    t.pieces.push_back(a2);
-  }
+  for (std::size_t k = 1; k + 1 < n; ++k) turns[k] = planTurn(p, legs, k, field, g);
   // The legs between the turns, checked for room.
   TrafficPath path;
   path.t_begin_s = p.spawn_t_s;
   double t = p.spawn_t_s;
-  const auto append = [&](PathPiece q) {
-    if (!(q.length > 1e-9)) return;  // nothing to fly (an intercept of a turn of almost nothing)
-    q.t0_s = t;
-    q.duration_s = 2.0 * q.length / (q.v0 + q.v1);
-    t += q.duration_s;
-    double steep = std::max(std::abs(q.m0), std::abs(q.m1));
-    if (q.arc) {
-      for (const double u : hermiteExtrema(q)) steep = std::max(steep, std::abs(hermiteSlope(q, u)));
-      // the slope's own extremes lie at u in {0, 1} or where d2z/du2 = 0 (one point of a cubic)
-      const double A = 6 * q.z0 + 3 * q.length * q.m0 - 6 * q.z1 + 3 * q.length * q.m1;
-      const double B = -6 * q.z0 - 4 * q.length * q.m0 + 6 * q.z1 - 2 * q.length * q.m1;
-      if (std::abs(A) > 1e-15) {
-        const double u = std::clamp(-B / (2 * A), 0.0, 1.0);
-        steep = std::max(steep, std::abs(hermiteSlope(q, u)));
-      }
-      path.max_speed_mps =
-          std::max(path.max_speed_mps, std::max(q.v0, q.v1) * std::sqrt(1.0 + steep * steep));
-    } else {
-      path.max_speed_mps = std::max(path.max_speed_mps, std::max(q.v0, q.v1));
-    }
-    path.pieces.push_back(q);
-  };
   for (std::size_t k = 1; k < n; ++k) {
-    const RoutePoint& a = p.route[k - 1];
-    const RoutePoint& b = p.route[k];
-    const double back = k + 1 < n ? turns[k].leave_back : 0.0;
-    const double ahead = k >= 2 ? turns[k - 1].join_ahead : 0.0;
-    if (ahead + back > plan[k] + 1e-9) {
-      const std::size_t at = back > 0 ? k : k - 1;
-      refuse(field + ".route[" + std::to_string(at) + "].turn", turnName(p.route[at].turn),
-             "leg " + std::to_string(k - 1) + "-" + std::to_string(k) + " (" + number(plan[k]) +
-                 " m in plan) is too short for the turns at its ends (" + number(ahead) + " m + " +
-                 number(back) + " m at their radius, from speed, max_bank and max_turn_rate)");
-    }
-    PathPiece s;
-    const Eigen::Vector2d from = k >= 2 ? turns[k - 1].join : a.p_W.head<2>();
-    const Eigen::Vector2d to = k + 1 < n ? turns[k].leave : b.p_W.head<2>();
-    const double z_from = a.p_W.z() + ahead * slope[k], z_to = b.p_W.z() - back * slope[k];
-    s.a_W = plan[k] > 0 ? Eigen::Vector3d(from.x(), from.y(), z_from) : a.p_W;
-    s.b_W = plan[k] > 0 ? Eigen::Vector3d(to.x(), to.y(), z_to) : b.p_W;
-    s.length = (s.b_W - s.a_W).norm();
-    s.v0 = s.v1 = b.speed_mps;
-    append(s);
+    appendPiece(path, t, straightLeg(p, legs, turns, k, field));
     if (k + 1 < n)
-      for (const PathPiece& q : turns[k].pieces) append(q);
+      for (const PathPiece& q : turns[k].pieces) appendPiece(path, t, q);
   }
   path.t_end_s = t;
   return path;

@@ -3,12 +3,9 @@
 #include <cmath>
 #include <type_traits>
 
+#include "core/units.hpp"
+
 namespace pav::recordings::detail {
-namespace {
-
-constexpr double kDegPerRad = 180.0 / M_PI;
-
-}  // namespace
 
 nlohmann::json vec3Json(const Eigen::Vector3d& v) {
   return nlohmann::json::array({v.x(), v.y(), v.z()});
@@ -18,38 +15,10 @@ namespace {
 
 // Visitors of a params struct's list (avoidance/param_info.hpp): read each listed key against its range,
 // write each under its key.
-// A member kept in radians and written in degrees (max_tilt_deg).
-template <class D>
-struct Degrees {
-  D& rad;
-};
-
-// VehicleModel described once, in file order.
-template <class M, class V>
-void visitVehicle(M& m, V& v) {
-  using avoidance::kNonNegative;
-  using avoidance::kPositive;
-  using avoidance::ParamInfo;
-  using avoidance::Range;
-  // Physical ranges, not just signs: ODE aborts (dxNormalize4) on a 1e-300 kg body or a 1e300 m/s^2 gravity,
-  // and a thrust that overflows to inf fails deep in the plant. The bounds hold anything from a 1 g micro
-  // drone to a 10 t lifter; the shipped vehicles sit well inside.
-  v(ParamInfo{"mass", "kg", Range{1e-3, 1e4}}, m.mass_kg);
-  v(ParamInfo{"inertia", "kg m^2", Range{1e-8, 1e4}}, m.inertia_kgm2);
-  v(ParamInfo{"arm_radius", "m", Range{1e-3, 100.0}}, m.arm_radius_m);
-  v(ParamInfo{"gravity", "m/s^2", Range{0.0, 100.0}}, m.gravity_mps2);
-  v(ParamInfo{"drag_linear", "N s/m", Range{0.0, 1e4}}, m.drag_linear_nspm);
-  v(ParamInfo{"drag_quadratic", "N s^2/m^2", Range{0.0, 1e4}}, m.drag_quadratic_ns2pm2);
-  v(ParamInfo{"rotor_time_constant", "s", Range{0.0, 10.0}}, m.rotor_time_constant_s);
-  v(ParamInfo{"yaw_moment_per_thrust", "m", Range{0.0, 10.0, true, false}}, m.yaw_moment_per_thrust_m);
-  v(ParamInfo{"max_thrust", "N", Range{0.0, 1e7, true, false}}, m.limits.max_thrust_n);
-  v(ParamInfo{"max_tilt_deg", "deg", avoidance::Range{0.0, 90.0, true, true}},
-    Degrees<std::remove_reference_t<decltype((m.limits.max_tilt_rad))>>{m.limits.max_tilt_rad});
-  v(ParamInfo{"max_yaw_rate", "rad/s", Range{0.0, 100.0, true, false}}, m.limits.max_yaw_rate_radps);
-  v(ParamInfo{"kp_tilt", "N m/rad", Range{0.0, 1e6}}, m.gains.kp_tilt_nm_per_rad);
-  v(ParamInfo{"kd_tilt", "N m s/rad", Range{0.0, 1e6}}, m.gains.kd_tilt_nms_per_rad);
-  v(ParamInfo{"kp_yaw_rate", "N m s/rad", Range{0.0, 1e6}}, m.gains.kp_yaw_rate_nms_per_rad);
-}
+// A member kept in radians and written in degrees (max_tilt_deg); the vehicle's list is
+// vehicle::visitParams (vehicle/vehicle.hpp).
+using core::Degrees;
+using core::kDegPerRad;
 
 // The range's rule with the unit: "must be in [0.001, 10000] [kg]".
 std::string rule(const avoidance::ParamInfo& i) {
@@ -173,19 +142,19 @@ nlohmann::json filterJson(const avoidance::FilterParams& p) {
 
 void readVehicle(ObjectReader& r, vehicle::VehicleModel& m) {
   ParamReader reader(r);
-  visitVehicle(m, reader);
+  vehicle::visitParams(m, reader);
 }
 
 nlohmann::json vehicleJson(const vehicle::VehicleModel& m) {
   nlohmann::json j = nlohmann::json::object();
   ParamWriter writer(j);
-  visitVehicle(m, writer);
+  vehicle::visitParams(m, writer);
   return j;
 }
 
 void validate(const vehicle::VehicleModel& m) {
   const VehicleCheck check;
-  visitVehicle(m, check);
+  vehicle::visitParams(m, check);
 }
 
 void readPilot(ObjectReader& r, input::CruisePilotParams& p) {

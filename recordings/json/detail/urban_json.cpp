@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/check.hpp"
 #include "recordings/json/detail/params_json.hpp"
 #include "recordings/scenario/polygon.hpp"
 #include "recordings/scenario/traffic_path.hpp"
@@ -66,8 +67,9 @@ json pointsJson(const std::vector<Eigen::Vector2d>& ps) {
   return a;
 }
 
+// The one thrower (core/check.hpp), the value as its JSON text.
 [[noreturn]] void bad(const std::string& field, const json& value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + value.dump() + ": " + rule);
+  core::rejectField(field, value.dump(), rule);
 }
 
 json shown(double v) {
@@ -237,7 +239,10 @@ json windJson(const WindSpec& w) {
   return j;
 }
 
-void readAirspace(ObjectReader& r, AirspaceSpec& a) {
+namespace {
+
+// The airways and the altitude layers by heading.
+void readCorridors(ObjectReader& r, AirspaceSpec& a) {
   eachObject(r, "airways", [&](ObjectReader& o, std::size_t i) {
     AirwaySpec w;
     w.name = "airway" + std::to_string(i + 1);
@@ -260,6 +265,10 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     o.number("ceiling", l.ceiling_m, ">0");
     a.layers.push_back(l);
   });
+}
+
+// The gates, in their order (1, 2, ... unless given).
+void readGates(ObjectReader& r, AirspaceSpec& a) {
   eachObject(r, "gates", [&](ObjectReader& o, std::size_t i) {
     GateSpec g;
     g.order = static_cast<int>(i) + 1;
@@ -270,6 +279,9 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     o.integer("order", g.order, 1, 100000);
     a.gates.push_back(g);
   });
+}
+
+void readGeofences(ObjectReader& r, AirspaceSpec& a) {
   eachObject(r, "geofences", [&](ObjectReader& o, std::size_t i) {
     GeofenceSpec g;
     g.name = "geofence" + std::to_string(i + 1);
@@ -283,12 +295,20 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     g.active_until_s = active.y();
     a.geofences.push_back(g);
   });
+}
+
+// The route: [x, y, z] points.
+void readRoute(ObjectReader& r, AirspaceSpec& a) {
   if (r.has("route")) {
     const json& list = r.at("route");
     if (!list.is_array()) r.fail("route", list, "must be an array of [x, y, z] points");
     for (std::size_t i = 0; i < list.size(); ++i)
       a.route_W.push_back(numbers<3>(r, list[i], r.fieldName("route[" + std::to_string(i) + "]")));
   }
+}
+
+// The vertiports, the origin and destination pads and the landing rules.
+void readVertiports(ObjectReader& r, AirspaceSpec& a) {
   eachObject(r, "vertiports", [&](ObjectReader& o, std::size_t i) {
     VertiportSpec v;
     v.name = "pad" + std::to_string(i + 1);
@@ -310,6 +330,9 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     l.number("max_touchdown_speed", a.landing.max_touchdown_mps, ">0");
     l.finish();
   }
+}
+
+void readSeparation(ObjectReader& r, AirspaceSpec& a) {
   if (r.has("separation")) {
     auto s = r.child("separation");
     s.number("horizontal", a.separation.horizontal_m, ">0");
@@ -317,6 +340,17 @@ void readAirspace(ObjectReader& r, AirspaceSpec& a) {
     s.number("lookahead", a.separation.lookahead_s, ">=0");
     s.finish();
   }
+}
+
+}  // namespace
+
+void readAirspace(ObjectReader& r, AirspaceSpec& a) {
+  readCorridors(r, a);
+  readGates(r, a);
+  readGeofences(r, a);
+  readRoute(r, a);
+  readVertiports(r, a);
+  readSeparation(r, a);
 }
 
 json airspaceJson(const AirspaceSpec& a) {
