@@ -67,21 +67,6 @@ PAV_KERNEL_INLINE void flush(const LaneSums<V>& s, pav::avoidance::detail::Kerne
   }
 }
 
-// Eight points from q (m < 8 at the tail: the rest NaN padding from pad, lane_ok 0 for them, not counted).
-template <class V>
-PAV_KERNEL_INLINE void loadPoints(const float* q, std::size_t m, float* pad, const KernelLanes<V>& c, V& x,
-                                  V& y, V& z, V& lane_ok) {
-  lane_ok = c.one;
-  if (m < 8) {
-    for (std::size_t j = 0; j < 24; ++j) pad[j] = j < 3 * m ? q[j] : __builtin_nanf("");
-    q = pad;
-    float ok[8];
-    for (std::size_t j = 0; j < 8; ++j) ok[j] = j < m ? 1.0f : 0.0f;
-    lane_ok = V::load(ok);
-  }
-  V::load8(q, x, y, z);
-}
-
 // Eqs 1-12 for eight points into the block's sums.
 template <class V>
 PAV_KERNEL_INLINE void addPoints(const KernelLanes<V>& c, V x, V y, V z, V lane_ok, LaneSums<V>& s) {
@@ -139,8 +124,20 @@ void runKernel(const pav::avoidance::detail::KernelParams& k, const float* xyz, 
     LaneSums<V> s(c);
     const std::size_t block_end = n_points - i > kBlock ? i + kBlock : n_points;
     for (; i < block_end; i += 8) {
-      V x, y, z, lane_ok;
-      loadPoints(xyz + 3 * i, block_end - i, pad, c, x, y, z, lane_ok);
+      // The tail's last lanes read NaN padding and are not counted (lane_ok 0). Kept in the loop's body: as
+      // a function of its own, inlined, it cost the SSE2 build 4 % (the loads were scheduled worse).
+      const float* q = xyz + 3 * i;
+      V lane_ok = c.one;
+      if (block_end - i < 8) {
+        const std::size_t m = block_end - i;
+        for (std::size_t j = 0; j < 24; ++j) pad[j] = j < 3 * m ? q[j] : __builtin_nanf("");
+        q = pad;
+        float ok[8];
+        for (std::size_t j = 0; j < 8; ++j) ok[j] = j < m ? 1.0f : 0.0f;
+        lane_ok = V::load(ok);
+      }
+      V x, y, z;
+      V::load8(q, x, y, z);
       addPoints(c, x, y, z, lane_ok, s);
     }
     flush(s, out);

@@ -94,12 +94,13 @@ void SafetyFilter::update(std::span<const Eigen::Vector3f> points_B,
     return;  // no state, no judgement: no constraints, filter() passes the pilot through; every point is
              // counted as non-finite (the runner's cloud_nonfinite event)
   }
-  keep_m_ = vehicle_.hull_m + params_.margin_m;
+  const double keep = vehicle_.hull_m + params_.margin_m;
+  keep_m_ = keep;
   if (valid) {
-    addSensed(points_B, velocities_B, p_WB, R_WB);
+    addSensed(points_B, velocities_B, p_WB, R_WB, v_WB_W, keep);
   } else {
     // No fresh data: the last candidates where they were (the vehicle's motion moves them in its frame).
-    for (const Kept& k : kept_) addPoint(k.p_W - p_WB, k.v_W, !k.v_W.isZero(0.0));
+    for (const Kept& k : kept_) addPoint(k.p_W - p_WB, k.v_W, !k.v_W.isZero(0.0), v_WB_W, keep);
   }
   tick_.n_sensed = normals_.size();
   if (params_.ground.on) {
@@ -111,39 +112,40 @@ void SafetyFilter::update(std::span<const Eigen::Vector3f> points_B,
   for (const Eigen::Vector3d& u_B : unseen_B_) {
     const Eigen::Vector3d n = R_WB * u_B;
     // Unseen space is a policy (slow where nothing is seen), not a surface: it never counts as a breach.
-    addConstraint(n, params_.unseen_m - keep_m_, v_WB_W.dot(n), false, params_.unseen_m, 0.0,
+    addConstraint(n, params_.unseen_m - keep, v_WB_W.dot(n), false, params_.unseen_m, 0.0,
                   std::numeric_limits<double>::infinity());
   }
   tick_.n_candidates = normals_.size();
 }
 
-double SafetyFilter::backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel) const {
+double SafetyFilter::backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel, double keep) const {
   // The backup: braking along the relative velocity after the lag, a straight path of length D(|v|). Its
   // closest approach to a point, less the centre's keep distance, is the point's barrier value h (< 0: the
   // backup would bring the hull inside the margin: a breach of the assumptions).
   const double speed = v_rel.norm();
-  if (!(speed > 1e-9)) return r_W.norm() - keep_m_;
+  if (!(speed > 1e-9)) return r_W.norm() - keep;
   const Eigen::Vector3d dir = v_rel / speed;
   const double length = speed * params_.lag_s + speed * speed / (2.0 * params_.brake_mps2);
   const double t = std::clamp(r_W.dot(dir), 0.0, length);
-  return (r_W - t * dir).norm() - keep_m_;
+  return (r_W - t * dir).norm() - keep;
 }
 
-void SafetyFilter::addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving) {
+void SafetyFilter::addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving,
+                            const Eigen::Vector3d& v_WB_W, double keep) {
   const double rho = r_W.norm();
   if (!(rho > 1e-9)) return;
   tick_.nearest_m = std::min(tick_.nearest_m, rho);
-  const Eigen::Vector3d n = r_W / rho, v_rel = v_W_ - v_P_W;
+  const Eigen::Vector3d n = r_W / rho, v_rel = v_WB_W - v_P_W;
   const double v_n = v_rel.dot(n);
   const double relief = (v_rel - v_n * n).squaredNorm() / rho;
   const std::size_t before = normals_.size();
-  addConstraint(n, rho - keep_m_, v_n, moving, rho, relief, backupGap(r_W, v_rel));
+  addConstraint(n, rho - keep, v_n, moving, rho, relief, backupGap(r_W, v_rel, keep));
   if (normals_.size() != before) sensed_r_W_.push_back(r_W);
 }
 
 void SafetyFilter::addSensed(std::span<const Eigen::Vector3f> points_B,
                              std::span<const Eigen::Vector3f> velocities_B, const Eigen::Vector3d& p_WB,
-                             const Eigen::Matrix3d& R_WB) {
+                             const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_WB_W, double keep) {
   kept_.clear();
   const bool per_point_v = !velocities_B.empty() && velocities_B.size() == points_B.size();
   for (std::size_t i = 0; i < points_B.size(); ++i) {
@@ -157,7 +159,7 @@ void SafetyFilter::addSensed(std::span<const Eigen::Vector3f> points_B,
     ++tick_.n_points;
     const std::size_t before = normals_.size();
     const Eigen::Vector3d r_W = R_WB * p_B, v_W = R_WB * v_B;
-    addPoint(r_W, v_W, per_point_v && !v_B.isZero(0.0));
+    addPoint(r_W, v_W, per_point_v && !v_B.isZero(0.0), v_WB_W, keep);
     if (normals_.size() != before) kept_.push_back({p_WB + r_W, v_W});
   }
 }

@@ -145,10 +145,13 @@ class SafetyFilter {
   double boundFor(double gap_m, double closing_mps) const;
   Eigen::Vector3d solve(const Eigen::Vector3d& a_ref, bool& feasible, int& n_active) const;
   // The steps of update(): one point's barrier value and constraint, the fresh cloud's points.
-  double backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel) const;
-  void addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving);
+  // keep: the centre's keep distance (hull + margin).
+  double backupGap(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_rel, double keep) const;
+  void addPoint(const Eigen::Vector3d& r_W, const Eigen::Vector3d& v_P_W, bool moving,
+                const Eigen::Vector3d& v_WB_W, double keep);
   void addSensed(std::span<const Eigen::Vector3f> points_B, std::span<const Eigen::Vector3f> velocities_B,
-                 const Eigen::Vector3d& p_WB, const Eigen::Matrix3d& R_WB);
+                 const Eigen::Vector3d& p_WB, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_WB_W,
+                 double keep);
   // The steps of filter(): the pilot's acceleration against every bound, the climb where a surface blocks
   // the push, the pilot's push given up within the limits (false: no scale fits).
   bool meetsEveryBound(const Eigen::Vector3d& a_W) const;
