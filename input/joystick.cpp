@@ -210,6 +210,7 @@ struct JoystickPilot::Impl {
   SDL_Joystick* stick = nullptr;  // the raw joystick (fallback), or the pad's own
   SDL_JoystickID instance = -1;   // -1: unplugged
   std::string name, guid, mapping;
+  FlightMode mode = FlightMode::kManual;
   FlightModeState mode_state;
 
   bool open(int index) {
@@ -271,6 +272,7 @@ JoystickPilot::JoystickPilot(SdlEventPump& pump, const JoystickConfig& config, i
   impl_->events =
       pump.subscribe({SdlEvents::kPads}, [impl = impl_.get()](const SDL_Event& e) { impl->onEvent(e); });
   impl_->config = config;
+  impl_->mode = config.flight_mode;
   impl_->model = model;
   for (const auto& f : mapping_files) loadMappingFile(f);
   SDL_PumpEvents();
@@ -328,12 +330,22 @@ PilotSample JoystickPilot::sample(std::int64_t, double, const vehicle::VehicleSt
   const auto manual =
       stickCommand(shaped, c.shaping, impl_->model.limits, impl_->model.mass_kg * impl_->model.gravity_mps2);
   out.command =
-      flightModeCommand(c.flight_mode, shaped, manual, state, c.mode_params, impl_->model, impl_->mode_state);
+      flightModeCommand(impl_->mode, shaped, manual, state, c.mode_params, impl_->model, impl_->mode_state);
   return out;
 }
 
 PilotInfo JoystickPilot::info() const {
   return {"joystick", impl_->name, impl_->guid, impl_->mapping};
+}
+
+std::optional<FlightMode> JoystickPilot::flightMode() const {
+  return impl_->mode;
+}
+
+bool JoystickPilot::setFlightMode(FlightMode mode) {
+  impl_->mode = mode;
+  impl_->mode_state = {};
+  return true;
 }
 
 }  // namespace pav::input

@@ -91,6 +91,9 @@ class JoystickPilot : public Pilot {
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   /// type "joystick"; mapping: the SDL mapping (or the raw axis map), the axis assignment and the shaping.
   PilotInfo info() const override;
+  /// The flight mode now: the config's flight_mode, then as switched (the live view's pad button).
+  std::optional<FlightMode> flightMode() const override;
+  bool setFlightMode(FlightMode mode) override;
 
  private:
   struct Impl;

@@ -70,10 +70,6 @@ struct KeyboardPilot::Impl {
     if (e.type == SDL_KEYDOWN || e.type == SDL_KEYUP) {
       const int i = keyIndex(e.key.keysym.sym);
       if (i >= 0) down[static_cast<std::size_t>(i)] = e.type == SDL_KEYDOWN;
-      if (e.type == SDL_KEYDOWN && e.key.repeat == 0 && e.key.keysym.sym == SDLK_m) {
-        mode = nextFlightMode(mode);
-        mode_state = {};
-      }
     } else if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_FOCUS_LOST) {
       down.fill(false);  // a key released outside the window never sends its key-up
     }
@@ -130,6 +126,12 @@ PilotInfo KeyboardPilot::info() const {
 
 FlightMode KeyboardPilot::mode() const {
   return impl_->mode;
+}
+
+bool KeyboardPilot::setFlightMode(FlightMode mode) {
+  impl_->mode = mode;
+  impl_->mode_state = {};
+  return true;
 }
 
 }  // namespace pav::input

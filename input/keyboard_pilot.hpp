@@ -1,8 +1,9 @@
 // A pilot at the keyboard (fly --pilot keyboard, with the live view's window focused): mode-2-like keys that
 // move four virtual sticks at a rate and let them spring back to centre, read from the window's key events
 // through the session's one SDL event pump, flown through an assisted flight mode (input/flight_mode.hpp:
-// altitude hold by default; M cycles manual / altitude / position). Recorded like a pad: the raw stick
-// values and the command flown in every frame (docs/input.md). SDL's types stay in keyboard_pilot.cpp.
+// altitude hold by default; the live view's M key asks the runner to cycle manual / altitude / position,
+// which records the switch). Recorded like a pad: the raw stick values and the command flown in every frame
+// (docs/input.md). SDL's types stay in keyboard_pilot.cpp.
 #pragma once
 
 #include <array>
@@ -46,8 +47,11 @@ class KeyboardPilot final : public Pilot {
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   /// type "keyboard"; device "keyboard"; mapping: the keys, rates, shaping and the flight mode it started in.
   PilotInfo info() const override;
-  /// The flight mode now (the M key cycles it while flying).
+  /// The flight mode now (the M key cycles it while flying, through the runner).
   FlightMode mode() const;
+  std::optional<FlightMode> flightMode() const override { return mode(); }
+  /// Always true: the keyboard flies every mode (the mode's memory starts afresh).
+  bool setFlightMode(FlightMode mode) override;
 
  private:
   struct Impl;

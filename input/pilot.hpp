@@ -4,8 +4,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "input/flight_mode.hpp"
 #include "vehicle/command.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -39,6 +41,15 @@ class Pilot {
   /// from this control tick on (the haptics component calls it before sample()). A pilot without a hand
   /// (scripts, replays; a real person feels the device instead) ignores it.
   virtual void feel(const std::array<double, 4>& stick_force) { (void)stick_force; }
+  /// The assisted flight mode flown now (input/flight_mode.hpp); none: this pilot has no modes (a script,
+  /// the cruise pilot, fly --pilot replay's recorded commands).
+  virtual std::optional<FlightMode> flightMode() const { return std::nullopt; }
+  /// Flies `mode` from this tick on (the runner calls it for the M key, a pad button or a replay's recorded
+  /// switch; it records the event). False: this pilot has no modes, nothing changed.
+  virtual bool setFlightMode(FlightMode mode) {
+    (void)mode;
+    return false;
+  }
 };
 
 }  // namespace pav::input

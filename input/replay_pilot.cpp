@@ -41,6 +41,12 @@ PilotSample ReplayPilot::sample(std::int64_t tick, double, const vehicle::Vehicl
   return out;
 }
 
+bool ReplayPilot::setFlightMode(FlightMode mode) {
+  if (!mode_) return false;
+  mode_ = mode;
+  return true;
+}
+
 PilotInfo ReplayPilot::info() const {
   PilotInfo i = recorded_;
   i.mapping = std::string(source_ == ReplaySource::kCommand ? "replay of recorded commands"

@@ -32,12 +32,19 @@ class ReplayPilot : public Pilot {
               ReplaySource source = ReplaySource::kCommand,
               const StickShaping& shaping = StickShaping::linear(), const vehicle::CommandLimits& limits = {},
               double hover_thrust_n = 0.0);
+  /// `replay` re-applies the recorded flight-mode switches: the pilot says the mode it started in (the
+  /// header's) and takes each switch, so the re-flight records them again (the commands are the recorded
+  /// ones whatever the mode). Without it (fly --pilot replay) it has no modes.
+  void startFlightMode(FlightMode mode) { mode_ = mode; }
   /// The latest recorded sample at or before tick (the first one before the recording starts); past the last
   /// recorded tick the input is over: connected = false, so the loop holds a hover.
   PilotSample sample(std::int64_t tick, double t_s, const vehicle::VehicleState& state) override;
   PilotInfo info() const override;
+  std::optional<FlightMode> flightMode() const override { return mode_; }
+  bool setFlightMode(FlightMode mode) override;
 
  private:
+  std::optional<FlightMode> mode_;
   std::vector<ReplaySample> samples_;
   PilotInfo recorded_;
   ReplaySource source_;

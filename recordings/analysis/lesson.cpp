@@ -88,6 +88,10 @@ void readAssist(detail::ObjectReader& r, const json& j, LessonSpec& s) {
     s.assist = LessonAssist::kOff;
   else if (assist != "any")
     r.fail("assist", j.at("assist"), "must be \"any\", \"on\" or \"off\"");
+  r.string("flight_mode", s.flight_mode);
+  if (r.has("flight_mode") && s.flight_mode != "manual" && s.flight_mode != "altitude" &&
+      s.flight_mode != "position")
+    r.fail("flight_mode", j.at("flight_mode"), "must be \"manual\", \"altitude\" or \"position\"");
 }
 
 void readCriteria(detail::ObjectReader& c, LessonSpec& s) {

@@ -35,6 +35,9 @@ struct LessonSpec {
   std::optional<double> duration_s;  // the flight's length (default: the scenario's)
   double time_limit_s = 0.0;         // all gates by then; without gates: hold this long
   LessonAssist assist = LessonAssist::kAny;
+  // The assisted flight mode a keyboard or pad starts in (manual | altitude | position; fly --flight-mode
+  // wins); empty: the pilot's default. Scripted pilots have no modes.
+  std::string flight_mode;
   bool gates = true, gates_in_order = true;  // pass every gate of the scenario (in order)
   std::optional<double> corridor_max_deviation_m, corridor_max_time_outside_s;
   std::optional<double> min_clearance_m;

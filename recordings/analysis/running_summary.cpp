@@ -40,7 +40,7 @@ void RunningSummary::SignChanges::step(double v, double eps) {
 }
 
 RunningSummary::RunningSummary(const Scenario& sc, const MetricsOptions& o)
-    : scenario_(sc), options_(o), tilt_(sc.vehicle.limits.max_tilt_rad) {
+    : scenario_(sc), options_(o), tilt_(sc.vehicle.limits.max_tilt_rad), debrief_(sc.initial_position_W) {
   // Past them all is past the farthest: one test per frame, not one per obstacle (a city has 10 000).
   const double hull = sc.vehicle.arm_radius_m;
   last_x_ = -std::numeric_limits<double>::infinity();
@@ -65,6 +65,7 @@ void RunningSummary::weigh(Sums& s, const Pending& f, double dt, const MetricsOp
 }
 
 void RunningSummary::event(const Event& e) {
+  debrief_.event(e);
   collisions_ += e.type == events::kCollision;
   ground_contacts_ += e.type == events::kGroundContact;
   // Stand-off is the distance a vehicle kept: nothing after it first hit an obstacle counts.

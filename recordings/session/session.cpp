@@ -289,6 +289,7 @@ nlohmann::json headerJson(const Session& s) {
                   {"config_hash", s.study->config_hash}};
     if (s.study->position) h["study"]["position"] = *s.study->position;
   }
+  if (!s.flight_mode.empty()) h["flight_mode"] = s.flight_mode;  // the keyboard's, a pad's: absent otherwise
   if (!s.lesson_json.empty())  // fly --lesson: absent in every other session
     h["lesson"] = {{"path", s.lesson_path}, {"content", json::parse(s.lesson_json)}};
   return h;
@@ -411,19 +412,20 @@ std::string eventTypeProblem(std::string_view type) {
       events::kSoiEnter, events::kSoiExit, events::kCloudNonfinite, events::kCloudFinite,
       events::kSensorStale, events::kSensorFresh, events::kFault, events::kPilotDisconnect,
       events::kPilotConnect, events::kCollision, events::kGroundContact, events::kAssistOn,
-      events::kAssistOff, events::kVehicleReset, events::kPilotEnd, events::kGate,
+      events::kAssistOff, events::kVehicleReset, events::kPilotEnd, events::kFlightMode, events::kGate,
       // the airspace monitor's (issue 12, docs/airspace.md)
       events::kGateMissed, events::kAirwayEnter, events::kAirwayExit, events::kGeofence,
       events::kGeofenceExit, events::kWrongWay, events::kSpeeding, events::kLosStart, events::kLosEnd,
       events::kConflict, events::kTakeoff, events::kLanded, events::kHardLanding};
-  static constexpr std::string_view kRunnerWords[] = {"soi",    "cloud", "sensor", "pilot",     "ground",
-                                                      "assist", "fault", "gate",   "collision", "vehicle"};
+  static constexpr std::string_view kRunnerWords[] = {"soi",       "cloud",   "sensor", "pilot",
+                                                      "ground",    "assist",  "fault",  "gate",
+                                                      "collision", "vehicle", "flight"};
   if (std::find(std::begin(kRunner), std::end(kRunner), type) != std::end(kRunner)) return {};
   const auto rule = [] {
     return std::string(
         "is not an event type: one of the runner's (soi_enter, soi_exit, collision, ground_contact, "
         "cloud_nonfinite, cloud_finite, pilot_disconnect, pilot_connect, sensor_stale, sensor_fresh, fault, "
-        "assist_on, assist_off, vehicle_reset, pilot_end; "
+        "assist_on, assist_off, vehicle_reset, pilot_end, flight_mode; "
         "the "
         "airspace's gate, gate_missed, airway_enter, airway_exit, geofence, geofence_exit, wrong_way, "
         "speeding, "
@@ -440,6 +442,11 @@ std::string eventTypeProblem(std::string_view type) {
   if (std::find(std::begin(kRunnerWords), std::end(kRunnerWords), word) != std::end(kRunnerWords))
     return rule();
   return {};
+}
+
+std::string flightModeOfEvent(const Event& e) {
+  if (e.type != events::kFlightMode) return {};
+  return e.detail.substr(0, e.detail.find(' '));
 }
 
 bool validExtraName(std::string_view name) {

@@ -80,6 +80,9 @@ inline constexpr const char* kFilterInfeasible = "filter_infeasible";  // no com
 inline constexpr const char* kFilterFeasible = "filter_feasible";
 inline constexpr const char* kVehicleReset = "vehicle_reset";  // the pilot put the vehicle back at the start
 inline constexpr const char* kPilotEnd = "pilot_end";  // the pilot ended the session (window closed, quit)
+// The pilot switched the assisted flight mode (input/flight_mode.hpp; the M key, a pad button, replay); the
+// detail starts with the new mode's name: "position (from altitude)" (flightModeOfEvent).
+inline constexpr const char* kFlightMode = "flight_mode";
 // The airspace (issue 12; trainer/session/airspace_monitor.hpp, recordings/analysis/airspace_metrics.hpp):
 inline constexpr const char* kGate = "gate";                 // a gate passed (through its rectangle)
 inline constexpr const char* kGateMissed = "gate_missed";    // its plane crossed outside it, or skipped
@@ -123,6 +126,9 @@ struct Event {
   std::string detail;
   std::optional<Impact> impact = std::nullopt;  // collision and ground_contact; absent in older sessions
 };
+
+/// The mode a flight_mode event switched to: its detail's first word ("position"); empty for any other event.
+std::string flightModeOfEvent(const Event& e);
 
 /// The slowest point of the approach: minimum forward (+x) speed while points were in the SOI.
 struct StopPoint {
@@ -248,6 +254,9 @@ struct Session {
   std::string sensor = "points";
   std::string pilot = "cruise";                                     // pilot type
   std::string input_device_name, input_device_guid, input_mapping;  // empty for scripted pilots
+  // The assisted flight mode the pilot started in (manual | altitude | position: the keyboard, a pad; header
+  // flight_mode, absent for pilots without modes and in older sessions); its switches are flight_mode events.
+  std::string flight_mode;
   // Provenance of the pilot (docs/session-format.md): the script file flown (after built-in name resolution)
   // and its JSON as read; the simulated participant (operator scripts) with its resolved parameters and seed.
   std::string pilot_script_path, pilot_script_json;  // empty: no script

@@ -219,6 +219,12 @@ void readProvenance(const json& j, const std::string& file, const std::string& w
   // (the scenario and the recorded stick are the whole input), so they are carried, not checked beyond their
   // types.
   if (j.contains("haptics")) s.haptics = text(j, "haptics", file, where);
+  if (j.contains("flight_mode")) {  // the keyboard's or a pad's starting mode (input/flight_mode.hpp)
+    s.flight_mode = text(j, "flight_mode", file, where);
+    if (s.flight_mode != "manual" && s.flight_mode != "altitude" && s.flight_mode != "position")
+      throw ConfigError(file, where + ".flight_mode", detail::excerpt(j["flight_mode"]),
+                        "must be manual, altitude or position");
+  }
   if (j.contains("pilot_script") && j["pilot_script"].is_object()) {
     const json& ps = j["pilot_script"];
     s.pilot_script_path = text(ps, "path", file, where + ".pilot_script");

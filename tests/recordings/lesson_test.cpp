@@ -238,6 +238,13 @@ TEST_CASE("the live state follows the flight", "[unit]") {
   REQUIRE(e.live().verdict == "failing: loss of separation with PAV 7: 3.00 m apart at t = 8.00 s");
 }
 
+TEST_CASE("a lesson chooses the flight mode a keyboard or pad starts in", "[unit]") {
+  CHECK(lessonFromJson(kLesson, "l.json").flight_mode.empty());  // the pilot's default
+  std::string text = kLesson;
+  text.replace(text.find("\"assist\""), 0, "\"flight_mode\": \"position\", ");
+  CHECK(lessonFromJson(text, "l.json").flight_mode == "position");
+}
+
 TEST_CASE("a bad lesson file names the file, the field and the value", "[unit]") {
   const auto bad = [](const std::string& edit_from, const std::string& edit_to) {
     std::string text = kLesson;
@@ -265,6 +272,10 @@ TEST_CASE("a bad lesson file names the file, the field and the value", "[unit]")
   CHECK(bad("\"three-gates\"", "\"Three Gates\"") ==
         "my-lesson.json: name = \"Three Gates\": must be 1-64 characters of a-z, 0-9 and '-', not starting "
         "with '-'");
+  CHECK(bad("\"assist\": \"off\"", "\"assist\": \"off\", \"flight_mode\": \"sport\"") ==
+        "my-lesson.json: flight_mode = \"sport\": must be \"manual\", \"altitude\" or \"position\"");
+  CHECK(bad("\"assist\": \"off\"", "\"assist\": \"off\", \"flight_mode\": 2") ==
+        "my-lesson.json: flight_mode = 2: must be a string");
   CHECK(bad("\"time_limit\": 20", "\"time_limit\": 20, \"duration\": 10") ==
         "my-lesson.json: duration = 10: must be >= time_limit = 20 (the flight must last the limit)");
 }

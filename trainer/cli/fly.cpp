@@ -249,7 +249,9 @@ void preparePilot(Flight& f) {
   f.participant_seed = o.participant_seed.empty()
                            ? f.scenario.seed
                            : study::parseUnsigned("--participant-seed", o.participant_seed);
-  f.pilot_options = {mappingFiles(o.mappings), o.stick_config, o.participant, o.flight_mode};
+  // --flight-mode wins over the lesson's (a novice lesson starts in position mode).
+  f.pilot_options = {mappingFiles(o.mappings), o.stick_config, o.participant,
+                     trainer::startFlightMode(f.choice, o.flight_mode, f.lesson ? &f.lesson->spec : nullptr)};
   f.pilot = trainer::makePilot(f.choice, f.scenario, f.pilot_options, f.sdl_events, f.participant_seed);
   f.pump.emplace(f.sdl_events);
   if ((!o.haptics_udp.empty() || o.haptics_rumble || o.haptics_ff) && !f.haptics_on) {
@@ -323,10 +325,12 @@ trainer::WorldComponents worldComponents(Flight& f) {
       }
       if (f.cue) lo.set_haptics = [cue = &*f.cue](bool on) { cue->setMuted(!on); };
       if (f.lesson_check) lo.task = [&f] { return hudTask(f.lesson_check->live()); };
-      if (const auto* kb = dynamic_cast<const input::KeyboardPilot*>(f.pilot.get()))
-        lo.flight_mode = [kb] { return std::string(input::flightModeName(kb->mode())); };
-      if (f.choice.kind == Kind::kJoystick && !o.flight_mode.empty())
-        lo.flight_mode = [m = o.flight_mode] { return m; };
+      if (f.pilot->flightMode()) {  // the keyboard, a pad: the mode flown now (M, a pad's A switch it)
+        lo.flight_mode = [p = f.pilot.get()] {
+          const auto mode = p->flightMode();
+          return mode ? std::string(input::flightModeName(*mode)) : std::string();
+        };
+      }
       lo.results_wait_s = o.window.results_wait_s;
       lo.results_screenshot_path = o.window.results_screenshot;
       out.push_back(&f.live.emplace(sc, world, f.sdl_events, lo));
@@ -456,7 +460,8 @@ void addPilotOptions(CLI::App& c, FlyOptions& o) {
       "--flight-mode", o.flight_mode,
       "--pilot keyboard|joystick: altitude (the keyboard's default: the throttle commands a climb rate, "
       "centred holds the altitude) | position (also: roll/pitch command a speed, released brake to a "
-      "hover) | manual (raw sticks, a pad's default); the keyboard's M cycles them");
+      "hover) | manual (raw sticks, a pad's default); wins over a lesson's flight_mode; M (a pad's A) "
+      "cycles them in flight");
   g->add_option("--participant", o.participant,
                 "participant id for the session header; operator scripts: the simulated participant");
   g->add_option(

@@ -125,6 +125,13 @@ void checkCondition(const std::string& condition, bool assist, const std::string
   }
 }
 
+std::string startFlightMode(const PilotChoice& choice, const std::string& option,
+                            const recordings::LessonSpec* lesson) {
+  const bool modes =
+      choice.kind == PilotChoice::Kind::kKeyboard || choice.kind == PilotChoice::Kind::kJoystick;
+  return option.empty() && lesson && modes ? lesson->flight_mode : option;
+}
+
 std::unique_ptr<input::Pilot> makePilot(const PilotChoice& choice, const recordings::Scenario& sc,
                                         const PilotOptions& options, input::SdlEventPump& pump,
                                         std::uint64_t participant_seed_source) {

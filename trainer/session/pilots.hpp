@@ -7,6 +7,7 @@
 
 #include "input/pilot.hpp"
 #include "input/sdl_events.hpp"
+#include "recordings/analysis/lesson.hpp"
 #include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
 
@@ -31,6 +32,12 @@ struct PilotOptions {
   // a pad manual.
   std::string flight_mode;
 };
+
+/// The flight mode a keyboard or pad starts in: --flight-mode when given (it wins), else the lesson's
+/// flight_mode (a novice lesson starts in position mode), else empty (the pilot's default). Other pilots have
+/// no modes: the option as given (fly refuses it for them).
+std::string startFlightMode(const PilotChoice& choice, const std::string& option,
+                            const recordings::LessonSpec* lesson);
 
 /// The route a "waypoints": "route" autopilot flies on a scenario: its airspace.route, else from the start
 /// through its gates in order and 20 m on past the last. Throws ConfigError naming file when it has neither.

@@ -1,6 +1,7 @@
 #include "trainer/session/replay.hpp"
 
 #include "input/replay_pilot.hpp"
+#include "recordings/analysis/lesson.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/session/camera_sensor.hpp"
@@ -13,15 +14,15 @@
 namespace pav::trainer {
 namespace {
 
-/// Re-applies what the pilot did during the recorded session: assist toggles, resets and the end, at the
-/// ticks their events name.
+/// Re-applies what the pilot did during the recorded session: assist toggles, resets, flight-mode switches
+/// and the end, at the ticks their events name.
 class RecordedControls final : public SessionComponent {
  public:
   explicit RecordedControls(const std::vector<recordings::Event>& events) {
     namespace ev = recordings::events;
     for (const auto& e : events) {
       if (e.type == ev::kAssistOn || e.type == ev::kAssistOff || e.type == ev::kVehicleReset ||
-          e.type == ev::kPilotEnd)
+          e.type == ev::kPilotEnd || e.type == ev::kFlightMode)
         events_.push_back(e);
     }
   }
@@ -33,6 +34,8 @@ class RecordedControls final : public SessionComponent {
       if (e.type == ev::kAssistOn) rq.assist = true;
       if (e.type == ev::kAssistOff) rq.assist = false;
       if (e.type == ev::kVehicleReset) rq.reset = true;
+      input::FlightMode mode{};
+      if (input::flightModeFromName(recordings::flightModeOfEvent(e), mode)) rq.flight_mode = mode;
     }
   }
   StopRequest stopRequest() override {
@@ -110,6 +113,9 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
     out.session = runExperiment(scenario, world, *sensor, components);
   } else {
     const auto pilot = replayPilotFor(recorded);
+    // Its flight mode as the header started it: the recorded switches then come back as events.
+    input::FlightMode mode{};
+    if (input::flightModeFromName(recorded.flight_mode, mode)) pilot->startFlightMode(mode);
     // A session that --end-on-collision ended ("crashed") is re-flown the same way: to its first impact.
     out.session =
         runSession(scenario, world, *pilot, *sensor, components, recorded.summary.status == "crashed");
@@ -117,7 +123,11 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   out.session.participant = recorded.participant;
   out.session.condition = recorded.condition;
   out.session.overrides = overrides;
-  if (!overrides.empty()) return out;
+  if (!overrides.empty()) return out;  // a what-if is a new flight: the lesson's score was the original's
+  // The same flight: the same lesson, scored again from the re-flown frames (a replay --record keeps it).
+  out.session.lesson_path = recorded.lesson_path;
+  out.session.lesson_json = recorded.lesson_json;
+  if (!recorded.lesson_json.empty()) out.session.summary.lesson = recordings::evaluateLesson(out.session);
 
   const auto& a = recorded.frames;
   const auto& b = out.session.frames;

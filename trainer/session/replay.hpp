@@ -40,8 +40,9 @@ std::unique_ptr<input::ReplayPilot> replayPilotFor(const recordings::Session& re
 
 /// Re-simulates from the header (scenario, seed, sensor) and the recorded pilot inputs. With overrides
 /// ("field.mu=30"), the scenario is changed first and no comparison is made. Throws ConfigError for a
-/// session that cannot be replayed (unknown sensor, bad override). The pilot's assist toggles, resets and end
-/// are re-applied from the recorded events. `extra` components run after the replay's own (a video writer).
+/// session that cannot be replayed (unknown sensor, bad override). The pilot's assist toggles, resets,
+/// flight-mode switches and end are re-applied from the recorded events. `extra` components run after the
+/// replay's own (a video writer).
 ReplayResult replaySession(const recordings::Session& recorded,
                            const std::vector<std::string>& overrides = {}, const WorldComponents& extra = {});
 

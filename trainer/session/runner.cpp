@@ -89,6 +89,18 @@ class SessionEvents final : public EventSink {
   double t_s_ = 0.0;
 };
 
+// A flight-mode switch asked at this tick, applied to the pilot and recorded (nothing for a pilot without
+// modes, or a switch to the mode it flies).
+void switchFlightMode(input::Pilot& pilot, const TickRequests& rq, EventSink& events) {
+  if (!rq.flight_mode && !rq.next_flight_mode) return;
+  const auto now = pilot.flightMode();
+  if (!now) return;
+  const input::FlightMode to = rq.flight_mode ? *rq.flight_mode : input::nextFlightMode(*now);
+  if (to == *now || !pilot.setFlightMode(to)) return;
+  events.emit(ev::kFlightMode,
+              std::string(input::flightModeName(to)) + " (from " + input::flightModeName(*now) + ")");
+}
+
 vehicle::Command assistCommand(const avoidance::Correction& c) {
   vehicle::Command a;
   a.roll_rad = c.roll;
@@ -159,6 +171,7 @@ recordings::Session sessionHeader(const recordings::Scenario& sc, const input::P
   session.input_device_name = info.device_name;
   session.input_device_guid = info.device_guid;
   session.input_mapping = info.mapping;
+  if (const auto mode = pilot->flightMode()) session.flight_mode = input::flightModeName(*mode);
   return session;
 }
 
@@ -246,6 +259,7 @@ recordings::Session runSession(const SessionParts& parts) {
                       s.p_WB.y() + 0.0, s.p_WB.z() + 0.0);
         events.emit(ev::kVehicleReset, text);
       }
+      if (parts.pilot) switchFlightMode(*parts.pilot, rq, events);
       if (rq.assist && *rq.assist != st.assist) {
         st.assist = *rq.assist;
         events.emit(st.assist ? ev::kAssistOn : ev::kAssistOff,

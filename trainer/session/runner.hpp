@@ -67,10 +67,14 @@ class EventSink {
 
 /// What components ask of the runner at a control tick (stage 0, after beforeControl): the live view's keys,
 /// replay's recorded toggles. The runner applies them before the sensor is read and records each as an event
-/// (`assist_on` / `assist_off`, `vehicle_reset`), so a replay re-applies them from the events.
+/// (`assist_on` / `assist_off`, `vehicle_reset`, `flight_mode`), so a replay re-applies them from the events.
 struct TickRequests {
   std::optional<bool> assist;  // turn the assist on or off from this tick on
   bool reset = false;          // put the vehicle back at the scenario's initial state
+  // The pilot's assisted flight mode from this tick on: the next one in the cycle (the M key, a pad button),
+  // or the one given (replay). Ignored for a pilot without modes.
+  bool next_flight_mode = false;
+  std::optional<input::FlightMode> flight_mode;
 };
 
 /// How a component asks to end the session (polled after each control tick).

@@ -1,5 +1,6 @@
 #include "trainer/view/hud.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,23 +31,35 @@ const char* viewName(ViewMode mode) {
   return "chase";
 }
 
-HudTracker::HudTracker(const recordings::Scenario& sc) : r_soi_m_(sc.field.r_soi_m) {
+HudTracker::HudTracker(const recordings::Scenario& sc) : field_(sc.field) {
   state_.assist_on = sc.assist;
   state_.haptics_available = sc.haptics.law != haptics::Law::kOff;
 }
 
 void HudTracker::control(const TickData& d, const recordings::Frame& f) {
   state_.frame = f;
-  state_.soi_B.clear();
-  constexpr std::size_t kMaxPoints = 4000;
-  const double r2 = r_soi_m_ * r_soi_m_;
-  if (d.reading.valid) {
-    for (const auto& p : d.reading.points_B) {
-      if (state_.soi_B.size() >= kMaxPoints) break;
-      if (p.allFinite() && p.squaredNorm() <= r2) state_.soi_B.push_back(p.cast<double>());
-    }
-  }
+  sensed(d.reading, f);
   state_.pad_unplugged = !f.pilot_connected;
+}
+
+void HudTracker::sensed(const SensorReading& reading, const recordings::Frame& f) {
+  state_.soi_B.clear();
+  if (!reading.valid) return;
+  constexpr std::size_t kMaxPoints = 4000;
+  const Eigen::Vector3d v_WB_B = frameAttitude(f).transpose() * f.v_WB_W;
+  const double a = field_.a_max_mps2 > 0 ? field_.a_max_mps2 : 1.0;
+  const bool moving = reading.velocities_B.size() == reading.points_B.size();
+  for (std::size_t i = 0; i < reading.points_B.size() && state_.soi_B.size() < kMaxPoints; ++i) {
+    const Eigen::Vector3d p = reading.points_B[i].cast<double>();
+    const Eigen::Vector3d v_P =
+        moving ? Eigen::Vector3d(reading.velocities_B[i].cast<double>()) : Eigen::Vector3d::Zero();
+    if (!p.allFinite() || !v_P.allFinite()) continue;
+    // Nothing farther than r_soi plus the braking distance of the fastest approach can be in U: most of a
+    // city's cloud is passed over without the point's field.
+    const double v = v_WB_B.norm() + v_P.norm(), reach = field_.r_soi_m + v * v / (2.0 * a);
+    if (p.squaredNorm() > reach * reach) continue;
+    if (avoidance::pointField(field_, p, v_WB_B, v_P).in_set) state_.soi_B.push_back(p);
+  }
 }
 
 void HudTracker::event(const recordings::Event& e) {
@@ -69,11 +82,35 @@ void HudTracker::event(const recordings::Event& e) {
       ++state_.next_gate;
     }
   }
+  if (t == ev::kFlightMode) state_.flight_mode = recordings::flightModeOfEvent(e);
   if (t == ev::kAssistOn) state_.assist_on = true;
   if (t == ev::kAssistOff) state_.assist_on = false;
   if (t == ev::kVehicleReset) {
     state_.collision_until_s = -1.0;
   }
+}
+
+Eigen::Matrix3d frameAttitude(const recordings::Frame& f) {
+  const Eigen::Vector3d& rpy = f.rpy_rad;
+  if (!rpy.allFinite()) return Eigen::Matrix3d::Identity();
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+PlaybackRadar::PlaybackRadar(const World& world, double range_m) : sensor_(world, range_m) {}
+
+void PlaybackRadar::sense(const recordings::Frame& f, HudTracker& tracker) {
+  if (!f.sensor_valid) {
+    tracker.sensed(SensorReading{{}, {}, false}, f);
+    return;
+  }
+  vehicle::VehicleState s;
+  s.p_WB = f.p_WB;
+  s.q_WB = Eigen::Quaterniond(frameAttitude(f));
+  s.v_WB_W = f.v_WB_W;
+  tracker.sensed(sensor_.read(f.tick, f.t_s, s), f);
 }
 
 HudTimeline timelineOf(const recordings::Session& s) {
@@ -93,6 +130,7 @@ HudTimeline timelineOf(const recordings::Session& s) {
     if (t == ev::kGateMissed) k = Kind::kGateMissed;
     if (t == ev::kVehicleReset) k = Kind::kReset;
     if (t == ev::kSoiEnter) k = Kind::kSoi;
+    if (t == ev::kFlightMode) k = Kind::kFlightMode;
     if (k != Kind::kOther) tl.marks.push_back({e.t_s, k});
   }
   return tl;

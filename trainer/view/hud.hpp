@@ -8,8 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "avoidance/field.hpp"
 #include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
 
 namespace pav::trainer {
 
@@ -55,9 +57,10 @@ ResultsScreen resultsScreen(const recordings::Session& session);
 std::string pointsText(double points);
 
 /// The instructor's timeline under a played-back session: its span, where the playback is, and the events
-/// that matter to a debrief (assist toggles, impacts, gates, resets, the SOI), each a coloured mark.
+/// that matter to a debrief (assist toggles, impacts, gates, resets, the SOI, flight-mode switches), each a
+/// coloured mark.
 struct HudTimeline {
-  enum class Kind { kAssist, kImpact, kGate, kGateMissed, kReset, kSoi, kOther };
+  enum class Kind { kAssist, kImpact, kGate, kGateMissed, kReset, kSoi, kFlightMode, kOther };
   struct Mark {
     double t_s = 0.0;
     Kind kind = Kind::kOther;
@@ -83,8 +86,8 @@ struct HudState {
   bool in_geofence = false, in_los = false, sensor_stale = false, pad_unplugged = false;
   ViewMode mode = ViewMode::kChase;
   HudTask task;
-  std::string flight_mode;              // the keyboard's assisted flight mode ("altitude"), empty: not shown
-  double radar_range_m = 0;             // the radar's radius in metres; 0: twice the SOI
+  std::string flight_mode;   // the pilot's assisted flight mode ("altitude"; flight_mode events), empty: none
+  double radar_range_m = 0;  // the radar's radius in metres; 0: twice the SOI
   std::optional<HudTimeline> timeline;  // a played-back session's (the instructor's debrief)
   std::string notice;  // a short line ("assist off", "view: top-down"), shown until notice_until_s
   double notice_until_s = -1.0;
@@ -96,13 +99,34 @@ class HudTracker {
   explicit HudTracker(const recordings::Scenario& scenario);
   /// Stage 7: the frame and the tick's reading (its SOI points are copied).
   void control(const TickData& d, const recordings::Frame& f);
+  /// The radar's points from a reading taken at the frame's pose: the members of the field's set U
+  /// (avoidance::pointField: in the FOV, within r_soi of the braking distance), at most a few thousand.
+  void sensed(const SensorReading& reading, const recordings::Frame& f);
   void event(const recordings::Event& e);
   HudState& state() { return state_; }
   const HudState& state() const { return state_; }
 
  private:
-  double r_soi_m_;
+  avoidance::FieldParams field_;
   HudState state_;
+};
+
+/// The attitude a frame records (roll, pitch, yaw of R_WB) as a rotation: yaw about z, pitch about y, roll
+/// about x (vehicle::eulerRpy's inverse); identity for a non-finite one.
+Eigen::Matrix3d frameAttitude(const recordings::Frame& f);
+
+/// The radar's points in a session played back (replay --view), where nothing was sensed: the points sensor
+/// (trainer/session/sensor.hpp) read again at each recorded pose against the scenario's world. A "points"
+/// session without rate or latency gets the cloud its field counted; a stereo or depth session (whose
+/// camera's cloud is not recorded) the obstacles' sampled surface at that pose.
+class PlaybackRadar {
+ public:
+  explicit PlaybackRadar(const World& world, double range_m);
+  /// The radar's points for frame f into the tracker (none where the recorded sensor had no data).
+  void sense(const recordings::Frame& f, HudTracker& tracker);
+
+ private:
+  PointsSensor sensor_;
 };
 
 }  // namespace pav::trainer

@@ -49,6 +49,7 @@ HudRgb markColour(HudTimeline::Kind k) {
          : k == K::kGateMissed ? kHudAmber
          : k == K::kAssist     ? kHudCyan
          : k == K::kReset      ? kHudWhite
+         : k == K::kFlightMode ? kForce
                                : HudRgb{150, 150, 255};
 }
 
@@ -222,14 +223,9 @@ class HudPainter {
 
   // The sensed points in the SOI (body frame, turned into the world by the attitude), the nearest ringed.
   void radarPoints(const RadarDisc& r) {
-    const Eigen::Vector3d rpy = f_.rpy_rad;
     gl::pointSize(std::max(2.0, 3.0 * u));
     gl::colour(kHudRed);
-    const Eigen::Matrix3d R_WB = rpy.allFinite() ? (Eigen::AngleAxisd(r.yaw, Eigen::Vector3d::UnitZ()) *
-                                                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                                                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                                                       .toRotationMatrix()
-                                                 : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d R_WB = frameAttitude(f_);
     const Eigen::Vector3d* nearest = nullptr;
     std::vector<V2> inside;
     for (const auto& p : st_.soi_B) {

@@ -45,7 +45,8 @@ namespace {
 // The window's phases: each reads its own keys and buttons.
 enum class Phase { kFlying, kResults, kPlayback };
 
-// What a key or a pad button asks for. Flying: pause, reset, assist, haptics, view, quit, the radar's zoom;
+// What a key or a pad button asks for. Flying: pause, reset, assist, haptics, view, quit, the radar's zoom,
+// the flight mode;
 // the results screen: retry, replay, quit; the playback: pause, seek, speed, view, jump between events, to
 // the start, quit (back to the results).
 enum class Action {
@@ -57,6 +58,7 @@ enum class Action {
   kQuit,
   kZoomIn,
   kZoomOut,
+  kFlightMode,
   kRetry,
   kReplay,
   kBack5s,
@@ -99,6 +101,7 @@ constexpr Binding kBindings[] = {
     {kF, kKey, SDLK_MINUS, A::kZoomOut},
     {kF, kKey, SDLK_KP_MINUS, A::kZoomOut},
     {kF, kKey, SDLK_LEFTBRACKET, A::kZoomOut},
+    {kF, kKey, SDLK_m, A::kFlightMode},
     {kF, kPad, SDL_CONTROLLER_BUTTON_START, A::kPause},
     {kF, kPad, SDL_CONTROLLER_BUTTON_BACK, A::kReset},
     {kF, kPad, SDL_CONTROLLER_BUTTON_Y, A::kAssist},
@@ -106,6 +109,7 @@ constexpr Binding kBindings[] = {
     {kF, kPad, SDL_CONTROLLER_BUTTON_LEFTSHOULDER, A::kView},
     {kF, kPad, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, A::kView},
     {kF, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
+    {kF, kPad, SDL_CONTROLLER_BUTTON_A, A::kFlightMode},
     {kR, kKey, SDLK_r, A::kRetry},
     {kR, kKey, SDLK_RETURN, A::kRetry},
     {kR, kKey, SDLK_p, A::kReplay},
@@ -163,6 +167,7 @@ struct LiveView::Impl {
   std::int64_t frames = 0;
   // What the keys and buttons asked for, applied at the next control tick.
   bool want_reset = false, want_assist_toggle = false, want_haptics_toggle = false, quit = false;
+  bool want_flight_mode = false;
   bool closed = false;  // the window's close box (or SDL_QUIT): nobody is there to read a results screen
   std::vector<std::uint8_t> last_flight;  // the flight's last frame, under the results screen
   std::int64_t pauses = 0;                // pauses of the flight, resumed
@@ -190,6 +195,7 @@ struct LiveView::Impl {
   }
 
   void applyFlying(Action a) {
+    want_flight_mode = want_flight_mode || a == A::kFlightMode;  // the runner cycles the pilot's mode
     switch (a) {
       case A::kPause:
         paused = !paused;
@@ -402,6 +408,10 @@ void LiveView::requestControls(const TickContext&, TickRequests& rq) {
     rq.assist = !m.tracker.state().assist_on;
     m.want_assist_toggle = false;
   }
+  if (m.want_flight_mode) {  // the runner cycles the pilot's mode and records it (a pilot without: nothing)
+    rq.next_flight_mode = true;
+    m.want_flight_mode = false;
+  }
 }
 
 void LiveView::afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
@@ -443,6 +453,7 @@ void LiveView::onEvent(const recordings::Event& e) {
   if (e.type == ev::kAssistOn || e.type == ev::kAssistOff)
     impl_->notice(e.type == ev::kAssistOn ? "assist on" : "assist off");
   if (e.type == ev::kVehicleReset) impl_->notice("reset: back to the start");
+  if (e.type == ev::kFlightMode) impl_->notice("flight mode: " + recordings::flightModeOfEvent(e));
 }
 
 StopRequest LiveView::stopRequest() {
@@ -498,6 +509,9 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
   m.play_jump = 0;
   HudTracker tracker(s.scenario);
   tracker.state().mode = m.tracker.state().mode;
+  tracker.state().flight_mode = s.flight_mode;
+  PlaybackRadar radar(world, s.scenario.sensor.far_m);  // the points are not recorded: sensed again
+  std::size_t sensed = s.frames.size();
   HudTimeline timeline = timelineOf(s);
   std::size_t next_event = 0;
   double t = s.frames.front().t_s;
@@ -527,6 +541,8 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
       // Seeking back: the events are followed again from the start (the HUD's counters are rebuilt).
       tracker = HudTracker(s.scenario);
       tracker.state().mode = m.tracker.state().mode;
+      tracker.state().flight_mode = s.flight_mode;
+      sensed = s.frames.size();
       next_event = 0;
       i = 0;
     }
@@ -534,6 +550,10 @@ void LiveView::playBack(const recordings::Session& s, const World& world) {
     while (i + 1 < s.frames.size() && s.frames[i + 1].t_s <= t) ++i;
     while (next_event < s.events.size() && s.events[next_event].t_s <= s.frames[i].t_s)
       tracker.event(s.events[next_event++]);
+    if (sensed != i) {
+      radar.sense(s.frames[i], tracker);
+      sensed = i;
+    }
     auto& st = tracker.state();
     st.frame = s.frames[i];
     st.paused = m.play_paused;

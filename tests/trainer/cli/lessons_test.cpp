@@ -66,13 +66,20 @@ TEST_CASE("every lesson of the course flies and passes with its pilot and progre
     // stderr is not a terminal here: no progress bar in the output.
     REQUIRE(out.find(" real time  ETA ") == std::string::npos);
   }
-  // A lesson session replays bit for bit.
+  // A lesson session replays bit for bit, and replay --record keeps its lesson: the header's and the result.
+  const fs::path again = freshDir("pav_lessons_course_replayed");
   for (const char* name : {"first-gates", "hover-and-hold"}) {
-    const std::string out = capture("replay " + (dir / (std::string(name) + ".json")).string(), rc);
+    const fs::path replayed = again / (std::string(name) + ".json");
+    const std::string out = capture(
+        "replay " + (dir / (std::string(name) + ".json")).string() + " --record " + replayed.string(), rc);
     INFO(out);
     REQUIRE(rc == 0);
     REQUIRE(out.find("replay identical") != std::string::npos);
+    const auto original = readJson(dir / (std::string(name) + ".json")), re = readJson(replayed);
+    CHECK(re["header"]["lesson"] == original["header"]["lesson"]);
+    CHECK(re["summary"]["lesson"] == original["summary"]["lesson"]);
   }
+  fs::remove_all(again);
   const std::string progress = capture("progress " + dir.string() + " --json " + (dir / "p.out").string() +
                                            " --csv " + (dir / "p.csv").string(),
                                        rc);
@@ -132,8 +139,15 @@ TEST_CASE("bad lessons and lesson options are refused with exit 2, nothing writt
   REQUIRE(out.find("--scenario = paper-headon: is the lesson's own") != std::string::npos);
   std::ifstream in(PAV_SOURCE_DIR "/assets/lessons/corridor.json");
   auto lesson = nlohmann::json::parse(in);
-  lesson["time_limit"] = -1;
+  lesson["flight_mode"] = "acro";
   const std::string bad = (dir / "bad.json").string();
+  std::ofstream(bad) << lesson.dump();
+  out = capture("fly --lesson " + bad + " --record " + (dir / "s.json").string(), rc);
+  REQUIRE(rc == 2);
+  REQUIRE(out.find(bad + ": flight_mode = \"acro\": must be \"manual\", \"altitude\" or \"position\"") !=
+          std::string::npos);
+  lesson["flight_mode"] = "position";
+  lesson["time_limit"] = -1;
   std::ofstream(bad) << lesson.dump();
   out = capture("fly --lesson " + bad + " --record " + (dir / "s.json").string(), rc);
   REQUIRE(rc == 2);

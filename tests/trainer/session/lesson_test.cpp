@@ -140,6 +140,28 @@ TEST_CASE("the debrief: speed, distance and time in the field of a hand-built tr
   CHECK(r.closest_traffic_m == d.closest_traffic_m);
 }
 
+TEST_CASE("the debrief's distance leaves out a reset's jump back to the start", "[unit]") {
+  recordings::Scenario sc;
+  sc.initial_position_W = Eigen::Vector3d(0, 0, 2);
+  std::vector<recordings::Frame> frames;
+  // 1 m a frame along x for 5 frames, reset (the frame of the reset is at the start, 5 m back), 3 m more.
+  for (int i = 0; i <= 9; ++i) {
+    recordings::Frame f;
+    f.tick = i;
+    f.t_s = i / 200.0;
+    f.p_WB = sc.initial_position_W + Eigen::Vector3d(i <= 5 ? i : i - 6, 0, 0);
+    frames.push_back(f);
+  }
+  const std::vector<recordings::Event> reset{{6, 0.03, "vehicle_reset", "back to the start"}};
+  // Oracle: the flown steps by hand, 5 m then 3 m.
+  CHECK(recordings::summarize(sc, frames, reset, "completed").debrief.distance_m == Approx(8.0));
+  CHECK(recordings::summarize(sc, frames, {}, "completed").debrief.distance_m == Approx(13.0));  // no reset
+  recordings::RunningSummary running(sc);  // frames first, the events at the end (as the runner feeds it)
+  for (const auto& f : frames) running.frame(f);
+  running.event(reset.front());
+  CHECK(running.summary("completed").debrief.distance_m == Approx(8.0));
+}
+
 TEST_CASE("a lesson flown through runRecorded: live state, header, summary, read back the same",
           "[functional]") {
   const auto spec = recordings::loadLesson(PAV_SOURCE_DIR "/assets/lessons/first-gates.json");

@@ -60,6 +60,28 @@ TEST_CASE("the pilot option parses its forms and refuses others", "[unit]") {
   }
 }
 
+TEST_CASE("the start flight mode: --flight-mode wins, else the lesson's, and the novice lessons fly position",
+          "[unit]") {
+  using pav::trainer::PilotChoice;
+  using pav::trainer::startFlightMode;
+  const PilotChoice kb{PilotChoice::Kind::kKeyboard, 0, ""}, pad{PilotChoice::Kind::kJoystick, 0, ""},
+      script{PilotChoice::Kind::kScript, 0, "x.json"};
+  pav::recordings::LessonSpec lesson;
+  lesson.flight_mode = "position";
+  CHECK(startFlightMode(kb, "", &lesson) == "position");
+  CHECK(startFlightMode(pad, "", &lesson) == "position");
+  CHECK(startFlightMode(kb, "manual", &lesson) == "manual");  // the command line wins
+  CHECK(startFlightMode(kb, "", nullptr).empty());            // no lesson: the pilot's default
+  CHECK(startFlightMode(script, "", &lesson).empty());        // scripts have no modes
+  // The first three lessons of the course (the novice ones) start a keyboard or pad in position mode.
+  for (const char* name : {"hover-and-hold", "first-gates", "corridor"}) {
+    INFO(name);
+    const auto spec =
+        pav::recordings::loadLesson(PAV_SOURCE_DIR "/assets/lessons/" + std::string(name) + ".json");
+    CHECK(spec.flight_mode == "position");
+  }
+}
+
 TEST_CASE("fly --pilot script: records the scripted pilot and its participant", "[functional]") {
   const auto out =
       (fs::temp_directory_path() / "pav_pilots_test" / (std::to_string(::getpid()) + "op.json")).string();

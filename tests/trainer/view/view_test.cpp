@@ -30,6 +30,7 @@
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/lesson.hpp"
+#include "trainer/session/pacer.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/plant.hpp"
 #include "trainer/session/replay.hpp"
@@ -505,6 +506,124 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   CHECK(pilot.mode() == input::FlightMode::kPosition);
 }
 
+TEST_CASE(
+    "flight-mode switches (M, a pad's A) are events, replayed to the same bytes, --pilot replay re-applies "
+    "no "
+    "switch and no toggle",
+    "[functional]") {
+  auto sc = downtown(1.5);
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  const auto padA = [] {
+    SDL_Event e;
+    SDL_zero(e);
+    e.type = SDL_CONTROLLERBUTTONDOWN;
+    e.cbutton.button = SDL_CONTROLLER_BUTTON_A;
+    e.cbutton.state = SDL_PRESSED;
+    REQUIRE(SDL_PushEvent(&e) == 1);
+  };
+  input::SdlEventPump pump;
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
+    if (k == tick(0.3)) pushKey(SDLK_m, true);  // altitude -> position
+    if (k == tick(0.31)) pushKey(SDLK_m, false);
+    if (k == tick(0.4)) pushKey(SDLK_UP, true);  // position mode: a speed forward
+    if (k == tick(0.5)) pushKey(SDLK_g, true);   // the assist off
+    if (k == tick(0.51)) pushKey(SDLK_g, false);
+    if (k == tick(0.8)) padA();  // position -> manual
+    if (k == tick(1.0)) pushKey(SDLK_UP, false);
+  });
+  CHECK(s.flight_mode == "altitude");
+  CHECK(pilot.mode() == input::FlightMode::kManual);
+  std::vector<std::pair<std::int64_t, std::string>> switches;
+  for (const auto& e : s.events)
+    if (e.type == recordings::events::kFlightMode) switches.emplace_back(e.tick, e.detail);
+  const std::vector<std::pair<std::int64_t, std::string>> want{{tick(0.3), "position (from altitude)"},
+                                                               {tick(0.8), "manual (from position)"}};
+  CHECK(switches == want);
+  // The file holds them: the header's mode and the events, read back by the reader.
+  const std::string path = temp("modes.json");
+  recordings::writeSession(s, path);
+  const auto back = recordings::readSession(path);
+  CHECK(back.flight_mode == "altitude");
+  CHECK(std::count_if(back.events.begin(), back.events.end(),
+                      [](const auto& e) { return e.type == "flight_mode"; }) == 2);
+  // The debrief's timeline marks them.
+  const auto tl = timelineOf(s);
+  CHECK(std::count_if(tl.marks.begin(), tl.marks.end(),
+                      [](const auto& m) { return m.kind == HudTimeline::Kind::kFlightMode; }) == 2);
+  // replay re-applies them: every frame and every switch to the same bytes.
+  const auto re = replaySession(s);
+  INFO(re.divergence);
+  CHECK_FALSE(re.first_divergence);
+  REQUIRE(re.session.frames.size() == s.frames.size());
+  for (std::size_t i = 0; i < s.frames.size(); ++i)
+    REQUIRE(recordings::frameText(re.session.frames[i]) == recordings::frameText(s.frames[i]));
+  std::vector<std::pair<std::int64_t, std::string>> again;
+  for (const auto& e : re.session.events)
+    if (e.type == recordings::events::kFlightMode) again.emplace_back(e.tick, e.detail);
+  CHECK(again == want);
+  CHECK(re.session.flight_mode == "altitude");
+  // fly --pilot replay:SESSION flies the recorded commands and re-applies no switch (like the toggles).
+  const auto replayed = makePilot({PilotChoice::Kind::kReplay, 0, path}, sc, {}, pump);
+  CHECK_FALSE(replayed->flightMode());
+  const auto flown = fly(sc, *replayed, pump, [](std::int64_t) {});
+  CHECK(flown.flight_mode.empty());
+  for (const char* type : {recordings::events::kFlightMode, recordings::events::kAssistOff}) {
+    INFO(type);
+    CHECK(std::any_of(s.events.begin(), s.events.end(), [&](const auto& e) { return e.type == type; }));
+    CHECK(std::none_of(flown.events.begin(), flown.events.end(),
+                       [&](const auto& e) { return e.type == type; }));
+  }
+  CHECK(flown.frames.back().tick == s.frames.back().tick);
+}
+
+namespace {
+
+// From SDL's timer thread: the P key pressed again (no REQUIRE off the test's thread).
+Uint32 pressP(Uint32, void*) {
+  SDL_Event e;
+  SDL_zero(e);
+  e.type = SDL_KEYDOWN;
+  e.key.state = SDL_PRESSED;
+  e.key.keysym.sym = SDLK_p;
+  SDL_PushEvent(&e);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("a pause of the window is no lag: the pacer's one overrun on resume is the pause fly leaves out",
+          "[functional]") {
+  auto sc = downtown(0.6);
+  const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  // Real time as fly paces an interactive flight (recorded.cpp's Pacing), and the view's pauses at the end.
+  struct Paced final : SessionComponent {
+    RealTimePacer pacer;
+    LiveView* view = nullptr;
+    std::int64_t pauses = -1;
+    void onFrame(const recordings::Frame& f) override { pacer(f.t_s); }
+    void onSessionEnd(bool) override { pauses = view->pauses(); }
+  } paced;
+  REQUIRE(SDL_InitSubSystem(SDL_INIT_TIMER) == 0);
+  input::SdlEventPump pump;
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  LiveView* view = nullptr;
+  fly(sc, pilot, pump,
+      [&](std::int64_t k) {
+        paced.view = view;
+        if (k != tick(0.2)) return;
+        pushKey(SDLK_p, true);  // paused here: the tick loop waits in the view
+        pushKey(SDLK_p, false);
+        REQUIRE(SDL_AddTimer(400, pressP, nullptr) != 0);  // resumed 0.4 s of wall time later
+      },
+      &view, {&paced});
+  // Oracle: fly's warning counts overruns beyond the pauses (warnPaceOverruns): the pause's restart of the
+  // clock is the only overrun, so nothing is said; a real stall would be one more.
+  CHECK(paced.pauses == 1);
+  CHECK(paced.pacer.overruns() == 1);
+  CHECK(paced.pacer.maxLag_s() > 0.3);
+}
+
 TEST_CASE("the results screen stays until a key: P watches the replay, R retries, Q quits", "[functional]") {
   ensureDisplay();
   auto sc = downtown(0.5);
@@ -631,9 +750,11 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
   LessonCheck check(spec, sc);
   DelayedHud hud(check, 0.3);
   input::SdlEventPump pump;
-  input::KeyboardConfig kb;
-  kb.mode = input::FlightMode::kPosition;
-  input::KeyboardPilot pilot(pump, kb, sc.vehicle);
+  // The mode the lesson starts a keyboard in (fly's choice: no --flight-mode given).
+  const PilotChoice keyboard{PilotChoice::Kind::kKeyboard, 0, ""};
+  const auto flown = makePilot(keyboard, sc, {{}, "", "", startFlightMode(keyboard, "", &spec)}, pump);
+  auto& pilot = *flown;
+  REQUIRE(pilot.flightMode() == input::FlightMode::kPosition);
   const double target_z = sc.initial_position_W.z();
   std::map<SDL_Keycode, bool> down;
   const auto hold = [&](SDL_Keycode k, bool on) {
@@ -700,6 +821,79 @@ TEST_CASE("a scripted keyboard tapper passes the first three lessons in position
     for (const auto& c : r.criteria) why += c.name + ": " + c.detail + "; ";
     INFO(lesson << ": " << why);
     CHECK(r.passed);
+  }
+}
+
+namespace {
+
+// Pixels of the HUD's red (the radar's points) inside the radar's disc, bottom right (hud_draw.cpp's radar).
+std::size_t radarRed(const std::vector<std::uint8_t>& rgb, int W, int H) {
+  const double u = H / 540.0, R = 80 * u, cx = W - R - 16 * u, cy = H - R - 16 * u;
+  std::size_t n = 0;
+  for (int y = static_cast<int>(cy - R); y < static_cast<int>(cy + R); ++y)
+    for (int x = static_cast<int>(cx - R); x < static_cast<int>(cx + R); ++x) {
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) > 0.9 * R * R) continue;  // the rim is green
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * W + x);
+      if (rgb[i] > 200 && rgb[i + 1] < 120 && rgb[i + 2] < 110) ++n;
+    }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("the playback's radar senses the recorded poses again: the points the field counted",
+          "[functional]") {
+  // The head-on case: the cube's points enter the SOI from about t = 3 s; the cruise pilot stops short.
+  auto sc = recordings::loadScenario(resolveDataFile("--scenario", "paper-headon", "scenarios"));
+  sc.duration_s = 8.0;
+  const auto s = runSession(sc);
+  const World world = buildWorld(sc);
+  // Oracle: the field's own count of U (its float kernel) in every recorded frame, against the members the
+  // playback finds by pointField in double at the pose the frame records (rpy, not the quaternion).
+  PlaybackRadar radar(world, sc.sensor.far_m);
+  HudTracker tracker(sc);
+  std::size_t frames_in_soi = 0, off = 0, most = 0, at_most = 0;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    const auto& f = s.frames[i];
+    radar.sense(f, tracker);
+    const std::size_t drawn = tracker.state().soi_B.size();
+    if (f.n_in_soi > 0) ++frames_in_soi;
+    if (drawn != f.n_in_soi) {
+      ++off;
+      INFO("t " << f.t_s << ": recorded " << f.n_in_soi << ", sensed again " << drawn);
+      CHECK(std::abs(static_cast<double>(drawn) - static_cast<double>(f.n_in_soi)) <= 2.0);
+    }
+    if (f.n_in_soi > most) most = f.n_in_soi, at_most = i;
+  }
+  CHECK(frames_in_soi > 50);
+  CHECK(off <= s.frames.size() / 100);  // rounding at U's edge only
+  REQUIRE(most > 20);
+  // Under Xvfb, the window's playback (replay --view's player) draws them: ended on the frame with the most
+  // points in the SOI, and on one before any, at 640x480 and 1920x1080. Played at 8x ("]" three times).
+  ensureDisplay();
+  std::size_t before_last = 0;
+  for (std::size_t i = 0; i < s.frames.size() && s.frames[i].n_in_soi == 0; ++i) before_last = i;
+  for (const auto& [W, H] : std::vector<std::pair<int, int>>{{640, 480}, {1920, 1080}}) {
+    std::size_t red[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      recordings::Session cut = s;
+      cut.frames.resize((k == 0 ? before_last : at_most) + 1);
+      input::SdlEventPump pump;
+      LiveViewOptions lo;
+      lo.width = W;
+      lo.height = H;
+      LiveView view(sc, world, pump, lo);
+      for (int n = 0; n < 3; ++n) pushKey(SDLK_RIGHTBRACKET, true);
+      view.playBack(cut, world);
+      red[k] = radarRed(view.lastFrame(), W, H);
+      writeRgbPng(temp("playback-radar-" + std::to_string(k) + "-" + std::to_string(W) + "x" +
+                       std::to_string(H) + ".png"),
+                  view.lastFrame(), W, H);
+    }
+    INFO(W << "x" << H << ": red pixels in the radar before the SOI " << red[0] << ", at the most points "
+           << red[1]);
+    CHECK(red[0] < 5);
+    CHECK(red[1] > 20 + red[0]);
   }
 }
 
