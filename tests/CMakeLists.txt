@@ -82,22 +82,23 @@ endif()
 # Studies: experiment files, cells, the batch orchestration in process (the pool, the sbatch script), the batch
 # command, analyze DIR, the safety suite as cells.
 pav_add_tests(test_study SOURCES trainer/study/study_test.cpp trainer/study/batch_test.cpp trainer/study/pool_test.cpp
-                                 trainer/study/slurm_test.cpp trainer/cli/batch_test.cpp
+                                 trainer/study/slurm_test.cpp trainer/study/sweep_test.cpp trainer/cli/batch_test.cpp
               LIBS pav_study nlohmann_json::nlohmann_json)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
   set_source_files_properties(trainer/cli/batch_test.cpp trainer/study/study_test.cpp trainer/study/batch_test.cpp
-                              trainer/study/slurm_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+                              trainer/study/slurm_test.cpp trainer/study/sweep_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 target_compile_definitions(test_study PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_study pavtrainer)
 # The bad-input corpus alone: it needs only the executable, so it builds in seconds.
 pav_add_tests(test_cli SOURCES trainer/cli/bad_input_test.cpp trainer/cli/results_test.cpp
                                trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
+                               trainer/cli/sweep_test.cpp
               LIBS nlohmann_json::nlohmann_json pav_analysis)
 target_compile_definitions(test_cli PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # command lines built with std::string +: GCC 12 bug 105329
   set_source_files_properties(trainer/cli/reliability_test.cpp trainer/cli/analyze_model_test.cpp
-                              PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+                              trainer/cli/sweep_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 add_dependencies(test_cli pavtrainer)
 find_package(SDL2 2.24 REQUIRED)

@@ -36,6 +36,7 @@ Command addSafetyCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);       // a look at a city
 Command addScenariosCommand(CLI::App& app);  // the built-ins
 Command addBatchCommand(CLI::App& app);      // studies (docs/studies.md)
+Command addSweepCommand(CLI::App& app);      // a grid of what-ifs (docs/sweep.md)
 
 /// Runs `pavtrainer fly ARGS...` (args[0] == "fly") in this process through fly's own parser and function:
 /// what a batch cell is. Its summary into *summary when given. Returns fly's exit status.

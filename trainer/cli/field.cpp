@@ -79,10 +79,12 @@ void writeGridCsv(const avoidance::PotentialGrid& grid, const FieldOptions& g) {
 void writeGridPng(const recordings::FieldCase& c, const avoidance::PotentialGrid& grid,
                   const FieldOptions& g) {
   trainer::HeatmapFigure fig;
-  char title[160];
-  std::snprintf(title, sizeof title,
-                "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg", c.field.mu,
-                c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
+  char title[200];
+  std::snprintf(
+      title, sizeof title,
+      "U of one point (eqs 3-4): mu %g, r_soi %g m, r_m %.3g m, FOV %g x %g deg; U > 0 while r - r_m "
+      "< r_soi (eq 3): out to r_soi + r_m",
+      c.field.mu, c.field.r_soi_m, grid.r_brake_m, c.field.fov_h_deg, c.field.fov_v_deg);
   fig.title = title;
   fig.x_label = "x_B of the point [m] (vehicle at 0, heading +x)";
   fig.y_label = g.plane == "xy" ? "y_B of the point [m]" : "z_B of the point [m]";
@@ -95,6 +97,13 @@ void writeGridPng(const recordings::FieldCase& c, const avoidance::PotentialGrid
   if (grid.r_brake_m > 0) fig.circles.push_back({grid.r_brake_m, {255, 255, 255}, label});
   std::snprintf(label, sizeof label, "r_soi = %g m (dashed)", c.field.r_soi_m);
   fig.circles.push_back({c.field.r_soi_m, {120, 230, 120}, label});
+  // Eq 3 measures the SOI from the braking distance (zero only where r - r_m >= r_soi): the field reaches
+  // r_soi + r_m, past the r_soi circle.
+  if (grid.r_brake_m > 0) {
+    std::snprintf(label, sizeof label, "r_soi + r_m = %.3g m (dashed): U = 0 beyond (eq 3)",
+                  c.field.r_soi_m + grid.r_brake_m);
+    fig.circles.push_back({c.field.r_soi_m + grid.r_brake_m, {255, 200, 60}, label});
+  }
   // The vehicle at the origin; its velocity (the approach speed along +x, else the case's) as 2 s of travel.
   const Eigen::Vector3d v =
       g.approach_speed ? Eigen::Vector3d(*g.approach_speed, 0.0, 0.0) : c.vehicle_velocity_B;

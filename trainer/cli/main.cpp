@@ -15,11 +15,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(pav::trainer::kVersion) + " (" + pav::trainer::kCommit + ")");
   app.require_subcommand(1);
   const std::vector<pav::cli::Command> commands{
-      pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app),  pav::cli::addReplayCommand(app),
-      pav::cli::addRecoverCommand(app),    pav::cli::addAnalyzeCommand(app),  pav::cli::addExportCommand(app),
-      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),    pav::cli::addPlotCommand(app),
-      pav::cli::addHapticsCommand(app),    pav::cli::addSafetyCommand(app),   pav::cli::addViewCommand(app),
-      pav::cli::addScenariosCommand(app),  pav::cli::addBatchCommand(app),    pav::cli::addReportCommand(app),
+      pav::cli::addFlyCommand(app),        pav::cli::addDevicesCommand(app),
+      pav::cli::addReplayCommand(app),     pav::cli::addRecoverCommand(app),
+      pav::cli::addAnalyzeCommand(app),    pav::cli::addExportCommand(app),
+      pav::cli::addExperimentCommand(app), pav::cli::addFieldCommand(app),
+      pav::cli::addPlotCommand(app),       pav::cli::addHapticsCommand(app),
+      pav::cli::addSafetyCommand(app),     pav::cli::addViewCommand(app),
+      pav::cli::addScenariosCommand(app),  pav::cli::addBatchCommand(app),
+      pav::cli::addSweepCommand(app),      pav::cli::addReportCommand(app),
       pav::cli::addLessonsCommand(app),    pav::cli::addProgressCommand(app),
   };
   // CLI11 reads an unknown first word as a stray argument and says only "A subcommand is required".

@@ -76,11 +76,13 @@ std::vector<LegendEntry> legendOf(const MapInput& in, bool side, bool buildings,
       {"start", Rgb{44, 160, 44}, LegendEntry::kMarker}};
   if (n_impacts)
     legend.push_back({"impact (" + std::to_string(n_impacts) + ")", Rgb{214, 39, 40}, LegendEntry::kMarker});
-  if (buildings)
-    legend.push_back({side ? "building (within 15 m of the path)" : "building (darker: taller)",
-                      Rgb{120, 120, 120}, LegendEntry::kBox});
-  if (!in.scenario.obstacles.empty())
-    legend.push_back({"obstacle (moving: at t = 0)", Rgb{150, 110, 60}, LegendEntry::kBox});
+  if (buildings) legend.push_back({trainer::buildingLegend(side), Rgb{120, 120, 120}, LegendEntry::kBox});
+  const auto& obs = in.scenario.obstacles;
+  if (!obs.empty()) {
+    const bool moving = std::any_of(obs.begin(), obs.end(), [](const auto& b) { return b.moving(); });
+    legend.push_back(
+        {moving ? "obstacle (moving ones: at t = 0)" : "obstacle", Rgb{150, 110, 60}, LegendEntry::kBox});
+  }
   if (!a.airways.empty()) legend.push_back({"airway corridor", Rgb{70, 130, 220}, LegendEntry::kBox});
   if (!a.route_W.empty()) legend.push_back({"ideal route", Rgb{30, 30, 30}, LegendEntry::kDashed});
   if (!a.gates.empty()) legend.push_back({"gate (number: order)", Rgb{230, 120, 0}, LegendEntry::kLine});
@@ -164,47 +166,31 @@ std::string airwayLayer(const MapView& m) {
   return o + "</g>";
 }
 
-// From the side, only buildings within 15 m (horizontally) of some point of the path: the rest of the city
-// would hide it.
-bool nearPath(const recordings::BuildingSpec& bl, const std::vector<PathSample>& path) {
-  for (const auto& p : path) {
-    const double dx = std::max(std::abs(p.p_W.x() - bl.center_W.x()) - 0.5 * bl.size_m.x(), 0.0);
-    const double dy = std::max(std::abs(p.p_W.y() - bl.center_W.y()) - 0.5 * bl.size_m.y(), 0.0);
-    if (dx * dx + dy * dy <= 15.0 * 15.0) return true;
-  }
-  return false;
-}
-
-// From above: grey by height (darker: taller), a prism by its footprint polygon.
-std::string buildingFromAbove(const MapView& m, const recordings::BuildingSpec& bl, double top_max) {
-  const double ax = bl.center_W.x() - 0.5 * bl.size_m.x(), bx = bl.center_W.x() + 0.5 * bl.size_m.x();
-  const double ay = bl.center_W.y() - 0.5 * bl.size_m.y(), by = bl.center_W.y() + 0.5 * bl.size_m.y();
-  if (!m.b.intersects(ax, bx, ay, by)) return "";
-  const int grey = static_cast<int>(std::lround(215 - 120 * std::clamp(bl.top_m / top_max, 0.0, 1.0)));
-  char fill[16];
-  std::snprintf(fill, sizeof fill, "#%02x%02x%02x", grey, grey, grey);
-  if (bl.prism()) {
-    std::string pts;
-    for (const auto& q : bl.footprint_W) pts += m.P(q.x(), q.y()) + " ";
-    return "<polygon points=\"" + pts + "\" fill=\"" + fill + "\"/>";
-  }
-  return m.rect(ax, bx, ay, by, std::string("fill=\"") + fill + "\"");
-}
-
-// Only what is in view.
+// The buildings of trainer::buildingOutlines in view: from above grey by height (darker: taller), from the
+// side translucent.
 std::string buildingLayer(const MapView& m, const std::vector<recordings::BuildingSpec>& buildings) {
   if (buildings.empty()) return "";
-  double top_max = 1.0;
-  for (const auto& bl : buildings) top_max = std::max(top_max, bl.top_m);
+  std::vector<Eigen::Vector3d> path;
+  for (const auto& p : m.in.path) path.push_back(p.p_W);
   std::string o = "<g data-series=\"buildings\" stroke=\"#666\" stroke-width=\"0.5\">";
-  for (const auto& bl : buildings) {
-    if (!m.side) {
-      o += buildingFromAbove(m, bl, top_max);
+  for (const auto& bl : trainer::buildingOutlines(buildings, m.side, path)) {
+    double ax = bl.corners.front().x(), bx = ax, ay = bl.corners.front().y(), by = ay;
+    for (const auto& q : bl.corners) {
+      ax = std::min(ax, q.x()), bx = std::max(bx, q.x()), ay = std::min(ay, q.y()), by = std::max(by, q.y());
+    }
+    if (!m.b.intersects(ax, bx, ay, by)) continue;
+    const int grey = static_cast<int>(std::lround(215 - 120 * bl.height_share));
+    char fill[16];
+    std::snprintf(fill, sizeof fill, "#%02x%02x%02x", grey, grey, grey);
+    const std::string style =
+        m.side ? "fill=\"#888\" fill-opacity=\"0.35\"" : std::string("fill=\"") + fill + "\"";
+    if (bl.rectangle) {
+      o += m.rect(ax, bx, ay, by, style);
       continue;
     }
-    const double ax = bl.center_W.x() - 0.5 * bl.size_m.x(), bx = bl.center_W.x() + 0.5 * bl.size_m.x();
-    if (!m.b.intersects(ax, bx, bl.base_m, bl.top_m) || !nearPath(bl, m.in.path)) continue;
-    o += m.rect(ax, bx, bl.base_m, bl.top_m, "fill=\"#888\" fill-opacity=\"0.35\"");
+    std::string pts;
+    for (const auto& q : bl.corners) pts += m.P(q.x(), q.y()) + " ";
+    o += "<polygon points=\"" + pts + "\" " + style + "/>";
   }
   return o + "</g>";
 }

@@ -79,4 +79,48 @@ void appendFacePoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doub
   }
 }
 
+namespace {
+
+// Within 15 m (horizontally) of some point of the path.
+bool nearPath(const recordings::BuildingSpec& bl, const std::vector<Eigen::Vector3d>& path) {
+  for (const auto& p : path) {
+    const double dx = std::max(std::abs(p.x() - bl.center_W.x()) - 0.5 * bl.size_m.x(), 0.0);
+    const double dy = std::max(std::abs(p.y() - bl.center_W.y()) - 0.5 * bl.size_m.y(), 0.0);
+    if (dx * dx + dy * dy <= 15.0 * 15.0) return true;
+  }
+  return false;
+}
+
+std::vector<Eigen::Vector2d> box(double ax, double bx, double ay, double by) {
+  return {{ax, ay}, {bx, ay}, {bx, by}, {ax, by}};
+}
+
+}  // namespace
+
+std::vector<BuildingOutline> buildingOutlines(const std::vector<recordings::BuildingSpec>& buildings,
+                                              bool side, const std::vector<Eigen::Vector3d>& path) {
+  double top_max = 1.0;
+  for (const auto& bl : buildings) top_max = std::max(top_max, bl.top_m);
+  std::vector<BuildingOutline> out;
+  for (const auto& bl : buildings) {
+    const double ax = bl.center_W.x() - 0.5 * bl.size_m.x(), bx = bl.center_W.x() + 0.5 * bl.size_m.x();
+    const double share = std::clamp(bl.top_m / top_max, 0.0, 1.0);
+    if (side) {
+      if (nearPath(bl, path)) out.push_back({box(ax, bx, bl.base_m, bl.top_m), true, share});
+      continue;
+    }
+    if (bl.prism()) {
+      out.push_back({bl.footprint_W, false, share});
+      continue;
+    }
+    const double ay = bl.center_W.y() - 0.5 * bl.size_m.y(), by = bl.center_W.y() + 0.5 * bl.size_m.y();
+    out.push_back({box(ax, bx, ay, by), true, share});
+  }
+  return out;
+}
+
+const char* buildingLegend(bool side) {
+  return side ? "building (within 15 m of the path)" : "building (darker: taller)";
+}
+
 }  // namespace pav::trainer

@@ -231,3 +231,38 @@ TEST_CASE("ODE: the vehicle flown into a building collides with it, by its id", 
   REQUIRE(hit);
   REQUIRE(plant.state().p_WB.x() < 10.0);  // stopped at the face, not through it
 }
+
+TEST_CASE("building outlines: every footprint from above, from the side those near the path", "[unit]") {
+  BuildingSpec near_box, far_box, prism;
+  near_box.center_W = {10.0, 0.0}, near_box.size_m = {4.0, 6.0}, near_box.top_m = 20.0;
+  far_box.center_W = {10.0, 40.0}, far_box.size_m = {4.0, 4.0}, far_box.top_m = 40.0;
+  prism.center_W = {30.0, 16.0}, prism.size_m = {10.0, 10.0}, prism.top_m = 10.0;  // its bounding box
+  prism.footprint_W = {{25.0, 11.0}, {35.0, 11.0}, {35.0, 14.0}, {28.0, 14.0}, {28.0, 21.0}, {25.0, 21.0}};
+  const std::vector<BuildingSpec> city = {near_box, far_box, prism};
+  const std::vector<Eigen::Vector3d> path = {{0.0, 0.0, 1.0}, {20.0, 0.0, 1.0}};
+  const auto top = pav::trainer::buildingOutlines(city, false, path);
+  REQUIRE(top.size() == 3);
+  CHECK(top[0].rectangle);
+  CHECK(top[0].corners.front() == Eigen::Vector2d(8.0, -3.0));
+  CHECK(top[0].corners[2] == Eigen::Vector2d(12.0, 3.0));
+  CHECK(top[1].height_share == 1.0);  // the tallest
+  CHECK(top[0].height_share == 0.5);
+  CHECK(!top[2].rectangle);
+  CHECK(top[2].corners == prism.footprint_W);  // the L as it stands, not its box
+  // From the side: brute force over the path's points, the horizontal gap to each box within 15 m.
+  const auto side = pav::trainer::buildingOutlines(city, true, path);
+  std::size_t expected = 0;
+  for (const auto& b : city) {
+    bool near = false;
+    for (double x = 0.0; x <= 20.0; x += 20.0) {
+      const double dx = std::max(std::abs(x - b.center_W.x()) - 0.5 * b.size_m.x(), 0.0);
+      const double dy = std::max(std::abs(0.0 - b.center_W.y()) - 0.5 * b.size_m.y(), 0.0);
+      near = near || std::hypot(dx, dy) <= 15.0;
+    }
+    expected += near ? 1 : 0;
+  }
+  CHECK(expected == 2);  // the far box (37 m off) is not
+  REQUIRE(side.size() == expected);
+  CHECK(side[0].corners.front() == Eigen::Vector2d(8.0, 0.0));  // x span from base ...
+  CHECK(side[0].corners[2] == Eigen::Vector2d(12.0, 20.0));     // ... to top
+}

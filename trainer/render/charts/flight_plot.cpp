@@ -11,6 +11,7 @@
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/render/charts/line_plot.hpp"
 #include "trainer/render/charts/trajectory_canvas.hpp"
+#include "trainer/world/city.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -171,6 +172,23 @@ std::vector<PlotMark> impactMarks(const recordings::Session& s, bool labelled) {
   return marks;
 }
 
+std::vector<PlotMark> eventMarks(const recordings::Session& s, bool labelled) {
+  // An impact red with its closing speed (impactMarks), every other event in a colour of its type.
+  const Rgb palette[] = {kGreen, kBlue, kPurple, kOrange, kGrey};
+  std::vector<std::string> types;
+  std::vector<PlotMark> marks;
+  for (const auto& e : s.events) {
+    if (e.impact) continue;
+    auto it = std::find(types.begin(), types.end(), e.type);
+    if (it == types.end()) it = types.insert(types.end(), e.type);
+    marks.push_back(
+        {e.t_s, labelled ? e.type : "", palette[static_cast<std::size_t>(it - types.begin()) % 5]});
+  }
+  const auto impacts = impactMarks(s, labelled);
+  marks.insert(marks.end(), impacts.begin(), impacts.end());
+  return marks;
+}
+
 void writeFlightPlot(const recordings::Session& s, const std::string& png_path) {
   std::vector<double> t;
   auto panels = flightPanels(s.scenario);
@@ -179,8 +197,8 @@ void writeFlightPlot(const recordings::Session& s, const std::string& png_path) 
     appendFlightFrame(panels, f);
   }
   fitFlightPanels(panels, s.scenario);
-  // Impacts: a red line across every panel, labelled with the closing speed in the top one.
-  for (std::size_t k = 0; k < panels.size(); ++k) panels[k].marks = impactMarks(s, k == 0);
+  // Events: a labelled line across every panel (the labels in the top one), impacts red with their speed.
+  for (std::size_t k = 0; k < panels.size(); ++k) panels[k].marks = eventMarks(s, k == 0);
   const int width = 1100, panel_h = 140;
   const auto rgb = renderLinePlot(flightTitle(s), t, panels, width, panel_h);
   writeRgbPng(png_path, rgb, width, static_cast<int>(rgb.size() / (3 * static_cast<std::size_t>(width))));
@@ -222,7 +240,8 @@ int drawTrajectory(TrajectoryCanvas& canvas, const recordings::Session& s, int a
 }
 
 // Time along viridis (t [s]), then a swatch for each thing drawn.
-ColourBar trajectoryBar(const recordings::Scenario& sc, double t_end, int impacts, bool side) {
+ColourBar trajectoryBar(const recordings::Scenario& sc, double t_end, int impacts, bool side,
+                        bool buildings) {
   ColourBar bar;
   bar.label = "t [s]";
   for (int k = 0; k < 256; ++k) bar.ramp.push_back(viridis(k / 255.0));
@@ -232,6 +251,7 @@ ColourBar trajectoryBar(const recordings::Scenario& sc, double t_end, int impact
   bar.swatches = {{kObstacleGrey, any_moving ? "obstacle (moving ones: at t = 0)" : "obstacle"},
                   {kStart, "start"}};
   if (impacts > 0) bar.swatches.emplace_back(kRed, "impact (" + std::to_string(impacts) + ")");
+  if (buildings) bar.swatches.emplace_back(Rgb{150, 150, 150}, buildingLegend(side));
   if (side) bar.swatches.emplace_back(kGroundBrown, "ground z = 0");
   return bar;
 }
@@ -247,6 +267,9 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
   if (side) ry.add(0.0);  // the ground in view
   TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
   const double t_end = s.frames.empty() ? 1.0 : std::max(s.frames.back().t_s, 1e-9);
+  std::vector<Eigen::Vector3d> path;
+  for (const auto& f : s.frames) path.push_back(f.p_WB);
+  const bool buildings = canvas.fillBuildings(sc, side, path) > 0;
   const int impacts = drawTrajectory(canvas, s, axis, side, t_end);
   const std::string title = sc.name + ": trajectory from " + (side ? "the side (x-z)" : "above (x-y)") +
                             ", " + s.summary.outcome + ", " + assistText(sc) +
@@ -255,7 +278,7 @@ void writeTrajectoryFigure(const recordings::Session& s, const std::string& png_
   const auto img =
       renderImagePlot(title, canvas.rgb, canvas.w, canvas.h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo,
                       canvas.y_hi, "x [m] (world ENU, east)", side ? "z [m] (up)" : "y [m] (north)",
-                      trajectoryBar(sc, t_end, impacts, side), out_w, out_h);
+                      trajectoryBar(sc, t_end, impacts, side, buildings), out_w, out_h);
   writeRgbPng(png_path, img, out_w, out_h);
 }
 
@@ -295,16 +318,7 @@ void writeCommandsPlot(const recordings::Session& s, const std::string& png_path
   }
   fitCommandPanels(cmd, s.scenario);
   // Events: labelled vertical lines across the three panels (impacts red), the labels in the top one.
-  const Rgb palette[] = {kGreen, kBlue, kPurple, kOrange, kGrey};
-  std::vector<std::string> types;
-  for (const auto& e : s.events) {
-    if (std::find(types.begin(), types.end(), e.type) == types.end()) types.push_back(e.type);
-  }
-  for (const auto& e : s.events) {
-    const auto k = static_cast<std::size_t>(std::find(types.begin(), types.end(), e.type) - types.begin());
-    const Rgb c = e.impact ? kRed : palette[k % 5];
-    for (std::size_t p = 0; p < cmd.size(); ++p) cmd[p].marks.push_back({e.t_s, p == 0 ? e.type : "", c});
-  }
+  for (std::size_t p = 0; p < cmd.size(); ++p) cmd[p].marks = eventMarks(s, p == 0);
   const int width = 1100, panel_h = 160;
   const std::string what_if = whatIfText(s);
   const std::string title = s.scenario.name + ": pilot, assist and total commands (" + s.summary.outcome +

@@ -21,6 +21,7 @@ namespace pav::trainer {
 ///  r_soi;
 ///  5. y and z of p_WB [m] (world ENU), dashed: the top of each static obstacle;
 ///  6. x of p_WB [m], dashed: the near and far faces of each static obstacle.
+/// The session's events as labelled vertical lines across the panels (eventMarks; impacts red).
 /// Throws std::runtime_error naming the path if it cannot be written.
 void writeFlightPlot(const recordings::Session& session, const std::string& png_path);
 
@@ -48,6 +49,10 @@ std::string assistText(const recordings::Scenario& scenario);
 std::string whatIfText(const recordings::Session& session);
 /// A red vertical line at each impact (collision and ground contact), labelled with its speed when labelled.
 std::vector<PlotMark> impactMarks(const recordings::Session& session, bool labelled);
+
+/// Every event as a vertical line (writeFlightPlot's and writeCommandsPlot's, across every panel): impacts as
+/// impactMarks, the others in a colour per event type, labelled with the type when labelled.
+std::vector<PlotMark> eventMarks(const recordings::Session& session, bool labelled);
 
 /// The same for writeCommandsPlot's roll, pitch and thrust panels (pilot dashed, assist, total).
 std::vector<PlotPanel> commandPanels();

@@ -13,6 +13,7 @@
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/render/charts/line_plot.hpp"
 #include "trainer/render/charts/trajectory_canvas.hpp"
+#include "trainer/world/city.hpp"
 
 namespace pav::trainer {
 namespace {
@@ -69,6 +70,25 @@ std::vector<std::string> differingKeys(const std::vector<std::map<std::string, s
   return out;
 }
 
+// The keys the sessions' --set overrides name first (in the order the headers give them): what the engineer
+// changed leads the labels and the title, ahead of what a change implies (assist.mode=improved resolves a
+// dozen assist keys).
+std::vector<std::string> overridesFirst(std::vector<std::string> keys,
+                                        const std::vector<recordings::Session>& sessions) {
+  std::vector<std::string> named;
+  for (const auto& s : sessions)
+    for (const auto& o : s.overrides) {
+      const std::string key = o.substr(0, o.find('='));
+      if (std::find(named.begin(), named.end(), key) == named.end()) named.push_back(key);
+    }
+  auto front = keys.begin();
+  for (const auto& key : named) {
+    const auto it = std::find(front, keys.end(), key);
+    if (it != keys.end()) std::rotate(front, it, it + 1), ++front;
+  }
+  return keys;
+}
+
 // Values of a session's frames at the master time axis: the frame at or before each t, none past its end.
 std::vector<std::size_t> sampleIndex(const recordings::Session& s, const std::vector<double>& t) {
   std::vector<std::size_t> idx(t.size(), std::numeric_limits<std::size_t>::max());
@@ -96,10 +116,14 @@ std::string overlayTitle(const std::vector<recordings::Session>& sessions,
          (differ.empty() ? "" : "; what-if " + join(differ, ", "));
 }
 
-// Every session's path in its colour, an impact as its colour's cross, over the first session's static
+// Every session's path in its colour, an impact as its colour's cross, over the first session's city, static
 // obstacles and the ground (from the side); the first session's start as a black square.
-void drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordings::Session>& sessions,
+bool drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordings::Session>& sessions,
                              int axis, bool side, const Rgb& obstacle, const Rgb& ground) {
+  std::vector<Eigen::Vector3d> path;
+  for (const auto& s : sessions)
+    for (const auto& f : s.frames) path.push_back(f.p_WB);
+  const bool buildings = canvas.fillBuildings(sessions.front().scenario, side, path) > 0;
   for (const auto& b : sessions.front().scenario.obstacles) {
     if (!b.moving()) canvas.fillObstacle(b, axis, obstacle);
   }
@@ -120,11 +144,12 @@ void drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordi
     for (int d = -4; d <= 4; ++d)
       for (int e = -4; e <= 4; ++e) canvas.put(canvas.px(p.x()) + d, canvas.py(p[axis]) + e, {0, 0, 0});
   }
+  return buildings;
 }
 
 // The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs bottom
 // to top: the last session first, so the first is at the top beside its label), then the swatches.
-ColourBar overlayBar(const std::vector<std::string>& labels, bool side, const Rgb& obstacle,
+ColourBar overlayBar(const std::vector<std::string>& labels, bool side, bool buildings, const Rgb& obstacle,
                      const Rgb& ground) {
   ColourBar bar;
   bar.label = "";
@@ -135,6 +160,7 @@ ColourBar overlayBar(const std::vector<std::string>& labels, bool side, const Rg
     bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
   bar.swatches = {{obstacle, "static obstacle"}, {{0, 0, 0}, "start"}};
   bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact");
+  if (buildings) bar.swatches.emplace_back(Rgb{150, 150, 150}, buildingLegend(side));
   if (side) bar.swatches.emplace_back(ground, "ground z = 0");
   return bar;
 }
@@ -152,14 +178,14 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
   if (side) ry.add(0.0);
   TrajectoryCanvas canvas(rx.lo, rx.hi, ry.lo, ry.hi);
   const Rgb obstacle{190, 190, 190}, ground{150, 120, 90};
-  drawOverlayTrajectories(canvas, sessions, axis, side, obstacle, ground);
+  const bool buildings = drawOverlayTrajectories(canvas, sessions, axis, side, obstacle, ground);
   int out_w = 0, out_h = 0;
   const auto img = renderImagePlot(
       overlayTitle(sessions, keys,
                    side ? "trajectories from the side (x-z)" : "trajectories from above (x-y)"),
       canvas.rgb, canvas.w, canvas.h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi,
       "x [m] (world ENU, east)", side ? "z [m] (up)" : "y [m] (north)",
-      overlayBar(labels, side, obstacle, ground), out_w, out_h);
+      overlayBar(labels, side, buildings, obstacle, ground), out_w, out_h);
   writeRgbPng(path, img, out_w, out_h);
 }
 
@@ -168,7 +194,7 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
 std::vector<std::string> sessionLabels(const std::vector<recordings::Session>& sessions) {
   std::vector<std::map<std::string, std::string>> attrs;
   for (const auto& s : sessions) attrs.push_back(attributes(s));
-  const auto keys = differingKeys(attrs);
+  const auto keys = overridesFirst(differingKeys(attrs), sessions);
   std::vector<std::string> labels;
   for (std::size_t k = 0; k < sessions.size(); ++k) {
     std::vector<std::string> parts;
@@ -250,7 +276,7 @@ std::vector<std::string> writeOverlayFigures(const std::vector<recordings::Sessi
                                              const std::vector<std::string>& labels, const std::string& dir) {
   std::vector<std::map<std::string, std::string>> attrs;
   for (const auto& s : sessions) attrs.push_back(attributes(s));
-  const auto keys = differingKeys(attrs);
+  const auto keys = overridesFirst(differingKeys(attrs), sessions);
   const std::vector<double> t = masterTime(sessions);
   std::vector<PlotPanel> panels;
   for (const auto& q : kQuantities) panels.push_back(overlayPanel(q, sessions, labels, t, panels.empty()));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "trainer/world/city.hpp"
+
 namespace pav::trainer {
 
 void addExtent(const recordings::ObstacleSpec& b, int axis, ValueRange& rx, ValueRange& ry) {
@@ -46,6 +48,58 @@ void TrajectoryCanvas::fill(double x0, double x1, double y0, double y1, const Rg
 void TrajectoryCanvas::fillObstacle(const recordings::ObstacleSpec& b, int axis, const Rgb& c) {
   fill(b.center_W.x() - 0.5 * b.size_m.x(), b.center_W.x() + 0.5 * b.size_m.x(),
        b.center_W[axis] - 0.5 * b.size_m[axis], b.center_W[axis] + 0.5 * b.size_m[axis], c);
+}
+
+void TrajectoryCanvas::fillPolygon(const std::vector<Eigen::Vector2d>& corners, const Rgb& c, double alpha,
+                                   const Rgb& edge) {
+  if (corners.size() < 3) return;
+  std::vector<double> cx, cy;  // the corners in pixels
+  for (const auto& q : corners) cx.push_back((q.x() - x_lo) * sx), cy.push_back((y_hi - q.y()) * sy);
+  const std::size_t n = corners.size();
+  const auto [lo, hi] = std::minmax_element(cy.begin(), cy.end());
+  // Even-odd scan lines through pixel centres.
+  for (int y = std::max(0, static_cast<int>(std::floor(*lo))); y <= std::min(h - 1, static_cast<int>(*hi));
+       ++y) {
+    const double yc = y + 0.5;
+    std::vector<double> xs;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t j = (k + 1) % n;
+      if ((cy[k] <= yc) != (cy[j] <= yc))
+        xs.push_back(cx[k] + (yc - cy[k]) / (cy[j] - cy[k]) * (cx[j] - cx[k]));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      for (int x = std::max(0, static_cast<int>(std::lround(xs[k])));
+           x < std::min(w, static_cast<int>(std::lround(xs[k + 1]))); ++x) {
+        auto* p = &rgb[3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                            static_cast<std::size_t>(x))];
+        for (int ch = 0; ch < 3; ++ch)
+          p[ch] = static_cast<std::uint8_t>(std::lround((1.0 - alpha) * p[ch] + alpha * c[ch]));
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = (k + 1) % n;
+    const int steps = std::max(1, static_cast<int>(std::hypot(cx[j] - cx[k], cy[j] - cy[k])));
+    for (int s = 0; s <= steps; ++s) {
+      const double f = static_cast<double>(s) / steps;
+      put(static_cast<int>(std::lround(cx[k] + f * (cx[j] - cx[k]))),
+          static_cast<int>(std::lround(cy[k] + f * (cy[j] - cy[k]))), edge);
+    }
+  }
+}
+
+std::size_t TrajectoryCanvas::fillBuildings(const recordings::Scenario& scenario, bool side,
+                                            const std::vector<Eigen::Vector3d>& path) {
+  const auto outlines = buildingOutlines(cityBuildings(scenario.city), side, path);
+  for (const auto& bl : outlines) {
+    const auto grey = static_cast<std::uint8_t>(std::lround(215 - 120 * bl.height_share));
+    if (side)
+      fillPolygon(bl.corners, {136, 136, 136}, 0.35, {102, 102, 102});
+    else
+      fillPolygon(bl.corners, {grey, grey, grey}, 1.0, {102, 102, 102});
+  }
+  return outlines.size();
 }
 
 void TrajectoryCanvas::fillGround(const Rgb& c) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,13 @@ struct TrajectoryCanvas {
   void fill(double x0, double x1, double y0, double y1, const Rgb& c);
   /// An obstacle's box seen along the other axis (axis as in addExtent).
   void fillObstacle(const recordings::ObstacleSpec& box, int axis, const Rgb& c);
+  /// A filled polygon (metres, x across and the view's vertical up), blended over what is there with opacity
+  /// alpha, its edges 1 px in edge.
+  void fillPolygon(const std::vector<Eigen::Vector2d>& corners, const Rgb& c, double alpha, const Rgb& edge);
+  /// The scenario's city as trainer::buildingOutlines gives it for this view (side: the buildings near path),
+  /// shaded as the report's map shades them. Returns the number drawn (0: no legend entry).
+  std::size_t fillBuildings(const recordings::Scenario& scenario, bool side,
+                            const std::vector<Eigen::Vector3d>& path);
   /// Everything below z = 0 (the ground, seen from the side).
   void fillGround(const Rgb& c);
   /// The path from a to b (x across, `axis` up), a pixel step at a time, 2 px thick.
