@@ -100,8 +100,7 @@ void writeGridPng(const recordings::FieldCase& c, const avoidance::PotentialGrid
   // Eq 3 measures the SOI from the braking distance (zero only where r - r_m >= r_soi): the field reaches
   // r_soi + r_m, past the r_soi circle.
   if (grid.r_brake_m > 0) {
-    std::snprintf(label, sizeof label, "r_soi + r_m = %.3g m (dashed): U = 0 beyond (eq 3)",
-                  c.field.r_soi_m + grid.r_brake_m);
+    std::snprintf(label, sizeof label, "r_soi + r_m = %.3g m (dashed)", c.field.r_soi_m + grid.r_brake_m);
     fig.circles.push_back({c.field.r_soi_m + grid.r_brake_m, {255, 200, 60}, label});
   }
   // The vehicle at the origin; its velocity (the approach speed along +x, else the case's) as 2 s of travel.

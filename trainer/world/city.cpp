@@ -120,7 +120,7 @@ std::vector<BuildingOutline> buildingOutlines(const std::vector<recordings::Buil
 }
 
 const char* buildingLegend(bool side) {
-  return side ? "building (within 15 m of the path)" : "building (darker: taller)";
+  return side ? "building within 15 m of path" : "building (darker: taller)";
 }
 
 }  // namespace pav::trainer

@@ -248,8 +248,9 @@ ColourBar trajectoryBar(const recordings::Scenario& sc, double t_end, int impact
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) bar.ticks.emplace_back(f, fmt("%.3g", f * t_end));
   const bool any_moving =
       std::any_of(sc.obstacles.begin(), sc.obstacles.end(), [](const auto& b) { return b.moving(); });
-  bar.swatches = {{kObstacleGrey, any_moving ? "obstacle (moving ones: at t = 0)" : "obstacle"},
-                  {kStart, "start"}};
+  if (!sc.obstacles.empty())
+    bar.swatches.emplace_back(kObstacleGrey, any_moving ? "obstacle (moving ones: at t = 0)" : "obstacle");
+  bar.swatches.emplace_back(kStart, "start");
   if (impacts > 0) bar.swatches.emplace_back(kRed, "impact (" + std::to_string(impacts) + ")");
   if (buildings) bar.swatches.emplace_back(Rgb{150, 150, 150}, buildingLegend(side));
   if (side) bar.swatches.emplace_back(kGroundBrown, "ground z = 0");

@@ -250,12 +250,26 @@ int linePlotHeight(int n, int panel_height) {
   return kTop + n * panel_height + (n - 1) * kGap + kBottom;
 }
 
+namespace {
+
+// A figure's title from x to the right edge: smaller type (down to 0.38) when the what-if makes it long, so
+// the end of it (the overrides) is not cut off.
+void putTitle(cv::Mat& img, const std::string& title, int x, int y, double scale) {
+  int base = 0;
+  const int room = img.cols - x - 8;
+  const int w = cv::getTextSize(title, kFont, scale, 1, &base).width;
+  if (w > room) scale = std::max(0.38, scale * room / w);
+  cv::putText(img, title, {x, y}, kFont, scale, kInk, 1, cv::LINE_AA);
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height) {
   const int n = static_cast<int>(panels.size());
   const int height = linePlotHeight(n, panel_height);
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, title, {kLeft, 22}, kFont, 0.6, kInk, 1, cv::LINE_AA);
+  putTitle(img, title, kLeft, 22, 0.6);
   TimeAxis ta;
   ta.t0 = t.empty() ? 0.0 : t.front();
   ta.t1 = t.empty() ? 1.0 : std::max(t.back(), ta.t0 + 1e-9);
@@ -281,7 +295,7 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
   // Room under the image for every swatch of the legend (16 px each below the axis labels).
   out_height = kImgTop + ih + std::max(kImgBottom, 30 + 16 * static_cast<int>(bar.swatches.size()));
   cv::Mat img(out_height, out_width, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, title, {kImgLeft, 24}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+  putTitle(img, title, kImgLeft, 24, 0.55);
 
   // The data, nearest-neighbour enlarged so each cell stays a crisp square.
   cv::Mat src(h, w, CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));

@@ -149,8 +149,8 @@ bool drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordi
 
 // The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs bottom
 // to top: the last session first, so the first is at the top beside its label), then the swatches.
-ColourBar overlayBar(const std::vector<std::string>& labels, bool side, bool buildings, const Rgb& obstacle,
-                     const Rgb& ground) {
+ColourBar overlayBar(const std::vector<std::string>& labels, bool side, bool buildings, bool obstacles,
+                     const Rgb& obstacle, const Rgb& ground) {
   ColourBar bar;
   bar.label = "";
   const std::size_t n = labels.size();
@@ -158,7 +158,8 @@ ColourBar overlayBar(const std::vector<std::string>& labels, bool side, bool bui
     for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
   for (std::size_t k = 0; k < n; ++k)
     bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
-  bar.swatches = {{obstacle, "static obstacle"}, {{0, 0, 0}, "start"}};
+  if (obstacles) bar.swatches.emplace_back(obstacle, "static obstacle");
+  bar.swatches.emplace_back(Rgb{0, 0, 0}, "start");
   bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact");
   if (buildings) bar.swatches.emplace_back(Rgb{150, 150, 150}, buildingLegend(side));
   if (side) bar.swatches.emplace_back(ground, "ground z = 0");
@@ -185,7 +186,12 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
                    side ? "trajectories from the side (x-z)" : "trajectories from above (x-y)"),
       canvas.rgb, canvas.w, canvas.h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi,
       "x [m] (world ENU, east)", side ? "z [m] (up)" : "y [m] (north)",
-      overlayBar(labels, side, buildings, obstacle, ground), out_w, out_h);
+      overlayBar(
+          labels, side, buildings,
+          std::any_of(sessions.front().scenario.obstacles.begin(), sessions.front().scenario.obstacles.end(),
+                      [](const auto& b) { return !b.moving(); }),
+          obstacle, ground),
+      out_w, out_h);
   writeRgbPng(path, img, out_w, out_h);
 }
 
