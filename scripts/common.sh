@@ -14,7 +14,8 @@ PACKAGES=(
   libsqlite3-dev sqlite3 parallel slurm-wlm munge
   chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
   libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
-  libzstd-dev liblz4-dev  # MCAP chunks (recordings/mcap/)
+  libzstd-dev liblz4-dev  # MCAP chunks (recordings/mcap/), compressed sessions (recordings/session/)
+  zstd  # the compressed sessions' independent reader (tests/recordings/session/compressed_file_test.cpp)
   r-base-core r-cran-lme4  # analyze --model: the mixed-effects model (recordings/analysis/mixed_model.hpp)
   nodejs  # the MCAP export's independent reader (tests/recordings/mcap_reader/, @mcap/core from npm)
 )

@@ -51,7 +51,7 @@ pav_add_tests(test_recordings
                       recordings/analysis/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
                       recordings/analysis/tables_test.cpp
                       recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
-                      recordings/scenario/config_error_test.cpp
+                      recordings/scenario/config_error_test.cpp recordings/session/compressed_file_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp

@@ -14,6 +14,8 @@
 #include <string_view>
 
 #include "recordings/json/scenario_file.hpp"
+#include "recordings/scenario/config_error.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "recordings/session/csv.hpp"
 #include "recordings/session/frame_fields.hpp"
 
@@ -185,14 +187,14 @@ std::size_t analysisColumnIndex(const std::string& name) {
 }
 
 std::optional<RecordedOutcome> readRecordedOutcome(const std::string& path) {
-  // The summary is the file's last member, a few KB (sessionJson's tail); 256 KB hold it with room.
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return std::nullopt;
-  const std::streamoff size = in.tellg();
-  const std::streamoff from = std::max<std::streamoff>(0, size - (256 << 10));
-  in.seekg(from);
-  std::string tail(static_cast<std::size_t>(size - from), '\0');
-  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  // The summary is the file's last member, a few KB (sessionJson's tail); 256 KB hold it with room. A
+  // compressed session holds it in a zstd frame of its own: the frames are not decompressed.
+  std::string tail;
+  try {
+    tail = sessionTextTail(path, 256 << 10);
+  } catch (const ConfigError&) {
+    return std::nullopt;  // a corrupt file: its frames are read, and the reader names the damage
+  }
   const auto at = tail.rfind("\n\"summary\": ");
   if (at == std::string::npos) return std::nullopt;
   const auto end = tail.rfind('}');  // the file's closing brace

@@ -13,6 +13,7 @@
 #include "recordings/analysis/lesson.hpp"
 #include "recordings/analysis/session_analysis.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "recordings/session/csv.hpp"
 #include "recordings/session/session_io.hpp"
 
@@ -83,7 +84,8 @@ ProgressReport collectProgress(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) throw ConfigError(dir, "", "", "is not a folder of sessions");
   std::vector<fs::path> files;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".json" && it->is_regular_file(ec)) files.push_back(it->path());
+    if (sessionFileName(it->path().filename().string()) && it->is_regular_file(ec))
+      files.push_back(it->path());
   std::sort(files.begin(), files.end());
   std::vector<LessonAttempt> attempts;
   std::vector<std::string> skipped;

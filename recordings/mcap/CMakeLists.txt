@@ -1,6 +1,6 @@
 # pav_mcap: an MCAP writer from the published specification (records, chunks, indexes, summary) and the JSON
 # text of its messages. zstd and lz4 (Debian's libzstd-dev, liblz4-dev) only in writer.cpp.
-pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
+# (ZSTD: found by recordings/session/, whose session files it compresses too)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 add_library(pav_mcap writer.cpp json_text.cpp)
 target_include_directories(pav_mcap PUBLIC ${PROJECT_SOURCE_DIR})

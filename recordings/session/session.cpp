@@ -9,7 +9,7 @@
 #include "recordings/json/detail/params_json.hpp"
 #include "recordings/json/detail/session_json.hpp"
 #include "recordings/json/scenario_file.hpp"
-#include "recordings/session/atomic_file.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "recordings/session/frame_fields.hpp"
 
 namespace pav::recordings {
@@ -345,7 +345,7 @@ std::string sessionJson(const Session& s) {
 }
 
 SessionWriter::SessionWriter(const std::string& path, const Session& header)
-    : file_(std::make_unique<AtomicFileWriter>(path)), buffer_(headText(header)) {}
+    : file_(std::make_unique<SessionFileWriter>(path)), buffer_(headText(header)) {}
 
 SessionWriter::~SessionWriter() = default;  // file_ removes its temporary file unless committed
 
@@ -381,9 +381,11 @@ void SessionWriter::event(const Event& e) {
 void SessionWriter::finish(const Summary& summary) {
   if (!in_events_) buffer_ += kFramesToEvents;
   in_events_ = true;
-  buffer_ += tailText(summary);
   file_->write(buffer_);
   buffer_.clear();
+  // The summary in a zstd frame of its own: read without the frames (sessionTextTail).
+  file_->newFrame();
+  file_->write(tailText(summary));
   file_->commit();
 }
 

@@ -263,20 +263,21 @@ struct Session {
 
 /// Writes the session to path atomically: a temporary file beside it, fsync,
 /// rename. A reader never sees half a session; on failure nothing is left and
-/// std::runtime_error names the path.
+/// std::runtime_error names the path. A path ending in .zst (OUT.json.zst) is written zstd-compressed
+/// (compressed_file.hpp): the same text, which every reader takes as it takes a plain file.
 void writeSession(const Session& session, const std::string& path);
 
 /// The session as JSON text (what writeSession writes).
 std::string sessionJson(const Session& session);
 
-class AtomicFileWriter;
+class SessionFileWriter;
 
 /// Writes a session file piece by piece, with memory that does not grow with the session's length: the
 /// header when constructed, then every frame, then every event, then the summary by finish(), which makes the
 /// file appear atomically (a temporary file beside it, fsync, rename, like writeSession). The bytes are those
-/// of sessionJson for the same session. Destroyed before finish() (an error, a bad journal line), it leaves
-/// nothing behind. Throws std::runtime_error naming the path when the file cannot be written,
-/// std::logic_error for a frame after an event.
+/// of sessionJson for the same session (compressed when the path ends in .zst). Destroyed before finish() (an
+/// error, a bad journal line), it leaves nothing behind. Throws std::runtime_error naming the path when the
+/// file cannot be written, std::logic_error for a frame after an event.
 class SessionWriter {
  public:
   /// header: the session's header fields (frames, events and summary are not read).
@@ -294,7 +295,7 @@ class SessionWriter {
 
  private:
   void maybeFlush();
-  std::unique_ptr<AtomicFileWriter> file_;
+  std::unique_ptr<SessionFileWriter> file_;
   std::string buffer_;
   std::size_t frames_ = 0, events_ = 0;
   bool in_events_ = false;

@@ -14,6 +14,7 @@
 #include "recordings/json/detail/params_json.hpp"
 #include "recordings/json/detail/session_json.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "recordings/session/frame_fields.hpp"
 
 namespace pav::recordings {
@@ -555,11 +556,11 @@ class CollectSession final : public SessionVisitor {
 
 namespace {
 
+// One pass over the file's text, plain or zstd (decompressed as the parser reads: one frame in memory).
 void parsePass(const std::string& path, SessionSax& sax) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "", "cannot open the file");
+  SessionText text(path);
   try {
-    ojson::sax_parse(in, &sax);
+    ojson::sax_parse(text.stream(), &sax);
   } catch (const nlohmann::json::exception& e) {
     // e.g. a number overflowing a double
     std::string what = e.what();

@@ -21,6 +21,7 @@
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/journal.hpp"
 #include "recordings/session/session_io.hpp"
+#include "recordings/session_files.hpp"
 #include "support.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
@@ -35,27 +36,16 @@ using pav::recordings::Session;
 namespace {
 
 fs::path dir() {
-  const auto d = fs::temp_directory_path() / ("pav_session_stream_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return pav::test::scratchFolder("pav_session_stream_");
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using pav::test::slurp;
+using pav::test::spit;
 
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-const char* kFixtures[] = {"headon-points-3.5s.json", "headon-careless-3.5s.json",
-                           "experiment-forward-backward-4s.json", "pedestrian-stereo-1.5s.json"};
+const auto& kFixtures = pav::test::kSessionFixtures;
 
 fs::path fixture(const char* name) {
-  return fs::path(PAV_SOURCE_DIR) / "tests/fixtures/sessions" / name;
+  return pav::test::sessionFixture(name);
 }
 
 // The summary as the file writes it: equal text is equal bits (shortest round-trip doubles, null for none).

@@ -168,7 +168,7 @@ void addStudyFolder(const std::string& p, const recordings::StudyFolder& f, Inpu
   const auto index = study::IndexedCells::read(p);
   std::size_t missing = 0;
   for (std::size_t i = 0; i < f.cells; ++i) {
-    const std::string rel = study::cellPath(study::StudyKind::kExperiment, i);
+    const std::string rel = study::existingCellPath(p, study::StudyKind::kExperiment, i);  // either format
     const auto path = (std::filesystem::path(p) / rel).string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {

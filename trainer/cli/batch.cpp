@@ -38,6 +38,9 @@ Command addBatchCommand(CLI::App& app) {
                 "run exactly this cell (default: SLURM_ARRAY_TASK_ID, else JOB_COMPLETION_INDEX)");
   c->add_option("--jobs", o->jobs, "run every cell here, N processes at a time");
   c->add_flag("--print-count", o->print_count, "print the number of cells and exit");
+  c->add_flag(
+      "--plain", o->plain,
+      "write the cells' sessions as plain JSON (sessions/cell-NNNNNN.json; default: zstd, .json.zst)");
   c->add_flag("--print-command", o->print_command,
               "with --index: print the cell's fly command line and exit");
   c->add_option("--slurm", o->slurm, "write an sbatch array script (default DIR/batch.sbatch)")

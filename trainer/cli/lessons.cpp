@@ -9,6 +9,7 @@
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/atomic_file.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "trainer/cli/common.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/view/hud.hpp"
@@ -70,11 +71,12 @@ struct ProgressOptions {
 };
 
 int progress(const ProgressOptions& o) {
-  // The inputs: every *.json of DIR (what collectProgress reads), so no output replaces a trainee's session.
+  // The inputs: every *.json and *.json.zst of DIR (what collectProgress reads), so no output replaces a
+  // trainee's session.
   std::vector<std::pair<std::string, std::string>> inputs;
   std::error_code ec;
   for (fs::directory_iterator it(o.dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".json" && it->is_regular_file(ec))
+    if (recordings::sessionFileName(it->path().filename().string()) && it->is_regular_file(ec))
       inputs.emplace_back("DIR", it->path().string());
   checkFiles(inputs, {{"--json", o.json, recordings::OutputKind::kDerived},
                       {"--csv", o.csv, recordings::OutputKind::kDerived}});

@@ -18,6 +18,7 @@ Command addSafetyCommand(CLI::App& app) {
   c->add_option("--csv", o->csv, "per family and condition, as CSV");
   c->add_option("--json", o->json, "the statistics and every flight's numbers, as JSON");
   addRecordOption(*c, o->record, "an existing folder: every flight's session, NAME-CONDITION.json");
+  c->add_flag("--compress", o->compress, "--record: the sessions zstd-compressed, NAME-CONDITION.json.zst");
   c->add_flag("--overwrite", o->overwrite,
               "--record: replace the sessions an earlier run left in the folder");
   c->add_option("--worker", o->worker, "run only encounters FIRST:COUNT, print their result lines")

@@ -17,6 +17,7 @@
 #include "recordings/json/json_flat.hpp"
 #include "recordings/json/study_file.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "recordings/session/compressed_file.hpp"
 #include "trainer/report/html.hpp"
 #include "trainer/report/safety_section.hpp"
 #include "trainer/report/svg.hpp"
@@ -38,12 +39,13 @@ bool declaresFormat(const std::string& head, const char* name) {
   return std::regex_search(head, key);
 }
 
+// The first 64 KB of a file's text (a compressed session's decompressed); empty when unreadable.
 std::string peek(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::string buf(64 * 1024, '\0');
-  in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-  buf.resize(static_cast<std::size_t>(in.gcount()));
-  return buf;
+  try {
+    return recordings::sessionTextHead(p.string(), 64 * 1024);
+  } catch (const ConfigError&) {
+    return {};  // a corrupt zstd stream: listed as an ignored file
+  }
 }
 
 // The 95 % interval of a mean: mean +- t(0.975, n - 1) sd / sqrt(n).
@@ -174,8 +176,9 @@ CellStatuses cellStatuses(const fs::path& dir, const recordings::StudyFolder& f,
   CellStatuses c;
   std::error_code ec;
   for (std::size_t i = 0; i < f.cells; ++i) {
-    const std::string rel =
-        study::cellPath(safety ? study::StudyKind::kSafety : study::StudyKind::kExperiment, i);
+    const std::string rel = study::existingCellPath(
+        dir.string(), safety ? study::StudyKind::kSafety : study::StudyKind::kExperiment,
+        i);  // either format
     const bool has = fs::is_regular_file(dir / rel, ec);
     const auto it = rows.find(static_cast<std::int64_t>(i));
     std::string status = it == rows.end() ? (has ? "done" : "never started") : it->second.status;
@@ -442,7 +445,7 @@ FolderContent readFolder(const std::string& dir, const std::string& skip) {
   std::error_code ec;
   for (const auto& p : files) {
     const std::string rel = fs::relative(p, dir, ec).string();
-    const std::string head = p.extension() == ".json" ? peek(p) : "";
+    const std::string head = recordings::sessionFileName(p.filename().string()) ? peek(p) : "";
     if (declaresFormat(head, "pavtrainer-session")) {
       bool from_index = false;
       c.sessions.push_back(folderSession(p, rel, index, from_index));

@@ -237,7 +237,8 @@ RunResult parseResultLine(const std::string& line) {
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
                                 const std::vector<std::string>& overrides, const std::string& record_dir,
-                                const std::vector<input::OperatorParams>& participants) {
+                                const std::vector<input::OperatorParams>& participants,
+                                const std::string& record_ext) {
   std::vector<RunResult> out;
   out.reserve(count * conds.size());
   for (std::size_t i = first; i < first + count; ++i) {
@@ -252,7 +253,7 @@ std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size
       if (!record_dir.empty()) {
         std::string name = conds[c].name;
         std::replace(name.begin(), name.end(), ':', '-');
-        recordings::writeSession(session, record_dir + "/" + e.scenario.name + "-" + name + ".json");
+        recordings::writeSession(session, record_dir + "/" + e.scenario.name + "-" + name + record_ext);
       }
     }
   }

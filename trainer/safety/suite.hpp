@@ -86,11 +86,13 @@ std::string resultLine(const RunResult& r);
 RunResult parseResultLine(const std::string& line);
 
 /// Runs encounters [first, first + count) under every condition, in index then condition order. record_dir
-/// not empty: every flight's session is also written there as NAME-CONDITION.json (replayable).
+/// not empty: every flight's session is also written there as NAME-CONDITION + record_ext (".json", or
+/// ".json.zst": zstd-compressed; replayable).
 std::vector<RunResult> runRange(std::uint64_t seed, std::size_t first, std::size_t count,
                                 const input::CarelessParams& careless, const std::vector<Condition>& conds,
                                 const std::vector<std::string>& overrides, const std::string& record_dir = "",
-                                const std::vector<input::OperatorParams>& participants = {});
+                                const std::vector<input::OperatorParams>& participants = {},
+                                const std::string& record_ext = ".json");
 
 /// A 95 % Wilson score interval for k successes in n trials.
 struct Interval {

@@ -26,6 +26,9 @@ BatchStudy loadSafetyStudy(const BatchRequest& o) {
   if (!o.experiment.empty())
     throw ConfigError("(command line)", "EXPERIMENT", o.experiment,
                       "is not taken with --suite (one or the other)");
+  if (o.plain)
+    throw ConfigError("(command line)", "--plain", "",
+                      "is for an experiment's sessions (a safety cell's result is one line of text)");
   const auto& so = o.suite_options;
   BatchStudy b;
   b.suite = setUpSuite(so);
@@ -70,6 +73,7 @@ BatchStudy loadExperimentStudy(const BatchRequest& o) {
   b.hash = b.experiment->experiment.hash;
   b.source = fs::absolute(path).lexically_normal().string();
   b.cells = b.experiment->cellCount();
+  b.experiment->format = o.plain ? CellFormat::kPlain : CellFormat::kZstd;
   return b;
 }
 
@@ -174,7 +178,7 @@ int pilotRun(const BatchRequest& o, const BatchStudy& b, const FlyCell& fly) {
   if (rc >= 128) return rc;  // stopped by a signal: no verdict on a part of the pilot run
   std::vector<recordings::AnalyzedSession> sessions;
   for (const std::size_t i : cells) {
-    const fs::path path = fs::path(o.out) / st.cell(i).session;
+    const fs::path path = fs::path(o.out) / existingCellPath(o.out, StudyKind::kExperiment, i, st.format);
     std::error_code ec;
     if (fs::is_regular_file(path, ec)) sessions.push_back(analyzeSessionFile(path.string()).a);
   }
@@ -194,7 +198,7 @@ std::string batchCommand(const BatchRequest& o, const BatchStudy& b) {
   std::string cmd = "batch";
   if (o.suite.empty()) cmd += " " + shellQuote(b.source);
   cmd += " --out " + shellQuote(fs::absolute(o.out).string());
-  if (o.suite.empty()) return cmd;
+  if (o.suite.empty()) return o.plain ? cmd + " --plain" : cmd;
   const auto& so = o.suite_options;
   cmd += " --suite safety --count " + std::to_string(so.count) + " --seed " + shellQuote(so.seed) +
          " --mode " + shellQuote(so.mode);

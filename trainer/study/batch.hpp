@@ -26,6 +26,7 @@ struct BatchRequest {
   std::string index;       // --index I as given (empty: none)
   std::optional<std::size_t> jobs;
   bool print_count = false, print_command = false;
+  bool plain = false;  // --plain: the cells' sessions as plain JSON (sessions/cell-NNNNNN.json), not zstd
   std::optional<std::size_t> pilot_run;  // N participants x every condition, the first task and seed
   std::string suite;                     // "safety": the safety suite's encounters x conditions as cells
   SuiteOptions suite_options;            // mode "both" unless given

@@ -103,26 +103,38 @@ bool flownByAnother(const BatchStudy& b, const fs::path& journal, std::size_t i)
   return true;
 }
 
-// Whether the cell need not fly: its session exists for this configuration (then its row is re-indexed when
-// the index lacks it), or another process flies it now. A damaged session is set aside and a journal an
-// interrupted run left is removed: the cell is deterministic, so it flies again.
+// The journals a flight of the cell writes, in either format of its session (a study resumed with or
+// without --plain).
+std::vector<fs::path> cellJournals(const std::string& dir, std::size_t i) {
+  std::vector<fs::path> journals;
+  for (const auto format : {CellFormat::kZstd, CellFormat::kPlain})
+    journals.push_back(fs::path(dir) / (cellPath(StudyKind::kExperiment, i, format) + ".journal"));
+  return journals;
+}
+
+// Whether the cell need not fly: its session exists for this configuration, in either format (then its row
+// is re-indexed when the index lacks it), or another process flies it now. A damaged session is set aside
+// and a journal an interrupted run left is removed: the cell is deterministic, so it flies again, in the
+// format asked for.
 bool skipCell(const BatchStudy& b, const std::string& dir, const Cell& c) {
   const std::size_t i = c.index;
   std::string damage;
-  const auto existing = existingResult(dir, c.session, c.config_hash, StudyKind::kExperiment, &damage);
+  const std::string rel = existingCellPath(dir, StudyKind::kExperiment, i, b.experiment->format);
+  const auto existing = existingResult(dir, rel, c.config_hash, StudyKind::kExperiment, &damage);
   if (existing == Existing::kSame) {
-    std::printf("cell %zu of %zu: skipped, %s exists for this configuration (%s)\n", i, b.cells,
-                c.session.c_str(), c.config_hash.c_str());
+    std::printf("cell %zu of %zu: skipped, %s exists for this configuration (%s)\n", i, b.cells, rel.c_str(),
+                c.config_hash.c_str());
     if (reindexSessions(b, dir, {i}, *openIndex(b, dir)) > 0)
       std::printf("cell %zu of %zu: its row re-indexed from the session (the index did not list it)\n", i,
                   b.cells);
     return true;
   }
-  if (existing == Existing::kDamaged) setDamagedAside(dir, c.session, damage);
-  const fs::path journal = fs::path(dir) / (c.session + ".journal");
-  if (flownByAnother(b, journal, i)) return true;
+  if (existing == Existing::kDamaged) setDamagedAside(dir, rel, damage);
+  for (const auto& journal : cellJournals(dir, i))
+    if (flownByAnother(b, journal, i)) return true;
   std::error_code ec;
-  if (fs::exists(journal, ec)) {
+  for (const auto& journal : cellJournals(dir, i)) {
+    if (!fs::exists(journal, ec)) continue;
     std::fprintf(stderr, "pavtrainer: %s: an interrupted run's journal; the cell is flown again\n",
                  journal.string().c_str());
     fs::remove(journal, ec);
@@ -150,12 +162,13 @@ int flyInFolder(const std::string& dir, const std::vector<std::string>& args, co
 // A flight that threw, started at the same moment as another process flying this cell: that process made
 // the journal first (the cell is its own, its row its own to finish), or finished the cell meanwhile.
 bool takenMeanwhile(const BatchStudy& b, const std::string& dir, const Cell& c) {
-  if (flownByAnother(b, fs::path(dir) / (c.session + ".journal"), c.index)) return true;
+  for (const auto& journal : cellJournals(dir, c.index))
+    if (flownByAnother(b, journal, c.index)) return true;
   std::string why;
-  if (existingResult(dir, c.session, c.config_hash, StudyKind::kExperiment, &why) != Existing::kSame)
-    return false;
+  const std::string rel = existingCellPath(dir, StudyKind::kExperiment, c.index, b.experiment->format);
+  if (existingResult(dir, rel, c.config_hash, StudyKind::kExperiment, &why) != Existing::kSame) return false;
   std::printf("cell %zu of %zu: skipped, another process flew it meanwhile (%s)\n", c.index, b.cells,
-              c.session.c_str());
+              rel.c_str());
   return true;
 }
 
@@ -284,7 +297,8 @@ std::size_t reindexSessions(const BatchStudy& b, const std::string& dir,
   std::size_t added = 0;
   for (const auto i : cells) {
     if (listed.count(static_cast<std::int64_t>(i))) continue;
-    const auto c = b.experiment->cell(i);
+    auto c = b.experiment->cell(i);
+    c.session = existingCellPath(dir, StudyKind::kExperiment, i, b.experiment->format);  // either format
     const auto session = recordings::readSession((fs::path(dir) / c.session).string());
     auto row = cellRow(c);
     row.started_utc = row.finished_utc = session.created_utc;

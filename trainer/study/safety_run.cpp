@@ -43,7 +43,7 @@ void checkRecordFolder(const SafetyRunOptions& o, const Suite& s) {
     for (const auto& c : s.conds) {
       std::string name = c.name;
       std::replace(name.begin(), name.end(), ':', '-');
-      const std::string path = o.record + "/" + e.scenario.name + "-" + name + ".json";
+      const std::string path = o.record + "/" + e.scenario.name + "-" + name + o.recordExtension();
       if (std::filesystem::exists(path, ec) || std::filesystem::is_symlink(path, ec)) {
         if (existing++ == 0) first = path;
       }
@@ -58,7 +58,8 @@ void checkRecordFolder(const SafetyRunOptions& o, const Suite& s) {
 
 std::vector<safety::RunResult> runEncounters(const SafetyRunOptions& o, const Suite& s, std::size_t first,
                                              std::size_t count) {
-  return safety::runRange(s.seed, first, count, s.careless, s.conds, o.suite.sets, o.record, s.participants);
+  return safety::runRange(s.seed, first, count, s.careless, s.conds, o.suite.sets, o.record, s.participants,
+                          o.recordExtension());
 }
 
 // --worker FIRST:COUNT: those encounters, one exact result line each on standard output.

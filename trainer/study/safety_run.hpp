@@ -44,7 +44,9 @@ struct SafetyRunOptions {
   std::string csv, json;   // the statistics as CSV; statistics and every flight's numbers as JSON
   std::string record;      // an existing folder: every flight's session, NAME-CONDITION.json
   bool overwrite = false;  // record: replace the sessions an earlier run left there
-  std::string worker;      // FIRST:COUNT: only those encounters, their result lines on standard output
+  bool compress = false;   // record: NAME-CONDITION.json.zst (zstd), not .json
+  std::string recordExtension() const { return compress ? ".json.zst" : ".json"; }
+  std::string worker;  // FIRST:COUNT: only those encounters, their result lines on standard output
 };
 
 /// Runs the suite and prints its table (and writes --csv, --json, --record); returns the exit status

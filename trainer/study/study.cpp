@@ -120,13 +120,27 @@ std::optional<std::string> sbatchQuote(const std::string& s) {
   return q + "\"";
 }
 
-std::string cellPath(StudyKind kind, std::size_t index) {
+std::string cellPath(StudyKind kind, std::size_t index, CellFormat format) {
   char b[64];
   if (kind == StudyKind::kSafety)
     std::snprintf(b, sizeof b, "safety/cell-%06zu.txt", index);
   else
-    std::snprintf(b, sizeof b, "sessions/cell-%06zu.json", index);
+    std::snprintf(b, sizeof b, "sessions/cell-%06zu.json%s", index,
+                  format == CellFormat::kZstd ? ".zst" : "");
   return b;
+}
+
+std::string existingCellPath(const std::string& dir, StudyKind kind, std::size_t index, CellFormat format) {
+  const std::string asked = cellPath(kind, index, format);
+  if (kind == StudyKind::kSafety) return asked;
+  std::error_code ec;
+  const auto there = [&](const std::string& rel) {
+    return fs::exists(fs::path(dir) / rel, ec) || fs::is_symlink(fs::path(dir) / rel, ec);
+  };
+  if (there(asked)) return asked;
+  const std::string other =
+      cellPath(kind, index, format == CellFormat::kZstd ? CellFormat::kPlain : CellFormat::kZstd);
+  return there(other) ? other : asked;
 }
 
 namespace {
@@ -324,7 +338,7 @@ Cell Study::cell(std::size_t index) const {
   }
   c.pilot_file = "pilots/" + p.id + ".json";
   c.pilot_script = pilot_scripts[c.participant];
-  c.session = cellPath(StudyKind::kExperiment, index);
+  c.session = cellPath(StudyKind::kExperiment, index, format);
   auto& a = c.fly_args;
   a = {"fly",
        lesson ? "--lesson" : "--scenario",

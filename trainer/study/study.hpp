@@ -21,6 +21,10 @@ inline constexpr std::size_t kMaxCells = 1000000;
 /// "latin": the cyclic Latin square (n rows); "fixed": the listed order (1 row). Rows hold condition indices.
 std::vector<std::vector<std::size_t>> conditionOrders(std::size_t n, const std::string& design);
 
+/// How an experiment cell's session is written: zstd-compressed (the default of batch), or plain JSON (batch
+/// --plain). Readers take either, whatever the study was begun with.
+enum class CellFormat { kZstd, kPlain };
+
 struct Cell {
   std::size_t index = 0;
   // scenario: the task, an index into the experiment's scenarios then its lessons (tasks())
@@ -33,7 +37,7 @@ struct Cell {
   std::string lesson, lesson_path;
   std::string pilot_file;             // relative to the results folder: pilots/ID.json
   std::string pilot_script;           // its content
-  std::string session;                // relative to the results folder: sessions/cell-NNNNNN.json
+  std::string session;                // relative to the results folder: sessions/cell-NNNNNN.json[.zst]
   std::vector<std::string> fly_args;  // "fly" ... without --record and --study (what the hash covers)
   // FNV-1a-64 of fly_args, the scenario file's and the pilot script's bytes (and the lesson file's)
   std::string config_hash;
@@ -50,6 +54,7 @@ struct Study {
                                                                      // and resolved
   std::vector<std::string> pilot_scripts;  // per participant: the generated script's text
   std::vector<std::vector<std::size_t>> orders;
+  CellFormat format = CellFormat::kZstd;  // how the cells' sessions are written (not in the config hash)
   std::size_t tasks() const { return scenario_paths.size() + lesson_paths.size(); }
   std::size_t cellCount() const;
   Cell cell(std::size_t index) const;
@@ -79,10 +84,16 @@ std::optional<std::string> sbatchQuote(const std::string& s);
 /// What a results folder's cells hold: an experiment's sessions, or the safety suite's result lines.
 enum class StudyKind { kExperiment, kSafety };
 
-/// A cell's result, relative to the results folder: sessions/cell-000012.json (an experiment cell's
-/// session), safety/cell-000012.txt (a safety cell's config hash and result line). The one place the layout
-/// is written: batch, analyze DIR and report DIR find the cells through it.
-std::string cellPath(StudyKind kind, std::size_t index);
+/// A cell's result, relative to the results folder: sessions/cell-000012.json.zst (an experiment cell's
+/// session; sessions/cell-000012.json in CellFormat::kPlain), safety/cell-000012.txt (a safety cell's config
+/// hash and result line). The one place the layout is written: batch, analyze DIR and report DIR find the
+/// cells through it (existingCellPath).
+std::string cellPath(StudyKind kind, std::size_t index, CellFormat format = CellFormat::kZstd);
+
+/// The cell's result as the results folder dir holds it: an experiment cell's session in either format (the
+/// one in `format` when both are there), else cellPath(kind, index, format), which is not there yet.
+std::string existingCellPath(const std::string& dir, StudyKind kind, std::size_t index,
+                             CellFormat format = CellFormat::kZstd);
 
 /// The safety suite as a study: cell i is encounter i / conditions, condition i % conditions.
 struct SafetyStudy {

@@ -64,7 +64,7 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
   const auto k =
       run("batch tiny --out k", "JOB_COMPLETION_INDEX=3");  // a built-in name, the Kubernetes index
   REQUIRE(k.status == 0);
-  CHECK(slurp(at("k/sessions/cell-000003.json")) == slurp(at("one/sessions/cell-000003.json")));
+  CHECK(slurp(at("k/sessions/cell-000003.json.zst")) == slurp(at("one/sessions/cell-000003.json.zst")));
   const auto all = run("batch " + kTiny + " --out two --jobs 2");
   INFO(all.err);
   REQUIRE(all.status == 0);
@@ -87,8 +87,9 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
                                 " " + args + " >/dev/null")
                                    .c_str());
     REQUIRE(rc == 0);
-    CHECK(slurp(at("fly/sessions/cell-000001.json")) == a.at("sessions/cell-000001.json"));
-    CHECK_THAT(a.at("sessions/cell-000001.json"), Catch::Contains("\"config_hash\""));
+    CHECK(slurp(at("fly/sessions/cell-000001.json.zst")) == a.at("sessions/cell-000001.json.zst"));
+    CHECK_THAT(pav::test::sessionText(at("one/sessions/cell-000001.json.zst")),
+               Catch::Contains("\"config_hash\""));
   }
   SECTION("the index: one row per cell, done, with the metrics") {
     pav::study::StudyIndex index(at("two/study.sqlite"), {});
@@ -108,7 +109,7 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
     CHECK_THAT(again.out, Catch::Contains("0 run, 4 skipped"));
     CHECK(files(at("two"), "sessions") == a);
     // Preempted: the session is gone and its journal is left; the study resumes with only that cell.
-    fs::rename(at("two/sessions/cell-000002.json"), at("two/sessions/cell-000002.json.journal"));
+    fs::rename(at("two/sessions/cell-000002.json.zst"), at("two/sessions/cell-000002.json.zst.journal"));
     const auto resume = run("batch " + kTiny + " --out two --jobs 2");
     INFO(resume.err);
     REQUIRE(resume.status == 0);
@@ -131,7 +132,7 @@ TEST_CASE("batch: a cell is its fly command line's bytes, --jobs 2 the cells' on
             0) == 0);
     // Cell 1 is P01's second condition (Williams row 0: off, on): its order position is 1.
     CHECK_THAT(longcsv,
-               Catch::Contains("sessions/cell-000001.json,P01,assist-on,1,paper,none,paper-headon,1,1,"));
+               Catch::Contains("sessions/cell-000001.json.zst,P01,assist-on,1,paper,none,paper-headon,1,1,"));
     CHECK_THAT(slurp(at("an.json")), Catch::Contains("\"paired\""));
   }
 }
@@ -258,13 +259,14 @@ TEST_CASE(
                               " " + args + " >/dev/null")
                                  .c_str());
   // A trainee's fly --lesson exits 3 when the lesson is failed (docs/lessons.md); the cell itself exits 0.
-  const bool failed =
-      !nlohmann::json::parse(slurp(at("les/sessions/cell-000001.json")))["summary"]["lesson"]["passed"]
-           .get<bool>();
+  const bool failed = !nlohmann::json::parse(pav::test::sessionText(
+      at("les/sessions/cell-000001.json.zst")))["summary"]["lesson"]["passed"]
+                           .get<bool>();
   REQUIRE(WEXITSTATUS(rc) == (failed ? 3 : 0));
-  const auto cell = slurp(at("les/sessions/cell-000001.json"));
-  CHECK(slurp(at("les-fly/sessions/cell-000001.json")) == cell);
-  CHECK_THAT(cell, Catch::Contains("\"lesson\"") && Catch::Contains("first-gates"));
+  const auto cell = slurp(at("les/sessions/cell-000001.json.zst"));
+  CHECK(slurp(at("les-fly/sessions/cell-000001.json.zst")) == cell);
+  CHECK_THAT(pav::test::sessionText(at("les/sessions/cell-000001.json.zst")),
+             Catch::Contains("\"lesson\"") && Catch::Contains("first-gates"));
   // The index: the lesson cells carry the lesson and its verdict; the scenario cells none.
   const auto rows = pav::study::StudyIndex::readCells(at("les/study.sqlite"));
   REQUIRE(rows.size() == 4);
@@ -328,8 +330,8 @@ TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, 
                               ">/dev/null 2>&1")
                                  .c_str());
   CHECK(rc == 0);
-  CHECK(fs::exists(at("sl2/sessions/cell-000003.json")));
-  CHECK(!fs::exists(at("sl2/sessions/cell-000000.json")));
+  CHECK(fs::exists(at("sl2/sessions/cell-000003.json.zst")));
+  CHECK(!fs::exists(at("sl2/sessions/cell-000000.json.zst")));
   // The 1000-encounter safety suite (3000 cells): 3 cells a task, 1000 tasks, under MaxArraySize 1001.
   const auto s = run("batch --suite safety --count 1000 --out sl3 --slurm");
   INFO(s.err);

@@ -222,7 +222,7 @@ TEST_CASE("batch --slurm: paths quoted for sbatch and bash, a newline refused, t
                                  .c_str());
   CHECK(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 0);
-  CHECK(fs::exists(at(odd) + "/sessions/cell-000000.json"));
+  CHECK(fs::exists(at(odd) + "/sessions/cell-000000.json.zst"));
   CHECK(!anyNamed(dir().string(), {"INJ1", "INJ2", "INJECTED"}));
 }
 
@@ -259,14 +259,14 @@ TEST_CASE("batch: a truncated cell session is flown again on resume, the torn co
   fs::remove_all(at("torn"));
   REQUIRE(run("batch " PAV_SOURCE_DIR "/assets/studies/tiny.json --out torn --index 0").status == 0);
   REQUIRE(run("batch " PAV_SOURCE_DIR "/assets/studies/tiny.json --out torn --index 1").status == 0);
-  const std::string cell = at("torn/sessions/cell-000001.json");
+  const std::string cell = at("torn/sessions/cell-000001.json.zst");
   const std::string whole = slurp(cell);
   put(cell, whole.substr(0, whole.size() / 2));
   const auto r = run("batch " PAV_SOURCE_DIR "/assets/studies/tiny.json --out torn --jobs 2");
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("1 done before, 3 to run"));
-  CHECK_THAT(r.err, Catch::Contains("cell-000001.json") && Catch::Contains("flown again"));
+  CHECK_THAT(r.err, Catch::Contains("cell-000001.json.zst") && Catch::Contains("flown again"));
   CHECK(slurp(cell) == whole);  // deterministic: the same bytes as the first flight
   CHECK(slurp(cell + ".damaged") == whole.substr(0, whole.size() / 2));
   CHECK(run("report torn --out torn-report").status == 0);
@@ -565,12 +565,12 @@ TEST_CASE(
                          "c.execute('CREATE TABLE cells (x)'); c.commit()") +
                " " + shellWord(at("ix/study.sqlite")))
                   .c_str());
-  fs::remove(at("ix/sessions/cell-000002.json"));
+  fs::remove(at("ix/sessions/cell-000002.json.zst"));
   r = run("batch " + tiny + " --out ix --index 2");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("another layout"));
-  CHECK(!fs::exists(at("ix/sessions/cell-000002.json")));
-  CHECK(!fs::exists(at("ix/sessions/cell-000002.json.journal")));
+  CHECK(!fs::exists(at("ix/sessions/cell-000002.json.zst")));
+  CHECK(!fs::exists(at("ix/sessions/cell-000002.json.zst.journal")));
 }
 
 TEST_CASE("a live journal is never removed, recovered or overwritten by another process", "[functional]") {
@@ -582,7 +582,7 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   REQUIRE(run("batch live.json --out live --index 0").status == 0);  // the folder and its index
   const pid_t pid = startInBackground({"batch", "live.json", "--out", "live", "--index", "3"});
   REQUIRE(pid > 0);
-  const std::string journal = at("live/sessions/cell-000003.json.journal");
+  const std::string journal = at("live/sessions/cell-000003.json.zst.journal");
   for (int i = 0; i < 500 && !fs::exists(journal); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   REQUIRE(fs::exists(journal));
@@ -590,10 +590,10 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   auto r = run("batch live.json --out live --index 3");
   CHECK(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("another process is flying it now"));
-  r = run("recover live/sessions/cell-000003.json.journal");
+  r = run("recover live/sessions/cell-000003.json.zst.journal");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("being written by a running process"));
-  r = run("fly --scenario paper-headon --duration 1 --record live/sessions/cell-000003.json --overwrite");
+  r = run("fly --scenario paper-headon --duration 1 --record live/sessions/cell-000003.json.zst --overwrite");
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("being written by a running process"));
   int status = 0;
@@ -601,7 +601,7 @@ TEST_CASE("a live journal is never removed, recovered or overwritten by another 
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(!fs::exists(journal));
-  CHECK(run("analyze live/sessions/cell-000003.json").status == 0);
+  CHECK(run("analyze live/sessions/cell-000003.json.zst").status == 0);
 }
 
 TEST_CASE("a session whose embedded lesson is invalid: the message names the session's copy",
@@ -650,10 +650,10 @@ TEST_CASE("batch --index: one cell started by four processes at once is flown on
     CHECK(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 0);
   }
-  CHECK(fs::exists(at("same/sessions/cell-000003.json")));
+  CHECK(fs::exists(at("same/sessions/cell-000003.json.zst")));
   CHECK(filesWith(at("same"), ".journal").empty());
   CHECK(filesWith(at("same"), ".tmp.").empty());
-  CHECK(run("analyze same/sessions/cell-000003.json").status == 0);
+  CHECK(run("analyze same/sessions/cell-000003.json.zst").status == 0);
   const auto r = run("batch same.json --out same --index 3");
   CHECK_THAT(r.out, Catch::Contains("skipped"));
 }

@@ -316,3 +316,47 @@ TEST_CASE("export: every frame field (optical columns of an experiment), a units
     REQUIRE(std::stod(rows[i][0]) == t);  // exactly tick / physics_hz, shortest text
   }
 }
+
+TEST_CASE(
+    "a session recorded as .json.zst: the zstd tool's plain bytes; analyze, export, replay read it alike",
+    "[functional]") {
+  const std::string plain = path("zs.json"), packed = path("zs.json.zst");
+  REQUIRE(run("fly --scenario " + kHeadon + " --duration 4 --record zs.json").status == 0);
+  const auto fly = run("fly --scenario " + kHeadon + " --duration 4 --record zs.json.zst");
+  INFO(fly.err);
+  REQUIRE(fly.status == 0);
+  CHECK(!fs::exists(packed + ".journal"));
+  CHECK(fs::file_size(packed) * 4 < fs::file_size(plain));
+  CHECK(pav::test::sessionText(packed) == slurp(plain));  // the zstd tool: exactly the plain bytes
+  // analyze: the same lines and CSV, the file's name aside.
+  const auto named = [](std::string text) {
+    for (std::size_t at; (at = text.find("zs.json.zst")) != std::string::npos;)
+      text.replace(at, 11, "zs.json");
+    return text;
+  };
+  const auto a = run("analyze zs.json --csv a.csv"), b = run("analyze zs.json.zst --csv b.csv");
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  CHECK(named(b.out) == a.out);
+  CHECK(named(slurp(dir() / "b.csv")) == slurp(dir() / "a.csv"));
+  REQUIRE(run("export zs.json --csv a-frames.csv").status == 0);
+  REQUIRE(run("export zs.json.zst --csv b-frames.csv").status == 0);
+  CHECK(slurp(dir() / "b-frames.csv") == slurp(dir() / "a-frames.csv"));
+  // replay re-flies it bit for bit, and records compressed when asked.
+  const auto replay = run("replay zs.json.zst --record zs-replay.json.zst --overwrite");
+  INFO(replay.out << replay.err);
+  CHECK(replay.status == 0);
+  const std::string magic = slurp(dir() / "zs-replay.json.zst").substr(0, 4);
+  CHECK(magic == std::string("\x28\xb5\x2f\xfd", 4));
+  // Truncated: exit 2, the file named, nothing else said to be read.
+  const std::string bytes = slurp(packed);
+  std::ofstream(dir() / "zs-cut.json.zst", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  for (const char* command : {"analyze", "replay", "export"}) {
+    INFO(command);
+    const auto cut = run(std::string(command) + " zs-cut.json.zst" +
+                         (std::string(command) == "export" ? " --csv cut.csv" : ""));
+    CHECK(cut.status == 2);
+    CHECK_THAT(cut.err, Catch::Contains("zs-cut.json.zst") && Catch::Contains("truncated zstd stream"));
+  }
+  CHECK(!fs::exists(dir() / "cut.csv"));
+}

@@ -28,6 +28,18 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
+/// A session file's text: a compressed one (NAME.json.zst, batch's cells) decompressed by the zstd tool (an
+/// independent decoder), a plain one as it is.
+inline std::string sessionText(const std::filesystem::path& path) {
+  if (path.extension() != ".zst") return slurp(path);
+  const auto out = std::filesystem::path(path.string() + ".by-zstd." + std::to_string(::getpid()));
+  const std::string cmd = "zstd -q -d -f -c '" + path.string() + "' > '" + out.string() + "'";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error(cmd + ": failed");
+  std::string text = slurp(out);
+  std::filesystem::remove(out);
+  return text;
+}
+
 /// PREFIX.PID in the temporary folder, emptied and made the first time this process asks for it (ctest runs a
 /// file's cases in processes side by side: each has its own).
 inline std::filesystem::path processFolder(const std::string& prefix) {

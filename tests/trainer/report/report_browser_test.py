@@ -222,8 +222,8 @@ def main():
         # A failed cell (its session lost, the index says failed) and one never started (no row, no file):
         # the page must not look complete.
         import sqlite3
-        os.remove(os.path.join(study, "sessions", "cell-000003.json"))
-        os.remove(os.path.join(study, "sessions", "cell-000005.json"))
+        os.remove(os.path.join(study, "sessions", "cell-000003.json.zst"))
+        os.remove(os.path.join(study, "sessions", "cell-000005.json.zst"))
         db = sqlite3.connect(os.path.join(study, "study.sqlite"))
         db.execute("UPDATE cells SET status = 'failed', error = 'test: made to fail' WHERE cell = 3")
         db.execute("DELETE FROM cells WHERE cell = 5")

@@ -112,6 +112,60 @@ TEST_CASE("runBatch: the tiny experiment through the pool with 2 workers, every 
   CHECK(lines(dir / "flights.log") == 5);
 }
 
+TEST_CASE("runBatch: a study begun with --plain resumes compressed and back, a cell of either kind done once",
+          "[functional]") {
+  using study::CellFormat;
+  const auto dir = scratch("kinds"), whole = scratch("kinds-plain");
+  study::BatchRequest rq;
+  rq.experiment = PAV_SOURCE_DIR "/assets/studies/tiny.json";
+  rq.out = dir.string();
+  rq.plain = true;
+  for (const char* i : {"0", "1"}) {
+    rq.index = i;
+    REQUIRE(study::runBatch(rq, testFly) == 0);
+  }
+  const auto cell = [&](std::size_t i, CellFormat f) {
+    return dir / study::cellPath(study::StudyKind::kExperiment, i, f);
+  };
+  CHECK(fs::exists(cell(0, CellFormat::kPlain)));
+  CHECK(!fs::exists(cell(0, CellFormat::kZstd)));
+  // Resumed without --plain: cells 0 and 1 are done as they are, 2 and 3 fly compressed.
+  rq.plain = false;
+  rq.index.clear();
+  rq.jobs = 2;
+  REQUIRE(study::runBatch(rq, testFly) == 0);
+  CHECK(lines(dir / "flights.log") == 4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    INFO("cell " << i);
+    CHECK(fs::exists(cell(i, i < 2 ? CellFormat::kPlain : CellFormat::kZstd)));
+    CHECK(!fs::exists(cell(i, i < 2 ? CellFormat::kZstd : CellFormat::kPlain)));
+  }
+  // And with --plain again: nothing flies, nothing is rewritten.
+  rq.plain = true;
+  REQUIRE(study::runBatch(rq, testFly) == 0);
+  CHECK(lines(dir / "flights.log") == 4);
+  // The index names each cell's file as it is; the compressed cells hold what a plain study's cells hold.
+  const auto rows = study::StudyIndex::readCells((dir / "study.sqlite").string());
+  REQUIRE(rows.size() == 4);
+  for (const auto& r : rows) {
+    const auto i = static_cast<std::size_t>(r.cell);
+    CHECK(r.session ==
+          study::cellPath(study::StudyKind::kExperiment, i, i < 2 ? CellFormat::kPlain : CellFormat::kZstd));
+  }
+  rq.out = whole.string();
+  REQUIRE(study::runBatch(rq, testFly) == 0);
+  for (std::size_t i = 2; i < 4; ++i) {
+    const auto a = recordings::readSession(cell(i, CellFormat::kZstd).string());
+    const auto b = recordings::readSession(
+        (whole / study::cellPath(study::StudyKind::kExperiment, i, CellFormat::kPlain)).string());
+    REQUIRE(a.frames.size() == b.frames.size());  // (the headers differ in created_utc: compared without)
+    for (std::size_t k = 0; k < a.frames.size(); ++k)
+      REQUIRE(recordings::frameDifference(a.frames[k], b.frames[k]).empty());
+    CHECK(a.summary.outcome == b.summary.outcome);
+    CHECK(a.study->config_hash == b.study->config_hash);
+  }
+}
+
 TEST_CASE("runBatch: the safety suite as cells, simulated participants flying, is one direct run's results",
           "[functional]") {
   const auto dir = scratch("suite");

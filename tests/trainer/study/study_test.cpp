@@ -285,12 +285,42 @@ TEST_CASE("a bad lesson in an experiment names the file, the field and the value
 }
 
 TEST_CASE("cellPath: a cell's result in the results folder, six digits, the one layout", "[unit]") {
+  using pav::study::CellFormat;
   using pav::study::cellPath;
   using pav::study::StudyKind;
-  CHECK(cellPath(StudyKind::kExperiment, 0) == "sessions/cell-000000.json");
-  CHECK(cellPath(StudyKind::kExperiment, 12) == "sessions/cell-000012.json");
+  CHECK(cellPath(StudyKind::kExperiment, 0) == "sessions/cell-000000.json.zst");  // compressed by default
+  CHECK(cellPath(StudyKind::kExperiment, 12, CellFormat::kZstd) == "sessions/cell-000012.json.zst");
+  CHECK(cellPath(StudyKind::kExperiment, 12, CellFormat::kPlain) == "sessions/cell-000012.json");
   CHECK(cellPath(StudyKind::kSafety, 999999) == "safety/cell-999999.txt");
-  CHECK(cellPath(StudyKind::kSafety, 1000000) == "safety/cell-1000000.txt");
+  CHECK(cellPath(StudyKind::kSafety, 1000000, CellFormat::kPlain) == "safety/cell-1000000.txt");
+}
+
+TEST_CASE("existingCellPath: a cell's session in either format, the one asked for when both are there",
+          "[unit]") {
+  using pav::study::CellFormat;
+  using pav::study::existingCellPath;
+  using pav::study::StudyKind;
+  const auto d = fs::temp_directory_path() / ("pav_cell_path_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d / "sessions");
+  const std::string dir = d.string();
+  const auto touch = [&](const char* rel) { std::ofstream(d / rel) << "x"; };
+  // Neither: the name it will be written under.
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3) == "sessions/cell-000003.json.zst");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3, CellFormat::kPlain) == "sessions/cell-000003.json");
+  // Only the plain one (a study begun with --plain, resumed without): found whatever is asked.
+  touch("sessions/cell-000003.json");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3) == "sessions/cell-000003.json");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3, CellFormat::kPlain) == "sessions/cell-000003.json");
+  touch("sessions/cell-000004.json.zst");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 4, CellFormat::kPlain) ==
+        "sessions/cell-000004.json.zst");
+  // Both: the one asked for.
+  touch("sessions/cell-000003.json.zst");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3) == "sessions/cell-000003.json.zst");
+  CHECK(existingCellPath(dir, StudyKind::kExperiment, 3, CellFormat::kPlain) == "sessions/cell-000003.json");
+  CHECK(existingCellPath(dir, StudyKind::kSafety, 3) == "safety/cell-000003.txt");
+  fs::remove_all(d);
 }
 
 TEST_CASE("parseUnsigned: an integer in [0, 2^64-1] or the option named", "[unit]") {
