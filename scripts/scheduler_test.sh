@@ -33,7 +33,7 @@ trap cleanup EXIT
 
 same() {  # same NAME DIR: DIR's sessions and pilots are the reference's bytes
   local name="$1" d="$2" bad=0
-  for f in "$WORK"/ref/sessions/*.json "$WORK"/ref/pilots/*.json; do
+  for f in "$WORK"/ref/sessions/* "$WORK"/ref/pilots/*.json; do  # the cells: .json.zst (batch's default)
     local rel="${f#"$WORK"/ref/}"
     if ! cmp -s "$f" "$d/$rel"; then
       echo "FAIL $name: $rel differs from --jobs 2's (or is missing)"
