@@ -318,7 +318,7 @@ TEST_CASE("export: every frame field (optical columns of an experiment), a units
 }
 
 TEST_CASE(
-    "a session recorded as .json.zst: the zstd tool's plain bytes; analyze, export, replay read it alike",
+    "a session recorded as .json.zst: the zstd tool's plain bytes, and analyze, export, replay read it alike",
     "[functional]") {
   const std::string plain = path("zs.json"), packed = path("zs.json.zst");
   REQUIRE(run("fly --scenario " + kHeadon + " --duration 4 --record zs.json").status == 0);
