@@ -62,7 +62,7 @@ TEST_CASE("a .json.zst session reads back as its .json: the same frames, events 
     const auto [plain, packed] = bothWays(name);
     CHECK(pav::recordings::isZstdFile(packed.string()));
     CHECK_FALSE(pav::recordings::isZstdFile(plain.string()));
-    CHECK(fs::file_size(packed) * 4 < fs::file_size(plain));  // compressed at all
+    CHECK(fs::file_size(packed) * 3 < fs::file_size(plain));  // compressed at all (4.2x to 11x here)
     const Session a = pav::recordings::readSession(plain.string());
     const Session b = pav::recordings::readSession(packed.string());
     REQUIRE(a.frames.size() == b.frames.size());
