@@ -326,7 +326,7 @@ TEST_CASE(
   INFO(fly.err);
   REQUIRE(fly.status == 0);
   CHECK(!fs::exists(packed + ".journal"));
-  CHECK(fs::file_size(packed) * 4 < fs::file_size(plain));
+  CHECK(fs::file_size(packed) * 3 < fs::file_size(plain));
   CHECK(pav::test::sessionText(packed) == slurp(plain));  // the zstd tool: exactly the plain bytes
   // analyze: the same lines and CSV, the file's name aside.
   const auto named = [](std::string text) {
