@@ -1,18 +1,22 @@
 // Issue 12: downtown-airways with traffic, simulated seconds per wall second with the points sensor and the
 // stereo camera; and how a control tick's cost grows with the city (100, 1 000, 10 000 buildings), with
-// traffic on downtown's airways (0, 10, 100 PAVs: more of them in range) and with traffic over an area that
-// grows with it (10, 100, 1 000 PAVs at one density), each against the smallest in the same run.
+// traffic on downtown's airways (0, 10, 100, 1 000 PAVs: more of them in range) and with traffic over an area
+// that grows with it (10, 100, 1 000 PAVs at one density), each against the smallest in the same run.
+// Issue 26: the dense-traffic study scenario's real-time factor with the points sensor, and 10 000 sampled
+// moving obstacles against one.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <map>
 
+#include "input/cruise_pilot.hpp"
 #include "input/sdl_events.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/scenario.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sensor.hpp"
 #include "trainer/world/rng.hpp"
 #include "trainer/world/world.hpp"
 
@@ -125,8 +129,57 @@ void trafficArea(benchmark::State& state) {
   state.counters["pavs"] = static_cast<double>(world.traffic.count);
 }
 
+// Sessions of sc flown by its cruise pilot with the points sensor: simulated seconds per wall second.
+void cruiseWithPoints(benchmark::State& state, const pav::recordings::Scenario& sc,
+                      const pav::trainer::World& world) {
+  for (auto _ : state) {
+    pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
+    pav::trainer::PointsSensor sensor(world, sc.sensor.far_m);
+    benchmark::DoNotOptimize(pav::trainer::runSession(sc, world, pilot, sensor).summary);
+  }
+  state.counters["rate"] = benchmark::Counter(sc.duration_s * static_cast<double>(state.iterations()),
+                                              benchmark::Counter::kIsRate);
+}
+
+// The study scenario with conflicts (study-dense-traffic: oncoming and crossing PAVs in the vehicle's band)
+// flown by its cruise pilot with the points sensor and the paper's field, its whole 80 s: sim s per wall s.
+void denseTraffic(benchmark::State& state) {
+  static const auto sc =
+      pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/study-dense-traffic.json");
+  const auto world = pav::trainer::buildWorld(sc);
+  cruiseWithPoints(state, sc, world);
+  state.counters["pavs"] = static_cast<double>(world.traffic.count);
+}
+
+// The head-on case with n sampled obstacles of its scenario (obstacles[], 2 m boxes of 50 surface points)
+// drifting at 0.1 m/s on a 25 m grid of 100 columns, the paper's cube among them where it stands; 10 s with
+// the points sensor: sim s per wall s.
+void sampledObstacles(benchmark::State& state) {
+  static const auto headon =
+      pav::recordings::loadScenario(PAV_SOURCE_DIR "/assets/scenarios/paper-headon.json");
+  auto sc = headon;
+  sc.duration_s = 10.0;
+  const int n = static_cast<int>(state.range(0));
+  pav::recordings::ObstacleSpec cube = sc.obstacles.front();
+  sc.obstacles.clear();
+  for (int i = 0; i < n; ++i) {
+    pav::recordings::ObstacleSpec o = cube;
+    o.id = i + 1;
+    o.n_points = 50;
+    o.sampling = pav::recordings::ObstacleSpec::Sampling::kSurface;
+    o.velocity_W = Eigen::Vector3d(0.0, 0.1, 0.0);
+    const int r = i / 100 - n / 200, c = i % 100;
+    if (i != n / 2) o.center_W = cube.center_W + Eigen::Vector3d(25.0 * c, 25.0 * r + 12.5, 0.0);
+    sc.obstacles.push_back(o);
+  }
+  const auto world = pav::trainer::buildWorld(sc);
+  cruiseWithPoints(state, sc, world);
+}
+
 }  // namespace
 
+BENCHMARK(denseTraffic)->Name("airways/dense_traffic")->Unit(benchmark::kMillisecond);
+BENCHMARK(sampledObstacles)->Name("sim/sampled_obstacles")->Arg(1)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(downtownAirways)->Name("airways/downtown")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(buildings)
     ->Name("airways/buildings")
@@ -134,7 +187,13 @@ BENCHMARK(buildings)
     ->Arg(1024)
     ->Arg(10000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(traffic)->Name("airways/traffic")->Arg(0)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(traffic)
+    ->Name("airways/traffic")
+    ->Arg(0)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(trafficArea)
     ->Name("airways/traffic_area")
     ->Arg(10)

@@ -37,6 +37,14 @@ std::vector<Comparison>& comparisons() {
       {"airways/buildings/10000", "airways/buildings/100", "ticks", 0.0, 0.5},
       {"airways/traffic/10", "airways/traffic/0", "ticks", 0.0},
       {"airways/traffic/100", "airways/traffic/0", "ticks", 0.0},
+      {"airways/traffic/1000", "airways/traffic/0", "ticks", 0.0},
+      // Issue 26: far traffic out of ODE, so 1 000 PAVs on the airways cost about what 10 do.
+      {"airways/traffic/100", "airways/traffic/10", "ticks", 0.0},
+      {"airways/traffic/1000", "airways/traffic/10", "ticks", 0.0},
+      // The study scenario with conflicts, real time with the points sensor (sim s per wall s; target 1x).
+      {"airways/dense_traffic", "sim/physics_only", "sim s", 1.0},
+      // 10 000 sampled moving obstacles against one: only those near the vehicle cost a tick.
+      {"sim/sampled_obstacles/10000", "sim/sampled_obstacles/1", "sim s", 0.0},
       // The same density of traffic over a growing area: the tick should not follow the PAVs' count.
       {"airways/traffic_area/100", "airways/traffic_area/10", "ticks", 0.0},
       {"airways/traffic_area/1000", "airways/traffic_area/10", "ticks", 0.0, 0.5},

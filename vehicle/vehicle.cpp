@@ -34,6 +34,9 @@ constexpr double kMaxCorrectingVelocityMps = 1.0;
 constexpr double kSurfaceLayerM = 0.001;
 // How far around the vehicle the static geoms are fetched from the tree: at 10 m/s, a fetch every 100 steps.
 constexpr double kNearMarginM = 1.0;
+// Kinematic bodies kept for reuse when their obstacles are parked; past these they are destroyed, so the
+// world holds about one body per obstacle near the vehicle.
+constexpr std::size_t kSpareBodies = 16;
 
 // Quad-X rotor layout (body FLU): 0 front-left, 1 rear-left, 2 rear-right,
 // 3 front-right. spin = +1 means the rotor's drag torque on the body is +z.
@@ -276,8 +279,7 @@ struct Simulation::Impl {
 
     // Moving obstacles: kinematic bodies (infinite mass, not moved by forces or contacts) with a box each.
     for (Box& b : moving) {
-      dBodyID kb = dBodyCreate(world.get());
-      dBodySetKinematic(kb);
+      dBodyID kb = newKinematicBody();
       dBodySetPosition(kb, b.center_W.x(), b.center_W.y(), b.center_W.z());
       dGeomID g = dCreateBox(moving_space.get(), b.size_m.x(), b.size_m.y(), b.size_m.z());
       dGeomSetBody(g, kb);
@@ -313,14 +315,39 @@ struct Simulation::Impl {
 
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();
 
+  // Every kinematic body is kept disabled between steps: ODE starts its islands only from enabled bodies, so
+  // it steps the vehicle's island alone, and a body in contact with the vehicle joins it there (ODE enables
+  // it on the way, as it enables any disabled body a joint reaches), in the order it always had. The rest
+  // step() moves on itself. A body's place in ODE's list of bodies then shapes nothing.
+  dBodyID newKinematicBody() {
+    dBodyID b = dBodyCreate(world.get());
+    dBodySetKinematic(b);
+    dBodyDisable(b);
+    return b;
+  }
+
   void moveObstacle(std::size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& v) {
-    if (i < moving.size() && parked[i]) {
+    if (i >= moving.size()) return;
+    if (parked[i]) {
+      // A body again, where the obstacle was left, at rest, as a fresh one: spare bodies are only ever at
+      // rest with no rotation (a kinematic body's spin stays what it is set to, here 0).
       parked[i] = 0;
-      dBodyEnable(moving_bodies[i]);
+      dBodyID b = nullptr;
+      if (spare_bodies.empty()) {
+        b = newKinematicBody();
+      } else {
+        b = spare_bodies.back();
+        spare_bodies.pop_back();
+      }
+      const Eigen::Vector3d& at = moving[i].center_W;
+      dBodySetPosition(b, at.x(), at.y(), at.z());
+      dBodySetLinearVel(b, 0.0, 0.0, 0.0);
       dSpaceAdd(moving_space.get(), moving_geoms[i]);
+      dGeomSetBody(moving_geoms[i], b);
+      moving_bodies[i] = b;
     }
-    if (i >= moving.size() || !c.allFinite() || !v.allFinite()) {
-      if (i < moving.size()) dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
+    if (!c.allFinite() || !v.allFinite()) {
+      dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
       return;
     }
     moving[i].center_W = c;
@@ -331,10 +358,42 @@ struct Simulation::Impl {
   void parkObstacle(std::size_t i) {
     if (i >= moving.size() || parked[i]) return;
     parked[i] = 1;
-    dBodySetLinearVel(moving_bodies[i], 0.0, 0.0, 0.0);
-    dBodyDisable(moving_bodies[i]);
-    // Out of the space too: its collide2 walks every geom it holds.
+    // Its box keeps the body's last place; the body goes back to the spares or away: ODE walks every body
+    // of its world each step, disabled ones too. Out of the space too: its collide2 walks every geom in it.
+    dBodyID b = moving_bodies[i];
+    moving_bodies[i] = nullptr;
+    dGeomSetBody(moving_geoms[i], nullptr);
     dSpaceRemove(moving_space.get(), moving_geoms[i]);
+    if (spare_bodies.size() < kSpareBodies) {
+      dBodySetLinearVel(b, 0.0, 0.0, 0.0);
+      dBodySetAngularVel(b, 0.0, 0.0, 0.0);
+      const dQuaternion level{1.0, 0.0, 0.0, 0.0};
+      dBodySetQuaternion(b, level);
+      spare_bodies.push_back(b);
+    } else {
+      dBodyDestroy(b);
+    }
+  }
+
+  // After dWorldStep: the bodies not in contact, which ODE did not step, move on as its step would have moved
+  // them (position += dt velocity, nothing else changes for a body at rest in rotation), in the order it
+  // stepped them, each its own island in the order of its list of bodies: the last created, the highest
+  // index, first. Moving a box puts it at the front of the moving space's list, so this also gives that
+  // list, and with it the next step's contacts, the order it had. Those ODE stepped are disabled again.
+  void advanceKinematicBodies() {
+    for (std::size_t k = moving.size(); k-- > 0;) {
+      if (parked[k]) continue;
+      dBodyID b = moving_bodies[k];
+      if (dBodyIsEnabled(b)) {
+        dBodyDisable(b);
+      } else {
+        const dReal* p = dBodyGetPosition(b);
+        const dReal* v = dBodyGetLinearVel(b);
+        dBodySetPosition(b, p[0] + dt_s * v[0], p[1] + dt_s * v[1], p[2] + dt_s * v[2]);
+      }
+      const dReal* p = dBodyGetPosition(b);
+      moving[k].center_W = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
   }
 
   ~Impl() {
@@ -400,11 +459,7 @@ struct Simulation::Impl {
 
     ++tick;
     readState();
-    for (std::size_t i = 0; i < moving.size(); ++i) {
-      if (parked[i]) continue;
-      const dReal* p = dBodyGetPosition(moving_bodies[i]);
-      moving[i].center_W = Eigen::Vector3d(p[0], p[1], p[2]);
-    }
+    advanceKinematicBodies();
   }
 
   void readState() {
@@ -573,9 +628,10 @@ struct Simulation::Impl {
   std::unique_ptr<dxGeom, GeomDeleter> vehicle_geom;
   std::unique_ptr<dxGeom, GeomDeleter> proxy_geom;
   dBodyID body = nullptr;
-  std::vector<dBodyID> moving_bodies;  // kinematic, owned by world
+  std::vector<dBodyID> moving_bodies;  // kinematic, disabled, owned by world; none for a parked box
+  std::vector<dBodyID> spare_bodies;   // kinematic, disabled, at rest, owned by world: for the next unparked
   std::vector<dGeomID> moving_geoms;   // owned by moving_space (parked ones taken out; ~Impl puts them back)
-  std::vector<char> parked;            // per moving box: body disabled, box out of the space until moved
+  std::vector<char> parked;            // per moving box: no body, box out of the space until moved
   dGeomID ground_geom = nullptr;       // owned by static_space
 };
 

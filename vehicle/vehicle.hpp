@@ -94,8 +94,9 @@ class Simulation {
   /// Places moving obstacle i (in the order given to the constructor) for the next step: its centre now and
   /// its velocity over the step. Non-finite values leave it where it was, at rest.
   void moveObstacle(std::size_t i, const Eigen::Vector3d& center_W, const Eigen::Vector3d& velocity_W);
-  /// Takes moving obstacle i out of the simulation until it is moved again: its body and box are disabled
-  /// (not stepped, not collided), so one far from the vehicle costs a step nothing. Where the caller knows
+  /// Takes moving obstacle i out of the simulation until it is moved again: its box leaves the collision
+  /// space and its kinematic body the ODE world (a few are kept for the next obstacle moved back in), so one
+  /// far from the vehicle costs a step nothing, not even the walk over ODE's bodies. Where the caller knows
   /// it cannot touch the vehicle this step, the step is the same, bit for bit, as with it in place.
   void parkObstacle(std::size_t i);
 

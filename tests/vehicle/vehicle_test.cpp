@@ -500,3 +500,77 @@ TEST_CASE("the constructor rejects invalid configuration by name", "[functional]
   CHECK(first.model().mass_kg == good.mass_kg);
   CHECK(second.obstacles().empty());
 }
+
+TEST_CASE(
+    "parking the moving obstacles far from the vehicle changes no step, with two of them in contact at once",
+    "[functional]") {
+  // Two walkers close in on a hovering vehicle from -x and +y and press on it; 40 small boxes swing between 2
+  // and 10 m from it, in and out of a 4 m parking radius (more of them parked at once than bodies are kept
+  // spare). One world moves every obstacle every step, the other parks those beyond the radius.
+  const VehicleModel m;
+  std::vector<Box> boxes(42);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    boxes[i].id = 10 + static_cast<int>(i);
+    boxes[i].size_m = i < 2 ? Eigen::Vector3d(0.4, 0.6, 1.8) : Eigen::Vector3d(0.5, 0.5, 0.5);
+  }
+  const Eigen::Vector3d home(0.0, 0.0, 2.0);
+  const auto place = [&](std::size_t i, double t, Eigen::Vector3d& c, Eigen::Vector3d& v) {
+    if (i < 2) {
+      const Eigen::Vector3d dir = i == 0 ? Eigen::Vector3d(-1.0, 0.0, 0.0) : Eigen::Vector3d(0.0, 1.0, 0.0);
+      const double half = i == 0 ? 0.2 : 0.3;  // the walker's half depth toward the vehicle
+      // Both reach the vehicle at t = 2.5 s.
+      const double stop = half + m.arm_radius_m - 0.02, d = std::max(stop, stop + 2.0 - 0.8 * t);
+      c = home + d * dir;
+      v = d > stop ? Eigen::Vector3d(-0.8 * dir) : Eigen::Vector3d::Zero();
+      return;
+    }
+    const double a = static_cast<double>(i), w = 0.5;
+    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+    c = home + (6.0 + 4.0 * std::sin(w * t + a)) * dir;
+    v = 4.0 * w * std::cos(w * t + a) * dir;
+  };
+  Simulation all(m, {}, hoverState(m, home), kDt, boxes);
+  Simulation near(m, {}, hoverState(m, home), kDt, boxes);
+  int both_at_once = 0;
+  std::size_t most_parked = 0, parks = 0;
+  std::vector<char> parked(boxes.size(), 0);
+  for (int step = 0; step < 5000; ++step) {
+    const double t = all.time_s();
+    std::size_t n_parked = 0;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      Eigen::Vector3d c, v;
+      place(i, t, c, v);
+      all.moveObstacle(i, c, v);
+      if ((c - near.state().p_WB).norm() > 4.0) {
+        parks += parked[i] ? 0 : 1;
+        parked[i] = 1;
+        near.parkObstacle(i);
+        ++n_parked;
+      } else {
+        parked[i] = 0;
+        near.moveObstacle(i, c, v);
+      }
+    }
+    most_parked = std::max(most_parked, n_parked);
+    const Command hover{0.0, 0.0, 0.0, hoverThrust(m)};
+    all.step(hover);
+    near.step(hover);
+    REQUIRE(all.contacts().size() == near.contacts().size());
+    bool first = false, second = false;
+    for (std::size_t k = 0; k < all.contacts().size(); ++k) {
+      const Contact &a = all.contacts()[k], &b = near.contacts()[k];
+      REQUIRE(a.obstacle_id == b.obstacle_id);
+      REQUIRE(a.p_W == b.p_W);
+      REQUIRE(a.n_W == b.n_W);
+      REQUIRE(bits(a.depth_m) == bits(b.depth_m));
+      REQUIRE(bits(a.closing_speed_mps) == bits(b.closing_speed_mps));
+      first = first || a.obstacle_id == 10;
+      second = second || a.obstacle_id == 11;
+    }
+    both_at_once += first && second ? 1 : 0;
+    REQUIRE(sameBits(all.state(), near.state()));
+  }
+  CHECK(both_at_once > 0);
+  CHECK(most_parked > 16);
+  CHECK(parks > 40);
+}

@@ -25,10 +25,30 @@ OdePlant::OdePlant(const recordings::Scenario& sc, const World& world)
   if (sc.wind.enabled()) wind_.emplace(sc.wind, sc.seed, 1.0 / sc.physics_hz);
   // The vehicle's sphere touches a box only if their AABBs meet, within sqrt(3) radii of its centre.
   reach_m_ = std::sqrt(3.0) * sc.vehicle.arm_radius_m + 0.1;
-  // Every body starts in the simulation; the first step parks the PAVs far from the vehicle.
-  for (std::size_t b = 0; b < world.moving_boxes.size(); ++b) {
-    if (world.isTraffic(world.moving_boxes[b].object)) awake_.push_back(b);
+  for (std::size_t k = world.traffic.first; k < world.traffic.first + world.traffic.count; ++k)
+    traffic_objects_.push_back(static_cast<std::uint32_t>(k));
+  // Every body starts in the simulation; the first step parks the obstacles and PAVs far from the vehicle.
+  for (std::size_t b = 0; b < world.moving_boxes.size(); ++b) awake_.push_back(b);
+}
+
+void OdePlant::nearBoxes(const TrafficIndex& index, Near& near, bool all,
+                         const std::vector<std::uint32_t>& every, double t_s) {
+  const Eigen::Vector3d& p = sim_.state().p_WB;
+  const auto add = [&](std::uint32_t k) {
+    const Span& boxes = world_.objects[k].boxes;
+    for (std::size_t b = boxes.first; b < boxes.first + boxes.count; ++b) next_.push_back(b);
+  };
+  if (all || !p.allFinite()) {  // a lost vehicle: every one, as before the index
+    for (const std::uint32_t k : every) add(k);
+    return;
   }
+  const std::int64_t bucket = index.bucket(t_s);
+  if (bucket != near.bucket || !((p - near.at_W).norm() <= kNearMarginM)) {
+    index.within(t_s, p, reach_m_ + kNearMarginM, near.objects);
+    near.bucket = bucket;
+    near.at_W = p;
+  }
+  for (const std::uint32_t k : near.objects) add(k);
 }
 
 void OdePlant::reset(const vehicle::VehicleState& state) {
@@ -38,43 +58,27 @@ void OdePlant::reset(const vehicle::VehicleState& state) {
 }
 
 void OdePlant::step(const vehicle::Command& total, double t_s) {
-  // Moving obstacles where their script puts them now, moving on over the step: the scenario's own
-  // obstacles always, a traffic PAV only while the index puts it within reach (the others are parked: not
-  // stepped, not collided; none of them could have touched the vehicle, so the step is the same bit for bit).
-  std::size_t i = 0;
-  const auto move = [&](std::size_t box) {
-    const MovingBox& m = world_.moving_boxes[box];
-    const ObjectPose pose = poseAt(world_, m.object, t_s);
-    sim_.moveObstacle(box, pose.p_W + m.offset_m, pose.v_W);
-  };
-  for (; i < world_.moving_boxes.size() && !world_.isTraffic(world_.moving_boxes[i].object); ++i) move(i);
-  if (i < world_.moving_boxes.size()) {
-    const Eigen::Vector3d& p = sim_.state().p_WB;
-    next_.clear();
-    if (!p.allFinite()) {  // a lost vehicle: every PAV, as before the index
-      for (std::size_t b = i; b < world_.moving_boxes.size(); ++b) next_.push_back(b);
-    } else {
-      const std::int64_t bucket = world_.traffic_index.bucket(t_s);
-      if (bucket != near_bucket_ || !((p - near_at_W_).norm() <= kNearMarginM)) {
-        world_.traffic_index.within(t_s, p, reach_m_ + kNearMarginM, near_);
-        near_bucket_ = bucket;
-        near_at_W_ = p;
-      }
-      for (const std::uint32_t k : near_) {
-        const Span& boxes = world_.objects[k].boxes;
-        for (std::size_t b = boxes.first; b < boxes.first + boxes.count; ++b) next_.push_back(b);
-      }
-    }
-    // Park the PAVs that left, then move those near in ascending order (the order of the moving space's
-    // list, and so of the contacts, is the order they are moved in).
-    std::size_t n = 0;
-    for (const std::size_t b : awake_) {
-      while (n < next_.size() && next_[n] < b) ++n;
-      if (n == next_.size() || next_[n] != b) sim_.parkObstacle(b);
-    }
-    for (const std::size_t b : next_) move(b);
-    awake_.swap(next_);
+  // Moving obstacles where their script puts them now, moving on over the step, each only while its index
+  // puts it within reach: the scenario's own obstacles (all of them past its duration), then the traffic
+  // PAVs. The others are parked: no body, not collided; none of them could have touched the vehicle, so the
+  // step is the same bit for bit.
+  next_.clear();
+  nearBoxes(world_.obstacle_index, near_obstacles_, world_.obstacle_index.bucket(t_s) < 0,
+            world_.moving_obstacles, t_s);
+  nearBoxes(world_.traffic_index, near_traffic_, false, traffic_objects_, t_s);
+  // Park those that left, then move those near in ascending order (a box moved back in comes first in the
+  // moving space's list; the others keep the order the last step left).
+  std::size_t n = 0;
+  for (const std::size_t b : awake_) {
+    while (n < next_.size() && next_[n] < b) ++n;
+    if (n == next_.size() || next_[n] != b) sim_.parkObstacle(b);
   }
+  for (const std::size_t b : next_) {
+    const MovingBox& m = world_.moving_boxes[b];
+    const ObjectPose pose = poseAt(world_, m.object, t_s);
+    sim_.moveObstacle(b, pose.p_W + m.offset_m, pose.v_W);
+  }
+  awake_.swap(next_);
   if (wind_) sim_.setWind(wind_->step());
   sim_.step(total);
   contact_ids_.clear();

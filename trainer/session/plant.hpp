@@ -64,12 +64,20 @@ class OdePlant final : public Plant {
   std::vector<int> contact_ids_;
   std::optional<WindModel> wind_;  // none: still air (the paper's scenarios)
   std::vector<PlantContact> contacts_;
-  // Traffic: only the PAVs the world's index puts near the vehicle are in the simulation; the rest parked.
-  double reach_m_ = 0.0;             // a PAV farther than this from the vehicle's centre cannot touch it
-  std::vector<std::uint32_t> near_;  // the PAVs within reach + margin of near_at_ in near_bucket_
-  Eigen::Vector3d near_at_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  std::int64_t near_bucket_ = -2;
-  std::vector<std::size_t> awake_, next_;  // traffic moving boxes in the simulation (ascending)
+  // Only the moving obstacles and PAVs the world's indexes put near the vehicle are in the simulation; the
+  // rest parked.
+  struct Near {
+    std::vector<std::uint32_t> objects;  // within reach + margin of at_W in bucket
+    Eigen::Vector3d at_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::int64_t bucket = -2;
+  };
+  // Appends to next_ the boxes of the objects index puts near the vehicle at t (of every one when all).
+  void nearBoxes(const TrafficIndex& index, Near& near, bool all, const std::vector<std::uint32_t>& every,
+                 double t_s);
+  double reach_m_ = 0.0;  // an obstacle farther than this from the vehicle's centre cannot touch it
+  Near near_obstacles_, near_traffic_;
+  std::vector<std::uint32_t> traffic_objects_;
+  std::vector<std::size_t> awake_, next_;  // moving boxes in the simulation (ascending)
 };
 
 /// A sensor on a tripod: level, still, heading +x at the scenario's initial position; steps change nothing.

@@ -85,11 +85,17 @@ SensorReading PointsSensor::read(std::int64_t, double t_s, const vehicle::Vehicl
   }
   if (world_.moving_points.empty()) return {cloud_B_, {}, true, 0.0};
   // Moving obstacles: static points stand still, the others ride on their obstacle. The scenario's own moving
-  // obstacles are looked at every tick, the traffic PAVs only when the index puts them within range; of each,
-  // the points within range (like the static ones), in the world's order.
+  // obstacles and the traffic PAVs are looked at only when their index puts them within range (the former
+  // all of them past the scenario's duration); of each, the points within range (like the static ones), in
+  // the world's order.
   const std::size_t n_static = cloud_B_.size();
   velocities_B_.assign(n_static, Eigen::Vector3f::Zero());
-  movers_.assign(moving_obstacles_.begin(), moving_obstacles_.end());
+  if (world_.obstacle_index.bucket(t_s) >= 0) {
+    world_.obstacle_index.within(t_s, s.p_WB, range_m_ + 1.0, traffic_);
+    movers_.assign(traffic_.begin(), traffic_.end());
+  } else {
+    movers_.assign(moving_obstacles_.begin(), moving_obstacles_.end());
+  }
   if (!world_.traffic_index.empty()) {
     world_.traffic_index.within(t_s, s.p_WB, range_m_ + 1.0, traffic_);
     movers_.insert(movers_.end(), traffic_.begin(), traffic_.end());

@@ -289,6 +289,10 @@ World buildWorld(const recordings::Scenario& scenario) {
   }
   world.grid = BoxGrid(std::move(static_boxes), std::move(static_ids));
   world.traffic_index = TrafficIndex(world.objects, world.traffic);
+  for (std::size_t k = 0; k < world.nObstacles(); ++k) {
+    if (world.objects[k].moving()) world.moving_obstacles.push_back(static_cast<std::uint32_t>(k));
+  }
+  world.obstacle_index = TrafficIndex(world.objects, world.moving_obstacles, 0.0, scenario.duration_s);
   return world;
 }
 
@@ -332,12 +336,17 @@ std::optional<double> distanceToObstacles(const World& world, double t, const Ei
     }
     return d;
   };
-  // The other moving obstacles one by one; the traffic PAVs through their index (one that is not flying is
-  // parked out of the world: no obstacle).
-  for (std::size_t k = 0; k < world.nObstacles(); ++k) {
-    if (!world.objects[k].moving()) continue;
-    const double d = movingDistance(k);
-    best = best ? std::min(*best, d) : d;
+  // The scenario's moving obstacles through their index during its duration (one by one at other times);
+  // the traffic PAVs through theirs (one that is not flying is parked out of the world: no obstacle).
+  if (world.obstacle_index.bucket(t) >= 0) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double d = world.obstacle_index.nearest(t, p_W, movingDistance, best.value_or(inf));
+    if (std::isfinite(d)) best = best ? std::min(*best, d) : d;
+  } else {
+    for (const std::uint32_t k : world.moving_obstacles) {
+      const double d = movingDistance(k);
+      best = best ? std::min(*best, d) : d;
+    }
   }
   if (!world.traffic_index.empty()) {
     const double inf = std::numeric_limits<double>::infinity();

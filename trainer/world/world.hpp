@@ -158,6 +158,11 @@ class TrafficIndex {
   TrafficIndex() = default;
   /// objects[traffic.first, traffic.first + traffic.count): the PAVs (waypoint paths, finite active spans).
   TrafficIndex(const std::vector<WorldObject>& objects, Span traffic, double bucket_s = 1.0);
+  /// The moving objects of `members` (any motion: a path, waypoints, a constant velocity) over [from_s,
+  /// until_s) only: a query at another time finds none (the caller looks at every member then). Each
+  /// swept box holds the object's size box as well as its parts (its sampled points lie in the size box).
+  TrafficIndex(const std::vector<WorldObject>& objects, const std::vector<std::uint32_t>& members,
+               double from_s, double until_s, double bucket_s = 1.0);
 
   bool empty() const { return buckets_.empty(); }
   /// The fastest leg of any PAV (m/s).
@@ -181,6 +186,8 @@ class TrafficIndex {
   double t0_s_ = 0.0, bucket_s_ = 1.0;
   std::vector<BoxGrid> buckets_;
   double max_speed_ = 0.0;
+  void build(const std::vector<WorldObject>& objects, const std::vector<std::uint32_t>& members,
+             double from_s, double until_s, double bucket_s, bool with_size);
 };
 
 struct World {
@@ -196,6 +203,10 @@ struct World {
   Span traffic;                 // the traffic PAVs: objects [first, first + count), after the buildings
   double face_range_m = 0.0;    // the points sensor samples building faces within this range (city.points)
   TrafficIndex traffic_index;   // where the traffic PAVs can be, by time
+  // The scenario's moving obstacles (objects below nObstacles(), ascending), and where they can be during the
+  // scenario's duration (bucket -1: another time, look at each of them).
+  std::vector<std::uint32_t> moving_obstacles;
+  TrafficIndex obstacle_index;
   /// The scenario's own obstacles: objects [0, nObstacles()), before the buildings.
   std::size_t nObstacles() const { return objects.size() - n_buildings - traffic.count; }
   /// Whether object k is a traffic PAV.

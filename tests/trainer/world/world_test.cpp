@@ -218,6 +218,70 @@ TEST_CASE("the traffic index: every PAV within a radius at a time is found, and 
 }
 
 TEST_CASE(
+    "the moving obstacles' index: every one within a radius during the scenario is found, clearance exact",
+    "[unit]") {
+  // Constant velocities, paths held at their ends and looping paths, boxes and figures, among static boxes.
+  Scenario sc;
+  sc.obstacles.clear();
+  sc.duration_s = 40.0;
+  pav::test::Rng rng(61);
+  for (int i = 0; i < 90; ++i) {
+    ObstacleSpec o;
+    o.id = i + 1;
+    o.center_W =
+        Eigen::Vector3d(rng.uniform(-200.0, 200.0), rng.uniform(-200.0, 200.0), rng.uniform(1.0, 30.0));
+    o.size_m = Eigen::Vector3d(rng.uniform(0.5, 4.0), rng.uniform(0.5, 4.0), rng.uniform(0.5, 4.0));
+    o.shape = i % 7 == 0 ? ObstacleSpec::Shape::kFigure : ObstacleSpec::Shape::kBox;
+    o.n_points = 5;
+    if (i % 3 == 0) {
+      o.velocity_W = Eigen::Vector3d(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-0.5, 0.5));
+    } else if (i % 3 == 1) {
+      double t = rng.uniform(-5.0, 10.0);
+      Eigen::Vector3d at = o.center_W;
+      for (int k = 0; k < 4; ++k) {
+        o.waypoints.push_back({t, at});
+        t += rng.uniform(2.0, 10.0);
+        at += Eigen::Vector3d(rng.uniform(-40.0, 40.0), rng.uniform(-40.0, 40.0), rng.uniform(-3.0, 3.0));
+      }
+      o.loop = i % 2 == 0;
+    }  // else static
+    sc.obstacles.push_back(o);
+  }
+  pav::recordings::validate(sc);
+  const auto w = pav::trainer::buildWorld(sc);
+  REQUIRE(w.moving_obstacles.size() == 60);
+  std::vector<std::uint32_t> found;
+  std::size_t checked = 0;
+  for (int q = 0; q < 400; ++q) {
+    const double t = rng.uniform(0.0, 40.0), r = rng.uniform(1.0, 80.0);
+    const Eigen::Vector3d p(rng.uniform(-250.0, 250.0), rng.uniform(-250.0, 250.0), rng.uniform(0.0, 40.0));
+    REQUIRE(w.obstacle_index.bucket(t) >= 0);
+    w.obstacle_index.within(t, p, r, found);
+    REQUIRE(std::is_sorted(found.begin(), found.end()));
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < w.objects.size(); ++k) {
+      const auto& obj = w.objects[k];
+      const Eigen::Vector3d c = obj.moving() ? pav::trainer::poseAt(w, k, t).p_W : obj.motion.center_W;
+      double d = std::numeric_limits<double>::infinity();  // to its parts (the clearance)
+      for (const auto& part : obj.parts)
+        d = std::min(d, ((c + part.offset_m - p).cwiseAbs() - 0.5 * part.size_m).cwiseMax(0.0).norm());
+      nearest = std::min(nearest, d);
+      // To its size box, which holds its points.
+      const double to_size = ((c - p).cwiseAbs() - 0.5 * obj.size_m).cwiseMax(0.0).norm();
+      if (!obj.moving() || std::min(d, to_size) > r) continue;
+      ++checked;
+      REQUIRE(std::binary_search(found.begin(), found.end(), static_cast<std::uint32_t>(k)));
+    }
+    const auto clearance = pav::trainer::distanceToObstacles(w, t, p);
+    REQUIRE(clearance.has_value());
+    REQUIRE(*clearance == nearest);
+  }
+  CHECK(checked > 20);
+  // Past the scenario's duration the index has no answer: the callers look at every obstacle.
+  CHECK(w.obstacle_index.bucket(41.0) < 0);
+}
+
+TEST_CASE(
     "traffic with fly-by and fly-over turns: the index bounds it, the field's velocity is the derivative",
     "[unit]") {
   Scenario sc;
