@@ -244,7 +244,8 @@ TEST_CASE(
         at += Eigen::Vector3d(rng.uniform(-40.0, 40.0), rng.uniform(-40.0, 40.0), rng.uniform(-3.0, 3.0));
       }
       o.loop = i % 2 == 0;
-    }  // else static
+      if (o.loop) o.waypoints.push_back({t + 20.0, o.center_W});  // a loop closes on its start
+    }                                                             // else static
     sc.obstacles.push_back(o);
   }
   pav::recordings::validate(sc);
