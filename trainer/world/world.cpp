@@ -308,6 +308,10 @@ World buildWorld(const recordings::Scenario& scenario) {
   for (std::size_t i = 0; i < pavs.size(); ++i) w.addTrafficPav(i, pavs[i], traffic_points);
   w.world.grid = BoxGrid(std::move(w.static_boxes), std::move(w.static_ids));
   w.world.traffic_index = TrafficIndex(w.world.objects, w.world.traffic);
+  for (std::size_t k = 0; k < w.world.nObstacles(); ++k) {
+    if (w.world.objects[k].moving()) w.world.moving_obstacles.push_back(static_cast<std::uint32_t>(k));
+  }
+  w.world.obstacle_index = TrafficIndex(w.world.objects, w.world.moving_obstacles, 0.0, scenario.duration_s);
   return std::move(w.world);
 }
 
@@ -351,12 +355,17 @@ std::optional<double> distanceToObstacles(const World& world, double t, const Ei
     }
     return d;
   };
-  // The other moving obstacles one by one; the traffic PAVs through their index (one that is not flying is
-  // parked out of the world: no obstacle).
-  for (std::size_t k = 0; k < world.nObstacles(); ++k) {
-    if (!world.objects[k].moving()) continue;
-    const double d = movingDistance(k);
-    best = best ? std::min(*best, d) : d;
+  // The scenario's moving obstacles through their index during its duration (one by one at other times);
+  // the traffic PAVs through theirs (one that is not flying is parked out of the world: no obstacle).
+  if (world.obstacle_index.bucket(t) >= 0) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double d = world.obstacle_index.nearest(t, p_W, movingDistance, best.value_or(inf));
+    if (std::isfinite(d)) best = best ? std::min(*best, d) : d;
+  } else {
+    for (const std::uint32_t k : world.moving_obstacles) {
+      const double d = movingDistance(k);
+      best = best ? std::min(*best, d) : d;
+    }
   }
   if (!world.traffic_index.empty()) {
     const double inf = std::numeric_limits<double>::infinity();
