@@ -224,7 +224,7 @@ TEST_CASE(
   Scenario sc;
   sc.obstacles.clear();
   sc.duration_s = 40.0;
-  pav::test::Rng rng(61);
+  pav::core::Rng rng(61);
   for (int i = 0; i < 90; ++i) {
     ObstacleSpec o;
     o.id = i + 1;
