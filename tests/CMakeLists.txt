@@ -47,26 +47,28 @@ add_dependencies(test_haptics pavtrainer)
 pav_add_tests(test_vehicle SOURCES vehicle/vehicle_test.cpp vehicle/command_test.cpp LIBS pav_vehicle)
 find_package(valijson REQUIRED)
 pav_add_tests(test_recordings
-              SOURCES recordings/scenario_test.cpp recordings/session_test.cpp recordings/session_io_test.cpp
-                      recordings/metrics_test.cpp recordings/schema_test.cpp recordings/pilot_script_test.cpp
-                      recordings/frame_fields_test.cpp recordings/session_stream_test.cpp recordings/urban_test.cpp
-                      recordings/airspace_test.cpp recordings/traffic_path_test.cpp recordings/analysis_test.cpp
-                      recordings/analysis/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
-                      recordings/analysis/tables_test.cpp
-                      recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
-                      recordings/scenario/config_error_test.cpp recordings/session/compressed_file_test.cpp
+              SOURCES recordings/analysis/airspace_metrics_test.cpp recordings/analysis/analysis_test.cpp
+                      recordings/analysis/mcnemar_test.cpp recordings/analysis/metrics_test.cpp
+                      recordings/analysis/mixed_model_test.cpp recordings/analysis/running_summary_test.cpp
+                      recordings/analysis/session_analysis_test.cpp recordings/analysis/tables_test.cpp
+                      recordings/json/pilot_script_test.cpp recordings/json/scenario_file_test.cpp
+                      recordings/json/schema_test.cpp recordings/json/urban_test.cpp
+                      recordings/scenario/config_error_test.cpp recordings/scenario/traffic_path_test.cpp
+                      recordings/session/compressed_file_test.cpp recordings/session/frame_fields_test.cpp
+                      recordings/session/session_io_test.cpp recordings/session/session_stream_test.cpp
+                      recordings/session/session_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
-  set_source_files_properties(recordings/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
+  set_source_files_properties(recordings/analysis/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 pav_add_tests(test_perception SOURCES avoidance/perception_test.cpp LIBS pav_perception pav_render)
-pav_add_tests(test_trainer SOURCES trainer/render/render_test.cpp trainer/session/runner_test.cpp
+pav_add_tests(test_trainer SOURCES trainer/render/gl/render_test.cpp trainer/session/runner_test.cpp
                                    trainer/session/replay_test.cpp trainer/session/pilots_test.cpp
                                    trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
-                                   trainer/cli/cli_test.cpp trainer/render/flight_plot_test.cpp
-                                   trainer/render/scene_test.cpp trainer/world/world_test.cpp
+                                   trainer/cli/cli_test.cpp trainer/render/charts/flight_plot_test.cpp
+                                   trainer/render/gl/scene_test.cpp trainer/world/world_test.cpp
                                    trainer/session/sensor_test.cpp trainer/session/haptic_cue_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
                                    trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
@@ -114,8 +116,8 @@ pav_add_tests(test_input SOURCES input/stick_test.cpp input/timeline_pilot_test.
 # (GCC bug 105329); only the files that include it are exempted (session_stream_test.cpp, flight_plot_test.cpp:
 # the same false positive from std::string concatenation).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(recordings/schema_test.cpp recordings/frame_fields_test.cpp trainer/session/runner_test.cpp
-                              recordings/session_stream_test.cpp trainer/render/flight_plot_test.cpp
+  set_source_files_properties(recordings/json/schema_test.cpp recordings/session/frame_fields_test.cpp trainer/session/runner_test.cpp
+                              recordings/session/session_stream_test.cpp trainer/render/charts/flight_plot_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 
@@ -167,13 +169,13 @@ add_test(NAME "report: the pages load in headless Chromium with no console error
 set_tests_properties("report: the pages load in headless Chromium with no console error and every chart's series"
                      PROPERTIES LABELS functional TIMEOUT 900)
 # Lessons, the course, progress, the debrief and the progress bar (issue 13).
-pav_add_tests(test_lessons SOURCES recordings/lesson_test.cpp trainer/session/lesson_test.cpp
+pav_add_tests(test_lessons SOURCES recordings/analysis/lesson_test.cpp trainer/session/lesson_test.cpp
                                    trainer/cli/lessons_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 target_compile_definitions(test_lessons PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_lessons pavtrainer)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: GCC 12's false -Wrestrict (105329)
-  set_source_files_properties(recordings/lesson_test.cpp trainer/session/lesson_test.cpp trainer/cli/lessons_test.cpp
+  set_source_files_properties(recordings/analysis/lesson_test.cpp trainer/session/lesson_test.cpp trainer/cli/lessons_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 # The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no

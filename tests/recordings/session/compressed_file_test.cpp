@@ -16,8 +16,8 @@
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/session.hpp"
+#include "recordings/session/session_files.hpp"
 #include "recordings/session/session_io.hpp"
-#include "recordings/session_files.hpp"
 
 namespace fs = std::filesystem;
 using pav::recordings::ConfigError;

@@ -37,8 +37,8 @@ int run(const std::string& args) {
   return pav::test::runCli(dir(), args).status;
 }
 
-// The corridor of tests/recordings/airspace_test.cpp (an east-west airway, two gates, a geofence north of
-// it), two pads, one traffic PAV (its metrics come from the frames' traffic.* fields).
+// The corridor of tests/recordings/analysis/airspace_metrics_test.cpp (an east-west airway, two gates, a
+// geofence north of it), two pads, one traffic PAV (its metrics come from the frames' traffic.* fields).
 Scenario corridor() {
   Scenario sc;
   sc.control_hz = 100;

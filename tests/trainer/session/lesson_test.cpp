@@ -22,7 +22,7 @@
 #include "recordings/analysis/running_summary.hpp"
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
-#include "recordings/schema_validator.hpp"
+#include "recordings/json/schema_validator.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
 

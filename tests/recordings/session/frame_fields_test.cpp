@@ -13,8 +13,8 @@
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/analysis/metrics.hpp"
 #include "recordings/analysis/session_read.hpp"
+#include "recordings/json/schema_validator.hpp"
 #include "recordings/scenario/config_error.hpp"
-#include "schema_validator.hpp"
 
 namespace fs = std::filesystem;
 using pav::recordings::FieldInfo;

@@ -1,8 +1,8 @@
 // Airspace geometry and metrics on hand-built flights with known answers.
+#include "recordings/analysis/airspace_metrics.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include "recordings/analysis/airspace_metrics.hpp"
 
 namespace {
 

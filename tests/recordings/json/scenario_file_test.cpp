@@ -1,4 +1,4 @@
-#include "recordings/scenario/scenario.hpp"
+#include "recordings/json/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "recordings/json/field_case.hpp"
-#include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "recordings/scenario/scenario.hpp"
 
 namespace {
 
