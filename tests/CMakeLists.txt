@@ -51,6 +51,7 @@ pav_add_tests(test_recordings
                       recordings/analysis/running_summary_test.cpp recordings/analysis/session_analysis_test.cpp
                       recordings/analysis/tables_test.cpp
                       recordings/analysis/mixed_model_test.cpp recordings/analysis/mcnemar_test.cpp
+                      recordings/session/tlx_test.cpp recordings/analysis/tlx_model_test.cpp
                       recordings/scenario/config_error_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
@@ -174,6 +175,7 @@ endif()
 # The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
 # DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
 pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard_test.cpp
+                               trainer/view/questionnaire_test.cpp
               LIBS pav_view pav_session SDL2::SDL2)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)

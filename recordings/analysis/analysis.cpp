@@ -106,6 +106,26 @@ constexpr CueMetricDef kCueMetrics[] = {
      [](const CS& c) { return std::optional<double>(c.sign_reversals_total); }},
 };
 
+// The NASA-TLX answered after the session (recordings/session/tlx.hpp): the scores, then the subscales.
+using TD = std::optional<double> (*)(const Tlx&);
+template <std::size_t I>
+std::optional<double> tlxScale(const Tlx& t) {
+  return static_cast<double>(t.ratings[I]);
+}
+constexpr std::pair<const char*, TD> kTlxColumns[] = {
+    {"tlx_raw", [](const Tlx& t) { return std::optional<double>(tlxRaw(t.ratings)); }},
+    {"tlx_weighted",
+     [](const Tlx& t) {
+       return t.weights ? std::optional<double>(tlxWeighted(t.ratings, *t.weights)) : std::nullopt;
+     }},
+    {"tlx_mental", tlxScale<0>},
+    {"tlx_physical", tlxScale<1>},
+    {"tlx_temporal", tlxScale<2>},
+    {"tlx_performance", tlxScale<3>},
+    {"tlx_effort", tlxScale<4>},
+    {"tlx_frustration", tlxScale<5>},
+};
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -155,7 +175,7 @@ void setFactors(AnalyzedSession& a, const Session& h) {
 
 namespace {
 constexpr std::size_t kA = std::size(kMetrics), kB = kA + std::size(kAirspaceMetrics),
-                      kC = kB + std::size(kCueMetrics);
+                      kT = kB + std::size(kCueMetrics), kC = kT + std::size(kTlxColumns);
 }  // namespace
 
 std::size_t analysisColumnCount() {
@@ -163,10 +183,12 @@ std::size_t analysisColumnCount() {
 }
 
 const char* analysisColumnName(std::size_t k) {
+  if (k >= kT) return kTlxColumns[k - kT].first;
   return k < kA ? kMetrics[k].name : k < kB ? kAirspaceMetrics[k - kA].name : kCueMetrics[k - kB].name;
 }
 
 const char* analysisColumnUnit(std::size_t k) {
+  if (k >= kT) return "0-100";
   return k < kA ? kMetrics[k].unit : k < kB ? kAirspaceMetrics[k - kA].unit : kCueMetrics[k - kB].unit;
 }
 
@@ -175,6 +197,7 @@ std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& 
   if (!s.columns.empty()) return k < s.columns.size() ? s.columns[k] : std::nullopt;
   if (k < kA) return kMetrics[k].get(s.metrics);
   if (k < kB) return s.airspace ? kAirspaceMetrics[k - kA].get(*s.airspace) : std::nullopt;
+  if (k >= kT) return s.tlx ? kTlxColumns[k - kT].second(*s.tlx) : std::nullopt;
   return s.cues ? kCueMetrics[k - kB].get(*s.cues) : std::nullopt;
 }
 

@@ -57,6 +57,7 @@ struct AnalyzedSession {
   std::uint64_t seed = 0;                 // the world seed
   std::optional<std::uint64_t> position;  // a batch cell's place in the participant's order (0-based)
   std::optional<haptics::CueStats> cues;  // a session flown with a cue law
+  std::optional<Tlx> tlx;                 // the NASA-TLX answered after it (tlx_* columns)
   // When not empty: every column's value (analysisColumnValue order) as the study index holds it, standing
   // for metrics, airspace and cues (a report of a results folder reads no frames:
   // trainer/study/analyzed.hpp).
@@ -66,8 +67,9 @@ struct AnalyzedSession {
 /// An AnalyzedSession's factors from its header (everything but the metrics, airspace and cues).
 void setFactors(AnalyzedSession& a, const Session& header);
 
-/// The columns of analyze's files: metricDefs(), airspaceMetricDefs(), then cueMetricDefs(); a value is empty
-/// where undefined.
+/// The columns of analyze's files: metricDefs(), airspaceMetricDefs(), cueMetricDefs(), then the NASA-TLX's
+/// (tlx_raw, tlx_weighted, tlx_mental .. tlx_frustration: defined for a session with a tlx block; weighted
+/// only when the pairs were asked); a value is empty where undefined.
 std::size_t analysisColumnCount();
 const char* analysisColumnName(std::size_t k);
 const char* analysisColumnUnit(std::size_t k);

@@ -45,6 +45,8 @@ AnalyzedFile SessionAnalysis::result(const std::string& path) const {
   setFactors(r.a, header_);
   r.a.status = status_;
   r.a.metrics = r.summary.metrics;
+  r.a.tlx = tlx_;
+  r.header.tlx = tlx_;
   if (keep_frames_) {
     auto m = computeAirspaceMetrics(header_.scenario, frames_, events_);
     if (m.has_airspace) r.a.airspace = m;

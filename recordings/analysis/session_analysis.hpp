@@ -49,6 +49,7 @@ class SessionAnalysis : public SessionVisitor {
   void frame(const Frame& f) override;
   void event(const Event& e) override;
   void status(const std::string& s) override { status_ = s; }
+  void tlx(const Tlx& t) override { tlx_ = t; }
 
   /// After the read: what it found, a.path set to path.
   AnalyzedFile result(const std::string& path) const;
@@ -64,6 +65,7 @@ class SessionAnalysis : public SessionVisitor {
   std::vector<Event> events_;
   std::vector<haptics::CueSample> cues_;
   std::string status_ = "completed";
+  std::optional<Tlx> tlx_;
 };
 
 /// Reads the session at path in one pass, one frame at a time. Throws ConfigError naming the file for one

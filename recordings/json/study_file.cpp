@@ -93,6 +93,10 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
   x.sensor = doc.value("sensor", std::string());
   if (doc.contains("set")) x.set = doc["set"].get<std::vector<std::string>>();
   x.order = doc.value("order", std::string("williams"));
+  if (doc.contains("tlx")) {
+    x.tlx = doc["tlx"]["ask"].get<std::string>();
+    x.tlx_after = doc["tlx"].value("after", std::string("session"));
+  }
   std::set<std::string> names;
   for (std::size_t i = 0; i < doc["conditions"].size(); ++i) {
     const json& c = doc["conditions"][i];

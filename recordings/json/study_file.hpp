@@ -36,6 +36,9 @@ struct Experiment {
   std::string sensor;              // empty: each scenario's
   std::vector<std::string> set;    // for every cell, before the condition's
   std::string order = "williams";  // williams | latin | fixed
+  // The NASA-TLX (fly --tlx): "" none, raw or weighted; asked after every session, or after each block (the
+  // last of a participant's sessions in a condition: its tasks x seeds).
+  std::string tlx, tlx_after = "session";
   std::vector<ExperimentCondition> conditions;
   std::vector<std::string> scenarios;  // as written: built-in names or paths (relative to the file's folder)
   std::vector<std::string> lessons;    // the same for lessons (fly --lesson); scenarios then lessons are the

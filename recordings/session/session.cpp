@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -325,8 +327,12 @@ const char* separator(std::size_t index) {
   return index ? ",\n" : "\n";
 }
 constexpr const char* kFramesToEvents = "\n],\n\"events\": [";
-std::string tailText(const Summary& summary) {
-  return "\n],\n\"summary\": " + summaryJson(summary).dump(1) + "\n}\n";
+constexpr const char* kSummaryKey = "\"summary\": ";
+std::string tlxBlock(const std::optional<Tlx>& tlx) {
+  return tlx ? "\"tlx\": " + tlxJson(*tlx) + ",\n" : std::string();
+}
+std::string tailText(const Summary& summary, const std::optional<Tlx>& tlx) {
+  return "\n],\n" + tlxBlock(tlx) + kSummaryKey + summaryJson(summary).dump(1) + "\n}\n";
 }
 
 }  // namespace
@@ -340,7 +346,7 @@ std::string sessionJson(const Session& s) {
   }
   out += kFramesToEvents;
   for (std::size_t i = 0; i < s.events.size(); ++i) out += separator(i) + detail::eventLine(s.events[i]);
-  out += tailText(s.summary);
+  out += tailText(s.summary, s.tlx);
   return out;
 }
 
@@ -378,10 +384,10 @@ void SessionWriter::event(const Event& e) {
   maybeFlush();
 }
 
-void SessionWriter::finish(const Summary& summary) {
+void SessionWriter::finish(const Summary& summary, const std::optional<Tlx>& tlx) {
   if (!in_events_) buffer_ += kFramesToEvents;
   in_events_ = true;
-  buffer_ += tailText(summary);
+  buffer_ += tailText(summary, tlx);
   file_->write(buffer_);
   buffer_.clear();
   file_->commit();
@@ -454,7 +460,38 @@ void writeSession(const Session& session, const std::string& path) {
   SessionWriter out(path, session);  // in pieces: no second copy of the frames as one string
   for (const auto& f : session.frames) out.frame(f);
   for (const auto& e : session.events) out.event(e);
-  out.finish(session.summary);
+  out.finish(session.summary, session.tlx);
+}
+
+std::string tlxJson(const Tlx& t) {
+  json j;
+  json r = json::object();
+  for (std::size_t i = 0; i < kTlxScales; ++i) r[kTlxScaleKeys[i]] = t.ratings[i];
+  j["ratings"] = r;
+  j["raw"] = tlxRaw(t.ratings);
+  j["source"] = t.source;
+  if (t.weights) {
+    json w = json::object();
+    for (std::size_t i = 0; i < kTlxScales; ++i) w[kTlxScaleKeys[i]] = (*t.weights)[i];
+    j["weights"] = w;
+    j["weighted"] = tlxWeighted(t.ratings, *t.weights);
+  }
+  return j.dump();
+}
+
+void addTlxToSession(const std::string& path, const Tlx& tlx) {
+  checkTlx(tlx, path, "tlx");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open the session to add its tlx block");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.rfind(std::string("\n") + kSummaryKey);
+  if (at == std::string::npos || text.size() < 3 || text.compare(text.size() - 3, 3, "\n}\n") != 0)
+    throw std::runtime_error(path + ": not a complete session file (no summary at its end): no tlx added");
+  // As the writer leaves it: the events' closing bracket, then the summary; a tlx block sits between them.
+  if (at < 3 || text.compare(at - 3, 3, "\n],") != 0)
+    throw std::runtime_error(path + ": already holds a tlx block (or was not written by pavtrainer)");
+  text.insert(at + 1, tlxBlock(tlx));
+  writeFileAtomically(path, text);
 }
 
 }  // namespace pav::recordings

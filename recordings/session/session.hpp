@@ -14,6 +14,7 @@
 
 #include "input/human_operator.hpp"
 #include "recordings/scenario/scenario.hpp"
+#include "recordings/session/tlx.hpp"
 #include "vehicle/command.hpp"
 
 namespace pav::recordings {
@@ -258,6 +259,8 @@ struct Session {
   std::string lesson_path, lesson_json;
   std::vector<Frame> frames;
   std::vector<Event> events;
+  // The NASA-TLX answered after the session (fly --tlx): written between the events and the summary.
+  std::optional<Tlx> tlx;
   Summary summary;
 };
 
@@ -289,7 +292,8 @@ class SessionWriter {
   /// A frame already in its file form (frameText, a journal's frame line), copied as it is.
   void frameText(std::string_view text);
   void event(const Event& e);
-  void finish(const Summary& summary);
+  /// The summary (and a TLX block before it), then the file appears.
+  void finish(const Summary& summary, const std::optional<Tlx>& tlx = std::nullopt);
   std::size_t frames() const { return frames_; }
 
  private:
@@ -299,6 +303,15 @@ class SessionWriter {
   std::size_t frames_ = 0, events_ = 0;
   bool in_events_ = false;
 };
+
+/// Adds a TLX block to a session file written without one (the questionnaire is answered after the flight):
+/// the bytes sessionJson gives for the session with its tlx, written atomically. Throws std::runtime_error
+/// naming the path when it is not a complete session file or already has a tlx block; checkTlx's
+/// ConfigError for a block out of range.
+void addTlxToSession(const std::string& path, const Tlx& tlx);
+/// The tlx block as the file holds it: {"ratings": {..}, "raw": .., "source": .., "weighted": .., "weights":
+/// {..}} (weighted and weights only when the pairs were asked), one line.
+std::string tlxJson(const Tlx& tlx);
 
 /// One frame as the session file and the journal write it: a single line of JSON, no newline.
 std::string frameText(const Frame& frame);

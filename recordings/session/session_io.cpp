@@ -298,6 +298,47 @@ void headerFromJson(const json& j, const std::string& file, const std::string& w
   checkAgreesWithScenario(j, file, where, s.scenario);
 }
 
+namespace {
+// One rating or weight: a whole number (52.5 is no tick of the scale).
+int tlxNumber(const json& obj, const char* key, const std::string& file, const std::string& where) {
+  const std::string field = where + "." + key;
+  if (!obj.is_object() || !obj.contains(key)) throw ConfigError(file, field, "(missing)", "is required");
+  const json& v = obj[key];
+  if (!v.is_number()) throw ConfigError(file, field, excerpt(v), "must be a number");
+  const double d = v.get<double>();
+  if (!(d == std::floor(d)) || std::fabs(d) > 1e6)
+    throw ConfigError(file, field, excerpt(v), "must be a whole number (the scale's ticks are 0, 5, .. 100)");
+  return static_cast<int>(d);
+}
+}  // namespace
+
+Tlx tlxFromJson(const json& j, const std::string& file, const std::string& where) {
+  if (!j.is_object()) throw ConfigError(file, where, excerpt(j), "must be an object");
+  Tlx t;
+  const json& r = member(j, "ratings", file, where);
+  for (std::size_t i = 0; i < kTlxScales; ++i)
+    t.ratings[i] = tlxNumber(r, kTlxScaleKeys[i], file, where + ".ratings");
+  if (j.contains("weights")) {
+    TlxWeights w{};
+    for (std::size_t i = 0; i < kTlxScales; ++i)
+      w[i] = tlxNumber(j["weights"], kTlxScaleKeys[i], file, where + ".weights");
+    t.weights = w;
+  }
+  t.source = text(j, "source", file, where);
+  checkTlx(t, file, where);
+  // The scores must be those of the answers (a file edited by hand says which).
+  const auto agrees = [&](const char* key, double want) {
+    const double got = number(j, key, file, where);
+    if (std::fabs(got - want) > 1e-9 * std::max(1.0, std::fabs(want)))
+      throw ConfigError(file, where + "." + key, excerpt(j[key]),
+                        "is not the score of the ratings" + std::string(t.weights ? " and weights" : "") +
+                            " (" + std::to_string(want) + ")");
+  };
+  agrees("raw", tlxRaw(t.ratings));
+  if (t.weights) agrees("weighted", tlxWeighted(t.ratings, *t.weights));
+  return t;
+}
+
 }  // namespace detail
 
 namespace detail {
@@ -376,6 +417,7 @@ class SessionSax {
                  : k == "frames"  ? Section::kFrames
                  : k == "events"  ? Section::kEvents
                  : k == "summary" ? Section::kSummary
+                 : k == "tlx"     ? Section::kTlx
                                   : Section::kOther;  // unknown top-level keys are skipped
       seen(section_);
       if ((mode_ == Mode::kHeaderOnly && section_ != Section::kHeader) ||
@@ -406,7 +448,7 @@ class SessionSax {
   }
 
  private:
-  enum class Section { kNone, kHeader, kFrames, kEvents, kSummary, kOther };
+  enum class Section { kNone, kHeader, kFrames, kEvents, kSummary, kTlx, kOther };
 
   void seen(Section s) {
     if (s == Section::kHeader) has_header_ = true;
@@ -514,6 +556,9 @@ class SessionSax {
                       : std::string();
         visitor_.summaryLeaves(detail::flattenJsonValue(root_));
         break;
+      case Section::kTlx:
+        visitor_.tlx(detail::tlxFromJson(json(root_), path_, "tlx"));
+        break;
       default:
         break;
     }
@@ -545,6 +590,7 @@ class CollectSession final : public SessionVisitor {
   void frame(const Frame& f) override { s_.frames.push_back(f); }
   void event(const Event& e) override { s_.events.push_back(e); }
   void status(const std::string& status) override { status_ = status; }
+  void tlx(const Tlx& t) override { s_.tlx = t; }
   std::string status_;
 
  private:
@@ -635,7 +681,7 @@ void writeSessionFromJournal(const Session& session, const std::string& journal_
                              std::to_string(expected_frames) + "; the journal is kept");
   }
   for (const auto& e : session.events) out.event(e);
-  out.finish(session.summary);
+  out.finish(session.summary, session.tlx);
 }
 
 }  // namespace pav::recordings

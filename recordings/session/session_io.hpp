@@ -28,6 +28,8 @@ class SessionVisitor {
   /// reader shows without recomputing it, such as a lesson's result. After the summary is read (the frames
   /// and events may follow it in a file with keys in another order).
   virtual void summaryLeaves(const std::vector<FlatLeaf>&) {}
+  /// The NASA-TLX block (checked), when the session has one; before the summary.
+  virtual void tlx(const Tlx&) {}
 };
 
 /// Reads a session file in one pass, one frame at a time (a SAX parse: memory does not grow with the

@@ -9,6 +9,7 @@
 #include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
 #include "input/keyboard_pilot.hpp"
+#include "recordings/analysis/tlx_model.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/cli/common.hpp"
@@ -53,6 +54,7 @@ struct FlyOptions {
   VideoArgs video;            // --video FILE.mp4
   std::string flight_mode;    // --flight-mode: the keyboard's or a pad's assisted mode
   int attempt = 1;            // the results screen's retry: the attempt's number
+  std::string tlx;            // --tlx raw|weighted: the NASA-TLX after the flight (docs/studies.md)
 };
 
 /// Exit status of a flight whose lesson was failed (docs/lessons.md): the session is recorded as usual.
@@ -391,6 +393,44 @@ trainer::ResultsChoice stayOnResults(Flight& f, const recordings::Session& sessi
   return next;
 }
 
+// --tlx: answered in the window, or by the simulated participant's model (docs/studies.md); checked before
+// anything is flown.
+void checkTlxOption(const FlyOptions& o, const trainer::RecordedRequest& rq) {
+  if (o.tlx.empty()) return;
+  if (o.tlx != "raw" && o.tlx != "weighted")
+    throw ConfigError("(command line)", "--tlx", o.tlx,
+                      "must be raw (the six ratings) or weighted (also the 15 pairwise comparisons)");
+  if (!o.window.view && !rq.participant_model)
+    throw ConfigError("(command line)", "--tlx", o.tlx,
+                      "needs --view (a person answers in the window) or a simulated participant (an operator "
+                      "script's --pilot: its model answers)");
+}
+
+// The NASA-TLX after the flight, before the results screen, added to the recorded session.
+std::optional<recordings::Tlx> askTlx(Flight& f, const trainer::RecordedRequest& rq,
+                                      const trainer::RecordedResult& result) {
+  const auto& o = f.o;
+  if (o.tlx.empty()) return std::nullopt;
+  std::optional<recordings::Tlx> tlx;
+  if (f.live) {
+    tlx = f.live->askTlx(o.tlx == "weighted");
+  } else {
+    const auto& h = result.session;
+    // The task by its scenario's name (a lesson's too): the same answers wherever the files are.
+    tlx = recordings::simulatedTlx(h.summary, {rq.stamp.participant, f.participant_seed, o.condition,
+                                               h.scenario.name, o.tlx == "weighted"});
+  }
+  if (!tlx) {
+    std::printf("tlx          not answered\n");
+    return tlx;
+  }
+  if (!o.record.empty()) recordings::addTlxToSession(o.record, *tlx);
+  std::printf("tlx          raw %.1f", recordings::tlxRaw(tlx->ratings));
+  if (tlx->weights) std::printf(", weighted %.1f", recordings::tlxWeighted(tlx->ratings, *tlx->weights));
+  std::printf(" (%s)\n", tlx->source == "model" ? "the simulated participant's model" : "answered");
+  return tlx;
+}
+
 int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
         trainer::ResultsChoice* choice_out = nullptr) {
   const auto lesson = planFlight(o);
@@ -408,6 +448,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   f.scenario = flightScenario(o, lesson, display);
   preparePilot(f);
   auto rq = flightRequest(f);
+  checkTlxOption(o, rq);
   rq.world_components = worldComponents(f);
   const auto result = trainer::runRecorded(rq);
   const trainer::ResultsScreen results = trainer::resultsScreen(result.session);
@@ -417,6 +458,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   warnPaceOverruns(f, result);
   reportFlight(f, rq, result);
   if (result.signal) return 128 + result.signal;
+  if (result.session.summary.status != "aborted") askTlx(f, rq, result);
   if (f.live) {
     const auto next = stayOnResults(f, result.session, results);
     if (choice_out) *choice_out = next;
@@ -462,6 +504,9 @@ void addPilotOptions(CLI::App& c, FlyOptions& o) {
   g->add_option(
       "--participant-seed", o.participant_seed,
       "seed the simulated participants' noise comes from (default: --seed); the world keeps --seed");
+  g->add_option("--tlx", o.tlx,
+                "raw | weighted: the NASA-TLX after the flight (in the window with --view, else a simulated "
+                "participant's model answers), stored in the session");
   g->add_option(
       "--condition", o.condition,
       "condition label (analyze groups by it); one naming the assist or haptics must agree with them");

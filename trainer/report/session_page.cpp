@@ -69,6 +69,7 @@ class SessionPass final : public recordings::SessionVisitor {
     status_ = s;
   }
   void summaryLeaves(const std::vector<recordings::FlatLeaf>& leaves) override { summary_leaves_ = leaves; }
+  void tlx(const recordings::Tlx& t) override { analysis_.tlx(t); }
 
   // After the read: the series' last buckets and their ranges, the analysis' results.
   void finish(const std::string& path) {

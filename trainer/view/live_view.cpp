@@ -12,6 +12,7 @@
 
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/render/charts/heatmap.hpp"
+#include "trainer/view/questionnaire.hpp"
 #include "trainer/view/view_renderer.hpp"
 
 namespace pav::trainer {
@@ -43,7 +44,7 @@ std::pair<double, std::string> parseScreenshotAt(const std::string& text) {
 namespace {
 
 // The window's phases: each reads its own keys and buttons.
-enum class Phase { kFlying, kResults, kPlayback };
+enum class Phase { kFlying, kResults, kPlayback, kQuestionnaire };
 
 // What a key or a pad button asks for. Flying: pause, reset, assist, haptics, view, quit, the radar's zoom;
 // the results screen: retry, replay, quit; the playback: pause, seek, speed, view, jump between events, to
@@ -140,6 +141,36 @@ constexpr Binding kBindings[] = {
     {kP, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
 };
 
+// The questionnaire's keys and buttons (its phase reads no other).
+struct AnswerBinding {
+  Device device;
+  int code;
+  AnswerKey key;
+};
+constexpr AnswerBinding kAnswerBindings[] = {
+    {kKey, SDLK_LEFT, AnswerKey::kLess},
+    {kKey, SDLK_RIGHT, AnswerKey::kMore},
+    {kKey, SDLK_UP, AnswerKey::kPrevious},
+    {kKey, SDLK_DOWN, AnswerKey::kNext},
+    {kKey, SDLK_RETURN, AnswerKey::kConfirm},
+    {kKey, SDLK_KP_ENTER, AnswerKey::kConfirm},
+    {kKey, SDLK_BACKSPACE, AnswerKey::kBack},
+    {kKey, SDLK_ESCAPE, AnswerKey::kSkip},
+    {kPad, SDL_CONTROLLER_BUTTON_DPAD_LEFT, AnswerKey::kLess},
+    {kPad, SDL_CONTROLLER_BUTTON_DPAD_RIGHT, AnswerKey::kMore},
+    {kPad, SDL_CONTROLLER_BUTTON_DPAD_UP, AnswerKey::kPrevious},
+    {kPad, SDL_CONTROLLER_BUTTON_DPAD_DOWN, AnswerKey::kNext},
+    {kPad, SDL_CONTROLLER_BUTTON_A, AnswerKey::kConfirm},
+    {kPad, SDL_CONTROLLER_BUTTON_B, AnswerKey::kBack},
+    {kPad, SDL_CONTROLLER_BUTTON_GUIDE, AnswerKey::kSkip},
+};
+
+std::optional<AnswerKey> answerOf(Device device, int code) {
+  for (const auto& b : kAnswerBindings)
+    if (b.device == device && b.code == code) return b.key;
+  return std::nullopt;
+}
+
 std::optional<Action> actionOf(Phase phase, Device device, int code) {
   for (const auto& b : kBindings)
     if (b.phase == phase && b.device == device && b.code == code) return b.action;
@@ -172,7 +203,9 @@ struct LiveView::Impl {
   std::optional<ResultsChoice> choice;
   bool play_paused = false, play_back = false;
   double play_seek_s = 0.0, play_speed = 1.0;
-  int play_jump = 0;  // N / B: to the next / previous event on the timeline
+  int play_jump = 0;                          // N / B: to the next / previous event on the timeline
+  TlxQuestionnaire* questionnaire = nullptr;  // askTlx's, while it is open
+  bool answer_changed = false;
 
   Impl(const recordings::Scenario& s, const World& w, input::SdlEventPump& p, const LiveViewOptions& o)
       : sc(s), pump(p), options(o), tracker(s) {
@@ -275,6 +308,13 @@ struct LiveView::Impl {
 
   // A key or a pad button, read by the phase it comes in.
   void onInput(Device device, int code) {
+    if (phase == Phase::kQuestionnaire) {
+      if (const auto k = answerOf(device, code); k && questionnaire) {
+        questionnaire->press(*k);
+        answer_changed = true;
+      }
+      return;
+    }
     const auto a = actionOf(phase, device, code);
     if (!a) return;
     if (phase == Phase::kResults) {
@@ -480,6 +520,36 @@ ResultsChoice LiveView::showResults(const ResultsScreen& results) {
   }
   m.phase = Phase::kFlying;
   return m.choice.value_or(ResultsChoice::kQuit);
+}
+
+std::optional<recordings::Tlx> LiveView::askTlx(bool weighted) {
+  auto& m = *impl_;
+  if (m.closed) return std::nullopt;
+  if (m.last_flight.empty()) m.last_flight = m.rgb;
+  TlxQuestionnaire q(weighted);
+  m.questionnaire = &q;
+  m.phase = Phase::kQuestionnaire;
+  const auto start = std::chrono::steady_clock::now();
+  const auto draw = [&] {
+    m.renderer->renderQuestionnaire(m.last_flight, q, m.rgb);
+    m.present();
+    m.last_draw = std::chrono::steady_clock::now();
+    m.answer_changed = false;
+  };
+  draw();
+  while (!q.done() && !m.closed) {
+    SDL_Delay(15);
+    m.pump.pump();
+    const auto now = std::chrono::steady_clock::now();
+    if (m.options.results_wait_s &&
+        std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
+      break;
+    if (m.answer_changed || now - m.last_draw > std::chrono::milliseconds(250)) draw();
+  }
+  m.questionnaire = nullptr;
+  m.phase = Phase::kFlying;
+  if (!q.done() || q.skipped()) return std::nullopt;
+  return q.result();
 }
 
 void LiveView::playBack(const recordings::Session& s, const World& world) {

@@ -60,6 +60,10 @@ class LiveView final : public SessionComponent {
   /// After the session: the results screen over the last frame, until a key: R retry, P watch the replay,
   /// Q / Esc / the close box quit (or the options' wait runs out: quit).
   ResultsChoice showResults(const ResultsScreen& results);
+  /// After the session, before the results: the NASA-TLX over the last frame (the six subscales, and the 15
+  /// pairs when weighted), answered by keys or pad (trainer/view/questionnaire.hpp); none when the trainee
+  /// skips it (Esc), closes the window, or the options' results wait runs out.
+  std::optional<recordings::Tlx> askTlx(bool weighted);
   /// Plays a recorded session's frames in the window in real time with its HUD (no re-simulation), drawn
   /// over `world` (the session's scenario built again: the flight's own is gone after the session; it must
   /// outlive the view): Space pauses, Left/Right seek 5 s, [ and ] halve and double the speed, Esc / Q / the

@@ -12,6 +12,7 @@
 #include "trainer/view/hud_draw.hpp"
 #include "trainer/view/hud_style.hpp"
 #include "trainer/view/hud_text.hpp"
+#include "trainer/view/questionnaire.hpp"
 #include "trainer/view/scene_marks.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -210,6 +211,21 @@ std::optional<Eigen::Vector2d> ViewRenderer::project(const Eigen::Isometry3d& X_
   if (c.z() <= 1e-6) return std::nullopt;
   const auto& cam = impl_->camera;
   return Eigen::Vector2d(cam.cx() + cam.fx() * c.x() / c.z(), cam.cy() + cam.fx() * c.y() / c.z());
+}
+
+void ViewRenderer::renderQuestionnaire(const std::vector<std::uint8_t>& frame, const TlxQuestionnaire& q,
+                                       std::vector<std::uint8_t>& rgb) {
+  auto& m = *impl_;
+  const int W = m.camera.width_px, H = m.camera.height_px;
+  rgb = frame;
+  rgb.resize(static_cast<std::size_t>(W) * H * 3);
+  m.text.clear();
+  const auto panel = m.resultsPanel(true, rgb);
+  q.draw(panel, H / 540.0, m.text,
+         [&](double x0, double y0, double x1, double y1, const HudRgb& c, double a) {
+           blendRect(rgb, W, H, x0, y0, x1, y1, c, a);
+         });
+  m.text.composite(rgb);
 }
 
 void ViewRenderer::renderResults(const std::vector<std::uint8_t>& frame, const ResultsScreen& results,

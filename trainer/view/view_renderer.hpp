@@ -18,6 +18,8 @@
 
 namespace pav::trainer {
 
+class TlxQuestionnaire;
+
 class ViewRenderer {
  public:
   /// width x height pixels (each in [64, 4096]); the scenario and world must outlive the renderer. Throws
@@ -34,6 +36,9 @@ class ViewRenderer {
   /// it is safe after the session, once the world the renderer was made with is gone.
   void renderResults(const std::vector<std::uint8_t>& frame, const ResultsScreen& results,
                      std::vector<std::uint8_t>& rgb);
+  /// The NASA-TLX questionnaire's page over a frame this renderer drew, dimmed (no scene, like the results).
+  void renderQuestionnaire(const std::vector<std::uint8_t>& frame, const TlxQuestionnaire& questionnaire,
+                           std::vector<std::uint8_t>& rgb);
   /// The camera pose (optical frame: x right, y down, z forward) a mode uses for the vehicle at this state.
   Eigen::Isometry3d cameraPose(ViewMode mode, const Eigen::Vector3d& p_WB,
                                const Eigen::Quaterniond& q_WB) const;

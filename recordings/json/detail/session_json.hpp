@@ -19,6 +19,8 @@ Frame frameFromJson(const nlohmann::ordered_json& j, const std::string& file, co
 Event eventFromJson(const nlohmann::ordered_json& j, const std::string& file, const std::string& where);
 /// Header fields into s (scenario included). Checks format and version.
 void headerFromJson(const nlohmann::json& j, const std::string& file, const std::string& where, Session& s);
+/// A session's tlx block (checkTlx's rules, and raw / weighted the scores of the answers).
+Tlx tlxFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
 /// Frames as the runner writes them: tick >= 0 and strictly increasing, t = tick / physics_hz (to rounding).
 void checkFrameOrder(const Frame* prev, const Frame& f, const Scenario& sc, const std::string& file,
                      const std::string& where);

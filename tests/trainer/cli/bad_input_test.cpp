@@ -263,6 +263,11 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
        "--duration = 1e+12: must be in"},
       {"--duration 1e300", "fly --scenario s.json --duration 1e300 --record o.json", 2,
        "--duration = 1e+300"},
+      // The NASA-TLX: an answer nobody can give (a cruise pilot, no window), a kind that does not exist.
+      {"--tlx without anyone to answer", "fly --scenario s.json --tlx raw --record o.json", 2,
+       "--tlx = raw: needs --view"},
+      {"--tlx sometimes", "fly --scenario s.json --tlx sometimes --record o.json", 2,
+       "--tlx = sometimes: must be raw"},
       // F5, F6: sensor timing
       {"sensor rate 1e300", fly + "rate_huge.json --record o.json", 2, "sensor.rate_hz = 1e+300: must be in"},
       {"sensor rate 1e-300", fly + "rate_tiny.json --record o.json", 2, "sensor.rate_hz = 1e-300"},

@@ -414,3 +414,40 @@ TEST_CASE("batch --pilot-run: a few cells, then the metrics that do not vary nam
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("--contrast") && Catch::Contains("assist-on-nothing"));
 }
+
+TEST_CASE("a study with the NASA-TLX: the simulated participants answer it, analyze has its columns",
+          "[functional]") {
+  for (const char* d : {"tlx1", "tlx2"}) fs::remove_all(at(d));
+  std::string tiny = slurp(kTiny);
+  tiny.replace(tiny.find("\"duration\": 3,"), 14, "\"duration\": 3, \"tlx\": {\"ask\": \"weighted\"},");
+  { std::ofstream(at("tlx.json")) << tiny; }
+  const auto one = run("batch tlx.json --out tlx1"), two = run("batch tlx.json --out tlx2 --jobs 2");
+  INFO(one.out << one.err << two.err);
+  REQUIRE(one.status == 0);
+  REQUIRE(two.status == 0);
+  // Deterministic: the same sessions, tlx blocks included, whatever the scheduling.
+  CHECK(files(at("tlx1"), "sessions") == files(at("tlx2"), "sessions"));
+  const auto session = nlohmann::json::parse(slurp(at("tlx1") + "/sessions/cell-000000.json"));
+  REQUIRE(session.contains("tlx"));
+  const auto& t = session["tlx"];
+  CHECK(t["source"] == "model");
+  double sum = 0;
+  int weights = 0;
+  for (const auto& [k, v] : t["ratings"].items()) {
+    CHECK(v.get<int>() % 5 == 0);
+    sum += v.get<double>();
+    weights += t["weights"][k].get<int>();
+  }
+  CHECK(weights == 15);
+  CHECK(t["raw"].get<double>() == Approx(sum / 6));
+  // analyze: the TLX columns beside the metrics, in the wide and the tidy CSVs and the paired comparison.
+  const auto an = run("analyze tlx1 --csv tlx-wide.csv --long tlx-long.csv --paired-csv tlx-paired.csv");
+  INFO(an.out << an.err);
+  REQUIRE(an.status == 0);
+  CHECK_THAT(an.out, Catch::Contains("tlx_raw"));
+  const std::string wide = slurp(at("tlx-wide.csv"));
+  for (const char* c : {"tlx_raw", "tlx_weighted", "tlx_mental", "tlx_frustration"})
+    CHECK_THAT(wide, Catch::Contains(c));
+  CHECK_THAT(slurp(at("tlx-long.csv")), Catch::Contains(",tlx_weighted,"));
+  CHECK_THAT(slurp(at("tlx-paired.csv")), Catch::Contains("tlx_raw"));
+}

@@ -300,3 +300,26 @@ TEST_CASE("parseUnsigned: an integer in [0, 2^64-1] or the option named", "[unit
   for (const char* bad : {"", "-1", "+1", "1e3", "18446744073709551616", "7 "})
     CHECK_THROWS_WITH(parseUnsigned("--seed", bad), Catch::Contains("--seed"));
 }
+
+TEST_CASE("the experiment's tlx: --tlx on every cell, or on the last of each participant's block", "[unit]") {
+  const std::string b = kBase;
+  const auto every =
+      pav::study::loadStudy(write("tlx.json", b + R"(, "tlx": {"ask": "weighted"}})"), kSchema);
+  const auto block =
+      pav::study::loadStudy(write("tlxb.json", b + R"(, "tlx": {"ask": "raw", "after": "block"}})"), kSchema);
+  std::size_t asked = 0;
+  for (std::size_t i = 0; i < every.cellCount(); ++i) {
+    const auto has = [](const pav::study::Cell& c, const char* v) {
+      const auto& a = c.fly_args;
+      const auto at = std::find(a.begin(), a.end(), "--tlx");
+      return at != a.end() && at + 1 != a.end() && *(at + 1) == v;
+    };
+    CHECK(has(every.cell(i), "weighted"));
+    const auto c = block.cell(i);
+    // A block: one participant's cells in one condition (its scenarios x seeds, here 1 x 2): the second seed.
+    CHECK(has(c, "raw") == (c.seed_index == 1));
+    asked += has(c, "raw");
+  }
+  CHECK(asked == 2 * 3);  // participants x conditions
+  CHECK_THAT(message(write("tlxbad.json", b + R"(, "tlx": {"ask": "sometimes"}})")), Catch::Contains("tlx"));
+}

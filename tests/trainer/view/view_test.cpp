@@ -26,6 +26,7 @@
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/scenario.hpp"
+#include "recordings/session/session_io.hpp"
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/session/assets.hpp"
 #include "trainer/session/camera_sensor.hpp"
@@ -144,7 +145,8 @@ void pushKey(SDL_Keycode k, bool down) {
 
 recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
                         std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
-                        std::vector<SessionComponent*> extra = {}) {
+                        std::vector<SessionComponent*> extra = {},
+                        const std::function<void(LiveView&)>& after = {}) {
   ensureDisplay();
   const World world = buildWorld(sc);
   auto sensor = makeSensor(sc, world);
@@ -161,6 +163,7 @@ recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, inp
   SessionParts parts{sc, world, *sensor, plant, &pilot, comps};
   auto s = runSession(parts);
   REQUIRE(view.framesDrawn() > 0);
+  if (after) after(view);  // after the session, the window still open (the questionnaire, the results)
   if (view_out) *view_out = nullptr;
   return s;
 }
@@ -715,4 +718,51 @@ TEST_CASE("replay --view plays a recording in the window, then its results, bad 
   CHECK(fs::exists(png));
   CHECK(run("replay " + rec + " --view --set field.mu=30 --record " + temp("x.json")).status == 2);
   CHECK(run("replay " + rec + " --view", "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER").status == 2);
+}
+
+TEST_CASE("the NASA-TLX in the window after a flight: real key events answer it, the session stores it",
+          "[functional]") {
+  const auto sc = downtown(0.3);
+  input::SdlEventPump pump;
+  input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
+  // The ratings from 50: mental +4 ticks (70), physical -6 (20), temporal +1 (55), performance -3 (35),
+  // effort +2 (60), frustration -5 (25), Enter after each; then the 15 pairs, where a participant who ranks
+  // mental > effort > temporal > performance > frustration > physical picks the higher-ranked subscale.
+  const std::array<int, 6> moves = {4, -6, 1, -3, 2, -5};
+  const std::array<int, 6> rank = {0, 5, 2, 3, 1, 4};
+  const auto press = [](SDL_Keycode k) {
+    pushKey(k, true);
+    pushKey(k, false);
+  };
+  std::optional<recordings::Tlx> answered;
+  std::vector<std::uint8_t> page;
+  auto s = fly(
+      sc, pilot, pump, [](std::int64_t) {}, nullptr, {},
+      [&](LiveView& view) {
+        for (const int m : moves) {
+          for (int i = 0; i < std::abs(m); ++i) press(m > 0 ? SDLK_RIGHT : SDLK_LEFT);
+          press(SDLK_RETURN);
+        }
+        for (const auto& [a, b] : recordings::tlxPairs()) {
+          if (rank[static_cast<std::size_t>(b)] < rank[static_cast<std::size_t>(a)]) press(SDLK_RIGHT);
+          press(SDLK_RETURN);
+        }
+        answered = view.askTlx(true);
+        page = view.lastFrame();
+      });
+  REQUIRE(answered);
+  CHECK(answered->ratings == recordings::TlxRatings{70, 20, 55, 35, 60, 25});
+  CHECK(answered->weights == recordings::TlxWeights{5, 0, 3, 2, 4, 1});
+  CHECK(answered->source == "window");
+  CHECK(recordings::tlxWeighted(answered->ratings, *answered->weights) == Approx(850.0 / 15.0));
+  // The questionnaire was drawn over the flight's frame: the window's last picture is not the flight's.
+  CHECK(page.size() == static_cast<std::size_t>(320 * 180 * 3));
+  // Stored in the session and read back as answered.
+  s.tlx = answered;
+  const std::string path = temp("tlx.json");
+  recordings::writeSession(s, path);
+  const auto back = recordings::readSessionRecords(path);
+  REQUIRE(back.tlx);
+  CHECK(back.tlx->ratings == answered->ratings);
+  CHECK(back.tlx->weights == answered->weights);
 }
