@@ -1,6 +1,7 @@
 #include "trainer/view/questionnaire.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace pav::trainer {

@@ -47,6 +47,7 @@ fs::path tmp(const std::string& name) {
 
 Session small() {
   Session s;
+  s.software_version = "test";
   s.scenario.duration_s = 0.01;
   Frame f;
   s.frames.push_back(f);
