@@ -41,7 +41,8 @@ TEST_CASE("the TLX model: the documented base ratings, on the scale's ticks, the
   busy.metrics.assist_share = 0.8;
   busy.metrics.time_below_clearance_s = 10;
   for (int p = 0; p < 50; ++p) {
-    const std::string id = "P" + std::to_string(p);
+    std::string id(1, 'P');
+    id.append(std::to_string(p));
     low += simulatedTlx(quiet, {id, 1, "c", "t", false}).ratings[0];
     high += simulatedTlx(busy, {id, 1, "c", "t", false}).ratings[0];
   }
