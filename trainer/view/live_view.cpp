@@ -519,6 +519,7 @@ std::optional<recordings::Tlx> LiveView::askTlx(bool weighted) {
     if (m.options.results_wait_s &&
         std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
       break;
+    if (q.done()) break;
     if (m.answer_changed || now - m.last_draw > std::chrono::milliseconds(250)) draw();
   }
   m.questionnaire = nullptr;

@@ -103,7 +103,7 @@ void TlxQuestionnaire::draw(const std::array<double, 4>& p, double u, HudText& t
   const Pen pen{text, p[0], p[1], p[2], p[3], u, 14 * u, static_cast<double>(text.lineHeight(false))};
   if (pair_ < 0) {
     drawRatings(pen, fill);
-  } else {
+  } else if (pair_ < static_cast<int>(kTlxPairs)) {  // past the last pair: answered, nothing to ask
     drawPair(pen, fill);
   }
 }

@@ -421,7 +421,7 @@ TEST_CASE("a study with the NASA-TLX: the simulated participants answer it, anal
   std::string tiny = slurp(kTiny);
   tiny.replace(tiny.find("\"duration\": 3,"), 14, "\"duration\": 3, \"tlx\": {\"ask\": \"weighted\"},");
   { std::ofstream(at("tlx.json")) << tiny; }
-  const auto one = run("batch tlx.json --out tlx1"), two = run("batch tlx.json --out tlx2 --jobs 2");
+  const auto one = run("batch tlx.json --out tlx1 --jobs 1"), two = run("batch tlx.json --out tlx2 --jobs 2");
   INFO(one.out << one.err << two.err);
   REQUIRE(one.status == 0);
   REQUIRE(two.status == 0);
