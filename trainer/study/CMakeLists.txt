@@ -6,7 +6,7 @@ find_package(SQLite3 REQUIRED)
 add_library(pav_study study.cpp index.cpp lessons.cpp analyzed.cpp pool.cpp batch.cpp cells.cpp results_folder.cpp
                       slurm.cpp safety_run.cpp sweep.cpp)
 target_include_directories(pav_study PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_study PUBLIC pav_session pav_safety PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json pav_warnings)
+target_link_libraries(pav_study PUBLIC pav_session pav_safety PRIVATE pav_mcap SQLite::SQLite3 nlohmann_json::nlohmann_json pav_warnings)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(study.cpp lessons.cpp batch.cpp cells.cpp results_folder.cpp slurm.cpp
                               safety_run.cpp sweep.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <set>
 
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
+#include "recordings/mcap/json_text.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/atomic_file.hpp"
 #include "recordings/session/output_policy.hpp"
@@ -174,30 +174,41 @@ std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Sweep
 
 std::string sweepJson(const std::string& scenario, const std::vector<SweepAxis>& axes,
                       const std::vector<SweepCell>& cells) {
-  nlohmann::ordered_json j;
-  j["scenario"] = scenario;
-  j["axes"] = nlohmann::ordered_json::array();
-  for (const auto& a : axes) j["axes"].push_back({{"key", a.key}, {"values", a.values}});
-  j["cells"] = nlohmann::ordered_json::array();
+  mcap::JsonText j;  // numbers as the shortest text that reads back the same; NaN and infinities null
+  j.beginObject().key("scenario").string(scenario).key("axes").beginArray();
+  for (const auto& a : axes) {
+    j.beginObject().key("key").string(a.key).key("values").beginArray();
+    for (const auto& v : a.values) j.string(v);
+    j.endArray().endObject();
+  }
+  j.endArray().key("cells").beginArray();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
-    nlohmann::ordered_json e;
-    e["cell"] = i + 1;
-    e["label"] = c.label;
-    e["session"] = c.session;
-    e["set"] = nlohmann::ordered_json::object();
-    for (const auto& o : c.overrides) e["set"][o.substr(0, o.find('='))] = o.substr(o.find('=') + 1);
-    e["exit_code"] = c.exit_code;
-    e["status"] = c.exit_code == 0 ? c.analyzed.a.status : "failed";
-    e["outcome"] = c.exit_code == 0 ? nlohmann::ordered_json(c.analyzed.summary.outcome) : nullptr;
-    e["metrics"] = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k) {
-      const auto v = c.exit_code == 0 ? recordings::analysisColumnValue(k, c.analyzed.a) : std::nullopt;
-      e["metrics"][recordings::analysisColumnName(k)] = v ? nlohmann::ordered_json(*v) : nullptr;
+    const bool ok = c.exit_code == 0;
+    j.beginObject().key("cell").integer(static_cast<std::int64_t>(i + 1));
+    j.key("label").string(c.label).key("session").string(c.session).key("set").beginObject();
+    for (const auto& o : c.overrides) j.key(o.substr(0, o.find('='))).string(o.substr(o.find('=') + 1));
+    j.endObject().key("exit_code").integer(c.exit_code);
+    j.key("status").string(ok ? c.analyzed.a.status : "failed").key("outcome");
+    if (ok) {
+      j.string(c.analyzed.summary.outcome);
+    } else {
+      j.null();
     }
-    j["cells"].push_back(e);
+    j.key("metrics").beginObject();
+    for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k) {
+      const auto v = ok ? recordings::analysisColumnValue(k, c.analyzed.a) : std::nullopt;
+      j.key(recordings::analysisColumnName(k));
+      if (v) {
+        j.number(*v);
+      } else {
+        j.null();
+      }
+    }
+    j.endObject().endObject();
   }
-  return j.dump(2) + "\n";
+  j.endArray().endObject();
+  return j.take() + "\n";
 }
 
 namespace {

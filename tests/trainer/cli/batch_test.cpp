@@ -429,7 +429,8 @@ TEST_CASE("a study with the NASA-TLX: the simulated participants answer it, anal
   REQUIRE(two.status == 0);
   // Deterministic: the same sessions, tlx blocks included, whatever the scheduling.
   CHECK(files(at("tlx1"), "sessions") == files(at("tlx2"), "sessions"));
-  const auto session = nlohmann::json::parse(slurp(at("tlx1") + "/sessions/cell-000000.json"));
+  const auto session =
+      nlohmann::json::parse(pav::test::sessionText(at("tlx1") + "/sessions/cell-000000.json.zst"));
   REQUIRE(session.contains("tlx"));
   const auto& t = session["tlx"];
   CHECK(t["source"] == "model");
