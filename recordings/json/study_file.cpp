@@ -80,6 +80,66 @@ std::string fnv1a64Hex(const std::string& bytes) {
   return b;
 }
 
+namespace {
+
+std::vector<ExperimentCondition> readConditions(const json& doc, const std::string& path) {
+  std::vector<ExperimentCondition> out;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < doc["conditions"].size(); ++i) {
+    const json& c = doc["conditions"][i];
+    ExperimentCondition k;
+    k.name = c["name"].get<std::string>();
+    k.assist = c.value("assist", true);
+    k.haptics = c.value("haptics", std::string("off"));
+    if (c.contains("set")) k.set = c["set"].get<std::vector<std::string>>();
+    if (!names.insert(k.name).second)
+      throw ConfigError(path, "conditions[" + std::to_string(i) + "].name", k.name,
+                        "is used by another condition");
+    if (k.haptics != "off" && !k.assist)
+      throw ConfigError(
+          path, "conditions[" + std::to_string(i) + "].haptics", k.haptics,
+          "a haptic cue needs the assist's field: set \"assist\": true, or \"haptics\": \"off\"");
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+std::vector<ExperimentParticipant> readParticipants(const json& doc, const std::string& path) {
+  std::vector<ExperimentParticipant> out;
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < doc["participants"].size(); ++i) {
+    const json& p = doc["participants"][i];
+    ExperimentParticipant q;
+    q.id = p["id"].get<std::string>();
+    q.script = p["script"].get<std::string>();
+    q.model = p.value("model", std::string());
+    q.seed = p.contains("seed") ? p["seed"].get<std::uint64_t>() : fnv1a64(q.id);
+    if (p.contains("params"))
+      for (const auto& [k, v] : p["params"].items()) q.params[k] = v.get<double>();
+    if (!ids.insert(q.id).second)
+      throw ConfigError(path, "participants[" + std::to_string(i) + "].id", q.id,
+                        "is used by another participant");
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+// A counterbalanced order is balanced only over whole squares: say so rather than silently unbalance.
+void warnUnbalanced(const Experiment& x) {
+  if (x.order == "latin" || x.order == "williams") {
+    const std::size_t n = x.conditions.size();
+    const std::size_t rows = x.order == "williams" && n % 2 == 1 ? 2 * n : n;
+    if (x.participants.size() % rows != 0) {
+      std::fprintf(stderr,
+                   "pavtrainer: warning: %s: %zu participants is not a multiple of the %zu orders of the %s "
+                   "square: the conditions' order is not fully counterbalanced\n",
+                   x.path.c_str(), x.participants.size(), rows, x.order.c_str());
+    }
+  }
+}
+
+}  // namespace
+
 Experiment loadExperiment(const std::string& path, const std::string& schema_path) {
   const json doc = detail::parseFile(path);
   validateSchema(doc, path, schema_path);
@@ -97,23 +157,7 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
     x.tlx = doc["tlx"]["ask"].get<std::string>();
     x.tlx_after = doc["tlx"].value("after", std::string("session"));
   }
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < doc["conditions"].size(); ++i) {
-    const json& c = doc["conditions"][i];
-    ExperimentCondition k;
-    k.name = c["name"].get<std::string>();
-    k.assist = c.value("assist", true);
-    k.haptics = c.value("haptics", std::string("off"));
-    if (c.contains("set")) k.set = c["set"].get<std::vector<std::string>>();
-    if (!names.insert(k.name).second)
-      throw ConfigError(path, "conditions[" + std::to_string(i) + "].name", k.name,
-                        "is used by another condition");
-    if (k.haptics != "off" && !k.assist)
-      throw ConfigError(
-          path, "conditions[" + std::to_string(i) + "].haptics", k.haptics,
-          "a haptic cue needs the assist's field: set \"assist\": true, or \"haptics\": \"off\"");
-    x.conditions.push_back(std::move(k));
-  }
+  x.conditions = readConditions(doc, path);
   const auto names_list = [&](const char* key, std::vector<std::string>& out) {
     if (doc.contains(key)) out = doc[key].get<std::vector<std::string>>();
     for (std::size_t i = 0; i < out.size(); ++i) {
@@ -126,21 +170,7 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
   };
   names_list("scenarios", x.scenarios);
   names_list("lessons", x.lessons);
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < doc["participants"].size(); ++i) {
-    const json& p = doc["participants"][i];
-    ExperimentParticipant q;
-    q.id = p["id"].get<std::string>();
-    q.script = p["script"].get<std::string>();
-    q.model = p.value("model", std::string());
-    q.seed = p.contains("seed") ? p["seed"].get<std::uint64_t>() : fnv1a64(q.id);
-    if (p.contains("params"))
-      for (const auto& [k, v] : p["params"].items()) q.params[k] = v.get<double>();
-    if (!ids.insert(q.id).second)
-      throw ConfigError(path, "participants[" + std::to_string(i) + "].id", q.id,
-                        "is used by another participant");
-    x.participants.push_back(std::move(q));
-  }
+  x.participants = readParticipants(doc, path);
   if (doc.contains("seeds")) {
     x.seeds = doc["seeds"].get<std::vector<std::uint64_t>>();
     std::set<std::uint64_t> seen;
@@ -150,17 +180,7 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
                           "is listed twice");
     }
   }
-  if (x.order == "latin" || x.order == "williams") {
-    // A counterbalanced order is balanced only over whole squares: say so rather than silently unbalance.
-    const std::size_t n = x.conditions.size();
-    const std::size_t rows = x.order == "williams" && n % 2 == 1 ? 2 * n : n;
-    if (x.participants.size() % rows != 0) {
-      std::fprintf(stderr,
-                   "pavtrainer: warning: %s: %zu participants is not a multiple of the %zu orders of the %s "
-                   "square: the conditions' order is not fully counterbalanced\n",
-                   path.c_str(), x.participants.size(), rows, x.order.c_str());
-    }
-  }
+  warnUnbalanced(x);
   return x;
 }
 
