@@ -479,6 +479,26 @@ StopRequest LiveView::stopRequest() {
 
 void LiveView::onSessionEnd(bool) {}
 
+namespace {
+
+// Pumps the window's events until `done`, or until the results wait (when set) runs out since `start`;
+// redraws when `dirty` or every 250 ms, so a covered window repaints while it waits for the user.
+template <class Impl, class Done, class Dirty, class Draw>
+void pumpUntil(Impl& m, std::chrono::steady_clock::time_point start, Done done, Dirty dirty, Draw draw) {
+  while (!done()) {
+    SDL_Delay(15);
+    m.pump.pump();
+    const auto now = std::chrono::steady_clock::now();
+    if (m.options.results_wait_s &&
+        std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
+      break;
+    if (done()) break;
+    if (dirty() || now - m.last_draw > std::chrono::milliseconds(250)) draw();
+  }
+}
+
+}  // namespace
+
 ResultsChoice LiveView::showResults(const ResultsScreen& results) {
   auto& m = *impl_;
   m.phase = Phase::kResults;
@@ -497,15 +517,8 @@ ResultsChoice LiveView::showResults(const ResultsScreen& results) {
     writeRgbPng(m.options.results_screenshot_path, m.rgb, m.renderer->width(), m.renderer->height());
     std::fprintf(stderr, "pavtrainer: results screenshot %s\n", m.options.results_screenshot_path.c_str());
   }
-  while (!m.choice) {
-    SDL_Delay(15);
-    m.pump.pump();
-    const auto now = std::chrono::steady_clock::now();
-    if (m.options.results_wait_s &&
-        std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
-      break;
-    if (now - m.last_draw > std::chrono::milliseconds(250)) draw();
-  }
+  pumpUntil(
+      m, start, [&] { return m.choice.has_value(); }, [] { return false; }, draw);
   m.phase = Phase::kFlying;
   return m.choice.value_or(ResultsChoice::kQuit);
 }
@@ -525,16 +538,8 @@ std::optional<recordings::Tlx> LiveView::askTlx(bool weighted) {
     m.answer_changed = false;
   };
   draw();
-  while (!q.done() && !m.closed) {
-    SDL_Delay(15);
-    m.pump.pump();
-    const auto now = std::chrono::steady_clock::now();
-    if (m.options.results_wait_s &&
-        std::chrono::duration<double>(now - start).count() >= *m.options.results_wait_s)
-      break;
-    if (q.done()) break;
-    if (m.answer_changed || now - m.last_draw > std::chrono::milliseconds(250)) draw();
-  }
+  pumpUntil(
+      m, start, [&] { return q.done() || m.closed; }, [&] { return m.answer_changed; }, draw);
   m.questionnaire = nullptr;
   m.phase = Phase::kFlying;
   if (!q.done() || q.skipped()) return std::nullopt;
