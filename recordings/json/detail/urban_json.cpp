@@ -241,6 +241,20 @@ json windJson(const WindSpec& w) {
 
 namespace {
 
+// A column of airspace: its floor and ceiling above the ground, in metres.
+void readFloorCeiling(ObjectReader& o, double& floor_m, double& ceiling_m) {
+  o.number("floor", floor_m, ">=0");
+  o.number("ceiling", ceiling_m, ">0");
+}
+
+// A [from, until] pair, each member keeping its default when the key is absent.
+void readPair(ObjectReader& o, const char* key, double& from, double& until) {
+  Eigen::Vector2d pair(from, until);
+  fixed<2>(o, key, pair);
+  from = pair.x();
+  until = pair.y();
+}
+
 // The airways and the altitude layers by heading.
 void readCorridors(ObjectReader& r, AirspaceSpec& a) {
   eachObject(r, "airways", [&](ObjectReader& o, std::size_t i) {
@@ -249,20 +263,15 @@ void readCorridors(ObjectReader& r, AirspaceSpec& a) {
     o.string("name", w.name);
     w.polyline_W = points2(o, "polyline");
     o.number("half_width", w.half_width_m, ">0");
-    o.number("floor", w.floor_m, ">=0");
-    o.number("ceiling", w.ceiling_m, ">0");
+    readFloorCeiling(o, w.floor_m, w.ceiling_m);
     o.boolean("two_way", w.two_way);
     o.number("speed_limit", w.speed_limit_mps, ">=0");
     a.airways.push_back(w);
   });
   eachObject(r, "layers", [&](ObjectReader& o, std::size_t) {
     AltitudeLayer l;
-    Eigen::Vector2d h(l.heading_from_deg, l.heading_to_deg);
-    fixed<2>(o, "headings", h);
-    l.heading_from_deg = h.x();
-    l.heading_to_deg = h.y();
-    o.number("floor", l.floor_m, ">=0");
-    o.number("ceiling", l.ceiling_m, ">0");
+    readPair(o, "headings", l.heading_from_deg, l.heading_to_deg);
+    readFloorCeiling(o, l.floor_m, l.ceiling_m);
     a.layers.push_back(l);
   });
 }
@@ -287,12 +296,8 @@ void readGeofences(ObjectReader& r, AirspaceSpec& a) {
     g.name = "geofence" + std::to_string(i + 1);
     o.string("name", g.name);
     g.polygon_W = points2(o, "polygon");
-    o.number("floor", g.floor_m, ">=0");
-    o.number("ceiling", g.ceiling_m, ">0");
-    Eigen::Vector2d active(g.active_from_s, g.active_until_s);
-    fixed<2>(o, "active", active);
-    g.active_from_s = active.x();
-    g.active_until_s = active.y();
+    readFloorCeiling(o, g.floor_m, g.ceiling_m);
+    readPair(o, "active", g.active_from_s, g.active_until_s);
     a.geofences.push_back(g);
   });
 }
