@@ -631,13 +631,7 @@ struct HeaderOnly final : SessionVisitor {
 }  // namespace
 
 void readSession(const std::string& path, SessionVisitor& visitor) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    throw ConfigError(
-        path, "", "",
-        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
-  }
+  detail::requireRegularFileIfExists(path);
   try {
     SessionSax sax(path, visitor);
     parsePass(path, sax);

@@ -19,15 +19,10 @@ std::string shortened(const std::string& text, std::size_t max_chars = 200) {
 
 template <class Json>
 Json parse(const std::string& path, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    throw ConfigError(
-        path, "", "",
-        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
-  }
+  requireRegularFileIfExists(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "", "cannot open the file");
+  std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > max_bytes) {
     throw ConfigError(path, "", "",
@@ -47,6 +42,16 @@ Json parse(const std::string& path, std::uintmax_t max_bytes) {
 }
 
 }  // namespace
+
+void requireRegularFileIfExists(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw ConfigError(
+        path, "", "",
+        std::filesystem::is_directory(st) ? "is a folder, not a JSON file" : "is not a regular file");
+  }
+}
 
 nlohmann::json parseFile(const std::string& path) {
   return parse<nlohmann::json>(path, kMaxConfigBytes);

@@ -83,6 +83,9 @@ class ParseGuard {
   std::vector<std::string> names_;  // per open container: its key in the parent ("[]" for an array)
 };
 
+/// A path that exists but is a folder or a special file is a ConfigError naming it (a missing one is left to
+/// the open that follows).
+void requireRegularFileIfExists(const std::string& path);
 /// Parses a whole file; a missing file, a folder or special file, malformed JSON, nesting deeper than
 /// kMaxJsonDepth, a duplicate key or a file above kMaxConfigBytes is a ConfigError.
 nlohmann::json parseFile(const std::string& path);
