@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/escape.hpp"
 #include "recordings/scenario/config_error.hpp"
 
 namespace pav::recordings {
@@ -17,31 +18,14 @@ std::string rStringLiteral(std::string_view bytes) {
     throw std::invalid_argument("an R string cannot hold a NUL byte");
   std::string out = "\"";
   for (const char ch : bytes) {
+    if (core::appendBackslashEscape(ch, out)) continue;
     const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '\\':
-        out += "\\\\";
-        break;
-      case '"':
-        out += "\\\"";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c >= 0x20 && c < 0x7f) {
-          out.push_back(ch);
-        } else {
-          char hex[5];
-          std::snprintf(hex, sizeof hex, "\\x%02x", c);
-          out += hex;
-        }
+    if (c >= 0x20 && c < 0x7f) {
+      out.push_back(ch);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
     }
   }
   return out + "\"";

@@ -4,4 +4,4 @@
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 add_library(pav_mcap writer.cpp json_text.cpp)
 target_include_directories(pav_mcap PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pav_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 pav_warnings)
+target_link_libraries(pav_mcap PRIVATE pav_core PkgConfig::ZSTD PkgConfig::LZ4 pav_warnings)
