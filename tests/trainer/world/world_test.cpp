@@ -43,6 +43,26 @@ std::vector<pav::vehicle::Box> allBoxesAt(const pav::trainer::World& w, double t
   return all;
 }
 
+// A scenario with no obstacles and `n` traffic PAVs drawn from `rng`, numbered from 50000: each a random
+// spawn time in [-5, 20] s, a first waypoint at 5 m/s in a 600 m square 10-60 m up, then the legs
+// `legs(pav)` appends (drawing from the same `rng`). Validated.
+template <class Legs>
+Scenario randomTraffic(pav::core::Rng& rng, int n, Legs legs) {
+  Scenario sc;
+  sc.obstacles.clear();
+  for (int i = 0; i < n; ++i) {
+    pav::recordings::TrafficPavSpec p;
+    p.id = 50000 + i;
+    p.spawn_t_s = rng.uniform(-5.0, 20.0);
+    Eigen::Vector3d at(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0), rng.uniform(10.0, 60.0));
+    p.route.push_back({at, 5.0});
+    legs(p);
+    sc.traffic.pavs.push_back(p);
+  }
+  pav::recordings::validate(sc);
+  return sc;
+}
+
 }  // namespace
 
 TEST_CASE("poseAt: constant velocity, waypoints held at both ends, a looping path", "[unit]") {
@@ -168,22 +188,14 @@ TEST_CASE("the grid finds every box within a radius, and no other, each once", "
 
 TEST_CASE("the traffic index: every PAV within a radius at a time is found, and clearance counts flying ones",
           "[unit]") {
-  Scenario sc;
-  sc.obstacles.clear();
   pav::core::Rng rng(31);
-  for (int i = 0; i < 60; ++i) {
-    pav::recordings::TrafficPavSpec p;
-    p.id = 50000 + i;
-    p.spawn_t_s = rng.uniform(-5.0, 20.0);
-    Eigen::Vector3d at(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0), rng.uniform(10.0, 60.0));
-    p.route.push_back({at, 5.0});
+  Scenario sc = randomTraffic(rng, 60, [&](pav::recordings::TrafficPavSpec& p) {
+    Eigen::Vector3d at = p.route.back().p_W;
     for (int k = 0; k < 3; ++k) {  // legs that turn, at different speeds
       at += Eigen::Vector3d(rng.uniform(-80.0, 80.0), rng.uniform(-80.0, 80.0), rng.uniform(-5.0, 5.0));
       p.route.push_back({at, rng.uniform(2.0, 15.0)});
     }
-    sc.traffic.pavs.push_back(p);
-  }
-  pav::recordings::validate(sc);
+  });
   const auto w = pav::trainer::buildWorld(sc);
   REQUIRE(w.traffic.count == 60);
   REQUIRE(!w.traffic_index.empty());
@@ -285,15 +297,9 @@ TEST_CASE(
 TEST_CASE(
     "traffic with fly-by and fly-over turns: the index bounds it, the field's velocity is the derivative",
     "[unit]") {
-  Scenario sc;
-  sc.obstacles.clear();
   pav::core::Rng rng(47);
-  for (int i = 0; i < 40; ++i) {
-    pav::recordings::TrafficPavSpec p;
-    p.id = 50000 + i;
-    p.spawn_t_s = rng.uniform(-5.0, 20.0);
-    Eigen::Vector3d at(rng.uniform(-300.0, 300.0), rng.uniform(-300.0, 300.0), rng.uniform(10.0, 60.0));
-    p.route.push_back({at, 5.0});
+  Scenario sc = randomTraffic(rng, 40, [&](pav::recordings::TrafficPavSpec& p) {
+    Eigen::Vector3d at = p.route.back().p_W;
     double heading = rng.uniform(0.0, 2.0 * M_PI);
     for (int k = 0; k < 4; ++k) {  // legs of 150-250 m turning up to 120 deg either way, climbing a little
       heading += rng.uniform(-2.1, 2.1);
@@ -304,9 +310,7 @@ TEST_CASE(
       p.route.back().turn = p.route.size() > 1 ? turn : pav::recordings::Turn::kSharp;
       p.route.push_back({at, rng.uniform(2.0, 12.0)});
     }
-    sc.traffic.pavs.push_back(p);
-  }
-  pav::recordings::validate(sc);
+  });
   const auto w = pav::trainer::buildWorld(sc);
   REQUIRE(w.traffic.count == 40);
   std::vector<std::uint32_t> found;
