@@ -105,6 +105,13 @@ safety::Condition improvedWithout(avoidance::Switch avoidance::ImprovedParams::*
   return c;
 }
 
+// The improved mode flies the encounter without a contact, keeping more than 0.2 m.
+void checkImprovedClears(const safety::Encounter& e) {
+  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
+  CHECK(i.summary.collisions == 0);
+  CHECK(*i.summary.min_clearance_m > 0.2);
+}
+
 recordings::Session flyDescent(const safety::Condition& c, const recordings::Scenario& base) {
   recordings::Scenario sc = base;
   sc.assist = c.assist;
@@ -212,9 +219,7 @@ TEST_CASE(
   CHECK(soft_diluted >= 1);
   CHECK(p.summary.collisions >= 2);  // and again: many soft contacts
 
-  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
-  CHECK(i.summary.collisions == 0);
-  CHECK(*i.summary.min_clearance_m > 0.2);
+  checkImprovedClears(e);
 }
 
 TEST_CASE(
@@ -254,9 +259,7 @@ TEST_CASE(
   // clearance.
   CHECK(safety::fly(e, safety::scenarioFor(e, improvedWithout(&avoidance::ImprovedParams::omni), {}))
             .summary.collisions >= 1);
-  const auto i = safety::fly(e, safety::scenarioFor(e, improved(), {}));
-  CHECK(i.summary.collisions == 0);
-  CHECK(*i.summary.min_clearance_m > 0.2);
+  checkImprovedClears(e);
 }
 
 TEST_CASE(
