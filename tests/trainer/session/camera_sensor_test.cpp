@@ -19,6 +19,15 @@ pav::vehicle::VehicleState still(const Eigen::Vector3d& p_W) {
   return s;
 }
 
+// One reading of a vehicle standing at 1 m height: valid, with a velocity for every point. Its spans point
+// into `sensor`.
+pav::trainer::SensorReading readWithVelocities(pav::trainer::Sensor& sensor) {
+  const auto r = sensor.read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
+  REQUIRE(r.valid);
+  REQUIRE(r.velocities_B.size() == r.points_B.size());
+  return r;
+}
+
 // A figure 2 m ahead of a vehicle at 1 m height, walking toward it at 0.5 m/s.
 Scenario figureAhead(pav::recordings::SensorSpec::Type type) {
   Scenario sc;
@@ -103,9 +112,7 @@ TEST_CASE("ground-truth velocities from the object-id pass follow the figure", "
     sc.sensor.true_velocities = true;
     const auto world = pav::trainer::buildWorld(sc);
     const auto sensor = pav::trainer::makeSensor(sc, world);
-    const auto r = sensor->read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
-    REQUIRE(r.valid);
-    REQUIRE(r.velocities_B.size() == r.points_B.size());
+    const auto r = readWithVelocities(*sensor);
     // Points where the figure is move with it; the ground (seen by the depth camera) stands still.
     std::size_t on_figure = 0, moving = 0, ground = 0, ground_still = 0;
     for (std::size_t i = 0; i < r.points_B.size(); ++i) {
@@ -344,9 +351,7 @@ TEST_CASE("300 objects: the mover's points carry its true velocity, the wall beh
     REQUIRE(world.objects.size() == 300);
     REQUIRE(world.objects[260].moving());
     const auto sensor = pav::trainer::makeSensor(sc, world);
-    const auto r = sensor->read(0, 0.0, still(Eigen::Vector3d(0, 0, 1.0)));
-    REQUIRE(r.valid);
-    REQUIRE(r.velocities_B.size() == r.points_B.size());
+    const auto r = readWithVelocities(*sensor);
     std::size_t on_mover = 0, moving = 0, on_wall = 0, wall_still = 0;
     for (std::size_t i = 0; i < r.points_B.size(); ++i) {
       const auto& p = r.points_B[i];

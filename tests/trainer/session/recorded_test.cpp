@@ -33,6 +33,17 @@ fs::path scratch(const char* name) {
   return dir / name;
 }
 
+// A request to fly `sc` with `pilot`, recording to `out`, the signals left to the test runner.
+pav::trainer::RecordedRequest recordTo(const pav::recordings::Scenario& sc, pav::input::Pilot& pilot,
+                                       const fs::path& out) {
+  pav::trainer::RecordedRequest rq;
+  rq.scenario = sc;
+  rq.pilot = &pilot;
+  rq.record_path = out.string();
+  rq.handle_signals = false;
+  return rq;
+}
+
 /// Counts the journal's lines while the session runs: the journal is written as the session flies.
 struct JournalWatcher final : pav::trainer::SessionComponent {
   explicit JournalWatcher(fs::path p) : path(std::move(p)) {}
@@ -49,13 +60,9 @@ TEST_CASE("runRecorded: the session is written, the journal existed while flying
   const auto sc = headon(1.0);
   pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
   JournalWatcher watcher(out.string() + ".journal");
-  pav::trainer::RecordedRequest rq;
-  rq.scenario = sc;
-  rq.pilot = &pilot;
-  rq.record_path = out.string();
+  auto rq = recordTo(sc, pilot, out);
   rq.stamp = {"paper-headon.json", "P7", "assist", {}, {}, std::nullopt};
   rq.components = {&watcher};
-  rq.handle_signals = false;
   const auto result = pav::trainer::runRecorded(rq);
   CHECK(watcher.seen_journal);
   CHECK_FALSE(fs::exists(out.string() + ".journal"));
@@ -98,12 +105,8 @@ TEST_CASE("runRecorded refuses an obstacle the points sensor cannot see, before 
   auto sc = headon(1.0);
   sc.obstacles.front().n_points = 0;
   pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
-  pav::trainer::RecordedRequest rq;
-  rq.scenario = sc;
-  rq.pilot = &pilot;
-  rq.record_path = out.string();
+  auto rq = recordTo(sc, pilot, out);
   rq.stamp.scenario_path = "blind-scenario.json";
-  rq.handle_signals = false;
   try {
     pav::trainer::runRecorded(rq);
     FAIL("no error");
@@ -147,10 +150,8 @@ TEST_CASE("runRecorded: Ctrl-C ends the session as aborted, written, journal gon
   const auto sc = headon(5.0);
   pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
   CtrlC person(1000);  // t = 1 s
-  pav::trainer::RecordedRequest rq;
-  rq.scenario = sc;
-  rq.pilot = &pilot;
-  rq.record_path = out.string();
+  auto rq = recordTo(sc, pilot, out);
+  rq.handle_signals = true;
   rq.components = {&person};
   const auto result = pav::trainer::runRecorded(rq);
   CHECK(result.signal == SIGINT);
@@ -174,11 +175,7 @@ TEST_CASE("runRecorded streams to disk the bytes an in-memory session would writ
   for (int keep = 0; keep < 2; ++keep) {
     const auto out = scratch(keep ? "kept.json" : "streamed.json");
     pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
-    pav::trainer::RecordedRequest rq;
-    rq.scenario = sc;
-    rq.pilot = &pilot;
-    rq.record_path = out.string();
-    rq.handle_signals = false;
+    auto rq = recordTo(sc, pilot, out);
     rq.keep_frames = keep == 1;
     auto result = pav::trainer::runRecorded(rq);
     std::ifstream in(out, std::ios::binary);
@@ -201,11 +198,7 @@ TEST_CASE("runRecorded keeps an existing session and a crash's journal for every
   const auto journal = out.string() + ".journal";
   const auto sc = headon(0.5);
   pav::input::CruisePilot pilot(sc.pilot, sc.vehicle);
-  pav::trainer::RecordedRequest rq;
-  rq.scenario = sc;
-  rq.pilot = &pilot;
-  rq.record_path = out.string();
-  rq.handle_signals = false;
+  auto rq = recordTo(sc, pilot, out);
   { std::ofstream(journal) << "a crash's journal\n"; }
   CHECK_THROWS_WITH(pav::trainer::runRecorded(rq), Catch::Contains("pavtrainer recover"));
   CHECK_FALSE(fs::exists(out));
