@@ -6,17 +6,14 @@
 #include <cstring>
 
 #include "haptics/receiver.hpp"
+#include "haptics/test_packets.hpp"
 
 namespace {
 
 using namespace pav::haptics;
 
 Packet sample(std::uint32_t seq, double t) {
-  Packet p;
-  p.flags = kFlagValid | kFlagActive;
-  p.sequence = seq;
-  p.law = Law::kForce;
-  p.sim_time_s = t;
+  Packet p = pav::test::forcePacket(seq, t);
   p.force_n = {-1.5f, 0.25f, 2.0f};
   p.torque_nm = {0.1f, -0.2f, 0.0f};
   p.stiffness_npm = 120.0f;

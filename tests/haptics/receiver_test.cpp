@@ -20,17 +20,14 @@
 #include <thread>
 
 #include "haptics/packet.hpp"
+#include "haptics/test_packets.hpp"
 
 namespace {
 
 using namespace pav::haptics;
 
 Packet genuine(std::uint32_t seq, double t) {
-  Packet p;
-  p.flags = kFlagValid | kFlagActive;
-  p.sequence = seq;
-  p.law = Law::kForce;
-  p.sim_time_s = t;
+  Packet p = pav::test::forcePacket(seq, t);
   p.force_n = {1.0f, 0.5f, 0.0f};
   return p;
 }

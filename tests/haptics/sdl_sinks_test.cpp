@@ -54,6 +54,11 @@ struct VirtualPad {
   }
 };
 
+// A virtual pad attached from its construction, before the event pump that is to see it.
+struct AttachedPad : VirtualPad {
+  AttachedPad() { attach(); }
+};
+
 // One reference on SDL's joystick subsystem for the test's lifetime (virtual devices need it).
 struct SdlScope {
   SdlScope() {
@@ -101,8 +106,7 @@ TEST_CASE("rumble levels: intensity on the low motor, its square (force) or itse
 TEST_CASE("rumble: a virtual pad feels the approach rise, nothing outside the SOI, and (0, 0) at the end",
           "[functional]") {
   SdlScope sdl;
-  VirtualPad pad;
-  pad.attach();
+  AttachedPad pad;
   input::SdlEventPump pump;
   {
     haptics::RumbleSink sink(pump, pad.index);
@@ -152,8 +156,7 @@ TEST_CASE("rumble: a virtual pad feels the approach rise, nothing outside the SO
 TEST_CASE("rumble: SDL drops repeated values, re-sends every 2 s, and stops the motors when the ticks stop",
           "[functional]") {
   SdlScope sdl;
-  VirtualPad pad;
-  pad.attach();
+  AttachedPad pad;
   input::SdlEventPump pump;
   haptics::RumbleSink sink(pump, pad.index, {200});
   const haptics::Cue steady = cueOf(0.5);
@@ -173,8 +176,7 @@ TEST_CASE("rumble: SDL drops repeated values, re-sends every 2 s, and stops the 
 TEST_CASE("rumble: unplugging sends (0, 0) and stops driving, and the same pad back resumes",
           "[functional]") {
   SdlScope sdl;
-  VirtualPad pad;
-  pad.attach();
+  AttachedPad pad;
   input::SdlEventPump pump;
   haptics::RumbleSink sink(pump, pad.index);
   sink.send(cueOf(0.8), 0.0);
