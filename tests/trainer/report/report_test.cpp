@@ -66,6 +66,18 @@ int runExe(const std::string& args, std::string* err = nullptr) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// A chart of type Chart with its id, title and axis labels set.
+template <class Chart>
+Chart labelled(const std::string& id, const std::string& title, const std::string& x_label,
+               const std::string& y_label) {
+  Chart c;
+  c.id = id;
+  c.title = title;
+  c.x_label = x_label;
+  c.y_label = y_label;
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("min/max decimation keeps a one-frame spike and at most two values a bucket", "[unit]") {
@@ -111,11 +123,7 @@ TEST_CASE("Student's t 0.975 quantile against published tables", "[unit]") {
 }
 
 TEST_CASE("a line chart has one data-series element per series, a title, axes and a legend", "[unit]") {
-  pav::report::LineChart c;
-  c.id = "x";
-  c.title = "forces <eq 13>";
-  c.x_label = "t [s]";
-  c.y_label = "F [field units]";
+  auto c = labelled<pav::report::LineChart>("x", "forces <eq 13>", "t [s]", "F [field units]");
   c.series = {{"a", {0, 1, 2}, {0, 1, 0}, {255, 0, 0}, false},
               {"b", {0, 1, 2}, {1, std::nan(""), 1}, {0, 0, 255}, true}};
   c.guides = {{0.5, "cap"}};
@@ -133,11 +141,7 @@ TEST_CASE("a line chart has one data-series element per series, a title, axes an
 }
 
 TEST_CASE("an error bar chart draws a point and a bar per condition", "[unit]") {
-  pav::report::ErrorBarChart c;
-  c.id = "m";
-  c.title = "min_separation";
-  c.x_label = "condition";
-  c.y_label = "min_separation [m]";
+  auto c = labelled<pav::report::ErrorBarChart>("m", "min_separation", "condition", "min_separation [m]");
   c.categories = {"A", "B", "C"};
   c.series = {{"mean", {0, 0, 0}, {{"A", 1, 0.5, 1.5, "n = 3"}, {"B", 2, 2, 2, "n = 1"}}}};
   const auto svg = pav::report::errorBarChartSvg(c, 500, 260);
@@ -157,11 +161,7 @@ TEST_CASE("an error bar chart's category labels are whole: wrapped, never cut", 
     CHECK(joined == label);  // every character, in order
   }
   CHECK(pav::report::wrapLabel("improved-force", 9) == std::vector<std::string>{"improved-", "force"});
-  pav::report::ErrorBarChart c;
-  c.id = "m";
-  c.title = "t";
-  c.x_label = "condition";
-  c.y_label = "y";
+  auto c = labelled<pav::report::ErrorBarChart>("m", "t", "condition", "y");
   c.categories = {"assist-off", "paper", "paper-force", "improved", "improved-force"};
   c.series = {{"mean", {0, 0, 0}, {{"improved-force", 1, 0.5, 1.5, "n = 3"}}}};
   const auto svg = pav::report::errorBarChartSvg(c, 300, 260);
