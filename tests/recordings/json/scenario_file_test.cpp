@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "recordings/json/bad_scenario.hpp"
 #include "recordings/json/field_case.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/scenario/scenario.hpp"
@@ -102,13 +103,7 @@ TEST_CASE("bad scenarios fail with file, field and value", "[functional]") {
        R"({"obstacles": [{"waypoints": [{"t": 1, "center": [0,0,1]}, {"t": 1, "center": [1,0,1]}]}]})",
        "obstacles[0].waypoints[1].t", "1"},
   };
-  for (const auto& c : cases) {
-    const auto path = writeTemp(c.name, c.text);
-    INFO(c.name);
-    REQUIRE_THROWS_AS(pav::recordings::loadScenario(path), pav::recordings::ConfigError);
-    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
-                        Contains(path) && Contains(c.field) && Contains(c.value));
-  }
+  pav::test::requireBadScenarios(cases, writeTemp);
   SECTION("malformed JSON (a NaN is not JSON) names the byte") {
     const auto path = writeTemp("nan.json", R"({"field": {"mu": NaN}})");
     REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "recordings/json/bad_scenario.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/scenario/scenario.hpp"
@@ -67,7 +68,6 @@ TEST_CASE("urban sections read and round-trip through the resolved scenario", "[
 }
 
 TEST_CASE("bad urban sections fail with file, field and value", "[functional]") {
-  using Catch::Contains;
   struct Case {
     const char *name, *text, *field, *value;
   };
@@ -139,13 +139,7 @@ TEST_CASE("bad urban sections fail with file, field and value", "[functional]") 
        R"({"airspace": {"vertiports": [{"center": [0, 0, 0]}], "landing": {"rest_speed": 0}}})",
        "airspace.landing.rest_speed", "0"},
   };
-  for (const auto& c : cases) {
-    const auto path = writeTemp(c.name, c.text);
-    INFO(c.name);
-    REQUIRE_THROWS_AS(pav::recordings::loadScenario(path), pav::recordings::ConfigError);
-    REQUIRE_THROWS_WITH(pav::recordings::loadScenario(path),
-                        Contains(path) && Contains(c.field) && Contains(c.value));
-  }
+  pav::test::requireBadScenarios(cases, writeTemp);
 }
 
 TEST_CASE("footprint buildings and vertiports read, round-trip through the header, and are absent otherwise",
