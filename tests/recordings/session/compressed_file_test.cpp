@@ -18,6 +18,8 @@
 #include "recordings/session/session.hpp"
 #include "recordings/session/session_files.hpp"
 #include "recordings/session/session_io.hpp"
+#include "recordings/session/unfinished_writer.hpp"
+#include "support/config_error_of.hpp"
 
 namespace fs = std::filesystem;
 using pav::recordings::ConfigError;
@@ -46,12 +48,7 @@ std::pair<fs::path, fs::path> bothWays(const char* name) {
 }
 
 std::string readError(const fs::path& p) {
-  try {
-    (void)pav::recordings::readSession(p.string());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pav::test::configErrorOf([&] { return pav::recordings::readSession(p.string()); });
 }
 
 }  // namespace
@@ -157,14 +154,5 @@ TEST_CASE("a truncated or corrupt .json.zst is an error naming the file", "[unit
 }
 
 TEST_CASE("a compressed writer destroyed before commit leaves nothing, an earlier file untouched", "[unit]") {
-  const auto out = dir() / "unfinished.json.zst";
-  spit(out, "earlier");
-  const auto s = pav::recordings::readSession(sessionFixture("headon-points-3.5s.json").string());
-  {
-    pav::recordings::SessionWriter w(out.string(), s);
-    for (const auto& f : s.frames) w.frame(f);
-  }
-  CHECK(slurp(out) == "earlier");
-  for (const auto& e : fs::directory_iterator(dir()))
-    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  pav::test::checkUnfinishedWriterLeavesEarlier(dir() / "unfinished.json.zst");
 }

@@ -22,6 +22,8 @@
 #include "recordings/session/journal.hpp"
 #include "recordings/session/session_files.hpp"
 #include "recordings/session/session_io.hpp"
+#include "recordings/session/unfinished_writer.hpp"
+#include "support/config_error_of.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/session/runner.hpp"
 #include "trainer/world/world.hpp"
@@ -115,16 +117,7 @@ TEST_CASE("the streaming writer writes the bytes of sessionJson, and the fixture
 }
 
 TEST_CASE("a writer destroyed before finish leaves nothing, an earlier file untouched", "[unit]") {
-  const auto out = dir() / "unfinished.json";
-  spit(out, "earlier");
-  const auto s = pav::recordings::readSession(fixture("headon-points-3.5s.json").string());
-  {
-    pav::recordings::SessionWriter w(out.string(), s);
-    for (const auto& f : s.frames) w.frame(f);
-  }
-  CHECK(slurp(out) == "earlier");
-  for (const auto& e : fs::directory_iterator(dir()))
-    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  pav::test::checkUnfinishedWriterLeavesEarlier(dir() / "unfinished.json");
 }
 
 namespace {
@@ -144,12 +137,7 @@ struct Count final : pav::recordings::SessionVisitor {
 
 std::string refusal(const fs::path& p) {
   Count c;
-  try {
-    pav::recordings::readSession(p.string(), c);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pav::test::configErrorOf([&] { pav::recordings::readSession(p.string(), c); });
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/session.hpp"
 #include "recordings/session/session_io.hpp"
+#include "support/config_error_of.hpp"
 
 using namespace pav::recordings;
 namespace fs = std::filesystem;
@@ -56,12 +57,7 @@ Session small() {
 }
 
 std::string readError(const fs::path& p) {
-  try {
-    (void)readSessionRecords(p.string());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pav::test::configErrorOf([&] { return readSessionRecords(p.string()); });
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/json/study_file.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "support/config_error_of.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -38,12 +39,12 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 std::string message(const std::string& path) {
-  try {
-    (void)pav::recordings::loadExperiment(path, kSchema);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pav::test::configErrorOf([&] { return pav::recordings::loadExperiment(path, kSchema); });
+}
+
+// The message of the study loader's error on the file at `path`.
+std::string studyError(const std::string& path) {
+  return pav::test::configErrorOf([&] { return pav::study::loadStudy(path, kSchema); });
 }
 
 const char* kBase = R"({"format": "pavtrainer-experiment", "format_version": 1, "name": "t",
@@ -129,32 +130,17 @@ TEST_CASE("semantic checks: a label that contradicts its assist, an override tha
   std::string b = kBase;
   b.replace(b.find("{\"name\": \"a\", \"assist\": false}"), 30,
             "{\"name\": \"assist-on\", \"assist\": false}");
-  std::string m;
-  try {
-    (void)pav::study::loadStudy(write("label.json", b + "}"), kSchema);
-  } catch (const ConfigError& e) {
-    m = e.what();
-  }
+  std::string m = studyError(write("label.json", b + "}"));
   CHECK_THAT(m, Catch::Contains("label.json") && Catch::Contains("conditions[0].name") &&
                     Catch::Contains("assist-on"));
   b = kBase;
   b.replace(b.find("{\"name\": \"b\"}"), 13, "{\"name\": \"b\", \"set\": [\"field.mew=3\"]}");
-  m.clear();
-  try {
-    (void)pav::study::loadStudy(write("set.json", b + "}"), kSchema);
-  } catch (const ConfigError& e) {
-    m = e.what();
-  }
+  m = studyError(write("set.json", b + "}"));
   CHECK_THAT(
       m, Catch::Contains("set.json") && Catch::Contains("conditions[1].set") && Catch::Contains("field.mew"));
   b = kBase;
   b.replace(b.find("\"model\": \"typical\""), 18, "\"model\": \"ace\"");
-  m.clear();
-  try {
-    (void)pav::study::loadStudy(write("model.json", b + "}"), kSchema);
-  } catch (const ConfigError& e) {
-    m = e.what();
-  }
+  m = studyError(write("model.json", b + "}"));
   CHECK_THAT(m,
              Catch::Contains("model.json") && Catch::Contains("participants[0]") && Catch::Contains("ace"));
 }
