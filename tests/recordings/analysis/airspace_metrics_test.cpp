@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "support/corridor.hpp"
+
 namespace {
 
 using pav::recordings::Frame;
@@ -12,23 +14,8 @@ using pav::recordings::Scenario;
 // One east-west airway along y = 0 (two-way, 20-40 m; eastbound layer 20-30, westbound 30-40), two gates on
 // it, a geofence square north of it.
 Scenario corridor() {
-  Scenario sc;
-  sc.control_hz = 100;
-  pav::recordings::AirwaySpec w;
-  w.name = "E";
-  w.polyline_W = {{0.0, 0.0}, {200.0, 0.0}};
-  w.half_width_m = 5.0;
-  w.floor_m = 20.0;
-  w.ceiling_m = 40.0;
-  w.speed_limit_mps = 10.0;
-  sc.airspace.airways.push_back(w);
+  Scenario sc = pav::test::corridorScenario();
   sc.airspace.layers = {{0.0, 180.0, 20.0, 30.0}, {180.0, 360.0, 30.0, 40.0}};
-  sc.airspace.gates = {{Eigen::Vector3d(50, 0, 25), Eigen::Vector2d(6, 4), 90.0, 1},
-                       {Eigen::Vector3d(150, 0, 25), Eigen::Vector2d(6, 4), 90.0, 2}};
-  pav::recordings::GeofenceSpec g;
-  g.polygon_W = {{80, 10}, {120, 10}, {120, 50}, {80, 50}};
-  g.ceiling_m = 100.0;
-  sc.airspace.geofences.push_back(g);
   return sc;
 }
 

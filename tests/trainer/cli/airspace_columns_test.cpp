@@ -19,6 +19,8 @@
 #include "recordings/analysis/airspace_metrics.hpp"
 #include "recordings/analysis/metrics.hpp"
 #include "recordings/session/session.hpp"
+#include "support/corridor.hpp"
+#include "support/csv_rows.hpp"
 #include "trainer/cli/run_cli.hpp"
 
 namespace {
@@ -37,26 +39,11 @@ int run(const std::string& args) {
   return pav::test::runCli(dir(), args).status;
 }
 
-// The corridor of tests/recordings/analysis/airspace_metrics_test.cpp (an east-west airway, two gates, a
+// The corridor of tests/support/corridor.hpp (an east-west airway, two gates, a
 // geofence north of it), two pads, one traffic PAV (its metrics come from the frames' traffic.* fields).
 Scenario corridor() {
-  Scenario sc;
-  sc.control_hz = 100;
+  Scenario sc = pav::test::corridorScenario();
   sc.obstacles.clear();
-  pav::recordings::AirwaySpec w;
-  w.name = "E";
-  w.polyline_W = {{0.0, 0.0}, {200.0, 0.0}};
-  w.half_width_m = 5.0;
-  w.floor_m = 20.0;
-  w.ceiling_m = 40.0;
-  w.speed_limit_mps = 10.0;
-  sc.airspace.airways.push_back(w);
-  sc.airspace.gates = {{Eigen::Vector3d(50, 0, 25), Eigen::Vector2d(6, 4), 90.0, 1},
-                       {Eigen::Vector3d(150, 0, 25), Eigen::Vector2d(6, 4), 90.0, 2}};
-  pav::recordings::GeofenceSpec g;
-  g.polygon_W = {{80, 10}, {120, 10}, {120, 50}, {80, 50}};
-  g.ceiling_m = 100.0;
-  sc.airspace.geofences.push_back(g);
   sc.airspace.vertiports = {{"A", Eigen::Vector3d(0, 0, 0), Eigen::Vector2d(10, 10), 0.0},
                             {"B", Eigen::Vector3d(200, 30, 0), Eigen::Vector2d(8, 6), 90.0}};
   sc.airspace.origin = "A";
@@ -106,20 +93,7 @@ std::vector<Frame> flight() {
   return fs;
 }
 
-std::vector<std::vector<std::string>> csvRows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::string cell;
-    std::istringstream l(line);
-    while (std::getline(l, cell, ',')) row.push_back(cell);
-    if (!line.empty() && line.back() == ',') row.push_back("");
-    rows.push_back(row);
-  }
-  return rows;
-}
+using pav::test::csvRows;
 
 }  // namespace
 

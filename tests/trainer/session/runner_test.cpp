@@ -14,6 +14,7 @@
 #include "recordings/json/schema_validator.hpp"
 #include "recordings/scenario/scenario.hpp"
 #include "recordings/session/session.hpp"
+#include "support/csv_rows.hpp"
 #include "trainer/session/camera_sensor.hpp"
 #include "trainer/world/world.hpp"
 
@@ -456,15 +457,7 @@ TEST_CASE("a component adds a frame field and an event: in the session, the CSV 
 
   // The CSV export has its column, with the value of each frame.
   const std::string csv = pav::recordings::framesCsv(session);
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(csv);
-  for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string> cells;
-    std::istringstream cell_stream(line);
-    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(std::move(cells));
-  }
+  const auto rows = pav::test::csvRows(csv);
   const auto& header = rows.front();
   const auto column = std::find(header.begin(), header.end(), "test.closest_doubled");
   REQUIRE(column != header.end());
