@@ -74,6 +74,17 @@ json tinyExperiment() {
   return json::parse(std::ifstream(PAV_SOURCE_DIR "/assets/studies/tiny.json"));
 }
 
+// The tiny study as NAME.json (named NAME-t, DURATION ticks a cell) and its results folder NAME made afresh
+// by a first batch run of cell 0, which writes the folder and its index.
+void freshStudyFolder(const std::string& name, int duration) {
+  json x = tinyExperiment();
+  x["name"] = name + "-t";
+  x["duration"] = duration;
+  put(at(name + ".json"), x.dump());
+  fs::remove_all(at(name));
+  REQUIRE(run("batch " + name + ".json --out " + name + " --index 0").status == 0);
+}
+
 // NUL-separated words.
 std::vector<std::string> splitNul(const std::string& text) {
   std::vector<std::string> v;
@@ -574,12 +585,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a live journal is never removed, recovered or overwritten by another process", "[functional]") {
-  json x = tinyExperiment();
-  x["name"] = "live-t";
-  x["duration"] = 600;
-  put(at("live.json"), x.dump());
-  fs::remove_all(at("live"));
-  REQUIRE(run("batch live.json --out live --index 0").status == 0);  // the folder and its index
+  freshStudyFolder("live", 600);
   const pid_t pid = startInBackground({"batch", "live.json", "--out", "live", "--index", "3"});
   REQUIRE(pid > 0);
   const std::string journal = at("live/sessions/cell-000003.json.zst.journal");
@@ -632,12 +638,7 @@ TEST_CASE("batch: a results folder that cannot be made is exit 2 before anything
 
 TEST_CASE("batch --index: one cell started by four processes at once is flown once, every process exit 0",
           "[functional]") {
-  json x = tinyExperiment();
-  x["name"] = "same-t";
-  x["duration"] = 300;
-  put(at("same.json"), x.dump());
-  fs::remove_all(at("same"));
-  REQUIRE(run("batch same.json --out same --index 0").status == 0);  // the folder and its index
+  freshStudyFolder("same", 300);
   std::vector<pid_t> pids;
   for (int k = 0; k < 4; ++k) {
     const pid_t pid = startInBackground({"batch", "same.json", "--out", "same", "--index", "3"});

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/csv_rows.hpp"
 #include "trainer/cli/run_cli.hpp"
 
 namespace {
@@ -21,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using Result = pav::test::CliRun;
+using pav::test::csvRows;
 using pav::test::slurp;
 
 fs::path dir() {
@@ -201,23 +203,6 @@ TEST_CASE("fly --condition is checked against the assist: a mismatch is exit 2 a
   fs::remove(out);
   CHECK(run(fly + " --condition B").status == 0);  // a label naming neither is not checked
 }
-
-namespace {
-
-std::vector<std::vector<std::string>> csvRows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string> cells;
-    std::istringstream cell_stream(line);
-    for (std::string cell; std::getline(cell_stream, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(std::move(cells));
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in their own file",
           "[functional]") {
