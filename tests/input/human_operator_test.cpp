@@ -24,6 +24,15 @@ class StepTask : public Pilot {
   double t_step_;
 };
 
+// An operator without remnant, with this reaction delay and neuromuscular lag [s].
+OperatorParams noiseless(double reaction_delay_s, double neuromuscular_lag_s) {
+  OperatorParams p;
+  p.reaction_delay_s = reaction_delay_s;
+  p.neuromuscular_lag_s = neuromuscular_lag_s;
+  p.remnant_std = 0.0;
+  return p;
+}
+
 std::vector<PilotSample> run(const OperatorParams& p, double seconds, double t_step = 1.0) {
   HumanOperatorPilot op(std::make_unique<StepTask>(t_step), p, {});
   std::vector<PilotSample> out;
@@ -37,10 +46,7 @@ std::vector<PilotSample> run(const OperatorParams& p, double seconds, double t_s
 }  // namespace
 
 TEST_CASE("operator step response: nothing until the reaction delay, then the neuromuscular lag", "[unit]") {
-  OperatorParams p;
-  p.reaction_delay_s = 0.25;
-  p.neuromuscular_lag_s = 0.1;
-  p.remnant_std = 0.0;
+  const OperatorParams p = noiseless(0.25, 0.1);
   const auto out = run(p, 3.0);
   // Control ticks every 5 ms: index i is t = i * 5 ms. The step is at t = 1 s (index 200).
   for (std::size_t i = 0; i <= 250; ++i) REQUIRE(out[i].command.pitch_rad == 0.0);  // up to t = 1.25 s
@@ -58,10 +64,7 @@ TEST_CASE("operator step response: nothing until the reaction delay, then the ne
 }
 
 TEST_CASE("operator gain scales the response, and without delay it reacts in the same tick", "[unit]") {
-  OperatorParams p;
-  p.reaction_delay_s = 0.0;
-  p.neuromuscular_lag_s = 0.0;
-  p.remnant_std = 0.0;
+  OperatorParams p = noiseless(0.0, 0.0);
   p.gain = 0.5;
   const auto out = run(p, 1.5);
   CHECK(out[199].command.pitch_rad == 0.0);
