@@ -14,6 +14,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 parallel slurm-wlm munge
   chromium chromium-driver python3-selenium  # the report's browser test (tests/trainer/report/)
   libsdl2-ttf-dev fonts-dejavu-core xvfb xauth ffmpeg
+  libx11-dev libxtst-dev  # the window tests' real key events (XTEST: tests/trainer/view/x_keys.cpp)
   libzstd-dev liblz4-dev  # MCAP chunks (recordings/mcap/), compressed sessions (recordings/session/)
   zstd  # the compressed sessions' independent reader (tests/recordings/session/compressed_file_test.cpp)
   r-base-core r-cran-lme4  # analyze --model: the mixed-effects model (recordings/analysis/mixed_model.hpp)

@@ -181,9 +181,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: 
 endif()
 # The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
 # DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
+# The keyboard tapper's keys are real X key events (XTEST, trainer/view/x_keys.cpp): X11 and Xtst for this
+# executable only.
+find_package(X11 REQUIRED)
+if(NOT X11_Xtst_FOUND)
+  message(FATAL_ERROR "test_view needs the XTEST library and headers (Debian: libxtst-dev, scripts/common.sh)")
+endif()
 pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard_test.cpp
-                               trainer/view/questionnaire_test.cpp
-              LIBS pav_view pav_session SDL2::SDL2)
+                               trainer/view/questionnaire_test.cpp trainer/view/x_keys.cpp
+              LIBS pav_view pav_session SDL2::SDL2 X11::X11 X11::Xtst)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)
 

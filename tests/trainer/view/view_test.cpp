@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "input/joystick.hpp"
@@ -41,6 +42,7 @@
 #include "trainer/view/live_view.hpp"
 #include "trainer/view/view_renderer.hpp"
 #include "trainer/world/world.hpp"
+#include "x_keys.hpp"
 
 using namespace pav;
 using namespace pav::trainer;
@@ -743,8 +745,10 @@ class DelayedHud final : public SessionComponent {
   std::deque<std::pair<recordings::Frame, recordings::LessonLive>> seen_;
 };
 
-// A scripted trainee at the keyboard: real key presses (SDL key events to the window), decided only from what
-// the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in lesson in position mode.
+// A scripted trainee at the keyboard: real key presses and releases, X key events the X server (Xvfb)
+// delivers to the focused window through its XTEST extension (x_keys.hpp: each waits until SDL has it),
+// decided only from what the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in
+// lesson in position mode.
 recordings::LessonResult tapperFlies(const std::string& lesson) {
   const auto spec = recordings::loadLesson(resolveDataFile("--lesson", lesson, "lessons"));
   auto sc = recordings::loadScenario(
@@ -760,10 +764,13 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
   REQUIRE(pilot.flightMode() == input::FlightMode::kPosition);
   const double target_z = sc.initial_position_W.z();
   std::map<SDL_Keycode, bool> down;
+  LiveView* view = nullptr;
+  std::unique_ptr<XKeys> keys;  // released (in the X server) after the flight, the window gone
   const auto hold = [&](SDL_Keycode k, bool on) {
     if (down[k] == on) return;
     down[k] = on;
-    pushKey(k, on);
+    if (!keys) keys = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
+    keys->key(k, on);
   };
   const auto s = fly(sc, pilot, pump,
                      [&](std::int64_t) {
@@ -809,7 +816,7 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
                        hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
                        hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
                      },
-                     nullptr, {&check, &hud});
+                     &view, {&check, &hud});
   return check.result(s.summary.status);
 }
 

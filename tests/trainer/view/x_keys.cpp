@@ -1,0 +1,133 @@
+#include "x_keys.hpp"
+
+#include <SDL_syswm.h>
+#include <X11/Xlib.h>
+#include <X11/extensions/XTest.h>
+#include <X11/keysym.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace pav::trainer {
+
+namespace {
+
+Display* dpy(void* d) {
+  return static_cast<Display*>(d);
+}
+
+// The X keysym of an SDL keycode: SDL's keycodes of printable keys are their characters, as are X's keysyms
+// for Latin-1; the others the tests use, by name.
+KeySym keysymOf(SDL_Keycode k) {
+  if (k >= 0x20 && k < 0x7F) return static_cast<KeySym>(k);
+  switch (k) {
+    case SDLK_UP:
+      return XK_Up;
+    case SDLK_DOWN:
+      return XK_Down;
+    case SDLK_LEFT:
+      return XK_Left;
+    case SDLK_RIGHT:
+      return XK_Right;
+    case SDLK_RETURN:
+      return XK_Return;
+    case SDLK_ESCAPE:
+      return XK_Escape;
+    default:
+      throw std::runtime_error(std::string("XKeys: no X keysym for SDL key ") + SDL_GetKeyName(k));
+  }
+}
+
+int g_x_error = 0;
+int recordError(Display*, XErrorEvent* e) {
+  g_x_error = e->error_code;
+  return 0;
+}
+
+// True once SDL's keyboard state has the key as wanted, pumping SDL's events (they stay queued) meanwhile.
+bool sdlSees(SDL_Keycode k, bool down, double timeout_s) {
+  const SDL_Scancode sc = SDL_GetScancodeFromKey(k);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    SDL_PumpEvents();
+    if ((SDL_GetKeyboardState(nullptr)[sc] != 0) == down) return true;
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+}  // namespace
+
+XKeys::XKeys(SDL_Window* window) : window_(window) {
+  SDL_SysWMinfo info;
+  SDL_VERSION(&info.version);
+  if (!window || !SDL_GetWindowWMInfo(window, &info) || info.subsystem != SDL_SYSWM_X11)
+    throw std::runtime_error("XKeys: the SDL window is not an X11 window (SDL_VIDEODRIVER=" +
+                             std::string(SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "none") +
+                             "): real key events need an X server such as Xvfb");
+  const char* name = std::getenv("DISPLAY");
+  display_ = XOpenDisplay(nullptr);
+  if (!display_)
+    throw std::runtime_error(std::string("XKeys: cannot open the X display DISPLAY=") + (name ? name : ""));
+  int event_base = 0, error_base = 0, major = 0, minor = 0;
+  if (!XTestQueryExtension(dpy(display_), &event_base, &error_base, &major, &minor)) {
+    XCloseDisplay(dpy(display_));
+    display_ = nullptr;
+    throw std::runtime_error(std::string("XKeys: the X server on DISPLAY=") + (name ? name : "") +
+                             " has no XTEST extension (Xvfb has it unless started with -extension XTEST)");
+  }
+  // No window manager under Xvfb: the focus is PointerRoot, so the window gets the keys only with the pointer
+  // over it. Give it the focus outright, and check the server took it.
+  const Window w = info.info.x11.window;
+  g_x_error = 0;
+  XErrorHandler old = XSetErrorHandler(recordError);
+  XRaiseWindow(dpy(display_), w);
+  XSetInputFocus(dpy(display_), w, RevertToPointerRoot, CurrentTime);
+  XSync(dpy(display_), False);
+  XSetErrorHandler(old);
+  Window focus = 0;
+  int revert = 0;
+  XGetInputFocus(dpy(display_), &focus, &revert);
+  if (g_x_error != 0 || focus != w) {
+    XCloseDisplay(dpy(display_));
+    display_ = nullptr;
+    throw std::runtime_error("XKeys: the SDL window did not take the X input focus (X error " +
+                             std::to_string(g_x_error) + ")");
+  }
+}
+
+XKeys::~XKeys() {
+  if (!display_) return;
+  for (const SDL_Keycode k : std::set<SDL_Keycode>(held_)) send(k, false);
+  XSync(dpy(display_), False);
+  XCloseDisplay(dpy(display_));
+}
+
+void XKeys::send(SDL_Keycode k, bool down) {
+  const KeyCode code = XKeysymToKeycode(dpy(display_), keysymOf(k));
+  if (code == 0)
+    throw std::runtime_error(std::string("XKeys: the X keymap has no key for ") + SDL_GetKeyName(k));
+  XTestFakeKeyEvent(dpy(display_), code, down ? True : False, CurrentTime);
+  XFlush(dpy(display_));
+  if (down)
+    held_.insert(k);
+  else
+    held_.erase(k);
+}
+
+void XKeys::key(SDL_Keycode k, bool down) {
+  send(k, down);
+  XSync(dpy(display_), False);  // the server has processed it: the event is on its way to SDL's connection
+  if (!sdlSees(k, down, 2.0))
+    throw std::runtime_error(std::string("XKeys: the ") + (down ? "press" : "release") + " of " +
+                             SDL_GetKeyName(k) + " sent through XTEST did not reach the SDL window in 2 s " +
+                             "(has it the focus?)");
+  if (SDL_GetKeyboardFocus() != window_)
+    throw std::runtime_error(std::string("XKeys: SDL saw ") + SDL_GetKeyName(k) +
+                             " but its keyboard focus is not the window the keys are for");
+}
+
+}  // namespace pav::trainer

@@ -1,0 +1,34 @@
+// Real key events for the window tests: key presses and releases sent to the X server (Xvfb) through its
+// XTEST extension, which delivers them to the focused window as a keyboard would. The X11 headers stay in
+// x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch).
+#pragma once
+
+#include <SDL.h>
+
+#include <set>
+
+namespace pav::trainer {
+
+class XKeys {
+ public:
+  /// Connects to the window's X display (SDL's own) and gives the window the input focus; throws
+  /// std::runtime_error with the reason when SDL is not on X11, the display cannot be opened, it has no
+  /// XTEST extension, or the window does not take the focus.
+  explicit XKeys(SDL_Window* window);
+  ~XKeys();  // releases the keys still held (the X server keeps them down across windows otherwise)
+  XKeys(const XKeys&) = delete;
+  XKeys& operator=(const XKeys&) = delete;
+
+  /// Presses or releases the key, then waits (up to 2 s, pumping SDL's events) until SDL's keyboard state
+  /// shows it: the event went through the X server to this window. Throws std::runtime_error when it does
+  /// not arrive. The SDL events it produced stay in SDL's queue for the program's own pump.
+  void key(SDL_Keycode k, bool down);
+
+ private:
+  void send(SDL_Keycode k, bool down);
+  void* display_ = nullptr;  // Display*
+  SDL_Window* window_;
+  std::set<SDL_Keycode> held_;
+};
+
+}  // namespace pav::trainer
