@@ -1,5 +1,6 @@
-// The live view and the debrief video (issue 13). This executable runs under xvfb-run (tests/CMakeLists.txt):
-// the window tests open a real SDL window on the virtual display; the picture tests draw headless (OSMesa).
+// The live view and the debrief video. The window tests open a real SDL window on a virtual X display (their
+// own Xvfb without DISPLAY: ensureDisplay) and fly by real X key events (x_keys.hpp); the picture tests draw
+// headless (OSMesa).
 #include <SDL.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -146,6 +147,20 @@ void pushKey(SDL_Keycode k, bool down) {
   REQUIRE(SDL_PushEvent(&e) == 1);
 }
 
+// Real key events to a flight's window (x_keys.hpp: through the X server), connected at the first key; the
+// keys still held are released when it goes, after the flight.
+class WindowKeys {
+ public:
+  void key(const LiveView* view, SDL_Keycode k, bool down) {
+    REQUIRE(view);
+    if (!keys_) keys_ = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
+    keys_->key(k, down);
+  }
+
+ private:
+  std::unique_ptr<XKeys> keys_;
+};
+
 recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
                         std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
                         std::vector<SessionComponent*> extra = {},
@@ -262,11 +277,12 @@ TEST_CASE("the window opens, the keyboard flies the vehicle, closing it complete
   {
     input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
     LiveView* view = nullptr;
+    WindowKeys keys;
     pushed = fly(
         sc, pilot, pump,
         [&](std::int64_t tick) {
-          if (tick == 0) pushKey(SDLK_UP, true);  // pitch forward
-          if (tick == 600) {                      // the window's close box
+          if (tick == 0) keys.key(view, SDLK_UP, true);  // pitch forward
+          if (tick == 600) {                             // the window's close box
             SDL_Event e;
             SDL_zero(e);
             e.type = SDL_WINDOWEVENT;
@@ -307,13 +323,18 @@ TEST_CASE("the assist toggle and the reset are applied, recorded and replayed bi
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.1)) pushKey(SDLK_g, true);  // assist off
-    if (k == tick(0.2)) pushKey(SDLK_g, false);
-    if (k == tick(1.0)) pushKey(SDLK_r, true);  // back to the start
-    if (k == tick(1.1)) pushKey(SDLK_r, false);
-    if (k == tick(6.5)) pushKey(SDLK_g, true);  // assist on
-  });
+  LiveView* view = nullptr;
+  WindowKeys keys;
+  const auto s = fly(
+      sc, pilot, pump,
+      [&](std::int64_t k) {
+        if (k == tick(0.1)) keys.key(view, SDLK_g, true);  // assist off
+        if (k == tick(0.2)) keys.key(view, SDLK_g, false);
+        if (k == tick(1.0)) keys.key(view, SDLK_r, true);  // back to the start
+        if (k == tick(1.1)) keys.key(view, SDLK_r, false);
+        if (k == tick(6.5)) keys.key(view, SDLK_g, true);  // assist on
+      },
+      &view);
   std::int64_t off_tick = -1, reset_tick = -1, on_tick = -1;
   for (const auto& e : s.events) {
     if (e.type == "assist_off") off_tick = e.tick;
@@ -466,22 +487,29 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   // it back; the manual mode (--flight-mode manual) is the raw stick, and climbs on.
   auto sc = downtown(8.0);
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
-  const auto tap = [&](std::int64_t k) {
-    if (k == tick(1.0)) pushKey(SDLK_w, true);
-    if (k == tick(1.12)) pushKey(SDLK_w, false);
-  };
   input::SdlEventPump pump;
+  const auto tapped = [&](input::Pilot& pilot) {
+    LiveView* view = nullptr;
+    WindowKeys keys;
+    return fly(
+        sc, pilot, pump,
+        [&](std::int64_t k) {
+          if (k == tick(1.0)) keys.key(view, SDLK_w, true);
+          if (k == tick(1.12)) keys.key(view, SDLK_w, false);
+        },
+        &view);
+  };
   recordings::Session held, raw;
   {
     input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-    held = fly(sc, pilot, pump, tap);
+    held = tapped(pilot);
     CHECK(pilot.mode() == input::FlightMode::kAltitude);
   }
   {
     input::KeyboardConfig manual;
     manual.mode = input::FlightMode::kManual;
     input::KeyboardPilot pilot(pump, manual, sc.vehicle);
-    raw = fly(sc, pilot, pump, tap);
+    raw = tapped(pilot);
   }
   const double z0 = sc.initial_position_W.z();
   double held_max = 0;
@@ -504,10 +532,15 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   // The M key cycles the flight mode in flight.
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
   sc.duration_s = 0.2;
-  fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.05)) pushKey(SDLK_m, true);
-    if (k == tick(0.06)) pushKey(SDLK_m, false);
-  });
+  LiveView* view = nullptr;
+  WindowKeys keys;
+  fly(
+      sc, pilot, pump,
+      [&](std::int64_t k) {
+        if (k == tick(0.05)) keys.key(view, SDLK_m, true);
+        if (k == tick(0.06)) keys.key(view, SDLK_m, false);
+      },
+      &view);
   CHECK(pilot.mode() == input::FlightMode::kPosition);
 }
 
@@ -528,15 +561,20 @@ TEST_CASE(
   };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.3)) pushKey(SDLK_m, true);  // altitude -> position
-    if (k == tick(0.31)) pushKey(SDLK_m, false);
-    if (k == tick(0.4)) pushKey(SDLK_UP, true);  // position mode: a speed forward
-    if (k == tick(0.5)) pushKey(SDLK_g, true);   // the assist off
-    if (k == tick(0.51)) pushKey(SDLK_g, false);
-    if (k == tick(0.8)) padA();  // position -> manual
-    if (k == tick(1.0)) pushKey(SDLK_UP, false);
-  });
+  LiveView* view = nullptr;
+  WindowKeys keys;
+  const auto s = fly(
+      sc, pilot, pump,
+      [&](std::int64_t k) {
+        if (k == tick(0.3)) keys.key(view, SDLK_m, true);  // altitude -> position
+        if (k == tick(0.31)) keys.key(view, SDLK_m, false);
+        if (k == tick(0.4)) keys.key(view, SDLK_UP, true);  // position mode: a speed forward
+        if (k == tick(0.5)) keys.key(view, SDLK_g, true);   // the assist off
+        if (k == tick(0.51)) keys.key(view, SDLK_g, false);
+        if (k == tick(0.8)) padA();  // position -> manual
+        if (k == tick(1.0)) keys.key(view, SDLK_UP, false);
+      },
+      &view);
   CHECK(s.flight_mode == "altitude");
   CHECK(pilot.mode() == input::FlightMode::kManual);
   std::vector<std::pair<std::int64_t, std::string>> switches;
@@ -765,12 +803,11 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
   const double target_z = sc.initial_position_W.z();
   std::map<SDL_Keycode, bool> down;
   LiveView* view = nullptr;
-  std::unique_ptr<XKeys> keys;  // released (in the X server) after the flight, the window gone
+  WindowKeys keys;
   const auto hold = [&](SDL_Keycode k, bool on) {
     if (down[k] == on) return;
     down[k] = on;
-    if (!keys) keys = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
-    keys->key(k, on);
+    keys.key(view, k, on);
   };
   const auto s = fly(sc, pilot, pump,
                      [&](std::int64_t) {
