@@ -148,14 +148,15 @@ void pushKey(SDL_Keycode k, bool down) {
 }
 
 // Real key events to a flight's window (x_keys.hpp: through the X server), connected at the first key; the
-// keys still held are released when it goes, after the flight.
+// keys still held are released when it goes, after the flight. `view` is fly's view_out.
 class WindowKeys {
  public:
-  void key(const LiveView* view, SDL_Keycode k, bool down) {
+  void key(SDL_Keycode k, bool down) {
     REQUIRE(view);
     if (!keys_) keys_ = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
     keys_->key(k, down);
   }
+  LiveView* view = nullptr;
 
  private:
   std::unique_ptr<XKeys> keys_;
@@ -184,6 +185,14 @@ recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, inp
   if (after) after(view);  // after the session, the window still open (the questionnaire, the results)
   if (view_out) *view_out = nullptr;
   return s;
+}
+
+// fly, with `at` pressing and releasing real keys at its ticks.
+recordings::Session flyByKeys(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
+                              const std::function<void(std::int64_t, WindowKeys&)>& at) {
+  WindowKeys keys;
+  return fly(
+      sc, pilot, pump, [&](std::int64_t tick) { at(tick, keys); }, &keys.view);
 }
 
 struct Cli {
@@ -276,23 +285,22 @@ TEST_CASE("the window opens, the keyboard flies the vehicle, closing it complete
   }
   {
     input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-    LiveView* view = nullptr;
     WindowKeys keys;
     pushed = fly(
         sc, pilot, pump,
         [&](std::int64_t tick) {
-          if (tick == 0) keys.key(view, SDLK_UP, true);  // pitch forward
-          if (tick == 600) {                             // the window's close box
+          if (tick == 0) keys.key(SDLK_UP, true);  // pitch forward
+          if (tick == 600) {                       // the window's close box
             SDL_Event e;
             SDL_zero(e);
             e.type = SDL_WINDOWEVENT;
             e.window.event = SDL_WINDOWEVENT_CLOSE;
-            e.window.windowID = view->windowId();
+            e.window.windowID = keys.view->windowId();
             REQUIRE(SDL_PushEvent(&e) == 1);
             closed_at = tick;
           }
         },
-        &view);
+        &keys.view);
   }
   REQUIRE(still.summary.status == "completed");
   CHECK(still.frames.back().t_s == Approx(1.0));
@@ -323,18 +331,13 @@ TEST_CASE("the assist toggle and the reset are applied, recorded and replayed bi
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  LiveView* view = nullptr;
-  WindowKeys keys;
-  const auto s = fly(
-      sc, pilot, pump,
-      [&](std::int64_t k) {
-        if (k == tick(0.1)) keys.key(view, SDLK_g, true);  // assist off
-        if (k == tick(0.2)) keys.key(view, SDLK_g, false);
-        if (k == tick(1.0)) keys.key(view, SDLK_r, true);  // back to the start
-        if (k == tick(1.1)) keys.key(view, SDLK_r, false);
-        if (k == tick(6.5)) keys.key(view, SDLK_g, true);  // assist on
-      },
-      &view);
+  const auto s = flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.1)) keys.key(SDLK_g, true);  // assist off
+    if (k == tick(0.2)) keys.key(SDLK_g, false);
+    if (k == tick(1.0)) keys.key(SDLK_r, true);  // back to the start
+    if (k == tick(1.1)) keys.key(SDLK_r, false);
+    if (k == tick(6.5)) keys.key(SDLK_g, true);  // assist on
+  });
   std::int64_t off_tick = -1, reset_tick = -1, on_tick = -1;
   for (const auto& e : s.events) {
     if (e.type == "assist_off") off_tick = e.tick;
@@ -489,15 +492,10 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
   input::SdlEventPump pump;
   const auto tapped = [&](input::Pilot& pilot) {
-    LiveView* view = nullptr;
-    WindowKeys keys;
-    return fly(
-        sc, pilot, pump,
-        [&](std::int64_t k) {
-          if (k == tick(1.0)) keys.key(view, SDLK_w, true);
-          if (k == tick(1.12)) keys.key(view, SDLK_w, false);
-        },
-        &view);
+    return flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+      if (k == tick(1.0)) keys.key(SDLK_w, true);
+      if (k == tick(1.12)) keys.key(SDLK_w, false);
+    });
   };
   recordings::Session held, raw;
   {
@@ -532,15 +530,10 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   // The M key cycles the flight mode in flight.
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
   sc.duration_s = 0.2;
-  LiveView* view = nullptr;
-  WindowKeys keys;
-  fly(
-      sc, pilot, pump,
-      [&](std::int64_t k) {
-        if (k == tick(0.05)) keys.key(view, SDLK_m, true);
-        if (k == tick(0.06)) keys.key(view, SDLK_m, false);
-      },
-      &view);
+  flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.05)) keys.key(SDLK_m, true);
+    if (k == tick(0.06)) keys.key(SDLK_m, false);
+  });
   CHECK(pilot.mode() == input::FlightMode::kPosition);
 }
 
@@ -561,20 +554,15 @@ TEST_CASE(
   };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  LiveView* view = nullptr;
-  WindowKeys keys;
-  const auto s = fly(
-      sc, pilot, pump,
-      [&](std::int64_t k) {
-        if (k == tick(0.3)) keys.key(view, SDLK_m, true);  // altitude -> position
-        if (k == tick(0.31)) keys.key(view, SDLK_m, false);
-        if (k == tick(0.4)) keys.key(view, SDLK_UP, true);  // position mode: a speed forward
-        if (k == tick(0.5)) keys.key(view, SDLK_g, true);   // the assist off
-        if (k == tick(0.51)) keys.key(view, SDLK_g, false);
-        if (k == tick(0.8)) padA();  // position -> manual
-        if (k == tick(1.0)) keys.key(view, SDLK_UP, false);
-      },
-      &view);
+  const auto s = flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.3)) keys.key(SDLK_m, true);  // altitude -> position
+    if (k == tick(0.31)) keys.key(SDLK_m, false);
+    if (k == tick(0.4)) keys.key(SDLK_UP, true);  // position mode: a speed forward
+    if (k == tick(0.5)) keys.key(SDLK_g, true);   // the assist off
+    if (k == tick(0.51)) keys.key(SDLK_g, false);
+    if (k == tick(0.8)) padA();  // position -> manual
+    if (k == tick(1.0)) keys.key(SDLK_UP, false);
+  });
   CHECK(s.flight_mode == "altitude");
   CHECK(pilot.mode() == input::FlightMode::kManual);
   std::vector<std::pair<std::int64_t, std::string>> switches;
@@ -802,12 +790,11 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
   REQUIRE(pilot.flightMode() == input::FlightMode::kPosition);
   const double target_z = sc.initial_position_W.z();
   std::map<SDL_Keycode, bool> down;
-  LiveView* view = nullptr;
   WindowKeys keys;
   const auto hold = [&](SDL_Keycode k, bool on) {
     if (down[k] == on) return;
     down[k] = on;
-    keys.key(view, k, on);
+    keys.key(k, on);
   };
   const auto s = fly(sc, pilot, pump,
                      [&](std::int64_t) {
@@ -853,7 +840,7 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
                        hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
                        hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
                      },
-                     &view, {&check, &hud});
+                     &keys.view, {&check, &hud});
   return check.result(s.summary.status);
 }
 

@@ -1,5 +1,6 @@
 #include "x_keys.hpp"
 
+#include <SDL.h>
 #include <SDL_syswm.h>
 #include <X11/Xlib.h>
 #include <X11/extensions/XTest.h>
@@ -10,8 +11,11 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 namespace pav::trainer {
+
+static_assert(std::is_same_v<SDL_Keycode, std::int32_t>, "x_keys.hpp passes keys as int32");
 
 namespace {
 
@@ -101,12 +105,12 @@ XKeys::XKeys(SDL_Window* window) : window_(window) {
 
 XKeys::~XKeys() {
   if (!display_) return;
-  for (const SDL_Keycode k : std::set<SDL_Keycode>(held_)) send(k, false);
+  for (const std::int32_t k : std::set<std::int32_t>(held_)) send(k, false);
   XSync(dpy(display_), False);
   XCloseDisplay(dpy(display_));
 }
 
-void XKeys::send(SDL_Keycode k, bool down) {
+void XKeys::send(std::int32_t k, bool down) {
   const KeyCode code = XKeysymToKeycode(dpy(display_), keysymOf(k));
   if (code == 0)
     throw std::runtime_error(std::string("XKeys: the X keymap has no key for ") + SDL_GetKeyName(k));
@@ -118,7 +122,7 @@ void XKeys::send(SDL_Keycode k, bool down) {
     held_.erase(k);
 }
 
-void XKeys::key(SDL_Keycode k, bool down) {
+void XKeys::key(std::int32_t k, bool down) {
   send(k, down);
   XSync(dpy(display_), False);  // the server has processed it: the event is on its way to SDL's connection
   if (!sdlSees(k, down, 2.0))

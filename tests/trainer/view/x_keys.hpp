@@ -1,11 +1,13 @@
 // Real key events for the window tests: key presses and releases sent to the X server (Xvfb) through its
 // XTEST extension, which delivers them to the focused window as a keyboard would. The X11 headers stay in
-// x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch).
+// x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch), SDL's too (a key is SDL's
+// SDL_Keycode, an int32: SDLK_UP, SDLK_w).
 #pragma once
 
-#include <SDL.h>
-
+#include <cstdint>
 #include <set>
+
+struct SDL_Window;
 
 namespace pav::trainer {
 
@@ -22,13 +24,13 @@ class XKeys {
   /// Presses or releases the key, then waits (up to 2 s, pumping SDL's events) until SDL's keyboard state
   /// shows it: the event went through the X server to this window. Throws std::runtime_error when it does
   /// not arrive. The SDL events it produced stay in SDL's queue for the program's own pump.
-  void key(SDL_Keycode k, bool down);
+  void key(std::int32_t k, bool down);
 
  private:
-  void send(SDL_Keycode k, bool down);
+  void send(std::int32_t k, bool down);
   void* display_ = nullptr;  // Display*
   SDL_Window* window_;
-  std::set<SDL_Keycode> held_;
+  std::set<std::int32_t> held_;
 };
 
 }  // namespace pav::trainer
