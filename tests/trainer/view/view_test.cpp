@@ -1,5 +1,6 @@
-// The live view and the debrief video (issue 13). This executable runs under xvfb-run (tests/CMakeLists.txt):
-// the window tests open a real SDL window on the virtual display; the picture tests draw headless (OSMesa).
+// The live view and the debrief video. The window tests open a real SDL window on a virtual X display (their
+// own Xvfb without DISPLAY: ensureDisplay) and fly by real X key events (x_keys.hpp); the picture tests draw
+// headless (OSMesa).
 #include <SDL.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "input/joystick.hpp"
@@ -41,6 +43,7 @@
 #include "trainer/view/live_view.hpp"
 #include "trainer/view/view_renderer.hpp"
 #include "trainer/world/world.hpp"
+#include "x_keys.hpp"
 
 using namespace pav;
 using namespace pav::trainer;
@@ -144,6 +147,21 @@ void pushKey(SDL_Keycode k, bool down) {
   REQUIRE(SDL_PushEvent(&e) == 1);
 }
 
+// Real key events to a flight's window (x_keys.hpp: through the X server), connected at the first key; the
+// keys still held are released when it goes, after the flight. `view` is fly's view_out.
+class WindowKeys {
+ public:
+  void key(SDL_Keycode k, bool down) {
+    REQUIRE(view);
+    if (!keys_) keys_ = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
+    keys_->key(k, down);
+  }
+  LiveView* view = nullptr;
+
+ private:
+  std::unique_ptr<XKeys> keys_;
+};
+
 recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
                         std::function<void(std::int64_t)> at, LiveView** view_out = nullptr,
                         std::vector<SessionComponent*> extra = {},
@@ -167,6 +185,14 @@ recordings::Session fly(const recordings::Scenario& sc, input::Pilot& pilot, inp
   if (after) after(view);  // after the session, the window still open (the questionnaire, the results)
   if (view_out) *view_out = nullptr;
   return s;
+}
+
+// fly, with `at` pressing and releasing real keys at its ticks.
+recordings::Session flyByKeys(const recordings::Scenario& sc, input::Pilot& pilot, input::SdlEventPump& pump,
+                              const std::function<void(std::int64_t, WindowKeys&)>& at) {
+  WindowKeys keys;
+  return fly(
+      sc, pilot, pump, [&](std::int64_t tick) { at(tick, keys); }, &keys.view);
 }
 
 struct Cli {
@@ -259,22 +285,22 @@ TEST_CASE("the window opens, the keyboard flies the vehicle, closing it complete
   }
   {
     input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-    LiveView* view = nullptr;
+    WindowKeys keys;
     pushed = fly(
         sc, pilot, pump,
         [&](std::int64_t tick) {
-          if (tick == 0) pushKey(SDLK_UP, true);  // pitch forward
-          if (tick == 600) {                      // the window's close box
+          if (tick == 0) keys.key(SDLK_UP, true);  // pitch forward
+          if (tick == 600) {                       // the window's close box
             SDL_Event e;
             SDL_zero(e);
             e.type = SDL_WINDOWEVENT;
             e.window.event = SDL_WINDOWEVENT_CLOSE;
-            e.window.windowID = view->windowId();
+            e.window.windowID = keys.view->windowId();
             REQUIRE(SDL_PushEvent(&e) == 1);
             closed_at = tick;
           }
         },
-        &view);
+        &keys.view);
   }
   REQUIRE(still.summary.status == "completed");
   CHECK(still.frames.back().t_s == Approx(1.0));
@@ -305,12 +331,12 @@ TEST_CASE("the assist toggle and the reset are applied, recorded and replayed bi
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.1)) pushKey(SDLK_g, true);  // assist off
-    if (k == tick(0.2)) pushKey(SDLK_g, false);
-    if (k == tick(1.0)) pushKey(SDLK_r, true);  // back to the start
-    if (k == tick(1.1)) pushKey(SDLK_r, false);
-    if (k == tick(6.5)) pushKey(SDLK_g, true);  // assist on
+  const auto s = flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.1)) keys.key(SDLK_g, true);  // assist off
+    if (k == tick(0.2)) keys.key(SDLK_g, false);
+    if (k == tick(1.0)) keys.key(SDLK_r, true);  // back to the start
+    if (k == tick(1.1)) keys.key(SDLK_r, false);
+    if (k == tick(6.5)) keys.key(SDLK_g, true);  // assist on
   });
   std::int64_t off_tick = -1, reset_tick = -1, on_tick = -1;
   for (const auto& e : s.events) {
@@ -464,22 +490,24 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   // it back; the manual mode (--flight-mode manual) is the raw stick, and climbs on.
   auto sc = downtown(8.0);
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
-  const auto tap = [&](std::int64_t k) {
-    if (k == tick(1.0)) pushKey(SDLK_w, true);
-    if (k == tick(1.12)) pushKey(SDLK_w, false);
-  };
   input::SdlEventPump pump;
+  const auto tapped = [&](input::Pilot& pilot) {
+    return flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+      if (k == tick(1.0)) keys.key(SDLK_w, true);
+      if (k == tick(1.12)) keys.key(SDLK_w, false);
+    });
+  };
   recordings::Session held, raw;
   {
     input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-    held = fly(sc, pilot, pump, tap);
+    held = tapped(pilot);
     CHECK(pilot.mode() == input::FlightMode::kAltitude);
   }
   {
     input::KeyboardConfig manual;
     manual.mode = input::FlightMode::kManual;
     input::KeyboardPilot pilot(pump, manual, sc.vehicle);
-    raw = fly(sc, pilot, pump, tap);
+    raw = tapped(pilot);
   }
   const double z0 = sc.initial_position_W.z();
   double held_max = 0;
@@ -502,9 +530,9 @@ TEST_CASE("the keyboard's altitude mode through real key events: a W tap leaves 
   // The M key cycles the flight mode in flight.
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
   sc.duration_s = 0.2;
-  fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.05)) pushKey(SDLK_m, true);
-    if (k == tick(0.06)) pushKey(SDLK_m, false);
+  flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.05)) keys.key(SDLK_m, true);
+    if (k == tick(0.06)) keys.key(SDLK_m, false);
   });
   CHECK(pilot.mode() == input::FlightMode::kPosition);
 }
@@ -526,14 +554,14 @@ TEST_CASE(
   };
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  const auto s = fly(sc, pilot, pump, [&](std::int64_t k) {
-    if (k == tick(0.3)) pushKey(SDLK_m, true);  // altitude -> position
-    if (k == tick(0.31)) pushKey(SDLK_m, false);
-    if (k == tick(0.4)) pushKey(SDLK_UP, true);  // position mode: a speed forward
-    if (k == tick(0.5)) pushKey(SDLK_g, true);   // the assist off
-    if (k == tick(0.51)) pushKey(SDLK_g, false);
+  const auto s = flyByKeys(sc, pilot, pump, [&](std::int64_t k, WindowKeys& keys) {
+    if (k == tick(0.3)) keys.key(SDLK_m, true);  // altitude -> position
+    if (k == tick(0.31)) keys.key(SDLK_m, false);
+    if (k == tick(0.4)) keys.key(SDLK_UP, true);  // position mode: a speed forward
+    if (k == tick(0.5)) keys.key(SDLK_g, true);   // the assist off
+    if (k == tick(0.51)) keys.key(SDLK_g, false);
     if (k == tick(0.8)) padA();  // position -> manual
-    if (k == tick(1.0)) pushKey(SDLK_UP, false);
+    if (k == tick(1.0)) keys.key(SDLK_UP, false);
   });
   CHECK(s.flight_mode == "altitude");
   CHECK(pilot.mode() == input::FlightMode::kManual);
@@ -743,8 +771,10 @@ class DelayedHud final : public SessionComponent {
   std::deque<std::pair<recordings::Frame, recordings::LessonLive>> seen_;
 };
 
-// A scripted trainee at the keyboard: real key presses (SDL key events to the window), decided only from what
-// the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in lesson in position mode.
+// A scripted trainee at the keyboard: real key presses and releases, X key events the X server (Xvfb)
+// delivers to the focused window through its XTEST extension (x_keys.hpp: each waits until SDL has it),
+// decided only from what the HUD shows (altitude, the gates passed, the task), 0.3 s late. Flies a built-in
+// lesson in position mode.
 recordings::LessonResult tapperFlies(const std::string& lesson) {
   const auto spec = recordings::loadLesson(resolveDataFile("--lesson", lesson, "lessons"));
   auto sc = recordings::loadScenario(
@@ -760,10 +790,11 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
   REQUIRE(pilot.flightMode() == input::FlightMode::kPosition);
   const double target_z = sc.initial_position_W.z();
   std::map<SDL_Keycode, bool> down;
+  WindowKeys keys;
   const auto hold = [&](SDL_Keycode k, bool on) {
     if (down[k] == on) return;
     down[k] = on;
-    pushKey(k, on);
+    keys.key(k, on);
   };
   const auto s = fly(sc, pilot, pump,
                      [&](std::int64_t) {
@@ -809,7 +840,7 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
                        hold(SDLK_w, f->p_WB.z() < want_z - 0.4);
                        hold(SDLK_s, f->p_WB.z() > want_z + 0.4);
                      },
-                     nullptr, {&check, &hud});
+                     &keys.view, {&check, &hud});
   return check.result(s.summary.status);
 }
 
