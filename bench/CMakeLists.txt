@@ -13,7 +13,7 @@ add_executable(session_memory session_memory.cpp)
 target_link_libraries(session_memory PRIVATE pav_session pav_warnings)
 target_compile_definitions(session_memory PRIVATE PAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# `view_bench` (issue 13): the live view's frame time with the HUD vs the scene alone and the camera render;
+# `view_bench`: the live view's frame time with the HUD vs the scene alone and the camera render;
 # the debrief video's output frames per second. Needs a display: run under xvfb-run (scripts/bench.sh).
 add_executable(view_bench view_bench.cpp)
 find_package(SDL2 2.24 REQUIRED)

@@ -1,8 +1,8 @@
-// Issue 12: downtown-airways with traffic, simulated seconds per wall second with the points sensor and the
+// downtown-airways with traffic, simulated seconds per wall second with the points sensor and the
 // stereo camera; and how a control tick's cost grows with the city (100, 1 000, 10 000 buildings), with
 // traffic on downtown's airways (0, 10, 100, 1 000 PAVs: more of them in range) and with traffic over an area
 // that grows with it (10, 100, 1 000 PAVs at one density), each against the smallest in the same run.
-// Issue 26: the dense-traffic study scenario's real-time factor with the points sensor, and 10 000 sampled
+// The dense-traffic study scenario's real-time factor with the points sensor, and 10 000 sampled
 // moving obstacles against one.
 #include <benchmark/benchmark.h>
 

@@ -16,7 +16,7 @@ std::vector<Comparison>& comparisons() {
       {"sim/headon_stereo_20hz", "sim/physics_only", "sim s", 2.0},
       // The 10 000-building tick within 2x of the 100-building one.
       {"sim/city_points", "sim/street_points", "ticks", 0.0, 0.5},
-      // Issue 11: the haptic cue's stage (potential and ttc pass, law, packet) against the field on the same
+      // The haptic cue's stage (potential and ttc pass, law, packet) against the field on the same
       // tick.
       {"haptics/cue_tick", "haptics/field_tick", "ticks", 0.0},
       // The safety suite: the improved assist's encounters against the paper's (/1 vs /0), and one control
@@ -24,12 +24,12 @@ std::vector<Comparison>& comparisons() {
       {"safety/encounters/1", "safety/encounters/0", "enc", 0.0},
       {"assist/tick_improved", "assist/tick_paper", "ticks", 0.0},
       {"assist/courtyard_improved", "assist/courtyard_paper", "ticks", 0.0},
-      // Issue 23: the safety filter's encounters and tick (sensor read, constraints, QP) against the paper's
+      // The safety filter's encounters and tick (sensor read, constraints, QP) against the paper's
       // (target: within 3x of its cost, a ratio >= 0.33).
       {"safety/encounters/2", "safety/encounters/0", "enc", 0.0},
       {"assist/tick_filter", "assist/tick_paper", "ticks", 0.0, 0.33},
       {"assist/courtyard_filter", "assist/courtyard_paper", "ticks", 0.0, 0.33},
-      // Issue 12: downtown-airways with traffic (targets 200x with points, 2x with stereo); the tick's growth
+      // downtown-airways with traffic (targets 200x with points, 2x with stereo); the tick's growth
       // with the city and with traffic, against the smallest.
       {"airways/downtown/0", "sim/physics_only", "sim s", 200.0},
       {"airways/downtown/1", "sim/physics_only", "sim s", 2.0},
@@ -38,7 +38,7 @@ std::vector<Comparison>& comparisons() {
       {"airways/traffic/10", "airways/traffic/0", "ticks", 0.0},
       {"airways/traffic/100", "airways/traffic/0", "ticks", 0.0},
       {"airways/traffic/1000", "airways/traffic/0", "ticks", 0.0},
-      // Issue 26: far traffic out of ODE, so 1 000 PAVs on the airways cost about what 10 do.
+      // Far traffic out of ODE, so 1 000 PAVs on the airways cost about what 10 do.
       {"airways/traffic/100", "airways/traffic/10", "ticks", 0.0},
       {"airways/traffic/1000", "airways/traffic/10", "ticks", 0.0},
       // The study scenario with conflicts, real time with the points sensor (sim s per wall s; target 1x).

@@ -1,5 +1,5 @@
 // The haptic cue's cost per control tick against the field's on the same tick, and the UDP stream held at
-// 200 Hz and 1 kHz on loopback with the reference receiver (issue 11's figures).
+// 200 Hz and 1 kHz on loopback with the reference receiver (the haptics figures).
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <unistd.h>

@@ -1,7 +1,7 @@
 // Sessions of any length: the peak memory (getrusage ru_maxrss of a child process) and the write time of a
 // long recorded session, the way `fly --record` records it before (every frame held, the file built as one
-// string: the writer until issue 10) and after (frames streamed to the journal, the file assembled from it),
-// each in a fresh child process of this program, in the same run.
+// string: the writer before the journal streamed) and after (frames streamed to the journal, the file
+// assembled from it), each in a fresh child process of this program, in the same run.
 //
 //   session_memory [--duration S]      (default 3600: one hour at the 200 Hz control rate)
 //
@@ -60,7 +60,8 @@ int child(const std::string& mode, double duration_s, const std::string& path) {
   const auto start = Clock::now();
   std::size_t frames = 0;
   if (mode == "held") {
-    // Before: runRecorded until issue 10 (journal while flying, every frame in the session, sessionJson).
+    // Before: runRecorded before the journal streamed (journal while flying, every frame in the session,
+    // sessionJson).
     const auto world = pav::trainer::buildWorld(sc);
     const auto sensor = pav::trainer::makeSensor(sc, world);
     pav::recordings::Journal journal(path + ".journal", pav::trainer::sessionHeader(sc, &pilot, *sensor));

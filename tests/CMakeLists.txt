@@ -151,7 +151,7 @@ add_test(NAME "format: every tracked C++ source is clang-formatted"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("format: every tracked C++ source is clang-formatted" PROPERTIES LABELS unit)
 
-# pavtrainer report (issue 14): decimation, charts, pages, bad input; then the pages in headless Chromium
+# pavtrainer report: decimation, charts, pages, bad input; then the pages in headless Chromium
 # (Debian's chromium, chromium-driver, python3-selenium from scripts/common.sh). The browser test is always
 # registered: without chromium it fails, it is never skipped.
 pav_add_tests(test_report SOURCES trainer/report/report_test.cpp LIBS pav_report)
@@ -169,7 +169,7 @@ add_test(NAME "report: the pages load in headless Chromium with no console error
                  $<TARGET_FILE:pavtrainer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
 set_tests_properties("report: the pages load in headless Chromium with no console error and every chart's series"
                      PROPERTIES LABELS functional TIMEOUT 900)
-# Lessons, the course, progress, the debrief and the progress bar (issue 13).
+# Lessons, the course, progress, the debrief and the progress bar.
 pav_add_tests(test_lessons SOURCES recordings/analysis/lesson_test.cpp trainer/session/lesson_test.cpp
                                    trainer/cli/lessons_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
@@ -179,7 +179,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: 
   set_source_files_properties(recordings/analysis/lesson_test.cpp trainer/session/lesson_test.cpp trainer/cli/lessons_test.cpp
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
-# The live view and the debrief video (issue 13): the window tests start their own Xvfb when there is no
+# The live view and the debrief video: the window tests start their own Xvfb when there is no
 # DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
 # The keyboard tapper's keys are real X key events (XTEST, trainer/view/x_keys.cpp): X11 and Xtst for this
 # executable only.
@@ -193,7 +193,7 @@ pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)
 
-# Issue 12 part B: vertiports, the airspace columns of analyze, the per-frame wind, footprint buildings.
+# Vertiports, the airspace columns of analyze, the per-frame wind, footprint buildings.
 pav_add_tests(test_airways SOURCES trainer/cli/airspace_columns_test.cpp trainer/session/wind_frames_test.cpp
                                    trainer/session/vertiport_flight_test.cpp trainer/world/prism_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json)
@@ -205,7 +205,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false
                               PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
 
-# Issue 27: the MCAP writer's records (unit), and the export read back by the MCAP TypeScript library under
+# The MCAP writer's records (unit), and the export read back by the MCAP TypeScript library under
 # Node (tests/recordings/mcap_reader: its packages installed by scripts/test.sh with `npm ci`, never at build
 # time). Without node or the packages the test fails, naming what is missing; it is never skipped.
 pav_add_tests(test_mcap SOURCES recordings/mcap/writer_test.cpp LIBS pav_mcap pav_haptics PkgConfig::ZSTD TAGS unit)

@@ -107,7 +107,7 @@ struct Scenario {
   SensorSpec sensor;
   SceneSpec scene;
   haptics::HapticsParams haptics;  // the haptic cue law and its shaping (haptics/README.md); default off
-  CitySpec city;                   // buildings (issue 12); each key below is written only when not empty
+  CitySpec city;                   // buildings; each key below is written only when not empty
   WindSpec wind;                   // mean wind and gusts on the vehicle
   AirspaceSpec airspace;           // airways, layers, gates, geofences, separation minima
   TrafficSpec traffic;             // other PAVs

@@ -1,4 +1,4 @@
-// The path a traffic PAV flies (issue 12): its route's legs joined by sharp, fly-by or fly-over turns, as an
+// The path a traffic PAV flies: its route's legs joined by sharp, fly-by or fly-over turns, as an
 // analytic function of time. Straight pieces and circular arcs in plan, the altitude along each piece (linear
 // on a straight one, a cubic Hermite on an arc matching the slopes of the pieces it joins), the speed ramped
 // at constant tangential acceleration over an arc: position and velocity are continuous through every fly-by

@@ -1,4 +1,4 @@
-// The urban-airspace parts of a scenario (issue 12): the city (explicit buildings and a procedural grid of
+// The urban-airspace parts of a scenario: the city (explicit buildings and a procedural grid of
 // blocks), the wind (a mean and seeded gusts), the airspace (airways with altitude layers by heading, gates,
 // geofences, separation minima) and traffic (other PAVs along routes). Format and ranges: docs/scenario.md.
 #pragma once

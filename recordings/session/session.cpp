@@ -421,7 +421,7 @@ std::string eventTypeProblem(std::string_view type) {
       events::kSensorStale, events::kSensorFresh, events::kFault, events::kPilotDisconnect,
       events::kPilotConnect, events::kCollision, events::kGroundContact, events::kAssistOn,
       events::kAssistOff, events::kVehicleReset, events::kPilotEnd, events::kFlightMode, events::kGate,
-      // the airspace monitor's (issue 12, docs/airspace.md)
+      // the airspace monitor's (docs/airspace.md)
       events::kGateMissed, events::kAirwayEnter, events::kAirwayExit, events::kGeofence,
       events::kGeofenceExit, events::kWrongWay, events::kSpeeding, events::kLosStart, events::kLosEnd,
       events::kConflict, events::kTakeoff, events::kLanded, events::kHardLanding};

@@ -84,7 +84,7 @@ inline constexpr const char* kPilotEnd = "pilot_end";  // the pilot ended the se
 // The pilot switched the assisted flight mode (input/flight_mode.hpp; the M key, a pad button, replay); the
 // detail starts with the new mode's name: "position (from altitude)" (flightModeOfEvent).
 inline constexpr const char* kFlightMode = "flight_mode";
-// The airspace (issue 12; trainer/session/airspace_monitor.hpp, recordings/analysis/airspace_metrics.hpp):
+// The airspace (trainer/session/airspace_monitor.hpp, recordings/analysis/airspace_metrics.hpp):
 inline constexpr const char* kGate = "gate";                 // a gate passed (through its rectangle)
 inline constexpr const char* kGateMissed = "gate_missed";    // its plane crossed outside it, or skipped
 inline constexpr const char* kAirwayEnter = "airway_enter";  // into an airway's corridor (its layer)

@@ -1,4 +1,4 @@
-// The reference receiver against a hostile stream (issue 28, review 2026-12-22 N6/N19): a sequence window
+// The reference receiver against a hostile stream (review 2026-12-22 N6/N19): a sequence window
 // that one forged datagram cannot move, a bounded clock check, reserved bits refused, and a fade-out on the
 // receiver's own clock that no packet can stretch; then `pavtrainer haptics listen` on a real UDP socket.
 #include "haptics/receiver.hpp"

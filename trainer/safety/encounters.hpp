@@ -25,12 +25,12 @@ enum class Family {
   kHigh,      // at roof height, at a tall building's edge
   kDescent,   // a long block: over its front face, then down toward the target's height onto its roof
   kWall,      // along a long wall, converging on it at a shallow angle (slow sideways creep)
-  // The urban airways' cases (issue 12's city: street canyons, courtyards, gaps between buildings, wind).
+  // The urban airways' cases (the city's: street canyons, courtyards, gaps between buildings, wind).
   kCorridor,   // between two long walls (a street canyon), the path converging on one of them
   kUTrap,      // into a U of three walls opening toward the vehicle, the target behind its back wall
   kNarrowGap,  // through the gap between two buildings, 1.2-3 m wide
   kGusts,      // at a block in a mean wind with Dryden gusts (MIL-F-8785C, light to moderate)
-  // Random geometry (issue 23): prisms over random footprints at random orientations, the whole encounter
+  // Random geometry: prisms over random footprints at random orientations, the whole encounter
   // turned to a random heading, the faces on the city's default lattice (docs/safety.md, "Random geometry").
   kPolygon,      // a random simple polygon, convex or star-shaped concave
   kInnerCorner,  // an L or V pocket whose inner corner faces the approach
@@ -43,7 +43,7 @@ enum class Family {
 };
 inline constexpr int kFamilyCount = 21;
 /// The first of the random-geometry families: [kFirstRandom, kFamilyCount) are the families no assist was
-/// tuned on before issue 23.
+/// tuned on before the random-geometry families.
 inline constexpr int kFirstRandom = 13;
 
 /// "head-on", "oblique", "offset", "overtake", "crossing", "low", "high", "descent", "wall", "corridor",
@@ -70,7 +70,7 @@ double brakingLimit_mps(const avoidance::FieldParams& field);
 Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& careless);
 
 /// The same with the family given instead of index mod kFamilyCount: every other draw is the same. With
-/// Family(index % 13) it is the encounter of the suite's former 13-family numbering (issue 16's regression
+/// Family(index % 13) it is the encounter of the suite's former 13-family numbering (the regression
 /// cases name encounters by that numbering).
 Encounter makeEncounter(std::uint64_t seed, std::size_t index, const input::CarelessParams& careless,
                         Family family);

@@ -1,4 +1,4 @@
-// Sensors with their own clock, and the camera sensors of issue 3: a stereo
+// Sensors with their own clock, and the camera sensors: a stereo
 // rig (render both eyes, block matching, voxel grid) and an ideal depth camera
 // (the depth buffer, optional noise and dropout). Timing: a capture every
 // 1/rate_hz (on the first control tick at or after it), delivered latency_s

@@ -1,5 +1,5 @@
 // Vertiports (takeoff, landed, hard_landing) and the airspace metrics in analyze's --csv, --json and --long
-// on a hand-built flight with known answers (issue 12): a takeoff from pad A, the corridor's route with a
+// on a hand-built flight with known answers: a takeoff from pad A, the corridor's route with a
 // gate skipped and a geofence cut, a loss of separation, a landing on pad B. A session without an airspace
 // gets empty cells and nulls, not zeros.
 #include <sys/wait.h>

@@ -133,8 +133,8 @@ void setUp() {
   session("negative_tick.json", [](json& f) { f[3]["tick"] = -5; });
   session("bad_t.json", [](json& f) { f[3]["t"] = f[3]["t"].get<double>() + 0.001; });
   put("existing.json", slurp(at("base.json")));
-  // The leftovers of issue 10: event types, a header that contradicts its scenario, ambiguous motion, keys as
-  // written.
+  // Found by an earlier review: event types, a header that contradicts its scenario, ambiguous motion, keys
+  // as written.
   const auto event = [](const char* type) {
     return [type](json& s) {
       s["events"].push_back({{"tick", 0}, {"t", 0.0}, {"type", type}, {"detail", ""}});
@@ -196,7 +196,7 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
   const HeldPort held;
   const std::string taken = std::to_string(held.port);
   const Case cases[] = {
-      // haptics (issue 11): law, gain, ports and hosts
+      // haptics: law, gain, ports and hosts
       {"unknown haptic law", fly + "s.json --haptics forse --record o.json", 2, "--haptics = forse"},
       {"unknown haptic law in the scenario", fly + "haptics_law.json --record o.json", 2,
        "haptics_law.json: haptics.law = \"rumble\": must be force, stiffness, vibration, filter or off"},

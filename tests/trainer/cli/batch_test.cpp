@@ -1,4 +1,4 @@
-// pavtrainer batch and analyze DIR (issue 14, docs/studies.md), through the real executable: a cell is the
+// pavtrainer batch and analyze DIR (docs/studies.md), through the real executable: a cell is the
 // bytes of its fly command line; --jobs 2 gives the bytes of the cells run one by one; a study resumes;
 // another experiment's folder and bad input are refused (exit 2, nothing overwritten); the safety suite as
 // cells gives `pavtrainer safety`'s table.
@@ -344,7 +344,7 @@ TEST_CASE("batch --slurm: resources, several cells per task under MaxArraySize, 
   CHECK_THAT(bad.err, Catch::Contains("--time"));
   CHECK(!fs::exists(at("sl4/batch.sbatch")));
   CHECK(!fs::exists(at("sl4")));  // refused before the results folder is made
-  // A folder with a space and a %: the resources as given, the log paths quoted with % doubled (issue 28).
+  // A folder with a space and a %: the resources as given, the log paths quoted with % doubled.
   fs::remove_all(at("sl 5%"));
   const auto odd = run("batch " + kTiny + " --out 'sl 5%' --slurm --time 1:00:00 --cells-per-task 2");
   INFO(odd.err);

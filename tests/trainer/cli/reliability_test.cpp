@@ -1,4 +1,4 @@
-// The second fault campaign (design/reviews/reliability-2026-12-22.md, issue 28) through the real executable:
+// The second fault campaign (design/reviews/reliability-2026-12-22.md) through the real executable:
 // generated scripts and printed command lines run by a real bash execute only the command (a property test
 // over random bytes), study.json parses back to the paths it names, damaged results are flown again, a
 // signalled `batch --jobs` leaves no orphan and no temporary file, and bad input is exit 2 with

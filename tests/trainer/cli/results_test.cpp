@@ -1,4 +1,4 @@
-// What the results commands tell a user (issue 15): closed- and open-loop what-ifs, crashed sessions,
+// What the results commands tell a user: closed- and open-loop what-ifs, crashed sessions,
 // provenance in the header, analyze's tidy output. Runs the executable only, so it builds in seconds.
 #include <sys/wait.h>
 #include <unistd.h>

@@ -120,7 +120,7 @@ TEST_CASE("the simulated participants fly every built-in route through its gates
 
 TEST_CASE("the simulated participants fly every built-in route through the safety filter without a contact",
           "[functional]") {
-  // Issue 23: assist.mode = filter on every route, expert, typical and novice: no contact with an obstacle or
+  // assist.mode = filter on every route, expert, typical and novice: no contact with an obstacle or
   // the ground, the session completed. (Gates are not required here: in narrow-gap the filter's margin, 0.35
   // m from the 0.5 m lattice, leaves the typical and novice participants' remnant too little room to thread
   // the gate's gap, and they hold short of it: docs/field.md.)

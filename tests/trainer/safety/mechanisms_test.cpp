@@ -1,4 +1,4 @@
-// The two ways the paper's field lets a careless pilot hit (issue 16), as regression tests: the paper's mode
+// The two ways the paper's field lets a careless pilot hit, as regression tests: the paper's mode
 // reproduces the contact for the stated reason, the improved mode keeps clearance.
 #include <Eigen/Geometry>
 #include <algorithm>

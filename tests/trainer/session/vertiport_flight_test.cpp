@@ -1,4 +1,4 @@
-// Vertiports in a flown session (issue 12): the autopilot lifts off pad A, flies to pad B and sets down on
+// Vertiports in a flown session: the autopilot lifts off pad A, flies to pad B and sets down on
 // it; the airspace monitor's takeoff and landed events come where the geometry says, and the metrics computed
 // from the frames agree with them.
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// The per-frame wind record (issue 12): a session with a wind section writes the wind acting on the body
+// The per-frame wind record: a session with a wind section writes the wind acting on the body
 // (mean + gust, world frame) as frame fields wind.x, wind.y, wind.z; they equal the wind model evaluated on
 // its own at the frame's physics tick, the session replays bit for bit, and a session without wind has none.
 #include <catch2/catch.hpp>

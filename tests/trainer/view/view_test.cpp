@@ -847,7 +847,7 @@ recordings::LessonResult tapperFlies(const std::string& lesson) {
 }  // namespace
 
 TEST_CASE("a scripted keyboard tapper passes the first three lessons in position mode", "[functional]") {
-  // Issue 25's goal, for the first lessons with a straight line: key presses with a human reaction delay,
+  // The trainee's goal, for the first lessons with a straight line: key presses with a human reaction delay,
   // decided from the HUD, through real key events to the window.
   for (const char* lesson : {"hover-and-hold", "first-gates", "corridor"}) {
     const auto r = tapperFlies(lesson);

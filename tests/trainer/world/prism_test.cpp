@@ -1,4 +1,4 @@
-// Buildings over footprint polygons (issue 12): an L-shaped prism. Validation of footprints, the exact
+// Buildings over footprint polygons: an L-shaped prism. Validation of footprints, the exact
 // clearance against brute-force sampling of its surface, the points sensor's lattice on it, ODE's trimesh
 // (the vehicle flown into the concave corner collides where the walls are, not at the bounding box), and the
 // render (the notch of the L shows the ground, the L its label).
