@@ -14,6 +14,7 @@
 #include "recordings/mcap/json_text.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/atomic_file.hpp"
+#include "recordings/session/csv.hpp"
 #include "recordings/session/output_policy.hpp"
 #include "trainer/render/charts/overlay_plot.hpp"
 #include "trainer/session/assets.hpp"
@@ -99,13 +100,6 @@ std::string cellValue(const SweepCell& c, std::size_t k, const char* format) {
   return v ? number(*v, format) : "";
 }
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
-
 std::string cellFileName(std::size_t k, const std::string& label) {
   std::string name = number(static_cast<double>(k + 1), "%02.0f") + "_";
   for (const char ch : label) {
@@ -154,15 +148,16 @@ std::string sweepTable(const std::vector<SweepCell>& cells) {
 
 std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepCell>& cells) {
   std::string csv = "cell,label,session";
-  for (const auto& a : axes) csv += "," + csvField(a.key);
+  for (const auto& a : axes) csv += "," + recordings::csvField(a.key);
   csv += ",status,outcome";
   for (std::size_t k = 0; k < recordings::analysisColumnCount(); ++k)
     csv += std::string(",") + recordings::analysisColumnName(k);
   csv += "\n";
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
-    csv += std::to_string(i + 1) + "," + csvField(c.label) + "," + csvField(c.session);
-    for (const auto& o : c.overrides) csv += "," + csvField(o.substr(o.find('=') + 1));
+    csv +=
+        std::to_string(i + 1) + "," + recordings::csvField(c.label) + "," + recordings::csvField(c.session);
+    for (const auto& o : c.overrides) csv += "," + recordings::csvField(o.substr(o.find('=') + 1));
     const bool ok = c.exit_code == 0;
     csv += "," + (ok ? c.analyzed.a.status : "exit " + std::to_string(c.exit_code)) + "," +
            (ok ? c.analyzed.summary.outcome : "");
