@@ -3,30 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/random.hpp"
 #include "recordings/json/study_file.hpp"
 
 namespace pav::recordings {
 namespace {
-
-// splitmix64: a small, portable stream (std::normal_distribution differs between standard libraries).
-class Stream {
- public:
-  explicit Stream(std::uint64_t seed) : x_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (x_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
-  double normal() {                                                                   // Box-Muller
-    const double u = uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  }
-
- private:
-  std::uint64_t x_;
-};
 
 double unit(double v) {
   return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
@@ -64,9 +45,9 @@ TlxRatings tlxBaseRatings(const TlxDrivers& x) {
 
 Tlx simulatedTlx(const Summary& summary, const TlxModelInput& in) {
   const TlxRatings base = tlxBaseRatings(tlxDrivers(summary));
-  Stream person(fnv1a64("tlx-participant|" + in.participant));
-  Stream session(fnv1a64("tlx-session|" + in.participant + "|" + std::to_string(in.session_seed) + "|" +
-                         in.condition + "|" + in.task));
+  core::Rng person(fnv1a64("tlx-participant|" + in.participant));
+  core::Rng session(fnv1a64("tlx-session|" + in.participant + "|" + std::to_string(in.session_seed) + "|" +
+                            in.condition + "|" + in.task));
   std::array<double, kTlxScales> bias{}, importance{};
   for (auto& b : bias) b = kBiasSd * person.normal();
   for (auto& p : importance) p = kImportanceSd * person.normal();
