@@ -128,6 +128,21 @@ constexpr std::pair<const char*, TD> kTlxColumns[] = {
     {"tlx_frustration", tlxScale<5>},
 };
 
+// The SAGAT probes asked during the session (recordings/session/sagat.hpp): the share answered right, over
+// every query, then per query.
+using SD = std::optional<double> (*)(const Sagat&);
+template <SagatQuery Q>
+std::optional<double> sagatOf(const Sagat& s) {
+  return sagatScore(s, Q);
+}
+constexpr std::pair<const char*, SD> kSagatColumns[] = {
+    {"sagat_score", [](const Sagat& s) { return sagatScore(s); }},
+    {"sagat_obstacle", sagatOf<SagatQuery::kObstacle>},
+    {"sagat_traffic", sagatOf<SagatQuery::kTraffic>},
+    {"sagat_gate", sagatOf<SagatQuery::kGate>},
+    {"sagat_altitude", sagatOf<SagatQuery::kAltitude>},
+};
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -177,7 +192,8 @@ void setFactors(AnalyzedSession& a, const Session& h) {
 
 namespace {
 constexpr std::size_t kA = std::size(kMetrics), kB = kA + std::size(kAirspaceMetrics),
-                      kT = kB + std::size(kCueMetrics), kC = kT + std::size(kTlxColumns);
+                      kT = kB + std::size(kCueMetrics), kS = kT + std::size(kTlxColumns),
+                      kC = kS + std::size(kSagatColumns);
 }  // namespace
 
 std::size_t analysisColumnCount() {
@@ -185,11 +201,13 @@ std::size_t analysisColumnCount() {
 }
 
 const char* analysisColumnName(std::size_t k) {
+  if (k >= kS) return kSagatColumns[k - kS].first;
   if (k >= kT) return kTlxColumns[k - kT].first;
   return k < kA ? kMetrics[k].name : k < kB ? kAirspaceMetrics[k - kA].name : kCueMetrics[k - kB].name;
 }
 
 const char* analysisColumnUnit(std::size_t k) {
+  if (k >= kS) return "share";
   if (k >= kT) return "0-100";
   return k < kA ? kMetrics[k].unit : k < kB ? kAirspaceMetrics[k - kA].unit : kCueMetrics[k - kB].unit;
 }
@@ -199,6 +217,7 @@ std::optional<double> analysisColumnValue(std::size_t k, const AnalyzedSession& 
   if (!s.columns.empty()) return k < s.columns.size() ? s.columns[k] : std::nullopt;
   if (k < kA) return kMetrics[k].get(s.metrics);
   if (k < kB) return s.airspace ? kAirspaceMetrics[k - kA].get(*s.airspace) : std::nullopt;
+  if (k >= kS) return s.sagat ? kSagatColumns[k - kS].second(*s.sagat) : std::nullopt;
   if (k >= kT) return s.tlx ? kTlxColumns[k - kT].second(*s.tlx) : std::nullopt;
   return s.cues ? kCueMetrics[k - kB].get(*s.cues) : std::nullopt;
 }

@@ -58,6 +58,7 @@ struct AnalyzedSession {
   std::optional<std::uint64_t> position;  // a batch cell's place in the participant's order (0-based)
   std::optional<haptics::CueStats> cues;  // a session flown with a cue law
   std::optional<Tlx> tlx;                 // the NASA-TLX answered after it (tlx_* columns)
+  std::optional<Sagat> sagat;             // the SAGAT probes asked during it (sagat_* columns)
   // When not empty: every column's value (analysisColumnValue order) as the study index holds it, standing
   // for metrics, airspace and cues (a report of a results folder reads no frames:
   // trainer/study/analyzed.hpp).
@@ -69,7 +70,9 @@ void setFactors(AnalyzedSession& a, const Session& header);
 
 /// The columns of analyze's files: metricDefs(), airspaceMetricDefs(), cueMetricDefs(), then the NASA-TLX's
 /// (tlx_raw, tlx_weighted, tlx_mental .. tlx_frustration: defined for a session with a tlx block; weighted
-/// only when the pairs were asked); a value is empty where undefined.
+/// only when the pairs were asked), then the SAGAT's (sagat_score, sagat_obstacle, sagat_traffic, sagat_gate,
+/// sagat_altitude: the share of a session's probe queries answered right, in [0, 1]; defined for a session
+/// with a sagat block that asked them); a value is empty where undefined.
 std::size_t analysisColumnCount();
 const char* analysisColumnName(std::size_t k);
 const char* analysisColumnUnit(std::size_t k);

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <regex>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "recordings/analysis/debrief.hpp"
 #include "recordings/json/detail/json_read.hpp"
+#include "recordings/json/detail/sagat_json.hpp"
 #include "recordings/scenario/airspace_geometry.hpp"
 #include "recordings/scenario/scenario.hpp"
 #include "recordings/session/extra_fields.hpp"
@@ -92,6 +94,9 @@ void readAssist(detail::ObjectReader& r, const json& j, LessonSpec& s) {
   if (r.has("flight_mode") && s.flight_mode != "manual" && s.flight_mode != "altitude" &&
       s.flight_mode != "position")
     r.fail("flight_mode", j.at("flight_mode"), "must be \"manual\", \"altitude\" or \"position\"");
+  if (r.has("sagat"))
+    std::tie(s.sagat, s.sagat_queries) =
+        detail::sagatBlockOptions(r.at("sagat"), r.file(), r.fieldName("sagat"));
 }
 
 void readCriteria(detail::ObjectReader& c, LessonSpec& s) {

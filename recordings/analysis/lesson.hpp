@@ -38,6 +38,8 @@ struct LessonSpec {
   // The assisted flight mode a keyboard or pad starts in (manual | altitude | position; fly --flight-mode
   // wins); empty: the pilot's default. Scripted pilots have no modes.
   std::string flight_mode;
+  // SAGAT freeze probes (its "sagat" block, docs/lessons.md): fly's --sagat and --sagat-queries; "" none.
+  std::string sagat, sagat_queries;
   bool gates = true, gates_in_order = true;  // pass every gate of the scenario (in order)
   std::optional<double> corridor_max_deviation_m, corridor_max_time_outside_s;
   std::optional<double> min_clearance_m;

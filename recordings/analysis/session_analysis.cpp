@@ -47,6 +47,8 @@ AnalyzedFile SessionAnalysis::result(const std::string& path) const {
   r.a.metrics = r.summary.metrics;
   r.a.tlx = tlx_;
   r.header.tlx = tlx_;
+  r.a.sagat = sagat_;
+  r.header.sagat = sagat_;
   if (keep_frames_) {
     auto m = computeAirspaceMetrics(header_.scenario, frames_, events_);
     if (m.has_airspace) r.a.airspace = m;

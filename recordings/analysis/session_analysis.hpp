@@ -50,6 +50,7 @@ class SessionAnalysis : public SessionVisitor {
   void event(const Event& e) override;
   void status(const std::string& s) override { status_ = s; }
   void tlx(const Tlx& t) override { tlx_ = t; }
+  void sagat(const Sagat& g) override { sagat_ = g; }
 
   /// After the read: what it found, a.path set to path.
   AnalyzedFile result(const std::string& path) const;
@@ -66,6 +67,7 @@ class SessionAnalysis : public SessionVisitor {
   std::vector<haptics::CueSample> cues_;
   std::string status_ = "completed";
   std::optional<Tlx> tlx_;
+  std::optional<Sagat> sagat_;
 };
 
 /// Reads the session at path in one pass, one frame at a time. Throws ConfigError naming the file for one

@@ -4,7 +4,7 @@
 # recordings/).
 add_library(pav_formats scenario_file.cpp field_case.cpp pilot_script.cpp study_file.cpp json_flat.cpp
                         detail/json_read.cpp detail/params_json.cpp detail/sensor_json.cpp detail/urban_json.cpp
-                        detail/haptics_json.cpp)
+                        detail/haptics_json.cpp detail/sagat_json.cpp)
 target_include_directories(pav_formats PUBLIC ${PROJECT_SOURCE_DIR})
 # nlohmann stays PRIVATE: the targets that include detail/ (pav_record, pav_analysis) link it themselves, and
 # nothing else gets its include path.

@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
 
 #include "recordings/json/detail/json_read.hpp"
+#include "recordings/json/detail/sagat_json.hpp"
 #include "recordings/scenario/config_error.hpp"
 
 namespace pav::recordings {
@@ -157,6 +159,8 @@ Experiment loadExperiment(const std::string& path, const std::string& schema_pat
     x.tlx = doc["tlx"]["ask"].get<std::string>();
     x.tlx_after = doc["tlx"].value("after", std::string("session"));
   }
+  if (doc.contains("sagat"))
+    std::tie(x.sagat, x.sagat_queries) = detail::sagatBlockOptions(doc["sagat"], path, "sagat");
   x.conditions = readConditions(doc, path);
   const auto names_list = [&](const char* key, std::vector<std::string>& out) {
     if (doc.contains(key)) out = doc[key].get<std::vector<std::string>>();

@@ -39,6 +39,8 @@ struct Experiment {
   // The NASA-TLX (fly --tlx): "" none, raw or weighted; asked after every session, or after each block (the
   // last of a participant's sessions in a condition: its tasks x seeds).
   std::string tlx, tlx_after = "session";
+  // SAGAT freeze probes in every session (its "sagat" block): fly's --sagat and --sagat-queries; "" none.
+  std::string sagat, sagat_queries;
   std::vector<ExperimentCondition> conditions;
   std::vector<std::string> scenarios;  // as written: built-in names or paths (relative to the file's folder)
   std::vector<std::string> lessons;    // the same for lessons (fly --lesson); scenarios then lessons are the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -332,8 +333,13 @@ constexpr const char* kSummaryKey = "\"summary\": ";
 std::string tlxBlock(const std::optional<Tlx>& tlx) {
   return tlx ? "\"tlx\": " + tlxJson(*tlx) + ",\n" : std::string();
 }
-std::string tailText(const Summary& summary, const std::optional<Tlx>& tlx) {
-  return "\n],\n" + tlxBlock(tlx) + kSummaryKey + summaryJson(summary).dump(1) + "\n}\n";
+std::string sagatBlock(const std::optional<Sagat>& sagat) {
+  return sagat ? "\"sagat\": " + sagatJson(*sagat) + ",\n" : std::string();
+}
+// After the events: the probes' answers (during the flight), the TLX (after it), the summary.
+std::string tailText(const Summary& summary, const std::optional<Sagat>& sagat,
+                     const std::optional<Tlx>& tlx) {
+  return "\n],\n" + sagatBlock(sagat) + tlxBlock(tlx) + kSummaryKey + summaryJson(summary).dump(1) + "\n}\n";
 }
 
 }  // namespace
@@ -347,7 +353,7 @@ std::string sessionJson(const Session& s) {
   }
   out += kFramesToEvents;
   for (std::size_t i = 0; i < s.events.size(); ++i) out += separator(i) + detail::eventLine(s.events[i]);
-  out += tailText(s.summary, s.tlx);
+  out += tailText(s.summary, s.sagat, s.tlx);
   return out;
 }
 
@@ -385,14 +391,15 @@ void SessionWriter::event(const Event& e) {
   maybeFlush();
 }
 
-void SessionWriter::finish(const Summary& summary, const std::optional<Tlx>& tlx) {
+void SessionWriter::finish(const Summary& summary, const std::optional<Tlx>& tlx,
+                           const std::optional<Sagat>& sagat) {
   if (!in_events_) buffer_ += kFramesToEvents;
   in_events_ = true;
   file_->write(buffer_);
   buffer_.clear();
   // The summary in a zstd frame of its own: read without the frames (sessionTextTail).
   file_->newFrame();
-  file_->write(tailText(summary, tlx));
+  file_->write(tailText(summary, sagat, tlx));
   file_->commit();
 }
 
@@ -457,6 +464,13 @@ std::string flightModeOfEvent(const Event& e) {
   return e.detail.substr(0, e.detail.find(' '));
 }
 
+std::optional<int> gateOrderOfEvent(const Event& e) {
+  if (e.type != events::kGate && e.type != events::kGateMissed) return std::nullopt;
+  int order = 0;
+  if (std::sscanf(e.detail.c_str(), "gate %d", &order) != 1 || order <= 0) return std::nullopt;
+  return order;
+}
+
 bool validExtraName(std::string_view name) {
   if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
   for (char c : name) {
@@ -469,7 +483,7 @@ void writeSession(const Session& session, const std::string& path) {
   SessionWriter out(path, session);  // in pieces: no second copy of the frames as one string
   for (const auto& f : session.frames) out.frame(f);
   for (const auto& e : session.events) out.event(e);
-  out.finish(session.summary, session.tlx);
+  out.finish(session.summary, session.tlx, session.sagat);
 }
 
 std::string tlxJson(const Tlx& t) {
@@ -488,10 +502,14 @@ std::string tlxJson(const Tlx& t) {
   return j.dump();
 }
 
-void addTlxToSession(const std::string& path, const Tlx& tlx) {
-  checkTlx(tlx, path, "tlx");
-  // Plain or compressed alike: the text as the writer left it, then written again the way it writes it (the
-  // summary in a zstd frame of its own), atomically.
+namespace {
+
+// A block inserted before the summary of a complete session file, plain or compressed alike: the text as the
+// writer left it, then written again the way it writes it (the summary in a zstd frame of its own),
+// atomically. The blocks keep the writer's order (sagat, tlx): one already there or one that follows it
+// refuses the insertion.
+void addBlockToSession(const std::string& path, const char* key, const std::string& block,
+                       const std::vector<std::string>& later_keys) {
   std::string text;
   {
     SessionText in(path);
@@ -499,16 +517,75 @@ void addTlxToSession(const std::string& path, const Tlx& tlx) {
   }
   const auto at = text.rfind(std::string("\n") + kSummaryKey);
   if (at == std::string::npos || text.size() < 3 || text.compare(text.size() - 3, 3, "\n}\n") != 0)
-    throw std::runtime_error(path + ": not a complete session file (no summary at its end): no tlx added");
-  // As the writer leaves it: the events' closing bracket, then the summary; a tlx block sits between them.
-  if (at < 3 || text.compare(at - 3, 3, "\n],") != 0)
-    throw std::runtime_error(path + ": already holds a tlx block (or was not written by pavtrainer)");
-  text.insert(at + 1, tlxBlock(tlx));
+    throw std::runtime_error(path + ": not a complete session file (no summary at its end): no " + key +
+                             " added");
+  // As the writer leaves it: the events' closing bracket, then the blocks, each on a line of its own.
+  const auto events_end = text.rfind("\n],\n", at);
+  if (events_end == std::string::npos)
+    throw std::runtime_error(path + ": not written by pavtrainer (no events before the summary): no " + key +
+                             " added");
+  const auto has = [&](const std::string& k) { return text.find("\n\"" + k + "\": ", events_end) < at + 1; };
+  if (has(key)) throw std::runtime_error(path + ": already holds a " + key + " block");
+  std::size_t insert_at = at + 1;
+  for (const auto& k : later_keys) {
+    if (has(k)) insert_at = std::min(insert_at, text.find("\n\"" + k + "\": ", events_end) + 1);
+  }
+  text.insert(insert_at, block);
+  // The frames' part as it was, the tail (blocks and summary) in a zstd frame of its own.
   SessionFileWriter out(path);
-  out.write(std::string_view(text).substr(0, at - 3));
+  out.write(std::string_view(text).substr(0, events_end));
   out.newFrame();
-  out.write(std::string_view(text).substr(at - 3));
+  out.write(std::string_view(text).substr(events_end));
   out.commit();
+}
+
+}  // namespace
+
+void addTlxToSession(const std::string& path, const Tlx& tlx) {
+  checkTlx(tlx, path, "tlx");
+  addBlockToSession(path, "tlx", tlxBlock(tlx), {});
+}
+
+void addSagatToSession(const std::string& path, const Sagat& sagat) {
+  checkSagat(sagat, path, "sagat");
+  addBlockToSession(path, "sagat", sagatBlock(sagat), {"tlx"});
+}
+
+namespace {
+json sagatAnswerJson(const SagatAnswer& a, SagatQuery q) {
+  json j;
+  j["kind"] = a.kind == SagatAnswer::Kind::kValue  ? "value"
+              : a.kind == SagatAnswer::Kind::kNone ? "none"
+                                                   : "unknown";
+  if (a.kind == SagatAnswer::Kind::kValue) {
+    j["distance_m"] = a.distance_m;
+    if (sagatHasBearing(q)) j["bearing_deg"] = a.bearing_deg;
+  }
+  return j;
+}
+}  // namespace
+
+std::string sagatJson(const Sagat& s) {
+  json probes = json::array();
+  for (const auto& p : s.probes) {
+    json items = json::array();
+    for (const auto& it : p.items) {
+      json truth;
+      truth["distance_m"] = it.truth.distance_m ? json(*it.truth.distance_m) : json(nullptr);
+      if (sagatHasBearing(it.query))
+        truth["bearing_deg"] = it.truth.bearing_deg ? json(*it.truth.bearing_deg) : json(nullptr);
+      items.push_back({{"query", sagatQueryKey(it.query)},
+                       {"truth", truth},
+                       {"answer", sagatAnswerJson(it.answer, it.query)},
+                       {"correct", sagatCorrect(it)}});
+    }
+    probes.push_back({{"tick", p.tick}, {"t", p.t_s}, {"items", items}});
+  }
+  json j;
+  j["source"] = s.source;
+  j["probes"] = probes;
+  j["score"] = sagatScore(s) ? json(*sagatScore(s)) : json(nullptr);
+  return j.dump();
 }
 
 }  // namespace pav::recordings

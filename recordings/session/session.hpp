@@ -14,6 +14,7 @@
 
 #include "input/human_operator.hpp"
 #include "recordings/scenario/scenario.hpp"
+#include "recordings/session/sagat.hpp"
 #include "recordings/session/tlx.hpp"
 #include "vehicle/command.hpp"
 
@@ -130,6 +131,9 @@ struct Event {
 
 /// The mode a flight_mode event switched to: its detail's first word ("position"); empty for any other event.
 std::string flightModeOfEvent(const Event& e);
+/// The gate a gate or gate_missed event names ("gate 2 passed in order": 2); none for another event or a
+/// detail that names none.
+std::optional<int> gateOrderOfEvent(const Event& e);
 
 /// The slowest point of the approach: minimum forward (+x) speed while points were in the SOI.
 struct StopPoint {
@@ -270,6 +274,8 @@ struct Session {
   std::vector<Event> events;
   // The NASA-TLX answered after the session (fly --tlx): written between the events and the summary.
   std::optional<Tlx> tlx;
+  // The SAGAT probes asked during the flight (fly --sagat): written before the tlx block.
+  std::optional<Sagat> sagat;
   Summary summary;
 };
 
@@ -302,8 +308,9 @@ class SessionWriter {
   /// A frame already in its file form (frameText, a journal's frame line), copied as it is.
   void frameText(std::string_view text);
   void event(const Event& e);
-  /// The summary (and a TLX block before it), then the file appears.
-  void finish(const Summary& summary, const std::optional<Tlx>& tlx = std::nullopt);
+  /// The summary (and the SAGAT and TLX blocks before it), then the file appears.
+  void finish(const Summary& summary, const std::optional<Tlx>& tlx = std::nullopt,
+              const std::optional<Sagat>& sagat = std::nullopt);
   std::size_t frames() const { return frames_; }
 
  private:
@@ -322,6 +329,15 @@ void addTlxToSession(const std::string& path, const Tlx& tlx);
 /// The tlx block as the file holds it: {"ratings": {..}, "raw": .., "source": .., "weighted": .., "weights":
 /// {..}} (weighted and weights only when the pairs were asked), one line.
 std::string tlxJson(const Tlx& tlx);
+
+/// Adds the SAGAT block (the probes' truths and answers, sagat.hpp) to a session file written without one,
+/// before its tlx block if it has one: the bytes sessionJson gives for the session with its sagat, written
+/// atomically. Throws like addTlxToSession; checkSagat's ConfigError for a block out of range.
+void addSagatToSession(const std::string& path, const Sagat& sagat);
+/// The sagat block as the file holds it, one line: {"probes": [{"items": [{"answer": {"kind": "value" |
+/// "none" | "unknown", "distance_m", "bearing_deg"}, "correct", "query", "truth": {"distance_m",
+/// "bearing_deg"}}], "t", "tick"}], "score", "source"}.
+std::string sagatJson(const Sagat& sagat);
 
 /// One frame as the session file and the journal write it: a single line of JSON, no newline.
 std::string frameText(const Frame& frame);

@@ -346,6 +346,78 @@ Tlx tlxFromJson(const json& j, const std::string& file, const std::string& where
   return t;
 }
 
+namespace {
+
+std::optional<double> numberOrNone(const json& obj, const char* key, const std::string& file,
+                                   const std::string& where) {
+  const json& v = member(obj, key, file, where);
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_number()) throw ConfigError(file, where + "." + key, excerpt(v), "must be a number or null");
+  return v.get<double>();
+}
+
+SagatItem sagatItemFromJson(const json& j, const std::string& file, const std::string& where) {
+  SagatItem it;
+  const std::string key = text(j, "query", file, where);
+  const auto q = sagatQueryOf(key);
+  if (!q) throw ConfigError(file, where + ".query", key, "must be obstacle, traffic, gate or altitude");
+  it.query = *q;
+  const json& truth = member(j, "truth", file, where);
+  it.truth.distance_m = numberOrNone(truth, "distance_m", file, where + ".truth");
+  if (sagatHasBearing(it.query))
+    it.truth.bearing_deg = numberOrNone(truth, "bearing_deg", file, where + ".truth");
+  const json& answer = member(j, "answer", file, where);
+  const std::string kind = text(answer, "kind", file, where + ".answer");
+  using K = SagatAnswer::Kind;
+  if (kind == "value") {
+    it.answer.kind = K::kValue;
+    it.answer.distance_m = number(answer, "distance_m", file, where + ".answer");
+    if (sagatHasBearing(it.query))
+      it.answer.bearing_deg = number(answer, "bearing_deg", file, where + ".answer");
+  } else if (kind == "none" || kind == "unknown") {
+    it.answer.kind = kind == "none" ? K::kNone : K::kUnknown;
+  } else {
+    throw ConfigError(file, where + ".answer.kind", kind, "must be value, none or unknown");
+  }
+  return it;
+}
+
+}  // namespace
+
+Sagat sagatFromJson(const json& j, const std::string& file, const std::string& where) {
+  if (!j.is_object()) throw ConfigError(file, where, excerpt(j), "must be an object");
+  Sagat s;
+  s.source = text(j, "source", file, where);
+  const json& probes = member(j, "probes", file, where);
+  if (!probes.is_array()) throw ConfigError(file, where + ".probes", excerpt(probes), "must be an array");
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const std::string at = where + ".probes[" + std::to_string(i) + "]";
+    SagatProbe p;
+    const json& tick = member(probes[i], "tick", file, at);
+    if (!tick.is_number_integer()) throw ConfigError(file, at + ".tick", excerpt(tick), "must be an integer");
+    p.tick = tick.get<std::int64_t>();
+    p.t_s = number(probes[i], "t", file, at);
+    const json& items = member(probes[i], "items", file, at);
+    if (!items.is_array()) throw ConfigError(file, at + ".items", excerpt(items), "must be an array");
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const std::string item = at + ".items[" + std::to_string(k) + "]";
+      p.items.push_back(sagatItemFromJson(items[k], file, item));
+      // The verdict must be the rules' (a file edited by hand says which).
+      if (boolean(items[k], "correct", file, item) != sagatCorrect(p.items.back()))
+        throw ConfigError(file, item + ".correct", excerpt(items[k]["correct"]),
+                          "is not the verdict of the scoring rules on its truth and answer");
+    }
+    s.probes.push_back(std::move(p));
+  }
+  checkSagat(s, file, where);
+  const auto score = sagatScore(s);
+  const auto got = numberOrNone(j, "score", file, where);
+  if (score.has_value() != got.has_value() || (score && std::fabs(*score - *got) > 1e-12))
+    throw ConfigError(file, where + ".score", excerpt(j["score"]),
+                      "is not the share of items answered right");
+  return s;
+}
+
 }  // namespace detail
 
 namespace detail {
@@ -425,6 +497,7 @@ class SessionSax {
                  : k == "events"  ? Section::kEvents
                  : k == "summary" ? Section::kSummary
                  : k == "tlx"     ? Section::kTlx
+                 : k == "sagat"   ? Section::kSagat
                                   : Section::kOther;  // unknown top-level keys are skipped
       seen(section_);
       if ((mode_ == Mode::kHeaderOnly && section_ != Section::kHeader) ||
@@ -455,7 +528,7 @@ class SessionSax {
   }
 
  private:
-  enum class Section { kNone, kHeader, kFrames, kEvents, kSummary, kTlx, kOther };
+  enum class Section { kNone, kHeader, kFrames, kEvents, kSummary, kTlx, kSagat, kOther };
 
   void seen(Section s) {
     if (s == Section::kHeader) has_header_ = true;
@@ -566,6 +639,9 @@ class SessionSax {
       case Section::kTlx:
         visitor_.tlx(detail::tlxFromJson(json(root_), path_, "tlx"));
         break;
+      case Section::kSagat:
+        visitor_.sagat(detail::sagatFromJson(json(root_), path_, "sagat"));
+        break;
       default:
         break;
     }
@@ -598,6 +674,7 @@ class CollectSession final : public SessionVisitor {
   void event(const Event& e) override { s_.events.push_back(e); }
   void status(const std::string& status) override { status_ = status; }
   void tlx(const Tlx& t) override { s_.tlx = t; }
+  void sagat(const Sagat& g) override { s_.sagat = g; }
   std::string status_;
 
  private:
@@ -682,7 +759,7 @@ void writeSessionFromJournal(const Session& session, const std::string& journal_
                              std::to_string(expected_frames) + "; the journal is kept");
   }
   for (const auto& e : session.events) out.event(e);
-  out.finish(session.summary, session.tlx);
+  out.finish(session.summary, session.tlx, session.sagat);
 }
 
 }  // namespace pav::recordings

@@ -30,6 +30,8 @@ class SessionVisitor {
   virtual void summaryLeaves(const std::vector<FlatLeaf>&) {}
   /// The NASA-TLX block (checked), when the session has one; before the summary.
   virtual void tlx(const Tlx&) {}
+  /// The SAGAT block (checked), when the session has one; before the tlx block and the summary.
+  virtual void sagat(const Sagat&) {}
 };
 
 /// Reads a session file in one pass, one frame at a time (a SAX parse: memory does not grow with the

@@ -5,6 +5,7 @@
 #include <memory>
 #include <tuple>
 
+#include "core/random.hpp"
 #include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
@@ -20,6 +21,7 @@
 #include "trainer/session/lesson.hpp"
 #include "trainer/session/pilots.hpp"
 #include "trainer/session/recorded.hpp"
+#include "trainer/session/sagat_probes.hpp"
 #include "trainer/study/study.hpp"
 #include "trainer/view/live_view.hpp"
 #include "trainer/view/video.hpp"
@@ -50,11 +52,12 @@ struct FlyOptions {
       false;          // runFlyCommandLine: no progress bar; a signal kills the cell (its journal is re-flown)
   std::string study;  // --study NAME:EXPERIMENT_HASH:CELL:CONFIG_HASH: a batch cell's header stamp
   WindowArgs window;  // --view: the live window
-  std::string screenshot_at;  // T:FILE.png
-  VideoArgs video;            // --video FILE.mp4
-  std::string flight_mode;    // --flight-mode: the keyboard's or a pad's assisted mode
-  int attempt = 1;            // the results screen's retry: the attempt's number
-  std::string tlx;            // --tlx raw|weighted: the NASA-TLX after the flight (docs/studies.md)
+  std::string screenshot_at;         // T:FILE.png
+  VideoArgs video;                   // --video FILE.mp4
+  std::string flight_mode;           // --flight-mode: the keyboard's or a pad's assisted mode
+  int attempt = 1;                   // the results screen's retry: the attempt's number
+  std::string tlx;                   // --tlx raw|weighted: the NASA-TLX after the flight (docs/studies.md)
+  std::string sagat, sagat_queries;  // --sagat, --sagat-queries: SAGAT freeze probes (docs/studies.md)
 };
 
 /// Exit status of a flight whose lesson was failed (docs/lessons.md): the session is recorded as usual.
@@ -228,6 +231,7 @@ struct Flight {
   recordings::Scenario scenario;
   bool haptics_on = false;
   std::uint64_t participant_seed = 0;
+  std::string participant_id;  // the header's (a simulated participant's id)
   trainer::PilotOptions pilot_options;
   input::SdlEventPump sdl_events;
   std::unique_ptr<input::Pilot> pilot;
@@ -238,6 +242,10 @@ struct Flight {
   std::optional<trainer::ProgressBar> progress_bar;
   std::optional<trainer::LiveView> live;
   std::optional<trainer::VideoRecorder> recorder;
+  std::optional<recordings::SagatPlan> sagat_plan;  // --sagat, or the lesson's probes
+  std::optional<trainer::ModelSagatAnswerer> sagat_model;
+  std::optional<trainer::WindowSagatAnswerer> sagat_window;
+  std::optional<trainer::SagatProbes> sagat;
 };
 
 // The labels agree with what is flown (haptics: none in a plain fly; a haptic component names its law); the
@@ -300,6 +308,7 @@ trainer::RecordedRequest flightRequest(Flight& f) {
   recordings::Session provenance;
   trainer::recordPilotProvenance(f.choice, f.pilot_options, f.participant_seed, provenance);
   if (provenance.participant_model) rq.stamp.participant = provenance.participant_model->id;
+  f.participant_id = rq.stamp.participant;
   rq.pilot_script_path = provenance.pilot_script_path;
   rq.pilot_script_json = provenance.pilot_script_json;
   rq.participant_model = provenance.participant_model;
@@ -311,6 +320,45 @@ trainer::RecordedRequest flightRequest(Flight& f) {
       f.choice.kind == Kind::kJoystick || f.choice.kind == Kind::kKeyboard || o.window.view;
   if (interactive || o.realtime || o.pace || f.sinks.rumble || f.sinks.ff) rq.pace = o.pace.value_or(1.0);
   return rq;
+}
+
+// --sagat (or the lesson's probes): when they come and what they ask, checked before anything is flown; a
+// person answers in the window, else the simulated participant's model (docs/studies.md).
+void planSagat(Flight& f, const trainer::RecordedRequest& rq) {
+  const auto& o = f.o;
+  const bool own = !o.sagat.empty() || !o.sagat_queries.empty();
+  const std::string when = own || !f.lesson ? o.sagat : f.lesson->spec.sagat;
+  const std::string what = own || !f.lesson ? o.sagat_queries : f.lesson->spec.sagat_queries;
+  if (when.empty() && what.empty()) return;
+  const auto plan = recordings::parseSagatOptions(when, what);
+  const char* option = own ? "--sagat" : "the lesson's sagat";
+  const std::string shown = own ? when : o.lesson;
+  const double last = plan.random_count > 0 ? plan.random_max_s : plan.times_s.back();
+  if (last > f.scenario.duration_s)
+    throw ConfigError("(command line)", option, shown,
+                      "a probe time is past the end of the flight (" + std::to_string(f.scenario.duration_s) +
+                          " s): it would never be asked");
+  if (!o.window.view && !rq.participant_model)
+    throw ConfigError("(command line)", option, shown,
+                      "needs --view (a person answers in the window) or a simulated participant (an operator "
+                      "script's --pilot: its model answers)");
+  f.sagat_plan = plan;
+}
+
+// The probes, once the world is built: the window's answerer when there is one, else the model's.
+trainer::SagatProbes& makeSagatProbes(Flight& f, const recordings::Scenario& sc,
+                                      const trainer::World& world) {
+  trainer::SagatAnswerer* answerer = nullptr;
+  if (f.live) {
+    answerer = &f.sagat_window.emplace(*f.live);
+  } else {
+    // The task by its scenario's name (a lesson's too), as the TLX model: the same answers wherever the files
+    // are.
+    answerer = &f.sagat_model.emplace(
+        recordings::SagatModelInput{f.participant_id, f.participant_seed, f.o.condition, sc.name});
+  }
+  const auto times = recordings::sagatTimes(*f.sagat_plan, core::mixSeed(sc.seed, f.participant_seed));
+  return f.sagat.emplace(times, trainer::sagatQueriesFor(*f.sagat_plan, sc, world), sc, world, *answerer);
 }
 
 // The window and the video draw the compiled world: made once runRecorded has built it.
@@ -337,6 +385,7 @@ trainer::WorldComponents worldComponents(Flight& f) {
       lo.results_screenshot_path = o.window.results_screenshot;
       out.push_back(&f.live.emplace(sc, world, f.sdl_events, lo));
     }
+    if (f.sagat_plan) out.push_back(&makeSagatProbes(f, sc, world));
     if (f.display.video) {
       auto video = *f.display.video;
       if (f.lesson_check) video.task = [&f] { return hudTask(f.lesson_check->live()); };
@@ -435,6 +484,19 @@ std::optional<recordings::Tlx> askTlx(Flight& f, const trainer::RecordedRequest&
   return tlx;
 }
 
+// The probes' answers into the recorded session, and a line of what fly prints.
+void writeSagat(const Flight& f) {
+  const auto& g = f.sagat->result();
+  if (!f.o.record.empty()) recordings::addSagatToSession(f.o.record, g);
+  std::size_t items = 0, right = 0;
+  for (const auto& p : g.probes) {
+    items += p.items.size();
+    for (const auto& it : p.items) right += recordings::sagatCorrect(it) ? 1 : 0;
+  }
+  std::printf("sagat        %zu of %zu answers right in %zu probes (%s)\n", right, items, g.probes.size(),
+              g.source == "model" ? "the simulated participant's model" : "answered");
+}
+
 int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
         trainer::ResultsChoice* choice_out = nullptr) {
   const auto lesson = planFlight(o);
@@ -453,6 +515,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   preparePilot(f);
   auto rq = flightRequest(f);
   checkTlxOption(o, rq);
+  planSagat(f, rq);
   rq.world_components = worldComponents(f);
   const auto result = trainer::runRecorded(rq);
   const trainer::ResultsScreen results = trainer::resultsScreen(result.session);
@@ -462,6 +525,7 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   warnPaceOverruns(f, result);
   reportFlight(f, rq, result);
   if (result.signal) return 128 + result.signal;
+  if (f.sagat) writeSagat(f);
   if (result.session.summary.status != "aborted") askTlx(f, rq, result);
   if (f.live) {
     const auto next = stayOnResults(f, result.session, results);
@@ -512,6 +576,13 @@ void addPilotOptions(CLI::App& c, FlyOptions& o) {
   g->add_option("--tlx", o.tlx,
                 "raw | weighted: the NASA-TLX after the flight (in the window with --view, else a simulated "
                 "participant's model answers), stored in the session");
+  g->add_option(
+      "--sagat", o.sagat,
+      "SAGAT freeze probes at T1,T2,... s or random:COUNT:MIN:MAX (seeded): the simulation freezes, "
+      "the queries are answered (in the window with --view, else by a simulated participant's "
+      "model) and scored; stored in the session (docs/studies.md)");
+  g->add_option("--sagat-queries", o.sagat_queries,
+                "what each probe asks: obstacle,traffic,gate,altitude (default: every one the scenario has)");
   g->add_option(
       "--condition", o.condition,
       "condition label (analyze groups by it); one naming the assist or haptics must agree with them");

@@ -70,6 +70,7 @@ class SessionPass final : public recordings::SessionVisitor {
   }
   void summaryLeaves(const std::vector<recordings::FlatLeaf>& leaves) override { summary_leaves_ = leaves; }
   void tlx(const recordings::Tlx& t) override { analysis_.tlx(t); }
+  void sagat(const recordings::Sagat& g) override { analysis_.sagat(g); }
 
   // After the read: the series' last buckets and their ranges, the analysis' results.
   void finish(const std::string& path) {

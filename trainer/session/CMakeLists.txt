@@ -5,7 +5,7 @@
 
 add_library(pav_session sensor.cpp camera_sensor.cpp plant.cpp runner.cpp scenario_components.cpp assist.cpp
                         optical_axes.cpp replay.cpp pilots.cpp pacer.cpp recorded.cpp assets.cpp haptic_cue.cpp
-                        airspace_monitor.cpp lesson.cpp)
+                        airspace_monitor.cpp lesson.cpp sagat_probes.cpp)
 target_include_directories(pav_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_session PUBLIC pav_core pav_render pav_world pav_analysis pav_formats pav_record pav_avoidance pav_perception pav_vehicle
                                          pav_input pav_haptics pav_version PRIVATE pav_warnings)

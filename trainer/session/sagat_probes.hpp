@@ -9,8 +9,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "recordings/analysis/sagat_model.hpp"
 #include "recordings/session/sagat.hpp"
 #include "trainer/session/component.hpp"
 
@@ -76,8 +78,20 @@ class SagatProbes final : public SessionComponent {
   std::size_t next_ = 0;        // the next probe time
   std::size_t unreported_ = 0;  // probes asked at this tick, not yet recorded as events
   std::int64_t next_gate_ = 1;
-  std::vector<double> assist_share_;  // the last 5 s of the assist's share of the command, a ring
+  // The last 5 s of frames: |assist| and |pilot| (roll + pitch), a ring (the model's recent assist share).
+  std::vector<std::pair<double, double>> window_;
   std::size_t ring_at_ = 0;
+};
+
+/// The simulated participant answers (recordings/analysis/sagat_model.hpp): source "model".
+class ModelSagatAnswerer final : public SagatAnswerer {
+ public:
+  explicit ModelSagatAnswerer(recordings::SagatModelInput input);
+  std::optional<std::vector<recordings::SagatAnswer>> answer(const SagatAsk& ask) override;
+  std::string source() const override { return "model"; }
+
+ private:
+  recordings::SagatModelInput input_;
 };
 
 }  // namespace pav::trainer

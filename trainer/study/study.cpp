@@ -362,6 +362,8 @@ Cell Study::cell(std::size_t index) const {
   for (const auto& v : k.set) a.insert(a.end(), {"--set", v});
   const bool block_end = c.scenario + 1 == tasks() && c.seed_index + 1 == x.seeds.size();
   if (!x.tlx.empty() && (x.tlx_after == "session" || block_end)) a.insert(a.end(), {"--tlx", x.tlx});
+  if (!x.sagat.empty()) a.insert(a.end(), {"--sagat", x.sagat});
+  if (!x.sagat_queries.empty()) a.insert(a.end(), {"--sagat-queries", x.sagat_queries});
   std::string h;
   for (const auto& v : a) h.append(v).push_back('\0');
   h.append(fileBytes(c.scenario_path)).push_back('\0');

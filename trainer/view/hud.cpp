@@ -75,9 +75,8 @@ void HudTracker::event(const recordings::Event& e) {
   if (t == ev::kGate || t == ev::kGateMissed) {
     // The detail names the gate ("gate 2 passed in order"): the next one is past it. A gate missed and then
     // flown through again is one gate, not two.
-    int order = 0;
-    if (std::sscanf(e.detail.c_str(), "gate %d", &order) == 1 && order > 0) {
-      state_.next_gate = std::max<std::int64_t>(state_.next_gate, order + 1);
+    if (const auto order = recordings::gateOrderOfEvent(e)) {
+      state_.next_gate = std::max<std::int64_t>(state_.next_gate, *order + 1);
     } else {
       ++state_.next_gate;
     }

@@ -21,6 +21,8 @@ Event eventFromJson(const nlohmann::ordered_json& j, const std::string& file, co
 void headerFromJson(const nlohmann::json& j, const std::string& file, const std::string& where, Session& s);
 /// A session's tlx block (checkTlx's rules, and raw / weighted the scores of the answers).
 Tlx tlxFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
+/// A session's sagat block (checkSagat's rules; each item's "correct" and the "score" those of the answers).
+Sagat sagatFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
 /// Frames as the runner writes them: tick >= 0 and strictly increasing, t = tick / physics_hz (to rounding).
 void checkFrameOrder(const Frame* prev, const Frame& f, const Scenario& sc, const std::string& file,
                      const std::string& where);
