@@ -4,7 +4,7 @@
 # plain or zstd-compressed (Debian's libzstd-dev, only in compressed_file.cpp); its headers include neither.
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
 add_library(pav_record session.cpp session_io.cpp journal.cpp atomic_file.cpp output_policy.cpp
-                       compressed_file.cpp tlx.cpp)
+                       compressed_file.cpp tlx.cpp sagat_ladder.cpp)
 target_include_directories(pav_record PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_record PUBLIC pav_scenario pav_formats pav_input pav_vehicle Eigen3::Eigen
                                  PRIVATE nlohmann_json::nlohmann_json PkgConfig::ZSTD pav_warnings)

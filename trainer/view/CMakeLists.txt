@@ -6,7 +6,7 @@
 find_package(SDL2 2.24 REQUIRED)
 pkg_check_modules(SDL2_TTF REQUIRED IMPORTED_TARGET SDL2_ttf)
 add_library(pav_view hud.cpp hud_text.cpp hud_draw.cpp scene_marks.cpp view_renderer.cpp live_view.cpp video.cpp
-                     questionnaire.cpp)
+                     questionnaire.cpp sagat_page.cpp)
 target_include_directories(pav_view PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_view PUBLIC pav_session pav_render pav_input Eigen3::Eigen
                                PRIVATE SDL2::SDL2 PkgConfig::SDL2_TTF pav_warnings)

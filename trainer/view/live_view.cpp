@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/render/charts/heatmap.hpp"
 #include "trainer/view/questionnaire.hpp"
+#include "trainer/view/sagat_page.hpp"
 #include "trainer/view/view_renderer.hpp"
 
 namespace pav::trainer {
@@ -44,7 +46,7 @@ std::pair<double, std::string> parseScreenshotAt(const std::string& text) {
 namespace {
 
 // The window's phases: each reads its own keys and buttons.
-enum class Phase { kFlying, kResults, kPlayback, kQuestionnaire };
+enum class Phase { kFlying, kResults, kPlayback, kQuestionnaire, kSagat };
 
 // What a key or a pad button asks for. Flying: pause, reset, assist, haptics, view, quit, the radar's zoom,
 // the flight mode;
@@ -145,7 +147,7 @@ constexpr Binding kBindings[] = {
     {kP, kPad, SDL_CONTROLLER_BUTTON_GUIDE, A::kQuit},
 };
 
-// The questionnaire's keys and buttons (its phase reads no other).
+// The answer pages' keys and buttons, the TLX's and the SAGAT probe's (their phases read no other).
 struct AnswerBinding {
   Device device;
   int code;
@@ -208,8 +210,8 @@ struct LiveView::Impl {
   std::optional<ResultsChoice> choice;
   bool play_paused = false, play_back = false;
   double play_seek_s = 0.0, play_speed = 1.0;
-  int play_jump = 0;                          // N / B: to the next / previous event on the timeline
-  TlxQuestionnaire* questionnaire = nullptr;  // askTlx's, while it is open
+  int play_jump = 0;                         // N / B: to the next / previous event on the timeline
+  std::function<void(AnswerKey)> answering;  // askTlx's or askSagat's page, while it is open
   bool answer_changed = false;
 
   Impl(const recordings::Scenario& s, const World& w, input::SdlEventPump& p, const LiveViewOptions& o)
@@ -299,9 +301,9 @@ struct LiveView::Impl {
 
   // A key or a pad button, read by the phase it comes in.
   void onInput(Device device, int code) {
-    if (phase == Phase::kQuestionnaire) {
-      if (const auto k = answerOf(device, code); k && questionnaire) {
-        questionnaire->press(*k);
+    if (phase == Phase::kQuestionnaire || phase == Phase::kSagat) {
+      if (const auto k = answerOf(device, code); k && answering) {
+        answering(*k);
         answer_changed = true;
       }
       return;
@@ -497,6 +499,26 @@ void pumpUntil(Impl& m, std::chrono::steady_clock::time_point start, Done done, 
   }
 }
 
+// An answer page (the TLX, the SAGAT probe) until it is done, the window closes or the results wait runs
+// out: the window's keys and buttons go to it, and render(rgb) draws it after each.
+template <class Impl, class Page, class Render>
+void answerPage(Impl& m, Page& page, Phase phase, Render render) {
+  m.answering = [&page](AnswerKey k) { page.press(k); };
+  m.phase = phase;
+  const auto start = std::chrono::steady_clock::now();
+  const auto draw = [&] {
+    render(m.rgb);
+    m.present();
+    m.last_draw = std::chrono::steady_clock::now();
+    m.answer_changed = false;
+  };
+  draw();
+  pumpUntil(
+      m, start, [&] { return page.done() || m.closed; }, [&] { return m.answer_changed; }, draw);
+  m.answering = nullptr;
+  m.phase = Phase::kFlying;
+}
+
 }  // namespace
 
 ResultsChoice LiveView::showResults(const ResultsScreen& results) {
@@ -528,22 +550,27 @@ std::optional<recordings::Tlx> LiveView::askTlx(bool weighted) {
   if (m.closed) return std::nullopt;
   if (m.last_flight.empty()) m.last_flight = m.rgb;
   TlxQuestionnaire q(weighted);
-  m.questionnaire = &q;
-  m.phase = Phase::kQuestionnaire;
-  const auto start = std::chrono::steady_clock::now();
-  const auto draw = [&] {
-    m.renderer->renderQuestionnaire(m.last_flight, q, m.rgb);
-    m.present();
-    m.last_draw = std::chrono::steady_clock::now();
-    m.answer_changed = false;
-  };
-  draw();
-  pumpUntil(
-      m, start, [&] { return q.done() || m.closed; }, [&] { return m.answer_changed; }, draw);
-  m.questionnaire = nullptr;
-  m.phase = Phase::kFlying;
+  answerPage(m, q, Phase::kQuestionnaire,
+             [&](std::vector<std::uint8_t>& rgb) { m.renderer->renderQuestionnaire(m.last_flight, q, rgb); });
   if (!q.done() || q.skipped()) return std::nullopt;
   return q.result();
+}
+
+std::optional<std::vector<recordings::SagatAnswer>> LiveView::askSagat(const SagatAsk& ask) {
+  auto& m = *impl_;
+  if (m.closed) return std::nullopt;
+  SagatPage page(ask);
+  answerPage(m, page, Phase::kSagat,
+             [&](std::vector<std::uint8_t>& rgb) { m.renderer->renderSagat(page, rgb); });
+  // The simulation waited here as in a pause: the pacer's restart of its clock afterwards is no lag.
+  ++m.pauses;
+  m.drawn_once = false;  // the flight drawn again at the next tick: the window's picture is the page
+  if (m.closed) return std::nullopt;
+  return page.answers();
+}
+
+std::optional<std::vector<recordings::SagatAnswer>> WindowSagatAnswerer::answer(const SagatAsk& ask) {
+  return view_.askSagat(ask);
 }
 
 void LiveView::playBack(const recordings::Session& s, const World& world) {

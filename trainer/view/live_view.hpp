@@ -13,6 +13,7 @@
 #include "input/sdl_events.hpp"
 #include "recordings/scenario/scenario.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sagat_probes.hpp"
 #include "trainer/view/hud.hpp"
 #include "trainer/world/world.hpp"
 
@@ -64,6 +65,11 @@ class LiveView final : public SessionComponent {
   /// pairs when weighted), answered by keys or pad (trainer/view/questionnaire.hpp); none when the trainee
   /// skips it (Esc), closes the window, or the options' results wait runs out.
   std::optional<recordings::Tlx> askTlx(bool weighted);
+  /// During the flight (a SagatProbes' beforeControl: no simulated time passes while it waits), the SAGAT
+  /// probe's page over a blank screen, the scene hidden (trainer/view/sagat_page.hpp): one answer per query.
+  /// None when the window is closed; when the options' results wait runs out, what was confirmed by then
+  /// (the rest "don't know"). The freeze counts as one of pauses().
+  std::optional<std::vector<recordings::SagatAnswer>> askSagat(const SagatAsk& ask);
   /// Plays a recorded session's frames in the window in real time with its HUD (no re-simulation), drawn
   /// over `world` (the session's scenario built again: the flight's own is gone after the session; it must
   /// outlive the view): Space pauses, Left/Right seek 5 s, [ and ] halve and double the speed, Esc / Q / the
@@ -84,6 +90,17 @@ class LiveView final : public SessionComponent {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// The window's person answers the SAGAT probes (LiveView::askSagat); the view must outlive it.
+class WindowSagatAnswerer final : public SagatAnswerer {
+ public:
+  explicit WindowSagatAnswerer(LiveView& view) : view_(view) {}
+  std::optional<std::vector<recordings::SagatAnswer>> answer(const SagatAsk& ask) override;
+  std::string source() const override { return "window"; }
+
+ private:
+  LiveView& view_;
 };
 
 }  // namespace pav::trainer

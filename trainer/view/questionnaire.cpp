@@ -89,18 +89,8 @@ recordings::Tlx TlxQuestionnaire::result() const {
   return t;
 }
 
-struct TlxQuestionnaire::Pen {
-  HudText& text;
-  double x0, y0, x1, y1, u, pad, lh;
-  void at(double x, double y, const std::string& s, const HudRgb& c, bool big = false, int align = -1) const {
-    text.add(static_cast<int>(x), static_cast<int>(y), s, c, big, align);
-  }
-  void title(const std::string& s) const { at(x0 + pad, y0 + pad + 0.5 * lh, s, kHudCyan); }
-  void keys(const std::string& s) const { at(0.5 * (x0 + x1), y1 - pad - 0.3 * lh, s, kHudAmber, false, 0); }
-};
-
 void TlxQuestionnaire::draw(const std::array<double, 4>& p, double u, HudText& text, const Fill& fill) const {
-  const Pen pen{text, p[0], p[1], p[2], p[3], u, 14 * u, static_cast<double>(text.lineHeight(false))};
+  const PagePen pen(p, u, text);
   if (pair_ < 0) {
     drawRatings(pen, fill);
   } else if (pair_ < static_cast<int>(kTlxPairs)) {  // past the last pair: answered, nothing to ask
@@ -108,7 +98,7 @@ void TlxQuestionnaire::draw(const std::array<double, 4>& p, double u, HudText& t
   }
 }
 
-void TlxQuestionnaire::drawRatings(const Pen& pen, const Fill& fill) const {
+void TlxQuestionnaire::drawRatings(const PagePen& pen, const Fill& fill) const {
   const double x0 = pen.x0, y0 = pen.y0, x1 = pen.x1, y1 = pen.y1, u = pen.u, pad = pen.pad, lh = pen.lh;
   pen.title(std::string("Workload (NASA-TLX)") + (weighted_ ? ", 1 of 2: rate each" : ": rate each"));
   const double top = y0 + pad + 2.0 * lh, foot = y1 - pad - 1.2 * lh;
@@ -139,7 +129,7 @@ void TlxQuestionnaire::drawRatings(const Pen& pen, const Fill& fill) const {
   pen.keys("[Left/Right] rate   [Up/Down] subscale   [Enter] next   [Esc] skip");
 }
 
-void TlxQuestionnaire::drawPair(const Pen& pen, const Fill& fill) const {
+void TlxQuestionnaire::drawPair(const PagePen& pen, const Fill& fill) const {
   const double x0 = pen.x0, y0 = pen.y0, x1 = pen.x1, y1 = pen.y1, pad = pen.pad, lh = pen.lh;
   pen.title("Workload (NASA-TLX), 2 of 2: pair " + std::to_string(pair_ + 1) + " of " +
             std::to_string(kTlxPairs));

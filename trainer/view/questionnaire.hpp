@@ -10,21 +10,10 @@
 #include <optional>
 
 #include "recordings/session/tlx.hpp"
-#include "trainer/view/hud_style.hpp"
+#include "trainer/view/answer_page.hpp"
 #include "trainer/view/hud_text.hpp"
 
 namespace pav::trainer {
-
-/// What a key or a button asks of the questionnaire (docs/view.md lists the keys).
-enum class AnswerKey {
-  kLess,      // Left / d-pad left: the rating down a tick; in a pair, the left subscale
-  kMore,      // Right / d-pad right: up a tick; the right subscale
-  kPrevious,  // Up / d-pad up: the subscale above
-  kNext,      // Down / d-pad down: the subscale below
-  kConfirm,   // Enter / A: this subscale's rating (then the next), this pair's pick
-  kBack,      // Backspace / B: the previous page
-  kSkip       // Esc / Guide: no answer stored
-};
 
 class TlxQuestionnaire {
  public:
@@ -43,13 +32,12 @@ class TlxQuestionnaire {
 
   /// Draws the page inside the panel (x0, y0, x1, y1) of a W x H image: fill blends a rectangle, the text
   /// goes to text (composited by the caller).
-  using Fill = std::function<void(double x0, double y0, double x1, double y1, const HudRgb& c, double alpha)>;
+  using Fill = PageFill;
   void draw(const std::array<double, 4>& panel, double unit_px, HudText& text, const Fill& fill) const;
 
  private:
-  struct Pen;  // the panel, its padding and line height, the text
-  void drawRatings(const Pen& pen, const Fill& fill) const;
-  void drawPair(const Pen& pen, const Fill& fill) const;
+  void drawRatings(const PagePen& pen, const Fill& fill) const;
+  void drawPair(const PagePen& pen, const Fill& fill) const;
   bool weighted_;
   recordings::TlxRatings ratings_{};
   std::array<bool, recordings::kTlxScales> rated_{};

@@ -13,6 +13,7 @@
 #include "trainer/view/hud_style.hpp"
 #include "trainer/view/hud_text.hpp"
 #include "trainer/view/questionnaire.hpp"
+#include "trainer/view/sagat_page.hpp"
 #include "trainer/view/scene_marks.hpp"
 #include "vehicle/vehicle.hpp"
 
@@ -21,6 +22,8 @@ namespace {
 
 constexpr double kViewFovDeg = 90.0;
 constexpr double kViewFar_m = 400.0;
+// Under the SAGAT probe's page, instead of the scene.
+constexpr HudRgb kSagatBlank{16, 20, 28};
 
 HudRgb buildingColour(std::size_t k) {
   static constexpr HudRgb palette[] = {{205, 195, 175}, {185, 190, 200}, {210, 180, 150},
@@ -85,16 +88,15 @@ struct ViewRenderer::Impl {
     return s;
   }
 
-  // The results screen's panel: the frozen frame dimmed, a dark panel with a border in the verdict's colour.
-  // Returns the panel's corners (x0, y0, x1, y1).
-  std::array<double, 4> resultsPanel(bool good, std::vector<std::uint8_t>& rgb) const {
+  // The results screen's panel: the frozen frame dimmed, a dark panel with a border in the verdict's colour
+  // (an answer page's: green, the SAGAT probe's cyan). Returns the panel's corners (x0, y0, x1, y1).
+  std::array<double, 4> resultsPanel(const HudRgb& edge, std::vector<std::uint8_t>& rgb) const {
     const int Wi = camera.width_px, Hi = camera.height_px;
     const double W = Wi, H = Hi, u = H / 540.0;
     blendRect(rgb, Wi, Hi, 0, 0, W, H, kHudBlack, 0.35);
     const double m = std::max(8.0, 0.05 * W), x0 = m, x1 = W - m, y0 = std::max(8.0, 0.05 * H), y1 = H - y0;
     blendRect(rgb, Wi, Hi, x0, y0, x1, y1, {10, 14, 20}, 0.92);
     const double b = std::max(1.0, std::round(2.0 * u));
-    const HudRgb edge = good ? kHudGreen : kHudRed;
     blendRect(rgb, Wi, Hi, x0, y0, x1, y0 + b, edge, 0.9);
     blendRect(rgb, Wi, Hi, x0, y1 - b, x1, y1, edge, 0.9);
     blendRect(rgb, Wi, Hi, x0, y0, x0 + b, y1, edge, 0.9);
@@ -107,7 +109,7 @@ struct ViewRenderer::Impl {
   void composeResults(const ResultsScreen& r, std::vector<std::uint8_t>& rgb) {
     const double u = camera.height_px / 540.0;
     text.clear();
-    const auto [x0, y0, x1, y1] = resultsPanel(r.good, rgb);
+    const auto [x0, y0, x1, y1] = resultsPanel(r.good ? kHudGreen : kHudRed, rgb);
     const double lh = text.lineHeight(false), bh = text.lineHeight(true), pad = 14 * u;
     const auto at = [&](double x, double y, const std::string& s, const HudRgb& c, bool big = false,
                         int align = -1) {
@@ -133,6 +135,19 @@ struct ViewRenderer::Impl {
       }
     }
     if (!r.keys.empty()) at(0.5 * (x0 + x1), y1 - pad - 0.3 * lh, r.keys, kHudAmber, false, 0);
+    text.composite(rgb);
+  }
+
+  // An answer page (the TLX, the SAGAT probe) in the panel over rgb, the image under it.
+  template <class Page>
+  void composePage(const Page& page, const HudRgb& edge, std::vector<std::uint8_t>& rgb) {
+    const int W = camera.width_px, H = camera.height_px;
+    rgb.resize(static_cast<std::size_t>(W) * H * 3);
+    text.clear();
+    page.draw(resultsPanel(edge, rgb), H / 540.0, text,
+              [&](double x0, double y0, double x1, double y1, const HudRgb& c, double a) {
+                blendRect(rgb, W, H, x0, y0, x1, y1, c, a);
+              });
     text.composite(rgb);
   }
 };
@@ -215,17 +230,16 @@ std::optional<Eigen::Vector2d> ViewRenderer::project(const Eigen::Isometry3d& X_
 
 void ViewRenderer::renderQuestionnaire(const std::vector<std::uint8_t>& frame, const TlxQuestionnaire& q,
                                        std::vector<std::uint8_t>& rgb) {
-  auto& m = *impl_;
-  const int W = m.camera.width_px, H = m.camera.height_px;
   rgb = frame;
-  rgb.resize(static_cast<std::size_t>(W) * H * 3);
-  m.text.clear();
-  const auto panel = m.resultsPanel(true, rgb);
-  q.draw(panel, H / 540.0, m.text,
-         [&](double x0, double y0, double x1, double y1, const HudRgb& c, double a) {
-           blendRect(rgb, W, H, x0, y0, x1, y1, c, a);
-         });
-  m.text.composite(rgb);
+  impl_->composePage(q, kHudGreen, rgb);
+}
+
+void ViewRenderer::renderSagat(const SagatPage& page, std::vector<std::uint8_t>& rgb) {
+  // No frame under it: the scene is hidden while the pilot answers from memory.
+  rgb.clear();
+  for (std::size_t i = 0, n = static_cast<std::size_t>(width()) * height(); i < n; ++i)
+    rgb.insert(rgb.end(), kSagatBlank.begin(), kSagatBlank.end());
+  impl_->composePage(page, kHudCyan, rgb);
 }
 
 void ViewRenderer::renderResults(const std::vector<std::uint8_t>& frame, const ResultsScreen& results,

@@ -18,6 +18,7 @@
 
 namespace pav::trainer {
 
+class SagatPage;
 class TlxQuestionnaire;
 
 class ViewRenderer {
@@ -39,6 +40,8 @@ class ViewRenderer {
   /// The NASA-TLX questionnaire's page over a frame this renderer drew, dimmed (no scene, like the results).
   void renderQuestionnaire(const std::vector<std::uint8_t>& frame, const TlxQuestionnaire& questionnaire,
                            std::vector<std::uint8_t>& rgb);
+  /// The SAGAT probe's page over a blank screen: the scene is hidden while the pilot answers from memory.
+  void renderSagat(const SagatPage& page, std::vector<std::uint8_t>& rgb);
   /// The camera pose (optical frame: x right, y down, z forward) a mode uses for the vehicle at this state.
   Eigen::Isometry3d cameraPose(ViewMode mode, const Eigen::Vector3d& p_WB,
                                const Eigen::Quaterniond& q_WB) const;
