@@ -57,7 +57,8 @@ pav_add_tests(test_recordings
                       recordings/session/compressed_file_test.cpp recordings/session/frame_fields_test.cpp
                       recordings/session/session_io_test.cpp recordings/session/session_stream_test.cpp
                       recordings/session/session_test.cpp recordings/session/tlx_test.cpp
-                      recordings/analysis/tlx_model_test.cpp
+                      recordings/session/sagat_test.cpp recordings/analysis/tlx_model_test.cpp
+                      recordings/analysis/sagat_model_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis/analysis_test.cpp recordings/analysis/mixed_model_test.cpp
@@ -74,6 +75,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/gl/render_test.cpp trainer/ses
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp
                                    trainer/session/airspace_monitor_test.cpp trainer/cli/scenarios_test.cpp
                                    trainer/session/scenario_components_test.cpp
+                                   trainer/session/sagat_probes_test.cpp
               LIBS pav_session nlohmann_json::nlohmann_json PNG::PNG valijson)
 target_compile_definitions(test_trainer PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_trainer pavtrainer)

@@ -15,5 +15,5 @@ target_link_libraries(pav_formats PUBLIC pav_scenario pav_input pav_haptics_law
 find_package(valijson REQUIRED)
 target_link_libraries(pav_formats PRIVATE valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(study_file.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+  set_source_files_properties(study_file.cpp detail/sagat_json.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()

@@ -8,3 +8,7 @@ add_library(pav_record session.cpp session_io.cpp journal.cpp atomic_file.cpp ou
 target_include_directories(pav_record PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pav_record PUBLIC pav_scenario pav_formats pav_input pav_vehicle Eigen3::Eigen
                                  PRIVATE nlohmann_json::nlohmann_json PkgConfig::ZSTD pav_warnings)
+# GCC 12's false -Wrestrict (bug 105329) on std::string + chains.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(sagat.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()

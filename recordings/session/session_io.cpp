@@ -390,6 +390,7 @@ Sagat sagatFromJson(const json& j, const std::string& file, const std::string& w
   s.source = text(j, "source", file, where);
   const json& probes = member(j, "probes", file, where);
   if (!probes.is_array()) throw ConfigError(file, where + ".probes", excerpt(probes), "must be an array");
+  std::vector<std::pair<std::string, const json*>> verdicts;  // each item's "correct", checked last
   for (std::size_t i = 0; i < probes.size(); ++i) {
     const std::string at = where + ".probes[" + std::to_string(i) + "]";
     SagatProbe p;
@@ -402,14 +403,22 @@ Sagat sagatFromJson(const json& j, const std::string& file, const std::string& w
     for (std::size_t k = 0; k < items.size(); ++k) {
       const std::string item = at + ".items[" + std::to_string(k) + "]";
       p.items.push_back(sagatItemFromJson(items[k], file, item));
-      // The verdict must be the rules' (a file edited by hand says which).
-      if (boolean(items[k], "correct", file, item) != sagatCorrect(p.items.back()))
-        throw ConfigError(file, item + ".correct", excerpt(items[k]["correct"]),
-                          "is not the verdict of the scoring rules on its truth and answer");
+      (void)boolean(items[k], "correct", file, item);
+      verdicts.emplace_back(item, &items[k]);
     }
     s.probes.push_back(std::move(p));
   }
   checkSagat(s, file, where);
+  // The verdicts must be the rules' (a file edited by hand says which).
+  std::size_t n = 0;
+  for (const auto& p : s.probes) {
+    for (const auto& it : p.items) {
+      const auto& [item, j_item] = verdicts[n++];
+      if (j_item->at("correct").get<bool>() != sagatCorrect(it))
+        throw ConfigError(file, item + ".correct", excerpt(j_item->at("correct")),
+                          "is not the verdict of the scoring rules on its truth and answer");
+    }
+  }
   const auto score = sagatScore(s);
   const auto got = numberOrNone(j, "score", file, where);
   if (score.has_value() != got.has_value() || (score && std::fabs(*score - *got) > 1e-12))

@@ -8,6 +8,7 @@
 #include "trainer/session/haptic_cue.hpp"
 #include "trainer/session/optical_axes.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sagat_probes.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
 
@@ -104,6 +105,9 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
     components.push_back(&haptics.emplace(scenario.haptics, scenario.control_hz));
   RecordedControls controls(recorded.events);
   components.push_back(&controls);
+  // The same flight keeps the probes' answers (their events again at their ticks); a what-if asks nothing.
+  std::optional<RecordedSagat> sagat;
+  if (recorded.sagat && overrides.empty()) components.push_back(&sagat.emplace(*recorded.sagat));
   if (extra) {
     const auto more = extra(scenario, world);
     components.insert(components.end(), more.begin(), more.end());
@@ -127,6 +131,8 @@ ReplayResult replaySession(const recordings::Session& recorded, const std::vecto
   // The same flight: the same lesson, scored again from the re-flown frames (a replay --record keeps it).
   out.session.lesson_path = recorded.lesson_path;
   out.session.lesson_json = recorded.lesson_json;
+  out.session.sagat = recorded.sagat;
+  out.session.tlx = recorded.tlx;
   if (!recorded.lesson_json.empty()) out.session.summary.lesson = recordings::evaluateLesson(out.session);
 
   const auto& a = recorded.frames;

@@ -219,18 +219,27 @@ void SagatProbes::afterControl(const TickContext&, const TickData&, recordings::
   ring_at_ = (ring_at_ + 1) % window_.size();
   for (; unreported_ > 0; --unreported_) {
     const std::size_t k = sagat_.probes.size() - unreported_;
-    const auto& p = sagat_.probes[k];
-    std::size_t right = 0;
-    std::string words;
-    for (const auto& it : p.items) {
-      right += recordings::sagatCorrect(it) ? 1 : 0;
-      words += (words.empty() ? "" : ", ") + itemWord(it);
-    }
-    char head[160];
-    std::snprintf(head, sizeof head, "probe %zu of %zu at %.2f s: %zu of %zu right", k + 1, times_.size(),
-                  p.t_s, right, p.items.size());
-    events.emit("sagat_probe", std::string(head) + (words.empty() ? "" : " (" + words + ")"));
+    events.emit("sagat_probe", sagatProbeDetail(k, sagat_.probes[k]));
   }
+}
+
+std::string sagatProbeDetail(std::size_t k, const recordings::SagatProbe& p) {
+  std::size_t right = 0;
+  std::string words;
+  for (const auto& it : p.items) {
+    right += recordings::sagatCorrect(it) ? 1 : 0;
+    words += (words.empty() ? "" : ", ") + itemWord(it);
+  }
+  char head[120];
+  std::snprintf(head, sizeof head, "probe %zu at %.2f s: %zu of %zu right", k + 1, p.t_s, right,
+                p.items.size());
+  return std::string(head) + (words.empty() ? "" : " (" + words + ")");
+}
+
+void RecordedSagat::afterControl(const TickContext& ctx, const TickData&, recordings::Frame&,
+                                 EventSink& events) {
+  for (; next_ < sagat_.probes.size() && sagat_.probes[next_].tick <= ctx.tick; ++next_)
+    events.emit("sagat_probe", sagatProbeDetail(next_, sagat_.probes[next_]));
 }
 
 void SagatProbes::onEvent(const recordings::Event& e) {

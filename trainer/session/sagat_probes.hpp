@@ -83,6 +83,23 @@ class SagatProbes final : public SessionComponent {
   std::size_t ring_at_ = 0;
 };
 
+/// The event a probe is recorded as (sagat_probe), k its index (0-based): "probe 1 at 10.00 s: 2 of 4 right
+/// (obstacle wrong, traffic right, gate wrong, altitude right)".
+std::string sagatProbeDetail(std::size_t k, const recordings::SagatProbe& probe);
+
+/// A replay of the same flight: the recorded probes' events again at their ticks (nobody is asked; the
+/// session keeps the recorded answers).
+class RecordedSagat final : public SessionComponent {
+ public:
+  explicit RecordedSagat(const recordings::Sagat& sagat) : sagat_(sagat) {}
+  void afterControl(const TickContext& ctx, const TickData& d, recordings::Frame& f,
+                    EventSink& events) override;
+
+ private:
+  recordings::Sagat sagat_;
+  std::size_t next_ = 0;
+};
+
 /// The simulated participant answers (recordings/analysis/sagat_model.hpp): source "model".
 class ModelSagatAnswerer final : public SagatAnswerer {
  public:
