@@ -58,7 +58,7 @@ pav_add_tests(test_recordings
                       recordings/session/session_io_test.cpp recordings/session/session_stream_test.cpp
                       recordings/session/session_test.cpp recordings/session/tlx_test.cpp
                       recordings/session/sagat_test.cpp recordings/analysis/tlx_model_test.cpp
-                      recordings/analysis/sagat_model_test.cpp
+                      recordings/analysis/sagat_model_test.cpp recordings/json/sagat_json_test.cpp
               LIBS pav_scenario pav_formats pav_record pav_analysis pav_session nlohmann_json::nlohmann_json valijson)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string + chains: GCC 12's false -Wrestrict (bug 105329)
   set_source_files_properties(recordings/analysis/analysis_test.cpp recordings/analysis/mixed_model_test.cpp

@@ -268,6 +268,15 @@ TEST_CASE("bad-input corpus: exit 2 naming file, field and value, nothing earlie
        "--tlx = raw: needs --view"},
       {"--tlx sometimes", "fly --scenario s.json --tlx sometimes --record o.json", 2,
        "--tlx = sometimes: must be raw"},
+      // SAGAT probes: nobody to answer them, one past the end, times or queries that are not.
+      {"--sagat without anyone to answer", "fly --scenario s.json --sagat 0 --record o.json", 2,
+       "--sagat = 0: needs --view"},
+      {"--sagat past the end", "fly --scenario s.json --duration 1 --sagat 0.5,5 --record o.json", 2,
+       "--sagat = 0.5,5: a probe time is past the end of the flight"},
+      {"--sagat soon", "fly --scenario s.json --sagat soon --record o.json", 2,
+       "--sagat = soon: each probe time must be a number"},
+      {"--sagat-queries wall", "fly --scenario s.json --sagat 0 --sagat-queries wall --record o.json", 2,
+       "--sagat-queries = wall: \"wall\" is not a query"},
       // F5, F6: sensor timing
       {"sensor rate 1e300", fly + "rate_huge.json --record o.json", 2, "sensor.rate_hz = 1e+300: must be in"},
       {"sensor rate 1e-300", fly + "rate_tiny.json --record o.json", 2, "sensor.rate_hz = 1e-300"},

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -453,4 +454,53 @@ TEST_CASE("a study with the NASA-TLX: the simulated participants answer it, anal
     CHECK_THAT(wide, Catch::Contains(c));
   CHECK_THAT(slurp(at("tlx-long.csv")), Catch::Contains(",tlx_weighted,"));
   CHECK_THAT(slurp(at("tlx-paired.csv")), Catch::Contains("tlx_raw"));
+}
+
+TEST_CASE("a study with SAGAT probes: the simulated participants answer them, analyze has their columns",
+          "[functional]") {
+  fs::remove_all(at("sagat1"));
+  std::string tiny = slurp(kTiny);
+  tiny.replace(tiny.find("\"duration\": 3,"), 14,
+               "\"duration\": 3, \"sagat\": {\"random\": {\"count\": 2, \"min_s\": 0.5, \"max_s\": 2.5}},");
+  { std::ofstream(at("sagat.json")) << tiny; }
+  const auto one = run("batch sagat.json --out sagat1 --jobs 2");
+  INFO(one.out << one.err);
+  REQUIRE(one.status == 0);
+  // Every cell's probes at the same two times for a participant and seed, whatever the condition (paired).
+  std::map<std::string, std::vector<double>> times;
+  for (int cell = 0; cell < 4; ++cell) {
+    const auto s = nlohmann::json::parse(
+        pav::test::sessionText(at("sagat1") + "/sessions/cell-00000" + std::to_string(cell) + ".json.zst"));
+    REQUIRE(s.contains("sagat"));
+    CHECK(s["sagat"]["source"] == "model");
+    REQUIRE(s["sagat"]["probes"].size() == 2);
+    std::vector<double> t;
+    for (const auto& p : s["sagat"]["probes"]) {
+      t.push_back(p["t"].get<double>());
+      CHECK((t.back() >= 0.5 && t.back() <= 2.5 + 1.0 / 200));
+      CHECK(p["items"].size() == 2);  // paper-headon: the obstacle and the altitude
+    }
+    const std::string who = s["header"]["participant"].get<std::string>();
+    if (times.count(who)) CHECK(times[who] == t);
+    times[who] = t;
+  }
+  CHECK(times.size() == 2);
+  const auto an =
+      run("analyze sagat1 --csv sagat-wide.csv --long sagat-long.csv --paired-csv sagat-paired.csv");
+  INFO(an.out << an.err);
+  REQUIRE(an.status == 0);
+  CHECK_THAT(an.out, Catch::Contains("sagat_score"));
+  CHECK_THAT(slurp(at("sagat-wide.csv")), Catch::Contains("sagat_obstacle"));
+  CHECK_THAT(slurp(at("sagat-long.csv")), Catch::Contains(",sagat_score,"));
+  CHECK_THAT(slurp(at("sagat-paired.csv")), Catch::Contains("sagat_score"));
+  // A bad block: exit 2, naming the file, the field and the value, no folder.
+  fs::remove_all(at("sagat-bad"));
+  std::string bad = slurp(kTiny);
+  bad.replace(bad.find("\"duration\": 3,"), 14, "\"duration\": 3, \"sagat\": {\"times_s\": [2, 1]},");
+  { std::ofstream(at("sagat-bad.json")) << bad; }
+  const auto refused = run("batch sagat-bad.json --out sagat-bad");
+  CHECK(refused.status == 2);
+  CHECK_THAT(refused.err,
+             Catch::Contains("sagat-bad.json: sagat.times_s[1] = 1: must be after the time before it"));
+  CHECK_FALSE(fs::exists(at("sagat-bad")));
 }
