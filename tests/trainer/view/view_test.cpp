@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <deque>
@@ -124,7 +125,7 @@ std::size_t differing(const std::vector<std::uint8_t>& a, const std::vector<std:
   return n;
 }
 
-// Runs a session with the pump, the view and a test hook that acts at chosen ticks (pushes SDL events).
+// Runs a session with the pump, the view and a test hook that acts at chosen ticks (sends the window keys).
 struct Flight {
   recordings::Session session;
 };
@@ -138,24 +139,23 @@ class AtTick final : public SessionComponent {
   std::function<void(std::int64_t)> f_;
 };
 
-void pushKey(SDL_Keycode k, bool down) {
-  SDL_Event e;
-  SDL_zero(e);
-  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
-  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
-  e.key.keysym.sym = k;
-  REQUIRE(SDL_PushEvent(&e) == 1);
+// Real input to a window (x_keys.hpp: through the X server).
+XKeys windowKeys(const LiveView& view) {
+  return XKeys(SDL_GetWindowFromID(view.windowId()));
 }
 
-// Real key events to a flight's window (x_keys.hpp: through the X server), connected at the first key; the
-// keys still held are released when it goes, after the flight. `view` is fly's view_out.
+// Real key events to a flight's window, connected at the first key; the keys still held are released when it
+// goes, after the flight. `view` is fly's view_out.
 class WindowKeys {
  public:
-  void key(SDL_Keycode k, bool down) {
-    REQUIRE(view);
-    if (!keys_) keys_ = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
-    keys_->key(k, down);
+  XKeys& x() {
+    if (!keys_) {
+      REQUIRE(view);
+      keys_ = std::make_unique<XKeys>(SDL_GetWindowFromID(view->windowId()));
+    }
+    return *keys_;
   }
+  void key(SDL_Keycode k, bool down) { x().key(k, down); }
   LiveView* view = nullptr;
 
  private:
@@ -290,13 +290,8 @@ TEST_CASE("the window opens, the keyboard flies the vehicle, closing it complete
         sc, pilot, pump,
         [&](std::int64_t tick) {
           if (tick == 0) keys.key(SDLK_UP, true);  // pitch forward
-          if (tick == 600) {                       // the window's close box
-            SDL_Event e;
-            SDL_zero(e);
-            e.type = SDL_WINDOWEVENT;
-            e.window.event = SDL_WINDOWEVENT_CLOSE;
-            e.window.windowID = keys.view->windowId();
-            REQUIRE(SDL_PushEvent(&e) == 1);
+          if (tick == 600) {                       // the window's close box, as a window manager reports it
+            keys.x().closeBox();
             closed_at = tick;
           }
         },
@@ -544,6 +539,7 @@ TEST_CASE(
     "[functional]") {
   auto sc = downtown(1.5);
   const auto tick = [&](double t) { return static_cast<std::int64_t>(std::llround(t * sc.physics_hz)); };
+  // The pad's A pushed into SDL's queue: no pad here, and no /dev/uinput to make one the kernel would report.
   const auto padA = [] {
     SDL_Event e;
     SDL_zero(e);
@@ -608,21 +604,6 @@ TEST_CASE(
   CHECK(flown.frames.back().tick == s.frames.back().tick);
 }
 
-namespace {
-
-// From SDL's timer thread: the P key pressed again (no REQUIRE off the test's thread).
-Uint32 pressP(Uint32, void*) {
-  SDL_Event e;
-  SDL_zero(e);
-  e.type = SDL_KEYDOWN;
-  e.key.state = SDL_PRESSED;
-  e.key.keysym.sym = SDLK_p;
-  SDL_PushEvent(&e);
-  return 0;
-}
-
-}  // namespace
-
 TEST_CASE("a pause of the window is no lag: the pacer's one overrun on resume is the pause fly leaves out",
           "[functional]") {
   auto sc = downtown(0.6);
@@ -635,19 +616,18 @@ TEST_CASE("a pause of the window is no lag: the pacer's one overrun on resume is
     void onFrame(const recordings::Frame& f) override { pacer(f.t_s); }
     void onSessionEnd(bool) override { pauses = view->pauses(); }
   } paced;
-  REQUIRE(SDL_InitSubSystem(SDL_INIT_TIMER) == 0);
   input::SdlEventPump pump;
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
-  LiveView* view = nullptr;
+  WindowKeys keys;
   fly(sc, pilot, pump,
       [&](std::int64_t k) {
-        paced.view = view;
+        paced.view = keys.view;
         if (k != tick(0.2)) return;
-        pushKey(SDLK_p, true);  // paused here: the tick loop waits in the view
-        pushKey(SDLK_p, false);
-        REQUIRE(SDL_AddTimer(400, pressP, nullptr) != 0);  // resumed 0.4 s of wall time later
+        keys.x().tap(SDLK_p);            // paused here: the tick loop waits in the view
+        keys.x().tapLater(SDLK_p, 0.4);  // resumed 0.4 s of wall time later, from the X server's side
       },
-      &view, {&paced});
+      &keys.view, {&paced});
+  keys.x().joinLater();
   // Oracle: fly's warning counts overruns beyond the pauses (warnPaceOverruns): the pause's restart of the
   // clock is the only overrun, so nothing is said; a real stall would be one more.
   CHECK(paced.pauses == 1);
@@ -665,6 +645,7 @@ TEST_CASE("the results screen stays until a key: P watches the replay, R retries
   LiveViewOptions lo;
   lo.width = 320;
   lo.height = 180;
+  lo.results_wait_s = 1.0;  // a key the screen ignores must not hang the test: the wait runs out (kQuit)
   LiveView view(sc, world, pump, lo);
   PumpSdlEvents pumping(pump);
   input::KeyboardPilot pilot(pump, input::KeyboardConfig{}, sc.vehicle);
@@ -674,14 +655,34 @@ TEST_CASE("the results screen stays until a key: P watches the replay, R retries
   const auto s = runSession(parts);
   auto results = resultsScreen(s);
   CHECK(results.verdict.rfind("SAFE", 0) == 0);
-  pushKey(SDLK_p, true);
+  // Real key taps through the X server, each in SDL's queue before the screen reads it.
+  XKeys keys = windowKeys(view);
+  const auto seconds = [](const auto& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  ResultsChoice choice{};
+  // A key the results screen does not bind: it stays until its wait runs out.
+  keys.tap(SDLK_x);
+  const double ignored_s = seconds([&] { choice = view.showResults(results); });
+  CHECK(choice == ResultsChoice::kQuit);
+  CHECK(ignored_s > 0.9);
+  keys.tap(SDLK_p);
   CHECK(view.showResults(results) == ResultsChoice::kReplay);
-  pushKey(SDLK_ESCAPE, true);  // the replay: back to the results at once
-  view.playBack(s, world);
-  pushKey(SDLK_r, true);
+  // The replay, on a clock stretched to 10 s so that only the key ends it early: Esc, back at once.
+  recordings::Session slow = s;
+  for (auto& f : slow.frames) f.t_s *= 20.0;
+  for (auto& e : slow.events) e.t_s *= 20.0;
+  keys.tap(SDLK_ESCAPE);
+  const double played_s = seconds([&] { view.playBack(slow, world); });
+  CHECK(played_s < 3.0);
+  keys.tap(SDLK_r);
   CHECK(view.showResults(results) == ResultsChoice::kRetry);
-  pushKey(SDLK_q, true);
-  CHECK(view.showResults(results) == ResultsChoice::kQuit);
+  keys.tap(SDLK_q);
+  const double quit_s = seconds([&] { choice = view.showResults(results); });
+  CHECK(choice == ResultsChoice::kQuit);
+  CHECK(quit_s < 0.9);  // by the key, not by the wait
 }
 
 TEST_CASE("the HUD and the results screen at three window sizes (pictures for a person to look at)",
@@ -903,7 +904,8 @@ TEST_CASE("the playback's radar senses the recorded poses again: the points the 
   CHECK(off <= s.frames.size() / 100);  // rounding at U's edge only
   REQUIRE(most > 20);
   // Under Xvfb, the window's playback (replay --view's player) draws them: ended on the frame with the most
-  // points in the SOI, and on one before any, at 640x480 and 1920x1080. Played at 8x ("]" three times).
+  // points in the SOI, and on one before any, at 640x480 and 1920x1080. Played at 8x: "]" tapped three times
+  // (real key events), so each playback takes an eighth of its recording's time (at 1x, it would take all).
   ensureDisplay();
   std::size_t before_last = 0;
   for (std::size_t i = 0; i < s.frames.size() && s.frames[i].n_in_soi == 0; ++i) before_last = i;
@@ -917,8 +919,14 @@ TEST_CASE("the playback's radar senses the recorded poses again: the points the 
       lo.width = W;
       lo.height = H;
       LiveView view(sc, world, pump, lo);
-      for (int n = 0; n < 3; ++n) pushKey(SDLK_RIGHTBRACKET, true);
+      XKeys keys = windowKeys(view);
+      for (int n = 0; n < 3; ++n) keys.tap(SDLK_RIGHTBRACKET);
+      const auto t0 = std::chrono::steady_clock::now();
       view.playBack(cut, world);
+      const double played_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double recorded_s = cut.frames.back().t_s - cut.frames.front().t_s;
+      INFO(W << "x" << H << ": " << recorded_s << " s recorded, played in " << played_s << " s");
+      CHECK(played_s < recorded_s / 2);  // faster than 2x: the keys sped it up
       red[k] = radarRed(view.lastFrame(), W, H);
       writeRgbPng(temp("playback-radar-" + std::to_string(k) + "-" + std::to_string(W) + "x" +
                        std::to_string(H) + ".png"),
@@ -955,15 +963,14 @@ TEST_CASE("the NASA-TLX in the window after a flight: real key events answer it,
   // mental > effort > temporal > performance > frustration > physical picks the higher-ranked subscale.
   const std::array<int, 6> moves = {4, -6, 1, -3, 2, -5};
   const std::array<int, 6> rank = {0, 5, 2, 3, 1, 4};
-  const auto press = [](SDL_Keycode k) {
-    pushKey(k, true);
-    pushKey(k, false);
-  };
   std::optional<recordings::Tlx> answered;
   std::vector<std::uint8_t> page;
   auto s = fly(
       sc, pilot, pump, [](std::int64_t) {}, nullptr, {},
       [&](LiveView& view) {
+        // Real key taps through the X server, queued in SDL before the questionnaire reads them.
+        XKeys keys = windowKeys(view);
+        const auto press = [&](SDL_Keycode k) { keys.tap(k); };
         for (const int m : moves) {
           for (int i = 0; i < std::abs(m); ++i) press(m > 0 ? SDLK_RIGHT : SDLK_LEFT);
           press(SDLK_RETURN);

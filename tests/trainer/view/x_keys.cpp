@@ -6,6 +6,7 @@
 #include <X11/extensions/XTest.h>
 #include <X11/keysym.h>
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -86,6 +87,7 @@ XKeys::XKeys(SDL_Window* window) : window_(window) {
   // No window manager under Xvfb: the focus is PointerRoot, so the window gets the keys only with the pointer
   // over it. Give it the focus outright, and check the server took it.
   const Window w = info.info.x11.window;
+  x_window_ = w;
   g_x_error = 0;
   XErrorHandler old = XSetErrorHandler(recordError);
   XRaiseWindow(dpy(display_), w);
@@ -104,16 +106,44 @@ XKeys::XKeys(SDL_Window* window) : window_(window) {
 }
 
 XKeys::~XKeys() {
+  if (later_.joinable()) later_.join();
   if (!display_) return;
   for (const std::int32_t k : std::set<std::int32_t>(held_)) send(k, false);
   XSync(dpy(display_), False);
   XCloseDisplay(dpy(display_));
 }
 
-void XKeys::send(std::int32_t k, bool down) {
-  const KeyCode code = XKeysymToKeycode(dpy(display_), keysymOf(k));
+namespace {
+
+KeyCode keycodeOf(Display* d, SDL_Keycode k) {
+  const KeyCode code = XKeysymToKeycode(d, keysymOf(k));
   if (code == 0)
     throw std::runtime_error(std::string("XKeys: the X keymap has no key for ") + SDL_GetKeyName(k));
+  return code;
+}
+
+// True once SDL's queue holds the window's SDL_WINDOWEVENT_CLOSE, pumping SDL's events (they stay queued).
+bool sdlHasClose(SDL_Window* window, double timeout_s) {
+  const Uint32 id = SDL_GetWindowID(window);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::array<SDL_Event, 256> queued;
+  for (;;) {
+    SDL_PumpEvents();
+    const int n = SDL_PeepEvents(queued.data(), static_cast<int>(queued.size()), SDL_PEEKEVENT,
+                                 SDL_WINDOWEVENT, SDL_WINDOWEVENT);
+    for (int i = 0; i < n; ++i)
+      if (queued[static_cast<std::size_t>(i)].window.event == SDL_WINDOWEVENT_CLOSE &&
+          queued[static_cast<std::size_t>(i)].window.windowID == id)
+        return true;
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+}  // namespace
+
+void XKeys::send(std::int32_t k, bool down) {
+  const KeyCode code = keycodeOf(dpy(display_), k);
   XTestFakeKeyEvent(dpy(display_), code, down ? True : False, CurrentTime);
   XFlush(dpy(display_));
   if (down)
@@ -132,6 +162,56 @@ void XKeys::key(std::int32_t k, bool down) {
   if (SDL_GetKeyboardFocus() != window_)
     throw std::runtime_error(std::string("XKeys: SDL saw ") + SDL_GetKeyName(k) +
                              " but its keyboard focus is not the window the keys are for");
+}
+
+void XKeys::tap(std::int32_t k) {
+  key(k, true);
+  key(k, false);
+}
+
+void XKeys::tapLater(std::int32_t k, double delay_s) {
+  joinLater();
+  const KeyCode code = keycodeOf(dpy(display_), k);
+  // Its own connection: this one belongs to the test's thread. libX11 1.8 locks its displays by itself.
+  const std::string name = DisplayString(dpy(display_));
+  later_error_.clear();
+  later_ = std::thread([this, code, name, delay_s] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+    Display* d = XOpenDisplay(name.c_str());
+    if (!d) {
+      later_error_ = "XKeys: the delayed tap cannot open the X display " + name;
+      return;
+    }
+    XTestFakeKeyEvent(d, code, True, CurrentTime);
+    XTestFakeKeyEvent(d, code, False, CurrentTime);
+    XSync(d, False);
+    XCloseDisplay(d);
+  });
+}
+
+void XKeys::joinLater() {
+  if (later_.joinable()) later_.join();
+  if (!later_error_.empty()) throw std::runtime_error(later_error_);
+}
+
+void XKeys::closeBox() {
+  Display* d = dpy(display_);
+  XEvent e{};
+  e.xclient.type = ClientMessage;
+  e.xclient.window = x_window_;
+  e.xclient.message_type = XInternAtom(d, "WM_PROTOCOLS", False);
+  e.xclient.format = 32;
+  e.xclient.data.l[0] = static_cast<long>(XInternAtom(d, "WM_DELETE_WINDOW", False));
+  e.xclient.data.l[1] = CurrentTime;
+  // No event mask: the server delivers it to the client that made the window, SDL's connection, as it does a
+  // window manager's.
+  if (XSendEvent(d, x_window_, False, NoEventMask, &e) == 0)
+    throw std::runtime_error("XKeys: the X server refused the WM_DELETE_WINDOW message");
+  XSync(d, False);
+  if (!sdlHasClose(window_, 2.0))
+    throw std::runtime_error(
+        "XKeys: the WM_DELETE_WINDOW message sent through the X server made no SDL_WINDOWEVENT_CLOSE for the "
+        "window in 2 s");
 }
 
 }  // namespace pav::trainer

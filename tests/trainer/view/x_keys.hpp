@@ -1,11 +1,14 @@
-// Real key events for the window tests: key presses and releases sent to the X server (Xvfb) through its
-// XTEST extension, which delivers them to the focused window as a keyboard would. The X11 headers stay in
+// Real input for the window tests: key presses and releases sent to the X server (Xvfb) through its XTEST
+// extension, which delivers them to the focused window as a keyboard would, and the close box's message as a
+// window manager sends it (a WM_DELETE_WINDOW ClientMessage through the server). The X11 headers stay in
 // x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch), SDL's too (a key is SDL's
 // SDL_Keycode, an int32: SDLK_UP, SDLK_w).
 #pragma once
 
 #include <cstdint>
 #include <set>
+#include <string>
+#include <thread>
 
 struct SDL_Window;
 
@@ -25,12 +28,29 @@ class XKeys {
   /// shows it: the event went through the X server to this window. Throws std::runtime_error when it does
   /// not arrive. The SDL events it produced stay in SDL's queue for the program's own pump.
   void key(std::int32_t k, bool down);
+  /// A press and its release (key twice): what a person's tap leaves in SDL's queue.
+  void tap(std::int32_t k);
+
+  /// A tap of the key `delay_s` from now, sent from a thread of its own on its own X connection while the
+  /// test's thread waits in the program (a paused window's loop): nothing waits for SDL to see it. One at a
+  /// time; joined by joinLater or the destructor.
+  void tapLater(std::int32_t k, double delay_s);
+  /// Waits for tapLater's tap to be sent; throws std::runtime_error when it could not be.
+  void joinLater();
+
+  /// The window's close box as a window manager reports a click on it: a WM_PROTOCOLS ClientMessage with
+  /// WM_DELETE_WINDOW sent through the X server to the window. Waits (up to 2 s, pumping SDL's events) until
+  /// SDL has queued the SDL_WINDOWEVENT_CLOSE it makes of it; throws std::runtime_error when it does not.
+  void closeBox();
 
  private:
   void send(std::int32_t k, bool down);
   void* display_ = nullptr;  // Display*
   SDL_Window* window_;
+  unsigned long x_window_ = 0;  // the X11 Window (an XID) under window_
   std::set<std::int32_t> held_;
+  std::thread later_;
+  std::string later_error_;  // written by later_'s thread, read after its join
 };
 
 }  // namespace pav::trainer
