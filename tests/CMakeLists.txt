@@ -181,8 +181,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # std::string concatenation in tests: 
 endif()
 # The live view and the debrief video: the window tests start their own Xvfb when there is no
 # DISPLAY (tests/trainer/view/view_test.cpp: race-free under ctest -j), ffprobe checks the videos.
-# The keyboard tapper's keys are real X key events (XTEST, trainer/view/x_keys.cpp): X11 and Xtst for this
-# executable only.
+# The window tests' keys and close box are real X events (XTEST and XSendEvent, trainer/view/x_keys.cpp): X11
+# and Xtst for this executable only.
 find_package(X11 REQUIRED)
 if(NOT X11_Xtst_FOUND)
   message(FATAL_ERROR "test_view needs the XTEST library and headers (Debian: libxtst-dev, scripts/common.sh)")
