@@ -172,16 +172,14 @@ void XKeys::tap(std::int32_t k) {
 void XKeys::tapLater(std::int32_t k, double delay_s) {
   joinLater();
   const KeyCode code = keycodeOf(dpy(display_), k);
-  // Its own connection: this one belongs to the test's thread. libX11 1.8 locks its displays by itself.
-  const std::string name = DisplayString(dpy(display_));
-  later_error_.clear();
-  later_ = std::thread([this, code, name, delay_s] {
+  // Its own connection (this one belongs to the test's thread; libX11 1.8 locks its displays by itself),
+  // opened here so that a failure throws now rather than leave the test waiting for a key that never comes.
+  Display* d = XOpenDisplay(DisplayString(dpy(display_)));
+  if (!d)
+    throw std::runtime_error(std::string("XKeys: the delayed tap cannot open the X display ") +
+                             DisplayString(dpy(display_)));
+  later_ = std::thread([d, code, delay_s] {
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-    Display* d = XOpenDisplay(name.c_str());
-    if (!d) {
-      later_error_ = "XKeys: the delayed tap cannot open the X display " + name;
-      return;
-    }
     XTestFakeKeyEvent(d, code, True, CurrentTime);
     XTestFakeKeyEvent(d, code, False, CurrentTime);
     XSync(d, False);
@@ -191,7 +189,6 @@ void XKeys::tapLater(std::int32_t k, double delay_s) {
 
 void XKeys::joinLater() {
   if (later_.joinable()) later_.join();
-  if (!later_error_.empty()) throw std::runtime_error(later_error_);
 }
 
 void XKeys::closeBox() {

@@ -7,7 +7,6 @@
 
 #include <cstdint>
 #include <set>
-#include <string>
 #include <thread>
 
 struct SDL_Window;
@@ -33,9 +32,9 @@ class XKeys {
 
   /// A tap of the key `delay_s` from now, sent from a thread of its own on its own X connection while the
   /// test's thread waits in the program (a paused window's loop): nothing waits for SDL to see it. One at a
-  /// time; joined by joinLater or the destructor.
+  /// time; throws std::runtime_error when the connection cannot be opened.
   void tapLater(std::int32_t k, double delay_s);
-  /// Waits for tapLater's tap to be sent; throws std::runtime_error when it could not be.
+  /// Waits until tapLater's tap has been sent (the destructor waits too).
   void joinLater();
 
   /// The window's close box as a window manager reports a click on it: a WM_PROTOCOLS ClientMessage with
@@ -50,7 +49,6 @@ class XKeys {
   unsigned long x_window_ = 0;  // the X11 Window (an XID) under window_
   std::set<std::int32_t> held_;
   std::thread later_;
-  std::string later_error_;  // written by later_'s thread, read after its join
 };
 
 }  // namespace pav::trainer
