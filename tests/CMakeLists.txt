@@ -188,7 +188,8 @@ if(NOT X11_Xtst_FOUND)
   message(FATAL_ERROR "test_view needs the XTEST library and headers (Debian: libxtst-dev, scripts/common.sh)")
 endif()
 pav_add_tests(test_view SOURCES trainer/view/view_test.cpp trainer/view/keyboard_test.cpp
-                               trainer/view/questionnaire_test.cpp trainer/view/x_keys.cpp
+                               trainer/view/questionnaire_test.cpp trainer/view/sagat_page_test.cpp
+                               trainer/view/x_keys.cpp
               LIBS pav_view pav_session SDL2::SDL2 X11::X11 X11::Xtst)
 target_compile_definitions(test_view PRIVATE PAV_TRAINER_EXE="$<TARGET_FILE:pavtrainer>")
 add_dependencies(test_view pavtrainer)

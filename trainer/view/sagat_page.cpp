@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <string>
 
 namespace pav::trainer {
@@ -40,6 +41,14 @@ std::string hourText(int hour) {
                            : hour < kHours / 2  ? "right"
                                                 : "left";
   return std::to_string(hour == 0 ? 12 : hour) + " o'clock (" + side + ")";
+}
+
+// The first of the texts that is no wider than max_px (the last when none is): small windows get the short
+// forms.
+std::string fitting(const HudText& text, double max_px, bool big, std::initializer_list<std::string> forms) {
+  for (const auto& f : forms)
+    if (text.width(f, big) <= max_px) return f;
+  return *(forms.end() - 1);
 }
 
 void dot(const PageFill& fill, double x, double y, double half, const HudRgb& c, double a) {
@@ -118,16 +127,23 @@ void SagatPage::draw(const std::array<double, 4>& panel, double u, HudText& text
                      const PageFill& fill) const {
   const PagePen pen(panel, u, text);
   const double x0 = pen.x0, y0 = pen.y0, x1 = pen.x1, y1 = pen.y1, pad = pen.pad, lh = pen.lh;
-  pen.title("SAGAT probe " + std::to_string(index_ + 1) + " of " + std::to_string(count_) +
-            hudNumber(" \u2014 simulation frozen at %.1f s", t_s_));
+  const double inner = x1 - x0 - 2 * pad, mid = 0.5 * (x0 + x1);
+  const std::string k = std::to_string(index_ + 1), n = std::to_string(count_);
+  const std::string title =
+      fitting(text, inner, false,
+              {"SAGAT probe " + k + " of " + n + hudNumber(" \u2014 simulation frozen at %.1f s", t_s_),
+               "SAGAT " + k + "/" + n + hudNumber(" \u2014 frozen at %.1f s", t_s_)});
+  pen.title(title);
   if (done()) return;  // answered: nothing more to ask
   const SagatQuery q = queries_[at_];
-  pen.at(x1 - pad, y0 + pad + 0.5 * lh,
-         "question " + std::to_string(at_ + 1) + " of " + std::to_string(queries_.size()), kHudGrey, false,
-         1);
-  const double bh = text.lineHeight(true), mid = 0.5 * (x0 + x1);
-  const double qy = y0 + pad + 2.0 * lh + 0.5 * bh;
-  pen.at(mid, qy, recordings::kSagatQuestions[static_cast<std::size_t>(q)], kHudWhite, true, 0);
+  const std::string counter =
+      "question " + std::to_string(at_ + 1) + " of " + std::to_string(queries_.size());
+  if (text.width(title, false) + text.width(counter, false) + 2 * pad <= inner)
+    pen.at(x1 - pad, y0 + pad + 0.5 * lh, counter, kHudGrey, false, 1);
+  const std::string question = recordings::kSagatQuestions[static_cast<std::size_t>(q)];
+  const bool big = text.width(question, true) <= inner;
+  const double bh = text.lineHeight(true), qy = y0 + pad + 2.0 * lh + 0.5 * bh;
+  pen.at(mid, qy, question, kHudWhite, big, 0);
   const double top = qy + bh, foot = y1 - pad - 1.5 * lh, cy = 0.5 * (top + foot);
   if (withBearing(q)) {
     drawDial(pen, x0 + 0.3 * (x1 - x0), cy, std::min(0.4 * (foot - top), 0.18 * (x1 - x0)), fill);
@@ -135,13 +151,13 @@ void SagatPage::draw(const std::array<double, 4>& panel, double u, HudText& text
   } else {
     drawDistance(pen, mid, cy, 0.6 * (x1 - x0), fill);
   }
-  // The keys' help, shortened when the panel is narrow for it.
-  const std::string hours = withBearing(q) ? "[Left/Right] hour   " : "";
-  std::string keys = hours + "[Up/Down] distance   [Enter] next   [Backspace] back   [Esc] don't know";
-  if (text.width(keys, false) > x1 - x0 - 2 * pad)
-    keys = (withBearing(q) ? "[<-/->] hour  " : "") +
-           std::string("[Up/Dn] distance  [Enter] next  [Bksp] back  [Esc] don't know");
-  pen.keys(keys);
+  const std::string hours = withBearing(q) ? "[Left/Right] hour   " : "",
+                    arrows = withBearing(q) ? "<>^v" : "^v";
+  pen.keys(fitting(text, inner, false,
+                   {hours + "[Up/Down] distance   [Enter] next   [Backspace] back   [Esc] don't know",
+                    (withBearing(q) ? "[<-/->] hour  " : "") +
+                        std::string("[Up/Dn] distance  [Enter] next  [Bksp] back  [Esc] don't know"),
+                    "[" + arrows + "] [Enter] [Bksp] [Esc] don't know", "[Esc] don't know"}));
 }
 
 // The clock around the vehicle seen from above, nose up: the twelve hours, the chosen one highlighted and
@@ -157,7 +173,7 @@ void SagatPage::drawDial(const PagePen& pen, double cx, double cy, double r, con
     const double a = k * 2.0 * kPi / (4 * kHours);
     dot(fill, cx + 0.74 * r * std::sin(a), cy - 0.74 * r * std::cos(a), th, kHudGrey, 0.7);
   }
-  const auto tip = along(sel, 0.64 * r), root = along(sel, 0.3 * r);
+  const auto tip = along(sel, 0.64 * r), root = along(sel, 0.34 * r);
   dots(fill, root[0], root[1], tip[0], tip[1], 1.5 * th, 3.5 * th, kHudCyan);
   for (int h = 0; h < kHours; ++h) {
     const auto p = along(h, r);
@@ -167,7 +183,7 @@ void SagatPage::drawDial(const PagePen& pen, double cx, double cy, double r, con
     pen.at(p[0], p[1], std::to_string(h == 0 ? 12 : h), hi ? kHudWhite : kHudGrey, false, 0);
   }
   // The vehicle, a quad-X: front rotors red (as the scene draws it), an arrow on the nose.
-  const double s = 0.17 * r;
+  const double s = 0.2 * r;
   for (const int fx : {-1, 1})
     for (const int fy : {-1, 1}) {
       const HudRgb c = fy < 0 ? HudRgb{220, 80, 70} : kHudWhite;
@@ -189,9 +205,12 @@ void SagatPage::drawDistance(const PagePen& pen, double cx, double cy, double w,
   const double lh = pen.lh, bh = pen.text.lineHeight(true);
   const bool none = c.step >= ladder.size();
   if (withBearing(q))
-    pen.at(cx, cy - 2.6 * bh, "direction  " + hourText(c.hour), none ? kHudGrey : kHudWhite, false, 0);
+    pen.at(cx, cy - 2.6 * bh,
+           fitting(pen.text, w, false, {"direction  " + hourText(c.hour), hourText(c.hour)}),
+           none ? kHudGrey : kHudWhite, false, 0);
   pen.at(cx, cy - 1.2 * bh, q == SagatQuery::kAltitude ? "height" : "distance", kHudGrey, false, 0);
-  pen.at(cx, cy, distanceText(c.step), none ? kHudAmber : kHudWhite, true, 0);
+  pen.at(cx, cy, fitting(pen.text, w, true, {distanceText(c.step), none ? "none" : distanceText(c.step)}),
+         none ? kHudAmber : kHudWhite, true, 0);
   const std::size_t n = topStep(q) + 1;
   const double bx0 = cx - 0.5 * w, cell = w / static_cast<double>(n), by = cy + 1.2 * bh;
   for (std::size_t i = 0; i < n; ++i) {

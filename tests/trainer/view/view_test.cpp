@@ -2,9 +2,6 @@
 // own Xvfb without DISPLAY: ensureDisplay) and fly by real X key events (x_keys.hpp); the picture tests draw
 // headless (OSMesa).
 #include <SDL.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -50,52 +47,6 @@ using namespace pav::trainer;
 namespace fs = std::filesystem;
 
 namespace {
-
-pid_t g_xvfb = -1;
-void stopXvfb() {
-  if (g_xvfb > 0) {
-    ::kill(g_xvfb, SIGTERM);
-    ::waitpid(g_xvfb, nullptr, 0);
-  }
-}
-
-// A virtual X display for this process (and the pavtrainer it starts) unless it already has one. Xvfb picks a
-// free display number itself and reports it (-displayfd), so parallel test processes never collide (xvfb-run
-// -a guesses a free number from lock files, and two starting together can pick the same one).
-void ensureDisplay() {
-  static bool done = false;
-  if (done) return;
-  done = true;
-  if (const char* d = std::getenv("DISPLAY"); d && *d) return;
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    // Dies with the test process and holds none of ctest's pipes: a crashed test cannot leave an Xvfb that
-    // keeps ctest waiting for its output.
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (const int null_fd = ::open("/dev/null", O_WRONLY); null_fd >= 0) {
-      ::dup2(null_fd, 1);
-      ::dup2(null_fd, 2);
-    }
-    const std::string fd = std::to_string(fds[1]);
-    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
-             static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(fds[1]);
-  g_xvfb = pid;
-  std::atexit(stopXvfb);
-  std::string number;
-  char c;
-  while (::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
-  ::close(fds[0]);
-  INFO("Xvfb (Debian package xvfb) did not report a display");
-  REQUIRE_FALSE(number.empty());
-  ::setenv("DISPLAY", (":" + number).c_str(), 1);
-}
 
 recordings::Scenario downtown(double duration_s) {
   auto sc = recordings::loadScenario(resolveDataFile("--scenario", "downtown-airways", "scenarios"));

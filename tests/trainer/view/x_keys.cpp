@@ -5,9 +5,16 @@
 #include <X11/Xlib.h>
 #include <X11/extensions/XTest.h>
 #include <X11/keysym.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -40,6 +47,8 @@ KeySym keysymOf(SDL_Keycode k) {
       return XK_Return;
     case SDLK_ESCAPE:
       return XK_Escape;
+    case SDLK_BACKSPACE:
+      return XK_BackSpace;
     default:
       throw std::runtime_error(std::string("XKeys: no X keysym for SDL key ") + SDL_GetKeyName(k));
   }
@@ -63,7 +72,50 @@ bool sdlSees(SDL_Keycode k, bool down, double timeout_s) {
   }
 }
 
+pid_t g_xvfb = -1;
+void stopXvfb() {
+  if (g_xvfb > 0) {
+    ::kill(g_xvfb, SIGTERM);
+    ::waitpid(g_xvfb, nullptr, 0);
+  }
+}
+
 }  // namespace
+
+void ensureDisplay() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  if (const char* d = std::getenv("DISPLAY"); d && *d) return;
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error(std::string("ensureDisplay: pipe: ") + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("ensureDisplay: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::close(fds[0]);
+    // Dies with the test process and holds none of ctest's pipes: a crashed test cannot leave an Xvfb that
+    // keeps ctest waiting for its output.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (const int null_fd = ::open("/dev/null", O_WRONLY); null_fd >= 0) {
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+    }
+    const std::string fd = std::to_string(fds[1]);
+    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
+             static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  g_xvfb = pid;
+  std::atexit(stopXvfb);
+  std::string number;
+  char c;
+  while (::read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+  ::close(fds[0]);
+  if (number.empty())
+    throw std::runtime_error("ensureDisplay: Xvfb (Debian package xvfb) did not report a display");
+  ::setenv("DISPLAY", (":" + number).c_str(), 1);
+}
 
 XKeys::XKeys(SDL_Window* window) : window_(window) {
   SDL_SysWMinfo info;

@@ -1,7 +1,7 @@
-// Real key events for the window tests: key presses and releases sent to the X server (Xvfb) through its
-// XTEST extension, which delivers them to the focused window as a keyboard would. The X11 headers stay in
-// x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch), SDL's too (a key is SDL's
-// SDL_Keycode, an int32: SDLK_UP, SDLK_w).
+// The window tests' display (their own Xvfb), and real key events for them: key presses and releases sent to
+// the X server through its XTEST extension, which delivers them to the focused window as a keyboard would.
+// The X11 headers stay in x_keys.cpp (their macros, None, Status, Bool, clash with Eigen and Catch), SDL's
+// too (a key is SDL's SDL_Keycode, an int32: SDLK_UP, SDLK_w).
 #pragma once
 
 #include <cstdint>
@@ -10,6 +10,12 @@
 struct SDL_Window;
 
 namespace pav::trainer {
+
+/// A virtual X display for this process (and the programs it starts) unless it already has one (DISPLAY).
+/// Xvfb picks a free display number itself and reports it (-displayfd), so parallel test processes never
+/// collide (xvfb-run -a guesses a free number from lock files, and two starting together can pick the same
+/// one). Throws std::runtime_error when Xvfb does not start.
+void ensureDisplay();
 
 class XKeys {
  public:
