@@ -8,6 +8,8 @@
 namespace pav::trainer {
 
 using recordings::SagatAnswer;
+using recordings::sagatHasBearing;
+using recordings::sagatMayBeNone;
 using recordings::SagatQuery;
 
 namespace {
@@ -16,17 +18,9 @@ constexpr int kHours = 360 / recordings::kSagatClockStep_deg;
 constexpr double kStartDistance_m = 20.0;
 constexpr double kPi = 3.14159265358979323846;
 
-// Obstacle and traffic: a bearing besides the distance, and "none within range" may be the answer.
-bool withBearing(SagatQuery q) {
-  return q == SagatQuery::kObstacle || q == SagatQuery::kTraffic;
-}
-bool noneAllowed(SagatQuery q) {
-  return q == SagatQuery::kObstacle || q == SagatQuery::kTraffic;
-}
-
 // The query's top step: the ladder's last, or one past it ("none") when none may be the truth.
 std::size_t topStep(SagatQuery q) {
-  return recordings::sagatDistanceLadder().size() - (noneAllowed(q) ? 0 : 1);
+  return recordings::sagatDistanceLadder().size() - (sagatMayBeNone(q) ? 0 : 1);
 }
 
 std::string distanceText(std::size_t step) {
@@ -91,7 +85,7 @@ void SagatPage::press(AnswerKey key) {
   switch (key) {
     case AnswerKey::kLess:
     case AnswerKey::kMore:
-      if (withBearing(q)) c.hour = (c.hour + (key == AnswerKey::kMore ? 1 : kHours - 1)) % kHours;
+      if (sagatHasBearing(q)) c.hour = (c.hour + (key == AnswerKey::kMore ? 1 : kHours - 1)) % kHours;
       break;
     case AnswerKey::kPrevious:
       c.step = std::min(c.step + 1, topStep(q));
@@ -108,7 +102,7 @@ void SagatPage::press(AnswerKey key) {
       } else {
         a.kind = SagatAnswer::Kind::kValue;
         a.distance_m = ladder[c.step];
-        if (withBearing(q)) a.bearing_deg = c.hour * recordings::kSagatClockStep_deg;
+        if (sagatHasBearing(q)) a.bearing_deg = c.hour * recordings::kSagatClockStep_deg;
       }
       ++at_;
       break;
@@ -145,17 +139,17 @@ void SagatPage::draw(const std::array<double, 4>& panel, double u, HudText& text
   const double bh = text.lineHeight(true), qy = y0 + pad + 2.0 * lh + 0.5 * bh;
   pen.at(mid, qy, question, kHudWhite, big, 0);
   const double top = qy + bh, foot = y1 - pad - 1.5 * lh, cy = 0.5 * (top + foot);
-  if (withBearing(q)) {
+  if (sagatHasBearing(q)) {
     drawDial(pen, x0 + 0.3 * (x1 - x0), cy, std::min(0.4 * (foot - top), 0.18 * (x1 - x0)), fill);
     drawDistance(pen, x0 + 0.72 * (x1 - x0), cy, 0.4 * (x1 - x0), fill);
   } else {
     drawDistance(pen, mid, cy, 0.6 * (x1 - x0), fill);
   }
-  const std::string hours = withBearing(q) ? "[Left/Right] hour   " : "",
-                    arrows = withBearing(q) ? "<>^v" : "^v";
+  const std::string hours = sagatHasBearing(q) ? "[Left/Right] hour   " : "",
+                    arrows = sagatHasBearing(q) ? "<>^v" : "^v";
   pen.keys(fitting(text, inner, false,
                    {hours + "[Up/Down] distance   [Enter] next   [Backspace] back   [Esc] don't know",
-                    (withBearing(q) ? "[<-/->] hour  " : "") +
+                    (sagatHasBearing(q) ? "[<-/->] hour  " : "") +
                         std::string("[Up/Dn] distance  [Enter] next  [Bksp] back  [Esc] don't know"),
                     "[" + arrows + "] [Enter] [Bksp] [Esc] don't know", "[Esc] don't know"}));
 }
@@ -204,7 +198,7 @@ void SagatPage::drawDistance(const PagePen& pen, double cx, double cy, double w,
   const auto& ladder = recordings::sagatDistanceLadder();
   const double lh = pen.lh, bh = pen.text.lineHeight(true);
   const bool none = c.step >= ladder.size();
-  if (withBearing(q))
+  if (sagatHasBearing(q))
     pen.at(cx, cy - 2.6 * bh,
            fitting(pen.text, w, false, {"direction  " + hourText(c.hour), hourText(c.hour)}),
            none ? kHudGrey : kHudWhite, false, 0);
@@ -223,8 +217,8 @@ void SagatPage::drawDistance(const PagePen& pen, double cx, double cy, double w,
          hi ? 0.95 : 0.4);
   }
   pen.at(bx0, by + 1.1 * lh, distanceText(0), kHudGrey, false, -1);
-  pen.at(bx0 + w, by + 1.1 * lh, noneAllowed(q) ? "none" : distanceText(ladder.size() - 1), kHudGrey, false,
-         1);
+  pen.at(bx0 + w, by + 1.1 * lh, sagatMayBeNone(q) ? "none" : distanceText(ladder.size() - 1), kHudGrey,
+         false, 1);
 }
 
 }  // namespace pav::trainer
