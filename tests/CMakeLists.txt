@@ -69,6 +69,7 @@ pav_add_tests(test_trainer SOURCES trainer/render/gl/render_test.cpp trainer/ses
                                    trainer/session/pacer_test.cpp trainer/session/camera_sensor_test.cpp
                                    trainer/session/recorded_test.cpp trainer/session/assets_test.cpp
                                    trainer/cli/cli_test.cpp trainer/render/charts/flight_plot_test.cpp
+                                   trainer/render/charts/line_plot_test.cpp
                                    trainer/render/gl/scene_test.cpp trainer/world/world_test.cpp
                                    trainer/session/sensor_test.cpp trainer/session/haptic_cue_test.cpp
                                    trainer/session/sensor_test.cpp trainer/world/city_test.cpp trainer/world/wind_test.cpp

@@ -166,8 +166,10 @@ std::vector<PlotMark> impactMarks(const recordings::Session& s, bool labelled) {
   std::vector<PlotMark> marks;
   for (const auto& e : s.events) {
     if (!e.impact) continue;
-    const std::string what = e.type == recordings::events::kGroundContact ? "ground" : "impact";
-    marks.push_back({e.t_s, labelled ? what + fmt(" %.2f m/s", e.impact->speed_mps) : "", kRed});
+    const bool ground = e.type == recordings::events::kGroundContact;
+    marks.push_back({e.t_s,
+                     labelled ? (ground ? "ground" : "impact") + fmt(" %.2f m/s", e.impact->speed_mps) : "",
+                     kRed, ground ? "ground contacts" : "impacts"});
   }
   return marks;
 }
@@ -182,7 +184,7 @@ std::vector<PlotMark> eventMarks(const recordings::Session& s, bool labelled) {
     auto it = std::find(types.begin(), types.end(), e.type);
     if (it == types.end()) it = types.insert(types.end(), e.type);
     marks.push_back(
-        {e.t_s, labelled ? e.type : "", palette[static_cast<std::size_t>(it - types.begin()) % 5]});
+        {e.t_s, labelled ? e.type : "", palette[static_cast<std::size_t>(it - types.begin()) % 5], e.type});
   }
   const auto impacts = impactMarks(s, labelled);
   marks.insert(marks.end(), impacts.begin(), impacts.end());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -96,9 +97,9 @@ struct PanelFrame {
   }
 };
 
-PanelFrame panelFrame(const PlotPanel& panel, int index, int panel_height) {
+PanelFrame panelFrame(const PlotPanel& panel, int y_top, int panel_height) {
   PanelFrame f;
-  f.y_top = kTop + index * (panel_height + kGap);
+  f.y_top = y_top;
   f.y_bot = f.y_top + panel_height;
   f.lo = panel.y_min;
   f.hi = panel.y_max;
@@ -138,18 +139,40 @@ void drawGuides(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std
   }
 }
 
-// Marks: dotted vertical lines, labels stacked down from the top so neighbours do not overwrite.
-void drawMarks(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const std::vector<PlotMark>& marks) {
-  int row = 0;
+constexpr double kMarkScale = 0.35;
+constexpr int kMarkRow = 12;  // px between rows of event labels
+
+int textWidth(const std::string& text, double scale) {
+  int base = 0;
+  return cv::getTextSize(text, kFont, scale, 1, &base).width;
+}
+
+// Marks: dotted vertical lines under the series.
+void drawMarkLines(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f,
+                   const std::vector<PlotMark>& marks) {
   for (const auto& m : marks) {
     if (m.t_s < ta.t0 || m.t_s > ta.t1) continue;
     const int x = ta.x(m.t_s);
     for (int y = f.y_top; y < f.y_bot; y += 5)
       cv::line(img, {x, y}, {x, std::min(y + 2, f.y_bot)}, bgr(m.rgb), 1);
-    if (!m.label.empty()) {
-      cv::putText(img, m.label, {x + 3, f.y_top + 12 + 12 * (row++ % 4)}, kFont, 0.35, bgr(m.rgb), 1,
-                  cv::LINE_AA);
-    }
+  }
+}
+
+// Their labels at the top in rows (layoutEventLabels; a third of the panel at most, so the data stays in
+// view), over the series on a light backing so they read where a line passes.
+void drawMarkLabels(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f,
+                    const std::vector<PlotMark>& marks) {
+  std::vector<int> xs;
+  for (const auto& m : marks) xs.push_back(m.t_s >= ta.t0 && m.t_s <= ta.t1 ? ta.x(m.t_s) : -1);
+  const int max_rows = std::max(1, (f.y_bot - f.y_top) / 3 / kMarkRow);
+  const auto measure = [](const std::string& text) { return textWidth(text, kMarkScale); };
+  for (const auto& l : layoutEventLabels(marks, xs, measure, kLeft + 2, kLeft + ta.plot_w - 2, max_rows)) {
+    const int base = f.y_top + 12 + kMarkRow * l.row;
+    const cv::Rect box(l.x - 1, base - 10, l.width + 2, kMarkRow);
+    cv::Mat area = img(box & cv::Rect(0, 0, img.cols, img.rows));
+    cv::addWeighted(area, 0.15, cv::Mat(area.size(), area.type(), cv::Scalar(255, 255, 255)), 0.85, 0.0,
+                    area);
+    cv::putText(img, l.text, {l.x, base}, kFont, kMarkScale, bgr(l.rgb), 1, cv::LINE_AA);
   }
 }
 
@@ -177,39 +200,114 @@ void drawSeries(cv::Mat& img, const TimeAxis& ta, const PanelFrame& f, const Plo
   flush();
 }
 
-// A panel's legend right of its plot, an entry a line: a swatch of the line (dashed or solid) and the label.
-struct Legend {
-  cv::Mat& img;
-  int x0, y_top;
-  int entries = 0;
-  void add(const std::string& label, const cv::Scalar& colour, bool dashed, int thickness) {
-    const int ly = y_top + 14 + entries++ * 18;
-    if (dashed) {
-      for (int x = x0; x < x0 + 20; x += 8)
-        cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, colour, thickness);
-    } else {
-      cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, colour, thickness);
-    }
-    cv::putText(img, label, {x0 + 26, ly}, kFont, 0.42, kInk, 1, cv::LINE_AA);
-  }
+// A panel's legend right of its plot, an entry a label: a swatch of the line (dashed or solid) and the label,
+// wrapped onto more lines where it is wider than the column (legendColumn).
+constexpr double kLegendScale = 0.42;
+constexpr int kLegendGap = 10, kLegendText = 26,
+              kLegendMargin = 8;  // plot to swatch, swatch to text, to edge
+constexpr int kLegendTop = 14, kLegendEntry = 18, kLegendWrap = 14;  // baselines: first, entry, wrapped line
+
+struct LegendEntry {
+  std::string label;
+  cv::Scalar colour;
+  bool dashed;
+  int thickness;
 };
 
+std::vector<LegendEntry> legendEntries(const PlotPanel& panel) {
+  std::vector<LegendEntry> out;
+  for (const auto& s : panel.series) out.push_back({s.label, bgr(s.rgb), s.dashed, 2});
+  for (const auto& g : panel.guides) {
+    if (!g.label.empty()) out.push_back({g.label, kGuide, true, 1});
+  }
+  return out;
+}
+
+// The label as lines no wider than room: broken after ", " (the parts of a what-if label), a part wider than
+// room broken where it must.
+std::vector<std::string> wrapLabel(const std::string& label, int room) {
+  std::vector<std::string> pieces;
+  for (std::size_t at = 0; at < label.size();) {
+    const std::size_t comma = label.find(", ", at);
+    const std::size_t end = comma == std::string::npos ? label.size() : comma + 2;
+    pieces.push_back(label.substr(at, end - at));
+    at = end;
+  }
+  const auto fits = [&](const std::string& s) { return textWidth(s, kLegendScale) <= room; };
+  std::vector<std::string> lines;
+  std::string line;
+  for (const auto& piece : pieces) {
+    if (line.empty() || fits(line + piece)) {
+      line += piece;
+    } else {
+      lines.push_back(line);
+      line = piece;
+    }
+    while (!fits(line) && line.size() > 1) {  // a piece alone too wide: as many characters as fit
+      std::size_t n = line.size() - 1;
+      while (n > 1 && !fits(line.substr(0, n))) --n;
+      lines.push_back(line.substr(0, n));
+      line = line.substr(n);
+    }
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  for (auto& l : lines) {
+    while (!l.empty() && l.back() == ' ') l.pop_back();
+  }
+  return lines;
+}
+
+// The legend column's width: the widest label on one line plus the swatch, at least kRight, at most a third
+// of the image (the plot keeps two thirds; longer labels wrap).
+int legendColumn(const std::vector<PlotPanel>& panels, int width) {
+  int widest = 0;
+  for (const auto& p : panels)
+    for (const auto& e : legendEntries(p)) widest = std::max(widest, textWidth(e.label, kLegendScale));
+  return std::clamp(widest + kLegendGap + kLegendText + kLegendMargin, kRight, std::max(kRight, width / 3));
+}
+
+int legendTextRoom(int column) {
+  return column - kLegendGap - kLegendText - kLegendMargin;
+}
+
+// The rows a panel's legend takes from its frame's top to the last line's descenders.
+int legendHeight(const PlotPanel& panel, int column) {
+  int y = kLegendTop - kLegendEntry;
+  for (const auto& e : legendEntries(panel)) {
+    const int lines = static_cast<int>(wrapLabel(e.label, legendTextRoom(column)).size());
+    y += kLegendEntry + kLegendWrap * (lines - 1);
+  }
+  return y + 6;
+}
+
+void drawLegend(cv::Mat& img, const PlotPanel& panel, int x0, int y_top, int column) {
+  int ly = y_top + kLegendTop;
+  for (const auto& e : legendEntries(panel)) {
+    if (e.dashed) {
+      for (int x = x0; x < x0 + 20; x += 8)
+        cv::line(img, {x, ly - 4}, {std::min(x + 4, x0 + 20), ly - 4}, e.colour, e.thickness);
+    } else {
+      cv::line(img, {x0, ly - 4}, {x0 + 20, ly - 4}, e.colour, e.thickness);
+    }
+    for (const auto& line : wrapLabel(e.label, legendTextRoom(column))) {
+      cv::putText(img, line, {x0 + kLegendText, ly}, kFont, kLegendScale, kInk, 1, cv::LINE_AA);
+      ly += kLegendWrap;
+    }
+    ly += kLegendEntry - kLegendWrap;
+  }
+}
+
 void drawPanel(cv::Mat& img, const TimeAxis& ta, const PlotPanel& panel, const PanelFrame& f,
-               const std::vector<double>& t, bool last) {
+               const std::vector<double>& t, bool last, int column) {
   drawGrid(img, ta, f, last);
   drawGuides(img, ta, f, panel.guides);
-  drawMarks(img, ta, f, panel.marks);
+  drawMarkLines(img, ta, f, panel.marks);
   cv::rectangle(img, {kLeft, f.y_top}, {kLeft + ta.plot_w, f.y_bot}, kInk, 1);
   cv::putText(img, panel.title, {kLeft + 4, f.y_top - 6}, kFont, 0.45, kInk, 1, cv::LINE_AA);
   putVertical(img, panel.y_label, 2, (f.y_top + f.y_bot) / 2, 0.4);
-  Legend legend{img, kLeft + ta.plot_w + 10, f.y_top};
-  for (const auto& series : panel.series) {
-    drawSeries(img, ta, f, series, t);
-    legend.add(series.label, bgr(series.rgb), series.dashed, 2);
-  }
-  for (const auto& g : panel.guides) {
-    if (!g.label.empty()) legend.add(g.label, kGuide, true, 1);
-  }
+  for (const auto& series : panel.series) drawSeries(img, ta, f, series, t);
+  drawMarkLabels(img, ta, f, panel.marks);
+  drawLegend(img, panel, kLeft + ta.plot_w + kLegendGap, f.y_top, column);
 }
 
 }  // namespace
@@ -264,36 +362,199 @@ void putTitle(cv::Mat& img, const std::string& title, int x, int y, double scale
 
 }  // namespace
 
+namespace {
+
+constexpr int kLabelPad = 3, kLabelSep = 4;  // line to its label; between two labels of a row
+using Rgb8 = std::array<std::uint8_t, 3>;
+
+// Marks sharing one label, in time order.
+struct LabelGroup {
+  std::vector<std::size_t> marks;
+  std::string burst;
+  Rgb8 rgb{};
+};
+
+EventLabel labelOf(const LabelGroup& g, const std::vector<PlotMark>& marks, const std::vector<int>& x_px,
+                   const std::function<int(const std::string&)>& text_width, int left, int right) {
+  EventLabel l;
+  l.marks = g.marks;
+  l.rgb = g.rgb;
+  if (g.marks.size() == 1) {
+    l.text = marks[g.marks.front()].label;
+  } else {
+    char span[32];
+    std::snprintf(span, sizeof span, " (%.2g s)", marks[g.marks.back()].t_s - marks[g.marks.front()].t_s);
+    l.text = std::to_string(g.marks.size()) + " " + (g.burst.empty() ? "events" : g.burst) + span;
+  }
+  l.width = text_width(l.text);
+  l.x = x_px[g.marks.front()] + kLabelPad;
+  if (l.x + l.width > right) l.x = std::max(left, x_px[g.marks.back()] - kLabelPad - l.width);
+  return l;
+}
+
+// Labels of one burst and colour merged where each would run into the next's line (a burst of impacts).
+std::vector<LabelGroup> burstGroups(const std::vector<PlotMark>& marks, const std::vector<std::size_t>& order,
+                                    const std::vector<int>& x_px,
+                                    const std::function<int(const std::string&)>& text_width) {
+  std::vector<LabelGroup> groups;
+  std::map<std::pair<std::string, Rgb8>, std::size_t> open;  // the last group of each burst and colour
+  for (std::size_t k : order) {
+    const PlotMark& m = marks[k];
+    const auto key = std::make_pair(m.burst, m.rgb);
+    const auto it = open.find(key);
+    if (!m.burst.empty() && it != open.end()) {
+      const std::size_t prev = groups[it->second].marks.back();
+      if (x_px[k] < x_px[prev] + kLabelPad + text_width(marks[prev].label) + kLabelSep) {
+        groups[it->second].marks.push_back(k);
+        continue;
+      }
+    }
+    groups.push_back({{k}, m.burst, m.rgb});
+    if (!m.burst.empty()) open[key] = groups.size() - 1;
+  }
+  return groups;
+}
+
+// Rows by first fit in order of the left edges (as few as the overlaps need). Returns the position in by_x of
+// the first label left without a row, or labels.size().
+std::size_t assignRows(std::vector<EventLabel>& labels, const std::vector<std::size_t>& by_x, int max_rows) {
+  std::vector<int> row_end;
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    auto& l = labels[by_x[i]];
+    const auto free =
+        std::find_if(row_end.begin(), row_end.end(), [&](int end) { return end + kLabelSep <= l.x; });
+    if (free != row_end.end()) {
+      l.row = static_cast<int>(free - row_end.begin());
+      *free = l.x + l.width;
+    } else if (static_cast<int>(row_end.size()) < max_rows) {
+      l.row = static_cast<int>(row_end.size());
+      row_end.push_back(l.x + l.width);
+    } else {
+      return i;
+    }
+  }
+  return labels.size();
+}
+
+// The groups at positions [first, last] of by_x as one: their common burst and colour, else "events" in ink.
+LabelGroup mergeGroups(const std::vector<LabelGroup>& groups, const std::vector<std::size_t>& by_x,
+                       std::size_t first, std::size_t last, const std::vector<PlotMark>& marks) {
+  LabelGroup crowd = groups[by_x[first]];
+  crowd.marks.clear();
+  for (std::size_t i = first; i <= last; ++i) {
+    const LabelGroup& g = groups[by_x[i]];
+    crowd.marks.insert(crowd.marks.end(), g.marks.begin(), g.marks.end());
+    if (g.burst != crowd.burst) crowd.burst.clear();
+    if (g.rgb != crowd.rgb) crowd.rgb = {40, 40, 40};
+  }
+  std::stable_sort(crowd.marks.begin(), crowd.marks.end(),
+                   [&](std::size_t a, std::size_t b) { return marks[a].t_s < marks[b].t_s; });
+  return crowd;
+}
+
+}  // namespace
+
+std::vector<EventLabel> layoutEventLabels(const std::vector<PlotMark>& marks, const std::vector<int>& x_px,
+                                          const std::function<int(const std::string&)>& text_width, int left,
+                                          int right, int max_rows) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < marks.size() && k < x_px.size(); ++k) {
+    if (!marks[k].label.empty() && x_px[k] >= left && x_px[k] <= right) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return marks[a].t_s < marks[b].t_s; });
+  std::vector<LabelGroup> groups = burstGroups(marks, order, x_px, text_width);
+  for (;;) {
+    std::vector<EventLabel> labels;
+    for (const auto& g : groups) labels.push_back(labelOf(g, marks, x_px, text_width, left, right));
+    std::vector<std::size_t> by_x(labels.size());
+    for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+    std::stable_sort(by_x.begin(), by_x.end(),
+                     [&](std::size_t a, std::size_t b) { return labels[a].x < labels[b].x; });
+    const std::size_t stuck = assignRows(labels, by_x, std::max(1, max_rows));
+    if (stuck == labels.size()) return labels;
+    // Out of rows: the crowd the stuck label is in (a run of overlapping boxes, two or more) becomes one
+    // label.
+    std::size_t first = 0, last = stuck;
+    int reach = std::numeric_limits<int>::min();
+    for (std::size_t i = 0; i <= stuck; ++i) {
+      const EventLabel& l = labels[by_x[i]];
+      if (l.x >= reach + kLabelSep) first = i;
+      reach = std::max(reach, l.x + l.width);
+    }
+    while (last + 1 < by_x.size() && labels[by_x[last + 1]].x < reach + kLabelSep)
+      reach = std::max(reach, labels[by_x[last + 1]].x + labels[by_x[last + 1]].width), ++last;
+    std::vector<LabelGroup> next{mergeGroups(groups, by_x, first, last, marks)};
+    for (std::size_t i = 0; i < by_x.size(); ++i) {
+      if (i < first || i > last) next.push_back(groups[by_x[i]]);
+    }
+    std::stable_sort(next.begin(), next.end(), [&](const LabelGroup& a, const LabelGroup& b) {
+      return marks[a.marks.front()].t_s < marks[b.marks.front()].t_s;
+    });
+    groups = std::move(next);
+  }
+}
+
+std::vector<int> linePlotPanelHeights(const std::vector<PlotPanel>& panels, int width, int panel_height) {
+  const int column = legendColumn(panels, width);
+  std::vector<int> heights;
+  for (const auto& p : panels) heights.push_back(std::max(panel_height, legendHeight(p, column) + 4));
+  return heights;
+}
+
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height) {
   const int n = static_cast<int>(panels.size());
-  const int height = linePlotHeight(n, panel_height);
+  const int column = legendColumn(panels, width);
+  const std::vector<int> heights = linePlotPanelHeights(panels, width, panel_height);
+  int height = kTop + kBottom + (n - 1) * kGap;
+  for (int h : heights) height += h;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   putTitle(img, title, kLeft, 22, 0.6);
   TimeAxis ta;
   ta.t0 = t.empty() ? 0.0 : t.front();
   ta.t1 = t.empty() ? 1.0 : std::max(t.back(), ta.t0 + 1e-9);
-  ta.plot_w = width - kLeft - kRight;
+  ta.plot_w = width - kLeft - column;
   ta.step = niceStep(ta.t1 - ta.t0, 10);
-  for (int p = 0; p < n; ++p) {
+  for (int p = 0, y_top = kTop; p < n; ++p) {
     const PlotPanel& panel = panels[static_cast<std::size_t>(p)];
-    drawPanel(img, ta, panel, panelFrame(panel, p, panel_height), t, p == n - 1);
+    const int h = heights[static_cast<std::size_t>(p)];
+    drawPanel(img, ta, panel, panelFrame(panel, y_top, h), t, p == n - 1, column);
+    y_top += h + kGap;
   }
   cv::putText(img, "t [s]", {kLeft + ta.plot_w + 26, height - kBottom + 18}, kFont, 0.45, kInk, 1,
               cv::LINE_AA);
   return toRgb(img);
 }
 
+namespace {
+
+// Right of a colour bar: its tick labels (the overlays' session labels), then its label written upwards at
+// label_x; the swatches under it. As wide as the widest of them needs (at least 190 px), so none is cut.
+int barColumn(const ColourBar& bar, int& label_x) {
+  int tick_w = 0, swatch_w = 0;
+  for (const auto& tick : bar.ticks) tick_w = std::max(tick_w, textWidth(tick.second, 0.4));
+  for (const auto& swatch : bar.swatches) swatch_w = std::max(swatch_w, textWidth(swatch.second, 0.4));
+  label_x = std::max(80, tick_w + 16);  // from the bar's right edge
+  return std::max({190, tick_w + 8 + 12, label_x + (bar.label.empty() ? 0 : 24), swatch_w + 8});
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb,
                                           int w, int h, int scale, double x_min, double x_max, double y_min,
                                           double y_max, const std::string& x_label,
                                           const std::string& y_label, const ColourBar& bar, int& out_width,
                                           int& out_height) {
-  constexpr int kImgTop = 44, kImgLeft = 78, kImgBottom = 52, kBarGap = 24, kBarW = 22, kBarRight = 190;
+  constexpr int kImgTop = 44, kImgLeft = 78, kImgBottom = 52, kBarGap = 24, kBarW = 22;
   const int iw = w * scale, ih = h * scale;
-  out_width = kImgLeft + iw + kBarGap + kBarW + kBarRight;
-  // Room under the image for every swatch of the legend (16 px each below the axis labels).
-  out_height = kImgTop + ih + std::max(kImgBottom, 30 + 16 * static_cast<int>(bar.swatches.size()));
+  int label_x = 0;
+  const int bar_right = barColumn(bar, label_x);
+  out_width = kImgLeft + iw + kBarGap + kBarW + bar_right;
+  // Room for every swatch of the legend, 16 px each: below the axis labels under a ramp, else from the top.
+  const int n_swatches = static_cast<int>(bar.swatches.size());
+  out_height = bar.ramp.empty() ? kImgTop + std::max(ih + kImgBottom, 12 + 16 * n_swatches)
+                                : kImgTop + ih + std::max(kImgBottom, 30 + 16 * n_swatches);
   cv::Mat img(out_height, out_width, CV_8UC3, cv::Scalar(255, 255, 255));
   putTitle(img, title, kImgLeft, 24, 0.55);
 
@@ -339,14 +600,14 @@ std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::v
     cv::line(img, {bx, kImgTop + row}, {bx + kBarW - 1, kImgTop + row},
              bgr(bar.ramp[static_cast<std::size_t>(k)]), 1);
   }
-  cv::rectangle(img, {bx - 1, kImgTop - 1}, {bx + kBarW, kImgTop + ih}, kInk, 1);
+  if (nr > 0) cv::rectangle(img, {bx - 1, kImgTop - 1}, {bx + kBarW, kImgTop + ih}, kInk, 1);
   for (const auto& [fraction, text] : bar.ticks) {
     const int y = kImgTop + ih - static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * ih));
     cv::line(img, {bx + kBarW, y}, {bx + kBarW + 5, y}, kInk, 1);
     cv::putText(img, text, {bx + kBarW + 8, y + 4}, kFont, 0.4, kInk, 1, cv::LINE_AA);
   }
-  putVertical(img, bar.label, bx + kBarW + 80, kImgTop + ih / 2, 0.45);
-  int sy = kImgTop + ih + 22;
+  putVertical(img, bar.label, bx + kBarW + label_x, kImgTop + ih / 2, 0.45);
+  int sy = nr > 0 ? kImgTop + ih + 22 : kImgTop + 10;
   for (const auto& [colour, text] : bar.swatches) {
     cv::rectangle(img, {bx, sy - 10}, {bx + 12, sy}, bgr(colour), cv::FILLED);
     cv::rectangle(img, {bx, sy - 10}, {bx + 12, sy}, kInk, 1);

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -29,7 +31,29 @@ struct PlotMark {
   double t_s = 0.0;
   std::string label;
   std::array<std::uint8_t, 3> rgb{120, 120, 120};
+  // What a burst of these is counted as ("impacts"): labels of one burst and colour that would collide are
+  // merged into one, "4 impacts (0.4 s)". Empty: merged only when the rows at the top run out.
+  std::string burst{};
 };
+
+/// A label of layoutEventLabels: its text and colour, left edge and width [px], row (0: the top one) and the
+/// marks it stands for (indices into the marks given).
+struct EventLabel {
+  std::string text;
+  std::array<std::uint8_t, 3> rgb{};
+  int x = 0, width = 0, row = 0;
+  std::vector<std::size_t> marks;
+};
+
+/// Where the labels of a panel's marks go so that no two overlap (a gap of at least 4 px between two labels
+/// of a row): each right of its line (left of it where it would pass `right`), in the first row where it
+/// fits, rows 0 .. max_rows - 1. Labels of one burst and colour that would collide are first merged ("N
+/// <burst> (T s)"); where the rows still run out, the crowd of colliding labels becomes one ("N events (T
+/// s)"). Every labelled mark whose line x_px[k] is within [left, right] is in exactly one label; the others
+/// in none. text_width gives a text's width in pixels.
+std::vector<EventLabel> layoutEventLabels(const std::vector<PlotMark>& marks, const std::vector<int>& x_px,
+                                          const std::function<int(const std::string&)>& text_width, int left,
+                                          int right, int max_rows);
 
 struct PlotPanel {
   std::string title;
@@ -54,14 +78,19 @@ double maxAbs(const PlotPanel& panel);
 /// when r is empty), so no line hides under the frame.
 void setPaddedRange(PlotPanel& panel, ValueRange r, double min_span);
 
-/// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis ("t [s]").
-/// Layout: each panel is a frame of panel_height + 1 rows whose top and bottom borders span the plot width;
-/// y maps linearly from [y_min, y_max] onto the rows from the bottom border to the top border.
+/// An RGB8 image (row-major, top row first) of the panels stacked over a shared time axis ("t [s]"), width
+/// pixels wide, each panel's legend right of it. Layout: each panel is a frame of panel_height + 1 rows (more
+/// where its legend needs more: linePlotPanelHeights) whose top and bottom borders span the plot width; y
+/// maps linearly from [y_min, y_max] onto the rows from the bottom border to the top border. The legend
+/// column is as wide as its longest label (at least 190 px; at most about a third of the width, longer labels
+/// wrapped after a comma), the plot the rest; no label is cut.
 std::vector<std::uint8_t> renderLinePlot(const std::string& title, const std::vector<double>& t_s,
                                          const std::vector<PlotPanel>& panels, int width, int panel_height);
 
-/// The height in pixels of renderLinePlot's image for this many panels.
+/// The height in pixels of renderLinePlot's image for this many panels, when every legend fits its panel.
 int linePlotHeight(int n_panels, int panel_height);
+/// Each panel's frame height in renderLinePlot's image: panel_height, or what its legend needs.
+std::vector<int> linePlotPanelHeights(const std::vector<PlotPanel>& panels, int width, int panel_height);
 
 /// A colour scale beside an image plot: ramp bottom (low) to top (high), ticks at fractions of its height.
 struct ColourBar {
@@ -72,7 +101,9 @@ struct ColourBar {
 };
 
 /// An image (RGB8, w x h, row 0 at the top) drawn scale times larger inside axes spanning
-/// [x_min, x_max] x [y_min, y_max] (y up), with a title, axis labels and a colour bar.
+/// [x_min, x_max] x [y_min, y_max] (y up), with a title, axis labels and a colour bar (without a ramp: the
+/// swatches alone, from the top beside the image). The column right of the bar is as wide as its longest
+/// tick or swatch label needs (at least 190 px).
 std::vector<std::uint8_t> renderImagePlot(const std::string& title, const std::vector<std::uint8_t>& rgb,
                                           int w, int h, int scale, double x_min, double x_max, double y_min,
                                           double y_max, const std::string& x_label,

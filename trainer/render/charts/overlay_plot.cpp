@@ -148,16 +148,22 @@ bool drawOverlayTrajectories(TrajectoryCanvas& canvas, const std::vector<recordi
 }
 
 // The legend: a band of each session's colour with its label, as a discrete colour bar (the ramp runs bottom
-// to top: the last session first, so the first is at the top beside its label), then the swatches.
-ColourBar overlayBar(const std::vector<std::string>& labels, bool side, bool buildings, bool obstacles,
-                     const Rgb& obstacle, const Rgb& ground) {
+// to top: the last session first, so the first is at the top beside its label), then the swatches. Where
+// the bands would be thinner than a line of text (many sessions on a flat image), the sessions are swatches
+// too, a line each under the image, so no two labels overlap.
+ColourBar overlayBar(const std::vector<std::string>& labels, int bar_px, bool side, bool buildings,
+                     bool obstacles, const Rgb& obstacle, const Rgb& ground) {
   ColourBar bar;
   bar.label = "";
   const std::size_t n = labels.size();
-  for (std::size_t k = n; k-- > 0;)
-    for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
-  for (std::size_t k = 0; k < n; ++k)
-    bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
+  if (static_cast<double>(bar_px) / static_cast<double>(n) >= 14.0) {
+    for (std::size_t k = n; k-- > 0;)
+      for (int r = 0; r < 16; ++r) bar.ramp.push_back(colourOf(k));
+    for (std::size_t k = 0; k < n; ++k)
+      bar.ticks.emplace_back(1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(n), labels[k]);
+  } else {
+    for (std::size_t k = 0; k < n; ++k) bar.swatches.emplace_back(colourOf(k), labels[k]);
+  }
   if (obstacles) bar.swatches.emplace_back(obstacle, "static obstacle");
   bar.swatches.emplace_back(Rgb{0, 0, 0}, "start");
   bar.swatches.emplace_back(Rgb{120, 120, 120}, "x: impact");
@@ -187,7 +193,7 @@ void writeOverlayTrajectory(const std::vector<recordings::Session>& sessions,
       canvas.rgb, canvas.w, canvas.h, 1, canvas.x_lo, canvas.x_hi, canvas.y_lo, canvas.y_hi,
       "x [m] (world ENU, east)", side ? "z [m] (up)" : "y [m] (north)",
       overlayBar(
-          labels, side, buildings,
+          labels, canvas.h, side, buildings,
           std::any_of(sessions.front().scenario.obstacles.begin(), sessions.front().scenario.obstacles.end(),
                       [](const auto& b) { return !b.moving(); }),
           obstacle, ground),
