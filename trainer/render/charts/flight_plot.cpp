@@ -169,7 +169,7 @@ std::vector<PlotMark> impactMarks(const recordings::Session& s, bool labelled) {
     const bool ground = e.type == recordings::events::kGroundContact;
     marks.push_back({e.t_s,
                      labelled ? (ground ? "ground" : "impact") + fmt(" %.2f m/s", e.impact->speed_mps) : "",
-                     kRed, ground ? "ground contacts" : "impacts"});
+                     kRed, ground ? "ground contacts" : "impacts", e.impact->speed_mps, "m/s"});
   }
   return marks;
 }

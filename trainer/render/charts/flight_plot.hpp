@@ -48,7 +48,7 @@ std::string assistText(const recordings::Scenario& scenario);
 /// "what-if field.mu=10, ..." ("open-loop what-if ..." for replay --set); empty without overrides.
 std::string whatIfText(const recordings::Session& session);
 /// A red vertical line at each impact (collision and ground contact), labelled with its speed when labelled;
-/// a burst of them shares one label ("4 impacts (0.4 s)", layoutEventLabels).
+/// a burst of them shares one label ("4 impacts (0.4 s), up to 2.69 m/s", layoutEventLabels).
 std::vector<PlotMark> impactMarks(const recordings::Session& session, bool labelled);
 
 /// Every event as a vertical line (writeFlightPlot's and writeCommandsPlot's, across every panel): impacts as

@@ -385,6 +385,19 @@ EventLabel labelOf(const LabelGroup& g, const std::vector<PlotMark>& marks, cons
     char span[32];
     std::snprintf(span, sizeof span, " (%.2g s)", marks[g.marks.back()].t_s - marks[g.marks.front()].t_s);
     l.text = std::to_string(g.marks.size()) + " " + (g.burst.empty() ? "events" : g.burst) + span;
+    // The largest peak, when every mark has one in the same unit (a crowd of impacts and other events: none).
+    double peak = -std::numeric_limits<double>::infinity();
+    bool every = true;
+    const std::string& unit = marks[g.marks.front()].peak_unit;
+    for (std::size_t k : g.marks) {
+      every = every && std::isfinite(marks[k].peak) && marks[k].peak_unit == unit;
+      peak = std::max(peak, marks[k].peak);
+    }
+    if (every) {
+      char up[48];
+      std::snprintf(up, sizeof up, ", up to %.2f %s", peak, unit.c_str());
+      l.text += up;
+    }
   }
   l.width = text_width(l.text);
   l.x = x_px[g.marks.front()] + kLabelPad;

@@ -34,6 +34,9 @@ struct PlotMark {
   // What a burst of these is counted as ("impacts"): labels of one burst and colour that would collide are
   // merged into one, "4 impacts (0.4 s)". Empty: merged only when the rows at the top run out.
   std::string burst{};
+  // A value a merged label names the largest of, with its unit: "4 impacts (0.4 s), up to 2.69 m/s".
+  double peak = std::numeric_limits<double>::quiet_NaN();
+  std::string peak_unit{};
 };
 
 /// A label of layoutEventLabels: its text and colour, left edge and width [px], row (0: the top one) and the

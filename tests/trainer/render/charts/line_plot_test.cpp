@@ -193,11 +193,12 @@ void requireSound(const std::vector<PlotMark>& marks, const std::vector<int>& xs
 
 TEST_CASE("four impacts of one run within 0.4 s share one label, the other events keep theirs", "[unit]") {
   const double px_per_s = 33.0;
+  const std::array<std::uint8_t, 3> red{214, 39, 40};
   std::vector<PlotMark> marks{{3.0, "soi_enter", {44, 160, 44}, "soi_enter"},
-                              {19.0, "impact 0.10 m/s", {214, 39, 40}, "impacts"},
-                              {19.1, "impact 0.05 m/s", {214, 39, 40}, "impacts"},
-                              {19.3, "impact 0.00 m/s", {214, 39, 40}, "impacts"},
-                              {19.4, "impact 0.00 m/s", {214, 39, 40}, "impacts"},
+                              {19.0, "impact 0.10 m/s", red, "impacts", 0.10, "m/s"},
+                              {19.1, "impact 0.25 m/s", red, "impacts", 0.25, "m/s"},
+                              {19.3, "impact 0.00 m/s", red, "impacts", 0.0, "m/s"},
+                              {19.4, "impact 0.00 m/s", red, "impacts", 0.0, "m/s"},
                               {19.2, "soi_exit", {31, 119, 180}, "soi_exit"}};
   std::vector<int> xs;
   for (const auto& m : marks) xs.push_back(84 + static_cast<int>(std::lround(m.t_s * px_per_s)));
@@ -206,7 +207,7 @@ TEST_CASE("four impacts of one run within 0.4 s share one label, the other event
   REQUIRE(labels.size() == 3);
   std::vector<std::string> texts;
   for (const auto& l : labels) texts.push_back(l.text);
-  CHECK(std::find(texts.begin(), texts.end(), "4 impacts (0.4 s)") != texts.end());
+  CHECK(std::find(texts.begin(), texts.end(), "4 impacts (0.4 s), up to 0.25 m/s") != texts.end());
   CHECK(std::find(texts.begin(), texts.end(), "soi_exit") != texts.end());
 }
 
@@ -229,7 +230,9 @@ TEST_CASE("random bursts of events: no two labels overlap, every event is labell
       std::string label = gen() % 7 == 0 ? ""
                                          : std::string(kind == 3 ? "mode_switch" : kinds[kind]).substr(0, 6) +
                                                " " + std::to_string(gen() % 100) + " m/s";
-      marks.push_back({t, label, colours[gen() % colours.size()], kinds[kind]});
+      const auto colour = colours[gen() % colours.size()];
+      const double peak = gen() % 2 == 0 ? static_cast<int>(gen() % 300) / 100.0 : std::nan("");
+      marks.push_back({t, label, colour, kinds[kind], peak, "m/s"});
       xs.push_back(left - 10 + static_cast<int>(std::lround(t * 40.0)));  // some before left, some past right
     }
     CAPTURE(trial, n, left, right, max_rows);
