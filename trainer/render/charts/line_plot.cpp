@@ -360,10 +360,6 @@ void putTitle(cv::Mat& img, const std::string& title, int x, int y, double scale
   cv::putText(img, title, {x, y}, kFont, scale, kInk, 1, cv::LINE_AA);
 }
 
-}  // namespace
-
-namespace {
-
 constexpr int kLabelPad = 3, kLabelSep = 4;  // line to its label; between two labels of a row
 using Rgb8 = std::array<std::uint8_t, 3>;
 

@@ -226,7 +226,7 @@ int countDark(const Image& img, int x0, int y0, int x1, int y1) {
 }
 
 // renderImagePlot's layout (trainer/render/charts/line_plot.cpp): the image at (78, 44), a 24 px gap, a 22 px
-// colour bar, 190 px for its ticks and label.
+// colour bar, 190 px for its ticks and label (at least: more where a label needs it, line_plot_test.cpp).
 constexpr int kImgLeft = 78, kImgTop = 44, kBarX0 = 24, kBarW = 22;
 
 }  // namespace
