@@ -439,6 +439,69 @@ std::string outcomeSection(const SessionPass& s) {
   return html;
 }
 
+// A clock bearing as the window offers it: "2 o'clock (61.3 deg)".
+std::string clock(double b) {
+  const int hour = static_cast<int>(std::lround(b / recordings::kSagatClockStep_deg)) % 12;
+  return std::to_string(hour == 0 ? 12 : hour) + " o'clock (" + num(b) + "&deg;)";
+}
+
+std::string sagatTruthText(const recordings::SagatItem& it) {
+  if (!it.truth.distance_m)
+    return it.query == recordings::SagatQuery::kGate ? "no gate" : "none within 1000 m";
+  std::string t = num(*it.truth.distance_m) + " m";
+  if (recordings::sagatHasBearing(it.query))
+    t += it.truth.bearing_deg ? ", " + clock(*it.truth.bearing_deg) : ", steeply above or below (not scored)";
+  return t;
+}
+
+std::string sagatAnswerText(const recordings::SagatItem& it) {
+  using K = recordings::SagatAnswer::Kind;
+  if (it.answer.kind == K::kUnknown) return "don't know";
+  if (it.answer.kind == K::kNone) return "none within 1000 m";
+  std::string t = num(it.answer.distance_m) + " m";
+  if (recordings::sagatHasBearing(it.query)) t += ", " + clock(it.answer.bearing_deg);
+  return t;
+}
+
+// The workload and awareness the pilot reported: the NASA-TLX and the SAGAT probes, item by item against the
+// truth at the frozen tick (docs/studies.md).
+std::string probesSection(const SessionPass& s) {
+  const auto& a = s.analyzed_.a;
+  if (!a.tlx && !a.sagat) return {};
+  std::string html = "<h2 id=\"probes\">Workload and awareness</h2>\n";
+  if (a.tlx) {
+    Table t{{"NASA-TLX subscale", "rating (0-100)"}, {}, ""};
+    for (std::size_t i = 0; i < recordings::kTlxScales; ++i)
+      t.rows.push_back({esc(recordings::kTlxScaleNames[i]), std::to_string(a.tlx->ratings[i])});
+    t.rows.push_back({"raw TLX (mean)", num(recordings::tlxRaw(a.tlx->ratings))});
+    if (a.tlx->weights)
+      t.rows.push_back({"weighted TLX", num(recordings::tlxWeighted(a.tlx->ratings, *a.tlx->weights))});
+    html += tableHtml(t) + "<p class=\"note\">Answered by " +
+            (a.tlx->source == "model" ? std::string("the simulated participant's model") : "the pilot") +
+            " after the flight.</p>\n";
+  }
+  if (a.sagat) {
+    Table t{{"probe", "t [s]", "query", "truth", "answer", "scored"}, {}, ""};
+    for (std::size_t k = 0; k < a.sagat->probes.size(); ++k) {
+      const auto& p = a.sagat->probes[k];
+      for (const auto& it : p.items) {
+        const bool right = recordings::sagatCorrect(it);
+        t.rows.push_back(
+            {std::to_string(k + 1), num(p.t_s), esc(recordings::sagatQueryKey(it.query)), sagatTruthText(it),
+             sagatAnswerText(it),
+             std::string("<span class=\"") + (right ? "SAFE\">right" : "CRASH\">wrong") + "</span>"});
+      }
+    }
+    const auto score = recordings::sagatScore(*a.sagat);
+    html += tableHtml(t) + "<p class=\"note\">SAGAT: " + std::to_string(a.sagat->probes.size()) +
+            " freeze probes answered by " +
+            (a.sagat->source == "model" ? std::string("the simulated participant's model") : "the pilot") +
+            ", score " + (score ? num(*score) : std::string("n/a")) +
+            " (the share right: distance within 25 % or 2 m, bearing within 30&deg;).</p>\n";
+  }
+  return html;
+}
+
 }  // namespace
 
 std::string sessionReportHtml(const std::string& path, const ReportOptions& options) {
@@ -457,6 +520,7 @@ std::string sessionReportHtml(const std::string& path, const ReportOptions& opti
   html += hapticSection(s, axis);
   html += eventsSection(s, axis, options.listed_events);
   html += outcomeSection(s);
+  html += probesSection(s);
   html += pageFoot("Time series: " + std::to_string(s.n_) +
                    " frames drawn as the minimum and maximum of each bucket of " +
                    std::to_string(s.per_bucket_) + " frames; trajectory: every " + std::to_string(s.stride_) +

@@ -17,6 +17,7 @@
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/json/json_flat.hpp"
 #include "recordings/scenario/config_error.hpp"
+#include "recordings/session/session.hpp"
 #include "trainer/report/svg.hpp"
 
 namespace {
@@ -308,4 +309,42 @@ TEST_CASE("report: NUL, control characters and a right-to-left override in a ses
     CHECK(html.substr(open, p - open).find(pdi) == std::string::npos);
   }
   CHECK(html.find("\u2400") != std::string::npos);  // the NUL is shown, not dropped silently
+}
+
+TEST_CASE("the page of a session with probes shows the TLX and every SAGAT item against its truth",
+          "[functional]") {
+  namespace r = pav::recordings;
+  const fs::path d = scratch("probes");
+  const std::string path = (d / "s.json").string();
+  fs::copy_file(fixture("headon-points-3.5s.json"), path);
+  r::Sagat g;
+  g.source = "window";
+  r::SagatProbe p;
+  p.tick = 1000;
+  p.t_s = 1.0;
+  r::SagatItem right;
+  right.query = r::SagatQuery::kObstacle;
+  right.truth = {9.0, 61.0};
+  right.answer = {r::SagatAnswer::Kind::kValue, 10.0, 60.0};
+  r::SagatItem wrong;
+  wrong.query = r::SagatQuery::kAltitude;
+  wrong.truth = {1.0, std::nullopt};
+  p.items = {right, wrong};  // the altitude's "don't know"
+  g.probes = {p};
+  r::addSagatToSession(path, g);
+  r::Tlx t;
+  t.ratings = {70, 20, 55, 35, 60, 25};
+  r::addTlxToSession(path, t);
+  const auto html = pav::report::sessionReportHtml(path);
+  CHECK(count(html, "id=\"probes\"") == 1);
+  CHECK_THAT(html, Catch::Contains("Mental demand") && Catch::Contains(">44.17</td>"));
+  CHECK_THAT(html,
+             Catch::Contains("9 m, 2 o'clock (61&deg;)") && Catch::Contains("10 m, 2 o'clock (60&deg;)"));
+  CHECK_THAT(html, Catch::Contains("don't know") && Catch::Contains("class=\"SAFE\">right") &&
+                       Catch::Contains("class=\"CRASH\">wrong"));
+  CHECK_THAT(html, Catch::Contains("score 0.5"));
+  CHECK(html.find("&amp;deg;") == std::string::npos);
+  // A session without either has no such section.
+  CHECK(pav::report::sessionReportHtml(fixture("headon-points-3.5s.json")).find("id=\"probes\"") ==
+        std::string::npos);
 }
