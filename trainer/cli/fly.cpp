@@ -494,7 +494,7 @@ void writeSagat(const Flight& f) {
     for (const auto& it : p.items) right += recordings::sagatCorrect(it) ? 1 : 0;
   }
   std::printf("sagat        %zu of %zu answers right in %zu probes (%s)\n", right, items, g.probes.size(),
-              g.source == "model" ? "the simulated participant's model" : "answered");
+              g.source == "model" ? "the simulated participant's model" : "asked in the window");
 }
 
 int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,

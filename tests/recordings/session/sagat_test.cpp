@@ -16,6 +16,7 @@
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/session.hpp"
 #include "recordings/session/session_io.hpp"
+#include "session_files.hpp"
 #include "support/config_error_of.hpp"
 
 using namespace pav::recordings;
@@ -35,25 +36,10 @@ SagatItem item(SagatQuery q, std::optional<double> d, std::optional<double> b, K
   return it;
 }
 
-std::string slurp(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p, std::ios::binary).rdbuf();
-  return s.str();
-}
+using pav::test::slurp;
 
 fs::path tmp(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("pav_sagat_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-
-Session small() {
-  Session s;
-  s.software_version = "test";
-  s.scenario.duration_s = 0.01;
-  s.frames.push_back(Frame{});
-  s.summary.duration_s = 0.0;
-  return s;
+  return pav::test::scratchFolder("pav_sagat_test.") / name;
 }
 
 Sagat twoProbes() {
@@ -170,7 +156,7 @@ TEST_CASE("fly's --sagat and --sagat-queries: the plan, its times seeded, and wh
 
 TEST_CASE("the session's sagat block: written, added before a tlx block or after it, read back, checked",
           "[unit]") {
-  Session s = small();
+  Session s = pav::test::oneFrameSession();
   const Sagat g = twoProbes();
   Tlx t;
   t.ratings = {50, 50, 50, 50, 50, 50};
@@ -206,13 +192,7 @@ TEST_CASE("the session's sagat block: written, added before a tlx block or after
   const auto with = tmp("with.json");
   const std::string text = slurp(with);
   const auto edited = [&](const std::string& from, const std::string& to) {
-    std::string e = text;
-    const auto at = e.find(from);
-    REQUIRE(at != std::string::npos);
-    e.replace(at, from.size(), to);
-    const auto p = tmp("edited.json");
-    std::ofstream(p, std::ios::binary) << e;
-    return pav::test::configErrorOf([&] { return readSessionRecords(p.string()); });
+    return pav::test::readErrorOfEdit(text, from, to, tmp("edited.json"));
   };
   const std::string p = tmp("edited.json").string();
   CHECK(

@@ -13,7 +13,7 @@
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/session.hpp"
 #include "recordings/session/session_io.hpp"
-#include "support/config_error_of.hpp"
+#include "session_files.hpp"
 
 using namespace pav::recordings;
 namespace fs = std::filesystem;
@@ -34,30 +34,10 @@ std::array<int, kTlxPairs> rankedPicks() {
   return p;
 }
 
-std::string slurp(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p, std::ios::binary).rdbuf();
-  return s.str();
-}
+using pav::test::slurp;
 
 fs::path tmp(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("pav_tlx_test." + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-
-Session small() {
-  Session s;
-  s.software_version = "test";
-  s.scenario.duration_s = 0.01;
-  Frame f;
-  s.frames.push_back(f);
-  s.summary.duration_s = 0.0;
-  return s;
-}
-
-std::string readError(const fs::path& p) {
-  return pav::test::configErrorOf([&] { return readSessionRecords(p.string()); });
+  return pav::test::scratchFolder("pav_tlx_test.") / name;
 }
 
 }  // namespace
@@ -111,7 +91,7 @@ TEST_CASE("a TLX block out of range or off the scale's ticks names its field and
 
 TEST_CASE("the session's tlx block: added after the flight as the writer writes it, read back, checked",
           "[unit]") {
-  Session s = small();
+  Session s = pav::test::oneFrameSession();
   Tlx t;
   t.ratings = kRatings;
   t.weights = tlxWeights(rankedPicks());
@@ -130,13 +110,7 @@ TEST_CASE("the session's tlx block: added after the flight as the writer writes 
   // Off the scale, off a tick, or scores that are not the answers': the file, field and value named.
   const std::string text = slurp(with);
   const auto edited = [&](const std::string& from, const std::string& to) {
-    std::string e = text;
-    const auto at = e.find(from);
-    REQUIRE(at != std::string::npos);
-    e.replace(at, from.size(), to);
-    const auto p = tmp("edited.json");
-    std::ofstream(p, std::ios::binary) << e;
-    return readError(p);
+    return pav::test::readErrorOfEdit(text, from, to, tmp("edited.json"));
   };
   const std::string p = tmp("edited.json").string();
   CHECK(edited("\"effort\":60", "\"effort\":62") ==
