@@ -76,7 +76,7 @@ constexpr Rule kRules[] = {
      "the view composes trainer/render/gl/'s drawing: no GL of its own"},
     {"trainer/session/runner.",
      "trainer/session/assist.hpp trainer/session/airspace_monitor.hpp trainer/session/haptic_cue.hpp "
-     "trainer/session/optical_axes.hpp",
+     "trainer/session/optical_axes.hpp trainer/session/sagat_probes.hpp trainer/session/lesson.hpp",
      "", "", "the runner knows no component: the scenario's come from scenario_components.hpp"},
     {"avoidance/ vehicle/ input/ haptics/ recordings/ trainer/world/ trainer/render/ trainer/session/ "
      "trainer/safety/ trainer/study/ trainer/report/ trainer/export/ trainer/view/",

@@ -338,10 +338,19 @@ void planSagat(Flight& f, const trainer::RecordedRequest& rq) {
     throw ConfigError("(command line)", option, shown,
                       "a probe time is past the end of the flight (" + std::to_string(f.scenario.duration_s) +
                           " s): it would never be asked");
-  if (!o.window.view && !rq.participant_model)
-    throw ConfigError("(command line)", option, shown,
-                      "needs --view (a person answers in the window) or a simulated participant (an operator "
-                      "script's --pilot: its model answers)");
+  if (!o.window.view && !rq.participant_model) {
+    if (own)
+      throw ConfigError(
+          "(command line)", option, shown,
+          "needs --view (a person answers in the window) or a simulated participant (an operator "
+          "script's --pilot: its model answers)");
+    // A lesson flown headless by its scripted pilot (a course check): nobody to ask, the flight the same.
+    std::fprintf(stderr,
+                 "pavtrainer: warning: %s: the lesson's SAGAT probes are not asked: nobody answers them here "
+                 "(no --view, and the pilot is no simulated participant)\n",
+                 o.lesson.c_str());
+    return;
+  }
   f.sagat_plan = plan;
 }
 

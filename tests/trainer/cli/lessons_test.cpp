@@ -167,3 +167,45 @@ TEST_CASE("bad lessons and lesson options are refused with exit 2, nothing writt
   REQUIRE(out.find("is not a folder of sessions") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a lesson's SAGAT probes: the model answers them, a headless scripted pilot flies without them",
+          "[functional]") {
+  int rc = 0;
+  const fs::path dir = freshDir("pav_lessons_sagat");
+  std::ifstream in(PAV_SOURCE_DIR "/assets/lessons/first-gates.json");
+  auto lesson = nlohmann::json::parse(in);
+  lesson["scenario"] = PAV_SOURCE_DIR "/assets/scenarios/lesson-first-gates.json";
+  lesson["sagat"] = {{"times_s", {4.0, 9.0}}, {"queries", {"gate", "altitude"}}};
+  std::ofstream(dir / "probed.json") << lesson.dump();
+  // Its own scripted pilot, no window: nobody to ask; the lesson is flown and passed all the same.
+  std::string out = capture(
+      "fly --lesson " + (dir / "probed.json").string() + " --record " + (dir / "scripted.json").string(), rc);
+  INFO(out);
+  REQUIRE(rc == 0);
+  CHECK(out.find("the lesson's SAGAT probes are not asked") != std::string::npos);
+  CHECK_FALSE(readJson(dir / "scripted.json").contains("sagat"));
+  // A simulated participant: its model answers both probes, gate and altitude, stored in the session.
+  out = capture("fly --lesson " + (dir / "probed.json").string() +
+                    " --pilot script:operators-route --participant typical --record " +
+                    (dir / "model.json").string(),
+                rc);
+  INFO(out);
+  REQUIRE((rc == 0 || rc == 3));  // passed or not, the probes are asked
+  const auto s = readJson(dir / "model.json");
+  REQUIRE(s.contains("sagat"));
+  CHECK(s["sagat"]["source"] == "model");
+  REQUIRE(s["sagat"]["probes"].size() == 2);
+  for (const auto& p : s["sagat"]["probes"]) {
+    REQUIRE(!p["items"].empty());
+    CHECK(p["items"].back()["query"] == "altitude");  // only the queries named, in the fixed order
+    for (const auto& it : p["items"]) CHECK((it["query"] == "gate" || it["query"] == "altitude"));
+  }
+  // --sagat on the command line wins over the lesson's.
+  out = capture("fly --lesson " + (dir / "probed.json").string() +
+                    " --pilot script:operators-route --participant typical --sagat 2 --record " +
+                    (dir / "own.json").string(),
+                rc);
+  INFO(out);
+  REQUIRE(readJson(dir / "own.json")["sagat"]["probes"].size() == 1);
+  fs::remove_all(dir);
+}
