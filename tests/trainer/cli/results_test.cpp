@@ -233,7 +233,8 @@ TEST_CASE("analyze: --skip-invalid, a tidy --long CSV read back, summaries in th
   CHECK(rows[0] == std::vector<std::string>{"session", "participant", "condition", "assist", "assist_mode",
                                             "haptics", "task", "seed", "position", "metric", "value",
                                             "unit"});
-  // the metrics, then the airspace columns, the haptic cue statistics, the NASA-TLX and the SAGAT (empty here)
+  // the metrics, then the airspace columns, the haptic cue statistics, the NASA-TLX and the SAGAT (empty
+  // here)
   const std::size_t n_metrics = 13 + 27 + 11 + 8 + 5;
   REQUIRE(rows.size() == 1 + 2 * n_metrics);
   const auto find = [&](const std::string& session, const std::string& metric) {
