@@ -48,6 +48,12 @@ std::vector<Comparison>& comparisons() {
       // The same density of traffic over a growing area: the tick should not follow the PAVs' count.
       {"airways/traffic_area/100", "airways/traffic_area/10", "ticks", 0.0},
       {"airways/traffic_area/1000", "airways/traffic_area/10", "ticks", 0.0, 0.5},
+      // A SAGAT probe's truth (brute force over every object) against one clearance query (the grid), in the
+      // street and the city of 10 000: how many ticks' clearance a probe costs; and the city's against the
+      // street's probe.
+      {"sagat/probe_truth/2", "sagat/clearance/2", "calls", 0.0},
+      {"sagat/probe_truth/100", "sagat/clearance/100", "calls", 0.0},
+      {"sagat/probe_truth/100", "sagat/probe_truth/2", "calls", 0.0},
   };
   return list;
 }

@@ -11,6 +11,7 @@
 #include "recordings/scenario/scenario.hpp"
 #include "recordings/session/session.hpp"
 #include "trainer/session/runner.hpp"
+#include "trainer/session/sagat_probes.hpp"
 #include "trainer/session/sensor.hpp"
 #include "trainer/world/world.hpp"
 #include "vehicle/vehicle.hpp"
@@ -115,7 +116,39 @@ void cityOfTenThousand(benchmark::State& state) {
   cityPoints(state, 100, 100);
 }
 
+// One SAGAT probe's truth (the four queries, the nearest obstacle by brute force over every object) against
+// the per-tick clearance (the world's grid), from points along the street of the city of rows x 100.
+void sagatTruth(benchmark::State& state) {
+  const City& c = city(static_cast<int>(state.range(0)), 100);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d p =
+        c.sc.initial_position_W + Eigen::Vector3d(0.37 * static_cast<double>(k++ % 100), 0, 0);
+    for (std::size_t q = 0; q < pav::recordings::kSagatQueries; ++q)
+      benchmark::DoNotOptimize(pav::trainer::sagatTruth(static_cast<pav::recordings::SagatQuery>(q), c.world,
+                                                        c.sc, 0.0, p, 0.3, 1));
+  }
+  state.counters["rate"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void clearanceQuery(benchmark::State& state) {
+  const City& c = city(static_cast<int>(state.range(0)), 100);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d p =
+        c.sc.initial_position_W + Eigen::Vector3d(0.37 * static_cast<double>(k++ % 100), 0, 0);
+    benchmark::DoNotOptimize(pav::trainer::distanceToObstacles(c.world, 0.0, p));
+  }
+  state.counters["rate"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
+
+// A probe (rows of 100 buildings: 2, the street; 100, the city of 10 000) and the clearance query of a tick.
+BENCHMARK(sagatTruth)->Name("sagat/probe_truth")->Arg(2)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(clearanceQuery)->Name("sagat/clearance")->Arg(2)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 // Arg 0: the loop alone; 1: and the session serialised to JSON text, as `fly --record` does.
 BENCHMARK(headonPoints)->Name("sim/headon_points")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <tuple>
 
+#include "core/check.hpp"
 #include "core/random.hpp"
 #include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
@@ -336,7 +337,7 @@ void planSagat(Flight& f, const trainer::RecordedRequest& rq) {
   const double last = plan.random_count > 0 ? plan.random_max_s : plan.times_s.back();
   if (last > f.scenario.duration_s)
     throw ConfigError("(command line)", option, shown,
-                      "a probe time is past the end of the flight (" + std::to_string(f.scenario.duration_s) +
+                      "a probe time is past the end of the flight (" + core::shown(f.scenario.duration_s) +
                           " s): it would never be asked");
   if (!o.window.view && !rq.participant_model) {
     if (own)

@@ -5,6 +5,8 @@
 #include <initializer_list>
 #include <string>
 
+#include "core/units.hpp"
+
 namespace pav::trainer {
 
 using recordings::SagatAnswer;
@@ -16,7 +18,6 @@ namespace {
 
 constexpr int kHours = 360 / recordings::kSagatClockStep_deg;
 constexpr double kStartDistance_m = 20.0;
-constexpr double kPi = 3.14159265358979323846;
 
 // The query's top step: the ladder's last, or one past it ("none") when none may be the truth.
 std::size_t topStep(SagatQuery q) {
@@ -160,11 +161,11 @@ void SagatPage::drawDial(const PagePen& pen, double cx, double cy, double r, con
   const double th = std::max(1.0, std::round(pen.u)), lh = pen.lh;
   const int sel = choices_[at_].hour;
   const auto along = [&](int h, double radius) {
-    const double a = h * 2.0 * kPi / kHours;
+    const double a = h * 2.0 * core::kPi / kHours;
     return std::array<double, 2>{cx + radius * std::sin(a), cy - radius * std::cos(a)};
   };
   for (int k = 0; k < 4 * kHours; ++k) {  // the ring, a dot every quarter hour
-    const double a = k * 2.0 * kPi / (4 * kHours);
+    const double a = k * 2.0 * core::kPi / (4 * kHours);
     dot(fill, cx + 0.74 * r * std::sin(a), cy - 0.74 * r * std::cos(a), th, kHudGrey, 0.7);
   }
   const auto tip = along(sel, 0.64 * r), root = along(sel, 0.34 * r);
