@@ -527,7 +527,8 @@ int fly(FlyOptions o, recordings::Summary* summary_out = nullptr,
   checkTlxOption(o, rq);
   planSagat(f, rq);
   rq.world_components = worldComponents(f);
-  const auto result = trainer::runRecorded(rq);
+  auto result = trainer::runRecorded(rq);
+  if (f.sagat) result.session.sagat = f.sagat->result();  // the results screen's awareness line
   const trainer::ResultsScreen results = trainer::resultsScreen(result.session);
   if (f.recorder) f.recorder->finish(&results);
   if (summary_out) *summary_out = result.session.summary;

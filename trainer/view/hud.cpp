@@ -154,6 +154,28 @@ std::optional<double> stuckFor(const recordings::Summary& m) {
   return stalled;
 }
 
+std::string sagatLine(const recordings::Sagat& g) {
+  std::size_t items = 0, right = 0;
+  std::string per;
+  for (std::size_t q = 0; q < recordings::kSagatQueries; ++q) {
+    std::size_t n = 0, k = 0;
+    for (const auto& p : g.probes)
+      for (const auto& it : p.items)
+        if (static_cast<std::size_t>(it.query) == q) {
+          ++n;
+          k += recordings::sagatCorrect(it) ? 1 : 0;
+        }
+    if (n == 0) continue;
+    items += n;
+    right += k;
+    per += std::string(per.empty() ? "" : ", ") + recordings::kSagatQueryKeys[q] + " " + std::to_string(k) +
+           "/" + std::to_string(n);
+  }
+  return "awareness (SAGAT)  " + std::to_string(right) + " of " + std::to_string(items) +
+         " answers right in " + std::to_string(g.probes.size()) +
+         (g.probes.size() == 1 ? " probe" : " probes") + ": " + per;
+}
+
 ResultsScreen resultsScreen(const recordings::Session& s) {
   using Tone = ResultsScreen::Tone;
   const auto& m = s.summary;
@@ -208,6 +230,7 @@ ResultsScreen resultsScreen(const recordings::Session& s) {
     field += b;
   }
   r.lines.push_back({field, Tone::kPlain});
+  if (s.sagat && !s.sagat->probes.empty()) r.lines.push_back({sagatLine(*s.sagat), Tone::kPlain});
   return r;
 }
 

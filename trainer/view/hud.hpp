@@ -51,8 +51,11 @@ struct ResultsScreen {
 inline constexpr double kStuckFor_s = 10.0, kStuckRadius_m = 1.5;
 std::optional<double> stuckFor(const recordings::Summary& summary);
 
-/// The results of a finished session, from its summary (lesson result, outcome, debrief).
+/// The results of a finished session, from its summary (lesson result, outcome, debrief) and its SAGAT
+/// probes, when it has them (sagatLine).
 ResultsScreen resultsScreen(const recordings::Session& session);
+/// "awareness (SAGAT)  6 of 8 answers right in 2 probes: obstacle 1/2, gate 2/2, ..." (the queries asked).
+std::string sagatLine(const recordings::Sagat& sagat);
 /// A score as recorded: "139.5" (never rounded to a whole point), "140".
 std::string pointsText(double points);
 

@@ -216,6 +216,20 @@ TEST_CASE("the results screen: the verdict with points as recorded, every criter
   recordings::Session plain;
   plain.scenario.name = "paper-headon";
   CHECK(trainer::resultsScreen(plain).verdict == "SAFE: no contact");
+  // SAGAT probes: how many answers were right, query by query (the trainee sees what they lost track of).
+  recordings::Sagat g;
+  recordings::SagatProbe p;
+  recordings::SagatItem right, wrong;
+  right.query = recordings::SagatQuery::kGate;
+  right.truth.distance_m = 30;
+  right.answer = {recordings::SagatAnswer::Kind::kValue, 30, 0};
+  wrong.query = recordings::SagatQuery::kObstacle;
+  wrong.truth = {10.0, 90.0};  // answered "don't know"
+  p.items = {wrong, right};
+  g.probes = {p, p};
+  plain.sagat = g;
+  const auto lines = trainer::resultsScreen(plain).lines;
+  CHECK(lines.back().text == "awareness (SAGAT)  2 of 4 answers right in 2 probes: obstacle 0/2, gate 2/2");
 }
 
 TEST_CASE("stuck: a safe session that stalled where its approach slowed, for 10 s or more", "[unit]") {
