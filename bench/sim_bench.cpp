@@ -118,30 +118,31 @@ void cityOfTenThousand(benchmark::State& state) {
 
 // One SAGAT probe's truth (the four queries, the nearest obstacle by brute force over every object) against
 // the per-tick clearance (the world's grid), from points along the street of the city of rows x 100.
-void sagatTruth(benchmark::State& state) {
+template <class Query>
+void alongStreet(benchmark::State& state, Query query) {
   const City& c = city(static_cast<int>(state.range(0)), 100);
   std::size_t k = 0;
   for (auto _ : state) {
     const Eigen::Vector3d p =
         c.sc.initial_position_W + Eigen::Vector3d(0.37 * static_cast<double>(k++ % 100), 0, 0);
-    for (std::size_t q = 0; q < pav::recordings::kSagatQueries; ++q)
-      benchmark::DoNotOptimize(pav::trainer::sagatTruth(static_cast<pav::recordings::SagatQuery>(q), c.world,
-                                                        c.sc, 0.0, p, 0.3, 1));
+    query(c, p);
   }
   state.counters["rate"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+void sagatTruth(benchmark::State& state) {
+  alongStreet(state, [](const City& c, const Eigen::Vector3d& p) {
+    for (std::size_t q = 0; q < pav::recordings::kSagatQueries; ++q)
+      benchmark::DoNotOptimize(pav::trainer::sagatTruth(static_cast<pav::recordings::SagatQuery>(q), c.world,
+                                                        c.sc, 0.0, p, 0.3, 1));
+  });
+}
+
 void clearanceQuery(benchmark::State& state) {
-  const City& c = city(static_cast<int>(state.range(0)), 100);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const Eigen::Vector3d p =
-        c.sc.initial_position_W + Eigen::Vector3d(0.37 * static_cast<double>(k++ % 100), 0, 0);
+  alongStreet(state, [](const City& c, const Eigen::Vector3d& p) {
     benchmark::DoNotOptimize(pav::trainer::distanceToObstacles(c.world, 0.0, p));
-  }
-  state.counters["rate"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  });
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ function(pav_add_tests name)
 endfunction()
 
 pav_add_tests(test_core SOURCES core/check_test.cpp core/names_test.cpp core/units_test.cpp core/random_test.cpp
-                                core/param_info_test.cpp
+                                core/param_info_test.cpp core/text_test.cpp
               LIBS pav_core TAGS unit)
 pav_add_tests(test_avoidance SOURCES avoidance/field_test.cpp avoidance/converter_test.cpp
                                      avoidance/potential_grid_test.cpp avoidance/improved_test.cpp

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/text.hpp"
 #include "recordings/json/scenario_file.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "recordings/session/compressed_file.hpp"
@@ -1011,14 +1012,7 @@ class CsvHeader {
   }
   void namesOnly(const FieldInfo& i, std::initializer_list<const char*> suffixes) {
     if (i.columns) {
-      std::string_view list = i.columns;
-      for (std::size_t at = 0;;) {
-        const std::size_t comma = list.find(',', at);
-        columns.emplace_back(
-            list.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at));
-        if (comma == std::string_view::npos) break;
-        at = comma + 1;
-      }
+      for (auto& c : core::splitAt(i.columns, ',')) columns.push_back(std::move(c));
       return;
     }
     for (const char* s : suffixes) columns.push_back(std::string(i.key) + s);

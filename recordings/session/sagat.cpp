@@ -7,21 +7,13 @@
 #include <cstdlib>
 
 #include "core/random.hpp"
+#include "core/text.hpp"
 #include "recordings/scenario/config_error.hpp"
 
 namespace pav::recordings {
 namespace {
 
 using Q = SagatQuery;
-
-std::vector<std::string> splitList(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (std::size_t c; (c = text.find(sep, start)) != std::string::npos; start = c + 1)
-    out.push_back(text.substr(start, c - start));
-  out.push_back(text.substr(start));
-  return out;
-}
 
 // A whole text as a finite number, or none.
 std::optional<double> number(const std::string& t) {
@@ -44,7 +36,7 @@ constexpr const char* kOption = "(command line)";
 
 std::vector<double> parseTimes(const std::string& text) {
   std::vector<double> times;
-  for (const auto& part : splitList(text, ',')) {
+  for (const auto& part : core::splitAt(text, ',')) {
     const auto v = number(part);
     if (!v || *v < 0)
       throw ConfigError(kOption, "--sagat", text,
@@ -59,7 +51,7 @@ std::vector<double> parseTimes(const std::string& text) {
 }
 
 void parseRandom(const std::string& text, SagatPlan& plan) {
-  const auto parts = splitList(text.substr(7), ':');
+  const auto parts = core::splitAt(text.substr(7), ':');
   const auto bad = [&](const std::string& rule) { throw ConfigError(kOption, "--sagat", text, rule); };
   if (parts.size() != 3) bad("must be random:COUNT:MIN:MAX (COUNT probes drawn in [MIN, MAX] s)");
   const auto count = number(parts[0]), lo = number(parts[1]), hi = number(parts[2]);
@@ -182,7 +174,7 @@ SagatPlan parseSagatOptions(const std::string& sagat, const std::string& queries
   if (queries.empty()) return plan;
   if (sagat.empty())
     throw ConfigError(kOption, "--sagat-queries", queries, "needs --sagat (when the probes come)");
-  for (const auto& key : splitList(queries, ',')) {
+  for (const auto& key : core::splitAt(queries, ',')) {
     const auto q = sagatQueryOf(key);
     if (!q)
       throw ConfigError(kOption, "--sagat-queries", queries,

@@ -7,6 +7,7 @@
 
 #include "core/check.hpp"
 #include "core/random.hpp"
+#include "core/text.hpp"
 #include "haptics/sdl_sinks.hpp"
 #include "haptics/udp_sink.hpp"
 #include "input/joystick.hpp"
@@ -70,11 +71,7 @@ using Kind = trainer::PilotChoice::Kind;
 // --study as the header's study stamp (docs/studies.md).
 recordings::StudyStamp parseStudy(const std::string& text) {
   recordings::StudyStamp st;
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  for (std::size_t c; (c = text.find(':', start)) != std::string::npos; start = c + 1)
-    parts.push_back(text.substr(start, c - start));
-  parts.push_back(text.substr(start));
+  const std::vector<std::string> parts = core::splitAt(text, ':');
   const auto hex16 = [](const std::string& h) {
     return h.size() == 16 && h.find_first_not_of("0123456789abcdef") == std::string::npos;
   };

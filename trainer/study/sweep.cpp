@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/text.hpp"
 #include "recordings/analysis/analysis.hpp"
 #include "recordings/analysis/session_read.hpp"
 #include "recordings/json/scenario_file.hpp"
@@ -31,17 +32,12 @@ SweepAxis parseSweepAxis(const std::string& text) {
     throw ConfigError("(command line)", "--set", text, "must be KEY=V1,V2,... (e.g. field.mu=10,20,40)");
   SweepAxis axis{text.substr(0, eq), {}};
   const std::string list = text.substr(eq + 1);
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = list.find(',', start);
-    axis.values.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (axis.values.back().empty())
+  axis.values = core::splitAt(list, ',');
+  for (const auto& v : axis.values)
+    if (v.empty())
       throw ConfigError("(command line)", "--set", text,
                         list.empty() ? "has no values: give KEY=V1,V2,..."
                                      : "has an empty value in its list (V1,V2,... each non-empty)");
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
   return axis;
 }
 

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/text.hpp"
 #include "recordings/scenario/config_error.hpp"
 #include "trainer/view/view_renderer.hpp"
 
@@ -24,15 +25,8 @@ namespace {
 bool onPath(const std::string& exe) {
   const char* path = std::getenv("PATH");
   if (!path) return false;
-  std::string p = path;
-  std::size_t start = 0;
-  while (start <= p.size()) {
-    const std::size_t end = p.find(':', start);
-    const std::string dir = p.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  for (const auto& dir : core::splitAt(path, ':'))
     if (!dir.empty() && ::access((dir + "/" + exe).c_str(), X_OK) == 0) return true;
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
   return false;
 }
 
