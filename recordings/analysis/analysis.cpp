@@ -1,7 +1,6 @@
 #include "recordings/analysis/analysis.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -145,10 +144,7 @@ constexpr std::pair<const char*, SD> kSagatColumns[] = {
 };
 
 std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return std::isfinite(v) ? core::exactText(v) : std::string();
 }
 
 std::string cell(const std::optional<double>& v) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 
@@ -23,13 +22,6 @@ std::optional<double> number(const std::string& t) {
   const double v = std::strtod(t.c_str(), &end);
   if (errno != 0 || end != t.c_str() + t.size() || !std::isfinite(v)) return std::nullopt;
   return v;
-}
-
-// The shortest text that reads back as the same double (a plan passed to a batch cell keeps its times).
-std::string shown(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 constexpr const char* kOption = "(command line)";
@@ -130,7 +122,7 @@ std::optional<SagatProblem> sagatProblem(const Sagat& s) {
     const auto& p = s.probes[i];
     const std::string at = "probes[" + std::to_string(i) + "]";
     if (!std::isfinite(p.t_s) || p.t_s < 0 || p.tick < 0)
-      return SagatProblem{at + ".t", shown(p.t_s), "must be a time >= 0 s at a tick >= 0"};
+      return SagatProblem{at + ".t", core::exactText(p.t_s), "must be a time >= 0 s at a tick >= 0"};
     if (i > 0 && p.tick < s.probes[i - 1].tick)
       return SagatProblem{at + ".tick", std::to_string(p.tick), "must not come before the probe before it"};
     for (std::size_t k = 0; k < p.items.size(); ++k) {
@@ -139,19 +131,20 @@ std::optional<SagatProblem> sagatProblem(const Sagat& s) {
       if (static_cast<std::size_t>(it.query) >= kSagatQueries)
         return SagatProblem{item + ".query", std::to_string(static_cast<int>(it.query)), "is not a query"};
       if (it.truth.distance_m && !distance_ok(*it.truth.distance_m))
-        return SagatProblem{item + ".truth.distance_m", shown(*it.truth.distance_m),
+        return SagatProblem{item + ".truth.distance_m", core::exactText(*it.truth.distance_m),
                             "must be in [0, 1000] m"};
       if (it.truth.bearing_deg && !bearing_ok(*it.truth.bearing_deg))
-        return SagatProblem{item + ".truth.bearing_deg", shown(*it.truth.bearing_deg), "must be in [0, 360)"};
+        return SagatProblem{item + ".truth.bearing_deg", core::exactText(*it.truth.bearing_deg),
+                            "must be in [0, 360)"};
       if (it.answer.kind == SagatAnswer::Kind::kNone && !sagatMayBeNone(it.query))
         return SagatProblem{item + ".answer", "none",
                             std::string("cannot be \"none\" for ") + sagatQueryKey(it.query)};
       if (it.answer.kind != SagatAnswer::Kind::kValue) continue;
       if (!distance_ok(it.answer.distance_m))
-        return SagatProblem{item + ".answer.distance_m", shown(it.answer.distance_m),
+        return SagatProblem{item + ".answer.distance_m", core::exactText(it.answer.distance_m),
                             "must be in [0, 1000] m"};
       if (!bearing_ok(it.answer.bearing_deg))
-        return SagatProblem{item + ".answer.bearing_deg", shown(it.answer.bearing_deg),
+        return SagatProblem{item + ".answer.bearing_deg", core::exactText(it.answer.bearing_deg),
                             "must be in [0, 360)"};
     }
   }
@@ -189,10 +182,10 @@ SagatPlan parseSagatOptions(const std::string& sagat, const std::string& queries
 std::pair<std::string, std::string> sagatOptions(const SagatPlan& plan) {
   std::string when, what;
   if (plan.random_count > 0) {
-    when = "random:" + std::to_string(plan.random_count) + ":" + shown(plan.random_min_s) + ":" +
-           shown(plan.random_max_s);
+    when = "random:" + std::to_string(plan.random_count) + ":" + core::exactText(plan.random_min_s) + ":" +
+           core::exactText(plan.random_max_s);
   } else {
-    for (const double t : plan.times_s) when += (when.empty() ? "" : ",") + shown(t);
+    for (const double t : plan.times_s) when += (when.empty() ? "" : ",") + core::exactText(t);
   }
   for (const auto q : plan.queries) what += (what.empty() ? "" : ",") + std::string(sagatQueryKey(q));
   return {when, what};

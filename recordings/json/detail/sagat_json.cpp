@@ -1,21 +1,14 @@
 #include "recordings/json/detail/sagat_json.hpp"
 
-#include <charconv>
 #include <vector>
 
+#include "core/text.hpp"
 #include "recordings/json/detail/json_read.hpp"
 
 namespace pav::recordings::detail {
 namespace {
 
 using nlohmann::json;
-
-// The shortest text that reads back as the same double.
-std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 constexpr const char* kQueries[] = {"obstacle", "traffic", "gate", "altitude"};
 
@@ -31,7 +24,7 @@ std::string times(ObjectReader& r) {
     const double v = t[i].get<double>();
     if (v <= last) r.fail(key, t[i], "must be after the time before it (the times ascending)");
     last = v;
-    out += (out.empty() ? "" : ",") + exact(v);
+    out += (out.empty() ? "" : ",") + core::exactText(v);
   }
   return out;
 }
@@ -45,9 +38,9 @@ std::string draws(ObjectReader& r) {
   k.integer("count", count, 1, 100);
   k.number("min_s", lo, ">=0");
   k.number("max_s", hi, ">=0");
-  if (hi < lo) k.fail("max_s", json(hi), "must be >= min_s = " + exact(lo));
+  if (hi < lo) k.fail("max_s", json(hi), "must be >= min_s = " + core::exactText(lo));
   k.finish();
-  return "random:" + std::to_string(count) + ":" + exact(lo) + ":" + exact(hi);
+  return "random:" + std::to_string(count) + ":" + core::exactText(lo) + ":" + core::exactText(hi);
 }
 
 std::string queries(ObjectReader& r) {
